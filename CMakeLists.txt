@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.16)
+project(camimu VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CAMIMU_WERROR "Treat warnings as errors" OFF)
+option(CAMIMU_BUILD_TESTS "Build the test suite" ON)
+option(CAMIMU_BUILD_BENCH "Build the benchmarks (needs libbenchmark-dev)" OFF)
+set(CAMIMU_SANITIZERS "" CACHE STRING "Sanitizers, e.g. address;undefined")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.0 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+if(CAMIMU_SANITIZERS)
+  list(JOIN CAMIMU_SANITIZERS "," _san)
+  add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${_san})
+endif()
+
+# One function applies warnings to every target of ours.
+function(camimu_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CAMIMU_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# Version string for --version.
+configure_file(lib/camimu/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/camimu/core/version.hpp @ONLY)
+
+add_subdirectory(lib)
+add_subdirectory(app)
+
+if(CAMIMU_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(CAMIMU_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,32 @@
+# One static library per capability folder under lib/camimu/<module>/.
+# camimu_module(NAME DEPS...) globs that folder's .cpp files.
+function(camimu_module name)
+  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/camimu/${name}/*.cpp)
+  if(_src)
+    add_library(camimu_${name} STATIC ${_src})
+    target_include_directories(camimu_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+    target_link_libraries(camimu_${name} PUBLIC ${ARGN})
+    camimu_warnings(camimu_${name})
+  else()
+    add_library(camimu_${name} INTERFACE)
+    target_include_directories(camimu_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+    target_link_libraries(camimu_${name} INTERFACE ${ARGN})
+  endif()
+  add_library(camimu::${name} ALIAS camimu_${name})
+endfunction()
+
+camimu_module(core Eigen3::Eigen Threads::Threads)
+camimu_module(lie camimu::core)
+camimu_module(io camimu::core yaml-cpp)
+camimu_module(sync camimu::core camimu::lie)
+camimu_module(imu camimu::core camimu::lie)
+camimu_module(calib camimu::imu camimu::sync Ceres::ceres)
+camimu_module(analysis camimu::calib)
+camimu_module(sim camimu::lie camimu::io)
+camimu_module(report camimu::analysis camimu::io)
+camimu_module(pipeline camimu::report camimu::analysis camimu::calib camimu::io)
+
+add_library(camimu_all INTERFACE)
+target_link_libraries(camimu_all INTERFACE camimu::pipeline camimu::sim camimu::report
+  camimu::analysis camimu::calib camimu::imu camimu::sync camimu::io camimu::lie camimu::core)
+add_library(camimu::all ALIAS camimu_all)

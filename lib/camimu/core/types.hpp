@@ -1,0 +1,47 @@
+// Plain data types shared by every stage. Timestamps are int64 nanoseconds.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace camimu {
+
+// One IMU reading in the IMU (body) frame, units converted to SI on read.
+struct ImuSample {
+  int64_t t_ns = 0;
+  Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();
+};
+
+// A stretch of the IMU stream with no samples, longer than the allowed gap.
+// Intervals that overlap [start_ns, end_ns] are not used by later stages.
+struct ImuGap {
+  int64_t start_ns = 0;
+  int64_t end_ns = 0;
+  size_t line = 0;  // 1-based line of the sample after the gap
+};
+
+struct ImuSeries {
+  std::string path;
+  std::vector<ImuSample> samples;
+  std::vector<ImuGap> gaps;
+  std::vector<std::string> warnings;
+};
+
+// One camera pose: T_world_cam (p_world = R_world_cam * p_cam + p_world_cam).
+// Positions are in trajectory units (metric = scale * units).
+struct StampedPose {
+  int64_t t_ns = 0;
+  Eigen::Quaterniond q_world_cam = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d p_world_cam = Eigen::Vector3d::Zero();
+};
+
+struct Trajectory {
+  std::string path;
+  std::vector<StampedPose> poses;
+  std::vector<std::string> warnings;
+};
+
+}  // namespace camimu

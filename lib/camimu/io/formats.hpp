@@ -1,0 +1,44 @@
+// Input format descriptions: how to read an IMU file and a trajectory file.
+// Filled from the config (io/config.*) or the command line; consumed by the readers.
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace camimu {
+
+enum class TimeUnit { s, ms, us, ns };
+enum class GyroUnit { radps, degps };
+enum class AccelUnit { mps2, g };
+
+// IMU CSV. `euroc` (also Kalibr's imu csv): t[ns], wx, wy, wz [rad/s], ax, ay, az [m/s^2],
+// header line optional ('#'-prefixed or non-numeric first line). `generic`: the column map,
+// delimiter and units below. Column indices are 0-based.
+struct ImuFormat {
+  enum class Kind { euroc, generic } kind = Kind::euroc;
+  char delimiter = ',';
+  int col_t = 0;
+  int col_gyro[3] = {1, 2, 3};
+  int col_accel[3] = {4, 5, 6};
+  TimeUnit time_unit = TimeUnit::ns;
+  GyroUnit gyro_unit = GyroUnit::radps;
+  AccelUnit accel_unit = AccelUnit::mps2;
+  double standard_gravity_mps2 = 9.80665;  // for accel_unit g
+  // A step between samples longer than this many median sample periods is a gap.
+  double max_gap_periods = 5.0;
+};
+
+// Trajectory file. `tum`: t[s] tx ty tz qx qy qz qw, whitespace separated, '#' comments.
+// `euroc_csv`: t[ns], px, py, pz, qw, qx, qy, qz[, anything more] (EuRoC ground truth).
+// `generic`: the column map, delimiter (' ' means any whitespace), quaternion order and time unit.
+struct TrajectoryFormat {
+  enum class Kind { tum, euroc_csv, generic } kind = Kind::tum;
+  char delimiter = ' ';
+  int col_t = 0;
+  int col_p[3] = {1, 2, 3};
+  int col_q[4] = {4, 5, 6, 7};  // columns of qx, qy, qz, qw
+  TimeUnit time_unit = TimeUnit::s;
+  // true when the file stores T_cam_world instead of T_world_cam; the reader inverts.
+  bool poses_are_T_cam_world = false;
+};
+
+}  // namespace camimu

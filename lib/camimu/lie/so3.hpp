@@ -1,0 +1,95 @@
+// SO(3) helpers: hat, Exp, Log and the right/left Jacobians with their inverses.
+// Math: math-note.md §0. With theta = |phi|:
+//   J_r(phi)    = I - (1-cos t)/t^2 phi^ + (t - sin t)/t^3 phi^^
+//   J_r^-1(phi) = I + 1/2 phi^ + (1/t^2 - (1+cos t)/(2 t sin t)) phi^^
+//   J_l(phi) = J_r(-phi),  J_l^-1(phi) = J_r^-1(-phi)
+// Identities: Log(Exp(phi) Exp(d)) ~ phi + J_r^-1(phi) d;  Exp(phi + d) ~ Exp(phi) Exp(J_r(phi) d).
+// Small angles use series expansions so every function is smooth through 0.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace camimu::lie {
+
+using Mat3 = Eigen::Matrix3d;
+using Vec3 = Eigen::Vector3d;
+
+inline Mat3 hat(const Vec3& v) {
+  Mat3 m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+inline Vec3 vee(const Mat3& m) { return Vec3(m(2, 1), m(0, 2), m(1, 0)); }
+
+// Unit quaternion of Exp(phi).
+inline Eigen::Quaterniond exp_q(const Vec3& phi) {
+  const double theta_sq = phi.squaredNorm();
+  const double theta = std::sqrt(theta_sq);
+  double w, k;  // q = [w, k*phi]
+  if (theta < 1e-8) {
+    w = 1.0 - theta_sq / 8.0;
+    k = 0.5 - theta_sq / 48.0;
+  } else {
+    w = std::cos(0.5 * theta);
+    k = std::sin(0.5 * theta) / theta;
+  }
+  return Eigen::Quaterniond(w, k * phi.x(), k * phi.y(), k * phi.z());
+}
+
+inline Mat3 exp(const Vec3& phi) {
+  const double theta_sq = phi.squaredNorm();
+  const Mat3 K = hat(phi);
+  if (theta_sq < 1e-10) return Mat3::Identity() + K + 0.5 * K * K;
+  const double theta = std::sqrt(theta_sq);
+  return Mat3::Identity() + std::sin(theta) / theta * K + (1.0 - std::cos(theta)) / theta_sq * K * K;
+}
+
+// Log of a unit quaternion, angle in [0, pi]; robust near 0 and near pi.
+inline Vec3 log_q(const Eigen::Quaterniond& q_in) {
+  Eigen::Quaterniond q = q_in;
+  if (q.w() < 0) q.coeffs() = -q.coeffs();  // shortest rotation
+  const Vec3 v = q.vec();
+  const double s = v.norm();
+  if (s < 1e-8) {
+    // 2 atan(s/w)/s ~ 2/w (1 - s^2/(3 w^2))
+    const double w = q.w();
+    return (2.0 / w - 2.0 * s * s / (3.0 * w * w * w)) * v;
+  }
+  const double theta = 2.0 * std::atan2(s, q.w());
+  return theta / s * v;
+}
+
+inline Vec3 log(const Mat3& R) { return log_q(Eigen::Quaterniond(R)); }
+
+inline Mat3 right_jacobian(const Vec3& phi) {
+  const double theta_sq = phi.squaredNorm();
+  const Mat3 K = hat(phi);
+  if (theta_sq < 1e-10) return Mat3::Identity() - 0.5 * K + K * K / 6.0;
+  const double theta = std::sqrt(theta_sq);
+  return Mat3::Identity() - (1.0 - std::cos(theta)) / theta_sq * K +
+         (theta - std::sin(theta)) / (theta_sq * theta) * K * K;
+}
+
+inline Mat3 right_jacobian_inverse(const Vec3& phi) {
+  const double theta_sq = phi.squaredNorm();
+  const Mat3 K = hat(phi);
+  if (theta_sq < 1e-10) return Mat3::Identity() + 0.5 * K + K * K / 12.0;
+  const double theta = std::sqrt(theta_sq);
+  const double c = 1.0 / theta_sq - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));
+  return Mat3::Identity() + 0.5 * K + c * K * K;
+}
+
+inline Mat3 left_jacobian(const Vec3& phi) { return right_jacobian(-phi); }
+inline Mat3 left_jacobian_inverse(const Vec3& phi) { return right_jacobian_inverse(-phi); }
+
+// Angle of a rotation in radians.
+inline double angle(const Eigen::Quaterniond& q) { return log_q(q).norm(); }
+
+// Spherical interpolation q(a) * Exp(u * Log(q(a)^-1 q(b))), u in [0, 1].
+inline Eigen::Quaterniond slerp(const Eigen::Quaterniond& qa, const Eigen::Quaterniond& qb, double u) {
+  return (qa * exp_q(u * log_q(qa.conjugate() * qb))).normalized();
+}
+
+}  // namespace camimu::lie

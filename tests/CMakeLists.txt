@@ -1,0 +1,32 @@
+include(GoogleTest)
+# One test executable per lib module: tests/<module>/*_test.cpp -> test_<module>.
+# Shared helpers live in tests/support/.
+file(GLOB _support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(camimu_test_support STATIC ${_support} ${CMAKE_CURRENT_SOURCE_DIR}/support/paths.cpp)
+target_include_directories(camimu_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(camimu_test_support PUBLIC camimu::core GTest::gtest)
+target_compile_definitions(camimu_test_support PRIVATE
+  CAMIMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CAMIMU_BINARY="$<TARGET_FILE:camimu>")
+camimu_warnings(camimu_test_support)
+
+file(GLOB _dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${_dirs})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} AND NOT dir STREQUAL "support" AND NOT dir STREQUAL "data")
+    file(GLOB _tsrc CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+    if(_tsrc)
+      add_executable(test_${dir} ${_tsrc})
+      # A module's tests link only that module, so modules build and test independently.
+      if(TARGET camimu::${dir})
+        target_link_libraries(test_${dir} PRIVATE camimu::${dir})
+      else()
+        target_link_libraries(test_${dir} PRIVATE camimu::all)
+        add_dependencies(test_${dir} camimu)
+      endif()
+      target_link_libraries(test_${dir} PRIVATE camimu_test_support GTest::gtest_main)
+      camimu_warnings(test_${dir})
+      gtest_discover_tests(test_${dir} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+        PROPERTIES TIMEOUT 600)
+    endif()
+  endif()
+endforeach()

@@ -1,0 +1,29 @@
+#include "support/paths.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+
+namespace fs = std::filesystem;
+
+namespace camimu::test {
+std::string source_dir() { return CAMIMU_SOURCE_DIR; }
+std::string data_dir() { return source_dir() + "/data"; }
+std::string camimu_binary() { return CAMIMU_BINARY; }
+
+std::string shared_euroc_dir() {
+  if (const char* env = std::getenv("CAMIMU_SHARED_DATA")) {
+    if (fs::is_directory(env)) return env;
+  }
+  fs::path p = fs::path(source_dir()).parent_path() / "shared" / "data" / "euroc";
+  if (fs::is_directory(p)) return p.string();
+  return "";
+}
+
+std::string make_temp_dir(const std::string& tag) {
+  std::random_device rd;
+  fs::path p = fs::temp_directory_path() / ("camimu_test_" + tag + "_" + std::to_string(rd()));
+  fs::create_directories(p);
+  return p.string();
+}
+}  // namespace camimu::test

@@ -1,0 +1,14 @@
+// Where tests find the project, the shared EuRoC data and the built camimu binary.
+#pragma once
+#include <optional>
+#include <string>
+
+namespace camimu::test {
+std::string source_dir();          // project root
+std::string data_dir();            // <root>/data
+std::string camimu_binary();       // built executable
+// ../shared/data/euroc next to the project root, or CAMIMU_SHARED_DATA; empty if absent.
+std::string shared_euroc_dir();
+// A fresh empty temp directory, removed by the OS eventually.
+std::string make_temp_dir(const std::string& tag);
+}  // namespace camimu::test
