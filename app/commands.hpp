@@ -1,0 +1,27 @@
+// Each subcommand lives in its own file and registers itself on the CLI11 app.
+// `run` is called after parsing when that subcommand was chosen; it returns the exit code.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace camimu::app {
+
+struct Command {
+  CLI::App* sub = nullptr;
+  std::function<int()> run;
+};
+
+Command add_calibrate_command(CLI::App& app);
+Command add_simulate_command(CLI::App& app);
+Command add_batch_command(CLI::App& app);
+
+// Exit codes, DESIGN.md §2.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitInternal = 1,
+  kExitInput = 2,
+  kExitUntrustworthy = 3,
+  kExitGateFailed = 4,
+};
+
+}  // namespace camimu::app

@@ -1,0 +1,69 @@
+// camimu entry point: parses the command line, runs one subcommand, maps errors to exit codes.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <vector>
+
+#include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
+#include "camimu/core/version.hpp"
+#include "commands.hpp"
+
+namespace {
+const char* kDescription = R"(camimu: camera-IMU calibration from recorded files (no target, no ROS).
+
+Conventions:
+  T_a_b maps frame-b coordinates into frame a: p_a = T_a_b * p_b. T_imu_cam is the camera pose in
+  the IMU frame. Quaternions are Hamilton, written with their order (q_imu_cam_xyzw).
+  time_offset_s: t_imu = t_cam + time_offset_s (Kalibr's timeshift_cam_imu). A coarse clock-base
+  difference is reported separately as clock_offset_s.
+  scale: metric = scale * trajectory units.
+
+Exit codes:
+  0 calibrated   1 internal error   2 usage, config or input error
+  3 calibration not trustworthy (not converged, or a parameter unobservable)
+  4 a requested quality gate failed)";
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace camimu::app;
+  CLI::App app{kDescription, "camimu"};
+  app.set_version_flag("--version", std::string("camimu ") + camimu::kVersion);
+  app.require_subcommand(1);
+  int verbosity = 0;
+  bool quiet = false;
+  app.add_flag("-v,--verbose", verbosity, "More log output on stderr (-vv for debug)")->configurable(false);
+  app.add_flag("-q,--quiet", quiet, "Only errors on stderr");
+
+  std::vector<Command> commands = {add_calibrate_command(app), add_simulate_command(app),
+                                   add_batch_command(app)};
+  for (auto& c : commands) {
+    c.sub->add_flag("-v,--verbose", verbosity, "More log output on stderr (-vv for debug)");
+    c.sub->add_flag("-q,--quiet", quiet, "Only errors on stderr");
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitInput;
+  }
+  using camimu::log::Level;
+  camimu::log::set_level(quiet ? Level::error : verbosity >= 2 ? Level::debug : verbosity == 1 ? Level::info : Level::warn);
+  try {
+    for (auto& c : commands) {
+      if (c.sub->parsed()) return c.run();
+    }
+    return kExitInput;
+  } catch (const camimu::InputError& e) {
+    camimu::log::error(e.what());
+    return kExitInput;
+  } catch (const camimu::UsageError& e) {
+    camimu::log::error(e.what());
+    return kExitInput;
+  } catch (const camimu::CalibrationError& e) {
+    camimu::log::error(std::string("calibration not trustworthy: ") + e.what());
+    return kExitUntrustworthy;
+  } catch (const std::exception& e) {
+    camimu::log::error(std::string("internal error: ") + e.what());
+    return kExitInternal;
+  }
+}

@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+file(GLOB _bench_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+add_executable(camimu_bench ${_bench_src})
+target_link_libraries(camimu_bench PRIVATE camimu::all benchmark::benchmark benchmark::benchmark_main)
+camimu_warnings(camimu_bench)
