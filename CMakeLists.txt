@@ -28,7 +28,8 @@ endif()
 
 # One function applies warnings to every target of ours.
 function(camimu_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  # GCC 12 reports false maybe-uninitialized positives inside Eigen fixed-size decompositions.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized)
   if(CAMIMU_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -1,0 +1,61 @@
+#include "camimu/calib/rotation_cost.hpp"
+
+#include <Eigen/Geometry>
+
+#include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/lie/so3.hpp"
+
+namespace camimu {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+Vector3d rotation_residual(const RotationInterval& m, const Eigen::Quaterniond& q_imu_cam,
+                           const Vector3d& gyro_bias_radps, double time_offset_s, Matrix3d* d_e_d_phi,
+                           Matrix3d* d_e_d_bg, Vector3d* d_e_d_offset) {
+  const Matrix3d R_cb = q_imu_cam.normalized().toRotationMatrix();
+  const Vector3d db = gyro_bias_radps - m.gyro_bias_lin_radps;
+  const double delta = time_offset_s - m.time_offset_lin_s;
+  const Vector3d J_db = m.d_dR_d_bg * db;
+  const Matrix3d A = m.dR * lie::exp(J_db);
+  const Matrix3d C = lie::exp(m.w_i_radps * delta) * m.C0 * lie::exp(-m.w_j_radps * delta);
+  const Matrix3d M = R_cb * C * R_cb.transpose();
+  const Vector3d e = lie::log(A.transpose() * M);
+  if (d_e_d_phi || d_e_d_offset) {
+    const Matrix3d Jr_inv = lie::right_jacobian_inverse(e);
+    if (d_e_d_phi) *d_e_d_phi = Jr_inv * R_cb * (C.transpose() - Matrix3d::Identity());
+    if (d_e_d_offset) *d_e_d_offset = -Jr_inv * R_cb * (m.w_j_radps - C.transpose() * m.w_i_radps);
+  }
+  if (d_e_d_bg) *d_e_d_bg = -lie::left_jacobian_inverse(e) * lie::right_jacobian(J_db) * m.d_dR_d_bg;
+  return e;
+}
+
+bool RotationCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
+  const Eigen::Map<const Vector3d> bg(parameters[1]);
+  const double offset = parameters[2][0];
+  Matrix3d d_e_d_phi, d_e_d_bg;
+  Vector3d d_e_d_offset;
+  const bool want = jacobians != nullptr;
+  const Vector3d e = rotation_residual(m_, q, bg, offset, want ? &d_e_d_phi : nullptr,
+                                       want ? &d_e_d_bg : nullptr, want ? &d_e_d_offset : nullptr);
+  Eigen::Map<Vector3d> r(residuals);
+  r = m_.sqrt_information * e;
+  if (!jacobians) return true;
+  if (jacobians[0]) {
+    Eigen::Map<Eigen::Matrix<double, 3, 4, Eigen::RowMajor>> J(jacobians[0]);
+    const Matrix3d d_r_d_phi = m_.sqrt_information * d_e_d_phi;
+    J = lift_quaternion_jacobian<3>(d_r_d_phi, parameters[0]);
+  }
+  if (jacobians[1]) {
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(jacobians[1]);
+    J = m_.sqrt_information * d_e_d_bg;
+  }
+  if (jacobians[2]) {
+    Eigen::Map<Vector3d> J(jacobians[2]);
+    J = m_.sqrt_information * d_e_d_offset;
+  }
+  return true;
+}
+
+}  // namespace camimu

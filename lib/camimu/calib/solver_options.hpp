@@ -1,0 +1,50 @@
+// Options shared by the step-1 and step-2 solvers, with their defaults.
+#pragma once
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "camimu/imu/preintegration.hpp"
+
+namespace camimu {
+
+enum class RobustLoss { none, huber, cauchy };
+
+struct SolverOptions {
+  ImuNoise imu_noise;                       // datasheet densities; gyro density weights step 1
+  // Effective accelerometer density used to weight step 2 (covers unmodelled errors; see docs).
+  double accel_weight_noise_density_mps2_sqrthz = 0.03;
+  double rotation_noise_deg = 0.05;         // per camera pose, isotropic
+  double position_noise_m = 0.002;          // per camera pose (metric), isotropic
+  RobustLoss loss = RobustLoss::huber;
+  double loss_scale = 3.0;                  // in whitened (sigma) units
+  int max_iterations = 50;                  // Ceres iterations per solve
+  int max_relinearisations = 6;             // re-preintegration rounds
+  double max_gap_periods = 5.0;             // IMU step longer than this x median period is a gap
+  double min_rotation_init_deg = 1.0;       // windows with less rotation skip the closed-form init
+  double init_window_s = 0.5;               // window length for the closed-form rotation init
+  int num_threads = 1;
+
+  // Fixing and priors.
+  bool fix_rotation = false;
+  bool fix_gyro_bias = false;
+  bool fix_time_offset = false;
+  std::optional<Eigen::Quaterniond> initial_q_imu_cam;
+  std::optional<Eigen::Vector3d> initial_gyro_bias_radps;
+  std::optional<double> initial_time_offset_s;
+
+  // Step 2.
+  bool estimate_translation = true;
+  bool free_scale = false;
+  bool fix_translation = false;
+  bool fix_accel_bias = false;
+  bool fix_gravity = false;
+  double gravity_norm_mps2 = 9.81;
+  std::optional<Eigen::Vector3d> initial_p_imu_cam_m;
+  std::optional<Eigen::Vector3d> initial_accel_bias_mps2;
+  bool joint_refinement = true;
+};
+
+}  // namespace camimu

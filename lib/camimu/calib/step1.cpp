@@ -1,0 +1,240 @@
+#include "camimu/calib/step1.hpp"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
+#include "camimu/lie/so3.hpp"
+
+namespace camimu {
+
+using Eigen::Matrix3d;
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+int64_t to_ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
+}  // namespace
+
+int64_t median_imu_period_ns(const std::vector<ImuSample>& imu) {
+  std::vector<int64_t> d;
+  for (size_t k = 1; k < imu.size(); ++k) d.push_back(imu[k].t_ns - imu[k - 1].t_ns);
+  if (d.empty()) return 0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
+std::vector<Vector3d> camera_angular_rates(const std::vector<StampedPose>& poses) {
+  // w_k = Log(R_{k-1}^T R_{k+1}) / (t_{k+1} - t_{k-1}), one-sided at the ends; camera frame.
+  std::vector<Vector3d> w(poses.size(), Vector3d::Zero());
+  const size_t n = poses.size();
+  for (size_t k = 0; k < n && n >= 2; ++k) {
+    const size_t a = k == 0 ? 0 : k - 1;
+    const size_t b = k + 1 < n ? k + 1 : n - 1;
+    const double dt = 1e-9 * static_cast<double>(poses[b].t_ns - poses[a].t_ns);
+    if (dt > 0) w[k] = lie::log_q(poses[a].q_world_cam.conjugate() * poses[b].q_world_cam) / dt;
+  }
+  return w;
+}
+
+IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                            const std::vector<Vector3d>& cam_rates, const Step1State& lin,
+                            const SolverOptions& options, bool with_accel_terms) {
+  IntervalSet out;
+  const int64_t period = median_imu_period_ns(imu);
+  const int64_t max_step = static_cast<int64_t>(options.max_gap_periods * static_cast<double>(period));
+  const int64_t off_ns = to_ns(lin.time_offset_s);
+  const double sc2 = std::pow(options.rotation_noise_deg * kDeg, 2);
+  ImuNoise noise = options.imu_noise;
+  if (with_accel_terms) noise.accel_noise_density_mps2_sqrthz = options.accel_weight_noise_density_mps2_sqrthz;
+  size_t hint = 0;
+  out.rotation.reserve(poses.size());
+  out.preintegrated.reserve(poses.size());
+  for (size_t i = 0; i + 1 < poses.size(); ++i) {
+    const size_t j = i + 1;
+    const int64_t t_i = poses[i].t_ns + off_ns, t_j = poses[j].t_ns + off_ns;
+    if (t_i < imu.front().t_ns || t_j > imu.back().t_ns) {
+      ++out.dropped_span;
+      continue;
+    }
+    Preintegrated pre = preintegrate(imu, t_i, t_j, lin.gyro_bias_radps, Vector3d::Zero(), noise, max_step,
+                                     &hint, true);
+    if (!pre.valid) {
+      ++out.dropped_gap;
+      continue;
+    }
+    RotationInterval m;
+    m.dR = pre.dR;
+    m.d_dR_d_bg = pre.d_dR_d_bg;
+    m.gyro_bias_lin_radps = lin.gyro_bias_radps;
+    m.C0 = (poses[i].q_world_cam.conjugate() * poses[j].q_world_cam).toRotationMatrix();
+    m.w_i_radps = cam_rates[i];
+    m.w_j_radps = cam_rates[j];
+    m.time_offset_lin_s = lin.time_offset_s;
+    // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (math-note §1.3); L = chol(Sigma^-1)^T.
+    const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
+    m.sqrt_information = Eigen::LLT<Matrix3d>(Sigma.inverse()).matrixU();
+    out.rotation.push_back(m);
+    out.preintegrated.push_back(std::move(pre));
+    out.pose_i.push_back(i);
+    out.pose_j.push_back(j);
+  }
+  return out;
+}
+
+RotationInit initial_rotation(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                              double time_offset_s, const SolverOptions& options) {
+  // Rotation vectors of matching windows satisfy phi_imu = R_imu_cam phi_cam; maximise
+  // tr(R^T B) with B = sum phi_imu phi_cam^T (Kabsch): R = U diag(1, 1, det(U V^T)) V^T.
+  RotationInit out;
+  const int64_t off_ns = to_ns(time_offset_s);
+  const int64_t period = median_imu_period_ns(imu);
+  const int64_t max_step = static_cast<int64_t>(options.max_gap_periods * static_cast<double>(period));
+  const int64_t window_ns = to_ns(options.init_window_s);
+  Matrix3d B = Matrix3d::Zero();
+  size_t hint = 0;
+  for (size_t i = 0; i < poses.size();) {
+    size_t j = i + 1;
+    while (j < poses.size() && poses[j].t_ns - poses[i].t_ns < window_ns) ++j;
+    if (j >= poses.size()) break;
+    const Vector3d phi_cam = lie::log_q(poses[i].q_world_cam.conjugate() * poses[j].q_world_cam);
+    const int64_t t_i = poses[i].t_ns + off_ns, t_j = poses[j].t_ns + off_ns;
+    if (phi_cam.norm() > options.min_rotation_init_deg * kDeg && phi_cam.norm() < 150 * kDeg &&
+        t_i >= imu.front().t_ns && t_j <= imu.back().t_ns) {
+      const Preintegrated pre = preintegrate(imu, t_i, t_j, options.initial_gyro_bias_radps.value_or(Vector3d::Zero()),
+                                             Vector3d::Zero(), options.imu_noise, max_step, &hint, false);
+      if (pre.valid) {
+        B += lie::log(pre.dR) * phi_cam.transpose();
+        ++out.windows_used;
+      }
+    }
+    i = j;
+  }
+  Eigen::JacobiSVD<Matrix3d> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  out.singular_values = svd.singularValues();
+  out.axis_conditioning = out.singular_values(0) > 0 ? out.singular_values(1) / out.singular_values(0) : 0.0;
+  Matrix3d D = Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  out.q_imu_cam = Quaterniond(svd.matrixU() * D * svd.matrixV().transpose()).normalized();
+  return out;
+}
+
+Vector3d initial_gyro_bias(const IntervalSet& intervals, const Quaterniond& q_imu_cam) {
+  // e(b) ~ e0 - J b with e0 = Log(dR^T M) at b = b_lin: least squares sum J^T J b = sum J^T e0.
+  const Matrix3d R_cb = q_imu_cam.toRotationMatrix();
+  Matrix3d H = Matrix3d::Zero();
+  Vector3d g = Vector3d::Zero();
+  for (const RotationInterval& m : intervals.rotation) {
+    const Vector3d e0 = lie::log(m.dR.transpose() * R_cb * m.C0 * R_cb.transpose());
+    if (e0.norm() > 5 * kDeg) continue;  // grossly wrong interval: skip for the init
+    H += m.d_dR_d_bg.transpose() * m.d_dR_d_bg;
+    g += m.d_dR_d_bg.transpose() * e0;
+  }
+  if (H.determinant() <= 0) return Vector3d::Zero();
+  return intervals.rotation.empty() ? Vector3d::Zero()
+                                    : Vector3d(intervals.rotation.front().gyro_bias_lin_radps + H.ldlt().solve(g));
+}
+
+std::vector<Vector3d> rotation_residuals(const IntervalSet& intervals, const Step1State& s) {
+  std::vector<Vector3d> out;
+  out.reserve(intervals.rotation.size());
+  for (const RotationInterval& m : intervals.rotation)
+    out.push_back(rotation_residual(m, s.q_imu_cam, s.gyro_bias_radps, s.time_offset_s));
+  return out;
+}
+
+ceres::LossFunction* make_loss(const SolverOptions& o) {
+  switch (o.loss) {
+    case RobustLoss::huber: return new ceres::HuberLoss(o.loss_scale);
+    case RobustLoss::cauchy: return new ceres::CauchyLoss(o.loss_scale);
+    default: return nullptr;
+  }
+}
+
+Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                        double initial_time_offset_s, const SolverOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  Step1Result out;
+  const std::vector<Vector3d> cam_rates = camera_angular_rates(poses);
+
+  // Closed-form rotation, then the linear gyro bias at that rotation.
+  Step1State lin;
+  lin.time_offset_s = options.initial_time_offset_s.value_or(initial_time_offset_s);
+  lin.gyro_bias_radps = options.initial_gyro_bias_radps.value_or(Vector3d::Zero());
+  out.rotation_init = initial_rotation(imu, poses, lin.time_offset_s, options);
+  if (options.initial_q_imu_cam) {
+    lin.q_imu_cam = options.initial_q_imu_cam->normalized();
+  } else {
+    if (out.rotation_init.windows_used < 3)
+      throw CalibrationError("the camera barely rotates (" + std::to_string(out.rotation_init.windows_used) +
+                             " windows rotate more than " + std::to_string(options.min_rotation_init_deg) +
+                             " deg): R_imu_cam cannot be determined; record motion that rotates about all axes");
+    if (out.rotation_init.axis_conditioning < 1e-3)
+      out.warnings.push_back("almost all rotation is about one axis: R_imu_cam is weakly determined");
+    lin.q_imu_cam = out.rotation_init.q_imu_cam;
+  }
+  out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
+  if (out.intervals.rotation.size() < 10)
+    throw CalibrationError("only " + std::to_string(out.intervals.rotation.size()) +
+                           " camera intervals overlap the IMU data; need at least 10");
+  if (!options.initial_gyro_bias_radps && !options.fix_gyro_bias) {
+    lin.gyro_bias_radps = initial_gyro_bias(out.intervals, lin.q_imu_cam);
+    out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
+  }
+  out.initial = lin;
+
+  Step1State x = lin;
+  double q[4] = {x.q_imu_cam.x(), x.q_imu_cam.y(), x.q_imu_cam.z(), x.q_imu_cam.w()};
+  double bg[3] = {x.gyro_bias_radps.x(), x.gyro_bias_radps.y(), x.gyro_bias_radps.z()};
+  double off[1] = {x.time_offset_s};
+  RightQuaternionManifold manifold;
+  for (int round = 0; round <= options.max_relinearisations; ++round) {
+    ceres::Problem::Options po;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    for (const RotationInterval& m : out.intervals.rotation)
+      problem.AddResidualBlock(new RotationCost(m), make_loss(options), q, bg, off);
+    problem.SetManifold(q, &manifold);
+    if (options.fix_rotation) problem.SetParameterBlockConstant(q);
+    if (options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);
+    if (options.fix_time_offset) problem.SetParameterBlockConstant(off);
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = options.max_iterations;
+    so.num_threads = options.num_threads;
+    so.function_tolerance = 1e-10;
+    so.gradient_tolerance = 1e-12;
+    so.parameter_tolerance = 1e-10;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    log::debug(summary.BriefReport());
+    out.summary.iterations += static_cast<int>(summary.iterations.size());
+    out.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
+    out.summary.converged = summary.termination_type == ceres::CONVERGENCE;
+    out.summary.final_cost = summary.final_cost;
+    x.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+    x.gyro_bias_radps = Vector3d(bg[0], bg[1], bg[2]);
+    x.time_offset_s = off[0];
+    const double d_off = std::abs(x.time_offset_s - lin.time_offset_s);
+    const double d_bg = (x.gyro_bias_radps - lin.gyro_bias_radps).norm();
+    // Re-preintegrate at the new point; stop once the increments are inside the linear range
+    // (1 us of offset and 1e-5 rad/s of bias move the residual by far less than its noise).
+    lin = x;
+    out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
+    out.summary.relinearisations = round + 1;
+    if (d_off < 1e-6 && d_bg < 1e-5) break;
+  }
+  out.state = x;
+  out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return out;
+}
+
+}  // namespace camimu

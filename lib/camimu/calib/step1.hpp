@@ -1,0 +1,81 @@
+// Step 1: R_imu_cam, gyro bias and time offset from the gyro and the camera orientations.
+// Stages: closed-form rotation (SVD), linear gyro bias, then a Ceres solve over the
+// RotationCost residuals, re-preintegrating whenever bias or offset leave the linear range.
+#pragma once
+#include <ceres/solver.h>
+
+#include <string>
+#include <vector>
+
+#include "camimu/calib/rotation_cost.hpp"
+#include "camimu/calib/solver_options.hpp"
+#include "camimu/core/types.hpp"
+
+namespace camimu {
+
+struct Step1State {
+  Eigen::Quaterniond q_imu_cam = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
+  double time_offset_s = 0.0;  // fine offset, on top of the clock shift already applied to poses
+};
+
+struct RotationInit {
+  Eigen::Quaterniond q_imu_cam = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d singular_values = Eigen::Vector3d::Zero();  // of sum phi_imu phi_cam^T
+  size_t windows_used = 0;
+  double axis_conditioning = 0.0;  // s2 / s1: near 0 when all rotation is about one axis
+};
+
+struct SolveSummary {
+  int iterations = 0;
+  int relinearisations = 0;
+  bool converged = false;
+  std::string termination;
+  double time_s = 0.0;
+  double final_cost = 0.0;
+};
+
+// Camera-interval data that every later stage reuses.
+struct IntervalSet {
+  std::vector<RotationInterval> rotation;
+  std::vector<Preintegrated> preintegrated;
+  std::vector<size_t> pose_i, pose_j;  // indices into the pose vector
+  size_t dropped_gap = 0;              // intervals crossing an IMU gap
+  size_t dropped_span = 0;             // intervals outside the IMU span
+};
+
+// Camera angular rate (camera frame) at every pose, from central differences.
+std::vector<Eigen::Vector3d> camera_angular_rates(const std::vector<StampedPose>& poses);
+
+int64_t median_imu_period_ns(const std::vector<ImuSample>& imu);
+
+// Preintegrates every consecutive camera interval at the given linearisation point.
+IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                            const std::vector<Eigen::Vector3d>& cam_rates_radps, const Step1State& lin,
+                            const SolverOptions& options, bool with_accel_terms);
+
+RotationInit initial_rotation(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                              double time_offset_s, const SolverOptions& options);
+
+Eigen::Vector3d initial_gyro_bias(const IntervalSet& intervals, const Eigen::Quaterniond& q_imu_cam);
+
+// Whitened and raw residual per interval at a state.
+std::vector<Eigen::Vector3d> rotation_residuals(const IntervalSet& intervals, const Step1State& state);
+
+struct Step1Result {
+  Step1State initial;     // after the closed-form init and linear bias
+  Step1State state;       // solution
+  RotationInit rotation_init;
+  IntervalSet intervals;  // at the final linearisation point
+  SolveSummary summary;
+  std::vector<std::string> warnings;
+};
+
+Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                        double initial_time_offset_s, const SolverOptions& options);
+
+// Adds one robust-weighted RotationCost per interval to `problem`.
+class RightQuaternionManifold;
+ceres::LossFunction* make_loss(const SolverOptions& options);
+
+}  // namespace camimu

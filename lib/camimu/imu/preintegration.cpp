@@ -1,0 +1,136 @@
+#include "camimu/imu/preintegration.hpp"
+
+#include <algorithm>
+
+#include "camimu/lie/so3.hpp"
+
+namespace camimu {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+size_t find_sample(const std::vector<ImuSample>& s, int64_t t_ns, size_t hint) {
+  if (s.empty() || t_ns <= s.front().t_ns) return 0;
+  if (hint < s.size() && s[hint].t_ns <= t_ns) {
+    // Walk forwards a few steps; fall back to bisection when far.
+    for (int k = 0; k < 16; ++k) {
+      if (hint + 1 >= s.size() || s[hint + 1].t_ns > t_ns) return hint;
+      ++hint;
+    }
+  }
+  auto it = std::upper_bound(s.begin(), s.end(), t_ns,
+                             [](int64_t t, const ImuSample& x) { return t < x.t_ns; });
+  return static_cast<size_t>(it - s.begin()) - 1;
+}
+
+ImuSample interpolate_imu(const std::vector<ImuSample>& s, int64_t t_ns, size_t* hint) {
+  const size_t k = find_sample(s, t_ns, hint ? *hint : 0);
+  if (hint) *hint = k;
+  ImuSample out;
+  out.t_ns = t_ns;
+  if (k + 1 >= s.size() || t_ns <= s[k].t_ns) {
+    out.gyro_radps = s[k].gyro_radps;
+    out.accel_mps2 = s[k].accel_mps2;
+    return out;
+  }
+  const double u = static_cast<double>(t_ns - s[k].t_ns) / static_cast<double>(s[k + 1].t_ns - s[k].t_ns);
+  out.gyro_radps = (1.0 - u) * s[k].gyro_radps + u * s[k + 1].gyro_radps;
+  out.accel_mps2 = (1.0 - u) * s[k].accel_mps2 + u * s[k + 1].accel_mps2;
+  return out;
+}
+
+Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int64_t t_j_ns,
+                           const Vector3d& bg, const Vector3d& ba, const ImuNoise& noise,
+                           int64_t max_step_ns, size_t* hint, bool with_covariance) {
+  Preintegrated out;
+  out.t_i_ns = t_i_ns;
+  out.t_j_ns = t_j_ns;
+  out.dt_s = 1e-9 * static_cast<double>(t_j_ns - t_i_ns);
+  out.gyro_bias_lin_radps = bg;
+  out.accel_bias_lin_mps2 = ba;
+  if (s.size() < 2 || t_j_ns <= t_i_ns || t_i_ns < s.front().t_ns || t_j_ns > s.back().t_ns) return out;
+
+  size_t k = find_sample(s, t_i_ns, hint ? *hint : 0);
+  if (hint) *hint = k;
+  const double sg2 = noise.gyro_noise_density_radps_sqrthz * noise.gyro_noise_density_radps_sqrthz;
+  const double sa2 = noise.accel_noise_density_mps2_sqrthz * noise.accel_noise_density_mps2_sqrthz;
+
+  // Linear interpolation inside the sample step [s[k], s[k+1]] that contains t.
+  auto measure = [&](size_t idx, int64_t t, Vector3d& w, Vector3d& a) {
+    const ImuSample& s0 = s[idx];
+    const ImuSample& s1 = s[std::min(idx + 1, s.size() - 1)];
+    const double span = static_cast<double>(s1.t_ns - s0.t_ns);
+    const double u = span > 0 ? static_cast<double>(t - s0.t_ns) / span : 0.0;
+    w = (1.0 - u) * s0.gyro_radps + u * s1.gyro_radps - bg;
+    a = (1.0 - u) * s0.accel_mps2 + u * s1.accel_mps2 - ba;
+  };
+  {
+    Vector3d a;
+    measure(k, t_i_ns, out.omega_i_radps, a);
+  }
+
+  Matrix3d& dR = out.dR;
+  Eigen::Matrix<double, 9, 9>& P = out.covariance;
+  int64_t t = t_i_ns;
+  while (t < t_j_ns) {
+    if (k + 1 < s.size() && s[k + 1].t_ns - s[k].t_ns > max_step_ns) return out;  // gap
+    const int64_t t_next = std::min(t_j_ns, k + 1 < s.size() ? s[k + 1].t_ns : t_j_ns);
+    if (t_next <= t) {  // t sits exactly on s[k+1]
+      ++k;
+      continue;
+    }
+    const double dt = 1e-9 * static_cast<double>(t_next - t);
+    Vector3d w, a;
+    measure(k, t + (t_next - t) / 2, w, a);
+
+    const Vector3d wdt = w * dt;
+    const Matrix3d E = lie::exp(wdt);
+    const Matrix3d H = lie::exp(0.5 * wdt);
+    const Matrix3d Jr = lie::right_jacobian(wdt);
+    const Matrix3d Jr_half = lie::right_jacobian(0.5 * wdt);
+    const Matrix3d R_m = dR * H;
+    const Vector3d R_m_a = R_m * a;
+    const Matrix3d R_m_ahat = R_m * lie::hat(a);
+    const Matrix3d G = H.transpose() * out.d_dR_d_bg - 0.5 * dt * Jr_half;
+
+    if (with_covariance) {
+      Eigen::Matrix<double, 9, 9> A = Eigen::Matrix<double, 9, 9>::Identity();
+      A.block<3, 3>(0, 0) = E.transpose();
+      A.block<3, 3>(3, 0) = -R_m_ahat * H.transpose() * dt;
+      A.block<3, 3>(6, 0) = -0.5 * R_m_ahat * H.transpose() * dt * dt;
+      A.block<3, 3>(6, 3) = Matrix3d::Identity() * dt;
+      Eigen::Matrix<double, 9, 3> B, C;
+      B.block<3, 3>(0, 0) = Jr * dt;
+      B.block<3, 3>(3, 0) = -0.5 * R_m_ahat * Jr_half * dt * dt;
+      B.block<3, 3>(6, 0) = -0.25 * R_m_ahat * Jr_half * dt * dt * dt;
+      C.block<3, 3>(0, 0).setZero();
+      C.block<3, 3>(3, 0) = R_m * dt;
+      C.block<3, 3>(6, 0) = 0.5 * R_m * dt * dt;
+      P = A * P * A.transpose() + (sg2 / dt) * B * B.transpose() + (sa2 / dt) * C * C.transpose();
+    }
+
+    out.d_dp_d_ba += out.d_dv_d_ba * dt - 0.5 * R_m * dt * dt;
+    out.d_dp_d_bg += out.d_dv_d_bg * dt - 0.5 * R_m_ahat * G * dt * dt;
+    out.d_dv_d_ba -= R_m * dt;
+    out.d_dv_d_bg -= R_m_ahat * G * dt;
+    out.d_dR_d_bg = E.transpose() * out.d_dR_d_bg - Jr * dt;
+
+    out.dp += out.dv * dt + 0.5 * R_m_a * dt * dt;
+    out.dv += R_m_a * dt;
+    dR = dR * E;
+
+    t = t_next;
+    if (k + 1 < s.size() && t >= s[k + 1].t_ns) ++k;
+  }
+  // Re-orthonormalise the accumulated rotation.
+  dR = Eigen::Quaterniond(dR).normalized().toRotationMatrix();
+  {
+    Vector3d a;
+    const size_t kj = find_sample(s, t_j_ns, k > 0 ? k - 1 : 0);
+    measure(kj, t_j_ns, out.omega_j_radps, a);
+  }
+  out.valid = true;
+  return out;
+}
+
+}  // namespace camimu

@@ -1,0 +1,65 @@
+// IMU preintegration between two instants on the IMU clock (Forster et al., with a midpoint rule).
+//
+// For each step [tau_a, tau_b] of length dt between the window ends and the samples inside it,
+// the measurement is linearly interpolated at the step midpoint; with w = w_mid - b_g,
+// a = a_mid - b_a, E = Exp(w dt), H = Exp(w dt / 2) and R_m = dR H (the rotation at mid-step):
+//   dp += dv dt + 1/2 R_m a dt^2,   dv += R_m a dt,   dR <- dR E.
+// Using R_m instead of dR removes the first-order bias plain Euler leaves in dv/dp.
+//
+// Bias Jacobians (right perturbation dR(b_g + d) ~ dR Exp(dR_dbg d)); with
+// G = H^T dR_dbg - 1/2 J_r(w dt/2) dt (so R_m(b_g + d) ~ R_m Exp(G d)):
+//   dp_dba += dv_dba dt - 1/2 R_m dt^2         dp_dbg += dv_dbg dt - 1/2 R_m [a]x G dt^2
+//   dv_dba -= R_m dt                           dv_dbg -= R_m [a]x G dt
+//   dR_dbg <- E^T dR_dbg - J_r(w dt) dt
+// Noise (math-note §3, error state eta = [dphi, dv, dp]):  Sigma <- A Sigma A^T + B Qg B^T + C Qa C^T,
+//   A = [E^T 0 0; -R_m[a]x H^T dt  I  0; -1/2 R_m[a]x H^T dt^2  I dt  I],
+//   B = [J_r(w dt) dt; -1/2 R_m[a]x J_r(w dt/2) dt^2; -1/4 R_m[a]x J_r(w dt/2) dt^3],
+//   C = [0; R_m dt; 1/2 R_m dt^2],  Qg = sg^2/dt I,  Qa = sa^2/dt I.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "camimu/core/types.hpp"
+
+namespace camimu {
+
+struct ImuNoise {
+  double gyro_noise_density_radps_sqrthz = 1.6968e-4;  // EuRoC datasheet
+  double accel_noise_density_mps2_sqrthz = 2.0e-3;
+};
+
+struct Preintegrated {
+  bool valid = false;          // false when the window leaves the IMU span or crosses a gap
+  int64_t t_i_ns = 0, t_j_ns = 0;
+  double dt_s = 0.0;
+  Eigen::Vector3d gyro_bias_lin_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias_lin_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d dv = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d d_dR_d_bg = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d d_dv_d_bg = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d d_dv_d_ba = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d d_dp_d_bg = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d d_dp_d_ba = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();  // [dphi, dv, dp]
+  // Body angular rate (bias-corrected) interpolated at the window ends, IMU frame.
+  Eigen::Vector3d omega_i_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d omega_j_radps = Eigen::Vector3d::Zero();
+};
+
+// Index of the last sample with t_ns <= t (or 0), searching from `hint` forwards or by bisection.
+size_t find_sample(const std::vector<ImuSample>& samples, int64_t t_ns, size_t hint = 0);
+
+// Linearly interpolated gyro / accel at t_ns (clamped to the span).
+ImuSample interpolate_imu(const std::vector<ImuSample>& samples, int64_t t_ns, size_t* hint = nullptr);
+
+// Preintegrates [t_i_ns, t_j_ns]. `max_step_ns` marks gaps: a sample step longer than it inside
+// the window makes the result invalid. `hint` speeds up sequential calls (may be null).
+Preintegrated preintegrate(const std::vector<ImuSample>& samples, int64_t t_i_ns, int64_t t_j_ns,
+                           const Eigen::Vector3d& gyro_bias_radps, const Eigen::Vector3d& accel_bias_mps2,
+                           const ImuNoise& noise, int64_t max_step_ns, size_t* hint = nullptr,
+                           bool with_covariance = true);
+
+}  // namespace camimu
