@@ -1,0 +1,181 @@
+// IMU CSV reader: parses, converts to SI, validates, then checks units and gaps (imu_csv.hpp).
+#include "camimu/io/imu_csv.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
+#include "camimu/io/parse_util.hpp"
+
+namespace camimu {
+namespace {
+using namespace io_detail;
+
+constexpr const char* kFieldNames[7] = {"timestamp", "w_x", "w_y", "w_z", "a_x", "a_y", "a_z"};
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kMaxPlausibleGyroRadps = 35.0;
+
+struct Layout {
+  char delimiter = ',';
+  int col[7] = {0, 1, 2, 3, 4, 5, 6};  // t, wx, wy, wz, ax, ay, az
+  size_t min_fields = 7;
+  bool exact_field_count = true;
+};
+
+Layout layout_for(const ImuFormat& format, const std::string& path) {
+  Layout l;
+  if (format.kind == ImuFormat::Kind::euroc) return l;
+  l.delimiter = format.delimiter;
+  l.exact_field_count = false;
+  const int cols[7] = {format.col_t, format.col_gyro[0], format.col_gyro[1], format.col_gyro[2],
+                       format.col_accel[0], format.col_accel[1], format.col_accel[2]};
+  int max_col = 0;
+  for (int i = 0; i < 7; ++i) {
+    if (cols[i] < 0 || cols[i] >= static_cast<int>(kMaxFields))
+      throw InputError(path, 0, kFieldNames[i],
+                       "column index " + std::to_string(cols[i]) + " is outside 0.." + std::to_string(kMaxFields - 1));
+    l.col[i] = cols[i];
+    max_col = std::max(max_col, cols[i]);
+  }
+  l.min_fields = static_cast<size_t>(max_col) + 1;
+  return l;
+}
+
+// Line numbers of samples without storing one per sample: data lines are consecutive except
+// where blank/comment/header lines were skipped, and those are recorded by sample index.
+struct LineMap {
+  std::vector<size_t> skips;  // samples.size() at each skipped line
+  size_t line_of(size_t sample_index) const {
+    const auto n_before = std::upper_bound(skips.begin(), skips.end(), sample_index) - skips.begin();
+    return sample_index + 1 + static_cast<size_t>(n_before);
+  }
+};
+
+void add_warning(ImuSeries& series, const std::string& message) {
+  series.warnings.push_back(message);
+  log::warn(series.path + ": " + message);
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+void check_gaps(ImuSeries& s, const LineMap& lines, double max_gap_periods, int64_t median_step_ns) {
+  if (median_step_ns <= 0) return;
+  const double limit_ns = max_gap_periods * static_cast<double>(median_step_ns);
+  int64_t longest_ns = 0;
+  size_t longest_line = 0;
+  for (size_t i = 1; i < s.samples.size(); ++i) {
+    const int64_t step = s.samples[i].t_ns - s.samples[i - 1].t_ns;
+    if (static_cast<double>(step) <= limit_ns) continue;
+    const size_t line = lines.line_of(i);
+    s.gaps.push_back({s.samples[i - 1].t_ns, s.samples[i].t_ns, line});
+    if (step > longest_ns) longest_ns = step, longest_line = line;
+  }
+  if (s.gaps.empty()) return;
+  add_warning(s, std::to_string(s.gaps.size()) + " gap(s) longer than " + fmt("%g", max_gap_periods) +
+                     " x the median step of " + fmt("%.6g", median_step_ns * 1e-6) + " ms; the longest is " +
+                     fmt("%.6g", longest_ns * 1e-9) + " s, before line " + std::to_string(longest_line) +
+                     "; intervals overlapping a gap are not used");
+}
+
+void check_units(ImuSeries& s, const LineMap& lines, const ImuFormat& format) {
+  if (format.gyro_unit == GyroUnit::radps) {
+    double max_radps = 0;
+    size_t max_i = 0;
+    for (size_t i = 0; i < s.samples.size(); ++i) {
+      const double w = s.samples[i].gyro_radps.norm();
+      if (w > max_radps) max_radps = w, max_i = i;
+    }
+    if (max_radps > kMaxPlausibleGyroRadps)
+      add_warning(s, "max |gyro| is " + fmt("%.4g", max_radps) + " rad/s (line " + std::to_string(lines.line_of(max_i)) +
+                         "): looks like deg/s; set gyro_unit: degps");
+  }
+  // Median accel norm from an evenly strided subsample.
+  const size_t stride = std::max<size_t>(1, s.samples.size() / 100000);
+  std::vector<double> norms;
+  norms.reserve(s.samples.size() / stride + 1);
+  for (size_t i = 0; i < s.samples.size(); i += stride) norms.push_back(s.samples[i].accel_mps2.norm());
+  std::nth_element(norms.begin(), norms.begin() + norms.size() / 2, norms.end());
+  const double median_mps2 = norms[norms.size() / 2];
+  if (format.accel_unit == AccelUnit::mps2 && median_mps2 >= 0.8 && median_mps2 <= 1.2)
+    add_warning(s, "median |accel| is " + fmt("%.4g", median_mps2) + " m/s^2: looks like g; set accel_unit: g");
+  const double median_raw_g = median_mps2 / format.standard_gravity_mps2;
+  if (format.accel_unit == AccelUnit::g && median_raw_g >= 7.8 && median_raw_g <= 11.8)
+    add_warning(s, "median |accel| is " + fmt("%.4g", median_raw_g) + " g: looks like m/s^2; set accel_unit: mps2");
+}
+
+}  // namespace
+
+ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, const ImuFormat& format) {
+  const Layout layout = layout_for(format, path);
+  if (!(format.max_gap_periods > 1.0))
+    throw InputError(path, 0, "max_gap_periods", "must be > 1, got " + fmt("%g", format.max_gap_periods));
+  const double gyro_scale = format.gyro_unit == GyroUnit::degps ? kDegToRad : 1.0;
+  const double accel_scale = format.accel_unit == AccelUnit::g ? format.standard_gravity_mps2 : 1.0;
+
+  ImuSeries series;
+  series.path = path;
+  LineCursor cursor(text);
+  series.samples.reserve(cursor.count_lines());
+  LineMap lines;
+  Fields f;
+  std::string_view line;
+  bool header_possible = true;
+  size_t prev_line = 0;
+  int64_t prev_t_ns = 0;
+
+  while (cursor.next(line)) {
+    const size_t ln = cursor.line_number();
+    if (line.empty() || line[0] == '#') {
+      lines.skips.push_back(series.samples.size());
+      continue;
+    }
+    if (header_possible) {
+      header_possible = false;
+      if (!looks_numeric_start(line)) {
+        if (has_binary_bytes(line)) throw_line_error(path, ln, "", "", line);
+        lines.skips.push_back(series.samples.size());
+        continue;
+      }
+    }
+    const size_t n = split_fields(line, layout.delimiter, f);
+    if (layout.exact_field_count ? n != layout.min_fields : n < layout.min_fields) {
+      throw_line_error(path, ln, "",
+                       std::string("expected ") + (layout.exact_field_count ? "" : "at least ") +
+                           std::to_string(layout.min_fields) + " fields, got " + std::to_string(n),
+                       line);
+    }
+    ImuSample s;
+    s.t_ns = parse_time_field(f[layout.col[0]], format.time_unit, path, ln, line);
+    check_increasing(s.t_ns, ln, prev_t_ns, prev_line, path);
+    for (int k = 0; k < 3; ++k)
+      s.gyro_radps[k] = gyro_scale * parse_value_field(f[layout.col[1 + k]], kFieldNames[1 + k], path, ln, line);
+    for (int k = 0; k < 3; ++k)
+      s.accel_mps2[k] = accel_scale * parse_value_field(f[layout.col[4 + k]], kFieldNames[4 + k], path, ln, line);
+    series.samples.push_back(s);
+    prev_t_ns = s.t_ns;
+    prev_line = ln;
+  }
+  if (series.samples.empty())
+    throw InputError(path, 0, "", "no data lines (the file is empty or holds only a header and comments)");
+
+  const int64_t median_step =
+      median_step_ns_of(series.samples, [](const ImuSample& s) { return s.t_ns; });
+  const std::string time_warning = time_unit_warning(format.time_unit, median_step, series.samples.back().t_ns);
+  if (!time_warning.empty()) add_warning(series, time_warning);
+  check_units(series, lines, format);
+  check_gaps(series, lines, format.max_gap_periods, median_step);
+  return series;
+}
+
+ImuSeries read_imu_csv(const std::string& path, const ImuFormat& format) {
+  const FileBuffer buf = read_whole_file(path);
+  return parse_imu_csv_text(buf.view(), path, format);
+}
+
+}  // namespace camimu

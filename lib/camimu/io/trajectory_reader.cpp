@@ -1,0 +1,161 @@
+// Trajectory reader: parses TUM / EuRoC CSV / generic poses into T_world_cam (trajectory_reader.hpp).
+#include "camimu/io/trajectory_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
+#include "camimu/io/parse_util.hpp"
+
+namespace camimu {
+namespace {
+using namespace io_detail;
+
+// Order of the 8 columns in Layout::col: t, px, py, pz, qx, qy, qz, qw.
+constexpr const char* kFieldNames[8] = {"timestamp", "px", "py", "pz", "qx", "qy", "qz", "qw"};
+constexpr double kSilentNormTolerance = 1e-3;  // |norm-1| up to this: normalise silently
+constexpr double kMaxNormDeviation = 0.1;      // up to this: normalise and warn; beyond: error
+
+struct Layout {
+  char delimiter = ' ';
+  int col[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  size_t min_fields = 8;
+  bool exact_field_count = true;
+  TimeUnit time_unit = TimeUnit::s;
+};
+
+Layout layout_for(const TrajectoryFormat& format, const std::string& path) {
+  Layout l;
+  switch (format.kind) {
+    case TrajectoryFormat::Kind::tum:
+      l.time_unit = format.time_unit;
+      return l;
+    case TrajectoryFormat::Kind::euroc_csv: {
+      const int cols[8] = {0, 1, 2, 3, 5, 6, 7, 4};  // file order: t, p, qw, qx, qy, qz
+      std::copy(cols, cols + 8, l.col);
+      l.delimiter = ',';
+      l.exact_field_count = false;
+      l.time_unit = TimeUnit::ns;
+      return l;
+    }
+    case TrajectoryFormat::Kind::generic: break;
+  }
+  l.delimiter = format.delimiter;
+  l.exact_field_count = false;
+  l.time_unit = format.time_unit;
+  const int cols[8] = {format.col_t, format.col_p[0], format.col_p[1], format.col_p[2],
+                       format.col_q[0], format.col_q[1], format.col_q[2], format.col_q[3]};
+  int max_col = 0;
+  for (int i = 0; i < 8; ++i) {
+    if (cols[i] < 0 || cols[i] >= static_cast<int>(kMaxFields))
+      throw InputError(path, 0, kFieldNames[i],
+                       "column index " + std::to_string(cols[i]) + " is outside 0.." + std::to_string(kMaxFields - 1));
+    l.col[i] = cols[i];
+    max_col = std::max(max_col, cols[i]);
+  }
+  l.min_fields = static_cast<size_t>(max_col) + 1;
+  return l;
+}
+
+void add_warning(Trajectory& traj, const std::string& message) {
+  traj.warnings.push_back(message);
+  log::warn(traj.path + ": " + message);
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// Counts quaternions whose norm was off by more than the silent tolerance.
+struct NormStats {
+  size_t count = 0;
+  double worst_deviation = 0;
+  size_t worst_line = 0;
+};
+
+}  // namespace
+
+Trajectory parse_trajectory_text(std::string_view text, const std::string& path, const TrajectoryFormat& format) {
+  const Layout layout = layout_for(format, path);
+  Trajectory traj;
+  traj.path = path;
+  LineCursor cursor(text);
+  traj.poses.reserve(cursor.count_lines());
+  Fields f;
+  std::string_view line;
+  bool header_possible = true;
+  size_t prev_line = 0;
+  int64_t prev_t_ns = 0;
+  NormStats norms;
+
+  while (cursor.next(line)) {
+    const size_t ln = cursor.line_number();
+    if (line.empty() || line[0] == '#') continue;
+    if (header_possible) {
+      header_possible = false;
+      if (!looks_numeric_start(line)) {
+        if (has_binary_bytes(line)) throw_line_error(path, ln, "", "", line);
+        continue;
+      }
+    }
+    const size_t n = split_fields(line, layout.delimiter, f);
+    if (layout.exact_field_count ? n != layout.min_fields : n < layout.min_fields) {
+      throw_line_error(path, ln, "",
+                       std::string("expected ") + (layout.exact_field_count ? "" : "at least ") +
+                           std::to_string(layout.min_fields) + " fields, got " + std::to_string(n),
+                       line);
+    }
+    StampedPose pose;
+    pose.t_ns = parse_time_field(f[layout.col[0]], layout.time_unit, path, ln, line);
+    check_increasing(pose.t_ns, ln, prev_t_ns, prev_line, path);
+    double v[8];
+    for (int k = 1; k < 8; ++k) v[k] = parse_value_field(f[layout.col[k]], kFieldNames[k], path, ln, line);
+    pose.p_world_cam = Eigen::Vector3d(v[1], v[2], v[3]);
+    Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);  // w, x, y, z
+
+    const double norm = q.norm();
+    if (!(norm > 1e-12)) throw InputError(path, ln, "quaternion", "zero quaternion");
+    const double deviation = std::abs(norm - 1.0);
+    if (deviation > kMaxNormDeviation)
+      throw InputError(path, ln, "quaternion",
+                       "quaternion norm " + fmt("%.6g", norm) + " is too far from 1 (|norm - 1| > " +
+                           fmt("%g", kMaxNormDeviation) + "): check the column order");
+    if (deviation > kSilentNormTolerance) {
+      ++norms.count;
+      if (deviation > norms.worst_deviation) norms.worst_deviation = deviation, norms.worst_line = ln;
+    }
+    q.coeffs() /= norm;
+
+    if (format.poses_are_T_cam_world) {  // T_world_cam = T_cam_world^-1
+      q = q.conjugate();
+      pose.p_world_cam = -(q * pose.p_world_cam);
+    }
+    if (!traj.poses.empty() && traj.poses.back().q_world_cam.coeffs().dot(q.coeffs()) < 0) q.coeffs() = -q.coeffs();
+    pose.q_world_cam = q;
+    traj.poses.push_back(pose);
+    prev_t_ns = pose.t_ns;
+    prev_line = ln;
+  }
+  if (traj.poses.empty())
+    throw InputError(path, 0, "", "no data lines (the file is empty or holds only a header and comments)");
+
+  if (norms.count > 0)
+    add_warning(traj, std::to_string(norms.count) + " quaternion(s) had a norm off by more than " +
+                          fmt("%g", kSilentNormTolerance) + " (worst |norm - 1| = " + fmt("%.3g", norms.worst_deviation) +
+                          " on line " + std::to_string(norms.worst_line) + "); they were normalised");
+  const int64_t median_step = median_step_ns_of(traj.poses, [](const StampedPose& p) { return p.t_ns; });
+  const std::string time_warning = time_unit_warning(layout.time_unit, median_step, traj.poses.back().t_ns);
+  if (!time_warning.empty()) add_warning(traj, time_warning);
+  return traj;
+}
+
+Trajectory read_trajectory(const std::string& path, const TrajectoryFormat& format) {
+  const FileBuffer buf = read_whole_file(path);
+  return parse_trajectory_text(buf.view(), path, format);
+}
+
+}  // namespace camimu
