@@ -56,6 +56,6 @@ void BM_ReadImuCsvEuroc1kHz1h(benchmark::State& state) {
   state.counters["samples"] = static_cast<double>(samples);
   state.counters["file_MB"] = static_cast<double>(bytes) / 1e6;
 }
-BENCHMARK(BM_ReadImuCsvEuroc1kHz1h)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_ReadImuCsvEuroc1kHz1h)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 }  // namespace
