@@ -86,8 +86,9 @@ ImuSeries generate_imu(const SimConfig& c, Truth& truth) {
     }
     out.samples.push_back(sample);
   }
-  truth.gyro_bias_radps = sum_b_g / static_cast<double>(count);
-  truth.accel_bias_mps2 = sum_b_a / static_cast<double>(count);
+  // Truth bias: the constant, or with a random walk its mean over the run.
+  truth.gyro_bias_radps = walk_g > 0.0 ? Eigen::Vector3d(sum_b_g / static_cast<double>(count)) : ic.gyro_bias_radps;
+  truth.accel_bias_mps2 = walk_a > 0.0 ? Eigen::Vector3d(sum_b_a / static_cast<double>(count)) : ic.accel_bias_mps2;
   truth.dropped_imu_samples = dropped;
   return out;
 }
