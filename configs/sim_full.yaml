@@ -31,7 +31,7 @@ camera:
     - [-0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949]
     - [0.0, 0.0, 0.0, 1.0]
   time_offset_s: 0.012      # t_imu = t_cam + clock_offset_s + time_offset_s
-  clock_offset_s: 0.0       # coarse clock-base shift (e.g. -1.4e9 for a camera clock from 0)
+  clock_offset_s: 0.0       # coarse clock-base shift (e.g. 1.4e9: camera clock from 0, IMU from epoch)
   rotation_noise_deg: 0.02  # per-axis sigma, right-multiplied Exp(noise)
   position_noise_m: 0.001
   outlier_fraction: 0.0     # fraction of poses given a jump of the sizes below

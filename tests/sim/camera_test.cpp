@@ -15,7 +15,7 @@ namespace {
 SimConfig shifted_config() {
   SimConfig c = test::noise_free("full", 20.0);
   c.camera.time_offset_s = 0.0137;
-  c.camera.clock_offset_s = -1.4e9;  // camera clock starts near 0 while the IMU uses an epoch
+  c.camera.clock_offset_s = 1.4e9;  // camera clock starts near 0 while the IMU uses an epoch
   c.trajectory_world.rotation_rad = Eigen::Vector3d(0.3, -1.1, 2.0);
   c.trajectory_world.p_traj_world_m = Eigen::Vector3d(4.0, -2.0, 0.5);
   c.trajectory_world.scale = 2.5;
@@ -29,8 +29,8 @@ TEST(SimCamera, PosesAreBodyPoseTimesExtrinsicAtShiftedTimes) {
   const Eigen::Matrix3d R_tw = lie::exp(c.trajectory_world.rotation_rad);
   for (const auto& pose : d.trajectory.poses) {
     // t_imu = t_cam + clock_offset_s + time_offset_s, computed here independently with integers
-    // for the big clock part (-1.4e9 s is exactly -1'400'000'000'000'000'000 ns).
-    const int64_t t_imu_clock_ns = pose.t_ns - 1'400'000'000'000'000'000;
+    // for the big clock part (1.4e9 s is exactly 1'400'000'000'000'000'000 ns).
+    const int64_t t_imu_clock_ns = pose.t_ns + 1'400'000'000'000'000'000;
     const double t_rel_s = static_cast<double>(t_imu_clock_ns - c.imu.start_ns) * 1e-9 + 0.0137;
     const BodyState s = body_state(c, t_rel_s);
     const Eigen::Matrix3d R_tc = R_tw * s.R_world_imu * c.camera.R_imu_cam;
@@ -41,7 +41,8 @@ TEST(SimCamera, PosesAreBodyPoseTimesExtrinsicAtShiftedTimes) {
   }
   EXPECT_DOUBLE_EQ(d.truth.scale, 2.5);
   EXPECT_DOUBLE_EQ(d.truth.time_offset_s, 0.0137);
-  EXPECT_DOUBLE_EQ(d.truth.clock_offset_s, -1.4e9);
+  EXPECT_DOUBLE_EQ(d.truth.clock_offset_s, 1.4e9);
+  EXPECT_LT(std::abs(static_cast<double>(d.trajectory.poses.front().t_ns)), 1e9);  // camera clock near 0
   EXPECT_LT((d.truth.gravity_world_mps2 - R_tw * Eigen::Vector3d(0, 0, -9.81)).norm(), 1e-12);
   EXPECT_LT(d.truth.q_imu_cam.angularDistance(Eigen::Quaterniond(c.camera.R_imu_cam)), 1e-12);
 }

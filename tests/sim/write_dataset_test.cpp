@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "camimu/sim/simulate.hpp"
@@ -46,7 +47,7 @@ TEST(SimWrite, FilesParseBack) {
   SimConfig c = preset("full");
   c.duration_s = 6.0;
   c.camera.time_offset_s = 0.013;
-  c.camera.clock_offset_s = -1.4e9;
+  c.camera.clock_offset_s = 1.4e9;
   c.trajectory_world.scale = 0.5;
   c.trajectory_world.rotation_rad = Eigen::Vector3d(0.1, 0.2, 0.3);
   const SimDataset d = simulate(c);
@@ -106,11 +107,19 @@ TEST(SimWrite, FilesParseBack) {
             1e-12);
   EXPECT_EQ(vec3(truth["p_imu_cam_m"]), d.truth.p_imu_cam_m);
   EXPECT_EQ(truth["time_offset_s"].as<double>(), 0.013);
-  EXPECT_EQ(truth["clock_offset_s"].as<double>(), -1.4e9);
+  EXPECT_EQ(truth["clock_offset_s"].as<double>(), 1.4e9);
   EXPECT_EQ(vec3(truth["gyro_bias_radps"]), d.truth.gyro_bias_radps);
   EXPECT_EQ(vec3(truth["accel_bias_mps2"]), d.truth.accel_bias_mps2);
   EXPECT_EQ(vec3(truth["gravity_world_mps2"]), d.truth.gravity_world_mps2);
   EXPECT_EQ(truth["scale"].as<double>(), 0.5);
+
+  // Exponent floats always carry a '.', so YAML 1.1 readers (PyYAML) see floats, not strings.
+  const std::regex bare_exponent(R"((^|[\s\[,])-?[0-9]+[eE])");
+  for (const auto& l : lines_of(dir + "/truth.yaml")) {
+    if (l.empty() || l[0] != '#') {
+      EXPECT_FALSE(std::regex_search(l, bare_exponent)) << l;
+    }
+  }
 
   // calibrate.yaml: exactly the agreed schema.
   const YAML::Node cal = YAML::LoadFile(dir + "/calibrate.yaml");

@@ -54,6 +54,16 @@ TextWriter& TextWriter::num(double v) {
   return *this;
 }
 
+TextWriter& TextWriter::yaml_num(double v) {
+  char tmp[40];
+  auto res = std::to_chars(tmp, tmp + 32, v);
+  const std::string text(tmp, res.ptr);
+  const auto e = text.find('e');
+  if (e != std::string::npos && text.find('.') == std::string::npos)
+    return str(text.substr(0, e) + ".0" + text.substr(e));
+  return str(text);
+}
+
 TextWriter& TextWriter::integer(int64_t v) {
   reserve(24);
   auto res = std::to_chars(buffer_.data() + used_, buffer_.data() + used_ + 24, v);

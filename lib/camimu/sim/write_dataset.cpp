@@ -23,7 +23,7 @@ void vec(TextWriter& w, const Eigen::VectorXd& v) {
   w.ch('[');
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (i) w.str(", ");
-    w.num(v[i]);
+    w.yaml_num(v[i]);
   }
   w.ch(']');
 }
@@ -86,30 +86,30 @@ void write_truth(const SimDataset& d, const SimConfig& c, const std::string& pat
   vec(w, t.q_imu_cam.coeffs());
   w.str("\np_imu_cam_m: ");
   vec(w, t.p_imu_cam_m);
-  w.str("\ntime_offset_s: ").num(t.time_offset_s);
-  w.str("\nclock_offset_s: ").num(t.clock_offset_s);
+  w.str("\ntime_offset_s: ").yaml_num(t.time_offset_s);
+  w.str("\nclock_offset_s: ").yaml_num(t.clock_offset_s);
   w.str("\ngyro_bias_radps: ");
   vec(w, t.gyro_bias_radps);
   w.str("\naccel_bias_mps2: ");
   vec(w, t.accel_bias_mps2);
   w.str("\ngravity_world_mps2: ");
   vec(w, t.gravity_world_mps2);
-  w.str("\nscale: ").num(t.scale);
+  w.str("\nscale: ").yaml_num(t.scale);
   w.str("\nsimulation:\n  preset: ").str(c.motion.preset);
   w.str("\n  seed: ").integer(static_cast<int64_t>(c.seed));
-  w.str("\n  duration_s: ").num(c.duration_s);
+  w.str("\n  duration_s: ").yaml_num(c.duration_s);
   w.str("\n  imu_samples: ").integer(static_cast<int64_t>(d.imu.samples.size()));
-  w.str("\n  imu_rate_hz: ").num(c.imu.rate_hz);
+  w.str("\n  imu_rate_hz: ").yaml_num(c.imu.rate_hz);
   w.str("\n  dropped_imu_samples: ").integer(static_cast<int64_t>(t.dropped_imu_samples));
   w.str("\n  poses: ").integer(static_cast<int64_t>(d.trajectory.poses.size()));
-  w.str("\n  camera_rate_hz: ").num(c.camera.rate_hz);
+  w.str("\n  camera_rate_hz: ").yaml_num(c.camera.rate_hz);
   w.str("\n  dropped_frames: ").integer(static_cast<int64_t>(t.dropped_frames));
   w.str("\n  outlier_poses: ").integer(static_cast<int64_t>(t.outlier_indices.size()));
   w.str("\n  q_traj_world_xyzw: ");
   vec(w, t.q_traj_world.coeffs());
   w.str("\n  p_traj_world_m: ");
   vec(w, t.p_traj_world_m);
-  w.str("\n  gravity_mps2: ").num(c.gravity_mps2);
+  w.str("\n  gravity_mps2: ").yaml_num(c.gravity_mps2);
   w.ch('\n');
   w.commit();
 }
@@ -120,11 +120,11 @@ void write_calibrate_config(const SimConfig& c, const std::string& path) {
         "# Paths are relative to this file's folder. Noise values are the simulated ones, floored at\n"
         "# small positive values so a noise-free simulation still gives finite weights.\n");
   w.str("imu:\n  path: imu.csv\n  format: euroc\n  gyro_noise_density_radps_sqrthz: ")
-      .num(std::max(c.imu.gyro_noise_density_radps_sqrthz, kMinGyroDensity));
-  w.str("\n  accel_noise_density_mps2_sqrthz: ").num(std::max(c.imu.accel_noise_density_mps2_sqrthz, kMinAccelDensity));
+      .yaml_num(std::max(c.imu.gyro_noise_density_radps_sqrthz, kMinGyroDensity));
+  w.str("\n  accel_noise_density_mps2_sqrthz: ").yaml_num(std::max(c.imu.accel_noise_density_mps2_sqrthz, kMinAccelDensity));
   w.str("\ntrajectory:\n  path: trajectory.tum\n  format: tum\n  rotation_noise_deg: ")
-      .num(std::max(c.camera.rotation_noise_deg, kMinRotationNoiseDeg));
-  w.str("\n  position_noise_m: ").num(std::max(c.camera.position_noise_m, kMinPositionNoiseM));
+      .yaml_num(std::max(c.camera.rotation_noise_deg, kMinRotationNoiseDeg));
+  w.str("\n  position_noise_m: ").yaml_num(std::max(c.camera.position_noise_m, kMinPositionNoiseM));
   w.str("\nscale: ").str(c.trajectory_world.scale == 1.0 ? "fixed" : "free").ch('\n');
   w.commit();
 }
