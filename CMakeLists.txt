@@ -19,6 +19,7 @@ find_package(Ceres 2.0 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 if(CAMIMU_SANITIZERS)
   list(JOIN CAMIMU_SANITIZERS "," _san)

@@ -15,7 +15,7 @@ function(camimu_module name)
   add_library(camimu::${name} ALIAS camimu_${name})
 endfunction()
 
-camimu_module(core Eigen3::Eigen Threads::Threads)
+camimu_module(core Eigen3::Eigen Threads::Threads OpenSSL::Crypto)
 camimu_module(lie camimu::core)
 camimu_module(io camimu::core yaml-cpp)
 camimu_module(sync camimu::core camimu::lie)

@@ -66,7 +66,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
       continue;
     }
     Preintegrated pre = preintegrate(imu, t_i, t_j, lin.gyro_bias_radps, Vector3d::Zero(), noise, max_step,
-                                     &hint, true);
+                                     &hint, with_accel_terms ? CovarianceMode::full : CovarianceMode::rotation);
     if (!pre.valid) {
       ++out.dropped_gap;
       continue;
@@ -110,7 +110,7 @@ RotationInit initial_rotation(const std::vector<ImuSample>& imu, const std::vect
     if (phi_cam.norm() > options.min_rotation_init_deg * kDeg && phi_cam.norm() < 150 * kDeg &&
         t_i >= imu.front().t_ns && t_j <= imu.back().t_ns) {
       const Preintegrated pre = preintegrate(imu, t_i, t_j, options.initial_gyro_bias_radps.value_or(Vector3d::Zero()),
-                                             Vector3d::Zero(), options.imu_noise, max_step, &hint, false);
+                                             Vector3d::Zero(), options.imu_noise, max_step, &hint, CovarianceMode::none);
       if (pre.valid) {
         B += lie::log(pre.dR) * phi_cam.transpose();
         ++out.windows_used;
@@ -159,6 +159,24 @@ ceres::LossFunction* make_loss(const SolverOptions& o) {
   }
 }
 
+void add_rotation_costs(ceres::Problem& problem, const IntervalSet& intervals, double* q, double* bg, double* off,
+                        ceres::Manifold* manifold, const SolverOptions& options) {
+  for (const RotationInterval& m : intervals.rotation)
+    problem.AddResidualBlock(new RotationCost(m), make_loss(options), q, bg, off);
+  problem.SetManifold(q, manifold);
+  if (options.fix_rotation) problem.SetParameterBlockConstant(q);
+  if (options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);
+  if (options.fix_time_offset) problem.SetParameterBlockConstant(off);
+}
+
+std::vector<GlobalBlock> step1_global_blocks(double* q, double* bg, double* off, const SolverOptions& options) {
+  std::vector<GlobalBlock> g;
+  if (!options.fix_rotation) g.push_back({q, {"rotation.x", "rotation.y", "rotation.z"}});
+  if (!options.fix_gyro_bias) g.push_back({bg, {"gyro_bias.x", "gyro_bias.y", "gyro_bias.z"}});
+  if (!options.fix_time_offset) g.push_back({off, {"time_offset_s"}});
+  return g;
+}
+
 Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                         double initial_time_offset_s, const SolverOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -200,12 +218,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     ceres::Problem::Options po;
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(po);
-    for (const RotationInterval& m : out.intervals.rotation)
-      problem.AddResidualBlock(new RotationCost(m), make_loss(options), q, bg, off);
-    problem.SetManifold(q, &manifold);
-    if (options.fix_rotation) problem.SetParameterBlockConstant(q);
-    if (options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);
-    if (options.fix_time_offset) problem.SetParameterBlockConstant(off);
+    add_rotation_costs(problem, out.intervals, q, bg, off, &manifold, options);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = options.max_iterations;
@@ -225,14 +238,22 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     x.time_offset_s = off[0];
     const double d_off = std::abs(x.time_offset_s - lin.time_offset_s);
     const double d_bg = (x.gyro_bias_radps - lin.gyro_bias_radps).norm();
-    // Re-preintegrate at the new point; stop once the increments are inside the linear range
-    // (1 us of offset and 1e-5 rad/s of bias move the residual by far less than its noise).
+    // Re-preintegrate at the new point; stop once the increments are inside the linear range:
+    // the first-order offset model errs by ~1/2 |dw/dt| d^2 (5e-9 rad for 20 us at 20 rad/s^2),
+    // and a 1e-4 rad/s bias step is handled by the exact Exp(J db) form to ~1e-8 rad.
     lin = x;
     out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
     out.summary.relinearisations = round + 1;
-    if (d_off < 1e-6 && d_bg < 1e-5) break;
+    if (d_off < 2e-5 && d_bg < 1e-4) break;
   }
   out.state = x;
+  {
+    ceres::Problem::Options po;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    add_rotation_costs(problem, out.intervals, q, bg, off, &manifold, options);
+    out.information = marginal_information(problem, step1_global_blocks(q, bg, off, options), {});
+  }
   out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;
 }

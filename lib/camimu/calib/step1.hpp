@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "camimu/calib/information.hpp"
 #include "camimu/calib/rotation_cost.hpp"
 #include "camimu/calib/solver_options.hpp"
 #include "camimu/core/types.hpp"
@@ -68,14 +69,21 @@ struct Step1Result {
   RotationInit rotation_init;
   IntervalSet intervals;  // at the final linearisation point
   SolveSummary summary;
+  Information information;  // rotation(3), gyro_bias(3), time_offset(1), estimated blocks only
   std::vector<std::string> warnings;
 };
 
 Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                         double initial_time_offset_s, const SolverOptions& options);
 
-// Adds one robust-weighted RotationCost per interval to `problem`.
-class RightQuaternionManifold;
 ceres::LossFunction* make_loss(const SolverOptions& options);
+
+// Adds one robust-weighted RotationCost per interval and sets the manifold and fixed blocks.
+void add_rotation_costs(ceres::Problem& problem, const IntervalSet& intervals, double* q_xyzw, double* gyro_bias,
+                        double* time_offset, ceres::Manifold* quaternion_manifold, const SolverOptions& options);
+
+// The step-1 global blocks that are not fixed, with their tangent names.
+std::vector<GlobalBlock> step1_global_blocks(double* q_xyzw, double* gyro_bias, double* time_offset,
+                                             const SolverOptions& options);
 
 }  // namespace camimu

@@ -41,7 +41,7 @@ ImuSample interpolate_imu(const std::vector<ImuSample>& s, int64_t t_ns, size_t*
 
 Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int64_t t_j_ns,
                            const Vector3d& bg, const Vector3d& ba, const ImuNoise& noise,
-                           int64_t max_step_ns, size_t* hint, bool with_covariance) {
+                           int64_t max_step_ns, size_t* hint, CovarianceMode covariance) {
   Preintegrated out;
   out.t_i_ns = t_i_ns;
   out.t_j_ns = t_j_ns;
@@ -93,20 +93,37 @@ Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int6
     const Matrix3d R_m_ahat = R_m * lie::hat(a);
     const Matrix3d G = H.transpose() * out.d_dR_d_bg - 0.5 * dt * Jr_half;
 
-    if (with_covariance) {
-      Eigen::Matrix<double, 9, 9> A = Eigen::Matrix<double, 9, 9>::Identity();
-      A.block<3, 3>(0, 0) = E.transpose();
-      A.block<3, 3>(3, 0) = -R_m_ahat * H.transpose() * dt;
-      A.block<3, 3>(6, 0) = -0.5 * R_m_ahat * H.transpose() * dt * dt;
-      A.block<3, 3>(6, 3) = Matrix3d::Identity() * dt;
-      Eigen::Matrix<double, 9, 3> B, C;
-      B.block<3, 3>(0, 0) = Jr * dt;
-      B.block<3, 3>(3, 0) = -0.5 * R_m_ahat * Jr_half * dt * dt;
-      B.block<3, 3>(6, 0) = -0.25 * R_m_ahat * Jr_half * dt * dt * dt;
-      C.block<3, 3>(0, 0).setZero();
-      C.block<3, 3>(3, 0) = R_m * dt;
-      C.block<3, 3>(6, 0) = 0.5 * R_m * dt * dt;
-      P = A * P * A.transpose() + (sg2 / dt) * B * B.transpose() + (sa2 / dt) * C * C.transpose();
+    if (covariance == CovarianceMode::rotation) {
+      // P00 <- E^T P00 E + sg^2/dt (J_r dt)(J_r dt)^T
+      const Matrix3d P00 = P.block<3, 3>(0, 0);
+      P.block<3, 3>(0, 0) = E.transpose() * P00 * E + (sg2 * dt) * Jr * Jr.transpose();
+    } else if (covariance == CovarianceMode::full) {
+      // A P A^T by 3x3 blocks (A is block lower triangular), then the noise terms. Since R_m is
+      // orthonormal, C Qa C^T = sa^2/dt [0 0 0; 0 dt^2 I dt^3/2 I; 0 dt^3/2 I dt^4/4 I].
+      const Matrix3d Et = E.transpose();
+      const Matrix3d Av = -R_m_ahat * H.transpose() * dt;
+      const Matrix3d Ap = 0.5 * dt * Av;
+      Matrix3d M[3][3];
+      for (int c = 0; c < 3; ++c) {
+        const Matrix3d P0 = P.block<3, 3>(0, 3 * c), P1 = P.block<3, 3>(3, 3 * c), P2 = P.block<3, 3>(6, 3 * c);
+        M[0][c] = Et * P0;
+        M[1][c] = Av * P0 + P1;
+        M[2][c] = Ap * P0 + dt * P1 + P2;
+      }
+      const Matrix3d B0 = Jr * dt;
+      const Matrix3d B1 = -0.5 * R_m_ahat * Jr_half * dt * dt;
+      const Matrix3d B2 = 0.5 * dt * B1;
+      const Matrix3d Bs[3] = {B0, B1, B2};
+      const double qg = sg2 / dt, qa = sa2 / dt;
+      const double ca[3][3] = {{0, 0, 0}, {0, dt * dt, 0.5 * dt * dt * dt}, {0, 0.5 * dt * dt * dt, 0.25 * dt * dt * dt * dt}};
+      for (int r = 0; r < 3; ++r) {
+        const Matrix3d N0 = M[r][0] * E;
+        const Matrix3d N1 = M[r][0] * Av.transpose() + M[r][1];
+        const Matrix3d N2 = M[r][0] * Ap.transpose() + dt * M[r][1] + M[r][2];
+        const Matrix3d Ns[3] = {N0, N1, N2};
+        for (int c = 0; c < 3; ++c)
+          P.block<3, 3>(3 * r, 3 * c) = Ns[c] + qg * Bs[r] * Bs[c].transpose() + (qa * ca[r][c]) * Matrix3d::Identity();
+      }
     }
 
     out.d_dp_d_ba += out.d_dv_d_ba * dt - 0.5 * R_m * dt * dt;

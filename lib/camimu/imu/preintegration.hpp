@@ -55,11 +55,14 @@ size_t find_sample(const std::vector<ImuSample>& samples, int64_t t_ns, size_t h
 // Linearly interpolated gyro / accel at t_ns (clamped to the span).
 ImuSample interpolate_imu(const std::vector<ImuSample>& samples, int64_t t_ns, size_t* hint = nullptr);
 
+// Which part of the covariance to propagate: none, the rotation block only (step 1), or all 9x9.
+enum class CovarianceMode { none, rotation, full };
+
 // Preintegrates [t_i_ns, t_j_ns]. `max_step_ns` marks gaps: a sample step longer than it inside
 // the window makes the result invalid. `hint` speeds up sequential calls (may be null).
 Preintegrated preintegrate(const std::vector<ImuSample>& samples, int64_t t_i_ns, int64_t t_j_ns,
                            const Eigen::Vector3d& gyro_bias_radps, const Eigen::Vector3d& accel_bias_mps2,
                            const ImuNoise& noise, int64_t max_step_ns, size_t* hint = nullptr,
-                           bool with_covariance = true);
+                           CovarianceMode covariance = CovarianceMode::full);
 
 }  // namespace camimu

@@ -161,28 +161,35 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
 
   // Fine search around the base, then parabola refinement.
   const double w = options.search_window_s;
-  Search fine = grid_search(cam, gyro, base_s - w, base_s + w, step);
-  if (fine.values[fine.best] <= -2.0) throw CalibrationError("camera and IMU stamps do not overlap enough to align them");
+  // Coarse pass at 4 grid steps over the whole window (the box-filtered rate norms are smooth at
+  // that scale), then the fine grid over +-8 steps around the coarse peak.
+  const Search coarse = grid_search(cam, gyro, base_s - w, base_s + w, 4 * step);
+  if (coarse.values[coarse.best] <= -2.0)
+    throw CalibrationError("camera and IMU stamps do not overlap enough to align them");
+  const double centre = coarse.offsets[coarse.best];
+  const Search fine = grid_search(cam, gyro, std::max(base_s - w, centre - 8 * step),
+                                  std::min(base_s + w, centre + 8 * step), step);
   const size_t b = fine.best;
   double delta = 0.0;
   if (b > 0 && b + 1 < fine.values.size()) {
     const double ym = fine.values[b - 1], y0 = fine.values[b], yp = fine.values[b + 1];
     const double den = ym - 2 * y0 + yp;
     if (den < 0) delta = std::clamp(0.5 * (ym - yp) / den, -0.5, 0.5);
-  } else {
+  }
+  if (coarse.best == 0 || coarse.best + 1 == coarse.values.size())
     out.warnings.push_back("time-offset correlation peak lies at the edge of the search window (+-" +
                            std::to_string(w) + " s); widen it with time_offset.search_window_s");
-  }
   out.time_offset_s = fine.offsets[b] + delta * step - base_s;
   out.peak_correlation = fine.values[b];
-  // Second peak: best value farther than the main lobe (where the curve first drops by half).
-  size_t lo_i = b, hi_i = b;
-  const double half = 0.5 * fine.values[b];
-  while (lo_i > 0 && fine.values[lo_i] > half) --lo_i;
-  while (hi_i + 1 < fine.values.size() && fine.values[hi_i] > half) ++hi_i;
+  // Second peak: best coarse value outside the main lobe (where the curve first drops by half).
+  const size_t cb = coarse.best;
+  size_t lo_i = cb, hi_i = cb;
+  const double half = 0.5 * coarse.values[cb];
+  while (lo_i > 0 && coarse.values[lo_i] > half) --lo_i;
+  while (hi_i + 1 < coarse.values.size() && coarse.values[hi_i] > half) ++hi_i;
   double second = -1.0;
-  for (size_t i = 0; i < fine.values.size(); ++i)
-    if (i < lo_i || i > hi_i) second = std::max(second, fine.values[i]);
+  for (size_t i = 0; i < coarse.values.size(); ++i)
+    if (i < lo_i || i > hi_i) second = std::max(second, coarse.values[i]);
   out.second_peak_correlation = second;
   out.weak_peak = out.peak_correlation < 0.5 || second > 0.9 * out.peak_correlation;
   if (out.weak_peak) {
@@ -191,9 +198,9 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
       << second << "); the time offset may be wrong";
     out.warnings.push_back(m.str());
   }
-  for (size_t i = 0; i < fine.offsets.size(); ++i) {
-    out.curve_offsets_s.push_back(fine.offsets[i] - base_s);
-    out.curve_correlation.push_back(std::max(-1.0, fine.values[i]));
+  for (size_t i = 0; i < coarse.offsets.size(); ++i) {
+    out.curve_offsets_s.push_back(coarse.offsets[i] - base_s);
+    out.curve_correlation.push_back(std::max(-1.0, coarse.values[i]));
   }
   return out;
 }

@@ -1,0 +1,139 @@
+// camimu calibrate: options -> CalibrateConfig -> pipeline -> result files + a short summary.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
+#include "camimu/pipeline/calibrate.hpp"
+#include "camimu/pipeline/gates.hpp"
+#include "camimu/report/calibration_yaml.hpp"
+#include "camimu/report/write_results.hpp"
+#include "commands.hpp"
+#include "summary.hpp"
+
+namespace camimu::app {
+namespace {
+
+struct CalibrateArgs {
+  std::string config, imu, trajectory, output_dir, estimate, scale, imu_format, trajectory_format, poses;
+  std::vector<std::string> exports;
+  bool no_report = false, no_residuals_csv = false, allow_degenerate = false;
+  bool fix_time_offset = false, fix_rotation = false, fix_gyro_bias = false, fix_translation = false,
+       fix_accel_bias = false;
+  std::optional<double> time_offset_window_s, initial_time_offset_s, rotation_noise_deg, position_noise_m,
+      gyro_noise, accel_noise, gravity_norm;
+  std::optional<double> max_rotation_residual_deg, max_sigma_rotation_deg, max_sigma_time_offset_s,
+      max_sigma_translation_m;
+  std::string loss;
+};
+
+CalibrateConfig make_config(const CalibrateArgs& a) {
+  CalibrateConfig c = a.config.empty() ? CalibrateConfig{} : load_calibrate_config(a.config);
+  if (!a.imu.empty()) c.imu_path = a.imu;
+  if (!a.trajectory.empty()) c.trajectory_path = a.trajectory;
+  if (!a.output_dir.empty()) c.output_dir = a.output_dir;
+  if (!a.imu_format.empty()) set_imu_format(a.imu_format, c);
+  if (!a.trajectory_format.empty()) set_trajectory_format(a.trajectory_format, c);
+  if (!a.poses.empty()) c.trajectory_format.poses_are_T_cam_world = a.poses == "T_cam_world";
+  if (!a.estimate.empty()) c.estimate_full = a.estimate == "full";
+  if (!a.scale.empty()) c.solver.free_scale = a.scale == "free";
+  for (const auto& e : a.exports) c.exports.push_back(e);
+  if (a.no_report) c.report = false;
+  if (a.no_residuals_csv) c.residuals_csv = false;
+  if (a.allow_degenerate) c.allow_degenerate = true;
+  c.solver.fix_time_offset |= a.fix_time_offset;
+  c.solver.fix_rotation |= a.fix_rotation;
+  c.solver.fix_gyro_bias |= a.fix_gyro_bias;
+  c.solver.fix_translation |= a.fix_translation;
+  c.solver.fix_accel_bias |= a.fix_accel_bias;
+  if (a.time_offset_window_s) c.alignment.search_window_s = *a.time_offset_window_s;
+  if (a.initial_time_offset_s) c.solver.initial_time_offset_s = *a.initial_time_offset_s;
+  if (a.rotation_noise_deg) c.solver.rotation_noise_deg = *a.rotation_noise_deg;
+  if (a.position_noise_m) c.solver.position_noise_m = *a.position_noise_m;
+  if (a.gyro_noise) c.solver.imu_noise.gyro_noise_density_radps_sqrthz = *a.gyro_noise;
+  if (a.accel_noise) c.solver.imu_noise.accel_noise_density_mps2_sqrthz = *a.accel_noise;
+  if (a.gravity_norm) c.solver.gravity_norm_mps2 = *a.gravity_norm;
+  if (!a.loss.empty()) c.solver.loss = a.loss == "huber" ? RobustLoss::huber : a.loss == "cauchy" ? RobustLoss::cauchy : RobustLoss::none;
+  if (a.max_rotation_residual_deg) c.gates.max_rotation_residual_deg = a.max_rotation_residual_deg;
+  if (a.max_sigma_rotation_deg) c.gates.max_sigma_rotation_deg = a.max_sigma_rotation_deg;
+  if (a.max_sigma_time_offset_s) c.gates.max_sigma_time_offset_s = a.max_sigma_time_offset_s;
+  if (a.max_sigma_translation_m) c.gates.max_sigma_translation_m = a.max_sigma_translation_m;
+  return c;
+}
+
+}  // namespace
+
+Command add_calibrate_command(CLI::App& app) {
+  auto args = std::make_shared<CalibrateArgs>();
+  CLI::App* sub = app.add_subcommand("calibrate", "Calibrate a camera (pose source) against an IMU");
+  sub->footer(
+      "Every option may also come from --config FILE.yaml (see configs/calibrate_example.yaml);\n"
+      "command-line options override the config. Outputs in --output-dir: calibration.yaml,\n"
+      "camchain-imucam.yaml (Kalibr), residuals.csv and the requested exports, written atomically.\n"
+      "Conventions: p_imu = T_imu_cam * p_cam; t_imu = t_cam + time_offset_s.\n"
+      "Exit codes: 0 ok, 1 internal error, 2 usage/config/input error, 3 not trustworthy\n"
+      "(not converged, or a parameter unobservable), 4 a quality gate failed.");
+  sub->add_option("--config", args->config, "YAML config with paths and options")->check(CLI::ExistingFile);
+  sub->add_option("--imu", args->imu, "IMU CSV file");
+  sub->add_option("--trajectory", args->trajectory, "Camera trajectory file");
+  sub->add_option("--output-dir,-o", args->output_dir, "Directory for the results");
+  sub->add_option("--imu-format", args->imu_format, "euroc | kalibr | generic (default euroc)");
+  sub->add_option("--trajectory-format", args->trajectory_format, "tum | euroc-csv | generic (default tum)");
+  sub->add_option("--poses", args->poses, "T_world_cam (default) or T_cam_world")
+      ->check(CLI::IsMember({"T_world_cam", "T_cam_world"}));
+  sub->add_option("--estimate", args->estimate, "full (default) | rotation-only")
+      ->check(CLI::IsMember({"full", "rotation-only"}));
+  sub->add_option("--scale", args->scale, "fixed (default; metric trajectory) | free (monocular SLAM)")
+      ->check(CLI::IsMember({"fixed", "free"}));
+  sub->add_option("--export", args->exports, "Extra output format (repeatable)");
+  sub->add_flag("--no-report", args->no_report, "Do not write report.html");
+  sub->add_flag("--no-residuals-csv", args->no_residuals_csv, "Do not write residuals.csv");
+  sub->add_flag("--allow-degenerate", args->allow_degenerate,
+                "Exit 0 even when a parameter is unobservable (status stays 'degenerate')");
+  sub->add_option("--time-offset-window", args->time_offset_window_s, "Search window +- seconds (default 1)");
+  sub->add_option("--initial-time-offset", args->initial_time_offset_s, "Start the solve from this offset [s]");
+  sub->add_flag("--fix-time-offset", args->fix_time_offset, "Hold time_offset_s at its initial value");
+  sub->add_flag("--fix-rotation", args->fix_rotation, "Hold R_imu_cam (needs extrinsic.initial_T_imu_cam)");
+  sub->add_flag("--fix-gyro-bias", args->fix_gyro_bias, "Hold the gyro bias at its initial value");
+  sub->add_flag("--fix-translation", args->fix_translation, "Hold p_imu_cam at its initial value");
+  sub->add_flag("--fix-accel-bias", args->fix_accel_bias, "Hold the accelerometer bias at its initial value");
+  sub->add_option("--rotation-noise-deg", args->rotation_noise_deg, "Camera orientation noise per pose [deg]");
+  sub->add_option("--position-noise-m", args->position_noise_m, "Camera position noise per pose [m]");
+  sub->add_option("--gyro-noise-density", args->gyro_noise, "Gyro white noise [rad/s/sqrt(Hz)]");
+  sub->add_option("--accel-noise-density", args->accel_noise, "Accelerometer white noise [m/s^2/sqrt(Hz)]");
+  sub->add_option("--gravity-norm", args->gravity_norm, "Gravity magnitude [m/s^2] (default 9.81)");
+  sub->add_option("--loss", args->loss, "huber (default) | cauchy | none")->check(CLI::IsMember({"huber", "cauchy", "none"}));
+  sub->add_option("--max-rotation-residual-deg", args->max_rotation_residual_deg, "Gate: rms rotation residual");
+  sub->add_option("--max-sigma-rotation-deg", args->max_sigma_rotation_deg, "Gate: largest rotation sigma");
+  sub->add_option("--max-sigma-time-offset-s", args->max_sigma_time_offset_s, "Gate: time-offset sigma");
+  sub->add_option("--max-sigma-translation-m", args->max_sigma_translation_m, "Gate: largest translation sigma");
+
+  auto run = [args]() -> int {
+    CalibrateConfig config = make_config(*args);
+    validate_calibrate_config(config);
+    check_export_formats(config.exports);
+    const CalibrationResult r = calibrate(config);
+    for (const auto& w : r.warnings) log::warn(w);
+    OutputRequest req;
+    req.output_dir = config.output_dir;
+    req.exports = config.exports;
+    req.residuals_csv = config.residuals_csv;
+    req.report = config.report;
+    const std::vector<std::string> files = write_results(r, req);
+    print_summary(stdout, r, config.output_dir, files);
+    for (const auto& a : r.observability.advice) log::warn(a);
+    if (untrustworthy(r, config)) {
+      log::error("calibration not trustworthy: status " + r.status +
+                 (r.status == "degenerate" ? " (use --allow-degenerate to accept it)" : ""));
+      return kExitUntrustworthy;
+    }
+    const std::vector<std::string> gate_failures = check_gates(r, config.gates);
+    for (const auto& g : gate_failures) log::error(g);
+    return gate_failures.empty() ? kExitOk : kExitGateFailed;
+  };
+  return {sub, run};
+}
+
+}  // namespace camimu::app

@@ -1,0 +1,221 @@
+#include "camimu/analysis/observability.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace camimu {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+// Smallest change of each parameter that matters, in its tangent unit.
+double resolution(const std::string& name) {
+  if (name.rfind("rotation", 0) == 0) return 1e-3;          // rad (0.06 deg)
+  if (name.rfind("gyro_bias", 0) == 0) return 1e-3;         // rad/s
+  if (name == "time_offset_s") return 1e-3;                 // s
+  if (name.rfind("translation_m", 0) == 0) return 2e-3;     // m
+  if (name.rfind("gravity", 0) == 0) return 1e-3;           // rad of direction (unit sphere tangent)
+  if (name == "log_scale") return 1e-3;                     // 0.1 %
+  if (name.rfind("accel_bias", 0) == 0) return 2e-2;        // m/s^2
+  return 1.0;
+}
+
+std::string group_of(const std::string& name) { return name.substr(0, name.find('.')); }
+
+}  // namespace
+
+ParameterVerdicts analyse_information(const Information& info, const ObservabilityThresholds& th) {
+  ParameterVerdicts out;
+  const Eigen::Index n = info.H.rows();
+  if (n == 0) return out;
+  const int dof = info.num_residuals - info.num_parameters;
+  out.variance_factor = dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;
+
+  // Column-normalise: Hn = D H D. Parameters with no information at all get D = 0.
+  Eigen::VectorXd d(n);
+  const double max_diag = info.H.diagonal().maxCoeff();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double h = info.H(i, i);
+    d(i) = (h > 1e-14 * std::max(1.0, max_diag)) ? 1.0 / std::sqrt(h) : 0.0;
+  }
+  const Eigen::MatrixXd Hn = d.asDiagonal() * info.H * d.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hn);
+  const Eigen::VectorXd lam = eig.eigenvalues();
+  const Eigen::MatrixXd V = eig.eigenvectors();
+  const double lam_max = std::max(lam.maxCoeff(), 1e-300);
+  // Pseudo-inverse of Hn with a relative cutoff; exact null directions stay out of sigma.
+  Eigen::VectorXd inv_lam(n);
+  for (Eigen::Index k = 0; k < n; ++k) inv_lam(k) = lam(k) > 1e-12 * lam_max ? 1.0 / lam(k) : 0.0;
+  const Eigen::MatrixXd Hn_pinv = V * inv_lam.asDiagonal() * V.transpose();
+  out.covariance = out.variance_factor * d.asDiagonal() * Hn_pinv * d.asDiagonal();
+
+  for (Eigen::Index i = 0; i < n; ++i) {
+    ParameterObservability p;
+    p.name = info.names[static_cast<size_t>(i)];
+    // Survival fraction: 1 / (Hn^-1)_ii; a component in a null direction has an unbounded
+    // (Hn^-1)_ii: detect it through the eigenvectors below the cutoff instead.
+    double null_weight = 0;
+    for (Eigen::Index k = 0; k < n; ++k)
+      if (lam(k) <= 1e-12 * lam_max) null_weight += V(i, k) * V(i, k);
+    double score = 0;
+    if (d(i) > 0 && null_weight < 1e-6 && Hn_pinv(i, i) > 0) score = std::min(1.0, 1.0 / Hn_pinv(i, i));
+    const double sigma = std::sqrt(std::max(0.0, out.covariance(i, i)));
+    const double res = resolution(p.name);
+    p.score = score;
+    std::ostringstream note;
+    if (score < th.unobservable || sigma > 100 * res) {
+      p.verdict = "unobservable";
+      if (d(i) == 0) note << "the data carry no information on it";
+      else if (score < th.unobservable) note << "confounded with other parameters";
+      else note << "1-sigma " << sigma << " is far above the " << res << " that matters";
+    } else if (score < th.weak || sigma > 10 * res) {
+      p.verdict = "weak";
+      if (score < th.weak) note << "strongly correlated with other parameters";
+      else note << "1-sigma " << sigma << " is large against the " << res << " that matters";
+    } else {
+      p.verdict = "observable";
+    }
+    p.note = note.str();
+    out.per_dimension.push_back(p);
+  }
+
+  // Weakest directions in parameter names.
+  for (Eigen::Index k = 0; k < std::min<Eigen::Index>(n, 3); ++k) {
+    WeakDirection w;
+    w.relative_eigenvalue = lam(k) / lam_max;
+    std::vector<std::pair<double, std::string>> parts;
+    for (Eigen::Index i = 0; i < n; ++i) parts.emplace_back(V(i, k), info.names[static_cast<size_t>(i)]);
+    std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
+    std::ostringstream s;
+    s.precision(2);
+    for (size_t m = 0; m < parts.size() && m < 3; ++m) {
+      if (m > 0 && std::abs(parts[m].first) < 0.2) break;
+      s << (m ? (parts[m].first * parts[0].first < 0 ? " - " : " + ") : "") << std::fixed << std::abs(parts[m].first)
+        << " " << parts[m].second;
+    }
+    w.description = s.str();
+    out.weakest.push_back(w);
+  }
+  return out;
+}
+
+void excitation(const std::vector<ImuSample>& imu, const Eigen::Vector3d& bg, ObservabilityReport& out) {
+  if (imu.size() < 3) return;
+  Eigen::Vector3d sum_w2 = Eigen::Vector3d::Zero(), sum_a2 = Eigen::Vector3d::Zero(), rot = Eigen::Vector3d::Zero();
+  size_t n_a = 0;
+  for (size_t k = 1; k < imu.size(); ++k) {
+    const double dt = 1e-9 * static_cast<double>(imu[k].t_ns - imu[k - 1].t_ns);
+    if (dt <= 0) continue;
+    const Eigen::Vector3d w = imu[k].gyro_radps - bg;
+    sum_w2 += w.cwiseAbs2();
+    rot += w.cwiseAbs() * dt;
+    // Angular acceleration over a 5-sample baseline (noise at 200 Hz would dominate 1 sample).
+    if (k >= 5) {
+      const double dt5 = 1e-9 * static_cast<double>(imu[k].t_ns - imu[k - 5].t_ns);
+      sum_a2 += ((imu[k].gyro_radps - imu[k - 5].gyro_radps) / dt5).cwiseAbs2();
+      ++n_a;
+    }
+  }
+  out.angular_rate_rms_radps = (sum_w2 / static_cast<double>(imu.size() - 1)).cwiseSqrt();
+  if (n_a) out.angular_accel_rms_radps2 = (sum_a2 / static_cast<double>(n_a)).cwiseSqrt();
+  out.rotation_excitation_deg = rot * kRadToDeg;
+}
+
+void apply_uncertainty_and_observability(const Information& info, const std::vector<ImuSample>& imu,
+                                         const std::vector<StampedPose>& /*poses*/, const Step1State& state,
+                                         const CalibrateConfig& config, CalibrationResult& r) {
+  ObservabilityReport& o = r.observability;
+  o.analysed = true;
+  o.thresholds_weak = config.observability.weak;
+  o.thresholds_unobservable = config.observability.unobservable;
+  excitation(imu, state.gyro_bias_radps, o);
+  const ParameterVerdicts pv = analyse_information(info, config.observability);
+  o.weakest_directions = pv.weakest;
+  r.sigma.variance_factor = pv.variance_factor;
+
+  // Group verdicts: a vector parameter takes its worst component's verdict; sigma only when
+  // every component is determined.
+  std::map<std::string, std::vector<size_t>> groups;
+  for (size_t i = 0; i < pv.per_dimension.size(); ++i) groups[group_of(pv.per_dimension[i].name)].push_back(i);
+  auto sig3 = [&](const std::string& g, double unit) -> std::optional<Eigen::Vector3d> {
+    auto it = groups.find(g);
+    if (it == groups.end() || it->second.size() != 3) return std::nullopt;
+    Eigen::Vector3d s;
+    for (int k = 0; k < 3; ++k) {
+      const size_t i = it->second[static_cast<size_t>(k)];
+      if (pv.per_dimension[i].verdict == "unobservable") return std::nullopt;
+      s(k) = std::sqrt(pv.covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i))) * unit;
+    }
+    return s;
+  };
+  auto sig1 = [&](const std::string& g, double unit) -> std::optional<double> {
+    auto it = groups.find(g);
+    if (it == groups.end()) return std::nullopt;
+    double worst = 0;
+    for (size_t i : it->second) {
+      if (pv.per_dimension[i].verdict == "unobservable") return std::nullopt;
+      worst = std::max(worst, std::sqrt(pv.covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i))));
+    }
+    return worst * unit;
+  };
+  r.sigma.rotation_deg = sig3("rotation", kRadToDeg);
+  r.sigma.gyro_bias_radps = sig3("gyro_bias", 1.0);
+  r.sigma.time_offset_s = sig1("time_offset_s", 1.0);
+  r.sigma.translation_m = sig3("translation_m", 1.0);
+  r.sigma.accel_bias_mps2 = sig3("accel_bias_mps2", 1.0);
+  r.sigma.gravity_direction_deg = sig1("gravity", kRadToDeg);
+  if (auto s = sig1("log_scale", 1.0)) r.sigma.scale = *s * r.scale;
+
+  // Parameters in the report: each estimated dimension, plus the fixed / not-estimated ones.
+  o.parameters = pv.per_dimension;
+  const SolverOptions& so = config.solver;
+  auto add_state = [&](const std::string& name, const std::string& verdict, const std::string& note) {
+    ParameterObservability p;
+    p.name = name;
+    p.verdict = verdict;
+    p.note = note;
+    o.parameters.push_back(p);
+  };
+  if (so.fix_rotation) add_state("rotation", "fixed", "held at the configured value");
+  if (so.fix_gyro_bias) add_state("gyro_bias", "fixed", "held at the configured value");
+  if (so.fix_time_offset) add_state("time_offset_s", "fixed", "held at the configured value");
+  if (!config.estimate_full) {
+    add_state("translation_m", "not_estimated", "rotation-only run");
+  } else {
+    if (so.fix_translation) add_state("translation_m", "fixed", "held at the configured value");
+    if (!so.free_scale) add_state("scale", "fixed", "scale: fixed (metric trajectory)");
+  }
+
+  bool degenerate = false;
+  std::map<std::string, bool> advised;
+  for (const auto& p : pv.per_dimension) {
+    if (p.verdict != "unobservable") continue;
+    degenerate = true;
+    const std::string g = group_of(p.name);
+    if (advised[g]) continue;
+    advised[g] = true;
+    if (g == "rotation")
+      o.advice.push_back("R_imu_cam is not determined: rotate the sensor about at least two different axes.");
+    else if (g == "time_offset_s")
+      o.advice.push_back("time_offset_s is not determined: vary the angular rate (accelerate and decelerate the "
+                         "rotation, e.g. shake about several axes); a constant rate cannot reveal a time shift.");
+    else if (g == "gyro_bias")
+      o.advice.push_back("the gyro bias is not determined: record rotation about all axes with varying rate.");
+    else if (g == "translation_m")
+      o.advice.push_back("p_imu_cam (" + p.name + ") is not determined: rotate about at least two non-parallel axes "
+                         "(a yaw-only or planar motion leaves the translation along the rotation axis free).");
+    else if (g == "accel_bias_mps2")
+      o.advice.push_back("the accelerometer bias (" + p.name + ") is not determined: tilt the sensor (roll and pitch) "
+                         "so gravity is seen along different IMU axes; or fix it with accel_bias.fixed: true.");
+    else if (g == "gravity")
+      o.advice.push_back("gravity is not determined: tilt the sensor about two horizontal axes.");
+    else if (g == "log_scale")
+      o.advice.push_back("the trajectory scale is not determined: accelerate the camera (change speed/direction).");
+  }
+  if (degenerate) r.status = "degenerate";
+}
+
+}  // namespace camimu

@@ -1,0 +1,43 @@
+// Uncertainty and observability from the information matrix at the solution (tangent space).
+//
+// Covariance: Sigma = H^+ * f, with the variance factor f = max(1, chi2 / (m - n)) so sigmas are
+// never smaller than the residual scatter supports.
+// Per-parameter score: the fraction of a parameter's information that survives marginalising
+// every other parameter, s_i = 1 / (H_ii (H^-1)_ii) in [0, 1] (1 = independent of the others,
+// 0 = fully confounded). A parameter is
+//   unobservable  if s_i < thresholds.unobservable or sigma_i > 100 resolution_i,
+//   weak          if s_i < thresholds.weak        or sigma_i >  10 resolution_i,
+//   observable    otherwise,
+// where resolution_i is the smallest change that matters (1e-3 rad, 1 ms, 1 mm, ...).
+// The weakest directions are eigenvectors of the column-normalised D H D (D = diag(H)^-1/2),
+// described by their largest components in parameter names. Excitation (per IMU axis): rms
+// angular rate and angular acceleration, and the rotation each axis accumulates.
+#pragma once
+#include <vector>
+
+#include "camimu/calib/information.hpp"
+#include "camimu/calib/step1.hpp"
+#include "camimu/core/result.hpp"
+#include "camimu/pipeline/config.hpp"
+
+namespace camimu {
+
+struct ParameterVerdicts {
+  std::vector<ParameterObservability> per_dimension;  // one per name in Information::names
+  Eigen::MatrixXd covariance;                           // H^+ * variance factor
+  double variance_factor = 1.0;
+  std::vector<WeakDirection> weakest;
+};
+
+ParameterVerdicts analyse_information(const Information& info, const ObservabilityThresholds& thresholds);
+
+// Rate / acceleration / accumulated rotation per IMU axis, from the gyro (bias removed).
+void excitation(const std::vector<ImuSample>& imu, const Eigen::Vector3d& gyro_bias_radps, ObservabilityReport& out);
+
+// Fills r.sigma and r.observability, downgrades r.status to "degenerate" where a requested
+// parameter is unobservable, and adds advice.
+void apply_uncertainty_and_observability(const Information& info, const std::vector<ImuSample>& imu,
+                                         const std::vector<StampedPose>& poses, const Step1State& state,
+                                         const CalibrateConfig& config, CalibrationResult& r);
+
+}  // namespace camimu

@@ -1,0 +1,320 @@
+#include "camimu/calib/step2.hpp"
+
+#include <ceres/ceres.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "camimu/analysis/residual_stats.hpp"
+#include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
+#include "camimu/lie/so3.hpp"
+
+namespace camimu {
+
+using Eigen::Matrix3d;
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& set, const std::vector<StampedPose>& poses,
+                                                            const SolverOptions& options) {
+  std::vector<TranslationInterval> out;
+  out.reserve(set.preintegrated.size());
+  const double sp2 = options.position_noise_m * options.position_noise_m;
+  for (size_t k = 0; k < set.preintegrated.size(); ++k) {
+    const Preintegrated& pre = set.preintegrated[k];
+    TranslationInterval m;
+    m.dt_s = pre.dt_s;
+    m.dv = pre.dv;
+    m.dp = pre.dp;
+    m.d_dv_d_bg = pre.d_dv_d_bg;
+    m.d_dv_d_ba = pre.d_dv_d_ba;
+    m.d_dp_d_bg = pre.d_dp_d_bg;
+    m.d_dp_d_ba = pre.d_dp_d_ba;
+    m.gyro_bias_lin_radps = pre.gyro_bias_lin_radps;
+    m.accel_bias_lin_mps2 = pre.accel_bias_lin_mps2;
+    const StampedPose& a = poses[set.pose_i[k]];
+    const StampedPose& b = poses[set.pose_j[k]];
+    m.R_world_cam_i = a.q_world_cam.toRotationMatrix();
+    m.R_world_cam_j = b.q_world_cam.toRotationMatrix();
+    m.P_i = a.p_world_cam;
+    m.P_j = b.p_world_cam;
+    m.gravity_norm_mps2 = options.gravity_norm_mps2;
+    // Weight: the (dv, dp) block of the preintegration covariance, plus camera position noise
+    // on both ends of the interval in the position rows (isotropic, so R_i^T (2 sp^2 I) R_i = 2 sp^2 I).
+    Eigen::Matrix<double, 6, 6> Sigma = pre.covariance.block<6, 6>(3, 3);
+    Sigma.block<3, 3>(3, 3) += 2.0 * sp2 * Matrix3d::Identity();
+    m.sqrt_information = Eigen::LLT<Eigen::Matrix<double, 6, 6>>(Sigma.inverse()).matrixU();
+    out.push_back(m);
+  }
+  return out;
+}
+
+namespace {
+
+// Composition of consecutive intervals a (i->j) and b (j->k): dR, dv, dp, dt.
+struct Window {
+  size_t first = 0, last = 0;  // interval indices
+  double dt = 0;
+  Matrix3d dR = Matrix3d::Identity();
+  Vector3d dv = Vector3d::Zero(), dp = Vector3d::Zero();
+};
+
+}  // namespace
+
+LinearInit linear_init_step2(const std::vector<TranslationInterval>& iv, const std::vector<size_t>& pose_i,
+                             const std::vector<size_t>& pose_j, const Quaterniond& q_imu_cam, bool free_scale,
+                             double window_s) {
+  // Windows of consecutive, chained intervals lasting about window_s:
+  //   dp_13 = dp_12 + dv_12 dt_23 + dR_12 dp_23,  dv_13 = dv_12 + dR_12 dv_23,  dR_13 = dR_12 dR_23.
+  // The IMU rotations dR come from the camera (R_i^T R_j), consistent with step 1.
+  const Matrix3d R_cb = q_imu_cam.toRotationMatrix();
+  std::vector<Window> windows;
+  Window w;
+  bool open = false;
+  for (size_t k = 0; k < iv.size(); ++k) {
+    if (open && pose_i[k] != pose_j[k - 1]) open = false;  // chain broken by a dropped interval
+    if (!open) {
+      w = Window{};
+      w.first = k;
+      open = true;
+    }
+    const Matrix3d R_i = iv[k].R_world_cam_i * R_cb.transpose();
+    const Matrix3d R_j = iv[k].R_world_cam_j * R_cb.transpose();
+    w.dp += w.dv * iv[k].dt_s + w.dR * iv[k].dp;
+    w.dv += w.dR * iv[k].dv;
+    w.dR = w.dR * (R_i.transpose() * R_j);
+    w.dt += iv[k].dt_s;
+    w.last = k;
+    if (w.dt >= window_s) {
+      windows.push_back(w);
+      open = false;
+    }
+  }
+  // Triplets from consecutive chained windows A = (1 -> 2), B = (2 -> 3).
+  const int n_unknown = free_scale ? 7 : 6;  // [s], p_imu_cam (3), g (3)
+  Eigen::MatrixXd AtA = Eigen::MatrixXd::Zero(n_unknown, n_unknown);
+  Eigen::VectorXd Atb = Eigen::VectorXd::Zero(n_unknown);
+  LinearInit out;
+  for (size_t k = 0; k + 1 < windows.size(); ++k) {
+    const Window& A = windows[k];
+    const Window& B = windows[k + 1];
+    if (pose_j[A.last] != pose_i[B.first]) continue;
+    const TranslationInterval& a0 = iv[A.first];
+    const TranslationInterval& b0 = iv[B.first];
+    const TranslationInterval& b1 = iv[B.last];
+    const Matrix3d R1 = a0.R_world_cam_i * R_cb.transpose();
+    const Matrix3d R2 = b0.R_world_cam_i * R_cb.transpose();
+    const Matrix3d R3 = b1.R_world_cam_j * R_cb.transpose();
+    const Vector3d P1 = a0.P_i, P2 = b0.P_i, P3 = b1.P_j;
+    const double t12 = A.dt, t23 = B.dt;
+    // lambda s + Phi p + beta g = gamma (math-note §4a, b_a = 0).
+    const Vector3d lambda = (P3 - P2) * t12 - (P2 - P1) * t23;
+    const Matrix3d Phi = -((R3 - R2) * t12 - (R2 - R1) * t23);
+    const Matrix3d beta = -0.5 * t12 * t23 * (t12 + t23) * Matrix3d::Identity();
+    Vector3d gamma = R2 * B.dp * t12 - R1 * A.dp * t23 + R1 * A.dv * t12 * t23;
+    Eigen::Matrix<double, 3, Eigen::Dynamic> row(3, n_unknown);
+    int c = 0;
+    if (free_scale) row.col(c++) = lambda;
+    else gamma -= lambda;  // s = 1 moves to the right-hand side
+    row.block<3, 3>(0, c) = Phi;
+    row.block<3, 3>(0, c + 3) = beta;
+    // Normalise each triplet by its time scale so long and short windows weigh alike.
+    const double wgt = 1.0 / (t12 * t23 * (t12 + t23));
+    AtA += wgt * wgt * row.transpose() * row;
+    Atb += wgt * wgt * row.transpose() * gamma;
+    ++out.triplets;
+  }
+  if (out.triplets < 4) throw CalibrationError("too few usable frame triplets (" + std::to_string(out.triplets) +
+                                               ") for the translation initialisation");
+  const Eigen::VectorXd x = AtA.ldlt().solve(Atb);
+  int c = 0;
+  out.state.scale = free_scale ? x(c++) : 1.0;
+  out.state.p_imu_cam_m = x.segment<3>(c);
+  Vector3d g = x.segment<3>(c + 3);
+  out.gravity_norm_mps2 = g.norm();
+  out.state.gravity_world_mps2 = g;
+  return out;
+}
+
+Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                        const Step1Result& step1, const SolverOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  Step2Result out;
+  const std::vector<Vector3d> cam_rates = camera_angular_rates(poses);
+  Step1State lin = step1.state;
+  IntervalSet set = build_intervals(imu, poses, cam_rates, lin, options, true);
+  std::vector<TranslationInterval> iv = make_translation_intervals(set, poses, options);
+  if (iv.size() < 20) throw CalibrationError("too few camera intervals for step 2");
+
+  // Linear initialisation, gravity norm checked, then fixed.
+  const LinearInit init = linear_init_step2(iv, set.pose_i, set.pose_j, lin.q_imu_cam, options.free_scale, 0.3);
+  out.gravity_norm_linear_init_mps2 = init.gravity_norm_mps2;
+  const double G = options.gravity_norm_mps2;
+  if (std::abs(init.gravity_norm_mps2 - G) > 0.15 * G)
+    out.warnings.push_back("the linear initialisation found |g| = " + std::to_string(init.gravity_norm_mps2) +
+                           " m/s^2 (expected " + std::to_string(G) +
+                           "): check the trajectory's scale and units, or use --scale free for monocular SLAM");
+  if (options.free_scale && init.state.scale <= 0)
+    throw CalibrationError("the linear initialisation found a non-positive trajectory scale; the trajectory does "
+                           "not accelerate enough to determine it");
+  Step2State x0 = init.state;
+  if (options.initial_p_imu_cam_m) x0.p_imu_cam_m = *options.initial_p_imu_cam_m;
+  if (options.initial_accel_bias_mps2) x0.accel_bias_mps2 = *options.initial_accel_bias_mps2;
+  x0.gravity_world_mps2 = G * init.state.gravity_world_mps2.normalized();
+  out.initial = x0;
+
+  // Parameter storage. Velocities per pose that appears in an interval.
+  double q[4] = {lin.q_imu_cam.x(), lin.q_imu_cam.y(), lin.q_imu_cam.z(), lin.q_imu_cam.w()};
+  double bg[3] = {lin.gyro_bias_radps.x(), lin.gyro_bias_radps.y(), lin.gyro_bias_radps.z()};
+  double off[1] = {lin.time_offset_s};
+  Vector3d u = x0.gravity_world_mps2 / G;
+  double log_scale[1] = {std::log(x0.scale)};
+  Vector3d p_bc = x0.p_imu_cam_m;
+  Vector3d ba = x0.accel_bias_mps2;
+  std::vector<Vector3d> v(poses.size(), Vector3d::Zero());
+  auto init_velocities = [&]() {
+    // v_i from r_p = 0: v_i = (p_bj - p_bi - g dt^2/2 - R_i dp) / dt; the last pose from r_v = 0.
+    const Matrix3d R_cb = Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix();
+    const double s = std::exp(log_scale[0]);
+    for (size_t k = 0; k < iv.size(); ++k) {
+      const Matrix3d R_i = iv[k].R_world_cam_i * R_cb.transpose();
+      const Matrix3d R_j = iv[k].R_world_cam_j * R_cb.transpose();
+      const Vector3d p_bi = s * iv[k].P_i - R_i * p_bc, p_bj = s * iv[k].P_j - R_j * p_bc;
+      const double dt = iv[k].dt_s;
+      v[set.pose_i[k]] = (p_bj - p_bi - 0.5 * G * u * dt * dt - R_i * (iv[k].dp + iv[k].d_dp_d_ba * ba)) / dt;
+      if (k + 1 == iv.size() || set.pose_i[k + 1] != set.pose_j[k])
+        v[set.pose_j[k]] = v[set.pose_i[k]] + G * u * dt + R_i * (iv[k].dv + iv[k].d_dv_d_ba * ba);
+    }
+  };
+  init_velocities();
+
+  auto residual_vectors = [&](std::vector<Vector3d>& rv, std::vector<Vector3d>& rp) {
+    rv.clear();
+    rp.clear();
+    TranslationState st;
+    st.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]);
+    st.gyro_bias_radps = Vector3d(bg[0], bg[1], bg[2]);
+    st.gravity_unit = u;
+    st.log_scale = log_scale[0];
+    st.p_imu_cam_m = p_bc;
+    st.accel_bias_mps2 = ba;
+    for (size_t k = 0; k < iv.size(); ++k) {
+      st.v_i = v[set.pose_i[k]];
+      st.v_j = v[set.pose_j[k]];
+      const Eigen::Matrix<double, 6, 1> r = translation_residual(iv[k], st);
+      rv.push_back(r.head<3>());
+      rp.push_back(r.tail<3>());
+    }
+  };
+  std::vector<Vector3d> rv0, rp0;
+  residual_vectors(rv0, rp0);
+  out.velocity_residuals.unit = "mps";
+  out.position_residuals.unit = "m";
+  out.velocity_residuals.before = norm_statistics(rv0);
+  out.position_residuals.before = norm_statistics(rp0);
+  out.velocity_residuals.rms_axis_before = axis_rms(rv0);
+  out.position_residuals.rms_axis_before = axis_rms(rp0);
+
+  RightQuaternionManifold q_manifold;
+  ceres::SphereManifold<3> sphere;
+  const bool joint = options.joint_refinement;
+  auto build_problem = [&](ceres::Problem& problem) {
+    for (size_t k = 0; k < iv.size(); ++k)
+      problem.AddResidualBlock(new TranslationCost(iv[k]), make_loss(options), q, bg, v[set.pose_i[k]].data(),
+                               v[set.pose_j[k]].data(), u.data(), log_scale, p_bc.data(), ba.data());
+    if (joint) add_rotation_costs(problem, set, q, bg, off, &q_manifold, options);
+    problem.SetManifold(q, &q_manifold);
+    problem.SetManifold(u.data(), &sphere);
+    if (!joint || options.fix_rotation) problem.SetParameterBlockConstant(q);
+    if (!joint || options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);
+    if (!options.free_scale) problem.SetParameterBlockConstant(log_scale);
+    if (options.fix_translation) problem.SetParameterBlockConstant(p_bc.data());
+    if (options.fix_accel_bias) problem.SetParameterBlockConstant(ba.data());
+    if (options.fix_gravity) problem.SetParameterBlockConstant(u.data());
+  };
+
+  const int rounds = joint ? std::max(1, options.max_relinearisations) : 1;
+  for (int round = 0; round < rounds; ++round) {
+    ceres::Problem::Options po;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    build_problem(problem);
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    so.max_num_iterations = options.max_iterations;
+    so.num_threads = options.num_threads;
+    so.function_tolerance = 1e-10;
+    so.gradient_tolerance = 1e-12;
+    so.parameter_tolerance = 1e-10;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    log::debug(summary.FullReport());
+    out.summary.iterations += static_cast<int>(summary.iterations.size());
+    out.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
+    out.summary.converged = summary.termination_type == ceres::CONVERGENCE;
+    out.summary.relinearisations = round + 1;
+    Step1State x;
+    x.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+    x.gyro_bias_radps = Vector3d(bg[0], bg[1], bg[2]);
+    x.time_offset_s = off[0];
+    const bool moved = std::abs(x.time_offset_s - lin.time_offset_s) > 2e-5 ||
+                       (x.gyro_bias_radps - lin.gyro_bias_radps).norm() > 1e-4;
+    lin = x;
+    if (!joint || !moved) break;
+    // Re-preintegrate at the new offset and bias; keep velocities, gravity, translation.
+    set = build_intervals(imu, poses, cam_rates, lin, options, true);
+    iv = make_translation_intervals(set, poses, options);
+  }
+
+  out.step1 = lin;
+  out.state.p_imu_cam_m = p_bc;
+  out.state.gravity_world_mps2 = G * u.normalized();
+  out.state.accel_bias_mps2 = ba;
+  out.state.scale = std::exp(log_scale[0]);
+
+  // Information at the solution: global blocks, velocities marginalised.
+  {
+    ceres::Problem::Options po;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    build_problem(problem);
+    std::vector<GlobalBlock> global;
+    if (joint) global = step1_global_blocks(q, bg, off, options);
+    if (!options.fix_translation) global.push_back({p_bc.data(), {"translation_m.x", "translation_m.y", "translation_m.z"}});
+    if (!options.fix_gravity) global.push_back({u.data(), {"gravity.tangent_a", "gravity.tangent_b"}});
+    if (options.free_scale) global.push_back({log_scale, {"log_scale"}});
+    if (!options.fix_accel_bias) global.push_back({ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
+    std::vector<double*> nuisance;
+    std::vector<bool> seen(poses.size(), false);
+    for (size_t k = 0; k < iv.size(); ++k)
+      for (size_t idx : {set.pose_i[k], set.pose_j[k]})
+        if (!seen[idx]) {
+          seen[idx] = true;
+          nuisance.push_back(v[idx].data());
+        }
+    out.information = marginal_information(problem, global, nuisance);
+  }
+
+  std::vector<Vector3d> rv, rp;
+  residual_vectors(rv, rp);
+  out.velocity_residuals.after = norm_statistics(rv);
+  out.position_residuals.after = norm_statistics(rp);
+  out.velocity_residuals.rms_axis_after = axis_rms(rv);
+  out.position_residuals.rms_axis_after = axis_rms(rp);
+  for (size_t k = 0; k < iv.size(); ++k) {
+    Eigen::Matrix<double, 6, 1> r;
+    r << rv[k], rp[k];
+    if ((iv[k].sqrt_information * r).norm() > options.loss_scale) ++out.position_residuals.outliers;
+  }
+  out.velocity_residuals.outliers = out.position_residuals.outliers;
+  out.interval_pose_i = set.pose_i;
+  out.velocity_residuals_per_interval = rv;
+  out.position_residuals_per_interval = rp;
+  out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return out;
+}
+
+}  // namespace camimu

@@ -1,0 +1,55 @@
+// Step 2: p_imu_cam, gravity in the trajectory world, scale and accelerometer bias from the
+// preintegrated dv/dp and the camera positions, followed by a joint refinement with the
+// step-1 rotation residuals (all parameters together) unless disabled.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camimu/calib/information.hpp"
+#include "camimu/calib/solver_options.hpp"
+#include "camimu/calib/step1.hpp"
+#include "camimu/calib/translation_cost.hpp"
+#include "camimu/core/result.hpp"
+
+namespace camimu {
+
+struct Step2State {
+  Eigen::Vector3d p_imu_cam_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gravity_world_mps2 = Eigen::Vector3d(0, 0, -9.81);
+  Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
+  double scale = 1.0;
+};
+
+struct LinearInit {
+  Step2State state;
+  double gravity_norm_mps2 = 0;  // |g| of the unconstrained solution (a data-quality check)
+  size_t triplets = 0;
+};
+
+// Three-frame elimination (math-note §4a) over windows of about `window_s`, b_a = 0:
+//   lambda s + Phi p_imu_cam + beta g = gamma, solved by least squares for [s,] p_imu_cam, g.
+LinearInit linear_init_step2(const std::vector<TranslationInterval>& intervals, const std::vector<size_t>& pose_i,
+                             const std::vector<size_t>& pose_j, const Eigen::Quaterniond& q_imu_cam,
+                             bool free_scale, double window_s);
+
+struct Step2Result {
+  Step2State initial, state;
+  Step1State step1;  // rotation, gyro bias and offset after the joint refinement
+  std::optional<double> gravity_norm_linear_init_mps2;
+  SolveSummary summary;
+  Information information;
+  ResidualSummary velocity_residuals, position_residuals;
+  std::vector<size_t> interval_pose_i;
+  std::vector<Eigen::Vector3d> velocity_residuals_per_interval, position_residuals_per_interval;
+  std::vector<std::string> warnings;
+};
+
+Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                        const Step1Result& step1, const SolverOptions& options);
+
+// Builds the step-2 interval data from preintegrated intervals (accel terms included).
+std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& set, const std::vector<StampedPose>& poses,
+                                                            const SolverOptions& options);
+
+}  // namespace camimu

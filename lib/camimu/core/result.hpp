@@ -1,0 +1,123 @@
+// Everything a calibration run produces, as one plain struct: filled by pipeline/, written by report/.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace camimu {
+
+struct ResidualStats {
+  size_t count = 0;
+  double rms = 0, mean = 0, median = 0, p95 = 0, max = 0;
+};
+
+// Statistics of residual norms (and per-axis rms) before (initial guess) and after the solve.
+struct ResidualSummary {
+  std::string unit;  // "deg", "m", "mps"
+  ResidualStats before, after;
+  Eigen::Vector3d rms_axis_before = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rms_axis_after = Eigen::Vector3d::Zero();
+  size_t outliers = 0;  // whitened norm beyond the robust-loss scale at the solution
+};
+
+struct InputSummary {
+  std::string path;
+  std::string format;
+  size_t count = 0;
+  double rate_hz = 0;
+  double duration_s = 0;
+  int64_t first_ns = 0, last_ns = 0;
+  std::string sha256;
+};
+
+// Per-parameter verdict of the observability analysis.
+struct ParameterObservability {
+  std::string name;      // e.g. "rotation", "translation_m.x", "time_offset_s"
+  std::string verdict;   // observable | weak | unobservable | fixed | not_estimated
+  double score = 0;      // normalised, 1 = as well determined as the best parameter direction
+  std::string note;
+};
+
+struct WeakDirection {
+  double relative_eigenvalue = 0;  // lambda / lambda_max
+  std::string description;         // in parameter names
+};
+
+struct ObservabilityReport {
+  bool analysed = false;
+  std::vector<ParameterObservability> parameters;
+  std::vector<WeakDirection> weakest_directions;
+  Eigen::Vector3d rotation_excitation_deg = Eigen::Vector3d::Zero();    // per IMU axis, rms of rate*dt summed
+  Eigen::Vector3d angular_rate_rms_radps = Eigen::Vector3d::Zero();     // per IMU axis
+  Eigen::Vector3d angular_accel_rms_radps2 = Eigen::Vector3d::Zero();   // per IMU axis
+  double thresholds_weak = 0, thresholds_unobservable = 0;
+  std::vector<std::string> advice;
+};
+
+// One row per camera interval, for residuals.csv and plots.
+struct IntervalResidual {
+  double t_s = 0;  // interval start, IMU clock, seconds since the first IMU sample
+  Eigen::Vector3d rotation_before_deg = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotation_after_deg = Eigen::Vector3d::Zero();
+  bool outlier = false;
+  bool has_translation = false;
+  Eigen::Vector3d velocity_after_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d position_after_m = Eigen::Vector3d::Zero();
+};
+
+struct CalibrationResult {
+  std::string status = "failed";  // ok | degenerate | failed
+  std::string estimate = "full";  // full | rotation-only
+  std::string scale_mode = "fixed";
+
+  Eigen::Quaterniond q_imu_cam = Eigen::Quaterniond::Identity();
+  std::optional<Eigen::Vector3d> p_imu_cam_m;
+  double time_offset_s = 0;
+  double clock_offset_s = 0;
+  Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector3d> accel_bias_mps2;
+  std::optional<Eigen::Vector3d> gravity_world_mps2;
+  double scale = 1.0;
+  std::optional<double> gravity_norm_linear_init_mps2;  // |g| from the linear init (data check)
+
+  struct Sigma {
+    std::optional<Eigen::Vector3d> rotation_deg, translation_m, gyro_bias_radps, accel_bias_mps2;
+    std::optional<double> time_offset_s, scale, gravity_direction_deg;
+    double variance_factor = 1.0;  // chi2 / dof inflation applied (>= 1)
+  } sigma;
+
+  ResidualSummary rotation_residuals;
+  std::optional<ResidualSummary> velocity_residuals;
+  std::optional<ResidualSummary> position_residuals;
+  std::vector<IntervalResidual> interval_residuals;
+
+  ObservabilityReport observability;
+
+  struct TimeAlignmentInfo {
+    double coarse_time_offset_s = 0;
+    double peak_correlation = 0;
+    double second_peak_correlation = 0;
+    bool weak_peak = false;
+    double search_window_s = 0;
+    std::vector<double> curve_offsets_s, curve_correlation;
+  } alignment;
+
+  struct SolverInfo {
+    int iterations = 0;
+    int relinearisations = 0;
+    bool converged = false;
+    std::string termination;
+    double time_s = 0;
+    std::vector<std::pair<std::string, double>> stage_times_s;  // in pipeline order
+    size_t intervals_used = 0, intervals_dropped_gap = 0, intervals_dropped_span = 0;
+  } solver;
+
+  InputSummary imu, trajectory;
+  std::map<std::string, std::string> options;  // echo of the effective options
+  std::vector<std::string> warnings;
+};
+
+}  // namespace camimu

@@ -1,0 +1,209 @@
+#include "camimu/pipeline/calibrate.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "camimu/analysis/observability.hpp"
+#include "camimu/analysis/residual_stats.hpp"
+#include "camimu/calib/step1.hpp"
+#include "camimu/calib/step2.hpp"
+#include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
+#include "camimu/core/sha256.hpp"
+#include "camimu/io/imu_csv.hpp"
+#include "camimu/io/trajectory_reader.hpp"
+#include "camimu/lie/so3.hpp"
+#include "camimu/sync/time_alignment.hpp"
+
+namespace camimu {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+template <typename Stamped>
+InputSummary summarise(const std::vector<Stamped>& v, const std::string& path, const std::string& format) {
+  InputSummary s;
+  s.path = path;
+  s.format = format;
+  s.count = v.size();
+  if (v.size() >= 2) {
+    s.first_ns = v.front().t_ns;
+    s.last_ns = v.back().t_ns;
+    s.duration_s = 1e-9 * static_cast<double>(s.last_ns - s.first_ns);
+    s.rate_hz = s.duration_s > 0 ? static_cast<double>(v.size() - 1) / s.duration_s : 0;
+  }
+  return s;
+}
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
+
+void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
+  const SolverOptions& s = c.solver;
+  r.options["gyro_noise_density_radps_sqrthz"] = fmt(s.imu_noise.gyro_noise_density_radps_sqrthz);
+  r.options["accel_noise_density_mps2_sqrthz"] = fmt(s.imu_noise.accel_noise_density_mps2_sqrthz);
+  r.options["accel_weight_noise_density_mps2_sqrthz"] = fmt(s.accel_weight_noise_density_mps2_sqrthz);
+  r.options["rotation_noise_deg"] = fmt(s.rotation_noise_deg);
+  r.options["position_noise_m"] = fmt(s.position_noise_m);
+  r.options["loss"] = s.loss == RobustLoss::huber ? "huber" : s.loss == RobustLoss::cauchy ? "cauchy" : "none";
+  r.options["loss_scale"] = fmt(s.loss_scale);
+  r.options["time_offset_search_window_s"] = fmt(c.alignment.search_window_s);
+  r.options["gravity_norm_mps2"] = fmt(s.gravity_norm_mps2);
+  r.options["fixed"] = std::string(s.fix_rotation ? "rotation " : "") + (s.fix_gyro_bias ? "gyro_bias " : "") +
+                       (s.fix_time_offset ? "time_offset " : "") + (s.fix_translation ? "translation " : "") +
+                       (s.fix_accel_bias ? "accel_bias " : "") + (s.fix_gravity ? "gravity " : "");
+  r.options["joint_refinement"] = s.joint_refinement ? "true" : "false";
+}
+
+}  // namespace
+
+bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
+  if (r.status == "failed") return true;
+  if (r.status == "degenerate" && !config.allow_degenerate) return true;
+  return false;
+}
+
+CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
+  const auto t_all = Clock::now();
+  CalibrationResult r;
+  r.estimate = config.estimate_full ? "full" : "rotation-only";
+  r.scale_mode = config.solver.free_scale ? "free" : "fixed";
+  r.imu = summarise(imu.samples, imu.path, config.imu_format_name);
+  r.trajectory = summarise(trajectory.poses, trajectory.path, config.trajectory_format_name);
+  for (const auto& w : imu.warnings) r.warnings.push_back(imu.path + ": " + w);
+  for (const auto& w : trajectory.warnings) r.warnings.push_back(trajectory.path + ": " + w);
+  echo_options(config, r);
+
+  // Align in time (coarse), then shift the camera stamps by any whole-second clock base.
+  auto t0 = Clock::now();
+  const TimeAlignment ta = align_time(imu.samples, trajectory.poses, config.alignment);
+  r.clock_offset_s = ta.clock_offset_s;
+  r.alignment.coarse_time_offset_s = ta.time_offset_s;
+  r.alignment.peak_correlation = ta.peak_correlation;
+  r.alignment.second_peak_correlation = ta.second_peak_correlation;
+  r.alignment.weak_peak = ta.weak_peak;
+  r.alignment.search_window_s = config.alignment.search_window_s;
+  r.alignment.curve_offsets_s = ta.curve_offsets_s;
+  r.alignment.curve_correlation = ta.curve_correlation;
+  for (const auto& w : ta.warnings) r.warnings.push_back(w);
+  std::vector<StampedPose> poses = trajectory.poses;
+  const int64_t clock_ns = static_cast<int64_t>(std::llround(ta.clock_offset_s * 1e9));
+  for (auto& p : poses) p.t_ns += clock_ns;
+  r.solver.stage_times_s.emplace_back("align", seconds_since(t0));
+  log::info("time alignment: coarse offset " + fmt(ta.time_offset_s) + " s (correlation " +
+            fmt(ta.peak_correlation) + ")" + (ta.clock_offset_s != 0 ? ", clock base shift " + fmt(ta.clock_offset_s) + " s" : ""));
+
+  // Step 1.
+  t0 = Clock::now();
+  Step1Result s1 = solve_step1(imu.samples, poses, ta.time_offset_s, config.solver);
+  r.solver.stage_times_s.emplace_back("step1", seconds_since(t0));
+  for (const auto& w : s1.warnings) r.warnings.push_back(w);
+  r.solver.iterations = s1.summary.iterations;
+  r.solver.relinearisations = s1.summary.relinearisations;
+  r.solver.converged = s1.summary.converged;
+  r.solver.termination = s1.summary.termination;
+  r.solver.intervals_used = s1.intervals.rotation.size();
+  r.solver.intervals_dropped_gap = s1.intervals.dropped_gap;
+  r.solver.intervals_dropped_span = s1.intervals.dropped_span;
+  log::info("step 1: " + std::to_string(s1.summary.iterations) + " iterations, " + s1.summary.termination);
+
+  Step1State final1 = s1.state;
+  std::optional<Step2Result> s2;
+  if (config.estimate_full) {
+    t0 = Clock::now();
+    s2 = solve_step2(imu.samples, poses, s1, config.solver);
+    r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
+    for (const auto& w : s2->warnings) r.warnings.push_back(w);
+    final1 = s2->step1;
+    r.solver.iterations += s2->summary.iterations;
+    r.solver.converged = r.solver.converged && s2->summary.converged;
+    r.solver.termination = s2->summary.termination;
+    r.p_imu_cam_m = s2->state.p_imu_cam_m;
+    r.accel_bias_mps2 = s2->state.accel_bias_mps2;
+    r.gravity_world_mps2 = s2->state.gravity_world_mps2;
+    r.scale = s2->state.scale;
+    r.gravity_norm_linear_init_mps2 = s2->gravity_norm_linear_init_mps2;
+    log::info("step 2: " + std::to_string(s2->summary.iterations) + " iterations, " + s2->summary.termination);
+  }
+  r.q_imu_cam = final1.q_imu_cam;
+  r.gyro_bias_radps = final1.gyro_bias_radps;
+  r.time_offset_s = final1.time_offset_s;
+
+  // Analyse: residual statistics, uncertainty, observability.
+  t0 = Clock::now();
+  const IntervalSet final_intervals =
+      build_intervals(imu.samples, poses, camera_angular_rates(poses), final1, config.solver, false);
+  const std::vector<Eigen::Vector3d> before = rotation_residuals(s1.intervals, s1.initial);
+  const std::vector<Eigen::Vector3d> after = rotation_residuals(final_intervals, final1);
+  r.rotation_residuals.unit = "deg";
+  r.rotation_residuals.before = norm_statistics(before, kRadToDeg);
+  r.rotation_residuals.after = norm_statistics(after, kRadToDeg);
+  r.rotation_residuals.rms_axis_before = axis_rms(before, kRadToDeg);
+  r.rotation_residuals.rms_axis_after = axis_rms(after, kRadToDeg);
+  const double t_first = 1e-9 * static_cast<double>(imu.samples.front().t_ns);
+  for (size_t k = 0; k < final_intervals.rotation.size(); ++k) {
+    IntervalResidual row;
+    row.t_s = 1e-9 * static_cast<double>(final_intervals.preintegrated[k].t_i_ns) - t_first;
+    row.rotation_after_deg = after[k] * kRadToDeg;
+    row.outlier = (final_intervals.rotation[k].sqrt_information * after[k]).norm() > config.solver.loss_scale;
+    if (row.outlier) ++r.rotation_residuals.outliers;
+    r.interval_residuals.push_back(row);
+  }
+  // "before" rows: s1.intervals and final_intervals come from the same pose pairs.
+  for (size_t k = 0; k < std::min(before.size(), r.interval_residuals.size()); ++k)
+    r.interval_residuals[k].rotation_before_deg = before[k] * kRadToDeg;
+  if (s2) {
+    r.velocity_residuals = s2->velocity_residuals;
+    r.position_residuals = s2->position_residuals;
+    for (size_t k = 0; k < s2->interval_pose_i.size(); ++k) {
+      // Match step-2 rows to rotation rows by pose index (both skip the same dropped intervals).
+      const size_t pi = s2->interval_pose_i[k];
+      for (size_t m = 0; m < final_intervals.pose_i.size(); ++m) {
+        if (final_intervals.pose_i[m] == pi) {
+          r.interval_residuals[m].has_translation = true;
+          r.interval_residuals[m].velocity_after_mps = s2->velocity_residuals_per_interval[k];
+          r.interval_residuals[m].position_after_m = s2->position_residuals_per_interval[k];
+          break;
+        }
+      }
+    }
+  }
+  const Information& info = s2 ? s2->information : s1.information;
+  apply_uncertainty_and_observability(info, imu.samples, poses, final1, config, r);
+  r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
+
+  if (!r.solver.converged) {
+    r.status = "failed";
+    r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");
+  } else if (r.status != "degenerate") {
+    r.status = "ok";
+  }
+  r.solver.time_s = seconds_since(t_all);
+  return r;
+}
+
+CalibrationResult calibrate(const CalibrateConfig& config) {
+  validate_calibrate_config(config, false);
+  const auto t0 = Clock::now();
+  const ImuSeries imu = read_imu_csv(config.imu_path, config.imu_format);
+  const Trajectory traj = read_trajectory(config.trajectory_path, config.trajectory_format);
+  const double t_read = seconds_since(t0);
+  CalibrationResult r = calibrate_data(imu, traj, config);
+  r.solver.stage_times_s.insert(r.solver.stage_times_s.begin(), {"read", t_read});
+  const auto t1 = Clock::now();
+  r.imu.sha256 = sha256_file(config.imu_path);
+  r.trajectory.sha256 = sha256_file(config.trajectory_path);
+  r.solver.stage_times_s.emplace_back("hash_inputs", seconds_since(t1));
+  r.solver.time_s += t_read + seconds_since(t1);
+  return r;
+}
+
+}  // namespace camimu

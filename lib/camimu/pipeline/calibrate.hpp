@@ -1,0 +1,21 @@
+// The one entry point: calibrate(config) -> CalibrationResult. Data flows one way:
+// read -> validate -> align in time -> step 1 (preintegrate, init, solve) -> step 2 -> analyse.
+// `camimu calibrate` and `camimu batch` both call only this (and write_results), so they agree.
+#pragma once
+#include "camimu/core/result.hpp"
+#include "camimu/core/types.hpp"
+#include "camimu/pipeline/config.hpp"
+
+namespace camimu {
+
+// Reads the files named in `config`, then calibrates.
+CalibrationResult calibrate(const CalibrateConfig& config);
+
+// Calibrates data already in memory (tests, simulation). `imu.path`/`trajectory.path` are used
+// only for the input summary.
+CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config);
+
+// True when the result must not be used (exit code 3 unless degenerate results are allowed).
+bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config);
+
+}  // namespace camimu

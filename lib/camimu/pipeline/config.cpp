@@ -1,0 +1,334 @@
+#include "camimu/pipeline/config.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "camimu/core/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace camimu {
+namespace {
+
+size_t line_of(const YAML::Node& n) { return n.Mark().line >= 0 ? static_cast<size_t>(n.Mark().line) + 1 : 0; }
+
+// Walks a YAML map, rejecting keys outside `allowed` at their own line.
+void check_keys(const YAML::Node& map, const std::string& source, const std::string& prefix,
+                const std::set<std::string>& allowed) {
+  if (!map.IsMap()) throw InputError(source, line_of(map), prefix.empty() ? "(top level)" : prefix, "expected a map");
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    if (!allowed.count(key)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError(source, line_of(it->first), prefix + key, "unknown key (allowed here: " + list + ")");
+    }
+  }
+}
+
+template <typename T>
+T get(const YAML::Node& n, const std::string& source, const std::string& field) {
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    throw InputError(source, line_of(n), field, "has the wrong type");
+  }
+}
+
+Eigen::Vector3d get_vec3(const YAML::Node& n, const std::string& source, const std::string& field) {
+  if (!n.IsSequence() || n.size() != 3) throw InputError(source, line_of(n), field, "expected a list of 3 numbers");
+  return Eigen::Vector3d(get<double>(n[0], source, field), get<double>(n[1], source, field),
+                         get<double>(n[2], source, field));
+}
+
+Eigen::Matrix4d get_mat4(const YAML::Node& n, const std::string& source, const std::string& field) {
+  if (!n.IsSequence() || n.size() != 4) throw InputError(source, line_of(n), field, "expected a 4x4 nested list");
+  Eigen::Matrix4d T;
+  for (int r = 0; r < 4; ++r) {
+    if (!n[r].IsSequence() || n[r].size() != 4) throw InputError(source, line_of(n[r]), field, "expected a 4x4 nested list");
+    for (int c = 0; c < 4; ++c) T(r, c) = get<double>(n[r][c], source, field);
+  }
+  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-4)
+    throw InputError(source, line_of(n), field, "rotation block is not orthonormal");
+  return T;
+}
+
+std::string resolve(const std::string& p, const std::string& base_dir) {
+  if (p.empty() || fs::path(p).is_absolute() || base_dir.empty()) return p;
+  return (fs::path(base_dir) / p).lexically_normal().string();
+}
+
+TimeUnit parse_time_unit(const YAML::Node& n, const std::string& source, const std::string& field) {
+  const std::string v = get<std::string>(n, source, field);
+  if (v == "s") return TimeUnit::s;
+  if (v == "ms") return TimeUnit::ms;
+  if (v == "us") return TimeUnit::us;
+  if (v == "ns") return TimeUnit::ns;
+  throw InputError(source, line_of(n), field, "expected one of s, ms, us, ns; got '" + v + "'");
+}
+
+char parse_delimiter(const YAML::Node& n, const std::string& source, const std::string& field) {
+  const std::string v = get<std::string>(n, source, field);
+  if (v == "\\t" || v == "tab") return '\t';
+  if (v == "space" || v == "whitespace") return ' ';
+  if (v.size() != 1) throw InputError(source, line_of(n), field, "expected one character (or 'tab', 'space')");
+  return v[0];
+}
+
+void apply_imu(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
+  check_keys(n, src, "imu.",
+             {"path", "format", "delimiter", "columns", "time_unit", "gyro_unit", "accel_unit",
+              "gyro_noise_density_radps_sqrthz", "accel_noise_density_mps2_sqrthz", "max_gap_periods"});
+  if (n["format"]) set_imu_format(get<std::string>(n["format"], src, "imu.format"), c, src, line_of(n["format"]));
+  if (n["path"]) c.imu_path = resolve(get<std::string>(n["path"], src, "imu.path"), base);
+  ImuFormat& f = c.imu_format;
+  if (n["delimiter"]) f.delimiter = parse_delimiter(n["delimiter"], src, "imu.delimiter");
+  if (n["columns"]) {
+    const YAML::Node& cols = n["columns"];
+    check_keys(cols, src, "imu.columns.", {"t", "gyro", "accel"});
+    if (cols["t"]) f.col_t = get<int>(cols["t"], src, "imu.columns.t");
+    if (cols["gyro"]) {
+      const Eigen::Vector3d g = get_vec3(cols["gyro"], src, "imu.columns.gyro");
+      for (int k = 0; k < 3; ++k) f.col_gyro[k] = static_cast<int>(g[k]);
+    }
+    if (cols["accel"]) {
+      const Eigen::Vector3d a = get_vec3(cols["accel"], src, "imu.columns.accel");
+      for (int k = 0; k < 3; ++k) f.col_accel[k] = static_cast<int>(a[k]);
+    }
+  }
+  if (n["time_unit"]) f.time_unit = parse_time_unit(n["time_unit"], src, "imu.time_unit");
+  if (n["gyro_unit"]) {
+    const std::string v = get<std::string>(n["gyro_unit"], src, "imu.gyro_unit");
+    if (v == "radps" || v == "rad/s") f.gyro_unit = GyroUnit::radps;
+    else if (v == "degps" || v == "deg/s") f.gyro_unit = GyroUnit::degps;
+    else throw InputError(src, line_of(n["gyro_unit"]), "imu.gyro_unit", "expected radps or degps; got '" + v + "'");
+  }
+  if (n["accel_unit"]) {
+    const std::string v = get<std::string>(n["accel_unit"], src, "imu.accel_unit");
+    if (v == "mps2" || v == "m/s^2") f.accel_unit = AccelUnit::mps2;
+    else if (v == "g") f.accel_unit = AccelUnit::g;
+    else throw InputError(src, line_of(n["accel_unit"]), "imu.accel_unit", "expected mps2 or g; got '" + v + "'");
+  }
+  if (n["gyro_noise_density_radps_sqrthz"])
+    c.solver.imu_noise.gyro_noise_density_radps_sqrthz =
+        get<double>(n["gyro_noise_density_radps_sqrthz"], src, "imu.gyro_noise_density_radps_sqrthz");
+  if (n["accel_noise_density_mps2_sqrthz"])
+    c.solver.imu_noise.accel_noise_density_mps2_sqrthz =
+        get<double>(n["accel_noise_density_mps2_sqrthz"], src, "imu.accel_noise_density_mps2_sqrthz");
+  if (n["max_gap_periods"]) {
+    f.max_gap_periods = get<double>(n["max_gap_periods"], src, "imu.max_gap_periods");
+    c.solver.max_gap_periods = f.max_gap_periods;
+  }
+}
+
+void apply_trajectory(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
+  check_keys(n, src, "trajectory.",
+             {"path", "format", "delimiter", "columns", "time_unit", "poses", "rotation_noise_deg",
+              "position_noise_m"});
+  if (n["format"])
+    set_trajectory_format(get<std::string>(n["format"], src, "trajectory.format"), c, src, line_of(n["format"]));
+  if (n["path"]) c.trajectory_path = resolve(get<std::string>(n["path"], src, "trajectory.path"), base);
+  TrajectoryFormat& f = c.trajectory_format;
+  if (n["delimiter"]) f.delimiter = parse_delimiter(n["delimiter"], src, "trajectory.delimiter");
+  if (n["columns"]) {
+    const YAML::Node& cols = n["columns"];
+    check_keys(cols, src, "trajectory.columns.", {"t", "position", "quaternion_xyzw"});
+    if (cols["t"]) f.col_t = get<int>(cols["t"], src, "trajectory.columns.t");
+    if (cols["position"]) {
+      const Eigen::Vector3d p = get_vec3(cols["position"], src, "trajectory.columns.position");
+      for (int k = 0; k < 3; ++k) f.col_p[k] = static_cast<int>(p[k]);
+    }
+    if (cols["quaternion_xyzw"]) {
+      const YAML::Node& q = cols["quaternion_xyzw"];
+      if (!q.IsSequence() || q.size() != 4)
+        throw InputError(src, line_of(q), "trajectory.columns.quaternion_xyzw",
+                         "expected 4 column indices: of qx, qy, qz, qw");
+      for (int k = 0; k < 4; ++k) f.col_q[k] = get<int>(q[k], src, "trajectory.columns.quaternion_xyzw");
+    }
+  }
+  if (n["time_unit"]) f.time_unit = parse_time_unit(n["time_unit"], src, "trajectory.time_unit");
+  if (n["poses"]) {
+    const std::string v = get<std::string>(n["poses"], src, "trajectory.poses");
+    if (v == "T_world_cam") f.poses_are_T_cam_world = false;
+    else if (v == "T_cam_world") f.poses_are_T_cam_world = true;
+    else throw InputError(src, line_of(n["poses"]), "trajectory.poses", "expected T_world_cam or T_cam_world; got '" + v + "'");
+  }
+  if (n["rotation_noise_deg"]) c.solver.rotation_noise_deg = get<double>(n["rotation_noise_deg"], src, "trajectory.rotation_noise_deg");
+  if (n["position_noise_m"]) c.solver.position_noise_m = get<double>(n["position_noise_m"], src, "trajectory.position_noise_m");
+}
+
+bool get_fixed(const YAML::Node& n, const std::string& src, const std::string& field) {
+  return n ? get<bool>(n, src, field) : false;
+}
+
+}  // namespace
+
+void set_imu_format(const std::string& name, CalibrateConfig& c, const std::string& source, size_t line) {
+  if (name == "euroc" || name == "kalibr") {
+    c.imu_format.kind = ImuFormat::Kind::euroc;
+  } else if (name == "generic") {
+    c.imu_format.kind = ImuFormat::Kind::generic;
+  } else {
+    throw InputError(source.empty() ? "--imu-format" : source, line, "imu.format",
+                     "expected euroc, kalibr or generic; got '" + name + "'");
+  }
+  c.imu_format_name = name;
+}
+
+void set_trajectory_format(const std::string& name, CalibrateConfig& c, const std::string& source, size_t line) {
+  TrajectoryFormat& f = c.trajectory_format;
+  if (name == "tum") {
+    f.kind = TrajectoryFormat::Kind::tum;
+  } else if (name == "euroc-csv" || name == "euroc_csv") {
+    f.kind = TrajectoryFormat::Kind::euroc_csv;
+  } else if (name == "generic") {
+    f.kind = TrajectoryFormat::Kind::generic;
+  } else {
+    throw InputError(source.empty() ? "--trajectory-format" : source, line, "trajectory.format",
+                     "expected tum, euroc-csv or generic; got '" + name + "'");
+  }
+  c.trajectory_format_name = name;
+}
+
+void apply_config_yaml(const YAML::Node& root, const std::string& src, const std::string& base, CalibrateConfig& c) {
+  if (!root || root.IsNull()) return;
+  check_keys(root, src, "",
+             {"imu", "trajectory", "estimate", "scale", "time_offset", "extrinsic", "gyro_bias", "accel_bias",
+              "gravity", "solver", "observability", "gates", "expect", "outputs", "allow_degenerate", "name"});
+  if (root["imu"]) apply_imu(root["imu"], src, base, c);
+  if (root["trajectory"]) apply_trajectory(root["trajectory"], src, base, c);
+  if (root["estimate"]) {
+    const std::string v = get<std::string>(root["estimate"], src, "estimate");
+    if (v == "full") c.estimate_full = true;
+    else if (v == "rotation-only") c.estimate_full = false;
+    else throw InputError(src, line_of(root["estimate"]), "estimate", "expected full or rotation-only; got '" + v + "'");
+  }
+  if (root["scale"]) {
+    const std::string v = get<std::string>(root["scale"], src, "scale");
+    if (v == "fixed") c.solver.free_scale = false;
+    else if (v == "free") c.solver.free_scale = true;
+    else throw InputError(src, line_of(root["scale"]), "scale", "expected fixed or free; got '" + v + "'");
+  }
+  if (const YAML::Node n = root["time_offset"]) {
+    check_keys(n, src, "time_offset.", {"search_window_s", "initial_s", "fixed", "detect_clock_offset"});
+    if (n["search_window_s"]) c.alignment.search_window_s = get<double>(n["search_window_s"], src, "time_offset.search_window_s");
+    if (n["initial_s"]) c.solver.initial_time_offset_s = get<double>(n["initial_s"], src, "time_offset.initial_s");
+    c.solver.fix_time_offset = get_fixed(n["fixed"], src, "time_offset.fixed") || c.solver.fix_time_offset;
+    if (n["detect_clock_offset"]) c.alignment.detect_clock_offset = get<bool>(n["detect_clock_offset"], src, "time_offset.detect_clock_offset");
+  }
+  if (const YAML::Node n = root["extrinsic"]) {
+    check_keys(n, src, "extrinsic.", {"initial_T_imu_cam", "fix_rotation", "fix_translation"});
+    if (n["initial_T_imu_cam"]) {
+      const Eigen::Matrix4d T = get_mat4(n["initial_T_imu_cam"], src, "extrinsic.initial_T_imu_cam");
+      c.solver.initial_q_imu_cam = Eigen::Quaterniond(Eigen::Matrix3d(T.topLeftCorner<3, 3>())).normalized();
+      c.solver.initial_p_imu_cam_m = T.topRightCorner<3, 1>();
+    }
+    c.solver.fix_rotation = get_fixed(n["fix_rotation"], src, "extrinsic.fix_rotation") || c.solver.fix_rotation;
+    c.solver.fix_translation = get_fixed(n["fix_translation"], src, "extrinsic.fix_translation") || c.solver.fix_translation;
+  }
+  if (const YAML::Node n = root["gyro_bias"]) {
+    check_keys(n, src, "gyro_bias.", {"initial_radps", "fixed"});
+    if (n["initial_radps"]) c.solver.initial_gyro_bias_radps = get_vec3(n["initial_radps"], src, "gyro_bias.initial_radps");
+    c.solver.fix_gyro_bias = get_fixed(n["fixed"], src, "gyro_bias.fixed") || c.solver.fix_gyro_bias;
+  }
+  if (const YAML::Node n = root["accel_bias"]) {
+    check_keys(n, src, "accel_bias.", {"initial_mps2", "fixed"});
+    if (n["initial_mps2"]) c.solver.initial_accel_bias_mps2 = get_vec3(n["initial_mps2"], src, "accel_bias.initial_mps2");
+    c.solver.fix_accel_bias = get_fixed(n["fixed"], src, "accel_bias.fixed") || c.solver.fix_accel_bias;
+  }
+  if (const YAML::Node n = root["gravity"]) {
+    check_keys(n, src, "gravity.", {"norm_mps2", "fixed"});
+    if (n["norm_mps2"]) c.solver.gravity_norm_mps2 = get<double>(n["norm_mps2"], src, "gravity.norm_mps2");
+    c.solver.fix_gravity = get_fixed(n["fixed"], src, "gravity.fixed") || c.solver.fix_gravity;
+  }
+  if (const YAML::Node n = root["solver"]) {
+    check_keys(n, src, "solver.",
+               {"loss", "loss_scale", "max_iterations", "max_relinearisations", "threads",
+                "accel_weight_noise_density_mps2_sqrthz", "joint_refinement", "init_window_s"});
+    if (n["loss"]) {
+      const std::string v = get<std::string>(n["loss"], src, "solver.loss");
+      if (v == "huber") c.solver.loss = RobustLoss::huber;
+      else if (v == "cauchy") c.solver.loss = RobustLoss::cauchy;
+      else if (v == "none") c.solver.loss = RobustLoss::none;
+      else throw InputError(src, line_of(n["loss"]), "solver.loss", "expected huber, cauchy or none; got '" + v + "'");
+    }
+    if (n["loss_scale"]) c.solver.loss_scale = get<double>(n["loss_scale"], src, "solver.loss_scale");
+    if (n["max_iterations"]) c.solver.max_iterations = get<int>(n["max_iterations"], src, "solver.max_iterations");
+    if (n["max_relinearisations"]) c.solver.max_relinearisations = get<int>(n["max_relinearisations"], src, "solver.max_relinearisations");
+    if (n["threads"]) c.solver.num_threads = get<int>(n["threads"], src, "solver.threads");
+    if (n["accel_weight_noise_density_mps2_sqrthz"])
+      c.solver.accel_weight_noise_density_mps2_sqrthz =
+          get<double>(n["accel_weight_noise_density_mps2_sqrthz"], src, "solver.accel_weight_noise_density_mps2_sqrthz");
+    if (n["joint_refinement"]) c.solver.joint_refinement = get<bool>(n["joint_refinement"], src, "solver.joint_refinement");
+    if (n["init_window_s"]) c.solver.init_window_s = get<double>(n["init_window_s"], src, "solver.init_window_s");
+  }
+  if (const YAML::Node n = root["observability"]) {
+    check_keys(n, src, "observability.", {"weak_below", "unobservable_below"});
+    if (n["weak_below"]) c.observability.weak = get<double>(n["weak_below"], src, "observability.weak_below");
+    if (n["unobservable_below"]) c.observability.unobservable = get<double>(n["unobservable_below"], src, "observability.unobservable_below");
+  }
+  if (const YAML::Node n = root["gates"]) {
+    check_keys(n, src, "gates.",
+               {"max_rotation_residual_deg", "max_sigma_rotation_deg", "max_sigma_time_offset_s", "max_sigma_translation_m"});
+    if (n["max_rotation_residual_deg"]) c.gates.max_rotation_residual_deg = get<double>(n["max_rotation_residual_deg"], src, "gates.max_rotation_residual_deg");
+    if (n["max_sigma_rotation_deg"]) c.gates.max_sigma_rotation_deg = get<double>(n["max_sigma_rotation_deg"], src, "gates.max_sigma_rotation_deg");
+    if (n["max_sigma_time_offset_s"]) c.gates.max_sigma_time_offset_s = get<double>(n["max_sigma_time_offset_s"], src, "gates.max_sigma_time_offset_s");
+    if (n["max_sigma_translation_m"]) c.gates.max_sigma_translation_m = get<double>(n["max_sigma_translation_m"], src, "gates.max_sigma_translation_m");
+  }
+  if (const YAML::Node n = root["expect"]) {
+    check_keys(n, src, "expect.", {"T_imu_cam", "time_offset_s", "tolerance_deg", "tolerance_m", "tolerance_s"});
+    if (n["T_imu_cam"]) c.gates.expect_T_imu_cam = get_mat4(n["T_imu_cam"], src, "expect.T_imu_cam");
+    if (n["time_offset_s"]) c.gates.expect_time_offset_s = get<double>(n["time_offset_s"], src, "expect.time_offset_s");
+    if (n["tolerance_deg"]) c.gates.tolerance_deg = get<double>(n["tolerance_deg"], src, "expect.tolerance_deg");
+    if (n["tolerance_m"]) c.gates.tolerance_m = get<double>(n["tolerance_m"], src, "expect.tolerance_m");
+    if (n["tolerance_s"]) c.gates.tolerance_s = get<double>(n["tolerance_s"], src, "expect.tolerance_s");
+  }
+  if (const YAML::Node n = root["outputs"]) {
+    check_keys(n, src, "outputs.", {"export", "report", "residuals_csv"});
+    if (n["export"]) {
+      if (!n["export"].IsSequence()) throw InputError(src, line_of(n["export"]), "outputs.export", "expected a list of formats");
+      for (const auto& e : n["export"]) c.exports.push_back(get<std::string>(e, src, "outputs.export"));
+    }
+    if (n["report"]) c.report = get<bool>(n["report"], src, "outputs.report");
+    if (n["residuals_csv"]) c.residuals_csv = get<bool>(n["residuals_csv"], src, "outputs.residuals_csv");
+  }
+  if (root["allow_degenerate"]) c.allow_degenerate = get<bool>(root["allow_degenerate"], src, "allow_degenerate");
+}
+
+CalibrateConfig load_calibrate_config(const std::string& path) {
+  CalibrateConfig c;
+  c.source = path;
+  if (!fs::exists(path)) throw InputError(path, 0, "", "config file not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path, static_cast<size_t>(e.mark.line + 1), "", "invalid YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, 0, "", std::string("cannot read config: ") + e.what());
+  }
+  apply_config_yaml(root, path, fs::path(path).parent_path().string(), c);
+  return c;
+}
+
+void validate_calibrate_config(const CalibrateConfig& c, bool need_output_dir) {
+  std::vector<std::string> missing;
+  if (c.imu_path.empty()) missing.push_back("imu.path (--imu)");
+  if (c.trajectory_path.empty()) missing.push_back("trajectory.path (--trajectory)");
+  if (need_output_dir && c.output_dir.empty()) missing.push_back("the output directory (--output-dir)");
+  if (!missing.empty()) {
+    std::string m = "missing required settings: ";
+    for (size_t i = 0; i < missing.size(); ++i) m += (i ? ", " : "") + missing[i];
+    throw InputError(c.source, 0, "", m);
+  }
+  if (c.solver.rotation_noise_deg <= 0) throw InputError(c.source, 0, "trajectory.rotation_noise_deg", "must be > 0");
+  if (c.solver.position_noise_m <= 0) throw InputError(c.source, 0, "trajectory.position_noise_m", "must be > 0");
+  if (c.solver.imu_noise.gyro_noise_density_radps_sqrthz <= 0)
+    throw InputError(c.source, 0, "imu.gyro_noise_density_radps_sqrthz", "must be > 0");
+  if (c.alignment.search_window_s <= 0) throw InputError(c.source, 0, "time_offset.search_window_s", "must be > 0");
+  if (c.solver.gravity_norm_mps2 <= 0) throw InputError(c.source, 0, "gravity.norm_mps2", "must be > 0");
+}
+
+}  // namespace camimu

@@ -1,0 +1,69 @@
+// Calibrate configuration: every input path, format option and solver option in one struct,
+// loaded from YAML (unknown keys are errors naming file:line) and overridden by the CLI.
+// The YAML schema is documented in docs/config.md and configs/calibrate_example.yaml.
+#pragma once
+#include <yaml-cpp/yaml.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camimu/calib/solver_options.hpp"
+#include "camimu/io/formats.hpp"
+#include "camimu/sync/time_alignment.hpp"
+
+namespace camimu {
+
+struct ObservabilityThresholds {
+  double weak = 1e-2;          // normalised score below this: weak
+  double unobservable = 1e-4;  // below this: unobservable
+};
+
+// Quality gates (exit code 4 when one fails).
+struct QualityGates {
+  std::optional<double> max_rotation_residual_deg;  // rms after
+  std::optional<double> max_sigma_rotation_deg;     // largest axis
+  std::optional<double> max_sigma_time_offset_s;
+  std::optional<double> max_sigma_translation_m;
+  // Expectation of the result.
+  std::optional<Eigen::Matrix4d> expect_T_imu_cam;
+  std::optional<double> expect_time_offset_s;
+  double tolerance_deg = 0.1, tolerance_m = 0.01, tolerance_s = 0.002;
+};
+
+struct CalibrateConfig {
+  std::string source = "command line";  // the config file, for messages
+  std::string imu_path, trajectory_path, output_dir;
+  std::string imu_format_name = "euroc", trajectory_format_name = "tum";
+  ImuFormat imu_format;
+  TrajectoryFormat trajectory_format;
+  bool estimate_full = true;  // false: rotation-only (step 1 alone)
+  SolverOptions solver;
+  TimeAlignmentOptions alignment;
+  ObservabilityThresholds observability;
+  QualityGates gates;
+  std::vector<std::string> exports;
+  bool report = true;
+  bool residuals_csv = true;
+  bool allow_degenerate = false;
+};
+
+// Applies one YAML map (a config file, or a batch job's overrides) onto `config`. Relative
+// paths resolve against `base_dir`. Throws InputError(source, line, key, ...) on unknown keys,
+// wrong types or bad values.
+void apply_config_yaml(const YAML::Node& node, const std::string& source, const std::string& base_dir,
+                       CalibrateConfig& config);
+
+// Loads a config file onto the defaults.
+CalibrateConfig load_calibrate_config(const std::string& path);
+
+// Checks that the required settings are present; reports every missing one together.
+void validate_calibrate_config(const CalibrateConfig& config, bool need_output_dir = true);
+
+// Named formats: euroc | kalibr | generic (IMU); tum | euroc-csv | generic (trajectory).
+void set_imu_format(const std::string& name, CalibrateConfig& config, const std::string& source = "",
+                    size_t line = 0);
+void set_trajectory_format(const std::string& name, CalibrateConfig& config, const std::string& source = "",
+                           size_t line = 0);
+
+}  // namespace camimu

@@ -1,0 +1,269 @@
+#include "camimu/report/calibration_yaml.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "camimu/core/version.hpp"
+
+namespace camimu {
+namespace {
+
+constexpr const char* kConventions =
+    "# camimu calibration result\n"
+    "# Conventions:\n"
+    "#   T_a_b maps coordinates in frame b into frame a: p_a = T_a_b * p_b.\n"
+    "#   T_imu_cam is the camera pose in the IMU frame (Kalibr's T_cam_imu is its inverse).\n"
+    "#   Quaternions are Hamilton; q_imu_cam_xyzw lists x, y, z, w.\n"
+    "#   p_imu_cam_m is the camera origin expressed in the IMU frame, metres.\n"
+    "#   time_offset_s: t_imu = t_cam + clock_offset_s + time_offset_s (same sign as Kalibr's\n"
+    "#   timeshift_cam_imu, OpenVINS's calib_dt_CAMtoIMU, Basalt's cam_time_offset_ns).\n"
+    "#   clock_offset_s is a whole-seconds clock-base shift, 0 when both streams share a clock.\n"
+    "#   scale: metric = scale * trajectory units. gravity_world_mps2: gravity in the trajectory's\n"
+    "#   world frame. Biases are in the IMU frame: gyro_true = gyro_measured - gyro_bias_radps.\n"
+    "#   sigma: 1-sigma from the solver's information matrix (rotation about the IMU-frame axes of\n"
+    "#   the right perturbation R_imu_cam * Exp(d)), inflated by sqrt(variance_factor) when the\n"
+    "#   residuals are larger than their assumed noise; null = not determined or not estimated.\n"
+    "#   Residual statistics are norms per camera interval: before = at the initial guess.\n";
+
+void vec(YAML::Emitter& e, const Eigen::Vector3d& v) {
+  e << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
+}
+void opt_vec(YAML::Emitter& e, const std::optional<Eigen::Vector3d>& v) {
+  if (v) vec(e, *v);
+  else e << YAML::Null;
+}
+void opt_num(YAML::Emitter& e, const std::optional<double>& v) {
+  if (v) e << *v;
+  else e << YAML::Null;
+}
+void mat4(YAML::Emitter& e, const Eigen::Matrix4d& T) {
+  e << YAML::BeginSeq;
+  for (int r = 0; r < 4; ++r) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (int c = 0; c < 4; ++c) e << T(r, c);
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndSeq;
+}
+void stats(YAML::Emitter& e, const ResidualStats& s) {
+  e << YAML::Flow << YAML::BeginMap << YAML::Key << "count" << YAML::Value << s.count << YAML::Key << "rms"
+    << YAML::Value << s.rms << YAML::Key << "mean" << YAML::Value << s.mean << YAML::Key << "median"
+    << YAML::Value << s.median << YAML::Key << "p95" << YAML::Value << s.p95 << YAML::Key << "max"
+    << YAML::Value << s.max << YAML::EndMap;
+}
+void summary(YAML::Emitter& e, const ResidualSummary& s) {
+  e << YAML::BeginMap;
+  e << YAML::Key << "before" << YAML::Value;
+  stats(e, s.before);
+  e << YAML::Key << "after" << YAML::Value;
+  stats(e, s.after);
+  e << YAML::Key << "rms_per_axis_before" << YAML::Value;
+  vec(e, s.rms_axis_before);
+  e << YAML::Key << "rms_per_axis_after" << YAML::Value;
+  vec(e, s.rms_axis_after);
+  e << YAML::Key << "outliers" << YAML::Value << s.outliers;
+  e << YAML::EndMap;
+}
+void input(YAML::Emitter& e, const InputSummary& in, const char* count_key) {
+  e << YAML::BeginMap << YAML::Key << "path" << YAML::Value << in.path << YAML::Key << "format" << YAML::Value
+    << in.format << YAML::Key << count_key << YAML::Value << in.count << YAML::Key << "rate_hz" << YAML::Value
+    << in.rate_hz << YAML::Key << "duration_s" << YAML::Value << in.duration_s << YAML::Key << "first_ns"
+    << YAML::Value << in.first_ns << YAML::Key << "last_ns" << YAML::Value << in.last_ns << YAML::Key << "sha256"
+    << YAML::Value << in.sha256 << YAML::EndMap;
+}
+
+}  // namespace
+
+Eigen::Matrix4d T_imu_cam_matrix(const CalibrationResult& r) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = r.q_imu_cam.normalized().toRotationMatrix();
+  if (r.p_imu_cam_m) T.topRightCorner<3, 1>() = *r.p_imu_cam_m;
+  return T;
+}
+
+std::string calibration_yaml(const CalibrationResult& r) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(12);
+  const Eigen::Matrix4d T = T_imu_cam_matrix(r);
+  Eigen::Matrix4d T_inv = Eigen::Matrix4d::Identity();
+  T_inv.topLeftCorner<3, 3>() = T.topLeftCorner<3, 3>().transpose();
+  T_inv.topRightCorner<3, 1>() = -T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>();
+  const Eigen::Quaterniond q = r.q_imu_cam.normalized();
+
+  e << YAML::BeginMap;
+  e << YAML::Key << "camimu_version" << YAML::Value << kVersion;
+  e << YAML::Key << "status" << YAML::Value << r.status;
+  e << YAML::Key << "estimate" << YAML::Value << r.estimate;
+  e << YAML::Key << "T_imu_cam" << YAML::Value << YAML::Comment("p_imu = T_imu_cam * p_cam");
+  mat4(e, T);
+  e << YAML::Key << "T_cam_imu" << YAML::Value << YAML::Comment("inverse of T_imu_cam");
+  mat4(e, T_inv);
+  e << YAML::Key << "q_imu_cam_xyzw" << YAML::Value << YAML::Flow << YAML::BeginSeq << q.x() << q.y() << q.z()
+    << q.w() << YAML::EndSeq;
+  e << YAML::Key << "p_imu_cam_m" << YAML::Value;
+  opt_vec(e, r.p_imu_cam_m);
+  e << YAML::Key << "time_offset_s" << YAML::Value << r.time_offset_s << YAML::Comment("t_imu = t_cam + time_offset_s");
+  e << YAML::Key << "clock_offset_s" << YAML::Value << r.clock_offset_s;
+  e << YAML::Key << "gyro_bias_radps" << YAML::Value;
+  vec(e, r.gyro_bias_radps);
+  e << YAML::Key << "accel_bias_mps2" << YAML::Value;
+  opt_vec(e, r.accel_bias_mps2);
+  e << YAML::Key << "gravity_world_mps2" << YAML::Value;
+  opt_vec(e, r.gravity_world_mps2);
+  e << YAML::Key << "scale" << YAML::Value << r.scale;
+  e << YAML::Key << "scale_mode" << YAML::Value << r.scale_mode;
+
+  e << YAML::Key << "sigma" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "rotation_deg" << YAML::Value;
+  opt_vec(e, r.sigma.rotation_deg);
+  e << YAML::Key << "translation_m" << YAML::Value;
+  opt_vec(e, r.sigma.translation_m);
+  e << YAML::Key << "time_offset_s" << YAML::Value;
+  opt_num(e, r.sigma.time_offset_s);
+  e << YAML::Key << "gyro_bias_radps" << YAML::Value;
+  opt_vec(e, r.sigma.gyro_bias_radps);
+  e << YAML::Key << "accel_bias_mps2" << YAML::Value;
+  opt_vec(e, r.sigma.accel_bias_mps2);
+  e << YAML::Key << "scale" << YAML::Value;
+  opt_num(e, r.sigma.scale);
+  e << YAML::Key << "gravity_direction_deg" << YAML::Value;
+  opt_num(e, r.sigma.gravity_direction_deg);
+  e << YAML::Key << "variance_factor" << YAML::Value << r.sigma.variance_factor;
+  e << YAML::EndMap;
+
+  e << YAML::Key << "residuals" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "rotation_deg" << YAML::Value;
+  summary(e, r.rotation_residuals);
+  if (r.position_residuals) {
+    e << YAML::Key << "translation_m" << YAML::Value;
+    summary(e, *r.position_residuals);
+  }
+  if (r.velocity_residuals) {
+    e << YAML::Key << "velocity_mps" << YAML::Value;
+    summary(e, *r.velocity_residuals);
+  }
+  e << YAML::EndMap;
+  if (r.gravity_norm_linear_init_mps2)
+    e << YAML::Key << "gravity_norm_linear_init_mps2" << YAML::Value << *r.gravity_norm_linear_init_mps2;
+
+  const ObservabilityReport& o = r.observability;
+  e << YAML::Key << "observability" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "analysed" << YAML::Value << o.analysed;
+  e << YAML::Key << "thresholds" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "weak_below"
+    << YAML::Value << o.thresholds_weak << YAML::Key << "unobservable_below" << YAML::Value
+    << o.thresholds_unobservable << YAML::EndMap;
+  e << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
+  for (const auto& p : o.parameters) {
+    e << YAML::Key << p.name << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "verdict"
+      << YAML::Value << p.verdict << YAML::Key << "score" << YAML::Value << p.score;
+    if (!p.note.empty()) e << YAML::Key << "note" << YAML::Value << p.note;
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap;
+  e << YAML::Key << "weakest_directions" << YAML::Value << YAML::BeginSeq;
+  for (const auto& w : o.weakest_directions)
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "relative_eigenvalue" << YAML::Value << w.relative_eigenvalue
+      << YAML::Key << "direction" << YAML::Value << w.description << YAML::EndMap;
+  e << YAML::EndSeq;
+  e << YAML::Key << "rotation_excitation_deg" << YAML::Value;
+  vec(e, o.rotation_excitation_deg);
+  e << YAML::Key << "angular_rate_rms_radps" << YAML::Value;
+  vec(e, o.angular_rate_rms_radps);
+  e << YAML::Key << "angular_accel_rms_radps2" << YAML::Value;
+  vec(e, o.angular_accel_rms_radps2);
+  e << YAML::Key << "advice" << YAML::Value << YAML::BeginSeq;
+  for (const auto& a : o.advice) e << a;
+  e << YAML::EndSeq;
+  e << YAML::EndMap;
+
+  const auto& a = r.alignment;
+  e << YAML::Key << "time_alignment" << YAML::Value << YAML::BeginMap << YAML::Key << "coarse_time_offset_s"
+    << YAML::Value << a.coarse_time_offset_s << YAML::Key << "peak_correlation" << YAML::Value
+    << a.peak_correlation << YAML::Key << "second_peak_correlation" << YAML::Value << a.second_peak_correlation
+    << YAML::Key << "weak_peak" << YAML::Value << a.weak_peak << YAML::Key << "search_window_s" << YAML::Value
+    << a.search_window_s << YAML::EndMap;
+
+  const auto& s = r.solver;
+  e << YAML::Key << "solver" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "iterations" << YAML::Value << s.iterations;
+  e << YAML::Key << "relinearisations" << YAML::Value << s.relinearisations;
+  e << YAML::Key << "converged" << YAML::Value << s.converged;
+  e << YAML::Key << "termination" << YAML::Value << s.termination;
+  e << YAML::Key << "time_s" << YAML::Value << s.time_s;
+  e << YAML::Key << "stage_times_s" << YAML::Value << YAML::BeginMap;
+  for (const auto& st : s.stage_times_s) e << YAML::Key << st.first << YAML::Value << st.second;
+  e << YAML::EndMap;
+  e << YAML::Key << "intervals_used" << YAML::Value << s.intervals_used;
+  e << YAML::Key << "intervals_dropped_imu_gap" << YAML::Value << s.intervals_dropped_gap;
+  e << YAML::Key << "intervals_dropped_outside_imu" << YAML::Value << s.intervals_dropped_span;
+  e << YAML::EndMap;
+
+  e << YAML::Key << "inputs" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "imu" << YAML::Value;
+  input(e, r.imu, "samples");
+  e << YAML::Key << "trajectory" << YAML::Value;
+  input(e, r.trajectory, "poses");
+  e << YAML::EndMap;
+
+  e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
+  for (const auto& kv : r.options) e << YAML::Key << kv.first << YAML::Value << kv.second;
+  e << YAML::EndMap;
+  e << YAML::Key << "warnings" << YAML::Value << YAML::BeginSeq;
+  for (const auto& w : r.warnings) e << w;
+  e << YAML::EndSeq;
+  e << YAML::EndMap;
+  return std::string(kConventions) + e.c_str() + "\n";
+}
+
+std::string camchain_imucam_yaml(const CalibrationResult& r) {
+  // Kalibr camchain-imucam.yaml: cam0.T_cam_imu maps IMU coordinates into the camera frame;
+  // timeshift_cam_imu: t_imu = t_cam + timeshift_cam_imu (Kalibr's own definition).
+  const Eigen::Matrix4d T = T_imu_cam_matrix(r);
+  Eigen::Matrix4d T_cam_imu = Eigen::Matrix4d::Identity();
+  T_cam_imu.topLeftCorner<3, 3>() = T.topLeftCorner<3, 3>().transpose();
+  T_cam_imu.topRightCorner<3, 1>() = -T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>();
+  YAML::Emitter e;
+  e.SetDoublePrecision(12);
+  e << YAML::BeginMap << YAML::Key << "cam0" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "T_cam_imu" << YAML::Value;
+  mat4(e, T_cam_imu);
+  e << YAML::Key << "timeshift_cam_imu" << YAML::Value << r.clock_offset_s + r.time_offset_s;
+  e << YAML::Key << "rostopic" << YAML::Value << "/cam0/image_raw";
+  e << YAML::EndMap << YAML::EndMap;
+  std::string header =
+      "# Kalibr-compatible camchain-imucam.yaml written by camimu " + std::string(kVersion) +
+      ".\n# T_cam_imu maps IMU-frame coordinates into the camera frame (inverse of camimu's T_imu_cam).\n"
+      "# timeshift_cam_imu [s]: t_imu = t_cam + timeshift_cam_imu.\n";
+  if (!r.p_imu_cam_m) header += "# Translation was not estimated (rotation-only run): it is written as zero.\n";
+  return header + e.c_str() + "\n";
+}
+
+std::string residuals_csv(const CalibrationResult& r) {
+  std::string out =
+      "# per camera interval; t_s: interval start on the IMU clock, seconds since the first IMU sample;\n"
+      "# rotation residuals Log(dR_imu^T R_imu_cam C R_imu_cam^T) in deg (before = initial guess);\n"
+      "# velocity [m/s] and position [m] residuals of step 2 in the IMU frame at the interval start\n"
+      "t_s,rot_before_x_deg,rot_before_y_deg,rot_before_z_deg,rot_after_x_deg,rot_after_y_deg,rot_after_z_deg,"
+      "outlier,vel_x_mps,vel_y_mps,vel_z_mps,pos_x_m,pos_y_m,pos_z_m\n";
+  char line[512];
+  for (const auto& row : r.interval_residuals) {
+    int n = std::snprintf(line, sizeof line, "%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d", row.t_s,
+                          row.rotation_before_deg.x(), row.rotation_before_deg.y(), row.rotation_before_deg.z(),
+                          row.rotation_after_deg.x(), row.rotation_after_deg.y(), row.rotation_after_deg.z(),
+                          row.outlier ? 1 : 0);
+    out.append(line, n);
+    if (row.has_translation) {
+      n = std::snprintf(line, sizeof line, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", row.velocity_after_mps.x(),
+                        row.velocity_after_mps.y(), row.velocity_after_mps.z(), row.position_after_m.x(),
+                        row.position_after_m.y(), row.position_after_m.z());
+      out.append(line, n);
+    } else {
+      out += ",,,,,,\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace camimu

@@ -1,0 +1,17 @@
+// Text of the result files: calibration.yaml (DESIGN.md §3), camchain-imucam.yaml (Kalibr layout)
+// and residuals.csv (one row per camera interval).
+#pragma once
+#include <Eigen/Core>
+#include <string>
+
+#include "camimu/core/result.hpp"
+
+namespace camimu {
+
+Eigen::Matrix4d T_imu_cam_matrix(const CalibrationResult& r);  // translation 0 when not estimated
+
+std::string calibration_yaml(const CalibrationResult& r);
+std::string camchain_imucam_yaml(const CalibrationResult& r);
+std::string residuals_csv(const CalibrationResult& r);
+
+}  // namespace camimu

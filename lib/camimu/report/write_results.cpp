@@ -1,0 +1,41 @@
+#include "camimu/report/write_results.hpp"
+
+#include "camimu/core/errors.hpp"
+#include "camimu/report/calibration_yaml.hpp"
+#include "camimu/report/output_dir.hpp"
+
+namespace camimu {
+
+const std::vector<std::string>& export_formats() {
+  static const std::vector<std::string> formats = {"kalibr"};
+  return formats;
+}
+
+void check_export_formats(const std::vector<std::string>& formats) {
+  for (const auto& f : formats) {
+    bool known = false;
+    for (const auto& k : export_formats()) known = known || k == f;
+    if (!known) {
+      std::string list;
+      for (const auto& k : export_formats()) list += (list.empty() ? "" : ", ") + k;
+      throw UsageError("unknown export format '" + f + "' (available: " + list + ")");
+    }
+  }
+}
+
+std::vector<std::string> write_results(const CalibrationResult& r, const OutputRequest& req) {
+  check_export_formats(req.exports);
+  StagedOutputDir out(req.output_dir);
+  std::vector<std::string> files;
+  auto put = [&](const std::string& name, const std::string& text) {
+    out.write(name, text);
+    files.push_back(name);
+  };
+  put("calibration.yaml", calibration_yaml(r));
+  put("camchain-imucam.yaml", camchain_imucam_yaml(r));
+  if (req.residuals_csv) put("residuals.csv", residuals_csv(r));
+  out.commit();
+  return files;
+}
+
+}  // namespace camimu
