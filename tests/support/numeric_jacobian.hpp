@@ -11,6 +11,8 @@
 // |f| = O(1) that is ~1e-10 absolute, which sets the tolerances the tests use.
 #pragma once
 #include <Eigen/Core>
+#include <cassert>
+#include <cmath>
 
 namespace camimu::test {
 
@@ -38,10 +40,19 @@ struct AdditivePlus {
   }
 };
 
-// Relative Frobenius error |A - B| / max(|B|, floor).
-inline double relative_error(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double floor = 1e-12) {
-  const double nb = B.norm();
-  return (A - B).norm() / (nb > floor ? nb : floor);
+// Relative Frobenius error |A - B| / max(|B|, floor). Plain loops over the coefficients: with
+// mixed fixed/dynamic operands Eigen's vectorised difference trips GCC 12's -Warray-bounds.
+template <typename A, typename B>
+double relative_error(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b, double floor = 1e-12) {
+  double diff2 = 0.0, norm2 = 0.0;
+  for (Eigen::Index r = 0; r < b.rows(); ++r)
+    for (Eigen::Index c = 0; c < b.cols(); ++c) {
+      const double d = a(r, c) - b(r, c);
+      diff2 += d * d;
+      norm2 += b(r, c) * b(r, c);
+    }
+  const double nb = std::sqrt(norm2);
+  return std::sqrt(diff2) / (nb > floor ? nb : floor);
 }
 
 }  // namespace camimu::test

@@ -1,0 +1,235 @@
+// RotationCost / rotation_residual (math-note §1, exact Jacobians (a*)-(c*); §2 pattern A).
+#include "camimu/calib/rotation_cost.hpp"
+
+#include <ceres/gradient_checker.h>
+#include <ceres/manifold.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/lie/so3.hpp"
+#include "support/numeric_jacobian.hpp"
+
+namespace {
+
+using camimu::RotationCost;
+using camimu::RotationInterval;
+using camimu::rotation_residual;
+using Eigen::Matrix3d;
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+namespace lie = camimu::lie;
+using camimu::test::numeric_jacobian;
+using camimu::test::relative_error;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+Vector3d random_vec(std::mt19937_64& rng, double scale) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  return scale * Vector3d(n(rng), n(rng), n(rng));
+}
+double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+
+struct Case {
+  RotationInterval m;
+  Quaterniond q;
+  Vector3d bg;
+  double offset_s;
+  Vector3d e_target;
+};
+
+// A random interval and state whose residual is exactly e_target (|e_target| = e_deg):
+// pick the camera side (C0, w, offset, R_imu_cam), then set dR = M Exp(-e) Exp(-J db) so that
+// A^T M = Exp(e). Ranges follow math-note §1.2: |w| <= 3 rad/s, frame gap 33-200 ms,
+// |delta| <= 50 ms, |db| <= 0.05 rad/s.
+Case make_case(std::mt19937_64& rng, double e_deg, bool weighted = true) {
+  Case c;
+  std::normal_distribution<double> n(0.0, 1.0);
+  c.q = Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized();
+  const double T = uniform(rng, 0.033, 0.2);
+  c.m.gyro_bias_lin_radps = random_vec(rng, 0.01);
+  c.bg = c.m.gyro_bias_lin_radps + random_vec(rng, 0.02);
+  c.m.d_dR_d_bg = -T * Matrix3d::Identity() + T * 0.1 * Matrix3d::Random();
+  c.m.w_i_radps = random_vec(rng, 1.5);
+  c.m.w_j_radps = random_vec(rng, 1.5);
+  c.m.C0 = lie::exp(random_vec(rng, 1.5) * T);
+  c.m.time_offset_lin_s = uniform(rng, -0.02, 0.02);
+  c.offset_s = c.m.time_offset_lin_s + uniform(rng, -0.05, 0.05);
+  if (weighted) {
+    // A non-trivial upper-triangular L (sigma ~ 0.01 rad) so the weighting path is exercised.
+    Matrix3d L = Matrix3d::Zero();
+    for (int r = 0; r < 3; ++r)
+      for (int k = r; k < 3; ++k) L(r, k) = (r == k ? uniform(rng, 50.0, 150.0) : uniform(rng, -20.0, 20.0));
+    c.m.sqrt_information = L;
+  }
+  c.e_target = e_deg * kDeg * random_vec(rng, 1.0).normalized();
+  const double delta = c.offset_s - c.m.time_offset_lin_s;
+  const Matrix3d R_cb = c.q.toRotationMatrix();
+  const Matrix3d C = lie::exp(c.m.w_i_radps * delta) * c.m.C0 * lie::exp(-c.m.w_j_radps * delta);
+  const Matrix3d M = R_cb * C * R_cb.transpose();
+  const Vector3d Jdb = c.m.d_dR_d_bg * (c.bg - c.m.gyro_bias_lin_radps);
+  c.m.dR = M * lie::exp(-c.e_target) * lie::exp(-Jdb);
+  return c;
+}
+
+struct Numeric {
+  Eigen::MatrixXd phi, bg, offset;
+};
+// Tangent central differences (h = 1e-6, error ~1e-10 absolute; numeric_jacobian.hpp).
+Numeric numeric(const Case& c) {
+  Numeric out;
+  auto fq = [&](const Quaterniond& q) -> Eigen::VectorXd { return rotation_residual(c.m, q, c.bg, c.offset_s); };
+  auto plus_q = [](const Quaterniond& q, const Eigen::VectorXd& d) -> Quaterniond {
+    return q * lie::exp_q(Vector3d(d));
+  };
+  out.phi = numeric_jacobian(fq, plus_q, c.q, 3);
+  auto fb = [&](const Vector3d& b) -> Eigen::VectorXd { return rotation_residual(c.m, c.q, b, c.offset_s); };
+  out.bg = numeric_jacobian(fb, camimu::test::AdditivePlus(), c.bg, 3);
+  auto fo = [&](const Eigen::Matrix<double, 1, 1>& o) -> Eigen::VectorXd {
+    return rotation_residual(c.m, c.q, c.bg, o(0));
+  };
+  out.offset = numeric_jacobian(fo, camimu::test::AdditivePlus(), Eigen::Matrix<double, 1, 1>(c.offset_s), 1);
+  return out;
+}
+
+TEST(RotationCost, ResidualHasTheConstructedSize) {
+  std::mt19937_64 rng(31);
+  for (double e_deg : {0.1, 20.0}) {
+    const Case c = make_case(rng, e_deg);
+    EXPECT_LE((rotation_residual(c.m, c.q, c.bg, c.offset_s) - c.e_target).norm(), 1e-12);
+  }
+}
+
+// GradientChecker differentiates the cost in the ambient space (Ridders) and multiplies by the
+// manifold's PlusJacobian, exactly as the solver does (math-note §2). With pattern A the lifted
+// analytic Jacobian is exact; the math note measured 1.1e-12, so 1e-7 leaves 5 orders of margin
+// yet fails for the seed J^T forms (2e-2 at 10-30 deg) and for any pattern-B/D mismatch (~1).
+TEST(RotationCost, GradientCheckerPassesThroughRightQuaternionManifold) {
+  std::mt19937_64 rng(32);
+  camimu::RightQuaternionManifold qm;
+  const std::vector<const ceres::Manifold*> manifolds = {&qm, nullptr, nullptr};
+  ceres::NumericDiffOptions options;
+  for (double e_deg : {0.1, 10.0, 20.0, 30.0}) {
+    double worst = 0.0;
+    for (int trial = 0; trial < 20; ++trial) {
+      const Case c = make_case(rng, e_deg);
+      RotationCost cost(c.m);
+      ceres::GradientChecker checker(&cost, &manifolds, options);
+      double q[4] = {c.q.x(), c.q.y(), c.q.z(), c.q.w()};
+      double bg[3] = {c.bg.x(), c.bg.y(), c.bg.z()};
+      double off[1] = {c.offset_s};
+      const double* params[3] = {q, bg, off};
+      ceres::GradientChecker::ProbeResults results;
+      EXPECT_TRUE(checker.Probe(params, 1e-7, &results)) << "|e| " << e_deg << " deg\n" << results.error_log;
+      worst = std::max(worst, results.maximum_relative_error);
+    }
+    RecordProperty("gradient_checker_max_rel_err_" + std::to_string(static_cast<int>(e_deg * 10)), std::to_string(worst));
+    std::printf("[ info ] RotationCost GradientChecker |e| = %4.1f deg: max relative error %.2e\n", e_deg, worst);
+  }
+}
+
+// Tangent-space central differences of rotation_residual() against (a*), (b*), (c*). The
+// Jacobians are O(0.1-3) and the numeric error ~1e-10, so relative 1e-6 is loose for exact
+// formulas but tight enough to catch any first-order mistake (the seed's gap at 0.1 deg is 2e-7
+// relative, which the dedicated test below resolves).
+TEST(RotationCost, AnalyticTangentJacobiansMatchCentralDifferences) {
+  std::mt19937_64 rng(33);
+  for (double e_deg : {0.1, 10.0, 30.0}) {
+    double worst = 0.0;
+    for (int trial = 0; trial < 50; ++trial) {
+      const Case c = make_case(rng, e_deg);
+      Matrix3d J_phi, J_bg;
+      Vector3d J_off;
+      rotation_residual(c.m, c.q, c.bg, c.offset_s, &J_phi, &J_bg, &J_off);
+      const Numeric nj = numeric(c);
+      const double ephi = relative_error(J_phi, nj.phi), ebg = relative_error(J_bg, nj.bg),
+                   eoff = relative_error(J_off, nj.offset);
+      EXPECT_LT(ephi, 1e-6) << e_deg;
+      EXPECT_LT(ebg, 1e-6) << e_deg;
+      EXPECT_LT(eoff, 1e-6) << e_deg;
+      worst = std::max({worst, ephi, ebg, eoff});
+    }
+    std::printf("[ info ] rotation_residual tangent Jacobians |e| = %4.1f deg: max relative error %.2e\n", e_deg, worst);
+  }
+}
+
+// The seed's (a) uses J_r(e)^T where the exact factor is J_r^-1(e) (math-note §1.2): both equal
+// I + e^/2 + O(e^2), so the seed form is right only to first order. Expected gaps: ~2e-7 at
+// 0.1 deg (theta^2/12 ~ 2.5e-7), ~1e-2 at 20-30 deg; ours is exact at both.
+TEST(RotationCost, SeedTransposeFormIsOnlyFirstOrder) {
+  std::mt19937_64 rng(34);
+  for (double e_deg : {0.1, 25.0}) {
+    std::vector<double> seed_err, ours_err;
+    for (int trial = 0; trial < 30; ++trial) {
+      const Case c = make_case(rng, e_deg);
+      Matrix3d J_phi;
+      const Vector3d e = rotation_residual(c.m, c.q, c.bg, c.offset_s, &J_phi);
+      const double delta = c.offset_s - c.m.time_offset_lin_s;
+      const Matrix3d C = lie::exp(c.m.w_i_radps * delta) * c.m.C0 * lie::exp(-c.m.w_j_radps * delta);
+      const Matrix3d R_cb = c.q.toRotationMatrix();
+      const Matrix3d J_seed = lie::right_jacobian(e).transpose() * R_cb * (C.transpose() - Matrix3d::Identity());
+      const Numeric nj = numeric(c);
+      seed_err.push_back(relative_error(J_seed, nj.phi));
+      ours_err.push_back(relative_error(J_phi, nj.phi));
+    }
+    std::sort(seed_err.begin(), seed_err.end());
+    const double seed_median = seed_err[seed_err.size() / 2];
+    const double ours_max = *std::max_element(ours_err.begin(), ours_err.end());
+    std::printf("[ info ] |e| = %4.1f deg: seed J_r^T form median %.2e (min %.2e, max %.2e); exact J_r^-1 max %.2e\n",
+                e_deg, seed_median, seed_err.front(), seed_err.back(), ours_max);
+    EXPECT_LT(ours_max, 1e-6);
+    if (e_deg < 1.0) {
+      EXPECT_GT(seed_median, 2e-8);   // resolvable above the ~1e-9 numeric floor ...
+      EXPECT_LT(seed_err.back(), 1e-6);  // ... but small: first order is right
+    } else {
+      EXPECT_GT(seed_err.front(), 1e-3);  // every case: O(|e|^2) error
+    }
+  }
+}
+
+// Sign of the time offset (DESIGN §1: t_imu = t_cam + time_offset_s). An analytic camera
+// rotation Rc(tau) on the IMU clock; the IMU body is R_b(tau) = Rc(tau) R_imu_cam^T. The IMU
+// window is [s_i + d0, s_j + d0] (d0 = time_offset_lin_s); the pose stamped s_k is
+// Rc(s_k + d_true) with d_true = d0 + delta_true. Then |e(time_offset_s)| must be smallest at
+// time_offset_s = d0 + delta_true, not at d0 - delta_true.
+TEST(RotationCost, TimeOffsetSignConvention) {
+  const Vector3d a(0.8, -1.1, 0.6), b(1.5, 0.9, -1.2);  // rad/s and rad/s^2: w varies, so t_d is observable
+  auto Rc = [&](double tau) -> Matrix3d { return lie::exp(a * tau) * lie::exp(b * tau * tau); };
+  // Body-frame rate of Rc: Rc^T dRc/dtau = [Exp(-b tau^2) a + 2 tau b]x.
+  auto wc = [&](double tau) -> Vector3d { return lie::exp(-b * tau * tau) * a + 2.0 * tau * b; };
+  const Matrix3d R_cb = lie::exp(Vector3d(0.3, -1.2, 2.0));
+  const double d0 = 0.004, delta_true = 0.007, s_i = 0.30, s_j = 0.40;
+  const double d_true = d0 + delta_true;
+
+  RotationInterval m;
+  m.dR = (Rc(s_i + d0) * R_cb.transpose()).transpose() * (Rc(s_j + d0) * R_cb.transpose());
+  m.C0 = Rc(s_i + d_true).transpose() * Rc(s_j + d_true);
+  m.w_i_radps = wc(s_i + d_true);
+  m.w_j_radps = wc(s_j + d_true);
+  m.time_offset_lin_s = d0;
+  const Quaterniond q(R_cb);
+
+  double best_offset = 0.0, best = 1e300;
+  for (int k = -20; k <= 20; ++k) {  // d0 + (-20 .. 20) ms, 1 ms steps
+    const double off = d0 + 1e-3 * k;
+    const double r = rotation_residual(m, q, Vector3d::Zero(), off).norm();
+    if (r < best) best = r, best_offset = off;
+  }
+  // |de/d offset| ~ |w_j - C^T w_i| ~ 0.3 rad/s, so 1 ms moves |e| by ~3e-4 rad, while the
+  // linearised shift's model error is ~|dw/dt| delta^2 / 2 ~ 1e-4 rad: the scan minimum lands
+  // within 1 ms of the truth.
+  EXPECT_NEAR(best_offset, d_true, 1.01e-3) << "best residual " << best;
+  EXPECT_LT(best, 2e-4);
+  const double r_wrong = rotation_residual(m, q, Vector3d::Zero(), d0 - delta_true).norm();
+  const double r_lin = rotation_residual(m, q, Vector3d::Zero(), d0).norm();
+  EXPECT_GT(r_wrong, 10.0 * best);
+  EXPECT_GT(r_wrong, r_lin);
+  std::printf("[ info ] offset scan: best %.4f s (truth %.4f), |e| best %.2e, at d0 %.2e, at d0 - delta %.2e\n",
+              best_offset, d_true, best, r_lin, r_wrong);
+}
+
+}  // namespace
