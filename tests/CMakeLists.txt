@@ -16,13 +16,9 @@ foreach(dir ${_dirs})
     file(GLOB _tsrc CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
     if(_tsrc)
       add_executable(test_${dir} ${_tsrc})
-      # A module's tests link only that module, so modules build and test independently.
-      if(TARGET camimu::${dir})
-        target_link_libraries(test_${dir} PRIVATE camimu::${dir})
-      else()
-        target_link_libraries(test_${dir} PRIVATE camimu::all)
-        add_dependencies(test_${dir} camimu)
-      endif()
+      target_link_libraries(test_${dir} PRIVATE camimu::all Ceres::ceres)
+      # Tests may run the built executable (end-to-end and CLI tests).
+      add_dependencies(test_${dir} camimu)
       target_link_libraries(test_${dir} PRIVATE camimu_test_support GTest::gtest_main)
       camimu_warnings(test_${dir})
       gtest_discover_tests(test_${dir} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60

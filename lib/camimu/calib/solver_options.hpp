@@ -17,15 +17,21 @@ struct SolverOptions {
   // Effective accelerometer density used to weight step 2 (covers unmodelled errors; see docs).
   double accel_weight_noise_density_mps2_sqrthz = 0.03;
   double rotation_noise_deg = 0.05;         // per camera pose, isotropic
-  double position_noise_m = 0.002;          // per camera pose (metric), isotropic
+  double position_noise_m = 0.0002;         // per camera pose (metric), isotropic; ratio to the accel density is what matters
   RobustLoss loss = RobustLoss::huber;
   double loss_scale = 3.0;                  // in whitened (sigma) units
-  int max_iterations = 50;                  // Ceres iterations per solve
+  int max_iterations = 100;                 // Ceres iterations per solve
   int max_relinearisations = 6;             // re-preintegration rounds
   double max_gap_periods = 5.0;             // IMU step longer than this x median period is a gap
   double min_rotation_init_deg = 1.0;       // windows with less rotation skip the closed-form init
   double init_window_s = 0.5;               // window length for the closed-form rotation init
   int num_threads = 1;
+  // Variance components: multipliers on the modelled residual sigmas, re-estimated by the solvers
+  // from the residuals (median of the squared whitened norms against the chi^2 median), so the
+  // rotation and translation residuals are weighted by their real scatter. 1 = as configured.
+  bool estimate_noise_scale = true;
+  double rotation_sigma_scale = 1.0;
+  double translation_sigma_scale = 1.0;
 
   // Fixing and priors.
   bool fix_rotation = false;

@@ -81,7 +81,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
     m.time_offset_lin_s = lin.time_offset_s;
     // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (math-note §1.3); L = chol(Sigma^-1)^T.
     const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
-    m.sqrt_information = Eigen::LLT<Matrix3d>(Sigma.inverse()).matrixU();
+    m.sqrt_information = Matrix3d(Eigen::LLT<Matrix3d>(Sigma.inverse()).matrixU()) / options.rotation_sigma_scale;
     out.rotation.push_back(m);
     out.preintegrated.push_back(std::move(pre));
     out.pose_i.push_back(i);
@@ -151,10 +151,22 @@ std::vector<Vector3d> rotation_residuals(const IntervalSet& intervals, const Ste
   return out;
 }
 
-ceres::LossFunction* make_loss(const SolverOptions& o) {
+double robust_variance_factor(const std::vector<double>& sq, int dof) {
+  if (sq.empty()) return 1.0;
+  std::vector<double> v = sq;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  const double k = 2.0 / (9.0 * dof);
+  const double chi2_median = dof * std::pow(1.0 - k, 3);
+  return std::max(v[v.size() / 2] / chi2_median, 1e-300);
+}
+
+ceres::LossFunction* make_loss(const SolverOptions& o, int dof) {
+  // loss_scale is set for 3-component residuals; a k-component residual's norm grows as sqrt(k)
+  // under the same per-component noise, so its threshold scales by sqrt(k / 3).
+  const double a = o.loss_scale * std::sqrt(dof / 3.0);
   switch (o.loss) {
-    case RobustLoss::huber: return new ceres::HuberLoss(o.loss_scale);
-    case RobustLoss::cauchy: return new ceres::CauchyLoss(o.loss_scale);
+    case RobustLoss::huber: return new ceres::HuberLoss(a);
+    case RobustLoss::cauchy: return new ceres::CauchyLoss(a);
     default: return nullptr;
   }
 }
@@ -162,7 +174,7 @@ ceres::LossFunction* make_loss(const SolverOptions& o) {
 void add_rotation_costs(ceres::Problem& problem, const IntervalSet& intervals, double* q, double* bg, double* off,
                         ceres::Manifold* manifold, const SolverOptions& options) {
   for (const RotationInterval& m : intervals.rotation)
-    problem.AddResidualBlock(new RotationCost(m), make_loss(options), q, bg, off);
+    problem.AddResidualBlock(new RotationCost(m), make_loss(options, 3), q, bg, off);
   problem.SetManifold(q, manifold);
   if (options.fix_rotation) problem.SetParameterBlockConstant(q);
   if (options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);
@@ -178,8 +190,9 @@ std::vector<GlobalBlock> step1_global_blocks(double* q, double* bg, double* off,
 }
 
 Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                        double initial_time_offset_s, const SolverOptions& options) {
+                        double initial_time_offset_s, const SolverOptions& configured) {
   const auto t_start = std::chrono::steady_clock::now();
+  SolverOptions options = configured;  // its rotation_sigma_scale is re-estimated below
   Step1Result out;
   const std::vector<Vector3d> cam_rates = camera_angular_rates(poses);
 
@@ -223,9 +236,11 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = options.max_iterations;
     so.num_threads = options.num_threads;
-    so.function_tolerance = 1e-10;
-    so.gradient_tolerance = 1e-12;
-    so.parameter_tolerance = 1e-10;
+    // Relative cost change 1e-6 (the Ceres default): measured on EuRoC, tighter tolerances move
+    // no parameter by more than a few percent of its sigma but cost 50+ IRLS iterations.
+    so.function_tolerance = 1e-6;
+    so.gradient_tolerance = 1e-10;
+    so.parameter_tolerance = 1e-9;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     log::debug(summary.BriefReport());
@@ -241,12 +256,24 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     // Re-preintegrate at the new point; stop once the increments are inside the linear range:
     // the first-order offset model errs by ~1/2 |dw/dt| d^2 (5e-9 rad for 20 us at 20 rad/s^2),
     // and a 1e-4 rad/s bias step is handled by the exact Exp(J db) form to ~1e-8 rad.
+    // Variance component: rescale the rotation weights to the residual scatter (first rounds).
+    bool rescaled = false;
+    if (options.estimate_noise_scale && round < 2) {
+      std::vector<double> sq;
+      sq.reserve(out.intervals.rotation.size());
+      for (const RotationInterval& m : out.intervals.rotation)
+        sq.push_back((m.sqrt_information * rotation_residual(m, x.q_imu_cam, x.gyro_bias_radps, x.time_offset_s)).squaredNorm());
+      const double f = std::sqrt(robust_variance_factor(sq, 3));
+      options.rotation_sigma_scale = std::clamp(options.rotation_sigma_scale * f, 1e-3, 1e3);
+      rescaled = std::abs(f - 1.0) > 0.05;
+    }
     lin = x;
     out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
     out.summary.relinearisations = round + 1;
-    if (d_off < 2e-5 && d_bg < 1e-4) break;
+    if (d_off < 2e-5 && d_bg < 1e-4 && !rescaled) break;
   }
   out.state = x;
+  out.rotation_sigma_scale = options.rotation_sigma_scale;
   {
     ceres::Problem::Options po;
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;

@@ -70,13 +70,19 @@ struct Step1Result {
   IntervalSet intervals;  // at the final linearisation point
   SolveSummary summary;
   Information information;  // rotation(3), gyro_bias(3), time_offset(1), estimated blocks only
+  double rotation_sigma_scale = 1.0;  // estimated variance component (see SolverOptions)
   std::vector<std::string> warnings;
 };
+
+// Robust variance factor of whitened residuals with `dof` components each:
+// median(|r|^2) / median(chi^2_dof), the median from the Wilson-Hilferty approximation.
+double robust_variance_factor(const std::vector<double>& squared_norms, int dof);
 
 Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                         double initial_time_offset_s, const SolverOptions& options);
 
-ceres::LossFunction* make_loss(const SolverOptions& options);
+// Robust loss for a residual with `dof` components (nullptr when disabled).
+ceres::LossFunction* make_loss(const SolverOptions& options, int dof);
 
 // Adds one robust-weighted RotationCost per interval and sets the manifold and fixed blocks.
 void add_rotation_costs(ceres::Problem& problem, const IntervalSet& intervals, double* q_xyzw, double* gyro_bias,

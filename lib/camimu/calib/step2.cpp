@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <map>
 
@@ -46,7 +47,7 @@ std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& s
     // on both ends of the interval in the position rows (isotropic, so R_i^T (2 sp^2 I) R_i = 2 sp^2 I).
     Eigen::Matrix<double, 6, 6> Sigma = pre.covariance.block<6, 6>(3, 3);
     Sigma.block<3, 3>(3, 3) += 2.0 * sp2 * Matrix3d::Identity();
-    m.sqrt_information = Eigen::LLT<Eigen::Matrix<double, 6, 6>>(Sigma.inverse()).matrixU();
+    m.sqrt_information = Eigen::Matrix<double, 6, 6>(Eigen::LLT<Eigen::Matrix<double, 6, 6>>(Sigma.inverse()).matrixU()) / options.translation_sigma_scale;
     out.push_back(m);
   }
   return out;
@@ -140,8 +141,10 @@ LinearInit linear_init_step2(const std::vector<TranslationInterval>& iv, const s
 }
 
 Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                        const Step1Result& step1, const SolverOptions& options) {
+                        const Step1Result& step1, const SolverOptions& configured) {
   const auto t_start = std::chrono::steady_clock::now();
+  SolverOptions options = configured;
+  options.rotation_sigma_scale = step1.rotation_sigma_scale;  // translation scale re-estimated below
   Step2Result out;
   const std::vector<Vector3d> cam_rates = camera_angular_rates(poses);
   Step1State lin = step1.state;
@@ -223,7 +226,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   const bool joint = options.joint_refinement;
   auto build_problem = [&](ceres::Problem& problem) {
     for (size_t k = 0; k < iv.size(); ++k)
-      problem.AddResidualBlock(new TranslationCost(iv[k]), make_loss(options), q, bg, v[set.pose_i[k]].data(),
+      problem.AddResidualBlock(new TranslationCost(iv[k]), make_loss(options, 6), q, bg, v[set.pose_i[k]].data(),
                                v[set.pose_j[k]].data(), u.data(), log_scale, p_bc.data(), ba.data());
     if (joint) add_rotation_costs(problem, set, q, bg, off, &q_manifold, options);
     problem.SetManifold(q, &q_manifold);
@@ -236,7 +239,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     if (options.fix_gravity) problem.SetParameterBlockConstant(u.data());
   };
 
-  const int rounds = joint ? std::max(1, options.max_relinearisations) : 1;
+  const int rounds = std::max(1, options.max_relinearisations);
   for (int round = 0; round < rounds; ++round) {
     ceres::Problem::Options po;
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -244,11 +247,15 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     build_problem(problem);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    so.minimizer_progress_to_stdout = log::level() == log::Level::debug;
+    so.check_gradients = std::getenv("CAMIMU_CHECK_GRADIENTS") != nullptr;
     so.max_num_iterations = options.max_iterations;
     so.num_threads = options.num_threads;
-    so.function_tolerance = 1e-10;
-    so.gradient_tolerance = 1e-12;
-    so.parameter_tolerance = 1e-10;
+    // Relative cost change 1e-6 (the Ceres default): measured on EuRoC, tighter tolerances move
+    // no parameter by more than a few percent of its sigma but cost 50+ IRLS iterations.
+    so.function_tolerance = 1e-6;
+    so.gradient_tolerance = 1e-10;
+    so.parameter_tolerance = 1e-9;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     log::debug(summary.FullReport());
@@ -262,14 +269,30 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     x.time_offset_s = off[0];
     const bool moved = std::abs(x.time_offset_s - lin.time_offset_s) > 2e-5 ||
                        (x.gyro_bias_radps - lin.gyro_bias_radps).norm() > 1e-4;
+    bool rescaled = false;
+    if (options.estimate_noise_scale && round < 2) {
+      std::vector<Vector3d> rv, rp;
+      residual_vectors(rv, rp);
+      std::vector<double> sq;
+      for (size_t k = 0; k < iv.size(); ++k) {
+        Eigen::Matrix<double, 6, 1> r;
+        r << rv[k], rp[k];
+        sq.push_back((iv[k].sqrt_information * r).squaredNorm());
+      }
+      const double f = std::sqrt(robust_variance_factor(sq, 6));
+      options.translation_sigma_scale = std::clamp(options.translation_sigma_scale * f, 1e-3, 1e3);
+      rescaled = std::abs(f - 1.0) > 0.05;
+    }
     lin = x;
-    if (!joint || !moved) break;
+    if (!moved && !rescaled) break;
     // Re-preintegrate at the new offset and bias; keep velocities, gravity, translation.
     set = build_intervals(imu, poses, cam_rates, lin, options, true);
     iv = make_translation_intervals(set, poses, options);
   }
 
   out.step1 = lin;
+  out.translation_sigma_scale = options.translation_sigma_scale;
+  out.rotation_sigma_scale = options.rotation_sigma_scale;
   out.state.p_imu_cam_m = p_bc;
   out.state.gravity_world_mps2 = G * u.normalized();
   out.state.accel_bias_mps2 = ba;
@@ -307,7 +330,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   for (size_t k = 0; k < iv.size(); ++k) {
     Eigen::Matrix<double, 6, 1> r;
     r << rv[k], rp[k];
-    if ((iv[k].sqrt_information * r).norm() > options.loss_scale) ++out.position_residuals.outliers;
+    if ((iv[k].sqrt_information * r).norm() > options.loss_scale * std::sqrt(2.0)) ++out.position_residuals.outliers;
   }
   out.velocity_residuals.outliers = out.position_residuals.outliers;
   out.interval_pose_i = set.pose_i;

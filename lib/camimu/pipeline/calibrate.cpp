@@ -139,8 +139,12 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
 
   // Analyse: residual statistics, uncertainty, observability.
   t0 = Clock::now();
+  SolverOptions final_options = config.solver;
+  final_options.rotation_sigma_scale = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
+  r.options["rotation_sigma_scale_estimated"] = fmt(final_options.rotation_sigma_scale);
+  if (s2) r.options["translation_sigma_scale_estimated"] = fmt(s2->translation_sigma_scale);
   const IntervalSet final_intervals =
-      build_intervals(imu.samples, poses, camera_angular_rates(poses), final1, config.solver, false);
+      build_intervals(imu.samples, poses, camera_angular_rates(poses), final1, final_options, false);
   const std::vector<Eigen::Vector3d> before = rotation_residuals(s1.intervals, s1.initial);
   const std::vector<Eigen::Vector3d> after = rotation_residuals(final_intervals, final1);
   r.rotation_residuals.unit = "deg";
@@ -176,7 +180,21 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
       }
     }
   }
-  const Information& info = s2 ? s2->information : s1.information;
+  // Without the joint refinement, step 1 and step 2 are separate problems: their information
+  // matrices stack block-diagonally (the step-2 one then conditions on the step-1 values).
+  Information info = s2 ? s2->information : s1.information;
+  if (s2 && !config.solver.joint_refinement) {
+    const Information& a = s1.information;
+    const Information& b = s2->information;
+    info.H = Eigen::MatrixXd::Zero(a.H.rows() + b.H.rows(), a.H.cols() + b.H.cols());
+    info.H.topLeftCorner(a.H.rows(), a.H.cols()) = a.H;
+    info.H.bottomRightCorner(b.H.rows(), b.H.cols()) = b.H;
+    info.names = a.names;
+    info.names.insert(info.names.end(), b.names.begin(), b.names.end());
+    info.weighted_sum_sq = a.weighted_sum_sq + b.weighted_sum_sq;
+    info.num_residuals = a.num_residuals + b.num_residuals;
+    info.num_parameters = a.num_parameters + b.num_parameters;
+  }
   apply_uncertainty_and_observability(info, imu.samples, poses, final1, config, r);
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
 

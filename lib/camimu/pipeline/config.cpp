@@ -181,13 +181,24 @@ void set_trajectory_format(const std::string& name, CalibrateConfig& c, const st
   TrajectoryFormat& f = c.trajectory_format;
   if (name == "tum") {
     f.kind = TrajectoryFormat::Kind::tum;
-  } else if (name == "euroc-csv" || name == "euroc_csv") {
-    f.kind = TrajectoryFormat::Kind::euroc_csv;
+  } else if (name == "euroc-csv" || name == "euroc_csv" || name == "euroc-vicon" || name == "euroc-groundtruth") {
+    f.kind = TrajectoryFormat::Kind::euroc_csv;  // vicon0/data.csv (8 fields), state_groundtruth_estimate0 (17)
   } else if (name == "generic") {
     f.kind = TrajectoryFormat::Kind::generic;
+  } else if (name == "orbslam3") {
+    f.kind = TrajectoryFormat::Kind::orbslam3;
+  } else if (name == "orbslam3-euroc-gt") {
+    f.kind = TrajectoryFormat::Kind::orbslam3_euroc_gt;
+  } else if (name == "openvins") {
+    f.kind = TrajectoryFormat::Kind::openvins;
+  } else if (name == "vins-fusion") {
+    f.kind = TrajectoryFormat::Kind::vins_fusion;
+  } else if (name == "hand-eye-csv") {
+    f.kind = TrajectoryFormat::Kind::hand_eye_csv;
   } else {
     throw InputError(source.empty() ? "--trajectory-format" : source, line, "trajectory.format",
-                     "expected tum, euroc-csv or generic; got '" + name + "'");
+                     "expected tum, euroc-csv, euroc-vicon, euroc-groundtruth, generic, orbslam3, orbslam3-euroc-gt, "
+                     "openvins, vins-fusion or hand-eye-csv; got '" + name + "'");
   }
   c.trajectory_format_name = name;
 }
