@@ -11,7 +11,6 @@
 // |f| = O(1) that is ~1e-10 absolute, which sets the tolerances the tests use.
 #pragma once
 #include <Eigen/Core>
-#include <cassert>
 #include <cmath>
 
 namespace camimu::test {
