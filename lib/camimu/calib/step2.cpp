@@ -179,17 +179,17 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   Vector3d ba = x0.accel_bias_mps2;
   std::vector<Vector3d> v(poses.size(), Vector3d::Zero());
   auto init_velocities = [&]() {
-    // v_i from r_p = 0: v_i = (p_bj - p_bi - g dt^2/2 - R_i dp) / dt; the last pose from r_v = 0.
+    // Central differences of the IMU positions p_bk = s P_k - R_k p_imu_cam (one-sided at the
+    // ends): independent of the accelerometer, so the "before" residuals mean something.
     const Matrix3d R_cb = Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix();
     const double s = std::exp(log_scale[0]);
-    for (size_t k = 0; k < iv.size(); ++k) {
-      const Matrix3d R_i = iv[k].R_world_cam_i * R_cb.transpose();
-      const Matrix3d R_j = iv[k].R_world_cam_j * R_cb.transpose();
-      const Vector3d p_bi = s * iv[k].P_i - R_i * p_bc, p_bj = s * iv[k].P_j - R_j * p_bc;
-      const double dt = iv[k].dt_s;
-      v[set.pose_i[k]] = (p_bj - p_bi - 0.5 * G * u * dt * dt - R_i * (iv[k].dp + iv[k].d_dp_d_ba * ba)) / dt;
-      if (k + 1 == iv.size() || set.pose_i[k + 1] != set.pose_j[k])
-        v[set.pose_j[k]] = v[set.pose_i[k]] + G * u * dt + R_i * (iv[k].dv + iv[k].d_dv_d_ba * ba);
+    auto p_b = [&](size_t k) {
+      return Vector3d(s * poses[k].p_world_cam - poses[k].q_world_cam.toRotationMatrix() * R_cb.transpose() * p_bc);
+    };
+    for (size_t k = 0; k < poses.size(); ++k) {
+      const size_t a = k == 0 ? 0 : k - 1, b = k + 1 < poses.size() ? k + 1 : k;
+      const double dt = 1e-9 * static_cast<double>(poses[b].t_ns - poses[a].t_ns);
+      if (dt > 0) v[k] = (p_b(b) - p_b(a)) / dt;
     }
   };
   init_velocities();

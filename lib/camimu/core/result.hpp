@@ -68,6 +68,15 @@ struct IntervalResidual {
   Eigen::Vector3d position_after_m = Eigen::Vector3d::Zero();
 };
 
+// Angular-rate series for plots (report.html): one row per camera interval midpoint.
+struct RateSeries {
+  std::vector<double> t_s;                     // IMU clock, seconds since the first IMU sample
+  std::vector<Eigen::Vector3d> gyro_radps;     // bias-corrected gyro, mean over the interval, IMU frame
+  std::vector<Eigen::Vector3d> camera_radps;   // camera rate rotated into the IMU frame, after alignment
+  std::vector<double> camera_norm_unaligned_radps;  // |camera rate| at the raw stamps (before alignment)
+  std::vector<double> gyro_norm_at_raw_stamps_radps; // |gyro| at the raw camera stamps (before alignment)
+};
+
 struct CalibrationResult {
   std::string status = "failed";  // ok | degenerate | failed
   std::string estimate = "full";  // full | rotation-only
@@ -93,6 +102,7 @@ struct CalibrationResult {
   std::optional<ResidualSummary> velocity_residuals;
   std::optional<ResidualSummary> position_residuals;
   std::vector<IntervalResidual> interval_residuals;
+  RateSeries rates;
 
   ObservabilityReport observability;
 

@@ -63,6 +63,34 @@ void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
   r.options["joint_refinement"] = s.joint_refinement ? "true" : "false";
 }
 
+// Plot series: per camera interval, the mean gyro (dR's rotation vector / dt, bias-corrected)
+// against the camera's mean rate rotated into the IMU frame, both on the aligned IMU clock; and the
+// norms at the raw stamps (no offset applied) to show the alignment.
+void fill_rate_series(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                      const IntervalSet& intervals, const Step1State& x, CalibrationResult& r) {
+  const Eigen::Matrix3d R_cb = x.q_imu_cam.normalized().toRotationMatrix();
+  const int64_t t0 = imu.front().t_ns;
+  size_t hint = 0;
+  for (size_t k = 0; k < intervals.rotation.size(); ++k) {
+    const RotationInterval& m = intervals.rotation[k];
+    const Preintegrated& pre = intervals.preintegrated[k];
+    const double dt = pre.dt_s;
+    if (dt <= 0) continue;
+    r.rates.t_s.push_back(1e-9 * static_cast<double>((pre.t_i_ns + pre.t_j_ns) / 2 - t0));
+    const Eigen::Vector3d gyro = lie::log(m.dR * lie::exp(m.d_dR_d_bg * (x.gyro_bias_radps - m.gyro_bias_lin_radps))) / dt;
+    r.rates.gyro_radps.push_back(gyro);
+    r.rates.camera_radps.push_back(R_cb * lie::log(m.C0) / dt);
+    r.rates.camera_norm_unaligned_radps.push_back(lie::log(m.C0).norm() / dt);
+    // Gyro at the raw stamps: mean over [s_i, s_j] without the time offset.
+    const int64_t a = poses[intervals.pose_i[k]].t_ns, b = poses[intervals.pose_j[k]].t_ns;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (size_t i = find_sample(imu, a, hint); i < imu.size() && imu[i].t_ns <= b; ++i, ++n) mean += imu[i].gyro_radps;
+    hint = find_sample(imu, a, hint);
+    r.rates.gyro_norm_at_raw_stamps_radps.push_back(n ? (mean / n - x.gyro_bias_radps).norm() : 0.0);
+  }
+}
+
 }  // namespace
 
 bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
