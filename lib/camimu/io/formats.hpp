@@ -30,8 +30,18 @@ struct ImuFormat {
 // Trajectory file. `tum`: t[s] tx ty tz qx qy qz qw, whitespace separated, '#' comments.
 // `euroc_csv`: t[ns], px, py, pz, qw, qx, qy, qz[, anything more] (EuRoC ground truth).
 // `generic`: the column map, delimiter (' ' means any whitespace), quaternion order and time unit.
+// Presets of other tools' outputs (docs/formats.md); their layout is fixed, like tum's:
+// `orbslam3`: TUM order; time in s, or in ns when the stamps cannot be seconds (ORB-SLAM3's
+//   EuRoC-style CameraTrajectory.txt / KeyFrameTrajectory.txt write ns).
+// `orbslam3_euroc_gt`: ORB-SLAM3's EuRoC *_GT.txt: t[ns] tx ty tz a b c d, whitespace separated,
+//   where (a,b,c,d) read as (w,x,y,z) is the conjugate of q_world_cam; the reader undoes it.
+// `openvins`: TUM order, time in s, extra (covariance) columns allowed.
+// `vins_fusion`: t, px, py, pz, qw, qx, qy, qz[, v, ...], ',' separated (trailing ',' allowed);
+//   time in ns, or in s when the stamps look like seconds (fractional, below ~9.2e9).
+// `hand_eye_csv`: ETH hand_eye_calibration CSV: t[s], x, y, z, qx, qy, qz, qw, ',' separated.
 struct TrajectoryFormat {
-  enum class Kind { tum, euroc_csv, generic } kind = Kind::tum;
+  enum class Kind { tum, euroc_csv, generic, orbslam3, orbslam3_euroc_gt, openvins, vins_fusion, hand_eye_csv } kind =
+      Kind::tum;
   char delimiter = ' ';
   int col_t = 0;
   int col_p[3] = {1, 2, 3};

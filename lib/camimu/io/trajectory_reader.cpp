@@ -24,7 +24,17 @@ struct Layout {
   size_t min_fields = 8;
   bool exact_field_count = true;
   TimeUnit time_unit = TimeUnit::s;
+  bool detect_time_unit = false;     // s or ns, decided from the first stamp (detected_time_unit)
+  bool conjugate_quaternion = false;  // the file stores conj(q_world_cam) (ORB-SLAM3 *_GT.txt)
 };
+
+// Stamps at or above this value cannot be seconds (int64 ns ends at ~9.2e9 s), so they are ns;
+// below it they are read as seconds. Used by the presets whose writers use either unit.
+constexpr double kNsStampThreshold = 1e10;
+TimeUnit detected_time_unit(std::string_view field) {
+  double v = 0;
+  return parse_double(field, v) == NumberStatus::ok && std::abs(v) >= kNsStampThreshold ? TimeUnit::ns : TimeUnit::s;
+}
 
 Layout layout_for(const TrajectoryFormat& format, const std::string& path) {
   Layout l;
@@ -40,6 +50,30 @@ Layout layout_for(const TrajectoryFormat& format, const std::string& path) {
       l.time_unit = TimeUnit::ns;
       return l;
     }
+    case TrajectoryFormat::Kind::orbslam3:  // TUM order, s or ns
+      l.detect_time_unit = true;
+      return l;
+    case TrajectoryFormat::Kind::orbslam3_euroc_gt: {
+      const int cols[8] = {0, 1, 2, 3, 5, 6, 7, 4};  // file order: t, p, a(w), b(x), c(y), d(z)
+      std::copy(cols, cols + 8, l.col);
+      l.time_unit = TimeUnit::ns;
+      l.conjugate_quaternion = true;
+      return l;
+    }
+    case TrajectoryFormat::Kind::openvins:  // TUM order plus optional covariance columns
+      l.exact_field_count = false;
+      return l;
+    case TrajectoryFormat::Kind::vins_fusion: {
+      const int cols[8] = {0, 1, 2, 3, 5, 6, 7, 4};  // file order: t, p, qw, qx, qy, qz, v
+      std::copy(cols, cols + 8, l.col);
+      l.delimiter = ',';
+      l.exact_field_count = false;
+      l.detect_time_unit = true;
+      return l;
+    }
+    case TrajectoryFormat::Kind::hand_eye_csv:  // TUM order, ',' separated
+      l.delimiter = ',';
+      return l;
     case TrajectoryFormat::Kind::generic: break;
   }
   l.delimiter = format.delimiter;
@@ -88,6 +122,8 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
   Fields f;
   std::string_view line;
   bool header_possible = true;
+  TimeUnit time_unit = layout.time_unit;
+  bool time_unit_pending = layout.detect_time_unit;
   size_t prev_line = 0;
   int64_t prev_t_ns = 0;
   NormStats norms;
@@ -109,8 +145,12 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
                            std::to_string(layout.min_fields) + " fields, got " + std::to_string(n),
                        line);
     }
+    if (time_unit_pending) {
+      time_unit = detected_time_unit(f[layout.col[0]]);
+      time_unit_pending = false;
+    }
     StampedPose pose;
-    pose.t_ns = parse_time_field(f[layout.col[0]], layout.time_unit, path, ln, line);
+    pose.t_ns = parse_time_field(f[layout.col[0]], time_unit, path, ln, line);
     check_increasing(pose.t_ns, ln, prev_t_ns, prev_line, path);
     double v[8];
     for (int k = 1; k < 8; ++k) v[k] = parse_value_field(f[layout.col[k]], kFieldNames[k], path, ln, line);
@@ -129,6 +169,7 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
       if (deviation > norms.worst_deviation) norms.worst_deviation = deviation, norms.worst_line = ln;
     }
     q.coeffs() /= norm;
+    if (layout.conjugate_quaternion) q = q.conjugate();
 
     if (format.poses_are_T_cam_world) {  // T_world_cam = T_cam_world^-1
       q = q.conjugate();
@@ -148,7 +189,7 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
                           fmt("%g", kSilentNormTolerance) + " (worst |norm - 1| = " + fmt("%.3g", norms.worst_deviation) +
                           " on line " + std::to_string(norms.worst_line) + "); they were normalised");
   const int64_t median_step = median_step_ns_of(traj.poses, [](const StampedPose& p) { return p.t_ns; });
-  const std::string time_warning = time_unit_warning(layout.time_unit, median_step, traj.poses.back().t_ns);
+  const std::string time_warning = time_unit_warning(time_unit, median_step, traj.poses.back().t_ns);
   if (!time_warning.empty()) add_warning(traj, time_warning);
   return traj;
 }

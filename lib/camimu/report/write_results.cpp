@@ -2,13 +2,13 @@
 
 #include "camimu/core/errors.hpp"
 #include "camimu/report/calibration_yaml.hpp"
+#include "camimu/report/exports.hpp"
 #include "camimu/report/output_dir.hpp"
 
 namespace camimu {
 
 const std::vector<std::string>& export_formats() {
-  static const std::vector<std::string> formats = {"kalibr"};
-  return formats;
+  return known_export_formats();  // kalibr, openvins, vins-fusion, basalt, orbslam3, json (report/exports.hpp)
 }
 
 void check_export_formats(const std::vector<std::string>& formats) {
@@ -34,6 +34,12 @@ std::vector<std::string> write_results(const CalibrationResult& r, const OutputR
   put("calibration.yaml", calibration_yaml(r));
   put("camchain-imucam.yaml", camchain_imucam_yaml(r));
   if (req.residuals_csv) put("residuals.csv", residuals_csv(r));
+  for (const auto& format : req.exports)
+    for (const auto& [name, text] : export_files(r, format)) {
+      bool written = false;  // camchain-imucam.yaml (kalibr) is always written; a repeated --export too
+      for (const auto& f : files) written = written || f == name;
+      if (!written) put(name, text);
+    }
   out.commit();
   return files;
 }

@@ -1,0 +1,284 @@
+// Exports of a calibration result in other tools' layouts (exports.hpp, docs/conventions.md).
+#include "camimu/report/exports.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+
+#include "camimu/core/errors.hpp"
+#include "camimu/core/version.hpp"
+#include "camimu/report/calibration_yaml.hpp"
+
+namespace camimu {
+namespace {
+
+// Shortest round-tripping decimal (%.17g would print 0.1 as 0.10000000000000001); always has a
+// '.' or an exponent, so YAML and OpenCV FileStorage read it as a real number.
+std::string num(double v) {
+  char buf[40];
+  for (int precision = 15; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // 'n': nan/inf stay as they are
+  return s;
+}
+
+double total_offset_s(const CalibrationResult& r) { return r.clock_offset_s + r.time_offset_s; }
+int64_t total_offset_ns(const CalibrationResult& r) { return static_cast<int64_t>(std::llround(total_offset_s(r) * 1e9)); }
+
+std::string header_line(const std::string& what) {
+  return "# " + what + " written by camimu " + std::string(kVersion) + ".\n";
+}
+std::string rotation_only_note(const CalibrationResult& r) {
+  return r.p_imu_cam_m ? "" : "# Translation was not estimated (rotation-only run): it is written as zero.\n";
+}
+std::string clock_note(const CalibrationResult& r) {
+  if (r.clock_offset_s == 0) return "";
+  return "# The offset includes camimu's clock_offset_s = " + num(r.clock_offset_s) +
+         " s (clock-base shift) plus time_offset_s = " + num(r.time_offset_s) + " s.\n";
+}
+
+// Rows of a 4x4 matrix as OpenCV `data: [...]`, one row per line.
+std::string opencv_matrix(const std::string& key, const Eigen::Matrix4d& T, const char* dt) {
+  std::string s = key + ": !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: " + dt + "\n   data: [";
+  for (int r = 0; r < 4; ++r) {
+    if (r > 0) s += "          ";
+    for (int c = 0; c < 4; ++c) s += num(T(r, c)) + (r == 3 && c == 3 ? "]\n" : c == 3 ? ",\n" : ", ");
+  }
+  return s;
+}
+
+std::string kalibr_yaml_rows(const Eigen::Matrix4d& T, const std::string& indent) {
+  std::string s;
+  for (int r = 0; r < 4; ++r) {
+    s += indent + "- [";
+    for (int c = 0; c < 4; ++c) s += num(T(r, c)) + (c == 3 ? "]\n" : ", ");
+  }
+  return s;
+}
+
+// OpenVINS config/<dataset>/kalibr_imucam_chain.yaml: OpenVINS reads cam0.T_imu_cam (R_CtoI, p_CinI:
+// camera into IMU, our T_imu_cam unchanged) and the optional cam0.timeshift_cam_imu, which becomes
+// its calib_camimu_dt with t_imu = t_cam + dt (Kalibr's definition, ours).
+std::string openvins_yaml(const CalibrationResult& r) {
+  std::string s = "%YAML:1.0\n";
+  s += header_line("OpenVINS kalibr_imucam_chain.yaml");
+  s += "# T_imu_cam maps camera coordinates into the IMU frame (OpenVINS: R_CtoI, p_CinI); it is camimu's\n"
+       "# T_imu_cam, the inverse of Kalibr's T_cam_imu.\n"
+       "# timeshift_cam_imu [s]: t_imu = t_cam + timeshift_cam_imu (OpenVINS's calib_camimu_dt).\n";
+  s += rotation_only_note(r) + clock_note(r);
+  s += "\ncam0:\n";
+  s += "  T_imu_cam: #rotation from camera to IMU R_CtoI, position of camera in IMU p_CinI\n";
+  s += kalibr_yaml_rows(T_imu_cam_matrix(r), "    ");
+  s += "  timeshift_cam_imu: " + num(total_offset_s(r)) + "\n";
+  s += "  rostopic: /cam0/image_raw  # adjust to your image topic\n";
+  s += "  # Placeholders: fill in from your camera calibration (camimu does not estimate intrinsics);\n"
+       "  # OpenVINS needs all of them:\n"
+       "  # cam_overlaps: []\n"
+       "  # camera_model: pinhole\n"
+       "  # distortion_coeffs: [k1, k2, p1, p2]\n"
+       "  # distortion_model: radtan\n"
+       "  # intrinsics: [fu, fv, cu, cv]\n"
+       "  # resolution: [width, height]\n";
+  return s;
+}
+
+// VINS-Fusion config: body_T_cam0 is the pose of cam0 in the body (= IMU) frame, p_imu = body_T_cam0 *
+// p_cam, i.e. our T_imu_cam. td: VINS-Fusion adds td to every image stamp before pairing it with IMU
+// samples (Estimator::processMeasurements integrates the IMU up to `feature time + td`; its configs say
+// "readed image clock + td = real image clock (IMU clock)"), so t_imu = t_cam + td: td is our offset
+// with the same sign.
+std::string vins_fusion_yaml(const CalibrationResult& r) {
+  std::string s = "%YAML:1.0\n";
+  s += header_line("VINS-Fusion camera-IMU extrinsic and time offset (merge into your VINS config)");
+  s += "# body_T_cam0 maps cam0 coordinates into the body (IMU) frame: p_imu = body_T_cam0 * p_cam (camimu T_imu_cam).\n"
+       "# td [s]: image clock + td = IMU clock, i.e. t_imu = t_cam + td (camimu time_offset_s, same sign).\n"
+       "# Set estimate_extrinsic: 0 to keep body_T_cam0 fixed, estimate_td: 0 to keep td fixed.\n";
+  s += rotation_only_note(r) + clock_note(r);
+  s += opencv_matrix("body_T_cam0", T_imu_cam_matrix(r), "d");
+  s += "td: " + num(total_offset_s(r)) + "\n";
+  return s;
+}
+
+// Basalt calibration JSON (cereal): value0.T_imu_cam is a list of {px, py, pz, qx, qy, qz, qw}, the pose
+// of each camera in the IMU frame (our T_imu_cam); cam_time_offset_ns: t_imu = t_cam + offset.
+std::string basalt_json(const CalibrationResult& r) {
+  const Eigen::Matrix4d T = T_imu_cam_matrix(r);
+  const Eigen::Quaterniond q = r.q_imu_cam.normalized();
+  std::string s = "{\n    \"value0\": {\n        \"T_imu_cam\": [\n            {\n";
+  s += "                \"px\": " + num(T(0, 3)) + ",\n";
+  s += "                \"py\": " + num(T(1, 3)) + ",\n";
+  s += "                \"pz\": " + num(T(2, 3)) + ",\n";
+  s += "                \"qx\": " + num(q.x()) + ",\n";
+  s += "                \"qy\": " + num(q.y()) + ",\n";
+  s += "                \"qz\": " + num(q.z()) + ",\n";
+  s += "                \"qw\": " + num(q.w()) + "\n";
+  s += "            }\n        ],\n";
+  s += "        \"cam_time_offset_ns\": " + std::to_string(total_offset_ns(r)) + "\n    }\n}\n";
+  return s;
+}
+
+// ORB-SLAM3 settings (File.version "1.0"): IMU.T_b_c1 = transformation from camera 1 to the body (IMU),
+// p_imu = T_b_c1 * p_cam, our T_imu_cam. ORB-SLAM3 has no time-offset parameter.
+std::string orbslam3_yaml(const CalibrationResult& r) {
+  const double dt_s = total_offset_s(r);
+  std::string s = "%YAML:1.0\n";
+  s += header_line("ORB-SLAM3 settings fragment (File.version \"1.0\"; merge into your settings file)");
+  s += "# IMU.T_b_c1 maps camera-1 coordinates into the body (IMU) frame: p_imu = T_b_c1 * p_cam (camimu T_imu_cam).\n";
+  s += "# ORB-SLAM3 has no camera-IMU time-offset parameter: apply the offset to the timestamps yourself.\n"
+       "# camimu estimated t_imu = t_cam + " + num(dt_s) + " s (" + std::to_string(total_offset_ns(r)) +
+       " ns): add this to every image\n"
+       "# timestamp (or subtract it from every IMU timestamp) before feeding the data to ORB-SLAM3.\n";
+  s += rotation_only_note(r) + clock_note(r);
+  s += opencv_matrix("IMU.T_b_c1", T_imu_cam_matrix(r), "f");
+  return s;
+}
+
+// ---- minimal JSON emitter over a yaml-cpp node tree ----
+
+void json_string(std::string& out, const std::string& s) {
+  out += '"';
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      case '\b': out += "\\b"; break;
+      case '\f': out += "\\f"; break;
+      default:
+        if (c < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += ch;
+        }
+    }
+  }
+  out += '"';
+}
+
+// True when s is a JSON number (RFC 8259 grammar).
+bool is_json_number(const std::string& s) {
+  size_t i = 0;
+  const size_t n = s.size();
+  auto digits = [&] {
+    const size_t start = i;
+    while (i < n && s[i] >= '0' && s[i] <= '9') ++i;
+    return i > start;
+  };
+  if (i < n && s[i] == '-') ++i;
+  if (i < n && s[i] == '0') ++i;
+  else if (!digits()) return false;
+  if (i < n && s[i] == '.') {
+    ++i;
+    if (!digits()) return false;
+  }
+  if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < n && (s[i] == '+' || s[i] == '-')) ++i;
+    if (!digits()) return false;
+  }
+  return i == n;
+}
+
+void json_scalar(std::string& out, const YAML::Node& n) {
+  const std::string& v = n.Scalar();
+  if (n.Tag() == "!") return json_string(out, v);  // quoted in the YAML: a string
+  if (v == "null" || v == "~" || v == "Null" || v == "NULL") return void(out += "null");
+  if (v == "true" || v == "false") return void(out += v);
+  if (is_json_number(v)) return void(out += v);
+  // YAML numbers JSON spells differently ("+1", "1.", ".5", "1e5"): normalise; inf/nan -> null.
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  const bool yaml_special = v == ".inf" || v == "-.inf" || v == "+.inf" || v == ".nan" || v == ".NaN" || v == ".Inf" ||
+                            v == "-.Inf";
+  if (yaml_special) return void(out += "null");
+  if (!v.empty() && end == v.c_str() + v.size() && v.find_first_of("0123456789") != std::string::npos) {
+    if (!std::isfinite(d)) return void(out += "null");
+    return void(out += num(d));
+  }
+  json_string(out, v);
+}
+
+void json_node(std::string& out, const YAML::Node& n, int indent) {
+  const std::string pad(static_cast<size_t>(indent + 2), ' ');
+  const std::string close_pad(static_cast<size_t>(indent), ' ');
+  switch (n.Type()) {
+    case YAML::NodeType::Undefined:
+    case YAML::NodeType::Null: out += "null"; return;
+    case YAML::NodeType::Scalar: json_scalar(out, n); return;
+    case YAML::NodeType::Sequence: {
+      if (n.size() == 0) return void(out += "[]");
+      bool flat = true;  // numbers and strings: one line
+      for (const auto& item : n) flat = flat && (item.IsScalar() || item.IsNull());
+      out += flat ? "[" : "[\n";
+      bool first = true;
+      for (const auto& item : n) {
+        if (!first) out += flat ? ", " : ",\n";
+        first = false;
+        if (!flat) out += pad;
+        json_node(out, item, indent + 2);
+      }
+      out += flat ? "]" : "\n" + close_pad + "]";
+      return;
+    }
+    case YAML::NodeType::Map: {
+      if (n.size() == 0) return void(out += "{}");
+      out += "{\n";
+      bool first = true;
+      for (const auto& kv : n) {
+        if (!first) out += ",\n";
+        first = false;
+        out += pad;
+        json_string(out, kv.first.Scalar());
+        out += ": ";
+        json_node(out, kv.second, indent + 2);
+      }
+      out += "\n" + close_pad + "}";
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+std::string yaml_text_to_json(const std::string& yaml_text) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InternalError(std::string("yaml_text_to_json: not valid YAML: ") + e.what());
+  }
+  std::string out;
+  json_node(out, root, 0);
+  out += "\n";
+  return out;
+}
+
+const std::vector<std::string>& known_export_formats() {
+  static const std::vector<std::string> formats = {"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3", "json"};
+  return formats;
+}
+
+std::vector<std::pair<std::string, std::string>> export_files(const CalibrationResult& r, const std::string& format) {
+  if (format == "kalibr") return {{"camchain-imucam.yaml", camchain_imucam_yaml(r)}};
+  if (format == "openvins") return {{"kalibr_imucam_chain.yaml", openvins_yaml(r)}};
+  if (format == "vins-fusion") return {{"vins_fusion_imu_cam.yaml", vins_fusion_yaml(r)}};
+  if (format == "basalt") return {{"basalt_calib_imu_cam.json", basalt_json(r)}};
+  if (format == "orbslam3") return {{"orbslam3_imu_cam.yaml", orbslam3_yaml(r)}};
+  if (format == "json") return {{"calibration.json", yaml_text_to_json(calibration_yaml(r))}};
+  std::string list;
+  for (const auto& k : known_export_formats()) list += (list.empty() ? "" : ", ") + k;
+  throw UsageError("unknown export format '" + format + "' (available: " + list + ")");
+}
+
+}  // namespace camimu

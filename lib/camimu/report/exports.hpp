@@ -1,0 +1,36 @@
+// Calibration exports in the layouts of the tools users run next (`calibrate --export FORMAT`).
+// Every export writes the camera-IMU extrinsic and time offset in that tool's own convention; the
+// mapping from camimu's numbers is documented in docs/conventions.md and in each file's header.
+//
+//   kalibr       camchain-imucam.yaml      cam0.T_cam_imu (= inverse of T_imu_cam), timeshift_cam_imu
+//   openvins     kalibr_imucam_chain.yaml  cam0.T_imu_cam, timeshift_cam_imu (OpenVINS's Kalibr-style file)
+//   vins-fusion  vins_fusion_imu_cam.yaml  OpenCV YAML: body_T_cam0 (= T_imu_cam), td
+//   basalt       basalt_calib_imu_cam.json value0.T_imu_cam[0] {px..qw}, value0.cam_time_offset_ns
+//   orbslam3     orbslam3_imu_cam.yaml     OpenCV YAML: IMU.T_b_c1 (= T_imu_cam); the time offset only
+//                                          as a comment (ORB-SLAM3 has no such parameter)
+//   json         calibration.json          every key of calibration.yaml, as JSON
+//
+// All offsets exported are the total t_imu - t_cam = clock_offset_s + time_offset_s, as in
+// camchain-imucam.yaml. The sign is the same in every tool listed (t_imu = t_cam + offset).
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "camimu/core/result.hpp"
+
+namespace camimu {
+
+// The export formats export_files() knows, in the order above.
+const std::vector<std::string>& known_export_formats();
+
+// (file name relative to the output directory, content) of one export format.
+// Throws UsageError for an unknown format.
+std::vector<std::pair<std::string, std::string>> export_files(const CalibrationResult& r, const std::string& format);
+
+// JSON text of a YAML document (maps, sequences, scalars): quoted YAML scalars become strings,
+// plain ones null / true / false / numbers when they read as such (non-finite numbers -> null),
+// strings otherwise. Map order is kept. Throws InternalError when the text is not valid YAML.
+std::string yaml_text_to_json(const std::string& yaml_text);
+
+}  // namespace camimu

@@ -1,0 +1,523 @@
+// Exports (`calibrate --export FORMAT`): each file is parsed back and turned into T_imu_cam and
+// t_imu = t_cam + offset using THAT tool's documented convention. The same convention readers are
+// first checked on a fixture in the tool's own layout (tests/interop/fixtures/, EuRoC cam0 values:
+// T_imu_cam = cam0 sensor.yaml T_BS, offset 0), so a reader that flipped a frame or a sign would
+// fail on the fixture before it could bless a wrong export. The export must also use the fixture's
+// keys with the same node shapes (its layout).
+// basalt_euroc_calib.json: written for camimu in the layout of Basalt's data/euroc_ds_calib.json,
+// with a pinhole camera and EuRoC cam0 values.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "camimu/core/errors.hpp"
+#include "camimu/report/calibration_yaml.hpp"
+#include "camimu/report/exports.hpp"
+#include "camimu/report/write_results.hpp"
+#include "support/paths.hpp"
+
+namespace camimu {
+namespace {
+
+// ---------------------------------------------------------------- a tiny JSON reader
+
+struct Json {
+  enum class Type { null, boolean, number, string, array, object } type = Type::null;
+  bool b = false;
+  double num = 0;
+  std::string str;
+  std::vector<Json> arr;
+  std::vector<std::pair<std::string, Json>> obj;
+  const Json& operator[](const std::string& key) const {
+    for (const auto& kv : obj)
+      if (kv.first == key) return kv.second;
+    throw std::runtime_error("json: no key " + key);
+  }
+  bool has(const std::string& key) const {
+    for (const auto& kv : obj)
+      if (kv.first == key) return true;
+    return false;
+  }
+};
+
+class JsonParser {
+ public:
+  explicit JsonParser(const std::string& s) : s_(s) {}
+  Json parse() {
+    Json v = value();
+    ws();
+    if (i_ != s_.size()) fail("trailing text");
+    return v;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) { throw std::runtime_error("json: " + what + " at " + std::to_string(i_)); }
+  void ws() {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+  }
+  bool eat(char c) {
+    ws();
+    if (i_ < s_.size() && s_[i_] == c) return ++i_, true;
+    return false;
+  }
+  void expect(char c) {
+    if (!eat(c)) fail(std::string("expected '") + c + "'");
+  }
+  std::string string_lit() {
+    expect('"');
+    std::string out;
+    while (i_ < s_.size() && s_[i_] != '"') {
+      char c = s_[i_++];
+      if (static_cast<unsigned char>(c) < 0x20) fail("control char in string");
+      if (c == '\\') {
+        if (i_ >= s_.size()) fail("bad escape");
+        const char e = s_[i_++];
+        switch (e) {
+          case 'n': c = '\n'; break;
+          case 't': c = '\t'; break;
+          case 'r': c = '\r'; break;
+          case 'b': c = '\b'; break;
+          case 'f': c = '\f'; break;
+          case 'u': c = static_cast<char>(std::stoi(s_.substr(i_, 4), nullptr, 16)); i_ += 4; break;
+          default: c = e;
+        }
+      }
+      out += c;
+    }
+    expect('"');
+    return out;
+  }
+  Json value() {
+    ws();
+    Json v;
+    if (i_ >= s_.size()) fail("unexpected end");
+    const char c = s_[i_];
+    if (c == '{') {
+      ++i_;
+      v.type = Json::Type::object;
+      if (eat('}')) return v;
+      do {
+        ws();
+        std::string k = string_lit();
+        expect(':');
+        v.obj.emplace_back(k, value());
+      } while (eat(','));
+      expect('}');
+    } else if (c == '[') {
+      ++i_;
+      v.type = Json::Type::array;
+      if (eat(']')) return v;
+      do v.arr.push_back(value());
+      while (eat(','));
+      expect(']');
+    } else if (c == '"') {
+      v.type = Json::Type::string;
+      v.str = string_lit();
+    } else if (s_.compare(i_, 4, "null") == 0) {
+      i_ += 4;
+    } else if (s_.compare(i_, 4, "true") == 0) {
+      i_ += 4, v.type = Json::Type::boolean, v.b = true;
+    } else if (s_.compare(i_, 5, "false") == 0) {
+      i_ += 5, v.type = Json::Type::boolean;
+    } else {
+      static const std::regex number(R"(-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?)");
+      size_t j = i_;
+      while (j < s_.size() && std::strchr("+-0123456789.eE", s_[j])) ++j;
+      const std::string text = s_.substr(i_, j - i_);
+      if (!std::regex_match(text, number)) fail("not a JSON number: " + text);
+      v.type = Json::Type::number;
+      v.num = std::stod(text);
+      i_ = j;
+    }
+    return v;
+  }
+  const std::string& s_;
+  size_t i_ = 0;
+};
+Json parse_json(const std::string& s) { return JsonParser(s).parse(); }
+
+// ---------------------------------------------------------------- helpers
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in.good()) << path;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+std::string fixture(const std::string& name) { return read_text(test::source_dir() + "/tests/interop/fixtures/" + name); }
+
+// OpenCV FileStorage YAML -> YAML yaml-cpp reads: drop the "%YAML:1.0" line and the !!opencv-matrix tag.
+YAML::Node load_opencv_yaml(std::string text) {
+  EXPECT_EQ(text.rfind("%YAML:1.0\n", 0), 0u) << "OpenCV YAML must start with %YAML:1.0";
+  if (text.rfind("%YAML:1.0", 0) == 0) text = text.substr(text.find('\n') + 1);
+  for (size_t p; (p = text.find("!!opencv-matrix")) != std::string::npos;) text.erase(p, 15);
+  return YAML::Load(text);
+}
+Eigen::Matrix4d opencv_matrix(const YAML::Node& n) {
+  EXPECT_EQ(n["rows"].as<int>(), 4);
+  EXPECT_EQ(n["cols"].as<int>(), 4);
+  EXPECT_TRUE(n["dt"].as<std::string>() == "d" || n["dt"].as<std::string>() == "f");
+  const YAML::Node& d = n["data"];
+  EXPECT_EQ(d.size(), 16u);
+  Eigen::Matrix4d T;
+  for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = d[k].as<double>();
+  return T;
+}
+Eigen::Matrix4d nested_matrix(const YAML::Node& n) {
+  EXPECT_TRUE(n.IsSequence() && n.size() == 4);
+  Eigen::Matrix4d T;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T(r, c) = n[r][c].as<double>();
+  return T;
+}
+Eigen::Matrix4d inverse(const Eigen::Matrix4d& T) {
+  Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
+  I.topLeftCorner<3, 3>() = T.topLeftCorner<3, 3>().transpose();
+  I.topRightCorner<3, 1>() = -T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>();
+  return I;
+}
+
+// What a tool's calibration file says, in camimu's terms.
+struct ToolCalibration {
+  Eigen::Matrix4d T_imu_cam = Eigen::Matrix4d::Identity();
+  double offset_s = 0;  // that tool's parameter, as the tool defines it
+  // The IMU-clock time of a camera stamp, by the tool's own definition of its parameter.
+  std::function<double(double)> imu_time_of_cam_time;
+};
+
+// ---- each tool's convention, from its documentation ----
+
+// Kalibr: T_cam_imu maps IMU into camera; t_imu = t_cam + timeshift_cam_imu.
+ToolCalibration read_kalibr(const std::string& text) {
+  const YAML::Node cam0 = YAML::Load(text)["cam0"];
+  ToolCalibration c;
+  c.T_imu_cam = inverse(nested_matrix(cam0["T_cam_imu"]));
+  c.offset_s = cam0["timeshift_cam_imu"].as<double>();
+  const double dt = c.offset_s;
+  c.imu_time_of_cam_time = [dt](double t_cam) { return t_cam + dt; };
+  return c;
+}
+// OpenVINS: cam0.T_imu_cam = {R_CtoI, p_CinI} maps camera into IMU; calib_camimu_dt from
+// timeshift_cam_imu with t_imu = t_cam + dt.
+ToolCalibration read_openvins(const std::string& text) {
+  const YAML::Node cam0 = load_opencv_yaml(text)["cam0"];
+  ToolCalibration c;
+  c.T_imu_cam = nested_matrix(cam0["T_imu_cam"]);
+  c.offset_s = cam0["timeshift_cam_imu"].as<double>();
+  const double dt = c.offset_s;
+  c.imu_time_of_cam_time = [dt](double t_cam) { return t_cam + dt; };
+  return c;
+}
+// VINS-Fusion: body_T_cam0 is cam0's pose in the body (IMU) frame; the estimator integrates the IMU up
+// to image time + td, so the image stamp t_cam is the IMU-clock instant t_cam + td.
+ToolCalibration read_vins_fusion(const std::string& text) {
+  const YAML::Node n = load_opencv_yaml(text);
+  ToolCalibration c;
+  c.T_imu_cam = opencv_matrix(n["body_T_cam0"]);
+  c.offset_s = n["td"].as<double>();
+  const double td = c.offset_s;
+  c.imu_time_of_cam_time = [td](double t_cam) { return t_cam + td; };
+  return c;
+}
+// Basalt: T_imu_cam[0] {p, q (Hamilton, xyzw)} maps camera into IMU; t_imu = t_cam + cam_time_offset_ns.
+ToolCalibration read_basalt(const std::string& text) {
+  const Json root = parse_json(text);
+  const Json& v = root["value0"];
+  const Json& T = v["T_imu_cam"].arr.at(0);
+  ToolCalibration c;
+  const Eigen::Quaterniond q(T["qw"].num, T["qx"].num, T["qy"].num, T["qz"].num);
+  EXPECT_NEAR(q.norm(), 1.0, 1e-9);
+  c.T_imu_cam.topLeftCorner<3, 3>() = q.normalized().toRotationMatrix();
+  c.T_imu_cam.topRightCorner<3, 1>() = Eigen::Vector3d(T["px"].num, T["py"].num, T["pz"].num);
+  EXPECT_EQ(v["cam_time_offset_ns"].num, std::floor(v["cam_time_offset_ns"].num)) << "an integer";
+  c.offset_s = v["cam_time_offset_ns"].num * 1e-9;
+  const double dt = c.offset_s;
+  c.imu_time_of_cam_time = [dt](double t_cam) { return t_cam + dt; };
+  return c;
+}
+// ORB-SLAM3: IMU.T_b_c1 = transformation from camera 1 to body (IMU). No time offset: the images must
+// be restamped; camimu says by how much in a comment ("t_imu = t_cam + X s").
+ToolCalibration read_orbslam3(const std::string& text) {
+  const YAML::Node n = load_opencv_yaml(text);
+  ToolCalibration c;
+  c.T_imu_cam = opencv_matrix(n["IMU.T_b_c1"]);
+  std::smatch m;
+  static const std::regex offset_comment(R"(t_imu = t_cam \+ ([-+0-9.eE]+) s)");
+  if (std::regex_search(text, m, offset_comment)) c.offset_s = std::stod(m[1].str());
+  const double dt = c.offset_s;
+  c.imu_time_of_cam_time = [dt](double t_image) { return t_image + dt; };  // after restamping as told
+  return c;
+}
+
+// The EuRoC cam0 calibration every fixture carries.
+Eigen::Matrix4d euroc_T_BS_cam0() {
+  Eigen::Matrix4d T;
+  T << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008, 0.0149672133247,
+      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0, 0, 0,
+      1;
+  return T;
+}
+
+CalibrationResult make_result() {
+  CalibrationResult r;
+  r.status = "ok";
+  r.q_imu_cam = Eigen::Quaterniond(Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()));
+  r.p_imu_cam_m = Eigen::Vector3d(0.051, -0.023, 0.114);
+  r.time_offset_s = 0.0125;
+  r.gyro_bias_radps = Eigen::Vector3d(0.001, -0.002, 0.003);
+  r.accel_bias_mps2 = Eigen::Vector3d(0.01, 0.02, -0.03);
+  r.gravity_world_mps2 = Eigen::Vector3d(0, 0, -9.81);
+  r.sigma.rotation_deg = Eigen::Vector3d(0.01, 0.02, 0.03);
+  r.sigma.time_offset_s = 1e-4;
+  r.rotation_residuals.after.count = 100;
+  r.rotation_residuals.after.rms = 0.05;
+  r.solver.termination = "CONVERGENCE";
+  r.imu.path = "imu0/data.csv";
+  r.imu.sha256 = "9f86d081884c7d659a2feaa0c55ad015a3bf4f1b2b0b822cd15d6c15b0f00a08";
+  r.trajectory.path = "traj \"quoted\".tum";
+  r.options["estimate"] = "full";
+  r.warnings.push_back("line one\nline two");
+  return r;
+}
+
+std::string only_file(const CalibrationResult& r, const std::string& format, const std::string& expected_name) {
+  const auto files = export_files(r, format);
+  EXPECT_EQ(files.size(), 1u);
+  if (files.empty()) return "";
+  EXPECT_EQ(files[0].first, expected_name);
+  return files[0].second;
+}
+
+// The tool's reading of the export agrees with the result: frame direction (a point mapped from
+// camera into IMU) and offset sign (the IMU-clock time of a camera stamp).
+void expect_round_trip(const ToolCalibration& c, const CalibrationResult& r, double time_tol_s = 1e-12) {
+  const Eigen::Matrix4d T_expect = T_imu_cam_matrix(r);
+  EXPECT_LT((c.T_imu_cam - T_expect).cwiseAbs().maxCoeff(), 1e-9) << c.T_imu_cam << "\nvs\n" << T_expect;
+  const Eigen::Vector3d p_cam(0.3, -1.2, 2.5);
+  const Eigen::Vector3d p_imu_expect = r.q_imu_cam * p_cam + r.p_imu_cam_m.value_or(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d p_imu = (c.T_imu_cam * p_cam.homogeneous()).head<3>();
+  EXPECT_LT((p_imu - p_imu_expect).norm(), 1e-9);
+  const double t_cam = 100.0;
+  EXPECT_NEAR(c.imu_time_of_cam_time(t_cam), t_cam + r.clock_offset_s + r.time_offset_s, time_tol_s);
+}
+
+void expect_fixture_reads_as_euroc(const ToolCalibration& c) {
+  EXPECT_LT((c.T_imu_cam - euroc_T_BS_cam0()).cwiseAbs().maxCoeff(), 1e-9) << c.T_imu_cam;
+  EXPECT_EQ(c.offset_s, 0.0);
+}
+
+// Every key the export writes exists in the fixture with the same node type (and, for
+// sequences, the same length), recursively: the export is in the tool's layout.
+void expect_same_layout(const YAML::Node& exported, const YAML::Node& reference, const std::string& where = "") {
+  ASSERT_EQ(exported.Type(), reference.Type()) << "at '" << where << "'";
+  if (exported.IsMap()) {
+    for (const auto& kv : exported) {
+      const std::string key = kv.first.as<std::string>();
+      ASSERT_TRUE(reference[key]) << "key '" << where << key << "' is not in the tool's layout";
+      expect_same_layout(kv.second, reference[key], where + key + ".");
+    }
+  } else if (exported.IsSequence()) {
+    ASSERT_EQ(exported.size(), reference.size()) << "at '" << where << "'";
+    for (size_t i = 0; i < exported.size(); ++i) expect_same_layout(exported[i], reference[i], where + std::to_string(i) + ".");
+  }
+}
+// JSON layout check: objects' keys exist in the fixture, arrays non-empty with the fixture's element type.
+void expect_same_layout(const Json& exported, const Json& reference, const std::string& where = "") {
+  ASSERT_EQ(exported.type, reference.type) << "at '" << where << "'";
+  if (exported.type == Json::Type::object) {
+    for (const auto& kv : exported.obj) {
+      ASSERT_TRUE(reference.has(kv.first)) << "key '" << where << kv.first << "' is not in the tool's layout";
+      expect_same_layout(kv.second, reference[kv.first], where + kv.first + ".");
+    }
+  } else if (exported.type == Json::Type::array) {
+    ASSERT_EQ(exported.arr.size(), reference.arr.size()) << "at '" << where << "'";
+    for (size_t i = 0; i < exported.arr.size(); ++i) expect_same_layout(exported.arr[i], reference.arr[i], where);
+  }
+}
+
+// ---------------------------------------------------------------- tests
+
+TEST(InteropExports, KnownFormatsAndUnknownFormatError) {
+  EXPECT_EQ(export_formats(), (std::vector<std::string>{"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3", "json"}));
+  EXPECT_THROW(export_files(make_result(), "rovio"), UsageError);
+  EXPECT_THROW(check_export_formats({"json", "rovio"}), UsageError);
+  EXPECT_NO_THROW(check_export_formats(export_formats()));
+}
+
+TEST(InteropExports, Kalibr) {
+  expect_fixture_reads_as_euroc(read_kalibr(fixture("kalibr_camchain-imucam.yaml")));
+  const CalibrationResult r = make_result();
+  const std::string text = only_file(r, "kalibr", "camchain-imucam.yaml");
+  EXPECT_EQ(text, camchain_imucam_yaml(r));
+  expect_same_layout(YAML::Load(text), YAML::Load(fixture("kalibr_camchain-imucam.yaml")));
+  expect_round_trip(read_kalibr(text), r);
+}
+
+TEST(InteropExports, OpenVins) {
+  const std::string ref = fixture("openvins_kalibr_imucam_chain.yaml");
+  expect_fixture_reads_as_euroc(read_openvins(ref));
+  const CalibrationResult r = make_result();
+  const std::string text = only_file(r, "openvins", "kalibr_imucam_chain.yaml");
+  expect_same_layout(load_opencv_yaml(text), load_opencv_yaml(ref));
+  expect_round_trip(read_openvins(text), r);
+  EXPECT_NE(text.find("fill in from your camera calibration"), std::string::npos);
+  // OpenVINS and Kalibr describe the same extrinsic in opposite directions.
+  EXPECT_LT((read_openvins(text).T_imu_cam - read_kalibr(camchain_imucam_yaml(r)).T_imu_cam).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(InteropExports, VinsFusion) {
+  const std::string ref = fixture("vins_fusion_euroc_mono_imu_config.yaml");
+  expect_fixture_reads_as_euroc(read_vins_fusion(ref));
+  const CalibrationResult r = make_result();
+  const std::string text = only_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml");
+  expect_same_layout(load_opencv_yaml(text), load_opencv_yaml(ref));
+  expect_round_trip(read_vins_fusion(text), r);
+  EXPECT_DOUBLE_EQ(read_vins_fusion(text).offset_s, 0.0125);  // same sign as time_offset_s
+}
+
+TEST(InteropExports, Basalt) {
+  const std::string ref = fixture("basalt_euroc_calib.json");
+  expect_fixture_reads_as_euroc(read_basalt(ref));
+  const CalibrationResult r = make_result();
+  const std::string text = only_file(r, "basalt", "basalt_calib_imu_cam.json");
+  expect_same_layout(parse_json(text), parse_json(ref));
+  expect_round_trip(read_basalt(text), r, 0.5e-9);  // integer ns
+  EXPECT_EQ(parse_json(text)["value0"]["cam_time_offset_ns"].num, 12500000.0);
+}
+
+TEST(InteropExports, Orbslam3) {
+  const std::string ref = fixture("orbslam3_EuRoC_settings.yaml");
+  expect_fixture_reads_as_euroc(read_orbslam3(ref));
+  const CalibrationResult r = make_result();
+  const std::string text = only_file(r, "orbslam3", "orbslam3_imu_cam.yaml");
+  expect_same_layout(load_opencv_yaml(text), load_opencv_yaml(ref));
+  expect_round_trip(read_orbslam3(text), r);
+  EXPECT_NE(text.find("no camera-IMU time-offset parameter"), std::string::npos);
+  EXPECT_NE(text.find("12500000 ns"), std::string::npos);
+  EXPECT_NE(text.find("add this to every image"), std::string::npos);
+}
+
+// calibration.json holds exactly calibration.yaml's keys and values.
+void expect_json_matches_yaml(const Json& j, const YAML::Node& y, const std::string& where) {
+  switch (y.Type()) {
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined: EXPECT_EQ(j.type, Json::Type::null) << where; return;
+    case YAML::NodeType::Map:
+      ASSERT_EQ(j.type, Json::Type::object) << where;
+      ASSERT_EQ(j.obj.size(), y.size()) << where;
+      for (const auto& kv : y) {
+        const std::string k = kv.first.as<std::string>();
+        ASSERT_TRUE(j.has(k)) << where << k;
+        expect_json_matches_yaml(j[k], kv.second, where + k + ".");
+      }
+      return;
+    case YAML::NodeType::Sequence:
+      ASSERT_EQ(j.type, Json::Type::array) << where;
+      ASSERT_EQ(j.arr.size(), y.size()) << where;
+      for (size_t i = 0; i < y.size(); ++i) expect_json_matches_yaml(j.arr[i], y[i], where + std::to_string(i) + ".");
+      return;
+    case YAML::NodeType::Scalar:
+      if (j.type == Json::Type::number) EXPECT_DOUBLE_EQ(j.num, y.as<double>()) << where;
+      else if (j.type == Json::Type::boolean) EXPECT_EQ(j.b, y.as<bool>()) << where;
+      else if (j.type == Json::Type::string) EXPECT_EQ(j.str, y.as<std::string>()) << where;
+      else ADD_FAILURE() << where << " is null in JSON but '" << y.Scalar() << "' in YAML";
+      return;
+  }
+}
+
+TEST(InteropExports, JsonHasEveryCalibrationYamlKey) {
+  CalibrationResult r = make_result();
+  r.p_imu_cam_m.reset();  // nulls survive as null
+  const std::string text = only_file(r, "json", "calibration.json");
+  const Json j = parse_json(text);
+  expect_json_matches_yaml(j, YAML::Load(calibration_yaml(r)), "");
+  EXPECT_EQ(j["status"].str, "ok");
+  EXPECT_EQ(j["p_imu_cam_m"].type, Json::Type::null);
+  EXPECT_EQ(j["inputs"]["imu"]["sha256"].type, Json::Type::string);
+  EXPECT_EQ(j["inputs"]["trajectory"]["path"].str, "traj \"quoted\".tum");
+  EXPECT_EQ(j["warnings"].arr.at(0).str, "line one\nline two");
+  // Round trip in camimu's own convention.
+  ToolCalibration c;
+  const Json& T = j["T_imu_cam"];
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col) c.T_imu_cam(row, col) = T.arr.at(row).arr.at(col).num;
+  c.offset_s = j["time_offset_s"].num;
+  const double dt = c.offset_s;
+  c.imu_time_of_cam_time = [dt](double t_cam) { return t_cam + dt; };
+  expect_round_trip(c, r);
+  const Json& q = j["q_imu_cam_xyzw"];
+  EXPECT_LT(Eigen::Quaterniond(q.arr[3].num, q.arr[0].num, q.arr[1].num, q.arr[2].num).angularDistance(r.q_imu_cam), 1e-9);
+}
+
+TEST(InteropExports, YamlToJsonScalars) {
+  const Json j = parse_json(yaml_text_to_json("a: 1\nb: -2.5e-3\nc: .inf\nd: ~\ne: true\nf: '12'\ng: text\nh: [1, x]\ni: {}\nj: []\n"));
+  EXPECT_EQ(j["a"].num, 1.0);
+  EXPECT_EQ(j["b"].num, -2.5e-3);
+  EXPECT_EQ(j["c"].type, Json::Type::null);
+  EXPECT_EQ(j["d"].type, Json::Type::null);
+  EXPECT_TRUE(j["e"].b);
+  EXPECT_EQ(j["f"].str, "12");
+  EXPECT_EQ(j["g"].str, "text");
+  EXPECT_EQ(j["h"].arr.at(1).str, "x");
+  EXPECT_EQ(j["i"].type, Json::Type::object);
+  EXPECT_EQ(j["j"].type, Json::Type::array);
+}
+
+TEST(InteropExports, ClockOffsetIsIncludedAndNoted) {
+  CalibrationResult r = make_result();
+  r.clock_offset_s = 3.0;
+  expect_round_trip(read_kalibr(only_file(r, "kalibr", "camchain-imucam.yaml")), r);
+  expect_round_trip(read_openvins(only_file(r, "openvins", "kalibr_imucam_chain.yaml")), r);
+  expect_round_trip(read_vins_fusion(only_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml")), r);
+  expect_round_trip(read_basalt(only_file(r, "basalt", "basalt_calib_imu_cam.json")), r, 0.5e-9);
+  expect_round_trip(read_orbslam3(only_file(r, "orbslam3", "orbslam3_imu_cam.yaml")), r);
+  EXPECT_NE(only_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml").find("clock_offset_s"), std::string::npos);
+}
+
+TEST(InteropExports, RotationOnlyWritesZeroTranslationWithANote) {
+  CalibrationResult r = make_result();
+  r.p_imu_cam_m.reset();
+  r.estimate = "rotation-only";
+  for (const std::string f : {"openvins", "vins-fusion", "orbslam3"}) {
+    const std::string text = export_files(r, f).at(0).second;
+    EXPECT_NE(text.find("Translation was not estimated"), std::string::npos) << f;
+  }
+  expect_round_trip(read_vins_fusion(export_files(r, "vins-fusion").at(0).second), r);
+  expect_round_trip(read_basalt(export_files(r, "basalt").at(0).second), r, 0.5e-9);
+}
+
+TEST(InteropExports, WriteResultsWritesEveryRequestedExportOnce) {
+  const std::string dir = test::make_temp_dir("interop_exports") + "/out";
+  OutputRequest req;
+  req.output_dir = dir;
+  req.exports = {"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3", "json", "json"};
+  const std::vector<std::string> files = write_results(make_result(), req);
+  for (const char* name : {"calibration.yaml", "camchain-imucam.yaml", "kalibr_imucam_chain.yaml",
+                           "vins_fusion_imu_cam.yaml", "basalt_calib_imu_cam.json", "orbslam3_imu_cam.yaml",
+                           "calibration.json"}) {
+    EXPECT_EQ(std::count(files.begin(), files.end(), name), 1) << name;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + name)) << name;
+  }
+  expect_round_trip(read_vins_fusion(read_text(dir + "/vins_fusion_imu_cam.yaml")), make_result());
+  OutputRequest bad = req;
+  bad.exports = {"rovio"};
+  bad.output_dir = dir + "_bad";
+  EXPECT_THROW(write_results(make_result(), bad), UsageError);
+  EXPECT_FALSE(std::filesystem::exists(bad.output_dir));
+}
+
+}  // namespace
+}  // namespace camimu
