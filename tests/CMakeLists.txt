@@ -20,6 +20,11 @@ foreach(dir ${_dirs})
       # Tests may run the built executable (end-to-end and CLI tests).
       add_dependencies(test_${dir} camimu)
       target_link_libraries(test_${dir} PRIVATE camimu_test_support GTest::gtest_main)
+      # Ceres's manifold_test_utils.h needs gmock (Debian libgmock-dev).
+      if(TARGET GTest::gmock)
+        target_link_libraries(test_${dir} PRIVATE GTest::gmock)
+        target_compile_definitions(test_${dir} PRIVATE CAMIMU_HAVE_GMOCK=1)
+      endif()
       camimu_warnings(test_${dir})
       gtest_discover_tests(test_${dir} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
         PROPERTIES TIMEOUT 600)

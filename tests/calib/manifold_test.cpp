@@ -108,7 +108,13 @@ TEST(RightQuaternionManifold, InvariantsHoldAtIdentityNearIdentityAndRandom) {
       const Vector4d y = (q * lie::exp_q(random_vec(rng, 0.7))).coeffs();
       expect_manifold_invariants(m, x, delta, y, 1e-9);
 #ifdef CAMIMU_HAVE_GMOCK
-      EXPECT_THAT_MANIFOLD_INVARIANTS_HOLD(m, x, delta, y, 1e-9);
+      {
+        // The macro names its matchers unqualified and expects Eigen-style Vector types.
+        using namespace ceres;
+        using Vector = Eigen::VectorXd;
+        const Vector xv = x, dv = delta, yv = y;
+        EXPECT_THAT_MANIFOLD_INVARIANTS_HOLD(m, xv, dv, yv, 1e-9);
+      }
 #endif
     }
   }

@@ -208,6 +208,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
       }
     }
   }
+  fill_rate_series(imu.samples, poses, final_intervals, final1, r);
   // Without the joint refinement, step 1 and step 2 are separate problems: their information
   // matrices stack block-diagonally (the step-2 one then conditions on the step-1 values).
   Information info = s2 ? s2->information : s1.information;
