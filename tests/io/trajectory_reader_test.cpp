@@ -262,11 +262,15 @@ TEST_F(TrajectoryReaderTest, EmptyAndHeaderOnly) {
 }
 
 TEST_F(TrajectoryReaderTest, DuplicateAndDecreasingTimestamps) {
-  InputError e = read_error(write("dup.tum", "1.5 0 0 0 0 0 0 1\n1.5 0 0 0 0 0 0 1\n"));
-  EXPECT_EQ(e.line(), 2u);
-  EXPECT_EQ(e.field(), "timestamp");
-  EXPECT_EQ(e.message(), "duplicate timestamp: 1500000000 ns on line 2 is not after 1500000000 ns on line 1");
-  e = read_error(write("back.tum", "# h\n1.5 0 0 0 0 0 0 1\n\n1.4 0 0 0 0 0 0 1\n"));
+  // An exact duplicate keeps the later pose, with one warning naming the first repeated line
+  // (SLAM/VIO outputs re-publish updated poses; V1_02's real VIO file has four).
+  const Trajectory t = read_trajectory(write("dup.tum", "1.5 0 0 0 0 0 0 1\n1.5 1 0 0 0 0 0 1\n1.6 0 0 0 0 0 0 1\n"),
+                                       TrajectoryFormat{});
+  ASSERT_EQ(t.poses.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.poses[0].p_world_cam.x(), 1.0);
+  ASSERT_EQ(t.warnings.size(), 1u);
+  EXPECT_NE(t.warnings[0].find("first on line 2"), std::string::npos) << t.warnings[0];
+  InputError e = read_error(write("back.tum", "# h\n1.5 0 0 0 0 0 0 1\n\n1.4 0 0 0 0 0 0 1\n"));
   EXPECT_EQ(e.line(), 4u);
   EXPECT_EQ(e.message(), "timestamp goes backwards: 1400000000 ns on line 4 is not after 1500000000 ns on line 2");
 }

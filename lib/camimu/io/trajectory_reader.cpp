@@ -127,6 +127,9 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
   size_t prev_line = 0;
   int64_t prev_t_ns = 0;
   NormStats norms;
+  struct {
+    size_t count = 0, first_line = 0;
+  } duplicates;
 
   while (cursor.next(line)) {
     const size_t ln = cursor.line_number();
@@ -151,7 +154,14 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
     }
     StampedPose pose;
     pose.t_ns = parse_time_field(f[layout.col[0]], time_unit, path, ln, line);
-    check_increasing(pose.t_ns, ln, prev_t_ns, prev_line, path);
+    // An exact duplicate stamp is common in SLAM/VIO output (a pose re-published after an
+    // update): keep the later one and warn. A stamp that goes backwards is an error.
+    const bool duplicate = !traj.poses.empty() && pose.t_ns == prev_t_ns;
+    if (duplicate) {
+      if (duplicates.count++ == 0) duplicates.first_line = ln;
+    } else {
+      check_increasing(pose.t_ns, ln, prev_t_ns, prev_line, path);
+    }
     double v[8];
     for (int k = 1; k < 8; ++k) v[k] = parse_value_field(f[layout.col[k]], kFieldNames[k], path, ln, line);
     pose.p_world_cam = Eigen::Vector3d(v[1], v[2], v[3]);
@@ -177,13 +187,17 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
     }
     if (!traj.poses.empty() && traj.poses.back().q_world_cam.coeffs().dot(q.coeffs()) < 0) q.coeffs() = -q.coeffs();
     pose.q_world_cam = q;
-    traj.poses.push_back(pose);
+    if (duplicate) traj.poses.back() = pose;
+    else traj.poses.push_back(pose);
     prev_t_ns = pose.t_ns;
     prev_line = ln;
   }
   if (traj.poses.empty())
     throw InputError(path, 0, "", "no data lines (the file is empty or holds only a header and comments)");
 
+  if (duplicates.count > 0)
+    add_warning(traj, std::to_string(duplicates.count) + " pose(s) repeated the previous timestamp (first on line " +
+                          std::to_string(duplicates.first_line) + "); the later pose of each pair was kept");
   if (norms.count > 0)
     add_warning(traj, std::to_string(norms.count) + " quaternion(s) had a norm off by more than " +
                           fmt("%g", kSilentNormTolerance) + " (worst |norm - 1| = " + fmt("%.3g", norms.worst_deviation) +
