@@ -1,0 +1,154 @@
+// The real camimu binary: exit codes (DESIGN.md §2), messages, and the atomic output directory.
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "support/paths.hpp"
+#include "support/sim_helpers.hpp"
+
+namespace camimu {
+namespace {
+
+namespace fs = std::filesystem;
+using test::sh_quote;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs `camimu ARGS` (ARGS already shell-quoted where needed) from the project root.
+CliRun camimu(const std::string& args) {
+  static int counter = 0;
+  const std::string dir = test::make_temp_dir("cli_io");
+  const std::string out = dir + "/stdout" + std::to_string(counter) + ".txt";
+  const std::string err = dir + "/stderr" + std::to_string(counter++) + ".txt";
+  CliRun r;
+  r.code = test::run_command("cd " + sh_quote(test::source_dir()) + " && " + sh_quote(test::camimu_binary()) +
+                                 " " + args,
+                             out, err);
+  r.out = test::read_text(out);
+  r.err = test::read_text(err);
+  return r;
+}
+
+bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+TEST(Cli, Version) {
+  const CliRun r = camimu("--version");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out + r.err, "camimu ")) << r.out;
+  // A version number: at least one digit after "camimu ".
+  const std::string all = r.out + r.err;
+  const size_t p = all.find("camimu ");
+  ASSERT_NE(p, std::string::npos);
+  EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(all[p + 7]))) << all;
+}
+
+TEST(Cli, CalibrateHelp) {
+  const CliRun r = camimu("calibrate --help");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "time_offset_s")) << r.out;
+  EXPECT_TRUE(contains(r.out, "Exit codes")) << r.out;
+}
+
+TEST(Cli, NoSubcommandIsUsageError) {
+  const CliRun r = camimu("");
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+}
+
+TEST(Cli, CalibrateWithoutInputsListsBothMissingSettings) {
+  const std::string dir = test::make_temp_dir("cli_noinputs");
+  const CliRun r = camimu("calibrate -o " + sh_quote(dir + "/out"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "imu")) << r.err;
+  EXPECT_TRUE(contains(r.err, "trajectory")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--imu")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--trajectory")) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+
+  const CliRun r2 = camimu("calibrate");  // nothing at all: output dir reported too
+  EXPECT_EQ(r2.code, 2) << r2.err;
+  EXPECT_TRUE(contains(r2.err, "--imu")) << r2.err;
+  EXPECT_TRUE(contains(r2.err, "--trajectory")) << r2.err;
+}
+
+TEST(Cli, CalibrateBundledSample) {
+  const std::string out = test::make_temp_dir("cli_sample") + "/out";
+  const CliRun r = camimu("calibrate --config data/calibrate.yaml -o " + sh_quote(out));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out + "/calibration.yaml"));
+  EXPECT_TRUE(fs::exists(out + "/camchain-imucam.yaml"));
+  EXPECT_TRUE(contains(test::read_text(out + "/calibration.yaml"), "status: ok"));
+}
+
+// A still dataset cannot determine anything: exit 3.
+TEST(Cli, StillDatasetIsUntrustworthy) {
+  const std::string tmp = test::make_temp_dir("cli_still");
+  const CliRun sim = camimu("simulate --preset still --output-dir " + sh_quote(tmp + "/sim"));
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  ASSERT_TRUE(fs::exists(tmp + "/sim/calibrate.yaml"));
+  const std::string out = tmp + "/out";
+  const CliRun r = camimu("calibrate --config " + sh_quote(tmp + "/sim/calibrate.yaml") + " -o " + sh_quote(out));
+  std::cout << "still: exit " << r.code << ", stderr:\n" << r.err << std::endl;
+  EXPECT_EQ(r.code, 3) << r.err;
+  // The pipeline throws CalibrationError before anything is written: no results at all.
+  EXPECT_FALSE(fs::exists(out + "/calibration.yaml"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, UnknownExportFormatIsUsageError) {
+  const std::string out = test::make_temp_dir("cli_export") + "/out";
+  const CliRun r = camimu("calibrate --config data/calibrate.yaml --export no-such-format -o " + sh_quote(out));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "no-such-format")) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// A malformed IMU file: exit 2 naming path:line; the previous results are left untouched.
+TEST(Cli, MalformedImuKeepsPreviousResults) {
+  const std::string tmp = test::make_temp_dir("cli_bad_imu");
+  const std::string out = tmp + "/out";
+  const CliRun good = camimu("calibrate --config data/calibrate.yaml -o " + sh_quote(out));
+  ASSERT_EQ(good.code, 0) << good.err;
+  const std::string before = test::read_text(out + "/calibration.yaml");
+  ASSERT_FALSE(before.empty());
+
+  // Copy of the sample IMU with line 5 (the 4th data row) cut to 6 fields.
+  std::ifstream in(test::data_dir() + "/imu0.csv");
+  std::ostringstream bad;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (n == 5) line = line.substr(0, line.rfind(','));
+    bad << line << "\n";
+  }
+  const std::string bad_path = tmp + "/bad_imu.csv";
+  test::write_text(bad_path, bad.str());
+
+  const CliRun r = camimu("calibrate --config data/calibrate.yaml --imu " + sh_quote(bad_path) + " -o " + sh_quote(out));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, bad_path + ":5")) << r.err;
+  EXPECT_EQ(test::read_text(out + "/calibration.yaml"), before);
+
+  // Into a fresh directory: it is not created.
+  const std::string fresh = tmp + "/fresh";
+  const CliRun r2 = camimu("calibrate --config data/calibrate.yaml --imu " + sh_quote(bad_path) + " -o " + sh_quote(fresh));
+  EXPECT_EQ(r2.code, 2) << r2.err;
+  EXPECT_FALSE(fs::exists(fresh));
+  for (const auto& e : fs::directory_iterator(tmp))
+    EXPECT_FALSE(contains(e.path().filename().string(), "camimu-tmp")) << e.path();
+}
+
+TEST(Cli, FailedGateExits4AndNamesIt) {
+  const std::string out = test::make_temp_dir("cli_gate") + "/out";
+  const CliRun r = camimu("calibrate --config data/calibrate.yaml --max-rotation-residual-deg 1e-9 -o " + sh_quote(out));
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_TRUE(contains(r.err, "max_rotation_residual_deg")) << r.err;
+}
+
+}  // namespace
+}  // namespace camimu

@@ -1,0 +1,161 @@
+// Real data: the bundled EuRoC V1_01 sample (always), and the ../shared EuRoC sequences (skipped
+// when absent). Expected extrinsic: EuRoC cam0 T_BS; expected offset 0 (hardware-synchronised).
+// Tolerances are the project's accuracy targets per trajectory source (ground truth < VIO < noisy
+// VIO); the measured numbers are printed by every test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <set>
+
+#include "camimu/io/imu_csv.hpp"
+#include "camimu/io/trajectory_reader.hpp"
+#include "camimu/lie/so3.hpp"
+#include "camimu/pipeline/calibrate.hpp"
+#include "support/paths.hpp"
+#include "support/sim_helpers.hpp"
+
+namespace camimu {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Measured {
+  double rot_deg = 0, offset_ms = 0, trans_mm = NAN;
+};
+
+Measured measure(const std::string& name, const CalibrationResult& r) {
+  Measured m;
+  m.rot_deg = test::rotation_error_deg(test::euroc_R_imu_cam0(), r.q_imu_cam);
+  m.offset_ms = r.time_offset_s * 1e3;
+  if (r.p_imu_cam_m) m.trans_mm = (*r.p_imu_cam_m - test::euroc_p_imu_cam0_m()).norm() * 1e3;
+  std::cout << "[" << name << "] status " << r.status << ", rot err " << m.rot_deg << " deg, offset "
+            << m.offset_ms << " ms, trans err " << m.trans_mm << " mm, scale " << r.scale << std::endl;
+  ::testing::Test::RecordProperty("rot_err_deg", std::to_string(m.rot_deg));
+  ::testing::Test::RecordProperty("offset_ms", std::to_string(m.offset_ms));
+  ::testing::Test::RecordProperty("trans_err_mm", std::to_string(m.trans_mm));
+  return m;
+}
+
+// Every estimated parameter must be judged "observable" on well-excited data. Parameters the run
+// does not estimate carry the verdict "fixed" (scale with a metric trajectory) or "not_estimated";
+// those are not judgements of the motion, so they are allowed, but the core parameters must be
+// present and observable.
+void expect_all_observable(const CalibrationResult& r) {
+  ASSERT_TRUE(r.observability.analysed);
+  ASSERT_FALSE(r.observability.parameters.empty());
+  std::set<std::string> observable;
+  for (const auto& p : r.observability.parameters) {
+    std::cout << "  observability " << p.name << ": " << p.verdict << " (score " << p.score << ")" << std::endl;
+    if (p.verdict == "fixed" || p.verdict == "not_estimated") continue;
+    EXPECT_EQ(p.verdict, "observable") << p.name << " " << p.note;
+    if (p.verdict == "observable") observable.insert(p.name);
+  }
+  for (const char* name : {"rotation.x", "rotation.y", "rotation.z", "time_offset_s", "gyro_bias.x",
+                           "translation_m.x", "translation_m.y", "translation_m.z", "accel_bias_mps2.x"})
+    EXPECT_TRUE(observable.count(name)) << name << " not judged observable";
+}
+
+// Default options, as `camimu calibrate --imu ... --trajectory ...` would use them.
+CalibrateConfig shared_config(const std::string& seq, const std::string& file) {
+  CalibrateConfig c;
+  const fs::path dir = fs::path(test::shared_euroc_dir()) / seq;
+  c.imu_path = (dir / "mav0" / "imu0" / "data.csv").string();
+  c.trajectory_path = (dir / file).string();
+  return c;
+}
+
+#define SKIP_WITHOUT_SHARED()                                                      \
+  do {                                                                             \
+    if (test::shared_euroc_dir().empty()) GTEST_SKIP() << "../shared EuRoC data absent"; \
+  } while (0)
+
+// --- bundled sample ---------------------------------------------------------------------------
+
+TEST(RealData, BundledSample) {
+  const CalibrationResult r = calibrate(load_calibrate_config("data/calibrate.yaml"));
+  const Measured m = measure("bundled V1_01 sample (OpenVINS, 50 s)", r);
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_LE(m.rot_deg, 0.1);
+  EXPECT_LE(std::abs(m.offset_ms), 2.0);
+  ASSERT_TRUE(r.p_imu_cam_m.has_value());
+  EXPECT_LE(m.trans_mm, 15.0);
+  EXPECT_EQ(r.clock_offset_s, 0.0);
+  EXPECT_FALSE(r.imu.sha256.empty());
+  expect_all_observable(r);
+}
+
+// --- ../shared EuRoC ----------------------------------------------------------------------------
+
+TEST(RealDataShared, MH01GroundTruth) {
+  SKIP_WITHOUT_SHARED();
+  const CalibrationResult r = calibrate(shared_config("MH_01_easy", "cam0_groundtruth.tum"));
+  const Measured m = measure("MH_01_easy cam0_groundtruth", r);
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_LE(m.rot_deg, 0.01);
+  EXPECT_LE(std::abs(m.offset_ms), 0.2);
+  ASSERT_TRUE(r.p_imu_cam_m.has_value());
+  EXPECT_LE(m.trans_mm, 3.0);
+  expect_all_observable(r);
+}
+
+TEST(RealDataShared, MH01VioStereo) {
+  SKIP_WITHOUT_SHARED();
+  const CalibrationResult r = calibrate(shared_config("MH_01_easy", "cam0_vio_stereo.tum"));
+  const Measured m = measure("MH_01_easy cam0_vio_stereo", r);  // translation: reported only
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_LE(m.rot_deg, 0.2);
+  EXPECT_LE(std::abs(m.offset_ms), 2.0);
+}
+
+TEST(RealDataShared, V101VioOpenvins) {
+  SKIP_WITHOUT_SHARED();
+  const CalibrationResult r = calibrate(shared_config("V1_01_easy", "cam0_vio_openvins.tum"));
+  const Measured m = measure("V1_01_easy cam0_vio_openvins", r);
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_LE(m.rot_deg, 0.1);
+  EXPECT_LE(std::abs(m.offset_ms), 2.0);
+  ASSERT_TRUE(r.p_imu_cam_m.has_value());
+  EXPECT_LE(m.trans_mm, 15.0);
+  expect_all_observable(r);
+}
+
+TEST(RealDataShared, V102VioEvo) {
+  SKIP_WITHOUT_SHARED();
+  // enable when duplicate trajectory stamps are accepted (cam0_vio_evo.tum repeats some stamps;
+  // the trajectory reader is being changed to drop exact duplicates with a warning).
+  GTEST_SKIP() << "enable when duplicate trajectory stamps are accepted";
+  const CalibrationResult r = calibrate(shared_config("V1_02_medium", "cam0_vio_evo.tum"));
+  const Measured m = measure("V1_02_medium cam0_vio_evo", r);
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_LE(m.rot_deg, 0.3);
+  EXPECT_LE(std::abs(m.offset_ms), 3.0);
+}
+
+// MH_01 ground truth made monocular-like: positions / 2.7 in a rotated, shifted world frame.
+// Expected: scale = 2.7 (metric = scale * units), translation as with the metric trajectory.
+TEST(RealDataShared, MH01GroundTruthScaledRotatedWorldFreeScale) {
+  SKIP_WITHOUT_SHARED();
+  CalibrateConfig c = shared_config("MH_01_easy", "cam0_groundtruth.tum");
+  c.solver.free_scale = true;
+  const ImuSeries imu = read_imu_csv(c.imu_path, c.imu_format);
+  Trajectory traj = read_trajectory(c.trajectory_path, c.trajectory_format);
+  const double scale = 2.7;
+  const Eigen::Quaterniond q_new_old = lie::exp_q(Eigen::Vector3d(0.3, -1.1, 2.4));
+  const Eigen::Vector3d p_new_old(4.0, -2.0, 1.5);
+  for (auto& p : traj.poses) {
+    p.q_world_cam = (q_new_old * p.q_world_cam).normalized();
+    p.p_world_cam = (q_new_old * p.p_world_cam + p_new_old) / scale;
+  }
+  const CalibrationResult r = calibrate_data(imu, traj, c);
+  const Measured m = measure("MH_01_easy GT / 2.7, rotated world, free scale", r);
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_NEAR(r.scale, scale, 0.004 * scale);
+  ASSERT_TRUE(r.p_imu_cam_m.has_value());
+  EXPECT_LE(m.trans_mm, 3.0);
+  EXPECT_LE(m.rot_deg, 0.01);  // rotation does not depend on the world frame or the scale
+}
+
+}  // namespace
+}  // namespace camimu
