@@ -24,6 +24,8 @@ camimu_module(calib camimu::imu camimu::sync Ceres::ceres)
 camimu_module(analysis camimu::calib)
 camimu_module(sim camimu::lie camimu::io)
 camimu_module(report camimu::analysis camimu::io)
+include(camimu/report/html_assets.cmake)
+add_dependencies(camimu_report camimu_report_assets)
 camimu_module(pipeline camimu::report camimu::analysis camimu::calib camimu::io)
 
 add_library(camimu_all INTERFACE)
