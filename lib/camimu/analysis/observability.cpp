@@ -27,30 +27,69 @@ std::string group_of(const std::string& name) { return name.substr(0, name.find(
 
 }  // namespace
 
-ParameterVerdicts analyse_information(const Information& info, const ObservabilityThresholds& th) {
+namespace {
+struct Normalised {
+  Eigen::VectorXd d, lam, inv_lam;
+  Eigen::MatrixXd V, pinv;  // eigenvectors and pseudo-inverse of D H D
+  double lam_max = 1;
+};
+
+// Column-normalise: Hn = D H D with D = diag(H)^-1/2 (0 for parameters without information),
+// eigen-decompose, pseudo-invert with a relative cutoff.
+Normalised normalise(const Eigen::MatrixXd& H) {
+  Normalised z;
+  const Eigen::Index n = H.rows();
+  z.d.resize(n);
+  const double max_diag = H.diagonal().maxCoeff();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double h = H(i, i);
+    z.d(i) = (h > 1e-14 * std::max(1.0, max_diag)) ? 1.0 / std::sqrt(h) : 0.0;
+  }
+  const Eigen::MatrixXd Hn = z.d.asDiagonal() * H * z.d.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hn);
+  z.lam = eig.eigenvalues();
+  z.V = eig.eigenvectors();
+  z.lam_max = std::max(z.lam.maxCoeff(), 1e-300);
+  z.inv_lam.resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) z.inv_lam(k) = z.lam(k) > 1e-12 * z.lam_max ? 1.0 / z.lam(k) : 0.0;
+  z.pinv = z.V * z.inv_lam.asDiagonal() * z.V.transpose();
+  return z;
+}
+}  // namespace
+
+double time_offset_excitation_snr(const RateSeries& rates, double density) {
+  const size_t n = rates.gyro_radps.size();
+  if (n < 3 || density <= 0) return 0.0;
+  std::vector<double> dts;
+  for (size_t k = 1; k < n; ++k) dts.push_back(rates.t_s[k] - rates.t_s[k - 1]);
+  std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
+  const double dt = std::max(dts[dts.size() / 2], 1e-6);
+  double sum = 0;
+  for (size_t k = 1; k < n; ++k) sum += (rates.gyro_radps[k] - rates.gyro_radps[k - 1]).squaredNorm();
+  const double rms = std::sqrt(sum / static_cast<double>(n - 1));
+  return rms / (std::sqrt(6.0) * density / std::sqrt(dt));
+}
+
+ParameterVerdicts analyse_information(const Information& info, const Information& predicted,
+                                      const ObservabilityThresholds& th) {
   ParameterVerdicts out;
   const Eigen::Index n = info.H.rows();
   if (n == 0) return out;
   const int dof = info.num_residuals - info.num_parameters;
   out.variance_factor = dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;
+  const bool use_predicted = predicted.H.rows() == n;
+  const Normalised measured_z = normalise(info.H);
+  out.covariance = out.variance_factor * measured_z.d.asDiagonal() * measured_z.pinv * measured_z.d.asDiagonal();
 
-  // Column-normalise: Hn = D H D. Parameters with no information at all get D = 0.
-  Eigen::VectorXd d(n);
-  const double max_diag = info.H.diagonal().maxCoeff();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double h = info.H(i, i);
-    d(i) = (h > 1e-14 * std::max(1.0, max_diag)) ? 1.0 / std::sqrt(h) : 0.0;
-  }
-  const Eigen::MatrixXd Hn = d.asDiagonal() * info.H * d.asDiagonal();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hn);
-  const Eigen::VectorXd lam = eig.eigenvalues();
-  const Eigen::MatrixXd V = eig.eigenvectors();
-  const double lam_max = std::max(lam.maxCoeff(), 1e-300);
-  // Pseudo-inverse of Hn with a relative cutoff; exact null directions stay out of sigma.
-  Eigen::VectorXd inv_lam(n);
-  for (Eigen::Index k = 0; k < n; ++k) inv_lam(k) = lam(k) > 1e-12 * lam_max ? 1.0 / lam(k) : 0.0;
-  const Eigen::MatrixXd Hn_pinv = V * inv_lam.asDiagonal() * V.transpose();
-  out.covariance = out.variance_factor * d.asDiagonal() * Hn_pinv * d.asDiagonal();
+  // Verdicts on the predicted information (structure of the motion), sigma criterion on its
+  // covariance with the same variance factor.
+  const Normalised z = use_predicted ? normalise(predicted.H) : measured_z;
+  const Eigen::VectorXd& d = z.d;
+  const Eigen::VectorXd& lam = z.lam;
+  const Eigen::MatrixXd& V = z.V;
+  const double lam_max = z.lam_max;
+  const Eigen::MatrixXd& Hn_pinv = z.pinv;
+  const Eigen::MatrixXd cov_pred = out.variance_factor * d.asDiagonal() * Hn_pinv * d.asDiagonal();
 
   for (Eigen::Index i = 0; i < n; ++i) {
     ParameterObservability p;
@@ -62,7 +101,7 @@ ParameterVerdicts analyse_information(const Information& info, const Observabili
       if (lam(k) <= 1e-12 * lam_max) null_weight += V(i, k) * V(i, k);
     double score = 0;
     if (d(i) > 0 && null_weight < 1e-6 && Hn_pinv(i, i) > 0) score = std::min(1.0, 1.0 / Hn_pinv(i, i));
-    const double sigma = std::sqrt(std::max(0.0, out.covariance(i, i)));
+    const double sigma = std::sqrt(std::max(0.0, cov_pred(i, i)));
     const double res = resolution(p.name);
     p.score = score;
     std::ostringstream note;
@@ -124,7 +163,8 @@ void excitation(const std::vector<ImuSample>& imu, const Eigen::Vector3d& bg, Ob
   out.rotation_excitation_deg = rot * kRadToDeg;
 }
 
-void apply_uncertainty_and_observability(const Information& info, const std::vector<ImuSample>& imu,
+void apply_uncertainty_and_observability(const Information& info, const Information& predicted,
+                                         const std::vector<ImuSample>& imu,
                                          const std::vector<StampedPose>& /*poses*/, const Step1State& state,
                                          const CalibrateConfig& config, CalibrationResult& r) {
   ObservabilityReport& o = r.observability;
@@ -132,7 +172,24 @@ void apply_uncertainty_and_observability(const Information& info, const std::vec
   o.thresholds_weak = config.observability.weak;
   o.thresholds_unobservable = config.observability.unobservable;
   excitation(imu, state.gyro_bias_radps, o);
-  const ParameterVerdicts pv = analyse_information(info, config.observability);
+  ParameterVerdicts pv = analyse_information(info, predicted, config.observability);
+  // The time offset also needs angular acceleration above the gyro noise.
+  const double snr = time_offset_excitation_snr(r.rates, config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
+  o.time_offset_excitation_snr = snr;
+  for (auto& p : pv.per_dimension) {
+    if (p.name != "time_offset_s") continue;
+    std::ostringstream note;
+    note.precision(3);
+    if (snr < 3.0) {
+      p.verdict = "unobservable";
+      note << "the angular rate barely changes (excitation " << snr << "x the gyro noise; needs > 10)";
+      p.note = note.str();
+    } else if (snr < 10.0 && p.verdict == "observable") {
+      p.verdict = "weak";
+      note << "little angular acceleration (excitation " << snr << "x the gyro noise)";
+      p.note = note.str();
+    }
+  }
   o.weakest_directions = pv.weakest;
   r.sigma.variance_factor = pv.variance_factor;
 

@@ -29,14 +29,26 @@ struct ParameterVerdicts {
   std::vector<WeakDirection> weakest;
 };
 
-ParameterVerdicts analyse_information(const Information& info, const ObservabilityThresholds& thresholds);
+// Covariance from `measured`; verdicts and weakest directions from `predicted` (the same problem
+// on IMU-predicted camera data, see calib/predicted_intervals.hpp), so noise cannot make an
+// unobservable direction look determined.
+ParameterVerdicts analyse_information(const Information& measured, const Information& predicted,
+                                      const ObservabilityThresholds& thresholds);
+
+// Time-offset excitation: the change of the mean angular rate between consecutive camera
+// intervals against the change gyro white noise alone would produce,
+//   snr = rms|w_{k+1} - w_k| / (sqrt(6) sigma_g / sqrt(dt)),
+// the time offset is invisible when the rate does not change (constant rate) or changes only
+// at the noise level.
+double time_offset_excitation_snr(const RateSeries& rates, double gyro_noise_density_radps_sqrthz);
 
 // Rate / acceleration / accumulated rotation per IMU axis, from the gyro (bias removed).
 void excitation(const std::vector<ImuSample>& imu, const Eigen::Vector3d& gyro_bias_radps, ObservabilityReport& out);
 
 // Fills r.sigma and r.observability, downgrades r.status to "degenerate" where a requested
 // parameter is unobservable, and adds advice.
-void apply_uncertainty_and_observability(const Information& info, const std::vector<ImuSample>& imu,
+void apply_uncertainty_and_observability(const Information& info, const Information& predicted,
+                                         const std::vector<ImuSample>& imu,
                                          const std::vector<StampedPose>& poses, const Step1State& state,
                                          const CalibrateConfig& config, CalibrationResult& r);
 

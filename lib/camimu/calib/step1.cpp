@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
@@ -280,6 +281,15 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     ceres::Problem problem(po);
     add_rotation_costs(problem, out.intervals, q, bg, off, &manifold, options);
     out.information = marginal_information(problem, step1_global_blocks(q, bg, off, options), {});
+  }
+  {
+    IntervalSet predicted = out.intervals;
+    predicted.rotation = predicted_rotation_intervals(out.intervals, x);
+    ceres::Problem::Options po;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    add_rotation_costs(problem, predicted, q, bg, off, &manifold, options);
+    out.predicted_information = marginal_information(problem, step1_global_blocks(q, bg, off, options), {});
   }
   out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;

@@ -70,6 +70,7 @@ struct Step1Result {
   IntervalSet intervals;  // at the final linearisation point
   SolveSummary summary;
   Information information;  // rotation(3), gyro_bias(3), time_offset(1), estimated blocks only
+  Information predicted_information;  // same blocks, IMU-predicted camera data (observability)
   double rotation_sigma_scale = 1.0;  // estimated variance component (see SolverOptions)
   std::vector<std::string> warnings;
 };

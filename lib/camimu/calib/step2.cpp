@@ -8,6 +8,7 @@
 #include <map>
 
 #include "camimu/analysis/residual_stats.hpp"
+#include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
@@ -298,19 +299,16 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   out.state.accel_bias_mps2 = ba;
   out.state.scale = std::exp(log_scale[0]);
 
-  // Information at the solution: global blocks, velocities marginalised.
+  // Information at the solution (global blocks, velocities marginalised), on the measured data
+  // and on the IMU-predicted data (observability).
+  std::vector<GlobalBlock> global;
+  if (joint) global = step1_global_blocks(q, bg, off, options);
+  if (!options.fix_translation) global.push_back({p_bc.data(), {"translation_m.x", "translation_m.y", "translation_m.z"}});
+  if (!options.fix_gravity) global.push_back({u.data(), {"gravity.tangent_a", "gravity.tangent_b"}});
+  if (options.free_scale) global.push_back({log_scale, {"log_scale"}});
+  if (!options.fix_accel_bias) global.push_back({ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
+  std::vector<double*> nuisance;
   {
-    ceres::Problem::Options po;
-    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    build_problem(problem);
-    std::vector<GlobalBlock> global;
-    if (joint) global = step1_global_blocks(q, bg, off, options);
-    if (!options.fix_translation) global.push_back({p_bc.data(), {"translation_m.x", "translation_m.y", "translation_m.z"}});
-    if (!options.fix_gravity) global.push_back({u.data(), {"gravity.tangent_a", "gravity.tangent_b"}});
-    if (options.free_scale) global.push_back({log_scale, {"log_scale"}});
-    if (!options.fix_accel_bias) global.push_back({ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
-    std::vector<double*> nuisance;
     std::vector<bool> seen(poses.size(), false);
     for (size_t k = 0; k < iv.size(); ++k)
       for (size_t idx : {set.pose_i[k], set.pose_j[k]})
@@ -318,7 +316,26 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
           seen[idx] = true;
           nuisance.push_back(v[idx].data());
         }
+  }
+  {
+    ceres::Problem::Options po;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    build_problem(problem);
     out.information = marginal_information(problem, global, nuisance);
+  }
+  {
+    const IntervalSet measured = set;
+    const std::vector<TranslationInterval> measured_iv = iv;
+    set.rotation = predicted_rotation_intervals(measured, lin);
+    iv = predicted_translation_intervals(measured, measured_iv, lin);
+    ceres::Problem::Options po;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    build_problem(problem);
+    out.predicted_information = marginal_information(problem, global, nuisance);
+    set = measured;
+    iv = measured_iv;
   }
 
   std::vector<Vector3d> rv, rp;

@@ -39,6 +39,7 @@ struct Step2Result {
   std::optional<double> gravity_norm_linear_init_mps2;
   SolveSummary summary;
   Information information;
+  Information predicted_information;  // same blocks, IMU-predicted camera rotations (observability)
   double rotation_sigma_scale = 1.0, translation_sigma_scale = 1.0;  // variance components used
   ResidualSummary velocity_residuals, position_residuals;
   std::vector<size_t> interval_pose_i;

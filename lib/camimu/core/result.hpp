@@ -53,6 +53,7 @@ struct ObservabilityReport {
   Eigen::Vector3d rotation_excitation_deg = Eigen::Vector3d::Zero();    // per IMU axis, rms of rate*dt summed
   Eigen::Vector3d angular_rate_rms_radps = Eigen::Vector3d::Zero();     // per IMU axis
   Eigen::Vector3d angular_accel_rms_radps2 = Eigen::Vector3d::Zero();   // per IMU axis
+  double time_offset_excitation_snr = 0;  // rate change vs gyro noise (see analysis/observability.hpp)
   double thresholds_weak = 0, thresholds_unobservable = 0;
   std::vector<std::string> advice;
 };

@@ -152,7 +152,9 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     for (const auto& w : s2->warnings) r.warnings.push_back(w);
     final1 = s2->step1;
     r.solver.iterations += s2->summary.iterations;
-    r.solver.converged = r.solver.converged && s2->summary.converged;
+    // Step 2's joint solve is the final one: step 1 alone may not converge along directions only
+    // the accelerometer determines (e.g. R_imu_cam about a yaw-only rotation axis).
+    r.solver.converged = s2->summary.converged;
     r.solver.termination = s2->summary.termination;
     r.p_imu_cam_m = s2->state.p_imu_cam_m;
     r.accel_bias_mps2 = s2->state.accel_bias_mps2;
@@ -224,7 +226,16 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     info.num_residuals = a.num_residuals + b.num_residuals;
     info.num_parameters = a.num_parameters + b.num_parameters;
   }
-  apply_uncertainty_and_observability(info, imu.samples, poses, final1, config, r);
+  Information predicted = s2 ? s2->predicted_information : s1.predicted_information;
+  if (s2 && !config.solver.joint_refinement) {
+    const Information& a = s1.predicted_information;
+    const Information& b = s2->predicted_information;
+    predicted.H = Eigen::MatrixXd::Zero(a.H.rows() + b.H.rows(), a.H.cols() + b.H.cols());
+    predicted.H.topLeftCorner(a.H.rows(), a.H.cols()) = a.H;
+    predicted.H.bottomRightCorner(b.H.rows(), b.H.cols()) = b.H;
+    predicted.names = info.names;
+  }
+  apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, config, r);
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
 
   if (!r.solver.converged) {

@@ -173,6 +173,7 @@ std::string calibration_yaml(const CalibrationResult& r) {
   vec(e, o.angular_rate_rms_radps);
   e << YAML::Key << "angular_accel_rms_radps2" << YAML::Value;
   vec(e, o.angular_accel_rms_radps2);
+  e << YAML::Key << "time_offset_excitation_snr" << YAML::Value << o.time_offset_excitation_snr;
   e << YAML::Key << "advice" << YAML::Value << YAML::BeginSeq;
   for (const auto& a : o.advice) e << a;
   e << YAML::EndSeq;
