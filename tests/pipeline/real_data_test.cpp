@@ -123,9 +123,8 @@ TEST(RealDataShared, V101VioOpenvins) {
 
 TEST(RealDataShared, V102VioEvo) {
   SKIP_WITHOUT_SHARED();
-  // enable when duplicate trajectory stamps are accepted (cam0_vio_evo.tum repeats some stamps;
-  // the trajectory reader is being changed to drop exact duplicates with a warning).
-  GTEST_SKIP() << "enable when duplicate trajectory stamps are accepted";
+  // cam0_vio_evo.tum repeats 4 timestamps; the trajectory reader keeps the later pose of each
+  // exact duplicate with a warning (commit e3d5837), so this row is enabled.
   const CalibrationResult r = calibrate(shared_config("V1_02_medium", "cam0_vio_evo.tum"));
   const Measured m = measure("V1_02_medium cam0_vio_evo", r);
   EXPECT_EQ(r.status, "ok");
