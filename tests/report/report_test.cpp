@@ -1,0 +1,317 @@
+// report.html: self-contained (uPlot inlined, no network references), valid embedded JSON,
+// escaping, min/max decimation bounds the size; and a headless-Chromium render of the bundled
+// sample's report in which every plot must draw without a JavaScript error (skipped when Chromium
+// is not installed).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include "camimu/pipeline/calibrate.hpp"
+#include "camimu/pipeline/config.hpp"
+#include "camimu/report/html_report.hpp"
+#include "camimu/report/uplot_assets.hpp"
+#include "support/paths.hpp"
+
+namespace camimu {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A result with every section filled; n intervals of smooth motion at 20 Hz.
+CalibrationResult synthetic_result(size_t n) {
+  CalibrationResult r;
+  r.status = "ok";
+  r.p_imu_cam_m = Eigen::Vector3d(0.01, -0.02, 0.03);
+  r.time_offset_s = 0.0123;
+  r.accel_bias_mps2 = Eigen::Vector3d(0.01, 0.02, 0.03);
+  r.gravity_world_mps2 = Eigen::Vector3d(0, 0, -9.81);
+  r.sigma.rotation_deg = Eigen::Vector3d(0.01, 0.01, 0.02);
+  r.rotation_residuals.unit = "deg";
+  r.rotation_residuals.before = {n, 1.0, 0.9, 0.8, 2.0, 3.0};
+  r.rotation_residuals.after = {n, 0.05, 0.04, 0.03, 0.1, 0.5};
+  r.position_residuals = ResidualSummary{};
+  r.velocity_residuals = ResidualSummary{};
+  for (size_t i = 0; i < n; ++i) {
+    const double t = 0.05 * static_cast<double>(i);
+    const Eigen::Vector3d w(std::sin(t), std::cos(0.7 * t), 0.3 * std::sin(1.3 * t));
+    r.rates.t_s.push_back(t);
+    r.rates.gyro_radps.push_back(w);
+    r.rates.camera_radps.push_back(w * 1.01);
+    r.rates.camera_norm_unaligned_radps.push_back(w.norm());
+    r.rates.gyro_norm_at_raw_stamps_radps.push_back(i % 97 == 0 ? std::nan("") : 1.02 * w.norm());
+    IntervalResidual q;
+    q.t_s = t;
+    q.rotation_before_deg = Eigen::Vector3d(0.5 + 0.1 * std::sin(t), 0.2, 0.1);
+    q.rotation_after_deg = Eigen::Vector3d(0.01 + 0.005 * std::cos(t), 0.01, 0.0);
+    q.outlier = i % 500 == 7;
+    q.has_translation = true;
+    q.position_after_m = Eigen::Vector3d(0.001 * std::sin(t), 0.002, -0.001);
+    q.velocity_after_mps = Eigen::Vector3d(0.01, -0.01 * std::cos(t), 0.0);
+    r.interval_residuals.push_back(q);
+  }
+  for (int k = -100; k <= 100; ++k) {
+    r.alignment.curve_offsets_s.push_back(0.005 * k);
+    r.alignment.curve_correlation.push_back(std::exp(-0.5 * std::pow((0.005 * k - 0.012) / 0.05, 2)));
+  }
+  r.alignment.coarse_time_offset_s = 0.01;
+  r.alignment.peak_correlation = 0.98;
+  r.observability.analysed = true;
+  r.observability.parameters.push_back({"rotation", "observable", 1.0, ""});
+  r.observability.parameters.push_back({"time_offset_s", "weak", 0.01, "little motion \"quoted\" <b>"});
+  r.observability.rotation_excitation_deg = Eigen::Vector3d(100, 200, 50);
+  r.observability.advice.push_back("rotate more about z & y");
+  r.warnings.push_back("a warning with </script><b>markup</b> & \"quotes\"\n and a newline");
+  r.imu.path = "/data/imu0.csv";
+  r.imu.sha256 = std::string(64, 'a');
+  return r;
+}
+
+std::string json_blob(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"camimu-data\">";
+  const size_t a = html.find(open);
+  if (a == std::string::npos) return "";
+  const size_t b = html.find("</script>", a);
+  if (b == std::string::npos) return "";
+  return html.substr(a + open.size(), b - a - open.size());
+}
+
+// A strict little JSON validator (RFC 8259 grammar, no extensions).
+class JsonCheck {
+ public:
+  explicit JsonCheck(const std::string& s) : s_(s) {}
+  bool valid() {
+    ws();
+    if (!value()) return false;
+    ws();
+    return i_ == s_.size();
+  }
+
+ private:
+  void ws() {
+    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r')) ++i_;
+  }
+  bool lit(const char* w) {
+    const std::string t(w);
+    if (s_.compare(i_, t.size(), t) != 0) return false;
+    i_ += t.size();
+    return true;
+  }
+  bool value() {
+    if (++depth_ > 64 || i_ >= s_.size()) return false;
+    bool ok = false;
+    const char c = s_[i_];
+    if (c == '{') ok = object();
+    else if (c == '[') ok = array();
+    else if (c == '"') ok = string();
+    else if (c == 't') ok = lit("true");
+    else if (c == 'f') ok = lit("false");
+    else if (c == 'n') ok = lit("null");
+    else ok = number();
+    --depth_;
+    return ok;
+  }
+  bool object() {
+    ++i_;
+    ws();
+    if (i_ < s_.size() && s_[i_] == '}') return ++i_, true;
+    while (true) {
+      ws();
+      if (i_ >= s_.size() || s_[i_] != '"' || !string()) return false;
+      ws();
+      if (i_ >= s_.size() || s_[i_++] != ':') return false;
+      ws();
+      if (!value()) return false;
+      ws();
+      if (i_ >= s_.size()) return false;
+      if (s_[i_] == ',') { ++i_; continue; }
+      return s_[i_++] == '}';
+    }
+  }
+  bool array() {
+    ++i_;
+    ws();
+    if (i_ < s_.size() && s_[i_] == ']') return ++i_, true;
+    while (true) {
+      ws();
+      if (!value()) return false;
+      ws();
+      if (i_ >= s_.size()) return false;
+      if (s_[i_] == ',') { ++i_; continue; }
+      return s_[i_++] == ']';
+    }
+  }
+  bool string() {
+    ++i_;
+    while (i_ < s_.size()) {
+      const unsigned char c = static_cast<unsigned char>(s_[i_++]);
+      if (c == '"') return true;
+      if (c < 0x20) return false;
+      if (c == '\\') {
+        if (i_ >= s_.size()) return false;
+        const char e = s_[i_++];
+        if (e == 'u') {
+          for (int k = 0; k < 4; ++k)
+            if (i_ >= s_.size() || !std::isxdigit(static_cast<unsigned char>(s_[i_++]))) return false;
+        } else if (std::string("\"\\/bfnrt").find(e) == std::string::npos) {
+          return false;
+        }
+      }
+    }
+    return false;
+  }
+  bool number() {
+    static const std::regex re(R"(-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?)");
+    size_t e = i_;
+    while (e < s_.size() && std::string("+-.eE0123456789").find(s_[e]) != std::string::npos) ++e;
+    if (e == i_ || !std::regex_match(s_.substr(i_, e - i_), re)) return false;
+    i_ = e;
+    return true;
+  }
+  const std::string& s_;
+  size_t i_ = 0;
+  int depth_ = 0;
+};
+
+TEST(ReportHtml, EmbedsUplotAndMakesNoNetworkReferences) {
+  const std::string html = report_html(synthetic_result(300));
+  ASSERT_NE(report_assets::kUplotJsChunks[0], nullptr);
+  EXPECT_NE(html.find("var uPlot=function"), std::string::npos);
+  EXPECT_NE(html.find(report_assets::kUplotJsChunks[0]), std::string::npos);
+  EXPECT_NE(html.find(".uplot"), std::string::npos);  // the stylesheet
+  EXPECT_NE(html.find("Content-Security-Policy"), std::string::npos);
+  // No external resource of any kind.
+  const std::regex external(R"((src|href)\s*=\s*["']?\s*(https?:|//|file:))", std::regex::icase);
+  EXPECT_FALSE(std::regex_search(html, external));
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_EQ(html.find("@import"), std::string::npos);
+  EXPECT_EQ(html.find("url(http"), std::string::npos);
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  EXPECT_EQ(html.find("<img"), std::string::npos);
+  EXPECT_EQ(html.find("fetch("), std::string::npos);
+  EXPECT_EQ(html.find("XMLHttpRequest"), std::string::npos);
+  // The only URL text is uPlot's licence banner comment.
+  size_t urls = 0;
+  for (size_t p = html.find("://"); p != std::string::npos; p = html.find("://", p + 3)) {
+    ++urls;
+    EXPECT_EQ(html.compare(p - 5, 30, "https://github.com/leeoniya/uP"), 0) << html.substr(p - 40, 80);
+  }
+  EXPECT_LE(urls, 1u);
+}
+
+TEST(ReportHtml, HeaderShowsResultAndConventions) {
+  const std::string html = report_html(synthetic_result(100));
+  for (const char* s : {"T_imu_cam", "q_imu_cam_xyzw", "p_imu_cam_m", "time_offset_s", "t_imu = t_cam + time_offset_s",
+                        "clock_offset_s", "gyro_bias_radps", "accel_bias_mps2", "gravity_world_mps2", "scale",
+                        "variance_factor", "Residual statistics", "Inputs", "Solver", "Warnings", "sha256",
+                        "Observability", "rotate more about z &amp; y", "0.012300000"})
+    EXPECT_NE(html.find(s), std::string::npos) << s;
+  EXPECT_EQ(html.find("</script><b>markup"), std::string::npos);  // escaped in HTML and JSON
+  EXPECT_NE(html.find("&lt;/script&gt;&lt;b&gt;markup"), std::string::npos);
+  EXPECT_NE(html.find("data-expected=\"11\""), std::string::npos);  // 5 rate + corr + 2 rot + 2 step2 + bars
+}
+
+TEST(ReportHtml, EmbeddedJsonIsValid) {
+  const std::string json = json_blob(report_html(synthetic_result(500)));
+  ASSERT_FALSE(json.empty());
+  EXPECT_TRUE(JsonCheck(json).valid()) << json.substr(0, 400);
+  EXPECT_EQ(json.find("nan"), std::string::npos);
+  EXPECT_EQ(json.find("inf"), std::string::npos);
+  EXPECT_NE(json.find("null"), std::string::npos);  // the NaN rate samples
+  EXPECT_EQ(json.find('<'), std::string::npos);
+  for (const char* k : {"\"rates\"", "\"corr\"", "\"rot\"", "\"hist\"", "\"step2\"", "\"excitation\"", "\"outliers\""})
+    EXPECT_NE(json.find(k), std::string::npos) << k;
+
+  CalibrationResult empty;  // a failed run: no data, still a valid page
+  const std::string html = report_html(empty);
+  EXPECT_TRUE(JsonCheck(json_blob(html)).valid());
+  EXPECT_NE(html.find("data-expected=\"0\""), std::string::npos);
+  EXPECT_NE(html.find("not estimated"), std::string::npos);
+}
+
+TEST(ReportHtml, DecimationKeepsEnvelopeAndBoundsLength) {
+  std::vector<double> x, y;
+  for (int i = 0; i < 100000; ++i) {
+    x.push_back(i * 0.01);
+    y.push_back(std::sin(i * 0.37) + (i == 4321 ? 50.0 : 0.0) - (i == 77777 ? 30.0 : 0.0));
+  }
+  const Decimated d = decimate_min_max(x, {y}, 1000);
+  ASSERT_EQ(d.series.size(), 1u);
+  EXPECT_LE(d.x.size(), 2000u);
+  EXPECT_EQ(d.x.size(), d.series[0].size());
+  EXPECT_DOUBLE_EQ(*std::max_element(d.series[0].begin(), d.series[0].end()), 50.0 + std::sin(4321 * 0.37));
+  EXPECT_DOUBLE_EQ(*std::min_element(d.series[0].begin(), d.series[0].end()), -30.0 + std::sin(77777 * 0.37));
+  EXPECT_TRUE(std::is_sorted(d.x.begin(), d.x.end()));
+  EXPECT_DOUBLE_EQ(d.x.front(), x.front());
+  EXPECT_DOUBLE_EQ(d.x.back(), x.back());
+
+  const Decimated same = decimate_min_max({0, 1, 2}, {{1, 2, 3}}, 1000);  // short: unchanged
+  EXPECT_EQ(same.x, (std::vector<double>{0, 1, 2}));
+
+  // A long run (200k intervals, ~2.8 h at 20 Hz) stays small; a short one is kept at full resolution.
+  const size_t small = report_html(synthetic_result(2000)).size();
+  const size_t big = report_html(synthetic_result(200000)).size();
+  EXPECT_LT(big, 3u * 1024 * 1024);
+  EXPECT_LT(big, small * 3);
+  std::printf("report size: 2000 intervals %zu bytes, 200000 intervals %zu bytes\n", small, big);
+}
+
+bool have_chromium() {
+  return std::system("command -v chromium >/dev/null 2>&1 || command -v chromium-browser >/dev/null 2>&1 || "
+                     "command -v google-chrome >/dev/null 2>&1") == 0;
+}
+
+std::string run(const std::string& cmd, int& status) {
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) {
+    status = -1;
+    return out;
+  }
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), static_cast<int>(buf.size()), p)) out += buf.data();
+  status = pclose(p);
+  return out;
+}
+
+// The bundled sample's report rendered in headless Chromium: every plot drew (its canvas shows a
+// series colour) and the page raised no JavaScript error.
+TEST(ReportHtmlBrowser, SampleReportDrawsEveryPlot) {
+  if (!have_chromium()) GTEST_SKIP() << "chromium not installed (apt-get install -y chromium)";
+  CalibrateConfig config = load_calibrate_config(test::data_dir() + "/calibrate.yaml");
+  const CalibrationResult r = calibrate(config);
+  ASSERT_FALSE(r.rates.t_s.empty());
+  const std::string dir = test::make_temp_dir("report_browser");
+  const std::string html_path = dir + "/report.html", png_path = dir + "/report.png";
+  {
+    std::ofstream f(html_path, std::ios::binary);
+    f << report_html(r);
+  }
+  int status = 0;
+  const std::string out = run("sh '" + test::source_dir() + "/tests/report/render_report.sh' '" + html_path + "' '" +
+                                  png_path + "' 2>&1",
+                              status);
+  std::printf("%s", out.c_str());
+  std::printf("report: %s\nscreenshot artifact: %s\n", html_path.c_str(), png_path.c_str());
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(plots=(\d+) nonempty=(\d+) errors=(\d+) expected=(\d+))"))) << out;
+  const int plots = std::stoi(m[1]), nonempty = std::stoi(m[2]), errors = std::stoi(m[3]), expected = std::stoi(m[4]);
+  EXPECT_EQ(errors, 0) << out;
+  EXPECT_GE(plots, 9) << out;  // 5 rate plots, correlation, 2 rotation residual plots, excitation (+2 step 2)
+  EXPECT_EQ(plots, expected) << out;
+  EXPECT_EQ(nonempty, plots) << out;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << out;
+  EXPECT_TRUE(fs::exists(png_path) && fs::file_size(png_path) > 10000) << png_path;
+}
+
+}  // namespace
+}  // namespace camimu
