@@ -50,3 +50,8 @@ endif()
 if(CAMIMU_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# libFuzzer targets (fuzz/, docs/hardening.md): clang only, in their own build dir (`make fuzz`).
+option(CAMIMU_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(CAMIMU_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
