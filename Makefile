@@ -4,7 +4,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEB_PACKAGES = cmake g++ make libeigen3-dev libceres-dev libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libssl-dev
 SUDO = $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build demo test bench asan clean
+.PHONY: all deps build demo test bench asan fuzz clean
 
 all: build
 
@@ -40,5 +40,26 @@ bench:
 asan:
 	$(MAKE) build test BUILD=build-asan CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMIMU_SANITIZERS='address;undefined'"
 
+# libFuzzer targets (fuzz/, docs/hardening.md), built with clang in build-fuzz, each run for
+# FUZZ_SECONDS on a copy of its seed corpus (fuzz/corpus/<name> is never written to).
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS = imu_csv trajectory config
+fuzz:
+	$(MAKE) deps EXTRA_PACKAGES="clang libclang-rt-14-dev"
+	@[ -f build-fuzz/CMakeCache.txt ] || CC=clang CXX=clang++ cmake -S . -B build-fuzz \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMIMU_BUILD_FUZZ=ON -DCAMIMU_BUILD_TESTS=OFF
+	cmake --build build-fuzz -j $(JOBS) --target $(addsuffix _fuzz,$(FUZZ_TARGETS))
+	@failed=""; for t in $(FUZZ_TARGETS); do \
+	  mkdir -p build-fuzz/corpus/$$t build-fuzz/artifacts/$$t; \
+	  cp -n fuzz/corpus/$$t/* build-fuzz/corpus/$$t/; \
+	  echo "camimu: fuzzing $${t}_fuzz for $(FUZZ_SECONDS) s"; \
+	  ./build-fuzz/fuzz/$${t}_fuzz -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	    -max_len=65536 -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/$$t/ \
+	    build-fuzz/corpus/$$t > build-fuzz/$${t}_fuzz.log 2>&1; rc=$$?; \
+	  grep -E "INITED|DONE|stat::number_of_executed_units|stat::average_exec_per_sec" build-fuzz/$${t}_fuzz.log; \
+	  [ $$rc = 0 ] || { grep -A 12 -E "ERROR|runtime error" build-fuzz/$${t}_fuzz.log | head -n 30; failed="$$failed $$t"; }; \
+	done; \
+	[ -z "$$failed" ] || { echo "camimu: fuzz findings in:$$failed (inputs in build-fuzz/artifacts/)"; exit 1; }
+
 clean:
-	rm -rf $(BUILD) build-asan
+	rm -rf $(BUILD) build-asan build-fuzz
