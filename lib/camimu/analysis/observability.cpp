@@ -166,7 +166,7 @@ void excitation(const std::vector<ImuSample>& imu, const Eigen::Vector3d& bg, Ob
 void apply_uncertainty_and_observability(const Information& info, const Information& predicted,
                                          const std::vector<ImuSample>& imu,
                                          const std::vector<StampedPose>& /*poses*/, const Step1State& state,
-                                         const CalibrateConfig& config, CalibrationResult& r) {
+                                         const CalibrateConfig& config, CalibrationResult& r, HoldSpec* hold) {
   ObservabilityReport& o = r.observability;
   o.analysed = true;
   o.thresholds_weak = config.observability.weak;
@@ -273,6 +273,38 @@ void apply_uncertainty_and_observability(const Information& info, const Informat
       o.advice.push_back("the trajectory scale is not determined: accelerate the camera (change speed/direction).");
   }
   if (degenerate) r.status = "degenerate";
+
+  if (hold && degenerate) {
+    const Information& P = predicted.H.rows() == info.H.rows() ? predicted : info;
+    const Eigen::Index n = P.H.rows();
+    Eigen::VectorXd res(n);
+    for (Eigen::Index i = 0; i < n; ++i) res(i) = resolution(P.names[static_cast<size_t>(i)]);
+    const Eigen::MatrixXd Hs = res.asDiagonal() * P.H * res.asDiagonal();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hs);
+    const double lam_max = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+    std::vector<Eigen::VectorXd> dirs;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double lam = eig.eigenvalues()(k);
+      // sigma along the direction, in resolution units: sqrt(f / lambda) > 100.
+      if (lam < 1e-12 * lam_max || pv.variance_factor / std::max(lam, 1e-300) > 1e4) dirs.push_back(eig.eigenvectors().col(k));
+    }
+    for (size_t i = 0; i < pv.per_dimension.size(); ++i)
+      if (pv.per_dimension[i].name == "time_offset_s" && pv.per_dimension[i].verdict == "unobservable") {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+        e(static_cast<Eigen::Index>(i)) = 1.0;
+        dirs.push_back(e);
+      }
+    // Orthonormalise (modified Gram-Schmidt), dropping dependent rows.
+    std::vector<Eigen::VectorXd> basis;
+    for (Eigen::VectorXd v : dirs) {
+      for (const auto& b : basis) v -= b.dot(v) * b;
+      if (v.norm() > 1e-6) basis.push_back(v.normalized());
+    }
+    hold->names = P.names;
+    hold->resolution = res;
+    hold->directions.resize(static_cast<Eigen::Index>(basis.size()), n);
+    for (size_t k = 0; k < basis.size(); ++k) hold->directions.row(static_cast<Eigen::Index>(k)) = basis[k].transpose();
+  }
 }
 
 }  // namespace camimu

@@ -47,9 +47,13 @@ void excitation(const std::vector<ImuSample>& imu, const Eigen::Vector3d& gyro_b
 
 // Fills r.sigma and r.observability, downgrades r.status to "degenerate" where a requested
 // parameter is unobservable, and adds advice.
+// `hold` (optional) receives the unobservable directions: eigenvectors of the resolution-scaled
+// predicted information S H S (S = diag(resolution)) whose 1-sigma exceeds 100 resolutions, plus
+// the time-offset axis when its excitation is at the noise level. Hold values are left default.
 void apply_uncertainty_and_observability(const Information& info, const Information& predicted,
                                          const std::vector<ImuSample>& imu,
                                          const std::vector<StampedPose>& poses, const Step1State& state,
-                                         const CalibrateConfig& config, CalibrationResult& r);
+                                         const CalibrateConfig& config, CalibrationResult& r,
+                                         HoldSpec* hold = nullptr);
 
 }  // namespace camimu

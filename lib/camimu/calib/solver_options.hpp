@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "camimu/calib/hold_prior.hpp"
 #include "camimu/imu/preintegration.hpp"
 
 namespace camimu {
@@ -51,6 +52,10 @@ struct SolverOptions {
   std::optional<Eigen::Vector3d> initial_p_imu_cam_m;
   std::optional<Eigen::Vector3d> initial_accel_bias_mps2;
   bool joint_refinement = true;
+
+  // Unobservable directions held at prior values (set by the pipeline after the observability
+  // analysis of a first pass; empty otherwise).
+  HoldSpec hold;
 };
 
 }  // namespace camimu

@@ -180,6 +180,11 @@ void add_rotation_costs(ceres::Problem& problem, const IntervalSet& intervals, d
   if (options.fix_rotation) problem.SetParameterBlockConstant(q);
   if (options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);
   if (options.fix_time_offset) problem.SetParameterBlockConstant(off);
+  HoldBlocks hb;
+  hb.q_imu_cam = q;
+  hb.gyro_bias = bg;
+  hb.time_offset = off;
+  add_hold_prior(problem, options.hold, hb);
 }
 
 std::vector<GlobalBlock> step1_global_blocks(double* q, double* bg, double* off, const SolverOptions& options) {

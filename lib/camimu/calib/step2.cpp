@@ -238,6 +238,10 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     if (options.fix_translation) problem.SetParameterBlockConstant(p_bc.data());
     if (options.fix_accel_bias) problem.SetParameterBlockConstant(ba.data());
     if (options.fix_gravity) problem.SetParameterBlockConstant(u.data());
+    HoldBlocks hb;
+    hb.p_imu_cam = p_bc.data();
+    hb.accel_bias = ba.data();
+    add_hold_prior(problem, options.hold, hb);  // rotation/bias/offset holds come with the rotation costs
   };
 
   const int rounds = std::max(1, options.max_relinearisations);

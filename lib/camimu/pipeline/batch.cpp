@@ -162,6 +162,7 @@ std::string job_dir(const std::string& output_dir, const std::string& name) {
 
 std::string job_yaml(const BatchJob& job, const BatchJobOutcome& o) {
   YAML::Emitter e;
+  e.SetDoublePrecision(6);
   e << YAML::Comment(
       "camimu batch job record, written after this job's results. --resume skips the job while this\n"
       "fingerprint (sha256 of the canonical options below) and the input sha256 in calibration.yaml match.");
@@ -170,7 +171,8 @@ std::string job_yaml(const BatchJob& job, const BatchJobOutcome& o) {
   e << YAML::Key << "fingerprint" << YAML::Value << job.fingerprint;
   e << YAML::Key << "manifest_index" << YAML::Value << job.index;
   e << YAML::Key << "inputs" << YAML::Value << YAML::BeginMap << YAML::Key << "imu" << YAML::Value
-    << job.config.imu_path << YAML::Key << "trajectory" << YAML::Value << job.config.trajectory_path << YAML::EndMap;
+    << fs::absolute(job.config.imu_path).lexically_normal().string() << YAML::Key << "trajectory" << YAML::Value
+    << fs::absolute(job.config.trajectory_path).lexically_normal().string() << YAML::EndMap;
   e << YAML::Key << "result" << YAML::Value << YAML::BeginMap << YAML::Key << "status" << YAML::Value << o.status
     << YAML::Key << "exit_code" << YAML::Value << o.exit_code << YAML::Key << "message" << YAML::Value << o.message
     << YAML::Key << "wall_time_s" << YAML::Value << o.wall_time_s << YAML::EndMap;

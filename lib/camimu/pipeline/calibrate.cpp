@@ -235,13 +235,54 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     predicted.H.bottomRightCorner(b.H.rows(), b.H.cols()) = b.H;
     predicted.names = info.names;
   }
-  apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, config, r);
+  HoldSpec hold;
+  apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, config, r,
+                                      config.solver.hold.empty() ? &hold : nullptr);
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
+
+  // Degenerate motion: solve again with the unobservable directions held at their priors (the
+  // configured initial values, else the closed-form/linear initialisation for rotation and gyro
+  // bias, and 0 for the time offset, translation and accelerometer bias). The verdicts and sigmas
+  // of this first pass stay; the values come from the held solve.
+  if (!hold.empty()) {
+    CalibrateConfig held = config;
+    hold.q_imu_cam = config.solver.initial_q_imu_cam.value_or(s1.initial.q_imu_cam);
+    hold.gyro_bias_radps = config.solver.initial_gyro_bias_radps.value_or(s1.initial.gyro_bias_radps);
+    bool offset_held = false;
+    for (const auto& p : r.observability.parameters)
+      offset_held = offset_held || (p.name == "time_offset_s" && p.verdict == "unobservable");
+    hold.time_offset_s = config.solver.initial_time_offset_s.value_or(offset_held ? 0.0 : s1.initial.time_offset_s);
+    if (offset_held) held.solver.initial_time_offset_s = hold.time_offset_s;
+    hold.p_imu_cam_m = config.solver.initial_p_imu_cam_m.value_or(Eigen::Vector3d::Zero());
+    hold.accel_bias_mps2 = config.solver.initial_accel_bias_mps2.value_or(Eigen::Vector3d::Zero());
+    held.solver.hold = hold;
+    log::info("degenerate motion: solving again with " + std::to_string(hold.directions.rows()) +
+              " unobservable direction(s) held at their priors");
+    CalibrationResult h = calibrate_data(imu, trajectory, held);
+    h.status = "degenerate";
+    h.observability = r.observability;
+    h.sigma = r.sigma;
+    h.warnings = r.warnings;
+    h.solver.stage_times_s.insert(h.solver.stage_times_s.begin(), r.solver.stage_times_s.begin(), r.solver.stage_times_s.end());
+    for (auto& p : h.observability.parameters) {
+      if (p.verdict != "unobservable") continue;
+      const std::string g = p.name.substr(0, p.name.find('.'));
+      std::string value = g == "time_offset_s" ? fmt(hold.time_offset_s) + " s" :
+                          g == "translation_m" ? "the prior p_imu_cam_m = [" + fmt(hold.p_imu_cam_m.x()) + ", " +
+                                                     fmt(hold.p_imu_cam_m.y()) + ", " + fmt(hold.p_imu_cam_m.z()) + "]" :
+                          g == "accel_bias_mps2" ? "the prior accel_bias_mps2 = [" + fmt(hold.accel_bias_mps2.x()) + ", " +
+                                                       fmt(hold.accel_bias_mps2.y()) + ", " + fmt(hold.accel_bias_mps2.z()) + "]" :
+                                                 "its initial value";
+      p.note += (p.note.empty() ? "" : "; ") + std::string("held at ") + value + " (not estimated)";
+    }
+    h.solver.time_s += seconds_since(t_all) - h.solver.time_s;
+    return h;
+  }
 
   if (!r.solver.converged) {
     r.status = "failed";
     r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");
-  } else if (r.status != "degenerate") {
+  } else if (r.status != "degenerate" && config.solver.hold.empty()) {
     r.status = "ok";
   }
   r.solver.time_s = seconds_since(t_all);

@@ -564,7 +564,7 @@ constexpr const char* kScript = R"camimu_js(
         cursor: {drag: {x: true, y: false}},
         scales: {x: {time: false}},
         axes: [{label: o.xlabel}, {label: o.ylabel, size: 64}],
-        series: [{label: o.xlabel}].concat(series),
+        series: [o.xvalue ? {label: o.xshort, value: o.xvalue} : {label: o.xshort || "t [s]"}].concat(series),
         hooks: {draw: draw, setScale: [zoomSync]},
         legend: {live: true}
       };
@@ -596,7 +596,7 @@ constexpr const char* kScript = R"camimu_js(
     var K = D.corr, best = 0;
     for (var i = 1; i < K.y.length; i++) if (K.y[i] != null && (K.y[best] == null || K.y[i] > K.y[best])) best = i;
     mk("correlation", "p-corr", [K.x, K.y], [line("correlation", C.gyro, {width: 1.5})],
-       {xlabel: "candidate time offset [s]", ylabel: "correlation",
+       {xlabel: "candidate time offset [s]", xshort: "offset [s]", ylabel: "correlation",
         markColors: [C.out],
         draw: [vline(D.coarse_time_offset_s, C.out, [], "coarse peak " + (+D.coarse_time_offset_s).toFixed(4) + " s"),
                vline(D.time_offset_s, C.after, [6, 4], ""),
@@ -619,7 +619,8 @@ constexpr const char* kScript = R"camimu_js(
        [{label: "before", fill: C.before, stroke: C.before, paths: bars(-1), points: {show: false}},
         {label: "after", fill: C.after, stroke: C.after, paths: bars(1), points: {show: false}},
         {label: "after, outliers", fill: C.out, stroke: C.out, paths: bars(1), points: {show: false}}],
-       {xlabel: "|rotation residual| [deg] (log bins)", height: 230,
+       {xlabel: "|rotation residual| [deg] (log bins)", xshort: "bin centre [deg]", height: 230,
+        xvalue: function (u, v) { return v == null ? "--" : fmt(H.centers[v]); },
         scales: {x: {time: false, range: function () { return [-0.5, n - 0.5]; }},
                  y: {range: function (u, mn, mx) { return [0, (mx || 1) * 1.05]; }}},
         axes: [{label: "|rotation residual| [deg] (log bins)", splits: function () { return ticks; },
@@ -640,7 +641,8 @@ constexpr const char* kScript = R"camimu_js(
     mk("excitation", "p-excitation", [[0, 1, 2], E.rotation_deg],
        [{label: "rotation excitation [deg]", fill: C.gyro, stroke: C.gyro, points: {show: false},
          paths: uPlot.paths.bars({size: [0.5, 120]})}],
-       {xlabel: "IMU axis", height: 200,
+       {xlabel: "IMU axis", xshort: "axis", height: 200,
+        xvalue: function (u, v) { return v == null ? "--" : ["x", "y", "z"][v]; },
         scales: {x: {time: false, range: function () { return [-0.5, 2.5]; }},
                  y: {range: function (u, mn, mx) { return [0, (mx || 1) * 1.1]; }}},
         axes: [{label: "IMU axis", splits: function () { return [0, 1, 2]; },

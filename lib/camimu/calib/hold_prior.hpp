@@ -1,0 +1,48 @@
+// Holding unobservable directions at their prior (or initial) values.
+//
+// When the motion leaves directions of the parameter space undetermined (observability analysis),
+// the solve is repeated with a stiff prior along exactly those directions, so the estimate along
+// them stays at the stated prior instead of drifting with noise, while every other direction is
+// still estimated. With the tangent difference of each held block from its hold value,
+//   d = [Log(q_hold^-1 q); b_g - b_g_hold; t - t_hold; p - p_hold; b_a - b_a_hold],
+// (resolution-scaled, d_s = S^-1 d), the residual is  r = w V d_s  for unit direction rows V.
+// Jacobians: d(Log(q_hold^-1 q Exp(e)))/de = J_r^-1(d_q) (lifted to ambient with 4 P(q)^T),
+// identity for the Euclidean blocks.
+#pragma once
+#include <ceres/cost_function.h>
+#include <ceres/problem.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+namespace camimu {
+
+// Directions over tangent-dimension names (as in Information::names), in resolution-scaled
+// units (see analysis/observability.cpp), and the values to hold.
+struct HoldSpec {
+  std::vector<std::string> names;
+  Eigen::MatrixXd directions;  // k x names.size()
+  Eigen::VectorXd resolution;  // names.size()
+  Eigen::Quaterniond q_imu_cam = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
+  double time_offset_s = 0;
+  Eigen::Vector3d p_imu_cam_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
+  bool empty() const { return directions.rows() == 0; }
+};
+
+// Parameter blocks the hold may act on; null pointers are skipped (block absent or fixed).
+struct HoldBlocks {
+  double* q_imu_cam = nullptr;  // [x, y, z, w], RightQuaternionManifold
+  double* gyro_bias = nullptr;
+  double* time_offset = nullptr;
+  double* p_imu_cam = nullptr;
+  double* accel_bias = nullptr;
+};
+
+// Adds the hold residual for the parts of `spec` that touch the given blocks (no-op when empty).
+void add_hold_prior(ceres::Problem& problem, const HoldSpec& spec, const HoldBlocks& blocks, double weight = 1e3);
+
+}  // namespace camimu
