@@ -17,7 +17,7 @@ if [ -z "$browser" ]; then
     if command -v "$b" >/dev/null 2>&1; then browser=$b; break; fi
   done
 fi
-[ -n "$browser" ] || { echo "chromium not installed (apt-get install -y chromium): skipping" >&2; exit 77; }
+[ -n "$browser" ] && command -v "$browser" >/dev/null 2>&1 || { echo "chromium not installed (apt-get install -y chromium): skipping" >&2; exit 77; }
 
 case "$html" in /*) url="file://$html" ;; *) url="file://$(pwd)/$html" ;; esac
 profile=$(mktemp -d)
@@ -31,7 +31,7 @@ dom=$(run --dump-dom 2>/dev/null)
 marker=$(printf '%s' "$dom" | grep -o '<div id="camimu-check"[^<]*</div>' | head -n 1 | sed 's/<[^>]*>//g')
 echo "camimu-check: ${marker:-<missing>}"
 if [ -n "$png" ]; then
-  run --screenshot="$png" --window-size=1400,5200 >/dev/null 2>&1
+  run --screenshot="$png" --window-size=1400,5700 >/dev/null 2>&1
   [ -s "$png" ] && echo "screenshot: $png" || echo "screenshot failed" >&2
 fi
 plots=$(printf '%s' "$marker" | sed -n 's/.*plots=\([0-9]*\).*/\1/p')

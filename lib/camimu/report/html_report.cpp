@@ -581,14 +581,14 @@ constexpr const char* kScript = R"camimu_js(
   if (D.rates) {
     var R = D.rates;
     mk("rate_raw", "p-rate-raw", [R.t, R.gyro_raw, R.cam_raw],
-       [line("|gyro| at raw camera stamps", C.gyro), line("|camera rate| (raw stamps)", C.cam)],
+       [line("|gyro| at raw camera stamps", C.gyro, {width: 2}), line("|camera rate| (raw stamps)", C.cam)],
        {xlabel: T, ylabel: "|rate| [rad/s]", group: "time"});
     mk("rate_aligned", "p-rate-aligned", [R.t, R.gyro, R.cam],
-       [line("|gyro|", C.gyro), line("|camera rate| (aligned)", C.cam)],
+       [line("|gyro|", C.gyro, {width: 2}), line("|camera rate| (aligned)", C.cam)],
        {xlabel: T, ylabel: "|rate| [rad/s]", group: "time"});
     ["x", "y", "z"].forEach(function (a) {
       mk("axis_" + a, "p-axis-" + a, [R.t, R["g" + a], R["c" + a]],
-         [line("gyro " + a, C.gyro), line("camera " + a + " (R_imu_cam * camera rate)", C.cam)],
+         [line("gyro " + a, C.gyro, {width: 3}), line("camera " + a + " (R_imu_cam * camera rate)", C.cam)],
          {xlabel: T, ylabel: "rate " + a + " [rad/s]", group: "time", height: 200});
     });
   }
@@ -609,6 +609,8 @@ constexpr const char* kScript = R"camimu_js(
        [line("before (initial guess)", C.before), line("after (solution)", C.after)],
        {xlabel: T, ylabel: "|rotation residual| [deg]", group: "time", markColors: [C.out],
         scales: {y: {distr: 3}},
+        axes: [{label: T}, {label: "|rotation residual| [deg]", size: 64,
+                values: function (u, sp) { return sp.map(function (v) { return fmt(v); }); }}],
         draw: [dots(Q.outliers.t, Q.outliers.v, C.out, 3)]});
   }
   if (D.hist) {
@@ -641,13 +643,13 @@ constexpr const char* kScript = R"camimu_js(
     mk("excitation", "p-excitation", [[0, 1, 2], E.rotation_deg],
        [{label: "rotation excitation [deg]", fill: C.gyro, stroke: C.gyro, points: {show: false},
          paths: uPlot.paths.bars({size: [0.5, 120]})}],
-       {xlabel: "IMU axis", xshort: "axis", height: 200,
+       {xlabel: "IMU axis", xshort: "axis", height: 220,
         xvalue: function (u, v) { return v == null ? "--" : ["x", "y", "z"][v]; },
         scales: {x: {time: false, range: function () { return [-0.5, 2.5]; }},
                  y: {range: function (u, mn, mx) { return [0, (mx || 1) * 1.1]; }}},
         axes: [{label: "IMU axis", splits: function () { return [0, 1, 2]; },
                 values: function () { return ["x", "y", "z"]; }},
-               {label: "rotation excitation [deg]", size: 64}]});
+               {label: "excitation [deg]", size: 64}]});
   }
 
   window.addEventListener("resize", function () {
