@@ -189,13 +189,9 @@ void check_free_scale(double position_noise_m) {
 TEST(SimRecovery, FreeScaleRotatedWorldExactPositions) { check_free_scale(0.0); }
 
 TEST(SimRecovery, FreeScaleRotatedWorldEurocPoseNoise) {
-  // BUG: with the sim's default 1 mm camera position noise (solver position_noise_m set to the
-  // same 1 mm) the free scale comes out 2.6578 (-1.56 %, ~9 reported sigma of 0.0048), outside
-  // 0.4 %. The bias is the classic errors-in-variables shrinkage and depends on the position
-  // weighting: on the same data with scale 1, solver position_noise_m 1e-6 -> scale 0.364 (status
-  // ok), 1e-4 -> 0.587, 1e-3 -> 0.984, 1e-2 -> 0.998; exact positions -> 1.0001. Step 2 does not
-  // propagate the camera position noise into its residual covariance correctly (see the report).
-  GTEST_SKIP() << "BUG: free scale biased low by camera position noise (-1.6 % at 1 mm)";
+  // 1 mm camera position noise. Before the free-scale position rows were divided by the scale
+  // (translation_cost.hpp, errors-in-variables), this came out 2.6578 (-1.56 %, ~9 sigma); now
+  // measured 2.69974 (-0.01 %, sigma 0.0049).
   check_free_scale(0.001);
 }
 

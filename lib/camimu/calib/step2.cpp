@@ -21,7 +21,7 @@ using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
 std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& set, const std::vector<StampedPose>& poses,
-                                                            const SolverOptions& options) {
+                                                            const SolverOptions& options, double scale_ref) {
   std::vector<TranslationInterval> out;
   out.reserve(set.preintegrated.size());
   const double sp2 = options.position_noise_m * options.position_noise_m;
@@ -48,6 +48,12 @@ std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& s
     // on both ends of the interval in the position rows (isotropic, so R_i^T (2 sp^2 I) R_i = 2 sp^2 I).
     Eigen::Matrix<double, 6, 6> Sigma = pre.covariance.block<6, 6>(3, 3);
     Sigma.block<3, 3>(3, 3) += 2.0 * sp2 * Matrix3d::Identity();
+    if (options.free_scale) {
+      m.position_per_scale = true;
+      Sigma.block<3, 3>(3, 0) /= scale_ref;
+      Sigma.block<3, 3>(0, 3) /= scale_ref;
+      Sigma.block<3, 3>(3, 3) /= scale_ref * scale_ref;
+    }
     m.sqrt_information = Eigen::Matrix<double, 6, 6>(Eigen::LLT<Eigen::Matrix<double, 6, 6>>(Sigma.inverse()).matrixU()) / options.translation_sigma_scale;
     out.push_back(m);
   }
@@ -169,6 +175,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   if (options.initial_accel_bias_mps2) x0.accel_bias_mps2 = *options.initial_accel_bias_mps2;
   x0.gravity_world_mps2 = G * init.state.gravity_world_mps2.normalized();
   out.initial = x0;
+  if (options.free_scale) iv = make_translation_intervals(set, poses, options, x0.scale);
 
   // Parameter storage. Velocities per pose that appears in an interval.
   double q[4] = {lin.q_imu_cam.x(), lin.q_imu_cam.y(), lin.q_imu_cam.z(), lin.q_imu_cam.w()};
@@ -195,9 +202,12 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   };
   init_velocities();
 
-  auto residual_vectors = [&](std::vector<Vector3d>& rv, std::vector<Vector3d>& rp) {
+  // rv, rp: metric residuals for statistics; rc (optional): the residuals the cost whitens.
+  auto residual_vectors = [&](std::vector<Vector3d>& rv, std::vector<Vector3d>& rp,
+                              std::vector<Eigen::Matrix<double, 6, 1>>* rc = nullptr) {
     rv.clear();
     rp.clear();
+    if (rc) rc->clear();
     TranslationState st;
     st.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]);
     st.gyro_bias_radps = Vector3d(bg[0], bg[1], bg[2]);
@@ -211,6 +221,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
       const Eigen::Matrix<double, 6, 1> r = translation_residual(iv[k], st);
       rv.push_back(r.head<3>());
       rp.push_back(r.tail<3>());
+      if (rc) rc->push_back(translation_cost_residual(iv[k], st));
     }
   };
   std::vector<Vector3d> rv0, rp0;
@@ -277,13 +288,10 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     bool rescaled = false;
     if (options.estimate_noise_scale && round < 2) {
       std::vector<Vector3d> rv, rp;
-      residual_vectors(rv, rp);
+      std::vector<Eigen::Matrix<double, 6, 1>> rc;
+      residual_vectors(rv, rp, &rc);
       std::vector<double> sq;
-      for (size_t k = 0; k < iv.size(); ++k) {
-        Eigen::Matrix<double, 6, 1> r;
-        r << rv[k], rp[k];
-        sq.push_back((iv[k].sqrt_information * r).squaredNorm());
-      }
+      for (size_t k = 0; k < iv.size(); ++k) sq.push_back((iv[k].sqrt_information * rc[k]).squaredNorm());
       const double f = std::sqrt(robust_variance_factor(sq, 6));
       options.translation_sigma_scale = std::clamp(options.translation_sigma_scale * f, 1e-3, 1e3);
       rescaled = std::abs(f - 1.0) > 0.05;
@@ -292,7 +300,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     if (!moved && !rescaled) break;
     // Re-preintegrate at the new offset and bias; keep velocities, gravity, translation.
     set = build_intervals(imu, poses, cam_rates, lin, options, true);
-    iv = make_translation_intervals(set, poses, options);
+    iv = make_translation_intervals(set, poses, options, std::exp(log_scale[0]));
   }
 
   out.step1 = lin;
@@ -343,16 +351,14 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   }
 
   std::vector<Vector3d> rv, rp;
-  residual_vectors(rv, rp);
+  std::vector<Eigen::Matrix<double, 6, 1>> rc;
+  residual_vectors(rv, rp, &rc);
   out.velocity_residuals.after = norm_statistics(rv);
   out.position_residuals.after = norm_statistics(rp);
   out.velocity_residuals.rms_axis_after = axis_rms(rv);
   out.position_residuals.rms_axis_after = axis_rms(rp);
-  for (size_t k = 0; k < iv.size(); ++k) {
-    Eigen::Matrix<double, 6, 1> r;
-    r << rv[k], rp[k];
-    if ((iv[k].sqrt_information * r).norm() > options.loss_scale * std::sqrt(2.0)) ++out.position_residuals.outliers;
-  }
+  for (size_t k = 0; k < iv.size(); ++k)
+    if ((iv[k].sqrt_information * rc[k]).norm() > options.loss_scale * std::sqrt(2.0)) ++out.position_residuals.outliers;
   out.velocity_residuals.outliers = out.position_residuals.outliers;
   out.interval_pose_i = set.pose_i;
   out.velocity_residuals_per_interval = rv;

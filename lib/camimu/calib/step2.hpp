@@ -51,7 +51,9 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
                         const Step1Result& step1, const SolverOptions& options);
 
 // Builds the step-2 interval data from preintegrated intervals (accel terms included).
+// `scale_ref` is the current scale estimate; with free scale the position rows are weighted per
+// trajectory unit (see TranslationInterval::position_per_scale).
 std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& set, const std::vector<StampedPose>& poses,
-                                                            const SolverOptions& options);
+                                                            const SolverOptions& options, double scale_ref = 1.0);
 
 }  // namespace camimu

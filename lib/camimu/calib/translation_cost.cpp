@@ -47,15 +47,26 @@ Vec6 translation_residual(const TranslationInterval& m, const TranslationState& 
       .r;
 }
 
+Vec6 translation_cost_residual(const TranslationInterval& m, const TranslationState& x) {
+  Vec6 r = translation_residual(m, x);
+  if (m.position_per_scale) r.tail<3>() /= std::exp(x.log_scale);
+  return r;
+}
+
 bool TranslationCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
   const Eigen::Map<const Vector3d> bg(parameters[1]), v_i(parameters[2]), v_j(parameters[3]), u(parameters[4]);
   const double log_scale = parameters[5][0];
   const Eigen::Map<const Vector3d> p_bc(parameters[6]), ba(parameters[7]);
   const Terms t = evaluate_terms(m_, q, bg, v_i, v_j, u, log_scale, p_bc, ba);
-  const auto& L = m_.sqrt_information;
+  // Row scaling for the free-scale form: position rows divided by s.
+  const double inv_s = m_.position_per_scale ? 1.0 / t.s : 1.0;
+  Vec6 rc = t.r;
+  rc.tail<3>() *= inv_s;
+  Eigen::Matrix<double, 6, 6> L = m_.sqrt_information;
+  L.rightCols<3>() *= inv_s;  // L * diag(I, I/s): applies the row scaling to every Jacobian below
   Eigen::Map<Vec6> r(residuals);
-  r = L * t.r;
+  r = m_.sqrt_information * rc;
   if (!jacobians) return true;
   const double dt = m_.dt_s;
   const Matrix3d RiT = t.R_i.transpose();
@@ -97,7 +108,10 @@ bool TranslationCost::Evaluate(double const* const* parameters, double* residual
     Vec6 d;
     d.head<3>().setZero();
     d.tail<3>() = t.s * RiT * (m_.P_j - m_.P_i);
-    Vec6::Map(jacobians[5]) = L * d;
+    Vec6 dd = L * d;
+    // d(r_p / s)/d_sigma has the extra term -r_p / s.
+    if (m_.position_per_scale) dd -= m_.sqrt_information.rightCols<3>() * rc.tail<3>();
+    Vec6::Map(jacobians[5]) = dd;
   }
   if (jacobians[6]) {
     Mat63 d;

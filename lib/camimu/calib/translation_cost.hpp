@@ -14,6 +14,13 @@
 //   d_rv_d_phi = -[R_i^T y_v]x R_imu_cam
 //   d_rp_d_phi = -[R_i^T y_p]x R_imu_cam - R_i^T R_j [p_imu_cam]x R_imu_cam + [p_imu_cam]x R_imu_cam
 // The time offset is held at its linearisation value here: the rotation residual constrains it.
+//
+// Free scale (position_per_scale): the position rows are r_p / s instead of r_p. In r_p the noisy
+// camera positions are multiplied by the unknown s, an errors-in-variables setup that shrinks s
+// (measured: -1.6 % with 1 mm pose noise); in r_p / s = R_i^T (P_j - P_i) - X / s the noisy
+// positions enter with a fixed coefficient and s multiplies only IMU terms. The weights stay
+// those of r_p scaled by 1 / scale_ref (the current estimate), and
+//   d(r_p / s)/d_sigma = R_i^T (P_j - P_i) - r_p / s,  every other position-row Jacobian / s.
 #pragma once
 #include <ceres/sized_cost_function.h>
 
@@ -32,6 +39,7 @@ struct TranslationInterval {
   Eigen::Matrix3d R_world_cam_i = Eigen::Matrix3d::Identity(), R_world_cam_j = Eigen::Matrix3d::Identity();
   Eigen::Vector3d P_i = Eigen::Vector3d::Zero(), P_j = Eigen::Vector3d::Zero();  // trajectory units
   double gravity_norm_mps2 = 9.81;
+  bool position_per_scale = false;
   Eigen::Matrix<double, 6, 6> sqrt_information = Eigen::Matrix<double, 6, 6>::Identity();
 };
 
@@ -41,8 +49,10 @@ struct TranslationState {
   double log_scale = 0;
 };
 
-// Unweighted [r_v; r_p].
+// Unweighted [r_v; r_p] (metric).
 Eigen::Matrix<double, 6, 1> translation_residual(const TranslationInterval& m, const TranslationState& x);
+// The residual the cost whitens: [r_v; r_p] or [r_v; r_p / s] (see position_per_scale).
+Eigen::Matrix<double, 6, 1> translation_cost_residual(const TranslationInterval& m, const TranslationState& x);
 
 // Blocks: q_imu_cam[4] (RightQuaternionManifold), gyro_bias[3], v_i[3], v_j[3],
 // gravity_unit[3] (SphereManifold<3>), log_scale[1], p_imu_cam_m[3], accel_bias_mps2[3].
