@@ -41,7 +41,7 @@ asan:
 	$(MAKE) build test BUILD=build-asan CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMIMU_SANITIZERS='address;undefined'"
 
 # libFuzzer targets (fuzz/, docs/hardening.md), built with clang in build-fuzz, each run for
-# FUZZ_SECONDS on a copy of its seed corpus (fuzz/corpus/<name> is never written to).
+# FUZZ_SECONDS on a copy of its seed corpus fuzz/corpus/{imu,trajectory,config} (never written to).
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS = imu_csv trajectory config
 fuzz:
@@ -51,7 +51,7 @@ fuzz:
 	cmake --build build-fuzz -j $(JOBS) --target $(addsuffix _fuzz,$(FUZZ_TARGETS))
 	@failed=""; for t in $(FUZZ_TARGETS); do \
 	  mkdir -p build-fuzz/corpus/$$t build-fuzz/artifacts/$$t; \
-	  cp -n fuzz/corpus/$$t/* build-fuzz/corpus/$$t/; \
+	  cp -n fuzz/corpus/$${t%_csv}/* build-fuzz/corpus/$$t/ || exit 1; \
 	  echo "camimu: fuzzing $${t}_fuzz for $(FUZZ_SECONDS) s"; \
 	  ./build-fuzz/fuzz/$${t}_fuzz -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
 	    -max_len=65536 -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/$$t/ \

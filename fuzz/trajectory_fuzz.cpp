@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <string_view>
 
 #include "camimu/core/errors.hpp"
@@ -11,6 +12,9 @@
 #include "camimu/io/trajectory_reader.hpp"
 
 namespace {
+// Known finding (tests/hardening/regression_test.cpp, DuplicateStampKeepsQuaternionSignContinuous):
+// CAMIMU_FUZZ_IGNORE_SIGN=1 skips the sign-continuity check so the fuzzer can look further.
+bool g_check_sign = true;
 
 // The guarantees of trajectory_reader.hpp: at least one pose, strictly increasing stamps,
 // finite positions, unit and sign-continuous quaternions.
@@ -23,7 +27,7 @@ void check_trajectory(const camimu::Trajectory& t) {
     if (i > 0) {
       const auto& prev = t.poses[i - 1];
       if (p.t_ns <= prev.t_ns) __builtin_trap();
-      if (prev.q_world_cam.coeffs().dot(p.q_world_cam.coeffs()) < 0) __builtin_trap();
+      if (g_check_sign && prev.q_world_cam.coeffs().dot(p.q_world_cam.coeffs()) < 0) __builtin_trap();
     }
   }
 }
@@ -45,6 +49,8 @@ camimu::TrajectoryFormat of_kind(camimu::TrajectoryFormat::Kind kind) {
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   camimu::log::set_level(camimu::log::Level::quiet);
+  const char* ignore = std::getenv("CAMIMU_FUZZ_IGNORE_SIGN");
+  g_check_sign = !(ignore != nullptr && std::string_view(ignore) == "1");
   return 0;
 }
 
