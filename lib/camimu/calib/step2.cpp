@@ -236,11 +236,19 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   RightQuaternionManifold q_manifold;
   ceres::SphereManifold<3> sphere;
   const bool joint = options.joint_refinement;
+  // The first round runs without the robust loss: plain least squares converges in a few
+  // Gauss-Newton steps even along weakly determined directions, where Huber's reweighting
+  // (IRLS) crawls; later rounds start from there with the robust loss.
+  bool robust = false;
   auto build_problem = [&](ceres::Problem& problem) {
     for (size_t k = 0; k < iv.size(); ++k)
-      problem.AddResidualBlock(new TranslationCost(iv[k]), make_loss(options, 6), q, bg, v[set.pose_i[k]].data(),
+      problem.AddResidualBlock(new TranslationCost(iv[k]), robust ? make_loss(options, 6) : nullptr, q, bg, v[set.pose_i[k]].data(),
                                v[set.pose_j[k]].data(), u.data(), log_scale, p_bc.data(), ba.data());
-    if (joint) add_rotation_costs(problem, set, q, bg, off, &q_manifold, options);
+    if (joint) {
+      SolverOptions o = options;
+      if (!robust) o.loss = RobustLoss::none;
+      add_rotation_costs(problem, set, q, bg, off, &q_manifold, o);
+    }
     problem.SetManifold(q, &q_manifold);
     problem.SetManifold(u.data(), &sphere);
     if (!joint || options.fix_rotation) problem.SetParameterBlockConstant(q);
@@ -257,6 +265,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
 
   const int rounds = std::max(1, options.max_relinearisations);
   for (int round = 0; round < rounds; ++round) {
+    robust = round > 0 || options.loss == RobustLoss::none;
     ceres::Problem::Options po;
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(po);
@@ -297,12 +306,13 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
       rescaled = std::abs(f - 1.0) > 0.05;
     }
     lin = x;
-    if (!moved && !rescaled) break;
+    if (!moved && !rescaled && round > 0) break;
     // Re-preintegrate at the new offset and bias; keep velocities, gravity, translation.
     set = build_intervals(imu, poses, cam_rates, lin, options, true);
     iv = make_translation_intervals(set, poses, options, std::exp(log_scale[0]));
   }
 
+  robust = true;  // information and statistics at the robust solution
   out.step1 = lin;
   out.translation_sigma_scale = options.translation_sigma_scale;
   out.rotation_sigma_scale = options.rotation_sigma_scale;

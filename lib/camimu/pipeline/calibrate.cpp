@@ -258,6 +258,12 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     held.solver.hold = hold;
     log::info("degenerate motion: solving again with " + std::to_string(hold.directions.rows()) +
               " unobservable direction(s) held at their priors");
+    for (Eigen::Index k = 0; k < hold.directions.rows(); ++k) {
+      std::string d;
+      for (Eigen::Index i = 0; i < hold.directions.cols(); ++i)
+        if (std::abs(hold.directions(k, i)) > 0.01) d += " " + fmt(hold.directions(k, i)) + " " + hold.names[static_cast<size_t>(i)];
+      log::debug("held direction " + std::to_string(k) + ":" + d);
+    }
     CalibrationResult h = calibrate_data(imu, trajectory, held);
     h.status = "degenerate";
     h.observability = r.observability;

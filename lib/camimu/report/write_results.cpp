@@ -3,6 +3,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/report/calibration_yaml.hpp"
 #include "camimu/report/exports.hpp"
+#include "camimu/report/html_report.hpp"
 #include "camimu/report/output_dir.hpp"
 
 namespace camimu {
@@ -34,6 +35,7 @@ std::vector<std::string> write_results(const CalibrationResult& r, const OutputR
   put("calibration.yaml", calibration_yaml(r));
   put("camchain-imucam.yaml", camchain_imucam_yaml(r));
   if (req.residuals_csv) put("residuals.csv", residuals_csv(r));
+  if (req.report) put("report.html", report_html(r));
   for (const auto& format : req.exports)
     for (const auto& [name, text] : export_files(r, format)) {
       bool written = false;  // camchain-imucam.yaml (kalibr) is always written; a repeated --export too
