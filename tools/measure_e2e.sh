@@ -43,7 +43,8 @@ measure() {
     $TIME -f "%e %M" -o "$tf" timeout "$TIMEOUT_S" "$CAMIMU" calibrate "$@" -o "$out" ${CALIB_ARGS:-} \
       >"$OUT_DIR/$name.stdout" 2>"$OUT_DIR/$name.stderr" || rc=$?
     # /usr/bin/time writes "Command exited with non-zero status N" first on failure; the last line is ours.
-    read -r w m < <(tail -n 1 "$tf")
+    w=nan m=0
+    read -r w m < <(tail -n 1 "$tf") || true
     rm -f "$tf"
     if [[ $rc -eq 124 ]]; then
       timeouts=$((timeouts + 1))
