@@ -121,12 +121,15 @@ Command add_calibrate_command(CLI::App& app) {
     req.exports = config.exports;
     req.residuals_csv = config.residuals_csv;
     req.report = config.report;
-    const std::vector<std::string> files = write_results(r, req);
+    // An untrustworthy result is not written, so it can never replace earlier good results;
+    // the summary and the advice still say what was found and why.
+    const bool bad = untrustworthy(r, config);
+    const std::vector<std::string> files = bad ? std::vector<std::string>{} : write_results(r, req);
     print_summary(stdout, r, config.output_dir, files);
     for (const auto& a : r.observability.advice) log::warn(a);
-    if (untrustworthy(r, config)) {
-      log::error("calibration not trustworthy: status " + r.status +
-                 (r.status == "degenerate" ? " (use --allow-degenerate to accept it)" : ""));
+    if (bad) {
+      log::error("calibration not trustworthy: status " + r.status + "; nothing written to " + config.output_dir +
+                 (r.status == "degenerate" ? " (use --allow-degenerate to accept and write it)" : ""));
       return kExitUntrustworthy;
     }
     const std::vector<std::string> gate_failures = check_gates(r, config.gates);

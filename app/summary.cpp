@@ -48,6 +48,10 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
   std::fprintf(out, "  observability: %zu weak, %zu unobservable parameter components\n", weak, unobs);
   std::fprintf(out, "  solver: %d iterations, %s, %.3f s\n", r.solver.iterations, r.solver.termination.c_str(),
                r.solver.time_s);
+  if (files.empty()) {
+    std::fprintf(out, "  wrote: nothing (result not trustworthy)\n");
+    return;
+  }
   std::fprintf(out, "  wrote:");
   for (const auto& f : files) std::fprintf(out, " %s/%s", output_dir.c_str(), f.c_str());
   std::fprintf(out, "\n");

@@ -137,10 +137,10 @@ TEST(AtomicOutput, FailedRunKeepsPreviousResult) {
   EXPECT_TRUE(entries_with(parent, "camimu-tmp").empty());
   EXPECT_TRUE(entries_with(parent, "camimu-old").empty());
   EXPECT_TRUE(entries_with(dir, "camimu-").empty());
-  if (replaced_by_untrustworthy)
-    GTEST_SKIP() << "BUG: an untrustworthy run (exit " << code
-                 << ", status degenerate) replaced the previous good calibration.yaml: calibrate writes the results "
-                    "before deciding the exit code";
+  // Was a bug: calibrate wrote the results before deciding the exit code. Untrustworthy results
+  // are no longer written.
+  EXPECT_FALSE(replaced_by_untrustworthy) << "an untrustworthy run (exit " << code
+                                          << ") replaced the previous good calibration.yaml";
 }
 
 TEST(AtomicOutput, SigkillNeverLeavesATruncatedOrMissingResult) {

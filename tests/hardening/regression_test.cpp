@@ -37,7 +37,8 @@ TEST(Regression, ImuStampSpanBeyondInt64IsRejected) {
     GTEST_SKIP() << "BUG: IMU stamps -9e18 and 9e18 ns were accepted (" << s.samples.size()
                  << " samples); the step between them overflows int64 (UB in median_step_ns_of)";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.line(), 2u) << e.what();
+    // Fixed by rejecting |t| > 2^62 ns: the first line already fails.
+    EXPECT_EQ(e.line(), 1u) << e.what();
     EXPECT_EQ(e.field(), "timestamp") << e.what();
   }
 }
@@ -50,7 +51,7 @@ TEST(Regression, TrajectoryStampSpanBeyondInt64IsRejected) {
     GTEST_SKIP() << "BUG: TUM stamps -9e9 and 9e9 s were accepted (" << t.poses.size()
                  << " poses); the step between them overflows int64 (UB in median_step_ns_of)";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.line(), 2u) << e.what();
+    EXPECT_EQ(e.line(), 1u) << e.what();
     EXPECT_EQ(e.field(), "timestamp") << e.what();
   }
 }

@@ -308,6 +308,11 @@ int64_t parse_time_field(std::string_view text, TimeUnit unit, const std::string
       throw InputError(path, line, "timestamp", msg);
     }
   }
+  // |t| <= 2^62 ns (146 years either side of the clock's zero) keeps every difference of two
+  // stamps inside int64.
+  constexpr int64_t kMaxAbsStampNs = int64_t{1} << 62;
+  if (t_ns > kMaxAbsStampNs || t_ns < -kMaxAbsStampNs)
+    throw InputError(path, line, "timestamp", quoted(text) + " is outside the supported range of +-2^62 ns (146 years)");
   if (!exact && unit == TimeUnit::ns)
     throw InputError(path, line, "timestamp",
                      quoted(text) + " has fractional nanoseconds: the timestamps look like seconds; set time_unit: s");

@@ -185,7 +185,9 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
       q = q.conjugate();
       pose.p_world_cam = -(q * pose.p_world_cam);
     }
-    if (!traj.poses.empty() && traj.poses.back().q_world_cam.coeffs().dot(q.coeffs()) < 0) q.coeffs() = -q.coeffs();
+    // Sign continuity against the previous kept pose (the one before a replaced duplicate).
+    const size_t n_prev = traj.poses.size() - (duplicate ? 1 : 0);
+    if (n_prev > 0 && traj.poses[n_prev - 1].q_world_cam.coeffs().dot(q.coeffs()) < 0) q.coeffs() = -q.coeffs();
     pose.q_world_cam = q;
     if (duplicate) traj.poses.back() = pose;
     else traj.poses.push_back(pose);

@@ -339,7 +339,8 @@ BatchJobOutcome run_batch_job(const BatchJob& job, const std::string& output_dir
     req.exports = config.exports;
     req.residuals_csv = config.residuals_csv;
     req.report = config.report;
-    write_results(r, req);
+    // An untrustworthy result is never written: it must not replace an earlier good one.
+    if (!untrustworthy(r, config)) write_results(r, req);
     fill_from_result(o, r, config.gates);
     if (untrustworthy(r, config)) {
       o.status = "untrustworthy";

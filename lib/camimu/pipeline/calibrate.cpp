@@ -285,7 +285,28 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     return h;
   }
 
-  if (!r.solver.converged) {
+  // Camera and IMU rotations that still disagree by degrees per interval after the solve mean the
+  // inputs do not describe the same motion (wrong quaternion order, wrong file pairing, a wrong
+  // time base): no real pose source is that noisy over 1/20 s.
+  // Also relative: the residual must be small against the rotation it explains (measured on
+  // EuRoC: 0.3-5 % of the median camera rotation per interval; a w-first quaternion read as x-first
+  // gives ~30 %).
+  constexpr double kMaxMedianRotationResidualDeg = 1.0;
+  constexpr double kMaxResidualToRotation = 0.15;
+  std::vector<double> interval_rotation_deg;
+  for (const auto& m : final_intervals.rotation) interval_rotation_deg.push_back(lie::log(m.C0).norm() * kRadToDeg);
+  std::nth_element(interval_rotation_deg.begin(), interval_rotation_deg.begin() + interval_rotation_deg.size() / 2,
+                   interval_rotation_deg.end());
+  const double median_rotation_deg = interval_rotation_deg.empty() ? 0.0 : interval_rotation_deg[interval_rotation_deg.size() / 2];
+  const double ratio = median_rotation_deg > 0 ? r.rotation_residuals.after.median / median_rotation_deg : 0.0;
+  const bool implausible = r.rotation_residuals.after.median > kMaxMedianRotationResidualDeg || ratio > kMaxResidualToRotation;
+  if (implausible) {
+    r.status = "failed";
+    r.warnings.push_back("camera and IMU rotations disagree by " + fmt(r.rotation_residuals.after.median) +
+                         " deg per interval (median, " + fmt(100 * ratio) + " % of the camera's rotation) after "
+                         "calibration: the inputs do not describe the same motion (check the quaternion order, "
+                         "the trajectory's frame T_world_cam vs T_cam_world, and that the files belong together)");
+  } else if (!r.solver.converged) {
     r.status = "failed";
     r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");
   } else if (r.status != "degenerate" && config.solver.hold.empty()) {

@@ -18,6 +18,7 @@ void check_keys(const YAML::Node& map, const std::string& source, const std::str
                 const std::set<std::string>& allowed) {
   if (!map.IsMap()) throw InputError(source, line_of(map), prefix.empty() ? "(top level)" : prefix, "expected a map");
   for (auto it = map.begin(); it != map.end(); ++it) {
+    if (!it->first.IsScalar()) throw InputError(source, line_of(it->first), prefix, "keys must be plain names");
     const std::string key = it->first.as<std::string>();
     if (!allowed.count(key)) {
       std::string list;

@@ -1,6 +1,7 @@
 #include "camimu/report/output_dir.hpp"
 
 #include <fcntl.h>
+#include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc >= 2.28)
 #include <unistd.h>
 
 #include <cerrno>
@@ -72,6 +73,12 @@ void StagedOutputDir::commit() {
     for (const auto& entry : fs::directory_iterator(final_dir_)) {
       const fs::path dst = fs::path(staging_dir_) / entry.path().filename();
       if (!fs::exists(dst)) fs::copy(entry.path(), dst, fs::copy_options::recursive, ec);
+    }
+    // Atomic swap where the kernel supports it: final_dir never stops existing.
+    if (::renameat2(AT_FDCWD, staging_dir_.c_str(), AT_FDCWD, final_dir_.c_str(), RENAME_EXCHANGE) == 0) {
+      fs::remove_all(staging_dir_, ec);  // now holds the previous results
+      committed_ = true;
+      return;
     }
     const std::string old = final_dir_ + ".camimu-old-" + unique_suffix();
     fs::rename(final_dir_, old, ec);

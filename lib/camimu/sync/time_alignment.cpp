@@ -139,11 +139,24 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
   const double cam_span_s = cam.t_s.back();
   const double imu_span_s = gyro.t_s.back();
   const double overlap_s = std::min(base_s + cam_span_s, imu_span_s) - std::max(base_s, 0.0);
-  if (overlap_s < 0.5 * std::min(cam_span_s, imu_span_s)) {
+  auto ranges = [&]() {
+    std::ostringstream m;
+    m.setf(std::ios::fixed);
+    m.precision(3);
+    m << "camera stamps [" << 1e-9 * static_cast<double>(t0_cam) << ", " << 1e-9 * static_cast<double>(poses.back().t_ns)
+      << "] s and IMU stamps [" << 1e-9 * static_cast<double>(t0_imu) << ", " << 1e-9 * static_cast<double>(imu.back().t_ns)
+      << "] s overlap by " << std::max(0.0, overlap_s) << " s";
+    return m.str();
+  };
+  // Streams that overlap, but by too little to calibrate, are an input problem; only streams that
+  // do not overlap at all are taken to be on different clock bases.
+  constexpr double kMinOverlapS = 3.0;
+  if (overlap_s > 0 && overlap_s < kMinOverlapS && overlap_s < 0.5 * std::min(cam_span_s, imu_span_s))
+    throw InputError(ranges() + "; at least " + std::to_string(static_cast<int>(kMinOverlapS)) +
+                     " s of common time are needed");
+  if (overlap_s <= 0) {
     std::ostringstream msg;
-    msg << "camera stamps [" << 1e-9 * t0_cam << ", " << 1e-9 * poses.back().t_ns << "] s and IMU stamps ["
-        << 1e-9 * t0_imu << ", " << 1e-9 * imu.back().t_ns << "] s overlap by "
-        << std::max(0.0, overlap_s) << " s";
+    msg << ranges();
     if (!options.detect_clock_offset) throw InputError(msg.str() + "; the streams do not share a clock");
     log::info(msg.str() + ": searching the whole span for a clock-base shift");
     // Coarse search over every shift that keeps at least a quarter of the camera inside the IMU.

@@ -76,22 +76,19 @@ cases:
      expect: {exit: 3, stderr: ["calibration not trustworthy"]}}
   - {name: calib_single_pose, kind: calibrate, imu: none, trajectory: first_pose_only,
      expect: {exit: 3, stderr: ["needs at least 10 camera poses"]}}
-  # BUG: the clock-base search pairs the camera's second half with unrelated IMU data (clock_offset_s
-  # -9, q_imu_cam far from the truth) and exits 0 with only a "weak or ambiguous" warning.
+  # Was a bug: the clock-base search paired the camera's second half with unrelated IMU data and
+  # exited 0. Streams that overlap by less than 3 s are now an input error naming both ranges.
   - {name: calib_overlap_half_second, kind: calibrate, imu: first_25s, trajectory: after_24_5s,
-     bug: "0.5 s overlap + clock-offset search: wrong calibration accepted (exit 0)",
-     expect: {exit: 3, stderr: ["camera stamps [", "IMU stamps [", "overlap by 0.4"]}}
+     expect: {exit: 2, stderr: ["camera stamps [", "IMU stamps [", "overlap by 0.4", "at least 3 s"]}}
   - {name: calib_overlap_half_second_same_clock, kind: calibrate, imu: first_25s, trajectory: after_24_5s,
      config: "time_offset: {detect_clock_offset: false}",
-     expect: {exit: 2, stderr: ["camera stamps [", "IMU stamps [", "overlap by 0.4", "do not share a clock"]}}
-  # BUG: the ranges are printed with 6 significant digits ("[1.40372e+09, 1.40372e+09] s").
+     expect: {exit: 2, stderr: ["camera stamps [", "IMU stamps [", "overlap by 0.4", "at least 3 s"]}}
+  # Was a bug: the ranges were printed with 6 significant digits ("[1.40372e+09, 1.40372e+09] s").
   - {name: calib_overlap_message_precision, kind: calibrate, imu: first_25s, trajectory: after_24_5s,
      config: "time_offset: {detect_clock_offset: false}",
-     bug: "overlap message prints the stamp ranges as 1.40372e+09 (6 digits)",
      expect: {exit: 2, stderr: ["camera stamps [1403715313.", "IMU stamps [1403715288."]}}
   - {name: calib_degps_as_radps, kind: calibrate, imu: gyro_times_57_3, trajectory: none,
      expect: {exit: 3, stderr: ["looks like deg/s"]}}
-  # BUG: nothing notices; calibrate exits 0, status ok, with a wrong q_imu_cam.
+  # Was a bug (exit 0 with a wrong q_imu_cam); now the implausible residuals fail the run.
   - {name: calib_quaternion_wxyz, kind: calibrate, imu: none, trajectory: quaternion_wxyz,
-     bug: "w-first quaternions read as x-first: wrong calibration accepted without a warning (exit 0)",
      expect: {exit: 3, stderr: ["calibration not trustworthy"]}}
