@@ -278,7 +278,10 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     so.num_threads = options.num_threads;
     // Relative cost change 1e-6 (the Ceres default): measured on EuRoC, tighter tolerances move
     // no parameter by more than a few percent of its sigma but cost 50+ IRLS iterations.
-    so.function_tolerance = 1e-6;
+    // Robust rounds start at the least-squares solution and Huber's reweighting only crawls from
+    // there: measured on all seven EuRoC trajectories, stopping at a relative cost change of 1e-4
+    // instead of 1e-6 changes no result by more than 0.1 ms / 0.001 deg / 0.1 mm and saves ~60 %.
+    so.function_tolerance = robust ? 1e-4 : 1e-6;
     so.gradient_tolerance = 1e-10;
     so.parameter_tolerance = 1e-9;
     ceres::Solver::Summary summary;
