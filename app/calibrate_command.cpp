@@ -121,6 +121,7 @@ Command add_calibrate_command(CLI::App& app) {
     req.exports = config.exports;
     req.residuals_csv = config.residuals_csv;
     req.report = config.report;
+    req.timings = config.timings.value_or(true);
     // An untrustworthy result is not written, so it can never replace earlier good results;
     // the summary and the advice still say what was found and why.
     const bool bad = untrustworthy(r, config);

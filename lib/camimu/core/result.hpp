@@ -123,6 +123,7 @@ struct CalibrationResult {
     std::string termination;
     double time_s = 0;
     std::vector<std::pair<std::string, double>> stage_times_s;  // in pipeline order
+    bool timings_recorded = true;  // false: writers leave the timings out (byte-identical outputs)
     size_t intervals_used = 0, intervals_dropped_gap = 0, intervals_dropped_span = 0;
   } solver;
 

@@ -339,6 +339,9 @@ BatchJobOutcome run_batch_job(const BatchJob& job, const std::string& output_dir
     req.exports = config.exports;
     req.residuals_csv = config.residuals_csv;
     req.report = config.report;
+    // Batch outputs carry no wall-clock times unless the manifest asks (outputs.timings: true), so
+    // two runs over the same inputs write byte-identical files.
+    req.timings = config.timings.value_or(false);
     // An untrustworthy result is never written: it must not replace an earlier good one.
     if (!untrustworthy(r, config)) write_results(r, req);
     fill_from_result(o, r, config.gates);
@@ -354,6 +357,7 @@ BatchJobOutcome run_batch_job(const BatchJob& job, const std::string& output_dir
       o.message = join(failures, "; ");
     }
     o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    fs::create_directories(dir, ec);  // an untrustworthy job wrote no results, but keeps its record
     write_file_atomic((fs::path(dir) / "job.yaml").string(), job_yaml(job, o));
   } catch (const InputError& e) {
     o.status = "error", o.exit_code = 2, o.message = e.what();

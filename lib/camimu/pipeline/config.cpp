@@ -298,7 +298,8 @@ void apply_config_yaml(const YAML::Node& root, const std::string& src, const std
     if (n["tolerance_s"]) c.gates.tolerance_s = get<double>(n["tolerance_s"], src, "expect.tolerance_s");
   }
   if (const YAML::Node n = root["outputs"]) {
-    check_keys(n, src, "outputs.", {"export", "report", "residuals_csv"});
+    check_keys(n, src, "outputs.", {"export", "report", "residuals_csv", "timings"});
+    if (n["timings"]) c.timings = get<bool>(n["timings"], src, "outputs.timings");
     if (n["export"]) {
       if (!n["export"].IsSequence()) throw InputError(src, line_of(n["export"]), "outputs.export", "expected a list of formats");
       for (const auto& e : n["export"]) c.exports.push_back(get<std::string>(e, src, "outputs.export"));

@@ -45,6 +45,7 @@ struct CalibrateConfig {
   std::vector<std::string> exports;
   bool report = true;
   bool residuals_csv = true;
+  std::optional<bool> timings;  // outputs.timings; unset: calibrate records them, batch does not
   bool allow_degenerate = false;
 };
 

@@ -192,10 +192,15 @@ std::string calibration_yaml(const CalibrationResult& r) {
   e << YAML::Key << "relinearisations" << YAML::Value << s.relinearisations;
   e << YAML::Key << "converged" << YAML::Value << s.converged;
   e << YAML::Key << "termination" << YAML::Value << s.termination;
-  e << YAML::Key << "time_s" << YAML::Value << s.time_s;
-  e << YAML::Key << "stage_times_s" << YAML::Value << YAML::BeginMap;
-  for (const auto& st : s.stage_times_s) e << YAML::Key << st.first << YAML::Value << st.second;
-  e << YAML::EndMap;
+  if (s.timings_recorded) {
+    e << YAML::Key << "time_s" << YAML::Value << s.time_s;
+    e << YAML::Key << "stage_times_s" << YAML::Value << YAML::BeginMap;
+    for (const auto& st : s.stage_times_s) e << YAML::Key << st.first << YAML::Value << st.second;
+    e << YAML::EndMap;
+  } else {
+    e << YAML::Key << "time_s" << YAML::Value << YAML::Null
+      << YAML::Comment("timings not recorded (outputs.timings: false), so reruns are byte-identical");
+  }
   e << YAML::Key << "intervals_used" << YAML::Value << s.intervals_used;
   e << YAML::Key << "intervals_dropped_imu_gap" << YAML::Value << s.intervals_dropped_gap;
   e << YAML::Key << "intervals_dropped_outside_imu" << YAML::Value << s.intervals_dropped_span;

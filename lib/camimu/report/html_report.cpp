@@ -424,7 +424,8 @@ std::string header_html(const CalibrationResult& r) {
   row(h, "iterations", std::to_string(sv.iterations), std::to_string(sv.relinearisations) + " relinearisations");
   std::string stages;
   for (const auto& [name, t] : sv.stage_times_s) stages += (stages.empty() ? "" : ", ") + name + " " + fmt(t, "%.3f");
-  row(h, "time_s", fmt(sv.time_s, "%.3f"), stages);
+  if (sv.timings_recorded) row(h, "time_s", fmt(sv.time_s, "%.3f"), stages);
+  else row(h, "time_s", "not recorded", "outputs.timings: false");
   row(h, "intervals", std::to_string(sv.intervals_used) + " used",
       std::to_string(sv.intervals_dropped_gap) + " dropped (IMU gap), " + std::to_string(sv.intervals_dropped_span) +
           " dropped (outside the IMU span)");

@@ -24,8 +24,16 @@ void check_export_formats(const std::vector<std::string>& formats) {
   }
 }
 
-std::vector<std::string> write_results(const CalibrationResult& r, const OutputRequest& req) {
+std::vector<std::string> write_results(const CalibrationResult& result, const OutputRequest& req) {
   check_export_formats(req.exports);
+  CalibrationResult r_copy;
+  if (!req.timings) {
+    r_copy = result;
+    r_copy.solver.timings_recorded = false;
+    r_copy.solver.time_s = 0;
+    r_copy.solver.stage_times_s.clear();
+  }
+  const CalibrationResult& r = req.timings ? result : r_copy;
   StagedOutputDir out(req.output_dir);
   std::vector<std::string> files;
   auto put = [&](const std::string& name, const std::string& text) {

@@ -13,6 +13,7 @@ struct OutputRequest {
   std::vector<std::string> exports;  // extra formats (see export_formats())
   bool residuals_csv = true;
   bool report = true;
+  bool timings = true;  // false: no wall-clock times in the files, so reruns are byte-identical
 };
 
 // Export formats that --export accepts.
