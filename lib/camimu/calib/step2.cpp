@@ -265,7 +265,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
 
   const int rounds = std::max(1, options.max_relinearisations);
   for (int round = 0; round < rounds; ++round) {
-    robust = round > 0 || options.loss == RobustLoss::none;
+    robust = round > 0;
     ceres::Problem::Options po;
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(po);
@@ -281,7 +281,10 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     // Robust rounds start at the least-squares solution and Huber's reweighting only crawls from
     // there: measured on all seven EuRoC trajectories, stopping at a relative cost change of 1e-4
     // instead of 1e-6 changes no result by more than 0.1 ms / 0.001 deg / 0.1 mm and saves ~60 %.
-    so.function_tolerance = robust ? 1e-4 : 1e-6;
+    // The first (least-squares) round is converged tightly: weakly determined directions (e.g.
+    // R_imu_cam about a yaw-only axis, seen only through the accelerometer) change the cost by far
+    // less than 1e-6 of it, and a loose tolerance left them where step 1 put them (0.7 deg off).
+    so.function_tolerance = robust ? 1e-4 : 1e-12;
     so.gradient_tolerance = 1e-10;
     so.parameter_tolerance = 1e-9;
     ceres::Solver::Summary summary;
