@@ -24,6 +24,11 @@ find_package(OpenSSL REQUIRED)
 if(CAMIMU_SANITIZERS)
   list(JOIN CAMIMU_SANITIZERS "," _san)
   add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer)
+  # Under ASan Eigen stops trusting glibc's 16-byte malloc alignment and switches to its own
+  # offset-based aligned free, while Debian's (uninstrumented) Ceres keeps plain malloc: a matrix
+  # allocated inside Ceres and freed here then breaks. glibc x86-64 malloc is 16-byte aligned with
+  # or without ASan, so keep Eigen on plain malloc in both.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=${_san})
 endif()
 

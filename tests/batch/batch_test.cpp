@@ -130,7 +130,8 @@ TEST(BatchManifest, CommandLineGatesOverrideManifestGates) {
       "jobs:\n  - {name: a, imu: i.csv, trajectory: t.tum}\n";
   BatchGateOverrides g;
   g.max_sigma_rotation_deg = 0.25;
-  const QualityGates& q = parse_batch_manifest(text, "m", "/x", g).jobs[0].config.gates;
+  const BatchManifest m = parse_batch_manifest(text, "m", "/x", g);  // keep it alive: q refers into it
+  const QualityGates& q = m.jobs[0].config.gates;
   EXPECT_DOUBLE_EQ(*q.max_sigma_rotation_deg, 0.25);
   EXPECT_DOUBLE_EQ(*q.max_rotation_residual_deg, 2.0);
 }
