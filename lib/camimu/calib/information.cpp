@@ -54,4 +54,17 @@ Information marginal_information(ceres::Problem& problem, const std::vector<Glob
   return out;
 }
 
+Information stack_information(const Information& a, const Information& b) {
+  Information out;
+  out.H = Eigen::MatrixXd::Zero(a.H.rows() + b.H.rows(), a.H.cols() + b.H.cols());
+  out.H.topLeftCorner(a.H.rows(), a.H.cols()) = a.H;
+  out.H.bottomRightCorner(b.H.rows(), b.H.cols()) = b.H;
+  out.names = a.names;
+  out.names.insert(out.names.end(), b.names.begin(), b.names.end());
+  out.weighted_sum_sq = a.weighted_sum_sq + b.weighted_sum_sq;
+  out.num_residuals = a.num_residuals + b.num_residuals;
+  out.num_parameters = a.num_parameters + b.num_parameters;
+  return out;
+}
+
 }  // namespace camimu

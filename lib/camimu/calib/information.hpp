@@ -28,4 +28,8 @@ struct GlobalBlock {
 Information marginal_information(ceres::Problem& problem, const std::vector<GlobalBlock>& global,
                                  const std::vector<double*>& nuisance);
 
+// Information of two independent problems over disjoint parameters: H = diag(a.H, b.H), names
+// and counts concatenated.
+Information stack_information(const Information& a, const Information& b);
+
 }  // namespace camimu

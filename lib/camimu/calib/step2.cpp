@@ -3,7 +3,6 @@
 #include <ceres/ceres.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <map>
 
@@ -272,8 +271,6 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     build_problem(problem);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    so.minimizer_progress_to_stdout = log::level() == log::Level::debug;
-    so.check_gradients = std::getenv("CAMIMU_CHECK_GRADIENTS") != nullptr;
     so.max_num_iterations = options.max_iterations;
     so.num_threads = options.num_threads;
     // Relative cost change 1e-6 (the Ceres default): measured on EuRoC, tighter tolerances move

@@ -213,28 +213,13 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   fill_rate_series(imu.samples, poses, final_intervals, final1, r);
   // Without the joint refinement, step 1 and step 2 are separate problems: their information
   // matrices stack block-diagonally (the step-2 one then conditions on the step-1 values).
-  Information info = s2 ? s2->information : s1.information;
-  if (s2 && !config.solver.joint_refinement) {
-    const Information& a = s1.information;
-    const Information& b = s2->information;
-    info.H = Eigen::MatrixXd::Zero(a.H.rows() + b.H.rows(), a.H.cols() + b.H.cols());
-    info.H.topLeftCorner(a.H.rows(), a.H.cols()) = a.H;
-    info.H.bottomRightCorner(b.H.rows(), b.H.cols()) = b.H;
-    info.names = a.names;
-    info.names.insert(info.names.end(), b.names.begin(), b.names.end());
-    info.weighted_sum_sq = a.weighted_sum_sq + b.weighted_sum_sq;
-    info.num_residuals = a.num_residuals + b.num_residuals;
-    info.num_parameters = a.num_parameters + b.num_parameters;
-  }
-  Information predicted = s2 ? s2->predicted_information : s1.predicted_information;
-  if (s2 && !config.solver.joint_refinement) {
-    const Information& a = s1.predicted_information;
-    const Information& b = s2->predicted_information;
-    predicted.H = Eigen::MatrixXd::Zero(a.H.rows() + b.H.rows(), a.H.cols() + b.H.cols());
-    predicted.H.topLeftCorner(a.H.rows(), a.H.cols()) = a.H;
-    predicted.H.bottomRightCorner(b.H.rows(), b.H.cols()) = b.H;
-    predicted.names = info.names;
-  }
+  const bool separate = s2 && !config.solver.joint_refinement;
+  const Information info = !s2 ? s1.information
+                           : separate ? stack_information(s1.information, s2->information)
+                                      : s2->information;
+  const Information predicted = !s2 ? s1.predicted_information
+                                : separate ? stack_information(s1.predicted_information, s2->predicted_information)
+                                           : s2->predicted_information;
   HoldSpec hold;
   apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, config, r,
                                       config.solver.hold.empty() ? &hold : nullptr);
