@@ -26,6 +26,18 @@ Information marginal_information(ceres::Problem& problem, const std::vector<Glob
   out.num_residuals = crs.num_rows;
   out.num_parameters = crs.num_cols;
 
+  if (nuisance.empty()) {
+    // Globals only: accumulate J^T J row by row (no sparse copies of a tall Jacobian).
+    out.H = Eigen::MatrixXd::Zero(n_global, n_global);
+    Eigen::VectorXd row(n_global);
+    for (int r = 0; r < crs.num_rows; ++r) {
+      row.setZero();
+      for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) row(crs.cols[k]) = crs.values[k];
+      out.H.selfadjointView<Eigen::Lower>().rankUpdate(row);
+    }
+    out.H = out.H.selfadjointView<Eigen::Lower>();
+    return out;
+  }
   using SpMat = Eigen::SparseMatrix<double>;
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(crs.values.size());

@@ -5,10 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 
 #include "camimu/analysis/residual_stats.hpp"
 #include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/calib/velocity_elimination.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/lie/so3.hpp"
@@ -235,14 +237,29 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   RightQuaternionManifold q_manifold;
   ceres::SphereManifold<3> sphere;
   const bool joint = options.joint_refinement;
+  Step2Blocks blocks{q, bg, u.data(), log_scale, p_bc.data(), ba.data()};
   // The first round runs without the robust loss: plain least squares converges in a few
   // Gauss-Newton steps even along weakly determined directions, where Huber's reweighting
   // (IRLS) crawls; later rounds start from there with the robust loss.
   bool robust = false;
-  auto build_problem = [&](ceres::Problem& problem) {
-    for (size_t k = 0; k < iv.size(); ++k)
-      problem.AddResidualBlock(new TranslationCost(iv[k]), robust ? make_loss(options, 6) : nullptr, q, bg, v[set.pose_i[k]].data(),
-                               v[set.pose_j[k]].data(), u.data(), log_scale, p_bc.data(), ba.data());
+  // Builds the reduced problem over the globals (velocities eliminated by the callback).
+  struct Reduced {
+    std::unique_ptr<ceres::LossFunction> loss;  // the elimination's copy of the blocks' loss
+    std::unique_ptr<VelocityElimination> elimination;
+    std::unique_ptr<ceres::Problem> problem;
+  };
+  auto build_problem = [&](const std::vector<TranslationInterval>& intervals, std::vector<Vector3d>* velocities) {
+    Reduced r;
+    r.loss.reset(robust ? make_loss(options, 6) : nullptr);
+    r.elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, blocks, velocities, r.loss.get());
+    ceres::Problem::Options po;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.evaluation_callback = r.elimination.get();
+    r.problem = std::make_unique<ceres::Problem>(po);
+    ceres::Problem& problem = *r.problem;
+    for (size_t k = 0; k < intervals.size(); ++k)
+      problem.AddResidualBlock(new ReducedTranslationCost(r.elimination.get(), k), robust ? make_loss(options, 6) : nullptr,
+                               q, bg, u.data(), log_scale, p_bc.data(), ba.data());
     if (joint) {
       SolverOptions o = options;
       if (!robust) o.loss = RobustLoss::none;
@@ -260,21 +277,18 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     hb.p_imu_cam = p_bc.data();
     hb.accel_bias = ba.data();
     add_hold_prior(problem, options.hold, hb);  // rotation/bias/offset holds come with the rotation costs
+    return r;
   };
 
   const int rounds = std::max(1, options.max_relinearisations);
   for (int round = 0; round < rounds; ++round) {
     robust = round > 0;
-    ceres::Problem::Options po;
-    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    build_problem(problem);
+    Reduced reduced = build_problem(iv, &v);
     ceres::Solver::Options so;
-    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    // ~16 global parameters: the dense normal equations are tiny; the velocities never reach Ceres.
+    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
     so.max_num_iterations = options.max_iterations;
     so.num_threads = options.num_threads;
-    // Relative cost change 1e-6 (the Ceres default): measured on EuRoC, tighter tolerances move
-    // no parameter by more than a few percent of its sigma but cost 50+ IRLS iterations.
     // Robust rounds start at the least-squares solution and Huber's reweighting only crawls from
     // there: measured on all seven EuRoC trajectories, stopping at a relative cost change of 1e-4
     // instead of 1e-6 changes no result by more than 0.1 ms / 0.001 deg / 0.1 mm and saves ~60 %.
@@ -285,7 +299,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     so.gradient_tolerance = 1e-10;
     so.parameter_tolerance = 1e-9;
     ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
+    ceres::Solve(so, reduced.problem.get(), &summary);
     log::debug(summary.FullReport());
     out.summary.iterations += static_cast<int>(summary.iterations.size());
     out.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
@@ -308,10 +322,16 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
       options.translation_sigma_scale = std::clamp(options.translation_sigma_scale * f, 1e-3, 1e3);
       rescaled = std::abs(f - 1.0) > 0.05;
     }
+    log::debug("step 2 round " + std::to_string(round) + (robust ? " (robust)" : " (least squares)") +
+               ": cost " + std::to_string(summary.final_cost) + ", p_imu_cam_mm [" + std::to_string(1e3 * p_bc.x()) +
+               " " + std::to_string(1e3 * p_bc.y()) + " " + std::to_string(1e3 * p_bc.z()) + "], time_offset_us " +
+               std::to_string(1e6 * x.time_offset_s) + ", rotation change from step 1 deg " +
+               std::to_string(lie::log(step1.state.q_imu_cam.toRotationMatrix().transpose() * x.q_imu_cam.toRotationMatrix()).norm() * 180.0 / M_PI));
     lin = x;
     if (!moved && !rescaled && round > 0) break;
-    // Re-preintegrate at the new offset and bias; keep velocities, gravity, translation.
-    set = build_intervals(imu, poses, cam_rates, lin, options, true);
+    // Re-preintegrate at the new offset and bias (only when they moved); re-weight at the new
+    // variance component and scale. Velocities, gravity and translation carry over.
+    if (moved) set = build_intervals(imu, poses, cam_rates, lin, options, true);
     iv = make_translation_intervals(set, poses, options, std::exp(log_scale[0]));
   }
 
@@ -324,43 +344,30 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   out.state.accel_bias_mps2 = ba;
   out.state.scale = std::exp(log_scale[0]);
 
-  // Information at the solution (global blocks, velocities marginalised), on the measured data
-  // and on the IMU-predicted data (observability).
+  // Information at the solution (global blocks; the velocities are eliminated exactly, so the
+  // reduced J^T J is the marginal information), on the measured data and on the IMU-predicted
+  // data (observability).
   std::vector<GlobalBlock> global;
   if (joint) global = step1_global_blocks(q, bg, off, options);
   if (!options.fix_translation) global.push_back({p_bc.data(), {"translation_m.x", "translation_m.y", "translation_m.z"}});
   if (!options.fix_gravity) global.push_back({u.data(), {"gravity.tangent_a", "gravity.tangent_b"}});
   if (options.free_scale) global.push_back({log_scale, {"log_scale"}});
   if (!options.fix_accel_bias) global.push_back({ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
-  std::vector<double*> nuisance;
-  {
-    std::vector<bool> seen(poses.size(), false);
-    for (size_t k = 0; k < iv.size(); ++k)
-      for (size_t idx : {set.pose_i[k], set.pose_j[k]})
-        if (!seen[idx]) {
-          seen[idx] = true;
-          nuisance.push_back(v[idx].data());
-        }
-  }
-  {
-    ceres::Problem::Options po;
-    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    build_problem(problem);
-    out.information = marginal_information(problem, global, nuisance);
-  }
+  int velocity_dims = 0;
+  for (size_t k = 0; k < iv.size(); ++k) velocity_dims += (k == 0 || set.pose_i[k] != set.pose_i[k - 1] + 1) ? 6 : 3;
+  auto information_of = [&](const std::vector<TranslationInterval>& intervals, std::vector<Vector3d> velocities) {
+    Reduced reduced = build_problem(intervals, &velocities);
+    Information info = marginal_information(*reduced.problem, global, {});
+    info.num_parameters += velocity_dims;
+    return info;
+  };
+  out.information = information_of(iv, v);
   {
     const IntervalSet measured = set;
-    const std::vector<TranslationInterval> measured_iv = iv;
     set.rotation = predicted_rotation_intervals(measured, lin);
-    iv = predicted_translation_intervals(measured, measured_iv, lin);
-    ceres::Problem::Options po;
-    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    build_problem(problem);
-    out.predicted_information = marginal_information(problem, global, nuisance);
+    const std::vector<TranslationInterval> predicted_iv = predicted_translation_intervals(measured, iv, lin);
+    out.predicted_information = information_of(predicted_iv, v);
     set = measured;
-    iv = measured_iv;
   }
 
   std::vector<Vector3d> rv, rp;

@@ -53,78 +53,96 @@ Vec6 translation_cost_residual(const TranslationInterval& m, const TranslationSt
   return r;
 }
 
-bool TranslationCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
-  const Eigen::Map<const Vector3d> bg(parameters[1]), v_i(parameters[2]), v_j(parameters[3]), u(parameters[4]);
-  const double log_scale = parameters[5][0];
-  const Eigen::Map<const Vector3d> p_bc(parameters[6]), ba(parameters[7]);
-  const Terms t = evaluate_terms(m_, q, bg, v_i, v_j, u, log_scale, p_bc, ba);
+TranslationLinearisation linearise_translation(const TranslationInterval& m_, const TranslationState& x,
+                                               TranslationJacobians which) {
+  const Terms t = evaluate_terms(m_, x.q_imu_cam, x.gyro_bias_radps, x.v_i, x.v_j, x.gravity_unit, x.log_scale,
+                                 x.p_imu_cam_m, x.accel_bias_mps2);
+  TranslationLinearisation out;
   // Row scaling for the free-scale form: position rows divided by s.
   const double inv_s = m_.position_per_scale ? 1.0 / t.s : 1.0;
   Vec6 rc = t.r;
   rc.tail<3>() *= inv_s;
   Eigen::Matrix<double, 6, 6> L = m_.sqrt_information;
   L.rightCols<3>() *= inv_s;  // L * diag(I, I/s): applies the row scaling to every Jacobian below
-  Eigen::Map<Vec6> r(residuals);
-  r = m_.sqrt_information * rc;
-  if (!jacobians) return true;
+  out.residual = m_.sqrt_information * rc;
+  if (which == TranslationJacobians::none) return out;
   const double dt = m_.dt_s;
   const Matrix3d RiT = t.R_i.transpose();
-  const Matrix3d I = Matrix3d::Identity();
-  using RowMat63 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
-  if (jacobians[0]) {
-    Mat63 d_r_d_phi;
-    d_r_d_phi.topRows<3>() = -lie::hat(RiT * t.y_v) * t.R_cb;
-    d_r_d_phi.bottomRows<3>() = -lie::hat(RiT * t.y_p) * t.R_cb - RiT * t.R_j * lie::hat(p_bc) * t.R_cb +
-                                lie::hat(p_bc) * t.R_cb;
-    Eigen::Map<Eigen::Matrix<double, 6, 4, Eigen::RowMajor>> J(jacobians[0]);
-    J = lift_quaternion_jacobian<6>(Mat63(L * d_r_d_phi), parameters[0]);
-  }
-  if (jacobians[1]) {
-    Mat63 d;
-    d.topRows<3>() = -m_.d_dv_d_bg;
-    d.bottomRows<3>() = -m_.d_dp_d_bg;
-    RowMat63::Map(jacobians[1]) = L * d;
-  }
-  if (jacobians[2]) {
+  {
     Mat63 d;
     d.topRows<3>() = -RiT;
     d.bottomRows<3>() = -RiT * dt;
-    RowMat63::Map(jacobians[2]) = L * d;
-  }
-  if (jacobians[3]) {
-    Mat63 d;
+    out.d_r_d_vi = L * d;
     d.topRows<3>() = RiT;
     d.bottomRows<3>().setZero();
-    RowMat63::Map(jacobians[3]) = L * d;
+    out.d_r_d_vj = L * d;
   }
-  if (jacobians[4]) {
+  if (which == TranslationJacobians::velocities) return out;
+  const Vector3d& p_bc = x.p_imu_cam_m;
+  {
+    Mat63 d;
+    d.topRows<3>() = -lie::hat(RiT * t.y_v) * t.R_cb;
+    d.bottomRows<3>() = -lie::hat(RiT * t.y_p) * t.R_cb - RiT * t.R_j * lie::hat(p_bc) * t.R_cb + lie::hat(p_bc) * t.R_cb;
+    out.d_r_d_phi = L * d;
+  }
+  {
+    Mat63 d;
+    d.topRows<3>() = -m_.d_dv_d_bg;
+    d.bottomRows<3>() = -m_.d_dp_d_bg;
+    out.d_r_d_bg = L * d;
+  }
+  {
     Mat63 d;
     d.topRows<3>() = -m_.gravity_norm_mps2 * RiT * dt;
     d.bottomRows<3>() = -0.5 * m_.gravity_norm_mps2 * RiT * dt * dt;
-    RowMat63::Map(jacobians[4]) = L * d;
+    out.d_r_d_u = L * d;
   }
-  if (jacobians[5]) {
+  {
     Vec6 d;
     d.head<3>().setZero();
     d.tail<3>() = t.s * RiT * (m_.P_j - m_.P_i);
-    Vec6 dd = L * d;
+    out.d_r_d_sigma = L * d;
     // d(r_p / s)/d_sigma has the extra term -r_p / s.
-    if (m_.position_per_scale) dd -= m_.sqrt_information.rightCols<3>() * rc.tail<3>();
-    Vec6::Map(jacobians[5]) = dd;
+    if (m_.position_per_scale) out.d_r_d_sigma -= m_.sqrt_information.rightCols<3>() * rc.tail<3>();
   }
-  if (jacobians[6]) {
+  {
     Mat63 d;
     d.topRows<3>().setZero();
-    d.bottomRows<3>() = I - RiT * t.R_j;
-    RowMat63::Map(jacobians[6]) = L * d;
+    d.bottomRows<3>() = Matrix3d::Identity() - RiT * t.R_j;
+    out.d_r_d_p = L * d;
   }
-  if (jacobians[7]) {
+  {
     Mat63 d;
     d.topRows<3>() = -m_.d_dv_d_ba;
     d.bottomRows<3>() = -m_.d_dp_d_ba;
-    RowMat63::Map(jacobians[7]) = L * d;
+    out.d_r_d_ba = L * d;
   }
+  return out;
+}
+
+bool TranslationCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  TranslationState x;
+  x.q_imu_cam = Eigen::Quaterniond(parameters[0][3], parameters[0][0], parameters[0][1], parameters[0][2]);
+  x.gyro_bias_radps = Vector3d(parameters[1]);
+  x.v_i = Vector3d(parameters[2]);
+  x.v_j = Vector3d(parameters[3]);
+  x.gravity_unit = Vector3d(parameters[4]);
+  x.log_scale = parameters[5][0];
+  x.p_imu_cam_m = Vector3d(parameters[6]);
+  x.accel_bias_mps2 = Vector3d(parameters[7]);
+  const TranslationLinearisation t =
+      linearise_translation(m_, x, jacobians ? TranslationJacobians::all : TranslationJacobians::none);
+  Vec6::Map(residuals) = t.residual;
+  if (!jacobians) return true;
+  using RowMat63 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
+  if (jacobians[0]) Eigen::Matrix<double, 6, 4, Eigen::RowMajor>::Map(jacobians[0]) = lift_quaternion_jacobian<6>(t.d_r_d_phi, parameters[0]);
+  if (jacobians[1]) RowMat63::Map(jacobians[1]) = t.d_r_d_bg;
+  if (jacobians[2]) RowMat63::Map(jacobians[2]) = t.d_r_d_vi;
+  if (jacobians[3]) RowMat63::Map(jacobians[3]) = t.d_r_d_vj;
+  if (jacobians[4]) RowMat63::Map(jacobians[4]) = t.d_r_d_u;
+  if (jacobians[5]) Vec6::Map(jacobians[5]) = t.d_r_d_sigma;
+  if (jacobians[6]) RowMat63::Map(jacobians[6]) = t.d_r_d_p;
+  if (jacobians[7]) RowMat63::Map(jacobians[7]) = t.d_r_d_ba;
   return true;
 }
 

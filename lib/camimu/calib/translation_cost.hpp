@@ -54,6 +54,17 @@ Eigen::Matrix<double, 6, 1> translation_residual(const TranslationInterval& m, c
 // The residual the cost whitens: [r_v; r_p] or [r_v; r_p / s] (see position_per_scale).
 Eigen::Matrix<double, 6, 1> translation_cost_residual(const TranslationInterval& m, const TranslationState& x);
 
+// The whitened residual L [r_v; r_p (/ s)] and its Jacobians, the quaternion one in the tangent
+// of the right perturbation (phi above), gravity against the ambient unit vector.
+enum class TranslationJacobians { none, velocities, all };
+struct TranslationLinearisation {
+  Eigen::Matrix<double, 6, 1> residual;
+  Eigen::Matrix<double, 6, 3> d_r_d_phi, d_r_d_bg, d_r_d_vi, d_r_d_vj, d_r_d_u, d_r_d_p, d_r_d_ba;
+  Eigen::Matrix<double, 6, 1> d_r_d_sigma;
+};
+TranslationLinearisation linearise_translation(const TranslationInterval& m, const TranslationState& x,
+                                               TranslationJacobians which);
+
 // Blocks: q_imu_cam[4] (RightQuaternionManifold), gyro_bias[3], v_i[3], v_j[3],
 // gravity_unit[3] (SphereManifold<3>), log_scale[1], p_imu_cam_m[3], accel_bias_mps2[3].
 class TranslationCost : public ceres::SizedCostFunction<6, 4, 3, 3, 3, 3, 1, 3, 3> {

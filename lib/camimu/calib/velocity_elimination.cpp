@@ -1,0 +1,257 @@
+#include "camimu/calib/velocity_elimination.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/core/errors.hpp"
+#include "camimu/lie/so3.hpp"
+
+namespace camimu {
+
+using Eigen::Matrix3d;
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+VelocityElimination::VelocityElimination(const std::vector<TranslationInterval>& intervals,
+                                         const std::vector<size_t>& pose_i, Step2Blocks blocks,
+                                         std::vector<Vector3d>* velocities, const ceres::LossFunction* loss)
+    : intervals_(intervals), pose_i_(pose_i), blocks_(blocks), v_(velocities), loss_(loss) {
+  if (pose_i.size() != intervals.size()) throw CalibrationError("velocity elimination: interval/pose count mismatch");
+  const size_t n = intervals.size();
+  weights_.assign(n, 1.0);
+  curvature_.assign(n, 0.0);
+  residual_.resize(n);
+  A_.resize(n);
+  B_.resize(n);
+  jacobian_.resize(n);
+  const size_t poses = n == 0 ? 0 : pose_i.back() + 2;
+  if (v_->size() < poses) throw CalibrationError("velocity elimination: fewer velocities than poses");
+  S_inv_.assign(poses, Matrix3d::Zero());
+  M_.assign(poses, Matrix3d::Zero());
+  prev_interval_.assign(poses, -1);
+  next_interval_.assign(poses, -1);
+  std::vector<bool> used(poses, false);
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = pose_i[k];
+    if (k > 0 && i <= pose_i[k - 1]) throw CalibrationError("velocity elimination: intervals not in pose order");
+    next_interval_[i] = static_cast<long>(k);
+    prev_interval_[i + 1] = static_cast<long>(k);
+    used[i] = used[i + 1] = true;
+  }
+  for (size_t f = 0; f < poses; ++f)
+    if (used[f]) used_poses_.push_back(f);
+}
+
+
+TranslationState VelocityElimination::state(size_t k) const {
+  TranslationState x;
+  const double* q = blocks_.q_imu_cam;
+  x.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]);
+  x.gyro_bias_radps = Vector3d(blocks_.gyro_bias);
+  x.gravity_unit = Vector3d(blocks_.gravity_unit);
+  x.log_scale = blocks_.log_scale[0];
+  x.p_imu_cam_m = Vector3d(blocks_.p_imu_cam);
+  x.accel_bias_mps2 = Vector3d(blocks_.accel_bias);
+  x.v_i = (*v_)[pose_i_[k]];
+  x.v_j = (*v_)[pose_i_[k] + 1];
+  return x;
+}
+
+namespace {
+
+// Block LDL^T solve along the chain: N x = rhs (in place), with S_f = D_f - C_p^T M_f,
+// M_f = S_{f-1}^-1 C_p (C_p = A_p^T B_p of the interval p joining f-1 and f):
+//   forward  y_f = rhs_f - M_f^T y_{f-1};   back  x_f = S_f^-1 y_f - M_{f+1} x_{f+1}.
+template <int K>
+void chain_solve(const std::vector<size_t>& used, const std::vector<long>& prev, const std::vector<long>& next,
+                 const std::vector<Matrix3d>& S_inv, const std::vector<Matrix3d>& M,
+                 std::vector<Eigen::Matrix<double, 3, K>>& x) {
+  for (size_t f : used)
+    if (prev[f] >= 0) x[f] -= M[f].transpose() * x[f - 1];
+  for (auto it = used.rbegin(); it != used.rend(); ++it) {
+    const size_t f = *it;
+    Eigen::Matrix<double, 3, K> y = S_inv[f] * x[f];
+    if (next[f] >= 0) y -= M[f + 1] * x[f + 1];
+    x[f] = y;
+  }
+}
+
+}  // namespace
+
+void VelocityElimination::update_weights(bool newton) {
+  // W_k = rho' I + c_k e e^T: the Hessian of rho(|e|^2) / 2 in e (c_k = 2 rho''), its negative
+  // curvature clipped to keep W_k positive definite (Huber's outlier branch is flat along e).
+  for (size_t k = 0; k < intervals_.size(); ++k) {
+    weights_[k] = 1.0;
+    curvature_[k] = 0.0;
+    if (!loss_) continue;
+    const double s = residual_[k].squaredNorm();
+    double rho[3];
+    loss_->Evaluate(s, rho);
+    weights_[k] = rho[1];
+    if (newton && s > 0) curvature_[k] = std::max(2.0 * rho[2], -0.9 * rho[1] / s);
+  }
+}
+
+void VelocityElimination::factor() {
+  // N = sum_k [A_k B_k]^T W_k [A_k B_k]: D_f from A^T W A (f = i) and B^T W B (f = j), C_k = A^T W B.
+  for (size_t f : used_poses_) {
+    Matrix3d D = Matrix3d::Zero();
+    if (const long k = next_interval_[f]; k >= 0) {
+      const Vector3d Ate = A_[k].transpose() * residual_[k];
+      D += weights_[k] * A_[k].transpose() * A_[k] + curvature_[k] * Ate * Ate.transpose();
+    }
+    if (const long k = prev_interval_[f]; k >= 0) {
+      const Vector3d Ate = A_[k].transpose() * residual_[k], Bte = B_[k].transpose() * residual_[k];
+      const Matrix3d C = weights_[k] * A_[k].transpose() * B_[k] + curvature_[k] * Ate * Bte.transpose();
+      D += weights_[k] * B_[k].transpose() * B_[k] + curvature_[k] * Bte * Bte.transpose();
+      M_[f] = S_inv_[f - 1] * C;
+      D -= C.transpose() * M_[f];
+    }
+    S_inv_[f] = D.inverse();
+  }
+}
+
+double VelocityElimination::robust_cost(const std::vector<Vec6>& de, double alpha) const {
+  double c = 0;
+  for (size_t k = 0; k < residual_.size(); ++k) {
+    const double s = (residual_[k] + alpha * de[k]).squaredNorm();
+    if (!loss_) {
+      c += s;
+      continue;
+    }
+    double rho[3];
+    loss_->Evaluate(s, rho);
+    c += rho[0];
+  }
+  return c;
+}
+
+void VelocityElimination::velocity_step(std::vector<Vector3d>& dv, std::vector<Vec6>& de) const {
+  // Newton step  N dv = -sum_k rho'_k J_kf^T e_k  on sum_k rho(|e_k + A_k dv_i + B_k dv_j|^2);
+  // without a loss (W = I) it is the exact least-squares solution because e is linear in v.
+  dv.assign(S_inv_.size(), Vector3d::Zero());
+  for (size_t k = 0; k < intervals_.size(); ++k) {
+    dv[pose_i_[k]] -= weights_[k] * A_[k].transpose() * residual_[k];
+    dv[pose_i_[k] + 1] -= weights_[k] * B_[k].transpose() * residual_[k];
+  }
+  chain_solve<1>(used_poses_, prev_interval_, next_interval_, S_inv_, M_, dv);
+  de.resize(intervals_.size());
+  for (size_t k = 0; k < intervals_.size(); ++k) de[k] = A_[k] * dv[pose_i_[k]] + B_[k] * dv[pose_i_[k] + 1];
+}
+
+void VelocityElimination::apply_step(const std::vector<Vector3d>& dv, const std::vector<Vec6>& de, double alpha) {
+  for (size_t f : used_poses_) (*v_)[f] += alpha * dv[f];
+  for (size_t k = 0; k < residual_.size(); ++k) residual_[k] += alpha * de[k];
+}
+
+void VelocityElimination::solve_velocities() {
+  std::vector<Vector3d> dv;
+  std::vector<Vec6> de;
+  update_weights(false);
+  factor();
+  velocity_step(dv, de);
+  if (!loss_) {
+    apply_step(dv, de, 1.0);
+    return;
+  }
+  // Robust: damped Newton on the (for Huber convex) velocity problem. The step is halved until
+  // the cost descends (Huber's outlier branch is flat along e, so full steps can overshoot); an
+  // IRLS step (W = rho' I) is the fallback. Stops when a step lowers the cost by less than 1e-7
+  // of it (the solver's own tolerances are far coarser).
+  double cost = robust_cost(de, 0.0);
+  for (int it = 0; it < 30; ++it) {
+    update_weights(true);
+    factor();
+    velocity_step(dv, de);
+    double alpha = 1.0, new_cost = robust_cost(de, alpha);
+    for (int h = 0; h < 6 && new_cost > cost; ++h) new_cost = robust_cost(de, alpha *= 0.5);
+    if (new_cost > cost) {
+      update_weights(false);
+      factor();
+      velocity_step(dv, de);
+      alpha = 1.0;
+      new_cost = robust_cost(de, alpha);
+      if (new_cost > cost) break;
+    }
+    apply_step(dv, de, alpha);
+    const bool done = cost - new_cost <= 1e-7 * cost;
+    cost = new_cost;
+    if (done) break;
+  }
+}
+
+void VelocityElimination::evaluate(bool with_jacobians) {
+  const size_t n = intervals_.size();
+  if (!have_residuals_) {
+    for (size_t k = 0; k < n; ++k) {
+      const TranslationLinearisation t = linearise_translation(intervals_[k], state(k), TranslationJacobians::velocities);
+      residual_[k] = t.residual;
+      A_[k] = t.d_r_d_vi;
+      B_[k] = t.d_r_d_vj;
+    }
+    solve_velocities();
+    update_weights(true);
+    factor();
+    have_residuals_ = true;
+  }
+  if (!with_jacobians || have_jacobians_) return;
+  const double* q = blocks_.q_imu_cam;
+  const Matrix3d R_cb = Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
+  std::vector<Eigen::Matrix<double, 3, kGlobalDim>> rhs(S_inv_.size(), Eigen::Matrix<double, 3, kGlobalDim>::Zero());
+  for (size_t k = 0; k < n; ++k) {
+    const TranslationInterval& m = intervals_[k];
+    const TranslationLinearisation t = linearise_translation(m, state(k), TranslationJacobians::all);
+    residual_[k] = t.residual;  // same value as after the velocity step, recomputed at v*
+    GlobalJacobian& J = jacobian_[k];
+    J.middleCols<3>(kColPhi) = t.d_r_d_phi;
+    J.middleCols<3>(kColBg) = t.d_r_d_bg;
+    J.middleCols<3>(kColU) = t.d_r_d_u;
+    J.col(kColSigma) = t.d_r_d_sigma;
+    J.middleCols<3>(kColP) = t.d_r_d_p;
+    J.middleCols<3>(kColBa) = t.d_r_d_ba;
+    // Golub-Pereyra term: derivative of A^T e, B^T e with e held fixed (header comment).
+    const double w = weights_[k];
+    const Eigen::Matrix<double, 6, kGlobalDim> WJ =
+        w * J + curvature_[k] * residual_[k] * (residual_[k].transpose() * J);  // W_k J
+    const Vec6 Lte = m.sqrt_information.transpose() * residual_[k];
+    const double inv_s = m.position_per_scale ? std::exp(-blocks_.log_scale[0]) : 1.0;
+    const Vector3d z_v = Lte.head<3>(), z_p = inv_s * Lte.tail<3>();
+    const Matrix3d R_i = m.R_world_cam_i * R_cb.transpose();
+    const size_t i = pose_i_[k], j = i + 1;
+    rhs[i] += A_[k].transpose() * WJ;
+    rhs[j] += B_[k].transpose() * WJ;
+    rhs[i].middleCols<3>(kColPhi) -= w * m.R_world_cam_i * lie::hat(R_cb.transpose() * (z_v + m.dt_s * z_p));
+    rhs[j].middleCols<3>(kColPhi) += w * m.R_world_cam_i * lie::hat(R_cb.transpose() * z_v);
+    if (m.position_per_scale) rhs[i].col(kColSigma) += w * R_i * (m.dt_s * z_p);
+  }
+  for (size_t f : used_poses_) rhs[f] = -rhs[f];
+  chain_solve<kGlobalDim>(used_poses_, prev_interval_, next_interval_, S_inv_, M_, rhs);
+  for (size_t k = 0; k < n; ++k) jacobian_[k] += A_[k] * rhs[pose_i_[k]] + B_[k] * rhs[pose_i_[k] + 1];
+  have_jacobians_ = true;
+}
+
+void VelocityElimination::PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) {
+  if (new_evaluation_point) have_residuals_ = have_jacobians_ = false;
+  evaluate(evaluate_jacobians);
+}
+
+bool ReducedTranslationCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  Vec6::Map(residuals) = shared_->residual(k_);
+  if (!jacobians) return true;
+  const GlobalJacobian& J = shared_->jacobian(k_);
+  using RowMat63 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
+  if (jacobians[0])
+    Eigen::Matrix<double, 6, 4, Eigen::RowMajor>::Map(jacobians[0]) =
+        lift_quaternion_jacobian<6>(Eigen::Matrix<double, 6, 3>(J.middleCols<3>(kColPhi)), parameters[0]);
+  if (jacobians[1]) RowMat63::Map(jacobians[1]) = J.middleCols<3>(kColBg);
+  if (jacobians[2]) RowMat63::Map(jacobians[2]) = J.middleCols<3>(kColU);
+  if (jacobians[3]) Vec6::Map(jacobians[3]) = J.col(kColSigma);
+  if (jacobians[4]) RowMat63::Map(jacobians[4]) = J.middleCols<3>(kColP);
+  if (jacobians[5]) RowMat63::Map(jacobians[5]) = J.middleCols<3>(kColBa);
+  return true;
+}
+
+}  // namespace camimu
