@@ -1,0 +1,363 @@
+// VelocityElimination / ReducedTranslationCost (calib/velocity_elimination.hpp): the velocities
+// solved out of step 2 must be the least-squares (or robust) optimum, the reduced residual's
+// total Jacobian must match central differences (velocities re-solved at every perturbed
+// point), and a solve over the globals must land where the full problem with the velocities
+// as Ceres parameters lands.
+#include "camimu/calib/velocity_elimination.hpp"
+
+#include <ceres/ceres.h>
+#include <ceres/sphere_manifold.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/lie/so3.hpp"
+#include "support/numeric_jacobian.hpp"
+
+namespace {
+
+using camimu::GlobalJacobian;
+using camimu::ReducedTranslationCost;
+using camimu::Step2Blocks;
+using camimu::TranslationCost;
+using camimu::TranslationInterval;
+using camimu::TranslationState;
+using camimu::VelocityElimination;
+using Eigen::Matrix3d;
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+namespace lie = camimu::lie;
+
+Vector3d random_vec(std::mt19937_64& rng, double scale) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  return scale * Vector3d(n(rng), n(rng), n(rng));
+}
+
+// Globals as plain storage the callback points at.
+struct Globals {
+  double q[4], bg[3], u[3], ls[1], p[3], ba[3];
+  Step2Blocks blocks() { return Step2Blocks{q, bg, u, ls, p, ba}; }
+  TranslationState state() const {
+    TranslationState x;
+    x.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]);
+    x.gyro_bias_radps = Vector3d(bg);
+    x.gravity_unit = Vector3d(u);
+    x.log_scale = ls[0];
+    x.p_imu_cam_m = Vector3d(p);
+    x.accel_bias_mps2 = Vector3d(ba);
+    return x;
+  }
+  // Moves along the 16-column layout of GlobalJacobian: q <- q Exp(d_phi), the rest additive.
+  void plus(const Eigen::VectorXd& d) {
+    const Quaterniond qn = Quaterniond(q[3], q[0], q[1], q[2]) * lie::exp_q(Vector3d(d.segment<3>(camimu::kColPhi)));
+    Eigen::Vector4d::Map(q) = qn.coeffs();
+    for (int i = 0; i < 3; ++i) {
+      bg[i] += d(camimu::kColBg + i);
+      u[i] += d(camimu::kColU + i);
+      p[i] += d(camimu::kColP + i);
+      ba[i] += d(camimu::kColBa + i);
+    }
+    ls[0] += d(camimu::kColSigma);
+  }
+};
+
+// A chain of n intervals (poses 0..n) consistent with a true state up to `noise` in dv and dp,
+// and the true globals and velocities. Rotations up to ~1 rad per interval, dt 0.05-0.1 s.
+struct Chain {
+  std::vector<TranslationInterval> iv;
+  std::vector<size_t> pose_i;
+  Globals truth;
+  std::vector<Vector3d> v_true;
+};
+
+Chain make_chain(std::mt19937_64& rng, int n, double noise, bool free_scale) {
+  Chain c;
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const Quaterniond q = Quaterniond(lie::exp_q(random_vec(rng, 1.0)));
+  Eigen::Vector4d::Map(c.truth.q) = q.coeffs();
+  Vector3d::Map(c.truth.bg) = random_vec(rng, 0.01);
+  Vector3d::Map(c.truth.u) = random_vec(rng, 1.0).normalized();
+  c.truth.ls[0] = free_scale ? 0.3 : 0.0;
+  Vector3d::Map(c.truth.p) = random_vec(rng, 0.1);
+  Vector3d::Map(c.truth.ba) = random_vec(rng, 0.05);
+  std::vector<Matrix3d> R_wc(n + 1);
+  std::vector<Vector3d> P(n + 1);
+  R_wc[0] = lie::exp(random_vec(rng, 1.0));
+  P[0] = random_vec(rng, 1.0);
+  c.v_true.assign(n + 1, Vector3d::Zero());
+  for (int k = 0; k <= n; ++k) {
+    if (k > 0) {
+      R_wc[k] = R_wc[k - 1] * lie::exp(random_vec(rng, 0.5));
+      P[k] = P[k - 1] + random_vec(rng, 0.1);
+    }
+    c.v_true[k] = random_vec(rng, 1.0);
+  }
+  for (int k = 0; k < n; ++k) {
+    TranslationInterval m;
+    m.dt_s = 0.05 + 0.05 * uni(rng);
+    m.d_dv_d_bg = 0.02 * Matrix3d::Random();
+    m.d_dv_d_ba = -m.dt_s * Matrix3d::Identity() + 0.01 * Matrix3d::Random();
+    m.d_dp_d_bg = 0.01 * Matrix3d::Random();
+    m.d_dp_d_ba = -0.5 * m.dt_s * m.dt_s * Matrix3d::Identity() + 0.001 * Matrix3d::Random();
+    m.gyro_bias_lin_radps = Vector3d(c.truth.bg) + random_vec(rng, 0.005);
+    m.accel_bias_lin_mps2 = Vector3d(c.truth.ba) + random_vec(rng, 0.02);
+    m.R_world_cam_i = R_wc[k];
+    m.R_world_cam_j = R_wc[k + 1];
+    m.P_i = P[k];
+    m.P_j = P[k + 1];
+    m.position_per_scale = free_scale;
+    Eigen::Matrix<double, 6, 6> L = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int r = 0; r < 6; ++r)
+      for (int col = r; col < 6; ++col) L(r, col) = (r == col ? 10.0 + 40.0 * uni(rng) : 3.0 * (uni(rng) - 0.5));
+    m.sqrt_information = L;
+    // dv, dp from the true state (zero residual), then noise.
+    TranslationState x = c.truth.state();
+    x.v_i = c.v_true[k];
+    x.v_j = c.v_true[k + 1];
+    const Vec6 r0 = camimu::translation_residual(m, x);
+    m.dv += r0.head<3>() + random_vec(rng, noise);
+    m.dp += r0.tail<3>() + random_vec(rng, noise * m.dt_s);
+    c.iv.push_back(m);
+    c.pose_i.push_back(static_cast<size_t>(k));
+  }
+  return c;
+}
+
+// All reduced residuals stacked, velocities re-solved from a fixed start.
+Eigen::VectorXd stacked_residuals(const Chain& c, Globals g, const ceres::LossFunction* loss) {
+  std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
+  VelocityElimination e(c.iv, c.pose_i, g.blocks(), &v, loss);
+  e.evaluate(false);
+  Eigen::VectorXd r(6 * c.iv.size());
+  for (size_t k = 0; k < c.iv.size(); ++k) r.segment<6>(6 * k) = e.residual(k);
+  return r;
+}
+
+// Without a loss the velocities are the linear least-squares solution of the stacked problem:
+// compared with a dense QR solve of all 6n rows against 3(n+1) velocity unknowns.
+TEST(VelocityElimination, VelocitiesAreTheLeastSquaresSolution) {
+  std::mt19937_64 rng(7);
+  for (bool free_scale : {false, true}) {
+    Chain c = make_chain(rng, 15, 0.05, free_scale);
+    Globals g = c.truth;
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(camimu::kGlobalDim);
+    for (int i = 0; i < camimu::kGlobalDim; ++i) d(i) = 0.02 * std::normal_distribution<double>(0, 1)(rng);
+    g.plus(d);
+    const size_t n = c.iv.size();
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6 * n, 3 * (n + 1));
+    Eigen::VectorXd r0(6 * n);
+    for (size_t k = 0; k < n; ++k) {
+      TranslationState x = g.state();
+      x.v_i = x.v_j = Vector3d::Zero();
+      const camimu::TranslationLinearisation t =
+          camimu::linearise_translation(c.iv[k], x, camimu::TranslationJacobians::velocities);
+      J.block<6, 3>(6 * k, 3 * k) = t.d_r_d_vi;
+      J.block<6, 3>(6 * k, 3 * (k + 1)) = t.d_r_d_vj;
+      r0.segment<6>(6 * k) = t.residual;
+    }
+    const Eigen::VectorXd v_dense = J.colPivHouseholderQr().solve(-r0);
+    std::vector<Vector3d> v(n + 1, random_vec(rng, 3.0));  // any start: one exact step
+    VelocityElimination e(c.iv, c.pose_i, g.blocks(), &v, nullptr);
+    e.evaluate(false);
+    for (size_t f = 0; f <= n; ++f) EXPECT_LT((v[f] - v_dense.segment<3>(3 * f)).norm(), 1e-9 * (1 + v[f].norm()));
+    for (size_t k = 0; k < n; ++k)
+      EXPECT_LT((e.residual(k) - (r0 + J * v_dense).segment<6>(6 * k)).norm(), 1e-9);
+  }
+}
+
+// The total Jacobian (velocities re-solved) against central differences over all 16 global
+// columns, at large residuals (noise 0.3, globals 0.05 off) and small ones (noise 1e-5, at the
+// truth), with and without free scale (which exercises the Golub-Pereyra term in sigma).
+// Numeric error: h = 1e-6 on residuals O(1-100) gives ~1e-8 absolute, Jacobian entries O(1-1e3):
+// relative 1e-6 fails on any missing term (dropping the Golub-Pereyra term, measured: 2.6e-2 to
+// 4.8e-2 at large residuals, 1.0e-6 to 1.4e-6 at small ones).
+TEST(VelocityElimination, TotalJacobianMatchesCentralDifferences) {
+  std::mt19937_64 rng(11);
+  double worst = 0;
+  for (bool free_scale : {false, true})
+    for (double noise : {0.3, 1e-5})
+      for (int trial = 0; trial < 3; ++trial) {
+        Chain c = make_chain(rng, 12, noise, free_scale);
+        Globals g = c.truth;
+        if (noise > 0.1) {
+          Eigen::VectorXd d(camimu::kGlobalDim);
+          for (int i = 0; i < camimu::kGlobalDim; ++i) d(i) = 0.05 * std::normal_distribution<double>(0, 1)(rng);
+          g.plus(d);
+        }
+        std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
+        VelocityElimination e(c.iv, c.pose_i, g.blocks(), &v, nullptr);
+        e.evaluate(true);
+        Eigen::MatrixXd J(6 * c.iv.size(), camimu::kGlobalDim);
+        for (size_t k = 0; k < c.iv.size(); ++k) J.middleRows<6>(6 * k) = e.jacobian(k);
+        auto f = [&](const Globals& x) { return stacked_residuals(c, x, nullptr); };
+        auto plus = [](const Globals& x, const Eigen::VectorXd& d) {
+          Globals y = x;
+          y.plus(d);
+          return y;
+        };
+        const Eigen::MatrixXd Jn = camimu::test::numeric_jacobian(f, plus, g, camimu::kGlobalDim);
+        const double err = camimu::test::relative_error(J, Jn);
+        EXPECT_LT(err, 1e-6) << "free_scale " << free_scale << " noise " << noise;
+        worst = std::max(worst, err);
+      }
+  std::printf("[ info ] reduced step-2 Jacobian vs central differences: max relative error %.2e\n", worst);
+}
+
+// What Ceres sees: the ambient quaternion Jacobian times the manifold's PlusJacobian is the
+// tangent Jacobian, and the other blocks are copied unchanged.
+TEST(VelocityElimination, CeresCostLiftsTheQuaternionColumns) {
+  std::mt19937_64 rng(13);
+  Chain c = make_chain(rng, 6, 0.1, true);
+  Globals g = c.truth;
+  std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
+  VelocityElimination e(c.iv, c.pose_i, g.blocks(), &v, nullptr);
+  e.evaluate(true);
+  ReducedTranslationCost cost(&e, 2);
+  const double* params[6] = {g.q, g.bg, g.u, g.ls, g.p, g.ba};
+  double r[6];
+  Eigen::Matrix<double, 6, 4, Eigen::RowMajor> Jq;
+  Eigen::Matrix<double, 6, 3, Eigen::RowMajor> Jbg, Ju, Jp, Jba;
+  Vec6 Js;
+  double* jac[6] = {Jq.data(), Jbg.data(), Ju.data(), Js.data(), Jp.data(), Jba.data()};
+  ASSERT_TRUE(cost.Evaluate(params, r, jac));
+  const GlobalJacobian& J = e.jacobian(2);
+  EXPECT_LT((Vec6::Map(r) - e.residual(2)).norm(), 1e-15);
+  EXPECT_LT(camimu::test::relative_error(Eigen::MatrixXd(Jq * camimu::right_quaternion_plus_jacobian(g.q)),
+                                         Eigen::MatrixXd(J.middleCols<3>(camimu::kColPhi))),
+            1e-12);
+  EXPECT_EQ(Eigen::MatrixXd(Jbg), Eigen::MatrixXd(J.middleCols<3>(camimu::kColBg)));
+  EXPECT_EQ(Eigen::MatrixXd(Ju), Eigen::MatrixXd(J.middleCols<3>(camimu::kColU)));
+  EXPECT_EQ(Eigen::MatrixXd(Js), Eigen::MatrixXd(J.col(camimu::kColSigma)));
+  EXPECT_EQ(Eigen::MatrixXd(Jp), Eigen::MatrixXd(J.middleCols<3>(camimu::kColP)));
+  EXPECT_EQ(Eigen::MatrixXd(Jba), Eigen::MatrixXd(J.middleCols<3>(camimu::kColBa)));
+}
+
+// With a Huber loss the velocities minimise sum rho(|e|^2): the stationarity condition
+// sum_k rho'_k J_kf^T e_k = 0 holds (relative to its terms), and the gradient Ceres forms from
+// the reduced blocks, 2 sum_k rho'_k T_k^T e_k, matches central differences of the reduced
+// robust cost F(theta) = sum_k rho(|e_k(theta, v*(theta))|^2). Noise 0.3 against a Huber
+// threshold of 1 makes most intervals outliers. F is accurate to the inner tolerance (1e-7 of
+// F, second order in the velocity error), so with h = 1e-4 the numeric gradient errs by
+// ~1e-7 F / h ~ 1e-2 absolute on entries O(1e2-1e4): relative 1e-3.
+TEST(VelocityElimination, RobustVelocitiesAreStationaryAndTheGradientIsExact) {
+  std::mt19937_64 rng(17);
+  ceres::HuberLoss loss(1.0);
+  Chain c = make_chain(rng, 20, 0.3, false);
+  Globals g = c.truth;
+  std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
+  VelocityElimination e(c.iv, c.pose_i, g.blocks(), &v, &loss);
+  e.evaluate(true);
+  size_t outliers = 0;
+  std::vector<Vector3d> stationarity(c.iv.size() + 1, Vector3d::Zero());
+  double term_scale = 0;
+  Eigen::VectorXd grad = Eigen::VectorXd::Zero(camimu::kGlobalDim);
+  for (size_t k = 0; k < c.iv.size(); ++k) {
+    TranslationState x = g.state();
+    x.v_i = v[k];
+    x.v_j = v[k + 1];
+    const camimu::TranslationLinearisation t =
+        camimu::linearise_translation(c.iv[k], x, camimu::TranslationJacobians::velocities);
+    double rho[3];
+    loss.Evaluate(t.residual.squaredNorm(), rho);
+    if (rho[1] < 1) ++outliers;
+    stationarity[k] += rho[1] * t.d_r_d_vi.transpose() * t.residual;
+    stationarity[k + 1] += rho[1] * t.d_r_d_vj.transpose() * t.residual;
+    term_scale = std::max(term_scale, (rho[1] * t.d_r_d_vi.transpose() * t.residual).norm());
+    grad += 2.0 * rho[1] * e.jacobian(k).transpose() * e.residual(k);
+  }
+  EXPECT_GT(outliers, c.iv.size() / 2);
+  for (const Vector3d& s : stationarity) EXPECT_LT(s.norm(), 1e-3 * term_scale);
+  auto F = [&](const Globals& x) {
+    const Eigen::VectorXd r = stacked_residuals(c, x, &loss);
+    Eigen::VectorXd out(1);
+    out(0) = 0;
+    for (Eigen::Index k = 0; k < r.size() / 6; ++k) {
+      double rho[3];
+      loss.Evaluate(r.segment<6>(6 * k).squaredNorm(), rho);
+      out(0) += rho[0];
+    }
+    return out;
+  };
+  auto plus = [](const Globals& x, const Eigen::VectorXd& d) {
+    Globals y = x;
+    y.plus(d);
+    return y;
+  };
+  const Eigen::MatrixXd gn = camimu::test::numeric_jacobian(F, plus, g, camimu::kGlobalDim, 1e-4);
+  EXPECT_LT(camimu::test::relative_error(Eigen::MatrixXd(grad.transpose()), gn), 1e-3);
+}
+
+// The reduced problem and the full problem (velocities as Ceres parameters, TranslationCost)
+// minimise the same cost, so they reach the same globals: compared to 1e-7 (both converged to
+// function tolerance 1e-14 from the same start), least squares and Huber.
+TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
+  std::mt19937_64 rng(19);
+  for (bool robust : {false, true}) {
+    Chain c = make_chain(rng, 60, 0.05, false);
+    Globals start = c.truth;
+    Eigen::VectorXd d(camimu::kGlobalDim);
+    for (int i = 0; i < camimu::kGlobalDim; ++i) d(i) = 0.01 * std::normal_distribution<double>(0, 1)(rng);
+    start.plus(d);
+    camimu::RightQuaternionManifold qm;
+    ceres::SphereManifold<3> sphere;
+    ceres::Solver::Options so;
+    so.function_tolerance = 1e-14;
+    so.gradient_tolerance = 1e-14;
+    so.parameter_tolerance = 1e-14;
+    so.max_num_iterations = 200;
+    auto make_loss = [&]() -> ceres::LossFunction* { return robust ? new ceres::HuberLoss(2.0) : nullptr; };
+
+    Globals full = start;
+    std::vector<Vector3d> v_full(c.iv.size() + 1, Vector3d::Zero());
+    {
+      ceres::Problem::Options po;
+      po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      ceres::Problem problem(po);
+      for (size_t k = 0; k < c.iv.size(); ++k)
+        problem.AddResidualBlock(new TranslationCost(c.iv[k]), make_loss(), full.q, full.bg, v_full[k].data(),
+                                 v_full[k + 1].data(), full.u, full.ls, full.p, full.ba);
+      problem.SetManifold(full.q, &qm);
+      problem.SetManifold(full.u, &sphere);
+      problem.SetParameterBlockConstant(full.ls);
+      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &problem, &summary);
+      ASSERT_TRUE(summary.IsSolutionUsable());
+    }
+    Globals reduced = start;
+    std::vector<Vector3d> v_red(c.iv.size() + 1, Vector3d::Zero());
+    {
+      std::unique_ptr<ceres::LossFunction> shared(make_loss());
+      VelocityElimination e(c.iv, c.pose_i, reduced.blocks(), &v_red, shared.get());
+      ceres::Problem::Options po;
+      po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      po.evaluation_callback = &e;
+      ceres::Problem problem(po);
+      for (size_t k = 0; k < c.iv.size(); ++k)
+        problem.AddResidualBlock(new ReducedTranslationCost(&e, k), make_loss(), reduced.q, reduced.bg, reduced.u,
+                                 reduced.ls, reduced.p, reduced.ba);
+      problem.SetManifold(reduced.q, &qm);
+      problem.SetManifold(reduced.u, &sphere);
+      problem.SetParameterBlockConstant(reduced.ls);
+      so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &problem, &summary);
+      ASSERT_TRUE(summary.IsSolutionUsable());
+    }
+    const Quaterniond qf(full.q[3], full.q[0], full.q[1], full.q[2]), qr(reduced.q[3], reduced.q[0], reduced.q[1], reduced.q[2]);
+    EXPECT_LT(qf.angularDistance(qr), 1e-7) << "robust " << robust;
+    EXPECT_LT((Vector3d(full.p) - Vector3d(reduced.p)).norm(), 1e-7) << "robust " << robust;
+    EXPECT_LT((Vector3d(full.ba) - Vector3d(reduced.ba)).norm(), 1e-7) << "robust " << robust;
+    EXPECT_LT((Vector3d(full.bg) - Vector3d(reduced.bg)).norm(), 1e-7) << "robust " << robust;
+    EXPECT_LT((Vector3d(full.u) - Vector3d(reduced.u)).norm(), 1e-7) << "robust " << robust;
+    for (size_t f = 0; f <= c.iv.size(); ++f) EXPECT_LT((v_full[f] - v_red[f]).norm(), 1e-6) << "robust " << robust;
+  }
+}
+
+}  // namespace
