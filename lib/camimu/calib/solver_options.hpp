@@ -26,7 +26,10 @@ struct SolverOptions {
   double max_gap_periods = 5.0;             // IMU step longer than this x median period is a gap
   double min_rotation_init_deg = 1.0;       // windows with less rotation skip the closed-form init
   double init_window_s = 0.5;               // window length for the closed-form rotation init
-  int num_threads = 1;
+  // Threads for camimu's own parallel loops (preintegration, velocity elimination), which give
+  // identical results for any count. Ceres itself runs single-threaded: its multi-threaded
+  // reductions are not bitwise reproducible, and batch reruns promise byte-identical outputs.
+  int num_threads = 2;
   // Variance components: multipliers on the modelled residual sigmas, re-estimated by the solvers
   // from the residuals (median of the squared whitened norms against the chi^2 median), so the
   // rotation and translation residuals are weighted by their real scatter. 1 = as configured.

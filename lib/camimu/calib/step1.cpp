@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
 #include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/core/errors.hpp"
+#include "camimu/core/parallel.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/lie/so3.hpp"
 
@@ -49,44 +51,67 @@ std::vector<Vector3d> camera_angular_rates(const std::vector<StampedPose>& poses
 IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                             const std::vector<Vector3d>& cam_rates, const Step1State& lin,
                             const SolverOptions& options, bool with_accel_terms) {
-  IntervalSet out;
   const int64_t period = median_imu_period_ns(imu);
   const int64_t max_step = static_cast<int64_t>(options.max_gap_periods * static_cast<double>(period));
   const int64_t off_ns = to_ns(lin.time_offset_s);
   const double sc2 = std::pow(options.rotation_noise_deg * kDeg, 2);
   ImuNoise noise = options.imu_noise;
   if (with_accel_terms) noise.accel_noise_density_mps2_sqrthz = options.accel_weight_noise_density_mps2_sqrthz;
-  size_t hint = 0;
-  out.rotation.reserve(poses.size());
-  out.preintegrated.reserve(poses.size());
-  for (size_t i = 0; i + 1 < poses.size(); ++i) {
-    const size_t j = i + 1;
-    const int64_t t_i = poses[i].t_ns + off_ns, t_j = poses[j].t_ns + off_ns;
-    if (t_i < imu.front().t_ns || t_j > imu.back().t_ns) {
-      ++out.dropped_span;
-      continue;
+  // Intervals are independent: chunks of camera intervals preintegrate in parallel and are
+  // concatenated in order (identical for any thread count).
+  const size_t n = poses.size() < 2 ? 0 : poses.size() - 1;
+  const int threads = useful_threads(options.num_threads, n);
+  std::vector<IntervalSet> parts(static_cast<size_t>(threads));
+  parallel_chunks(n, threads, [&](size_t c, size_t begin, size_t end) {
+    IntervalSet& out = parts[c];
+    size_t hint = 0;
+    out.rotation.reserve(end - begin);
+    out.preintegrated.reserve(end - begin);
+    for (size_t i = begin; i < end; ++i) {
+      const size_t j = i + 1;
+      const int64_t t_i = poses[i].t_ns + off_ns, t_j = poses[j].t_ns + off_ns;
+      if (t_i < imu.front().t_ns || t_j > imu.back().t_ns) {
+        ++out.dropped_span;
+        continue;
+      }
+      Preintegrated pre = preintegrate(imu, t_i, t_j, lin.gyro_bias_radps, Vector3d::Zero(), noise, max_step,
+                                       &hint, with_accel_terms ? CovarianceMode::full : CovarianceMode::rotation);
+      if (!pre.valid) {
+        ++out.dropped_gap;
+        continue;
+      }
+      RotationInterval m;
+      m.dR = pre.dR;
+      m.d_dR_d_bg = pre.d_dR_d_bg;
+      m.gyro_bias_lin_radps = lin.gyro_bias_radps;
+      m.C0 = (poses[i].q_world_cam.conjugate() * poses[j].q_world_cam).toRotationMatrix();
+      m.w_i_radps = cam_rates[i];
+      m.w_j_radps = cam_rates[j];
+      m.time_offset_lin_s = lin.time_offset_s;
+      // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (math-note §1.3); L = chol(Sigma^-1)^T.
+      const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
+      m.sqrt_information = Matrix3d(Eigen::LLT<Matrix3d>(Sigma.inverse()).matrixU()) / options.rotation_sigma_scale;
+      out.rotation.push_back(m);
+      out.preintegrated.push_back(std::move(pre));
+      out.pose_i.push_back(i);
+      out.pose_j.push_back(j);
     }
-    Preintegrated pre = preintegrate(imu, t_i, t_j, lin.gyro_bias_radps, Vector3d::Zero(), noise, max_step,
-                                     &hint, with_accel_terms ? CovarianceMode::full : CovarianceMode::rotation);
-    if (!pre.valid) {
-      ++out.dropped_gap;
-      continue;
-    }
-    RotationInterval m;
-    m.dR = pre.dR;
-    m.d_dR_d_bg = pre.d_dR_d_bg;
-    m.gyro_bias_lin_radps = lin.gyro_bias_radps;
-    m.C0 = (poses[i].q_world_cam.conjugate() * poses[j].q_world_cam).toRotationMatrix();
-    m.w_i_radps = cam_rates[i];
-    m.w_j_radps = cam_rates[j];
-    m.time_offset_lin_s = lin.time_offset_s;
-    // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (math-note §1.3); L = chol(Sigma^-1)^T.
-    const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
-    m.sqrt_information = Matrix3d(Eigen::LLT<Matrix3d>(Sigma.inverse()).matrixU()) / options.rotation_sigma_scale;
-    out.rotation.push_back(m);
-    out.preintegrated.push_back(std::move(pre));
-    out.pose_i.push_back(i);
-    out.pose_j.push_back(j);
+  });
+  if (parts.size() == 1) return std::move(parts.front());
+  IntervalSet out;
+  size_t total = 0;
+  for (const IntervalSet& p : parts) total += p.rotation.size();
+  out.rotation.reserve(total);
+  out.preintegrated.reserve(total);
+  out.pose_i.reserve(total);
+  out.pose_j.reserve(total);
+  for (IntervalSet& p : parts) {
+    std::move(p.rotation.begin(), p.rotation.end(), std::back_inserter(out.rotation));
+    std::move(p.preintegrated.begin(), p.preintegrated.end(), std::back_inserter(out.preintegrated));
+    out.pose_i.insert(out.pose_i.end(), p.pose_i.begin(), p.pose_i.end());
+    out.pose_j.insert(out.pose_j.end(), p.pose_j.begin(), p.pose_j.end());
+    out.dropped_gap += p.dropped_gap;
+    out.dropped_span += p.dropped_span;
   }
   return out;
 }
@@ -196,7 +221,7 @@ std::vector<GlobalBlock> step1_global_blocks(double* q, double* bg, double* off,
 }
 
 Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                        double initial_time_offset_s, const SolverOptions& configured) {
+                        double initial_time_offset_s, const SolverOptions& configured, bool with_information) {
   const auto t_start = std::chrono::steady_clock::now();
   SolverOptions options = configured;  // its rotation_sigma_scale is re-estimated below
   Step1Result out;
@@ -241,7 +266,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = options.max_iterations;
-    so.num_threads = options.num_threads;
+    so.num_threads = 1;  // reproducible (see SolverOptions::num_threads)
     // Relative cost change 1e-6 (the Ceres default): measured on EuRoC, tighter tolerances move
     // no parameter by more than a few percent of its sigma but cost 50+ IRLS iterations.
     so.function_tolerance = 1e-6;
@@ -280,6 +305,10 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   }
   out.state = x;
   out.rotation_sigma_scale = options.rotation_sigma_scale;
+  if (!with_information) {
+    out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return out;
+  }
   {
     ceres::Problem::Options po;
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;

@@ -79,8 +79,10 @@ struct Step1Result {
 // median(|r|^2) / median(chi^2_dof), the median from the Wilson-Hilferty approximation.
 double robust_variance_factor(const std::vector<double>& squared_norms, int dof);
 
+// with_information = false skips the information matrices (when a joint step 2 replaces them).
 Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                        double initial_time_offset_s, const SolverOptions& options);
+                        double initial_time_offset_s, const SolverOptions& options,
+                        bool with_information = true);
 
 // Robust loss for a residual with `dof` components (nullptr when disabled).
 ceres::LossFunction* make_loss(const SolverOptions& options, int dof);

@@ -288,7 +288,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     // ~16 global parameters: the dense normal equations are tiny; the velocities never reach Ceres.
     so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
     so.max_num_iterations = options.max_iterations;
-    so.num_threads = options.num_threads;
+    so.num_threads = 1;  // reproducible (see SolverOptions::num_threads)
     // Robust rounds start at the least-squares solution and Huber's reweighting only crawls from
     // there: measured on all seven EuRoC trajectories, stopping at a relative cost change of 1e-4
     // instead of 1e-6 changes no result by more than 0.1 ms / 0.001 deg / 0.1 mm and saves ~60 %.
@@ -383,6 +383,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   out.interval_pose_i = set.pose_i;
   out.velocity_residuals_per_interval = rv;
   out.position_residuals_per_interval = rp;
+  out.intervals = std::move(set);
   out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;
 }

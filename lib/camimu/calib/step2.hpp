@@ -42,6 +42,7 @@ struct Step2Result {
   Information predicted_information;  // same blocks, IMU-predicted camera rotations (observability)
   double rotation_sigma_scale = 1.0, translation_sigma_scale = 1.0;  // variance components used
   ResidualSummary velocity_residuals, position_residuals;
+  IntervalSet intervals;  // rotation and preintegrated intervals of the final solve
   std::vector<size_t> interval_pose_i;
   std::vector<Eigen::Vector3d> velocity_residuals_per_interval, position_residuals_per_interval;
   std::vector<std::string> warnings;

@@ -260,6 +260,7 @@ BatchManifest parse_batch_manifest(const std::string& text, const std::string& s
     }
     job.options = merge(merge(defaults, j), cli_gates);
     job.config.source = src;
+    job.config.solver.num_threads = 1;  // jobs run in parallel; solver.threads may still override
     apply_config_yaml(job.options, src, base_dir, job.config);
     if (job.config.imu_path.empty())
       throw InputError(src, job.line, where + ".imu", "job '" + job.name + "' has no imu path (here or in defaults)");

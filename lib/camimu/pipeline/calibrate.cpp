@@ -131,7 +131,9 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
 
   // Step 1.
   t0 = Clock::now();
-  Step1Result s1 = solve_step1(imu.samples, poses, ta.time_offset_s, config.solver);
+  // A joint step 2 supersedes step 1's information matrices.
+  const bool joint_step2 = config.estimate_full && config.solver.joint_refinement;
+  Step1Result s1 = solve_step1(imu.samples, poses, ta.time_offset_s, config.solver, !joint_step2);
   r.solver.stage_times_s.emplace_back("step1", seconds_since(t0));
   for (const auto& w : s1.warnings) r.warnings.push_back(w);
   r.solver.iterations = s1.summary.iterations;
@@ -169,12 +171,11 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
 
   // Analyse: residual statistics, uncertainty, observability.
   t0 = Clock::now();
-  SolverOptions final_options = config.solver;
-  final_options.rotation_sigma_scale = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
-  r.options["rotation_sigma_scale_estimated"] = fmt(final_options.rotation_sigma_scale);
+  r.options["rotation_sigma_scale_estimated"] = fmt(s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale);
   if (s2) r.options["translation_sigma_scale_estimated"] = fmt(s2->translation_sigma_scale);
-  const IntervalSet final_intervals =
-      build_intervals(imu.samples, poses, camera_angular_rates(poses), final1, final_options, false);
+  // The final solve's intervals (its linearisation point is within the first-order range of the
+  // solution, which the residuals account for through their bias and offset Jacobians).
+  const IntervalSet& final_intervals = s2 ? s2->intervals : s1.intervals;
   const std::vector<Eigen::Vector3d> before = rotation_residuals(s1.intervals, s1.initial);
   const std::vector<Eigen::Vector3d> after = rotation_residuals(final_intervals, final1);
   r.rotation_residuals.unit = "deg";
@@ -197,17 +198,16 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   if (s2) {
     r.velocity_residuals = s2->velocity_residuals;
     r.position_residuals = s2->position_residuals;
+    // Match step-2 rows to rotation rows by pose index: both lists ascend, so one merge pass.
+    size_t m = 0;
     for (size_t k = 0; k < s2->interval_pose_i.size(); ++k) {
-      // Match step-2 rows to rotation rows by pose index (both skip the same dropped intervals).
       const size_t pi = s2->interval_pose_i[k];
-      for (size_t m = 0; m < final_intervals.pose_i.size(); ++m) {
-        if (final_intervals.pose_i[m] == pi) {
-          r.interval_residuals[m].has_translation = true;
-          r.interval_residuals[m].velocity_after_mps = s2->velocity_residuals_per_interval[k];
-          r.interval_residuals[m].position_after_m = s2->position_residuals_per_interval[k];
-          break;
-        }
-      }
+      while (m < final_intervals.pose_i.size() && final_intervals.pose_i[m] < pi) ++m;
+      if (m == final_intervals.pose_i.size()) break;
+      if (final_intervals.pose_i[m] != pi) continue;
+      r.interval_residuals[m].has_translation = true;
+      r.interval_residuals[m].velocity_after_mps = s2->velocity_residuals_per_interval[k];
+      r.interval_residuals[m].position_after_m = s2->position_residuals_per_interval[k];
     }
   }
   fill_rate_series(imu.samples, poses, final_intervals, final1, r);
