@@ -244,6 +244,27 @@ TEST(Preintegration, RotationModeMatchesFullRotationBlock) {
   }
 }
 
+// rotation_only (step 1) computes dR, d_dR_d_bg and the rotation covariance by the rotation part
+// of the same recursion, with Exp(w dt) evaluated directly instead of as Exp(w dt / 2)^2: equal
+// to the full result up to rounding (1e-12 relative), translation terms left at zero.
+TEST(Preintegration, RotationOnlyMatchesTheFullRotationTerms) {
+  const sim::SimConfig cfg = sim::preset("full");
+  const std::vector<ImuSample> s = analytic_samples(cfg, 200.0, 2.9, 3.6);
+  const Vector3d bg(0.01, -0.02, 0.03);
+  for (const auto& w : {std::pair<double, double>{3.0, 3.5}, std::pair<double, double>{3.0021, 3.1377}}) {
+    const Preintegrated full = run(s, w.first, w.second, bg, Vector3d::Zero(), camimu::CovarianceMode::full);
+    const Preintegrated rot = preintegrate(s, ns(w.first), ns(w.second), bg, Vector3d::Zero(), ImuNoise(), 20'000'000,
+                                           nullptr, camimu::CovarianceMode::rotation, true);
+    ASSERT_TRUE(full.valid && rot.valid);
+    EXPECT_LT(lie::log(full.dR.transpose() * rot.dR).norm(), 1e-13);
+    EXPECT_LE((full.d_dR_d_bg - rot.d_dR_d_bg).norm(), 1e-12 * full.d_dR_d_bg.norm());
+    const Matrix3d Pf = full.covariance.topLeftCorner<3, 3>(), Pr = rot.covariance.topLeftCorner<3, 3>();
+    EXPECT_LE((Pf - Pr).norm(), 1e-12 * Pf.norm());
+    EXPECT_EQ(rot.dv.norm() + rot.dp.norm() + rot.d_dv_d_bg.norm() + rot.d_dp_d_ba.norm(), 0.0);
+    EXPECT_LE((full.omega_j_radps - rot.omega_j_radps).norm(), 1e-15);
+  }
+}
+
 // (d) Gaps and the IMU span.
 TEST(Preintegration, GapsAndWindowsOutsideTheSpanAreInvalid) {
   const sim::SimConfig cfg = sim::preset("full");

@@ -75,7 +75,8 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
         continue;
       }
       Preintegrated pre = preintegrate(imu, t_i, t_j, lin.gyro_bias_radps, Vector3d::Zero(), noise, max_step,
-                                       &hint, with_accel_terms ? CovarianceMode::full : CovarianceMode::rotation);
+                                       &hint, with_accel_terms ? CovarianceMode::full : CovarianceMode::rotation,
+                                       !with_accel_terms);
       if (!pre.valid) {
         ++out.dropped_gap;
         continue;
@@ -136,7 +137,7 @@ RotationInit initial_rotation(const std::vector<ImuSample>& imu, const std::vect
     if (phi_cam.norm() > options.min_rotation_init_deg * kDeg && phi_cam.norm() < 150 * kDeg &&
         t_i >= imu.front().t_ns && t_j <= imu.back().t_ns) {
       const Preintegrated pre = preintegrate(imu, t_i, t_j, options.initial_gyro_bias_radps.value_or(Vector3d::Zero()),
-                                             Vector3d::Zero(), options.imu_noise, max_step, &hint, CovarianceMode::none);
+                                             Vector3d::Zero(), options.imu_noise, max_step, &hint, CovarianceMode::none, true);
       if (pre.valid) {
         B += lie::log(pre.dR) * phi_cam.transpose();
         ++out.windows_used;

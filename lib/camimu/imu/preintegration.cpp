@@ -41,7 +41,7 @@ ImuSample interpolate_imu(const std::vector<ImuSample>& s, int64_t t_ns, size_t*
 
 Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int64_t t_j_ns,
                            const Vector3d& bg, const Vector3d& ba, const ImuNoise& noise,
-                           int64_t max_step_ns, size_t* hint, CovarianceMode covariance) {
+                           int64_t max_step_ns, size_t* hint, CovarianceMode covariance, bool rotation_only) {
   Preintegrated out;
   out.t_i_ns = t_i_ns;
   out.t_j_ns = t_j_ns;
@@ -84,9 +84,22 @@ Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int6
     measure(k, t + (t_next - t) / 2, w, a);
 
     const Vector3d wdt = w * dt;
-    const Matrix3d E = lie::exp(wdt);
-    const Matrix3d H = lie::exp(0.5 * wdt);
     const Matrix3d Jr = lie::right_jacobian(wdt);
+    if (rotation_only) {
+      // dR, d_dR_d_bg and the rotation covariance only (step 1): one Exp and one J_r per step.
+      const Matrix3d E = lie::exp(wdt);
+      if (covariance != CovarianceMode::none) {
+        const Matrix3d P00 = P.block<3, 3>(0, 0);
+        P.block<3, 3>(0, 0) = E.transpose() * P00 * E + (sg2 * dt) * Jr * Jr.transpose();
+      }
+      out.d_dR_d_bg = E.transpose() * out.d_dR_d_bg - Jr * dt;
+      dR = dR * E;
+      t = t_next;
+      if (k + 1 < s.size() && t >= s[k + 1].t_ns) ++k;
+      continue;
+    }
+    const Matrix3d H = lie::exp(0.5 * wdt);
+    const Matrix3d E = H * H;  // Exp(w dt) = Exp(w dt / 2)^2
     const Matrix3d Jr_half = lie::right_jacobian(0.5 * wdt);
     const Matrix3d R_m = dR * H;
     const Vector3d R_m_a = R_m * a;

@@ -60,9 +60,11 @@ enum class CovarianceMode { none, rotation, full };
 
 // Preintegrates [t_i_ns, t_j_ns]. `max_step_ns` marks gaps: a sample step longer than it inside
 // the window makes the result invalid. `hint` speeds up sequential calls (may be null).
+// `rotation_only` computes dR, d_dR_d_bg and the rotation covariance block only (dv, dp and their
+// Jacobians stay zero; the covariance mode must then be none or rotation).
 Preintegrated preintegrate(const std::vector<ImuSample>& samples, int64_t t_i_ns, int64_t t_j_ns,
                            const Eigen::Vector3d& gyro_bias_radps, const Eigen::Vector3d& accel_bias_mps2,
                            const ImuNoise& noise, int64_t max_step_ns, size_t* hint = nullptr,
-                           CovarianceMode covariance = CovarianceMode::full);
+                           CovarianceMode covariance = CovarianceMode::full, bool rotation_only = false);
 
 }  // namespace camimu
