@@ -1,68 +1,58 @@
 #include "camimu/calib/information.hpp"
 
-#include <ceres/crs_matrix.h>
+#include <ceres/cost_function.h>
 
-#include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
+#include <map>
+#include <stdexcept>
 
 namespace camimu {
 
-Information marginal_information(ceres::Problem& problem, const std::vector<GlobalBlock>& global,
-                                 const std::vector<double*>& nuisance) {
+// H = sum over residual blocks of J^T J (tangent, robustified, as Problem::Evaluate would give),
+// accumulated block by block without forming the tall Jacobian.
+Information information_at_solution(ceres::Problem& problem, const std::vector<GlobalBlock>& global) {
   Information out;
-  ceres::Problem::EvaluateOptions eo;
-  int n_global = 0;
+  std::map<const double*, int> column;
+  int n = 0;
   for (const GlobalBlock& g : global) {
-    eo.parameter_blocks.push_back(g.block);
-    for (const auto& n : g.names) out.names.push_back(n);
-    n_global += static_cast<int>(g.names.size());
+    column[g.block] = n;
+    for (const auto& name : g.names) out.names.push_back(name);
+    n += static_cast<int>(g.names.size());
   }
-  for (double* b : nuisance) eo.parameter_blocks.push_back(b);
-  double cost = 0;
+  out.H = Eigen::MatrixXd::Zero(n, n);
+  out.num_parameters = n;
+  std::vector<ceres::ResidualBlockId> ids;
+  problem.GetResidualBlocks(&ids);
+  std::vector<double*> blocks;
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J_block;
+  std::vector<double*> J_ptr;
+  Eigen::MatrixXd J_row;
   std::vector<double> residuals;
-  ceres::CRSMatrix crs;
-  problem.Evaluate(eo, &cost, &residuals, nullptr, &crs);
-  out.weighted_sum_sq = 2.0 * cost;
-  out.num_residuals = crs.num_rows;
-  out.num_parameters = crs.num_cols;
-
-  if (nuisance.empty()) {
-    // Globals only: accumulate J^T J row by row (no sparse copies of a tall Jacobian).
-    out.H = Eigen::MatrixXd::Zero(n_global, n_global);
-    Eigen::VectorXd row(n_global);
-    for (int r = 0; r < crs.num_rows; ++r) {
-      row.setZero();
-      for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) row(crs.cols[k]) = crs.values[k];
-      out.H.selfadjointView<Eigen::Lower>().rankUpdate(row);
+  for (size_t r = 0; r < ids.size(); ++r) {
+    problem.GetParameterBlocksForResidualBlock(ids[r], &blocks);
+    const int m = problem.GetCostFunctionForResidualBlock(ids[r])->num_residuals();
+    J_block.resize(blocks.size());
+    J_ptr.assign(blocks.size(), nullptr);
+    for (size_t b = 0; b < blocks.size(); ++b) {
+      if (problem.IsParameterBlockConstant(blocks[b])) continue;
+      if (!column.count(blocks[b])) throw std::logic_error("information_at_solution: a free block is not listed");
+      J_block[b].resize(m, problem.ParameterBlockTangentSize(blocks[b]));
+      J_ptr[b] = J_block[b].data();
     }
-    out.H = out.H.selfadjointView<Eigen::Lower>();
-    return out;
+    residuals.resize(static_cast<size_t>(m));
+    double cost = 0;
+    // The first call runs the problem's evaluation callback (if any) at the current point.
+    const bool ok = r == 0 ? problem.EvaluateResidualBlock(ids[r], true, &cost, residuals.data(), J_ptr.data())
+                           : problem.EvaluateResidualBlockAssumingParametersUnchanged(ids[r], true, &cost,
+                                                                                      residuals.data(), J_ptr.data());
+    if (!ok) throw std::runtime_error("information_at_solution: a residual block failed to evaluate");
+    J_row.setZero(m, n);
+    for (size_t b = 0; b < blocks.size(); ++b)
+      if (J_ptr[b]) J_row.middleCols(column[blocks[b]], J_block[b].cols()) = J_block[b];
+    out.H.selfadjointView<Eigen::Lower>().rankUpdate(J_row.transpose());
+    out.weighted_sum_sq += 2.0 * cost;
+    out.num_residuals += m;
   }
-  using SpMat = Eigen::SparseMatrix<double>;
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(crs.values.size());
-  for (int r = 0; r < crs.num_rows; ++r)
-    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) trip.emplace_back(r, crs.cols[k], crs.values[k]);
-  SpMat J(crs.num_rows, crs.num_cols);
-  J.setFromTriplets(trip.begin(), trip.end());
-  const SpMat Jt = J.transpose();
-  const SpMat H = Jt * J;
-  const int n_nuis = crs.num_cols - n_global;
-  const Eigen::MatrixXd H_gg = Eigen::MatrixXd(H.topLeftCorner(n_global, n_global));
-  if (n_nuis <= 0) {
-    out.H = H_gg;
-    return out;
-  }
-  const SpMat H_nn = H.bottomRightCorner(n_nuis, n_nuis);
-  const Eigen::MatrixXd H_ng = Eigen::MatrixXd(H.bottomLeftCorner(n_nuis, n_global));
-  Eigen::SimplicialLDLT<SpMat> ldlt(H_nn);
-  if (ldlt.info() != Eigen::Success) {
-    out.H = H_gg;  // nuisance singular: report without marginalisation (flagged by the caller)
-    return out;
-  }
-  const Eigen::MatrixXd X = ldlt.solve(H_ng);
-  out.H = H_gg - H_ng.transpose() * X;
-  out.H = 0.5 * (out.H + out.H.transpose());
+  out.H = out.H.selfadjointView<Eigen::Lower>();
   return out;
 }
 

@@ -1,6 +1,7 @@
 // Information matrix of the estimated global parameters at the solution, in tangent space:
-//   H = J^T J of the whitened (robust-reweighted) residuals, with nuisance blocks (per-frame
-//   velocities) marginalised by the Schur complement  H_gg - H_gn H_nn^-1 H_ng.
+//   H = J^T J of the whitened (robust-reweighted) residuals. Step 2's per-frame velocities never
+//   appear: they are solved out exactly (velocity_elimination.hpp), so its J^T J already is the
+//   Schur complement H_gg - H_gv H_vv^-1 H_vg.
 // Its inverse is the covariance; its eigen-decomposition drives the observability analysis.
 #pragma once
 #include <ceres/problem.h>
@@ -16,7 +17,7 @@ struct Information {
   std::vector<std::string> names;   // one per tangent dimension, e.g. "rotation.x", "time_offset_s"
   double weighted_sum_sq = 0;       // sum of squared whitened residuals at the solution
   int num_residuals = 0;
-  int num_parameters = 0;           // estimated tangent dimensions, nuisance included
+  int num_parameters = 0;           // estimated tangent dimensions, eliminated velocities included
 };
 
 struct GlobalBlock {
@@ -24,9 +25,8 @@ struct GlobalBlock {
   std::vector<std::string> names;   // size = tangent size of the block
 };
 
-// Blocks that are constant in `problem` must not be listed.
-Information marginal_information(ceres::Problem& problem, const std::vector<GlobalBlock>& global,
-                                 const std::vector<double*>& nuisance);
+// Every free parameter block of `problem` must be listed; constant ones must not be.
+Information information_at_solution(ceres::Problem& problem, const std::vector<GlobalBlock>& global);
 
 // Information of two independent problems over disjoint parameters: H = diag(a.H, b.H), names
 // and counts concatenated.

@@ -315,7 +315,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(po);
     add_rotation_costs(problem, out.intervals, q, bg, off, &manifold, options);
-    out.information = marginal_information(problem, step1_global_blocks(q, bg, off, options), {});
+    out.information = information_at_solution(problem, step1_global_blocks(q, bg, off, options));
   }
   {
     IntervalSet predicted = out.intervals;
@@ -324,7 +324,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(po);
     add_rotation_costs(problem, predicted, q, bg, off, &manifold, options);
-    out.predicted_information = marginal_information(problem, step1_global_blocks(q, bg, off, options), {});
+    out.predicted_information = information_at_solution(problem, step1_global_blocks(q, bg, off, options));
   }
   out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;

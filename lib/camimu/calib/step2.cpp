@@ -357,7 +357,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   for (size_t k = 0; k < iv.size(); ++k) velocity_dims += (k == 0 || set.pose_i[k] != set.pose_i[k - 1] + 1) ? 6 : 3;
   auto information_of = [&](const std::vector<TranslationInterval>& intervals, std::vector<Vector3d> velocities) {
     Reduced reduced = build_problem(intervals, &velocities);
-    Information info = marginal_information(*reduced.problem, global, {});
+    Information info = information_at_solution(*reduced.problem, global);
     info.num_parameters += velocity_dims;
     return info;
   };
