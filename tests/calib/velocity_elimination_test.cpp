@@ -361,3 +361,25 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
 }
 
 }  // namespace
+
+namespace {
+
+// Threads split the loops into fixed chunks and every reduction stays sequential, so two threads
+// give bit-identical residuals, Jacobians and velocities (5000 intervals: enough for two chunks).
+TEST(VelocityElimination, TwoThreadsGiveIdenticalResults) {
+  std::mt19937_64 rng(23);
+  ceres::HuberLoss loss(1.0);
+  Chain c = make_chain(rng, 5000, 0.3, true);
+  Globals g = c.truth;
+  std::vector<Vector3d> v1(c.iv.size() + 1, Vector3d::Zero()), v2 = v1;
+  VelocityElimination e1(c.iv, c.pose_i, g.blocks(), &v1, &loss, 1), e2(c.iv, c.pose_i, g.blocks(), &v2, &loss, 2);
+  e1.evaluate(true);
+  e2.evaluate(true);
+  for (size_t k = 0; k < c.iv.size(); ++k) {
+    ASSERT_EQ(e1.residual(k), e2.residual(k));
+    ASSERT_EQ(e1.jacobian(k), e2.jacobian(k));
+  }
+  for (size_t f = 0; f < v1.size(); ++f) ASSERT_EQ(v1[f], v2[f]);
+}
+
+}  // namespace

@@ -251,7 +251,8 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   auto build_problem = [&](const std::vector<TranslationInterval>& intervals, std::vector<Vector3d>* velocities) {
     Reduced r;
     r.loss.reset(robust ? make_loss(options, 6) : nullptr);
-    r.elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, blocks, velocities, r.loss.get());
+    r.elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, blocks, velocities, r.loss.get(),
+                                                          options.num_threads);
     ceres::Problem::Options po;
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     po.evaluation_callback = r.elimination.get();

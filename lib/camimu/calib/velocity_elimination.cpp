@@ -5,6 +5,7 @@
 
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/core/errors.hpp"
+#include "camimu/core/parallel.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -16,8 +17,9 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 VelocityElimination::VelocityElimination(const std::vector<TranslationInterval>& intervals,
                                          const std::vector<size_t>& pose_i, Step2Blocks blocks,
-                                         std::vector<Vector3d>* velocities, const ceres::LossFunction* loss)
-    : intervals_(intervals), pose_i_(pose_i), blocks_(blocks), v_(velocities), loss_(loss) {
+                                         std::vector<Vector3d>* velocities, const ceres::LossFunction* loss,
+                                         int threads)
+    : intervals_(intervals), pose_i_(pose_i), blocks_(blocks), v_(velocities), loss_(loss), threads_(threads) {
   if (pose_i.size() != intervals.size()) throw CalibrationError("velocity elimination: interval/pose count mismatch");
   const size_t n = intervals.size();
   weights_.assign(n, 1.0);
@@ -185,13 +187,16 @@ void VelocityElimination::solve_velocities() {
 
 void VelocityElimination::evaluate(bool with_jacobians) {
   const size_t n = intervals_.size();
+  const int threads = useful_threads(threads_, n);
   if (!have_residuals_) {
-    for (size_t k = 0; k < n; ++k) {
-      const TranslationLinearisation t = linearise_translation(intervals_[k], state(k), TranslationJacobians::velocities);
-      residual_[k] = t.residual;
-      A_[k] = t.d_r_d_vi;
-      B_[k] = t.d_r_d_vj;
-    }
+    parallel_chunks(n, threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t k = begin; k < end; ++k) {
+        const TranslationLinearisation t = linearise_translation(intervals_[k], state(k), TranslationJacobians::velocities);
+        residual_[k] = t.residual;
+        A_[k] = t.d_r_d_vi;
+        B_[k] = t.d_r_d_vj;
+      }
+    });
     solve_velocities();
     update_weights(true);
     factor();
@@ -200,36 +205,56 @@ void VelocityElimination::evaluate(bool with_jacobians) {
   if (!with_jacobians || have_jacobians_) return;
   const double* q = blocks_.q_imu_cam;
   const Matrix3d R_cb = Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
-  std::vector<Eigen::Matrix<double, 3, kGlobalDim>> rhs(S_inv_.size(), Eigen::Matrix<double, 3, kGlobalDim>::Zero());
-  for (size_t k = 0; k < n; ++k) {
+  // Partial Jacobians at v* (per interval, in parallel).
+  parallel_chunks(n, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) {
+      const TranslationLinearisation t = linearise_translation(intervals_[k], state(k), TranslationJacobians::all);
+      residual_[k] = t.residual;  // same value as after the velocity step, recomputed at v*
+      GlobalJacobian& J = jacobian_[k];
+      J.middleCols<3>(kColPhi) = t.d_r_d_phi;
+      J.middleCols<3>(kColBg) = t.d_r_d_bg;
+      J.middleCols<3>(kColU) = t.d_r_d_u;
+      J.col(kColSigma) = t.d_r_d_sigma;
+      J.middleCols<3>(kColP) = t.d_r_d_p;
+      J.middleCols<3>(kColBa) = t.d_r_d_ba;
+    }
+  });
+  // Right-hand side per frame, gathered from its two intervals (in parallel over frames):
+  // J_kf^T W_k d_e_d_theta plus the Golub-Pereyra term (header comment), interval k seen from
+  // its first frame (A side) or its second (B side).
+  auto contribution = [&](size_t k, bool a_side) {
     const TranslationInterval& m = intervals_[k];
-    const TranslationLinearisation t = linearise_translation(m, state(k), TranslationJacobians::all);
-    residual_[k] = t.residual;  // same value as after the velocity step, recomputed at v*
-    GlobalJacobian& J = jacobian_[k];
-    J.middleCols<3>(kColPhi) = t.d_r_d_phi;
-    J.middleCols<3>(kColBg) = t.d_r_d_bg;
-    J.middleCols<3>(kColU) = t.d_r_d_u;
-    J.col(kColSigma) = t.d_r_d_sigma;
-    J.middleCols<3>(kColP) = t.d_r_d_p;
-    J.middleCols<3>(kColBa) = t.d_r_d_ba;
-    // Golub-Pereyra term: derivative of A^T e, B^T e with e held fixed (header comment).
+    const GlobalJacobian& J = jacobian_[k];
     const double w = weights_[k];
     const Eigen::Matrix<double, 6, kGlobalDim> WJ =
         w * J + curvature_[k] * residual_[k] * (residual_[k].transpose() * J);  // W_k J
     const Vec6 Lte = m.sqrt_information.transpose() * residual_[k];
     const double inv_s = m.position_per_scale ? std::exp(-blocks_.log_scale[0]) : 1.0;
     const Vector3d z_v = Lte.head<3>(), z_p = inv_s * Lte.tail<3>();
-    const Matrix3d R_i = m.R_world_cam_i * R_cb.transpose();
-    const size_t i = pose_i_[k], j = i + 1;
-    rhs[i] += A_[k].transpose() * WJ;
-    rhs[j] += B_[k].transpose() * WJ;
-    rhs[i].middleCols<3>(kColPhi) -= w * m.R_world_cam_i * lie::hat(R_cb.transpose() * (z_v + m.dt_s * z_p));
-    rhs[j].middleCols<3>(kColPhi) += w * m.R_world_cam_i * lie::hat(R_cb.transpose() * z_v);
-    if (m.position_per_scale) rhs[i].col(kColSigma) += w * R_i * (m.dt_s * z_p);
-  }
-  for (size_t f : used_poses_) rhs[f] = -rhs[f];
+    Eigen::Matrix<double, 3, kGlobalDim> c;
+    if (a_side) {
+      c = A_[k].transpose() * WJ;
+      c.middleCols<3>(kColPhi) -= w * m.R_world_cam_i * lie::hat(R_cb.transpose() * (z_v + m.dt_s * z_p));
+      if (m.position_per_scale) c.col(kColSigma) += w * m.R_world_cam_i * R_cb.transpose() * (m.dt_s * z_p);
+    } else {
+      c = B_[k].transpose() * WJ;
+      c.middleCols<3>(kColPhi) += w * m.R_world_cam_i * lie::hat(R_cb.transpose() * z_v);
+    }
+    return c;
+  };
+  std::vector<Eigen::Matrix<double, 3, kGlobalDim>> rhs(S_inv_.size());
+  parallel_chunks(used_poses_.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t u = begin; u < end; ++u) {
+      const size_t f = used_poses_[u];
+      rhs[f].setZero();
+      if (next_interval_[f] >= 0) rhs[f] -= contribution(static_cast<size_t>(next_interval_[f]), true);
+      if (prev_interval_[f] >= 0) rhs[f] -= contribution(static_cast<size_t>(prev_interval_[f]), false);
+    }
+  });
   chain_solve<kGlobalDim>(used_poses_, prev_interval_, next_interval_, S_inv_, M_, rhs);
-  for (size_t k = 0; k < n; ++k) jacobian_[k] += A_[k] * rhs[pose_i_[k]] + B_[k] * rhs[pose_i_[k] + 1];
+  parallel_chunks(n, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) jacobian_[k] += A_[k] * rhs[pose_i_[k]] + B_[k] * rhs[pose_i_[k] + 1];
+  });
   have_jacobians_ = true;
 }
 

@@ -59,9 +59,11 @@ class VelocityElimination : public ceres::EvaluationCallback {
  public:
   // intervals[k] joins poses pose_i[k] and pose_i[k] + 1; `velocities` (one per pose, warm start
   // and result) is updated at every evaluation. `loss` (may be null) must be the loss Ceres
-  // applies to the ReducedTranslationCost blocks.
+  // applies to the ReducedTranslationCost blocks. `threads` split the per-interval and per-frame
+  // loops (results identical for any count).
   VelocityElimination(const std::vector<TranslationInterval>& intervals, const std::vector<size_t>& pose_i,
-                      Step2Blocks blocks, std::vector<Eigen::Vector3d>* velocities, const ceres::LossFunction* loss);
+                      Step2Blocks blocks, std::vector<Eigen::Vector3d>* velocities, const ceres::LossFunction* loss,
+                      int threads = 1);
 
   void PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) override;
   // Evaluates at the current parameter values (what Ceres does before each evaluation).
@@ -89,6 +91,7 @@ class VelocityElimination : public ceres::EvaluationCallback {
   Step2Blocks blocks_;
   std::vector<Eigen::Vector3d>* v_;
   const ceres::LossFunction* loss_;
+  int threads_;
   std::vector<double> weights_, curvature_;  // W_k = weights_[k] I + curvature_[k] e_k e_k^T
   // Per interval: whitened residual, velocity Jacobians, total global Jacobian.
   std::vector<Eigen::Matrix<double, 6, 1>> residual_;
