@@ -11,66 +11,153 @@
 namespace camimu {
 namespace {
 
+// The math. Times are seconds: IMU times relative to the first IMU sample, camera times relative
+// to the first pose; an offset d maps camera time t to IMU time t + d.
+//
+// Score of one offset. Camera pair k spans [s_k, e_k] with rate a_k = |Log(R_k^T R_{k+1})| / (e_k - s_k).
+// With C(t) the integral of the gyro from 0 to t (trapezoid between samples, linear in between,
+// constant outside the IMU span), the gyro's mean rate over the same window is
+//   b_k(d) = |C(e_k + d) - C(s_k + d)| / (e_k - s_k)
+// and score(d) = Pearson(a_k, b_k(d)) over the pairs with [s_k + d, e_k + d] inside the IMU span,
+// -2 when fewer than max(10, N/4) of the N pairs are inside.
+//
+// Many offsets at once. C is resampled once, in O(IMU samples), at the uniform nodes t = i h
+// (h = the search step / r, about the IMU period) and interpolated linearly between nodes; at IMU
+// rate this differs from interpolating between the samples far below the gyro noise. For the
+// offsets d_j = d0 + j m h, C(s_k + d_j) = lerp(C[i_k + m j], C[i_k + m j + 1], f_k) with i_k, f_k
+// fixed per stamp, so one pass over the pairs with a branch-free inner loop over j accumulates
+// S_b(j), S_bb(j), S_ab(j) for every offset (the end stamp of a pair is the next pair's start, so
+// each stamp is interpolated once). A pair is inside the span for one contiguous range of j, so
+// n(j), S_a(j), S_aa(j) come from difference arrays. Then
+//   score = (S_ab - S_a S_b / n) / sqrt((S_aa - S_a^2 / n) (S_bb - S_b^2 / n)),
+// with a and b shifted by the mean camera rate first so that the subtractions stay well
+// conditioned. Cost O(pairs x offsets + IMU samples), not O((pairs + IMU samples) x offsets).
+//
+// Search: coarse grid over the window (step and pair subsample chosen in align_time), fine grid
+// at the grid step around the coarse peak, parabola through the best fine value and neighbours.
+//
+// Clock-base search (the streams do not overlap) in O(n log n) over the whole span. Both rates are
+// averaged into bins of width D = max(coarse step, min(0.1 s, searched span / 32768)): the camera's
+// a_k by pair midpoint, the gyro's box-filtered rate |C(t + w) - C(t - w)| / 2w (w = the median
+// camera half interval) over the nodes of each bin. The binned Pearson correlation at every lag L
+// (offset L D) needs S_b, S_bb, S_ab as cross-correlations (camera mask x gyro, mask x gyro^2,
+// camera x gyro), done by FFT, and the camera-side sums as prefix sums. Averaging over D widens
+// the correlation lobe to at least about D, so the lag lattice cannot step over the true peak. The
+// three best distinct binned peaks are then scored exactly over +-2 D at the coarse step; the best
+// exact score gives the shift, whose whole seconds become clock_offset_s.
+
+// Camera angular-rate norms, one per pair of consecutive poses with increasing stamps.
 struct CameraRates {
-  std::vector<double> t_s;     // midpoint stamps, seconds relative to t0
-  std::vector<double> rate;    // |omega| rad/s
-  std::vector<double> half_window_s;
+  std::vector<double> start_s, end_s;  // pose stamps of the pair, seconds relative to the first pose
+  std::vector<double> rate;            // |omega| rad/s
+  double median_half_interval_s = 0.0;
 };
 
-// Cumulative integral of the gyro vector (trapezoid), so that a window mean is O(1) after lookup.
-struct GyroIntegral {
-  std::vector<double> t_s;
-  std::vector<Eigen::Vector3d> cum;
-  Eigen::Vector3d at(double t, size_t& hint) const {
-    if (t <= t_s.front()) return cum.front();
-    if (t >= t_s.back()) return cum.back();
-    while (hint + 1 < t_s.size() && t_s[hint + 1] <= t) ++hint;
-    while (hint > 0 && t_s[hint] > t) --hint;
-    const double u = (t - t_s[hint]) / (t_s[hint + 1] - t_s[hint]);
-    return (1.0 - u) * cum[hint] + u * cum[hint + 1];
-  }
+// C(t) at t = i * step_s, i = 0 .. size - 1 (structure of arrays). Nodes beyond span_s hold the
+// final value, and there are at least two of them, so any t in [0, span_s] interpolates in range.
+struct GyroGrid {
+  double step_s = 0.0;
+  double span_s = 0.0;  // last IMU stamp, relative
+  std::vector<double> x, y, z;
+  long size() const { return static_cast<long>(x.size()); }
 };
 
-double pearson(const std::vector<double>& a, const std::vector<double>& b) {
-  const size_t n = a.size();
-  if (n < 3) return 0.0;
-  double ma = 0, mb = 0;
-  for (size_t i = 0; i < n; ++i) {
-    ma += a[i];
-    mb += b[i];
+GyroGrid resample_gyro_integral(const std::vector<ImuSample>& imu, double step_s) {
+  GyroGrid g;
+  g.step_s = step_s;
+  const int64_t t0 = imu.front().t_ns;
+  g.span_s = 1e-9 * static_cast<double>(imu.back().t_ns - t0);
+  const long n = static_cast<long>(std::floor(g.span_s / step_s)) + 3;
+  g.x.reserve(n);
+  g.y.reserve(n);
+  g.z.reserve(n);
+  // Samples k - 1 and k bracket the nodes t_a <= t < t_b, with the integral (a*) and (b*) at them.
+  double t_a = 0.0, t_b = 0.0;
+  double ax = 0, ay = 0, az = 0, bx = 0, by = 0, bz = 0;
+  long i = 0;
+  for (size_t k = 1; k < imu.size(); ++k) {
+    t_a = t_b;
+    ax = bx;
+    ay = by;
+    az = bz;
+    t_b = 1e-9 * static_cast<double>(imu[k].t_ns - t0);
+    const double half_dt = 0.5 * (t_b - t_a);
+    const Eigen::Vector3d& g0 = imu[k - 1].gyro_radps;
+    const Eigen::Vector3d& g1 = imu[k].gyro_radps;
+    bx += half_dt * (g0.x() + g1.x());
+    by += half_dt * (g0.y() + g1.y());
+    bz += half_dt * (g0.z() + g1.z());
+    if (!(t_b > t_a)) continue;
+    const double inv_dt = 1.0 / (t_b - t_a);
+    for (double t = static_cast<double>(i) * step_s; t < t_b; t = static_cast<double>(++i) * step_s) {
+      const double u = (t - t_a) * inv_dt;
+      g.x.push_back(ax + u * (bx - ax));
+      g.y.push_back(ay + u * (by - ay));
+      g.z.push_back(az + u * (bz - az));
+    }
   }
-  ma /= n;
-  mb /= n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const double da = a[i] - ma, db = b[i] - mb;
-    sab += da * db;
-    saa += da * da;
-    sbb += db * db;
+  for (; i < n; ++i) {  // at and beyond the last sample
+    g.x.push_back(bx);
+    g.y.push_back(by);
+    g.z.push_back(bz);
   }
-  if (saa <= 0 || sbb <= 0) return 0.0;
-  return sab / std::sqrt(saa * sbb);
+  return g;
 }
 
-// Correlation of camera rates against the gyro box-filtered at t + offset (relative seconds).
-double score(const CameraRates& cam, const GyroIntegral& gyro, double offset_s, std::vector<double>& a,
-             std::vector<double>& b) {
-  a.clear();
-  b.clear();
-  size_t hint = 0;
-  const double t_lo = gyro.t_s.front(), t_hi = gyro.t_s.back();
-  for (size_t k = 0; k < cam.t_s.size(); ++k) {
-    const double t = cam.t_s[k] + offset_s;
-    const double h = cam.half_window_s[k];
-    if (t - h < t_lo || t + h > t_hi) continue;
-    const Eigen::Vector3d lo = gyro.at(t - h, hint);
-    const Eigen::Vector3d hi = gyro.at(t + h, hint);
-    a.push_back(cam.rate[k]);
-    b.push_back(((hi - lo) / (2.0 * h)).norm());
+double mean_of(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// Camera rates, stamps relative to the camera's own first stamp.
+CameraRates camera_rates(const std::vector<StampedPose>& poses) {
+  CameraRates cam;
+  const int64_t t0_cam = poses.front().t_ns;
+  std::vector<double> half;
+  for (size_t k = 0; k + 1 < poses.size(); ++k) {
+    const double dt = 1e-9 * static_cast<double>(poses[k + 1].t_ns - poses[k].t_ns);
+    if (dt <= 0) continue;
+    const double angle = lie::log_q(poses[k].q_world_cam.conjugate() * poses[k + 1].q_world_cam).norm();
+    cam.start_s.push_back(1e-9 * static_cast<double>(poses[k].t_ns - t0_cam));
+    cam.end_s.push_back(1e-9 * static_cast<double>(poses[k + 1].t_ns - t0_cam));
+    cam.rate.push_back(angle / dt);
+    half.push_back(0.5 * dt);
   }
-  // Require a reasonable overlap so edge offsets with a handful of pairs do not win.
-  if (a.size() < std::max<size_t>(10, cam.t_s.size() / 4)) return -2.0;
-  return pearson(a, b);
+  if (cam.rate.empty()) throw CalibrationError("time alignment needs camera poses with increasing stamps");
+  cam.median_half_interval_s = median(half);
+  return cam;
+}
+
+// Runs of 16 consecutive pairs out of every 16 * stride, stride = floor(pairs / max_pairs): a
+// uniform subsample of at most about 2 max_pairs pairs for the coarse passes (all pairs when there
+// are fewer than 2 max_pairs). Runs keep most pairs sharing their stamps with a neighbour.
+CameraRates coarse_subsample(const CameraRates& cam, size_t max_pairs) {
+  constexpr size_t kRun = 16;
+  const size_t stride = cam.rate.size() / max_pairs;
+  if (stride <= 1) return cam;
+  CameraRates out;
+  out.median_half_interval_s = cam.median_half_interval_s;
+  for (size_t k = 0; k < cam.rate.size(); ++k)
+    if ((k / kRun) % stride == 0) {
+      out.start_s.push_back(cam.start_s[k]);
+      out.end_s.push_back(cam.end_s[k]);
+      out.rate.push_back(cam.rate[k]);
+    }
+  return out;
+}
+
+// Pearson correlation from sums of (a, b) already shifted by a common constant; 0 when either
+// side has no variance.
+double pearson_from_sums(double n, double sa, double saa, double sb, double sbb, double sab) {
+  const double vaa = saa - sa * sa / n, vbb = sbb - sb * sb / n;
+  if (!(vaa > 0) || !(vbb > 0)) return 0.0;
+  return std::clamp((sab - sa * sb / n) / std::sqrt(vaa * vbb), -1.0, 1.0);
 }
 
 struct Search {
@@ -78,19 +165,308 @@ struct Search {
   size_t best = 0;
 };
 
-Search grid_search(const CameraRates& cam, const GyroIntegral& gyro, double lo, double hi, double step) {
+// C(t + d0 + j * m * h) for j = j0 .. j1 into (px, py, pz)[j]; t = (i + f) * h - d0.
+void interpolate_offsets(const GyroGrid& grid, long i, double f, long m, long j0, long j1, double* px,
+                         double* py, double* pz) {
+  const double* x = grid.x.data() + i;
+  const double* y = grid.y.data() + i;
+  const double* z = grid.z.data() + i;
+  for (long j = j0; j <= j1; ++j) {
+    const long o = m * j;
+    px[j] = x[o] + f * (x[o + 1] - x[o]);
+    py[j] = y[o] + f * (y[o + 1] - y[o]);
+    pz[j] = z[o] + f * (z[o + 1] - z[o]);
+  }
+}
+
+// score(d) for d = d0 + j * m * grid.step_s, j = 0 .. count - 1 (see the math above).
+Search score_offsets(const CameraRates& cam, const GyroGrid& grid, double d0, long m, long count) {
+  using Eigen::ArrayXd;
   Search s;
-  std::vector<double> a, b;
-  a.reserve(cam.t_s.size());
-  b.reserve(cam.t_s.size());
-  const long n = static_cast<long>(std::floor((hi - lo) / step)) + 1;
-  for (long i = 0; i < n; ++i) {
-    const double d = lo + step * static_cast<double>(i);
-    s.offsets.push_back(d);
-    s.values.push_back(score(cam, gyro, d, a, b));
-    if (s.values.back() > s.values[s.best]) s.best = s.values.size() - 1;
+  if (count <= 0) return s;
+  const size_t J = static_cast<size_t>(count);
+  ArrayXd sb = ArrayXd::Zero(count), sbb = ArrayXd::Zero(count), sab = ArrayXd::Zero(count), b(count);
+  std::vector<double> dn(J + 1, 0.0), dsa(J + 1, 0.0), dsaa(J + 1, 0.0);  // difference arrays
+  // C at the start and end stamp of the current pair, per offset (the end is the next start).
+  ArrayXd start_x(count), start_y(count), start_z(count), end_x(count), end_y(count), end_z(count);
+  const double h = grid.step_s, stride_s = static_cast<double>(m) * h;
+  const double mu = mean_of(cam.rate);
+  const double u_span = grid.span_s / h;
+  const long last_node = grid.size() - 1;
+  // Offsets j at which node index i (and i + 1) stays on the grid.
+  auto node_range = [&](long i, long& j0, long& j1) {
+    j0 = i >= 0 ? 0 : (-i + m - 1) / m;
+    j1 = std::min(count - 1, i + 1 > last_node ? -1 : (last_node - 1 - i) / m);
+  };
+  double end_t = NAN;  // stamp whose values are in end_*
+  long end_j0 = 0, end_j1 = -1;
+  for (size_t k = 0; k < cam.rate.size(); ++k) {
+    const double u0 = (cam.start_s[k] + d0) / h, u1 = (cam.end_s[k] + d0) / h;
+    const double fi0 = std::floor(u0), fi1 = std::floor(u1);
+    const long i0 = static_cast<long>(fi0), i1 = static_cast<long>(fi1);
+    // Inside the span: node i0 + m j >= 0 (start >= 0) and u1 + m j <= span (end inside).
+    long j0 = i0 >= 0 ? 0 : (-i0 + m - 1) / m;
+    long j1 = std::min(count - 1, static_cast<long>(std::floor((u_span - u1) / static_cast<double>(m))));
+    while (j1 >= j0 && i1 + m * j1 + 1 > last_node) --j1;  // rounding guard
+    if (j0 > j1) continue;
+    long s0, s1;
+    if (cam.start_s[k] == end_t) {  // the previous pair's end is this pair's start
+      start_x.swap(end_x);
+      start_y.swap(end_y);
+      start_z.swap(end_z);
+      s0 = end_j0;
+      s1 = end_j1;
+    } else {
+      node_range(i0, s0, s1);
+      interpolate_offsets(grid, i0, u0 - fi0, m, s0, s1, start_x.data(), start_y.data(), start_z.data());
+    }
+    node_range(i1, end_j0, end_j1);
+    interpolate_offsets(grid, i1, u1 - fi1, m, end_j0, end_j1, end_x.data(), end_y.data(), end_z.data());
+    end_t = cam.end_s[k];
+    if (j0 < s0 || j1 > s1 || j0 < end_j0 || j1 > end_j1) continue;  // cannot happen; keeps reads in range
+    const double a = cam.rate[k] - mu, inv_dt = 1.0 / (cam.end_s[k] - cam.start_s[k]);
+    dn[j0] += 1.0;
+    dn[j1 + 1] -= 1.0;
+    dsa[j0] += a;
+    dsa[j1 + 1] -= a;
+    dsaa[j0] += a * a;
+    dsaa[j1 + 1] -= a * a;
+    const long len = j1 - j0 + 1;
+    auto bk = b.segment(j0, len);
+    bk = ((end_x.segment(j0, len) - start_x.segment(j0, len)).square() +
+          (end_y.segment(j0, len) - start_y.segment(j0, len)).square() +
+          (end_z.segment(j0, len) - start_z.segment(j0, len)).square())
+             .sqrt() * inv_dt - mu;
+    sb.segment(j0, len) += bk;
+    sbb.segment(j0, len) += bk.square();
+    sab.segment(j0, len) += a * bk;
+  }
+  // Require a reasonable overlap so edge offsets with a handful of pairs do not win.
+  const double min_pairs = static_cast<double>(std::max<size_t>(10, cam.rate.size() / 4));
+  double n = 0, sa = 0, saa = 0;
+  s.offsets.resize(J);
+  s.values.resize(J);
+  for (size_t j = 0; j < J; ++j) {
+    n += dn[j];
+    sa += dsa[j];
+    saa += dsaa[j];
+    s.offsets[j] = d0 + stride_s * static_cast<double>(j);
+    s.values[j] = n + 0.5 < min_pairs ? -2.0 : pearson_from_sums(n, sa, saa, sb[j], sbb[j], sab[j]);
+    if (s.values[j] > s.values[s.best]) s.best = j;
   }
   return s;
+}
+
+// The grid d = lo + i * step for i = 0 .. floor((hi - lo) / step), step = m * grid.step_s.
+Search grid_search(const CameraRates& cam, const GyroGrid& grid, double lo, double hi, long m) {
+  const double step = static_cast<double>(m) * grid.step_s;
+  return score_offsets(cam, grid, lo, m, static_cast<long>(std::floor((hi - lo) / step)) + 1);
+}
+
+// A complex sequence as separate real and imaginary parts.
+struct Spectrum {
+  std::vector<double> re, im;
+};
+
+// In-place radix-2 FFT (size a power of two); the inverse lacks the 1/n factor.
+void fft(Spectrum& a, bool inverse) {
+  const size_t n = a.re.size();
+  double* xr = a.re.data();
+  double* xi = a.im.data();
+  for (size_t i = 1, j = 0; i < n; ++i) {
+    size_t bit = n >> 1;
+    for (; j & bit; bit >>= 1) j ^= bit;
+    j ^= bit;
+    if (i < j) {
+      std::swap(xr[i], xr[j]);
+      std::swap(xi[i], xi[j]);
+    }
+  }
+  std::vector<double> wr(n / 2), wi(n / 2);
+  for (size_t k = 0; k < n / 2; ++k) {
+    const double angle = (inverse ? 2.0 : -2.0) * M_PI * static_cast<double>(k) / static_cast<double>(n);
+    wr[k] = std::cos(angle);
+    wi[k] = std::sin(angle);
+  }
+  for (size_t len = 2; len <= n; len <<= 1) {
+    const size_t half = len / 2, stride = n / len;
+    for (size_t i = 0; i < n; i += len)
+      for (size_t k = 0; k < half; ++k) {
+        const double cr = wr[k * stride], ci = wi[k * stride];
+        const size_t p = i + k, q = p + half;
+        const double tr = xr[q] * cr - xi[q] * ci, ti = xr[q] * ci + xi[q] * cr;
+        xr[q] = xr[p] - tr;
+        xi[q] = xi[p] - ti;
+        xr[p] += tr;
+        xi[p] += ti;
+      }
+  }
+}
+
+Spectrum fft_of(const std::vector<double>& v, size_t n) {
+  Spectrum a{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
+  std::copy(v.begin(), v.end(), a.re.begin());
+  fft(a, false);
+  return a;
+}
+
+// out[L + nc - 1] = sum_i c[i] g[i + L] for L = -(nc - 1) .. ng - 1, from the spectra of c and g
+// (size >= nc + ng, so the circular correlation does not wrap).
+std::vector<double> cross_correlation(const Spectrum& fc, const Spectrum& fg, size_t nc, size_t ng) {
+  const size_t n = fc.re.size();
+  Spectrum p{std::vector<double>(n), std::vector<double>(n)};
+  for (size_t i = 0; i < n; ++i) {  // conj(fc) * fg
+    p.re[i] = fc.re[i] * fg.re[i] + fc.im[i] * fg.im[i];
+    p.im[i] = fc.re[i] * fg.im[i] - fc.im[i] * fg.re[i];
+  }
+  fft(p, true);
+  std::vector<double> out(nc + ng - 1);
+  for (size_t q = 0; q < out.size(); ++q) {
+    const size_t lag_mod_n = (q + n - (nc - 1)) % n;
+    out[q] = p.re[lag_mod_n] / static_cast<double>(n);
+  }
+  return out;
+}
+
+// A rate signal averaged into bins of width bin_s: value[i] (shifted by the mean camera rate) and
+// weight[i] (camera: pairs in the bin; gyro: 1). Empty bins have weight 0 and value 0.
+struct BinnedRates {
+  std::vector<double> value, weight;
+};
+
+// Camera rates binned by pair midpoint.
+BinnedRates bin_camera(const CameraRates& cam, double bin_s, double mu) {
+  BinnedRates out;
+  const size_t n = static_cast<size_t>(std::floor(cam.end_s.back() / bin_s)) + 1;
+  out.value.assign(n, 0.0);
+  out.weight.assign(n, 0.0);
+  for (size_t k = 0; k < cam.rate.size(); ++k) {
+    const size_t i = std::min(n - 1, static_cast<size_t>(0.5 * (cam.start_s[k] + cam.end_s[k]) / bin_s));
+    out.weight[i] += 1.0;
+    out.value[i] += cam.rate[k] - mu;
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (out.weight[i] > 0) out.value[i] /= out.weight[i];
+  return out;
+}
+
+// The gyro's box-filtered rate |C(t + w) - C(t - w)| / 2w (w = the median camera half interval,
+// rounded to whole nodes) at every node, averaged over the nodes in each bin of the IMU span.
+BinnedRates bin_gyro(const GyroGrid& grid, double half_window_s, double bin_s, double mu) {
+  BinnedRates out;
+  const size_t n = std::max<size_t>(1, static_cast<size_t>(std::floor(grid.span_s / bin_s)));
+  out.value.assign(n, 0.0);
+  out.weight.assign(n, 0.0);
+  const double h = grid.step_s;
+  const long nodes = static_cast<long>(std::floor(grid.span_s / h));
+  const long q = std::max(1L, std::lround(half_window_s / h));
+  const double inv_window = 1.0 / (2.0 * static_cast<double>(q) * h);
+  std::vector<double> count(n, 0.0);
+  for (long i = q; i + q <= nodes; ++i) {
+    const size_t b = static_cast<size_t>(static_cast<double>(i) * h / bin_s);
+    if (b >= n) break;
+    const double dx = grid.x[i + q] - grid.x[i - q], dy = grid.y[i + q] - grid.y[i - q];
+    const double dz = grid.z[i + q] - grid.z[i - q];
+    out.value[b] += std::sqrt(dx * dx + dy * dy + dz * dz) * inv_window - mu;
+    count[b] += 1.0;
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (count[i] > 0) {
+      out.value[i] /= count[i];
+      out.weight[i] = 1.0;
+    }
+  return out;
+}
+
+// Pearson correlation of the binned camera rates c against the binned gyro rates g shifted by
+// every lag L in [lag_lo, lag_hi] (camera bin i against gyro bin i + L), over the non-empty camera
+// bins whose gyro bin exists; -2 where those hold fewer than min_pairs camera pairs or 3 bins.
+// Gyro bins are all taken as non-empty (only the first and last can be), so the camera-side sums
+// are prefix sums, and the three sums that involve g are cross-correlations done by FFT.
+std::vector<double> binned_correlation(const BinnedRates& c, const BinnedRates& g, long lag_lo, long lag_hi,
+                                       double min_pairs) {
+  const size_t nc = c.value.size(), ng = g.value.size();
+  std::vector<double> mask(nc, 0.0), a2(nc, 0.0), g2(ng, 0.0);
+  for (size_t i = 0; i < nc; ++i) {
+    mask[i] = c.weight[i] > 0 ? 1.0 : 0.0;
+    a2[i] = c.value[i] * c.value[i];
+  }
+  for (size_t i = 0; i < ng; ++i) g2[i] = g.value[i] * g.value[i];
+  size_t n = 1;
+  while (n < nc + ng) n <<= 1;
+  const Spectrum f_mask = fft_of(mask, n), f_a = fft_of(c.value, n), f_g = fft_of(g.value, n), f_g2 = fft_of(g2, n);
+  const std::vector<double> s_b = cross_correlation(f_mask, f_g, nc, ng);
+  const std::vector<double> s_bb = cross_correlation(f_mask, f_g2, nc, ng);
+  const std::vector<double> s_ab = cross_correlation(f_a, f_g, nc, ng);
+  std::vector<double> p_bins(nc + 1, 0.0), p_a(nc + 1, 0.0), p_aa(nc + 1, 0.0), p_pairs(nc + 1, 0.0);
+  for (size_t i = 0; i < nc; ++i) {
+    p_bins[i + 1] = p_bins[i] + mask[i];
+    p_a[i + 1] = p_a[i] + c.value[i];
+    p_aa[i + 1] = p_aa[i] + a2[i];
+    p_pairs[i + 1] = p_pairs[i] + c.weight[i];
+  }
+  std::vector<double> r(static_cast<size_t>(std::max(0L, lag_hi - lag_lo + 1)), -2.0);
+  for (long lag = lag_lo; lag <= lag_hi; ++lag) {
+    const long i_lo = std::max(0L, -lag), i_hi = std::min(static_cast<long>(nc), static_cast<long>(ng) - lag);
+    if (i_hi <= i_lo) continue;
+    const double bins = p_bins[i_hi] - p_bins[i_lo];
+    if (bins < 3 || p_pairs[i_hi] - p_pairs[i_lo] + 0.5 < min_pairs) continue;
+    const size_t q = static_cast<size_t>(lag + static_cast<long>(nc) - 1);
+    r[static_cast<size_t>(lag - lag_lo)] =
+        pearson_from_sums(bins, p_a[i_hi] - p_a[i_lo], p_aa[i_hi] - p_aa[i_lo], s_b[q], s_bb[q], s_ab[q]);
+  }
+  return r;
+}
+
+// Whole-span search for a clock-base shift in [lo, hi] (see the math above). Returns the exact
+// search around the binned peak whose exact score is best; empty when no lag had enough overlap.
+Search clock_base_search(const CameraRates& cam, const GyroGrid& grid, double lo, double hi, long m) {
+  const double coarse_step_s = static_cast<double>(m) * grid.step_s;
+  const double bin_s = std::max(coarse_step_s, std::min(0.1, (hi - lo) / 32768.0));
+  const double mu = mean_of(cam.rate);
+  const BinnedRates c = bin_camera(cam, bin_s, mu);
+  const BinnedRates g = bin_gyro(grid, cam.median_half_interval_s, bin_s, mu);
+  const long lag_lo = std::max(1 - static_cast<long>(c.value.size()), static_cast<long>(std::ceil(lo / bin_s)));
+  const long lag_hi = std::min(static_cast<long>(g.value.size()) - 1, static_cast<long>(std::floor(hi / bin_s)));
+  const double min_pairs = static_cast<double>(std::max<size_t>(10, cam.rate.size() / 4));
+  const std::vector<double> r = binned_correlation(c, g, lag_lo, lag_hi, min_pairs);
+  // Local maxima, best first.
+  std::vector<std::pair<double, long>> peaks;
+  for (size_t i = 0; i < r.size(); ++i)
+    if (r[i] > -2.0 && (i == 0 || r[i] >= r[i - 1]) && (i + 1 == r.size() || r[i] >= r[i + 1]))
+      peaks.push_back({r[i], lag_lo + static_cast<long>(i)});
+  std::sort(peaks.begin(), peaks.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  // Exact scores over +-2 bins around the best few distinct binned peaks (a binned peak lies
+  // within about a bin of the exact one); keep the best.
+  constexpr size_t kCandidates = 3;
+  std::vector<long> chosen;
+  Search best;
+  for (const auto& [value, lag] : peaks) {
+    if (chosen.size() == kCandidates) break;
+    if (std::any_of(chosen.begin(), chosen.end(), [&](long l) { return std::abs(l - lag) <= 4; })) continue;
+    chosen.push_back(lag);
+    const double centre = static_cast<double>(lag) * bin_s;
+    Search s = grid_search(cam, grid, centre - 2.0 * bin_s, centre + 2.0 * bin_s, m);
+    if (best.values.empty() || s.values[s.best] > best.values[best.best]) best = std::move(s);
+  }
+  return best;
+}
+
+// The plotted curve: the coarse grid with the fine grid merged in, ascending, relative to base_s
+// and floored at -1 (a coarse point within tol of a fine point is dropped).
+void merge_curve(const Search& coarse, const Search& fine, double base_s, double tol, std::vector<double>& offsets,
+                 std::vector<double>& values) {
+  auto put = [&](double d, double v) {
+    offsets.push_back(d - base_s);
+    values.push_back(std::max(-1.0, v));
+  };
+  size_t f = 0;
+  for (size_t i = 0; i < coarse.offsets.size(); ++i) {
+    for (; f < fine.offsets.size() && fine.offsets[f] < coarse.offsets[i] + tol; ++f) put(fine.offsets[f], fine.values[f]);
+    if (f > 0 && std::abs(fine.offsets[f - 1] - coarse.offsets[i]) < tol) continue;
+    put(coarse.offsets[i], coarse.values[i]);
+  }
+  for (; f < fine.offsets.size(); ++f) put(fine.offsets[f], fine.values[f]);
 }
 
 }  // namespace
@@ -104,40 +480,22 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
   const int64_t t0_imu = imu.front().t_ns;
   const int64_t t0_cam = poses.front().t_ns;
 
-  GyroIntegral gyro;
-  gyro.t_s.reserve(imu.size());
-  gyro.cum.reserve(imu.size());
-  gyro.t_s.push_back(0.0);
-  gyro.cum.push_back(Eigen::Vector3d::Zero());
-  for (size_t k = 1; k < imu.size(); ++k) {
-    const double dt = 1e-9 * static_cast<double>(imu[k].t_ns - imu[k - 1].t_ns);
-    gyro.t_s.push_back(1e-9 * static_cast<double>(imu[k].t_ns - t0_imu));
-    gyro.cum.push_back(gyro.cum.back() + 0.5 * dt * (imu[k].gyro_radps + imu[k - 1].gyro_radps));
-  }
-
-  // Camera rates, stamps relative to the camera's own first stamp.
-  CameraRates cam;
-  for (size_t k = 0; k + 1 < poses.size(); ++k) {
-    const double dt = 1e-9 * static_cast<double>(poses[k + 1].t_ns - poses[k].t_ns);
-    if (dt <= 0) continue;
-    const double angle = lie::log_q(poses[k].q_world_cam.conjugate() * poses[k + 1].q_world_cam).norm();
-    cam.t_s.push_back(1e-9 * static_cast<double>(poses[k].t_ns - t0_cam) + 0.5 * dt);
-    cam.rate.push_back(angle / dt);
-    cam.half_window_s.push_back(0.5 * dt);
-  }
-
+  const CameraRates cam = camera_rates(poses);
   std::vector<double> steps;
   for (size_t k = 1; k < std::min<size_t>(imu.size(), 2001); ++k)
     steps.push_back(1e-9 * static_cast<double>(imu[k].t_ns - imu[k - 1].t_ns));
-  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
-  const double imu_period_s = steps[steps.size() / 2];
+  const double imu_period_s = median(steps);
   const double step = options.grid_step_s > 0 ? options.grid_step_s : imu_period_s;
+  // Nodes of the resampled gyro integral: step / r, the nearest to the IMU period that divides the
+  // search step (never coarser than the search step).
+  const long r = std::max(1L, static_cast<long>(std::lround(step / imu_period_s)));
+  const GyroGrid grid = resample_gyro_integral(imu, step / static_cast<double>(r));
 
   // Base offset (relative-seconds frame): the camera's relative time + base = IMU's relative time.
   // With the same clock, base = t0_cam - t0_imu.
   double base_s = 1e-9 * static_cast<double>(t0_cam - t0_imu);
-  const double cam_span_s = cam.t_s.back();
-  const double imu_span_s = gyro.t_s.back();
+  const double cam_span_s = 0.5 * (cam.start_s.back() + cam.end_s.back());  // last pair midpoint
+  const double imu_span_s = grid.span_s;
   const double overlap_s = std::min(base_s + cam_span_s, imu_span_s) - std::max(base_s, 0.0);
   auto ranges = [&]() {
     std::ostringstream m;
@@ -154,17 +512,25 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
   if (overlap_s > 0 && overlap_s < kMinOverlapS && overlap_s < 0.5 * std::min(cam_span_s, imu_span_s))
     throw InputError(ranges() + "; at least " + std::to_string(static_cast<int>(kMinOverlapS)) +
                      " s of common time are needed");
+  // Coarse passes step k grid steps, k = max(4, floor(w / (2 step))) with w the median camera half
+  // interval: both rates are averages over the camera interval 2w, so the correlation lobe is
+  // about as wide as a box's autocorrelation or wider (above half height over +-w), and the coarse
+  // grid puts at least 4 points in it. The fine grid covers +-2 coarse steps around the coarse peak.
+  const long coarse_k = std::max(4L, static_cast<long>(std::floor(cam.median_half_interval_s / (2.0 * step))));
+  const long coarse_m = coarse_k * r;
+  const double fine_half_width_s = 2.0 * static_cast<double>(coarse_k) * step;
+  // Long recordings: the coarse passes score a uniform subsample of 2^15 to 2^16 pairs, whose
+  // correlation differs from all pairs' by about (1 - r^2) / sqrt(2^15) < 0.006; the fine pass, and
+  // so time_offset_s and peak_correlation, always use every pair.
+  const CameraRates coarse_cam = coarse_subsample(cam, size_t{1} << 15);
   if (overlap_s <= 0) {
     std::ostringstream msg;
     msg << ranges();
     if (!options.detect_clock_offset) throw InputError(msg.str() + "; the streams do not share a clock");
     log::info(msg.str() + ": searching the whole span for a clock-base shift");
-    // Coarse search over every shift that keeps at least a quarter of the camera inside the IMU.
-    const double lo = -0.75 * cam_span_s;
-    const double hi = imu_span_s - 0.25 * cam_span_s;
-    const double coarse_step = std::max(step, (hi - lo) / 20000.0);
-    Search coarse = grid_search(cam, gyro, lo, hi, coarse_step);
-    if (coarse.values[coarse.best] < 0.3)
+    // Every shift that keeps at least a quarter of the camera inside the IMU.
+    const Search coarse = clock_base_search(coarse_cam, grid, -0.75 * cam_span_s, imu_span_s - 0.25 * cam_span_s, coarse_m);
+    if (coarse.values.empty() || coarse.values[coarse.best] < 0.3)
       throw CalibrationError(msg.str() + ", and no clock-base shift makes the angular rates agree");
     // Total shift in absolute terms: t_imu = t_cam + total.
     const double total_s = coarse.offsets[coarse.best] + 1e-9 * static_cast<double>(t0_imu - t0_cam);
@@ -172,16 +538,15 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
     base_s = out.clock_offset_s + 1e-9 * static_cast<double>(t0_cam - t0_imu);
   }
 
-  // Fine search around the base, then parabola refinement.
+  // Coarse pass over the whole window, then the fine grid around the coarse peak, then parabola
+  // refinement.
   const double w = options.search_window_s;
-  // Coarse pass at 4 grid steps over the whole window (the box-filtered rate norms are smooth at
-  // that scale), then the fine grid over +-8 steps around the coarse peak.
-  const Search coarse = grid_search(cam, gyro, base_s - w, base_s + w, 4 * step);
-  if (coarse.values[coarse.best] <= -2.0)
+  const Search coarse = grid_search(coarse_cam, grid, base_s - w, base_s + w, coarse_m);
+  if (coarse.values.empty() || coarse.values[coarse.best] <= -2.0)
     throw CalibrationError("camera and IMU stamps do not overlap enough to align them");
   const double centre = coarse.offsets[coarse.best];
-  const Search fine = grid_search(cam, gyro, std::max(base_s - w, centre - 8 * step),
-                                  std::min(base_s + w, centre + 8 * step), step);
+  const Search fine = grid_search(cam, grid, std::max(base_s - w, centre - fine_half_width_s),
+                                  std::min(base_s + w, centre + fine_half_width_s), r);
   const size_t b = fine.best;
   double delta = 0.0;
   if (b > 0 && b + 1 < fine.values.size()) {
@@ -211,10 +576,7 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
       << second << "); the time offset may be wrong";
     out.warnings.push_back(m.str());
   }
-  for (size_t i = 0; i < coarse.offsets.size(); ++i) {
-    out.curve_offsets_s.push_back(coarse.offsets[i] - base_s);
-    out.curve_correlation.push_back(std::max(-1.0, coarse.values[i]));
-  }
+  merge_curve(coarse, fine, base_s, 1e-3 * step, out.curve_offsets_s, out.curve_correlation);
   return out;
 }
 

@@ -1,14 +1,20 @@
 // Coarse time alignment of the camera trajectory against the gyro, before any extrinsic is known.
 //
 // Angular-rate norms do not depend on R_imu_cam, so they can be compared directly:
-//   camera:  c_k = |Log(R_k^T R_{k+1})| / (t_{k+1} - t_k), at the midpoint stamp of each pair;
-//   gyro:    g(t) = |mean of gyro over the same window length centred at t| (a box filter that
-//            matches the camera's finite difference), from a cumulative integral of the gyro.
+//   camera:  c_k = |Log(R_k^T R_{k+1})| / (t_{k+1} - t_k), for each pair of consecutive poses;
+//   gyro:    g_k(d) = |mean of gyro over [t_k + d, t_{k+1} + d]| (a box filter that matches the
+//            camera's finite difference), from a cumulative integral of the gyro.
 // With t_imu = t_cam + offset, the score of a candidate offset d is the zero-mean normalised
-// cross-correlation (Pearson) of c_k against g(t_k + d) over the pairs inside the IMU span.
-// The best grid offset is refined by a parabola through the peak and its two neighbours.
-// When the streams do not overlap (different clock bases), the whole span is searched first and
+// cross-correlation (Pearson) of c_k against g_k(d) over the pairs inside the IMU span.
+// The search: a coarse grid over +-search_window_s at k grid steps (k = max(4, camera interval /
+// (4 grid steps)), so at least 4 points fall inside the correlation lobe), then the grid step over
+// +-2 coarse steps around the coarse peak, then a parabola through the best fine value and its two
+// neighbours. When the streams do not overlap (different clock bases), the whole span is searched
+// first on binned rates (FFT cross-correlation, then exact scores near the best binned peaks) and
 // the whole-second part of the shift is reported separately as clock_offset_s.
+// Cost: linear in the IMU samples plus pairs x (window / coarse step); the whole-span search adds
+// O(n log n) in the number of 0.1 s bins. The gyro integral is resampled at about the IMU period
+// (or at grid_step_s when that is finer), one 3-vector per node.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -19,17 +25,22 @@ namespace camimu {
 
 struct TimeAlignmentOptions {
   double search_window_s = 1.0;  // +- around 0 (or around the clock-base shift)
-  double grid_step_s = 0.0;      // 0: the median IMU period
+  double grid_step_s = 0.0;      // fine search step; 0: the median IMU period
   bool detect_clock_offset = true;
 };
 
 struct TimeAlignment {
   double clock_offset_s = 0.0;   // whole seconds, non-zero only for different clock bases
   double time_offset_s = 0.0;    // fine offset: t_imu = t_cam + clock_offset_s + time_offset_s
-  double peak_correlation = 0.0; // Pearson correlation at the peak, in [-1, 1]
-  double second_peak_correlation = 0.0;  // best value outside the main peak's lobe
-  bool weak_peak = false;        // peak below 0.5 or not clearly above the second peak
-  std::vector<double> curve_offsets_s;   // the searched grid (fine search), for plots
+  double peak_correlation = 0.0; // Pearson correlation at the best fine-grid offset, in [-1, 1]
+  // Best coarse-grid value outside the main peak's lobe (the coarse points around the peak down
+  // to where the curve first drops below half the peak); -1 when every point is inside the lobe.
+  double second_peak_correlation = 0.0;
+  bool weak_peak = false;        // peak below 0.5 or second peak above 0.9 x peak
+  // For plots: the coarse grid over the window with the fine grid around the peak merged in,
+  // ascending, relative to clock_offset_s; correlation floored at -1 (also where too few pairs
+  // overlap). Its maximum is peak_correlation.
+  std::vector<double> curve_offsets_s;
   std::vector<double> curve_correlation;
   std::vector<std::string> warnings;
 };

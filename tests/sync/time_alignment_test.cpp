@@ -1,0 +1,163 @@
+// Coarse time alignment (align_time) on simulated data with a known offset: accuracy against the
+// grid step, the reported curve and peak statistics, the whole-span clock-base search and its cost,
+// and the input errors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "camimu/core/errors.hpp"
+#include "camimu/sim/simulate.hpp"
+#include "camimu/sync/time_alignment.hpp"
+
+namespace camimu {
+namespace {
+
+sim::SimDataset simulate(double duration_s, double offset_s, double clock_offset_s = 0.0, double imu_hz = 200.0,
+                         double cam_hz = 20.0, const std::string& preset = "full") {
+  sim::SimConfig s = sim::preset(preset);
+  s.duration_s = duration_s;
+  s.imu.rate_hz = imu_hz;
+  s.camera.rate_hz = cam_hz;
+  s.camera.time_offset_s = offset_s;
+  s.camera.clock_offset_s = clock_offset_s;
+  return sim::simulate(s);
+}
+
+TimeAlignment align(const sim::SimDataset& d, const TimeAlignmentOptions& o = {}) {
+  return align_time(d.imu.samples, d.trajectory.poses, o);
+}
+
+// A fifth of the 5 ms grid step, well above the error on this data (~0.05 ms).
+constexpr double kTolS = 1e-3;
+
+TEST(TimeAlignment, RecoversOffsetsAcrossTheWindow) {
+  for (double offset : {0.0, 0.0123, 0.05, -0.3, 0.45, -0.45}) {
+    const TimeAlignment a = align(simulate(30.0, offset));
+    SCOPED_TRACE("offset " + std::to_string(offset));
+    EXPECT_NEAR(a.time_offset_s, offset, kTolS);
+    EXPECT_EQ(a.clock_offset_s, 0.0);
+    EXPECT_GT(a.peak_correlation, 0.99);
+    EXPECT_LT(a.second_peak_correlation, 0.9 * a.peak_correlation);
+    EXPECT_FALSE(a.weak_peak);
+    EXPECT_TRUE(a.warnings.empty());
+  }
+}
+
+// 1 kHz IMU, 30 Hz camera: the coarse step is 8 IMU periods there; the fine grid still decides.
+TEST(TimeAlignment, HighRateImuWithinAFractionOfTheStep) {
+  const TimeAlignment a = align(simulate(60.0, 0.017, 0.0, 1000.0, 30.0));
+  EXPECT_NEAR(a.time_offset_s, 0.017, 0.2e-3);
+  EXPECT_FALSE(a.weak_peak);
+}
+
+TEST(TimeAlignment, GridStepCoarserThanTheImuPeriod) {
+  TimeAlignmentOptions o;
+  o.grid_step_s = 0.015;  // three IMU periods
+  const TimeAlignment a = align(simulate(30.0, -0.2), o);
+  EXPECT_NEAR(a.time_offset_s, -0.2, 0.2 * o.grid_step_s);
+}
+
+TEST(TimeAlignment, DroppedFramesStillAlign) {
+  sim::SimConfig s = sim::preset("full");
+  s.duration_s = 40.0;
+  s.camera.time_offset_s = 0.031;
+  s.camera.drop_fraction = 0.15;
+  const sim::SimDataset d = sim::simulate(s);
+  const TimeAlignment a = align(d);
+  EXPECT_NEAR(a.time_offset_s, 0.031, kTolS);
+  EXPECT_FALSE(a.weak_peak);
+}
+
+// The curve spans the window, ascends, stays in [-1, 1], includes the fine grid (grid-step
+// spacing) around the peak, and its highest point is the reported peak.
+TEST(TimeAlignment, CurveCoversTheWindowAndContainsThePeak) {
+  TimeAlignmentOptions o;
+  o.search_window_s = 0.8;
+  const TimeAlignment a = align(simulate(30.0, 0.1), o);
+  ASSERT_EQ(a.curve_offsets_s.size(), a.curve_correlation.size());
+  ASSERT_GT(a.curve_offsets_s.size(), 50u);
+  EXPECT_NEAR(a.curve_offsets_s.front(), -0.8, 1e-9);
+  EXPECT_NEAR(a.curve_offsets_s.back(), 0.8, 0.02);
+  for (size_t i = 1; i < a.curve_offsets_s.size(); ++i) EXPECT_GT(a.curve_offsets_s[i], a.curve_offsets_s[i - 1]);
+  for (double c : a.curve_correlation) {
+    EXPECT_GE(c, -1.0);
+    EXPECT_LE(c, 1.0);
+  }
+  const size_t best = static_cast<size_t>(
+      std::max_element(a.curve_correlation.begin(), a.curve_correlation.end()) - a.curve_correlation.begin());
+  EXPECT_NEAR(a.curve_correlation[best], a.peak_correlation, 1e-9);
+  EXPECT_NEAR(a.curve_offsets_s[best], 0.1, 0.005);
+  ASSERT_GT(best, 0u);
+  ASSERT_LT(best + 1, a.curve_offsets_s.size());
+  EXPECT_NEAR(a.curve_offsets_s[best + 1] - a.curve_offsets_s[best], 0.005, 1e-9);
+  EXPECT_NEAR(a.curve_offsets_s[best] - a.curve_offsets_s[best - 1], 0.005, 1e-9);
+}
+
+TEST(TimeAlignment, PeakAtTheWindowEdgeWarns) {
+  TimeAlignmentOptions o;
+  o.search_window_s = 0.2;
+  const TimeAlignment a = align(simulate(30.0, 0.35), o);
+  ASSERT_FALSE(a.warnings.empty());
+  EXPECT_NE(a.warnings.front().find("edge of the search window"), std::string::npos);
+}
+
+// Without rotation changes the rates carry no timing information: flagged, not trusted.
+TEST(TimeAlignment, ConstantRateIsAWeakPeak) {
+  const TimeAlignment a = align(simulate(30.0, 0.05, 0.0, 200.0, 20.0, "constant-rate"));
+  EXPECT_TRUE(a.weak_peak);
+  EXPECT_FALSE(a.warnings.empty());
+}
+
+// Streams that do not overlap: the whole span is searched, the whole seconds go to clock_offset_s.
+TEST(TimeAlignment, ClockBaseShiftsAreWholeSecondsPlusTheFineOffset) {
+  for (double clock : {1000.0, -37.0, 86400.0}) {
+    const TimeAlignment a = align(simulate(30.0, 0.02, clock));
+    SCOPED_TRACE("clock " + std::to_string(clock));
+    EXPECT_EQ(a.clock_offset_s, clock);
+    EXPECT_NEAR(a.time_offset_s, 0.02, kTolS);
+    EXPECT_FALSE(a.weak_peak);
+  }
+}
+
+// The whole-span search is O(n log n): a 20-minute recording on a different clock base aligns in
+// well under a second (the former grid search took minutes, quadratic in the span below ~100 s
+// and 20000 passes over the IMU above). The bound is loose for slow and instrumented builds.
+TEST(TimeAlignment, WholeSpanSearchOnALongRecordingIsFast) {
+  const sim::SimDataset d = simulate(1200.0, -0.123, 5000.0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const TimeAlignment a = align(d);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(a.clock_offset_s, 5000.0);
+  EXPECT_NEAR(a.time_offset_s, -0.123, kTolS);
+  EXPECT_LT(seconds, 5.0);
+}
+
+TEST(TimeAlignment, UnrelatedStreamsOnDifferentClocksAreRejected) {
+  const sim::SimDataset moving = simulate(30.0, 0.0, 1000.0);
+  const sim::SimDataset still = simulate(30.0, 0.0, 0.0, 200.0, 20.0, "still");
+  EXPECT_THROW(align_time(still.imu.samples, moving.trajectory.poses, {}), CalibrationError);
+}
+
+TEST(TimeAlignment, NoOverlapWithoutClockDetectionIsAnInputError) {
+  TimeAlignmentOptions o;
+  o.detect_clock_offset = false;
+  EXPECT_THROW(align(simulate(30.0, 0.0, 1000.0), o), InputError);
+}
+
+TEST(TimeAlignment, TooShortOverlapIsAnInputError) {
+  const sim::SimDataset d = simulate(30.0, 0.0);
+  const int64_t t0 = d.imu.samples.front().t_ns;
+  std::vector<ImuSample> imu;
+  for (const auto& s : d.imu.samples)
+    if (s.t_ns < t0 + 15'000'000'000) imu.push_back(s);
+  std::vector<StampedPose> poses;
+  for (const auto& p : d.trajectory.poses)
+    if (p.t_ns > t0 + 14'000'000'000) poses.push_back(p);
+  EXPECT_THROW(align_time(imu, poses, {}), InputError);
+}
+
+}  // namespace
+}  // namespace camimu
