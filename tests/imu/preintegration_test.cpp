@@ -227,7 +227,9 @@ TEST(Preintegration, RotationModeMatchesFullRotationBlock) {
   const std::vector<ImuSample> s = analytic_samples(cfg, 200.0, 2.9, 3.6);
   ImuNoise noise;
   for (const auto& w : {std::pair<double, double>{3.0, 3.5}, std::pair<double, double>{3.0021, 3.1377}}) {
-    const Preintegrated full = run(s, w.first, w.second, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::full, noise);
+    // Per-sample covariance steps in the full mode, so both run the same recursion.
+    const Preintegrated full = preintegrate(s, ns(w.first), ns(w.second), Vector3d::Zero(), Vector3d::Zero(), noise,
+                                            20'000'000, nullptr, camimu::CovarianceMode::full, false, 0.0);
     const Preintegrated rot = run(s, w.first, w.second, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::rotation, noise);
     const Preintegrated none = run(s, w.first, w.second, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::none, noise);
     ASSERT_TRUE(full.valid && rot.valid && none.valid);
@@ -252,7 +254,8 @@ TEST(Preintegration, RotationOnlyMatchesTheFullRotationTerms) {
   const std::vector<ImuSample> s = analytic_samples(cfg, 200.0, 2.9, 3.6);
   const Vector3d bg(0.01, -0.02, 0.03);
   for (const auto& w : {std::pair<double, double>{3.0, 3.5}, std::pair<double, double>{3.0021, 3.1377}}) {
-    const Preintegrated full = run(s, w.first, w.second, bg, Vector3d::Zero(), camimu::CovarianceMode::full);
+    const Preintegrated full = preintegrate(s, ns(w.first), ns(w.second), bg, Vector3d::Zero(), ImuNoise(), 20'000'000,
+                                            nullptr, camimu::CovarianceMode::full, false, 0.0);
     const Preintegrated rot = preintegrate(s, ns(w.first), ns(w.second), bg, Vector3d::Zero(), ImuNoise(), 20'000'000,
                                            nullptr, camimu::CovarianceMode::rotation, true);
     ASSERT_TRUE(full.valid && rot.valid);
@@ -263,6 +266,36 @@ TEST(Preintegration, RotationOnlyMatchesTheFullRotationTerms) {
     EXPECT_EQ(rot.dv.norm() + rot.dp.norm() + rot.d_dv_d_bg.norm() + rot.d_dp_d_ba.norm(), 0.0);
     EXPECT_LE((full.omega_j_radps - rot.omega_j_radps).norm(), 1e-15);
   }
+}
+
+// Merged covariance steps (default 8 ms) against per-sample propagation at 1 kHz, "full" preset
+// (rates to ~3 rad/s). The noise density is exact under merging; what changes is the
+// linearisation of the merged step, O((w dt_c)^2): measured 6.3e-6 relative (2.3e-5 with 16 ms
+// steps); the bound 1e-4 is far below anything that would change the weights, and far above
+// that level. The estimates do not depend on the covariance step at all.
+TEST(Preintegration, MergedCovarianceStepsMatchPerSamplePropagation) {
+  const sim::SimConfig cfg = sim::preset("full");
+  const std::vector<ImuSample> s = analytic_samples(cfg, 1000.0, 2.9, 3.6);
+  ImuNoise noise;
+  double worst = 0;
+  for (const auto& w : {std::pair<double, double>{3.0, 3.0333}, std::pair<double, double>{3.1, 3.2}, std::pair<double, double>{3.0021, 3.5}}) {
+    const Preintegrated fine = preintegrate(s, ns(w.first), ns(w.second), Vector3d::Zero(), Vector3d::Zero(), noise,
+                                            20'000'000, nullptr, camimu::CovarianceMode::full, false, 0.0);
+    const Preintegrated merged = preintegrate(s, ns(w.first), ns(w.second), Vector3d::Zero(), Vector3d::Zero(), noise,
+                                              20'000'000, nullptr, camimu::CovarianceMode::full);
+    ASSERT_TRUE(fine.valid && merged.valid);
+    const double err = (fine.covariance - merged.covariance).norm() / fine.covariance.norm();
+    // Every block, not just the dominant one: the (dv, dp) block weights step 2.
+    const Eigen::Matrix<double, 6, 6> Ff = fine.covariance.bottomRightCorner<6, 6>(), Fm = merged.covariance.bottomRightCorner<6, 6>();
+    const double err_vp = (Ff - Fm).norm() / Ff.norm();
+    EXPECT_LT(err, 1e-4);
+    EXPECT_LT(err_vp, 1e-4);
+    worst = std::max({worst, err, err_vp});
+    EXPECT_EQ(fine.dv, merged.dv);
+    EXPECT_EQ(fine.dR, merged.dR);
+    EXPECT_EQ(fine.d_dp_d_bg, merged.d_dp_d_bg);
+  }
+  std::printf("[ info ] merged 8 ms covariance steps at 1 kHz: max relative change %.2e\n", worst);
 }
 
 // (d) Gaps and the IMU span.

@@ -39,9 +39,47 @@ ImuSample interpolate_imu(const std::vector<ImuSample>& s, int64_t t_ns, size_t*
   return out;
 }
 
+namespace {
+
+// Sigma <- A Sigma A^T + B Qg B^T + C Qa C^T for one step (header comment above preintegrate).
+void propagate_full_covariance(Eigen::Matrix<double, 9, 9>& P, const Matrix3d& E, const Matrix3d& H, const Matrix3d& Jr,
+                               const Matrix3d& Jr_half, const Matrix3d& R_m, const Vector3d& a, double dt, double sg2,
+                               double sa2) {
+  const Matrix3d R_m_ahat = R_m * lie::hat(a);
+  // A P A^T by 3x3 blocks (A is block lower triangular), then the noise terms. Since R_m is
+  // orthonormal, C Qa C^T = sa^2/dt [0 0 0; 0 dt^2 I dt^3/2 I; 0 dt^3/2 I dt^4/4 I].
+  const Matrix3d Et = E.transpose();
+  const Matrix3d Av = -R_m_ahat * H.transpose() * dt;
+  const Matrix3d Ap = 0.5 * dt * Av;
+  Matrix3d M[3][3];
+  for (int c = 0; c < 3; ++c) {
+    const Matrix3d P0 = P.block<3, 3>(0, 3 * c), P1 = P.block<3, 3>(3, 3 * c), P2 = P.block<3, 3>(6, 3 * c);
+    M[0][c] = Et * P0;
+    M[1][c] = Av * P0 + P1;
+    M[2][c] = Ap * P0 + dt * P1 + P2;
+  }
+  const Matrix3d B0 = Jr * dt;
+  const Matrix3d B1 = -0.5 * R_m_ahat * Jr_half * dt * dt;
+  const Matrix3d B2 = 0.5 * dt * B1;
+  const Matrix3d Bs[3] = {B0, B1, B2};
+  const double qg = sg2 / dt, qa = sa2 / dt;
+  const double ca[3][3] = {{0, 0, 0}, {0, dt * dt, 0.5 * dt * dt * dt}, {0, 0.5 * dt * dt * dt, 0.25 * dt * dt * dt * dt}};
+  for (int r = 0; r < 3; ++r) {
+    const Matrix3d N0 = M[r][0] * E;
+    const Matrix3d N1 = M[r][0] * Av.transpose() + M[r][1];
+    const Matrix3d N2 = M[r][0] * Ap.transpose() + dt * M[r][1] + M[r][2];
+    const Matrix3d Ns[3] = {N0, N1, N2};
+    for (int c = 0; c < 3; ++c)
+      P.block<3, 3>(3 * r, 3 * c) = Ns[c] + qg * Bs[r] * Bs[c].transpose() + (qa * ca[r][c]) * Matrix3d::Identity();
+  }
+}
+
+}  // namespace
+
 Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int64_t t_j_ns,
                            const Vector3d& bg, const Vector3d& ba, const ImuNoise& noise,
-                           int64_t max_step_ns, size_t* hint, CovarianceMode covariance, bool rotation_only) {
+                           int64_t max_step_ns, size_t* hint, CovarianceMode covariance, bool rotation_only,
+                           double covariance_step_s) {
   Preintegrated out;
   out.t_i_ns = t_i_ns;
   out.t_j_ns = t_j_ns;
@@ -71,6 +109,9 @@ Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int6
 
   Matrix3d& dR = out.dR;
   Eigen::Matrix<double, 9, 9>& P = out.covariance;
+  Matrix3d cov_R0 = Matrix3d::Identity();  // coarse covariance step: dR at its start,
+  double cov_dt = 0;                        // its length so far,
+  Vector3d cov_a_sum = Vector3d::Zero();    // and the integral of the acceleration (start frame)
   int64_t t = t_i_ns;
   while (t < t_j_ns) {
     if (k + 1 < s.size() && s[k + 1].t_ns - s[k].t_ns > max_step_ns) return out;  // gap
@@ -111,31 +152,26 @@ Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int6
       const Matrix3d P00 = P.block<3, 3>(0, 0);
       P.block<3, 3>(0, 0) = E.transpose() * P00 * E + (sg2 * dt) * Jr * Jr.transpose();
     } else if (covariance == CovarianceMode::full) {
-      // A P A^T by 3x3 blocks (A is block lower triangular), then the noise terms. Since R_m is
-      // orthonormal, C Qa C^T = sa^2/dt [0 0 0; 0 dt^2 I dt^3/2 I; 0 dt^3/2 I dt^4/4 I].
-      const Matrix3d Et = E.transpose();
-      const Matrix3d Av = -R_m_ahat * H.transpose() * dt;
-      const Matrix3d Ap = 0.5 * dt * Av;
-      Matrix3d M[3][3];
-      for (int c = 0; c < 3; ++c) {
-        const Matrix3d P0 = P.block<3, 3>(0, 3 * c), P1 = P.block<3, 3>(3, 3 * c), P2 = P.block<3, 3>(6, 3 * c);
-        M[0][c] = Et * P0;
-        M[1][c] = Av * P0 + P1;
-        M[2][c] = Ap * P0 + dt * P1 + P2;
-      }
-      const Matrix3d B0 = Jr * dt;
-      const Matrix3d B1 = -0.5 * R_m_ahat * Jr_half * dt * dt;
-      const Matrix3d B2 = 0.5 * dt * B1;
-      const Matrix3d Bs[3] = {B0, B1, B2};
-      const double qg = sg2 / dt, qa = sa2 / dt;
-      const double ca[3][3] = {{0, 0, 0}, {0, dt * dt, 0.5 * dt * dt * dt}, {0, 0.5 * dt * dt * dt, 0.25 * dt * dt * dt * dt}};
-      for (int r = 0; r < 3; ++r) {
-        const Matrix3d N0 = M[r][0] * E;
-        const Matrix3d N1 = M[r][0] * Av.transpose() + M[r][1];
-        const Matrix3d N2 = M[r][0] * Ap.transpose() + dt * M[r][1] + M[r][2];
-        const Matrix3d Ns[3] = {N0, N1, N2};
-        for (int c = 0; c < 3; ++c)
-          P.block<3, 3>(3 * r, 3 * c) = Ns[c] + qg * Bs[r] * Bs[c].transpose() + (qa * ca[r][c]) * Matrix3d::Identity();
+      // Covariance on steps of at least covariance_step_s (merged samples; header).
+      if (cov_dt == 0) cov_R0 = dR;
+      cov_dt += dt;
+      cov_a_sum += (cov_R0.transpose() * R_m_a) * dt;  // acceleration in the coarse step's start frame
+      // Flush when one more sample period would exceed the step (so IMUs at 250 Hz and below,
+      // and partial steps at the window ends, keep per-sample steps), and at the window end.
+      const double period_s = k + 1 < s.size() ? 1e-9 * static_cast<double>(s[k + 1].t_ns - s[k].t_ns) : dt;
+      if (cov_dt + period_s > covariance_step_s || t_next >= t_j_ns) {
+        if (cov_dt == dt) {
+          propagate_full_covariance(P, E, H, Jr, Jr_half, R_m, a, dt, sg2, sa2);
+        } else {
+          const Matrix3d E_c = cov_R0.transpose() * dR * E;
+          const Vector3d phi = lie::log(E_c);
+          const Matrix3d H_c = lie::exp(0.5 * phi);
+          const Vector3d a_mid = H_c.transpose() * (cov_a_sum / cov_dt);
+          propagate_full_covariance(P, E_c, H_c, lie::right_jacobian(phi), lie::right_jacobian(0.5 * phi), cov_R0 * H_c,
+                                    a_mid, cov_dt, sg2, sa2);
+        }
+        cov_dt = 0;
+        cov_a_sum.setZero();
       }
     }
 

@@ -62,9 +62,16 @@ enum class CovarianceMode { none, rotation, full };
 // the window makes the result invalid. `hint` speeds up sequential calls (may be null).
 // `rotation_only` computes dR, d_dR_d_bg and the rotation covariance block only (dv, dp and their
 // Jacobians stay zero; the covariance mode must then be none or rotation).
+// The full covariance is propagated on steps of up to `covariance_step_s`, merging shorter
+// sample steps (1 kHz: 8 per step; a step closes when one more sample period would exceed it) with the mean rate and acceleration over the merged step: the
+// noise model is continuous-time (Q = s^2 / dt), so this changes the covariance only at higher
+// order (tests/imu, 1 kHz "full" preset), while the estimates and bias Jacobians stay per sample.
+// With the default, IMUs at 200 Hz and below (EuRoC) keep one step per sample.
+constexpr double kDefaultCovarianceStepS = 0.008;
 Preintegrated preintegrate(const std::vector<ImuSample>& samples, int64_t t_i_ns, int64_t t_j_ns,
                            const Eigen::Vector3d& gyro_bias_radps, const Eigen::Vector3d& accel_bias_mps2,
                            const ImuNoise& noise, int64_t max_step_ns, size_t* hint = nullptr,
-                           CovarianceMode covariance = CovarianceMode::full, bool rotation_only = false);
+                           CovarianceMode covariance = CovarianceMode::full, bool rotation_only = false,
+                           double covariance_step_s = kDefaultCovarianceStepS);
 
 }  // namespace camimu
