@@ -28,8 +28,12 @@ int64_t to_ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
 }  // namespace
 
 int64_t median_imu_period_ns(const std::vector<ImuSample>& imu) {
+  // The median of up to ~65 k sample steps spread evenly over the recording (every step for
+  // shorter ones): the gap threshold needs the typical period, not every step.
+  const size_t stride = std::max<size_t>(1, imu.size() / 65536);
   std::vector<int64_t> d;
-  for (size_t k = 1; k < imu.size(); ++k) d.push_back(imu[k].t_ns - imu[k - 1].t_ns);
+  d.reserve(imu.size() / stride + 1);
+  for (size_t k = 1; k < imu.size(); k += stride) d.push_back(imu[k].t_ns - imu[k - 1].t_ns);
   if (d.empty()) return 0;
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
   return d[d.size() / 2];
@@ -248,13 +252,14 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   if (out.intervals.rotation.size() < 10)
     throw CalibrationError("only " + std::to_string(out.intervals.rotation.size()) +
                            " camera intervals overlap the IMU data; need at least 10");
-  if (!options.initial_gyro_bias_radps && !options.fix_gyro_bias) {
-    lin.gyro_bias_radps = initial_gyro_bias(out.intervals, lin.q_imu_cam);
-    out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
-  }
-  out.initial = lin;
-
+  // The linear bias starts the solve; the intervals stay linearised where they were built (the
+  // residual carries the bias through its first-order term) until the end of the first round
+  // re-preintegrates at the solution.
   Step1State x = lin;
+  if (!options.initial_gyro_bias_radps && !options.fix_gyro_bias)
+    x.gyro_bias_radps = initial_gyro_bias(out.intervals, lin.q_imu_cam);
+  out.initial = x;
+
   double q[4] = {x.q_imu_cam.x(), x.q_imu_cam.y(), x.q_imu_cam.z(), x.q_imu_cam.w()};
   double bg[3] = {x.gyro_bias_radps.x(), x.gyro_bias_radps.y(), x.gyro_bias_radps.z()};
   double off[1] = {x.time_offset_s};
