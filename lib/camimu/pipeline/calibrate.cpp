@@ -2,7 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include "camimu/analysis/observability.hpp"
 #include "camimu/analysis/residual_stats.hpp"
@@ -304,14 +307,20 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
 CalibrationResult calibrate(const CalibrateConfig& config) {
   validate_calibrate_config(config, false);
   const auto t0 = Clock::now();
+  // The input hashes only go into the output: with a second thread they are computed while the
+  // files are parsed and the solves run (hash_inputs is then the wait for them, usually 0).
+  auto hash_inputs = [&config]() {
+    return std::make_pair(sha256_file(config.imu_path), sha256_file(config.trajectory_path));
+  };
+  std::future<std::pair<std::string, std::string>> hashes =
+      std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, hash_inputs);
   const ImuSeries imu = read_imu_csv(config.imu_path, config.imu_format);
   const Trajectory traj = read_trajectory(config.trajectory_path, config.trajectory_format);
   const double t_read = seconds_since(t0);
   CalibrationResult r = calibrate_data(imu, traj, config);
   r.solver.stage_times_s.insert(r.solver.stage_times_s.begin(), {"read", t_read});
   const auto t1 = Clock::now();
-  r.imu.sha256 = sha256_file(config.imu_path);
-  r.trajectory.sha256 = sha256_file(config.trajectory_path);
+  std::tie(r.imu.sha256, r.trajectory.sha256) = hashes.get();
   r.solver.stage_times_s.emplace_back("hash_inputs", seconds_since(t1));
   r.solver.time_s += t_read + seconds_since(t1);
   return r;
