@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -122,17 +121,14 @@ TEST(TimeAlignment, ClockBaseShiftsAreWholeSecondsPlusTheFineOffset) {
   }
 }
 
-// The whole-span search is O(n log n): a 20-minute recording on a different clock base aligns in
-// well under a second (the former grid search took minutes, quadratic in the span below ~100 s
-// and 20000 passes over the IMU above). The bound is loose for slow and instrumented builds.
-TEST(TimeAlignment, WholeSpanSearchOnALongRecordingIsFast) {
+// A 20-minute recording on a different clock base: the whole-span search (FFT over binned rates,
+// O(n log n)) still finds the clock shift and the fine offset. Its speed is measured by the
+// benchmarks, not asserted here (tests do not depend on timing).
+TEST(TimeAlignment, WholeSpanSearchOnALongRecording) {
   const sim::SimDataset d = simulate(1200.0, -0.123, 5000.0);
-  const auto t0 = std::chrono::steady_clock::now();
   const TimeAlignment a = align(d);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(a.clock_offset_s, 5000.0);
   EXPECT_NEAR(a.time_offset_s, -0.123, kTolS);
-  EXPECT_LT(seconds, 5.0);
 }
 
 TEST(TimeAlignment, UnrelatedStreamsOnDifferentClocksAreRejected) {
