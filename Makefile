@@ -37,11 +37,25 @@ bench:
 	cmake --build $(BUILD) -j $(JOBS)
 	./$(BUILD)/bench/camimu_bench
 
-asan:
-	$(MAKE) build test BUILD=build-asan CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMIMU_SANITIZERS='address;undefined'"
+# Unit tests under ASan+UBSan (docs/hardening.md) in build-asan. -O1 -g1 (line tables only)
+# compiles about 3x faster than RelWithDebInfo's -O2 -g and keeps file:line in reports; NDEBUG
+# as in Release. Configured on every run so the flags below always apply to build-asan.
+# UBSan only reports by default: halt_on_error makes any `runtime error:` exit non-zero, so the
+# test (or the camimu subprocess it runs) fails. Override e.g. `make asan UBSAN_OPTIONS=...`.
+ASAN_BUILD ?= build-asan
+ASAN_CXX_FLAGS ?= -O1 -g1 -DNDEBUG
+ASAN_OPTIONS ?= detect_leaks=1
+UBSAN_OPTIONS ?= halt_on_error=1:print_stacktrace=1
+asan: deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$(ASAN_CXX_FLAGS)" "-DCAMIMU_SANITIZERS=address;undefined" $(CMAKE_ARGS)
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && ASAN_OPTIONS="$(ASAN_OPTIONS)" UBSAN_OPTIONS="$(UBSAN_OPTIONS)" \
+	  ctest --output-on-failure -j $(JOBS)
 
 # libFuzzer targets (fuzz/, docs/hardening.md), built with clang in build-fuzz, each run for
 # FUZZ_SECONDS on a copy of its seed corpus fuzz/corpus/{imu,trajectory,config} (never written to).
+# Installs clang and the fuzzer runtime itself when missing. CI: `make fuzz FUZZ_SECONDS=20`.
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS = imu_csv trajectory config
 fuzz:
