@@ -364,11 +364,13 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   };
   out.information = information_of(iv, v);
   {
-    const IntervalSet measured = set;
-    set.rotation = predicted_rotation_intervals(measured, lin);
-    const std::vector<TranslationInterval> predicted_iv = predicted_translation_intervals(measured, iv, lin);
+    // The predicted rotations stand in for the measured ones while the problem is built (swapped
+    // back after: no copy of the whole interval set).
+    std::vector<RotationInterval> rotation = predicted_rotation_intervals(set, lin);
+    const std::vector<TranslationInterval> predicted_iv = predicted_translation_intervals(set, iv, lin);
+    std::swap(set.rotation, rotation);
     out.predicted_information = information_of(predicted_iv, v);
-    set = measured;
+    std::swap(set.rotation, rotation);
   }
 
   std::vector<Vector3d> rv, rp;
