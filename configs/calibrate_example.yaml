@@ -43,7 +43,7 @@ solver:
   loss_scale: 3.0              # in sigmas (3-component residuals; scaled by sqrt(k/3) for k components)
   max_iterations: 100
   max_relinearisations: 6
-  threads: 1
+  threads: 2                   # camimu's own loops (identical results for any count; Ceres runs single-threaded)
   accel_weight_noise_density_mps2_sqrthz: 0.03   # effective accel noise for step-2 weights
   joint_refinement: true       # final solve of every parameter together
   init_window_s: 0.5           # window for the closed-form rotation initialisation
