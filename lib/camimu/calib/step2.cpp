@@ -288,7 +288,10 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     ceres::Solver::Options so;
     // ~16 global parameters: the dense normal equations are tiny; the velocities never reach Ceres.
     so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = options.max_iterations;
+    // The least-squares round only starts the robust ones: clean data converge in ~3 iterations,
+    // and on outlier-heavy trajectories (MH_01 stereo VIO: 40) further least-squares iterations
+    // only chase the outliers.
+    so.max_num_iterations = robust ? options.max_iterations : std::min(options.max_iterations, 10);
     so.num_threads = 1;  // reproducible (see SolverOptions::num_threads)
     // Robust rounds start at the least-squares solution and Huber's reweighting only crawls from
     // there: measured on all seven EuRoC trajectories, stopping at a relative cost change of 1e-4

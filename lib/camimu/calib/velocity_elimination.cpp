@@ -161,7 +161,7 @@ void VelocityElimination::solve_velocities() {
   }
   // Robust: damped Newton on the (for Huber convex) velocity problem. The step is halved until
   // the cost descends (Huber's outlier branch is flat along e, so full steps can overshoot); an
-  // IRLS step (W = rho' I) is the fallback. Stops when a step lowers the cost by less than 1e-7
+  // IRLS step (W = rho' I) is the fallback. Stops when a step lowers the cost by less than 1e-6
   // of it (the solver's own tolerances are far coarser).
   double cost = robust_cost(de, 0.0);
   for (int it = 0; it < 30; ++it) {
@@ -179,7 +179,7 @@ void VelocityElimination::solve_velocities() {
       if (new_cost > cost) break;
     }
     apply_step(dv, de, alpha);
-    const bool done = cost - new_cost <= 1e-7 * cost;
+    const bool done = cost - new_cost <= 1e-6 * cost;
     cost = new_cost;
     if (done) break;
   }
