@@ -2,8 +2,13 @@
 #include "camimu/io/imu_csv.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <exception>
+#include <system_error>
+#include <thread>
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
@@ -111,35 +116,48 @@ void check_units(ImuSeries& s, const LineMap& lines, const ImuFormat& format) {
 
 }  // namespace
 
-ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, const ImuFormat& format) {
-  const Layout layout = layout_for(format, path);
-  if (!(format.max_gap_periods > 1.0))
-    throw InputError(path, 0, "max_gap_periods", "must be > 1, got " + fmt("%g", format.max_gap_periods));
-  const double gyro_scale = format.gyro_unit == GyroUnit::degps ? kDegToRad : 1.0;
-  const double accel_scale = format.accel_unit == AccelUnit::g ? format.standard_gravity_mps2 : 1.0;
+namespace {
 
-  ImuSeries series;
-  series.path = path;
+// Everything the per-line parse needs besides the text.
+struct ParseContext {
+  const Layout& layout;
+  const ImuFormat& format;
+  const std::string& path;
+  double gyro_scale;
+  double accel_scale;
+};
+
+// The state the line loop carries from one line to the next: whether the next non-comment line
+// may still be a header, and the previous sample's stamp and line (for check_increasing).
+struct LineState {
+  bool header_possible = true;
+  int64_t prev_t_ns = 0;
+  size_t prev_line = 0;
+};
+
+// Parses the lines of `text` (numbered from line_offset + 1), appending to `samples` and, for
+// each blank/comment/header line, samples.size() to `skips`. Updates `state`. Returns the
+// number of lines in `text`. A set `cancel` makes it stop early (result then unused).
+size_t parse_lines(std::string_view text, size_t line_offset, const ParseContext& c, LineState& state,
+                   std::vector<ImuSample>& samples, std::vector<size_t>& skips,
+                   const std::atomic<bool>* cancel = nullptr) {
+  const Layout& layout = c.layout;
+  const std::string& path = c.path;
   LineCursor cursor(text);
-  series.samples.reserve(cursor.count_lines());
-  LineMap lines;
   Fields f;
   std::string_view line;
-  bool header_possible = true;
-  size_t prev_line = 0;
-  int64_t prev_t_ns = 0;
-
   while (cursor.next(line)) {
-    const size_t ln = cursor.line_number();
+    const size_t ln = line_offset + cursor.line_number();
+    if (cancel && (ln & 0xFFFF) == 0 && cancel->load(std::memory_order_relaxed)) break;
     if (line.empty() || line[0] == '#') {
-      lines.skips.push_back(series.samples.size());
+      skips.push_back(samples.size());
       continue;
     }
-    if (header_possible) {
-      header_possible = false;
+    if (state.header_possible) {
+      state.header_possible = false;
       if (!looks_numeric_start(line)) {
         if (has_binary_bytes(line)) throw_line_error(path, ln, "", "", line);
-        lines.skips.push_back(series.samples.size());
+        skips.push_back(samples.size());
         continue;
       }
     }
@@ -151,15 +169,121 @@ ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, con
                        line);
     }
     ImuSample s;
-    s.t_ns = parse_time_field(f[layout.col[0]], format.time_unit, path, ln, line);
-    check_increasing(s.t_ns, ln, prev_t_ns, prev_line, path);
+    s.t_ns = parse_time_field(f[layout.col[0]], c.format.time_unit, path, ln, line);
+    check_increasing(s.t_ns, ln, state.prev_t_ns, state.prev_line, path);
     for (int k = 0; k < 3; ++k)
-      s.gyro_radps[k] = gyro_scale * parse_value_field(f[layout.col[1 + k]], kFieldNames[1 + k], path, ln, line);
+      s.gyro_radps[k] = c.gyro_scale * parse_value_field(f[layout.col[1 + k]], kFieldNames[1 + k], path, ln, line);
     for (int k = 0; k < 3; ++k)
-      s.accel_mps2[k] = accel_scale * parse_value_field(f[layout.col[4 + k]], kFieldNames[4 + k], path, ln, line);
-    series.samples.push_back(s);
-    prev_t_ns = s.t_ns;
-    prev_line = ln;
+      s.accel_mps2[k] = c.accel_scale * parse_value_field(f[layout.col[4 + k]], kFieldNames[4 + k], path, ln, line);
+    samples.push_back(s);
+    state.prev_t_ns = s.t_ns;
+    state.prev_line = ln;
+  }
+  return cursor.line_number();
+}
+
+constexpr std::string_view kBom = "\xEF\xBB\xBF";
+
+// Where the text can be cut in two at a line start near the middle, or 0 when it cannot. The
+// second part never starts with a UTF-8 BOM: LineCursor skips one only at the start of the
+// whole text, so a cut there would change how that line is read.
+size_t split_point(std::string_view text) {
+  size_t from = text.size() / 2;
+  for (;;) {
+    const void* nl = from < text.size() ? std::memchr(text.data() + from, '\n', text.size() - from) : nullptr;
+    if (!nl) return 0;
+    const size_t cut = static_cast<size_t>(static_cast<const char*>(nl) - text.data()) + 1;
+    if (cut >= text.size()) return 0;
+    if (text.substr(cut, kBom.size()) != kBom) return cut;
+    from = cut;
+  }
+}
+
+// The line loop over the whole text in two halves on two threads; the result (samples, skipped
+// lines, the first error) is the same as parse_lines over the whole text.
+//
+// The first half is parsed exactly as the sequential loop would. The second half is parsed
+// speculatively on the other thread as if a data line had already been seen (no header) and
+// without a previous stamp; its lines are numbered from 1 and only its sample values and skip
+// positions are kept. The speculation matches the sequential parse unless (a) the first half held
+// no non-comment line (a header may then be in the second half) or (b) the second half threw
+// (its message would carry local line numbers, and an earlier stamp check might have fired
+// first); in both cases the second half is parsed again on this thread with the true state
+// and line offset. Otherwise the one check that spans the cut, the first stamp of the second half
+// against the last of the first, is made here: it throws exactly what the sequential loop would.
+void parse_lines_two_threads(std::string_view text, size_t cut, const ParseContext& c, std::vector<ImuSample>& samples,
+                             std::vector<size_t>& skips) {
+  const std::string_view first = text.substr(0, cut), second = text.substr(cut);
+  std::vector<ImuSample> samples2;
+  std::vector<size_t> skips2;
+  std::exception_ptr error2;
+  std::atomic<bool> cancel{false};
+  auto parse_second = [&] {
+    try {
+      samples2.reserve(LineCursor(second).count_lines());
+      LineState speculative;
+      speculative.header_possible = false;
+      parse_lines(second, 0, c, speculative, samples2, skips2, &cancel);
+    } catch (...) {
+      error2 = std::current_exception();
+    }
+  };
+  std::thread worker;
+  try {
+    worker = std::thread(parse_second);
+  } catch (const std::system_error&) {
+    LineState state;
+    samples.reserve(LineCursor(text).count_lines());
+    parse_lines(text, 0, c, state, samples, skips);
+    return;
+  }
+  LineState state;
+  size_t n_lines1 = 0;
+  try {
+    samples.reserve(LineCursor(first).count_lines() + LineCursor(second).count_lines());
+    n_lines1 = parse_lines(first, 0, c, state, samples, skips);
+  } catch (...) {
+    // The first half holds the earlier lines: its error is the one the sequential parse reports.
+    cancel.store(true, std::memory_order_relaxed);
+    worker.join();
+    throw;
+  }
+  worker.join();
+  if (state.header_possible || error2) {
+    parse_lines(second, n_lines1, c, state, samples, skips);
+    return;
+  }
+  if (!samples2.empty()) {
+    // Line of the second half's first sample: its index plus the lines skipped before it.
+    const size_t skipped_before = static_cast<size_t>(std::upper_bound(skips2.begin(), skips2.end(), 0) - skips2.begin());
+    check_increasing(samples2.front().t_ns, n_lines1 + 1 + skipped_before, state.prev_t_ns, state.prev_line, c.path);
+  }
+  const size_t offset = samples.size();
+  for (const size_t k : skips2) skips.push_back(offset + k);
+  samples.insert(samples.end(), samples2.begin(), samples2.end());
+}
+
+}  // namespace
+
+ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, const ImuFormat& format,
+                             size_t parallel_min_bytes) {
+  const Layout layout = layout_for(format, path);
+  if (!(format.max_gap_periods > 1.0))
+    throw InputError(path, 0, "max_gap_periods", "must be > 1, got " + fmt("%g", format.max_gap_periods));
+  const double gyro_scale = format.gyro_unit == GyroUnit::degps ? kDegToRad : 1.0;
+  const double accel_scale = format.accel_unit == AccelUnit::g ? format.standard_gravity_mps2 : 1.0;
+  const ParseContext ctx{layout, format, path, gyro_scale, accel_scale};
+
+  ImuSeries series;
+  series.path = path;
+  LineMap lines;
+  const size_t cut = text.size() > parallel_min_bytes ? split_point(text) : 0;
+  if (cut > 0) {
+    parse_lines_two_threads(text, cut, ctx, series.samples, lines.skips);
+  } else {
+    series.samples.reserve(LineCursor(text).count_lines());
+    LineState state;
+    parse_lines(text, 0, ctx, state, series.samples, lines.skips);
   }
   if (series.samples.empty())
     throw InputError(path, 0, "", "no data lines (the file is empty or holds only a header and comments)");
@@ -173,9 +297,9 @@ ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, con
   return series;
 }
 
-ImuSeries read_imu_csv(const std::string& path, const ImuFormat& format) {
+ImuSeries read_imu_csv(const std::string& path, const ImuFormat& format, size_t parallel_min_bytes) {
   const FileBuffer buf = read_whole_file(path);
-  return parse_imu_csv_text(buf.view(), path, format);
+  return parse_imu_csv_text(buf.view(), path, format, parallel_min_bytes);
 }
 
 }  // namespace camimu

@@ -17,6 +17,7 @@
 // (or like m/s^2 when g was declared), ns stamps that look like seconds, and gaps longer than
 // format.max_gap_periods median steps (each recorded in ImuSeries::gaps).
 #pragma once
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -25,9 +26,16 @@
 
 namespace camimu {
 
-ImuSeries read_imu_csv(const std::string& path, const ImuFormat& format);
+// Texts larger than this many bytes are parsed on two threads (split at a line start near the
+// middle); the result, warnings and errors are identical to the single-threaded parse. Pass 0
+// to split any text that has a line break past its middle, SIZE_MAX to never split.
+constexpr size_t kImuCsvParallelMinBytes = size_t{8} << 20;
+
+ImuSeries read_imu_csv(const std::string& path, const ImuFormat& format,
+                       size_t parallel_min_bytes = kImuCsvParallelMinBytes);
 
 // The same parser over text already in memory; `path` is used for messages and ImuSeries::path.
-ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, const ImuFormat& format);
+ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, const ImuFormat& format,
+                             size_t parallel_min_bytes = kImuCsvParallelMinBytes);
 
 }  // namespace camimu
