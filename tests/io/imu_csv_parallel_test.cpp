@@ -196,6 +196,17 @@ TEST_F(ImuCsvParallelTest, GenericLayoutAndWarningsMatchSequential) {
   for (int i = 0; i < 400; ++i) text += std::to_string(10 + i * 0.005) + " 1 2 3 0.1 0.2 1.0 x\n";
   EXPECT_EQ(outcome(text, 0, f), outcome(text, kNever, f));
   EXPECT_NE(outcome(text, 0, f).find("warn"), std::string::npos);  // accel looks like g
+  // A header that would also parse as data (generic map, time not in column 0) right after a cut
+  // that only comments precede: it must be skipped as the header, as in the sequential parse.
+  ImuFormat g;
+  g.kind = ImuFormat::Kind::generic;
+  g.col_t = 1;
+  for (int k = 0; k < 3; ++k) g.col_gyro[k] = 2 + k, g.col_accel[k] = 5 + k;
+  std::string late = std::string(3000, '#') + "\nx,1,0,0,0,0,0,9.8\n";
+  for (int i = 0; i < 20; ++i) late += "0," + std::to_string(1000 + i * 1000) + ",0,0,0,0,0,9.8\n";
+  const std::string late_seq = outcome(late, kNever, g);
+  EXPECT_NE(late_seq.find("n=20"), std::string::npos) << late_seq;
+  EXPECT_EQ(outcome(late, 0, g), late_seq);
   // Only comments and blanks: the same "no data lines" error either way.
   const std::string none = "# a\n\n# b\n" + std::string(100, '#') + "\n";
   EXPECT_EQ(outcome(none, 0), outcome(none, kNever));
