@@ -151,13 +151,21 @@ LinearInit linear_init_step2(const std::vector<TranslationInterval>& iv, const s
 Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                         const Step1Result& step1, const SolverOptions& configured) {
   const auto t_start = std::chrono::steady_clock::now();
+  auto t_lap = t_start;
+  auto lap = [&t_lap](const char* what) {  // stage times at debug level
+    const auto now = std::chrono::steady_clock::now();
+    log::debug(std::string("step 2: ") + what + " " + std::to_string(std::chrono::duration<double>(now - t_lap).count()) + " s");
+    t_lap = now;
+  };
   SolverOptions options = configured;
   options.rotation_sigma_scale = step1.rotation_sigma_scale;  // translation scale re-estimated below
   Step2Result out;
   const std::vector<Vector3d> cam_rates = camera_angular_rates(poses);
   Step1State lin = step1.state;
   IntervalSet set = build_intervals(imu, poses, cam_rates, lin, options, true);
+  lap("preintegration");
   std::vector<TranslationInterval> iv = make_translation_intervals(set, poses, options);
+  lap("translation intervals");
   if (iv.size() < 20) throw CalibrationError("too few camera intervals for step 2");
 
   // Linear initialisation, gravity norm checked, then fixed.
@@ -201,6 +209,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
       if (dt > 0) v[k] = (p_b(b) - p_b(a)) / dt;
     }
   };
+  lap("linear initialisation");
   init_velocities();
 
   // rv, rp: metric residuals for statistics; rc (optional): the residuals the cost whitens.
@@ -365,7 +374,9 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     info.num_parameters += velocity_dims;
     return info;
   };
+  lap("solves");
   out.information = information_of(iv, v);
+  lap("information");
   {
     // The predicted rotations stand in for the measured ones while the problem is built (swapped
     // back after: no copy of the whole interval set).
@@ -389,6 +400,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   out.interval_pose_i = set.pose_i;
   out.velocity_residuals_per_interval = rv;
   out.position_residuals_per_interval = rp;
+  lap("predicted information and residual statistics");
   out.intervals = std::move(set);
   out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;
