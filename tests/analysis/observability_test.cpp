@@ -56,11 +56,11 @@ TEST(Observability, YawOnlyLeavesTranslationAlongTheAxisFree) {
   EXPECT_NEAR(r.p_imu_cam_m->x(), d.truth.p_imu_cam_m.x(), 3e-3);
   EXPECT_NEAR(r.p_imu_cam_m->y(), d.truth.p_imu_cam_m.y(), 3e-3);
   // Rotation about the IMU x/y axes comes from the gyro (step 1) and is accurate. About the yaw
-  // axis only the accelerometer determines it (reported sigma 0.16 deg here), and the joint solve
-  // ends 0.74 deg off on this realisation (4.7 sigma; also with the velocities solved out exactly
-  // and the least-squares round uncapped; another seed, configs/sim_yaw_only.yaml, gives 0.32 deg,
-  // 2.5 sigma). Known limitation, recorded in the issue notes; asserted loosely so a regression
-  // shows.
+  // axis only the accelerometer determines it (reported sigma 0.16 deg here), and only given
+  // p_imu_cam.z: the held solve pins p_z at the prior 0 (truth 9.8 mm), and yaw settles 0.74 deg
+  // off on this realisation (4.7 sigma; 0.32 deg on configs/sim_yaw_only.yaml; with the true p_z
+  // as prior it lands on the true yaw). Known limitation (docs/observability.md, issue notes);
+  // asserted loosely so a regression shows.
   const Eigen::Vector3d err = test::rotation_error_axes_deg(d.truth.q_imu_cam, r.q_imu_cam);
   EXPECT_LT(std::abs(err.x()), 0.1) << err.transpose();
   EXPECT_LT(std::abs(err.y()), 0.1) << err.transpose();
