@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iterator>
 #include <sstream>
+#include <utility>
 
 #include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
@@ -311,25 +312,21 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   }
   out.state = x;
   out.rotation_sigma_scale = options.rotation_sigma_scale;
-  if (!with_information) {
-    out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    return out;
-  }
-  {
-    ceres::Problem::Options po;
-    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    add_rotation_costs(problem, out.intervals, q, bg, off, &manifold, options);
-    out.information = information_at_solution(problem, step1_global_blocks(q, bg, off, options));
-  }
-  {
-    IntervalSet predicted = out.intervals;
-    predicted.rotation = predicted_rotation_intervals(out.intervals, x);
-    ceres::Problem::Options po;
-    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    add_rotation_costs(problem, predicted, q, bg, off, &manifold, options);
-    out.predicted_information = information_at_solution(problem, step1_global_blocks(q, bg, off, options));
+  if (with_information) {
+    auto information_on = [&](const IntervalSet& intervals) {
+      ceres::Problem::Options po;
+      po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      ceres::Problem problem(po);
+      add_rotation_costs(problem, intervals, q, bg, off, &manifold, options);
+      return information_at_solution(problem, step1_global_blocks(q, bg, off, options));
+    };
+    out.information = information_on(out.intervals);
+    // The predicted rotations stand in for the measured ones (swapped back after: no copy of the
+    // whole interval set).
+    std::vector<RotationInterval> rotation = predicted_rotation_intervals(out.intervals, x);
+    std::swap(out.intervals.rotation, rotation);
+    out.predicted_information = information_on(out.intervals);
+    std::swap(out.intervals.rotation, rotation);
   }
   out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;

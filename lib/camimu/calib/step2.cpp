@@ -366,12 +366,10 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   if (!options.fix_gravity) global.push_back({u.data(), {"gravity.tangent_a", "gravity.tangent_b"}});
   if (options.free_scale) global.push_back({log_scale, {"log_scale"}});
   if (!options.fix_accel_bias) global.push_back({ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
-  int velocity_dims = 0;
-  for (size_t k = 0; k < iv.size(); ++k) velocity_dims += (k == 0 || set.pose_i[k] != set.pose_i[k - 1] + 1) ? 6 : 3;
   auto information_of = [&](const std::vector<TranslationInterval>& intervals, std::vector<Vector3d> velocities) {
     Reduced reduced = build_problem(intervals, &velocities);
     Information info = information_at_solution(*reduced.problem, global);
-    info.num_parameters += velocity_dims;
+    info.num_parameters += reduced.elimination->num_velocity_parameters();
     return info;
   };
   lap("solves");

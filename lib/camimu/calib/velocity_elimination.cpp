@@ -152,10 +152,10 @@ void VelocityElimination::apply_step(const std::vector<Vector3d>& dv, const std:
 void VelocityElimination::solve_velocities() {
   std::vector<Vector3d> dv;
   std::vector<Vec6> de;
-  update_weights(false);
-  factor();
-  velocity_step(dv, de);
-  if (!loss_) {
+  if (!loss_) {  // W = I: one exact step, and N stays valid at v* (it does not depend on v)
+    update_weights(false);
+    factor();
+    velocity_step(dv, de);
     apply_step(dv, de, 1.0);
     return;
   }
@@ -163,6 +163,7 @@ void VelocityElimination::solve_velocities() {
   // the cost descends (Huber's outlier branch is flat along e, so full steps can overshoot); an
   // IRLS step (W = rho' I) is the fallback. Stops when a step lowers the cost by less than 1e-6
   // of it (the solver's own tolerances are far coarser).
+  de.assign(intervals_.size(), Vec6::Zero());
   double cost = robust_cost(de, 0.0);
   for (int it = 0; it < 30; ++it) {
     update_weights(true);
@@ -183,6 +184,8 @@ void VelocityElimination::solve_velocities() {
     cost = new_cost;
     if (done) break;
   }
+  update_weights(true);
+  factor();
 }
 
 void VelocityElimination::evaluate(bool with_jacobians) {
@@ -198,8 +201,6 @@ void VelocityElimination::evaluate(bool with_jacobians) {
       }
     });
     solve_velocities();
-    update_weights(true);
-    factor();
     have_residuals_ = true;
   }
   if (!with_jacobians || have_jacobians_) return;

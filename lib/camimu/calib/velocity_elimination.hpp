@@ -69,19 +69,16 @@ class VelocityElimination : public ceres::EvaluationCallback {
   // Evaluates at the current parameter values (what Ceres does before each evaluation).
   void evaluate(bool with_jacobians);
 
-  // w_k = rho'(|e_k|^2) at the last evaluation (1 without a loss).
-  const std::vector<double>& weights() const { return weights_; }
-
-  size_t size() const { return intervals_.size(); }
   const Eigen::Matrix<double, 6, 1>& residual(size_t k) const { return residual_[k]; }
   const GlobalJacobian& jacobian(size_t k) const { return jacobian_[k]; }
-  const Step2Blocks& blocks() const { return blocks_; }
+  // Velocity unknowns solved out (3 per pose that some interval touches).
+  int num_velocity_parameters() const { return 3 * static_cast<int>(used_poses_.size()); }
 
  private:
   TranslationState state(size_t k) const;
   void update_weights(bool newton);
   void factor();
-  void solve_velocities();
+  void solve_velocities();  // leaves N factored at v* with the Newton weights
   void velocity_step(std::vector<Eigen::Vector3d>& dv, std::vector<Eigen::Matrix<double, 6, 1>>& de) const;
   void apply_step(const std::vector<Eigen::Vector3d>& dv, const std::vector<Eigen::Matrix<double, 6, 1>>& de, double alpha);
   double robust_cost(const std::vector<Eigen::Matrix<double, 6, 1>>& de, double alpha) const;  // sum_k rho(|e_k + alpha de_k|^2)
@@ -97,8 +94,8 @@ class VelocityElimination : public ceres::EvaluationCallback {
   std::vector<Eigen::Matrix<double, 6, 1>> residual_;
   std::vector<Eigen::Matrix<double, 6, 3>> A_, B_;
   std::vector<GlobalJacobian> jacobian_;
-  // Per pose: block LDL^T of N along the chain (S^-1 and M = S_prev^-1 C), used flag, link to the
-  // previous pose (interval index or -1).
+  // Per pose: block LDL^T of N along the chain (S^-1 and M = S_prev^-1 C), the intervals ending
+  // and starting there (index or -1), and the poses some interval touches, in order.
   std::vector<Eigen::Matrix3d> S_inv_, M_;
   std::vector<long> prev_interval_, next_interval_;
   std::vector<size_t> used_poses_;
