@@ -126,63 +126,59 @@ Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int6
 
     const Vector3d wdt = w * dt;
     const Matrix3d Jr = lie::right_jacobian(wdt);
+    // rotation_only (step 1): dR, d_dR_d_bg and the rotation covariance, one Exp and one J_r per
+    // step. Otherwise E = Exp(w dt) = Exp(w dt / 2)^2 from the half-step rotation the translation
+    // terms need anyway.
+    Matrix3d E;
     if (rotation_only) {
-      // dR, d_dR_d_bg and the rotation covariance only (step 1): one Exp and one J_r per step.
-      const Matrix3d E = lie::exp(wdt);
-      if (covariance != CovarianceMode::none) {
-        const Matrix3d P00 = P.block<3, 3>(0, 0);
-        P.block<3, 3>(0, 0) = E.transpose() * P00 * E + (sg2 * dt) * Jr * Jr.transpose();
-      }
-      out.d_dR_d_bg = E.transpose() * out.d_dR_d_bg - Jr * dt;
-      dR = dR * E;
-      t = t_next;
-      if (k + 1 < s.size() && t >= s[k + 1].t_ns) ++k;
-      continue;
-    }
-    const Matrix3d H = lie::exp(0.5 * wdt);
-    const Matrix3d E = H * H;  // Exp(w dt) = Exp(w dt / 2)^2
-    const Matrix3d Jr_half = lie::right_jacobian(0.5 * wdt);
-    const Matrix3d R_m = dR * H;
-    const Vector3d R_m_a = R_m * a;
-    const Matrix3d R_m_ahat = R_m * lie::hat(a);
-    const Matrix3d G = H.transpose() * out.d_dR_d_bg - 0.5 * dt * Jr_half;
+      E = lie::exp(wdt);
+    } else {
+      const Matrix3d H = lie::exp(0.5 * wdt);
+      E = H * H;
+      const Matrix3d Jr_half = lie::right_jacobian(0.5 * wdt);
+      const Matrix3d R_m = dR * H;
+      const Vector3d R_m_a = R_m * a;
+      const Matrix3d R_m_ahat = R_m * lie::hat(a);
+      const Matrix3d G = H.transpose() * out.d_dR_d_bg - 0.5 * dt * Jr_half;
 
+      if (covariance == CovarianceMode::full) {
+        // Covariance on steps of up to covariance_step_s (merged samples; header).
+        if (cov_dt == 0) cov_R0 = dR;
+        cov_dt += dt;
+        cov_a_sum += (cov_R0.transpose() * R_m_a) * dt;  // acceleration in the coarse step's start frame
+        // Flush when one more sample period would exceed the step (so slow IMUs, 200 Hz and below
+        // with the default, and partial steps at the window ends keep per-sample steps), and at
+        // the window end.
+        const double period_s = k + 1 < s.size() ? 1e-9 * static_cast<double>(s[k + 1].t_ns - s[k].t_ns) : dt;
+        if (cov_dt + period_s > covariance_step_s || t_next >= t_j_ns) {
+          if (cov_dt == dt) {
+            propagate_full_covariance(P, E, H, Jr, Jr_half, R_m, a, dt, sg2, sa2);
+          } else {
+            const Matrix3d E_c = cov_R0.transpose() * dR * E;
+            const Vector3d phi = lie::log(E_c);
+            const Matrix3d H_c = lie::exp(0.5 * phi);
+            const Vector3d a_mid = H_c.transpose() * (cov_a_sum / cov_dt);
+            propagate_full_covariance(P, E_c, H_c, lie::right_jacobian(phi), lie::right_jacobian(0.5 * phi),
+                                      cov_R0 * H_c, a_mid, cov_dt, sg2, sa2);
+          }
+          cov_dt = 0;
+          cov_a_sum.setZero();
+        }
+      }
+
+      out.d_dp_d_ba += out.d_dv_d_ba * dt - 0.5 * R_m * dt * dt;
+      out.d_dp_d_bg += out.d_dv_d_bg * dt - 0.5 * R_m_ahat * G * dt * dt;
+      out.d_dv_d_ba -= R_m * dt;
+      out.d_dv_d_bg -= R_m_ahat * G * dt;
+      out.dp += out.dv * dt + 0.5 * R_m_a * dt * dt;
+      out.dv += R_m_a * dt;
+    }
     if (covariance == CovarianceMode::rotation) {
       // P00 <- E^T P00 E + sg^2/dt (J_r dt)(J_r dt)^T
       const Matrix3d P00 = P.block<3, 3>(0, 0);
       P.block<3, 3>(0, 0) = E.transpose() * P00 * E + (sg2 * dt) * Jr * Jr.transpose();
-    } else if (covariance == CovarianceMode::full) {
-      // Covariance on steps of at least covariance_step_s (merged samples; header).
-      if (cov_dt == 0) cov_R0 = dR;
-      cov_dt += dt;
-      cov_a_sum += (cov_R0.transpose() * R_m_a) * dt;  // acceleration in the coarse step's start frame
-      // Flush when one more sample period would exceed the step (so IMUs at 250 Hz and below,
-      // and partial steps at the window ends, keep per-sample steps), and at the window end.
-      const double period_s = k + 1 < s.size() ? 1e-9 * static_cast<double>(s[k + 1].t_ns - s[k].t_ns) : dt;
-      if (cov_dt + period_s > covariance_step_s || t_next >= t_j_ns) {
-        if (cov_dt == dt) {
-          propagate_full_covariance(P, E, H, Jr, Jr_half, R_m, a, dt, sg2, sa2);
-        } else {
-          const Matrix3d E_c = cov_R0.transpose() * dR * E;
-          const Vector3d phi = lie::log(E_c);
-          const Matrix3d H_c = lie::exp(0.5 * phi);
-          const Vector3d a_mid = H_c.transpose() * (cov_a_sum / cov_dt);
-          propagate_full_covariance(P, E_c, H_c, lie::right_jacobian(phi), lie::right_jacobian(0.5 * phi), cov_R0 * H_c,
-                                    a_mid, cov_dt, sg2, sa2);
-        }
-        cov_dt = 0;
-        cov_a_sum.setZero();
-      }
     }
-
-    out.d_dp_d_ba += out.d_dv_d_ba * dt - 0.5 * R_m * dt * dt;
-    out.d_dp_d_bg += out.d_dv_d_bg * dt - 0.5 * R_m_ahat * G * dt * dt;
-    out.d_dv_d_ba -= R_m * dt;
-    out.d_dv_d_bg -= R_m_ahat * G * dt;
     out.d_dR_d_bg = E.transpose() * out.d_dR_d_bg - Jr * dt;
-
-    out.dp += out.dv * dt + 0.5 * R_m_a * dt * dt;
-    out.dv += R_m_a * dt;
     dR = dR * E;
 
     t = t_next;
