@@ -18,6 +18,7 @@
 
 #include "camimu/lie/so3.hpp"
 #include "support/numeric_jacobian.hpp"
+#include "support/random.hpp"
 
 namespace {
 
@@ -28,10 +29,7 @@ using Eigen::Vector3d;
 using Eigen::Vector4d;
 namespace lie = camimu::lie;
 
-Vector3d random_vec(std::mt19937_64& rng, double scale) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  return scale * Vector3d(n(rng), n(rng), n(rng));
-}
+using camimu::test::random_vec;
 
 Quaterniond random_quaternion(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);

@@ -13,6 +13,7 @@
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/lie/so3.hpp"
 #include "support/numeric_jacobian.hpp"
+#include "support/random.hpp"
 
 namespace {
 
@@ -28,11 +29,8 @@ using camimu::test::relative_error;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-Vector3d random_vec(std::mt19937_64& rng, double scale) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  return scale * Vector3d(n(rng), n(rng), n(rng));
-}
-double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+using camimu::test::random_vec;
+using camimu::test::uniform;
 
 struct Case {
   RotationInterval m;

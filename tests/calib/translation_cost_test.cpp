@@ -19,6 +19,7 @@
 #include "camimu/sim/body_state.hpp"
 #include "camimu/sim/sim_config.hpp"
 #include "support/numeric_jacobian.hpp"
+#include "support/random.hpp"
 
 namespace {
 
@@ -32,11 +33,8 @@ using Eigen::Vector3d;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 namespace lie = camimu::lie;
 
-Vector3d random_vec(std::mt19937_64& rng, double scale) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  return scale * Vector3d(n(rng), n(rng), n(rng));
-}
-double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+using camimu::test::random_vec;
+using camimu::test::uniform;
 
 // Random interval data and a random, non-optimal state (residuals O(0.1-1)).
 void make_case(std::mt19937_64& rng, TranslationInterval& m, TranslationState& x) {

@@ -18,6 +18,7 @@
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/lie/so3.hpp"
 #include "support/numeric_jacobian.hpp"
+#include "support/random.hpp"
 
 namespace {
 
@@ -34,10 +35,7 @@ using Eigen::Vector3d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 namespace lie = camimu::lie;
 
-Vector3d random_vec(std::mt19937_64& rng, double scale) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  return scale * Vector3d(n(rng), n(rng), n(rng));
-}
+using camimu::test::random_vec;
 
 // Globals as plain storage the callback points at.
 struct Globals {
