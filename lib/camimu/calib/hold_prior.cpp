@@ -70,7 +70,8 @@ class HoldCost : public ceres::CostFunction {
 
 }  // namespace
 
-void add_hold_prior(ceres::Problem& problem, const HoldSpec& spec, const HoldBlocks& hb, double weight) {
+void add_hold_prior(ceres::Problem& problem, CostStorage& storage, const HoldSpec& spec, const HoldBlocks& hb,
+                    double weight) {
   if (spec.empty()) return;
   std::map<std::string, int> col;
   for (size_t i = 0; i < spec.names.size(); ++i) col[spec.names[i]] = static_cast<int>(i);
@@ -119,7 +120,7 @@ void add_hold_prior(ceres::Problem& problem, const HoldSpec& spec, const HoldBlo
   for (size_t r = 0; r < rows.size(); ++r) Wr.row(static_cast<Eigen::Index>(r)) = W.row(rows[r]);
   std::vector<double*> ptrs;
   for (const auto& b : blocks) ptrs.push_back(b.ptr);
-  problem.AddResidualBlock(new HoldCost(blocks, Wr), nullptr, ptrs);
+  problem.AddResidualBlock(storage.make<HoldCost>(blocks, Wr), nullptr, ptrs);
 }
 
 }  // namespace camimu

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "camimu/calib/cost_storage.hpp"
+
 namespace camimu {
 
 // Directions over tangent-dimension names (as in Information::names), in resolution-scaled
@@ -43,6 +45,8 @@ struct HoldBlocks {
 };
 
 // Adds the hold residual for the parts of `spec` that touch the given blocks (no-op when empty).
-void add_hold_prior(ceres::Problem& problem, const HoldSpec& spec, const HoldBlocks& blocks, double weight = 1e3);
+// The cost function lives in `storage`.
+void add_hold_prior(ceres::Problem& problem, CostStorage& storage, const HoldSpec& spec, const HoldBlocks& blocks,
+                    double weight = 1e3);
 
 }  // namespace camimu

@@ -41,12 +41,13 @@ Eigen::Vector3d rotation_residual(const RotationInterval& m, const Eigen::Quater
 // Parameter blocks: q_imu_cam [x,y,z,w] (RightQuaternionManifold), gyro_bias_radps[3], time_offset_s[1].
 class RotationCost : public ceres::SizedCostFunction<3, 4, 3, 1> {
  public:
+  // Refers to `m` (no copy: one block per camera interval); `m` must outlive the cost.
   explicit RotationCost(const RotationInterval& m) : m_(m) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   const RotationInterval& interval() const { return m_; }
 
  private:
-  RotationInterval m_;
+  const RotationInterval& m_;
 };
 
 }  // namespace camimu

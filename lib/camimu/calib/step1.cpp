@@ -203,10 +203,12 @@ ceres::LossFunction* make_loss(const SolverOptions& o, int dof) {
   }
 }
 
-void add_rotation_costs(ceres::Problem& problem, const IntervalSet& intervals, double* q, double* bg, double* off,
-                        ceres::Manifold* manifold, const SolverOptions& options) {
+void add_rotation_costs(ceres::Problem& problem, CostStorage& storage, const IntervalSet& intervals, double* q,
+                        double* bg, double* off, ceres::Manifold* manifold, const SolverOptions& options) {
+  ceres::LossFunction* loss = storage.keep(make_loss(options, 3));
+  storage.reserve(intervals.rotation.size());
   for (const RotationInterval& m : intervals.rotation)
-    problem.AddResidualBlock(new RotationCost(m), make_loss(options, 3), q, bg, off);
+    problem.AddResidualBlock(storage.make<RotationCost>(m), loss, q, bg, off);
   problem.SetManifold(q, manifold);
   if (options.fix_rotation) problem.SetParameterBlockConstant(q);
   if (options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);
@@ -215,7 +217,7 @@ void add_rotation_costs(ceres::Problem& problem, const IntervalSet& intervals, d
   hb.q_imu_cam = q;
   hb.gyro_bias = bg;
   hb.time_offset = off;
-  add_hold_prior(problem, options.hold, hb);
+  add_hold_prior(problem, storage, options.hold, hb);
 }
 
 std::vector<GlobalBlock> step1_global_blocks(double* q, double* bg, double* off, const SolverOptions& options) {
@@ -266,10 +268,9 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   double off[1] = {x.time_offset_s};
   RightQuaternionManifold manifold;
   for (int round = 0; round <= options.max_relinearisations; ++round) {
-    ceres::Problem::Options po;
-    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    add_rotation_costs(problem, out.intervals, q, bg, off, &manifold, options);
+    CostStorage costs;
+    ceres::Problem problem(CostStorage::problem_options());
+    add_rotation_costs(problem, costs, out.intervals, q, bg, off, &manifold, options);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = options.max_iterations;
@@ -314,10 +315,9 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   out.rotation_sigma_scale = options.rotation_sigma_scale;
   if (with_information) {
     auto information_on = [&](const IntervalSet& intervals) {
-      ceres::Problem::Options po;
-      po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-      ceres::Problem problem(po);
-      add_rotation_costs(problem, intervals, q, bg, off, &manifold, options);
+      CostStorage costs;
+      ceres::Problem problem(CostStorage::problem_options());
+      add_rotation_costs(problem, costs, intervals, q, bg, off, &manifold, options);
       return information_at_solution(problem, step1_global_blocks(q, bg, off, options));
     };
     out.information = information_on(out.intervals);

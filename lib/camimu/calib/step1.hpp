@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "camimu/calib/cost_storage.hpp"
 #include "camimu/calib/information.hpp"
 #include "camimu/calib/rotation_cost.hpp"
 #include "camimu/calib/solver_options.hpp"
@@ -87,8 +88,9 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
 // Robust loss for a residual with `dof` components (nullptr when disabled).
 ceres::LossFunction* make_loss(const SolverOptions& options, int dof);
 
-// Adds one robust-weighted RotationCost per interval and sets the manifold and fixed blocks.
-void add_rotation_costs(ceres::Problem& problem, const IntervalSet& intervals, double* q_xyzw, double* gyro_bias,
+// Adds one robust-weighted RotationCost per interval (costs and one shared loss in `storage`; they
+// refer to `intervals`, which must outlive the problem) and sets the manifold and fixed blocks.
+void add_rotation_costs(ceres::Problem& problem, CostStorage& storage, const IntervalSet& intervals, double* q_xyzw, double* gyro_bias,
                         double* time_offset, ceres::Manifold* quaternion_manifold, const SolverOptions& options);
 
 // The step-1 global blocks that are not fixed, with their tangent names.

@@ -253,27 +253,25 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   bool robust = false;
   // Builds the reduced problem over the globals (velocities eliminated by the callback).
   struct Reduced {
-    std::unique_ptr<ceres::LossFunction> loss;  // the elimination's copy of the blocks' loss
+    CostStorage costs;  // outlives the problem; holds the loss the elimination and the blocks share
     std::unique_ptr<VelocityElimination> elimination;
     std::unique_ptr<ceres::Problem> problem;
   };
   auto build_problem = [&](const std::vector<TranslationInterval>& intervals, std::vector<Vector3d>* velocities) {
-    Reduced r;
-    r.loss.reset(robust ? make_loss(options, 6) : nullptr);
-    r.elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, blocks, velocities, r.loss.get(),
-                                                          options.num_threads);
-    ceres::Problem::Options po;
-    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    po.evaluation_callback = r.elimination.get();
-    r.problem = std::make_unique<ceres::Problem>(po);
-    ceres::Problem& problem = *r.problem;
+    auto r = std::make_unique<Reduced>();
+    ceres::LossFunction* loss = r->costs.keep(robust ? make_loss(options, 6) : nullptr);
+    r->elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, blocks, velocities, loss,
+                                                           options.num_threads);
+    r->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(r->elimination.get()));
+    ceres::Problem& problem = *r->problem;
+    r->costs.reserve(intervals.size());
     for (size_t k = 0; k < intervals.size(); ++k)
-      problem.AddResidualBlock(new ReducedTranslationCost(r.elimination.get(), k), robust ? make_loss(options, 6) : nullptr,
-                               q, bg, u.data(), log_scale, p_bc.data(), ba.data());
+      problem.AddResidualBlock(r->costs.make<ReducedTranslationCost>(r->elimination.get(), k), loss, q, bg, u.data(),
+                               log_scale, p_bc.data(), ba.data());
     if (joint) {
       SolverOptions o = options;
       if (!robust) o.loss = RobustLoss::none;
-      add_rotation_costs(problem, set, q, bg, off, &q_manifold, o);
+      add_rotation_costs(problem, r->costs, set, q, bg, off, &q_manifold, o);
     }
     problem.SetManifold(q, &q_manifold);
     problem.SetManifold(u.data(), &sphere);
@@ -286,14 +284,14 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     HoldBlocks hb;
     hb.p_imu_cam = p_bc.data();
     hb.accel_bias = ba.data();
-    add_hold_prior(problem, options.hold, hb);  // rotation/bias/offset holds come with the rotation costs
+    add_hold_prior(problem, r->costs, options.hold, hb);  // rotation/bias/offset holds come with the rotation costs
     return r;
   };
 
   const int rounds = std::max(1, options.max_relinearisations);
   for (int round = 0; round < rounds; ++round) {
     robust = round > 0;
-    Reduced reduced = build_problem(iv, &v);
+    const std::unique_ptr<Reduced> reduced = build_problem(iv, &v);
     ceres::Solver::Options so;
     // ~16 global parameters: the dense normal equations are tiny; the velocities never reach Ceres.
     so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
@@ -312,7 +310,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     so.gradient_tolerance = 1e-10;
     so.parameter_tolerance = 1e-9;
     ceres::Solver::Summary summary;
-    ceres::Solve(so, reduced.problem.get(), &summary);
+    ceres::Solve(so, reduced->problem.get(), &summary);
     log::debug(summary.FullReport());
     out.summary.iterations += static_cast<int>(summary.iterations.size());
     out.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
@@ -367,9 +365,9 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   if (options.free_scale) global.push_back({log_scale, {"log_scale"}});
   if (!options.fix_accel_bias) global.push_back({ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
   auto information_of = [&](const std::vector<TranslationInterval>& intervals, std::vector<Vector3d> velocities) {
-    Reduced reduced = build_problem(intervals, &velocities);
-    Information info = information_at_solution(*reduced.problem, global);
-    info.num_parameters += reduced.elimination->num_velocity_parameters();
+    const std::unique_ptr<Reduced> reduced = build_problem(intervals, &velocities);
+    Information info = information_at_solution(*reduced->problem, global);
+    info.num_parameters += reduced->elimination->num_velocity_parameters();
     return info;
   };
   lap("solves");
