@@ -1,4 +1,4 @@
-// VelocityElimination / ReducedTranslationCost (calib/velocity_elimination.hpp): the velocities
+// VelocityElimination (calib/velocity_elimination.hpp): the velocities
 // solved out of step 2 must be the least-squares (or robust) optimum, the reduced residual's
 // total Jacobian must match central differences (velocities re-solved at every perturbed
 // point), and a solve over the globals must land where the full problem with the velocities
@@ -23,7 +23,7 @@
 namespace {
 
 using camimu::GlobalJacobian;
-using camimu::ReducedTranslationCost;
+using camimu::CompressedCost;
 using camimu::Step2Blocks;
 using camimu::TranslationCost;
 using camimu::TranslationInterval;
@@ -207,35 +207,6 @@ TEST(VelocityElimination, TotalJacobianMatchesCentralDifferences) {
   std::printf("[ info ] reduced step-2 Jacobian vs central differences: max relative error %.2e\n", worst);
 }
 
-// What Ceres sees: the ambient quaternion Jacobian times the manifold's PlusJacobian is the
-// tangent Jacobian, and the other blocks are copied unchanged.
-TEST(VelocityElimination, CeresCostLiftsTheQuaternionColumns) {
-  std::mt19937_64 rng(13);
-  Chain c = make_chain(rng, 6, 0.1, true);
-  Globals g = c.truth;
-  std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
-  VelocityElimination e(c.iv, c.pose_i, g.blocks(), &v, nullptr);
-  e.evaluate(true);
-  ReducedTranslationCost cost(&e, 2);
-  const double* params[6] = {g.q, g.bg, g.u, g.ls, g.p, g.ba};
-  double r[6];
-  Eigen::Matrix<double, 6, 4, Eigen::RowMajor> Jq;
-  Eigen::Matrix<double, 6, 3, Eigen::RowMajor> Jbg, Ju, Jp, Jba;
-  Vec6 Js;
-  double* jac[6] = {Jq.data(), Jbg.data(), Ju.data(), Js.data(), Jp.data(), Jba.data()};
-  ASSERT_TRUE(cost.Evaluate(params, r, jac));
-  const GlobalJacobian& J = e.jacobian(2);
-  EXPECT_LT((Vec6::Map(r) - e.residual(2)).norm(), 1e-15);
-  EXPECT_LT(camimu::test::relative_error(Eigen::MatrixXd(Jq * camimu::right_quaternion_plus_jacobian(g.q)),
-                                         Eigen::MatrixXd(J.middleCols<3>(camimu::kColPhi))),
-            1e-12);
-  EXPECT_EQ(Eigen::MatrixXd(Jbg), Eigen::MatrixXd(J.middleCols<3>(camimu::kColBg)));
-  EXPECT_EQ(Eigen::MatrixXd(Ju), Eigen::MatrixXd(J.middleCols<3>(camimu::kColU)));
-  EXPECT_EQ(Eigen::MatrixXd(Js), Eigen::MatrixXd(J.col(camimu::kColSigma)));
-  EXPECT_EQ(Eigen::MatrixXd(Jp), Eigen::MatrixXd(J.middleCols<3>(camimu::kColP)));
-  EXPECT_EQ(Eigen::MatrixXd(Jba), Eigen::MatrixXd(J.middleCols<3>(camimu::kColBa)));
-}
-
 // With a Huber loss the velocities minimise sum rho(|e|^2): the stationarity condition
 // sum_k rho'_k J_kf^T e_k = 0 holds (relative to its terms), and the gradient Ceres forms from
 // the reduced blocks, 2 sum_k rho'_k T_k^T e_k, matches central differences of the reduced
@@ -291,8 +262,9 @@ TEST(VelocityElimination, RobustVelocitiesAreStationaryAndTheGradientIsExact) {
   EXPECT_LT(camimu::test::relative_error(Eigen::MatrixXd(grad.transpose()), gn), 1e-3);
 }
 
-// The reduced problem and the full problem (velocities as Ceres parameters, TranslationCost)
-// minimise the same cost, so they reach the same globals: compared to 1e-7 (both converged to
+// The reduced problem (velocities solved out, all intervals one compressed block) and the full
+// problem (velocities as Ceres parameters, one TranslationCost per interval) minimise the same
+// cost, so they reach the same globals: compared to 1e-7 (both converged to
 // function tolerance 1e-14 from the same start), least squares and Huber.
 TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
   std::mt19937_64 rng(19);
@@ -337,9 +309,9 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
       po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
       po.evaluation_callback = &e;
       ceres::Problem problem(po);
-      for (size_t k = 0; k < c.iv.size(); ++k)
-        problem.AddResidualBlock(new ReducedTranslationCost(&e, k), make_loss(), reduced.q, reduced.bg, reduced.u,
-                                 reduced.ls, reduced.p, reduced.ba);
+      // All intervals as one compressed block (the loss is applied inside the sums).
+      problem.AddResidualBlock(new CompressedCost<camimu::kGlobalDim>(&e.normal_equations(), {4, 3, 3, 1, 3, 3}),
+                               nullptr, reduced.q, reduced.bg, reduced.u, reduced.ls, reduced.p, reduced.ba);
       problem.SetManifold(reduced.q, &qm);
       problem.SetManifold(reduced.u, &sphere);
       problem.SetParameterBlockConstant(reduced.ls);
@@ -363,7 +335,7 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
 namespace {
 
 // Threads split the loops into fixed chunks and every reduction stays sequential, so two threads
-// give bit-identical residuals, Jacobians and velocities (5000 intervals: enough for two chunks).
+// give bit-identical residuals, Jacobians, velocities and normal equations (5000 intervals: enough for two chunks).
 TEST(VelocityElimination, TwoThreadsGiveIdenticalResults) {
   std::mt19937_64 rng(23);
   ceres::HuberLoss loss(1.0);
@@ -378,6 +350,10 @@ TEST(VelocityElimination, TwoThreadsGiveIdenticalResults) {
     ASSERT_EQ(e1.jacobian(k), e2.jacobian(k));
   }
   for (size_t f = 0; f < v1.size(); ++f) ASSERT_EQ(v1[f], v2[f]);
+  // The sums Ceres sees (fixed groups, summed in order).
+  EXPECT_EQ(e1.normal_equations().H, e2.normal_equations().H);
+  EXPECT_EQ(e1.normal_equations().g, e2.normal_equations().g);
+  EXPECT_EQ(e1.normal_equations().F, e2.normal_equations().F);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "camimu/calib/information.hpp"
 
+#include "camimu/calib/compressed_cost.hpp"
+
 #include <ceres/cost_function.h>
 
 #include <map>
@@ -50,7 +52,7 @@ Information information_at_solution(ceres::Problem& problem, const std::vector<G
       if (J_ptr[b]) J_row.middleCols(column[blocks[b]], J_block[b].cols()) = J_block[b];
     out.H.selfadjointView<Eigen::Lower>().rankUpdate(J_row.transpose());
     out.weighted_sum_sq += 2.0 * cost;
-    out.num_residuals += m;
+    out.num_residuals += represented_residuals(*problem.GetCostFunctionForResidualBlock(ids[r]));
   }
   out.H = out.H.selfadjointView<Eigen::Lower>();
   return out;

@@ -203,12 +203,10 @@ ceres::LossFunction* make_loss(const SolverOptions& o, int dof) {
   }
 }
 
-void add_rotation_costs(ceres::Problem& problem, CostStorage& storage, const IntervalSet& intervals, double* q,
+void add_rotation_block(ceres::Problem& problem, CostStorage& storage, const RotationNormalEquations& sums, double* q,
                         double* bg, double* off, ceres::Manifold* manifold, const SolverOptions& options) {
-  ceres::LossFunction* loss = storage.keep(make_loss(options, 3));
-  storage.reserve(intervals.rotation.size());
-  for (const RotationInterval& m : intervals.rotation)
-    problem.AddResidualBlock(storage.make<RotationCost>(m), loss, q, bg, off);
+  problem.AddResidualBlock(storage.make<CompressedCost<kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1}),
+                           nullptr, q, bg, off);
   problem.SetManifold(q, manifold);
   if (options.fix_rotation) problem.SetParameterBlockConstant(q);
   if (options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);
@@ -218,6 +216,17 @@ void add_rotation_costs(ceres::Problem& problem, CostStorage& storage, const Int
   hb.gyro_bias = bg;
   hb.time_offset = off;
   add_hold_prior(problem, storage, options.hold, hb);
+}
+
+std::unique_ptr<RotationProblem> make_rotation_problem(const std::vector<RotationInterval>& intervals, double* q,
+                                                       double* bg, double* off, ceres::Manifold* manifold,
+                                                       const SolverOptions& options) {
+  auto p = std::make_unique<RotationProblem>();
+  p->sums = std::make_unique<RotationNormalEquations>(intervals, q, bg, off, p->costs.keep(make_loss(options, 3)),
+                                                      options.num_threads);
+  p->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(p->sums.get()));
+  add_rotation_block(*p->problem, p->costs, *p->sums, q, bg, off, manifold, options);
+  return p;
 }
 
 std::vector<GlobalBlock> step1_global_blocks(double* q, double* bg, double* off, const SolverOptions& options) {
@@ -268,9 +277,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   double off[1] = {x.time_offset_s};
   RightQuaternionManifold manifold;
   for (int round = 0; round <= options.max_relinearisations; ++round) {
-    CostStorage costs;
-    ceres::Problem problem(CostStorage::problem_options());
-    add_rotation_costs(problem, costs, out.intervals, q, bg, off, &manifold, options);
+    const std::unique_ptr<RotationProblem> problem = make_rotation_problem(out.intervals.rotation, q, bg, off, &manifold, options);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = options.max_iterations;
@@ -281,7 +288,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     so.gradient_tolerance = 1e-10;
     so.parameter_tolerance = 1e-9;
     ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
+    ceres::Solve(so, problem->problem.get(), &summary);
     log::debug(summary.BriefReport());
     out.summary.iterations += static_cast<int>(summary.iterations.size());
     out.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
@@ -315,10 +322,8 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   out.rotation_sigma_scale = options.rotation_sigma_scale;
   if (with_information) {
     auto information_on = [&](const IntervalSet& intervals) {
-      CostStorage costs;
-      ceres::Problem problem(CostStorage::problem_options());
-      add_rotation_costs(problem, costs, intervals, q, bg, off, &manifold, options);
-      return information_at_solution(problem, step1_global_blocks(q, bg, off, options));
+      const std::unique_ptr<RotationProblem> problem = make_rotation_problem(intervals.rotation, q, bg, off, &manifold, options);
+      return information_at_solution(*problem->problem, step1_global_blocks(q, bg, off, options));
     };
     out.information = information_on(out.intervals);
     // The predicted rotations stand in for the measured ones (swapped back after: no copy of the

@@ -4,12 +4,14 @@
 #pragma once
 #include <ceres/solver.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "camimu/calib/cost_storage.hpp"
 #include "camimu/calib/information.hpp"
 #include "camimu/calib/rotation_cost.hpp"
+#include "camimu/calib/rotation_normal_equations.hpp"
 #include "camimu/calib/solver_options.hpp"
 #include "camimu/core/types.hpp"
 
@@ -88,10 +90,22 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
 // Robust loss for a residual with `dof` components (nullptr when disabled).
 ceres::LossFunction* make_loss(const SolverOptions& options, int dof);
 
-// Adds one robust-weighted RotationCost per interval (costs and one shared loss in `storage`; they
-// refer to `intervals`, which must outlive the problem) and sets the manifold and fixed blocks.
-void add_rotation_costs(ceres::Problem& problem, CostStorage& storage, const IntervalSet& intervals, double* q_xyzw, double* gyro_bias,
-                        double* time_offset, ceres::Manifold* quaternion_manifold, const SolverOptions& options);
+// Adds the rotation residuals summed by `sums` (part of the problem's evaluation callback) as one
+// compressed block, the hold prior (cost functions in `storage`), the manifold and fixed blocks.
+void add_rotation_block(ceres::Problem& problem, CostStorage& storage, const RotationNormalEquations& sums,
+                        double* q_xyzw, double* gyro_bias, double* time_offset, ceres::Manifold* quaternion_manifold,
+                        const SolverOptions& options);
+
+// A rotation-only problem over `intervals` (robust loss per interval from `options`); the
+// intervals, blocks and manifold must outlive it.
+struct RotationProblem {
+  CostStorage costs;
+  std::unique_ptr<RotationNormalEquations> sums;
+  std::unique_ptr<ceres::Problem> problem;
+};
+std::unique_ptr<RotationProblem> make_rotation_problem(const std::vector<RotationInterval>& intervals, double* q_xyzw,
+                                                       double* gyro_bias, double* time_offset,
+                                                       ceres::Manifold* quaternion_manifold, const SolverOptions& options);
 
 // The step-1 global blocks that are not fixed, with their tangent names.
 std::vector<GlobalBlock> step1_global_blocks(double* q_xyzw, double* gyro_bias, double* time_offset,

@@ -252,9 +252,13 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   // (IRLS) crawls; later rounds start from there with the robust loss.
   bool robust = false;
   // Builds the reduced problem over the globals (velocities eliminated by the callback).
+  // Two compressed blocks (compressed_cost.hpp): the translation intervals (velocities solved
+  // out by the elimination) and, for the joint refinement, the rotation intervals.
   struct Reduced {
-    CostStorage costs;  // outlives the problem; holds the loss the elimination and the blocks share
+    CostStorage costs;  // outlives the problem; holds the losses the sums apply
     std::unique_ptr<VelocityElimination> elimination;
+    std::unique_ptr<RotationNormalEquations> rotation;
+    std::unique_ptr<EvaluationCallbacks> callbacks;
     std::unique_ptr<ceres::Problem> problem;
   };
   auto build_problem = [&](const std::vector<TranslationInterval>& intervals, std::vector<Vector3d>* velocities) {
@@ -262,17 +266,20 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     ceres::LossFunction* loss = r->costs.keep(robust ? make_loss(options, 6) : nullptr);
     r->elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, blocks, velocities, loss,
                                                            options.num_threads);
-    r->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(r->elimination.get()));
-    ceres::Problem& problem = *r->problem;
-    r->costs.reserve(intervals.size());
-    for (size_t k = 0; k < intervals.size(); ++k)
-      problem.AddResidualBlock(r->costs.make<ReducedTranslationCost>(r->elimination.get(), k), loss, q, bg, u.data(),
-                               log_scale, p_bc.data(), ba.data());
+    std::vector<ceres::EvaluationCallback*> callbacks = {r->elimination.get()};
     if (joint) {
-      SolverOptions o = options;
-      if (!robust) o.loss = RobustLoss::none;
-      add_rotation_costs(problem, r->costs, set, q, bg, off, &q_manifold, o);
+      r->rotation = std::make_unique<RotationNormalEquations>(set.rotation, q, bg, off,
+                                                              r->costs.keep(robust ? make_loss(options, 3) : nullptr),
+                                                              options.num_threads);
+      callbacks.push_back(r->rotation.get());
     }
+    r->callbacks = std::make_unique<EvaluationCallbacks>(callbacks);
+    r->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(r->callbacks.get()));
+    ceres::Problem& problem = *r->problem;
+    problem.AddResidualBlock(r->costs.make<CompressedCost<kGlobalDim>>(&r->elimination->normal_equations(),
+                                                                      std::vector<int>{4, 3, 3, 1, 3, 3}),
+                             nullptr, q, bg, u.data(), log_scale, p_bc.data(), ba.data());
+    if (joint) add_rotation_block(problem, r->costs, *r->rotation, q, bg, off, &q_manifold, options);
     problem.SetManifold(q, &q_manifold);
     problem.SetManifold(u.data(), &sphere);
     if (!joint || options.fix_rotation) problem.SetParameterBlockConstant(q);

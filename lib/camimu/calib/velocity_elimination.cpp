@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/parallel.hpp"
 #include "camimu/lie/so3.hpp"
@@ -201,6 +200,9 @@ void VelocityElimination::evaluate(bool with_jacobians) {
       }
     });
     solve_velocities();
+    sums_ = sum_normal_equations<kGlobalDim>(n, threads_, [&](NormalEquations<kGlobalDim>& ne, size_t k) {
+      ne.add_cost<6>(residual_[k], loss_);
+    });
     have_residuals_ = true;
   }
   if (!with_jacobians || have_jacobians_) return;
@@ -256,28 +258,15 @@ void VelocityElimination::evaluate(bool with_jacobians) {
   parallel_chunks(n, threads, [&](size_t, size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) jacobian_[k] += A_[k] * rhs[pose_i_[k]] + B_[k] * rhs[pose_i_[k] + 1];
   });
+  sums_ = sum_normal_equations<kGlobalDim>(n, threads_, [&](NormalEquations<kGlobalDim>& ne, size_t k) {
+    ne.add<6>(residual_[k], jacobian_[k], loss_);
+  });
   have_jacobians_ = true;
 }
 
 void VelocityElimination::PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) {
   if (new_evaluation_point) have_residuals_ = have_jacobians_ = false;
   evaluate(evaluate_jacobians);
-}
-
-bool ReducedTranslationCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  Vec6::Map(residuals) = shared_->residual(k_);
-  if (!jacobians) return true;
-  const GlobalJacobian& J = shared_->jacobian(k_);
-  using RowMat63 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
-  if (jacobians[0])
-    Eigen::Matrix<double, 6, 4, Eigen::RowMajor>::Map(jacobians[0]) =
-        lift_quaternion_jacobian<6>(Eigen::Matrix<double, 6, 3>(J.middleCols<3>(kColPhi)), parameters[0]);
-  if (jacobians[1]) RowMat63::Map(jacobians[1]) = J.middleCols<3>(kColBg);
-  if (jacobians[2]) RowMat63::Map(jacobians[2]) = J.middleCols<3>(kColU);
-  if (jacobians[3]) Vec6::Map(jacobians[3]) = J.col(kColSigma);
-  if (jacobians[4]) RowMat63::Map(jacobians[4]) = J.middleCols<3>(kColP);
-  if (jacobians[5]) RowMat63::Map(jacobians[5]) = J.middleCols<3>(kColBa);
-  return true;
 }
 
 }  // namespace camimu

@@ -26,16 +26,17 @@
 // dv*/dtheta; the gradient sum_k w_k (de_k/dtheta)^T e_k stays exact (the dv* terms vanish by
 // stationarity), so the solver still converges to the joint robust minimum over theta and v.
 //
-// Ceres sees one ReducedTranslationCost per interval; VelocityElimination (the problem's
-// EvaluationCallback) computes all of them at each new evaluation point and the costs copy out.
+// Ceres sees all intervals as one CompressedCost<kGlobalDim> block (compressed_cost.hpp):
+// VelocityElimination (part of the problem's EvaluationCallback) computes the reduced residuals
+// and Jacobians at each new evaluation point and sums their robust normal equations.
 #pragma once
 #include <ceres/evaluation_callback.h>
 #include <ceres/loss_function.h>
-#include <ceres/sized_cost_function.h>
 
 #include <Eigen/Core>
 #include <vector>
 
+#include "camimu/calib/compressed_cost.hpp"
 #include "camimu/calib/translation_cost.hpp"
 
 namespace camimu {
@@ -71,6 +72,8 @@ class VelocityElimination : public ceres::EvaluationCallback {
 
   const Eigen::Matrix<double, 6, 1>& residual(size_t k) const { return residual_[k]; }
   const GlobalJacobian& jacobian(size_t k) const { return jacobian_[k]; }
+  // Robust sums over all intervals (with Jacobians only after evaluate(true)).
+  const NormalEquations<kGlobalDim>& normal_equations() const { return sums_; }
   // Velocity unknowns solved out (3 per pose that some interval touches).
   int num_velocity_parameters() const { return 3 * static_cast<int>(used_poses_.size()); }
 
@@ -99,19 +102,8 @@ class VelocityElimination : public ceres::EvaluationCallback {
   std::vector<Eigen::Matrix3d> S_inv_, M_;
   std::vector<long> prev_interval_, next_interval_;
   std::vector<size_t> used_poses_;
+  NormalEquations<kGlobalDim> sums_;
   bool have_residuals_ = false, have_jacobians_ = false;
-};
-
-// Blocks: q_imu_cam[4] (RightQuaternionManifold), gyro_bias[3], gravity_unit[3] (SphereManifold<3>),
-// log_scale[1], p_imu_cam_m[3], accel_bias_mps2[3]. Copies interval k from the callback.
-class ReducedTranslationCost : public ceres::SizedCostFunction<6, 4, 3, 3, 1, 3, 3> {
- public:
-  ReducedTranslationCost(const VelocityElimination* shared, size_t k) : shared_(shared), k_(k) {}
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
-
- private:
-  const VelocityElimination* shared_;
-  size_t k_;
 };
 
 }  // namespace camimu
