@@ -122,33 +122,34 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   return out;
 }
 
-RotationInit initial_rotation(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                              double time_offset_s, const SolverOptions& options) {
+RotationInit initial_rotation(const IntervalSet& intervals, const std::vector<StampedPose>& poses,
+                              const SolverOptions& options) {
   // Rotation vectors of matching windows satisfy phi_imu = R_imu_cam phi_cam; maximise
   // tr(R^T B) with B = sum phi_imu phi_cam^T (Kabsch): R = U diag(1, 1, det(U V^T)) V^T.
+  // A window i -> j composes the IMU rotations of intervals i, i+1, ..., j-1 (dR_ij = prod dR_k).
   RotationInit out;
-  const int64_t off_ns = to_ns(time_offset_s);
-  const int64_t period = median_imu_period_ns(imu);
-  const int64_t max_step = static_cast<int64_t>(options.max_gap_periods * static_cast<double>(period));
   const int64_t window_ns = to_ns(options.init_window_s);
   Matrix3d B = Matrix3d::Zero();
-  size_t hint = 0;
-  for (size_t i = 0; i < poses.size();) {
-    size_t j = i + 1;
-    while (j < poses.size() && poses[j].t_ns - poses[i].t_ns < window_ns) ++j;
-    if (j >= poses.size()) break;
-    const Vector3d phi_cam = lie::log_q(poses[i].q_world_cam.conjugate() * poses[j].q_world_cam);
-    const int64_t t_i = poses[i].t_ns + off_ns, t_j = poses[j].t_ns + off_ns;
-    if (phi_cam.norm() > options.min_rotation_init_deg * kDeg && phi_cam.norm() < 150 * kDeg &&
-        t_i >= imu.front().t_ns && t_j <= imu.back().t_ns) {
-      const Preintegrated pre = preintegrate(imu, t_i, t_j, options.initial_gyro_bias_radps.value_or(Vector3d::Zero()),
-                                             Vector3d::Zero(), options.imu_noise, max_step, &hint, CovarianceMode::none, true);
-      if (pre.valid) {
-        B += lie::log(pre.dR) * phi_cam.transpose();
-        ++out.windows_used;
-      }
+  const std::vector<size_t>& pose_i = intervals.pose_i;
+  for (size_t k = 0; k < pose_i.size();) {
+    const size_t i = pose_i[k];
+    Matrix3d dR = Matrix3d::Identity();
+    size_t m = k;
+    // Chained intervals from pose i until the window spans window_ns.
+    while (m < pose_i.size() && pose_i[m] == i + (m - k) && poses[pose_i[m]].t_ns - poses[i].t_ns < window_ns)
+      dR = dR * intervals.rotation[m++].dR;
+    const size_t j = i + (m - k);
+    const bool complete = m > k && poses[j].t_ns - poses[i].t_ns >= window_ns;
+    if (!complete) {  // chain broken by a missing interval, or the recording ended: restart after it
+      k = m > k ? m : k + 1;
+      continue;
     }
-    i = j;
+    const Vector3d phi_cam = lie::log_q(poses[i].q_world_cam.conjugate() * poses[j].q_world_cam);
+    if (phi_cam.norm() > options.min_rotation_init_deg * kDeg && phi_cam.norm() < 150 * kDeg) {
+      B += lie::log(dR) * phi_cam.transpose();
+      ++out.windows_used;
+    }
+    k = m;
   }
   Eigen::JacobiSVD<Matrix3d> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
   out.singular_values = svd.singularValues();
@@ -248,7 +249,13 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   Step1State lin;
   lin.time_offset_s = options.initial_time_offset_s.value_or(initial_time_offset_s);
   lin.gyro_bias_radps = options.initial_gyro_bias_radps.value_or(Vector3d::Zero());
-  out.rotation_init = initial_rotation(imu, poses, lin.time_offset_s, options);
+  // The rotation-mode intervals do not depend on R_imu_cam: built once, they serve the
+  // closed-form rotation, the linear gyro bias and the first solve.
+  out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
+  if (out.intervals.rotation.size() < 10)
+    throw CalibrationError("only " + std::to_string(out.intervals.rotation.size()) +
+                           " camera intervals overlap the IMU data; need at least 10");
+  out.rotation_init = initial_rotation(out.intervals, poses, options);
   if (options.initial_q_imu_cam) {
     lin.q_imu_cam = options.initial_q_imu_cam->normalized();
   } else {
@@ -260,10 +267,6 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
       out.warnings.push_back("almost all rotation is about one axis: R_imu_cam is weakly determined");
     lin.q_imu_cam = out.rotation_init.q_imu_cam;
   }
-  out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
-  if (out.intervals.rotation.size() < 10)
-    throw CalibrationError("only " + std::to_string(out.intervals.rotation.size()) +
-                           " camera intervals overlap the IMU data; need at least 10");
   // The linear bias starts the solve; the intervals stay linearised where they were built (the
   // residual carries the bias through its first-order term) until the end of the first round
   // re-preintegrates at the solution.
@@ -314,9 +317,12 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
       rescaled = std::abs(f - 1.0) > 0.05;
     }
     lin = x;
-    out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
     out.summary.relinearisations = round + 1;
-    if (d_off < 2e-5 && d_bg < 1e-4 && !rescaled) break;
+    const bool done = (d_off < 2e-5 && d_bg < 1e-4 && !rescaled) || round == options.max_relinearisations;
+    // The last rebuild serves only step 1's own information and residuals: a joint step 2
+    // (with_information = false) preintegrates its own intervals at this solution.
+    if (!done || with_information) out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
+    if (done) break;
   }
   out.state = x;
   out.rotation_sigma_scale = options.rotation_sigma_scale;

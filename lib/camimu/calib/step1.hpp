@@ -58,8 +58,10 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
                             const std::vector<Eigen::Vector3d>& cam_rates_radps, const Step1State& lin,
                             const SolverOptions& options, bool with_accel_terms);
 
-RotationInit initial_rotation(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                              double time_offset_s, const SolverOptions& options);
+// Closed-form R_imu_cam from windows of about options.init_window_s, their IMU rotations composed
+// from the (rotation-mode) intervals; windows with a missing interval are skipped.
+RotationInit initial_rotation(const IntervalSet& intervals, const std::vector<StampedPose>& poses,
+                              const SolverOptions& options);
 
 Eigen::Vector3d initial_gyro_bias(const IntervalSet& intervals, const Eigen::Quaterniond& q_imu_cam);
 
@@ -70,7 +72,7 @@ struct Step1Result {
   Step1State initial;     // after the closed-form init and linear bias
   Step1State state;       // solution
   RotationInit rotation_init;
-  IntervalSet intervals;  // at the final linearisation point
+  IntervalSet intervals;  // at the final linearisation point (the previous one when with_information = false)
   SolveSummary summary;
   Information information;  // rotation(3), gyro_bias(3), time_offset(1), estimated blocks only
   Information predicted_information;  // same blocks, IMU-predicted camera data (observability)
