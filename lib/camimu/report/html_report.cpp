@@ -1,6 +1,7 @@
 #include "camimu/report/html_report.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -41,9 +42,11 @@ class Json {
       out_ += "null";
       return *this;
     }
+    // std::to_chars with a precision prints exactly what "%.*g" prints, without printf's cost
+    // (the plot data are ~10^5 numbers).
     char buf[40];
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    out_ += buf;
+    const std::to_chars_result res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
+    out_.append(buf, res.ptr);
     return *this;
   }
   Json& integer(long long v) { prefix(); out_ += std::to_string(v); return *this; }
