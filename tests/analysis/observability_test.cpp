@@ -3,6 +3,7 @@
 // estimated, and the observable parameters stay accurate.
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <map>
 
 #include "camimu/analysis/observability.hpp"
@@ -37,6 +38,7 @@ TEST(Observability, FullPresetEverythingObservable) {
       EXPECT_EQ(p.verdict, "observable") << p.name << ": " << p.note;
     }
   EXPECT_GT(r.observability.time_offset_excitation_snr, 10.0);
+  EXPECT_TRUE(r.observability.held_prior_dependence.empty());  // nothing held, nothing propagated
 }
 
 TEST(Observability, YawOnlyLeavesTranslationAlongTheAxisFree) {
@@ -55,18 +57,93 @@ TEST(Observability, YawOnlyLeavesTranslationAlongTheAxisFree) {
   // The determined components stay accurate (sim noise gives ~1 mm; 3 mm is the step-2 target).
   EXPECT_NEAR(r.p_imu_cam_m->x(), d.truth.p_imu_cam_m.x(), 3e-3);
   EXPECT_NEAR(r.p_imu_cam_m->y(), d.truth.p_imu_cam_m.y(), 3e-3);
-  // Rotation about the IMU x/y axes comes from the gyro (step 1) and is accurate. About the yaw
-  // axis only the accelerometer determines it (reported sigma 0.16 deg here), and only given
-  // p_imu_cam.z: the held solve pins p_z at the prior 0 (truth 9.8 mm), and yaw settles 0.74 deg
-  // off on this realisation (4.7 sigma; 0.32 deg on configs/sim_yaw_only.yaml; with the true p_z
-  // as prior it lands on the true yaw). Known limitation (docs/observability.md, issue notes);
-  // asserted loosely so a regression shows.
+  // Rotation about the IMU x/y axes comes from the gyro (step 1). About the yaw axis only the
+  // accelerometer determines it (reported sigma ~0.16 deg). Until the held directions dropped
+  // their negligible components (analysis/observability.cpp), a 1e-4 rotation component of the
+  // held lever-arm direction pinned yaw near its closed-form start: it came out 0.74 deg off here
+  // (4.7 sigma). Now the error must be inside 3 reported sigmas (a correct Gaussian sigma fails
+  // that with 0.3 % probability; the run is deterministic) and below the 0.1 deg of x/y.
   const Eigen::Vector3d err = test::rotation_error_axes_deg(d.truth.q_imu_cam, r.q_imu_cam);
-  EXPECT_LT(std::abs(err.x()), 0.1) << err.transpose();
-  EXPECT_LT(std::abs(err.y()), 0.1) << err.transpose();
-  EXPECT_LT(std::abs(err.z()), 1.0) << err.transpose();
+  ASSERT_TRUE(r.sigma.rotation_deg.has_value());
+  std::cout << "  yaw-only rotation err [deg] " << err.transpose() << " sigma " << r.sigma.rotation_deg->transpose()
+            << std::endl;
+  EXPECT_TRUE(test::within_sigma(err, *r.sigma.rotation_deg, 3.0)) << err.transpose();
+  EXPECT_LT(err.cwiseAbs().maxCoeff(), 0.1) << err.transpose();
   EXPECT_NEAR(r.time_offset_s, d.truth.time_offset_s, 1e-3);
   EXPECT_FALSE(r.observability.advice.empty());
+}
+
+const HeldDependence* find_dependence(const CalibrationResult& r, const std::string& parameter, const std::string& held) {
+  for (const auto& d : r.observability.held_prior_dependence)
+    if (d.parameter == parameter && d.held == held) return &d;
+  return nullptr;
+}
+
+const ParameterObservability* find_parameter(const CalibrationResult& r, const std::string& name) {
+  for (const auto& p : r.observability.parameters)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+// The held yaw-only solve must not depend on where it starts nor (the data say: sensitivity
+// ~1e-5 deg/mm) on the lever-arm prior along the axis. Start 2 deg off in yaw about the IMU z
+// axis, with the prior p_z at the truth (9.8 mm) instead of 0: yaw must agree with the default
+// run to 0.01 deg (a sixth of the 1e-3 rad resolution; before the fix the held yaw followed its
+// start at 6 %, i.e. 0.12 deg here, and moved with the rotation hold value).
+TEST(Observability, YawOnlyHeldYawIndependentOfStartAndLeverArmPrior) {
+  sim::SimConfig s = sim::preset("yaw-only");
+  s.duration_s = 40.0;
+  const sim::SimDataset d = sim::simulate(s);
+  const CalibrateConfig c = test::config_for_sim(s);
+  const CalibrationResult a = calibrate_data(d.imu, d.trajectory, c);
+  CalibrateConfig moved = c;
+  moved.solver.initial_q_imu_cam =
+      Eigen::Quaterniond(Eigen::AngleAxisd(2.0 / test::kRadToDeg, Eigen::Vector3d::UnitZ())) * d.truth.q_imu_cam;
+  moved.solver.initial_p_imu_cam_m = d.truth.p_imu_cam_m;
+  const CalibrationResult b = calibrate_data(d.imu, d.trajectory, moved);
+  ASSERT_EQ(a.status, "degenerate");
+  ASSERT_EQ(b.status, "degenerate");
+  ASSERT_TRUE(b.p_imu_cam_m.has_value());
+  EXPECT_NEAR(b.p_imu_cam_m->z(), d.truth.p_imu_cam_m.z(), 1e-4);  // held at the new prior
+  const Eigen::Vector3d diff = test::rotation_error_axes_deg(a.q_imu_cam, b.q_imu_cam);
+  std::cout << "  yaw-only rotation change (2 deg start, true p_z prior) [deg] " << diff.transpose() << std::endl;
+  EXPECT_LT(diff.cwiseAbs().maxCoeff(), 0.01) << diff.transpose();
+  // Consistent with the propagation: no rotation entry depends on the held translation_m.z by a
+  // tenth of its resolution per 5 cm prior sigma; nothing is noted, no warning.
+  for (const auto& dep : a.observability.held_prior_dependence) EXPECT_NE(dep.parameter.rfind("rotation", 0), 0u) << dep.parameter;
+  for (const auto& p : a.observability.parameters) EXPECT_EQ(p.note.find("determined only given"), std::string::npos) << p.name;
+}
+
+// Constant rate: the time offset is held at 0 (truth 10 ms) and, at the held solution, R_imu_cam
+// depends on it (the rotation residual's offset term is the camera rate rotated into the IMU
+// frame). End to end: the rotation carries the note and the warning, and its sigma includes the
+// 0.02 s prior's part (|d rotation.z / d offset| * 0.02 s). Not asserted here: accuracy. On this
+// preset the held solve's R_imu_cam is ~140 deg off the truth (before and after the held-prior
+// work; the rotation about the single constant axis lands in another minimum), which no local
+// sigma can describe: an open problem (docs/observability.md). The propagation algebra itself is
+// checked in held_prior_test.cpp.
+TEST(Observability, ConstantRateRotationDependsOnTheHeldTimeOffset) {
+  sim::SimConfig s = sim::preset("constant-rate");
+  s.duration_s = 40.0;
+  const sim::SimDataset d = sim::simulate(s);
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
+  ASSERT_EQ(r.status, "degenerate");
+  const HeldDependence* dep = find_dependence(r, "rotation.z", "time_offset_s");
+  ASSERT_NE(dep, nullptr);
+  EXPECT_EQ(dep->held_unit, "s");
+  EXPECT_EQ(dep->parameter_unit, "deg");
+  EXPECT_NEAR(dep->held_prior_sigma, 0.02, 1e-12);
+  EXPECT_NEAR(dep->shift_per_prior_sigma, 0.02 * std::abs(dep->per_held_unit), 1e-12);
+  const ParameterObservability* p = find_parameter(r, "rotation.z");
+  ASSERT_NE(p, nullptr);
+  EXPECT_NE(p->note.find("determined only given the held time_offset_s prior"), std::string::npos) << p->note;
+  bool warned = false;
+  for (const auto& w : r.warnings) warned = warned || w.find("determined only given the held time_offset_s prior") != std::string::npos;
+  EXPECT_TRUE(warned);
+  ASSERT_TRUE(r.sigma.rotation_deg.has_value());
+  std::cout << "  constant-rate rotation.z: " << dep->per_held_unit * 1e-3 << " deg per ms of the held offset, sigma "
+            << r.sigma.rotation_deg->z() << " deg" << std::endl;
+  EXPECT_GE(r.sigma.rotation_deg->z(), dep->shift_per_prior_sigma * 0.999);
 }
 
 TEST(Observability, PlanarAsYawOnly) {

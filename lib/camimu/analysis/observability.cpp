@@ -6,6 +6,9 @@
 #include <map>
 #include <sstream>
 
+#include "camimu/analysis/held_prior.hpp"
+#include "camimu/core/log.hpp"
+
 namespace camimu {
 namespace {
 
@@ -163,7 +166,106 @@ void excitation(const std::vector<ImuSample>& imu, const Eigen::Vector3d& bg, Ob
   out.rotation_excitation_deg = rot * kRadToDeg;
 }
 
-void apply_uncertainty_and_observability(const Information& info, const Information& predicted,
+namespace {
+
+// A held direction (unit, resolution-scaled) without its components below 1 %, renormalised.
+// Moving the held coordinate by 100 resolutions moves such a component by less than one
+// resolution, so dropping it does not change what is held; keeping it does harm: the hold
+// prior is stiff (calib/hold_prior.hpp, 1e3 per resolution) and applied per parameter group,
+// so a 1e-4 rotation component of the yaw-only lever-arm direction (noise in the predicted
+// information) pinned R_imu_cam's yaw to its closed-form start with ~6 % of the data's
+// information there: the held yaw came out at 6 % of the start's error (0.32-0.74 deg on the
+// yaw-only preset), independent of the lever-arm prior.
+Eigen::VectorXd drop_negligible_components(Eigen::VectorXd v) {
+  constexpr double kNegligible = 0.01;
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (std::abs(v(i)) < kNegligible) v(i) = 0.0;
+  const double norm = v.norm();
+  return norm > 0 ? Eigen::VectorXd(v / norm) : v;
+}
+
+std::string short_number(double v) {
+  std::ostringstream o;
+  o.precision(2);
+  o << v;
+  return o.str();
+}
+
+// "0.071 deg per mm": held translations read per mm, everything else per its own unit.
+std::string rate_text(const HeldDependence& d) {
+  if (d.held_unit == "m") return short_number(std::abs(d.per_held_unit) * 1e-3) + " " + d.parameter_unit + " per mm";
+  if (d.held_unit == "s") return short_number(std::abs(d.per_held_unit) * 1e-3) + " " + d.parameter_unit + " per ms";
+  if (d.held_unit == "prior_sigma") return short_number(d.shift_per_prior_sigma) + " " + d.parameter_unit + " per prior sigma";
+  return short_number(std::abs(d.per_held_unit)) + " " + d.parameter_unit + " per " + d.held_unit;
+}
+
+std::string prior_text(const HeldDependence& d) {
+  if (d.held_unit == "prior_sigma") return "its prior 1-sigma";
+  return "its prior 1-sigma " + short_number(d.held_prior_sigma) + " " + d.held_unit;
+}
+
+// Held solve (config.solver.hold set): the sigmas become the held-prior propagation of
+// analysis/held_prior.hpp; a parameter that moves by at least its resolution per prior sigma of
+// a held direction gets a note (and `weak` when its propagated sigma exceeds 10 resolutions), and
+// one warning per held direction says what depends on it and how to fix it.
+void apply_held_prior(const Information& data, const HoldSpec& spec, const HeldPriorSigmas& sigmas,
+                      ParameterVerdicts& pv, CalibrationResult& r) {
+  const HeldPropagation prop =
+      propagate_held_prior(data.H, pv.variance_factor, spec, prior_sigma_per_dimension(spec.names, sigmas));
+  pv.covariance = prop.covariance;
+  for (Eigen::Index k = 0; k < prop.sensitivity.cols(); ++k) {
+    std::ostringstream dbg;
+    dbg << "held direction " << k << " (" << held_direction_description(spec, k) << "), prior sigma "
+        << prop.held_sigma(k) << " resolutions; d parameter / d held [tangent unit per resolution]: "
+        << prop.sensitivity.col(k).transpose();
+    log::debug(dbg.str());
+  }
+  std::vector<bool> skip(spec.names.size());
+  for (size_t i = 0; i < skip.size(); ++i)
+    skip[i] = pv.per_dimension[i].verdict == "unobservable" ||
+              spec.directions.col(static_cast<Eigen::Index>(i)).cwiseAbs().maxCoeff() > 0.5;
+  // Listed from a tenth of the resolution per prior sigma; noted from one resolution.
+  r.observability.held_prior_dependence = held_dependences(prop, spec, skip, 0.1);
+  std::map<std::string, std::vector<const HeldDependence*>> strong;  // per held direction
+  std::map<std::string, Eigen::Index> index;
+  for (size_t i = 0; i < spec.names.size(); ++i) index[spec.names[i]] = static_cast<Eigen::Index>(i);
+  for (const HeldDependence& d : r.observability.held_prior_dependence) {
+    const Eigen::Index i = index[d.parameter];
+    const double shift_tangent = d.shift_per_prior_sigma / (d.parameter_unit == "deg" ? kRadToDeg : 1.0);
+    if (shift_tangent < spec.resolution(i)) continue;
+    ParameterObservability& p = pv.per_dimension[static_cast<size_t>(i)];
+    const std::string note = "determined only given the held " + d.held + " prior: moves " + rate_text(d) + " of it (" +
+                             prior_text(d) + " is included in its sigma)";
+    p.note = p.note.empty() ? note : note + "; " + p.note;
+    if (p.verdict == "observable" && std::sqrt(std::max(0.0, prop.covariance(i, i))) > 10 * spec.resolution(i))
+      p.verdict = "weak";
+    strong[d.held].push_back(&d);
+  }
+  for (const auto& [held, deps] : strong) {
+    bool rotation = false;
+    std::string list;
+    for (const HeldDependence* d : deps) {
+      rotation = rotation || d->parameter.rfind("rotation", 0) == 0;
+      list += (list.empty() ? "" : ", ") + d->parameter + " (" + rate_text(*d) + ")";
+    }
+    const bool lever_arm = held.find("translation_m") != std::string::npos;
+    std::string w;
+    if (rotation && lever_arm)
+      w = "R_imu_cam about the single rotation axis is determined only given the held lever-arm prior (" + held +
+          "): " + list + "; the rotation sigma includes " + prior_text(*deps.front()) +
+          ". To determine it, rotate about a second axis, or give the lever arm from CAD or a measurement "
+          "(extrinsic.initial_T_imu_cam; its uncertainty in observability.held_prior_sigma.translation_m).";
+    else
+      w = list + (deps.size() == 1 ? " is" : " are") + " determined only given the held " + held + " prior (" +
+          prior_text(*deps.front()) + ", included in the sigmas). Record motion that determines " + held +
+          ", or configure a better prior (initial value and observability.held_prior_sigma).";
+    r.warnings.push_back(w);
+  }
+}
+
+}  // namespace
+
+void apply_uncertainty_and_observability(const Information& measured, const Information& predicted_in,
                                          const std::vector<ImuSample>& imu,
                                          const std::vector<StampedPose>& /*poses*/, const Step1State& state,
                                          const CalibrateConfig& config, CalibrationResult& r, HoldSpec* hold) {
@@ -172,6 +274,17 @@ void apply_uncertainty_and_observability(const Information& info, const Informat
   o.thresholds_weak = config.observability.weak;
   o.thresholds_unobservable = config.observability.unobservable;
   excitation(imu, state.gyro_bias_radps, o);
+  // A held solve's information includes the hold prior's stiffness: analyse the data alone.
+  const HoldSpec& held = config.solver.hold;
+  const bool held_solve = !held.empty() && held.names == measured.names;
+  Information info = measured, predicted = predicted_in;
+  if (held_solve) {
+    const Eigen::Vector3d* p = r.p_imu_cam_m ? &*r.p_imu_cam_m : nullptr;
+    const Eigen::Vector3d* ba = r.accel_bias_mps2 ? &*r.accel_bias_mps2 : nullptr;
+    info = without_hold(measured, hold_information(held, state, p, ba, measured.names));
+    if (predicted_in.names == measured.names)
+      predicted = without_hold(predicted_in, hold_information(held, state, p, ba, predicted_in.names));
+  }
   ParameterVerdicts pv = analyse_information(info, predicted, config.observability);
   // The time offset also needs angular acceleration above the gyro noise.
   const double snr = time_offset_excitation_snr(r.rates, config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
@@ -190,6 +303,7 @@ void apply_uncertainty_and_observability(const Information& info, const Informat
       p.note = note.str();
     }
   }
+  if (held_solve) apply_held_prior(info, held, config.observability.held_prior_sigma, pv, r);
   o.weakest_directions = pv.weakest;
   r.sigma.variance_factor = pv.variance_factor;
 
@@ -294,11 +408,13 @@ void apply_uncertainty_and_observability(const Information& info, const Informat
         e(static_cast<Eigen::Index>(i)) = 1.0;
         dirs.push_back(e);
       }
-    // Orthonormalise (modified Gram-Schmidt), dropping dependent rows.
+    // Orthonormalise (modified Gram-Schmidt), dropping dependent rows; then drop the negligible
+    // components (see drop_negligible_components).
     std::vector<Eigen::VectorXd> basis;
     for (Eigen::VectorXd v : dirs) {
+      v = drop_negligible_components(v);
       for (const auto& b : basis) v -= b.dot(v) * b;
-      if (v.norm() > 1e-6) basis.push_back(v.normalized());
+      if (v.norm() > 1e-6) basis.push_back(drop_negligible_components(v.normalized()));
     }
     hold->names = P.names;
     hold->resolution = res;

@@ -46,6 +46,18 @@ struct WeakDirection {
   std::string description;         // in parameter names
 };
 
+// How much an estimated parameter depends on a held (unobservable) direction's prior: the held
+// solve determines it only given that prior (see analysis/held_prior.hpp).
+struct HeldDependence {
+  std::string parameter;            // e.g. "rotation.z"
+  std::string held;                 // the held direction in parameter names, e.g. "translation_m.z"
+  std::string parameter_unit;       // deg, m, s, rad/s, m/s^2, rad (gravity direction), 1 (log scale)
+  std::string held_unit;            // m, s, ...; "prior_sigma" when the direction mixes units
+  double held_prior_sigma = 0;      // in held_unit (1 for "prior_sigma")
+  double per_held_unit = 0;         // d parameter / d held, parameter_unit per held_unit
+  double shift_per_prior_sigma = 0; // |per_held_unit| * held_prior_sigma, parameter_unit
+};
+
 struct ObservabilityReport {
   bool analysed = false;
   std::vector<ParameterObservability> parameters;
@@ -56,6 +68,7 @@ struct ObservabilityReport {
   double time_offset_excitation_snr = 0;  // rate change vs gyro noise (see analysis/observability.hpp)
   double thresholds_weak = 0, thresholds_unobservable = 0;
   std::vector<std::string> advice;
+  std::vector<HeldDependence> held_prior_dependence;  // empty unless directions were held
 };
 
 // One row per camera interval, for residuals.csv and plots.

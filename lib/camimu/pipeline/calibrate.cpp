@@ -1,5 +1,6 @@
 #include "camimu/pipeline/calibrate.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -7,6 +8,7 @@
 #include <tuple>
 #include <utility>
 
+#include "camimu/analysis/held_prior.hpp"
 #include "camimu/analysis/observability.hpp"
 #include "camimu/analysis/residual_stats.hpp"
 #include "camimu/calib/step1.hpp"
@@ -92,6 +94,32 @@ void fill_rate_series(const std::vector<ImuSample>& imu, const std::vector<Stamp
     hint = find_sample(imu, a, hint);
     r.rates.gyro_norm_at_raw_stamps_radps.push_back(n ? (mean / n - x.gyro_bias_radps).norm() : 0.0);
   }
+}
+
+// The held solve's verdicts, except that what the first pass found unobservable (and held) stays
+// unobservable, with the first pass's note, and its group's sigma null; advice is the union.
+void keep_unobservable(const ObservabilityReport& first, CalibrationResult& h) {
+  std::vector<std::string> groups;
+  for (auto& p : h.observability.parameters) {
+    auto it = std::find_if(first.parameters.begin(), first.parameters.end(),
+                           [&](const ParameterObservability& q) { return q.name == p.name; });
+    if (it != first.parameters.end() && it->verdict == "unobservable") p = *it;
+    if (p.verdict == "unobservable") groups.push_back(p.name.substr(0, p.name.find('.')));
+  }
+  CalibrationResult::Sigma& s = h.sigma;
+  for (const std::string& g : groups) {
+    if (g == "rotation") s.rotation_deg.reset();
+    if (g == "gyro_bias") s.gyro_bias_radps.reset();
+    if (g == "time_offset_s") s.time_offset_s.reset();
+    if (g == "translation_m") s.translation_m.reset();
+    if (g == "accel_bias_mps2") s.accel_bias_mps2.reset();
+    if (g == "gravity") s.gravity_direction_deg.reset();
+    if (g == "log_scale") s.scale.reset();
+  }
+  std::vector<std::string> advice = first.advice;
+  for (const auto& a : h.observability.advice)
+    if (std::find(advice.begin(), advice.end(), a) == advice.end()) advice.push_back(a);
+  h.observability.advice = std::move(advice);
 }
 
 }  // namespace
@@ -230,8 +258,10 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
 
   // Degenerate motion: solve again with the unobservable directions held at their priors (the
   // configured initial values, else the closed-form/linear initialisation for rotation and gyro
-  // bias, and 0 for the time offset, translation and accelerometer bias). The verdicts and sigmas
-  // of this first pass stay; the values come from the held solve.
+  // bias, and 0 for the time offset, translation and accelerometer bias). The values, sigmas and
+  // verdicts come from the held solve, analysed at its solution on the data alone with the held
+  // directions known to their prior sigma (analysis/held_prior.hpp); what this first pass found
+  // unobservable stays so.
   if (!hold.empty()) {
     CalibrateConfig held = config;
     hold.q_imu_cam = config.solver.initial_q_imu_cam.value_or(s1.initial.q_imu_cam);
@@ -244,6 +274,9 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     hold.p_imu_cam_m = config.solver.initial_p_imu_cam_m.value_or(Eigen::Vector3d::Zero());
     hold.accel_bias_mps2 = config.solver.initial_accel_bias_mps2.value_or(Eigen::Vector3d::Zero());
     held.solver.hold = hold;
+    held.observability.held_prior_sigma = resolve_held_prior_sigmas(
+        config.observability.held_prior_sigma,
+        config.solver.initial_q_imu_cam.has_value() || config.solver.initial_p_imu_cam_m.has_value());
     log::info("degenerate motion: solving again with " + std::to_string(hold.directions.rows()) +
               " unobservable direction(s) held at their priors");
     for (Eigen::Index k = 0; k < hold.directions.rows(); ++k) {
@@ -254,9 +287,11 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     }
     CalibrationResult h = calibrate_data(imu, trajectory, held);
     h.status = "degenerate";
-    h.observability = r.observability;
-    h.sigma = r.sigma;
-    h.warnings = r.warnings;
+    keep_unobservable(r.observability, h);
+    std::vector<std::string> warnings = r.warnings;
+    for (const auto& w : h.warnings)
+      if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(w);
+    h.warnings = std::move(warnings);
     h.solver.stage_times_s.insert(h.solver.stage_times_s.begin(), r.solver.stage_times_s.begin(), r.solver.stage_times_s.end());
     for (auto& p : h.observability.parameters) {
       if (p.verdict != "unobservable") continue;

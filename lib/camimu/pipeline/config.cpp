@@ -1,5 +1,6 @@
 #include "camimu/pipeline/config.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -277,9 +278,24 @@ void apply_config_yaml(const YAML::Node& root, const std::string& src, const std
     if (n["init_window_s"]) c.solver.init_window_s = get<double>(n["init_window_s"], src, "solver.init_window_s");
   }
   if (const YAML::Node n = root["observability"]) {
-    check_keys(n, src, "observability.", {"weak_below", "unobservable_below"});
+    check_keys(n, src, "observability.", {"weak_below", "unobservable_below", "held_prior_sigma"});
     if (n["weak_below"]) c.observability.weak = get<double>(n["weak_below"], src, "observability.weak_below");
     if (n["unobservable_below"]) c.observability.unobservable = get<double>(n["unobservable_below"], src, "observability.unobservable_below");
+    if (const YAML::Node h = n["held_prior_sigma"]) {
+      const std::string pre = "observability.held_prior_sigma.";
+      check_keys(h, src, pre, {"translation_m", "time_offset_s", "accel_bias_mps2", "rotation_deg", "gyro_bias_radps"});
+      HeldPriorSigmas& s = c.observability.held_prior_sigma;
+      auto sigma = [&](const char* key, std::optional<double>& out) {
+        if (!h[key]) return;
+        out = get<double>(h[key], src, pre + key);
+        if (!(*out > 0) || !std::isfinite(*out)) throw InputError(src, line_of(h[key]), pre + key, "must be a positive number");
+      };
+      sigma("translation_m", s.translation_m);
+      sigma("time_offset_s", s.time_offset_s);
+      sigma("accel_bias_mps2", s.accel_bias_mps2);
+      sigma("rotation_deg", s.rotation_deg);
+      sigma("gyro_bias_radps", s.gyro_bias_radps);
+    }
   }
   if (const YAML::Node n = root["gates"]) {
     check_keys(n, src, "gates.",

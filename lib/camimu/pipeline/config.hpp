@@ -14,9 +14,17 @@
 
 namespace camimu {
 
+// 1-sigma of the prior a held (unobservable) direction stands at, propagated into the sigmas of
+// the parameters that depend on it (docs/observability.md). Unset: the defaults of
+// analysis/held_prior.hpp (which depend on whether an initial value was configured).
+struct HeldPriorSigmas {
+  std::optional<double> translation_m, time_offset_s, accel_bias_mps2, rotation_deg, gyro_bias_radps;
+};
+
 struct ObservabilityThresholds {
   double weak = 1e-2;          // normalised score below this: weak
   double unobservable = 1e-4;  // below this: unobservable
+  HeldPriorSigmas held_prior_sigma;
 };
 
 // Quality gates (exit code 4 when one fails).

@@ -177,6 +177,17 @@ std::string calibration_yaml(const CalibrationResult& r) {
   e << YAML::Key << "advice" << YAML::Value << YAML::BeginSeq;
   for (const auto& a : o.advice) e << a;
   e << YAML::EndSeq;
+  // Only after a held solve (degenerate motion): what the estimates owe to the held priors.
+  if (!o.held_prior_dependence.empty()) {
+    e << YAML::Key << "held_prior_dependence" << YAML::Value << YAML::BeginSeq;
+    for (const auto& d : o.held_prior_dependence)
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "parameter" << YAML::Value << d.parameter << YAML::Key
+        << "held" << YAML::Value << d.held << YAML::Key << "parameter_unit" << YAML::Value << d.parameter_unit
+        << YAML::Key << "held_unit" << YAML::Value << d.held_unit << YAML::Key << "held_prior_sigma" << YAML::Value
+        << d.held_prior_sigma << YAML::Key << "per_held_unit" << YAML::Value << d.per_held_unit << YAML::Key
+        << "shift_per_prior_sigma" << YAML::Value << d.shift_per_prior_sigma << YAML::EndMap;
+    e << YAML::EndSeq;
+  }
   e << YAML::EndMap;
 
   const auto& a = r.alignment;

@@ -1,0 +1,224 @@
+#include "camimu/analysis/held_prior.hpp"
+
+#include <ceres/problem.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "camimu/calib/cost_storage.hpp"
+#include "camimu/calib/right_quaternion_manifold.hpp"
+
+namespace camimu {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+std::string group_of(const std::string& name) { return name.substr(0, name.find('.')); }
+
+// Display unit of a parameter group (calibration.yaml's): value_display = value_tangent * per_tangent.
+struct DisplayUnit {
+  std::string unit;
+  double per_tangent = 1.0;
+};
+DisplayUnit display_unit(const std::string& group) {
+  if (group == "rotation" || group == "gravity") return {"deg", kRadToDeg};
+  if (group == "translation_m") return {"m", 1.0};
+  if (group == "time_offset_s") return {"s", 1.0};
+  if (group == "gyro_bias") return {"rad/s", 1.0};
+  if (group == "accel_bias_mps2") return {"m/s^2", 1.0};
+  return {"1", 1.0};
+}
+
+// Pseudo-inverse of a symmetric positive semi-definite matrix, Jacobi-scaled (D A D, D =
+// diag(A)^-1/2) so that the relative eigenvalue cutoff is independent of the units.
+Eigen::MatrixXd scaled_pseudo_inverse(const Eigen::MatrixXd& A) {
+  const Eigen::Index n = A.rows();
+  if (n == 0) return A;
+  Eigen::VectorXd d(n);
+  const double max_diag = std::max(A.diagonal().maxCoeff(), 1e-300);
+  for (Eigen::Index i = 0; i < n; ++i) d(i) = A(i, i) > 1e-14 * max_diag ? 1.0 / std::sqrt(A(i, i)) : 0.0;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(d.asDiagonal() * A * d.asDiagonal());
+  const double lam_max = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+  Eigen::VectorXd inv(n);
+  for (Eigen::Index k = 0; k < n; ++k) inv(k) = eig.eigenvalues()(k) > 1e-12 * lam_max ? 1.0 / eig.eigenvalues()(k) : 0.0;
+  return d.asDiagonal() * eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * d.asDiagonal();
+}
+
+// The group a held direction lies in ("" when it mixes groups): components above 1 %.
+std::string direction_group(const HoldSpec& spec, Eigen::Index k) {
+  std::string g;
+  for (Eigen::Index i = 0; i < spec.directions.cols(); ++i) {
+    if (std::abs(spec.directions(k, i)) <= 0.01) continue;
+    const std::string gi = group_of(spec.names[static_cast<size_t>(i)]);
+    if (!g.empty() && gi != g) return "";
+    g = gi;
+  }
+  return g;
+}
+
+}  // namespace
+
+HeldPriorSigmas resolve_held_prior_sigmas(const HeldPriorSigmas& c, bool has_initial_extrinsic) {
+  HeldPriorSigmas s;
+  s.translation_m = c.translation_m.value_or(has_initial_extrinsic ? 0.01 : 0.05);
+  s.time_offset_s = c.time_offset_s.value_or(0.02);
+  s.accel_bias_mps2 = c.accel_bias_mps2.value_or(0.2);
+  s.gyro_bias_radps = c.gyro_bias_radps.value_or(0.01);
+  s.rotation_deg = c.rotation_deg.value_or(has_initial_extrinsic ? 1.0 : 10.0);
+  return s;
+}
+
+Eigen::VectorXd prior_sigma_per_dimension(const std::vector<std::string>& names, const HeldPriorSigmas& sigmas) {
+  const HeldPriorSigmas s = resolve_held_prior_sigmas(sigmas, false);  // no-op when resolved
+  Eigen::VectorXd out(static_cast<Eigen::Index>(names.size()));
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string g = group_of(names[i]);
+    double v = 0.1;  // gravity direction [rad], log scale
+    if (g == "rotation") v = *s.rotation_deg / kRadToDeg;
+    else if (g == "gyro_bias") v = *s.gyro_bias_radps;
+    else if (g == "time_offset_s") v = *s.time_offset_s;
+    else if (g == "translation_m") v = *s.translation_m;
+    else if (g == "accel_bias_mps2") v = *s.accel_bias_mps2;
+    out(static_cast<Eigen::Index>(i)) = v;
+  }
+  return out;
+}
+
+Information hold_information(const HoldSpec& spec, const Step1State& state, const Eigen::Vector3d* p_imu_cam_m,
+                             const Eigen::Vector3d* accel_bias_mps2, const std::vector<std::string>& names) {
+  Information out;
+  const Eigen::Index n = static_cast<Eigen::Index>(names.size());
+  out.names = names;
+  out.H = Eigen::MatrixXd::Zero(n, n);
+  if (spec.empty()) return out;
+  std::map<std::string, Eigen::Index> index;
+  for (Eigen::Index i = 0; i < n; ++i) index[names[static_cast<size_t>(i)]] = i;
+  auto has = [&](const std::string& name) { return index.count(name) > 0; };
+
+  const Eigen::Quaterniond qn = state.q_imu_cam.normalized();
+  double q[4] = {qn.x(), qn.y(), qn.z(), qn.w()};
+  double bg[3] = {state.gyro_bias_radps.x(), state.gyro_bias_radps.y(), state.gyro_bias_radps.z()};
+  double off[1] = {state.time_offset_s};
+  double p[3] = {0, 0, 0}, ba[3] = {0, 0, 0};
+  if (p_imu_cam_m) std::copy(p_imu_cam_m->data(), p_imu_cam_m->data() + 3, p);
+  if (accel_bias_mps2) std::copy(accel_bias_mps2->data(), accel_bias_mps2->data() + 3, ba);
+
+  RightQuaternionManifold manifold;
+  CostStorage storage;  // outlives the problem
+  ceres::Problem problem(CostStorage::problem_options());
+  HoldBlocks rotation_part, translation_part;  // the two hold blocks step 1 and step 2 add
+  std::vector<GlobalBlock> global;
+  auto add = [&](double* block, int size, const std::string& prefix, std::vector<std::string> suffixes, double*& slot) {
+    if (!has(prefix + suffixes.front())) return;
+    if (size == 4) problem.AddParameterBlock(block, 4, &manifold);
+    else problem.AddParameterBlock(block, size);
+    slot = block;
+    for (auto& s : suffixes) s = prefix + s;
+    global.push_back({block, suffixes});
+  };
+  const std::vector<std::string> xyz = {".x", ".y", ".z"};
+  add(q, 4, "rotation", xyz, rotation_part.q_imu_cam);
+  add(bg, 3, "gyro_bias", xyz, rotation_part.gyro_bias);
+  add(off, 1, "time_offset_s", {""}, rotation_part.time_offset);
+  if (p_imu_cam_m) add(p, 3, "translation_m", xyz, translation_part.p_imu_cam);
+  if (accel_bias_mps2) add(ba, 3, "accel_bias_mps2", xyz, translation_part.accel_bias);
+  add_hold_prior(problem, storage, spec, rotation_part);
+  add_hold_prior(problem, storage, spec, translation_part);
+  if (problem.NumResidualBlocks() == 0) return out;
+
+  const Information own = information_at_solution(problem, global);
+  for (size_t i = 0; i < own.names.size(); ++i)
+    for (size_t j = 0; j < own.names.size(); ++j)
+      out.H(index[own.names[i]], index[own.names[j]]) =
+          own.H(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+  out.weighted_sum_sq = own.weighted_sum_sq;
+  out.num_residuals = own.num_residuals;
+  return out;
+}
+
+Information without_hold(const Information& info, const Information& hold) {
+  Information out = info;
+  if (hold.H.rows() != info.H.rows()) return out;
+  out.H = info.H - hold.H;
+  out.weighted_sum_sq = std::max(0.0, info.weighted_sum_sq - hold.weighted_sum_sq);
+  out.num_residuals = info.num_residuals - hold.num_residuals;
+  return out;
+}
+
+HeldPropagation propagate_held_prior(const Eigen::MatrixXd& H, double f, const HoldSpec& spec,
+                                     const Eigen::VectorXd& prior_sigma) {
+  HeldPropagation out;
+  const Eigen::Index n = H.rows(), k = spec.directions.rows();
+  const Eigen::VectorXd& s = spec.resolution;
+  const Eigen::MatrixXd& V = spec.directions;
+  // U: orthonormal complement of V's rows, the unit eigenvectors of I - V^T V (eigenvalues:
+  // k zeros, then n - k ones, ascending).
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> proj(Eigen::MatrixXd::Identity(n, n) - V.transpose() * V);
+  const Eigen::MatrixXd U = proj.eigenvectors().rightCols(n - k).transpose();
+  const Eigen::MatrixXd Hz = s.asDiagonal() * H * s.asDiagonal();
+  const Eigen::MatrixXd Hoo_inv = scaled_pseudo_inverse(U * Hz * U.transpose());
+  const Eigen::MatrixXd Hoh = U * Hz * V.transpose();
+  const Eigen::MatrixXd dz_dh = V.transpose() - U.transpose() * (Hoo_inv * Hoh);  // n x k
+  const Eigen::VectorXd prior_scaled = prior_sigma.cwiseQuotient(s);
+  const Eigen::MatrixXd Sigma_h = V * prior_scaled.cwiseAbs2().asDiagonal() * V.transpose();  // k x k
+  const Eigen::MatrixXd cov_z = f * U.transpose() * Hoo_inv * U + dz_dh * Sigma_h * dz_dh.transpose();
+  out.covariance = s.asDiagonal() * cov_z * s.asDiagonal();
+  out.sensitivity = s.asDiagonal() * dz_dh;
+  out.held_sigma = Sigma_h.diagonal().cwiseMax(0.0).cwiseSqrt();
+  return out;
+}
+
+std::string held_direction_description(const HoldSpec& spec, Eigen::Index k) {
+  std::vector<std::pair<double, std::string>> parts;
+  for (Eigen::Index i = 0; i < spec.directions.cols(); ++i)
+    if (std::abs(spec.directions(k, i)) > 0.01) parts.emplace_back(spec.directions(k, i), spec.names[static_cast<size_t>(i)]);
+  std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
+  if (parts.size() == 1) return parts.front().second;
+  std::ostringstream o;
+  o.precision(2);
+  o << std::fixed;
+  for (size_t m = 0; m < parts.size(); ++m)
+    o << (m ? (parts[m].first * parts[0].first < 0 ? " - " : " + ") : "") << std::abs(parts[m].first) << " " << parts[m].second;
+  return o.str();
+}
+
+std::vector<HeldDependence> held_dependences(const HeldPropagation& prop, const HoldSpec& spec,
+                                             const std::vector<bool>& skip, double min_fraction) {
+  std::vector<HeldDependence> out;
+  for (Eigen::Index k = 0; k < spec.directions.rows(); ++k) {
+    const std::string hg = direction_group(spec, k);
+    // Held coordinate in its own unit: z-units times the group's resolution (all components share
+    // it); a direction mixing groups is expressed per prior sigma instead.
+    double held_res = 0;
+    for (Eigen::Index i = 0; i < spec.directions.cols() && !hg.empty(); ++i)
+      if (group_of(spec.names[static_cast<size_t>(i)]) == hg) held_res = spec.resolution(i);
+    const DisplayUnit hu = display_unit(hg);
+    for (Eigen::Index i = 0; i < prop.sensitivity.rows(); ++i) {
+      if (skip[static_cast<size_t>(i)]) continue;
+      const double shift_tangent = std::abs(prop.sensitivity(i, k)) * prop.held_sigma(k);
+      if (!(shift_tangent >= min_fraction * spec.resolution(i))) continue;
+      HeldDependence d;
+      d.parameter = spec.names[static_cast<size_t>(i)];
+      d.held = held_direction_description(spec, k);
+      const DisplayUnit pu = display_unit(group_of(d.parameter));
+      d.parameter_unit = pu.unit;
+      d.shift_per_prior_sigma = shift_tangent * pu.per_tangent;
+      if (hg.empty() || held_res <= 0) {
+        d.held_unit = "prior_sigma";
+        d.held_prior_sigma = 1.0;
+        d.per_held_unit = prop.sensitivity(i, k) * prop.held_sigma(k) * pu.per_tangent;
+      } else {
+        d.held_unit = hu.unit;
+        d.held_prior_sigma = prop.held_sigma(k) * held_res * hu.per_tangent;
+        d.per_held_unit = prop.sensitivity(i, k) * pu.per_tangent / (held_res * hu.per_tangent);
+      }
+      out.push_back(d);
+    }
+  }
+  return out;
+}
+
+}  // namespace camimu
