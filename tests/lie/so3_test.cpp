@@ -168,33 +168,58 @@ TEST(So3, LogOfProductIsFirstOrderInJrInverse) {
   }
 }
 
-// The small-angle branches switch at theta^2 = 1e-10 (theta = 1e-5) for exp / J_r / J_r^-1, at
-// theta = 1e-8 for exp_q and at |q.vec| = 1e-8 (theta = 2e-8) for log_q. Just above the switch the
-// closed forms suffer cancellation: (1 - cos t)/t^2 at t = 1e-5 has relative error ~ eps / 5e-11
-// = 2e-6, times |phi^| = 1e-5, i.e. ~1e-11 absolute. Below, the series truncation is
-// ~ t^3/6 = 2e-16. So both sides must agree with the long series to 1e-10 and with each other.
+// Closed forms in long double (64-bit mantissa): their cancellation at t = 1e-3 costs
+// ~1e-19 / t^2 relative on the t^2 terms, i.e. < 1e-16 absolute on the matrices.
+using Mat3L = Eigen::Matrix<long double, 3, 3>;
+Mat3L hat_ld(const Vec3& v) {
+  Mat3L m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+Eigen::Matrix3d exp_ld(const Vec3& phi) {
+  const long double t = std::sqrt(static_cast<long double>(phi.squaredNorm()));
+  const Mat3L K = hat_ld(phi);
+  return (Mat3L::Identity() + std::sin(t) / t * K + (1 - std::cos(t)) / (t * t) * K * K).cast<double>();
+}
+Eigen::Matrix3d right_jacobian_ld(const Vec3& phi) {
+  const long double t = std::sqrt(static_cast<long double>(phi.squaredNorm()));
+  const Mat3L K = hat_ld(phi);
+  return (Mat3L::Identity() - (1 - std::cos(t)) / (t * t) * K + (t - std::sin(t)) / (t * t * t) * K * K).cast<double>();
+}
+Eigen::Matrix3d right_jacobian_inverse_ld(const Vec3& phi) {
+  const long double t = std::sqrt(static_cast<long double>(phi.squaredNorm()));
+  const Mat3L K = hat_ld(phi);
+  const long double c = 1 / (t * t) - (1 + std::cos(t)) / (2 * t * std::sin(t));
+  return (Mat3L::Identity() + 0.5L * K + c * K * K).cast<double>();
+}
+
+// Below theta = 0.01 exp, exp_q, J_r and J_r^-1 use their series through theta^6 (truncation
+// < 1e-21 relative); above, the double closed forms, whose cancellation in t - sin t at 0.01
+// (measured: 2e-15 absolute on J_r) is what the series avoid. Points inside the series range must
+// match long-double closed forms to 1e-15 (a few eps on entries <= 1), points above to 1e-14, so
+// the branch is exact and continuous. log_q switches at |q.vec| = 1e-8 (theta = 2e-8).
 TEST(So3, SmallAngleBranchesAreContinuousWithClosedForms) {
   std::mt19937_64 rng(17);
   for (int trial = 0; trial < 10; ++trial) {
     const Vec3 n = random_unit(rng);
-    for (double sw : {1e-5}) {
-      const Vec3 lo = sw * (1.0 - 1e-6) * n, hi = sw * (1.0 + 1e-6) * n;
-      for (const Vec3& phi : {lo, hi}) {
-        EXPECT_LE((lie::exp(phi) - exp_series(phi)).norm(), 1e-10);
-        EXPECT_LE((lie::right_jacobian(phi) - right_jacobian_series(phi)).norm(), 1e-10);
-        EXPECT_LE((lie::right_jacobian_inverse(phi) - right_jacobian_inverse_series(phi)).norm(), 1e-10);
-      }
-      EXPECT_LE((lie::exp(lo) - lie::exp(hi)).norm(), 1e-10 + 3e-11);
-      EXPECT_LE((lie::right_jacobian(lo) - lie::right_jacobian(hi)).norm(), 1e-10);
-      EXPECT_LE((lie::right_jacobian_inverse(lo) - lie::right_jacobian_inverse(hi)).norm(), 1e-10);
-    }
-    // exp_q switches at theta = 1e-8: below, w = 1 - t^2/8 and k = 1/2 - t^2/48 are exact to eps.
-    for (double f : {1.0 - 1e-6, 1.0 + 1e-6}) {
-      const Vec3 phi = 1e-8 * f * n;
+    for (double theta : {1e-3, 4e-3, 0.01 * (1.0 - 1e-6), 0.01 * (1.0 + 1e-6), 0.03}) {
+      const Vec3 phi = theta * n;
+      const double tol = theta < 0.01 ? 1e-15 : 1e-14;
+      EXPECT_LE((lie::exp(phi) - exp_ld(phi)).cwiseAbs().maxCoeff(), tol) << theta;
+      EXPECT_LE((lie::right_jacobian(phi) - right_jacobian_ld(phi)).cwiseAbs().maxCoeff(), tol) << theta;
+      EXPECT_LE((lie::right_jacobian_inverse(phi) - right_jacobian_inverse_ld(phi)).cwiseAbs().maxCoeff(), tol)
+          << theta;
       const Eigen::Quaterniond q = lie::exp_q(phi);
-      EXPECT_NEAR(q.w(), std::cos(0.5e-8 * f), 1e-16);
-      EXPECT_LE((q.vec() - 0.5 * phi).norm(), 1e-22);  // sin(t/2)/t - 1/2 ~ t^2/48 ~ 2e-18 relative
+      const long double h = 0.5L * static_cast<long double>(theta);
+      EXPECT_NEAR(q.w(), static_cast<double>(std::cos(h)), 1e-16) << theta;
+      EXPECT_LE((q.vec() - static_cast<double>(std::sin(h) / static_cast<long double>(theta)) * phi).norm(), 1e-17)
+          << theta;
     }
+    // Tiny angles: the series still give the first-order forms.
+    const Vec3 tiny = 1e-9 * n;
+    EXPECT_LE((lie::exp(tiny) - exp_series(tiny)).norm(), 1e-18);
+    EXPECT_LE((lie::right_jacobian(tiny) - right_jacobian_series(tiny)).norm(), 1e-18);
+    EXPECT_LE((lie::right_jacobian_inverse(tiny) - right_jacobian_inverse_series(tiny)).norm(), 1e-18);
     // log_q switches at |vec| = 1e-8: compare against 2 atan2(s, w) / s * vec on both sides.
     for (double f : {1.0 - 1e-6, 1.0 + 1e-6}) {
       const double s = 1e-8 * f;

@@ -4,7 +4,9 @@
 //   J_r^-1(phi) = I + 1/2 phi^ + (1/t^2 - (1+cos t)/(2 t sin t)) phi^^
 //   J_l(phi) = J_r(-phi),  J_l^-1(phi) = J_r^-1(-phi)
 // Identities: Log(Exp(phi) Exp(d)) ~ phi + J_r^-1(phi) d;  Exp(phi + d) ~ Exp(phi) Exp(J_r(phi) d).
-// Small angles use series expansions so every function is smooth through 0.
+// Small angles (theta < 0.01 rad: every 1 kHz IMU step) use the series through theta^6, which
+// are exact to double precision there (next terms < 1e-21 relative) and avoid the cancellation
+// of 1 - cos t and t - sin t; they also skip sqrt, sin and cos.
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -14,6 +16,8 @@ namespace camimu::lie {
 
 using Mat3 = Eigen::Matrix3d;
 using Vec3 = Eigen::Vector3d;
+
+constexpr double kSeriesThetaSq = 1e-4;  // theta < 0.01 rad
 
 inline Mat3 hat(const Vec3& v) {
   Mat3 m;
@@ -28,9 +32,10 @@ inline Eigen::Quaterniond exp_q(const Vec3& phi) {
   const double theta_sq = phi.squaredNorm();
   const double theta = std::sqrt(theta_sq);
   double w, k;  // q = [w, k*phi]
-  if (theta < 1e-8) {
-    w = 1.0 - theta_sq / 8.0;
-    k = 0.5 - theta_sq / 48.0;
+  if (theta_sq < kSeriesThetaSq) {
+    const double t2 = theta_sq;  // cos(t/2), sin(t/2)/t
+    w = 1.0 - t2 / 8.0 * (1.0 - t2 / 48.0 * (1.0 - t2 / 120.0));
+    k = 0.5 * (1.0 - t2 / 24.0 * (1.0 - t2 / 80.0 * (1.0 - t2 / 168.0)));
   } else {
     w = std::cos(0.5 * theta);
     k = std::sin(0.5 * theta) / theta;
@@ -41,7 +46,12 @@ inline Eigen::Quaterniond exp_q(const Vec3& phi) {
 inline Mat3 exp(const Vec3& phi) {
   const double theta_sq = phi.squaredNorm();
   const Mat3 K = hat(phi);
-  if (theta_sq < 1e-10) return Mat3::Identity() + K + 0.5 * K * K;
+  if (theta_sq < kSeriesThetaSq) {
+    const double t2 = theta_sq;  // sin t / t, (1 - cos t) / t^2
+    const double a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0));
+    const double b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
+    return Mat3::Identity() + a * K + b * K * K;
+  }
   const double theta = std::sqrt(theta_sq);
   return Mat3::Identity() + std::sin(theta) / theta * K + (1.0 - std::cos(theta)) / theta_sq * K * K;
 }
@@ -66,7 +76,12 @@ inline Vec3 log(const Mat3& R) { return log_q(Eigen::Quaterniond(R)); }
 inline Mat3 right_jacobian(const Vec3& phi) {
   const double theta_sq = phi.squaredNorm();
   const Mat3 K = hat(phi);
-  if (theta_sq < 1e-10) return Mat3::Identity() - 0.5 * K + K * K / 6.0;
+  if (theta_sq < kSeriesThetaSq) {
+    const double t2 = theta_sq;  // (1 - cos t) / t^2, (t - sin t) / t^3
+    const double b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
+    const double c = (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0))) / 6.0;
+    return Mat3::Identity() - b * K + c * K * K;
+  }
   const double theta = std::sqrt(theta_sq);
   return Mat3::Identity() - (1.0 - std::cos(theta)) / theta_sq * K +
          (theta - std::sin(theta)) / (theta_sq * theta) * K * K;
@@ -75,7 +90,10 @@ inline Mat3 right_jacobian(const Vec3& phi) {
 inline Mat3 right_jacobian_inverse(const Vec3& phi) {
   const double theta_sq = phi.squaredNorm();
   const Mat3 K = hat(phi);
-  if (theta_sq < 1e-10) return Mat3::Identity() + 0.5 * K + K * K / 12.0;
+  if (theta_sq < kSeriesThetaSq) {  // 1/12 + t^2/720 + t^4/30240 + t^6/1209600
+    const double t2 = theta_sq;
+    return Mat3::Identity() + 0.5 * K + (1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 / 1209600.0))) * K * K;
+  }
   const double theta = std::sqrt(theta_sq);
   const double c = 1.0 / theta_sq - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));
   return Mat3::Identity() + 0.5 * K + c * K * K;
