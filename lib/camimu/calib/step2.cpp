@@ -13,6 +13,7 @@
 #include "camimu/calib/velocity_elimination.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
+#include "camimu/core/parallel.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -23,41 +24,43 @@ using Eigen::Vector3d;
 
 std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& set, const std::vector<StampedPose>& poses,
                                                             const SolverOptions& options, double scale_ref) {
-  std::vector<TranslationInterval> out;
-  out.reserve(set.preintegrated.size());
+  // Independent per interval: chunks on options.num_threads threads (identical for any count).
+  std::vector<TranslationInterval> out(set.preintegrated.size());
   const double sp2 = options.position_noise_m * options.position_noise_m;
-  for (size_t k = 0; k < set.preintegrated.size(); ++k) {
-    const Preintegrated& pre = set.preintegrated[k];
-    TranslationInterval m;
-    m.dt_s = pre.dt_s;
-    m.dv = pre.dv;
-    m.dp = pre.dp;
-    m.d_dv_d_bg = pre.d_dv_d_bg;
-    m.d_dv_d_ba = pre.d_dv_d_ba;
-    m.d_dp_d_bg = pre.d_dp_d_bg;
-    m.d_dp_d_ba = pre.d_dp_d_ba;
-    m.gyro_bias_lin_radps = pre.gyro_bias_lin_radps;
-    m.accel_bias_lin_mps2 = pre.accel_bias_lin_mps2;
-    const StampedPose& a = poses[set.pose_i[k]];
-    const StampedPose& b = poses[set.pose_j[k]];
-    m.R_world_cam_i = a.q_world_cam.toRotationMatrix();
-    m.R_world_cam_j = b.q_world_cam.toRotationMatrix();
-    m.P_i = a.p_world_cam;
-    m.P_j = b.p_world_cam;
-    m.gravity_norm_mps2 = options.gravity_norm_mps2;
-    // Weight: the (dv, dp) block of the preintegration covariance, plus camera position noise
-    // on both ends of the interval in the position rows (isotropic, so R_i^T (2 sp^2 I) R_i = 2 sp^2 I).
-    Eigen::Matrix<double, 6, 6> Sigma = pre.covariance.block<6, 6>(3, 3);
-    Sigma.block<3, 3>(3, 3) += 2.0 * sp2 * Matrix3d::Identity();
-    if (options.free_scale) {
-      m.position_per_scale = true;
-      Sigma.block<3, 3>(3, 0) /= scale_ref;
-      Sigma.block<3, 3>(0, 3) /= scale_ref;
-      Sigma.block<3, 3>(3, 3) /= scale_ref * scale_ref;
+  const size_t n = out.size();
+  parallel_chunks(n, useful_threads(options.num_threads, n), [&](size_t, size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) {
+      const Preintegrated& pre = set.preintegrated[k];
+      TranslationInterval& m = out[k];
+      m.dt_s = pre.dt_s;
+      m.dv = pre.dv;
+      m.dp = pre.dp;
+      m.d_dv_d_bg = pre.d_dv_d_bg;
+      m.d_dv_d_ba = pre.d_dv_d_ba;
+      m.d_dp_d_bg = pre.d_dp_d_bg;
+      m.d_dp_d_ba = pre.d_dp_d_ba;
+      m.gyro_bias_lin_radps = pre.gyro_bias_lin_radps;
+      m.accel_bias_lin_mps2 = pre.accel_bias_lin_mps2;
+      const StampedPose& a = poses[set.pose_i[k]];
+      const StampedPose& b = poses[set.pose_j[k]];
+      m.R_world_cam_i = a.q_world_cam.toRotationMatrix();
+      m.R_world_cam_j = b.q_world_cam.toRotationMatrix();
+      m.P_i = a.p_world_cam;
+      m.P_j = b.p_world_cam;
+      m.gravity_norm_mps2 = options.gravity_norm_mps2;
+      // Weight: the (dv, dp) block of the preintegration covariance, plus camera position noise
+      // on both ends of the interval in the position rows (isotropic, so R_i^T (2 sp^2 I) R_i = 2 sp^2 I).
+      Eigen::Matrix<double, 6, 6> Sigma = pre.covariance.block<6, 6>(3, 3);
+      Sigma.block<3, 3>(3, 3) += 2.0 * sp2 * Matrix3d::Identity();
+      if (options.free_scale) {
+        m.position_per_scale = true;
+        Sigma.block<3, 3>(3, 0) /= scale_ref;
+        Sigma.block<3, 3>(0, 3) /= scale_ref;
+        Sigma.block<3, 3>(3, 3) /= scale_ref * scale_ref;
+      }
+      m.sqrt_information = Eigen::Matrix<double, 6, 6>(Eigen::LLT<Eigen::Matrix<double, 6, 6>>(Sigma.inverse()).matrixU()) / options.translation_sigma_scale;
     }
-    m.sqrt_information = Eigen::Matrix<double, 6, 6>(Eigen::LLT<Eigen::Matrix<double, 6, 6>>(Sigma.inverse()).matrixU()) / options.translation_sigma_scale;
-    out.push_back(m);
-  }
+  });
   return out;
 }
 
@@ -215,24 +218,27 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   // rv, rp: metric residuals for statistics; rc (optional): the residuals the cost whitens.
   auto residual_vectors = [&](std::vector<Vector3d>& rv, std::vector<Vector3d>& rp,
                               std::vector<Eigen::Matrix<double, 6, 1>>* rc = nullptr) {
-    rv.clear();
-    rp.clear();
-    if (rc) rc->clear();
-    TranslationState st;
-    st.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]);
-    st.gyro_bias_radps = Vector3d(bg[0], bg[1], bg[2]);
-    st.gravity_unit = u;
-    st.log_scale = log_scale[0];
-    st.p_imu_cam_m = p_bc;
-    st.accel_bias_mps2 = ba;
-    for (size_t k = 0; k < iv.size(); ++k) {
-      st.v_i = v[set.pose_i[k]];
-      st.v_j = v[set.pose_j[k]];
-      const Eigen::Matrix<double, 6, 1> r = translation_residual(iv[k], st);
-      rv.push_back(r.head<3>());
-      rp.push_back(r.tail<3>());
-      if (rc) rc->push_back(translation_cost_residual(iv[k], st));
-    }
+    rv.resize(iv.size());
+    rp.resize(iv.size());
+    if (rc) rc->resize(iv.size());
+    TranslationState s0;
+    s0.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]);
+    s0.gyro_bias_radps = Vector3d(bg[0], bg[1], bg[2]);
+    s0.gravity_unit = u;
+    s0.log_scale = log_scale[0];
+    s0.p_imu_cam_m = p_bc;
+    s0.accel_bias_mps2 = ba;
+    parallel_chunks(iv.size(), useful_threads(options.num_threads, iv.size()), [&](size_t, size_t begin, size_t end) {
+      TranslationState st = s0;
+      for (size_t k = begin; k < end; ++k) {
+        st.v_i = v[set.pose_i[k]];
+        st.v_j = v[set.pose_j[k]];
+        const Eigen::Matrix<double, 6, 1> r = translation_residual(iv[k], st);
+        rv[k] = r.head<3>();
+        rp[k] = r.tail<3>();
+        if (rc) (*rc)[k] = translation_cost_residual(iv[k], st);
+      }
+    });
   };
   std::vector<Vector3d> rv0, rp0;
   residual_vectors(rv0, rp0);
