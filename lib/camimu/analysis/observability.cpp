@@ -168,20 +168,45 @@ void excitation(const std::vector<ImuSample>& imu, const Eigen::Vector3d& bg, Ob
 
 namespace {
 
-// A held direction (unit, resolution-scaled) without its components below 1 %, renormalised.
-// Moving the held coordinate by 100 resolutions moves such a component by less than one
-// resolution, so dropping it does not change what is held; keeping it does harm: the hold
-// prior is stiff (calib/hold_prior.hpp, 1e3 per resolution) and applied per parameter group,
-// so a 1e-4 rotation component of the yaw-only lever-arm direction (noise in the predicted
-// information) pinned R_imu_cam's yaw to its closed-form start with ~6 % of the data's
-// information there: the held yaw came out at 6 % of the start's error (0.32-0.74 deg on the
-// yaw-only preset), independent of the lever-arm prior.
-Eigen::VectorXd drop_negligible_components(Eigen::VectorXd v) {
+// Held directions are what calib/add_hold_prior holds, so they are shaped for how it holds them:
+// it is stiff (1e3 per resolution) and is added per block set, once for {rotation, gyro bias,
+// time offset} (with the rotation costs) and once for {translation, accelerometer bias} (step 2),
+// each time restricted to that set's columns. A direction with components in both sets is
+// therefore held as two separate directions, and a small component becomes a stiff prior of its
+// own: the yaw-only lever-arm direction carried a 1e-4 rotation component (noise in the predicted
+// information), which pinned R_imu_cam's yaw to its closed-form start with ~6 % of the data's
+// information there (the held yaw came out at 6 % of the start's error: 0.32-0.74 deg on the
+// yaw-only preset, independent of the lever-arm prior).
+//
+// Holding any vector w with w.v != 0 removes the null direction v from the solve, so each
+// direction is restricted to its dominant block set (the other set's part is estimated instead),
+// and components below 1 % are dropped (moving the held coordinate by 100 resolutions moves them
+// by less than one). Directions mostly outside both sets (gravity, scale: add_hold_prior has no
+// blocks for them) are left as they are.
+bool in_first_hold_set(const std::string& name) {
+  return name.rfind("rotation", 0) == 0 || name.rfind("gyro_bias", 0) == 0 || name == "time_offset_s";
+}
+bool in_second_hold_set(const std::string& name) {
+  return name.rfind("translation_m", 0) == 0 || name.rfind("accel_bias_mps2", 0) == 0;
+}
+
+Eigen::VectorXd shape_held_direction(Eigen::VectorXd v, const std::vector<std::string>& names) {
+  double first = 0, second = 0;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    const std::string& n = names[static_cast<size_t>(i)];
+    if (in_first_hold_set(n)) first += v(i) * v(i);
+    if (in_second_hold_set(n)) second += v(i) * v(i);
+  }
+  const double total = v.squaredNorm();
+  if (total <= 0 || std::max(first, second) < 0.01 * total) return v;
+  const bool keep_first = first >= second;
   constexpr double kNegligible = 0.01;
-  for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (std::abs(v(i)) < kNegligible) v(i) = 0.0;
-  const double norm = v.norm();
-  return norm > 0 ? Eigen::VectorXd(v / norm) : v;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    const std::string& n = names[static_cast<size_t>(i)];
+    const bool kept_set = keep_first ? in_first_hold_set(n) : in_second_hold_set(n);
+    if (!kept_set || std::abs(v(i)) < kNegligible * std::sqrt(total)) v(i) = 0.0;
+  }
+  return v / v.norm();
 }
 
 std::string short_number(double v) {
@@ -408,13 +433,13 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
         e(static_cast<Eigen::Index>(i)) = 1.0;
         dirs.push_back(e);
       }
-    // Orthonormalise (modified Gram-Schmidt), dropping dependent rows; then drop the negligible
-    // components (see drop_negligible_components).
+    // Shape each for the hold (shape_held_direction), orthonormalise (modified Gram-Schmidt,
+    // which keeps vectors inside one block set there), dropping dependent rows.
     std::vector<Eigen::VectorXd> basis;
     for (Eigen::VectorXd v : dirs) {
-      v = drop_negligible_components(v);
+      v = shape_held_direction(v, P.names);
       for (const auto& b : basis) v -= b.dot(v) * b;
-      if (v.norm() > 1e-6) basis.push_back(drop_negligible_components(v.normalized()));
+      if (v.norm() > 1e-6) basis.push_back(shape_held_direction(v.normalized(), P.names));
     }
     hold->names = P.names;
     hold->resolution = res;
