@@ -120,6 +120,32 @@ TEST(SimRecovery, FullPresetEurocNoise) {
   EXPECT_NEAR(r.gravity_world_mps2->norm(), s.gravity_mps2, 1e-9);  // norm is fixed by construction
 }
 
+// Yaw-only motion as configs/sim_yaw_only.yaml (60 s, seed 1, 10 ms offset): p_imu_cam.z is held
+// at 0 (truth 9.8 mm) and the yaw of R_imu_cam about the axis comes from the accelerometer only.
+// It came out 0.32 deg off (2.5 of its 0.128 deg sigma) while the hold pinned it to its start
+// (docs/observability.md); now measured 0.0001 deg. Bounds: every rotation axis within 3 reported
+// sigmas (0.3 % false-alarm rate for a correct sigma; deterministic seed) and below 0.05 deg (the
+// full preset's target); the held lever arm propagates nothing into the rotation (the data show
+// ~1e-5 deg per mm), so no rotation entry in held_prior_dependence and the offset stays within
+// check_offset's 0.5 ms.
+TEST(SimRecovery, YawOnlyHeldLeverArmLeavesYawAccurate) {
+  sim::SimConfig s = sim::preset("yaw-only");
+  s.duration_s = 60.0;
+  s.camera.time_offset_s = 0.01;
+  const sim::SimDataset d = sim::simulate(s);
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
+  report("yaw-only, lever arm z held", r, d.truth);
+  EXPECT_EQ(r.status, "degenerate");
+  ASSERT_TRUE(r.sigma.rotation_deg.has_value());
+  const Eigen::Vector3d rot_axes = rotation_error_axes_deg(d.truth.q_imu_cam, r.q_imu_cam);
+  std::cout << "  rot err axes [deg] " << rot_axes.transpose() << " sigma " << r.sigma.rotation_deg->transpose()
+            << std::endl;
+  EXPECT_TRUE(test::within_sigma(rot_axes, *r.sigma.rotation_deg, 3.0));
+  EXPECT_LE(rot_axes.norm(), 0.05);
+  for (const auto& dep : r.observability.held_prior_dependence) EXPECT_NE(dep.parameter.rfind("rotation", 0), 0u) << dep.parameter;
+  EXPECT_NEAR(r.time_offset_s, 0.01, 0.5e-3);
+}
+
 // Noise-free data: every error source left is the IMU integration (the simulator's IMU samples vs
 // the camimu preintegration's discretisation) and the camera pose interpolation inside the solver.
 // At a 2 kHz IMU rate those are far below 1e-6 (see the printed numbers), so the bounds below are
