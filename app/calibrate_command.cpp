@@ -1,4 +1,5 @@
 // camimu calibrate: options -> CalibrateConfig -> pipeline -> result files + a short summary.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -125,8 +126,20 @@ Command add_calibrate_command(CLI::App& app) {
     // An untrustworthy result is not written, so it can never replace earlier good results;
     // the summary and the advice still say what was found and why.
     const bool bad = untrustworthy(r, config);
+    const auto t_write = std::chrono::steady_clock::now();
     const std::vector<std::string> files = bad ? std::vector<std::string>{} : write_results(r, req);
+    const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_write).count();
     print_summary(stdout, r, config.output_dir, files);
+    {  // per-stage times at -v (calibration.yaml has them too, without the write)
+      char buf[64];
+      std::string line = "stage times [s]:";
+      for (const auto& [stage, seconds] : r.solver.stage_times_s) {
+        std::snprintf(buf, sizeof buf, " %s %.3f,", stage.c_str(), seconds);
+        line += buf;
+      }
+      std::snprintf(buf, sizeof buf, " write %.3f; total %.3f", write_s, r.solver.time_s + write_s);
+      log::info(line + buf);
+    }
     for (const auto& a : r.observability.advice) log::warn(a);
     if (bad) {
       log::error("calibration not trustworthy: status " + r.status + "; nothing written to " + config.output_dir +

@@ -86,6 +86,18 @@ TEST(Cli, CalibrateBundledSample) {
   EXPECT_TRUE(contains(test::read_text(out + "/calibration.yaml"), "status: ok"));
 }
 
+// -v prints every stage's time (issue 9) on stderr, write included; the default level does not.
+TEST(Cli, VerbosePrintsStageTimes) {
+  const std::string dir = test::make_temp_dir("cli_stages");
+  const CliRun v = camimu("calibrate -v --config data/calibrate.yaml -o " + sh_quote(dir + "/v"));
+  ASSERT_EQ(v.code, 0) << v.err;
+  for (const char* stage : {"stage times [s]:", " read ", " align ", " step1 ", " step2 ", " analyse ", " write ", "total "})
+    EXPECT_TRUE(contains(v.err, stage)) << stage << " missing in:\n" << v.err;
+  const CliRun quiet = camimu("calibrate --config data/calibrate.yaml -o " + sh_quote(dir + "/q"));
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_FALSE(contains(quiet.err, "stage times")) << quiet.err;
+}
+
 // A still dataset cannot determine anything: exit 3.
 TEST(Cli, StillDatasetIsUntrustworthy) {
   const std::string tmp = test::make_temp_dir("cli_still");
