@@ -171,9 +171,6 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   r.solver.relinearisations = s1.summary.relinearisations;
   r.solver.converged = s1.summary.converged;
   r.solver.termination = s1.summary.termination;
-  r.solver.intervals_used = s1.intervals.rotation.size();
-  r.solver.intervals_dropped_gap = s1.intervals.dropped_gap;
-  r.solver.intervals_dropped_span = s1.intervals.dropped_span;
   log::info("step 1: " + std::to_string(s1.summary.iterations) + " iterations, " + s1.summary.termination);
 
   Step1State final1 = s1.state;
@@ -207,6 +204,10 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   // The final solve's intervals (its linearisation point is within the first-order range of the
   // solution, which the residuals account for through their bias and offset Jacobians).
   const IntervalSet& final_intervals = s2 ? s2->intervals : s1.intervals;
+  // The counts of the final solve (the time offset it ends at decides which intervals the IMU covers).
+  r.solver.intervals_used = final_intervals.rotation.size();
+  r.solver.intervals_dropped_gap = final_intervals.dropped_gap;
+  r.solver.intervals_dropped_span = final_intervals.dropped_span;
   const std::vector<Eigen::Vector3d> before = rotation_residuals(s1.intervals, s1.initial);
   const std::vector<Eigen::Vector3d> after = rotation_residuals(final_intervals, final1);
   r.rotation_residuals.unit = "deg";
@@ -223,9 +224,14 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     if (row.outlier) ++r.rotation_residuals.outliers;
     r.interval_residuals.push_back(row);
   }
-  // "before" rows: s1.intervals and final_intervals come from the same pose pairs.
-  for (size_t k = 0; k < std::min(before.size(), r.interval_residuals.size()); ++k)
-    r.interval_residuals[k].rotation_before_deg = before[k] * kRadToDeg;
+  // "before" rows: matched by pose index (step 1's intervals may miss or add an interval at the
+  // ends of the IMU span against the final ones); both lists ascend, so one merge pass.
+  for (size_t k = 0, m = 0; k < before.size(); ++k) {
+    const size_t pi = s1.intervals.pose_i[k];
+    while (m < final_intervals.pose_i.size() && final_intervals.pose_i[m] < pi) ++m;
+    if (m == final_intervals.pose_i.size()) break;
+    if (final_intervals.pose_i[m] == pi) r.interval_residuals[m].rotation_before_deg = before[k] * kRadToDeg;
+  }
   if (s2) {
     r.velocity_residuals = s2->velocity_residuals;
     r.position_residuals = s2->position_residuals;
