@@ -6,6 +6,7 @@
 #include <ceres/sized_cost_function.h>
 
 #include "camimu/analysis/held_prior.hpp"
+#include "camimu/analysis/observability.hpp"
 #include "camimu/calib/cost_storage.hpp"
 #include "camimu/calib/hold_prior.hpp"
 #include "camimu/calib/information.hpp"
@@ -131,6 +132,67 @@ TEST(HeldPrior, HoldInformationIsWhatTheHeldSolveAdds) {
   EXPECT_LT((recovered.H - data.H).cwiseAbs().maxCoeff(), 1e-3) << recovered.H - data.H;
   EXPECT_EQ(recovered.num_residuals, data.num_residuals);
   EXPECT_NEAR(recovered.weighted_sum_sq, data.weighted_sum_sq, 1e-6 * data.weighted_sum_sq);
+}
+
+// The analysis of a held solve, on a hand-made information matrix where R_imu_cam's rotation.z
+// really does depend on the held lever arm translation_m.z: H_data couples them with
+// c = 0.87 a (so d rotation.z / d p_z = -0.87 rad/m = -0.05 deg/mm), and the solve's information
+// carries the hold on top. Expected: the hold is taken out, the rotation.z sigma is
+// sqrt(1/a + 0.87^2 * 0.05^2) (f = 1; 2.5 deg instead of 0.03 deg with the held p_z known exactly),
+// the verdict drops to weak (> 10 resolutions), the note and the lever-arm warning appear, and the
+// uncoupled rotation.x keeps its 1/sqrt(1e8) sigma.
+TEST(HeldPrior, HeldSolveAnalysisPropagatesTheLeverArmPriorIntoYaw) {
+  const std::vector<std::string> names = {"rotation.x", "rotation.y", "rotation.z",
+                                          "translation_m.x", "translation_m.y", "translation_m.z"};
+  const double a = 4e6, c = 0.87 * a;
+  Eigen::MatrixXd H_data = Eigen::VectorXd((Eigen::VectorXd(6) << 1e8, 1e8, a, 1e6, 1e6, 4e6).finished()).asDiagonal();
+  H_data(2, 5) = H_data(5, 2) = c;  // c^2 < a * H_55: positive definite
+  Eigen::MatrixXd H_pred = H_data;  // the motion's structure: p_z is a null direction
+  H_pred.row(5).setZero();
+  H_pred.col(5).setZero();
+
+  HoldSpec spec;
+  spec.names = names;
+  spec.resolution = (Eigen::VectorXd(6) << 1e-3, 1e-3, 1e-3, 2e-3, 2e-3, 2e-3).finished();
+  spec.directions = Eigen::MatrixXd::Zero(1, 6);
+  spec.directions(0, 5) = 1.0;
+  Step1State state;
+  CalibrationResult r;
+  r.p_imu_cam_m = Eigen::Vector3d::Zero();  // at the hold value
+  const Information hold = hold_information(spec, state, &*r.p_imu_cam_m, nullptr, names);
+  auto with_hold = [&](const Eigen::MatrixXd& H) {
+    Information info;
+    info.names = names;
+    info.H = H + hold.H;
+    info.num_parameters = 6;
+    info.num_residuals = 1000 + hold.num_residuals;
+    info.weighted_sum_sq = 994.0 + hold.weighted_sum_sq;  // variance factor 1
+    return info;
+  };
+  CalibrateConfig config;
+  config.solver.hold = spec;
+  config.solver.fix_gyro_bias = config.solver.fix_time_offset = true;
+  apply_uncertainty_and_observability(with_hold(H_data), with_hold(H_pred), {}, {}, state, config, r);
+
+  ASSERT_TRUE(r.sigma.rotation_deg.has_value());
+  EXPECT_NEAR(r.sigma.rotation_deg->z(), std::sqrt(1.0 / a + 0.87 * 0.87 * 0.05 * 0.05) * 180.0 / M_PI, 1e-6);
+  EXPECT_NEAR(r.sigma.rotation_deg->x(), 1e-4 * 180.0 / M_PI, 1e-9);
+  EXPECT_FALSE(r.sigma.translation_m.has_value());  // p_z itself stays unobservable
+  const ParameterObservability* yaw = nullptr;
+  for (const auto& p : r.observability.parameters)
+    if (p.name == "rotation.z") yaw = &p;
+  ASSERT_NE(yaw, nullptr);
+  EXPECT_EQ(yaw->verdict, "weak");
+  EXPECT_NE(yaw->note.find("determined only given the held translation_m.z prior: moves 0.05 deg per mm"), std::string::npos)
+      << yaw->note;
+  ASSERT_EQ(r.observability.held_prior_dependence.size(), 1u);
+  EXPECT_NEAR(r.observability.held_prior_dependence[0].per_held_unit, -0.87 * 180.0 / M_PI, 1e-6);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("R_imu_cam about the single rotation axis is determined only given the held lever-arm "
+                               "prior (translation_m.z)"),
+            std::string::npos)
+      << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("rotate about a second axis"), std::string::npos);
 }
 
 TEST(HeldPrior, DefaultsDependOnAConfiguredExtrinsic) {
