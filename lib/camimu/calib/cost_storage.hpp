@@ -2,10 +2,9 @@
 //
 // Problems here are built with CostStorage::problem_options(), which leaves the cost and loss
 // functions unowned: with ownership, Ceres keeps one std::map entry per cost function and per
-// loss object, and on a 1-hour recording (216 k residual blocks per step-2 problem) inserting
-// and tearing down those maps cost more than the whole least-squares solve. Residual blocks of
-// one kind share one loss object (Ceres only calls its const Evaluate). Declare the storage
-// before the problem so that it outlives it.
+// loss object (measured: ~2 s on a 1-hour recording when every interval was its own block).
+// Losses are shared (Ceres and the normal-equation sums only call their const Evaluate).
+// Declare the storage before the problem so that it outlives it.
 #pragma once
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
@@ -41,8 +40,6 @@ class CostStorage {
     if (loss) losses_.emplace_back(loss);
     return loss;
   }
-
-  void reserve(size_t costs) { costs_.reserve(costs_.size() + costs); }
 
  private:
   std::vector<std::unique_ptr<ceres::CostFunction>> costs_;

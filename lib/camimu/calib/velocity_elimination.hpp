@@ -59,8 +59,8 @@ using GlobalJacobian = Eigen::Matrix<double, 6, kGlobalDim>;
 class VelocityElimination : public ceres::EvaluationCallback {
  public:
   // intervals[k] joins poses pose_i[k] and pose_i[k] + 1; `velocities` (one per pose, warm start
-  // and result) is updated at every evaluation. `loss` (may be null) must be the loss Ceres
-  // applies to the ReducedTranslationCost blocks. `threads` split the per-interval and per-frame
+  // and result) is updated at every evaluation. `loss` (may be null) is the robust loss of each
+  // interval (applied in the velocity solve and the sums). `threads` split the per-interval and per-frame
   // loops (results identical for any count).
   VelocityElimination(const std::vector<TranslationInterval>& intervals, const std::vector<size_t>& pose_i,
                       Step2Blocks blocks, std::vector<Eigen::Vector3d>* velocities, const ceres::LossFunction* loss,
