@@ -437,7 +437,10 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
     // which keeps vectors inside one block set there), dropping dependent rows.
     std::vector<Eigen::VectorXd> basis;
     for (Eigen::VectorXd v : dirs) {
+      const Eigen::VectorXd raw = v;
       v = shape_held_direction(v, P.names);
+      const double dropped = std::sqrt(std::max(0.0, 1.0 - std::pow(raw.dot(v) / raw.norm(), 2)));
+      if (dropped > 1e-9) log::debug("held direction shaped for the hold: dropped " + std::to_string(dropped) + " of its norm");
       for (const auto& b : basis) v -= b.dot(v) * b;
       if (v.norm() > 1e-6) basis.push_back(shape_held_direction(v.normalized(), P.names));
     }
