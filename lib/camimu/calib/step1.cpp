@@ -62,31 +62,33 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   const double sc2 = std::pow(options.rotation_noise_deg * kDeg, 2);
   ImuNoise noise = options.imu_noise;
   if (with_accel_terms) noise.accel_noise_density_mps2_sqrthz = options.accel_weight_noise_density_mps2_sqrthz;
-  // Intervals are independent: chunks of camera intervals preintegrate in parallel and are
-  // concatenated in order (identical for any thread count).
+  // Intervals are independent: chunks of camera intervals preintegrate in parallel into their
+  // slots of one pre-sized set, which is then compacted in order (identical for any thread count,
+  // and no second copy of the ~1.3 KB-per-interval data).
   const size_t n = poses.size() < 2 ? 0 : poses.size() - 1;
   const int threads = useful_threads(options.num_threads, n);
-  std::vector<IntervalSet> parts(static_cast<size_t>(threads));
+  IntervalSet out;
+  out.rotation.resize(n);
+  out.preintegrated.resize(n);
+  std::vector<char> kept(n, 0);
+  std::vector<size_t> dropped_gap(static_cast<size_t>(threads), 0), dropped_span(static_cast<size_t>(threads), 0);
   parallel_chunks(n, threads, [&](size_t c, size_t begin, size_t end) {
-    IntervalSet& out = parts[c];
     size_t hint = 0;
-    out.rotation.reserve(end - begin);
-    out.preintegrated.reserve(end - begin);
     for (size_t i = begin; i < end; ++i) {
       const size_t j = i + 1;
       const int64_t t_i = poses[i].t_ns + off_ns, t_j = poses[j].t_ns + off_ns;
       if (t_i < imu.front().t_ns || t_j > imu.back().t_ns) {
-        ++out.dropped_span;
+        ++dropped_span[c];
         continue;
       }
-      Preintegrated pre = preintegrate(imu, t_i, t_j, lin.gyro_bias_radps, Vector3d::Zero(), noise, max_step,
-                                       &hint, with_accel_terms ? CovarianceMode::full : CovarianceMode::rotation,
-                                       !with_accel_terms);
+      Preintegrated& pre = out.preintegrated[i];
+      pre = preintegrate(imu, t_i, t_j, lin.gyro_bias_radps, Vector3d::Zero(), noise, max_step, &hint,
+                         with_accel_terms ? CovarianceMode::full : CovarianceMode::rotation, !with_accel_terms);
       if (!pre.valid) {
-        ++out.dropped_gap;
+        ++dropped_gap[c];
         continue;
       }
-      RotationInterval m;
+      RotationInterval& m = out.rotation[i];
       m.dR = pre.dR;
       m.d_dR_d_bg = pre.d_dR_d_bg;
       m.gyro_bias_lin_radps = lin.gyro_bias_radps;
@@ -97,27 +99,27 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
       // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (math-note §1.3); L = chol(Sigma^-1)^T.
       const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
       m.sqrt_information = Matrix3d(Eigen::LLT<Matrix3d>(Sigma.inverse()).matrixU()) / options.rotation_sigma_scale;
-      out.rotation.push_back(m);
-      out.preintegrated.push_back(std::move(pre));
-      out.pose_i.push_back(i);
-      out.pose_j.push_back(j);
+      kept[i] = 1;
     }
   });
-  if (parts.size() == 1) return std::move(parts.front());
-  IntervalSet out;
-  size_t total = 0;
-  for (const IntervalSet& p : parts) total += p.rotation.size();
-  out.rotation.reserve(total);
-  out.preintegrated.reserve(total);
-  out.pose_i.reserve(total);
-  out.pose_j.reserve(total);
-  for (IntervalSet& p : parts) {
-    std::move(p.rotation.begin(), p.rotation.end(), std::back_inserter(out.rotation));
-    std::move(p.preintegrated.begin(), p.preintegrated.end(), std::back_inserter(out.preintegrated));
-    out.pose_i.insert(out.pose_i.end(), p.pose_i.begin(), p.pose_i.end());
-    out.pose_j.insert(out.pose_j.end(), p.pose_j.begin(), p.pose_j.end());
-    out.dropped_gap += p.dropped_gap;
-    out.dropped_span += p.dropped_span;
+  size_t w = 0;
+  out.pose_i.reserve(n);
+  out.pose_j.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (!kept[i]) continue;
+    if (w != i) {
+      out.rotation[w] = out.rotation[i];
+      out.preintegrated[w] = out.preintegrated[i];
+    }
+    out.pose_i.push_back(i);
+    out.pose_j.push_back(i + 1);
+    ++w;
+  }
+  out.rotation.resize(w);
+  out.preintegrated.resize(w);
+  for (int c = 0; c < threads; ++c) {
+    out.dropped_gap += dropped_gap[static_cast<size_t>(c)];
+    out.dropped_span += dropped_span[static_cast<size_t>(c)];
   }
   return out;
 }

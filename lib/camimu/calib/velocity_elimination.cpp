@@ -245,7 +245,8 @@ void VelocityElimination::evaluate(bool with_jacobians) {
     }
     return c;
   };
-  std::vector<Eigen::Matrix<double, 3, kGlobalDim>> rhs(S_inv_.size());
+  std::vector<Eigen::Matrix<double, 3, kGlobalDim>>& rhs = rhs_;  // kept: 40 MB on 1 h, page-faulted anew if freed
+  rhs.resize(S_inv_.size());
   parallel_chunks(used_poses_.size(), threads, [&](size_t, size_t begin, size_t end) {
     for (size_t u = begin; u < end; ++u) {
       const size_t f = used_poses_[u];

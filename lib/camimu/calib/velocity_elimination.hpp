@@ -103,6 +103,7 @@ class VelocityElimination : public ceres::EvaluationCallback {
   std::vector<long> prev_interval_, next_interval_;
   std::vector<size_t> used_poses_;
   NormalEquations<kGlobalDim> sums_;
+  std::vector<Eigen::Matrix<double, 3, kGlobalDim>> rhs_;  // per pose, the Jacobian pass's right-hand sides
   bool have_residuals_ = false, have_jacobians_ = false;
 };
 
