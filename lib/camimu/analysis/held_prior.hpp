@@ -2,8 +2,10 @@
 //
 // When the motion leaves directions undetermined, the pipeline solves again with those
 // directions held at a prior (calib/hold_prior.hpp). Every other parameter is then determined
-// only GIVEN the held values: e.g. with yaw-only motion the lever arm along the yaw axis is held
-// at 0, and the yaw of R_imu_cam about that axis moves with it. The held solve's own information
+// only GIVEN the held values: e.g. at a constant angular rate the time offset is held, and the
+// rotation about the rate axis moves with it (0.024 deg per ms on the constant-rate preset; with
+// yaw-only motion, by contrast, the yaw does not move with the held lever arm: 1e-5 deg/mm).
+// The held solve's own information
 // treats the held directions as known exactly; here they are known to a prior 1-sigma instead.
 //
 // Coordinates (resolution-scaled z = S^-1 x, S = diag(resolution), as in HoldSpec): the held
