@@ -5,6 +5,7 @@
 
 #include <iostream>
 #include <map>
+#include <set>
 
 #include "camimu/analysis/observability.hpp"
 #include "camimu/core/errors.hpp"
@@ -71,6 +72,11 @@ TEST(Observability, YawOnlyLeavesTranslationAlongTheAxisFree) {
   EXPECT_LT(err.cwiseAbs().maxCoeff(), 0.1) << err.transpose();
   EXPECT_NEAR(r.time_offset_s, d.truth.time_offset_s, 1e-3);
   EXPECT_FALSE(r.observability.advice.empty());
+  // The held rerun's stage times carry their own names: calibration.yaml's stage_times_s map
+  // must not repeat a key.
+  std::set<std::string> stages;
+  for (const auto& stage : r.solver.stage_times_s) EXPECT_TRUE(stages.insert(stage.first).second) << stage.first;
+  EXPECT_TRUE(stages.count("step2") && stages.count("held_step2"));
 }
 
 const HeldDependence* find_dependence(const CalibrationResult& r, const std::string& parameter, const std::string& held) {

@@ -298,6 +298,8 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     for (const auto& w : h.warnings)
       if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(w);
     h.warnings = std::move(warnings);
+    // The held rerun's stages follow the first pass's under their own names (YAML keys are unique).
+    for (auto& stage : h.solver.stage_times_s) stage.first = "held_" + stage.first;
     h.solver.stage_times_s.insert(h.solver.stage_times_s.begin(), r.solver.stage_times_s.begin(), r.solver.stage_times_s.end());
     for (auto& p : h.observability.parameters) {
       if (p.verdict != "unobservable") continue;
