@@ -30,31 +30,33 @@ Vector3d rotation_residual(const RotationInterval& m, const Eigen::Quaterniond& 
   return e;
 }
 
+RotationLinearisation linearise_rotation(const RotationInterval& m, const Eigen::Quaterniond& q_imu_cam,
+                                         const Vector3d& gyro_bias_radps, double time_offset_s) {
+  Matrix3d d_e_d_phi, d_e_d_bg;
+  Vector3d d_e_d_offset;
+  const Vector3d e = rotation_residual(m, q_imu_cam, gyro_bias_radps, time_offset_s, &d_e_d_phi, &d_e_d_bg, &d_e_d_offset);
+  RotationLinearisation out;
+  out.residual = m.sqrt_information * e;
+  out.jacobian << m.sqrt_information * d_e_d_phi, m.sqrt_information * d_e_d_bg, m.sqrt_information * d_e_d_offset;
+  return out;
+}
+
 bool RotationCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
   const Eigen::Map<const Vector3d> bg(parameters[1]);
   const double offset = parameters[2][0];
-  Matrix3d d_e_d_phi, d_e_d_bg;
-  Vector3d d_e_d_offset;
-  const bool want = jacobians != nullptr;
-  const Vector3d e = rotation_residual(m_, q, bg, offset, want ? &d_e_d_phi : nullptr,
-                                       want ? &d_e_d_bg : nullptr, want ? &d_e_d_offset : nullptr);
   Eigen::Map<Vector3d> r(residuals);
-  r = m_.sqrt_information * e;
-  if (!jacobians) return true;
-  if (jacobians[0]) {
-    Eigen::Map<Eigen::Matrix<double, 3, 4, Eigen::RowMajor>> J(jacobians[0]);
-    const Matrix3d d_r_d_phi = m_.sqrt_information * d_e_d_phi;
-    J = lift_quaternion_jacobian<3>(d_r_d_phi, parameters[0]);
+  if (!jacobians) {
+    r = m_.sqrt_information * rotation_residual(m_, q, bg, offset);
+    return true;
   }
-  if (jacobians[1]) {
-    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(jacobians[1]);
-    J = m_.sqrt_information * d_e_d_bg;
-  }
-  if (jacobians[2]) {
-    Eigen::Map<Vector3d> J(jacobians[2]);
-    J = m_.sqrt_information * d_e_d_offset;
-  }
+  const RotationLinearisation t = linearise_rotation(m_, q, bg, offset);
+  r = t.residual;
+  if (jacobians[0])
+    Eigen::Matrix<double, 3, 4, Eigen::RowMajor>::Map(jacobians[0]) =
+        lift_quaternion_jacobian<3>(Matrix3d(t.jacobian.leftCols<3>()), parameters[0]);
+  if (jacobians[1]) Eigen::Matrix<double, 3, 3, Eigen::RowMajor>::Map(jacobians[1]) = t.jacobian.middleCols<3>(3);
+  if (jacobians[2]) Vector3d::Map(jacobians[2]) = t.jacobian.col(6);
   return true;
 }
 

@@ -38,6 +38,15 @@ Eigen::Vector3d rotation_residual(const RotationInterval& m, const Eigen::Quater
                                   Eigen::Matrix3d* d_e_d_phi = nullptr, Eigen::Matrix3d* d_e_d_bg = nullptr,
                                   Eigen::Vector3d* d_e_d_offset = nullptr);
 
+// Whitened residual r = L e and its tangent Jacobian d_r_d_x = L [d_e_d_phi d_e_d_bg d_e_d_offset]
+// (columns: rotation 3, gyro bias 3, time offset 1), as RotationCost and the compressed sums use them.
+struct RotationLinearisation {
+  Eigen::Vector3d residual;
+  Eigen::Matrix<double, 3, 7> jacobian;
+};
+RotationLinearisation linearise_rotation(const RotationInterval& m, const Eigen::Quaterniond& q_imu_cam,
+                                         const Eigen::Vector3d& gyro_bias_radps, double time_offset_s);
+
 // Parameter blocks: q_imu_cam [x,y,z,w] (RightQuaternionManifold), gyro_bias_radps[3], time_offset_s[1].
 class RotationCost : public ceres::SizedCostFunction<3, 4, 3, 1> {
  public:

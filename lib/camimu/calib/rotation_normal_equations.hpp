@@ -13,7 +13,7 @@
 
 namespace camimu {
 
-constexpr int kRotationDim = 7;
+constexpr int kRotationDim = 7;  // RotationLinearisation's columns
 
 class RotationNormalEquations : public ceres::EvaluationCallback {
  public:
