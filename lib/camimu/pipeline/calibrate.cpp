@@ -96,6 +96,18 @@ void fill_rate_series(const std::vector<ImuSample>& imu, const std::vector<Stamp
   }
 }
 
+// fn(k, m) for every pair with from[k] == to[m] (interval start poses); both lists ascend, so one
+// merge pass.
+template <typename Fn>
+void for_matching_poses(const std::vector<size_t>& from, const std::vector<size_t>& to, const Fn& fn) {
+  size_t m = 0;
+  for (size_t k = 0; k < from.size(); ++k) {
+    while (m < to.size() && to[m] < from[k]) ++m;
+    if (m == to.size()) return;
+    if (to[m] == from[k]) fn(k, m);
+  }
+}
+
 // The held solve's verdicts, except that what the first pass found unobservable (and held) stays
 // unobservable, with the first pass's note, and its group's sigma null; advice is the union.
 void keep_unobservable(const ObservabilityReport& first, CalibrationResult& h) {
@@ -225,27 +237,18 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     r.interval_residuals.push_back(row);
   }
   // "before" rows: matched by pose index (step 1's intervals may miss or add an interval at the
-  // ends of the IMU span against the final ones); both lists ascend, so one merge pass.
-  for (size_t k = 0, m = 0; k < before.size(); ++k) {
-    const size_t pi = s1.intervals.pose_i[k];
-    while (m < final_intervals.pose_i.size() && final_intervals.pose_i[m] < pi) ++m;
-    if (m == final_intervals.pose_i.size()) break;
-    if (final_intervals.pose_i[m] == pi) r.interval_residuals[m].rotation_before_deg = before[k] * kRadToDeg;
-  }
+  // ends of the IMU span against the final ones).
+  for_matching_poses(s1.intervals.pose_i, final_intervals.pose_i, [&](size_t k, size_t m) {
+    r.interval_residuals[m].rotation_before_deg = before[k] * kRadToDeg;
+  });
   if (s2) {
     r.velocity_residuals = s2->velocity_residuals;
     r.position_residuals = s2->position_residuals;
-    // Match step-2 rows to rotation rows by pose index: both lists ascend, so one merge pass.
-    size_t m = 0;
-    for (size_t k = 0; k < s2->interval_pose_i.size(); ++k) {
-      const size_t pi = s2->interval_pose_i[k];
-      while (m < final_intervals.pose_i.size() && final_intervals.pose_i[m] < pi) ++m;
-      if (m == final_intervals.pose_i.size()) break;
-      if (final_intervals.pose_i[m] != pi) continue;
+    for_matching_poses(s2->interval_pose_i, final_intervals.pose_i, [&](size_t k, size_t m) {
       r.interval_residuals[m].has_translation = true;
       r.interval_residuals[m].velocity_after_mps = s2->velocity_residuals_per_interval[k];
       r.interval_residuals[m].position_after_m = s2->position_residuals_per_interval[k];
-    }
+    });
   }
   fill_rate_series(imu.samples, poses, final_intervals, final1, r);
   // Without the joint refinement, step 1 and step 2 are separate problems: their information
