@@ -27,6 +27,8 @@
 #include <ceres/loss_function.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <utility>
 #include <vector>
 
 #include "camimu/core/parallel.hpp"
