@@ -220,6 +220,8 @@ TEST(So3, SmallAngleBranchesAreContinuousWithClosedForms) {
     EXPECT_LE((lie::exp(tiny) - exp_series(tiny)).norm(), 1e-18);
     EXPECT_LE((lie::right_jacobian(tiny) - right_jacobian_series(tiny)).norm(), 1e-18);
     EXPECT_LE((lie::right_jacobian_inverse(tiny) - right_jacobian_inverse_series(tiny)).norm(), 1e-18);
+    EXPECT_NEAR(lie::exp_q(tiny).w(), std::cos(0.5e-9), 1e-16);
+    EXPECT_LE((lie::exp_q(tiny).vec() - 0.5 * tiny).norm(), 1e-22);  // sin(t/2)/t - 1/2 ~ t^2/48
     // log_q switches at |vec| = 1e-8: compare against 2 atan2(s, w) / s * vec on both sides.
     for (double f : {1.0 - 1e-6, 1.0 + 1e-6}) {
       const double s = 1e-8 * f;
