@@ -79,12 +79,6 @@ TEST(Observability, YawOnlyLeavesTranslationAlongTheAxisFree) {
   EXPECT_TRUE(stages.count("step2") && stages.count("held_step2"));
 }
 
-const HeldDependence* find_dependence(const CalibrationResult& r, const std::string& parameter, const std::string& held) {
-  for (const auto& d : r.observability.held_prior_dependence)
-    if (d.parameter == parameter && d.held == held) return &d;
-  return nullptr;
-}
-
 const ParameterObservability* find_parameter(const CalibrationResult& r, const std::string& name) {
   for (const auto& p : r.observability.parameters)
     if (p.name == name) return &p;
@@ -120,36 +114,53 @@ TEST(Observability, YawOnlyHeldYawIndependentOfStartAndLeverArmPrior) {
   for (const auto& p : a.observability.parameters) EXPECT_EQ(p.note.find("determined only given"), std::string::npos) << p.name;
 }
 
-// Constant rate: the time offset is held at 0 (truth 10 ms) and, at the held solution, R_imu_cam
-// depends on it (the rotation residual's offset term is the camera rate rotated into the IMU
-// frame). End to end: the rotation carries the note and the warning, and its sigma includes the
-// 0.02 s prior's part (|d rotation.z / d offset| * 0.02 s). Not asserted here: accuracy. On this
-// preset the held solve's R_imu_cam is ~140 deg off the truth (before and after the held-prior
-// work; the rotation about the single constant axis lands in another minimum), which no local
-// sigma can describe: an open problem (docs/observability.md). The propagation algebra itself is
-// checked in held_prior_test.cpp.
-TEST(Observability, ConstantRateRotationDependsOnTheHeldTimeOffset) {
+// Constant rate about one axis with the IMU standing still: R_imu_cam about the axis and gravity
+// about it are an exact symmetry of the cost (analysis/single_axis.hpp). Before the single-axis
+// check, this realisation's R_imu_cam came out ~140 deg off the truth with a reported sigma of
+// ~1 deg. Now the rotation must not be reported as estimated, while what the motion does
+// determine stays accurate: the axis itself (R_imu_cam maps the camera-frame axis onto the IMU
+// axis; measured 0.003-0.016 deg over 5 seeds at 40 s, bound 0.1 deg) and the gyro bias (errors
+// up to 1.3e-4 rad/s measured, reported sigma ~1e-3 because it includes the held offset's
+// prior: within 3 sigma and below 5e-4).
+TEST(Observability, ConstantRateRotationAboutTheAxisIsNotReported) {
   sim::SimConfig s = sim::preset("constant-rate");
   s.duration_s = 40.0;
   const sim::SimDataset d = sim::simulate(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
   ASSERT_EQ(r.status, "degenerate");
-  const HeldDependence* dep = find_dependence(r, "rotation.z", "time_offset_s");
-  ASSERT_NE(dep, nullptr);
-  EXPECT_EQ(dep->held_unit, "s");
-  EXPECT_EQ(dep->parameter_unit, "deg");
-  EXPECT_NEAR(dep->held_prior_sigma, 0.02, 1e-12);
-  EXPECT_NEAR(dep->shift_per_prior_sigma, 0.02 * std::abs(dep->per_held_unit), 1e-12);
-  const ParameterObservability* p = find_parameter(r, "rotation.z");
-  ASSERT_NE(p, nullptr);
-  EXPECT_NE(p->note.find("determined only given the held time_offset_s prior"), std::string::npos) << p->note;
-  bool warned = false;
-  for (const auto& w : r.warnings) warned = warned || w.find("determined only given the held time_offset_s prior") != std::string::npos;
-  EXPECT_TRUE(warned);
-  ASSERT_TRUE(r.sigma.rotation_deg.has_value());
-  std::cout << "  constant-rate rotation.z: " << dep->per_held_unit * 1e-3 << " deg per ms of the held offset, sigma "
-            << r.sigma.rotation_deg->z() << " deg" << std::endl;
-  EXPECT_GE(r.sigma.rotation_deg->z(), dep->shift_per_prior_sigma * 0.999);
+  const ObservabilityReport& o = r.observability;
+  ASSERT_TRUE(o.single_axis_analysed);
+  EXPECT_LT(o.off_axis_rate_snr, 3.0);
+  EXPECT_LT(o.cross_axis_accel_snr, 3.0);
+  const Eigen::Vector3d axis_imu = Eigen::Vector3d(0.3, -0.4, 0.8).normalized();  // the preset's rate
+  EXPECT_GT(std::abs(o.rotation_axis_imu.dot(axis_imu)), std::cos(0.01));
+  // The camera-frame axis has components on all three rotation tangents: all unobservable, with
+  // the symmetry named, and no rotation or gravity sigma.
+  for (const char* name : {"rotation.x", "rotation.y", "rotation.z", "gravity.tangent_a", "gravity.tangent_b"}) {
+    const ParameterObservability* p = find_parameter(r, name);
+    ASSERT_NE(p, nullptr) << name;
+    EXPECT_EQ(p->verdict, "unobservable") << name;
+    EXPECT_NE(p->note.find("exact symmetry"), std::string::npos) << name << ": " << p->note;
+  }
+  EXPECT_FALSE(r.sigma.rotation_deg.has_value());
+  EXPECT_FALSE(r.sigma.gravity_direction_deg.has_value());
+  EXPECT_EQ(find_parameter(r, "time_offset_s")->verdict, "unobservable");
+  bool advised = false;
+  for (const auto& a : o.advice) advised = advised || a.find("about the rotation axis") != std::string::npos;
+  EXPECT_TRUE(advised);
+  // What is determined.
+  const Eigen::Vector3d axis_cam = d.truth.q_imu_cam.conjugate() * axis_imu;
+  const double axis_error_deg = std::acos(std::min(1.0, (r.q_imu_cam * axis_cam).dot(axis_imu))) * test::kRadToDeg;
+  std::cout << "  constant-rate axis error " << axis_error_deg << " deg, gyro bias error "
+            << (r.gyro_bias_radps - d.truth.gyro_bias_radps).transpose() << std::endl;
+  EXPECT_LT(axis_error_deg, 0.1);
+  ASSERT_TRUE(r.sigma.gyro_bias_radps.has_value());
+  EXPECT_TRUE(test::within_sigma(r.gyro_bias_radps - d.truth.gyro_bias_radps, *r.sigma.gyro_bias_radps, 3.0));
+  EXPECT_LT((r.gyro_bias_radps - d.truth.gyro_bias_radps).cwiseAbs().maxCoeff(), 5e-4);
+  // Gravity on the right sheet: the accelerometer bias stays small (truth |b_a| = 0.04 m/s^2; the
+  // mirrored solution this run used to reach had 16.7 m/s^2).
+  ASSERT_TRUE(r.accel_bias_mps2.has_value());
+  EXPECT_LT(r.accel_bias_mps2->norm(), 0.5);
 }
 
 TEST(Observability, PlanarAsYawOnly) {

@@ -2,9 +2,9 @@
 //
 // When the motion leaves directions undetermined, the pipeline solves again with those
 // directions held at a prior (calib/hold_prior.hpp). Every other parameter is then determined
-// only GIVEN the held values: e.g. at a constant angular rate the time offset is held, and the
-// rotation about the rate axis moves with it (0.024 deg per ms on the constant-rate preset; with
-// yaw-only motion, by contrast, the yaw does not move with the held lever arm: 1e-5 deg/mm).
+// only GIVEN the held values: e.g. on a turntable (one axis, no sideways acceleration) the
+// rotation about the axis is held, and the lever arm's direction turns with it; with yaw-only
+// hand-held motion, by contrast, the yaw does not move with the held lever arm (1e-5 deg/mm).
 // The held solve's own information
 // treats the held directions as known exactly; here they are known to a prior 1-sigma instead.
 //

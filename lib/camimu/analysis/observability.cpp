@@ -6,7 +6,10 @@
 #include <map>
 #include <sstream>
 
+#include <ceres/sphere_manifold.h>
+
 #include "camimu/analysis/held_prior.hpp"
+#include "camimu/analysis/single_axis.hpp"
 #include "camimu/core/log.hpp"
 
 namespace camimu {
@@ -229,6 +232,49 @@ std::string prior_text(const HeldDependence& d) {
   return "its prior 1-sigma " + short_number(d.held_prior_sigma) + " " + d.held_unit;
 }
 
+// The components of the symmetry's direction (analysis/single_axis.hpp) become unobservable:
+// rotation.* along the camera-frame axis (the rotation tangent is the right perturbation
+// R_imu_cam Exp(d), and Exp(theta n_b) R_imu_cam = R_imu_cam Exp(theta R_cam_imu n_b)), and
+// gravity.* along the tangent of -n x g, translation_m.* along n_b x p. Components below 10 % of
+// their direction are left.
+void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& gravity_world,
+                        const std::optional<Eigen::Vector3d>& p_imu_cam_m, ParameterVerdicts& pv) {
+  std::ostringstream why;
+  why.precision(2);
+  why << "all rotation is about one axis and the IMU does not accelerate across it (off-axis rate " << axis.off_axis_rate_snr
+      << "x, cross-axis acceleration " << axis.cross_axis_accel_snr << "x the noise): the rotation about the axis "
+      << ", gravity and the lever arm about it are an exact symmetry";
+  // Gravity tangent coordinates of the ambient change -n x u (u = g / |g|).
+  Eigen::Vector2d g_tangent = Eigen::Vector2d::Zero();
+  const Eigen::Vector3d u = gravity_world.normalized();
+  const Eigen::Vector3d dg = -axis.axis_world.cross(u);
+  if (dg.norm() > 0.1) {
+    ceres::SphereManifold<3> sphere;
+    Eigen::Matrix<double, 3, 2, Eigen::RowMajor> J;
+    sphere.PlusJacobian(u.data(), J.data());
+    g_tangent = (J.transpose() * J).ldlt().solve(J.transpose() * dg);
+    g_tangent.normalize();
+  }
+  // The lever arm turns with the rotation (p -> Exp(theta n_b) p): its direction about the axis
+  // is free too once it is off the axis by more than its 2 mm resolution.
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();
+  if (p_imu_cam_m && axis.axis_imu.cross(*p_imu_cam_m).norm() > 2e-3) dp = axis.axis_imu.cross(*p_imu_cam_m).normalized();
+  for (auto& p : pv.per_dimension) {
+    double c = 0;
+    if (p.name == "translation_m.x") c = dp.x();
+    if (p.name == "translation_m.y") c = dp.y();
+    if (p.name == "translation_m.z") c = dp.z();
+    if (p.name == "rotation.x") c = axis.axis_cam.x();
+    if (p.name == "rotation.y") c = axis.axis_cam.y();
+    if (p.name == "rotation.z") c = axis.axis_cam.z();
+    if (p.name == "gravity.tangent_a") c = g_tangent.x();
+    if (p.name == "gravity.tangent_b") c = g_tangent.y();
+    if (std::abs(c) < 0.1) continue;
+    p.verdict = "unobservable";
+    p.note = why.str();
+  }
+}
+
 // Held solve (config.solver.hold set): the sigmas become the held-prior propagation of
 // analysis/held_prior.hpp; a parameter that moves by at least its resolution per prior sigma of
 // a held direction gets a note (and `weak` when its propagated sigma exceeds 10 resolutions), and
@@ -292,7 +338,7 @@ void apply_held_prior(const Information& data, const HoldSpec& spec, const HeldP
 
 void apply_uncertainty_and_observability(const Information& measured, const Information& predicted_in,
                                          const std::vector<ImuSample>& imu,
-                                         const std::vector<StampedPose>& /*poses*/, const Step1State& state,
+                                         const std::vector<StampedPose>& poses, const Step1State& state,
                                          const CalibrateConfig& config, CalibrationResult& r, HoldSpec* hold) {
   ObservabilityReport& o = r.observability;
   o.analysed = true;
@@ -327,6 +373,22 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
       note << "little angular acceleration (excitation " << snr << "x the gyro noise)";
       p.note = note.str();
     }
+  }
+  // Single-axis rotation without acceleration across the axis: R_imu_cam about the axis and
+  // gravity about it are not determined, whatever the local information says.
+  SingleAxisCheck axis;
+  if (config.estimate_full && r.gravity_world_mps2) {
+    axis = check_single_axis(r.rates, imu, poses, state, config.solver.imu_noise.gyro_noise_density_radps_sqrthz,
+                             config.solver.imu_noise.accel_noise_density_mps2_sqrthz,
+                             config.solver.rotation_noise_deg / kRadToDeg);
+    o.single_axis_analysed = axis.analysed;
+    o.rotation_axis_imu = axis.axis_imu;
+    o.off_axis_rate_snr = axis.off_axis_rate_snr;
+    o.cross_axis_accel_snr = axis.cross_axis_accel_snr;
+    log::debug("single-axis check: axis_imu " + short_number(axis.axis_imu.x()) + " " + short_number(axis.axis_imu.y()) +
+               " " + short_number(axis.axis_imu.z()) + ", off-axis rate snr " + short_number(axis.off_axis_rate_snr) +
+               ", cross-axis accel snr " + short_number(axis.cross_axis_accel_snr));
+    if (axis.symmetric()) mark_axis_symmetry(axis, *r.gravity_world_mps2, r.p_imu_cam_m, pv);
   }
   if (held_solve) apply_held_prior(info, held, config.observability.held_prior_sigma, pv, r);
   o.weakest_directions = pv.weakest;
@@ -393,7 +455,15 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
     const std::string g = group_of(p.name);
     if (advised[g]) continue;
     advised[g] = true;
-    if (g == "rotation")
+    if (g == "rotation" && axis.symmetric())
+      o.advice.push_back("R_imu_cam about the rotation axis (IMU frame [" + short_number(axis.axis_imu.x()) + ", " +
+                         short_number(axis.axis_imu.y()) + ", " + short_number(axis.axis_imu.z()) +
+                         "]) is not determined: all rotation is about that one axis and the IMU does not accelerate "
+                         "across it. Rotate about a second axis, or move the sensor sideways while it rotates.");
+    else if (g == "gravity" && axis.symmetric())
+      o.advice.push_back("gravity about the rotation axis is not determined (single-axis rotation without sideways "
+                         "acceleration): rotate about a second axis, or move the sensor sideways while it rotates.");
+    else if (g == "rotation")
       o.advice.push_back("R_imu_cam is not determined: rotate the sensor about at least two different axes.");
     else if (g == "time_offset_s")
       o.advice.push_back("time_offset_s is not determined: vary the angular rate (accelerate and decelerate the "
@@ -433,6 +503,16 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
         e(static_cast<Eigen::Index>(i)) = 1.0;
         dirs.push_back(e);
       }
+    if (axis.symmetric()) {  // rotation about the axis, at its initial value
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const std::string& name = P.names[static_cast<size_t>(i)];
+        if (name == "rotation.x") e(i) = axis.axis_cam.x();
+        if (name == "rotation.y") e(i) = axis.axis_cam.y();
+        if (name == "rotation.z") e(i) = axis.axis_cam.z();
+      }
+      if (e.norm() > 0.5) dirs.push_back(e / e.norm());
+    }
     // Shape each for the hold (shape_held_direction), orthonormalise (modified Gram-Schmidt,
     // which keeps vectors inside one block set there), dropping dependent rows.
     std::vector<Eigen::VectorXd> basis;

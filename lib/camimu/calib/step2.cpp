@@ -151,6 +151,17 @@ LinearInit linear_init_step2(const std::vector<TranslationInterval>& iv, const s
   return out;
 }
 
+Vector3d mean_specific_force_gravity(const std::vector<TranslationInterval>& iv, const Quaterniond& q_imu_cam) {
+  const Matrix3d R_cb = q_imu_cam.toRotationMatrix();
+  Vector3d sum = Vector3d::Zero();
+  double T = 0;
+  for (const TranslationInterval& m : iv) {
+    sum += m.R_world_cam_i * R_cb.transpose() * m.dv;
+    T += m.dt_s;
+  }
+  return T > 0 ? Vector3d(-sum / T) : Vector3d::Zero();
+}
+
 Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                         const Step1Result& step1, const SolverOptions& configured) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -175,17 +186,22 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   const LinearInit init = linear_init_step2(iv, set.pose_i, set.pose_j, lin.q_imu_cam, options.free_scale, 0.3);
   out.gravity_norm_linear_init_mps2 = init.gravity_norm_mps2;
   const double G = options.gravity_norm_mps2;
-  if (std::abs(init.gravity_norm_mps2 - G) > 0.15 * G)
+  // Implausible |g|: the elimination was degenerate or the scale is wrong; its direction is no
+  // better, so gravity starts from the mean specific force instead.
+  const bool linear_gravity_bad = std::abs(init.gravity_norm_mps2 - G) > 0.15 * G;
+  if (linear_gravity_bad)
     out.warnings.push_back("the linear initialisation found |g| = " + std::to_string(init.gravity_norm_mps2) +
                            " m/s^2 (expected " + std::to_string(G) +
-                           "): check the trajectory's scale and units, or use --scale free for monocular SLAM");
+                           "): check the trajectory's scale and units, or use --scale free for monocular SLAM; "
+                           "gravity starts from the mean specific force instead");
   if (options.free_scale && init.state.scale <= 0)
     throw CalibrationError("the linear initialisation found a non-positive trajectory scale; the trajectory does "
                            "not accelerate enough to determine it");
   Step2State x0 = init.state;
   if (options.initial_p_imu_cam_m) x0.p_imu_cam_m = *options.initial_p_imu_cam_m;
   if (options.initial_accel_bias_mps2) x0.accel_bias_mps2 = *options.initial_accel_bias_mps2;
-  x0.gravity_world_mps2 = G * init.state.gravity_world_mps2.normalized();
+  const Vector3d g_start = linear_gravity_bad ? mean_specific_force_gravity(iv, lin.q_imu_cam) : init.state.gravity_world_mps2;
+  x0.gravity_world_mps2 = G * g_start.normalized();
   out.initial = x0;
   if (options.free_scale) iv = make_translation_intervals(set, poses, options, x0.scale);
 

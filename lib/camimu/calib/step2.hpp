@@ -33,6 +33,14 @@ LinearInit linear_init_step2(const std::vector<TranslationInterval>& intervals, 
                              const std::vector<size_t>& pose_j, const Eigen::Quaterniond& q_imu_cam,
                              bool free_scale, double window_s);
 
+// Gravity from the mean specific force: summed over the intervals in IMU-frame-at-start
+// coordinates, sum_k R_world_imu,k dv_k = (v_end - v_start) - g T exactly (b_a = 0, contiguous
+// intervals), so g ~ -sum_k R_world_imu,k dv_k / T, off by the net velocity change over T
+// (rest to rest: 0) and the rotated accelerometer bias (< 1 deg for |b_a| < 0.17 m/s^2). Needs no
+// acceleration, so it holds where the three-frame elimination is degenerate (constant rate).
+Eigen::Vector3d mean_specific_force_gravity(const std::vector<TranslationInterval>& intervals,
+                                            const Eigen::Quaterniond& q_imu_cam);
+
 struct Step2Result {
   Step2State initial, state;
   Step1State step1;  // rotation, gyro bias and offset after the joint refinement

@@ -66,6 +66,11 @@ struct ObservabilityReport {
   Eigen::Vector3d angular_rate_rms_radps = Eigen::Vector3d::Zero();     // per IMU axis
   Eigen::Vector3d angular_accel_rms_radps2 = Eigen::Vector3d::Zero();   // per IMU axis
   double time_offset_excitation_snr = 0;  // rate change vs gyro noise (see analysis/observability.hpp)
+  // Single-axis symmetry check (analysis/single_axis.hpp; full runs only, else not analysed).
+  bool single_axis_analysed = false;
+  Eigen::Vector3d rotation_axis_imu = Eigen::Vector3d::Zero();  // dominant rotation axis, IMU frame, unit
+  double off_axis_rate_snr = 0;     // rate across that axis vs gyro noise
+  double cross_axis_accel_snr = 0;  // acceleration across the axis the symmetry cannot absorb, vs noise
   double thresholds_weak = 0, thresholds_unobservable = 0;
   std::vector<std::string> advice;
   std::vector<HeldDependence> held_prior_dependence;  // empty unless directions were held

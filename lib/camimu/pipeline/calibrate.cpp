@@ -282,6 +282,15 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     if (offset_held) held.solver.initial_time_offset_s = hold.time_offset_s;
     hold.p_imu_cam_m = config.solver.initial_p_imu_cam_m.value_or(Eigen::Vector3d::Zero());
     hold.accel_bias_mps2 = config.solver.initial_accel_bias_mps2.value_or(Eigen::Vector3d::Zero());
+    // A held rotation direction (single-axis symmetry) starts where it is held: step 1's own
+    // closed form lands elsewhere on the symmetry's circle (it depends on the coarse offset), and
+    // the stiff hold would drag the rotation, and gravity with it, across the circle.
+    for (Eigen::Index k = 0; k < hold.directions.rows(); ++k) {
+      double rotation_part = 0;
+      for (Eigen::Index i = 0; i < hold.directions.cols(); ++i)
+        if (hold.names[static_cast<size_t>(i)].rfind("rotation", 0) == 0) rotation_part += std::pow(hold.directions(k, i), 2);
+      if (rotation_part > 0.25) held.solver.initial_q_imu_cam = hold.q_imu_cam;
+    }
     held.solver.hold = hold;
     held.observability.held_prior_sigma = resolve_held_prior_sigmas(
         config.observability.held_prior_sigma,
@@ -295,7 +304,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
       log::debug("held direction " + std::to_string(k) + ":" + d);
     }
     CalibrationResult h = calibrate_data(imu, trajectory, held);
-    h.status = "degenerate";
+    if (h.status != "failed") h.status = "degenerate";  // a failed held solve stays failed
     keep_unobservable(r.observability, h);
     std::vector<std::string> warnings = r.warnings;
     for (const auto& w : h.warnings)
@@ -327,6 +336,9 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   // gives ~30 %).
   constexpr double kMaxMedianRotationResidualDeg = 1.0;
   constexpr double kMaxResidualToRotation = 0.15;
+  // An accelerometer bias above this is not a bias but a wrong solution (gravity absorbed):
+  // MEMS datasheets give below ~0.5 m/s^2 (EuRoC's ADIS16448: ~0.1 m/s^2 estimated).
+  constexpr double kMaxPlausibleAccelBiasMps2 = 2.0;
   std::vector<double> interval_rotation_deg;
   for (const auto& m : final_intervals.rotation) interval_rotation_deg.push_back(lie::log(m.C0).norm() * kRadToDeg);
   std::nth_element(interval_rotation_deg.begin(), interval_rotation_deg.begin() + interval_rotation_deg.size() / 2,
@@ -340,6 +352,12 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
                          " deg per interval (median, " + fmt(100 * ratio) + " % of the camera's rotation) after "
                          "calibration: the inputs do not describe the same motion (check the quaternion order, "
                          "the trajectory's frame T_world_cam vs T_cam_world, and that the files belong together)");
+  } else if (r.accel_bias_mps2 && r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
+    r.status = "failed";
+    r.warnings.push_back("the accelerometer bias came out at |b_a| = " + fmt(r.accel_bias_mps2->norm()) +
+                         " m/s^2, which no working IMU has (MEMS biases are below ~0.5 m/s^2): the solve found a "
+                         "wrong minimum, usually gravity mirrored about a single rotation axis. Record motion "
+                         "about several axes, or fix the bias (accel_bias: {initial_mps2: [...], fixed: true})");
   } else if (!r.solver.converged) {
     r.status = "failed";
     r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");

@@ -174,6 +174,12 @@ std::string calibration_yaml(const CalibrationResult& r) {
   e << YAML::Key << "angular_accel_rms_radps2" << YAML::Value;
   vec(e, o.angular_accel_rms_radps2);
   e << YAML::Key << "time_offset_excitation_snr" << YAML::Value << o.time_offset_excitation_snr;
+  if (o.single_axis_analysed) {
+    e << YAML::Key << "rotation_axis_imu" << YAML::Value;
+    vec(e, o.rotation_axis_imu);
+    e << YAML::Key << "off_axis_rate_snr" << YAML::Value << o.off_axis_rate_snr;
+    e << YAML::Key << "cross_axis_accel_snr" << YAML::Value << o.cross_axis_accel_snr;
+  }
   e << YAML::Key << "advice" << YAML::Value << YAML::BeginSeq;
   for (const auto& a : o.advice) e << a;
   e << YAML::EndSeq;
