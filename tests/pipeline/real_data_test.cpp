@@ -55,6 +55,13 @@ void expect_all_observable(const CalibrationResult& r) {
   for (const char* name : {"rotation.x", "rotation.y", "rotation.z", "time_offset_s", "gyro_bias.x",
                            "translation_m.x", "translation_m.y", "translation_m.z", "accel_bias_mps2.x"})
     EXPECT_TRUE(observable.count(name)) << name << " not judged observable";
+  // Hand-held flight is far from the single-axis symmetry (analysis/single_axis.hpp; it fires
+  // below 3). Measured on the 7 EuRoC trajectories: off-axis rate 145-520, cross-axis acceleration
+  // 27-92 times the noise; 10 leaves room for quieter recordings.
+  if (r.observability.single_axis_analysed) {
+    EXPECT_GT(r.observability.off_axis_rate_snr, 10.0);
+    EXPECT_GT(r.observability.cross_axis_accel_snr, 10.0);
+  }
 }
 
 // Default options, as `camimu calibrate --imu ... --trajectory ...` would use them.

@@ -239,5 +239,24 @@ TEST(SimRecovery, RotationOnlyLeavesTranslationAbsent) {
   EXPECT_LE(std::abs(e.offset_s), 0.5e-3);
 }
 
+// An accelerometer bias no IMU has is a wrong solution, not a result: with a true bias of
+// 3 m/s^2 (well-excited motion, so the solve itself recovers it: measured error < 0.01 m/s^2) the
+// status is failed and the warning names the bias; 1 m/s^2, still below the 2 m/s^2 limit, is ok.
+TEST(SimRecovery, ImplausibleAccelBiasIsFailed) {
+  for (const double bias : {3.0, 1.0}) {
+    sim::SimConfig s = full_preset(30.0);
+    s.imu.accel_bias_mps2 = Eigen::Vector3d(0.0, bias, 0.0);
+    const sim::SimDataset d = sim::simulate(s);
+    const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
+    ASSERT_TRUE(r.accel_bias_mps2.has_value());
+    EXPECT_NEAR(r.accel_bias_mps2->y(), bias, 0.05) << bias;
+    bool warned = false;
+    for (const auto& w : r.warnings) warned = warned || w.find("no working IMU has") != std::string::npos;
+    EXPECT_EQ(r.status, bias > 2.0 ? "failed" : "ok") << bias;
+    EXPECT_EQ(warned, bias > 2.0) << bias;
+    EXPECT_TRUE(untrustworthy(r, test::config_for_sim(s)) == (bias > 2.0)) << bias;
+  }
+}
+
 }  // namespace
 }  // namespace camimu
