@@ -284,7 +284,10 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     const std::unique_ptr<RotationProblem> problem = make_rotation_problem(out.intervals.rotation, q, bg, off, &manifold, options);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = options.max_iterations;
+    // Under a joint step 2 this solve only initialises it: 25 iterations per round (hand-held
+    // data converges in 1-9: EuRoC, the full preset), so directions only the accelerometer
+    // determines (R_imu_cam about a yaw-only axis) no longer wander for 101 iterations a round.
+    so.max_num_iterations = with_information ? options.max_iterations : std::min(options.max_iterations, 25);
     so.num_threads = 1;  // reproducible (see SolverOptions::num_threads)
     // Relative cost change 1e-6 (the Ceres default): measured on EuRoC, tighter tolerances move
     // no parameter by more than a few percent of its sigma but cost 50+ IRLS iterations.
