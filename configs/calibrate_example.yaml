@@ -50,6 +50,7 @@ solver:
 observability:
   weak_below: 0.01             # normalised score thresholds (see docs/observability.md)
   unobservable_below: 0.0001
+  single_axis_snr_below: 3     # one rotation axis and no sideways acceleration: see docs/observability.md
   # held_prior_sigma: {translation_m: 0.05, time_offset_s: 0.02, accel_bias_mps2: 0.2, gyro_bias_radps: 0.01, rotation_deg: 10}
 # gates: {max_rotation_residual_deg: 0.1, max_sigma_rotation_deg: 0.05, max_sigma_time_offset_s: 0.001}
 # expect: {T_imu_cam: [[...4x4...]], time_offset_s: 0, tolerance_deg: 0.1, tolerance_m: 0.01, tolerance_s: 0.002}

@@ -161,6 +161,13 @@ TEST(Observability, ConstantRateRotationAboutTheAxisIsNotReported) {
   // mirrored solution this run used to reach had 16.7 m/s^2).
   ASSERT_TRUE(r.accel_bias_mps2.has_value());
   EXPECT_LT(r.accel_bias_mps2->norm(), 0.5);
+
+  // observability.single_axis_snr_below: 0 turns the check off (the rotation is then judged on
+  // the information alone, as before it existed).
+  CalibrateConfig off = test::config_for_sim(s);
+  off.observability.single_axis_snr = 0.0;
+  const CalibrationResult r_off = calibrate_data(d.imu, d.trajectory, off);
+  for (const auto& p : r_off.observability.parameters) EXPECT_EQ(p.note.find("exact symmetry"), std::string::npos) << p.name;
 }
 
 TEST(Observability, PlanarAsYawOnly) {

@@ -73,7 +73,7 @@ solver:
   accel_weight_noise_density_mps2_sqrthz: 0.05
   joint_refinement: false
   init_window_s: 0.8
-observability: {weak_below: 0.02, unobservable_below: 0.0002}
+observability: {weak_below: 0.02, unobservable_below: 0.0002, single_axis_snr_below: 5}
 gates: {max_rotation_residual_deg: 0.5, max_sigma_rotation_deg: 0.1, max_sigma_time_offset_s: 0.001, max_sigma_translation_m: 0.01}
 expect:
   T_imu_cam: [[0, -1, 0, 0.01], [1, 0, 0, 0.02], [0, 0, 1, 0.03], [0, 0, 0, 1]]
@@ -154,6 +154,7 @@ name: job-a
 
   EXPECT_DOUBLE_EQ(c.observability.weak, 0.02);
   EXPECT_DOUBLE_EQ(c.observability.unobservable, 0.0002);
+  EXPECT_DOUBLE_EQ(c.observability.single_axis_snr, 5.0);
 
   ASSERT_TRUE(c.gates.max_rotation_residual_deg.has_value());
   EXPECT_DOUBLE_EQ(*c.gates.max_rotation_residual_deg, 0.5);
@@ -216,6 +217,13 @@ TEST(Config, WrongTypeNamesField) {
   const std::string path2 = write_config("cfg_type2", "gyro_bias:\n  initial_radps: [1, 2]\n");
   const std::string what2 = load_error(path2);
   EXPECT_NE(what2.find("gyro_bias.initial_radps"), std::string::npos) << what2;
+}
+
+TEST(Config, NegativeSingleAxisSnrNamesFileLineAndField) {
+  const std::string path = write_config("cfg_snr", "observability:\n  single_axis_snr_below: -1\n");
+  const std::string what = load_error(path);
+  EXPECT_NE(what.find("observability.single_axis_snr_below"), std::string::npos) << what;
+  EXPECT_NE(what.find(path + ":2"), std::string::npos) << what;
 }
 
 TEST(Config, BadEnumValueNamesFieldAndValue) {

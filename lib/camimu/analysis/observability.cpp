@@ -344,6 +344,7 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
   o.analysed = true;
   o.thresholds_weak = config.observability.weak;
   o.thresholds_unobservable = config.observability.unobservable;
+  o.thresholds_single_axis_snr = config.observability.single_axis_snr;
   excitation(imu, state.gyro_bias_radps, o);
   // A held solve's information includes the hold prior's stiffness: analyse the data alone.
   const HoldSpec& held = config.solver.hold;
@@ -377,6 +378,7 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
   // Single-axis rotation without acceleration across the axis: R_imu_cam about the axis and
   // gravity about it are not determined, whatever the local information says.
   SingleAxisCheck axis;
+  bool axis_symmetric = false;
   if (config.estimate_full && r.gravity_world_mps2) {
     axis = check_single_axis(r.rates, imu, poses, state, config.solver.imu_noise.gyro_noise_density_radps_sqrthz,
                              config.solver.imu_noise.accel_noise_density_mps2_sqrthz,
@@ -388,7 +390,8 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
     log::debug("single-axis check: axis_imu " + short_number(axis.axis_imu.x()) + " " + short_number(axis.axis_imu.y()) +
                " " + short_number(axis.axis_imu.z()) + ", off-axis rate snr " + short_number(axis.off_axis_rate_snr) +
                ", cross-axis accel snr " + short_number(axis.cross_axis_accel_snr));
-    if (axis.symmetric()) mark_axis_symmetry(axis, *r.gravity_world_mps2, r.p_imu_cam_m, pv);
+    axis_symmetric = axis.symmetric(config.observability.single_axis_snr);
+    if (axis_symmetric) mark_axis_symmetry(axis, *r.gravity_world_mps2, r.p_imu_cam_m, pv);
   }
   if (held_solve) apply_held_prior(info, held, config.observability.held_prior_sigma, pv, r);
   o.weakest_directions = pv.weakest;
@@ -455,12 +458,12 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
     const std::string g = group_of(p.name);
     if (advised[g]) continue;
     advised[g] = true;
-    if (g == "rotation" && axis.symmetric())
+    if (g == "rotation" && axis_symmetric)
       o.advice.push_back("R_imu_cam about the rotation axis (IMU frame [" + short_number(axis.axis_imu.x()) + ", " +
                          short_number(axis.axis_imu.y()) + ", " + short_number(axis.axis_imu.z()) +
                          "]) is not determined: all rotation is about that one axis and the IMU does not accelerate "
                          "across it. Rotate about a second axis, or move the sensor sideways while it rotates.");
-    else if (g == "gravity" && axis.symmetric())
+    else if (g == "gravity" && axis_symmetric)
       o.advice.push_back("gravity about the rotation axis is not determined (single-axis rotation without sideways "
                          "acceleration): rotate about a second axis, or move the sensor sideways while it rotates.");
     else if (g == "rotation")
@@ -503,7 +506,7 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
         e(static_cast<Eigen::Index>(i)) = 1.0;
         dirs.push_back(e);
       }
-    if (axis.symmetric()) {  // rotation about the axis, at its initial value
+    if (axis_symmetric) {  // rotation about the axis, at its initial value
       Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
       for (Eigen::Index i = 0; i < n; ++i) {
         const std::string& name = P.names[static_cast<size_t>(i)];

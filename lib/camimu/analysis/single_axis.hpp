@@ -24,7 +24,7 @@
 //       sigma_k^2 = sigma_a^2 / dt_k + (sigma_rot |s_k|)^2  per component
 //     (accelerometer white noise averaged over the interval, camera rotation noise turning s_k),
 //     is snr_accel. Any other motion across the axis (hand-held translation) leaves a residual.
-// Both at the noise level (below kSymmetrySnr) means the symmetry holds.
+// Both at the noise level (below 3 by default) means the symmetry holds.
 #pragma once
 #include <Eigen/Core>
 #include <vector>
@@ -35,9 +35,6 @@
 
 namespace camimu {
 
-// Below this, an excitation is indistinguishable from noise (as for the time offset).
-constexpr double kSymmetrySnr = 3.0;
-
 struct SingleAxisCheck {
   bool analysed = false;
   Eigen::Vector3d axis_imu = Eigen::Vector3d::UnitZ();  // n_b, unit
@@ -45,8 +42,10 @@ struct SingleAxisCheck {
   Eigen::Vector3d axis_world = Eigen::Vector3d::UnitZ();  // n in the trajectory world
   double off_axis_rate_snr = 0;    // 1. above
   double cross_axis_accel_snr = 0; // 2. above (0 when not analysed)
-  bool symmetric() const {
-    return analysed && off_axis_rate_snr < kSymmetrySnr && cross_axis_accel_snr < kSymmetrySnr;
+  // Both excitations below `snr_below` (default 3, observability.single_axis_snr_below: below
+  // it an excitation is indistinguishable from noise, as for the time offset).
+  bool symmetric(double snr_below = 3.0) const {
+    return analysed && off_axis_rate_snr < snr_below && cross_axis_accel_snr < snr_below;
   }
 };
 

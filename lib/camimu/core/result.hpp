@@ -71,7 +71,7 @@ struct ObservabilityReport {
   Eigen::Vector3d rotation_axis_imu = Eigen::Vector3d::Zero();  // dominant rotation axis, IMU frame, unit
   double off_axis_rate_snr = 0;     // rate across that axis vs gyro noise
   double cross_axis_accel_snr = 0;  // acceleration across the axis the symmetry cannot absorb, vs noise
-  double thresholds_weak = 0, thresholds_unobservable = 0;
+  double thresholds_weak = 0, thresholds_unobservable = 0, thresholds_single_axis_snr = 0;
   std::vector<std::string> advice;
   std::vector<HeldDependence> held_prior_dependence;  // empty unless directions were held
 };

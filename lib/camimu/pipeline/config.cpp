@@ -278,9 +278,15 @@ void apply_config_yaml(const YAML::Node& root, const std::string& src, const std
     if (n["init_window_s"]) c.solver.init_window_s = get<double>(n["init_window_s"], src, "solver.init_window_s");
   }
   if (const YAML::Node n = root["observability"]) {
-    check_keys(n, src, "observability.", {"weak_below", "unobservable_below", "held_prior_sigma"});
+    check_keys(n, src, "observability.", {"weak_below", "unobservable_below", "single_axis_snr_below", "held_prior_sigma"});
     if (n["weak_below"]) c.observability.weak = get<double>(n["weak_below"], src, "observability.weak_below");
     if (n["unobservable_below"]) c.observability.unobservable = get<double>(n["unobservable_below"], src, "observability.unobservable_below");
+    if (n["single_axis_snr_below"]) {
+      c.observability.single_axis_snr = get<double>(n["single_axis_snr_below"], src, "observability.single_axis_snr_below");
+      if (!(c.observability.single_axis_snr >= 0) || !std::isfinite(c.observability.single_axis_snr))
+        throw InputError(src, line_of(n["single_axis_snr_below"]), "observability.single_axis_snr_below",
+                         "must be a number >= 0 (0 turns the check off)");
+    }
     if (const YAML::Node h = n["held_prior_sigma"]) {
       const std::string pre = "observability.held_prior_sigma.";
       check_keys(h, src, pre, {"translation_m", "time_offset_s", "accel_bias_mps2", "rotation_deg", "gyro_bias_radps"});

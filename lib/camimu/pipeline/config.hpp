@@ -24,6 +24,9 @@ struct HeldPriorSigmas {
 struct ObservabilityThresholds {
   double weak = 1e-2;          // normalised score below this: weak
   double unobservable = 1e-4;  // below this: unobservable
+  // Single-axis symmetry (analysis/single_axis.hpp): both excitations below this many times their
+  // noise mark the rotation, gravity and lever arm about the axis unobservable.
+  double single_axis_snr = 3.0;
   HeldPriorSigmas held_prior_sigma;
 };
 

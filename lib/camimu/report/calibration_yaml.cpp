@@ -153,7 +153,8 @@ std::string calibration_yaml(const CalibrationResult& r) {
   e << YAML::Key << "analysed" << YAML::Value << o.analysed;
   e << YAML::Key << "thresholds" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "weak_below"
     << YAML::Value << o.thresholds_weak << YAML::Key << "unobservable_below" << YAML::Value
-    << o.thresholds_unobservable << YAML::EndMap;
+    << o.thresholds_unobservable << YAML::Key << "single_axis_snr_below" << YAML::Value << o.thresholds_single_axis_snr
+    << YAML::EndMap;
   e << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
   for (const auto& p : o.parameters) {
     e << YAML::Key << p.name << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "verdict"

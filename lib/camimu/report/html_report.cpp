@@ -489,7 +489,7 @@ std::string observability_html(const CalibrationResult& r) {
          ", " + fmt(o.rotation_axis_imu.y(), "%.3g") + ", " + fmt(o.rotation_axis_imu.z(), "%.3g") + "] (IMU frame) " +
          fmt(o.off_axis_rate_snr, "%.3g") + "x the gyro noise, acceleration across it " +
          fmt(o.cross_axis_accel_snr, "%.3g") +
-         "x the accelerometer noise. Both below 3: R_imu_cam, gravity and the lever arm about that axis are not "
+         "x the accelerometer noise. Both below " + fmt(o.thresholds_single_axis_snr, "%.3g") + ": R_imu_cam, gravity and the lever arm about that axis are not "
          "determined (docs/observability.md).</p>";
   h += "<div class=\"plot small\" id=\"p-excitation\"></div></section>\n";
   return h;
