@@ -131,7 +131,8 @@ TEST(Observability, ConstantRateRotationAboutTheAxisIsNotReported) {
   const ObservabilityReport& o = r.observability;
   ASSERT_TRUE(o.single_axis_analysed);
   EXPECT_LT(o.off_axis_rate_snr, 3.0);
-  EXPECT_LT(o.cross_axis_accel_snr, 3.0);
+  ASSERT_TRUE(o.cross_axis_accel_snr.has_value());
+  EXPECT_LT(*o.cross_axis_accel_snr, 3.0);
   const Eigen::Vector3d axis_imu = Eigen::Vector3d(0.3, -0.4, 0.8).normalized();  // the preset's rate
   EXPECT_GT(std::abs(o.rotation_axis_imu.dot(axis_imu)), std::cos(0.01));
   // The camera-frame axis has components on all three rotation tangents: all unobservable, with

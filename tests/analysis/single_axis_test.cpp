@@ -52,7 +52,7 @@ Prepared prepare(const sim::SimConfig& s) {
 SingleAxisCheck run(const sim::SimConfig& s) {
   const Prepared p = prepare(s);
   return check_single_axis(p.rates, p.d.imu.samples, p.poses, p.truth, s.imu.gyro_noise_density_radps_sqrthz,
-                           s.imu.accel_noise_density_mps2_sqrthz, s.camera.rotation_noise_deg * M_PI / 180.0);
+                           s.imu.accel_noise_density_mps2_sqrthz, s.camera.rotation_noise_deg * M_PI / 180.0, 3.0);
 }
 
 sim::SimConfig preset(const std::string& name) {
@@ -68,8 +68,9 @@ TEST(SingleAxis, ConstantRateIsTheSymmetry) {
   const SingleAxisCheck c = run(preset("constant-rate"));
   ASSERT_TRUE(c.analysed);
   EXPECT_LT(c.off_axis_rate_snr, 2.0);
-  EXPECT_LT(c.cross_axis_accel_snr, 2.0);
-  EXPECT_TRUE(c.symmetric());
+  ASSERT_TRUE(c.cross_axis_accel_snr.has_value());
+  EXPECT_LT(*c.cross_axis_accel_snr, 2.0);
+  EXPECT_TRUE(c.symmetric);
   // The axis is the rate's direction (0.3, -0.4, 0.8)/|.| in the IMU frame (sign free).
   const Eigen::Vector3d expected = Eigen::Vector3d(0.3, -0.4, 0.8).normalized();
   EXPECT_GT(std::abs(c.axis_imu.dot(expected)), std::cos(0.01));
@@ -80,8 +81,9 @@ TEST(SingleAxis, HandHeldTranslationBreaksIt) {
     const SingleAxisCheck c = run(preset(name));
     ASSERT_TRUE(c.analysed) << name;
     EXPECT_LT(c.off_axis_rate_snr, 2.0) << name;  // one axis ...
-    EXPECT_GT(c.cross_axis_accel_snr, 10.0) << name;  // ... but the IMU accelerates across it
-    EXPECT_FALSE(c.symmetric()) << name;
+    ASSERT_TRUE(c.cross_axis_accel_snr.has_value()) << name;
+    EXPECT_GT(*c.cross_axis_accel_snr, 10.0) << name;  // ... but the IMU accelerates across it
+    EXPECT_FALSE(c.symmetric) << name;
   }
 }
 
@@ -89,7 +91,8 @@ TEST(SingleAxis, FullMotionIsNotSingleAxis) {
   const SingleAxisCheck c = run(preset("full"));
   ASSERT_TRUE(c.analysed);
   EXPECT_GT(c.off_axis_rate_snr, 10.0);
-  EXPECT_FALSE(c.symmetric());
+  EXPECT_FALSE(c.cross_axis_accel_snr.has_value());  // not needed with a second axis, not computed
+  EXPECT_FALSE(c.symmetric);
 }
 
 // A turntable: varying rate about one axis, the IMU standing still. The rate change reveals the
@@ -99,14 +102,14 @@ TEST(SingleAxis, StandingStillWithVaryingRateIsTheSymmetryToo) {
   s.motion.position_terms_m.clear();
   const SingleAxisCheck c = run(s);
   ASSERT_TRUE(c.analysed);
-  EXPECT_TRUE(c.symmetric()) << c.off_axis_rate_snr << " " << c.cross_axis_accel_snr;
+  EXPECT_TRUE(c.symmetric) << c.off_axis_rate_snr << " " << c.cross_axis_accel_snr.value_or(-1);
 }
 
 TEST(SingleAxis, TooFewIntervalsIsNotAnalysed) {
   RateSeries rates;
   const SingleAxisCheck c = check_single_axis(rates, {}, {}, Step1State{}, 1.7e-4, 2e-3, 1e-3);
   EXPECT_FALSE(c.analysed);
-  EXPECT_FALSE(c.symmetric());
+  EXPECT_FALSE(c.symmetric);
 }
 
 // sum_k R_k dv_k = (v_end - v_start) - g T: with the velocity back where it started, gravity comes

@@ -56,11 +56,11 @@ void expect_all_observable(const CalibrationResult& r) {
                            "translation_m.x", "translation_m.y", "translation_m.z", "accel_bias_mps2.x"})
     EXPECT_TRUE(observable.count(name)) << name << " not judged observable";
   // Hand-held flight is far from the single-axis symmetry (analysis/single_axis.hpp; it fires
-  // below 3). Measured on the 7 EuRoC trajectories: off-axis rate 145-520, cross-axis acceleration
-  // 27-92 times the noise; 10 leaves room for quieter recordings.
+  // below 3). Measured on the 7 EuRoC trajectories: off-axis rate 145-520 times the gyro noise
+  // (cross-axis acceleration, computed with the threshold raised, 27-92); 10 leaves room.
   if (r.observability.single_axis_analysed) {
     EXPECT_GT(r.observability.off_axis_rate_snr, 10.0);
-    EXPECT_GT(r.observability.cross_axis_accel_snr, 10.0);
+    EXPECT_FALSE(r.observability.cross_axis_accel_snr.has_value());  // a second axis: not needed
   }
 }
 

@@ -242,7 +242,7 @@ void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& grav
   std::ostringstream why;
   why.precision(2);
   why << "all rotation is about one axis and the IMU does not accelerate across it (off-axis rate " << axis.off_axis_rate_snr
-      << "x, cross-axis acceleration " << axis.cross_axis_accel_snr << "x the noise): the rotation about the axis "
+      << "x, cross-axis acceleration " << axis.cross_axis_accel_snr.value_or(0) << "x the noise): the rotation about the axis "
       << ", gravity and the lever arm about it are an exact symmetry";
   // Gravity tangent coordinates of the ambient change -n x u (u = g / |g|).
   Eigen::Vector2d g_tangent = Eigen::Vector2d::Zero();
@@ -382,15 +382,15 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
   if (config.estimate_full && r.gravity_world_mps2) {
     axis = check_single_axis(r.rates, imu, poses, state, config.solver.imu_noise.gyro_noise_density_radps_sqrthz,
                              config.solver.imu_noise.accel_noise_density_mps2_sqrthz,
-                             config.solver.rotation_noise_deg / kRadToDeg);
+                             config.solver.rotation_noise_deg / kRadToDeg, config.observability.single_axis_snr);
     o.single_axis_analysed = axis.analysed;
     o.rotation_axis_imu = axis.axis_imu;
     o.off_axis_rate_snr = axis.off_axis_rate_snr;
     o.cross_axis_accel_snr = axis.cross_axis_accel_snr;
     log::debug("single-axis check: axis_imu " + short_number(axis.axis_imu.x()) + " " + short_number(axis.axis_imu.y()) +
                " " + short_number(axis.axis_imu.z()) + ", off-axis rate snr " + short_number(axis.off_axis_rate_snr) +
-               ", cross-axis accel snr " + short_number(axis.cross_axis_accel_snr));
-    axis_symmetric = axis.symmetric(config.observability.single_axis_snr);
+               ", cross-axis accel snr " + (axis.cross_axis_accel_snr ? short_number(*axis.cross_axis_accel_snr) : "not computed"));
+    axis_symmetric = axis.symmetric;
     if (axis_symmetric) mark_axis_symmetry(axis, *r.gravity_world_mps2, r.p_imu_cam_m, pv);
   }
   if (held_solve) apply_held_prior(info, held, config.observability.held_prior_sigma, pv, r);

@@ -30,7 +30,7 @@ double median_step_s(const std::vector<double>& t_s) {
 
 SingleAxisCheck check_single_axis(const RateSeries& rates, const std::vector<ImuSample>& imu,
                                   const std::vector<StampedPose>& poses, const Step1State& state,
-                                  double sigma_g, double sigma_a, double sigma_rot) {
+                                  double sigma_g, double sigma_a, double sigma_rot, double snr_below) {
   SingleAxisCheck out;
   const size_t n_rates = rates.gyro_radps.size();
   const double dt_rates = median_step_s(rates.t_s);
@@ -48,6 +48,8 @@ SingleAxisCheck check_single_axis(const RateSeries& rates, const std::vector<Imu
   out.axis_imu = n_b;
   const Eigen::Matrix3d R_ic = state.q_imu_cam.normalized().toRotationMatrix();
   out.axis_cam = R_ic.transpose() * n_b;
+  out.analysed = true;
+  if (!(out.off_axis_rate_snr < snr_below)) return out;
 
   // 2. Mean world specific force per camera interval; the fit P s = A + P R_wi M_k B.
   std::vector<double> imu_t_s;
@@ -79,7 +81,10 @@ SingleAxisCheck check_single_axis(const RateSeries& rates, const std::vector<Imu
     n_sum += r.R_wi * n_b;
     rows.push_back(r);
   }
-  if (rows.size() < 10) return out;
+  if (rows.size() < 10) {
+    out.analysed = false;
+    return out;
+  }
   const Eigen::Vector3d n = n_sum.normalized();
   out.axis_world = n;
   const Eigen::Matrix<double, 3, 2> Ew = plane_basis(n), Eb = plane_basis(n_b);
@@ -111,7 +116,7 @@ SingleAxisCheck check_single_axis(const RateSeries& rates, const std::vector<Imu
   const double rms = std::sqrt(ssr / dof);
   const double noise_rms = std::sqrt(var_sum / static_cast<double>(rows.size()));
   out.cross_axis_accel_snr = rms / noise_rms;
-  out.analysed = true;
+  out.symmetric = *out.cross_axis_accel_snr < snr_below;
   return out;
 }
 

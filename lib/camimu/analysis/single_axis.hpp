@@ -27,6 +27,7 @@
 // Both at the noise level (below 3 by default) means the symmetry holds.
 #pragma once
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "camimu/calib/step1.hpp"
@@ -40,21 +41,22 @@ struct SingleAxisCheck {
   Eigen::Vector3d axis_imu = Eigen::Vector3d::UnitZ();  // n_b, unit
   Eigen::Vector3d axis_cam = Eigen::Vector3d::UnitZ();  // R_cam_imu n_b: the rotation tangent's direction
   Eigen::Vector3d axis_world = Eigen::Vector3d::UnitZ();  // n in the trajectory world
-  double off_axis_rate_snr = 0;    // 1. above
-  double cross_axis_accel_snr = 0; // 2. above (0 when not analysed)
-  // Both excitations below `snr_below` (default 3, observability.single_axis_snr_below: below
-  // it an excitation is indistinguishable from noise, as for the time offset).
-  bool symmetric(double snr_below = 3.0) const {
-    return analysed && off_axis_rate_snr < snr_below && cross_axis_accel_snr < snr_below;
-  }
+  double off_axis_rate_snr = 0;                // 1. above
+  std::optional<double> cross_axis_accel_snr;  // 2. above; only computed for single-axis rotation
+  bool symmetric = false;                      // both below the threshold
+
 };
 
 // `rates`: per camera interval mean gyro (bias-corrected) as in CalibrationResult::rates.
 // `poses` on the IMU clock base (whole-second clock shift applied), stamped t_cam: the IMU instant
 // is t_cam + state.time_offset_s. Needs at least 10 intervals, else analysed = false.
+// `snr_below` (default 3, observability.single_axis_snr_below): below it an excitation is
+// indistinguishable from noise, as for the time offset. 2. is computed only when 1. is below it
+// (it preintegrates every camera interval: 0.8 s on an hour at 1 kHz, for no purpose when the
+// rotation has a second axis).
 SingleAxisCheck check_single_axis(const RateSeries& rates, const std::vector<ImuSample>& imu,
                                   const std::vector<StampedPose>& poses, const Step1State& state,
                                   double gyro_noise_density_radps_sqrthz, double accel_noise_density_mps2_sqrthz,
-                                  double rotation_noise_rad);
+                                  double rotation_noise_rad, double snr_below = 3.0);
 
 }  // namespace camimu

@@ -70,7 +70,8 @@ struct ObservabilityReport {
   bool single_axis_analysed = false;
   Eigen::Vector3d rotation_axis_imu = Eigen::Vector3d::Zero();  // dominant rotation axis, IMU frame, unit
   double off_axis_rate_snr = 0;     // rate across that axis vs gyro noise
-  double cross_axis_accel_snr = 0;  // acceleration across the axis the symmetry cannot absorb, vs noise
+  std::optional<double> cross_axis_accel_snr;  // acceleration across it the symmetry cannot absorb, vs noise
+                                               // (computed only when off_axis_rate_snr is below the threshold)
   double thresholds_weak = 0, thresholds_unobservable = 0, thresholds_single_axis_snr = 0;
   std::vector<std::string> advice;
   std::vector<HeldDependence> held_prior_dependence;  // empty unless directions were held

@@ -179,7 +179,7 @@ std::string calibration_yaml(const CalibrationResult& r) {
     e << YAML::Key << "rotation_axis_imu" << YAML::Value;
     vec(e, o.rotation_axis_imu);
     e << YAML::Key << "off_axis_rate_snr" << YAML::Value << o.off_axis_rate_snr;
-    e << YAML::Key << "cross_axis_accel_snr" << YAML::Value << o.cross_axis_accel_snr;
+    if (o.cross_axis_accel_snr) e << YAML::Key << "cross_axis_accel_snr" << YAML::Value << *o.cross_axis_accel_snr;
   }
   e << YAML::Key << "advice" << YAML::Value << YAML::BeginSeq;
   for (const auto& a : o.advice) e << a;

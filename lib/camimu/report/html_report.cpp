@@ -484,13 +484,14 @@ std::string observability_html(const CalibrationResult& r) {
   axis_row("angular rate rms [rad/s]", o.angular_rate_rms_radps);
   axis_row("angular acceleration rms [rad/s^2]", o.angular_accel_rms_radps2);
   h += "</table>";
-  if (o.single_axis_analysed)
+  if (o.single_axis_analysed) {
     h += "<p class=\"note\">Single-axis check: rotation across the dominant axis [" + fmt(o.rotation_axis_imu.x(), "%.3g") +
          ", " + fmt(o.rotation_axis_imu.y(), "%.3g") + ", " + fmt(o.rotation_axis_imu.z(), "%.3g") + "] (IMU frame) " +
-         fmt(o.off_axis_rate_snr, "%.3g") + "x the gyro noise, acceleration across it " +
-         fmt(o.cross_axis_accel_snr, "%.3g") +
-         "x the accelerometer noise. Both below " + fmt(o.thresholds_single_axis_snr, "%.3g") + ": R_imu_cam, gravity and the lever arm about that axis are not "
-         "determined (docs/observability.md).</p>";
+         fmt(o.off_axis_rate_snr, "%.3g") + "x the gyro noise";
+    if (o.cross_axis_accel_snr) h += ", acceleration across it " + fmt(*o.cross_axis_accel_snr, "%.3g") + "x the accelerometer noise";
+    h += ". Both below " + fmt(o.thresholds_single_axis_snr, "%.3g") +
+         ": R_imu_cam, gravity and the lever arm about that axis are not determined (docs/observability.md).</p>";
+  }
   h += "<div class=\"plot small\" id=\"p-excitation\"></div></section>\n";
   return h;
 }
