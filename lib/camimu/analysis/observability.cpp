@@ -242,8 +242,8 @@ void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& grav
   std::ostringstream why;
   why.precision(2);
   why << "all rotation is about one axis and the IMU does not accelerate across it (off-axis rate " << axis.off_axis_rate_snr
-      << "x, cross-axis acceleration " << axis.cross_axis_accel_snr.value_or(0) << "x the noise): the rotation about the axis "
-      << ", gravity and the lever arm about it are an exact symmetry";
+      << "x, cross-axis acceleration " << axis.cross_axis_accel_snr.value_or(0) << "x the noise): R_imu_cam, gravity and the lever arm about the axis are an exact symmetry of the "
+         "cost";
   // Gravity tangent coordinates of the ambient change -n x u (u = g / |g|).
   Eigen::Vector2d g_tangent = Eigen::Vector2d::Zero();
   const Eigen::Vector3d u = gravity_world.normalized();
@@ -269,7 +269,7 @@ void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& grav
     if (p.name == "rotation.z") c = axis.axis_cam.z();
     if (p.name == "gravity.tangent_a") c = g_tangent.x();
     if (p.name == "gravity.tangent_b") c = g_tangent.y();
-    if (std::abs(c) < 0.1) continue;
+    if (std::abs(c) < 0.1 || p.verdict == "unobservable") continue;  // an unobservable one keeps its reason
     p.verdict = "unobservable";
     p.note = why.str();
   }

@@ -322,7 +322,11 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
                           g == "accel_bias_mps2" ? "the prior accel_bias_mps2 = [" + fmt(hold.accel_bias_mps2.x()) + ", " +
                                                        fmt(hold.accel_bias_mps2.y()) + ", " + fmt(hold.accel_bias_mps2.z()) + "]" :
                                                  "its initial value";
-      p.note += (p.note.empty() ? "" : "; ") + std::string("held at ") + value + " (not estimated)";
+      // Gravity has no hold of its own: it follows the held directions (the rotation about a
+      // single axis).
+      p.note += (p.note.empty() ? "" : "; ") +
+                (g == "gravity" ? std::string("follows the held directions (not estimated)")
+                                : std::string("held at ") + value + " (not estimated)");
     }
     h.solver.time_s += seconds_since(t_all) - h.solver.time_s;
     return h;
