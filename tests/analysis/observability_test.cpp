@@ -173,12 +173,24 @@ TEST(Observability, ConstantRateRotationAboutTheAxisIsNotReported) {
 
 TEST(Observability, PlanarAsYawOnly) {
   // math-note §5: rotation about the vertical only -> p_imu_cam along that axis is a null direction.
-  const CalibrationResult r = run_preset("planar");
+  sim::SimDataset d;
+  const CalibrationResult r = run_preset("planar", &d);
   const auto v = verdicts(r);
   EXPECT_EQ(r.status, "degenerate");
   EXPECT_EQ(v.at("translation_m.z"), "unobservable");
   EXPECT_EQ(v.at("translation_m.x"), "observable");
   EXPECT_EQ(v.at("accel_bias_mps2.z"), "observable");  // |g| fixed: b_a along g is determined
+  // The determined values stay accurate. Rotation about the yaw axis comes from the planar
+  // acceleration (measured 0.002-0.027 deg over 3 seeds at 30 and 60 s; the x/y tilt is bounded
+  // as in the yaw-only test, 0.1 deg), x/y lever arm to the 3 mm step-2 target, z held at 0.
+  EXPECT_LT(test::rotation_error_axes_deg(d.truth.q_imu_cam, r.q_imu_cam).cwiseAbs().maxCoeff(), 0.1);
+  ASSERT_TRUE(r.p_imu_cam_m.has_value());
+  EXPECT_NEAR(r.p_imu_cam_m->x(), d.truth.p_imu_cam_m.x(), 3e-3);
+  EXPECT_NEAR(r.p_imu_cam_m->y(), d.truth.p_imu_cam_m.y(), 3e-3);
+  EXPECT_NEAR(r.p_imu_cam_m->z(), 0.0, 1e-4);
+  EXPECT_NEAR(r.time_offset_s, d.truth.time_offset_s, 1e-3);
+  EXPECT_FALSE(r.sigma.translation_m.has_value());
+  EXPECT_FALSE(r.observability.cross_axis_accel_snr.value_or(0) < 3.0);  // no single-axis symmetry here
 }
 
 TEST(Observability, SingleAxisLeavesTranslationAlongTheAxisFree) {

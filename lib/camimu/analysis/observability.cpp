@@ -241,9 +241,9 @@ void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& grav
                         const std::optional<Eigen::Vector3d>& p_imu_cam_m, ParameterVerdicts& pv) {
   std::ostringstream why;
   why.precision(2);
-  why << "all rotation is about one axis and the IMU does not accelerate across it (off-axis rate " << axis.off_axis_rate_snr
-      << "x, cross-axis acceleration " << axis.cross_axis_accel_snr.value_or(0) << "x the noise): R_imu_cam, gravity and the lever arm about the axis are an exact symmetry of the "
-         "cost";
+  why << "all rotation is about one axis and the IMU does not accelerate across it (off-axis rate "
+      << axis.off_axis_rate_snr << "x, cross-axis acceleration " << axis.cross_axis_accel_snr.value_or(0)
+      << "x the noise): R_imu_cam, gravity and the lever arm about the axis are an exact symmetry of the cost";
   // Gravity tangent coordinates of the ambient change -n x u (u = g / |g|).
   Eigen::Vector2d g_tangent = Eigen::Vector2d::Zero();
   const Eigen::Vector3d u = gravity_world.normalized();

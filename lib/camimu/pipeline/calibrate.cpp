@@ -356,7 +356,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
                          " deg per interval (median, " + fmt(100 * ratio) + " % of the camera's rotation) after "
                          "calibration: the inputs do not describe the same motion (check the quaternion order, "
                          "the trajectory's frame T_world_cam vs T_cam_world, and that the files belong together)");
-  } else if (r.accel_bias_mps2 && r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
+  } else if (r.accel_bias_mps2 && !config.solver.fix_accel_bias && r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
     r.status = "failed";
     r.warnings.push_back("the accelerometer bias came out at |b_a| = " + fmt(r.accel_bias_mps2->norm()) +
                          " m/s^2, which no working IMU has (MEMS biases are below ~0.5 m/s^2): the solve found a "
