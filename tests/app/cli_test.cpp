@@ -113,6 +113,29 @@ TEST(Cli, StillDatasetIsUntrustworthy) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A spin at a constant rate (the constant-rate preset) leaves R_imu_cam about the spin axis
+// undetermined: exit 3 with the axis advice and nothing written; with --allow-degenerate exit 0
+// and calibration.yaml says so (status, null rotation sigma, the single-axis statistics).
+TEST(Cli, ConstantRateSpinIsDegenerate) {
+  const std::string tmp = test::make_temp_dir("cli_spin");
+  const CliRun sim = camimu("simulate --preset constant-rate --output-dir " + sh_quote(tmp + "/sim"));
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const std::string cfg = sh_quote(tmp + "/sim/calibrate.yaml");
+  const CliRun r = camimu("calibrate --config " + cfg + " -o " + sh_quote(tmp + "/out"));
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, "R_imu_cam about the rotation axis")) << r.err;
+  EXPECT_FALSE(fs::exists(tmp + "/out"));
+  const CliRun allowed = camimu("calibrate --allow-degenerate --config " + cfg + " -o " + sh_quote(tmp + "/allowed"));
+  ASSERT_EQ(allowed.code, 0) << allowed.err;
+  EXPECT_TRUE(contains(allowed.out, "status degenerate")) << allowed.out;
+  EXPECT_TRUE(contains(allowed.out, "rotation sigma [deg]: not determined")) << allowed.out;
+  const std::string yaml = test::read_text(tmp + "/allowed/calibration.yaml");
+  EXPECT_TRUE(contains(yaml, "status: degenerate")) << yaml;
+  EXPECT_TRUE(contains(yaml, "rotation_deg: ~")) << yaml;
+  EXPECT_TRUE(contains(yaml, "cross_axis_accel_snr:")) << yaml;
+  EXPECT_TRUE(contains(yaml, "rotation_axis_imu:")) << yaml;
+}
+
 TEST(Cli, UnknownExportFormatIsUsageError) {
   const std::string out = test::make_temp_dir("cli_export") + "/out";
   const CliRun r = camimu("calibrate --config data/calibrate.yaml --export no-such-format -o " + sh_quote(out));
