@@ -28,12 +28,14 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
   std::fprintf(out, "  time_offset_s: %+.6f (t_imu = t_cam + time_offset_s)  sigma: %s\n", r.time_offset_s,
                r.sigma.time_offset_s ? (std::to_string(*r.sigma.time_offset_s)).c_str() : "not determined");
   if (r.clock_offset_s != 0) std::fprintf(out, "  clock_offset_s: %.0f (clock-base shift)\n", r.clock_offset_s);
-  std::fprintf(out, "  gyro_bias_radps: [%.5f %.5f %.5f]\n", r.gyro_bias_radps.x(), r.gyro_bias_radps.y(),
-               r.gyro_bias_radps.z());
+  std::fprintf(out, "  gyro_bias_radps: [%.5f %.5f %.5f]  sigma: %s\n", r.gyro_bias_radps.x(), r.gyro_bias_radps.y(),
+               r.gyro_bias_radps.z(), sig3(r.sigma.gyro_bias_radps, 1).c_str());
   if (r.accel_bias_mps2)
-    std::fprintf(out, "  accel_bias_mps2: [%.4f %.4f %.4f]\n", r.accel_bias_mps2->x(), r.accel_bias_mps2->y(),
-                 r.accel_bias_mps2->z());
-  if (r.scale_mode == "free") std::fprintf(out, "  scale: %.5f\n", r.scale);
+    std::fprintf(out, "  accel_bias_mps2: [%.4f %.4f %.4f]  sigma: %s\n", r.accel_bias_mps2->x(), r.accel_bias_mps2->y(),
+                 r.accel_bias_mps2->z(), sig3(r.sigma.accel_bias_mps2, 1).c_str());
+  if (r.scale_mode == "free")
+    std::fprintf(out, "  scale: %.5f  sigma: %s\n", r.scale,
+                 r.sigma.scale ? std::to_string(*r.sigma.scale).c_str() : "not determined");
   std::fprintf(out, "  rotation residual rms [deg]: %.4f before -> %.4f after (%zu intervals, %zu outliers)\n",
                r.rotation_residuals.before.rms, r.rotation_residuals.after.rms, r.rotation_residuals.after.count,
                r.rotation_residuals.outliers);
