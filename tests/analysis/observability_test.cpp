@@ -163,6 +163,17 @@ TEST(Observability, ConstantRateRotationAboutTheAxisIsNotReported) {
   ASSERT_TRUE(r.accel_bias_mps2.has_value());
   EXPECT_LT(r.accel_bias_mps2->norm(), 0.5);
 
+  // With a configured extrinsic (CAD), the rotation about the axis is held there: given the true
+  // one, R_imu_cam comes out at the truth (measured 0.006 deg; the tilt is estimated, so within
+  // the 0.1 deg of the axis check above).
+  CalibrateConfig cad = test::config_for_sim(s);
+  cad.solver.initial_q_imu_cam = d.truth.q_imu_cam;
+  cad.solver.initial_p_imu_cam_m = d.truth.p_imu_cam_m;
+  const CalibrationResult r_cad = calibrate_data(d.imu, d.trajectory, cad);
+  EXPECT_EQ(r_cad.status, "degenerate");
+  EXPECT_LT(test::rotation_error_axes_deg(d.truth.q_imu_cam, r_cad.q_imu_cam).cwiseAbs().maxCoeff(), 0.1);
+  EXPECT_FALSE(r_cad.sigma.rotation_deg.has_value());  // still not determined by the data
+
   // observability.single_axis_snr_below: 0 turns the check off (the rotation is then judged on
   // the information alone, as before it existed).
   CalibrateConfig off = test::config_for_sim(s);
