@@ -182,6 +182,24 @@ TEST(Observability, ConstantRateRotationAboutTheAxisIsNotReported) {
   for (const auto& p : r_off.observability.parameters) EXPECT_EQ(p.note.find("exact symmetry"), std::string::npos) << p.name;
 }
 
+// The same spin with the camera rotation noise understated 10x (SingleAxis.UnderstatedCamera...
+// shows the stated noise alone would hide the symmetry): the rotation residuals' variance
+// component (~10) scales the noise the check compares with, so it still fires.
+TEST(Observability, ConstantRateWithUnderstatedCameraNoise) {
+  sim::SimConfig s = sim::preset("constant-rate");
+  s.duration_s = 40.0;
+  s.imu.accel_noise_density_mps2_sqrthz = 2e-4;
+  s.camera.rotation_noise_deg = 0.1;
+  const sim::SimDataset d = sim::simulate(s);
+  CalibrateConfig c = test::config_for_sim(s);
+  c.solver.rotation_noise_deg = 0.01;
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  ASSERT_TRUE(r.observability.cross_axis_accel_snr.has_value());
+  EXPECT_LT(*r.observability.cross_axis_accel_snr, 3.0);
+  EXPECT_EQ(find_parameter(r, "rotation.z")->verdict, "unobservable");
+  EXPECT_FALSE(r.sigma.rotation_deg.has_value());
+}
+
 TEST(Observability, PlanarAsYawOnly) {
   // math-note §5: rotation about the vertical only -> p_imu_cam along that axis is a null direction.
   sim::SimDataset d;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "camimu/analysis/single_axis.hpp"
 #include "camimu/calib/step2.hpp"
@@ -103,6 +104,29 @@ TEST(SingleAxis, StandingStillWithVaryingRateIsTheSymmetryToo) {
   const SingleAxisCheck c = run(s);
   ASSERT_TRUE(c.analysed);
   EXPECT_TRUE(c.symmetric) << c.off_axis_rate_snr << " " << c.cross_axis_accel_snr.value_or(-1);
+}
+
+// The check is only as good as the noise it compares with: camera rotation noise 10x the stated
+// one (0.1 deg, stated 0.01 deg) on a quiet accelerometer makes the symmetric motion look excited
+// (measured ~9x); the true noise brings it back to ~1. The pipeline therefore passes the noise the
+// rotation residuals show (Observability.ConstantRateWithUnderstatedCameraNoise).
+TEST(SingleAxis, UnderstatedCameraNoiseHidesTheSymmetry) {
+  sim::SimConfig s = preset("constant-rate");
+  s.imu.accel_noise_density_mps2_sqrthz = 2e-4;
+  s.camera.rotation_noise_deg = 0.1;
+  const Prepared p = prepare(s);
+  auto check = [&](double rotation_noise_deg) {
+    return check_single_axis(p.rates, p.d.imu.samples, p.poses, p.truth, s.imu.gyro_noise_density_radps_sqrthz,
+                             s.imu.accel_noise_density_mps2_sqrthz, rotation_noise_deg * M_PI / 180.0, 3.0);
+  };
+  const SingleAxisCheck understated = check(0.01), true_noise = check(0.1);
+  ASSERT_TRUE(understated.cross_axis_accel_snr && true_noise.cross_axis_accel_snr);
+  std::cout << "  cross-axis snr: stated noise " << *understated.cross_axis_accel_snr << ", true noise "
+            << *true_noise.cross_axis_accel_snr << std::endl;
+  EXPECT_GT(*understated.cross_axis_accel_snr, 3.0);
+  EXPECT_FALSE(understated.symmetric);
+  EXPECT_LT(*true_noise.cross_axis_accel_snr, 2.0);
+  EXPECT_TRUE(true_noise.symmetric);
 }
 
 TEST(SingleAxis, TooFewIntervalsIsNotAnalysed) {

@@ -382,7 +382,8 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
   if (config.estimate_full && r.gravity_world_mps2) {
     axis = check_single_axis(r.rates, imu, poses, state, config.solver.imu_noise.gyro_noise_density_radps_sqrthz,
                              config.solver.imu_noise.accel_noise_density_mps2_sqrthz,
-                             config.solver.rotation_noise_deg / kRadToDeg, config.observability.single_axis_snr);
+                             std::max(1.0, config.solver.rotation_sigma_scale) * config.solver.rotation_noise_deg / kRadToDeg,
+                             config.observability.single_axis_snr);
     o.single_axis_analysed = axis.analysed;
     o.rotation_axis_imu = axis.axis_imu;
     o.off_axis_rate_snr = axis.off_axis_rate_snr;

@@ -22,7 +22,9 @@
 //     IMU-frame acceleration across the axis, 2 unknowns in the IMU plane; M_k = mean dR over the
 //     interval, P the projection across n). The fit's rms residual against the noise of s_k,
 //       sigma_k^2 = sigma_a^2 / dt_k + (sigma_rot |s_k|)^2  per component
-//     (accelerometer white noise averaged over the interval, camera rotation noise turning s_k),
+//     (accelerometer white noise averaged over the interval, camera rotation noise turning s_k; the
+//     pipeline passes the configured rotation noise times the rotation residuals' estimated
+//     variance component when that is above 1, so an understated noise cannot hide the symmetry),
 //     is snr_accel. Any other motion across the axis (hand-held translation) leaves a residual.
 // Both at the noise level (below 3 by default) means the symmetry holds.
 #pragma once

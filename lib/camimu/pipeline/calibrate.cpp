@@ -261,7 +261,11 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
                                 : separate ? stack_information(s1.predicted_information, s2->predicted_information)
                                            : s2->predicted_information;
   HoldSpec hold;
-  apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, config, r,
+  // The analysis sees the rotation noise the residuals showed (variance component), not only the
+  // configured one: the single-axis check compares against it.
+  CalibrateConfig analysed = config;
+  analysed.solver.rotation_sigma_scale = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
+  apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, analysed, r,
                                       config.solver.hold.empty() ? &hold : nullptr);
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
 
