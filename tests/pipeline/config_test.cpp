@@ -219,6 +219,20 @@ TEST(Config, WrongTypeNamesField) {
   EXPECT_NE(what2.find("gyro_bias.initial_radps"), std::string::npos) << what2;
 }
 
+// Column indices are whole numbers >= 0. A float used to be cast to int: -.inf was undefined
+// behaviour (found by the config fuzzer), 1.5 silently became column 1.
+TEST(Config, ColumnIndexMustBeAWholeNumber) {
+  for (const char* bad : {"-.inf", "1.5", "-1"}) {
+    const std::string path = write_config("cfg_col", std::string("imu:\n  columns: {t: 0, gyro: [1, 2, ") + bad + "], accel: [4, 5, 6]}\n");
+    const std::string what = load_error(path);
+    EXPECT_NE(what.find("imu.columns.gyro"), std::string::npos) << bad << ": " << what;
+    EXPECT_NE(what.find(path + ":2"), std::string::npos) << bad << ": " << what;
+  }
+  const std::string path = write_config("cfg_col_q", "trajectory:\n  columns:\n    quaternion_xyzw: [4, 5, 6, 7.0e300]\n");
+  const std::string what = load_error(path);
+  EXPECT_NE(what.find("trajectory.columns.quaternion_xyzw"), std::string::npos) << what;
+}
+
 TEST(Config, NegativeSingleAxisSnrNamesFileLineAndField) {
   const std::string path = write_config("cfg_snr", "observability:\n  single_axis_snr_below: -1\n");
   const std::string what = load_error(path);

@@ -44,6 +44,19 @@ Eigen::Vector3d get_vec3(const YAML::Node& n, const std::string& source, const s
                          get<double>(n[2], source, field));
 }
 
+// A column index: a whole number >= 0 (a float like -.inf or 1.5 is rejected, not cast).
+int get_column(const YAML::Node& n, const std::string& source, const std::string& field) {
+  const int c = get<int>(n, source, field);
+  if (c < 0) throw InputError(source, line_of(n), field, "column indices start at 0; got " + std::to_string(c));
+  return c;
+}
+
+void get_columns(const YAML::Node& n, const std::string& source, const std::string& field, int* out, size_t count) {
+  if (!n.IsSequence() || n.size() != count)
+    throw InputError(source, line_of(n), field, "expected a list of " + std::to_string(count) + " column indices");
+  for (size_t k = 0; k < count; ++k) out[k] = get_column(n[k], source, field);
+}
+
 Eigen::Matrix4d get_mat4(const YAML::Node& n, const std::string& source, const std::string& field) {
   if (!n.IsSequence() || n.size() != 4) throw InputError(source, line_of(n), field, "expected a 4x4 nested list");
   Eigen::Matrix4d T;
@@ -90,15 +103,9 @@ void apply_imu(const YAML::Node& n, const std::string& src, const std::string& b
   if (n["columns"]) {
     const YAML::Node& cols = n["columns"];
     check_keys(cols, src, "imu.columns.", {"t", "gyro", "accel"});
-    if (cols["t"]) f.col_t = get<int>(cols["t"], src, "imu.columns.t");
-    if (cols["gyro"]) {
-      const Eigen::Vector3d g = get_vec3(cols["gyro"], src, "imu.columns.gyro");
-      for (int k = 0; k < 3; ++k) f.col_gyro[k] = static_cast<int>(g[k]);
-    }
-    if (cols["accel"]) {
-      const Eigen::Vector3d a = get_vec3(cols["accel"], src, "imu.columns.accel");
-      for (int k = 0; k < 3; ++k) f.col_accel[k] = static_cast<int>(a[k]);
-    }
+    if (cols["t"]) f.col_t = get_column(cols["t"], src, "imu.columns.t");
+    if (cols["gyro"]) get_columns(cols["gyro"], src, "imu.columns.gyro", f.col_gyro, 3);
+    if (cols["accel"]) get_columns(cols["accel"], src, "imu.columns.accel", f.col_accel, 3);
   }
   if (n["time_unit"]) f.time_unit = parse_time_unit(n["time_unit"], src, "imu.time_unit");
   if (n["gyro_unit"]) {
@@ -137,17 +144,14 @@ void apply_trajectory(const YAML::Node& n, const std::string& src, const std::st
   if (n["columns"]) {
     const YAML::Node& cols = n["columns"];
     check_keys(cols, src, "trajectory.columns.", {"t", "position", "quaternion_xyzw"});
-    if (cols["t"]) f.col_t = get<int>(cols["t"], src, "trajectory.columns.t");
-    if (cols["position"]) {
-      const Eigen::Vector3d p = get_vec3(cols["position"], src, "trajectory.columns.position");
-      for (int k = 0; k < 3; ++k) f.col_p[k] = static_cast<int>(p[k]);
-    }
+    if (cols["t"]) f.col_t = get_column(cols["t"], src, "trajectory.columns.t");
+    if (cols["position"]) get_columns(cols["position"], src, "trajectory.columns.position", f.col_p, 3);
     if (cols["quaternion_xyzw"]) {
       const YAML::Node& q = cols["quaternion_xyzw"];
       if (!q.IsSequence() || q.size() != 4)
         throw InputError(src, line_of(q), "trajectory.columns.quaternion_xyzw",
                          "expected 4 column indices: of qx, qy, qz, qw");
-      for (int k = 0; k < 4; ++k) f.col_q[k] = get<int>(q[k], src, "trajectory.columns.quaternion_xyzw");
+      for (int k = 0; k < 4; ++k) f.col_q[k] = get_column(q[k], src, "trajectory.columns.quaternion_xyzw");
     }
   }
   if (n["time_unit"]) f.time_unit = parse_time_unit(n["time_unit"], src, "trajectory.time_unit");
