@@ -21,12 +21,13 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
     std::snprintf(buf, sizeof buf, "[%.3g %.3g %.3g]", (*s)(0) * f, (*s)(1) * f, (*s)(2) * f);
     return std::string(buf);
   };
+  auto sig1 = [](const std::optional<double>& s) { return s ? std::to_string(*s) : std::string("not determined"); };
   std::fprintf(out, "  rotation sigma [deg]: %s\n", sig3(r.sigma.rotation_deg, 1).c_str());
   if (r.p_imu_cam_m)
     std::fprintf(out, "  p_imu_cam [mm]: [%.2f %.2f %.2f]  sigma [mm]: %s\n", 1e3 * r.p_imu_cam_m->x(),
                  1e3 * r.p_imu_cam_m->y(), 1e3 * r.p_imu_cam_m->z(), sig3(r.sigma.translation_m, 1e3).c_str());
   std::fprintf(out, "  time_offset_s: %+.6f (t_imu = t_cam + time_offset_s)  sigma: %s\n", r.time_offset_s,
-               r.sigma.time_offset_s ? (std::to_string(*r.sigma.time_offset_s)).c_str() : "not determined");
+               sig1(r.sigma.time_offset_s).c_str());
   if (r.clock_offset_s != 0) std::fprintf(out, "  clock_offset_s: %.0f (clock-base shift)\n", r.clock_offset_s);
   std::fprintf(out, "  gyro_bias_radps: [%.5f %.5f %.5f]  sigma: %s\n", r.gyro_bias_radps.x(), r.gyro_bias_radps.y(),
                r.gyro_bias_radps.z(), sig3(r.sigma.gyro_bias_radps, 1).c_str());
@@ -34,8 +35,7 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
     std::fprintf(out, "  accel_bias_mps2: [%.4f %.4f %.4f]  sigma: %s\n", r.accel_bias_mps2->x(), r.accel_bias_mps2->y(),
                  r.accel_bias_mps2->z(), sig3(r.sigma.accel_bias_mps2, 1).c_str());
   if (r.scale_mode == "free")
-    std::fprintf(out, "  scale: %.5f  sigma: %s\n", r.scale,
-                 r.sigma.scale ? std::to_string(*r.sigma.scale).c_str() : "not determined");
+    std::fprintf(out, "  scale: %.5f  sigma: %s\n", r.scale, sig1(r.sigma.scale).c_str());
   std::fprintf(out, "  rotation residual rms [deg]: %.4f before -> %.4f after (%zu intervals, %zu outliers)\n",
                r.rotation_residuals.before.rms, r.rotation_residuals.after.rms, r.rotation_residuals.after.count,
                r.rotation_residuals.outliers);

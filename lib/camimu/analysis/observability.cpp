@@ -237,6 +237,14 @@ std::string prior_text(const HeldDependence& d) {
 // R_imu_cam Exp(d), and Exp(theta n_b) R_imu_cam = R_imu_cam Exp(theta R_cam_imu n_b)), and
 // gravity.* along the tangent of -n x g, translation_m.* along n_b x p. Components below 10 % of
 // their direction are left.
+// The component of the camera-frame axis on a rotation tangent dimension (0 for other names).
+double rotation_axis_component(const std::string& name, const Eigen::Vector3d& axis_cam) {
+  if (name == "rotation.x") return axis_cam.x();
+  if (name == "rotation.y") return axis_cam.y();
+  if (name == "rotation.z") return axis_cam.z();
+  return 0.0;
+}
+
 void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& gravity_world,
                         const std::optional<Eigen::Vector3d>& p_imu_cam_m, ParameterVerdicts& pv) {
   std::ostringstream why;
@@ -260,13 +268,10 @@ void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& grav
   Eigen::Vector3d dp = Eigen::Vector3d::Zero();
   if (p_imu_cam_m && axis.axis_imu.cross(*p_imu_cam_m).norm() > 2e-3) dp = axis.axis_imu.cross(*p_imu_cam_m).normalized();
   for (auto& p : pv.per_dimension) {
-    double c = 0;
+    double c = rotation_axis_component(p.name, axis.axis_cam);
     if (p.name == "translation_m.x") c = dp.x();
     if (p.name == "translation_m.y") c = dp.y();
     if (p.name == "translation_m.z") c = dp.z();
-    if (p.name == "rotation.x") c = axis.axis_cam.x();
-    if (p.name == "rotation.y") c = axis.axis_cam.y();
-    if (p.name == "rotation.z") c = axis.axis_cam.z();
     if (p.name == "gravity.tangent_a") c = g_tangent.x();
     if (p.name == "gravity.tangent_b") c = g_tangent.y();
     if (std::abs(c) < 0.1 || p.verdict == "unobservable") continue;  // an unobservable one keeps its reason
@@ -377,8 +382,7 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
   }
   // Single-axis rotation without acceleration across the axis: R_imu_cam about the axis and
   // gravity about it are not determined, whatever the local information says.
-  SingleAxisCheck axis;
-  bool axis_symmetric = false;
+  SingleAxisCheck axis;  // symmetric stays false unless checked
   if (config.estimate_full && r.gravity_world_mps2) {
     axis = check_single_axis(r.rates, imu, poses, state, config.solver.imu_noise.gyro_noise_density_radps_sqrthz,
                              config.solver.imu_noise.accel_noise_density_mps2_sqrthz,
@@ -391,8 +395,7 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
     log::debug("single-axis check: axis_imu " + short_number(axis.axis_imu.x()) + " " + short_number(axis.axis_imu.y()) +
                " " + short_number(axis.axis_imu.z()) + ", off-axis rate snr " + short_number(axis.off_axis_rate_snr) +
                ", cross-axis accel snr " + (axis.cross_axis_accel_snr ? short_number(*axis.cross_axis_accel_snr) : "not computed"));
-    axis_symmetric = axis.symmetric;
-    if (axis_symmetric) mark_axis_symmetry(axis, *r.gravity_world_mps2, r.p_imu_cam_m, pv);
+    if (axis.symmetric) mark_axis_symmetry(axis, *r.gravity_world_mps2, r.p_imu_cam_m, pv);
   }
   if (held_solve) apply_held_prior(info, held, config.observability.held_prior_sigma, pv, r);
   o.weakest_directions = pv.weakest;
@@ -459,12 +462,12 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
     const std::string g = group_of(p.name);
     if (advised[g]) continue;
     advised[g] = true;
-    if (g == "rotation" && axis_symmetric)
+    if (g == "rotation" && axis.symmetric)
       o.advice.push_back("R_imu_cam about the rotation axis (IMU frame [" + short_number(axis.axis_imu.x()) + ", " +
                          short_number(axis.axis_imu.y()) + ", " + short_number(axis.axis_imu.z()) +
                          "]) is not determined: all rotation is about that one axis and the IMU does not accelerate "
                          "across it. Rotate about a second axis, or move the sensor sideways while it rotates.");
-    else if (g == "gravity" && axis_symmetric)
+    else if (g == "gravity" && axis.symmetric)
       o.advice.push_back("gravity about the rotation axis is not determined (single-axis rotation without sideways "
                          "acceleration): rotate about a second axis, or move the sensor sideways while it rotates.");
     else if (g == "rotation")
@@ -507,14 +510,9 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
         e(static_cast<Eigen::Index>(i)) = 1.0;
         dirs.push_back(e);
       }
-    if (axis_symmetric) {  // rotation about the axis, at its initial value
+    if (axis.symmetric) {  // rotation about the axis, at its initial value
       Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const std::string& name = P.names[static_cast<size_t>(i)];
-        if (name == "rotation.x") e(i) = axis.axis_cam.x();
-        if (name == "rotation.y") e(i) = axis.axis_cam.y();
-        if (name == "rotation.z") e(i) = axis.axis_cam.z();
-      }
+      for (Eigen::Index i = 0; i < n; ++i) e(i) = rotation_axis_component(P.names[static_cast<size_t>(i)], axis.axis_cam);
       if (e.norm() > 0.5) dirs.push_back(e / e.norm());
     }
     // Shape each for the hold (shape_held_direction), orthonormalise (modified Gram-Schmidt,
