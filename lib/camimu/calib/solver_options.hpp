@@ -26,6 +26,12 @@ struct SolverOptions {
   double max_gap_periods = 5.0;             // IMU step longer than this x median period is a gap
   double min_rotation_init_deg = 1.0;       // windows with less rotation skip the closed-form init
   double init_window_s = 0.5;               // window length for the closed-form rotation init
+  // Offset start: scan of the robust step-1 cost around the coarse offset (calib/offset_scan.hpp),
+  // at most this far (the alignment's search window).
+  bool scan_time_offset = true;
+  double time_offset_scan_max_half_width_s = 1.0;
+  // Camera rotation noise per axis estimated from the trajectory (sync/pose_noise.hpp); 0 = none.
+  double pose_rotation_noise_estimate_deg = 0.0;
   // Threads for camimu's own parallel loops (preintegration, velocity elimination), which give
   // identical results for any count. Ceres itself runs single-threaded: its multi-threaded
   // reductions are not bitwise reproducible, and batch reruns promise byte-identical outputs.

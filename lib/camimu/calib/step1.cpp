@@ -9,6 +9,7 @@
 #include <sstream>
 #include <utility>
 
+#include "camimu/calib/offset_scan.hpp"
 #include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/core/errors.hpp"
@@ -274,6 +275,35 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   Step1State x = lin;
   if (!options.initial_gyro_bias_radps && !options.fix_gyro_bias)
     x.gyro_bias_radps = initial_gyro_bias(out.intervals, lin.q_imu_cam);
+  // The offset's start: the minimum of the robust step-1 cost over a scan around the coarse
+  // offset (offset_scan.hpp), unless the offset is given or fixed. Moved by more than an IMU
+  // period, the intervals are rebuilt there and the linear bias recomputed.
+  if (!options.initial_time_offset_s && !options.fix_time_offset && options.scan_time_offset) {
+    OffsetScanOptions so;
+    so.max_half_width_s = options.time_offset_scan_max_half_width_s;
+    so.camera_rotation_noise_rad =
+        (options.pose_rotation_noise_estimate_deg > 0 ? options.pose_rotation_noise_estimate_deg : options.rotation_noise_deg) * kDeg;
+    so.gyro_noise_density_radps_sqrthz = options.imu_noise.gyro_noise_density_radps_sqrthz;
+    so.loss_scale = options.loss_scale;
+    so.max_gap_periods = options.max_gap_periods;
+    out.offset_scan = scan_time_offset(imu, poses, out.intervals.pose_i, out.intervals.pose_j, x.q_imu_cam,
+                                       x.gyro_bias_radps, lin.time_offset_s, so);
+    const double moved_s = out.offset_scan.time_offset_s - lin.time_offset_s;
+    log::info("step 1: offset scan over +-" + std::to_string(out.offset_scan.half_width_s) + " s: start " +
+              std::to_string(out.offset_scan.time_offset_s) + " s (coarse " + std::to_string(lin.time_offset_s) + " s)");
+    if (std::abs(moved_s) * 1e9 > static_cast<double>(median_imu_period_ns(imu))) {
+      lin.time_offset_s = out.offset_scan.time_offset_s;
+      out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
+      if (out.intervals.rotation.size() < 10)
+        throw CalibrationError("only " + std::to_string(out.intervals.rotation.size()) +
+                               " camera intervals overlap the IMU data at the scanned offset; need at least 10");
+      x = lin;
+      if (!options.initial_gyro_bias_radps && !options.fix_gyro_bias)
+        x.gyro_bias_radps = initial_gyro_bias(out.intervals, lin.q_imu_cam);
+    } else {
+      x.time_offset_s = out.offset_scan.time_offset_s;
+    }
+  }
   out.initial = x;
 
   double q[4] = {x.q_imu_cam.x(), x.q_imu_cam.y(), x.q_imu_cam.z(), x.q_imu_cam.w()};

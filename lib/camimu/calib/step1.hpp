@@ -10,6 +10,7 @@
 
 #include "camimu/calib/cost_storage.hpp"
 #include "camimu/calib/information.hpp"
+#include "camimu/calib/offset_scan.hpp"
 #include "camimu/calib/rotation_cost.hpp"
 #include "camimu/calib/rotation_normal_equations.hpp"
 #include "camimu/calib/solver_options.hpp"
@@ -72,6 +73,7 @@ struct Step1Result {
   Step1State initial;     // after the closed-form init and linear bias
   Step1State state;       // solution
   RotationInit rotation_init;
+  OffsetScan offset_scan;  // the start of the offset (half_width_s 0 when not scanned)
   IntervalSet intervals;  // at the final linearisation point (the previous one when with_information = false)
   SolveSummary summary;
   Information information;  // rotation(3), gyro_bias(3), time_offset(1), estimated blocks only

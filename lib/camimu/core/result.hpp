@@ -133,6 +133,12 @@ struct CalibrationResult {
     bool weak_peak = false;
     double search_window_s = 0;
     std::vector<double> curve_offsets_s, curve_correlation;
+    size_t rejected_poses = 0;               // glitch poses left out (sync/pose_noise.hpp)
+    std::vector<double> rejected_pose_t_s;   // their stamps, seconds after the first pose
+    double pose_rotation_noise_deg = 0;      // per axis, estimated from the trajectory itself
+    double pose_position_noise = 0;          // per axis, trajectory units
+    // Step 1's offset scan (calib/offset_scan.hpp): its minimum and grid; width 0 = not run.
+    double scan_time_offset_s = 0, scan_half_width_s = 0, scan_step_s = 0;
   } alignment;
 
   struct SolverInfo {

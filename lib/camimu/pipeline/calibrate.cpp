@@ -19,6 +19,7 @@
 #include "camimu/io/imu_csv.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/lie/so3.hpp"
+#include "camimu/sync/pose_noise.hpp"
 #include "camimu/sync/time_alignment.hpp"
 
 namespace camimu {
@@ -153,9 +154,33 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   for (const auto& w : trajectory.warnings) r.warnings.push_back(trajectory.path + ": " + w);
   echo_options(config, r);
 
-  // Align in time (coarse), then shift the camera stamps by any whole-second clock base.
+  // Glitch poses (relocalisation, tracking loss) out first: the coarse alignment and the offset
+  // scan must not see them (sync/pose_noise.hpp).
   auto t0 = Clock::now();
-  const TimeAlignment ta = align_time(imu.samples, trajectory.poses, config.alignment);
+  PoseGlitches glitches;
+  if (config.alignment.reject_pose_glitches) {
+    glitches = remove_pose_glitches(trajectory.poses);
+  } else {
+    glitches.kept = trajectory.poses;
+  }
+  r.alignment.rejected_poses = glitches.removed.size();
+  r.alignment.rejected_pose_t_s = glitches.removed_t_s;
+  if (!glitches.removed.empty()) {
+    r.warnings.push_back(trajectory.path + ": " + std::to_string(glitches.removed.size()) +
+                         " pose(s) jump away from their neighbours (first at " + fmt(glitches.removed_t_s.front()) +
+                         " s after the first pose) and were left out as glitches");
+    log::info("pose glitches: " + std::to_string(glitches.removed.size()) + " removed (rotation limit " +
+              fmt(glitches.rotation_threshold_rad * kRadToDeg) + " deg, position limit " +
+              fmt(glitches.position_threshold) + " trajectory units)");
+  }
+  const PoseNoise pose_noise = estimate_pose_noise(glitches.kept);
+  r.alignment.pose_rotation_noise_deg = pose_noise.rotation_noise_rad * kRadToDeg;
+  r.alignment.pose_position_noise = pose_noise.position_noise;
+  log::info("pose noise from the trajectory: rotation " + fmt(r.alignment.pose_rotation_noise_deg) +
+            " deg, position " + fmt(pose_noise.position_noise) + " units per axis");
+
+  // Align in time (coarse), then shift the camera stamps by any whole-second clock base.
+  const TimeAlignment ta = align_time(imu.samples, glitches.kept, config.alignment);
   r.clock_offset_s = ta.clock_offset_s;
   r.alignment.coarse_time_offset_s = ta.time_offset_s;
   r.alignment.peak_correlation = ta.peak_correlation;
@@ -165,7 +190,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   r.alignment.curve_offsets_s = ta.curve_offsets_s;
   r.alignment.curve_correlation = ta.curve_correlation;
   for (const auto& w : ta.warnings) r.warnings.push_back(w);
-  std::vector<StampedPose> poses = trajectory.poses;
+  std::vector<StampedPose> poses = std::move(glitches.kept);
   const int64_t clock_ns = static_cast<int64_t>(std::llround(ta.clock_offset_s * 1e9));
   for (auto& p : poses) p.t_ns += clock_ns;
   r.solver.stage_times_s.emplace_back("align", seconds_since(t0));
@@ -176,7 +201,13 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   t0 = Clock::now();
   // A joint step 2 supersedes step 1's information matrices.
   const bool joint_step2 = config.estimate_full && config.solver.joint_refinement;
-  Step1Result s1 = solve_step1(imu.samples, poses, ta.time_offset_s, config.solver, !joint_step2);
+  SolverOptions step1_options = config.solver;
+  step1_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
+  step1_options.time_offset_scan_max_half_width_s = config.alignment.search_window_s;
+  Step1Result s1 = solve_step1(imu.samples, poses, ta.time_offset_s, step1_options, !joint_step2);
+  r.alignment.scan_time_offset_s = s1.offset_scan.time_offset_s;
+  r.alignment.scan_half_width_s = s1.offset_scan.half_width_s;
+  r.alignment.scan_step_s = s1.offset_scan.step_s;
   r.solver.stage_times_s.emplace_back("step1", seconds_since(t0));
   for (const auto& w : s1.warnings) r.warnings.push_back(w);
   r.solver.iterations = s1.summary.iterations;

@@ -1,5 +1,7 @@
 #include "camimu/report/calibration_yaml.hpp"
 
+#include <algorithm>
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -202,7 +204,27 @@ std::string calibration_yaml(const CalibrationResult& r) {
     << YAML::Value << a.coarse_time_offset_s << YAML::Key << "peak_correlation" << YAML::Value
     << a.peak_correlation << YAML::Key << "second_peak_correlation" << YAML::Value << a.second_peak_correlation
     << YAML::Key << "weak_peak" << YAML::Value << a.weak_peak << YAML::Key << "search_window_s" << YAML::Value
-    << a.search_window_s << YAML::EndMap;
+    << a.search_window_s;
+  e << YAML::Key << "pose_rotation_noise_deg" << YAML::Value << a.pose_rotation_noise_deg
+    << YAML::Comment("per axis, from the trajectory's own fourth differences");
+  e << YAML::Key << "pose_position_noise" << YAML::Value << a.pose_position_noise
+    << YAML::Comment("per axis, trajectory units");
+  e << YAML::Key << "rejected_poses" << YAML::Value << a.rejected_poses
+    << YAML::Comment("glitch poses left out before the alignment");
+  {
+    // The first 100 stamps (seconds after the first pose); the count above is complete.
+    const size_t n = std::min<size_t>(a.rejected_pose_t_s.size(), 100);
+    e << YAML::Key << "rejected_pose_t_s" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (size_t k = 0; k < n; ++k) e << a.rejected_pose_t_s[k];
+    e << YAML::EndSeq;
+  }
+  if (a.scan_half_width_s > 0) {
+    e << YAML::Key << "scan_time_offset_s" << YAML::Value << a.scan_time_offset_s
+      << YAML::Comment("minimum of the robust step-1 cost over the scan, the local solve's start");
+    e << YAML::Key << "scan_half_width_s" << YAML::Value << a.scan_half_width_s;
+    e << YAML::Key << "scan_step_s" << YAML::Value << a.scan_step_s;
+  }
+  e << YAML::EndMap;
 
   const auto& s = r.solver;
   e << YAML::Key << "solver" << YAML::Value << YAML::BeginMap;

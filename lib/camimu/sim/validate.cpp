@@ -20,8 +20,8 @@ void validate(const SimConfig& c, const std::string& src) {
   require(std::isfinite(c.gravity_mps2) && c.gravity_mps2 > 0.0, src, "gravity_mps2", "must be > 0");
   require(std::isfinite(c.imu.rate_hz) && c.imu.rate_hz > 0.0 && c.imu.rate_hz <= 1e6, src, "imu.rate_hz",
           "must be in (0, 1e6]");
-  require(std::isfinite(c.camera.rate_hz) && c.camera.rate_hz > 0.0 && c.camera.rate_hz <= c.imu.rate_hz, src,
-          "camera.rate_hz", "must be in (0, imu.rate_hz]");
+  require(std::isfinite(c.camera.rate_hz) && c.camera.rate_hz > 0.0 && c.camera.rate_hz <= 10.0 * c.imu.rate_hz,
+          src, "camera.rate_hz", "must be in (0, 10 x imu.rate_hz] (motion capture may run faster than the IMU)");
   require(c.imu.gyro_noise_density_radps_sqrthz >= 0.0, src, "imu.gyro_noise_density_radps_sqrthz", "must be >= 0");
   require(c.imu.accel_noise_density_mps2_sqrthz >= 0.0, src, "imu.accel_noise_density_mps2_sqrthz", "must be >= 0");
   require(c.imu.gyro_random_walk_radps2_sqrthz >= 0.0, src, "imu.gyro_random_walk_radps2_sqrthz", "must be >= 0");

@@ -1,0 +1,155 @@
+#include "camimu/calib/offset_scan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "camimu/lie/so3.hpp"
+
+namespace camimu {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+constexpr size_t kMaxScanIntervals = 2000;
+
+// Gamma at every IMU sample, the per-step rotation vectors, and a running count of gap steps.
+struct GyroOrientation {
+  std::vector<int64_t> t_ns;
+  std::vector<Quaterniond> gamma;
+  std::vector<Vector3d> step_phi;  // Log(Gamma_i^T Gamma_{i+1})
+  std::vector<int> gaps_before;    // gap steps among the first i steps
+};
+
+GyroOrientation integrate_gyro(const std::vector<ImuSample>& imu, const Vector3d& bg, int64_t max_step_ns) {
+  GyroOrientation g;
+  const size_t n = imu.size();
+  g.t_ns.resize(n);
+  g.gamma.resize(n);
+  g.step_phi.assign(n, Vector3d::Zero());
+  g.gaps_before.assign(n, 0);
+  Quaterniond q = Quaterniond::Identity();
+  for (size_t i = 0; i < n; ++i) {
+    g.t_ns[i] = imu[i].t_ns;
+    g.gamma[i] = q;
+    if (i + 1 == n) break;
+    const int64_t step = imu[i + 1].t_ns - imu[i].t_ns;
+    const double dt = 1e-9 * static_cast<double>(step);
+    g.step_phi[i] = (0.5 * (imu[i].gyro_radps + imu[i + 1].gyro_radps) - bg) * dt;
+    q = (q * lie::exp_q(g.step_phi[i])).normalized();
+    g.gaps_before[i + 1] = g.gaps_before[i] + (step > max_step_ns ? 1 : 0);
+  }
+  return g;
+}
+
+// Gamma(t) (constant rate within the sample step), or false outside the IMU span.
+bool orientation_at(const GyroOrientation& g, int64_t t, Quaterniond& q, size_t& index) {
+  if (t < g.t_ns.front() || t > g.t_ns.back()) return false;
+  const size_t i = static_cast<size_t>(std::upper_bound(g.t_ns.begin(), g.t_ns.end(), t) - g.t_ns.begin()) - 1;
+  index = i;
+  if (i + 1 >= g.t_ns.size()) {
+    q = g.gamma.back();
+    return true;
+  }
+  const double u = static_cast<double>(t - g.t_ns[i]) / static_cast<double>(g.t_ns[i + 1] - g.t_ns[i]);
+  q = g.gamma[i] * lie::exp_q(u * g.step_phi[i]);
+  return true;
+}
+
+}  // namespace
+
+OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                            const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
+                            const Quaterniond& q_imu_cam, const Vector3d& bg, double start_offset_s,
+                            const OffsetScanOptions& o) {
+  OffsetScan out;
+  out.time_offset_s = start_offset_s;
+  if (imu.size() < 3 || pose_i.empty()) return out;
+  std::vector<int64_t> steps;
+  for (size_t k = 1; k < imu.size(); ++k) steps.push_back(imu[k].t_ns - imu[k - 1].t_ns);
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const double imu_period_s = 1e-9 * static_cast<double>(steps[steps.size() / 2]);
+  std::vector<double> pose_steps;
+  for (size_t k = 0; k < pose_i.size(); ++k)
+    pose_steps.push_back(1e-9 * static_cast<double>(poses[pose_j[k]].t_ns - poses[pose_i[k]].t_ns));
+  std::nth_element(pose_steps.begin(), pose_steps.begin() + pose_steps.size() / 2, pose_steps.end());
+  const double pose_step_s = pose_steps[pose_steps.size() / 2];
+  const double half = o.half_width_s > 0 ? o.half_width_s
+                                         : std::min(o.max_half_width_s, std::max(3 * pose_step_s, 3 * imu_period_s));
+  const double fine = 0.5 * imu_period_s;
+  const double coarse = std::max(fine, half / 30.0);
+  out.half_width_s = half;
+  out.step_s = fine;
+
+  const GyroOrientation g = integrate_gyro(imu, bg, static_cast<int64_t>(o.max_gap_periods * 1e9 * imu_period_s));
+  // The camera side of each (subsampled) interval, in the IMU frame: R C_k R^T, and its weight.
+  const Matrix3d R = q_imu_cam.normalized().toRotationMatrix();
+  const size_t stride = std::max<size_t>(1, pose_i.size() / kMaxScanIntervals);
+  std::vector<size_t> used;
+  std::vector<Quaterniond> cam;
+  std::vector<double> inv_s2;
+  for (size_t k = 0; k < pose_i.size(); k += stride) {
+    const StampedPose& a = poses[pose_i[k]];
+    const StampedPose& b = poses[pose_j[k]];
+    used.push_back(k);
+    cam.push_back(Quaterniond(R * (a.q_world_cam.conjugate() * b.q_world_cam).toRotationMatrix() * R.transpose()));
+    const double dt = 1e-9 * static_cast<double>(b.t_ns - a.t_ns);
+    inv_s2.push_back(1.0 / (2 * o.camera_rotation_noise_rad * o.camera_rotation_noise_rad +
+                            o.gyro_noise_density_radps_sqrthz * o.gyro_noise_density_radps_sqrthz * dt));
+  }
+  const double c2 = o.loss_scale * o.loss_scale;
+  // F(d) / number of intervals inside the IMU span (so offsets that push intervals out of the
+  // span are not favoured), +inf when fewer than half of them are inside.
+  std::map<double, double> evaluated;
+  auto F = [&](double d) {
+    if (auto it = evaluated.find(d); it != evaluated.end()) return it->second;
+    const int64_t d_ns = static_cast<int64_t>(std::llround(d * 1e9));
+    double sum = 0;
+    size_t n = 0;
+    for (size_t m = 0; m < used.size(); ++m) {
+      Quaterniond qa, qb;
+      size_t ia = 0, ib = 0;
+      if (!orientation_at(g, poses[pose_i[used[m]]].t_ns + d_ns, qa, ia) ||
+          !orientation_at(g, poses[pose_j[used[m]]].t_ns + d_ns, qb, ib))
+        continue;
+      if (g.gaps_before[ib] != g.gaps_before[ia]) continue;
+      const double s = lie::log_q((qa.conjugate() * qb).conjugate() * cam[m]).squaredNorm() * inv_s2[m];
+      sum += s <= c2 ? s : 2 * o.loss_scale * std::sqrt(s) - c2;  // Huber: rho(s) for |r| = sqrt(s)
+      ++n;
+    }
+    const double value = 2 * n >= used.size() && n > 0 ? sum / static_cast<double>(n) : HUGE_VAL;
+    evaluated[d] = value;
+    return value;
+  };
+  auto best_on = [&](double from, double to, double step) {
+    double best = start_offset_s, best_value = HUGE_VAL;
+    const long count = static_cast<long>(std::floor((to - from) / step + 1e-9));
+    for (long j = 0; j <= count; ++j) {
+      const double d = from + static_cast<double>(j) * step;
+      const double v = F(d);
+      if (v < best_value) {
+        best_value = v;
+        best = d;
+      }
+    }
+    return best;
+  };
+  const double d_coarse = best_on(start_offset_s - half, start_offset_s + half, coarse);
+  const double d_fine = best_on(d_coarse - 2 * coarse, d_coarse + 2 * coarse, fine);
+  const double fm = F(d_fine - fine), f0 = F(d_fine), fp = F(d_fine + fine);
+  double d_best = d_fine;
+  const double curvature = fm - 2 * f0 + fp;
+  if (std::isfinite(fm) && std::isfinite(fp) && curvature > 0)
+    d_best = d_fine + 0.5 * fine * (fm - fp) / curvature;
+  out.time_offset_s = std::isfinite(f0) ? d_best : start_offset_s;
+  out.intervals = used.size();
+  for (const auto& [d, v] : evaluated) {
+    out.offsets_s.push_back(d);
+    out.cost.push_back(v);
+  }
+  return out;
+}
+
+}  // namespace camimu
