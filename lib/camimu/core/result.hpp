@@ -141,6 +141,15 @@ struct CalibrationResult {
     double scan_time_offset_s = 0, scan_half_width_s = 0, scan_step_s = 0;
   } alignment;
 
+  // The acceptance test (analysis/rotation_agreement.hpp).
+  struct Acceptance {
+    size_t window_intervals = 0, windows = 0;
+    double window_s = 0, noise_floor_deg = 0, median_rotation_deg = 0, median_residual_deg = 0;
+    double excess_ratio = 0, norm_ratio = 0, limit = 0;
+    bool agree = true;
+    std::string diagnosis;  // when it fails: the reading the data looks like
+  } acceptance;
+
   struct SolverInfo {
     int iterations = 0;
     int relinearisations = 0;

@@ -11,6 +11,7 @@
 #include "camimu/analysis/held_prior.hpp"
 #include "camimu/analysis/observability.hpp"
 #include "camimu/analysis/residual_stats.hpp"
+#include "camimu/analysis/rotation_agreement.hpp"
 #include "camimu/calib/step1.hpp"
 #include "camimu/calib/step2.hpp"
 #include "camimu/core/errors.hpp"
@@ -19,6 +20,7 @@
 #include "camimu/io/imu_csv.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/lie/so3.hpp"
+#include "camimu/pipeline/reading_diagnosis.hpp"
 #include "camimu/sync/pose_noise.hpp"
 #include "camimu/sync/time_alignment.hpp"
 
@@ -367,30 +369,41 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     return h;
   }
 
-  // Camera and IMU rotations that still disagree by degrees per interval after the solve mean the
-  // inputs do not describe the same motion (wrong quaternion order, wrong file pairing, a wrong
-  // time base): no real pose source is that noisy over 1/20 s.
-  // Also relative: the residual must be small against the rotation it explains (measured on
-  // EuRoC: 0.3-5 % of the median camera rotation per interval; a w-first quaternion read as x-first
-  // gives ~30 %).
-  constexpr double kMaxMedianRotationResidualDeg = 1.0;
-  constexpr double kMaxResidualToRotation = 0.15;
+  // Do gyro and camera describe the same rotation? Judged at a window where the motion dominates
+  // the trajectory's own noise (analysis/rotation_agreement.hpp).
   // An accelerometer bias above this is not a bias but a wrong solution (gravity absorbed):
   // MEMS datasheets give below ~0.5 m/s^2 (EuRoC's ADIS16448: ~0.1 m/s^2 estimated).
   constexpr double kMaxPlausibleAccelBiasMps2 = 2.0;
-  std::vector<double> interval_rotation_deg;
-  for (const auto& m : final_intervals.rotation) interval_rotation_deg.push_back(lie::log(m.C0).norm() * kRadToDeg);
-  std::nth_element(interval_rotation_deg.begin(), interval_rotation_deg.begin() + interval_rotation_deg.size() / 2,
-                   interval_rotation_deg.end());
-  const double median_rotation_deg = interval_rotation_deg.empty() ? 0.0 : interval_rotation_deg[interval_rotation_deg.size() / 2];
-  const double ratio = median_rotation_deg > 0 ? r.rotation_residuals.after.median / median_rotation_deg : 0.0;
-  const bool implausible = r.rotation_residuals.after.median > kMaxMedianRotationResidualDeg || ratio > kMaxResidualToRotation;
+  const RotationAgreement agreement =
+      rotation_agreement(final_intervals, poses, final1, r.alignment.pose_rotation_noise_deg / kRadToDeg,
+                         config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
+  r.acceptance.window_intervals = agreement.window_intervals;
+  r.acceptance.window_s = agreement.window_s;
+  r.acceptance.windows = agreement.windows;
+  r.acceptance.noise_floor_deg = agreement.noise_floor_deg;
+  r.acceptance.median_rotation_deg = agreement.median_rotation_deg;
+  r.acceptance.median_residual_deg = agreement.median_residual_deg;
+  r.acceptance.excess_ratio = agreement.excess_ratio;
+  r.acceptance.norm_ratio = agreement.norm_ratio;
+  r.acceptance.limit = kMaxRotationExcessRatio;
+  r.acceptance.agree = agreement.agree;
+  log::info("rotation agreement over windows of " + std::to_string(agreement.window_intervals) + " interval(s) (" +
+            fmt(agreement.window_s) + " s): residual " + fmt(agreement.median_residual_deg) + " deg (noise floor " +
+            fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) + " deg of rotation, excess " +
+            fmt(100 * agreement.excess_ratio) + " %");
+  const bool implausible = !agreement.agree;
   if (implausible) {
     r.status = "failed";
-    r.warnings.push_back("camera and IMU rotations disagree by " + fmt(r.rotation_residuals.after.median) +
-                         " deg per interval (median, " + fmt(100 * ratio) + " % of the camera's rotation) after "
-                         "calibration: the inputs do not describe the same motion (check the quaternion order, "
-                         "the trajectory's frame T_world_cam vs T_cam_world, and that the files belong together)");
+    SolverOptions diagnosis_options = config.solver;
+    diagnosis_options.time_offset_scan_max_half_width_s = config.alignment.search_window_s;
+    r.acceptance.diagnosis = diagnose_readings(imu.samples, poses, final1.time_offset_s, agreement.norm_ratio,
+                                               r.alignment.pose_rotation_noise_deg / kRadToDeg, diagnosis_options);
+    r.warnings.push_back("camera and IMU rotations disagree: over windows of " + fmt(agreement.window_s) +
+                         " s the residual is " + fmt(agreement.median_residual_deg) + " deg (median; noise explains " +
+                         fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) +
+                         " deg of camera rotation, " + fmt(100 * agreement.excess_ratio) + " % beyond noise (limit " +
+                         fmt(100 * kMaxRotationExcessRatio) + " %): the inputs do not describe the same motion. " +
+                         r.acceptance.diagnosis);
   } else if (r.accel_bias_mps2 && !config.solver.fix_accel_bias && r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
     r.status = "failed";
     r.warnings.push_back("the accelerometer bias came out at |b_a| = " + fmt(r.accel_bias_mps2->norm()) +

@@ -226,6 +226,23 @@ std::string calibration_yaml(const CalibrationResult& r) {
   }
   e << YAML::EndMap;
 
+  const auto& ac = r.acceptance;
+  e << YAML::Key << "rotation_agreement" << YAML::Value << YAML::BeginMap;
+  e << YAML::Comment("gyro vs camera rotation over windows where motion dominates the pose noise (docs/acceptance.md)");
+  e << YAML::Key << "agree" << YAML::Value << ac.agree;
+  e << YAML::Key << "window_intervals" << YAML::Value << ac.window_intervals;
+  e << YAML::Key << "window_s" << YAML::Value << ac.window_s;
+  e << YAML::Key << "windows" << YAML::Value << ac.windows;
+  e << YAML::Key << "median_rotation_deg" << YAML::Value << ac.median_rotation_deg;
+  e << YAML::Key << "median_residual_deg" << YAML::Value << ac.median_residual_deg;
+  e << YAML::Key << "noise_floor_deg" << YAML::Value << ac.noise_floor_deg;
+  e << YAML::Key << "excess_ratio" << YAML::Value << ac.excess_ratio
+    << YAML::Comment("(residual - noise floor) / rotation; fails above limit");
+  e << YAML::Key << "limit" << YAML::Value << ac.limit;
+  e << YAML::Key << "norm_ratio" << YAML::Value << ac.norm_ratio << YAML::Comment("|gyro rotation| / |camera rotation|");
+  if (!ac.diagnosis.empty()) e << YAML::Key << "diagnosis" << YAML::Value << ac.diagnosis;
+  e << YAML::EndMap;
+
   const auto& s = r.solver;
   e << YAML::Key << "solver" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "iterations" << YAML::Value << s.iterations;
