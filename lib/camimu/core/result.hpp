@@ -141,6 +141,15 @@ struct CalibrationResult {
     double scan_time_offset_s = 0, scan_half_width_s = 0, scan_step_s = 0;
   } alignment;
 
+  // Step 1 alone (gyro and camera rotations), against which the final solve is checked.
+  struct GyroOnly {
+    std::optional<Eigen::Quaterniond> q_imu_cam;
+    std::optional<double> time_offset_s, time_offset_sigma_s;
+    std::optional<Eigen::Vector3d> rotation_sigma_deg;
+    double rotation_change_deg = 0, rotation_chi2 = 0, time_offset_z = 0;
+    bool consistent = true;
+  } gyro_only;
+
   // The acceptance test (analysis/rotation_agreement.hpp).
   struct Acceptance {
     size_t window_intervals = 0, windows = 0;

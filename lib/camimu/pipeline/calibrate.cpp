@@ -201,12 +201,12 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
 
   // Step 1.
   t0 = Clock::now();
-  // A joint step 2 supersedes step 1's information matrices.
-  const bool joint_step2 = config.estimate_full && config.solver.joint_refinement;
   SolverOptions step1_options = config.solver;
   step1_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
   step1_options.time_offset_scan_max_half_width_s = config.alignment.search_window_s;
-  Step1Result s1 = solve_step1(imu.samples, poses, ta.time_offset_s, step1_options, !joint_step2);
+  // Step 1 keeps its own information even under a joint step 2: the gyro-only rotation and
+  // offset, with their sigmas, are what the final solve is checked against (self-consistency).
+  Step1Result s1 = solve_step1(imu.samples, poses, ta.time_offset_s, step1_options, true);
   r.alignment.scan_time_offset_s = s1.offset_scan.time_offset_s;
   r.alignment.scan_half_width_s = s1.offset_scan.half_width_s;
   r.alignment.scan_step_s = s1.offset_scan.step_s;
@@ -392,6 +392,38 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
             fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) + " deg of rotation, excess " +
             fmt(100 * agreement.excess_ratio) + " %");
   const bool implausible = !agreement.agree;
+
+  // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates. The
+  // step-1 estimate uses a subset of the data, so (Hausman) Var(step1 - final) = Var(step1) -
+  // Var(final) <= Var(step1): the step-1 covariance bounds the difference's, and
+  //   chi2_rot = d^T Sigma1_rot^-1 d (d = Log(R1^T R_final), 3 dof),  z_off = d_off / sigma1_off
+  // above the 3-sigma equivalents (chi2_3 > 14.16, |z| > 3) is a conflict.
+  bool inconsistent = false;
+  if (s2 && s1.information.H.rows() > 0) {
+    const ParameterVerdicts v1 = analyse_information(s1.information, s1.information, config.observability);
+    r.gyro_only.q_imu_cam = s1.state.q_imu_cam;
+    r.gyro_only.time_offset_s = s1.state.time_offset_s;
+    auto index_of = [&](const std::string& name) {
+      const auto& n = s1.information.names;
+      const auto it = std::find(n.begin(), n.end(), name);
+      return it == n.end() ? -1 : static_cast<int>(it - n.begin());
+    };
+    const int ix = index_of("rotation.x"), it = index_of("time_offset_s");
+    if (ix >= 0) {
+      const Eigen::Matrix3d S = v1.covariance.block<3, 3>(ix, ix);
+      r.gyro_only.rotation_sigma_deg = Eigen::Vector3d(S.diagonal().cwiseSqrt() * kRadToDeg);
+      const Eigen::Vector3d d = lie::log(s1.state.q_imu_cam.toRotationMatrix().transpose() * final1.q_imu_cam.toRotationMatrix());
+      r.gyro_only.rotation_change_deg = d.norm() * kRadToDeg;
+      r.gyro_only.rotation_chi2 = d.dot(S.ldlt().solve(d));
+      if (r.gyro_only.rotation_chi2 > 14.16) inconsistent = true;
+    }
+    if (it >= 0) {
+      r.gyro_only.time_offset_sigma_s = std::sqrt(v1.covariance(it, it));
+      r.gyro_only.time_offset_z = (final1.time_offset_s - s1.state.time_offset_s) / *r.gyro_only.time_offset_sigma_s;
+      if (std::abs(r.gyro_only.time_offset_z) > 3) inconsistent = true;
+    }
+    r.gyro_only.consistent = !inconsistent;
+  }
   if (implausible) {
     r.status = "failed";
     SolverOptions diagnosis_options = config.solver;
@@ -410,6 +442,16 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
                          " m/s^2, which no working IMU has (MEMS biases are below ~0.5 m/s^2): the solve found a "
                          "wrong minimum, usually gravity mirrored about a single rotation axis. Record motion "
                          "about several axes, or fix the bias (accel_bias: {initial_mps2: [...], fixed: true})");
+  } else if (inconsistent) {
+    r.status = "failed";
+    r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +
+                         " deg from the gyro-only estimate (chi2 " + fmt(r.gyro_only.rotation_chi2) +
+                         " over 3 dof, limit 14.16) and the time offset from " + fmt(s1.state.time_offset_s) + " to " +
+                         fmt(final1.time_offset_s) + " s (" + fmt(r.gyro_only.time_offset_z) +
+                         " sigma): the translation rows pull the rotation, so the step-2 model is biased for this "
+                         "trajectory (noisy or high-rate positions, a wrong scale). Use --estimate rotation-only, or "
+                         "hold the gyro-only rotation (gyro_only in calibration.yaml) with --fix-rotation and a "
+                         "longer solver.step2_interval_s");
   } else if (!r.solver.converged) {
     r.status = "failed";
     r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");

@@ -226,6 +226,24 @@ std::string calibration_yaml(const CalibrationResult& r) {
   }
   e << YAML::EndMap;
 
+  if (r.gyro_only.q_imu_cam) {
+    const auto& go = r.gyro_only;
+    const Eigen::Quaterniond& q = *go.q_imu_cam;
+    e << YAML::Key << "gyro_only" << YAML::Value << YAML::BeginMap;
+    e << YAML::Comment("step 1 alone (gyro vs camera rotation); the final solve must agree within 3 sigma");
+    e << YAML::Key << "q_imu_cam_xyzw" << YAML::Value << YAML::Flow << YAML::BeginSeq << q.x() << q.y() << q.z() << q.w() << YAML::EndSeq;
+    if (go.rotation_sigma_deg)
+      e << YAML::Key << "rotation_sigma_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq << go.rotation_sigma_deg->x()
+        << go.rotation_sigma_deg->y() << go.rotation_sigma_deg->z() << YAML::EndSeq;
+    if (go.time_offset_s) e << YAML::Key << "time_offset_s" << YAML::Value << *go.time_offset_s;
+    if (go.time_offset_sigma_s) e << YAML::Key << "time_offset_sigma_s" << YAML::Value << *go.time_offset_sigma_s;
+    e << YAML::Key << "rotation_change_deg" << YAML::Value << go.rotation_change_deg << YAML::Comment("final vs gyro-only");
+    e << YAML::Key << "rotation_chi2" << YAML::Value << go.rotation_chi2 << YAML::Comment("3 dof; conflict above 14.16");
+    e << YAML::Key << "time_offset_z" << YAML::Value << go.time_offset_z << YAML::Comment("conflict above 3 in size");
+    e << YAML::Key << "consistent" << YAML::Value << go.consistent;
+    e << YAML::EndMap;
+  }
+
   const auto& ac = r.acceptance;
   e << YAML::Key << "rotation_agreement" << YAML::Value << YAML::BeginMap;
   e << YAML::Comment("gyro vs camera rotation over windows where motion dominates the pose noise (docs/acceptance.md)");
