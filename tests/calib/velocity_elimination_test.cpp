@@ -69,7 +69,7 @@ struct Globals {
 // and the true globals and velocities. Rotations up to ~1 rad per interval, dt 0.05-0.1 s.
 struct Chain {
   std::vector<TranslationInterval> iv;
-  std::vector<size_t> pose_i;
+  std::vector<size_t> pose_i, pose_j;
   Globals truth;
   std::vector<Vector3d> v_true;
 };
@@ -123,6 +123,7 @@ Chain make_chain(std::mt19937_64& rng, int n, double noise, bool free_scale) {
     m.dp += r0.tail<3>() + random_vec(rng, noise * m.dt_s);
     c.iv.push_back(m);
     c.pose_i.push_back(static_cast<size_t>(k));
+    c.pose_j.push_back(static_cast<size_t>(k) + 1);
   }
   return c;
 }
@@ -130,7 +131,7 @@ Chain make_chain(std::mt19937_64& rng, int n, double noise, bool free_scale) {
 // All reduced residuals stacked, velocities re-solved from a fixed start.
 Eigen::VectorXd stacked_residuals(const Chain& c, Globals g, const ceres::LossFunction* loss) {
   std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
-  VelocityElimination e(c.iv, c.pose_i, g.blocks(), &v, loss);
+  VelocityElimination e(c.iv, c.pose_i, c.pose_j, g.blocks(), &v, loss);
   e.evaluate(false);
   Eigen::VectorXd r(6 * c.iv.size());
   for (size_t k = 0; k < c.iv.size(); ++k) r.segment<6>(6 * k) = e.residual(k);
@@ -161,7 +162,7 @@ TEST(VelocityElimination, VelocitiesAreTheLeastSquaresSolution) {
     }
     const Eigen::VectorXd v_dense = J.colPivHouseholderQr().solve(-r0);
     std::vector<Vector3d> v(n + 1, random_vec(rng, 3.0));  // any start: one exact step
-    VelocityElimination e(c.iv, c.pose_i, g.blocks(), &v, nullptr);
+    VelocityElimination e(c.iv, c.pose_i, c.pose_j, g.blocks(), &v, nullptr);
     e.evaluate(false);
     for (size_t f = 0; f <= n; ++f) EXPECT_LT((v[f] - v_dense.segment<3>(3 * f)).norm(), 1e-9 * (1 + v[f].norm()));
     for (size_t k = 0; k < n; ++k)
@@ -189,7 +190,7 @@ TEST(VelocityElimination, TotalJacobianMatchesCentralDifferences) {
           g.plus(d);
         }
         std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
-        VelocityElimination e(c.iv, c.pose_i, g.blocks(), &v, nullptr);
+        VelocityElimination e(c.iv, c.pose_i, c.pose_j, g.blocks(), &v, nullptr);
         e.evaluate(true);
         Eigen::MatrixXd J(6 * c.iv.size(), camimu::kGlobalDim);
         for (size_t k = 0; k < c.iv.size(); ++k) J.middleRows<6>(6 * k) = e.jacobian(k);
@@ -220,7 +221,7 @@ TEST(VelocityElimination, RobustVelocitiesAreStationaryAndTheGradientIsExact) {
   Chain c = make_chain(rng, 20, 0.3, false);
   Globals g = c.truth;
   std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
-  VelocityElimination e(c.iv, c.pose_i, g.blocks(), &v, &loss);
+  VelocityElimination e(c.iv, c.pose_i, c.pose_j, g.blocks(), &v, &loss);
   e.evaluate(true);
   size_t outliers = 0;
   std::vector<Vector3d> stationarity(c.iv.size() + 1, Vector3d::Zero());
@@ -304,7 +305,7 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
     std::vector<Vector3d> v_red(c.iv.size() + 1, Vector3d::Zero());
     {
       std::unique_ptr<ceres::LossFunction> shared(make_loss());
-      VelocityElimination e(c.iv, c.pose_i, reduced.blocks(), &v_red, shared.get());
+      VelocityElimination e(c.iv, c.pose_i, c.pose_j, reduced.blocks(), &v_red, shared.get());
       ceres::Problem::Options po;
       po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
       po.evaluation_callback = &e;
@@ -342,7 +343,7 @@ TEST(VelocityElimination, TwoThreadsGiveIdenticalResults) {
   Chain c = make_chain(rng, 5000, 0.3, true);
   Globals g = c.truth;
   std::vector<Vector3d> v1(c.iv.size() + 1, Vector3d::Zero()), v2 = v1;
-  VelocityElimination e1(c.iv, c.pose_i, g.blocks(), &v1, &loss, 1), e2(c.iv, c.pose_i, g.blocks(), &v2, &loss, 2);
+  VelocityElimination e1(c.iv, c.pose_i, c.pose_j, g.blocks(), &v1, &loss, 1), e2(c.iv, c.pose_i, c.pose_j, g.blocks(), &v2, &loss, 2);
   e1.evaluate(true);
   e2.evaluate(true);
   for (size_t k = 0; k < c.iv.size(); ++k) {

@@ -32,6 +32,14 @@ struct SolverOptions {
   double time_offset_scan_max_half_width_s = 1.0;
   // Camera rotation noise per axis estimated from the trajectory (sync/pose_noise.hpp); 0 = none.
   double pose_rotation_noise_estimate_deg = 0.0;
+  // Position noise per axis, trajectory units, estimated the same way: chooses step 2's interval.
+  double pose_position_noise_estimate = 0.0;
+  // Step 2's interval length: > 0 seconds, < 0 chosen from the noise (auto, calib/step2_interval.hpp),
+  // 0 consecutive poses (the default).
+  double step2_interval_s = 0.0;
+  // Overlap of step 2's intervals (poses per interval): each row's weight is divided by it, the
+  // variance component is estimated without it (set by step 2 itself).
+  int step2_overlap = 1;
   // Threads for camimu's own parallel loops (preintegration, velocity elimination), which give
   // identical results for any count. Ceres itself runs single-threaded: its multi-threaded
   // reductions are not bitwise reproducible, and batch reruns promise byte-identical outputs.

@@ -55,7 +55,7 @@ std::vector<Vector3d> camera_angular_rates(const std::vector<StampedPose>& poses
 
 IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                             const std::vector<Vector3d>& cam_rates, const Step1State& lin,
-                            const SolverOptions& options, bool with_accel_terms) {
+                            const SolverOptions& options, bool with_accel_terms, size_t stride) {
   const int64_t period = median_imu_period_ns(imu);
   const int64_t max_step = static_cast<int64_t>(options.max_gap_periods * static_cast<double>(period));
   const int64_t off_ns = to_ns(lin.time_offset_s);
@@ -65,7 +65,8 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   // Intervals are independent: chunks of camera intervals preintegrate in parallel into their
   // slots of one pre-sized set, which is then compacted in order (identical for any thread count,
   // and no second copy of the ~1.3 KB-per-interval data).
-  const size_t n = poses.size() < 2 ? 0 : poses.size() - 1;
+  stride = std::max<size_t>(1, stride);
+  const size_t n = poses.size() < stride + 1 ? 0 : poses.size() - stride;
   const int threads = useful_threads(options.num_threads, n);
   IntervalSet out;
   out.rotation.resize(n);
@@ -75,7 +76,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   parallel_chunks(n, threads, [&](size_t c, size_t begin, size_t end) {
     size_t hint = 0;
     for (size_t i = begin; i < end; ++i) {
-      const size_t j = i + 1;
+      const size_t j = i + stride;
       const int64_t t_i = poses[i].t_ns + off_ns, t_j = poses[j].t_ns + off_ns;
       if (t_i < imu.front().t_ns || t_j > imu.back().t_ns) {
         ++dropped_span[c];
@@ -112,7 +113,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
       out.preintegrated[w] = out.preintegrated[i];
     }
     out.pose_i.push_back(i);
-    out.pose_j.push_back(i + 1);
+    out.pose_j.push_back(i + stride);
     ++w;
   }
   out.rotation.resize(w);

@@ -54,10 +54,11 @@ std::vector<Eigen::Vector3d> camera_angular_rates(const std::vector<StampedPose>
 
 int64_t median_imu_period_ns(const std::vector<ImuSample>& imu);
 
-// Preintegrates every consecutive camera interval at the given linearisation point.
+// Preintegrates the camera intervals i -> i + stride (every pose starts one: for stride > 1 they
+// overlap, as stride interleaved chains) at the given linearisation point.
 IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                             const std::vector<Eigen::Vector3d>& cam_rates_radps, const Step1State& lin,
-                            const SolverOptions& options, bool with_accel_terms);
+                            const SolverOptions& options, bool with_accel_terms, size_t stride = 1);
 
 // Closed-form R_imu_cam from windows of about options.init_window_s, their IMU rotations composed
 // from the (rotation-mode) intervals; windows with a missing interval are skipped.

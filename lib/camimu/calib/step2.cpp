@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -10,6 +11,7 @@
 #include "camimu/analysis/residual_stats.hpp"
 #include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/calib/step2_interval.hpp"
 #include "camimu/calib/velocity_elimination.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
@@ -58,7 +60,9 @@ std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& s
         Sigma.block<3, 3>(0, 3) /= scale_ref;
         Sigma.block<3, 3>(3, 3) /= scale_ref * scale_ref;
       }
-      m.sqrt_information = Eigen::Matrix<double, 6, 6>(Eigen::LLT<Eigen::Matrix<double, 6, 6>>(Sigma.inverse()).matrixU()) / options.translation_sigma_scale;
+      // Overlapping rows (step2_interval.hpp): each carries 1 / overlap of its weight.
+      m.sqrt_information = Eigen::Matrix<double, 6, 6>(Eigen::LLT<Eigen::Matrix<double, 6, 6>>(Sigma.inverse()).matrixU()) /
+                           (options.translation_sigma_scale * std::sqrt(static_cast<double>(std::max(1, options.step2_overlap))));
     }
   });
   return out;
@@ -176,14 +180,51 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   Step2Result out;
   const std::vector<Vector3d> cam_rates = camera_angular_rates(poses);
   Step1State lin = step1.state;
-  IntervalSet set = build_intervals(imu, poses, cam_rates, lin, options, true);
+  // The interval length from the noise (step2_interval.hpp). The position noise is in trajectory
+  // units; with free scale it becomes metric at the scale of a first linear initialisation on
+  // consecutive intervals.
+  std::vector<double> steps;
+  for (size_t k = 0; k + 1 < poses.size(); ++k) steps.push_back(1e-9 * static_cast<double>(poses[k + 1].t_ns - poses[k].t_ns));
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const double pose_step_s = steps.empty() ? 0.0 : steps[steps.size() / 2];
+  double units_to_m = 1.0;
+  if (options.free_scale && options.step2_interval_s < 0) {
+    const IntervalSet set1 = build_intervals(imu, poses, cam_rates, lin, options, true);
+    const std::vector<TranslationInterval> iv1 = make_translation_intervals(set1, poses, options);
+    if (iv1.size() >= 20) {
+      const LinearInit init1 = linear_init_step2(iv1, set1.pose_i, set1.pose_j, lin.q_imu_cam, true, 0.3);
+      if (init1.state.scale > 0) units_to_m = init1.state.scale;
+    }
+  }
+  out.interval = choose_step2_interval(options.pose_position_noise_estimate * units_to_m,
+                                       options.accel_weight_noise_density_mps2_sqrthz, pose_step_s,
+                                       options.step2_interval_s);
+  out.position_noise_m = options.pose_position_noise_estimate * units_to_m;
+  const size_t stride = out.interval.poses_per_interval;
+  options.step2_overlap = static_cast<int>(stride);
+  log::info("step 2: intervals of " + std::to_string(stride) + " pose step(s) (" + std::to_string(out.interval.length_s) +
+            " s" + (out.interval.configured ? ", configured" : "; position noise " + std::to_string(1e3 * out.position_noise_m) + " mm") + ")");
+  IntervalSet set = build_intervals(imu, poses, cam_rates, lin, options, true, stride);
+  // The joint refinement's rotation rows stay on consecutive intervals (as in step 1).
+  IntervalSet rotation_set = stride > 1 ? build_intervals(imu, poses, cam_rates, lin, options, false) : IntervalSet{};
+  IntervalSet& rot = stride > 1 ? rotation_set : set;
   lap("preintegration");
   std::vector<TranslationInterval> iv = make_translation_intervals(set, poses, options);
   lap("translation intervals");
   if (iv.size() < 20) throw CalibrationError("too few camera intervals for step 2");
 
-  // Linear initialisation, gravity norm checked, then fixed.
-  const LinearInit init = linear_init_step2(iv, set.pose_i, set.pose_j, lin.q_imu_cam, options.free_scale, 0.3);
+  // Linear initialisation on one of the interleaved chains, gravity norm checked, then fixed.
+  std::vector<TranslationInterval> chain_iv;
+  std::vector<size_t> chain_i, chain_j;
+  for (size_t k = 0; k < iv.size(); ++k)
+    if ((set.pose_i[k] - set.pose_i.front()) % stride == 0) {
+      chain_iv.push_back(iv[k]);
+      chain_i.push_back(set.pose_i[k]);
+      chain_j.push_back(set.pose_j[k]);
+    }
+  const LinearInit init = linear_init_step2(chain_iv, chain_i, chain_j, lin.q_imu_cam, options.free_scale,
+                                            std::max(0.3, 2 * out.interval.length_s));
+  out.intervals_step2 = iv.size();
   out.gravity_norm_linear_init_mps2 = init.gravity_norm_mps2;
   const double G = options.gravity_norm_mps2;
   // Implausible |g|: the elimination was degenerate or the scale is wrong; its direction is no
@@ -286,11 +327,11 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   auto build_problem = [&](const std::vector<TranslationInterval>& intervals, std::vector<Vector3d>* velocities) {
     auto r = std::make_unique<Reduced>();
     ceres::LossFunction* loss = r->costs.keep(robust ? make_loss(options, 6) : nullptr);
-    r->elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, blocks, velocities, loss,
+    r->elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, set.pose_j, blocks, velocities, loss,
                                                            options.num_threads);
     std::vector<ceres::EvaluationCallback*> callbacks = {r->elimination.get()};
     if (joint) {
-      r->rotation = std::make_unique<RotationNormalEquations>(set.rotation, q, bg, off,
+      r->rotation = std::make_unique<RotationNormalEquations>(rot.rotation, q, bg, off,
                                                               r->costs.keep(robust ? make_loss(options, 3) : nullptr),
                                                               options.num_threads);
       callbacks.push_back(r->rotation.get());
@@ -357,7 +398,8 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
       std::vector<Eigen::Matrix<double, 6, 1>> rc;
       residual_vectors(rv, rp, &rc);
       std::vector<double> sq;
-      for (size_t k = 0; k < iv.size(); ++k) sq.push_back((iv[k].sqrt_information * rc[k]).squaredNorm());
+      // Without the overlap's weight division: the variance component is the rows' own scatter.
+      for (size_t k = 0; k < iv.size(); ++k) sq.push_back((iv[k].sqrt_information * rc[k]).squaredNorm() * static_cast<double>(stride));
       const double f = std::sqrt(robust_variance_factor(sq, 6));
       options.translation_sigma_scale = std::clamp(options.translation_sigma_scale * f, 1e-3, 1e3);
       rescaled = std::abs(f - 1.0) > 0.05;
@@ -371,7 +413,10 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     if (!moved && !rescaled && round > 0) break;
     // Re-preintegrate at the new offset and bias (only when they moved); re-weight at the new
     // variance component and scale. Velocities, gravity and translation carry over.
-    if (moved) set = build_intervals(imu, poses, cam_rates, lin, options, true);
+    if (moved) {
+      set = build_intervals(imu, poses, cam_rates, lin, options, true, stride);
+      if (stride > 1) rotation_set = build_intervals(imu, poses, cam_rates, lin, options, false);
+    }
     iv = make_translation_intervals(set, poses, options, std::exp(log_scale[0]));
   }
 
@@ -405,11 +450,11 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   {
     // The predicted rotations stand in for the measured ones while the problem is built (swapped
     // back after: no copy of the whole interval set).
-    std::vector<RotationInterval> rotation = predicted_rotation_intervals(set, lin);
+    std::vector<RotationInterval> rotation = predicted_rotation_intervals(rot, lin);
     const std::vector<TranslationInterval> predicted_iv = predicted_translation_intervals(set, iv, lin);
-    std::swap(set.rotation, rotation);
+    std::swap(rot.rotation, rotation);
     out.predicted_information = information_of(predicted_iv, v);
-    std::swap(set.rotation, rotation);
+    std::swap(rot.rotation, rotation);
   }
 
   std::vector<Vector3d> rv, rp;
@@ -426,7 +471,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   out.velocity_residuals_per_interval = rv;
   out.position_residuals_per_interval = rp;
   lap("predicted information and residual statistics");
-  out.intervals = std::move(set);
+  out.intervals = std::move(rot);
   out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;
 }

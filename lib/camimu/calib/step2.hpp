@@ -9,6 +9,7 @@
 #include "camimu/calib/information.hpp"
 #include "camimu/calib/solver_options.hpp"
 #include "camimu/calib/step1.hpp"
+#include "camimu/calib/step2_interval.hpp"
 #include "camimu/calib/translation_cost.hpp"
 #include "camimu/core/result.hpp"
 
@@ -50,7 +51,10 @@ struct Step2Result {
   Information predicted_information;  // same blocks, IMU-predicted camera rotations (observability)
   double rotation_sigma_scale = 1.0, translation_sigma_scale = 1.0;  // variance components used
   ResidualSummary velocity_residuals, position_residuals;
-  IntervalSet intervals;  // rotation and preintegrated intervals of the final solve
+  IntervalSet intervals;  // rotation intervals (consecutive poses) of the final solve
+  Step2Interval interval; // the translation rows' length (step2_interval.hpp)
+  double position_noise_m = 0;  // per axis, metric, behind that choice
+  size_t intervals_step2 = 0;   // translation rows
   std::vector<size_t> interval_pose_i;
   std::vector<Eigen::Vector3d> velocity_residuals_per_interval, position_residuals_per_interval;
   std::vector<std::string> warnings;

@@ -15,11 +15,13 @@ using Eigen::Vector3d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 VelocityElimination::VelocityElimination(const std::vector<TranslationInterval>& intervals,
-                                         const std::vector<size_t>& pose_i, Step2Blocks blocks,
+                                         const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
+                                         Step2Blocks blocks,
                                          std::vector<Vector3d>* velocities, const ceres::LossFunction* loss,
                                          int threads)
-    : intervals_(intervals), pose_i_(pose_i), blocks_(blocks), v_(velocities), loss_(loss), threads_(threads) {
-  if (pose_i.size() != intervals.size()) throw CalibrationError("velocity elimination: interval/pose count mismatch");
+    : intervals_(intervals), pose_i_(pose_i), pose_j_(pose_j), blocks_(blocks), v_(velocities), loss_(loss), threads_(threads) {
+  if (pose_i.size() != intervals.size() || pose_j.size() != intervals.size())
+    throw CalibrationError("velocity elimination: interval/pose count mismatch");
   const size_t n = intervals.size();
   weights_.assign(n, 1.0);
   curvature_.assign(n, 0.0);
@@ -27,7 +29,7 @@ VelocityElimination::VelocityElimination(const std::vector<TranslationInterval>&
   A_.resize(n);
   B_.resize(n);
   jacobian_.resize(n);
-  const size_t poses = n == 0 ? 0 : pose_i.back() + 2;
+  const size_t poses = n == 0 ? 0 : *std::max_element(pose_j.begin(), pose_j.end()) + 1;
   if (v_->size() < poses) throw CalibrationError("velocity elimination: fewer velocities than poses");
   S_inv_.assign(poses, Matrix3d::Zero());
   M_.assign(poses, Matrix3d::Zero());
@@ -35,11 +37,12 @@ VelocityElimination::VelocityElimination(const std::vector<TranslationInterval>&
   next_interval_.assign(poses, -1);
   std::vector<bool> used(poses, false);
   for (size_t k = 0; k < n; ++k) {
-    const size_t i = pose_i[k];
+    const size_t i = pose_i[k], j = pose_j[k];
     if (k > 0 && i <= pose_i[k - 1]) throw CalibrationError("velocity elimination: intervals not in pose order");
+    if (j <= i || prev_interval_[j] >= 0) throw CalibrationError("velocity elimination: poses must form chains");
     next_interval_[i] = static_cast<long>(k);
-    prev_interval_[i + 1] = static_cast<long>(k);
-    used[i] = used[i + 1] = true;
+    prev_interval_[j] = static_cast<long>(k);
+    used[i] = used[j] = true;
   }
   for (size_t f = 0; f < poses; ++f)
     if (used[f]) used_poses_.push_back(f);
@@ -56,7 +59,7 @@ TranslationState VelocityElimination::state(size_t k) const {
   x.p_imu_cam_m = Vector3d(blocks_.p_imu_cam);
   x.accel_bias_mps2 = Vector3d(blocks_.accel_bias);
   x.v_i = (*v_)[pose_i_[k]];
-  x.v_j = (*v_)[pose_i_[k] + 1];
+  x.v_j = (*v_)[pose_j_[k]];
   return x;
 }
 
@@ -65,16 +68,23 @@ namespace {
 // Block LDL^T solve along the chain: N x = rhs (in place), with S_f = D_f - C_p^T M_f,
 // M_f = S_{f-1}^-1 C_p (C_p = A_p^T B_p of the interval p joining f-1 and f):
 //   forward  y_f = rhs_f - M_f^T y_{f-1};   back  x_f = S_f^-1 y_f - M_{f+1} x_{f+1}.
+// The chain of a pose f runs through pose_i[prev[f]] before it and pose_j[next[f]] after it
+// (f - 1 and f + 1 for consecutive intervals; f -+ m for intervals spanning m poses, which form
+// m interleaved chains). Poses ascend, so each predecessor is done before f.
 template <int K>
 void chain_solve(const std::vector<size_t>& used, const std::vector<long>& prev, const std::vector<long>& next,
+                 const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
                  const std::vector<Matrix3d>& S_inv, const std::vector<Matrix3d>& M,
                  std::vector<Eigen::Matrix<double, 3, K>>& x) {
   for (size_t f : used)
-    if (prev[f] >= 0) x[f] -= M[f].transpose() * x[f - 1];
+    if (prev[f] >= 0) x[f] -= M[f].transpose() * x[pose_i[static_cast<size_t>(prev[f])]];
   for (auto it = used.rbegin(); it != used.rend(); ++it) {
     const size_t f = *it;
     Eigen::Matrix<double, 3, K> y = S_inv[f] * x[f];
-    if (next[f] >= 0) y -= M[f + 1] * x[f + 1];
+    if (next[f] >= 0) {
+      const size_t g = pose_j[static_cast<size_t>(next[f])];
+      y -= M[g] * x[g];
+    }
     x[f] = y;
   }
 }
@@ -108,7 +118,7 @@ void VelocityElimination::factor() {
       const Vector3d Ate = A_[k].transpose() * residual_[k], Bte = B_[k].transpose() * residual_[k];
       const Matrix3d C = weights_[k] * A_[k].transpose() * B_[k] + curvature_[k] * Ate * Bte.transpose();
       D += weights_[k] * B_[k].transpose() * B_[k] + curvature_[k] * Bte * Bte.transpose();
-      M_[f] = S_inv_[f - 1] * C;
+      M_[f] = S_inv_[pose_i_[static_cast<size_t>(k)]] * C;
       D -= C.transpose() * M_[f];
     }
     S_inv_[f] = D.inverse();
@@ -136,11 +146,11 @@ void VelocityElimination::velocity_step(std::vector<Vector3d>& dv, std::vector<V
   dv.assign(S_inv_.size(), Vector3d::Zero());
   for (size_t k = 0; k < intervals_.size(); ++k) {
     dv[pose_i_[k]] -= weights_[k] * A_[k].transpose() * residual_[k];
-    dv[pose_i_[k] + 1] -= weights_[k] * B_[k].transpose() * residual_[k];
+    dv[pose_j_[k]] -= weights_[k] * B_[k].transpose() * residual_[k];
   }
-  chain_solve<1>(used_poses_, prev_interval_, next_interval_, S_inv_, M_, dv);
+  chain_solve<1>(used_poses_, prev_interval_, next_interval_, pose_i_, pose_j_, S_inv_, M_, dv);
   de.resize(intervals_.size());
-  for (size_t k = 0; k < intervals_.size(); ++k) de[k] = A_[k] * dv[pose_i_[k]] + B_[k] * dv[pose_i_[k] + 1];
+  for (size_t k = 0; k < intervals_.size(); ++k) de[k] = A_[k] * dv[pose_i_[k]] + B_[k] * dv[pose_j_[k]];
 }
 
 void VelocityElimination::apply_step(const std::vector<Vector3d>& dv, const std::vector<Vec6>& de, double alpha) {
@@ -255,9 +265,9 @@ void VelocityElimination::evaluate(bool with_jacobians) {
       if (prev_interval_[f] >= 0) rhs[f] -= contribution(static_cast<size_t>(prev_interval_[f]), false);
     }
   });
-  chain_solve<kGlobalDim>(used_poses_, prev_interval_, next_interval_, S_inv_, M_, rhs);
+  chain_solve<kGlobalDim>(used_poses_, prev_interval_, next_interval_, pose_i_, pose_j_, S_inv_, M_, rhs);
   parallel_chunks(n, threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t k = begin; k < end; ++k) jacobian_[k] += A_[k] * rhs[pose_i_[k]] + B_[k] * rhs[pose_i_[k] + 1];
+    for (size_t k = begin; k < end; ++k) jacobian_[k] += A_[k] * rhs[pose_i_[k]] + B_[k] * rhs[pose_j_[k]];
   });
   sums_ = sum_normal_equations<kGlobalDim>(n, threads_, [&](NormalEquations<kGlobalDim>& ne, size_t k) {
     ne.add<6>(residual_[k], jacobian_[k], loss_);

@@ -58,12 +58,13 @@ using GlobalJacobian = Eigen::Matrix<double, 6, kGlobalDim>;
 
 class VelocityElimination : public ceres::EvaluationCallback {
  public:
-  // intervals[k] joins poses pose_i[k] and pose_i[k] + 1; `velocities` (one per pose, warm start
+  // intervals[k] joins poses pose_i[k] and pose_j[k] (every pose starts and ends at most one
+  // interval, so the poses form chains); `velocities` (one per pose, warm start
   // and result) is updated at every evaluation. `loss` (may be null) is the robust loss of each
   // interval (applied in the velocity solve and the sums). `threads` split the per-interval and per-frame
   // loops (results identical for any count).
   VelocityElimination(const std::vector<TranslationInterval>& intervals, const std::vector<size_t>& pose_i,
-                      Step2Blocks blocks, std::vector<Eigen::Vector3d>* velocities, const ceres::LossFunction* loss,
+                      const std::vector<size_t>& pose_j, Step2Blocks blocks, std::vector<Eigen::Vector3d>* velocities, const ceres::LossFunction* loss,
                       int threads = 1);
 
   void PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) override;
@@ -88,6 +89,7 @@ class VelocityElimination : public ceres::EvaluationCallback {
 
   const std::vector<TranslationInterval>& intervals_;
   const std::vector<size_t>& pose_i_;
+  const std::vector<size_t>& pose_j_;
   Step2Blocks blocks_;
   std::vector<Eigen::Vector3d>* v_;
   const ceres::LossFunction* loss_;

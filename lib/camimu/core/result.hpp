@@ -141,6 +141,13 @@ struct CalibrationResult {
     double scan_time_offset_s = 0, scan_half_width_s = 0, scan_step_s = 0;
   } alignment;
 
+  // Step 2's translation rows (calib/step2_interval.hpp).
+  struct Step2Info {
+    double interval_s = 0, optimal_interval_s = 0, position_noise_m = 0;
+    size_t poses_per_interval = 0, intervals = 0;
+    bool configured = false;
+  } step2;
+
   // Step 1 alone (gyro and camera rotations), against which the final solve is checked.
   struct GyroOnly {
     std::optional<Eigen::Quaterniond> q_imu_cam;

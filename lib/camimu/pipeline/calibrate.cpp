@@ -222,7 +222,15 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   std::optional<Step2Result> s2;
   if (config.estimate_full) {
     t0 = Clock::now();
-    s2 = solve_step2(imu.samples, poses, s1, config.solver);
+    SolverOptions step2_options = config.solver;
+    step2_options.pose_position_noise_estimate = r.alignment.pose_position_noise;
+    s2 = solve_step2(imu.samples, poses, s1, step2_options);
+    r.step2.interval_s = s2->interval.length_s;
+    r.step2.poses_per_interval = s2->interval.poses_per_interval;
+    r.step2.optimal_interval_s = s2->interval.optimal_s;
+    r.step2.configured = s2->interval.configured;
+    r.step2.position_noise_m = s2->position_noise_m;
+    r.step2.intervals = s2->intervals_step2;
     r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
     for (const auto& w : s2->warnings) r.warnings.push_back(w);
     final1 = s2->step1;

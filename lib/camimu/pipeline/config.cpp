@@ -263,7 +263,7 @@ void apply_config_yaml(const YAML::Node& root, const std::string& src, const std
   if (const YAML::Node n = root["solver"]) {
     check_keys(n, src, "solver.",
                {"loss", "loss_scale", "max_iterations", "max_relinearisations", "threads",
-                "accel_weight_noise_density_mps2_sqrthz", "joint_refinement", "init_window_s"});
+                "accel_weight_noise_density_mps2_sqrthz", "joint_refinement", "init_window_s", "step2_interval_s"});
     if (n["loss"]) {
       const std::string v = get<std::string>(n["loss"], src, "solver.loss");
       if (v == "huber") c.solver.loss = RobustLoss::huber;
@@ -280,6 +280,16 @@ void apply_config_yaml(const YAML::Node& root, const std::string& src, const std
           get<double>(n["accel_weight_noise_density_mps2_sqrthz"], src, "solver.accel_weight_noise_density_mps2_sqrthz");
     if (n["joint_refinement"]) c.solver.joint_refinement = get<bool>(n["joint_refinement"], src, "solver.joint_refinement");
     if (n["init_window_s"]) c.solver.init_window_s = get<double>(n["init_window_s"], src, "solver.init_window_s");
+    if (const YAML::Node v = n["step2_interval_s"]) {
+      if (v.IsScalar() && v.Scalar() == "auto") {
+        c.solver.step2_interval_s = -1;
+      } else {
+        c.solver.step2_interval_s = get<double>(v, src, "solver.step2_interval_s");
+        if (!(c.solver.step2_interval_s >= 0) || !std::isfinite(c.solver.step2_interval_s))
+          throw InputError(src, line_of(v), "solver.step2_interval_s",
+                           "expected auto or a duration >= 0 s (0: consecutive poses)");
+      }
+    }
   }
   if (const YAML::Node n = root["observability"]) {
     check_keys(n, src, "observability.", {"weak_below", "unobservable_below", "single_axis_snr_below", "held_prior_sigma"});

@@ -226,6 +226,20 @@ std::string calibration_yaml(const CalibrationResult& r) {
   }
   e << YAML::EndMap;
 
+  if (r.step2.poses_per_interval > 0) {
+    const auto& st = r.step2;
+    e << YAML::Key << "step2" << YAML::Value << YAML::BeginMap;
+    e << YAML::Comment("translation rows over overlapping intervals of this length, one per pose (docs/step2_intervals.md)");
+    e << YAML::Key << "interval_s" << YAML::Value << st.interval_s;
+    e << YAML::Key << "poses_per_interval" << YAML::Value << st.poses_per_interval;
+    e << YAML::Key << "chosen_by" << YAML::Value
+      << (st.configured ? "solver.step2_interval_s" : st.optimal_interval_s > 0 ? "noise (auto)" : "consecutive poses (default)");
+    if (st.optimal_interval_s > 0) e << YAML::Key << "optimal_interval_s" << YAML::Value << st.optimal_interval_s
+                          << YAML::Comment("(3 sigma_p^2 / sigma_a^2)^(1/3), before rounding to pose steps");
+    e << YAML::Key << "position_noise_m" << YAML::Value << st.position_noise_m << YAML::Comment("per axis, from the trajectory");
+    e << YAML::Key << "intervals" << YAML::Value << st.intervals;
+    e << YAML::EndMap;
+  }
   if (r.gyro_only.q_imu_cam) {
     const auto& go = r.gyro_only;
     const Eigen::Quaterniond& q = *go.q_imu_cam;
