@@ -20,6 +20,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/io/imu_csv.hpp"
@@ -250,6 +252,14 @@ class Companions {
     } else if (transform == "gyro_times_57_3") {
       for (auto& r : rows)
         for (int k = 1; k <= 3; ++k) r[k] = fmt(std::stod(r[k]) * 57.29577951308232);
+    } else if (transform == "swap_gyro_accel") {
+      for (auto& r : rows) r = {r[0], r[4], r[5], r[6], r[1], r[2], r[3]};
+    } else if (transform == "other_recording") {  // the values of 20 s later: another motion
+      const Rows orig = rows;
+      for (size_t k = 0; k < rows.size(); ++k) {
+        const auto& o = orig[(k + 4000) % orig.size()];
+        rows[k] = {rows[k][0], o[1], o[2], o[3], o[4], o[5], o[6]};
+      }
     } else if (transform == "first_25s") {
       const int64_t end = std::stoll(rows.front()[0]) + 25'000'000'000LL;
       Rows keep;
@@ -274,6 +284,14 @@ class Companions {
       rows.resize(1);
     } else if (transform == "quaternion_wxyz") {  // qw qx qy qz written where qx qy qz qw belong
       for (auto& r : rows) r = {r[0], r[1], r[2], r[3], r[7], r[4], r[5], r[6]};
+    } else if (transform == "inverse_poses") {  // T_cam_world written where T_world_cam belongs
+      for (auto& r : rows) {
+        const Eigen::Quaterniond q(std::stod(r[7]), std::stod(r[4]), std::stod(r[5]), std::stod(r[6]));
+        const Eigen::Vector3d p(std::stod(r[1]), std::stod(r[2]), std::stod(r[3]));
+        const Eigen::Quaterniond qi = q.conjugate();
+        const Eigen::Vector3d pi = -(qi * p);
+        r = {r[0], fmt(pi.x()), fmt(pi.y()), fmt(pi.z()), fmt(qi.x()), fmt(qi.y()), fmt(qi.z()), fmt(qi.w())};
+      }
     } else if (transform == "after_24_5s") {  // poses from 0.5 s before the end of imu first_25s
       const int64_t imu_t0 = std::stoll(imu_.front()[0]);
       int64_t imu_end = imu_t0;

@@ -403,31 +403,54 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
 
   // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates. The
   // step-1 estimate uses a subset of the data, so (Hausman) Var(step1 - final) = Var(step1) -
-  // Var(final) <= Var(step1): the step-1 covariance bounds the difference's, and
-  //   chi2_rot = d^T Sigma1_rot^-1 d (d = Log(R1^T R_final), 3 dof),  z_off = d_off / sigma1_off
-  // above the 3-sigma equivalents (chi2_3 > 14.16, |z| > 3) is a conflict.
+  // Var(final) <= Var(step1): the step-1 uncertainty bounds the difference's. With H1 the step-1
+  // (predicted) information marginalised onto the rotation (resp. the offset), f its variance factor,
+  //   chi2_rot = d^T H1_rot d / f  (d = Log(R1^T R_final), 3 dof),  z_off^2 = d_off^2 H1_off / f,
+  // and above the 3-sigma equivalents (chi2_3 > 14.16, |z| > 3) is a conflict. Directions the gyro
+  // cannot see (the yaw of yaw-only motion) carry no step-1 information and so never conflict.
   bool inconsistent = false;
   if (s2 && s1.information.H.rows() > 0) {
     const ParameterVerdicts v1 = analyse_information(s1.information, s1.information, config.observability);
     r.gyro_only.q_imu_cam = s1.state.q_imu_cam;
     r.gyro_only.time_offset_s = s1.state.time_offset_s;
+    const std::vector<std::string>& names = s1.information.names;
+    // The predicted information (IMU-predicted camera rotations, calib/predicted_intervals.hpp):
+    // what the motion itself determines, so camera noise cannot lend the yaw of a yaw-only motion
+    // (29 deg off in step 1 there, and rightly moved by step 2) a spurious certainty.
+    const Eigen::MatrixXd& H = s1.predicted_information.H.rows() == s1.information.H.rows() ? s1.predicted_information.H
+                                                                                            : s1.information.H;
+    // Information of the listed dimensions with every other one marginalised (Schur complement).
+    auto marginal = [&](const std::vector<int>& keep) {
+      std::vector<int> rest;
+      for (int i = 0; i < static_cast<int>(names.size()); ++i)
+        if (std::find(keep.begin(), keep.end(), i) == keep.end()) rest.push_back(i);
+      Eigen::MatrixXd Hkk(keep.size(), keep.size()), Hkr(keep.size(), rest.size()), Hrr(rest.size(), rest.size());
+      for (size_t a = 0; a < keep.size(); ++a) {
+        for (size_t b = 0; b < keep.size(); ++b) Hkk(a, b) = H(keep[a], keep[b]);
+        for (size_t b = 0; b < rest.size(); ++b) Hkr(a, b) = H(keep[a], rest[b]);
+      }
+      for (size_t a = 0; a < rest.size(); ++a)
+        for (size_t b = 0; b < rest.size(); ++b) Hrr(a, b) = H(rest[a], rest[b]);
+      if (rest.empty()) return Hkk;
+      return Eigen::MatrixXd(Hkk - Hkr * Hrr.ldlt().solve(Eigen::MatrixXd(Hkr.transpose())));
+    };
     auto index_of = [&](const std::string& name) {
-      const auto& n = s1.information.names;
-      const auto it = std::find(n.begin(), n.end(), name);
-      return it == n.end() ? -1 : static_cast<int>(it - n.begin());
+      const auto it = std::find(names.begin(), names.end(), name);
+      return it == names.end() ? -1 : static_cast<int>(it - names.begin());
     };
     const int ix = index_of("rotation.x"), it = index_of("time_offset_s");
     if (ix >= 0) {
-      const Eigen::Matrix3d S = v1.covariance.block<3, 3>(ix, ix);
-      r.gyro_only.rotation_sigma_deg = Eigen::Vector3d(S.diagonal().cwiseSqrt() * kRadToDeg);
+      r.gyro_only.rotation_sigma_deg = Eigen::Vector3d(v1.covariance.block<3, 3>(ix, ix).diagonal().cwiseSqrt() * kRadToDeg);
       const Eigen::Vector3d d = lie::log(s1.state.q_imu_cam.toRotationMatrix().transpose() * final1.q_imu_cam.toRotationMatrix());
       r.gyro_only.rotation_change_deg = d.norm() * kRadToDeg;
-      r.gyro_only.rotation_chi2 = d.dot(S.ldlt().solve(d));
+      const Eigen::MatrixXd Hr = marginal({ix, ix + 1, ix + 2});
+      r.gyro_only.rotation_chi2 = d.dot(Hr * d) / v1.variance_factor;
       if (r.gyro_only.rotation_chi2 > 14.16) inconsistent = true;
     }
     if (it >= 0) {
       r.gyro_only.time_offset_sigma_s = std::sqrt(v1.covariance(it, it));
-      r.gyro_only.time_offset_z = (final1.time_offset_s - s1.state.time_offset_s) / *r.gyro_only.time_offset_sigma_s;
+      const double h = marginal({it})(0, 0);
+      r.gyro_only.time_offset_z = (final1.time_offset_s - s1.state.time_offset_s) * std::sqrt(std::max(0.0, h) / v1.variance_factor);
       if (std::abs(r.gyro_only.time_offset_z) > 3) inconsistent = true;
     }
     r.gyro_only.consistent = !inconsistent;

@@ -91,4 +91,13 @@ cases:
      expect: {exit: 3, stderr: ["looks like deg/s"]}}
   # Was a bug (exit 0 with a wrong q_imu_cam); now the implausible residuals fail the run.
   - {name: calib_quaternion_wxyz, kind: calibrate, imu: none, trajectory: quaternion_wxyz,
-     expect: {exit: 3, stderr: ["calibration not trustworthy"]}}
+     expect: {exit: 3, stderr: ["calibration not trustworthy", "rotations disagree", "w-first"]}}
+  # The noise-based acceptance (analysis/rotation_agreement.hpp) must still refuse these, and the
+  # message names the reading that fits. On this sample the orientation barely changes, so the
+  # pose misreadings are equivalent and all named; the IMU ones are unique.
+  - {name: calib_inverse_poses, kind: calibrate, imu: none, trajectory: inverse_poses,
+     expect: {exit: 3, stderr: ["rotations disagree", "inverted"]}}
+  - {name: calib_swapped_gyro_accel, kind: calibrate, imu: swap_gyro_accel, trajectory: none,
+     expect: {exit: 3, stderr: ["rotations disagree", "columns look swapped"]}}
+  - {name: calib_imu_from_another_recording, kind: calibrate, imu: other_recording, trajectory: none,
+     expect: {exit: 3, stderr: ["rotations disagree", "may not belong together"]}}
