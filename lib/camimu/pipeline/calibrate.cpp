@@ -414,13 +414,14 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     r.gyro_only.q_imu_cam = s1.state.q_imu_cam;
     r.gyro_only.time_offset_s = s1.state.time_offset_s;
     const std::vector<std::string>& names = s1.information.names;
-    // The predicted information (IMU-predicted camera rotations, calib/predicted_intervals.hpp):
-    // what the motion itself determines, so camera noise cannot lend the yaw of a yaw-only motion
+    // The predicted information (IMU-predicted camera rotations, calib/predicted_intervals.hpp)
+    // is what the motion itself determines: camera noise cannot lend the yaw of a yaw-only motion
     // (29 deg off in step 1 there, and rightly moved by step 2) a spurious certainty.
-    const Eigen::MatrixXd& H = s1.predicted_information.H.rows() == s1.information.H.rows() ? s1.predicted_information.H
-                                                                                            : s1.information.H;
+    // Each statistic takes the smaller of its values on the measured and the predicted
+    // information, so neither a noise-made nor a structure-only certainty raises a conflict.
+    const bool have_predicted = s1.predicted_information.H.rows() == s1.information.H.rows();
     // Information of the listed dimensions with every other one marginalised (Schur complement).
-    auto marginal = [&](const std::vector<int>& keep) {
+    auto marginal = [&](const Eigen::MatrixXd& H, const std::vector<int>& keep) {
       std::vector<int> rest;
       for (int i = 0; i < static_cast<int>(names.size()); ++i)
         if (std::find(keep.begin(), keep.end(), i) == keep.end()) rest.push_back(i);
@@ -443,13 +444,16 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
       r.gyro_only.rotation_sigma_deg = Eigen::Vector3d(v1.covariance.block<3, 3>(ix, ix).diagonal().cwiseSqrt() * kRadToDeg);
       const Eigen::Vector3d d = lie::log(s1.state.q_imu_cam.toRotationMatrix().transpose() * final1.q_imu_cam.toRotationMatrix());
       r.gyro_only.rotation_change_deg = d.norm() * kRadToDeg;
-      const Eigen::MatrixXd Hr = marginal({ix, ix + 1, ix + 2});
-      r.gyro_only.rotation_chi2 = d.dot(Hr * d) / v1.variance_factor;
+      const std::vector<int> rot{ix, ix + 1, ix + 2};
+      double chi2 = d.dot(marginal(s1.information.H, rot) * d);
+      if (have_predicted) chi2 = std::min(chi2, d.dot(marginal(s1.predicted_information.H, rot) * d));
+      r.gyro_only.rotation_chi2 = chi2 / v1.variance_factor;
       if (r.gyro_only.rotation_chi2 > 14.16) inconsistent = true;
     }
     if (it >= 0) {
       r.gyro_only.time_offset_sigma_s = std::sqrt(v1.covariance(it, it));
-      const double h = marginal({it})(0, 0);
+      double h = marginal(s1.information.H, {it})(0, 0);
+      if (have_predicted) h = std::min(h, marginal(s1.predicted_information.H, {it})(0, 0));
       r.gyro_only.time_offset_z = (final1.time_offset_s - s1.state.time_offset_s) * std::sqrt(std::max(0.0, h) / v1.variance_factor);
       if (std::abs(r.gyro_only.time_offset_z) > 3) inconsistent = true;
     }
