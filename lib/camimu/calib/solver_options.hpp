@@ -32,11 +32,11 @@ struct SolverOptions {
   double time_offset_scan_max_half_width_s = 1.0;
   // Camera rotation noise per axis estimated from the trajectory (sync/pose_noise.hpp); 0 = none.
   double pose_rotation_noise_estimate_deg = 0.0;
-  // Position noise per axis, trajectory units, estimated the same way: chooses step 2's interval.
+  // Position noise per axis, trajectory units, estimated the same way (step 2's interval choice).
   double pose_position_noise_estimate = 0.0;
-  // Step 2's interval length: > 0 seconds, < 0 chosen from the noise (auto, calib/step2_interval.hpp),
-  // 0 consecutive poses (the default).
-  double step2_interval_s = 0.0;
+  // Step 2's interval length: < 0 chosen from the data (auto, the default; calib/step2_interval.hpp),
+  // 0 consecutive poses, > 0 that many seconds.
+  double step2_interval_s = -1.0;
   // Overlap of step 2's intervals (poses per interval): each row's weight is divided by it, the
   // variance component is estimated without it (set by step 2 itself).
   int step2_overlap = 1;

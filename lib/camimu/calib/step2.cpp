@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "camimu/analysis/residual_stats.hpp"
+#include "camimu/calib/frame_triplets.hpp"
 #include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/calib/step2_interval.hpp"
@@ -68,77 +69,24 @@ std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& s
   return out;
 }
 
-namespace {
-
-// Composition of consecutive intervals a (i->j) and b (j->k): dR, dv, dp, dt.
-struct Window {
-  size_t first = 0, last = 0;  // interval indices
-  double dt = 0;
-  Matrix3d dR = Matrix3d::Identity();
-  Vector3d dv = Vector3d::Zero(), dp = Vector3d::Zero();
-};
-
-}  // namespace
-
 LinearInit linear_init_step2(const std::vector<TranslationInterval>& iv, const std::vector<size_t>& pose_i,
                              const std::vector<size_t>& pose_j, const Quaterniond& q_imu_cam, bool free_scale,
                              double window_s) {
-  // Windows of consecutive, chained intervals lasting about window_s:
-  //   dp_13 = dp_12 + dv_12 dt_23 + dR_12 dp_23,  dv_13 = dv_12 + dR_12 dv_23,  dR_13 = dR_12 dR_23.
-  // The IMU rotations dR come from the camera (R_i^T R_j), consistent with step 1.
-  const Matrix3d R_cb = q_imu_cam.toRotationMatrix();
-  std::vector<Window> windows;
-  Window w;
-  bool open = false;
-  for (size_t k = 0; k < iv.size(); ++k) {
-    if (open && pose_i[k] != pose_j[k - 1]) open = false;  // chain broken by a dropped interval
-    if (!open) {
-      w = Window{};
-      w.first = k;
-      open = true;
-    }
-    const Matrix3d R_i = iv[k].R_world_cam_i * R_cb.transpose();
-    const Matrix3d R_j = iv[k].R_world_cam_j * R_cb.transpose();
-    w.dp += w.dv * iv[k].dt_s + w.dR * iv[k].dp;
-    w.dv += w.dR * iv[k].dv;
-    w.dR = w.dR * (R_i.transpose() * R_j);
-    w.dt += iv[k].dt_s;
-    w.last = k;
-    if (w.dt >= window_s) {
-      windows.push_back(w);
-      open = false;
-    }
-  }
-  // Triplets from consecutive chained windows A = (1 -> 2), B = (2 -> 3).
+  // Least squares over the three-frame rows of windows lasting about window_s (frame_triplets.hpp).
   const int n_unknown = free_scale ? 7 : 6;  // [s], p_imu_cam (3), g (3)
   Eigen::MatrixXd AtA = Eigen::MatrixXd::Zero(n_unknown, n_unknown);
   Eigen::VectorXd Atb = Eigen::VectorXd::Zero(n_unknown);
   LinearInit out;
-  for (size_t k = 0; k + 1 < windows.size(); ++k) {
-    const Window& A = windows[k];
-    const Window& B = windows[k + 1];
-    if (pose_j[A.last] != pose_i[B.first]) continue;
-    const TranslationInterval& a0 = iv[A.first];
-    const TranslationInterval& b0 = iv[B.first];
-    const TranslationInterval& b1 = iv[B.last];
-    const Matrix3d R1 = a0.R_world_cam_i * R_cb.transpose();
-    const Matrix3d R2 = b0.R_world_cam_i * R_cb.transpose();
-    const Matrix3d R3 = b1.R_world_cam_j * R_cb.transpose();
-    const Vector3d P1 = a0.P_i, P2 = b0.P_i, P3 = b1.P_j;
-    const double t12 = A.dt, t23 = B.dt;
-    // lambda s + Phi p + beta g = gamma (math-note §4a, b_a = 0).
-    const Vector3d lambda = (P3 - P2) * t12 - (P2 - P1) * t23;
-    const Matrix3d Phi = -((R3 - R2) * t12 - (R2 - R1) * t23);
-    const Matrix3d beta = -0.5 * t12 * t23 * (t12 + t23) * Matrix3d::Identity();
-    Vector3d gamma = R2 * B.dp * t12 - R1 * A.dp * t23 + R1 * A.dv * t12 * t23;
+  for (const FrameTriplet& t : frame_triplets(iv, pose_i, pose_j, q_imu_cam, window_s)) {
+    Vector3d gamma = t.gamma;
     Eigen::Matrix<double, 3, Eigen::Dynamic> row(3, n_unknown);
     int c = 0;
-    if (free_scale) row.col(c++) = lambda;
-    else gamma -= lambda;  // s = 1 moves to the right-hand side
-    row.block<3, 3>(0, c) = Phi;
-    row.block<3, 3>(0, c + 3) = beta;
+    if (free_scale) row.col(c++) = t.lambda;
+    else gamma -= t.lambda;  // s = 1 moves to the right-hand side
+    row.block<3, 3>(0, c) = t.Phi;
+    row.block<3, 3>(0, c + 3) = t.beta;
     // Normalise each triplet by its time scale so long and short windows weigh alike.
-    const double wgt = 1.0 / (t12 * t23 * (t12 + t23));
+    const double wgt = 1.0 / (t.t12 * t.t23 * (t.t12 + t.t23));
     AtA += wgt * wgt * row.transpose() * row;
     Atb += wgt * wgt * row.transpose() * gamma;
     ++out.triplets;
@@ -180,68 +128,74 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   Step2Result out;
   const std::vector<Vector3d> cam_rates = camera_angular_rates(poses);
   Step1State lin = step1.state;
-  // The interval length from the noise (step2_interval.hpp). The position noise is in trajectory
-  // units; with free scale it becomes metric at the scale of a first linear initialisation on
-  // consecutive intervals.
   std::vector<double> steps;
   for (size_t k = 0; k + 1 < poses.size(); ++k) steps.push_back(1e-9 * static_cast<double>(poses[k + 1].t_ns - poses[k].t_ns));
   std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
   const double pose_step_s = steps.empty() ? 0.0 : steps[steps.size() / 2];
-  double units_to_m = 1.0;
-  if (options.free_scale && options.step2_interval_s < 0) {
-    const IntervalSet set1 = build_intervals(imu, poses, cam_rates, lin, options, true);
-    const std::vector<TranslationInterval> iv1 = make_translation_intervals(set1, poses, options);
-    if (iv1.size() >= 20) {
-      const LinearInit init1 = linear_init_step2(iv1, set1.pose_i, set1.pose_j, lin.q_imu_cam, true, 0.3);
-      if (init1.state.scale > 0) units_to_m = init1.state.scale;
-    }
-  }
-  out.interval = choose_step2_interval(options.pose_position_noise_estimate * units_to_m,
-                                       options.accel_weight_noise_density_mps2_sqrthz, pose_step_s,
-                                       options.step2_interval_s);
-  out.position_noise_m = options.pose_position_noise_estimate * units_to_m;
-  const size_t stride = out.interval.poses_per_interval;
-  options.step2_overlap = static_cast<int>(stride);
-  log::info("step 2: intervals of " + std::to_string(stride) + " pose step(s) (" + std::to_string(out.interval.length_s) +
-            " s" + (out.interval.configured ? ", configured" : "; position noise " + std::to_string(1e3 * out.position_noise_m) + " mm") + ")");
-  IntervalSet set = build_intervals(imu, poses, cam_rates, lin, options, true, stride);
-  // The joint refinement's rotation rows stay on consecutive intervals (as in step 1).
-  IntervalSet rotation_set = stride > 1 ? build_intervals(imu, poses, cam_rates, lin, options, false) : IntervalSet{};
-  IntervalSet& rot = stride > 1 ? rotation_set : set;
+  // Consecutive intervals (accel terms): the linear start, the interval choice and, in the joint
+  // refinement, the rotation rows.
+  IntervalSet consecutive = build_intervals(imu, poses, cam_rates, lin, options, true);
   lap("preintegration");
-  std::vector<TranslationInterval> iv = make_translation_intervals(set, poses, options);
-  lap("translation intervals");
-  if (iv.size() < 20) throw CalibrationError("too few camera intervals for step 2");
+  const std::vector<TranslationInterval> iv1 = make_translation_intervals(consecutive, poses, options);
+  if (iv1.size() < 20) throw CalibrationError("too few camera intervals for step 2");
 
-  // Linear initialisation on one of the interleaved chains, gravity norm checked, then fixed.
-  std::vector<TranslationInterval> chain_iv;
-  std::vector<size_t> chain_i, chain_j;
-  for (size_t k = 0; k < iv.size(); ++k)
-    if ((set.pose_i[k] - set.pose_i.front()) % stride == 0) {
-      chain_iv.push_back(iv[k]);
-      chain_i.push_back(set.pose_i[k]);
-      chain_j.push_back(set.pose_j[k]);
-    }
-  const LinearInit init = linear_init_step2(chain_iv, chain_i, chain_j, lin.q_imu_cam, options.free_scale,
-                                            std::max(0.3, 2 * out.interval.length_s));
-  out.intervals_step2 = iv.size();
-  out.gravity_norm_linear_init_mps2 = init.gravity_norm_mps2;
+  // Linear initialisation, retried over longer windows while its |g| or scale is implausible:
+  // longer windows average the position noise down (SfM poses need 0.5-1 s).
   const double G = options.gravity_norm_mps2;
+  auto plausible = [&](const LinearInit& li) {
+    return std::abs(li.gravity_norm_mps2 - G) <= 0.15 * G && (!options.free_scale || li.state.scale > 0);
+  };
+  LinearInit init;
+  std::string tried;
+  for (const double window_s : {0.3, 1.0, 2.0}) {
+    try {
+      init = linear_init_step2(iv1, consecutive.pose_i, consecutive.pose_j, lin.q_imu_cam, options.free_scale, window_s);
+    } catch (const CalibrationError&) {
+      if (window_s == 0.3) throw;  // too few triplets already at the shortest window
+      break;
+    }
+    tried += (tried.empty() ? "" : ", ") + std::to_string(window_s).substr(0, 3) + " s (|g| " +
+             std::to_string(init.gravity_norm_mps2).substr(0, 5) + (options.free_scale ? ", scale " + std::to_string(init.state.scale) : "") + ")";
+    out.linear_init_window_s = window_s;
+    if (plausible(init)) break;
+  }
+  if (out.linear_init_window_s > 0.3 && plausible(init))
+    log::info("step 2: linear initialisation plausible only over " + std::to_string(out.linear_init_window_s) +
+              " s windows (tried " + tried + ")");
+  out.gravity_norm_linear_init_mps2 = init.gravity_norm_mps2;
+  if (options.free_scale && init.state.scale <= 0)
+    throw CalibrationError("the linear initialisation found no positive trajectory scale over windows of 0.3, 1 and 2 s "
+                           "(tried " + tried + "): the trajectory does not accelerate enough against its noise to "
+                           "determine the scale; record faster back-and-forth translation along several axes");
   // Implausible |g|: the elimination was degenerate or the scale is wrong; its direction is no
   // better, so gravity starts from the mean specific force instead.
   const bool linear_gravity_bad = std::abs(init.gravity_norm_mps2 - G) > 0.15 * G;
   if (linear_gravity_bad)
     out.warnings.push_back("the linear initialisation found |g| = " + std::to_string(init.gravity_norm_mps2) +
-                           " m/s^2 (expected " + std::to_string(G) +
+                           " m/s^2 (expected " + std::to_string(G) + "; tried " + tried +
                            "): check the trajectory's scale and units, or use --scale free for monocular SLAM; "
                            "gravity starts from the mean specific force instead");
-  if (options.free_scale && init.state.scale <= 0)
-    throw CalibrationError("the linear initialisation found a non-positive trajectory scale; the trajectory does "
-                           "not accelerate enough to determine it");
   Step2State x0 = init.state;
   if (options.initial_p_imu_cam_m) x0.p_imu_cam_m = *options.initial_p_imu_cam_m;
   if (options.initial_accel_bias_mps2) x0.accel_bias_mps2 = *options.initial_accel_bias_mps2;
-  const Vector3d g_start = linear_gravity_bad ? mean_specific_force_gravity(iv, lin.q_imu_cam) : init.state.gravity_world_mps2;
+  const Vector3d g_start = linear_gravity_bad ? mean_specific_force_gravity(iv1, lin.q_imu_cam) : init.state.gravity_world_mps2;
+
+  // The rows' length from the data (step2_interval.hpp), then rows over that many poses.
+  out.interval = choose_step2_interval(iv1, consecutive.pose_i, consecutive.pose_j, lin.q_imu_cam, x0.scale,
+                                       options.free_scale, options.pose_position_noise_estimate,
+                                       options.pose_rotation_noise_estimate_deg * M_PI / 180.0, pose_step_s,
+                                       options.step2_interval_s);
+  const size_t stride = out.interval.poses_per_interval;
+  options.step2_overlap = static_cast<int>(stride);
+  log::info("step 2: rows over " + std::to_string(stride) + " pose step(s) (" + std::to_string(out.interval.length_s) +
+            " s, " + (out.interval.configured ? "configured" : "chosen from the data") + ")");
+  IntervalSet strided = stride > 1 ? build_intervals(imu, poses, cam_rates, lin, options, true, stride) : IntervalSet{};
+  IntervalSet& set = stride > 1 ? strided : consecutive;
+  IntervalSet& rot = consecutive;
+  std::vector<TranslationInterval> iv = stride > 1 ? make_translation_intervals(set, poses, options) : iv1;
+  lap("translation intervals");
+  if (iv.size() < 20) throw CalibrationError("too few camera intervals for step 2");
+  out.intervals_step2 = iv.size();
   x0.gravity_world_mps2 = G * g_start.normalized();
   out.initial = x0;
   if (options.free_scale) iv = make_translation_intervals(set, poses, options, x0.scale);
@@ -414,8 +368,8 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     // Re-preintegrate at the new offset and bias (only when they moved); re-weight at the new
     // variance component and scale. Velocities, gravity and translation carry over.
     if (moved) {
-      set = build_intervals(imu, poses, cam_rates, lin, options, true, stride);
-      if (stride > 1) rotation_set = build_intervals(imu, poses, cam_rates, lin, options, false);
+      consecutive = build_intervals(imu, poses, cam_rates, lin, options, true);
+      if (stride > 1) strided = build_intervals(imu, poses, cam_rates, lin, options, true, stride);
     }
     iv = make_translation_intervals(set, poses, options, std::exp(log_scale[0]));
   }

@@ -53,7 +53,7 @@ struct Step2Result {
   ResidualSummary velocity_residuals, position_residuals;
   IntervalSet intervals;  // rotation intervals (consecutive poses) of the final solve
   Step2Interval interval; // the translation rows' length (step2_interval.hpp)
-  double position_noise_m = 0;  // per axis, metric, behind that choice
+  double linear_init_window_s = 0;  // windows of the linear start that was used
   size_t intervals_step2 = 0;   // translation rows
   std::vector<size_t> interval_pose_i;
   std::vector<Eigen::Vector3d> velocity_residuals_per_interval, position_residuals_per_interval;

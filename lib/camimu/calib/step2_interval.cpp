@@ -3,22 +3,124 @@
 #include <algorithm>
 #include <cmath>
 
-namespace camimu {
+#include "camimu/calib/frame_triplets.hpp"
 
-Step2Interval choose_step2_interval(double sigma_p, double sigma_a, double step_s, double configured_s) {
+namespace camimu {
+namespace {
+
+constexpr double kMaxWindowS = 2.0;     // longer windows: IMU bias drift dominates (and few rows)
+constexpr size_t kMinTriplets = 30;
+
+double median_of(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+Step2Interval choose_step2_interval(const std::vector<TranslationInterval>& iv, const std::vector<size_t>& pose_i,
+                                    const std::vector<size_t>& pose_j, const Eigen::Quaterniond& q_imu_cam, double s0,
+                                    bool free_scale, double pose_position_noise, double pose_rotation_noise_rad,
+                                    double step_s, double configured_s) {
   Step2Interval out;
   if (!(step_s > 0)) return out;
-  double L = configured_s;
-  if (configured_s > 0) {
+  if (configured_s >= 0) {
     out.configured = true;
-  } else if (configured_s < 0 && sigma_p > 0 && sigma_a > 0) {
-    L = std::cbrt(3.0 * sigma_p * sigma_p / (sigma_a * sigma_a));
-    out.optimal_s = L;
-  } else {
-    L = step_s;
+    out.poses_per_interval = configured_s > 0 ? static_cast<size_t>(std::max(1.0, std::round(configured_s / step_s))) : 1;
+    out.length_s = static_cast<double>(out.poses_per_interval) * step_s;
+    return out;
   }
-  out.poses_per_interval = static_cast<size_t>(std::max(1.0, std::round(L / step_s)));
-  out.length_s = static_cast<double>(out.poses_per_interval) * step_s;
+  const int n = free_scale ? 7 : 6;  // [s], p (3), g (3)
+  const int cp = free_scale ? 1 : 0;
+  double best = HUGE_VAL;
+  for (size_t m = 1; static_cast<double>(m) * step_s <= kMaxWindowS; m = m < 4 ? m + 1 : m + m / 2) {
+    const std::vector<FrameTriplet> rows = frame_triplets(iv, pose_i, pose_j, q_imu_cam, 0.0, m);
+    if (rows.size() < kMinTriplets) break;
+    // Each length is fitted on its own rows (least squares, then once more without the rows
+    // beyond the chi^2_3 1e-6 quantile of the first fit's robust scatter): judged at a start
+    // fitted elsewhere, long windows would show that start's own error (it grows as L^2 through
+    // lambda and L^3 through beta) instead of their noise.
+    std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> J(rows.size(), Eigen::Matrix<double, 3, Eigen::Dynamic>(3, n));
+    std::vector<Eigen::Vector3d> b(rows.size());
+    for (size_t k = 0; k < rows.size(); ++k) {
+      const FrameTriplet& t = rows[k];
+      b[k] = t.gamma;
+      if (free_scale) J[k].col(0) = t.lambda;
+      else b[k] -= t.lambda * s0;
+      J[k].block<3, 3>(0, cp) = t.Phi;
+      J[k].block<3, 3>(0, cp + 3) = t.beta;
+    }
+    std::vector<char> use(rows.size(), 1);
+    double V = 0, p_fit_norm = 0;
+    Eigen::MatrixXd N;
+    bool ok = true;
+    for (int pass = 0; pass < 2 && ok; ++pass) {
+      N = Eigen::MatrixXd::Zero(n, n);
+      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+      for (size_t k = 0; k < rows.size(); ++k)
+        if (use[k]) {
+          N += J[k].transpose() * J[k];
+          rhs += J[k].transpose() * b[k];
+        }
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(N);
+      if (ldlt.info() != Eigen::Success) {
+        ok = false;
+        break;
+      }
+      const Eigen::VectorXd x = ldlt.solve(rhs);
+      p_fit_norm = x.segment<3>(cp).norm();
+      std::vector<double> axis[3];
+      std::vector<double> sq(rows.size());
+      for (size_t k = 0; k < rows.size(); ++k) {
+        const Eigen::Vector3d r = J[k] * x - b[k];
+        sq[k] = r.squaredNorm();
+        if (use[k])
+          for (int a = 0; a < 3; ++a) axis[a].push_back(std::abs(r(a)));
+      }
+      V = 0;
+      for (auto& v : axis) V += std::pow(1.4826 * median_of(v), 2) / 3.0;
+      for (size_t k = 0; k < rows.size(); ++k) use[k] = sq[k] <= 30.66 * V;
+    }
+    if (!ok || !(V > 0)) continue;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(N);
+    if (ldlt.info() != Eigen::Success) continue;
+    const Eigen::MatrixXd C = V * ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+    // Errors in the regressors (the noisy poses inside lambda and Phi) bias a least-squares fit
+    // towards zero by about noise variance / total variance of the regressor; with white pose
+    // noise sigma_P (units) and sigma_R (rad) per axis, lambda and each column of Phi carry
+    // noise of variance sigma^2 (t12^2 + (t12 + t23)^2 + t23^2) per axis. The relative bias times
+    // the fitted value adds to the predicted sigma in quadrature.
+    double noise_lambda = 0, total_lambda = 0, noise_phi = 0, total_phi = 0;
+    for (const FrameTriplet& t : rows) {
+      const double k2 = t.t12 * t.t12 + (t.t12 + t.t23) * (t.t12 + t.t23) + t.t23 * t.t23;
+      noise_lambda += 3 * pose_position_noise * pose_position_noise * k2;
+      total_lambda += t.lambda.squaredNorm();
+      noise_phi += 9 * pose_rotation_noise_rad * pose_rotation_noise_rad * k2;
+      total_phi += t.Phi.squaredNorm();
+    }
+    const double bias_scale_rel = total_lambda > 0 ? std::min(1.0, noise_lambda / total_lambda) : 1.0;
+    const double bias_phi_rel = total_phi > 0 ? std::min(1.0, noise_phi / total_phi) : 1.0;
+    IntervalCandidate c;
+    c.poses_per_interval = m;
+    c.length_s = static_cast<double>(m) * step_s;
+    c.triplets = rows.size();
+    c.row_sigma = std::sqrt(V);
+    c.sigma_p_m = std::sqrt(std::max(0.0, C.block<3, 3>(cp, cp).trace()));
+    c.sigma_scale_rel = free_scale && s0 > 0 ? std::sqrt(std::max(0.0, C(0, 0))) / s0 : 0.0;
+    c.bias_p_m = bias_phi_rel * p_fit_norm;
+    c.bias_scale_rel = free_scale ? bias_scale_rel : 0.0;
+    out.candidates.push_back(c);
+    const double score = free_scale ? std::hypot(c.sigma_scale_rel, c.bias_scale_rel) : std::hypot(c.sigma_p_m, c.bias_p_m);
+    if (std::isfinite(score) && score < best) {
+      best = score;
+      out.poses_per_interval = m;
+      out.length_s = c.length_s;
+    }
+  }
+  if (out.candidates.empty()) {
+    out.poses_per_interval = 1;
+    out.length_s = step_s;
+  }
   return out;
 }
 

@@ -1,41 +1,61 @@
-// Step 2's interval length, chosen from the noise of the data instead of the pose rate.
+// Step 2's interval length, chosen from the data instead of the pose rate.
 //
-// A translation row over an interval of length L compares the camera's displacement with the
-// preintegrated dp. Its noise is 2 sigma_p^2 from the two end positions (sigma_p per axis,
-// metric) plus sigma_a^2 L^3 / 3 from accelerometer white noise (sigma_a the density that weights
-// step 2); the lever arm enters through (I - R_i^T R_j) p, which grows as omega L. Over a
-// recording of length T, T / L independent rows then carry lever-arm information
-//   I(L) ~ (T / L) (omega L)^2 / (2 sigma_p^2 + sigma_a^2 L^3 / 3) = T omega^2 L / (2 sigma_p^2 + sigma_a^2 L^3 / 3),
-// maximal where d/dL = 0:  2 sigma_p^2 = (2/3) sigma_a^2 L^3, i.e.
-//   L* = (3 sigma_p^2 / sigma_a^2)^(1/3).
-// (The scale's information, ~ L^3 / (2 sigma_p^2 + sigma_a^2 L^3 / 3) per unit time, only grows
-// with L and has reached 1/2 of its limit at L*; the lever arm's optimum is the tighter one.)
-// Intervals are whole numbers of pose steps: m = max(1, round(L* / median pose step)), and every
-// pose starts one (m interleaved chains, overlapping), so no pose is wasted. Overlapping rows
-// share their IMU noise; each row's weight is divided by m (exact when the IMU noise dominates,
-// conservative when the pose noise does).
-// sigma_p comes from the trajectory itself (sync/pose_noise.hpp, fourth differences): an upper
-// bound, since at low pose rates real motion leaks into it.
-//
-// Status (2026-12-18): opt-in (solver.step2_interval_s: auto). It is right on simulated white pose
-// noise (lever arm 2.6 -> 0.06 mm at 120 Hz) and halves TUM-VI's lever-arm error, but the
-// fourth-difference noise misses correlated noise: real VIO (MH_01 stereo) got 41 mm instead of
-// 15 mm and phone D1's free scale went 66 % wrong. The default stays consecutive poses until the
-// noise estimate covers correlated noise (docs/step2_intervals.md).
+// Short intervals let the position noise of the two end poses, doubly differenced, swamp the
+// accelerometer (TUM-VI's 120 Hz mocap: a 26-44 mm lever-arm bias; a 30 Hz phone: scale 10 %
+// off); long ones let IMU noise, bias drift and correlated pose errors (VIO drift) grow. Which
+// wins depends on noise that the trajectory's own statistics cannot fully show (fourth
+// differences see white noise only, not drift), so the choice is made on the residuals of the
+// model itself:
+//  - for each candidate length m (pose steps; 1, 2, 3, 4, 6, 8, 12, ... while the windows last at
+//    most 2 s and at least 30 triplets remain), the three-frame rows of non-overlapping windows of
+//    m intervals (frame_triplets.hpp), lambda s + Phi p + beta g = gamma, are fitted by least
+//    squares on their own (s fixed at s0 for metric trajectories; refitted once without the rows
+//    beyond the chi^2_3 1e-6 quantile);
+//  - their noise, whatever its source or correlation, is the fitted rows' robust per-axis
+//    variance V(m) = mean_axis (1.4826 median|r_axis|)^2;
+//  - the predicted covariance of [s,] p, g is V(m) (sum J^T J)^-1, J = [lambda,] Phi, beta;
+//  - the noisy poses inside the regressors lambda and Phi bias the fit towards zero (errors in
+//    variables) by about their noise variance over their total variance, from the white pose
+//    noise of sync/pose_noise.hpp; that bias times the fitted value adds in quadrature;
+//  - m minimises that total for the lever arm, sqrt(trace C_pp + bias_p^2) (metric
+//    trajectories), or for the relative scale (free scale).
+// The rows of the solve then span m poses, one starting at every pose (m interleaved chains, so
+// no pose is wasted), each weighted 1 / m: overlapping rows share their IMU noise.
+// solver.step2_interval_s overrides the choice: 0 = consecutive poses, > 0 = that length.
 #pragma once
 #include <cstddef>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "camimu/calib/translation_cost.hpp"
 
 namespace camimu {
 
-struct Step2Interval {
-  double length_s = 0;          // m x the median pose step
-  size_t poses_per_interval = 1;  // m
-  double optimal_s = 0;         // L* before rounding (0 when given)
-  bool configured = false;      // solver.step2_interval_s
+struct IntervalCandidate {
+  size_t poses_per_interval = 0;
+  double length_s = 0;
+  size_t triplets = 0;
+  double row_sigma = 0;        // sqrt(V(m)), the three-frame rows' noise (m s^2 in their own units)
+  double sigma_p_m = 0;        // predicted lever-arm sigma (trace), metres
+  double sigma_scale_rel = 0;  // predicted relative scale sigma (free scale), else 0
+  double bias_p_m = 0, bias_scale_rel = 0;  // errors-in-variables bias estimates
 };
 
-// configured_interval_s: > 0 that length, < 0 chosen from the noise (auto), 0 consecutive poses.
-Step2Interval choose_step2_interval(double position_noise_m, double accel_noise_density_mps2_sqrthz,
+struct Step2Interval {
+  double length_s = 0;            // m x the median pose step
+  size_t poses_per_interval = 1;  // m
+  bool configured = false;        // solver.step2_interval_s >= 0
+  std::vector<IntervalCandidate> candidates;  // the data-driven choice's table (empty when configured)
+};
+
+// consecutive: step-2 intervals i -> i + 1 (pose_i, pose_j); s0 the linear start's scale (1 when metric);
+// the pose noise per axis in trajectory units and rad (sync/pose_noise.hpp).
+// configured_interval_s: < 0 chosen from the data, 0 consecutive poses, > 0 that length.
+Step2Interval choose_step2_interval(const std::vector<TranslationInterval>& consecutive,
+                                    const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
+                                    const Eigen::Quaterniond& q_imu_cam, double s0, bool free_scale,
+                                    double pose_position_noise, double pose_rotation_noise_rad,
                                     double median_pose_step_s, double configured_interval_s);
 
 }  // namespace camimu

@@ -143,9 +143,14 @@ struct CalibrationResult {
 
   // Step 2's translation rows (calib/step2_interval.hpp).
   struct Step2Info {
-    double interval_s = 0, optimal_interval_s = 0, position_noise_m = 0;
+    double interval_s = 0, linear_init_window_s = 0;
     size_t poses_per_interval = 0, intervals = 0;
     bool configured = false;
+    struct Candidate {
+      double interval_s = 0, row_sigma = 0, sigma_p_m = 0, sigma_scale_rel = 0;
+      size_t triplets = 0;
+    };
+    std::vector<Candidate> candidates;  // the data-driven choice's table
   } step2;
 
   // Step 1 alone (gyro and camera rotations), against which the final solve is checked.

@@ -69,6 +69,7 @@ void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
                        (s.fix_time_offset ? "time_offset " : "") + (s.fix_translation ? "translation " : "") +
                        (s.fix_accel_bias ? "accel_bias " : "") + (s.fix_gravity ? "gravity " : "");
   r.options["joint_refinement"] = s.joint_refinement ? "true" : "false";
+  r.options["step2_interval_s"] = s.step2_interval_s < 0 ? "auto" : fmt(s.step2_interval_s);
 }
 
 // Plot series: per camera interval, the mean gyro (dR's rotation vector / dt, bias-corrected)
@@ -224,12 +225,14 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     t0 = Clock::now();
     SolverOptions step2_options = config.solver;
     step2_options.pose_position_noise_estimate = r.alignment.pose_position_noise;
+    step2_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
     s2 = solve_step2(imu.samples, poses, s1, step2_options);
     r.step2.interval_s = s2->interval.length_s;
     r.step2.poses_per_interval = s2->interval.poses_per_interval;
-    r.step2.optimal_interval_s = s2->interval.optimal_s;
     r.step2.configured = s2->interval.configured;
-    r.step2.position_noise_m = s2->position_noise_m;
+    r.step2.linear_init_window_s = s2->linear_init_window_s;
+    for (const IntervalCandidate& c : s2->interval.candidates)
+      r.step2.candidates.push_back({c.length_s, c.row_sigma, c.sigma_p_m, c.sigma_scale_rel, c.triplets});
     r.step2.intervals = s2->intervals_step2;
     r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
     for (const auto& w : s2->warnings) r.warnings.push_back(w);

@@ -287,7 +287,7 @@ void apply_config_yaml(const YAML::Node& root, const std::string& src, const std
         c.solver.step2_interval_s = get<double>(v, src, "solver.step2_interval_s");
         if (!(c.solver.step2_interval_s >= 0) || !std::isfinite(c.solver.step2_interval_s))
           throw InputError(src, line_of(v), "solver.step2_interval_s",
-                           "expected auto or a duration >= 0 s (0: consecutive poses)");
+                           "expected auto (the default) or a duration >= 0 s (0: consecutive poses)");
       }
     }
   }

@@ -232,11 +232,18 @@ std::string calibration_yaml(const CalibrationResult& r) {
     e << YAML::Comment("translation rows over overlapping intervals of this length, one per pose (docs/step2_intervals.md)");
     e << YAML::Key << "interval_s" << YAML::Value << st.interval_s;
     e << YAML::Key << "poses_per_interval" << YAML::Value << st.poses_per_interval;
-    e << YAML::Key << "chosen_by" << YAML::Value
-      << (st.configured ? "solver.step2_interval_s" : st.optimal_interval_s > 0 ? "noise (auto)" : "consecutive poses (default)");
-    if (st.optimal_interval_s > 0) e << YAML::Key << "optimal_interval_s" << YAML::Value << st.optimal_interval_s
-                          << YAML::Comment("(3 sigma_p^2 / sigma_a^2)^(1/3), before rounding to pose steps");
-    e << YAML::Key << "position_noise_m" << YAML::Value << st.position_noise_m << YAML::Comment("per axis, from the trajectory");
+    e << YAML::Key << "chosen_by" << YAML::Value << (st.configured ? "solver.step2_interval_s" : "data");
+    e << YAML::Key << "linear_init_window_s" << YAML::Value << st.linear_init_window_s;
+    if (!st.candidates.empty()) {
+      e << YAML::Key << "candidates" << YAML::Value
+        << YAML::Comment("predicted sigmas from the three-frame rows' own scatter at each length");
+      e << YAML::BeginSeq;
+      for (const auto& c : st.candidates)
+        e << YAML::Flow << YAML::BeginMap << YAML::Key << "interval_s" << YAML::Value << c.interval_s << YAML::Key
+          << "triplets" << YAML::Value << c.triplets << YAML::Key << "predicted_sigma_p_m" << YAML::Value << c.sigma_p_m
+          << YAML::Key << "predicted_sigma_scale_rel" << YAML::Value << c.sigma_scale_rel << YAML::EndMap;
+      e << YAML::EndSeq;
+    }
     e << YAML::Key << "intervals" << YAML::Value << st.intervals;
     e << YAML::EndMap;
   }
