@@ -11,6 +11,7 @@
 
 #include "camimu/calib/offset_scan.hpp"
 #include "camimu/calib/predicted_intervals.hpp"
+#include "camimu/calib/residual_correlation.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/parallel.hpp"
@@ -233,6 +234,18 @@ std::unique_ptr<RotationProblem> make_rotation_problem(const std::vector<Rotatio
   return p;
 }
 
+std::map<std::string, double> rotation_score_correlation_times(const std::vector<RotationInterval>& intervals,
+                                                               const Step1State& x, double loss_scale) {
+  ScoreSeries series;
+  series.names = {"rotation.x", "rotation.y", "rotation.z", "gyro_bias.x", "gyro_bias.y", "gyro_bias.z", "time_offset_s"};
+  series.scores.reserve(intervals.size());
+  for (const RotationInterval& m : intervals) {
+    const RotationLinearisation l = linearise_rotation(m, x.q_imu_cam, x.gyro_bias_radps, x.time_offset_s);
+    series.add(l.jacobian, l.residual, loss_scale);
+  }
+  return series.correlation_times();
+}
+
 std::vector<GlobalBlock> step1_global_blocks(double* q, double* bg, double* off, const SolverOptions& options) {
   std::vector<GlobalBlock> g;
   if (!options.fix_rotation) g.push_back({q, {"rotation.x", "rotation.y", "rotation.z"}});
@@ -362,6 +375,8 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   out.state = x;
   out.rotation_sigma_scale = options.rotation_sigma_scale;
   if (with_information) {
+    // How the residuals' correlation in time inflates each sigma (residual_correlation.hpp).
+    out.correlation_time = rotation_score_correlation_times(out.intervals.rotation, x, options.loss_scale);
     auto information_on = [&](const IntervalSet& intervals) {
       const std::unique_ptr<RotationProblem> problem = make_rotation_problem(intervals.rotation, q, bg, off, &manifold, options);
       return information_at_solution(*problem->problem, step1_global_blocks(q, bg, off, options));

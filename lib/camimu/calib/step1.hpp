@@ -4,6 +4,7 @@
 #pragma once
 #include <ceres/solver.h>
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -80,6 +81,9 @@ struct Step1Result {
   Information information;  // rotation(3), gyro_bias(3), time_offset(1), estimated blocks only
   Information predicted_information;  // same blocks, IMU-predicted camera data (observability)
   double rotation_sigma_scale = 1.0;  // estimated variance component (see SolverOptions)
+  // Per parameter name, how the residuals' correlation in time inflates its variance
+  // (residual_correlation.hpp): sigma_i <- sigma_i sqrt(tau_i).
+  std::map<std::string, double> correlation_time;
   std::vector<std::string> warnings;
 };
 
@@ -111,6 +115,11 @@ struct RotationProblem {
 std::unique_ptr<RotationProblem> make_rotation_problem(const std::vector<RotationInterval>& intervals, double* q_xyzw,
                                                        double* gyro_bias, double* time_offset,
                                                        ceres::Manifold* quaternion_manifold, const SolverOptions& options);
+
+// Score correlation times (residual_correlation.hpp) of the rotation rows at `x`, per parameter:
+// rotation.x/y/z, gyro_bias.x/y/z, time_offset_s.
+std::map<std::string, double> rotation_score_correlation_times(const std::vector<RotationInterval>& intervals,
+                                                               const Step1State& x, double loss_scale);
 
 // The step-1 global blocks that are not fixed, with their tangent names.
 std::vector<GlobalBlock> step1_global_blocks(double* q_xyzw, double* gyro_bias, double* time_offset,

@@ -11,6 +11,7 @@
 #include "camimu/analysis/residual_stats.hpp"
 #include "camimu/calib/frame_triplets.hpp"
 #include "camimu/calib/predicted_intervals.hpp"
+#include "camimu/calib/residual_correlation.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/calib/step2_interval.hpp"
 #include "camimu/calib/velocity_elimination.hpp"
@@ -392,14 +393,39 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   if (!options.fix_gravity) global.push_back({u.data(), {"gravity.tangent_a", "gravity.tangent_b"}});
   if (options.free_scale) global.push_back({log_scale, {"log_scale"}});
   if (!options.fix_accel_bias) global.push_back({ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
-  auto information_of = [&](const std::vector<TranslationInterval>& intervals, std::vector<Vector3d> velocities) {
+  // How the residuals' correlation in time inflates each sigma (residual_correlation.hpp): the
+  // rotation rows' scores for rotation, gyro bias and offset; the translation rows' (reduced,
+  // along one of the interleaved chains: their overlap is already in the 1 / m weight) for the
+  // lever arm, gravity, scale and accelerometer bias.
+  ScoreSeries translation_scores;
+  translation_scores.names = {"rotation.x", "rotation.y", "rotation.z", "gyro_bias.x", "gyro_bias.y", "gyro_bias.z",
+                              "gravity.u_x", "gravity.u_y", "gravity.u_z", "log_scale", "translation_m.x",
+                              "translation_m.y", "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y",
+                              "accel_bias_mps2.z"};
+  auto information_of = [&](const std::vector<TranslationInterval>& intervals, std::vector<Vector3d> velocities,
+                            ScoreSeries* scores) {
     const std::unique_ptr<Reduced> reduced = build_problem(intervals, &velocities);
     Information info = information_at_solution(*reduced->problem, global);
     info.num_parameters += reduced->elimination->num_velocity_parameters();
+    if (scores)  // the evaluation above left the reduced residuals and Jacobians in the elimination
+      for (size_t k = 0; k < intervals.size(); ++k)
+        if ((set.pose_i[k] - set.pose_i.front()) % stride == 0)
+          scores->add(reduced->elimination->jacobian(k), reduced->elimination->residual(k),
+                      options.loss_scale * std::sqrt(2.0) / std::sqrt(static_cast<double>(stride)));
     return info;
   };
   lap("solves");
-  out.information = information_of(iv, v);
+  out.information = information_of(iv, v, &translation_scores);
+  {
+    const std::map<std::string, double> t = translation_scores.correlation_times();
+    for (const char* name : {"translation_m.x", "translation_m.y", "translation_m.z", "accel_bias_mps2.x",
+                             "accel_bias_mps2.y", "accel_bias_mps2.z", "log_scale"})
+      out.correlation_time[name] = t.at(name);
+    out.correlation_time["gravity"] = std::max({t.at("gravity.u_x"), t.at("gravity.u_y"), t.at("gravity.u_z")});
+    if (joint)
+      for (const auto& [name, tau] : rotation_score_correlation_times(rot.rotation, lin, options.loss_scale))
+        out.correlation_time[name] = tau;
+  }
   lap("information");
   {
     // The predicted rotations stand in for the measured ones while the problem is built (swapped
@@ -407,7 +433,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     std::vector<RotationInterval> rotation = predicted_rotation_intervals(rot, lin);
     const std::vector<TranslationInterval> predicted_iv = predicted_translation_intervals(set, iv, lin);
     std::swap(rot.rotation, rotation);
-    out.predicted_information = information_of(predicted_iv, v);
+    out.predicted_information = information_of(predicted_iv, v, nullptr);
     std::swap(rot.rotation, rotation);
   }
 

@@ -2,6 +2,7 @@
 // preintegrated dv/dp and the camera positions, followed by a joint refinement with the
 // step-1 rotation residuals (all parameters together) unless disabled.
 #pragma once
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,7 @@ struct Step2Result {
   Information information;
   Information predicted_information;  // same blocks, IMU-predicted camera rotations (observability)
   double rotation_sigma_scale = 1.0, translation_sigma_scale = 1.0;  // variance components used
+  std::map<std::string, double> correlation_time;  // per parameter (residual_correlation.hpp)
   ResidualSummary velocity_residuals, position_residuals;
   IntervalSet intervals;  // rotation intervals (consecutive poses) of the final solve
   Step2Interval interval; // the translation rows' length (step2_interval.hpp)

@@ -116,6 +116,9 @@ struct CalibrationResult {
     std::optional<Eigen::Vector3d> rotation_deg, translation_m, gyro_bias_radps, accel_bias_mps2;
     std::optional<double> time_offset_s, scale, gravity_direction_deg;
     double variance_factor = 1.0;  // chi2 / dof inflation applied (>= 1)
+    // Per parameter, the integrated autocorrelation time of its score (calib/residual_correlation.hpp);
+    // each sigma above is already multiplied by sqrt(tau).
+    std::map<std::string, double> correlation_time;
   } sigma;
 
   ResidualSummary rotation_residuals;

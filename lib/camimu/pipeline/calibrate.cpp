@@ -138,6 +138,34 @@ void keep_unobservable(const ObservabilityReport& first, CalibrationResult& h) {
   h.observability.advice = std::move(advice);
 }
 
+// Residuals correlated in time: sigma_i <- sigma_i sqrt(tau_i) (calib/residual_correlation.hpp).
+// `rotation` holds rotation.*, gyro_bias.*, time_offset_s; `translation` the step-2 parameters.
+void apply_correlation_times(const std::map<std::string, double>& rotation,
+                             const std::map<std::string, double>* translation, CalibrationResult& r) {
+  std::map<std::string, double> tau = rotation;
+  if (translation)
+    for (const auto& [name, t] : *translation)
+      if (name.rfind("rotation", 0) != 0 && name.rfind("gyro_bias", 0) != 0 && name != "time_offset_s") tau[name] = t;
+  auto factor = [&](const std::string& name) {
+    const auto it = tau.find(name);
+    return it == tau.end() ? 1.0 : std::sqrt(std::max(1.0, it->second));
+  };
+  auto scale3 = [&](std::optional<Eigen::Vector3d>& v, const std::string& group) {
+    if (!v) return;
+    const char* axes[] = {".x", ".y", ".z"};
+    for (int k = 0; k < 3; ++k) (*v)(k) *= factor(group + axes[k]);
+  };
+  CalibrationResult::Sigma& s = r.sigma;
+  scale3(s.rotation_deg, "rotation");
+  scale3(s.gyro_bias_radps, "gyro_bias");
+  scale3(s.translation_m, "translation_m");
+  scale3(s.accel_bias_mps2, "accel_bias_mps2");
+  if (s.time_offset_s) *s.time_offset_s *= factor("time_offset_s");
+  if (s.gravity_direction_deg) *s.gravity_direction_deg *= factor("gravity");
+  if (s.scale) *s.scale *= factor("log_scale");
+  s.correlation_time = tau;
+}
+
 }  // namespace
 
 bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
@@ -311,6 +339,8 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   analysed.solver.rotation_sigma_scale = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
   apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, analysed, r,
                                       config.solver.hold.empty() ? &hold : nullptr);
+  apply_correlation_times(s2 && config.solver.joint_refinement ? s2->correlation_time : s1.correlation_time,
+                          s2 ? &s2->correlation_time : nullptr, r);
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
 
   // Degenerate motion: solve again with the unobservable directions held at their priors (the

@@ -133,6 +133,13 @@ std::string calibration_yaml(const CalibrationResult& r) {
   e << YAML::Key << "gravity_direction_deg" << YAML::Value;
   opt_num(e, r.sigma.gravity_direction_deg);
   e << YAML::Key << "variance_factor" << YAML::Value << r.sigma.variance_factor;
+  if (!r.sigma.correlation_time.empty()) {
+    e << YAML::Key << "correlation_time" << YAML::Value
+      << YAML::Comment("per parameter: the score's integrated autocorrelation time; each sigma includes sqrt(it)");
+    e << YAML::Flow << YAML::BeginMap;
+    for (const auto& [name, tau] : r.sigma.correlation_time) e << YAML::Key << name << YAML::Value << tau;
+    e << YAML::EndMap;
+  }
   e << YAML::EndMap;
 
   e << YAML::Key << "residuals" << YAML::Value << YAML::BeginMap;
