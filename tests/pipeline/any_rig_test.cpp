@@ -84,6 +84,47 @@ TEST(AnyRig, PosesFasterThanTheImu) {
       << (*r.p_imu_cam_m - d.truth.p_imu_cam_m).transpose() << " sigma " << r.sigma.translation_m->transpose();
 }
 
+// Issue 18's simulated targets: 120 Hz motion capture with 0.5 mm / 0.05 deg noise, lever arm
+// within 3 sigma and 3 mm (measured 0.10 mm; 2.64 mm with consecutive rows); 30 Hz SfM with
+// 5 mm / 0.2 deg noise and free scale 0.03, scale within 2 % (measured 0.04 %).
+TEST(AnyRig, MocapAt120HzLeverArm) {
+  sim::SimConfig s = sim::preset("full");
+  s.duration_s = 60;
+  s.camera.rate_hz = 120;
+  s.camera.rotation_noise_deg = 0.05;
+  s.camera.position_noise_m = 0.0005;
+  const sim::SimDataset d = sim::simulate(s);
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
+  ASSERT_TRUE(r.p_imu_cam_m && r.sigma.translation_m);
+  const Eigen::Vector3d err = *r.p_imu_cam_m - d.truth.p_imu_cam_m;
+  std::cout << "[120 Hz mocap] lever arm error " << err.norm() * 1e3 << " mm, sigma "
+            << r.sigma.translation_m->transpose() * 1e3 << " mm, rows over " << r.step2.interval_s << " s" << std::endl;
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_LE(err.norm(), 0.003);
+  EXPECT_TRUE(test::within_sigma(err, *r.sigma.translation_m, 3.0));
+  EXPECT_GT(r.step2.poses_per_interval, 1u);
+}
+
+TEST(AnyRig, NoisySfmFreeScale) {
+  sim::SimConfig s = sim::preset("full");
+  s.duration_s = 60;
+  s.camera.rate_hz = 30;
+  s.camera.rotation_noise_deg = 0.2;
+  s.camera.position_noise_m = 0.005;
+  s.trajectory_world.scale = 0.03;
+  const sim::SimDataset d = sim::simulate(s);
+  CalibrateConfig c = test::config_for_sim(s);
+  c.solver.free_scale = true;
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  const double rel = r.scale / d.truth.scale - 1;
+  std::cout << "[30 Hz SfM, free scale] scale error " << 100 * rel << " %, rows over " << r.step2.interval_s << " s"
+            << std::endl;
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_LE(std::abs(rel), 0.02);
+  ASSERT_TRUE(r.sigma.scale.has_value());
+  EXPECT_LE(std::abs(r.scale - d.truth.scale), 3 * *r.sigma.scale);
+}
+
 // The gyro-only estimates are written, and a clean run agrees with them.
 TEST(AnyRig, GyroOnlyEstimatesAgreeOnCleanData) {
   sim::SimConfig s = sim::preset("full");

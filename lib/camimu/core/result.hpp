@@ -150,7 +150,7 @@ struct CalibrationResult {
     size_t poses_per_interval = 0, intervals = 0;
     bool configured = false;
     struct Candidate {
-      double interval_s = 0, row_sigma = 0, sigma_p_m = 0, sigma_scale_rel = 0;
+      double interval_s = 0, row_sigma = 0, sigma_p_m = 0, sigma_scale_rel = 0, bias_p_m = 0, bias_scale_rel = 0;
       size_t triplets = 0;
     };
     std::vector<Candidate> candidates;  // the data-driven choice's table

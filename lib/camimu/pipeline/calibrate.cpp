@@ -260,7 +260,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     r.step2.configured = s2->interval.configured;
     r.step2.linear_init_window_s = s2->linear_init_window_s;
     for (const IntervalCandidate& c : s2->interval.candidates)
-      r.step2.candidates.push_back({c.length_s, c.row_sigma, c.sigma_p_m, c.sigma_scale_rel, c.triplets});
+      r.step2.candidates.push_back({c.length_s, c.row_sigma, c.sigma_p_m, c.sigma_scale_rel, c.bias_p_m, c.bias_scale_rel, c.triplets});
     r.step2.intervals = s2->intervals_step2;
     r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
     for (const auto& w : s2->warnings) r.warnings.push_back(w);

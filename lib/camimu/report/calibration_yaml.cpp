@@ -248,7 +248,9 @@ std::string calibration_yaml(const CalibrationResult& r) {
       for (const auto& c : st.candidates)
         e << YAML::Flow << YAML::BeginMap << YAML::Key << "interval_s" << YAML::Value << c.interval_s << YAML::Key
           << "triplets" << YAML::Value << c.triplets << YAML::Key << "predicted_sigma_p_m" << YAML::Value << c.sigma_p_m
-          << YAML::Key << "predicted_sigma_scale_rel" << YAML::Value << c.sigma_scale_rel << YAML::EndMap;
+          << YAML::Key << "predicted_sigma_scale_rel" << YAML::Value << c.sigma_scale_rel << YAML::Key
+          << "bias_p_m" << YAML::Value << c.bias_p_m << YAML::Key << "bias_scale_rel" << YAML::Value << c.bias_scale_rel
+          << YAML::EndMap;
       e << YAML::EndSeq;
     }
     e << YAML::Key << "intervals" << YAML::Value << st.intervals;
