@@ -47,6 +47,7 @@ solver:
   accel_weight_noise_density_mps2_sqrthz: 0.03   # effective accel noise for step-2 weights
   joint_refinement: true       # final solve of every parameter together
   init_window_s: 0.5           # window for the closed-form rotation initialisation
+  step2_interval_s: auto       # step-2 rows: auto (chosen from the data), 0 (consecutive poses) or seconds
 observability:
   weak_below: 0.01             # normalised score thresholds (see docs/observability.md)
   unobservable_below: 0.0001

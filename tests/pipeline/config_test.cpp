@@ -240,6 +240,20 @@ TEST(Config, NegativeSingleAxisSnrNamesFileLineAndField) {
   EXPECT_NE(what.find(path + ":2"), std::string::npos) << what;
 }
 
+// solver.step2_interval_s: auto (the default), 0 (consecutive poses) or a length in seconds.
+TEST(Config, Step2IntervalAutoSecondsOrError) {
+  EXPECT_LT(CalibrateConfig{}.solver.step2_interval_s, 0.0);  // default: chosen from the data
+  EXPECT_DOUBLE_EQ(load_calibrate_config(write_config("cfg_s2_num", "solver:\n  step2_interval_s: 0.25\n")).solver.step2_interval_s, 0.25);
+  EXPECT_DOUBLE_EQ(load_calibrate_config(write_config("cfg_s2_zero", "solver:\n  step2_interval_s: 0\n")).solver.step2_interval_s, 0.0);
+  EXPECT_LT(load_calibrate_config(write_config("cfg_s2_auto", "solver:\n  step2_interval_s: auto\n")).solver.step2_interval_s, 0.0);
+  for (const char* bad : {"-0.1", "soon", ".nan"}) {
+    const std::string path = write_config("cfg_s2_bad", std::string("solver:\n  step2_interval_s: ") + bad + "\n");
+    const std::string what = load_error(path);
+    EXPECT_NE(what.find("solver.step2_interval_s"), std::string::npos) << bad << ": " << what;
+    EXPECT_NE(what.find(path + ":2"), std::string::npos) << what;
+  }
+}
+
 TEST(Config, BadEnumValueNamesFieldAndValue) {
   const std::string path = write_config("cfg_enum", "estimate: everything\n");
   const std::string what = load_error(path);

@@ -13,7 +13,7 @@ using Eigen::Matrix3d;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
-constexpr size_t kMaxScanIntervals = 2000;
+constexpr size_t kMaxScanIntervals = 1000;
 
 // Gamma at every IMU sample, the per-step rotation vectors, and a running count of gap steps.
 struct GyroOrientation {

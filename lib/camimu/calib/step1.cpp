@@ -56,7 +56,7 @@ std::vector<Vector3d> camera_angular_rates(const std::vector<StampedPose>& poses
 
 IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                             const std::vector<Vector3d>& cam_rates, const Step1State& lin,
-                            const SolverOptions& options, bool with_accel_terms, size_t stride) {
+                            const SolverOptions& options, bool with_accel_terms, size_t stride, size_t chains) {
   const int64_t period = median_imu_period_ns(imu);
   const int64_t max_step = static_cast<int64_t>(options.max_gap_periods * static_cast<double>(period));
   const int64_t off_ns = to_ns(lin.time_offset_s);
@@ -68,6 +68,10 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   // and no second copy of the ~1.3 KB-per-interval data).
   stride = std::max<size_t>(1, stride);
   const size_t n = poses.size() < stride + 1 ? 0 : poses.size() - stride;
+  // Which start phases (i mod stride) begin an interval: all, or `chains` spread evenly.
+  std::vector<char> phase(stride, chains == 0 || chains >= stride ? 1 : 0);
+  if (chains > 0 && chains < stride)
+    for (size_t c = 0; c < chains; ++c) phase[c * stride / chains] = 1;
   const int threads = useful_threads(options.num_threads, n);
   IntervalSet out;
   out.rotation.resize(n);
@@ -77,6 +81,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   parallel_chunks(n, threads, [&](size_t c, size_t begin, size_t end) {
     size_t hint = 0;
     for (size_t i = begin; i < end; ++i) {
+      if (!phase[i % stride]) continue;
       const size_t j = i + stride;
       const int64_t t_i = poses[i].t_ns + off_ns, t_j = poses[j].t_ns + off_ns;
       if (t_i < imu.front().t_ns || t_j > imu.back().t_ns) {
@@ -255,7 +260,7 @@ std::vector<GlobalBlock> step1_global_blocks(double* q, double* bg, double* off,
 }
 
 Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                        double initial_time_offset_s, const SolverOptions& configured, bool with_information) {
+                        double initial_time_offset_s, const SolverOptions& configured, bool initialises_step2) {
   const auto t_start = std::chrono::steady_clock::now();
   SolverOptions options = configured;  // its rotation_sigma_scale is re-estimated below
   Step1Result out;
@@ -331,7 +336,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     // Under a joint step 2 this solve only initialises it: 25 iterations per round (hand-held
     // data converges in 1-9: EuRoC, the full preset), so directions only the accelerometer
     // determines (R_imu_cam about a yaw-only axis) no longer wander for 101 iterations a round.
-    so.max_num_iterations = with_information ? options.max_iterations : std::min(options.max_iterations, 25);
+    so.max_num_iterations = initialises_step2 ? std::min(options.max_iterations, 25) : options.max_iterations;
     so.num_threads = 1;  // reproducible (see SolverOptions::num_threads)
     // Relative cost change 1e-6 (the Ceres default): measured on EuRoC, tighter tolerances move
     // no parameter by more than a few percent of its sigma but cost 50+ IRLS iterations.
@@ -368,13 +373,15 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     out.summary.relinearisations = round + 1;
     const bool done = (d_off < 2e-5 && d_bg < 1e-4 && !rescaled) || round == options.max_relinearisations;
     // The last rebuild serves only step 1's own information and residuals: a joint step 2
-    // (with_information = false) preintegrates its own intervals at this solution.
-    if (!done || with_information) out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
+    // (initialises_step2) preintegrates its own intervals at this solution, and step 1's
+    // information (for the self-consistency check) is evaluated on the last intervals, whose
+    // linearisation is within the first-order range (the thresholds above).
+    if (!done || !initialises_step2) out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
     if (done) break;
   }
   out.state = x;
   out.rotation_sigma_scale = options.rotation_sigma_scale;
-  if (with_information) {
+  {
     // How the residuals' correlation in time inflates each sigma (residual_correlation.hpp).
     out.correlation_time = rotation_score_correlation_times(out.intervals.rotation, x, options.loss_scale);
     auto information_on = [&](const IntervalSet& intervals) {

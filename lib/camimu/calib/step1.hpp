@@ -55,11 +55,13 @@ std::vector<Eigen::Vector3d> camera_angular_rates(const std::vector<StampedPose>
 
 int64_t median_imu_period_ns(const std::vector<ImuSample>& imu);
 
-// Preintegrates the camera intervals i -> i + stride (every pose starts one: for stride > 1 they
-// overlap, as stride interleaved chains) at the given linearisation point.
+// Preintegrates the camera intervals i -> i + stride at the given linearisation point. Every pose
+// starts one (stride interleaved chains, overlapping for stride > 1), or, with 0 < chains <
+// stride, only the poses of `chains` evenly spread phases (i mod stride).
 IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                             const std::vector<Eigen::Vector3d>& cam_rates_radps, const Step1State& lin,
-                            const SolverOptions& options, bool with_accel_terms, size_t stride = 1);
+                            const SolverOptions& options, bool with_accel_terms, size_t stride = 1,
+                            size_t chains = 0);
 
 // Closed-form R_imu_cam from windows of about options.init_window_s, their IMU rotations composed
 // from the (rotation-mode) intervals; windows with a missing interval are skipped.
@@ -76,7 +78,7 @@ struct Step1Result {
   Step1State state;       // solution
   RotationInit rotation_init;
   OffsetScan offset_scan;  // the start of the offset (half_width_s 0 when not scanned)
-  IntervalSet intervals;  // at the final linearisation point (the previous one when with_information = false)
+  IntervalSet intervals;  // at the final linearisation point (the previous one when initialising step 2)
   SolveSummary summary;
   Information information;  // rotation(3), gyro_bias(3), time_offset(1), estimated blocks only
   Information predicted_information;  // same blocks, IMU-predicted camera data (observability)
@@ -91,10 +93,11 @@ struct Step1Result {
 // median(|r|^2) / median(chi^2_dof), the median from the Wilson-Hilferty approximation.
 double robust_variance_factor(const std::vector<double>& squared_norms, int dof);
 
-// with_information = false skips the information matrices (when a joint step 2 replaces them).
+// initialises_step2: a joint step 2 follows (at most 25 iterations per round, no rebuild of the
+// intervals at the solution: step 2 preintegrates its own).
 Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                         double initial_time_offset_s, const SolverOptions& options,
-                        bool with_information = true);
+                        bool initialises_step2 = false);
 
 // Robust loss for a residual with `dof` components (nullptr when disabled).
 ceres::LossFunction* make_loss(const SolverOptions& options, int dof);

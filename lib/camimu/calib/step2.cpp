@@ -187,10 +187,15 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
                                        options.pose_rotation_noise_estimate_deg * M_PI / 180.0, pose_step_s,
                                        options.step2_interval_s);
   const size_t stride = out.interval.poses_per_interval;
-  options.step2_overlap = static_cast<int>(stride);
+  // At most kMaxChains interleaved chains: their rows share the IMU samples, so more chains add
+  // little independent information while each one costs a full pass of preintegration over the
+  // IMU (1 h at 1 kHz with 13-pose rows: 7.5 s of step 2 with all 13 chains).
+  constexpr size_t kMaxChains = 4;
+  const size_t chains = std::min(stride, kMaxChains);
+  options.step2_overlap = static_cast<int>(chains);
   log::info("step 2: rows over " + std::to_string(stride) + " pose step(s) (" + std::to_string(out.interval.length_s) +
             " s, " + (out.interval.configured ? "configured" : "chosen from the data") + ")");
-  IntervalSet strided = stride > 1 ? build_intervals(imu, poses, cam_rates, lin, options, true, stride) : IntervalSet{};
+  IntervalSet strided = stride > 1 ? build_intervals(imu, poses, cam_rates, lin, options, true, stride, chains) : IntervalSet{};
   IntervalSet& set = stride > 1 ? strided : consecutive;
   IntervalSet& rot = consecutive;
   std::vector<TranslationInterval> iv = stride > 1 ? make_translation_intervals(set, poses, options) : iv1;
@@ -354,7 +359,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
       residual_vectors(rv, rp, &rc);
       std::vector<double> sq;
       // Without the overlap's weight division: the variance component is the rows' own scatter.
-      for (size_t k = 0; k < iv.size(); ++k) sq.push_back((iv[k].sqrt_information * rc[k]).squaredNorm() * static_cast<double>(stride));
+      for (size_t k = 0; k < iv.size(); ++k) sq.push_back((iv[k].sqrt_information * rc[k]).squaredNorm() * static_cast<double>(chains));
       const double f = std::sqrt(robust_variance_factor(sq, 6));
       options.translation_sigma_scale = std::clamp(options.translation_sigma_scale * f, 1e-3, 1e3);
       rescaled = std::abs(f - 1.0) > 0.05;
@@ -370,7 +375,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     // variance component and scale. Velocities, gravity and translation carry over.
     if (moved) {
       consecutive = build_intervals(imu, poses, cam_rates, lin, options, true);
-      if (stride > 1) strided = build_intervals(imu, poses, cam_rates, lin, options, true, stride);
+      if (stride > 1) strided = build_intervals(imu, poses, cam_rates, lin, options, true, stride, chains);
     }
     iv = make_translation_intervals(set, poses, options, std::exp(log_scale[0]));
   }
@@ -411,7 +416,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
       for (size_t k = 0; k < intervals.size(); ++k)
         if ((set.pose_i[k] - set.pose_i.front()) % stride == 0)
           scores->add(reduced->elimination->jacobian(k), reduced->elimination->residual(k),
-                      options.loss_scale * std::sqrt(2.0) / std::sqrt(static_cast<double>(stride)));
+                      options.loss_scale * std::sqrt(2.0) / std::sqrt(static_cast<double>(chains)));
     return info;
   };
   lap("solves");

@@ -235,7 +235,8 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   step1_options.time_offset_scan_max_half_width_s = config.alignment.search_window_s;
   // Step 1 keeps its own information even under a joint step 2: the gyro-only rotation and
   // offset, with their sigmas, are what the final solve is checked against (self-consistency).
-  Step1Result s1 = solve_step1(imu.samples, poses, ta.time_offset_s, step1_options, true);
+  Step1Result s1 = solve_step1(imu.samples, poses, ta.time_offset_s, step1_options,
+                               config.estimate_full && config.solver.joint_refinement);
   r.alignment.scan_time_offset_s = s1.offset_scan.time_offset_s;
   r.alignment.scan_half_width_s = s1.offset_scan.half_width_s;
   r.alignment.scan_step_s = s1.offset_scan.step_s;
