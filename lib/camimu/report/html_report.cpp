@@ -438,6 +438,47 @@ std::string header_html(const CalibrationResult& r) {
       std::string(a.weak_peak ? "WEAK / ambiguous peak; " : "") + "search window +-" + fmt(a.search_window_s) + " s");
   h += "</table></section>\n";
 
+  // The checks behind the status (docs/acceptance.md, docs/step2_intervals.md).
+  h += "<section><h2>Checks</h2><table class=\"kv\">\n";
+  std::string rejected = std::to_string(a.rejected_poses);
+  if (!a.rejected_pose_t_s.empty()) {
+    rejected += " (at";
+    for (size_t k = 0; k < a.rejected_pose_t_s.size() && k < 10; ++k) rejected += " " + fmt(a.rejected_pose_t_s[k], "%.2f");
+    rejected += a.rejected_pose_t_s.size() > 10 ? " ... s)" : " s)";
+  }
+  row(h, "glitch poses left out", rejected, "jumps away from both neighbours beyond noise and motion, before the alignment");
+  row(h, "pose noise", fmt(a.pose_rotation_noise_deg, "%.4f") + " deg, " + fmt(a.pose_position_noise, "%.3g") + " units",
+      "per axis, from the trajectory's fourth differences");
+  if (a.scan_half_width_s > 0)
+    row(h, "offset scan", code(fmt(a.scan_time_offset_s, "%.6f")) + " s",
+        "minimum of the robust step-1 cost over +-" + fmt(a.scan_half_width_s, "%.3f") + " s at " +
+            fmt(a.scan_step_s * 1e3, "%.2f") + " ms; the local solve starts there");
+  const auto& ac = r.acceptance;
+  row(h, "rotation agreement",
+      std::string(ac.agree ? "" : "<span class=\"badge bad\">fails</span> ") + fmt(100 * ac.excess_ratio, "%.2f") +
+          " % beyond noise (limit " + fmt(100 * ac.limit, "%.0f") + " %)",
+      "windows of " + fmt(ac.window_s, "%.3f") + " s: residual " + fmt(ac.median_residual_deg, "%.4f") + " deg, noise " +
+          fmt(ac.noise_floor_deg, "%.4f") + " deg, camera rotation " + fmt(ac.median_rotation_deg, "%.3f") +
+          " deg; gyro/camera norm ratio " + fmt(ac.norm_ratio, "%.3f") + (ac.diagnosis.empty() ? "" : "; " + esc(ac.diagnosis)));
+  if (r.gyro_only.q_imu_cam)
+    row(h, "gyro-only agreement",
+        std::string(r.gyro_only.consistent ? "" : "<span class=\"badge bad\">conflict</span> ") + "rotation chi2 " +
+            fmt(r.gyro_only.rotation_chi2, "%.2f") + " (limit 14.16), offset " + fmt(r.gyro_only.time_offset_z, "%.2f") +
+            " sigma (limit 3)",
+        "final solve vs step 1 alone: R moved " + fmt(r.gyro_only.rotation_change_deg, "%.4f") + " deg");
+  if (r.step2.poses_per_interval > 0)
+    row(h, "step-2 rows", fmt(r.step2.interval_s, "%.3f") + " s (" + std::to_string(r.step2.poses_per_interval) + " pose steps)",
+        std::string(r.step2.configured ? "solver.step2_interval_s" : "chosen from the data") + ", " +
+            std::to_string(r.step2.intervals) + " rows; linear start over " + fmt(r.step2.linear_init_window_s, "%.1f") + " s windows");
+  if (!r.sigma.correlation_time.empty()) {
+    std::string taus;
+    for (const auto& [name, tau] : r.sigma.correlation_time)
+      if (tau > 1.0) taus += (taus.empty() ? "" : ", ") + name + " " + fmt(tau, "%.2f");
+    row(h, "correlation times", taus.empty() ? "none above 1" : esc(taus),
+        "each sigma is multiplied by sqrt(tau) for residuals correlated in time");
+  }
+  h += "</table></section>\n";
+
   h += "<section><h2>Warnings</h2>";
   if (r.warnings.empty()) {
     h += "<p class=\"note\">none</p>";
