@@ -41,22 +41,17 @@ int64_t median_imu_period_ns(const std::vector<ImuSample>& imu) {
   return d[d.size() / 2];
 }
 
-std::vector<Vector3d> camera_angular_rates(const std::vector<StampedPose>& poses) {
-  // w_k = Log(R_{k-1}^T R_{k+1}) / (t_{k+1} - t_{k-1}), one-sided at the ends; camera frame.
-  std::vector<Vector3d> w(poses.size(), Vector3d::Zero());
-  const size_t n = poses.size();
-  for (size_t k = 0; k < n && n >= 2; ++k) {
-    const size_t a = k == 0 ? 0 : k - 1;
-    const size_t b = k + 1 < n ? k + 1 : n - 1;
-    const double dt = 1e-9 * static_cast<double>(poses[b].t_ns - poses[a].t_ns);
-    if (dt > 0) w[k] = lie::log_q(poses[a].q_world_cam.conjugate() * poses[b].q_world_cam) / dt;
+void set_gyro_rates(IntervalSet& set, const Quaterniond& q_imu_cam) {
+  const Matrix3d R_t = q_imu_cam.normalized().toRotationMatrix().transpose();
+  for (size_t k = 0; k < set.rotation.size(); ++k) {
+    set.rotation[k].w_i_radps = R_t * set.preintegrated[k].omega_i_radps;
+    set.rotation[k].w_j_radps = R_t * set.preintegrated[k].omega_j_radps;
   }
-  return w;
 }
 
 IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                            const std::vector<Vector3d>& cam_rates, const Step1State& lin,
-                            const SolverOptions& options, bool with_accel_terms, size_t stride, size_t chains) {
+                            const Step1State& lin, const SolverOptions& options, bool with_accel_terms,
+                            size_t stride, size_t chains) {
   const int64_t period = median_imu_period_ns(imu);
   const int64_t max_step = static_cast<int64_t>(options.max_gap_periods * static_cast<double>(period));
   const int64_t off_ns = to_ns(lin.time_offset_s);
@@ -67,6 +62,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   // slots of one pre-sized set, which is then compacted in order (identical for any thread count,
   // and no second copy of the ~1.3 KB-per-interval data).
   stride = std::max<size_t>(1, stride);
+  const Matrix3d R_lin_t = lin.q_imu_cam.normalized().toRotationMatrix().transpose();
   const size_t n = poses.size() < stride + 1 ? 0 : poses.size() - stride;
   // Which start phases (i mod stride) begin an interval: all, or `chains` spread evenly.
   std::vector<char> phase(stride, chains == 0 || chains >= stride ? 1 : 0);
@@ -100,8 +96,8 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
       m.d_dR_d_bg = pre.d_dR_d_bg;
       m.gyro_bias_lin_radps = lin.gyro_bias_radps;
       m.C0 = (poses[i].q_world_cam.conjugate() * poses[j].q_world_cam).toRotationMatrix();
-      m.w_i_radps = cam_rates[i];
-      m.w_j_radps = cam_rates[j];
+      m.w_i_radps = R_lin_t * pre.omega_i_radps;
+      m.w_j_radps = R_lin_t * pre.omega_j_radps;
       m.time_offset_lin_s = lin.time_offset_s;
       // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (math-note §1.3); L = chol(Sigma^-1)^T.
       const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
@@ -264,7 +260,6 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   const auto t_start = std::chrono::steady_clock::now();
   SolverOptions options = configured;  // its rotation_sigma_scale is re-estimated below
   Step1Result out;
-  const std::vector<Vector3d> cam_rates = camera_angular_rates(poses);
 
   // Closed-form rotation, then the linear gyro bias at that rotation.
   Step1State lin;
@@ -272,7 +267,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   lin.gyro_bias_radps = options.initial_gyro_bias_radps.value_or(Vector3d::Zero());
   // The rotation-mode intervals do not depend on R_imu_cam: built once, they serve the
   // closed-form rotation, the linear gyro bias and the first solve.
-  out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
+  out.intervals = build_intervals(imu, poses, lin, options, false);
   if (out.intervals.rotation.size() < 10)
     throw CalibrationError("only " + std::to_string(out.intervals.rotation.size()) +
                            " camera intervals overlap the IMU data; need at least 10");
@@ -288,6 +283,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
       out.warnings.push_back("almost all rotation is about one axis: R_imu_cam is weakly determined");
     lin.q_imu_cam = out.rotation_init.q_imu_cam;
   }
+  set_gyro_rates(out.intervals, lin.q_imu_cam);
   // The linear bias starts the solve; the intervals stay linearised where they were built (the
   // residual carries the bias through its first-order term) until the end of the first round
   // re-preintegrates at the solution.
@@ -312,7 +308,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
               std::to_string(out.offset_scan.time_offset_s) + " s (coarse " + std::to_string(lin.time_offset_s) + " s)");
     if (std::abs(moved_s) * 1e9 > static_cast<double>(median_imu_period_ns(imu))) {
       lin.time_offset_s = out.offset_scan.time_offset_s;
-      out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
+      out.intervals = build_intervals(imu, poses, lin, options, false);
       if (out.intervals.rotation.size() < 10)
         throw CalibrationError("only " + std::to_string(out.intervals.rotation.size()) +
                                " camera intervals overlap the IMU data at the scanned offset; need at least 10");
@@ -376,7 +372,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     // (initialises_step2) preintegrates its own intervals at this solution, and step 1's
     // information (for the self-consistency check) is evaluated on the last intervals, whose
     // linearisation is within the first-order range (the thresholds above).
-    if (!done || !initialises_step2) out.intervals = build_intervals(imu, poses, cam_rates, lin, options, false);
+    if (!done || !initialises_step2) out.intervals = build_intervals(imu, poses, lin, options, false);
     if (done) break;
   }
   out.state = x;

@@ -50,18 +50,21 @@ struct IntervalSet {
   size_t dropped_span = 0;             // intervals outside the IMU span
 };
 
-// Camera angular rate (camera frame) at every pose, from central differences.
-std::vector<Eigen::Vector3d> camera_angular_rates(const std::vector<StampedPose>& poses);
-
 int64_t median_imu_period_ns(const std::vector<ImuSample>& imu);
 
 // Preintegrates the camera intervals i -> i + stride at the given linearisation point. Every pose
 // starts one (stride interleaved chains, overlapping for stride > 1), or, with 0 < chains <
 // stride, only the poses of `chains` evenly spread phases (i mod stride).
+// The offset-coupling rates come from the gyro at lin.q_imu_cam (see set_gyro_rates).
 IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                            const std::vector<Eigen::Vector3d>& cam_rates_radps, const Step1State& lin,
-                            const SolverOptions& options, bool with_accel_terms, size_t stride = 1,
-                            size_t chains = 0);
+                            const Step1State& lin, const SolverOptions& options, bool with_accel_terms,
+                            size_t stride = 1, size_t chains = 0);
+
+// The camera angular rates at each interval's ends that couple the time offset into the rotation
+// residual (RotationInterval::w_i_radps, w_j_radps), from the gyro: w = R_imu_cam^T omega_imu
+// (bias-corrected at the linearisation), not from differences of the poses, whose noise shares
+// the residual's own pose noise and biases the offset at high pose rates (TUM-VI, 120 Hz).
+void set_gyro_rates(IntervalSet& set, const Eigen::Quaterniond& q_imu_cam);
 
 // Closed-form R_imu_cam from windows of about options.init_window_s, their IMU rotations composed
 // from the (rotation-mode) intervals; windows with a missing interval are skipped.

@@ -127,7 +127,6 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   SolverOptions options = configured;
   options.rotation_sigma_scale = step1.rotation_sigma_scale;  // translation scale re-estimated below
   Step2Result out;
-  const std::vector<Vector3d> cam_rates = camera_angular_rates(poses);
   Step1State lin = step1.state;
   std::vector<double> steps;
   for (size_t k = 0; k + 1 < poses.size(); ++k) steps.push_back(1e-9 * static_cast<double>(poses[k + 1].t_ns - poses[k].t_ns));
@@ -135,7 +134,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   const double pose_step_s = steps.empty() ? 0.0 : steps[steps.size() / 2];
   // Consecutive intervals (accel terms): the linear start, the interval choice and, in the joint
   // refinement, the rotation rows.
-  IntervalSet consecutive = build_intervals(imu, poses, cam_rates, lin, options, true);
+  IntervalSet consecutive = build_intervals(imu, poses, lin, options, true);
   lap("preintegration");
   const std::vector<TranslationInterval> iv1 = make_translation_intervals(consecutive, poses, options);
   if (iv1.size() < 20) throw CalibrationError("too few camera intervals for step 2");
@@ -195,7 +194,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   options.step2_overlap = static_cast<int>(chains);
   log::info("step 2: rows over " + std::to_string(stride) + " pose step(s) (" + std::to_string(out.interval.length_s) +
             " s, " + (out.interval.configured ? "configured" : "chosen from the data") + ")");
-  IntervalSet strided = stride > 1 ? build_intervals(imu, poses, cam_rates, lin, options, true, stride, chains) : IntervalSet{};
+  IntervalSet strided = stride > 1 ? build_intervals(imu, poses, lin, options, true, stride, chains) : IntervalSet{};
   IntervalSet& set = stride > 1 ? strided : consecutive;
   IntervalSet& rot = consecutive;
   std::vector<TranslationInterval> iv = stride > 1 ? make_translation_intervals(set, poses, options) : iv1;
@@ -374,8 +373,8 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
     // Re-preintegrate at the new offset and bias (only when they moved); re-weight at the new
     // variance component and scale. Velocities, gravity and translation carry over.
     if (moved) {
-      consecutive = build_intervals(imu, poses, cam_rates, lin, options, true);
-      if (stride > 1) strided = build_intervals(imu, poses, cam_rates, lin, options, true, stride, chains);
+      consecutive = build_intervals(imu, poses, lin, options, true);
+      if (stride > 1) strided = build_intervals(imu, poses, lin, options, true, stride, chains);
     }
     iv = make_translation_intervals(set, poses, options, std::exp(log_scale[0]));
   }

@@ -29,7 +29,7 @@ double quick_excess(const std::vector<ImuSample>& imu, const std::vector<Stamped
       return HUGE_VAL;
     }
   }
-  const IntervalSet set = build_intervals(imu, poses, camera_angular_rates(poses), x, options, false);
+  const IntervalSet set = build_intervals(imu, poses, x, options, false);
   if (set.rotation.size() < 10) return HUGE_VAL;
   const RotationInit init = initial_rotation(set, poses, options);
   if (init.windows_used < 3) return HUGE_VAL;
