@@ -277,9 +277,9 @@ TEST(RealDataShared, PhoneRotationOnlyAccepted) {
   }
 }
 
-// Free scale on the phones' SfM poses (issue 18): the scale within 5 % of groundtruth.txt
-// (measured -3.4 % / -2.1 %, at 3.9 / 2.6 of the reported sigma: D1 misses the 3-sigma target,
-// printed, not asserted).
+// Free scale on the phones' SfM poses (issue 18): the scale within 5 % of groundtruth.txt and
+// within 3 sigma (measured -2.95 % at 2.90 sigma, -2.24 % at 2.40 sigma; the sigma includes the
+// residuals' correlation and the errors-in-variables bias of the chosen 0.3 s rows).
 TEST(RealDataShared, PhoneFreeScale) {
   SKIP_WITHOUT_SHARED();
   for (const auto& [name, scale] : {std::pair<std::string, double>{"D1", 0.025718505971}, {"D5", 0.033319427983}}) {
@@ -292,6 +292,8 @@ TEST(RealDataShared, PhoneFreeScale) {
               << r.step2.interval_s << " s" << std::endl;
     EXPECT_EQ(r.status, "ok");
     EXPECT_LE(std::abs(rel), 0.05);
+    ASSERT_TRUE(r.sigma.scale.has_value());
+    EXPECT_LE(std::abs(r.scale - scale), 3 * *r.sigma.scale);
   }
 }
 

@@ -166,6 +166,19 @@ void apply_correlation_times(const std::map<std::string, double>& rotation,
   s.correlation_time = tau;
 }
 
+// The errors-in-variables bias that step 2's length choice estimated for the chosen length
+// (calib/step2_interval.hpp: the noisy poses inside the regressors pull the fit towards zero) is
+// a systematic uncertainty of unknown sign: it joins the lever-arm and scale sigmas in quadrature
+// (the lever arm's, a norm, split evenly over the three axes).
+void add_errors_in_variables_bias(const Step2Interval& chosen, CalibrationResult& r) {
+  for (const IntervalCandidate& c : chosen.candidates) {
+    if (c.poses_per_interval != chosen.poses_per_interval) continue;
+    if (r.sigma.translation_m)
+      for (int k = 0; k < 3; ++k) (*r.sigma.translation_m)(k) = std::hypot((*r.sigma.translation_m)(k), c.bias_p_m / std::sqrt(3.0));
+    if (r.sigma.scale) *r.sigma.scale = std::hypot(*r.sigma.scale, c.bias_scale_rel * r.scale);
+  }
+}
+
 }  // namespace
 
 bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
@@ -342,6 +355,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
                                       config.solver.hold.empty() ? &hold : nullptr);
   apply_correlation_times(s2 && config.solver.joint_refinement ? s2->correlation_time : s1.correlation_time,
                           s2 ? &s2->correlation_time : nullptr, r);
+  if (s2) add_errors_in_variables_bias(s2->interval, r);
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
 
   // Degenerate motion: solve again with the unobservable directions held at their priors (the
