@@ -236,18 +236,21 @@ std::string calibration_yaml(const CalibrationResult& r) {
   if (r.step2.poses_per_interval > 0) {
     const auto& st = r.step2;
     e << YAML::Key << "step2" << YAML::Value << YAML::BeginMap;
-    e << YAML::Comment("translation rows over overlapping intervals of this length, one per pose (docs/step2_intervals.md)");
+    e << YAML::Comment("translation rows over intervals of this length, overlapping, on up to 4 interleaved pose chains (docs/step2_intervals.md)");
     e << YAML::Key << "interval_s" << YAML::Value << st.interval_s;
     e << YAML::Key << "poses_per_interval" << YAML::Value << st.poses_per_interval;
     e << YAML::Key << "chosen_by" << YAML::Value << (st.configured ? "solver.step2_interval_s" : "data");
     e << YAML::Key << "linear_init_window_s" << YAML::Value << st.linear_init_window_s;
+    e << YAML::Key << "pose_position_noise" << YAML::Value << r.alignment.pose_position_noise
+      << YAML::Comment("white, per axis, trajectory units (fourth differences); drives the bias estimates");
     if (!st.candidates.empty()) {
       e << YAML::Key << "candidates" << YAML::Value
-        << YAML::Comment("predicted sigmas from the three-frame rows' own scatter at each length");
+        << YAML::Comment("row_noise: the three-frame rows' own robust scatter at each length (any noise, correlated or not); the predicted sigmas follow from it");
       e << YAML::BeginSeq;
       for (const auto& c : st.candidates)
         e << YAML::Flow << YAML::BeginMap << YAML::Key << "interval_s" << YAML::Value << c.interval_s << YAML::Key
-          << "triplets" << YAML::Value << c.triplets << YAML::Key << "predicted_sigma_p_m" << YAML::Value << c.sigma_p_m
+          << "triplets" << YAML::Value << c.triplets << YAML::Key << "row_noise" << YAML::Value << c.row_sigma
+          << YAML::Key << "predicted_sigma_p_m" << YAML::Value << c.sigma_p_m
           << YAML::Key << "predicted_sigma_scale_rel" << YAML::Value << c.sigma_scale_rel << YAML::Key
           << "bias_p_m" << YAML::Value << c.bias_p_m << YAML::Key << "bias_scale_rel" << YAML::Value << c.bias_scale_rel
           << YAML::EndMap;
