@@ -180,10 +180,30 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   if (options.initial_accel_bias_mps2) x0.accel_bias_mps2 = *options.initial_accel_bias_mps2;
   const Vector3d g_start = linear_gravity_bad ? mean_specific_force_gravity(iv1, lin.q_imu_cam) : init.state.gravity_world_mps2;
 
-  // The rows' length from the data (step2_interval.hpp), then rows over that many poses.
+  // The rows' length from the data (step2_interval.hpp), then rows over that many poses. The
+  // pose rotation noise there is at most what step 1's residuals allow: per axis, their robust
+  // variance is 2 sigma_c^2 plus the gyro's sigma_g^2 dt.
+  double sigma_c = options.pose_rotation_noise_estimate_deg * M_PI / 180.0;
+  if (!step1.intervals.rotation.empty()) {
+    std::vector<double> axis[3], dts;
+    for (size_t k = 0; k < step1.intervals.rotation.size(); ++k) {
+      const Vector3d e = rotation_residual(step1.intervals.rotation[k], step1.state.q_imu_cam, step1.state.gyro_bias_radps,
+                                           step1.state.time_offset_s);
+      for (int a = 0; a < 3; ++a) axis[a].push_back(std::abs(e(a)));
+      dts.push_back(step1.intervals.preintegrated[k].dt_s);
+    }
+    auto median = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+      return v[v.size() / 2];
+    };
+    double var = 0;
+    for (auto& x : axis) var += std::pow(1.4826 * median(x), 2) / 3.0;
+    const double sg = options.imu_noise.gyro_noise_density_radps_sqrthz;
+    sigma_c = std::min(sigma_c, std::sqrt(std::max(0.0, var - sg * sg * median(dts)) / 2.0));
+  }
+  out.pose_rotation_noise_rad = sigma_c;
   out.interval = choose_step2_interval(iv1, consecutive.pose_i, consecutive.pose_j, lin.q_imu_cam, x0.scale,
-                                       options.free_scale, options.pose_position_noise_estimate,
-                                       options.pose_rotation_noise_estimate_deg * M_PI / 180.0, pose_step_s,
+                                       options.free_scale, options.pose_position_noise_estimate, sigma_c, pose_step_s,
                                        options.step2_interval_s);
   const size_t stride = out.interval.poses_per_interval;
   // At most kMaxChains interleaved chains: their rows share the IMU samples, so more chains add

@@ -56,6 +56,7 @@ struct Step2Result {
   IntervalSet intervals;  // rotation intervals (consecutive poses) of the final solve
   Step2Interval interval; // the translation rows' length (step2_interval.hpp)
   double linear_init_window_s = 0;  // windows of the linear start that was used
+  double pose_rotation_noise_rad = 0;  // white, per axis, behind the interval choice's bias estimate
   size_t intervals_step2 = 0;   // translation rows
   std::vector<size_t> interval_pose_i;
   std::vector<Eigen::Vector3d> velocity_residuals_per_interval, position_residuals_per_interval;

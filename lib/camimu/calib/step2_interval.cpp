@@ -33,6 +33,12 @@ Step2Interval choose_step2_interval(const std::vector<TranslationInterval>& iv, 
   const int n = free_scale ? 7 : 6;  // [s], p (3), g (3)
   const int cp = free_scale ? 1 : 0;
   double best = HUGE_VAL;
+  struct Fit {
+    IntervalCandidate c;
+    double V = 0, p_fit_norm = 0;
+    double noise_lambda_per_var = 0, total_lambda = 0, noise_phi_per_var = 0, total_phi = 0;
+  };
+  std::vector<Fit> fits;
   for (size_t m = 1; static_cast<double>(m) * step_s <= kMaxWindowS; m = m < 4 ? m + 1 : m + m / 2) {
     const std::vector<FrameTriplet> rows = frame_triplets(iv, pose_i, pose_j, q_imu_cam, 0.0, m);
     if (rows.size() < kMinTriplets) break;
@@ -89,31 +95,44 @@ Step2Interval choose_step2_interval(const std::vector<TranslationInterval>& iv, 
     // towards zero by about noise variance / total variance of the regressor; with white pose
     // noise sigma_P (units) and sigma_R (rad) per axis, lambda and each column of Phi carry
     // noise of variance sigma^2 (t12^2 + (t12 + t23)^2 + t23^2) per axis. The relative bias times
-    // the fitted value adds to the predicted sigma in quadrature.
-    double noise_lambda = 0, total_lambda = 0, noise_phi = 0, total_phi = 0;
+    // the fitted value adds to the predicted sigma in quadrature (below, once sigma_P is known).
+    Fit f;
     for (const FrameTriplet& t : rows) {
       const double k2 = t.t12 * t.t12 + (t.t12 + t.t23) * (t.t12 + t.t23) + t.t23 * t.t23;
-      noise_lambda += 3 * pose_position_noise * pose_position_noise * k2;
-      total_lambda += t.lambda.squaredNorm();
-      noise_phi += 9 * pose_rotation_noise_rad * pose_rotation_noise_rad * k2;
-      total_phi += t.Phi.squaredNorm();
+      f.noise_lambda_per_var += 3 * k2;
+      f.total_lambda += t.lambda.squaredNorm();
+      f.noise_phi_per_var += 9 * k2;
+      f.total_phi += t.Phi.squaredNorm();
     }
-    const double bias_scale_rel = total_lambda > 0 ? std::min(1.0, noise_lambda / total_lambda) : 1.0;
-    const double bias_phi_rel = total_phi > 0 ? std::min(1.0, noise_phi / total_phi) : 1.0;
-    IntervalCandidate c;
+    f.p_fit_norm = p_fit_norm;
+    f.V = V;
+    IntervalCandidate& c = f.c;
     c.poses_per_interval = m;
     c.length_s = static_cast<double>(m) * step_s;
     c.triplets = rows.size();
     c.row_sigma = std::sqrt(V);
     c.sigma_p_m = std::sqrt(std::max(0.0, C.block<3, 3>(cp, cp).trace()));
     c.sigma_scale_rel = free_scale && s0 > 0 ? std::sqrt(std::max(0.0, C(0, 0))) / s0 : 0.0;
-    c.bias_p_m = bias_phi_rel * p_fit_norm;
+    fits.push_back(f);
+  }
+  // The position noise stays the fourth-difference one. (Bounding it by the shortest rows'
+  // scatter, like the rotation noise by step 1's residuals, made the phones' SfM choose 67-133 ms
+  // rows and their scale 4-5 % off: their noise is correlated, larger at longer lags than the
+  // white part the shortest rows show.)
+  const double sigma_P = pose_position_noise;
+  out.pose_position_noise = sigma_P;
+  for (Fit& f : fits) {
+    IntervalCandidate& c = f.c;
+    const double bias_scale_rel = f.total_lambda > 0 ? std::min(1.0, f.noise_lambda_per_var * sigma_P * sigma_P / f.total_lambda) : 1.0;
+    const double bias_phi_rel =
+        f.total_phi > 0 ? std::min(1.0, f.noise_phi_per_var * pose_rotation_noise_rad * pose_rotation_noise_rad / f.total_phi) : 1.0;
+    c.bias_p_m = bias_phi_rel * f.p_fit_norm;
     c.bias_scale_rel = free_scale ? bias_scale_rel : 0.0;
     out.candidates.push_back(c);
     const double score = free_scale ? std::hypot(c.sigma_scale_rel, c.bias_scale_rel) : std::hypot(c.sigma_p_m, c.bias_p_m);
     if (std::isfinite(score) && score < best) {
       best = score;
-      out.poses_per_interval = m;
+      out.poses_per_interval = c.poses_per_interval;
       out.length_s = c.length_s;
     }
   }

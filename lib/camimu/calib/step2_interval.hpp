@@ -16,7 +16,10 @@
 //  - the predicted covariance of [s,] p, g is V(m) (sum J^T J)^-1, J = [lambda,] Phi, beta;
 //  - the noisy poses inside the regressors lambda and Phi bias the fit towards zero (errors in
 //    variables) by about their noise variance over their total variance, from the white pose
-//    noise of sync/pose_noise.hpp; that bias times the fitted value adds in quadrature;
+//    noise: the fourth-difference estimate (sync/pose_noise.hpp) for positions, and for rotations
+//    the smaller of it and the step-1 rotation residuals' scatter with the gyro noise removed (at
+//    20 Hz and below real motion leaks into fourth differences); that bias times the fitted value
+//    adds in quadrature;
 //  - m minimises that total for the lever arm, sqrt(trace C_pp + bias_p^2) (metric
 //    trajectories), or for the relative scale (free scale).
 // The rows of the solve then span m poses, one starting at every pose (m interleaved chains, so
@@ -47,6 +50,7 @@ struct Step2Interval {
   size_t poses_per_interval = 1;  // m
   bool configured = false;        // solver.step2_interval_s >= 0
   std::vector<IntervalCandidate> candidates;  // the data-driven choice's table (empty when configured)
+  double pose_position_noise = 0;  // white, per axis, units: behind the bias estimates
 };
 
 // consecutive: step-2 intervals i -> i + 1 (pose_i, pose_j); s0 the linear start's scale (1 when metric);

@@ -273,6 +273,8 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     r.step2.poses_per_interval = s2->interval.poses_per_interval;
     r.step2.configured = s2->interval.configured;
     r.step2.linear_init_window_s = s2->linear_init_window_s;
+    r.step2.pose_position_noise = s2->interval.pose_position_noise;
+    r.step2.pose_rotation_noise_deg = s2->pose_rotation_noise_rad * kRadToDeg;
     for (const IntervalCandidate& c : s2->interval.candidates)
       r.step2.candidates.push_back({c.length_s, c.row_sigma, c.sigma_p_m, c.sigma_scale_rel, c.bias_p_m, c.bias_scale_rel, c.triplets});
     r.step2.intervals = s2->intervals_step2;

@@ -241,8 +241,10 @@ std::string calibration_yaml(const CalibrationResult& r) {
     e << YAML::Key << "poses_per_interval" << YAML::Value << st.poses_per_interval;
     e << YAML::Key << "chosen_by" << YAML::Value << (st.configured ? "solver.step2_interval_s" : "data");
     e << YAML::Key << "linear_init_window_s" << YAML::Value << st.linear_init_window_s;
-    e << YAML::Key << "pose_position_noise" << YAML::Value << r.alignment.pose_position_noise
-      << YAML::Comment("white, per axis, trajectory units (fourth differences); drives the bias estimates");
+    e << YAML::Key << "pose_position_noise" << YAML::Value << st.pose_position_noise
+      << YAML::Comment("white, per axis, trajectory units (fourth differences)");
+    e << YAML::Key << "pose_rotation_noise_deg" << YAML::Value << st.pose_rotation_noise_deg
+      << YAML::Comment("white, per axis: the smaller of fourth differences and step 1's residuals");
     if (!st.candidates.empty()) {
       e << YAML::Key << "candidates" << YAML::Value
         << YAML::Comment("row_noise: the three-frame rows' own robust scatter at each length (any noise, correlated or not); the predicted sigmas follow from it");
