@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "camimu/core/robust_stats.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -14,12 +15,6 @@ using Eigen::Vector3d;
 constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kNoiseFloors = 20.0;  // window rotation >= 20 x noise: noise <= 5 % of it
 constexpr size_t kMinWindows = 10;
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 struct WindowStats {
   size_t count = 0;
@@ -54,10 +49,10 @@ WindowStats windows_of(const IntervalSet& set, const std::vector<StampedPose>& p
   }
   WindowStats s;
   s.count = rot.size();
-  s.median_rotation = median_of(rot);
-  s.median_residual = median_of(res);
-  s.median_imu_rotation = median_of(imu_rot);
-  s.median_duration = median_of(dur);
+  s.median_rotation = median(rot);
+  s.median_residual = median(res);
+  s.median_imu_rotation = median(imu_rot);
+  s.median_duration = median(dur);
   return s;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "camimu/core/robust_stats.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -67,15 +68,12 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   OffsetScan out;
   out.time_offset_s = start_offset_s;
   if (imu.size() < 3 || pose_i.empty()) return out;
-  std::vector<int64_t> steps;
-  for (size_t k = 1; k < imu.size(); ++k) steps.push_back(imu[k].t_ns - imu[k - 1].t_ns);
-  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
-  const double imu_period_s = 1e-9 * static_cast<double>(steps[steps.size() / 2]);
+  const double imu_period_s = o.imu_period_s;
+  if (!(imu_period_s > 0)) return out;
   std::vector<double> pose_steps;
   for (size_t k = 0; k < pose_i.size(); ++k)
     pose_steps.push_back(1e-9 * static_cast<double>(poses[pose_j[k]].t_ns - poses[pose_i[k]].t_ns));
-  std::nth_element(pose_steps.begin(), pose_steps.begin() + pose_steps.size() / 2, pose_steps.end());
-  const double pose_step_s = pose_steps[pose_steps.size() / 2];
+  const double pose_step_s = median(pose_steps);
   const double half = o.half_width_s > 0 ? o.half_width_s
                                          : std::min(o.max_half_width_s, std::max(3 * pose_step_s, 3 * imu_period_s));
   const double fine = 0.5 * imu_period_s;

@@ -26,6 +26,7 @@
 namespace camimu {
 
 struct OffsetScanOptions {
+  double imu_period_s = 0.0;        // the median IMU sample step (required; no scan without it)
   double half_width_s = 0.0;        // 0: 3 median pose steps (at least 3 IMU periods)
   double max_half_width_s = 1.0;    // the alignment's search window
   double camera_rotation_noise_rad = 1e-3;

@@ -294,7 +294,9 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   // offset (offset_scan.hpp), unless the offset is given or fixed. Moved by more than an IMU
   // period, the intervals are rebuilt there and the linear bias recomputed.
   if (!options.initial_time_offset_s && !options.fix_time_offset && options.scan_time_offset) {
+    const int64_t imu_period_ns = median_imu_period_ns(imu);
     OffsetScanOptions so;
+    so.imu_period_s = 1e-9 * static_cast<double>(imu_period_ns);
     so.max_half_width_s = options.time_offset_scan_max_half_width_s;
     so.camera_rotation_noise_rad =
         (options.pose_rotation_noise_estimate_deg > 0 ? options.pose_rotation_noise_estimate_deg : options.rotation_noise_deg) * kDeg;
@@ -306,7 +308,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     const double moved_s = out.offset_scan.time_offset_s - lin.time_offset_s;
     log::info("step 1: offset scan over +-" + std::to_string(out.offset_scan.half_width_s) + " s: start " +
               std::to_string(out.offset_scan.time_offset_s) + " s (coarse " + std::to_string(lin.time_offset_s) + " s)");
-    if (std::abs(moved_s) * 1e9 > static_cast<double>(median_imu_period_ns(imu))) {
+    if (std::abs(moved_s) * 1e9 > static_cast<double>(imu_period_ns)) {
       lin.time_offset_s = out.offset_scan.time_offset_s;
       out.intervals = build_intervals(imu, poses, lin, options, false);
       if (out.intervals.rotation.size() < 10)

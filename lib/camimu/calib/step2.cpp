@@ -16,6 +16,7 @@
 #include "camimu/calib/step2_interval.hpp"
 #include "camimu/calib/velocity_elimination.hpp"
 #include "camimu/core/errors.hpp"
+#include "camimu/core/robust_stats.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/parallel.hpp"
 #include "camimu/lie/so3.hpp"
@@ -130,8 +131,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   Step1State lin = step1.state;
   std::vector<double> steps;
   for (size_t k = 0; k + 1 < poses.size(); ++k) steps.push_back(1e-9 * static_cast<double>(poses[k + 1].t_ns - poses[k].t_ns));
-  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
-  const double pose_step_s = steps.empty() ? 0.0 : steps[steps.size() / 2];
+  const double pose_step_s = median(steps);
   // Consecutive intervals (accel terms): the linear start, the interval choice and, in the joint
   // refinement, the rotation rows.
   IntervalSet consecutive = build_intervals(imu, poses, lin, options, true);
@@ -185,19 +185,9 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   // variance is 2 sigma_c^2 plus the gyro's sigma_g^2 dt.
   double sigma_c = options.pose_rotation_noise_estimate_deg * M_PI / 180.0;
   if (!step1.intervals.rotation.empty()) {
-    std::vector<double> axis[3], dts;
-    for (size_t k = 0; k < step1.intervals.rotation.size(); ++k) {
-      const Vector3d e = rotation_residual(step1.intervals.rotation[k], step1.state.q_imu_cam, step1.state.gyro_bias_radps,
-                                           step1.state.time_offset_s);
-      for (int a = 0; a < 3; ++a) axis[a].push_back(std::abs(e(a)));
-      dts.push_back(step1.intervals.preintegrated[k].dt_s);
-    }
-    auto median = [](std::vector<double> v) {
-      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-      return v[v.size() / 2];
-    };
-    double var = 0;
-    for (auto& x : axis) var += std::pow(1.4826 * median(x), 2) / 3.0;
+    std::vector<double> dts;
+    for (const Preintegrated& pre : step1.intervals.preintegrated) dts.push_back(pre.dt_s);
+    const double var = robust_axis_variance(rotation_residuals(step1.intervals, step1.state));
     const double sg = options.imu_noise.gyro_noise_density_radps_sqrthz;
     sigma_c = std::min(sigma_c, std::sqrt(std::max(0.0, var - sg * sg * median(dts)) / 2.0));
   }

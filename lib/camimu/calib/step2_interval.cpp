@@ -4,17 +4,13 @@
 #include <cmath>
 
 #include "camimu/calib/frame_triplets.hpp"
+#include "camimu/core/robust_stats.hpp"
 
 namespace camimu {
 namespace {
 
 constexpr double kMaxWindowS = 2.0;     // longer windows: IMU bias drift dominates (and few rows)
 constexpr size_t kMinTriplets = 30;
-
-double median_of(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 }  // namespace
 
@@ -75,16 +71,14 @@ Step2Interval choose_step2_interval(const std::vector<TranslationInterval>& iv, 
       }
       const Eigen::VectorXd x = ldlt.solve(rhs);
       p_fit_norm = x.segment<3>(cp).norm();
-      std::vector<double> axis[3];
+      std::vector<Eigen::Vector3d> used_residuals;
       std::vector<double> sq(rows.size());
       for (size_t k = 0; k < rows.size(); ++k) {
         const Eigen::Vector3d r = J[k] * x - b[k];
         sq[k] = r.squaredNorm();
-        if (use[k])
-          for (int a = 0; a < 3; ++a) axis[a].push_back(std::abs(r(a)));
+        if (use[k]) used_residuals.push_back(r);
       }
-      V = 0;
-      for (auto& v : axis) V += std::pow(1.4826 * median_of(v), 2) / 3.0;
+      V = robust_axis_variance(used_residuals);
       for (size_t k = 0; k < rows.size(); ++k) use[k] = sq[k] <= 30.66 * V;
     }
     if (!ok || !(V > 0)) continue;

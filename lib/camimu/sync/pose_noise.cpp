@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "camimu/core/robust_stats.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -10,36 +11,17 @@ namespace {
 
 using Eigen::Vector3d;
 
-constexpr double kMadToSigma = 1.4826;
 // chi^2 with 3 degrees of freedom exceeds this with probability 1e-6.
 constexpr double kChi2Dof3P1e6 = 30.66;
 constexpr int kMaxGlitchPasses = 4;
 
 double step_s(const std::vector<StampedPose>& p, size_t k) { return 1e-9 * static_cast<double>(p[k + 1].t_ns - p[k].t_ns); }
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
 double median_step(const std::vector<StampedPose>& poses) {
   std::vector<double> d;
   d.reserve(poses.size());
   for (size_t k = 0; k + 1 < poses.size(); ++k) d.push_back(step_s(poses, k));
-  return median_of(d);
-}
-
-// Robust per-axis variance of a set of zero-mean 3-vectors: mean over axes of (1.4826 MAD)^2.
-double robust_axis_variance(const std::vector<Vector3d>& e) {
-  double v = 0;
-  for (int a = 0; a < 3; ++a) {
-    std::vector<double> x;
-    x.reserve(e.size());
-    for (const Vector3d& y : e) x.push_back(std::abs(y(a)));
-    v += std::pow(kMadToSigma * median_of(x), 2);
-  }
-  return v / 3.0;
+  return median(d);
 }
 
 struct Predictions {

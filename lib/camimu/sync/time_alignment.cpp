@@ -6,6 +6,7 @@
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
+#include "camimu/core/robust_stats.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -108,11 +109,6 @@ double mean_of(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-}
-
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 // Camera rates, stamps relative to the camera's own first stamp.
