@@ -61,6 +61,7 @@ WindowStats windows_of(const IntervalSet& set, const std::vector<StampedPose>& p
 RotationAgreement rotation_agreement(const IntervalSet& set, const std::vector<StampedPose>& poses,
                                      const Step1State& x, double sigma_c, double gyro_density) {
   RotationAgreement out;
+  out.limit = kMaxRotationExcessRatio;
   if (set.rotation.empty()) return out;
   auto floor_of = [&](double T) { return std::sqrt(3.0 * (2 * sigma_c * sigma_c + gyro_density * gyro_density * T)); };
   WindowStats chosen;

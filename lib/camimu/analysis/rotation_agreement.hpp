@@ -24,24 +24,14 @@
 #include <vector>
 
 #include "camimu/calib/step1.hpp"
+#include "camimu/core/result.hpp"
 #include "camimu/core/types.hpp"
 
 namespace camimu {
 
-struct RotationAgreement {
-  size_t window_intervals = 0;   // w
-  double window_s = 0;           // median duration of a window
-  size_t windows = 0;
-  double noise_floor_deg = 0;    // expected median residual from noise alone
-  double median_rotation_deg = 0;
-  double median_residual_deg = 0;
-  double excess_ratio = 0;       // (median residual - noise floor) / median rotation
-  double residual_ratio = 0;     // median residual / median rotation (no floor subtracted)
-  double norm_ratio = 0;         // median |phi_imu| / median |phi_cam|
-  bool agree = true;
-};
-
 constexpr double kMaxRotationExcessRatio = 0.15;
+
+// RotationAgreement (core/result.hpp) with `limit` = kMaxRotationExcessRatio; no diagnosis.
 
 RotationAgreement rotation_agreement(const IntervalSet& intervals, const std::vector<StampedPose>& poses,
                                      const Step1State& state, double pose_rotation_noise_rad,

@@ -32,18 +32,9 @@
 #include <Eigen/Geometry>
 
 #include "camimu/calib/translation_cost.hpp"
+#include "camimu/core/result.hpp"
 
 namespace camimu {
-
-struct IntervalCandidate {
-  size_t poses_per_interval = 0;
-  double length_s = 0;
-  size_t triplets = 0;
-  double row_sigma = 0;        // sqrt(V(m)), the three-frame rows' noise (m s^2 in their own units)
-  double sigma_p_m = 0;        // predicted lever-arm sigma (trace), metres
-  double sigma_scale_rel = 0;  // predicted relative scale sigma (free scale), else 0
-  double bias_p_m = 0, bias_scale_rel = 0;  // errors-in-variables bias estimates
-};
 
 struct Step2Interval {
   double length_s = 0;            // m x the median pose step

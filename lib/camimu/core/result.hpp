@@ -97,6 +97,34 @@ struct RateSeries {
   std::vector<double> gyro_norm_at_raw_stamps_radps; // |gyro| at the raw camera stamps (before alignment)
 };
 
+// One candidate length of step 2's rows (calib/step2_interval.hpp).
+struct IntervalCandidate {
+  size_t poses_per_interval = 0;
+  double length_s = 0;
+  size_t triplets = 0;
+  double row_sigma = 0;        // sqrt(V(m)), the three-frame rows' noise (m s^2 in their own units)
+  double sigma_p_m = 0;        // predicted lever-arm sigma (trace), metres
+  double sigma_scale_rel = 0;  // predicted relative scale sigma (free scale), else 0
+  double bias_p_m = 0, bias_scale_rel = 0;  // errors-in-variables bias estimates
+};
+
+// Gyro vs camera rotation over windows where motion dominates the pose noise
+// (analysis/rotation_agreement.hpp).
+struct RotationAgreement {
+  size_t window_intervals = 0;   // w
+  double window_s = 0;           // median duration of a window
+  size_t windows = 0;
+  double noise_floor_deg = 0;    // expected median residual from noise alone
+  double median_rotation_deg = 0;
+  double median_residual_deg = 0;
+  double excess_ratio = 0;       // (median residual - noise floor) / median rotation
+  double residual_ratio = 0;     // median residual / median rotation (no floor subtracted)
+  double norm_ratio = 0;         // median |phi_imu| / median |phi_cam|
+  double limit = 0;              // excess_ratio above it: the inputs disagree
+  bool agree = true;
+  std::string diagnosis;         // when they disagree: the reading the data looks like
+};
+
 struct CalibrationResult {
   std::string status = "failed";  // ok | degenerate | failed
   std::string estimate = "full";  // full | rotation-only
@@ -150,11 +178,7 @@ struct CalibrationResult {
     double pose_position_noise = 0, pose_rotation_noise_deg = 0;  // white, per axis (bias estimates)
     size_t poses_per_interval = 0, intervals = 0;
     bool configured = false;
-    struct Candidate {
-      double interval_s = 0, row_sigma = 0, sigma_p_m = 0, sigma_scale_rel = 0, bias_p_m = 0, bias_scale_rel = 0;
-      size_t triplets = 0;
-    };
-    std::vector<Candidate> candidates;  // the data-driven choice's table
+    std::vector<IntervalCandidate> candidates;  // the data-driven choice's table
   } step2;
 
   // Step 1 alone (gyro and camera rotations), against which the final solve is checked.
@@ -166,14 +190,7 @@ struct CalibrationResult {
     bool consistent = true;
   } gyro_only;
 
-  // The acceptance test (analysis/rotation_agreement.hpp).
-  struct Acceptance {
-    size_t window_intervals = 0, windows = 0;
-    double window_s = 0, noise_floor_deg = 0, median_rotation_deg = 0, median_residual_deg = 0;
-    double excess_ratio = 0, norm_ratio = 0, limit = 0;
-    bool agree = true;
-    std::string diagnosis;  // when it fails: the reading the data looks like
-  } acceptance;
+  RotationAgreement acceptance;  // the acceptance test (analysis/rotation_agreement.hpp)
 
   struct SolverInfo {
     int iterations = 0;

@@ -275,8 +275,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     r.step2.linear_init_window_s = s2->linear_init_window_s;
     r.step2.pose_position_noise = s2->interval.pose_position_noise;
     r.step2.pose_rotation_noise_deg = s2->pose_rotation_noise_rad * kRadToDeg;
-    for (const IntervalCandidate& c : s2->interval.candidates)
-      r.step2.candidates.push_back({c.length_s, c.row_sigma, c.sigma_p_m, c.sigma_scale_rel, c.bias_p_m, c.bias_scale_rel, c.triplets});
+    r.step2.candidates = s2->interval.candidates;
     r.step2.intervals = s2->intervals_step2;
     r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
     for (const auto& w : s2->warnings) r.warnings.push_back(w);
@@ -432,19 +431,9 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   // An accelerometer bias above this is not a bias but a wrong solution (gravity absorbed):
   // MEMS datasheets give below ~0.5 m/s^2 (EuRoC's ADIS16448: ~0.1 m/s^2 estimated).
   constexpr double kMaxPlausibleAccelBiasMps2 = 2.0;
-  const RotationAgreement agreement =
-      rotation_agreement(final_intervals, poses, final1, r.alignment.pose_rotation_noise_deg / kRadToDeg,
-                         config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
-  r.acceptance.window_intervals = agreement.window_intervals;
-  r.acceptance.window_s = agreement.window_s;
-  r.acceptance.windows = agreement.windows;
-  r.acceptance.noise_floor_deg = agreement.noise_floor_deg;
-  r.acceptance.median_rotation_deg = agreement.median_rotation_deg;
-  r.acceptance.median_residual_deg = agreement.median_residual_deg;
-  r.acceptance.excess_ratio = agreement.excess_ratio;
-  r.acceptance.norm_ratio = agreement.norm_ratio;
-  r.acceptance.limit = kMaxRotationExcessRatio;
-  r.acceptance.agree = agreement.agree;
+  r.acceptance = rotation_agreement(final_intervals, poses, final1, r.alignment.pose_rotation_noise_deg / kRadToDeg,
+                                    config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
+  const RotationAgreement& agreement = r.acceptance;
   log::info("rotation agreement over windows of " + std::to_string(agreement.window_intervals) + " interval(s) (" +
             fmt(agreement.window_s) + " s): residual " + fmt(agreement.median_residual_deg) + " deg (noise floor " +
             fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) + " deg of rotation, excess " +

@@ -250,7 +250,7 @@ std::string calibration_yaml(const CalibrationResult& r) {
         << YAML::Comment("row_noise: the three-frame rows' own robust scatter at each length (any noise, correlated or not); the predicted sigmas follow from it");
       e << YAML::BeginSeq;
       for (const auto& c : st.candidates)
-        e << YAML::Flow << YAML::BeginMap << YAML::Key << "interval_s" << YAML::Value << c.interval_s << YAML::Key
+        e << YAML::Flow << YAML::BeginMap << YAML::Key << "interval_s" << YAML::Value << c.length_s << YAML::Key
           << "triplets" << YAML::Value << c.triplets << YAML::Key << "row_noise" << YAML::Value << c.row_sigma
           << YAML::Key << "predicted_sigma_p_m" << YAML::Value << c.sigma_p_m
           << YAML::Key << "predicted_sigma_scale_rel" << YAML::Value << c.sigma_scale_rel << YAML::Key
