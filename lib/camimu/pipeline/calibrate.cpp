@@ -4,14 +4,17 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <map>
 #include <sstream>
 #include <tuple>
 #include <utility>
 
+#include "camimu/analysis/gyro_only_check.hpp"
 #include "camimu/analysis/held_prior.hpp"
 #include "camimu/analysis/observability.hpp"
 #include "camimu/analysis/residual_stats.hpp"
 #include "camimu/analysis/rotation_agreement.hpp"
+#include "camimu/analysis/sigma_widening.hpp"
 #include "camimu/calib/step1.hpp"
 #include "camimu/calib/step2.hpp"
 #include "camimu/core/errors.hpp"
@@ -136,47 +139,6 @@ void keep_unobservable(const ObservabilityReport& first, CalibrationResult& h) {
   for (const auto& a : h.observability.advice)
     if (std::find(advice.begin(), advice.end(), a) == advice.end()) advice.push_back(a);
   h.observability.advice = std::move(advice);
-}
-
-// Residuals correlated in time: sigma_i <- sigma_i sqrt(tau_i) (calib/residual_correlation.hpp).
-// `rotation` holds rotation.*, gyro_bias.*, time_offset_s; `translation` the step-2 parameters.
-void apply_correlation_times(const std::map<std::string, double>& rotation,
-                             const std::map<std::string, double>* translation, CalibrationResult& r) {
-  std::map<std::string, double> tau = rotation;
-  if (translation)
-    for (const auto& [name, t] : *translation)
-      if (name.rfind("rotation", 0) != 0 && name.rfind("gyro_bias", 0) != 0 && name != "time_offset_s") tau[name] = t;
-  auto factor = [&](const std::string& name) {
-    const auto it = tau.find(name);
-    return it == tau.end() ? 1.0 : std::sqrt(std::max(1.0, it->second));
-  };
-  auto scale3 = [&](std::optional<Eigen::Vector3d>& v, const std::string& group) {
-    if (!v) return;
-    const char* axes[] = {".x", ".y", ".z"};
-    for (int k = 0; k < 3; ++k) (*v)(k) *= factor(group + axes[k]);
-  };
-  CalibrationResult::Sigma& s = r.sigma;
-  scale3(s.rotation_deg, "rotation");
-  scale3(s.gyro_bias_radps, "gyro_bias");
-  scale3(s.translation_m, "translation_m");
-  scale3(s.accel_bias_mps2, "accel_bias_mps2");
-  if (s.time_offset_s) *s.time_offset_s *= factor("time_offset_s");
-  if (s.gravity_direction_deg) *s.gravity_direction_deg *= factor("gravity");
-  if (s.scale) *s.scale *= factor("log_scale");
-  s.correlation_time = tau;
-}
-
-// The errors-in-variables bias that step 2's length choice estimated for the chosen length
-// (calib/step2_interval.hpp: the noisy poses inside the regressors pull the fit towards zero) is
-// a systematic uncertainty of unknown sign: it joins the lever-arm and scale sigmas in quadrature
-// (the lever arm's, a norm, split evenly over the three axes).
-void add_errors_in_variables_bias(const Step2Interval& chosen, CalibrationResult& r) {
-  for (const IntervalCandidate& c : chosen.candidates) {
-    if (c.poses_per_interval != chosen.poses_per_interval) continue;
-    if (r.sigma.translation_m)
-      for (int k = 0; k < 3; ++k) (*r.sigma.translation_m)(k) = std::hypot((*r.sigma.translation_m)(k), c.bias_p_m / std::sqrt(3.0));
-    if (r.sigma.scale) *r.sigma.scale = std::hypot(*r.sigma.scale, c.bias_scale_rel * r.scale);
-  }
 }
 
 }  // namespace
@@ -354,8 +316,11 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   analysed.solver.rotation_sigma_scale = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
   apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, analysed, r,
                                       config.solver.hold.empty() ? &hold : nullptr);
-  apply_correlation_times(s2 && config.solver.joint_refinement ? s2->correlation_time : s1.correlation_time,
-                          s2 ? &s2->correlation_time : nullptr, r);
+  // Step 2's correlation times win where it has them (all of them after a joint refinement).
+  std::map<std::string, double> tau = s1.correlation_time;
+  if (s2)
+    for (const auto& [name, t] : s2->correlation_time) tau[name] = t;
+  apply_correlation_times(tau, r);
   if (s2) add_errors_in_variables_bias(s2->interval, r);
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
 
@@ -440,64 +405,9 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
             fmt(100 * agreement.excess_ratio) + " %");
   const bool implausible = !agreement.agree;
 
-  // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates. The
-  // step-1 estimate uses a subset of the data, so (Hausman) Var(step1 - final) = Var(step1) -
-  // Var(final) <= Var(step1): the step-1 uncertainty bounds the difference's. With H1 the step-1
-  // (predicted) information marginalised onto the rotation (resp. the offset), f its variance factor,
-  //   chi2_rot = d^T H1_rot d / f  (d = Log(R1^T R_final), 3 dof),  z_off^2 = d_off^2 H1_off / f,
-  // and above the 3-sigma equivalents (chi2_3 > 14.16, |z| > 3) is a conflict. Directions the gyro
-  // cannot see (the yaw of yaw-only motion) carry no step-1 information and so never conflict.
-  bool inconsistent = false;
-  if (s2 && s1.information.H.rows() > 0) {
-    const ParameterVerdicts v1 = analyse_information(s1.information, s1.information, config.observability);
-    r.gyro_only.q_imu_cam = s1.state.q_imu_cam;
-    r.gyro_only.time_offset_s = s1.state.time_offset_s;
-    const std::vector<std::string>& names = s1.information.names;
-    // The predicted information (IMU-predicted camera rotations, calib/predicted_intervals.hpp)
-    // is what the motion itself determines: camera noise cannot lend the yaw of a yaw-only motion
-    // (29 deg off in step 1 there, and rightly moved by step 2) a spurious certainty.
-    // Each statistic takes the smaller of its values on the measured and the predicted
-    // information, so neither a noise-made nor a structure-only certainty raises a conflict.
-    const bool have_predicted = s1.predicted_information.H.rows() == s1.information.H.rows();
-    // Information of the listed dimensions with every other one marginalised (Schur complement).
-    auto marginal = [&](const Eigen::MatrixXd& H, const std::vector<int>& keep) {
-      std::vector<int> rest;
-      for (int i = 0; i < static_cast<int>(names.size()); ++i)
-        if (std::find(keep.begin(), keep.end(), i) == keep.end()) rest.push_back(i);
-      Eigen::MatrixXd Hkk(keep.size(), keep.size()), Hkr(keep.size(), rest.size()), Hrr(rest.size(), rest.size());
-      for (size_t a = 0; a < keep.size(); ++a) {
-        for (size_t b = 0; b < keep.size(); ++b) Hkk(a, b) = H(keep[a], keep[b]);
-        for (size_t b = 0; b < rest.size(); ++b) Hkr(a, b) = H(keep[a], rest[b]);
-      }
-      for (size_t a = 0; a < rest.size(); ++a)
-        for (size_t b = 0; b < rest.size(); ++b) Hrr(a, b) = H(rest[a], rest[b]);
-      if (rest.empty()) return Hkk;
-      return Eigen::MatrixXd(Hkk - Hkr * Hrr.ldlt().solve(Eigen::MatrixXd(Hkr.transpose())));
-    };
-    auto index_of = [&](const std::string& name) {
-      const auto it = std::find(names.begin(), names.end(), name);
-      return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-    };
-    const int ix = index_of("rotation.x"), it = index_of("time_offset_s");
-    if (ix >= 0) {
-      r.gyro_only.rotation_sigma_deg = Eigen::Vector3d(v1.covariance.block<3, 3>(ix, ix).diagonal().cwiseSqrt() * kRadToDeg);
-      const Eigen::Vector3d d = lie::log(s1.state.q_imu_cam.toRotationMatrix().transpose() * final1.q_imu_cam.toRotationMatrix());
-      r.gyro_only.rotation_change_deg = d.norm() * kRadToDeg;
-      const std::vector<int> rot{ix, ix + 1, ix + 2};
-      double chi2 = d.dot(marginal(s1.information.H, rot) * d);
-      if (have_predicted) chi2 = std::min(chi2, d.dot(marginal(s1.predicted_information.H, rot) * d));
-      r.gyro_only.rotation_chi2 = chi2 / v1.variance_factor;
-      if (r.gyro_only.rotation_chi2 > 14.16) inconsistent = true;
-    }
-    if (it >= 0) {
-      r.gyro_only.time_offset_sigma_s = std::sqrt(v1.covariance(it, it));
-      double h = marginal(s1.information.H, {it})(0, 0);
-      if (have_predicted) h = std::min(h, marginal(s1.predicted_information.H, {it})(0, 0));
-      r.gyro_only.time_offset_z = (final1.time_offset_s - s1.state.time_offset_s) * std::sqrt(std::max(0.0, h) / v1.variance_factor);
-      if (std::abs(r.gyro_only.time_offset_z) > 3) inconsistent = true;
-    }
-    r.gyro_only.consistent = !inconsistent;
-  }
+  // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates
+  // (analysis/gyro_only_check.hpp).
+  const bool inconsistent = s2 && !check_against_gyro_only(s1, final1, config.observability, r.gyro_only);
   if (implausible) {
     r.status = "failed";
     SolverOptions diagnosis_options = config.solver;
@@ -520,7 +430,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     r.status = "failed";
     r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +
                          " deg from the gyro-only estimate (chi2 " + fmt(r.gyro_only.rotation_chi2) +
-                         " over 3 dof, limit 14.16) and the time offset from " + fmt(s1.state.time_offset_s) + " to " +
+                         " over 3 dof, limit " + fmt(kGyroOnlyMaxRotationChi2) + ") and the time offset from " + fmt(s1.state.time_offset_s) + " to " +
                          fmt(final1.time_offset_s) + " s (" + fmt(r.gyro_only.time_offset_z) +
                          " sigma): the translation rows pull the rotation, so the step-2 model is biased for this "
                          "trajectory (noisy or high-rate positions, a wrong scale). Use --estimate rotation-only, or "

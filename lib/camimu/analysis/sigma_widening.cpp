@@ -1,0 +1,38 @@
+#include "camimu/analysis/sigma_widening.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace camimu {
+
+void apply_correlation_times(const std::map<std::string, double>& tau, CalibrationResult& r) {
+  auto factor = [&](const std::string& name) {
+    const auto it = tau.find(name);
+    return it == tau.end() ? 1.0 : std::sqrt(std::max(1.0, it->second));
+  };
+  auto scale3 = [&](std::optional<Eigen::Vector3d>& v, const std::string& group) {
+    if (!v) return;
+    const char* axes[] = {".x", ".y", ".z"};
+    for (int k = 0; k < 3; ++k) (*v)(k) *= factor(group + axes[k]);
+  };
+  CalibrationResult::Sigma& s = r.sigma;
+  scale3(s.rotation_deg, "rotation");
+  scale3(s.gyro_bias_radps, "gyro_bias");
+  scale3(s.translation_m, "translation_m");
+  scale3(s.accel_bias_mps2, "accel_bias_mps2");
+  if (s.time_offset_s) *s.time_offset_s *= factor("time_offset_s");
+  if (s.gravity_direction_deg) *s.gravity_direction_deg *= factor("gravity");
+  if (s.scale) *s.scale *= factor("log_scale");
+  s.correlation_time = tau;
+}
+
+void add_errors_in_variables_bias(const Step2Interval& chosen, CalibrationResult& r) {
+  for (const IntervalCandidate& c : chosen.candidates) {
+    if (c.poses_per_interval != chosen.poses_per_interval) continue;
+    if (r.sigma.translation_m)
+      for (int k = 0; k < 3; ++k) (*r.sigma.translation_m)(k) = std::hypot((*r.sigma.translation_m)(k), c.bias_p_m / std::sqrt(3.0));
+    if (r.sigma.scale) *r.sigma.scale = std::hypot(*r.sigma.scale, c.bias_scale_rel * r.scale);
+  }
+}
+
+}  // namespace camimu
