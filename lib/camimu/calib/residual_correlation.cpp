@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "camimu/core/fft.hpp"
+
 namespace camimu {
 
 double integrated_autocorrelation_time(const std::vector<double>& in) {
@@ -15,11 +17,24 @@ double integrated_autocorrelation_time(const std::vector<double>& in) {
   double c0 = 0;
   for (double x : s) c0 += x * x;
   if (!(c0 > 0)) return 1.0;
+  // The lag sums c(l) = sum_k s_k s_{k+l}: directly for the first lags (most series stop there),
+  // then all at once by FFT. Measured at 10^5 intervals: a direct lag costs ~0.1 ms, the FFT
+  // ~30 ms, so beyond ~300 lags the FFT is cheaper; without it a series at tau ~ 2000 took 0.5 s.
+  constexpr size_t kDirectLags = 256;
+  std::vector<double> c;  // c[l + n - 1], once computed by FFT
   double tau = 1.0;
   for (size_t l = 1; l <= n / 4; ++l) {
-    double c = 0;
-    for (size_t k = 0; k + l < n; ++k) c += s[k] * s[k + l];
-    tau += 2.0 * c / c0;  // normalised by N (the biased estimator): its tail is damped
+    double cl = 0;
+    if (l <= kDirectLags) {
+      for (size_t k = 0; k + l < n; ++k) cl += s[k] * s[k + l];
+    } else {
+      if (c.empty()) {
+        const Spectrum f = fft_of(s, next_power_of_two(2 * n));
+        c = cross_correlation(f, f, n, n);
+      }
+      cl = c[l + n - 1];
+    }
+    tau += 2.0 * cl / c0;  // normalised by N (the biased estimator): its tail is damped
     if (static_cast<double>(l) >= 5.0 * tau) break;
   }
   return std::max(1.0, tau);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "camimu/core/errors.hpp"
+#include "camimu/core/fft.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/lie/so3.hpp"
@@ -259,71 +260,6 @@ Search grid_search(const CameraRates& cam, const GyroGrid& grid, double lo, doub
   return score_offsets(cam, grid, lo, m, static_cast<long>(std::floor((hi - lo) / step)) + 1);
 }
 
-// A complex sequence as separate real and imaginary parts.
-struct Spectrum {
-  std::vector<double> re, im;
-};
-
-// In-place radix-2 FFT (size a power of two); the inverse lacks the 1/n factor.
-void fft(Spectrum& a, bool inverse) {
-  const size_t n = a.re.size();
-  double* xr = a.re.data();
-  double* xi = a.im.data();
-  for (size_t i = 1, j = 0; i < n; ++i) {
-    size_t bit = n >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j ^= bit;
-    if (i < j) {
-      std::swap(xr[i], xr[j]);
-      std::swap(xi[i], xi[j]);
-    }
-  }
-  std::vector<double> wr(n / 2), wi(n / 2);
-  for (size_t k = 0; k < n / 2; ++k) {
-    const double angle = (inverse ? 2.0 : -2.0) * M_PI * static_cast<double>(k) / static_cast<double>(n);
-    wr[k] = std::cos(angle);
-    wi[k] = std::sin(angle);
-  }
-  for (size_t len = 2; len <= n; len <<= 1) {
-    const size_t half = len / 2, stride = n / len;
-    for (size_t i = 0; i < n; i += len)
-      for (size_t k = 0; k < half; ++k) {
-        const double cr = wr[k * stride], ci = wi[k * stride];
-        const size_t p = i + k, q = p + half;
-        const double tr = xr[q] * cr - xi[q] * ci, ti = xr[q] * ci + xi[q] * cr;
-        xr[q] = xr[p] - tr;
-        xi[q] = xi[p] - ti;
-        xr[p] += tr;
-        xi[p] += ti;
-      }
-  }
-}
-
-Spectrum fft_of(const std::vector<double>& v, size_t n) {
-  Spectrum a{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
-  std::copy(v.begin(), v.end(), a.re.begin());
-  fft(a, false);
-  return a;
-}
-
-// out[L + nc - 1] = sum_i c[i] g[i + L] for L = -(nc - 1) .. ng - 1, from the spectra of c and g
-// (size >= nc + ng, so the circular correlation does not wrap).
-std::vector<double> cross_correlation(const Spectrum& fc, const Spectrum& fg, size_t nc, size_t ng) {
-  const size_t n = fc.re.size();
-  Spectrum p{std::vector<double>(n), std::vector<double>(n)};
-  for (size_t i = 0; i < n; ++i) {  // conj(fc) * fg
-    p.re[i] = fc.re[i] * fg.re[i] + fc.im[i] * fg.im[i];
-    p.im[i] = fc.re[i] * fg.im[i] - fc.im[i] * fg.re[i];
-  }
-  fft(p, true);
-  std::vector<double> out(nc + ng - 1);
-  for (size_t q = 0; q < out.size(); ++q) {
-    const size_t lag_mod_n = (q + n - (nc - 1)) % n;
-    out[q] = p.re[lag_mod_n] / static_cast<double>(n);
-  }
-  return out;
-}
-
 // A rate signal averaged into bins of width bin_s: value[i] (shifted by the mean camera rate) and
 // weight[i] (camera: pairs in the bin; gyro: 1). Empty bins have weight 0 and value 0.
 struct BinnedRates {
@@ -388,8 +324,7 @@ std::vector<double> binned_correlation(const BinnedRates& c, const BinnedRates& 
     a2[i] = c.value[i] * c.value[i];
   }
   for (size_t i = 0; i < ng; ++i) g2[i] = g.value[i] * g.value[i];
-  size_t n = 1;
-  while (n < nc + ng) n <<= 1;
+  const size_t n = next_power_of_two(nc + ng);
   const Spectrum f_mask = fft_of(mask, n), f_a = fft_of(c.value, n), f_g = fft_of(g.value, n), f_g2 = fft_of(g2, n);
   const std::vector<double> s_b = cross_correlation(f_mask, f_g, nc, ng);
   const std::vector<double> s_bb = cross_correlation(f_mask, f_g2, nc, ng);
