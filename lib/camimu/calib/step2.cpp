@@ -136,7 +136,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   // refinement, the rotation rows.
   IntervalSet consecutive = build_intervals(imu, poses, lin, options, true);
   lap("preintegration");
-  const std::vector<TranslationInterval> iv1 = make_translation_intervals(consecutive, poses, options);
+  std::vector<TranslationInterval> iv1 = make_translation_intervals(consecutive, poses, options);
   if (iv1.size() < 20) throw CalibrationError("too few camera intervals for step 2");
 
   // Linear initialisation, retried over longer windows while its |g| or scale is implausible:
@@ -207,7 +207,8 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   IntervalSet strided = stride > 1 ? build_intervals(imu, poses, lin, options, true, stride, chains) : IntervalSet{};
   IntervalSet& set = stride > 1 ? strided : consecutive;
   IntervalSet& rot = consecutive;
-  std::vector<TranslationInterval> iv = stride > 1 ? make_translation_intervals(set, poses, options) : iv1;
+  // Consecutive rows are iv1 itself (no longer needed on its own past the choice).
+  std::vector<TranslationInterval> iv = stride > 1 ? make_translation_intervals(set, poses, options) : std::move(iv1);
   lap("translation intervals");
   if (iv.size() < 20) throw CalibrationError("too few camera intervals for step 2");
   out.intervals_step2 = iv.size();
