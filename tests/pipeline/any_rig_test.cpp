@@ -16,11 +16,18 @@
 namespace camimu {
 namespace {
 
-sim::SimConfig glitch_config(double outlier_fraction) {
+// The full preset with the camera's rate and pose noise of the case.
+sim::SimConfig full_preset(double duration_s, double camera_rate_hz, double rotation_noise_deg, double position_noise_m) {
   sim::SimConfig s = sim::preset("full");
-  s.duration_s = 60;
-  s.camera.rate_hz = 30;
-  s.camera.rotation_noise_deg = 0.1;
+  s.duration_s = duration_s;
+  s.camera.rate_hz = camera_rate_hz;
+  s.camera.rotation_noise_deg = rotation_noise_deg;
+  s.camera.position_noise_m = position_noise_m;
+  return s;
+}
+
+sim::SimConfig glitch_config(double outlier_fraction) {
+  sim::SimConfig s = full_preset(60, 30, 0.1, sim::preset("full").camera.position_noise_m);
   s.camera.outlier_fraction = outlier_fraction;
   s.camera.outlier_rotation_deg = 10;
   s.camera.outlier_position_m = 0.3;
@@ -69,12 +76,8 @@ TEST(AnyRig, GlitchesAndOneSecondOfDroppedPoses) {
 }
 
 TEST(AnyRig, PosesFasterThanTheImu) {
-  sim::SimConfig s = sim::preset("full");
-  s.duration_s = 40;
+  sim::SimConfig s = full_preset(40, 300, 0.02, 0.0005);
   s.imu.rate_hz = 100;
-  s.camera.rate_hz = 300;
-  s.camera.rotation_noise_deg = 0.02;
-  s.camera.position_noise_m = 0.0005;
   s.camera.time_offset_s = 0.010;
   const sim::SimDataset d = sim::simulate(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
@@ -88,11 +91,7 @@ TEST(AnyRig, PosesFasterThanTheImu) {
 // within 3 sigma and 3 mm (measured 0.10 mm; 2.64 mm with consecutive rows); 30 Hz SfM with
 // 5 mm / 0.2 deg noise and free scale 0.03, scale within 2 % (measured 0.04 %).
 TEST(AnyRig, MocapAt120HzLeverArm) {
-  sim::SimConfig s = sim::preset("full");
-  s.duration_s = 60;
-  s.camera.rate_hz = 120;
-  s.camera.rotation_noise_deg = 0.05;
-  s.camera.position_noise_m = 0.0005;
+  const sim::SimConfig s = full_preset(60, 120, 0.05, 0.0005);
   const sim::SimDataset d = sim::simulate(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
   ASSERT_TRUE(r.p_imu_cam_m && r.sigma.translation_m);
@@ -106,11 +105,7 @@ TEST(AnyRig, MocapAt120HzLeverArm) {
 }
 
 TEST(AnyRig, NoisySfmFreeScale) {
-  sim::SimConfig s = sim::preset("full");
-  s.duration_s = 60;
-  s.camera.rate_hz = 30;
-  s.camera.rotation_noise_deg = 0.2;
-  s.camera.position_noise_m = 0.005;
+  sim::SimConfig s = full_preset(60, 30, 0.2, 0.005);
   s.trajectory_world.scale = 0.03;
   const sim::SimDataset d = sim::simulate(s);
   CalibrateConfig c = test::config_for_sim(s);
