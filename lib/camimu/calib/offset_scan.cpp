@@ -143,10 +143,6 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
     d_best = d_fine + 0.5 * fine * (fm - fp) / curvature;
   out.time_offset_s = std::isfinite(f0) ? d_best : start_offset_s;
   out.intervals = used.size();
-  for (const auto& [d, v] : evaluated) {
-    out.offsets_s.push_back(d);
-    out.cost.push_back(v);
-  }
   return out;
 }
 

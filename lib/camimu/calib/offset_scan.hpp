@@ -39,7 +39,6 @@ struct OffsetScan {
   double time_offset_s = 0.0;       // minimum of F
   double half_width_s = 0.0, step_s = 0.0;
   size_t intervals = 0;             // intervals that entered the cost
-  std::vector<double> offsets_s, cost;  // every evaluated point, ascending offset
 };
 
 // poses: already shifted by the clock base; pairs (pose_i[k], pose_j[k]) are the camera intervals.

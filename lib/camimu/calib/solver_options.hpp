@@ -28,7 +28,6 @@ struct SolverOptions {
   double init_window_s = 0.5;               // window length for the closed-form rotation init
   // Offset start: scan of the robust step-1 cost around the coarse offset (calib/offset_scan.hpp),
   // at most this far (the alignment's search window).
-  bool scan_time_offset = true;
   double time_offset_scan_max_half_width_s = 1.0;
   // Camera rotation noise per axis estimated from the trajectory (sync/pose_noise.hpp); 0 = none.
   double pose_rotation_noise_estimate_deg = 0.0;

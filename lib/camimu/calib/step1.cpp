@@ -293,7 +293,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
   // The offset's start: the minimum of the robust step-1 cost over a scan around the coarse
   // offset (offset_scan.hpp), unless the offset is given or fixed. Moved by more than an IMU
   // period, the intervals are rebuilt there and the linear bias recomputed.
-  if (!options.initial_time_offset_s && !options.fix_time_offset && options.scan_time_offset) {
+  if (!options.initial_time_offset_s && !options.fix_time_offset) {
     const int64_t imu_period_ns = median_imu_period_ns(imu);
     OffsetScanOptions so;
     so.imu_period_s = 1e-9 * static_cast<double>(imu_period_ns);

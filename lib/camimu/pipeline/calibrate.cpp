@@ -163,12 +163,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   // Glitch poses (relocalisation, tracking loss) out first: the coarse alignment and the offset
   // scan must not see them (sync/pose_noise.hpp).
   auto t0 = Clock::now();
-  PoseGlitches glitches;
-  if (config.alignment.reject_pose_glitches) {
-    glitches = remove_pose_glitches(trajectory.poses);
-  } else {
-    glitches.kept = trajectory.poses;
-  }
+  PoseGlitches glitches = remove_pose_glitches(trajectory.poses);
   r.alignment.rejected_poses = glitches.removed.size();
   r.alignment.rejected_pose_t_s = glitches.removed_t_s;
   if (!glitches.removed.empty()) {

@@ -27,7 +27,6 @@ struct TimeAlignmentOptions {
   double search_window_s = 1.0;  // +- around 0 (or around the clock-base shift)
   double grid_step_s = 0.0;      // fine search step; 0: the median IMU period
   bool detect_clock_offset = true;
-  bool reject_pose_glitches = true;  // sync/pose_noise.hpp, before the alignment
 };
 
 struct TimeAlignment {
