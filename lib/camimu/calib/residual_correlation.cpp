@@ -47,9 +47,10 @@ void ScoreSeries::add(const Eigen::MatrixXd& J, const Eigen::VectorXd& r_in, dou
   scores.emplace_back(J.transpose() * r);
 }
 
-std::map<std::string, double> ScoreSeries::correlation_times() const {
+std::map<std::string, double> ScoreSeries::correlation_times(const std::vector<std::string>& only) const {
   std::map<std::string, double> out;
   for (size_t i = 0; i < names.size(); ++i) {
+    if (!only.empty() && std::find(only.begin(), only.end(), names[i]) == only.end()) continue;
     std::vector<double> x;
     x.reserve(scores.size());
     for (const auto& s : scores) x.push_back(s(static_cast<Eigen::Index>(i)));

@@ -31,8 +31,8 @@ struct ScoreSeries {
 
   // Adds J^T psi(r): r whitened, clipped to norm `clip` (Huber's psi; clip <= 0: none).
   void add(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, double clip);
-  // tau per name.
-  std::map<std::string, double> correlation_times() const;
+  // tau per name (only those in `only`, when given).
+  std::map<std::string, double> correlation_times(const std::vector<std::string>& only = {}) const;
 };
 
 }  // namespace camimu

@@ -432,10 +432,12 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   lap("solves");
   out.information = information_of(iv, v, &translation_scores);
   {
-    const std::map<std::string, double> t = translation_scores.correlation_times();
-    for (const char* name : {"translation_m.x", "translation_m.y", "translation_m.z", "accel_bias_mps2.x",
-                             "accel_bias_mps2.y", "accel_bias_mps2.z", "log_scale"})
-      out.correlation_time[name] = t.at(name);
+    // Rotation and gyro bias come from the rotation rows below: their translation-row taus are not computed.
+    const std::vector<std::string> own = {"translation_m.x", "translation_m.y", "translation_m.z", "accel_bias_mps2.x",
+                                          "accel_bias_mps2.y", "accel_bias_mps2.z", "log_scale",
+                                          "gravity.u_x", "gravity.u_y", "gravity.u_z"};
+    const std::map<std::string, double> t = translation_scores.correlation_times(own);
+    for (size_t k = 0; k < 7; ++k) out.correlation_time[own[k]] = t.at(own[k]);
     out.correlation_time["gravity"] = std::max({t.at("gravity.u_x"), t.at("gravity.u_y"), t.at("gravity.u_z")});
     if (joint)
       for (const auto& [name, tau] : rotation_score_correlation_times(rot.rotation, lin, options.loss_scale))

@@ -405,10 +405,9 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   const bool inconsistent = s2 && !check_against_gyro_only(s1, final1, config.observability, r.gyro_only);
   if (implausible) {
     r.status = "failed";
-    SolverOptions diagnosis_options = config.solver;
-    diagnosis_options.time_offset_scan_max_half_width_s = config.alignment.search_window_s;
     r.acceptance.diagnosis = diagnose_readings(imu.samples, poses, final1.time_offset_s, agreement.norm_ratio,
-                                               r.alignment.pose_rotation_noise_deg / kRadToDeg, diagnosis_options);
+                                               r.alignment.pose_rotation_noise_deg / kRadToDeg, config.solver,
+                                               config.alignment.search_window_s);
     r.warnings.push_back("camera and IMU rotations disagree: over windows of " + fmt(agreement.window_s) +
                          " s the residual is " + fmt(agreement.median_residual_deg) + " deg (median; noise explains " +
                          fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) +

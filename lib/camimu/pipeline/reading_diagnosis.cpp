@@ -16,12 +16,12 @@ constexpr double kRadPerDeg = M_PI / 180.0;
 
 // Excess ratio of a quick rotation-only calibration of (imu, poses), or +inf when it cannot run.
 double quick_excess(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses, double offset_s,
-                    double sigma_c, const SolverOptions& options, bool realign) {
+                    double sigma_c, const SolverOptions& options, double search_window_s, bool realign) {
   Step1State x;
   x.time_offset_s = offset_s;
   if (realign) {  // a misreading also misled the alignment: align this reading on its own
     TimeAlignmentOptions a;
-    a.search_window_s = options.time_offset_scan_max_half_width_s;
+    a.search_window_s = search_window_s;
     a.detect_clock_offset = false;
     try {
       x.time_offset_s = align_time(imu, poses, a).time_offset_s;
@@ -43,7 +43,8 @@ double quick_excess(const std::vector<ImuSample>& imu, const std::vector<Stamped
 }  // namespace
 
 std::string diagnose_readings(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                              double offset_s, double norm_ratio, double sigma_c, const SolverOptions& options) {
+                              double offset_s, double norm_ratio, double sigma_c, const SolverOptions& options,
+                              double search_window_s) {
   const double deg = 1.0 / kRadPerDeg;
   if (norm_ratio > deg / 3 && norm_ratio < deg * 3)
     return "the gyro rotates ~" + std::to_string(static_cast<int>(std::lround(norm_ratio))) +
@@ -90,7 +91,7 @@ std::string diagnose_readings(const std::vector<ImuSample>& imu, const std::vect
       m = imu;
       for (auto& s : m) std::swap(s.gyro_radps, s.accel_mps2);
     }
-    const double e = quick_excess(r.swap_imu ? m : imu, p, offset_s, sigma_c, options, true);
+    const double e = quick_excess(r.swap_imu ? m : imu, p, offset_s, sigma_c, options, search_window_s, true);
     if (std::isfinite(e)) fits.emplace_back(e, r.what);
   }
   std::sort(fits.begin(), fits.end());

@@ -14,9 +14,10 @@
 namespace camimu {
 
 // One sentence naming the reading the data looks like, or saying that none of them fits (the
-// files may not belong together). `norm_ratio` is the as-read median |phi_imu| / |phi_cam|.
+// files may not belong together). `norm_ratio` is the as-read median |phi_imu| / |phi_cam|;
+// each alternative is re-aligned over +-search_window_s (the alignment's window).
 std::string diagnose_readings(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                               double time_offset_s, double norm_ratio, double pose_rotation_noise_rad,
-                              const SolverOptions& options);
+                              const SolverOptions& options, double search_window_s);
 
 }  // namespace camimu
