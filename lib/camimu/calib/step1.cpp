@@ -62,7 +62,6 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   // slots of one pre-sized set, which is then compacted in order (identical for any thread count,
   // and no second copy of the ~1.3 KB-per-interval data).
   stride = std::max<size_t>(1, stride);
-  const Matrix3d R_lin_t = lin.q_imu_cam.normalized().toRotationMatrix().transpose();
   const size_t n = poses.size() < stride + 1 ? 0 : poses.size() - stride;
   // Which start phases (i mod stride) begin an interval: all, or `chains` spread evenly.
   std::vector<char> phase(stride, chains == 0 || chains >= stride ? 1 : 0);
@@ -96,8 +95,6 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
       m.d_dR_d_bg = pre.d_dR_d_bg;
       m.gyro_bias_lin_radps = lin.gyro_bias_radps;
       m.C0 = (poses[i].q_world_cam.conjugate() * poses[j].q_world_cam).toRotationMatrix();
-      m.w_i_radps = R_lin_t * pre.omega_i_radps;
-      m.w_j_radps = R_lin_t * pre.omega_j_radps;
       m.time_offset_lin_s = lin.time_offset_s;
       // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (math-note §1.3); L = chol(Sigma^-1)^T.
       const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
@@ -124,6 +121,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
     out.dropped_gap += dropped_gap[static_cast<size_t>(c)];
     out.dropped_span += dropped_span[static_cast<size_t>(c)];
   }
+  set_gyro_rates(out, lin.q_imu_cam);
   return out;
 }
 
