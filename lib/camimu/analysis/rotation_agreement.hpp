@@ -7,7 +7,7 @@
 // (R = R_imu_cam). Noise alone gives e ~ sqrt(3 (2 sigma_c^2 + sigma_g^2 T_w)) (sigma_c the pose
 // rotation noise per axis estimated from the trajectory, sigma_g the gyro density, T_w the
 // window's duration) whatever the window, while the camera rotation grows with the window. The
-// window is the shortest of w = 1, 2, 3, 4, 6, 8, 12, ... whose median camera rotation is at
+// window is the shortest of w = 1, 2, 3, 4, 6, 9, 13, ... whose median camera rotation is at
 // least 20 noise floors (noise then accounts for at most 5 % of the rotation), stopping before
 // the median rotation passes 90 deg or fewer than 10 windows remain. There, a calibration of the
 // same motion leaves a residual of a few percent of the rotation (noise <= 5 %, plus the

@@ -6,7 +6,7 @@
 // wins depends on noise that the trajectory's own statistics cannot fully show (fourth
 // differences see white noise only, not drift), so the choice is made on the residuals of the
 // model itself:
-//  - for each candidate length m (pose steps; 1, 2, 3, 4, 6, 8, 12, ... while the windows last at
+//  - for each candidate length m (pose steps; 1, 2, 3, 4, 6, 9, 13, ... while the windows last at
 //    most 2 s and at least 30 triplets remain), the three-frame rows of non-overlapping windows of
 //    m intervals (frame_triplets.hpp), lambda s + Phi p + beta g = gamma, are fitted by least
 //    squares on their own (s fixed at s0 for metric trajectories; refitted once without the rows
