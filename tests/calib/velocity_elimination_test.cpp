@@ -170,6 +170,54 @@ TEST(VelocityElimination, VelocitiesAreTheLeastSquaresSolution) {
   }
 }
 
+// Rows over two poses (i -> i + 2, step2_interval.hpp) form two interleaved chains: the poses of
+// chain A at 0, 2, 4, ... and of chain B at 1, 3, 5, .... Eliminated together without a loss (one
+// exact step), each chain's velocities and residuals equal those of eliminating it alone: the
+// chains share no velocity. (With a loss the IRLS steps share one line search over all rows, so
+// the iterates differ until converged.)
+TEST(VelocityElimination, InterleavedChainsSolveAsSeparateChains) {
+  std::mt19937_64 rng(11);
+  const Chain a = make_chain(rng, 12, 0.05, false), b = make_chain(rng, 12, 0.05, false);
+  const Globals g = a.truth;
+  {
+    const ceres::LossFunction* loss = nullptr;
+    auto alone = [&](const Chain& c, std::vector<Vector3d>& v, std::vector<Vec6>& r) {
+      v.assign(c.iv.size() + 1, Vector3d::Zero());
+      Globals gc = g;
+      VelocityElimination e(c.iv, c.pose_i, c.pose_j, gc.blocks(), &v, loss);
+      e.evaluate(false);
+      r.clear();
+      for (size_t k = 0; k < c.iv.size(); ++k) r.push_back(e.residual(k));
+    };
+    std::vector<Vector3d> va, vb;
+    std::vector<Vec6> ra, rb;
+    alone(a, va, ra);
+    alone(b, vb, rb);
+    std::vector<camimu::TranslationInterval> iv;
+    std::vector<size_t> pi, pj;
+    for (size_t k = 0; k < a.iv.size(); ++k) {
+      iv.push_back(a.iv[k]);
+      pi.push_back(2 * k);
+      pj.push_back(2 * k + 2);
+      iv.push_back(b.iv[k]);
+      pi.push_back(2 * k + 1);
+      pj.push_back(2 * k + 3);
+    }
+    std::vector<Vector3d> v(2 * a.iv.size() + 2, Vector3d::Zero());
+    Globals gc = g;
+    VelocityElimination e(iv, pi, pj, gc.blocks(), &v, loss);
+    e.evaluate(false);
+    for (size_t f = 0; f <= a.iv.size(); ++f) {
+      EXPECT_LT((v[2 * f] - va[f]).norm(), 1e-9 * (1 + va[f].norm()));
+      EXPECT_LT((v[2 * f + 1] - vb[f]).norm(), 1e-9 * (1 + vb[f].norm()));
+    }
+    for (size_t k = 0; k < a.iv.size(); ++k) {
+      EXPECT_LT((e.residual(2 * k) - ra[k]).norm(), 1e-9 * (1 + ra[k].norm()));
+      EXPECT_LT((e.residual(2 * k + 1) - rb[k]).norm(), 1e-9 * (1 + rb[k].norm()));
+    }
+  }
+}
+
 // The total Jacobian (velocities re-solved) against central differences over all 16 global
 // columns, at large residuals (noise 0.3, globals 0.05 off) and small ones (noise 1e-5, at the
 // truth), with and without free scale (which exercises the Golub-Pereyra term in sigma).
