@@ -65,7 +65,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   generic.delimiter = ',';
   generic.col_q[0] = 5, generic.col_q[1] = 6, generic.col_q[2] = 7, generic.col_q[3] = 4;
   generic.time_unit = camimu::TimeUnit::ns;
-  generic.poses_are_T_cam_world = true;
+  generic.rotation = camimu::PoseRotation::R_cam_world;
+  generic.position = camimu::PosePosition::p_cam_world;
   parse(text, generic);
 
   camimu::TrajectoryFormat generic_blank = of_kind(Kind::generic);  // blanks, time last, ms

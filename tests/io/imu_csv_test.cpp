@@ -186,15 +186,15 @@ TEST_F(ImuCsvTest, WrongFieldCount) {
   EXPECT_EQ(e.path(), path);
   EXPECT_EQ(e.line(), 4u);
   EXPECT_EQ(e.field(), "");
-  EXPECT_EQ(e.message(), "expected 7 fields, got 6");
-  EXPECT_EQ(std::string(e.what()), path + ":4: expected 7 fields, got 6");
+  EXPECT_EQ(e.message(), "expected 7 comma-separated fields, got 6");
+  EXPECT_EQ(std::string(e.what()), path + ":4: expected 7 comma-separated fields, got 6");
 }
 
 TEST_F(ImuCsvTest, TooManyFieldsInEuroc) {
   const std::string path = write("count8.csv", euroc_lines(1) + "1403636579763560000,1,2,3,4,5,6,7\n");
   const InputError e = read_error(path);
   EXPECT_EQ(e.line(), 2u);
-  EXPECT_EQ(e.message(), "expected 7 fields, got 8");
+  EXPECT_EQ(e.message(), "expected 7 comma-separated fields, got 8");
 }
 
 TEST_F(ImuCsvTest, GenericTooFewColumnsForMap) {
@@ -204,7 +204,7 @@ TEST_F(ImuCsvTest, GenericTooFewColumnsForMap) {
   const InputError e = read_error(write("gen_count.csv", "1,2,3,4,5,6,7,8,9,10\n2,2,3,4,5,6,7,8,9\n"), f);
   EXPECT_EQ(e.line(), 2u);
   EXPECT_EQ(e.field(), "");
-  EXPECT_EQ(e.message(), "expected at least 10 fields, got 9");
+  EXPECT_EQ(e.message(), "expected at least 10 comma-separated fields, got 9");
 }
 
 TEST_F(ImuCsvTest, NotANumberNamesTheField) {
@@ -413,7 +413,7 @@ TEST_F(ImuCsvTest, RealExcelRoundedFileMatchesExactCopyThenFailsOnJunk) {
   const InputError e = read_error(excel);
   EXPECT_EQ(e.line(), 36822u);
   EXPECT_EQ(e.field(), "");
-  EXPECT_EQ(e.message(), "expected 7 fields, got 6");
+  EXPECT_EQ(e.message(), "expected 7 comma-separated fields, got 6");
 
   // Without the trailer, the scientific-notation stamps convert to exactly the derived file's.
   std::ifstream in(excel, std::ios::binary);

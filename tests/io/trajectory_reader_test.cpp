@@ -145,7 +145,8 @@ TEST_F(TrajectoryReaderTest, InvertsTCamWorld) {
   std::snprintf(line, sizeof line, "1.0 %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", p_cw.x(), p_cw.y(), p_cw.z(),
                 q_cw.x(), q_cw.y(), q_cw.z(), q_cw.w());
   TrajectoryFormat f;
-  f.poses_are_T_cam_world = true;
+  f.rotation = PoseRotation::R_cam_world;
+  f.position = PosePosition::p_cam_world;
   const Trajectory t = read_trajectory(write("tcw.tum", line), f);
   ASSERT_EQ(t.poses.size(), 1u);
   EXPECT_NEAR(t.poses[0].p_world_cam.x(), 1.0, 1e-12);
@@ -218,11 +219,11 @@ TEST_F(TrajectoryReaderTest, TumNeedsExactlyEightFields) {
   InputError e = read_error(path);
   EXPECT_EQ(e.line(), 4u);
   EXPECT_EQ(e.field(), "");
-  EXPECT_EQ(e.message(), "expected 8 fields, got 7");
-  EXPECT_EQ(std::string(e.what()), path + ":4: expected 8 fields, got 7");
+  EXPECT_EQ(e.message(), "expected 8 space-separated fields, got 7");
+  EXPECT_EQ(std::string(e.what()), path + ":4: expected 8 space-separated fields, got 7");
   e = read_error(write("nine.tum", "1 1 2 3 0 0 0 1 5\n"));
   EXPECT_EQ(e.line(), 1u);
-  EXPECT_EQ(e.message(), "expected 8 fields, got 9");
+  EXPECT_EQ(e.message(), "expected 8 space-separated fields, got 9");
 }
 
 TEST_F(TrajectoryReaderTest, EurocCsvNeedsAtLeastEightFields) {
@@ -230,7 +231,7 @@ TEST_F(TrajectoryReaderTest, EurocCsvNeedsAtLeastEightFields) {
                                   euroc_csv());
   EXPECT_EQ(e.line(), 3u);
   EXPECT_EQ(e.field(), "");
-  EXPECT_EQ(e.message(), "expected at least 8 fields, got 7");
+  EXPECT_EQ(e.message(), "expected at least 8 comma-separated fields, got 7");
 }
 
 TEST_F(TrajectoryReaderTest, NotANumberNamesTheField) {

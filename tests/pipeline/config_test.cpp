@@ -116,7 +116,8 @@ name: job-a
   EXPECT_EQ(c.trajectory_format.col_q[0], 6);
   EXPECT_EQ(c.trajectory_format.col_q[3], 9);
   EXPECT_EQ(c.trajectory_format.time_unit, TimeUnit::ms);
-  EXPECT_TRUE(c.trajectory_format.poses_are_T_cam_world);
+  EXPECT_EQ(c.trajectory_format.rotation, PoseRotation::R_cam_world);
+  EXPECT_EQ(c.trajectory_format.position, PosePosition::p_cam_world);
   EXPECT_DOUBLE_EQ(c.solver.rotation_noise_deg, 0.2);
   EXPECT_DOUBLE_EQ(c.solver.position_noise_m, 0.003);
 

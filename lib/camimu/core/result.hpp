@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "camimu/core/types.hpp"
+
 namespace camimu {
 
 struct ResidualStats {
@@ -30,7 +32,9 @@ struct InputSummary {
   double rate_hz = 0;
   double duration_s = 0;
   int64_t first_ns = 0, last_ns = 0;
-  std::string sha256;
+  std::string sha256;  // a split IMU: of its streams' hashes (pipeline/input_hash.hpp)
+  std::vector<StreamStats> streams;  // the IMU's file(s): timing per stream
+  std::string pose_rotation, pose_position;  // the trajectory file's conventions as read (formats.hpp)
 };
 
 // Per-parameter verdict of the observability analysis.

@@ -23,11 +23,26 @@ struct ImuGap {
   size_t line = 0;  // 1-based line of the sample after the gap
 };
 
+// Timing of one input stream (the IMU file, or each file of a split IMU): the steps between
+// consecutive stamps. jitter_s is the robust spread of the steps (1.4826 x their median absolute
+// deviation); a gap is a step longer than max_gap_periods median steps.
+struct StreamStats {
+  std::string name;  // imu | gyro | accel
+  std::string path;
+  size_t count = 0;
+  double rate_hz = 0;  // 1 / median step
+  double median_step_s = 0, jitter_s = 0, longest_step_s = 0;
+  size_t gaps = 0;
+  size_t dropped = 0;  // gyro samples with no accelerometer value (outside its span or in its gaps)
+  std::string sha256;  // of this file, for a split IMU (filled by the pipeline)
+};
+
 struct ImuSeries {
   std::string path;
   std::vector<ImuSample> samples;
   std::vector<ImuGap> gaps;
   std::vector<std::string> warnings;
+  std::vector<StreamStats> streams;  // one per file read
 };
 
 // One camera pose: T_world_cam (p_world = R_world_cam * p_cam + p_world_cam).

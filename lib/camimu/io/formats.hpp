@@ -10,6 +10,16 @@ enum class TimeUnit { s, ms, us, ns };
 enum class GyroUnit { radps, degps };
 enum class AccelUnit { mps2, g };
 
+// One three-axis stream of an IMU that comes as two files (phone logs: gyroscope.txt and
+// accelerometer.txt, `t x y z`). delimiter '\0' = detected from the first data line (',' when it
+// holds one, else ';', '\t' or blanks); ' ' = any run of blanks.
+struct StreamFormat {
+  char delimiter = '\0';
+  int col_t = 0;
+  int col_xyz[3] = {1, 2, 3};
+  TimeUnit time_unit = TimeUnit::ns;
+};
+
 // IMU CSV. `euroc` (also Kalibr's imu csv): t[ns], wx, wy, wz [rad/s], ax, ay, az [m/s^2],
 // header line optional ('#'-prefixed or non-numeric first line). `generic`: the column map,
 // delimiter and units below. Column indices are 0-based.
@@ -25,7 +35,19 @@ struct ImuFormat {
   double standard_gravity_mps2 = 9.80665;  // for accel_unit g
   // A step between samples longer than this many median sample periods is a gap.
   double max_gap_periods = 5.0;
+  // Layouts of the two files of a split IMU (io/imu_streams.hpp); gyro_unit and accel_unit above
+  // apply to them.
+  StreamFormat gyro_stream, accel_stream;
 };
+
+// What a trajectory file's rotation and position mean. Our poses are T_world_cam; files hold:
+//   rotation R_world_cam (camera to world; TUM, EuRoC) or R_cam_world (world to camera; COLMAP,
+//     most SfM and photogrammetry);
+//   position p_world_cam (the camera centre in the world; TUM, EuRoC, the phone's SfM) or
+//     p_cam_world (the translation of T_cam_world = -R_cam_world * centre; COLMAP's tvec).
+// `poses: T_cam_world` sets both to the _cam_world meaning.
+enum class PoseRotation { R_world_cam, R_cam_world };
+enum class PosePosition { p_world_cam, p_cam_world };
 
 // Trajectory file. `tum`: t[s] tx ty tz qx qy qz qw, whitespace separated, '#' comments.
 // `euroc_csv`: t[ns], px, py, pz, qw, qx, qy, qz[, anything more] (EuRoC ground truth).
@@ -47,8 +69,8 @@ struct TrajectoryFormat {
   int col_p[3] = {1, 2, 3};
   int col_q[4] = {4, 5, 6, 7};  // columns of qx, qy, qz, qw
   TimeUnit time_unit = TimeUnit::s;
-  // true when the file stores T_cam_world instead of T_world_cam; the reader inverts.
-  bool poses_are_T_cam_world = false;
+  PoseRotation rotation = PoseRotation::R_world_cam;
+  PosePosition position = PosePosition::p_world_cam;
 };
 
 }  // namespace camimu

@@ -12,6 +12,7 @@
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
+#include "camimu/io/imu_checks.hpp"
 #include "camimu/io/parse_util.hpp"
 
 namespace camimu {
@@ -20,7 +21,12 @@ using namespace io_detail;
 
 constexpr const char* kFieldNames[7] = {"timestamp", "w_x", "w_y", "w_z", "a_x", "a_y", "a_z"};
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-constexpr double kMaxPlausibleGyroRadps = 35.0;
+
+std::string fmt_g(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 struct Layout {
   char delimiter = ',';
@@ -57,62 +63,6 @@ struct LineMap {
     return sample_index + 1 + static_cast<size_t>(n_before);
   }
 };
-
-void add_warning(ImuSeries& series, const std::string& message) {
-  series.warnings.push_back(message);
-  log::warn(series.path + ": " + message);
-}
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-void check_gaps(ImuSeries& s, const LineMap& lines, double max_gap_periods, int64_t median_step_ns) {
-  if (median_step_ns <= 0) return;
-  const double limit_ns = max_gap_periods * static_cast<double>(median_step_ns);
-  int64_t longest_ns = 0;
-  size_t longest_line = 0;
-  for (size_t i = 1; i < s.samples.size(); ++i) {
-    const int64_t step = s.samples[i].t_ns - s.samples[i - 1].t_ns;
-    if (static_cast<double>(step) <= limit_ns) continue;
-    const size_t line = lines.line_of(i);
-    s.gaps.push_back({s.samples[i - 1].t_ns, s.samples[i].t_ns, line});
-    if (step > longest_ns) longest_ns = step, longest_line = line;
-  }
-  if (s.gaps.empty()) return;
-  add_warning(s, std::to_string(s.gaps.size()) + " gap(s) longer than " + fmt("%g", max_gap_periods) +
-                     " x the median step of " + fmt("%.6g", median_step_ns * 1e-6) + " ms; the longest is " +
-                     fmt("%.6g", longest_ns * 1e-9) + " s, before line " + std::to_string(longest_line) +
-                     "; intervals overlapping a gap are not used");
-}
-
-void check_units(ImuSeries& s, const LineMap& lines, const ImuFormat& format) {
-  if (format.gyro_unit == GyroUnit::radps) {
-    double max_radps = 0;
-    size_t max_i = 0;
-    for (size_t i = 0; i < s.samples.size(); ++i) {
-      const double w = s.samples[i].gyro_radps.norm();
-      if (w > max_radps) max_radps = w, max_i = i;
-    }
-    if (max_radps > kMaxPlausibleGyroRadps)
-      add_warning(s, "max |gyro| is " + fmt("%.4g", max_radps) + " rad/s (line " + std::to_string(lines.line_of(max_i)) +
-                         "): looks like deg/s; set gyro_unit: degps");
-  }
-  // Median accel norm from an evenly strided subsample.
-  const size_t stride = std::max<size_t>(1, s.samples.size() / 100000);
-  std::vector<double> norms;
-  norms.reserve(s.samples.size() / stride + 1);
-  for (size_t i = 0; i < s.samples.size(); i += stride) norms.push_back(s.samples[i].accel_mps2.norm());
-  std::nth_element(norms.begin(), norms.begin() + norms.size() / 2, norms.end());
-  const double median_mps2 = norms[norms.size() / 2];
-  if (format.accel_unit == AccelUnit::mps2 && median_mps2 >= 0.8 && median_mps2 <= 1.2)
-    add_warning(s, "median |accel| is " + fmt("%.4g", median_mps2) + " m/s^2: looks like g; set accel_unit: g");
-  const double median_raw_g = median_mps2 / format.standard_gravity_mps2;
-  if (format.accel_unit == AccelUnit::g && median_raw_g >= 7.8 && median_raw_g <= 11.8)
-    add_warning(s, "median |accel| is " + fmt("%.4g", median_raw_g) + " g: looks like m/s^2; set accel_unit: mps2");
-}
 
 }  // namespace
 
@@ -164,8 +114,8 @@ size_t parse_lines(std::string_view text, size_t line_offset, const ParseContext
     const size_t n = split_fields(line, layout.delimiter, f);
     if (layout.exact_field_count ? n != layout.min_fields : n < layout.min_fields) {
       throw_line_error(path, ln, "",
-                       std::string("expected ") + (layout.exact_field_count ? "" : "at least ") +
-                           std::to_string(layout.min_fields) + " fields, got " + std::to_string(n),
+                       field_count_message(line, layout.delimiter, layout.min_fields, !layout.exact_field_count, n,
+                                           "imu.delimiter"),
                        line);
     }
     ImuSample s;
@@ -269,7 +219,7 @@ ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, con
                              size_t parallel_min_bytes) {
   const Layout layout = layout_for(format, path);
   if (!(format.max_gap_periods > 1.0))
-    throw InputError(path, 0, "max_gap_periods", "must be > 1, got " + fmt("%g", format.max_gap_periods));
+    throw InputError(path, 0, "max_gap_periods", "must be > 1, got " + fmt_g(format.max_gap_periods));
   const double gyro_scale = format.gyro_unit == GyroUnit::degps ? kDegToRad : 1.0;
   const double accel_scale = format.accel_unit == AccelUnit::g ? format.standard_gravity_mps2 : 1.0;
   const ParseContext ctx{layout, format, path, gyro_scale, accel_scale};
@@ -291,9 +241,13 @@ ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, con
   const int64_t median_step =
       median_step_ns_of(series.samples, [](const ImuSample& s) { return s.t_ns; });
   const std::string time_warning = time_unit_warning(format.time_unit, median_step, series.samples.back().t_ns);
-  if (!time_warning.empty()) add_warning(series, time_warning);
-  check_units(series, lines, format);
-  check_gaps(series, lines, format.max_gap_periods, median_step);
+  if (!time_warning.empty()) add_imu_warning(series, time_warning);
+  const SampleLine line_of = [&lines](size_t i) { return lines.line_of(i); };
+  check_imu_units(series, line_of, format);
+  check_imu_gaps(series, line_of, format.max_gap_periods, median_step);
+  std::vector<int64_t> t_ns(series.samples.size());
+  for (size_t i = 0; i < t_ns.size(); ++i) t_ns[i] = series.samples[i].t_ns;
+  series.streams.push_back(stream_stats("imu", path, t_ns, format.max_gap_periods));
   return series;
 }
 

@@ -158,6 +158,37 @@ size_t split_fields(std::string_view line, char delimiter, Fields& out) {
   return n;
 }
 
+std::string delimiter_name(char delimiter) {
+  switch (delimiter) {
+    case ',': return "comma-separated";
+    case ' ': return "space-separated";
+    case '\t': return "tab-separated";
+    case ';': return "semicolon-separated";
+    default: return std::string("'") + delimiter + "'-separated";
+  }
+}
+
+char detect_delimiter(std::string_view line) {
+  for (const char d : {',', ';', '\t'})
+    if (line.find(d) != std::string_view::npos) return d;
+  return ' ';
+}
+
+std::string field_count_message(std::string_view line, char delimiter, size_t expected, bool at_least, size_t got,
+                                const std::string& delimiter_key) {
+  std::string m = "expected " + std::string(at_least ? "at least " : "") + std::to_string(expected) + " " +
+                  delimiter_name(delimiter) + " fields, got " + std::to_string(got);
+  Fields f;
+  for (const char d : {',', '\t', ';', ' '}) {
+    if (d == delimiter || (d == '\t' && delimiter == ' ')) continue;  // ' ' already splits on tabs
+    const size_t n = split_fields(line, d, f);
+    if (n > 1 && n != got && (at_least ? n >= expected : n == expected || n > got))
+      return m + "; the line has " + std::to_string(n) + " " + delimiter_name(d) + " fields: set " + delimiter_key +
+             ", or see `camimu inspect`";
+  }
+  return m;
+}
+
 NumberStatus parse_double(std::string_view s, double& out) {
   const char* b = s.data();
   const char* e = b + s.size();

@@ -56,9 +56,22 @@ std::string_view trim(std::string_view s);
 // Splits a trimmed line into fields. delimiter ' ' means any run of spaces/tabs; any other char
 // splits exactly on it and trims blanks around each field. A delimiter at the end of the line
 // does not start an extra field. Stores at most out.size() fields; returns the true count.
-constexpr size_t kMaxFields = 64;
+constexpr size_t kMaxFields = 128;  // ROS exports of nav_msgs/Odometry have ~90 columns
 using Fields = std::array<std::string_view, kMaxFields>;
 size_t split_fields(std::string_view line, char delimiter, Fields& out);
+
+// "comma-separated", "space-separated" (for ' ', any blanks), "tab-separated", ...
+std::string delimiter_name(char delimiter);
+
+// The delimiter of a data line when the format leaves it open: ',' when the line holds one, else
+// ';', else '\t', else ' ' (blanks).
+char detect_delimiter(std::string_view line);
+
+// The message for a line with the wrong number of fields. When another delimiter would split the
+// line into enough fields it says so and names the setting: "expected 7 comma-separated fields,
+// got 1; the line has 4 space-separated fields: set imu.delimiter, or see `camimu inspect`".
+std::string field_count_message(std::string_view line, char delimiter, size_t expected, bool at_least, size_t got,
+                                const std::string& delimiter_key);
 
 enum class NumberStatus { ok, not_a_number, not_finite };
 // A finite double via std::from_chars (accepts a leading '+', scientific notation).

@@ -144,8 +144,8 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
     const size_t n = split_fields(line, layout.delimiter, f);
     if (layout.exact_field_count ? n != layout.min_fields : n < layout.min_fields) {
       throw_line_error(path, ln, "",
-                       std::string("expected ") + (layout.exact_field_count ? "" : "at least ") +
-                           std::to_string(layout.min_fields) + " fields, got " + std::to_string(n),
+                       field_count_message(line, layout.delimiter, layout.min_fields, !layout.exact_field_count, n,
+                                           "trajectory.delimiter"),
                        line);
     }
     if (time_unit_pending) {
@@ -181,10 +181,10 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
     q.coeffs() /= norm;
     if (layout.conjugate_quaternion) q = q.conjugate();
 
-    if (format.poses_are_T_cam_world) {  // T_world_cam = T_cam_world^-1
-      q = q.conjugate();
-      pose.p_world_cam = -(q * pose.p_world_cam);
-    }
+    // T_world_cam from what the file means (formats.hpp): R_world_cam = R_cam_world^T, and
+    // p_world_cam = -R_world_cam * t_cam_world when the position is T_cam_world's translation.
+    if (format.rotation == PoseRotation::R_cam_world) q = q.conjugate();
+    if (format.position == PosePosition::p_cam_world) pose.p_world_cam = -(q * pose.p_world_cam);
     // Sign continuity against the previous kept pose (the one before a replaced duplicate).
     const size_t n_prev = traj.poses.size() - (duplicate ? 1 : 0);
     if (n_prev > 0 && traj.poses[n_prev - 1].q_world_cam.coeffs().dot(q.coeffs()) < 0) q.coeffs() = -q.coeffs();

@@ -5,7 +5,8 @@
 // format.time_unit (default s). `euroc_csv` = t[ns], px, py, pz, qw, qx, qy, qz[, more ignored],
 // ',' separated, at least 8 fields, always ns. `generic` = format.delimiter (' ' = any blanks),
 // column map (col_q holds the columns of qx, qy, qz, qw) and format.time_unit; extra columns allowed.
-// If format.poses_are_T_cam_world each pose is inverted. Quaternions are normalised and made
+// format.rotation / format.position say what the file's parts mean (formats.hpp); the reader
+// converts each pose to T_world_cam. Quaternions are normalised and made
 // sign-continuous (q -> -q when its dot with the previous one is negative).
 // Accepted: CRLF, UTF-8 BOM, '#' comments and blank lines anywhere, surrounding blanks, trailing
 // delimiter, scientific notation, one header line (first non-comment line not starting like a number).

@@ -171,7 +171,10 @@ std::string job_yaml(const BatchJob& job, const BatchJobOutcome& o) {
   e << YAML::Key << "fingerprint" << YAML::Value << job.fingerprint;
   e << YAML::Key << "manifest_index" << YAML::Value << job.index;
   e << YAML::Key << "inputs" << YAML::Value << YAML::BeginMap << YAML::Key << "imu" << YAML::Value
-    << fs::absolute(job.config.imu_path).lexically_normal().string() << YAML::Key << "trajectory" << YAML::Value
+    << (job.config.gyro_path.empty() ? fs::absolute(job.config.imu_path).lexically_normal().string()
+                                     : fs::absolute(job.config.gyro_path).lexically_normal().string() + " + " +
+                                           fs::absolute(job.config.accel_path).lexically_normal().string())
+    << YAML::Key << "trajectory" << YAML::Value
     << fs::absolute(job.config.trajectory_path).lexically_normal().string() << YAML::EndMap;
   e << YAML::Key << "result" << YAML::Value << YAML::BeginMap << YAML::Key << "status" << YAML::Value << o.status
     << YAML::Key << "exit_code" << YAML::Value << o.exit_code << YAML::Key << "message" << YAML::Value << o.message
@@ -262,7 +265,7 @@ BatchManifest parse_batch_manifest(const std::string& text, const std::string& s
     job.config.source = src;
     job.config.solver.num_threads = 1;  // jobs run in parallel; solver.threads may still override
     apply_config_yaml(job.options, src, base_dir, job.config);
-    if (job.config.imu_path.empty())
+    if (job.config.imu_path.empty() && (job.config.gyro_path.empty() || job.config.accel_path.empty()))
       throw InputError(src, job.line, where + ".imu", "job '" + job.name + "' has no imu path (here or in defaults)");
     if (job.config.trajectory_path.empty())
       throw InputError(src, job.line, where + ".trajectory",
@@ -389,7 +392,7 @@ std::optional<BatchJobOutcome> resume_outcome(const BatchJob& job, const std::st
     const YAML::Node cal = YAML::LoadFile(cal_path.string());
     const YAML::Node in = cal["inputs"];
     if (!in || !in["imu"] || !in["trajectory"]) return std::nullopt;
-    if (in["imu"]["sha256"].as<std::string>("") != sha256_file(job.config.imu_path) ||
+    if (in["imu"]["sha256"].as<std::string>("") != imu_sha256(job.config) ||
         in["trajectory"]["sha256"].as<std::string>("") != sha256_file(job.config.trajectory_path)) {
       log::info("[" + job.name + "] input files changed since the previous run: re-running");
       return std::nullopt;

@@ -21,6 +21,7 @@
 #include "camimu/core/log.hpp"
 #include "camimu/core/sha256.hpp"
 #include "camimu/io/imu_csv.hpp"
+#include "camimu/io/imu_streams.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/lie/so3.hpp"
 #include "camimu/pipeline/reading_diagnosis.hpp"
@@ -154,7 +155,13 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   CalibrationResult r;
   r.estimate = config.estimate_full ? "full" : "rotation-only";
   r.scale_mode = config.solver.free_scale ? "free" : "fixed";
-  r.imu = summarise(imu.samples, imu.path, config.imu_format_name);
+  r.imu = summarise(imu.samples, imu.path, config.gyro_path.empty() ? config.imu_format_name : "split");
+  r.imu.streams = imu.streams;
+  r.trajectory.pose_rotation =
+      config.trajectory_format.rotation == PoseRotation::R_world_cam ? "R_world_cam" : "R_cam_world";
+  r.trajectory.pose_position =
+      config.trajectory_format.position == PosePosition::p_world_cam ? "p_world_cam (camera centre)"
+                                                                     : "p_cam_world (translation of T_cam_world)";
   r.trajectory = summarise(trajectory.poses, trajectory.path, config.trajectory_format_name);
   for (const auto& w : imu.warnings) r.warnings.push_back(imu.path + ": " + w);
   for (const auto& w : trajectory.warnings) r.warnings.push_back(trajectory.path + ": " + w);
@@ -440,23 +447,36 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   return r;
 }
 
+std::string imu_sha256(const CalibrateConfig& config) {
+  if (config.gyro_path.empty()) return sha256_file(config.imu_path);
+  return sha256_hex(sha256_file(config.gyro_path) + "\n" + sha256_file(config.accel_path));
+}
+
+std::string imu_path_label(const CalibrateConfig& config) {
+  return config.gyro_path.empty() ? config.imu_path : config.gyro_path + " + " + config.accel_path;
+}
+
 CalibrationResult calibrate(const CalibrateConfig& config) {
   validate_calibrate_config(config, false);
   const auto t0 = Clock::now();
   // The input hashes only go into the output: with a second thread they are computed while the
   // files are parsed and the solves run (hash_inputs is then the wait for them, usually 0).
-  auto hash_inputs = [&config]() {
-    return std::make_pair(sha256_file(config.imu_path), sha256_file(config.trajectory_path));
-  };
+  auto hash_inputs = [&config]() { return std::make_pair(imu_sha256(config), sha256_file(config.trajectory_path)); };
   std::future<std::pair<std::string, std::string>> hashes =
       std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, hash_inputs);
-  const ImuSeries imu = read_imu_csv(config.imu_path, config.imu_format);
+  const ImuSeries imu = config.gyro_path.empty()
+                            ? read_imu_csv(config.imu_path, config.imu_format)
+                            : read_imu_streams(config.gyro_path, config.accel_path, config.imu_format);
   const Trajectory traj = read_trajectory(config.trajectory_path, config.trajectory_format);
   const double t_read = seconds_since(t0);
   CalibrationResult r = calibrate_data(imu, traj, config);
   r.solver.stage_times_s.insert(r.solver.stage_times_s.begin(), {"read", t_read});
   const auto t1 = Clock::now();
   std::tie(r.imu.sha256, r.trajectory.sha256) = hashes.get();
+  if (!config.gyro_path.empty() && r.imu.streams.size() == 2) {
+    r.imu.streams[0].sha256 = sha256_file(config.gyro_path);
+    r.imu.streams[1].sha256 = sha256_file(config.accel_path);
+  }
   r.solver.stage_times_s.emplace_back("hash_inputs", seconds_since(t1));
   r.solver.time_s += t_read + seconds_since(t1);
   return r;

@@ -15,6 +15,12 @@ CalibrationResult calibrate(const CalibrateConfig& config);
 // only for the input summary.
 CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config);
 
+// The IMU's sha256 as calibration.yaml records it: of the file, or for a split IMU the sha256 of
+// "<gyro file's sha256>\n<accel file's sha256>" (each stream's own is in inputs.imu.streams).
+std::string imu_sha256(const CalibrateConfig& config);
+// The IMU file for messages and records: the path, or "<gyro path> + <accel path>".
+std::string imu_path_label(const CalibrateConfig& config);
+
 // True when the result must not be used (exit code 3 unless degenerate results are allowed).
 bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config);
 

@@ -92,10 +92,48 @@ char parse_delimiter(const YAML::Node& n, const std::string& source, const std::
   return v[0];
 }
 
+// imu.gyro / imu.accel: one file of a split IMU: {path, delimiter, columns: {t, xyz}, time_unit, unit}.
+GyroUnit parse_gyro_unit(const YAML::Node& n, const std::string& src, const std::string& field) {
+  const std::string v = get<std::string>(n, src, field);
+  if (v == "radps" || v == "rad/s") return GyroUnit::radps;
+  if (v == "degps" || v == "deg/s") return GyroUnit::degps;
+  throw InputError(src, line_of(n), field, "expected radps or degps; got '" + v + "'");
+}
+
+AccelUnit parse_accel_unit(const YAML::Node& n, const std::string& src, const std::string& field) {
+  const std::string v = get<std::string>(n, src, field);
+  if (v == "mps2" || v == "m/s^2") return AccelUnit::mps2;
+  if (v == "g") return AccelUnit::g;
+  throw InputError(src, line_of(n), field, "expected mps2 or g; got '" + v + "'");
+}
+
+void apply_imu_stream(const YAML::Node& n, const std::string& src, const std::string& base, bool gyro,
+                      CalibrateConfig& c) {
+  const std::string pre = gyro ? "imu.gyro." : "imu.accel.";
+  check_keys(n, src, pre, {"path", "delimiter", "columns", "time_unit", "unit"});
+  StreamFormat& f = gyro ? c.imu_format.gyro_stream : c.imu_format.accel_stream;
+  if (n["path"]) (gyro ? c.gyro_path : c.accel_path) = resolve(get<std::string>(n["path"], src, pre + "path"), base);
+  if (n["delimiter"]) f.delimiter = parse_delimiter(n["delimiter"], src, pre + "delimiter");
+  if (n["columns"]) {
+    const YAML::Node& cols = n["columns"];
+    check_keys(cols, src, pre + "columns.", {"t", "xyz"});
+    if (cols["t"]) f.col_t = get_column(cols["t"], src, pre + "columns.t");
+    if (cols["xyz"]) get_columns(cols["xyz"], src, pre + "columns.xyz", f.col_xyz, 3);
+  }
+  if (n["time_unit"]) f.time_unit = parse_time_unit(n["time_unit"], src, pre + "time_unit");
+  if (n["unit"]) {
+    if (gyro) c.imu_format.gyro_unit = parse_gyro_unit(n["unit"], src, pre + "unit");
+    else c.imu_format.accel_unit = parse_accel_unit(n["unit"], src, pre + "unit");
+  }
+}
+
 void apply_imu(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
   check_keys(n, src, "imu.",
              {"path", "format", "delimiter", "columns", "time_unit", "gyro_unit", "accel_unit",
-              "gyro_noise_density_radps_sqrthz", "accel_noise_density_mps2_sqrthz", "max_gap_periods"});
+              "gyro_noise_density_radps_sqrthz", "accel_noise_density_mps2_sqrthz", "max_gap_periods", "gyro",
+              "accel"});
+  if (n["gyro"]) apply_imu_stream(n["gyro"], src, base, true, c);
+  if (n["accel"]) apply_imu_stream(n["accel"], src, base, false, c);
   if (n["format"]) set_imu_format(get<std::string>(n["format"], src, "imu.format"), c, src, line_of(n["format"]));
   if (n["path"]) c.imu_path = resolve(get<std::string>(n["path"], src, "imu.path"), base);
   ImuFormat& f = c.imu_format;
@@ -108,18 +146,8 @@ void apply_imu(const YAML::Node& n, const std::string& src, const std::string& b
     if (cols["accel"]) get_columns(cols["accel"], src, "imu.columns.accel", f.col_accel, 3);
   }
   if (n["time_unit"]) f.time_unit = parse_time_unit(n["time_unit"], src, "imu.time_unit");
-  if (n["gyro_unit"]) {
-    const std::string v = get<std::string>(n["gyro_unit"], src, "imu.gyro_unit");
-    if (v == "radps" || v == "rad/s") f.gyro_unit = GyroUnit::radps;
-    else if (v == "degps" || v == "deg/s") f.gyro_unit = GyroUnit::degps;
-    else throw InputError(src, line_of(n["gyro_unit"]), "imu.gyro_unit", "expected radps or degps; got '" + v + "'");
-  }
-  if (n["accel_unit"]) {
-    const std::string v = get<std::string>(n["accel_unit"], src, "imu.accel_unit");
-    if (v == "mps2" || v == "m/s^2") f.accel_unit = AccelUnit::mps2;
-    else if (v == "g") f.accel_unit = AccelUnit::g;
-    else throw InputError(src, line_of(n["accel_unit"]), "imu.accel_unit", "expected mps2 or g; got '" + v + "'");
-  }
+  if (n["gyro_unit"]) f.gyro_unit = parse_gyro_unit(n["gyro_unit"], src, "imu.gyro_unit");
+  if (n["accel_unit"]) f.accel_unit = parse_accel_unit(n["accel_unit"], src, "imu.accel_unit");
   if (n["gyro_noise_density_radps_sqrthz"])
     c.solver.imu_noise.gyro_noise_density_radps_sqrthz =
         get<double>(n["gyro_noise_density_radps_sqrthz"], src, "imu.gyro_noise_density_radps_sqrthz");
@@ -134,8 +162,8 @@ void apply_imu(const YAML::Node& n, const std::string& src, const std::string& b
 
 void apply_trajectory(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
   check_keys(n, src, "trajectory.",
-             {"path", "format", "delimiter", "columns", "time_unit", "poses", "rotation_noise_deg",
-              "position_noise_m"});
+             {"path", "format", "delimiter", "columns", "time_unit", "poses", "rotation", "position",
+              "rotation_noise_deg", "position_noise_m"});
   if (n["format"])
     set_trajectory_format(get<std::string>(n["format"], src, "trajectory.format"), c, src, line_of(n["format"]));
   if (n["path"]) c.trajectory_path = resolve(get<std::string>(n["path"], src, "trajectory.path"), base);
@@ -143,7 +171,10 @@ void apply_trajectory(const YAML::Node& n, const std::string& src, const std::st
   if (n["delimiter"]) f.delimiter = parse_delimiter(n["delimiter"], src, "trajectory.delimiter");
   if (n["columns"]) {
     const YAML::Node& cols = n["columns"];
-    check_keys(cols, src, "trajectory.columns.", {"t", "position", "quaternion_xyzw"});
+    check_keys(cols, src, "trajectory.columns.", {"t", "position", "quaternion_xyzw", "quaternion_wxyz"});
+    if (cols["quaternion_xyzw"] && cols["quaternion_wxyz"])
+      throw InputError(src, line_of(cols["quaternion_wxyz"]), "trajectory.columns.quaternion_wxyz",
+                       "give the quaternion's columns once: quaternion_xyzw or quaternion_wxyz");
     if (cols["t"]) f.col_t = get_column(cols["t"], src, "trajectory.columns.t");
     if (cols["position"]) get_columns(cols["position"], src, "trajectory.columns.position", f.col_p, 3);
     if (cols["quaternion_xyzw"]) {
@@ -153,14 +184,20 @@ void apply_trajectory(const YAML::Node& n, const std::string& src, const std::st
                          "expected 4 column indices: of qx, qy, qz, qw");
       for (int k = 0; k < 4; ++k) f.col_q[k] = get_column(q[k], src, "trajectory.columns.quaternion_xyzw");
     }
+    if (cols["quaternion_wxyz"]) {  // the same columns listed w first; col_q stays x, y, z, w
+      const YAML::Node& q = cols["quaternion_wxyz"];
+      if (!q.IsSequence() || q.size() != 4)
+        throw InputError(src, line_of(q), "trajectory.columns.quaternion_wxyz",
+                         "expected 4 column indices: of qw, qx, qy, qz");
+      for (int k = 0; k < 4; ++k) f.col_q[(k + 3) % 4] = get_column(q[k], src, "trajectory.columns.quaternion_wxyz");
+    }
   }
   if (n["time_unit"]) f.time_unit = parse_time_unit(n["time_unit"], src, "trajectory.time_unit");
-  if (n["poses"]) {
-    const std::string v = get<std::string>(n["poses"], src, "trajectory.poses");
-    if (v == "T_world_cam") f.poses_are_T_cam_world = false;
-    else if (v == "T_cam_world") f.poses_are_T_cam_world = true;
-    else throw InputError(src, line_of(n["poses"]), "trajectory.poses", "expected T_world_cam or T_cam_world; got '" + v + "'");
-  }
+  if (n["poses"]) set_pose_convention(get<std::string>(n["poses"], src, "trajectory.poses"), f, src, line_of(n["poses"]));
+  if (n["rotation"])
+    set_pose_rotation(get<std::string>(n["rotation"], src, "trajectory.rotation"), f, src, line_of(n["rotation"]));
+  if (n["position"])
+    set_pose_position(get<std::string>(n["position"], src, "trajectory.position"), f, src, line_of(n["position"]));
   if (n["rotation_noise_deg"]) c.solver.rotation_noise_deg = get<double>(n["rotation_noise_deg"], src, "trajectory.rotation_noise_deg");
   if (n["position_noise_m"]) c.solver.position_noise_m = get<double>(n["position_noise_m"], src, "trajectory.position_noise_m");
 }
@@ -170,6 +207,28 @@ bool get_fixed(const YAML::Node& n, const std::string& src, const std::string& f
 }
 
 }  // namespace
+
+void set_pose_convention(const std::string& v, TrajectoryFormat& f, const std::string& source, size_t line) {
+  if (v == "T_world_cam") f.rotation = PoseRotation::R_world_cam, f.position = PosePosition::p_world_cam;
+  else if (v == "T_cam_world") f.rotation = PoseRotation::R_cam_world, f.position = PosePosition::p_cam_world;
+  else throw InputError(source.empty() ? "--poses" : source, line, "trajectory.poses",
+                        "expected T_world_cam or T_cam_world; got '" + v + "'");
+}
+
+void set_pose_rotation(const std::string& v, TrajectoryFormat& f, const std::string& source, size_t line) {
+  if (v == "R_world_cam") f.rotation = PoseRotation::R_world_cam;
+  else if (v == "R_cam_world") f.rotation = PoseRotation::R_cam_world;
+  else throw InputError(source.empty() ? "--pose-rotation" : source, line, "trajectory.rotation",
+                        "expected R_world_cam (camera to world) or R_cam_world (world to camera); got '" + v + "'");
+}
+
+void set_pose_position(const std::string& v, TrajectoryFormat& f, const std::string& source, size_t line) {
+  if (v == "p_world_cam" || v == "camera_centre" || v == "camera_center") f.position = PosePosition::p_world_cam;
+  else if (v == "p_cam_world" || v == "t_cam_world") f.position = PosePosition::p_cam_world;
+  else throw InputError(source.empty() ? "--pose-position" : source, line, "trajectory.position",
+                        "expected p_world_cam (alias camera_centre: the camera centre in the world) or p_cam_world "
+                        "(alias t_cam_world: the translation of T_cam_world); got '" + v + "'");
+}
 
 void set_imu_format(const std::string& name, CalibrateConfig& c, const std::string& source, size_t line) {
   if (name == "euroc" || name == "kalibr") {
@@ -364,7 +423,14 @@ CalibrateConfig load_calibrate_config(const std::string& path) {
 
 void validate_calibrate_config(const CalibrateConfig& c, bool need_output_dir) {
   std::vector<std::string> missing;
-  if (c.imu_path.empty()) missing.push_back("imu.path (--imu)");
+  const bool split = !c.gyro_path.empty() || !c.accel_path.empty();
+  if (split && !c.imu_path.empty())
+    throw InputError(c.source, 0, "imu.path",
+                     "give the IMU either as one file (imu.path, --imu) or as two (imu.gyro.path and imu.accel.path, "
+                     "--gyro and --accel), not both");
+  if (!split && c.imu_path.empty()) missing.push_back("imu.path (--imu; or --gyro and --accel)");
+  if (split && c.gyro_path.empty()) missing.push_back("imu.gyro.path (--gyro)");
+  if (split && c.accel_path.empty()) missing.push_back("imu.accel.path (--accel)");
   if (c.trajectory_path.empty()) missing.push_back("trajectory.path (--trajectory)");
   if (need_output_dir && c.output_dir.empty()) missing.push_back("the output directory (--output-dir)");
   if (!missing.empty()) {

@@ -45,6 +45,8 @@ struct QualityGates {
 struct CalibrateConfig {
   std::string source = "command line";  // the config file, for messages
   std::string imu_path, trajectory_path, output_dir;
+  // A split IMU (io/imu_streams.hpp): both set instead of imu_path.
+  std::string gyro_path, accel_path;
   std::string imu_format_name = "euroc", trajectory_format_name = "tum";
   ImuFormat imu_format;
   TrajectoryFormat trajectory_format;
@@ -77,5 +79,14 @@ void set_imu_format(const std::string& name, CalibrateConfig& config, const std:
                     size_t line = 0);
 void set_trajectory_format(const std::string& name, CalibrateConfig& config, const std::string& source = "",
                            size_t line = 0);
+
+// Pose conventions (io/formats.hpp): poses T_world_cam | T_cam_world sets both parts; rotation
+// R_world_cam | R_cam_world; position p_world_cam (camera_centre) | p_cam_world (t_cam_world).
+void set_pose_convention(const std::string& value, TrajectoryFormat& format, const std::string& source = "",
+                         size_t line = 0);
+void set_pose_rotation(const std::string& value, TrajectoryFormat& format, const std::string& source = "",
+                       size_t line = 0);
+void set_pose_position(const std::string& value, TrajectoryFormat& format, const std::string& source = "",
+                       size_t line = 0);
 
 }  // namespace camimu

@@ -73,7 +73,25 @@ void input(YAML::Emitter& e, const InputSummary& in, const char* count_key) {
     << in.format << YAML::Key << count_key << YAML::Value << in.count << YAML::Key << "rate_hz" << YAML::Value
     << in.rate_hz << YAML::Key << "duration_s" << YAML::Value << in.duration_s << YAML::Key << "first_ns"
     << YAML::Value << in.first_ns << YAML::Key << "last_ns" << YAML::Value << in.last_ns << YAML::Key << "sha256"
-    << YAML::Value << in.sha256 << YAML::EndMap;
+    << YAML::Value << in.sha256;
+  if (!in.pose_rotation.empty())
+    e << YAML::Key << "rotation" << YAML::Value << in.pose_rotation << YAML::Key << "position" << YAML::Value
+      << in.pose_position << YAML::Comment("what the file's columns meant; converted to T_world_cam");
+  if (!in.streams.empty()) {
+    e << YAML::Key << "streams" << YAML::Value << YAML::BeginSeq;
+    for (const StreamStats& st : in.streams) {
+      e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << st.name << YAML::Key << "path" << YAML::Value
+        << st.path << YAML::Key << "samples" << YAML::Value << st.count << YAML::Key << "rate_hz" << YAML::Value
+        << st.rate_hz << YAML::Key << "median_step_s" << YAML::Value << st.median_step_s << YAML::Key << "jitter_s"
+        << YAML::Value << st.jitter_s << YAML::Comment("1.4826 x median |step - median step|") << YAML::Key
+        << "longest_step_s" << YAML::Value << st.longest_step_s << YAML::Key << "gaps" << YAML::Value << st.gaps;
+      if (st.name == "gyro") e << YAML::Key << "dropped_no_accel" << YAML::Value << st.dropped;
+      if (!st.sha256.empty()) e << YAML::Key << "sha256" << YAML::Value << st.sha256;
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
 }
 
 }  // namespace

@@ -12,12 +12,12 @@
 cases:
   # ---- IMU reader (EuRoC layout unless `format` says otherwise) ----
   - {name: imu_truncated_last_line, kind: imu, format: euroc, file: imu_truncated_last_line.csv,
-     expect: {error: {message: "expected 7 fields, got 3", line: 12, field: ""}}}
+     expect: {error: {message: "expected 7 comma-separated fields, got 3", line: 12, field: ""}}}
   - {name: imu_crlf, kind: imu, format: euroc, file: imu_crlf.csv, expect: {accepted: {count: 10}}}
   - {name: imu_bom, kind: imu, format: euroc, file: imu_bom.csv, expect: {accepted: {count: 10}}}
   # The EuRoC layout is ',' only: a tab-separated line is one field.
   - {name: imu_tabs, kind: imu, format: euroc, file: imu_tabs.csv,
-     expect: {error: {message: "expected 7 fields, got 1", line: 1, field: ""}}}
+     expect: {error: {message: "expected 7 comma-separated fields, got 1; the line has 7 tab-separated fields: set imu.delimiter", line: 1, field: ""}}}
   # ... while a generic layout with delimiter tab reads it.
   - {name: imu_tabs_generic_tab, kind: imu, format: generic, delimiter: "\t", file: imu_tabs.csv,
      expect: {accepted: {count: 10}}}
@@ -39,7 +39,7 @@ cases:
      expect: {error: {message: "binary data: this does not look like a text file", line: 1, field: ""}}}
   # 5 MB in one line without a newline ("1,1,1,..."): must fail fast, not hang.
   - {name: imu_huge_single_line, kind: imu, format: euroc, generate: {repeat: "1,", bytes: 5242880},
-     max_seconds: 5, expect: {error: {message: "expected 7 fields, got 2621440", line: 1, field: ""}}}
+     max_seconds: 5, expect: {error: {message: "expected 7 comma-separated fields, got 2621440", line: 1, field: ""}}}
   # 5 MB of letters: taken as the header line, then nothing is left.
   - {name: imu_huge_header_line, kind: imu, format: euroc, generate: {repeat: "abcdefgh", bytes: 5242880},
      max_seconds: 5, expect: {error: {message: "no data lines", line: 0, field: ""}}}
@@ -54,7 +54,7 @@ cases:
   # TUM separates by any blanks, tabs included.
   - {name: traj_tabs, kind: trajectory, format: tum, file: traj_tabs.tum, expect: {accepted: {count: 10}}}
   - {name: traj_truncated_last_line, kind: trajectory, format: tum, file: traj_truncated_last_line.tum,
-     expect: {error: {message: "expected 8 fields, got 3", line: 12, field: ""}}}
+     expect: {error: {message: "expected 8 space-separated fields, got 3", line: 12, field: ""}}}
   - {name: traj_time_backwards, kind: trajectory, format: tum, file: traj_time_backwards.tum,
      expect: {error: {message: "on line 6 is not after", line: 6, field: timestamp}}}
   - {name: traj_ns_as_seconds, kind: trajectory, format: tum, file: traj_ns_as_seconds.tum,
@@ -67,7 +67,7 @@ cases:
   - {name: traj_binary_as_tum, kind: trajectory, format: tum, file: imu_binary.bin,
      expect: {error: {message: "binary data", line: 1, field: ""}}}
   - {name: traj_huge_single_line, kind: trajectory, format: tum, generate: {repeat: "1 ", bytes: 5242880},
-     max_seconds: 5, expect: {error: {message: "expected 8 fields, got 2621440", line: 1, field: ""}}}
+     max_seconds: 5, expect: {error: {message: "expected 8 space-separated fields, got 2621440", line: 1, field: ""}}}
 
   # ---- calibrate runs on derived companion files (transforms in bad_input_test.cpp) ----
   - {name: calib_zero_gyro, kind: calibrate, imu: zero_gyro, trajectory: none,

@@ -1,0 +1,98 @@
+// Unit, gap and timing checks shared by the IMU readers (imu_checks.hpp).
+#include "camimu/io/imu_checks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "camimu/core/log.hpp"
+#include "camimu/core/robust_stats.hpp"
+
+namespace camimu::io_detail {
+namespace {
+constexpr double kMaxPlausibleGyroRadps = 35.0;
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+}  // namespace
+
+void add_imu_warning(ImuSeries& series, const std::string& message) {
+  series.warnings.push_back(message);
+  log::warn(series.path + ": " + message);
+}
+
+void check_imu_gaps(ImuSeries& s, const SampleLine& line_of, double max_gap_periods, int64_t median_step_ns) {
+  if (median_step_ns <= 0) return;
+  const double limit_ns = max_gap_periods * static_cast<double>(median_step_ns);
+  int64_t longest_ns = 0;
+  size_t longest_line = 0;
+  for (size_t i = 1; i < s.samples.size(); ++i) {
+    const int64_t step = s.samples[i].t_ns - s.samples[i - 1].t_ns;
+    if (static_cast<double>(step) <= limit_ns) continue;
+    const size_t line = line_of(i);
+    s.gaps.push_back({s.samples[i - 1].t_ns, s.samples[i].t_ns, line});
+    if (step > longest_ns) longest_ns = step, longest_line = line;
+  }
+  if (s.gaps.empty()) return;
+  add_imu_warning(s, std::to_string(s.gaps.size()) + " gap(s) longer than " + fmt("%g", max_gap_periods) +
+                         " x the median step of " + fmt("%.6g", median_step_ns * 1e-6) + " ms; the longest is " +
+                         fmt("%.6g", longest_ns * 1e-9) + " s, before line " + std::to_string(longest_line) +
+                         "; intervals overlapping a gap are not used");
+}
+
+void check_imu_units(ImuSeries& s, const SampleLine& line_of, const ImuFormat& format) {
+  if (s.samples.empty()) return;
+  if (format.gyro_unit == GyroUnit::radps) {
+    double max_radps = 0;
+    size_t max_i = 0;
+    for (size_t i = 0; i < s.samples.size(); ++i) {
+      const double w = s.samples[i].gyro_radps.norm();
+      if (w > max_radps) max_radps = w, max_i = i;
+    }
+    if (max_radps > kMaxPlausibleGyroRadps)
+      add_imu_warning(s, "max |gyro| is " + fmt("%.4g", max_radps) + " rad/s (line " + std::to_string(line_of(max_i)) +
+                             "): looks like deg/s; set gyro_unit: degps");
+  }
+  // Median accel norm from an evenly strided subsample.
+  const size_t stride = std::max<size_t>(1, s.samples.size() / 100000);
+  std::vector<double> norms;
+  norms.reserve(s.samples.size() / stride + 1);
+  for (size_t i = 0; i < s.samples.size(); i += stride) norms.push_back(s.samples[i].accel_mps2.norm());
+  std::nth_element(norms.begin(), norms.begin() + norms.size() / 2, norms.end());
+  const double median_mps2 = norms[norms.size() / 2];
+  if (format.accel_unit == AccelUnit::mps2 && median_mps2 >= 0.8 && median_mps2 <= 1.2)
+    add_imu_warning(s, "median |accel| is " + fmt("%.4g", median_mps2) + " m/s^2: looks like g; set accel_unit: g");
+  const double median_raw_g = median_mps2 / format.standard_gravity_mps2;
+  if (format.accel_unit == AccelUnit::g && median_raw_g >= 7.8 && median_raw_g <= 11.8)
+    add_imu_warning(s, "median |accel| is " + fmt("%.4g", median_raw_g) + " g: looks like m/s^2; set accel_unit: mps2");
+}
+
+StreamStats stream_stats(const std::string& name, const std::string& path, const std::vector<int64_t>& t_ns,
+                         double max_gap_periods) {
+  StreamStats st;
+  st.name = name;
+  st.path = path;
+  st.count = t_ns.size();
+  if (t_ns.size() < 2) return st;
+  const size_t steps = t_ns.size() - 1;
+  const size_t stride = std::max<size_t>(1, steps / 100000);
+  std::vector<double> d;
+  d.reserve(steps / stride + 1);
+  for (size_t i = 0; i < steps; i += stride) d.push_back(1e-9 * static_cast<double>(t_ns[i + 1] - t_ns[i]));
+  st.median_step_s = median(d);
+  for (double& x : d) x = std::abs(x - st.median_step_s);
+  st.jitter_s = 1.4826 * median(d);
+  st.rate_hz = st.median_step_s > 0 ? 1.0 / st.median_step_s : 0;
+  const double limit_s = max_gap_periods * st.median_step_s;
+  for (size_t i = 0; i < steps; ++i) {
+    const double step_s = 1e-9 * static_cast<double>(t_ns[i + 1] - t_ns[i]);
+    st.longest_step_s = std::max(st.longest_step_s, step_s);
+    st.gaps += step_s > limit_s;
+  }
+  return st;
+}
+
+}  // namespace camimu::io_detail
