@@ -87,8 +87,8 @@ Command add_calibrate_command(CLI::App& app) {
   sub->add_option("--accel", args->accel, "Accelerometer file of an IMU split in two (t x y z; with --gyro)");
   sub->add_option("--trajectory", args->trajectory, "Camera trajectory file");
   sub->add_option("--output-dir,-o", args->output_dir, "Directory for the results");
-  sub->add_option("--imu-format", args->imu_format, "euroc | kalibr | generic (default euroc)");
-  sub->add_option("--trajectory-format", args->trajectory_format, "tum | euroc-csv | generic (default tum)");
+  sub->add_option("--imu-format", args->imu_format, "euroc | kalibr | generic | rostopic-csv | ros2-csv (default euroc)");
+  sub->add_option("--trajectory-format", args->trajectory_format, "tum | euroc-csv | generic | rostopic-csv | ros2-csv | orbslam3 | ... (default tum; docs/formats.md)");
   sub->add_option("--poses", args->poses, "T_world_cam (default) or T_cam_world")
       ->check(CLI::IsMember({"T_world_cam", "T_cam_world"}));
   sub->add_option("--pose-rotation", args->pose_rotation,

@@ -158,6 +158,33 @@ TEST_F(TrajectoryReaderTest, InvertsTCamWorld) {
   EXPECT_TRUE((t.poses[0].q_world_cam * p_cam + t.poses[0].p_world_cam).isApprox(q_wc * p_cam + p_wc, 1e-12));
 }
 
+// The SfM convention of the phone recordings: the quaternion is R_cam_world, the position the
+// camera centre in the world (formats.hpp). Only the rotation is inverted.
+TEST_F(TrajectoryReaderTest, RotationCamWorldWithCameraCentre) {
+  const Eigen::Quaterniond q_wc(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  const Eigen::Vector3d centre(1, -2, 0.5);
+  const Eigen::Quaterniond q_cw = q_wc.conjugate();
+  char line[256];  // t[ns] x y z qw qx qy qz, as phone/D1/poses.txt
+  std::snprintf(line, sizeof line, "1218946934000 %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", centre.x(), centre.y(),
+                centre.z(), q_cw.w(), q_cw.x(), q_cw.y(), q_cw.z());
+  TrajectoryFormat f;
+  f.kind = TrajectoryFormat::Kind::generic;
+  f.time_unit = TimeUnit::ns;
+  f.col_q[0] = 5, f.col_q[1] = 6, f.col_q[2] = 7, f.col_q[3] = 4;
+  f.rotation = PoseRotation::R_cam_world;
+  f.position = PosePosition::p_world_cam;
+  const Trajectory t = read_trajectory(write("sfm.txt", line), f);
+  ASSERT_EQ(t.poses.size(), 1u);
+  EXPECT_EQ(t.poses[0].t_ns, 1218946934000LL);
+  EXPECT_TRUE(t.poses[0].p_world_cam.isApprox(centre, 1e-15));
+  EXPECT_NEAR(std::abs(t.poses[0].q_world_cam.dot(q_wc)), 1.0, 1e-15);
+  // Read as a whole T_cam_world instead, the centre is taken for a translation: a different
+  // position (this is the silent misreading the per-part setting avoids).
+  f.position = PosePosition::p_cam_world;
+  const Trajectory wrong = read_trajectory(write("sfm2.txt", line), f);
+  EXPECT_GT((wrong.poses[0].p_world_cam - centre).norm(), 0.5);
+}
+
 TEST_F(TrajectoryReaderTest, QuaternionSignIsMadeContinuous) {
   const Trajectory t = read_trajectory(write("sign.tum",
                                              "1 0 0 0 0 0 0.1 0.995\n"

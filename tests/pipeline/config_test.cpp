@@ -304,6 +304,75 @@ TEST(Config, ValidateReportsAllMissingSettingsTogether) {
   }
 }
 
+// A split IMU (imu.gyro / imu.accel) with its own layout per file, and the per-part pose
+// conventions; the phone example configs load and name files that exist when ../shared does.
+TEST(Config, SplitImuAndPosePartsApplied) {
+  const std::string path = write_config("cfg_split",
+                                        "imu:\n"
+                                        "  gyro: {path: g.txt, delimiter: space, time_unit: us, unit: degps,\n"
+                                        "         columns: {t: 1, xyz: [2, 3, 4]}}\n"
+                                        "  accel: {path: a.csv, delimiter: ',', unit: g}\n"
+                                        "trajectory:\n"
+                                        "  path: p.txt\n"
+                                        "  format: generic\n"
+                                        "  columns: {quaternion_wxyz: [4, 5, 6, 7]}\n"
+                                        "  rotation: R_cam_world\n"
+                                        "  position: camera_centre\n");
+  const CalibrateConfig c = load_calibrate_config(path);
+  const std::string dir = fs::path(path).parent_path().string();
+  EXPECT_EQ(c.gyro_path, dir + "/g.txt");
+  EXPECT_EQ(c.accel_path, dir + "/a.csv");
+  EXPECT_TRUE(c.imu_path.empty());
+  EXPECT_EQ(c.imu_format.gyro_stream.delimiter, ' ');
+  EXPECT_EQ(c.imu_format.gyro_stream.time_unit, TimeUnit::us);
+  EXPECT_EQ(c.imu_format.gyro_stream.col_t, 1);
+  EXPECT_EQ(c.imu_format.gyro_stream.col_xyz[2], 4);
+  EXPECT_EQ(c.imu_format.accel_stream.delimiter, ',');
+  EXPECT_EQ(c.imu_format.accel_stream.time_unit, TimeUnit::ns);  // the default
+  EXPECT_EQ(c.imu_format.gyro_unit, GyroUnit::degps);
+  EXPECT_EQ(c.imu_format.accel_unit, AccelUnit::g);
+  // quaternion_wxyz lists w first; col_q stays x, y, z, w.
+  EXPECT_EQ(c.trajectory_format.col_q[0], 5);
+  EXPECT_EQ(c.trajectory_format.col_q[3], 4);
+  EXPECT_EQ(c.trajectory_format.rotation, PoseRotation::R_cam_world);
+  EXPECT_EQ(c.trajectory_format.position, PosePosition::p_world_cam);
+  EXPECT_NO_THROW(validate_calibrate_config(c, false));
+
+  // One file and two files together, or half a split, are errors naming the keys.
+  CalibrateConfig both = c;
+  both.imu_path = "imu.csv";
+  try {
+    validate_calibrate_config(both, false);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not both"), std::string::npos) << e.what();
+  }
+  CalibrateConfig half = c;
+  half.accel_path.clear();
+  try {
+    validate_calibrate_config(half, false);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("imu.accel.path (--accel)"), std::string::npos) << e.what();
+  }
+  const std::string bad = write_config("cfg_split_bad", "trajectory:\n  position: centroid\n");
+  const std::string what = load_error(bad);
+  EXPECT_NE(what.find(bad + ":2"), std::string::npos) << what;
+  EXPECT_NE(what.find("trajectory.position"), std::string::npos) << what;
+  EXPECT_NE(what.find("camera_centre"), std::string::npos) << what;
+  const std::string twice = write_config("cfg_q_twice",
+                                         "trajectory:\n  columns: {quaternion_xyzw: [1, 2, 3, 4], quaternion_wxyz: [4, 1, 2, 3]}\n");
+  EXPECT_NE(load_error(twice).find("once"), std::string::npos);
+
+  for (const char* example : {"phone_D1.yaml", "phone_D5.yaml"}) {
+    const CalibrateConfig p = load_calibrate_config(test::source_dir() + "/configs/examples/" + example);
+    EXPECT_FALSE(p.gyro_path.empty()) << example;
+    EXPECT_TRUE(p.solver.free_scale) << example;
+    EXPECT_EQ(p.trajectory_format.rotation, PoseRotation::R_cam_world) << example;
+    EXPECT_EQ(p.trajectory_format.position, PosePosition::p_world_cam) << example;
+  }
+}
+
 // A command-line --imu overrides the config's imu.path: the error names the override's file.
 TEST(Config, CliOverrideOfConfigPath) {
   const std::string dir = test::make_temp_dir("cfg_cli");

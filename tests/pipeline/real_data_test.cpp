@@ -180,37 +180,16 @@ CalibrationResult tumvi(int room, bool full) {
   return calibrate(c);
 }
 
-// The phone's two `t[ns] x y z` files merged (identical stamps) and its poses (quaternion w x y z
-// of R_cam_world, camera centre in the world) written as TUM T_world_cam, in a temp dir.
+// The phone's raw files (two `t[ns] x y z` files; poses t[ns] x y z qw qx qy qz of R_cam_world
+// and the camera centre) read through the documented example config, configs/examples/
+// phone_<name>.yaml (issue 19), with the files taken from wherever the shared data is.
 CalibrateConfig phone(const std::string& name) {
+  CalibrateConfig c = load_calibrate_config(test::source_dir() + "/configs/examples/phone_" + name + ".yaml");
   const fs::path dir = fs::path(shared_data_dir()) / "phone" / name;
-  const std::string out = test::make_temp_dir("phone_" + name);
-  std::ifstream g((dir / "gyroscope.txt").string()), a((dir / "accelerometer.txt").string());
-  std::ofstream imu(out + "/imu.csv");
-  imu << "#t_ns,wx,wy,wz,ax,ay,az\n";
-  std::string lg, la;
-  while (std::getline(g, lg) && std::getline(a, la)) {
-    std::istringstream sg(lg), sa(la);
-    std::string t, ta, x[3], y[3];
-    sg >> t >> x[0] >> x[1] >> x[2];
-    sa >> ta >> y[0] >> y[1] >> y[2];
-    EXPECT_EQ(t, ta);
-    imu << t << "," << x[0] << "," << x[1] << "," << x[2] << "," << y[0] << "," << y[1] << "," << y[2] << "\n";
-  }
-  std::ifstream p((dir / "poses.txt").string());
-  std::ofstream tum(out + "/poses.tum");
-  tum.precision(12);
-  std::string line;
-  while (std::getline(p, line)) {
-    std::istringstream s(line);
-    long long t_ns;
-    double px, py, pz, qw, qx, qy, qz;
-    if (!(s >> t_ns >> px >> py >> pz >> qw >> qx >> qy >> qz)) continue;
-    tum << t_ns * 1e-9 << " " << px << " " << py << " " << pz << " " << -qx << " " << -qy << " " << -qz << " " << qw << "\n";
-  }
-  CalibrateConfig c;
-  c.imu_path = out + "/imu.csv";
-  c.trajectory_path = out + "/poses.tum";
+  c.gyro_path = (dir / fs::path(c.gyro_path).filename()).string();
+  c.accel_path = (dir / fs::path(c.accel_path).filename()).string();
+  c.trajectory_path = (dir / fs::path(c.trajectory_path).filename()).string();
+  c.solver.free_scale = false;  // each test sets the scale mode it checks
   return c;
 }
 

@@ -23,8 +23,9 @@ struct StreamFormat {
 // IMU CSV. `euroc` (also Kalibr's imu csv): t[ns], wx, wy, wz [rad/s], ax, ay, az [m/s^2],
 // header line optional ('#'-prefixed or non-numeric first line). `generic`: the column map,
 // delimiter and units below. Column indices are 0-based.
+// `rostopic_csv`, `ros2_csv`: ROS topic exports, columns found by name or count (io/ros_csv.hpp).
 struct ImuFormat {
-  enum class Kind { euroc, generic } kind = Kind::euroc;
+  enum class Kind { euroc, generic, rostopic_csv, ros2_csv } kind = Kind::euroc;
   char delimiter = ',';
   int col_t = 0;
   int col_gyro[3] = {1, 2, 3};
@@ -61,9 +62,20 @@ enum class PosePosition { p_world_cam, p_cam_world };
 // `vins_fusion`: t, px, py, pz, qw, qx, qy, qz[, v, ...], ',' separated (trailing ',' allowed);
 //   time in ns, or in s when the stamps look like seconds (fractional, below ~9.2e9).
 // `hand_eye_csv`: ETH hand_eye_calibration CSV: t[s], x, y, z, qx, qy, qz, qw, ',' separated.
+// `rostopic_csv`, `ros2_csv`: ROS exports of pose, odometry and transform topics (io/ros_csv.hpp).
 struct TrajectoryFormat {
-  enum class Kind { tum, euroc_csv, generic, orbslam3, orbslam3_euroc_gt, openvins, vins_fusion, hand_eye_csv } kind =
-      Kind::tum;
+  enum class Kind {
+    tum,
+    euroc_csv,
+    generic,
+    orbslam3,
+    orbslam3_euroc_gt,
+    openvins,
+    vins_fusion,
+    hand_eye_csv,
+    rostopic_csv,
+    ros2_csv
+  } kind = Kind::tum;
   char delimiter = ' ';
   int col_t = 0;
   int col_p[3] = {1, 2, 3};

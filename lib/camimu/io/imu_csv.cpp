@@ -14,6 +14,7 @@
 #include "camimu/core/log.hpp"
 #include "camimu/io/imu_checks.hpp"
 #include "camimu/io/parse_util.hpp"
+#include "camimu/io/ros_csv.hpp"
 
 namespace camimu {
 namespace {
@@ -31,17 +32,38 @@ std::string fmt_g(double v) {
 struct Layout {
   char delimiter = ',';
   int col[7] = {0, 1, 2, 3, 4, 5, 6};  // t, wx, wy, wz, ax, ay, az
+  int col_t_nanosec = -1;              // >= 0: the stamp is sec (col[0]) + nanosec (ros2-csv)
   size_t min_fields = 7;
   bool exact_field_count = true;
+  TimeUnit time_unit = TimeUnit::ns;
 };
 
-Layout layout_for(const ImuFormat& format, const std::string& path) {
+// The layout of a ROS export, from its header line (rostopic) or its first line's field count (ros2).
+RosImuLayout ros_layout(const ImuFormat& format, std::string_view text, const std::string& path) {
+  size_t ln = 0;
+  const std::string_view first = first_content_line(text, ln);
+  if (ln == 0) throw InputError(path, 0, "", "no data lines (the file is empty or holds only comments)");
+  if (format.kind == ImuFormat::Kind::rostopic_csv) return rostopic_imu_layout(first, path, ln);
+  Fields f;
+  return ros2_imu_layout(split_fields(first, ',', f), path, ln);
+}
+
+Layout layout_for(const ImuFormat& format, const std::string& path, std::string_view text) {
   Layout l;
+  l.time_unit = format.time_unit;
   if (format.kind == ImuFormat::Kind::euroc) return l;
   l.delimiter = format.delimiter;
   l.exact_field_count = false;
-  const int cols[7] = {format.col_t, format.col_gyro[0], format.col_gyro[1], format.col_gyro[2],
-                       format.col_accel[0], format.col_accel[1], format.col_accel[2]};
+  int cols[7] = {format.col_t, format.col_gyro[0], format.col_gyro[1], format.col_gyro[2],
+                 format.col_accel[0], format.col_accel[1], format.col_accel[2]};
+  if (format.kind == ImuFormat::Kind::rostopic_csv || format.kind == ImuFormat::Kind::ros2_csv) {
+    const RosImuLayout r = ros_layout(format, text, path);
+    l.delimiter = ',';
+    l.time_unit = TimeUnit::ns;
+    l.col_t_nanosec = r.col_t_nanosec;
+    cols[0] = r.col_t;
+    for (int k = 0; k < 3; ++k) cols[1 + k] = r.col_gyro[k], cols[4 + k] = r.col_accel[k];
+  }
   int max_col = 0;
   for (int i = 0; i < 7; ++i) {
     if (cols[i] < 0 || cols[i] >= static_cast<int>(kMaxFields))
@@ -50,6 +72,7 @@ Layout layout_for(const ImuFormat& format, const std::string& path) {
     l.col[i] = cols[i];
     max_col = std::max(max_col, cols[i]);
   }
+  if (l.col_t_nanosec >= 0) max_col = std::max(max_col, l.col_t_nanosec);
   l.min_fields = static_cast<size_t>(max_col) + 1;
   return l;
 }
@@ -81,6 +104,7 @@ struct ParseContext {
 // may still be a header, and the previous sample's stamp and line (for check_increasing).
 struct LineState {
   bool header_possible = true;
+  std::string_view header;  // the header line, when there was one
   int64_t prev_t_ns = 0;
   size_t prev_line = 0;
 };
@@ -107,6 +131,7 @@ size_t parse_lines(std::string_view text, size_t line_offset, const ParseContext
       state.header_possible = false;
       if (!looks_numeric_start(line)) {
         if (has_binary_bytes(line)) throw_line_error(path, ln, "", "", line);
+        state.header = line;
         skips.push_back(samples.size());
         continue;
       }
@@ -115,11 +140,14 @@ size_t parse_lines(std::string_view text, size_t line_offset, const ParseContext
     if (layout.exact_field_count ? n != layout.min_fields : n < layout.min_fields) {
       throw_line_error(path, ln, "",
                        field_count_message(line, layout.delimiter, layout.min_fields, !layout.exact_field_count, n,
-                                           "imu.delimiter"),
+                                           "imu.delimiter") +
+                           export_format_hint(state.header, "imu.format"),
                        line);
     }
     ImuSample s;
-    s.t_ns = parse_time_field(f[layout.col[0]], c.format.time_unit, path, ln, line);
+    s.t_ns = layout.col_t_nanosec >= 0
+                 ? parse_sec_nanosec_fields(f[layout.col[0]], f[layout.col_t_nanosec], path, ln, line)
+                 : parse_time_field(f[layout.col[0]], layout.time_unit, path, ln, line);
     check_increasing(s.t_ns, ln, state.prev_t_ns, state.prev_line, path);
     for (int k = 0; k < 3; ++k)
       s.gyro_radps[k] = c.gyro_scale * parse_value_field(f[layout.col[1 + k]], kFieldNames[1 + k], path, ln, line);
@@ -217,7 +245,7 @@ void parse_lines_two_threads(std::string_view text, size_t cut, const ParseConte
 
 ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, const ImuFormat& format,
                              size_t parallel_min_bytes) {
-  const Layout layout = layout_for(format, path);
+  const Layout layout = layout_for(format, path, text);
   if (!(format.max_gap_periods > 1.0))
     throw InputError(path, 0, "max_gap_periods", "must be > 1, got " + fmt_g(format.max_gap_periods));
   const double gyro_scale = format.gyro_unit == GyroUnit::degps ? kDegToRad : 1.0;
@@ -240,7 +268,7 @@ ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, con
 
   const int64_t median_step =
       median_step_ns_of(series.samples, [](const ImuSample& s) { return s.t_ns; });
-  const std::string time_warning = time_unit_warning(format.time_unit, median_step, series.samples.back().t_ns);
+  const std::string time_warning = time_unit_warning(layout.time_unit, median_step, series.samples.back().t_ns);
   if (!time_warning.empty()) add_imu_warning(series, time_warning);
   const SampleLine line_of = [&lines](size_t i) { return lines.line_of(i); };
   check_imu_units(series, line_of, format);

@@ -350,6 +350,28 @@ int64_t parse_time_field(std::string_view text, TimeUnit unit, const std::string
   return t_ns;
 }
 
+int64_t parse_sec_nanosec_fields(std::string_view sec, std::string_view nanosec, const std::string& path, size_t line,
+                                 std::string_view raw_line) {
+  const int64_t s_ns = parse_time_field(sec, TimeUnit::s, path, line, raw_line);
+  const int64_t n = parse_time_field(nanosec, TimeUnit::ns, path, line, raw_line);
+  if (n < 0 || n > 999999999)
+    throw InputError(path, line, "timestamp", "nanosec " + quoted(nanosec) + " is outside 0..999999999");
+  if (s_ns > (int64_t{1} << 62)) throw InputError(path, line, "timestamp", quoted(sec) + " s is out of range");
+  return s_ns + n;  // builtin_interfaces/Time: t = sec + nanosec, nanosec >= 0 even when sec < 0
+}
+
+std::string_view first_content_line(std::string_view text, size_t& line_number) {
+  LineCursor cursor(text);
+  std::string_view line;
+  while (cursor.next(line)) {
+    if (line.empty() || line[0] == '#') continue;
+    line_number = cursor.line_number();
+    return line;
+  }
+  line_number = 0;
+  return {};
+}
+
 void throw_not_increasing(int64_t t_ns, size_t line, int64_t prev_t_ns, size_t prev_line, const std::string& path) {
   const std::string what = t_ns == prev_t_ns ? "duplicate timestamp: " : "timestamp goes backwards: ";
   throw InputError(path, line, "timestamp",

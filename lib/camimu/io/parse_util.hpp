@@ -122,6 +122,14 @@ inline double parse_value_field(std::string_view text, const char* field, const 
 int64_t parse_time_field(std::string_view text, TimeUnit unit, const std::string& path, size_t line,
                          std::string_view raw_line);
 
+// A stamp in two fields, integer seconds and nanoseconds (builtin_interfaces/Time), to ns; the
+// nanoseconds must lie in 0..999999999 (field "timestamp").
+int64_t parse_sec_nanosec_fields(std::string_view sec, std::string_view nanosec, const std::string& path, size_t line,
+                                 std::string_view raw_line);
+
+// The first line that is neither blank nor a '#' comment, and its 1-based number (0: none).
+std::string_view first_content_line(std::string_view text, size_t& line_number);
+
 // Throws unless t_ns comes strictly after prev_t_ns (from prev_line); the message names both lines.
 inline void check_increasing(int64_t t_ns, size_t line, int64_t prev_t_ns, size_t prev_line, const std::string& path);
 [[noreturn]] void throw_not_increasing(int64_t t_ns, size_t line, int64_t prev_t_ns, size_t prev_line,

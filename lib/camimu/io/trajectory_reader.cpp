@@ -8,6 +8,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/io/parse_util.hpp"
+#include "camimu/io/ros_csv.hpp"
 
 namespace camimu {
 namespace {
@@ -26,7 +27,18 @@ struct Layout {
   TimeUnit time_unit = TimeUnit::s;
   bool detect_time_unit = false;     // s or ns, decided from the first stamp (detected_time_unit)
   bool conjugate_quaternion = false;  // the file stores conj(q_world_cam) (ORB-SLAM3 *_GT.txt)
+  int col_t_nanosec = -1;             // >= 0: the stamp is sec (col[0]) + nanosec (ros2-csv)
 };
+
+// The layout of a ROS export, from its header line (rostopic) or its first line's field count (ros2).
+RosPoseLayout ros_layout(const TrajectoryFormat& format, std::string_view text, const std::string& path) {
+  size_t ln = 0;
+  const std::string_view first = first_content_line(text, ln);
+  if (ln == 0) throw InputError(path, 0, "", "no data lines (the file is empty or holds only comments)");
+  if (format.kind == TrajectoryFormat::Kind::rostopic_csv) return rostopic_pose_layout(first, path, ln);
+  Fields f;
+  return ros2_pose_layout(split_fields(first, ',', f), path, ln);
+}
 
 // Stamps at or above this value cannot be seconds (int64 ns ends at ~9.2e9 s), so they are ns;
 // below it they are read as seconds. Used by the presets whose writers use either unit.
@@ -36,9 +48,21 @@ TimeUnit detected_time_unit(std::string_view field) {
   return parse_double(field, v) == NumberStatus::ok && std::abs(v) >= kNsStampThreshold ? TimeUnit::ns : TimeUnit::s;
 }
 
-Layout layout_for(const TrajectoryFormat& format, const std::string& path) {
+Layout layout_for(const TrajectoryFormat& format, const std::string& path, std::string_view text) {
   Layout l;
   switch (format.kind) {
+    case TrajectoryFormat::Kind::rostopic_csv:
+    case TrajectoryFormat::Kind::ros2_csv: {
+      const RosPoseLayout r = ros_layout(format, text, path);
+      const int cols[8] = {r.col_t, r.col_p[0], r.col_p[1], r.col_p[2], r.col_q[0], r.col_q[1], r.col_q[2], r.col_q[3]};
+      std::copy(cols, cols + 8, l.col);
+      l.col_t_nanosec = r.col_t_nanosec;
+      l.delimiter = ',';
+      l.exact_field_count = false;
+      l.time_unit = TimeUnit::ns;
+      l.min_fields = static_cast<size_t>(std::max(*std::max_element(cols, cols + 8), r.col_t_nanosec)) + 1;
+      return l;
+    }
     case TrajectoryFormat::Kind::tum:
       l.time_unit = format.time_unit;
       return l;
@@ -114,7 +138,7 @@ struct NormStats {
 }  // namespace
 
 Trajectory parse_trajectory_text(std::string_view text, const std::string& path, const TrajectoryFormat& format) {
-  const Layout layout = layout_for(format, path);
+  const Layout layout = layout_for(format, path, text);
   Trajectory traj;
   traj.path = path;
   LineCursor cursor(text);
@@ -122,6 +146,7 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
   Fields f;
   std::string_view line;
   bool header_possible = true;
+  std::string_view header;
   TimeUnit time_unit = layout.time_unit;
   bool time_unit_pending = layout.detect_time_unit;
   size_t prev_line = 0;
@@ -138,6 +163,7 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
       header_possible = false;
       if (!looks_numeric_start(line)) {
         if (has_binary_bytes(line)) throw_line_error(path, ln, "", "", line);
+        header = line;
         continue;
       }
     }
@@ -145,7 +171,8 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
     if (layout.exact_field_count ? n != layout.min_fields : n < layout.min_fields) {
       throw_line_error(path, ln, "",
                        field_count_message(line, layout.delimiter, layout.min_fields, !layout.exact_field_count, n,
-                                           "trajectory.delimiter"),
+                                           "trajectory.delimiter") +
+                           export_format_hint(header, "trajectory.format"),
                        line);
     }
     if (time_unit_pending) {
@@ -153,7 +180,9 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
       time_unit_pending = false;
     }
     StampedPose pose;
-    pose.t_ns = parse_time_field(f[layout.col[0]], time_unit, path, ln, line);
+    pose.t_ns = layout.col_t_nanosec >= 0
+                    ? parse_sec_nanosec_fields(f[layout.col[0]], f[layout.col_t_nanosec], path, ln, line)
+                    : parse_time_field(f[layout.col[0]], time_unit, path, ln, line);
     // An exact duplicate stamp is common in SLAM/VIO output (a pose re-published after an
     // update): keep the later one and warn. A stamp that goes backwards is an error.
     const bool duplicate = !traj.poses.empty() && pose.t_ns == prev_t_ns;

@@ -235,9 +235,13 @@ void set_imu_format(const std::string& name, CalibrateConfig& c, const std::stri
     c.imu_format.kind = ImuFormat::Kind::euroc;
   } else if (name == "generic") {
     c.imu_format.kind = ImuFormat::Kind::generic;
+  } else if (name == "rostopic-csv") {
+    c.imu_format.kind = ImuFormat::Kind::rostopic_csv;
+  } else if (name == "ros2-csv") {
+    c.imu_format.kind = ImuFormat::Kind::ros2_csv;
   } else {
     throw InputError(source.empty() ? "--imu-format" : source, line, "imu.format",
-                     "expected euroc, kalibr or generic; got '" + name + "'");
+                     "expected euroc, kalibr, generic, rostopic-csv or ros2-csv; got '" + name + "'");
   }
   c.imu_format_name = name;
 }
@@ -260,10 +264,14 @@ void set_trajectory_format(const std::string& name, CalibrateConfig& c, const st
     f.kind = TrajectoryFormat::Kind::vins_fusion;
   } else if (name == "hand-eye-csv") {
     f.kind = TrajectoryFormat::Kind::hand_eye_csv;
+  } else if (name == "rostopic-csv") {
+    f.kind = TrajectoryFormat::Kind::rostopic_csv;
+  } else if (name == "ros2-csv") {
+    f.kind = TrajectoryFormat::Kind::ros2_csv;
   } else {
     throw InputError(source.empty() ? "--trajectory-format" : source, line, "trajectory.format",
                      "expected tum, euroc-csv, euroc-vicon, euroc-groundtruth, generic, orbslam3, orbslam3-euroc-gt, "
-                     "openvins, vins-fusion or hand-eye-csv; got '" + name + "'");
+                     "openvins, vins-fusion, hand-eye-csv, rostopic-csv or ros2-csv; got '" + name + "'");
   }
   c.trajectory_format_name = name;
 }
