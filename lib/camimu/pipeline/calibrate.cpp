@@ -24,7 +24,7 @@
 #include "camimu/io/imu_streams.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/lie/so3.hpp"
-#include "camimu/pipeline/reading_diagnosis.hpp"
+#include "camimu/pipeline/readings.hpp"
 #include "camimu/sync/pose_noise.hpp"
 #include "camimu/sync/time_alignment.hpp"
 
@@ -157,12 +157,12 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   r.scale_mode = config.solver.free_scale ? "free" : "fixed";
   r.imu = summarise(imu.samples, imu.path, config.gyro_path.empty() ? config.imu_format_name : "split");
   r.imu.streams = imu.streams;
+  r.trajectory = summarise(trajectory.poses, trajectory.path, config.trajectory_format_name);
   r.trajectory.pose_rotation =
       config.trajectory_format.rotation == PoseRotation::R_world_cam ? "R_world_cam" : "R_cam_world";
   r.trajectory.pose_position =
       config.trajectory_format.position == PosePosition::p_world_cam ? "p_world_cam (camera centre)"
                                                                      : "p_cam_world (translation of T_cam_world)";
-  r.trajectory = summarise(trajectory.poses, trajectory.path, config.trajectory_format_name);
   for (const auto& w : imu.warnings) r.warnings.push_back(imu.path + ": " + w);
   for (const auto& w : trajectory.warnings) r.warnings.push_back(trajectory.path + ": " + w);
   echo_options(config, r);
@@ -412,9 +412,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   const bool inconsistent = s2 && !check_against_gyro_only(s1, final1, config.observability, r.gyro_only);
   if (implausible) {
     r.status = "failed";
-    r.acceptance.diagnosis = diagnose_readings(imu.samples, poses, final1.time_offset_s, agreement.norm_ratio,
-                                               r.alignment.pose_rotation_noise_deg / kRadToDeg, config.solver,
-                                               config.alignment.search_window_s);
+    if (config.diagnose_readings) r.acceptance.diagnosis = reading_advice(rank_readings(imu, trajectory, config, false));
     r.warnings.push_back("camera and IMU rotations disagree: over windows of " + fmt(agreement.window_s) +
                          " s the residual is " + fmt(agreement.median_residual_deg) + " deg (median; noise explains " +
                          fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) +

@@ -60,6 +60,9 @@ struct CalibrateConfig {
   bool residuals_csv = true;
   std::optional<bool> timings;  // outputs.timings; unset: calibrate records them, batch does not
   bool allow_degenerate = false;
+  // On a refusal, rank the other readings of the files (pipeline/readings.hpp) to name the one
+  // that fits. Off inside that ranking's own calibrations. Not a config key.
+  bool diagnose_readings = true;
 };
 
 // Applies one YAML map (a config file, or a batch job's overrides) onto `config`. Relative

@@ -1,0 +1,460 @@
+// Ranks the readings of the input files by how well the data fits each (readings.hpp).
+#include "camimu/pipeline/readings.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+
+#include "camimu/analysis/rotation_agreement.hpp"
+#include "camimu/calib/step1.hpp"
+#include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
+#include "camimu/core/robust_stats.hpp"
+#include "camimu/pipeline/calibrate.hpp"
+#include "camimu/sync/pose_noise.hpp"
+#include "camimu/sync/time_alignment.hpp"
+
+namespace camimu {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Rotation residuals within this factor of the best do not tell readings apart: on a trajectory
+// whose orientation barely changes some misreadings are nearly equivalent (the bundled sample:
+// w-first read x-first 1.8 % against R_cam_world 1.8 %; distinct readings differ by 5-40x).
+constexpr double kTieRatio = 1.5;
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// ---- what a reading is ----
+
+// The quaternion's columns as the reader took them (x, y, z, w), and how the file may order them.
+enum class QuaternionOrder { as_read, w_first_read_x_first, x_first_read_w_first };
+
+struct PoseReading {
+  QuaternionOrder order = QuaternionOrder::as_read;
+  PoseRotation rotation = PoseRotation::R_world_cam;
+  PosePosition position = PosePosition::p_world_cam;
+};
+
+enum class ImuReading { as_read, swapped, gyro_degps, gyro_radps, imu_time_up, imu_time_down, pose_time_up, pose_time_down };
+
+// The quaternion and position fields of a pose as the reader parsed them, before it applied the
+// configured conventions (their inverse: formats.hpp).
+struct RawPose {
+  int64_t t_ns;
+  Eigen::Quaterniond q;
+  Eigen::Vector3d p;
+};
+
+std::vector<RawPose> raw_fields(const std::vector<StampedPose>& poses, const TrajectoryFormat& f) {
+  std::vector<RawPose> raw;
+  raw.reserve(poses.size());
+  for (const StampedPose& s : poses) {
+    RawPose r{s.t_ns, s.q_world_cam, s.p_world_cam};
+    if (f.position == PosePosition::p_cam_world) r.p = -(s.q_world_cam.conjugate() * s.p_world_cam);
+    if (f.rotation == PoseRotation::R_cam_world) r.q = s.q_world_cam.conjugate();
+    raw.push_back(r);
+  }
+  return raw;
+}
+
+Eigen::Quaterniond reorder(const Eigen::Quaterniond& q, QuaternionOrder o) {
+  switch (o) {
+    case QuaternionOrder::as_read: return q;
+    // Read (x, y, z, w) = file (w, x, y, z).
+    case QuaternionOrder::w_first_read_x_first: return Eigen::Quaterniond(q.x(), q.y(), q.z(), q.w()).normalized();
+    // Read (w, x, y, z) = file (x, y, z, w).
+    case QuaternionOrder::x_first_read_w_first: return Eigen::Quaterniond(q.z(), q.w(), q.x(), q.y()).normalized();
+  }
+  return q;
+}
+
+std::vector<StampedPose> poses_for(const std::vector<RawPose>& raw, const PoseReading& r) {
+  std::vector<StampedPose> out(raw.size());
+  for (size_t i = 0; i < raw.size(); ++i) {
+    Eigen::Quaterniond q = reorder(raw[i].q, r.order);
+    if (r.rotation == PoseRotation::R_cam_world) q = q.conjugate();
+    out[i].t_ns = raw[i].t_ns;
+    out[i].q_world_cam = q;
+    out[i].p_world_cam = r.position == PosePosition::p_world_cam ? raw[i].p : Eigen::Vector3d(-(q * raw[i].p));
+    if (i > 0 && out[i - 1].q_world_cam.coeffs().dot(q.coeffs()) < 0) out[i].q_world_cam.coeffs() *= -1;
+  }
+  return out;
+}
+
+// ---- how each reading is written in a config ----
+
+const char* rotation_name(PoseRotation r) { return r == PoseRotation::R_world_cam ? "R_world_cam" : "R_cam_world"; }
+const char* position_name(PosePosition p) {
+  return p == PosePosition::p_world_cam ? "camera_centre" : "t_cam_world";
+}
+
+// Columns of the quaternion in the file, as a config key and list, for the layouts whose
+// columns are known; empty otherwise.
+std::string quaternion_columns(const TrajectoryFormat& f, QuaternionOrder o) {
+  int c[4] = {f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]};  // read as x, y, z, w
+  if (f.kind == TrajectoryFormat::Kind::tum) c[0] = 4, c[1] = 5, c[2] = 6, c[3] = 7;
+  else if (f.kind == TrajectoryFormat::Kind::euroc_csv) c[0] = 5, c[1] = 6, c[2] = 7, c[3] = 4;
+  else if (f.kind != TrajectoryFormat::Kind::generic) return "";
+  char buf[96];
+  if (o == QuaternionOrder::w_first_read_x_first)  // w in the column read as x, ...
+    std::snprintf(buf, sizeof buf, "quaternion_wxyz: [%d, %d, %d, %d]", c[0], c[1], c[2], c[3]);
+  else if (o == QuaternionOrder::x_first_read_w_first)  // x in the column read as w, ...
+    std::snprintf(buf, sizeof buf, "quaternion_xyzw: [%d, %d, %d, %d]", c[3], c[0], c[1], c[2]);
+  else
+    std::snprintf(buf, sizeof buf, "quaternion_xyzw: [%d, %d, %d, %d]", c[0], c[1], c[2], c[3]);
+  return buf;
+}
+
+// The config lines of a pose reading relative to the configured format.
+void describe(const PoseReading& r, const CalibrateConfig& config, bool with_position, Reading& out) {
+  const TrajectoryFormat& f = config.trajectory_format;
+  const bool file_x_first = f.kind != TrajectoryFormat::Kind::euroc_csv && f.kind != TrajectoryFormat::Kind::vins_fusion &&
+                            f.kind != TrajectoryFormat::Kind::orbslam3_euroc_gt &&
+                            !(f.kind == TrajectoryFormat::Kind::generic && f.col_q[3] < f.col_q[0]);
+  const bool x_first = r.order == QuaternionOrder::as_read ? file_x_first : r.order == QuaternionOrder::x_first_read_w_first;
+  const bool rotation_inverted = r.rotation != f.rotation;
+  const bool position_changed = with_position && r.position != f.position;
+  out.what = std::string("quaternion ") + (x_first ? "x-first" : "w-first") + ", " + rotation_name(r.rotation) +
+             (with_position ? std::string(", position = ") +
+                                  (r.position == PosePosition::p_world_cam ? "camera centre" : "translation of T_cam_world")
+                            : "") +
+             (rotation_inverted && position_changed ? " (the poses inverted)"
+              : rotation_inverted                   ? " (the rotation inverted)"
+              : position_changed                    ? " (the position's meaning changed)"
+                                                    : "");
+  if (r.order != QuaternionOrder::as_read) {
+    const std::string cols = quaternion_columns(f, r.order);
+    if (cols.empty()) {
+      out.config_lines.push_back("# the quaternion columns are in the other order than " + config.trajectory_format_name +
+                                 " writes them: read the file with format: generic and a column map");
+    } else {
+      if (f.kind != TrajectoryFormat::Kind::generic) {
+        out.config_lines.push_back("trajectory.format: generic");
+        out.config_lines.push_back(std::string("trajectory.delimiter: ") +
+                                   (f.kind == TrajectoryFormat::Kind::tum ? "space" : "','"));
+        out.config_lines.push_back(std::string("trajectory.time_unit: ") +
+                                   (f.kind == TrajectoryFormat::Kind::tum ? "s" : "ns"));
+      }
+      out.config_lines.push_back("trajectory.columns: {t: 0, position: [1, 2, 3], " + cols + "}");
+    }
+  }
+  if (r.rotation != f.rotation) {
+    out.config_lines.push_back(std::string("trajectory.rotation: ") + rotation_name(r.rotation));
+    out.flags.push_back(std::string("--pose-rotation ") + rotation_name(r.rotation));
+  }
+  if (with_position && r.position != f.position) {
+    out.config_lines.push_back(std::string("trajectory.position: ") + position_name(r.position));
+    out.flags.push_back(std::string("--pose-position ") +
+                        (r.position == PosePosition::p_world_cam ? "p_world_cam" : "p_cam_world"));
+  }
+}
+
+TimeUnit shifted(TimeUnit u, int direction) {  // direction +1: stamps 10^3 x longer (ns -> us)
+  const TimeUnit order[4] = {TimeUnit::ns, TimeUnit::us, TimeUnit::ms, TimeUnit::s};
+  int i = 0;
+  while (order[i] != u) ++i;
+  return order[std::clamp(i + direction, 0, 3)];
+}
+
+const char* unit_name(TimeUnit u) {
+  switch (u) {
+    case TimeUnit::s: return "s";
+    case TimeUnit::ms: return "ms";
+    case TimeUnit::us: return "us";
+    case TimeUnit::ns: return "ns";
+  }
+  return "?";
+}
+
+void describe(ImuReading k, const CalibrateConfig& config, Reading& out) {
+  const bool split = !config.gyro_path.empty();
+  const std::string imu = split ? "imu.gyro." : "imu.";
+  switch (k) {
+    case ImuReading::as_read: return;
+    case ImuReading::swapped:
+      out.what = "the IMU's gyro and accelerometer columns swapped (their columns look swapped)";
+      out.config_lines.push_back(split ? "# imu.gyro.path and imu.accel.path name each other's file"
+                                       : "imu.format: generic\nimu.columns: {t: 0, gyro: [4, 5, 6], accel: [1, 2, 3]}");
+      if (split) out.flags.push_back("--gyro <the --accel file> --accel <the --gyro file>");
+      return;
+    case ImuReading::gyro_degps:
+      out.what = "gyro in deg/s (as read: rad/s)";
+      out.config_lines.push_back(split ? "imu.gyro.unit: degps" : "imu.gyro_unit: degps");
+      return;
+    case ImuReading::gyro_radps:
+      out.what = "gyro in rad/s (as read: deg/s)";
+      out.config_lines.push_back(split ? "imu.gyro.unit: radps" : "imu.gyro_unit: radps");
+      return;
+    case ImuReading::imu_time_up:
+    case ImuReading::imu_time_down: {
+      const TimeUnit declared = split ? config.imu_format.gyro_stream.time_unit : config.imu_format.time_unit;
+      const TimeUnit u = shifted(declared, k == ImuReading::imu_time_up ? 1 : -1);
+      out.what = std::string("IMU stamps in ") + unit_name(u) + " (as read: " + unit_name(declared) + ")";
+      out.config_lines.push_back(split ? std::string("imu.gyro.time_unit: ") + unit_name(u) + "\nimu.accel.time_unit: " +
+                                             unit_name(u)
+                                       : std::string("imu.time_unit: ") + unit_name(u));
+      return;
+    }
+    case ImuReading::pose_time_up:
+    case ImuReading::pose_time_down: {
+      const TimeUnit declared = config.trajectory_format.time_unit;
+      const TimeUnit u = shifted(declared, k == ImuReading::pose_time_up ? 1 : -1);
+      out.what = std::string("trajectory stamps in ") + unit_name(u) + " (as read: " + unit_name(declared) + ")";
+      out.config_lines.push_back(std::string("trajectory.time_unit: ") + unit_name(u));
+      return;
+    }
+  }
+}
+
+// ---- how each reading is judged ----
+
+struct Fit {
+  double residual_ratio = HUGE_VAL, excess_ratio = HUGE_VAL, time_offset_s = 0;
+  bool agrees = false;
+};
+
+// A quick rotation-only calibration of (imu, poses) re-aligned in time: closed-form rotation and
+// linear gyro bias on the rotation intervals, judged by analysis/rotation_agreement.hpp.
+Fit rotation_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses, const CalibrateConfig& config) {
+  Fit fit;
+  if (imu.size() < 10 || poses.size() < 10) return fit;
+  Step1State x;
+  try {
+    TimeAlignmentOptions a = config.alignment;
+    a.detect_clock_offset = false;
+    x.time_offset_s = align_time(imu, poses, a).time_offset_s;
+  } catch (const std::exception&) {
+    return fit;  // no overlap, too little motion: this reading does not fit
+  }
+  const IntervalSet set = build_intervals(imu, poses, x, config.solver, false);
+  if (set.rotation.size() < 10) return fit;
+  const RotationInit init = initial_rotation(set, poses, config.solver);
+  if (init.windows_used < 3) return fit;
+  x.q_imu_cam = init.q_imu_cam;
+  x.gyro_bias_radps = initial_gyro_bias(set, x.q_imu_cam);
+  const double sigma_c = estimate_pose_noise(poses).rotation_noise_rad;
+  const RotationAgreement ag =
+      rotation_agreement(set, poses, x, sigma_c, config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
+  if (ag.windows == 0) return fit;
+  fit.residual_ratio = ag.residual_ratio;
+  fit.excess_ratio = ag.excess_ratio;
+  fit.agrees = ag.agree;
+  fit.time_offset_s = x.time_offset_s;
+  return fit;
+}
+
+std::vector<ImuSample> imu_for(const std::vector<ImuSample>& imu, ImuReading k) {
+  std::vector<ImuSample> m = imu;
+  const double deg = kPi / 180;
+  for (ImuSample& s : m) {
+    switch (k) {
+      case ImuReading::swapped: std::swap(s.gyro_radps, s.accel_mps2); break;
+      case ImuReading::gyro_degps: s.gyro_radps *= deg; break;
+      case ImuReading::gyro_radps: s.gyro_radps /= deg; break;
+      case ImuReading::imu_time_up: s.t_ns *= 1000; break;  // overflow is excluded by the caller
+      case ImuReading::imu_time_down: s.t_ns /= 1000; break;
+      default: break;
+    }
+  }
+  return m;
+}
+
+bool scalable(int64_t first_ns, int64_t last_ns) {
+  constexpr int64_t kMax = (int64_t{1} << 62) / 1000;
+  return std::abs(first_ns) < kMax && std::abs(last_ns) < kMax;
+}
+
+// Order of two readings: agreeing before disagreeing, then by the rotation residual; within 10 %
+// of each other the rotation test does not tell them apart (an orientation that barely changes
+// makes some misreadings equivalent) and the position fit decides, then the configured reading.
+bool ranks_before(const Reading& a, const Reading& b) {
+  if (a.rotation_agrees != b.rotation_agrees) return a.rotation_agrees;
+  const bool tie = std::abs(a.rotation_residual_ratio - b.rotation_residual_ratio) <=
+                   0.1 * std::min(a.rotation_residual_ratio, b.rotation_residual_ratio);
+  if (!tie) return a.rotation_residual_ratio < b.rotation_residual_ratio;
+  const double pa = a.position_rms_m.value_or(HUGE_VAL), pb = b.position_rms_m.value_or(HUGE_VAL);
+  if (pa != pb) return pa < pb;
+  return a.as_configured && !b.as_configured;
+}
+
+// The position fit of one reading: the rms of the step-2 position residual after a full
+// calibration, or a note saying why it could not run.
+void position_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                  const CalibrateConfig& config, Reading& out) {
+  CalibrateConfig c = config;
+  c.estimate_full = true;
+  c.diagnose_readings = false;
+  ImuSeries series;
+  series.samples = imu;
+  Trajectory traj;
+  traj.poses = poses;
+  struct QuietLog {  // the trial calibrations' warnings are not the user's
+    log::Level saved = log::level();
+    QuietLog() { log::set_level(log::Level::error); }
+    ~QuietLog() { log::set_level(saved); }
+  } quiet;
+  try {
+    const CalibrationResult r = calibrate_data(series, traj, c);
+    if (r.position_residuals) out.position_rms_m = r.position_residuals->after.rms;
+    else out.position_note = "no step-2 residuals";
+  } catch (const std::exception& e) {
+    out.position_note = std::string("step 2 failed: ") + e.what();
+  }
+}
+
+}  // namespace
+
+ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
+                            bool fit_positions) {
+  const TrajectoryFormat& f = config.trajectory_format;
+  const std::vector<RawPose> raw = raw_fields(trajectory.poses, f);
+  struct Candidate {
+    Reading reading;
+    PoseReading pose;
+    ImuReading imu = ImuReading::as_read;
+  };
+  std::vector<Candidate> candidates;
+  auto judge = [&](Candidate& c, const std::vector<ImuSample>& m, const std::vector<StampedPose>& poses) {
+    const Fit fit = rotation_fit(m, poses, config);
+    c.reading.rotation_residual_ratio = fit.residual_ratio, c.reading.rotation_excess_ratio = fit.excess_ratio;
+    c.reading.rotation_agrees = fit.agrees, c.reading.time_offset_s = fit.time_offset_s;
+  };
+
+  // Trajectory readings: quaternion order x direction, positions as configured.
+  const PoseRotation other_rotation =
+      f.rotation == PoseRotation::R_world_cam ? PoseRotation::R_cam_world : PoseRotation::R_world_cam;
+  for (const QuaternionOrder o :
+       {QuaternionOrder::as_read, QuaternionOrder::w_first_read_x_first, QuaternionOrder::x_first_read_w_first}) {
+    for (const PoseRotation rot : {f.rotation, other_rotation}) {
+      Candidate c;
+      c.pose = {o, rot, f.position};
+      c.reading.as_configured = o == QuaternionOrder::as_read && rot == f.rotation;
+      describe(c.pose, config, false, c.reading);
+      judge(c, imu.samples, poses_for(raw, c.pose));
+      candidates.push_back(c);
+    }
+  }
+  // IMU readings, with the trajectory as configured.
+  for (const ImuReading k : {ImuReading::swapped, ImuReading::gyro_degps, ImuReading::gyro_radps, ImuReading::imu_time_up,
+                             ImuReading::imu_time_down, ImuReading::pose_time_up, ImuReading::pose_time_down}) {
+    const bool pose_time = k == ImuReading::pose_time_up || k == ImuReading::pose_time_down;
+    if (k == ImuReading::imu_time_up && !scalable(imu.samples.front().t_ns, imu.samples.back().t_ns)) continue;
+    if (k == ImuReading::pose_time_up && !scalable(raw.front().t_ns, raw.back().t_ns)) continue;
+    Candidate c;
+    c.pose = {QuaternionOrder::as_read, f.rotation, f.position};
+    c.imu = k;
+    describe(k, config, c.reading);
+    std::vector<StampedPose> poses = trajectory.poses;
+    if (pose_time)
+      for (StampedPose& p : poses) p.t_ns = k == ImuReading::pose_time_up ? p.t_ns * 1000 : p.t_ns / 1000;
+    judge(c, pose_time ? imu.samples : imu_for(imu.samples, k), poses);
+    candidates.push_back(c);
+  }
+
+  ReadingReport report;
+  // Accelerometer units from the median |a| against gravity (a rotation fit cannot tell).
+  {
+    std::vector<double> norms;
+    const size_t stride = std::max<size_t>(1, imu.samples.size() / 20000);
+    for (size_t i = 0; i < imu.samples.size(); i += stride) norms.push_back(imu.samples[i].accel_mps2.norm());
+    const double m = median(norms), g = config.solver.gravity_norm_mps2, g0 = config.imu_format.standard_gravity_mps2;
+    const std::string key = config.gyro_path.empty() ? "imu.accel_unit" : "imu.accel.unit";
+    if (std::abs(m * g0 - g) < 0.2 * g)
+      report.notes.push_back("median |accel| is " + fmt("%.3g", m) + " m/s^2 as read: the accelerometer looks like g (" +
+                             key + ": g)");
+    else if (std::abs(m / g0 - g) < 0.2 * g)
+      report.notes.push_back("median |accel| is " + fmt("%.4g", m) +
+                             " m/s^2 as read: the accelerometer looks like m/s^2 read as g (" + key + ": mps2)");
+    else
+      report.notes.push_back("median |accel| is " + fmt("%.4g", m) + " m/s^2 (gravity " + fmt("%.4g", g) + ")" +
+                             (std::abs(m - g) < 0.2 * g ? ": the accelerometer units fit" : ""));
+  }
+
+  auto by_fit = [](const Candidate& a, const Candidate& b) { return ranks_before(a.reading, b.reading); };
+  std::stable_sort(candidates.begin(), candidates.end(), by_fit);
+  // Position meanings, by full calibrations, for the readings the rotation test cannot tell from
+  // the best (residual within kTieRatio of it; at most three of them).
+  if (fit_positions && !candidates.empty() && candidates.front().reading.rotation_agrees) {
+    const double best_ratio = candidates.front().reading.rotation_residual_ratio;
+    size_t n_tied = 0;
+    while (n_tied < candidates.size() && n_tied < 3 && candidates[n_tied].reading.rotation_agrees &&
+           candidates[n_tied].reading.rotation_residual_ratio <= kTieRatio * best_ratio)
+      ++n_tied;
+    std::vector<Candidate> fitted;
+    for (size_t t = 0; t < n_tied; ++t) {
+      const Candidate& best = candidates[t];
+      const bool pose_time = best.imu == ImuReading::pose_time_up || best.imu == ImuReading::pose_time_down;
+      const std::vector<ImuSample> m =
+          best.imu == ImuReading::as_read || pose_time ? imu.samples : imu_for(imu.samples, best.imu);
+      for (const PosePosition pos : {PosePosition::p_world_cam, PosePosition::p_cam_world}) {
+        Candidate c = best;
+        c.pose.position = pos;
+        c.reading = Reading{};
+        c.reading.as_configured = best.reading.as_configured && pos == f.position;
+        describe(c.pose, config, true, c.reading);
+        if (best.imu != ImuReading::as_read) {
+          Reading i;
+          describe(best.imu, config, i);
+          c.reading.what = i.what + "; " + c.reading.what;
+          c.reading.config_lines.insert(c.reading.config_lines.begin(), i.config_lines.begin(), i.config_lines.end());
+          c.reading.flags.insert(c.reading.flags.begin(), i.flags.begin(), i.flags.end());
+        }
+        c.reading.rotation_residual_ratio = best.reading.rotation_residual_ratio;
+        c.reading.rotation_excess_ratio = best.reading.rotation_excess_ratio;
+        c.reading.rotation_agrees = true;
+        c.reading.time_offset_s = best.reading.time_offset_s;
+        std::vector<StampedPose> poses = poses_for(raw, c.pose);
+        if (pose_time)
+          for (StampedPose& p : poses) p.t_ns = best.imu == ImuReading::pose_time_up ? p.t_ns * 1000 : p.t_ns / 1000;
+        position_fit(m, poses, config, c.reading);
+        fitted.push_back(c);
+      }
+    }
+    std::stable_sort(fitted.begin(), fitted.end(), [](const Candidate& a, const Candidate& b) {
+      return a.reading.position_rms_m.value_or(HUGE_VAL) < b.reading.position_rms_m.value_or(HUGE_VAL);
+    });
+    candidates.erase(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(n_tied));
+    candidates.insert(candidates.begin(), fitted.begin(), fitted.end());
+  }
+  for (Candidate& c : candidates) report.ranked.push_back(std::move(c.reading));
+  report.configured_is_best = report.ranked.empty() || report.ranked.front().as_configured;
+  return report;
+}
+
+std::string reading_advice(const ReadingReport& report) {
+  if (report.ranked.empty() || !report.ranked.front().rotation_agrees)
+    return "no other reading of the quaternion order and direction, the gyro/accel columns, the gyro units or the time "
+           "units fits: the files may not belong together (an IMU from another recording?), or the time offset is "
+           "outside the search window (time_offset.search_window_s)";
+  const Reading& best = report.ranked.front();
+  if (best.as_configured) return "";
+  auto one = [](const Reading& r) {
+    std::string s = r.what + " (read so, the gyro and camera rotations differ by " +
+                    fmt("%.2g", 100 * r.rotation_residual_ratio) + " % of the rotation): set ";
+    for (size_t i = 0; i < r.config_lines.size(); ++i) s += (i ? "; " : "") + r.config_lines[i];
+    if (!r.flags.empty()) {
+      s += " (or pass";
+      for (const std::string& fl : r.flags) s += " " + fl;
+      s += ")";
+    }
+    return s;
+  };
+  std::string s = "your files look like: " + one(best);
+  // Without a position fit, readings the rotation test cannot separate are all named.
+  if (!best.position_rms_m)
+    for (size_t k = 1; k < report.ranked.size(); ++k) {
+      const Reading& r = report.ranked[k];
+      if (r.as_configured || !r.rotation_agrees || r.rotation_residual_ratio > kTieRatio * best.rotation_residual_ratio)
+        continue;
+      s += "; or like: " + one(r);
+    }
+  return s + ". `camimu inspect` ranks every reading, with the step-2 fit where the rotations cannot tell";
+}
+
+}  // namespace camimu

@@ -1,0 +1,54 @@
+// Which reading of the input files fits? Each plausible misreading is undone on the data as read
+// and judged by the data itself (docs/formats.md, "Which reading fits"):
+//   trajectory: the quaternion's order (x-first, w-first), its direction (R_world_cam,
+//     R_cam_world) and, with --estimate full, the position's meaning (camera centre, or the
+//     translation of T_cam_world);
+//   IMU: gyro and accelerometer columns swapped, gyro in deg/s vs rad/s, and a time unit off by
+//     10^3 in either file; accelerometer g vs m/s^2 from the median |a| against gravity.
+// Rotation readings are judged by how well gyro and camera rotations agree after a quick step 1
+// (closed-form rotation and gyro bias at the offset found by re-aligning that reading:
+// analysis/rotation_agreement.hpp, the same test calibrate accepts by). Position readings are
+// judged by the full calibration's step-2 residual, for the best rotation reading.
+// Nothing here changes what calibrate does: it reports the best reading and exits 3.
+#pragma once
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camimu/core/types.hpp"
+#include "camimu/pipeline/config.hpp"
+
+namespace camimu {
+
+struct Reading {
+  std::string what;                      // "quaternion w-first, R_cam_world, position = camera centre"
+  bool as_configured = false;
+  // The rotation test: median residual / median rotation (analysis/rotation_agreement.hpp).
+  double rotation_residual_ratio = HUGE_VAL;
+  double rotation_excess_ratio = HUGE_VAL;
+  bool rotation_agrees = false;
+  double time_offset_s = 0;
+  // The step-2 test (position readings only): rms of the position residual [m] after the solve.
+  std::optional<double> position_rms_m;
+  std::string position_note;             // when step 2 could not run on this reading
+  std::vector<std::string> config_lines;  // the YAML that selects this reading
+  std::vector<std::string> flags;         // command-line flags for it, where they exist
+};
+
+struct ReadingReport {
+  std::vector<Reading> ranked;            // best first
+  std::vector<std::string> notes;         // evidence outside the ranking (accelerometer units)
+  bool configured_is_best = true;         // false: another reading fits clearly better
+};
+
+// `imu` and `trajectory` as read with `config`'s formats. fit_positions: also compare the
+// position meanings by full calibrations (the slow part: two solves).
+ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
+                            bool fit_positions);
+
+// One sentence for calibrate's refusal: the best reading and the settings for it, or that none
+// fits (the files may not belong together).
+std::string reading_advice(const ReadingReport& report);
+
+}  // namespace camimu
