@@ -12,14 +12,15 @@
 #include "camimu/report/calibration_yaml.hpp"
 #include "camimu/report/write_results.hpp"
 #include "commands.hpp"
+#include "input_options.hpp"
 #include "summary.hpp"
 
 namespace camimu::app {
 namespace {
 
 struct CalibrateArgs {
-  std::string config, imu, trajectory, output_dir, estimate, scale, imu_format, trajectory_format, poses,
-      pose_rotation, pose_position, gyro, accel;
+  InputArgs input;
+  std::string output_dir, estimate;
   std::vector<std::string> exports;
   bool no_report = false, no_residuals_csv = false, allow_degenerate = false;
   bool fix_time_offset = false, fix_rotation = false, fix_gyro_bias = false, fix_translation = false,
@@ -32,19 +33,9 @@ struct CalibrateArgs {
 };
 
 CalibrateConfig make_config(const CalibrateArgs& a) {
-  CalibrateConfig c = a.config.empty() ? CalibrateConfig{} : load_calibrate_config(a.config);
-  if (!a.imu.empty()) c.imu_path = a.imu;
-  if (!a.gyro.empty()) c.gyro_path = a.gyro;
-  if (!a.accel.empty()) c.accel_path = a.accel;
-  if (!a.trajectory.empty()) c.trajectory_path = a.trajectory;
+  CalibrateConfig c = config_from(a.input);
   if (!a.output_dir.empty()) c.output_dir = a.output_dir;
-  if (!a.imu_format.empty()) set_imu_format(a.imu_format, c);
-  if (!a.trajectory_format.empty()) set_trajectory_format(a.trajectory_format, c);
-  if (!a.poses.empty()) set_pose_convention(a.poses, c.trajectory_format);
-  if (!a.pose_rotation.empty()) set_pose_rotation(a.pose_rotation, c.trajectory_format);
-  if (!a.pose_position.empty()) set_pose_position(a.pose_position, c.trajectory_format);
   if (!a.estimate.empty()) c.estimate_full = a.estimate == "full";
-  if (!a.scale.empty()) c.solver.free_scale = a.scale == "free";
   for (const auto& e : a.exports) c.exports.push_back(e);
   if (a.no_report) c.report = false;
   if (a.no_residuals_csv) c.residuals_csv = false;
@@ -81,25 +72,10 @@ Command add_calibrate_command(CLI::App& app) {
       "Conventions: p_imu = T_imu_cam * p_cam; t_imu = t_cam + time_offset_s.\n"
       "Exit codes: 0 ok, 1 internal error, 2 usage/config/input error, 3 not trustworthy\n"
       "(not converged, or a parameter unobservable), 4 a quality gate failed.");
-  sub->add_option("--config", args->config, "YAML config with paths and options")->check(CLI::ExistingFile);
-  sub->add_option("--imu", args->imu, "IMU CSV file");
-  sub->add_option("--gyro", args->gyro, "Gyroscope file of an IMU split in two (t x y z; with --accel)");
-  sub->add_option("--accel", args->accel, "Accelerometer file of an IMU split in two (t x y z; with --gyro)");
-  sub->add_option("--trajectory", args->trajectory, "Camera trajectory file");
+  add_input_options(sub, args->input);
   sub->add_option("--output-dir,-o", args->output_dir, "Directory for the results");
-  sub->add_option("--imu-format", args->imu_format, "euroc | kalibr | generic | rostopic-csv | ros2-csv (default euroc)");
-  sub->add_option("--trajectory-format", args->trajectory_format, "tum | euroc-csv | generic | rostopic-csv | ros2-csv | orbslam3 | ... (default tum; docs/formats.md)");
-  sub->add_option("--poses", args->poses, "T_world_cam (default) or T_cam_world")
-      ->check(CLI::IsMember({"T_world_cam", "T_cam_world"}));
-  sub->add_option("--pose-rotation", args->pose_rotation,
-                  "The file's rotation: R_world_cam (default; camera to world) or R_cam_world (world to camera)");
-  sub->add_option("--pose-position", args->pose_position,
-                  "The file's position: p_world_cam (default; the camera centre) or p_cam_world (T_cam_world's "
-                  "translation)");
   sub->add_option("--estimate", args->estimate, "full (default) | rotation-only")
       ->check(CLI::IsMember({"full", "rotation-only"}));
-  sub->add_option("--scale", args->scale, "fixed (default; metric trajectory) | free (monocular SLAM)")
-      ->check(CLI::IsMember({"fixed", "free"}));
   sub->add_option("--export", args->exports, "Extra output format (repeatable)");
   sub->add_flag("--no-report", args->no_report, "Do not write report.html");
   sub->add_flag("--no-residuals-csv", args->no_residuals_csv, "Do not write residuals.csv");

@@ -14,6 +14,7 @@ struct Command {
 Command add_calibrate_command(CLI::App& app);
 Command add_simulate_command(CLI::App& app);
 Command add_batch_command(CLI::App& app);
+Command add_inspect_command(CLI::App& app);
 
 // Exit codes, DESIGN.md §2.
 enum ExitCode : int {

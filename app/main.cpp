@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbosity, "More log output on stderr (-vv for debug)")->configurable(false);
   app.add_flag("-q,--quiet", quiet, "Only errors on stderr");
 
-  std::vector<Command> commands = {add_calibrate_command(app), add_simulate_command(app),
+  std::vector<Command> commands = {add_calibrate_command(app), add_inspect_command(app), add_simulate_command(app),
                                    add_batch_command(app)};
   for (auto& c : commands) {
     c.sub->add_flag("-v,--verbose", verbosity, "More log output on stderr (-vv for debug)");

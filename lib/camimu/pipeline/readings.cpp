@@ -23,6 +23,7 @@ constexpr double kPi = 3.14159265358979323846;
 // whose orientation barely changes some misreadings are nearly equivalent (the bundled sample:
 // w-first read x-first 1.8 % against R_cam_world 1.8 %; distinct readings differ by 5-40x).
 constexpr double kTieRatio = 1.5;
+constexpr double kPositionFitSpan_s = 60.0;
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -273,13 +274,17 @@ bool scalable(int64_t first_ns, int64_t last_ns) {
 // Order of two readings: agreeing before disagreeing, then by the rotation residual; within 10 %
 // of each other the rotation test does not tell them apart (an orientation that barely changes
 // makes some misreadings equivalent) and the position fit decides, then the configured reading.
+// (Exactly equivalent, always: reading a w-first quaternion x-first permutes its components, an
+// odd permutation; composed with the conjugation of a direction swap it is a rotation of R^4,
+// q -> a conj(q) b for fixed unit a, b. The camera's relative rotations then match up to the
+// constant b, which R_imu_cam absorbs; the world turns by a, which only the positions show.)
 bool ranks_before(const Reading& a, const Reading& b) {
   if (a.rotation_agrees != b.rotation_agrees) return a.rotation_agrees;
   const bool tie = std::abs(a.rotation_residual_ratio - b.rotation_residual_ratio) <=
                    0.1 * std::min(a.rotation_residual_ratio, b.rotation_residual_ratio);
   if (!tie) return a.rotation_residual_ratio < b.rotation_residual_ratio;
-  const double pa = a.position_rms_m.value_or(HUGE_VAL), pb = b.position_rms_m.value_or(HUGE_VAL);
-  if (pa != pb) return pa < pb;
+  const double pa = a.scale_significance.value_or(-HUGE_VAL), pb = b.scale_significance.value_or(-HUGE_VAL);
+  if (pa != pb) return pa > pb;
   return a.as_configured && !b.as_configured;
 }
 
@@ -289,11 +294,19 @@ void position_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPo
                   const CalibrateConfig& config, Reading& out) {
   CalibrateConfig c = config;
   c.estimate_full = true;
+  // Free scale: a reading's positions must fit the accelerometer up to a scale whether or not the
+  // trajectory is metric (SfM, monocular SLAM), so the test does not depend on --scale.
+  c.solver.free_scale = true;
   c.diagnose_readings = false;
   ImuSeries series;
   series.samples = imu;
   Trajectory traj;
-  traj.poses = poses;
+  // The first kPositionFitSpan_s of poses: enough motion for step 2 on every shared recording
+  // (the phones' 60 s are used whole), and it keeps the up to six solves near a second on
+  // EuRoC's 180 s files.
+  const int64_t end_ns = poses.front().t_ns + static_cast<int64_t>(kPositionFitSpan_s * 1e9);
+  for (const StampedPose& p : poses)
+    if (p.t_ns <= end_ns) traj.poses.push_back(p);
   struct QuietLog {  // the trial calibrations' warnings are not the user's
     log::Level saved = log::level();
     QuietLog() { log::set_level(log::Level::error); }
@@ -301,8 +314,11 @@ void position_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPo
   } quiet;
   try {
     const CalibrationResult r = calibrate_data(series, traj, c);
-    if (r.position_residuals) out.position_rms_m = r.position_residuals->after.rms;
-    else out.position_note = "no step-2 residuals";
+    if (r.position_residuals && std::isfinite(r.position_residuals->after.rms))
+      out.position_rms_m = r.position_residuals->after.rms;
+    if (r.sigma.scale && *r.sigma.scale > 0 && std::isfinite(r.scale / *r.sigma.scale))
+      out.scale_significance = r.scale / *r.sigma.scale;
+    if (!out.scale_significance) out.position_note = "the scale was not determined (status " + r.status + ")";
   } catch (const std::exception& e) {
     out.position_note = std::string("step 2 failed: ") + e.what();
   }
@@ -344,6 +360,13 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
   for (const ImuReading k : {ImuReading::swapped, ImuReading::gyro_degps, ImuReading::gyro_radps, ImuReading::imu_time_up,
                              ImuReading::imu_time_down, ImuReading::pose_time_up, ImuReading::pose_time_down}) {
     const bool pose_time = k == ImuReading::pose_time_up || k == ImuReading::pose_time_down;
+    // A time unit already at the end of ns .. s has no neighbour on that side.
+    const TimeUnit imu_unit = config.gyro_path.empty() ? config.imu_format.time_unit : config.imu_format.gyro_stream.time_unit;
+    if ((k == ImuReading::imu_time_up && imu_unit == TimeUnit::s) ||
+        (k == ImuReading::imu_time_down && imu_unit == TimeUnit::ns) ||
+        (k == ImuReading::pose_time_up && f.time_unit == TimeUnit::s) ||
+        (k == ImuReading::pose_time_down && f.time_unit == TimeUnit::ns))
+      continue;
     if (k == ImuReading::imu_time_up && !scalable(imu.samples.front().t_ns, imu.samples.back().t_ns)) continue;
     if (k == ImuReading::pose_time_up && !scalable(raw.front().t_ns, raw.back().t_ns)) continue;
     Candidate c;
@@ -417,7 +440,7 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
       }
     }
     std::stable_sort(fitted.begin(), fitted.end(), [](const Candidate& a, const Candidate& b) {
-      return a.reading.position_rms_m.value_or(HUGE_VAL) < b.reading.position_rms_m.value_or(HUGE_VAL);
+      return a.reading.scale_significance.value_or(-HUGE_VAL) > b.reading.scale_significance.value_or(-HUGE_VAL);
     });
     candidates.erase(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(n_tied));
     candidates.insert(candidates.begin(), fitted.begin(), fitted.end());

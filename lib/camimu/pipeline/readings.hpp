@@ -8,7 +8,8 @@
 // Rotation readings are judged by how well gyro and camera rotations agree after a quick step 1
 // (closed-form rotation and gyro bias at the offset found by re-aligning that reading:
 // analysis/rotation_agreement.hpp, the same test calibrate accepts by). Position readings are
-// judged by the full calibration's step-2 residual, for the best rotation reading.
+// judged by a full calibration (free scale) for the readings the rotation test cannot separate:
+// by the significance of the scale, i.e. how much of the accelerometer the motion explains.
 // Nothing here changes what calibrate does: it reports the best reading and exits 3.
 #pragma once
 #include <cmath>
@@ -29,7 +30,13 @@ struct Reading {
   double rotation_excess_ratio = HUGE_VAL;
   bool rotation_agrees = false;
   double time_offset_s = 0;
-  // The step-2 test (position readings only): rms of the position residual [m] after the solve.
+  // The step-2 test (position readings only), a full calibration with free scale: how strongly
+  // the trajectory's motion explains the accelerometer, scale / sigma(scale). A misread rotation
+  // or position turns the motion against the specific force and the scale collapses toward 0
+  // (measured: correct readings 95 (phone D1), 696 (EuRoC MH_01), 748 (TUM-VI room1); the
+  // rotation-equivalent misreadings 9.6-15, or no scale at all). The rms residual is shown too,
+  // but a collapsed scale makes it small, so it does not rank.
+  std::optional<double> scale_significance;
   std::optional<double> position_rms_m;
   std::string position_note;             // when step 2 could not run on this reading
   std::vector<std::string> config_lines;  // the YAML that selects this reading

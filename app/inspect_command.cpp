@@ -1,0 +1,220 @@
+// camimu inspect: reads the inputs (guessing their layout when no format is given), summarises
+// them, and ranks the plausible readings of the files by how well the data fits each
+// (pipeline/readings.hpp), with the config lines for the best one. Exit 0 when the reading as
+// given ranks first, 3 when another reading fits better or none fits, 2 on an input error.
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "camimu/core/log.hpp"
+#include "camimu/io/imu_csv.hpp"
+#include "camimu/io/imu_streams.hpp"
+#include "camimu/io/sniff.hpp"
+#include "camimu/io/trajectory_reader.hpp"
+#include "camimu/pipeline/readings.hpp"
+#include "commands.hpp"
+#include "input_options.hpp"
+
+namespace camimu::app {
+namespace {
+
+const char* unit_name(TimeUnit u) {
+  switch (u) {
+    case TimeUnit::s: return "s";
+    case TimeUnit::ms: return "ms";
+    case TimeUnit::us: return "us";
+    case TimeUnit::ns: return "ns";
+  }
+  return "?";
+}
+
+std::string delimiter_value(char d) {
+  return d == ' ' ? "space" : d == '\t' ? "tab" : std::string("'") + d + "'";
+}
+
+// Dotted config lines ("trajectory.rotation: R_cam_world") as nested YAML, in first-seen order;
+// a later line for the same key replaces the earlier one.
+std::string nested_yaml(const std::vector<std::string>& lines) {
+  std::vector<std::string> sections;
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> keys;
+  std::vector<std::string> comments;
+  for (const std::string& block : lines) {
+    std::istringstream in(block);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind('#', 0) == 0) {
+        comments.push_back(line);
+        continue;
+      }
+      const size_t dot = line.find('.'), colon = line.find(": ");
+      if (dot == std::string::npos || colon == std::string::npos || dot > colon) continue;
+      const std::string section = line.substr(0, dot), key = line.substr(dot + 1, colon - dot - 1),
+                        value = line.substr(colon + 2);
+      if (!keys.count(section)) sections.push_back(section);
+      auto& kv = keys[section];
+      bool replaced = false;
+      for (auto& [k, v] : kv)
+        if (k == key) v = value, replaced = true;
+      if (!replaced) kv.emplace_back(key, value);
+    }
+  }
+  std::string out;
+  for (const std::string& c : comments) out += "  " + c + "\n";
+  for (const std::string& s : sections) {
+    out += "  " + s + ":\n";
+    // "gyro.unit" inside imu: one more level, written as one flow map per sub-section.
+    std::vector<std::string> subs;
+    std::map<std::string, std::string> flow;
+    for (const auto& [k, v] : keys[s]) {
+      const size_t dot = k.find('.');
+      if (dot == std::string::npos) {
+        out += "    " + k + ": " + v + "\n";
+        continue;
+      }
+      const std::string sub = k.substr(0, dot);
+      if (!flow.count(sub)) subs.push_back(sub);
+      flow[sub] += (flow[sub].empty() ? "" : ", ") + k.substr(dot + 1) + ": " + v;
+    }
+    for (const std::string& sub : subs) out += "    " + sub + ": {" + flow[sub] + "}\n";
+  }
+  return out;
+}
+
+std::string stats_line(const StreamStats& s) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%zu samples, %.1f Hz, jitter %.3g ms, longest step %.3g s, %zu gap(s)", s.count,
+                s.rate_hz, 1e3 * s.jitter_s, s.longest_step_s, s.gaps);
+  return buf;
+}
+
+struct InspectArgs {
+  InputArgs input;
+  std::optional<double> time_offset_window_s;
+  bool no_position_fit = false;
+};
+
+}  // namespace
+
+Command add_inspect_command(CLI::App& app) {
+  auto args = std::make_shared<InspectArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "inspect", "Summarise the inputs and rank the readings of them (quaternion order, pose direction, units) by fit");
+  sub->footer(
+      "Without a format (and without --config) the layout is guessed from the files' first lines.\n"
+      "Ranks how well gyro and camera agree under each reading of the files: the quaternion's order\n"
+      "and direction, the position's meaning (by the step-2 fit), swapped gyro/accel columns, gyro\n"
+      "deg/s vs rad/s, time units off by 10^3; and prints the config for the best reading.\n"
+      "Exit codes: 0 the reading as given ranks first, 2 input error, 3 another reading fits better\n"
+      "(or none fits).");
+  add_input_options(sub, args->input);
+  sub->add_option("--time-offset-window", args->time_offset_window_s, "Search window +- seconds (default 1)");
+  sub->add_flag("--no-position-fit", args->no_position_fit,
+                "Judge by the rotations only (skips the two step-2 solves per tied reading)");
+
+  auto run = [args]() -> int {
+    CalibrateConfig config = config_from(args->input);
+    if (args->time_offset_window_s) config.alignment.search_window_s = *args->time_offset_window_s;
+    validate_calibrate_config(config, false);
+    std::vector<std::string> layout_lines;  // the guessed layout, as config lines
+    const bool from_config = !args->input.config.empty();
+    if (!from_config && args->input.imu_format.empty() && !config.imu_path.empty()) {
+      const SniffedImu s = sniff_imu(config.imu_path);
+      set_imu_format(s.name, config);
+      config.imu_format.delimiter = s.format.delimiter;
+      config.imu_format.time_unit = s.format.time_unit;
+      std::printf("IMU layout (guessed): %s\n", s.description.c_str());
+      layout_lines.push_back("imu.format: " + s.name);
+      if (s.name == "generic") {
+        layout_lines.push_back("imu.delimiter: " + delimiter_value(s.format.delimiter));
+        layout_lines.push_back(std::string("imu.time_unit: ") + unit_name(s.format.time_unit));
+      }
+    }
+    if (!from_config && !config.gyro_path.empty()) {
+      config.imu_format.gyro_stream.time_unit = sniff_stream_time_unit(config.gyro_path);
+      config.imu_format.accel_stream.time_unit = sniff_stream_time_unit(config.accel_path);
+      std::printf("IMU layout (guessed): two files t x y z, time in %s / %s\n",
+                  unit_name(config.imu_format.gyro_stream.time_unit), unit_name(config.imu_format.accel_stream.time_unit));
+      layout_lines.push_back("imu.gyro.path: " + config.gyro_path);
+      layout_lines.push_back(std::string("imu.gyro.time_unit: ") + unit_name(config.imu_format.gyro_stream.time_unit));
+      layout_lines.push_back("imu.accel.path: " + config.accel_path);
+      layout_lines.push_back(std::string("imu.accel.time_unit: ") + unit_name(config.imu_format.accel_stream.time_unit));
+    }
+    if (!from_config && args->input.trajectory_format.empty()) {
+      const SniffedTrajectory s = sniff_trajectory(config.trajectory_path);
+      const PoseRotation rotation = config.trajectory_format.rotation;
+      const PosePosition position = config.trajectory_format.position;
+      set_trajectory_format(s.name, config);
+      TrajectoryFormat& f = config.trajectory_format;
+      f.delimiter = s.format.delimiter;
+      f.time_unit = s.format.time_unit;
+      std::copy(s.format.col_q, s.format.col_q + 4, f.col_q);
+      f.rotation = rotation, f.position = position;
+      std::printf("trajectory layout (guessed): %s\n", s.description.c_str());
+      layout_lines.push_back("trajectory.format: " + s.name);
+      if (s.name == "generic") {
+        layout_lines.push_back("trajectory.delimiter: " + delimiter_value(f.delimiter));
+        layout_lines.push_back(std::string("trajectory.time_unit: ") + unit_name(f.time_unit));
+        char cols[96];
+        std::snprintf(cols, sizeof cols, "trajectory.columns: {t: 0, position: [1, 2, 3], quaternion_xyzw: [%d, %d, %d, %d]}",
+                      f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]);
+        layout_lines.push_back(cols);
+      }
+    }
+    const ImuSeries imu = config.gyro_path.empty()
+                              ? read_imu_csv(config.imu_path, config.imu_format)
+                              : read_imu_streams(config.gyro_path, config.accel_path, config.imu_format);
+    const Trajectory traj = read_trajectory(config.trajectory_path, config.trajectory_format);
+    for (const StreamStats& s : imu.streams) std::printf("%s: %s: %s\n", s.name.c_str(), s.path.c_str(), stats_line(s).c_str());
+    {
+      std::vector<int64_t> t(traj.poses.size());
+      for (size_t i = 0; i < t.size(); ++i) t[i] = traj.poses[i].t_ns;
+      const double span_s = t.size() > 1 ? 1e-9 * static_cast<double>(t.back() - t.front()) : 0;
+      std::printf("trajectory: %s: %zu poses over %.1f s (%.1f Hz mean)\n", traj.path.c_str(), t.size(), span_s,
+                  span_s > 0 ? static_cast<double>(t.size() - 1) / span_s : 0.0);
+    }
+
+    const ReadingReport report = rank_readings(imu, traj, config, !args->no_position_fit);
+    std::printf("\nreadings, best first (rotation fit: median gyro-camera residual / rotation over the acceptance "
+                "windows, limit %s;\nstep-2 fit: scale / sigma(scale) of a free-scale solve, how much of the accelerometer the motion "
+                "explains, and the rms position residual):\n",
+                "15 % beyond noise");
+    std::printf("  %-4s %-22s %-18s %s\n", "rank", "rotation fit", "step-2 fit", "reading");
+    for (size_t k = 0; k < report.ranked.size(); ++k) {
+      const Reading& r = report.ranked[k];
+      char rot[64], pos[64];
+      if (std::isfinite(r.rotation_residual_ratio))
+        std::snprintf(rot, sizeof rot, "%6.2f %% %s", 100 * r.rotation_residual_ratio, r.rotation_agrees ? "agrees" : "disagrees");
+      else
+        std::snprintf(rot, sizeof rot, "no fit");
+      if (r.scale_significance)
+        std::snprintf(pos, sizeof pos, "%6.1f (%.3g mm)", *r.scale_significance, 1e3 * r.position_rms_m.value_or(NAN));
+      else if (!r.position_note.empty()) std::snprintf(pos, sizeof pos, "failed");
+      else std::snprintf(pos, sizeof pos, "-");
+      std::printf("  %-4zu %-22s %-18s %s%s\n", k + 1, rot, pos, r.what.empty() ? "as given" : r.what.c_str(),
+                  r.as_configured ? "  [as given]" : "");
+    }
+    for (const std::string& n : report.notes) std::printf("accelerometer: %s\n", n.c_str());
+
+    if (report.ranked.empty() || !report.ranked.front().rotation_agrees) {
+      std::printf("\nno reading fits: %s\n", reading_advice(report).c_str());
+      return kExitUntrustworthy;
+    }
+    const Reading& best = report.ranked.front();
+    std::vector<std::string> lines = layout_lines;
+    lines.insert(lines.end(), best.config_lines.begin(), best.config_lines.end());
+    std::printf("\n%s: %s\n", best.as_configured ? "the files read as given fit best" : "the files fit best read as",
+                best.what.c_str());
+    if (!lines.empty()) std::printf("config:\n%s", nested_yaml(lines).c_str());
+    if (!best.flags.empty()) {
+      std::string f;
+      for (const std::string& x : best.flags) f += " " + x;
+      std::printf("flags:%s\n", f.c_str());
+    }
+    return report.configured_is_best ? kExitOk : kExitUntrustworthy;
+  };
+  return {sub, run};
+}
+
+}  // namespace camimu::app
