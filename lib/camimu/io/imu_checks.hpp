@@ -22,6 +22,10 @@ void add_imu_warning(ImuSeries& series, const std::string& message);
 // motion), accel that looks like g (median |a| 0.8-1.2 m/s^2) or like m/s^2 declared as g.
 void check_imu_units(ImuSeries& series, const SampleLine& line_of, const ImuFormat& format);
 
+// IMUs sample at 10 Hz .. 50 kHz: a median step outside 20 us .. 0.1 s is a time unit off by
+// 10^3, and a warning says so. Not run when the time unit was already warned about.
+void check_imu_rate(ImuSeries& series);
+
 // Records every step longer than max_gap_periods x median_step_ns in series.gaps and warns once.
 void check_imu_gaps(ImuSeries& series, const SampleLine& line_of, double max_gap_periods, int64_t median_step_ns);
 

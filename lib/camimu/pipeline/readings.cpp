@@ -381,6 +381,7 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
   }
 
   ReadingReport report;
+  std::string accel_fix;  // the config line when the accelerometer's units look wrong
   // Accelerometer units from the median |a| against gravity (a rotation fit cannot tell).
   {
     std::vector<double> norms;
@@ -388,12 +389,15 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
     for (size_t i = 0; i < imu.samples.size(); i += stride) norms.push_back(imu.samples[i].accel_mps2.norm());
     const double m = median(norms), g = config.solver.gravity_norm_mps2, g0 = config.imu_format.standard_gravity_mps2;
     const std::string key = config.gyro_path.empty() ? "imu.accel_unit" : "imu.accel.unit";
-    if (std::abs(m * g0 - g) < 0.2 * g)
+    if (std::abs(m * g0 - g) < 0.2 * g) {
       report.notes.push_back("median |accel| is " + fmt("%.3g", m) + " m/s^2 as read: the accelerometer looks like g (" +
                              key + ": g)");
-    else if (std::abs(m / g0 - g) < 0.2 * g)
+      accel_fix = key + ": g";
+    } else if (std::abs(m / g0 - g) < 0.2 * g) {
       report.notes.push_back("median |accel| is " + fmt("%.4g", m) +
                              " m/s^2 as read: the accelerometer looks like m/s^2 read as g (" + key + ": mps2)");
+      accel_fix = key + ": mps2";
+    }
     else
       report.notes.push_back("median |accel| is " + fmt("%.4g", m) + " m/s^2 (gravity " + fmt("%.4g", g) + ")" +
                              (std::abs(m - g) < 0.2 * g ? ": the accelerometer units fit" : ""));
@@ -447,6 +451,13 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
   }
   for (Candidate& c : candidates) report.ranked.push_back(std::move(c.reading));
   report.configured_is_best = report.ranked.empty() || report.ranked.front().as_configured;
+  if (!accel_fix.empty() && !report.ranked.empty()) {  // the accelerometer's units go with any reading
+    Reading& best = report.ranked.front();
+    best.what += std::string("; accelerometer in ") + (accel_fix.back() == 'g' ? "g" : "m/s^2");
+    best.config_lines.push_back(accel_fix);
+    best.as_configured = false;
+    report.configured_is_best = false;
+  }
   return report;
 }
 
