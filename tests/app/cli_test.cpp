@@ -187,3 +187,47 @@ TEST(Cli, FailedGateExits4AndNamesIt) {
 
 }  // namespace
 }  // namespace camimu
+
+namespace camimu {
+namespace {
+
+// `camimu inspect` on the bundled sample: the files read as documented rank first (exit 0), and
+// the output carries the ranked table and the layout it guessed without a format.
+TEST(Cli, InspectBundledSampleRanksTheDocumentedReadingFirst) {
+  const CliRun r = camimu("inspect --imu data/imu0.csv --trajectory data/cam0_vio_openvins.tum");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "trajectory layout (guessed): t[s] x y z qx qy qz qw")) << r.out;
+  EXPECT_TRUE(contains(r.out, "readings, best first")) << r.out;
+  EXPECT_TRUE(contains(r.out, "[as given]")) << r.out;
+  EXPECT_TRUE(contains(r.out, "the files read as given fit best")) << r.out;
+}
+
+// A w-first copy of the sample's poses: inspect names the columns to set and exits 3, and
+// calibrate refuses it (exit 3) with the same reading in its message.
+TEST(Cli, InspectAndCalibrateNameTheReadingOfAWFirstFile) {
+  const std::string dir = test::make_temp_dir("cli_inspect");
+  std::string text, line;
+  std::ifstream in(test::source_dir() + "/data/cam0_vio_openvins.tum");
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    std::string t, x, y, z, qx, qy, qz, qw;
+    s >> t >> x >> y >> z >> qx >> qy >> qz >> qw;
+    text += t + " " + x + " " + y + " " + z + " " + qw + " " + qx + " " + qy + " " + qz + "\n";
+  }
+  const std::string path = dir + "/w_first.tum";
+  std::ofstream(path) << text;
+  const CliRun r = camimu("inspect --imu data/imu0.csv --trajectory " + sh_quote(path) + " --trajectory-format tum");
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "the files fit best read as: quaternion w-first, R_world_cam, position = camera centre"))
+      << r.out;
+  EXPECT_TRUE(contains(r.out, "quaternion_wxyz: [4, 5, 6, 7]")) << r.out;
+  const CliRun c = camimu("calibrate --imu data/imu0.csv --trajectory " + sh_quote(path) + " -o " +
+                          sh_quote(dir + "/out"));
+  EXPECT_EQ(c.code, 3) << c.err;
+  EXPECT_TRUE(contains(c.err, "your files look like")) << c.err;
+  EXPECT_TRUE(contains(c.err, "w-first")) << c.err;
+}
+
+}  // namespace
+}  // namespace camimu

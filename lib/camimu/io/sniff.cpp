@@ -51,10 +51,19 @@ TimeUnit unit_from_steps(const Head& h, char delimiter, size_t col, double lo_s,
   if (d.empty()) return TimeUnit::ns;
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
   const double step = d[d.size() / 2];
+  // Of the units that put the step inside [lo_s, hi_s], the one nearest (in log) to the range's
+  // centre: a 5e6 step is 5 ms in ns (200 Hz), not 5 s in us.
   const std::pair<TimeUnit, double> units[] = {{TimeUnit::s, 1}, {TimeUnit::ms, 1e-3}, {TimeUnit::us, 1e-6}, {TimeUnit::ns, 1e-9}};
-  for (const auto& [u, to_s] : units)
-    if (step * to_s >= lo_s && step * to_s <= hi_s) return u;
-  return TimeUnit::ns;
+  const double centre = std::sqrt(lo_s * hi_s);
+  TimeUnit best = TimeUnit::ns;
+  double best_distance = HUGE_VAL;
+  for (const auto& [u, to_s] : units) {
+    const double step_s = step * to_s;
+    if (step_s < lo_s || step_s > hi_s) continue;
+    const double distance = std::abs(std::log(step_s / centre));
+    if (distance < best_distance) best = u, best_distance = distance;
+  }
+  return best;
 }
 
 std::string delimiter_words(char d) { return delimiter_name(d); }
