@@ -412,7 +412,10 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   const bool inconsistent = s2 && !check_against_gyro_only(s1, final1, config.observability, r.gyro_only);
   if (implausible) {
     r.status = "failed";
-    if (config.diagnose_readings) r.acceptance.diagnosis = reading_advice(rank_readings(imu, trajectory, config, false));
+    // With positions, the readings the rotations cannot separate are told apart by step-2 fits
+    // (a second or so, spent only on a refusal).
+    if (config.diagnose_readings)
+      r.acceptance.diagnosis = reading_advice(rank_readings(imu, trajectory, config, config.estimate_full));
     r.warnings.push_back("camera and IMU rotations disagree: over windows of " + fmt(agreement.window_s) +
                          " s the residual is " + fmt(agreement.median_residual_deg) + " deg (median; noise explains " +
                          fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) +

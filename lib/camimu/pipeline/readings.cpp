@@ -112,12 +112,17 @@ std::string quaternion_columns(const TrajectoryFormat& f, QuaternionOrder o) {
   return buf;
 }
 
+// Whether the configured layout reads the quaternion x first (TUM order) or w first (EuRoC).
+bool reads_x_first(const TrajectoryFormat& f) {
+  return f.kind != TrajectoryFormat::Kind::euroc_csv && f.kind != TrajectoryFormat::Kind::vins_fusion &&
+         f.kind != TrajectoryFormat::Kind::orbslam3_euroc_gt &&
+         !(f.kind == TrajectoryFormat::Kind::generic && f.col_q[3] < f.col_q[0]);
+}
+
 // The config lines of a pose reading relative to the configured format.
 void describe(const PoseReading& r, const CalibrateConfig& config, bool with_position, Reading& out) {
   const TrajectoryFormat& f = config.trajectory_format;
-  const bool file_x_first = f.kind != TrajectoryFormat::Kind::euroc_csv && f.kind != TrajectoryFormat::Kind::vins_fusion &&
-                            f.kind != TrajectoryFormat::Kind::orbslam3_euroc_gt &&
-                            !(f.kind == TrajectoryFormat::Kind::generic && f.col_q[3] < f.col_q[0]);
+  const bool file_x_first = reads_x_first(f);
   const bool x_first = r.order == QuaternionOrder::as_read ? file_x_first : r.order == QuaternionOrder::x_first_read_w_first;
   const bool rotation_inverted = r.rotation != f.rotation;
   const bool position_changed = with_position && r.position != f.position;
@@ -345,8 +350,10 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
   // Trajectory readings: quaternion order x direction, positions as configured.
   const PoseRotation other_rotation =
       f.rotation == PoseRotation::R_world_cam ? PoseRotation::R_cam_world : PoseRotation::R_world_cam;
-  for (const QuaternionOrder o :
-       {QuaternionOrder::as_read, QuaternionOrder::w_first_read_x_first, QuaternionOrder::x_first_read_w_first}) {
+  // The other order is the one writers use: w first where x first was read, and the reverse.
+  const QuaternionOrder other_order =
+      reads_x_first(f) ? QuaternionOrder::w_first_read_x_first : QuaternionOrder::x_first_read_w_first;
+  for (const QuaternionOrder o : {QuaternionOrder::as_read, other_order}) {
     for (const PoseRotation rot : {f.rotation, other_rotation}) {
       Candidate c;
       c.pose = {o, rot, f.position};
@@ -406,7 +413,8 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
   auto by_fit = [](const Candidate& a, const Candidate& b) { return ranks_before(a.reading, b.reading); };
   std::stable_sort(candidates.begin(), candidates.end(), by_fit);
   // Position meanings, by full calibrations, for the readings the rotation test cannot tell from
-  // the best (residual within kTieRatio of it; at most three of them).
+  // the best (residual within kTieRatio of it; at most three of them: the pose readings come in
+  // exactly equivalent pairs, and an IMU reading may tie as well).
   if (fit_positions && !candidates.empty() && candidates.front().reading.rotation_agrees) {
     const double best_ratio = candidates.front().reading.rotation_residual_ratio;
     size_t n_tied = 0;
