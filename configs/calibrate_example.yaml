@@ -3,7 +3,7 @@
 # Command-line options override these values.
 imu:
   path: ../data/imu0.csv
-  format: euroc                # euroc | kalibr | generic
+  format: euroc                # euroc | kalibr | generic | rostopic-csv | ros2-csv
   # generic only: delimiter (',', 'tab', 'space'), 0-based columns and units
   # delimiter: ","
   # columns: {t: 0, gyro: [1, 2, 3], accel: [4, 5, 6]}
@@ -13,14 +13,22 @@ imu:
   gyro_noise_density_radps_sqrthz: 1.6968e-4   # datasheet white noise (weights step 1)
   accel_noise_density_mps2_sqrthz: 2.0e-3
   max_gap_periods: 5           # a sample step longer than this x the median period is a gap
+  # An IMU in two files (phone logs, t x y z), instead of path: the accelerometer is interpolated
+  # to the gyro's stamps (docs/formats.md, "An IMU in two files").
+  # gyro:  {path: gyroscope.txt, delimiter: space, time_unit: ns, unit: radps, columns: {t: 0, xyz: [1, 2, 3]}}
+  # accel: {path: accelerometer.txt, delimiter: space, time_unit: ns, unit: mps2}
 trajectory:
   path: ../data/cam0_vio_openvins.tum
   format: tum                  # tum | euroc-csv | euroc-vicon | euroc-groundtruth | orbslam3 |
-                               # orbslam3-euroc-gt | openvins | vins-fusion | hand-eye-csv | generic
+                               # orbslam3-euroc-gt | openvins | vins-fusion | hand-eye-csv | generic |
+                               # rostopic-csv | ros2-csv
   poses: T_world_cam           # T_world_cam | T_cam_world (the file stores the inverse)
+  # Or part by part (SfM files often mix them; docs/formats.md, "What a pose's parts mean"):
+  # rotation: R_world_cam      # R_world_cam (camera to world) | R_cam_world (world to camera)
+  # position: camera_centre    # camera_centre (= p_world_cam) | t_cam_world (= p_cam_world)
   # generic only:
   # delimiter: space
-  # columns: {t: 0, position: [1, 2, 3], quaternion_xyzw: [4, 5, 6, 7]}
+  # columns: {t: 0, position: [1, 2, 3], quaternion_xyzw: [4, 5, 6, 7]}   # or quaternion_wxyz: [...]
   # time_unit: s
   rotation_noise_deg: 0.05     # per pose; only its ratio to the IMU noise matters (rescaled from the residuals)
   position_noise_m: 0.0002     # per pose, metric; likewise relative to the accel weighting noise
