@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# End-to-end wall time and peak RSS of `camimu calibrate` (median of RUNS runs, /usr/bin/time).
+# End-to-end wall time and peak RSS of `camimu calibrate` and `camimu inspect` (median of RUNS
+# runs, /usr/bin/time).
 # Builds nothing. Usage:
 #   tools/measure_e2e.sh ./build-bench/app/camimu
 # Cases:
 #   mh01_full      MH_01_easy imu0 + cam0_groundtruth.tum, --estimate full
 #   mh01_rotation  same, --estimate rotation-only
+#   mh01_inspect   `camimu inspect` on the same files, layout guessed (issue 19's target: < 2 s)
 #   sim1h_full     1 h, 1 kHz IMU / 30 Hz camera, preset full (written once to $SIM_DIR by `camimu simulate`)
 # Environment: RUNS (5), TIMEOUT_S per run (300), EUROC_DIR (/work/shared/data/euroc),
 #   SIM_DIR (/tmp/camimu_e2e_sim1h), OUT_DIR (/tmp/camimu_e2e_out), SKIP_SIM=1 to skip the 1-hour case,
@@ -31,16 +33,20 @@ MH_TRAJ=$EUROC_DIR/MH_01_easy/cam0_groundtruth.tum
 median() { sort -g | awk '{v[NR]=$1} END {if (NR==0) {print "nan"} else if (NR%2) {print v[(NR+1)/2]} else {print (v[NR/2]+v[NR/2+1])/2}}'; }
 
 # measure NAME ARGS...: runs `camimu calibrate ARGS` RUNS times; prints one result line.
+# NAME ending in _inspect runs `camimu inspect ARGS` instead (no output directory).
 measure() {
   local name=$1
   shift
+  local command=(calibrate) output=(-o)
+  if [[ $name == *_inspect ]]; then command=(inspect); output=(); fi
   local walls=() rss=() codes=() timeouts=0
   for ((i = 1; i <= RUNS; i++)); do
     local tf out rc=0
     tf=$(mktemp)
     out=$OUT_DIR/$name
     rm -rf "$out"
-    $TIME -f "%e %M" -o "$tf" timeout "$TIMEOUT_S" "$CAMIMU" calibrate "$@" -o "$out" ${CALIB_ARGS:-} \
+    [[ ${#output[@]} -gt 0 ]] && output=(-o "$out")
+    $TIME -f "%e %M" -o "$tf" timeout "$TIMEOUT_S" "$CAMIMU" "${command[@]}" "$@" "${output[@]}" ${CALIB_ARGS:-} \
       >"$OUT_DIR/$name.stdout" 2>"$OUT_DIR/$name.stderr" || rc=$?
     # /usr/bin/time writes "Command exited with non-zero status N" first on failure; the last line is ours.
     w=nan m=0
@@ -76,6 +82,7 @@ results=()
 if [[ -f $MH_IMU && -f $MH_TRAJ ]]; then
   results+=("$(measure mh01_full --imu "$MH_IMU" --trajectory "$MH_TRAJ" --estimate full)")
   results+=("$(measure mh01_rotation --imu "$MH_IMU" --trajectory "$MH_TRAJ" --estimate rotation-only)")
+  results+=("$(CALIB_ARGS= measure mh01_inspect --imu "$MH_IMU" --trajectory "$MH_TRAJ")")
 else
   echo "MH_01_easy not found under $EUROC_DIR: skipping the EuRoC cases" >&2
 fi
