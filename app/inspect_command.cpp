@@ -11,6 +11,7 @@
 #include "camimu/core/log.hpp"
 #include "camimu/io/imu_csv.hpp"
 #include "camimu/io/imu_streams.hpp"
+#include "camimu/io/parse_util.hpp"
 #include "camimu/io/sniff.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/pipeline/readings.hpp"
@@ -20,15 +21,6 @@
 namespace camimu::app {
 namespace {
 
-const char* unit_name(TimeUnit u) {
-  switch (u) {
-    case TimeUnit::s: return "s";
-    case TimeUnit::ms: return "ms";
-    case TimeUnit::us: return "us";
-    case TimeUnit::ns: return "ns";
-  }
-  return "?";
-}
 
 std::string delimiter_value(char d) {
   return d == ' ' ? "space" : d == '\t' ? "tab" : std::string("'") + d + "'";
@@ -128,18 +120,18 @@ Command add_inspect_command(CLI::App& app) {
       layout_lines.push_back("imu.format: " + s.name);
       if (s.name == "generic") {
         layout_lines.push_back("imu.delimiter: " + delimiter_value(s.format.delimiter));
-        layout_lines.push_back(std::string("imu.time_unit: ") + unit_name(s.format.time_unit));
+        layout_lines.push_back(std::string("imu.time_unit: ") + io_detail::time_unit_name(s.format.time_unit));
       }
     }
     if (!from_config && !config.gyro_path.empty()) {
       config.imu_format.gyro_stream.time_unit = sniff_stream_time_unit(config.gyro_path);
       config.imu_format.accel_stream.time_unit = sniff_stream_time_unit(config.accel_path);
       std::printf("IMU layout (guessed): two files t x y z, time in %s / %s\n",
-                  unit_name(config.imu_format.gyro_stream.time_unit), unit_name(config.imu_format.accel_stream.time_unit));
+                  io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit), io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
       layout_lines.push_back("imu.gyro.path: " + config.gyro_path);
-      layout_lines.push_back(std::string("imu.gyro.time_unit: ") + unit_name(config.imu_format.gyro_stream.time_unit));
+      layout_lines.push_back(std::string("imu.gyro.time_unit: ") + io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit));
       layout_lines.push_back("imu.accel.path: " + config.accel_path);
-      layout_lines.push_back(std::string("imu.accel.time_unit: ") + unit_name(config.imu_format.accel_stream.time_unit));
+      layout_lines.push_back(std::string("imu.accel.time_unit: ") + io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
     }
     if (!from_config && args->input.trajectory_format.empty()) {
       const SniffedTrajectory s = sniff_trajectory(config.trajectory_path);
@@ -155,7 +147,7 @@ Command add_inspect_command(CLI::App& app) {
       layout_lines.push_back("trajectory.format: " + s.name);
       if (s.name == "generic") {
         layout_lines.push_back("trajectory.delimiter: " + delimiter_value(f.delimiter));
-        layout_lines.push_back(std::string("trajectory.time_unit: ") + unit_name(f.time_unit));
+        layout_lines.push_back(std::string("trajectory.time_unit: ") + io_detail::time_unit_name(f.time_unit));
         char cols[96];
         std::snprintf(cols, sizeof cols, "trajectory.columns: {t: 0, position: [1, 2, 3], quaternion_xyzw: [%d, %d, %d, %d]}",
                       f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]);

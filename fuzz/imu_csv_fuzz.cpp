@@ -10,6 +10,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/io/imu_csv.hpp"
+#include "camimu/io/imu_streams.hpp"
 
 namespace {
 
@@ -65,5 +66,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   semicolon.delimiter = ';';
   semicolon.time_unit = camimu::TimeUnit::us;
   parse(text, semicolon);
+
+  for (const auto kind : {camimu::ImuFormat::Kind::rostopic_csv, camimu::ImuFormat::Kind::ros2_csv}) {
+    camimu::ImuFormat ros;
+    ros.kind = kind;
+    parse(text, ros);
+  }
+
+  // One stream of a split IMU (t x y z, delimiter detected), merged with itself.
+  try {
+    const camimu::VectorStream v =
+        camimu::parse_vector_stream_text(text, "fuzz.txt", camimu::StreamFormat{}, camimu::Sensor::gyro);
+    check_series(camimu::merge_imu_streams(v, v, camimu::ImuFormat{}));
+  } catch (const camimu::InputError&) {
+  }
   return 0;
 }

@@ -74,7 +74,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   generic_blank.time_unit = camimu::TimeUnit::ms;
   parse(text, generic_blank);
 
-  for (Kind k : {Kind::orbslam3, Kind::orbslam3_euroc_gt, Kind::openvins, Kind::vins_fusion, Kind::hand_eye_csv})
+  for (Kind k : {Kind::orbslam3, Kind::orbslam3_euroc_gt, Kind::openvins, Kind::vins_fusion, Kind::hand_eye_csv,
+                 Kind::rostopic_csv, Kind::ros2_csv})
     parse(text, of_kind(k));
   return 0;
 }

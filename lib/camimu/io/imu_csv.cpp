@@ -38,16 +38,6 @@ struct Layout {
   TimeUnit time_unit = TimeUnit::ns;
 };
 
-// The layout of a ROS export, from its header line (rostopic) or its first line's field count (ros2).
-RosImuLayout ros_layout(const ImuFormat& format, std::string_view text, const std::string& path) {
-  size_t ln = 0;
-  const std::string_view first = first_content_line(text, ln);
-  if (ln == 0) throw InputError(path, 0, "", "no data lines (the file is empty or holds only comments)");
-  if (format.kind == ImuFormat::Kind::rostopic_csv) return rostopic_imu_layout(first, path, ln);
-  Fields f;
-  return ros2_imu_layout(split_fields(first, ',', f), path, ln);
-}
-
 Layout layout_for(const ImuFormat& format, const std::string& path, std::string_view text) {
   Layout l;
   l.time_unit = format.time_unit;
@@ -57,7 +47,7 @@ Layout layout_for(const ImuFormat& format, const std::string& path, std::string_
   int cols[7] = {format.col_t, format.col_gyro[0], format.col_gyro[1], format.col_gyro[2],
                  format.col_accel[0], format.col_accel[1], format.col_accel[2]};
   if (format.kind == ImuFormat::Kind::rostopic_csv || format.kind == ImuFormat::Kind::ros2_csv) {
-    const RosImuLayout r = ros_layout(format, text, path);
+    const RosImuLayout r = ros_imu_layout_of(text, format.kind == ImuFormat::Kind::rostopic_csv, path);
     l.delimiter = ',';
     l.time_unit = TimeUnit::ns;
     l.col_t_nanosec = r.col_t_nanosec;

@@ -134,6 +134,26 @@ RosPoseLayout ros2_pose_layout(size_t n, const std::string& path, size_t line) {
   return l;
 }
 
+namespace {
+template <class Layout, class ByHeader, class ByCount>
+Layout layout_of(std::string_view text, bool rostopic, const std::string& path, ByHeader by_header, ByCount by_count) {
+  size_t ln = 0;
+  const std::string_view first = first_content_line(text, ln);
+  if (ln == 0) throw InputError(path, 0, "", "no data lines (the file is empty or holds only comments)");
+  if (rostopic) return by_header(first, path, ln);
+  Fields f;
+  return by_count(split_fields(first, ',', f), path, ln);
+}
+}  // namespace
+
+RosImuLayout ros_imu_layout_of(std::string_view text, bool rostopic, const std::string& path) {
+  return layout_of<RosImuLayout>(text, rostopic, path, rostopic_imu_layout, ros2_imu_layout);
+}
+
+RosPoseLayout ros_pose_layout_of(std::string_view text, bool rostopic, const std::string& path) {
+  return layout_of<RosPoseLayout>(text, rostopic, path, rostopic_pose_layout, ros2_pose_layout);
+}
+
 std::string export_format_hint(std::string_view header, const std::string& key) {
   if (header.substr(0, 11) == "%time,field") return "; this is a `rostopic echo -p` export: set " + key + ": rostopic-csv";
   if (header.substr(0, 7) == "__time,") return "; this looks like a PlotJuggler CSV export, which camimu does not read by "

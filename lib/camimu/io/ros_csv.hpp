@@ -45,6 +45,11 @@ RosPoseLayout rostopic_pose_layout(std::string_view header_line, const std::stri
 RosImuLayout ros2_imu_layout(size_t field_count, const std::string& path, size_t line);
 RosPoseLayout ros2_pose_layout(size_t field_count, const std::string& path, size_t line);
 
+// The layout of a whole export's text: from its first non-comment line, the header (rostopic)
+// or a data line's field count (ros2).
+RosImuLayout ros_imu_layout_of(std::string_view text, bool rostopic, const std::string& path);
+RosPoseLayout ros_pose_layout_of(std::string_view text, bool rostopic, const std::string& path);
+
 // When a header line names a known export, the format to set for it ("; this is a `rostopic echo
 // -p` export: set imu.format: rostopic-csv"), else "". `key` is imu.format or trajectory.format.
 std::string export_format_hint(std::string_view header_line, const std::string& key);

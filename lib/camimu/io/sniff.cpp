@@ -68,28 +68,51 @@ TimeUnit unit_from_steps(const Head& h, char delimiter, size_t col, double lo_s,
 
 std::string delimiter_words(char d) { return delimiter_name(d); }
 
+// What the first lines show: a ROS export (by its header, or a ros2 line of one of
+// `ros2_counts` fields with a frame_id string third), else the delimiter and field count.
+struct Shape {
+  enum class Ros { none, rostopic, ros2 } ros = Ros::none;
+  char delimiter = ' ';
+  size_t fields = 0;
+};
+
+Shape shape_of(const Head& h, std::initializer_list<size_t> ros2_counts) {
+  Shape sh;
+  if (h.header.rfind("%time,field", 0) == 0) {
+    sh.ros = Shape::Ros::rostopic;
+    return sh;
+  }
+  sh.delimiter = detect_delimiter(h.data.front());
+  Fields f;
+  sh.fields = split_fields(h.data.front(), sh.delimiter, f);
+  double v = 0;
+  if (sh.delimiter == ',' && std::find(ros2_counts.begin(), ros2_counts.end(), sh.fields) != ros2_counts.end() &&
+      parse_double(f[2], v) != NumberStatus::ok)
+    sh.ros = Shape::Ros::ros2;
+  return sh;
+}
+
 }  // namespace
 
 // IMU rates: 10 Hz .. 50 kHz (steps 2e-5 .. 0.1 s); camera and pose rates 0.2 .. 5000 Hz.
 SniffedImu sniff_imu(const std::string& path) {
   const Head h = read_head(path);
   SniffedImu s;
-  if (h.header.rfind("%time,field", 0) == 0) {
+  const Shape sh = shape_of(h, {40});
+  if (sh.ros == Shape::Ros::rostopic) {
     s.format.kind = ImuFormat::Kind::rostopic_csv;
     s.name = "rostopic-csv";
     s.description = "a `rostopic echo -p` export (columns by name)";
     return s;
   }
-  const char d = detect_delimiter(h.data.front());
-  Fields f;
-  const size_t n = split_fields(h.data.front(), d, f);
-  double v = 0;
-  if (d == ',' && n == 40 && parse_double(f[2], v) != NumberStatus::ok) {
+  if (sh.ros == Shape::Ros::ros2) {
     s.format.kind = ImuFormat::Kind::ros2_csv;
     s.name = "ros2-csv";
     s.description = "a `ros2 topic echo --csv` export of sensor_msgs/msg/Imu";
     return s;
   }
+  const char d = sh.delimiter;
+  const size_t n = sh.fields;
   if (n == 4)
     throw InputError(path, h.first_data_line, "",
                      "the line has 4 " + delimiter_words(d) +
@@ -111,22 +134,21 @@ SniffedImu sniff_imu(const std::string& path) {
 SniffedTrajectory sniff_trajectory(const std::string& path) {
   const Head h = read_head(path);
   SniffedTrajectory s;
-  if (h.header.rfind("%time,field", 0) == 0) {
+  const Shape sh = shape_of(h, {10, 11, 46, 89});
+  if (sh.ros == Shape::Ros::rostopic) {
     s.format.kind = TrajectoryFormat::Kind::rostopic_csv;
     s.name = "rostopic-csv";
     s.description = "a `rostopic echo -p` export (columns by name)";
     return s;
   }
-  const char d = detect_delimiter(h.data.front());
-  Fields f;
-  const size_t n = split_fields(h.data.front(), d, f);
-  double v = 0;
-  if (d == ',' && (n == 10 || n == 11 || n == 46 || n == 89) && parse_double(f[2], v) != NumberStatus::ok) {
+  if (sh.ros == Shape::Ros::ros2) {
     s.format.kind = TrajectoryFormat::Kind::ros2_csv;
     s.name = "ros2-csv";
     s.description = "a `ros2 topic echo --csv` export";
     return s;
   }
+  const char d = sh.delimiter;
+  const size_t n = sh.fields;
   if (n < 8)
     throw InputError(path, h.first_data_line, "",
                      "the line has " + std::to_string(n) + " " + delimiter_words(d) +

@@ -30,16 +30,6 @@ struct Layout {
   int col_t_nanosec = -1;             // >= 0: the stamp is sec (col[0]) + nanosec (ros2-csv)
 };
 
-// The layout of a ROS export, from its header line (rostopic) or its first line's field count (ros2).
-RosPoseLayout ros_layout(const TrajectoryFormat& format, std::string_view text, const std::string& path) {
-  size_t ln = 0;
-  const std::string_view first = first_content_line(text, ln);
-  if (ln == 0) throw InputError(path, 0, "", "no data lines (the file is empty or holds only comments)");
-  if (format.kind == TrajectoryFormat::Kind::rostopic_csv) return rostopic_pose_layout(first, path, ln);
-  Fields f;
-  return ros2_pose_layout(split_fields(first, ',', f), path, ln);
-}
-
 // Stamps at or above this value cannot be seconds (int64 ns ends at ~9.2e9 s), so they are ns;
 // below it they are read as seconds. Used by the presets whose writers use either unit.
 constexpr double kNsStampThreshold = 1e10;
@@ -53,7 +43,7 @@ Layout layout_for(const TrajectoryFormat& format, const std::string& path, std::
   switch (format.kind) {
     case TrajectoryFormat::Kind::rostopic_csv:
     case TrajectoryFormat::Kind::ros2_csv: {
-      const RosPoseLayout r = ros_layout(format, text, path);
+      const RosPoseLayout r = ros_pose_layout_of(text, format.kind == TrajectoryFormat::Kind::rostopic_csv, path);
       const int cols[8] = {r.col_t, r.col_p[0], r.col_p[1], r.col_p[2], r.col_q[0], r.col_q[1], r.col_q[2], r.col_q[3]};
       std::copy(cols, cols + 8, l.col);
       l.col_t_nanosec = r.col_t_nanosec;

@@ -11,6 +11,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/robust_stats.hpp"
+#include "camimu/io/parse_util.hpp"
 #include "camimu/pipeline/calibrate.hpp"
 #include "camimu/sync/pose_noise.hpp"
 #include "camimu/sync/time_alignment.hpp"
@@ -168,15 +169,6 @@ TimeUnit shifted(TimeUnit u, int direction) {  // direction +1: stamps 10^3 x lo
   return order[std::clamp(i + direction, 0, 3)];
 }
 
-const char* unit_name(TimeUnit u) {
-  switch (u) {
-    case TimeUnit::s: return "s";
-    case TimeUnit::ms: return "ms";
-    case TimeUnit::us: return "us";
-    case TimeUnit::ns: return "ns";
-  }
-  return "?";
-}
 
 void describe(ImuReading k, const CalibrateConfig& config, Reading& out) {
   const bool split = !config.gyro_path.empty();
@@ -201,18 +193,18 @@ void describe(ImuReading k, const CalibrateConfig& config, Reading& out) {
     case ImuReading::imu_time_down: {
       const TimeUnit declared = split ? config.imu_format.gyro_stream.time_unit : config.imu_format.time_unit;
       const TimeUnit u = shifted(declared, k == ImuReading::imu_time_up ? 1 : -1);
-      out.what = std::string("IMU stamps in ") + unit_name(u) + " (as read: " + unit_name(declared) + ")";
-      out.config_lines.push_back(split ? std::string("imu.gyro.time_unit: ") + unit_name(u) + "\nimu.accel.time_unit: " +
-                                             unit_name(u)
-                                       : std::string("imu.time_unit: ") + unit_name(u));
+      out.what = std::string("IMU stamps in ") + io_detail::time_unit_name(u) + " (as read: " + io_detail::time_unit_name(declared) + ")";
+      out.config_lines.push_back(split ? std::string("imu.gyro.time_unit: ") + io_detail::time_unit_name(u) + "\nimu.accel.time_unit: " +
+                                             io_detail::time_unit_name(u)
+                                       : std::string("imu.time_unit: ") + io_detail::time_unit_name(u));
       return;
     }
     case ImuReading::pose_time_up:
     case ImuReading::pose_time_down: {
       const TimeUnit declared = config.trajectory_format.time_unit;
       const TimeUnit u = shifted(declared, k == ImuReading::pose_time_up ? 1 : -1);
-      out.what = std::string("trajectory stamps in ") + unit_name(u) + " (as read: " + unit_name(declared) + ")";
-      out.config_lines.push_back(std::string("trajectory.time_unit: ") + unit_name(u));
+      out.what = std::string("trajectory stamps in ") + io_detail::time_unit_name(u) + " (as read: " + io_detail::time_unit_name(declared) + ")";
+      out.config_lines.push_back(std::string("trajectory.time_unit: ") + io_detail::time_unit_name(u));
       return;
     }
   }
