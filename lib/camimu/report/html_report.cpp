@@ -415,6 +415,19 @@ std::string header_html(const CalibrationResult& r) {
   input("imu", r.imu);
   input("trajectory", r.trajectory);
   h += "</table>";
+  if (!r.imu.streams.empty()) {  // the IMU's file(s): timing per stream (core/types.hpp StreamStats)
+    h += "<table class=\"grid\"><tr><th>IMU stream</th><th>path</th><th>samples</th><th>rate [Hz]</th>"
+         "<th>jitter [ms]</th><th>longest step [s]</th><th>gaps</th><th>gyro samples without accel</th></tr>\n";
+    for (const StreamStats& st : r.imu.streams)
+      h += "<tr><th>" + esc(st.name) + "</th><td>" + code(st.path) + "</td><td>" + std::to_string(st.count) + "</td><td>" +
+           fmt(st.rate_hz, "%.2f") + "</td><td>" + fmt(1e3 * st.jitter_s, "%.3g") + "</td><td>" +
+           fmt(st.longest_step_s, "%.4g") + "</td><td>" + std::to_string(st.gaps) + "</td><td>" +
+           (st.name == "gyro" ? std::to_string(st.dropped) : std::string("-")) + "</td></tr>\n";
+    h += "</table>";
+  }
+  if (!r.trajectory.pose_rotation.empty())
+    h += "<p>trajectory read as rotation " + code(r.trajectory.pose_rotation) + ", position " +
+         code(r.trajectory.pose_position) + ", converted to T_world_cam.</p>";
   if (!r.options.empty()) {
     h += "<details><summary>effective options</summary><table class=\"kv\">\n";
     for (const auto& [k, v] : r.options) row(h, k, code(v));
