@@ -276,6 +276,25 @@ TEST(RealDataShared, PhoneFreeScale) {
   }
 }
 
+// The phone's poses with a column map that keeps TUM's x-first order and the default direction:
+// that reading is exactly rotation-equivalent to the right one (pipeline/readings.hpp), so the
+// gyro test passes, and was calibrated with status ok (scale 0.0038 for 0.0257). The positions
+// tell: calibrate now refuses it and names the reading that fits.
+TEST(RealDataShared, PhoneColumnMapMisreadingIsRefused) {
+  SKIP_WITHOUT_SHARED();
+  CalibrateConfig c = phone("D1");
+  c.solver.free_scale = true;
+  set_trajectory_format("generic", c);
+  c.trajectory_format.col_q[0] = 4, c.trajectory_format.col_q[1] = 5, c.trajectory_format.col_q[2] = 6,
+  c.trajectory_format.col_q[3] = 7;  // qw qx qy qz read as x y z w
+  c.trajectory_format.rotation = PoseRotation::R_world_cam;
+  const CalibrationResult r = calibrate(c);
+  EXPECT_EQ(r.status, "failed");
+  bool named = false;
+  for (const std::string& w : r.warnings) named |= w.find("w-first, R_cam_world, position = camera centre") != std::string::npos;
+  EXPECT_TRUE(named);
+}
+
 // Real visual-inertial SLAM stamped one frame late: t_imu = t_pose - 50 ms (independent fits
 // -47..-53 ms); the target is -50 +- 1 ms.
 TEST(RealDataShared, V201VislamOffset) {

@@ -444,6 +444,20 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   } else if (r.status != "degenerate" && config.solver.hold.empty()) {
     r.status = "ok";
   }
+  // A column map leaves the quaternion order to the user, and one misreading of it is exactly
+  // equivalent for the rotations (pipeline/readings.hpp): the positions decide.
+  if (r.status != "failed" && s2 && config.diagnose_readings && config.solver.hold.empty() &&
+      config.trajectory_format.kind == TrajectoryFormat::Kind::generic) {
+    if (const std::optional<Reading> alt = better_equivalent_reading(imu, trajectory, config)) {
+      r.status = "failed";
+      std::string lines;
+      for (const std::string& l : alt->config_lines) lines += (lines.empty() ? "" : "; ") + l;
+      r.acceptance.diagnosis = "your files look like: " + alt->what;
+      r.warnings.push_back("the positions fit the accelerometer far better read as " + alt->what + " (scale / sigma " +
+                           fmt(alt->scale_significance.value_or(0)) + "; " + alt->position_note +
+                           "): the column map misreads the poses. Set " + lines + "; `camimu inspect` ranks every reading");
+    }
+  }
   r.solver.time_s = seconds_since(t_all);
   return r;
 }

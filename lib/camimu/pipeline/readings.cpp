@@ -25,6 +25,10 @@ constexpr double kPi = 3.14159265358979323846;
 // w-first read x-first 1.8 % against R_cam_world 1.8 %; distinct readings differ by 5-40x).
 constexpr double kTieRatio = 1.5;
 constexpr double kPositionFitSpan_s = 60.0;
+// A reading whose scale significance is this many times the one as given fits clearly better.
+// Measured ratios of correct to rotation-equivalent misreadings: 6.2 (phone D1), 72 (EuRoC
+// MH_01), 50 (TUM-VI room1); between correct readings of one file they are 1.
+constexpr double kClearlyBetter = 3.0;
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -459,6 +463,38 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
     report.configured_is_best = false;
   }
   return report;
+}
+
+std::optional<Reading> better_equivalent_reading(const ImuSeries& imu, const Trajectory& trajectory,
+                                                 const CalibrateConfig& config) {
+  const TrajectoryFormat& f = config.trajectory_format;
+  if (trajectory.poses.size() < 10) return std::nullopt;
+  const std::vector<RawPose> raw = raw_fields(trajectory.poses, f);
+  const PoseRotation other_rotation =
+      f.rotation == PoseRotation::R_world_cam ? PoseRotation::R_cam_world : PoseRotation::R_world_cam;
+  const PosePosition other_position =
+      f.position == PosePosition::p_world_cam ? PosePosition::p_cam_world : PosePosition::p_world_cam;
+  const QuaternionOrder other_order =
+      reads_x_first(f) ? QuaternionOrder::w_first_read_x_first : QuaternionOrder::x_first_read_w_first;
+  const PoseReading given{QuaternionOrder::as_read, f.rotation, f.position};
+  Reading as_given;
+  describe(given, config, true, as_given);
+  position_fit(imu.samples, poses_for(raw, given), config, as_given);
+  std::optional<Reading> best;
+  for (const PoseReading& alt : {PoseReading{other_order, other_rotation, f.position},
+                                 PoseReading{QuaternionOrder::as_read, f.rotation, other_position}}) {
+    Reading r;
+    describe(alt, config, true, r);
+    position_fit(imu.samples, poses_for(raw, alt), config, r);
+    if (!r.scale_significance) continue;
+    const double floor = kClearlyBetter * as_given.scale_significance.value_or(0);
+    if (*r.scale_significance > floor && (!best || *r.scale_significance > *best->scale_significance)) best = r;
+  }
+  if (best) {
+    best->rotation_agrees = true;
+    best->position_note = "as given: scale / sigma " + fmt("%.3g", as_given.scale_significance.value_or(0));
+  }
+  return best;
 }
 
 std::string reading_advice(const ReadingReport& report) {

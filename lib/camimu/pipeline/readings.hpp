@@ -54,6 +54,14 @@ struct ReadingReport {
 ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
                             bool fit_positions);
 
+// For a trajectory read with a column map (format generic), where the quaternion order is the
+// user's: the reading rotation-equivalent to the one given (the other order with the other
+// direction) and the other position meaning, each judged by a free-scale solve against the
+// reading as given. Returns the alternative when its scale significance is kClearlyBetter (3)
+// times the given one's, else nothing. Three solves over the first 60 s of poses.
+std::optional<Reading> better_equivalent_reading(const ImuSeries& imu, const Trajectory& trajectory,
+                                                 const CalibrateConfig& config);
+
 // One sentence for calibrate's refusal: the best reading and the settings for it, or that none
 // fits (the files may not belong together).
 std::string reading_advice(const ReadingReport& report);
