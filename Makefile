@@ -4,7 +4,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEB_PACKAGES = cmake g++ make libeigen3-dev libceres-dev libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libssl-dev
 SUDO = $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build demo test bench asan fuzz clean
+.PHONY: all deps configure build demo test bench asan fuzz clean
 
 all: build
 
@@ -18,13 +18,19 @@ deps:
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
 	fi
 
-$(BUILD)/CMakeCache.txt:
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
+# Configure when build/ is new or CMAKE_ARGS differ from the last configure's (kept in a stamp).
+configure:
+	@mkdir -p $(BUILD); \
+	if [ ! -f $(BUILD)/CMakeCache.txt ] || [ "$$(cat $(BUILD)/.cmake_args 2>/dev/null)" != "$(CMAKE_ARGS)" ]; then \
+	  cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS) && printf '%s' "$(CMAKE_ARGS)" > $(BUILD)/.cmake_args; \
+	fi
 
-build: deps $(BUILD)/CMakeCache.txt
+build: deps configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
+# The demo needs only the executable, not the test suite.
+demo: deps configure
+	cmake --build $(BUILD) -j $(JOBS) --target camimu
 	@rm -rf $(BUILD)/demo
 	./$(BUILD)/app/camimu calibrate --config data/calibrate.yaml --output-dir $(BUILD)/demo
 

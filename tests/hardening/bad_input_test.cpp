@@ -153,12 +153,9 @@ std::string join(const std::vector<std::string>& v) {
 void check_reader_case(const YAML::Node& c) {
   const std::string name = c["name"].as<std::string>();
   SCOPED_TRACE(name);
-  const auto t0 = std::chrono::steady_clock::now();
+  // No wall-clock limit here (it failed under ASan on a busy machine): a reader that hangs on a
+  // case is stopped by ctest's per-test TIMEOUT.
   const ReaderOutcome o = run_reader(c);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (c["max_seconds"]) {
-    EXPECT_LE(seconds, c["max_seconds"].as<double>()) << name << " took too long";
-  }
   const YAML::Node expect = c["expect"];
   if (expect["error"]) {
     const YAML::Node e = expect["error"];
@@ -321,14 +318,14 @@ class Companions {
   Rows imu_, traj_;
 };
 
-// Runs the calibrate cases with (known_bugs) or without a `bug:` entry.
-void run_calibrate_cases(bool known_bugs) {
+// Runs every calibrate case. A known bug is written as a case that expects the right behaviour,
+// so it fails until fixed; `bug:` entries (the old skip mechanism) are rejected.
+void run_calibrate_cases() {
   Companions comp;
   size_t n = 0;
-  std::string bugs;
   for (const auto& c : load_cases()) {
     if (c["kind"].as<std::string>() != "calibrate") continue;
-    if (static_cast<bool>(c["bug"]) != known_bugs) continue;
+    EXPECT_FALSE(c["bug"]) << c["name"].as<std::string>() << ": `bug:` cases are not skipped any more; expect the fix";
     ++n;
     const std::string name = c["name"].as<std::string>();
     SCOPED_TRACE(name);
@@ -346,26 +343,15 @@ void run_calibrate_cases(bool known_bugs) {
     const RunResult r = run(args, comp.dir() + "/" + name + ".stderr");
     ASSERT_FALSE(r.signaled) << name << ": killed by signal " << r.signal << "\n" << r.err;
     ASSERT_LT(r.exit_code, 128) << name << "\n" << r.err;
-    if (known_bugs) {
-      bool as_expected = r.exit_code == c["expect"]["exit"].as<int>();
-      for (const auto& s : c["expect"]["stderr"]) as_expected = as_expected && r.err.find(s.as<std::string>()) != std::string::npos;
-      if (!as_expected)
-        bugs += "BUG: " + name + ": " + c["bug"].as<std::string>() + " (exit " + std::to_string(r.exit_code) + ")\n";
-      continue;
-    }
     EXPECT_EQ(r.exit_code, c["expect"]["exit"].as<int>()) << name << " stderr:\n" << r.err;
     for (const auto& s : c["expect"]["stderr"])
       EXPECT_NE(r.err.find(s.as<std::string>()), std::string::npos)
           << name << ": stderr lacks '" << s.as<std::string>() << "':\n" << r.err;
   }
-  if (!known_bugs) {
-    EXPECT_GE(n, 5u);
-  }
-  if (!bugs.empty()) GTEST_SKIP() << bugs;
+  EXPECT_GE(n, 5u);
 }
 
-TEST(BadInput, CalibrateCases) { run_calibrate_cases(false); }
-TEST(BadInput, CalibrateKnownBugs) { run_calibrate_cases(true); }
+TEST(BadInput, CalibrateCases) { run_calibrate_cases(); }
 
 }  // namespace
 }  // namespace camimu

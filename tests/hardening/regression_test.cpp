@@ -1,6 +1,5 @@
-// Regressions for bugs found while hardening (fuzzing, docs/hardening.md). A test that still
-// fails is skipped with "BUG: ..." so the suite stays green until the library is fixed; remove the
-// skip branch together with the fix.
+// Regressions for bugs found while hardening (fuzzing, docs/hardening.md), each fixed: plain
+// assertions, so a regression fails the suite.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -34,8 +33,8 @@ TEST(Regression, ImuStampSpanBeyondInt64IsRejected) {
   const std::string text = "-9000000000000000000,0,0,0,0,0,9.8\n9000000000000000000,0,0,0,0,0,9.8\n";
   try {
     const ImuSeries s = parse_imu_csv_text(text, "span.csv", ImuFormat{});
-    GTEST_SKIP() << "BUG: IMU stamps -9e18 and 9e18 ns were accepted (" << s.samples.size()
-                 << " samples); the step between them overflows int64 (UB in median_step_ns_of)";
+    FAIL() << "IMU stamps -9e18 and 9e18 ns were accepted (" << s.samples.size()
+           << " samples); the step between them overflows int64 (UB in median_step_ns_of)";
   } catch (const InputError& e) {
     // Fixed by rejecting |t| > 2^62 ns: the first line already fails.
     EXPECT_EQ(e.line(), 1u) << e.what();
@@ -48,8 +47,8 @@ TEST(Regression, TrajectoryStampSpanBeyondInt64IsRejected) {
   const std::string text = "-9000000000 0 0 0 0 0 0 1\n9000000000 0 0 0 0 0 0 1\n";
   try {
     const Trajectory t = parse_trajectory_text(text, "span.tum", TrajectoryFormat{});
-    GTEST_SKIP() << "BUG: TUM stamps -9e9 and 9e9 s were accepted (" << t.poses.size()
-                 << " poses); the step between them overflows int64 (UB in median_step_ns_of)";
+    FAIL() << "TUM stamps -9e9 and 9e9 s were accepted (" << t.poses.size()
+           << " poses); the step between them overflows int64 (UB in median_step_ns_of)";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 1u) << e.what();
     EXPECT_EQ(e.field(), "timestamp") << e.what();
@@ -81,8 +80,6 @@ TEST(Regression, ConfigWithNonScalarKeyIsAnInputError) {
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   std::stringstream err;
   err << std::ifstream(err_path).rdbuf();
-  if (WEXITSTATUS(status) == 1)
-    GTEST_SKIP() << "BUG: a non-scalar YAML key in the config exits 1 (internal error), not 2: " << err.str();
   EXPECT_EQ(WEXITSTATUS(status), 2) << err.str();
   EXPECT_NE(err.str().find("seq_key.yaml:1"), std::string::npos) << err.str();
 }
@@ -98,10 +95,8 @@ TEST(Regression, DuplicateStampKeepsQuaternionSignContinuous) {
   const Trajectory t = parse_trajectory_text(text, "dup.tum", TrajectoryFormat{});
   ASSERT_EQ(t.poses.size(), 2u);
   const double dot = t.poses[0].q_world_cam.coeffs().dot(t.poses[1].q_world_cam.coeffs());
-  if (dot < 0)
-    GTEST_SKIP() << "BUG: quaternion sign flips after a duplicate stamp (dot = " << dot
-                 << "); parse_trajectory_text compares with the replaced pose, not poses[n-2]";
-  EXPECT_GE(dot, 0.0);
+  EXPECT_GE(dot, 0.0) << "the quaternion's sign flips after a duplicate stamp: parse_trajectory_text compared with "
+                         "the replaced pose, not poses[n-2]";
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 # Calibrate cases (kind calibrate) run the camimu binary on companion files derived from the
 # bundled sample (data/imu0.csv, data/cam0_vio_openvins.tum) by the named transform, and expect
 #   exit: <code> (DESIGN.md: 2 input error, 3 not trustworthy) and stderr: [substrings].
-# A crash (signal, exit code > 128) always fails. A case with `bug:` documents a known wrong
-# behaviour: while it still differs from `expect`, the test reports it as a skip "BUG: ...".
+# A crash (signal, exit code > 128) always fails. A known bug is a case that expects the right
+# behaviour: it fails until the bug is fixed (there is no skip).
 cases:
   # ---- IMU reader (EuRoC layout unless `format` says otherwise) ----
   - {name: imu_truncated_last_line, kind: imu, format: euroc, file: imu_truncated_last_line.csv,
@@ -37,12 +37,12 @@ cases:
      expect: {accepted: {count: 12, warning: "looks like deg/s; set gyro_unit: degps"}}}
   - {name: imu_binary, kind: imu, format: euroc, file: imu_binary.bin,
      expect: {error: {message: "binary data: this does not look like a text file", line: 1, field: ""}}}
-  # 5 MB in one line without a newline ("1,1,1,..."): must fail fast, not hang.
+  # 5 MB in one line without a newline ("1,1,1,..."): must fail, not hang (ctest's timeout).
   - {name: imu_huge_single_line, kind: imu, format: euroc, generate: {repeat: "1,", bytes: 5242880},
-     max_seconds: 5, expect: {error: {message: "expected 7 comma-separated fields, got 2621440", line: 1, field: ""}}}
+     expect: {error: {message: "expected 7 comma-separated fields, got 2621440", line: 1, field: ""}}}
   # 5 MB of letters: taken as the header line, then nothing is left.
   - {name: imu_huge_header_line, kind: imu, format: euroc, generate: {repeat: "abcdefgh", bytes: 5242880},
-     max_seconds: 5, expect: {error: {message: "no data lines", line: 0, field: ""}}}
+     expect: {error: {message: "no data lines", line: 0, field: ""}}}
 
   # ---- trajectory reader (TUM unless `format` says otherwise) ----
   - {name: traj_empty, kind: trajectory, format: tum, file: traj_empty.tum,
@@ -67,7 +67,7 @@ cases:
   - {name: traj_binary_as_tum, kind: trajectory, format: tum, file: imu_binary.bin,
      expect: {error: {message: "binary data", line: 1, field: ""}}}
   - {name: traj_huge_single_line, kind: trajectory, format: tum, generate: {repeat: "1 ", bytes: 5242880},
-     max_seconds: 5, expect: {error: {message: "expected 8 space-separated fields, got 2621440", line: 1, field: ""}}}
+     expect: {error: {message: "expected 8 space-separated fields, got 2621440", line: 1, field: ""}}}
 
   # ---- calibrate runs on derived companion files (transforms in bad_input_test.cpp) ----
   - {name: calib_zero_gyro, kind: calibrate, imu: zero_gyro, trajectory: none,
@@ -93,8 +93,8 @@ cases:
   - {name: calib_quaternion_wxyz, kind: calibrate, imu: none, trajectory: quaternion_wxyz,
      expect: {exit: 3, stderr: ["calibration not trustworthy", "rotations disagree", "w-first"]}}
   # The noise-based acceptance (analysis/rotation_agreement.hpp) must still refuse these, and the
-  # message names the reading that fits. On this sample the orientation barely changes, so the
-  # pose misreadings are equivalent and all named; the IMU ones are unique.
+  # message names the reading that fits; pose misreadings that are equivalent for the rotations
+  # are told apart by step-2 fits (pipeline/readings.hpp).
   - {name: calib_inverse_poses, kind: calibrate, imu: none, trajectory: inverse_poses,
      expect: {exit: 3, stderr: ["rotations disagree", "inverted"]}}
   - {name: calib_swapped_gyro_accel, kind: calibrate, imu: swap_gyro_accel, trajectory: none,
