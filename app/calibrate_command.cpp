@@ -52,7 +52,7 @@ CalibrateConfig make_config(const CalibrateArgs& a) {
   if (a.gyro_noise) c.solver.imu_noise.gyro_noise_density_radps_sqrthz = *a.gyro_noise;
   if (a.accel_noise) c.solver.imu_noise.accel_noise_density_mps2_sqrthz = *a.accel_noise;
   if (a.gravity_norm) c.solver.gravity_norm_mps2 = *a.gravity_norm;
-  if (!a.loss.empty()) c.solver.loss = a.loss == "huber" ? RobustLoss::huber : a.loss == "cauchy" ? RobustLoss::cauchy : RobustLoss::none;
+  if (!a.loss.empty()) c.solver.loss = robust_loss_from_name(a.loss).value_or(RobustLoss::none);  // CLI11 checked the name
   if (a.max_rotation_residual_deg) c.gates.max_rotation_residual_deg = a.max_rotation_residual_deg;
   if (a.max_sigma_rotation_deg) c.gates.max_sigma_rotation_deg = a.max_sigma_rotation_deg;
   if (a.max_sigma_time_offset_s) c.gates.max_sigma_time_offset_s = a.max_sigma_time_offset_s;

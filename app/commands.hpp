@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+#include "camimu/core/exit_code.hpp"
+
 namespace camimu::app {
 
 struct Command {
@@ -16,13 +18,6 @@ Command add_simulate_command(CLI::App& app);
 Command add_batch_command(CLI::App& app);
 Command add_inspect_command(CLI::App& app);
 
-// Exit codes, DESIGN.md §2.
-enum ExitCode : int {
-  kExitOk = 0,
-  kExitInternal = 1,
-  kExitInput = 2,
-  kExitUntrustworthy = 3,
-  kExitGateFailed = 4,
-};
+// Exit codes: camimu::ExitCode (core/exit_code.hpp), shared with batch.
 
 }  // namespace camimu::app

@@ -26,6 +26,7 @@ Exit codes:
 
 int main(int argc, char** argv) {
   using namespace camimu::app;
+  using camimu::kExitInput, camimu::kExitUntrustworthy, camimu::kExitInternal;
   CLI::App app{kDescription, "camimu"};
   app.set_version_flag("--version", std::string("camimu ") + camimu::kVersion);
   app.require_subcommand(1);

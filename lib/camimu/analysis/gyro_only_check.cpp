@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
 namespace {
-constexpr double kRadToDeg = 180.0 / M_PI;
 }  // namespace
 
 bool check_against_gyro_only(const Step1Result& s1, const Step1State& final_state,

@@ -10,11 +10,11 @@
 
 #include "camimu/calib/cost_storage.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/core/units.hpp"
 
 namespace camimu {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 std::string group_of(const std::string& name) { return name.substr(0, name.find('.')); }
 

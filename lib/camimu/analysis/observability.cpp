@@ -11,11 +11,11 @@
 #include "camimu/analysis/held_prior.hpp"
 #include "camimu/analysis/single_axis.hpp"
 #include "camimu/core/log.hpp"
+#include "camimu/core/units.hpp"
 
 namespace camimu {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 // Smallest change of each parameter that matters, in its tangent unit.
 double resolution(const std::string& name) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "camimu/core/robust_stats.hpp"
+#include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -12,7 +13,6 @@ namespace {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kNoiseFloors = 20.0;  // window rotation >= 20 x noise: noise <= 5 % of it
 constexpr size_t kMinWindows = 10;
 
@@ -69,7 +69,7 @@ RotationAgreement rotation_agreement(const IntervalSet& set, const std::vector<S
   for (size_t w = 1;;) {
     const WindowStats s = windows_of(set, poses, x, w);
     if (s.count < kMinWindows) break;
-    if (chosen_w > 0 && s.median_rotation > M_PI / 2) break;  // keep the last window below 90 deg
+    if (chosen_w > 0 && s.median_rotation > kPi / 2) break;  // keep the last window below 90 deg
     chosen = s;
     chosen_w = w;
     if (s.median_rotation >= kNoiseFloors * floor_of(s.median_duration)) break;

@@ -13,6 +13,16 @@ namespace camimu {
 
 enum class RobustLoss { none, huber, cauchy };
 
+// The loss's name in configs, on the command line and in calibration.yaml.
+inline const char* robust_loss_name(RobustLoss loss) {
+  return loss == RobustLoss::huber ? "huber" : loss == RobustLoss::cauchy ? "cauchy" : "none";
+}
+inline std::optional<RobustLoss> robust_loss_from_name(const std::string& name) {
+  for (const RobustLoss l : {RobustLoss::huber, RobustLoss::cauchy, RobustLoss::none})
+    if (name == robust_loss_name(l)) return l;
+  return std::nullopt;
+}
+
 struct SolverOptions {
   ImuNoise imu_noise;                       // datasheet densities; gyro density weights step 1
   // Effective accelerometer density used to weight step 2 (covers unmodelled errors; see docs).

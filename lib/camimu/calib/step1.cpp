@@ -16,6 +16,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/parallel.hpp"
 #include "camimu/core/log.hpp"
+#include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -25,7 +26,6 @@ using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
 namespace {
-constexpr double kDeg = M_PI / 180.0;
 int64_t to_ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
 }  // namespace
 
@@ -55,7 +55,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   const int64_t period = median_imu_period_ns(imu);
   const int64_t max_step = static_cast<int64_t>(options.max_gap_periods * static_cast<double>(period));
   const int64_t off_ns = to_ns(lin.time_offset_s);
-  const double sc2 = std::pow(options.rotation_noise_deg * kDeg, 2);
+  const double sc2 = std::pow(options.rotation_noise_deg * kDegToRad, 2);
   ImuNoise noise = options.imu_noise;
   if (with_accel_terms) noise.accel_noise_density_mps2_sqrthz = options.accel_weight_noise_density_mps2_sqrthz;
   // Intervals are independent: chunks of camera intervals preintegrate in parallel into their
@@ -148,7 +148,7 @@ RotationInit initial_rotation(const IntervalSet& intervals, const std::vector<St
       continue;
     }
     const Vector3d phi_cam = lie::log_q(poses[i].q_world_cam.conjugate() * poses[j].q_world_cam);
-    if (phi_cam.norm() > options.min_rotation_init_deg * kDeg && phi_cam.norm() < 150 * kDeg) {
+    if (phi_cam.norm() > options.min_rotation_init_deg * kDegToRad && phi_cam.norm() < 150 * kDegToRad) {
       B += lie::log(dR) * phi_cam.transpose();
       ++out.windows_used;
     }
@@ -170,7 +170,7 @@ Vector3d initial_gyro_bias(const IntervalSet& intervals, const Quaterniond& q_im
   Vector3d g = Vector3d::Zero();
   for (const RotationInterval& m : intervals.rotation) {
     const Vector3d e0 = lie::log(m.dR.transpose() * R_cb * m.C0 * R_cb.transpose());
-    if (e0.norm() > 5 * kDeg) continue;  // grossly wrong interval: skip for the init
+    if (e0.norm() > 5 * kDegToRad) continue;  // grossly wrong interval: skip for the init
     H += m.d_dR_d_bg.transpose() * m.d_dR_d_bg;
     g += m.d_dR_d_bg.transpose() * e0;
   }
@@ -297,7 +297,7 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
     so.imu_period_s = 1e-9 * static_cast<double>(imu_period_ns);
     so.max_half_width_s = options.time_offset_scan_max_half_width_s;
     so.camera_rotation_noise_rad =
-        (options.pose_rotation_noise_estimate_deg > 0 ? options.pose_rotation_noise_estimate_deg : options.rotation_noise_deg) * kDeg;
+        (options.pose_rotation_noise_estimate_deg > 0 ? options.pose_rotation_noise_estimate_deg : options.rotation_noise_deg) * kDegToRad;
     so.gyro_noise_density_radps_sqrthz = options.imu_noise.gyro_noise_density_radps_sqrthz;
     so.loss_scale = options.loss_scale;
     so.max_gap_periods = options.max_gap_periods;

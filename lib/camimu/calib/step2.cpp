@@ -19,6 +19,7 @@
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/parallel.hpp"
+#include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -183,7 +184,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   // The rows' length from the data (step2_interval.hpp), then rows over that many poses. The
   // pose rotation noise there is at most what step 1's residuals allow: per axis, their robust
   // variance is 2 sigma_c^2 plus the gyro's sigma_g^2 dt.
-  double sigma_c = options.pose_rotation_noise_estimate_deg * M_PI / 180.0;
+  double sigma_c = options.pose_rotation_noise_estimate_deg * kPi / 180.0;
   if (!step1.intervals.rotation.empty()) {
     std::vector<double> dts;
     for (const Preintegrated& pre : step1.intervals.preintegrated) dts.push_back(pre.dt_s);
@@ -378,7 +379,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
                ": cost " + std::to_string(summary.final_cost) + ", p_imu_cam_mm [" + std::to_string(1e3 * p_bc.x()) +
                " " + std::to_string(1e3 * p_bc.y()) + " " + std::to_string(1e3 * p_bc.z()) + "], time_offset_us " +
                std::to_string(1e6 * x.time_offset_s) + ", rotation change from step 1 deg " +
-               std::to_string(lie::log(step1.state.q_imu_cam.toRotationMatrix().transpose() * x.q_imu_cam.toRotationMatrix()).norm() * 180.0 / M_PI));
+               std::to_string(lie::log(step1.state.q_imu_cam.toRotationMatrix().transpose() * x.q_imu_cam.toRotationMatrix()).norm() * 180.0 / kPi));
     lin = x;
     if (!moved && !rescaled && round > 0) break;
     // Re-preintegrate at the new offset and bias (only when they moved); re-weight at the new

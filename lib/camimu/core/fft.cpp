@@ -1,4 +1,5 @@
 #include "camimu/core/fft.hpp"
+#include "camimu/core/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,7 +22,7 @@ void fft(Spectrum& a, bool inverse) {
   }
   std::vector<double> wr(n / 2), wi(n / 2);
   for (size_t k = 0; k < n / 2; ++k) {
-    const double angle = (inverse ? 2.0 : -2.0) * M_PI * static_cast<double>(k) / static_cast<double>(n);
+    const double angle = (inverse ? 2.0 : -2.0) * kPi * static_cast<double>(k) / static_cast<double>(n);
     wr[k] = std::cos(angle);
     wi[k] = std::sin(angle);
   }

@@ -12,6 +12,7 @@
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
+#include "camimu/core/units.hpp"
 #include "camimu/io/imu_checks.hpp"
 #include "camimu/io/parse_util.hpp"
 #include "camimu/io/ros_csv.hpp"
@@ -21,7 +22,6 @@ namespace {
 using namespace io_detail;
 
 constexpr const char* kFieldNames[7] = {"timestamp", "w_x", "w_y", "w_z", "a_x", "a_y", "a_z"};
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 std::string fmt_g(double v) {
   char buf[64];

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "camimu/core/errors.hpp"
+#include "camimu/core/units.hpp"
 #include "camimu/io/imu_checks.hpp"
 #include "camimu/io/parse_util.hpp"
 
@@ -13,7 +14,6 @@ namespace camimu {
 namespace {
 using namespace io_detail;
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 std::string fmt_s(double t_s) {
   char buf[64];

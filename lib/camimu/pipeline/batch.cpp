@@ -14,8 +14,10 @@
 #include <thread>
 
 #include "camimu/core/errors.hpp"
+#include "camimu/core/exit_code.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/sha256.hpp"
+#include "camimu/core/units.hpp"
 #include "camimu/pipeline/calibrate.hpp"
 #include "camimu/pipeline/gates.hpp"
 #include "camimu/report/output_dir.hpp"
@@ -107,7 +109,7 @@ void fill_expectation_errors(BatchJobOutcome& o, const QualityGates& g) {
   const Eigen::Quaterniond q(o.q_imu_cam_xyzw[3], o.q_imu_cam_xyzw[0], o.q_imu_cam_xyzw[1], o.q_imu_cam_xyzw[2]);
   const Eigen::Matrix3d R_exp = g.expect_T_imu_cam->topLeftCorner<3, 3>();
   const Eigen::Matrix3d R_err = R_exp.transpose() * q.normalized().toRotationMatrix();
-  o.rotation_error_deg = Eigen::AngleAxisd(R_err).angle() * 180.0 / M_PI;
+  o.rotation_error_deg = Eigen::AngleAxisd(R_err).angle() * 180.0 / kPi;
   if (o.p_imu_cam_m) o.translation_error_m = (*o.p_imu_cam_m - g.expect_T_imu_cam->topRightCorner<3, 1>()).norm();
 }
 
@@ -351,28 +353,28 @@ BatchJobOutcome run_batch_job(const BatchJob& job, const std::string& output_dir
     fill_from_result(o, r, config.gates);
     if (untrustworthy(r, config)) {
       o.status = "untrustworthy";
-      o.exit_code = 3;
+      o.exit_code = kExitUntrustworthy;
       o.message = "calibration not trustworthy: status " + r.status;
       if (!r.observability.advice.empty()) o.message += "; " + join(r.observability.advice, "; ");
     } else {
       const std::vector<std::string> failures = check_gates(r, config.gates);
       o.status = failures.empty() ? "ok" : "gate-failed";
-      o.exit_code = failures.empty() ? 0 : 4;
+      o.exit_code = failures.empty() ? kExitOk : kExitGateFailed;
       o.message = join(failures, "; ");
     }
     o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fs::create_directories(dir, ec);  // an untrustworthy job wrote no results, but keeps its record
     write_file_atomic((fs::path(dir) / "job.yaml").string(), job_yaml(job, o));
   } catch (const InputError& e) {
-    o.status = "error", o.exit_code = 2, o.message = e.what();
+    o.status = "error", o.exit_code = kExitInput, o.message = e.what();
   } catch (const UsageError& e) {
-    o.status = "error", o.exit_code = 2, o.message = e.what();
+    o.status = "error", o.exit_code = kExitInput, o.message = e.what();
   } catch (const CalibrationError& e) {
-    o.status = "error", o.exit_code = 3, o.message = std::string("calibration not trustworthy: ") + e.what();
+    o.status = "error", o.exit_code = kExitUntrustworthy, o.message = std::string("calibration not trustworthy: ") + e.what();
   } catch (const std::exception& e) {
-    o.status = "error", o.exit_code = 1, o.message = std::string("internal error: ") + e.what();
+    o.status = "error", o.exit_code = kExitInternal, o.message = std::string("internal error: ") + e.what();
   } catch (...) {
-    o.status = "error", o.exit_code = 1, o.message = "internal error: unknown exception";
+    o.status = "error", o.exit_code = kExitInternal, o.message = "internal error: unknown exception";
   }
   o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (o.exit_code != 0) log::error("[" + job.name + "] " + o.status + " (exit " + std::to_string(o.exit_code) + "): " + o.message);
@@ -445,7 +447,7 @@ BatchResult run_batch(const BatchManifest& manifest, const BatchOptions& options
           o = run_batch_job(job, options.output_dir);
         }
       } catch (const std::exception& e) {  // never lose a worker (run_batch_job does not throw)
-        o.name = job.name, o.status = "error", o.exit_code = 1, o.message = std::string("internal error: ") + e.what();
+        o.name = job.name, o.status = "error", o.exit_code = kExitInternal, o.message = std::string("internal error: ") + e.what();
       }
       std::lock_guard<std::mutex> lock(done_mutex);
       result.outcomes[i] = o;
@@ -569,7 +571,7 @@ std::string batch_summary_markdown(const std::vector<BatchJobOutcome>& outcomes)
   }
   size_t ok = 0, skipped = 0;
   for (const auto& o : outcomes) {
-    ok += o.exit_code == 0;
+    ok += o.exit_code == kExitOk;
     skipped += o.status == "skipped (resume)";
   }
   s += "\n" + std::to_string(outcomes.size()) + " jobs: " + std::to_string(ok) + " exit 0, " +

@@ -20,6 +20,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/sha256.hpp"
+#include "camimu/core/units.hpp"
 #include "camimu/io/imu_csv.hpp"
 #include "camimu/io/imu_streams.hpp"
 #include "camimu/io/trajectory_reader.hpp"
@@ -31,7 +32,6 @@
 namespace camimu {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -65,7 +65,7 @@ void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
   r.options["accel_weight_noise_density_mps2_sqrthz"] = fmt(s.accel_weight_noise_density_mps2_sqrthz);
   r.options["rotation_noise_deg"] = fmt(s.rotation_noise_deg);
   r.options["position_noise_m"] = fmt(s.position_noise_m);
-  r.options["loss"] = s.loss == RobustLoss::huber ? "huber" : s.loss == RobustLoss::cauchy ? "cauchy" : "none";
+  r.options["loss"] = robust_loss_name(s.loss);
   r.options["loss_scale"] = fmt(s.loss_scale);
   r.options["time_offset_search_window_s"] = fmt(c.alignment.search_window_s);
   r.options["gravity_norm_mps2"] = fmt(s.gravity_norm_mps2);

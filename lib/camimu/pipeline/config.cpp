@@ -333,10 +333,9 @@ void apply_config_yaml(const YAML::Node& root, const std::string& src, const std
                 "accel_weight_noise_density_mps2_sqrthz", "joint_refinement", "init_window_s", "step2_interval_s"});
     if (n["loss"]) {
       const std::string v = get<std::string>(n["loss"], src, "solver.loss");
-      if (v == "huber") c.solver.loss = RobustLoss::huber;
-      else if (v == "cauchy") c.solver.loss = RobustLoss::cauchy;
-      else if (v == "none") c.solver.loss = RobustLoss::none;
-      else throw InputError(src, line_of(n["loss"]), "solver.loss", "expected huber, cauchy or none; got '" + v + "'");
+      const std::optional<RobustLoss> loss = robust_loss_from_name(v);
+      if (!loss) throw InputError(src, line_of(n["loss"]), "solver.loss", "expected huber, cauchy or none; got '" + v + "'");
+      c.solver.loss = *loss;
     }
     if (n["loss_scale"]) c.solver.loss_scale = get<double>(n["loss_scale"], src, "solver.loss_scale");
     if (n["max_iterations"]) c.solver.max_iterations = get<int>(n["max_iterations"], src, "solver.max_iterations");

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -39,7 +40,7 @@ std::vector<std::string> check_gates(const CalibrationResult& r, const QualityGa
   if (g.expect_T_imu_cam) {
     const Eigen::Matrix3d R_exp = g.expect_T_imu_cam->topLeftCorner<3, 3>();
     const double err_deg =
-        lie::log(R_exp.transpose() * r.q_imu_cam.normalized().toRotationMatrix()).norm() * 180.0 / M_PI;
+        lie::log(R_exp.transpose() * r.q_imu_cam.normalized().toRotationMatrix()).norm() * 180.0 / kPi;
     if (err_deg > g.tolerance_deg) out.push_back(fail("expect.T_imu_cam rotation", err_deg, g.tolerance_deg, "deg"));
     if (r.p_imu_cam_m) {
       const double err_m = (*r.p_imu_cam_m - g.expect_T_imu_cam->topRightCorner<3, 1>()).norm();

@@ -11,6 +11,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/robust_stats.hpp"
+#include "camimu/core/units.hpp"
 #include "camimu/io/parse_util.hpp"
 #include "camimu/pipeline/calibrate.hpp"
 #include "camimu/sync/pose_noise.hpp"
@@ -19,7 +20,6 @@
 namespace camimu {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Rotation residuals within this factor of the best do not tell readings apart: on a trajectory
 // whose orientation barely changes some misreadings are nearly equivalent (the bundled sample:
 // w-first read x-first 1.8 % against R_cam_world 1.8 %; distinct readings differ by 5-40x).

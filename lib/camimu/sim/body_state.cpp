@@ -3,12 +3,12 @@
 
 #include <cmath>
 
+#include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // x(t) = sum_k A_k sin(w_k t + ph_k), w_k = 2 pi f_k, and its first two time derivatives:
 //   x'(t) = sum_k A_k w_k cos(w_k t + ph_k),  x''(t) = -sum_k A_k w_k^2 sin(w_k t + ph_k).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"
 #include "camimu/sim/body_state.hpp"
 #include "camimu/sim/generate.hpp"
@@ -19,7 +20,6 @@ double imu_time_of_camera_stamp_s(const SimConfig& c, int64_t t_cam_ns) {
 
 namespace detail {
 namespace {
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 Eigen::Vector3d random_unit(std::mt19937_64& rng, std::normal_distribution<double>& n01) {
   Eigen::Vector3d v = normal3(rng, n01);
