@@ -15,18 +15,22 @@ function(camimu_module name)
   add_library(camimu::${name} ALIAS camimu_${name})
 endfunction()
 
+# Each module links exactly the modules it includes, all of lower layers (tools/check_layers.cmake,
+# run by `make test`): 0 core | 1 lie | 2 io, sync, imu, sim | 3 calib | 4 analysis | 5 report |
+# 6 pipeline.
 camimu_module(core Eigen3::Eigen Threads::Threads OpenSSL::Crypto)
-camimu_module(lie camimu::core)
-camimu_module(io camimu::core yaml-cpp)
+camimu_module(lie Eigen3::Eigen)
+camimu_module(io camimu::core)
 camimu_module(sync camimu::core camimu::lie)
 camimu_module(imu camimu::core camimu::lie)
-camimu_module(calib camimu::imu camimu::sync Ceres::ceres)
-camimu_module(analysis camimu::calib)
-camimu_module(sim camimu::lie camimu::io)
-camimu_module(report camimu::analysis camimu::io)
+camimu_module(sim camimu::core camimu::lie yaml-cpp)
+camimu_module(calib camimu::core camimu::imu camimu::lie Ceres::ceres)
+camimu_module(analysis camimu::calib camimu::core camimu::imu camimu::lie)
+camimu_module(report camimu::analysis camimu::core yaml-cpp)
 include(camimu/report/html_assets.cmake)
 add_dependencies(camimu_report camimu_report_assets)
-camimu_module(pipeline camimu::report camimu::analysis camimu::calib camimu::io)
+camimu_module(pipeline camimu::analysis camimu::calib camimu::core camimu::io camimu::lie camimu::report camimu::sync
+  yaml-cpp)
 
 add_library(camimu_all INTERFACE)
 target_link_libraries(camimu_all INTERFACE camimu::pipeline camimu::sim camimu::report

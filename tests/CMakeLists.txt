@@ -31,3 +31,7 @@ foreach(dir ${_dirs})
     endif()
   endif()
 endforeach()
+
+# The library's layers only point down and lib/CMakeLists.txt links what each module includes.
+add_test(NAME Layers.IncludesPointDown
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tools/check_layers.cmake)

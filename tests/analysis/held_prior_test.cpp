@@ -169,10 +169,11 @@ TEST(HeldPrior, HeldSolveAnalysisPropagatesTheLeverArmPriorIntoYaw) {
     info.weighted_sum_sq = 994.0 + hold.weighted_sum_sq;  // variance factor 1
     return info;
   };
-  CalibrateConfig config;
-  config.solver.hold = spec;
-  config.solver.fix_gyro_bias = config.solver.fix_time_offset = true;
-  apply_uncertainty_and_observability(with_hold(H_data), with_hold(H_pred), {}, {}, state, config, r);
+  SolverOptions solver;
+  solver.hold = spec;
+  solver.fix_gyro_bias = solver.fix_time_offset = true;
+  apply_uncertainty_and_observability(with_hold(H_data), with_hold(H_pred), {}, {}, state, solver,
+                                      ObservabilityThresholds{}, true, r);
 
   ASSERT_TRUE(r.sigma.rotation_deg.has_value());
   EXPECT_NEAR(r.sigma.rotation_deg->z(), std::sqrt(1.0 / a + 0.87 * 0.87 * 0.05 * 0.05) * 180.0 / M_PI, 1e-6);

@@ -29,7 +29,8 @@
 #include "camimu/calib/information.hpp"
 #include "camimu/calib/step1.hpp"
 #include "camimu/core/result.hpp"
-#include "camimu/pipeline/config.hpp"
+#include "camimu/analysis/observability_options.hpp"
+#include "camimu/calib/solver_options.hpp"
 
 namespace camimu {
 

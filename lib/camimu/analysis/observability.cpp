@@ -344,15 +344,16 @@ void apply_held_prior(const Information& data, const HoldSpec& spec, const HeldP
 void apply_uncertainty_and_observability(const Information& measured, const Information& predicted_in,
                                          const std::vector<ImuSample>& imu,
                                          const std::vector<StampedPose>& poses, const Step1State& state,
-                                         const CalibrateConfig& config, CalibrationResult& r, HoldSpec* hold) {
+                                         const SolverOptions& solver, const ObservabilityThresholds& thresholds,
+                                         bool estimate_full, CalibrationResult& r, HoldSpec* hold) {
   ObservabilityReport& o = r.observability;
   o.analysed = true;
-  o.thresholds_weak = config.observability.weak;
-  o.thresholds_unobservable = config.observability.unobservable;
-  o.thresholds_single_axis_snr = config.observability.single_axis_snr;
+  o.thresholds_weak = thresholds.weak;
+  o.thresholds_unobservable = thresholds.unobservable;
+  o.thresholds_single_axis_snr = thresholds.single_axis_snr;
   excitation(imu, state.gyro_bias_radps, o);
   // A held solve's information includes the hold prior's stiffness: analyse the data alone.
-  const HoldSpec& held = config.solver.hold;
+  const HoldSpec& held = solver.hold;
   const bool held_solve = !held.empty() && held.names == measured.names;
   Information info = measured, predicted = predicted_in;
   if (held_solve) {
@@ -362,9 +363,9 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
     if (predicted_in.names == measured.names)
       predicted = without_hold(predicted_in, hold_information(held, state, p, ba, predicted_in.names));
   }
-  ParameterVerdicts pv = analyse_information(info, predicted, config.observability);
+  ParameterVerdicts pv = analyse_information(info, predicted, thresholds);
   // The time offset also needs angular acceleration above the gyro noise.
-  const double snr = time_offset_excitation_snr(r.rates, config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
+  const double snr = time_offset_excitation_snr(r.rates, solver.imu_noise.gyro_noise_density_radps_sqrthz);
   o.time_offset_excitation_snr = snr;
   for (auto& p : pv.per_dimension) {
     if (p.name != "time_offset_s") continue;
@@ -383,11 +384,11 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
   // Single-axis rotation without acceleration across the axis: R_imu_cam about the axis and
   // gravity about it are not determined, whatever the local information says.
   SingleAxisCheck axis;  // symmetric stays false unless checked
-  if (config.estimate_full && r.gravity_world_mps2) {
-    axis = check_single_axis(r.rates, imu, poses, state, config.solver.imu_noise.gyro_noise_density_radps_sqrthz,
-                             config.solver.imu_noise.accel_noise_density_mps2_sqrthz,
-                             std::max(1.0, config.solver.rotation_sigma_scale) * config.solver.rotation_noise_deg / kRadToDeg,
-                             config.observability.single_axis_snr);
+  if (estimate_full && r.gravity_world_mps2) {
+    axis = check_single_axis(r.rates, imu, poses, state, solver.imu_noise.gyro_noise_density_radps_sqrthz,
+                             solver.imu_noise.accel_noise_density_mps2_sqrthz,
+                             std::max(1.0, solver.rotation_sigma_scale) * solver.rotation_noise_deg / kRadToDeg,
+                             thresholds.single_axis_snr);
     o.single_axis_analysed = axis.analysed;
     o.rotation_axis_imu = axis.axis_imu;
     o.off_axis_rate_snr = axis.off_axis_rate_snr;
@@ -397,7 +398,7 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
                ", cross-axis accel snr " + (axis.cross_axis_accel_snr ? short_number(*axis.cross_axis_accel_snr) : "not computed"));
     if (axis.symmetric) mark_axis_symmetry(axis, *r.gravity_world_mps2, r.p_imu_cam_m, pv);
   }
-  if (held_solve) apply_held_prior(info, held, config.observability.held_prior_sigma, pv, r);
+  if (held_solve) apply_held_prior(info, held, thresholds.held_prior_sigma, pv, r);
   o.weakest_directions = pv.weakest;
   r.sigma.variance_factor = pv.variance_factor;
 
@@ -436,7 +437,7 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
 
   // Parameters in the report: each estimated dimension, plus the fixed / not-estimated ones.
   o.parameters = pv.per_dimension;
-  const SolverOptions& so = config.solver;
+  const SolverOptions& so = solver;
   auto add_state = [&](const std::string& name, const std::string& verdict, const std::string& note) {
     ParameterObservability p;
     p.name = name;
@@ -447,7 +448,7 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
   if (so.fix_rotation) add_state("rotation", "fixed", "held at the configured value");
   if (so.fix_gyro_bias) add_state("gyro_bias", "fixed", "held at the configured value");
   if (so.fix_time_offset) add_state("time_offset_s", "fixed", "held at the configured value");
-  if (!config.estimate_full) {
+  if (!estimate_full) {
     add_state("translation_m", "not_estimated", "rotation-only run");
   } else {
     if (so.fix_translation) add_state("translation_m", "fixed", "held at the configured value");

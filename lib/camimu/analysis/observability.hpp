@@ -18,7 +18,8 @@
 #include "camimu/calib/information.hpp"
 #include "camimu/calib/step1.hpp"
 #include "camimu/core/result.hpp"
-#include "camimu/pipeline/config.hpp"
+#include "camimu/analysis/observability_options.hpp"
+#include "camimu/calib/solver_options.hpp"
 
 namespace camimu {
 
@@ -53,7 +54,7 @@ void excitation(const std::vector<ImuSample>& imu, const Eigen::Vector3d& gyro_b
 void apply_uncertainty_and_observability(const Information& info, const Information& predicted,
                                          const std::vector<ImuSample>& imu,
                                          const std::vector<StampedPose>& poses, const Step1State& state,
-                                         const CalibrateConfig& config, CalibrationResult& r,
-                                         HoldSpec* hold = nullptr);
+                                         const SolverOptions& solver, const ObservabilityThresholds& thresholds,
+                                         bool estimate_full, CalibrationResult& r, HoldSpec* hold = nullptr);
 
 }  // namespace camimu

@@ -8,7 +8,7 @@
 #include <map>
 #include <memory>
 
-#include "camimu/analysis/residual_stats.hpp"
+#include "camimu/core/residual_stats.hpp"
 #include "camimu/calib/frame_triplets.hpp"
 #include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/residual_correlation.hpp"

@@ -12,7 +12,7 @@
 #include "camimu/analysis/gyro_only_check.hpp"
 #include "camimu/analysis/held_prior.hpp"
 #include "camimu/analysis/observability.hpp"
-#include "camimu/analysis/residual_stats.hpp"
+#include "camimu/core/residual_stats.hpp"
 #include "camimu/analysis/rotation_agreement.hpp"
 #include "camimu/analysis/sigma_widening.hpp"
 #include "camimu/calib/step1.hpp"
@@ -314,10 +314,10 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   HoldSpec hold;
   // The analysis sees the rotation noise the residuals showed (variance component), not only the
   // configured one: the single-axis check compares against it.
-  CalibrateConfig analysed = config;
-  analysed.solver.rotation_sigma_scale = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
-  apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, analysed, r,
-                                      config.solver.hold.empty() ? &hold : nullptr);
+  SolverOptions analysed = config.solver;
+  analysed.rotation_sigma_scale = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
+  apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, analysed, config.observability,
+                                      config.estimate_full, r, config.solver.hold.empty() ? &hold : nullptr);
   // Step 2's correlation times win where it has them (all of them after a joint refinement).
   std::map<std::string, double> tau = s1.correlation_time;
   if (s2)

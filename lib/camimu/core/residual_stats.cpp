@@ -1,4 +1,4 @@
-#include "camimu/analysis/residual_stats.hpp"
+#include "camimu/core/residual_stats.hpp"
 
 #include <algorithm>
 #include <cmath>
