@@ -1,5 +1,5 @@
 # camimu simulate config: preset `constant-rate`: a constant angular velocity vector (phi = w t),
-# so every gyro interval is identical and time_offset_s is unobservable (math-note §5). No
+# so every gyro interval is identical and time_offset_s is unobservable (docs/math.md §5). No
 # translation by default; add motion.position_terms for some.
 # All keys of configs/sim_full.yaml are accepted; omitted keys keep the preset's values.
 preset: constant-rate

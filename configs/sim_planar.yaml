@@ -1,6 +1,6 @@
 # camimu simulate config: preset `planar`, a ground vehicle. Yaw about world z plus x-y
 # translation at constant height; no roll or pitch. p_imu_cam along z and the accel bias
-# components that trade with gravity are not observable from this motion (math-note §5).
+# components that trade with gravity are not observable from this motion (docs/math.md §5).
 # All keys of configs/sim_full.yaml are accepted; omitted keys keep the preset's values.
 preset: planar
 seed: 1

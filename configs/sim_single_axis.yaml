@@ -1,6 +1,6 @@
 # camimu simulate config: preset `single-axis`: rotation about one fixed body axis (here tilted
 # 45 deg from gravity), plus handheld translation. The extrinsic rotation about that axis and
-# p_imu_cam along it are not observable (math-note §5).
+# p_imu_cam along it are not observable (docs/math.md §5).
 # All keys of configs/sim_full.yaml are accepted; omitted keys keep the preset's values.
 preset: single-axis
 seed: 1

@@ -1,5 +1,5 @@
 # camimu simulate config: preset `yaw-only`: rotation only about world z (the gravity axis),
-# with 3-D handheld translation. p_imu_cam along z is not observable (math-note §5).
+# with 3-D handheld translation. p_imu_cam along z is not observable (docs/math.md §5).
 # All keys of configs/sim_full.yaml are accepted; omitted keys keep the preset's values.
 preset: yaw-only
 seed: 1

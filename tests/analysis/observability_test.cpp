@@ -1,5 +1,5 @@
 // Observability verdicts on the simulator presets (issue "Trust"): each preset's motion leaves
-// exactly the directions math-note §5 predicts undetermined, those are held and not reported as
+// exactly the directions docs/math.md §5 predicts undetermined, those are held and not reported as
 // estimated, and the observable parameters stay accurate.
 #include <gtest/gtest.h>
 
@@ -201,7 +201,7 @@ TEST(Observability, ConstantRateWithUnderstatedCameraNoise) {
 }
 
 TEST(Observability, PlanarAsYawOnly) {
-  // math-note §5: rotation about the vertical only -> p_imu_cam along that axis is a null direction.
+  // docs/math.md §5: rotation about the vertical only -> p_imu_cam along that axis is a null direction.
   sim::SimDataset d;
   const CalibrationResult r = run_preset("planar", &d);
   const auto v = verdicts(r);

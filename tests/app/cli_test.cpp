@@ -1,4 +1,4 @@
-// The real camimu binary: exit codes (DESIGN.md §2), messages, and the atomic output directory.
+// The real camimu binary: exit codes (docs/design.md §2), messages, and the atomic output directory.
 #include <gtest/gtest.h>
 
 #include <cctype>

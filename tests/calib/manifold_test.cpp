@@ -1,4 +1,4 @@
-// RightQuaternionManifold (math-note §2, pattern A): q [+] d = q * Exp(d), full angle, right.
+// RightQuaternionManifold (docs/math.md §2, pattern A): q [+] d = q * Exp(d), full angle, right.
 //
 // The invariants Ceres's EXPECT_THAT_MANIFOLD_INVARIANTS_HOLD checks (ceres/manifold_test_utils.h)
 // are re-implemented below, because that header needs gmock (its MATCHER_P macros reference

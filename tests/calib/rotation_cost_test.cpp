@@ -1,4 +1,4 @@
-// RotationCost / rotation_residual (math-note §1, exact Jacobians (a*)-(c*); §2 pattern A).
+// RotationCost / rotation_residual (docs/math.md §1, exact Jacobians (a*)-(c*); §2 pattern A).
 #include "camimu/calib/rotation_cost.hpp"
 
 #include <ceres/gradient_checker.h>
@@ -42,7 +42,7 @@ struct Case {
 
 // A random interval and state whose residual is exactly e_target (|e_target| = e_deg):
 // pick the camera side (C0, w, offset, R_imu_cam), then set dR = M Exp(-e) Exp(-J db) so that
-// A^T M = Exp(e). Ranges follow math-note §1.2: |w| <= 3 rad/s, frame gap 33-200 ms,
+// A^T M = Exp(e). Ranges follow docs/math.md §1.2: |w| <= 3 rad/s, frame gap 33-200 ms,
 // |delta| <= 50 ms, |db| <= 0.05 rad/s.
 Case make_case(std::mt19937_64& rng, double e_deg, bool weighted = true) {
   Case c;
@@ -103,7 +103,7 @@ TEST(RotationCost, ResidualHasTheConstructedSize) {
 }
 
 // GradientChecker differentiates the cost in the ambient space (Ridders) and multiplies by the
-// manifold's PlusJacobian, exactly as the solver does (math-note §2). With pattern A the lifted
+// manifold's PlusJacobian, exactly as the solver does (docs/math.md §2). With pattern A the lifted
 // analytic Jacobian is exact; the math note measured 1.1e-12, so 1e-7 leaves 5 orders of margin
 // yet fails for the seed J^T forms (2e-2 at 10-30 deg) and for any pattern-B/D mismatch (~1).
 TEST(RotationCost, GradientCheckerPassesThroughRightQuaternionManifold) {
@@ -155,7 +155,7 @@ TEST(RotationCost, AnalyticTangentJacobiansMatchCentralDifferences) {
   }
 }
 
-// The seed's (a) uses J_r(e)^T where the exact factor is J_r^-1(e) (math-note §1.2): both equal
+// The seed's (a) uses J_r(e)^T where the exact factor is J_r^-1(e) (docs/math.md §1.2): both equal
 // I + e^/2 + O(e^2), so the seed form is right only to first order. Expected gaps: ~2e-7 at
 // 0.1 deg (theta^2/12 ~ 2.5e-7), ~1e-2 at 20-30 deg; ours is exact at both.
 TEST(RotationCost, SeedTransposeFormIsOnlyFirstOrder) {

@@ -1,4 +1,4 @@
-// TranslationCost / translation_residual (math-note §4 (b); quaternion through pattern A,
+// TranslationCost / translation_residual (docs/math.md §4 (b); quaternion through pattern A,
 // gravity unit through ceres::SphereManifold<3>).
 #include "camimu/calib/translation_cost.hpp"
 

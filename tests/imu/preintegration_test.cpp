@@ -158,7 +158,7 @@ TEST(Preintegration, BiasJacobiansMatchReintegration) {
 
 // (c) Covariance against Monte Carlo. White noise at a large density so that noise, not
 // integration error, dominates: sigma_g = 0.05 rad/s/sqrt(Hz), sigma_a = 0.5 m/s^2/sqrt(Hz),
-// per-sample sigma = density * sqrt(rate) (math-note §3: Q = sigma^2 / dt). 0.2 s at 200 Hz.
+// per-sample sigma = density * sqrt(rate) (docs/math.md §3: Q = sigma^2 / dt). 0.2 s at 200 Hz.
 // The comparison is done after normalising by the propagated standard deviations (the blocks
 // have different units; a raw Frobenius norm would see only the dv block). For n samples each
 // normalised entry of the sample covariance has std sqrt((1 + rho^2) / n); with n = 4000 the
@@ -240,7 +240,7 @@ TEST(Preintegration, RotationModeMatchesFullRotationBlock) {
     // The covariance mode never changes the estimates.
     EXPECT_EQ((full.dR - none.dR).norm(), 0.0);
     EXPECT_EQ((full.dp - rot.dp).norm(), 0.0);
-    // Angle variance grows as sigma_g^2 T (math-note §3).
+    // Angle variance grows as sigma_g^2 T (docs/math.md §3).
     EXPECT_NEAR(Pf.trace() / 3.0, std::pow(noise.gyro_noise_density_radps_sqrthz, 2) * (w.second - w.first),
                 1e-3 * Pf.trace());
   }

@@ -1,5 +1,5 @@
 // SO(3) helpers (lib/camimu/lie/so3.hpp) against closed forms, series, numeric derivatives and the
-// identities of math-note §0.
+// identities of docs/math.md §0.
 #include "camimu/lie/so3.hpp"
 
 #include <gtest/gtest.h>
@@ -135,7 +135,7 @@ TEST(So3, InverseAndLeftJacobians) {
       EXPECT_LE((Jr_inv * Jr - Mat3::Identity()).norm(), 1e-12) << theta;
       EXPECT_LE((lie::left_jacobian(phi) - Jr.transpose()).norm(), 1e-15) << theta;
       EXPECT_LE((lie::left_jacobian_inverse(phi) - Jr_inv.transpose()).norm(), 1e-15) << theta;
-      // J_r phi = phi, Exp(-phi) - I = -J_r phi^ (math-note §0).
+      // J_r phi = phi, Exp(-phi) - I = -J_r phi^ (docs/math.md §0).
       EXPECT_LE((Jr * phi - phi).norm(), 1e-15);
       EXPECT_LE((-Jr * lie::hat(phi) - (lie::exp(-phi) - Mat3::Identity())).norm(), 1e-14);
     }

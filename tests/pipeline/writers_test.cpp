@@ -157,7 +157,7 @@ TEST(Writers, CalibrationYamlStartsWithConventionComments) {
   EXPECT_NE(header.find("time_offset_s"), std::string::npos) << header;
   EXPECT_NE(header.find("p_a = T_a_b * p_b"), std::string::npos) << header;
   EXPECT_NE(header.find("T_imu_cam"), std::string::npos) << header;
-  // The exact forms of DESIGN.md §3 appear as comments at their keys.
+  // The exact forms of docs/design.md §3 appear as comments at their keys.
   EXPECT_NE(text.find("# t_imu = t_cam + time_offset_s"), std::string::npos);
   EXPECT_NE(text.find("# p_imu = T_imu_cam * p_cam"), std::string::npos);
 }

@@ -1,4 +1,4 @@
-// Three-frame elimination rows (math-note §4a) over windows of chained camera intervals: the
+// Three-frame elimination rows (docs/math.md §4a) over windows of chained camera intervals: the
 // linear step-2 initialisation and the step-2 interval choice both build on them.
 //
 // A window composes chained intervals (pose_j[k] == pose_i[k + 1]):

@@ -1,4 +1,4 @@
-// Unit quaternion with a RIGHT, full-angle perturbation: q [+] d = q * Exp(d) (math-note §2,
+// Unit quaternion with a RIGHT, full-angle perturbation: q [+] d = q * Exp(d) (docs/math.md §2,
 // pattern A). Eigen storage order [x, y, z, w]. Tangent d is a rotation vector in radians, so
 // cost functions can compute tangent Jacobians d_r_d_phi and hand Ceres the ambient ones
 //   d_r_d_q = d_r_d_phi * 4 P(q)^T,   P = PlusJacobian (4x3), P^T P = I/4,

@@ -1,4 +1,4 @@
-// Step-1 rotation residual for one camera interval i -> j (math-note §1, exact Jacobians).
+// Step-1 rotation residual for one camera interval i -> j (docs/math.md §1, exact Jacobians).
 //
 // The IMU window was preintegrated over [s_i + d0, s_j + d0] (camera stamps s, linearisation
 // offset d0, t_imu = t_cam + time_offset_s). For an offset d = d0 + delta the camera pose that

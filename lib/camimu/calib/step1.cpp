@@ -96,7 +96,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
       m.gyro_bias_lin_radps = lin.gyro_bias_radps;
       m.C0 = (poses[i].q_world_cam.conjugate() * poses[j].q_world_cam).toRotationMatrix();
       m.time_offset_lin_s = lin.time_offset_s;
-      // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (math-note §1.3); L = chol(Sigma^-1)^T.
+      // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (docs/math.md §1.3); L = chol(Sigma^-1)^T.
       const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
       m.sqrt_information = Matrix3d(Eigen::LLT<Matrix3d>(Sigma.inverse()).matrixU()) / options.rotation_sigma_scale;
       kept[i] = 1;

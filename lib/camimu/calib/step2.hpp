@@ -29,7 +29,7 @@ struct LinearInit {
   size_t triplets = 0;
 };
 
-// Three-frame elimination (math-note §4a) over windows of about `window_s`, b_a = 0:
+// Three-frame elimination (docs/math.md §4a) over windows of about `window_s`, b_a = 0:
 //   lambda s + Phi p_imu_cam + beta g = gamma, solved by least squares for [s,] p_imu_cam, g.
 LinearInit linear_init_step2(const std::vector<TranslationInterval>& intervals, const std::vector<size_t>& pose_i,
                              const std::vector<size_t>& pose_j, const Eigen::Quaterniond& q_imu_cam,

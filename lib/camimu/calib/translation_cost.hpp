@@ -1,4 +1,4 @@
-// Step-2 velocity/position residual for one camera interval i -> j (math-note §4), with the
+// Step-2 velocity/position residual for one camera interval i -> j (docs/math.md §4), with the
 // extrinsic rotation and gyro bias free too, so the same cost serves the joint refinement.
 //
 // With R_k = R_ck R_imu_cam^T (IMU orientation in the trajectory world), g = G u (|u| = 1),

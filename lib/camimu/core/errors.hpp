@@ -1,4 +1,4 @@
-// Typed errors thrown by library code; app/ maps them to exit codes (DESIGN.md §2).
+// Typed errors thrown by library code; app/ maps them to exit codes (docs/design.md §2).
 #pragma once
 #include <stdexcept>
 #include <string>

@@ -1,4 +1,4 @@
-// The exit codes (DESIGN.md §2), for the commands and for batch's per-job codes.
+// The exit codes (docs/design.md §2), for the commands and for batch's per-job codes.
 #pragma once
 
 namespace camimu {

@@ -11,7 +11,7 @@
 //   dp_dba += dv_dba dt - 1/2 R_m dt^2         dp_dbg += dv_dbg dt - 1/2 R_m [a]x G dt^2
 //   dv_dba -= R_m dt                           dv_dbg -= R_m [a]x G dt
 //   dR_dbg <- E^T dR_dbg - J_r(w dt) dt
-// Noise (math-note §3, error state eta = [dphi, dv, dp]):  Sigma <- A Sigma A^T + B Qg B^T + C Qa C^T,
+// Noise (docs/math.md §3, error state eta = [dphi, dv, dp]):  Sigma <- A Sigma A^T + B Qg B^T + C Qa C^T,
 //   A = [E^T 0 0; -R_m[a]x H^T dt  I  0; -1/2 R_m[a]x H^T dt^2  I dt  I],
 //   B = [J_r(w dt) dt; -1/2 R_m[a]x J_r(w dt/2) dt^2; -1/4 R_m[a]x J_r(w dt/2) dt^3],
 //   C = [0; R_m dt; 1/2 R_m dt^2],  Qg = sg^2/dt I,  Qa = sa^2/dt I.

@@ -1,5 +1,5 @@
 // SO(3) helpers: hat, Exp, Log and the right/left Jacobians with their inverses.
-// Math: math-note.md §0. With theta = |phi|:
+// Math: docs/math.md §0. With theta = |phi|:
 //   J_r(phi)    = I - (1-cos t)/t^2 phi^ + (t - sin t)/t^3 phi^^
 //   J_r^-1(phi) = I + 1/2 phi^ + (1/t^2 - (1+cos t)/(2 t sin t)) phi^^
 //   J_l(phi) = J_r(-phi),  J_l^-1(phi) = J_r^-1(-phi)

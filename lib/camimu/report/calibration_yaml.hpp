@@ -1,4 +1,4 @@
-// Text of the result files: calibration.yaml (DESIGN.md §3), camchain-imucam.yaml (Kalibr layout)
+// Text of the result files: calibration.yaml (docs/design.md §3), camchain-imucam.yaml (Kalibr layout)
 // and residuals.csv (one row per camera interval).
 #pragma once
 #include <Eigen/Core>

@@ -6,7 +6,7 @@
 #   accepted: {count: <samples or poses>, warning: <substring of one warning; omitted = no warnings>}
 # Calibrate cases (kind calibrate) run the camimu binary on companion files derived from the
 # bundled sample (data/imu0.csv, data/cam0_vio_openvins.tum) by the named transform, and expect
-#   exit: <code> (DESIGN.md: 2 input error, 3 not trustworthy) and stderr: [substrings].
+#   exit: <code> (docs/design.md: 2 input error, 3 not trustworthy) and stderr: [substrings].
 # A crash (signal, exit code > 128) always fails. A known bug is a case that expects the right
 # behaviour: it fails until the bug is fixed (there is no skip).
 cases:
