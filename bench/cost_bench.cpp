@@ -2,7 +2,7 @@
 //
 // RotationCost (SizedCostFunction<3,4,3,1>, exact analytic Jacobians) is compared with
 // ceres::AutoDiffCostFunction<RotationResidualAD,3,4,3,1>, a templated re-implementation of
-//   e = Log(A^T M),  A = dR Exp(J db),  C = Exp(w_i delta) C0 Exp(-w_j delta),  M = R_cb C R_cb^T
+//   e = Log(A^T M),  A = dR Exp(J db),  C = Exp(w_i delta) R_cam_i_cam_j Exp(-w_j delta),  M = R_imu_cam C R_imu_cam^T
 // (rotation_cost.hpp). TranslationCost likewise against a templated translation_residual.
 // Before timing, the setup checks that both give the same residual (1e-10) and Jacobians (1e-8;
 // the quaternion block after multiplying by the RightQuaternionManifold PlusJacobian, since the
@@ -137,16 +137,16 @@ struct RotationResidualAD {
   RotationInterval m;
   template <typename T>
   bool operator()(const T* q, const T* bg, const T* offset, T* residual) const {
-    const M3<T> R_cb = quaternion_xyzw_to_rotation_t<T>(q);
+    const M3<T> R_imu_cam = quaternion_xyzw_to_rotation_t<T>(q);
     const V3<T> db(bg[0] - m.gyro_bias_lin_radps.x(), bg[1] - m.gyro_bias_lin_radps.y(),
                    bg[2] - m.gyro_bias_lin_radps.z());
     const T delta = offset[0] - T(m.time_offset_lin_s);
-    const V3<T> J_db = m.d_dR_d_bg.cast<T>() * db;
-    const M3<T> A = m.dR.cast<T>() * exp_t<T>(J_db);
+    const V3<T> dphi_bg = m.d_dR_d_bg.cast<T>() * db;
+    const M3<T> A = m.dR.cast<T>() * exp_t<T>(dphi_bg);
     const V3<T> wi_d = m.w_i_radps.cast<T>() * delta;
     const V3<T> wj_d = -(m.w_j_radps.cast<T>() * delta);
-    const M3<T> C = exp_t<T>(wi_d) * m.C0.cast<T>() * exp_t<T>(wj_d);
-    const M3<T> M = R_cb * C * R_cb.transpose();
+    const M3<T> C = exp_t<T>(wi_d) * m.R_cam_i_cam_j.cast<T>() * exp_t<T>(wj_d);
+    const M3<T> M = R_imu_cam * C * R_imu_cam.transpose();
     const V3<T> e = log_t<T>(M3<T>(A.transpose() * M));
     Eigen::Map<V3<T>> r(residual);
     r = m.sqrt_information.cast<T>() * e;
@@ -162,14 +162,14 @@ struct TranslationResidualAD {
                   const T* pbc_p, const T* ba_p, T* residual) const {
     using std::exp;
     const Eigen::Map<const V3<T>> bg(bg_p), v_i(vi_p), v_j(vj_p), u(u_p), p_bc(pbc_p), ba(ba_p);
-    const M3<T> R_cb = quaternion_xyzw_to_rotation_t<T>(q);
-    const M3<T> R_i = m.R_world_cam_i.cast<T>() * R_cb.transpose();
-    const M3<T> R_j = m.R_world_cam_j.cast<T>() * R_cb.transpose();
+    const M3<T> R_imu_cam = quaternion_xyzw_to_rotation_t<T>(q);
+    const M3<T> R_i = m.R_world_cam_i.cast<T>() * R_imu_cam.transpose();
+    const M3<T> R_j = m.R_world_cam_j.cast<T>() * R_imu_cam.transpose();
     const T s = exp(log_scale[0]);
     const V3<T> g = T(m.gravity_norm_mps2) * u;
     const T dt(m.dt_s);
-    const V3<T> p_bi = s * m.P_i.cast<T>() - R_i * p_bc;
-    const V3<T> p_bj = s * m.P_j.cast<T>() - R_j * p_bc;
+    const V3<T> p_bi = s * m.p_world_cam_i.cast<T>() - R_i * p_bc;
+    const V3<T> p_bj = s * m.p_world_cam_j.cast<T>() - R_j * p_bc;
     const V3<T> y_v = v_j - v_i - g * dt;
     const V3<T> y_p = p_bj - p_bi - v_i * dt - T(0.5) * g * dt * dt;
     const V3<T> dbg = bg - m.gyro_bias_lin_radps.cast<T>();
@@ -220,7 +220,7 @@ std::vector<RotationProblem> make_rotation_problems() {
     const double dt = 1.0 / 30.0;
     p.m.w_i_radps = Vector3d(n(rng), n(rng), n(rng));
     p.m.w_j_radps = p.m.w_i_radps + 0.2 * Vector3d(n(rng), n(rng), n(rng));
-    p.m.C0 = camimu::lie::exp(p.m.w_i_radps * dt);
+    p.m.R_cam_i_cam_j = camimu::lie::exp(p.m.w_i_radps * dt);
     p.m.d_dR_d_bg = -dt * Matrix3d::Identity() + 1e-3 * random_rotation(rng, 1.0);
     p.m.gyro_bias_lin_radps = 1e-3 * Vector3d(n(rng), n(rng), n(rng));
     p.m.time_offset_lin_s = 0.01 + 0.002 * n(rng);
@@ -232,12 +232,12 @@ std::vector<RotationProblem> make_rotation_problems() {
     p.bg = p.m.gyro_bias_lin_radps + 2e-4 * Vector3d(n(rng), n(rng), n(rng));
     p.offset = p.m.time_offset_lin_s + 1e-3 * n(rng);
     // dR consistent with the parameters up to a small residual.
-    const Matrix3d R_cb = q.normalized().toRotationMatrix();
+    const Matrix3d R_imu_cam = q.normalized().toRotationMatrix();
     const double delta = p.offset - p.m.time_offset_lin_s;
-    const Matrix3d C = camimu::lie::exp(p.m.w_i_radps * delta) * p.m.C0 * camimu::lie::exp(-p.m.w_j_radps * delta);
-    const Matrix3d M = R_cb * C * R_cb.transpose();
-    const Vector3d J_db = p.m.d_dR_d_bg * (p.bg - p.m.gyro_bias_lin_radps);
-    p.m.dR = M * random_rotation(rng, 1e-3) * camimu::lie::exp(-J_db);
+    const Matrix3d C = camimu::lie::exp(p.m.w_i_radps * delta) * p.m.R_cam_i_cam_j * camimu::lie::exp(-p.m.w_j_radps * delta);
+    const Matrix3d M = R_imu_cam * C * R_imu_cam.transpose();
+    const Vector3d dphi_bg = p.m.d_dR_d_bg * (p.bg - p.m.gyro_bias_lin_radps);
+    p.m.dR = M * random_rotation(rng, 1e-3) * camimu::lie::exp(-dphi_bg);
     out.push_back(p);
   }
   // One problem at exactly zero time-offset increment and zero bias increment (series branches).
@@ -268,7 +268,7 @@ std::vector<TranslationProblem> make_translation_problems() {
     p.m.gyro_bias_lin_radps = rv(1e-3), p.m.accel_bias_lin_mps2 = rv(0.01);
     p.m.R_world_cam_i = random_rotation(rng, 1.5);
     p.m.R_world_cam_j = p.m.R_world_cam_i * random_rotation(rng, 0.03);
-    p.m.P_i = rv(1.0), p.m.P_j = p.m.P_i + rv(0.02);
+    p.m.p_world_cam_i = rv(1.0), p.m.p_world_cam_j = p.m.p_world_cam_i + rv(0.02);
     Eigen::Matrix<double, 6, 6> L = Eigen::Matrix<double, 6, 6>::Identity() * 100.0;
     for (int r = 0; r < 6; ++r)
       for (int c = r + 1; c < 6; ++c) L(r, c) = 5.0 * n(rng);

@@ -141,7 +141,7 @@ TEST(SingleAxis, TooFewIntervalsIsNotAnalysed) {
 TEST(MeanSpecificForceGravity, ExactWhenTheVelocityReturns) {
   const Eigen::Vector3d g(0.3, -1.2, -9.7);
   const Eigen::Quaterniond q_imu_cam(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
-  const Eigen::Matrix3d R_cb = q_imu_cam.toRotationMatrix();
+  const Eigen::Matrix3d R_imu_cam = q_imu_cam.toRotationMatrix();
   std::vector<TranslationInterval> iv;
   const int n = 50;
   std::vector<Eigen::Vector3d> v(n + 1);
@@ -151,7 +151,7 @@ TEST(MeanSpecificForceGravity, ExactWhenTheVelocityReturns) {
     TranslationInterval m;
     m.dt_s = 0.05 + 0.001 * (k % 7);
     const Eigen::Matrix3d R_wi = lie::exp(Eigen::Vector3d(0.1 * k, -0.05 * k, 0.02 * k));
-    m.R_world_cam_i = R_wi * R_cb;  // R_world_imu R_imu_cam
+    m.R_world_cam_i = R_wi * R_imu_cam;  // R_world_imu R_imu_cam
     m.dv = R_wi.transpose() * (v[k + 1] - v[k] - g * m.dt_s);
     iv.push_back(m);
   }

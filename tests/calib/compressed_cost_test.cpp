@@ -55,10 +55,10 @@ Data make_data(std::mt19937_64& rng, int n, double noise_rad) {
     m.gyro_bias_lin_radps = d.bg + random_vec(rng, 0.005);
     m.w_i_radps = random_vec(rng, 1.5);
     m.w_j_radps = random_vec(rng, 1.5);
-    m.C0 = lie::exp(random_vec(rng, 1.5) * T);
+    m.R_cam_i_cam_j = lie::exp(random_vec(rng, 1.5) * T);
     m.time_offset_lin_s = 0.0;
     const Matrix3d R = d.q.toRotationMatrix();
-    m.dR = R * m.C0 * R.transpose() * lie::exp(random_vec(rng, noise_rad));
+    m.dR = R * m.R_cam_i_cam_j * R.transpose() * lie::exp(random_vec(rng, noise_rad));
     Matrix3d L = Matrix3d::Zero();
     for (int r = 0; r < 3; ++r)
       for (int c = r; c < 3; ++c) L(r, c) = r == c ? uniform(rng, 50.0, 150.0) : uniform(rng, -20.0, 20.0);

@@ -41,7 +41,7 @@ struct Case {
 };
 
 // A random interval and state whose residual is exactly e_target (|e_target| = e_deg):
-// pick the camera side (C0, w, offset, R_imu_cam), then set dR = M Exp(-e) Exp(-J db) so that
+// pick the camera side (R_cam_i_cam_j, w, offset, R_imu_cam), then set dR = M Exp(-e) Exp(-J db) so that
 // A^T M = Exp(e). Ranges follow docs/math.md §1.2: |w| <= 3 rad/s, frame gap 33-200 ms,
 // |delta| <= 50 ms, |db| <= 0.05 rad/s.
 Case make_case(std::mt19937_64& rng, double e_deg, bool weighted = true) {
@@ -54,7 +54,7 @@ Case make_case(std::mt19937_64& rng, double e_deg, bool weighted = true) {
   c.m.d_dR_d_bg = -T * Matrix3d::Identity() + T * 0.1 * Matrix3d::Random();
   c.m.w_i_radps = random_vec(rng, 1.5);
   c.m.w_j_radps = random_vec(rng, 1.5);
-  c.m.C0 = lie::exp(random_vec(rng, 1.5) * T);
+  c.m.R_cam_i_cam_j = lie::exp(random_vec(rng, 1.5) * T);
   c.m.time_offset_lin_s = uniform(rng, -0.02, 0.02);
   c.offset_s = c.m.time_offset_lin_s + uniform(rng, -0.05, 0.05);
   if (weighted) {
@@ -66,9 +66,9 @@ Case make_case(std::mt19937_64& rng, double e_deg, bool weighted = true) {
   }
   c.e_target = e_deg * kDeg * random_vec(rng, 1.0).normalized();
   const double delta = c.offset_s - c.m.time_offset_lin_s;
-  const Matrix3d R_cb = c.q.toRotationMatrix();
-  const Matrix3d C = lie::exp(c.m.w_i_radps * delta) * c.m.C0 * lie::exp(-c.m.w_j_radps * delta);
-  const Matrix3d M = R_cb * C * R_cb.transpose();
+  const Matrix3d R_imu_cam = c.q.toRotationMatrix();
+  const Matrix3d C = lie::exp(c.m.w_i_radps * delta) * c.m.R_cam_i_cam_j * lie::exp(-c.m.w_j_radps * delta);
+  const Matrix3d M = R_imu_cam * C * R_imu_cam.transpose();
   const Vector3d Jdb = c.m.d_dR_d_bg * (c.bg - c.m.gyro_bias_lin_radps);
   c.m.dR = M * lie::exp(-c.e_target) * lie::exp(-Jdb);
   return c;
@@ -167,9 +167,9 @@ TEST(RotationCost, SeedTransposeFormIsOnlyFirstOrder) {
       Matrix3d J_phi;
       const Vector3d e = rotation_residual(c.m, c.q, c.bg, c.offset_s, &J_phi);
       const double delta = c.offset_s - c.m.time_offset_lin_s;
-      const Matrix3d C = lie::exp(c.m.w_i_radps * delta) * c.m.C0 * lie::exp(-c.m.w_j_radps * delta);
-      const Matrix3d R_cb = c.q.toRotationMatrix();
-      const Matrix3d J_seed = lie::right_jacobian(e).transpose() * R_cb * (C.transpose() - Matrix3d::Identity());
+      const Matrix3d C = lie::exp(c.m.w_i_radps * delta) * c.m.R_cam_i_cam_j * lie::exp(-c.m.w_j_radps * delta);
+      const Matrix3d R_imu_cam = c.q.toRotationMatrix();
+      const Matrix3d J_seed = lie::right_jacobian(e).transpose() * R_imu_cam * (C.transpose() - Matrix3d::Identity());
       const Numeric nj = numeric(c);
       seed_err.push_back(relative_error(J_seed, nj.phi));
       ours_err.push_back(relative_error(J_phi, nj.phi));
@@ -199,17 +199,17 @@ TEST(RotationCost, TimeOffsetSignConvention) {
   auto Rc = [&](double tau) -> Matrix3d { return lie::exp(a * tau) * lie::exp(b * tau * tau); };
   // Body-frame rate of Rc: Rc^T dRc/dtau = [Exp(-b tau^2) a + 2 tau b]x.
   auto wc = [&](double tau) -> Vector3d { return lie::exp(-b * tau * tau) * a + 2.0 * tau * b; };
-  const Matrix3d R_cb = lie::exp(Vector3d(0.3, -1.2, 2.0));
+  const Matrix3d R_imu_cam = lie::exp(Vector3d(0.3, -1.2, 2.0));
   const double d0 = 0.004, delta_true = 0.007, s_i = 0.30, s_j = 0.40;
   const double d_true = d0 + delta_true;
 
   RotationInterval m;
-  m.dR = (Rc(s_i + d0) * R_cb.transpose()).transpose() * (Rc(s_j + d0) * R_cb.transpose());
-  m.C0 = Rc(s_i + d_true).transpose() * Rc(s_j + d_true);
+  m.dR = (Rc(s_i + d0) * R_imu_cam.transpose()).transpose() * (Rc(s_j + d0) * R_imu_cam.transpose());
+  m.R_cam_i_cam_j = Rc(s_i + d_true).transpose() * Rc(s_j + d_true);
   m.w_i_radps = wc(s_i + d_true);
   m.w_j_radps = wc(s_j + d_true);
   m.time_offset_lin_s = d0;
-  const Quaterniond q(R_cb);
+  const Quaterniond q(R_imu_cam);
 
   double best_offset = 0.0, best = 1e300;
   for (int k = -20; k <= 20; ++k) {  // d0 + (-20 .. 20) ms, 1 ms steps

@@ -51,8 +51,8 @@ void make_case(std::mt19937_64& rng, TranslationInterval& m, TranslationState& x
   m.accel_bias_lin_mps2 = random_vec(rng, 0.05);
   m.R_world_cam_i = lie::exp(random_vec(rng, 1.5));
   m.R_world_cam_j = m.R_world_cam_i * lie::exp(random_vec(rng, 0.3));
-  m.P_i = random_vec(rng, 1.0);
-  m.P_j = m.P_i + random_vec(rng, 0.2);
+  m.p_world_cam_i = random_vec(rng, 1.0);
+  m.p_world_cam_j = m.p_world_cam_i + random_vec(rng, 0.2);
   Mat6 L = Mat6::Zero();
   for (int r = 0; r < 6; ++r)
     for (int k = r; k < 6; ++k) L(r, k) = (r == k ? uniform(rng, 5.0, 50.0) : uniform(rng, -3.0, 3.0));
@@ -173,7 +173,7 @@ TEST(TranslationCost, ResidualIsZeroAtTheSimulatedTrueState) {
 
   const camimu::sim::BodyState bi = camimu::sim::body_state(cfg, t_i), bj = camimu::sim::body_state(cfg, t_j);
   const Vector3d g = camimu::sim::gravity_world_mps2(cfg);
-  const Matrix3d R_cb = cfg.camera.R_imu_cam;
+  const Matrix3d R_imu_cam = cfg.camera.R_imu_cam;
   const Vector3d p_bc = cfg.camera.p_imu_cam_m;
   const Matrix3d R_tw = lie::exp(Vector3d(0.2, -0.5, 1.0));
   const Vector3d p_tw(0.3, -2.0, 0.7);
@@ -187,14 +187,14 @@ TEST(TranslationCost, ResidualIsZeroAtTheSimulatedTrueState) {
   m.d_dv_d_ba = pre.d_dv_d_ba;
   m.d_dp_d_bg = pre.d_dp_d_bg;
   m.d_dp_d_ba = pre.d_dp_d_ba;
-  m.R_world_cam_i = R_tw * bi.R_world_imu * R_cb;
-  m.R_world_cam_j = R_tw * bj.R_world_imu * R_cb;
-  m.P_i = (R_tw * (bi.p_world_imu_m + bi.R_world_imu * p_bc) + p_tw) / scale;
-  m.P_j = (R_tw * (bj.p_world_imu_m + bj.R_world_imu * p_bc) + p_tw) / scale;
+  m.R_world_cam_i = R_tw * bi.R_world_imu * R_imu_cam;
+  m.R_world_cam_j = R_tw * bj.R_world_imu * R_imu_cam;
+  m.p_world_cam_i = (R_tw * (bi.p_world_imu_m + bi.R_world_imu * p_bc) + p_tw) / scale;
+  m.p_world_cam_j = (R_tw * (bj.p_world_imu_m + bj.R_world_imu * p_bc) + p_tw) / scale;
   m.gravity_norm_mps2 = g.norm();
 
   TranslationState x;
-  x.q_imu_cam = Quaterniond(R_cb);
+  x.q_imu_cam = Quaterniond(R_imu_cam);
   x.gyro_bias_radps = Vector3d::Zero();
   x.v_i = R_tw * bi.v_world_mps;
   x.v_j = R_tw * bj.v_world_mps;

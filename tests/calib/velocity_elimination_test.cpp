@@ -107,8 +107,8 @@ Chain make_chain(std::mt19937_64& rng, int n, double noise, bool free_scale) {
     m.accel_bias_lin_mps2 = Vector3d(c.truth.ba) + random_vec(rng, 0.02);
     m.R_world_cam_i = R_wc[k];
     m.R_world_cam_j = R_wc[k + 1];
-    m.P_i = P[k];
-    m.P_j = P[k + 1];
+    m.p_world_cam_i = P[k];
+    m.p_world_cam_j = P[k + 1];
     m.position_per_scale = free_scale;
     Eigen::Matrix<double, 6, 6> L = Eigen::Matrix<double, 6, 6>::Zero();
     for (int r = 0; r < 6; ++r)

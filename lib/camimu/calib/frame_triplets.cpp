@@ -19,7 +19,7 @@ struct Window {
 std::vector<FrameTriplet> frame_triplets(const std::vector<TranslationInterval>& iv, const std::vector<size_t>& pose_i,
                                          const std::vector<size_t>& pose_j, const Eigen::Quaterniond& q_imu_cam,
                                          double window_s, size_t per_window) {
-  const Matrix3d R_cb = q_imu_cam.toRotationMatrix();
+  const Matrix3d R_imu_cam = q_imu_cam.toRotationMatrix();
   std::vector<Window> windows;
   Window w;
   bool open = false;
@@ -30,8 +30,8 @@ std::vector<FrameTriplet> frame_triplets(const std::vector<TranslationInterval>&
       w.first = k;
       open = true;
     }
-    const Matrix3d R_i = iv[k].R_world_cam_i * R_cb.transpose();
-    const Matrix3d R_j = iv[k].R_world_cam_j * R_cb.transpose();
+    const Matrix3d R_i = iv[k].R_world_cam_i * R_imu_cam.transpose();
+    const Matrix3d R_j = iv[k].R_world_cam_j * R_imu_cam.transpose();
     w.dp += w.dv * iv[k].dt_s + w.dR * iv[k].dp;
     w.dv += w.dR * iv[k].dv;
     w.dR = w.dR * (R_i.transpose() * R_j);
@@ -51,10 +51,10 @@ std::vector<FrameTriplet> frame_triplets(const std::vector<TranslationInterval>&
     const TranslationInterval& a0 = iv[A.first];
     const TranslationInterval& b0 = iv[B.first];
     const TranslationInterval& b1 = iv[B.last];
-    const Matrix3d R1 = a0.R_world_cam_i * R_cb.transpose();
-    const Matrix3d R2 = b0.R_world_cam_i * R_cb.transpose();
-    const Matrix3d R3 = b1.R_world_cam_j * R_cb.transpose();
-    const Vector3d P1 = a0.P_i, P2 = b0.P_i, P3 = b1.P_j;
+    const Matrix3d R1 = a0.R_world_cam_i * R_imu_cam.transpose();
+    const Matrix3d R2 = b0.R_world_cam_i * R_imu_cam.transpose();
+    const Matrix3d R3 = b1.R_world_cam_j * R_imu_cam.transpose();
+    const Vector3d P1 = a0.p_world_cam_i, P2 = b0.p_world_cam_i, P3 = b1.p_world_cam_j;
     FrameTriplet t;
     t.t12 = A.dt;
     t.t23 = B.dt;

@@ -6,22 +6,22 @@ namespace camimu {
 
 namespace {
 Eigen::Matrix3d predicted_C0(const RotationInterval& m, const Step1State& x) {
-  const Eigen::Matrix3d R_cb = x.q_imu_cam.normalized().toRotationMatrix();
+  const Eigen::Matrix3d R_imu_cam = x.q_imu_cam.normalized().toRotationMatrix();
   const Eigen::Matrix3d A = m.dR * lie::exp(m.d_dR_d_bg * (x.gyro_bias_radps - m.gyro_bias_lin_radps));
-  return R_cb.transpose() * A * R_cb;
+  return R_imu_cam.transpose() * A * R_imu_cam;
 }
 }  // namespace
 
 std::vector<RotationInterval> predicted_rotation_intervals(const IntervalSet& set, const Step1State& x) {
-  const Eigen::Matrix3d R_cb = x.q_imu_cam.normalized().toRotationMatrix();
+  const Eigen::Matrix3d R_imu_cam = x.q_imu_cam.normalized().toRotationMatrix();
   std::vector<RotationInterval> out = set.rotation;
   for (size_t k = 0; k < out.size(); ++k) {
     RotationInterval& m = out[k];
     const Preintegrated& pre = set.preintegrated[k];
     const Eigen::Vector3d db = x.gyro_bias_radps - m.gyro_bias_lin_radps;
-    m.C0 = predicted_C0(m, x);
-    m.w_i_radps = R_cb.transpose() * (pre.omega_i_radps - db);
-    m.w_j_radps = R_cb.transpose() * (pre.omega_j_radps - db);
+    m.R_cam_i_cam_j = predicted_C0(m, x);
+    m.w_i_radps = R_imu_cam.transpose() * (pre.omega_i_radps - db);
+    m.w_j_radps = R_imu_cam.transpose() * (pre.omega_j_radps - db);
     m.time_offset_lin_s = x.time_offset_s;
   }
   return out;

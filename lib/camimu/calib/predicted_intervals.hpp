@@ -2,9 +2,9 @@
 // for the observability analysis. Measured camera rotations and finite-difference rates carry
 // noise, and noise alone creates (spurious) information: a yaw-only recording then seems to fix
 // the lever arm along the yaw axis, a constant-rate one the time offset. With the predicted data
-//   C0  = R_imu_cam^T A R_imu_cam,  A = dR Exp(J db)     (so the rotation residual is 0),
+//   R_cam_i_cam_j  = R_imu_cam^T A R_imu_cam,  A = dR Exp(J db)     (so the rotation residual is 0),
 //   w_k = R_imu_cam^T omega_imu(t_k)                     (bias-corrected gyro at the window ends),
-//   R_world_cam_j = R_world_cam_i C0                     (step 2),
+//   R_world_cam_j = R_world_cam_i R_cam_i_cam_j                     (step 2),
 // the Jacobians keep exactly the structure the motion gives them, and null directions of the
 // motion are null directions of the information matrix.
 #pragma once

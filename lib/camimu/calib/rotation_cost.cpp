@@ -13,20 +13,20 @@ using Eigen::Vector3d;
 Vector3d rotation_residual(const RotationInterval& m, const Eigen::Quaterniond& q_imu_cam,
                            const Vector3d& gyro_bias_radps, double time_offset_s, Matrix3d* d_e_d_phi,
                            Matrix3d* d_e_d_bg, Vector3d* d_e_d_offset) {
-  const Matrix3d R_cb = q_imu_cam.normalized().toRotationMatrix();
+  const Matrix3d R_imu_cam = q_imu_cam.normalized().toRotationMatrix();
   const Vector3d db = gyro_bias_radps - m.gyro_bias_lin_radps;
   const double delta = time_offset_s - m.time_offset_lin_s;
-  const Vector3d J_db = m.d_dR_d_bg * db;
-  const Matrix3d A = m.dR * lie::exp(J_db);
-  const Matrix3d C = lie::exp(m.w_i_radps * delta) * m.C0 * lie::exp(-m.w_j_radps * delta);
-  const Matrix3d M = R_cb * C * R_cb.transpose();
+  const Vector3d dphi_bg = m.d_dR_d_bg * db;
+  const Matrix3d A = m.dR * lie::exp(dphi_bg);
+  const Matrix3d C = lie::exp(m.w_i_radps * delta) * m.R_cam_i_cam_j * lie::exp(-m.w_j_radps * delta);
+  const Matrix3d M = R_imu_cam * C * R_imu_cam.transpose();
   const Vector3d e = lie::log(A.transpose() * M);
   if (d_e_d_phi || d_e_d_offset) {
     const Matrix3d Jr_inv = lie::right_jacobian_inverse(e);
-    if (d_e_d_phi) *d_e_d_phi = Jr_inv * R_cb * (C.transpose() - Matrix3d::Identity());
-    if (d_e_d_offset) *d_e_d_offset = -Jr_inv * R_cb * (m.w_j_radps - C.transpose() * m.w_i_radps);
+    if (d_e_d_phi) *d_e_d_phi = Jr_inv * R_imu_cam * (C.transpose() - Matrix3d::Identity());
+    if (d_e_d_offset) *d_e_d_offset = -Jr_inv * R_imu_cam * (m.w_j_radps - C.transpose() * m.w_i_radps);
   }
-  if (d_e_d_bg) *d_e_d_bg = -lie::left_jacobian_inverse(e) * lie::right_jacobian(J_db) * m.d_dR_d_bg;
+  if (d_e_d_bg) *d_e_d_bg = -lie::left_jacobian_inverse(e) * lie::right_jacobian(dphi_bg) * m.d_dR_d_bg;
   return e;
 }
 

@@ -5,7 +5,7 @@
 // describes IMU instant s_k + d0 is the one stamped s_k - delta, R_c(s_k - delta) ~ R_ck Exp(-w_k delta);
 // so the seed's t_d is -delta. With
 //   A = dR Exp(J db),  db = b_g - b_lin,  J = d_dR_d_bg
-//   C = Exp(w_i delta) C0 Exp(-w_j delta),  C0 = R_ci^T R_cj
+//   C = Exp(w_i delta) R_cam_i_cam_j Exp(-w_j delta),  R_cam_i_cam_j = R_ci^T R_cj
 //   M = R_imu_cam C R_imu_cam^T
 // the residual is  e = Log(A^T M)  and, with right perturbations R_imu_cam <- R_imu_cam Exp(phi):
 //   d_e_d_phi   =  J_r^-1(e) R_imu_cam (C^T - I)                      (a*)
@@ -25,7 +25,7 @@ struct RotationInterval {
   Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();       // IMU preintegrated rotation at b_lin
   Eigen::Matrix3d d_dR_d_bg = Eigen::Matrix3d::Zero();
   Eigen::Vector3d gyro_bias_lin_radps = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d C0 = Eigen::Matrix3d::Identity();       // R_ci^T R_cj
+  Eigen::Matrix3d R_cam_i_cam_j = Eigen::Matrix3d::Identity();       // R_ci^T R_cj
   Eigen::Vector3d w_i_radps = Eigen::Vector3d::Zero();    // camera-frame angular rate, from the gyro (set_gyro_rates)
   Eigen::Vector3d w_j_radps = Eigen::Vector3d::Zero();
   double time_offset_lin_s = 0.0;

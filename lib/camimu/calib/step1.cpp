@@ -94,7 +94,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
       m.dR = pre.dR;
       m.d_dR_d_bg = pre.d_dR_d_bg;
       m.gyro_bias_lin_radps = lin.gyro_bias_radps;
-      m.C0 = (poses[i].q_world_cam.conjugate() * poses[j].q_world_cam).toRotationMatrix();
+      m.R_cam_i_cam_j = (poses[i].q_world_cam.conjugate() * poses[j].q_world_cam).toRotationMatrix();
       m.time_offset_lin_s = lin.time_offset_s;
       // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (docs/math.md §1.3); L = chol(Sigma^-1)^T.
       const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
@@ -165,11 +165,11 @@ RotationInit initial_rotation(const IntervalSet& intervals, const std::vector<St
 
 Vector3d initial_gyro_bias(const IntervalSet& intervals, const Quaterniond& q_imu_cam) {
   // e(b) ~ e0 - J b with e0 = Log(dR^T M) at b = b_lin: least squares sum J^T J b = sum J^T e0.
-  const Matrix3d R_cb = q_imu_cam.toRotationMatrix();
+  const Matrix3d R_imu_cam = q_imu_cam.toRotationMatrix();
   Matrix3d H = Matrix3d::Zero();
   Vector3d g = Vector3d::Zero();
   for (const RotationInterval& m : intervals.rotation) {
-    const Vector3d e0 = lie::log(m.dR.transpose() * R_cb * m.C0 * R_cb.transpose());
+    const Vector3d e0 = lie::log(m.dR.transpose() * R_imu_cam * m.R_cam_i_cam_j * R_imu_cam.transpose());
     if (e0.norm() > 5 * kDegToRad) continue;  // grossly wrong interval: skip for the init
     H += m.d_dR_d_bg.transpose() * m.d_dR_d_bg;
     g += m.d_dR_d_bg.transpose() * e0;

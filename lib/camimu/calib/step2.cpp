@@ -51,8 +51,8 @@ std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& s
       const StampedPose& b = poses[set.pose_j[k]];
       m.R_world_cam_i = a.q_world_cam.toRotationMatrix();
       m.R_world_cam_j = b.q_world_cam.toRotationMatrix();
-      m.P_i = a.p_world_cam;
-      m.P_j = b.p_world_cam;
+      m.p_world_cam_i = a.p_world_cam;
+      m.p_world_cam_j = b.p_world_cam;
       m.gravity_norm_mps2 = options.gravity_norm_mps2;
       // Weight: the (dv, dp) block of the preintegration covariance, plus camera position noise
       // on both ends of the interval in the position rows (isotropic, so R_i^T (2 sp^2 I) R_i = 2 sp^2 I).
@@ -107,11 +107,11 @@ LinearInit linear_init_step2(const std::vector<TranslationInterval>& iv, const s
 }
 
 Vector3d mean_specific_force_gravity(const std::vector<TranslationInterval>& iv, const Quaterniond& q_imu_cam) {
-  const Matrix3d R_cb = q_imu_cam.toRotationMatrix();
+  const Matrix3d R_imu_cam = q_imu_cam.toRotationMatrix();
   Vector3d sum = Vector3d::Zero();
   double T = 0;
   for (const TranslationInterval& m : iv) {
-    sum += m.R_world_cam_i * R_cb.transpose() * m.dv;
+    sum += m.R_world_cam_i * R_imu_cam.transpose() * m.dv;
     T += m.dt_s;
   }
   return T > 0 ? Vector3d(-sum / T) : Vector3d::Zero();
@@ -229,10 +229,10 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   auto init_velocities = [&]() {
     // Central differences of the IMU positions p_bk = s P_k - R_k p_imu_cam (one-sided at the
     // ends): independent of the accelerometer, so the "before" residuals mean something.
-    const Matrix3d R_cb = Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix();
+    const Matrix3d R_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix();
     const double s = std::exp(log_scale[0]);
     auto p_b = [&](size_t k) {
-      return Vector3d(s * poses[k].p_world_cam - poses[k].q_world_cam.toRotationMatrix() * R_cb.transpose() * p_bc);
+      return Vector3d(s * poses[k].p_world_cam - poses[k].q_world_cam.toRotationMatrix() * R_imu_cam.transpose() * p_bc);
     };
     for (size_t k = 0; k < poses.size(); ++k) {
       const size_t a = k == 0 ? 0 : k - 1, b = k + 1 < poses.size() ? k + 1 : k;

@@ -14,7 +14,7 @@ using Mat63 = Eigen::Matrix<double, 6, 3>;
 
 namespace {
 struct Terms {
-  Matrix3d R_cb, R_i, R_j;
+  Matrix3d R_imu_cam, R_i, R_j;
   Vector3d y_v, y_p, g;
   double s;
   Vec6 r;
@@ -24,14 +24,14 @@ Terms evaluate_terms(const TranslationInterval& m, const Eigen::Quaterniond& q, 
                      const Vector3d& v_i, const Vector3d& v_j, const Vector3d& u, double log_scale,
                      const Vector3d& p_bc, const Vector3d& ba) {
   Terms t;
-  t.R_cb = q.normalized().toRotationMatrix();
-  t.R_i = m.R_world_cam_i * t.R_cb.transpose();
-  t.R_j = m.R_world_cam_j * t.R_cb.transpose();
+  t.R_imu_cam = q.normalized().toRotationMatrix();
+  t.R_i = m.R_world_cam_i * t.R_imu_cam.transpose();
+  t.R_j = m.R_world_cam_j * t.R_imu_cam.transpose();
   t.s = std::exp(log_scale);
   t.g = m.gravity_norm_mps2 * u;
   const double dt = m.dt_s;
-  const Vector3d p_bi = t.s * m.P_i - t.R_i * p_bc;
-  const Vector3d p_bj = t.s * m.P_j - t.R_j * p_bc;
+  const Vector3d p_bi = t.s * m.p_world_cam_i - t.R_i * p_bc;
+  const Vector3d p_bj = t.s * m.p_world_cam_j - t.R_j * p_bc;
   t.y_v = v_j - v_i - t.g * dt;
   t.y_p = p_bj - p_bi - v_i * dt - 0.5 * t.g * dt * dt;
   const Vector3d dbg = bg - m.gyro_bias_lin_radps, dba = ba - m.accel_bias_lin_mps2;
@@ -81,8 +81,8 @@ TranslationLinearisation linearise_translation(const TranslationInterval& m_, co
   const Vector3d& p_bc = x.p_imu_cam_m;
   {
     Mat63 d;
-    d.topRows<3>() = -lie::hat(RiT * t.y_v) * t.R_cb;
-    d.bottomRows<3>() = -lie::hat(RiT * t.y_p) * t.R_cb - RiT * t.R_j * lie::hat(p_bc) * t.R_cb + lie::hat(p_bc) * t.R_cb;
+    d.topRows<3>() = -lie::hat(RiT * t.y_v) * t.R_imu_cam;
+    d.bottomRows<3>() = -lie::hat(RiT * t.y_p) * t.R_imu_cam - RiT * t.R_j * lie::hat(p_bc) * t.R_imu_cam + lie::hat(p_bc) * t.R_imu_cam;
     out.d_r_d_phi = L * d;
   }
   {
@@ -100,7 +100,7 @@ TranslationLinearisation linearise_translation(const TranslationInterval& m_, co
   {
     Vec6 d;
     d.head<3>().setZero();
-    d.tail<3>() = t.s * RiT * (m_.P_j - m_.P_i);
+    d.tail<3>() = t.s * RiT * (m_.p_world_cam_j - m_.p_world_cam_i);
     out.d_r_d_sigma = L * d;
     // d(r_p / s)/d_sigma has the extra term -r_p / s.
     if (m_.position_per_scale) out.d_r_d_sigma -= m_.sqrt_information.rightCols<3>() * rc.tail<3>();

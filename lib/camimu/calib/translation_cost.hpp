@@ -9,7 +9,7 @@
 // Tangent Jacobians (right perturbation R_imu_cam <- R_imu_cam Exp(phi), so R_k <- R_k Exp(-R_imu_cam phi)):
 //   d_rv_d_vi = -R_i^T            d_rp_d_vi = -R_i^T dt         d_rv_d_vj = R_i^T
 //   d_rv_d_u  = -G R_i^T dt       d_rp_d_u  = -G R_i^T dt^2/2   (ambient; SphereManifold lifts it)
-//   d_rp_d_sigma = s R_i^T (P_j - P_i)                          d_rp_d_p = I - R_i^T R_j
+//   d_rp_d_sigma = s R_i^T (p_world_cam_j - p_world_cam_i)                          d_rp_d_p = I - R_i^T R_j
 //   d_rv_d_ba = -J^a_v            d_rp_d_ba = -J^a_p            d_r_d_bg = -J^g_v, -J^g_p
 //   d_rv_d_phi = -[R_i^T y_v]x R_imu_cam
 //   d_rp_d_phi = -[R_i^T y_p]x R_imu_cam - R_i^T R_j [p_imu_cam]x R_imu_cam + [p_imu_cam]x R_imu_cam
@@ -17,10 +17,10 @@
 //
 // Free scale (position_per_scale): the position rows are r_p / s instead of r_p. In r_p the noisy
 // camera positions are multiplied by the unknown s, an errors-in-variables setup that shrinks s
-// (measured: -1.6 % with 1 mm pose noise); in r_p / s = R_i^T (P_j - P_i) - X / s the noisy
+// (measured: -1.6 % with 1 mm pose noise); in r_p / s = R_i^T (p_world_cam_j - p_world_cam_i) - X / s the noisy
 // positions enter with a fixed coefficient and s multiplies only IMU terms. The weights stay
 // those of r_p scaled by 1 / scale_ref (the current estimate), and
-//   d(r_p / s)/d_sigma = R_i^T (P_j - P_i) - r_p / s,  every other position-row Jacobian / s.
+//   d(r_p / s)/d_sigma = R_i^T (p_world_cam_j - p_world_cam_i) - r_p / s,  every other position-row Jacobian / s.
 #pragma once
 #include <ceres/sized_cost_function.h>
 
@@ -37,7 +37,7 @@ struct TranslationInterval {
   Eigen::Vector3d gyro_bias_lin_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_lin_mps2 = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R_world_cam_i = Eigen::Matrix3d::Identity(), R_world_cam_j = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d P_i = Eigen::Vector3d::Zero(), P_j = Eigen::Vector3d::Zero();  // trajectory units
+  Eigen::Vector3d p_world_cam_i = Eigen::Vector3d::Zero(), p_world_cam_j = Eigen::Vector3d::Zero();  // trajectory units
   double gravity_norm_mps2 = 9.81;
   bool position_per_scale = false;
   Eigen::Matrix<double, 6, 6> sqrt_information = Eigen::Matrix<double, 6, 6>::Identity();

@@ -217,7 +217,7 @@ void VelocityElimination::evaluate(bool with_jacobians) {
   }
   if (!with_jacobians || have_jacobians_) return;
   const double* q = blocks_.q_imu_cam;
-  const Matrix3d R_cb = Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
+  const Matrix3d R_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
   // Partial Jacobians at v* (per interval, in parallel).
   parallel_chunks(n, threads, [&](size_t, size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) {
@@ -247,11 +247,11 @@ void VelocityElimination::evaluate(bool with_jacobians) {
     Eigen::Matrix<double, 3, kGlobalDim> c;
     if (a_side) {
       c = A_[k].transpose() * WJ;
-      c.middleCols<3>(kColPhi) -= w * m.R_world_cam_i * lie::hat(R_cb.transpose() * (z_v + m.dt_s * z_p));
-      if (m.position_per_scale) c.col(kColSigma) += w * m.R_world_cam_i * R_cb.transpose() * (m.dt_s * z_p);
+      c.middleCols<3>(kColPhi) -= w * m.R_world_cam_i * lie::hat(R_imu_cam.transpose() * (z_v + m.dt_s * z_p));
+      if (m.position_per_scale) c.col(kColSigma) += w * m.R_world_cam_i * R_imu_cam.transpose() * (m.dt_s * z_p);
     } else {
       c = B_[k].transpose() * WJ;
-      c.middleCols<3>(kColPhi) += w * m.R_world_cam_i * lie::hat(R_cb.transpose() * z_v);
+      c.middleCols<3>(kColPhi) += w * m.R_world_cam_i * lie::hat(R_imu_cam.transpose() * z_v);
     }
     return c;
   };

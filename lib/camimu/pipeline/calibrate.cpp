@@ -81,7 +81,7 @@ void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
 // norms at the raw stamps (no offset applied) to show the alignment.
 void fill_rate_series(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                       const IntervalSet& intervals, const Step1State& x, CalibrationResult& r) {
-  const Eigen::Matrix3d R_cb = x.q_imu_cam.normalized().toRotationMatrix();
+  const Eigen::Matrix3d R_imu_cam = x.q_imu_cam.normalized().toRotationMatrix();
   const int64_t t0 = imu.front().t_ns;
   size_t hint = 0;
   for (size_t k = 0; k < intervals.rotation.size(); ++k) {
@@ -92,8 +92,8 @@ void fill_rate_series(const std::vector<ImuSample>& imu, const std::vector<Stamp
     r.rates.t_s.push_back(1e-9 * static_cast<double>((pre.t_i_ns + pre.t_j_ns) / 2 - t0));
     const Eigen::Vector3d gyro = lie::log(m.dR * lie::exp(m.d_dR_d_bg * (x.gyro_bias_radps - m.gyro_bias_lin_radps))) / dt;
     r.rates.gyro_radps.push_back(gyro);
-    r.rates.camera_radps.push_back(R_cb * lie::log(m.C0) / dt);
-    r.rates.camera_norm_unaligned_radps.push_back(lie::log(m.C0).norm() / dt);
+    r.rates.camera_radps.push_back(R_imu_cam * lie::log(m.R_cam_i_cam_j) / dt);
+    r.rates.camera_norm_unaligned_radps.push_back(lie::log(m.R_cam_i_cam_j).norm() / dt);
     // Gyro at the raw stamps: mean over [s_i, s_j] without the time offset.
     const int64_t a = poses[intervals.pose_i[k]].t_ns, b = poses[intervals.pose_j[k]].t_ns;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
