@@ -113,18 +113,9 @@ size_t parse_lines(std::string_view text, size_t line_offset, const ParseContext
   while (cursor.next(line)) {
     const size_t ln = line_offset + cursor.line_number();
     if (cancel && (ln & 0xFFFF) == 0 && cancel->load(std::memory_order_relaxed)) break;
-    if (line.empty() || line[0] == '#') {
+    if (skip_non_data_line(line, ln, state.header_possible, state.header, path)) {
       skips.push_back(samples.size());
       continue;
-    }
-    if (state.header_possible) {
-      state.header_possible = false;
-      if (!looks_numeric_start(line)) {
-        if (has_binary_bytes(line)) throw_line_error(path, ln, "", "", line);
-        state.header = line;
-        skips.push_back(samples.size());
-        continue;
-      }
     }
     const size_t n = split_fields(line, layout.delimiter, f);
     if (layout.exact_field_count ? n != layout.min_fields : n < layout.min_fields) {

@@ -48,18 +48,12 @@ VectorStream parse_vector_stream_text(std::string_view text, const std::string& 
   s.t_ns.reserve(n_lines), s.xyz.reserve(n_lines), s.lines.reserve(n_lines);
   char delimiter = format.delimiter;
   bool header_possible = true;
+  std::string_view header;
   Fields f;
   std::string_view line;
   while (cursor.next(line)) {
     const size_t ln = cursor.line_number();
-    if (line.empty() || line[0] == '#') continue;
-    if (header_possible) {
-      header_possible = false;
-      if (!looks_numeric_start(line)) {
-        if (has_binary_bytes(line)) throw_line_error(path, ln, "", "", line);
-        continue;
-      }
-    }
+    if (skip_non_data_line(line, ln, header_possible, header, path)) continue;
     if (delimiter == '\0') delimiter = detect_delimiter(line);
     const size_t n = split_fields(line, delimiter, f);
     if (n < min_fields)

@@ -138,6 +138,21 @@ inline void check_increasing(int64_t t_ns, size_t line, int64_t prev_t_ns, size_
   if (prev_line != 0 && t_ns <= prev_t_ns) throw_not_increasing(t_ns, line, prev_t_ns, prev_line, path);
 }
 
+// The readers' rule for lines that hold no data: blank lines, '#' comments anywhere, and one
+// header line, the first other line when it does not start like a number. Returns true for such
+// a line; for the header it clears `header_possible` and sets `header`. The first data line also
+// clears `header_possible`. A header with binary bytes is an error (the file is not text).
+inline bool skip_non_data_line(std::string_view line, size_t line_number, bool& header_possible,
+                               std::string_view& header, const std::string& path) {
+  if (line.empty() || line[0] == '#') return true;
+  if (!header_possible) return false;
+  header_possible = false;
+  if (looks_numeric_start(line)) return false;
+  if (has_binary_bytes(line)) throw_line_error(path, line_number, "", "", line);
+  header = line;
+  return true;
+}
+
 // A warning when timestamps declared in ns look like seconds (median step < 1000 ns and
 // values < 1e11); empty otherwise.
 std::string time_unit_warning(TimeUnit declared, int64_t median_step_ns, int64_t last_t_ns);

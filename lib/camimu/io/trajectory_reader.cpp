@@ -148,15 +148,7 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
 
   while (cursor.next(line)) {
     const size_t ln = cursor.line_number();
-    if (line.empty() || line[0] == '#') continue;
-    if (header_possible) {
-      header_possible = false;
-      if (!looks_numeric_start(line)) {
-        if (has_binary_bytes(line)) throw_line_error(path, ln, "", "", line);
-        header = line;
-        continue;
-      }
-    }
+    if (skip_non_data_line(line, ln, header_possible, header, path)) continue;
     const size_t n = split_fields(line, layout.delimiter, f);
     if (layout.exact_field_count ? n != layout.min_fields : n < layout.min_fields) {
       throw_line_error(path, ln, "",
