@@ -18,7 +18,7 @@ endfunction()
 # Each module links exactly the modules it includes, all of lower layers (tools/check_layers.cmake,
 # run by `make test`): 0 core | 1 lie | 2 io, sync, imu, sim | 3 calib | 4 analysis | 5 report |
 # 6 pipeline.
-camimu_module(core Eigen3::Eigen Threads::Threads OpenSSL::Crypto)
+camimu_module(core Eigen3::Eigen Threads::Threads OpenSSL::Crypto yaml-cpp)
 camimu_module(lie Eigen3::Eigen)
 camimu_module(io camimu::core)
 camimu_module(sync camimu::core camimu::lie)

@@ -55,6 +55,20 @@ TEST(SimConfigYaml, UnknownKeyNamesFileLineAndKey) {
   }
 }
 
+// Was a bug: a non-scalar key (`? [a, b]`) made yaml-cpp throw a bad conversion, and simulate
+// exited 1 (internal error). It is an input error at the key's line, as in calibrate's config.
+TEST(SimConfigYaml, NonScalarKeyIsAnInputError) {
+  const std::string path = write_temp("nsk.yaml", "preset: full\nduration_s: 10\nimu:\n  ? [a, b]\n  : 1\n");
+  try {
+    load_sim_config(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_EQ(e.line(), 4u);
+    EXPECT_EQ(e.message(), "keys must be plain names");
+  }
+}
+
 TEST(SimConfigYaml, MissingRequiredKeysReportedTogether) {
   const std::string path = write_temp("e.yaml", "seed: 3\n");
   try {

@@ -15,6 +15,7 @@
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/exit_code.hpp"
+#include "camimu/core/yaml_read.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/sha256.hpp"
 #include "camimu/core/units.hpp"
@@ -28,7 +29,7 @@ namespace fs = std::filesystem;
 namespace camimu {
 namespace {
 
-size_t line_of(const YAML::Node& n) { return n.Mark().line >= 0 ? static_cast<size_t>(n.Mark().line) + 1 : 0; }
+using yaml_read::line_of;
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -210,11 +211,7 @@ BatchManifest parse_batch_manifest(const std::string& text, const std::string& s
     throw InputError(src, static_cast<size_t>(e.mark.line + 1), "", "invalid YAML: " + e.msg);
   }
   if (!root || !root.IsMap()) throw InputError(src, line_of(root), "", "a batch manifest is a map with 'jobs:' (and optional 'defaults:')");
-  for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string k = it->first.as<std::string>();
-    if (k != "defaults" && k != "jobs")
-      throw InputError(src, line_of(it->first), k, "unknown key (allowed here: defaults, jobs)");
-  }
+  yaml_read::check_keys(root, src, "", {"defaults", "jobs"});
   const YAML::Node given_defaults = static_cast<const YAML::Node&>(root)["defaults"];
   const bool has_defaults = given_defaults && !given_defaults.IsNull();
   YAML::Node defaults = has_defaults ? given_defaults : YAML::Node(YAML::NodeType::Map);

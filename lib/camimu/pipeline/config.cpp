@@ -6,43 +6,17 @@
 #include <set>
 
 #include "camimu/core/errors.hpp"
+#include "camimu/core/yaml_read.hpp"
 
 namespace fs = std::filesystem;
 
 namespace camimu {
 namespace {
 
-size_t line_of(const YAML::Node& n) { return n.Mark().line >= 0 ? static_cast<size_t>(n.Mark().line) + 1 : 0; }
-
-// Walks a YAML map, rejecting keys outside `allowed` at their own line.
-void check_keys(const YAML::Node& map, const std::string& source, const std::string& prefix,
-                const std::set<std::string>& allowed) {
-  if (!map.IsMap()) throw InputError(source, line_of(map), prefix.empty() ? "(top level)" : prefix, "expected a map");
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    if (!it->first.IsScalar()) throw InputError(source, line_of(it->first), prefix, "keys must be plain names");
-    const std::string key = it->first.as<std::string>();
-    if (!allowed.count(key)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(source, line_of(it->first), prefix + key, "unknown key (allowed here: " + list + ")");
-    }
-  }
-}
-
-template <typename T>
-T get(const YAML::Node& n, const std::string& source, const std::string& field) {
-  try {
-    return n.as<T>();
-  } catch (const YAML::Exception&) {
-    throw InputError(source, line_of(n), field, "has the wrong type");
-  }
-}
-
-Eigen::Vector3d get_vec3(const YAML::Node& n, const std::string& source, const std::string& field) {
-  if (!n.IsSequence() || n.size() != 3) throw InputError(source, line_of(n), field, "expected a list of 3 numbers");
-  return Eigen::Vector3d(get<double>(n[0], source, field), get<double>(n[1], source, field),
-                         get<double>(n[2], source, field));
-}
+using yaml_read::check_keys;
+using yaml_read::get;
+using yaml_read::line_of;
+constexpr auto get_vec3 = yaml_read::vec3;
 
 // A column index: a whole number >= 0 (a float like -.inf or 1.5 is rejected, not cast).
 int get_column(const YAML::Node& n, const std::string& source, const std::string& field) {
@@ -58,12 +32,7 @@ void get_columns(const YAML::Node& n, const std::string& source, const std::stri
 }
 
 Eigen::Matrix4d get_mat4(const YAML::Node& n, const std::string& source, const std::string& field) {
-  if (!n.IsSequence() || n.size() != 4) throw InputError(source, line_of(n), field, "expected a 4x4 nested list");
-  Eigen::Matrix4d T;
-  for (int r = 0; r < 4; ++r) {
-    if (!n[r].IsSequence() || n[r].size() != 4) throw InputError(source, line_of(n[r]), field, "expected a 4x4 nested list");
-    for (int c = 0; c < 4; ++c) T(r, c) = get<double>(n[r][c], source, field);
-  }
+  const Eigen::Matrix4d T = yaml_read::mat4(n, source, field);
   const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
   if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-4)
     throw InputError(source, line_of(n), field, "rotation block is not orthonormal");

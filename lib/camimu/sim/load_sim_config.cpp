@@ -6,6 +6,7 @@
 #include <map>
 
 #include "camimu/core/errors.hpp"
+#include "camimu/core/yaml_read.hpp"
 #include "camimu/lie/so3.hpp"
 #include "camimu/sim/sim_config.hpp"
 
@@ -18,7 +19,7 @@ class Reader {
  public:
   explicit Reader(std::string path) : path_(std::move(path)) {}
 
-  size_t line(const YAML::Node& n) const { return static_cast<size_t>(n.Mark().line + 1); }
+  size_t line(const YAML::Node& n) const { return yaml_read::line_of(n); }
 
   [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& msg) const {
     throw InputError(path_, line(n), key, msg);
@@ -28,7 +29,7 @@ class Reader {
   void each_key(const YAML::Node& map, const std::string& prefix, const Handlers& handlers) const {
     if (!map.IsMap()) fail(map, prefix, "expected a mapping");
     for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = yaml_read::key_name(kv.first, path_, prefix);
       auto it = handlers.find(key);
       if (it == handlers.end()) fail(kv.first, prefix.empty() ? key : prefix + "." + key, "unknown key");
       it->second(kv.second);
