@@ -11,6 +11,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/version.hpp"
 #include "camimu/report/calibration_yaml.hpp"
+#include "camimu/report/json_string.hpp"
 
 namespace camimu {
 namespace {
@@ -141,30 +142,7 @@ std::string orbslam3_yaml(const CalibrationResult& r) {
 
 // ---- minimal JSON emitter over a yaml-cpp node tree ----
 
-void json_string(std::string& out, const std::string& s) {
-  out += '"';
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      case '\b': out += "\\b"; break;
-      case '\f': out += "\\f"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += ch;
-        }
-    }
-  }
-  out += '"';
-}
+void json_string(std::string& out, const std::string& s) { append_json_string(out, s); }
 
 // True when s is a JSON number (RFC 8259 grammar).
 bool is_json_number(const std::string& s) {
