@@ -142,17 +142,23 @@ void keep_unobservable(const ObservabilityReport& first, CalibrationResult& h) {
   h.observability.advice = std::move(advice);
 }
 
-}  // namespace
+// ---- the stages of calibrate_data: inputs -> align -> solve -> analyse -> (held pass) -> verdict ----
 
-bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
-  if (r.status == "failed") return true;
-  if (r.status == "degenerate" && !config.allow_degenerate) return true;
-  return false;
-}
-
-CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
-  const auto t_all = Clock::now();
+// One pass over the data up to the verdict: the result so far and what later stages need.
+struct Pass {
   CalibrationResult r;
+  std::vector<StampedPose> poses;  // without glitch poses, on the IMU's clock base
+  double coarse_offset_s = 0;
+  Step1Result s1;
+  std::optional<Step2Result> s2;
+  Step1State final1;
+  HoldSpec hold;  // the unobservable directions found (only when the config holds none yet)
+  const IntervalSet& final_intervals() const { return s2 ? s2->intervals : s1.intervals; }
+};
+
+// Input summaries, their readers' warnings and the echo of the options.
+void describe_inputs(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
+                     CalibrationResult& r) {
   r.estimate = config.estimate_full ? "full" : "rotation-only";
   r.scale_mode = config.solver.free_scale ? "free" : "fixed";
   r.imu = summarise(imu.samples, imu.path, config.gyro_path.empty() ? config.imu_format_name : "split");
@@ -167,9 +173,14 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   for (const auto& w : trajectory.warnings) r.warnings.push_back(trajectory.path + ": " + w);
   echo_options(config, r);
 
+}
+
+// Glitch poses out, pose noise, coarse time alignment and the clock-base shift.
+void align_inputs(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config, Pass& p) {
+  CalibrationResult& r = p.r;
   // Glitch poses (relocalisation, tracking loss) out first: the coarse alignment and the offset
   // scan must not see them (sync/pose_noise.hpp).
-  auto t0 = Clock::now();
+  const auto t0 = Clock::now();
   PoseGlitches glitches = remove_pose_glitches(trajectory.poses);
   r.alignment.rejected_poses = glitches.removed.size();
   r.alignment.rejected_pose_t_s = glitches.removed_t_s;
@@ -198,22 +209,32 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   r.alignment.curve_offsets_s = ta.curve_offsets_s;
   r.alignment.curve_correlation = ta.curve_correlation;
   for (const auto& w : ta.warnings) r.warnings.push_back(w);
-  std::vector<StampedPose> poses = std::move(glitches.kept);
+  p.poses = std::move(glitches.kept);
   const int64_t clock_ns = static_cast<int64_t>(std::llround(ta.clock_offset_s * 1e9));
-  for (auto& p : poses) p.t_ns += clock_ns;
+  for (auto& pose : p.poses) pose.t_ns += clock_ns;
   r.solver.stage_times_s.emplace_back("align", seconds_since(t0));
   log::info("time alignment: coarse offset " + fmt(ta.time_offset_s) + " s (correlation " +
             fmt(ta.peak_correlation) + ")" + (ta.clock_offset_s != 0 ? ", clock base shift " + fmt(ta.clock_offset_s) + " s" : ""));
 
+  p.coarse_offset_s = ta.time_offset_s;
+}
+
+// Step 1, and step 2 when estimating everything.
+void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
+  CalibrationResult& r = p.r;
+  const std::vector<StampedPose>& poses = p.poses;
+  Step1Result& s1 = p.s1;
+  std::optional<Step2Result>& s2 = p.s2;
+  Step1State& final1 = p.final1;
   // Step 1.
-  t0 = Clock::now();
+  auto t0 = Clock::now();
   SolverOptions step1_options = config.solver;
   step1_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
   step1_options.time_offset_scan_max_half_width_s = config.alignment.search_window_s;
   // Step 1 keeps its own information even under a joint step 2: the gyro-only rotation and
   // offset, with their sigmas, are what the final solve is checked against (self-consistency).
-  Step1Result s1 = solve_step1(imu.samples, poses, ta.time_offset_s, step1_options,
-                               config.estimate_full && config.solver.joint_refinement);
+  s1 = solve_step1(imu.samples, poses, p.coarse_offset_s, step1_options,
+                   config.estimate_full && config.solver.joint_refinement);
   r.alignment.scan_time_offset_s = s1.offset_scan.time_offset_s;
   r.alignment.scan_half_width_s = s1.offset_scan.half_width_s;
   r.alignment.scan_step_s = s1.offset_scan.step_s;
@@ -225,8 +246,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   r.solver.termination = s1.summary.termination;
   log::info("step 1: " + std::to_string(s1.summary.iterations) + " iterations, " + s1.summary.termination);
 
-  Step1State final1 = s1.state;
-  std::optional<Step2Result> s2;
+  final1 = s1.state;
   if (config.estimate_full) {
     t0 = Clock::now();
     SolverOptions step2_options = config.solver;
@@ -260,13 +280,23 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   r.gyro_bias_radps = final1.gyro_bias_radps;
   r.time_offset_s = final1.time_offset_s;
 
+}
+
+// Residual statistics, rate series, uncertainty and observability; finds the directions to hold.
+void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
+  CalibrationResult& r = p.r;
+  const std::vector<StampedPose>& poses = p.poses;
+  const Step1Result& s1 = p.s1;
+  const std::optional<Step2Result>& s2 = p.s2;
+  const Step1State& final1 = p.final1;
+  HoldSpec& hold = p.hold;
   // Analyse: residual statistics, uncertainty, observability.
-  t0 = Clock::now();
+  const auto t0 = Clock::now();
   r.options["rotation_sigma_scale_estimated"] = fmt(s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale);
   if (s2) r.options["translation_sigma_scale_estimated"] = fmt(s2->translation_sigma_scale);
   // The final solve's intervals (its linearisation point is within the first-order range of the
   // solution, which the residuals account for through their bias and offset Jacobians).
-  const IntervalSet& final_intervals = s2 ? s2->intervals : s1.intervals;
+  const IntervalSet& final_intervals = p.final_intervals();
   // The counts of the final solve (the time offset it ends at decides which intervals the IMU covers).
   r.solver.intervals_used = final_intervals.rotation.size();
   r.solver.intervals_dropped_gap = final_intervals.dropped_gap;
@@ -311,7 +341,6 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   const Information predicted = !s2 ? s1.predicted_information
                                 : separate ? stack_information(s1.predicted_information, s2->predicted_information)
                                            : s2->predicted_information;
-  HoldSpec hold;
   // The analysis sees the rotation noise the residuals showed (variance component), not only the
   // configured one: the single-axis check compares against it.
   SolverOptions analysed = config.solver;
@@ -326,73 +355,104 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   if (s2) add_errors_in_variables_bias(s2->interval, r);
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
 
+}
+
+Pass run_pass(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
+  Pass p;
+  describe_inputs(imu, trajectory, config, p.r);
+  align_inputs(imu, trajectory, config, p);
+  solve_steps(imu, config, p);
+  analyse(imu, config, p);
+  return p;
+}
+
   // Degenerate motion: solve again with the unobservable directions held at their priors (the
   // configured initial values, else the closed-form/linear initialisation for rotation and gyro
   // bias, and 0 for the time offset, translation and accelerometer bias). The values, sigmas and
   // verdicts come from the held solve, analysed at its solution on the data alone with the held
   // directions known to their prior sigma (analysis/held_prior.hpp); what this first pass found
   // unobservable stays so.
-  if (!hold.empty()) {
-    CalibrateConfig held = config;
-    hold.q_imu_cam = config.solver.initial_q_imu_cam.value_or(s1.initial.q_imu_cam);
-    hold.gyro_bias_radps = config.solver.initial_gyro_bias_radps.value_or(s1.initial.gyro_bias_radps);
-    bool offset_held = false;
-    for (const auto& p : r.observability.parameters)
-      offset_held = offset_held || (p.name == "time_offset_s" && p.verdict == "unobservable");
-    hold.time_offset_s = config.solver.initial_time_offset_s.value_or(offset_held ? 0.0 : s1.initial.time_offset_s);
-    if (offset_held) held.solver.initial_time_offset_s = hold.time_offset_s;
-    hold.p_imu_cam_m = config.solver.initial_p_imu_cam_m.value_or(Eigen::Vector3d::Zero());
-    hold.accel_bias_mps2 = config.solver.initial_accel_bias_mps2.value_or(Eigen::Vector3d::Zero());
-    // A held rotation direction (single-axis symmetry) starts where it is held: step 1's own
-    // closed form lands elsewhere on the symmetry's circle (it depends on the coarse offset), and
-    // the stiff hold would drag the rotation, and gravity with it, across the circle.
-    for (Eigen::Index k = 0; k < hold.directions.rows(); ++k) {
-      double rotation_part = 0;
-      for (Eigen::Index i = 0; i < hold.directions.cols(); ++i)
-        if (hold.names[static_cast<size_t>(i)].rfind("rotation", 0) == 0) rotation_part += std::pow(hold.directions(k, i), 2);
-      if (rotation_part > 0.25) held.solver.initial_q_imu_cam = hold.q_imu_cam;
-    }
-    held.solver.hold = hold;
-    held.observability.held_prior_sigma = resolve_held_prior_sigmas(
-        config.observability.held_prior_sigma,
-        config.solver.initial_q_imu_cam.has_value() || config.solver.initial_p_imu_cam_m.has_value());
-    log::info("degenerate motion: solving again with " + std::to_string(hold.directions.rows()) +
-              " unobservable direction(s) held at their priors");
-    for (Eigen::Index k = 0; k < hold.directions.rows(); ++k) {
-      std::string d;
-      for (Eigen::Index i = 0; i < hold.directions.cols(); ++i)
-        if (std::abs(hold.directions(k, i)) > 0.01) d += " " + fmt(hold.directions(k, i)) + " " + hold.names[static_cast<size_t>(i)];
-      log::debug("held direction " + std::to_string(k) + ":" + d);
-    }
-    CalibrationResult h = calibrate_data(imu, trajectory, held);
-    if (h.status != "failed") h.status = "degenerate";  // a failed held solve stays failed
-    keep_unobservable(r.observability, h);
-    std::vector<std::string> warnings = r.warnings;
-    for (const auto& w : h.warnings)
-      if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(w);
-    h.warnings = std::move(warnings);
-    // The held rerun's stages follow the first pass's under their own names (YAML keys are unique).
-    for (auto& stage : h.solver.stage_times_s) stage.first = "held_" + stage.first;
-    h.solver.stage_times_s.insert(h.solver.stage_times_s.begin(), r.solver.stage_times_s.begin(), r.solver.stage_times_s.end());
-    for (auto& p : h.observability.parameters) {
-      if (p.verdict != "unobservable") continue;
-      const std::string g = p.name.substr(0, p.name.find('.'));
-      std::string value = g == "time_offset_s" ? fmt(hold.time_offset_s) + " s" :
-                          g == "translation_m" ? "the prior p_imu_cam_m = [" + fmt(hold.p_imu_cam_m.x()) + ", " +
-                                                     fmt(hold.p_imu_cam_m.y()) + ", " + fmt(hold.p_imu_cam_m.z()) + "]" :
-                          g == "accel_bias_mps2" ? "the prior accel_bias_mps2 = [" + fmt(hold.accel_bias_mps2.x()) + ", " +
-                                                       fmt(hold.accel_bias_mps2.y()) + ", " + fmt(hold.accel_bias_mps2.z()) + "]" :
-                                                 "its initial value";
-      // Gravity has no hold of its own: it follows the held directions (the rotation about a
-      // single axis).
-      p.note += (p.note.empty() ? "" : "; ") +
-                (g == "gravity" ? std::string("follows the held directions (not estimated)")
-                                : std::string("held at ") + value + " (not estimated)");
-    }
-    h.solver.time_s += seconds_since(t_all) - h.solver.time_s;
-    return h;
+// The configuration of the held pass: `first`'s unobservable directions (first.hold, whose hold
+// values are set here) held at their priors.
+CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
+  HoldSpec& hold = first.hold;
+  const Step1Result& s1 = first.s1;
+  const CalibrationResult& r = first.r;
+  CalibrateConfig held = config;
+  hold.q_imu_cam = config.solver.initial_q_imu_cam.value_or(s1.initial.q_imu_cam);
+  hold.gyro_bias_radps = config.solver.initial_gyro_bias_radps.value_or(s1.initial.gyro_bias_radps);
+  bool offset_held = false;
+  for (const auto& p : r.observability.parameters)
+    offset_held = offset_held || (p.name == "time_offset_s" && p.verdict == "unobservable");
+  hold.time_offset_s = config.solver.initial_time_offset_s.value_or(offset_held ? 0.0 : s1.initial.time_offset_s);
+  if (offset_held) held.solver.initial_time_offset_s = hold.time_offset_s;
+  hold.p_imu_cam_m = config.solver.initial_p_imu_cam_m.value_or(Eigen::Vector3d::Zero());
+  hold.accel_bias_mps2 = config.solver.initial_accel_bias_mps2.value_or(Eigen::Vector3d::Zero());
+  // A held rotation direction (single-axis symmetry) starts where it is held: step 1's own
+  // closed form lands elsewhere on the symmetry's circle (it depends on the coarse offset), and
+  // the stiff hold would drag the rotation, and gravity with it, across the circle.
+  for (Eigen::Index k = 0; k < hold.directions.rows(); ++k) {
+    double rotation_part = 0;
+    for (Eigen::Index i = 0; i < hold.directions.cols(); ++i)
+      if (hold.names[static_cast<size_t>(i)].rfind("rotation", 0) == 0) rotation_part += std::pow(hold.directions(k, i), 2);
+    if (rotation_part > 0.25) held.solver.initial_q_imu_cam = hold.q_imu_cam;
   }
+  held.solver.hold = hold;
+  held.observability.held_prior_sigma = resolve_held_prior_sigmas(
+      config.observability.held_prior_sigma,
+      config.solver.initial_q_imu_cam.has_value() || config.solver.initial_p_imu_cam_m.has_value());
+  log::info("degenerate motion: solving again with " + std::to_string(hold.directions.rows()) +
+            " unobservable direction(s) held at their priors");
+  for (Eigen::Index k = 0; k < hold.directions.rows(); ++k) {
+    std::string d;
+    for (Eigen::Index i = 0; i < hold.directions.cols(); ++i)
+      if (std::abs(hold.directions(k, i)) > 0.01) d += " " + fmt(hold.directions(k, i)) + " " + hold.names[static_cast<size_t>(i)];
+    log::debug("held direction " + std::to_string(k) + ":" + d);
+  }
+  return held;
+}
 
+// The held pass's result with what the first pass found: its unobservable verdicts and notes, the
+// union of the warnings, and its stage times first.
+CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
+  const CalibrationResult& r = first.r;
+  const HoldSpec& hold = first.hold;
+  if (h.status != "failed") h.status = "degenerate";  // a failed held solve stays failed
+  keep_unobservable(r.observability, h);
+  std::vector<std::string> warnings = r.warnings;
+  for (const auto& w : h.warnings)
+    if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(w);
+  h.warnings = std::move(warnings);
+  // The held rerun's stages follow the first pass's under their own names (YAML keys are unique).
+  for (auto& stage : h.solver.stage_times_s) stage.first = "held_" + stage.first;
+  h.solver.stage_times_s.insert(h.solver.stage_times_s.begin(), r.solver.stage_times_s.begin(), r.solver.stage_times_s.end());
+  for (auto& p : h.observability.parameters) {
+    if (p.verdict != "unobservable") continue;
+    const std::string g = p.name.substr(0, p.name.find('.'));
+    std::string value = g == "time_offset_s" ? fmt(hold.time_offset_s) + " s" :
+                        g == "translation_m" ? "the prior p_imu_cam_m = [" + fmt(hold.p_imu_cam_m.x()) + ", " +
+                                                   fmt(hold.p_imu_cam_m.y()) + ", " + fmt(hold.p_imu_cam_m.z()) + "]" :
+                        g == "accel_bias_mps2" ? "the prior accel_bias_mps2 = [" + fmt(hold.accel_bias_mps2.x()) + ", " +
+                                                     fmt(hold.accel_bias_mps2.y()) + ", " + fmt(hold.accel_bias_mps2.z()) + "]" :
+                                               "its initial value";
+    // Gravity has no hold of its own: it follows the held directions (the rotation about a
+    // single axis).
+    p.note += (p.note.empty() ? "" : "; ") +
+              (g == "gravity" ? std::string("follows the held directions (not estimated)")
+                              : std::string("held at ") + value + " (not estimated)");
+  }
+  return h;
+}
+
+// The verdict: gyro and camera agreement, bias plausibility, self-consistency, convergence, and
+// for a column map the rotation-equivalent readings.
+void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config, Pass& p) {
+  CalibrationResult& r = p.r;
+  const std::vector<StampedPose>& poses = p.poses;
+  const Step1Result& s1 = p.s1;
+  const std::optional<Step2Result>& s2 = p.s2;
+  const Step1State& final1 = p.final1;
+  const IntervalSet& final_intervals = p.final_intervals();
   // Do gyro and camera describe the same rotation? Judged at a window where the motion dominates
   // the trajectory's own noise (analysis/rotation_agreement.hpp).
   // An accelerometer bias above this is not a bias but a wrong solution (gravity absorbed):
@@ -458,8 +518,30 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
                            "): the column map misreads the poses. Set " + lines + "; `camimu inspect` ranks every reading");
     }
   }
-  r.solver.time_s = seconds_since(t_all);
-  return r;
+}
+
+}  // namespace
+
+bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
+  if (r.status == "failed") return true;
+  if (r.status == "degenerate" && !config.allow_degenerate) return true;
+  return false;
+}
+
+CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
+  const auto t_all = Clock::now();
+  Pass p = run_pass(imu, trajectory, config);
+  if (!p.hold.empty()) {  // degenerate motion: the held pass decides (held_config above)
+    const CalibrateConfig held = held_config(config, p);
+    Pass h = run_pass(imu, trajectory, held);
+    judge(imu, trajectory, held, h);
+    CalibrationResult r = merged_held_result(p, std::move(h.r));
+    r.solver.time_s = seconds_since(t_all);
+    return r;
+  }
+  judge(imu, trajectory, config, p);
+  p.r.solver.time_s = seconds_since(t_all);
+  return std::move(p.r);
 }
 
 std::string imu_sha256(const CalibrateConfig& config) {
