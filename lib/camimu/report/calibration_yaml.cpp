@@ -103,19 +103,16 @@ Eigen::Matrix4d T_imu_cam_matrix(const CalibrationResult& r) {
   return T;
 }
 
-std::string calibration_yaml(const CalibrationResult& r) {
-  YAML::Emitter e;
-  e.SetDoublePrecision(12);
+namespace {
+
+// The estimate and its conventions: T_imu_cam both ways, the offsets, biases, gravity, scale.
+void emit_estimate(YAML::Emitter& e, const CalibrationResult& r) {
   const Eigen::Matrix4d T = T_imu_cam_matrix(r);
   Eigen::Matrix4d T_inv = Eigen::Matrix4d::Identity();
   T_inv.topLeftCorner<3, 3>() = T.topLeftCorner<3, 3>().transpose();
   T_inv.topRightCorner<3, 1>() = -T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>();
   const Eigen::Quaterniond q = r.q_imu_cam.normalized();
 
-  e << YAML::BeginMap;
-  e << YAML::Key << "camimu_version" << YAML::Value << kVersion;
-  e << YAML::Key << "status" << YAML::Value << r.status;
-  e << YAML::Key << "estimate" << YAML::Value << r.estimate;
   e << YAML::Key << "T_imu_cam" << YAML::Value << YAML::Comment("p_imu = T_imu_cam * p_cam");
   mat4(e, T);
   e << YAML::Key << "T_cam_imu" << YAML::Value << YAML::Comment("inverse of T_imu_cam");
@@ -134,7 +131,10 @@ std::string calibration_yaml(const CalibrationResult& r) {
   opt_vec(e, r.gravity_world_mps2);
   e << YAML::Key << "scale" << YAML::Value << r.scale;
   e << YAML::Key << "scale_mode" << YAML::Value << r.scale_mode;
+}
 
+// 1-sigma of every estimate (null where not determined) and the correlation times behind them.
+void emit_sigma(YAML::Emitter& e, const CalibrationResult& r) {
   e << YAML::Key << "sigma" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "rotation_deg" << YAML::Value;
   opt_vec(e, r.sigma.rotation_deg);
@@ -159,7 +159,10 @@ std::string calibration_yaml(const CalibrationResult& r) {
     e << YAML::EndMap;
   }
   e << YAML::EndMap;
+}
 
+// Residual statistics before and after the solve.
+void emit_residuals(YAML::Emitter& e, const CalibrationResult& r) {
   e << YAML::Key << "residuals" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "rotation_deg" << YAML::Value;
   summary(e, r.rotation_residuals);
@@ -174,7 +177,10 @@ std::string calibration_yaml(const CalibrationResult& r) {
   e << YAML::EndMap;
   if (r.gravity_norm_linear_init_mps2)
     e << YAML::Key << "gravity_norm_linear_init_mps2" << YAML::Value << *r.gravity_norm_linear_init_mps2;
+}
 
+// Per-parameter verdicts, weakest directions, excitation, advice, held-prior dependence.
+void emit_observability(YAML::Emitter& e, const CalibrationResult& r) {
   const ObservabilityReport& o = r.observability;
   e << YAML::Key << "observability" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "analysed" << YAML::Value << o.analysed;
@@ -223,7 +229,10 @@ std::string calibration_yaml(const CalibrationResult& r) {
     e << YAML::EndSeq;
   }
   e << YAML::EndMap;
+}
 
+// Coarse alignment, pose noise and glitches, the offset scan.
+void emit_time_alignment(YAML::Emitter& e, const CalibrationResult& r) {
   const auto& a = r.alignment;
   e << YAML::Key << "time_alignment" << YAML::Value << YAML::BeginMap << YAML::Key << "coarse_time_offset_s"
     << YAML::Value << a.coarse_time_offset_s << YAML::Key << "peak_correlation" << YAML::Value
@@ -250,7 +259,10 @@ std::string calibration_yaml(const CalibrationResult& r) {
     e << YAML::Key << "scan_step_s" << YAML::Value << a.scan_step_s;
   }
   e << YAML::EndMap;
+}
 
+// Step 2's interval choice and its candidates.
+void emit_step2(YAML::Emitter& e, const CalibrationResult& r) {
   if (r.step2.poses_per_interval > 0) {
     const auto& st = r.step2;
     e << YAML::Key << "step2" << YAML::Value << YAML::BeginMap;
@@ -279,6 +291,10 @@ std::string calibration_yaml(const CalibrationResult& r) {
     e << YAML::Key << "intervals" << YAML::Value << st.intervals;
     e << YAML::EndMap;
   }
+}
+
+// Step 1 alone and the final solve's agreement with it.
+void emit_gyro_only(YAML::Emitter& e, const CalibrationResult& r) {
   if (r.gyro_only.q_imu_cam) {
     const auto& go = r.gyro_only;
     const Eigen::Quaterniond& q = *go.q_imu_cam;
@@ -296,7 +312,10 @@ std::string calibration_yaml(const CalibrationResult& r) {
     e << YAML::Key << "consistent" << YAML::Value << go.consistent;
     e << YAML::EndMap;
   }
+}
 
+// The acceptance test (docs/acceptance.md).
+void emit_rotation_agreement(YAML::Emitter& e, const CalibrationResult& r) {
   const auto& ac = r.acceptance;
   e << YAML::Key << "rotation_agreement" << YAML::Value << YAML::BeginMap;
   e << YAML::Comment("gyro vs camera rotation over windows where motion dominates the pose noise (docs/acceptance.md)");
@@ -313,7 +332,10 @@ std::string calibration_yaml(const CalibrationResult& r) {
   e << YAML::Key << "norm_ratio" << YAML::Value << ac.norm_ratio << YAML::Comment("|gyro rotation| / |camera rotation|");
   if (!ac.diagnosis.empty()) e << YAML::Key << "diagnosis" << YAML::Value << ac.diagnosis;
   e << YAML::EndMap;
+}
 
+// Iterations, convergence, timings, interval counts.
+void emit_solver(YAML::Emitter& e, const CalibrationResult& r) {
   const auto& s = r.solver;
   e << YAML::Key << "solver" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "iterations" << YAML::Value << s.iterations;
@@ -333,20 +355,48 @@ std::string calibration_yaml(const CalibrationResult& r) {
   e << YAML::Key << "intervals_dropped_imu_gap" << YAML::Value << s.intervals_dropped_gap;
   e << YAML::Key << "intervals_dropped_outside_imu" << YAML::Value << s.intervals_dropped_span;
   e << YAML::EndMap;
+}
 
+// What was read: paths, formats, counts, rates, streams, conventions, sha256.
+void emit_inputs(YAML::Emitter& e, const CalibrationResult& r) {
   e << YAML::Key << "inputs" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "imu" << YAML::Value;
   input(e, r.imu, "samples");
   e << YAML::Key << "trajectory" << YAML::Value;
   input(e, r.trajectory, "poses");
   e << YAML::EndMap;
+}
 
+// The effective options and every warning.
+void emit_options_and_warnings(YAML::Emitter& e, const CalibrationResult& r) {
   e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
   for (const auto& kv : r.options) e << YAML::Key << kv.first << YAML::Value << kv.second;
   e << YAML::EndMap;
   e << YAML::Key << "warnings" << YAML::Value << YAML::BeginSeq;
   for (const auto& w : r.warnings) e << w;
   e << YAML::EndSeq;
+}
+
+}  // namespace
+
+std::string calibration_yaml(const CalibrationResult& r) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(12);
+  e << YAML::BeginMap;
+  e << YAML::Key << "camimu_version" << YAML::Value << kVersion;
+  e << YAML::Key << "status" << YAML::Value << r.status;
+  e << YAML::Key << "estimate" << YAML::Value << r.estimate;
+  emit_estimate(e, r);
+  emit_sigma(e, r);
+  emit_residuals(e, r);
+  emit_observability(e, r);
+  emit_time_alignment(e, r);
+  emit_step2(e, r);
+  emit_gyro_only(e, r);
+  emit_rotation_agreement(e, r);
+  emit_solver(e, r);
+  emit_inputs(e, r);
+  emit_options_and_warnings(e, r);
   e << YAML::EndMap;
   return std::string(kConventions) + e.c_str() + "\n";
 }
