@@ -175,6 +175,132 @@ bool get_fixed(const YAML::Node& n, const std::string& src, const std::string& f
   return n ? get<bool>(n, src, field) : false;
 }
 
+// ---- one function per top-level section of the config ----
+
+void apply_time_offset(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
+  check_keys(n, src, "time_offset.", {"search_window_s", "initial_s", "fixed", "detect_clock_offset"});
+  if (n["search_window_s"]) c.alignment.search_window_s = get<double>(n["search_window_s"], src, "time_offset.search_window_s");
+  if (n["initial_s"]) c.solver.initial_time_offset_s = get<double>(n["initial_s"], src, "time_offset.initial_s");
+  c.solver.fix_time_offset = get_fixed(n["fixed"], src, "time_offset.fixed") || c.solver.fix_time_offset;
+  if (n["detect_clock_offset"]) c.alignment.detect_clock_offset = get<bool>(n["detect_clock_offset"], src, "time_offset.detect_clock_offset");
+}
+
+void apply_extrinsic(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
+  check_keys(n, src, "extrinsic.", {"initial_T_imu_cam", "fix_rotation", "fix_translation"});
+  if (n["initial_T_imu_cam"]) {
+    const Eigen::Matrix4d T = get_mat4(n["initial_T_imu_cam"], src, "extrinsic.initial_T_imu_cam");
+    c.solver.initial_q_imu_cam = Eigen::Quaterniond(Eigen::Matrix3d(T.topLeftCorner<3, 3>())).normalized();
+    c.solver.initial_p_imu_cam_m = T.topRightCorner<3, 1>();
+  }
+  c.solver.fix_rotation = get_fixed(n["fix_rotation"], src, "extrinsic.fix_rotation") || c.solver.fix_rotation;
+  c.solver.fix_translation = get_fixed(n["fix_translation"], src, "extrinsic.fix_translation") || c.solver.fix_translation;
+}
+
+void apply_gyro_bias(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
+  check_keys(n, src, "gyro_bias.", {"initial_radps", "fixed"});
+  if (n["initial_radps"]) c.solver.initial_gyro_bias_radps = get_vec3(n["initial_radps"], src, "gyro_bias.initial_radps");
+  c.solver.fix_gyro_bias = get_fixed(n["fixed"], src, "gyro_bias.fixed") || c.solver.fix_gyro_bias;
+}
+
+void apply_accel_bias(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
+  check_keys(n, src, "accel_bias.", {"initial_mps2", "fixed"});
+  if (n["initial_mps2"]) c.solver.initial_accel_bias_mps2 = get_vec3(n["initial_mps2"], src, "accel_bias.initial_mps2");
+  c.solver.fix_accel_bias = get_fixed(n["fixed"], src, "accel_bias.fixed") || c.solver.fix_accel_bias;
+}
+
+void apply_gravity(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
+  check_keys(n, src, "gravity.", {"norm_mps2", "fixed"});
+  if (n["norm_mps2"]) c.solver.gravity_norm_mps2 = get<double>(n["norm_mps2"], src, "gravity.norm_mps2");
+  c.solver.fix_gravity = get_fixed(n["fixed"], src, "gravity.fixed") || c.solver.fix_gravity;
+}
+
+void apply_solver(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
+  check_keys(n, src, "solver.",
+             {"loss", "loss_scale", "max_iterations", "max_relinearisations", "threads",
+              "accel_weight_noise_density_mps2_sqrthz", "joint_refinement", "init_window_s", "step2_interval_s"});
+  if (n["loss"]) {
+    const std::string v = get<std::string>(n["loss"], src, "solver.loss");
+    const std::optional<RobustLoss> loss = robust_loss_from_name(v);
+    if (!loss) throw InputError(src, line_of(n["loss"]), "solver.loss", "expected huber, cauchy or none; got '" + v + "'");
+    c.solver.loss = *loss;
+  }
+  if (n["loss_scale"]) c.solver.loss_scale = get<double>(n["loss_scale"], src, "solver.loss_scale");
+  if (n["max_iterations"]) c.solver.max_iterations = get<int>(n["max_iterations"], src, "solver.max_iterations");
+  if (n["max_relinearisations"]) c.solver.max_relinearisations = get<int>(n["max_relinearisations"], src, "solver.max_relinearisations");
+  if (n["threads"]) c.solver.num_threads = get<int>(n["threads"], src, "solver.threads");
+  if (n["accel_weight_noise_density_mps2_sqrthz"])
+    c.solver.accel_weight_noise_density_mps2_sqrthz =
+        get<double>(n["accel_weight_noise_density_mps2_sqrthz"], src, "solver.accel_weight_noise_density_mps2_sqrthz");
+  if (n["joint_refinement"]) c.solver.joint_refinement = get<bool>(n["joint_refinement"], src, "solver.joint_refinement");
+  if (n["init_window_s"]) c.solver.init_window_s = get<double>(n["init_window_s"], src, "solver.init_window_s");
+  if (const YAML::Node v = n["step2_interval_s"]) {
+    if (v.IsScalar() && v.Scalar() == "auto") {
+      c.solver.step2_interval_s = -1;
+    } else {
+      c.solver.step2_interval_s = get<double>(v, src, "solver.step2_interval_s");
+      if (!(c.solver.step2_interval_s >= 0) || !std::isfinite(c.solver.step2_interval_s))
+        throw InputError(src, line_of(v), "solver.step2_interval_s",
+                         "expected auto (the default) or a duration >= 0 s (0: consecutive poses)");
+    }
+  }
+}
+
+void apply_observability(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
+  check_keys(n, src, "observability.", {"weak_below", "unobservable_below", "single_axis_snr_below", "held_prior_sigma"});
+  if (n["weak_below"]) c.observability.weak = get<double>(n["weak_below"], src, "observability.weak_below");
+  if (n["unobservable_below"]) c.observability.unobservable = get<double>(n["unobservable_below"], src, "observability.unobservable_below");
+  if (n["single_axis_snr_below"]) {
+    c.observability.single_axis_snr = get<double>(n["single_axis_snr_below"], src, "observability.single_axis_snr_below");
+    if (!(c.observability.single_axis_snr >= 0) || !std::isfinite(c.observability.single_axis_snr))
+      throw InputError(src, line_of(n["single_axis_snr_below"]), "observability.single_axis_snr_below",
+                       "must be a number >= 0 (0 turns the check off)");
+  }
+  if (const YAML::Node h = n["held_prior_sigma"]) {
+    const std::string pre = "observability.held_prior_sigma.";
+    check_keys(h, src, pre, {"translation_m", "time_offset_s", "accel_bias_mps2", "rotation_deg", "gyro_bias_radps"});
+    HeldPriorSigmas& s = c.observability.held_prior_sigma;
+    auto sigma = [&](const char* key, std::optional<double>& out) {
+      if (!h[key]) return;
+      out = get<double>(h[key], src, pre + key);
+      if (!(*out > 0) || !std::isfinite(*out)) throw InputError(src, line_of(h[key]), pre + key, "must be a positive number");
+    };
+    sigma("translation_m", s.translation_m);
+    sigma("time_offset_s", s.time_offset_s);
+    sigma("accel_bias_mps2", s.accel_bias_mps2);
+    sigma("rotation_deg", s.rotation_deg);
+    sigma("gyro_bias_radps", s.gyro_bias_radps);
+  }
+}
+
+void apply_gates(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
+  check_keys(n, src, "gates.",
+             {"max_rotation_residual_deg", "max_sigma_rotation_deg", "max_sigma_time_offset_s", "max_sigma_translation_m"});
+  if (n["max_rotation_residual_deg"]) c.gates.max_rotation_residual_deg = get<double>(n["max_rotation_residual_deg"], src, "gates.max_rotation_residual_deg");
+  if (n["max_sigma_rotation_deg"]) c.gates.max_sigma_rotation_deg = get<double>(n["max_sigma_rotation_deg"], src, "gates.max_sigma_rotation_deg");
+  if (n["max_sigma_time_offset_s"]) c.gates.max_sigma_time_offset_s = get<double>(n["max_sigma_time_offset_s"], src, "gates.max_sigma_time_offset_s");
+  if (n["max_sigma_translation_m"]) c.gates.max_sigma_translation_m = get<double>(n["max_sigma_translation_m"], src, "gates.max_sigma_translation_m");
+}
+
+void apply_expect(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
+  check_keys(n, src, "expect.", {"T_imu_cam", "time_offset_s", "tolerance_deg", "tolerance_m", "tolerance_s"});
+  if (n["T_imu_cam"]) c.gates.expect_T_imu_cam = get_mat4(n["T_imu_cam"], src, "expect.T_imu_cam");
+  if (n["time_offset_s"]) c.gates.expect_time_offset_s = get<double>(n["time_offset_s"], src, "expect.time_offset_s");
+  if (n["tolerance_deg"]) c.gates.tolerance_deg = get<double>(n["tolerance_deg"], src, "expect.tolerance_deg");
+  if (n["tolerance_m"]) c.gates.tolerance_m = get<double>(n["tolerance_m"], src, "expect.tolerance_m");
+  if (n["tolerance_s"]) c.gates.tolerance_s = get<double>(n["tolerance_s"], src, "expect.tolerance_s");
+}
+
+void apply_outputs(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
+  check_keys(n, src, "outputs.", {"export", "report", "residuals_csv", "timings"});
+  if (n["timings"]) c.timings = get<bool>(n["timings"], src, "outputs.timings");
+  if (n["export"]) {
+    if (!n["export"].IsSequence()) throw InputError(src, line_of(n["export"]), "outputs.export", "expected a list of formats");
+    for (const auto& e : n["export"]) c.exports.push_back(get<std::string>(e, src, "outputs.export"));
+  }
+  if (n["report"]) c.report = get<bool>(n["report"], src, "outputs.report");
+  if (n["residuals_csv"]) c.residuals_csv = get<bool>(n["residuals_csv"], src, "outputs.residuals_csv");
+}
+
 }  // namespace
 
 void set_pose_convention(const std::string& v, TrajectoryFormat& f, const std::string& source, size_t line) {
@@ -264,120 +390,16 @@ void apply_config_yaml(const YAML::Node& root, const std::string& src, const std
     else if (v == "free") c.solver.free_scale = true;
     else throw InputError(src, line_of(root["scale"]), "scale", "expected fixed or free; got '" + v + "'");
   }
-  if (const YAML::Node n = root["time_offset"]) {
-    check_keys(n, src, "time_offset.", {"search_window_s", "initial_s", "fixed", "detect_clock_offset"});
-    if (n["search_window_s"]) c.alignment.search_window_s = get<double>(n["search_window_s"], src, "time_offset.search_window_s");
-    if (n["initial_s"]) c.solver.initial_time_offset_s = get<double>(n["initial_s"], src, "time_offset.initial_s");
-    c.solver.fix_time_offset = get_fixed(n["fixed"], src, "time_offset.fixed") || c.solver.fix_time_offset;
-    if (n["detect_clock_offset"]) c.alignment.detect_clock_offset = get<bool>(n["detect_clock_offset"], src, "time_offset.detect_clock_offset");
-  }
-  if (const YAML::Node n = root["extrinsic"]) {
-    check_keys(n, src, "extrinsic.", {"initial_T_imu_cam", "fix_rotation", "fix_translation"});
-    if (n["initial_T_imu_cam"]) {
-      const Eigen::Matrix4d T = get_mat4(n["initial_T_imu_cam"], src, "extrinsic.initial_T_imu_cam");
-      c.solver.initial_q_imu_cam = Eigen::Quaterniond(Eigen::Matrix3d(T.topLeftCorner<3, 3>())).normalized();
-      c.solver.initial_p_imu_cam_m = T.topRightCorner<3, 1>();
-    }
-    c.solver.fix_rotation = get_fixed(n["fix_rotation"], src, "extrinsic.fix_rotation") || c.solver.fix_rotation;
-    c.solver.fix_translation = get_fixed(n["fix_translation"], src, "extrinsic.fix_translation") || c.solver.fix_translation;
-  }
-  if (const YAML::Node n = root["gyro_bias"]) {
-    check_keys(n, src, "gyro_bias.", {"initial_radps", "fixed"});
-    if (n["initial_radps"]) c.solver.initial_gyro_bias_radps = get_vec3(n["initial_radps"], src, "gyro_bias.initial_radps");
-    c.solver.fix_gyro_bias = get_fixed(n["fixed"], src, "gyro_bias.fixed") || c.solver.fix_gyro_bias;
-  }
-  if (const YAML::Node n = root["accel_bias"]) {
-    check_keys(n, src, "accel_bias.", {"initial_mps2", "fixed"});
-    if (n["initial_mps2"]) c.solver.initial_accel_bias_mps2 = get_vec3(n["initial_mps2"], src, "accel_bias.initial_mps2");
-    c.solver.fix_accel_bias = get_fixed(n["fixed"], src, "accel_bias.fixed") || c.solver.fix_accel_bias;
-  }
-  if (const YAML::Node n = root["gravity"]) {
-    check_keys(n, src, "gravity.", {"norm_mps2", "fixed"});
-    if (n["norm_mps2"]) c.solver.gravity_norm_mps2 = get<double>(n["norm_mps2"], src, "gravity.norm_mps2");
-    c.solver.fix_gravity = get_fixed(n["fixed"], src, "gravity.fixed") || c.solver.fix_gravity;
-  }
-  if (const YAML::Node n = root["solver"]) {
-    check_keys(n, src, "solver.",
-               {"loss", "loss_scale", "max_iterations", "max_relinearisations", "threads",
-                "accel_weight_noise_density_mps2_sqrthz", "joint_refinement", "init_window_s", "step2_interval_s"});
-    if (n["loss"]) {
-      const std::string v = get<std::string>(n["loss"], src, "solver.loss");
-      const std::optional<RobustLoss> loss = robust_loss_from_name(v);
-      if (!loss) throw InputError(src, line_of(n["loss"]), "solver.loss", "expected huber, cauchy or none; got '" + v + "'");
-      c.solver.loss = *loss;
-    }
-    if (n["loss_scale"]) c.solver.loss_scale = get<double>(n["loss_scale"], src, "solver.loss_scale");
-    if (n["max_iterations"]) c.solver.max_iterations = get<int>(n["max_iterations"], src, "solver.max_iterations");
-    if (n["max_relinearisations"]) c.solver.max_relinearisations = get<int>(n["max_relinearisations"], src, "solver.max_relinearisations");
-    if (n["threads"]) c.solver.num_threads = get<int>(n["threads"], src, "solver.threads");
-    if (n["accel_weight_noise_density_mps2_sqrthz"])
-      c.solver.accel_weight_noise_density_mps2_sqrthz =
-          get<double>(n["accel_weight_noise_density_mps2_sqrthz"], src, "solver.accel_weight_noise_density_mps2_sqrthz");
-    if (n["joint_refinement"]) c.solver.joint_refinement = get<bool>(n["joint_refinement"], src, "solver.joint_refinement");
-    if (n["init_window_s"]) c.solver.init_window_s = get<double>(n["init_window_s"], src, "solver.init_window_s");
-    if (const YAML::Node v = n["step2_interval_s"]) {
-      if (v.IsScalar() && v.Scalar() == "auto") {
-        c.solver.step2_interval_s = -1;
-      } else {
-        c.solver.step2_interval_s = get<double>(v, src, "solver.step2_interval_s");
-        if (!(c.solver.step2_interval_s >= 0) || !std::isfinite(c.solver.step2_interval_s))
-          throw InputError(src, line_of(v), "solver.step2_interval_s",
-                           "expected auto (the default) or a duration >= 0 s (0: consecutive poses)");
-      }
-    }
-  }
-  if (const YAML::Node n = root["observability"]) {
-    check_keys(n, src, "observability.", {"weak_below", "unobservable_below", "single_axis_snr_below", "held_prior_sigma"});
-    if (n["weak_below"]) c.observability.weak = get<double>(n["weak_below"], src, "observability.weak_below");
-    if (n["unobservable_below"]) c.observability.unobservable = get<double>(n["unobservable_below"], src, "observability.unobservable_below");
-    if (n["single_axis_snr_below"]) {
-      c.observability.single_axis_snr = get<double>(n["single_axis_snr_below"], src, "observability.single_axis_snr_below");
-      if (!(c.observability.single_axis_snr >= 0) || !std::isfinite(c.observability.single_axis_snr))
-        throw InputError(src, line_of(n["single_axis_snr_below"]), "observability.single_axis_snr_below",
-                         "must be a number >= 0 (0 turns the check off)");
-    }
-    if (const YAML::Node h = n["held_prior_sigma"]) {
-      const std::string pre = "observability.held_prior_sigma.";
-      check_keys(h, src, pre, {"translation_m", "time_offset_s", "accel_bias_mps2", "rotation_deg", "gyro_bias_radps"});
-      HeldPriorSigmas& s = c.observability.held_prior_sigma;
-      auto sigma = [&](const char* key, std::optional<double>& out) {
-        if (!h[key]) return;
-        out = get<double>(h[key], src, pre + key);
-        if (!(*out > 0) || !std::isfinite(*out)) throw InputError(src, line_of(h[key]), pre + key, "must be a positive number");
-      };
-      sigma("translation_m", s.translation_m);
-      sigma("time_offset_s", s.time_offset_s);
-      sigma("accel_bias_mps2", s.accel_bias_mps2);
-      sigma("rotation_deg", s.rotation_deg);
-      sigma("gyro_bias_radps", s.gyro_bias_radps);
-    }
-  }
-  if (const YAML::Node n = root["gates"]) {
-    check_keys(n, src, "gates.",
-               {"max_rotation_residual_deg", "max_sigma_rotation_deg", "max_sigma_time_offset_s", "max_sigma_translation_m"});
-    if (n["max_rotation_residual_deg"]) c.gates.max_rotation_residual_deg = get<double>(n["max_rotation_residual_deg"], src, "gates.max_rotation_residual_deg");
-    if (n["max_sigma_rotation_deg"]) c.gates.max_sigma_rotation_deg = get<double>(n["max_sigma_rotation_deg"], src, "gates.max_sigma_rotation_deg");
-    if (n["max_sigma_time_offset_s"]) c.gates.max_sigma_time_offset_s = get<double>(n["max_sigma_time_offset_s"], src, "gates.max_sigma_time_offset_s");
-    if (n["max_sigma_translation_m"]) c.gates.max_sigma_translation_m = get<double>(n["max_sigma_translation_m"], src, "gates.max_sigma_translation_m");
-  }
-  if (const YAML::Node n = root["expect"]) {
-    check_keys(n, src, "expect.", {"T_imu_cam", "time_offset_s", "tolerance_deg", "tolerance_m", "tolerance_s"});
-    if (n["T_imu_cam"]) c.gates.expect_T_imu_cam = get_mat4(n["T_imu_cam"], src, "expect.T_imu_cam");
-    if (n["time_offset_s"]) c.gates.expect_time_offset_s = get<double>(n["time_offset_s"], src, "expect.time_offset_s");
-    if (n["tolerance_deg"]) c.gates.tolerance_deg = get<double>(n["tolerance_deg"], src, "expect.tolerance_deg");
-    if (n["tolerance_m"]) c.gates.tolerance_m = get<double>(n["tolerance_m"], src, "expect.tolerance_m");
-    if (n["tolerance_s"]) c.gates.tolerance_s = get<double>(n["tolerance_s"], src, "expect.tolerance_s");
-  }
-  if (const YAML::Node n = root["outputs"]) {
-    check_keys(n, src, "outputs.", {"export", "report", "residuals_csv", "timings"});
-    if (n["timings"]) c.timings = get<bool>(n["timings"], src, "outputs.timings");
-    if (n["export"]) {
-      if (!n["export"].IsSequence()) throw InputError(src, line_of(n["export"]), "outputs.export", "expected a list of formats");
-      for (const auto& e : n["export"]) c.exports.push_back(get<std::string>(e, src, "outputs.export"));
-    }
-    if (n["report"]) c.report = get<bool>(n["report"], src, "outputs.report");
-    if (n["residuals_csv"]) c.residuals_csv = get<bool>(n["residuals_csv"], src, "outputs.residuals_csv");
-  }
+  if (const YAML::Node n = root["time_offset"]) apply_time_offset(n, src, c);
+  if (const YAML::Node n = root["extrinsic"]) apply_extrinsic(n, src, c);
+  if (const YAML::Node n = root["gyro_bias"]) apply_gyro_bias(n, src, c);
+  if (const YAML::Node n = root["accel_bias"]) apply_accel_bias(n, src, c);
+  if (const YAML::Node n = root["gravity"]) apply_gravity(n, src, c);
+  if (const YAML::Node n = root["solver"]) apply_solver(n, src, c);
+  if (const YAML::Node n = root["observability"]) apply_observability(n, src, c);
+  if (const YAML::Node n = root["gates"]) apply_gates(n, src, c);
+  if (const YAML::Node n = root["expect"]) apply_expect(n, src, c);
+  if (const YAML::Node n = root["outputs"]) apply_outputs(n, src, c);
   if (root["allow_degenerate"]) c.allow_degenerate = get<bool>(root["allow_degenerate"], src, "allow_degenerate");
 }
 
