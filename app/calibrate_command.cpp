@@ -8,7 +8,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/pipeline/calibrate.hpp"
-#include "camimu/pipeline/gates.hpp"
+#include "camimu/pipeline/run_job.hpp"
 #include "camimu/report/calibration_yaml.hpp"
 #include "camimu/report/write_results.hpp"
 #include "commands.hpp"
@@ -103,21 +103,12 @@ Command add_calibrate_command(CLI::App& app) {
     CalibrateConfig config = make_config(*args);
     validate_calibrate_config(config);
     check_export_formats(config.exports);
-    const CalibrationResult r = calibrate(config);
-    for (const auto& w : r.warnings) log::warn(w);
-    OutputRequest req;
-    req.output_dir = config.output_dir;
-    req.exports = config.exports;
-    req.residuals_csv = config.residuals_csv;
-    req.report = config.report;
-    req.timings = config.timings.value_or(true);
     // An untrustworthy result is not written, so it can never replace earlier good results;
-    // the summary and the advice still say what was found and why.
-    const bool bad = untrustworthy(r, config);
-    const auto t_write = std::chrono::steady_clock::now();
-    const std::vector<std::string> files = bad ? std::vector<std::string>{} : write_results(r, req);
-    const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_write).count();
-    print_summary(stdout, r, config.output_dir, files);
+    // the summary and the advice still say what was found and why (pipeline/run_job.hpp).
+    const JobOutcome o = run_job(config, output_request(config, config.output_dir, true));
+    const CalibrationResult& r = o.result;
+    for (const auto& w : r.warnings) log::warn(w);
+    print_summary(stdout, r, config.output_dir, o.files);
     {  // per-stage times at -v (calibration.yaml has them too, without the write)
       char buf[64];
       std::string line = "stage times [s]:";
@@ -125,18 +116,17 @@ Command add_calibrate_command(CLI::App& app) {
         std::snprintf(buf, sizeof buf, " %s %.3f,", stage.c_str(), seconds);
         line += buf;
       }
-      std::snprintf(buf, sizeof buf, " write %.3f; total %.3f", write_s, r.solver.time_s + write_s);
+      std::snprintf(buf, sizeof buf, " write %.3f; total %.3f", o.write_s, r.solver.time_s + o.write_s);
       log::info(line + buf);
     }
     for (const auto& a : r.observability.advice) log::warn(a);
-    if (bad) {
+    if (o.exit_code == kExitUntrustworthy) {
       log::error("calibration not trustworthy: status " + r.status + "; nothing written to " + config.output_dir +
                  (r.status == "degenerate" ? " (use --allow-degenerate to accept and write it)" : ""));
-      return kExitUntrustworthy;
+      return o.exit_code;
     }
-    const std::vector<std::string> gate_failures = check_gates(r, config.gates);
-    for (const auto& g : gate_failures) log::error(g);
-    return gate_failures.empty() ? kExitOk : kExitGateFailed;
+    for (const auto& g : o.gate_failures) log::error(g);
+    return o.exit_code;
   };
   return {sub, run};
 }

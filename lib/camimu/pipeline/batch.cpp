@@ -21,6 +21,7 @@
 #include "camimu/core/units.hpp"
 #include "camimu/pipeline/calibrate.hpp"
 #include "camimu/pipeline/gates.hpp"
+#include "camimu/pipeline/run_job.hpp"
 #include "camimu/report/output_dir.hpp"
 #include "camimu/report/write_results.hpp"
 
@@ -335,29 +336,19 @@ BatchJobOutcome run_batch_job(const BatchJob& job, const std::string& output_dir
     std::error_code ec;
     fs::remove(fs::path(dir) / "job.yaml", ec);
     log::info("[" + job.name + "] calibrating");
-    const CalibrationResult r = calibrate(config);
-    for (const auto& w : r.warnings) log::warn("[" + job.name + "] " + w);
-    OutputRequest req;
-    req.output_dir = dir;
-    req.exports = config.exports;
-    req.residuals_csv = config.residuals_csv;
-    req.report = config.report;
     // Batch outputs carry no wall-clock times unless the manifest asks (outputs.timings: true), so
     // two runs over the same inputs write byte-identical files.
-    req.timings = config.timings.value_or(false);
-    // An untrustworthy result is never written: it must not replace an earlier good one.
-    if (!untrustworthy(r, config)) write_results(r, req);
+    const JobOutcome job_outcome = run_job(config, output_request(config, dir, false));
+    const CalibrationResult& r = job_outcome.result;
+    for (const auto& w : r.warnings) log::warn("[" + job.name + "] " + w);
     fill_from_result(o, r, config.gates);
-    if (untrustworthy(r, config)) {
-      o.status = "untrustworthy";
-      o.exit_code = kExitUntrustworthy;
+    o.status = job_outcome.status;
+    o.exit_code = job_outcome.exit_code;
+    if (job_outcome.exit_code == kExitUntrustworthy) {
       o.message = "calibration not trustworthy: status " + r.status;
       if (!r.observability.advice.empty()) o.message += "; " + join(r.observability.advice, "; ");
     } else {
-      const std::vector<std::string> failures = check_gates(r, config.gates);
-      o.status = failures.empty() ? "ok" : "gate-failed";
-      o.exit_code = failures.empty() ? kExitOk : kExitGateFailed;
-      o.message = join(failures, "; ");
+      o.message = join(job_outcome.gate_failures, "; ");
     }
     o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fs::create_directories(dir, ec);  // an untrustworthy job wrote no results, but keeps its record

@@ -1,0 +1,38 @@
+// calibrate -> write -> gates -> exit code (run_job.hpp).
+#include "camimu/pipeline/run_job.hpp"
+
+#include <chrono>
+
+#include "camimu/pipeline/calibrate.hpp"
+#include "camimu/pipeline/gates.hpp"
+
+namespace camimu {
+
+OutputRequest output_request(const CalibrateConfig& config, const std::string& output_dir, bool timings_default) {
+  OutputRequest req;
+  req.output_dir = output_dir;
+  req.exports = config.exports;
+  req.residuals_csv = config.residuals_csv;
+  req.report = config.report;
+  req.timings = config.timings.value_or(timings_default);
+  return req;
+}
+
+JobOutcome run_job(const CalibrateConfig& config, const OutputRequest& request) {
+  JobOutcome o;
+  o.result = calibrate(config);
+  if (untrustworthy(o.result, config)) {
+    o.status = "untrustworthy";
+    o.exit_code = kExitUntrustworthy;
+    return o;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  o.files = write_results(o.result, request);
+  o.write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  o.gate_failures = check_gates(o.result, config.gates);
+  o.status = o.gate_failures.empty() ? "ok" : "gate-failed";
+  o.exit_code = o.gate_failures.empty() ? kExitOk : kExitGateFailed;
+  return o;
+}
+
+}  // namespace camimu
