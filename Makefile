@@ -49,6 +49,10 @@ bench:
 # UBSan only reports by default: halt_on_error makes any `runtime error:` exit non-zero, so the
 # test (or the camimu subprocess it runs) fails. Override e.g. `make asan UBSAN_OPTIONS=...`.
 ASAN_BUILD ?= build-asan
+# Left out under the sanitizers: the readings tests on the shared EuRoC and TUM-VI files run a
+# dozen end-to-end calibrations each (4-7 s natively, ~50x that under ASan: 189 s measured for the
+# bundled-sample variant test, which stays in and covers the same code).
+ASAN_CTEST_EXCLUDE ?= ^Readings\.(EurocGroundTruth|TumviMocap)VariantsNameTheirFix$$
 ASAN_CXX_FLAGS ?= -O1 -g1 -DNDEBUG
 ASAN_OPTIONS ?= detect_leaks=1
 UBSAN_OPTIONS ?= halt_on_error=1:print_stacktrace=1
@@ -57,7 +61,7 @@ asan: deps
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$(ASAN_CXX_FLAGS)" "-DCAMIMU_SANITIZERS=address;undefined" $(CMAKE_ARGS)
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS="$(ASAN_OPTIONS)" UBSAN_OPTIONS="$(UBSAN_OPTIONS)" \
-	  ctest --output-on-failure -j $(JOBS)
+	  ctest --output-on-failure -j $(JOBS) -E '$(ASAN_CTEST_EXCLUDE)'
 
 # libFuzzer targets (fuzz/, docs/hardening.md), built with clang in build-fuzz, each run for
 # FUZZ_SECONDS on a copy of its seed corpus fuzz/corpus/{imu,trajectory,config} (never written to).
