@@ -159,6 +159,22 @@ TEST_F(RosCsvTest, DefaultFormatsOnARostopicExportSayWhichFormatToSet) {
   }
 }
 
+// Found by trajectory_fuzz: a header can name a pose column beyond the 128 fields a line is split
+// into (reading it was out of bounds); that is an input error naming the field.
+TEST_F(RosCsvTest, PoseColumnBeyondTheSplitLimitIsAnError) {
+  std::string header = "%time,field.header.seq,field.header.stamp";
+  for (int k = 0; k < 150; ++k) header += ",field.extra" + std::to_string(k);
+  header += ",field.pose.position.x,field.pose.position.y,field.pose.position.z,field.pose.orientation.x,"
+            "field.pose.orientation.y,field.pose.orientation.z,field.pose.orientation.w";
+  try {
+    read_trajectory(write("wide.csv", header + "\n1,2,3\n"), pose_format(TrajectoryFormat::Kind::rostopic_csv));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "px");
+    EXPECT_NE(e.message().find("beyond the 128 columns"), std::string::npos) << e.message();
+  }
+}
+
 TEST_F(RosCsvTest, PlotJugglerExportIsNamed) {
   try {
     read_imu_csv(fixture("plotjuggler_imu.csv"), imu_format(ImuFormat::Kind::rostopic_csv));

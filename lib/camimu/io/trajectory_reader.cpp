@@ -45,6 +45,11 @@ Layout layout_for(const TrajectoryFormat& format, const std::string& path, std::
     case TrajectoryFormat::Kind::ros2_csv: {
       const RosPoseLayout r = ros_pose_layout_of(text, format.kind == TrajectoryFormat::Kind::rostopic_csv, path);
       const int cols[8] = {r.col_t, r.col_p[0], r.col_p[1], r.col_p[2], r.col_q[0], r.col_q[1], r.col_q[2], r.col_q[3]};
+      for (int i = 0; i < 8; ++i)  // a header may name more columns than a line is split into
+        if (cols[i] >= static_cast<int>(kMaxFields))
+          throw InputError(path, 0, kFieldNames[i],
+                           "column " + std::to_string(cols[i]) + " of the header is beyond the " +
+                               std::to_string(kMaxFields) + " columns camimu reads");
       std::copy(cols, cols + 8, l.col);
       l.col_t_nanosec = r.col_t_nanosec;
       l.delimiter = ',';
