@@ -139,6 +139,8 @@ const std::vector<Variant>& pose_variants() {
   return v;
 }
 
+void check_imu_variants(const CalibrateConfig& base, const ImuSeries& imu, const Trajectory& traj);
+
 TEST(Readings, BundledSampleVariantsNameTheirFix) {
   const CalibrateConfig base = load_calibrate_config(test::source_dir() + "/data/calibrate.yaml");
   const Trajectory traj = read_trajectory(base.trajectory_path, base.trajectory_format);
@@ -163,17 +165,16 @@ TEST(Readings, TumviMocapVariantsNameTheirFix) {
   TrajectoryFormat euroc;
   euroc.kind = TrajectoryFormat::Kind::euroc_csv;
   const Trajectory traj = read_trajectory((dir / "gt_imu.csv").string(), euroc);
-  // 30 s of 120 Hz mocap and three variants (a full solve per position reading costs ~0.4 s here).
-  const std::vector<Variant>& all = pose_variants();
-  check_variants("readings_tumvi", base, traj.poses, 30, {all[0], all[1], all[3]});
+  // 30 s of 120 Hz mocap (a full solve per position reading costs ~0.4 s here), every variant.
+  check_variants("readings_tumvi", base, traj.poses, 30, pose_variants());
+  CalibrateConfig as_read = base;
+  as_read.trajectory_format = euroc;
+  check_imu_variants(as_read, read_imu_csv(base.imu_path, base.imu_format), traj);
 }
 
-// The IMU misreadings, on the bundled sample's IMU rewritten in the wrong unit or order.
-TEST(Readings, ImuVariantsNameTheirFix) {
+// The IMU misreadings: the IMU rewritten in the wrong unit or order, read as documented.
+void check_imu_variants(const CalibrateConfig& base, const ImuSeries& imu, const Trajectory& traj) {
   const Quiet quiet;
-  const CalibrateConfig base = load_calibrate_config(test::source_dir() + "/data/calibrate.yaml");
-  const ImuSeries imu = read_imu_csv(base.imu_path, base.imu_format);
-  const Trajectory traj = read_trajectory(base.trajectory_path, base.trajectory_format);
   struct ImuVariant {
     const char* name;
     std::function<ImuSample(ImuSample)> change;
@@ -199,6 +200,13 @@ TEST(Readings, ImuVariantsNameTheirFix) {
     EXPECT_TRUE(has_line(best, v.best_line)) << describe(rep);
     EXPECT_FALSE(rep.configured_is_best);
   }
+}
+
+// On the bundled sample (EuRoC V1_01's IMU with OpenVINS poses).
+TEST(Readings, ImuVariantsNameTheirFix) {
+  const CalibrateConfig base = load_calibrate_config(test::source_dir() + "/data/calibrate.yaml");
+  check_imu_variants(base, read_imu_csv(base.imu_path, base.imu_format),
+                     read_trajectory(base.trajectory_path, base.trajectory_format));
 }
 
 // The phone's SfM poses (t[ns] x y z qw qx qy qz; R_cam_world and the camera centre) read as
