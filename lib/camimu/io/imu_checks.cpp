@@ -73,17 +73,14 @@ void check_imu_units(ImuSeries& s, const SampleLine& line_of, const ImuFormat& f
 
   // IMUs sample at 10 Hz .. 50 kHz (phones 50-500 Hz, MEMS and tactical units up to a few kHz):
   // a median step outside 20 us .. 0.1 s is a time unit off by 10^3.
-void check_imu_rate(ImuSeries& s) {
-  if (s.samples.size() >= 3) {
-    std::vector<int64_t> t(s.samples.size());
-    for (size_t i = 0; i < t.size(); ++i) t[i] = s.samples[i].t_ns;
-    const double step_s = 1e-9 * static_cast<double>(median_step_ns_of(t, [](int64_t v) { return v; }));
-    if (step_s > 0 && (step_s < 2e-5 || step_s > 0.1))
-      add_imu_warning(s, "the median step between IMU samples is " + fmt("%.4g", step_s) + " s (" +
-                             fmt("%.4g", 1 / step_s) + " Hz), outside any IMU's 10 Hz .. 50 kHz: the time unit looks " +
-                             (step_s < 2e-5 ? "10^3 too small (us read as ns, or ms as us)" : "10^3 too large") +
-                             "; check time_unit");
-  }
+void check_imu_rate(ImuSeries& s, int64_t median_step_ns) {
+  if (s.samples.size() < 3) return;
+  const double step_s = 1e-9 * static_cast<double>(median_step_ns);
+  if (step_s > 0 && (step_s < 2e-5 || step_s > 0.1))
+    add_imu_warning(s, "the median step between IMU samples is " + fmt("%.4g", step_s) + " s (" +
+                           fmt("%.4g", 1 / step_s) + " Hz), outside any IMU's 10 Hz .. 50 kHz: the time unit looks " +
+                           (step_s < 2e-5 ? "10^3 too small (us read as ns, or ms as us)" : "10^3 too large") +
+                           "; check time_unit");
 }
 
 StreamStats stream_stats(const std::string& name, const std::string& path, const std::vector<int64_t>& t_ns,

@@ -23,8 +23,9 @@ void add_imu_warning(ImuSeries& series, const std::string& message);
 void check_imu_units(ImuSeries& series, const SampleLine& line_of, const ImuFormat& format);
 
 // IMUs sample at 10 Hz .. 50 kHz: a median step outside 20 us .. 0.1 s is a time unit off by
-// 10^3, and a warning says so. Not run when the time unit was already warned about.
-void check_imu_rate(ImuSeries& series);
+// 10^3, and a warning says so. `median_step_ns` is the one the reader computed for its gap check.
+// Not run when the time unit was already warned about.
+void check_imu_rate(ImuSeries& series, int64_t median_step_ns);
 
 // Records every step longer than max_gap_periods x median_step_ns in series.gaps and warns once.
 void check_imu_gaps(ImuSeries& series, const SampleLine& line_of, double max_gap_periods, int64_t median_step_ns);

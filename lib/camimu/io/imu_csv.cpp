@@ -251,7 +251,7 @@ ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, con
       median_step_ns_of(series.samples, [](const ImuSample& s) { return s.t_ns; });
   const std::string time_warning = time_unit_warning(layout.time_unit, median_step, series.samples.back().t_ns);
   if (!time_warning.empty()) add_imu_warning(series, time_warning);
-  else check_imu_rate(series);
+  else check_imu_rate(series, median_step);
   const SampleLine line_of = [&lines](size_t i) { return lines.line_of(i); };
   check_imu_units(series, line_of, format);
   check_imu_gaps(series, line_of, format.max_gap_periods, median_step);

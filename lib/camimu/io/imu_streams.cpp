@@ -129,9 +129,10 @@ ImuSeries merge_imu_streams(const VectorStream& gyro, const VectorStream& accel,
   };
   unit_warning(gyro_stats, format.gyro_stream.time_unit, gyro.t_ns.back());
   unit_warning(accel_stats, format.accel_stream.time_unit, accel.t_ns.back());
-  if (out.warnings.empty()) check_imu_rate(out);
+  const int64_t median_step_ns = static_cast<int64_t>(1e9 * gyro_stats.median_step_s + 0.5);
+  if (out.warnings.empty()) check_imu_rate(out, median_step_ns);
   check_imu_units(out, line_of, format);
-  check_imu_gaps(out, line_of, format.max_gap_periods, static_cast<int64_t>(1e9 * gyro_stats.median_step_s + 0.5));
+  check_imu_gaps(out, line_of, format.max_gap_periods, median_step_ns);
   out.streams = {gyro_stats, accel_stats};
   return out;
 }
