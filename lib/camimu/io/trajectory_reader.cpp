@@ -8,6 +8,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/io/parse_util.hpp"
+#include "camimu/io/pose_parts.hpp"
 #include "camimu/io/ros_csv.hpp"
 
 namespace camimu {
@@ -16,8 +17,6 @@ using namespace io_detail;
 
 // Order of the 8 columns in Layout::col: t, px, py, pz, qx, qy, qz, qw.
 constexpr const char* kFieldNames[8] = {"timestamp", "px", "py", "pz", "qx", "qy", "qz", "qw"};
-constexpr double kSilentNormTolerance = 1e-3;  // |norm-1| up to this: normalise silently
-constexpr double kMaxNormDeviation = 0.1;      // up to this: normalise and warn; beyond: error
 
 struct Layout {
   char delimiter = ' ';
@@ -117,19 +116,6 @@ void add_warning(Trajectory& traj, const std::string& message) {
   log::warn(traj.path + ": " + message);
 }
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-// Counts quaternions whose norm was off by more than the silent tolerance.
-struct NormStats {
-  size_t count = 0;
-  double worst_deviation = 0;
-  size_t worst_line = 0;
-};
-
 }  // namespace
 
 Trajectory parse_trajectory_text(std::string_view text, const std::string& path, const TrajectoryFormat& format) {
@@ -166,45 +152,24 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
       time_unit = detected_time_unit(f[layout.col[0]]);
       time_unit_pending = false;
     }
-    StampedPose pose;
-    pose.t_ns = layout.col_t_nanosec >= 0
-                    ? parse_sec_nanosec_fields(f[layout.col[0]], f[layout.col_t_nanosec], path, ln, line)
-                    : parse_time_field(f[layout.col[0]], time_unit, path, ln, line);
+    const int64_t t_ns = layout.col_t_nanosec >= 0
+                             ? parse_sec_nanosec_fields(f[layout.col[0]], f[layout.col_t_nanosec], path, ln, line)
+                             : parse_time_field(f[layout.col[0]], time_unit, path, ln, line);
     // An exact duplicate stamp is common in SLAM/VIO output (a pose re-published after an
     // update): keep the later one and warn. A stamp that goes backwards is an error.
-    const bool duplicate = !traj.poses.empty() && pose.t_ns == prev_t_ns;
+    const bool duplicate = !traj.poses.empty() && t_ns == prev_t_ns;
     if (duplicate) {
       if (duplicates.count++ == 0) duplicates.first_line = ln;
     } else {
-      check_increasing(pose.t_ns, ln, prev_t_ns, prev_line, path);
+      check_increasing(t_ns, ln, prev_t_ns, prev_line, path);
     }
     double v[8];
     for (int k = 1; k < 8; ++k) v[k] = parse_value_field(f[layout.col[k]], kFieldNames[k], path, ln, line);
-    pose.p_world_cam = Eigen::Vector3d(v[1], v[2], v[3]);
-    Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);  // w, x, y, z
-
-    const double norm = q.norm();
-    if (!(norm > 1e-12)) throw InputError(path, ln, "quaternion", "zero quaternion");
-    const double deviation = std::abs(norm - 1.0);
-    if (deviation > kMaxNormDeviation)
-      throw InputError(path, ln, "quaternion",
-                       "quaternion norm " + fmt("%.6g", norm) + " is too far from 1 (|norm - 1| > " +
-                           fmt("%g", kMaxNormDeviation) + "): check the column order");
-    if (deviation > kSilentNormTolerance) {
-      ++norms.count;
-      if (deviation > norms.worst_deviation) norms.worst_deviation = deviation, norms.worst_line = ln;
-    }
-    q.coeffs() /= norm;
-    if (layout.conjugate_quaternion) q = q.conjugate();
-
-    // T_world_cam from what the file means (formats.hpp): R_world_cam = R_cam_world^T, and
-    // p_world_cam = -R_world_cam * t_cam_world when the position is T_cam_world's translation.
-    if (format.rotation == PoseRotation::R_cam_world) q = q.conjugate();
-    if (format.position == PosePosition::p_cam_world) pose.p_world_cam = -(q * pose.p_world_cam);
+    StampedPose pose = pose_from_parts(t_ns, Eigen::Quaterniond(v[7], v[4], v[5], v[6]), Eigen::Vector3d(v[1], v[2], v[3]),
+                                       layout.conjugate_quaternion, format, path, ln, norms);
     // Sign continuity against the previous kept pose (the one before a replaced duplicate).
     const size_t n_prev = traj.poses.size() - (duplicate ? 1 : 0);
-    if (n_prev > 0 && traj.poses[n_prev - 1].q_world_cam.coeffs().dot(q.coeffs()) < 0) q.coeffs() = -q.coeffs();
-    pose.q_world_cam = q;
+    make_sign_continuous(n_prev > 0 ? &traj.poses[n_prev - 1] : nullptr, pose);
     if (duplicate) traj.poses.back() = pose;
     else traj.poses.push_back(pose);
     prev_t_ns = pose.t_ns;
@@ -216,10 +181,7 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
   if (duplicates.count > 0)
     add_warning(traj, std::to_string(duplicates.count) + " pose(s) repeated the previous timestamp (first on line " +
                           std::to_string(duplicates.first_line) + "); the later pose of each pair was kept");
-  if (norms.count > 0)
-    add_warning(traj, std::to_string(norms.count) + " quaternion(s) had a norm off by more than " +
-                          fmt("%g", kSilentNormTolerance) + " (worst |norm - 1| = " + fmt("%.3g", norms.worst_deviation) +
-                          " on line " + std::to_string(norms.worst_line) + "); they were normalised");
+  if (norms.count > 0) add_warning(traj, norm_warning(norms, "line"));
   const int64_t median_step = median_step_ns_of(traj.poses, [](const StampedPose& p) { return p.t_ns; });
   const std::string time_warning = time_unit_warning(time_unit, median_step, traj.poses.back().t_ns);
   if (!time_warning.empty()) add_warning(traj, time_warning);
