@@ -20,6 +20,13 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)
+# Robot recordings (io/recording.hpp): ROS 1 bag chunks are bz2 or lz4, MCAP chunks lz4 or zstd,
+# ROS 2 db3 bags are sqlite3. All Debian 12 packages (Makefile DEB_PACKAGES).
+find_package(BZip2 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 if(CAMIMU_SANITIZERS)
   list(JOIN CAMIMU_SANITIZERS "," _san)

@@ -9,7 +9,7 @@ namespace camimu::app {
 
 struct InputArgs {
   std::string config, imu, gyro, accel, trajectory, imu_format, trajectory_format, poses, pose_rotation, pose_position,
-      scale;
+      scale, stamp, tf_frames;
 };
 
 void add_input_options(CLI::App* sub, InputArgs& args);

@@ -14,6 +14,7 @@
 #include "camimu/io/parse_util.hpp"
 #include "camimu/io/sniff.hpp"
 #include "camimu/io/trajectory_reader.hpp"
+#include "camimu/pipeline/calibrate.hpp"
 #include "camimu/pipeline/readings.hpp"
 #include "commands.hpp"
 #include "input_options.hpp"
@@ -154,10 +155,8 @@ Command add_inspect_command(CLI::App& app) {
         layout_lines.push_back(cols);
       }
     }
-    const ImuSeries imu = config.gyro_path.empty()
-                              ? read_imu_csv(config.imu_path, config.imu_format)
-                              : read_imu_streams(config.gyro_path, config.accel_path, config.imu_format);
-    const Trajectory traj = read_trajectory(config.trajectory_path, config.trajectory_format);
+    const ImuSeries imu = read_imu_input(config);
+    const Trajectory traj = read_trajectory_input(config);
     for (const StreamStats& s : imu.streams) std::printf("%s: %s: %s\n", s.name.c_str(), s.path.c_str(), stats_line(s).c_str());
     {
       std::vector<int64_t> t(traj.poses.size());

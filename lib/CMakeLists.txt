@@ -20,7 +20,9 @@ endfunction()
 # 6 pipeline.
 camimu_module(core Eigen3::Eigen Threads::Threads OpenSSL::Crypto yaml-cpp)
 camimu_module(lie Eigen3::Eigen)
-camimu_module(io camimu::core)
+camimu_module(io camimu::core BZip2::BZip2 SQLite::SQLite3 PkgConfig::LZ4 PkgConfig::ZSTD)
+# The vendored MCAP library (third_party/mcap/README.md), as system headers: no warnings from it.
+target_include_directories(camimu_io SYSTEM PRIVATE ${PROJECT_SOURCE_DIR}/third_party/mcap/include)
 camimu_module(sync camimu::core camimu::lie)
 camimu_module(imu camimu::core camimu::lie)
 camimu_module(sim camimu::core camimu::lie yaml-cpp)

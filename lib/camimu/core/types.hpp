@@ -37,12 +37,22 @@ struct StreamStats {
   std::string sha256;  // of this file, for a split IMU (filled by the pipeline)
 };
 
+// Where a series read from a recording came from (io/topic_readers.hpp); topic empty for files.
+struct TopicSource {
+  std::string topic, type;     // "/imu0", "sensor_msgs/Imu"
+  std::string container;       // "ROS 1 bag" | "MCAP" | "ROS 2 db3"
+  std::string stamp;           // header | receive
+  std::string frame_id, child_frame_id;  // of the messages used (child: pose topics that carry one)
+  size_t messages = 0;         // messages on the topic
+};
+
 struct ImuSeries {
   std::string path;
   std::vector<ImuSample> samples;
   std::vector<ImuGap> gaps;
   std::vector<std::string> warnings;
   std::vector<StreamStats> streams;  // one per file read
+  TopicSource source;
 };
 
 // One camera pose: T_world_cam (p_world = R_world_cam * p_cam + p_world_cam).
@@ -57,6 +67,7 @@ struct Trajectory {
   std::string path;
   std::vector<StampedPose> poses;
   std::vector<std::string> warnings;
+  TopicSource source;
 };
 
 }  // namespace camimu

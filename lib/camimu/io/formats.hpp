@@ -10,6 +10,19 @@ enum class TimeUnit { s, ms, us, ns };
 enum class GyroUnit { radps, degps };
 enum class AccelUnit { mps2, g };
 
+// Which time a message from a recording (io/topic_readers.hpp) is stamped with: its header's
+// stamp (the sensor's or driver's time; default) or the recorder's receive time.
+enum class StampSource { header, receive };
+
+// A topic in a ROS 1 bag, MCAP file or ROS 2 db3 bag (io/recording.hpp). Empty `name`: the input
+// is a text file. For tf2_msgs/TFMessage topics (/tf) the pose is the transform from
+// parent_frame to child_frame, both required.
+struct TopicSelection {
+  std::string name;
+  StampSource stamp = StampSource::header;
+  std::string parent_frame, child_frame;
+};
+
 // One three-axis stream of an IMU that comes as two files (phone logs: gyroscope.txt and
 // accelerometer.txt, `t x y z`). delimiter '\0' = detected from the first data line (',' when it
 // holds one, else ';', '\t' or blanks); ' ' = any run of blanks.
@@ -39,6 +52,8 @@ struct ImuFormat {
   // Layouts of the two files of a split IMU (io/imu_streams.hpp); gyro_unit and accel_unit above
   // apply to them.
   StreamFormat gyro_stream, accel_stream;
+  // sensor_msgs/Imu messages of a recording instead of a text file (the layout above is unused).
+  TopicSelection topic;
 };
 
 // What a trajectory file's rotation and position mean. Our poses are T_world_cam; files hold:
@@ -83,6 +98,8 @@ struct TrajectoryFormat {
   TimeUnit time_unit = TimeUnit::s;
   PoseRotation rotation = PoseRotation::R_world_cam;
   PosePosition position = PosePosition::p_world_cam;
+  // Pose messages of a recording instead of a text file (ros_pose_types() in io/ros_messages.hpp).
+  TopicSelection topic;
 };
 
 }  // namespace camimu

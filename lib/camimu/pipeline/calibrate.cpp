@@ -16,6 +16,7 @@
 #include "camimu/analysis/rotation_agreement.hpp"
 #include "camimu/analysis/sigma_widening.hpp"
 #include "camimu/calib/step1.hpp"
+#include "camimu/io/topic_readers.hpp"
 #include "camimu/calib/step2.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
@@ -553,6 +554,18 @@ std::string imu_path_label(const CalibrateConfig& config) {
   return config.gyro_path.empty() ? config.imu_path : config.gyro_path + " + " + config.accel_path;
 }
 
+ImuSeries read_imu_input(const CalibrateConfig& config) {
+  if (!config.gyro_path.empty()) return read_imu_streams(config.gyro_path, config.accel_path, config.imu_format);
+  if (!config.imu_format.topic.name.empty()) return read_imu_topic(config.imu_path, config.imu_format);
+  return read_imu_csv(config.imu_path, config.imu_format);
+}
+
+Trajectory read_trajectory_input(const CalibrateConfig& config) {
+  if (!config.trajectory_format.topic.name.empty())
+    return read_trajectory_topic(config.trajectory_path, config.trajectory_format);
+  return read_trajectory(config.trajectory_path, config.trajectory_format);
+}
+
 CalibrationResult calibrate(const CalibrateConfig& config) {
   validate_calibrate_config(config, false);
   const auto t0 = Clock::now();
@@ -561,10 +574,8 @@ CalibrationResult calibrate(const CalibrateConfig& config) {
   auto hash_inputs = [&config]() { return std::make_pair(imu_sha256(config), sha256_file(config.trajectory_path)); };
   std::future<std::pair<std::string, std::string>> hashes =
       std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, hash_inputs);
-  const ImuSeries imu = config.gyro_path.empty()
-                            ? read_imu_csv(config.imu_path, config.imu_format)
-                            : read_imu_streams(config.gyro_path, config.accel_path, config.imu_format);
-  const Trajectory traj = read_trajectory(config.trajectory_path, config.trajectory_format);
+  const ImuSeries imu = read_imu_input(config);
+  const Trajectory traj = read_trajectory_input(config);
   const double t_read = seconds_since(t0);
   CalibrationResult r = calibrate_data(imu, traj, config);
   r.solver.stage_times_s.insert(r.solver.stage_times_s.begin(), {"read", t_read});

@@ -18,6 +18,11 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
 // The IMU's sha256 as calibration.yaml records it: of the file, or for a split IMU the sha256 of
 // "<gyro file's sha256>\n<accel file's sha256>" (each stream's own is in inputs.imu.streams).
 std::string imu_sha256(const CalibrateConfig& config);
+
+// The inputs as the config names them: a text file, a split IMU (two files) or a recording's
+// topic (io/topic_readers.hpp, when the format's topic is set).
+ImuSeries read_imu_input(const CalibrateConfig& config);
+Trajectory read_trajectory_input(const CalibrateConfig& config);
 // The IMU file for messages and records: the path, or "<gyro path> + <accel path>".
 std::string imu_path_label(const CalibrateConfig& config);
 

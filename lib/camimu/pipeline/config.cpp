@@ -96,11 +96,21 @@ void apply_imu_stream(const YAML::Node& n, const std::string& src, const std::st
   }
 }
 
+// imu.topic / trajectory.topic: a topic of the recording at `path` (io/topic_readers.hpp), with
+// stamp: header | receive, and for /tf the transform's parent_frame and child_frame.
+void apply_topic(const YAML::Node& n, const std::string& src, const std::string& pre, TopicSelection& t) {
+  if (n["topic"]) t.name = get<std::string>(n["topic"], src, pre + "topic");
+  if (n["stamp"]) set_stamp_source(get<std::string>(n["stamp"], src, pre + "stamp"), t, src, line_of(n["stamp"]));
+  if (n["parent_frame"]) t.parent_frame = get<std::string>(n["parent_frame"], src, pre + "parent_frame");
+  if (n["child_frame"]) t.child_frame = get<std::string>(n["child_frame"], src, pre + "child_frame");
+}
+
 void apply_imu(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
   check_keys(n, src, "imu.",
              {"path", "format", "delimiter", "columns", "time_unit", "gyro_unit", "accel_unit",
               "gyro_noise_density_radps_sqrthz", "accel_noise_density_mps2_sqrthz", "max_gap_periods", "gyro",
-              "accel"});
+              "accel", "topic", "stamp"});
+  apply_topic(n, src, "imu.", c.imu_format.topic);
   if (n["gyro"]) apply_imu_stream(n["gyro"], src, base, true, c);
   if (n["accel"]) apply_imu_stream(n["accel"], src, base, false, c);
   if (n["format"]) set_imu_format(get<std::string>(n["format"], src, "imu.format"), c, src, line_of(n["format"]));
@@ -132,7 +142,8 @@ void apply_imu(const YAML::Node& n, const std::string& src, const std::string& b
 void apply_trajectory(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
   check_keys(n, src, "trajectory.",
              {"path", "format", "delimiter", "columns", "time_unit", "poses", "rotation", "position",
-              "rotation_noise_deg", "position_noise_m"});
+              "rotation_noise_deg", "position_noise_m", "topic", "stamp", "parent_frame", "child_frame"});
+  apply_topic(n, src, "trajectory.", c.trajectory_format.topic);
   if (n["format"])
     set_trajectory_format(get<std::string>(n["format"], src, "trajectory.format"), c, src, line_of(n["format"]));
   if (n["path"]) c.trajectory_path = resolve(get<std::string>(n["path"], src, "trajectory.path"), base);
@@ -323,6 +334,13 @@ void set_pose_position(const std::string& v, TrajectoryFormat& f, const std::str
   else throw InputError(source.empty() ? "--pose-position" : source, line, "trajectory.position",
                         "expected p_world_cam (alias camera_centre: the camera centre in the world) or p_cam_world "
                         "(alias t_cam_world: the translation of T_cam_world); got '" + v + "'");
+}
+
+void set_stamp_source(const std::string& v, TopicSelection& t, const std::string& source, size_t line) {
+  if (v == "header") t.stamp = StampSource::header;
+  else if (v == "receive") t.stamp = StampSource::receive;
+  else throw InputError(source.empty() ? "--stamp" : source, line, "stamp",
+                        "expected header (the message's header.stamp) or receive (the recorder's time); got '" + v + "'");
 }
 
 void set_imu_format(const std::string& name, CalibrateConfig& c, const std::string& source, size_t line) {

@@ -77,4 +77,8 @@ void set_pose_rotation(const std::string& value, TrajectoryFormat& format, const
 void set_pose_position(const std::string& value, TrajectoryFormat& format, const std::string& source = "",
                        size_t line = 0);
 
+// Stamps of a recording's messages (io/formats.hpp StampSource): header | receive.
+void set_stamp_source(const std::string& value, TopicSelection& topic, const std::string& source = "",
+                      size_t line = 0);
+
 }  // namespace camimu

@@ -1,0 +1,91 @@
+// MCAP files (https://mcap.dev/spec) through the vendored MCAP C++ library
+// (third_party/mcap/README.md); this is the one translation unit that compiles it. Chunks may be
+// uncompressed, lz4 or zstd (Debian's liblz4 and libzstd). Messages are read linearly in file
+// order, which works with and without the summary section (a recording cut short by a crash has
+// none); io/topic_readers.cpp orders them by stamp.
+#define MCAP_IMPLEMENTATION
+#include <mcap/reader.hpp>
+
+#include <algorithm>
+#include <map>
+#include <optional>
+
+#include "camimu/core/errors.hpp"
+#include "camimu/io/recording.hpp"
+
+namespace camimu {
+namespace {
+
+MessageEncoding encoding_of(const std::string& message_encoding) {
+  if (message_encoding == "cdr") return MessageEncoding::cdr;
+  if (message_encoding == "ros1") return MessageEncoding::ros1;
+  return MessageEncoding::other;
+}
+
+// Calls visit(view) for every message (on `topic` when not empty), then throws the first problem
+// the library reported, with the byte offset of the last record that was read whole.
+template <class Visit>
+void scan(const std::string& path, const std::string& topic, Visit visit) {
+  mcap::McapReader reader;
+  const mcap::Status opened = reader.open(path);
+  if (!opened.ok()) throw InputError(path, 0, "", "cannot read as MCAP: " + opened.message);
+  std::optional<mcap::Status> problem;
+  const auto on_problem = [&problem](const mcap::Status& s) {
+    if (!problem) problem = s;
+  };
+  // A missing or damaged summary falls back to a scan; a damaged file then fails below, where the
+  // offset is known.
+  (void)reader.readSummary(mcap::ReadSummaryMethod::AllowFallbackScan, [](const mcap::Status&) {});
+  mcap::ReadMessageOptions options;
+  options.readOrder = mcap::ReadMessageOptions::ReadOrder::FileOrder;
+  if (!topic.empty()) options.topicFilter = [&topic](std::string_view t) { return t == topic; };
+  uint64_t last_offset = 0;
+  for (const mcap::MessageView& view : reader.readMessages(on_problem, options)) {
+    if (problem) break;
+    last_offset = view.messageOffset.chunkOffset.value_or(view.messageOffset.offset);
+    visit(view, last_offset);
+  }
+  reader.close();
+  if (problem)
+    throw InputError(path + ": offset " + std::to_string(last_offset) +
+                     ": the MCAP file is damaged or cut short after this record (" + problem->message + ")");
+}
+
+void describe(RecordingTopic& t, const mcap::MessageView& view) {
+  if (t.count == 0) {
+    t.name = view.channel->topic;
+    t.type = view.schema ? view.schema->name : "";
+    t.encoding = encoding_of(view.channel->messageEncoding);
+    t.first_ns = static_cast<int64_t>(view.message.logTime);
+  }
+  ++t.count;
+  t.last_ns = std::max(t.last_ns, static_cast<int64_t>(view.message.logTime));
+  t.first_ns = std::min(t.first_ns, static_cast<int64_t>(view.message.logTime));
+}
+
+}  // namespace
+
+std::vector<RecordingTopic> mcap_topics(const std::string& path) {
+  std::map<std::string, RecordingTopic> topics;
+  scan(path, "", [&topics](const mcap::MessageView& view, uint64_t) { describe(topics[view.channel->topic], view); });
+  std::vector<RecordingTopic> out;
+  for (auto& [name, t] : topics) out.push_back(std::move(t));
+  return out;
+}
+
+bool read_mcap_messages(const std::string& path, const std::string& topic, const MessageVisitor& visit,
+                        RecordingTopic& described) {
+  described = RecordingTopic{};
+  scan(path, topic, [&](const mcap::MessageView& view, uint64_t offset) {
+    describe(described, view);
+    RecordedMessage m;
+    m.receive_time_ns = static_cast<int64_t>(view.message.logTime);
+    m.data = reinterpret_cast<const uint8_t*>(view.message.data);
+    m.size = view.message.dataSize;
+    m.offset = offset;
+    visit(m);
+  });
+  return described.count > 0;
+}
+
+}  // namespace camimu

@@ -1,0 +1,218 @@
+#include "camimu/io/topic_readers.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
+#include "camimu/io/imu_checks.hpp"
+#include "camimu/io/parse_util.hpp"
+#include "camimu/io/pose_parts.hpp"
+#include "camimu/io/recording.hpp"
+#include "camimu/io/ros_messages.hpp"
+
+namespace camimu {
+namespace {
+using namespace io_detail;
+
+const char* stamp_name(StampSource s) { return s == StampSource::header ? "header" : "receive"; }
+
+// "file: topic /imu0, message 12 (offset 3456): <what>".
+[[noreturn]] void throw_message_error(const std::string& path, const std::string& topic, size_t index,
+                                      uint64_t offset, const std::string& what) {
+  throw InputError(path + ": topic " + topic + ", message " + std::to_string(index + 1) + " (offset " +
+                   std::to_string(offset) + "): " + what);
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+// Sorts items by t_ns (stable: file order among equal stamps) and keeps the later of each repeated
+// stamp; returns how many were dropped.
+template <class T>
+size_t sort_and_dedupe(std::vector<T>& items) {
+  std::stable_sort(items.begin(), items.end(), [](const T& a, const T& b) { return a.t_ns < b.t_ns; });
+  size_t kept = 0;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (kept > 0 && items[kept - 1].t_ns == items[i].t_ns) items[kept - 1] = std::move(items[i]);
+    else items[kept++] = std::move(items[i]);
+  }
+  const size_t dropped = items.size() - kept;
+  items.resize(kept);
+  return dropped;
+}
+
+void require_topic(const TopicSelection& topic, const std::string& path) {
+  if (topic.name.empty()) throw InputError(path, 0, "topic", "no topic given for a recording");
+}
+
+TopicSource source_of(const RecordingTopic& t, const std::string& path, StampSource stamp) {
+  TopicSource s;
+  s.topic = t.name;
+  s.type = ros_type_name(t.type);
+  s.container = recording_kind_name(recording_kind(path));
+  s.stamp = stamp_name(stamp);
+  s.messages = t.count;
+  return s;
+}
+
+void check_readable(const RecordingTopic& t, const std::string& path) {
+  if (t.encoding == MessageEncoding::other)
+    throw InputError(path, 0, "topic",
+                     "topic " + t.name + " is not in the ROS 1 or CDR encoding; camimu reads ROS messages only");
+}
+
+}  // namespace
+
+std::pair<std::string, std::string> split_topic_spec(const std::string& spec) {
+  std::error_code ec;
+  for (size_t k = spec.find(":/"); k != std::string::npos; k = spec.find(":/", k + 1)) {
+    const std::string file = spec.substr(0, k);
+    if (!file.empty() && std::filesystem::exists(file, ec)) return {file, spec.substr(k + 1)};
+  }
+  return {spec, ""};
+}
+
+ImuSeries read_imu_topic(const std::string& path, const ImuFormat& format) {
+  const TopicSelection& sel = format.topic;
+  require_topic(sel, path);
+  if (!(format.max_gap_periods > 1.0))
+    throw InputError(path, 0, "max_gap_periods", "must be > 1");
+  ImuSeries series;
+  series.path = path + ":" + sel.name;
+  std::set<std::string> frame_ids;
+  size_t index = 0;
+  const RecordingTopic t = read_topic_messages(path, sel.name, [&](const RecordingTopic& topic, const RecordedMessage& m) {
+    if (index == 0) {
+      check_readable(topic, path);
+      if (ros_type_name(topic.type) != "sensor_msgs/Imu")
+        throw InputError(path, 0, "topic",
+                         "topic " + topic.name + " holds " + topic.type + " messages; an IMU topic must be sensor_msgs/Imu");
+    }
+    RosImu msg;
+    try {
+      msg = decode_ros_imu(m.data, m.size, topic.encoding);
+    } catch (const MessageDecodeError& e) {
+      throw_message_error(path, topic.name, index, m.offset, e.what());
+    }
+    ImuSample s;
+    s.t_ns = sel.stamp == StampSource::header ? msg.header.stamp_ns : m.receive_time_ns;
+    s.gyro_radps = msg.angular_velocity;
+    s.accel_mps2 = msg.linear_acceleration;
+    if (!s.gyro_radps.allFinite() || !s.accel_mps2.allFinite())
+      throw_message_error(path, topic.name, index, m.offset, "angular_velocity or linear_acceleration is NaN or Inf");
+    series.samples.push_back(s);
+    frame_ids.insert(msg.header.frame_id);
+    ++index;
+  });
+  const size_t repeated = sort_and_dedupe(series.samples);
+  if (repeated > 0)
+    add_imu_warning(series, std::to_string(repeated) + " message(s) repeated an earlier " + stamp_name(sel.stamp) +
+                                " stamp; the later message of each was kept");
+  series.source = source_of(t, path, sel.stamp);
+  series.source.frame_id = join({frame_ids.begin(), frame_ids.end()});
+  if (frame_ids.size() > 1)
+    add_imu_warning(series, "messages carry several frame ids (" + series.source.frame_id + ")");
+
+  const int64_t median_step = median_step_ns_of(series.samples, [](const ImuSample& x) { return x.t_ns; });
+  check_imu_rate(series, median_step);
+  // Warnings name samples by their message number after sorting.
+  const SampleLine line_of = [](size_t i) { return i + 1; };
+  check_imu_units(series, line_of, format);
+  check_imu_gaps(series, line_of, format.max_gap_periods, median_step);
+  std::vector<int64_t> t_ns(series.samples.size());
+  for (size_t i = 0; i < t_ns.size(); ++i) t_ns[i] = series.samples[i].t_ns;
+  series.streams.push_back(stream_stats("imu", series.path, t_ns, format.max_gap_periods));
+  return series;
+}
+
+Trajectory read_trajectory_topic(const std::string& path, const TrajectoryFormat& format) {
+  const TopicSelection& sel = format.topic;
+  require_topic(sel, path);
+  const bool frames_given = !sel.parent_frame.empty() || !sel.child_frame.empty();
+  Trajectory traj;
+  traj.path = path + ":" + sel.name;
+  struct Raw {
+    int64_t t_ns;
+    size_t index;
+    Eigen::Quaterniond q;
+    Eigen::Vector3d p;
+  };
+  std::vector<Raw> raw;
+  std::map<std::pair<std::string, std::string>, size_t> pairs;  // frame pairs seen, with counts
+  bool is_tf = false;
+  size_t index = 0;
+  const RecordingTopic t = read_topic_messages(path, sel.name, [&](const RecordingTopic& topic, const RecordedMessage& m) {
+    const std::string type = ros_type_name(topic.type);
+    if (index == 0) {
+      check_readable(topic, path);
+      const auto& types = ros_pose_types();
+      if (std::find(types.begin(), types.end(), type) == types.end())
+        throw InputError(path, 0, "topic",
+                         "topic " + topic.name + " holds " + topic.type + " messages; a trajectory topic must be one of " +
+                             join(types));
+      is_tf = type == "tf2_msgs/TFMessage";
+      if (is_tf && (sel.parent_frame.empty() || sel.child_frame.empty()))
+        throw InputError(path, 0, "topic",
+                         "topic " + topic.name + " is tf2_msgs/TFMessage: name the transform with parent and child frames "
+                         "(--tf-frames PARENT,CHILD or trajectory.parent_frame / child_frame)");
+    }
+    std::vector<RosPose> poses;
+    try {
+      poses = decode_ros_poses(type, m.data, m.size, topic.encoding);
+    } catch (const MessageDecodeError& e) {
+      throw_message_error(path, topic.name, index, m.offset, e.what());
+    }
+    for (const RosPose& p : poses) {
+      ++pairs[{p.header.frame_id, p.child_frame_id}];
+      if (frames_given && (p.header.frame_id != sel.parent_frame ||
+                           (!p.child_frame_id.empty() && p.child_frame_id != sel.child_frame)))
+        continue;
+      const int64_t t_ns = sel.stamp == StampSource::header ? p.header.stamp_ns : m.receive_time_ns;
+      const Eigen::Quaterniond q(p.qw, p.qx, p.qy, p.qz);
+      if (!q.coeffs().allFinite() || !p.position.allFinite())
+        throw_message_error(path, topic.name, index, m.offset, "position or orientation is NaN or Inf");
+      raw.push_back({t_ns, index, q, p.position});
+    }
+    ++index;
+  });
+  std::string pair_list;
+  for (const auto& [pc, n] : pairs)
+    pair_list += "\n  " + pc.first + (pc.second.empty() ? "" : " -> " + pc.second) + "  (" + std::to_string(n) + ")";
+  if (raw.empty())
+    throw InputError(path, 0, "topic",
+                     "topic " + sel.name + " has no pose from '" + sel.parent_frame + "' to '" + sel.child_frame +
+                         "'; its frame pairs are:" + pair_list);
+  const size_t repeated = sort_and_dedupe(raw);
+  NormStats norms;
+  traj.poses.reserve(raw.size());
+  for (const Raw& r : raw) {
+    StampedPose pose = pose_from_parts(r.t_ns, r.q, r.p, false, format, traj.path, r.index + 1, norms);
+    make_sign_continuous(traj.poses.empty() ? nullptr : &traj.poses.back(), pose);
+    traj.poses.push_back(pose);
+  }
+  traj.source = source_of(t, path, sel.stamp);
+  if (pairs.size() == 1 || frames_given) {
+    traj.source.frame_id = frames_given ? sel.parent_frame : pairs.begin()->first.first;
+    traj.source.child_frame_id = frames_given ? sel.child_frame : pairs.begin()->first.second;
+  }
+  const auto warn = [&traj](const std::string& w) {
+    traj.warnings.push_back(w);
+    log::warn(traj.path + ": " + w);
+  };
+  if (repeated > 0)
+    warn(std::to_string(repeated) + " pose(s) repeated an earlier " + stamp_name(sel.stamp) +
+         " stamp; the later pose of each was kept");
+  if (pairs.size() > 1 && !frames_given && !is_tf)
+    warn("poses come in several frame pairs; name one with parent/child frames:" + pair_list);
+  const std::string norm = norm_warning(norms, "message");
+  if (!norm.empty()) warn(norm);
+  return traj;
+}
+
+}  // namespace camimu
