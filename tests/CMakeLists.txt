@@ -35,3 +35,9 @@ endforeach()
 # The library's layers only point down and lib/CMakeLists.txt links what each module includes.
 add_test(NAME Layers.IncludesPointDown
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tools/check_layers.cmake)
+
+# configs/slurm_array.sh on a one-node Slurm started by the test (docs/batch.md "Slurm"); skipped
+# (77) without slurm-wlm/munge or root, except that CI=true makes a start failure a failure.
+add_test(NAME Slurm.ArrayRunsEveryJobOnce
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/batch/slurm_array_test.sh $<TARGET_FILE:camimu> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Slurm.ArrayRunsEveryJobOnce PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
