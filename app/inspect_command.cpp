@@ -2,6 +2,7 @@
 // them, and ranks the plausible readings of the files by how well the data fits each
 // (pipeline/readings.hpp), with the config lines for the best one. Exit 0 when the reading as
 // given ranks first, 3 when another reading fits better or none fits, 2 on an input error.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -12,6 +13,8 @@
 #include "camimu/io/imu_csv.hpp"
 #include "camimu/io/imu_streams.hpp"
 #include "camimu/io/parse_util.hpp"
+#include "camimu/io/recording.hpp"
+#include "camimu/io/ros_messages.hpp"
 #include "camimu/io/sniff.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/pipeline/calibrate.hpp"
@@ -82,8 +85,62 @@ std::string stats_line(const StreamStats& s) {
   return buf;
 }
 
+// `camimu inspect run.mcap`: the topics with type, count and rate, which of them can be an IMU
+// or a trajectory source, the frame pairs of /tf topics, and a command line for the first pair.
+// Exit 0 when the recording holds both an IMU and a pose topic, 3 otherwise.
+int inspect_recording(const std::string& path) {
+  const std::vector<RecordingTopic> topics = recording_topics(path);
+  std::printf("%s: %s, %zu topic(s)\n", path.c_str(), recording_kind_name(recording_kind(path)), topics.size());
+  std::printf("  %-36s %-44s %9s %10s  %s\n", "topic", "type", "messages", "rate [Hz]", "use");
+  const auto& pose_types = ros_pose_types();
+  std::string imu_topic, pose_topic, tf_frames;
+  for (const RecordingTopic& t : topics) {
+    const std::string type = ros_type_name(t.type);
+    const double span_s = 1e-9 * static_cast<double>(t.last_ns - t.first_ns);
+    const double rate = t.count > 1 && span_s > 0 ? static_cast<double>(t.count - 1) / span_s : 0.0;
+    std::string use = "-";
+    if (t.encoding == MessageEncoding::other) use = "- (not a ROS encoding)";
+    else if (type == "sensor_msgs/Imu") use = "IMU (--imu " + path + ":" + t.name + ")";
+    else if (std::find(pose_types.begin(), pose_types.end(), type) != pose_types.end())
+      use = "poses (--trajectory " + path + ":" + t.name + (type == "tf2_msgs/TFMessage" ? " --tf-frames PARENT,CHILD)" : ")");
+    std::printf("  %-36s %-44s %9llu %10.2f  %s\n", t.name.c_str(), t.type.c_str(),
+                static_cast<unsigned long long>(t.count), rate, use.c_str());
+    if (use.rfind("IMU", 0) == 0 && imu_topic.empty()) imu_topic = t.name;
+    if (use.rfind("poses", 0) == 0 && type != "tf2_msgs/TFMessage" && pose_topic.empty()) pose_topic = t.name;
+    if (type == "tf2_msgs/TFMessage" && t.encoding != MessageEncoding::other) {
+      // Which transforms the topic carries, with counts: the trajectory is one of them.
+      std::map<std::pair<std::string, std::string>, size_t> pairs;
+      read_topic_messages(path, t.name, [&](const RecordingTopic& topic, const RecordedMessage& m) {
+        try {
+          for (const RosPose& p : decode_ros_poses(type, m.data, m.size, topic.encoding))
+            ++pairs[{p.header.frame_id, p.child_frame_id}];
+        } catch (const MessageDecodeError&) {
+        }
+      });
+      for (const auto& [pc, n] : pairs) {
+        std::printf("      %s -> %s: %zu transforms  (--tf-frames %s,%s)\n", pc.first.c_str(), pc.second.c_str(), n,
+                    pc.first.c_str(), pc.second.c_str());
+        if (pose_topic.empty() && tf_frames.empty() && n > 1) tf_frames = pc.first + "," + pc.second;
+      }
+      if (pose_topic.empty() && !tf_frames.empty()) pose_topic = t.name;
+    }
+  }
+  if (imu_topic.empty() || pose_topic.empty()) {
+    std::printf("\n%s\n", imu_topic.empty() ? "no sensor_msgs/Imu topic: camimu needs one for the IMU"
+                                            : "no pose topic (PoseStamped, PoseWithCovarianceStamped, "
+                                              "TransformStamped, Odometry or TFMessage): camimu needs one");
+    return kExitUntrustworthy;
+  }
+  std::printf("\nto calibrate (check that the pose topic is the camera's, or give the IMU-to-body transform):\n"
+              "  camimu calibrate --imu %s:%s --trajectory %s:%s%s --output-dir out\n",
+              path.c_str(), imu_topic.c_str(), path.c_str(), pose_topic.c_str(),
+              tf_frames.empty() || pose_topic != "/tf" ? "" : (" --tf-frames " + tf_frames).c_str());
+  return kExitOk;
+}
+
 struct InspectArgs {
   InputArgs input;
+  std::string recording;
   std::optional<double> time_offset_window_s;
   bool no_position_fit = false;
 };
@@ -101,18 +158,22 @@ Command add_inspect_command(CLI::App& app) {
       "deg/s vs rad/s, time units off by 10^3; and prints the config for the best reading.\n"
       "Exit codes: 0 the reading as given ranks first, 2 input error, 3 another reading fits better\n"
       "(or none fits).");
+  sub->add_option("recording", args->recording,
+                  "A ROS 1 .bag, .mcap or ROS 2 .db3 (or bag folder): list its topics and the ones to calibrate from");
   add_input_options(sub, args->input);
   sub->add_option("--time-offset-window", args->time_offset_window_s, "Search window +- seconds (default 1)");
   sub->add_flag("--no-position-fit", args->no_position_fit,
                 "Judge by the rotations only (skips the two step-2 solves per tied reading)");
 
   auto run = [args]() -> int {
+    if (!args->recording.empty()) return inspect_recording(args->recording);
     CalibrateConfig config = config_from(args->input);
     if (args->time_offset_window_s) config.alignment.search_window_s = *args->time_offset_window_s;
     validate_calibrate_config(config, false);
     std::vector<std::string> layout_lines;  // the guessed layout, as config lines
     const bool from_config = !args->input.config.empty();
-    if (!from_config && args->input.imu_format.empty() && !config.imu_path.empty()) {
+    if (!from_config && args->input.imu_format.empty() && !config.imu_path.empty() &&
+        config.imu_format.topic.name.empty()) {
       const SniffedImu s = sniff_imu(config.imu_path);
       set_imu_format(s.name, config);
       config.imu_format.delimiter = s.format.delimiter;
@@ -134,7 +195,7 @@ Command add_inspect_command(CLI::App& app) {
       layout_lines.push_back("imu.accel.path: " + config.accel_path);
       layout_lines.push_back(std::string("imu.accel.time_unit: ") + io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
     }
-    if (!from_config && args->input.trajectory_format.empty()) {
+    if (!from_config && args->input.trajectory_format.empty() && config.trajectory_format.topic.name.empty()) {
       const SniffedTrajectory s = sniff_trajectory(config.trajectory_path);
       const PoseRotation rotation = config.trajectory_format.rotation;
       const PosePosition position = config.trajectory_format.position;

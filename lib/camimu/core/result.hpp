@@ -35,6 +35,7 @@ struct InputSummary {
   std::string sha256;  // a split IMU: of its streams' hashes (pipeline/input_hash.hpp)
   std::vector<StreamStats> streams;  // the IMU's file(s): timing per stream
   std::string pose_rotation, pose_position;  // the trajectory file's conventions as read (formats.hpp)
+  TopicSource topic;  // the recording's topic the series came from (empty topic: a text file)
 };
 
 // Per-parameter verdict of the observability analysis.

@@ -5,8 +5,11 @@
 // none); io/topic_readers.cpp orders them by stamp.
 #define MCAP_IMPLEMENTATION
 #include <mcap/reader.hpp>
+#include <mcap/writer.hpp>  // compiled here too, for tests and benchmarks that write MCAP files
 
 #include <algorithm>
+#include <cstring>
+#include <fstream>
 #include <map>
 #include <optional>
 
@@ -46,6 +49,21 @@ void scan(const std::string& path, const std::string& topic, Visit visit) {
     visit(view, last_offset);
   }
   reader.close();
+  // A file cut short (a recorder that crashed, a partial copy) can end on a record boundary, so
+  // that the records read look whole: an MCAP file must end with the footer's magic.
+  if (!problem) {
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    const std::streamoff size = in.tellg();
+    char magic[8] = {};
+    if (size >= 8) {
+      in.seekg(size - 8);
+      in.read(magic, 8);
+    }
+    if (size < 8 || std::memcmp(magic, "\x89MCAP0\r\n", 8) != 0)
+      throw InputError(path + ": offset " + std::to_string(size) +
+                       ": the MCAP file ends without its footer (cut short?); the last whole record read starts at "
+                       "offset " + std::to_string(last_offset));
+  }
   if (problem)
     throw InputError(path + ": offset " + std::to_string(last_offset) +
                      ": the MCAP file is damaged or cut short after this record (" + problem->message + ")");

@@ -164,7 +164,12 @@ void describe_inputs(const ImuSeries& imu, const Trajectory& trajectory, const C
   r.scale_mode = config.solver.free_scale ? "free" : "fixed";
   r.imu = summarise(imu.samples, imu.path, config.gyro_path.empty() ? config.imu_format_name : "split");
   r.imu.streams = imu.streams;
+  r.imu.topic = imu.source;
   r.trajectory = summarise(trajectory.poses, trajectory.path, config.trajectory_format_name);
+  r.trajectory.topic = trajectory.source;
+  // A recording's topic: the format is the container's, not the (unused) text layout's.
+  if (!imu.source.topic.empty()) r.imu.format = imu.source.container;
+  if (!trajectory.source.topic.empty()) r.trajectory.format = trajectory.source.container;
   r.trajectory.pose_rotation =
       config.trajectory_format.rotation == PoseRotation::R_world_cam ? "R_world_cam" : "R_cam_world";
   r.trajectory.pose_position =
@@ -173,7 +178,6 @@ void describe_inputs(const ImuSeries& imu, const Trajectory& trajectory, const C
   for (const auto& w : imu.warnings) r.warnings.push_back(imu.path + ": " + w);
   for (const auto& w : trajectory.warnings) r.warnings.push_back(trajectory.path + ": " + w);
   echo_options(config, r);
-
 }
 
 // Glitch poses out, pose noise, coarse time alignment and the clock-base shift.

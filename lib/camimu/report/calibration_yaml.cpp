@@ -77,6 +77,18 @@ void input(YAML::Emitter& e, const InputSummary& in, const char* count_key) {
   if (!in.pose_rotation.empty())
     e << YAML::Key << "rotation" << YAML::Value << in.pose_rotation << YAML::Key << "position" << YAML::Value
       << in.pose_position << YAML::Comment("what the file's columns meant; converted to T_world_cam");
+  if (!in.topic.topic.empty()) {
+    const TopicSource& t = in.topic;
+    e << YAML::Key << "topic" << YAML::Value << YAML::BeginMap << YAML::Key << "name" << YAML::Value << t.topic
+      << YAML::Key << "type" << YAML::Value << t.type << YAML::Key << "messages" << YAML::Value << t.messages
+      << YAML::Key << "stamp" << YAML::Value << t.stamp
+      << YAML::Comment(t.stamp == "header" ? "the messages' header.stamp" : "the recorder's receive time")
+      << YAML::Key << "frame_id" << YAML::Value << t.frame_id;
+    if (!t.child_frame_id.empty())
+      e << YAML::Key << "child_frame_id" << YAML::Value << t.child_frame_id
+        << YAML::Comment("poses are T_frame_id_child_frame_id");
+    e << YAML::EndMap;
+  }
   if (!in.streams.empty()) {
     e << YAML::Key << "streams" << YAML::Value << YAML::BeginSeq;
     for (const StreamStats& st : in.streams) {

@@ -403,6 +403,13 @@ std::string header_html(const CalibrationResult& r) {
            (st.name == "gyro" ? std::to_string(st.dropped) : std::string("-")) + "</td></tr>\n";
     h += "</table>";
   }
+  for (const InputSummary* in : {&r.imu, &r.trajectory}) {  // inputs read from a recording's topic
+    const TopicSource& t = in->topic;
+    if (t.topic.empty()) continue;
+    h += "<p>" + code(in->path) + ": " + esc(t.container) + " topic " + code(t.topic) + " (" + esc(t.type) + ", " +
+         std::to_string(t.messages) + " messages), " + esc(t.stamp) + " stamps, frame " + code(t.frame_id) +
+         (t.child_frame_id.empty() ? std::string() : " &rarr; " + code(t.child_frame_id)) + ".</p>";
+  }
   if (!r.trajectory.pose_rotation.empty())
     h += "<p>trajectory read as rotation " + code(r.trajectory.pose_rotation) + ", position " +
          code(r.trajectory.pose_position) + ", converted to T_world_cam.</p>";
