@@ -159,7 +159,7 @@ void add_connection(const Record& r, const Place& place, std::map<uint32_t, Conn
   // The data is a second header: topic, type, md5sum, message_definition, callerid, latching.
   std::map<std::string_view, std::string_view> fields;
   parse_fields(r.data, r.data_len, place, r.offset, fields);
-  const auto topic = fields.count("topic") ? fields.find("topic") : fields.end();
+  const auto topic = fields.find("topic");
   const auto type = fields.find("type");
   const auto outer_topic = r.field("topic");
   if (topic == fields.end() && !outer_topic) place.fail(r.offset, "connection record without a topic");
@@ -212,7 +212,7 @@ BagLayout read_layout(const std::string& path, const uint8_t* buf, size_t size) 
       case kChunkInfo: infos.push_back(r); break;
       default: break;  // index data (the reader does not need it) and unknown ops
     }
-    if (!have_header) place.fail(r.offset, "the first record is not the bag header");
+    if (!have_header) place.fail(r.offset, "the first record is not the bag header (op 0x03)");
   }
   for (const Record& r : infos) {
     const auto it = chunk_at.find(field_u64(r, "chunk_pos", place));
