@@ -26,11 +26,23 @@ foreach(dir ${_dirs})
         target_compile_definitions(test_${dir} PRIVATE CAMIMU_HAVE_GMOCK=1)
       endif()
       camimu_warnings(test_${dir})
+      # io and ros tests read the recordings RosRecordings.Make writes (below).
+      set(_fixtures "")
+      if(dir STREQUAL "io" OR dir STREQUAL "ros")
+        set(_fixtures FIXTURES_REQUIRED ros_recordings)
+      endif()
       gtest_discover_tests(test_${dir} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
-        PROPERTIES TIMEOUT 600)
+        PROPERTIES TIMEOUT 600 ${_fixtures})
     endif()
   endif()
 endforeach()
+
+# ROS recordings of the bundled sample by independent writers (rosbags, mcap; pinned, in a venv in
+# the build dir, so pip must reach PyPI once): tests/ros/make_recordings.sh. Skipped (77) without
+# network; the tests that need the files then skip too, except under CI=true, where they fail.
+add_test(NAME RosRecordings.Make
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/ros/make_recordings.sh ${CMAKE_BINARY_DIR}/ros_recordings)
+set_tests_properties(RosRecordings.Make PROPERTIES FIXTURES_SETUP ros_recordings SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # The library's layers only point down and lib/CMakeLists.txt links what each module includes.
 add_test(NAME Layers.IncludesPointDown

@@ -24,27 +24,8 @@ std::string fixture(const std::string& name) {
   return test::source_dir() + "/tests/data/ros/recordings/" + name;
 }
 
-bool exists(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0;
-}
-
-// The generated full-sample recordings (make_recordings.sh BUILD/ros_recordings): from
-// CAMIMU_ROS_RECORDINGS, else a ros_recordings folder in a parent of the built camimu binary.
-std::string generated_dir() {
-  if (const char* env = std::getenv("CAMIMU_ROS_RECORDINGS")) return env;
-  std::string dir = test::camimu_binary();
-  for (int up = 0; up < 4; ++up) {
-    const size_t slash = dir.rfind('/');
-    if (slash == std::string::npos) break;
-    dir.resize(slash);
-    if (exists(dir + "/ros_recordings/sample.bag")) return dir + "/ros_recordings";
-  }
-  return "";
-}
-
 #define REQUIRE_GENERATED(dir)                                                                        \
-  const std::string dir = generated_dir();                                                           \
+  const std::string dir = test::generated_ros_recordings_dir();                                                           \
   if (dir.empty()) {                                                                                 \
     const char* ci = std::getenv("CI");                                                              \
     if (ci && std::string(ci) == "true") FAIL() << "CI=true but no generated ROS recordings found";  \

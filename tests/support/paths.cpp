@@ -20,6 +20,14 @@ std::string shared_euroc_dir() {
   return "";
 }
 
+std::string generated_ros_recordings_dir() {
+  if (const char* env = std::getenv("CAMIMU_ROS_RECORDINGS")) return env;
+  for (fs::path dir = fs::path(camimu_binary()).parent_path(); !dir.empty() && dir != dir.root_path();
+       dir = dir.parent_path())
+    if (fs::exists(dir / "ros_recordings" / "sample.bag")) return (dir / "ros_recordings").string();
+  return "";
+}
+
 std::string make_temp_dir(const std::string& tag) {
   std::random_device rd;
   fs::path p = fs::temp_directory_path() / ("camimu_test_" + tag + "_" + std::to_string(rd()));

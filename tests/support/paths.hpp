@@ -9,6 +9,10 @@ std::string data_dir();            // <root>/data
 std::string camimu_binary();       // built executable
 // ../shared/data/euroc next to the project root, or CAMIMU_SHARED_DATA; empty if absent.
 std::string shared_euroc_dir();
+// The ROS recordings of the bundled sample that tests/ros/make_recordings.sh writes (ctest's
+// RosRecordings.Make, into BUILD/ros_recordings): CAMIMU_ROS_RECORDINGS, else a ros_recordings
+// folder in a parent of the built camimu binary; empty if absent.
+std::string generated_ros_recordings_dir();
 // A fresh empty temp directory, removed by the OS eventually.
 std::string make_temp_dir(const std::string& tag);
 }  // namespace camimu::test

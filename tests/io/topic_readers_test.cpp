@@ -1,0 +1,143 @@
+// IMU and pose series from the committed recordings (tests/data/ros/recordings/README.md: written
+// by rosbags and mcap, with the values listed there): every container, every pose type, both
+// stamp sources, and the errors a user meets (missing topic, wrong type, /tf without frames,
+// truncated files).
+#include "camimu/io/topic_readers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "camimu/core/errors.hpp"
+#include "camimu/io/recording.hpp"
+#include "support/paths.hpp"
+
+namespace camimu {
+namespace {
+using test::source_dir;
+
+std::string fixture(const std::string& name) { return source_dir() + "/tests/data/ros/recordings/" + name; }
+
+const char* kRecordings[] = {"small.bag", "small_bz2.bag", "small_lz4.bag", "small_lz4.mcap", "small.db3"};
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TopicReaders, ImuFromEveryContainer) {
+  for (const char* name : kRecordings) {
+    ImuFormat format;
+    format.topic.name = "/imu0";
+    const ImuSeries s = read_imu_topic(fixture(name), format);
+    ASSERT_EQ(s.samples.size(), 3u) << name;
+    EXPECT_EQ(s.samples[0].t_ns, 1700000000100000000LL) << name;
+    EXPECT_EQ(s.samples[2].t_ns, 1700000000110000000LL) << name;
+    EXPECT_EQ(s.samples[1].gyro_radps, Eigen::Vector3d(1.5, -1.25, 1.125)) << name;
+    EXPECT_EQ(s.samples[2].accel_mps2, Eigen::Vector3d(9.25, 1.5, -0.75)) << name;
+    EXPECT_EQ(s.source.topic, "/imu0");
+    EXPECT_EQ(s.source.type, "sensor_msgs/Imu") << name;
+    EXPECT_EQ(s.source.frame_id, "imu0") << name;
+    EXPECT_EQ(s.source.messages, 3u) << name;
+    ASSERT_EQ(s.streams.size(), 1u);
+    EXPECT_EQ(s.streams[0].count, 3u);
+    // Receive stamps: the recorder's time, 3 ms after the header's in these files.
+    format.topic.stamp = StampSource::receive;
+    EXPECT_EQ(read_imu_topic(fixture(name), format).samples[0].t_ns, 1700000000103000000LL) << name;
+  }
+}
+
+TEST(TopicReaders, EveryPoseTypeFromEveryContainer) {
+  for (const char* name : kRecordings) {
+    for (const char* topic : {"/cam0/pose", "/cam0/pose_cov", "/cam0/transform", "/cam0/odom", "/tf"}) {
+      TrajectoryFormat format;
+      format.topic.name = topic;
+      if (std::string(topic) == "/tf") format.topic.parent_frame = "world", format.topic.child_frame = "cam0";
+      const Trajectory t = read_trajectory_topic(fixture(name), format);
+      ASSERT_EQ(t.poses.size(), 3u) << name << " " << topic;
+      EXPECT_EQ(t.poses[0].t_ns, 1700000000102000000LL) << name << " " << topic;
+      EXPECT_EQ(t.poses[1].p_world_cam, Eigen::Vector3d(1.25, 2.25, 3.25)) << name << " " << topic;
+      EXPECT_EQ(t.poses[1].q_world_cam.coeffs(), Eigen::Vector4d(0.0, 0.0, 0.6, 0.8)) << name << " " << topic;
+      EXPECT_EQ(t.poses[2].q_world_cam.coeffs(), Eigen::Vector4d(0.6, 0.0, 0.0, 0.8)) << name << " " << topic;
+      EXPECT_EQ(t.source.frame_id, "world") << name << " " << topic;
+      format.topic.stamp = StampSource::receive;
+      EXPECT_EQ(read_trajectory_topic(fixture(name), format).poses[0].t_ns, 1700000000109000000LL) << name;
+    }
+  }
+}
+
+TEST(TopicReaders, TfPicksTheNamedTransformAndConventionsApply) {
+  TrajectoryFormat format;
+  format.topic.name = "/tf";
+  format.topic.parent_frame = "world";
+  format.topic.child_frame = "base";
+  const Trajectory base = read_trajectory_topic(fixture("small_lz4.mcap"), format);
+  ASSERT_EQ(base.poses.size(), 3u);
+  EXPECT_EQ(base.poses[0].p_world_cam, Eigen::Vector3d(0.125, -0.25, 0.5));
+  EXPECT_EQ(base.source.child_frame_id, "base");
+  // The transform read as T_cam_world: R and p inverted, as for text files.
+  format.topic.child_frame = "cam0";
+  format.rotation = PoseRotation::R_cam_world;
+  format.position = PosePosition::p_cam_world;
+  const Trajectory inv = read_trajectory_topic(fixture("small.bag"), format);
+  const Eigen::Quaterniond q(0.8, 0.0, 0.0, 0.6);  // second pose's q_xyzw = (0, 0, 0.6, 0.8)
+  EXPECT_TRUE(inv.poses[1].q_world_cam.isApprox(q.conjugate(), 1e-15));
+  EXPECT_TRUE(inv.poses[1].p_world_cam.isApprox(-(q.conjugate() * Eigen::Vector3d(1.25, 2.25, 3.25)), 1e-15));
+}
+
+TEST(TopicReaders, ErrorsNameWhatIsThere) {
+  ImuFormat imu;
+  imu.topic.name = "/imu1";
+  const std::string missing = error_of([&] { read_imu_topic(fixture("small_lz4.mcap"), imu); });
+  EXPECT_NE(missing.find("no messages on topic '/imu1'"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("/imu0  (sensor_msgs/msg/Imu, 3 messages)"), std::string::npos) << missing;
+
+  imu.topic.name = "/cam0/pose";
+  const std::string wrong = error_of([&] { read_imu_topic(fixture("small.bag"), imu); });
+  EXPECT_NE(wrong.find("holds geometry_msgs/PoseStamped messages; an IMU topic must be sensor_msgs/Imu"),
+            std::string::npos)
+      << wrong;
+
+  TrajectoryFormat traj;
+  traj.topic.name = "/imu0";
+  EXPECT_NE(error_of([&] { read_trajectory_topic(fixture("small.db3"), traj); }).find("a trajectory topic must be one of"),
+            std::string::npos);
+  traj.topic.name = "/tf";
+  EXPECT_NE(error_of([&] { read_trajectory_topic(fixture("small.db3"), traj); }).find("--tf-frames"), std::string::npos);
+  traj.topic.parent_frame = "map";
+  traj.topic.child_frame = "cam0";
+  const std::string frames = error_of([&] { read_trajectory_topic(fixture("small.bag"), traj); });
+  EXPECT_NE(frames.find("world -> cam0  (3)"), std::string::npos) << frames;
+  EXPECT_NE(frames.find("base -> other_frame"), std::string::npos) << frames;
+
+  imu.topic.name = "/imu0";
+  for (const char* name : {"truncated.bag", "truncated.mcap"}) {
+    const std::string cut = error_of([&] { read_imu_topic(fixture(name), imu); });
+    EXPECT_NE(cut.find(name), std::string::npos) << cut;
+    EXPECT_NE(cut.find("offset"), std::string::npos) << cut;
+  }
+  // Not a recording at all.
+  const std::string csv = error_of([&] { read_imu_topic(source_dir() + "/data/imu0.csv", imu); });
+  EXPECT_NE(csv.find("is not a recording"), std::string::npos) << csv;
+}
+
+TEST(TopicReaders, TopicSpecSplitsOnlyAtAnExistingFile) {
+  const std::string bag = fixture("small.bag");
+  EXPECT_EQ(split_topic_spec(bag + ":/imu0"), std::make_pair(bag, std::string("/imu0")));
+  EXPECT_EQ(split_topic_spec(bag), std::make_pair(bag, std::string()));
+  EXPECT_EQ(split_topic_spec("/no/such.bag:/imu0"), std::make_pair(std::string("/no/such.bag:/imu0"), std::string()));
+}
+
+TEST(TopicReaders, RecordingKindFromTheFirstBytes) {
+  EXPECT_EQ(recording_kind(fixture("small.bag")), RecordingKind::ros1_bag);
+  EXPECT_EQ(recording_kind(fixture("small_lz4.mcap")), RecordingKind::mcap);
+  EXPECT_EQ(recording_kind(fixture("small.db3")), RecordingKind::ros2_db3);
+  EXPECT_EQ(recording_kind(source_dir() + "/data/imu0.csv"), RecordingKind::none);
+}
+
+}  // namespace
+}  // namespace camimu
