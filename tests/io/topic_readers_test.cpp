@@ -6,7 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "camimu/core/errors.hpp"
 #include "camimu/io/recording.hpp"
@@ -123,6 +128,39 @@ TEST(TopicReaders, ErrorsNameWhatIsThere) {
   // Not a recording at all.
   const std::string csv = error_of([&] { read_imu_topic(source_dir() + "/data/imu0.csv", imu); });
   EXPECT_NE(csv.find("is not a recording"), std::string::npos) << csv;
+}
+
+// Cut or corrupted recordings, read through the containers and the decoders: each gives series or
+// an InputError, never a crash or a read out of bounds (run under ASan/UBSan by `make asan`).
+TEST(TopicReaders, DamagedRecordingsAreInputErrorsNeverCrashes) {
+  const std::string dir = test::make_temp_dir("damaged_recordings");
+  for (const char* name : {"small_lz4.mcap", "small.db3", "small.bag"}) {
+    std::ifstream in(fixture(name), std::ios::binary);
+    const std::vector<char> good((std::istreambuf_iterator<char>(in)), {});
+    ASSERT_FALSE(good.empty()) << name;
+    const std::string path = dir + "/" + name;
+    const auto read_all = [&path](const std::vector<char>& bytes) {
+      std::ofstream(path, std::ios::binary | std::ios::trunc).write(bytes.data(), std::streamsize(bytes.size()));
+      ImuFormat imu;
+      imu.topic.name = "/imu0";
+      TrajectoryFormat tf;
+      tf.topic = {"/tf", StampSource::header, "world", "cam0"};
+      for (const auto& read : std::vector<std::function<void()>>{[&] { read_imu_topic(path, imu); },
+                                                                  [&] { read_trajectory_topic(path, tf); }}) {
+        try {
+          read();
+        } catch (const InputError&) {
+        }
+      }
+    };
+    for (size_t len = 0; len < good.size(); len += 61) read_all(std::vector<char>(good.begin(), good.begin() + std::ptrdiff_t(len)));
+    std::mt19937 rng(7);
+    for (int k = 0; k < 200; ++k) {
+      std::vector<char> bad = good;
+      bad[rng() % bad.size()] = static_cast<char>(rng());
+      read_all(bad);
+    }
+  }
 }
 
 TEST(TopicReaders, TopicSpecSplitsOnlyAtAnExistingFile) {
