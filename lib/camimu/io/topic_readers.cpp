@@ -36,7 +36,12 @@ std::string join(const std::vector<std::string>& v) {
 // stamp; returns how many were dropped.
 template <class T>
 size_t sort_and_dedupe(std::vector<T>& items) {
-  std::stable_sort(items.begin(), items.end(), [](const T& a, const T& b) { return a.t_ns < b.t_ns; });
+  const auto before = [](const T& a, const T& b) { return a.t_ns < b.t_ns; };
+  // Usually already strictly increasing (the sort was half the read time of a 1 h IMU topic).
+  if (std::adjacent_find(items.begin(), items.end(), [](const T& a, const T& b) { return a.t_ns >= b.t_ns; }) ==
+      items.end())
+    return 0;
+  std::stable_sort(items.begin(), items.end(), before);
   size_t kept = 0;
   for (size_t i = 0; i < items.size(); ++i) {
     if (kept > 0 && items[kept - 1].t_ns == items[i].t_ns) items[kept - 1] = std::move(items[i]);
@@ -86,6 +91,7 @@ ImuSeries read_imu_topic(const std::string& path, const ImuFormat& format) {
   ImuSeries series;
   series.path = path + ":" + sel.name;
   std::set<std::string> frame_ids;
+  std::string last_frame_id;
   size_t index = 0;
   const RecordingTopic t = read_topic_messages(path, sel.name, [&](const RecordingTopic& topic, const RecordedMessage& m) {
     if (index == 0) {
@@ -107,7 +113,10 @@ ImuSeries read_imu_topic(const std::string& path, const ImuFormat& format) {
     if (!s.gyro_radps.allFinite() || !s.accel_mps2.allFinite())
       throw_message_error(path, topic.name, index, m.offset, "angular_velocity or linear_acceleration is NaN or Inf");
     series.samples.push_back(s);
-    frame_ids.insert(msg.header.frame_id);
+    if (frame_ids.empty() || msg.header.frame_id != last_frame_id) {
+      frame_ids.insert(msg.header.frame_id);
+      last_frame_id = msg.header.frame_id;
+    }
     ++index;
   });
   const size_t repeated = sort_and_dedupe(series.samples);
