@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -161,6 +162,28 @@ TEST(TopicReaders, DamagedRecordingsAreInputErrorsNeverCrashes) {
       read_all(bad);
     }
   }
+}
+
+// A damaged chunk header claiming 2^50 uncompressed bytes is refused before the MCAP library
+// allocates them (under ASan such an allocation aborts the process).
+TEST(TopicReaders, HugeMcapChunkIsRefusedBeforeAllocating) {
+  std::ifstream in(fixture("small_lz4.mcap"), std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+  size_t offset = 8;  // records: opcode u8, length u64; a Chunk (0x06) starts with two u64 times
+  while (offset + 9 <= bytes.size() && bytes[offset] != 0x06) {
+    uint64_t length;
+    std::memcpy(&length, &bytes[offset + 1], 8);
+    offset += 9 + length;
+  }
+  ASSERT_LT(offset + 9 + 24, bytes.size());
+  const uint64_t huge = uint64_t{1} << 50;
+  std::memcpy(&bytes[offset + 9 + 16], &huge, 8);
+  const std::string path = test::make_temp_dir("huge_chunk") + "/huge.mcap";
+  std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+  ImuFormat imu;
+  imu.topic.name = "/imu0";
+  const std::string e = error_of([&] { read_imu_topic(path, imu); });
+  EXPECT_NE(e.find("offset " + std::to_string(offset) + ": a chunk claims"), std::string::npos) << e;
 }
 
 TEST(TopicReaders, TopicSpecSplitsOnlyAtAnExistingFile) {

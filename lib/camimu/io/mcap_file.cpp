@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <system_error>
 
 #include "camimu/core/errors.hpp"
 #include "camimu/io/recording.hpp"
@@ -25,10 +26,42 @@ MessageEncoding encoding_of(const std::string& message_encoding) {
   return MessageEncoding::other;
 }
 
+// The library allocates a chunk's uncompressed_size before it decompresses the chunk, so a
+// damaged size field could ask for any amount of memory. Chunks claiming more than 1 GiB are
+// refused before reading. Writers use chunks of 768 KiB (MCAP C++, rosbag2) to 1 MiB (the MCAP
+// Python writer), so this is some 1000x the defaults. The walk reads each top-level record's
+// opcode and length (spec: opcode u8, length u64) up to the Data End record, which is a seek per
+// record: chunked files have few. Damage it cannot walk past is left for the reader to report.
+void check_chunk_sizes(const std::string& path) {
+  constexpr uint64_t kMaxChunkBytes = uint64_t{1} << 30;
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const uint64_t size = static_cast<uint64_t>(in.tellg());
+  uint64_t offset = 8;  // after the leading magic
+  unsigned char head[9 + 24];
+  while (offset + 9 <= size) {
+    in.seekg(static_cast<std::streamoff>(offset));
+    if (!in.read(reinterpret_cast<char*>(head), 9)) return;
+    uint64_t length;
+    std::memcpy(&length, head + 1, 8);  // little-endian, like the x86/ARM hosts camimu builds for
+    const uint8_t opcode = head[0];
+    if (opcode == 0x0F || opcode == 0x02) return;  // Data End, Footer: no chunks follow
+    if (opcode == 0x06 && length >= 24 && in.read(reinterpret_cast<char*>(head + 9), 24)) {
+      uint64_t uncompressed;
+      std::memcpy(&uncompressed, head + 9 + 16, 8);  // after message_start_time, message_end_time
+      if (uncompressed > kMaxChunkBytes)
+        throw InputError(path + ": offset " + std::to_string(offset) + ": a chunk claims " +
+                         std::to_string(uncompressed) + " uncompressed bytes, more than 1 GiB: the file is damaged");
+    }
+    if (length > size - offset - 9) return;
+    offset += 9 + length;
+  }
+}
+
 // Calls visit(view) for every message (on `topic` when not empty), then throws the first problem
 // the library reported, with the byte offset of the last record that was read whole.
 template <class Visit>
 void scan(const std::string& path, const std::string& topic, Visit visit) {
+  check_chunk_sizes(path);
   mcap::McapReader reader;
   const mcap::Status opened = reader.open(path);
   if (!opened.ok()) throw InputError(path, 0, "", "cannot read as MCAP: " + opened.message);
@@ -43,10 +76,14 @@ void scan(const std::string& path, const std::string& topic, Visit visit) {
   options.readOrder = mcap::ReadMessageOptions::ReadOrder::FileOrder;
   if (!topic.empty()) options.topicFilter = [&topic](std::string_view t) { return t == topic; };
   uint64_t last_offset = 0;
-  for (const mcap::MessageView& view : reader.readMessages(on_problem, options)) {
-    if (problem) break;
-    last_offset = view.messageOffset.chunkOffset.value_or(view.messageOffset.offset);
-    visit(view, last_offset);
+  try {
+    for (const mcap::MessageView& view : reader.readMessages(on_problem, options)) {
+      if (problem) break;
+      last_offset = view.messageOffset.chunkOffset.value_or(view.messageOffset.offset);
+      visit(view, last_offset);
+    }
+  } catch (const std::system_error& e) {  // the library's file reader throws on a failed seek
+    throw InputError(path + ": offset " + std::to_string(last_offset) + ": cannot read on: " + e.what());
   }
   reader.close();
   // A file cut short (a recorder that crashed, a partial copy) can end on a record boundary, so
