@@ -35,6 +35,8 @@ demo: deps configure
 	@rm -rf $(BUILD)/demo
 	./$(BUILD)/app/camimu calibrate --config data/calibrate.yaml --output-dir $(BUILD)/demo
 
+# The suite also writes ROS recordings with pinned PyPI writers in a venv (tests/ros/make_recordings.sh).
+test: EXTRA_PACKAGES += python3-venv
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
@@ -57,6 +59,7 @@ ASAN_CTEST_EXCLUDE ?= ^Readings\.(EurocGroundTruth|TumviMocap)VariantsNameTheirF
 ASAN_CXX_FLAGS ?= -O1 -g1 -DNDEBUG
 ASAN_OPTIONS ?= detect_leaks=1
 UBSAN_OPTIONS ?= halt_on_error=1:print_stacktrace=1
+asan: EXTRA_PACKAGES += python3-venv
 asan: deps
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$(ASAN_CXX_FLAGS)" "-DCAMIMU_SANITIZERS=address;undefined" $(CMAKE_ARGS)
