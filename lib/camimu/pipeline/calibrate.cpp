@@ -575,7 +575,12 @@ CalibrationResult calibrate(const CalibrateConfig& config) {
   const auto t0 = Clock::now();
   // The input hashes only go into the output: with a second thread they are computed while the
   // files are parsed and the solves run (hash_inputs is then the wait for them, usually 0).
-  auto hash_inputs = [&config]() { return std::make_pair(imu_sha256(config), sha256_file(config.trajectory_path)); };
+  // A recording that holds both topics is hashed once.
+  auto hash_inputs = [&config]() {
+    const std::string imu = imu_sha256(config);
+    const bool same_file = config.gyro_path.empty() && config.trajectory_path == config.imu_path;
+    return std::make_pair(imu, same_file ? imu : sha256_file(config.trajectory_path));
+  };
   std::future<std::pair<std::string, std::string>> hashes =
       std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, hash_inputs);
   const ImuSeries imu = read_imu_input(config);
