@@ -1,0 +1,171 @@
+// Step 2's round stage (step2_solve.hpp): the reduced problem, one solve over it, and what the
+// next round starts from.
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "camimu/calib/hold_prior.hpp"
+#include "camimu/calib/step2_solve.hpp"
+#include "camimu/core/log.hpp"
+#include "camimu/core/parallel.hpp"
+#include "camimu/core/units.hpp"
+#include "camimu/lie/so3.hpp"
+
+namespace camimu {
+
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+void step2_residual_vectors(const Step2Solve& s, std::vector<Vector3d>& rv, std::vector<Vector3d>& rp,
+                            std::vector<Eigen::Matrix<double, 6, 1>>* rc) {
+  const std::vector<TranslationInterval>& iv = s.iv;
+  const IntervalSet& set = s.set();
+  const std::vector<Vector3d>& v = s.v;
+  rv.resize(iv.size());
+  rp.resize(iv.size());
+  if (rc) rc->resize(iv.size());
+  TranslationState s0;
+  s0.q_imu_cam = Quaterniond(s.q[3], s.q[0], s.q[1], s.q[2]);
+  s0.gyro_bias_radps = Vector3d(s.bg[0], s.bg[1], s.bg[2]);
+  s0.gravity_unit = s.u;
+  s0.log_scale = s.log_scale[0];
+  s0.p_imu_cam_m = s.p_bc;
+  s0.accel_bias_mps2 = s.ba;
+  parallel_chunks(iv.size(), useful_threads(s.options.num_threads, iv.size()), [&](size_t, size_t begin, size_t end) {
+    TranslationState st = s0;
+    for (size_t k = begin; k < end; ++k) {
+      st.v_i = v[set.pose_i[k]];
+      st.v_j = v[set.pose_j[k]];
+      const Eigen::Matrix<double, 6, 1> r = translation_residual(iv[k], st);
+      rv[k] = r.head<3>();
+      rp[k] = r.tail<3>();
+      if (rc) (*rc)[k] = translation_cost_residual(iv[k], st);
+    }
+  });
+}
+
+std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vector<TranslationInterval>& intervals,
+                                                  std::vector<Vector3d>* velocities) {
+  const SolverOptions& options = s.options;
+  const bool joint = options.joint_refinement;
+  const IntervalSet& set = s.set();
+  double* q = s.q;
+  double* bg = s.bg;
+  double* off = s.off;
+  auto r = std::make_unique<Step2Problem>();
+  ceres::LossFunction* loss = r->costs.keep(s.robust ? make_loss(options, 6) : nullptr);
+  r->elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, set.pose_j, s.blocks(), velocities, loss,
+                                                         options.num_threads);
+  std::vector<ceres::EvaluationCallback*> callbacks = {r->elimination.get()};
+  if (joint) {
+    r->rotation = std::make_unique<RotationNormalEquations>(s.rot().rotation, q, bg, off,
+                                                            r->costs.keep(s.robust ? make_loss(options, 3) : nullptr),
+                                                            options.num_threads);
+    callbacks.push_back(r->rotation.get());
+  }
+  r->callbacks = std::make_unique<EvaluationCallbacks>(callbacks);
+  r->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(r->callbacks.get()));
+  ceres::Problem& problem = *r->problem;
+  problem.AddResidualBlock(r->costs.make<CompressedCost<kGlobalDim>>(&r->elimination->normal_equations(),
+                                                                    std::vector<int>{4, 3, 3, 1, 3, 3}),
+                           nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data());
+  if (joint) add_rotation_block(problem, r->costs, *r->rotation, q, bg, off, &s.q_manifold, options);
+  problem.SetManifold(q, &s.q_manifold);
+  problem.SetManifold(s.u.data(), &s.sphere);
+  if (!joint || options.fix_rotation) problem.SetParameterBlockConstant(q);
+  if (!joint || options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);
+  if (!options.free_scale) problem.SetParameterBlockConstant(s.log_scale);
+  if (options.fix_translation) problem.SetParameterBlockConstant(s.p_bc.data());
+  if (options.fix_accel_bias) problem.SetParameterBlockConstant(s.ba.data());
+  if (options.fix_gravity) problem.SetParameterBlockConstant(s.u.data());
+  HoldBlocks hb;
+  hb.p_imu_cam = s.p_bc.data();
+  hb.accel_bias = s.ba.data();
+  add_hold_prior(problem, r->costs, options.hold, hb);  // rotation/bias/offset holds come with the rotation costs
+  return r;
+}
+
+namespace {
+
+ceres::Solver::Options round_solver_options(const SolverOptions& options, bool robust) {
+  ceres::Solver::Options so;
+  // ~16 global parameters: the dense normal equations are tiny; the velocities never reach Ceres.
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  // The least-squares round only starts the robust ones: clean data converge in ~3 iterations,
+  // and on outlier-heavy trajectories (MH_01 stereo VIO: 40) further least-squares iterations
+  // only chase the outliers.
+  so.max_num_iterations = robust ? options.max_iterations : std::min(options.max_iterations, 10);
+  so.num_threads = 1;  // reproducible (see SolverOptions::num_threads)
+  // Robust rounds start at the least-squares solution and Huber's reweighting only crawls from
+  // there: measured on all seven EuRoC trajectories, stopping at a relative cost change of 1e-4
+  // instead of 1e-6 changes no result by more than 0.1 ms / 0.001 deg / 0.1 mm and saves ~60 %.
+  // The first (least-squares) round is converged tightly: weakly determined directions (e.g.
+  // R_imu_cam about a yaw-only axis, seen only through the accelerometer) change the cost by far
+  // less than 1e-6 of it, and a loose tolerance left them where step 1 put them (0.7 deg off).
+  so.function_tolerance = robust ? 1e-4 : 1e-12;
+  so.gradient_tolerance = 1e-10;
+  so.parameter_tolerance = 1e-9;
+  return so;
+}
+
+// Re-estimates the translation rows' variance component from their robust scatter:
+// sigma <- sigma sqrt(robust_variance_factor). True when it changed by more than 5 %.
+bool rescale_translation_noise(Step2Solve& s) {
+  const std::vector<TranslationInterval>& iv = s.iv;
+  std::vector<Vector3d> rv, rp;
+  std::vector<Eigen::Matrix<double, 6, 1>> rc;
+  step2_residual_vectors(s, rv, rp, &rc);
+  std::vector<double> sq;
+  // Without the overlap's weight division: the variance component is the rows' own scatter.
+  for (size_t k = 0; k < iv.size(); ++k) sq.push_back((iv[k].sqrt_information * rc[k]).squaredNorm() * static_cast<double>(s.chains));
+  const double f = std::sqrt(robust_variance_factor(sq, 6));
+  s.options.translation_sigma_scale = std::clamp(s.options.translation_sigma_scale * f, 1e-3, 1e3);
+  return std::abs(f - 1.0) > 0.05;
+}
+
+}  // namespace
+
+// The first round runs without the robust loss: plain least squares converges in a few
+// Gauss-Newton steps even along weakly determined directions, where Huber's reweighting (IRLS)
+// crawls; later rounds start from there with the robust loss.
+bool solve_step2_round(Step2Solve& s, int round, Step2Result& out) {
+  const SolverOptions& options = s.options;
+  s.robust = round > 0;
+  const bool robust = s.robust;
+  const std::unique_ptr<Step2Problem> reduced = build_step2_problem(s, s.iv, &s.v);
+  const ceres::Solver::Options so = round_solver_options(options, robust);
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, reduced->problem.get(), &summary);
+  log::debug(summary.FullReport());
+  out.summary.iterations += static_cast<int>(summary.iterations.size());
+  out.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
+  out.summary.converged = summary.termination_type == ceres::CONVERGENCE;
+  out.summary.relinearisations = round + 1;
+  Step1State x;
+  x.q_imu_cam = Quaterniond(s.q[3], s.q[0], s.q[1], s.q[2]).normalized();
+  x.gyro_bias_radps = Vector3d(s.bg[0], s.bg[1], s.bg[2]);
+  x.time_offset_s = s.off[0];
+  const bool moved = std::abs(x.time_offset_s - s.lin.time_offset_s) > 2e-5 ||
+                     (x.gyro_bias_radps - s.lin.gyro_bias_radps).norm() > 1e-4;
+  const bool rescaled = options.estimate_noise_scale && round < 2 && rescale_translation_noise(s);
+  const Vector3d& p_bc = s.p_bc;
+  log::debug("step 2 round " + std::to_string(round) + (robust ? " (robust)" : " (least squares)") +
+             ": cost " + std::to_string(summary.final_cost) + ", p_imu_cam_mm [" + std::to_string(1e3 * p_bc.x()) +
+             " " + std::to_string(1e3 * p_bc.y()) + " " + std::to_string(1e3 * p_bc.z()) + "], time_offset_us " +
+             std::to_string(1e6 * x.time_offset_s) + ", rotation change from step 1 deg " +
+             std::to_string(lie::log(s.step1.state.q_imu_cam.toRotationMatrix().transpose() * x.q_imu_cam.toRotationMatrix()).norm() * 180.0 / kPi));
+  s.lin = x;
+  if (!moved && !rescaled && round > 0) return false;
+  // Re-preintegrate at the new offset and bias (only when they moved); re-weight at the new
+  // variance component and scale. Velocities, gravity and translation carry over.
+  if (moved) {
+    s.consecutive = build_intervals(s.imu, s.poses, s.lin, options, true);
+    if (s.stride > 1) s.strided = build_intervals(s.imu, s.poses, s.lin, options, true, s.stride, s.chains);
+  }
+  s.iv = make_translation_intervals(s.set(), s.poses, options, std::exp(s.log_scale[0]));
+  return true;
+}
+
+}  // namespace camimu

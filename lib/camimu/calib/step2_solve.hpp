@@ -1,0 +1,95 @@
+// The stages of solve_step2 (step2.hpp) over one working state:
+//   init      linear initialisation, the rows' length, parameter blocks, velocities (step2_init.cpp)
+//   round     one solve over the reduced problem, then re-preintegration / re-weighting (step2_round.cpp)
+//   finalise  information, correlation times, residual statistics at the solution (step2_finalise.cpp)
+// Internal to calib: solve_step2 is the only caller.
+#pragma once
+#include <ceres/sphere_manifold.h>
+
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "camimu/calib/compressed_cost.hpp"
+#include "camimu/calib/cost_storage.hpp"
+#include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/calib/rotation_normal_equations.hpp"
+#include "camimu/calib/step2.hpp"
+#include "camimu/calib/velocity_elimination.hpp"
+
+namespace camimu {
+
+// Stage times at debug level: each lap logs the time since the previous one.
+struct Step2Clock {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), last = start;
+  void lap(const char* what);
+  double total_s() const;
+};
+
+// Everything the stages share. The Ceres problems and the velocity elimination hold pointers into
+// the parameter blocks, so a Step2Solve is built in place and never copied or moved.
+struct Step2Solve {
+  Step2Solve(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses, const Step1Result& step1,
+             const SolverOptions& configured);
+  Step2Solve(const Step2Solve&) = delete;
+  Step2Solve& operator=(const Step2Solve&) = delete;
+
+  const std::vector<ImuSample>& imu;
+  const std::vector<StampedPose>& poses;
+  const Step1Result& step1;
+  SolverOptions options;  // configured, with step 1's rotation variance component; translation's re-estimated
+  double G = 0;           // |g|, options.gravity_norm_mps2
+  Step1State lin;         // the preintegration's linearisation point
+  Step2Clock clock;
+
+  // Consecutive intervals (accel terms): the linear start, the interval choice, the joint
+  // refinement's rotation rows and, with stride 1, the translation rows.
+  IntervalSet consecutive;
+  IntervalSet strided;                  // the translation rows over `stride` poses when stride > 1
+  size_t stride = 1, chains = 1;        // the rows' pose steps and interleaved chains
+  std::vector<TranslationInterval> iv;  // the translation rows, over set()
+
+  // Parameter blocks (q as x, y, z, w; u = g / |g|) and the velocity per pose.
+  double q[4] = {0, 0, 0, 1}, bg[3] = {0, 0, 0}, off[1] = {0}, log_scale[1] = {0};
+  Eigen::Vector3d u = Eigen::Vector3d::Zero(), p_bc = Eigen::Vector3d::Zero(), ba = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> v;
+  bool robust = false;  // the robust loss in problems built from here on
+  RightQuaternionManifold q_manifold;
+  ceres::SphereManifold<3> sphere;
+
+  IntervalSet& set() { return stride > 1 ? strided : consecutive; }
+  const IntervalSet& set() const { return stride > 1 ? strided : consecutive; }
+  IntervalSet& rot() { return consecutive; }
+  Step2Blocks blocks() { return Step2Blocks{q, bg, u.data(), log_scale, p_bc.data(), ba.data()}; }
+};
+
+// init: everything up to the first solve, including the "before" residual statistics in `out`.
+void init_step2(Step2Solve& s, Step2Result& out);
+
+// round: one solve (least squares for round 0, robust after); false once nothing moved or was
+// re-weighted after the first round (stop).
+bool solve_step2_round(Step2Solve& s, int round, Step2Result& out);
+
+// finalise: state, information (measured and IMU-predicted), correlation times and the "after"
+// residual statistics at the robust solution. Moves s.consecutive into out.intervals.
+void finalise_step2(Step2Solve& s, Step2Result& out);
+
+// The reduced problem over the globals (velocities eliminated by the callback). Two compressed
+// blocks (compressed_cost.hpp): the translation intervals (velocities solved out by the
+// elimination) and, for the joint refinement, the rotation intervals s.rot().rotation.
+struct Step2Problem {
+  CostStorage costs;  // outlives the problem; holds the losses the sums apply
+  std::unique_ptr<VelocityElimination> elimination;
+  std::unique_ptr<RotationNormalEquations> rotation;
+  std::unique_ptr<EvaluationCallbacks> callbacks;
+  std::unique_ptr<ceres::Problem> problem;
+};
+std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vector<TranslationInterval>& intervals,
+                                                  std::vector<Eigen::Vector3d>* velocities);
+
+// rv, rp: metric residuals of s.iv at the current parameters for statistics; rc (optional): the
+// residuals the cost whitens.
+void step2_residual_vectors(const Step2Solve& s, std::vector<Eigen::Vector3d>& rv, std::vector<Eigen::Vector3d>& rp,
+                            std::vector<Eigen::Matrix<double, 6, 1>>* rc = nullptr);
+
+}  // namespace camimu
