@@ -71,7 +71,7 @@ asan: deps
 # FUZZ_SECONDS on a copy of its seed corpus fuzz/corpus/{imu,trajectory,config} (never written to).
 # Installs clang and the fuzzer runtime itself when missing. CI: `make fuzz FUZZ_SECONDS=20`.
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS = imu_csv trajectory config
+FUZZ_TARGETS = imu_csv trajectory config recording
 fuzz:
 	$(MAKE) deps EXTRA_PACKAGES="clang libclang-rt-14-dev"
 	@[ -f build-fuzz/CMakeCache.txt ] || CC=clang CXX=clang++ cmake -S . -B build-fuzz \
