@@ -84,5 +84,24 @@ TEST(RosRecordings, ReceiveStampsShiftTheOffsetByTheRecorderDelays) {
   EXPECT_NEAR(receive - header, -0.004, 1e-6);
 }
 
+// `camimu inspect RECORDING` on the committed small MCAP: every topic with its use, the /tf frame
+// pairs, a command line; exit 0. A text file is no recording: exit 2.
+TEST(RosRecordings, InspectListsTopicsAndTheirUse) {
+  const std::string mcap = test::source_dir() + "/tests/data/ros/recordings/small_lz4.mcap";
+  const std::string out = test::make_temp_dir("inspect_recording") + "/stdout";
+  ASSERT_EQ(test::run_command(test::sh_quote(test::camimu_binary()) + " inspect " + test::sh_quote(mcap), out), 0);
+  const std::string text = test::read_text(out);
+  EXPECT_NE(text.find("MCAP, 6 topic(s)"), std::string::npos) << text;
+  EXPECT_NE(text.find("IMU (--imu " + mcap + ":/imu0)"), std::string::npos) << text;
+  EXPECT_NE(text.find("poses (--trajectory " + mcap + ":/cam0/odom)"), std::string::npos) << text;
+  EXPECT_NE(text.find("world -> cam0: 3 transforms  (--tf-frames world,cam0)"), std::string::npos) << text;
+  EXPECT_NE(text.find("camimu calibrate --imu " + mcap + ":/imu0 --trajectory " + mcap + ":/cam0/odom"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(test::run_command(test::sh_quote(test::camimu_binary()) + " inspect " +
+                              test::sh_quote(test::data_dir() + "/imu0.csv")),
+            2);
+}
+
 }  // namespace
 }  // namespace camimu
