@@ -1,0 +1,15 @@
+// Which plots report.html draws for a result: the page's sections show a plot or a "no data"
+// note by it, the data JSON carries only those series, and the check marker expects count() plots.
+#pragma once
+#include "camimu/core/result.hpp"
+
+namespace camimu {
+
+struct PlotPlan {
+  bool rates = false, corr = false, rot = false, step2 = false, excitation = false;
+  int count() const { return (rates ? 5 : 0) + (corr ? 1 : 0) + (rot ? 2 : 0) + (step2 ? 2 : 0) + (excitation ? 1 : 0); }
+};
+
+PlotPlan plot_plan(const CalibrationResult& r);
+
+}  // namespace camimu
