@@ -1,0 +1,36 @@
+// What one batch job produced: status, exit code and the summary fields, filled from the result
+// of a run or read back from a previous run's calibration.yaml (--resume).
+#pragma once
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <yaml-cpp/yaml.h>
+
+#include "camimu/core/result.hpp"
+#include "camimu/pipeline/gates.hpp"
+
+namespace camimu {
+
+// What one job produced, for the summary table.
+struct BatchJobOutcome {
+  std::string name;
+  std::string status;  // ok | untrustworthy | gate-failed | error | skipped (resume)
+  int exit_code = 0;   // the exit code `camimu calibrate` would have returned for this job
+  std::string message; // gate failures, error text, ...
+  double wall_time_s = 0;
+  bool has_result = false;  // the fields below are filled
+  std::optional<double> rotation_error_deg, translation_error_m;  // vs expect.T_imu_cam
+  Eigen::Vector4d q_imu_cam_xyzw = Eigen::Vector4d(0, 0, 0, 1);
+  std::optional<Eigen::Vector3d> p_imu_cam_m;
+  double time_offset_s = 0;
+  std::optional<double> sigma_rotation_max_deg, sigma_translation_max_m, sigma_time_offset_s;
+  std::optional<double> rotation_residual_rms_after_deg, position_residual_rms_after_m;
+};
+
+// The summary fields (has_result and below) from a calibration result; the errors vs
+// gates.expect_T_imu_cam when one is given.
+void fill_from_result(BatchJobOutcome& o, const CalibrationResult& r, const QualityGates& g);
+// The same from a previous calibration.yaml. Throws InputError when it holds no q_imu_cam_xyzw.
+void fill_from_calibration_yaml(BatchJobOutcome& o, const YAML::Node& cal, const QualityGates& g);
+
+}  // namespace camimu
