@@ -145,6 +145,114 @@ struct InspectArgs {
   bool no_position_fit = false;
 };
 
+// Without a config or a format, the layouts are guessed from the files' first lines: printed,
+// applied to `config`, and returned as config lines for the advice.
+std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& config) {
+  std::vector<std::string> layout_lines;  // the guessed layout, as config lines
+  const bool from_config = !input.config.empty();
+  if (!from_config && input.imu_format.empty() && !config.imu_path.empty() &&
+      config.imu_format.topic.name.empty()) {
+    const SniffedImu s = sniff_imu(config.imu_path);
+    set_imu_format(s.name, config);
+    config.imu_format.delimiter = s.format.delimiter;
+    config.imu_format.time_unit = s.format.time_unit;
+    std::printf("IMU layout (guessed): %s\n", s.description.c_str());
+    layout_lines.push_back("imu.format: " + s.name);
+    if (s.name == "generic") {
+      layout_lines.push_back("imu.delimiter: " + delimiter_value(s.format.delimiter));
+      layout_lines.push_back(std::string("imu.time_unit: ") + io_detail::time_unit_name(s.format.time_unit));
+    }
+  }
+  if (!from_config && !config.gyro_path.empty()) {
+    config.imu_format.gyro_stream.time_unit = sniff_stream_time_unit(config.gyro_path);
+    config.imu_format.accel_stream.time_unit = sniff_stream_time_unit(config.accel_path);
+    std::printf("IMU layout (guessed): two files t x y z, time in %s / %s\n",
+                io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit), io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
+    layout_lines.push_back("imu.gyro.path: " + config.gyro_path);
+    layout_lines.push_back(std::string("imu.gyro.time_unit: ") + io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit));
+    layout_lines.push_back("imu.accel.path: " + config.accel_path);
+    layout_lines.push_back(std::string("imu.accel.time_unit: ") + io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
+  }
+  if (!from_config && input.trajectory_format.empty() && config.trajectory_format.topic.name.empty()) {
+    const SniffedTrajectory s = sniff_trajectory(config.trajectory_path);
+    const PoseRotation rotation = config.trajectory_format.rotation;
+    const PosePosition position = config.trajectory_format.position;
+    set_trajectory_format(s.name, config);
+    TrajectoryFormat& f = config.trajectory_format;
+    f.delimiter = s.format.delimiter;
+    f.time_unit = s.format.time_unit;
+    std::copy(s.format.col_q, s.format.col_q + 4, f.col_q);
+    f.rotation = rotation, f.position = position;
+    std::printf("trajectory layout (guessed): %s\n", s.description.c_str());
+    layout_lines.push_back("trajectory.format: " + s.name);
+    if (s.name == "generic") {
+      layout_lines.push_back("trajectory.delimiter: " + delimiter_value(f.delimiter));
+      layout_lines.push_back(std::string("trajectory.time_unit: ") + io_detail::time_unit_name(f.time_unit));
+      char cols[96];
+      std::snprintf(cols, sizeof cols, "trajectory.columns: {t: 0, position: [1, 2, 3], quaternion_xyzw: [%d, %d, %d, %d]}",
+                    f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]);
+      layout_lines.push_back(cols);
+    }
+  }
+  return layout_lines;
+}
+
+// Reads the inputs and prints one timing line per IMU stream and one for the trajectory.
+std::pair<ImuSeries, Trajectory> read_and_describe(const CalibrateConfig& config) {
+  const ImuSeries imu = read_imu_input(config);
+  const Trajectory traj = read_trajectory_input(config);
+  for (const StreamStats& s : imu.streams) std::printf("%s: %s: %s\n", s.name.c_str(), s.path.c_str(), stats_line(s).c_str());
+  {
+    std::vector<int64_t> t(traj.poses.size());
+    for (size_t i = 0; i < t.size(); ++i) t[i] = traj.poses[i].t_ns;
+    const double span_s = t.size() > 1 ? 1e-9 * static_cast<double>(t.back() - t.front()) : 0;
+    std::printf("trajectory: %s: %zu poses over %.1f s (%.1f Hz mean)\n", traj.path.c_str(), t.size(), span_s,
+                span_s > 0 ? static_cast<double>(t.size() - 1) / span_s : 0.0);
+  }
+  return {imu, traj};
+}
+
+// The readings ranked by fit, the best one's config and flags; the exit code.
+int print_readings(const ReadingReport& report, const std::vector<std::string>& layout_lines) {
+    std::printf("\nreadings, best first (rotation fit: median gyro-camera residual / rotation over the acceptance "
+              "windows, limit %s;\nstep-2 fit: scale / sigma(scale) of a free-scale solve, how much of the accelerometer the motion "
+              "explains, and the rms position residual):\n",
+              "15 % beyond noise");
+  std::printf("  %-4s %-22s %-18s %s\n", "rank", "rotation fit", "step-2 fit", "reading");
+  for (size_t k = 0; k < report.ranked.size(); ++k) {
+    const Reading& r = report.ranked[k];
+    char rot[64], pos[64];
+    if (std::isfinite(r.rotation_residual_ratio))
+      std::snprintf(rot, sizeof rot, "%6.2f %% %s", 100 * r.rotation_residual_ratio, r.rotation_agrees ? "agrees" : "disagrees");
+    else
+      std::snprintf(rot, sizeof rot, "no fit");
+    if (r.scale_significance)
+      std::snprintf(pos, sizeof pos, "%6.1f (%.3g mm)", *r.scale_significance, 1e3 * r.position_rms_m.value_or(NAN));
+    else if (!r.position_note.empty()) std::snprintf(pos, sizeof pos, "failed");
+    else std::snprintf(pos, sizeof pos, "-");
+    std::printf("  %-4zu %-22s %-18s %s%s\n", k + 1, rot, pos, r.what.empty() ? "as given" : r.what.c_str(),
+                r.as_configured ? "  [as given]" : "");
+  }
+  for (const std::string& n : report.notes) std::printf("accelerometer: %s\n", n.c_str());
+
+  if (report.ranked.empty() || !report.ranked.front().rotation_agrees) {
+    std::printf("\nno reading fits: %s\n", reading_advice(report).c_str());
+    return kExitUntrustworthy;
+  }
+  const Reading& best = report.ranked.front();
+  std::vector<std::string> lines = layout_lines;
+  lines.insert(lines.end(), best.config_lines.begin(), best.config_lines.end());
+  std::printf("\n%s: %s\n", best.as_configured ? "the files read as given fit best" : "the files fit best read as",
+              best.what.c_str());
+  if (!lines.empty()) std::printf("config:\n%s", nested_yaml(lines).c_str());
+  if (!best.flags.empty()) {
+    std::string f;
+    for (const std::string& x : best.flags) f += " " + x;
+    std::printf("flags:%s\n", f.c_str());
+  }
+  return report.configured_is_best ? kExitOk : kExitUntrustworthy;
+}
+
 }  // namespace
 
 Command add_inspect_command(CLI::App& app) {
@@ -170,101 +278,9 @@ Command add_inspect_command(CLI::App& app) {
     CalibrateConfig config = config_from(args->input);
     if (args->time_offset_window_s) config.alignment.search_window_s = *args->time_offset_window_s;
     validate_calibrate_config(config, false);
-    std::vector<std::string> layout_lines;  // the guessed layout, as config lines
-    const bool from_config = !args->input.config.empty();
-    if (!from_config && args->input.imu_format.empty() && !config.imu_path.empty() &&
-        config.imu_format.topic.name.empty()) {
-      const SniffedImu s = sniff_imu(config.imu_path);
-      set_imu_format(s.name, config);
-      config.imu_format.delimiter = s.format.delimiter;
-      config.imu_format.time_unit = s.format.time_unit;
-      std::printf("IMU layout (guessed): %s\n", s.description.c_str());
-      layout_lines.push_back("imu.format: " + s.name);
-      if (s.name == "generic") {
-        layout_lines.push_back("imu.delimiter: " + delimiter_value(s.format.delimiter));
-        layout_lines.push_back(std::string("imu.time_unit: ") + io_detail::time_unit_name(s.format.time_unit));
-      }
-    }
-    if (!from_config && !config.gyro_path.empty()) {
-      config.imu_format.gyro_stream.time_unit = sniff_stream_time_unit(config.gyro_path);
-      config.imu_format.accel_stream.time_unit = sniff_stream_time_unit(config.accel_path);
-      std::printf("IMU layout (guessed): two files t x y z, time in %s / %s\n",
-                  io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit), io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
-      layout_lines.push_back("imu.gyro.path: " + config.gyro_path);
-      layout_lines.push_back(std::string("imu.gyro.time_unit: ") + io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit));
-      layout_lines.push_back("imu.accel.path: " + config.accel_path);
-      layout_lines.push_back(std::string("imu.accel.time_unit: ") + io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
-    }
-    if (!from_config && args->input.trajectory_format.empty() && config.trajectory_format.topic.name.empty()) {
-      const SniffedTrajectory s = sniff_trajectory(config.trajectory_path);
-      const PoseRotation rotation = config.trajectory_format.rotation;
-      const PosePosition position = config.trajectory_format.position;
-      set_trajectory_format(s.name, config);
-      TrajectoryFormat& f = config.trajectory_format;
-      f.delimiter = s.format.delimiter;
-      f.time_unit = s.format.time_unit;
-      std::copy(s.format.col_q, s.format.col_q + 4, f.col_q);
-      f.rotation = rotation, f.position = position;
-      std::printf("trajectory layout (guessed): %s\n", s.description.c_str());
-      layout_lines.push_back("trajectory.format: " + s.name);
-      if (s.name == "generic") {
-        layout_lines.push_back("trajectory.delimiter: " + delimiter_value(f.delimiter));
-        layout_lines.push_back(std::string("trajectory.time_unit: ") + io_detail::time_unit_name(f.time_unit));
-        char cols[96];
-        std::snprintf(cols, sizeof cols, "trajectory.columns: {t: 0, position: [1, 2, 3], quaternion_xyzw: [%d, %d, %d, %d]}",
-                      f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]);
-        layout_lines.push_back(cols);
-      }
-    }
-    const ImuSeries imu = read_imu_input(config);
-    const Trajectory traj = read_trajectory_input(config);
-    for (const StreamStats& s : imu.streams) std::printf("%s: %s: %s\n", s.name.c_str(), s.path.c_str(), stats_line(s).c_str());
-    {
-      std::vector<int64_t> t(traj.poses.size());
-      for (size_t i = 0; i < t.size(); ++i) t[i] = traj.poses[i].t_ns;
-      const double span_s = t.size() > 1 ? 1e-9 * static_cast<double>(t.back() - t.front()) : 0;
-      std::printf("trajectory: %s: %zu poses over %.1f s (%.1f Hz mean)\n", traj.path.c_str(), t.size(), span_s,
-                  span_s > 0 ? static_cast<double>(t.size() - 1) / span_s : 0.0);
-    }
-
-    const ReadingReport report = rank_readings(imu, traj, config, !args->no_position_fit);
-    std::printf("\nreadings, best first (rotation fit: median gyro-camera residual / rotation over the acceptance "
-                "windows, limit %s;\nstep-2 fit: scale / sigma(scale) of a free-scale solve, how much of the accelerometer the motion "
-                "explains, and the rms position residual):\n",
-                "15 % beyond noise");
-    std::printf("  %-4s %-22s %-18s %s\n", "rank", "rotation fit", "step-2 fit", "reading");
-    for (size_t k = 0; k < report.ranked.size(); ++k) {
-      const Reading& r = report.ranked[k];
-      char rot[64], pos[64];
-      if (std::isfinite(r.rotation_residual_ratio))
-        std::snprintf(rot, sizeof rot, "%6.2f %% %s", 100 * r.rotation_residual_ratio, r.rotation_agrees ? "agrees" : "disagrees");
-      else
-        std::snprintf(rot, sizeof rot, "no fit");
-      if (r.scale_significance)
-        std::snprintf(pos, sizeof pos, "%6.1f (%.3g mm)", *r.scale_significance, 1e3 * r.position_rms_m.value_or(NAN));
-      else if (!r.position_note.empty()) std::snprintf(pos, sizeof pos, "failed");
-      else std::snprintf(pos, sizeof pos, "-");
-      std::printf("  %-4zu %-22s %-18s %s%s\n", k + 1, rot, pos, r.what.empty() ? "as given" : r.what.c_str(),
-                  r.as_configured ? "  [as given]" : "");
-    }
-    for (const std::string& n : report.notes) std::printf("accelerometer: %s\n", n.c_str());
-
-    if (report.ranked.empty() || !report.ranked.front().rotation_agrees) {
-      std::printf("\nno reading fits: %s\n", reading_advice(report).c_str());
-      return kExitUntrustworthy;
-    }
-    const Reading& best = report.ranked.front();
-    std::vector<std::string> lines = layout_lines;
-    lines.insert(lines.end(), best.config_lines.begin(), best.config_lines.end());
-    std::printf("\n%s: %s\n", best.as_configured ? "the files read as given fit best" : "the files fit best read as",
-                best.what.c_str());
-    if (!lines.empty()) std::printf("config:\n%s", nested_yaml(lines).c_str());
-    if (!best.flags.empty()) {
-      std::string f;
-      for (const std::string& x : best.flags) f += " " + x;
-      std::printf("flags:%s\n", f.c_str());
-    }
-    return report.configured_is_best ? kExitOk : kExitUntrustworthy;
+    const std::vector<std::string> layout_lines = guess_layouts(args->input, config);
+    const auto [imu, traj] = read_and_describe(config);
+    return print_readings(rank_readings(imu, traj, config, !args->no_position_fit), layout_lines);
   };
   return {sub, run};
 }
