@@ -4,18 +4,10 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <sstream>
-#include <utility>
 
-#include "camimu/calib/offset_scan.hpp"
-#include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/residual_correlation.hpp"
-#include "camimu/calib/right_quaternion_manifold.hpp"
-#include "camimu/core/errors.hpp"
 #include "camimu/core/parallel.hpp"
-#include "camimu/core/log.hpp"
 #include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"
 
@@ -251,149 +243,6 @@ std::vector<GlobalBlock> step1_global_blocks(double* q, double* bg, double* off,
   if (!options.fix_gyro_bias) g.push_back({bg, {"gyro_bias.x", "gyro_bias.y", "gyro_bias.z"}});
   if (!options.fix_time_offset) g.push_back({off, {"time_offset_s"}});
   return g;
-}
-
-Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                        double initial_time_offset_s, const SolverOptions& configured, bool initialises_step2) {
-  const auto t_start = std::chrono::steady_clock::now();
-  SolverOptions options = configured;  // its rotation_sigma_scale is re-estimated below
-  Step1Result out;
-
-  // Closed-form rotation, then the linear gyro bias at that rotation.
-  Step1State lin;
-  lin.time_offset_s = options.initial_time_offset_s.value_or(initial_time_offset_s);
-  lin.gyro_bias_radps = options.initial_gyro_bias_radps.value_or(Vector3d::Zero());
-  // The rotation-mode intervals do not depend on R_imu_cam: built once, they serve the
-  // closed-form rotation, the linear gyro bias and the first solve.
-  out.intervals = build_intervals(imu, poses, lin, options, false);
-  if (out.intervals.rotation.size() < 10)
-    throw CalibrationError("only " + std::to_string(out.intervals.rotation.size()) +
-                           " camera intervals overlap the IMU data; need at least 10");
-  out.rotation_init = initial_rotation(out.intervals, poses, options);
-  if (options.initial_q_imu_cam) {
-    lin.q_imu_cam = options.initial_q_imu_cam->normalized();
-  } else {
-    if (out.rotation_init.windows_used < 3)
-      throw CalibrationError("the camera barely rotates (" + std::to_string(out.rotation_init.windows_used) +
-                             " windows rotate more than " + std::to_string(options.min_rotation_init_deg) +
-                             " deg): R_imu_cam cannot be determined; record motion that rotates about all axes");
-    if (out.rotation_init.axis_conditioning < 1e-3)
-      out.warnings.push_back("almost all rotation is about one axis: R_imu_cam is weakly determined");
-    lin.q_imu_cam = out.rotation_init.q_imu_cam;
-  }
-  set_gyro_rates(out.intervals, lin.q_imu_cam);
-  // The linear bias starts the solve; the intervals stay linearised where they were built (the
-  // residual carries the bias through its first-order term) until the end of the first round
-  // re-preintegrates at the solution.
-  Step1State x = lin;
-  if (!options.initial_gyro_bias_radps && !options.fix_gyro_bias)
-    x.gyro_bias_radps = initial_gyro_bias(out.intervals, lin.q_imu_cam);
-  // The offset's start: the minimum of the robust step-1 cost over a scan around the coarse
-  // offset (offset_scan.hpp), unless the offset is given or fixed. Moved by more than an IMU
-  // period, the intervals are rebuilt there and the linear bias recomputed.
-  if (!options.initial_time_offset_s && !options.fix_time_offset) {
-    const int64_t imu_period_ns = median_imu_period_ns(imu);
-    OffsetScanOptions so;
-    so.imu_period_s = 1e-9 * static_cast<double>(imu_period_ns);
-    so.max_half_width_s = options.time_offset_scan_max_half_width_s;
-    so.camera_rotation_noise_rad =
-        (options.pose_rotation_noise_estimate_deg > 0 ? options.pose_rotation_noise_estimate_deg : options.rotation_noise_deg) * kDegToRad;
-    so.gyro_noise_density_radps_sqrthz = options.imu_noise.gyro_noise_density_radps_sqrthz;
-    so.loss_scale = options.loss_scale;
-    so.max_gap_periods = options.max_gap_periods;
-    out.offset_scan = scan_time_offset(imu, poses, out.intervals.pose_i, out.intervals.pose_j, x.q_imu_cam,
-                                       x.gyro_bias_radps, lin.time_offset_s, so);
-    const double moved_s = out.offset_scan.time_offset_s - lin.time_offset_s;
-    log::info("step 1: offset scan over +-" + std::to_string(out.offset_scan.half_width_s) + " s: start " +
-              std::to_string(out.offset_scan.time_offset_s) + " s (coarse " + std::to_string(lin.time_offset_s) + " s)");
-    if (std::abs(moved_s) * 1e9 > static_cast<double>(imu_period_ns)) {
-      lin.time_offset_s = out.offset_scan.time_offset_s;
-      out.intervals = build_intervals(imu, poses, lin, options, false);
-      if (out.intervals.rotation.size() < 10)
-        throw CalibrationError("only " + std::to_string(out.intervals.rotation.size()) +
-                               " camera intervals overlap the IMU data at the scanned offset; need at least 10");
-      x = lin;
-      if (!options.initial_gyro_bias_radps && !options.fix_gyro_bias)
-        x.gyro_bias_radps = initial_gyro_bias(out.intervals, lin.q_imu_cam);
-    } else {
-      x.time_offset_s = out.offset_scan.time_offset_s;
-    }
-  }
-  out.initial = x;
-
-  double q[4] = {x.q_imu_cam.x(), x.q_imu_cam.y(), x.q_imu_cam.z(), x.q_imu_cam.w()};
-  double bg[3] = {x.gyro_bias_radps.x(), x.gyro_bias_radps.y(), x.gyro_bias_radps.z()};
-  double off[1] = {x.time_offset_s};
-  RightQuaternionManifold manifold;
-  for (int round = 0; round <= options.max_relinearisations; ++round) {
-    const std::unique_ptr<RotationProblem> problem = make_rotation_problem(out.intervals.rotation, q, bg, off, &manifold, options);
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    // Under a joint step 2 this solve only initialises it: 25 iterations per round (hand-held
-    // data converges in 1-9: EuRoC, the full preset), so directions only the accelerometer
-    // determines (R_imu_cam about a yaw-only axis) no longer wander for 101 iterations a round.
-    so.max_num_iterations = initialises_step2 ? std::min(options.max_iterations, 25) : options.max_iterations;
-    so.num_threads = 1;  // reproducible (see SolverOptions::num_threads)
-    // Relative cost change 1e-6 (the Ceres default): measured on EuRoC, tighter tolerances move
-    // no parameter by more than a few percent of its sigma but cost 50+ IRLS iterations.
-    so.function_tolerance = 1e-6;
-    so.gradient_tolerance = 1e-10;
-    so.parameter_tolerance = 1e-9;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, problem->problem.get(), &summary);
-    log::debug(summary.BriefReport());
-    out.summary.iterations += static_cast<int>(summary.iterations.size());
-    out.summary.termination = ceres::TerminationTypeToString(summary.termination_type);
-    out.summary.converged = summary.termination_type == ceres::CONVERGENCE;
-    out.summary.final_cost = summary.final_cost;
-    x.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]).normalized();
-    x.gyro_bias_radps = Vector3d(bg[0], bg[1], bg[2]);
-    x.time_offset_s = off[0];
-    const double d_off = std::abs(x.time_offset_s - lin.time_offset_s);
-    const double d_bg = (x.gyro_bias_radps - lin.gyro_bias_radps).norm();
-    // Re-preintegrate at the new point; stop once the increments are inside the linear range:
-    // the first-order offset model errs by ~1/2 |dw/dt| d^2 (5e-9 rad for 20 us at 20 rad/s^2),
-    // and a 1e-4 rad/s bias step is handled by the exact Exp(J db) form to ~1e-8 rad.
-    // Variance component: rescale the rotation weights to the residual scatter (first rounds).
-    bool rescaled = false;
-    if (options.estimate_noise_scale && round < 2) {
-      std::vector<double> sq;
-      sq.reserve(out.intervals.rotation.size());
-      for (const RotationInterval& m : out.intervals.rotation)
-        sq.push_back((m.sqrt_information * rotation_residual(m, x.q_imu_cam, x.gyro_bias_radps, x.time_offset_s)).squaredNorm());
-      const double f = std::sqrt(robust_variance_factor(sq, 3));
-      options.rotation_sigma_scale = std::clamp(options.rotation_sigma_scale * f, 1e-3, 1e3);
-      rescaled = std::abs(f - 1.0) > 0.05;
-    }
-    lin = x;
-    out.summary.relinearisations = round + 1;
-    const bool done = (d_off < 2e-5 && d_bg < 1e-4 && !rescaled) || round == options.max_relinearisations;
-    // The last rebuild serves only step 1's own information and residuals: a joint step 2
-    // (initialises_step2) preintegrates its own intervals at this solution, and step 1's
-    // information (for the self-consistency check) is evaluated on the last intervals, whose
-    // linearisation is within the first-order range (the thresholds above).
-    if (!done || !initialises_step2) out.intervals = build_intervals(imu, poses, lin, options, false);
-    if (done) break;
-  }
-  out.state = x;
-  out.rotation_sigma_scale = options.rotation_sigma_scale;
-  {
-    // How the residuals' correlation in time inflates each sigma (residual_correlation.hpp).
-    out.correlation_time = rotation_score_correlation_times(out.intervals.rotation, x, options.loss_scale);
-    auto information_on = [&](const IntervalSet& intervals) {
-      const std::unique_ptr<RotationProblem> problem = make_rotation_problem(intervals.rotation, q, bg, off, &manifold, options);
-      return information_at_solution(*problem->problem, step1_global_blocks(q, bg, off, options));
-    };
-    out.information = information_on(out.intervals);
-    // The predicted rotations stand in for the measured ones (swapped back after: no copy of the
-    // whole interval set).
-    std::vector<RotationInterval> rotation = predicted_rotation_intervals(out.intervals, x);
-    std::swap(out.intervals.rotation, rotation);
-    out.predicted_information = information_on(out.intervals);
-    std::swap(out.intervals.rotation, rotation);
-  }
-  out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  return out;
 }
 
 }  // namespace camimu
