@@ -327,23 +327,26 @@ void position_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPo
 
 }  // namespace
 
-ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
-                            bool fit_positions) {
-  const TrajectoryFormat& f = config.trajectory_format;
-  const std::vector<RawPose> raw = raw_fields(trajectory.poses, f);
-  struct Candidate {
-    Reading reading;
-    PoseReading pose;
-    ImuReading imu = ImuReading::as_read;
-  };
-  std::vector<Candidate> candidates;
-  auto judge = [&](Candidate& c, const std::vector<ImuSample>& m, const std::vector<StampedPose>& poses) {
-    const Fit fit = rotation_fit(m, poses, config);
-    c.reading.rotation_residual_ratio = fit.residual_ratio, c.reading.rotation_excess_ratio = fit.excess_ratio;
-    c.reading.rotation_agrees = fit.agrees, c.reading.time_offset_s = fit.time_offset_s;
-  };
+namespace {
 
-  // Trajectory readings: quaternion order x direction, positions as configured.
+struct Candidate {
+  Reading reading;
+  PoseReading pose;
+  ImuReading imu = ImuReading::as_read;
+};
+
+// The rotation fit of one reading: its residual against the gyro, agreement and time offset.
+void judge(Candidate& c, const std::vector<ImuSample>& m, const std::vector<StampedPose>& poses,
+           const CalibrateConfig& config) {
+  const Fit fit = rotation_fit(m, poses, config);
+  c.reading.rotation_residual_ratio = fit.residual_ratio, c.reading.rotation_excess_ratio = fit.excess_ratio;
+  c.reading.rotation_agrees = fit.agrees, c.reading.time_offset_s = fit.time_offset_s;
+}
+
+// Trajectory readings: quaternion order x direction, positions as configured.
+void add_pose_candidates(const ImuSeries& imu, const std::vector<RawPose>& raw, const CalibrateConfig& config,
+                         std::vector<Candidate>& candidates) {
+  const TrajectoryFormat& f = config.trajectory_format;
   const PoseRotation other_rotation =
       f.rotation == PoseRotation::R_world_cam ? PoseRotation::R_cam_world : PoseRotation::R_world_cam;
   // The other order is the one writers use: w first where x first was read, and the reverse.
@@ -355,11 +358,16 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
       c.pose = {o, rot, f.position};
       c.reading.as_configured = o == QuaternionOrder::as_read && rot == f.rotation;
       describe(c.pose, config, false, c.reading);
-      judge(c, imu.samples, poses_for(raw, c.pose));
+      judge(c, imu.samples, poses_for(raw, c.pose), config);
       candidates.push_back(c);
     }
   }
-  // IMU readings, with the trajectory as configured.
+}
+
+// IMU readings, with the trajectory as configured.
+void add_imu_candidates(const ImuSeries& imu, const Trajectory& trajectory, const std::vector<RawPose>& raw,
+                        const CalibrateConfig& config, std::vector<Candidate>& candidates) {
+  const TrajectoryFormat& f = config.trajectory_format;
   for (const ImuReading k : {ImuReading::swapped, ImuReading::gyro_degps, ImuReading::gyro_radps, ImuReading::imu_time_up,
                              ImuReading::imu_time_down, ImuReading::pose_time_up, ImuReading::pose_time_down}) {
     const bool pose_time = k == ImuReading::pose_time_up || k == ImuReading::pose_time_down;
@@ -379,80 +387,97 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
     std::vector<StampedPose> poses = trajectory.poses;
     if (pose_time)
       for (StampedPose& p : poses) p.t_ns = k == ImuReading::pose_time_up ? p.t_ns * 1000 : p.t_ns / 1000;
-    judge(c, pose_time ? imu.samples : imu_for(imu.samples, k), poses);
+    judge(c, pose_time ? imu.samples : imu_for(imu.samples, k), poses, config);
     candidates.push_back(c);
   }
+}
 
-  ReadingReport report;
-  std::string accel_fix;  // the config line when the accelerometer's units look wrong
-  // Accelerometer units from the median |a| against gravity (a rotation fit cannot tell).
-  {
-    std::vector<double> norms;
-    const size_t stride = std::max<size_t>(1, imu.samples.size() / 20000);
-    for (size_t i = 0; i < imu.samples.size(); i += stride) norms.push_back(imu.samples[i].accel_mps2.norm());
-    const double m = median(norms), g = config.solver.gravity_norm_mps2, g0 = config.imu_format.standard_gravity_mps2;
-    const std::string key = config.gyro_path.empty() ? "imu.accel_unit" : "imu.accel.unit";
-    if (std::abs(m * g0 - g) < 0.2 * g) {
-      report.notes.push_back("median |accel| is " + fmt("%.3g", m) + " m/s^2 as read: the accelerometer looks like g (" +
-                             key + ": g)");
-      accel_fix = key + ": g";
-    } else if (std::abs(m / g0 - g) < 0.2 * g) {
-      report.notes.push_back("median |accel| is " + fmt("%.4g", m) +
-                             " m/s^2 as read: the accelerometer looks like m/s^2 read as g (" + key + ": mps2)");
-      accel_fix = key + ": mps2";
-    }
-    else
-      report.notes.push_back("median |accel| is " + fmt("%.4g", m) + " m/s^2 (gravity " + fmt("%.4g", g) + ")" +
-                             (std::abs(m - g) < 0.2 * g ? ": the accelerometer units fit" : ""));
+// Accelerometer units from the median |a| against gravity (a rotation fit cannot tell): a note,
+// and the config line that fixes them ("" when they fit).
+std::string accelerometer_units(const ImuSeries& imu, const CalibrateConfig& config, ReadingReport& report) {
+  std::vector<double> norms;
+  const size_t stride = std::max<size_t>(1, imu.samples.size() / 20000);
+  for (size_t i = 0; i < imu.samples.size(); i += stride) norms.push_back(imu.samples[i].accel_mps2.norm());
+  const double m = median(norms), g = config.solver.gravity_norm_mps2, g0 = config.imu_format.standard_gravity_mps2;
+  const std::string key = config.gyro_path.empty() ? "imu.accel_unit" : "imu.accel.unit";
+  if (std::abs(m * g0 - g) < 0.2 * g) {
+    report.notes.push_back("median |accel| is " + fmt("%.3g", m) + " m/s^2 as read: the accelerometer looks like g (" +
+                           key + ": g)");
+    return key + ": g";
   }
+  if (std::abs(m / g0 - g) < 0.2 * g) {
+    report.notes.push_back("median |accel| is " + fmt("%.4g", m) +
+                           " m/s^2 as read: the accelerometer looks like m/s^2 read as g (" + key + ": mps2)");
+    return key + ": mps2";
+  }
+  report.notes.push_back("median |accel| is " + fmt("%.4g", m) + " m/s^2 (gravity " + fmt("%.4g", g) + ")" +
+                         (std::abs(m - g) < 0.2 * g ? ": the accelerometer units fit" : ""));
+  return "";
+}
 
+// Position meanings, by full calibrations, for the readings the rotation test cannot tell from
+// the best (residual within kTieRatio of it; at most three of them: the pose readings come in
+// exactly equivalent pairs, and an IMU reading may tie as well). The fitted readings replace the
+// tied ones at the front, best step-2 fit first.
+void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw, const CalibrateConfig& config,
+                           std::vector<Candidate>& candidates) {
+  const TrajectoryFormat& f = config.trajectory_format;
+  const double best_ratio = candidates.front().reading.rotation_residual_ratio;
+  size_t n_tied = 0;
+  while (n_tied < candidates.size() && n_tied < 3 && candidates[n_tied].reading.rotation_agrees &&
+         candidates[n_tied].reading.rotation_residual_ratio <= kTieRatio * best_ratio)
+    ++n_tied;
+  std::vector<Candidate> fitted;
+  for (size_t t = 0; t < n_tied; ++t) {
+    const Candidate& best = candidates[t];
+    const bool pose_time = best.imu == ImuReading::pose_time_up || best.imu == ImuReading::pose_time_down;
+    const std::vector<ImuSample> m =
+        best.imu == ImuReading::as_read || pose_time ? imu.samples : imu_for(imu.samples, best.imu);
+    for (const PosePosition pos : {PosePosition::p_world_cam, PosePosition::p_cam_world}) {
+      Candidate c = best;
+      c.pose.position = pos;
+      c.reading = Reading{};
+      c.reading.as_configured = best.reading.as_configured && pos == f.position;
+      describe(c.pose, config, true, c.reading);
+      if (best.imu != ImuReading::as_read) {
+        Reading i;
+        describe(best.imu, config, i);
+        c.reading.what = i.what + "; " + c.reading.what;
+        c.reading.config_lines.insert(c.reading.config_lines.begin(), i.config_lines.begin(), i.config_lines.end());
+        c.reading.flags.insert(c.reading.flags.begin(), i.flags.begin(), i.flags.end());
+      }
+      c.reading.rotation_residual_ratio = best.reading.rotation_residual_ratio;
+      c.reading.rotation_excess_ratio = best.reading.rotation_excess_ratio;
+      c.reading.rotation_agrees = true;
+      c.reading.time_offset_s = best.reading.time_offset_s;
+      std::vector<StampedPose> poses = poses_for(raw, c.pose);
+      if (pose_time)
+        for (StampedPose& p : poses) p.t_ns = best.imu == ImuReading::pose_time_up ? p.t_ns * 1000 : p.t_ns / 1000;
+      position_fit(m, poses, config, c.reading);
+      fitted.push_back(c);
+    }
+  }
+  std::stable_sort(fitted.begin(), fitted.end(), [](const Candidate& a, const Candidate& b) {
+    return a.reading.scale_significance.value_or(-HUGE_VAL) > b.reading.scale_significance.value_or(-HUGE_VAL);
+  });
+  candidates.erase(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(n_tied));
+  candidates.insert(candidates.begin(), fitted.begin(), fitted.end());
+}
+
+}  // namespace
+
+ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
+                            bool fit_positions) {
+  const std::vector<RawPose> raw = raw_fields(trajectory.poses, config.trajectory_format);
+  std::vector<Candidate> candidates;
+  add_pose_candidates(imu, raw, config, candidates);
+  add_imu_candidates(imu, trajectory, raw, config, candidates);
+  ReadingReport report;
+  const std::string accel_fix = accelerometer_units(imu, config, report);
   auto by_fit = [](const Candidate& a, const Candidate& b) { return ranks_before(a.reading, b.reading); };
   std::stable_sort(candidates.begin(), candidates.end(), by_fit);
-  // Position meanings, by full calibrations, for the readings the rotation test cannot tell from
-  // the best (residual within kTieRatio of it; at most three of them: the pose readings come in
-  // exactly equivalent pairs, and an IMU reading may tie as well).
-  if (fit_positions && !candidates.empty() && candidates.front().reading.rotation_agrees) {
-    const double best_ratio = candidates.front().reading.rotation_residual_ratio;
-    size_t n_tied = 0;
-    while (n_tied < candidates.size() && n_tied < 3 && candidates[n_tied].reading.rotation_agrees &&
-           candidates[n_tied].reading.rotation_residual_ratio <= kTieRatio * best_ratio)
-      ++n_tied;
-    std::vector<Candidate> fitted;
-    for (size_t t = 0; t < n_tied; ++t) {
-      const Candidate& best = candidates[t];
-      const bool pose_time = best.imu == ImuReading::pose_time_up || best.imu == ImuReading::pose_time_down;
-      const std::vector<ImuSample> m =
-          best.imu == ImuReading::as_read || pose_time ? imu.samples : imu_for(imu.samples, best.imu);
-      for (const PosePosition pos : {PosePosition::p_world_cam, PosePosition::p_cam_world}) {
-        Candidate c = best;
-        c.pose.position = pos;
-        c.reading = Reading{};
-        c.reading.as_configured = best.reading.as_configured && pos == f.position;
-        describe(c.pose, config, true, c.reading);
-        if (best.imu != ImuReading::as_read) {
-          Reading i;
-          describe(best.imu, config, i);
-          c.reading.what = i.what + "; " + c.reading.what;
-          c.reading.config_lines.insert(c.reading.config_lines.begin(), i.config_lines.begin(), i.config_lines.end());
-          c.reading.flags.insert(c.reading.flags.begin(), i.flags.begin(), i.flags.end());
-        }
-        c.reading.rotation_residual_ratio = best.reading.rotation_residual_ratio;
-        c.reading.rotation_excess_ratio = best.reading.rotation_excess_ratio;
-        c.reading.rotation_agrees = true;
-        c.reading.time_offset_s = best.reading.time_offset_s;
-        std::vector<StampedPose> poses = poses_for(raw, c.pose);
-        if (pose_time)
-          for (StampedPose& p : poses) p.t_ns = best.imu == ImuReading::pose_time_up ? p.t_ns * 1000 : p.t_ns / 1000;
-        position_fit(m, poses, config, c.reading);
-        fitted.push_back(c);
-      }
-    }
-    std::stable_sort(fitted.begin(), fitted.end(), [](const Candidate& a, const Candidate& b) {
-      return a.reading.scale_significance.value_or(-HUGE_VAL) > b.reading.scale_significance.value_or(-HUGE_VAL);
-    });
-    candidates.erase(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(n_tied));
-    candidates.insert(candidates.begin(), fitted.begin(), fitted.end());
-  }
+  if (fit_positions && !candidates.empty() && candidates.front().reading.rotation_agrees)
+    fit_positions_of_tied(imu, raw, config, candidates);
   for (Candidate& c : candidates) report.ranked.push_back(std::move(c.reading));
   report.configured_is_best = report.ranked.empty() || report.ranked.front().as_configured;
   if (!accel_fix.empty() && !report.ranked.empty()) {  // the accelerometer's units go with any reading
