@@ -140,36 +140,48 @@ ImuSeries read_imu_topic(const std::string& path, const ImuFormat& format) {
   return series;
 }
 
-Trajectory read_trajectory_topic(const std::string& path, const TrajectoryFormat& format) {
-  const TopicSelection& sel = format.topic;
-  require_topic(sel, path);
-  const bool frames_given = !sel.parent_frame.empty() || !sel.child_frame.empty();
-  Trajectory traj;
-  traj.path = path + ":" + sel.name;
-  struct Raw {
-    int64_t t_ns;
-    size_t index;
-    Eigen::Quaterniond q;
-    Eigen::Vector3d p;
-  };
-  std::vector<Raw> raw;
-  std::map<std::pair<std::string, std::string>, size_t> pairs;  // frame pairs seen, with counts
+namespace {
+
+// A pose as the messages gave it, before the conventions apply.
+struct RawPose {
+  int64_t t_ns;
+  size_t index;  // message number, for messages
+  Eigen::Quaterniond q;
+  Eigen::Vector3d p;
+};
+
+// The poses of a pose topic: for TFMessage (and where frames are named) only those of the named
+// frame pair; every frame pair seen, with counts, for messages.
+struct TopicPoses {
+  std::vector<RawPose> raw;
+  std::map<std::pair<std::string, std::string>, size_t> pairs;
   bool is_tf = false;
+  RecordingTopic topic;
+};
+
+void check_pose_type(const RecordingTopic& topic, const TopicSelection& sel, const std::string& path) {
+  check_readable(topic, path);
+  const auto& types = ros_pose_types();
+  const std::string type = ros_type_name(topic.type);
+  if (std::find(types.begin(), types.end(), type) == types.end())
+    throw InputError(path, 0, "topic",
+                     "topic " + topic.name + " holds " + topic.type + " messages; a trajectory topic must be one of " +
+                         join(types));
+  if (type == "tf2_msgs/TFMessage" && (sel.parent_frame.empty() || sel.child_frame.empty()))
+    throw InputError(path, 0, "topic",
+                     "topic " + topic.name + " is tf2_msgs/TFMessage: name the transform with parent and child frames "
+                     "(--tf-frames PARENT,CHILD or trajectory.parent_frame / child_frame)");
+}
+
+TopicPoses read_topic_poses(const std::string& path, const TopicSelection& sel) {
+  const bool frames_given = !sel.parent_frame.empty() || !sel.child_frame.empty();
+  TopicPoses out;
   size_t index = 0;
-  const RecordingTopic t = read_topic_messages(path, sel.name, [&](const RecordingTopic& topic, const RecordedMessage& m) {
+  out.topic = read_topic_messages(path, sel.name, [&](const RecordingTopic& topic, const RecordedMessage& m) {
     const std::string type = ros_type_name(topic.type);
     if (index == 0) {
-      check_readable(topic, path);
-      const auto& types = ros_pose_types();
-      if (std::find(types.begin(), types.end(), type) == types.end())
-        throw InputError(path, 0, "topic",
-                         "topic " + topic.name + " holds " + topic.type + " messages; a trajectory topic must be one of " +
-                             join(types));
-      is_tf = type == "tf2_msgs/TFMessage";
-      if (is_tf && (sel.parent_frame.empty() || sel.child_frame.empty()))
-        throw InputError(path, 0, "topic",
-                         "topic " + topic.name + " is tf2_msgs/TFMessage: name the transform with parent and child frames "
-                         "(--tf-frames PARENT,CHILD or trajectory.parent_frame / child_frame)");
+      check_pose_type(topic, sel, path);
+      out.is_tf = type == "tf2_msgs/TFMessage";
     }
     std::vector<RosPose> poses;
     try {
@@ -178,7 +190,7 @@ Trajectory read_trajectory_topic(const std::string& path, const TrajectoryFormat
       throw_message_error(path, topic.name, index, m.offset, e.what());
     }
     for (const RosPose& p : poses) {
-      ++pairs[{p.header.frame_id, p.child_frame_id}];
+      ++out.pairs[{p.header.frame_id, p.child_frame_id}];
       if (frames_given && (p.header.frame_id != sel.parent_frame ||
                            (!p.child_frame_id.empty() && p.child_frame_id != sel.child_frame)))
         continue;
@@ -186,29 +198,41 @@ Trajectory read_trajectory_topic(const std::string& path, const TrajectoryFormat
       const Eigen::Quaterniond q(p.qw, p.qx, p.qy, p.qz);
       if (!q.coeffs().allFinite() || !p.position.allFinite())
         throw_message_error(path, topic.name, index, m.offset, "position or orientation is NaN or Inf");
-      raw.push_back({t_ns, index, q, p.position});
+      out.raw.push_back({t_ns, index, q, p.position});
     }
     ++index;
   });
+  return out;
+}
+
+}  // namespace
+
+Trajectory read_trajectory_topic(const std::string& path, const TrajectoryFormat& format) {
+  const TopicSelection& sel = format.topic;
+  require_topic(sel, path);
+  const bool frames_given = !sel.parent_frame.empty() || !sel.child_frame.empty();
+  TopicPoses in = read_topic_poses(path, sel);
   std::string pair_list;
-  for (const auto& [pc, n] : pairs)
+  for (const auto& [pc, n] : in.pairs)
     pair_list += "\n  " + pc.first + (pc.second.empty() ? "" : " -> " + pc.second) + "  (" + std::to_string(n) + ")";
-  if (raw.empty())
+  if (in.raw.empty())
     throw InputError(path, 0, "topic",
                      "topic " + sel.name + " has no pose from '" + sel.parent_frame + "' to '" + sel.child_frame +
                          "'; its frame pairs are:" + pair_list);
-  const size_t repeated = sort_and_dedupe(raw);
+  Trajectory traj;
+  traj.path = path + ":" + sel.name;
+  const size_t repeated = sort_and_dedupe(in.raw);
   NormStats norms;
-  traj.poses.reserve(raw.size());
-  for (const Raw& r : raw) {
+  traj.poses.reserve(in.raw.size());
+  for (const RawPose& r : in.raw) {
     StampedPose pose = pose_from_parts(r.t_ns, r.q, r.p, false, format, traj.path, r.index + 1, norms);
     make_sign_continuous(traj.poses.empty() ? nullptr : &traj.poses.back(), pose);
     traj.poses.push_back(pose);
   }
-  traj.source = source_of(t, path, sel.stamp);
-  if (pairs.size() == 1 || frames_given) {
-    traj.source.frame_id = frames_given ? sel.parent_frame : pairs.begin()->first.first;
-    traj.source.child_frame_id = frames_given ? sel.child_frame : pairs.begin()->first.second;
+  traj.source = source_of(in.topic, path, sel.stamp);
+  if (in.pairs.size() == 1 || frames_given) {
+    traj.source.frame_id = frames_given ? sel.parent_frame : in.pairs.begin()->first.first;
+    traj.source.child_frame_id = frames_given ? sel.child_frame : in.pairs.begin()->first.second;
   }
   const auto warn = [&traj](const std::string& w) {
     traj.warnings.push_back(w);
@@ -217,7 +241,7 @@ Trajectory read_trajectory_topic(const std::string& path, const TrajectoryFormat
   if (repeated > 0)
     warn(std::to_string(repeated) + " pose(s) repeated an earlier " + stamp_name(sel.stamp) +
          " stamp; the later pose of each was kept");
-  if (pairs.size() > 1 && !frames_given && !is_tf)
+  if (in.pairs.size() > 1 && !frames_given && !in.is_tf)
     warn("poses come in several frame pairs; name one with parent/child frames:" + pair_list);
   const std::string norm = norm_warning(norms, "message");
   if (!norm.empty()) warn(norm);
