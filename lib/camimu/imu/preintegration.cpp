@@ -74,6 +74,130 @@ void propagate_full_covariance(Eigen::Matrix<double, 9, 9>& P, const Matrix3d& E
   }
 }
 
+// Linear interpolation inside the sample step [s[idx], s[idx+1]] that contains t, bias-corrected:
+// w = w(t) - b_g, a = a(t) - b_a.
+void measure(const std::vector<ImuSample>& s, size_t idx, int64_t t, const Vector3d& bg, const Vector3d& ba,
+             Vector3d& w, Vector3d& a) {
+  const ImuSample& s0 = s[idx];
+  const ImuSample& s1 = s[std::min(idx + 1, s.size() - 1)];
+  const double span = static_cast<double>(s1.t_ns - s0.t_ns);
+  const double u = span > 0 ? static_cast<double>(t - s0.t_ns) / span : 0.0;
+  w = (1.0 - u) * s0.gyro_radps + u * s1.gyro_radps - bg;
+  a = (1.0 - u) * s0.accel_mps2 + u * s1.accel_mps2 - ba;
+}
+
+// What every step of one preintegrate call reads.
+struct StepInputs {
+  const std::vector<ImuSample>& s;
+  const Vector3d& bg;
+  const Vector3d& ba;
+  double sg2, sa2;  // gyro and accel noise densities squared
+  CovarianceMode covariance;
+  bool rotation_only;
+  double covariance_step_s;
+};
+
+// The coarse covariance step being merged: dR at its start, its length so far, and the integral
+// of the acceleration (start frame).
+struct CoarseCovarianceStep {
+  Matrix3d R0 = Matrix3d::Identity();
+  double dt = 0;
+  Vector3d a_sum = Vector3d::Zero();
+};
+
+// One step's midpoint quantities (header comment): E = Exp(w dt), J_r(w dt); for the translation
+// terms also H = Exp(w dt / 2), J_r(w dt / 2), R_m = dR H, R_m a, R_m [a]x and
+// G = H^T dR_dbg - 1/2 J_r(w dt/2) dt.
+struct MidpointStep {
+  double dt = 0;
+  Vector3d a;
+  Matrix3d E, Jr, H, Jr_half, R_m, R_m_ahat, G;
+  Vector3d R_m_a;
+};
+
+// Covariance on steps of up to covariance_step_s (merged samples; header): the step joins the
+// coarse one, which is propagated over its mean rate and acceleration when it is flushed.
+// Flush when one more sample period would exceed the step (so slow IMUs, 200 Hz and below
+// with the default, and partial steps at the window ends keep per-sample steps), and at
+// the window end.
+void merge_full_covariance_step(const StepInputs& in, CoarseCovarianceStep& c, Eigen::Matrix<double, 9, 9>& P,
+                                const Matrix3d& dR, const MidpointStep& m, double period_s, bool window_end) {
+  if (c.dt == 0) c.R0 = dR;
+  c.dt += m.dt;
+  c.a_sum += (c.R0.transpose() * m.R_m_a) * m.dt;  // acceleration in the coarse step's start frame
+  if (c.dt + period_s > in.covariance_step_s || window_end) {
+    if (c.dt == m.dt) {
+      propagate_full_covariance(P, m.E, m.H, m.Jr, m.Jr_half, m.R_m, m.a, m.dt, in.sg2, in.sa2);
+    } else {
+      const Matrix3d E_c = c.R0.transpose() * dR * m.E;
+      const Vector3d phi = lie::log(E_c);
+      const Matrix3d H_c = lie::exp(0.5 * phi);
+      const Vector3d a_mid = H_c.transpose() * (c.a_sum / c.dt);
+      propagate_full_covariance(P, E_c, H_c, lie::right_jacobian(phi), lie::right_jacobian(0.5 * phi), c.R0 * H_c,
+                                a_mid, c.dt, in.sg2, in.sa2);
+    }
+    c.dt = 0;
+    c.a_sum.setZero();
+  }
+}
+
+// dp, dv and their bias Jacobians over one step (header comment).
+void integrate_translation(Preintegrated& out, const MidpointStep& m) {
+  const double dt = m.dt;
+  out.d_dp_d_ba += out.d_dv_d_ba * dt - 0.5 * m.R_m * dt * dt;
+  out.d_dp_d_bg += out.d_dv_d_bg * dt - 0.5 * m.R_m_ahat * m.G * dt * dt;
+  out.d_dv_d_ba -= m.R_m * dt;
+  out.d_dv_d_bg -= m.R_m_ahat * m.G * dt;
+  out.dp += out.dv * dt + 0.5 * m.R_m_a * dt * dt;
+  out.dv += m.R_m_a * dt;
+}
+
+// One step [t, t_next] inside the sample step k: the midpoint measurement, then the updates of
+// the header comment (translation terms and covariance, then the rotation and its Jacobian).
+void integrate_step(const StepInputs& in, CoarseCovarianceStep& coarse, size_t k, int64_t t, int64_t t_next,
+                    int64_t t_j_ns, Preintegrated& out) {
+  const std::vector<ImuSample>& s = in.s;
+  Matrix3d& dR = out.dR;
+  Eigen::Matrix<double, 9, 9>& P = out.covariance;
+  MidpointStep m;
+  m.dt = 1e-9 * static_cast<double>(t_next - t);
+  const double dt = m.dt;
+  Vector3d w;
+  measure(s, k, t + (t_next - t) / 2, in.bg, in.ba, w, m.a);
+
+  const Vector3d wdt = w * dt;
+  m.Jr = lie::right_jacobian(wdt);
+  // rotation_only (step 1): dR, d_dR_d_bg and the rotation covariance, one Exp and one J_r per
+  // step. Otherwise E = Exp(w dt) = Exp(w dt / 2)^2 from the half-step rotation the translation
+  // terms need anyway.
+  if (in.rotation_only) {
+    m.E = lie::exp(wdt);
+  } else {
+    m.H = lie::exp(0.5 * wdt);
+    m.E = m.H * m.H;
+    m.Jr_half = lie::right_jacobian(0.5 * wdt);
+    m.R_m = dR * m.H;
+    m.R_m_a = m.R_m * m.a;
+    m.R_m_ahat = m.R_m * lie::hat(m.a);
+    m.G = m.H.transpose() * out.d_dR_d_bg - 0.5 * dt * m.Jr_half;
+
+    if (in.covariance == CovarianceMode::full) {
+      const double period_s = k + 1 < s.size() ? 1e-9 * static_cast<double>(s[k + 1].t_ns - s[k].t_ns) : dt;
+      merge_full_covariance_step(in, coarse, P, dR, m, period_s, t_next >= t_j_ns);
+    }
+    integrate_translation(out, m);
+  }
+  const Matrix3d& E = m.E;
+  const Matrix3d& Jr = m.Jr;
+  if (in.covariance == CovarianceMode::rotation) {
+    // P00 <- E^T P00 E + sg^2/dt (J_r dt)(J_r dt)^T
+    const Matrix3d P00 = P.block<3, 3>(0, 0);
+    P.block<3, 3>(0, 0) = E.transpose() * P00 * E + (in.sg2 * dt) * Jr * Jr.transpose();
+  }
+  out.d_dR_d_bg = E.transpose() * out.d_dR_d_bg - Jr * dt;
+  dR = dR * E;
+}
+
 }  // namespace
 
 Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int64_t t_j_ns,
@@ -92,26 +216,13 @@ Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int6
   if (hint) *hint = k;
   const double sg2 = noise.gyro_noise_density_radps_sqrthz * noise.gyro_noise_density_radps_sqrthz;
   const double sa2 = noise.accel_noise_density_mps2_sqrthz * noise.accel_noise_density_mps2_sqrthz;
-
-  // Linear interpolation inside the sample step [s[k], s[k+1]] that contains t.
-  auto measure = [&](size_t idx, int64_t t, Vector3d& w, Vector3d& a) {
-    const ImuSample& s0 = s[idx];
-    const ImuSample& s1 = s[std::min(idx + 1, s.size() - 1)];
-    const double span = static_cast<double>(s1.t_ns - s0.t_ns);
-    const double u = span > 0 ? static_cast<double>(t - s0.t_ns) / span : 0.0;
-    w = (1.0 - u) * s0.gyro_radps + u * s1.gyro_radps - bg;
-    a = (1.0 - u) * s0.accel_mps2 + u * s1.accel_mps2 - ba;
-  };
+  const StepInputs in{s, bg, ba, sg2, sa2, covariance, rotation_only, covariance_step_s};
   {
     Vector3d a;
-    measure(k, t_i_ns, out.omega_i_radps, a);
+    measure(s, k, t_i_ns, bg, ba, out.omega_i_radps, a);
   }
 
-  Matrix3d& dR = out.dR;
-  Eigen::Matrix<double, 9, 9>& P = out.covariance;
-  Matrix3d cov_R0 = Matrix3d::Identity();  // coarse covariance step: dR at its start,
-  double cov_dt = 0;                        // its length so far,
-  Vector3d cov_a_sum = Vector3d::Zero();    // and the integral of the acceleration (start frame)
+  CoarseCovarianceStep coarse;
   int64_t t = t_i_ns;
   while (t < t_j_ns) {
     if (k + 1 < s.size() && s[k + 1].t_ns - s[k].t_ns > max_step_ns) return out;  // gap
@@ -120,76 +231,16 @@ Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int6
       ++k;
       continue;
     }
-    const double dt = 1e-9 * static_cast<double>(t_next - t);
-    Vector3d w, a;
-    measure(k, t + (t_next - t) / 2, w, a);
-
-    const Vector3d wdt = w * dt;
-    const Matrix3d Jr = lie::right_jacobian(wdt);
-    // rotation_only (step 1): dR, d_dR_d_bg and the rotation covariance, one Exp and one J_r per
-    // step. Otherwise E = Exp(w dt) = Exp(w dt / 2)^2 from the half-step rotation the translation
-    // terms need anyway.
-    Matrix3d E;
-    if (rotation_only) {
-      E = lie::exp(wdt);
-    } else {
-      const Matrix3d H = lie::exp(0.5 * wdt);
-      E = H * H;
-      const Matrix3d Jr_half = lie::right_jacobian(0.5 * wdt);
-      const Matrix3d R_m = dR * H;
-      const Vector3d R_m_a = R_m * a;
-      const Matrix3d R_m_ahat = R_m * lie::hat(a);
-      const Matrix3d G = H.transpose() * out.d_dR_d_bg - 0.5 * dt * Jr_half;
-
-      if (covariance == CovarianceMode::full) {
-        // Covariance on steps of up to covariance_step_s (merged samples; header).
-        if (cov_dt == 0) cov_R0 = dR;
-        cov_dt += dt;
-        cov_a_sum += (cov_R0.transpose() * R_m_a) * dt;  // acceleration in the coarse step's start frame
-        // Flush when one more sample period would exceed the step (so slow IMUs, 200 Hz and below
-        // with the default, and partial steps at the window ends keep per-sample steps), and at
-        // the window end.
-        const double period_s = k + 1 < s.size() ? 1e-9 * static_cast<double>(s[k + 1].t_ns - s[k].t_ns) : dt;
-        if (cov_dt + period_s > covariance_step_s || t_next >= t_j_ns) {
-          if (cov_dt == dt) {
-            propagate_full_covariance(P, E, H, Jr, Jr_half, R_m, a, dt, sg2, sa2);
-          } else {
-            const Matrix3d E_c = cov_R0.transpose() * dR * E;
-            const Vector3d phi = lie::log(E_c);
-            const Matrix3d H_c = lie::exp(0.5 * phi);
-            const Vector3d a_mid = H_c.transpose() * (cov_a_sum / cov_dt);
-            propagate_full_covariance(P, E_c, H_c, lie::right_jacobian(phi), lie::right_jacobian(0.5 * phi),
-                                      cov_R0 * H_c, a_mid, cov_dt, sg2, sa2);
-          }
-          cov_dt = 0;
-          cov_a_sum.setZero();
-        }
-      }
-
-      out.d_dp_d_ba += out.d_dv_d_ba * dt - 0.5 * R_m * dt * dt;
-      out.d_dp_d_bg += out.d_dv_d_bg * dt - 0.5 * R_m_ahat * G * dt * dt;
-      out.d_dv_d_ba -= R_m * dt;
-      out.d_dv_d_bg -= R_m_ahat * G * dt;
-      out.dp += out.dv * dt + 0.5 * R_m_a * dt * dt;
-      out.dv += R_m_a * dt;
-    }
-    if (covariance == CovarianceMode::rotation) {
-      // P00 <- E^T P00 E + sg^2/dt (J_r dt)(J_r dt)^T
-      const Matrix3d P00 = P.block<3, 3>(0, 0);
-      P.block<3, 3>(0, 0) = E.transpose() * P00 * E + (sg2 * dt) * Jr * Jr.transpose();
-    }
-    out.d_dR_d_bg = E.transpose() * out.d_dR_d_bg - Jr * dt;
-    dR = dR * E;
-
+    integrate_step(in, coarse, k, t, t_next, t_j_ns, out);
     t = t_next;
     if (k + 1 < s.size() && t >= s[k + 1].t_ns) ++k;
   }
   // Re-orthonormalise the accumulated rotation.
-  dR = Eigen::Quaterniond(dR).normalized().toRotationMatrix();
+  out.dR = Eigen::Quaterniond(out.dR).normalized().toRotationMatrix();
   {
     Vector3d a;
     const size_t kj = find_sample(s, t_j_ns, k > 0 ? k - 1 : 0);
-    measure(kj, t_j_ns, out.omega_j_radps, a);
+    measure(s, kj, t_j_ns, bg, ba, out.omega_j_radps, a);
   }
   out.valid = true;
   return out;
