@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/fft.hpp"
@@ -400,6 +401,92 @@ void merge_curve(const Search& coarse, const Search& fine, double base_s, double
   for (; f < fine.offsets.size(); ++f) put(fine.offsets[f], fine.values[f]);
 }
 
+// The median IMU sample step over the first 2001 samples.
+double median_imu_period_s(const std::vector<ImuSample>& imu) {
+  std::vector<double> steps;
+  for (size_t k = 1; k < std::min<size_t>(imu.size(), 2001); ++k)
+    steps.push_back(1e-9 * static_cast<double>(imu[k].t_ns - imu[k - 1].t_ns));
+  return median(steps);
+}
+
+// Where the streams lie, in seconds relative to the first IMU sample. Base offset
+// (relative-seconds frame): the camera's relative time + base = IMU's relative time; with the same
+// clock, base = t0_cam - t0_imu. overlap_s: of [base, base + camera span] and [0, IMU span].
+struct StreamOverlap {
+  int64_t t0_imu = 0, t0_cam = 0;
+  double base_s = 0, cam_span_s = 0, imu_span_s = 0, overlap_s = 0;
+};
+
+StreamOverlap stream_overlap(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                             const CameraRates& cam, const GyroGrid& grid) {
+  StreamOverlap o;
+  o.t0_imu = imu.front().t_ns;
+  o.t0_cam = poses.front().t_ns;
+  o.base_s = 1e-9 * static_cast<double>(o.t0_cam - o.t0_imu);
+  o.cam_span_s = 0.5 * (cam.start_s.back() + cam.end_s.back());  // last pair midpoint
+  o.imu_span_s = grid.span_s;
+  o.overlap_s = std::min(o.base_s + o.cam_span_s, o.imu_span_s) - std::max(o.base_s, 0.0);
+  return o;
+}
+
+// "camera stamps [..] s and IMU stamps [..] s overlap by .. s", for messages.
+std::string describe_ranges(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                            const StreamOverlap& o) {
+  std::ostringstream m;
+  m.setf(std::ios::fixed);
+  m.precision(3);
+  m << "camera stamps [" << 1e-9 * static_cast<double>(o.t0_cam) << ", " << 1e-9 * static_cast<double>(poses.back().t_ns)
+    << "] s and IMU stamps [" << 1e-9 * static_cast<double>(o.t0_imu) << ", " << 1e-9 * static_cast<double>(imu.back().t_ns)
+    << "] s overlap by " << std::max(0.0, o.overlap_s) << " s";
+  return m.str();
+}
+
+// Streams that do not overlap: the whole-span clock-base search (the math above) over every shift
+// that keeps at least a quarter of the camera inside the IMU. The whole seconds of the best total
+// shift (t_imu = t_cam + total) become out.clock_offset_s, and o.base_s moves by them.
+void search_clock_base(const CameraRates& coarse_cam, const GyroGrid& grid, long coarse_m, const std::string& ranges,
+                       const TimeAlignmentOptions& options, StreamOverlap& o, TimeAlignment& out) {
+  std::ostringstream msg;
+  msg << ranges;
+  if (!options.detect_clock_offset) throw InputError(msg.str() + "; the streams do not share a clock");
+  log::info(msg.str() + ": searching the whole span for a clock-base shift");
+  const Search coarse =
+      clock_base_search(coarse_cam, grid, -0.75 * o.cam_span_s, o.imu_span_s - 0.25 * o.cam_span_s, coarse_m);
+  if (coarse.values.empty() || coarse.values[coarse.best] < 0.3)
+    throw CalibrationError(msg.str() + ", and no clock-base shift makes the angular rates agree");
+  const double total_s = coarse.offsets[coarse.best] + 1e-9 * static_cast<double>(o.t0_imu - o.t0_cam);
+  out.clock_offset_s = std::round(total_s);
+  o.base_s = out.clock_offset_s + 1e-9 * static_cast<double>(o.t0_cam - o.t0_imu);
+}
+
+// Parabola through the best fine value y0 and its neighbours ym, yp: its vertex lies
+// 1/2 (ym - yp) / (ym - 2 y0 + yp) grid steps from the best, clamped to +-1/2; 0 at the grid's
+// edge or where the three are not concave.
+double parabola_vertex_steps(const Search& fine) {
+  const size_t b = fine.best;
+  double delta = 0.0;
+  if (b > 0 && b + 1 < fine.values.size()) {
+    const double ym = fine.values[b - 1], y0 = fine.values[b], yp = fine.values[b + 1];
+    const double den = ym - 2 * y0 + yp;
+    if (den < 0) delta = std::clamp(0.5 * (ym - yp) / den, -0.5, 0.5);
+  }
+  return delta;
+}
+
+// Second peak: best coarse value outside the main lobe (where the curve first drops by half);
+// -1 when every point is inside the lobe.
+double second_peak(const Search& coarse) {
+  const size_t cb = coarse.best;
+  size_t lo_i = cb, hi_i = cb;
+  const double half = 0.5 * coarse.values[cb];
+  while (lo_i > 0 && coarse.values[lo_i] > half) --lo_i;
+  while (hi_i + 1 < coarse.values.size() && coarse.values[hi_i] > half) ++hi_i;
+  double second = -1.0;
+  for (size_t i = 0; i < coarse.values.size(); ++i)
+    if (i < lo_i || i > hi_i) second = std::max(second, coarse.values[i]);
+  return second;
+}
+
 }  // namespace
 
 TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
@@ -408,40 +495,20 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
   if (poses.size() < 10) throw CalibrationError("time alignment needs at least 10 camera poses");
   TimeAlignment out;
   // Work in seconds relative to the first IMU sample (doubles are exact enough over hours).
-  const int64_t t0_imu = imu.front().t_ns;
-  const int64_t t0_cam = poses.front().t_ns;
-
   const CameraRates cam = camera_rates(poses);
-  std::vector<double> steps;
-  for (size_t k = 1; k < std::min<size_t>(imu.size(), 2001); ++k)
-    steps.push_back(1e-9 * static_cast<double>(imu[k].t_ns - imu[k - 1].t_ns));
-  const double imu_period_s = median(steps);
+  const double imu_period_s = median_imu_period_s(imu);
   const double step = options.grid_step_s > 0 ? options.grid_step_s : imu_period_s;
   // Nodes of the resampled gyro integral: step / r, the nearest to the IMU period that divides the
   // search step (never coarser than the search step).
   const long r = std::max(1L, static_cast<long>(std::lround(step / imu_period_s)));
   const GyroGrid grid = resample_gyro_integral(imu, step / static_cast<double>(r));
 
-  // Base offset (relative-seconds frame): the camera's relative time + base = IMU's relative time.
-  // With the same clock, base = t0_cam - t0_imu.
-  double base_s = 1e-9 * static_cast<double>(t0_cam - t0_imu);
-  const double cam_span_s = 0.5 * (cam.start_s.back() + cam.end_s.back());  // last pair midpoint
-  const double imu_span_s = grid.span_s;
-  const double overlap_s = std::min(base_s + cam_span_s, imu_span_s) - std::max(base_s, 0.0);
-  auto ranges = [&]() {
-    std::ostringstream m;
-    m.setf(std::ios::fixed);
-    m.precision(3);
-    m << "camera stamps [" << 1e-9 * static_cast<double>(t0_cam) << ", " << 1e-9 * static_cast<double>(poses.back().t_ns)
-      << "] s and IMU stamps [" << 1e-9 * static_cast<double>(t0_imu) << ", " << 1e-9 * static_cast<double>(imu.back().t_ns)
-      << "] s overlap by " << std::max(0.0, overlap_s) << " s";
-    return m.str();
-  };
+  StreamOverlap o = stream_overlap(imu, poses, cam, grid);
   // Streams that overlap, but by too little to calibrate, are an input problem; only streams that
   // do not overlap at all are taken to be on different clock bases.
   constexpr double kMinOverlapS = 3.0;
-  if (overlap_s > 0 && overlap_s < kMinOverlapS && overlap_s < 0.5 * std::min(cam_span_s, imu_span_s))
-    throw InputError(ranges() + "; at least " + std::to_string(static_cast<int>(kMinOverlapS)) +
+  if (o.overlap_s > 0 && o.overlap_s < kMinOverlapS && o.overlap_s < 0.5 * std::min(o.cam_span_s, o.imu_span_s))
+    throw InputError(describe_ranges(imu, poses, o) + "; at least " + std::to_string(static_cast<int>(kMinOverlapS)) +
                      " s of common time are needed");
   // Coarse passes step k grid steps, k = max(4, floor(w / (2 step))) with w the median camera half
   // interval: both rates are averages over the camera interval 2w, so the correlation lobe is
@@ -454,20 +521,8 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
   // correlation differs from all pairs' by about (1 - r^2) / sqrt(2^15) < 0.006; the fine pass, and
   // so time_offset_s and peak_correlation, always use every pair.
   const CameraRates coarse_cam = coarse_subsample(cam, size_t{1} << 15);
-  if (overlap_s <= 0) {
-    std::ostringstream msg;
-    msg << ranges();
-    if (!options.detect_clock_offset) throw InputError(msg.str() + "; the streams do not share a clock");
-    log::info(msg.str() + ": searching the whole span for a clock-base shift");
-    // Every shift that keeps at least a quarter of the camera inside the IMU.
-    const Search coarse = clock_base_search(coarse_cam, grid, -0.75 * cam_span_s, imu_span_s - 0.25 * cam_span_s, coarse_m);
-    if (coarse.values.empty() || coarse.values[coarse.best] < 0.3)
-      throw CalibrationError(msg.str() + ", and no clock-base shift makes the angular rates agree");
-    // Total shift in absolute terms: t_imu = t_cam + total.
-    const double total_s = coarse.offsets[coarse.best] + 1e-9 * static_cast<double>(t0_imu - t0_cam);
-    out.clock_offset_s = std::round(total_s);
-    base_s = out.clock_offset_s + 1e-9 * static_cast<double>(t0_cam - t0_imu);
-  }
+  if (o.overlap_s <= 0) search_clock_base(coarse_cam, grid, coarse_m, describe_ranges(imu, poses, o), options, o, out);
+  const double base_s = o.base_s;
 
   // Coarse pass over the whole window, then the fine grid around the coarse peak, then parabola
   // refinement.
@@ -479,26 +534,13 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
   const Search fine = grid_search(cam, grid, std::max(base_s - w, centre - fine_half_width_s),
                                   std::min(base_s + w, centre + fine_half_width_s), r);
   const size_t b = fine.best;
-  double delta = 0.0;
-  if (b > 0 && b + 1 < fine.values.size()) {
-    const double ym = fine.values[b - 1], y0 = fine.values[b], yp = fine.values[b + 1];
-    const double den = ym - 2 * y0 + yp;
-    if (den < 0) delta = std::clamp(0.5 * (ym - yp) / den, -0.5, 0.5);
-  }
+  const double delta = parabola_vertex_steps(fine);
   if (coarse.best == 0 || coarse.best + 1 == coarse.values.size())
     out.warnings.push_back("time-offset correlation peak lies at the edge of the search window (+-" +
                            std::to_string(w) + " s); widen it with time_offset.search_window_s");
   out.time_offset_s = fine.offsets[b] + delta * step - base_s;
   out.peak_correlation = fine.values[b];
-  // Second peak: best coarse value outside the main lobe (where the curve first drops by half).
-  const size_t cb = coarse.best;
-  size_t lo_i = cb, hi_i = cb;
-  const double half = 0.5 * coarse.values[cb];
-  while (lo_i > 0 && coarse.values[lo_i] > half) --lo_i;
-  while (hi_i + 1 < coarse.values.size() && coarse.values[hi_i] > half) ++hi_i;
-  double second = -1.0;
-  for (size_t i = 0; i < coarse.values.size(); ++i)
-    if (i < lo_i || i > hi_i) second = std::max(second, coarse.values[i]);
+  const double second = second_peak(coarse);
   out.second_peak_correlation = second;
   out.weak_peak = out.peak_correlation < 0.5 || second > 0.9 * out.peak_correlation;
   if (out.weak_peak) {
