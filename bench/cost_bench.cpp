@@ -26,6 +26,7 @@
 
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/calib/rotation_cost.hpp"
+#include "camimu/calib/step1_problem.hpp"
 #include "camimu/calib/translation_cost.hpp"
 #include "camimu/lie/so3.hpp"
 

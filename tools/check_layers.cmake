@@ -1,5 +1,5 @@
 # Checks that the library's layers only point down, and that lib/CMakeLists.txt declares exactly
-# the modules each module includes (issue 20). Run by `make test` (ctest: Layers.IncludesPointDown):
+# the modules each module includes, and that Ceres stays in calib (issue 20). Run by `make test` (ctest: Layers.IncludesPointDown):
 #   cmake -DSOURCE_DIR=<project root> -P tools/check_layers.cmake
 # Layers, lowest first; a module may include only modules of lower layers:
 #   0 core | 1 lie | 2 io, sync, imu, sim | 3 calib | 4 analysis | 5 report | 6 pipeline
@@ -56,3 +56,46 @@ if(_errors)
   message(FATAL_ERROR "layer check failed:\n${_errors}")
 endif()
 message(STATUS "layers: every include points down and lib/CMakeLists.txt matches the include graph")
+
+# Ceres stays in calib: no file outside lib/camimu/calib includes a Ceres header, directly or
+# through the calib headers it includes (those that include Ceres are followed transitively).
+set(_ceres_headers "")
+set(_changed TRUE)
+while(_changed)
+  set(_changed FALSE)
+  file(GLOB _calib_headers ${SOURCE_DIR}/lib/camimu/calib/*.hpp)
+  foreach(h ${_calib_headers})
+    get_filename_component(_hn ${h} NAME)
+    if("${_hn}" IN_LIST _ceres_headers)
+      continue()
+    endif()
+    file(STRINGS ${h} _inc REGEX "^#include [<\"](ceres/|camimu/calib/)")
+    foreach(line ${_inc})
+      string(REGEX MATCH "camimu/calib/([a-z0-9_]+\\.hpp)" _m "${line}")
+      if(line MATCHES "ceres/" OR (_m AND "${CMAKE_MATCH_1}" IN_LIST _ceres_headers))
+        list(APPEND _ceres_headers ${_hn})
+        set(_changed TRUE)
+        break()
+      endif()
+    endforeach()
+  endforeach()
+endwhile()
+file(GLOB _all_files ${SOURCE_DIR}/lib/camimu/*/*.hpp ${SOURCE_DIR}/lib/camimu/*/*.cpp ${SOURCE_DIR}/app/*.hpp
+     ${SOURCE_DIR}/app/*.cpp)
+foreach(f ${_all_files})
+  if(f MATCHES "/lib/camimu/calib/")
+    continue()
+  endif()
+  file(STRINGS ${f} _inc REGEX "^#include [<\"](ceres/|camimu/calib/)")
+  foreach(line ${_inc})
+    string(REGEX MATCH "camimu/calib/([a-z0-9_]+\\.hpp)" _m "${line}")
+    if(line MATCHES "ceres/" OR (_m AND "${CMAKE_MATCH_1}" IN_LIST _ceres_headers))
+      file(RELATIVE_PATH _rel ${SOURCE_DIR} ${f})
+      string(APPEND _errors "  ${_rel}: ${line} brings Ceres outside calib (keep the Ceres parts in calib .cpp files or Ceres-side calib headers)\n")
+    endif()
+  endforeach()
+endforeach()
+if(_errors)
+  message(FATAL_ERROR "Ceres check failed:\n${_errors}")
+endif()
+message(STATUS "Ceres only in calib: ${_ceres_headers} are the Ceres-side headers")

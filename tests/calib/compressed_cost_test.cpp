@@ -15,6 +15,7 @@
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/calib/rotation_cost.hpp"
 #include "camimu/calib/rotation_normal_equations.hpp"
+#include "camimu/calib/step1_problem.hpp"
 #include "camimu/lie/so3.hpp"
 #include "support/numeric_jacobian.hpp"
 #include "support/random.hpp"

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/calib/step1_problem.hpp"
 #include "camimu/lie/so3.hpp"
 #include "support/numeric_jacobian.hpp"
 #include "support/random.hpp"

@@ -25,9 +25,10 @@
 #include <string>
 #include <vector>
 
-#include "camimu/calib/hold_prior.hpp"
+#include "camimu/calib/hold_information.hpp"
+#include "camimu/calib/hold_spec.hpp"
 #include "camimu/calib/information.hpp"
-#include "camimu/calib/step1.hpp"
+#include "camimu/calib/step1_state.hpp"
 #include "camimu/core/result.hpp"
 #include "camimu/analysis/observability_options.hpp"
 #include "camimu/calib/solver_options.hpp"
@@ -49,13 +50,6 @@ HeldPriorSigmas resolve_held_prior_sigmas(const HeldPriorSigmas& configured, boo
 // Prior 1-sigma per tangent dimension (rad, rad/s, s, m, m/s^2; gravity 0.1 rad, log scale 0.1),
 // from fully resolved sigmas.
 Eigen::VectorXd prior_sigma_per_dimension(const std::vector<std::string>& names, const HeldPriorSigmas& sigmas);
-
-// Information of the hold prior alone at the solution, over `names` (zero outside the held
-// blocks): the same HoldCost the solves add (calib/hold_prior.hpp, one block for rotation, gyro
-// bias and offset, one for translation and accelerometer bias, as step 1 and step 2 add them),
-// evaluated at the solved values. p_imu_cam_m / accel_bias_mps2 may be null (not estimated).
-Information hold_information(const HoldSpec& spec, const Step1State& state, const Eigen::Vector3d* p_imu_cam_m,
-                             const Eigen::Vector3d* accel_bias_mps2, const std::vector<std::string>& names);
 
 // info - hold: H, the whitened sum of squares and the residual count of the data alone.
 Information without_hold(const Information& info, const Information& hold);

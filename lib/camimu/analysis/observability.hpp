@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "camimu/calib/information.hpp"
-#include "camimu/calib/step1.hpp"
+#include "camimu/calib/step1_state.hpp"
 #include "camimu/core/result.hpp"
 #include "camimu/analysis/observability_options.hpp"
 #include "camimu/calib/solver_options.hpp"

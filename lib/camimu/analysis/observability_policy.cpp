@@ -5,9 +5,9 @@
 #include <map>
 #include <sstream>
 
-#include <ceres/sphere_manifold.h>
 
 #include "camimu/analysis/held_prior.hpp"
+#include "camimu/calib/sphere_tangent.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/units.hpp"
 
@@ -61,9 +61,7 @@ void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& grav
   const Eigen::Vector3d u = gravity_world.normalized();
   const Eigen::Vector3d dg = -axis.axis_world.cross(u);
   if (dg.norm() > 0.1) {
-    ceres::SphereManifold<3> sphere;
-    Eigen::Matrix<double, 3, 2, Eigen::RowMajor> J;
-    sphere.PlusJacobian(u.data(), J.data());
+    const Eigen::Matrix<double, 3, 2, Eigen::RowMajor> J = sphere_plus_jacobian(u);
     g_tangent = (J.transpose() * J).ldlt().solve(J.transpose() * dg);
     g_tangent.normalize();
   }

@@ -32,7 +32,7 @@
 #include <optional>
 #include <vector>
 
-#include "camimu/calib/step1.hpp"
+#include "camimu/calib/step1_state.hpp"
 #include "camimu/core/result.hpp"
 #include "camimu/core/types.hpp"
 

@@ -3,6 +3,7 @@
 #include "camimu/calib/compressed_cost.hpp"
 
 #include <ceres/cost_function.h>
+#include <ceres/problem.h>
 
 #include <map>
 #include <stdexcept>

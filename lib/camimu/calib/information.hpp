@@ -4,11 +4,13 @@
 //   Schur complement H_gg - H_gv H_vv^-1 H_vg.
 // Its inverse is the covariance; its eigen-decomposition drives the observability analysis.
 #pragma once
-#include <ceres/problem.h>
-
 #include <Eigen/Core>
 #include <string>
 #include <vector>
+
+namespace ceres {
+class Problem;
+}  // namespace ceres
 
 namespace camimu {
 

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "camimu/calib/hold_prior.hpp"
+#include "camimu/calib/hold_spec.hpp"
 #include "camimu/imu/preintegration.hpp"
 
 namespace camimu {

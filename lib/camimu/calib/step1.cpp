@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "camimu/calib/residual_correlation.hpp"
+#include "camimu/calib/step1_problem.hpp"
 #include "camimu/core/parallel.hpp"
 #include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"

@@ -1,29 +1,21 @@
 // Step 1: R_imu_cam, gyro bias and time offset from the gyro and the camera orientations.
 // Stages: closed-form rotation (SVD), linear gyro bias, then a Ceres solve over the
 // RotationCost residuals, re-preintegrating whenever bias or offset leave the linear range.
+// No Ceres in this interface: the problem-building parts are in calib/step1_problem.hpp.
 #pragma once
-#include <ceres/solver.h>
-
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "camimu/calib/cost_storage.hpp"
 #include "camimu/calib/information.hpp"
 #include "camimu/calib/offset_scan.hpp"
-#include "camimu/calib/rotation_cost.hpp"
-#include "camimu/calib/rotation_normal_equations.hpp"
+#include "camimu/calib/rotation_residual.hpp"
 #include "camimu/calib/solver_options.hpp"
+#include "camimu/calib/step1_state.hpp"
 #include "camimu/core/types.hpp"
 
 namespace camimu {
-
-struct Step1State {
-  Eigen::Quaterniond q_imu_cam = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
-  double time_offset_s = 0.0;  // fine offset, on top of the clock shift already applied to poses
-};
 
 struct RotationInit {
   Eigen::Quaterniond q_imu_cam = Eigen::Quaterniond::Identity();
@@ -102,33 +94,9 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
                         double initial_time_offset_s, const SolverOptions& options,
                         bool initialises_step2 = false);
 
-// Robust loss for a residual with `dof` components (nullptr when disabled).
-ceres::LossFunction* make_loss(const SolverOptions& options, int dof);
-
-// Adds the rotation residuals summed by `sums` (part of the problem's evaluation callback) as one
-// compressed block, the hold prior (cost functions in `storage`), the manifold and fixed blocks.
-void add_rotation_block(ceres::Problem& problem, CostStorage& storage, const RotationNormalEquations& sums,
-                        double* q_xyzw, double* gyro_bias, double* time_offset, ceres::Manifold* quaternion_manifold,
-                        const SolverOptions& options);
-
-// A rotation-only problem over `intervals` (robust loss per interval from `options`); the
-// intervals, blocks and manifold must outlive it.
-struct RotationProblem {
-  CostStorage costs;
-  std::unique_ptr<RotationNormalEquations> sums;
-  std::unique_ptr<ceres::Problem> problem;
-};
-std::unique_ptr<RotationProblem> make_rotation_problem(const std::vector<RotationInterval>& intervals, double* q_xyzw,
-                                                       double* gyro_bias, double* time_offset,
-                                                       ceres::Manifold* quaternion_manifold, const SolverOptions& options);
-
 // Score correlation times (residual_correlation.hpp) of the rotation rows at `x`, per parameter:
 // rotation.x/y/z, gyro_bias.x/y/z, time_offset_s.
 std::map<std::string, double> rotation_score_correlation_times(const std::vector<RotationInterval>& intervals,
                                                                const Step1State& x, double loss_scale);
-
-// The step-1 global blocks that are not fixed, with their tangent names.
-std::vector<GlobalBlock> step1_global_blocks(double* q_xyzw, double* gyro_bias, double* time_offset,
-                                             const SolverOptions& options);
 
 }  // namespace camimu

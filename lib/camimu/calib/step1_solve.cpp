@@ -15,6 +15,7 @@
 #include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/calib/step1.hpp"
+#include "camimu/calib/step1_problem.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/units.hpp"

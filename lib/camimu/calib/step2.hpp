@@ -11,7 +11,7 @@
 #include "camimu/calib/solver_options.hpp"
 #include "camimu/calib/step1.hpp"
 #include "camimu/calib/step2_interval.hpp"
-#include "camimu/calib/translation_cost.hpp"
+#include "camimu/calib/translation_residual.hpp"
 #include "camimu/core/result.hpp"
 
 namespace camimu {

@@ -7,6 +7,7 @@
 
 #include "camimu/calib/predicted_intervals.hpp"
 #include "camimu/calib/residual_correlation.hpp"
+#include "camimu/calib/step1_problem.hpp"
 #include "camimu/calib/step2_solve.hpp"
 #include "camimu/core/residual_stats.hpp"
 

@@ -31,7 +31,7 @@
 
 #include <Eigen/Geometry>
 
-#include "camimu/calib/translation_cost.hpp"
+#include "camimu/calib/translation_residual.hpp"
 #include "camimu/core/result.hpp"
 
 namespace camimu {

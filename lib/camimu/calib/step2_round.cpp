@@ -7,6 +7,7 @@
 #include <string>
 
 #include "camimu/calib/hold_prior.hpp"
+#include "camimu/calib/step1_problem.hpp"
 #include "camimu/calib/step2_solve.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/parallel.hpp"
