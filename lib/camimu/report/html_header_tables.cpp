@@ -193,13 +193,7 @@ void checks_table(std::string& h, const CalibrationResult& r) {
 
 void warnings_list(std::string& h, const CalibrationResult& r) {
   h += "<section><h2>Warnings</h2>";
-  if (r.warnings.empty()) {
-    h += "<p class=\"note\">none</p>";
-  } else {
-    h += "<ul class=\"warn\">";
-    for (const auto& w : r.warnings) h += "<li>" + esc(w) + "</li>";
-    h += "</ul>";
-  }
+  list_or_none(h, r.warnings, "warn");
   h += "</section>\n";
 }
 

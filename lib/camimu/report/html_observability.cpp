@@ -35,13 +35,7 @@ std::string observability_section(const CalibrationResult& r) {
     h += "</table>";
   }
   h += "<h3>Advice</h3>";
-  if (o.advice.empty()) {
-    h += "<p class=\"note\">none</p>";
-  } else {
-    h += "<ul>";
-    for (const auto& a : o.advice) h += "<li>" + esc(a) + "</li>";
-    h += "</ul>";
-  }
+  list_or_none(h, o.advice);
   h += "<table class=\"grid\"><tr><th>per IMU axis</th><th>x</th><th>y</th><th>z</th></tr>";
   auto axis_row = [&](const char* name, const Eigen::Vector3d& v) {
     h += "<tr><th>" + std::string(name) + "</th><td>" + fmt(v.x(), "%.4g") + "</td><td>" + fmt(v.y(), "%.4g") +

@@ -44,4 +44,14 @@ void row(std::string& h, const std::string& name, const std::string& value_html,
 
 std::string code(const std::string& s) { return "<code>" + esc(s) + "</code>"; }
 
+void list_or_none(std::string& h, const std::vector<std::string>& items, const std::string& ul_class) {
+  if (items.empty()) {
+    h += "<p class=\"note\">none</p>";
+    return;
+  }
+  h += ul_class.empty() ? "<ul>" : "<ul class=\"" + ul_class + "\">";
+  for (const auto& x : items) h += "<li>" + esc(x) + "</li>";
+  h += "</ul>";
+}
+
 }  // namespace camimu::html

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace camimu::html {
 
@@ -15,5 +16,7 @@ std::string opt1(const std::optional<double>& v, const char* f = "%.6g");       
 std::string code(const std::string& s);  // <code>escaped</code>
 // One <tr> of a "kv" table: escaped name, value as given (HTML), escaped note.
 void row(std::string& h, const std::string& name, const std::string& value_html, const std::string& note = "");
+// The items as an escaped <ul> (with `ul_class` when not empty), or a "none" note when empty.
+void list_or_none(std::string& h, const std::vector<std::string>& items, const std::string& ul_class = "");
 
 }  // namespace camimu::html
