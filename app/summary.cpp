@@ -44,8 +44,8 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
                  1e3 * r.position_residuals->after.rms);
   size_t weak = 0, unobs = 0;
   for (const auto& p : r.observability.parameters) {
-    weak += p.verdict == "weak";
-    unobs += p.verdict == "unobservable";
+    weak += p.verdict == Verdict::weak;
+    unobs += p.verdict == Verdict::unobservable;
   }
   std::fprintf(out, "  observability: %zu weak, %zu unobservable parameter components\n", weak, unobs);
   std::fprintf(out, "  solver: %d iterations, %s, %.3f s\n", r.solver.iterations, r.solver.termination.c_str(),

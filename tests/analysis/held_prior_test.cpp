@@ -183,7 +183,7 @@ TEST(HeldPrior, HeldSolveAnalysisPropagatesTheLeverArmPriorIntoYaw) {
   for (const auto& p : r.observability.parameters)
     if (p.name == "rotation.z") yaw = &p;
   ASSERT_NE(yaw, nullptr);
-  EXPECT_EQ(yaw->verdict, "weak");
+  EXPECT_EQ(yaw->verdict, Verdict::weak);
   EXPECT_NE(yaw->note.find("determined only given the held translation_m.z prior: moves 0.05 deg per mm"), std::string::npos)
       << yaw->note;
   ASSERT_EQ(r.observability.held_prior_dependence.size(), 1u);

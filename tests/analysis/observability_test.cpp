@@ -18,7 +18,7 @@ namespace {
 
 std::map<std::string, std::string> verdicts(const CalibrationResult& r) {
   std::map<std::string, std::string> v;
-  for (const auto& p : r.observability.parameters) v[p.name] = p.verdict;
+  for (const auto& p : r.observability.parameters) v[p.name] = verdict_name(p.verdict);
   return v;
 }
 
@@ -35,8 +35,8 @@ TEST(Observability, FullPresetEverythingObservable) {
   const CalibrationResult r = run_preset("full", &d);
   EXPECT_EQ(r.status, "ok");
   for (const auto& p : r.observability.parameters)
-    if (p.verdict != "fixed") {
-      EXPECT_EQ(p.verdict, "observable") << p.name << ": " << p.note;
+    if (p.verdict != Verdict::fixed) {
+      EXPECT_EQ(p.verdict, Verdict::observable) << p.name << ": " << p.note;
     }
   EXPECT_GT(r.observability.time_offset_excitation_snr, 10.0);
   EXPECT_TRUE(r.observability.held_prior_dependence.empty());  // nothing held, nothing propagated
@@ -140,12 +140,12 @@ TEST(Observability, ConstantRateRotationAboutTheAxisIsNotReported) {
   for (const char* name : {"rotation.x", "rotation.y", "rotation.z", "gravity.tangent_a", "gravity.tangent_b"}) {
     const ParameterObservability* p = find_parameter(r, name);
     ASSERT_NE(p, nullptr) << name;
-    EXPECT_EQ(p->verdict, "unobservable") << name;
+    EXPECT_EQ(p->verdict, Verdict::unobservable) << name;
     EXPECT_NE(p->note.find("exact symmetry"), std::string::npos) << name << ": " << p->note;
   }
   EXPECT_FALSE(r.sigma.rotation_deg.has_value());
   EXPECT_FALSE(r.sigma.gravity_direction_deg.has_value());
-  EXPECT_EQ(find_parameter(r, "time_offset_s")->verdict, "unobservable");
+  EXPECT_EQ(find_parameter(r, "time_offset_s")->verdict, Verdict::unobservable);
   bool advised = false;
   for (const auto& a : o.advice) advised = advised || a.find("about the rotation axis") != std::string::npos;
   EXPECT_TRUE(advised);
@@ -196,7 +196,7 @@ TEST(Observability, ConstantRateWithUnderstatedCameraNoise) {
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
   ASSERT_TRUE(r.observability.cross_axis_accel_snr.has_value());
   EXPECT_LT(*r.observability.cross_axis_accel_snr, 3.0);
-  EXPECT_EQ(find_parameter(r, "rotation.z")->verdict, "unobservable");
+  EXPECT_EQ(find_parameter(r, "rotation.z")->verdict, Verdict::unobservable);
   EXPECT_FALSE(r.sigma.rotation_deg.has_value());
 }
 

@@ -47,10 +47,10 @@ void expect_all_observable(const CalibrationResult& r) {
   ASSERT_FALSE(r.observability.parameters.empty());
   std::set<std::string> observable;
   for (const auto& p : r.observability.parameters) {
-    std::cout << "  observability " << p.name << ": " << p.verdict << " (score " << p.score << ")" << std::endl;
-    if (p.verdict == "fixed" || p.verdict == "not_estimated") continue;
-    EXPECT_EQ(p.verdict, "observable") << p.name << " " << p.note;
-    if (p.verdict == "observable") observable.insert(p.name);
+    std::cout << "  observability " << p.name << ": " << verdict_name(p.verdict) << " (score " << p.score << ")" << std::endl;
+    if (p.verdict == Verdict::fixed || p.verdict == Verdict::not_estimated) continue;
+    EXPECT_EQ(p.verdict, Verdict::observable) << p.name << " " << p.note;
+    if (p.verdict == Verdict::observable) observable.insert(p.name);
   }
   for (const char* name : {"rotation.x", "rotation.y", "rotation.z", "time_offset_s", "gyro_bias.x",
                            "translation_m.x", "translation_m.y", "translation_m.z", "accel_bias_mps2.x"})

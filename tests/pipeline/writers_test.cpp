@@ -40,8 +40,8 @@ CalibrationResult sample_result() {
   r.rotation_residuals.before = {500, 1.5, 1.2, 1.1, 3.0, 4.5};
   r.rotation_residuals.after = {498, 0.05, 0.04, 0.035, 0.09, 0.2};
   r.observability.analysed = true;
-  r.observability.parameters.push_back({"rotation", "observable", 1.0, ""});
-  r.observability.parameters.push_back({"time_offset_s", "weak", 0.005, "little rotation"});
+  r.observability.parameters.push_back({"rotation", Verdict::observable, 1.0, ""});
+  r.observability.parameters.push_back({"time_offset_s", Verdict::weak, 0.005, "little rotation"});
   r.solver.iterations = 17;
   r.solver.converged = true;
   r.solver.termination = "CONVERGENCE";

@@ -66,8 +66,8 @@ CalibrationResult synthetic_result(size_t n) {
   r.alignment.coarse_time_offset_s = 0.01;
   r.alignment.peak_correlation = 0.98;
   r.observability.analysed = true;
-  r.observability.parameters.push_back({"rotation", "observable", 1.0, ""});
-  r.observability.parameters.push_back({"time_offset_s", "weak", 0.01, "little motion \"quoted\" <b>"});
+  r.observability.parameters.push_back({"rotation", Verdict::observable, 1.0, ""});
+  r.observability.parameters.push_back({"time_offset_s", Verdict::weak, 0.01, "little motion \"quoted\" <b>"});
   r.observability.rotation_excitation_deg = Eigen::Vector3d(100, 200, 50);
   r.observability.advice.push_back("rotate more about z & y");
   r.warnings.push_back("a warning with </script><b>markup</b> & \"quotes\"\n and a newline");

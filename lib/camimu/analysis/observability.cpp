@@ -108,16 +108,16 @@ ParameterVerdicts analyse_information(const Information& info, const Information
     p.score = score;
     std::ostringstream note;
     if (score < th.unobservable || sigma > 100 * res) {
-      p.verdict = "unobservable";
+      p.verdict = Verdict::unobservable;
       if (d(i) == 0) note << "the data carry no information on it";
       else if (score < th.unobservable) note << "confounded with other parameters";
       else note << "1-sigma " << sigma << " is far above the " << res << " that matters";
     } else if (score < th.weak || sigma > 10 * res) {
-      p.verdict = "weak";
+      p.verdict = Verdict::weak;
       if (score < th.weak) note << "strongly correlated with other parameters";
       else note << "1-sigma " << sigma << " is large against the " << res << " that matters";
     } else {
-      p.verdict = "observable";
+      p.verdict = Verdict::observable;
     }
     p.note = note.str();
     out.per_dimension.push_back(p);
@@ -232,7 +232,7 @@ void fill_sigmas(const ParameterVerdicts& pv, CalibrationResult& r) {
     Eigen::Vector3d s;
     for (int k = 0; k < 3; ++k) {
       const size_t i = it->second[static_cast<size_t>(k)];
-      if (pv.per_dimension[i].verdict == "unobservable") return std::nullopt;
+      if (pv.per_dimension[i].verdict == Verdict::unobservable) return std::nullopt;
       s(k) = std::sqrt(pv.covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i))) * unit;
     }
     return s;
@@ -242,7 +242,7 @@ void fill_sigmas(const ParameterVerdicts& pv, CalibrationResult& r) {
     if (it == groups.end()) return std::nullopt;
     double worst = 0;
     for (size_t i : it->second) {
-      if (pv.per_dimension[i].verdict == "unobservable") return std::nullopt;
+      if (pv.per_dimension[i].verdict == Verdict::unobservable) return std::nullopt;
       worst = std::max(worst, std::sqrt(pv.covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i))));
     }
     return worst * unit;
@@ -275,7 +275,7 @@ void fill_hold_directions(const Information& P, const ParameterVerdicts& pv, con
     if (lam < 1e-12 * lam_max || pv.variance_factor / std::max(lam, 1e-300) > 1e4) dirs.push_back(eig.eigenvectors().col(k));
   }
   for (size_t i = 0; i < pv.per_dimension.size(); ++i)
-    if (pv.per_dimension[i].name == "time_offset_s" && pv.per_dimension[i].verdict == "unobservable") {
+    if (pv.per_dimension[i].name == "time_offset_s" && pv.per_dimension[i].verdict == Verdict::unobservable) {
       Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
       e(static_cast<Eigen::Index>(i)) = 1.0;
       dirs.push_back(e);

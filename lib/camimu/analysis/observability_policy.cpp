@@ -76,8 +76,8 @@ void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& grav
     if (p.name == "translation_m.z") c = dp.z();
     if (p.name == "gravity.tangent_a") c = g_tangent.x();
     if (p.name == "gravity.tangent_b") c = g_tangent.y();
-    if (std::abs(c) < 0.1 || p.verdict == "unobservable") continue;  // an unobservable one keeps its reason
-    p.verdict = "unobservable";
+    if (std::abs(c) < 0.1 || p.verdict == Verdict::unobservable) continue;  // an unobservable one keeps its reason
+    p.verdict = Verdict::unobservable;
     p.note = why.str();
   }
 }
@@ -90,11 +90,11 @@ void mark_time_offset_excitation(double snr, ParameterVerdicts& pv) {
     std::ostringstream note;
     note.precision(3);
     if (snr < 3.0) {
-      p.verdict = "unobservable";
+      p.verdict = Verdict::unobservable;
       note << "the angular rate barely changes (excitation " << snr << "x the gyro noise; needs > 10)";
       p.note = note.str();
-    } else if (snr < 10.0 && p.verdict == "observable") {
-      p.verdict = "weak";
+    } else if (snr < 10.0 && p.verdict == Verdict::observable) {
+      p.verdict = Verdict::weak;
       note << "little angular acceleration (excitation " << snr << "x the gyro noise)";
       p.note = note.str();
     }
@@ -136,7 +136,7 @@ void apply_held_prior(const Information& data, const HoldSpec& spec, const HeldP
   }
   std::vector<bool> skip(spec.names.size());
   for (size_t i = 0; i < skip.size(); ++i)
-    skip[i] = pv.per_dimension[i].verdict == "unobservable" ||
+    skip[i] = pv.per_dimension[i].verdict == Verdict::unobservable ||
               spec.directions.col(static_cast<Eigen::Index>(i)).cwiseAbs().maxCoeff() > 0.5;
   // Listed from a tenth of the resolution per prior sigma; noted from one resolution.
   r.observability.held_prior_dependence = held_dependences(prop, spec, skip, 0.1);
@@ -151,8 +151,8 @@ void apply_held_prior(const Information& data, const HoldSpec& spec, const HeldP
     const std::string note = "determined only given the held " + d.held + " prior: moves " + rate_text(d) + " of it (" +
                              prior_text(d) + " is included in its sigma)";
     p.note = p.note.empty() ? note : note + "; " + p.note;
-    if (p.verdict == "observable" && std::sqrt(std::max(0.0, prop.covariance(i, i))) > 10 * spec.resolution(i))
-      p.verdict = "weak";
+    if (p.verdict == Verdict::observable && std::sqrt(std::max(0.0, prop.covariance(i, i))) > 10 * spec.resolution(i))
+      p.verdict = Verdict::weak;
     strong[d.held].push_back(&d);
   }
   for (const auto& [held, deps] : strong) {
@@ -178,21 +178,21 @@ void apply_held_prior(const Information& data, const HoldSpec& spec, const HeldP
 }
 
 void add_fixed_parameters(const SolverOptions& so, bool estimate_full, ObservabilityReport& o) {
-  auto add_state = [&](const std::string& name, const std::string& verdict, const std::string& note) {
+  auto add_state = [&](const std::string& name, Verdict verdict, const std::string& note) {
     ParameterObservability p;
     p.name = name;
     p.verdict = verdict;
     p.note = note;
     o.parameters.push_back(p);
   };
-  if (so.fix_rotation) add_state("rotation", "fixed", "held at the configured value");
-  if (so.fix_gyro_bias) add_state("gyro_bias", "fixed", "held at the configured value");
-  if (so.fix_time_offset) add_state("time_offset_s", "fixed", "held at the configured value");
+  if (so.fix_rotation) add_state("rotation", Verdict::fixed, "held at the configured value");
+  if (so.fix_gyro_bias) add_state("gyro_bias", Verdict::fixed, "held at the configured value");
+  if (so.fix_time_offset) add_state("time_offset_s", Verdict::fixed, "held at the configured value");
   if (!estimate_full) {
-    add_state("translation_m", "not_estimated", "rotation-only run");
+    add_state("translation_m", Verdict::not_estimated, "rotation-only run");
   } else {
-    if (so.fix_translation) add_state("translation_m", "fixed", "held at the configured value");
-    if (!so.free_scale) add_state("scale", "fixed", "scale: fixed (metric trajectory)");
+    if (so.fix_translation) add_state("translation_m", Verdict::fixed, "held at the configured value");
+    if (!so.free_scale) add_state("scale", Verdict::fixed, "scale: fixed (metric trajectory)");
   }
 }
 
@@ -200,7 +200,7 @@ bool advise_unobservable(const ParameterVerdicts& pv, const SingleAxisCheck& axi
   bool degenerate = false;
   std::map<std::string, bool> advised;
   for (const auto& p : pv.per_dimension) {
-    if (p.verdict != "unobservable") continue;
+    if (p.verdict != Verdict::unobservable) continue;
     degenerate = true;
     const std::string g = group_of(p.name);
     if (advised[g]) continue;

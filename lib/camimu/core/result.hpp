@@ -38,10 +38,14 @@ struct InputSummary {
   TopicSource topic;  // the recording's topic the series came from (empty topic: a text file)
 };
 
-// Per-parameter verdict of the observability analysis.
+// Per-parameter verdict of the observability analysis (docs/observability.md); verdict_name
+// gives the word written to calibration.yaml and report.html.
+enum class Verdict { observable, weak, unobservable, fixed, not_estimated };
+const char* verdict_name(Verdict v);
+
 struct ParameterObservability {
   std::string name;      // e.g. "rotation", "translation_m.x", "time_offset_s"
-  std::string verdict;   // observable | weak | unobservable | fixed | not_estimated
+  Verdict verdict = Verdict::observable;
   double score = 0;      // normalised, 1 = as well determined as the best parameter direction
   std::string note;
 };

@@ -124,8 +124,8 @@ void keep_unobservable(const ObservabilityReport& first, CalibrationResult& h) {
   for (auto& p : h.observability.parameters) {
     auto it = std::find_if(first.parameters.begin(), first.parameters.end(),
                            [&](const ParameterObservability& q) { return q.name == p.name; });
-    if (it != first.parameters.end() && it->verdict == "unobservable") p = *it;
-    if (p.verdict == "unobservable") groups.push_back(p.name.substr(0, p.name.find('.')));
+    if (it != first.parameters.end() && it->verdict == Verdict::unobservable) p = *it;
+    if (p.verdict == Verdict::unobservable) groups.push_back(p.name.substr(0, p.name.find('.')));
   }
   CalibrationResult::Sigma& s = h.sigma;
   for (const std::string& g : groups) {
@@ -388,7 +388,7 @@ CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
   hold.gyro_bias_radps = config.solver.initial_gyro_bias_radps.value_or(s1.initial.gyro_bias_radps);
   bool offset_held = false;
   for (const auto& p : r.observability.parameters)
-    offset_held = offset_held || (p.name == "time_offset_s" && p.verdict == "unobservable");
+    offset_held = offset_held || (p.name == "time_offset_s" && p.verdict == Verdict::unobservable);
   hold.time_offset_s = config.solver.initial_time_offset_s.value_or(offset_held ? 0.0 : s1.initial.time_offset_s);
   if (offset_held) held.solver.initial_time_offset_s = hold.time_offset_s;
   hold.p_imu_cam_m = config.solver.initial_p_imu_cam_m.value_or(Eigen::Vector3d::Zero());
@@ -432,7 +432,7 @@ CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
   for (auto& stage : h.solver.stage_times_s) stage.first = "held_" + stage.first;
   h.solver.stage_times_s.insert(h.solver.stage_times_s.begin(), r.solver.stage_times_s.begin(), r.solver.stage_times_s.end());
   for (auto& p : h.observability.parameters) {
-    if (p.verdict != "unobservable") continue;
+    if (p.verdict != Verdict::unobservable) continue;
     const std::string g = p.name.substr(0, p.name.find('.'));
     std::string value = g == "time_offset_s" ? fmt(hold.time_offset_s) + " s" :
                         g == "translation_m" ? "the prior p_imu_cam_m = [" + fmt(hold.p_imu_cam_m.x()) + ", " +

@@ -203,7 +203,7 @@ void emit_observability(YAML::Emitter& e, const CalibrationResult& r) {
   e << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
   for (const auto& p : o.parameters) {
     e << YAML::Key << p.name << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "verdict"
-      << YAML::Value << p.verdict << YAML::Key << "score" << YAML::Value << p.score;
+      << YAML::Value << verdict_name(p.verdict) << YAML::Key << "score" << YAML::Value << p.score;
     if (!p.note.empty()) e << YAML::Key << "note" << YAML::Value << p.note;
     e << YAML::EndMap;
   }

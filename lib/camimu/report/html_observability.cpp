@@ -8,10 +8,14 @@
 namespace camimu::html {
 namespace {
 
-std::string verdict_class(const std::string& v) {
-  if (v == "observable") return "ok";
-  if (v == "weak") return "weak";
-  if (v == "unobservable") return "bad";
+std::string verdict_class(Verdict v) {
+  switch (v) {
+    case Verdict::observable: return "ok";
+    case Verdict::weak: return "weak";
+    case Verdict::unobservable: return "bad";
+    case Verdict::fixed:
+    case Verdict::not_estimated: break;
+  }
   return "muted";
 }
 
@@ -26,7 +30,7 @@ std::string observability_section(const CalibrationResult& r) {
        ".</p><table class=\"grid\"><tr><th>parameter</th><th>verdict</th><th>score</th><th>note</th></tr>\n";
   for (const auto& p : o.parameters)
     h += "<tr><td>" + code(p.name) + "</td><td><span class=\"badge " + verdict_class(p.verdict) + "\">" +
-         esc(p.verdict) + "</span></td><td>" + fmt(p.score, "%.3g") + "</td><td>" + esc(p.note) + "</td></tr>\n";
+         esc(verdict_name(p.verdict)) + "</span></td><td>" + fmt(p.score, "%.3g") + "</td><td>" + esc(p.note) + "</td></tr>\n";
   h += "</table>";
   if (!o.weakest_directions.empty()) {
     h += "<h3>Weakest directions</h3><table class=\"grid\"><tr><th>lambda / lambda_max</th><th>direction</th></tr>";

@@ -1,0 +1,16 @@
+#include "camimu/core/result.hpp"
+
+namespace camimu {
+
+const char* verdict_name(Verdict v) {
+  switch (v) {
+    case Verdict::observable: return "observable";
+    case Verdict::weak: return "weak";
+    case Verdict::unobservable: return "unobservable";
+    case Verdict::fixed: return "fixed";
+    case Verdict::not_estimated: return "not_estimated";
+  }
+  return "unknown";
+}
+
+}  // namespace camimu
