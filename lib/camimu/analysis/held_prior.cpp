@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "camimu/core/units.hpp"
@@ -12,19 +13,23 @@ namespace camimu {
 namespace {
 
 
-std::string group_of(const std::string& name) { return name.substr(0, name.find('.')); }
 
 // Display unit of a parameter group (calibration.yaml's): value_display = value_tangent * per_tangent.
 struct DisplayUnit {
   std::string unit;
   double per_tangent = 1.0;
 };
-DisplayUnit display_unit(const std::string& group) {
-  if (group == "rotation" || group == "gravity") return {"deg", kRadToDeg};
-  if (group == "translation_m") return {"m", 1.0};
-  if (group == "time_offset_s") return {"s", 1.0};
-  if (group == "gyro_bias") return {"rad/s", 1.0};
-  if (group == "accel_bias_mps2") return {"m/s^2", 1.0};
+DisplayUnit display_unit(ParameterGroup group) {
+  switch (group) {
+    case ParameterGroup::rotation:
+    case ParameterGroup::gravity: return {"deg", kRadToDeg};
+    case ParameterGroup::translation: return {"m", 1.0};
+    case ParameterGroup::time_offset: return {"s", 1.0};
+    case ParameterGroup::gyro_bias: return {"rad/s", 1.0};
+    case ParameterGroup::accel_bias: return {"m/s^2", 1.0};
+    case ParameterGroup::scale:
+    case ParameterGroup::other: break;
+  }
   return {"1", 1.0};
 }
 
@@ -43,13 +48,13 @@ Eigen::MatrixXd scaled_pseudo_inverse(const Eigen::MatrixXd& A) {
   return d.asDiagonal() * eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * d.asDiagonal();
 }
 
-// The group a held direction lies in ("" when it mixes groups): components above 1 %.
-std::string direction_group(const HoldSpec& spec, Eigen::Index k) {
-  std::string g;
+// The group a held direction lies in (none when it mixes groups): components above 1 %.
+std::optional<ParameterGroup> direction_group(const HoldSpec& spec, Eigen::Index k) {
+  std::optional<ParameterGroup> g;
   for (Eigen::Index i = 0; i < spec.directions.cols(); ++i) {
     if (std::abs(spec.directions(k, i)) <= 0.01) continue;
-    const std::string gi = group_of(spec.names[static_cast<size_t>(i)]);
-    if (!g.empty() && gi != g) return "";
+    const ParameterGroup gi = parameter_group(spec.names[static_cast<size_t>(i)]);
+    if (g && gi != *g) return std::nullopt;
     g = gi;
   }
   return g;
@@ -71,13 +76,13 @@ Eigen::VectorXd prior_sigma_per_dimension(const std::vector<std::string>& names,
   const HeldPriorSigmas s = resolve_held_prior_sigmas(sigmas, false);  // no-op when resolved
   Eigen::VectorXd out(static_cast<Eigen::Index>(names.size()));
   for (size_t i = 0; i < names.size(); ++i) {
-    const std::string g = group_of(names[i]);
+    const ParameterGroup g = parameter_group(names[i]);
     double v = 0.1;  // gravity direction [rad], log scale
-    if (g == "rotation") v = *s.rotation_deg / kRadToDeg;
-    else if (g == "gyro_bias") v = *s.gyro_bias_radps;
-    else if (g == "time_offset_s") v = *s.time_offset_s;
-    else if (g == "translation_m") v = *s.translation_m;
-    else if (g == "accel_bias_mps2") v = *s.accel_bias_mps2;
+    if (g == ParameterGroup::rotation) v = *s.rotation_deg / kRadToDeg;
+    else if (g == ParameterGroup::gyro_bias) v = *s.gyro_bias_radps;
+    else if (g == ParameterGroup::time_offset) v = *s.time_offset_s;
+    else if (g == ParameterGroup::translation) v = *s.translation_m;
+    else if (g == ParameterGroup::accel_bias) v = *s.accel_bias_mps2;
     out(static_cast<Eigen::Index>(i)) = v;
   }
   return out;
@@ -133,13 +138,13 @@ std::vector<HeldDependence> held_dependences(const HeldPropagation& prop, const 
                                              const std::vector<bool>& skip, double min_fraction) {
   std::vector<HeldDependence> out;
   for (Eigen::Index k = 0; k < spec.directions.rows(); ++k) {
-    const std::string hg = direction_group(spec, k);
+    const std::optional<ParameterGroup> hg = direction_group(spec, k);
     // Held coordinate in its own unit: z-units times the group's resolution (all components share
     // it); a direction mixing groups is expressed per prior sigma instead.
     double held_res = 0;
-    for (Eigen::Index i = 0; i < spec.directions.cols() && !hg.empty(); ++i)
-      if (group_of(spec.names[static_cast<size_t>(i)]) == hg) held_res = spec.resolution(i);
-    const DisplayUnit hu = display_unit(hg);
+    for (Eigen::Index i = 0; i < spec.directions.cols() && hg; ++i)
+      if (parameter_group(spec.names[static_cast<size_t>(i)]) == *hg) held_res = spec.resolution(i);
+    const DisplayUnit hu = display_unit(hg.value_or(ParameterGroup::other));
     for (Eigen::Index i = 0; i < prop.sensitivity.rows(); ++i) {
       if (skip[static_cast<size_t>(i)]) continue;
       const double shift_tangent = std::abs(prop.sensitivity(i, k)) * prop.held_sigma(k);
@@ -147,10 +152,10 @@ std::vector<HeldDependence> held_dependences(const HeldPropagation& prop, const 
       HeldDependence d;
       d.parameter = spec.names[static_cast<size_t>(i)];
       d.held = held_direction_description(spec, k);
-      const DisplayUnit pu = display_unit(group_of(d.parameter));
+      const DisplayUnit pu = display_unit(parameter_group(d.parameter));
       d.parameter_unit = pu.unit;
       d.shift_per_prior_sigma = shift_tangent * pu.per_tangent;
-      if (hg.empty() || held_res <= 0) {
+      if (!hg || held_res <= 0) {
         d.held_unit = "prior_sigma";
         d.held_prior_sigma = 1.0;
         d.per_held_unit = prop.sensitivity(i, k) * prop.held_sigma(k) * pu.per_tangent;

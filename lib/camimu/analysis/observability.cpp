@@ -17,13 +17,16 @@ namespace {
 
 // Smallest change of each parameter that matters, in its tangent unit.
 double resolution(const std::string& name) {
-  if (name.rfind("rotation", 0) == 0) return 1e-3;          // rad (0.06 deg)
-  if (name.rfind("gyro_bias", 0) == 0) return 1e-3;         // rad/s
-  if (name == "time_offset_s") return 1e-3;                 // s
-  if (name.rfind("translation_m", 0) == 0) return 2e-3;     // m
-  if (name.rfind("gravity", 0) == 0) return 1e-3;           // rad of direction (unit sphere tangent)
-  if (name == "log_scale") return 1e-3;                     // 0.1 %
-  if (name.rfind("accel_bias", 0) == 0) return 2e-2;        // m/s^2
+  switch (parameter_group(name)) {
+    case ParameterGroup::rotation: return 1e-3;     // rad (0.06 deg)
+    case ParameterGroup::gyro_bias: return 1e-3;    // rad/s
+    case ParameterGroup::time_offset: return 1e-3;  // s
+    case ParameterGroup::translation: return 2e-3;  // m
+    case ParameterGroup::gravity: return 1e-3;      // rad of direction (unit sphere tangent)
+    case ParameterGroup::scale: return 1e-3;        // 0.1 % (log scale)
+    case ParameterGroup::accel_bias: return 2e-2;   // m/s^2
+    case ParameterGroup::other: break;
+  }
   return 1.0;
 }
 
@@ -183,10 +186,12 @@ namespace {
 // by less than one). Directions mostly outside both sets (gravity, scale: add_hold_prior has no
 // blocks for them) are left as they are.
 bool in_first_hold_set(const std::string& name) {
-  return name.rfind("rotation", 0) == 0 || name.rfind("gyro_bias", 0) == 0 || name == "time_offset_s";
+  const ParameterGroup g = parameter_group(name);
+  return g == ParameterGroup::rotation || g == ParameterGroup::gyro_bias || g == ParameterGroup::time_offset;
 }
 bool in_second_hold_set(const std::string& name) {
-  return name.rfind("translation_m", 0) == 0 || name.rfind("accel_bias_mps2", 0) == 0;
+  const ParameterGroup g = parameter_group(name);
+  return g == ParameterGroup::translation || g == ParameterGroup::accel_bias;
 }
 
 Eigen::VectorXd shape_held_direction(Eigen::VectorXd v, const std::vector<std::string>& names) {
@@ -224,9 +229,9 @@ void remove_hold_information(const HoldSpec& held, const Step1State& state, cons
 // Sigmas per group from the covariance: a vector parameter's sigma only when every component is
 // determined (not unobservable); scalar groups take their worst component.
 void fill_sigmas(const ParameterVerdicts& pv, CalibrationResult& r) {
-  std::map<std::string, std::vector<size_t>> groups;
-  for (size_t i = 0; i < pv.per_dimension.size(); ++i) groups[group_of(pv.per_dimension[i].name)].push_back(i);
-  auto sig3 = [&](const std::string& g, double unit) -> std::optional<Eigen::Vector3d> {
+  std::map<ParameterGroup, std::vector<size_t>> groups;
+  for (size_t i = 0; i < pv.per_dimension.size(); ++i) groups[parameter_group(pv.per_dimension[i].name)].push_back(i);
+  auto sig3 = [&](ParameterGroup g, double unit) -> std::optional<Eigen::Vector3d> {
     auto it = groups.find(g);
     if (it == groups.end() || it->second.size() != 3) return std::nullopt;
     Eigen::Vector3d s;
@@ -237,7 +242,7 @@ void fill_sigmas(const ParameterVerdicts& pv, CalibrationResult& r) {
     }
     return s;
   };
-  auto sig1 = [&](const std::string& g, double unit) -> std::optional<double> {
+  auto sig1 = [&](ParameterGroup g, double unit) -> std::optional<double> {
     auto it = groups.find(g);
     if (it == groups.end()) return std::nullopt;
     double worst = 0;
@@ -247,13 +252,13 @@ void fill_sigmas(const ParameterVerdicts& pv, CalibrationResult& r) {
     }
     return worst * unit;
   };
-  r.sigma.rotation_deg = sig3("rotation", kRadToDeg);
-  r.sigma.gyro_bias_radps = sig3("gyro_bias", 1.0);
-  r.sigma.time_offset_s = sig1("time_offset_s", 1.0);
-  r.sigma.translation_m = sig3("translation_m", 1.0);
-  r.sigma.accel_bias_mps2 = sig3("accel_bias_mps2", 1.0);
-  r.sigma.gravity_direction_deg = sig1("gravity", kRadToDeg);
-  if (auto s = sig1("log_scale", 1.0)) r.sigma.scale = *s * r.scale;
+  r.sigma.rotation_deg = sig3(ParameterGroup::rotation, kRadToDeg);
+  r.sigma.gyro_bias_radps = sig3(ParameterGroup::gyro_bias, 1.0);
+  r.sigma.time_offset_s = sig1(ParameterGroup::time_offset, 1.0);
+  r.sigma.translation_m = sig3(ParameterGroup::translation, 1.0);
+  r.sigma.accel_bias_mps2 = sig3(ParameterGroup::accel_bias, 1.0);
+  r.sigma.gravity_direction_deg = sig1(ParameterGroup::gravity, kRadToDeg);
+  if (auto s = sig1(ParameterGroup::scale, 1.0)) r.sigma.scale = *s * r.scale;
 }
 
 // The unobservable directions to hold: eigenvectors of the resolution-scaled information

@@ -13,7 +13,6 @@
 
 namespace camimu {
 
-std::string group_of(const std::string& name) { return name.substr(0, name.find('.')); }
 
 std::string short_number(double v) {
   std::ostringstream o;
@@ -159,7 +158,7 @@ void apply_held_prior(const Information& data, const HoldSpec& spec, const HeldP
     bool rotation = false;
     std::string list;
     for (const HeldDependence* d : deps) {
-      rotation = rotation || d->parameter.rfind("rotation", 0) == 0;
+      rotation = rotation || parameter_group(d->parameter) == ParameterGroup::rotation;
       list += (list.empty() ? "" : ", ") + d->parameter + " (" + rate_text(*d) + ")";
     }
     const bool lever_arm = held.find("translation_m") != std::string::npos;
@@ -198,37 +197,37 @@ void add_fixed_parameters(const SolverOptions& so, bool estimate_full, Observabi
 
 bool advise_unobservable(const ParameterVerdicts& pv, const SingleAxisCheck& axis, ObservabilityReport& o) {
   bool degenerate = false;
-  std::map<std::string, bool> advised;
+  std::map<ParameterGroup, bool> advised;
   for (const auto& p : pv.per_dimension) {
     if (p.verdict != Verdict::unobservable) continue;
     degenerate = true;
-    const std::string g = group_of(p.name);
+    const ParameterGroup g = parameter_group(p.name);
     if (advised[g]) continue;
     advised[g] = true;
-    if (g == "rotation" && axis.symmetric)
+    if (g == ParameterGroup::rotation && axis.symmetric)
       o.advice.push_back("R_imu_cam about the rotation axis (IMU frame [" + short_number(axis.axis_imu.x()) + ", " +
                          short_number(axis.axis_imu.y()) + ", " + short_number(axis.axis_imu.z()) +
                          "]) is not determined: all rotation is about that one axis and the IMU does not accelerate "
                          "across it. Rotate about a second axis, or move the sensor sideways while it rotates.");
-    else if (g == "gravity" && axis.symmetric)
+    else if (g == ParameterGroup::gravity && axis.symmetric)
       o.advice.push_back("gravity about the rotation axis is not determined (single-axis rotation without sideways "
                          "acceleration): rotate about a second axis, or move the sensor sideways while it rotates.");
-    else if (g == "rotation")
+    else if (g == ParameterGroup::rotation)
       o.advice.push_back("R_imu_cam is not determined: rotate the sensor about at least two different axes.");
-    else if (g == "time_offset_s")
+    else if (g == ParameterGroup::time_offset)
       o.advice.push_back("time_offset_s is not determined: vary the angular rate (accelerate and decelerate the "
                          "rotation, e.g. shake about several axes); a constant rate cannot reveal a time shift.");
-    else if (g == "gyro_bias")
+    else if (g == ParameterGroup::gyro_bias)
       o.advice.push_back("the gyro bias is not determined: record rotation about all axes with varying rate.");
-    else if (g == "translation_m")
+    else if (g == ParameterGroup::translation)
       o.advice.push_back("p_imu_cam (" + p.name + ") is not determined: rotate about at least two non-parallel axes "
                          "(a yaw-only or planar motion leaves the translation along the rotation axis free).");
-    else if (g == "accel_bias_mps2")
+    else if (g == ParameterGroup::accel_bias)
       o.advice.push_back("the accelerometer bias (" + p.name + ") is not determined: tilt the sensor (roll and pitch) "
                          "so gravity is seen along different IMU axes; or fix it with accel_bias.fixed: true.");
-    else if (g == "gravity")
+    else if (g == ParameterGroup::gravity)
       o.advice.push_back("gravity is not determined: tilt the sensor about two horizontal axes.");
-    else if (g == "log_scale")
+    else if (g == ParameterGroup::scale)
       o.advice.push_back("the trajectory scale is not determined: accelerate the camera (change speed/direction).");
   }
   return degenerate;

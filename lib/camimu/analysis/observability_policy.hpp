@@ -12,9 +12,6 @@
 
 namespace camimu {
 
-// "rotation.x" -> "rotation": the parameter group a tangent dimension belongs to.
-std::string group_of(const std::string& name);
-
 // Two significant digits, for notes, advice and debug lines.
 std::string short_number(double v);
 

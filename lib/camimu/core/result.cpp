@@ -13,4 +13,16 @@ const char* verdict_name(Verdict v) {
   return "unknown";
 }
 
+ParameterGroup parameter_group(const std::string& name) {
+  const std::string g = name.substr(0, name.find('.'));
+  if (g == "rotation") return ParameterGroup::rotation;
+  if (g == "gyro_bias") return ParameterGroup::gyro_bias;
+  if (g == "time_offset_s") return ParameterGroup::time_offset;
+  if (g == "translation_m") return ParameterGroup::translation;
+  if (g == "accel_bias_mps2") return ParameterGroup::accel_bias;
+  if (g == "gravity") return ParameterGroup::gravity;
+  if (g == "log_scale" || g == "scale") return ParameterGroup::scale;
+  return ParameterGroup::other;
+}
+
 }  // namespace camimu

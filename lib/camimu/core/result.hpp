@@ -43,6 +43,12 @@ struct InputSummary {
 enum class Verdict { observable, weak, unobservable, fixed, not_estimated };
 const char* verdict_name(Verdict v);
 
+// The group of a tangent parameter name: "rotation.x" rotation, "gyro_bias.y" gyro_bias,
+// "time_offset_s" time_offset, "translation_m.z" translation, "accel_bias_mps2.x" accel_bias,
+// "gravity.0" gravity, "log_scale" (or "scale") scale; anything else other.
+enum class ParameterGroup { rotation, gyro_bias, time_offset, translation, accel_bias, gravity, scale, other };
+ParameterGroup parameter_group(const std::string& name);
+
 struct ParameterObservability {
   std::string name;      // e.g. "rotation", "translation_m.x", "time_offset_s"
   Verdict verdict = Verdict::observable;

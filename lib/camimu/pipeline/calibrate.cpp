@@ -399,7 +399,7 @@ CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
   for (Eigen::Index k = 0; k < hold.directions.rows(); ++k) {
     double rotation_part = 0;
     for (Eigen::Index i = 0; i < hold.directions.cols(); ++i)
-      if (hold.names[static_cast<size_t>(i)].rfind("rotation", 0) == 0) rotation_part += std::pow(hold.directions(k, i), 2);
+      if (parameter_group(hold.names[static_cast<size_t>(i)]) == ParameterGroup::rotation) rotation_part += std::pow(hold.directions(k, i), 2);
     if (rotation_part > 0.25) held.solver.initial_q_imu_cam = hold.q_imu_cam;
   }
   held.solver.hold = hold;
@@ -433,17 +433,17 @@ CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
   h.solver.stage_times_s.insert(h.solver.stage_times_s.begin(), r.solver.stage_times_s.begin(), r.solver.stage_times_s.end());
   for (auto& p : h.observability.parameters) {
     if (p.verdict != Verdict::unobservable) continue;
-    const std::string g = p.name.substr(0, p.name.find('.'));
-    std::string value = g == "time_offset_s" ? fmt(hold.time_offset_s) + " s" :
-                        g == "translation_m" ? "the prior p_imu_cam_m = [" + fmt(hold.p_imu_cam_m.x()) + ", " +
+    const ParameterGroup g = parameter_group(p.name);
+    std::string value = g == ParameterGroup::time_offset ? fmt(hold.time_offset_s) + " s" :
+                        g == ParameterGroup::translation ? "the prior p_imu_cam_m = [" + fmt(hold.p_imu_cam_m.x()) + ", " +
                                                    fmt(hold.p_imu_cam_m.y()) + ", " + fmt(hold.p_imu_cam_m.z()) + "]" :
-                        g == "accel_bias_mps2" ? "the prior accel_bias_mps2 = [" + fmt(hold.accel_bias_mps2.x()) + ", " +
+                        g == ParameterGroup::accel_bias ? "the prior accel_bias_mps2 = [" + fmt(hold.accel_bias_mps2.x()) + ", " +
                                                      fmt(hold.accel_bias_mps2.y()) + ", " + fmt(hold.accel_bias_mps2.z()) + "]" :
                                                "its initial value";
     // Gravity has no hold of its own: it follows the held directions (the rotation about a
     // single axis).
     p.note += (p.note.empty() ? "" : "; ") +
-              (g == "gravity" ? std::string("follows the held directions (not estimated)")
+              (g == ParameterGroup::gravity ? std::string("follows the held directions (not estimated)")
                               : std::string("held at ") + value + " (not estimated)");
   }
   return h;
