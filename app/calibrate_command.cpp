@@ -25,8 +25,8 @@ struct CalibrateArgs {
   bool no_report = false, no_residuals_csv = false, allow_degenerate = false;
   bool fix_time_offset = false, fix_rotation = false, fix_gyro_bias = false, fix_translation = false,
        fix_accel_bias = false;
-  std::optional<double> time_offset_window_s, initial_time_offset_s, rotation_noise_deg, position_noise_m,
-      gyro_noise, accel_noise, gravity_norm;
+  std::optional<double> time_offset_window_s, initial_time_offset_s, rotation_noise_deg, position_noise_m, gyro_noise,
+      accel_noise, gravity_norm;
   std::optional<double> max_rotation_residual_deg, max_sigma_rotation_deg, max_sigma_time_offset_s,
       max_sigma_translation_m;
   std::string loss;
@@ -52,7 +52,8 @@ CalibrateConfig make_config(const CalibrateArgs& a) {
   if (a.gyro_noise) c.solver.imu_noise.gyro_noise_density_radps_sqrthz = *a.gyro_noise;
   if (a.accel_noise) c.solver.imu_noise.accel_noise_density_mps2_sqrthz = *a.accel_noise;
   if (a.gravity_norm) c.solver.gravity_norm_mps2 = *a.gravity_norm;
-  if (!a.loss.empty()) c.solver.loss = robust_loss_from_name(a.loss).value_or(RobustLoss::none);  // CLI11 checked the name
+  if (!a.loss.empty())
+    c.solver.loss = robust_loss_from_name(a.loss).value_or(RobustLoss::none);  // CLI11 checked the name
   if (a.max_rotation_residual_deg) c.gates.max_rotation_residual_deg = a.max_rotation_residual_deg;
   if (a.max_sigma_rotation_deg) c.gates.max_sigma_rotation_deg = a.max_sigma_rotation_deg;
   if (a.max_sigma_time_offset_s) c.gates.max_sigma_time_offset_s = a.max_sigma_time_offset_s;
@@ -93,7 +94,8 @@ Command add_calibrate_command(CLI::App& app) {
   sub->add_option("--gyro-noise-density", args->gyro_noise, "Gyro white noise [rad/s/sqrt(Hz)]");
   sub->add_option("--accel-noise-density", args->accel_noise, "Accelerometer white noise [m/s^2/sqrt(Hz)]");
   sub->add_option("--gravity-norm", args->gravity_norm, "Gravity magnitude [m/s^2] (default 9.81)");
-  sub->add_option("--loss", args->loss, "huber (default) | cauchy | none")->check(CLI::IsMember({"huber", "cauchy", "none"}));
+  sub->add_option("--loss", args->loss, "huber (default) | cauchy | none")
+      ->check(CLI::IsMember({"huber", "cauchy", "none"}));
   sub->add_option("--max-rotation-residual-deg", args->max_rotation_residual_deg, "Gate: rms rotation residual");
   sub->add_option("--max-sigma-rotation-deg", args->max_sigma_rotation_deg, "Gate: largest rotation sigma");
   sub->add_option("--max-sigma-time-offset-s", args->max_sigma_time_offset_s, "Gate: time-offset sigma");

@@ -10,7 +10,8 @@ namespace camimu::app {
 
 void add_input_options(CLI::App* sub, InputArgs& a) {
   sub->add_option("--config", a.config, "YAML config with paths and options")->check(CLI::ExistingFile);
-  sub->add_option("--imu", a.imu, "IMU CSV file, or RECORDING:TOPIC (a ROS 1 .bag, .mcap or ROS 2 .db3; sensor_msgs/Imu)");
+  sub->add_option("--imu", a.imu,
+                  "IMU CSV file, or RECORDING:TOPIC (a ROS 1 .bag, .mcap or ROS 2 .db3; sensor_msgs/Imu)");
   sub->add_option("--gyro", a.gyro, "Gyroscope file of an IMU split in two (t x y z; with --accel)");
   sub->add_option("--accel", a.accel, "Accelerometer file of an IMU split in two (t x y z; with --gyro)");
   sub->add_option("--trajectory", a.trajectory,
@@ -21,8 +22,9 @@ void add_input_options(CLI::App* sub, InputArgs& a) {
   sub->add_option("--stamp", a.stamp, "Stamps of recording topics: header (default) or receive (the recorder's time)")
       ->check(CLI::IsMember({"header", "receive"}));
   sub->add_option("--imu-format", a.imu_format, "euroc | kalibr | generic | rostopic-csv | ros2-csv (default euroc)");
-  sub->add_option("--trajectory-format", a.trajectory_format,
-                  "tum | euroc-csv | generic | rostopic-csv | ros2-csv | orbslam3 | ... (default tum; docs/formats.md)");
+  sub->add_option(
+      "--trajectory-format", a.trajectory_format,
+      "tum | euroc-csv | generic | rostopic-csv | ros2-csv | orbslam3 | ... (default tum; docs/formats.md)");
   sub->add_option("--poses", a.poses, "T_world_cam (default) or T_cam_world")
       ->check(CLI::IsMember({"T_world_cam", "T_cam_world"}));
   sub->add_option("--pose-rotation", a.pose_rotation,

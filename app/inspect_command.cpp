@@ -25,10 +25,7 @@
 namespace camimu::app {
 namespace {
 
-
-std::string delimiter_value(char d) {
-  return d == ' ' ? "space" : d == '\t' ? "tab" : std::string("'") + d + "'";
-}
+std::string delimiter_value(char d) { return d == ' ' ? "space" : d == '\t' ? "tab" : std::string("'") + d + "'"; }
 
 // Dotted config lines ("trajectory.rotation: R_cam_world") as nested YAML, in first-seen order;
 // a later line for the same key replaces the earlier one.
@@ -102,7 +99,8 @@ int inspect_recording(const std::string& path) {
     if (t.encoding == MessageEncoding::other) use = "- (not a ROS encoding)";
     else if (type == "sensor_msgs/Imu") use = "IMU (--imu " + path + ":" + t.name + ")";
     else if (std::find(pose_types.begin(), pose_types.end(), type) != pose_types.end())
-      use = "poses (--trajectory " + path + ":" + t.name + (type == "tf2_msgs/TFMessage" ? " --tf-frames PARENT,CHILD)" : ")");
+      use = "poses (--trajectory " + path + ":" + t.name +
+            (type == "tf2_msgs/TFMessage" ? " --tf-frames PARENT,CHILD)" : ")");
     std::printf("  %-36s %-44s %9llu %10.2f  %s\n", t.name.c_str(), t.type.c_str(),
                 static_cast<unsigned long long>(t.count), rate, use.c_str());
     if (use.rfind("IMU", 0) == 0 && imu_topic.empty()) imu_topic = t.name;
@@ -114,8 +112,7 @@ int inspect_recording(const std::string& path) {
         try {
           for (const RosPose& p : decode_ros_poses(type, m.data, m.size, topic.encoding))
             ++pairs[{p.header.frame_id, p.child_frame_id}];
-        } catch (const MessageDecodeError&) {
-        }
+        } catch (const MessageDecodeError&) {}
       });
       for (const auto& [pc, n] : pairs) {
         std::printf("      %s -> %s: %zu transforms  (--tf-frames %s,%s)\n", pc.first.c_str(), pc.second.c_str(), n,
@@ -131,10 +128,11 @@ int inspect_recording(const std::string& path) {
                                               "TransformStamped, Odometry or TFMessage): camimu needs one");
     return kExitUntrustworthy;
   }
-  std::printf("\nto calibrate (check that the pose topic is the camera's, or give the IMU-to-body transform):\n"
-              "  camimu calibrate --imu %s:%s --trajectory %s:%s%s --output-dir out\n",
-              path.c_str(), imu_topic.c_str(), path.c_str(), pose_topic.c_str(),
-              tf_frames.empty() || pose_topic != "/tf" ? "" : (" --tf-frames " + tf_frames).c_str());
+  std::printf(
+      "\nto calibrate (check that the pose topic is the camera's, or give the IMU-to-body transform):\n"
+      "  camimu calibrate --imu %s:%s --trajectory %s:%s%s --output-dir out\n",
+      path.c_str(), imu_topic.c_str(), path.c_str(), pose_topic.c_str(),
+      tf_frames.empty() || pose_topic != "/tf" ? "" : (" --tf-frames " + tf_frames).c_str());
   return kExitOk;
 }
 
@@ -150,8 +148,7 @@ struct InspectArgs {
 std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& config) {
   std::vector<std::string> layout_lines;  // the guessed layout, as config lines
   const bool from_config = !input.config.empty();
-  if (!from_config && input.imu_format.empty() && !config.imu_path.empty() &&
-      config.imu_format.topic.name.empty()) {
+  if (!from_config && input.imu_format.empty() && !config.imu_path.empty() && config.imu_format.topic.name.empty()) {
     const SniffedImu s = sniff_imu(config.imu_path);
     set_imu_format(s.name, config);
     config.imu_format.delimiter = s.format.delimiter;
@@ -167,11 +164,14 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
     config.imu_format.gyro_stream.time_unit = sniff_stream_time_unit(config.gyro_path);
     config.imu_format.accel_stream.time_unit = sniff_stream_time_unit(config.accel_path);
     std::printf("IMU layout (guessed): two files t x y z, time in %s / %s\n",
-                io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit), io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
+                io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit),
+                io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
     layout_lines.push_back("imu.gyro.path: " + config.gyro_path);
-    layout_lines.push_back(std::string("imu.gyro.time_unit: ") + io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit));
+    layout_lines.push_back(std::string("imu.gyro.time_unit: ") +
+                           io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit));
     layout_lines.push_back("imu.accel.path: " + config.accel_path);
-    layout_lines.push_back(std::string("imu.accel.time_unit: ") + io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
+    layout_lines.push_back(std::string("imu.accel.time_unit: ") +
+                           io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
   }
   if (!from_config && input.trajectory_format.empty() && config.trajectory_format.topic.name.empty()) {
     const SniffedTrajectory s = sniff_trajectory(config.trajectory_path);
@@ -189,8 +189,9 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
       layout_lines.push_back("trajectory.delimiter: " + delimiter_value(f.delimiter));
       layout_lines.push_back(std::string("trajectory.time_unit: ") + io_detail::time_unit_name(f.time_unit));
       char cols[96];
-      std::snprintf(cols, sizeof cols, "trajectory.columns: {t: 0, position: [1, 2, 3], quaternion_xyzw: [%d, %d, %d, %d]}",
-                    f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]);
+      std::snprintf(cols, sizeof cols,
+                    "trajectory.columns: {t: 0, position: [1, 2, 3], quaternion_xyzw: [%d, %d, %d, %d]}", f.col_q[0],
+                    f.col_q[1], f.col_q[2], f.col_q[3]);
       layout_lines.push_back(cols);
     }
   }
@@ -201,7 +202,8 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
 std::pair<ImuSeries, Trajectory> read_and_describe(const CalibrateConfig& config) {
   const ImuSeries imu = read_imu_input(config);
   const Trajectory traj = read_trajectory_input(config);
-  for (const StreamStats& s : imu.streams) std::printf("%s: %s: %s\n", s.name.c_str(), s.path.c_str(), stats_line(s).c_str());
+  for (const StreamStats& s : imu.streams)
+    std::printf("%s: %s: %s\n", s.name.c_str(), s.path.c_str(), stats_line(s).c_str());
   {
     std::vector<int64_t> t(traj.poses.size());
     for (size_t i = 0; i < t.size(); ++i) t[i] = traj.poses[i].t_ns;
@@ -214,18 +216,20 @@ std::pair<ImuSeries, Trajectory> read_and_describe(const CalibrateConfig& config
 
 // The readings ranked by fit, the best one's config and flags; the exit code.
 int print_readings(const ReadingReport& report, const std::vector<std::string>& layout_lines) {
-    std::printf("\nreadings, best first (rotation fit: median gyro-camera residual / rotation over the acceptance "
-              "windows, limit %s;\nstep-2 fit: scale / sigma(scale) of a free-scale solve, how much of the accelerometer the motion "
-              "explains, and the rms position residual):\n",
-              "15 % beyond noise");
+  std::printf(
+      "\nreadings, best first (rotation fit: median gyro-camera residual / rotation over the acceptance "
+      "windows, limit %s;\nstep-2 fit: scale / sigma(scale) of a free-scale solve, how much of the accelerometer the "
+      "motion "
+      "explains, and the rms position residual):\n",
+      "15 % beyond noise");
   std::printf("  %-4s %-22s %-18s %s\n", "rank", "rotation fit", "step-2 fit", "reading");
   for (size_t k = 0; k < report.ranked.size(); ++k) {
     const Reading& r = report.ranked[k];
     char rot[64], pos[64];
     if (std::isfinite(r.rotation_residual_ratio))
-      std::snprintf(rot, sizeof rot, "%6.2f %% %s", 100 * r.rotation_residual_ratio, r.rotation_agrees ? "agrees" : "disagrees");
-    else
-      std::snprintf(rot, sizeof rot, "no fit");
+      std::snprintf(rot, sizeof rot, "%6.2f %% %s", 100 * r.rotation_residual_ratio,
+                    r.rotation_agrees ? "agrees" : "disagrees");
+    else std::snprintf(rot, sizeof rot, "no fit");
     if (r.scale_significance)
       std::snprintf(pos, sizeof pos, "%6.1f (%.3g mm)", *r.scale_significance, 1e3 * r.position_rms_m.value_or(NAN));
     else if (!r.position_note.empty()) std::snprintf(pos, sizeof pos, "failed");

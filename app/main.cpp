@@ -48,7 +48,10 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitInput;
   }
   using camimu::log::Level;
-  camimu::log::set_level(quiet ? Level::error : verbosity >= 2 ? Level::debug : verbosity == 1 ? Level::info : Level::warn);
+  camimu::log::set_level(quiet            ? Level::error
+                         : verbosity >= 2 ? Level::debug
+                         : verbosity == 1 ? Level::info
+                                          : Level::warn);
   try {
     for (auto& c : commands) {
       if (c.sub->parsed()) return c.run();

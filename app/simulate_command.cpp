@@ -39,7 +39,8 @@ void print_summary(const sim::SimDataset& d, const sim::SimConfig& c, const std:
   std::printf("wrote %s/%s and %s/%s\n", dir.c_str(), sim::kTruthFile, dir.c_str(), sim::kCalibrateConfigFile);
   std::printf("truth: q_imu_cam_xyzw [%.9g, %.9g, %.9g, %.9g]\n", q.x(), q.y(), q.z(), q.w());
   std::printf("       p_imu_cam_m %s\n", vec_text(t.p_imu_cam_m).c_str());
-  std::printf("       time_offset_s %.9g  clock_offset_s %.9f  scale %.9g\n", t.time_offset_s, t.clock_offset_s, t.scale);
+  std::printf("       time_offset_s %.9g  clock_offset_s %.9f  scale %.9g\n", t.time_offset_s, t.clock_offset_s,
+              t.scale);
   std::printf("       gyro_bias_radps %s\n", vec_text(t.gyro_bias_radps).c_str());
   std::printf("       accel_bias_mps2 %s\n", vec_text(t.accel_bias_mps2).c_str());
   std::printf("       gravity_world_mps2 %s\n", vec_text(t.gravity_world_mps2).c_str());
@@ -48,7 +49,8 @@ void print_summary(const sim::SimDataset& d, const sim::SimConfig& c, const std:
 }
 
 int run_simulate(const SimulateOptions& o) {
-  if (o.config_path.empty() && o.preset_name.empty()) throw UsageError("simulate: give --config FILE.yaml or --preset NAME");
+  if (o.config_path.empty() && o.preset_name.empty())
+    throw UsageError("simulate: give --config FILE.yaml or --preset NAME");
   if (o.output_dir.empty()) throw UsageError("simulate: --output-dir DIR is required");
   sim::SimConfig config =
       o.config_path.empty() ? sim::preset(o.preset_name) : sim::load_sim_config(o.config_path, o.preset_name);

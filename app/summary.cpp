@@ -12,8 +12,7 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
   const Eigen::Quaterniond q = r.q_imu_cam.normalized();
   std::fprintf(out, "camimu calibrate: status %s (%s)\n", r.status.c_str(), r.estimate.c_str());
   std::fprintf(out, "  T_imu_cam (p_imu = T_imu_cam * p_cam):\n");
-  for (int i = 0; i < 4; ++i)
-    std::fprintf(out, "    [% .6f % .6f % .6f % .6f]\n", T(i, 0), T(i, 1), T(i, 2), T(i, 3));
+  for (int i = 0; i < 4; ++i) std::fprintf(out, "    [% .6f % .6f % .6f % .6f]\n", T(i, 0), T(i, 1), T(i, 2), T(i, 3));
   std::fprintf(out, "  q_imu_cam_xyzw: [% .6f % .6f % .6f % .6f]\n", q.x(), q.y(), q.z(), q.w());
   auto sig3 = [](const std::optional<Eigen::Vector3d>& s, double f) {
     char buf[96];
@@ -32,16 +31,15 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
   std::fprintf(out, "  gyro_bias_radps: [%.5f %.5f %.5f]  sigma: %s\n", r.gyro_bias_radps.x(), r.gyro_bias_radps.y(),
                r.gyro_bias_radps.z(), sig3(r.sigma.gyro_bias_radps, 1).c_str());
   if (r.accel_bias_mps2)
-    std::fprintf(out, "  accel_bias_mps2: [%.4f %.4f %.4f]  sigma: %s\n", r.accel_bias_mps2->x(), r.accel_bias_mps2->y(),
-                 r.accel_bias_mps2->z(), sig3(r.sigma.accel_bias_mps2, 1).c_str());
-  if (r.scale_mode == "free")
-    std::fprintf(out, "  scale: %.5f  sigma: %s\n", r.scale, sig1(r.sigma.scale).c_str());
+    std::fprintf(out, "  accel_bias_mps2: [%.4f %.4f %.4f]  sigma: %s\n", r.accel_bias_mps2->x(),
+                 r.accel_bias_mps2->y(), r.accel_bias_mps2->z(), sig3(r.sigma.accel_bias_mps2, 1).c_str());
+  if (r.scale_mode == "free") std::fprintf(out, "  scale: %.5f  sigma: %s\n", r.scale, sig1(r.sigma.scale).c_str());
   std::fprintf(out, "  rotation residual rms [deg]: %.4f before -> %.4f after (%zu intervals, %zu outliers)\n",
                r.rotation_residuals.before.rms, r.rotation_residuals.after.rms, r.rotation_residuals.after.count,
                r.rotation_residuals.outliers);
   if (r.position_residuals)
-    std::fprintf(out, "  position residual rms [mm]: %.3f before -> %.3f after\n", 1e3 * r.position_residuals->before.rms,
-                 1e3 * r.position_residuals->after.rms);
+    std::fprintf(out, "  position residual rms [mm]: %.3f before -> %.3f after\n",
+                 1e3 * r.position_residuals->before.rms, 1e3 * r.position_residuals->after.rms);
   size_t weak = 0, unobs = 0;
   for (const auto& p : r.observability.parameters) {
     weak += p.verdict == Verdict::weak;

@@ -235,7 +235,8 @@ std::vector<RotationProblem> make_rotation_problems() {
     // dR consistent with the parameters up to a small residual.
     const Matrix3d R_imu_cam = q.normalized().toRotationMatrix();
     const double delta = p.offset - p.m.time_offset_lin_s;
-    const Matrix3d C = camimu::lie::exp(p.m.w_i_radps * delta) * p.m.R_cam_i_cam_j * camimu::lie::exp(-p.m.w_j_radps * delta);
+    const Matrix3d C =
+        camimu::lie::exp(p.m.w_i_radps * delta) * p.m.R_cam_i_cam_j * camimu::lie::exp(-p.m.w_j_radps * delta);
     const Matrix3d M = R_imu_cam * C * R_imu_cam.transpose();
     const Vector3d dphi_bg = p.m.d_dR_d_bg * (p.bg - p.m.gyro_bias_lin_radps);
     p.m.dR = M * random_rotation(rng, 1e-3) * camimu::lie::exp(-dphi_bg);
@@ -326,7 +327,8 @@ std::string compare_costs(const ceres::CostFunction& analytic, const ceres::Cost
       D = Eigen::MatrixXd(D * P);
     }
     const double dj = rel_diff(A, D);
-    if (!(dj <= kJacobianTol)) return what + ": Jacobian block " + std::to_string(b) + " differs by " + std::to_string(dj);
+    if (!(dj <= kJacobianTol))
+      return what + ": Jacobian block " + std::to_string(b) + " differs by " + std::to_string(dj);
   }
   return {};
 }
@@ -374,10 +376,10 @@ const TranslationSet& translation_set() {
     }
     for (size_t k = 0; k < s.problems.size() && s.error.empty(); ++k) {
       const auto& p = s.problems[k];
-      const double* params[] = {p.q.data(), p.bg.data(), p.v_i.data(), p.v_j.data(),
-                                p.u.data(),  &p.log_scale, p.p_bc.data(), p.ba.data()};
+      const double* params[] = {p.q.data(), p.bg.data(),  p.v_i.data(),  p.v_j.data(),
+                                p.u.data(), &p.log_scale, p.p_bc.data(), p.ba.data()};
       s.error = compare_costs<6, 4, 3, 3, 3, 3, 1, 3, 3>(*s.analytic[k], *s.autodiff[k], params,
-                                                          "TranslationCost problem " + std::to_string(k));
+                                                         "TranslationCost problem " + std::to_string(k));
     }
     return s;
   }();
@@ -392,10 +394,8 @@ double eval_rotation(const RotationSet& s, bool autodiff) {
   for (size_t k = 0; k < s.problems.size(); ++k) {
     const auto& p = s.problems[k];
     const double* params[] = {p.q.data(), p.bg.data(), &p.offset};
-    if (autodiff)
-      s.autodiff[k]->Evaluate(params, r, jac);
-    else
-      s.analytic[k]->Evaluate(params, r, jac);
+    if (autodiff) s.autodiff[k]->Evaluate(params, r, jac);
+    else s.analytic[k]->Evaluate(params, r, jac);
     sum += r[0] + j0[0] + j1[0] + j2[0];
   }
   return sum;
@@ -407,12 +407,10 @@ double eval_translation(const TranslationSet& s, bool autodiff) {
   double sum = 0;
   for (size_t k = 0; k < s.problems.size(); ++k) {
     const auto& p = s.problems[k];
-    const double* params[] = {p.q.data(), p.bg.data(), p.v_i.data(), p.v_j.data(),
-                              p.u.data(),  &p.log_scale, p.p_bc.data(), p.ba.data()};
-    if (autodiff)
-      s.autodiff[k]->Evaluate(params, r, jac);
-    else
-      s.analytic[k]->Evaluate(params, r, jac);
+    const double* params[] = {p.q.data(), p.bg.data(),  p.v_i.data(),  p.v_j.data(),
+                              p.u.data(), &p.log_scale, p.p_bc.data(), p.ba.data()};
+    if (autodiff) s.autodiff[k]->Evaluate(params, r, jac);
+    else s.analytic[k]->Evaluate(params, r, jac);
     sum += r[0] + j0[0] + j1[0] + j4[0] + j6[0];
   }
   return sum;

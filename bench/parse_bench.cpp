@@ -25,9 +25,10 @@ const std::string& bench_imu_file() {
     if (std::filesystem::exists(done_marker) && std::filesystem::exists(p)) return p;
     std::FILE* f = std::fopen(p.c_str(), "wb");
     if (!f) return p;
-    std::fputs("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
-               "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n",
-               f);
+    std::fputs(
+        "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+        "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n",
+        f);
     const long long t0_ns = 1403636579758560000LL;
     for (long i = 0; i < kLines; ++i) {
       const double t = static_cast<double>(i) / kRateHz;

@@ -27,8 +27,7 @@ void check_series(const camimu::ImuSeries& s) {
 void parse(std::string_view text, const camimu::ImuFormat& format) {
   try {
     check_series(camimu::parse_imu_csv_text(text, "fuzz.csv", format));
-  } catch (const camimu::InputError&) {
-  }
+  } catch (const camimu::InputError&) {}
 }
 
 }  // namespace
@@ -78,7 +77,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const camimu::VectorStream v =
         camimu::parse_vector_stream_text(text, "fuzz.txt", camimu::StreamFormat{}, camimu::Sensor::gyro);
     check_series(camimu::merge_imu_streams(v, v, camimu::ImuFormat{}));
-  } catch (const camimu::InputError&) {
-  }
+  } catch (const camimu::InputError&) {}
   return 0;
 }

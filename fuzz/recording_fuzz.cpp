@@ -29,8 +29,7 @@ template <class F>
 void expect_input_error_or_ok(F f) {
   try {
     f();
-  } catch (const camimu::InputError&) {
-  }
+  } catch (const camimu::InputError&) {}
 }
 
 }  // namespace

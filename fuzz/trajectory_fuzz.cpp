@@ -35,8 +35,7 @@ void check_trajectory(const camimu::Trajectory& t) {
 void parse(std::string_view text, const camimu::TrajectoryFormat& format) {
   try {
     check_trajectory(camimu::parse_trajectory_text(text, "fuzz.traj", format));
-  } catch (const camimu::InputError&) {
-  }
+  } catch (const camimu::InputError&) {}
 }
 
 camimu::TrajectoryFormat of_kind(camimu::TrajectoryFormat::Kind kind) {

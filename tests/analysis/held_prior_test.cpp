@@ -93,15 +93,16 @@ TEST(HeldPrior, HoldInformationIsWhatTheHeldSolveAdds) {
   Eigen::Vector3d p(0.01, -0.02, 0.003), ba(0.1, 0.0, -0.05);
   const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
   double qa[4] = {q.x(), q.y(), q.z(), q.w()};
-  const std::vector<std::string> names = {"rotation.x", "rotation.y", "rotation.z", "translation_m.x", "translation_m.y",
-                                          "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"};
+  const std::vector<std::string> names = {"rotation.x",        "rotation.y",        "rotation.z",
+                                          "translation_m.x",   "translation_m.y",   "translation_m.z",
+                                          "accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"};
   HoldSpec spec;
   spec.names = names;
   spec.resolution.resize(9);
   spec.resolution << 1e-3, 1e-3, 1e-3, 2e-3, 2e-3, 2e-3, 2e-2, 2e-2, 2e-2;
   spec.directions = Eigen::MatrixXd::Zero(2, 9);
-  spec.directions(0, 5) = 1.0;                                    // translation_m.z
-  spec.directions(1, 2) = 0.6, spec.directions(1, 8) = 0.8;       // mixed rotation.z / accel_bias.z
+  spec.directions(0, 5) = 1.0;                               // translation_m.z
+  spec.directions(1, 2) = 0.6, spec.directions(1, 8) = 0.8;  // mixed rotation.z / accel_bias.z
   spec.q_imu_cam = Eigen::Quaterniond(Eigen::AngleAxisd(0.28, Eigen::Vector3d(1, 2, 3).normalized()));
   spec.p_imu_cam_m = Eigen::Vector3d(0, 0, 0.004);
 
@@ -119,9 +120,10 @@ TEST(HeldPrior, HoldInformationIsWhatTheHeldSolveAdds) {
       add_hold_prior(problem, storage, spec, rotation_part);
       add_hold_prior(problem, storage, spec, translation_part);
     }
-    return information_at_solution(problem, {{qa, {"rotation.x", "rotation.y", "rotation.z"}},
-                                             {p.data(), {"translation_m.x", "translation_m.y", "translation_m.z"}},
-                                             {ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}}});
+    return information_at_solution(problem,
+                                   {{qa, {"rotation.x", "rotation.y", "rotation.z"}},
+                                    {p.data(), {"translation_m.x", "translation_m.y", "translation_m.z"}},
+                                    {ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}}});
   };
   const Information held = information(true), data = information(false);
   Step1State state;
@@ -142,7 +144,7 @@ TEST(HeldPrior, HoldInformationIsWhatTheHeldSolveAdds) {
 // the verdict drops to weak (> 10 resolutions), the note and the lever-arm warning appear, and the
 // uncoupled rotation.x keeps its 1/sqrt(1e8) sigma.
 TEST(HeldPrior, HeldSolveAnalysisPropagatesTheLeverArmPriorIntoYaw) {
-  const std::vector<std::string> names = {"rotation.x", "rotation.y", "rotation.z",
+  const std::vector<std::string> names = {"rotation.x",      "rotation.y",      "rotation.z",
                                           "translation_m.x", "translation_m.y", "translation_m.z"};
   const double a = 4e6, c = 0.87 * a;
   Eigen::MatrixXd H_data = Eigen::VectorXd((Eigen::VectorXd(6) << 1e8, 1e8, a, 1e6, 1e6, 4e6).finished()).asDiagonal();
@@ -184,7 +186,8 @@ TEST(HeldPrior, HeldSolveAnalysisPropagatesTheLeverArmPriorIntoYaw) {
     if (p.name == "rotation.z") yaw = &p;
   ASSERT_NE(yaw, nullptr);
   EXPECT_EQ(yaw->verdict, Verdict::weak);
-  EXPECT_NE(yaw->note.find("determined only given the held translation_m.z prior: moves 0.05 deg per mm"), std::string::npos)
+  EXPECT_NE(yaw->note.find("determined only given the held translation_m.z prior: moves 0.05 deg per mm"),
+            std::string::npos)
       << yaw->note;
   ASSERT_EQ(r.observability.held_prior_dependence.size(), 1u);
   EXPECT_NEAR(r.observability.held_prior_dependence[0].per_held_unit, -0.87 * 180.0 / M_PI, 1e-6);

@@ -110,8 +110,10 @@ TEST(Observability, YawOnlyHeldYawIndependentOfStartAndLeverArmPrior) {
   EXPECT_LT(diff.cwiseAbs().maxCoeff(), 0.01) << diff.transpose();
   // Consistent with the propagation: no rotation entry depends on the held translation_m.z by a
   // tenth of its resolution per 5 cm prior sigma; nothing is noted, no warning.
-  for (const auto& dep : a.observability.held_prior_dependence) EXPECT_NE(dep.parameter.rfind("rotation", 0), 0u) << dep.parameter;
-  for (const auto& p : a.observability.parameters) EXPECT_EQ(p.note.find("determined only given"), std::string::npos) << p.name;
+  for (const auto& dep : a.observability.held_prior_dependence)
+    EXPECT_NE(dep.parameter.rfind("rotation", 0), 0u) << dep.parameter;
+  for (const auto& p : a.observability.parameters)
+    EXPECT_EQ(p.note.find("determined only given"), std::string::npos) << p.name;
 }
 
 // Constant rate about one axis with the IMU standing still: R_imu_cam about the axis and gravity
@@ -179,7 +181,8 @@ TEST(Observability, ConstantRateRotationAboutTheAxisIsNotReported) {
   CalibrateConfig off = test::config_for_sim(s);
   off.observability.single_axis_snr = 0.0;
   const CalibrationResult r_off = calibrate_data(d.imu, d.trajectory, off);
-  for (const auto& p : r_off.observability.parameters) EXPECT_EQ(p.note.find("exact symmetry"), std::string::npos) << p.name;
+  for (const auto& p : r_off.observability.parameters)
+    EXPECT_EQ(p.note.find("exact symmetry"), std::string::npos) << p.name;
 }
 
 // The same spin with the camera rotation noise understated 10x (SingleAxis.UnderstatedCamera...

@@ -145,7 +145,8 @@ TEST(MeanSpecificForceGravity, ExactWhenTheVelocityReturns) {
   std::vector<TranslationInterval> iv;
   const int n = 50;
   std::vector<Eigen::Vector3d> v(n + 1);
-  for (int k = 0; k <= n; ++k) v[k] = Eigen::Vector3d(std::sin(0.3 * k), std::cos(0.2 * k) - 1.0, 0.1 * std::sin(0.7 * k));
+  for (int k = 0; k <= n; ++k)
+    v[k] = Eigen::Vector3d(std::sin(0.3 * k), std::cos(0.2 * k) - 1.0, 0.1 * std::sin(0.7 * k));
   v[n] = v[0];
   for (int k = 0; k < n; ++k) {
     TranslationInterval m;

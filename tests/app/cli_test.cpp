@@ -28,9 +28,8 @@ CliRun camimu(const std::string& args) {
   const std::string out = dir + "/stdout" + std::to_string(counter) + ".txt";
   const std::string err = dir + "/stderr" + std::to_string(counter++) + ".txt";
   CliRun r;
-  r.code = test::run_command("cd " + sh_quote(test::source_dir()) + " && " + sh_quote(test::camimu_binary()) +
-                                 " " + args,
-                             out, err);
+  r.code = test::run_command(
+      "cd " + sh_quote(test::source_dir()) + " && " + sh_quote(test::camimu_binary()) + " " + args, out, err);
   r.out = test::read_text(out);
   r.err = test::read_text(err);
   return r;
@@ -91,7 +90,8 @@ TEST(Cli, VerbosePrintsStageTimes) {
   const std::string dir = test::make_temp_dir("cli_stages");
   const CliRun v = camimu("calibrate -v --config data/calibrate.yaml -o " + sh_quote(dir + "/v"));
   ASSERT_EQ(v.code, 0) << v.err;
-  for (const char* stage : {"stage times [s]:", " read ", " align ", " step1 ", " step2 ", " analyse ", " write ", "total "})
+  for (const char* stage :
+       {"stage times [s]:", " read ", " align ", " step1 ", " step2 ", " analyse ", " write ", "total "})
     EXPECT_TRUE(contains(v.err, stage)) << stage << " missing in:\n" << v.err;
   const CliRun quiet = camimu("calibrate --config data/calibrate.yaml -o " + sh_quote(dir + "/q"));
   ASSERT_EQ(quiet.code, 0) << quiet.err;
@@ -164,14 +164,16 @@ TEST(Cli, MalformedImuKeepsPreviousResults) {
   const std::string bad_path = tmp + "/bad_imu.csv";
   test::write_text(bad_path, bad.str());
 
-  const CliRun r = camimu("calibrate --config data/calibrate.yaml --imu " + sh_quote(bad_path) + " -o " + sh_quote(out));
+  const CliRun r =
+      camimu("calibrate --config data/calibrate.yaml --imu " + sh_quote(bad_path) + " -o " + sh_quote(out));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_TRUE(contains(r.err, bad_path + ":5")) << r.err;
   EXPECT_EQ(test::read_text(out + "/calibration.yaml"), before);
 
   // Into a fresh directory: it is not created.
   const std::string fresh = tmp + "/fresh";
-  const CliRun r2 = camimu("calibrate --config data/calibrate.yaml --imu " + sh_quote(bad_path) + " -o " + sh_quote(fresh));
+  const CliRun r2 =
+      camimu("calibrate --config data/calibrate.yaml --imu " + sh_quote(bad_path) + " -o " + sh_quote(fresh));
   EXPECT_EQ(r2.code, 2) << r2.err;
   EXPECT_FALSE(fs::exists(fresh));
   for (const auto& e : fs::directory_iterator(tmp))
@@ -180,7 +182,8 @@ TEST(Cli, MalformedImuKeepsPreviousResults) {
 
 TEST(Cli, FailedGateExits4AndNamesIt) {
   const std::string out = test::make_temp_dir("cli_gate") + "/out";
-  const CliRun r = camimu("calibrate --config data/calibrate.yaml --max-rotation-residual-deg 1e-9 -o " + sh_quote(out));
+  const CliRun r =
+      camimu("calibrate --config data/calibrate.yaml --max-rotation-residual-deg 1e-9 -o " + sh_quote(out));
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_TRUE(contains(r.err, "max_rotation_residual_deg")) << r.err;
 }
@@ -222,8 +225,8 @@ TEST(Cli, InspectAndCalibrateNameTheReadingOfAWFirstFile) {
   EXPECT_TRUE(contains(r.out, "the files fit best read as: quaternion w-first, R_world_cam, position = camera centre"))
       << r.out;
   EXPECT_TRUE(contains(r.out, "quaternion_wxyz: [4, 5, 6, 7]")) << r.out;
-  const CliRun c = camimu("calibrate --imu data/imu0.csv --trajectory " + sh_quote(path) + " -o " +
-                          sh_quote(dir + "/out"));
+  const CliRun c =
+      camimu("calibrate --imu data/imu0.csv --trajectory " + sh_quote(path) + " -o " + sh_quote(dir + "/out"));
   EXPECT_EQ(c.code, 3) << c.err;
   EXPECT_TRUE(contains(c.err, "your files look like")) << c.err;
   EXPECT_TRUE(contains(c.err, "w-first")) << c.err;

@@ -112,8 +112,11 @@ jobs:
 }
 
 TEST(BatchManifest, FingerprintIsCanonicalAndIncludesCommandLineGates) {
-  const std::string m1 = "jobs:\n  - {name: a, imu: i.csv, trajectory: t.tum, solver: {loss: huber, max_iterations: 5}}\n";
-  const std::string m2 = "jobs:\n  - trajectory: t.tum\n    solver:\n      max_iterations: 5\n      loss: huber\n    imu: {path: i.csv}\n    name: a\n";
+  const std::string m1 =
+      "jobs:\n  - {name: a, imu: i.csv, trajectory: t.tum, solver: {loss: huber, max_iterations: 5}}\n";
+  const std::string m2 =
+      "jobs:\n  - trajectory: t.tum\n    solver:\n      max_iterations: 5\n      loss: huber\n    imu: {path: i.csv}\n "
+      "   name: a\n";
   const std::string f1 = parse_batch_manifest(m1, "m1", "/x").jobs[0].fingerprint;
   EXPECT_EQ(f1, parse_batch_manifest(m2, "m2", "/x").jobs[0].fingerprint);
   BatchGateOverrides g;
@@ -142,11 +145,14 @@ TEST(BatchManifest, ErrorsNameManifestLine) {
   expect_input_error([&] { parse_batch_manifest(head + "  - name: b\n    imu_path: x\n", "m.yaml", "/x"); },
                      "m.yaml:6");
   expect_input_error(
-      [&] { parse_batch_manifest(head + "  - name: b\n    imu: i.csv\n    trajectory: {path: t, colour: 1}\n", "m.yaml", "/x"); },
+      [&] {
+        parse_batch_manifest(head + "  - name: b\n    imu: i.csv\n    trajectory: {path: t, colour: 1}\n", "m.yaml",
+                             "/x");
+      },
       "m.yaml:7");
   expect_input_error([&] { parse_batch_manifest("job:\n  - {name: a}\n", "m.yaml", "/x"); }, "m.yaml:1");
-  expect_input_error(
-      [&] { parse_batch_manifest("defaults:\n  estimate: full\n  bogus: 1\n" + head, "m.yaml", "/x"); }, "m.yaml:3");
+  expect_input_error([&] { parse_batch_manifest("defaults:\n  estimate: full\n  bogus: 1\n" + head, "m.yaml", "/x"); },
+                     "m.yaml:3");
   // Duplicate names (also differing only by case), unsafe names, missing name or paths.
   expect_input_error(
       [&] { parse_batch_manifest(head + "  - name: a\n    imu: i.csv\n    trajectory: t.tum\n", "m.yaml", "/x"); },
@@ -321,7 +327,8 @@ TEST(BatchRun, ResumeSkipsUnchangedJobsAndRerunsChangedOnes) {
   const BatchResult r1 = run_batch(load_batch_manifest((d / "manifest.yaml").string()), opt);
   ASSERT_EQ(r1.exit_code, 0) << r1.outcomes[0].message << r1.outcomes[1].message;
   EXPECT_EQ(row(r1, "same").status, "ok");
-  const fs::path cal_same = d / "out" / "same" / "calibration.yaml", cal_changed = d / "out" / "changed" / "calibration.yaml";
+  const fs::path cal_same = d / "out" / "same" / "calibration.yaml",
+                 cal_changed = d / "out" / "changed" / "calibration.yaml";
   const auto t_same = fs::last_write_time(cal_same), t_changed = fs::last_write_time(cal_changed);
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
 
@@ -344,9 +351,7 @@ TEST(BatchRun, ResumeSkipsUnchangedJobsAndRerunsChangedOnes) {
   EXPECT_EQ(csv[1].rfind("same,skipped (resume),0,", 0), 0u) << csv[1];
 
   // A changed input file re-runs the job; without --resume everything runs.
-  {
-    std::ofstream(d / "data" / "cam0_vio_openvins.tum", std::ios::app) << "\n";
-  }
+  { std::ofstream(d / "data" / "cam0_vio_openvins.tum", std::ios::app) << "\n"; }
   BatchOptions once = opt;
   once.shard = parse_shard("1/2");  // only 'same'
   const BatchResult r3 = run_batch(load_batch_manifest((d / "manifest.yaml").string()), once);

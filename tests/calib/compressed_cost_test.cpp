@@ -117,9 +117,9 @@ TEST(CompressedCost, CeresSeesTheSameCostGradientAndHessianAsSeparateBlocks) {
     camimu::CostStorage compressed_costs;
     camimu::RotationNormalEquations sums(d.iv, q, bg, off, compressed_costs.keep(make_loss()), 2);
     ceres::Problem compressed(camimu::CostStorage::problem_options(&sums));
-    compressed.AddResidualBlock(
-        compressed_costs.make<CompressedCost<camimu::kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1}),
-        nullptr, q, bg, off);
+    compressed.AddResidualBlock(compressed_costs.make<CompressedCost<camimu::kRotationDim>>(&sums.normal_equations(),
+                                                                                            std::vector<int>{4, 3, 1}),
+                                nullptr, q, bg, off);
     compressed.SetManifold(q, &manifold);
 
     const Evaluated a = evaluate(separate, true), b = evaluate(compressed, true);
@@ -129,8 +129,11 @@ TEST(CompressedCost, CeresSeesTheSameCostGradientAndHessianAsSeparateBlocks) {
     EXPECT_LT((ga - gb).norm(), 1e-10 * ga.norm()) << "loss kind " << kind;
     EXPECT_LT(relative_error(b.JtJ, a.JtJ), 1e-10) << "loss kind " << kind;
     EXPECT_NEAR(evaluate(compressed, false).cost, a.cost, 1e-12 * a.cost) << "loss kind " << kind;
-    EXPECT_EQ(camimu::represented_residuals(*compressed.GetCostFunctionForResidualBlock(
-                  [&] { std::vector<ceres::ResidualBlockId> ids; compressed.GetResidualBlocks(&ids); return ids[0]; }())),
+    EXPECT_EQ(camimu::represented_residuals(*compressed.GetCostFunctionForResidualBlock([&] {
+                std::vector<ceres::ResidualBlockId> ids;
+                compressed.GetResidualBlocks(&ids);
+                return ids[0];
+              }())),
               3 * static_cast<int>(d.iv.size()));
   }
 }
@@ -161,8 +164,9 @@ TEST(CompressedCost, SolveMatchesSeparateBlocks) {
   p1.SetManifold(q1, &manifold);
   camimu::RotationNormalEquations sums(d.iv, q2, bg2, off2, c2.keep(new ceres::HuberLoss(1.0)));
   ceres::Problem p2(camimu::CostStorage::problem_options(&sums));
-  p2.AddResidualBlock(c2.make<CompressedCost<camimu::kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1}),
-                      nullptr, q2, bg2, off2);
+  p2.AddResidualBlock(
+      c2.make<CompressedCost<camimu::kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1}), nullptr, q2,
+      bg2, off2);
   p2.SetManifold(q2, &manifold);
   ceres::Solver::Summary s1, s2;
   ceres::Solve(so, &p1, &s1);

@@ -69,7 +69,8 @@ void expect_manifold_invariants(const RightQuaternionManifold& m, const Vector4d
   Matrix<double, 4, 3, Eigen::RowMajor> P;
   ASSERT_TRUE(m.PlusJacobian(x.data(), P.data()));
   auto f_plus = [&](const Vector3d& d) -> Eigen::VectorXd { return plus(m, x, d); };
-  const Eigen::MatrixXd Pn = camimu::test::numeric_jacobian(f_plus, camimu::test::AdditivePlus(), Vector3d::Zero().eval(), 3);
+  const Eigen::MatrixXd Pn =
+      camimu::test::numeric_jacobian(f_plus, camimu::test::AdditivePlus(), Vector3d::Zero().eval(), 3);
   EXPECT_LE((Pn - P).norm(), tol) << "PlusJacobian";
 
   Matrix<double, 3, 4, Eigen::RowMajor> Mj;

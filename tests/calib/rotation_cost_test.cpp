@@ -17,9 +17,9 @@
 
 namespace {
 
+using camimu::rotation_residual;
 using camimu::RotationCost;
 using camimu::RotationInterval;
-using camimu::rotation_residual;
 using Eigen::Matrix3d;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
@@ -125,7 +125,8 @@ TEST(RotationCost, GradientCheckerPassesThroughRightQuaternionManifold) {
       EXPECT_TRUE(checker.Probe(params, 1e-7, &results)) << "|e| " << e_deg << " deg\n" << results.error_log;
       worst = std::max(worst, results.maximum_relative_error);
     }
-    RecordProperty("gradient_checker_max_rel_err_" + std::to_string(static_cast<int>(e_deg * 10)), std::to_string(worst));
+    RecordProperty("gradient_checker_max_rel_err_" + std::to_string(static_cast<int>(e_deg * 10)),
+                   std::to_string(worst));
     std::printf("[ info ] RotationCost GradientChecker |e| = %4.1f deg: max relative error %.2e\n", e_deg, worst);
   }
 }
@@ -151,7 +152,8 @@ TEST(RotationCost, AnalyticTangentJacobiansMatchCentralDifferences) {
       EXPECT_LT(eoff, 1e-6) << e_deg;
       worst = std::max({worst, ephi, ebg, eoff});
     }
-    std::printf("[ info ] rotation_residual tangent Jacobians |e| = %4.1f deg: max relative error %.2e\n", e_deg, worst);
+    std::printf("[ info ] rotation_residual tangent Jacobians |e| = %4.1f deg: max relative error %.2e\n", e_deg,
+                worst);
   }
 }
 
@@ -181,7 +183,7 @@ TEST(RotationCost, SeedTransposeFormIsOnlyFirstOrder) {
                 e_deg, seed_median, seed_err.front(), seed_err.back(), ours_max);
     EXPECT_LT(ours_max, 1e-6);
     if (e_deg < 1.0) {
-      EXPECT_GT(seed_median, 2e-8);   // resolvable above the ~1e-9 numeric floor ...
+      EXPECT_GT(seed_median, 2e-8);      // resolvable above the ~1e-9 numeric floor ...
       EXPECT_LT(seed_err.back(), 1e-6);  // ... but small: first order is right
     } else {
       EXPECT_GT(seed_err.front(), 1e-3);  // every case: O(|e|^2) error

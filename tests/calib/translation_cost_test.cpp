@@ -23,10 +23,10 @@
 
 namespace {
 
+using camimu::translation_residual;
 using camimu::TranslationCost;
 using camimu::TranslationInterval;
 using camimu::TranslationState;
-using camimu::translation_residual;
 using Eigen::Matrix3d;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
@@ -91,7 +91,8 @@ TEST(TranslationCost, GradientCheckerPassesWithQuaternionAndSphereManifolds) {
   std::mt19937_64 rng(41);
   camimu::RightQuaternionManifold qm;
   ceres::SphereManifold<3> sphere;
-  const std::vector<const ceres::Manifold*> manifolds = {&qm, nullptr, nullptr, nullptr, &sphere, nullptr, nullptr, nullptr};
+  const std::vector<const ceres::Manifold*> manifolds = {&qm,     nullptr, nullptr, nullptr,
+                                                         &sphere, nullptr, nullptr, nullptr};
   ceres::NumericDiffOptions options;
   double worst = 0.0;
   for (int trial = 0; trial < 30; ++trial) {
@@ -167,8 +168,8 @@ TEST(TranslationCost, ResidualIsZeroAtTheSimulatedTrueState) {
     samples.push_back(x);
   }
   const int64_t ti_ns = t0_ns + 2'000'000'000, tj_ns = t0_ns + 2'100'000'000;
-  const camimu::Preintegrated pre = camimu::preintegrate(samples, ti_ns, tj_ns, Vector3d::Zero(), Vector3d::Zero(),
-                                                         camimu::ImuNoise(), 2'000'000);
+  const camimu::Preintegrated pre =
+      camimu::preintegrate(samples, ti_ns, tj_ns, Vector3d::Zero(), Vector3d::Zero(), camimu::ImuNoise(), 2'000'000);
   ASSERT_TRUE(pre.valid);
 
   const camimu::sim::BodyState bi = camimu::sim::body_state(cfg, t_i), bj = camimu::sim::body_state(cfg, t_j);
@@ -204,8 +205,8 @@ TEST(TranslationCost, ResidualIsZeroAtTheSimulatedTrueState) {
   x.log_scale = std::log(scale);
 
   const Eigen::Matrix<double, 6, 1> r = translation_residual(m, x);
-  std::printf("[ info ] true-state residual: |r_v| %.2e m/s, |r_p| %.2e m (|dv| %.2f, |dp| %.3f)\n",
-              r.head<3>().norm(), r.tail<3>().norm(), pre.dv.norm(), pre.dp.norm());
+  std::printf("[ info ] true-state residual: |r_v| %.2e m/s, |r_p| %.2e m (|dv| %.2f, |dp| %.3f)\n", r.head<3>().norm(),
+              r.tail<3>().norm(), pre.dv.norm(), pre.dp.norm());
   EXPECT_LT(r.head<3>().norm(), 1e-5);
   EXPECT_LT(r.tail<3>().norm(), 1e-6);
   // A 1 mm error in p_imu_cam is far above that floor (|I - dR| ~ 0.1-0.3).

@@ -23,8 +23,8 @@
 
 namespace {
 
-using camimu::GlobalJacobian;
 using camimu::CompressedCost;
+using camimu::GlobalJacobian;
 using camimu::Step2Blocks;
 using camimu::TranslationCost;
 using camimu::TranslationInterval;
@@ -166,8 +166,7 @@ TEST(VelocityElimination, VelocitiesAreTheLeastSquaresSolution) {
     VelocityElimination e(c.iv, c.pose_i, c.pose_j, g.blocks(), &v, nullptr);
     e.evaluate(false);
     for (size_t f = 0; f <= n; ++f) EXPECT_LT((v[f] - v_dense.segment<3>(3 * f)).norm(), 1e-9 * (1 + v[f].norm()));
-    for (size_t k = 0; k < n; ++k)
-      EXPECT_LT((e.residual(k) - (r0 + J * v_dense).segment<6>(6 * k)).norm(), 1e-9);
+    for (size_t k = 0; k < n; ++k) EXPECT_LT((e.residual(k) - (r0 + J * v_dense).segment<6>(6 * k)).norm(), 1e-9);
   }
 }
 
@@ -370,7 +369,8 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
       ceres::Solve(so, &problem, &summary);
       ASSERT_TRUE(summary.IsSolutionUsable());
     }
-    const Quaterniond qf(full.q[3], full.q[0], full.q[1], full.q[2]), qr(reduced.q[3], reduced.q[0], reduced.q[1], reduced.q[2]);
+    const Quaterniond qf(full.q[3], full.q[0], full.q[1], full.q[2]),
+        qr(reduced.q[3], reduced.q[0], reduced.q[1], reduced.q[2]);
     EXPECT_LT(qf.angularDistance(qr), 1e-7) << "robust " << robust;
     EXPECT_LT((Vector3d(full.p) - Vector3d(reduced.p)).norm(), 1e-7) << "robust " << robust;
     EXPECT_LT((Vector3d(full.ba) - Vector3d(reduced.ba)).norm(), 1e-7) << "robust " << robust;
@@ -392,7 +392,8 @@ TEST(VelocityElimination, TwoThreadsGiveIdenticalResults) {
   Chain c = make_chain(rng, 5000, 0.3, true);
   Globals g = c.truth;
   std::vector<Vector3d> v1(c.iv.size() + 1, Vector3d::Zero()), v2 = v1;
-  VelocityElimination e1(c.iv, c.pose_i, c.pose_j, g.blocks(), &v1, &loss, 1), e2(c.iv, c.pose_i, c.pose_j, g.blocks(), &v2, &loss, 2);
+  VelocityElimination e1(c.iv, c.pose_i, c.pose_j, g.blocks(), &v1, &loss, 1),
+      e2(c.iv, c.pose_i, c.pose_j, g.blocks(), &v2, &loss, 2);
   e1.evaluate(true);
   e2.evaluate(true);
   for (size_t k = 0; k < c.iv.size(); ++k) {

@@ -24,8 +24,7 @@ TEST(Sha256, NistVectors) {
   EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  EXPECT_EQ(sha256_hex(std::string(1000000, 'a')),
-            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  EXPECT_EQ(sha256_hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
 TEST(Sha256, FileEqualsItsText) {
@@ -70,7 +69,8 @@ TEST(Parallel, FirstChunksExceptionIsRethrownAfterAllJoin) {
 }
 
 TEST(Errors, InputErrorFormat) {
-  EXPECT_STREQ(InputError("imu.csv", 12, "w_x", "not a number: 'abc'").what(), "imu.csv:12: field 'w_x': not a number: 'abc'");
+  EXPECT_STREQ(InputError("imu.csv", 12, "w_x", "not a number: 'abc'").what(),
+               "imu.csv:12: field 'w_x': not a number: 'abc'");
   EXPECT_STREQ(InputError("imu.csv", 0, "", "cannot open file").what(), "imu.csv: cannot open file");
   EXPECT_STREQ(InputError("cfg.yaml", 3, "", "invalid YAML").what(), "cfg.yaml:3: invalid YAML");
   const InputError e("a.tum", 4, "qw", "m");

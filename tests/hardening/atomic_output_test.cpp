@@ -59,8 +59,15 @@ int wait_code(pid_t pid) {
 }
 
 std::vector<std::string> calibrate_args(const std::string& imu, const std::string& out) {
-  return {test::camimu_binary(), "calibrate", "-q", "--imu", imu, "--trajectory",
-          test::data_dir() + "/cam0_vio_openvins.tum", "--output-dir", out};
+  return {test::camimu_binary(),
+          "calibrate",
+          "-q",
+          "--imu",
+          imu,
+          "--trajectory",
+          test::data_dir() + "/cam0_vio_openvins.tum",
+          "--output-dir",
+          out};
 }
 std::string good_imu() { return test::data_dir() + "/imu0.csv"; }
 
@@ -139,8 +146,8 @@ TEST(AtomicOutput, FailedRunKeepsPreviousResult) {
   EXPECT_TRUE(entries_with(dir, "camimu-").empty());
   // Was a bug: calibrate wrote the results before deciding the exit code. Untrustworthy results
   // are no longer written.
-  EXPECT_FALSE(replaced_by_untrustworthy) << "an untrustworthy run (exit " << code
-                                          << ") replaced the previous good calibration.yaml";
+  EXPECT_FALSE(replaced_by_untrustworthy)
+      << "an untrustworthy run (exit " << code << ") replaced the previous good calibration.yaml";
 }
 
 TEST(AtomicOutput, SigkillNeverLeavesATruncatedOrMissingResult) {
@@ -170,8 +177,8 @@ TEST(AtomicOutput, SigkillNeverLeavesATruncatedOrMissingResult) {
     (code == 128 + SIGKILL ? killed : finished)++;
 
     const std::string path = dir + "/calibration.yaml";
-    ASSERT_TRUE(fs::exists(path)) << "calibration.yaml missing after SIGKILL at " << delay << " s; siblings: "
-                                  << entries_with(parent, "camimu").size();
+    ASSERT_TRUE(fs::exists(path)) << "calibration.yaml missing after SIGKILL at " << delay
+                                  << " s; siblings: " << entries_with(parent, "camimu").size();
     const std::string now = read_file(path);
     if (now != current) {
       std::string why;

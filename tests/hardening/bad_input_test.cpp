@@ -126,7 +126,8 @@ ReaderOutcome run_reader(const YAML::Node& c) {
   ReaderOutcome o;
   try {
     if (kind == "imu") {
-      const ImuSeries s = from_file ? read_imu_csv(path, imu_format_of(c)) : parse_imu_csv_text(text, path, imu_format_of(c));
+      const ImuSeries s =
+          from_file ? read_imu_csv(path, imu_format_of(c)) : parse_imu_csv_text(text, path, imu_format_of(c));
       o.count = s.samples.size();
       o.warnings = s.warnings;
     } else {
@@ -329,11 +330,16 @@ void run_calibrate_cases() {
     ++n;
     const std::string name = c["name"].as<std::string>();
     SCOPED_TRACE(name);
-    std::vector<std::string> args = {test::camimu_binary(), "calibrate",
-                                     "--imu", comp.imu(c["imu"].as<std::string>()),
-                                     "--trajectory", comp.trajectory(c["trajectory"].as<std::string>()),
-                                     "--output-dir", comp.dir() + "/out_" + name,
-                                     "--no-report", "--no-residuals-csv"};
+    std::vector<std::string> args = {test::camimu_binary(),
+                                     "calibrate",
+                                     "--imu",
+                                     comp.imu(c["imu"].as<std::string>()),
+                                     "--trajectory",
+                                     comp.trajectory(c["trajectory"].as<std::string>()),
+                                     "--output-dir",
+                                     comp.dir() + "/out_" + name,
+                                     "--no-report",
+                                     "--no-residuals-csv"};
     if (c["config"]) {
       const std::string cfg = comp.dir() + "/" + name + ".yaml";
       write_file(cfg, c["config"].as<std::string>() + "\n");
@@ -346,7 +352,8 @@ void run_calibrate_cases() {
     EXPECT_EQ(r.exit_code, c["expect"]["exit"].as<int>()) << name << " stderr:\n" << r.err;
     for (const auto& s : c["expect"]["stderr"])
       EXPECT_NE(r.err.find(s.as<std::string>()), std::string::npos)
-          << name << ": stderr lacks '" << s.as<std::string>() << "':\n" << r.err;
+          << name << ": stderr lacks '" << s.as<std::string>() << "':\n"
+          << r.err;
   }
   EXPECT_GE(n, 5u);
 }

@@ -63,8 +63,8 @@ TEST(Regression, ConfigWithNonScalarKeyIsAnInputError) {
   const std::string cfg = dir + "/seq_key.yaml";
   std::ofstream(cfg) << "? [a, b]\n: 1\n";
   const std::string err_path = dir + "/stderr.txt";
-  std::vector<std::string> args = {test::camimu_binary(), "calibrate", "--config", cfg, "--imu", "x.csv",
-                                   "--trajectory", "y.tum", "--output-dir", dir + "/out"};
+  std::vector<std::string> args = {test::camimu_binary(), "calibrate", "--config",     cfg,         "--imu", "x.csv",
+                                   "--trajectory",        "y.tum",     "--output-dir", dir + "/out"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -90,8 +90,7 @@ TEST(Regression, ConfigWithNonScalarKeyIsAnInputError) {
 // about z, then q2 = -170 deg about z at q1's stamp.
 TEST(Regression, DuplicateStampKeepsQuaternionSignContinuous) {
   log::set_level(log::Level::quiet);
-  const std::string text =
-      "0.0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 0.9961947 0.0871557\n0.1 0 0 0 0 0 -0.9961947 0.0871557\n";
+  const std::string text = "0.0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 0.9961947 0.0871557\n0.1 0 0 0 0 0 -0.9961947 0.0871557\n";
   const Trajectory t = parse_trajectory_text(text, "dup.tum", TrajectoryFormat{});
   ASSERT_EQ(t.poses.size(), 2u);
   const double dot = t.poses[0].q_world_cam.coeffs().dot(t.poses[1].q_world_cam.coeffs());

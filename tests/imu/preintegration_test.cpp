@@ -21,8 +21,8 @@ namespace {
 
 using camimu::ImuNoise;
 using camimu::ImuSample;
-using camimu::Preintegrated;
 using camimu::preintegrate;
+using camimu::Preintegrated;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 namespace lie = camimu::lie;
@@ -38,7 +38,8 @@ std::vector<ImuSample> analytic_samples(const sim::SimConfig& cfg, double rate_h
                                         const Vector3d& bg = Vector3d::Zero(), const Vector3d& ba = Vector3d::Zero()) {
   const int64_t step_ns = std::llround(1e9 / rate_hz);
   std::vector<ImuSample> out;
-  for (int64_t k = static_cast<int64_t>(std::floor(t_a * rate_hz)); k <= static_cast<int64_t>(std::ceil(t_b * rate_hz)); ++k) {
+  for (int64_t k = static_cast<int64_t>(std::floor(t_a * rate_hz)); k <= static_cast<int64_t>(std::ceil(t_b * rate_hz));
+       ++k) {
     ImuSample x;
     x.t_ns = k * step_ns;
     const sim::BodyState s = sim::body_state(cfg, 1e-9 * static_cast<double>(x.t_ns));
@@ -93,9 +94,10 @@ TEST(Preintegration, MatchesAnalyticTrajectoryWithSecondOrderConvergence) {
     ASSERT_TRUE(p200.valid && p1k.valid);
     EXPECT_NEAR(p200.dt_s, T, 1e-12);
     const Err e200 = error(p200, d), e1k = error(p1k, d);
-    std::printf("[ info ] T = %.2f s: 200 Hz err rot %.2e rad, v %.2e m/s, p %.2e m | 1 kHz rot %.2e, v %.2e, p %.2e | "
-                "ratio %.1f %.1f %.1f\n",
-                T, e200.rot, e200.v, e200.p, e1k.rot, e1k.v, e1k.p, e200.rot / e1k.rot, e200.v / e1k.v, e200.p / e1k.p);
+    std::printf(
+        "[ info ] T = %.2f s: 200 Hz err rot %.2e rad, v %.2e m/s, p %.2e m | 1 kHz rot %.2e, v %.2e, p %.2e | "
+        "ratio %.1f %.1f %.1f\n",
+        T, e200.rot, e200.v, e200.p, e1k.rot, e1k.v, e1k.p, e200.rot / e1k.rot, e200.v / e1k.v, e200.p / e1k.p);
     // Bounds from the estimate above with ~5x margin (|f''| up to 200, T dt^2/12):
     //   200 Hz: T * 25e-6 / 12 * 200 = 4e-4 T per unit; 1 kHz: 25x smaller.
     EXPECT_LT(e200.rot, 2e-3 * T);
@@ -146,10 +148,12 @@ TEST(Preintegration, BiasJacobiansMatchReintegration) {
     const Eigen::MatrixXd Ja = camimu::test::numeric_jacobian(f_ba, camimu::test::AdditivePlus(), ba0, 3);
     using camimu::test::relative_error;
     const double e[5] = {relative_error(p0.d_dR_d_bg, Jg.topRows(3)), relative_error(p0.d_dv_d_bg, Jg.middleRows(3, 3)),
-                         relative_error(p0.d_dp_d_bg, Jg.bottomRows(3)), relative_error(p0.d_dv_d_ba, Ja.middleRows(3, 3)),
+                         relative_error(p0.d_dp_d_bg, Jg.bottomRows(3)),
+                         relative_error(p0.d_dv_d_ba, Ja.middleRows(3, 3)),
                          relative_error(p0.d_dp_d_ba, Ja.bottomRows(3))};
-    std::printf("[ info ] bias Jacobians [%.4f, %.4f]: rel err dR/bg %.1e dv/bg %.1e dp/bg %.1e dv/ba %.1e dp/ba %.1e\n",
-                w.first, w.second, e[0], e[1], e[2], e[3], e[4]);
+    std::printf(
+        "[ info ] bias Jacobians [%.4f, %.4f]: rel err dR/bg %.1e dv/bg %.1e dp/bg %.1e dv/ba %.1e dp/ba %.1e\n",
+        w.first, w.second, e[0], e[1], e[2], e[3], e[4]);
     for (double x : e) EXPECT_LT(x, 1e-6);
     // The accelerometer bias does not move the rotation.
     EXPECT_LT(Ja.topRows(3).norm(), 1e-12);
@@ -172,7 +176,8 @@ TEST(Preintegration, CovarianceMatchesMonteCarlo) {
   ImuNoise noise;
   noise.gyro_noise_density_radps_sqrthz = 0.05;
   noise.accel_noise_density_mps2_sqrthz = 0.5;
-  const Preintegrated nominal = run(clean, t_i, t_j, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::full, noise);
+  const Preintegrated nominal =
+      run(clean, t_i, t_j, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::full, noise);
   ASSERT_TRUE(nominal.valid);
   const Mat9 Sigma = nominal.covariance;
 
@@ -190,7 +195,8 @@ TEST(Preintegration, CovarianceMatchesMonteCarlo) {
       x.gyro_radps += sg * Vector3d(n01(rng), n01(rng), n01(rng));
       x.accel_mps2 += sa * Vector3d(n01(rng), n01(rng), n01(rng));
     }
-    const Preintegrated p = run(noisy, t_i, t_j, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::none, noise);
+    const Preintegrated p =
+        run(noisy, t_i, t_j, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::none, noise);
     Vec9 eta;
     eta << lie::log(nominal.dR.transpose() * p.dR), p.dv - nominal.dv, p.dp - nominal.dp;
     etas.push_back(eta);
@@ -209,9 +215,10 @@ TEST(Preintegration, CovarianceMatchesMonteCarlo) {
     for (int j = 0; j < 9; ++j) expected += (1.0 + Pn(i, j) * Pn(i, j)) / runs;
   expected = std::sqrt(expected) / Pn.norm();
   const double raw = (S - Sigma).norm() / Sigma.norm();
-  std::printf("[ info ] Monte Carlo (%d runs): normalised rel Frobenius error %.3f (sampling level ~%.3f), raw %.3f; "
-              "sigma_phi %.4f rad, sigma_v %.4f m/s, sigma_p %.5f m\n",
-              runs, rel, expected, raw, std::sqrt(Sigma(0, 0)), std::sqrt(Sigma(3, 3)), std::sqrt(Sigma(6, 6)));
+  std::printf(
+      "[ info ] Monte Carlo (%d runs): normalised rel Frobenius error %.3f (sampling level ~%.3f), raw %.3f; "
+      "sigma_phi %.4f rad, sigma_v %.4f m/s, sigma_p %.5f m\n",
+      runs, rel, expected, raw, std::sqrt(Sigma(0, 0)), std::sqrt(Sigma(3, 3)), std::sqrt(Sigma(6, 6)));
   EXPECT_LT(rel, 0.10);
   EXPECT_LT(raw, 0.10);
   // Per-block diagonal checks: each variance to ~4 sigma of its sampling error sqrt(2/n) = 2.2 %.
@@ -230,8 +237,10 @@ TEST(Preintegration, RotationModeMatchesFullRotationBlock) {
     // Per-sample covariance steps in the full mode, so both run the same recursion.
     const Preintegrated full = preintegrate(s, ns(w.first), ns(w.second), Vector3d::Zero(), Vector3d::Zero(), noise,
                                             20'000'000, nullptr, camimu::CovarianceMode::full, false, 0.0);
-    const Preintegrated rot = run(s, w.first, w.second, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::rotation, noise);
-    const Preintegrated none = run(s, w.first, w.second, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::none, noise);
+    const Preintegrated rot =
+        run(s, w.first, w.second, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::rotation, noise);
+    const Preintegrated none =
+        run(s, w.first, w.second, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::none, noise);
     ASSERT_TRUE(full.valid && rot.valid && none.valid);
     const Matrix3d Pf = full.covariance.topLeftCorner<3, 3>(), Pr = rot.covariance.topLeftCorner<3, 3>();
     EXPECT_GT(Pf.norm(), 0.0);
@@ -278,7 +287,8 @@ TEST(Preintegration, MergedCovarianceStepsMatchPerSamplePropagation) {
   const std::vector<ImuSample> s = analytic_samples(cfg, 1000.0, 2.9, 3.6);
   ImuNoise noise;
   double worst = 0;
-  for (const auto& w : {std::pair<double, double>{3.0, 3.0333}, std::pair<double, double>{3.1, 3.2}, std::pair<double, double>{3.0021, 3.5}}) {
+  for (const auto& w : {std::pair<double, double>{3.0, 3.0333}, std::pair<double, double>{3.1, 3.2},
+                        std::pair<double, double>{3.0021, 3.5}}) {
     const Preintegrated fine = preintegrate(s, ns(w.first), ns(w.second), Vector3d::Zero(), Vector3d::Zero(), noise,
                                             20'000'000, nullptr, camimu::CovarianceMode::full, false, 0.0);
     const Preintegrated merged = preintegrate(s, ns(w.first), ns(w.second), Vector3d::Zero(), Vector3d::Zero(), noise,
@@ -286,7 +296,8 @@ TEST(Preintegration, MergedCovarianceStepsMatchPerSamplePropagation) {
     ASSERT_TRUE(fine.valid && merged.valid);
     const double err = (fine.covariance - merged.covariance).norm() / fine.covariance.norm();
     // Every block, not just the dominant one: the (dv, dp) block weights step 2.
-    const Eigen::Matrix<double, 6, 6> Ff = fine.covariance.bottomRightCorner<6, 6>(), Fm = merged.covariance.bottomRightCorner<6, 6>();
+    const Eigen::Matrix<double, 6, 6> Ff = fine.covariance.bottomRightCorner<6, 6>(),
+                                      Fm = merged.covariance.bottomRightCorner<6, 6>();
     const double err_vp = (Ff - Fm).norm() / Ff.norm();
     EXPECT_LT(err, 1e-4);
     EXPECT_LT(err_vp, 1e-4);
@@ -305,21 +316,23 @@ TEST(Preintegration, GapsAndWindowsOutsideTheSpanAreInvalid) {
   // Remove the sample at 3.25 s: one 10 ms step among 5 ms steps.
   s.erase(std::find_if(s.begin(), s.end(), [](const ImuSample& x) { return x.t_ns == ns(3.25); }));
   const int64_t max_step = 7'500'000;  // 1.5 nominal steps
-  auto valid = [&](double a, double b, int64_t m) { return run(s, a, b, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::none, ImuNoise(), m).valid; };
-  EXPECT_FALSE(valid(3.0, 3.5, max_step));    // crosses the gap
-  EXPECT_FALSE(valid(3.0, 3.25, max_step));   // ends inside the gap step
-  EXPECT_FALSE(valid(3.25, 3.4, max_step));   // starts inside it
+  auto valid = [&](double a, double b, int64_t m) {
+    return run(s, a, b, Vector3d::Zero(), Vector3d::Zero(), camimu::CovarianceMode::none, ImuNoise(), m).valid;
+  };
+  EXPECT_FALSE(valid(3.0, 3.5, max_step));        // crosses the gap
+  EXPECT_FALSE(valid(3.0, 3.25, max_step));       // ends inside the gap step
+  EXPECT_FALSE(valid(3.25, 3.4, max_step));       // starts inside it
   EXPECT_FALSE(valid(3.2471, 3.2502, max_step));  // lies entirely inside it
-  EXPECT_TRUE(valid(3.0, 3.2, max_step));     // clear of it
+  EXPECT_TRUE(valid(3.0, 3.2, max_step));         // clear of it
   EXPECT_TRUE(valid(3.26, 3.5, max_step));
-  EXPECT_TRUE(valid(3.0, 3.5, 20'000'000));   // a 10 ms step is not a gap at a 20 ms limit
+  EXPECT_TRUE(valid(3.0, 3.5, 20'000'000));  // a 10 ms step is not a gap at a 20 ms limit
   // Outside the span [2.9, 3.6] or empty windows.
   EXPECT_FALSE(valid(2.85, 3.0, max_step));
   EXPECT_FALSE(valid(3.5, 3.65, max_step));
   EXPECT_FALSE(valid(3.1, 3.1, max_step));
   EXPECT_FALSE(valid(3.2, 3.1, max_step));
-  EXPECT_TRUE(valid(2.9, 3.2, max_step));     // exactly at the first sample
-  EXPECT_TRUE(valid(3.3, 3.6, max_step));     // exactly at the last sample
+  EXPECT_TRUE(valid(2.9, 3.2, max_step));  // exactly at the first sample
+  EXPECT_TRUE(valid(3.3, 3.6, max_step));  // exactly at the last sample
   EXPECT_FALSE(run({}, 3.0, 3.1).valid);
 }
 

@@ -63,7 +63,9 @@ class JsonParser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what) { throw std::runtime_error("json: " + what + " at " + std::to_string(i_)); }
+  [[noreturn]] void fail(const std::string& what) {
+    throw std::runtime_error("json: " + what + " at " + std::to_string(i_));
+  }
   void ws() {
     while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
   }
@@ -90,7 +92,10 @@ class JsonParser {
           case 'r': c = '\r'; break;
           case 'b': c = '\b'; break;
           case 'f': c = '\f'; break;
-          case 'u': c = static_cast<char>(std::stoi(s_.substr(i_, 4), nullptr, 16)); i_ += 4; break;
+          case 'u':
+            c = static_cast<char>(std::stoi(s_.substr(i_, 4), nullptr, 16));
+            i_ += 4;
+            break;
           default: c = e;
         }
       }
@@ -157,7 +162,9 @@ std::string read_text(const std::string& path) {
   ss << in.rdbuf();
   return ss.str();
 }
-std::string fixture(const std::string& name) { return read_text(test::source_dir() + "/tests/interop/fixtures/" + name); }
+std::string fixture(const std::string& name) {
+  return read_text(test::source_dir() + "/tests/interop/fixtures/" + name);
+}
 
 // OpenCV FileStorage YAML -> YAML yaml-cpp reads: drop the "%YAML:1.0" line and the !!opencv-matrix tag.
 YAML::Node load_opencv_yaml(std::string text) {
@@ -266,8 +273,7 @@ ToolCalibration read_orbslam3(const std::string& text) {
 Eigen::Matrix4d euroc_T_BS_cam0() {
   Eigen::Matrix4d T;
   T << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008, 0.0149672133247,
-      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0, 0, 0,
-      1;
+      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0, 0, 0, 1;
   return T;
 }
 
@@ -331,7 +337,8 @@ void expect_same_layout(const YAML::Node& exported, const YAML::Node& reference,
     }
   } else if (exported.IsSequence()) {
     ASSERT_EQ(exported.size(), reference.size()) << "at '" << where << "'";
-    for (size_t i = 0; i < exported.size(); ++i) expect_same_layout(exported[i], reference[i], where + std::to_string(i) + ".");
+    for (size_t i = 0; i < exported.size(); ++i)
+      expect_same_layout(exported[i], reference[i], where + std::to_string(i) + ".");
   }
 }
 // JSON layout check: objects' keys exist in the fixture, arrays non-empty with the fixture's element type.
@@ -351,7 +358,8 @@ void expect_same_layout(const Json& exported, const Json& reference, const std::
 // ---------------------------------------------------------------- tests
 
 TEST(InteropExports, KnownFormatsAndUnknownFormatError) {
-  EXPECT_EQ(export_formats(), (std::vector<std::string>{"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3", "json"}));
+  EXPECT_EQ(export_formats(),
+            (std::vector<std::string>{"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3", "json"}));
   EXPECT_THROW(export_files(make_result(), "rovio"), UsageError);
   EXPECT_THROW(check_export_formats({"json", "rovio"}), UsageError);
   EXPECT_NO_THROW(check_export_formats(export_formats()));
@@ -375,7 +383,8 @@ TEST(InteropExports, OpenVins) {
   expect_round_trip(read_openvins(text), r);
   EXPECT_NE(text.find("fill in from your camera calibration"), std::string::npos);
   // OpenVINS and Kalibr describe the same extrinsic in opposite directions.
-  EXPECT_LT((read_openvins(text).T_imu_cam - read_kalibr(camchain_imucam_yaml(r)).T_imu_cam).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((read_openvins(text).T_imu_cam - read_kalibr(camchain_imucam_yaml(r)).T_imu_cam).cwiseAbs().maxCoeff(),
+            1e-9);
 }
 
 TEST(InteropExports, VinsFusion) {
@@ -459,11 +468,13 @@ TEST(InteropExports, JsonHasEveryCalibrationYamlKey) {
   c.imu_time_of_cam_time = [dt](double t_cam) { return t_cam + dt; };
   expect_round_trip(c, r);
   const Json& q = j["q_imu_cam_xyzw"];
-  EXPECT_LT(Eigen::Quaterniond(q.arr[3].num, q.arr[0].num, q.arr[1].num, q.arr[2].num).angularDistance(r.q_imu_cam), 1e-9);
+  EXPECT_LT(Eigen::Quaterniond(q.arr[3].num, q.arr[0].num, q.arr[1].num, q.arr[2].num).angularDistance(r.q_imu_cam),
+            1e-9);
 }
 
 TEST(InteropExports, YamlToJsonScalars) {
-  const Json j = parse_json(yaml_text_to_json("a: 1\nb: -2.5e-3\nc: .inf\nd: ~\ne: true\nf: '12'\ng: text\nh: [1, x]\ni: {}\nj: []\n"));
+  const Json j = parse_json(
+      yaml_text_to_json("a: 1\nb: -2.5e-3\nc: .inf\nd: ~\ne: true\nf: '12'\ng: text\nh: [1, x]\ni: {}\nj: []\n"));
   EXPECT_EQ(j["a"].num, 1.0);
   EXPECT_EQ(j["b"].num, -2.5e-3);
   EXPECT_EQ(j["c"].type, Json::Type::null);
@@ -505,9 +516,9 @@ TEST(InteropExports, WriteResultsWritesEveryRequestedExportOnce) {
   req.output_dir = dir;
   req.exports = {"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3", "json", "json"};
   const std::vector<std::string> files = write_results(make_result(), req);
-  for (const char* name : {"calibration.yaml", "camchain-imucam.yaml", "kalibr_imucam_chain.yaml",
-                           "vins_fusion_imu_cam.yaml", "basalt_calib_imu_cam.json", "orbslam3_imu_cam.yaml",
-                           "calibration.json"}) {
+  for (const char* name :
+       {"calibration.yaml", "camchain-imucam.yaml", "kalibr_imucam_chain.yaml", "vins_fusion_imu_cam.yaml",
+        "basalt_calib_imu_cam.json", "orbslam3_imu_cam.yaml", "calibration.json"}) {
     EXPECT_EQ(std::count(files.begin(), files.end(), name), 1) << name;
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + name)) << name;
   }

@@ -50,8 +50,12 @@ struct Pose {
   double q_xyzw[4];
 };
 constexpr Pose kPoses[2] = {
-    {1403636580863555670, {4.665021177, -1.847214688, 0.781206721}, {-0.691214847, -0.474366763, 0.307419946, 0.450212379}},
-    {1403636580913555622, {4.662952210, -1.845372866, 0.820757957}, {-0.687903754, -0.471703492, 0.305758425, 0.459125284}},
+    {1403636580863555670,
+     {4.665021177, -1.847214688, 0.781206721},
+     {-0.691214847, -0.474366763, 0.307419946, 0.450212379}},
+    {1403636580913555622,
+     {4.662952210, -1.845372866, 0.820757957},
+     {-0.687903754, -0.471703492, 0.305758425, 0.459125284}},
 };
 
 // Checks that `t` holds the canonical poses; stamps within `t_tol_ns` (writers that go through a
@@ -100,10 +104,11 @@ TEST_F(InteropFormatsTest, KalibrImuCsvWithEurocHeaderAndSpaces) {
 
 TEST_F(InteropFormatsTest, EurocViconCsv) {
   // ASL vicon0/data.csv: t[ns], p_RS_R xyz, q_RS wxyz (8 fields).
-  const std::string path = write("vicon0.csv",
-                                 "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n"
-                                 "1403636580863555670,4.665021177,-1.847214688,0.781206721,0.450212379,-0.691214847,-0.474366763,0.307419946\n"
-                                 "1403636580913555622,4.662952210,-1.845372866,0.820757957,0.459125284,-0.687903754,-0.471703492,0.305758425\n");
+  const std::string path = write(
+      "vicon0.csv",
+      "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n"
+      "1403636580863555670,4.665021177,-1.847214688,0.781206721,0.450212379,-0.691214847,-0.474366763,0.307419946\n"
+      "1403636580913555622,4.662952210,-1.845372866,0.820757957,0.459125284,-0.687903754,-0.471703492,0.305758425\n");
   expect_canonical(read_trajectory(path, trajectory_format("euroc-vicon")));
 }
 
@@ -111,7 +116,8 @@ TEST_F(InteropFormatsTest, EurocGroundTruthCsv) {
   // ASL state_groundtruth_estimate0/data.csv: t, p, q wxyz, v, b_w, b_a (17 fields).
   const std::string path = write(
       "state_groundtruth_estimate0.csv",
-      "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], v_RS_R_x [m s^-1], "
+      "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], v_RS_R_x [m "
+      "s^-1], "
       "v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], b_w_RS_S_y [rad s^-1], b_w_RS_S_z [rad s^-1], "
       "b_a_RS_S_x [m s^-2], b_a_RS_S_y [m s^-2], b_a_RS_S_z [m s^-2]\n"
       "1403636580863555670,4.665021177,-1.847214688,0.781206721,0.450212379,-0.691214847,-0.474366763,0.307419946,"
@@ -123,29 +129,35 @@ TEST_F(InteropFormatsTest, EurocGroundTruthCsv) {
 
 TEST_F(InteropFormatsTest, Orbslam3TumSeconds) {
   // SaveTrajectoryTUM / SaveKeyFrameTrajectoryTUM: fixed, 6 decimals for t, 7 or 9 for the pose.
-  const std::string path = write("KeyFrameTrajectory.txt",
-                                 "1403636580.863556 4.665021177 -1.847214688 0.781206721 -0.691214847 -0.474366763 0.307419946 0.450212379\n"
-                                 "1403636580.913556 4.662952210 -1.845372866 0.820757957 -0.687903754 -0.471703492 0.305758425 0.459125284\n");
+  const std::string path = write(
+      "KeyFrameTrajectory.txt",
+      "1403636580.863556 4.665021177 -1.847214688 0.781206721 -0.691214847 -0.474366763 0.307419946 0.450212379\n"
+      "1403636580.913556 4.662952210 -1.845372866 0.820757957 -0.687903754 -0.471703492 0.305758425 0.459125284\n");
   expect_canonical(read_trajectory(path, trajectory_format("orbslam3")), 500);
 }
 
 TEST_F(InteropFormatsTest, Orbslam3EurocStyleNanoseconds) {
   // SaveTrajectoryEuRoC writes 1e9 * t as a fixed double: ns with a zero fraction.
   const std::string path = write("CameraTrajectory.txt",
-                                 "1403636580863555584.000000 4.665021177 -1.847214688 0.781206721 -0.691214847 -0.474366763 0.307419946 0.450212379\n"
-                                 "1403636580913555456.000000 4.662952210 -1.845372866 0.820757957 -0.687903754 -0.471703492 0.305758425 0.459125284\n");
+                                 "1403636580863555584.000000 4.665021177 -1.847214688 0.781206721 -0.691214847 "
+                                 "-0.474366763 0.307419946 0.450212379\n"
+                                 "1403636580913555456.000000 4.662952210 -1.845372866 0.820757957 -0.687903754 "
+                                 "-0.471703492 0.305758425 0.459125284\n");
   expect_canonical(read_trajectory(path, trajectory_format("orbslam3")), 256);
 }
 
 TEST_F(InteropFormatsTest, Orbslam3EurocGroundTruthUndoesTheConjugate) {
   // *_GT.txt: t[ns] p a b c d with quat(w=a, x=b, y=c, z=d) = conj(q_world_cam) (SOURCES.md).
   const std::string path = write("MH01_GT.txt",
-                                 "1403636580863555584.0000000000 4.665021177 -1.847214688 0.781206721 0.450212379 0.691214847 0.474366763 -0.307419946\n"
-                                 "1403636580913555456.0000000000 4.662952210 -1.845372866 0.820757957 0.459125284 0.687903754 0.471703492 -0.305758425\n");
+                                 "1403636580863555584.0000000000 4.665021177 -1.847214688 0.781206721 0.450212379 "
+                                 "0.691214847 0.474366763 -0.307419946\n"
+                                 "1403636580913555456.0000000000 4.662952210 -1.845372866 0.820757957 0.459125284 "
+                                 "0.687903754 0.471703492 -0.305758425\n");
   expect_canonical(read_trajectory(path, trajectory_format("orbslam3-euroc-gt")), 256);
   // Read as plain wxyz (euroc layout, same columns), the rotation would be the inverse one.
   const Trajectory wrong = read_trajectory(write("MH01_GT.csv",
-                                                 "1403636580863555584,4.665021177,-1.847214688,0.781206721,0.450212379,0.691214847,0.474366763,-0.307419946\n"),
+                                                 "1403636580863555584,4.665021177,-1.847214688,0.781206721,0.450212379,"
+                                                 "0.691214847,0.474366763,-0.307419946\n"),
                                            trajectory_format("euroc-csv"));
   const Eigen::Quaterniond q_true(kPoses[0].q_xyzw[3], kPoses[0].q_xyzw[0], kPoses[0].q_xyzw[1], kPoses[0].q_xyzw[2]);
   EXPECT_GT(wrong.poses[0].q_world_cam.angularDistance(q_true.normalized()), 0.1);
@@ -154,13 +166,16 @@ TEST_F(InteropFormatsTest, Orbslam3EurocGroundTruthUndoesTheConjugate) {
 TEST_F(InteropFormatsTest, Orbslam3EurocGroundTruthMatchesSharedTum) {
   const std::string euroc = test::shared_euroc_dir();
   if (euroc.empty()) GTEST_SKIP() << "../shared/data/euroc not present";
-  const Trajectory gt = read_trajectory(euroc + "/MH_01_easy/orbslam3_eval/MH01_GT.txt", trajectory_format("orbslam3-euroc-gt"));
+  const Trajectory gt =
+      read_trajectory(euroc + "/MH_01_easy/orbslam3_eval/MH01_GT.txt", trajectory_format("orbslam3-euroc-gt"));
   const Trajectory tum = read_trajectory(euroc + "/MH_01_easy/cam0_groundtruth.tum", trajectory_format("tum"));
   ASSERT_GT(gt.poses.size(), 3000u);
   size_t j = 0, matched = 0;
   double worst_angle_rad = 0, worst_p_m = 0;
   for (const auto& a : gt.poses) {
-    while (j + 1 < tum.poses.size() && std::llabs(tum.poses[j + 1].t_ns - a.t_ns) <= std::llabs(tum.poses[j].t_ns - a.t_ns)) ++j;
+    while (j + 1 < tum.poses.size() &&
+           std::llabs(tum.poses[j + 1].t_ns - a.t_ns) <= std::llabs(tum.poses[j].t_ns - a.t_ns))
+      ++j;
     if (std::llabs(tum.poses[j].t_ns - a.t_ns) > 1000) continue;  // the .tum keeps EuRoC's exact ns
     ++matched;
     worst_angle_rad = std::max(worst_angle_rad, a.q_world_cam.angularDistance(tum.poses[j].q_world_cam));
@@ -177,28 +192,36 @@ TEST_F(InteropFormatsTest, OpenVinsWithAndWithoutCovarianceColumns) {
   const std::string path = write(
       "traj_estimate.txt",
       "# timestamp(s) tx ty tz qx qy qz qw Pr11 Pr12 Pr13 Pr22 Pr23 Pr33 Pt11 Pt12 Pt13 Pt22 Pt23 Pt33\n"
-      "1403636580.863555670 4.665021177 -1.847214688 0.781206721 -0.691214847 -0.474366763 0.307419946 0.450212379" + cov +
-      "\n1403636580.913555622 4.662952210 -1.845372866 0.820757957 -0.687903754 -0.471703492 0.305758425 0.459125284" + cov + "\n");
+      "1403636580.863555670 4.665021177 -1.847214688 0.781206721 -0.691214847 -0.474366763 0.307419946 0.450212379" +
+          cov +
+          "\n1403636580.913555622 4.662952210 -1.845372866 0.820757957 -0.687903754 -0.471703492 0.305758425 "
+          "0.459125284" +
+          cov + "\n");
   expect_canonical(read_trajectory(path, trajectory_format("openvins")));
-  const std::string plain = write("traj_plain.txt",
-                                  "# timestamp(s) tx ty tz qx qy qz qw\n"
-                                  "1403636580.863555670 4.665021177 -1.847214688 0.781206721 -0.691214847 -0.474366763 0.307419946 0.450212379\n"
-                                  "1403636580.913555622 4.662952210 -1.845372866 0.820757957 -0.687903754 -0.471703492 0.305758425 0.459125284\n");
+  const std::string plain = write(
+      "traj_plain.txt",
+      "# timestamp(s) tx ty tz qx qy qz qw\n"
+      "1403636580.863555670 4.665021177 -1.847214688 0.781206721 -0.691214847 -0.474366763 0.307419946 0.450212379\n"
+      "1403636580.913555622 4.662952210 -1.845372866 0.820757957 -0.687903754 -0.471703492 0.305758425 0.459125284\n");
   expect_canonical(read_trajectory(plain, trajectory_format("openvins")));
 }
 
 TEST_F(InteropFormatsTest, VinsFusionNanosecondsTrailingComma) {
   // vio.csv: t*1e9 with precision 0, then p, q (w first), v, each followed by ','.
   const std::string path = write("vio.csv",
-                                 "1403636580863555584,4.665021177,-1.847214688,0.781206721,0.450212379,-0.691214847,-0.474366763,0.307419946,-0.03600,0.78000,0.11900,\n"
-                                 "1403636580913555456,4.662952210,-1.845372866,0.820757957,0.459125284,-0.687903754,-0.471703492,0.305758425,-0.04000,0.79000,0.12000,\n");
+                                 "1403636580863555584,4.665021177,-1.847214688,0.781206721,0.450212379,-0.691214847,-0."
+                                 "474366763,0.307419946,-0.03600,0.78000,0.11900,\n"
+                                 "1403636580913555456,4.662952210,-1.845372866,0.820757957,0.459125284,-0.687903754,-0."
+                                 "471703492,0.305758425,-0.04000,0.79000,0.12000,\n");
   expect_canonical(read_trajectory(path, trajectory_format("vins-fusion")), 256);
 }
 
 TEST_F(InteropFormatsTest, VinsFusionSeconds) {
   const std::string path = write("vio_s.csv",
-                                 "1403636580.863555670,4.665021177,-1.847214688,0.781206721,0.450212379,-0.691214847,-0.474366763,0.307419946,0,0,0,\n"
-                                 "1403636580.913555622,4.662952210,-1.845372866,0.820757957,0.459125284,-0.687903754,-0.471703492,0.305758425,0,0,0,\n");
+                                 "1403636580.863555670,4.665021177,-1.847214688,0.781206721,0.450212379,-0.691214847,-"
+                                 "0.474366763,0.307419946,0,0,0,\n"
+                                 "1403636580.913555622,4.662952210,-1.845372866,0.820757957,0.459125284,-0.687903754,-"
+                                 "0.471703492,0.305758425,0,0,0,\n");
   expect_canonical(read_trajectory(path, trajectory_format("vins-fusion")));
 }
 
@@ -206,17 +229,21 @@ TEST_F(InteropFormatsTest, HandEyeCsv) {
   // ethz-asl/hand_eye_calibration: "t, x, y, z, q_x, q_y, q_z, q_w", t in seconds.
   const std::string path = write("poses_H.csv",
                                  "t, x, y, z, q_x, q_y, q_z, q_w\n"
-                                 "1403636580.863555670, 4.665021177, -1.847214688, 0.781206721, -0.691214847, -0.474366763, 0.307419946, 0.450212379\n"
-                                 "1403636580.913555622, 4.662952210, -1.845372866, 0.820757957, -0.687903754, -0.471703492, 0.305758425, 0.459125284\n");
+                                 "1403636580.863555670, 4.665021177, -1.847214688, 0.781206721, -0.691214847, "
+                                 "-0.474366763, 0.307419946, 0.450212379\n"
+                                 "1403636580.913555622, 4.662952210, -1.845372866, 0.820757957, -0.687903754, "
+                                 "-0.471703492, 0.305758425, 0.459125284\n");
   expect_canonical(read_trajectory(path, trajectory_format("hand-eye-csv")));
 }
 
 TEST_F(InteropFormatsTest, MocapGenericColumnMapFromConfig) {
   // A motion-capture export (Motive-like): frame, time [ms], qx qy qz qw, x y z; the example of docs/formats.md.
-  const std::string csv = write("mocap.csv",
-                                "Frame,Time (ms),RX,RY,RZ,RW,X,Y,Z\n"
-                                "1,1403636580863.555670,-0.691214847,-0.474366763,0.307419946,0.450212379,4.665021177,-1.847214688,0.781206721\n"
-                                "2,1403636580913.555622,-0.687903754,-0.471703492,0.305758425,0.459125284,4.662952210,-1.845372866,0.820757957\n");
+  const std::string csv = write(
+      "mocap.csv",
+      "Frame,Time (ms),RX,RY,RZ,RW,X,Y,Z\n"
+      "1,1403636580863.555670,-0.691214847,-0.474366763,0.307419946,0.450212379,4.665021177,-1.847214688,0.781206721\n"
+      "2,1403636580913.555622,-0.687903754,-0.471703492,0.305758425,0.459125284,4.662952210,-1.845372866,0."
+      "820757957\n");
   const std::string config = write("mocap.yaml",
                                    "trajectory:\n"
                                    "  path: mocap.csv\n"

@@ -105,7 +105,8 @@ TEST_F(ImuCsvParallelTest, LargeFileErrorInSecondHalfHasTheSequentialLine) {
   // A bad gyro field three quarters through: inside the second half.
   size_t pos = text.size() * 3 / 4;
   pos = text.find('\n', pos) + 1;
-  const size_t line = static_cast<size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n')) + 1;
+  const size_t line =
+      static_cast<size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n')) + 1;
   text.insert(pos, "1403636999999999999,abc,0,0,0,0,9.8\n");  // stamp in order, w_x bad
   const std::string dir = test::make_temp_dir("io_imu_par");
   const std::string path = dir + "/bad.csv";
@@ -131,7 +132,8 @@ TEST_F(ImuCsvParallelTest, LargeFileErrorInSecondHalfHasTheSequentialLine) {
   // An error in each half: the first half's (earlier) error wins.
   std::string two = text;
   const size_t early = two.find('\n', two.size() / 4) + 1;
-  const size_t early_line = static_cast<size_t>(std::count(two.begin(), two.begin() + static_cast<std::ptrdiff_t>(early), '\n')) + 1;
+  const size_t early_line =
+      static_cast<size_t>(std::count(two.begin(), two.begin() + static_cast<std::ptrdiff_t>(early), '\n')) + 1;
   two.insert(early, "1,2,3\n");
   EXPECT_EQ(outcome(two, 0), outcome(two, kNever));
   EXPECT_NE(outcome(two, 0).find("t.csv:" + std::to_string(early_line) + " "), std::string::npos) << outcome(two, 0);
@@ -192,7 +194,9 @@ TEST_F(ImuCsvParallelTest, GenericLayoutAndWarningsMatchSequential) {
   f.delimiter = ' ';
   f.time_unit = TimeUnit::s;
   f.gyro_unit = GyroUnit::degps;
-  std::string text = "\xEF\xBB\xBF" "time wx wy wz ax ay az extra\n";
+  std::string text =
+      "\xEF\xBB\xBF"
+      "time wx wy wz ax ay az extra\n";
   for (int i = 0; i < 400; ++i) text += std::to_string(10 + i * 0.005) + " 1 2 3 0.1 0.2 1.0 x\n";
   EXPECT_EQ(outcome(text, 0, f), outcome(text, kNever, f));
   EXPECT_NE(outcome(text, 0, f).find("warn"), std::string::npos);  // accel looks like g

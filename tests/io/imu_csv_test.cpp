@@ -48,8 +48,7 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 // A valid EuRoC body of n lines at 200 Hz with gyro ~0.1 rad/s and accel ~9.8 m/s^2.
 std::string euroc_lines(int n, int64_t t0_ns = 1403636579758560000, int64_t step_ns = 5000000) {
   std::string s;
-  for (int i = 0; i < n; ++i)
-    s += std::to_string(t0_ns + i * step_ns) + ",0.1,-0.2,0.05,0.3,-0.1,9.8\n";
+  for (int i = 0; i < n; ++i) s += std::to_string(t0_ns + i * step_ns) + ",0.1,-0.2,0.05,0.3,-0.1,9.8\n";
   return s;
 }
 
@@ -76,7 +75,8 @@ TEST_F(ImuCsvTest, ReadsEurocWithHeader) {
 
 TEST_F(ImuCsvTest, AcceptsBomCrlfCommentsBlanksWhitespaceTrailingDelimiterAndScientific) {
   const std::string path = write("messy.csv",
-                                 "\xEF\xBB\xBF" "timestamp,wx,wy,wz,ax,ay,az\r\n"
+                                 "\xEF\xBB\xBF"
+                                 "timestamp,wx,wy,wz,ax,ay,az\r\n"
                                  "# a comment\r\n"
                                  "\r\n"
                                  "  1000000000, 1e-1 ,-2E-1,0.05,0.3,-0.1,9.8,\r\n"
@@ -180,8 +180,8 @@ TEST_F(ImuCsvTest, DirectoryIsNotAFile) {
 }
 
 TEST_F(ImuCsvTest, WrongFieldCount) {
-  const std::string path = write("count.csv", std::string(kEurocHeader) + euroc_lines(2) +
-                                                  "1403636579773560000,0.1,0.2,0.3,0.4,0.5\n");
+  const std::string path =
+      write("count.csv", std::string(kEurocHeader) + euroc_lines(2) + "1403636579773560000,0.1,0.2,0.3,0.4,0.5\n");
   const InputError e = read_error(path);
   EXPECT_EQ(e.path(), path);
   EXPECT_EQ(e.line(), 4u);
@@ -224,8 +224,8 @@ TEST_F(ImuCsvTest, EmptyFieldNamesTheField) {
 }
 
 TEST_F(ImuCsvTest, NanAndInfAreRejected) {
-  InputError e = read_error(write("nan.csv", std::string(kEurocHeader) + euroc_lines(1) +
-                                                 "1403636579763560000,0.1,0.2,0.3,0.4,0.5,nan\n"));
+  InputError e = read_error(
+      write("nan.csv", std::string(kEurocHeader) + euroc_lines(1) + "1403636579763560000,0.1,0.2,0.3,0.4,0.5,nan\n"));
   EXPECT_EQ(e.line(), 3u);
   EXPECT_EQ(e.field(), "a_z");
   EXPECT_EQ(e.message(), "not a finite number: 'nan'");
@@ -266,16 +266,19 @@ TEST_F(ImuCsvTest, DuplicateTimestampNamesBothLines) {
 }
 
 TEST_F(ImuCsvTest, DecreasingTimestampNamesBothLines) {
-  const InputError e = read_error(write("back.csv", "1000000000,0,0,0,0,0,9.8\n"
-                                                    "1005000000,0,0,0,0,0,9.8\n"
-                                                    "1003000000,0,0,0,0,0,9.8\n"));
+  const InputError e = read_error(write("back.csv",
+                                        "1000000000,0,0,0,0,0,9.8\n"
+                                        "1005000000,0,0,0,0,0,9.8\n"
+                                        "1003000000,0,0,0,0,0,9.8\n"));
   EXPECT_EQ(e.line(), 3u);
   EXPECT_EQ(e.field(), "timestamp");
   EXPECT_EQ(e.message(), "timestamp goes backwards: 1003000000 ns on line 3 is not after 1005000000 ns on line 2");
 }
 
 TEST_F(ImuCsvTest, BinaryGarbage) {
-  std::string garbage = "\x7f" "ELF\x02\x01\x01";
+  std::string garbage =
+      "\x7f"
+      "ELF\x02\x01\x01";
   garbage += std::string("\0\0\0\0\x03\x00\x3e\x00", 8);
   garbage += "\n\x01\x02\x03\n";
   InputError e = read_error(write("garbage.bin", garbage));
@@ -294,9 +297,9 @@ TEST_F(ImuCsvTest, BinaryGarbage) {
 }
 
 TEST_F(ImuCsvTest, FractionalNanosecondsMeanSeconds) {
-  const InputError e = read_error(write("secs_as_ns.csv", std::string(kEurocHeader) +
-                                                              "1403636579.758560,0,0,0,0,0,9.8\n"
-                                                              "1403636579.763560,0,0,0,0,0,9.8\n"));
+  const InputError e =
+      read_error(write("secs_as_ns.csv", std::string(kEurocHeader) + "1403636579.758560,0,0,0,0,0,9.8\n"
+                                                                     "1403636579.763560,0,0,0,0,0,9.8\n"));
   EXPECT_EQ(e.line(), 2u);
   EXPECT_EQ(e.field(), "timestamp");
   EXPECT_TRUE(contains(e.message(), "look like seconds; set time_unit: s")) << e.message();
@@ -323,9 +326,10 @@ TEST_F(ImuCsvTest, BadColumnMapIsAnError) {
 // ---- warnings ----
 
 TEST_F(ImuCsvTest, GyroInDegreesWarns) {
-  const std::string path = write("deg.csv", "1000000000,0,0,0,0,0,9.8\n"
-                                            "1005000000,0,90,0,0,0,9.8\n"
-                                            "1010000000,0,0,0,0,0,9.8\n");
+  const std::string path = write("deg.csv",
+                                 "1000000000,0,0,0,0,0,9.8\n"
+                                 "1005000000,0,90,0,0,0,9.8\n"
+                                 "1010000000,0,0,0,0,0,9.8\n");
   const ImuSeries s = read_imu_csv(path, ImuFormat{});
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_TRUE(contains(s.warnings[0], "looks like deg/s; set gyro_unit: degps")) << s.warnings[0];
@@ -333,9 +337,10 @@ TEST_F(ImuCsvTest, GyroInDegreesWarns) {
 }
 
 TEST_F(ImuCsvTest, AccelInGWarns) {
-  const std::string path = write("g.csv", "1000000000,0,0,0,0,0,1.0\n"
-                                          "1005000000,0,0,0,0.01,0,0.99\n"
-                                          "1010000000,0,0,0,0,0,1.01\n");
+  const std::string path = write("g.csv",
+                                 "1000000000,0,0,0,0,0,1.0\n"
+                                 "1005000000,0,0,0,0.01,0,0.99\n"
+                                 "1010000000,0,0,0,0,0,1.01\n");
   const ImuSeries s = read_imu_csv(path, ImuFormat{});
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_TRUE(contains(s.warnings[0], "looks like g; set accel_unit: g")) << s.warnings[0];
@@ -367,7 +372,7 @@ TEST_F(ImuCsvTest, GapsAreRecordedWithLines) {
   t += 4 * step;                                                                              // 25 ms: not a gap
   for (int i = 0; i < 20; ++i, t += step) content += std::to_string(t) + ",0,0,0,0,0,9.8\n";  // lines 44..63
   t += 100 * step;                                                                            // 0.505 s hole
-  content += std::to_string(t) + ",0,0,0,0,0,9.8\n";                                        // line 64
+  content += std::to_string(t) + ",0,0,0,0,0,9.8\n";                                          // line 64
   const ImuSeries s = read_imu_csv(write("gaps.csv", content), ImuFormat{});
   ASSERT_EQ(s.samples.size(), 61u);
   ASSERT_EQ(s.gaps.size(), 2u);

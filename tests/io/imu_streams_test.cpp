@@ -85,9 +85,9 @@ TEST_F(ImuStreamsTest, AccelAtAnotherRateIsInterpolatedToTheGyroStamps) {
 }
 
 TEST_F(ImuStreamsTest, GyroSamplesInAnAccelGapAreDroppedAndTheGapReported) {
-  std::string accel = stream(50, 1000000000, 10000000, accel_of);             // 1.00 .. 1.49 s
+  std::string accel = stream(50, 1000000000, 10000000, accel_of);                         // 1.00 .. 1.49 s
   accel += stream(50, 1800000000, 10000000, [](double t) { return accel_of(t + 0.8); });  // 1.80 .. 2.29 s
-  const std::string g = write("g.txt", stream(130, 1000000000, 10000000, gyro_of));  // 1.00 .. 2.29 s
+  const std::string g = write("g.txt", stream(130, 1000000000, 10000000, gyro_of));       // 1.00 .. 2.29 s
   const ImuSeries s = read_imu_streams(g, write("a.txt", accel), ImuFormat{});
   EXPECT_EQ(s.streams[0].dropped, 30u);  // 1.50 .. 1.79 s
   EXPECT_EQ(s.samples.size(), 100u);
@@ -99,10 +99,11 @@ TEST_F(ImuStreamsTest, GyroSamplesInAnAccelGapAreDroppedAndTheGapReported) {
 }
 
 TEST_F(ImuStreamsTest, DelimiterIsDetectedAndUnitsConverted) {
-  const std::string g = write("g.csv", "t,x,y,z\n" + stream(20, 0, 10000000, [](double) {
-                                          return Eigen::Vector3d(90, 0, -180);
-                                        }, ","));
-  const std::string a = write("a.txt", stream(20, 0, 10000000, [](double) { return Eigen::Vector3d(0, 0, 1); }, "\t"));
+  const std::string g =
+      write("g.csv", "t,x,y,z\n" + stream(
+                                       20, 0, 10000000, [](double) { return Eigen::Vector3d(90, 0, -180); }, ","));
+  const std::string a = write("a.txt", stream(
+                                           20, 0, 10000000, [](double) { return Eigen::Vector3d(0, 0, 1); }, "\t"));
   ImuFormat f;
   f.gyro_unit = GyroUnit::degps;
   f.accel_unit = AccelUnit::g;

@@ -123,7 +123,9 @@ TEST(SplitFields, CountsBeyondCapacity) {
 }
 
 TEST(LineCursor, BomCrlfAndCount) {
-  const std::string text = "\xEF\xBB\xBF" "a\r\n  b  \r\n\r\nc";
+  const std::string text =
+      "\xEF\xBB\xBF"
+      "a\r\n  b  \r\n\r\nc";
   LineCursor c(text);
   EXPECT_EQ(c.count_lines(), 4u);
   std::string_view line;

@@ -20,15 +20,13 @@
 namespace camimu {
 namespace {
 
-std::string fixture(const std::string& name) {
-  return test::source_dir() + "/tests/data/ros/recordings/" + name;
-}
+std::string fixture(const std::string& name) { return test::source_dir() + "/tests/data/ros/recordings/" + name; }
 
 #define REQUIRE_GENERATED(dir)                                                                        \
-  const std::string dir = test::generated_ros_recordings_dir();                                                           \
-  if (dir.empty()) {                                                                                 \
-    const char* ci = std::getenv("CI");                                                              \
-    if (ci && std::string(ci) == "true") FAIL() << "CI=true but no generated ROS recordings found";  \
+  const std::string dir = test::generated_ros_recordings_dir();                                       \
+  if (dir.empty()) {                                                                                  \
+    const char* ci = std::getenv("CI");                                                               \
+    if (ci && std::string(ci) == "true") FAIL() << "CI=true but no generated ROS recordings found";   \
     GTEST_SKIP() << "no generated recordings: run tests/ros/make_recordings.sh BUILD/ros_recordings"; \
   }
 
@@ -64,9 +62,12 @@ using Reader = bool (*)(const std::string&, const std::string&, const MessageVis
 std::vector<Msg> messages(Reader read, const std::string& path, const std::string& topic) {
   std::vector<Msg> out;
   RecordingTopic d;
-  const bool found = read(path, topic, [&](const RecordedMessage& m) {
-    out.push_back({m.receive_time_ns, std::vector<uint8_t>(m.data, m.data + m.size)});
-  }, d);
+  const bool found = read(
+      path, topic,
+      [&](const RecordedMessage& m) {
+        out.push_back({m.receive_time_ns, std::vector<uint8_t>(m.data, m.data + m.size)});
+      },
+      d);
   EXPECT_TRUE(found) << path << " " << topic;
   EXPECT_EQ(d.count, out.size());
   if (!out.empty()) {
@@ -76,15 +77,18 @@ std::vector<Msg> messages(Reader read, const std::string& path, const std::strin
   return out;
 }
 
-const std::vector<std::string> kTopics = {"/cam0/odom", "/cam0/pose", "/cam0/pose_cov", "/cam0/transform",
-                                          "/imu0", "/tf"};
+const std::vector<std::string> kTopics = {"/cam0/odom",      "/cam0/pose", "/cam0/pose_cov",
+                                          "/cam0/transform", "/imu0",      "/tf"};
 constexpr int64_t kS = 1700000000LL * 1000000000LL;
 
 void expect_small_topics(const std::vector<RecordingTopic>& topics, MessageEncoding enc, bool ros1_types) {
   ASSERT_EQ(topics.size(), kTopics.size());
-  const std::vector<std::string> types1 = {"nav_msgs/Odometry", "geometry_msgs/PoseStamped",
+  const std::vector<std::string> types1 = {"nav_msgs/Odometry",
+                                           "geometry_msgs/PoseStamped",
                                            "geometry_msgs/PoseWithCovarianceStamped",
-                                           "geometry_msgs/TransformStamped", "sensor_msgs/Imu", "tf2_msgs/TFMessage"};
+                                           "geometry_msgs/TransformStamped",
+                                           "sensor_msgs/Imu",
+                                           "tf2_msgs/TFMessage"};
   for (size_t i = 0; i < topics.size(); ++i) {
     SCOPED_TRACE(kTopics[i]);
     EXPECT_EQ(topics[i].name, kTopics[i]);
@@ -119,12 +123,12 @@ TEST(RecordingContainersBag, FirstImuMessageBytesDecodeByHand) {
   EXPECT_EQ(u32_at(b, 8), 100000000u);
   EXPECT_EQ(u32_at(b, 12), 4u);
   EXPECT_EQ(std::string(b.begin() + 16, b.begin() + 20), "imu0");
-  EXPECT_EQ(f64_at(b, 20 + 24), 1.0);   // orientation w
-  EXPECT_EQ(f64_at(b, 52), -1.0);       // orientation_covariance[0]: no orientation
-  EXPECT_EQ(f64_at(b, 124), 0.5);       // angular_velocity
+  EXPECT_EQ(f64_at(b, 20 + 24), 1.0);  // orientation w
+  EXPECT_EQ(f64_at(b, 52), -1.0);      // orientation_covariance[0]: no orientation
+  EXPECT_EQ(f64_at(b, 124), 0.5);      // angular_velocity
   EXPECT_EQ(f64_at(b, 132), -0.25);
   EXPECT_EQ(f64_at(b, 140), 0.125);
-  EXPECT_EQ(f64_at(b, 220), 9.75);      // linear_acceleration x
+  EXPECT_EQ(f64_at(b, 220), 9.75);       // linear_acceleration x
   EXPECT_EQ(msgs[0].t, kS + 103000000);  // the record time, not the header stamp
   EXPECT_EQ(msgs[1].t, kS + 108000000);
   EXPECT_EQ(msgs[2].t, kS + 113000000);
@@ -155,7 +159,8 @@ TEST(RecordingContainersBag, CompressedBagsHoldTheSameMessages) {
 TEST(RecordingContainersBag, MissingTopicIsFalse) {
   RecordingTopic d;
   int visits = 0;
-  EXPECT_FALSE(read_bag_messages(fixture("small.bag"), "/imu1", [&](const RecordedMessage&) { ++visits; }, d));
+  EXPECT_FALSE(read_bag_messages(
+      fixture("small.bag"), "/imu1", [&](const RecordedMessage&) { ++visits; }, d));
   EXPECT_EQ(visits, 0);
 }
 
@@ -174,7 +179,12 @@ TEST(RecordingContainersBag, TruncatedBagIsAnInputErrorWithTheOffset) {
   const std::string path = fixture("truncated.bag");
   expect_offset_error([&] { bag_topics(path); }, "truncated.bag");
   RecordingTopic d;
-  expect_offset_error([&] { read_bag_messages(path, "/imu0", [](const RecordedMessage&) {}, d); }, "truncated.bag");
+  expect_offset_error(
+      [&] {
+        read_bag_messages(
+            path, "/imu0", [](const RecordedMessage&) {}, d);
+      },
+      "truncated.bag");
 }
 
 TEST(RecordingContainersBag, GarbageAndEmptyFilesAreInputErrors) {
@@ -206,9 +216,9 @@ TEST(RecordingContainersBag, DamagedBagsNeverCrash) {
       write_bytes(path, std::vector<uint8_t>(good.begin(), good.begin() + std::ptrdiff_t(len)));
       try {
         RecordingTopic d;
-        read_bag_messages(path, "/imu0", [](const RecordedMessage&) {}, d);
-      } catch (const InputError&) {
-      }
+        read_bag_messages(
+            path, "/imu0", [](const RecordedMessage&) {}, d);
+      } catch (const InputError&) {}
     }
     std::mt19937 rng(11);
     for (int k = 0; k < 300; ++k) {
@@ -218,9 +228,9 @@ TEST(RecordingContainersBag, DamagedBagsNeverCrash) {
       try {
         bag_topics(path);
         RecordingTopic d;
-        read_bag_messages(path, "/tf", [](const RecordedMessage& m) { ASSERT_TRUE(m.size == 0 || m.data); }, d);
-      } catch (const InputError&) {
-      }
+        read_bag_messages(
+            path, "/tf", [](const RecordedMessage& m) { ASSERT_TRUE(m.size == 0 || m.data); }, d);
+      } catch (const InputError&) {}
     }
   }
 }
@@ -279,7 +289,8 @@ TEST(RecordingContainersDb3, TfMessagesInReceiveOrderWithRowOrderOnTies) {
 
 TEST(RecordingContainersDb3, MissingTopicIsFalse) {
   RecordingTopic d;
-  EXPECT_FALSE(read_db3_messages(fixture("small.db3"), "/imu1", [](const RecordedMessage&) {}, d));
+  EXPECT_FALSE(read_db3_messages(
+      fixture("small.db3"), "/imu1", [](const RecordedMessage&) {}, d));
 }
 
 TEST(RecordingContainersDb3, NotARosbag2DatabaseIsAClearInputError) {
@@ -306,10 +317,12 @@ TEST(RecordingContainersDb3, NotARosbag2DatabaseIsAClearInputError) {
   EXPECT_THROW(db3_topics(dir + "/no_such.db3"), InputError);
   // Cut in the middle of its pages: SQLite reports the damage; we pass it on as an InputError.
   const std::vector<uint8_t> good = read_bytes(fixture("small.db3"));
-  write_bytes(dir + "/cut.db3", std::vector<uint8_t>(good.begin(), good.begin() + std::ptrdiff_t(good.size() * 6 / 10)));
+  write_bytes(dir + "/cut.db3",
+              std::vector<uint8_t>(good.begin(), good.begin() + std::ptrdiff_t(good.size() * 6 / 10)));
   try {
     RecordingTopic d;
-    read_db3_messages(dir + "/cut.db3", "/imu0", [](const RecordedMessage&) {}, d);
+    read_db3_messages(
+        dir + "/cut.db3", "/imu0", [](const RecordedMessage&) {}, d);
     db3_topics(dir + "/cut.db3");
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cut.db3"), std::string::npos) << e.what();

@@ -69,7 +69,8 @@ TEST_F(RosCsvTest, Ros2ImuReadsTheSameMessages) {
 }
 
 TEST_F(RosCsvTest, EveryPoseMessageKindReadsTheSamePoses) {
-  const Trajectory ref = read_trajectory(fixture("rostopic_pose.csv"), pose_format(TrajectoryFormat::Kind::rostopic_csv));
+  const Trajectory ref =
+      read_trajectory(fixture("rostopic_pose.csv"), pose_format(TrajectoryFormat::Kind::rostopic_csv));
   ASSERT_EQ(ref.poses.size(), 8u);
   EXPECT_EQ(ref.poses[0].t_ns, 1403636579758555392LL);
   EXPECT_DOUBLE_EQ(ref.poses[0].p_world_cam.x(), 4.688319);
@@ -164,8 +165,9 @@ TEST_F(RosCsvTest, DefaultFormatsOnARostopicExportSayWhichFormatToSet) {
 TEST_F(RosCsvTest, PoseColumnBeyondTheSplitLimitIsAnError) {
   std::string header = "%time,field.header.seq,field.header.stamp";
   for (int k = 0; k < 150; ++k) header += ",field.extra" + std::to_string(k);
-  header += ",field.pose.position.x,field.pose.position.y,field.pose.position.z,field.pose.orientation.x,"
-            "field.pose.orientation.y,field.pose.orientation.z,field.pose.orientation.w";
+  header +=
+      ",field.pose.position.x,field.pose.position.y,field.pose.position.z,field.pose.orientation.x,"
+      "field.pose.orientation.y,field.pose.orientation.z,field.pose.orientation.w";
   try {
     read_trajectory(write("wide.csv", header + "\n1,2,3\n"), pose_format(TrajectoryFormat::Kind::rostopic_csv));
     FAIL() << "expected InputError";

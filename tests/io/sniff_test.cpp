@@ -21,11 +21,11 @@ std::string write(const std::string& name, const std::string& text) {
 }
 
 TEST(Sniff, PhonePosesAreNsSpaceSeparatedXFirst) {
-  const SniffedTrajectory s = sniff_trajectory(
-      write("phone.txt",
-            "1218946934000 -4.44 -1.60 -11.47 0.9405 0.3314 -0.0126 -0.0724\n"
-            "1218980265000 -4.41 -1.61 -11.46 0.9403 0.3321 -0.0125 -0.0722\n"
-            "1219013596000 -4.31 -1.54 -11.53 0.9388 0.3363 -0.0181 -0.0710\n"));
+  const SniffedTrajectory s =
+      sniff_trajectory(write("phone.txt",
+                             "1218946934000 -4.44 -1.60 -11.47 0.9405 0.3314 -0.0126 -0.0724\n"
+                             "1218980265000 -4.41 -1.61 -11.46 0.9403 0.3321 -0.0125 -0.0722\n"
+                             "1219013596000 -4.31 -1.54 -11.53 0.9388 0.3363 -0.0181 -0.0710\n"));
   EXPECT_EQ(s.name, "generic");
   EXPECT_EQ(s.format.delimiter, ' ');
   EXPECT_EQ(s.format.time_unit, TimeUnit::ns);  // 33 ms steps
@@ -46,7 +46,8 @@ TEST(Sniff, EurocHeaderPutsWFirst) {
 }
 
 TEST(Sniff, TumSecondsAndImuLayouts) {
-  const SniffedTrajectory t = sniff_trajectory(write("t.tum", "# t tx ty tz qx qy qz qw\n1.00 0 0 0 0 0 0 1\n1.05 0 0 0 0 0 0 1\n"));
+  const SniffedTrajectory t =
+      sniff_trajectory(write("t.tum", "# t tx ty tz qx qy qz qw\n1.00 0 0 0 0 0 0 1\n1.05 0 0 0 0 0 0 1\n"));
   EXPECT_EQ(t.format.time_unit, TimeUnit::s);
   EXPECT_EQ(t.format.col_q[3], 7);
   const SniffedImu i = sniff_imu(write("i.csv", "1000,0,0,0,0,0,9.8\n6000,0,0,0,0,0,9.8\n11000,0,0,0,0,0,9.8\n"));
@@ -60,7 +61,8 @@ TEST(Sniff, TumSecondsAndImuLayouts) {
 
 TEST(Sniff, OneStreamOfASplitImuSaysSo) {
   try {
-    sniff_imu(write("gyroscope.txt", "1218994713625 -0.00117 0.05666 -0.00286\n1219004711208 -0.00649 0.04601 0.00033\n"));
+    sniff_imu(
+        write("gyroscope.txt", "1218994713625 -0.00117 0.05666 -0.00286\n1219004711208 -0.00649 0.04601 0.00033\n"));
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 1u);

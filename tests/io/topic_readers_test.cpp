@@ -110,10 +110,12 @@ TEST(TopicReaders, ErrorsNameWhatIsThere) {
 
   TrajectoryFormat traj;
   traj.topic.name = "/imu0";
-  EXPECT_NE(error_of([&] { read_trajectory_topic(fixture("small.db3"), traj); }).find("a trajectory topic must be one of"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { read_trajectory_topic(fixture("small.db3"), traj); }).find("a trajectory topic must be one of"),
+      std::string::npos);
   traj.topic.name = "/tf";
-  EXPECT_NE(error_of([&] { read_trajectory_topic(fixture("small.db3"), traj); }).find("--tf-frames"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_trajectory_topic(fixture("small.db3"), traj); }).find("--tf-frames"),
+            std::string::npos);
   traj.topic.parent_frame = "map";
   traj.topic.child_frame = "cam0";
   const std::string frames = error_of([&] { read_trajectory_topic(fixture("small.bag"), traj); });
@@ -147,14 +149,14 @@ TEST(TopicReaders, DamagedRecordingsAreInputErrorsNeverCrashes) {
       TrajectoryFormat tf;
       tf.topic = {"/tf", StampSource::header, "world", "cam0"};
       for (const auto& read : std::vector<std::function<void()>>{[&] { read_imu_topic(path, imu); },
-                                                                  [&] { read_trajectory_topic(path, tf); }}) {
+                                                                 [&] { read_trajectory_topic(path, tf); }}) {
         try {
           read();
-        } catch (const InputError&) {
-        }
+        } catch (const InputError&) {}
       }
     };
-    for (size_t len = 0; len < good.size(); len += 61) read_all(std::vector<char>(good.begin(), good.begin() + std::ptrdiff_t(len)));
+    for (size_t len = 0; len < good.size(); len += 61)
+      read_all(std::vector<char>(good.begin(), good.begin() + std::ptrdiff_t(len)));
     std::mt19937 rng(7);
     for (int k = 0; k < 200; ++k) {
       std::vector<char> bad = good;

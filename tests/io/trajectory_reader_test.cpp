@@ -254,8 +254,8 @@ TEST_F(TrajectoryReaderTest, TumNeedsExactlyEightFields) {
 }
 
 TEST_F(TrajectoryReaderTest, EurocCsvNeedsAtLeastEightFields) {
-  const InputError e = read_error(write("short.csv", "#t,px,py,pz,qw,qx,qy,qz\n1,0,0,0,1,0,0,0\n2,0,0,0,1,0,0\n"),
-                                  euroc_csv());
+  const InputError e =
+      read_error(write("short.csv", "#t,px,py,pz,qw,qx,qy,qz\n1,0,0,0,1,0,0,0\n2,0,0,0,1,0,0\n"), euroc_csv());
   EXPECT_EQ(e.line(), 3u);
   EXPECT_EQ(e.field(), "");
   EXPECT_EQ(e.message(), "expected at least 8 comma-separated fields, got 7");
@@ -327,8 +327,8 @@ TEST_F(TrajectoryReaderTest, SecondsInEurocCsvAreAnError) {
 }
 
 TEST_F(TrajectoryReaderTest, IntegerSecondsDeclaredNsWarn) {
-  const Trajectory t = read_trajectory(write("int_s.csv", "100,0,0,0,1,0,0,0\n101,0,0,0,1,0,0,0\n102,0,0,0,1,0,0,0\n"),
-                                       euroc_csv());
+  const Trajectory t =
+      read_trajectory(write("int_s.csv", "100,0,0,0,1,0,0,0\n101,0,0,0,1,0,0,0\n102,0,0,0,1,0,0,0\n"), euroc_csv());
   ASSERT_EQ(t.warnings.size(), 1u);
   EXPECT_TRUE(contains(t.warnings[0], "look like seconds")) << t.warnings[0];
 }

@@ -68,8 +68,7 @@ TEST(So3, ExpLogRoundTripOverAngles) {
       // |w| = sin(1e-6/2) that is 2e-10 relative, so 1e-9 there and 1e-12 elsewhere.
       const double tol = (theta > 3.0 ? 1e-9 : 1e-12) * std::max(theta, 1e-300);
       EXPECT_LE((back - phi).norm(), tol) << "theta " << theta;
-      EXPECT_LE((back_q - phi).norm(), 1e-12 * std::max(theta, 1e-300))
-          << "theta " << theta;
+      EXPECT_LE((back_q - phi).norm(), 1e-12 * std::max(theta, 1e-300)) << "theta " << theta;
       // And back again.
       EXPECT_LE((lie::exp(back) - lie::exp(phi)).norm(), 1e-14);
     }

@@ -17,7 +17,8 @@ namespace camimu {
 namespace {
 
 // The full preset with the camera's rate and pose noise of the case.
-sim::SimConfig full_preset(double duration_s, double camera_rate_hz, double rotation_noise_deg, double position_noise_m) {
+sim::SimConfig full_preset(double duration_s, double camera_rate_hz, double rotation_noise_deg,
+                           double position_noise_m) {
   sim::SimConfig s = sim::preset("full");
   s.duration_s = duration_s;
   s.camera.rate_hz = camera_rate_hz;
@@ -57,7 +58,8 @@ TEST(AnyRig, GlitchPosesCannotCaptureTheOffset) {
     expect_offset_and_rotation("glitches " + std::to_string(fraction), r, d.truth, 1e-3, 0.1);
     // Nearly every injected glitch is found (each moves a pose by 10 deg and 0.3 m; two adjacent
     // glitches can look like a plateau, measured: 26 of 29 and 52 of 56), and not more than were injected.
-    EXPECT_GE(static_cast<double>(r.alignment.rejected_poses), 0.85 * static_cast<double>(d.truth.outlier_indices.size()));
+    EXPECT_GE(static_cast<double>(r.alignment.rejected_poses),
+              0.85 * static_cast<double>(d.truth.outlier_indices.size()));
     EXPECT_LE(r.alignment.rejected_poses, d.truth.outlier_indices.size() + 3);
   }
 }

@@ -54,11 +54,26 @@ TEST(ConfigDoc, EveryParserKeyIsDocumented) {
   ASSERT_FALSE(text.empty());
   // Every map the parser reads (the nested ones found from their parents would need a value of
   // the right type first, so they are listed; a new map key fails below as undocumented).
-  const std::vector<std::string> maps = {
-      "",           "imu",       "imu.columns", "imu.gyro",   "imu.gyro.columns", "imu.accel", "imu.accel.columns",
-      "trajectory", "trajectory.columns",       "time_offset", "extrinsic",        "gyro_bias", "accel_bias",
-      "gravity",    "solver",    "observability", "observability.held_prior_sigma", "gates",     "expect",
-      "outputs"};
+  const std::vector<std::string> maps = {"",
+                                         "imu",
+                                         "imu.columns",
+                                         "imu.gyro",
+                                         "imu.gyro.columns",
+                                         "imu.accel",
+                                         "imu.accel.columns",
+                                         "trajectory",
+                                         "trajectory.columns",
+                                         "time_offset",
+                                         "extrinsic",
+                                         "gyro_bias",
+                                         "accel_bias",
+                                         "gravity",
+                                         "solver",
+                                         "observability",
+                                         "observability.held_prior_sigma",
+                                         "gates",
+                                         "expect",
+                                         "outputs"};
   size_t n = 0;
   for (const std::string& m : maps) {
     for (const std::string& k : allowed_keys(m)) {

@@ -183,7 +183,8 @@ name: job-a
 }
 
 TEST(Config, AbsolutePathKeptAndParentRelativeResolved) {
-  const std::string path = write_config("cfg_paths", "imu:\n  path: /abs/imu.csv\ntrajectory:\n  path: ../up/traj.tum\n");
+  const std::string path =
+      write_config("cfg_paths", "imu:\n  path: /abs/imu.csv\ntrajectory:\n  path: ../up/traj.tum\n");
   const CalibrateConfig c = load_calibrate_config(path);
   EXPECT_EQ(c.imu_path, "/abs/imu.csv");
   EXPECT_EQ(c.trajectory_path,
@@ -224,12 +225,14 @@ TEST(Config, WrongTypeNamesField) {
 // behaviour (found by the config fuzzer), 1.5 silently became column 1.
 TEST(Config, ColumnIndexMustBeAWholeNumber) {
   for (const char* bad : {"-.inf", "1.5", "-1"}) {
-    const std::string path = write_config("cfg_col", std::string("imu:\n  columns: {t: 0, gyro: [1, 2, ") + bad + "], accel: [4, 5, 6]}\n");
+    const std::string path =
+        write_config("cfg_col", std::string("imu:\n  columns: {t: 0, gyro: [1, 2, ") + bad + "], accel: [4, 5, 6]}\n");
     const std::string what = load_error(path);
     EXPECT_NE(what.find("imu.columns.gyro"), std::string::npos) << bad << ": " << what;
     EXPECT_NE(what.find(path + ":2"), std::string::npos) << bad << ": " << what;
   }
-  const std::string path = write_config("cfg_col_q", "trajectory:\n  columns:\n    quaternion_xyzw: [4, 5, 6, 7.0e300]\n");
+  const std::string path =
+      write_config("cfg_col_q", "trajectory:\n  columns:\n    quaternion_xyzw: [4, 5, 6, 7.0e300]\n");
   const std::string what = load_error(path);
   EXPECT_NE(what.find("trajectory.columns.quaternion_xyzw"), std::string::npos) << what;
 }
@@ -244,9 +247,15 @@ TEST(Config, NegativeSingleAxisSnrNamesFileLineAndField) {
 // solver.step2_interval_s: auto (the default), 0 (consecutive poses) or a length in seconds.
 TEST(Config, Step2IntervalAutoSecondsOrError) {
   EXPECT_LT(CalibrateConfig{}.solver.step2_interval_s, 0.0);  // default: chosen from the data
-  EXPECT_DOUBLE_EQ(load_calibrate_config(write_config("cfg_s2_num", "solver:\n  step2_interval_s: 0.25\n")).solver.step2_interval_s, 0.25);
-  EXPECT_DOUBLE_EQ(load_calibrate_config(write_config("cfg_s2_zero", "solver:\n  step2_interval_s: 0\n")).solver.step2_interval_s, 0.0);
-  EXPECT_LT(load_calibrate_config(write_config("cfg_s2_auto", "solver:\n  step2_interval_s: auto\n")).solver.step2_interval_s, 0.0);
+  EXPECT_DOUBLE_EQ(
+      load_calibrate_config(write_config("cfg_s2_num", "solver:\n  step2_interval_s: 0.25\n")).solver.step2_interval_s,
+      0.25);
+  EXPECT_DOUBLE_EQ(
+      load_calibrate_config(write_config("cfg_s2_zero", "solver:\n  step2_interval_s: 0\n")).solver.step2_interval_s,
+      0.0);
+  EXPECT_LT(
+      load_calibrate_config(write_config("cfg_s2_auto", "solver:\n  step2_interval_s: auto\n")).solver.step2_interval_s,
+      0.0);
   for (const char* bad : {"-0.1", "soon", ".nan"}) {
     const std::string path = write_config("cfg_s2_bad", std::string("solver:\n  step2_interval_s: ") + bad + "\n");
     const std::string what = load_error(path);
@@ -360,8 +369,8 @@ TEST(Config, SplitImuAndPosePartsApplied) {
   EXPECT_NE(what.find(bad + ":2"), std::string::npos) << what;
   EXPECT_NE(what.find("trajectory.position"), std::string::npos) << what;
   EXPECT_NE(what.find("camera_centre"), std::string::npos) << what;
-  const std::string twice = write_config("cfg_q_twice",
-                                         "trajectory:\n  columns: {quaternion_xyzw: [1, 2, 3, 4], quaternion_wxyz: [4, 1, 2, 3]}\n");
+  const std::string twice = write_config(
+      "cfg_q_twice", "trajectory:\n  columns: {quaternion_xyzw: [1, 2, 3, 4], quaternion_wxyz: [4, 1, 2, 3]}\n");
   EXPECT_NE(load_error(twice).find("once"), std::string::npos);
 
   for (const char* example : {"phone_D1.yaml", "phone_D5.yaml"}) {

@@ -92,8 +92,8 @@ std::array<double, 7> translation_not_centre(const StampedPose& p) {  // R_world
 struct Variant {
   const char* name;
   std::function<std::array<double, 7>(const StampedPose&)> write;
-  const char* best_what;   // expected in the best reading's description
-  const char* best_line;   // expected among its config lines ("" for the reading as given)
+  const char* best_what;  // expected in the best reading's description
+  const char* best_line;  // expected among its config lines ("" for the reading as given)
 };
 
 // Writes each variant of (imu_path's IMU, poses) as a TUM file, reads it as TUM and ranks.
@@ -129,8 +129,10 @@ void check_variants(const std::string& tag, const CalibrateConfig& base, const s
 const std::vector<Variant>& pose_variants() {
   static const std::vector<Variant> v = {
       {"as_documented", as_tum, "quaternion x-first, R_world_cam, position = camera centre", ""},
-      {"w_first", w_first, "quaternion w-first, R_world_cam, position = camera centre", "quaternion_wxyz: [4, 5, 6, 7]"},
-      {"rotation_inverted", rotation_inverted, "R_cam_world, position = camera centre", "trajectory.rotation: R_cam_world"},
+      {"w_first", w_first, "quaternion w-first, R_world_cam, position = camera centre",
+       "quaternion_wxyz: [4, 5, 6, 7]"},
+      {"rotation_inverted", rotation_inverted, "R_cam_world, position = camera centre",
+       "trajectory.rotation: R_cam_world"},
       {"pose_inverted", pose_inverted, "R_cam_world, position = translation of T_cam_world",
        "trajectory.position: t_cam_world"},
       {"translation_not_centre", translation_not_centre, "R_world_cam, position = translation of T_cam_world",
@@ -183,11 +185,30 @@ void check_imu_variants(const CalibrateConfig& base, const ImuSeries& imu, const
   };
   const double deg = 180 / M_PI;
   const std::vector<ImuVariant> variants = {
-      {"degps", [deg](ImuSample s) { s.gyro_radps *= deg; return s; }, "gyro in deg/s", "imu.gyro_unit: degps"},
-      {"swapped", [](ImuSample s) { std::swap(s.gyro_radps, s.accel_mps2); return s; }, "columns swapped",
-       "gyro: [4, 5, 6], accel: [1, 2, 3]"},
-      {"us", [](ImuSample s) { s.t_ns /= 1000; return s; }, "IMU stamps in us", "imu.time_unit: us"},
-      {"g", [](ImuSample s) { s.accel_mps2 /= 9.80665; return s; }, "accelerometer in g", "imu.accel_unit: g"},
+      {"degps",
+       [deg](ImuSample s) {
+         s.gyro_radps *= deg;
+         return s;
+       },
+       "gyro in deg/s", "imu.gyro_unit: degps"},
+      {"swapped",
+       [](ImuSample s) {
+         std::swap(s.gyro_radps, s.accel_mps2);
+         return s;
+       },
+       "columns swapped", "gyro: [4, 5, 6], accel: [1, 2, 3]"},
+      {"us",
+       [](ImuSample s) {
+         s.t_ns /= 1000;
+         return s;
+       },
+       "IMU stamps in us", "imu.time_unit: us"},
+      {"g",
+       [](ImuSample s) {
+         s.accel_mps2 /= 9.80665;
+         return s;
+       },
+       "accelerometer in g", "imu.accel_unit: g"},
   };
   for (const ImuVariant& v : variants) {
     SCOPED_TRACE(v.name);

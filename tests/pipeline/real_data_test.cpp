@@ -30,8 +30,8 @@ Measured measure(const std::string& name, const CalibrationResult& r) {
   m.rot_deg = test::rotation_error_deg(test::euroc_R_imu_cam0(), r.q_imu_cam);
   m.offset_ms = r.time_offset_s * 1e3;
   if (r.p_imu_cam_m) m.trans_mm = (*r.p_imu_cam_m - test::euroc_p_imu_cam0_m()).norm() * 1e3;
-  std::cout << "[" << name << "] status " << r.status << ", rot err " << m.rot_deg << " deg, offset "
-            << m.offset_ms << " ms, trans err " << m.trans_mm << " mm, scale " << r.scale << std::endl;
+  std::cout << "[" << name << "] status " << r.status << ", rot err " << m.rot_deg << " deg, offset " << m.offset_ms
+            << " ms, trans err " << m.trans_mm << " mm, scale " << r.scale << std::endl;
   ::testing::Test::RecordProperty("rot_err_deg", std::to_string(m.rot_deg));
   ::testing::Test::RecordProperty("offset_ms", std::to_string(m.offset_ms));
   ::testing::Test::RecordProperty("trans_err_mm", std::to_string(m.trans_mm));
@@ -47,13 +47,14 @@ void expect_all_observable(const CalibrationResult& r) {
   ASSERT_FALSE(r.observability.parameters.empty());
   std::set<std::string> observable;
   for (const auto& p : r.observability.parameters) {
-    std::cout << "  observability " << p.name << ": " << verdict_name(p.verdict) << " (score " << p.score << ")" << std::endl;
+    std::cout << "  observability " << p.name << ": " << verdict_name(p.verdict) << " (score " << p.score << ")"
+              << std::endl;
     if (p.verdict == Verdict::fixed || p.verdict == Verdict::not_estimated) continue;
     EXPECT_EQ(p.verdict, Verdict::observable) << p.name << " " << p.note;
     if (p.verdict == Verdict::observable) observable.insert(p.name);
   }
-  for (const char* name : {"rotation.x", "rotation.y", "rotation.z", "time_offset_s", "gyro_bias.x",
-                           "translation_m.x", "translation_m.y", "translation_m.z", "accel_bias_mps2.x"})
+  for (const char* name : {"rotation.x", "rotation.y", "rotation.z", "time_offset_s", "gyro_bias.x", "translation_m.x",
+                           "translation_m.y", "translation_m.z", "accel_bias_mps2.x"})
     EXPECT_TRUE(observable.count(name)) << name << " not judged observable";
   // Hand-held flight is far from the single-axis symmetry (analysis/single_axis.hpp; it fires
   // below 3). Measured on the 7 EuRoC trajectories: off-axis rate 145-520 times the gyro noise
@@ -73,8 +74,8 @@ CalibrateConfig shared_config(const std::string& seq, const std::string& file) {
   return c;
 }
 
-#define SKIP_WITHOUT_SHARED()                                                      \
-  do {                                                                             \
+#define SKIP_WITHOUT_SHARED()                                                            \
+  do {                                                                                   \
     if (test::shared_euroc_dir().empty()) GTEST_SKIP() << "../shared EuRoC data absent"; \
   } while (0)
 
@@ -291,7 +292,8 @@ TEST(RealDataShared, PhoneColumnMapMisreadingIsRefused) {
   const CalibrationResult r = calibrate(c);
   EXPECT_EQ(r.status, "failed");
   bool named = false;
-  for (const std::string& w : r.warnings) named |= w.find("w-first, R_cam_world, position = camera centre") != std::string::npos;
+  for (const std::string& w : r.warnings)
+    named |= w.find("w-first, R_cam_world, position = camera centre") != std::string::npos;
   EXPECT_TRUE(named);
 }
 
@@ -301,7 +303,8 @@ TEST(RealDataShared, V201VislamOffset) {
   SKIP_WITHOUT_SHARED();
   CalibrateConfig c;
   c.imu_path = (fs::path(shared_data_dir()) / "euroc" / "V2_01_easy" / "imu0.csv").string();
-  c.trajectory_path = (fs::path(shared_data_dir()) / "euroc" / "V2_01_easy" / "rpg" / "laptop_vislam_rp_V2_01.txt").string();
+  c.trajectory_path =
+      (fs::path(shared_data_dir()) / "euroc" / "V2_01_easy" / "rpg" / "laptop_vislam_rp_V2_01.txt").string();
   const CalibrationResult r = calibrate(c);
   std::cout << "[V2_01 vislam_rp] status " << r.status << ", offset " << r.time_offset_s * 1e3 << " ms" << std::endl;
   EXPECT_EQ(r.status, "ok");

@@ -25,8 +25,8 @@ Errors report(const std::string& name, const CalibrationResult& r, const sim::Tr
   e.offset_s = r.time_offset_s - t.time_offset_s;
   e.trans_m = r.p_imu_cam_m ? (*r.p_imu_cam_m - t.p_imu_cam_m).norm() : NAN;
   std::cout << "[" << name << "] status " << r.status << ", rot err " << e.rot_deg << " deg, offset err "
-            << e.offset_s * 1e3 << " ms, trans err " << e.trans_m * 1e3 << " mm, scale " << r.scale
-            << " (truth " << t.scale << "), clock_offset_s " << r.clock_offset_s << std::endl;
+            << e.offset_s * 1e3 << " ms, trans err " << e.trans_m * 1e3 << " mm, scale " << r.scale << " (truth "
+            << t.scale << "), clock_offset_s " << r.clock_offset_s << std::endl;
   return e;
 }
 
@@ -112,8 +112,7 @@ TEST(SimRecovery, FullPresetEurocNoise) {
   ASSERT_TRUE(r.accel_bias_mps2.has_value());
   ASSERT_TRUE(r.sigma.accel_bias_mps2.has_value());
   const Eigen::Vector3d dba = *r.accel_bias_mps2 - d.truth.accel_bias_mps2;
-  std::cout << "  accel bias err " << dba.transpose() << " sigma " << r.sigma.accel_bias_mps2->transpose()
-            << std::endl;
+  std::cout << "  accel bias err " << dba.transpose() << " sigma " << r.sigma.accel_bias_mps2->transpose() << std::endl;
   EXPECT_TRUE(test::within_sigma(dba, *r.sigma.accel_bias_mps2, 3.0));
 
   ASSERT_TRUE(r.gravity_world_mps2.has_value());
@@ -142,7 +141,8 @@ TEST(SimRecovery, YawOnlyHeldLeverArmLeavesYawAccurate) {
             << std::endl;
   EXPECT_TRUE(test::within_sigma(rot_axes, *r.sigma.rotation_deg, 3.0));
   EXPECT_LE(rot_axes.norm(), 0.05);
-  for (const auto& dep : r.observability.held_prior_dependence) EXPECT_NE(dep.parameter.rfind("rotation", 0), 0u) << dep.parameter;
+  for (const auto& dep : r.observability.held_prior_dependence)
+    EXPECT_NE(dep.parameter.rfind("rotation", 0), 0u) << dep.parameter;
   EXPECT_NEAR(r.time_offset_s, 0.01, 0.5e-3);
 }
 
@@ -175,8 +175,8 @@ TEST(SimRecovery, NoiseFreeFullPresetExact) {
   const double bg = (r.gyro_bias_radps - d.truth.gyro_bias_radps).norm();
   ASSERT_TRUE(r.accel_bias_mps2.has_value());
   const double ba = (*r.accel_bias_mps2 - d.truth.accel_bias_mps2).norm();
-  std::cout << "  gravity rel err " << g_rel << ", gyro bias err " << bg << " rad/s, accel bias err " << ba
-            << " m/s^2" << std::endl;
+  std::cout << "  gravity rel err " << g_rel << ", gyro bias err " << bg << " rad/s, accel bias err " << ba << " m/s^2"
+            << std::endl;
   EXPECT_LE(g_rel, 1e-6);
   EXPECT_LE(bg, 1e-6);
   EXPECT_LE(ba, 1e-5);
@@ -194,8 +194,8 @@ void check_free_scale(double position_noise_m) {
   CalibrateConfig c = test::config_for_sim(s);
   c.solver.free_scale = true;
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
-  const Errors e = report("free scale 2.7, rotated world, pose noise " + std::to_string(position_noise_m * 1e3) + " mm",
-                          r, d.truth);
+  const Errors e =
+      report("free scale 2.7, rotated world, pose noise " + std::to_string(position_noise_m * 1e3) + " mm", r, d.truth);
   if (r.sigma.scale) std::cout << "  scale sigma " << *r.sigma.scale << std::endl;
   EXPECT_EQ(r.status, "ok");
   EXPECT_EQ(r.scale_mode, "free");
@@ -205,8 +205,10 @@ void check_free_scale(double position_noise_m) {
   EXPECT_LE(e.rot_deg, 0.05);
   ASSERT_TRUE(r.gravity_world_mps2.has_value());
   // Gravity in the rotated trajectory world: direction within 0.5 deg (loose: it is not the subject).
-  const double g_angle_deg = std::acos(std::clamp(
-      r.gravity_world_mps2->normalized().dot(d.truth.gravity_world_mps2.normalized()), -1.0, 1.0)) * test::kRadToDeg;
+  const double g_angle_deg =
+      std::acos(
+          std::clamp(r.gravity_world_mps2->normalized().dot(d.truth.gravity_world_mps2.normalized()), -1.0, 1.0)) *
+      test::kRadToDeg;
   std::cout << "  gravity direction err " << g_angle_deg << " deg" << std::endl;
   EXPECT_LT(g_angle_deg, 0.5);
 }

@@ -47,7 +47,18 @@ CalibrationResult sample_result() {
   r.solver.termination = "CONVERGENCE";
   r.solver.time_s = 1.25;
   r.imu = {"/data/imu0.csv", "euroc", 10000, 200.0, 50.0, 1, 2, std::string(64, 'a'), {}, "", "", {}};
-  r.trajectory = {"/data/traj.tum", "tum", 982, 20.0, 49.0, 3, 4, std::string(64, 'b'), {}, "R_world_cam", "p_world_cam (camera centre)", {}};
+  r.trajectory = {"/data/traj.tum",
+                  "tum",
+                  982,
+                  20.0,
+                  49.0,
+                  3,
+                  4,
+                  std::string(64, 'b'),
+                  {},
+                  "R_world_cam",
+                  "p_world_cam (camera centre)",
+                  {}};
   return r;
 }
 

@@ -133,7 +133,10 @@ class JsonCheck {
       if (!value()) return false;
       ws();
       if (i_ >= s_.size()) return false;
-      if (s_[i_] == ',') { ++i_; continue; }
+      if (s_[i_] == ',') {
+        ++i_;
+        continue;
+      }
       return s_[i_++] == '}';
     }
   }
@@ -146,7 +149,10 @@ class JsonCheck {
       if (!value()) return false;
       ws();
       if (i_ >= s_.size()) return false;
-      if (s_[i_] == ',') { ++i_; continue; }
+      if (s_[i_] == ',') {
+        ++i_;
+        continue;
+      }
       return s_[i_++] == ']';
     }
   }
@@ -266,8 +272,9 @@ TEST(ReportHtml, DecimationKeepsEnvelopeAndBoundsLength) {
 }
 
 bool have_chromium() {
-  return std::system("command -v chromium >/dev/null 2>&1 || command -v chromium-browser >/dev/null 2>&1 || "
-                     "command -v google-chrome >/dev/null 2>&1") == 0;
+  return std::system(
+             "command -v chromium >/dev/null 2>&1 || command -v chromium-browser >/dev/null 2>&1 || "
+             "command -v google-chrome >/dev/null 2>&1") == 0;
 }
 
 std::string run(const std::string& cmd, int& status) {
@@ -297,13 +304,14 @@ TEST(ReportHtmlBrowser, SampleReportDrawsEveryPlot) {
     f << report_html(r);
   }
   int status = 0;
-  const std::string out = run("sh '" + test::source_dir() + "/tests/report/render_report.sh' '" + html_path + "' '" +
-                                  png_path + "' 2>&1",
-                              status);
+  const std::string out =
+      run("sh '" + test::source_dir() + "/tests/report/render_report.sh' '" + html_path + "' '" + png_path + "' 2>&1",
+          status);
   std::printf("%s", out.c_str());
   std::printf("report: %s\nscreenshot artifact: %s\n", html_path.c_str(), png_path.c_str());
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(plots=(\d+) nonempty=(\d+) errors=(\d+) expected=(\d+))"))) << out;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(plots=(\d+) nonempty=(\d+) errors=(\d+) expected=(\d+))")))
+      << out;
   const int plots = std::stoi(m[1]), nonempty = std::stoi(m[2]), errors = std::stoi(m[3]), expected = std::stoi(m[4]);
   EXPECT_EQ(errors, 0) << out;
   EXPECT_GE(plots, 9) << out;  // 5 rate plots, correlation, 2 rotation residual plots, excitation (+2 step 2)

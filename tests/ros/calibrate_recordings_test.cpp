@@ -14,11 +14,11 @@
 namespace camimu {
 namespace {
 
-#define REQUIRE_RECORDINGS(dir)                                                                        \
-  const std::string dir = test::generated_ros_recordings_dir();                                        \
-  if (dir.empty()) {                                                                                   \
-    const char* ci = std::getenv("CI");                                                                \
-    if (ci && std::string(ci) == "true") FAIL() << "CI=true but no generated ROS recordings found";    \
+#define REQUIRE_RECORDINGS(dir)                                                                          \
+  const std::string dir = test::generated_ros_recordings_dir();                                          \
+  if (dir.empty()) {                                                                                     \
+    const char* ci = std::getenv("CI");                                                                  \
+    if (ci && std::string(ci) == "true") FAIL() << "CI=true but no generated ROS recordings found";      \
     GTEST_SKIP() << "no generated recordings (ctest's RosRecordings.Make needs pip to install rosbags)"; \
   }
 
@@ -41,7 +41,8 @@ std::string calibrate(const std::string& tag, const std::string& inputs) {
   const std::string cmd = test::sh_quote(test::camimu_binary()) + " calibrate --config " +
                           test::sh_quote(test::data_dir() + "/calibrate.yaml") + " " + inputs + " --output-dir " +
                           test::sh_quote(out) + " -q";
-  EXPECT_EQ(test::run_command(cmd, out + ".stdout", out + ".stderr"), 0) << cmd << "\n" << test::read_text(out + ".stderr");
+  EXPECT_EQ(test::run_command(cmd, out + ".stdout", out + ".stderr"), 0) << cmd << "\n"
+                                                                         << test::read_text(out + ".stderr");
   return out;
 }
 
@@ -53,14 +54,14 @@ TEST(RosRecordings, EveryContainerCalibratesToTheCsvResult) {
     const char* pose_topic;
   };
   // Each pose message type at least once; /tf needs its frame pair.
-  const Case cases[] = {{"sample.bag", "/cam0/pose"},           {"sample_bz2.bag", "/tf --tf-frames world,cam0"},
-                        {"sample_lz4.bag", "/cam0/odom"},       {"sample_none.mcap", "/cam0/transform"},
-                        {"sample_lz4.mcap", "/cam0/pose_cov"},  {"sample_zstd.mcap", "/tf --tf-frames world,cam0"},
-                        {"sample_rosbags_mcap", "/cam0/pose"},  {"sample_db3", "/cam0/odom"}};
+  const Case cases[] = {{"sample.bag", "/cam0/pose"},          {"sample_bz2.bag", "/tf --tf-frames world,cam0"},
+                        {"sample_lz4.bag", "/cam0/odom"},      {"sample_none.mcap", "/cam0/transform"},
+                        {"sample_lz4.mcap", "/cam0/pose_cov"}, {"sample_zstd.mcap", "/tf --tf-frames world,cam0"},
+                        {"sample_rosbags_mcap", "/cam0/pose"}, {"sample_db3", "/cam0/odom"}};
   for (const Case& c : cases) {
     const std::string file = dir + "/" + c.file;
-    const std::string out =
-        calibrate(c.file, "--imu " + test::sh_quote(file + ":/imu0") + " --trajectory " + test::sh_quote(file) + ":" + c.pose_topic);
+    const std::string out = calibrate(c.file, "--imu " + test::sh_quote(file + ":/imu0") + " --trajectory " +
+                                                  test::sh_quote(file) + ":" + c.pose_topic);
     EXPECT_EQ(comparable(out), csv) << c.file << " " << c.pose_topic;
     const YAML::Node in = YAML::LoadFile(out + "/calibration.yaml")["inputs"];
     EXPECT_EQ(in["imu"]["topic"]["name"].as<std::string>(), "/imu0") << c.file;

@@ -28,13 +28,12 @@ TEST_P(BodyStatePreset, DerivativesMatchFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllPresets, BodyStatePreset, ::testing::ValuesIn(preset_names()),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (auto& ch : n)
-                             if (ch == '-') ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllPresets, BodyStatePreset, ::testing::ValuesIn(preset_names()), [](const auto& info) {
+  std::string n = info.param;
+  for (auto& ch : n)
+    if (ch == '-') ch = '_';
+  return n;
+});
 
 TEST(BodyState, FullPresetIsHandheldLike) {
   // Rotation amplitudes ~0.5-1 rad and rates up to ~2-3 rad/s; translation ~0.5-1 m.

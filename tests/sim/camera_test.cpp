@@ -83,8 +83,9 @@ TEST(SimCamera, PoseNoiseOutliersAndDrops) {
   const size_t n = clean.trajectory.poses.size();
   EXPECT_NEAR(static_cast<double>(noisy.truth.dropped_frames) / static_cast<double>(n), 0.1, 0.02);
   EXPECT_EQ(noisy.trajectory.poses.size() + noisy.truth.dropped_frames, n);
-  EXPECT_NEAR(static_cast<double>(noisy.truth.outlier_indices.size()) / static_cast<double>(noisy.trajectory.poses.size()),
-              0.05, 0.015);
+  EXPECT_NEAR(
+      static_cast<double>(noisy.truth.outlier_indices.size()) / static_cast<double>(noisy.trajectory.poses.size()),
+      0.05, 0.015);
   // Match poses by stamp; inliers differ by noise-sized amounts, outliers by ~10 deg.
   size_t j = 0, outlier_seen = 0;
   double sum_sq_rot = 0.0;

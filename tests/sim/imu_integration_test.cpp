@@ -70,13 +70,12 @@ TEST_P(ImuIntegration, Rk4ReproducesTrajectory) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllPresets, ImuIntegration, ::testing::ValuesIn(preset_names()),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (auto& ch : n)
-                             if (ch == '-') ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllPresets, ImuIntegration, ::testing::ValuesIn(preset_names()), [](const auto& info) {
+  std::string n = info.param;
+  for (auto& ch : n)
+    if (ch == '-') ch = '_';
+  return n;
+});
 
 }  // namespace
 }  // namespace camimu::sim

@@ -43,7 +43,8 @@ TEST(SimConfigYaml, PresetOverrideReplacesFilePreset) {
 }
 
 TEST(SimConfigYaml, UnknownKeyNamesFileLineAndKey) {
-  const std::string path = write_temp("d.yaml", "preset: full\nduration_s: 10\ncamera:\n  rate_hz: 20\n  frame_rate: 30\n");
+  const std::string path =
+      write_temp("d.yaml", "preset: full\nduration_s: 10\ncamera:\n  rate_hz: 20\n  frame_rate: 30\n");
   try {
     load_sim_config(path);
     FAIL() << "expected InputError";
@@ -103,18 +104,22 @@ TEST(SimConfigYaml, SingleAxisReaimsTerms) {
 
 // Every shipped example config loads and reproduces its preset's motion.
 TEST(SimConfigYaml, ShippedConfigsLoad) {
-  const std::vector<std::pair<std::string, std::string>> files = {
-      {"sim_full.yaml", "full"},         {"sim_planar.yaml", "planar"},
-      {"sim_yaw_only.yaml", "yaw-only"}, {"sim_single_axis.yaml", "single-axis"},
-      {"sim_constant_rate.yaml", "constant-rate"}, {"sim_still.yaml", "still"}};
+  const std::vector<std::pair<std::string, std::string>> files = {{"sim_full.yaml", "full"},
+                                                                  {"sim_planar.yaml", "planar"},
+                                                                  {"sim_yaw_only.yaml", "yaw-only"},
+                                                                  {"sim_single_axis.yaml", "single-axis"},
+                                                                  {"sim_constant_rate.yaml", "constant-rate"},
+                                                                  {"sim_still.yaml", "still"}};
   for (const auto& [file, name] : files) {
     const SimConfig c = load_sim_config(camimu::test::source_dir() + "/configs/" + file);
     EXPECT_EQ(c.motion.preset, name) << file;
     const SimConfig p = preset(name);
     ASSERT_EQ(c.motion.rotation_terms_rad.size(), p.motion.rotation_terms_rad.size()) << file;
     for (size_t i = 0; i < p.motion.rotation_terms_rad.size(); ++i) {
-      EXPECT_LT((c.motion.rotation_terms_rad[i].amplitude - p.motion.rotation_terms_rad[i].amplitude).norm(), 1e-9) << file;
-      EXPECT_NEAR(c.motion.rotation_terms_rad[i].frequency_hz, p.motion.rotation_terms_rad[i].frequency_hz, 1e-9) << file;
+      EXPECT_LT((c.motion.rotation_terms_rad[i].amplitude - p.motion.rotation_terms_rad[i].amplitude).norm(), 1e-9)
+          << file;
+      EXPECT_NEAR(c.motion.rotation_terms_rad[i].frequency_hz, p.motion.rotation_terms_rad[i].frequency_hz, 1e-9)
+          << file;
     }
     EXPECT_LT((c.camera.R_imu_cam - p.camera.R_imu_cam).norm(), 1e-12) << file;
   }

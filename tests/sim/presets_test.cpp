@@ -42,7 +42,8 @@ TEST(SimPresets, YawOnlyRotatesAboutWorldZ) {
 }
 
 TEST(SimPresets, SingleAxisRotatesAboutConfiguredBodyAxis) {
-  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 1), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0.2, -0.5, 1)}) {
+  for (const Eigen::Vector3d& axis :
+       {Eigen::Vector3d(1, 0, 1), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0.2, -0.5, 1)}) {
     SimConfig c = preset("single-axis");
     c.motion.axis = axis;
     align_rotation_to_axis(c.motion);

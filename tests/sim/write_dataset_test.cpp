@@ -41,7 +41,9 @@ int64_t parse_seconds_ns(const std::string& s) {
   return (neg ? -1 : 1) * (sec * 1'000'000'000 + ns);
 }
 
-Eigen::Vector3d vec3(const YAML::Node& n) { return Eigen::Vector3d(n[0].as<double>(), n[1].as<double>(), n[2].as<double>()); }
+Eigen::Vector3d vec3(const YAML::Node& n) {
+  return Eigen::Vector3d(n[0].as<double>(), n[1].as<double>(), n[2].as<double>());
+}
 
 TEST(SimWrite, FilesParseBack) {
   SimConfig c = preset("full");

@@ -4,9 +4,9 @@
 #include <string>
 
 namespace camimu::test {
-std::string source_dir();          // project root
-std::string data_dir();            // <root>/data
-std::string camimu_binary();       // built executable
+std::string source_dir();     // project root
+std::string data_dir();       // <root>/data
+std::string camimu_binary();  // built executable
 // ../shared/data/euroc next to the project root, or CAMIMU_SHARED_DATA; empty if absent.
 std::string shared_euroc_dir();
 // The ROS recordings of the bundled sample that tests/ros/make_recordings.sh writes (ctest's

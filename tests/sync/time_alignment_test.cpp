@@ -85,8 +85,8 @@ TEST(TimeAlignment, CurveCoversTheWindowAndContainsThePeak) {
     EXPECT_GE(c, -1.0);
     EXPECT_LE(c, 1.0);
   }
-  const size_t best = static_cast<size_t>(
-      std::max_element(a.curve_correlation.begin(), a.curve_correlation.end()) - a.curve_correlation.begin());
+  const size_t best = static_cast<size_t>(std::max_element(a.curve_correlation.begin(), a.curve_correlation.end()) -
+                                          a.curve_correlation.begin());
   EXPECT_NEAR(a.curve_correlation[best], a.peak_correlation, 1e-9);
   EXPECT_NEAR(a.curve_offsets_s[best], 0.1, 0.005);
   ASSERT_GT(best, 0u);

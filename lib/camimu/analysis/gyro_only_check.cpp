@@ -7,8 +7,7 @@
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
-namespace {
-}  // namespace
+namespace {}  // namespace
 
 bool check_against_gyro_only(const Step1Result& s1, const Step1State& final_state,
                              const ObservabilityThresholds& thresholds, CalibrationResult::GyroOnly& out) {
@@ -46,7 +45,8 @@ bool check_against_gyro_only(const Step1Result& s1, const Step1State& final_stat
     const int ix = index_of("rotation.x"), it = index_of("time_offset_s");
     if (ix >= 0) {
       out.rotation_sigma_deg = Eigen::Vector3d(v1.covariance.block<3, 3>(ix, ix).diagonal().cwiseSqrt() * kRadToDeg);
-      const Eigen::Vector3d d = lie::log(s1.state.q_imu_cam.toRotationMatrix().transpose() * final_state.q_imu_cam.toRotationMatrix());
+      const Eigen::Vector3d d =
+          lie::log(s1.state.q_imu_cam.toRotationMatrix().transpose() * final_state.q_imu_cam.toRotationMatrix());
       out.rotation_change_deg = d.norm() * kRadToDeg;
       const std::vector<int> rot{ix, ix + 1, ix + 2};
       double chi2 = d.dot(marginal(s1.information.H, rot) * d);
@@ -58,7 +58,8 @@ bool check_against_gyro_only(const Step1Result& s1, const Step1State& final_stat
       out.time_offset_sigma_s = std::sqrt(v1.covariance(it, it));
       double h = marginal(s1.information.H, {it})(0, 0);
       if (have_predicted) h = std::min(h, marginal(s1.predicted_information.H, {it})(0, 0));
-      out.time_offset_z = (final_state.time_offset_s - s1.state.time_offset_s) * std::sqrt(std::max(0.0, h) / v1.variance_factor);
+      out.time_offset_z =
+          (final_state.time_offset_s - s1.state.time_offset_s) * std::sqrt(std::max(0.0, h) / v1.variance_factor);
       if (std::abs(out.time_offset_z) > kGyroOnlyMaxOffsetZ) inconsistent = true;
     }
     out.consistent = !inconsistent;

@@ -12,8 +12,6 @@
 namespace camimu {
 namespace {
 
-
-
 // Display unit of a parameter group (calibration.yaml's): value_display = value_tangent * per_tangent.
 struct DisplayUnit {
   std::string unit;
@@ -44,7 +42,8 @@ Eigen::MatrixXd scaled_pseudo_inverse(const Eigen::MatrixXd& A) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(d.asDiagonal() * A * d.asDiagonal());
   const double lam_max = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
   Eigen::VectorXd inv(n);
-  for (Eigen::Index k = 0; k < n; ++k) inv(k) = eig.eigenvalues()(k) > 1e-12 * lam_max ? 1.0 / eig.eigenvalues()(k) : 0.0;
+  for (Eigen::Index k = 0; k < n; ++k)
+    inv(k) = eig.eigenvalues()(k) > 1e-12 * lam_max ? 1.0 / eig.eigenvalues()(k) : 0.0;
   return d.asDiagonal() * eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * d.asDiagonal();
 }
 
@@ -123,14 +122,17 @@ HeldPropagation propagate_held_prior(const Eigen::MatrixXd& H, double f, const H
 std::string held_direction_description(const HoldSpec& spec, Eigen::Index k) {
   std::vector<std::pair<double, std::string>> parts;
   for (Eigen::Index i = 0; i < spec.directions.cols(); ++i)
-    if (std::abs(spec.directions(k, i)) > 0.01) parts.emplace_back(spec.directions(k, i), spec.names[static_cast<size_t>(i)]);
-  std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
+    if (std::abs(spec.directions(k, i)) > 0.01)
+      parts.emplace_back(spec.directions(k, i), spec.names[static_cast<size_t>(i)]);
+  std::sort(parts.begin(), parts.end(),
+            [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
   if (parts.size() == 1) return parts.front().second;
   std::ostringstream o;
   o.precision(2);
   o << std::fixed;
   for (size_t m = 0; m < parts.size(); ++m)
-    o << (m ? (parts[m].first * parts[0].first < 0 ? " - " : " + ") : "") << std::abs(parts[m].first) << " " << parts[m].second;
+    o << (m ? (parts[m].first * parts[0].first < 0 ? " - " : " + ") : "") << std::abs(parts[m].first) << " "
+      << parts[m].second;
   return o.str();
 }
 

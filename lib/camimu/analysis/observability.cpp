@@ -14,7 +14,6 @@
 namespace camimu {
 namespace {
 
-
 // Smallest change of each parameter that matters, in its tangent unit.
 double resolution(const std::string& name) {
   switch (parameter_group(name)) {
@@ -132,7 +131,8 @@ ParameterVerdicts analyse_information(const Information& info, const Information
     w.relative_eigenvalue = lam(k) / lam_max;
     std::vector<std::pair<double, std::string>> parts;
     for (Eigen::Index i = 0; i < n; ++i) parts.emplace_back(V(i, k), info.names[static_cast<size_t>(i)]);
-    std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
+    std::sort(parts.begin(), parts.end(),
+              [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
     std::ostringstream s;
     s.precision(2);
     for (size_t m = 0; m < parts.size() && m < 3; ++m) {
@@ -277,7 +277,8 @@ void fill_hold_directions(const Information& P, const ParameterVerdicts& pv, con
   for (Eigen::Index k = 0; k < n; ++k) {
     const double lam = eig.eigenvalues()(k);
     // sigma along the direction, in resolution units: sqrt(f / lambda) > 100.
-    if (lam < 1e-12 * lam_max || pv.variance_factor / std::max(lam, 1e-300) > 1e4) dirs.push_back(eig.eigenvectors().col(k));
+    if (lam < 1e-12 * lam_max || pv.variance_factor / std::max(lam, 1e-300) > 1e4)
+      dirs.push_back(eig.eigenvectors().col(k));
   }
   for (size_t i = 0; i < pv.per_dimension.size(); ++i)
     if (pv.per_dimension[i].name == "time_offset_s" && pv.per_dimension[i].verdict == Verdict::unobservable) {
@@ -297,7 +298,8 @@ void fill_hold_directions(const Information& P, const ParameterVerdicts& pv, con
     const Eigen::VectorXd raw = v;
     v = shape_held_direction(v, P.names);
     const double dropped = std::sqrt(std::max(0.0, 1.0 - std::pow(raw.dot(v) / raw.norm(), 2)));
-    if (dropped > 1e-9) log::debug("held direction shaped for the hold: dropped " + std::to_string(dropped) + " of its norm");
+    if (dropped > 1e-9)
+      log::debug("held direction shaped for the hold: dropped " + std::to_string(dropped) + " of its norm");
     for (const auto& b : basis) v -= b.dot(v) * b;
     if (v.norm() > 1e-6) basis.push_back(shape_held_direction(v.normalized(), P.names));
   }
@@ -310,10 +312,10 @@ void fill_hold_directions(const Information& P, const ParameterVerdicts& pv, con
 }  // namespace
 
 void apply_uncertainty_and_observability(const Information& measured, const Information& predicted_in,
-                                         const std::vector<ImuSample>& imu,
-                                         const std::vector<StampedPose>& poses, const Step1State& state,
-                                         const SolverOptions& solver, const ObservabilityThresholds& thresholds,
-                                         bool estimate_full, CalibrationResult& r, HoldSpec* hold) {
+                                         const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                                         const Step1State& state, const SolverOptions& solver,
+                                         const ObservabilityThresholds& thresholds, bool estimate_full,
+                                         CalibrationResult& r, HoldSpec* hold) {
   ObservabilityReport& o = r.observability;
   o.analysed = true;
   o.thresholds_weak = thresholds.weak;
@@ -330,7 +332,8 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
   o.time_offset_excitation_snr = snr;
   mark_time_offset_excitation(snr, pv);
   SingleAxisCheck axis;  // symmetric stays false unless checked
-  if (estimate_full && r.gravity_world_mps2) axis = apply_single_axis_check(imu, poses, state, solver, thresholds, r, pv);
+  if (estimate_full && r.gravity_world_mps2)
+    axis = apply_single_axis_check(imu, poses, state, solver, thresholds, r, pv);
   if (held_solve) apply_held_prior(info, held, thresholds.held_prior_sigma, pv, r);
   o.weakest_directions = pv.weakest;
   r.sigma.variance_factor = pv.variance_factor;

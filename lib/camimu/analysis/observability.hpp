@@ -25,7 +25,7 @@ namespace camimu {
 
 struct ParameterVerdicts {
   std::vector<ParameterObservability> per_dimension;  // one per name in Information::names
-  Eigen::MatrixXd covariance;                           // H^+ * variance factor
+  Eigen::MatrixXd covariance;                         // H^+ * variance factor
   double variance_factor = 1.0;
   std::vector<WeakDirection> weakest;
 };
@@ -52,9 +52,9 @@ void excitation(const std::vector<ImuSample>& imu, const Eigen::Vector3d& gyro_b
 // predicted information S H S (S = diag(resolution)) whose 1-sigma exceeds 100 resolutions, plus
 // the time-offset axis when its excitation is at the noise level. Hold values are left default.
 void apply_uncertainty_and_observability(const Information& info, const Information& predicted,
-                                         const std::vector<ImuSample>& imu,
-                                         const std::vector<StampedPose>& poses, const Step1State& state,
-                                         const SolverOptions& solver, const ObservabilityThresholds& thresholds,
-                                         bool estimate_full, CalibrationResult& r, HoldSpec* hold = nullptr);
+                                         const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                                         const Step1State& state, const SolverOptions& solver,
+                                         const ObservabilityThresholds& thresholds, bool estimate_full,
+                                         CalibrationResult& r, HoldSpec* hold = nullptr);
 
 }  // namespace camimu

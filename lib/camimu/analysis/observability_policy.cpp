@@ -5,14 +5,12 @@
 #include <map>
 #include <sstream>
 
-
 #include "camimu/analysis/held_prior.hpp"
 #include "camimu/calib/sphere_tangent.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/units.hpp"
 
 namespace camimu {
-
 
 std::string short_number(double v) {
   std::ostringstream o;
@@ -34,7 +32,8 @@ namespace {
 std::string rate_text(const HeldDependence& d) {
   if (d.held_unit == "m") return short_number(std::abs(d.per_held_unit) * 1e-3) + " " + d.parameter_unit + " per mm";
   if (d.held_unit == "s") return short_number(std::abs(d.per_held_unit) * 1e-3) + " " + d.parameter_unit + " per ms";
-  if (d.held_unit == "prior_sigma") return short_number(d.shift_per_prior_sigma) + " " + d.parameter_unit + " per prior sigma";
+  if (d.held_unit == "prior_sigma")
+    return short_number(d.shift_per_prior_sigma) + " " + d.parameter_unit + " per prior sigma";
   return short_number(std::abs(d.per_held_unit)) + " " + d.parameter_unit + " per " + d.held_unit;
 }
 
@@ -67,7 +66,8 @@ void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& grav
   // The lever arm turns with the rotation (p -> Exp(theta n_b) p): its direction about the axis
   // is free too once it is off the axis by more than its 2 mm resolution.
   Eigen::Vector3d dp = Eigen::Vector3d::Zero();
-  if (p_imu_cam_m && axis.axis_imu.cross(*p_imu_cam_m).norm() > 2e-3) dp = axis.axis_imu.cross(*p_imu_cam_m).normalized();
+  if (p_imu_cam_m && axis.axis_imu.cross(*p_imu_cam_m).norm() > 2e-3)
+    dp = axis.axis_imu.cross(*p_imu_cam_m).normalized();
   for (auto& p : pv.per_dimension) {
     double c = rotation_axis_component(p.name, axis.axis_cam);
     if (p.name == "translation_m.x") c = dp.x();
@@ -105,18 +105,18 @@ SingleAxisCheck apply_single_axis_check(const std::vector<ImuSample>& imu, const
                                         const ObservabilityThresholds& thresholds, CalibrationResult& r,
                                         ParameterVerdicts& pv) {
   ObservabilityReport& o = r.observability;
-  const SingleAxisCheck axis =
-      check_single_axis(r.rates, imu, poses, state, solver.imu_noise.gyro_noise_density_radps_sqrthz,
-                        solver.imu_noise.accel_noise_density_mps2_sqrthz,
-                        std::max(1.0, solver.rotation_sigma_scale) * solver.rotation_noise_deg / kRadToDeg,
-                        thresholds.single_axis_snr);
+  const SingleAxisCheck axis = check_single_axis(
+      r.rates, imu, poses, state, solver.imu_noise.gyro_noise_density_radps_sqrthz,
+      solver.imu_noise.accel_noise_density_mps2_sqrthz,
+      std::max(1.0, solver.rotation_sigma_scale) * solver.rotation_noise_deg / kRadToDeg, thresholds.single_axis_snr);
   o.single_axis_analysed = axis.analysed;
   o.rotation_axis_imu = axis.axis_imu;
   o.off_axis_rate_snr = axis.off_axis_rate_snr;
   o.cross_axis_accel_snr = axis.cross_axis_accel_snr;
   log::debug("single-axis check: axis_imu " + short_number(axis.axis_imu.x()) + " " + short_number(axis.axis_imu.y()) +
              " " + short_number(axis.axis_imu.z()) + ", off-axis rate snr " + short_number(axis.off_axis_rate_snr) +
-             ", cross-axis accel snr " + (axis.cross_axis_accel_snr ? short_number(*axis.cross_axis_accel_snr) : "not computed"));
+             ", cross-axis accel snr " +
+             (axis.cross_axis_accel_snr ? short_number(*axis.cross_axis_accel_snr) : "not computed"));
   if (axis.symmetric) mark_axis_symmetry(axis, *r.gravity_world_mps2, r.p_imu_cam_m, pv);
   return axis;
 }
@@ -129,8 +129,8 @@ void apply_held_prior(const Information& data, const HoldSpec& spec, const HeldP
   for (Eigen::Index k = 0; k < prop.sensitivity.cols(); ++k) {
     std::ostringstream dbg;
     dbg << "held direction " << k << " (" << held_direction_description(spec, k) << "), prior sigma "
-        << prop.held_sigma(k) << " resolutions; d parameter / d held [tangent unit per resolution]: "
-        << prop.sensitivity.col(k).transpose();
+        << prop.held_sigma(k)
+        << " resolutions; d parameter / d held [tangent unit per resolution]: " << prop.sensitivity.col(k).transpose();
     log::debug(dbg.str());
   }
   std::vector<bool> skip(spec.names.size());
@@ -210,20 +210,24 @@ bool advise_unobservable(const ParameterVerdicts& pv, const SingleAxisCheck& axi
                          "]) is not determined: all rotation is about that one axis and the IMU does not accelerate "
                          "across it. Rotate about a second axis, or move the sensor sideways while it rotates.");
     else if (g == ParameterGroup::gravity && axis.symmetric)
-      o.advice.push_back("gravity about the rotation axis is not determined (single-axis rotation without sideways "
-                         "acceleration): rotate about a second axis, or move the sensor sideways while it rotates.");
+      o.advice.push_back(
+          "gravity about the rotation axis is not determined (single-axis rotation without sideways "
+          "acceleration): rotate about a second axis, or move the sensor sideways while it rotates.");
     else if (g == ParameterGroup::rotation)
       o.advice.push_back("R_imu_cam is not determined: rotate the sensor about at least two different axes.");
     else if (g == ParameterGroup::time_offset)
-      o.advice.push_back("time_offset_s is not determined: vary the angular rate (accelerate and decelerate the "
-                         "rotation, e.g. shake about several axes); a constant rate cannot reveal a time shift.");
+      o.advice.push_back(
+          "time_offset_s is not determined: vary the angular rate (accelerate and decelerate the "
+          "rotation, e.g. shake about several axes); a constant rate cannot reveal a time shift.");
     else if (g == ParameterGroup::gyro_bias)
       o.advice.push_back("the gyro bias is not determined: record rotation about all axes with varying rate.");
     else if (g == ParameterGroup::translation)
-      o.advice.push_back("p_imu_cam (" + p.name + ") is not determined: rotate about at least two non-parallel axes "
+      o.advice.push_back("p_imu_cam (" + p.name +
+                         ") is not determined: rotate about at least two non-parallel axes "
                          "(a yaw-only or planar motion leaves the translation along the rotation axis free).");
     else if (g == ParameterGroup::accel_bias)
-      o.advice.push_back("the accelerometer bias (" + p.name + ") is not determined: tilt the sensor (roll and pitch) "
+      o.advice.push_back("the accelerometer bias (" + p.name +
+                         ") is not determined: tilt the sensor (roll and pitch) "
                          "so gravity is seen along different IMU axes; or fix it with accel_bias.fixed: true.");
     else if (g == ParameterGroup::gravity)
       o.advice.push_back("gravity is not determined: tilt the sensor about two horizontal axes.");

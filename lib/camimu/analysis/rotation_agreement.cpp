@@ -58,8 +58,8 @@ WindowStats windows_of(const IntervalSet& set, const std::vector<StampedPose>& p
 
 }  // namespace
 
-RotationAgreement rotation_agreement(const IntervalSet& set, const std::vector<StampedPose>& poses,
-                                     const Step1State& x, double sigma_c, double gyro_density) {
+RotationAgreement rotation_agreement(const IntervalSet& set, const std::vector<StampedPose>& poses, const Step1State& x,
+                                     double sigma_c, double gyro_density) {
   RotationAgreement out;
   out.limit = kMaxRotationExcessRatio;
   if (set.rotation.empty()) return out;
@@ -85,7 +85,8 @@ RotationAgreement rotation_agreement(const IntervalSet& set, const std::vector<S
   out.noise_floor_deg = floor_rad * kRadToDeg;
   out.median_rotation_deg = chosen.median_rotation * kRadToDeg;
   out.median_residual_deg = chosen.median_residual * kRadToDeg;
-  out.excess_ratio = chosen.median_rotation > 0 ? std::max(0.0, chosen.median_residual - floor_rad) / chosen.median_rotation : 0.0;
+  out.excess_ratio =
+      chosen.median_rotation > 0 ? std::max(0.0, chosen.median_residual - floor_rad) / chosen.median_rotation : 0.0;
   out.residual_ratio = chosen.median_rotation > 0 ? chosen.median_residual / chosen.median_rotation : 0.0;
   out.norm_ratio = chosen.median_rotation > 0 ? chosen.median_imu_rotation / chosen.median_rotation : 0.0;
   out.agree = out.excess_ratio <= kMaxRotationExcessRatio;

@@ -30,7 +30,8 @@ void add_errors_in_variables_bias(const Step2Interval& chosen, CalibrationResult
   for (const IntervalCandidate& c : chosen.candidates) {
     if (c.poses_per_interval != chosen.poses_per_interval) continue;
     if (r.sigma.translation_m)
-      for (int k = 0; k < 3; ++k) (*r.sigma.translation_m)(k) = std::hypot((*r.sigma.translation_m)(k), c.bias_p_m / std::sqrt(3.0));
+      for (int k = 0; k < 3; ++k)
+        (*r.sigma.translation_m)(k) = std::hypot((*r.sigma.translation_m)(k), c.bias_p_m / std::sqrt(3.0));
     if (r.sigma.scale) *r.sigma.scale = std::hypot(*r.sigma.scale, c.bias_scale_rel * r.scale);
   }
 }

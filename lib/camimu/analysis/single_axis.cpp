@@ -122,8 +122,8 @@ double cross_axis_accel_snr(const std::vector<SpecificForceRow>& rows, const Eig
 }  // namespace
 
 SingleAxisCheck check_single_axis(const RateSeries& rates, const std::vector<ImuSample>& imu,
-                                  const std::vector<StampedPose>& poses, const Step1State& state,
-                                  double sigma_g, double sigma_a, double sigma_rot, double snr_below) {
+                                  const std::vector<StampedPose>& poses, const Step1State& state, double sigma_g,
+                                  double sigma_a, double sigma_rot, double snr_below) {
   SingleAxisCheck out;
   const size_t n_rates = rates.gyro_radps.size();
   const double dt_rates = median_step_s(rates.t_s);

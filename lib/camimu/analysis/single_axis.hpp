@@ -40,13 +40,12 @@ namespace camimu {
 
 struct SingleAxisCheck {
   bool analysed = false;
-  Eigen::Vector3d axis_imu = Eigen::Vector3d::UnitZ();  // n_b, unit
-  Eigen::Vector3d axis_cam = Eigen::Vector3d::UnitZ();  // R_cam_imu n_b: the rotation tangent's direction
+  Eigen::Vector3d axis_imu = Eigen::Vector3d::UnitZ();    // n_b, unit
+  Eigen::Vector3d axis_cam = Eigen::Vector3d::UnitZ();    // R_cam_imu n_b: the rotation tangent's direction
   Eigen::Vector3d axis_world = Eigen::Vector3d::UnitZ();  // n in the trajectory world
-  double off_axis_rate_snr = 0;                // 1. above
-  std::optional<double> cross_axis_accel_snr;  // 2. above; only computed for single-axis rotation
-  bool symmetric = false;                      // both below the threshold
-
+  double off_axis_rate_snr = 0;                           // 1. above
+  std::optional<double> cross_axis_accel_snr;             // 2. above; only computed for single-axis rotation
+  bool symmetric = false;                                 // both below the threshold
 };
 
 // `rates`: per camera interval mean gyro (bias-corrected) as in CalibrationResult::rates.

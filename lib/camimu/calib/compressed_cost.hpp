@@ -39,8 +39,8 @@ template <int N>
 struct NormalEquations {
   Eigen::Matrix<double, N, N> H = Eigen::Matrix<double, N, N>::Zero();
   Eigen::Matrix<double, N, 1> g = Eigen::Matrix<double, N, 1>::Zero();
-  double F = 0;        // sum of rho(s_k)
-  int residuals = 0;   // residual components represented
+  double F = 0;       // sum of rho(s_k)
+  int residuals = 0;  // residual components represented
 
   // Cost only (evaluations without Jacobians).
   template <int M>
@@ -50,7 +50,8 @@ struct NormalEquations {
   }
 
   template <int M>
-  void add(const Eigen::Matrix<double, M, 1>& e, const Eigen::Matrix<double, M, N>& J, const ceres::LossFunction* loss) {
+  void add(const Eigen::Matrix<double, M, 1>& e, const Eigen::Matrix<double, M, N>& J,
+           const ceres::LossFunction* loss) {
     const double s = e.squaredNorm();
     const Eigen::Vector3d rho = robust(s, loss);
     F += rho[0];

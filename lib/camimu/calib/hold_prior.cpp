@@ -11,9 +11,9 @@ namespace {
 struct BlockRef {
   double* ptr = nullptr;
   bool quaternion = false;
-  int size = 3;                 // tangent size
-  std::vector<int> columns;     // columns of spec.names for each tangent dimension
-  Eigen::VectorXd hold;         // ambient hold value
+  int size = 3;              // tangent size
+  std::vector<int> columns;  // columns of spec.names for each tangent dimension
+  Eigen::VectorXd hold;      // ambient hold value
 };
 
 class HoldCost : public ceres::CostFunction {
@@ -54,7 +54,8 @@ class HoldCost : public ceres::CostFunction {
           Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>> J(jacobians[k], W_.rows(), 4);
           J = J_tan * 4.0 * right_quaternion_plus_jacobian(parameters[k]).transpose();
         } else {
-          Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[k], W_.rows(), b.size);
+          Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[k], W_.rows(),
+                                                                                               b.size);
           J = Wk;
         }
       }

@@ -15,16 +15,16 @@ class Problem;
 namespace camimu {
 
 struct Information {
-  Eigen::MatrixXd H;                // tangent, over `names`
-  std::vector<std::string> names;   // one per tangent dimension, e.g. "rotation.x", "time_offset_s"
-  double weighted_sum_sq = 0;       // sum of squared whitened residuals at the solution
+  Eigen::MatrixXd H;               // tangent, over `names`
+  std::vector<std::string> names;  // one per tangent dimension, e.g. "rotation.x", "time_offset_s"
+  double weighted_sum_sq = 0;      // sum of squared whitened residuals at the solution
   int num_residuals = 0;
-  int num_parameters = 0;           // estimated tangent dimensions, eliminated velocities included
+  int num_parameters = 0;  // estimated tangent dimensions, eliminated velocities included
 };
 
 struct GlobalBlock {
   double* block;
-  std::vector<std::string> names;   // size = tangent size of the block
+  std::vector<std::string> names;  // size = tangent size of the block
 };
 
 // Every free parameter block of `problem` must be listed; constant ones must not be.

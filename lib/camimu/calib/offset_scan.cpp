@@ -74,8 +74,8 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   for (size_t k = 0; k < pose_i.size(); ++k)
     pose_steps.push_back(1e-9 * static_cast<double>(poses[pose_j[k]].t_ns - poses[pose_i[k]].t_ns));
   const double pose_step_s = median(pose_steps);
-  const double half = o.half_width_s > 0 ? o.half_width_s
-                                         : std::min(o.max_half_width_s, std::max(3 * pose_step_s, 3 * imu_period_s));
+  const double half =
+      o.half_width_s > 0 ? o.half_width_s : std::min(o.max_half_width_s, std::max(3 * pose_step_s, 3 * imu_period_s));
   const double fine = 0.5 * imu_period_s;
   const double coarse = std::max(fine, half / 30.0);
   out.half_width_s = half;
@@ -139,8 +139,7 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   const double fm = F(d_fine - fine), f0 = F(d_fine), fp = F(d_fine + fine);
   double d_best = d_fine;
   const double curvature = fm - 2 * f0 + fp;
-  if (std::isfinite(fm) && std::isfinite(fp) && curvature > 0)
-    d_best = d_fine + 0.5 * fine * (fm - fp) / curvature;
+  if (std::isfinite(fm) && std::isfinite(fp) && curvature > 0) d_best = d_fine + 0.5 * fine * (fm - fp) / curvature;
   out.time_offset_s = std::isfinite(f0) ? d_best : start_offset_s;
   out.intervals = used.size();
   return out;

@@ -26,19 +26,19 @@
 namespace camimu {
 
 struct OffsetScanOptions {
-  double imu_period_s = 0.0;        // the median IMU sample step (required; no scan without it)
-  double half_width_s = 0.0;        // 0: 3 median pose steps (at least 3 IMU periods)
-  double max_half_width_s = 1.0;    // the alignment's search window
+  double imu_period_s = 0.0;      // the median IMU sample step (required; no scan without it)
+  double half_width_s = 0.0;      // 0: 3 median pose steps (at least 3 IMU periods)
+  double max_half_width_s = 1.0;  // the alignment's search window
   double camera_rotation_noise_rad = 1e-3;
   double gyro_noise_density_radps_sqrthz = 1.6968e-4;
-  double loss_scale = 3.0;          // Huber threshold in sigma units
+  double loss_scale = 3.0;  // Huber threshold in sigma units
   double max_gap_periods = 5.0;
 };
 
 struct OffsetScan {
-  double time_offset_s = 0.0;       // minimum of F
+  double time_offset_s = 0.0;  // minimum of F
   double half_width_s = 0.0, step_s = 0.0;
-  size_t intervals = 0;             // intervals that entered the cost
+  size_t intervals = 0;  // intervals that entered the cost
 };
 
 // poses: already shifted by the clock base; pairs (pose_i[k], pose_j[k]) are the camera intervals.

@@ -26,8 +26,8 @@ double integrated_autocorrelation_time(const std::vector<double>& series);
 
 // Accumulates per-interval scores and names their components.
 struct ScoreSeries {
-  std::vector<std::string> names;          // one per column
-  std::vector<Eigen::VectorXd> scores;     // time order
+  std::vector<std::string> names;       // one per column
+  std::vector<Eigen::VectorXd> scores;  // time order
 
   // Adds J^T psi(r): r whitened, clipped to norm `clip` (Huber's psi; clip <= 0: none).
   void add(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, double clip);

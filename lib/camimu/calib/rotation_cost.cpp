@@ -34,7 +34,8 @@ RotationLinearisation linearise_rotation(const RotationInterval& m, const Eigen:
                                          const Vector3d& gyro_bias_radps, double time_offset_s) {
   Matrix3d d_e_d_phi, d_e_d_bg;
   Vector3d d_e_d_offset;
-  const Vector3d e = rotation_residual(m, q_imu_cam, gyro_bias_radps, time_offset_s, &d_e_d_phi, &d_e_d_bg, &d_e_d_offset);
+  const Vector3d e =
+      rotation_residual(m, q_imu_cam, gyro_bias_radps, time_offset_s, &d_e_d_phi, &d_e_d_bg, &d_e_d_offset);
   RotationLinearisation out;
   out.residual = m.sqrt_information * e;
   out.jacobian << m.sqrt_information * d_e_d_phi, m.sqrt_information * d_e_d_bg, m.sqrt_information * d_e_d_offset;

@@ -9,15 +9,16 @@ void RotationNormalEquations::evaluate(bool with_jacobians) {
   const Eigen::Quaterniond q(q_[3], q_[0], q_[1], q_[2]);
   const Eigen::Vector3d bg(bg_);
   const double off = off_[0];
-  sums_ = sum_normal_equations<kRotationDim>(intervals_.size(), threads_, [&](NormalEquations<kRotationDim>& ne, size_t k) {
-    const RotationInterval& m = intervals_[k];
-    if (!with_jacobians) {
-      ne.add_cost<3>(m.sqrt_information * rotation_residual(m, q, bg, off), loss_);
-      return;
-    }
-    const RotationLinearisation t = linearise_rotation(m, q, bg, off);
-    ne.add<3>(t.residual, t.jacobian, loss_);
-  });
+  sums_ =
+      sum_normal_equations<kRotationDim>(intervals_.size(), threads_, [&](NormalEquations<kRotationDim>& ne, size_t k) {
+        const RotationInterval& m = intervals_[k];
+        if (!with_jacobians) {
+          ne.add_cost<3>(m.sqrt_information * rotation_residual(m, q, bg, off), loss_);
+          return;
+        }
+        const RotationLinearisation t = linearise_rotation(m, q, bg, off);
+        ne.add<3>(t.residual, t.jacobian, loss_);
+      });
   have_cost_ = true;
   have_jacobians_ = with_jacobians;
 }

@@ -20,11 +20,11 @@
 namespace camimu {
 
 struct RotationInterval {
-  Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();       // IMU preintegrated rotation at b_lin
+  Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();  // IMU preintegrated rotation at b_lin
   Eigen::Matrix3d d_dR_d_bg = Eigen::Matrix3d::Zero();
   Eigen::Vector3d gyro_bias_lin_radps = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d R_cam_i_cam_j = Eigen::Matrix3d::Identity();       // R_ci^T R_cj
-  Eigen::Vector3d w_i_radps = Eigen::Vector3d::Zero();    // camera-frame angular rate, from the gyro (set_gyro_rates)
+  Eigen::Matrix3d R_cam_i_cam_j = Eigen::Matrix3d::Identity();  // R_ci^T R_cj
+  Eigen::Vector3d w_i_radps = Eigen::Vector3d::Zero();  // camera-frame angular rate, from the gyro (set_gyro_rates)
   Eigen::Vector3d w_j_radps = Eigen::Vector3d::Zero();
   double time_offset_lin_s = 0.0;
   Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity();  // L

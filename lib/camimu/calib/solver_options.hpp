@@ -24,18 +24,18 @@ inline std::optional<RobustLoss> robust_loss_from_name(const std::string& name) 
 }
 
 struct SolverOptions {
-  ImuNoise imu_noise;                       // datasheet densities; gyro density weights step 1
+  ImuNoise imu_noise;  // datasheet densities; gyro density weights step 1
   // Effective accelerometer density used to weight step 2 (covers unmodelled errors; see docs).
   double accel_weight_noise_density_mps2_sqrthz = 0.03;
-  double rotation_noise_deg = 0.05;         // per camera pose, isotropic
-  double position_noise_m = 0.0002;         // per camera pose (metric), isotropic; ratio to the accel density is what matters
+  double rotation_noise_deg = 0.05;  // per camera pose, isotropic
+  double position_noise_m = 0.0002;  // per camera pose (metric), isotropic; ratio to the accel density is what matters
   RobustLoss loss = RobustLoss::huber;
-  double loss_scale = 3.0;                  // in whitened (sigma) units
-  int max_iterations = 100;                 // Ceres iterations per solve
-  int max_relinearisations = 6;             // re-preintegration rounds
-  double max_gap_periods = 5.0;             // IMU step longer than this x median period is a gap
-  double min_rotation_init_deg = 1.0;       // windows with less rotation skip the closed-form init
-  double init_window_s = 0.5;               // window length for the closed-form rotation init
+  double loss_scale = 3.0;             // in whitened (sigma) units
+  int max_iterations = 100;            // Ceres iterations per solve
+  int max_relinearisations = 6;        // re-preintegration rounds
+  double max_gap_periods = 5.0;        // IMU step longer than this x median period is a gap
+  double min_rotation_init_deg = 1.0;  // windows with less rotation skip the closed-form init
+  double init_window_s = 0.5;          // window length for the closed-form rotation init
   // Offset start: scan of the robust step-1 cost around the coarse offset (calib/offset_scan.hpp),
   // at most this far (the alignment's search window).
   double time_offset_scan_max_half_width_s = 1.0;

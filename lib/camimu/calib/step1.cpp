@@ -43,8 +43,8 @@ void set_gyro_rates(IntervalSet& set, const Quaterniond& q_imu_cam) {
 }
 
 IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                            const Step1State& lin, const SolverOptions& options, bool with_accel_terms,
-                            size_t stride, size_t chains) {
+                            const Step1State& lin, const SolverOptions& options, bool with_accel_terms, size_t stride,
+                            size_t chains) {
   const int64_t period = median_imu_period_ns(imu);
   const int64_t max_step = static_cast<int64_t>(options.max_gap_periods * static_cast<double>(period));
   const int64_t off_ns = to_ns(lin.time_offset_s);
@@ -202,8 +202,9 @@ ceres::LossFunction* make_loss(const SolverOptions& o, int dof) {
 
 void add_rotation_block(ceres::Problem& problem, CostStorage& storage, const RotationNormalEquations& sums, double* q,
                         double* bg, double* off, ceres::Manifold* manifold, const SolverOptions& options) {
-  problem.AddResidualBlock(storage.make<CompressedCost<kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1}),
-                           nullptr, q, bg, off);
+  problem.AddResidualBlock(
+      storage.make<CompressedCost<kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1}), nullptr, q, bg,
+      off);
   problem.SetManifold(q, manifold);
   if (options.fix_rotation) problem.SetParameterBlockConstant(q);
   if (options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);
@@ -229,7 +230,8 @@ std::unique_ptr<RotationProblem> make_rotation_problem(const std::vector<Rotatio
 std::map<std::string, double> rotation_score_correlation_times(const std::vector<RotationInterval>& intervals,
                                                                const Step1State& x, double loss_scale) {
   ScoreSeries series;
-  series.names = {"rotation.x", "rotation.y", "rotation.z", "gyro_bias.x", "gyro_bias.y", "gyro_bias.z", "time_offset_s"};
+  series.names = {"rotation.x",  "rotation.y",  "rotation.z",   "gyro_bias.x",
+                  "gyro_bias.y", "gyro_bias.z", "time_offset_s"};
   series.scores.reserve(intervals.size());
   for (const RotationInterval& m : intervals) {
     const RotationLinearisation l = linearise_rotation(m, x.q_imu_cam, x.gyro_bias_radps, x.time_offset_s);

@@ -69,13 +69,13 @@ Eigen::Vector3d initial_gyro_bias(const IntervalSet& intervals, const Eigen::Qua
 std::vector<Eigen::Vector3d> rotation_residuals(const IntervalSet& intervals, const Step1State& state);
 
 struct Step1Result {
-  Step1State initial;     // after the closed-form init and linear bias
-  Step1State state;       // solution
+  Step1State initial;  // after the closed-form init and linear bias
+  Step1State state;    // solution
   RotationInit rotation_init;
   OffsetScan offset_scan;  // the start of the offset (half_width_s 0 when not scanned)
-  IntervalSet intervals;  // at the final linearisation point (the previous one when initialising step 2)
+  IntervalSet intervals;   // at the final linearisation point (the previous one when initialising step 2)
   SolveSummary summary;
-  Information information;  // rotation(3), gyro_bias(3), time_offset(1), estimated blocks only
+  Information information;            // rotation(3), gyro_bias(3), time_offset(1), estimated blocks only
   Information predicted_information;  // same blocks, IMU-predicted camera data (observability)
   double rotation_sigma_scale = 1.0;  // estimated variance component (see SolverOptions)
   // Per parameter name, how the residuals' correlation in time inflates its variance
@@ -91,8 +91,7 @@ double robust_variance_factor(const std::vector<double>& squared_norms, int dof)
 // initialises_step2: a joint step 2 follows (at most 25 iterations per round, no rebuild of the
 // intervals at the solution: step 2 preintegrates its own).
 Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                        double initial_time_offset_s, const SolverOptions& options,
-                        bool initialises_step2 = false);
+                        double initial_time_offset_s, const SolverOptions& options, bool initialises_step2 = false);
 
 // Score correlation times (residual_correlation.hpp) of the rotation rows at `x`, per parameter:
 // rotation.x/y/z, gyro_bias.x/y/z, time_offset_s.

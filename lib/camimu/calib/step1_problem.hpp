@@ -34,7 +34,8 @@ struct RotationProblem {
 };
 std::unique_ptr<RotationProblem> make_rotation_problem(const std::vector<RotationInterval>& intervals, double* q_xyzw,
                                                        double* gyro_bias, double* time_offset,
-                                                       ceres::Manifold* quaternion_manifold, const SolverOptions& options);
+                                                       ceres::Manifold* quaternion_manifold,
+                                                       const SolverOptions& options);
 
 // The step-1 global blocks that are not fixed, with their tangent names.
 std::vector<GlobalBlock> step1_global_blocks(double* q_xyzw, double* gyro_bias, double* time_offset,

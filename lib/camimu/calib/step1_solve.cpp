@@ -30,8 +30,8 @@ namespace {
 // Everything the stages share. The Ceres problems hold pointers into q, bg, off and the manifold,
 // so a Step1Solve is built in place and never copied or moved.
 struct Step1Solve {
-  Step1Solve(const std::vector<ImuSample>& imu_, const std::vector<StampedPose>& poses_, const SolverOptions& configured,
-             bool initialises_step2_)
+  Step1Solve(const std::vector<ImuSample>& imu_, const std::vector<StampedPose>& poses_,
+             const SolverOptions& configured, bool initialises_step2_)
       : imu(imu_), poses(poses_), options(configured), initialises_step2(initialises_step2_) {}
   Step1Solve(const Step1Solve&) = delete;
   Step1Solve& operator=(const Step1Solve&) = delete;
@@ -83,7 +83,9 @@ void start_offset_from_scan(Step1Solve& s, Step1Result& out) {
   so.imu_period_s = 1e-9 * static_cast<double>(imu_period_ns);
   so.max_half_width_s = options.time_offset_scan_max_half_width_s;
   so.camera_rotation_noise_rad =
-      (options.pose_rotation_noise_estimate_deg > 0 ? options.pose_rotation_noise_estimate_deg : options.rotation_noise_deg) * kDegToRad;
+      (options.pose_rotation_noise_estimate_deg > 0 ? options.pose_rotation_noise_estimate_deg
+                                                    : options.rotation_noise_deg) *
+      kDegToRad;
   so.gyro_noise_density_radps_sqrthz = options.imu_noise.gyro_noise_density_radps_sqrthz;
   so.loss_scale = options.loss_scale;
   so.max_gap_periods = options.max_gap_periods;
@@ -91,7 +93,8 @@ void start_offset_from_scan(Step1Solve& s, Step1Result& out) {
                                      s.x.gyro_bias_radps, s.lin.time_offset_s, so);
   const double moved_s = out.offset_scan.time_offset_s - s.lin.time_offset_s;
   log::info("step 1: offset scan over +-" + std::to_string(out.offset_scan.half_width_s) + " s: start " +
-            std::to_string(out.offset_scan.time_offset_s) + " s (coarse " + std::to_string(s.lin.time_offset_s) + " s)");
+            std::to_string(out.offset_scan.time_offset_s) + " s (coarse " + std::to_string(s.lin.time_offset_s) +
+            " s)");
   if (std::abs(moved_s) * 1e9 > static_cast<double>(imu_period_ns)) {
     s.lin.time_offset_s = out.offset_scan.time_offset_s;
     out.intervals = build_enough_intervals(s, " at the scanned offset");
@@ -150,7 +153,8 @@ bool rescale_rotation_weights(Step1Solve& s, const IntervalSet& intervals) {
   std::vector<double> sq;
   sq.reserve(intervals.rotation.size());
   for (const RotationInterval& m : intervals.rotation)
-    sq.push_back((m.sqrt_information * rotation_residual(m, x.q_imu_cam, x.gyro_bias_radps, x.time_offset_s)).squaredNorm());
+    sq.push_back(
+        (m.sqrt_information * rotation_residual(m, x.q_imu_cam, x.gyro_bias_radps, x.time_offset_s)).squaredNorm());
   const double f = std::sqrt(robust_variance_factor(sq, 3));
   s.options.rotation_sigma_scale = std::clamp(s.options.rotation_sigma_scale * f, 1e-3, 1e3);
   return std::abs(f - 1.0) > 0.05;

@@ -15,7 +15,8 @@ using Eigen::Matrix3d;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
-std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& set, const std::vector<StampedPose>& poses,
+std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& set,
+                                                            const std::vector<StampedPose>& poses,
                                                             const SolverOptions& options, double scale_ref) {
   // Independent per interval: chunks on options.num_threads threads (identical for any count).
   std::vector<TranslationInterval> out(set.preintegrated.size());
@@ -52,8 +53,9 @@ std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& s
         Sigma.block<3, 3>(3, 3) /= scale_ref * scale_ref;
       }
       // Overlapping rows (step2_interval.hpp): each carries 1 / overlap of its weight.
-      m.sqrt_information = Eigen::Matrix<double, 6, 6>(Eigen::LLT<Eigen::Matrix<double, 6, 6>>(Sigma.inverse()).matrixU()) /
-                           (options.translation_sigma_scale * std::sqrt(static_cast<double>(std::max(1, options.step2_overlap))));
+      m.sqrt_information =
+          Eigen::Matrix<double, 6, 6>(Eigen::LLT<Eigen::Matrix<double, 6, 6>>(Sigma.inverse()).matrixU()) /
+          (options.translation_sigma_scale * std::sqrt(static_cast<double>(std::max(1, options.step2_overlap))));
     }
   });
   return out;
@@ -81,8 +83,9 @@ LinearInit linear_init_step2(const std::vector<TranslationInterval>& iv, const s
     Atb += wgt * wgt * row.transpose() * gamma;
     ++out.triplets;
   }
-  if (out.triplets < 4) throw CalibrationError("too few usable frame triplets (" + std::to_string(out.triplets) +
-                                               ") for the translation initialisation");
+  if (out.triplets < 4)
+    throw CalibrationError("too few usable frame triplets (" + std::to_string(out.triplets) +
+                           ") for the translation initialisation");
   const Eigen::VectorXd x = AtA.ldlt().solve(Atb);
   int c = 0;
   out.state.scale = free_scale ? x(c++) : 1.0;

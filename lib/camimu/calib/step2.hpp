@@ -32,8 +32,8 @@ struct LinearInit {
 // Three-frame elimination (docs/math.md §4a) over windows of about `window_s`, b_a = 0:
 //   lambda s + Phi p_imu_cam + beta g = gamma, solved by least squares for [s,] p_imu_cam, g.
 LinearInit linear_init_step2(const std::vector<TranslationInterval>& intervals, const std::vector<size_t>& pose_i,
-                             const std::vector<size_t>& pose_j, const Eigen::Quaterniond& q_imu_cam,
-                             bool free_scale, double window_s);
+                             const std::vector<size_t>& pose_j, const Eigen::Quaterniond& q_imu_cam, bool free_scale,
+                             double window_s);
 
 // Gravity from the mean specific force: summed over the intervals in IMU-frame-at-start
 // coordinates, sum_k R_world_imu,k dv_k = (v_end - v_start) - g T exactly (b_a = 0, contiguous
@@ -51,13 +51,13 @@ struct Step2Result {
   Information information;
   Information predicted_information;  // same blocks, IMU-predicted camera rotations (observability)
   double rotation_sigma_scale = 1.0, translation_sigma_scale = 1.0;  // variance components used
-  std::map<std::string, double> correlation_time;  // per parameter (residual_correlation.hpp)
+  std::map<std::string, double> correlation_time;                    // per parameter (residual_correlation.hpp)
   ResidualSummary velocity_residuals, position_residuals;
-  IntervalSet intervals;  // rotation intervals (consecutive poses) of the final solve
-  Step2Interval interval; // the translation rows' length (step2_interval.hpp)
-  double linear_init_window_s = 0;  // windows of the linear start that was used
+  IntervalSet intervals;               // rotation intervals (consecutive poses) of the final solve
+  Step2Interval interval;              // the translation rows' length (step2_interval.hpp)
+  double linear_init_window_s = 0;     // windows of the linear start that was used
   double pose_rotation_noise_rad = 0;  // white, per axis, behind the interval choice's bias estimate
-  size_t intervals_step2 = 0;   // translation rows
+  size_t intervals_step2 = 0;          // translation rows
   std::vector<size_t> interval_pose_i;
   std::vector<Eigen::Vector3d> velocity_residuals_per_interval, position_residuals_per_interval;
   std::vector<std::string> warnings;
@@ -69,7 +69,8 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
 // Builds the step-2 interval data from preintegrated intervals (accel terms included).
 // `scale_ref` is the current scale estimate; with free scale the position rows are weighted per
 // trajectory unit (see TranslationInterval::position_per_scale).
-std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& set, const std::vector<StampedPose>& poses,
+std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& set,
+                                                            const std::vector<StampedPose>& poses,
                                                             const SolverOptions& options, double scale_ref = 1.0);
 
 }  // namespace camimu

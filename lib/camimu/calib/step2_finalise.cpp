@@ -23,10 +23,12 @@ std::vector<GlobalBlock> step2_global_blocks(Step2Solve& s) {
   const SolverOptions& options = s.options;
   std::vector<GlobalBlock> global;
   if (options.joint_refinement) global = step1_global_blocks(s.q, s.bg, s.off, options);
-  if (!options.fix_translation) global.push_back({s.p_bc.data(), {"translation_m.x", "translation_m.y", "translation_m.z"}});
+  if (!options.fix_translation)
+    global.push_back({s.p_bc.data(), {"translation_m.x", "translation_m.y", "translation_m.z"}});
   if (!options.fix_gravity) global.push_back({s.u.data(), {"gravity.tangent_a", "gravity.tangent_b"}});
   if (options.free_scale) global.push_back({s.log_scale, {"log_scale"}});
-  if (!options.fix_accel_bias) global.push_back({s.ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
+  if (!options.fix_accel_bias)
+    global.push_back({s.ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
   return global;
 }
 
@@ -54,14 +56,15 @@ Information information_of(Step2Solve& s, const std::vector<GlobalBlock>& global
 // rows' for rotation, gyro bias and offset (joint refinement only).
 void correlation_times(const Step2Solve& s, const ScoreSeries& translation_scores, Step2Result& out) {
   // Rotation and gyro bias come from the rotation rows below: their translation-row taus are not computed.
-  const std::vector<std::string> own = {"translation_m.x", "translation_m.y", "translation_m.z", "accel_bias_mps2.x",
-                                        "accel_bias_mps2.y", "accel_bias_mps2.z", "log_scale",
-                                        "gravity.u_x", "gravity.u_y", "gravity.u_z"};
+  const std::vector<std::string> own = {
+      "translation_m.x",   "translation_m.y", "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y",
+      "accel_bias_mps2.z", "log_scale",       "gravity.u_x",     "gravity.u_y",       "gravity.u_z"};
   const std::map<std::string, double> t = translation_scores.correlation_times(own);
   for (size_t k = 0; k < 7; ++k) out.correlation_time[own[k]] = t.at(own[k]);
   out.correlation_time["gravity"] = std::max({t.at("gravity.u_x"), t.at("gravity.u_y"), t.at("gravity.u_z")});
   if (s.options.joint_refinement)
-    for (const auto& [name, tau] : rotation_score_correlation_times(s.consecutive.rotation, s.lin, s.options.loss_scale))
+    for (const auto& [name, tau] :
+         rotation_score_correlation_times(s.consecutive.rotation, s.lin, s.options.loss_scale))
       out.correlation_time[name] = tau;
 }
 
@@ -88,7 +91,8 @@ void residual_statistics_after(const Step2Solve& s, Step2Result& out) {
   out.velocity_residuals.rms_axis_after = axis_rms(rv);
   out.position_residuals.rms_axis_after = axis_rms(rp);
   for (size_t k = 0; k < s.iv.size(); ++k)
-    if ((s.iv[k].sqrt_information * rc[k]).norm() > s.options.loss_scale * std::sqrt(2.0)) ++out.position_residuals.outliers;
+    if ((s.iv[k].sqrt_information * rc[k]).norm() > s.options.loss_scale * std::sqrt(2.0))
+      ++out.position_residuals.outliers;
   out.velocity_residuals.outliers = out.position_residuals.outliers;
   out.interval_pose_i = s.set().pose_i;
   out.velocity_residuals_per_interval = rv;
@@ -109,10 +113,10 @@ void finalise_step2(Step2Solve& s, Step2Result& out) {
 
   const std::vector<GlobalBlock> global = step2_global_blocks(s);
   ScoreSeries translation_scores;
-  translation_scores.names = {"rotation.x", "rotation.y", "rotation.z", "gyro_bias.x", "gyro_bias.y", "gyro_bias.z",
-                              "gravity.u_x", "gravity.u_y", "gravity.u_z", "log_scale", "translation_m.x",
-                              "translation_m.y", "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y",
-                              "accel_bias_mps2.z"};
+  translation_scores.names = {"rotation.x",      "rotation.y",        "rotation.z",        "gyro_bias.x",
+                              "gyro_bias.y",     "gyro_bias.z",       "gravity.u_x",       "gravity.u_y",
+                              "gravity.u_z",     "log_scale",         "translation_m.x",   "translation_m.y",
+                              "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"};
   s.clock.lap("solves");
   out.information = information_of(s, global, s.iv, s.v, &translation_scores);
   correlation_times(s, translation_scores, out);

@@ -19,11 +19,14 @@ using Eigen::Vector3d;
 
 void Step2Clock::lap(const char* what) {
   const auto now = std::chrono::steady_clock::now();
-  log::debug(std::string("step 2: ") + what + " " + std::to_string(std::chrono::duration<double>(now - last).count()) + " s");
+  log::debug(std::string("step 2: ") + what + " " + std::to_string(std::chrono::duration<double>(now - last).count()) +
+             " s");
   last = now;
 }
 
-double Step2Clock::total_s() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+double Step2Clock::total_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 Step2Solve::Step2Solve(const std::vector<ImuSample>& imu_, const std::vector<StampedPose>& poses_,
                        const Step1Result& step1_, const SolverOptions& configured)
@@ -36,7 +39,8 @@ namespace {
 
 double median_pose_step_s(const std::vector<StampedPose>& poses) {
   std::vector<double> steps;
-  for (size_t k = 0; k + 1 < poses.size(); ++k) steps.push_back(1e-9 * static_cast<double>(poses[k + 1].t_ns - poses[k].t_ns));
+  for (size_t k = 0; k + 1 < poses.size(); ++k)
+    steps.push_back(1e-9 * static_cast<double>(poses[k + 1].t_ns - poses[k].t_ns));
   return median(steps);
 }
 
@@ -48,8 +52,8 @@ bool plausible(const LinearInit& li, double G, bool free_scale) {
 // Linear initialisation, retried over longer windows while its |g| or scale is implausible:
 // longer windows average the position noise down (SfM poses need 0.5-1 s). `tried` lists the
 // windows and their |g| (and scale); out.linear_init_window_s is the last window tried.
-LinearInit linear_init_over_windows(const Step2Solve& s, const std::vector<TranslationInterval>& iv1, std::string& tried,
-                                    Step2Result& out) {
+LinearInit linear_init_over_windows(const Step2Solve& s, const std::vector<TranslationInterval>& iv1,
+                                    std::string& tried, Step2Result& out) {
   LinearInit init;
   for (const double window_s : {0.3, 1.0, 2.0}) {
     try {
@@ -60,7 +64,8 @@ LinearInit linear_init_over_windows(const Step2Solve& s, const std::vector<Trans
       break;
     }
     tried += (tried.empty() ? "" : ", ") + std::to_string(window_s).substr(0, 3) + " s (|g| " +
-             std::to_string(init.gravity_norm_mps2).substr(0, 5) + (s.options.free_scale ? ", scale " + std::to_string(init.state.scale) : "") + ")";
+             std::to_string(init.gravity_norm_mps2).substr(0, 5) +
+             (s.options.free_scale ? ", scale " + std::to_string(init.state.scale) : "") + ")";
     out.linear_init_window_s = window_s;
     if (plausible(init, s.G, s.options.free_scale)) break;
   }
@@ -79,9 +84,12 @@ Step2State linear_start(const Step2Solve& s, const std::vector<TranslationInterv
               " s windows (tried " + tried + ")");
   out.gravity_norm_linear_init_mps2 = init.gravity_norm_mps2;
   if (options.free_scale && init.state.scale <= 0)
-    throw CalibrationError("the linear initialisation found no positive trajectory scale over windows of 0.3, 1 and 2 s "
-                           "(tried " + tried + "): the trajectory does not accelerate enough against its noise to "
-                           "determine the scale; record faster back-and-forth translation along several axes");
+    throw CalibrationError(
+        "the linear initialisation found no positive trajectory scale over windows of 0.3, 1 and 2 s "
+        "(tried " +
+        tried +
+        "): the trajectory does not accelerate enough against its noise to "
+        "determine the scale; record faster back-and-forth translation along several axes");
   // Implausible |g|: the elimination was degenerate or the scale is wrong; its direction is no
   // better, so gravity starts from the mean specific force instead.
   const bool linear_gravity_bad = std::abs(init.gravity_norm_mps2 - G) > 0.15 * G;

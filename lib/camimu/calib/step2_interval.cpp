@@ -9,7 +9,7 @@
 namespace camimu {
 namespace {
 
-constexpr double kMaxWindowS = 2.0;     // longer windows: IMU bias drift dominates (and few rows)
+constexpr double kMaxWindowS = 2.0;  // longer windows: IMU bias drift dominates (and few rows)
 constexpr size_t kMinTriplets = 30;
 
 // One candidate length's fit: its table row and what the errors-in-variables bias needs.
@@ -138,13 +138,17 @@ void score_candidates(std::vector<LengthFit>& fits, bool free_scale, double sigm
   double best = HUGE_VAL;
   for (LengthFit& f : fits) {
     IntervalCandidate& c = f.c;
-    const double bias_scale_rel = f.total_lambda > 0 ? std::min(1.0, f.noise_lambda_per_var * sigma_P * sigma_P / f.total_lambda) : 1.0;
+    const double bias_scale_rel =
+        f.total_lambda > 0 ? std::min(1.0, f.noise_lambda_per_var * sigma_P * sigma_P / f.total_lambda) : 1.0;
     const double bias_phi_rel =
-        f.total_phi > 0 ? std::min(1.0, f.noise_phi_per_var * pose_rotation_noise_rad * pose_rotation_noise_rad / f.total_phi) : 1.0;
+        f.total_phi > 0
+            ? std::min(1.0, f.noise_phi_per_var * pose_rotation_noise_rad * pose_rotation_noise_rad / f.total_phi)
+            : 1.0;
     c.bias_p_m = bias_phi_rel * f.p_fit_norm;
     c.bias_scale_rel = free_scale ? bias_scale_rel : 0.0;
     out.candidates.push_back(c);
-    const double score = free_scale ? std::hypot(c.sigma_scale_rel, c.bias_scale_rel) : std::hypot(c.sigma_p_m, c.bias_p_m);
+    const double score =
+        free_scale ? std::hypot(c.sigma_scale_rel, c.bias_scale_rel) : std::hypot(c.sigma_p_m, c.bias_p_m);
     if (std::isfinite(score) && score < best) {
       best = score;
       out.poses_per_interval = c.poses_per_interval;
@@ -163,7 +167,8 @@ Step2Interval choose_step2_interval(const std::vector<TranslationInterval>& iv, 
   if (!(step_s > 0)) return out;
   if (configured_s >= 0) {
     out.configured = true;
-    out.poses_per_interval = configured_s > 0 ? static_cast<size_t>(std::max(1.0, std::round(configured_s / step_s))) : 1;
+    out.poses_per_interval =
+        configured_s > 0 ? static_cast<size_t>(std::max(1.0, std::round(configured_s / step_s))) : 1;
     out.length_s = static_cast<double>(out.poses_per_interval) * step_s;
     return out;
   }

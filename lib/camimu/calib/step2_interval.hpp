@@ -37,11 +37,11 @@
 namespace camimu {
 
 struct Step2Interval {
-  double length_s = 0;            // m x the median pose step
-  size_t poses_per_interval = 1;  // m
-  bool configured = false;        // solver.step2_interval_s >= 0
+  double length_s = 0;                        // m x the median pose step
+  size_t poses_per_interval = 1;              // m
+  bool configured = false;                    // solver.step2_interval_s >= 0
   std::vector<IntervalCandidate> candidates;  // the data-driven choice's table (empty when configured)
-  double pose_position_noise = 0;  // white, per axis, units: behind the bias estimates
+  double pose_position_noise = 0;             // white, per axis, units: behind the bias estimates
 };
 
 // consecutive: step-2 intervals i -> i + 1 (pose_i, pose_j); s0 the linear start's scale (1 when metric);

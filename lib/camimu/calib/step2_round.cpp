@@ -57,20 +57,19 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   double* off = s.off;
   auto r = std::make_unique<Step2Problem>();
   ceres::LossFunction* loss = r->costs.keep(s.robust ? make_loss(options, 6) : nullptr);
-  r->elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, set.pose_j, s.blocks(), velocities, loss,
-                                                         options.num_threads);
+  r->elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, set.pose_j, s.blocks(), velocities,
+                                                         loss, options.num_threads);
   std::vector<ceres::EvaluationCallback*> callbacks = {r->elimination.get()};
   if (joint) {
-    r->rotation = std::make_unique<RotationNormalEquations>(s.rot().rotation, q, bg, off,
-                                                            r->costs.keep(s.robust ? make_loss(options, 3) : nullptr),
-                                                            options.num_threads);
+    r->rotation = std::make_unique<RotationNormalEquations>(
+        s.rot().rotation, q, bg, off, r->costs.keep(s.robust ? make_loss(options, 3) : nullptr), options.num_threads);
     callbacks.push_back(r->rotation.get());
   }
   r->callbacks = std::make_unique<EvaluationCallbacks>(callbacks);
   r->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(r->callbacks.get()));
   ceres::Problem& problem = *r->problem;
   problem.AddResidualBlock(r->costs.make<CompressedCost<kGlobalDim>>(&r->elimination->normal_equations(),
-                                                                    std::vector<int>{4, 3, 3, 1, 3, 3}),
+                                                                     std::vector<int>{4, 3, 3, 1, 3, 3}),
                            nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data());
   if (joint) add_rotation_block(problem, r->costs, *r->rotation, q, bg, off, &s.q_manifold, options);
   problem.SetManifold(q, &s.q_manifold);
@@ -120,7 +119,8 @@ bool rescale_translation_noise(Step2Solve& s) {
   step2_residual_vectors(s, rv, rp, &rc);
   std::vector<double> sq;
   // Without the overlap's weight division: the variance component is the rows' own scatter.
-  for (size_t k = 0; k < iv.size(); ++k) sq.push_back((iv[k].sqrt_information * rc[k]).squaredNorm() * static_cast<double>(s.chains));
+  for (size_t k = 0; k < iv.size(); ++k)
+    sq.push_back((iv[k].sqrt_information * rc[k]).squaredNorm() * static_cast<double>(s.chains));
   const double f = std::sqrt(robust_variance_factor(sq, 6));
   s.options.translation_sigma_scale = std::clamp(s.options.translation_sigma_scale * f, 1e-3, 1e3);
   return std::abs(f - 1.0) > 0.05;
@@ -152,11 +152,14 @@ bool solve_step2_round(Step2Solve& s, int round, Step2Result& out) {
                      (x.gyro_bias_radps - s.lin.gyro_bias_radps).norm() > 1e-4;
   const bool rescaled = options.estimate_noise_scale && round < 2 && rescale_translation_noise(s);
   const Vector3d& p_bc = s.p_bc;
-  log::debug("step 2 round " + std::to_string(round) + (robust ? " (robust)" : " (least squares)") +
-             ": cost " + std::to_string(summary.final_cost) + ", p_imu_cam_mm [" + std::to_string(1e3 * p_bc.x()) +
-             " " + std::to_string(1e3 * p_bc.y()) + " " + std::to_string(1e3 * p_bc.z()) + "], time_offset_us " +
-             std::to_string(1e6 * x.time_offset_s) + ", rotation change from step 1 deg " +
-             std::to_string(lie::log(s.step1.state.q_imu_cam.toRotationMatrix().transpose() * x.q_imu_cam.toRotationMatrix()).norm() * 180.0 / kPi));
+  log::debug(
+      "step 2 round " + std::to_string(round) + (robust ? " (robust)" : " (least squares)") + ": cost " +
+      std::to_string(summary.final_cost) + ", p_imu_cam_mm [" + std::to_string(1e3 * p_bc.x()) + " " +
+      std::to_string(1e3 * p_bc.y()) + " " + std::to_string(1e3 * p_bc.z()) + "], time_offset_us " +
+      std::to_string(1e6 * x.time_offset_s) + ", rotation change from step 1 deg " +
+      std::to_string(
+          lie::log(s.step1.state.q_imu_cam.toRotationMatrix().transpose() * x.q_imu_cam.toRotationMatrix()).norm() *
+          180.0 / kPi));
   s.lin = x;
   if (!moved && !rescaled && round > 0) return false;
   // Re-preintegrate at the new offset and bias (only when they moved); re-weight at the new

@@ -20,9 +20,9 @@ struct Terms {
   Vec6 r;
 };
 
-Terms evaluate_terms(const TranslationInterval& m, const Eigen::Quaterniond& q, const Vector3d& bg,
-                     const Vector3d& v_i, const Vector3d& v_j, const Vector3d& u, double log_scale,
-                     const Vector3d& p_bc, const Vector3d& ba) {
+Terms evaluate_terms(const TranslationInterval& m, const Eigen::Quaterniond& q, const Vector3d& bg, const Vector3d& v_i,
+                     const Vector3d& v_j, const Vector3d& u, double log_scale, const Vector3d& p_bc,
+                     const Vector3d& ba) {
   Terms t;
   t.R_imu_cam = q.normalized().toRotationMatrix();
   t.R_i = m.R_world_cam_i * t.R_imu_cam.transpose();
@@ -42,8 +42,8 @@ Terms evaluate_terms(const TranslationInterval& m, const Eigen::Quaterniond& q, 
 }  // namespace
 
 Vec6 translation_residual(const TranslationInterval& m, const TranslationState& x) {
-  return evaluate_terms(m, x.q_imu_cam, x.gyro_bias_radps, x.v_i, x.v_j, x.gravity_unit, x.log_scale,
-                        x.p_imu_cam_m, x.accel_bias_mps2)
+  return evaluate_terms(m, x.q_imu_cam, x.gyro_bias_radps, x.v_i, x.v_j, x.gravity_unit, x.log_scale, x.p_imu_cam_m,
+                        x.accel_bias_mps2)
       .r;
 }
 
@@ -82,7 +82,8 @@ TranslationLinearisation linearise_translation(const TranslationInterval& m_, co
   {
     Mat63 d;
     d.topRows<3>() = -lie::hat(RiT * t.y_v) * t.R_imu_cam;
-    d.bottomRows<3>() = -lie::hat(RiT * t.y_p) * t.R_imu_cam - RiT * t.R_j * lie::hat(p_bc) * t.R_imu_cam + lie::hat(p_bc) * t.R_imu_cam;
+    d.bottomRows<3>() = -lie::hat(RiT * t.y_p) * t.R_imu_cam - RiT * t.R_j * lie::hat(p_bc) * t.R_imu_cam +
+                        lie::hat(p_bc) * t.R_imu_cam;
     out.d_r_d_phi = L * d;
   }
   {
@@ -135,7 +136,9 @@ bool TranslationCost::Evaluate(double const* const* parameters, double* residual
   Vec6::Map(residuals) = t.residual;
   if (!jacobians) return true;
   using RowMat63 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
-  if (jacobians[0]) Eigen::Matrix<double, 6, 4, Eigen::RowMajor>::Map(jacobians[0]) = lift_quaternion_jacobian<6>(t.d_r_d_phi, parameters[0]);
+  if (jacobians[0])
+    Eigen::Matrix<double, 6, 4, Eigen::RowMajor>::Map(jacobians[0]) =
+        lift_quaternion_jacobian<6>(t.d_r_d_phi, parameters[0]);
   if (jacobians[1]) RowMat63::Map(jacobians[1]) = t.d_r_d_bg;
   if (jacobians[2]) RowMat63::Map(jacobians[2]) = t.d_r_d_vi;
   if (jacobians[3]) RowMat63::Map(jacobians[3]) = t.d_r_d_vj;

@@ -16,10 +16,15 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 VelocityElimination::VelocityElimination(const std::vector<TranslationInterval>& intervals,
                                          const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
-                                         Step2Blocks blocks,
-                                         std::vector<Vector3d>* velocities, const ceres::LossFunction* loss,
-                                         int threads)
-    : intervals_(intervals), pose_i_(pose_i), pose_j_(pose_j), blocks_(blocks), v_(velocities), loss_(loss), threads_(threads) {
+                                         Step2Blocks blocks, std::vector<Vector3d>* velocities,
+                                         const ceres::LossFunction* loss, int threads)
+    : intervals_(intervals),
+      pose_i_(pose_i),
+      pose_j_(pose_j),
+      blocks_(blocks),
+      v_(velocities),
+      loss_(loss),
+      threads_(threads) {
   if (pose_i.size() != intervals.size() || pose_j.size() != intervals.size())
     throw CalibrationError("velocity elimination: interval/pose count mismatch");
   const size_t n = intervals.size();
@@ -47,7 +52,6 @@ VelocityElimination::VelocityElimination(const std::vector<TranslationInterval>&
   for (size_t f = 0; f < poses; ++f)
     if (used[f]) used_poses_.push_back(f);
 }
-
 
 TranslationState VelocityElimination::state(size_t k) const {
   TranslationState x;
@@ -203,16 +207,16 @@ void VelocityElimination::evaluate(bool with_jacobians) {
   if (!have_residuals_) {
     parallel_chunks(n, threads, [&](size_t, size_t begin, size_t end) {
       for (size_t k = begin; k < end; ++k) {
-        const TranslationLinearisation t = linearise_translation(intervals_[k], state(k), TranslationJacobians::velocities);
+        const TranslationLinearisation t =
+            linearise_translation(intervals_[k], state(k), TranslationJacobians::velocities);
         residual_[k] = t.residual;
         A_[k] = t.d_r_d_vi;
         B_[k] = t.d_r_d_vj;
       }
     });
     solve_velocities();
-    sums_ = sum_normal_equations<kGlobalDim>(n, threads_, [&](NormalEquations<kGlobalDim>& ne, size_t k) {
-      ne.add_cost<6>(residual_[k], loss_);
-    });
+    sums_ = sum_normal_equations<kGlobalDim>(
+        n, threads_, [&](NormalEquations<kGlobalDim>& ne, size_t k) { ne.add_cost<6>(residual_[k], loss_); });
     have_residuals_ = true;
   }
   if (!with_jacobians || have_jacobians_) return;
@@ -269,9 +273,8 @@ void VelocityElimination::evaluate(bool with_jacobians) {
   parallel_chunks(n, threads, [&](size_t, size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) jacobian_[k] += A_[k] * rhs[pose_i_[k]] + B_[k] * rhs[pose_j_[k]];
   });
-  sums_ = sum_normal_equations<kGlobalDim>(n, threads_, [&](NormalEquations<kGlobalDim>& ne, size_t k) {
-    ne.add<6>(residual_[k], jacobian_[k], loss_);
-  });
+  sums_ = sum_normal_equations<kGlobalDim>(
+      n, threads_, [&](NormalEquations<kGlobalDim>& ne, size_t k) { ne.add<6>(residual_[k], jacobian_[k], loss_); });
   have_jacobians_ = true;
 }
 

@@ -64,8 +64,8 @@ class VelocityElimination : public ceres::EvaluationCallback {
   // interval (applied in the velocity solve and the sums). `threads` split the per-interval and per-frame
   // loops (results identical for any count).
   VelocityElimination(const std::vector<TranslationInterval>& intervals, const std::vector<size_t>& pose_i,
-                      const std::vector<size_t>& pose_j, Step2Blocks blocks, std::vector<Eigen::Vector3d>* velocities, const ceres::LossFunction* loss,
-                      int threads = 1);
+                      const std::vector<size_t>& pose_j, Step2Blocks blocks, std::vector<Eigen::Vector3d>* velocities,
+                      const ceres::LossFunction* loss, int threads = 1);
 
   void PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) override;
   // Evaluates at the current parameter values (what Ceres does before each evaluation).
@@ -84,8 +84,10 @@ class VelocityElimination : public ceres::EvaluationCallback {
   void factor();
   void solve_velocities();  // leaves N factored at v* with the Newton weights
   void velocity_step(std::vector<Eigen::Vector3d>& dv, std::vector<Eigen::Matrix<double, 6, 1>>& de) const;
-  void apply_step(const std::vector<Eigen::Vector3d>& dv, const std::vector<Eigen::Matrix<double, 6, 1>>& de, double alpha);
-  double robust_cost(const std::vector<Eigen::Matrix<double, 6, 1>>& de, double alpha) const;  // sum_k rho(|e_k + alpha de_k|^2)
+  void apply_step(const std::vector<Eigen::Vector3d>& dv, const std::vector<Eigen::Matrix<double, 6, 1>>& de,
+                  double alpha);
+  double robust_cost(const std::vector<Eigen::Matrix<double, 6, 1>>& de,
+                     double alpha) const;  // sum_k rho(|e_k + alpha de_k|^2)
 
   const std::vector<TranslationInterval>& intervals_;
   const std::vector<size_t>& pose_i_;

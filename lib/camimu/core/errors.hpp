@@ -42,11 +42,11 @@ class InternalError : public std::logic_error {
   using std::logic_error::logic_error;
 };
 
-#define CAMIMU_CHECK(cond, msg)                                                        \
-  do {                                                                                 \
-    if (!(cond))                                                                       \
+#define CAMIMU_CHECK(cond, msg)                                                              \
+  do {                                                                                       \
+    if (!(cond))                                                                             \
       throw ::camimu::InternalError(std::string(__FILE__) + ":" + std::to_string(__LINE__) + \
-                                    ": check failed: " #cond ": " + (msg));            \
+                                    ": check failed: " #cond ": " + (msg));                  \
   } while (0)
 
 }  // namespace camimu

@@ -32,10 +32,10 @@ struct InputSummary {
   double rate_hz = 0;
   double duration_s = 0;
   int64_t first_ns = 0, last_ns = 0;
-  std::string sha256;  // a split IMU: of its streams' hashes (pipeline/input_hash.hpp)
-  std::vector<StreamStats> streams;  // the IMU's file(s): timing per stream
+  std::string sha256;                        // a split IMU: of its streams' hashes (pipeline/input_hash.hpp)
+  std::vector<StreamStats> streams;          // the IMU's file(s): timing per stream
   std::string pose_rotation, pose_position;  // the trajectory file's conventions as read (formats.hpp)
-  TopicSource topic;  // the recording's topic the series came from (empty topic: a text file)
+  TopicSource topic;                         // the recording's topic the series came from (empty topic: a text file)
 };
 
 // Per-parameter verdict of the observability analysis (docs/observability.md); verdict_name
@@ -50,9 +50,9 @@ enum class ParameterGroup { rotation, gyro_bias, time_offset, translation, accel
 ParameterGroup parameter_group(const std::string& name);
 
 struct ParameterObservability {
-  std::string name;      // e.g. "rotation", "translation_m.x", "time_offset_s"
+  std::string name;  // e.g. "rotation", "translation_m.x", "time_offset_s"
   Verdict verdict = Verdict::observable;
-  double score = 0;      // normalised, 1 = as well determined as the best parameter direction
+  double score = 0;  // normalised, 1 = as well determined as the best parameter direction
   std::string note;
 };
 
@@ -64,27 +64,27 @@ struct WeakDirection {
 // How much an estimated parameter depends on a held (unobservable) direction's prior: the held
 // solve determines it only given that prior (see analysis/held_prior.hpp).
 struct HeldDependence {
-  std::string parameter;            // e.g. "rotation.z"
-  std::string held;                 // the held direction in parameter names, e.g. "translation_m.z"
-  std::string parameter_unit;       // deg, m, s, rad/s, m/s^2, rad (gravity direction), 1 (log scale)
-  std::string held_unit;            // m, s, ...; "prior_sigma" when the direction mixes units
-  double held_prior_sigma = 0;      // in held_unit (1 for "prior_sigma")
-  double per_held_unit = 0;         // d parameter / d held, parameter_unit per held_unit
-  double shift_per_prior_sigma = 0; // |per_held_unit| * held_prior_sigma, parameter_unit
+  std::string parameter;             // e.g. "rotation.z"
+  std::string held;                  // the held direction in parameter names, e.g. "translation_m.z"
+  std::string parameter_unit;        // deg, m, s, rad/s, m/s^2, rad (gravity direction), 1 (log scale)
+  std::string held_unit;             // m, s, ...; "prior_sigma" when the direction mixes units
+  double held_prior_sigma = 0;       // in held_unit (1 for "prior_sigma")
+  double per_held_unit = 0;          // d parameter / d held, parameter_unit per held_unit
+  double shift_per_prior_sigma = 0;  // |per_held_unit| * held_prior_sigma, parameter_unit
 };
 
 struct ObservabilityReport {
   bool analysed = false;
   std::vector<ParameterObservability> parameters;
   std::vector<WeakDirection> weakest_directions;
-  Eigen::Vector3d rotation_excitation_deg = Eigen::Vector3d::Zero();    // per IMU axis, rms of rate*dt summed
-  Eigen::Vector3d angular_rate_rms_radps = Eigen::Vector3d::Zero();     // per IMU axis
-  Eigen::Vector3d angular_accel_rms_radps2 = Eigen::Vector3d::Zero();   // per IMU axis
+  Eigen::Vector3d rotation_excitation_deg = Eigen::Vector3d::Zero();   // per IMU axis, rms of rate*dt summed
+  Eigen::Vector3d angular_rate_rms_radps = Eigen::Vector3d::Zero();    // per IMU axis
+  Eigen::Vector3d angular_accel_rms_radps2 = Eigen::Vector3d::Zero();  // per IMU axis
   double time_offset_excitation_snr = 0;  // rate change vs gyro noise (see analysis/observability.hpp)
   // Single-axis symmetry check (analysis/single_axis.hpp; full runs only, else not analysed).
   bool single_axis_analysed = false;
   Eigen::Vector3d rotation_axis_imu = Eigen::Vector3d::Zero();  // dominant rotation axis, IMU frame, unit
-  double off_axis_rate_snr = 0;     // rate across that axis vs gyro noise
+  double off_axis_rate_snr = 0;                                 // rate across that axis vs gyro noise
   std::optional<double> cross_axis_accel_snr;  // acceleration across it the symmetry cannot absorb, vs noise
                                                // (computed only when off_axis_rate_snr is below the threshold)
   double thresholds_weak = 0, thresholds_unobservable = 0, thresholds_single_axis_snr = 0;
@@ -105,11 +105,11 @@ struct IntervalResidual {
 
 // Angular-rate series for plots (report.html): one row per camera interval midpoint.
 struct RateSeries {
-  std::vector<double> t_s;                     // IMU clock, seconds since the first IMU sample
-  std::vector<Eigen::Vector3d> gyro_radps;     // bias-corrected gyro, mean over the interval, IMU frame
-  std::vector<Eigen::Vector3d> camera_radps;   // camera rate rotated into the IMU frame, after alignment
-  std::vector<double> camera_norm_unaligned_radps;  // |camera rate| at the raw stamps (before alignment)
-  std::vector<double> gyro_norm_at_raw_stamps_radps; // |gyro| at the raw camera stamps (before alignment)
+  std::vector<double> t_s;                            // IMU clock, seconds since the first IMU sample
+  std::vector<Eigen::Vector3d> gyro_radps;            // bias-corrected gyro, mean over the interval, IMU frame
+  std::vector<Eigen::Vector3d> camera_radps;          // camera rate rotated into the IMU frame, after alignment
+  std::vector<double> camera_norm_unaligned_radps;    // |camera rate| at the raw stamps (before alignment)
+  std::vector<double> gyro_norm_at_raw_stamps_radps;  // |gyro| at the raw camera stamps (before alignment)
 };
 
 // One candidate length of step 2's rows (calib/step2_interval.hpp).
@@ -117,27 +117,27 @@ struct IntervalCandidate {
   size_t poses_per_interval = 0;
   double length_s = 0;
   size_t triplets = 0;
-  double row_sigma = 0;        // sqrt(V(m)), the three-frame rows' noise (m s^2 in their own units)
-  double sigma_p_m = 0;        // predicted lever-arm sigma (trace), metres
-  double sigma_scale_rel = 0;  // predicted relative scale sigma (free scale), else 0
+  double row_sigma = 0;                     // sqrt(V(m)), the three-frame rows' noise (m s^2 in their own units)
+  double sigma_p_m = 0;                     // predicted lever-arm sigma (trace), metres
+  double sigma_scale_rel = 0;               // predicted relative scale sigma (free scale), else 0
   double bias_p_m = 0, bias_scale_rel = 0;  // errors-in-variables bias estimates
 };
 
 // Gyro vs camera rotation over windows where motion dominates the pose noise
 // (analysis/rotation_agreement.hpp).
 struct RotationAgreement {
-  size_t window_intervals = 0;   // w
-  double window_s = 0;           // median duration of a window
+  size_t window_intervals = 0;  // w
+  double window_s = 0;          // median duration of a window
   size_t windows = 0;
-  double noise_floor_deg = 0;    // expected median residual from noise alone
+  double noise_floor_deg = 0;  // expected median residual from noise alone
   double median_rotation_deg = 0;
   double median_residual_deg = 0;
-  double excess_ratio = 0;       // (median residual - noise floor) / median rotation
-  double residual_ratio = 0;     // median residual / median rotation (no floor subtracted)
-  double norm_ratio = 0;         // median |phi_imu| / median |phi_cam|
-  double limit = 0;              // excess_ratio above it: the inputs disagree
+  double excess_ratio = 0;    // (median residual - noise floor) / median rotation
+  double residual_ratio = 0;  // median residual / median rotation (no floor subtracted)
+  double norm_ratio = 0;      // median |phi_imu| / median |phi_cam|
+  double limit = 0;           // excess_ratio above it: the inputs disagree
   bool agree = true;
-  std::string diagnosis;         // when they disagree: the reading the data looks like
+  std::string diagnosis;  // when they disagree: the reading the data looks like
 };
 
 struct CalibrationResult {
@@ -179,10 +179,10 @@ struct CalibrationResult {
     bool weak_peak = false;
     double search_window_s = 0;
     std::vector<double> curve_offsets_s, curve_correlation;
-    size_t rejected_poses = 0;               // glitch poses left out (sync/pose_noise.hpp)
-    std::vector<double> rejected_pose_t_s;   // their stamps, seconds after the first pose
-    double pose_rotation_noise_deg = 0;      // per axis, estimated from the trajectory itself
-    double pose_position_noise = 0;          // per axis, trajectory units
+    size_t rejected_poses = 0;              // glitch poses left out (sync/pose_noise.hpp)
+    std::vector<double> rejected_pose_t_s;  // their stamps, seconds after the first pose
+    double pose_rotation_noise_deg = 0;     // per axis, estimated from the trajectory itself
+    double pose_position_noise = 0;         // per axis, trajectory units
     // Step 1's offset scan (calib/offset_scan.hpp): its minimum and grid; width 0 = not run.
     double scan_time_offset_s = 0, scan_half_width_s = 0, scan_step_s = 0;
   } alignment;

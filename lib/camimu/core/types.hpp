@@ -39,11 +39,11 @@ struct StreamStats {
 
 // Where a series read from a recording came from (io/topic_readers.hpp); topic empty for files.
 struct TopicSource {
-  std::string topic, type;     // "/imu0", "sensor_msgs/Imu"
-  std::string container;       // "ROS 1 bag" | "MCAP" | "ROS 2 db3"
-  std::string stamp;           // header | receive
+  std::string topic, type;               // "/imu0", "sensor_msgs/Imu"
+  std::string container;                 // "ROS 1 bag" | "MCAP" | "ROS 2 db3"
+  std::string stamp;                     // header | receive
   std::string frame_id, child_frame_id;  // of the messages used (child: pose topics that carry one)
-  size_t messages = 0;         // messages on the topic
+  size_t messages = 0;                   // messages on the topic
 };
 
 struct ImuSeries {

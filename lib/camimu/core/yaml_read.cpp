@@ -31,7 +31,8 @@ Eigen::Matrix4d mat4(const YAML::Node& n, const std::string& source, const std::
   if (!n.IsSequence() || n.size() != 4) throw InputError(source, line_of(n), field, "expected a 4x4 nested list");
   Eigen::Matrix4d T;
   for (int r = 0; r < 4; ++r) {
-    if (!n[r].IsSequence() || n[r].size() != 4) throw InputError(source, line_of(n[r]), field, "expected a 4x4 nested list");
+    if (!n[r].IsSequence() || n[r].size() != 4)
+      throw InputError(source, line_of(n[r]), field, "expected a 4x4 nested list");
     for (int c = 0; c < 4; ++c) T(r, c) = get<double>(n[r][c], source, field);
   }
   return T;

@@ -18,8 +18,7 @@ size_t find_sample(const std::vector<ImuSample>& s, int64_t t_ns, size_t hint) {
       ++hint;
     }
   }
-  auto it = std::upper_bound(s.begin(), s.end(), t_ns,
-                             [](int64_t t, const ImuSample& x) { return t < x.t_ns; });
+  auto it = std::upper_bound(s.begin(), s.end(), t_ns, [](int64_t t, const ImuSample& x) { return t < x.t_ns; });
   return static_cast<size_t>(it - s.begin()) - 1;
 }
 
@@ -63,7 +62,8 @@ void propagate_full_covariance(Eigen::Matrix<double, 9, 9>& P, const Matrix3d& E
   const Matrix3d B2 = 0.5 * dt * B1;
   const Matrix3d Bs[3] = {B0, B1, B2};
   const double qg = sg2 / dt, qa = sa2 / dt;
-  const double ca[3][3] = {{0, 0, 0}, {0, dt * dt, 0.5 * dt * dt * dt}, {0, 0.5 * dt * dt * dt, 0.25 * dt * dt * dt * dt}};
+  const double ca[3][3] = {
+      {0, 0, 0}, {0, dt * dt, 0.5 * dt * dt * dt}, {0, 0.5 * dt * dt * dt, 0.25 * dt * dt * dt * dt}};
   for (int r = 0; r < 3; ++r) {
     const Matrix3d N0 = M[r][0] * E;
     const Matrix3d N1 = M[r][0] * Av.transpose() + M[r][1];
@@ -200,10 +200,9 @@ void integrate_step(const StepInputs& in, CoarseCovarianceStep& coarse, size_t k
 
 }  // namespace
 
-Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int64_t t_j_ns,
-                           const Vector3d& bg, const Vector3d& ba, const ImuNoise& noise,
-                           int64_t max_step_ns, size_t* hint, CovarianceMode covariance, bool rotation_only,
-                           double covariance_step_s) {
+Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int64_t t_j_ns, const Vector3d& bg,
+                           const Vector3d& ba, const ImuNoise& noise, int64_t max_step_ns, size_t* hint,
+                           CovarianceMode covariance, bool rotation_only, double covariance_step_s) {
   Preintegrated out;
   out.t_i_ns = t_i_ns;
   out.t_j_ns = t_j_ns;

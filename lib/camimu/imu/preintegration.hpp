@@ -30,7 +30,7 @@ struct ImuNoise {
 };
 
 struct Preintegrated {
-  bool valid = false;          // false when the window leaves the IMU span or crosses a gap
+  bool valid = false;  // false when the window leaves the IMU span or crosses a gap
   int64_t t_i_ns = 0, t_j_ns = 0;
   double dt_s = 0.0;
   Eigen::Vector3d gyro_bias_lin_radps = Eigen::Vector3d::Zero();

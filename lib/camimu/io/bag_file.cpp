@@ -29,8 +29,14 @@ constexpr std::string_view kMagic = "#ROSBAG V2.0\n";
 // not make us allocate gigabytes (the fuzzer would run out of memory).
 constexpr uint32_t kMaxChunkBytes = 256u << 20;
 
-enum Op : uint8_t { kMessageData = 0x02, kBagHeader = 0x03, kIndexData = 0x04, kChunk = 0x05,
-                    kChunkInfo = 0x06, kConnection = 0x07 };
+enum Op : uint8_t {
+  kMessageData = 0x02,
+  kBagHeader = 0x03,
+  kIndexData = 0x04,
+  kChunk = 0x05,
+  kChunkInfo = 0x06,
+  kConnection = 0x07
+};
 
 // Where a byte range lives, for error messages: the file, or the uncompressed data of the chunk
 // record at `chunk_offset`.
@@ -138,13 +144,13 @@ struct Connection {
 };
 
 struct Chunk {
-  uint64_t offset = 0;        // of the chunk record in the file
-  std::string compression;    // none, bz2, lz4
-  uint32_t size = 0;          // uncompressed
+  uint64_t offset = 0;      // of the chunk record in the file
+  std::string compression;  // none, bz2, lz4
+  uint32_t size = 0;        // uncompressed
   const uint8_t* data = nullptr;
   uint32_t data_len = 0;
-  uint64_t data_offset = 0;   // file offset of data[0]
-  bool has_range = false;     // start/end from a chunk info record
+  uint64_t data_offset = 0;  // file offset of data[0]
+  bool has_range = false;    // start/end from a chunk info record
   int64_t start_ns = 0, end_ns = 0;
 };
 
@@ -232,9 +238,9 @@ const uint8_t* chunk_bytes(const std::string& path, const Chunk& c, std::vector<
   out.resize(c.size);
   if (c.compression == "bz2") {
     unsigned int got = c.size;
-    const int rc = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &got,
-                                              const_cast<char*>(reinterpret_cast<const char*>(c.data)),
-                                              c.data_len, 0, 0);
+    const int rc =
+        BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &got,
+                                   const_cast<char*>(reinterpret_cast<const char*>(c.data)), c.data_len, 0, 0);
     if (rc != BZ_OK) place.fail(c.offset, "bz2 chunk does not decompress (bzip2 error " + std::to_string(rc) + ")");
     if (got != c.size) place.fail(c.offset, "bz2 chunk decompresses to fewer bytes than its size field");
     return out.data();
@@ -315,20 +321,22 @@ void scan_chunks(const std::string& path, Mapped& m) {
   for (Chunk& c : m.layout.chunks) {
     const uint8_t* bytes = chunk_bytes(path, c, scratch);
     const bool set_range = !c.has_range;
-    walk_chunk(path, c, bytes, [&](const Record& r, const Place& place) { add_connection(r, place, m.layout.connections); },
-               [&](const InnerMessage& msg) {
-                 if (!set_range) return;
-                 if (!c.has_range) c.start_ns = c.end_ns = msg.time_ns;
-                 c.has_range = true;
-                 c.start_ns = std::min(c.start_ns, msg.time_ns);
-                 c.end_ns = std::max(c.end_ns, msg.time_ns);
-               });
+    walk_chunk(
+        path, c, bytes, [&](const Record& r, const Place& place) { add_connection(r, place, m.layout.connections); },
+        [&](const InnerMessage& msg) {
+          if (!set_range) return;
+          if (!c.has_range) c.start_ns = c.end_ns = msg.time_ns;
+          c.has_range = true;
+          c.start_ns = std::min(c.start_ns, msg.time_ns);
+          c.end_ns = std::max(c.end_ns, msg.time_ns);
+        });
   }
 }
 
 [[noreturn]] void unknown_connection(const std::string& path, const InnerMessage& msg) {
-  throw InputError(path, 0, "", "offset " + std::to_string(msg.offset) + ": message on connection " +
-                                    std::to_string(msg.conn) + ", which the file does not define");
+  throw InputError(path, 0, "",
+                   "offset " + std::to_string(msg.offset) + ": message on connection " + std::to_string(msg.conn) +
+                       ", which the file does not define");
 }
 
 }  // namespace
@@ -343,15 +351,16 @@ std::vector<RecordingTopic> bag_topics(const std::string& path) {
   std::vector<uint8_t> scratch;
   for (const Chunk& c : m.layout.chunks) {
     const uint8_t* bytes = chunk_bytes(path, c, scratch);
-    walk_chunk(path, c, bytes, [&](const Record& r, const Place& place) { add_connection(r, place, m.layout.connections); },
-               [&](const InnerMessage& msg) {
-                 if (!m.layout.connections.count(msg.conn)) unknown_connection(path, msg);
-                 Stats& s = stats[msg.conn];
-                 if (s.count == 0) s.first = s.last = msg.time_ns;
-                 ++s.count;
-                 s.first = std::min(s.first, msg.time_ns);
-                 s.last = std::max(s.last, msg.time_ns);
-               });
+    walk_chunk(
+        path, c, bytes, [&](const Record& r, const Place& place) { add_connection(r, place, m.layout.connections); },
+        [&](const InnerMessage& msg) {
+          if (!m.layout.connections.count(msg.conn)) unknown_connection(path, msg);
+          Stats& s = stats[msg.conn];
+          if (s.count == 0) s.first = s.last = msg.time_ns;
+          ++s.count;
+          s.first = std::min(s.first, msg.time_ns);
+          s.last = std::max(s.last, msg.time_ns);
+        });
   }
   std::map<std::string, RecordingTopic> by_name;
   for (const auto& [id, conn] : m.layout.connections) {
@@ -379,9 +388,8 @@ std::vector<RecordingTopic> bag_topics(const std::string& path) {
 bool read_bag_messages(const std::string& path, const std::string& topic, const MessageVisitor& visit,
                        RecordingTopic& described) {
   Mapped m = open_bag(path);
-  const bool indexed = !m.layout.connections.empty() &&
-                       std::all_of(m.layout.chunks.begin(), m.layout.chunks.end(),
-                                   [](const Chunk& c) { return c.has_range; });
+  const bool indexed = !m.layout.connections.empty() && std::all_of(m.layout.chunks.begin(), m.layout.chunks.end(),
+                                                                    [](const Chunk& c) { return c.has_range; });
   if (!indexed) scan_chunks(path, m);
   std::vector<uint32_t> ids;
   for (const auto& [id, conn] : m.layout.connections)
@@ -395,9 +403,8 @@ bool read_bag_messages(const std::string& path, const std::string& topic, const 
   std::vector<size_t> order;  // chunks that hold messages, by start time then file position
   for (size_t i = 0; i < m.layout.chunks.size(); ++i)
     if (m.layout.chunks[i].has_range) order.push_back(i);
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return m.layout.chunks[a].start_ns < m.layout.chunks[b].start_ns;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return m.layout.chunks[a].start_ns < m.layout.chunks[b].start_ns; });
 
   struct Entry {
     InnerMessage msg;
@@ -418,14 +425,17 @@ bool read_bag_messages(const std::string& path, const std::string& topic, const 
       const Chunk& c = m.layout.chunks[order[k]];
       const uint8_t* bytes = chunk_bytes(path, c, buffers[k - g]);
       size_t seq = 0;
-      walk_chunk(path, c, bytes, [](const Record&, const Place&) {}, [&](const InnerMessage& msg) {
-        if (!m.layout.connections.count(msg.conn)) unknown_connection(path, msg);
-        if (msg.time_ns < c.start_ns || msg.time_ns > c.end_ns)
-          throw InputError(path, 0, "", "offset " + std::to_string(c.offset) +
-                                            ": chunk holds a message outside the time range its chunk info gives");
-        if (std::find(ids.begin(), ids.end(), msg.conn) != ids.end()) entries.push_back({msg, order[k], seq});
-        ++seq;
-      });
+      walk_chunk(
+          path, c, bytes, [](const Record&, const Place&) {},
+          [&](const InnerMessage& msg) {
+            if (!m.layout.connections.count(msg.conn)) unknown_connection(path, msg);
+            if (msg.time_ns < c.start_ns || msg.time_ns > c.end_ns)
+              throw InputError(path, 0, "",
+                               "offset " + std::to_string(c.offset) +
+                                   ": chunk holds a message outside the time range its chunk info gives");
+            if (std::find(ids.begin(), ids.end(), msg.conn) != ids.end()) entries.push_back({msg, order[k], seq});
+            ++seq;
+          });
     }
     std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
       if (a.msg.time_ns != b.msg.time_ns) return a.msg.time_ns < b.msg.time_ns;

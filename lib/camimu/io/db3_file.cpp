@@ -30,7 +30,8 @@ Db open_db(const std::string& path) {
   }
   // A rosbag2 file has both tables; say so plainly instead of an SQL error about a missing table.
   sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(raw, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN ('topics', 'messages')",
+  if (sqlite3_prepare_v2(raw,
+                         "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN ('topics', 'messages')",
                          -1, &s, nullptr) != SQLITE_OK)
     fail(path, raw, "not a readable SQLite database");
   const Stmt guard(s, sqlite3_finalize);
@@ -73,8 +74,8 @@ std::vector<TopicRow> topic_rows(const std::string& path, sqlite3* db) {
     r.topic.type = column_text(s.get(), 2);
     const std::string format = column_text(s.get(), 3);
     if (format != "cdr")
-      throw InputError(path, 0, "", "topic " + r.topic.name + " is serialized as '" + format +
-                                        "'; camimu reads CDR only");
+      throw InputError(path, 0, "",
+                       "topic " + r.topic.name + " is serialized as '" + format + "'; camimu reads CDR only");
     r.topic.encoding = MessageEncoding::cdr;
     r.topic.count = uint64_t(sqlite3_column_int64(s.get(), 4));
     r.topic.first_ns = sqlite3_column_int64(s.get(), 5);

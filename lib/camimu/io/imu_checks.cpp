@@ -71,8 +71,8 @@ void check_imu_units(ImuSeries& s, const SampleLine& line_of, const ImuFormat& f
     add_imu_warning(s, "median |accel| is " + fmt("%.4g", median_raw_g) + " g: looks like m/s^2; set accel_unit: mps2");
 }
 
-  // IMUs sample at 10 Hz .. 50 kHz (phones 50-500 Hz, MEMS and tactical units up to a few kHz):
-  // a median step outside 20 us .. 0.1 s is a time unit off by 10^3.
+// IMUs sample at 10 Hz .. 50 kHz (phones 50-500 Hz, MEMS and tactical units up to a few kHz):
+// a median step outside 20 us .. 0.1 s is a time unit off by 10^3.
 void check_imu_rate(ImuSeries& s, int64_t median_step_ns) {
   if (s.samples.size() < 3) return;
   const double step_s = 1e-9 * static_cast<double>(median_step_ns);

@@ -44,7 +44,7 @@ Layout layout_for(const ImuFormat& format, const std::string& path, std::string_
   if (format.kind == ImuFormat::Kind::euroc) return l;
   l.delimiter = format.delimiter;
   l.exact_field_count = false;
-  int cols[7] = {format.col_t, format.col_gyro[0], format.col_gyro[1], format.col_gyro[2],
+  int cols[7] = {format.col_t,        format.col_gyro[0],  format.col_gyro[1], format.col_gyro[2],
                  format.col_accel[0], format.col_accel[1], format.col_accel[2]};
   if (format.kind == ImuFormat::Kind::rostopic_csv || format.kind == ImuFormat::Kind::ros2_csv) {
     const RosImuLayout r = ros_imu_layout_of(text, format.kind == ImuFormat::Kind::rostopic_csv, path);
@@ -214,7 +214,8 @@ void parse_lines_two_threads(std::string_view text, size_t cut, const ParseConte
   }
   if (!samples2.empty()) {
     // Line of the second half's first sample: its index plus the lines skipped before it.
-    const size_t skipped_before = static_cast<size_t>(std::upper_bound(skips2.begin(), skips2.end(), 0) - skips2.begin());
+    const size_t skipped_before =
+        static_cast<size_t>(std::upper_bound(skips2.begin(), skips2.end(), 0) - skips2.begin());
     check_increasing(samples2.front().t_ns, n_lines1 + 1 + skipped_before, state.prev_t_ns, state.prev_line, c.path);
   }
   const size_t offset = samples.size();
@@ -247,8 +248,7 @@ ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, con
   if (series.samples.empty())
     throw InputError(path, 0, "", "no data lines (the file is empty or holds only a header and comments)");
 
-  const int64_t median_step =
-      median_step_ns_of(series.samples, [](const ImuSample& s) { return s.t_ns; });
+  const int64_t median_step = median_step_ns_of(series.samples, [](const ImuSample& s) { return s.t_ns; });
   const std::string time_warning = time_unit_warning(layout.time_unit, median_step, series.samples.back().t_ns);
   if (!time_warning.empty()) add_imu_warning(series, time_warning);
   else check_imu_rate(series, median_step);

@@ -14,7 +14,6 @@ namespace camimu {
 namespace {
 using namespace io_detail;
 
-
 std::string fmt_s(double t_s) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.6f", t_s);
@@ -57,11 +56,13 @@ VectorStream parse_vector_stream_text(std::string_view text, const std::string& 
     if (delimiter == '\0') delimiter = detect_delimiter(line);
     const size_t n = split_fields(line, delimiter, f);
     if (n < min_fields)
-      throw_line_error(path, ln, "", field_count_message(line, delimiter, min_fields, true, n, key + "delimiter"), line);
+      throw_line_error(path, ln, "", field_count_message(line, delimiter, min_fields, true, n, key + "delimiter"),
+                       line);
     const int64_t t = parse_time_field(f[static_cast<size_t>(cols[0])], format.time_unit, path, ln, line);
     if (!s.t_ns.empty()) check_increasing(t, ln, s.t_ns.back(), s.lines.back(), path);
     Eigen::Vector3d v;
-    for (int k = 0; k < 3; ++k) v[k] = parse_value_field(f[static_cast<size_t>(cols[1 + k])], names[1 + k], path, ln, line);
+    for (int k = 0; k < 3; ++k)
+      v[k] = parse_value_field(f[static_cast<size_t>(cols[1 + k])], names[1 + k], path, ln, line);
     s.t_ns.push_back(t);
     s.xyz.push_back(v);
     s.lines.push_back(ln);
@@ -72,8 +73,7 @@ VectorStream parse_vector_stream_text(std::string_view text, const std::string& 
 }
 
 ImuSeries merge_imu_streams(const VectorStream& gyro, const VectorStream& accel, const ImuFormat& format) {
-  if (!(format.max_gap_periods > 1.0))
-    throw InputError(gyro.path, 0, "max_gap_periods", "must be > 1");
+  if (!(format.max_gap_periods > 1.0)) throw InputError(gyro.path, 0, "max_gap_periods", "must be > 1");
   if (gyro.t_ns.back() < accel.t_ns.front() || accel.t_ns.back() < gyro.t_ns.front())
     throw InputError(accel.path, 0, "timestamp",
                      "the accelerometer's stamps " + span(accel) + " do not overlap the gyro's " + span(gyro) + " (" +
@@ -116,8 +116,9 @@ ImuSeries merge_imu_streams(const VectorStream& gyro, const VectorStream& accel,
     lines.push_back(gyro.lines[i]);
   }
   if (out.samples.size() < 2)
-    throw InputError(accel.path, 0, "timestamp",
-                     "fewer than two gyro samples " + span(gyro) + " lie inside the accelerometer's stamps " + span(accel));
+    throw InputError(
+        accel.path, 0, "timestamp",
+        "fewer than two gyro samples " + span(gyro) + " lie inside the accelerometer's stamps " + span(accel));
   const SampleLine line_of = [&lines](size_t i) { return lines[i]; };
   if (gyro_stats.dropped > 0)
     add_imu_warning(out, std::to_string(gyro_stats.dropped) +

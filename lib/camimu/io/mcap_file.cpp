@@ -99,7 +99,8 @@ void scan(const std::string& path, const std::string& topic, Visit visit) {
     if (size < 8 || std::memcmp(magic, "\x89MCAP0\r\n", 8) != 0)
       throw InputError(path + ": offset " + std::to_string(size) +
                        ": the MCAP file ends without its footer (cut short?); the last whole record read starts at "
-                       "offset " + std::to_string(last_offset));
+                       "offset " +
+                       std::to_string(last_offset));
   }
   if (problem)
     throw InputError(path + ": offset " + std::to_string(last_offset) +

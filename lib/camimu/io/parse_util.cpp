@@ -254,7 +254,9 @@ TimeStatus parse_time_ns(std::string_view s, TimeUnit unit, int64_t& out_ns, boo
   const long n_digits = n_int + n_frac;
   const long shift = exp10 - n_frac + unit_exp10(unit);
   const long n_keep = shift < 0 ? n_digits + shift : n_digits;  // digits left of the ns point
-  auto digit = [&](long i) -> unsigned { return static_cast<unsigned>(i < n_int ? int_begin[i] : frac_begin[i - n_int]) - '0'; };
+  auto digit = [&](long i) -> unsigned {
+    return static_cast<unsigned>(i < n_int ? int_begin[i] : frac_begin[i - n_int]) - '0';
+  };
 
   uint64_t v = 0;
   for (long i = 0; i < n_keep; ++i) {
@@ -331,8 +333,8 @@ int64_t parse_time_field(std::string_view text, TimeUnit unit, const std::string
   switch (parse_time_ns(text, unit, t_ns, exact)) {
     case TimeStatus::ok: break;
     case TimeStatus::not_a_number:
-      throw_line_error(path, line, "timestamp", text.empty() ? std::string("empty field") : "not a number: " + quoted(text),
-                       raw_line);
+      throw_line_error(path, line, "timestamp",
+                       text.empty() ? std::string("empty field") : "not a number: " + quoted(text), raw_line);
     case TimeStatus::out_of_range: {
       std::string msg = quoted(text) + " " + time_unit_name(unit) + " is outside the int64 nanosecond range";
       if (unit != TimeUnit::ns) msg += "; values this large look like nanoseconds (or us/ms): check time_unit";
@@ -343,7 +345,8 @@ int64_t parse_time_field(std::string_view text, TimeUnit unit, const std::string
   // stamps inside int64.
   constexpr int64_t kMaxAbsStampNs = int64_t{1} << 62;
   if (t_ns > kMaxAbsStampNs || t_ns < -kMaxAbsStampNs)
-    throw InputError(path, line, "timestamp", quoted(text) + " is outside the supported range of +-2^62 ns (146 years)");
+    throw InputError(path, line, "timestamp",
+                     quoted(text) + " is outside the supported range of +-2^62 ns (146 years)");
   if (!exact && unit == TimeUnit::ns)
     throw InputError(path, line, "timestamp",
                      quoted(text) + " has fractional nanoseconds: the timestamps look like seconds; set time_unit: s");

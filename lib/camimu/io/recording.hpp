@@ -23,18 +23,18 @@ enum class RecordingKind { none, ros1_bag, mcap, ros2_db3 };
 enum class MessageEncoding { ros1, cdr, other };
 
 struct RecordingTopic {
-  std::string name;              // "/imu0"
-  std::string type;              // as stored: "sensor_msgs/Imu" (ROS 1) or "sensor_msgs/msg/Imu"
+  std::string name;  // "/imu0"
+  std::string type;  // as stored: "sensor_msgs/Imu" (ROS 1) or "sensor_msgs/msg/Imu"
   MessageEncoding encoding = MessageEncoding::cdr;
-  uint64_t count = 0;            // messages on the topic
+  uint64_t count = 0;                 // messages on the topic
   int64_t first_ns = 0, last_ns = 0;  // receive (log) times of its first and last message
 };
 
 struct RecordedMessage {
-  int64_t receive_time_ns = 0;  // the recorder's time (ROS 1 record time, MCAP log_time, db3 timestamp)
+  int64_t receive_time_ns = 0;    // the recorder's time (ROS 1 record time, MCAP log_time, db3 timestamp)
   const uint8_t* data = nullptr;  // serialized message, valid during the visit only
   size_t size = 0;
-  uint64_t offset = 0;            // byte offset of the message's record in the file, for messages
+  uint64_t offset = 0;  // byte offset of the message's record in the file, for messages
 };
 
 using MessageVisitor = std::function<void(const RecordedMessage&)>;

@@ -34,7 +34,8 @@ void check_rostopic_header(std::string_view header, const std::string& path, siz
   if (header.substr(0, 5) != "%time")
     throw InputError(path, line, "header",
                      "a rostopic-csv file starts with the header line of `rostopic echo -p` (%time,field.header.seq,"
-                     "...); this one starts '" + first_names(header) + "'" + export_format_hint(header, ""));
+                     "...); this one starts '" +
+                         first_names(header) + "'" + export_format_hint(header, ""));
 }
 
 int column(const std::map<std::string, int, std::less<>>& cols, const std::string& name) {
@@ -97,16 +98,18 @@ RosPoseLayout rostopic_pose_layout(std::string_view header, const std::string& p
                    "no pose columns: expected field.header.stamp with field.pose.position.x.. and "
                    "field.pose.orientation.x.. (PoseStamped), field.pose.pose.* (Odometry, "
                    "PoseWithCovarianceStamped) or field.transform.translation.*/rotation.* (TransformStamped); the "
-                   "header is '" + first_names(header) + "'");
+                   "header is '" +
+                       first_names(header) + "'");
 }
 
 RosImuLayout ros2_imu_layout(size_t n, const std::string& path, size_t line) {
   // sec, nanosec, frame_id, orientation[4], covariance[9], angular_velocity[3], covariance[9],
   // linear_acceleration[3], covariance[9].
   if (n != 40)
-    throw InputError(path, line, "",
-                     "a ros2-csv IMU line (`ros2 topic echo --csv` of sensor_msgs/msg/Imu) has 40 fields; this one has " +
-                         std::to_string(n));
+    throw InputError(
+        path, line, "",
+        "a ros2-csv IMU line (`ros2 topic echo --csv` of sensor_msgs/msg/Imu) has 40 fields; this one has " +
+            std::to_string(n));
   RosImuLayout l;
   l.message = "sensor_msgs/msg/Imu";
   l.col_t = 0, l.col_t_nanosec = 1;
@@ -119,9 +122,9 @@ RosPoseLayout ros2_pose_layout(size_t n, const std::string& path, size_t line) {
   l.col_t = 0, l.col_t_nanosec = 1;
   int first = 0;  // column of position.x; the quaternion follows it
   switch (n) {
-    case 10: first = 3, l.message = "geometry_msgs/msg/PoseStamped"; break;  // header(3), pose(7)
+    case 10: first = 3, l.message = "geometry_msgs/msg/PoseStamped"; break;                // header(3), pose(7)
     case 46: first = 3, l.message = "geometry_msgs/msg/PoseWithCovarianceStamped"; break;  // + covariance[36]
-    case 11: first = 4, l.message = "geometry_msgs/msg/TransformStamped"; break;  // header(3), child_frame_id
+    case 11: first = 4, l.message = "geometry_msgs/msg/TransformStamped"; break;           // header(3), child_frame_id
     case 89: first = 4, l.message = "nav_msgs/msg/Odometry"; break;  // header(3), child, pose(7+36), twist(6+36)
     default:
       throw InputError(path, line, "",
@@ -155,9 +158,11 @@ RosPoseLayout ros_pose_layout_of(std::string_view text, bool rostopic, const std
 }
 
 std::string export_format_hint(std::string_view header, const std::string& key) {
-  if (header.substr(0, 11) == "%time,field") return "; this is a `rostopic echo -p` export: set " + key + ": rostopic-csv";
-  if (header.substr(0, 7) == "__time,") return "; this looks like a PlotJuggler CSV export, which camimu does not read by "
-                                               "name: export the topic with `rostopic echo -p` or give a column map";
+  if (header.substr(0, 11) == "%time,field")
+    return "; this is a `rostopic echo -p` export: set " + key + ": rostopic-csv";
+  if (header.substr(0, 7) == "__time,")
+    return "; this looks like a PlotJuggler CSV export, which camimu does not read by "
+           "name: export the topic with `rostopic echo -p` or give a column map";
   return "";
 }
 

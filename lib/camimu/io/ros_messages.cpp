@@ -164,7 +164,8 @@ std::vector<RosPose> decode_ros_poses(const std::string& type, const uint8_t* da
   } else if (type == "tf2_msgs/TFMessage") {
     const uint32_t n = c.u32("transforms.length");
     // Each TransformStamped takes at least 7 doubles: a count beyond the bytes is corrupt.
-    if (n > c.remaining() / 56) throw MessageDecodeError("transforms.length " + std::to_string(n) + " exceeds the message");
+    if (n > c.remaining() / 56)
+      throw MessageDecodeError("transforms.length " + std::to_string(n) + " exceeds the message");
     out.resize(n);
     for (RosPose& t : out) {
       t.header = header(c);

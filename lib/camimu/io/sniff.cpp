@@ -33,7 +33,8 @@ Head read_head(const std::string& path) {
     if (h.data.empty()) h.first_data_line = cursor.line_number();
     h.data.emplace_back(line);
   }
-  if (h.data.empty()) throw InputError(path, 0, "", "no data lines (the file is empty or holds only a header and comments)");
+  if (h.data.empty())
+    throw InputError(path, 0, "", "no data lines (the file is empty or holds only a header and comments)");
   return h;
 }
 
@@ -53,7 +54,8 @@ TimeUnit unit_from_steps(const Head& h, char delimiter, size_t col, double lo_s,
   const double step = d[d.size() / 2];
   // Of the units that put the step inside [lo_s, hi_s], the one nearest (in log) to the range's
   // centre: a 5e6 step is 5 ms in ns (200 Hz), not 5 s in us.
-  const std::pair<TimeUnit, double> units[] = {{TimeUnit::s, 1}, {TimeUnit::ms, 1e-3}, {TimeUnit::us, 1e-6}, {TimeUnit::ns, 1e-9}};
+  const std::pair<TimeUnit, double> units[] = {
+      {TimeUnit::s, 1}, {TimeUnit::ms, 1e-3}, {TimeUnit::us, 1e-6}, {TimeUnit::ns, 1e-9}};
   const double centre = std::sqrt(lo_s * hi_s);
   TimeUnit best = TimeUnit::ns;
   double best_distance = HUGE_VAL;
@@ -126,8 +128,8 @@ SniffedImu sniff_imu(const std::string& path) {
   s.format.delimiter = d;
   s.format.time_unit = unit_from_steps(h, d, 0, 2e-5, 0.1);
   s.name = "generic";
-  s.description = std::string("t[") + time_unit_name(s.format.time_unit) + "] gyro x y z, accel x y z, " +
-                  delimiter_words(d);
+  s.description =
+      std::string("t[") + time_unit_name(s.format.time_unit) + "] gyro x y z, accel x y z, " + delimiter_words(d);
   return s;
 }
 

@@ -20,8 +20,8 @@ using namespace io_detail;
 const char* stamp_name(StampSource s) { return s == StampSource::header ? "header" : "receive"; }
 
 // "file: topic /imu0, message 12 (offset 3456): <what>".
-[[noreturn]] void throw_message_error(const std::string& path, const std::string& topic, size_t index,
-                                      uint64_t offset, const std::string& what) {
+[[noreturn]] void throw_message_error(const std::string& path, const std::string& topic, size_t index, uint64_t offset,
+                                      const std::string& what) {
   throw InputError(path + ": topic " + topic + ", message " + std::to_string(index + 1) + " (offset " +
                    std::to_string(offset) + "): " + what);
 }
@@ -86,39 +86,41 @@ std::pair<std::string, std::string> split_topic_spec(const std::string& spec) {
 ImuSeries read_imu_topic(const std::string& path, const ImuFormat& format) {
   const TopicSelection& sel = format.topic;
   require_topic(sel, path);
-  if (!(format.max_gap_periods > 1.0))
-    throw InputError(path, 0, "max_gap_periods", "must be > 1");
+  if (!(format.max_gap_periods > 1.0)) throw InputError(path, 0, "max_gap_periods", "must be > 1");
   ImuSeries series;
   series.path = path + ":" + sel.name;
   std::set<std::string> frame_ids;
   std::string last_frame_id;
   size_t index = 0;
-  const RecordingTopic t = read_topic_messages(path, sel.name, [&](const RecordingTopic& topic, const RecordedMessage& m) {
-    if (index == 0) {
-      check_readable(topic, path);
-      if (ros_type_name(topic.type) != "sensor_msgs/Imu")
-        throw InputError(path, 0, "topic",
-                         "topic " + topic.name + " holds " + topic.type + " messages; an IMU topic must be sensor_msgs/Imu");
-    }
-    RosImu msg;
-    try {
-      msg = decode_ros_imu(m.data, m.size, topic.encoding);
-    } catch (const MessageDecodeError& e) {
-      throw_message_error(path, topic.name, index, m.offset, e.what());
-    }
-    ImuSample s;
-    s.t_ns = sel.stamp == StampSource::header ? msg.header.stamp_ns : m.receive_time_ns;
-    s.gyro_radps = msg.angular_velocity;
-    s.accel_mps2 = msg.linear_acceleration;
-    if (!s.gyro_radps.allFinite() || !s.accel_mps2.allFinite())
-      throw_message_error(path, topic.name, index, m.offset, "angular_velocity or linear_acceleration is NaN or Inf");
-    series.samples.push_back(s);
-    if (frame_ids.empty() || msg.header.frame_id != last_frame_id) {
-      frame_ids.insert(msg.header.frame_id);
-      last_frame_id = msg.header.frame_id;
-    }
-    ++index;
-  });
+  const RecordingTopic t =
+      read_topic_messages(path, sel.name, [&](const RecordingTopic& topic, const RecordedMessage& m) {
+        if (index == 0) {
+          check_readable(topic, path);
+          if (ros_type_name(topic.type) != "sensor_msgs/Imu")
+            throw InputError(
+                path, 0, "topic",
+                "topic " + topic.name + " holds " + topic.type + " messages; an IMU topic must be sensor_msgs/Imu");
+        }
+        RosImu msg;
+        try {
+          msg = decode_ros_imu(m.data, m.size, topic.encoding);
+        } catch (const MessageDecodeError& e) {
+          throw_message_error(path, topic.name, index, m.offset, e.what());
+        }
+        ImuSample s;
+        s.t_ns = sel.stamp == StampSource::header ? msg.header.stamp_ns : m.receive_time_ns;
+        s.gyro_radps = msg.angular_velocity;
+        s.accel_mps2 = msg.linear_acceleration;
+        if (!s.gyro_radps.allFinite() || !s.accel_mps2.allFinite())
+          throw_message_error(path, topic.name, index, m.offset,
+                              "angular_velocity or linear_acceleration is NaN or Inf");
+        series.samples.push_back(s);
+        if (frame_ids.empty() || msg.header.frame_id != last_frame_id) {
+          frame_ids.insert(msg.header.frame_id);
+          last_frame_id = msg.header.frame_id;
+        }
+        ++index;
+      });
   const size_t repeated = sort_and_dedupe(series.samples);
   if (repeated > 0)
     add_imu_warning(series, std::to_string(repeated) + " message(s) repeated an earlier " + stamp_name(sel.stamp) +
@@ -164,13 +166,14 @@ void check_pose_type(const RecordingTopic& topic, const TopicSelection& sel, con
   const auto& types = ros_pose_types();
   const std::string type = ros_type_name(topic.type);
   if (std::find(types.begin(), types.end(), type) == types.end())
-    throw InputError(path, 0, "topic",
-                     "topic " + topic.name + " holds " + topic.type + " messages; a trajectory topic must be one of " +
-                         join(types));
+    throw InputError(
+        path, 0, "topic",
+        "topic " + topic.name + " holds " + topic.type + " messages; a trajectory topic must be one of " + join(types));
   if (type == "tf2_msgs/TFMessage" && (sel.parent_frame.empty() || sel.child_frame.empty()))
     throw InputError(path, 0, "topic",
-                     "topic " + topic.name + " is tf2_msgs/TFMessage: name the transform with parent and child frames "
-                     "(--tf-frames PARENT,CHILD or trajectory.parent_frame / child_frame)");
+                     "topic " + topic.name +
+                         " is tf2_msgs/TFMessage: name the transform with parent and child frames "
+                         "(--tf-frames PARENT,CHILD or trajectory.parent_frame / child_frame)");
 }
 
 TopicPoses read_topic_poses(const std::string& path, const TopicSelection& sel) {
@@ -191,8 +194,8 @@ TopicPoses read_topic_poses(const std::string& path, const TopicSelection& sel) 
     }
     for (const RosPose& p : poses) {
       ++out.pairs[{p.header.frame_id, p.child_frame_id}];
-      if (frames_given && (p.header.frame_id != sel.parent_frame ||
-                           (!p.child_frame_id.empty() && p.child_frame_id != sel.child_frame)))
+      if (frames_given &&
+          (p.header.frame_id != sel.parent_frame || (!p.child_frame_id.empty() && p.child_frame_id != sel.child_frame)))
         continue;
       const int64_t t_ns = sel.stamp == StampSource::header ? p.header.stamp_ns : m.receive_time_ns;
       const Eigen::Quaterniond q(p.qw, p.qx, p.qy, p.qz);

@@ -24,7 +24,7 @@ struct Layout {
   size_t min_fields = 8;
   bool exact_field_count = true;
   TimeUnit time_unit = TimeUnit::s;
-  bool detect_time_unit = false;     // s or ns, decided from the first stamp (detected_time_unit)
+  bool detect_time_unit = false;      // s or ns, decided from the first stamp (detected_time_unit)
   bool conjugate_quaternion = false;  // the file stores conj(q_world_cam) (ORB-SLAM3 *_GT.txt)
   int col_t_nanosec = -1;             // >= 0: the stamp is sec (col[0]) + nanosec (ros2-csv)
 };
@@ -57,9 +57,7 @@ Layout layout_for(const TrajectoryFormat& format, const std::string& path, std::
       l.min_fields = static_cast<size_t>(std::max(*std::max_element(cols, cols + 8), r.col_t_nanosec)) + 1;
       return l;
     }
-    case TrajectoryFormat::Kind::tum:
-      l.time_unit = format.time_unit;
-      return l;
+    case TrajectoryFormat::Kind::tum: l.time_unit = format.time_unit; return l;
     case TrajectoryFormat::Kind::euroc_csv: {
       const int cols[8] = {0, 1, 2, 3, 5, 6, 7, 4};  // file order: t, p, qw, qx, qy, qz
       std::copy(cols, cols + 8, l.col);
@@ -97,7 +95,7 @@ Layout layout_for(const TrajectoryFormat& format, const std::string& path, std::
   l.delimiter = format.delimiter;
   l.exact_field_count = false;
   l.time_unit = format.time_unit;
-  const int cols[8] = {format.col_t, format.col_p[0], format.col_p[1], format.col_p[2],
+  const int cols[8] = {format.col_t,    format.col_p[0], format.col_p[1], format.col_p[2],
                        format.col_q[0], format.col_q[1], format.col_q[2], format.col_q[3]};
   int max_col = 0;
   for (int i = 0; i < 8; ++i) {
@@ -165,8 +163,9 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
     }
     double v[8];
     for (int k = 1; k < 8; ++k) v[k] = parse_value_field(f[layout.col[k]], kFieldNames[k], path, ln, line);
-    StampedPose pose = pose_from_parts(t_ns, Eigen::Quaterniond(v[7], v[4], v[5], v[6]), Eigen::Vector3d(v[1], v[2], v[3]),
-                                       layout.conjugate_quaternion, format, path, ln, norms);
+    StampedPose pose =
+        pose_from_parts(t_ns, Eigen::Quaterniond(v[7], v[4], v[5], v[6]), Eigen::Vector3d(v[1], v[2], v[3]),
+                        layout.conjugate_quaternion, format, path, ln, norms);
     // Sign continuity against the previous kept pose (the one before a replaced duplicate).
     const size_t n_prev = traj.poses.size() - (duplicate ? 1 : 0);
     make_sign_continuous(n_prev > 0 ? &traj.poses[n_prev - 1] : nullptr, pose);

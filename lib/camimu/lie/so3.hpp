@@ -92,7 +92,8 @@ inline Mat3 right_jacobian_inverse(const Vec3& phi) {
   const Mat3 K = hat(phi);
   if (theta_sq < kSeriesThetaSq) {  // 1/12 + t^2/720 + t^4/30240 + t^6/1209600
     const double t2 = theta_sq;
-    return Mat3::Identity() + 0.5 * K + (1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 / 1209600.0))) * K * K;
+    return Mat3::Identity() + 0.5 * K +
+           (1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 / 1209600.0))) * K * K;
   }
   const double theta = std::sqrt(theta_sq);
   const double c = 1.0 / theta_sq - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));

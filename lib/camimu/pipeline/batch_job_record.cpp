@@ -29,8 +29,8 @@ std::string batch_job_record_yaml(const BatchJob& job, const BatchJobOutcome& o)
     << (job.config.gyro_path.empty() ? fs::absolute(job.config.imu_path).lexically_normal().string()
                                      : fs::absolute(job.config.gyro_path).lexically_normal().string() + " + " +
                                            fs::absolute(job.config.accel_path).lexically_normal().string())
-    << YAML::Key << "trajectory" << YAML::Value
-    << fs::absolute(job.config.trajectory_path).lexically_normal().string() << YAML::EndMap;
+    << YAML::Key << "trajectory" << YAML::Value << fs::absolute(job.config.trajectory_path).lexically_normal().string()
+    << YAML::EndMap;
   e << YAML::Key << "result" << YAML::Value << YAML::BeginMap << YAML::Key << "status" << YAML::Value << o.status
     << YAML::Key << "exit_code" << YAML::Value << o.exit_code << YAML::Key << "message" << YAML::Value << o.message
     << YAML::Key << "wall_time_s" << YAML::Value << o.wall_time_s << YAML::EndMap;

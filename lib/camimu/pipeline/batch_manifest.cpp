@@ -56,7 +56,8 @@ YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
   for (auto it = base.begin(); it != base.end(); ++it) entries.emplace_back(it->first.as<std::string>(), it->second);
   for (auto it = over.begin(); it != over.end(); ++it) {
     const std::string k = it->first.as<std::string>();
-    if (YAML::Node* existing = find(k)) existing->reset(merge(*existing, it->second));  // rebind, never assign (assignment writes through to `base`)
+    if (YAML::Node* existing = find(k))
+      existing->reset(merge(*existing, it->second));  // rebind, never assign (assignment writes through to `base`)
     else entries.emplace_back(k, it->second);
   }
   YAML::Node out(YAML::NodeType::Map);
@@ -104,7 +105,8 @@ BatchManifest parse_batch_manifest(const std::string& text, const std::string& s
   } catch (const YAML::ParserException& e) {
     throw InputError(src, static_cast<size_t>(e.mark.line + 1), "", "invalid YAML: " + e.msg);
   }
-  if (!root || !root.IsMap()) throw InputError(src, line_of(root), "", "a batch manifest is a map with 'jobs:' (and optional 'defaults:')");
+  if (!root || !root.IsMap())
+    throw InputError(src, line_of(root), "", "a batch manifest is a map with 'jobs:' (and optional 'defaults:')");
   yaml_read::check_keys(root, src, "", {"defaults", "jobs"});
   const YAML::Node given_defaults = static_cast<const YAML::Node&>(root)["defaults"];
   const bool has_defaults = given_defaults && !given_defaults.IsNull();

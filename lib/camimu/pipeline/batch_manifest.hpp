@@ -29,11 +29,11 @@ struct BatchGateOverrides {
 
 struct BatchJob {
   std::string name;
-  size_t index = 0;  // 0-based position in the manifest
-  size_t line = 0;   // manifest line of the job entry
-  CalibrateConfig config;  // effective options (output_dir not set)
-  YAML::Node options;      // defaults merged with the job and the command-line gates (as written)
-  std::string fingerprint; // sha256 of the canonical dump of `options`
+  size_t index = 0;         // 0-based position in the manifest
+  size_t line = 0;          // manifest line of the job entry
+  CalibrateConfig config;   // effective options (output_dir not set)
+  YAML::Node options;       // defaults merged with the job and the command-line gates (as written)
+  std::string fingerprint;  // sha256 of the canonical dump of `options`
 };
 
 struct BatchManifest {

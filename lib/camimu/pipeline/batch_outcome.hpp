@@ -14,11 +14,11 @@ namespace camimu {
 // What one job produced, for the summary table.
 struct BatchJobOutcome {
   std::string name;
-  std::string status;  // ok | untrustworthy | gate-failed | error | skipped (resume)
-  int exit_code = 0;   // the exit code `camimu calibrate` would have returned for this job
-  std::string message; // gate failures, error text, ...
+  std::string status;   // ok | untrustworthy | gate-failed | error | skipped (resume)
+  int exit_code = 0;    // the exit code `camimu calibrate` would have returned for this job
+  std::string message;  // gate failures, error text, ...
   double wall_time_s = 0;
-  bool has_result = false;  // the fields below are filled
+  bool has_result = false;                                        // the fields below are filled
   std::optional<double> rotation_error_deg, translation_error_m;  // vs expect.T_imu_cam
   Eigen::Vector4d q_imu_cam_xyzw = Eigen::Vector4d(0, 0, 0, 1);
   std::optional<Eigen::Vector3d> p_imu_cam_m;

@@ -19,10 +19,21 @@ int combined_exit_code(const std::vector<BatchJobOutcome>& outcomes) {
 namespace {
 
 const std::vector<std::string>& summary_columns() {
-  static const std::vector<std::string> cols = {
-      "name", "status", "exit_code", "rotation_error_deg", "translation_error_m", "q_imu_cam_xyzw", "p_imu_cam_m",
-      "time_offset_s", "sigma_rotation_max_deg", "sigma_translation_max_m", "sigma_time_offset_s",
-      "rotation_residual_rms_after_deg", "position_residual_rms_after_m", "wall_time_s", "message"};
+  static const std::vector<std::string> cols = {"name",
+                                                "status",
+                                                "exit_code",
+                                                "rotation_error_deg",
+                                                "translation_error_m",
+                                                "q_imu_cam_xyzw",
+                                                "p_imu_cam_m",
+                                                "time_offset_s",
+                                                "sigma_rotation_max_deg",
+                                                "sigma_translation_max_m",
+                                                "sigma_time_offset_s",
+                                                "rotation_residual_rms_after_deg",
+                                                "position_residual_rms_after_m",
+                                                "wall_time_s",
+                                                "message"};
   return cols;
 }
 

@@ -33,7 +33,6 @@
 namespace camimu {
 namespace {
 
-
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -91,7 +90,8 @@ void fill_rate_series(const std::vector<ImuSample>& imu, const std::vector<Stamp
     const double dt = pre.dt_s;
     if (dt <= 0) continue;
     r.rates.t_s.push_back(1e-9 * static_cast<double>((pre.t_i_ns + pre.t_j_ns) / 2 - t0));
-    const Eigen::Vector3d gyro = lie::log(m.dR * lie::exp(m.d_dR_d_bg * (x.gyro_bias_radps - m.gyro_bias_lin_radps))) / dt;
+    const Eigen::Vector3d gyro =
+        lie::log(m.dR * lie::exp(m.d_dR_d_bg * (x.gyro_bias_radps - m.gyro_bias_lin_radps))) / dt;
     r.rates.gyro_radps.push_back(gyro);
     r.rates.camera_radps.push_back(R_imu_cam * lie::log(m.R_cam_i_cam_j) / dt);
     r.rates.camera_norm_unaligned_radps.push_back(lie::log(m.R_cam_i_cam_j).norm() / dt);
@@ -172,9 +172,9 @@ void describe_inputs(const ImuSeries& imu, const Trajectory& trajectory, const C
   if (!trajectory.source.topic.empty()) r.trajectory.format = trajectory.source.container;
   r.trajectory.pose_rotation =
       config.trajectory_format.rotation == PoseRotation::R_world_cam ? "R_world_cam" : "R_cam_world";
-  r.trajectory.pose_position =
-      config.trajectory_format.position == PosePosition::p_world_cam ? "p_world_cam (camera centre)"
-                                                                     : "p_cam_world (translation of T_cam_world)";
+  r.trajectory.pose_position = config.trajectory_format.position == PosePosition::p_world_cam
+                                   ? "p_world_cam (camera centre)"
+                                   : "p_cam_world (translation of T_cam_world)";
   for (const auto& w : imu.warnings) r.warnings.push_back(imu.path + ": " + w);
   for (const auto& w : trajectory.warnings) r.warnings.push_back(trajectory.path + ": " + w);
   echo_options(config, r);
@@ -200,8 +200,8 @@ void align_inputs(const ImuSeries& imu, const Trajectory& trajectory, const Cali
   const PoseNoise pose_noise = estimate_pose_noise(glitches.kept);
   r.alignment.pose_rotation_noise_deg = pose_noise.rotation_noise_rad * kRadToDeg;
   r.alignment.pose_position_noise = pose_noise.position_noise;
-  log::info("pose noise from the trajectory: rotation " + fmt(r.alignment.pose_rotation_noise_deg) +
-            " deg, position " + fmt(pose_noise.position_noise) + " units per axis");
+  log::info("pose noise from the trajectory: rotation " + fmt(r.alignment.pose_rotation_noise_deg) + " deg, position " +
+            fmt(pose_noise.position_noise) + " units per axis");
 
   // Align in time (coarse), then shift the camera stamps by any whole-second clock base.
   const TimeAlignment ta = align_time(imu.samples, glitches.kept, config.alignment);
@@ -218,8 +218,8 @@ void align_inputs(const ImuSeries& imu, const Trajectory& trajectory, const Cali
   const int64_t clock_ns = static_cast<int64_t>(std::llround(ta.clock_offset_s * 1e9));
   for (auto& pose : p.poses) pose.t_ns += clock_ns;
   r.solver.stage_times_s.emplace_back("align", seconds_since(t0));
-  log::info("time alignment: coarse offset " + fmt(ta.time_offset_s) + " s (correlation " +
-            fmt(ta.peak_correlation) + ")" + (ta.clock_offset_s != 0 ? ", clock base shift " + fmt(ta.clock_offset_s) + " s" : ""));
+  log::info("time alignment: coarse offset " + fmt(ta.time_offset_s) + " s (correlation " + fmt(ta.peak_correlation) +
+            ")" + (ta.clock_offset_s != 0 ? ", clock base shift " + fmt(ta.clock_offset_s) + " s" : ""));
 
   p.coarse_offset_s = ta.time_offset_s;
 }
@@ -284,7 +284,6 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   r.q_imu_cam = final1.q_imu_cam;
   r.gyro_bias_radps = final1.gyro_bias_radps;
   r.time_offset_s = final1.time_offset_s;
-
 }
 
 // Residual statistics, rate series, uncertainty and observability; finds the directions to hold.
@@ -324,9 +323,8 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   }
   // "before" rows: matched by pose index (step 1's intervals may miss or add an interval at the
   // ends of the IMU span against the final ones).
-  for_matching_poses(s1.intervals.pose_i, final_intervals.pose_i, [&](size_t k, size_t m) {
-    r.interval_residuals[m].rotation_before_deg = before[k] * kRadToDeg;
-  });
+  for_matching_poses(s1.intervals.pose_i, final_intervals.pose_i,
+                     [&](size_t k, size_t m) { r.interval_residuals[m].rotation_before_deg = before[k] * kRadToDeg; });
   if (s2) {
     r.velocity_residuals = s2->velocity_residuals;
     r.position_residuals = s2->position_residuals;
@@ -340,10 +338,10 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   // Without the joint refinement, step 1 and step 2 are separate problems: their information
   // matrices stack block-diagonally (the step-2 one then conditions on the step-1 values).
   const bool separate = s2 && !config.solver.joint_refinement;
-  const Information info = !s2 ? s1.information
+  const Information info = !s2        ? s1.information
                            : separate ? stack_information(s1.information, s2->information)
                                       : s2->information;
-  const Information predicted = !s2 ? s1.predicted_information
+  const Information predicted = !s2        ? s1.predicted_information
                                 : separate ? stack_information(s1.predicted_information, s2->predicted_information)
                                            : s2->predicted_information;
   // The analysis sees the rotation noise the residuals showed (variance component), not only the
@@ -359,7 +357,6 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   apply_correlation_times(tau, r);
   if (s2) add_errors_in_variables_bias(s2->interval, r);
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
-
 }
 
 Pass run_pass(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
@@ -371,12 +368,12 @@ Pass run_pass(const ImuSeries& imu, const Trajectory& trajectory, const Calibrat
   return p;
 }
 
-  // Degenerate motion: solve again with the unobservable directions held at their priors (the
-  // configured initial values, else the closed-form/linear initialisation for rotation and gyro
-  // bias, and 0 for the time offset, translation and accelerometer bias). The values, sigmas and
-  // verdicts come from the held solve, analysed at its solution on the data alone with the held
-  // directions known to their prior sigma (analysis/held_prior.hpp); what this first pass found
-  // unobservable stays so.
+// Degenerate motion: solve again with the unobservable directions held at their priors (the
+// configured initial values, else the closed-form/linear initialisation for rotation and gyro
+// bias, and 0 for the time offset, translation and accelerometer bias). The values, sigmas and
+// verdicts come from the held solve, analysed at its solution on the data alone with the held
+// directions known to their prior sigma (analysis/held_prior.hpp); what this first pass found
+// unobservable stays so.
 // The configuration of the held pass: `first`'s unobservable directions (first.hold, whose hold
 // values are set here) held at their priors.
 CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
@@ -399,7 +396,8 @@ CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
   for (Eigen::Index k = 0; k < hold.directions.rows(); ++k) {
     double rotation_part = 0;
     for (Eigen::Index i = 0; i < hold.directions.cols(); ++i)
-      if (parameter_group(hold.names[static_cast<size_t>(i)]) == ParameterGroup::rotation) rotation_part += std::pow(hold.directions(k, i), 2);
+      if (parameter_group(hold.names[static_cast<size_t>(i)]) == ParameterGroup::rotation)
+        rotation_part += std::pow(hold.directions(k, i), 2);
     if (rotation_part > 0.25) held.solver.initial_q_imu_cam = hold.q_imu_cam;
   }
   held.solver.hold = hold;
@@ -411,7 +409,8 @@ CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
   for (Eigen::Index k = 0; k < hold.directions.rows(); ++k) {
     std::string d;
     for (Eigen::Index i = 0; i < hold.directions.cols(); ++i)
-      if (std::abs(hold.directions(k, i)) > 0.01) d += " " + fmt(hold.directions(k, i)) + " " + hold.names[static_cast<size_t>(i)];
+      if (std::abs(hold.directions(k, i)) > 0.01)
+        d += " " + fmt(hold.directions(k, i)) + " " + hold.names[static_cast<size_t>(i)];
     log::debug("held direction " + std::to_string(k) + ":" + d);
   }
   return held;
@@ -430,21 +429,24 @@ CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
   h.warnings = std::move(warnings);
   // The held rerun's stages follow the first pass's under their own names (YAML keys are unique).
   for (auto& stage : h.solver.stage_times_s) stage.first = "held_" + stage.first;
-  h.solver.stage_times_s.insert(h.solver.stage_times_s.begin(), r.solver.stage_times_s.begin(), r.solver.stage_times_s.end());
+  h.solver.stage_times_s.insert(h.solver.stage_times_s.begin(), r.solver.stage_times_s.begin(),
+                                r.solver.stage_times_s.end());
   for (auto& p : h.observability.parameters) {
     if (p.verdict != Verdict::unobservable) continue;
     const ParameterGroup g = parameter_group(p.name);
-    std::string value = g == ParameterGroup::time_offset ? fmt(hold.time_offset_s) + " s" :
-                        g == ParameterGroup::translation ? "the prior p_imu_cam_m = [" + fmt(hold.p_imu_cam_m.x()) + ", " +
-                                                   fmt(hold.p_imu_cam_m.y()) + ", " + fmt(hold.p_imu_cam_m.z()) + "]" :
-                        g == ParameterGroup::accel_bias ? "the prior accel_bias_mps2 = [" + fmt(hold.accel_bias_mps2.x()) + ", " +
-                                                     fmt(hold.accel_bias_mps2.y()) + ", " + fmt(hold.accel_bias_mps2.z()) + "]" :
-                                               "its initial value";
+    std::string value = g == ParameterGroup::time_offset ? fmt(hold.time_offset_s) + " s"
+                        : g == ParameterGroup::translation
+                            ? "the prior p_imu_cam_m = [" + fmt(hold.p_imu_cam_m.x()) + ", " +
+                                  fmt(hold.p_imu_cam_m.y()) + ", " + fmt(hold.p_imu_cam_m.z()) + "]"
+                        : g == ParameterGroup::accel_bias
+                            ? "the prior accel_bias_mps2 = [" + fmt(hold.accel_bias_mps2.x()) + ", " +
+                                  fmt(hold.accel_bias_mps2.y()) + ", " + fmt(hold.accel_bias_mps2.z()) + "]"
+                            : "its initial value";
     // Gravity has no hold of its own: it follows the held directions (the rotation about a
     // single axis).
-    p.note += (p.note.empty() ? "" : "; ") +
-              (g == ParameterGroup::gravity ? std::string("follows the held directions (not estimated)")
-                              : std::string("held at ") + value + " (not estimated)");
+    p.note += (p.note.empty() ? "" : "; ") + (g == ParameterGroup::gravity
+                                                  ? std::string("follows the held directions (not estimated)")
+                                                  : std::string("held at ") + value + " (not estimated)");
   }
   return h;
 }
@@ -468,8 +470,8 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   const RotationAgreement& agreement = r.acceptance;
   log::info("rotation agreement over windows of " + std::to_string(agreement.window_intervals) + " interval(s) (" +
             fmt(agreement.window_s) + " s): residual " + fmt(agreement.median_residual_deg) + " deg (noise floor " +
-            fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) + " deg of rotation, excess " +
-            fmt(100 * agreement.excess_ratio) + " %");
+            fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) +
+            " deg of rotation, excess " + fmt(100 * agreement.excess_ratio) + " %");
   const bool implausible = !agreement.agree;
 
   // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates
@@ -487,7 +489,8 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                          " deg of camera rotation, " + fmt(100 * agreement.excess_ratio) + " % beyond noise (limit " +
                          fmt(100 * kMaxRotationExcessRatio) + " %): the inputs do not describe the same motion. " +
                          r.acceptance.diagnosis);
-  } else if (r.accel_bias_mps2 && !config.solver.fix_accel_bias && r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
+  } else if (r.accel_bias_mps2 && !config.solver.fix_accel_bias &&
+             r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
     r.status = "failed";
     r.warnings.push_back("the accelerometer bias came out at |b_a| = " + fmt(r.accel_bias_mps2->norm()) +
                          " m/s^2, which no working IMU has (MEMS biases are below ~0.5 m/s^2): the solve found a "
@@ -497,8 +500,9 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
     r.status = "failed";
     r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +
                          " deg from the gyro-only estimate (chi2 " + fmt(r.gyro_only.rotation_chi2) +
-                         " over 3 dof, limit " + fmt(kGyroOnlyMaxRotationChi2) + ") and the time offset from " + fmt(s1.state.time_offset_s) + " to " +
-                         fmt(final1.time_offset_s) + " s (" + fmt(r.gyro_only.time_offset_z) +
+                         " over 3 dof, limit " + fmt(kGyroOnlyMaxRotationChi2) + ") and the time offset from " +
+                         fmt(s1.state.time_offset_s) + " to " + fmt(final1.time_offset_s) + " s (" +
+                         fmt(r.gyro_only.time_offset_z) +
                          " sigma): the translation rows pull the rotation, so the step-2 model is biased for this "
                          "trajectory (noisy or high-rate positions, a wrong scale). Use --estimate rotation-only, or "
                          "hold the gyro-only rotation (gyro_only in calibration.yaml) with --fix-rotation and a "
@@ -520,7 +524,8 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
       r.acceptance.diagnosis = "your files look like: " + alt->what;
       r.warnings.push_back("the positions fit the accelerometer far better read as " + alt->what + " (scale / sigma " +
                            fmt(alt->scale_significance.value_or(0)) + "; " + alt->position_note +
-                           "): the column map misreads the poses. Set " + lines + "; `camimu inspect` ranks every reading");
+                           "): the column map misreads the poses. Set " + lines +
+                           "; `camimu inspect` ranks every reading");
     }
   }
 }

@@ -108,8 +108,8 @@ void apply_topic(const YAML::Node& n, const std::string& src, const std::string&
 void apply_imu(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
   check_keys(n, src, "imu.",
              {"path", "format", "delimiter", "columns", "time_unit", "gyro_unit", "accel_unit",
-              "gyro_noise_density_radps_sqrthz", "accel_noise_density_mps2_sqrthz", "max_gap_periods", "gyro",
-              "accel", "topic", "stamp"});
+              "gyro_noise_density_radps_sqrthz", "accel_noise_density_mps2_sqrthz", "max_gap_periods", "gyro", "accel",
+              "topic", "stamp"});
   apply_topic(n, src, "imu.", c.imu_format.topic);
   if (n["gyro"]) apply_imu_stream(n["gyro"], src, base, true, c);
   if (n["accel"]) apply_imu_stream(n["accel"], src, base, false, c);
@@ -173,13 +173,16 @@ void apply_trajectory(const YAML::Node& n, const std::string& src, const std::st
     }
   }
   if (n["time_unit"]) f.time_unit = parse_time_unit(n["time_unit"], src, "trajectory.time_unit");
-  if (n["poses"]) set_pose_convention(get<std::string>(n["poses"], src, "trajectory.poses"), f, src, line_of(n["poses"]));
+  if (n["poses"])
+    set_pose_convention(get<std::string>(n["poses"], src, "trajectory.poses"), f, src, line_of(n["poses"]));
   if (n["rotation"])
     set_pose_rotation(get<std::string>(n["rotation"], src, "trajectory.rotation"), f, src, line_of(n["rotation"]));
   if (n["position"])
     set_pose_position(get<std::string>(n["position"], src, "trajectory.position"), f, src, line_of(n["position"]));
-  if (n["rotation_noise_deg"]) c.solver.rotation_noise_deg = get<double>(n["rotation_noise_deg"], src, "trajectory.rotation_noise_deg");
-  if (n["position_noise_m"]) c.solver.position_noise_m = get<double>(n["position_noise_m"], src, "trajectory.position_noise_m");
+  if (n["rotation_noise_deg"])
+    c.solver.rotation_noise_deg = get<double>(n["rotation_noise_deg"], src, "trajectory.rotation_noise_deg");
+  if (n["position_noise_m"])
+    c.solver.position_noise_m = get<double>(n["position_noise_m"], src, "trajectory.position_noise_m");
 }
 
 bool get_fixed(const YAML::Node& n, const std::string& src, const std::string& field) {
@@ -190,10 +193,12 @@ bool get_fixed(const YAML::Node& n, const std::string& src, const std::string& f
 
 void apply_time_offset(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
   check_keys(n, src, "time_offset.", {"search_window_s", "initial_s", "fixed", "detect_clock_offset"});
-  if (n["search_window_s"]) c.alignment.search_window_s = get<double>(n["search_window_s"], src, "time_offset.search_window_s");
+  if (n["search_window_s"])
+    c.alignment.search_window_s = get<double>(n["search_window_s"], src, "time_offset.search_window_s");
   if (n["initial_s"]) c.solver.initial_time_offset_s = get<double>(n["initial_s"], src, "time_offset.initial_s");
   c.solver.fix_time_offset = get_fixed(n["fixed"], src, "time_offset.fixed") || c.solver.fix_time_offset;
-  if (n["detect_clock_offset"]) c.alignment.detect_clock_offset = get<bool>(n["detect_clock_offset"], src, "time_offset.detect_clock_offset");
+  if (n["detect_clock_offset"])
+    c.alignment.detect_clock_offset = get<bool>(n["detect_clock_offset"], src, "time_offset.detect_clock_offset");
 }
 
 void apply_extrinsic(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
@@ -204,12 +209,14 @@ void apply_extrinsic(const YAML::Node& n, const std::string& src, CalibrateConfi
     c.solver.initial_p_imu_cam_m = T.topRightCorner<3, 1>();
   }
   c.solver.fix_rotation = get_fixed(n["fix_rotation"], src, "extrinsic.fix_rotation") || c.solver.fix_rotation;
-  c.solver.fix_translation = get_fixed(n["fix_translation"], src, "extrinsic.fix_translation") || c.solver.fix_translation;
+  c.solver.fix_translation =
+      get_fixed(n["fix_translation"], src, "extrinsic.fix_translation") || c.solver.fix_translation;
 }
 
 void apply_gyro_bias(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
   check_keys(n, src, "gyro_bias.", {"initial_radps", "fixed"});
-  if (n["initial_radps"]) c.solver.initial_gyro_bias_radps = get_vec3(n["initial_radps"], src, "gyro_bias.initial_radps");
+  if (n["initial_radps"])
+    c.solver.initial_gyro_bias_radps = get_vec3(n["initial_radps"], src, "gyro_bias.initial_radps");
   c.solver.fix_gyro_bias = get_fixed(n["fixed"], src, "gyro_bias.fixed") || c.solver.fix_gyro_bias;
 }
 
@@ -232,17 +239,20 @@ void apply_solver(const YAML::Node& n, const std::string& src, CalibrateConfig& 
   if (n["loss"]) {
     const std::string v = get<std::string>(n["loss"], src, "solver.loss");
     const std::optional<RobustLoss> loss = robust_loss_from_name(v);
-    if (!loss) throw InputError(src, line_of(n["loss"]), "solver.loss", "expected huber, cauchy or none; got '" + v + "'");
+    if (!loss)
+      throw InputError(src, line_of(n["loss"]), "solver.loss", "expected huber, cauchy or none; got '" + v + "'");
     c.solver.loss = *loss;
   }
   if (n["loss_scale"]) c.solver.loss_scale = get<double>(n["loss_scale"], src, "solver.loss_scale");
   if (n["max_iterations"]) c.solver.max_iterations = get<int>(n["max_iterations"], src, "solver.max_iterations");
-  if (n["max_relinearisations"]) c.solver.max_relinearisations = get<int>(n["max_relinearisations"], src, "solver.max_relinearisations");
+  if (n["max_relinearisations"])
+    c.solver.max_relinearisations = get<int>(n["max_relinearisations"], src, "solver.max_relinearisations");
   if (n["threads"]) c.solver.num_threads = get<int>(n["threads"], src, "solver.threads");
   if (n["accel_weight_noise_density_mps2_sqrthz"])
     c.solver.accel_weight_noise_density_mps2_sqrthz =
         get<double>(n["accel_weight_noise_density_mps2_sqrthz"], src, "solver.accel_weight_noise_density_mps2_sqrthz");
-  if (n["joint_refinement"]) c.solver.joint_refinement = get<bool>(n["joint_refinement"], src, "solver.joint_refinement");
+  if (n["joint_refinement"])
+    c.solver.joint_refinement = get<bool>(n["joint_refinement"], src, "solver.joint_refinement");
   if (n["init_window_s"]) c.solver.init_window_s = get<double>(n["init_window_s"], src, "solver.init_window_s");
   if (const YAML::Node v = n["step2_interval_s"]) {
     if (v.IsScalar() && v.Scalar() == "auto") {
@@ -257,11 +267,14 @@ void apply_solver(const YAML::Node& n, const std::string& src, CalibrateConfig& 
 }
 
 void apply_observability(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(n, src, "observability.", {"weak_below", "unobservable_below", "single_axis_snr_below", "held_prior_sigma"});
+  check_keys(n, src, "observability.",
+             {"weak_below", "unobservable_below", "single_axis_snr_below", "held_prior_sigma"});
   if (n["weak_below"]) c.observability.weak = get<double>(n["weak_below"], src, "observability.weak_below");
-  if (n["unobservable_below"]) c.observability.unobservable = get<double>(n["unobservable_below"], src, "observability.unobservable_below");
+  if (n["unobservable_below"])
+    c.observability.unobservable = get<double>(n["unobservable_below"], src, "observability.unobservable_below");
   if (n["single_axis_snr_below"]) {
-    c.observability.single_axis_snr = get<double>(n["single_axis_snr_below"], src, "observability.single_axis_snr_below");
+    c.observability.single_axis_snr =
+        get<double>(n["single_axis_snr_below"], src, "observability.single_axis_snr_below");
     if (!(c.observability.single_axis_snr >= 0) || !std::isfinite(c.observability.single_axis_snr))
       throw InputError(src, line_of(n["single_axis_snr_below"]), "observability.single_axis_snr_below",
                        "must be a number >= 0 (0 turns the check off)");
@@ -273,7 +286,8 @@ void apply_observability(const YAML::Node& n, const std::string& src, CalibrateC
     auto sigma = [&](const char* key, std::optional<double>& out) {
       if (!h[key]) return;
       out = get<double>(h[key], src, pre + key);
-      if (!(*out > 0) || !std::isfinite(*out)) throw InputError(src, line_of(h[key]), pre + key, "must be a positive number");
+      if (!(*out > 0) || !std::isfinite(*out))
+        throw InputError(src, line_of(h[key]), pre + key, "must be a positive number");
     };
     sigma("translation_m", s.translation_m);
     sigma("time_offset_s", s.time_offset_s);
@@ -284,12 +298,18 @@ void apply_observability(const YAML::Node& n, const std::string& src, CalibrateC
 }
 
 void apply_gates(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(n, src, "gates.",
-             {"max_rotation_residual_deg", "max_sigma_rotation_deg", "max_sigma_time_offset_s", "max_sigma_translation_m"});
-  if (n["max_rotation_residual_deg"]) c.gates.max_rotation_residual_deg = get<double>(n["max_rotation_residual_deg"], src, "gates.max_rotation_residual_deg");
-  if (n["max_sigma_rotation_deg"]) c.gates.max_sigma_rotation_deg = get<double>(n["max_sigma_rotation_deg"], src, "gates.max_sigma_rotation_deg");
-  if (n["max_sigma_time_offset_s"]) c.gates.max_sigma_time_offset_s = get<double>(n["max_sigma_time_offset_s"], src, "gates.max_sigma_time_offset_s");
-  if (n["max_sigma_translation_m"]) c.gates.max_sigma_translation_m = get<double>(n["max_sigma_translation_m"], src, "gates.max_sigma_translation_m");
+  check_keys(
+      n, src, "gates.",
+      {"max_rotation_residual_deg", "max_sigma_rotation_deg", "max_sigma_time_offset_s", "max_sigma_translation_m"});
+  if (n["max_rotation_residual_deg"])
+    c.gates.max_rotation_residual_deg =
+        get<double>(n["max_rotation_residual_deg"], src, "gates.max_rotation_residual_deg");
+  if (n["max_sigma_rotation_deg"])
+    c.gates.max_sigma_rotation_deg = get<double>(n["max_sigma_rotation_deg"], src, "gates.max_sigma_rotation_deg");
+  if (n["max_sigma_time_offset_s"])
+    c.gates.max_sigma_time_offset_s = get<double>(n["max_sigma_time_offset_s"], src, "gates.max_sigma_time_offset_s");
+  if (n["max_sigma_translation_m"])
+    c.gates.max_sigma_translation_m = get<double>(n["max_sigma_translation_m"], src, "gates.max_sigma_translation_m");
 }
 
 void apply_expect(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
@@ -305,7 +325,8 @@ void apply_outputs(const YAML::Node& n, const std::string& src, CalibrateConfig&
   check_keys(n, src, "outputs.", {"export", "report", "residuals_csv", "timings"});
   if (n["timings"]) c.timings = get<bool>(n["timings"], src, "outputs.timings");
   if (n["export"]) {
-    if (!n["export"].IsSequence()) throw InputError(src, line_of(n["export"]), "outputs.export", "expected a list of formats");
+    if (!n["export"].IsSequence())
+      throw InputError(src, line_of(n["export"]), "outputs.export", "expected a list of formats");
     for (const auto& e : n["export"]) c.exports.push_back(get<std::string>(e, src, "outputs.export"));
   }
   if (n["report"]) c.report = get<bool>(n["report"], src, "outputs.report");
@@ -317,30 +338,35 @@ void apply_outputs(const YAML::Node& n, const std::string& src, CalibrateConfig&
 void set_pose_convention(const std::string& v, TrajectoryFormat& f, const std::string& source, size_t line) {
   if (v == "T_world_cam") f.rotation = PoseRotation::R_world_cam, f.position = PosePosition::p_world_cam;
   else if (v == "T_cam_world") f.rotation = PoseRotation::R_cam_world, f.position = PosePosition::p_cam_world;
-  else throw InputError(source.empty() ? "--poses" : source, line, "trajectory.poses",
-                        "expected T_world_cam or T_cam_world; got '" + v + "'");
+  else
+    throw InputError(source.empty() ? "--poses" : source, line, "trajectory.poses",
+                     "expected T_world_cam or T_cam_world; got '" + v + "'");
 }
 
 void set_pose_rotation(const std::string& v, TrajectoryFormat& f, const std::string& source, size_t line) {
   if (v == "R_world_cam") f.rotation = PoseRotation::R_world_cam;
   else if (v == "R_cam_world") f.rotation = PoseRotation::R_cam_world;
-  else throw InputError(source.empty() ? "--pose-rotation" : source, line, "trajectory.rotation",
-                        "expected R_world_cam (camera to world) or R_cam_world (world to camera); got '" + v + "'");
+  else
+    throw InputError(source.empty() ? "--pose-rotation" : source, line, "trajectory.rotation",
+                     "expected R_world_cam (camera to world) or R_cam_world (world to camera); got '" + v + "'");
 }
 
 void set_pose_position(const std::string& v, TrajectoryFormat& f, const std::string& source, size_t line) {
   if (v == "p_world_cam" || v == "camera_centre" || v == "camera_center") f.position = PosePosition::p_world_cam;
   else if (v == "p_cam_world" || v == "t_cam_world") f.position = PosePosition::p_cam_world;
-  else throw InputError(source.empty() ? "--pose-position" : source, line, "trajectory.position",
-                        "expected p_world_cam (alias camera_centre: the camera centre in the world) or p_cam_world "
-                        "(alias t_cam_world: the translation of T_cam_world); got '" + v + "'");
+  else
+    throw InputError(source.empty() ? "--pose-position" : source, line, "trajectory.position",
+                     "expected p_world_cam (alias camera_centre: the camera centre in the world) or p_cam_world "
+                     "(alias t_cam_world: the translation of T_cam_world); got '" +
+                         v + "'");
 }
 
 void set_stamp_source(const std::string& v, TopicSelection& t, const std::string& source, size_t line) {
   if (v == "header") t.stamp = StampSource::header;
   else if (v == "receive") t.stamp = StampSource::receive;
-  else throw InputError(source.empty() ? "--stamp" : source, line, "stamp",
-                        "expected header (the message's header.stamp) or receive (the recorder's time); got '" + v + "'");
+  else
+    throw InputError(source.empty() ? "--stamp" : source, line, "stamp",
+                     "expected header (the message's header.stamp) or receive (the recorder's time); got '" + v + "'");
 }
 
 void set_imu_format(const std::string& name, CalibrateConfig& c, const std::string& source, size_t line) {
@@ -384,7 +410,8 @@ void set_trajectory_format(const std::string& name, CalibrateConfig& c, const st
   } else {
     throw InputError(source.empty() ? "--trajectory-format" : source, line, "trajectory.format",
                      "expected tum, euroc-csv, euroc-vicon, euroc-groundtruth, generic, orbslam3, orbslam3-euroc-gt, "
-                     "openvins, vins-fusion, hand-eye-csv, rostopic-csv or ros2-csv; got '" + name + "'");
+                     "openvins, vins-fusion, hand-eye-csv, rostopic-csv or ros2-csv; got '" +
+                         name + "'");
   }
   c.trajectory_format_name = name;
 }
@@ -400,7 +427,8 @@ void apply_config_yaml(const YAML::Node& root, const std::string& src, const std
     const std::string v = get<std::string>(root["estimate"], src, "estimate");
     if (v == "full") c.estimate_full = true;
     else if (v == "rotation-only") c.estimate_full = false;
-    else throw InputError(src, line_of(root["estimate"]), "estimate", "expected full or rotation-only; got '" + v + "'");
+    else
+      throw InputError(src, line_of(root["estimate"]), "estimate", "expected full or rotation-only; got '" + v + "'");
   }
   if (root["scale"]) {
     const std::string v = get<std::string>(root["scale"], src, "scale");

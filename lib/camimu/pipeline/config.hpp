@@ -63,8 +63,7 @@ CalibrateConfig load_calibrate_config(const std::string& path);
 void validate_calibrate_config(const CalibrateConfig& config, bool need_output_dir = true);
 
 // Named formats: euroc | kalibr | generic (IMU); tum | euroc-csv | generic (trajectory).
-void set_imu_format(const std::string& name, CalibrateConfig& config, const std::string& source = "",
-                    size_t line = 0);
+void set_imu_format(const std::string& name, CalibrateConfig& config, const std::string& source = "", size_t line = 0);
 void set_trajectory_format(const std::string& name, CalibrateConfig& config, const std::string& source = "",
                            size_t line = 0);
 
@@ -78,7 +77,6 @@ void set_pose_position(const std::string& value, TrajectoryFormat& format, const
                        size_t line = 0);
 
 // Stamps of a recording's messages (io/formats.hpp StampSource): header | receive.
-void set_stamp_source(const std::string& value, TopicSelection& topic, const std::string& source = "",
-                      size_t line = 0);
+void set_stamp_source(const std::string& value, TopicSelection& topic, const std::string& source = "", size_t line = 0);
 
 }  // namespace camimu

@@ -23,19 +23,23 @@ std::vector<std::string> check_gates(const CalibrationResult& r, const QualityGa
     out.push_back(fail("max_rotation_residual_deg (rms after)", r.rotation_residuals.after.rms,
                        *g.max_rotation_residual_deg, "deg"));
   if (g.max_sigma_rotation_deg) {
-    if (!r.sigma.rotation_deg) out.push_back("gate max_sigma_rotation_deg failed: the rotation sigma is not determined");
+    if (!r.sigma.rotation_deg)
+      out.push_back("gate max_sigma_rotation_deg failed: the rotation sigma is not determined");
     else if (r.sigma.rotation_deg->maxCoeff() > *g.max_sigma_rotation_deg)
       out.push_back(fail("max_sigma_rotation_deg", r.sigma.rotation_deg->maxCoeff(), *g.max_sigma_rotation_deg, "deg"));
   }
   if (g.max_sigma_time_offset_s) {
-    if (!r.sigma.time_offset_s) out.push_back("gate max_sigma_time_offset_s failed: the time-offset sigma is not determined");
+    if (!r.sigma.time_offset_s)
+      out.push_back("gate max_sigma_time_offset_s failed: the time-offset sigma is not determined");
     else if (*r.sigma.time_offset_s > *g.max_sigma_time_offset_s)
       out.push_back(fail("max_sigma_time_offset_s", *r.sigma.time_offset_s, *g.max_sigma_time_offset_s, "s"));
   }
   if (g.max_sigma_translation_m) {
-    if (!r.sigma.translation_m) out.push_back("gate max_sigma_translation_m failed: the translation sigma is not determined");
+    if (!r.sigma.translation_m)
+      out.push_back("gate max_sigma_translation_m failed: the translation sigma is not determined");
     else if (r.sigma.translation_m->maxCoeff() > *g.max_sigma_translation_m)
-      out.push_back(fail("max_sigma_translation_m", r.sigma.translation_m->maxCoeff(), *g.max_sigma_translation_m, "m"));
+      out.push_back(
+          fail("max_sigma_translation_m", r.sigma.translation_m->maxCoeff(), *g.max_sigma_translation_m, "m"));
   }
   if (g.expect_T_imu_cam) {
     const Eigen::Matrix3d R_exp = g.expect_T_imu_cam->topLeftCorner<3, 3>();

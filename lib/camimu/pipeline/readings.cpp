@@ -47,7 +47,16 @@ struct PoseReading {
   PosePosition position = PosePosition::p_world_cam;
 };
 
-enum class ImuReading { as_read, swapped, gyro_degps, gyro_radps, imu_time_up, imu_time_down, pose_time_up, pose_time_down };
+enum class ImuReading {
+  as_read,
+  swapped,
+  gyro_degps,
+  gyro_radps,
+  imu_time_up,
+  imu_time_down,
+  pose_time_up,
+  pose_time_down
+};
 
 // The quaternion and position fields of a pose as the reader parsed them, before it applied the
 // configured conventions (their inverse: formats.hpp).
@@ -96,9 +105,7 @@ std::vector<StampedPose> poses_for(const std::vector<RawPose>& raw, const PoseRe
 // ---- how each reading is written in a config ----
 
 const char* rotation_name(PoseRotation r) { return r == PoseRotation::R_world_cam ? "R_world_cam" : "R_cam_world"; }
-const char* position_name(PosePosition p) {
-  return p == PosePosition::p_world_cam ? "camera_centre" : "t_cam_world";
-}
+const char* position_name(PosePosition p) { return p == PosePosition::p_world_cam ? "camera_centre" : "t_cam_world"; }
 
 // Columns of the quaternion in the file, as a config key and list, for the layouts whose
 // columns are known; empty otherwise.
@@ -112,8 +119,7 @@ std::string quaternion_columns(const TrajectoryFormat& f, QuaternionOrder o) {
     std::snprintf(buf, sizeof buf, "quaternion_wxyz: [%d, %d, %d, %d]", c[0], c[1], c[2], c[3]);
   else if (o == QuaternionOrder::x_first_read_w_first)  // x in the column read as w, ...
     std::snprintf(buf, sizeof buf, "quaternion_xyzw: [%d, %d, %d, %d]", c[3], c[0], c[1], c[2]);
-  else
-    std::snprintf(buf, sizeof buf, "quaternion_xyzw: [%d, %d, %d, %d]", c[0], c[1], c[2], c[3]);
+  else std::snprintf(buf, sizeof buf, "quaternion_xyzw: [%d, %d, %d, %d]", c[0], c[1], c[2], c[3]);
   return buf;
 }
 
@@ -128,21 +134,24 @@ bool reads_x_first(const TrajectoryFormat& f) {
 void describe(const PoseReading& r, const CalibrateConfig& config, bool with_position, Reading& out) {
   const TrajectoryFormat& f = config.trajectory_format;
   const bool file_x_first = reads_x_first(f);
-  const bool x_first = r.order == QuaternionOrder::as_read ? file_x_first : r.order == QuaternionOrder::x_first_read_w_first;
+  const bool x_first =
+      r.order == QuaternionOrder::as_read ? file_x_first : r.order == QuaternionOrder::x_first_read_w_first;
   const bool rotation_inverted = r.rotation != f.rotation;
   const bool position_changed = with_position && r.position != f.position;
-  out.what = std::string("quaternion ") + (x_first ? "x-first" : "w-first") + ", " + rotation_name(r.rotation) +
-             (with_position ? std::string(", position = ") +
-                                  (r.position == PosePosition::p_world_cam ? "camera centre" : "translation of T_cam_world")
-                            : "") +
-             (rotation_inverted && position_changed ? " (the poses inverted)"
-              : rotation_inverted                   ? " (the rotation inverted)"
-              : position_changed                    ? " (the position's meaning changed)"
-                                                    : "");
+  out.what =
+      std::string("quaternion ") + (x_first ? "x-first" : "w-first") + ", " + rotation_name(r.rotation) +
+      (with_position ? std::string(", position = ") +
+                           (r.position == PosePosition::p_world_cam ? "camera centre" : "translation of T_cam_world")
+                     : "") +
+      (rotation_inverted && position_changed ? " (the poses inverted)"
+       : rotation_inverted                   ? " (the rotation inverted)"
+       : position_changed                    ? " (the position's meaning changed)"
+                                             : "");
   if (r.order != QuaternionOrder::as_read) {
     const std::string cols = quaternion_columns(f, r.order);
     if (cols.empty()) {
-      out.config_lines.push_back("# the quaternion columns are in the other order than " + config.trajectory_format_name +
+      out.config_lines.push_back("# the quaternion columns are in the other order than " +
+                                 config.trajectory_format_name +
                                  " writes them: read the file with format: generic and a column map");
     } else {
       if (f.kind != TrajectoryFormat::Kind::generic) {
@@ -173,7 +182,6 @@ TimeUnit shifted(TimeUnit u, int direction) {  // direction +1: stamps 10^3 x lo
   return order[std::clamp(i + direction, 0, 3)];
 }
 
-
 void describe(ImuReading k, const CalibrateConfig& config, Reading& out) {
   const bool split = !config.gyro_path.empty();
   const std::string imu = split ? "imu.gyro." : "imu.";
@@ -197,9 +205,10 @@ void describe(ImuReading k, const CalibrateConfig& config, Reading& out) {
     case ImuReading::imu_time_down: {
       const TimeUnit declared = split ? config.imu_format.gyro_stream.time_unit : config.imu_format.time_unit;
       const TimeUnit u = shifted(declared, k == ImuReading::imu_time_up ? 1 : -1);
-      out.what = std::string("IMU stamps in ") + io_detail::time_unit_name(u) + " (as read: " + io_detail::time_unit_name(declared) + ")";
-      out.config_lines.push_back(split ? std::string("imu.gyro.time_unit: ") + io_detail::time_unit_name(u) + "\nimu.accel.time_unit: " +
-                                             io_detail::time_unit_name(u)
+      out.what = std::string("IMU stamps in ") + io_detail::time_unit_name(u) +
+                 " (as read: " + io_detail::time_unit_name(declared) + ")";
+      out.config_lines.push_back(split ? std::string("imu.gyro.time_unit: ") + io_detail::time_unit_name(u) +
+                                             "\nimu.accel.time_unit: " + io_detail::time_unit_name(u)
                                        : std::string("imu.time_unit: ") + io_detail::time_unit_name(u));
       return;
     }
@@ -207,7 +216,8 @@ void describe(ImuReading k, const CalibrateConfig& config, Reading& out) {
     case ImuReading::pose_time_down: {
       const TimeUnit declared = config.trajectory_format.time_unit;
       const TimeUnit u = shifted(declared, k == ImuReading::pose_time_up ? 1 : -1);
-      out.what = std::string("trajectory stamps in ") + io_detail::time_unit_name(u) + " (as read: " + io_detail::time_unit_name(declared) + ")";
+      out.what = std::string("trajectory stamps in ") + io_detail::time_unit_name(u) +
+                 " (as read: " + io_detail::time_unit_name(declared) + ")";
       out.config_lines.push_back(std::string("trajectory.time_unit: ") + io_detail::time_unit_name(u));
       return;
     }
@@ -223,7 +233,8 @@ struct Fit {
 
 // A quick rotation-only calibration of (imu, poses) re-aligned in time: closed-form rotation and
 // linear gyro bias on the rotation intervals, judged by analysis/rotation_agreement.hpp.
-Fit rotation_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses, const CalibrateConfig& config) {
+Fit rotation_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                 const CalibrateConfig& config) {
   Fit fit;
   if (imu.size() < 10 || poses.size() < 10) return fit;
   Step1State x;
@@ -368,11 +379,13 @@ void add_pose_candidates(const ImuSeries& imu, const std::vector<RawPose>& raw, 
 void add_imu_candidates(const ImuSeries& imu, const Trajectory& trajectory, const std::vector<RawPose>& raw,
                         const CalibrateConfig& config, std::vector<Candidate>& candidates) {
   const TrajectoryFormat& f = config.trajectory_format;
-  for (const ImuReading k : {ImuReading::swapped, ImuReading::gyro_degps, ImuReading::gyro_radps, ImuReading::imu_time_up,
-                             ImuReading::imu_time_down, ImuReading::pose_time_up, ImuReading::pose_time_down}) {
+  for (const ImuReading k :
+       {ImuReading::swapped, ImuReading::gyro_degps, ImuReading::gyro_radps, ImuReading::imu_time_up,
+        ImuReading::imu_time_down, ImuReading::pose_time_up, ImuReading::pose_time_down}) {
     const bool pose_time = k == ImuReading::pose_time_up || k == ImuReading::pose_time_down;
     // A time unit already at the end of ns .. s has no neighbour on that side.
-    const TimeUnit imu_unit = config.gyro_path.empty() ? config.imu_format.time_unit : config.imu_format.gyro_stream.time_unit;
+    const TimeUnit imu_unit =
+        config.gyro_path.empty() ? config.imu_format.time_unit : config.imu_format.gyro_stream.time_unit;
     if ((k == ImuReading::imu_time_up && imu_unit == TimeUnit::s) ||
         (k == ImuReading::imu_time_down && imu_unit == TimeUnit::ns) ||
         (k == ImuReading::pose_time_up && f.time_unit == TimeUnit::s) ||

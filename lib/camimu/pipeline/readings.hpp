@@ -23,7 +23,7 @@
 namespace camimu {
 
 struct Reading {
-  std::string what;                      // "quaternion w-first, R_cam_world, position = camera centre"
+  std::string what;  // "quaternion w-first, R_cam_world, position = camera centre"
   bool as_configured = false;
   // The rotation test: median residual / median rotation (analysis/rotation_agreement.hpp).
   double rotation_residual_ratio = HUGE_VAL;
@@ -38,15 +38,15 @@ struct Reading {
   // but a collapsed scale makes it small, so it does not rank.
   std::optional<double> scale_significance;
   std::optional<double> position_rms_m;
-  std::string position_note;             // when step 2 could not run on this reading
+  std::string position_note;              // when step 2 could not run on this reading
   std::vector<std::string> config_lines;  // the YAML that selects this reading
   std::vector<std::string> flags;         // command-line flags for it, where they exist
 };
 
 struct ReadingReport {
-  std::vector<Reading> ranked;            // best first
-  std::vector<std::string> notes;         // evidence outside the ranking (accelerometer units)
-  bool configured_is_best = true;         // false: another reading fits clearly better
+  std::vector<Reading> ranked;     // best first
+  std::vector<std::string> notes;  // evidence outside the ranking (accelerometer units)
+  bool configured_is_best = true;  // false: another reading fits clearly better
 };
 
 // `imu` and `trajectory` as read with `config`'s formats. fit_positions: also compare the

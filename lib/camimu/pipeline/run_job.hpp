@@ -18,7 +18,7 @@ struct JobOutcome {
   std::vector<std::string> gate_failures;  // one line per failed gate
   std::string status;                      // ok | untrustworthy | gate-failed
   ExitCode exit_code = kExitOk;
-  double write_s = 0;                      // wall time of writing the files
+  double write_s = 0;  // wall time of writing the files
 };
 
 // The files to write for `config` into output_dir; timings unless the config says otherwise

@@ -51,9 +51,9 @@ void mat4(YAML::Emitter& e, const Eigen::Matrix4d& T) {
 }
 void stats(YAML::Emitter& e, const ResidualStats& s) {
   e << YAML::Flow << YAML::BeginMap << YAML::Key << "count" << YAML::Value << s.count << YAML::Key << "rms"
-    << YAML::Value << s.rms << YAML::Key << "mean" << YAML::Value << s.mean << YAML::Key << "median"
-    << YAML::Value << s.median << YAML::Key << "p95" << YAML::Value << s.p95 << YAML::Key << "max"
-    << YAML::Value << s.max << YAML::EndMap;
+    << YAML::Value << s.rms << YAML::Key << "mean" << YAML::Value << s.mean << YAML::Key << "median" << YAML::Value
+    << s.median << YAML::Key << "p95" << YAML::Value << s.p95 << YAML::Key << "max" << YAML::Value << s.max
+    << YAML::EndMap;
 }
 void summary(YAML::Emitter& e, const ResidualSummary& s) {
   e << YAML::BeginMap;
@@ -71,9 +71,9 @@ void summary(YAML::Emitter& e, const ResidualSummary& s) {
 void input(YAML::Emitter& e, const InputSummary& in, const char* count_key) {
   e << YAML::BeginMap << YAML::Key << "path" << YAML::Value << in.path << YAML::Key << "format" << YAML::Value
     << in.format << YAML::Key << count_key << YAML::Value << in.count << YAML::Key << "rate_hz" << YAML::Value
-    << in.rate_hz << YAML::Key << "duration_s" << YAML::Value << in.duration_s << YAML::Key << "first_ns"
-    << YAML::Value << in.first_ns << YAML::Key << "last_ns" << YAML::Value << in.last_ns << YAML::Key << "sha256"
-    << YAML::Value << in.sha256;
+    << in.rate_hz << YAML::Key << "duration_s" << YAML::Value << in.duration_s << YAML::Key << "first_ns" << YAML::Value
+    << in.first_ns << YAML::Key << "last_ns" << YAML::Value << in.last_ns << YAML::Key << "sha256" << YAML::Value
+    << in.sha256;
   if (!in.pose_rotation.empty())
     e << YAML::Key << "rotation" << YAML::Value << in.pose_rotation << YAML::Key << "position" << YAML::Value
       << in.pose_position << YAML::Comment("what the file's columns meant; converted to T_world_cam");
@@ -82,8 +82,8 @@ void input(YAML::Emitter& e, const InputSummary& in, const char* count_key) {
     e << YAML::Key << "topic" << YAML::Value << YAML::BeginMap << YAML::Key << "name" << YAML::Value << t.topic
       << YAML::Key << "type" << YAML::Value << t.type << YAML::Key << "messages" << YAML::Value << t.messages
       << YAML::Key << "stamp" << YAML::Value << t.stamp
-      << YAML::Comment(t.stamp == "header" ? "the messages' header.stamp" : "the recorder's receive time")
-      << YAML::Key << "frame_id" << YAML::Value << t.frame_id;
+      << YAML::Comment(t.stamp == "header" ? "the messages' header.stamp" : "the recorder's receive time") << YAML::Key
+      << "frame_id" << YAML::Value << t.frame_id;
     if (!t.child_frame_id.empty())
       e << YAML::Key << "child_frame_id" << YAML::Value << t.child_frame_id
         << YAML::Comment("poses are T_frame_id_child_frame_id");
@@ -129,8 +129,8 @@ void emit_estimate(YAML::Emitter& e, const CalibrationResult& r) {
   mat4(e, T);
   e << YAML::Key << "T_cam_imu" << YAML::Value << YAML::Comment("inverse of T_imu_cam");
   mat4(e, T_inv);
-  e << YAML::Key << "q_imu_cam_xyzw" << YAML::Value << YAML::Flow << YAML::BeginSeq << q.x() << q.y() << q.z()
-    << q.w() << YAML::EndSeq;
+  e << YAML::Key << "q_imu_cam_xyzw" << YAML::Value << YAML::Flow << YAML::BeginSeq << q.x() << q.y() << q.z() << q.w()
+    << YAML::EndSeq;
   e << YAML::Key << "p_imu_cam_m" << YAML::Value;
   opt_vec(e, r.p_imu_cam_m);
   e << YAML::Key << "time_offset_s" << YAML::Value << r.time_offset_s << YAML::Comment("t_imu = t_cam + time_offset_s");
@@ -197,13 +197,12 @@ void emit_observability(YAML::Emitter& e, const CalibrationResult& r) {
   e << YAML::Key << "observability" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "analysed" << YAML::Value << o.analysed;
   e << YAML::Key << "thresholds" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "weak_below"
-    << YAML::Value << o.thresholds_weak << YAML::Key << "unobservable_below" << YAML::Value
-    << o.thresholds_unobservable << YAML::Key << "single_axis_snr_below" << YAML::Value << o.thresholds_single_axis_snr
-    << YAML::EndMap;
+    << YAML::Value << o.thresholds_weak << YAML::Key << "unobservable_below" << YAML::Value << o.thresholds_unobservable
+    << YAML::Key << "single_axis_snr_below" << YAML::Value << o.thresholds_single_axis_snr << YAML::EndMap;
   e << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
   for (const auto& p : o.parameters) {
-    e << YAML::Key << p.name << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "verdict"
-      << YAML::Value << verdict_name(p.verdict) << YAML::Key << "score" << YAML::Value << p.score;
+    e << YAML::Key << p.name << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "verdict" << YAML::Value
+      << verdict_name(p.verdict) << YAML::Key << "score" << YAML::Value << p.score;
     if (!p.note.empty()) e << YAML::Key << "note" << YAML::Value << p.note;
     e << YAML::EndMap;
   }
@@ -233,9 +232,9 @@ void emit_observability(YAML::Emitter& e, const CalibrationResult& r) {
   if (!o.held_prior_dependence.empty()) {
     e << YAML::Key << "held_prior_dependence" << YAML::Value << YAML::BeginSeq;
     for (const auto& d : o.held_prior_dependence)
-      e << YAML::Flow << YAML::BeginMap << YAML::Key << "parameter" << YAML::Value << d.parameter << YAML::Key
-        << "held" << YAML::Value << d.held << YAML::Key << "parameter_unit" << YAML::Value << d.parameter_unit
-        << YAML::Key << "held_unit" << YAML::Value << d.held_unit << YAML::Key << "held_prior_sigma" << YAML::Value
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "parameter" << YAML::Value << d.parameter << YAML::Key << "held"
+        << YAML::Value << d.held << YAML::Key << "parameter_unit" << YAML::Value << d.parameter_unit << YAML::Key
+        << "held_unit" << YAML::Value << d.held_unit << YAML::Key << "held_prior_sigma" << YAML::Value
         << d.held_prior_sigma << YAML::Key << "per_held_unit" << YAML::Value << d.per_held_unit << YAML::Key
         << "shift_per_prior_sigma" << YAML::Value << d.shift_per_prior_sigma << YAML::EndMap;
     e << YAML::EndSeq;
@@ -247,10 +246,9 @@ void emit_observability(YAML::Emitter& e, const CalibrationResult& r) {
 void emit_time_alignment(YAML::Emitter& e, const CalibrationResult& r) {
   const auto& a = r.alignment;
   e << YAML::Key << "time_alignment" << YAML::Value << YAML::BeginMap << YAML::Key << "coarse_time_offset_s"
-    << YAML::Value << a.coarse_time_offset_s << YAML::Key << "peak_correlation" << YAML::Value
-    << a.peak_correlation << YAML::Key << "second_peak_correlation" << YAML::Value << a.second_peak_correlation
-    << YAML::Key << "weak_peak" << YAML::Value << a.weak_peak << YAML::Key << "search_window_s" << YAML::Value
-    << a.search_window_s;
+    << YAML::Value << a.coarse_time_offset_s << YAML::Key << "peak_correlation" << YAML::Value << a.peak_correlation
+    << YAML::Key << "second_peak_correlation" << YAML::Value << a.second_peak_correlation << YAML::Key << "weak_peak"
+    << YAML::Value << a.weak_peak << YAML::Key << "search_window_s" << YAML::Value << a.search_window_s;
   e << YAML::Key << "pose_rotation_noise_deg" << YAML::Value << a.pose_rotation_noise_deg
     << YAML::Comment("per axis, from the trajectory's own fourth differences");
   e << YAML::Key << "pose_position_noise" << YAML::Value << a.pose_position_noise
@@ -278,7 +276,9 @@ void emit_step2(YAML::Emitter& e, const CalibrationResult& r) {
   if (r.step2.poses_per_interval > 0) {
     const auto& st = r.step2;
     e << YAML::Key << "step2" << YAML::Value << YAML::BeginMap;
-    e << YAML::Comment("translation rows over intervals of this length, overlapping, on up to 4 interleaved pose chains (docs/step2_intervals.md)");
+    e << YAML::Comment(
+        "translation rows over intervals of this length, overlapping, on up to 4 interleaved pose chains "
+        "(docs/step2_intervals.md)");
     e << YAML::Key << "interval_s" << YAML::Value << st.interval_s;
     e << YAML::Key << "poses_per_interval" << YAML::Value << st.poses_per_interval;
     e << YAML::Key << "chosen_by" << YAML::Value << (st.configured ? "solver.step2_interval_s" : "data");
@@ -289,15 +289,16 @@ void emit_step2(YAML::Emitter& e, const CalibrationResult& r) {
       << YAML::Comment("white, per axis: the smaller of fourth differences and step 1's residuals");
     if (!st.candidates.empty()) {
       e << YAML::Key << "candidates" << YAML::Value
-        << YAML::Comment("row_noise: the three-frame rows' own robust scatter at each length (any noise, correlated or not); the predicted sigmas follow from it");
+        << YAML::Comment(
+               "row_noise: the three-frame rows' own robust scatter at each length (any noise, correlated or not); the "
+               "predicted sigmas follow from it");
       e << YAML::BeginSeq;
       for (const auto& c : st.candidates)
         e << YAML::Flow << YAML::BeginMap << YAML::Key << "interval_s" << YAML::Value << c.length_s << YAML::Key
           << "triplets" << YAML::Value << c.triplets << YAML::Key << "row_noise" << YAML::Value << c.row_sigma
-          << YAML::Key << "predicted_sigma_p_m" << YAML::Value << c.sigma_p_m
-          << YAML::Key << "predicted_sigma_scale_rel" << YAML::Value << c.sigma_scale_rel << YAML::Key
-          << "bias_p_m" << YAML::Value << c.bias_p_m << YAML::Key << "bias_scale_rel" << YAML::Value << c.bias_scale_rel
-          << YAML::EndMap;
+          << YAML::Key << "predicted_sigma_p_m" << YAML::Value << c.sigma_p_m << YAML::Key
+          << "predicted_sigma_scale_rel" << YAML::Value << c.sigma_scale_rel << YAML::Key << "bias_p_m" << YAML::Value
+          << c.bias_p_m << YAML::Key << "bias_scale_rel" << YAML::Value << c.bias_scale_rel << YAML::EndMap;
       e << YAML::EndSeq;
     }
     e << YAML::Key << "intervals" << YAML::Value << st.intervals;
@@ -312,14 +313,17 @@ void emit_gyro_only(YAML::Emitter& e, const CalibrationResult& r) {
     const Eigen::Quaterniond& q = *go.q_imu_cam;
     e << YAML::Key << "gyro_only" << YAML::Value << YAML::BeginMap;
     e << YAML::Comment("step 1 alone (gyro vs camera rotation); the final solve must agree within 3 sigma");
-    e << YAML::Key << "q_imu_cam_xyzw" << YAML::Value << YAML::Flow << YAML::BeginSeq << q.x() << q.y() << q.z() << q.w() << YAML::EndSeq;
+    e << YAML::Key << "q_imu_cam_xyzw" << YAML::Value << YAML::Flow << YAML::BeginSeq << q.x() << q.y() << q.z()
+      << q.w() << YAML::EndSeq;
     if (go.rotation_sigma_deg)
-      e << YAML::Key << "rotation_sigma_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq << go.rotation_sigma_deg->x()
-        << go.rotation_sigma_deg->y() << go.rotation_sigma_deg->z() << YAML::EndSeq;
+      e << YAML::Key << "rotation_sigma_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq
+        << go.rotation_sigma_deg->x() << go.rotation_sigma_deg->y() << go.rotation_sigma_deg->z() << YAML::EndSeq;
     if (go.time_offset_s) e << YAML::Key << "time_offset_s" << YAML::Value << *go.time_offset_s;
     if (go.time_offset_sigma_s) e << YAML::Key << "time_offset_sigma_s" << YAML::Value << *go.time_offset_sigma_s;
-    e << YAML::Key << "rotation_change_deg" << YAML::Value << go.rotation_change_deg << YAML::Comment("final vs gyro-only");
-    e << YAML::Key << "rotation_chi2" << YAML::Value << go.rotation_chi2 << YAML::Comment("3 dof; conflict above 14.16");
+    e << YAML::Key << "rotation_change_deg" << YAML::Value << go.rotation_change_deg
+      << YAML::Comment("final vs gyro-only");
+    e << YAML::Key << "rotation_chi2" << YAML::Value << go.rotation_chi2
+      << YAML::Comment("3 dof; conflict above 14.16");
     e << YAML::Key << "time_offset_z" << YAML::Value << go.time_offset_z << YAML::Comment("conflict above 3 in size");
     e << YAML::Key << "consistent" << YAML::Value << go.consistent;
     e << YAML::EndMap;
@@ -341,7 +345,8 @@ void emit_rotation_agreement(YAML::Emitter& e, const CalibrationResult& r) {
   e << YAML::Key << "excess_ratio" << YAML::Value << ac.excess_ratio
     << YAML::Comment("(residual - noise floor) / rotation; fails above limit");
   e << YAML::Key << "limit" << YAML::Value << ac.limit;
-  e << YAML::Key << "norm_ratio" << YAML::Value << ac.norm_ratio << YAML::Comment("|gyro rotation| / |camera rotation|");
+  e << YAML::Key << "norm_ratio" << YAML::Value << ac.norm_ratio
+    << YAML::Comment("|gyro rotation| / |camera rotation|");
   if (!ac.diagnosis.empty()) e << YAML::Key << "diagnosis" << YAML::Value << ac.diagnosis;
   e << YAML::EndMap;
 }
@@ -445,10 +450,10 @@ std::string residuals_csv(const CalibrationResult& r) {
       "outlier,vel_x_mps,vel_y_mps,vel_z_mps,pos_x_m,pos_y_m,pos_z_m\n";
   char line[512];
   for (const auto& row : r.interval_residuals) {
-    int n = std::snprintf(line, sizeof line, "%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d", row.t_s,
-                          row.rotation_before_deg.x(), row.rotation_before_deg.y(), row.rotation_before_deg.z(),
-                          row.rotation_after_deg.x(), row.rotation_after_deg.y(), row.rotation_after_deg.z(),
-                          row.outlier ? 1 : 0);
+    int n =
+        std::snprintf(line, sizeof line, "%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d", row.t_s, row.rotation_before_deg.x(),
+                      row.rotation_before_deg.y(), row.rotation_before_deg.z(), row.rotation_after_deg.x(),
+                      row.rotation_after_deg.y(), row.rotation_after_deg.z(), row.outlier ? 1 : 0);
     out.append(line, n);
     if (row.has_translation) {
       n = std::snprintf(line, sizeof line, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", row.velocity_after_mps.x(),

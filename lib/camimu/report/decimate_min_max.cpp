@@ -23,7 +23,8 @@ Decimated decimate_min_max(const std::vector<double>& x, const std::vector<std::
   while (i < n) {
     const size_t b = std::min(buckets - 1, static_cast<size_t>((x[i] - x0) / span * static_cast<double>(buckets)));
     size_t e = i + 1;
-    while (e < n && std::min(buckets - 1, static_cast<size_t>((x[e] - x0) / span * static_cast<double>(buckets))) == b) ++e;
+    while (e < n && std::min(buckets - 1, static_cast<size_t>((x[e] - x0) / span * static_cast<double>(buckets))) == b)
+      ++e;
     // Bucket [i, e): two points, at its first and last x.
     d.x.push_back(x[i]);
     d.x.push_back(x[e - 1]);

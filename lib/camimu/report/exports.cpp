@@ -30,7 +30,9 @@ std::string num(double v) {
 }
 
 double total_offset_s(const CalibrationResult& r) { return r.clock_offset_s + r.time_offset_s; }
-int64_t total_offset_ns(const CalibrationResult& r) { return static_cast<int64_t>(std::llround(total_offset_s(r) * 1e9)); }
+int64_t total_offset_ns(const CalibrationResult& r) {
+  return static_cast<int64_t>(std::llround(total_offset_s(r) * 1e9));
+}
 
 std::string header_line(const std::string& what) {
   return "# " + what + " written by camimu " + std::string(kVersion) + ".\n";
@@ -97,9 +99,10 @@ std::string openvins_yaml(const CalibrationResult& r) {
 std::string vins_fusion_yaml(const CalibrationResult& r) {
   std::string s = "%YAML:1.0\n";
   s += header_line("VINS-Fusion camera-IMU extrinsic and time offset (merge into your VINS config)");
-  s += "# body_T_cam0 maps cam0 coordinates into the body (IMU) frame: p_imu = body_T_cam0 * p_cam (camimu T_imu_cam).\n"
-       "# td [s]: image clock + td = IMU clock, i.e. t_imu = t_cam + td (camimu time_offset_s, same sign).\n"
-       "# Set estimate_extrinsic: 0 to keep body_T_cam0 fixed, estimate_td: 0 to keep td fixed.\n";
+  s +=
+      "# body_T_cam0 maps cam0 coordinates into the body (IMU) frame: p_imu = body_T_cam0 * p_cam (camimu T_imu_cam).\n"
+      "# td [s]: image clock + td = IMU clock, i.e. t_imu = t_cam + td (camimu time_offset_s, same sign).\n"
+      "# Set estimate_extrinsic: 0 to keep body_T_cam0 fixed, estimate_td: 0 to keep td fixed.\n";
   s += rotation_only_note(r) + clock_note(r);
   s += opencv_matrix("body_T_cam0", T_imu_cam_matrix(r), "d");
   s += "td: " + num(total_offset_s(r)) + "\n";
@@ -132,7 +135,8 @@ std::string orbslam3_yaml(const CalibrationResult& r) {
   s += header_line("ORB-SLAM3 settings fragment (File.version \"1.0\"; merge into your settings file)");
   s += "# IMU.T_b_c1 maps camera-1 coordinates into the body (IMU) frame: p_imu = T_b_c1 * p_cam (camimu T_imu_cam).\n";
   s += "# ORB-SLAM3 has no camera-IMU time-offset parameter: apply the offset to the timestamps yourself.\n"
-       "# camimu estimated t_imu = t_cam + " + num(dt_s) + " s (" + std::to_string(total_offset_ns(r)) +
+       "# camimu estimated t_imu = t_cam + " +
+       num(dt_s) + " s (" + std::to_string(total_offset_ns(r)) +
        " ns): add this to every image\n"
        "# timestamp (or subtract it from every IMU timestamp) before feeding the data to ORB-SLAM3.\n";
   s += rotation_only_note(r) + clock_note(r);
@@ -177,8 +181,8 @@ void json_scalar(std::string& out, const YAML::Node& n) {
   // YAML numbers JSON spells differently ("+1", "1.", ".5", "1e5"): normalise; inf/nan -> null.
   char* end = nullptr;
   const double d = std::strtod(v.c_str(), &end);
-  const bool yaml_special = v == ".inf" || v == "-.inf" || v == "+.inf" || v == ".nan" || v == ".NaN" || v == ".Inf" ||
-                            v == "-.Inf";
+  const bool yaml_special =
+      v == ".inf" || v == "-.inf" || v == "+.inf" || v == ".nan" || v == ".NaN" || v == ".Inf" || v == "-.Inf";
   if (yaml_special) return void(out += "null");
   if (!v.empty() && end == v.c_str() + v.size() && v.find_first_of("0123456789") != std::string::npos) {
     if (!std::isfinite(d)) return void(out += "null");

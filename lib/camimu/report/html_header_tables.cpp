@@ -40,8 +40,8 @@ void result_table(std::string& h, const CalibrationResult& r) {
   row(h, "T_imu_cam", matrix_html(T_imu_cam_matrix(r)),
       "p_imu = T_imu_cam * p_cam (camera pose in the IMU frame; Kalibr's T_cam_imu is its inverse)" +
           std::string(r.p_imu_cam_m ? "" : "; translation not estimated (0)"));
-  row(h, "q_imu_cam_xyzw", code(fmt(q.x(), "%.9f") + ", " + fmt(q.y(), "%.9f") + ", " + fmt(q.z(), "%.9f") + ", " +
-                                fmt(q.w(), "%.9f")),
+  row(h, "q_imu_cam_xyzw",
+      code(fmt(q.x(), "%.9f") + ", " + fmt(q.y(), "%.9f") + ", " + fmt(q.z(), "%.9f") + ", " + fmt(q.w(), "%.9f")),
       "Hamilton, order x, y, z, w");
   row(h, "p_imu_cam_m", code(opt3(r.p_imu_cam_m, "%.6f")), "camera origin in the IMU frame, metres");
   row(h, "time_offset_s", code(fmt(r.time_offset_s, "%.9f")) + " (" + fmt(r.time_offset_s * 1e3, "%.4f") + " ms)",
@@ -53,7 +53,8 @@ void result_table(std::string& h, const CalibrationResult& r) {
   row(h, "gravity_world_mps2", code(opt3(r.gravity_world_mps2)),
       r.gravity_world_mps2 ? "trajectory world frame, |g| = " + fmt(r.gravity_world_mps2->norm()) : "");
   if (r.gravity_norm_linear_init_mps2)
-    row(h, "gravity_norm_linear_init_mps2", code(fmt(*r.gravity_norm_linear_init_mps2)), "data check from the linear init");
+    row(h, "gravity_norm_linear_init_mps2", code(fmt(*r.gravity_norm_linear_init_mps2)),
+        "data check from the linear init");
   row(h, "scale", code(fmt(r.scale, "%.9g")), "metric = scale * trajectory units (" + r.scale_mode + ")");
   h += "</table></section>\n";
 }
@@ -77,14 +78,17 @@ void residual_stats_table(std::string& h, const CalibrationResult& r) {
        "initial guess, after = at the solution; outliers: whitened norm beyond the robust-loss scale.</p>"
        "<table class=\"grid\"><tr><th>residual</th><th></th><th>count</th><th>rms</th><th>mean</th>"
        "<th>median</th><th>p95</th><th>max</th><th>rms per axis</th><th>outliers</th></tr>\n";
-  stats_rows(h, "rotation [" + (r.rotation_residuals.unit.empty() ? std::string("deg") : r.rotation_residuals.unit) + "]",
+  stats_rows(h,
+             "rotation [" + (r.rotation_residuals.unit.empty() ? std::string("deg") : r.rotation_residuals.unit) + "]",
              r.rotation_residuals);
   if (r.position_residuals)
-    stats_rows(h, "position [" + (r.position_residuals->unit.empty() ? std::string("m") : r.position_residuals->unit) + "]",
-               *r.position_residuals);
+    stats_rows(
+        h, "position [" + (r.position_residuals->unit.empty() ? std::string("m") : r.position_residuals->unit) + "]",
+        *r.position_residuals);
   if (r.velocity_residuals)
-    stats_rows(h, "velocity [" + (r.velocity_residuals->unit.empty() ? std::string("mps") : r.velocity_residuals->unit) + "]",
-               *r.velocity_residuals);
+    stats_rows(
+        h, "velocity [" + (r.velocity_residuals->unit.empty() ? std::string("mps") : r.velocity_residuals->unit) + "]",
+        *r.velocity_residuals);
   h += "</table></section>\n";
 }
 
@@ -104,8 +108,8 @@ void inputs_table(std::string& h, const CalibrationResult& r) {
     h += "<table class=\"grid\"><tr><th>IMU stream</th><th>path</th><th>samples</th><th>rate [Hz]</th>"
          "<th>jitter [ms]</th><th>longest step [s]</th><th>gaps</th><th>gyro samples without accel</th></tr>\n";
     for (const StreamStats& st : r.imu.streams)
-      h += "<tr><th>" + esc(st.name) + "</th><td>" + code(st.path) + "</td><td>" + std::to_string(st.count) + "</td><td>" +
-           fmt(st.rate_hz, "%.2f") + "</td><td>" + fmt(1e3 * st.jitter_s, "%.3g") + "</td><td>" +
+      h += "<tr><th>" + esc(st.name) + "</th><td>" + code(st.path) + "</td><td>" + std::to_string(st.count) +
+           "</td><td>" + fmt(st.rate_hz, "%.2f") + "</td><td>" + fmt(1e3 * st.jitter_s, "%.3g") + "</td><td>" +
            fmt(st.longest_step_s, "%.4g") + "</td><td>" + std::to_string(st.gaps) + "</td><td>" +
            (st.name == "gyro" ? std::to_string(st.dropped) : std::string("-")) + "</td></tr>\n";
     h += "</table>";
@@ -141,8 +145,9 @@ void solver_table(std::string& h, const CalibrationResult& r) {
       std::to_string(sv.intervals_dropped_gap) + " dropped (IMU gap), " + std::to_string(sv.intervals_dropped_span) +
           " dropped (outside the IMU span)");
   const auto& a = r.alignment;
-  row(h, "time alignment", "coarse " + code(fmt(a.coarse_time_offset_s, "%.6f")) + " s, peak correlation " +
-                               fmt(a.peak_correlation, "%.4f") + ", second peak " + fmt(a.second_peak_correlation, "%.4f"),
+  row(h, "time alignment",
+      "coarse " + code(fmt(a.coarse_time_offset_s, "%.6f")) + " s, peak correlation " +
+          fmt(a.peak_correlation, "%.4f") + ", second peak " + fmt(a.second_peak_correlation, "%.4f"),
       std::string(a.weak_peak ? "WEAK / ambiguous peak; " : "") + "search window +-" + fmt(a.search_window_s) + " s");
   h += "</table></section>\n";
 }
@@ -154,11 +159,14 @@ void checks_table(std::string& h, const CalibrationResult& r) {
   std::string rejected = std::to_string(a.rejected_poses);
   if (!a.rejected_pose_t_s.empty()) {
     rejected += " (at";
-    for (size_t k = 0; k < a.rejected_pose_t_s.size() && k < 10; ++k) rejected += " " + fmt(a.rejected_pose_t_s[k], "%.2f");
+    for (size_t k = 0; k < a.rejected_pose_t_s.size() && k < 10; ++k)
+      rejected += " " + fmt(a.rejected_pose_t_s[k], "%.2f");
     rejected += a.rejected_pose_t_s.size() > 10 ? " ... s)" : " s)";
   }
-  row(h, "glitch poses left out", rejected, "jumps away from both neighbours beyond noise and motion, before the alignment");
-  row(h, "pose noise", fmt(a.pose_rotation_noise_deg, "%.4f") + " deg, " + fmt(a.pose_position_noise, "%.3g") + " units",
+  row(h, "glitch poses left out", rejected,
+      "jumps away from both neighbours beyond noise and motion, before the alignment");
+  row(h, "pose noise",
+      fmt(a.pose_rotation_noise_deg, "%.4f") + " deg, " + fmt(a.pose_position_noise, "%.3g") + " units",
       "per axis, from the trajectory's fourth differences");
   if (a.scan_half_width_s > 0)
     row(h, "offset scan", code(fmt(a.scan_time_offset_s, "%.6f")) + " s",
@@ -168,9 +176,10 @@ void checks_table(std::string& h, const CalibrationResult& r) {
   row(h, "rotation agreement",
       std::string(ac.agree ? "" : "<span class=\"badge bad\">fails</span> ") + fmt(100 * ac.excess_ratio, "%.2f") +
           " % beyond noise (limit " + fmt(100 * ac.limit, "%.0f") + " %)",
-      "windows of " + fmt(ac.window_s, "%.3f") + " s: residual " + fmt(ac.median_residual_deg, "%.4f") + " deg, noise " +
-          fmt(ac.noise_floor_deg, "%.4f") + " deg, camera rotation " + fmt(ac.median_rotation_deg, "%.3f") +
-          " deg; gyro/camera norm ratio " + fmt(ac.norm_ratio, "%.3f") + (ac.diagnosis.empty() ? "" : "; " + esc(ac.diagnosis)));
+      "windows of " + fmt(ac.window_s, "%.3f") + " s: residual " + fmt(ac.median_residual_deg, "%.4f") +
+          " deg, noise " + fmt(ac.noise_floor_deg, "%.4f") + " deg, camera rotation " +
+          fmt(ac.median_rotation_deg, "%.3f") + " deg; gyro/camera norm ratio " + fmt(ac.norm_ratio, "%.3f") +
+          (ac.diagnosis.empty() ? "" : "; " + esc(ac.diagnosis)));
   if (r.gyro_only.q_imu_cam)
     row(h, "gyro-only agreement",
         std::string(r.gyro_only.consistent ? "" : "<span class=\"badge bad\">conflict</span> ") + "rotation chi2 " +
@@ -178,9 +187,11 @@ void checks_table(std::string& h, const CalibrationResult& r) {
             fmt(r.gyro_only.time_offset_z, "%.2f") + " sigma (limit " + fmt(kGyroOnlyMaxOffsetZ, "%.0f") + ")",
         "final solve vs step 1 alone: R moved " + fmt(r.gyro_only.rotation_change_deg, "%.4f") + " deg");
   if (r.step2.poses_per_interval > 0)
-    row(h, "step-2 rows", fmt(r.step2.interval_s, "%.3f") + " s (" + std::to_string(r.step2.poses_per_interval) + " pose steps)",
+    row(h, "step-2 rows",
+        fmt(r.step2.interval_s, "%.3f") + " s (" + std::to_string(r.step2.poses_per_interval) + " pose steps)",
         std::string(r.step2.configured ? "solver.step2_interval_s" : "chosen from the data") + ", " +
-            std::to_string(r.step2.intervals) + " rows; linear start over " + fmt(r.step2.linear_init_window_s, "%.1f") + " s windows");
+            std::to_string(r.step2.intervals) + " rows; linear start over " +
+            fmt(r.step2.linear_init_window_s, "%.1f") + " s windows");
   if (!r.sigma.correlation_time.empty()) {
     std::string taus;
     for (const auto& [name, tau] : r.sigma.correlation_time)

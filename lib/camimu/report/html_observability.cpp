@@ -26,11 +26,13 @@ std::string observability_section(const CalibrationResult& r) {
   std::string h = "<section id=\"observability\"><h2>6. Observability and excitation</h2>";
   if (!o.analysed) return h + "<p class=\"note\">not analysed</p></section>\n";
   h += "<p class=\"note\">score: information along the parameter relative to the best-determined direction "
-       "(1 = best); weak below " + fmt(o.thresholds_weak) + ", unobservable below " + fmt(o.thresholds_unobservable) +
+       "(1 = best); weak below " +
+       fmt(o.thresholds_weak) + ", unobservable below " + fmt(o.thresholds_unobservable) +
        ".</p><table class=\"grid\"><tr><th>parameter</th><th>verdict</th><th>score</th><th>note</th></tr>\n";
   for (const auto& p : o.parameters)
     h += "<tr><td>" + code(p.name) + "</td><td><span class=\"badge " + verdict_class(p.verdict) + "\">" +
-         esc(verdict_name(p.verdict)) + "</span></td><td>" + fmt(p.score, "%.3g") + "</td><td>" + esc(p.note) + "</td></tr>\n";
+         esc(verdict_name(p.verdict)) + "</span></td><td>" + fmt(p.score, "%.3g") + "</td><td>" + esc(p.note) +
+         "</td></tr>\n";
   h += "</table>";
   if (!o.weakest_directions.empty()) {
     h += "<h3>Weakest directions</h3><table class=\"grid\"><tr><th>lambda / lambda_max</th><th>direction</th></tr>";
@@ -50,10 +52,12 @@ std::string observability_section(const CalibrationResult& r) {
   axis_row("angular acceleration rms [rad/s^2]", o.angular_accel_rms_radps2);
   h += "</table>";
   if (o.single_axis_analysed) {
-    h += "<p class=\"note\">Single-axis check: rotation across the dominant axis [" + fmt(o.rotation_axis_imu.x(), "%.3g") +
-         ", " + fmt(o.rotation_axis_imu.y(), "%.3g") + ", " + fmt(o.rotation_axis_imu.z(), "%.3g") + "] (IMU frame) " +
-         fmt(o.off_axis_rate_snr, "%.3g") + "x the gyro noise";
-    if (o.cross_axis_accel_snr) h += ", acceleration across it " + fmt(*o.cross_axis_accel_snr, "%.3g") + "x the accelerometer noise";
+    h += "<p class=\"note\">Single-axis check: rotation across the dominant axis [" +
+         fmt(o.rotation_axis_imu.x(), "%.3g") + ", " + fmt(o.rotation_axis_imu.y(), "%.3g") + ", " +
+         fmt(o.rotation_axis_imu.z(), "%.3g") + "] (IMU frame) " + fmt(o.off_axis_rate_snr, "%.3g") +
+         "x the gyro noise";
+    if (o.cross_axis_accel_snr)
+      h += ", acceleration across it " + fmt(*o.cross_axis_accel_snr, "%.3g") + "x the accelerometer noise";
     h += ". Both below " + fmt(o.thresholds_single_axis_snr, "%.3g") +
          ": R_imu_cam, gravity and the lever arm about that axis are not determined (docs/observability.md).</p>";
   }

@@ -36,9 +36,11 @@ std::string report_html(const CalibrationResult& r, const HtmlReportOptions& opt
   h += "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'unsafe-inline'; "
        "style-src 'unsafe-inline'; img-src data:\">\n";
   h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  h += "<meta name=\"generator\" content=\"camimu " + esc(kVersion) + ", uPlot " + report_assets::kUplotVersion + "\">\n";
+  h += "<meta name=\"generator\" content=\"camimu " + esc(kVersion) + ", uPlot " + report_assets::kUplotVersion +
+       "\">\n";
   h += "<title>camimu report: " + esc(r.status) + "</title>\n";
-  h += "<script>window.__camimuErrors=[];window.onerror=function(m,s,l){window.__camimuErrors.push(String(m)+' (line '+l+')');};</script>\n";
+  h += "<script>window.__camimuErrors=[];window.onerror=function(m,s,l){window.__camimuErrors.push(String(m)+' (line "
+       "'+l+')');};</script>\n";
   h += "<style>\n";
   append_chunks(h, report_assets::kUplotCssChunks);
   append_chunks(h, report_assets::kReportCssChunks);
@@ -48,7 +50,8 @@ std::string report_html(const CalibrationResult& r, const HtmlReportOptions& opt
        ". Conventions: T_a_b maps frame b into frame a (p_a = T_a_b * p_b); Hamilton quaternions; "
        "t_imu = t_cam + time_offset_s. Plots: drag to zoom (time plots zoom together), double-click to reset. "
        "See docs/report.md.</p>\n";
-  h += "<noscript><p><b>JavaScript is off: the tables below are complete, the plots need JavaScript.</b></p></noscript>\n";
+  h += "<noscript><p><b>JavaScript is off: the tables below are complete, the plots need "
+       "JavaScript.</b></p></noscript>\n";
   h += html::header_tables(r);
   h += html::plot_sections(plan);
   h += html::observability_section(r);

@@ -34,9 +34,7 @@ std::string fmt3(const Eigen::Vector3d& v, const char* f) {
 std::string opt3(const std::optional<Eigen::Vector3d>& v, const char* f) {
   return v ? fmt3(*v, f) : std::string("not estimated");
 }
-std::string opt1(const std::optional<double>& v, const char* f) {
-  return v ? fmt(*v, f) : std::string("n/a");
-}
+std::string opt1(const std::optional<double>& v, const char* f) { return v ? fmt(*v, f) : std::string("n/a"); }
 
 void row(std::string& h, const std::string& name, const std::string& value_html, const std::string& note) {
   h += "<tr><th>" + esc(name) + "</th><td>" + value_html + "</td><td class=\"note\">" + esc(note) + "</td></tr>\n";

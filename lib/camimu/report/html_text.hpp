@@ -10,10 +10,10 @@ namespace camimu::html {
 
 std::string esc(const std::string& s);  // & < > " ' as entities
 std::string fmt(double v, const char* f = "%.6g");
-std::string fmt3(const Eigen::Vector3d& v, const char* f = "%.6g");  // "[x, y, z]"
+std::string fmt3(const Eigen::Vector3d& v, const char* f = "%.6g");                 // "[x, y, z]"
 std::string opt3(const std::optional<Eigen::Vector3d>& v, const char* f = "%.6g");  // or "not estimated"
 std::string opt1(const std::optional<double>& v, const char* f = "%.6g");           // or "n/a"
-std::string code(const std::string& s);  // <code>escaped</code>
+std::string code(const std::string& s);                                             // <code>escaped</code>
 // One <tr> of a "kv" table: escaped name, value as given (HTML), escaped note.
 void row(std::string& h, const std::string& name, const std::string& value_html, const std::string& note = "");
 // The items as an escaped <ul> (with `ul_class` when not empty), or a "none" note when empty.

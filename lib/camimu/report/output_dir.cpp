@@ -46,7 +46,8 @@ StagedOutputDir::StagedOutputDir(std::string final_dir) : final_dir_(std::move(f
   if (ec) throw InputError(target.parent_path().string(), 0, "", "cannot create the output directory: " + ec.message());
   if (fs::exists(target) && !fs::is_directory(target))
     throw InputError(target.string(), 0, "", "output path exists and is not a directory");
-  staging_dir_ = (target.parent_path() / ("." + target.filename().string() + ".camimu-tmp-" + unique_suffix())).string();
+  staging_dir_ =
+      (target.parent_path() / ("." + target.filename().string() + ".camimu-tmp-" + unique_suffix())).string();
   fs::create_directory(staging_dir_, ec);
   if (ec) throw InputError(staging_dir_, 0, "", "cannot create a staging directory: " + ec.message());
   final_dir_ = target.string();
@@ -59,7 +60,9 @@ StagedOutputDir::~StagedOutputDir() {
   }
 }
 
-std::string StagedOutputDir::staging_path(const std::string& name) const { return (fs::path(staging_dir_) / name).string(); }
+std::string StagedOutputDir::staging_path(const std::string& name) const {
+  return (fs::path(staging_dir_) / name).string();
+}
 
 void StagedOutputDir::write(const std::string& name, const std::string& content) {
   write_and_sync(staging_path(name), content);

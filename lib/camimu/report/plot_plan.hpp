@@ -7,7 +7,9 @@ namespace camimu {
 
 struct PlotPlan {
   bool rates = false, corr = false, rot = false, step2 = false, excitation = false;
-  int count() const { return (rates ? 5 : 0) + (corr ? 1 : 0) + (rot ? 2 : 0) + (step2 ? 2 : 0) + (excitation ? 1 : 0); }
+  int count() const {
+    return (rates ? 5 : 0) + (corr ? 1 : 0) + (rot ? 2 : 0) + (step2 ? 2 : 0) + (excitation ? 1 : 0);
+  }
 };
 
 PlotPlan plot_plan(const CalibrationResult& r);

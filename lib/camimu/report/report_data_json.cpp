@@ -20,10 +20,28 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // '&' so the text can sit inside a <script> element), non-finite numbers written as null.
 class Json {
  public:
-  Json& begin_object() { prefix(); out_ += '{'; first_.push_back(true); return *this; }
-  Json& end_object() { out_ += '}'; first_.pop_back(); return *this; }
-  Json& begin_array() { prefix(); out_ += '['; first_.push_back(true); return *this; }
-  Json& end_array() { out_ += ']'; first_.pop_back(); return *this; }
+  Json& begin_object() {
+    prefix();
+    out_ += '{';
+    first_.push_back(true);
+    return *this;
+  }
+  Json& end_object() {
+    out_ += '}';
+    first_.pop_back();
+    return *this;
+  }
+  Json& begin_array() {
+    prefix();
+    out_ += '[';
+    first_.push_back(true);
+    return *this;
+  }
+  Json& end_array() {
+    out_ += ']';
+    first_.pop_back();
+    return *this;
+  }
   Json& key(const std::string& k) {
     prefix();
     quote(k);
@@ -31,9 +49,21 @@ class Json {
     after_key_ = true;
     return *this;
   }
-  Json& str(const std::string& s) { prefix(); quote(s); return *this; }
-  Json& boolean(bool b) { prefix(); out_ += b ? "true" : "false"; return *this; }
-  Json& null() { prefix(); out_ += "null"; return *this; }
+  Json& str(const std::string& s) {
+    prefix();
+    quote(s);
+    return *this;
+  }
+  Json& boolean(bool b) {
+    prefix();
+    out_ += b ? "true" : "false";
+    return *this;
+  }
+  Json& null() {
+    prefix();
+    out_ += "null";
+    return *this;
+  }
   Json& num(double v, int digits = 10) {
     prefix();
     if (!std::isfinite(v)) {
@@ -47,7 +77,11 @@ class Json {
     out_.append(buf, res.ptr);
     return *this;
   }
-  Json& integer(long long v) { prefix(); out_ += std::to_string(v); return *this; }
+  Json& integer(long long v) {
+    prefix();
+    out_ += std::to_string(v);
+    return *this;
+  }
   Json& numbers(const std::vector<double>& v, int digits) {
     begin_array();
     for (double d : v) num(d, digits);

@@ -9,7 +9,6 @@
 namespace camimu::sim {
 namespace {
 
-
 // x(t) = sum_k A_k sin(w_k t + ph_k), w_k = 2 pi f_k, and its first two time derivatives:
 //   x'(t) = sum_k A_k w_k cos(w_k t + ph_k),  x''(t) = -sum_k A_k w_k^2 sin(w_k t + ph_k).
 struct Derivatives {

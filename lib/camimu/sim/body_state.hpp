@@ -11,7 +11,7 @@ struct BodyState {
   Eigen::Vector3d p_world_imu_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_world_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d a_world_mps2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d omega_imu_radps = Eigen::Vector3d::Zero();       // angular velocity, body frame
+  Eigen::Vector3d omega_imu_radps = Eigen::Vector3d::Zero();          // angular velocity, body frame
   Eigen::Vector3d specific_force_imu_mps2 = Eigen::Vector3d::Zero();  // what an ideal accel reads
 };
 

@@ -10,7 +10,9 @@
 
 namespace camimu::sim {
 
-int64_t clock_offset_ns(const SimConfig& c) { return static_cast<int64_t>(std::llround(c.camera.clock_offset_s * 1e9)); }
+int64_t clock_offset_ns(const SimConfig& c) {
+  return static_cast<int64_t>(std::llround(c.camera.clock_offset_s * 1e9));
+}
 
 // A camera stamp t_cam describes the IMU instant t_cam + clock_offset + time_offset.
 double imu_time_of_camera_stamp_s(const SimConfig& c, int64_t t_cam_ns) {
@@ -39,8 +41,8 @@ Trajectory generate_trajectory(const SimConfig& c, Truth& truth) {
   const double margin_s = std::max(cc.margin_s, std::abs(cc.time_offset_s) + 0.1);
   const int64_t margin_ns = static_cast<int64_t>(std::llround(margin_s * 1e9));
   const int64_t frames = static_cast<int64_t>(std::floor((c.duration_s - 2.0 * margin_s) * cc.rate_hz + 1e-9)) + 1;
-  const int64_t cam_start_ns = c.imu.start_ns + margin_ns - clock_offset_ns(c) -
-                               static_cast<int64_t>(std::llround(cc.time_offset_s * 1e9));
+  const int64_t cam_start_ns =
+      c.imu.start_ns + margin_ns - clock_offset_ns(c) - static_cast<int64_t>(std::llround(cc.time_offset_s * 1e9));
 
   const Eigen::Matrix3d R_traj_world = lie::exp(c.trajectory_world.rotation_rad);
   const Eigen::Vector3d& p_traj_world_m = c.trajectory_world.p_traj_world_m;
@@ -58,13 +60,15 @@ Trajectory generate_trajectory(const SimConfig& c, Truth& truth) {
   out.poses.reserve(static_cast<size_t>(frames));
   size_t dropped = 0;
   for (int64_t k = 0; k < frames; ++k) {
-    const int64_t t_cam_ns = cam_start_ns + static_cast<int64_t>(std::llround(static_cast<double>(k) * 1e9 / cc.rate_hz));
+    const int64_t t_cam_ns =
+        cam_start_ns + static_cast<int64_t>(std::llround(static_cast<double>(k) * 1e9 / cc.rate_hz));
     const BodyState s = body_state(c, imu_time_of_camera_stamp_s(c, t_cam_ns));
     const Eigen::Matrix3d R_world_cam = s.R_world_imu * cc.R_imu_cam;
     const Eigen::Vector3d p_world_cam_m = s.R_world_imu * cc.p_imu_cam_m + s.p_world_imu_m;
 
     Eigen::Matrix3d R_traj_cam = R_traj_world * R_world_cam * lie::exp(sigma_r_rad * normal3(noise_rng, n01));
-    Eigen::Vector3d p_traj_cam_m = R_traj_world * p_world_cam_m + p_traj_world_m + cc.position_noise_m * normal3(noise_rng, n01);
+    Eigen::Vector3d p_traj_cam_m =
+        R_traj_world * p_world_cam_m + p_traj_world_m + cc.position_noise_m * normal3(noise_rng, n01);
 
     const bool outlier = u01(outlier_rng) < cc.outlier_fraction;
     const Eigen::Vector3d jump_axis = random_unit(outlier_rng, o01);

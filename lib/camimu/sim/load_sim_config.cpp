@@ -68,10 +68,11 @@ class Reader {
     for (const auto& item : n) {
       Sinusoid s;
       bool has_amplitude = false;
-      each_key(item, key,
-               {{amp_key, [&](const YAML::Node& v) { s.amplitude = vec3(v, key + "." + amp_key), has_amplitude = true; }},
-                {"frequency_hz", [&](const YAML::Node& v) { s.frequency_hz = scalar<double>(v, key + ".frequency_hz"); }},
-                {"phase_rad", [&](const YAML::Node& v) { s.phase_rad = scalar<double>(v, key + ".phase_rad"); }}});
+      each_key(
+          item, key,
+          {{amp_key, [&](const YAML::Node& v) { s.amplitude = vec3(v, key + "." + amp_key), has_amplitude = true; }},
+           {"frequency_hz", [&](const YAML::Node& v) { s.frequency_hz = scalar<double>(v, key + ".frequency_hz"); }},
+           {"phase_rad", [&](const YAML::Node& v) { s.phase_rad = scalar<double>(v, key + ".phase_rad"); }}});
       if (!has_amplitude) fail(item, key + "." + amp_key, "missing required key");
       out.push_back(s);
     }
@@ -85,13 +86,18 @@ class Reader {
 };
 
 void read_motion(const Reader& r, const YAML::Node& n, MotionConfig& m) {
-  r.each_key(n, "motion",
-             {{"axis", [&](const YAML::Node& v) { m.axis = r.vec3(v, "motion.axis"); }},
-              {"rotation_offset_rad", [&](const YAML::Node& v) { m.rotation_offset_rad = r.vec3(v, "motion.rotation_offset_rad"); }},
-              {"rotation_rate_radps", [&](const YAML::Node& v) { m.rotation_rate_radps = r.vec3(v, "motion.rotation_rate_radps"); }},
-              {"rotation_terms", [&](const YAML::Node& v) { m.rotation_terms_rad = r.terms(v, "motion.rotation_terms", "amplitude_rad"); }},
-              {"position_offset_m", [&](const YAML::Node& v) { m.position_offset_m = r.vec3(v, "motion.position_offset_m"); }},
-              {"position_terms", [&](const YAML::Node& v) { m.position_terms_m = r.terms(v, "motion.position_terms", "amplitude_m"); }}});
+  r.each_key(
+      n, "motion",
+      {{"axis", [&](const YAML::Node& v) { m.axis = r.vec3(v, "motion.axis"); }},
+       {"rotation_offset_rad",
+        [&](const YAML::Node& v) { m.rotation_offset_rad = r.vec3(v, "motion.rotation_offset_rad"); }},
+       {"rotation_rate_radps",
+        [&](const YAML::Node& v) { m.rotation_rate_radps = r.vec3(v, "motion.rotation_rate_radps"); }},
+       {"rotation_terms",
+        [&](const YAML::Node& v) { m.rotation_terms_rad = r.terms(v, "motion.rotation_terms", "amplitude_rad"); }},
+       {"position_offset_m", [&](const YAML::Node& v) { m.position_offset_m = r.vec3(v, "motion.position_offset_m"); }},
+       {"position_terms",
+        [&](const YAML::Node& v) { m.position_terms_m = r.terms(v, "motion.position_terms", "amplitude_m"); }}});
   if (m.axis.norm() <= 0.0) r.fail(n, "motion.axis", "must be non-zero");
 }
 
@@ -115,9 +121,10 @@ void read_imu(const Reader& r, const YAML::Node& n, ImuSimConfig& c) {
     c.gaps.clear();
     for (const auto& item : v) {
       ImuGapSpec g;
-      r.each_key(item, "imu.gaps",
-                 {{"start_s", [&](const YAML::Node& x) { g.start_s = r.scalar<double>(x, "imu.gaps.start_s"); }},
-                  {"duration_s", [&](const YAML::Node& x) { g.duration_s = r.scalar<double>(x, "imu.gaps.duration_s"); }}});
+      r.each_key(
+          item, "imu.gaps",
+          {{"start_s", [&](const YAML::Node& x) { g.start_s = r.scalar<double>(x, "imu.gaps.start_s"); }},
+           {"duration_s", [&](const YAML::Node& x) { g.duration_s = r.scalar<double>(x, "imu.gaps.duration_s"); }}});
       c.gaps.push_back(g);
     }
   };
@@ -126,8 +133,9 @@ void read_imu(const Reader& r, const YAML::Node& n, ImuSimConfig& c) {
 
 void read_camera(const Reader& r, const YAML::Node& n, CameraSimConfig& c) {
   auto num = [&](double& out, const std::string& key) {
-    return std::make_pair(key, std::function<void(const YAML::Node&)>(
-                                   [&out, &r, key](const YAML::Node& v) { out = r.scalar<double>(v, "camera." + key); }));
+    return std::make_pair(key, std::function<void(const YAML::Node&)>([&out, &r, key](const YAML::Node& v) {
+                            out = r.scalar<double>(v, "camera." + key);
+                          }));
   };
   Handlers h = {num(c.rate_hz, "rate_hz"),
                 num(c.margin_s, "margin_s"),
@@ -148,8 +156,9 @@ void read_camera(const Reader& r, const YAML::Node& n, CameraSimConfig& c) {
   };
   h["q_imu_cam_xyzw"] = [&](const YAML::Node& v) {
     if (!v.IsSequence() || v.size() != 4) r.fail(v, "camera.q_imu_cam_xyzw", "expected [x, y, z, w]");
-    Eigen::Quaterniond q(r.scalar<double>(v[3], "camera.q_imu_cam_xyzw"), r.scalar<double>(v[0], "camera.q_imu_cam_xyzw"),
-                         r.scalar<double>(v[1], "camera.q_imu_cam_xyzw"), r.scalar<double>(v[2], "camera.q_imu_cam_xyzw"));
+    Eigen::Quaterniond q(
+        r.scalar<double>(v[3], "camera.q_imu_cam_xyzw"), r.scalar<double>(v[0], "camera.q_imu_cam_xyzw"),
+        r.scalar<double>(v[1], "camera.q_imu_cam_xyzw"), r.scalar<double>(v[2], "camera.q_imu_cam_xyzw"));
     if (std::abs(q.norm() - 1.0) > 1e-6) r.fail(v, "camera.q_imu_cam_xyzw", "quaternion is not unit norm");
     c.R_imu_cam = q.normalized().toRotationMatrix();
     has_q = true;
@@ -160,10 +169,12 @@ void read_camera(const Reader& r, const YAML::Node& n, CameraSimConfig& c) {
 }
 
 void read_trajectory_world(const Reader& r, const YAML::Node& n, TrajectoryWorldConfig& c) {
-  r.each_key(n, "trajectory_world",
-             {{"rotation_rad", [&](const YAML::Node& v) { c.rotation_rad = r.vec3(v, "trajectory_world.rotation_rad"); }},
-              {"p_traj_world_m", [&](const YAML::Node& v) { c.p_traj_world_m = r.vec3(v, "trajectory_world.p_traj_world_m"); }},
-              {"scale", [&](const YAML::Node& v) { c.scale = r.scalar<double>(v, "trajectory_world.scale"); }}});
+  r.each_key(
+      n, "trajectory_world",
+      {{"rotation_rad", [&](const YAML::Node& v) { c.rotation_rad = r.vec3(v, "trajectory_world.rotation_rad"); }},
+       {"p_traj_world_m",
+        [&](const YAML::Node& v) { c.p_traj_world_m = r.vec3(v, "trajectory_world.p_traj_world_m"); }},
+       {"scale", [&](const YAML::Node& v) { c.scale = r.scalar<double>(v, "trajectory_world.scale"); }}});
 }
 
 }  // namespace

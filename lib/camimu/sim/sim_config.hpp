@@ -61,20 +61,19 @@ struct CameraSimConfig {
   // raised to |time_offset_s| + 0.1 s when smaller, so shifted poses stay inside IMU time.
   double margin_s = 0.5;
   // Truth extrinsic T_imu_cam (default: EuRoC cam0 T_BS).
-  Eigen::Matrix3d R_imu_cam = (Eigen::Matrix3d() << 0.0148655429818, -0.999880929698, 0.00414029679422,
-                               0.999557249008, 0.0149672133247, 0.025715529948, -0.0257744366974,
-                               0.00375618835797, 0.999660727178)
+  Eigen::Matrix3d R_imu_cam = (Eigen::Matrix3d() << 0.0148655429818, -0.999880929698, 0.00414029679422, 0.999557249008,
+                               0.0149672133247, 0.025715529948, -0.0257744366974, 0.00375618835797, 0.999660727178)
                                   .finished();
   Eigen::Vector3d p_imu_cam_m = Eigen::Vector3d(-0.0216401454975, -0.064676986768, 0.00981073058949);
   // A pose stamped t_cam describes the IMU instant t_cam + clock_offset_s + time_offset_s.
   double time_offset_s = 0.0;
-  double clock_offset_s = 0.0;  // coarse clock-base shift, rounded to whole ns
+  double clock_offset_s = 0.0;       // coarse clock-base shift, rounded to whole ns
   double rotation_noise_deg = 0.02;  // per-axis sigma of the right-multiplied Exp(noise)
   double position_noise_m = 0.001;   // per-axis sigma, metric, added before the scale division
   double outlier_fraction = 0.0;     // fraction of poses with a jump
   double outlier_rotation_deg = 10.0;
   double outlier_position_m = 0.5;
-  double drop_fraction = 0.0;        // fraction of frames dropped at random
+  double drop_fraction = 0.0;  // fraction of frames dropped at random
 };
 
 // The trajectory's own world frame: p_traj_units = (R_traj_world p_world_m + p_traj_world_m) / scale.

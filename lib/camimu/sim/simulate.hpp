@@ -14,12 +14,12 @@ namespace camimu::sim {
 struct Truth {
   Eigen::Quaterniond q_imu_cam = Eigen::Quaterniond::Identity();
   Eigen::Vector3d p_imu_cam_m = Eigen::Vector3d::Zero();
-  double time_offset_s = 0.0;    // t_imu = t_cam + clock_offset_s + time_offset_s
-  double clock_offset_s = 0.0;   // the whole-ns clock-base shift actually used
+  double time_offset_s = 0.0;                                 // t_imu = t_cam + clock_offset_s + time_offset_s
+  double clock_offset_s = 0.0;                                // the whole-ns clock-base shift actually used
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();  // constant part; mean over the run with random walk
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d gravity_world_mps2 = Eigen::Vector3d::Zero();  // in the trajectory world frame
-  double scale = 1.0;             // metric = scale * trajectory units
+  double scale = 1.0;                                            // metric = scale * trajectory units
   // Frames behind the above, for tests and reports.
   Eigen::Quaterniond q_traj_world = Eigen::Quaterniond::Identity();
   Eigen::Vector3d p_traj_world_m = Eigen::Vector3d::Zero();

@@ -18,13 +18,13 @@ class TextWriter {
   TextWriter& str(const char* s);
   TextWriter& str(const std::string& s) { return str(s.c_str()); }
   TextWriter& ch(char c);
-  TextWriter& num(double v);        // shortest round-trip decimal (std::to_chars)
+  TextWriter& num(double v);  // shortest round-trip decimal (std::to_chars)
   // As num(), but a mantissa without '.' gets ".0" before its exponent ("8e-04" -> "8.0e-04"),
   // so YAML 1.1 readers (PyYAML) also read it as a float.
   TextWriter& yaml_num(double v);
   TextWriter& integer(int64_t v);
   TextWriter& seconds_from_ns(int64_t t_ns);  // exact "sec.nnnnnnnnn", no double on the way
-  void commit();                    // flush, close, rename path.tmp -> path
+  void commit();                              // flush, close, rename path.tmp -> path
 
  private:
   void reserve(size_t n) {

@@ -20,8 +20,8 @@ void validate(const SimConfig& c, const std::string& src) {
   require(std::isfinite(c.gravity_mps2) && c.gravity_mps2 > 0.0, src, "gravity_mps2", "must be > 0");
   require(std::isfinite(c.imu.rate_hz) && c.imu.rate_hz > 0.0 && c.imu.rate_hz <= 1e6, src, "imu.rate_hz",
           "must be in (0, 1e6]");
-  require(std::isfinite(c.camera.rate_hz) && c.camera.rate_hz > 0.0 && c.camera.rate_hz <= 10.0 * c.imu.rate_hz,
-          src, "camera.rate_hz", "must be in (0, 10 x imu.rate_hz] (motion capture may run faster than the IMU)");
+  require(std::isfinite(c.camera.rate_hz) && c.camera.rate_hz > 0.0 && c.camera.rate_hz <= 10.0 * c.imu.rate_hz, src,
+          "camera.rate_hz", "must be in (0, 10 x imu.rate_hz] (motion capture may run faster than the IMU)");
   require(c.imu.gyro_noise_density_radps_sqrthz >= 0.0, src, "imu.gyro_noise_density_radps_sqrthz", "must be >= 0");
   require(c.imu.accel_noise_density_mps2_sqrthz >= 0.0, src, "imu.accel_noise_density_mps2_sqrthz", "must be >= 0");
   require(c.imu.gyro_random_walk_radps2_sqrthz >= 0.0, src, "imu.gyro_random_walk_radps2_sqrthz", "must be >= 0");
@@ -38,8 +38,8 @@ void validate(const SimConfig& c, const std::string& src) {
   require(rot_err < 1e-6 && c.camera.R_imu_cam.determinant() > 0.0, src, "camera.T_imu_cam",
           "rotation block is not a rotation matrix (|R^T R - I| = " + std::to_string(rot_err) + ")");
   require(finite(c.camera.p_imu_cam_m), src, "camera.T_imu_cam", "translation must be finite");
-  require(std::isfinite(c.camera.time_offset_s) && std::abs(c.camera.time_offset_s) < 10.0, src,
-          "camera.time_offset_s", "must be finite and below 10 s in magnitude (use clock_offset_s for clock bases)");
+  require(std::isfinite(c.camera.time_offset_s) && std::abs(c.camera.time_offset_s) < 10.0, src, "camera.time_offset_s",
+          "must be finite and below 10 s in magnitude (use clock_offset_s for clock bases)");
   require(std::isfinite(c.camera.clock_offset_s) && std::abs(c.camera.clock_offset_s) < 4e9, src,
           "camera.clock_offset_s", "must be finite and below 4e9 s in magnitude");
   require(c.camera.margin_s >= 0.0, src, "camera.margin_s", "must be >= 0");
@@ -57,11 +57,11 @@ void validate(const SimConfig& c, const std::string& src) {
   require(finite(c.trajectory_world.rotation_rad), src, "trajectory_world.rotation_rad", "must be finite");
   require(finite(c.trajectory_world.p_traj_world_m), src, "trajectory_world.p_traj_world_m", "must be finite");
   for (const auto& t : c.motion.rotation_terms_rad)
-    require(finite(t.amplitude) && std::isfinite(t.frequency_hz) && t.frequency_hz >= 0.0, src,
-            "motion.rotation_terms", "amplitude and frequency_hz >= 0 must be finite");
+    require(finite(t.amplitude) && std::isfinite(t.frequency_hz) && t.frequency_hz >= 0.0, src, "motion.rotation_terms",
+            "amplitude and frequency_hz >= 0 must be finite");
   for (const auto& t : c.motion.position_terms_m)
-    require(finite(t.amplitude) && std::isfinite(t.frequency_hz) && t.frequency_hz >= 0.0, src,
-            "motion.position_terms", "amplitude and frequency_hz >= 0 must be finite");
+    require(finite(t.amplitude) && std::isfinite(t.frequency_hz) && t.frequency_hz >= 0.0, src, "motion.position_terms",
+            "amplitude and frequency_hz >= 0 must be finite");
 }
 
 }  // namespace camimu::sim

@@ -39,8 +39,9 @@ void mat4(TextWriter& w, const Eigen::Matrix4d& T) {
 
 void write_imu(const SimDataset& d, const std::string& path) {
   TextWriter w(path);
-  w.str("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
-        "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n");
+  w.str(
+      "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+      "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n");
   for (const auto& s : d.imu.samples) {
     w.integer(s.t_ns);
     for (int i = 0; i < 3; ++i) w.ch(',').num(s.gyro_radps[i]);
@@ -52,8 +53,9 @@ void write_imu(const SimDataset& d, const std::string& path) {
 
 void write_trajectory(const SimDataset& d, const std::string& path) {
   TextWriter w(path);
-  w.str("# camimu simulate: T_world_cam (camera pose in the trajectory world frame), positions in trajectory\n"
-        "# units (metric = scale * units), Hamilton quaternion. Columns: t[s] tx ty tz qx qy qz qw\n");
+  w.str(
+      "# camimu simulate: T_world_cam (camera pose in the trajectory world frame), positions in trajectory\n"
+      "# units (metric = scale * units), Hamilton quaternion. Columns: t[s] tx ty tz qx qy qz qw\n");
   for (const auto& p : d.trajectory.poses) {
     w.seconds_from_ns(p.t_ns);
     for (int i = 0; i < 3; ++i) w.ch(' ').num(p.p_world_cam[i]);
@@ -73,11 +75,12 @@ void write_truth(const SimDataset& d, const SimConfig& c, const std::string& pat
   T_cam_imu.topRightCorner<3, 1>() = -T_cam_imu.topLeftCorner<3, 3>() * t.p_imu_cam_m;
 
   TextWriter w(path);
-  w.str("# camimu simulate: ground truth of this synthetic dataset, with calibration.yaml's keys.\n"
-        "# T_a_b maps frame-b coordinates into frame a: p_imu = T_imu_cam * p_cam. Hamilton quaternions.\n"
-        "# A camera pose stamped t_cam describes the IMU instant t_cam + clock_offset_s + time_offset_s.\n"
-        "# metric = scale * trajectory units. gravity_world_mps2 is gravity in the trajectory world frame.\n"
-        "# gyro_bias_radps / accel_bias_mps2: the mean bias over the run (constant unless random walk).\n");
+  w.str(
+      "# camimu simulate: ground truth of this synthetic dataset, with calibration.yaml's keys.\n"
+      "# T_a_b maps frame-b coordinates into frame a: p_imu = T_imu_cam * p_cam. Hamilton quaternions.\n"
+      "# A camera pose stamped t_cam describes the IMU instant t_cam + clock_offset_s + time_offset_s.\n"
+      "# metric = scale * trajectory units. gravity_world_mps2 is gravity in the trajectory world frame.\n"
+      "# gyro_bias_radps / accel_bias_mps2: the mean bias over the run (constant unless random walk).\n");
   w.str("status: ok\nT_imu_cam: ");
   mat4(w, T_imu_cam);
   w.str("\nT_cam_imu: ");
@@ -116,12 +119,14 @@ void write_truth(const SimDataset& d, const SimConfig& c, const std::string& pat
 
 void write_calibrate_config(const SimConfig& c, const std::string& path) {
   TextWriter w(path);
-  w.str("# camimu simulate: run `camimu calibrate --config <this file> --output-dir DIR`.\n"
-        "# Paths are relative to this file's folder. Noise values are the simulated ones, floored at\n"
-        "# small positive values so a noise-free simulation still gives finite weights.\n");
+  w.str(
+      "# camimu simulate: run `camimu calibrate --config <this file> --output-dir DIR`.\n"
+      "# Paths are relative to this file's folder. Noise values are the simulated ones, floored at\n"
+      "# small positive values so a noise-free simulation still gives finite weights.\n");
   w.str("imu:\n  path: imu.csv\n  format: euroc\n  gyro_noise_density_radps_sqrthz: ")
       .yaml_num(std::max(c.imu.gyro_noise_density_radps_sqrthz, kMinGyroDensity));
-  w.str("\n  accel_noise_density_mps2_sqrthz: ").yaml_num(std::max(c.imu.accel_noise_density_mps2_sqrthz, kMinAccelDensity));
+  w.str("\n  accel_noise_density_mps2_sqrthz: ")
+      .yaml_num(std::max(c.imu.accel_noise_density_mps2_sqrthz, kMinAccelDensity));
   w.str("\ntrajectory:\n  path: trajectory.tum\n  format: tum\n  rotation_noise_deg: ")
       .yaml_num(std::max(c.camera.rotation_noise_deg, kMinRotationNoiseDeg));
   w.str("\n  position_noise_m: ").yaml_num(std::max(c.camera.position_noise_m, kMinPositionNoiseM));

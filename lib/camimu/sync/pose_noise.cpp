@@ -15,7 +15,9 @@ using Eigen::Vector3d;
 constexpr double kChi2Dof3P1e6 = 30.66;
 constexpr int kMaxGlitchPasses = 4;
 
-double step_s(const std::vector<StampedPose>& p, size_t k) { return 1e-9 * static_cast<double>(p[k + 1].t_ns - p[k].t_ns); }
+double step_s(const std::vector<StampedPose>& p, size_t k) {
+  return 1e-9 * static_cast<double>(p[k + 1].t_ns - p[k].t_ns);
+}
 
 double median_step(const std::vector<StampedPose>& poses) {
   std::vector<double> d;

@@ -39,15 +39,15 @@ struct PoseNoise {
   double rotation_noise_rad = 0.0;  // per axis, per pose
   double position_noise = 0.0;      // per axis, per pose, trajectory units
   double median_step_s = 0.0;
-  size_t runs_used = 0;             // five-pose runs behind the estimates
+  size_t runs_used = 0;  // five-pose runs behind the estimates
 };
 
 PoseNoise estimate_pose_noise(const std::vector<StampedPose>& poses);
 
 struct PoseGlitches {
-  std::vector<StampedPose> kept;     // the trajectory without the glitch poses
-  std::vector<size_t> removed;       // indices into the input, ascending
-  std::vector<double> removed_t_s;   // their stamps, seconds after the first pose
+  std::vector<StampedPose> kept;                                  // the trajectory without the glitch poses
+  std::vector<size_t> removed;                                    // indices into the input, ascending
+  std::vector<double> removed_t_s;                                // their stamps, seconds after the first pose
   double rotation_threshold_rad = 0.0, position_threshold = 0.0;  // |e| limits of the last pass
 };
 

@@ -164,8 +164,8 @@ struct Search {
 };
 
 // C(t + d0 + j * m * h) for j = j0 .. j1 into (px, py, pz)[j]; t = (i + f) * h - d0.
-void interpolate_offsets(const GyroGrid& grid, long i, double f, long m, long j0, long j1, double* px,
-                         double* py, double* pz) {
+void interpolate_offsets(const GyroGrid& grid, long i, double f, long m, long j0, long j1, double* px, double* py,
+                         double* pz) {
   const double* x = grid.x.data() + i;
   const double* y = grid.y.data() + i;
   const double* z = grid.z.data() + i;
@@ -234,7 +234,9 @@ Search score_offsets(const CameraRates& cam, const GyroGrid& grid, double d0, lo
     bk = ((end_x.segment(j0, len) - start_x.segment(j0, len)).square() +
           (end_y.segment(j0, len) - start_y.segment(j0, len)).square() +
           (end_z.segment(j0, len) - start_z.segment(j0, len)).square())
-             .sqrt() * inv_dt - mu;
+                 .sqrt() *
+             inv_dt -
+         mu;
     sb.segment(j0, len) += bk;
     sbb.segment(j0, len) += bk.square();
     sab.segment(j0, len) += a * bk;
@@ -394,7 +396,8 @@ void merge_curve(const Search& coarse, const Search& fine, double base_s, double
   };
   size_t f = 0;
   for (size_t i = 0; i < coarse.offsets.size(); ++i) {
-    for (; f < fine.offsets.size() && fine.offsets[f] < coarse.offsets[i] + tol; ++f) put(fine.offsets[f], fine.values[f]);
+    for (; f < fine.offsets.size() && fine.offsets[f] < coarse.offsets[i] + tol; ++f)
+      put(fine.offsets[f], fine.values[f]);
     if (f > 0 && std::abs(fine.offsets[f - 1] - coarse.offsets[i]) < tol) continue;
     put(coarse.offsets[i], coarse.values[i]);
   }
@@ -435,9 +438,9 @@ std::string describe_ranges(const std::vector<ImuSample>& imu, const std::vector
   std::ostringstream m;
   m.setf(std::ios::fixed);
   m.precision(3);
-  m << "camera stamps [" << 1e-9 * static_cast<double>(o.t0_cam) << ", " << 1e-9 * static_cast<double>(poses.back().t_ns)
-    << "] s and IMU stamps [" << 1e-9 * static_cast<double>(o.t0_imu) << ", " << 1e-9 * static_cast<double>(imu.back().t_ns)
-    << "] s overlap by " << std::max(0.0, o.overlap_s) << " s";
+  m << "camera stamps [" << 1e-9 * static_cast<double>(o.t0_cam) << ", "
+    << 1e-9 * static_cast<double>(poses.back().t_ns) << "] s and IMU stamps [" << 1e-9 * static_cast<double>(o.t0_imu)
+    << ", " << 1e-9 * static_cast<double>(imu.back().t_ns) << "] s overlap by " << std::max(0.0, o.overlap_s) << " s";
   return m.str();
 }
 
@@ -545,8 +548,8 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
   out.weak_peak = out.peak_correlation < 0.5 || second > 0.9 * out.peak_correlation;
   if (out.weak_peak) {
     std::ostringstream m;
-    m << "weak or ambiguous time-offset correlation peak (" << out.peak_correlation << ", second "
-      << second << "); the time offset may be wrong";
+    m << "weak or ambiguous time-offset correlation peak (" << out.peak_correlation << ", second " << second
+      << "); the time offset may be wrong";
     out.warnings.push_back(m.str());
   }
   merge_curve(coarse, fine, base_s, 1e-3 * step, out.curve_offsets_s, out.curve_correlation);

@@ -30,13 +30,13 @@ struct TimeAlignmentOptions {
 };
 
 struct TimeAlignment {
-  double clock_offset_s = 0.0;   // whole seconds, non-zero only for different clock bases
-  double time_offset_s = 0.0;    // fine offset: t_imu = t_cam + clock_offset_s + time_offset_s
-  double peak_correlation = 0.0; // Pearson correlation at the best fine-grid offset, in [-1, 1]
+  double clock_offset_s = 0.0;    // whole seconds, non-zero only for different clock bases
+  double time_offset_s = 0.0;     // fine offset: t_imu = t_cam + clock_offset_s + time_offset_s
+  double peak_correlation = 0.0;  // Pearson correlation at the best fine-grid offset, in [-1, 1]
   // Best coarse-grid value outside the main peak's lobe (the coarse points around the peak down
   // to where the curve first drops below half the peak); -1 when every point is inside the lobe.
   double second_peak_correlation = 0.0;
-  bool weak_peak = false;        // peak below 0.5 or second peak above 0.9 x peak
+  bool weak_peak = false;  // peak below 0.5 or second peak above 0.9 x peak
   // For plots: the coarse grid over the window with the fine grid around the peak merged in,
   // ascending, relative to clock_offset_s; correlation floored at -1 (also where too few pairs
   // overlap). Its maximum is peak_correlation.
