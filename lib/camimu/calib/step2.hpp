@@ -52,7 +52,11 @@ struct Step2Result {
   Information predicted_information;  // same blocks, IMU-predicted camera rotations (observability)
   double rotation_sigma_scale = 1.0, translation_sigma_scale = 1.0;  // variance components used
   std::map<std::string, double> correlation_time;                    // per parameter (residual_correlation.hpp)
-  ResidualSummary velocity_residuals, position_residuals;
+  // Raw residuals per consecutive interval at the start (after the linear initialisation); those at
+  // the solution are velocity/position_residuals_per_interval below. The pipeline summarises them
+  // (core/residual_stats.hpp). outlier_rows: rows whitened beyond the robust loss's scale.
+  std::vector<Eigen::Vector3d> velocity_residuals_before, position_residuals_before;
+  size_t outlier_rows = 0;
   IntervalSet intervals;               // rotation intervals (consecutive poses) of the final solve
   Step2Interval interval;              // the translation rows' length (step2_interval.hpp)
   double linear_init_window_s = 0;     // windows of the linear start that was used

@@ -9,7 +9,6 @@
 #include "camimu/calib/residual_correlation.hpp"
 #include "camimu/calib/step1_problem.hpp"
 #include "camimu/calib/step2_solve.hpp"
-#include "camimu/core/residual_stats.hpp"
 
 namespace camimu {
 
@@ -86,14 +85,8 @@ void residual_statistics_after(const Step2Solve& s, Step2Result& out) {
   std::vector<Vector3d> rv, rp;
   std::vector<Eigen::Matrix<double, 6, 1>> rc;
   step2_residual_vectors(s, rv, rp, &rc);
-  out.velocity_residuals.after = norm_statistics(rv);
-  out.position_residuals.after = norm_statistics(rp);
-  out.velocity_residuals.rms_axis_after = axis_rms(rv);
-  out.position_residuals.rms_axis_after = axis_rms(rp);
   for (size_t k = 0; k < s.iv.size(); ++k)
-    if ((s.iv[k].sqrt_information * rc[k]).norm() > s.options.loss_scale * std::sqrt(2.0))
-      ++out.position_residuals.outliers;
-  out.velocity_residuals.outliers = out.position_residuals.outliers;
+    if ((s.iv[k].sqrt_information * rc[k]).norm() > s.options.loss_scale * std::sqrt(2.0)) ++out.outlier_rows;
   out.interval_pose_i = s.set().pose_i;
   out.velocity_residuals_per_interval = rv;
   out.position_residuals_per_interval = rp;

@@ -7,7 +7,6 @@
 #include "camimu/calib/step2_solve.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
-#include "camimu/core/residual_stats.hpp"
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/core/units.hpp"
 
@@ -203,14 +202,7 @@ void init_step2(Step2Solve& s, Step2Result& out) {
   s.clock.lap("linear initialisation");
   init_velocities(s);
 
-  std::vector<Vector3d> rv0, rp0;
-  step2_residual_vectors(s, rv0, rp0);
-  out.velocity_residuals.unit = "mps";
-  out.position_residuals.unit = "m";
-  out.velocity_residuals.before = norm_statistics(rv0);
-  out.position_residuals.before = norm_statistics(rp0);
-  out.velocity_residuals.rms_axis_before = axis_rms(rv0);
-  out.position_residuals.rms_axis_before = axis_rms(rp0);
+  step2_residual_vectors(s, out.velocity_residuals_before, out.position_residuals_before);
 }
 
 }  // namespace camimu

@@ -76,6 +76,20 @@ void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
   r.options["step2_interval_s"] = s.step2_interval_s < 0 ? "auto" : fmt(s.step2_interval_s);
 }
 
+// Step 2's residuals (raw, per interval, from calib) as the result's summary: before (after the
+// linear initialisation) and after (at the solution), with the rows beyond the loss's scale.
+ResidualSummary residual_summary(const std::vector<Eigen::Vector3d>& before, const std::vector<Eigen::Vector3d>& after,
+                                 size_t outliers, const char* unit) {
+  ResidualSummary s;
+  s.unit = unit;
+  s.before = norm_statistics(before);
+  s.after = norm_statistics(after);
+  s.rms_axis_before = axis_rms(before);
+  s.rms_axis_after = axis_rms(after);
+  s.outliers = outliers;
+  return s;
+}
+
 // Plot series: per camera interval, the mean gyro (dR's rotation vector / dt, bias-corrected)
 // against the camera's mean rate rotated into the IMU frame, both on the aligned IMU clock; and the
 // norms at the raw stamps (no offset applied) to show the alignment.
@@ -326,8 +340,10 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   for_matching_poses(s1.intervals.pose_i, final_intervals.pose_i,
                      [&](size_t k, size_t m) { r.interval_residuals[m].rotation_before_deg = before[k] * kRadToDeg; });
   if (s2) {
-    r.velocity_residuals = s2->velocity_residuals;
-    r.position_residuals = s2->position_residuals;
+    r.velocity_residuals = residual_summary(s2->velocity_residuals_before, s2->velocity_residuals_per_interval,
+                                            s2->outlier_rows, "mps");
+    r.position_residuals = residual_summary(s2->position_residuals_before, s2->position_residuals_per_interval,
+                                            s2->outlier_rows, "m");
     for_matching_poses(s2->interval_pose_i, final_intervals.pose_i, [&](size_t k, size_t m) {
       r.interval_residuals[m].has_translation = true;
       r.interval_residuals[m].velocity_after_mps = s2->velocity_residuals_per_interval[k];
