@@ -340,10 +340,10 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   for_matching_poses(s1.intervals.pose_i, final_intervals.pose_i,
                      [&](size_t k, size_t m) { r.interval_residuals[m].rotation_before_deg = before[k] * kRadToDeg; });
   if (s2) {
-    r.velocity_residuals = residual_summary(s2->velocity_residuals_before, s2->velocity_residuals_per_interval,
-                                            s2->outlier_rows, "mps");
-    r.position_residuals = residual_summary(s2->position_residuals_before, s2->position_residuals_per_interval,
-                                            s2->outlier_rows, "m");
+    r.velocity_residuals =
+        residual_summary(s2->velocity_residuals_before, s2->velocity_residuals_per_interval, s2->outlier_rows, "mps");
+    r.position_residuals =
+        residual_summary(s2->position_residuals_before, s2->position_residuals_per_interval, s2->outlier_rows, "m");
     for_matching_poses(s2->interval_pose_i, final_intervals.pose_i, [&](size_t k, size_t m) {
       r.interval_residuals[m].has_translation = true;
       r.interval_residuals[m].velocity_after_mps = s2->velocity_residuals_per_interval[k];
