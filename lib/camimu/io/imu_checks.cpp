@@ -108,4 +108,18 @@ StreamStats stream_stats(const std::string& name, const std::string& path, const
   return st;
 }
 
+void check_imu_series(ImuSeries& series, const SampleLine& line_of, const ImuFormat& format, int64_t median_step_ns,
+                      bool check_rate) {
+  if (check_rate) check_imu_rate(series, median_step_ns);
+  check_imu_units(series, line_of, format);
+  check_imu_gaps(series, line_of, format.max_gap_periods, median_step_ns);
+}
+
+StreamStats stream_stats(const std::string& name, const std::string& path, const std::vector<ImuSample>& samples,
+                         double max_gap_periods) {
+  std::vector<int64_t> t_ns(samples.size());
+  for (size_t i = 0; i < t_ns.size(); ++i) t_ns[i] = samples[i].t_ns;
+  return stream_stats(name, path, t_ns, max_gap_periods);
+}
+
 }  // namespace camimu::io_detail

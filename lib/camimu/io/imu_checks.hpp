@@ -30,9 +30,17 @@ void check_imu_rate(ImuSeries& series, int64_t median_step_ns);
 // Records every step longer than max_gap_periods x median_step_ns in series.gaps and warns once.
 void check_imu_gaps(ImuSeries& series, const SampleLine& line_of, double max_gap_periods, int64_t median_step_ns);
 
+// The checks every IMU reader runs on a finished series, in this order: the rate (when
+// `check_rate`; a reader that already warned about the time unit skips it), the units, the gaps.
+void check_imu_series(ImuSeries& series, const SampleLine& line_of, const ImuFormat& format, int64_t median_step_ns,
+                      bool check_rate);
+
 // Timing statistics of stamps t_ns (increasing); at most ~100k steps are sampled for the median
 // and the spread, all of them for the longest step and the gap count.
 StreamStats stream_stats(const std::string& name, const std::string& path, const std::vector<int64_t>& t_ns,
+                         double max_gap_periods);
+// The same over a series' samples.
+StreamStats stream_stats(const std::string& name, const std::string& path, const std::vector<ImuSample>& samples,
                          double max_gap_periods);
 
 }  // namespace camimu::io_detail

@@ -251,13 +251,9 @@ ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, con
   const int64_t median_step = median_step_ns_of(series.samples, [](const ImuSample& s) { return s.t_ns; });
   const std::string time_warning = time_unit_warning(layout.time_unit, median_step, series.samples.back().t_ns);
   if (!time_warning.empty()) add_imu_warning(series, time_warning);
-  else check_imu_rate(series, median_step);
   const SampleLine line_of = [&lines](size_t i) { return lines.line_of(i); };
-  check_imu_units(series, line_of, format);
-  check_imu_gaps(series, line_of, format.max_gap_periods, median_step);
-  std::vector<int64_t> t_ns(series.samples.size());
-  for (size_t i = 0; i < t_ns.size(); ++i) t_ns[i] = series.samples[i].t_ns;
-  series.streams.push_back(stream_stats("imu", path, t_ns, format.max_gap_periods));
+  check_imu_series(series, line_of, format, median_step, time_warning.empty());
+  series.streams.push_back(stream_stats("imu", path, series.samples, format.max_gap_periods));
   return series;
 }
 

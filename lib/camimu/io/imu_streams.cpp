@@ -131,9 +131,7 @@ ImuSeries merge_imu_streams(const VectorStream& gyro, const VectorStream& accel,
   unit_warning(gyro_stats, format.gyro_stream.time_unit, gyro.t_ns.back());
   unit_warning(accel_stats, format.accel_stream.time_unit, accel.t_ns.back());
   const int64_t median_step_ns = static_cast<int64_t>(1e9 * gyro_stats.median_step_s + 0.5);
-  if (out.warnings.empty()) check_imu_rate(out, median_step_ns);
-  check_imu_units(out, line_of, format);
-  check_imu_gaps(out, line_of, format.max_gap_periods, median_step_ns);
+  check_imu_series(out, line_of, format, median_step_ns, out.warnings.empty());
   out.streams = {gyro_stats, accel_stats};
   return out;
 }

@@ -131,14 +131,10 @@ ImuSeries read_imu_topic(const std::string& path, const ImuFormat& format) {
     add_imu_warning(series, "messages carry several frame ids (" + series.source.frame_id + ")");
 
   const int64_t median_step = median_step_ns_of(series.samples, [](const ImuSample& x) { return x.t_ns; });
-  check_imu_rate(series, median_step);
   // Warnings name samples by their message number after sorting.
   const SampleLine line_of = [](size_t i) { return i + 1; };
-  check_imu_units(series, line_of, format);
-  check_imu_gaps(series, line_of, format.max_gap_periods, median_step);
-  std::vector<int64_t> t_ns(series.samples.size());
-  for (size_t i = 0; i < t_ns.size(); ++i) t_ns[i] = series.samples[i].t_ns;
-  series.streams.push_back(stream_stats("imu", series.path, t_ns, format.max_gap_periods));
+  check_imu_series(series, line_of, format, median_step, true);
+  series.streams.push_back(stream_stats("imu", series.path, series.samples, format.max_gap_periods));
   return series;
 }
 
