@@ -378,3 +378,44 @@ TEST(Preintegration, InterpolatedBoundariesMatchFinerIntegration) {
 }
 
 }  // namespace
+
+// compose() against one preintegration over the union, split at sample times (200 Hz: one
+// covariance step per sample, so the two differ only by rounding): every term, including the
+// bias Jacobians and the full 9x9 covariance, at a nonzero bias linearisation and under fast
+// 3-axis rotation ("full" preset), for two and for three pieces.
+TEST(Preintegration, ComposedPiecesMatchOneIntegrationOverTheUnion) {
+  const sim::SimConfig cfg = sim::preset("full");
+  const Vector3d bg(0.01, -0.02, 0.015), ba(0.1, -0.05, 0.2);
+  const std::vector<ImuSample> s = analytic_samples(cfg, 200.0, 2.9, 3.6, bg, ba);
+  ImuNoise noise;
+  auto pre = [&](double a, double b) {
+    return preintegrate(s, ns(a), ns(b), bg, ba, noise, 20'000'000, nullptr, camimu::CovarianceMode::full);
+  };
+  const Preintegrated whole = pre(3.0, 3.35);
+  for (const Preintegrated& c : {camimu::compose(pre(3.0, 3.1), pre(3.1, 3.35)),
+                                 camimu::compose(camimu::compose(pre(3.0, 3.05), pre(3.05, 3.2)), pre(3.2, 3.35))}) {
+    ASSERT_TRUE(c.valid);
+    EXPECT_EQ(c.t_i_ns, whole.t_i_ns);
+    EXPECT_EQ(c.t_j_ns, whole.t_j_ns);
+    EXPECT_NEAR(c.dt_s, whole.dt_s, 1e-12);
+    // Relative to each term's size; 1e-9 is rounding over ~70 steps, far below any modelling error.
+    auto rel = [](const auto& x, const auto& y) { return (x - y).norm() / std::max(1e-12, y.norm()); };
+    EXPECT_LT(rel(c.dR, whole.dR), 1e-9);
+    EXPECT_LT(rel(c.dv, whole.dv), 1e-9);
+    EXPECT_LT(rel(c.dp, whole.dp), 1e-9);
+    EXPECT_LT(rel(c.d_dR_d_bg, whole.d_dR_d_bg), 1e-9);
+    EXPECT_LT(rel(c.d_dv_d_bg, whole.d_dv_d_bg), 1e-9);
+    EXPECT_LT(rel(c.d_dv_d_ba, whole.d_dv_d_ba), 1e-9);
+    EXPECT_LT(rel(c.d_dp_d_bg, whole.d_dp_d_bg), 1e-9);
+    EXPECT_LT(rel(c.d_dp_d_ba, whole.d_dp_d_ba), 1e-9);
+    EXPECT_LT(rel(c.covariance, whole.covariance), 1e-9);
+    EXPECT_LT(rel(c.covariance.bottomRightCorner<6, 6>(), whole.covariance.bottomRightCorner<6, 6>()), 1e-9);
+    EXPECT_LT(rel(c.omega_i_radps, whole.omega_i_radps), 1e-12);
+    EXPECT_LT(rel(c.omega_j_radps, whole.omega_j_radps), 1e-12);
+  }
+  // A part that crosses a gap or leaves the span makes the composition invalid.
+  Preintegrated bad = pre(3.1, 3.35);
+  bad.valid = false;
+  EXPECT_FALSE(camimu::compose(pre(3.0, 3.1), bad).valid);
+  EXPECT_FALSE(camimu::compose(bad, pre(3.35, 3.5)).valid);
+}

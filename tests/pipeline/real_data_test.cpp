@@ -111,10 +111,18 @@ TEST(RealDataShared, MH01GroundTruth) {
 TEST(RealDataShared, MH01VioStereo) {
   SKIP_WITHOUT_SHARED();
   const CalibrationResult r = calibrate(shared_config("MH_01_easy", "cam0_vio_stereo.tum"));
-  const Measured m = measure("MH_01_easy cam0_vio_stereo", r);  // translation: reported only
+  const Measured m = measure("MH_01_easy cam0_vio_stereo", r);
   EXPECT_EQ(r.status, "ok");
   EXPECT_LE(m.rot_deg, 0.2);
   EXPECT_LE(std::abs(m.offset_ms), 2.0);
+  // The VIO's lever arm moves with the row length (-12.6 mm in x at 0.05 s, -39 mm at 0.1 s), which
+  // no single solve's sigma shows (6.9 sigma before the length check): the check's spread must
+  // cover the 14 mm error within 3 sigma (measured 1.7).
+  ASSERT_TRUE(r.p_imu_cam_m && r.sigma.translation_m);
+  EXPECT_FALSE(r.step2.neighbours.empty());
+  EXPECT_GT(r.step2.length_sensitivity_m.maxCoeff(), 0.0);
+  EXPECT_TRUE(test::within_sigma(*r.p_imu_cam_m - test::euroc_p_imu_cam0_m(), *r.sigma.translation_m, 3.0))
+      << (*r.p_imu_cam_m - test::euroc_p_imu_cam0_m()).transpose() << " sigma " << r.sigma.translation_m->transpose();
 }
 
 TEST(RealDataShared, V101VioOpenvins) {
@@ -312,6 +320,26 @@ TEST(RealDataShared, V201VislamOffset) {
   // The poses are the IMU's (p = 0 up to the estimator's own errors, 1-3 cm): the lever arm
   // error within 3 sigma once the sigmas count the residuals' correlation (measured 84 mm, 2.6).
   ASSERT_TRUE(r.p_imu_cam_m && r.sigma.translation_m);
+  EXPECT_TRUE(test::within_sigma(*r.p_imu_cam_m, *r.sigma.translation_m, 3.0))
+      << r.p_imu_cam_m->transpose() << " sigma " << r.sigma.translation_m->transpose();
+}
+
+// Real VIO of the IMU pose (p = 0 up to the estimator's own errors, 1-3 cm). Its lever arm is
+// -12 mm in x with 0.05 s rows and -38 mm with the chosen 0.1 s rows (11 sigma before the length
+// check); the check's spread must cover the error within 3 sigma (measured 1.9).
+TEST(RealDataShared, V201VioStereoLeverArmWithinItsSigma) {
+  SKIP_WITHOUT_SHARED();
+  CalibrateConfig c;
+  c.imu_path = (fs::path(shared_data_dir()) / "euroc" / "V2_01_easy" / "imu0.csv").string();
+  c.trajectory_path =
+      (fs::path(shared_data_dir()) / "euroc" / "V2_01_easy" / "rpg" / "laptop_vio_stereo_V2_01.txt").string();
+  const CalibrationResult r = calibrate(c);
+  EXPECT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.p_imu_cam_m && r.sigma.translation_m);
+  std::cout << "[V2_01 vio_stereo] lever arm " << r.p_imu_cam_m->transpose() * 1e3 << " mm, sigma "
+            << r.sigma.translation_m->transpose() * 1e3 << " mm, length sensitivity "
+            << r.step2.length_sensitivity_m.transpose() * 1e3 << " mm" << std::endl;
+  EXPECT_EQ(r.step2.neighbours.size(), 2u);
   EXPECT_TRUE(test::within_sigma(*r.p_imu_cam_m, *r.sigma.translation_m, 3.0))
       << r.p_imu_cam_m->transpose() << " sigma " << r.sigma.translation_m->transpose();
 }

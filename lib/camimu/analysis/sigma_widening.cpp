@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace camimu {
 
@@ -33,6 +35,42 @@ void add_errors_in_variables_bias(const Step2Interval& chosen, CalibrationResult
       for (int k = 0; k < 3; ++k)
         (*r.sigma.translation_m)(k) = std::hypot((*r.sigma.translation_m)(k), c.bias_p_m / std::sqrt(3.0));
     if (r.sigma.scale) *r.sigma.scale = std::hypot(*r.sigma.scale, c.bias_scale_rel * r.scale);
+  }
+}
+
+namespace {
+
+double tau_of(const CalibrationResult& r, const std::string& name) {
+  const auto it = r.sigma.correlation_time.find(name);
+  return it == r.sigma.correlation_time.end() ? 1.0 : std::max(1.0, it->second);
+}
+
+// mean over the neighbours of max(0, d^2 - a^2 - b^2): the spread beyond both sigmas.
+double excess(double d, double a, double b) { return std::max(0.0, d * d - a * a - b * b); }
+
+}  // namespace
+
+void add_length_sensitivity(const Step2Interval& chosen, CalibrationResult& r) {
+  const std::vector<NeighbourLength>& nbs = chosen.neighbours;
+  if (nbs.empty()) return;
+  const double n = static_cast<double>(nbs.size());
+  if (r.sigma.translation_m && r.p_imu_cam_m) {
+    const char* axes[] = {"translation_m.x", "translation_m.y", "translation_m.z"};
+    for (int k = 0; k < 3; ++k) {
+      double sum = 0;
+      const double sk = (*r.sigma.translation_m)(k), f = std::sqrt(tau_of(r, axes[k]));
+      for (const NeighbourLength& nb : nbs)
+        sum += excess((*r.p_imu_cam_m)(k)-nb.p_imu_cam_m(k), sk, f * nb.sigma_p_m(k));
+      r.step2.length_sensitivity_m(k) = std::sqrt(sum / n);
+      (*r.sigma.translation_m)(k) = std::hypot(sk, r.step2.length_sensitivity_m(k));
+    }
+  }
+  if (r.sigma.scale) {
+    double sum = 0;
+    const double f = std::sqrt(tau_of(r, "log_scale"));
+    for (const NeighbourLength& nb : nbs) sum += excess(r.scale - nb.scale, *r.sigma.scale, f * nb.sigma_scale);
+    r.step2.length_sensitivity_scale = std::sqrt(sum / n);
+    *r.sigma.scale = std::hypot(*r.sigma.scale, r.step2.length_sensitivity_scale);
   }
 }
 

@@ -20,4 +20,14 @@ void apply_correlation_times(const std::map<std::string, double>& tau, Calibrati
 // (the lever arm's, a norm, split evenly over the three axes).
 void add_errors_in_variables_bias(const Step2Interval& chosen, CalibrationResult& r);
 
+// Step 2's length check (calib/step2_length_check.cpp) re-solved at the neighbouring lengths n.
+// Under noise alone their lever arms differ from the chosen one by less than both sigmas together;
+// what they differ by beyond that is a systematic of the pose source that depends on the row
+// length, of unknown sign. Per axis i, with sigma_i the sigma so far and sigma_n,i the
+// neighbour's own, times sqrt(tau_i) as the chosen one's:
+//   s_i^2 = mean_n max(0, (p_i - p_n,i)^2 - sigma_i^2 - tau_i sigma_n,i^2),   sigma_i <- hypot(sigma_i, s_i);
+// the scale (free scale) alike with tau of log_scale. s_i is kept in r.step2.length_sensitivity_m.
+// Call after apply_correlation_times and add_errors_in_variables_bias.
+void add_length_sensitivity(const Step2Interval& chosen, CalibrationResult& r);
+
 }  // namespace camimu

@@ -116,6 +116,8 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   const int rounds = std::max(1, s.options.max_relinearisations);
   for (int round = 0; round < rounds; ++round)
     if (!solve_step2_round(s, round, out)) break;
+  s.clock.lap("solves");
+  check_neighbour_lengths(s, out);
   finalise_step2(s, out);
   out.summary.time_s = s.clock.total_s();
   return out;

@@ -14,8 +14,6 @@ namespace camimu {
 
 using Eigen::Vector3d;
 
-namespace {
-
 // The estimated global blocks with their tangent names: step 1's (joint refinement only), then
 // lever arm, gravity, scale and accelerometer bias.
 std::vector<GlobalBlock> step2_global_blocks(Step2Solve& s) {
@@ -49,6 +47,8 @@ Information information_of(Step2Solve& s, const std::vector<GlobalBlock>& global
                     s.options.loss_scale * std::sqrt(2.0) / std::sqrt(static_cast<double>(s.chains)));
   return info;
 }
+
+namespace {
 
 // How the residuals' correlation in time inflates each sigma (residual_correlation.hpp): the
 // translation rows' scores for the lever arm, gravity, scale and accelerometer bias; the rotation
@@ -110,7 +110,6 @@ void finalise_step2(Step2Solve& s, Step2Result& out) {
                               "gyro_bias.y",     "gyro_bias.z",       "gravity.u_x",       "gravity.u_y",
                               "gravity.u_z",     "log_scale",         "translation_m.x",   "translation_m.y",
                               "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"};
-  s.clock.lap("solves");
   out.information = information_of(s, global, s.iv, s.v, &translation_scores);
   correlation_times(s, translation_scores, out);
   s.clock.lap("information");

@@ -130,11 +130,7 @@ void choose_rows(Step2Solve& s, std::vector<TranslationInterval>& iv1, double x0
                                        options.step2_interval_s);
   s.stride = out.interval.poses_per_interval;
   const size_t stride = s.stride;
-  // At most kMaxChains interleaved chains: their rows share the IMU samples, so more chains add
-  // little independent information while each one costs a full pass of preintegration over the
-  // IMU (1 h at 1 kHz with 13-pose rows: 7.5 s of step 2 with all 13 chains).
-  constexpr size_t kMaxChains = 4;
-  s.chains = std::min(stride, kMaxChains);
+  s.chains = std::min(stride, kMaxStep2Chains);
   options.step2_overlap = static_cast<int>(s.chains);
   log::info("step 2: rows over " + std::to_string(stride) + " pose step(s) (" + std::to_string(out.interval.length_s) +
             " s, " + (out.interval.configured ? "configured" : "chosen from the data") + ")");

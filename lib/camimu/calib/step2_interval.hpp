@@ -42,6 +42,7 @@ struct Step2Interval {
   bool configured = false;                    // solver.step2_interval_s >= 0
   std::vector<IntervalCandidate> candidates;  // the data-driven choice's table (empty when configured)
   double pose_position_noise = 0;             // white, per axis, units: behind the bias estimates
+  std::vector<NeighbourLength> neighbours;    // the length check (step2_length_check.cpp), data-driven choice only
 };
 
 // consecutive: step-2 intervals i -> i + 1 (pose_i, pose_j); s0 the linear start's scale (1 when metric);

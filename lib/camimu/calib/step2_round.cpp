@@ -87,8 +87,6 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   return r;
 }
 
-namespace {
-
 ceres::Solver::Options round_solver_options(const SolverOptions& options, bool robust) {
   ceres::Solver::Options so;
   // ~16 global parameters: the dense normal equations are tiny; the velocities never reach Ceres.
@@ -125,8 +123,6 @@ bool rescale_translation_noise(Step2Solve& s) {
   s.options.translation_sigma_scale = std::clamp(s.options.translation_sigma_scale * f, 1e-3, 1e3);
   return std::abs(f - 1.0) > 0.05;
 }
-
-}  // namespace
 
 // The first round runs without the robust loss: plain least squares converges in a few
 // Gauss-Newton steps even along weakly determined directions, where Huber's reweighting (IRLS)

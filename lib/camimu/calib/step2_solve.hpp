@@ -4,6 +4,7 @@
 //   finalise  information, correlation times, residual statistics at the solution (step2_finalise.cpp)
 // Internal to calib: solve_step2 is the only caller.
 #pragma once
+#include <ceres/solver.h>
 #include <ceres/sphere_manifold.h>
 
 #include <chrono>
@@ -18,6 +19,11 @@
 #include "camimu/calib/velocity_elimination.hpp"
 
 namespace camimu {
+
+// At most this many interleaved chains of rows: their rows share the IMU samples, so more chains
+// add little independent information while each one costs a full pass of preintegration over the
+// IMU (1 h at 1 kHz with 13-pose rows: 7.5 s of step 2 with all 13 chains).
+constexpr size_t kMaxStep2Chains = 4;
 
 // Stage times at debug level: each lap logs the time since the previous one.
 struct Step2Clock {
@@ -73,6 +79,23 @@ bool solve_step2_round(Step2Solve& s, int round, Step2Result& out);
 // finalise: state, information (measured and IMU-predicted), correlation times and the "after"
 // residual statistics at the robust solution. Moves s.consecutive into out.intervals.
 void finalise_step2(Step2Solve& s, Step2Result& out);
+
+// length check: step 2 re-solved at the candidate lengths next to the chosen one (data-driven
+// choice only), from the solution, with R_imu_cam, gyro bias and offset held; fills
+// out.interval.neighbours and leaves s as it was (step2_length_check.cpp).
+void check_neighbour_lengths(Step2Solve& s, Step2Result& out);
+
+// Shared by the stages: Ceres options of a round (robust or least squares); the translation rows'
+// variance component re-estimated from their robust scatter (true when it changed by > 5 %); the
+// estimated global blocks; the information over them at the solution of a problem over
+// `intervals` (with `scores`: one chain's reduced rows for the correlation times).
+ceres::Solver::Options round_solver_options(const SolverOptions& options, bool robust);
+bool rescale_translation_noise(Step2Solve& s);
+std::vector<GlobalBlock> step2_global_blocks(Step2Solve& s);
+struct ScoreSeries;
+Information information_of(Step2Solve& s, const std::vector<GlobalBlock>& global,
+                           const std::vector<TranslationInterval>& intervals, std::vector<Eigen::Vector3d> velocities,
+                           ScoreSeries* scores);
 
 // The reduced problem over the globals (velocities eliminated by the callback). Two compressed
 // blocks (compressed_cost.hpp): the translation intervals (velocities solved out by the

@@ -123,6 +123,16 @@ struct IntervalCandidate {
   double bias_p_m = 0, bias_scale_rel = 0;  // errors-in-variables bias estimates
 };
 
+// Step 2 re-solved at a neighbouring candidate length (calib/step2_length_check.cpp): rotation,
+// gyro bias and offset held at the solution; lever arm, gravity, scale and accelerometer bias free.
+struct NeighbourLength {
+  size_t poses_per_interval = 0;
+  double length_s = 0;
+  Eigen::Vector3d p_imu_cam_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_p_m = Eigen::Vector3d::Zero();  // from its own information
+  double scale = 1, sigma_scale = 0;                    // sigma_scale 0 when the scale is fixed
+};
+
 // Gyro vs camera rotation over windows where motion dominates the pose noise
 // (analysis/rotation_agreement.hpp).
 struct RotationAgreement {
@@ -194,6 +204,11 @@ struct CalibrationResult {
     size_t poses_per_interval = 0, intervals = 0;
     bool configured = false;
     std::vector<IntervalCandidate> candidates;  // the data-driven choice's table
+    std::vector<NeighbourLength> neighbours;    // the length check's re-solves
+    // Per axis, how far the neighbours' lever arms stray beyond both sigmas (analysis/sigma_widening.hpp);
+    // already in sigma.translation_m. length_sensitivity_scale likewise for the scale (absolute).
+    Eigen::Vector3d length_sensitivity_m = Eigen::Vector3d::Zero();
+    double length_sensitivity_scale = 0;
   } step2;
 
   // Step 1 alone (gyro and camera rotations), against which the final solve is checked.

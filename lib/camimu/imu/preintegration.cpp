@@ -245,4 +245,47 @@ Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int6
   return out;
 }
 
+Preintegrated compose(const Preintegrated& a, const Preintegrated& b) {
+  using lie::hat;
+  Preintegrated c;
+  c.valid = a.valid && b.valid;
+  c.t_i_ns = a.t_i_ns;
+  c.t_j_ns = b.t_j_ns;
+  c.dt_s = a.dt_s + b.dt_s;
+  c.gyro_bias_lin_radps = a.gyro_bias_lin_radps;
+  c.accel_bias_lin_mps2 = a.accel_bias_lin_mps2;
+  c.omega_i_radps = a.omega_i_radps;
+  c.omega_j_radps = b.omega_j_radps;
+  const Matrix3d& Ra = a.dR;
+  const Matrix3d dv_b_x = hat(b.dv), dp_b_x = hat(b.dp);
+  c.dR = Ra * b.dR;
+  c.dv = a.dv + Ra * b.dv;
+  c.dp = a.dp + a.dv * b.dt_s + Ra * b.dp;
+  c.d_dR_d_bg = b.dR.transpose() * a.d_dR_d_bg + b.d_dR_d_bg;
+  c.d_dv_d_bg = a.d_dv_d_bg - Ra * dv_b_x * a.d_dR_d_bg + Ra * b.d_dv_d_bg;
+  c.d_dv_d_ba = a.d_dv_d_ba + Ra * b.d_dv_d_ba;
+  c.d_dp_d_bg = a.d_dp_d_bg + a.d_dv_d_bg * b.dt_s - Ra * dp_b_x * a.d_dR_d_bg + Ra * b.d_dp_d_bg;
+  c.d_dp_d_ba = a.d_dp_d_ba + a.d_dv_d_ba * b.dt_s + Ra * b.d_dp_d_ba;
+  // F and G are sparse; by 3x3 blocks (a 9x9 product each would be ~10x the work: rows over many
+  // poses compose hundreds of thousands of pieces on a 1 h recording).
+  const Matrix3d M1 = -Ra * dv_b_x, M2 = -Ra * dp_b_x, RbT = b.dR.transpose();
+  const double t = b.dt_s;
+  auto A = [&](int i, int j) { return a.covariance.block<3, 3>(3 * i, 3 * j); };
+  Matrix3d FA[3][3];  // F Sigma_a
+  for (int j = 0; j < 3; ++j) {
+    FA[0][j] = RbT * A(0, j);
+    FA[1][j] = M1 * A(0, j) + A(1, j);
+    FA[2][j] = M2 * A(0, j) + t * A(1, j) + A(2, j);
+  }
+  auto B = [&](int i, int j) { return b.covariance.block<3, 3>(3 * i, 3 * j); };
+  for (int i = 0; i < 3; ++i) {
+    const Matrix3d Gi = i == 0 ? Matrix3d::Identity() : Ra;  // G = diag(I, R_a, R_a)
+    c.covariance.block<3, 3>(3 * i, 0) = FA[i][0] * RbT.transpose() + Gi * B(i, 0);
+    c.covariance.block<3, 3>(3 * i, 3) = FA[i][0] * M1.transpose() + FA[i][1] + Gi * B(i, 1) * Ra.transpose();
+    c.covariance.block<3, 3>(3 * i, 6) =
+        FA[i][0] * M2.transpose() + t * FA[i][1] + FA[i][2] + Gi * B(i, 2) * Ra.transpose();
+  }
+  return c;
+}
+
 }  // namespace camimu

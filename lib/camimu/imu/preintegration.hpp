@@ -74,4 +74,17 @@ Preintegrated preintegrate(const std::vector<ImuSample>& samples, int64_t t_i_ns
                            CovarianceMode covariance = CovarianceMode::full, bool rotation_only = false,
                            double covariance_step_s = kDefaultCovarianceStepS);
 
+// The preintegration over [t_i, t_j] from a = [t_i, t_k] and b = [t_k, t_j], both linearised at
+// the same biases (Forster et al. 2017, the chain rule of their eqs. 33-35, with this file's right
+// perturbation dR_true = dR Exp(dphi)):
+//   dR = dR_a dR_b,   dv = dv_a + dR_a dv_b,   dp = dp_a + dv_a dt_b + dR_a dp_b;
+//   d_dR_d_bg = dR_b^T d_dR_d_bg_a + d_dR_d_bg_b,
+//   d_dv_d_bg = d_dv_d_bg_a - dR_a [dv_b]x d_dR_d_bg_a + dR_a d_dv_d_bg_b,   d_dv_d_ba = d_dv_d_ba_a + dR_a d_dv_d_ba_b,
+//   d_dp_d_bg = d_dp_d_bg_a + d_dv_d_bg_a dt_b - dR_a [dp_b]x d_dR_d_bg_a + dR_a d_dp_d_bg_b (ba alike, no [.]x term);
+//   eta = F eta_a + G eta_b with independent noise, so Sigma = F Sigma_a F^T + G Sigma_b G^T,
+//   F = [dR_b^T 0 0; -dR_a [dv_b]x I 0; -dR_a [dp_b]x I dt_b I],  G = diag(I, dR_a, dR_a).
+// Invalid when either part is. Matches preintegrate() over [t_i, t_j] exactly when t_k is a sample
+// time and the covariance keeps one step per sample (tests/imu).
+Preintegrated compose(const Preintegrated& a, const Preintegrated& b);
+
 }  // namespace camimu

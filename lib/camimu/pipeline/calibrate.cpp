@@ -279,6 +279,7 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     r.step2.pose_position_noise = s2->interval.pose_position_noise;
     r.step2.pose_rotation_noise_deg = s2->pose_rotation_noise_rad * kRadToDeg;
     r.step2.candidates = s2->interval.candidates;
+    r.step2.neighbours = s2->interval.neighbours;
     r.step2.intervals = s2->intervals_step2;
     r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
     for (const auto& w : s2->warnings) r.warnings.push_back(w);
@@ -371,7 +372,10 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   if (s2)
     for (const auto& [name, t] : s2->correlation_time) tau[name] = t;
   apply_correlation_times(tau, r);
-  if (s2) add_errors_in_variables_bias(s2->interval, r);
+  if (s2) {
+    add_errors_in_variables_bias(s2->interval, r);
+    add_length_sensitivity(s2->interval, r);
+  }
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
 }
 

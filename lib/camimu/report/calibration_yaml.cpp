@@ -271,6 +271,33 @@ void emit_time_alignment(YAML::Emitter& e, const CalibrationResult& r) {
   e << YAML::EndMap;
 }
 
+// Step 2 re-solved at the neighbouring lengths, and the spread it adds to the sigmas.
+void emit_length_check(YAML::Emitter& e, const CalibrationResult::Step2Info& st) {
+  if (st.neighbours.empty()) return;
+  e << YAML::Key << "length_check" << YAML::Value
+    << YAML::Comment(
+           "step 2 again at the neighbouring lengths, rotation and offset held; their spread beyond both sigmas "
+           "is in sigma (docs/step2_intervals.md)");
+  e << YAML::BeginSeq;
+  for (const NeighbourLength& nb : st.neighbours) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "interval_s" << YAML::Value << nb.length_s << YAML::Key
+      << "p_imu_cam_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << nb.p_imu_cam_m.x() << nb.p_imu_cam_m.y()
+      << nb.p_imu_cam_m.z() << YAML::EndSeq << YAML::Key << "sigma_p_m" << YAML::Value << YAML::Flow << YAML::BeginSeq
+      << nb.sigma_p_m.x() << nb.sigma_p_m.y() << nb.sigma_p_m.z() << YAML::EndSeq;
+    if (nb.sigma_scale > 0)
+      e << YAML::Key << "scale" << YAML::Value << nb.scale << YAML::Key << "sigma_scale" << YAML::Value
+        << nb.sigma_scale;
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "length_sensitivity_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << st.length_sensitivity_m.x()
+    << st.length_sensitivity_m.y() << st.length_sensitivity_m.z() << YAML::EndSeq
+    << YAML::Comment("per axis, joined to sigma.translation_m in quadrature");
+  if (st.length_sensitivity_scale > 0)
+    e << YAML::Key << "length_sensitivity_scale" << YAML::Value << st.length_sensitivity_scale
+      << YAML::Comment("joined to sigma.scale in quadrature");
+}
+
 // Step 2's interval choice and its candidates.
 void emit_step2(YAML::Emitter& e, const CalibrationResult& r) {
   if (r.step2.poses_per_interval > 0) {
@@ -302,6 +329,7 @@ void emit_step2(YAML::Emitter& e, const CalibrationResult& r) {
       e << YAML::EndSeq;
     }
     e << YAML::Key << "intervals" << YAML::Value << st.intervals;
+    emit_length_check(e, st);
     e << YAML::EndMap;
   }
 }

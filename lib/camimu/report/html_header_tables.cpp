@@ -192,6 +192,17 @@ void checks_table(std::string& h, const CalibrationResult& r) {
         std::string(r.step2.configured ? "solver.step2_interval_s" : "chosen from the data") + ", " +
             std::to_string(r.step2.intervals) + " rows; linear start over " +
             fmt(r.step2.linear_init_window_s, "%.1f") + " s windows");
+  if (!r.step2.neighbours.empty()) {
+    std::string lengths;
+    for (const NeighbourLength& nb : r.step2.neighbours)
+      lengths += (lengths.empty() ? "" : ", ") + fmt(nb.length_s, "%.3f") + " s";
+    const Eigen::Vector3d& s = r.step2.length_sensitivity_m;
+    row(h, "step-2 length check",
+        "lever arm spread beyond the sigmas [" + fmt(1e3 * s.x(), "%.1f") + ", " + fmt(1e3 * s.y(), "%.1f") + ", " +
+            fmt(1e3 * s.z(), "%.1f") + "] mm" +
+            (r.step2.length_sensitivity_scale > 0 ? ", scale " + fmt(r.step2.length_sensitivity_scale, "%.3g") : ""),
+        "step 2 again over " + lengths + " rows; the spread joins the sigmas");
+  }
   if (!r.sigma.correlation_time.empty()) {
     std::string taus;
     for (const auto& [name, tau] : r.sigma.correlation_time)

@@ -1,0 +1,47 @@
+#include "camimu/calib/composed_intervals.hpp"
+
+#include <algorithm>
+#include <vector>
+
+#include "camimu/core/parallel.hpp"
+#include "camimu/imu/preintegration.hpp"
+
+namespace camimu {
+
+IntervalSet compose_intervals(const IntervalSet& consecutive, size_t stride, size_t chains, int num_threads) {
+  IntervalSet out;
+  const std::vector<size_t>& pi = consecutive.pose_i;
+  if (pi.empty() || stride == 0) return out;
+  // slot[pose] = the consecutive interval starting at that pose, or none.
+  const size_t n_poses = consecutive.pose_j.back() + 1;
+  constexpr size_t kNone = static_cast<size_t>(-1);
+  std::vector<size_t> slot(n_poses, kNone);
+  for (size_t k = 0; k < pi.size(); ++k)
+    if (consecutive.pose_j[k] == pi[k] + 1) slot[pi[k]] = k;
+  std::vector<char> phase(stride, chains == 0 || chains >= stride ? 1 : 0);
+  if (chains > 0 && chains < stride)
+    for (size_t c = 0; c < chains; ++c) phase[c * stride / chains] = 1;
+  const size_t n = n_poses > stride ? n_poses - stride : 0;
+  std::vector<Preintegrated> rows(n);
+  std::vector<char> kept(n, 0);
+  parallel_chunks(n, useful_threads(num_threads, n), [&](size_t, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      if (!phase[i % stride] || slot[i] == kNone) continue;
+      Preintegrated row = consecutive.preintegrated[slot[i]];
+      size_t k = 1;
+      for (; k < stride && slot[i + k] != kNone; ++k) row = compose(row, consecutive.preintegrated[slot[i + k]]);
+      if (k < stride || !row.valid) continue;
+      rows[i] = row;
+      kept[i] = 1;
+    }
+  });
+  for (size_t i = 0; i < n; ++i) {
+    if (!kept[i]) continue;
+    out.preintegrated.push_back(rows[i]);
+    out.pose_i.push_back(i);
+    out.pose_j.push_back(i + stride);
+  }
+  return out;
+}
+
+}  // namespace camimu

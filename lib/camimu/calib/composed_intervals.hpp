@@ -1,0 +1,18 @@
+// Rows over several poses composed from the consecutive intervals' preintegrations
+// (imu/preintegration.hpp compose()), instead of integrating the IMU samples again: a row
+// i -> i + stride is the product of the consecutive intervals i, i + 1, ..., i + stride - 1. On
+// EuRoC's 200 Hz IMU and 20 Hz poses that is 10 times fewer steps than preintegrate() per row.
+#pragma once
+#include <cstddef>
+
+#include "camimu/calib/step1.hpp"
+
+namespace camimu {
+
+// The accel-term rows of `consecutive` (built with accel terms, stride 1) over `stride` poses,
+// starting at the poses of `chains` evenly spread phases (i mod stride), as build_intervals()
+// chooses them. A row is left out when one of its consecutive intervals is missing (a gap or
+// outside the IMU span). Only preintegrated, pose_i and pose_j are filled (no rotation rows).
+IntervalSet compose_intervals(const IntervalSet& consecutive, size_t stride, size_t chains, int num_threads);
+
+}  // namespace camimu
