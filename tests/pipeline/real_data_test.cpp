@@ -266,8 +266,9 @@ TEST(RealDataShared, PhoneRotationOnlyAccepted) {
 }
 
 // Free scale on the phones' SfM poses (issue 18): the scale within 5 % of groundtruth.txt and
-// within 3 sigma (measured -2.95 % at 2.90 sigma, -2.24 % at 2.40 sigma; the sigma includes the
-// residuals' correlation and the errors-in-variables bias of the chosen 0.3 s rows).
+// within 3 sigma (measured -2.95 % at 0.67 sigma, -2.24 % at 1.13 sigma; the sigma includes the
+// residuals' correlation, the errors-in-variables bias of the chosen 0.3 s rows and the length
+// check's spread: D1's scale is 6 % higher with 0.2 s rows than with the chosen 0.3 s; 2.9 sigma before it).
 TEST(RealDataShared, PhoneFreeScale) {
   SKIP_WITHOUT_SHARED();
   for (const auto& [name, scale] : {std::pair<std::string, double>{"D1", 0.025718505971}, {"D5", 0.033319427983}}) {
