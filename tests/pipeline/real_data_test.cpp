@@ -306,15 +306,20 @@ TEST(RealDataShared, PhoneColumnMapMisreadingIsRefused) {
   EXPECT_TRUE(named);
 }
 
+// V2_01's IMU with one of the rpg VIO estimates of the IMU pose.
+CalibrateConfig v201_rpg(const std::string& file) {
+  CalibrateConfig c;
+  const fs::path dir = fs::path(shared_data_dir()) / "euroc" / "V2_01_easy";
+  c.imu_path = (dir / "imu0.csv").string();
+  c.trajectory_path = (dir / "rpg" / file).string();
+  return c;
+}
+
 // Real visual-inertial SLAM stamped one frame late: t_imu = t_pose - 50 ms (independent fits
 // -47..-53 ms); the target is -50 +- 1 ms.
 TEST(RealDataShared, V201VislamOffset) {
   SKIP_WITHOUT_SHARED();
-  CalibrateConfig c;
-  c.imu_path = (fs::path(shared_data_dir()) / "euroc" / "V2_01_easy" / "imu0.csv").string();
-  c.trajectory_path =
-      (fs::path(shared_data_dir()) / "euroc" / "V2_01_easy" / "rpg" / "laptop_vislam_rp_V2_01.txt").string();
-  const CalibrationResult r = calibrate(c);
+  const CalibrationResult r = calibrate(v201_rpg("laptop_vislam_rp_V2_01.txt"));
   std::cout << "[V2_01 vislam_rp] status " << r.status << ", offset " << r.time_offset_s * 1e3 << " ms" << std::endl;
   EXPECT_EQ(r.status, "ok");
   EXPECT_NEAR(r.time_offset_s, -0.050, 1e-3);
@@ -330,11 +335,7 @@ TEST(RealDataShared, V201VislamOffset) {
 // check); the check's spread must cover the error within 3 sigma (measured 1.9).
 TEST(RealDataShared, V201VioStereoLeverArmWithinItsSigma) {
   SKIP_WITHOUT_SHARED();
-  CalibrateConfig c;
-  c.imu_path = (fs::path(shared_data_dir()) / "euroc" / "V2_01_easy" / "imu0.csv").string();
-  c.trajectory_path =
-      (fs::path(shared_data_dir()) / "euroc" / "V2_01_easy" / "rpg" / "laptop_vio_stereo_V2_01.txt").string();
-  const CalibrationResult r = calibrate(c);
+  const CalibrationResult r = calibrate(v201_rpg("laptop_vio_stereo_V2_01.txt"));
   EXPECT_EQ(r.status, "ok");
   ASSERT_TRUE(r.p_imu_cam_m && r.sigma.translation_m);
   std::cout << "[V2_01 vio_stereo] lever arm " << r.p_imu_cam_m->transpose() * 1e3 << " mm, sigma "
