@@ -22,24 +22,28 @@ IntervalSet compose_intervals(const IntervalSet& consecutive, size_t stride, siz
   if (chains > 0 && chains < stride)
     for (size_t c = 0; c < chains; ++c) phase[c * stride / chains] = 1;
   const size_t n = n_poses > stride ? n_poses - stride : 0;
-  std::vector<Preintegrated> rows(n);
-  std::vector<char> kept(n, 0);
-  parallel_chunks(n, useful_threads(num_threads, n), [&](size_t, size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
-      if (!phase[i % stride] || slot[i] == kNone) continue;
-      Preintegrated row = consecutive.preintegrated[slot[i]];
+  // The rows' first poses, then one slot per row (not per pose: one chain of 19-pose rows over
+  // 1 h at 30 Hz is 5.7k rows, not 108k).
+  std::vector<size_t> starts;
+  for (size_t i = 0; i < n; ++i)
+    if (phase[i % stride] && slot[i] != kNone) starts.push_back(i);
+  std::vector<Preintegrated> rows(starts.size());
+  std::vector<char> kept(starts.size(), 0);
+  parallel_chunks(starts.size(), useful_threads(num_threads, starts.size()), [&](size_t, size_t begin, size_t end) {
+    for (size_t r = begin; r < end; ++r) {
+      const size_t i = starts[r];
+      Preintegrated& row = rows[r];
+      row = consecutive.preintegrated[slot[i]];
       size_t k = 1;
       for (; k < stride && slot[i + k] != kNone; ++k) row = compose(row, consecutive.preintegrated[slot[i + k]]);
-      if (k < stride || !row.valid) continue;
-      rows[i] = row;
-      kept[i] = 1;
+      kept[r] = k == stride && row.valid;
     }
   });
-  for (size_t i = 0; i < n; ++i) {
-    if (!kept[i]) continue;
-    out.preintegrated.push_back(rows[i]);
-    out.pose_i.push_back(i);
-    out.pose_j.push_back(i + stride);
+  for (size_t r = 0; r < starts.size(); ++r) {
+    if (!kept[r]) continue;
+    out.preintegrated.push_back(rows[r]);
+    out.pose_i.push_back(starts[r]);
+    out.pose_j.push_back(starts[r] + stride);
   }
   return out;
 }
