@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <string>
 
 #include "camimu/calib/frame_triplets.hpp"
@@ -117,8 +118,16 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   for (int round = 0; round < rounds; ++round)
     if (!solve_step2_round(s, round, out)) break;
   s.clock.lap("solves");
-  check_neighbour_lengths(s, out);
+  // The length check runs on a snapshot beside finalise: it only reads s.consecutive's
+  // preintegrations and pose indices (finalise swaps its rotation rows in and out), and
+  // s.consecutive moves into the result only after the join.
+  Step2Solve t(imu, poses, step1, s.options);
+  snapshot_solution(s, t);
+  std::future<std::vector<NeighbourLength>> neighbours =
+      std::async(std::launch::async, [&] { return check_neighbour_lengths(t, s.consecutive, out.interval); });
   finalise_step2(s, out);
+  out.interval.neighbours = neighbours.get();
+  out.intervals = std::move(s.consecutive);
   out.summary.time_s = s.clock.total_s();
   return out;
 }

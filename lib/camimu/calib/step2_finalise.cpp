@@ -116,7 +116,6 @@ void finalise_step2(Step2Solve& s, Step2Result& out) {
   out.predicted_information = predicted_information(s, global);
   residual_statistics_after(s, out);
   s.clock.lap("predicted information and residual statistics");
-  out.intervals = std::move(s.consecutive);
 }
 
 }  // namespace camimu

@@ -12,7 +12,8 @@
 // Rows are composed from the consecutive preintegrations (composed_intervals.hpp), on one chain
 // (rows start every n poses, weight 1): measured against up to 4 chains on the 26 cases of
 // tools/any_rig/cases.py, one chain changed no sigma's coverage and costs a quarter (1 h at
-// 1 kHz / 30 Hz: ~0.5 s for the two neighbours instead of ~1.8 s). Then, as the rounds do,
+// 1 kHz / 30 Hz: ~0.5 s for the two neighbours instead of ~1.8 s; it runs beside the finalise
+// stage, see solve_step2). Then, as the rounds do,
 // least squares and a robust solve from the solution, the variance component re-estimated after
 // each (a robust solve alone stops near its start: Huber's reweighting crawls, and on V2_01's
 // stereo VIO it ended 9 mm short of where least squares first takes it).
@@ -30,53 +31,46 @@ namespace camimu {
 
 using Eigen::Vector3d;
 
-namespace {
-
-// The solution and row set of the main solve, put back after each neighbour.
-struct SavedSolve {
-  SolverOptions options;
-  size_t stride = 1, chains = 1;
-  IntervalSet strided;
-  std::vector<TranslationInterval> iv;
-  Vector3d p_bc, u, ba;
-  double log_scale = 0;
-  std::vector<Vector3d> v;
-  bool robust = false;
-};
-
-void restore_solution(Step2Solve& s, const SavedSolve& saved) {
-  s.p_bc = saved.p_bc;
-  s.u = saved.u;
-  s.ba = saved.ba;
-  s.log_scale[0] = saved.log_scale;
-  s.v = saved.v;
+void snapshot_solution(const Step2Solve& s, Step2Solve& t) {
+  t.options = s.options;
+  t.lin = s.lin;
+  std::copy(s.q, s.q + 4, t.q);
+  std::copy(s.bg, s.bg + 3, t.bg);
+  t.off[0] = s.off[0];
+  t.log_scale[0] = s.log_scale[0];
+  t.u = s.u;
+  t.p_bc = s.p_bc;
+  t.ba = s.ba;
+  t.v = s.v;
 }
 
-// Rows over n poses on one chain, least squares then robust from the solution; false when too
-// few rows remain or the information is singular. Leaves s at the neighbour's solution.
-bool solve_at_length(Step2Solve& s, const SavedSolve& saved, size_t n, NeighbourLength& nb) {
-  s.options = saved.options;
-  s.options.joint_refinement = false;
-  s.stride = n;
-  s.chains = 1;
-  s.options.step2_overlap = static_cast<int>(s.chains);
-  s.strided = n > 1 ? compose_intervals(s.consecutive, n, s.chains, s.options.num_threads) : IntervalSet{};
-  const double scale = std::exp(saved.log_scale);
-  s.iv = make_translation_intervals(s.set(), s.poses, s.options, scale);
-  if (s.iv.size() < 20) return false;
-  restore_solution(s, saved);
+namespace {
+
+// Rows over n poses on one chain, least squares then robust from the solution `x0` (a snapshot);
+// false when too few rows remain or the information is singular. The rows are t's own
+// (t.consecutive, stride 1 to the solve: its pose pairs are i -> i + n).
+bool solve_at_length(Step2Solve& t, const Step2Solve& x0, const IntervalSet& consecutive, size_t n,
+                     NeighbourLength& nb) {
+  snapshot_solution(x0, t);
+  t.options.joint_refinement = false;
+  t.stride = 1;
+  t.chains = 1;
+  t.options.step2_overlap = 1;
+  t.consecutive = compose_intervals(consecutive, n, 1, t.options.num_threads);
+  t.iv = make_translation_intervals(t.set(), t.poses, t.options, std::exp(t.log_scale[0]));
+  if (t.iv.size() < 20) return false;
   for (const bool robust : {false, true}) {
-    s.robust = robust;
+    t.robust = robust;
     {
-      const std::unique_ptr<Step2Problem> reduced = build_step2_problem(s, s.iv, &s.v);
+      const std::unique_ptr<Step2Problem> reduced = build_step2_problem(t, t.iv, &t.v);
       ceres::Solver::Summary summary;
-      ceres::Solve(round_solver_options(s.options, robust), reduced->problem.get(), &summary);
+      ceres::Solve(round_solver_options(t.options, robust), reduced->problem.get(), &summary);
     }
-    if (s.options.estimate_noise_scale && rescale_translation_noise(s))
-      s.iv = make_translation_intervals(s.set(), s.poses, s.options, std::exp(s.log_scale[0]));
+    if (t.options.estimate_noise_scale && rescale_translation_noise(t))
+      t.iv = make_translation_intervals(t.set(), t.poses, t.options, std::exp(t.log_scale[0]));
   }
-  const std::vector<GlobalBlock> global = step2_global_blocks(s);
-  const Information info = information_of(s, global, s.iv, s.v, nullptr);
+  const std::vector<GlobalBlock> global = step2_global_blocks(t);
+  const Information info = information_of(t, global, t.iv, t.v, nullptr);
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(info.H);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 0).all()) return false;
   const Eigen::MatrixXd C = ldlt.solve(Eigen::MatrixXd::Identity(info.H.rows(), info.H.cols()));
@@ -86,40 +80,35 @@ bool solve_at_length(Step2Solve& s, const SavedSolve& saved, size_t n, Neighbour
     return it == info.names.end() ? 0.0 : std::max(0.0, C(k, k));
   };
   nb.poses_per_interval = n;
-  nb.p_imu_cam_m = s.p_bc;
+  nb.p_imu_cam_m = t.p_bc;
   nb.sigma_p_m = Vector3d(std::sqrt(variance("translation_m.x")), std::sqrt(variance("translation_m.y")),
                           std::sqrt(variance("translation_m.z")));
-  nb.scale = std::exp(s.log_scale[0]);
-  nb.sigma_scale = s.options.free_scale ? nb.scale * std::sqrt(variance("log_scale")) : 0.0;
+  nb.scale = std::exp(t.log_scale[0]);
+  nb.sigma_scale = t.options.free_scale ? nb.scale * std::sqrt(variance("log_scale")) : 0.0;
   return true;
 }
 
 }  // namespace
 
-void check_neighbour_lengths(Step2Solve& s, Step2Result& out) {
-  Step2Interval& chosen = out.interval;
-  if (chosen.configured || chosen.candidates.empty() || s.options.fix_translation) return;
+std::vector<NeighbourLength> check_neighbour_lengths(Step2Solve& t, const IntervalSet& consecutive,
+                                                     const Step2Interval& chosen) {
+  std::vector<NeighbourLength> out;
+  if (chosen.configured || chosen.candidates.empty() || t.options.fix_translation) return out;
   size_t at = chosen.candidates.size();
   for (size_t k = 0; k < chosen.candidates.size(); ++k)
     if (chosen.candidates[k].poses_per_interval == chosen.poses_per_interval) at = k;
-  if (at == chosen.candidates.size()) return;
-  SavedSolve saved{s.options,      s.stride, s.chains, std::move(s.strided), std::move(s.iv), s.p_bc, s.u, s.ba,
-                   s.log_scale[0], s.v,      s.robust};
+  if (at == chosen.candidates.size()) return out;
+  Step2Solve x0(t.imu, t.poses, t.step1, t.options);
+  snapshot_solution(t, x0);
   for (const size_t k : {at - 1, at + 1}) {  // at - 1 wraps past the end when at = 0
     if (k >= chosen.candidates.size()) continue;
     NeighbourLength nb;
     nb.length_s = chosen.candidates[k].length_s;
-    if (solve_at_length(s, saved, chosen.candidates[k].poses_per_interval, nb)) chosen.neighbours.push_back(nb);
+    if (solve_at_length(t, x0, consecutive, chosen.candidates[k].poses_per_interval, nb)) out.push_back(nb);
     else log::debug("step 2 length check: no solve at " + std::to_string(nb.length_s) + " s");
   }
-  s.options = saved.options;
-  s.stride = saved.stride;
-  s.chains = saved.chains;
-  s.strided = std::move(saved.strided);
-  s.iv = std::move(saved.iv);
-  s.robust = saved.robust;
-  restore_solution(s, saved);
-  s.clock.lap("length check");
+  t.clock.lap("length check");
+  return out;
 }
 
 }  // namespace camimu

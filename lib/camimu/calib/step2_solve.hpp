@@ -77,13 +77,18 @@ void init_step2(Step2Solve& s, Step2Result& out);
 bool solve_step2_round(Step2Solve& s, int round, Step2Result& out);
 
 // finalise: state, information (measured and IMU-predicted), correlation times and the "after"
-// residual statistics at the robust solution. Moves s.consecutive into out.intervals.
+// residual statistics at the robust solution. Leaves s.consecutive in place (solve_step2 moves it
+// into out.intervals once the length check is done with it).
 void finalise_step2(Step2Solve& s, Step2Result& out);
 
 // length check: step 2 re-solved at the candidate lengths next to the chosen one (data-driven
-// choice only), from the solution, with R_imu_cam, gyro bias and offset held; fills
-// out.interval.neighbours and leaves s as it was (step2_length_check.cpp).
-void check_neighbour_lengths(Step2Solve& s, Step2Result& out);
+// choice only), from the solution, with R_imu_cam, gyro bias and offset held
+// (step2_length_check.cpp). It works on its own state t, a snapshot of the solution
+// (snapshot_solution), and only reads consecutive.preintegrated and its pose indices, so it can
+// run beside the finalise stage.
+void snapshot_solution(const Step2Solve& s, Step2Solve& t);
+std::vector<NeighbourLength> check_neighbour_lengths(Step2Solve& t, const IntervalSet& consecutive,
+                                                     const Step2Interval& chosen);
 
 // Shared by the stages: Ceres options of a round (robust or least squares); the translation rows'
 // variance component re-estimated from their robust scatter (true when it changed by > 5 %); the
