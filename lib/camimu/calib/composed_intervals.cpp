@@ -18,9 +18,7 @@ IntervalSet compose_intervals(const IntervalSet& consecutive, size_t stride, siz
   std::vector<size_t> slot(n_poses, kNone);
   for (size_t k = 0; k < pi.size(); ++k)
     if (consecutive.pose_j[k] == pi[k] + 1) slot[pi[k]] = k;
-  std::vector<char> phase(stride, chains == 0 || chains >= stride ? 1 : 0);
-  if (chains > 0 && chains < stride)
-    for (size_t c = 0; c < chains; ++c) phase[c * stride / chains] = 1;
+  const std::vector<char> phase = chain_phases(stride, chains);
   const size_t n = n_poses > stride ? n_poses - stride : 0;
   // The rows' first poses, then one slot per row (not per pose: one chain of 19-pose rows over
   // 1 h at 30 Hz is 5.7k rows, not 108k).

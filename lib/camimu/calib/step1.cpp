@@ -42,6 +42,13 @@ void set_gyro_rates(IntervalSet& set, const Quaterniond& q_imu_cam) {
   }
 }
 
+std::vector<char> chain_phases(size_t stride, size_t chains) {
+  std::vector<char> phase(stride, chains == 0 || chains >= stride ? 1 : 0);
+  if (chains > 0 && chains < stride)
+    for (size_t c = 0; c < chains; ++c) phase[c * stride / chains] = 1;
+  return phase;
+}
+
 IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                             const Step1State& lin, const SolverOptions& options, bool with_accel_terms, size_t stride,
                             size_t chains) {
@@ -56,10 +63,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   // and no second copy of the ~1.3 KB-per-interval data).
   stride = std::max<size_t>(1, stride);
   const size_t n = poses.size() < stride + 1 ? 0 : poses.size() - stride;
-  // Which start phases (i mod stride) begin an interval: all, or `chains` spread evenly.
-  std::vector<char> phase(stride, chains == 0 || chains >= stride ? 1 : 0);
-  if (chains > 0 && chains < stride)
-    for (size_t c = 0; c < chains; ++c) phase[c * stride / chains] = 1;
+  const std::vector<char> phase = chain_phases(stride, chains);
   const int threads = useful_threads(options.num_threads, n);
   IntervalSet out;
   out.rotation.resize(n);

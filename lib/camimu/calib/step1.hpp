@@ -52,6 +52,10 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
                             const Step1State& lin, const SolverOptions& options, bool with_accel_terms,
                             size_t stride = 1, size_t chains = 0);
 
+// Which start phases (i mod stride) begin a row: all when chains is 0 or >= stride, else `chains`
+// spread evenly (build_intervals, calib/composed_intervals.hpp).
+std::vector<char> chain_phases(size_t stride, size_t chains);
+
 // The camera angular rates at each interval's ends that couple the time offset into the rotation
 // residual (RotationInterval::w_i_radps, w_j_radps), from the gyro: w = R_imu_cam^T omega_imu
 // (bias-corrected at the linearisation), not from differences of the poses, whose noise shares

@@ -121,10 +121,10 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   // The length check runs on a snapshot beside finalise: it only reads s.consecutive's
   // preintegrations and pose indices (finalise swaps its rotation rows in and out), and
   // s.consecutive moves into the result only after the join.
-  Step2Solve t(imu, poses, step1, s.options);
-  snapshot_solution(s, t);
+  Step2Solve x0(imu, poses, step1, s.options);
+  snapshot_solution(s, x0);
   std::future<std::vector<NeighbourLength>> neighbours =
-      std::async(std::launch::async, [&] { return check_neighbour_lengths(t, s.consecutive, out.interval); });
+      std::async(std::launch::async, [&] { return check_neighbour_lengths(x0, s.consecutive, out.interval); });
   finalise_step2(s, out);
   out.interval.neighbours = neighbours.get();
   out.intervals = std::move(s.consecutive);

@@ -5,17 +5,16 @@
 // extrinsic error, lag, smoothing) gives a lever arm that depends on the row length, which no
 // sigma of one solve can show: on MH_01's and V2_01's stereo VIO the lever arm moves by 27 mm
 // between 0.05 s and 0.1 s rows, against sigmas of 2-3 mm, while ground truth and motion capture
-// move by about their sigmas (MH_01 ground truth: 0.4 mm against 0.6-0.8 mm). So step 2 is solved again at the candidate lengths next to the
-// chosen one (the previous and the next in the table), with R_imu_cam, the gyro bias and the offset
-// held at the solution; analysis/sigma_widening.hpp turns the spread into an uncertainty.
+// move by about their sigmas (MH_01 ground truth: 0.4 mm against 0.6-0.8 mm). So step 2 is
+// solved again at the candidate lengths next to the chosen one (the previous and the next in the
+// table), with R_imu_cam, the gyro bias and the offset held at the solution; analysis/sigma_widening.hpp turns the spread into an uncertainty.
 //
 // Rows are composed from the consecutive preintegrations (composed_intervals.hpp), on one chain
 // (rows start every n poses, weight 1): measured against up to 4 chains on the 26 cases of
 // tools/any_rig/cases.py, one chain changed no sigma's coverage and costs a quarter (1 h at
 // 1 kHz / 30 Hz: ~0.5 s for the two neighbours instead of ~1.8 s; it runs beside the finalise
-// stage, see solve_step2). Then, as the rounds do,
-// least squares and a robust solve from the solution, the variance component re-estimated after
-// each (a robust solve alone stops near its start: Huber's reweighting crawls, and on V2_01's
+// stage, see solve_step2). Then, as the rounds do, least squares and a robust solve from the
+// solution, the variance component re-estimated after each (a robust solve alone stops near its start: Huber's reweighting crawls, and on V2_01's
 // stereo VIO it ended 9 mm short of where least squares first takes it).
 #include <ceres/ceres.h>
 
@@ -90,17 +89,16 @@ bool solve_at_length(Step2Solve& t, const Step2Solve& x0, const IntervalSet& con
 
 }  // namespace
 
-std::vector<NeighbourLength> check_neighbour_lengths(Step2Solve& t, const IntervalSet& consecutive,
+std::vector<NeighbourLength> check_neighbour_lengths(const Step2Solve& x0, const IntervalSet& consecutive,
                                                      const Step2Interval& chosen) {
   std::vector<NeighbourLength> out;
-  if (chosen.configured || chosen.candidates.empty() || t.options.fix_translation) return out;
+  if (chosen.configured || chosen.candidates.empty() || x0.options.fix_translation) return out;
   size_t at = chosen.candidates.size();
   for (size_t k = 0; k < chosen.candidates.size(); ++k)
     if (chosen.candidates[k].poses_per_interval == chosen.poses_per_interval) at = k;
   if (at == chosen.candidates.size()) return out;
-  Step2Solve x0(t.imu, t.poses, t.step1, t.options);
-  snapshot_solution(t, x0);
-  for (const size_t k : {at - 1, at + 1}) {  // at - 1 wraps past the end when at = 0
+  Step2Solve t(x0.imu, x0.poses, x0.step1, x0.options);  // the working state, reset for each length
+  for (const size_t k : {at - 1, at + 1}) {              // at - 1 wraps past the end when at = 0
     if (k >= chosen.candidates.size()) continue;
     NeighbourLength nb;
     nb.length_s = chosen.candidates[k].length_s;

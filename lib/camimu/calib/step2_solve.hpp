@@ -1,6 +1,7 @@
 // The stages of solve_step2 (step2.hpp) over one working state:
 //   init      linear initialisation, the rows' length, parameter blocks, velocities (step2_init.cpp)
 //   round     one solve over the reduced problem, then re-preintegration / re-weighting (step2_round.cpp)
+//   length check  step 2 again at the neighbouring row lengths, beside finalise (step2_length_check.cpp)
 //   finalise  information, correlation times, residual statistics at the solution (step2_finalise.cpp)
 // Internal to calib: solve_step2 is the only caller.
 #pragma once
@@ -83,11 +84,11 @@ void finalise_step2(Step2Solve& s, Step2Result& out);
 
 // length check: step 2 re-solved at the candidate lengths next to the chosen one (data-driven
 // choice only), from the solution, with R_imu_cam, gyro bias and offset held
-// (step2_length_check.cpp). It works on its own state t, a snapshot of the solution
-// (snapshot_solution), and only reads consecutive.preintegrated and its pose indices, so it can
-// run beside the finalise stage.
+// (step2_length_check.cpp). It starts from x0, a snapshot of the solution (snapshot_solution),
+// works on a state of its own and only reads consecutive.preintegrated and its pose indices, so
+// it can run beside the finalise stage.
 void snapshot_solution(const Step2Solve& s, Step2Solve& t);
-std::vector<NeighbourLength> check_neighbour_lengths(Step2Solve& t, const IntervalSet& consecutive,
+std::vector<NeighbourLength> check_neighbour_lengths(const Step2Solve& x0, const IntervalSet& consecutive,
                                                      const Step2Interval& chosen);
 
 // Shared by the stages: Ceres options of a round (robust or least squares); the translation rows'
