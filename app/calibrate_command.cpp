@@ -82,7 +82,10 @@ Command add_calibrate_command(CLI::App& app) {
   sub->add_flag("--no-residuals-csv", args->no_residuals_csv, "Do not write residuals.csv");
   sub->add_flag("--allow-degenerate", args->allow_degenerate,
                 "Exit 0 even when a parameter is unobservable (status stays 'degenerate')");
-  sub->add_option("--time-offset-window", args->time_offset_window_s, "Search window +- seconds (default 1)");
+  sub->add_option("--time-offset-window", args->time_offset_window_s,
+                  "Search only +- seconds around the stamps' alignment (default: every shift that leaves a third of "
+                  "the shorter stream in common)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--initial-time-offset", args->initial_time_offset_s, "Start the solve from this offset [s]");
   sub->add_flag("--fix-time-offset", args->fix_time_offset, "Hold time_offset_s at its initial value");
   sub->add_flag("--fix-rotation", args->fix_rotation, "Hold R_imu_cam (needs extrinsic.initial_T_imu_cam)");

@@ -273,7 +273,10 @@ Command add_inspect_command(CLI::App& app) {
   sub->add_option("recording", args->recording,
                   "A ROS 1 .bag, .mcap or ROS 2 .db3 (or bag folder): list its topics and the ones to calibrate from");
   add_input_options(sub, args->input);
-  sub->add_option("--time-offset-window", args->time_offset_window_s, "Search window +- seconds (default 1)");
+  sub->add_option("--time-offset-window", args->time_offset_window_s,
+                  "Search only +- seconds around the stamps' alignment (default: every shift that leaves a third of "
+                  "the shorter stream in common)")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("--no-position-fit", args->no_position_fit,
                 "Judge by the rotations only (skips the two step-2 solves per tied reading)");
 

@@ -252,10 +252,12 @@ class Companions {
         for (int k = 1; k <= 3; ++k) r[k] = fmt(std::stod(r[k]) * 57.29577951308232);
     } else if (transform == "swap_gyro_accel") {
       for (auto& r : rows) r = {r[0], r[4], r[5], r[6], r[1], r[2], r[3]};
-    } else if (transform == "other_recording") {  // the values of 20 s later: another motion
+    } else if (transform == "other_recording") {
+      // The values in reverse order: another motion. (The values of 20 s later, used before, are
+      // the same motion 20 s apart, which the whole-overlap search now finds and calibrates.)
       const Rows orig = rows;
       for (size_t k = 0; k < rows.size(); ++k) {
-        const auto& o = orig[(k + 4000) % orig.size()];
+        const auto& o = orig[orig.size() - 1 - k];
         rows[k] = {rows[k][0], o[1], o[2], o[3], o[4], o[5], o[6]};
       }
     } else if (transform == "first_25s") {

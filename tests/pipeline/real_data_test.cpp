@@ -286,6 +286,33 @@ TEST(RealDataShared, PhoneFreeScale) {
   }
 }
 
+// The phones' pose stamps shifted by +-20 s (two sensor clocks seconds apart, as on 6 of 13
+// held-back phones), with no option set: the whole-overlap search finds the shift, so the total
+// offset is the unshifted run's plus the shift within 1 ms (the bound), status ok.
+TEST(RealDataShared, PhoneClockShiftedBySecondsIsFound) {
+  SKIP_WITHOUT_SHARED();
+  for (const std::string name : {"D1", "D5"}) {
+    CalibrateConfig c = phone(name);
+    c.estimate_full = false;
+    const ImuSeries imu = read_imu_input(c);
+    const Trajectory trajectory = read_trajectory_input(c);
+    const CalibrationResult base = calibrate_data(imu, trajectory, c);
+    ASSERT_EQ(base.status, "ok");
+    for (double shift_s : {20.0, -20.0}) {
+      Trajectory shifted = trajectory;
+      // t_imu = t_cam + offset: camera stamps moved by -shift need +shift more offset.
+      for (auto& p : shifted.poses) p.t_ns -= static_cast<int64_t>(shift_s * 1e9);
+      const CalibrationResult r = calibrate_data(imu, shifted, c);
+      const double total = r.clock_offset_s + r.time_offset_s, expected = base.time_offset_s + shift_s;
+      std::cout << "[phone " << name << " shifted " << shift_s << " s] status " << r.status << ", offset " << total
+                << " s (expected " << expected << ")" << std::endl;
+      EXPECT_EQ(r.status, "ok");
+      EXPECT_NEAR(total, expected, 1e-3);
+      EXPECT_EQ(r.clock_offset_s, shift_s);
+    }
+  }
+}
+
 // The phone's poses with a column map that keeps TUM's x-first order and the default direction:
 // that reading is exactly rotation-equivalent to the right one (pipeline/readings.hpp), so the
 // gyro test passes, and was calibrated with status ok (scale 0.0038 for 0.0257). The positions

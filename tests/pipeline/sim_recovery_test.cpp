@@ -73,6 +73,63 @@ TEST(SimRecovery, ClockBaseSeparatedFromFineOffset) {
   EXPECT_NEAR(r.time_offset_s, 0.02, 0.5e-3);  // same reasoning as check_offset
 }
 
+// Pose clock 17 s behind / 42 s ahead of the IMU's with the streams overlapping only in part (the
+// IMU starts 20 s late / stops 20 s early): found with no option, full estimation ok, offset
+// within 1 ms (the bound; the sigma is ~0.05 ms here) and the lever arm as on the whole
+// recording (5 mm: the overlap is 40 s or more of full motion).
+TEST(SimRecovery, ClockShiftOfSecondsWithPartialOverlap) {
+  struct Case {
+    double clock_s, fine_s, duration_s, imu_from_s, imu_to_s;
+  };
+  for (const Case& c : {Case{17.0, 0.012, 60.0, 20.0, 60.0}, Case{-42.0, -0.031, 100.0, 0.0, 80.0}}) {
+    sim::SimConfig s = full_preset(c.duration_s);
+    s.camera.clock_offset_s = c.clock_s;
+    s.camera.time_offset_s = c.fine_s;
+    sim::SimDataset d = sim::simulate(s);
+    const int64_t t0 = d.imu.samples.front().t_ns;
+    std::vector<ImuSample> kept;
+    for (const auto& x : d.imu.samples) {
+      const double t = 1e-9 * static_cast<double>(x.t_ns - t0);
+      if (t >= c.imu_from_s && t < c.imu_to_s) kept.push_back(x);
+    }
+    d.imu.samples = kept;
+    const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
+    const Errors e = report("clock shift " + std::to_string(c.clock_s) + " s, partial overlap", r, d.truth);
+    EXPECT_EQ(r.status, "ok");
+    EXPECT_EQ(r.clock_offset_s, c.clock_s);
+    EXPECT_NEAR(r.time_offset_s, c.fine_s, 1e-3);
+    EXPECT_LT(e.rot_deg, 0.05);
+    EXPECT_LT(e.trans_m, 0.005);
+  }
+}
+
+// The IMU covers [0, 15) s and the poses (14, 30] s of the same clock: no instant is in both. The
+// quasi-periodic simulated motion still matches somewhere (rotation misfit ~0.3 at a shift of
+// -23.5 s, below the alignment's 1/2), but step 1's rotation agreement, judged against the noise,
+// refuses it: never ok.
+TEST(SimRecovery, SpuriousShiftOfDisjointStreamsIsNotOk) {
+  sim::SimConfig s = full_preset(30.0);
+  sim::SimDataset d = sim::simulate(s);
+  const int64_t t0 = d.imu.samples.front().t_ns;
+  std::vector<ImuSample> imu;
+  for (const auto& x : d.imu.samples)
+    if (x.t_ns < t0 + 15'000'000'000) imu.push_back(x);
+  std::vector<StampedPose> poses;
+  for (const auto& p : d.trajectory.poses)
+    if (p.t_ns > t0 + 14'000'000'000) poses.push_back(p);
+  d.imu.samples = imu;
+  d.trajectory.poses = poses;
+  CalibrationResult r;
+  try {
+    r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
+  } catch (const std::runtime_error&) {  // InputError or CalibrationError: refused outright
+    SUCCEED();
+    return;
+  }
+  report("disjoint streams", r, d.truth);
+  EXPECT_NE(r.status, "ok");
+}
+
 // Full preset, EuRoC-like noise (sim defaults), 60 s. Absolute bounds are the brief's accuracy
 // targets; the 3-sigma checks test that the reported uncertainty is consistent with the real error
 // (a 3-sigma bound fails with ~0.3 % probability per axis for a correct Gaussian sigma; the run is

@@ -9,6 +9,7 @@
 
 #include "camimu/core/errors.hpp"
 #include "camimu/sim/simulate.hpp"
+#include "camimu/sync/rotation_misfit.hpp"
 #include "camimu/sync/time_alignment.hpp"
 
 namespace camimu {
@@ -143,16 +144,101 @@ TEST(TimeAlignment, NoOverlapWithoutClockDetectionIsAnInputError) {
   EXPECT_THROW(align(simulate(30.0, 0.0, 1000.0), o), InputError);
 }
 
+// Stamps that overlap by 1 s of 15 and motion that matches at no shift (the IMU of another
+// recording): the whole-overlap search finds no agreeing shift, so the thin overlap is an input
+// error as before.
 TEST(TimeAlignment, TooShortOverlapIsAnInputError) {
   const sim::SimDataset d = simulate(30.0, 0.0);
+  sim::SimConfig other = sim::preset("full");
+  other.duration_s = 30.0;
+  other.seed = 7;
+  other.motion.rotation_offset_rad = Eigen::Vector3d(-0.4, 0.3, 0.0);
+  for (auto& t : other.motion.rotation_terms_rad) t.frequency_hz *= 1.37;
+  const sim::SimDataset o = sim::simulate(other);
   const int64_t t0 = d.imu.samples.front().t_ns;
   std::vector<ImuSample> imu;
-  for (const auto& s : d.imu.samples)
+  for (const auto& s : o.imu.samples)
     if (s.t_ns < t0 + 15'000'000'000) imu.push_back(s);
   std::vector<StampedPose> poses;
   for (const auto& p : d.trajectory.poses)
     if (p.t_ns > t0 + 14'000'000'000) poses.push_back(p);
   EXPECT_THROW(align_time(imu, poses, {}), InputError);
+  // Restricted to the stamps' own alignment, the thin overlap is refused before any search.
+  TimeAlignmentOptions w;
+  w.search_window_s = 1.0;
+  EXPECT_THROW(align_time(imu, poses, w), InputError);
+}
+
+// IMU samples whose stamps lie in [from_s, to_s) seconds after the first one: a recording whose
+// IMU starts late or stops early, so the two streams overlap only in part.
+std::vector<ImuSample> imu_between(const sim::SimDataset& d, double from_s, double to_s) {
+  const int64_t t0 = d.imu.samples.front().t_ns;
+  std::vector<ImuSample> out;
+  for (const auto& s : d.imu.samples) {
+    const double t = 1e-9 * static_cast<double>(s.t_ns - t0);
+    if (t >= from_s && t < to_s) out.push_back(s);
+  }
+  return out;
+}
+
+// Pose and IMU clocks seconds apart while their stamps still overlap (a phone's two sensor
+// clocks), and the IMU covering only part of the camera's span: the whole-overlap search finds
+// the shift with no option set; the whole seconds go to clock_offset_s. 1 ms: the bound,
+// 5x the fine grid's error on this data.
+TEST(TimeAlignment, ShiftsOfSecondsInsideTheOverlapNeedNoOption) {
+  struct Case {
+    double clock_s, fine_s, duration_s, imu_from_s, imu_to_s;
+  };
+  for (const Case& c :
+       {Case{17.0, 0.012, 60.0, 20.0, 60.0}, Case{-42.0, -0.031, 100.0, 0.0, 80.0}, Case{3.0, 0.2, 40.0, 0.0, 40.0}}) {
+    SCOPED_TRACE("clock " + std::to_string(c.clock_s));
+    const sim::SimDataset d = simulate(c.duration_s, c.fine_s, c.clock_s);
+    const TimeAlignment a = align_time(imu_between(d, c.imu_from_s, c.imu_to_s), d.trajectory.poses, {});
+    EXPECT_EQ(a.search, "whole_overlap");
+    EXPECT_NEAR(a.clock_offset_s + a.time_offset_s, c.clock_s + c.fine_s, 1e-3);
+    EXPECT_EQ(a.clock_offset_s, c.clock_s);
+    EXPECT_FALSE(a.weak_peak);
+    ASSERT_FALSE(a.candidates.empty());
+    size_t chosen = 0;
+    for (const auto& cand : a.candidates) chosen += cand.chosen ? 1 : 0;
+    EXPECT_EQ(chosen, 1u);
+  }
+}
+
+// The stamps already agree: the search is the earlier +-1 s one (no clock shift), same result.
+TEST(TimeAlignment, StampsThatAgreeKeepTheLocalSearch) {
+  const sim::SimDataset d = simulate(30.0, 0.3);
+  const TimeAlignment whole = align(d);
+  TimeAlignmentOptions o;
+  o.search_window_s = 1.0;
+  const TimeAlignment window = align(d, o);
+  EXPECT_EQ(whole.clock_offset_s, 0.0);
+  EXPECT_EQ(whole.time_offset_s, window.time_offset_s);
+  EXPECT_EQ(whole.peak_correlation, window.peak_correlation);
+  EXPECT_EQ(window.search, "window");
+}
+
+// A restricted window still finds its local peak, and says where the rotations agree instead.
+TEST(TimeAlignment, RestrictedWindowNamesTheShiftThatFits) {
+  const sim::SimDataset d = simulate(60.0, 0.0, 17.0);
+  TimeAlignmentOptions o;
+  o.search_window_s = 1.0;
+  const TimeAlignment a = align(d, o);
+  EXPECT_EQ(a.clock_offset_s, 0.0);
+  bool named = false;
+  for (const auto& w : a.warnings) named = named || w.find("agree best at t_imu = t_cam + 17") != std::string::npos;
+  EXPECT_TRUE(named);
+}
+
+// The misfit: near 0 at the true shift (noise and the second-order vector-integral error), near 1
+// at a wrong one; the 1/2 used to accept a whole-span shift lies between with a wide margin.
+TEST(RotationMisfit, SmallAtTheTruthLargeElsewhere) {
+  const sim::SimDataset d = simulate(60.0, 0.02);
+  const GyroIntegral g = integrate_gyro_vector(d.imu.samples);
+  EXPECT_LT(rotation_misfit(g, d.trajectory.poses, 0.02, 0.05), 0.1);
+  EXPECT_GT(rotation_misfit(g, d.trajectory.poses, 0.02 + 7.3, 0.05), 0.5);
+  EXPECT_GT(rotation_misfit(g, d.trajectory.poses, 0.02 - 3.1, 0.05), 0.5);
+  EXPECT_TRUE(std::isnan(rotation_misfit(g, d.trajectory.poses, 1000.0, 0.05)));  // no window inside
 }
 
 }  // namespace

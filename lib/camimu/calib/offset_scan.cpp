@@ -74,8 +74,9 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   for (size_t k = 0; k < pose_i.size(); ++k)
     pose_steps.push_back(1e-9 * static_cast<double>(poses[pose_j[k]].t_ns - poses[pose_i[k]].t_ns));
   const double pose_step_s = median(pose_steps);
-  const double half =
-      o.half_width_s > 0 ? o.half_width_s : std::min(o.max_half_width_s, std::max(3 * pose_step_s, 3 * imu_period_s));
+  const double half = o.half_width_s > 0 ? o.half_width_s
+                                         : std::min(o.max_half_width_s,
+                                                    std::max({3 * pose_step_s, 3 * imu_period_s, o.min_half_width_s}));
   const double fine = 0.5 * imu_period_s;
   const double coarse = std::max(fine, half / 30.0);
   out.half_width_s = half;

@@ -13,7 +13,9 @@
 // noise density. Intervals crossing an IMU gap are skipped; at most kMaxScanIntervals intervals,
 // evenly spread, enter (the scan only has to find the basin).
 // Grid: +-half_width around the start, where half_width = 3 camera periods (median pose step)
-// but at least 3 IMU periods and at most the alignment's search window; a coarse pass at
+// but at least 3 IMU periods and the coarse correlation peak's half width (a broad peak, from
+// smooth motion or high-rate poses, places the coarse offset less well than a pose period), and at
+// most the alignment's search window; a coarse pass at
 // max(IMU period / 2, half_width / 30), then the IMU half period over +-2 coarse steps around the
 // coarse minimum, then a parabola through the fine minimum and its neighbours.
 #pragma once
@@ -29,6 +31,7 @@ struct OffsetScanOptions {
   double imu_period_s = 0.0;      // the median IMU sample step (required; no scan without it)
   double half_width_s = 0.0;      // 0: 3 median pose steps (at least 3 IMU periods)
   double max_half_width_s = 1.0;  // the alignment's search window
+  double min_half_width_s = 0.0;  // the coarse correlation peak's half width (0: none)
   double camera_rotation_noise_rad = 1e-3;
   double gyro_noise_density_radps_sqrthz = 1.6968e-4;
   double loss_scale = 3.0;  // Huber threshold in sigma units

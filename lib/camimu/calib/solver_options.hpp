@@ -39,6 +39,8 @@ struct SolverOptions {
   // Offset start: scan of the robust step-1 cost around the coarse offset (calib/offset_scan.hpp),
   // at most this far (the alignment's search window).
   double time_offset_scan_max_half_width_s = 1.0;
+  // ... and at least this far (the coarse correlation peak's half width; 0 = none).
+  double time_offset_scan_min_half_width_s = 0.0;
   // Camera rotation noise per axis estimated from the trajectory (sync/pose_noise.hpp); 0 = none.
   double pose_rotation_noise_estimate_deg = 0.0;
   // Position noise per axis, trajectory units, estimated the same way (step 2's interval choice).

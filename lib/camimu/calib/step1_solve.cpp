@@ -82,6 +82,7 @@ void start_offset_from_scan(Step1Solve& s, Step1Result& out) {
   OffsetScanOptions so;
   so.imu_period_s = 1e-9 * static_cast<double>(imu_period_ns);
   so.max_half_width_s = options.time_offset_scan_max_half_width_s;
+  so.min_half_width_s = options.time_offset_scan_min_half_width_s;
   so.camera_rotation_noise_rad =
       (options.pose_rotation_noise_estimate_deg > 0 ? options.pose_rotation_noise_estimate_deg
                                                     : options.rotation_noise_deg) *

@@ -2,6 +2,8 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -187,7 +189,15 @@ struct CalibrationResult {
     double peak_correlation = 0;
     double second_peak_correlation = 0;
     bool weak_peak = false;
-    double search_window_s = 0;
+    double search_window_s = 0;                           // the local passes' +- window
+    std::string search;                                   // whole_overlap | window (sync/time_alignment.hpp)
+    std::array<double, 2> searched_range_s = {NAN, NAN};  // total shifts of the whole-span search
+    double peak_half_width_s = 0;                         // the coarse peak's lobe, half width
+    struct Candidate {
+      double total_offset_s = 0, correlation = 0, rotation_misfit = NAN;
+      bool chosen = false;
+    };
+    std::vector<Candidate> candidates;  // whole-span peaks, best correlation first
     std::vector<double> curve_offsets_s, curve_correlation;
     size_t rejected_poses = 0;              // glitch poses left out (sync/pose_noise.hpp)
     std::vector<double> rejected_pose_t_s;  // their stamps, seconds after the first pose

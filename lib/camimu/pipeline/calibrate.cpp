@@ -224,7 +224,12 @@ void align_inputs(const ImuSeries& imu, const Trajectory& trajectory, const Cali
   r.alignment.peak_correlation = ta.peak_correlation;
   r.alignment.second_peak_correlation = ta.second_peak_correlation;
   r.alignment.weak_peak = ta.weak_peak;
-  r.alignment.search_window_s = config.alignment.search_window_s;
+  r.alignment.search_window_s = ta.search_window_s;
+  r.alignment.search = ta.search;
+  r.alignment.searched_range_s = ta.searched_range_s;
+  r.alignment.peak_half_width_s = ta.peak_half_width_s;
+  for (const OffsetCandidate& c : ta.candidates)
+    r.alignment.candidates.push_back({c.total_offset_s, c.correlation, c.rotation_misfit, c.chosen});
   r.alignment.curve_offsets_s = ta.curve_offsets_s;
   r.alignment.curve_correlation = ta.curve_correlation;
   for (const auto& w : ta.warnings) r.warnings.push_back(w);
@@ -249,7 +254,8 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   auto t0 = Clock::now();
   SolverOptions step1_options = config.solver;
   step1_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
-  step1_options.time_offset_scan_max_half_width_s = config.alignment.search_window_s;
+  step1_options.time_offset_scan_max_half_width_s = r.alignment.search_window_s;
+  step1_options.time_offset_scan_min_half_width_s = r.alignment.peak_half_width_s;
   // Step 1 keeps its own information even under a joint step 2: the gyro-only rotation and
   // offset, with their sigmas, are what the final solve is checked against (self-consistency).
   s1 = solve_step1(imu.samples, poses, p.coarse_offset_s, step1_options,

@@ -193,8 +193,11 @@ bool get_fixed(const YAML::Node& n, const std::string& src, const std::string& f
 
 void apply_time_offset(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
   check_keys(n, src, "time_offset.", {"search_window_s", "initial_s", "fixed", "detect_clock_offset"});
-  if (n["search_window_s"])
+  if (n["search_window_s"]) {
     c.alignment.search_window_s = get<double>(n["search_window_s"], src, "time_offset.search_window_s");
+    if (!(c.alignment.search_window_s > 0))
+      throw InputError(src, 0, "time_offset.search_window_s", "must be > 0 (leave it out to search the whole overlap)");
+  }
   if (n["initial_s"]) c.solver.initial_time_offset_s = get<double>(n["initial_s"], src, "time_offset.initial_s");
   c.solver.fix_time_offset = get_fixed(n["fixed"], src, "time_offset.fixed") || c.solver.fix_time_offset;
   if (n["detect_clock_offset"])
@@ -486,7 +489,9 @@ void validate_calibrate_config(const CalibrateConfig& c, bool need_output_dir) {
   if (c.solver.position_noise_m <= 0) throw InputError(c.source, 0, "trajectory.position_noise_m", "must be > 0");
   if (c.solver.imu_noise.gyro_noise_density_radps_sqrthz <= 0)
     throw InputError(c.source, 0, "imu.gyro_noise_density_radps_sqrthz", "must be > 0");
-  if (c.alignment.search_window_s <= 0) throw InputError(c.source, 0, "time_offset.search_window_s", "must be > 0");
+  if (c.alignment.search_window_s < 0)
+    throw InputError(c.source, 0, "time_offset.search_window_s",
+                     "must be > 0 (leave it out to search the whole overlap)");
   if (c.solver.gravity_norm_mps2 <= 0) throw InputError(c.source, 0, "gravity.norm_mps2", "must be > 0");
 }
 

@@ -239,9 +239,8 @@ Fit rotation_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPos
   if (imu.size() < 10 || poses.size() < 10) return fit;
   Step1State x;
   try {
-    TimeAlignmentOptions a = config.alignment;
-    a.detect_clock_offset = false;
-    x.time_offset_s = align_time(imu, poses, a).time_offset_s;
+    const TimeAlignment ta = align_time(imu, poses, config.alignment);
+    x.time_offset_s = ta.clock_offset_s + ta.time_offset_s;
   } catch (const std::exception&) {
     return fit;  // no overlap, too little motion: this reading does not fit
   }
@@ -539,7 +538,7 @@ std::string reading_advice(const ReadingReport& report) {
   if (report.ranked.empty() || !report.ranked.front().rotation_agrees)
     return "no other reading of the quaternion order and direction, the gyro/accel columns, the gyro units or the time "
            "units fits: the files may not belong together (an IMU from another recording?), or the time offset is "
-           "outside the search window (time_offset.search_window_s)";
+           "outside the search window (when time_offset.search_window_s restricts it)";
   const Reading& best = report.ranked.front();
   if (best.as_configured) return "";
   auto one = [](const Reading& r) {

@@ -248,7 +248,29 @@ void emit_time_alignment(YAML::Emitter& e, const CalibrationResult& r) {
   e << YAML::Key << "time_alignment" << YAML::Value << YAML::BeginMap << YAML::Key << "coarse_time_offset_s"
     << YAML::Value << a.coarse_time_offset_s << YAML::Key << "peak_correlation" << YAML::Value << a.peak_correlation
     << YAML::Key << "second_peak_correlation" << YAML::Value << a.second_peak_correlation << YAML::Key << "weak_peak"
-    << YAML::Value << a.weak_peak << YAML::Key << "search_window_s" << YAML::Value << a.search_window_s;
+    << YAML::Value << a.weak_peak << YAML::Key << "search" << YAML::Value << a.search
+    << YAML::Comment(
+           "whole_overlap: every shift leaving a third of the shorter stream in common; window: +-search_window_s")
+    << YAML::Key << "search_window_s" << YAML::Value << a.search_window_s
+    << YAML::Comment("+- around the stamps' alignment (plus clock_offset_s) of the local passes");
+  if (std::isfinite(a.searched_range_s[0]))
+    e << YAML::Key << "searched_range_s" << YAML::Value << YAML::Flow << YAML::BeginSeq << a.searched_range_s[0]
+      << a.searched_range_s[1] << YAML::EndSeq
+      << YAML::Comment("total shifts t_imu - t_cam of the whole-overlap search");
+  if (!a.candidates.empty()) {
+    e << YAML::Key << "candidates" << YAML::Comment("distinct whole-overlap peaks; the rotation misfit settles them")
+      << YAML::Value << YAML::BeginSeq;
+    for (const auto& c : a.candidates) {
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "total_offset_s" << YAML::Value << c.total_offset_s << YAML::Key
+        << "correlation" << YAML::Value << c.correlation << YAML::Key << "rotation_misfit";
+      if (std::isfinite(c.rotation_misfit)) e << YAML::Value << c.rotation_misfit;
+      else e << YAML::Value << YAML::Null;
+      e << YAML::Key << "chosen" << YAML::Value << c.chosen << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+  e << YAML::Key << "peak_half_width_s" << YAML::Value << a.peak_half_width_s
+    << YAML::Comment("of the coarse correlation peak; the offset scan covers at least this");
   e << YAML::Key << "pose_rotation_noise_deg" << YAML::Value << a.pose_rotation_noise_deg
     << YAML::Comment("per axis, from the trajectory's own fourth differences");
   e << YAML::Key << "pose_position_noise" << YAML::Value << a.pose_position_noise

@@ -10,9 +10,23 @@
 #include "camimu/core/log.hpp"
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/lie/so3.hpp"
+#include "camimu/sync/rotation_misfit.hpp"
 
 namespace camimu {
 namespace {
+
+// The local passes' window after a whole-span search has placed the peak: +-1 s, the window of
+// the earlier fixed search (so recordings whose stamps already agree are searched exactly as
+// before), and far wider than any whole-span peak's error (2 bins of at most 0.1 s).
+constexpr double kLocalWindowS = 1.0;
+constexpr double kMaxAgreeingMisfit = 0.5;
+
+// The rotation misfit of the chosen whole-span candidate (NaN when none or not evaluated).
+double chosen_misfit(const TimeAlignment& a) {
+  for (const OffsetCandidate& c : a.candidates)
+    if (c.chosen) return c.rotation_misfit;
+  return NAN;
+}
 
 // The math. Times are seconds: IMU times relative to the first IMU sample, camera times relative
 // to the first pose; an offset d maps camera time t to IMU time t + d.
@@ -178,7 +192,9 @@ void interpolate_offsets(const GyroGrid& grid, long i, double f, long m, long j0
 }
 
 // score(d) for d = d0 + j * m * grid.step_s, j = 0 .. count - 1 (see the math above).
-Search score_offsets(const CameraRates& cam, const GyroGrid& grid, double d0, long m, long count) {
+// min_pair_fraction: an offset counts only when at least max(10, fraction x pairs) are inside.
+Search score_offsets(const CameraRates& cam, const GyroGrid& grid, double d0, long m, long count,
+                     double min_pair_fraction) {
   using Eigen::ArrayXd;
   Search s;
   if (count <= 0) return s;
@@ -242,7 +258,7 @@ Search score_offsets(const CameraRates& cam, const GyroGrid& grid, double d0, lo
     sab.segment(j0, len) += a * bk;
   }
   // Require a reasonable overlap so edge offsets with a handful of pairs do not win.
-  const double min_pairs = static_cast<double>(std::max<size_t>(10, cam.rate.size() / 4));
+  const double min_pairs = std::max(10.0, std::floor(min_pair_fraction * static_cast<double>(cam.rate.size())));
   double n = 0, sa = 0, saa = 0;
   s.offsets.resize(J);
   s.values.resize(J);
@@ -258,9 +274,10 @@ Search score_offsets(const CameraRates& cam, const GyroGrid& grid, double d0, lo
 }
 
 // The grid d = lo + i * step for i = 0 .. floor((hi - lo) / step), step = m * grid.step_s.
-Search grid_search(const CameraRates& cam, const GyroGrid& grid, double lo, double hi, long m) {
+Search grid_search(const CameraRates& cam, const GyroGrid& grid, double lo, double hi, long m,
+                   double min_pair_fraction) {
   const double step = static_cast<double>(m) * grid.step_s;
-  return score_offsets(cam, grid, lo, m, static_cast<long>(std::floor((hi - lo) / step)) + 1);
+  return score_offsets(cam, grid, lo, m, static_cast<long>(std::floor((hi - lo) / step)) + 1, min_pair_fraction);
 }
 
 // A rate signal averaged into bins of width bin_s: value[i] (shifted by the mean camera rate) and
@@ -352,40 +369,48 @@ std::vector<double> binned_correlation(const BinnedRates& c, const BinnedRates& 
   return r;
 }
 
-// Whole-span search for a clock-base shift in [lo, hi] (see the math above). Returns the exact
-// search around the binned peak whose exact score is best; empty when no lag had enough overlap.
-Search clock_base_search(const CameraRates& cam, const GyroGrid& grid, double lo, double hi, long m) {
+// Distinct correlation peaks of the whole-span search over relative offsets [lo, hi] (see the
+// math above), best first: binned peaks at least kLocalWindowS apart (closer ones are left to the
+// local passes), each scored exactly over +-2 bins at the coarse step. Empty when no lag had
+// enough overlap. bin_s is the bin width used.
+struct SpanPeaks {
+  std::vector<Search> peaks;
+  double bin_s = 0.0;
+};
+
+SpanPeaks whole_span_peaks(const CameraRates& cam, const GyroGrid& grid, double lo, double hi, long m,
+                           double min_pair_fraction, size_t max_peaks) {
+  SpanPeaks out;
   const double coarse_step_s = static_cast<double>(m) * grid.step_s;
   const double bin_s = std::max(coarse_step_s, std::min(0.1, (hi - lo) / 32768.0));
+  out.bin_s = bin_s;
   const double mu = mean_of(cam.rate);
   const BinnedRates c = bin_camera(cam, bin_s, mu);
   const BinnedRates g = bin_gyro(grid, cam.median_half_interval_s, bin_s, mu);
   const long lag_lo = std::max(1 - static_cast<long>(c.value.size()), static_cast<long>(std::ceil(lo / bin_s)));
   const long lag_hi = std::min(static_cast<long>(g.value.size()) - 1, static_cast<long>(std::floor(hi / bin_s)));
-  const double min_pairs = static_cast<double>(std::max<size_t>(10, cam.rate.size() / 4));
+  const double min_pairs = std::max(10.0, std::floor(min_pair_fraction * static_cast<double>(cam.rate.size())));
   const std::vector<double> r = binned_correlation(c, g, lag_lo, lag_hi, min_pairs);
   // Local maxima, best first.
-  std::vector<std::pair<double, long>> peaks;
+  std::vector<std::pair<double, long>> maxima;
   for (size_t i = 0; i < r.size(); ++i)
     if (r[i] > -2.0 && (i == 0 || r[i] >= r[i - 1]) && (i + 1 == r.size() || r[i] >= r[i + 1]))
-      peaks.push_back({r[i], lag_lo + static_cast<long>(i)});
-  std::sort(peaks.begin(), peaks.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
-  // Exact scores over +-2 bins around the best few distinct binned peaks (a binned peak lies
-  // within about a bin of the exact one); keep the best.
-  constexpr size_t kCandidates = 3;
+      maxima.push_back({r[i], lag_lo + static_cast<long>(i)});
+  std::sort(maxima.begin(), maxima.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  const long apart = std::max(4L, static_cast<long>(std::ceil(kLocalWindowS / bin_s)));
   std::vector<long> chosen;
-  Search best;
-  for (const auto& [value, lag] : peaks) {
-    if (chosen.size() == kCandidates) break;
-    if (std::any_of(chosen.begin(), chosen.end(), [&](long l) { return std::abs(l - lag) <= 4; })) continue;
+  for (const auto& [value, lag] : maxima) {
+    if (chosen.size() == max_peaks) break;
+    if (std::any_of(chosen.begin(), chosen.end(), [&](long l) { return std::abs(l - lag) <= apart; })) continue;
     chosen.push_back(lag);
     const double centre = static_cast<double>(lag) * bin_s;
-    Search s = grid_search(cam, grid, centre - 2.0 * bin_s, centre + 2.0 * bin_s, m);
-    if (best.values.empty() || s.values[s.best] > best.values[best.best]) best = std::move(s);
+    Search s = grid_search(cam, grid, centre - 2.0 * bin_s, centre + 2.0 * bin_s, m, min_pair_fraction);
+    if (!s.values.empty() && s.values[s.best] > -2.0) out.peaks.push_back(std::move(s));
   }
-  return best;
+  std::stable_sort(out.peaks.begin(), out.peaks.end(),
+                   [](const Search& x, const Search& y) { return x.values[x.best] > y.values[y.best]; });
+  return out;
 }
-
 // The plotted curve: the coarse grid with the fine grid merged in, ascending, relative to base_s
 // and floored at -1 (a coarse point within tol of a fine point is dropped).
 void merge_curve(const Search& coarse, const Search& fine, double base_s, double tol, std::vector<double>& offsets,
@@ -444,22 +469,38 @@ std::string describe_ranges(const std::vector<ImuSample>& imu, const std::vector
   return m.str();
 }
 
-// Streams that do not overlap: the whole-span clock-base search (the math above) over every shift
-// that keeps at least a quarter of the camera inside the IMU. The whole seconds of the best total
-// shift (t_imu = t_cam + total) become out.clock_offset_s, and o.base_s moves by them.
-void search_clock_base(const CameraRates& coarse_cam, const GyroGrid& grid, long coarse_m, const std::string& ranges,
-                       const TimeAlignmentOptions& options, StreamOverlap& o, TimeAlignment& out) {
-  std::ostringstream msg;
-  msg << ranges;
-  if (!options.detect_clock_offset) throw InputError(msg.str() + "; the streams do not share a clock");
-  log::info(msg.str() + ": searching the whole span for a clock-base shift");
-  const Search coarse =
-      clock_base_search(coarse_cam, grid, -0.75 * o.cam_span_s, o.imu_span_s - 0.25 * o.cam_span_s, coarse_m);
-  if (coarse.values.empty() || coarse.values[coarse.best] < 0.3)
-    throw CalibrationError(msg.str() + ", and no clock-base shift makes the angular rates agree");
-  const double total_s = coarse.offsets[coarse.best] + 1e-9 * static_cast<double>(o.t0_imu - o.t0_cam);
-  out.clock_offset_s = std::round(total_s);
-  o.base_s = out.clock_offset_s + 1e-9 * static_cast<double>(o.t0_cam - o.t0_imu);
+// The whole-span search (the math above) over every shift that leaves at least a third of the
+// shorter stream in common, its distinct peaks settled by the rotation misfit
+// (sync/rotation_misfit.hpp): among the peaks whose correlation is at least half the best one's,
+// the one whose rotations agree best. The rate norms alone cannot tell a periodic motion's
+// repeats apart; the rotation vectors can. Fills out.candidates (total shifts, t_imu = t_cam +
+// total) and returns the chosen one's total shift; NaN when no shift had enough overlap.
+double settle_whole_span(const GyroIntegral& gyro, const std::vector<StampedPose>& poses, const CameraRates& coarse_cam,
+                         const GyroGrid& grid, long coarse_m, const StreamOverlap& o, double min_pair_fraction,
+                         TimeAlignment& out) {
+  const double min_overlap_s = std::min(o.cam_span_s, o.imu_span_s) / 3.0;
+  const double lo = min_overlap_s - o.cam_span_s, hi = o.imu_span_s - min_overlap_s;
+  // Five peaks: a periodic motion's neighbouring repeats, the stamps' own alignment and a spare.
+  constexpr size_t kMaxPeaks = 5;
+  const SpanPeaks span = whole_span_peaks(coarse_cam, grid, lo, hi, coarse_m, min_pair_fraction, kMaxPeaks);
+  const double to_total_s = 1e-9 * static_cast<double>(o.t0_imu - o.t0_cam);
+  out.searched_range_s = {lo + to_total_s, hi + to_total_s};
+  if (span.peaks.empty()) return NAN;
+  const double best_r = span.peaks.front().values[span.peaks.front().best];
+  size_t chosen = 0;
+  for (size_t i = 0; i < span.peaks.size(); ++i) {
+    const Search& s = span.peaks[i];
+    OffsetCandidate c;
+    c.total_offset_s = s.offsets[s.best] + to_total_s;
+    c.correlation = s.values[s.best];
+    if (c.correlation >= 0.5 * best_r && c.correlation > 0)
+      c.rotation_misfit = rotation_misfit(gyro, poses, c.total_offset_s, span.bin_s);
+    out.candidates.push_back(c);
+    const double m = c.rotation_misfit, m_chosen = out.candidates[chosen].rotation_misfit;
+    if (std::isfinite(m) && (!std::isfinite(m_chosen) || m < m_chosen)) chosen = i;
+  }
+  out.candidates[chosen].chosen = true;
+  return out.candidates[chosen].total_offset_s;
 }
 
 // Parabola through the best fine value y0 and its neighbours ym, yp: its vertex lies
@@ -476,18 +517,25 @@ double parabola_vertex_steps(const Search& fine) {
   return delta;
 }
 
-// Second peak: best coarse value outside the main lobe (where the curve first drops by half);
-// -1 when every point is inside the lobe.
-double second_peak(const Search& coarse) {
+// The main lobe of the coarse curve: the points around the peak down to where the curve first
+// drops below half the peak. second: the best coarse value outside it (-1 when every point is
+// inside); half_width_s: the larger distance from the peak to the lobe's edge points.
+struct Lobe {
+  double second = -1.0;
+  double half_width_s = 0.0;
+};
+
+Lobe main_lobe(const Search& coarse) {
   const size_t cb = coarse.best;
   size_t lo_i = cb, hi_i = cb;
   const double half = 0.5 * coarse.values[cb];
   while (lo_i > 0 && coarse.values[lo_i] > half) --lo_i;
   while (hi_i + 1 < coarse.values.size() && coarse.values[hi_i] > half) ++hi_i;
-  double second = -1.0;
+  Lobe lobe;
   for (size_t i = 0; i < coarse.values.size(); ++i)
-    if (i < lo_i || i > hi_i) second = std::max(second, coarse.values[i]);
-  return second;
+    if (i < lo_i || i > hi_i) lobe.second = std::max(lobe.second, coarse.values[i]);
+  lobe.half_width_s = std::max(coarse.offsets[cb] - coarse.offsets[lo_i], coarse.offsets[hi_i] - coarse.offsets[cb]);
+  return lobe;
 }
 
 }  // namespace
@@ -507,12 +555,17 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
   const GyroGrid grid = resample_gyro_integral(imu, step / static_cast<double>(r));
 
   StreamOverlap o = stream_overlap(imu, poses, cam, grid);
-  // Streams that overlap, but by too little to calibrate, are an input problem; only streams that
-  // do not overlap at all are taken to be on different clock bases.
+  const bool restricted = options.search_window_s > 0;
+  // Streams that overlap, but by too little to calibrate, are an input problem unless the
+  // whole-span search finds a shift that makes them agree (stamps on clocks seconds apart).
   constexpr double kMinOverlapS = 3.0;
-  if (o.overlap_s > 0 && o.overlap_s < kMinOverlapS && o.overlap_s < 0.5 * std::min(o.cam_span_s, o.imu_span_s))
+  const bool thin_overlap =
+      o.overlap_s > 0 && o.overlap_s < kMinOverlapS && o.overlap_s < 0.5 * std::min(o.cam_span_s, o.imu_span_s);
+  auto throw_thin = [&] {
     throw InputError(describe_ranges(imu, poses, o) + "; at least " + std::to_string(static_cast<int>(kMinOverlapS)) +
                      " s of common time are needed");
+  };
+  if (thin_overlap && (restricted || !options.detect_clock_offset)) throw_thin();
   // Coarse passes step k grid steps, k = max(4, floor(w / (2 step))) with w the median camera half
   // interval: both rates are averages over the camera interval 2w, so the correlation lobe is
   // about as wide as a box's autocorrelation or wider (above half height over +-w), and the coarse
@@ -524,27 +577,73 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
   // correlation differs from all pairs' by about (1 - r^2) / sqrt(2^15) < 0.006; the fine pass, and
   // so time_offset_s and peak_correlation, always use every pair.
   const CameraRates coarse_cam = coarse_subsample(cam, size_t{1} << 15);
-  if (o.overlap_s <= 0) search_clock_base(coarse_cam, grid, coarse_m, describe_ranges(imu, poses, o), options, o, out);
+  // An offset is scored only where at least a third of the shorter stream is in common; when the
+  // camera is the shorter stream that is the earlier rule, a quarter of the camera pairs.
+  const double min_pair_fraction = std::min(0.25, std::min(o.cam_span_s, o.imu_span_s) / (3.0 * o.cam_span_s));
+
+  // Where to centre the local passes: the stamps' own alignment, or the whole-span search's shift.
+  const std::string ranges = describe_ranges(imu, poses, o);
+  if (o.overlap_s <= 0 && !options.detect_clock_offset) throw InputError(ranges + "; the streams do not share a clock");
+  const bool whole_span = options.detect_clock_offset && (!restricted || o.overlap_s <= 0);
+  out.search = whole_span ? "whole_overlap" : "window";
+  std::string outside_window;  // warned after the local passes' own warnings
+  if (options.detect_clock_offset) {
+    // Also run beside a restricted window, to say when the rotations agree outside it.
+    if (o.overlap_s <= 0) log::info(ranges + ": searching the whole span for a clock-base shift");
+    const double total_s =
+        settle_whole_span(integrate_gyro_vector(imu), poses, coarse_cam, grid, coarse_m, o, min_pair_fraction, out);
+    const double best_r = out.candidates.empty() ? -2.0 : out.candidates.front().correlation;
+    if (o.overlap_s <= 0 && !(best_r >= 0.3))
+      throw CalibrationError(ranges + ", and no clock-base shift makes the angular rates agree");
+    // Streams that overlap move off the stamps' own alignment only to a shift whose rotations
+    // agree: a misfit below 1/2, halfway between agreement (0, noise aside) and unrelated
+    // rotations (about 1). Measured at the chosen shifts: EuRoC, TUM-VI, phones, VIO and the
+    // simulations all stay well below it (tests/sync/time_alignment_test.cpp, docs/time_alignment.md).
+    const bool agrees = std::isfinite(total_s) && best_r >= 0.3 && chosen_misfit(out) < kMaxAgreeingMisfit;
+    if (whole_span && thin_overlap && !agrees) throw_thin();
+    if (whole_span && std::isfinite(total_s) && (o.overlap_s <= 0 || agrees)) {
+      // Whole seconds go to clock_offset_s unless the shift is inside the local window around the
+      // stamps' own alignment (then the search is the earlier one exactly).
+      const bool near_stamps = o.overlap_s > 0 && std::abs(total_s) + 0.2 <= kLocalWindowS;
+      out.clock_offset_s = near_stamps ? 0.0 : std::round(total_s);
+      o.base_s += out.clock_offset_s;
+      if (out.clock_offset_s != 0 && o.overlap_s > 0)
+        log::info(ranges + "; the rotations agree best at t_imu = t_cam + " + std::to_string(total_s) +
+                  " s (whole-overlap search)");
+    } else if (whole_span && o.overlap_s > 0) {
+      out.warnings.push_back("no shift over the whole overlap makes the angular rates agree (best correlation " +
+                             std::to_string(best_r) + "); the stamps' own alignment is searched");
+    } else if (restricted && agrees && std::abs(total_s) > options.search_window_s + fine_half_width_s) {
+      std::ostringstream m;
+      m << "the camera and IMU rotations agree best at t_imu = t_cam + " << total_s
+        << " s, outside the time-offset search window (+-" << options.search_window_s
+        << " s); remove time_offset.search_window_s (--time-offset-window) to search the whole overlap";
+      outside_window = m.str();
+    }
+  }
   const double base_s = o.base_s;
 
-  // Coarse pass over the whole window, then the fine grid around the coarse peak, then parabola
+  // Coarse pass over the local window, then the fine grid around the coarse peak, then parabola
   // refinement.
-  const double w = options.search_window_s;
-  const Search coarse = grid_search(coarse_cam, grid, base_s - w, base_s + w, coarse_m);
+  const double w = restricted ? options.search_window_s : kLocalWindowS;
+  out.search_window_s = w;
+  const Search coarse = grid_search(coarse_cam, grid, base_s - w, base_s + w, coarse_m, min_pair_fraction);
   if (coarse.values.empty() || coarse.values[coarse.best] <= -2.0)
     throw CalibrationError("camera and IMU stamps do not overlap enough to align them");
   const double centre = coarse.offsets[coarse.best];
   const Search fine = grid_search(cam, grid, std::max(base_s - w, centre - fine_half_width_s),
-                                  std::min(base_s + w, centre + fine_half_width_s), r);
+                                  std::min(base_s + w, centre + fine_half_width_s), r, min_pair_fraction);
   const size_t b = fine.best;
   const double delta = parabola_vertex_steps(fine);
-  if (coarse.best == 0 || coarse.best + 1 == coarse.values.size())
+  if (restricted && (coarse.best == 0 || coarse.best + 1 == coarse.values.size()))
     out.warnings.push_back("time-offset correlation peak lies at the edge of the search window (+-" +
                            std::to_string(w) + " s); widen it with time_offset.search_window_s");
   out.time_offset_s = fine.offsets[b] + delta * step - base_s;
   out.peak_correlation = fine.values[b];
-  const double second = second_peak(coarse);
+  const Lobe lobe = main_lobe(coarse);
+  const double second = lobe.second;
   out.second_peak_correlation = second;
+  out.peak_half_width_s = lobe.half_width_s;
   out.weak_peak = out.peak_correlation < 0.5 || second > 0.9 * out.peak_correlation;
   if (out.weak_peak) {
     std::ostringstream m;
@@ -552,6 +651,7 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
       << "); the time offset may be wrong";
     out.warnings.push_back(m.str());
   }
+  if (!outside_window.empty()) out.warnings.push_back(outside_window);
   merge_curve(coarse, fine, base_s, 1e-3 * step, out.curve_offsets_s, out.curve_correlation);
   return out;
 }

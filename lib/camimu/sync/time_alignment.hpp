@@ -16,7 +16,10 @@
 // O(n log n) in the number of 0.1 s bins. The gyro integral is resampled at about the IMU period
 // (or at grid_step_s when that is finer), one 3-vector per node.
 #pragma once
+#include <array>
+#include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "camimu/core/types.hpp"
@@ -24,12 +27,29 @@
 namespace camimu {
 
 struct TimeAlignmentOptions {
-  double search_window_s = 1.0;  // +- around 0 (or around the clock-base shift)
-  double grid_step_s = 0.0;      // fine search step; 0: the median IMU period
+  // > 0: search only +- this around the stamps' own alignment (or around the clock-base shift of
+  // streams that do not overlap); 0: every shift that leaves a third of the shorter stream in common.
+  double search_window_s = 0.0;
+  double grid_step_s = 0.0;  // fine search step; 0: the median IMU period
   bool detect_clock_offset = true;
 };
 
+// A distinct peak of the whole-span search (time_alignment.cpp, settle_whole_span).
+struct OffsetCandidate {
+  double total_offset_s = 0.0;   // t_imu = t_cam + total_offset_s (coarse: within 2 bins)
+  double correlation = 0.0;      // exact rate-norm correlation at it
+  double rotation_misfit = NAN;  // sync/rotation_misfit.hpp; NaN when not evaluated
+  bool chosen = false;
+};
+
 struct TimeAlignment {
+  std::string search;                                   // "whole_overlap" or "window"
+  std::vector<OffsetCandidate> candidates;              // whole-span peaks, best correlation first
+  std::array<double, 2> searched_range_s = {NAN, NAN};  // of total shifts, whole-span search
+  double search_window_s = 0.0;                         // the local passes' +- window
+  // Half width of the chosen peak's lobe on the coarse curve (down to half its height): how far
+  // the coarse offset can be from the step-1 cost's minimum.
+  double peak_half_width_s = 0.0;
   double clock_offset_s = 0.0;    // whole seconds, non-zero only for different clock bases
   double time_offset_s = 0.0;     // fine offset: t_imu = t_cam + clock_offset_s + time_offset_s
   double peak_correlation = 0.0;  // Pearson correlation at the best fine-grid offset, in [-1, 1]
