@@ -12,10 +12,8 @@
 #include "camimu/core/units.hpp"
 
 namespace camimu {
-namespace {
 
-// Smallest change of each parameter that matters, in its tangent unit.
-double resolution(const std::string& name) {
+double parameter_resolution(const std::string& name) {
   switch (parameter_group(name)) {
     case ParameterGroup::rotation: return 1e-3;     // rad (0.06 deg)
     case ParameterGroup::gyro_bias: return 1e-3;    // rad/s
@@ -29,9 +27,8 @@ double resolution(const std::string& name) {
   return 1.0;
 }
 
-}  // namespace
-
 namespace {
+
 struct Normalised {
   Eigen::VectorXd d, lam, inv_lam;
   Eigen::MatrixXd V, pinv;  // eigenvectors and pseudo-inverse of D H D
@@ -106,7 +103,7 @@ ParameterVerdicts analyse_information(const Information& info, const Information
     double score = 0;
     if (d(i) > 0 && null_weight < 1e-6 && Hn_pinv(i, i) > 0) score = std::min(1.0, 1.0 / Hn_pinv(i, i));
     const double sigma = std::sqrt(std::max(0.0, cov_pred(i, i)));
-    const double res = resolution(p.name);
+    const double res = parameter_resolution(p.name);
     p.score = score;
     std::ostringstream note;
     if (score < th.unobservable || sigma > 100 * res) {
@@ -269,7 +266,7 @@ void fill_hold_directions(const Information& P, const ParameterVerdicts& pv, con
                           HoldSpec& hold) {
   const Eigen::Index n = P.H.rows();
   Eigen::VectorXd res(n);
-  for (Eigen::Index i = 0; i < n; ++i) res(i) = resolution(P.names[static_cast<size_t>(i)]);
+  for (Eigen::Index i = 0; i < n; ++i) res(i) = parameter_resolution(P.names[static_cast<size_t>(i)]);
   const Eigen::MatrixXd Hs = res.asDiagonal() * P.H * res.asDiagonal();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hs);
   const double lam_max = std::max(eig.eigenvalues().maxCoeff(), 1e-300);

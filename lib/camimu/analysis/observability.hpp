@@ -13,6 +13,7 @@
 // described by their largest components in parameter names. Excitation (per IMU axis): rms
 // angular rate and angular acceleration, and the rotation each axis accumulates.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "camimu/calib/information.hpp"
@@ -22,6 +23,11 @@
 #include "camimu/calib/solver_options.hpp"
 
 namespace camimu {
+
+// Smallest change of a parameter dimension that matters, in its tangent unit (1e-3 rad of
+// rotation, 1e-3 rad/s, 1 ms, 2 mm, 0.02 m/s^2, 1e-3 rad of gravity direction, 1e-3 of log scale
+// = 0.1 %): the unit of the sigma criterion above.
+double parameter_resolution(const std::string& name);
 
 struct ParameterVerdicts {
   std::vector<ParameterObservability> per_dimension;  // one per name in Information::names

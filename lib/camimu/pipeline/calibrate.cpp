@@ -9,6 +9,7 @@
 #include <tuple>
 #include <utility>
 
+#include "camimu/analysis/final_sigma_verdict.hpp"
 #include "camimu/analysis/gyro_only_check.hpp"
 #include "camimu/analysis/held_prior.hpp"
 #include "camimu/analysis/observability.hpp"
@@ -371,11 +372,14 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   std::map<std::string, double> tau = s1.correlation_time;
   if (s2)
     for (const auto& [name, t] : s2->correlation_time) tau[name] = t;
+  const CalibrationResult::Sigma information_sigma = r.sigma;
   apply_correlation_times(tau, r);
   if (s2) {
     add_errors_in_variables_bias(s2->interval, r);
     add_length_sensitivity(s2->interval, r);
   }
+  // The verdicts follow the widened sigmas (analysis/final_sigma_verdict.hpp).
+  judge_final_sigmas(information_sigma, r);
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
 }
 
