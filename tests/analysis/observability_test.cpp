@@ -283,5 +283,25 @@ TEST(Observability, TimeOffsetSnrSeparatesConstantFromVaryingRate) {
   EXPECT_GT(time_offset_excitation_snr(varying, 1.7e-4), 10.0);
 }
 
+// The same smooth motion sampled by 20 Hz and by 300 Hz poses: the excitation is judged over
+// blocks of at least 50 ms, so both give the same statistic (to the blocks' discretisation), where
+// consecutive 300 Hz intervals alone gave 0.017x (dt^1.5) and called the offset undetermined.
+TEST(Observability, TimeOffsetSnrDoesNotFallWithThePoseRate) {
+  auto series = [](double rate_hz) {
+    RateSeries r;
+    for (int k = 0; k < static_cast<int>(40 * rate_hz); ++k) {
+      const double t = k / rate_hz;
+      r.t_s.push_back(t);
+      r.gyro_radps.push_back(
+          Eigen::Vector3d(0.3 * std::sin(0.9 * t), 0.25 * std::cos(1.3 * t), 0.4 * std::sin(0.8 * t)));
+    }
+    return r;
+  };
+  const double at20 = time_offset_excitation_snr(series(20.0), 1.7e-4);
+  const double at300 = time_offset_excitation_snr(series(300.0), 1.7e-4);
+  EXPECT_GT(at20, 3.0);
+  EXPECT_NEAR(at300 / at20, 1.0, 0.1);
+}
+
 }  // namespace
 }  // namespace camimu

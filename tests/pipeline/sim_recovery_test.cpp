@@ -130,6 +130,35 @@ TEST(SimRecovery, SpuriousShiftOfDisjointStreamsIsNotOk) {
   EXPECT_NE(r.status, "ok");
 }
 
+// 300 Hz poses over a 100 Hz IMU, 40 s of smooth three-axis rotation (0.13-0.21 Hz), offset
+// +10 ms (issue 27): the offset was called "not determined ... a constant rate" because the
+// excitation was judged between consecutive 3.3 ms intervals. Now ok, offset within 1 ms (the
+// issue's bound; measured 0.49 ms off with a 0.94 ms sigma), and within 3 sigma.
+TEST(SimRecovery, HighRatePosesOverASlowImuDetermineTheOffset) {
+  sim::SimConfig s = full_preset(40.0);
+  s.imu.rate_hz = 100.0;
+  s.camera.rate_hz = 300.0;
+  s.camera.time_offset_s = 0.010;
+  s.camera.rotation_noise_deg = 0.01;
+  s.camera.position_noise_m = 0.001;
+  s.motion.rotation_terms_rad = {};
+  const double freq[3] = {0.15, 0.21, 0.13}, amp[3] = {0.5, 0.4, 0.6}, phase[3] = {0.3, 1.1, 2.0};
+  for (int i = 0; i < 3; ++i) {
+    sim::Sinusoid t;
+    t.amplitude = amp[i] * Eigen::Vector3d::Unit(i);
+    t.frequency_hz = freq[i];
+    t.phase_rad = phase[i];
+    s.motion.rotation_terms_rad.push_back(t);
+  }
+  const sim::SimDataset d = sim::simulate(s);
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
+  report("300 Hz poses, 100 Hz IMU, smooth", r, d.truth);
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_NEAR(r.time_offset_s, 0.010, 1e-3);
+  ASSERT_TRUE(r.sigma.time_offset_s.has_value());
+  EXPECT_LE(std::abs(r.time_offset_s - 0.010), 3 * *r.sigma.time_offset_s);
+}
+
 // Full preset, EuRoC-like noise (sim defaults), 60 s. Absolute bounds are the brief's accuracy
 // targets; the 3-sigma checks test that the reported uncertainty is consistent with the real error
 // (a 3-sigma bound fails with ~0.3 % probability per axis for a correct Gaussian sigma; the run is

@@ -59,14 +59,31 @@ Normalised normalise(const Eigen::MatrixXd& H) {
 }  // namespace
 
 double time_offset_excitation_snr(const RateSeries& rates, double density) {
-  const size_t n = rates.gyro_radps.size();
-  if (n < 3 || density <= 0) return 0.0;
+  if (rates.gyro_radps.size() < 3 || density <= 0) return 0.0;
   std::vector<double> dts;
-  for (size_t k = 1; k < n; ++k) dts.push_back(rates.t_s[k] - rates.t_s[k - 1]);
+  for (size_t k = 1; k < rates.t_s.size(); ++k) dts.push_back(rates.t_s[k] - rates.t_s[k - 1]);
   std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
-  const double dt = std::max(dts[dts.size() / 2], 1e-6);
+  const double pose_dt = std::max(dts[dts.size() / 2], 1e-6);
+  // Faster pose sources are judged over blocks of m = ceil(kExcitationBlockS / dt) consecutive
+  // intervals (their mean rates averaged): between consecutive intervals the rate changes by
+  // |w_dot| dt while the noise of their means grows as 1 / sqrt(dt), so at high pose rates the
+  // statistic fell with dt^1.5 for the same motion (300 Hz poses: 0.02x their 20 Hz value). The
+  // thresholds (3 and 10) were set and measured on 20 Hz cameras (EuRoC, simulated) and hold for
+  // 30 Hz phones and 120 Hz TUM-VI mocap; blocks of 50 ms keep them for every pose rate and
+  // leave pose rates of 20 Hz and below exactly as before.
+  constexpr double kExcitationBlockS = 0.05;
+  const size_t m = std::max<size_t>(1, static_cast<size_t>(std::ceil(kExcitationBlockS / pose_dt - 1e-9)));
+  std::vector<Eigen::Vector3d> w;
+  for (size_t k = 0; k + m <= rates.gyro_radps.size(); k += m) {
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    for (size_t i = k; i < k + m; ++i) s += rates.gyro_radps[i];
+    w.push_back(s / static_cast<double>(m));
+  }
+  const size_t n = w.size();
+  if (n < 3) return 0.0;
+  const double dt = pose_dt * static_cast<double>(m);
   double sum = 0;
-  for (size_t k = 1; k < n; ++k) sum += (rates.gyro_radps[k] - rates.gyro_radps[k - 1]).squaredNorm();
+  for (size_t k = 1; k < n; ++k) sum += (w[k] - w[k - 1]).squaredNorm();
   const double rms = std::sqrt(sum / static_cast<double>(n - 1));
   return rms / (std::sqrt(6.0) * density / std::sqrt(dt));
 }

@@ -46,7 +46,8 @@ ParameterVerdicts analyse_information(const Information& measured, const Informa
 // intervals against the change gyro white noise alone would produce,
 //   snr = rms|w_{k+1} - w_k| / (sqrt(6) sigma_g / sqrt(dt)),
 // the time offset is invisible when the rate does not change (constant rate) or changes only
-// at the noise level.
+// at the noise level. Pose intervals shorter than 50 ms are first merged into blocks of at least
+// 50 ms, so the statistic does not fall with the pose rate (observability.cpp).
 double time_offset_excitation_snr(const RateSeries& rates, double gyro_noise_density_radps_sqrthz);
 
 // Rate / acceleration / accumulated rotation per IMU axis, from the gyro (bias removed).
