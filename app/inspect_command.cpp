@@ -32,7 +32,7 @@ std::string delimiter_value(char d) { return d == ' ' ? "space" : d == '\t' ? "t
 std::string nested_yaml(const std::vector<std::string>& lines) {
   std::vector<std::string> sections;
   std::map<std::string, std::vector<std::pair<std::string, std::string>>> keys;
-  std::vector<std::string> comments;
+  std::vector<std::string> comments, top;
   for (const std::string& block : lines) {
     std::istringstream in(block);
     std::string line;
@@ -42,7 +42,11 @@ std::string nested_yaml(const std::vector<std::string>& lines) {
         continue;
       }
       const size_t dot = line.find('.'), colon = line.find(": ");
-      if (dot == std::string::npos || colon == std::string::npos || dot > colon) continue;
+      if (colon == std::string::npos) continue;
+      if (dot == std::string::npos || dot > colon) {  // a top-level key ("scale: free")
+        top.push_back(line);
+        continue;
+      }
       const std::string section = line.substr(0, dot), key = line.substr(dot + 1, colon - dot - 1),
                         value = line.substr(colon + 2);
       if (!keys.count(section)) sections.push_back(section);
@@ -72,6 +76,7 @@ std::string nested_yaml(const std::vector<std::string>& lines) {
     }
     for (const std::string& sub : subs) out += "    " + sub + ": {" + flow[sub] + "}\n";
   }
+  for (const std::string& t : top) out += "  " + t + "\n";
   return out;
 }
 
@@ -106,18 +111,36 @@ int inspect_recording(const std::string& path) {
     if (use.rfind("IMU", 0) == 0 && imu_topic.empty()) imu_topic = t.name;
     if (use.rfind("poses", 0) == 0 && type != "tf2_msgs/TFMessage" && pose_topic.empty()) pose_topic = t.name;
     if (type == "tf2_msgs/TFMessage" && t.encoding != MessageEncoding::other) {
-      // Which transforms the topic carries, with counts: the trajectory is one of them.
-      std::map<std::pair<std::string, std::string>, size_t> pairs;
+      // Which transforms the topic carries, with counts: the trajectory is one of them. A pair
+      // whose transform never changes (a static mount, a map -> odom identity) is no trajectory.
+      struct PairStats {
+        size_t count = 0;
+        bool moves = false;
+        Eigen::Quaterniond q0;
+        Eigen::Vector3d p0;
+      };
+      std::map<std::pair<std::string, std::string>, PairStats> pairs;
       read_topic_messages(path, t.name, [&](const RecordingTopic& topic, const RecordedMessage& m) {
         try {
-          for (const RosPose& p : decode_ros_poses(type, m.data, m.size, topic.encoding))
-            ++pairs[{p.header.frame_id, p.child_frame_id}];
+          for (const RosPose& p : decode_ros_poses(type, m.data, m.size, topic.encoding)) {
+            PairStats& s = pairs[{p.header.frame_id, p.child_frame_id}];
+            const Eigen::Quaterniond q(p.qw, p.qx, p.qy, p.qz);
+            if (s.count++ == 0) {
+              s.q0 = q, s.p0 = p.position;
+            } else if (!s.moves) {
+              // Changes of 1e-9 (rad, or the position's unit) are the rounding of a fixed value.
+              s.moves = (p.position - s.p0).norm() > 1e-9 || std::abs(std::abs(q.dot(s.q0)) - q.norm() * s.q0.norm()) >
+                                                                  1e-12 * (1 + q.squaredNorm());
+            }
+          }
         } catch (const MessageDecodeError&) {}
       });
-      for (const auto& [pc, n] : pairs) {
-        std::printf("      %s -> %s: %zu transforms  (--tf-frames %s,%s)\n", pc.first.c_str(), pc.second.c_str(), n,
-                    pc.first.c_str(), pc.second.c_str());
-        if (pose_topic.empty() && tf_frames.empty() && n > 1) tf_frames = pc.first + "," + pc.second;
+      size_t best_count = 0;
+      for (const auto& [pc, st] : pairs) {
+        std::printf("      %s -> %s: %zu transforms%s  (--tf-frames %s,%s)\n", pc.first.c_str(), pc.second.c_str(),
+                    st.count, st.moves ? "" : ", static", pc.first.c_str(), pc.second.c_str());
+        if (pose_topic.empty() && st.moves && st.count > best_count)
+          tf_frames = pc.first + "," + pc.second, best_count = st.count;
       }
       if (pose_topic.empty() && !tf_frames.empty()) pose_topic = t.name;
     }
@@ -125,14 +148,16 @@ int inspect_recording(const std::string& path) {
   if (imu_topic.empty() || pose_topic.empty()) {
     std::printf("\n%s\n", imu_topic.empty() ? "no sensor_msgs/Imu topic: camimu needs one for the IMU"
                                             : "no pose topic (PoseStamped, PoseWithCovarianceStamped, "
-                                              "TransformStamped, Odometry or TFMessage): camimu needs one");
+                                              "TransformStamped, Odometry or TFMessage with a moving frame pair): "
+                                              "camimu needs one");
     return kExitUntrustworthy;
   }
   std::printf(
-      "\nto calibrate (check that the pose topic is the camera's, or give the IMU-to-body transform):\n"
-      "  camimu calibrate --imu %s:%s --trajectory %s:%s%s --output-dir out\n",
-      path.c_str(), imu_topic.c_str(), path.c_str(), pose_topic.c_str(),
-      tf_frames.empty() || pose_topic != "/tf" ? "" : (" --tf-frames " + tf_frames).c_str());
+      "\nto calibrate (the result is the pose topic's frame in the IMU frame: check that it is the camera's, "
+      "or read the result as that frame's):\n"
+      "  camimu calibrate --imu %s --trajectory %s%s --output-dir out\n",
+      shell_word(path + ":" + imu_topic).c_str(), shell_word(path + ":" + pose_topic).c_str(),
+      tf_frames.empty() ? "" : (" --tf-frames " + shell_word(tf_frames)).c_str());
   return kExitOk;
 }
 
@@ -143,38 +168,57 @@ struct InspectArgs {
   bool no_position_fit = false;
 };
 
+// A delimiter as a flag's value (--imu-delimiter).
+std::string delimiter_flag(char d) { return d == ' ' ? "space" : d == '\t' ? "tab" : std::string(1, d); }
+
 // Without a config or a format, the layouts are guessed from the files' first lines: printed,
-// applied to `config`, and returned as config lines for the advice.
-std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& config) {
+// applied to `config`, and returned as config lines for the advice; `flags` gets the same as
+// command-line flags.
+std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& config, FlagList& flags) {
   std::vector<std::string> layout_lines;  // the guessed layout, as config lines
   const bool from_config = !input.config.empty();
-  if (!from_config && input.imu_format.empty() && !config.imu_path.empty() && config.imu_format.topic.name.empty()) {
-    const SniffedImu s = sniff_imu(config.imu_path);
+  const auto time_unit = [](TimeUnit u) { return std::string(io_detail::time_unit_name(u)); };
+  // A flag the user gave wins over the guess (a column map or delimiter flag: no guess at all).
+  if (!from_config && input.imu_format.empty() && input.imu_columns.empty() && input.imu_delimiter.empty() &&
+      !config.imu_path.empty() && config.imu_format.topic.name.empty()) {
+    SniffedImu s = sniff_imu(config.imu_path);
+    if (!input.imu_time_unit.empty()) s.format.time_unit = config.imu_format.time_unit;
     set_imu_format(s.name, config);
     config.imu_format.delimiter = s.format.delimiter;
     config.imu_format.time_unit = s.format.time_unit;
     std::printf("IMU layout (guessed): %s\n", s.description.c_str());
     layout_lines.push_back("imu.format: " + s.name);
+    flags.set("--imu-format", s.name);
     if (s.name == "generic") {
       layout_lines.push_back("imu.delimiter: " + delimiter_value(s.format.delimiter));
-      layout_lines.push_back(std::string("imu.time_unit: ") + io_detail::time_unit_name(s.format.time_unit));
+      flags.set("--imu-delimiter", delimiter_flag(s.format.delimiter));
+    }
+    if (s.name == "generic" || (s.name == "euroc" && s.format.time_unit != TimeUnit::ns)) {
+      layout_lines.push_back("imu.time_unit: " + time_unit(s.format.time_unit));
+      flags.set("--imu-time-unit", time_unit(s.format.time_unit));
     }
   }
   if (!from_config && !config.gyro_path.empty()) {
-    config.imu_format.gyro_stream.time_unit = sniff_stream_time_unit(config.gyro_path);
-    config.imu_format.accel_stream.time_unit = sniff_stream_time_unit(config.accel_path);
+    ImuFormat& f = config.imu_format;
+    if (input.imu_time_unit.empty()) {
+      f.gyro_stream.time_unit = sniff_stream_time_unit(config.gyro_path);
+      f.accel_stream.time_unit = sniff_stream_time_unit(config.accel_path);
+    }
     std::printf("IMU layout (guessed): two files t x y z, time in %s / %s\n",
-                io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit),
-                io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
+                time_unit(f.gyro_stream.time_unit).c_str(), time_unit(f.accel_stream.time_unit).c_str());
     layout_lines.push_back("imu.gyro.path: " + config.gyro_path);
-    layout_lines.push_back(std::string("imu.gyro.time_unit: ") +
-                           io_detail::time_unit_name(config.imu_format.gyro_stream.time_unit));
+    layout_lines.push_back("imu.gyro.time_unit: " + time_unit(f.gyro_stream.time_unit));
     layout_lines.push_back("imu.accel.path: " + config.accel_path);
-    layout_lines.push_back(std::string("imu.accel.time_unit: ") +
-                           io_detail::time_unit_name(config.imu_format.accel_stream.time_unit));
+    layout_lines.push_back("imu.accel.time_unit: " + time_unit(f.accel_stream.time_unit));
+    if (f.gyro_stream.time_unit == f.accel_stream.time_unit)
+      flags.set("--imu-time-unit", time_unit(f.gyro_stream.time_unit));
+    else
+      std::printf("(the two files' stamps are in different units: --imu-time-unit sets both; use the config)\n");
   }
-  if (!from_config && input.trajectory_format.empty() && config.trajectory_format.topic.name.empty()) {
-    const SniffedTrajectory s = sniff_trajectory(config.trajectory_path);
+  if (!from_config && input.trajectory_format.empty() && input.trajectory_columns.empty() &&
+      input.trajectory_delimiter.empty() && config.trajectory_format.topic.name.empty()) {
+    SniffedTrajectory s = sniff_trajectory(config.trajectory_path);
+    if (!input.trajectory_time_unit.empty()) s.format.time_unit = config.trajectory_format.time_unit;
     const PoseRotation rotation = config.trajectory_format.rotation;
     const PosePosition position = config.trajectory_format.position;
     set_trajectory_format(s.name, config);
@@ -185,14 +229,23 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
     f.rotation = rotation, f.position = position;
     std::printf("trajectory layout (guessed): %s\n", s.description.c_str());
     layout_lines.push_back("trajectory.format: " + s.name);
+    flags.set("--trajectory-format", s.name);
     if (s.name == "generic") {
       layout_lines.push_back("trajectory.delimiter: " + delimiter_value(f.delimiter));
-      layout_lines.push_back(std::string("trajectory.time_unit: ") + io_detail::time_unit_name(f.time_unit));
+      flags.set("--trajectory-delimiter", delimiter_flag(f.delimiter));
+    }
+    if (s.name == "generic" || (s.name == "tum" && f.time_unit != TimeUnit::s)) {
+      layout_lines.push_back("trajectory.time_unit: " + time_unit(f.time_unit));
+      flags.set("--trajectory-time-unit", time_unit(f.time_unit));
+    }
+    if (s.name == "generic") {
       char cols[96];
       std::snprintf(cols, sizeof cols,
                     "trajectory.columns: {t: 0, position: [1, 2, 3], quaternion_xyzw: [%d, %d, %d, %d]}", f.col_q[0],
                     f.col_q[1], f.col_q[2], f.col_q[3]);
       layout_lines.push_back(cols);
+      std::snprintf(cols, sizeof cols, "0,1,2,3,%d,%d,%d,%d", f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]);
+      flags.set("--trajectory-columns", cols);
     }
   }
   return layout_lines;
@@ -215,7 +268,7 @@ std::pair<ImuSeries, Trajectory> read_and_describe(const CalibrateConfig& config
 }
 
 // The readings ranked by fit, the best one's config and flags; the exit code.
-int print_readings(const ReadingReport& report, const std::vector<std::string>& layout_lines) {
+int print_readings(const ReadingReport& report, const std::vector<std::string>& layout_lines, FlagList flags) {
   std::printf(
       "\nreadings, best first (rotation fit: median gyro-camera residual / rotation over the acceptance "
       "windows, limit %s;\nstep-2 fit: scale / sigma(scale) of a free-scale solve, how much of the accelerometer the "
@@ -237,7 +290,7 @@ int print_readings(const ReadingReport& report, const std::vector<std::string>& 
     std::printf("  %-4zu %-22s %-18s %s%s\n", k + 1, rot, pos, r.what.empty() ? "as given" : r.what.c_str(),
                 r.as_configured ? "  [as given]" : "");
   }
-  for (const std::string& n : report.notes) std::printf("accelerometer: %s\n", n.c_str());
+  for (const std::string& n : report.notes) std::printf("%s\n", n.c_str());
 
   if (report.ranked.empty() || !report.ranked.front().rotation_agrees) {
     std::printf("\nno reading fits: %s\n", reading_advice(report).c_str());
@@ -254,6 +307,9 @@ int print_readings(const ReadingReport& report, const std::vector<std::string>& 
     for (const std::string& x : best.flags) f += " " + x;
     std::printf("flags:%s\n", f.c_str());
   }
+  // The whole command line: the inputs as given, the layout guessed, the reading's flags.
+  for (const std::string& x : best.flags) flags.set(x);
+  std::printf("to calibrate so:\n  camimu calibrate%s --output-dir out\n", flags.text().c_str());
   return report.configured_is_best ? kExitOk : kExitUntrustworthy;
 }
 
@@ -282,9 +338,15 @@ Command add_inspect_command(CLI::App& app) {
     CalibrateConfig config = config_from(args->input);
     if (args->time_offset_window_s) config.alignment.search_window_s = *args->time_offset_window_s;
     validate_calibrate_config(config, false);
-    const std::vector<std::string> layout_lines = guess_layouts(args->input, config);
+    FlagList flags = given_input_flags(args->input);
+    if (args->time_offset_window_s) {
+      char w[32];
+      std::snprintf(w, sizeof w, "%g", *args->time_offset_window_s);
+      flags.set("--time-offset-window", w);
+    }
+    const std::vector<std::string> layout_lines = guess_layouts(args->input, config, flags);
     const auto [imu, traj] = read_and_describe(config);
-    return print_readings(rank_readings(imu, traj, config, !args->no_position_fit), layout_lines);
+    return print_readings(rank_readings(imu, traj, config, !args->no_position_fit), layout_lines, flags);
   };
   return {sub, run};
 }

@@ -4,6 +4,11 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <vector>
+#include <cmath>
+#include <cstdio>
+#include <algorithm>
 #include <sstream>
 #include <string>
 
@@ -230,6 +235,245 @@ TEST(Cli, InspectAndCalibrateNameTheReadingOfAWFirstFile) {
   EXPECT_EQ(c.code, 3) << c.err;
   EXPECT_TRUE(contains(c.err, "your files look like")) << c.err;
   EXPECT_TRUE(contains(c.err, "w-first")) << c.err;
+}
+
+
+// ---- issue 29: every layout key has a flag, and inspect's command line works as printed ----
+
+// The command `inspect` prints after "to calibrate so:", without its "--output-dir out", so the
+// caller can give its own.
+std::string printed_command(const std::string& out) {
+  const size_t head = out.find("to calibrate so:\n  camimu ");
+  if (head == std::string::npos) return "";
+  const size_t begin = head + std::string("to calibrate so:\n  camimu ").size();
+  std::string cmd = out.substr(begin, out.find('\n', begin) - begin);
+  const std::string tail = " --output-dir out";
+  if (cmd.size() < tail.size() || cmd.compare(cmd.size() - tail.size(), tail.size(), tail) != 0) return "";
+  return cmd.substr(0, cmd.size() - tail.size());
+}
+
+// Runs inspect with `args`, expects `inspect_code`, then runs the printed command: exit 0.
+CliRun follow_inspect(const std::string& args, int inspect_code, const std::string& tag) {
+  const CliRun i = camimu("inspect " + args);
+  EXPECT_EQ(i.code, inspect_code) << i.out << i.err;
+  const std::string cmd = printed_command(i.out);
+  EXPECT_FALSE(cmd.empty()) << i.out;
+  const CliRun c = camimu(cmd + " -o " + sh_quote(test::make_temp_dir(tag) + "/out"));
+  EXPECT_EQ(c.code, 0) << "inspect printed: camimu " << cmd << "\n" << i.out << "\ncalibrate said:\n" << c.err;
+  return i;
+}
+
+// The numbers of `key: [a, b, c, ...]` in a calibration.yaml.
+std::vector<double> yaml_list(const std::string& text, const std::string& key) {
+  std::vector<double> v;
+  const size_t p = text.find(key + ": [");
+  if (p == std::string::npos) return v;
+  std::istringstream in(text.substr(p + key.size() + 3, text.find(']', p) - p - key.size() - 3));
+  std::string item;
+  while (std::getline(in, item, ',')) v.push_back(std::stod(item));
+  return v;
+}
+
+TEST(Cli, InspectCommandLineWorksOnTheBundledSample) {
+  const CliRun i = follow_inspect("--imu data/imu0.csv --trajectory data/cam0_vio_openvins.tum", 0, "cli_follow");
+  // The guessed layouts are in the command line, as flags.
+  EXPECT_TRUE(contains(i.out, "--imu-format generic --imu-delimiter , --imu-time-unit ns")) << i.out;
+  EXPECT_TRUE(contains(i.out, "--trajectory-columns 0,1,2,3,4,5,6,7")) << i.out;
+}
+
+// The bundled sample rewritten in a generic layout with every unit changed: semicolons, time in
+// ms, the accelerometer first and in g, the gyro in deg/s; poses comma-separated, the stamp last
+// in us, the quaternion w first. Read with flags alone it must give the sample's result: the
+// values are written with 17 significant digits, so the conversions round-trip to ~1e-15 and the
+// solve sees the same numbers up to rounding (tolerance 1e-7, far below any sigma, 1e-4 rad).
+TEST(Cli, EveryLayoutKeyHasAFlag) {
+  const std::string dir = test::make_temp_dir("cli_layout_flags");
+  {
+    std::ifstream in(test::source_dir() + "/data/imu0.csv");
+    std::ofstream out(dir + "/imu.txt");
+    std::string line;
+    char buf[512];
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::vector<std::string> f;
+      std::istringstream ls(line);
+      std::string tok;
+      while (std::getline(ls, tok, ',')) f.push_back(tok);
+      const long long t = std::stoll(f[0]);
+      const double deg = 180 / M_PI, g0 = 9.80665;
+      std::snprintf(buf, sizeof buf, "%lld.%06lld;%.17g;%.17g;%.17g;%.17g;%.17g;%.17g\n", t / 1000000,
+                    t % 1000000, std::stod(f[4]) / g0, std::stod(f[5]) / g0, std::stod(f[6]) / g0,
+                    std::stod(f[1]) * deg, std::stod(f[2]) * deg, std::stod(f[3]) * deg);
+      out << buf;
+    }
+  }
+  {
+    std::ifstream in(test::source_dir() + "/data/cam0_vio_openvins.tum");
+    std::ofstream out(dir + "/poses.csv");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream s(line);
+      std::string t, x, y, z, qx, qy, qz, qw;
+      s >> t >> x >> y >> z >> qx >> qy >> qz >> qw;
+      const size_t dot = t.find('.');
+      const std::string us = t.substr(0, dot) + (t.substr(dot + 1) + "000000").substr(0, 6) + "." +
+                             (t.substr(dot + 1) + "000000000").substr(6, 3);
+      out << x << "," << y << "," << z << "," << qw << "," << qx << "," << qy << "," << qz << "," << us << "\n";
+    }
+  }
+  const std::string flags = "--imu " + sh_quote(dir + "/imu.txt") +
+                            " --imu-delimiter ';' --imu-columns 0,4,5,6,1,2,3 --imu-time-unit ms --gyro-unit degps "
+                            "--accel-unit g --trajectory " +
+                            sh_quote(dir + "/poses.csv") +
+                            " --trajectory-delimiter , --trajectory-columns 7,0,1,2,4,5,6,3 --trajectory-time-unit us";
+  const CliRun r = camimu("calibrate " + flags + " -o " + sh_quote(dir + "/flags"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const CliRun ref = camimu("calibrate --config data/calibrate.yaml -o " + sh_quote(dir + "/ref"));
+  ASSERT_EQ(ref.code, 0) << ref.err;
+  const std::string a = test::read_text(dir + "/flags/calibration.yaml");
+  const std::string b = test::read_text(dir + "/ref/calibration.yaml");
+  for (const char* key : {"q_imu_cam_xyzw", "p_imu_cam_m"}) {
+    const std::vector<double> va = yaml_list(a, key), vb = yaml_list(b, key);
+    ASSERT_EQ(va.size(), vb.size()) << key;
+    ASSERT_FALSE(va.empty()) << key << " not in\n" << a;
+    for (size_t k = 0; k < va.size(); ++k) EXPECT_NEAR(va[k], vb[k], 1e-7) << key << "[" << k << "]";
+  }
+  // inspect reads the files as the flags say, ranks that reading first, and its command works.
+  follow_inspect(flags, 0, "cli_layout_follow");
+}
+
+TEST(Cli, LayoutFlagErrorsNameTheFlag) {
+  const CliRun few = camimu("calibrate --imu data/imu0.csv --imu-columns 0,1,2 --trajectory "
+                            "data/cam0_vio_openvins.tum -o /tmp/camimu_unused");
+  EXPECT_EQ(few.code, 2) << few.err;
+  EXPECT_TRUE(contains(few.err, "--imu-columns: expected 7 column indices")) << few.err;
+  const CliRun named = camimu("calibrate --imu data/imu0.csv --imu-format euroc --imu-columns 0,1,2,3,4,5,6 "
+                              "--trajectory data/cam0_vio_openvins.tum -o /tmp/camimu_unused");
+  EXPECT_EQ(named.code, 2) << named.err;
+  EXPECT_TRUE(contains(named.err, "only format generic reads")) << named.err;
+  const CliRun delim = camimu("calibrate --imu data/imu0.csv --imu-delimiter ab --trajectory "
+                              "data/cam0_vio_openvins.tum -o /tmp/camimu_unused");
+  EXPECT_EQ(delim.code, 2) << delim.err;
+  EXPECT_TRUE(contains(delim.err, "expected one character")) << delim.err;
+  EXPECT_FALSE(fs::exists("/tmp/camimu_unused"));
+}
+
+// The sample's IMU rewritten by `change` (t, gyro xyz, accel xyz as read) in the EuRoC layout.
+std::string imu_variant(const std::string& dir, const std::string& name,
+                        const std::function<void(std::vector<double>&)>& change) {
+  std::ifstream in(test::source_dir() + "/data/imu0.csv");
+  const std::string path = dir + "/" + name;
+  std::ofstream out(path);
+  std::string line;
+  char buf[512];
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::istringstream ls(line);
+    std::string tok;
+    while (std::getline(ls, tok, ',')) f.push_back(tok);
+    std::vector<double> v;
+    for (size_t k = 1; k < 7; ++k) v.push_back(std::stod(f[k]));
+    change(v);
+    std::snprintf(buf, sizeof buf, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", f[0].c_str(), v[0], v[1], v[2], v[3],
+                  v[4], v[5]);
+    out << buf;
+  }
+  return path;
+}
+
+// Gyro and accelerometer columns swapped: the advice is the swap alone (not the accelerometer in
+// g as well, which the swapped columns' |a| suggested before), and following it works.
+TEST(Cli, SwappedImuColumnsAdviceIsTheSwapAlone) {
+  const std::string dir = test::make_temp_dir("cli_swapped");
+  const std::string imu = imu_variant(dir, "swapped.csv", [](std::vector<double>& v) {
+    std::swap_ranges(v.begin(), v.begin() + 3, v.begin() + 3);
+  });
+  const CliRun i =
+      follow_inspect("--imu " + sh_quote(imu) + " --trajectory data/cam0_vio_openvins.tum", 3, "cli_swapped_follow");
+  EXPECT_TRUE(contains(i.out, "columns swapped")) << i.out;
+  EXPECT_TRUE(contains(i.out, "--imu-columns 0,4,5,6,1,2,3")) << i.out;
+  EXPECT_FALSE(contains(i.out, "accel_unit")) << i.out;
+  EXPECT_FALSE(contains(i.out, "--accel-unit")) << i.out;
+  const CliRun c = camimu("calibrate --imu " + sh_quote(imu) + " --trajectory data/cam0_vio_openvins.tum -o " +
+                          sh_quote(dir + "/out"));
+  EXPECT_EQ(c.code, 3) << c.err;
+  EXPECT_TRUE(contains(c.err, "columns swapped")) << c.err;
+  EXPECT_FALSE(contains(c.err, "accel_unit")) << c.err;
+  const CliRun fixed = camimu("calibrate --imu " + sh_quote(imu) +
+                              " --imu-columns 0,4,5,6,1,2,3 --trajectory data/cam0_vio_openvins.tum -o " +
+                              sh_quote(dir + "/fixed"));
+  EXPECT_EQ(fixed.code, 0) << fixed.err;
+}
+
+// The accelerometer in g read as m/s^2: the final error names the unit, not the motion, and the
+// setting it names works.
+TEST(Cli, AccelerometerInGErrorNamesTheUnit) {
+  const std::string dir = test::make_temp_dir("cli_accel_g");
+  const std::string imu = imu_variant(dir, "g.csv", [](std::vector<double>& v) {
+    for (size_t k = 3; k < 6; ++k) v[k] /= 9.80665;
+  });
+  const CliRun c = camimu("calibrate --imu " + sh_quote(imu) + " --trajectory data/cam0_vio_openvins.tum -o " +
+                          sh_quote(dir + "/out"));
+  EXPECT_EQ(c.code, 3) << c.err;
+  EXPECT_FALSE(contains(c.err, "gravity mirrored")) << c.err;
+  EXPECT_FALSE(contains(c.err, "Record motion")) << c.err;
+  EXPECT_TRUE(contains(c.err, "--accel-unit g")) << c.err;
+  const CliRun fixed = camimu("calibrate --imu " + sh_quote(imu) +
+                              " --accel-unit g --trajectory data/cam0_vio_openvins.tum -o " + sh_quote(dir + "/fixed"));
+  EXPECT_EQ(fixed.code, 0) << fixed.err;
+  follow_inspect("--imu " + sh_quote(imu) + " --trajectory data/cam0_vio_openvins.tum", 3, "cli_accel_g_follow");
+}
+
+// A phone's raw files with nothing said about them, and with its example config: inspect's
+// command line calibrates (exit 0) either way.
+TEST(Cli, InspectCommandLineWorksOnAPhone) {
+  if (test::shared_euroc_dir().empty()) GTEST_SKIP() << "../shared data absent";
+  const fs::path d = fs::path(test::shared_euroc_dir()).parent_path() / "phone" / "D1";
+  const CliRun raw = follow_inspect("--gyro " + sh_quote((d / "gyroscope.txt").string()) + " --accel " +
+                                        sh_quote((d / "accelerometer.txt").string()) + " --trajectory " +
+                                        sh_quote((d / "poses.txt").string()),
+                                    3, "cli_phone_follow");
+  EXPECT_TRUE(contains(raw.out, "--pose-rotation R_cam_world")) << raw.out;
+  EXPECT_TRUE(contains(raw.out, "--trajectory-columns 0,1,2,3,5,6,7,4")) << raw.out;
+  EXPECT_TRUE(contains(raw.out, "--scale free")) << raw.out;  // SfM: no metric scale
+  const CliRun cfg = follow_inspect("--config configs/examples/phone_D1.yaml", 0, "cli_phone_cfg_follow");
+  EXPECT_TRUE(contains(cfg.out, "the files read as given fit best")) << cfg.out;
+}
+
+// Positions in millimetres with the scale fixed: inspect names the unit (before, it said "as
+// given fits best"), and its command line (with --scale free) calibrates.
+TEST(Cli, InspectNamesPositionsInMillimetres) {
+  const std::string dir = test::make_temp_dir("cli_mm");
+  std::ifstream in(test::source_dir() + "/data/cam0_vio_openvins.tum");
+  std::ofstream out(dir + "/mm.tum");
+  std::string line;
+  char buf[256];
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    std::string t;
+    double x, y, z;
+    std::string qx, qy, qz, qw;
+    s >> t >> x >> y >> z >> qx >> qy >> qz >> qw;
+    std::snprintf(buf, sizeof buf, "%s %.6f %.6f %.6f ", t.c_str(), 1e3 * x, 1e3 * y, 1e3 * z);
+    out << buf << qx << " " << qy << " " << qz << " " << qw << "\n";
+  }
+  out.close();
+  const CliRun i = follow_inspect("--imu data/imu0.csv --trajectory " + sh_quote(dir + "/mm.tum"), 3, "cli_mm_follow");
+  EXPECT_TRUE(contains(i.out, "millimetres?")) << i.out;
+  EXPECT_TRUE(contains(i.out, "--scale free")) << i.out;
+}
+
+// A recording's /tf: a frame pair whose transform never changes is marked static (it is no
+// trajectory), and the hint names no option that does not exist.
+TEST(Cli, InspectRecordingMarksStaticTfPairs) {
+  const CliRun r = camimu("inspect tests/data/ros/recordings/small.bag");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "world -> base: 3 transforms, static")) << r.out;
+  EXPECT_TRUE(contains(r.out, "world -> cam0: 3 transforms  (--tf-frames world,cam0)")) << r.out;
+  EXPECT_FALSE(contains(r.out, "IMU-to-body")) << r.out;
 }
 
 }  // namespace

@@ -114,8 +114,12 @@ TEST(TopicReaders, ErrorsNameWhatIsThere) {
       error_of([&] { read_trajectory_topic(fixture("small.db3"), traj); }).find("a trajectory topic must be one of"),
       std::string::npos);
   traj.topic.name = "/tf";
-  EXPECT_NE(error_of([&] { read_trajectory_topic(fixture("small.db3"), traj); }).find("--tf-frames"),
-            std::string::npos);
+  // Without frames the error lists the pairs the topic carries, as docs/recordings.md says (issue 29).
+  const std::string no_frames = error_of([&] { read_trajectory_topic(fixture("small.db3"), traj); });
+  EXPECT_NE(no_frames.find("--tf-frames"), std::string::npos) << no_frames;
+  EXPECT_NE(no_frames.find("its frame pairs are:"), std::string::npos) << no_frames;
+  EXPECT_NE(no_frames.find("world -> cam0  (3)"), std::string::npos) << no_frames;
+  EXPECT_NE(no_frames.find("world -> base  (3)"), std::string::npos) << no_frames;
   traj.topic.parent_frame = "map";
   traj.topic.child_frame = "cam0";
   const std::string frames = error_of([&] { read_trajectory_topic(fixture("small.bag"), traj); });

@@ -40,7 +40,7 @@ bool has_line(const Reading& r, const std::string& text) {
 
 std::string describe(const ReadingReport& rep) {
   std::string s;
-  for (size_t k = 0; k < rep.ranked.size() && k < 6; ++k) {
+  for (size_t k = 0; k < rep.ranked.size() && k < 20; ++k) {
     const Reading& r = rep.ranked[k];
     char buf[96];
     std::snprintf(buf, sizeof buf, "  %zu: rot %.4f %s, scale/sigma %.1f: ", k + 1, r.rotation_residual_ratio,
@@ -96,6 +96,26 @@ struct Variant {
   const char* best_line;  // expected among its config lines ("" for the reading as given)
 };
 
+// The table as inspect prints it: agreeing readings first; below the front group the position
+// fit ranks (agreeing, within 1.5x of the best), the rotation residuals rise with the rank, and
+// no reading offers the unit the file was read in ("gyro in rad/s (as read: deg/s)" for a file
+// read in rad/s; issue 29).
+void check_table_order(const ReadingReport& rep) {
+  const double best = rep.ranked.empty() ? 0 : rep.ranked.front().rotation_residual_ratio;
+  double prev = -1;
+  bool seen_disagreeing = false;
+  for (const Reading& r : rep.ranked) {
+    if (!r.rotation_agrees) seen_disagreeing = true;
+    EXPECT_FALSE(seen_disagreeing && r.rotation_agrees) << describe(rep);
+    EXPECT_EQ(r.what.find("gyro in rad/s (as read: deg/s)"), std::string::npos) << describe(rep);
+    if (r.rotation_agrees && r.rotation_residual_ratio <= 1.5 * best) continue;  // the position fit ranks these
+    if (std::isfinite(r.rotation_residual_ratio)) {
+      EXPECT_GE(r.rotation_residual_ratio, prev) << describe(rep);
+      prev = r.rotation_residual_ratio;
+    }
+  }
+}
+
 // Writes each variant of (imu_path's IMU, poses) as a TUM file, reads it as TUM and ranks.
 void check_variants(const std::string& tag, const CalibrateConfig& base, const std::vector<StampedPose>& poses,
                     double max_s, const std::vector<Variant>& variants) {
@@ -113,6 +133,7 @@ void check_variants(const std::string& tag, const CalibrateConfig& base, const s
     const Trajectory traj = read_trajectory(path, c.trajectory_format);
     const ReadingReport rep = rank_readings(imu, traj, c, true);
     ASSERT_FALSE(rep.ranked.empty());
+    check_table_order(rep);
     const Reading& best = rep.ranked.front();
     EXPECT_TRUE(best.rotation_agrees) << describe(rep);
     EXPECT_NE(best.what.find(v.best_what), std::string::npos) << describe(rep);
@@ -220,6 +241,12 @@ void check_imu_variants(const CalibrateConfig& base, const ImuSeries& imu, const
     EXPECT_NE(best.what.find(v.best_what), std::string::npos) << describe(rep);
     EXPECT_TRUE(has_line(best, v.best_line)) << describe(rep);
     EXPECT_FALSE(rep.configured_is_best);
+    // The accelerometer's units are judged as the best reading reads the IMU: swapped back, the
+    // accelerometer is in m/s^2 (before, the gyro's |w| as read suggested g; issue 29).
+    if (std::string(v.name) != "g") {
+      EXPECT_FALSE(has_line(best, "accel_unit")) << describe(rep);
+    }
+    check_table_order(rep);
   }
 }
 

@@ -55,7 +55,7 @@ void check_imu_units(ImuSeries& s, const SampleLine& line_of, const ImuFormat& f
     }
     if (max_radps > kMaxPlausibleGyroRadps)
       add_imu_warning(s, "max |gyro| is " + fmt("%.4g", max_radps) + " rad/s (line " + std::to_string(line_of(max_i)) +
-                             "): looks like deg/s; set gyro_unit: degps");
+                             "): looks like deg/s; set gyro_unit: degps (--gyro-unit degps)");
   }
   // Median accel norm from an evenly strided subsample.
   const size_t stride = std::max<size_t>(1, s.samples.size() / 100000);
@@ -65,10 +65,12 @@ void check_imu_units(ImuSeries& s, const SampleLine& line_of, const ImuFormat& f
   std::nth_element(norms.begin(), norms.begin() + norms.size() / 2, norms.end());
   const double median_mps2 = norms[norms.size() / 2];
   if (format.accel_unit == AccelUnit::mps2 && median_mps2 >= 0.8 && median_mps2 <= 1.2)
-    add_imu_warning(s, "median |accel| is " + fmt("%.4g", median_mps2) + " m/s^2: looks like g; set accel_unit: g");
+    add_imu_warning(s, "median |accel| is " + fmt("%.4g", median_mps2) +
+                           " m/s^2: looks like g; set accel_unit: g (--accel-unit g)");
   const double median_raw_g = median_mps2 / format.standard_gravity_mps2;
   if (format.accel_unit == AccelUnit::g && median_raw_g >= 7.8 && median_raw_g <= 11.8)
-    add_imu_warning(s, "median |accel| is " + fmt("%.4g", median_raw_g) + " g: looks like m/s^2; set accel_unit: mps2");
+    add_imu_warning(s, "median |accel| is " + fmt("%.4g", median_raw_g) +
+                           " g: looks like m/s^2; set accel_unit: mps2 (--accel-unit mps2)");
 }
 
 // IMUs sample at 10 Hz .. 50 kHz (phones 50-500 Hz, MEMS and tactical units up to a few kHz):

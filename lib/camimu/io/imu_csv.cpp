@@ -81,6 +81,21 @@ struct LineMap {
 
 namespace {
 
+// The message for a line of the wrong width. A line of 4 fields (t x y z) under any delimiter is
+// one sensor of an IMU split in two files (a phone's gyroscope.txt), which --gyro and --accel read.
+std::string wrong_width_message(std::string_view line, const Layout& layout, size_t n, const Fields& f,
+                                bool unterminated, size_t ln) {
+  const std::string m =
+      field_count_message(line, layout.delimiter, layout.min_fields, !layout.exact_field_count, n, "imu.delimiter");
+  Fields g;
+  const char d = detect_delimiter(line);
+  if (layout.min_fields >= 7 && split_fields(line, d, g) == 4 && !unterminated)
+    return m.substr(0, m.find(';')) + "; the line has 4 " + delimiter_name(d) +
+           " fields (t x y z): this is one sensor of an IMU split in two files; pass --gyro FILE --accel FILE "
+           "(imu.gyro.path, imu.accel.path)";
+  return m + field_count_cause(f, layout.min_fields, n, unterminated, ln, "imu.columns, --imu-columns");
+}
+
 // Everything the per-line parse needs besides the text.
 struct ParseContext {
   const Layout& layout;
@@ -120,8 +135,7 @@ size_t parse_lines(std::string_view text, size_t line_offset, const ParseContext
     const size_t n = split_fields(line, layout.delimiter, f);
     if (layout.exact_field_count ? n != layout.min_fields : n < layout.min_fields) {
       throw_line_error(path, ln, "",
-                       field_count_message(line, layout.delimiter, layout.min_fields, !layout.exact_field_count, n,
-                                           "imu.delimiter") +
+                       wrong_width_message(line, layout, n, f, cursor.unterminated(), ln) +
                            export_format_hint(state.header, "imu.format"),
                        line);
     }

@@ -56,7 +56,9 @@ VectorStream parse_vector_stream_text(std::string_view text, const std::string& 
     if (delimiter == '\0') delimiter = detect_delimiter(line);
     const size_t n = split_fields(line, delimiter, f);
     if (n < min_fields)
-      throw_line_error(path, ln, "", field_count_message(line, delimiter, min_fields, true, n, key + "delimiter"),
+      throw_line_error(path, ln, "",
+                       field_count_message(line, delimiter, min_fields, true, n, key + "delimiter") +
+                           field_count_cause(f, min_fields, n, cursor.unterminated(), ln, key + "columns"),
                        line);
     const int64_t t = parse_time_field(f[static_cast<size_t>(cols[0])], format.time_unit, path, ln, line);
     if (!s.t_ns.empty()) check_increasing(t, ln, s.t_ns.back(), s.lines.back(), path);

@@ -110,6 +110,7 @@ bool LineCursor::next(std::string_view& line) {
   const char* nl = static_cast<const char*>(std::memchr(pos_, '\n', static_cast<size_t>(end_ - pos_)));
   const char* line_end = nl ? nl : end_;
   line = trim(std::string_view(pos_, static_cast<size_t>(line_end - pos_)));
+  unterminated_ = nl == nullptr;
   pos_ = nl ? nl + 1 : end_;
   ++line_number_;
   return true;
@@ -187,6 +188,19 @@ std::string field_count_message(std::string_view line, char delimiter, size_t ex
              ", or see `camimu inspect`";
   }
   return m;
+}
+
+std::string field_count_cause(const Fields& f, size_t expected, size_t got, bool unterminated, size_t line_number,
+                              const std::string& columns_key) {
+  if (unterminated && got < expected) return "; the last line is cut: truncated file?";
+  if (got == expected + 1 && !f[0].empty() && f[0].size() <= 19 &&
+      std::all_of(f[0].begin(), f[0].end(), [](char c) { return c >= '0' && c <= '9'; }) &&
+      std::stoull(std::string(f[0])) < line_number)
+    return "; the first field (" + std::string(f[0]) +
+           ") looks like a row number: a leading index column, as pandas' to_csv writes without index=False? "
+           "Remove that column, or give the column map (" +
+           columns_key + ") with every column one to the right";
+  return "";
 }
 
 NumberStatus parse_double(std::string_view s, double& out) {

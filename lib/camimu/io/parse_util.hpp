@@ -41,6 +41,8 @@ class LineCursor {
   // Next line (trimmed, may be empty). Returns false at the end of the text.
   bool next(std::string_view& line);
   size_t line_number() const { return line_number_; }  // 1-based number of the last line
+  // The last line returned ended the text without a newline (a file cut short ends so).
+  bool unterminated() const { return unterminated_; }
   // Rough count of remaining lines (for reserving vectors).
   size_t count_lines() const;
 
@@ -48,6 +50,7 @@ class LineCursor {
   const char* pos_;
   const char* end_;
   size_t line_number_ = 0;
+  bool unterminated_ = false;
 };
 
 inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
@@ -72,6 +75,13 @@ char detect_delimiter(std::string_view line);
 // got 1; the line has 4 space-separated fields: set imu.delimiter, or see `camimu inspect`".
 std::string field_count_message(std::string_view line, char delimiter, size_t expected, bool at_least, size_t got,
                                 const std::string& delimiter_key);
+
+// What a line's place or first field tell about its wrong field count, appended to
+// field_count_message ("" when nothing): fewer fields on a last line without a newline is a file
+// cut short; one field more than `expected` whose first field is a row number (at most the
+// line's number) is a leading index column, as pandas' to_csv writes by default.
+std::string field_count_cause(const Fields& fields, size_t expected, size_t got, bool unterminated, size_t line_number,
+                              const std::string& columns_key);
 
 enum class NumberStatus { ok, not_a_number, not_finite };
 // A finite double via std::from_chars (accepts a leading '+', scientific notation).

@@ -157,7 +157,7 @@ struct TopicPoses {
   RecordingTopic topic;
 };
 
-void check_pose_type(const RecordingTopic& topic, const TopicSelection& sel, const std::string& path) {
+void check_pose_type(const RecordingTopic& topic, const std::string& path) {
   check_readable(topic, path);
   const auto& types = ros_pose_types();
   const std::string type = ros_type_name(topic.type);
@@ -165,11 +165,6 @@ void check_pose_type(const RecordingTopic& topic, const TopicSelection& sel, con
     throw InputError(
         path, 0, "topic",
         "topic " + topic.name + " holds " + topic.type + " messages; a trajectory topic must be one of " + join(types));
-  if (type == "tf2_msgs/TFMessage" && (sel.parent_frame.empty() || sel.child_frame.empty()))
-    throw InputError(path, 0, "topic",
-                     "topic " + topic.name +
-                         " is tf2_msgs/TFMessage: name the transform with parent and child frames "
-                         "(--tf-frames PARENT,CHILD or trajectory.parent_frame / child_frame)");
 }
 
 TopicPoses read_topic_poses(const std::string& path, const TopicSelection& sel) {
@@ -179,7 +174,7 @@ TopicPoses read_topic_poses(const std::string& path, const TopicSelection& sel) 
   out.topic = read_topic_messages(path, sel.name, [&](const RecordingTopic& topic, const RecordedMessage& m) {
     const std::string type = ros_type_name(topic.type);
     if (index == 0) {
-      check_pose_type(topic, sel, path);
+      check_pose_type(topic, path);
       out.is_tf = type == "tf2_msgs/TFMessage";
     }
     std::vector<RosPose> poses;
@@ -214,6 +209,14 @@ Trajectory read_trajectory_topic(const std::string& path, const TrajectoryFormat
   std::string pair_list;
   for (const auto& [pc, n] : in.pairs)
     pair_list += "\n  " + pc.first + (pc.second.empty() ? "" : " -> " + pc.second) + "  (" + std::to_string(n) + ")";
+  // A TFMessage topic carries many transforms; which one is the trajectory must be said. The
+  // topic is read whole first, so the error can list the frame pairs it holds.
+  if (in.is_tf && (sel.parent_frame.empty() || sel.child_frame.empty()))
+    throw InputError(path, 0, "topic",
+                     "topic " + sel.name +
+                         " is tf2_msgs/TFMessage: name the transform with parent and child frames "
+                         "(--tf-frames PARENT,CHILD or trajectory.parent_frame / child_frame); its frame pairs are:" +
+                         pair_list);
   if (in.raw.empty())
     throw InputError(path, 0, "topic",
                      "topic " + sel.name + " has no pose from '" + sel.parent_frame + "' to '" + sel.child_frame +

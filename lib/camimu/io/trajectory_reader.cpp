@@ -143,6 +143,8 @@ Trajectory parse_trajectory_text(std::string_view text, const std::string& path,
       throw_line_error(path, ln, "",
                        field_count_message(line, layout.delimiter, layout.min_fields, !layout.exact_field_count, n,
                                            "trajectory.delimiter") +
+                           field_count_cause(f, layout.min_fields, n, cursor.unterminated(), ln,
+                                             "trajectory.columns, --trajectory-columns") +
                            export_format_hint(header, "trajectory.format"),
                        line);
     }

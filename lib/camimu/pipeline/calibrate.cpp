@@ -512,10 +512,16 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   } else if (r.accel_bias_mps2 && !config.solver.fix_accel_bias &&
              r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
     r.status = "failed";
-    r.warnings.push_back("the accelerometer bias came out at |b_a| = " + fmt(r.accel_bias_mps2->norm()) +
-                         " m/s^2, which no working IMU has (MEMS biases are below ~0.5 m/s^2): the solve found a "
-                         "wrong minimum, usually gravity mirrored about a single rotation axis. Record motion "
-                         "about several axes, or fix the bias (accel_bias: {initial_mps2: [...], fixed: true})");
+    // Accelerometer values in the wrong unit (g read as m/s^2) make the same symptom; the unit,
+    // not the motion, is then the cause.
+    const std::string units = accelerometer_unit_advice(imu.samples, config);
+    r.warnings.push_back(
+        "the accelerometer bias came out at |b_a| = " + fmt(r.accel_bias_mps2->norm()) +
+        " m/s^2, which no working IMU has (MEMS biases are below ~0.5 m/s^2): " +
+        (units.empty() ? "the solve found a wrong minimum, usually gravity mirrored about a single rotation axis. "
+                         "Record motion about several axes, or fix the bias (accel_bias: {initial_mps2: [...], "
+                         "fixed: true})"
+                       : "the accelerometer's units are wrong: " + units));
   } else if (inconsistent) {
     r.status = "failed";
     r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +

@@ -45,35 +45,20 @@ std::string resolve(const std::string& p, const std::string& base_dir) {
 }
 
 TimeUnit parse_time_unit(const YAML::Node& n, const std::string& source, const std::string& field) {
-  const std::string v = get<std::string>(n, source, field);
-  if (v == "s") return TimeUnit::s;
-  if (v == "ms") return TimeUnit::ms;
-  if (v == "us") return TimeUnit::us;
-  if (v == "ns") return TimeUnit::ns;
-  throw InputError(source, line_of(n), field, "expected one of s, ms, us, ns; got '" + v + "'");
+  return time_unit_value(get<std::string>(n, source, field), source, line_of(n), field);
 }
 
 char parse_delimiter(const YAML::Node& n, const std::string& source, const std::string& field) {
-  const std::string v = get<std::string>(n, source, field);
-  if (v == "\\t" || v == "tab") return '\t';
-  if (v == "space" || v == "whitespace") return ' ';
-  if (v.size() != 1) throw InputError(source, line_of(n), field, "expected one character (or 'tab', 'space')");
-  return v[0];
+  return delimiter_value(get<std::string>(n, source, field), source, line_of(n), field);
 }
 
 // imu.gyro / imu.accel: one file of a split IMU: {path, delimiter, columns: {t, xyz}, time_unit, unit}.
 GyroUnit parse_gyro_unit(const YAML::Node& n, const std::string& src, const std::string& field) {
-  const std::string v = get<std::string>(n, src, field);
-  if (v == "radps" || v == "rad/s") return GyroUnit::radps;
-  if (v == "degps" || v == "deg/s") return GyroUnit::degps;
-  throw InputError(src, line_of(n), field, "expected radps or degps; got '" + v + "'");
+  return gyro_unit_value(get<std::string>(n, src, field), src, line_of(n), field);
 }
 
 AccelUnit parse_accel_unit(const YAML::Node& n, const std::string& src, const std::string& field) {
-  const std::string v = get<std::string>(n, src, field);
-  if (v == "mps2" || v == "m/s^2") return AccelUnit::mps2;
-  if (v == "g") return AccelUnit::g;
-  throw InputError(src, line_of(n), field, "expected mps2 or g; got '" + v + "'");
+  return accel_unit_value(get<std::string>(n, src, field), src, line_of(n), field);
 }
 
 void apply_imu_stream(const YAML::Node& n, const std::string& src, const std::string& base, bool gyro,
@@ -334,6 +319,33 @@ void apply_outputs(const YAML::Node& n, const std::string& src, CalibrateConfig&
 }
 
 }  // namespace
+
+TimeUnit time_unit_value(const std::string& v, const std::string& source, size_t line, const std::string& key) {
+  if (v == "s") return TimeUnit::s;
+  if (v == "ms") return TimeUnit::ms;
+  if (v == "us") return TimeUnit::us;
+  if (v == "ns") return TimeUnit::ns;
+  throw InputError(source, line, key, "expected one of s, ms, us, ns; got '" + v + "'");
+}
+
+char delimiter_value(const std::string& v, const std::string& source, size_t line, const std::string& key) {
+  if (v == "\\t" || v == "tab") return '\t';
+  if (v == "space" || v == "whitespace") return ' ';
+  if (v.size() != 1) throw InputError(source, line, key, "expected one character (or 'tab', 'space'); got '" + v + "'");
+  return v[0];
+}
+
+GyroUnit gyro_unit_value(const std::string& v, const std::string& source, size_t line, const std::string& key) {
+  if (v == "radps" || v == "rad/s") return GyroUnit::radps;
+  if (v == "degps" || v == "deg/s") return GyroUnit::degps;
+  throw InputError(source, line, key, "expected radps or degps; got '" + v + "'");
+}
+
+AccelUnit accel_unit_value(const std::string& v, const std::string& source, size_t line, const std::string& key) {
+  if (v == "mps2" || v == "m/s^2") return AccelUnit::mps2;
+  if (v == "g") return AccelUnit::g;
+  throw InputError(source, line, key, "expected mps2 or g; got '" + v + "'");
+}
 
 void set_pose_convention(const std::string& v, TrajectoryFormat& f, const std::string& source, size_t line) {
   if (v == "T_world_cam") f.rotation = PoseRotation::R_world_cam, f.position = PosePosition::p_world_cam;

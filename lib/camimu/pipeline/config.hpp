@@ -76,6 +76,14 @@ void set_pose_rotation(const std::string& value, TrajectoryFormat& format, const
 void set_pose_position(const std::string& value, TrajectoryFormat& format, const std::string& source = "",
                        size_t line = 0);
 
+// Values of the input keys as a config file or a flag writes them (time_unit s|ms|us|ns;
+// delimiter: one character, tab or space; gyro unit radps|degps; accelerometer unit mps2|g).
+// InputError(source, line, key, ...) naming the values allowed otherwise.
+TimeUnit time_unit_value(const std::string& value, const std::string& source, size_t line, const std::string& key);
+char delimiter_value(const std::string& value, const std::string& source, size_t line, const std::string& key);
+GyroUnit gyro_unit_value(const std::string& value, const std::string& source, size_t line, const std::string& key);
+AccelUnit accel_unit_value(const std::string& value, const std::string& source, size_t line, const std::string& key);
+
 // Stamps of a recording's messages (io/formats.hpp StampSource): header | receive.
 void set_stamp_source(const std::string& value, TopicSelection& topic, const std::string& source = "", size_t line = 0);
 

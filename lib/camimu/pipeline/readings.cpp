@@ -107,20 +107,31 @@ std::vector<StampedPose> poses_for(const std::vector<RawPose>& raw, const PoseRe
 const char* rotation_name(PoseRotation r) { return r == PoseRotation::R_world_cam ? "R_world_cam" : "R_cam_world"; }
 const char* position_name(PosePosition p) { return p == PosePosition::p_world_cam ? "camera_centre" : "t_cam_world"; }
 
-// Columns of the quaternion in the file, as a config key and list, for the layouts whose
-// columns are known; empty otherwise.
-std::string quaternion_columns(const TrajectoryFormat& f, QuaternionOrder o) {
+// Columns of the quaternion in the file, as a config key and list and as the columns of qx, qy,
+// qz, qw (for --trajectory-columns), for the layouts whose columns are known; empty otherwise.
+struct QuaternionColumns {
+  std::string yaml;
+  int xyzw[4] = {0, 0, 0, 0};
+};
+QuaternionColumns quaternion_columns(const TrajectoryFormat& f, QuaternionOrder o) {
   int c[4] = {f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]};  // read as x, y, z, w
   if (f.kind == TrajectoryFormat::Kind::tum) c[0] = 4, c[1] = 5, c[2] = 6, c[3] = 7;
   else if (f.kind == TrajectoryFormat::Kind::euroc_csv) c[0] = 5, c[1] = 6, c[2] = 7, c[3] = 4;
-  else if (f.kind != TrajectoryFormat::Kind::generic) return "";
+  else if (f.kind != TrajectoryFormat::Kind::generic) return {};
+  QuaternionColumns q;
   char buf[96];
-  if (o == QuaternionOrder::w_first_read_x_first)  // w in the column read as x, ...
+  if (o == QuaternionOrder::w_first_read_x_first) {  // w in the column read as x, ...
     std::snprintf(buf, sizeof buf, "quaternion_wxyz: [%d, %d, %d, %d]", c[0], c[1], c[2], c[3]);
-  else if (o == QuaternionOrder::x_first_read_w_first)  // x in the column read as w, ...
+    q.xyzw[0] = c[1], q.xyzw[1] = c[2], q.xyzw[2] = c[3], q.xyzw[3] = c[0];
+  } else if (o == QuaternionOrder::x_first_read_w_first) {  // x in the column read as w, ...
     std::snprintf(buf, sizeof buf, "quaternion_xyzw: [%d, %d, %d, %d]", c[3], c[0], c[1], c[2]);
-  else std::snprintf(buf, sizeof buf, "quaternion_xyzw: [%d, %d, %d, %d]", c[0], c[1], c[2], c[3]);
-  return buf;
+    q.xyzw[0] = c[3], q.xyzw[1] = c[0], q.xyzw[2] = c[1], q.xyzw[3] = c[2];
+  } else {
+    std::snprintf(buf, sizeof buf, "quaternion_xyzw: [%d, %d, %d, %d]", c[0], c[1], c[2], c[3]);
+    std::copy(c, c + 4, q.xyzw);
+  }
+  q.yaml = buf;
+  return q;
 }
 
 // Whether the configured layout reads the quaternion x first (TUM order) or w first (EuRoC).
@@ -148,20 +159,33 @@ void describe(const PoseReading& r, const CalibrateConfig& config, bool with_pos
        : position_changed                    ? " (the position's meaning changed)"
                                              : "");
   if (r.order != QuaternionOrder::as_read) {
-    const std::string cols = quaternion_columns(f, r.order);
-    if (cols.empty()) {
+    const QuaternionColumns q = quaternion_columns(f, r.order);
+    if (q.yaml.empty()) {
       out.config_lines.push_back("# the quaternion columns are in the other order than " +
                                  config.trajectory_format_name +
                                  " writes them: read the file with format: generic and a column map");
     } else {
-      if (f.kind != TrajectoryFormat::Kind::generic) {
+      const bool generic = f.kind == TrajectoryFormat::Kind::generic;
+      if (!generic) {
+        const bool tum = f.kind == TrajectoryFormat::Kind::tum;
         out.config_lines.push_back("trajectory.format: generic");
-        out.config_lines.push_back(std::string("trajectory.delimiter: ") +
-                                   (f.kind == TrajectoryFormat::Kind::tum ? "space" : "','"));
-        out.config_lines.push_back(std::string("trajectory.time_unit: ") +
-                                   (f.kind == TrajectoryFormat::Kind::tum ? "s" : "ns"));
+        out.config_lines.push_back(std::string("trajectory.delimiter: ") + (tum ? "space" : "','"));
+        const std::string unit = tum ? io_detail::time_unit_name(f.time_unit) : "ns";
+        out.config_lines.push_back("trajectory.time_unit: " + unit);
+        out.flags.push_back("--trajectory-format generic");
+        out.flags.push_back(std::string("--trajectory-delimiter ") + (tum ? "space" : ","));
+        out.flags.push_back("--trajectory-time-unit " + unit);
       }
-      out.config_lines.push_back("trajectory.columns: {t: 0, position: [1, 2, 3], " + cols + "}");
+      // A generic layout keeps its own time and position columns; the named ones use 0 and 1-3.
+      const int t = generic ? f.col_t : 0;
+      const int p[3] = {generic ? f.col_p[0] : 1, generic ? f.col_p[1] : 2, generic ? f.col_p[2] : 3};
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "trajectory.columns: {t: %d, position: [%d, %d, %d], %s}", t, p[0], p[1], p[2],
+                    q.yaml.c_str());
+      out.config_lines.push_back(buf);
+      std::snprintf(buf, sizeof buf, "--trajectory-columns %d,%d,%d,%d,%d,%d,%d,%d", t, p[0], p[1], p[2], q.xyzw[0],
+                    q.xyzw[1], q.xyzw[2], q.xyzw[3]);
+      out.flags.push_back(buf);
     }
   }
   if (r.rotation != f.rotation) {
@@ -184,32 +208,53 @@ TimeUnit shifted(TimeUnit u, int direction) {  // direction +1: stamps 10^3 x lo
 
 void describe(ImuReading k, const CalibrateConfig& config, Reading& out) {
   const bool split = !config.gyro_path.empty();
-  const std::string imu = split ? "imu.gyro." : "imu.";
+  const ImuFormat& f = config.imu_format;
   switch (k) {
     case ImuReading::as_read: return;
-    case ImuReading::swapped:
+    case ImuReading::swapped: {
       out.what = "the IMU's gyro and accelerometer columns swapped (their columns look swapped)";
-      out.config_lines.push_back(split ? "# imu.gyro.path and imu.accel.path name each other's file"
-                                       : "imu.format: generic\nimu.columns: {t: 0, gyro: [4, 5, 6], accel: [1, 2, 3]}");
-      if (split) out.flags.push_back("--gyro <the --accel file> --accel <the --gyro file>");
+      if (split) {
+        out.config_lines.push_back("# imu.gyro.path and imu.accel.path name each other's file");
+        out.flags.push_back("--gyro " + config.accel_path);
+        out.flags.push_back("--accel " + config.gyro_path);
+        return;
+      }
+      // The configured columns with gyro and accelerometer exchanged (a named layout's are
+      // EuRoC's, 0; 1-3; 4-6, which generic keeps by default, with its delimiter).
+      const bool generic = f.kind == ImuFormat::Kind::generic;
+      const int t = generic ? f.col_t : 0;
+      const int g[3] = {generic ? f.col_accel[0] : 4, generic ? f.col_accel[1] : 5, generic ? f.col_accel[2] : 6};
+      const int a[3] = {generic ? f.col_gyro[0] : 1, generic ? f.col_gyro[1] : 2, generic ? f.col_gyro[2] : 3};
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "imu.format: generic\nimu.columns: {t: %d, gyro: [%d, %d, %d], accel: [%d, %d, %d]}", t, g[0],
+                    g[1], g[2], a[0], a[1], a[2]);
+      out.config_lines.push_back(buf);
+      out.flags.push_back("--imu-format generic");
+      std::snprintf(buf, sizeof buf, "--imu-columns %d,%d,%d,%d,%d,%d,%d", t, g[0], g[1], g[2], a[0], a[1], a[2]);
+      out.flags.push_back(buf);
       return;
+    }
     case ImuReading::gyro_degps:
       out.what = "gyro in deg/s (as read: rad/s)";
       out.config_lines.push_back(split ? "imu.gyro.unit: degps" : "imu.gyro_unit: degps");
+      out.flags.push_back("--gyro-unit degps");
       return;
     case ImuReading::gyro_radps:
       out.what = "gyro in rad/s (as read: deg/s)";
       out.config_lines.push_back(split ? "imu.gyro.unit: radps" : "imu.gyro_unit: radps");
+      out.flags.push_back("--gyro-unit radps");
       return;
     case ImuReading::imu_time_up:
     case ImuReading::imu_time_down: {
-      const TimeUnit declared = split ? config.imu_format.gyro_stream.time_unit : config.imu_format.time_unit;
+      const TimeUnit declared = split ? f.gyro_stream.time_unit : f.time_unit;
       const TimeUnit u = shifted(declared, k == ImuReading::imu_time_up ? 1 : -1);
       out.what = std::string("IMU stamps in ") + io_detail::time_unit_name(u) +
                  " (as read: " + io_detail::time_unit_name(declared) + ")";
       out.config_lines.push_back(split ? std::string("imu.gyro.time_unit: ") + io_detail::time_unit_name(u) +
                                              "\nimu.accel.time_unit: " + io_detail::time_unit_name(u)
                                        : std::string("imu.time_unit: ") + io_detail::time_unit_name(u));
+      out.flags.push_back(std::string("--imu-time-unit ") + io_detail::time_unit_name(u));
       return;
     }
     case ImuReading::pose_time_up:
@@ -219,6 +264,7 @@ void describe(ImuReading k, const CalibrateConfig& config, Reading& out) {
       out.what = std::string("trajectory stamps in ") + io_detail::time_unit_name(u) +
                  " (as read: " + io_detail::time_unit_name(declared) + ")";
       out.config_lines.push_back(std::string("trajectory.time_unit: ") + io_detail::time_unit_name(u));
+      out.flags.push_back(std::string("--trajectory-time-unit ") + io_detail::time_unit_name(u));
       return;
     }
   }
@@ -283,21 +329,32 @@ bool scalable(int64_t first_ns, int64_t last_ns) {
   return std::abs(first_ns) < kMax && std::abs(last_ns) < kMax;
 }
 
-// Order of two readings: agreeing before disagreeing, then by the rotation residual; within 10 %
-// of each other the rotation test does not tell them apart (an orientation that barely changes
-// makes some misreadings equivalent) and the position fit decides, then the configured reading.
+// Order of the readings: agreeing before disagreeing, then by the rotation residual. Agreeing
+// readings within 10 % of the best one are not told apart by the rotation test (an orientation
+// that barely changes makes some misreadings equivalent): among them the position fit decides,
+// then the configured reading. Disagreeing readings are ordered by their residual alone, so the
+// table's residuals rise down the ranks outside that front group.
 // (Exactly equivalent, always: reading a w-first quaternion x-first permutes its components, an
 // odd permutation; composed with the conjugation of a direction swap it is a rotation of R^4,
 // q -> a conj(q) b for fixed unit a, b. The camera's relative rotations then match up to the
 // constant b, which R_imu_cam absorbs; the world turns by a, which only the positions show.)
-bool ranks_before(const Reading& a, const Reading& b) {
-  if (a.rotation_agrees != b.rotation_agrees) return a.rotation_agrees;
-  const bool tie = std::abs(a.rotation_residual_ratio - b.rotation_residual_ratio) <=
-                   0.1 * std::min(a.rotation_residual_ratio, b.rotation_residual_ratio);
-  if (!tie) return a.rotation_residual_ratio < b.rotation_residual_ratio;
-  const double pa = a.scale_significance.value_or(-HUGE_VAL), pb = b.scale_significance.value_or(-HUGE_VAL);
-  if (pa != pb) return pa > pb;
-  return a.as_configured && !b.as_configured;
+template <typename T>
+void rank_by_fit(std::vector<T>& items, const std::function<const Reading&(const T&)>& of) {
+  std::stable_sort(items.begin(), items.end(), [&](const T& x, const T& y) {
+    const Reading &a = of(x), &b = of(y);
+    if (a.rotation_agrees != b.rotation_agrees) return a.rotation_agrees;
+    return a.rotation_residual_ratio < b.rotation_residual_ratio;
+  });
+  if (items.empty() || !of(items.front()).rotation_agrees) return;
+  const double best = of(items.front()).rotation_residual_ratio;
+  size_t n = 0;
+  while (n < items.size() && of(items[n]).rotation_agrees && of(items[n]).rotation_residual_ratio <= 1.1 * best) ++n;
+  std::stable_sort(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(n), [&](const T& x, const T& y) {
+    const Reading &a = of(x), &b = of(y);
+    const double pa = a.scale_significance.value_or(-HUGE_VAL), pb = b.scale_significance.value_or(-HUGE_VAL);
+    if (pa != pb) return pa > pb;
+    return a.as_configured && !b.as_configured;
+  });
 }
 
 // The position fit of one reading: the rms of the step-2 position residual after a full
@@ -330,6 +387,7 @@ void position_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPo
       out.position_rms_m = r.position_residuals->after.rms;
     if (r.sigma.scale && *r.sigma.scale > 0 && std::isfinite(r.scale / *r.sigma.scale))
       out.scale_significance = r.scale / *r.sigma.scale;
+    if (out.scale_significance) out.scale = r.scale;
     if (!out.scale_significance) out.position_note = "the scale was not determined (status " + r.status + ")";
   } catch (const std::exception& e) {
     out.position_note = std::string("step 2 failed: ") + e.what();
@@ -391,6 +449,10 @@ void add_imu_candidates(const ImuSeries& imu, const Trajectory& trajectory, cons
         (k == ImuReading::pose_time_up && f.time_unit == TimeUnit::s) ||
         (k == ImuReading::pose_time_down && f.time_unit == TimeUnit::ns))
       continue;
+    // The other gyro unit only: read in rad/s, the file may be in deg/s, and the reverse.
+    if ((k == ImuReading::gyro_degps && config.imu_format.gyro_unit != GyroUnit::radps) ||
+        (k == ImuReading::gyro_radps && config.imu_format.gyro_unit != GyroUnit::degps))
+      continue;
     if (k == ImuReading::imu_time_up && !scalable(imu.samples.front().t_ns, imu.samples.back().t_ns)) continue;
     if (k == ImuReading::pose_time_up && !scalable(raw.front().t_ns, raw.back().t_ns)) continue;
     Candidate c;
@@ -405,27 +467,35 @@ void add_imu_candidates(const ImuSeries& imu, const Trajectory& trajectory, cons
   }
 }
 
-// Accelerometer units from the median |a| against gravity (a rotation fit cannot tell): a note,
-// and the config line that fixes them ("" when they fit).
-std::string accelerometer_units(const ImuSeries& imu, const CalibrateConfig& config, ReadingReport& report) {
+// Accelerometer units from the median |a| against gravity (a rotation fit cannot tell), judged
+// on the IMU as the best rotation reading reads it (with gyro and accelerometer swapped back when
+// that reading swaps them): a note, the config line and flag that fix them (empty when they fit),
+// and the factor that turns the values as read into m/s^2.
+struct AccelUnits {
+  std::string line, flag;
+  double scale = 1;
+};
+AccelUnits accelerometer_units(const std::vector<ImuSample>& imu, const CalibrateConfig& config,
+                               ReadingReport& report) {
   std::vector<double> norms;
-  const size_t stride = std::max<size_t>(1, imu.samples.size() / 20000);
-  for (size_t i = 0; i < imu.samples.size(); i += stride) norms.push_back(imu.samples[i].accel_mps2.norm());
+  const size_t stride = std::max<size_t>(1, imu.size() / 20000);
+  for (size_t i = 0; i < imu.size(); i += stride) norms.push_back(imu[i].accel_mps2.norm());
   const double m = median(norms), g = config.solver.gravity_norm_mps2, g0 = config.imu_format.standard_gravity_mps2;
   const std::string key = config.gyro_path.empty() ? "imu.accel_unit" : "imu.accel.unit";
   if (std::abs(m * g0 - g) < 0.2 * g) {
-    report.notes.push_back("median |accel| is " + fmt("%.3g", m) + " m/s^2 as read: the accelerometer looks like g (" +
-                           key + ": g)");
-    return key + ": g";
+    report.notes.push_back("accelerometer: median |accel| is " + fmt("%.3g", m) +
+                           " m/s^2 as read: the accelerometer looks like g (" + key + ": g)");
+    return {key + ": g", "--accel-unit g", g0};
   }
   if (std::abs(m / g0 - g) < 0.2 * g) {
-    report.notes.push_back("median |accel| is " + fmt("%.4g", m) +
+    report.notes.push_back("accelerometer: median |accel| is " + fmt("%.4g", m) +
                            " m/s^2 as read: the accelerometer looks like m/s^2 read as g (" + key + ": mps2)");
-    return key + ": mps2";
+    return {key + ": mps2", "--accel-unit mps2", 1 / g0};
   }
-  report.notes.push_back("median |accel| is " + fmt("%.4g", m) + " m/s^2 (gravity " + fmt("%.4g", g) + ")" +
+  report.notes.push_back("accelerometer: median |accel| is " + fmt("%.4g", m) + " m/s^2 (gravity " + fmt("%.4g", g) +
+                         ")" +
                          (std::abs(m - g) < 0.2 * g ? ": the accelerometer units fit" : ""));
-  return "";
+  return {};
 }
 
 // Position meanings, by full calibrations, for the readings the rotation test cannot tell from
@@ -433,7 +503,7 @@ std::string accelerometer_units(const ImuSeries& imu, const CalibrateConfig& con
 // exactly equivalent pairs, and an IMU reading may tie as well). The fitted readings replace the
 // tied ones at the front, best step-2 fit first.
 void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw, const CalibrateConfig& config,
-                           std::vector<Candidate>& candidates) {
+                           double accel_scale, std::vector<Candidate>& candidates) {
   const TrajectoryFormat& f = config.trajectory_format;
   const double best_ratio = candidates.front().reading.rotation_residual_ratio;
   size_t n_tied = 0;
@@ -444,8 +514,10 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
   for (size_t t = 0; t < n_tied; ++t) {
     const Candidate& best = candidates[t];
     const bool pose_time = best.imu == ImuReading::pose_time_up || best.imu == ImuReading::pose_time_down;
-    const std::vector<ImuSample> m =
+    std::vector<ImuSample> m =
         best.imu == ImuReading::as_read || pose_time ? imu.samples : imu_for(imu.samples, best.imu);
+    if (accel_scale != 1)  // the accelerometer in the units it fits (accelerometer_units)
+      for (ImuSample& x : m) x.accel_mps2 *= accel_scale;
     for (const PosePosition pos : {PosePosition::p_world_cam, PosePosition::p_cam_world}) {
       Candidate c = best;
       c.pose.position = pos;
@@ -477,6 +549,31 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
   candidates.insert(candidates.begin(), fitted.begin(), fitted.end());
 }
 
+// With the scale fixed (a metric trajectory), the best reading's free-scale solve says whether the
+// positions are metres. Metric trajectories fit 1 within 3 % (measured: EuRoC MH_01 ground truth
+// 0.1 %, the bundled OpenVINS sample, TUM-VI room1 mocap), hence the band 1/1.2 .. 1.2; SfM and
+// monocular SLAM fit anything (phone D1's SfM: 0.025). A scale with scale / sigma below 10 is not
+// determined well enough to judge (correct readings of the shared recordings: 22-748). A scale
+// within 5 % of 0.001 or 0.01 is named as millimetres or centimetres, with a question mark: an
+// unscaled trajectory can land there too. The fix is --scale free (or metres in the file).
+void scale_units(ReadingReport& report) {
+  Reading& best = report.ranked.front();
+  if (!best.scale || !best.scale_significance || *best.scale_significance < 10) return;
+  const double s = *best.scale;
+  if (s > 1 / 1.2 && s < 1.2) return;
+  std::string what = "positions not in metres";
+  if (std::abs(s / 1e-3 - 1) < 0.05) what += " (millimetres?)";
+  else if (std::abs(s / 1e-2 - 1) < 0.05) what += " (centimetres?)";
+  report.notes.push_back("scale: the positions fit the accelerometer with scale " + fmt("%.4g", s) +
+                         " (metric = scale x trajectory units): " + what +
+                         "; give scale: free (--scale free), or convert the positions to metres");
+  best.what += (best.what.empty() ? "" : "; ") + what + ", scale " + fmt("%.4g", s);
+  best.config_lines.push_back("scale: free");
+  best.flags.push_back("--scale free");
+  best.as_configured = false;
+  report.configured_is_best = false;
+}
+
 }  // namespace
 
 ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
@@ -486,17 +583,22 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
   add_pose_candidates(imu, raw, config, candidates);
   add_imu_candidates(imu, trajectory, raw, config, candidates);
   ReadingReport report;
-  const std::string accel_fix = accelerometer_units(imu, config, report);
-  auto by_fit = [](const Candidate& a, const Candidate& b) { return ranks_before(a.reading, b.reading); };
-  std::stable_sort(candidates.begin(), candidates.end(), by_fit);
+  rank_by_fit<Candidate>(candidates, [](const Candidate& c) -> const Reading& { return c.reading; });
+  const bool swapped = !candidates.empty() && candidates.front().reading.rotation_agrees &&
+                       candidates.front().imu == ImuReading::swapped;
+  const AccelUnits accel = accelerometer_units(swapped ? imu_for(imu.samples, ImuReading::swapped) : imu.samples,
+                                               config, report);
   if (fit_positions && !candidates.empty() && candidates.front().reading.rotation_agrees)
-    fit_positions_of_tied(imu, raw, config, candidates);
+    fit_positions_of_tied(imu, raw, config, accel.scale, candidates);
   for (Candidate& c : candidates) report.ranked.push_back(std::move(c.reading));
   report.configured_is_best = report.ranked.empty() || report.ranked.front().as_configured;
-  if (!accel_fix.empty() && !report.ranked.empty()) {  // the accelerometer's units go with any reading
+  if (!config.solver.free_scale && !report.ranked.empty()) scale_units(report);
+  if (!accel.line.empty() && !report.ranked.empty()) {  // the accelerometer's units go with any reading
     Reading& best = report.ranked.front();
-    best.what += std::string("; accelerometer in ") + (accel_fix.back() == 'g' ? "g" : "m/s^2");
-    best.config_lines.push_back(accel_fix);
+    best.what += std::string(best.what.empty() ? "" : "; ") + "accelerometer in " +
+                 (accel.line.back() == 'g' ? "g" : "m/s^2");
+    best.config_lines.push_back(accel.line);
+    best.flags.push_back(accel.flag);
     best.as_configured = false;
     report.configured_is_best = false;
   }
@@ -535,6 +637,16 @@ std::optional<Reading> better_equivalent_reading(const ImuSeries& imu, const Tra
   return best;
 }
 
+std::string accelerometer_unit_advice(const std::vector<ImuSample>& imu, const CalibrateConfig& config) {
+  ReadingReport r;
+  const AccelUnits u = accelerometer_units(imu, config, r);
+  if (u.line.empty()) return "";
+  std::vector<double> norms;
+  for (const ImuSample& s : imu) norms.push_back(s.accel_mps2.norm());
+  return "the median |accel| is " + fmt("%.4g", median(norms)) + " m/s^2 as read (gravity " +
+         fmt("%.4g", config.solver.gravity_norm_mps2) + "): set " + u.line + " (" + u.flag + ")";
+}
+
 std::string reading_advice(const ReadingReport& report) {
   if (report.ranked.empty() || !report.ranked.front().rotation_agrees)
     return "no other reading of the quaternion order and direction, the gyro/accel columns, the gyro units or the time "
@@ -545,7 +657,11 @@ std::string reading_advice(const ReadingReport& report) {
   auto one = [](const Reading& r) {
     std::string s = r.what + " (read so, the gyro and camera rotations differ by " +
                     fmt("%.2g", 100 * r.rotation_residual_ratio) + " % of the rotation): set ";
-    for (size_t i = 0; i < r.config_lines.size(); ++i) s += (i ? "; " : "") + r.config_lines[i];
+    for (size_t i = 0; i < r.config_lines.size(); ++i) {
+      std::string line = r.config_lines[i];  // a line may hold two keys, one a line
+      for (size_t nl; (nl = line.find('\n')) != std::string::npos;) line.replace(nl, 1, "; ");
+      s += (i ? "; " : "") + line;
+    }
     if (!r.flags.empty()) {
       s += " (or pass";
       for (const std::string& fl : r.flags) s += " " + fl;

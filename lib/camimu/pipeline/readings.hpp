@@ -38,9 +38,10 @@ struct Reading {
   // but a collapsed scale makes it small, so it does not rank.
   std::optional<double> scale_significance;
   std::optional<double> position_rms_m;
+  std::optional<double> scale;            // that solve's scale: metric = scale x trajectory units
   std::string position_note;              // when step 2 could not run on this reading
   std::vector<std::string> config_lines;  // the YAML that selects this reading
-  std::vector<std::string> flags;         // command-line flags for it, where they exist
+  std::vector<std::string> flags;         // the command-line flags for it ("--flag value" each)
 };
 
 struct ReadingReport {
@@ -61,6 +62,11 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
 // times the given one's, else nothing. Three solves over the first 60 s of poses.
 std::optional<Reading> better_equivalent_reading(const ImuSeries& imu, const Trajectory& trajectory,
                                                  const CalibrateConfig& config);
+
+// The accelerometer's units judged from the median |a| against gravity: "" when they fit, else
+// the finding and the setting that fixes it ("... looks like g: set imu.accel_unit: g
+// (--accel-unit g)").
+std::string accelerometer_unit_advice(const std::vector<ImuSample>& imu, const CalibrateConfig& config);
 
 // One sentence for calibrate's refusal: the best reading and the settings for it, or that none
 // fits (the files may not belong together).

@@ -12,7 +12,13 @@
 cases:
   # ---- IMU reader (EuRoC layout unless `format` says otherwise) ----
   - {name: imu_truncated_last_line, kind: imu, format: euroc, file: imu_truncated_last_line.csv,
-     expect: {error: {message: "expected 7 comma-separated fields, got 3", line: 12, field: ""}}}
+     expect: {error: {message: "expected 7 comma-separated fields, got 3; the last line is cut: truncated file?", line: 12, field: ""}}}
+  # pandas' to_csv writes its row index as the first column unless index=False (issue 29).
+  - {name: imu_pandas_index, kind: imu, format: euroc, file: imu_pandas_index.csv,
+     expect: {error: {message: "expected 7 comma-separated fields, got 8; the first field (0) looks like a row number: a leading index column", line: 2, field: ""}}}
+  # One sensor of a phone's split IMU (t x y z) given as the IMU (issue 29): name --gyro/--accel.
+  - {name: imu_one_sensor_file, kind: imu, format: euroc, file: imu_one_sensor.txt,
+     expect: {error: {message: "the line has 4 space-separated fields (t x y z): this is one sensor of an IMU split in two files; pass --gyro FILE --accel FILE", line: 1, field: ""}}}
   - {name: imu_crlf, kind: imu, format: euroc, file: imu_crlf.csv, expect: {accepted: {count: 10}}}
   - {name: imu_bom, kind: imu, format: euroc, file: imu_bom.csv, expect: {accepted: {count: 10}}}
   # The EuRoC layout is ',' only: a tab-separated line is one field.
@@ -54,7 +60,7 @@ cases:
   # TUM separates by any blanks, tabs included.
   - {name: traj_tabs, kind: trajectory, format: tum, file: traj_tabs.tum, expect: {accepted: {count: 10}}}
   - {name: traj_truncated_last_line, kind: trajectory, format: tum, file: traj_truncated_last_line.tum,
-     expect: {error: {message: "expected 8 space-separated fields, got 3", line: 12, field: ""}}}
+     expect: {error: {message: "expected 8 space-separated fields, got 3; the last line is cut: truncated file?", line: 12, field: ""}}}
   - {name: traj_time_backwards, kind: trajectory, format: tum, file: traj_time_backwards.tum,
      expect: {error: {message: "on line 6 is not after", line: 6, field: timestamp}}}
   - {name: traj_ns_as_seconds, kind: trajectory, format: tum, file: traj_ns_as_seconds.tum,
