@@ -464,6 +464,12 @@ TEST(Cli, InspectNamesPositionsInMillimetres) {
   const CliRun i = follow_inspect("--imu data/imu0.csv --trajectory " + sh_quote(dir + "/mm.tum"), 3, "cli_mm_follow");
   EXPECT_TRUE(contains(i.out, "millimetres?")) << i.out;
   EXPECT_TRUE(contains(i.out, "--scale free")) << i.out;
+  // calibrate's refusal (degenerate: no lever arm, gravity or bias fits) names the unit too.
+  const CliRun c = camimu("calibrate --imu data/imu0.csv --trajectory " + sh_quote(dir + "/mm.tum") + " -o " +
+                          sh_quote(dir + "/out"));
+  EXPECT_EQ(c.code, 3) << c.err;
+  EXPECT_TRUE(contains(c.err, "the positions fit the accelerometer with scale 0.00")) << c.err;
+  EXPECT_TRUE(contains(c.err, "(millimetres?); give scale: free (--scale free)")) << c.err;
 }
 
 // A recording's /tf: a frame pair whose transform never changes is marked static (it is no

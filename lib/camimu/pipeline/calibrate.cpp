@@ -564,6 +564,18 @@ bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
   return false;
 }
 
+// A degenerate result with the scale fixed may be positions in the wrong unit (millimetres read as
+// metres: step 2 then finds no lever arm, gravity or bias); a free-scale solve, run only then,
+// names the unit (pipeline/readings.hpp).
+void add_scale_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
+                      CalibrationResult& r) {
+  if (!config.diagnose_readings || config.solver.free_scale || !config.estimate_full || r.status != "degenerate" ||
+      !untrustworthy(r, config))
+    return;
+  const std::string advice = scale_unit_advice(imu, trajectory, config);
+  if (!advice.empty()) r.observability.advice.insert(r.observability.advice.begin(), advice);
+}
+
 CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
   const auto t_all = Clock::now();
   Pass p = run_pass(imu, trajectory, config);
@@ -572,10 +584,12 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     Pass h = run_pass(imu, trajectory, held);
     judge(imu, trajectory, held, h);
     CalibrationResult r = merged_held_result(p, std::move(h.r));
+    add_scale_advice(imu, trajectory, config, r);
     r.solver.time_s = seconds_since(t_all);
     return r;
   }
   judge(imu, trajectory, config, p);
+  add_scale_advice(imu, trajectory, config, p.r);
   p.r.solver.time_s = seconds_since(t_all);
   return std::move(p.r);
 }

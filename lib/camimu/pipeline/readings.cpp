@@ -647,6 +647,16 @@ std::string accelerometer_unit_advice(const std::vector<ImuSample>& imu, const C
          fmt("%.4g", config.solver.gravity_norm_mps2) + "): set " + u.line + " (" + u.flag + ")";
 }
 
+std::string scale_unit_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
+  if (config.solver.free_scale || trajectory.poses.size() < 10 || imu.samples.size() < 10) return "";
+  ReadingReport rep;
+  rep.ranked.emplace_back();
+  position_fit(imu.samples, trajectory.poses, config, rep.ranked.front());
+  scale_units(rep);
+  if (rep.notes.empty()) return "";
+  return rep.notes.front().substr(std::string("scale: ").size());
+}
+
 std::string reading_advice(const ReadingReport& report) {
   if (report.ranked.empty() || !report.ranked.front().rotation_agrees)
     return "no other reading of the quaternion order and direction, the gyro/accel columns, the gyro units or the time "

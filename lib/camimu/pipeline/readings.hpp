@@ -68,6 +68,12 @@ std::optional<Reading> better_equivalent_reading(const ImuSeries& imu, const Tra
 // (--accel-unit g)").
 std::string accelerometer_unit_advice(const std::vector<ImuSample>& imu, const CalibrateConfig& config);
 
+// With the scale fixed: whether the positions fit the accelerometer only at a scale far from 1 (a
+// free-scale solve over the first 60 s of poses): "" when they fit as metres, else the scale found
+// and the fix (--scale free, or metres in the file). Positions in millimetres read as metres
+// otherwise show only as unobservable parameters.
+std::string scale_unit_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config);
+
 // One sentence for calibrate's refusal: the best reading and the settings for it, or that none
 // fits (the files may not belong together).
 std::string reading_advice(const ReadingReport& report);
