@@ -522,10 +522,16 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   } else if (r.accel_bias_mps2 && !config.solver.fix_accel_bias &&
              r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
     r.status = "failed";
-    r.warnings.push_back("the accelerometer bias came out at |b_a| = " + fmt(r.accel_bias_mps2->norm()) +
-                         " m/s^2, which no working IMU has (MEMS biases are below ~0.5 m/s^2): the solve found a "
-                         "wrong minimum, usually gravity mirrored about a single rotation axis. Record motion "
-                         "about several axes, or fix the bias (accel_bias: {initial_mps2: [...], fixed: true})");
+    // Accelerometer values in the wrong unit (g read as m/s^2) make the same symptom; the unit,
+    // not the motion, is then the cause.
+    const std::string units = accelerometer_unit_advice(imu.samples, config);
+    r.warnings.push_back(
+        "the accelerometer bias came out at |b_a| = " + fmt(r.accel_bias_mps2->norm()) +
+        " m/s^2, which no working IMU has (MEMS biases are below ~0.5 m/s^2): " +
+        (units.empty() ? "the solve found a wrong minimum, usually gravity mirrored about a single rotation axis. "
+                         "Record motion about several axes, or fix the bias (accel_bias: {initial_mps2: [...], "
+                         "fixed: true})"
+                       : "the accelerometer's units are wrong: " + units));
   } else if (inconsistent) {
     r.status = "failed";
     r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +
@@ -568,6 +574,18 @@ bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
   return false;
 }
 
+// A degenerate result with the scale fixed may be positions in the wrong unit (millimetres read as
+// metres: step 2 then finds no lever arm, gravity or bias); a free-scale solve, run only then,
+// names the unit (pipeline/readings.hpp).
+void add_scale_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
+                      CalibrationResult& r) {
+  if (!config.diagnose_readings || config.solver.free_scale || !config.estimate_full || r.status != "degenerate" ||
+      !untrustworthy(r, config))
+    return;
+  const std::string advice = scale_unit_advice(imu, trajectory, config);
+  if (!advice.empty()) r.observability.advice.insert(r.observability.advice.begin(), advice);
+}
+
 CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
   const auto t_all = Clock::now();
   Pass p = run_pass(imu, trajectory, config);
@@ -576,10 +594,12 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     Pass h = run_pass(imu, trajectory, held);
     judge(imu, trajectory, held, h);
     CalibrationResult r = merged_held_result(p, std::move(h.r));
+    add_scale_advice(imu, trajectory, config, r);
     r.solver.time_s = seconds_since(t_all);
     return r;
   }
   judge(imu, trajectory, config, p);
+  add_scale_advice(imu, trajectory, config, p.r);
   p.r.solver.time_s = seconds_since(t_all);
   return std::move(p.r);
 }
