@@ -129,8 +129,9 @@ CalibrateConfig config_from(const InputArgs& a) {
   }
   if (!a.imu_columns.empty()) {
     if (!c.gyro_path.empty())
-      throw UsageError("--imu-columns: a split IMU (--gyro, --accel) reads t x y z from each file; set "
-                       "imu.gyro.columns / imu.accel.columns in a config for other layouts");
+      throw UsageError(
+          "--imu-columns: a split IMU (--gyro, --accel) reads t x y z from each file; set "
+          "imu.gyro.columns / imu.accel.columns in a config for other layouts");
     require_generic("--imu-columns", "--imu-format", a.imu_format);
     const std::vector<int> k = parse_columns(a.imu_columns, 7, "--imu-columns", "T,GX,GY,GZ,AX,AY,AZ");
     imu.col_t = k[0];
@@ -147,8 +148,7 @@ CalibrateConfig config_from(const InputArgs& a) {
   }
   if (!a.trajectory_columns.empty()) {
     require_generic("--trajectory-columns", "--trajectory-format", a.trajectory_format);
-    const std::vector<int> k =
-        parse_columns(a.trajectory_columns, 8, "--trajectory-columns", "T,X,Y,Z,QX,QY,QZ,QW");
+    const std::vector<int> k = parse_columns(a.trajectory_columns, 8, "--trajectory-columns", "T,X,Y,Z,QX,QY,QZ,QW");
     traj.col_t = k[0];
     for (int i = 0; i < 3; ++i) traj.col_p[i] = k[1 + i];
     for (int i = 0; i < 4; ++i) traj.col_q[i] = k[4 + i];
@@ -185,8 +185,8 @@ std::string FlagList::text() const {
 std::string shell_word(const std::string& v) {
   bool plain = !v.empty();
   for (const char ch : v)
-    if (!(std::isalnum(static_cast<unsigned char>(ch)) || std::string_view("_-./:,=+@%^").find(ch) !=
-                                                              std::string_view::npos))
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) ||
+          std::string_view("_-./:,=+@%^").find(ch) != std::string_view::npos))
       plain = false;
   if (plain) return v;
   std::string q = "'";

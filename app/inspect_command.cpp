@@ -129,8 +129,8 @@ int inspect_recording(const std::string& path) {
               s.q0 = q, s.p0 = p.position;
             } else if (!s.moves) {
               // Changes of 1e-9 (rad, or the position's unit) are the rounding of a fixed value.
-              s.moves = (p.position - s.p0).norm() > 1e-9 || std::abs(std::abs(q.dot(s.q0)) - q.norm() * s.q0.norm()) >
-                                                                  1e-12 * (1 + q.squaredNorm());
+              s.moves = (p.position - s.p0).norm() > 1e-9 ||
+                        std::abs(std::abs(q.dot(s.q0)) - q.norm() * s.q0.norm()) > 1e-12 * (1 + q.squaredNorm());
             }
           }
         } catch (const MessageDecodeError&) {}
@@ -212,8 +212,7 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
     layout_lines.push_back("imu.accel.time_unit: " + time_unit(f.accel_stream.time_unit));
     if (f.gyro_stream.time_unit == f.accel_stream.time_unit)
       flags.set("--imu-time-unit", time_unit(f.gyro_stream.time_unit));
-    else
-      std::printf("(the two files' stamps are in different units: --imu-time-unit sets both; use the config)\n");
+    else std::printf("(the two files' stamps are in different units: --imu-time-unit sets both; use the config)\n");
   }
   if (!from_config && input.trajectory_format.empty() && input.trajectory_columns.empty() &&
       input.trajectory_delimiter.empty() && config.trajectory_format.topic.name.empty()) {

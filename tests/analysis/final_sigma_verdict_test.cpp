@@ -39,7 +39,8 @@ TEST(FinalSigmaVerdict, WidenedScaleIsUnobservableAndNamed) {
   EXPECT_EQ(find(r, "log_scale").verdict, Verdict::unobservable);
   EXPECT_NE(find(r, "log_scale").note.find("46 % of the scale"), std::string::npos) << find(r, "log_scale").note;
   ASSERT_EQ(r.observability.advice.size(), 1u);
-  EXPECT_EQ(r.observability.advice[0].rfind("the trajectory scale (log_scale) is not determined", 0), 0u) << r.observability.advice[0];
+  EXPECT_EQ(r.observability.advice[0].rfind("the trajectory scale (log_scale) is not determined", 0), 0u)
+      << r.observability.advice[0];
   EXPECT_NE(r.observability.advice[0].find("length check"), std::string::npos) << r.observability.advice[0];
 }
 

@@ -237,7 +237,6 @@ TEST(Cli, InspectAndCalibrateNameTheReadingOfAWFirstFile) {
   EXPECT_TRUE(contains(c.err, "w-first")) << c.err;
 }
 
-
 // ---- issue 29: every layout key has a flag, and inspect's command line works as printed ----
 
 // The command `inspect` prints after "to calibrate so:", without its "--output-dir out", so the
@@ -301,9 +300,9 @@ TEST(Cli, EveryLayoutKeyHasAFlag) {
       while (std::getline(ls, tok, ',')) f.push_back(tok);
       const long long t = std::stoll(f[0]);
       const double deg = 180 / M_PI, g0 = 9.80665;
-      std::snprintf(buf, sizeof buf, "%lld.%06lld;%.17g;%.17g;%.17g;%.17g;%.17g;%.17g\n", t / 1000000,
-                    t % 1000000, std::stod(f[4]) / g0, std::stod(f[5]) / g0, std::stod(f[6]) / g0,
-                    std::stod(f[1]) * deg, std::stod(f[2]) * deg, std::stod(f[3]) * deg);
+      std::snprintf(buf, sizeof buf, "%lld.%06lld;%.17g;%.17g;%.17g;%.17g;%.17g;%.17g\n", t / 1000000, t % 1000000,
+                    std::stod(f[4]) / g0, std::stod(f[5]) / g0, std::stod(f[6]) / g0, std::stod(f[1]) * deg,
+                    std::stod(f[2]) * deg, std::stod(f[3]) * deg);
       out << buf;
     }
   }
@@ -344,16 +343,19 @@ TEST(Cli, EveryLayoutKeyHasAFlag) {
 }
 
 TEST(Cli, LayoutFlagErrorsNameTheFlag) {
-  const CliRun few = camimu("calibrate --imu data/imu0.csv --imu-columns 0,1,2 --trajectory "
-                            "data/cam0_vio_openvins.tum -o /tmp/camimu_unused");
+  const CliRun few = camimu(
+      "calibrate --imu data/imu0.csv --imu-columns 0,1,2 --trajectory "
+      "data/cam0_vio_openvins.tum -o /tmp/camimu_unused");
   EXPECT_EQ(few.code, 2) << few.err;
   EXPECT_TRUE(contains(few.err, "--imu-columns: expected 7 column indices")) << few.err;
-  const CliRun named = camimu("calibrate --imu data/imu0.csv --imu-format euroc --imu-columns 0,1,2,3,4,5,6 "
-                              "--trajectory data/cam0_vio_openvins.tum -o /tmp/camimu_unused");
+  const CliRun named = camimu(
+      "calibrate --imu data/imu0.csv --imu-format euroc --imu-columns 0,1,2,3,4,5,6 "
+      "--trajectory data/cam0_vio_openvins.tum -o /tmp/camimu_unused");
   EXPECT_EQ(named.code, 2) << named.err;
   EXPECT_TRUE(contains(named.err, "only format generic reads")) << named.err;
-  const CliRun delim = camimu("calibrate --imu data/imu0.csv --imu-delimiter ab --trajectory "
-                              "data/cam0_vio_openvins.tum -o /tmp/camimu_unused");
+  const CliRun delim = camimu(
+      "calibrate --imu data/imu0.csv --imu-delimiter ab --trajectory "
+      "data/cam0_vio_openvins.tum -o /tmp/camimu_unused");
   EXPECT_EQ(delim.code, 2) << delim.err;
   EXPECT_TRUE(contains(delim.err, "expected one character")) << delim.err;
   EXPECT_FALSE(fs::exists("/tmp/camimu_unused"));
@@ -387,9 +389,8 @@ std::string imu_variant(const std::string& dir, const std::string& name,
 // g as well, which the swapped columns' |a| suggested before), and following it works.
 TEST(Cli, SwappedImuColumnsAdviceIsTheSwapAlone) {
   const std::string dir = test::make_temp_dir("cli_swapped");
-  const std::string imu = imu_variant(dir, "swapped.csv", [](std::vector<double>& v) {
-    std::swap_ranges(v.begin(), v.begin() + 3, v.begin() + 3);
-  });
+  const std::string imu = imu_variant(
+      dir, "swapped.csv", [](std::vector<double>& v) { std::swap_ranges(v.begin(), v.begin() + 3, v.begin() + 3); });
   const CliRun i =
       follow_inspect("--imu " + sh_quote(imu) + " --trajectory data/cam0_vio_openvins.tum", 3, "cli_swapped_follow");
   EXPECT_TRUE(contains(i.out, "columns swapped")) << i.out;
@@ -401,9 +402,9 @@ TEST(Cli, SwappedImuColumnsAdviceIsTheSwapAlone) {
   EXPECT_EQ(c.code, 3) << c.err;
   EXPECT_TRUE(contains(c.err, "columns swapped")) << c.err;
   EXPECT_FALSE(contains(c.err, "accel_unit")) << c.err;
-  const CliRun fixed = camimu("calibrate --imu " + sh_quote(imu) +
-                              " --imu-columns 0,4,5,6,1,2,3 --trajectory data/cam0_vio_openvins.tum -o " +
-                              sh_quote(dir + "/fixed"));
+  const CliRun fixed =
+      camimu("calibrate --imu " + sh_quote(imu) +
+             " --imu-columns 0,4,5,6,1,2,3 --trajectory data/cam0_vio_openvins.tum -o " + sh_quote(dir + "/fixed"));
   EXPECT_EQ(fixed.code, 0) << fixed.err;
 }
 

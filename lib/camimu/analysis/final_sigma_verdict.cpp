@@ -78,7 +78,7 @@ std::string widening_text(const CalibrationResult& r, const std::string& name, d
   if (it != r.sigma.correlation_time.end() && it->second > 1.1)
     parts.push_back("the residuals' correlation time (x" + two_digits(std::sqrt(it->second)) + ")");
   const int k = axis_of(name);
-  const double length = g == ParameterGroup::scale && r.scale > 0 ? r.step2.length_sensitivity_scale / r.scale
+  const double length = g == ParameterGroup::scale && r.scale > 0    ? r.step2.length_sensitivity_scale / r.scale
                         : g == ParameterGroup::translation && k >= 0 ? r.step2.length_sensitivity_m(k)
                                                                      : 0.0;
   if (length > 0.1 * final_sigma)
@@ -86,7 +86,7 @@ std::string widening_text(const CalibrationResult& r, const std::string& name, d
                     " beyond their sigmas)");
   for (const IntervalCandidate& c : r.step2.candidates) {
     if (c.poses_per_interval != r.step2.poses_per_interval) continue;
-    const double eiv = g == ParameterGroup::scale ? c.bias_scale_rel
+    const double eiv = g == ParameterGroup::scale         ? c.bias_scale_rel
                        : g == ParameterGroup::translation ? c.bias_p_m / std::sqrt(3.0)
                                                           : 0.0;
     if (eiv > 0.1 * final_sigma) parts.push_back("the errors-in-variables bias (" + readable(g, eiv) + ")");

@@ -227,8 +227,8 @@ void describe(ImuReading k, const CalibrateConfig& config, Reading& out) {
       const int a[3] = {generic ? f.col_gyro[0] : 1, generic ? f.col_gyro[1] : 2, generic ? f.col_gyro[2] : 3};
       char buf[160];
       std::snprintf(buf, sizeof buf,
-                    "imu.format: generic\nimu.columns: {t: %d, gyro: [%d, %d, %d], accel: [%d, %d, %d]}", t, g[0],
-                    g[1], g[2], a[0], a[1], a[2]);
+                    "imu.format: generic\nimu.columns: {t: %d, gyro: [%d, %d, %d], accel: [%d, %d, %d]}", t, g[0], g[1],
+                    g[2], a[0], a[1], a[2]);
       out.config_lines.push_back(buf);
       out.flags.push_back("--imu-format generic");
       std::snprintf(buf, sizeof buf, "--imu-columns %d,%d,%d,%d,%d,%d,%d", t, g[0], g[1], g[2], a[0], a[1], a[2]);
@@ -492,8 +492,7 @@ AccelUnits accelerometer_units(const std::vector<ImuSample>& imu, const Calibrat
     return {key + ": mps2", "--accel-unit mps2", 1 / g0};
   }
   report.notes.push_back("accelerometer: median |accel| is " + fmt("%.4g", m) + " m/s^2 (gravity " + fmt("%.4g", g) +
-                         ")" +
-                         (std::abs(m - g) < 0.2 * g ? ": the accelerometer units fit" : ""));
+                         ")" + (std::abs(m - g) < 0.2 * g ? ": the accelerometer units fit" : ""));
   return {};
 }
 
@@ -585,8 +584,8 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
   rank_by_fit<Candidate>(candidates, [](const Candidate& c) -> const Reading& { return c.reading; });
   const bool swapped = !candidates.empty() && candidates.front().reading.rotation_agrees &&
                        candidates.front().imu == ImuReading::swapped;
-  const AccelUnits accel = accelerometer_units(swapped ? imu_for(imu.samples, ImuReading::swapped) : imu.samples,
-                                               config, report);
+  const AccelUnits accel =
+      accelerometer_units(swapped ? imu_for(imu.samples, ImuReading::swapped) : imu.samples, config, report);
   if (fit_positions && !candidates.empty() && candidates.front().reading.rotation_agrees)
     fit_positions_of_tied(imu, raw, config, accel.scale, candidates);
   for (Candidate& c : candidates) report.ranked.push_back(std::move(c.reading));
@@ -594,8 +593,8 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
   if (!config.solver.free_scale && !report.ranked.empty()) scale_units(report);
   if (!accel.line.empty() && !report.ranked.empty()) {  // the accelerometer's units go with any reading
     Reading& best = report.ranked.front();
-    best.what += std::string(best.what.empty() ? "" : "; ") + "accelerometer in " +
-                 (accel.line.back() == 'g' ? "g" : "m/s^2");
+    best.what +=
+        std::string(best.what.empty() ? "" : "; ") + "accelerometer in " + (accel.line.back() == 'g' ? "g" : "m/s^2");
     best.config_lines.push_back(accel.line);
     best.flags.push_back(accel.flag);
     best.as_configured = false;
