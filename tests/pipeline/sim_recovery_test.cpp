@@ -103,6 +103,25 @@ TEST(SimRecovery, ClockShiftOfSecondsWithPartialOverlap) {
   }
 }
 
+// The same 17 s shift with the search restricted to +-1 s around the stamps: refused, and the
+// refusal names the offset as the cause and the shift that fits (not "the files may not belong
+// together").
+TEST(SimRecovery, RestrictedWindowRefusalNamesTheOffset) {
+  sim::SimConfig s = full_preset(60.0);
+  s.camera.clock_offset_s = 17.0;
+  s.camera.time_offset_s = 0.012;
+  const sim::SimDataset d = sim::simulate(s);
+  CalibrateConfig c = test::config_for_sim(s);
+  c.alignment.search_window_s = 1.0;
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  EXPECT_EQ(r.status, "failed");
+  bool named = false;
+  for (const auto& w : r.warnings)
+    named = named || (w.find("The time offset is the cause") != std::string::npos &&
+                      w.find("t_imu = t_cam + 17.01") != std::string::npos);
+  EXPECT_TRUE(named);
+}
+
 // The IMU covers [0, 15) s and the poses (14, 30] s of the same clock: no instant is in both. The
 // quasi-periodic simulated motion still matches somewhere (rotation misfit ~0.3 at a shift of
 // -23.5 s, below the alignment's 1/2), but step 1's rotation agreement, judged against the noise,

@@ -193,6 +193,7 @@ struct CalibrationResult {
     std::string search;                                   // whole_overlap | window (sync/time_alignment.hpp)
     std::array<double, 2> searched_range_s = {NAN, NAN};  // total shifts of the whole-span search
     double peak_half_width_s = 0;                         // the coarse peak's lobe, half width
+    double agreeing_shift_outside_window_s = NAN;         // sync/time_alignment.hpp
     struct Candidate {
       double total_offset_s = 0, correlation = 0, rotation_misfit = NAN;
       bool chosen = false;

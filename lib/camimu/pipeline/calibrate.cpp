@@ -229,6 +229,7 @@ void align_inputs(const ImuSeries& imu, const Trajectory& trajectory, const Cali
   r.alignment.search = ta.search;
   r.alignment.searched_range_s = ta.searched_range_s;
   r.alignment.peak_half_width_s = ta.peak_half_width_s;
+  r.alignment.agreeing_shift_outside_window_s = ta.agreeing_shift_outside_window_s;
   for (const OffsetCandidate& c : ta.candidates)
     r.alignment.candidates.push_back({c.total_offset_s, c.correlation, c.rotation_misfit, c.chosen});
   r.alignment.curve_offsets_s = ta.curve_offsets_s;
@@ -511,7 +512,15 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
     r.status = "failed";
     // With positions, the readings the rotations cannot separate are told apart by step-2 fits
     // (a second or so, spent only on a refusal).
-    if (config.diagnose_readings)
+    // A restricted time-offset window that misses the shift where the rotations agree is the cause
+    // itself; otherwise the alternative readings are tried.
+    const double outside_s = r.alignment.agreeing_shift_outside_window_s;
+    if (std::isfinite(outside_s))
+      r.acceptance.diagnosis =
+          "The time offset is the cause: the rotations agree at t_imu = t_cam + " + fmt(outside_s) +
+          " s, outside the time-offset search window (+-" + fmt(r.alignment.search_window_s) +
+          " s); remove time_offset.search_window_s (--time-offset-window) to search the whole overlap";
+    else if (config.diagnose_readings)
       r.acceptance.diagnosis = reading_advice(rank_readings(imu, trajectory, config, config.estimate_full));
     r.warnings.push_back("camera and IMU rotations disagree: over windows of " + fmt(agreement.window_s) +
                          " s the residual is " + fmt(agreement.median_residual_deg) + " deg (median; noise explains " +

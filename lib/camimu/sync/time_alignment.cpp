@@ -619,6 +619,7 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
         << " s, outside the time-offset search window (+-" << options.search_window_s
         << " s); remove time_offset.search_window_s (--time-offset-window) to search the whole overlap";
       outside_window = m.str();
+      out.agreeing_shift_outside_window_s = total_s;
     }
   }
   const double base_s = o.base_s;

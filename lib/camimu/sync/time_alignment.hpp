@@ -50,6 +50,9 @@ struct TimeAlignment {
   // Half width of the chosen peak's lobe on the coarse curve (down to half its height): how far
   // the coarse offset can be from the step-1 cost's minimum.
   double peak_half_width_s = 0.0;
+  // A restricted window's miss: the whole-overlap shift whose rotations agree (misfit below 1/2)
+  // when it lies outside the window; NaN otherwise. A refusal then names the offset as its cause.
+  double agreeing_shift_outside_window_s = NAN;
   double clock_offset_s = 0.0;    // whole seconds, non-zero only for different clock bases
   double time_offset_s = 0.0;     // fine offset: t_imu = t_cam + clock_offset_s + time_offset_s
   double peak_correlation = 0.0;  // Pearson correlation at the best fine-grid offset, in [-1, 1]
