@@ -234,11 +234,17 @@ TEST(TimeAlignment, RestrictedWindowNamesTheShiftThatFits) {
 // at a wrong one; the 1/2 used to accept a whole-span shift lies between with a wide margin.
 TEST(RotationMisfit, SmallAtTheTruthLargeElsewhere) {
   const sim::SimDataset d = simulate(60.0, 0.02);
-  const GyroIntegral g = integrate_gyro_vector(d.imu.samples);
-  EXPECT_LT(rotation_misfit(g, d.trajectory.poses, 0.02, 0.05), 0.1);
-  EXPECT_GT(rotation_misfit(g, d.trajectory.poses, 0.02 + 7.3, 0.05), 0.5);
-  EXPECT_GT(rotation_misfit(g, d.trajectory.poses, 0.02 - 3.1, 0.05), 0.5);
+  const GyroOrientation g = integrate_gyro_orientation(d.imu.samples);
+  for (double window_s : {0.05, 0.4, 2.0}) {  // exact for any window: the orientation is integrated
+    SCOPED_TRACE(window_s);
+    EXPECT_LT(rotation_misfit(g, d.trajectory.poses, 0.02, window_s), 0.05);
+    EXPECT_GT(rotation_misfit(g, d.trajectory.poses, 0.02 + 7.3, window_s), 0.5);
+    EXPECT_GT(rotation_misfit(g, d.trajectory.poses, 0.02 - 3.1, window_s), 0.5);
+  }
   EXPECT_TRUE(std::isnan(rotation_misfit(g, d.trajectory.poses, 1000.0, 0.05)));  // no window inside
+  // The window grows until the camera noise is small against the rotation it measures.
+  EXPECT_NEAR(misfit_window_s(d.trajectory.poses, 0.05, 1e-6), 0.05, 1e-12);
+  EXPECT_GT(misfit_window_s(d.trajectory.poses, 0.05, 0.01), 0.05);
 }
 
 }  // namespace

@@ -4,44 +4,74 @@
 #include <algorithm>
 #include <cmath>
 
+#include "camimu/core/robust_stats.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
 namespace {
 
-// C at t seconds since the first IMU sample (linear between samples); false outside the span.
-bool integral_at(const GyroIntegral& g, double t, Eigen::Vector3d& out) {
+// Gamma at t seconds since the first IMU sample (constant rate within the step); false outside.
+bool orientation_at(const GyroOrientation& g, double t, Eigen::Quaterniond& out) {
   if (!(t >= g.t_s.front()) || !(t <= g.t_s.back())) return false;
   const size_t i = static_cast<size_t>(std::upper_bound(g.t_s.begin(), g.t_s.end(), t) - g.t_s.begin());
   if (i >= g.t_s.size()) {
-    out = g.c.back();
+    out = g.gamma.back();
     return true;
   }
   const double span = g.t_s[i] - g.t_s[i - 1];
   const double u = span > 0 ? (t - g.t_s[i - 1]) / span : 0.0;
-  out = g.c[i - 1] + u * (g.c[i] - g.c[i - 1]);
+  out = g.gamma[i - 1] * lie::exp_q(u * g.step_phi[i - 1]);
   return true;
+}
+
+// The windows k -> m of consecutive poses, each at least window_s long (and one step).
+template <class F>
+void for_each_window(const std::vector<StampedPose>& poses, double window_s, F&& f) {
+  for (size_t k = 0; k + 1 < poses.size();) {
+    size_t m = k + 1;
+    while (m + 1 < poses.size() && 1e-9 * static_cast<double>(poses[m].t_ns - poses[k].t_ns) < window_s) ++m;
+    if (poses[m].t_ns > poses[k].t_ns) f(poses[k], poses[m]);
+    k = m;
+  }
 }
 
 }  // namespace
 
-GyroIntegral integrate_gyro_vector(const std::vector<ImuSample>& imu) {
-  GyroIntegral g;
+GyroOrientation integrate_gyro_orientation(const std::vector<ImuSample>& imu) {
+  GyroOrientation g;
   if (imu.empty()) return g;
   g.t0_s = 1e-9 * static_cast<double>(imu.front().t_ns);
-  g.t_s.reserve(imu.size());
-  g.c.reserve(imu.size());
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (size_t k = 0; k < imu.size(); ++k) {
-    const double t = 1e-9 * static_cast<double>(imu[k].t_ns - imu.front().t_ns);
-    if (k > 0) c += 0.5 * (t - g.t_s.back()) * (imu[k - 1].gyro_radps + imu[k].gyro_radps);
-    g.t_s.push_back(t);
-    g.c.push_back(c);
+  const size_t n = imu.size();
+  g.t_s.resize(n);
+  g.gamma.resize(n);
+  g.step_phi.assign(n, Eigen::Vector3d::Zero());
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (size_t k = 0; k < n; ++k) {
+    g.t_s[k] = 1e-9 * static_cast<double>(imu[k].t_ns - imu.front().t_ns);
+    g.gamma[k] = q;
+    if (k + 1 == n) break;
+    const double dt = 1e-9 * static_cast<double>(imu[k + 1].t_ns - imu[k].t_ns);
+    g.step_phi[k] = 0.5 * (imu[k].gyro_radps + imu[k + 1].gyro_radps) * dt;
+    q = (q * lie::exp_q(g.step_phi[k])).normalized();
   }
   return g;
 }
 
-double rotation_misfit(const GyroIntegral& g, const std::vector<StampedPose>& poses, double total_shift_s,
+double misfit_window_s(const std::vector<StampedPose>& poses, double min_window_s, double rotation_noise_rad) {
+  double window_s = min_window_s;
+  const double needed = 20.0 * std::sqrt(2.0) * rotation_noise_rad;
+  for (int doubling = 0; doubling < 6; ++doubling) {
+    std::vector<double> angles;
+    for_each_window(poses, window_s, [&](const StampedPose& a, const StampedPose& b) {
+      angles.push_back(lie::log_q(a.q_world_cam.conjugate() * b.q_world_cam).norm());
+    });
+    if (angles.size() < 40 || median(angles) >= needed) break;  // doubling keeps >= 20 windows
+    window_s *= 2.0;
+  }
+  return window_s;
+}
+
+double rotation_misfit(const GyroOrientation& g, const std::vector<StampedPose>& poses, double total_shift_s,
                        double window_s) {
   if (g.t_s.size() < 2 || poses.size() < 2) return NAN;
   // Camera stamp -> seconds since the first IMU sample, shifted: t_imu = t_cam + total_shift_s.
@@ -49,32 +79,41 @@ double rotation_misfit(const GyroIntegral& g, const std::vector<StampedPose>& po
   const double cam_to_imu_s = 1e-9 * static_cast<double>(t0_cam_ns) - g.t0_s + total_shift_s;
   auto imu_time = [&](const StampedPose& p) { return 1e-9 * static_cast<double>(p.t_ns - t0_cam_ns) + cam_to_imu_s; };
   std::vector<Eigen::Vector3d> cam, gyro;
-  for (size_t k = 0; k + 1 < poses.size();) {
-    size_t m = k + 1;
-    while (m + 1 < poses.size() && 1e-9 * static_cast<double>(poses[m].t_ns - poses[k].t_ns) < window_s) ++m;
-    Eigen::Vector3d ck, cm;
-    if (poses[m].t_ns > poses[k].t_ns && integral_at(g, imu_time(poses[k]), ck) &&
-        integral_at(g, imu_time(poses[m]), cm)) {
-      cam.push_back(lie::log_q(poses[k].q_world_cam.conjugate() * poses[m].q_world_cam));
-      gyro.push_back(cm - ck);
-    }
-    k = m;
-  }
+  std::vector<double> length_s;
+  for_each_window(poses, window_s, [&](const StampedPose& a, const StampedPose& b) {
+    Eigen::Quaterniond qa, qb;
+    if (!orientation_at(g, imu_time(a), qa) || !orientation_at(g, imu_time(b), qb)) return;
+    cam.push_back(lie::log_q(a.q_world_cam.conjugate() * b.q_world_cam));
+    gyro.push_back(lie::log_q(qa.conjugate() * qb));
+    length_s.push_back(1e-9 * static_cast<double>(b.t_ns - a.t_ns));
+  });
   if (cam.size() < 10) return NAN;
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  double norms = 0;
+  double norms = 0, lengths = 0;
   for (size_t k = 0; k < cam.size(); ++k) {
-    H += cam[k] * gyro[k].transpose();
     norms += 0.5 * (cam[k].squaredNorm() + gyro[k].squaredNorm());
+    lengths += length_s[k] * length_s[k];
   }
-  if (!(norms > 0)) return NAN;
-  // R = V diag(1, 1, det(V U^T)) U^T minimises sum |gyro - R cam|^2 for H = U S V^T.
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+  if (!(norms > 0) || !(lengths > 0)) return NAN;
+  // The gyro bias b adds b * length to phi_imu (to first order) and is as large as the rotation
+  // of a slow window on some IMUs (EuRoC MH_01: 0.08 rad/s): R and b are fitted in turn,
+  //   R = V diag(1, 1, det(V U^T)) U^T minimising sum |(gyro - b l) - R cam|^2 (H = U S V^T),
+  //   b = sum l (gyro - R cam) / sum l^2.
+  // Three rounds: the misfit changes by < 1e-3 after the second on every shared recording.
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  for (int round = 0; round < 3; ++round) {
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (size_t k = 0; k < cam.size(); ++k) H += cam[k] * (gyro[k] - b * length_s[k]).transpose();
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+    R = svd.matrixV() * D * svd.matrixU().transpose();
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < cam.size(); ++k) s += length_s[k] * (gyro[k] - R * cam[k]);
+    b = s / lengths;
+  }
   double sum = 0;
-  for (size_t k = 0; k < cam.size(); ++k) sum += (gyro[k] - R * cam[k]).squaredNorm();
+  for (size_t k = 0; k < cam.size(); ++k) sum += (gyro[k] - b * length_s[k] - R * cam[k]).squaredNorm();
   return std::sqrt(sum / norms);
 }
 

@@ -10,6 +10,7 @@
 #include "camimu/core/log.hpp"
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/lie/so3.hpp"
+#include "camimu/sync/pose_noise.hpp"
 #include "camimu/sync/rotation_misfit.hpp"
 
 namespace camimu {
@@ -53,15 +54,17 @@ double chosen_misfit(const TimeAlignment& a) {
 // Search: coarse grid over the window (step and pair subsample chosen in align_time), fine grid
 // at the grid step around the coarse peak, parabola through the best fine value and neighbours.
 //
-// Clock-base search (the streams do not overlap) in O(n log n) over the whole span. Both rates are
-// averaged into bins of width D = max(coarse step, min(0.1 s, searched span / 32768)): the camera's
+// Whole-span search (every shift leaving a third of the shorter stream in common, whether or not
+// the stamps overlap) in O(n log n). Both rates are averaged into bins of width
+// D = max(coarse step, min(0.1 s, max(camera period, searched span / 32768))): the camera's
 // a_k by pair midpoint, the gyro's box-filtered rate |C(t + w) - C(t - w)| / 2w (w = the median
 // camera half interval) over the nodes of each bin. The binned Pearson correlation at every lag L
 // (offset L D) needs S_b, S_bb, S_ab as cross-correlations (camera mask x gyro, mask x gyro^2,
 // camera x gyro), done by FFT, and the camera-side sums as prefix sums. Averaging over D widens
 // the correlation lobe to at least about D, so the lag lattice cannot step over the true peak. The
-// three best distinct binned peaks are then scored exactly over +-2 D at the coarse step; the best
-// exact score gives the shift, whose whole seconds become clock_offset_s.
+// five best binned peaks at least 1 s apart are then scored exactly over +-2 D at the coarse step,
+// and the rotation misfit (sync/rotation_misfit.hpp) settles between them; the chosen shift's
+// whole seconds become clock_offset_s unless it is within the local window of the stamps.
 
 // Camera angular-rate norms, one per pair of consecutive poses with increasing stamps.
 struct CameraRates {
@@ -381,8 +384,12 @@ struct SpanPeaks {
 SpanPeaks whole_span_peaks(const CameraRates& cam, const GyroGrid& grid, double lo, double hi, long m,
                            double min_pair_fraction, size_t max_peaks) {
   SpanPeaks out;
+  // Bins of about a camera period: both rates already average over it, so the correlation lobe is
+  // at least that wide and the lag lattice cannot step over a peak, at a fraction of the FFT size
+  // of coarse-step bins (EuRoC: 50 ms against 20 ms).
   const double coarse_step_s = static_cast<double>(m) * grid.step_s;
-  const double bin_s = std::max(coarse_step_s, std::min(0.1, (hi - lo) / 32768.0));
+  const double bin_s =
+      std::max(coarse_step_s, std::min(0.1, std::max(2.0 * cam.median_half_interval_s, (hi - lo) / 32768.0)));
   out.bin_s = bin_s;
   const double mu = mean_of(cam.rate);
   const BinnedRates c = bin_camera(cam, bin_s, mu);
@@ -475,9 +482,9 @@ std::string describe_ranges(const std::vector<ImuSample>& imu, const std::vector
 // the one whose rotations agree best. The rate norms alone cannot tell a periodic motion's
 // repeats apart; the rotation vectors can. Fills out.candidates (total shifts, t_imu = t_cam +
 // total) and returns the chosen one's total shift; NaN when no shift had enough overlap.
-double settle_whole_span(const GyroIntegral& gyro, const std::vector<StampedPose>& poses, const CameraRates& coarse_cam,
-                         const GyroGrid& grid, long coarse_m, const StreamOverlap& o, double min_pair_fraction,
-                         TimeAlignment& out) {
+double settle_whole_span(const GyroOrientation& gyro, const std::vector<StampedPose>& poses,
+                         const CameraRates& coarse_cam, const GyroGrid& grid, long coarse_m, const StreamOverlap& o,
+                         double min_pair_fraction, TimeAlignment& out) {
   const double min_overlap_s = std::min(o.cam_span_s, o.imu_span_s) / 3.0;
   const double lo = min_overlap_s - o.cam_span_s, hi = o.imu_span_s - min_overlap_s;
   // Five peaks: a periodic motion's neighbouring repeats, the stamps' own alignment and a spare.
@@ -487,6 +494,7 @@ double settle_whole_span(const GyroIntegral& gyro, const std::vector<StampedPose
   out.searched_range_s = {lo + to_total_s, hi + to_total_s};
   if (span.peaks.empty()) return NAN;
   const double best_r = span.peaks.front().values[span.peaks.front().best];
+  const double window_s = misfit_window_s(poses, span.bin_s, estimate_pose_noise(poses).rotation_noise_rad);
   size_t chosen = 0;
   for (size_t i = 0; i < span.peaks.size(); ++i) {
     const Search& s = span.peaks[i];
@@ -494,7 +502,7 @@ double settle_whole_span(const GyroIntegral& gyro, const std::vector<StampedPose
     c.total_offset_s = s.offsets[s.best] + to_total_s;
     c.correlation = s.values[s.best];
     if (c.correlation >= 0.5 * best_r && c.correlation > 0)
-      c.rotation_misfit = rotation_misfit(gyro, poses, c.total_offset_s, span.bin_s);
+      c.rotation_misfit = rotation_misfit(gyro, poses, c.total_offset_s, window_s);
     out.candidates.push_back(c);
     const double m = c.rotation_misfit, m_chosen = out.candidates[chosen].rotation_misfit;
     if (std::isfinite(m) && (!std::isfinite(m_chosen) || m < m_chosen)) chosen = i;
@@ -590,15 +598,19 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
   if (options.detect_clock_offset) {
     // Also run beside a restricted window, to say when the rotations agree outside it.
     if (o.overlap_s <= 0) log::info(ranges + ": searching the whole span for a clock-base shift");
-    const double total_s =
-        settle_whole_span(integrate_gyro_vector(imu), poses, coarse_cam, grid, coarse_m, o, min_pair_fraction, out);
+    const double total_s = settle_whole_span(integrate_gyro_orientation(imu), poses, coarse_cam, grid, coarse_m, o,
+                                             min_pair_fraction, out);
     const double best_r = out.candidates.empty() ? -2.0 : out.candidates.front().correlation;
     if (o.overlap_s <= 0 && !(best_r >= 0.3))
       throw CalibrationError(ranges + ", and no clock-base shift makes the angular rates agree");
     // Streams that overlap move off the stamps' own alignment only to a shift whose rotations
     // agree: a misfit below 1/2, halfway between agreement (0, noise aside) and unrelated
-    // rotations (about 1). Measured at the chosen shifts: EuRoC, TUM-VI, phones, VIO and the
-    // simulations all stay well below it (tests/sync/time_alignment_test.cpp, docs/time_alignment.md).
+    // rotations (about 1). Measured at the true shifts of the 26 shared cases
+    // (tools/any_rig/cases.py): EuRoC ground truth 0.008-0.03, EuRoC keyframes 0.05-0.08, VIO
+    // 0.01-0.19, TUM-VI 0.09-0.10, phones 0.10-0.13, simulations 0.04-0.13; at the other peaks
+    // TUM-VI 0.65-1.14 and the simulations' quasi-periodic motion 0.45-0.80. A spurious match
+    // below 1/2 (a simulation's disjoint streams: 0.31) is refused later by step 1's rotation
+    // agreement, which is judged against the noise (tests/pipeline/sim_recovery_test.cpp).
     const bool agrees = std::isfinite(total_s) && best_r >= 0.3 && chosen_misfit(out) < kMaxAgreeingMisfit;
     if (whole_span && thin_overlap && !agrees) throw_thin();
     if (whole_span && std::isfinite(total_s) && (o.overlap_s <= 0 || agrees)) {

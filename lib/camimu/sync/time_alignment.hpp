@@ -6,15 +6,18 @@
 //            camera's finite difference), from a cumulative integral of the gyro.
 // With t_imu = t_cam + offset, the score of a candidate offset d is the zero-mean normalised
 // cross-correlation (Pearson) of c_k against g_k(d) over the pairs inside the IMU span.
-// The search: a coarse grid over +-search_window_s at k grid steps (k = max(4, camera interval /
-// (4 grid steps)), so at least 4 points fall inside the correlation lobe), then the grid step over
-// +-2 coarse steps around the coarse peak, then a parabola through the best fine value and its two
-// neighbours. When the streams do not overlap (different clock bases), the whole span is searched
-// first on binned rates (FFT cross-correlation, then exact scores near the best binned peaks) and
-// the whole-second part of the shift is reported separately as clock_offset_s.
+// The search: first the whole overlap (every shift leaving a third of the shorter stream in
+// common; binned rates, FFT cross-correlation, exact scores near the best distinct peaks, which the
+// rotation misfit settles; sync/rotation_misfit.hpp), unless search_window_s restricts it; its
+// shift's whole seconds are reported as clock_offset_s. Then, around that shift (or the stamps'
+// own alignment), a coarse grid over +-1 s (or +-search_window_s) at k grid steps (k = max(4,
+// camera interval / (4 grid steps)), so at least 4 points fall inside the correlation lobe), the
+// grid step over +-2 coarse steps around the coarse peak, and a parabola through the best fine
+// value and its two neighbours. docs/time_alignment.md.
 // Cost: linear in the IMU samples plus pairs x (window / coarse step); the whole-span search adds
-// O(n log n) in the number of 0.1 s bins. The gyro integral is resampled at about the IMU period
-// (or at grid_step_s when that is finer), one 3-vector per node.
+// O(n log n) in the number of bins (about a camera period, at most 0.1 s) and the misfit of at
+// most five candidates, O(poses log IMU samples) each. The gyro integral is resampled at about the
+// IMU period (or at grid_step_s when that is finer), one 3-vector per node.
 #pragma once
 #include <array>
 #include <cmath>
