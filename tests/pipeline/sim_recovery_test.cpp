@@ -8,6 +8,7 @@
 #include "camimu/pipeline/calibrate.hpp"
 #include "camimu/sim/simulate.hpp"
 #include "support/sim_helpers.hpp"
+#include "support/stamped_between.hpp"
 
 namespace camimu {
 namespace {
@@ -86,13 +87,7 @@ TEST(SimRecovery, ClockShiftOfSecondsWithPartialOverlap) {
     s.camera.clock_offset_s = c.clock_s;
     s.camera.time_offset_s = c.fine_s;
     sim::SimDataset d = sim::simulate(s);
-    const int64_t t0 = d.imu.samples.front().t_ns;
-    std::vector<ImuSample> kept;
-    for (const auto& x : d.imu.samples) {
-      const double t = 1e-9 * static_cast<double>(x.t_ns - t0);
-      if (t >= c.imu_from_s && t < c.imu_to_s) kept.push_back(x);
-    }
-    d.imu.samples = kept;
+    d.imu.samples = test::stamped_between(d.imu.samples, d.imu.samples.front().t_ns, c.imu_from_s, c.imu_to_s);
     const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
     const Errors e = report("clock shift " + std::to_string(c.clock_s) + " s, partial overlap", r, d.truth);
     EXPECT_EQ(r.status, "ok");
@@ -130,14 +125,8 @@ TEST(SimRecovery, SpuriousShiftOfDisjointStreamsIsNotOk) {
   sim::SimConfig s = full_preset(30.0);
   sim::SimDataset d = sim::simulate(s);
   const int64_t t0 = d.imu.samples.front().t_ns;
-  std::vector<ImuSample> imu;
-  for (const auto& x : d.imu.samples)
-    if (x.t_ns < t0 + 15'000'000'000) imu.push_back(x);
-  std::vector<StampedPose> poses;
-  for (const auto& p : d.trajectory.poses)
-    if (p.t_ns > t0 + 14'000'000'000) poses.push_back(p);
-  d.imu.samples = imu;
-  d.trajectory.poses = poses;
+  d.imu.samples = test::stamped_between(d.imu.samples, t0, 0.0, 15.0);
+  d.trajectory.poses = test::stamped_between(d.trajectory.poses, t0, 14.0 + 1e-9, 1e9);
   CalibrationResult r;
   try {
     r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));

@@ -11,6 +11,7 @@
 #include "camimu/sim/simulate.hpp"
 #include "camimu/sync/rotation_misfit.hpp"
 #include "camimu/sync/time_alignment.hpp"
+#include "support/stamped_between.hpp"
 
 namespace camimu {
 namespace {
@@ -156,29 +157,13 @@ TEST(TimeAlignment, TooShortOverlapIsAnInputError) {
   for (auto& t : other.motion.rotation_terms_rad) t.frequency_hz *= 1.37;
   const sim::SimDataset o = sim::simulate(other);
   const int64_t t0 = d.imu.samples.front().t_ns;
-  std::vector<ImuSample> imu;
-  for (const auto& s : o.imu.samples)
-    if (s.t_ns < t0 + 15'000'000'000) imu.push_back(s);
-  std::vector<StampedPose> poses;
-  for (const auto& p : d.trajectory.poses)
-    if (p.t_ns > t0 + 14'000'000'000) poses.push_back(p);
+  const std::vector<ImuSample> imu = test::stamped_between(o.imu.samples, t0, -1.0, 15.0);
+  const std::vector<StampedPose> poses = test::stamped_between(d.trajectory.poses, t0, 14.0, 1e9);
   EXPECT_THROW(align_time(imu, poses, {}), InputError);
   // Restricted to the stamps' own alignment, the thin overlap is refused before any search.
   TimeAlignmentOptions w;
   w.search_window_s = 1.0;
   EXPECT_THROW(align_time(imu, poses, w), InputError);
-}
-
-// IMU samples whose stamps lie in [from_s, to_s) seconds after the first one: a recording whose
-// IMU starts late or stops early, so the two streams overlap only in part.
-std::vector<ImuSample> imu_between(const sim::SimDataset& d, double from_s, double to_s) {
-  const int64_t t0 = d.imu.samples.front().t_ns;
-  std::vector<ImuSample> out;
-  for (const auto& s : d.imu.samples) {
-    const double t = 1e-9 * static_cast<double>(s.t_ns - t0);
-    if (t >= from_s && t < to_s) out.push_back(s);
-  }
-  return out;
 }
 
 // Pose and IMU clocks seconds apart while their stamps still overlap (a phone's two sensor
@@ -193,7 +178,9 @@ TEST(TimeAlignment, ShiftsOfSecondsInsideTheOverlapNeedNoOption) {
        {Case{17.0, 0.012, 60.0, 20.0, 60.0}, Case{-42.0, -0.031, 100.0, 0.0, 80.0}, Case{3.0, 0.2, 40.0, 0.0, 40.0}}) {
     SCOPED_TRACE("clock " + std::to_string(c.clock_s));
     const sim::SimDataset d = simulate(c.duration_s, c.fine_s, c.clock_s);
-    const TimeAlignment a = align_time(imu_between(d, c.imu_from_s, c.imu_to_s), d.trajectory.poses, {});
+    const TimeAlignment a =
+        align_time(test::stamped_between(d.imu.samples, d.imu.samples.front().t_ns, c.imu_from_s, c.imu_to_s),
+                   d.trajectory.poses, {});
     EXPECT_EQ(a.search, "whole_overlap");
     EXPECT_NEAR(a.clock_offset_s + a.time_offset_s, c.clock_s + c.fine_s, 1e-3);
     EXPECT_EQ(a.clock_offset_s, c.clock_s);
