@@ -24,7 +24,8 @@ struct CalibrateArgs {
   std::vector<std::string> exports;
   bool no_report = false, no_residuals_csv = false, allow_degenerate = false;
   bool fix_time_offset = false, fix_rotation = false, fix_gyro_bias = false, fix_translation = false,
-       fix_accel_bias = false;
+       fix_accel_bias = false, fix_clock_drift = false;
+  std::optional<std::string> clock_drift;
   std::optional<double> time_offset_window_s, initial_time_offset_s, rotation_noise_deg, position_noise_m, gyro_noise,
       accel_noise, gravity_norm;
   std::optional<double> max_rotation_residual_deg, max_sigma_rotation_deg, max_sigma_time_offset_s,
@@ -41,6 +42,8 @@ CalibrateConfig make_config(const CalibrateArgs& a) {
   if (a.no_residuals_csv) c.residuals_csv = false;
   if (a.allow_degenerate) c.allow_degenerate = true;
   c.solver.fix_time_offset |= a.fix_time_offset;
+  if (a.clock_drift) c.clock_drift = *a.clock_drift;
+  if (a.fix_clock_drift) c.clock_drift = "fixed";
   c.solver.fix_rotation |= a.fix_rotation;
   c.solver.fix_gyro_bias |= a.fix_gyro_bias;
   c.solver.fix_translation |= a.fix_translation;
@@ -88,6 +91,10 @@ Command add_calibrate_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--initial-time-offset", args->initial_time_offset_s, "Start the solve from this offset [s]");
   sub->add_flag("--fix-time-offset", args->fix_time_offset, "Hold time_offset_s at its initial value");
+  sub->add_option("--clock-drift", args->clock_drift,
+                  "auto (default): estimate the clock drift where the recording determines it; estimate; fixed (0)")
+      ->check(CLI::IsMember({"auto", "estimate", "fixed"}));
+  sub->add_flag("--fix-clock-drift", args->fix_clock_drift, "Hold clock_drift_ppm at 0 (same as --clock-drift fixed)");
   sub->add_flag("--fix-rotation", args->fix_rotation, "Hold R_imu_cam (needs extrinsic.initial_T_imu_cam)");
   sub->add_flag("--fix-gyro-bias", args->fix_gyro_bias, "Hold the gyro bias at its initial value");
   sub->add_flag("--fix-translation", args->fix_translation, "Hold p_imu_cam at its initial value");

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "camimu/core/robust_stats.hpp"
+#include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -61,6 +62,21 @@ bool orientation_at(const GyroOrientation& g, int64_t t, Quaterniond& q, size_t&
 
 }  // namespace
 
+OffsetScanOptions offset_scan_options(const SolverOptions& options, double imu_period_s) {
+  OffsetScanOptions so;
+  so.imu_period_s = imu_period_s;
+  so.max_half_width_s = options.time_offset_scan_max_half_width_s;
+  so.min_half_width_s = options.time_offset_scan_min_half_width_s;
+  so.camera_rotation_noise_rad =
+      (options.pose_rotation_noise_estimate_deg > 0 ? options.pose_rotation_noise_estimate_deg
+                                                    : options.rotation_noise_deg) *
+      kDegToRad;
+  so.gyro_noise_density_radps_sqrthz = options.imu_noise.gyro_noise_density_radps_sqrthz;
+  so.loss_scale = options.loss_scale;
+  so.max_gap_periods = options.max_gap_periods;
+  return so;
+}
+
 OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                             const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
                             const Quaterniond& q_imu_cam, const Vector3d& bg, double start_offset_s,
@@ -102,6 +118,7 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   // F(d) / number of intervals inside the IMU span (so offsets that push intervals out of the
   // span are not favoured), +inf when fewer than half of them are inside.
   std::map<double, double> evaluated;
+  std::map<double, size_t> inside;
   auto F = [&](double d) {
     if (auto it = evaluated.find(d); it != evaluated.end()) return it->second;
     const int64_t d_ns = static_cast<int64_t>(std::llround(d * 1e9));
@@ -120,6 +137,7 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
     }
     const double value = 2 * n >= used.size() && n > 0 ? sum / static_cast<double>(n) : HUGE_VAL;
     evaluated[d] = value;
+    inside[d] = n;
     return value;
   };
   auto best_on = [&](double from, double to, double step) {
@@ -140,7 +158,12 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   const double fm = F(d_fine - fine), f0 = F(d_fine), fp = F(d_fine + fine);
   double d_best = d_fine;
   const double curvature = fm - 2 * f0 + fp;
-  if (std::isfinite(fm) && std::isfinite(fp) && curvature > 0) d_best = d_fine + 0.5 * fine * (fm - fp) / curvature;
+  if (std::isfinite(fm) && std::isfinite(fp) && curvature > 0) {
+    d_best = d_fine + 0.5 * fine * (fm - fp) / curvature;
+    out.curvature_per_s2 = curvature / (fine * fine);
+  }
+  out.cost_at_minimum = f0;
+  out.intervals_inside = inside[d_fine];
   out.time_offset_s = std::isfinite(f0) ? d_best : start_offset_s;
   out.intervals = used.size();
   return out;

@@ -23,6 +23,7 @@
 
 #include <Eigen/Geometry>
 
+#include "camimu/calib/solver_options.hpp"
 #include "camimu/core/types.hpp"
 
 namespace camimu {
@@ -42,7 +43,15 @@ struct OffsetScan {
   double time_offset_s = 0.0;  // minimum of F
   double half_width_s = 0.0, step_s = 0.0;
   size_t intervals = 0;  // intervals that entered the cost
+  // At the fine minimum: F, its second difference over the fine step (per s^2; 0 when not
+  // concave or at the grid's edge) and the intervals inside the IMU span there.
+  double cost_at_minimum = 0.0, curvature_per_s2 = 0.0;
+  size_t intervals_inside = 0;
 };
+
+// The scan's weights and limits from the solver's options (noise, loss, gaps; the camera noise
+// estimated from the trajectory when there is one) and the median IMU period.
+OffsetScanOptions offset_scan_options(const SolverOptions& options, double imu_period_s);
 
 // poses: already shifted by the clock base; pairs (pose_i[k], pose_j[k]) are the camera intervals.
 OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,

@@ -79,17 +79,7 @@ void choose_initial_rotation(Step1Solve& s, Step1Result& out) {
 void start_offset_from_scan(Step1Solve& s, Step1Result& out) {
   const SolverOptions& options = s.options;
   const int64_t imu_period_ns = median_imu_period_ns(s.imu);
-  OffsetScanOptions so;
-  so.imu_period_s = 1e-9 * static_cast<double>(imu_period_ns);
-  so.max_half_width_s = options.time_offset_scan_max_half_width_s;
-  so.min_half_width_s = options.time_offset_scan_min_half_width_s;
-  so.camera_rotation_noise_rad =
-      (options.pose_rotation_noise_estimate_deg > 0 ? options.pose_rotation_noise_estimate_deg
-                                                    : options.rotation_noise_deg) *
-      kDegToRad;
-  so.gyro_noise_density_radps_sqrthz = options.imu_noise.gyro_noise_density_radps_sqrthz;
-  so.loss_scale = options.loss_scale;
-  so.max_gap_periods = options.max_gap_periods;
+  const OffsetScanOptions so = offset_scan_options(options, 1e-9 * static_cast<double>(imu_period_ns));
   out.offset_scan = scan_time_offset(s.imu, s.poses, out.intervals.pose_i, out.intervals.pose_j, s.x.q_imu_cam,
                                      s.x.gyro_bias_radps, s.lin.time_offset_s, so);
   const double moved_s = out.offset_scan.time_offset_s - s.lin.time_offset_s;

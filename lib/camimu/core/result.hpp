@@ -161,6 +161,11 @@ struct CalibrationResult {
   std::optional<Eigen::Vector3d> p_imu_cam_m;
   double time_offset_s = 0;
   double clock_offset_s = 0;
+  // Clock drift (calib/offset_windows.hpp): t_imu = t_cam + clock_offset_s + time_offset_s +
+  // clock_drift_ppm 1e-6 (t_cam - time_reference_s); 0 when held. time_reference_s: a camera
+  // stamp on the trajectory file's clock, the middle of the calibrated span.
+  double clock_drift_ppm = 0;
+  double time_reference_s = 0;
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
   std::optional<Eigen::Vector3d> accel_bias_mps2;
   std::optional<Eigen::Vector3d> gravity_world_mps2;
@@ -170,7 +175,8 @@ struct CalibrationResult {
   struct Sigma {
     std::optional<Eigen::Vector3d> rotation_deg, translation_m, gyro_bias_radps, accel_bias_mps2;
     std::optional<double> time_offset_s, scale, gravity_direction_deg;
-    double variance_factor = 1.0;  // chi2 / dof inflation applied (>= 1)
+    std::optional<double> clock_drift_ppm;  // when the drift was estimated
+    double variance_factor = 1.0;           // chi2 / dof inflation applied (>= 1)
     // Per parameter, the integrated autocorrelation time of its score (calib/residual_correlation.hpp);
     // each sigma above is already multiplied by sqrt(tau).
     std::map<std::string, double> correlation_time;
@@ -199,6 +205,15 @@ struct CalibrationResult {
       bool chosen = false;
     };
     std::vector<Candidate> candidates;  // whole-span peaks, best correlation first
+    // The offset over windows along the recording and the line through them (issue 28).
+    struct Window {
+      double t_s = 0, offset_s = 0, sigma_s = 0;  // t_s: middle camera stamp, the file's clock
+    };
+    std::vector<Window> windows;
+    std::string drift_mode;                                  // auto | estimate | fixed
+    double drift_estimate_ppm = NAN, drift_sigma_ppm = NAN;  // of the line through the windows
+    bool drift_applied = false;
+    std::string drift_note;
     std::vector<double> curve_offsets_s, curve_correlation;
     size_t rejected_poses = 0;              // glitch poses left out (sync/pose_noise.hpp)
     std::vector<double> rejected_pose_t_s;  // their stamps, seconds after the first pose

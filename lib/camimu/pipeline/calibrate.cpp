@@ -27,6 +27,7 @@
 #include "camimu/io/imu_streams.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/lie/so3.hpp"
+#include "camimu/pipeline/clock_drift.hpp"
 #include "camimu/pipeline/readings.hpp"
 #include "camimu/sync/pose_noise.hpp"
 #include "camimu/sync/time_alignment.hpp"
@@ -69,6 +70,7 @@ void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
   r.options["loss"] = robust_loss_name(s.loss);
   r.options["loss_scale"] = fmt(s.loss_scale);
   r.options["time_offset_search_window_s"] = fmt(c.alignment.search_window_s);
+  r.options["clock_drift"] = c.clock_drift;
   r.options["gravity_norm_mps2"] = fmt(s.gravity_norm_mps2);
   r.options["fixed"] = std::string(s.fix_rotation ? "rotation " : "") + (s.fix_gyro_bias ? "gyro_bias " : "") +
                        (s.fix_time_offset ? "time_offset " : "") + (s.fix_translation ? "translation " : "") +
@@ -168,7 +170,8 @@ struct Pass {
   Step1Result s1;
   std::optional<Step2Result> s2;
   Step1State final1;
-  HoldSpec hold;  // the unobservable directions found (only when the config holds none yet)
+  HoldSpec hold;                         // the unobservable directions found (only when the config holds none yet)
+  std::optional<double> drift_to_apply;  // pipeline/clock_drift.hpp
   const IntervalSet& final_intervals() const { return s2 ? s2->intervals : s1.intervals; }
 };
 
@@ -396,6 +399,9 @@ Pass run_pass(const ImuSeries& imu, const Trajectory& trajectory, const Calibrat
   align_inputs(imu, trajectory, config, p);
   solve_steps(imu, config, p);
   analyse(imu, config, p);
+  const auto t0 = Clock::now();
+  p.drift_to_apply = fit_clock_drift(imu.samples, p.poses, p.final_intervals(), p.final1, config, p.r);
+  p.r.solver.stage_times_s.emplace_back("drift", seconds_since(t0));
   return p;
 }
 
@@ -598,6 +604,23 @@ void add_scale_advice(const ImuSeries& imu, const Trajectory& trajectory, const 
 CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
   const auto t_all = Clock::now();
   Pass p = run_pass(imu, trajectory, config);
+  if (p.drift_to_apply) {  // calibrate again on poses re-stamped by the drift (pipeline/clock_drift.hpp)
+    const double drift = *p.drift_to_apply, t_ref_s = p.r.time_reference_s;
+    CalibrateConfig restamped = config;
+    restamped.applied_clock_drift = std::make_pair(drift, t_ref_s);
+    CalibrationResult r = calibrate_data(imu, restamp_for_drift(trajectory, drift, t_ref_s), restamped);
+    r.clock_drift_ppm = 1e6 * drift;
+    r.sigma.clock_drift_ppm = p.r.alignment.drift_sigma_ppm;
+    r.time_reference_s = t_ref_s;
+    auto& a = r.alignment;
+    a.windows = p.r.alignment.windows;  // as measured before the correction: they show the line
+    a.drift_estimate_ppm = p.r.alignment.drift_estimate_ppm;
+    a.drift_sigma_ppm = p.r.alignment.drift_sigma_ppm;
+    a.drift_applied = true;
+    a.drift_note = p.r.alignment.drift_note + "; applied: the poses were re-stamped about time_reference_s";
+    r.solver.time_s = seconds_since(t_all);
+    return r;
+  }
   if (!p.hold.empty()) {  // degenerate motion: the held pass decides (held_config above)
     const CalibrateConfig held = held_config(config, p);
     Pass h = run_pass(imu, trajectory, held);

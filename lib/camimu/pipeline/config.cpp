@@ -177,7 +177,13 @@ bool get_fixed(const YAML::Node& n, const std::string& src, const std::string& f
 // ---- one function per top-level section of the config ----
 
 void apply_time_offset(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(n, src, "time_offset.", {"search_window_s", "initial_s", "fixed", "detect_clock_offset"});
+  check_keys(n, src, "time_offset.", {"search_window_s", "initial_s", "fixed", "detect_clock_offset", "drift"});
+  if (n["drift"]) {
+    const std::string v = get<std::string>(n["drift"], src, "time_offset.drift");
+    if (v != "auto" && v != "estimate" && v != "fixed")
+      throw InputError(src, 0, "time_offset.drift", "must be auto, estimate or fixed (got '" + v + "')");
+    c.clock_drift = v;
+  }
   if (n["search_window_s"]) {
     c.alignment.search_window_s = get<double>(n["search_window_s"], src, "time_offset.search_window_s");
     if (!(c.alignment.search_window_s > 0))

@@ -45,6 +45,12 @@ struct CalibrateConfig {
   bool residuals_csv = true;
   std::optional<bool> timings;  // outputs.timings; unset: calibrate records them, batch does not
   bool allow_degenerate = false;
+  // time_offset.drift (--clock-drift): auto estimates the drift when the windows determine it and
+  // it matters, estimate always, fixed never (held at 0).
+  std::string clock_drift = "auto";
+  // Set by the pipeline for the pass on re-stamped poses (not a config key): the drift applied
+  // and its reference stamp (seconds, the trajectory file's clock).
+  std::optional<std::pair<double, double>> applied_clock_drift;
   // On a refusal, rank the other readings of the files (pipeline/readings.hpp) to name the one
   // that fits. Off inside that ranking's own calibrations. Not a config key.
   bool diagnose_readings = true;

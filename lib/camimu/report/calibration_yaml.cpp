@@ -22,6 +22,8 @@ constexpr const char* kConventions =
     "#   time_offset_s: t_imu = t_cam + clock_offset_s + time_offset_s (same sign as Kalibr's\n"
     "#   timeshift_cam_imu, OpenVINS's calib_dt_CAMtoIMU, Basalt's cam_time_offset_ns).\n"
     "#   clock_offset_s is a whole-seconds clock-base shift, 0 when both streams share a clock.\n"
+    "#   A clock drift adds clock_drift_ppm * 1e-6 * (t_cam - time_reference_s): time_offset_s holds at\n"
+    "#   the camera stamp time_reference_s (the trajectory file's clock); clock_drift_ppm is 0 when held.\n"
     "#   scale: metric = scale * trajectory units. gravity_world_mps2: gravity in the trajectory's\n"
     "#   world frame. Biases are in the IMU frame: gyro_true = gyro_measured - gyro_bias_radps.\n"
     "#   sigma: 1-sigma from the solver's information matrix (rotation about the IMU-frame axes of\n"
@@ -135,6 +137,11 @@ void emit_estimate(YAML::Emitter& e, const CalibrationResult& r) {
   opt_vec(e, r.p_imu_cam_m);
   e << YAML::Key << "time_offset_s" << YAML::Value << r.time_offset_s << YAML::Comment("t_imu = t_cam + time_offset_s");
   e << YAML::Key << "clock_offset_s" << YAML::Value << r.clock_offset_s;
+  e << YAML::Key << "clock_drift_ppm" << YAML::Value << r.clock_drift_ppm
+    << YAML::Comment(
+           "t_imu = t_cam + clock_offset_s + time_offset_s + clock_drift_ppm 1e-6 (t_cam - time_reference_s)");
+  e << YAML::Key << "time_reference_s" << YAML::Value << r.time_reference_s
+    << YAML::Comment("camera stamp at which time_offset_s holds");
   e << YAML::Key << "gyro_bias_radps" << YAML::Value;
   vec(e, r.gyro_bias_radps);
   e << YAML::Key << "accel_bias_mps2" << YAML::Value;
@@ -154,6 +161,8 @@ void emit_sigma(YAML::Emitter& e, const CalibrationResult& r) {
   opt_vec(e, r.sigma.translation_m);
   e << YAML::Key << "time_offset_s" << YAML::Value;
   opt_num(e, r.sigma.time_offset_s);
+  e << YAML::Key << "clock_drift_ppm" << YAML::Value;
+  opt_num(e, r.sigma.clock_drift_ppm);
   e << YAML::Key << "gyro_bias_radps" << YAML::Value;
   opt_vec(e, r.sigma.gyro_bias_radps);
   e << YAML::Key << "accel_bias_mps2" << YAML::Value;
@@ -271,6 +280,21 @@ void emit_time_alignment(YAML::Emitter& e, const CalibrationResult& r) {
   }
   e << YAML::Key << "peak_half_width_s" << YAML::Value << a.peak_half_width_s
     << YAML::Comment("of the coarse correlation peak; the offset scan covers at least this");
+  e << YAML::Key << "drift" << YAML::Value << YAML::BeginMap << YAML::Key << "mode" << YAML::Value << a.drift_mode
+    << YAML::Key << "estimate_ppm" << YAML::Value;
+  if (std::isfinite(a.drift_estimate_ppm))
+    e << a.drift_estimate_ppm << YAML::Key << "sigma_ppm" << YAML::Value << a.drift_sigma_ppm;
+  else e << YAML::Null << YAML::Key << "sigma_ppm" << YAML::Value << YAML::Null;
+  e << YAML::Key << "applied" << YAML::Value << a.drift_applied << YAML::Key << "note" << YAML::Value << a.drift_note
+    << YAML::EndMap;
+  e << YAML::Key << "windows"
+    << YAML::Comment(
+           "time offset over windows along the recording (t_s: middle camera stamp; before any drift correction)")
+    << YAML::Value << YAML::BeginSeq;
+  for (const auto& w : a.windows)
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "t_s" << YAML::Value << w.t_s << YAML::Key << "offset_s"
+      << YAML::Value << w.offset_s << YAML::Key << "sigma_s" << YAML::Value << w.sigma_s << YAML::EndMap;
+  e << YAML::EndSeq;
   e << YAML::Key << "pose_rotation_noise_deg" << YAML::Value << a.pose_rotation_noise_deg
     << YAML::Comment("per axis, from the trajectory's own fourth differences");
   e << YAML::Key << "pose_position_noise" << YAML::Value << a.pose_position_noise
@@ -487,6 +511,10 @@ std::string camchain_imucam_yaml(const CalibrationResult& r) {
       "# Kalibr-compatible camchain-imucam.yaml written by camimu " + std::string(kVersion) +
       ".\n# T_cam_imu maps IMU-frame coordinates into the camera frame (inverse of camimu's T_imu_cam).\n"
       "# timeshift_cam_imu [s]: t_imu = t_cam + timeshift_cam_imu.\n";
+  if (r.clock_drift_ppm != 0)
+    header += "# The clock drift (" + std::to_string(r.clock_drift_ppm) +
+              " ppm) is not representable here: timeshift_cam_imu is the offset at t_cam = " +
+              std::to_string(r.time_reference_s) + " s (calibration.yaml time_reference_s).\n";
   if (!r.p_imu_cam_m) header += "# Translation was not estimated (rotation-only run): it is written as zero.\n";
   return header + e.c_str() + "\n";
 }

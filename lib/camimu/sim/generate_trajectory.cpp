@@ -14,10 +14,46 @@ int64_t clock_offset_ns(const SimConfig& c) {
   return static_cast<int64_t>(std::llround(c.camera.clock_offset_s * 1e9));
 }
 
-// A camera stamp t_cam describes the IMU instant t_cam + clock_offset + time_offset.
+namespace {
+// The camera frames: the first stamp and their count (see generate_trajectory). The margin also
+// covers the drift's and the steps' largest shift, so every frame stays inside IMU time.
+struct CameraFrames {
+  int64_t start_ns = 0, count = 0;
+  double margin_s = 0.0;
+};
+
+CameraFrames camera_frames(const SimConfig& c) {
+  const auto& cc = c.camera;
+  double steps_s = 0.0;
+  for (const auto& s : cc.offset_steps) steps_s += std::abs(s.step_s);
+  CameraFrames f;
+  f.margin_s = std::max(
+      cc.margin_s, std::abs(cc.time_offset_s) + 0.1 + steps_s + std::abs(cc.clock_drift_ppm) * 1e-6 * c.duration_s);
+  const int64_t margin_ns = static_cast<int64_t>(std::llround(f.margin_s * 1e9));
+  f.count = static_cast<int64_t>(std::floor((c.duration_s - 2.0 * f.margin_s) * cc.rate_hz + 1e-9)) + 1;
+  f.start_ns =
+      c.imu.start_ns + margin_ns - clock_offset_ns(c) - static_cast<int64_t>(std::llround(cc.time_offset_s * 1e9));
+  return f;
+}
+}  // namespace
+
+int64_t camera_reference_stamp_ns(const SimConfig& c) {
+  const CameraFrames f = camera_frames(c);
+  return f.start_ns +
+         static_cast<int64_t>(std::llround(0.5 * static_cast<double>(f.count - 1) * 1e9 / c.camera.rate_hz));
+}
+
+// A camera stamp t_cam describes the IMU instant t_cam + clock_offset + time_offset + drift (t_cam
+// - t_ref) + the offset steps whose IMU time has passed.
 double imu_time_of_camera_stamp_s(const SimConfig& c, int64_t t_cam_ns) {
   const int64_t imu_clock_ns = t_cam_ns + clock_offset_ns(c);
-  return static_cast<double>(imu_clock_ns - c.imu.start_ns) * 1e-9 + c.camera.time_offset_s;
+  double t = static_cast<double>(imu_clock_ns - c.imu.start_ns) * 1e-9 + c.camera.time_offset_s;
+  if (c.camera.clock_drift_ppm != 0.0)
+    t += c.camera.clock_drift_ppm * 1e-6 * 1e-9 * static_cast<double>(t_cam_ns - camera_reference_stamp_ns(c));
+  const double nominal = t;
+  for (const auto& s : c.camera.offset_steps)
+    if (nominal >= s.at_s) t += s.step_s;
+  return t;
 }
 
 namespace detail {
@@ -38,11 +74,9 @@ Eigen::Vector3d random_unit(std::mt19937_64& rng, std::normal_distribution<doubl
 //   p_traj_cam  = (R_traj_world p_world_cam + p_traj_world_m + n_p) / scale,  n_p ~ N(0, sigma_p^2 I)
 Trajectory generate_trajectory(const SimConfig& c, Truth& truth) {
   const auto& cc = c.camera;
-  const double margin_s = std::max(cc.margin_s, std::abs(cc.time_offset_s) + 0.1);
-  const int64_t margin_ns = static_cast<int64_t>(std::llround(margin_s * 1e9));
-  const int64_t frames = static_cast<int64_t>(std::floor((c.duration_s - 2.0 * margin_s) * cc.rate_hz + 1e-9)) + 1;
-  const int64_t cam_start_ns =
-      c.imu.start_ns + margin_ns - clock_offset_ns(c) - static_cast<int64_t>(std::llround(cc.time_offset_s * 1e9));
+  const CameraFrames cf = camera_frames(c);
+  const int64_t frames = cf.count;
+  const int64_t cam_start_ns = cf.start_ns;
 
   const Eigen::Matrix3d R_traj_world = lie::exp(c.trajectory_world.rotation_rad);
   const Eigen::Vector3d& p_traj_world_m = c.trajectory_world.p_traj_world_m;
@@ -94,6 +128,8 @@ Trajectory generate_trajectory(const SimConfig& c, Truth& truth) {
   truth.p_imu_cam_m = cc.p_imu_cam_m;
   truth.time_offset_s = cc.time_offset_s;
   truth.clock_offset_s = static_cast<double>(clock_offset_ns(c)) * 1e-9;
+  truth.clock_drift_ppm = cc.clock_drift_ppm;
+  truth.time_reference_ns = camera_reference_stamp_ns(c);
   truth.gravity_world_mps2 = R_traj_world * gravity_world_mps2(c);
   truth.scale = scale;
   truth.q_traj_world = Eigen::Quaterniond(R_traj_world).normalized();

@@ -141,6 +141,7 @@ void read_camera(const Reader& r, const YAML::Node& n, CameraSimConfig& c) {
                 num(c.margin_s, "margin_s"),
                 num(c.time_offset_s, "time_offset_s"),
                 num(c.clock_offset_s, "clock_offset_s"),
+                num(c.clock_drift_ppm, "clock_drift_ppm"),
                 num(c.rotation_noise_deg, "rotation_noise_deg"),
                 num(c.position_noise_m, "position_noise_m"),
                 num(c.outlier_fraction, "outlier_fraction"),
@@ -164,6 +165,18 @@ void read_camera(const Reader& r, const YAML::Node& n, CameraSimConfig& c) {
     has_q = true;
   };
   h["p_imu_cam_m"] = [&](const YAML::Node& v) { c.p_imu_cam_m = r.vec3(v, "camera.p_imu_cam_m"); };
+  h["offset_steps"] = [&](const YAML::Node& v) {
+    if (!v.IsSequence()) r.fail(v, "camera.offset_steps", "expected a list of {at_s, step_s}");
+    c.offset_steps.clear();
+    for (const auto& item : v) {
+      OffsetStepSpec st;
+      r.each_key(
+          item, "camera.offset_steps",
+          {{"at_s", [&](const YAML::Node& x) { st.at_s = r.scalar<double>(x, "camera.offset_steps.at_s"); }},
+           {"step_s", [&](const YAML::Node& x) { st.step_s = r.scalar<double>(x, "camera.offset_steps.step_s"); }}});
+      c.offset_steps.push_back(st);
+    }
+  };
   r.each_key(n, "camera", h);
   if (has_T && has_q) r.fail(n, "camera.q_imu_cam_xyzw", "give either T_imu_cam or q_imu_cam_xyzw, not both");
 }

@@ -55,6 +55,13 @@ struct ImuSimConfig {
   std::vector<ImuGapSpec> gaps;
 };
 
+// A step in the time offset (dropped frames, a clock reset): from IMU time at_s (seconds after
+// the first IMU sample) on, the offset is step_s larger.
+struct OffsetStepSpec {
+  double at_s = 0.0;
+  double step_s = 0.0;
+};
+
 struct CameraSimConfig {
   double rate_hz = 20.0;
   // The camera covers [IMU start + margin, IMU end - margin] on the IMU clock; the margin is
@@ -67,7 +74,11 @@ struct CameraSimConfig {
   Eigen::Vector3d p_imu_cam_m = Eigen::Vector3d(-0.0216401454975, -0.064676986768, 0.00981073058949);
   // A pose stamped t_cam describes the IMU instant t_cam + clock_offset_s + time_offset_s.
   double time_offset_s = 0.0;
-  double clock_offset_s = 0.0;       // coarse clock-base shift, rounded to whole ns
+  double clock_offset_s = 0.0;  // coarse clock-base shift, rounded to whole ns
+  // Clocks that drift: t_imu = t_cam + clock_offset_s + time_offset_s + clock_drift_ppm 1e-6
+  // (t_cam - t_ref) + the steps so far, t_ref the stamp of the middle camera frame.
+  double clock_drift_ppm = 0.0;
+  std::vector<OffsetStepSpec> offset_steps;
   double rotation_noise_deg = 0.02;  // per-axis sigma of the right-multiplied Exp(noise)
   double position_noise_m = 0.001;   // per-axis sigma, metric, added before the scale division
   double outlier_fraction = 0.0;     // fraction of poses with a jump

@@ -49,7 +49,16 @@ void validate(const SimConfig& c, const std::string& src) {
           "must be in [0, 1)");
   require(c.camera.drop_fraction >= 0.0 && c.camera.drop_fraction < 1.0, src, "camera.drop_fraction",
           "must be in [0, 1)");
-  const double margin_s = std::max(c.camera.margin_s, std::abs(c.camera.time_offset_s) + 0.1);
+  require(std::isfinite(c.camera.clock_drift_ppm) && std::abs(c.camera.clock_drift_ppm) < 1e4, src,
+          "camera.clock_drift_ppm", "must be finite and below 10000 ppm in magnitude");
+  double steps_s = 0.0;
+  for (const auto& s : c.camera.offset_steps) {
+    require(std::isfinite(s.at_s) && std::isfinite(s.step_s) && std::abs(s.step_s) < 1.0, src, "camera.offset_steps",
+            "at_s and step_s must be finite, |step_s| below 1 s");
+    steps_s += std::abs(s.step_s);
+  }
+  const double margin_s = std::max(c.camera.margin_s, std::abs(c.camera.time_offset_s) + 0.1 + steps_s +
+                                                          std::abs(c.camera.clock_drift_ppm) * 1e-6 * c.duration_s);
   require(c.duration_s > 2.0 * margin_s + 1.0 / c.camera.rate_hz, src, "duration_s",
           "too short for the camera margin (" + std::to_string(margin_s) + " s on each side)");
   require(std::isfinite(c.trajectory_world.scale) && c.trajectory_world.scale > 0.0, src, "trajectory_world.scale",

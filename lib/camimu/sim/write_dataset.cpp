@@ -78,7 +78,8 @@ void write_truth(const SimDataset& d, const SimConfig& c, const std::string& pat
   w.str(
       "# camimu simulate: ground truth of this synthetic dataset, with calibration.yaml's keys.\n"
       "# T_a_b maps frame-b coordinates into frame a: p_imu = T_imu_cam * p_cam. Hamilton quaternions.\n"
-      "# A camera pose stamped t_cam describes the IMU instant t_cam + clock_offset_s + time_offset_s.\n"
+      "# A camera pose stamped t_cam describes the IMU instant t_cam + clock_offset_s + time_offset_s\n"
+      "# + clock_drift_ppm 1e-6 (t_cam - time_reference_s) (+ any camera.offset_steps of the config).\n"
       "# metric = scale * trajectory units. gravity_world_mps2 is gravity in the trajectory world frame.\n"
       "# gyro_bias_radps / accel_bias_mps2: the mean bias over the run (constant unless random walk).\n");
   w.str("status: ok\nT_imu_cam: ");
@@ -91,6 +92,8 @@ void write_truth(const SimDataset& d, const SimConfig& c, const std::string& pat
   vec(w, t.p_imu_cam_m);
   w.str("\ntime_offset_s: ").yaml_num(t.time_offset_s);
   w.str("\nclock_offset_s: ").yaml_num(t.clock_offset_s);
+  w.str("\nclock_drift_ppm: ").yaml_num(t.clock_drift_ppm);
+  w.str("\ntime_reference_s: ").yaml_num(1e-9 * static_cast<double>(t.time_reference_ns));
   w.str("\ngyro_bias_radps: ");
   vec(w, t.gyro_bias_radps);
   w.str("\naccel_bias_mps2: ");

@@ -1,0 +1,170 @@
+#include "camimu/calib/offset_windows.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace camimu {
+namespace {
+
+double seconds(int64_t t_ns) { return 1e-9 * static_cast<double>(t_ns); }
+
+// Weighted least squares of y on the columns of X; returns chi^2 and the solution.
+double weighted_fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& w, Eigen::VectorXd& beta,
+                    Eigen::MatrixXd* cov = nullptr) {
+  const Eigen::MatrixXd A = X.transpose() * w.asDiagonal() * X;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+  beta = ldlt.solve(X.transpose() * w.asDiagonal() * y);
+  if (cov) *cov = ldlt.solve(Eigen::MatrixXd::Identity(A.rows(), A.cols()));
+  const Eigen::VectorXd r = y - X * beta;
+  return r.dot(w.asDiagonal() * r);
+}
+
+}  // namespace
+
+// Two-sided standard normal quantile: z with erfc(z / sqrt 2) = alpha (bisection).
+double normal_quantile_two_sided(double alpha) {
+  double lo = 0.0, hi = 40.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (std::erfc(mid / std::sqrt(2.0)) > alpha ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Student's t quantile from the normal one (Cornish-Fisher to 1 / nu^2: within 2 % for nu >= 3
+// at the levels used here).
+double t_quantile(double z, double nu) {
+  const double z3 = z * z * z, z5 = z3 * z * z;
+  return z + (z3 + z) / (4 * nu) + (5 * z5 + 16 * z3 + 3 * z) / (96 * nu * nu);
+}
+
+std::vector<OffsetWindow> fit_offset_windows(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                                             const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
+                                             const Eigen::Quaterniond& q_imu_cam, const Eigen::Vector3d& bg,
+                                             double time_offset_s, const OffsetScanOptions& options) {
+  std::vector<OffsetWindow> out;
+  if (pose_i.empty() || imu.size() < 3) return out;
+  const double t0 = seconds(poses[pose_i.front()].t_ns), t1 = seconds(poses[pose_j.back()].t_ns);
+  const double span = t1 - t0;
+  const double length = std::min(25.0, span / 6.0);
+  if (!(length > 0)) return out;
+  const size_t n = std::max<size_t>(1, static_cast<size_t>(std::floor(span / length)));
+  const double L = span / static_cast<double>(n);
+  size_t k = 0, s = 0;
+  for (size_t w = 0; w < n; ++w) {
+    const double a = t0 + L * static_cast<double>(w), b = w + 1 == n ? t1 + 1.0 : a + L;
+    std::vector<size_t> wi, wj;
+    for (; k < pose_i.size() && seconds(poses[pose_i[k]].t_ns) < b; ++k) {
+      wi.push_back(pose_i[k]);
+      wj.push_back(pose_j[k]);
+    }
+    // Minimal rows for a curvature: the scan needs half of them inside the IMU span anyway.
+    if (wi.size() < 20) continue;
+    // The IMU samples the window's scan can reach (its offsets +- the scan's maximum width).
+    const double margin = options.max_half_width_s + 1.0;
+    const double from = seconds(poses[wi.front()].t_ns) + time_offset_s - margin;
+    const double to = seconds(poses[wj.back()].t_ns) + time_offset_s + margin;
+    while (s < imu.size() && seconds(imu[s].t_ns) < from) ++s;
+    size_t e = s;
+    while (e < imu.size() && seconds(imu[e].t_ns) <= to) ++e;
+    if (e - s < 3) continue;
+    const std::vector<ImuSample> part(imu.begin() + static_cast<long>(s), imu.begin() + static_cast<long>(e));
+    const OffsetScan scan = scan_time_offset(part, poses, wi, wj, q_imu_cam, bg, time_offset_s, options);
+    if (!(scan.curvature_per_s2 > 0) || scan.intervals_inside == 0 || !std::isfinite(scan.cost_at_minimum)) continue;
+    OffsetWindow win;
+    win.t_s = 0.5 * (seconds(poses[wi.front()].t_ns) + seconds(poses[wj.back()].t_ns));
+    win.offset_s = scan.time_offset_s;
+    const double v = std::max(scan.cost_at_minimum / 3.0, 1e-12);
+    win.sigma_s = std::sqrt(2.0 * v / (static_cast<double>(scan.intervals_inside) * scan.curvature_per_s2));
+    win.intervals = wi.size();
+    out.push_back(win);
+  }
+  return out;
+}
+
+OffsetLine fit_offset_line(const std::vector<OffsetWindow>& windows, double t_ref_s) {
+  OffsetLine line;
+  line.t_ref_s = t_ref_s;
+  const Eigen::Index N = static_cast<Eigen::Index>(windows.size());
+  if (N < 3) return line;
+  Eigen::MatrixXd X(N, 2);
+  Eigen::VectorXd y(N), w(N);
+  for (Eigen::Index k = 0; k < N; ++k) {
+    const OffsetWindow& win = windows[static_cast<size_t>(k)];
+    X(k, 0) = 1.0;
+    X(k, 1) = win.t_s - t_ref_s;
+    y(k) = win.offset_s;
+    w(k) = 1.0 / (win.sigma_s * win.sigma_s);
+  }
+  Eigen::VectorXd beta;
+  Eigen::MatrixXd cov;
+  line.chi2 = weighted_fit(X, y, w, beta, &cov);
+  line.dof = static_cast<size_t>(N - 2);
+  line.offset_at_ref_s = beta(0);
+  line.drift = beta(1);
+  line.widened = line.chi2 > static_cast<double>(line.dof);
+  line.drift_sigma = std::sqrt(cov(1, 1) * std::max(1.0, line.chi2 / static_cast<double>(line.dof)));
+  // 3 sigma, or its Student's t equivalent (two-sided 0.27 %) when the sigma comes from the scatter.
+  line.significance_limit = line.widened ? t_quantile(3.0, static_cast<double>(line.dof)) : 3.0;
+  line.valid = true;
+  // Leave-one-out: the drift counts as significant only when every fit without one window still
+  // finds it so (one window off the line, e.g. a VIO's initialisation, cannot make a drift).
+  line.significant = std::abs(line.drift) > line.significance_limit * line.drift_sigma;
+  for (Eigen::Index skip = 0; skip < N && line.significant && N >= 4; ++skip) {
+    Eigen::MatrixXd Xo(N - 1, 2);
+    Eigen::VectorXd yo(N - 1), wo(N - 1);
+    for (Eigen::Index k = 0, m = 0; k < N; ++k)
+      if (k != skip) {
+        Xo.row(m) = X.row(k);
+        yo(m) = y(k);
+        wo(m) = w(k);
+        ++m;
+      }
+    Eigen::VectorXd b;
+    Eigen::MatrixXd c;
+    const double chi2 = weighted_fit(Xo, yo, wo, b, &c);
+    const double dof = static_cast<double>(N - 3);
+    const bool widened = chi2 > dof;
+    const double sigma = std::sqrt(c(1, 1) * std::max(1.0, chi2 / dof));
+    const double limit = widened ? t_quantile(3.0, dof) : 3.0;
+    line.significant = std::abs(b(1)) > limit * sigma;
+  }
+  if (N < 6) return line;  // the step test needs N - 3 >= 3 degrees of freedom
+  // Steps between windows j - 1 and j, and steps inside window j (that window, a blend of the
+  // two levels, left out of both the line and the step model it is compared with).
+  double best_ratio = 0.0;
+  for (int inside = 0; inside < 2; ++inside)
+    for (Eigen::Index j = 2; j + inside + 2 <= N; ++j) {  // two windows or more on each side
+      const Eigen::Index M = N - inside;
+      Eigen::MatrixXd Xs(M, 3);
+      Eigen::VectorXd ys(M), ws(M);
+      for (Eigen::Index k = 0, m = 0; k < N; ++k) {
+        if (inside && k == j) continue;
+        Xs.row(m) << X(k, 0), X(k, 1), k >= j ? 1.0 : 0.0;
+        ys(m) = y(k);
+        ws(m) = w(k);
+        ++m;
+      }
+      Eigen::VectorXd b_line, b_step;
+      const double c_line = weighted_fit(Xs.leftCols(2), ys, ws, b_line);
+      const double c_step = weighted_fit(Xs, ys, ws, b_step);
+      const double nu = static_cast<double>(M - 3);
+      if (nu < 3) continue;
+      const double f = (c_line - c_step) / std::max(c_step / nu, 1e-300);
+      // Bonferroni over the 2N - 3 candidate steps.
+      const double t = t_quantile(normal_quantile_two_sided(1e-3 / static_cast<double>(2 * N - 3)), nu);
+      if (f / (t * t) > best_ratio) {
+        best_ratio = f / (t * t);
+        line.step_f = f;
+        line.step_f_critical = t * t;
+        line.step_s = b_step(2);
+        line.step_at_s = inside ? windows[static_cast<size_t>(j)].t_s
+                                : 0.5 * (windows[static_cast<size_t>(j - 1)].t_s + windows[static_cast<size_t>(j)].t_s);
+      }
+    }
+  line.step_found = best_ratio > 1.0;
+  return line;
+}
+
+}  // namespace camimu
