@@ -29,7 +29,7 @@ struct CalibrateArgs {
       accel_noise, gravity_norm;
   std::optional<double> max_rotation_residual_deg, max_sigma_rotation_deg, max_sigma_time_offset_s,
       max_sigma_translation_m;
-  std::string loss;
+  std::string loss, imu_intrinsics;
 };
 
 CalibrateConfig make_config(const CalibrateArgs& a) {
@@ -54,6 +54,7 @@ CalibrateConfig make_config(const CalibrateArgs& a) {
   if (a.gravity_norm) c.solver.gravity_norm_mps2 = *a.gravity_norm;
   if (!a.loss.empty())
     c.solver.loss = robust_loss_from_name(a.loss).value_or(RobustLoss::none);  // CLI11 checked the name
+  if (!a.imu_intrinsics.empty()) c.imu_intrinsics = a.imu_intrinsics;  // CLI11 checked the name
   if (a.max_rotation_residual_deg) c.gates.max_rotation_residual_deg = a.max_rotation_residual_deg;
   if (a.max_sigma_rotation_deg) c.gates.max_sigma_rotation_deg = a.max_sigma_rotation_deg;
   if (a.max_sigma_time_offset_s) c.gates.max_sigma_time_offset_s = a.max_sigma_time_offset_s;
@@ -89,6 +90,9 @@ Command add_calibrate_command(CLI::App& app) {
   sub->add_flag("--fix-gyro-bias", args->fix_gyro_bias, "Hold the gyro bias at its initial value");
   sub->add_flag("--fix-translation", args->fix_translation, "Hold p_imu_cam at its initial value");
   sub->add_flag("--fix-accel-bias", args->fix_accel_bias, "Hold the accelerometer bias at its initial value");
+  sub->add_option("--imu-intrinsics", args->imu_intrinsics,
+                  "auto (default: the per-axis accelerometer scale where the motion determines it) | scale | none")
+      ->check(CLI::IsMember({"none", "scale", "auto"}));
   sub->add_option("--rotation-noise-deg", args->rotation_noise_deg, "Camera orientation noise per pose [deg]");
   sub->add_option("--position-noise-m", args->position_noise_m, "Camera position noise per pose [m]");
   sub->add_option("--gyro-noise-density", args->gyro_noise, "Gyro white noise [rad/s/sqrt(Hz)]");

@@ -47,6 +47,9 @@ void make_case(std::mt19937_64& rng, TranslationInterval& m, TranslationState& x
   m.d_dv_d_ba = -m.dt_s * Matrix3d::Identity() + 0.01 * Matrix3d::Random();
   m.d_dp_d_bg = 0.01 * Matrix3d::Random();
   m.d_dp_d_ba = -0.5 * m.dt_s * m.dt_s * Matrix3d::Identity() + 0.001 * Matrix3d::Random();
+  // Accelerometer scale Jacobians ~ R diag(a) dt, |a| ~ 10 m/s^2.
+  m.d_dv_d_sa = 10.0 * m.dt_s * lie::exp(random_vec(rng, 1.0));
+  m.d_dp_d_sa = 5.0 * m.dt_s * m.dt_s * lie::exp(random_vec(rng, 1.0));
   m.gyro_bias_lin_radps = random_vec(rng, 0.01);
   m.accel_bias_lin_mps2 = random_vec(rng, 0.05);
   m.R_world_cam_i = lie::exp(random_vec(rng, 1.5));
@@ -66,10 +69,11 @@ void make_case(std::mt19937_64& rng, TranslationInterval& m, TranslationState& x
   x.p_imu_cam_m = random_vec(rng, 0.1);
   x.accel_bias_mps2 = m.accel_bias_lin_mps2 + random_vec(rng, 0.05);
   x.log_scale = uniform(rng, -0.3, 0.3);
+  x.accel_scale = Vector3d::Ones() + random_vec(rng, 0.05);
 }
 
 struct Blocks {
-  double q[4], bg[3], vi[3], vj[3], u[3], ls[1], p[3], ba[3];
+  double q[4], bg[3], vi[3], vj[3], u[3], ls[1], p[3], ba[3], ta[3];
   explicit Blocks(const TranslationState& x) {
     Eigen::Vector4d::Map(q) = x.q_imu_cam.coeffs();
     Vector3d::Map(bg) = x.gyro_bias_radps;
@@ -79,11 +83,12 @@ struct Blocks {
     ls[0] = x.log_scale;
     Vector3d::Map(p) = x.p_imu_cam_m;
     Vector3d::Map(ba) = x.accel_bias_mps2;
+    Vector3d::Map(ta) = x.accel_scale;
   }
-  std::vector<const double*> params() const { return {q, bg, vi, vj, u, ls, p, ba}; }
+  std::vector<const double*> params() const { return {q, bg, vi, vj, u, ls, p, ba, ta}; }
 };
 
-// All 8 blocks through the solver's own lifting (RightQuaternionManifold on q, SphereManifold<3>
+// All 9 blocks through the solver's own lifting (RightQuaternionManifold on q, SphereManifold<3>
 // on u). The residual is affine in every block but q, and the q-dependence is smooth, so
 // Ridders differences are accurate to ~1e-10; the math note measured <= 1e-7 for all step-2
 // Jacobians (most <= 2e-9). 1e-7 fails on any wrong sign, factor or missing term.
@@ -92,7 +97,7 @@ TEST(TranslationCost, GradientCheckerPassesWithQuaternionAndSphereManifolds) {
   camimu::RightQuaternionManifold qm;
   ceres::SphereManifold<3> sphere;
   const std::vector<const ceres::Manifold*> manifolds = {&qm,     nullptr, nullptr, nullptr,
-                                                         &sphere, nullptr, nullptr, nullptr};
+                                                         &sphere, nullptr, nullptr, nullptr, nullptr};
   ceres::NumericDiffOptions options;
   double worst = 0.0;
   for (int trial = 0; trial < 30; ++trial) {
@@ -137,7 +142,7 @@ TEST(TranslationCost, QuaternionTangentJacobianMatchesCentralDifferences) {
     const std::vector<const double*> params = b.params();
     double r[6];
     Eigen::Matrix<double, 6, 4, Eigen::RowMajor> Jq;
-    double* jacobians[8] = {Jq.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+    double* jacobians[9] = {Jq.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
     ASSERT_TRUE(cost.Evaluate(params.data(), r, jacobians));
     const Eigen::MatrixXd Jtan = Jq * camimu::right_quaternion_plus_jacobian(b.q);
     const double err = camimu::test::relative_error(Jtan, Jn);
@@ -168,6 +173,11 @@ TEST(TranslationCost, ResidualIsZeroAtTheSimulatedTrueState) {
     samples.push_back(x);
   }
   const int64_t ti_ns = t0_ns + 2'000'000'000, tj_ns = t0_ns + 2'100'000'000;
+  // The accelerometer reads diag(s_a) times the specific force plus a bias (measured = M true + b):
+  // the state's correction t_a = 1 / s_a and bias t_a b (a_true = diag(t_a) a_meas - t_a b) must
+  // give the same zero residual (dv, dp are linear in t_a, preintegration.hpp).
+  const Vector3d s_a(0.96, 1.03, 0.985), b_a(0.04, -0.06, 0.1);
+  for (camimu::ImuSample& x : samples) x.accel_mps2 = x.accel_mps2.cwiseProduct(s_a) + b_a;
   const camimu::Preintegrated pre =
       camimu::preintegrate(samples, ti_ns, tj_ns, Vector3d::Zero(), Vector3d::Zero(), camimu::ImuNoise(), 2'000'000);
   ASSERT_TRUE(pre.valid);
@@ -188,6 +198,8 @@ TEST(TranslationCost, ResidualIsZeroAtTheSimulatedTrueState) {
   m.d_dv_d_ba = pre.d_dv_d_ba;
   m.d_dp_d_bg = pre.d_dp_d_bg;
   m.d_dp_d_ba = pre.d_dp_d_ba;
+  m.d_dv_d_sa = pre.d_dv_d_sa;
+  m.d_dp_d_sa = pre.d_dp_d_sa;
   m.R_world_cam_i = R_tw * bi.R_world_imu * R_imu_cam;
   m.R_world_cam_j = R_tw * bj.R_world_imu * R_imu_cam;
   m.p_world_cam_i = (R_tw * (bi.p_world_imu_m + bi.R_world_imu * p_bc) + p_tw) / scale;
@@ -201,7 +213,8 @@ TEST(TranslationCost, ResidualIsZeroAtTheSimulatedTrueState) {
   x.v_j = R_tw * bj.v_world_mps;
   x.gravity_unit = (R_tw * g).normalized();
   x.p_imu_cam_m = p_bc;
-  x.accel_bias_mps2 = Vector3d::Zero();
+  x.accel_scale = s_a.cwiseInverse();
+  x.accel_bias_mps2 = x.accel_scale.cwiseProduct(b_a);
   x.log_scale = std::log(scale);
 
   const Eigen::Matrix<double, 6, 1> r = translation_residual(m, x);
@@ -210,8 +223,15 @@ TEST(TranslationCost, ResidualIsZeroAtTheSimulatedTrueState) {
   EXPECT_LT(r.head<3>().norm(), 1e-5);
   EXPECT_LT(r.tail<3>().norm(), 1e-6);
   // A 1 mm error in p_imu_cam is far above that floor (|I - dR| ~ 0.1-0.3).
-  x.p_imu_cam_m += Vector3d(1e-3, 0, 0);
-  EXPECT_GT(translation_residual(m, x).tail<3>().norm(), 1e-5);
+  {
+    TranslationState y = x;
+    y.p_imu_cam_m += Vector3d(1e-3, 0, 0);
+    EXPECT_GT(translation_residual(m, y).tail<3>().norm(), 1e-5);
+  }
+  // Without the scale correction the 4 % error shows: |dv| ~ 1 m/s over 0.1 s, 1e-2 and above.
+  x.accel_scale = Vector3d::Ones();
+  x.accel_bias_mps2 = b_a;
+  EXPECT_GT(translation_residual(m, x).head<3>().norm(), 1e-3);
 }
 
 }  // namespace

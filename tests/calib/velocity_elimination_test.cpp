@@ -40,8 +40,8 @@ using camimu::test::random_vec;
 
 // Globals as plain storage the callback points at.
 struct Globals {
-  double q[4], bg[3], u[3], ls[1], p[3], ba[3];
-  Step2Blocks blocks() { return Step2Blocks{q, bg, u, ls, p, ba}; }
+  double q[4], bg[3], u[3], ls[1], p[3], ba[3], ta[3];
+  Step2Blocks blocks() { return Step2Blocks{q, bg, u, ls, p, ba, ta}; }
   TranslationState state() const {
     TranslationState x;
     x.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]);
@@ -50,9 +50,10 @@ struct Globals {
     x.log_scale = ls[0];
     x.p_imu_cam_m = Vector3d(p);
     x.accel_bias_mps2 = Vector3d(ba);
+    x.accel_scale = Vector3d(ta);
     return x;
   }
-  // Moves along the 16-column layout of GlobalJacobian: q <- q Exp(d_phi), the rest additive.
+  // Moves along the 19-column layout of GlobalJacobian: q <- q Exp(d_phi), the rest additive.
   void plus(const Eigen::VectorXd& d) {
     const Quaterniond qn = Quaterniond(q[3], q[0], q[1], q[2]) * lie::exp_q(Vector3d(d.segment<3>(camimu::kColPhi)));
     Eigen::Vector4d::Map(q) = qn.coeffs();
@@ -61,6 +62,7 @@ struct Globals {
       u[i] += d(camimu::kColU + i);
       p[i] += d(camimu::kColP + i);
       ba[i] += d(camimu::kColBa + i);
+      ta[i] += d(camimu::kColTa + i);
     }
     ls[0] += d(camimu::kColSigma);
   }
@@ -85,6 +87,7 @@ Chain make_chain(std::mt19937_64& rng, int n, double noise, bool free_scale) {
   c.truth.ls[0] = free_scale ? 0.3 : 0.0;
   Vector3d::Map(c.truth.p) = random_vec(rng, 0.1);
   Vector3d::Map(c.truth.ba) = random_vec(rng, 0.05);
+  Vector3d::Map(c.truth.ta) = Vector3d::Ones() + random_vec(rng, 0.03);
   std::vector<Matrix3d> R_wc(n + 1);
   std::vector<Vector3d> P(n + 1);
   R_wc[0] = lie::exp(random_vec(rng, 1.0));
@@ -104,6 +107,8 @@ Chain make_chain(std::mt19937_64& rng, int n, double noise, bool free_scale) {
     m.d_dv_d_ba = -m.dt_s * Matrix3d::Identity() + 0.01 * Matrix3d::Random();
     m.d_dp_d_bg = 0.01 * Matrix3d::Random();
     m.d_dp_d_ba = -0.5 * m.dt_s * m.dt_s * Matrix3d::Identity() + 0.001 * Matrix3d::Random();
+    m.d_dv_d_sa = 10.0 * m.dt_s * lie::exp(random_vec(rng, 1.0));  // ~ R diag(a) dt, |a| ~ 10 m/s^2
+    m.d_dp_d_sa = 5.0 * m.dt_s * m.dt_s * lie::exp(random_vec(rng, 1.0));
     m.gyro_bias_lin_radps = Vector3d(c.truth.bg) + random_vec(rng, 0.005);
     m.accel_bias_lin_mps2 = Vector3d(c.truth.ba) + random_vec(rng, 0.02);
     m.R_world_cam_i = R_wc[k];
@@ -218,7 +223,7 @@ TEST(VelocityElimination, InterleavedChainsSolveAsSeparateChains) {
   }
 }
 
-// The total Jacobian (velocities re-solved) against central differences over all 16 global
+// The total Jacobian (velocities re-solved) against central differences over all 19 global
 // columns, at large residuals (noise 0.3, globals 0.05 off) and small ones (noise 1e-5, at the
 // truth), with and without free scale (which exercises the Golub-Pereyra term in sigma).
 // Numeric error: h = 1e-6 on residuals O(1-100) gives ~1e-8 absolute, Jacobian entries O(1-1e3):
@@ -340,7 +345,7 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
       ceres::Problem problem(po);
       for (size_t k = 0; k < c.iv.size(); ++k)
         problem.AddResidualBlock(new TranslationCost(c.iv[k]), make_loss(), full.q, full.bg, v_full[k].data(),
-                                 v_full[k + 1].data(), full.u, full.ls, full.p, full.ba);
+                                 v_full[k + 1].data(), full.u, full.ls, full.p, full.ba, full.ta);
       problem.SetManifold(full.q, &qm);
       problem.SetManifold(full.u, &sphere);
       problem.SetParameterBlockConstant(full.ls);
@@ -359,8 +364,9 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
       po.evaluation_callback = &e;
       ceres::Problem problem(po);
       // All intervals as one compressed block (the loss is applied inside the sums).
-      problem.AddResidualBlock(new CompressedCost<camimu::kGlobalDim>(&e.normal_equations(), {4, 3, 3, 1, 3, 3}),
-                               nullptr, reduced.q, reduced.bg, reduced.u, reduced.ls, reduced.p, reduced.ba);
+      problem.AddResidualBlock(new CompressedCost<camimu::kGlobalDim>(&e.normal_equations(), {4, 3, 3, 1, 3, 3, 3}),
+                               nullptr, reduced.q, reduced.bg, reduced.u, reduced.ls, reduced.p, reduced.ba,
+                               reduced.ta);
       problem.SetManifold(reduced.q, &qm);
       problem.SetManifold(reduced.u, &sphere);
       problem.SetParameterBlockConstant(reduced.ls);
@@ -374,6 +380,7 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
     EXPECT_LT(qf.angularDistance(qr), 1e-7) << "robust " << robust;
     EXPECT_LT((Vector3d(full.p) - Vector3d(reduced.p)).norm(), 1e-7) << "robust " << robust;
     EXPECT_LT((Vector3d(full.ba) - Vector3d(reduced.ba)).norm(), 1e-7) << "robust " << robust;
+    EXPECT_LT((Vector3d(full.ta) - Vector3d(reduced.ta)).norm(), 1e-7) << "robust " << robust;
     EXPECT_LT((Vector3d(full.bg) - Vector3d(reduced.bg)).norm(), 1e-7) << "robust " << robust;
     EXPECT_LT((Vector3d(full.u) - Vector3d(reduced.u)).norm(), 1e-7) << "robust " << robust;
     for (size_t f = 0; f <= c.iv.size(); ++f) EXPECT_LT((v_full[f] - v_red[f]).norm(), 1e-6) << "robust " << robust;

@@ -160,6 +160,38 @@ TEST(Preintegration, BiasJacobiansMatchReintegration) {
   }
 }
 
+// (b') Accelerometer scale Jacobians (columns d/dt_k of the correction T = diag(t) applied to
+// a_meas - b_a_lin) against re-integration of the samples with each axis's acceleration
+// multiplied by t_k = 1 + h (b_a_lin = 0, so the corrected acceleration is T a_meas), central
+// differences. dv and dp are linear in T for the held rotation, so only rounding remains
+// (~eps |dv| / h ~ 1e-10): relative 1e-7. One aligned and one interpolated window.
+TEST(Preintegration, AccelScaleJacobiansMatchReintegration) {
+  const sim::SimConfig cfg = sim::preset("full");
+  const std::vector<ImuSample> s = analytic_samples(cfg, 200.0, 2.9, 3.6, Vector3d::Zero(), Vector3d(0.05, -0.03, 0.08));
+  const Vector3d bg0(0.005, -0.01, 0.02);
+  for (const auto& w : {std::pair<double, double>{3.0, 3.5}, std::pair<double, double>{3.0021, 3.3377}}) {
+    const Preintegrated p0 = run(s, w.first, w.second, bg0, Vector3d::Zero());
+    ASSERT_TRUE(p0.valid);
+    auto f = [&](const Vector3d& t) -> Eigen::VectorXd {
+      std::vector<ImuSample> scaled = s;
+      for (ImuSample& x : scaled) x.accel_mps2 = x.accel_mps2.cwiseProduct(t);
+      const Preintegrated p = run(scaled, w.first, w.second, bg0, Vector3d::Zero(), camimu::CovarianceMode::none);
+      Vec9 out;
+      out << lie::log(p0.dR.transpose() * p.dR), p.dv, p.dp;
+      return out;
+    };
+    const Eigen::MatrixXd J = camimu::test::numeric_jacobian(f, camimu::test::AdditivePlus(), Vector3d::Ones(), 3);
+    using camimu::test::relative_error;
+    const double ev = relative_error(p0.d_dv_d_sa, J.middleRows(3, 3)), ep = relative_error(p0.d_dp_d_sa, J.bottomRows(3));
+    std::printf("[ info ] accel scale Jacobians [%.4f, %.4f]: rel err dv/sa %.1e dp/sa %.1e\n", w.first, w.second, ev,
+                ep);
+    EXPECT_LT(ev, 1e-7);
+    EXPECT_LT(ep, 1e-7);
+    EXPECT_LT(J.topRows(3).norm(), 1e-12);  // the accelerometer does not move the rotation
+    EXPECT_GT(p0.d_dv_d_sa.norm(), 0.1);    // |a| ~ 10 m/s^2 over 0.3-0.5 s: not a vacuous check
+  }
+}
+
 // (c) Covariance against Monte Carlo. White noise at a large density so that noise, not
 // integration error, dominates: sigma_g = 0.05 rad/s/sqrt(Hz), sigma_a = 0.5 m/s^2/sqrt(Hz),
 // per-sample sigma = density * sqrt(rate) (docs/math.md §3: Q = sigma^2 / dt). 0.2 s at 200 Hz.
@@ -408,6 +440,8 @@ TEST(Preintegration, ComposedPiecesMatchOneIntegrationOverTheUnion) {
     EXPECT_LT(rel(c.d_dv_d_ba, whole.d_dv_d_ba), 1e-9);
     EXPECT_LT(rel(c.d_dp_d_bg, whole.d_dp_d_bg), 1e-9);
     EXPECT_LT(rel(c.d_dp_d_ba, whole.d_dp_d_ba), 1e-9);
+    EXPECT_LT(rel(c.d_dv_d_sa, whole.d_dv_d_sa), 1e-9);
+    EXPECT_LT(rel(c.d_dp_d_sa, whole.d_dp_d_sa), 1e-9);
     EXPECT_LT(rel(c.covariance, whole.covariance), 1e-9);
     EXPECT_LT(rel(c.covariance.bottomRightCorner<6, 6>(), whole.covariance.bottomRightCorner<6, 6>()), 1e-9);
     EXPECT_LT(rel(c.omega_i_radps, whole.omega_i_radps), 1e-12);

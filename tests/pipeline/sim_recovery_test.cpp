@@ -223,6 +223,41 @@ TEST(SimRecovery, FreeScaleRotatedWorldEurocPoseNoise) {
   check_free_scale(0.001);
 }
 
+// An accelerometer reading 4 % low on every axis (measured = 0.96 true + bias), free scale, the
+// rotated world of check_free_scale and 1 mm pose noise, default options (imu.intrinsics auto):
+// the targets, scale within 0.5 % and lever arm within 5 mm, status ok; the estimated
+// accel_matrix diagonal within 0.5 % of 0.96 (the scale it trades against through |g| is held to
+// 0.5 % too). Without intrinsics (none) the free scale absorbs the error: it comes out ~4 % low,
+// which the test also asserts so that it fails if the simulator stops applying the matrix.
+TEST(SimRecovery, AccelerometerReadingLowFreeScale) {
+  sim::SimConfig s = full_preset(60.0);
+  s.camera.position_noise_m = 0.001;
+  s.trajectory_world.scale = 2.7;
+  s.trajectory_world.rotation_rad = Eigen::Vector3d(0.4, -0.7, 2.0);
+  s.trajectory_world.p_traj_world_m = Eigen::Vector3d(3.0, -1.0, 0.5);
+  s.imu.accel_matrix = 0.96 * Eigen::Matrix3d::Identity();
+  const sim::SimDataset d = sim::simulate(s);
+  CalibrateConfig c = test::config_for_sim(s);
+  c.solver.free_scale = true;
+  ASSERT_EQ(c.imu_intrinsics, "auto");  // the default
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  const Errors e = report("accelerometer 4 % low, free scale, auto intrinsics", r, d.truth);
+  const Eigen::Vector3d t = r.imu_intrinsics.accel_scale_correction;
+  std::cout << "  accel_matrix diagonal " << 1 / t.x() << " " << 1 / t.y() << " " << 1 / t.z() << ", "
+            << r.imu_intrinsics.note << std::endl;
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_NEAR(r.scale, 2.7, 0.005 * 2.7);
+  EXPECT_LE(e.trans_m, 5e-3);
+  EXPECT_EQ(r.imu_intrinsics.model, "scale");
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(1.0 / t(k), 0.96, 0.005 * 0.96) << "axis " << k;
+
+  c.imu_intrinsics = "none";
+  const CalibrationResult n = calibrate_data(d.imu, d.trajectory, c);
+  report("accelerometer 4 % low, free scale, no intrinsics", n, d.truth);
+  EXPECT_EQ(n.imu_intrinsics.model, "none");
+  EXPECT_LT(n.scale, 2.7 * 0.98);
+}
+
 // Rotation-only: step 1 alone; translation and accelerometer bias are not estimated.
 TEST(SimRecovery, RotationOnlyLeavesTranslationAbsent) {
   const sim::SimConfig s = full_preset(30.0);

@@ -24,6 +24,9 @@ double resolution(const std::string& name) {
     case ParameterGroup::gravity: return 1e-3;      // rad of direction (unit sphere tangent)
     case ParameterGroup::scale: return 1e-3;        // 0.1 % (log scale)
     case ParameterGroup::accel_bias: return 2e-2;   // m/s^2
+    // Accelerometer scale correction (1): 0.1 %, as the trajectory scale, which it moves one to
+    // one when isotropic (free scale).
+    case ParameterGroup::accel_scale: return 1e-3;
     case ParameterGroup::other: break;
   }
   return 1.0;
@@ -259,6 +262,20 @@ void fill_sigmas(const ParameterVerdicts& pv, CalibrationResult& r) {
   r.sigma.accel_bias_mps2 = sig3(ParameterGroup::accel_bias, 1.0);
   r.sigma.gravity_direction_deg = sig1(ParameterGroup::gravity, kRadToDeg);
   if (auto s = sig1(ParameterGroup::scale, 1.0)) r.sigma.scale = *s * r.scale;
+  // Accelerometer scale: per estimated axis (accel_scale.x/y/z), 0 on the held axes; none when
+  // any estimated axis is unobservable.
+  r.sigma.accel_scale.reset();
+  if (auto it = groups.find(ParameterGroup::accel_scale); it != groups.end()) {
+    Eigen::Vector3d sa = Eigen::Vector3d::Zero();
+    bool determined = true;
+    for (size_t i : it->second) {
+      const std::string& name = pv.per_dimension[i].name;
+      const int axis = name.back() - 'x';
+      if (pv.per_dimension[i].verdict == Verdict::unobservable || axis < 0 || axis > 2) determined = false;
+      else sa(axis) = std::sqrt(pv.covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+    }
+    if (determined) r.sigma.accel_scale = sa;
+  }
 }
 
 // The unobservable directions to hold: eigenvectors of the resolution-scaled information

@@ -22,6 +22,7 @@ void apply_correlation_times(const std::map<std::string, double>& tau, Calibrati
   scale3(s.gyro_bias_radps, "gyro_bias");
   scale3(s.translation_m, "translation_m");
   scale3(s.accel_bias_mps2, "accel_bias_mps2");
+  scale3(s.accel_scale, "accel_scale");
   if (s.time_offset_s) *s.time_offset_s *= factor("time_offset_s");
   if (s.gravity_direction_deg) *s.gravity_direction_deg *= factor("gravity");
   if (s.scale) *s.scale *= factor("log_scale");

@@ -8,6 +8,7 @@
 #pragma once
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
+#include <ceres/manifold.h>
 #include <ceres/problem.h>
 
 #include <memory>
@@ -41,9 +42,16 @@ class CostStorage {
     return loss;
   }
 
+  // Takes ownership of `manifold`.
+  ceres::Manifold* keep_manifold(ceres::Manifold* manifold) {
+    manifolds_.emplace_back(manifold);
+    return manifold;
+  }
+
  private:
   std::vector<std::unique_ptr<ceres::CostFunction>> costs_;
   std::vector<std::unique_ptr<ceres::LossFunction>> losses_;
+  std::vector<std::unique_ptr<ceres::Manifold>> manifolds_;
 };
 
 }  // namespace camimu

@@ -1,5 +1,6 @@
 // Options shared by the step-1 and step-2 solvers, with their defaults.
 #pragma once
+#include <array>
 #include <optional>
 #include <string>
 
@@ -78,6 +79,10 @@ struct SolverOptions {
   std::optional<Eigen::Vector3d> initial_p_imu_cam_m;
   std::optional<Eigen::Vector3d> initial_accel_bias_mps2;
   bool joint_refinement = true;
+  // Per-axis accelerometer scale correction t_a (a_true = diag(t_a) a_meas - b, see
+  // calib/translation_residual.hpp): which axes step 2 estimates; the others stay at 1.
+  std::array<bool, 3> estimate_accel_scale = {false, false, false};
+  bool any_accel_scale() const { return estimate_accel_scale[0] || estimate_accel_scale[1] || estimate_accel_scale[2]; }
 
   // Unobservable directions held at prior values (set by the pipeline after the observability
   // analysis of a first pass; empty otherwise).

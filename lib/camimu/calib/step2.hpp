@@ -21,6 +21,7 @@ struct Step2State {
   Eigen::Vector3d gravity_world_mps2 = Eigen::Vector3d(0, 0, -9.81);
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
   double scale = 1.0;
+  Eigen::Vector3d accel_scale = Eigen::Vector3d::Ones();  // t_a, the per-axis correction (1 = none)
 };
 
 struct LinearInit {

@@ -26,6 +26,12 @@ std::vector<GlobalBlock> step2_global_blocks(Step2Solve& s) {
   if (options.free_scale) global.push_back({s.log_scale, {"log_scale"}});
   if (!options.fix_accel_bias)
     global.push_back({s.ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
+  if (options.any_accel_scale()) {
+    GlobalBlock b{s.ta.data(), {}};
+    for (size_t k = 0; k < 3; ++k)
+      if (options.estimate_accel_scale[k]) b.names.push_back(std::string("accel_scale.") + "xyz"[k]);
+    global.push_back(b);
+  }
   return global;
 }
 
@@ -57,9 +63,12 @@ void correlation_times(const Step2Solve& s, const ScoreSeries& translation_score
   // Rotation and gyro bias come from the rotation rows below: their translation-row taus are not computed.
   const std::vector<std::string> own = {
       "translation_m.x",   "translation_m.y", "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y",
-      "accel_bias_mps2.z", "log_scale",       "gravity.u_x",     "gravity.u_y",       "gravity.u_z"};
+      "accel_bias_mps2.z", "log_scale",       "gravity.u_x",     "gravity.u_y",       "gravity.u_z",
+      "accel_scale.x",     "accel_scale.y",   "accel_scale.z"};
   const std::map<std::string, double> t = translation_scores.correlation_times(own);
   for (size_t k = 0; k < 7; ++k) out.correlation_time[own[k]] = t.at(own[k]);
+  for (size_t k = 10; k < own.size(); ++k)
+    if (s.options.estimate_accel_scale[k - 10]) out.correlation_time[own[k]] = t.at(own[k]);
   out.correlation_time["gravity"] = std::max({t.at("gravity.u_x"), t.at("gravity.u_y"), t.at("gravity.u_z")});
   if (s.options.joint_refinement)
     for (const auto& [name, tau] :
@@ -103,13 +112,15 @@ void finalise_step2(Step2Solve& s, Step2Result& out) {
   out.state.gravity_world_mps2 = s.G * s.u.normalized();
   out.state.accel_bias_mps2 = s.ba;
   out.state.scale = std::exp(s.log_scale[0]);
+  out.state.accel_scale = s.ta;
 
   const std::vector<GlobalBlock> global = step2_global_blocks(s);
   ScoreSeries translation_scores;
   translation_scores.names = {"rotation.x",      "rotation.y",        "rotation.z",        "gyro_bias.x",
                               "gyro_bias.y",     "gyro_bias.z",       "gravity.u_x",       "gravity.u_y",
                               "gravity.u_z",     "log_scale",         "translation_m.x",   "translation_m.y",
-                              "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"};
+                              "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z",
+                              "accel_scale.x",   "accel_scale.y",     "accel_scale.z"};
   out.information = information_of(s, global, s.iv, s.v, &translation_scores);
   correlation_times(s, translation_scores, out);
   s.clock.lap("information");

@@ -40,6 +40,7 @@ void snapshot_solution(const Step2Solve& s, Step2Solve& t) {
   t.u = s.u;
   t.p_bc = s.p_bc;
   t.ba = s.ba;
+  t.ta = s.ta;
   t.v = s.v;
 }
 

@@ -69,8 +69,8 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   r->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(r->callbacks.get()));
   ceres::Problem& problem = *r->problem;
   problem.AddResidualBlock(r->costs.make<CompressedCost<kGlobalDim>>(&r->elimination->normal_equations(),
-                                                                     std::vector<int>{4, 3, 3, 1, 3, 3}),
-                           nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data());
+                                                                     std::vector<int>{4, 3, 3, 1, 3, 3, 3}),
+                           nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data(), s.ta.data());
   if (joint) add_rotation_block(problem, r->costs, *r->rotation, q, bg, off, &s.q_manifold, options);
   problem.SetManifold(q, &s.q_manifold);
   problem.SetManifold(s.u.data(), &s.sphere);
@@ -80,6 +80,16 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   if (options.fix_translation) problem.SetParameterBlockConstant(s.p_bc.data());
   if (options.fix_accel_bias) problem.SetParameterBlockConstant(s.ba.data());
   if (options.fix_gravity) problem.SetParameterBlockConstant(s.u.data());
+  // Accelerometer scale: constant unless some axis is estimated; the held axes of a partly
+  // estimated one stay at 1 through a subset manifold.
+  if (!options.any_accel_scale()) {
+    problem.SetParameterBlockConstant(s.ta.data());
+  } else {
+    std::vector<int> held;
+    for (int k = 0; k < 3; ++k)
+      if (!options.estimate_accel_scale[static_cast<size_t>(k)]) held.push_back(k);
+    if (!held.empty()) problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new ceres::SubsetManifold(3, held)));
+  }
   HoldBlocks hb;
   hb.p_imu_cam = s.p_bc.data();
   hb.accel_bias = s.ba.data();

@@ -59,6 +59,7 @@ struct Step2Solve {
   // Parameter blocks (q as x, y, z, w; u = g / |g|) and the velocity per pose.
   double q[4] = {0, 0, 0, 1}, bg[3] = {0, 0, 0}, off[1] = {0}, log_scale[1] = {0};
   Eigen::Vector3d u = Eigen::Vector3d::Zero(), p_bc = Eigen::Vector3d::Zero(), ba = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ta = Eigen::Vector3d::Ones();  // accelerometer scale correction t_a (1 = none)
   std::vector<Eigen::Vector3d> v;
   bool robust = false;  // the robust loss in problems built from here on
   RightQuaternionManifold q_manifold;
@@ -67,7 +68,7 @@ struct Step2Solve {
   IntervalSet& set() { return stride > 1 ? strided : consecutive; }
   const IntervalSet& set() const { return stride > 1 ? strided : consecutive; }
   IntervalSet& rot() { return consecutive; }
-  Step2Blocks blocks() { return Step2Blocks{q, bg, u.data(), log_scale, p_bc.data(), ba.data()}; }
+  Step2Blocks blocks() { return Step2Blocks{q, bg, u.data(), log_scale, p_bc.data(), ba.data(), ta.data()}; }
 };
 
 // init: everything up to the first solve, including the "before" residual statistics in `out`.

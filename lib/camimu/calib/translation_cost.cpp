@@ -22,7 +22,7 @@ struct Terms {
 
 Terms evaluate_terms(const TranslationInterval& m, const Eigen::Quaterniond& q, const Vector3d& bg, const Vector3d& v_i,
                      const Vector3d& v_j, const Vector3d& u, double log_scale, const Vector3d& p_bc,
-                     const Vector3d& ba) {
+                     const Vector3d& ba, const Vector3d& ta) {
   Terms t;
   t.R_imu_cam = q.normalized().toRotationMatrix();
   t.R_i = m.R_world_cam_i * t.R_imu_cam.transpose();
@@ -35,15 +35,16 @@ Terms evaluate_terms(const TranslationInterval& m, const Eigen::Quaterniond& q, 
   t.y_v = v_j - v_i - t.g * dt;
   t.y_p = p_bj - p_bi - v_i * dt - 0.5 * t.g * dt * dt;
   const Vector3d dbg = bg - m.gyro_bias_lin_radps, dba = ba - m.accel_bias_lin_mps2;
-  t.r.head<3>() = t.R_i.transpose() * t.y_v - (m.dv + m.d_dv_d_bg * dbg + m.d_dv_d_ba * dba);
-  t.r.tail<3>() = t.R_i.transpose() * t.y_p - (m.dp + m.d_dp_d_bg * dbg + m.d_dp_d_ba * dba);
+  const Vector3d dta = ta - Vector3d::Ones();
+  t.r.head<3>() = t.R_i.transpose() * t.y_v - (m.dv + m.d_dv_d_bg * dbg + m.d_dv_d_ba * dba + m.d_dv_d_sa * dta);
+  t.r.tail<3>() = t.R_i.transpose() * t.y_p - (m.dp + m.d_dp_d_bg * dbg + m.d_dp_d_ba * dba + m.d_dp_d_sa * dta);
   return t;
 }
 }  // namespace
 
 Vec6 translation_residual(const TranslationInterval& m, const TranslationState& x) {
   return evaluate_terms(m, x.q_imu_cam, x.gyro_bias_radps, x.v_i, x.v_j, x.gravity_unit, x.log_scale, x.p_imu_cam_m,
-                        x.accel_bias_mps2)
+                        x.accel_bias_mps2, x.accel_scale)
       .r;
 }
 
@@ -56,7 +57,7 @@ Vec6 translation_cost_residual(const TranslationInterval& m, const TranslationSt
 TranslationLinearisation linearise_translation(const TranslationInterval& m_, const TranslationState& x,
                                                TranslationJacobians which) {
   const Terms t = evaluate_terms(m_, x.q_imu_cam, x.gyro_bias_radps, x.v_i, x.v_j, x.gravity_unit, x.log_scale,
-                                 x.p_imu_cam_m, x.accel_bias_mps2);
+                                 x.p_imu_cam_m, x.accel_bias_mps2, x.accel_scale);
   TranslationLinearisation out;
   // Row scaling for the free-scale form: position rows divided by s.
   const double inv_s = m_.position_per_scale ? 1.0 / t.s : 1.0;
@@ -117,6 +118,9 @@ TranslationLinearisation linearise_translation(const TranslationInterval& m_, co
     d.topRows<3>() = -m_.d_dv_d_ba;
     d.bottomRows<3>() = -m_.d_dp_d_ba;
     out.d_r_d_ba = L * d;
+    d.topRows<3>() = -m_.d_dv_d_sa;
+    d.bottomRows<3>() = -m_.d_dp_d_sa;
+    out.d_r_d_ta = L * d;
   }
   return out;
 }
@@ -131,6 +135,7 @@ bool TranslationCost::Evaluate(double const* const* parameters, double* residual
   x.log_scale = parameters[5][0];
   x.p_imu_cam_m = Vector3d(parameters[6]);
   x.accel_bias_mps2 = Vector3d(parameters[7]);
+  x.accel_scale = Vector3d(parameters[8]);
   const TranslationLinearisation t =
       linearise_translation(m_, x, jacobians ? TranslationJacobians::all : TranslationJacobians::none);
   Vec6::Map(residuals) = t.residual;
@@ -146,6 +151,7 @@ bool TranslationCost::Evaluate(double const* const* parameters, double* residual
   if (jacobians[5]) Vec6::Map(jacobians[5]) = t.d_r_d_sigma;
   if (jacobians[6]) RowMat63::Map(jacobians[6]) = t.d_r_d_p;
   if (jacobians[7]) RowMat63::Map(jacobians[7]) = t.d_r_d_ba;
+  if (jacobians[8]) RowMat63::Map(jacobians[8]) = t.d_r_d_ta;
   return true;
 }
 

@@ -8,8 +8,9 @@
 namespace camimu {
 
 // Blocks: q_imu_cam[4] (RightQuaternionManifold), gyro_bias[3], v_i[3], v_j[3],
-// gravity_unit[3] (SphereManifold<3>), log_scale[1], p_imu_cam_m[3], accel_bias_mps2[3].
-class TranslationCost : public ceres::SizedCostFunction<6, 4, 3, 3, 3, 3, 1, 3, 3> {
+// gravity_unit[3] (SphereManifold<3>), log_scale[1], p_imu_cam_m[3], accel_bias_mps2[3],
+// accel_scale[3] (t_a, translation_residual.hpp).
+class TranslationCost : public ceres::SizedCostFunction<6, 4, 3, 3, 3, 3, 1, 3, 3, 3> {
  public:
   explicit TranslationCost(const TranslationInterval& m) : m_(m) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;

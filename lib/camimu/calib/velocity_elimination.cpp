@@ -62,6 +62,7 @@ TranslationState VelocityElimination::state(size_t k) const {
   x.log_scale = blocks_.log_scale[0];
   x.p_imu_cam_m = Vector3d(blocks_.p_imu_cam);
   x.accel_bias_mps2 = Vector3d(blocks_.accel_bias);
+  x.accel_scale = Vector3d(blocks_.accel_scale);
   x.v_i = (*v_)[pose_i_[k]];
   x.v_j = (*v_)[pose_j_[k]];
   return x;
@@ -234,6 +235,7 @@ void VelocityElimination::evaluate(bool with_jacobians) {
       J.col(kColSigma) = t.d_r_d_sigma;
       J.middleCols<3>(kColP) = t.d_r_d_p;
       J.middleCols<3>(kColBa) = t.d_r_d_ba;
+      J.middleCols<3>(kColTa) = t.d_r_d_ta;
     }
   });
   // Right-hand side per frame, gathered from its two intervals (in parallel over frames):

@@ -49,11 +49,13 @@ struct Step2Blocks {
   double* log_scale = nullptr;
   double* p_imu_cam = nullptr;
   double* accel_bias = nullptr;
+  double* accel_scale = nullptr;  // t_a (translation_residual.hpp); the reduced rows do not
+                                  // depend on it through A_k, B_k, so no Golub-Pereyra term
 };
 
 // Column layout of the reduced Jacobian (quaternion in the tangent, gravity ambient).
-constexpr int kGlobalDim = 16;
-constexpr int kColPhi = 0, kColBg = 3, kColU = 6, kColSigma = 9, kColP = 10, kColBa = 13;
+constexpr int kGlobalDim = 19;
+constexpr int kColPhi = 0, kColBg = 3, kColU = 6, kColSigma = 9, kColP = 10, kColBa = 13, kColTa = 16;
 using GlobalJacobian = Eigen::Matrix<double, 6, kGlobalDim>;
 
 class VelocityElimination : public ceres::EvaluationCallback {

@@ -22,6 +22,7 @@ ParameterGroup parameter_group(const std::string& name) {
   if (g == "accel_bias_mps2") return ParameterGroup::accel_bias;
   if (g == "gravity") return ParameterGroup::gravity;
   if (g == "log_scale" || g == "scale") return ParameterGroup::scale;
+  if (g == "accel_scale") return ParameterGroup::accel_scale;
   return ParameterGroup::other;
 }
 

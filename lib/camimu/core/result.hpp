@@ -2,6 +2,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -46,7 +47,17 @@ const char* verdict_name(Verdict v);
 // The group of a tangent parameter name: "rotation.x" rotation, "gyro_bias.y" gyro_bias,
 // "time_offset_s" time_offset, "translation_m.z" translation, "accel_bias_mps2.x" accel_bias,
 // "gravity.0" gravity, "log_scale" (or "scale") scale; anything else other.
-enum class ParameterGroup { rotation, gyro_bias, time_offset, translation, accel_bias, gravity, scale, other };
+enum class ParameterGroup {
+  rotation,
+  gyro_bias,
+  time_offset,
+  translation,
+  accel_bias,
+  gravity,
+  scale,
+  accel_scale,
+  other
+};
 ParameterGroup parameter_group(const std::string& name);
 
 struct ParameterObservability {
@@ -165,8 +176,20 @@ struct CalibrationResult {
   double scale = 1.0;
   std::optional<double> gravity_norm_linear_init_mps2;  // |g| from the linear init (data check)
 
+  // IMU intrinsics (calibration.yaml imu_intrinsics): measured = M true + bias for each sensor,
+  // M = diag(1 / t_a) with t_a the correction step 2 estimates (a_true = diag(t_a) a_meas - b).
+  struct ImuIntrinsics {
+    std::string mode = "none";    // none | scale | auto (what was asked)
+    std::string model = "none";   // none | scale (what was estimated)
+    std::array<bool, 3> accel_scale_estimated = {false, false, false};
+    Eigen::Vector3d accel_scale_correction = Eigen::Vector3d::Ones();  // t_a
+    std::optional<Eigen::Vector3d> accel_scale_correction_sigma;       // per estimated axis, else 0
+    std::string note;  // what auto decided and why
+  } imu_intrinsics;
+
   struct Sigma {
     std::optional<Eigen::Vector3d> rotation_deg, translation_m, gyro_bias_radps, accel_bias_mps2;
+    std::optional<Eigen::Vector3d> accel_scale;  // of t_a; 0 on the held axes
     std::optional<double> time_offset_s, scale, gravity_direction_deg;
     double variance_factor = 1.0;  // chi2 / dof inflation applied (>= 1)
     // Per parameter, the integrated autocorrelation time of its score (calib/residual_correlation.hpp);

@@ -144,6 +144,9 @@ void merge_full_covariance_step(const StepInputs& in, CoarseCovarianceStep& c, E
 // dp, dv and their bias Jacobians over one step (header comment).
 void integrate_translation(Preintegrated& out, const MidpointStep& m) {
   const double dt = m.dt;
+  const Matrix3d R_m_diag_a = m.R_m * m.a.asDiagonal();
+  out.d_dp_d_sa += out.d_dv_d_sa * dt + 0.5 * R_m_diag_a * dt * dt;
+  out.d_dv_d_sa += R_m_diag_a * dt;
   out.d_dp_d_ba += out.d_dv_d_ba * dt - 0.5 * m.R_m * dt * dt;
   out.d_dp_d_bg += out.d_dv_d_bg * dt - 0.5 * m.R_m_ahat * m.G * dt * dt;
   out.d_dv_d_ba -= m.R_m * dt;
@@ -266,6 +269,8 @@ Preintegrated compose(const Preintegrated& a, const Preintegrated& b) {
   c.d_dv_d_ba = a.d_dv_d_ba + Ra * b.d_dv_d_ba;
   c.d_dp_d_bg = a.d_dp_d_bg + a.d_dv_d_bg * b.dt_s - Ra * dp_b_x * a.d_dR_d_bg + Ra * b.d_dp_d_bg;
   c.d_dp_d_ba = a.d_dp_d_ba + a.d_dv_d_ba * b.dt_s + Ra * b.d_dp_d_ba;
+  c.d_dv_d_sa = a.d_dv_d_sa + Ra * b.d_dv_d_sa;
+  c.d_dp_d_sa = a.d_dp_d_sa + a.d_dv_d_sa * b.dt_s + Ra * b.d_dp_d_sa;
   // F and G are sparse; by 3x3 blocks (a 9x9 product each would be ~10x the work: rows over many
   // poses compose hundreds of thousands of pieces on a 1 h recording).
   const Matrix3d M1 = -Ra * dv_b_x, M2 = -Ra * dp_b_x, RbT = b.dR.transpose();

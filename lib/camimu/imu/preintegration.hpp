@@ -11,6 +11,11 @@
 //   dp_dba += dv_dba dt - 1/2 R_m dt^2         dp_dbg += dv_dbg dt - 1/2 R_m [a]x G dt^2
 //   dv_dba -= R_m dt                           dv_dbg -= R_m [a]x G dt
 //   dR_dbg <- E^T dR_dbg - J_r(w dt) dt
+// Accelerometer scale Jacobians (per-axis correction factors t, the corrected acceleration
+// T (a_meas - b_a_lin) with T = diag(t), linearised at T = I; column k is d/dt_k, and dv, dp are
+// linear in T, so with b_a_lin = 0 the model dv(T, b) = dv + dv_dsa (t - 1) + dv_dba b is exact
+// for the held rotation):
+//   dp_dsa += dv_dsa dt + 1/2 R_m diag(a) dt^2     dv_dsa += R_m diag(a) dt
 // Noise (docs/math.md §3, error state eta = [dphi, dv, dp]):  Sigma <- A Sigma A^T + B Qg B^T + C Qa C^T,
 //   A = [E^T 0 0; -R_m[a]x H^T dt  I  0; -1/2 R_m[a]x H^T dt^2  I dt  I],
 //   B = [J_r(w dt) dt; -1/2 R_m[a]x J_r(w dt/2) dt^2; -1/4 R_m[a]x J_r(w dt/2) dt^3],
@@ -43,6 +48,9 @@ struct Preintegrated {
   Eigen::Matrix3d d_dv_d_ba = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d d_dp_d_bg = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d d_dp_d_ba = Eigen::Matrix3d::Zero();
+  // Per-axis accelerometer scale correction (column k: d/dt_k at T = I, header comment).
+  Eigen::Matrix3d d_dv_d_sa = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d d_dp_d_sa = Eigen::Matrix3d::Zero();
   Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();  // [dphi, dv, dp]
   // Body angular rate (bias-corrected) interpolated at the window ends, IMU frame.
   Eigen::Vector3d omega_i_radps = Eigen::Vector3d::Zero();
@@ -81,6 +89,7 @@ Preintegrated preintegrate(const std::vector<ImuSample>& samples, int64_t t_i_ns
 //   d_dR_d_bg = dR_b^T d_dR_d_bg_a + d_dR_d_bg_b,
 //   d_dv_d_bg = d_dv_d_bg_a - dR_a [dv_b]x d_dR_d_bg_a + dR_a d_dv_d_bg_b,   d_dv_d_ba = d_dv_d_ba_a + dR_a d_dv_d_ba_b,
 //   d_dp_d_bg = d_dp_d_bg_a + d_dv_d_bg_a dt_b - dR_a [dp_b]x d_dR_d_bg_a + dR_a d_dp_d_bg_b (ba alike, no [.]x term);
+//   d_dv_d_sa, d_dp_d_sa as d_dv_d_ba, d_dp_d_ba (the accelerometer scale enters like its bias);
 //   eta = F eta_a + G eta_b with independent noise, so Sigma = F Sigma_a F^T + G Sigma_b G^T,
 //   F = [dR_b^T 0 0; -dR_a [dv_b]x I 0; -dR_a [dp_b]x I dt_b I],  G = diag(I, dR_a, dR_a).
 // Invalid when either part is. Matches preintegrate() over [t_i, t_j] exactly when t_k is a sample

@@ -1,6 +1,7 @@
 #include "camimu/pipeline/calibrate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -74,6 +75,7 @@ void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
                        (s.fix_accel_bias ? "accel_bias " : "") + (s.fix_gravity ? "gravity " : "");
   r.options["joint_refinement"] = s.joint_refinement ? "true" : "false";
   r.options["step2_interval_s"] = s.step2_interval_s < 0 ? "auto" : fmt(s.step2_interval_s);
+  r.options["imu_intrinsics"] = c.imu_intrinsics;
 }
 
 // Step 2's residuals (raw, per interval, from calib) as the result's summary: before (after the
@@ -293,6 +295,9 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     r.accel_bias_mps2 = s2->state.accel_bias_mps2;
     r.gravity_world_mps2 = s2->state.gravity_world_mps2;
     r.scale = s2->state.scale;
+    r.imu_intrinsics.accel_scale_estimated = step2_options.estimate_accel_scale;
+    r.imu_intrinsics.accel_scale_correction = s2->state.accel_scale;
+    r.imu_intrinsics.model = step2_options.any_accel_scale() ? "scale" : "none";
     r.gravity_norm_linear_init_mps2 = s2->gravity_norm_linear_init_mps2;
     log::info("step 2: " + std::to_string(s2->summary.iterations) + " iterations, " + s2->summary.termination);
   }
@@ -372,6 +377,7 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   if (s2)
     for (const auto& [name, t] : s2->correlation_time) tau[name] = t;
   apply_correlation_times(tau, r);
+  if (r.sigma.accel_scale) r.imu_intrinsics.accel_scale_correction_sigma = r.sigma.accel_scale;
   if (s2) {
     add_errors_in_variables_bias(s2->interval, r);
     add_length_sensitivity(s2->interval, r);
@@ -558,20 +564,69 @@ bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
   return false;
 }
 
-CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
+// The accelerometer bias in the measurement model's convention. Step 2 estimates
+// a_true = diag(t_a) a_meas - c (calib/translation_residual.hpp); with measured = M true + b_a,
+// M = diag(1 / t_a) and b_a = c / t_a (the same numbers when t_a = 1), sigmas alike.
+void accel_bias_in_measurement_model(CalibrationResult& r) {
+  const Eigen::Vector3d& t = r.imu_intrinsics.accel_scale_correction;
+  if (t == Eigen::Vector3d::Ones()) return;
+  if (r.accel_bias_mps2) r.accel_bias_mps2 = r.accel_bias_mps2->cwiseQuotient(t);
+  if (r.sigma.accel_bias_mps2) r.sigma.accel_bias_mps2 = r.sigma.accel_bias_mps2->cwiseQuotient(t.cwiseAbs());
+}
+
+// --imu-intrinsics auto: the first pass estimates every axis of the accelerometer scale; an axis
+// the observability analysis does not call observable (its predicted 1-sigma above 10 times the
+// 0.1 % resolution, or confounded with other parameters: analysis/observability.hpp) is held at
+// 1 in a second pass. Returns the axes to hold (none when all are determined).
+std::array<bool, 3> accel_scale_axes_to_hold(const CalibrationResult& r) {
+  std::array<bool, 3> hold = {false, false, false};
+  for (const ParameterObservability& p : r.observability.parameters) {
+    if (parameter_group(p.name) != ParameterGroup::accel_scale) continue;
+    const int axis = p.name.back() - 'x';
+    if (axis >= 0 && axis < 3 && p.verdict != Verdict::observable) hold[static_cast<size_t>(axis)] = true;
+  }
+  return hold;
+}
+
+CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& configured) {
   const auto t_all = Clock::now();
+  CalibrateConfig config = configured;
+  const bool intrinsics = config.estimate_full && config.imu_intrinsics != "none";
+  config.solver.estimate_accel_scale = {intrinsics, intrinsics, intrinsics};
   Pass p = run_pass(imu, trajectory, config);
+  std::string note;
+  if (intrinsics && config.imu_intrinsics == "auto") {
+    const std::array<bool, 3> hold = accel_scale_axes_to_hold(p.r);
+    std::string held;
+    for (size_t k = 0; k < 3; ++k)
+      if (hold[k]) held += std::string(held.empty() ? "" : ", ") + "xyz"[k];
+    if (!held.empty()) {
+      for (size_t k = 0; k < 3; ++k) config.solver.estimate_accel_scale[k] = !hold[k];
+      note = "auto: accelerometer scale held at 1 on axis " + held +
+             " (the motion does not determine it to 1 %: observability.parameters)";
+      log::warn("imu intrinsics " + note + "; solving again");
+      p = run_pass(imu, trajectory, config);
+    } else {
+      note = "auto: accelerometer scale estimated on every axis (each determined to better than 1 %)";
+      log::info("imu intrinsics " + note);
+    }
+  }
+  auto finish = [&](CalibrationResult r) {
+    r.imu_intrinsics.mode = config.imu_intrinsics;
+    r.imu_intrinsics.note = note;
+    if (!note.empty() && note.find("held") != std::string::npos) r.warnings.push_back("imu_intrinsics: " + note);
+    accel_bias_in_measurement_model(r);
+    r.solver.time_s = seconds_since(t_all);
+    return r;
+  };
   if (!p.hold.empty()) {  // degenerate motion: the held pass decides (held_config above)
     const CalibrateConfig held = held_config(config, p);
     Pass h = run_pass(imu, trajectory, held);
     judge(imu, trajectory, held, h);
-    CalibrationResult r = merged_held_result(p, std::move(h.r));
-    r.solver.time_s = seconds_since(t_all);
-    return r;
+    return finish(merged_held_result(p, std::move(h.r)));
   }
   judge(imu, trajectory, config, p);
-  p.r.solver.time_s = seconds_since(t_all);
-  return std::move(p.r);
+  return finish(std::move(p.r));
 }
 
 std::string imu_sha256(const CalibrateConfig& config) {

@@ -105,12 +105,26 @@ void apply_topic(const YAML::Node& n, const std::string& src, const std::string&
   if (n["child_frame"]) t.child_frame = get<std::string>(n["child_frame"], src, pre + "child_frame");
 }
 
+// Empty when `v` is a valid imu.intrinsics value, else what is wrong with it.
+std::string imu_intrinsics_error(const std::string& v) {
+  if (v == "none" || v == "scale" || v == "auto") return "";
+  if (v == "scale-misalignment")
+    return "scale-misalignment is not implemented yet; use none, scale or auto (per-axis accelerometer scale)";
+  return "expected none, scale or auto; got '" + v + "'";
+}
+
 void apply_imu(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
   check_keys(n, src, "imu.",
              {"path", "format", "delimiter", "columns", "time_unit", "gyro_unit", "accel_unit",
               "gyro_noise_density_radps_sqrthz", "accel_noise_density_mps2_sqrthz", "max_gap_periods", "gyro", "accel",
-              "topic", "stamp"});
+              "topic", "stamp", "intrinsics"});
   apply_topic(n, src, "imu.", c.imu_format.topic);
+  if (n["intrinsics"]) {
+    const std::string v = get<std::string>(n["intrinsics"], src, "imu.intrinsics");
+    if (const std::string e = imu_intrinsics_error(v); !e.empty())
+      throw InputError(src, line_of(n["intrinsics"]), "imu.intrinsics", e);
+    c.imu_intrinsics = v;
+  }
   if (n["gyro"]) apply_imu_stream(n["gyro"], src, base, true, c);
   if (n["accel"]) apply_imu_stream(n["accel"], src, base, false, c);
   if (n["format"]) set_imu_format(get<std::string>(n["format"], src, "imu.format"), c, src, line_of(n["format"]));

@@ -45,6 +45,9 @@ struct CalibrateConfig {
   bool residuals_csv = true;
   std::optional<bool> timings;  // outputs.timings; unset: calibrate records them, batch does not
   bool allow_degenerate = false;
+  // imu.intrinsics / --imu-intrinsics: none | scale | auto (the default: estimate the per-axis
+  // accelerometer scale where the motion determines it, hold the rest at identity).
+  std::string imu_intrinsics = "auto";
   // On a refusal, rank the other readings of the files (pipeline/readings.hpp) to name the one
   // that fits. Off inside that ranking's own calibrations. Not a config key.
   bool diagnose_readings = true;

@@ -27,7 +27,10 @@ constexpr const char* kConventions =
     "#   sigma: 1-sigma from the solver's information matrix (rotation about the IMU-frame axes of\n"
     "#   the right perturbation R_imu_cam * Exp(d)), inflated by sqrt(variance_factor) when the\n"
     "#   residuals are larger than their assumed noise; null = not determined or not estimated.\n"
-    "#   Residual statistics are norms per camera interval: before = at the initial guess.\n";
+    "#   Residual statistics are norms per camera interval: before = at the initial guess.\n"
+    "#   imu_intrinsics: accel_measured = accel_matrix * accel_true + accel_bias_mps2 (gyro alike with\n"
+    "#   gyro_matrix); accel_matrix = diag(s), the per-axis scale (0.96 reads 4 % low), identity where\n"
+    "#   not estimated. camimu estimates the correction a_true = diag(1/s) (a_measured - accel_bias).\n";
 
 void vec(YAML::Emitter& e, const Eigen::Vector3d& v) {
   e << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
@@ -143,6 +146,46 @@ void emit_estimate(YAML::Emitter& e, const CalibrationResult& r) {
   opt_vec(e, r.gravity_world_mps2);
   e << YAML::Key << "scale" << YAML::Value << r.scale;
   e << YAML::Key << "scale_mode" << YAML::Value << r.scale_mode;
+}
+
+// IMU intrinsics (result.hpp ImuIntrinsics): the matrices of measured = M true + bias, with sigmas.
+void emit_imu_intrinsics(YAML::Emitter& e, const CalibrationResult& r) {
+  const CalibrationResult::ImuIntrinsics& in = r.imu_intrinsics;
+  const Eigen::Vector3d t = in.accel_scale_correction;
+  Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+  for (int k = 0; k < 3; ++k) M(k, k) = 1.0 / t(k);
+  auto mat3 = [&](const Eigen::Matrix3d& A) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (int i = 0; i < 3; ++i) {
+      e << YAML::Flow << YAML::BeginSeq;
+      for (int j = 0; j < 3; ++j) e << A(i, j);
+      e << YAML::EndSeq;
+    }
+    e << YAML::EndSeq;
+  };
+  e << YAML::Key << "imu_intrinsics" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "mode" << YAML::Value << in.mode;
+  e << YAML::Key << "model" << YAML::Value << in.model;
+  e << YAML::Key << "accel_matrix" << YAML::Value << YAML::Comment("accel_measured = accel_matrix * accel_true + bias");
+  mat3(M);
+  e << YAML::Key << "accel_matrix_sigma" << YAML::Value;
+  if (in.accel_scale_correction_sigma) {
+    // sigma(1 / t) = sigma(t) / t^2; 0 on the axes held at identity.
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    for (int k = 0; k < 3; ++k) S(k, k) = (*in.accel_scale_correction_sigma)(k) / (t(k) * t(k));
+    mat3(S);
+  } else {
+    e << YAML::Null;
+  }
+  e << YAML::Key << "accel_axes_estimated" << YAML::Value << YAML::Comment("per IMU axis: estimated or held at 1") << YAML::Flow << YAML::BeginSeq;
+  const char* axes[] = {"x", "y", "z"};
+  for (size_t k = 0; k < 3; ++k) e << (in.accel_scale_estimated[k] ? axes[k] : "held");
+  e << YAML::EndSeq;
+  e << YAML::Key << "gyro_matrix" << YAML::Value << YAML::Comment("not estimated: identity");
+  mat3(Eigen::Matrix3d::Identity());
+  e << YAML::Key << "gyro_matrix_sigma" << YAML::Value << YAML::Null;
+  if (!in.note.empty()) e << YAML::Key << "note" << YAML::Value << in.note;
+  e << YAML::EndMap;
 }
 
 // 1-sigma of every estimate (null where not determined) and the correlation times behind them.
@@ -432,6 +475,7 @@ std::string calibration_yaml(const CalibrationResult& r) {
   e << YAML::Key << "status" << YAML::Value << r.status;
   e << YAML::Key << "estimate" << YAML::Value << r.estimate;
   emit_estimate(e, r);
+  emit_imu_intrinsics(e, r);
   emit_sigma(e, r);
   emit_residuals(e, r);
   emit_observability(e, r);

@@ -66,8 +66,9 @@ ImuSeries generate_imu(const SimConfig& c, Truth& truth) {
 
     ImuSample sample;
     sample.t_ns = ic.start_ns + offset_ns;
-    sample.gyro_radps = clip(s.omega_imu_radps + b_g + sigma_g * n_g, ic.gyro_saturation_radps);
-    sample.accel_mps2 = clip(s.specific_force_imu_mps2 + b_a + sigma_a * n_a, ic.accel_saturation_mps2);
+    sample.gyro_radps = clip(ic.gyro_matrix * s.omega_imu_radps + b_g + sigma_g * n_g, ic.gyro_saturation_radps);
+    sample.accel_mps2 =
+        clip(ic.accel_matrix * s.specific_force_imu_mps2 + b_a + sigma_a * n_a, ic.accel_saturation_mps2);
     sum_b_g += b_g;
     sum_b_a += b_a;
     if (walk_g > 0.0) b_g += walk_g * normal3(walk_rng, w01);

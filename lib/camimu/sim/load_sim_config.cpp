@@ -51,6 +51,19 @@ class Reader {
     return Eigen::Vector3d(scalar<double>(n[0], key), scalar<double>(n[1], key), scalar<double>(n[2], key));
   }
 
+  // A 3x3 nested list, or a list of 3 numbers for a diagonal matrix.
+  Eigen::Matrix3d mat3_or_diagonal(const YAML::Node& n, const std::string& key) const {
+    const std::string expected = "expected a 3x3 nested list or a list of 3 numbers (the diagonal)";
+    if (!n.IsSequence() || n.size() != 3) fail(n, key, expected);
+    if (n[0].IsScalar()) return vec3(n, key).asDiagonal();
+    Eigen::Matrix3d m;
+    for (int r = 0; r < 3; ++r) {
+      if (!n[r].IsSequence() || n[r].size() != 3) fail(n[r], key, expected);
+      for (int c = 0; c < 3; ++c) m(r, c) = scalar<double>(n[r][c], key);
+    }
+    return m;
+  }
+
   Eigen::Matrix4d mat4(const YAML::Node& n, const std::string& key) const {
     if (!n.IsSequence() || n.size() != 4) fail(n, key, "expected a 4x4 nested list");
     Eigen::Matrix4d m;
@@ -116,6 +129,8 @@ void read_imu(const Reader& r, const YAML::Node& n, ImuSimConfig& c) {
   h["start_ns"] = [&](const YAML::Node& v) { c.start_ns = r.scalar<int64_t>(v, "imu.start_ns"); };
   h["gyro_bias_radps"] = [&](const YAML::Node& v) { c.gyro_bias_radps = r.vec3(v, "imu.gyro_bias_radps"); };
   h["accel_bias_mps2"] = [&](const YAML::Node& v) { c.accel_bias_mps2 = r.vec3(v, "imu.accel_bias_mps2"); };
+  h["accel_matrix"] = [&](const YAML::Node& v) { c.accel_matrix = r.mat3_or_diagonal(v, "imu.accel_matrix"); };
+  h["gyro_matrix"] = [&](const YAML::Node& v) { c.gyro_matrix = r.mat3_or_diagonal(v, "imu.gyro_matrix"); };
   h["gaps"] = [&](const YAML::Node& v) {
     if (!v.IsSequence()) r.fail(v, "imu.gaps", "expected a list of {start_s, duration_s}");
     c.gaps.clear();

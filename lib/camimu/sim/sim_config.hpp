@@ -50,6 +50,10 @@ struct ImuSimConfig {
   double accel_random_walk_mps3_sqrthz = 0.0;
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d(0.0012, -0.0021, 0.0008);
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d(0.02, -0.015, 0.03);
+  // IMU intrinsics: measured = M * true + bias + noise (M = diag(scale) (I + misalignment), the
+  // Kalibr scale-misalignment convention; identity = a calibrated IMU).
+  Eigen::Matrix3d gyro_matrix = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d accel_matrix = Eigen::Matrix3d::Identity();
   double gyro_saturation_radps = 0.0;  // per-axis clip; 0 = off
   double accel_saturation_mps2 = 0.0;  // per-axis clip; 0 = off
   std::vector<ImuGapSpec> gaps;

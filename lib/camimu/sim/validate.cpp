@@ -30,6 +30,12 @@ void validate(const SimConfig& c, const std::string& src) {
   require(c.imu.accel_saturation_mps2 >= 0.0, src, "imu.accel_saturation_mps2", "must be >= 0 (0 = off)");
   require(finite(c.imu.gyro_bias_radps), src, "imu.gyro_bias_radps", "must be finite");
   require(finite(c.imu.accel_bias_mps2), src, "imu.accel_bias_mps2", "must be finite");
+  // IMU intrinsics: within 20 % of identity (consumer IMUs: a few % scale, < 1 deg misalignment);
+  // anything further is a unit or axis error, not an intrinsic.
+  for (const auto& [M, key] : {std::pair<const Eigen::Matrix3d&, const char*>{c.imu.gyro_matrix, "imu.gyro_matrix"},
+                               std::pair<const Eigen::Matrix3d&, const char*>{c.imu.accel_matrix, "imu.accel_matrix"}})
+    require(M.allFinite() && (M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 0.2, src, key,
+            "must be finite and within 0.2 of identity in every entry");
   for (const auto& g : c.imu.gaps) {
     require(g.start_s >= 0.0 && g.duration_s > 0.0 && g.start_s + g.duration_s <= c.duration_s, src, "imu.gaps",
             "each gap needs start_s >= 0, duration_s > 0 and to end within duration_s");

@@ -98,6 +98,17 @@ void write_truth(const SimDataset& d, const SimConfig& c, const std::string& pat
   w.str("\ngravity_world_mps2: ");
   vec(w, t.gravity_world_mps2);
   w.str("\nscale: ").yaml_num(t.scale);
+  // measured = matrix * true + bias (calibration.yaml's imu_intrinsics convention).
+  w.str("\nimu_intrinsics:");
+  for (const auto& [key, M] : {std::pair<const char*, const Eigen::Matrix3d&>{"accel_matrix", c.imu.accel_matrix},
+                               std::pair<const char*, const Eigen::Matrix3d&>{"gyro_matrix", c.imu.gyro_matrix}}) {
+    w.str("\n  ").str(key).str(": [");
+    for (int r = 0; r < 3; ++r) {
+      if (r) w.str(", ");
+      vec(w, Eigen::Vector3d(M.row(r).transpose()));
+    }
+    w.str("]");
+  }
   w.str("\nsimulation:\n  preset: ").str(c.motion.preset);
   w.str("\n  seed: ").integer(static_cast<int64_t>(c.seed));
   w.str("\n  duration_s: ").yaml_num(c.duration_s);
