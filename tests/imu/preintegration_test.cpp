@@ -180,7 +180,7 @@ TEST(Preintegration, AccelScaleJacobiansMatchReintegration) {
       out << lie::log(p0.dR.transpose() * p.dR), p.dv, p.dp;
       return out;
     };
-    const Eigen::MatrixXd J = camimu::test::numeric_jacobian(f, camimu::test::AdditivePlus(), Vector3d::Ones(), 3);
+    const Eigen::MatrixXd J = camimu::test::numeric_jacobian(f, camimu::test::AdditivePlus(), Vector3d(Vector3d::Ones()), 3);
     using camimu::test::relative_error;
     const double ev = relative_error(p0.d_dv_d_sa, J.middleRows(3, 3)), ep = relative_error(p0.d_dp_d_sa, J.bottomRows(3));
     std::printf("[ info ] accel scale Jacobians [%.4f, %.4f]: rel err dv/sa %.1e dp/sa %.1e\n", w.first, w.second, ev,

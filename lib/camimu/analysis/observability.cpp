@@ -271,8 +271,10 @@ void fill_sigmas(const ParameterVerdicts& pv, CalibrationResult& r) {
     for (size_t i : it->second) {
       const std::string& name = pv.per_dimension[i].name;
       const int axis = name.back() - 'x';
-      if (pv.per_dimension[i].verdict == Verdict::unobservable || axis < 0 || axis > 2) determined = false;
-      else sa(axis) = std::sqrt(pv.covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+      const double sigma = std::sqrt(pv.covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+      if (pv.per_dimension[i].verdict == Verdict::unobservable) determined = false;
+      else if (name == "accel_scale.all") sa.setConstant(sigma);  // one common factor
+      else if (axis >= 0 && axis <= 2) sa(axis) = sigma;
     }
     if (determined) r.sigma.accel_scale = sa;
   }

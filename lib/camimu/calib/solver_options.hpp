@@ -82,6 +82,9 @@ struct SolverOptions {
   // Per-axis accelerometer scale correction t_a (a_true = diag(t_a) a_meas - b, see
   // calib/translation_residual.hpp): which axes step 2 estimates; the others stay at 1.
   std::array<bool, 3> estimate_accel_scale = {false, false, false};
+  // One common factor for the estimated axes (t_a = t (1, 1, 1)): the part a phone's motion
+  // determines through |g| when the per-axis factors are not.
+  bool accel_scale_isotropic = false;
   bool any_accel_scale() const { return estimate_accel_scale[0] || estimate_accel_scale[1] || estimate_accel_scale[2]; }
 
   // Unobservable directions held at prior values (set by the pipeline after the observability

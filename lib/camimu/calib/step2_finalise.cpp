@@ -28,7 +28,8 @@ std::vector<GlobalBlock> step2_global_blocks(Step2Solve& s) {
     global.push_back({s.ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
   if (options.any_accel_scale()) {
     GlobalBlock b{s.ta.data(), {}};
-    for (size_t k = 0; k < 3; ++k)
+    if (options.accel_scale_isotropic) b.names.push_back("accel_scale.all");
+    else for (size_t k = 0; k < 3; ++k)
       if (options.estimate_accel_scale[k]) b.names.push_back(std::string("accel_scale.") + "xyz"[k]);
     global.push_back(b);
   }
@@ -68,7 +69,8 @@ void correlation_times(const Step2Solve& s, const ScoreSeries& translation_score
   const std::map<std::string, double> t = translation_scores.correlation_times(own);
   for (size_t k = 0; k < 7; ++k) out.correlation_time[own[k]] = t.at(own[k]);
   for (size_t k = 10; k < own.size(); ++k)
-    if (s.options.estimate_accel_scale[k - 10]) out.correlation_time[own[k]] = t.at(own[k]);
+    if (s.options.estimate_accel_scale[k - 10] && !s.options.accel_scale_isotropic)
+      out.correlation_time[own[k]] = t.at(own[k]);
   out.correlation_time["gravity"] = std::max({t.at("gravity.u_x"), t.at("gravity.u_y"), t.at("gravity.u_z")});
   if (s.options.joint_refinement)
     for (const auto& [name, tau] :

@@ -16,6 +16,31 @@
 
 namespace camimu {
 
+namespace {
+// t_a moved along (1, 1, 1) only: Plus(t, d) = t + d (1, 1, 1), tangent size 1.
+class IsotropicManifold : public ceres::Manifold {
+ public:
+  int AmbientSize() const override { return 3; }
+  int TangentSize() const override { return 1; }
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
+    for (int k = 0; k < 3; ++k) x_plus_delta[k] = x[k] + delta[0];
+    return true;
+  }
+  bool PlusJacobian(const double*, double* jacobian) const override {
+    jacobian[0] = jacobian[1] = jacobian[2] = 1.0;
+    return true;
+  }
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override {
+    y_minus_x[0] = ((y[0] - x[0]) + (y[1] - x[1]) + (y[2] - x[2])) / 3.0;
+    return true;
+  }
+  bool MinusJacobian(const double*, double* jacobian) const override {
+    jacobian[0] = jacobian[1] = jacobian[2] = 1.0 / 3.0;
+    return true;
+  }
+};
+}  // namespace
+
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
@@ -88,7 +113,9 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
     std::vector<int> held;
     for (int k = 0; k < 3; ++k)
       if (!options.estimate_accel_scale[static_cast<size_t>(k)]) held.push_back(k);
-    if (!held.empty()) problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new ceres::SubsetManifold(3, held)));
+    if (options.accel_scale_isotropic) problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new IsotropicManifold));
+    else if (!held.empty())
+      problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new ceres::SubsetManifold(3, held)));
   }
   HoldBlocks hb;
   hb.p_imu_cam = s.p_bc.data();

@@ -574,18 +574,20 @@ void accel_bias_in_measurement_model(CalibrationResult& r) {
   if (r.sigma.accel_bias_mps2) r.sigma.accel_bias_mps2 = r.sigma.accel_bias_mps2->cwiseQuotient(t.cwiseAbs());
 }
 
-// --imu-intrinsics auto: the first pass estimates every axis of the accelerometer scale; an axis
-// the observability analysis does not call observable (its predicted 1-sigma above 10 times the
-// 0.1 % resolution, or confounded with other parameters: analysis/observability.hpp) is held at
-// 1 in a second pass. Returns the axes to hold (none when all are determined).
-std::array<bool, 3> accel_scale_axes_to_hold(const CalibrationResult& r) {
-  std::array<bool, 3> hold = {false, false, false};
+// --imu-intrinsics auto: the first pass estimates every axis of the accelerometer scale. When the
+// observability analysis does not call every axis observable (a predicted 1-sigma above 10 times
+// the 0.1 % resolution, or confounded with other parameters: analysis/observability.hpp), a
+// second pass estimates one common factor, the part the gravity norm alone determines (a phone
+// held mostly upright sees gravity along one axis); when that is not observable either, a third
+// pass holds the scale at 1. (Only the per-axis pass and the held pass run: see calibrate_data.)
+bool accel_scale_observable(const CalibrationResult& r) {
+  bool any = false;
   for (const ParameterObservability& p : r.observability.parameters) {
     if (parameter_group(p.name) != ParameterGroup::accel_scale) continue;
-    const int axis = p.name.back() - 'x';
-    if (axis >= 0 && axis < 3 && p.verdict != Verdict::observable) hold[static_cast<size_t>(axis)] = true;
+    any = true;
+    if (p.verdict != Verdict::observable) return false;
   }
-  return hold;
+  return any;
 }
 
 CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& configured) {
@@ -595,26 +597,24 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   config.solver.estimate_accel_scale = {intrinsics, intrinsics, intrinsics};
   Pass p = run_pass(imu, trajectory, config);
   std::string note;
-  if (intrinsics && config.imu_intrinsics == "auto") {
-    const std::array<bool, 3> hold = accel_scale_axes_to_hold(p.r);
-    std::string held;
-    for (size_t k = 0; k < 3; ++k)
-      if (hold[k]) held += std::string(held.empty() ? "" : ", ") + "xyz"[k];
-    if (!held.empty()) {
-      for (size_t k = 0; k < 3; ++k) config.solver.estimate_accel_scale[k] = !hold[k];
-      note = "auto: accelerometer scale held at 1 on axis " + held +
-             " (the motion does not determine it to 1 %: observability.parameters)";
-      log::warn("imu intrinsics " + note + "; solving again");
-      p = run_pass(imu, trajectory, config);
-    } else {
-      note = "auto: accelerometer scale estimated on every axis (each determined to better than 1 %)";
-      log::info("imu intrinsics " + note);
-    }
+  // A common factor (solver.accel_scale_isotropic) is not tried here: on the shared phones D1 and
+  // D5 it came out 1.1-1.5 % the wrong way (confounded with the accelerometer bias, normalised
+  // score 0.014-0.017) and moved the scale 1.9-2.6 % further from the truth with a small sigma.
+  if (intrinsics && config.imu_intrinsics == "auto" && !accel_scale_observable(p.r)) {
+    config.solver.estimate_accel_scale = {false, false, false};
+    note = "auto: accelerometer scale held at 1 (the motion does not determine every axis to 1 %)";
+    log::warn("imu intrinsics " + note);
+    p = run_pass(imu, trajectory, config);
+  } else if (intrinsics && config.imu_intrinsics == "auto") {
+    note = "auto: accelerometer scale estimated per axis (each determined to better than 1 %)";
+    log::info("imu intrinsics " + note);
   }
   auto finish = [&](CalibrationResult r) {
     r.imu_intrinsics.mode = config.imu_intrinsics;
     r.imu_intrinsics.note = note;
-    if (!note.empty() && note.find("held") != std::string::npos) r.warnings.push_back("imu_intrinsics: " + note);
+    if (config.solver.accel_scale_isotropic) r.imu_intrinsics.model = "scale (one factor for all axes)";
+    if (note.find("held") != std::string::npos || config.solver.accel_scale_isotropic)
+      r.warnings.push_back("imu_intrinsics: " + note);
     accel_bias_in_measurement_model(r);
     r.solver.time_s = seconds_since(t_all);
     return r;
