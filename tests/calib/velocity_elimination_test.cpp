@@ -24,12 +24,12 @@
 namespace {
 
 using camimu::CompressedCost;
-using camimu::GlobalJacobian;
+using GlobalJacobian = camimu::GlobalJacobian<camimu::kGlobalDimAccelScale>;
 using camimu::Step2Blocks;
 using camimu::TranslationCost;
 using camimu::TranslationInterval;
 using camimu::TranslationState;
-using camimu::VelocityElimination;
+using VelocityElimination = camimu::VelocityElimination<camimu::kGlobalDimAccelScale>;
 using Eigen::Matrix3d;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
@@ -151,8 +151,8 @@ TEST(VelocityElimination, VelocitiesAreTheLeastSquaresSolution) {
   for (bool free_scale : {false, true}) {
     Chain c = make_chain(rng, 15, 0.05, free_scale);
     Globals g = c.truth;
-    Eigen::VectorXd d = Eigen::VectorXd::Zero(camimu::kGlobalDim);
-    for (int i = 0; i < camimu::kGlobalDim; ++i) d(i) = 0.02 * std::normal_distribution<double>(0, 1)(rng);
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(camimu::kGlobalDimAccelScale);
+    for (int i = 0; i < camimu::kGlobalDimAccelScale; ++i) d(i) = 0.02 * std::normal_distribution<double>(0, 1)(rng);
     g.plus(d);
     const size_t n = c.iv.size();
     Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6 * n, 3 * (n + 1));
@@ -238,14 +238,14 @@ TEST(VelocityElimination, TotalJacobianMatchesCentralDifferences) {
         Chain c = make_chain(rng, 12, noise, free_scale);
         Globals g = c.truth;
         if (noise > 0.1) {
-          Eigen::VectorXd d(camimu::kGlobalDim);
-          for (int i = 0; i < camimu::kGlobalDim; ++i) d(i) = 0.05 * std::normal_distribution<double>(0, 1)(rng);
+          Eigen::VectorXd d(camimu::kGlobalDimAccelScale);
+          for (int i = 0; i < camimu::kGlobalDimAccelScale; ++i) d(i) = 0.05 * std::normal_distribution<double>(0, 1)(rng);
           g.plus(d);
         }
         std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
         VelocityElimination e(c.iv, c.pose_i, c.pose_j, g.blocks(), &v, nullptr);
         e.evaluate(true);
-        Eigen::MatrixXd J(6 * c.iv.size(), camimu::kGlobalDim);
+        Eigen::MatrixXd J(6 * c.iv.size(), camimu::kGlobalDimAccelScale);
         for (size_t k = 0; k < c.iv.size(); ++k) J.middleRows<6>(6 * k) = e.jacobian(k);
         auto f = [&](const Globals& x) { return stacked_residuals(c, x, nullptr); };
         auto plus = [](const Globals& x, const Eigen::VectorXd& d) {
@@ -253,7 +253,7 @@ TEST(VelocityElimination, TotalJacobianMatchesCentralDifferences) {
           y.plus(d);
           return y;
         };
-        const Eigen::MatrixXd Jn = camimu::test::numeric_jacobian(f, plus, g, camimu::kGlobalDim);
+        const Eigen::MatrixXd Jn = camimu::test::numeric_jacobian(f, plus, g, camimu::kGlobalDimAccelScale);
         const double err = camimu::test::relative_error(J, Jn);
         EXPECT_LT(err, 1e-6) << "free_scale " << free_scale << " noise " << noise;
         worst = std::max(worst, err);
@@ -279,7 +279,7 @@ TEST(VelocityElimination, RobustVelocitiesAreStationaryAndTheGradientIsExact) {
   size_t outliers = 0;
   std::vector<Vector3d> stationarity(c.iv.size() + 1, Vector3d::Zero());
   double term_scale = 0;
-  Eigen::VectorXd grad = Eigen::VectorXd::Zero(camimu::kGlobalDim);
+  Eigen::VectorXd grad = Eigen::VectorXd::Zero(camimu::kGlobalDimAccelScale);
   for (size_t k = 0; k < c.iv.size(); ++k) {
     TranslationState x = g.state();
     x.v_i = v[k];
@@ -312,7 +312,7 @@ TEST(VelocityElimination, RobustVelocitiesAreStationaryAndTheGradientIsExact) {
     y.plus(d);
     return y;
   };
-  const Eigen::MatrixXd gn = camimu::test::numeric_jacobian(F, plus, g, camimu::kGlobalDim, 1e-4);
+  const Eigen::MatrixXd gn = camimu::test::numeric_jacobian(F, plus, g, camimu::kGlobalDimAccelScale, 1e-4);
   EXPECT_LT(camimu::test::relative_error(Eigen::MatrixXd(grad.transpose()), gn), 1e-3);
 }
 
@@ -325,8 +325,8 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
   for (bool robust : {false, true}) {
     Chain c = make_chain(rng, 60, 0.05, false);
     Globals start = c.truth;
-    Eigen::VectorXd d(camimu::kGlobalDim);
-    for (int i = 0; i < camimu::kGlobalDim; ++i) d(i) = 0.01 * std::normal_distribution<double>(0, 1)(rng);
+    Eigen::VectorXd d(camimu::kGlobalDimAccelScale);
+    for (int i = 0; i < camimu::kGlobalDimAccelScale; ++i) d(i) = 0.01 * std::normal_distribution<double>(0, 1)(rng);
     start.plus(d);
     camimu::RightQuaternionManifold qm;
     ceres::SphereManifold<3> sphere;
@@ -364,7 +364,7 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
       po.evaluation_callback = &e;
       ceres::Problem problem(po);
       // All intervals as one compressed block (the loss is applied inside the sums).
-      problem.AddResidualBlock(new CompressedCost<camimu::kGlobalDim>(&e.normal_equations(), {4, 3, 3, 1, 3, 3, 3}),
+      problem.AddResidualBlock(new CompressedCost<camimu::kGlobalDimAccelScale>(&e.normal_equations(), {4, 3, 3, 1, 3, 3, 3}),
                                nullptr, reduced.q, reduced.bg, reduced.u, reduced.ls, reduced.p, reduced.ba,
                                reduced.ta);
       problem.SetManifold(reduced.q, &qm);
@@ -412,6 +412,39 @@ TEST(VelocityElimination, TwoThreadsGiveIdenticalResults) {
   EXPECT_EQ(e1.normal_equations().H, e2.normal_equations().H);
   EXPECT_EQ(e1.normal_equations().g, e2.normal_equations().g);
   EXPECT_EQ(e1.normal_equations().F, e2.normal_equations().F);
+}
+
+}  // namespace
+
+namespace {
+
+// Without the accelerometer scale the elimination runs on 16 columns (velocity_elimination.hpp):
+// its residuals, velocities, Jacobians and sums are the first 16 columns of the 19-column one at
+// the same point (the velocity solve and the chain rule do not mix columns), here with t_a != 1
+// held (its residual effect is kept) and a robust loss, so a column shift or a dropped term fails.
+TEST(VelocityElimination, SixteenColumnsAreTheNineteenWithoutTheAccelScale) {
+  std::mt19937_64 rng(29);
+  ceres::HuberLoss loss(1.0);
+  Chain c = make_chain(rng, 40, 0.3, true);
+  Globals g = c.truth;
+  g.ta[0] = 1.02;
+  g.ta[2] = 0.97;
+  std::vector<Vector3d> v19(c.iv.size() + 1, Vector3d::Zero()), v16 = v19;
+  VelocityElimination e19(c.iv, c.pose_i, c.pose_j, g.blocks(), &v19, &loss);
+  camimu::VelocityElimination<camimu::kGlobalDim> e16(c.iv, c.pose_i, c.pose_j, g.blocks(), &v16, &loss);
+  e19.evaluate(true);
+  e16.evaluate(true);
+  EXPECT_EQ(e16.columns(), 16);
+  for (size_t k = 0; k < c.iv.size(); ++k) {
+    EXPECT_LT((e19.residual(k) - e16.residual(k)).norm(), 1e-12 * (1 + e19.residual(k).norm()));
+    EXPECT_LT((e19.jacobian(k).leftCols<16>() - e16.jacobian(k)).norm(), 1e-10 * (1 + e19.jacobian(k).norm()));
+  }
+  for (size_t f = 0; f < v16.size(); ++f) EXPECT_LT((v19[f] - v16[f]).norm(), 1e-10);
+  const auto& n19 = e19.normal_equations();
+  const auto& n16 = e16.normal_equations();
+  EXPECT_LT((n19.H.topLeftCorner<16, 16>() - n16.H).norm(), 1e-9 * n19.H.norm());
+  EXPECT_LT((n19.g.head<16>() - n16.g).norm(), 1e-9 * (1 + n19.g.norm()));
+  EXPECT_NEAR(n19.F, n16.F, 1e-12 * n19.F);
 }
 
 }  // namespace

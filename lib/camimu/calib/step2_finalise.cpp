@@ -50,7 +50,7 @@ Information information_of(Step2Solve& s, const std::vector<GlobalBlock>& global
   if (scores)  // the evaluation above left the reduced residuals and Jacobians in the elimination
     for (size_t k = 0; k < intervals.size(); ++k)
       if ((set.pose_i[k] - set.pose_i.front()) % s.stride == 0)
-        scores->add(reduced->elimination->jacobian(k), reduced->elimination->residual(k),
+        scores->add(reduced->elimination->jacobian_dynamic(k), reduced->elimination->residual(k),
                     s.options.loss_scale * std::sqrt(2.0) / std::sqrt(static_cast<double>(s.chains)));
   return info;
 }
@@ -62,10 +62,10 @@ namespace {
 // rows' for rotation, gyro bias and offset (joint refinement only).
 void correlation_times(const Step2Solve& s, const ScoreSeries& translation_scores, Step2Result& out) {
   // Rotation and gyro bias come from the rotation rows below: their translation-row taus are not computed.
-  const std::vector<std::string> own = {
-      "translation_m.x",   "translation_m.y", "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y",
-      "accel_bias_mps2.z", "log_scale",       "gravity.u_x",     "gravity.u_y",       "gravity.u_z",
-      "accel_scale.x",     "accel_scale.y",   "accel_scale.z"};
+  std::vector<std::string> own = {"translation_m.x",   "translation_m.y", "translation_m.z", "accel_bias_mps2.x",
+                                  "accel_bias_mps2.y", "accel_bias_mps2.z", "log_scale",     "gravity.u_x",
+                                  "gravity.u_y",       "gravity.u_z"};
+  if (s.options.any_accel_scale()) own.insert(own.end(), {"accel_scale.x", "accel_scale.y", "accel_scale.z"});
   const std::map<std::string, double> t = translation_scores.correlation_times(own);
   for (size_t k = 0; k < 7; ++k) out.correlation_time[own[k]] = t.at(own[k]);
   for (size_t k = 10; k < own.size(); ++k)
@@ -121,8 +121,9 @@ void finalise_step2(Step2Solve& s, Step2Result& out) {
   translation_scores.names = {"rotation.x",      "rotation.y",        "rotation.z",        "gyro_bias.x",
                               "gyro_bias.y",     "gyro_bias.z",       "gravity.u_x",       "gravity.u_y",
                               "gravity.u_z",     "log_scale",         "translation_m.x",   "translation_m.y",
-                              "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z",
-                              "accel_scale.x",   "accel_scale.y",     "accel_scale.z"};
+                              "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"};
+  if (s.options.any_accel_scale())  // the columns exist only then (velocity_elimination.hpp)
+    for (const char* n : {"accel_scale.x", "accel_scale.y", "accel_scale.z"}) translation_scores.names.push_back(n);
   out.information = information_of(s, global, s.iv, s.v, &translation_scores);
   correlation_times(s, translation_scores, out);
   s.clock.lap("information");

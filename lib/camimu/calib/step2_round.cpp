@@ -59,6 +59,7 @@ void step2_residual_vectors(const Step2Solve& s, std::vector<Vector3d>& rv, std:
   s0.log_scale = s.log_scale[0];
   s0.p_imu_cam_m = s.p_bc;
   s0.accel_bias_mps2 = s.ba;
+  s0.accel_scale = s.ta;
   parallel_chunks(iv.size(), useful_threads(s.options.num_threads, iv.size()), [&](size_t, size_t begin, size_t end) {
     TranslationState st = s0;
     for (size_t k = begin; k < end; ++k) {
@@ -82,8 +83,21 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   double* off = s.off;
   auto r = std::make_unique<Step2Problem>();
   ceres::LossFunction* loss = r->costs.keep(s.robust ? make_loss(options, 6) : nullptr);
-  r->elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, set.pose_j, s.blocks(), velocities,
-                                                         loss, options.num_threads);
+  // The accelerometer scale gets columns (and a parameter block) only when it is estimated.
+  const bool with_ta = options.any_accel_scale();
+  const NormalEquations<kGlobalDim>* sums16 = nullptr;
+  const NormalEquations<kGlobalDimAccelScale>* sums19 = nullptr;
+  if (with_ta) {
+    auto e = std::make_unique<VelocityElimination<kGlobalDimAccelScale>>(intervals, set.pose_i, set.pose_j, s.blocks(),
+                                                                         velocities, loss, options.num_threads);
+    sums19 = &e->normal_equations();
+    r->elimination = std::move(e);
+  } else {
+    auto e = std::make_unique<VelocityElimination<kGlobalDim>>(intervals, set.pose_i, set.pose_j, s.blocks(),
+                                                               velocities, loss, options.num_threads);
+    sums16 = &e->normal_equations();
+    r->elimination = std::move(e);
+  }
   std::vector<ceres::EvaluationCallback*> callbacks = {r->elimination.get()};
   if (joint) {
     r->rotation = std::make_unique<RotationNormalEquations>(
@@ -93,9 +107,13 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   r->callbacks = std::make_unique<EvaluationCallbacks>(callbacks);
   r->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(r->callbacks.get()));
   ceres::Problem& problem = *r->problem;
-  problem.AddResidualBlock(r->costs.make<CompressedCost<kGlobalDim>>(&r->elimination->normal_equations(),
-                                                                     std::vector<int>{4, 3, 3, 1, 3, 3, 3}),
-                           nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data(), s.ta.data());
+  if (with_ta)
+    problem.AddResidualBlock(
+        r->costs.make<CompressedCost<kGlobalDimAccelScale>>(sums19, std::vector<int>{4, 3, 3, 1, 3, 3, 3}), nullptr, q,
+        bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data(), s.ta.data());
+  else
+    problem.AddResidualBlock(r->costs.make<CompressedCost<kGlobalDim>>(sums16, std::vector<int>{4, 3, 3, 1, 3, 3}),
+                             nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data());
   if (joint) add_rotation_block(problem, r->costs, *r->rotation, q, bg, off, &s.q_manifold, options);
   problem.SetManifold(q, &s.q_manifold);
   problem.SetManifold(s.u.data(), &s.sphere);
@@ -105,11 +123,9 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   if (options.fix_translation) problem.SetParameterBlockConstant(s.p_bc.data());
   if (options.fix_accel_bias) problem.SetParameterBlockConstant(s.ba.data());
   if (options.fix_gravity) problem.SetParameterBlockConstant(s.u.data());
-  // Accelerometer scale: constant unless some axis is estimated; the held axes of a partly
-  // estimated one stay at 1 through a subset manifold.
-  if (!options.any_accel_scale()) {
-    problem.SetParameterBlockConstant(s.ta.data());
-  } else {
+  // Accelerometer scale (a block only when estimated): the held axes of a partly estimated one
+  // stay at 1 through a subset manifold, a common factor moves all three alike.
+  if (with_ta) {
     std::vector<int> held;
     for (int k = 0; k < 3; ++k)
       if (!options.estimate_accel_scale[static_cast<size_t>(k)]) held.push_back(k);

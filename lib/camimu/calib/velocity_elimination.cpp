@@ -14,7 +14,8 @@ using Eigen::Quaterniond;
 using Eigen::Vector3d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
-VelocityElimination::VelocityElimination(const std::vector<TranslationInterval>& intervals,
+template <int N>
+VelocityElimination<N>::VelocityElimination(const std::vector<TranslationInterval>& intervals,
                                          const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
                                          Step2Blocks blocks, std::vector<Vector3d>* velocities,
                                          const ceres::LossFunction* loss, int threads)
@@ -53,7 +54,8 @@ VelocityElimination::VelocityElimination(const std::vector<TranslationInterval>&
     if (used[f]) used_poses_.push_back(f);
 }
 
-TranslationState VelocityElimination::state(size_t k) const {
+template <int N>
+TranslationState VelocityElimination<N>::state(size_t k) const {
   TranslationState x;
   const double* q = blocks_.q_imu_cam;
   x.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]);
@@ -96,7 +98,8 @@ void chain_solve(const std::vector<size_t>& used, const std::vector<long>& prev,
 
 }  // namespace
 
-void VelocityElimination::update_weights(bool newton) {
+template <int N>
+void VelocityElimination<N>::update_weights(bool newton) {
   // W_k = rho' I + c_k e e^T: the Hessian of rho(|e|^2) / 2 in e (c_k = 2 rho''), its negative
   // curvature clipped to keep W_k positive definite (Huber's outlier branch is flat along e).
   for (size_t k = 0; k < intervals_.size(); ++k) {
@@ -111,7 +114,8 @@ void VelocityElimination::update_weights(bool newton) {
   }
 }
 
-void VelocityElimination::factor() {
+template <int N>
+void VelocityElimination<N>::factor() {
   // N = sum_k [A_k B_k]^T W_k [A_k B_k]: D_f from A^T W A (f = i) and B^T W B (f = j), C_k = A^T W B.
   for (size_t f : used_poses_) {
     Matrix3d D = Matrix3d::Zero();
@@ -130,7 +134,8 @@ void VelocityElimination::factor() {
   }
 }
 
-double VelocityElimination::robust_cost(const std::vector<Vec6>& de, double alpha) const {
+template <int N>
+double VelocityElimination<N>::robust_cost(const std::vector<Vec6>& de, double alpha) const {
   double c = 0;
   for (size_t k = 0; k < residual_.size(); ++k) {
     const double s = (residual_[k] + alpha * de[k]).squaredNorm();
@@ -145,7 +150,8 @@ double VelocityElimination::robust_cost(const std::vector<Vec6>& de, double alph
   return c;
 }
 
-void VelocityElimination::velocity_step(std::vector<Vector3d>& dv, std::vector<Vec6>& de) const {
+template <int N>
+void VelocityElimination<N>::velocity_step(std::vector<Vector3d>& dv, std::vector<Vec6>& de) const {
   // Newton step  N dv = -sum_k rho'_k J_kf^T e_k  on sum_k rho(|e_k + A_k dv_i + B_k dv_j|^2);
   // without a loss (W = I) it is the exact least-squares solution because e is linear in v.
   dv.assign(S_inv_.size(), Vector3d::Zero());
@@ -158,12 +164,14 @@ void VelocityElimination::velocity_step(std::vector<Vector3d>& dv, std::vector<V
   for (size_t k = 0; k < intervals_.size(); ++k) de[k] = A_[k] * dv[pose_i_[k]] + B_[k] * dv[pose_j_[k]];
 }
 
-void VelocityElimination::apply_step(const std::vector<Vector3d>& dv, const std::vector<Vec6>& de, double alpha) {
+template <int N>
+void VelocityElimination<N>::apply_step(const std::vector<Vector3d>& dv, const std::vector<Vec6>& de, double alpha) {
   for (size_t f : used_poses_) (*v_)[f] += alpha * dv[f];
   for (size_t k = 0; k < residual_.size(); ++k) residual_[k] += alpha * de[k];
 }
 
-void VelocityElimination::solve_velocities() {
+template <int N>
+void VelocityElimination<N>::solve_velocities() {
   std::vector<Vector3d> dv;
   std::vector<Vec6> de;
   if (!loss_) {  // W = I: one exact step, and N stays valid at v* (it does not depend on v)
@@ -202,7 +210,8 @@ void VelocityElimination::solve_velocities() {
   factor();
 }
 
-void VelocityElimination::evaluate(bool with_jacobians) {
+template <int N>
+void VelocityElimination<N>::evaluate(bool with_jacobians) {
   const size_t n = intervals_.size();
   const int threads = useful_threads(threads_, n);
   if (!have_residuals_) {
@@ -216,8 +225,8 @@ void VelocityElimination::evaluate(bool with_jacobians) {
       }
     });
     solve_velocities();
-    sums_ = sum_normal_equations<kGlobalDim>(
-        n, threads_, [&](NormalEquations<kGlobalDim>& ne, size_t k) { ne.add_cost<6>(residual_[k], loss_); });
+    sums_ = sum_normal_equations<N>(
+        n, threads_, [&](NormalEquations<N>& ne, size_t k) { ne.template add_cost<6>(residual_[k], loss_); });
     have_residuals_ = true;
   }
   if (!with_jacobians || have_jacobians_) return;
@@ -228,14 +237,14 @@ void VelocityElimination::evaluate(bool with_jacobians) {
     for (size_t k = begin; k < end; ++k) {
       const TranslationLinearisation t = linearise_translation(intervals_[k], state(k), TranslationJacobians::all);
       residual_[k] = t.residual;  // same value as after the velocity step, recomputed at v*
-      GlobalJacobian& J = jacobian_[k];
-      J.middleCols<3>(kColPhi) = t.d_r_d_phi;
-      J.middleCols<3>(kColBg) = t.d_r_d_bg;
-      J.middleCols<3>(kColU) = t.d_r_d_u;
+      GlobalJacobian<N>& J = jacobian_[k];
+      J.template middleCols<3>(kColPhi) = t.d_r_d_phi;
+      J.template middleCols<3>(kColBg) = t.d_r_d_bg;
+      J.template middleCols<3>(kColU) = t.d_r_d_u;
       J.col(kColSigma) = t.d_r_d_sigma;
-      J.middleCols<3>(kColP) = t.d_r_d_p;
-      J.middleCols<3>(kColBa) = t.d_r_d_ba;
-      J.middleCols<3>(kColTa) = t.d_r_d_ta;
+      J.template middleCols<3>(kColP) = t.d_r_d_p;
+      J.template middleCols<3>(kColBa) = t.d_r_d_ba;
+      if constexpr (N == kGlobalDimAccelScale) J.template middleCols<3>(kColTa) = t.d_r_d_ta;
     }
   });
   // Right-hand side per frame, gathered from its two intervals (in parallel over frames):
@@ -243,25 +252,25 @@ void VelocityElimination::evaluate(bool with_jacobians) {
   // its first frame (A side) or its second (B side).
   auto contribution = [&](size_t k, bool a_side) {
     const TranslationInterval& m = intervals_[k];
-    const GlobalJacobian& J = jacobian_[k];
+    const GlobalJacobian<N>& J = jacobian_[k];
     const double w = weights_[k];
-    const Eigen::Matrix<double, 6, kGlobalDim> WJ =
+    const Eigen::Matrix<double, 6, N> WJ =
         w * J + curvature_[k] * residual_[k] * (residual_[k].transpose() * J);  // W_k J
     const Vec6 Lte = m.sqrt_information.transpose() * residual_[k];
     const double inv_s = m.position_per_scale ? std::exp(-blocks_.log_scale[0]) : 1.0;
     const Vector3d z_v = Lte.head<3>(), z_p = inv_s * Lte.tail<3>();
-    Eigen::Matrix<double, 3, kGlobalDim> c;
+    Eigen::Matrix<double, 3, N> c;
     if (a_side) {
       c = A_[k].transpose() * WJ;
-      c.middleCols<3>(kColPhi) -= w * m.R_world_cam_i * lie::hat(R_imu_cam.transpose() * (z_v + m.dt_s * z_p));
+      c.template middleCols<3>(kColPhi) -= w * m.R_world_cam_i * lie::hat(R_imu_cam.transpose() * (z_v + m.dt_s * z_p));
       if (m.position_per_scale) c.col(kColSigma) += w * m.R_world_cam_i * R_imu_cam.transpose() * (m.dt_s * z_p);
     } else {
       c = B_[k].transpose() * WJ;
-      c.middleCols<3>(kColPhi) += w * m.R_world_cam_i * lie::hat(R_imu_cam.transpose() * z_v);
+      c.template middleCols<3>(kColPhi) += w * m.R_world_cam_i * lie::hat(R_imu_cam.transpose() * z_v);
     }
     return c;
   };
-  std::vector<Eigen::Matrix<double, 3, kGlobalDim>>& rhs = rhs_;  // kept: 40 MB on 1 h, page-faulted anew if freed
+  std::vector<Eigen::Matrix<double, 3, N>>& rhs = rhs_;  // kept: 40 MB on 1 h, page-faulted anew if freed
   rhs.resize(S_inv_.size());
   parallel_chunks(used_poses_.size(), threads, [&](size_t, size_t begin, size_t end) {
     for (size_t u = begin; u < end; ++u) {
@@ -271,18 +280,22 @@ void VelocityElimination::evaluate(bool with_jacobians) {
       if (prev_interval_[f] >= 0) rhs[f] -= contribution(static_cast<size_t>(prev_interval_[f]), false);
     }
   });
-  chain_solve<kGlobalDim>(used_poses_, prev_interval_, next_interval_, pose_i_, pose_j_, S_inv_, M_, rhs);
+  chain_solve<N>(used_poses_, prev_interval_, next_interval_, pose_i_, pose_j_, S_inv_, M_, rhs);
   parallel_chunks(n, threads, [&](size_t, size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) jacobian_[k] += A_[k] * rhs[pose_i_[k]] + B_[k] * rhs[pose_j_[k]];
   });
-  sums_ = sum_normal_equations<kGlobalDim>(
-      n, threads_, [&](NormalEquations<kGlobalDim>& ne, size_t k) { ne.add<6>(residual_[k], jacobian_[k], loss_); });
+  sums_ = sum_normal_equations<N>(
+      n, threads_, [&](NormalEquations<N>& ne, size_t k) { ne.template add<6>(residual_[k], jacobian_[k], loss_); });
   have_jacobians_ = true;
 }
 
-void VelocityElimination::PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) {
+template <int N>
+void VelocityElimination<N>::PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) {
   if (new_evaluation_point) have_residuals_ = have_jacobians_ = false;
   evaluate(evaluate_jacobians);
 }
+
+template class VelocityElimination<kGlobalDim>;
+template class VelocityElimination<kGlobalDimAccelScale>;
 
 }  // namespace camimu

@@ -1,5 +1,5 @@
 // Step 2 without per-frame velocities in the solver: the velocities are solved out exactly
-// (variable projection), so Ceres optimises only the ~16 global parameters with a dense solver
+// (variable projection), so Ceres optimises only the 16 (19 with the accelerometer scale) global parameters with a dense solver
 // and every iteration costs O(number of frames).
 //
 // The whitened step-2 residual of interval k (frame i -> j = i + 1, TranslationCost) is linear in
@@ -26,7 +26,7 @@
 // dv*/dtheta; the gradient sum_k w_k (de_k/dtheta)^T e_k stays exact (the dv* terms vanish by
 // stationarity), so the solver still converges to the joint robust minimum over theta and v.
 //
-// Ceres sees all intervals as one CompressedCost<kGlobalDim> block (compressed_cost.hpp):
+// Ceres sees all intervals as one CompressedCost<N> block (compressed_cost.hpp):
 // VelocityElimination (part of the problem's EvaluationCallback) computes the reduced residuals
 // and Jacobians at each new evaluation point and sums their robust normal equations.
 #pragma once
@@ -53,18 +53,37 @@ struct Step2Blocks {
                                   // depend on it through A_k, B_k, so no Golub-Pereyra term
 };
 
-// Column layout of the reduced Jacobian (quaternion in the tangent, gravity ambient).
-constexpr int kGlobalDim = 19;
+// Column layout of the reduced Jacobian (quaternion in the tangent, gravity ambient). The
+// accelerometer scale t_a takes columns 16-18 only when it is estimated: kGlobalDimAccelScale
+// columns then, kGlobalDim otherwise, so a solve without intrinsics pays nothing for them (the
+// per-interval products and the 3 x N chain solves grow with N^2 and N).
+constexpr int kGlobalDim = 16;
+constexpr int kGlobalDimAccelScale = 19;
 constexpr int kColPhi = 0, kColBg = 3, kColU = 6, kColSigma = 9, kColP = 10, kColBa = 13, kColTa = 16;
-using GlobalJacobian = Eigen::Matrix<double, 6, kGlobalDim>;
+template <int N>
+using GlobalJacobian = Eigen::Matrix<double, 6, N>;
 
-class VelocityElimination : public ceres::EvaluationCallback {
+// What step 2 reads back from either width (ceres::EvaluationCallback for the problem).
+class ReducedTranslation : public ceres::EvaluationCallback {
+ public:
+  virtual int columns() const = 0;
+  virtual const Eigen::Matrix<double, 6, 1>& residual(size_t k) const = 0;
+  virtual Eigen::MatrixXd jacobian_dynamic(size_t k) const = 0;  // 6 x columns()
+  // Velocity unknowns solved out (3 per pose that some interval touches).
+  virtual int num_velocity_parameters() const = 0;
+};
+
+template <int N>
+class VelocityElimination : public ReducedTranslation {
+  static_assert(N == kGlobalDim || N == kGlobalDimAccelScale, "16 or 19 global columns");
+
  public:
   // intervals[k] joins poses pose_i[k] and pose_j[k] (every pose starts and ends at most one
   // interval, so the poses form chains); `velocities` (one per pose, warm start
   // and result) is updated at every evaluation. `loss` (may be null) is the robust loss of each
   // interval (applied in the velocity solve and the sums). `threads` split the per-interval and per-frame
-  // loops (results identical for any count).
+  // loops (results identical for any count). With N = kGlobalDim, blocks.accel_scale is read
+  // (the residual uses it) but gets no column.
   VelocityElimination(const std::vector<TranslationInterval>& intervals, const std::vector<size_t>& pose_i,
                       const std::vector<size_t>& pose_j, Step2Blocks blocks, std::vector<Eigen::Vector3d>* velocities,
                       const ceres::LossFunction* loss, int threads = 1);
@@ -73,12 +92,13 @@ class VelocityElimination : public ceres::EvaluationCallback {
   // Evaluates at the current parameter values (what Ceres does before each evaluation).
   void evaluate(bool with_jacobians);
 
-  const Eigen::Matrix<double, 6, 1>& residual(size_t k) const { return residual_[k]; }
-  const GlobalJacobian& jacobian(size_t k) const { return jacobian_[k]; }
+  int columns() const override { return N; }
+  const Eigen::Matrix<double, 6, 1>& residual(size_t k) const override { return residual_[k]; }
+  const GlobalJacobian<N>& jacobian(size_t k) const { return jacobian_[k]; }
+  Eigen::MatrixXd jacobian_dynamic(size_t k) const override { return jacobian_[k]; }
   // Robust sums over all intervals (with Jacobians only after evaluate(true)).
-  const NormalEquations<kGlobalDim>& normal_equations() const { return sums_; }
-  // Velocity unknowns solved out (3 per pose that some interval touches).
-  int num_velocity_parameters() const { return 3 * static_cast<int>(used_poses_.size()); }
+  const NormalEquations<N>& normal_equations() const { return sums_; }
+  int num_velocity_parameters() const override { return 3 * static_cast<int>(used_poses_.size()); }
 
  private:
   TranslationState state(size_t k) const;
@@ -102,15 +122,18 @@ class VelocityElimination : public ceres::EvaluationCallback {
   // Per interval: whitened residual, velocity Jacobians, total global Jacobian.
   std::vector<Eigen::Matrix<double, 6, 1>> residual_;
   std::vector<Eigen::Matrix<double, 6, 3>> A_, B_;
-  std::vector<GlobalJacobian> jacobian_;
+  std::vector<GlobalJacobian<N>> jacobian_;
   // Per pose: block LDL^T of N along the chain (S^-1 and M = S_prev^-1 C), the intervals ending
   // and starting there (index or -1), and the poses some interval touches, in order.
   std::vector<Eigen::Matrix3d> S_inv_, M_;
   std::vector<long> prev_interval_, next_interval_;
   std::vector<size_t> used_poses_;
-  NormalEquations<kGlobalDim> sums_;
-  std::vector<Eigen::Matrix<double, 3, kGlobalDim>> rhs_;  // per pose, the Jacobian pass's right-hand sides
+  NormalEquations<N> sums_;
+  std::vector<Eigen::Matrix<double, 3, N>> rhs_;  // per pose, the Jacobian pass's right-hand sides
   bool have_residuals_ = false, have_jacobians_ = false;
 };
+
+extern template class VelocityElimination<kGlobalDim>;
+extern template class VelocityElimination<kGlobalDimAccelScale>;
 
 }  // namespace camimu
