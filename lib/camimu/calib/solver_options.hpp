@@ -85,6 +85,12 @@ struct SolverOptions {
   // One common factor for the estimated axes (t_a = t (1, 1, 1)): the part a phone's motion
   // determines through |g| when the per-axis factors are not.
   bool accel_scale_isotropic = false;
+  // --imu-intrinsics auto: step 2 starts with the scale held and, after its first
+  // (least-squares) round, estimates what the information there determines (calib/step2_intrinsics.hpp).
+  bool accel_scale_auto = false;
+  // > 0: a prior b_a ~ N(0, sigma^2 I) on the accelerometer bias while the accelerometer scale is
+  // estimated (the two are confounded when gravity stays near one axis; step2_intrinsics.hpp).
+  double accel_bias_prior_sigma_mps2 = 0.0;
   bool any_accel_scale() const { return estimate_accel_scale[0] || estimate_accel_scale[1] || estimate_accel_scale[2]; }
 
   // Unobservable directions held at prior values (set by the pipeline after the observability

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "camimu/calib/frame_triplets.hpp"
+#include "camimu/calib/step2_intrinsics.hpp"
 #include "camimu/calib/step2_solve.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/parallel.hpp"
@@ -117,8 +118,17 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   Step2Solve s(imu, poses, step1, configured);
   init_step2(s, out);
   const int rounds = std::max(1, s.options.max_relinearisations);
-  for (int round = 0; round < rounds; ++round)
-    if (!solve_step2_round(s, round, out)) break;
+  for (int round = 0; round < rounds; ++round) {
+    const bool more = solve_step2_round(s, round, out);
+    // --imu-intrinsics auto: decided once, after the least-squares round (step2_intrinsics.hpp);
+    // a decision to estimate always takes at least one more round.
+    if (round == 0 && s.options.accel_scale_auto) {
+      apply_accel_scale_choice(choose_accel_scale(s), s, out);
+      s.options.accel_scale_auto = false;
+      if (!more && s.options.any_accel_scale() && rounds > 1) continue;
+    }
+    if (!more) break;
+  }
   s.clock.lap("solves");
   // The length check runs on a snapshot beside finalise: it only reads s.consecutive's
   // preintegrations and pose indices (finalise swaps its rotation rows in and out), and

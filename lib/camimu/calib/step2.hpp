@@ -2,6 +2,7 @@
 // preintegrated dv/dp and the camera positions, followed by a joint refinement with the
 // step-1 rotation residuals (all parameters together) unless disabled.
 #pragma once
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -66,6 +67,11 @@ struct Step2Result {
   std::vector<size_t> interval_pose_i;
   std::vector<Eigen::Vector3d> velocity_residuals_per_interval, position_residuals_per_interval;
   std::vector<std::string> warnings;
+  // The accelerometer scale as solved (auto: as decided after the first round, step2_intrinsics.hpp).
+  std::array<bool, 3> accel_scale_estimated = {false, false, false};
+  bool accel_scale_isotropic = false;
+  double accel_bias_prior_sigma_mps2 = 0.0;  // the prior used (0: none)
+  std::string accel_scale_decision;          // what auto decided and why (empty otherwise)
 };
 
 Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,

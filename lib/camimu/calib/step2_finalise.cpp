@@ -68,9 +68,14 @@ void correlation_times(const Step2Solve& s, const ScoreSeries& translation_score
   if (s.options.any_accel_scale()) own.insert(own.end(), {"accel_scale.x", "accel_scale.y", "accel_scale.z"});
   const std::map<std::string, double> t = translation_scores.correlation_times(own);
   for (size_t k = 0; k < 7; ++k) out.correlation_time[own[k]] = t.at(own[k]);
+  // The accelerometer scale per estimated axis; one common factor takes the largest of the three
+  // (its score is their sum, correlated at most as the most correlated one).
+  const double tau_common = s.options.any_accel_scale()
+                                ? std::max({t.at("accel_scale.x"), t.at("accel_scale.y"), t.at("accel_scale.z")})
+                                : 1.0;
   for (size_t k = 10; k < own.size(); ++k)
-    if (s.options.estimate_accel_scale[k - 10] && !s.options.accel_scale_isotropic)
-      out.correlation_time[own[k]] = t.at(own[k]);
+    if (s.options.estimate_accel_scale[k - 10])
+      out.correlation_time[own[k]] = s.options.accel_scale_isotropic ? tau_common : t.at(own[k]);
   out.correlation_time["gravity"] = std::max({t.at("gravity.u_x"), t.at("gravity.u_y"), t.at("gravity.u_z")});
   if (s.options.joint_refinement)
     for (const auto& [name, tau] :
@@ -115,6 +120,9 @@ void finalise_step2(Step2Solve& s, Step2Result& out) {
   out.state.accel_bias_mps2 = s.ba;
   out.state.scale = std::exp(s.log_scale[0]);
   out.state.accel_scale = s.ta;
+  out.accel_scale_estimated = s.options.estimate_accel_scale;
+  out.accel_scale_isotropic = s.options.accel_scale_isotropic;
+  out.accel_bias_prior_sigma_mps2 = s.options.any_accel_scale() ? s.options.accel_bias_prior_sigma_mps2 : 0.0;
 
   const std::vector<GlobalBlock> global = step2_global_blocks(s);
   ScoreSeries translation_scores;

@@ -18,6 +18,24 @@ namespace camimu {
 
 namespace {
 // t_a moved along (1, 1, 1) only: Plus(t, d) = t + d (1, 1, 1), tangent size 1.
+// The accelerometer-bias prior b_a ~ N(0, sigma^2 I) (step2_intrinsics.hpp): r = b_a / sigma,
+// d_r_d_ba = I / sigma.
+class AccelBiasPrior : public ceres::SizedCostFunction<3, 3> {
+ public:
+  explicit AccelBiasPrior(double sigma_mps2) : inv_sigma_(1.0 / sigma_mps2) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    for (int k = 0; k < 3; ++k) residuals[k] = inv_sigma_ * parameters[0][k];
+    if (jacobians && jacobians[0]) {
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(jacobians[0]);
+      J = inv_sigma_ * Eigen::Matrix3d::Identity();
+    }
+    return true;
+  }
+
+ private:
+  double inv_sigma_;
+};
+
 class IsotropicManifold : public ceres::Manifold {
  public:
   int AmbientSize() const override { return 3; }
@@ -132,6 +150,9 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
     if (options.accel_scale_isotropic) problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new IsotropicManifold));
     else if (!held.empty())
       problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new ceres::SubsetManifold(3, held)));
+    if (options.accel_bias_prior_sigma_mps2 > 0 && !options.fix_accel_bias)
+      problem.AddResidualBlock(r->costs.make<AccelBiasPrior>(options.accel_bias_prior_sigma_mps2), nullptr,
+                               s.ba.data());
   }
   HoldBlocks hb;
   hb.p_imu_cam = s.p_bc.data();

@@ -184,6 +184,7 @@ struct CalibrationResult {
     std::array<bool, 3> accel_scale_estimated = {false, false, false};
     Eigen::Vector3d accel_scale_correction = Eigen::Vector3d::Ones();  // t_a
     std::optional<Eigen::Vector3d> accel_scale_correction_sigma;       // per estimated axis, else 0
+    double accel_bias_prior_sigma_mps2 = 0;  // prior on the accelerometer bias while estimated (0: none)
     std::string note;  // what auto decided and why
   } imu_intrinsics;
 

@@ -295,9 +295,12 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     r.accel_bias_mps2 = s2->state.accel_bias_mps2;
     r.gravity_world_mps2 = s2->state.gravity_world_mps2;
     r.scale = s2->state.scale;
-    r.imu_intrinsics.accel_scale_estimated = step2_options.estimate_accel_scale;
+    r.imu_intrinsics.accel_scale_estimated = s2->accel_scale_estimated;
     r.imu_intrinsics.accel_scale_correction = s2->state.accel_scale;
-    r.imu_intrinsics.model = step2_options.any_accel_scale() ? "scale" : "none";
+    const bool any_ta = s2->accel_scale_estimated[0] || s2->accel_scale_estimated[1] || s2->accel_scale_estimated[2];
+    r.imu_intrinsics.model = !any_ta ? "none" : s2->accel_scale_isotropic ? "scale (one factor for all axes)" : "scale";
+    r.imu_intrinsics.note = s2->accel_scale_decision;
+    r.imu_intrinsics.accel_bias_prior_sigma_mps2 = s2->accel_bias_prior_sigma_mps2;
     r.gravity_norm_linear_init_mps2 = s2->gravity_norm_linear_init_mps2;
     log::info("step 2: " + std::to_string(s2->summary.iterations) + " iterations, " + s2->summary.termination);
   }
@@ -574,46 +577,32 @@ void accel_bias_in_measurement_model(CalibrationResult& r) {
   if (r.sigma.accel_bias_mps2) r.sigma.accel_bias_mps2 = r.sigma.accel_bias_mps2->cwiseQuotient(t.cwiseAbs());
 }
 
-// --imu-intrinsics auto: the first pass estimates every axis of the accelerometer scale. When the
-// observability analysis does not call every axis observable (a predicted 1-sigma above 10 times
-// the 0.1 % resolution, or confounded with other parameters: analysis/observability.hpp), a
-// second pass estimates one common factor, the part the gravity norm alone determines (a phone
-// held mostly upright sees gravity along one axis); when that is not observable either, a third
-// pass holds the scale at 1. (Only the per-axis pass and the held pass run: see calibrate_data.)
-bool accel_scale_observable(const CalibrationResult& r) {
-  bool any = false;
-  for (const ParameterObservability& p : r.observability.parameters) {
-    if (parameter_group(p.name) != ParameterGroup::accel_scale) continue;
-    any = true;
-    if (p.verdict != Verdict::observable) return false;
-  }
-  return any;
-}
+// Accelerometer-bias prior while the accelerometer scale is estimated (calib/step2_intrinsics.hpp),
+// 1-sigma per axis. 0.1 m/s^2 (~10 mg): the residual zero-g offset of a factory-trimmed consumer
+// MEMS accelerometer (datasheets give +-25 to +-40 mg untrimmed at turn-on; the held-direction
+// prior, analysis/held_prior.hpp, keeps the untrimmed 0.2 m/s^2 because it covers any unit).
+// Estimated biases on the shared recordings, all within it: EuRoC (ADIS16448) 0.02-0.09,
+// TUM-VI (BMI160) below 0.05, the simulations 0.02-0.03, phones D1/D5 see the run notes in
+// docs/math.md. observability.held_prior_sigma.accel_bias_mps2 overrides it.
+constexpr double kAccelBiasPriorSigmaMps2 = 0.1;
 
 CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& configured) {
   const auto t_all = Clock::now();
   CalibrateConfig config = configured;
+  // --imu-intrinsics: scale estimates every axis; auto lets step 2 decide once after its first
+  // round what the motion determines (calib/step2_intrinsics.hpp); none holds t_a at 1.
   const bool intrinsics = config.estimate_full && config.imu_intrinsics != "none";
-  config.solver.estimate_accel_scale = {intrinsics, intrinsics, intrinsics};
+  const bool fixed_scale = intrinsics && config.imu_intrinsics == "scale";
+  config.solver.estimate_accel_scale = {fixed_scale, fixed_scale, fixed_scale};
+  config.solver.accel_scale_auto = intrinsics && config.imu_intrinsics == "auto";
+  if (intrinsics)
+    config.solver.accel_bias_prior_sigma_mps2 =
+        config.observability.held_prior_sigma.accel_bias_mps2.value_or(kAccelBiasPriorSigmaMps2);
   Pass p = run_pass(imu, trajectory, config);
-  std::string note;
-  // A common factor (solver.accel_scale_isotropic) is not tried here: on the shared phones D1 and
-  // D5 it came out 1.1-1.5 % the wrong way (confounded with the accelerometer bias, normalised
-  // score 0.014-0.017) and moved the scale 1.9-2.6 % further from the truth with a small sigma.
-  if (intrinsics && config.imu_intrinsics == "auto" && !accel_scale_observable(p.r)) {
-    config.solver.estimate_accel_scale = {false, false, false};
-    note = "auto: accelerometer scale held at 1 (the motion does not determine every axis to 1 %)";
-    log::warn("imu intrinsics " + note);
-    p = run_pass(imu, trajectory, config);
-  } else if (intrinsics && config.imu_intrinsics == "auto") {
-    note = "auto: accelerometer scale estimated per axis (each determined to better than 1 %)";
-    log::info("imu intrinsics " + note);
-  }
   auto finish = [&](CalibrationResult r) {
     r.imu_intrinsics.mode = config.imu_intrinsics;
-    r.imu_intrinsics.note = note;
-    if (config.solver.accel_scale_isotropic) r.imu_intrinsics.model = "scale (one factor for all axes)";
-    if (note.find("held") != std::string::npos || config.solver.accel_scale_isotropic)
+    const std::string& note = r.imu_intrinsics.note;
+    if (!note.empty() && (note.find("held") != std::string::npos || note.find("one accelerometer") != std::string::npos))
       r.warnings.push_back("imu_intrinsics: " + note);
     accel_bias_in_measurement_model(r);
     r.solver.time_s = seconds_since(t_all);

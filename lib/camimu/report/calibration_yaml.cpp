@@ -184,6 +184,9 @@ void emit_imu_intrinsics(YAML::Emitter& e, const CalibrationResult& r) {
   e << YAML::Key << "gyro_matrix" << YAML::Value << YAML::Comment("not estimated: identity");
   mat3(Eigen::Matrix3d::Identity());
   e << YAML::Key << "gyro_matrix_sigma" << YAML::Value << YAML::Null;
+  if (in.accel_bias_prior_sigma_mps2 > 0)
+    e << YAML::Key << "accel_bias_prior_sigma_mps2" << YAML::Value << in.accel_bias_prior_sigma_mps2
+      << YAML::Comment("b_a ~ N(0, sigma^2) per axis while the scale is estimated");
   if (!in.note.empty()) e << YAML::Key << "note" << YAML::Value << in.note;
   e << YAML::EndMap;
 }

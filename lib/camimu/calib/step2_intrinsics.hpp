@@ -1,0 +1,43 @@
+// --imu-intrinsics auto in step 2: which part of the accelerometer scale correction t_a
+// (translation_residual.hpp) the motion determines, judged once from the information after the
+// first (least-squares) round, then solved once.
+//
+// At that point (t_a held at 1) the reduced problem is linearised with all three axes of t_a
+// free, the accelerometer-bias prior included (below): H over the step-2 globals. A candidate
+// model maps t_a to its own coordinates (per axis: the three columns; one common factor,
+// t_a = t (1, 1, 1): their sum). With the marginal covariance C = f H^+ (f = max(1, chi2 /
+// (m - n)), as analysis/observability.hpp) a coordinate is determined when, as that analysis
+// calls a parameter observable, its 1-sigma is at most 10 resolutions (resolution 1e-3, i.e.
+// 1 % of the accelerometer reading) and its normalised score 1 / (H_ii (H^+)_ii) is at least
+// 1e-2 (the default weak-score threshold). The choice, in order: every axis when each is
+// determined; else the common factor (a phone held upright sees gravity along one axis, which
+// fixes the overall factor through |g| but not the other axes); else t_a held at 1.
+//
+// Bias prior: a common factor and the accelerometer bias along the gravity axis move the specific
+// force alike when the attitude hardly changes (D1/D5 phones: weakest direction 0.70 accel_scale
+// + 0.56 b_a.x + 0.44 b_a.z). While t_a is estimated, step 2 therefore adds b_a ~ N(0, sigma_b^2 I)
+// (options.accel_bias_prior_sigma_mps2; the pipeline's default and its justification are in
+// pipeline/calibrate.cpp), which the information above includes.
+#pragma once
+#include <array>
+#include <string>
+
+#include "camimu/calib/step2_solve.hpp"
+
+namespace camimu {
+
+struct AccelScaleChoice {
+  std::array<bool, 3> axes = {false, false, false};
+  bool isotropic = false;
+  std::array<double, 3> sigma_per_axis = {0, 0, 0};  // predicted 1-sigma of t_a per axis (all free)
+  double sigma_common = 0;                           // of the common factor
+  std::string note;                                  // what was decided and why
+};
+
+// The decision above at the current state of `s` (s.options is left unchanged).
+AccelScaleChoice choose_accel_scale(Step2Solve& s);
+
+// Applies `c` to s.options and records it in `out`.
+void apply_accel_scale_choice(const AccelScaleChoice& c, Step2Solve& s, Step2Result& out);
+
+}  // namespace camimu
