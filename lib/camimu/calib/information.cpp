@@ -22,6 +22,7 @@ Information information_at_solution(ceres::Problem& problem, const std::vector<G
     n += static_cast<int>(g.names.size());
   }
   out.H = Eigen::MatrixXd::Zero(n, n);
+  out.gradient = Eigen::VectorXd::Zero(n);
   out.num_parameters = n;
   std::vector<ceres::ResidualBlockId> ids;
   problem.GetResidualBlocks(&ids);
@@ -52,6 +53,7 @@ Information information_at_solution(ceres::Problem& problem, const std::vector<G
     for (size_t b = 0; b < blocks.size(); ++b)
       if (J_ptr[b]) J_row.middleCols(column[blocks[b]], J_block[b].cols()) = J_block[b];
     out.H.selfadjointView<Eigen::Lower>().rankUpdate(J_row.transpose());
+    out.gradient += J_row.transpose() * Eigen::Map<const Eigen::VectorXd>(residuals.data(), m);
     out.weighted_sum_sq += 2.0 * cost;
     out.num_residuals += represented_residuals(*problem.GetCostFunctionForResidualBlock(ids[r]));
   }
@@ -64,6 +66,8 @@ Information stack_information(const Information& a, const Information& b) {
   out.H = Eigen::MatrixXd::Zero(a.H.rows() + b.H.rows(), a.H.cols() + b.H.cols());
   out.H.topLeftCorner(a.H.rows(), a.H.cols()) = a.H;
   out.H.bottomRightCorner(b.H.rows(), b.H.cols()) = b.H;
+  out.gradient = Eigen::VectorXd::Zero(a.gradient.size() + b.gradient.size());
+  out.gradient << a.gradient, b.gradient;
   out.names = a.names;
   out.names.insert(out.names.end(), b.names.begin(), b.names.end());
   out.weighted_sum_sq = a.weighted_sum_sq + b.weighted_sum_sq;

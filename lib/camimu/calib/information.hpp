@@ -16,6 +16,7 @@ namespace camimu {
 
 struct Information {
   Eigen::MatrixXd H;               // tangent, over `names`
+  Eigen::VectorXd gradient;        // J^T r (tangent, robustified as H): -H^+ gradient is the Gauss-Newton step
   std::vector<std::string> names;  // one per tangent dimension, e.g. "rotation.x", "time_offset_s"
   double weighted_sum_sq = 0;      // sum of squared whitened residuals at the solution
   int num_residuals = 0;

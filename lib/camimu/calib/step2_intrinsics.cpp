@@ -46,6 +46,20 @@ Marginal marginal(const Eigen::MatrixXd& H, double f, Eigen::Index i) {
   return m;
 }
 
+// -H^+ g (Jacobi-scaled pseudo-inverse as marginal()): the Gauss-Newton step.
+Eigen::VectorXd gauss_newton_step(const Eigen::MatrixXd& H, const Eigen::VectorXd& g) {
+  const Eigen::Index n = H.rows();
+  Eigen::VectorXd d(n);
+  for (Eigen::Index k = 0; k < n; ++k) d(k) = H(k, k) > 0 ? 1.0 / std::sqrt(H(k, k)) : 0.0;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(d.asDiagonal() * H * d.asDiagonal());
+  const Eigen::VectorXd& lambda = eig.eigenvalues();
+  const Eigen::VectorXd Vtg = eig.eigenvectors().transpose() * d.cwiseProduct(g);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (lambda(k) > 1e-12 * lambda.maxCoeff()) y(k) = Vtg(k) / lambda(k);
+  return -d.cwiseProduct(eig.eigenvectors() * y);
+}
+
 bool determined(const Marginal& m) {
   return m.sigma <= kObservableResolutions * kAccelScaleResolution && m.score >= kWeakScore;
 }
@@ -68,10 +82,21 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
 
   const int dof = info.num_residuals - info.num_parameters;
   const double f = dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;
-  std::array<Eigen::Index, 3> col = {-1, -1, -1};
+  const Eigen::Index n = info.H.rows();
+  std::array<Eigen::Index, 3> col = {-1, -1, -1}, bias = {-1, -1, -1};
   for (size_t k = 0; k < info.names.size(); ++k)
-    for (int a = 0; a < 3; ++a)
-      if (info.names[k] == std::string("accel_scale.") + "xyz"[a]) col[static_cast<size_t>(a)] = static_cast<Eigen::Index>(k);
+    for (size_t a = 0; a < 3; ++a) {
+      if (info.names[k] == std::string("accel_scale.") + "xyz"[a]) col[a] = static_cast<Eigen::Index>(k);
+      if (info.names[k] == std::string("accel_bias_mps2.") + "xyz"[a]) bias[a] = static_cast<Eigen::Index>(k);
+    }
+  // Common factor: the three t_a columns summed into one (J T, T the map t -> t (1, 1, 1)), last.
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, n - 2);
+  Eigen::Index j = 0;
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (k != col[0] && k != col[1] && k != col[2]) T(k, j++) = 1.0;
+  for (size_t a = 0; a < 3; ++a) T(col[a], n - 3) = 1.0;
+  const Eigen::MatrixXd H_common = T.transpose() * info.H * T;
+
   AccelScaleChoice c;
   bool every_axis = true;
   for (size_t a = 0; a < 3; ++a) {
@@ -79,30 +104,50 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
     c.sigma_per_axis[a] = m.sigma;
     every_axis = every_axis && determined(m);
   }
-  // Common factor: the three t_a columns summed into one (J T, T the map t -> t (1, 1, 1)).
-  const Eigen::Index n = info.H.rows();
-  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, n - 2);
-  Eigen::Index j = 0;
-  for (Eigen::Index k = 0; k < n; ++k)
-    if (k != col[0] && k != col[1] && k != col[2]) T(k, j++) = 1.0;
-  for (size_t a = 0; a < 3; ++a) T(col[a], n - 3) = 1.0;
-  const Eigen::MatrixXd H_common = T.transpose() * info.H * T;
   const Marginal common = marginal(H_common, f, n - 3);
   c.sigma_common = common.sigma;
+
+  // Where each model would go (one Gauss-Newton step from here: the translation rows are linear
+  // in t_a and b_a): a model whose bias lands beyond 3 prior sigmas on some axis fits the
+  // accelerometer with an offset the prior calls implausible, i.e. the motion does not separate
+  // that model's scale from the bias; it is not used.
+  const double sigma_b = s.options.accel_bias_prior_sigma_mps2;
+  auto bias_conflict = [&](const Eigen::VectorXd& dz, std::string& why) {
+    if (!(sigma_b > 0) || bias[0] < 0) return false;
+    Eigen::Vector3d b;
+    for (size_t a = 0; a < 3; ++a) b(static_cast<Eigen::Index>(a)) = s.ba(static_cast<Eigen::Index>(a)) + dz(bias[a]);
+    if (b.cwiseAbs().maxCoeff() <= 3.0 * sigma_b) return false;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "its accelerometer bias would be [%.3f, %.3f, %.3f] m/s^2, beyond 3 x the %.2g m/s^2 prior",
+                  b.x(), b.y(), b.z(), sigma_b);
+    why = buf;
+    return true;
+  };
+  std::string why_axes, why_common;
+  const bool axes_conflict = every_axis && bias_conflict(gauss_newton_step(info.H, info.gradient), why_axes);
+  const Eigen::VectorXd dz_common = T * gauss_newton_step(H_common, T.transpose() * info.gradient);
+  const bool common_conflict = determined(common) && bias_conflict(dz_common, why_common);
 
   const std::string sig = "predicted 1-sigma per axis " + percent(c.sigma_per_axis[0]) + ", " +
                           percent(c.sigma_per_axis[1]) + ", " + percent(c.sigma_per_axis[2]) + "; common factor " +
                           percent(c.sigma_common);
-  if (every_axis) {
+  if (every_axis && !axes_conflict) {
     c.axes = {true, true, true};
     c.note = "auto: accelerometer scale estimated per axis (" + sig + ", each determined to 1 %)";
-  } else if (determined(common)) {
+  } else if (determined(common) && !common_conflict) {
     c.axes = {true, true, true};
     c.isotropic = true;
     c.note = "auto: one accelerometer scale factor for all axes (" + sig +
              "): the motion determines the common factor to 1 % but not every axis";
   } else {
-    c.note = "auto: accelerometer scale held at 1 (" + sig + "): the motion does not determine it to 1 %";
+    c.note = "auto: accelerometer scale held at 1 (" + sig + "): ";
+    if (!determined(common)) c.note += "the motion does not determine it to 1 %";
+    else {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "a common factor (accel_matrix %.4f I) fits, but ", 1.0 / (1.0 + dz_common(col[0])));
+      c.note += buf + why_common + ": the motion does not separate the scale from the bias";
+    }
+    if (axes_conflict) c.note += "; per axis, " + why_axes;
   }
   return c;
 }
@@ -112,8 +157,7 @@ void apply_accel_scale_choice(const AccelScaleChoice& c, Step2Solve& s, Step2Res
   s.options.accel_scale_isotropic = c.isotropic;
   if (!s.options.any_accel_scale()) s.options.accel_bias_prior_sigma_mps2 = 0.0;
   out.accel_scale_decision = c.note;
-  if (s.options.any_accel_scale()) log::info("imu intrinsics " + c.note);
-  else log::warn("imu intrinsics " + c.note);
+  log::info("imu intrinsics " + c.note);  // the pipeline warns when held or common (calibrate.cpp)
 }
 
 }  // namespace camimu
