@@ -258,6 +258,28 @@ TEST(SimRecovery, AccelerometerReadingLowFreeScale) {
   EXPECT_LT(n.scale, 2.7 * 0.98);
 }
 
+// A calibrated IMU (identity matrices) with the default auto intrinsics: step 2's decision
+// (calib/step2_intrinsics.hpp) finds the accelerometer scale within 1 % of identity and holds it,
+// so every estimate is the one of --imu-intrinsics none (same solve, to rounding), the note says
+// so, and no warning is needed beyond it.
+TEST(SimRecovery, CalibratedImuAutoHoldsTheScaleAndMatchesNone) {
+  const sim::SimConfig s = full_preset(60.0);
+  const sim::SimDataset d = sim::simulate(s);
+  CalibrateConfig c = test::config_for_sim(s);
+  ASSERT_EQ(c.imu_intrinsics, "auto");
+  const CalibrationResult a = calibrate_data(d.imu, d.trajectory, c);
+  c.imu_intrinsics = "none";
+  const CalibrationResult n = calibrate_data(d.imu, d.trajectory, c);
+  EXPECT_EQ(a.status, "ok");
+  EXPECT_EQ(a.imu_intrinsics.model, "none");
+  EXPECT_NE(a.imu_intrinsics.note.find("held at 1"), std::string::npos) << a.imu_intrinsics.note;
+  EXPECT_EQ(a.imu_intrinsics.accel_scale_correction, Eigen::Vector3d::Ones());
+  ASSERT_TRUE(a.p_imu_cam_m && n.p_imu_cam_m && a.accel_bias_mps2 && n.accel_bias_mps2);
+  EXPECT_LT((*a.p_imu_cam_m - *n.p_imu_cam_m).norm(), 1e-9);
+  EXPECT_LT((*a.accel_bias_mps2 - *n.accel_bias_mps2).norm(), 1e-9);
+  EXPECT_LT(a.q_imu_cam.angularDistance(n.q_imu_cam), 1e-9);
+}
+
 // Rotation-only: step 1 alone; translation and accelerometer bias are not estimated.
 TEST(SimRecovery, RotationOnlyLeavesTranslationAbsent) {
   const sim::SimConfig s = full_preset(30.0);

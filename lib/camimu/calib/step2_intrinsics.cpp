@@ -124,17 +124,31 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
     return true;
   };
   std::string why_axes, why_common;
-  const bool axes_conflict = every_axis && bias_conflict(gauss_newton_step(info.H, info.gradient), why_axes);
+  const Eigen::VectorXd dz_axes = gauss_newton_step(info.H, info.gradient);
+  const bool axes_conflict = every_axis && bias_conflict(dz_axes, why_axes);
   const Eigen::VectorXd dz_common = T * gauss_newton_step(H_common, T.transpose() * info.gradient);
   const bool common_conflict = determined(common) && bias_conflict(dz_common, why_common);
+  // Material: the step moves t_a from 1 (its value here) by more than the observable bound and
+  // by more than 3 sigma on some axis; below that the IMU is taken as calibrated (identity), so
+  // the other estimates stay those of the model without intrinsics.
+  auto material = [&](double dt, double sigma) {
+    return std::abs(dt) > std::max(3.0 * sigma, kObservableResolutions * kAccelScaleResolution);
+  };
+  bool axes_material = false;
+  for (size_t a = 0; a < 3; ++a) axes_material = axes_material || material(dz_axes(col[a]), c.sigma_per_axis[a]);
+  const bool common_material = material(dz_common(col[0]), c.sigma_common);
+  char step_text[160];
+  std::snprintf(step_text, sizeof step_text, "accel_matrix diagonal per axis %.4f %.4f %.4f, common %.4f",
+                1.0 / (1.0 + dz_axes(col[0])), 1.0 / (1.0 + dz_axes(col[1])), 1.0 / (1.0 + dz_axes(col[2])),
+                1.0 / (1.0 + dz_common(col[0])));
 
   const std::string sig = "predicted 1-sigma per axis " + percent(c.sigma_per_axis[0]) + ", " +
                           percent(c.sigma_per_axis[1]) + ", " + percent(c.sigma_per_axis[2]) + "; common factor " +
-                          percent(c.sigma_common);
-  if (every_axis && !axes_conflict) {
+                          percent(c.sigma_common) + "; " + step_text;
+  if (every_axis && !axes_conflict && axes_material) {
     c.axes = {true, true, true};
     c.note = "auto: accelerometer scale estimated per axis (" + sig + ", each determined to 1 %)";
-  } else if (determined(common) && !common_conflict) {
+  } else if (determined(common) && !common_conflict && common_material) {
     c.axes = {true, true, true};
     c.isotropic = true;
     c.note = "auto: one accelerometer scale factor for all axes (" + sig +
@@ -142,6 +156,8 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
   } else {
     c.note = "auto: accelerometer scale held at 1 (" + sig + "): ";
     if (!determined(common)) c.note += "the motion does not determine it to 1 %";
+    else if (!common_conflict && !(every_axis && !axes_conflict && axes_material))
+      c.note += "within 1 % (or 3 sigma) of identity, taken as calibrated";
     else {
       char buf[64];
       std::snprintf(buf, sizeof buf, "a common factor (accel_matrix %.4f I) fits, but ", 1.0 / (1.0 + dz_common(col[0])));

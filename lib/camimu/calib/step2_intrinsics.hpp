@@ -9,9 +9,17 @@
 // (m - n)), as analysis/observability.hpp) a coordinate is determined when, as that analysis
 // calls a parameter observable, its 1-sigma is at most 10 resolutions (resolution 1e-3, i.e.
 // 1 % of the accelerometer reading) and its normalised score 1 / (H_ii (H^+)_ii) is at least
-// 1e-2 (the default weak-score threshold). The choice, in order: every axis when each is
-// determined; else the common factor (a phone held upright sees gravity along one axis, which
-// fixes the overall factor through |g| but not the other axes); else t_a held at 1.
+// 1e-2 (the default weak-score threshold). A model is used only when its Gauss-Newton step
+// -H^+ g from here (the translation rows are linear in t_a and b_a) is material and plausible:
+// it moves t_a from 1 by more than that bound (1 %) and by more than 3 sigma on some axis, and it
+// keeps the accelerometer bias within 3 prior sigmas (below). The choice, in order: every axis;
+// else the common factor (a phone held upright sees gravity along one axis, which fixes the
+// overall factor through |g| but not the other axes); else t_a held at 1.
+// Materiality, measured on the shared recordings (tools/any_rig): the calibrated IMUs step to
+// 0.2-0.5 % (EuRoC MH_01, common factor) and 0.5-0.8 % (TUM-VI room1/2, per axis), moving the
+// accelerometer bias by 6-21 sigma for a deviation that rotation and misalignment errors of
+// their size also produce; the simulations without intrinsics step to below 0.3 %; an
+// accelerometer reading 4 % low (simulated) steps to 4 %.
 //
 // Bias prior: a common factor and the accelerometer bias along the gravity axis move the specific
 // force alike when the attitude hardly changes (D1/D5 phones: weakest direction 0.70 accel_scale

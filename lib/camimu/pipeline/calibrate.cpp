@@ -581,9 +581,11 @@ void accel_bias_in_measurement_model(CalibrationResult& r) {
 // 1-sigma per axis. 0.1 m/s^2 (~10 mg): the residual zero-g offset of a factory-trimmed consumer
 // MEMS accelerometer (datasheets give +-25 to +-40 mg untrimmed at turn-on; the held-direction
 // prior, analysis/held_prior.hpp, keeps the untrimmed 0.2 m/s^2 because it covers any unit).
-// Estimated biases on the shared recordings, all within it: EuRoC (ADIS16448) 0.02-0.09,
-// TUM-VI (BMI160) below 0.05, the simulations 0.02-0.03, phones D1/D5 see the run notes in
-// docs/math.md. observability.held_prior_sigma.accel_bias_mps2 overrides it.
+// Biases the shared recordings give without intrinsics (d6457bc, tools/any_rig): EuRoC
+// (ADIS16448) up to 0.21 per axis (V2_01; MH_01 0.14), TUM-VI (BMI160) below 0.05, the
+// simulations their truth 0.02-0.03: all within 3 sigma; the phones D1/D5 0.44-0.49 on z, beyond
+// it (docs/math.md 3a: auto then holds their scale). observability.held_prior_sigma.accel_bias_mps2
+// overrides it.
 constexpr double kAccelBiasPriorSigmaMps2 = 0.1;
 
 CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& configured) {
