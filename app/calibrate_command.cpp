@@ -54,7 +54,7 @@ CalibrateConfig make_config(const CalibrateArgs& a) {
   if (a.gravity_norm) c.solver.gravity_norm_mps2 = *a.gravity_norm;
   if (!a.loss.empty())
     c.solver.loss = robust_loss_from_name(a.loss).value_or(RobustLoss::none);  // CLI11 checked the name
-  if (!a.imu_intrinsics.empty()) c.imu_intrinsics = a.imu_intrinsics;  // CLI11 checked the name
+  if (!a.imu_intrinsics.empty()) c.imu_intrinsics = a.imu_intrinsics;          // CLI11 checked the name
   if (a.max_rotation_residual_deg) c.gates.max_rotation_residual_deg = a.max_rotation_residual_deg;
   if (a.max_sigma_rotation_deg) c.gates.max_sigma_rotation_deg = a.max_sigma_rotation_deg;
   if (a.max_sigma_time_offset_s) c.gates.max_sigma_time_offset_s = a.max_sigma_time_offset_s;

@@ -96,8 +96,8 @@ TEST(TranslationCost, GradientCheckerPassesWithQuaternionAndSphereManifolds) {
   std::mt19937_64 rng(41);
   camimu::RightQuaternionManifold qm;
   ceres::SphereManifold<3> sphere;
-  const std::vector<const ceres::Manifold*> manifolds = {&qm,     nullptr, nullptr, nullptr,
-                                                         &sphere, nullptr, nullptr, nullptr, nullptr};
+  const std::vector<const ceres::Manifold*> manifolds = {&qm,     nullptr, nullptr, nullptr, &sphere,
+                                                         nullptr, nullptr, nullptr, nullptr};
   ceres::NumericDiffOptions options;
   double worst = 0.0;
   for (int trial = 0; trial < 30; ++trial) {

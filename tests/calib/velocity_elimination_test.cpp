@@ -239,7 +239,8 @@ TEST(VelocityElimination, TotalJacobianMatchesCentralDifferences) {
         Globals g = c.truth;
         if (noise > 0.1) {
           Eigen::VectorXd d(camimu::kGlobalDimAccelScale);
-          for (int i = 0; i < camimu::kGlobalDimAccelScale; ++i) d(i) = 0.05 * std::normal_distribution<double>(0, 1)(rng);
+          for (int i = 0; i < camimu::kGlobalDimAccelScale; ++i)
+            d(i) = 0.05 * std::normal_distribution<double>(0, 1)(rng);
           g.plus(d);
         }
         std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
@@ -364,9 +365,9 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
       po.evaluation_callback = &e;
       ceres::Problem problem(po);
       // All intervals as one compressed block (the loss is applied inside the sums).
-      problem.AddResidualBlock(new CompressedCost<camimu::kGlobalDimAccelScale>(&e.normal_equations(), {4, 3, 3, 1, 3, 3, 3}),
-                               nullptr, reduced.q, reduced.bg, reduced.u, reduced.ls, reduced.p, reduced.ba,
-                               reduced.ta);
+      problem.AddResidualBlock(
+          new CompressedCost<camimu::kGlobalDimAccelScale>(&e.normal_equations(), {4, 3, 3, 1, 3, 3, 3}), nullptr,
+          reduced.q, reduced.bg, reduced.u, reduced.ls, reduced.p, reduced.ba, reduced.ta);
       problem.SetManifold(reduced.q, &qm);
       problem.SetManifold(reduced.u, &sphere);
       problem.SetParameterBlockConstant(reduced.ls);

@@ -167,7 +167,8 @@ TEST(Preintegration, BiasJacobiansMatchReintegration) {
 // (~eps |dv| / h ~ 1e-10): relative 1e-7. One aligned and one interpolated window.
 TEST(Preintegration, AccelScaleJacobiansMatchReintegration) {
   const sim::SimConfig cfg = sim::preset("full");
-  const std::vector<ImuSample> s = analytic_samples(cfg, 200.0, 2.9, 3.6, Vector3d::Zero(), Vector3d(0.05, -0.03, 0.08));
+  const std::vector<ImuSample> s =
+      analytic_samples(cfg, 200.0, 2.9, 3.6, Vector3d::Zero(), Vector3d(0.05, -0.03, 0.08));
   const Vector3d bg0(0.005, -0.01, 0.02);
   for (const auto& w : {std::pair<double, double>{3.0, 3.5}, std::pair<double, double>{3.0021, 3.3377}}) {
     const Preintegrated p0 = run(s, w.first, w.second, bg0, Vector3d::Zero());
@@ -180,9 +181,11 @@ TEST(Preintegration, AccelScaleJacobiansMatchReintegration) {
       out << lie::log(p0.dR.transpose() * p.dR), p.dv, p.dp;
       return out;
     };
-    const Eigen::MatrixXd J = camimu::test::numeric_jacobian(f, camimu::test::AdditivePlus(), Vector3d(Vector3d::Ones()), 3);
+    const Eigen::MatrixXd J =
+        camimu::test::numeric_jacobian(f, camimu::test::AdditivePlus(), Vector3d(Vector3d::Ones()), 3);
     using camimu::test::relative_error;
-    const double ev = relative_error(p0.d_dv_d_sa, J.middleRows(3, 3)), ep = relative_error(p0.d_dp_d_sa, J.bottomRows(3));
+    const double ev = relative_error(p0.d_dv_d_sa, J.middleRows(3, 3)),
+                 ep = relative_error(p0.d_dp_d_sa, J.bottomRows(3));
     std::printf("[ info ] accel scale Jacobians [%.4f, %.4f]: rel err dv/sa %.1e dp/sa %.1e\n", w.first, w.second, ev,
                 ep);
     EXPECT_LT(ev, 1e-7);

@@ -23,7 +23,8 @@ double resolution(const std::string& name) {
     case ParameterGroup::translation: return 2e-3;  // m
     case ParameterGroup::gravity: return 1e-3;      // rad of direction (unit sphere tangent)
     case ParameterGroup::scale: return 1e-3;        // 0.1 % (log scale)
-    case ParameterGroup::accel_bias: return 2e-2;   // m/s^2
+    case ParameterGroup::accel_bias:
+      return 2e-2;  // m/s^2
     // Accelerometer scale correction (1): 0.1 %, as the trajectory scale, which it moves one to
     // one when isotropic (free scale).
     case ParameterGroup::accel_scale: return 1e-3;

@@ -29,8 +29,9 @@ std::vector<GlobalBlock> step2_global_blocks(Step2Solve& s) {
   if (options.any_accel_scale()) {
     GlobalBlock b{s.ta.data(), {}};
     if (options.accel_scale_isotropic) b.names.push_back("accel_scale.all");
-    else for (size_t k = 0; k < 3; ++k)
-      if (options.estimate_accel_scale[k]) b.names.push_back(std::string("accel_scale.") + "xyz"[k]);
+    else
+      for (size_t k = 0; k < 3; ++k)
+        if (options.estimate_accel_scale[k]) b.names.push_back(std::string("accel_scale.") + "xyz"[k]);
     global.push_back(b);
   }
   return global;
@@ -62,8 +63,8 @@ namespace {
 // rows' for rotation, gyro bias and offset (joint refinement only).
 void correlation_times(const Step2Solve& s, const ScoreSeries& translation_scores, Step2Result& out) {
   // Rotation and gyro bias come from the rotation rows below: their translation-row taus are not computed.
-  std::vector<std::string> own = {"translation_m.x",   "translation_m.y", "translation_m.z", "accel_bias_mps2.x",
-                                  "accel_bias_mps2.y", "accel_bias_mps2.z", "log_scale",     "gravity.u_x",
+  std::vector<std::string> own = {"translation_m.x",   "translation_m.y",   "translation_m.z", "accel_bias_mps2.x",
+                                  "accel_bias_mps2.y", "accel_bias_mps2.z", "log_scale",       "gravity.u_x",
                                   "gravity.u_y",       "gravity.u_z"};
   if (s.options.any_accel_scale()) own.insert(own.end(), {"accel_scale.x", "accel_scale.y", "accel_scale.z"});
   const std::map<std::string, double> t = translation_scores.correlation_times(own);

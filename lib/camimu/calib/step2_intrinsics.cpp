@@ -118,8 +118,9 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
     for (size_t a = 0; a < 3; ++a) b(static_cast<Eigen::Index>(a)) = s.ba(static_cast<Eigen::Index>(a)) + dz(bias[a]);
     if (b.cwiseAbs().maxCoeff() <= 3.0 * sigma_b) return false;
     char buf[160];
-    std::snprintf(buf, sizeof buf, "its accelerometer bias would be [%.3f, %.3f, %.3f] m/s^2, beyond 3 x the %.2g m/s^2 prior",
-                  b.x(), b.y(), b.z(), sigma_b);
+    std::snprintf(buf, sizeof buf,
+                  "its accelerometer bias would be [%.3f, %.3f, %.3f] m/s^2, beyond 3 x the %.2g m/s^2 prior", b.x(),
+                  b.y(), b.z(), sigma_b);
     why = buf;
     return true;
   };
@@ -160,7 +161,8 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
       c.note += "within 1 % (or 3 sigma) of identity, taken as calibrated";
     else {
       char buf[64];
-      std::snprintf(buf, sizeof buf, "a common factor (accel_matrix %.4f I) fits, but ", 1.0 / (1.0 + dz_common(col[0])));
+      std::snprintf(buf, sizeof buf, "a common factor (accel_matrix %.4f I) fits, but ",
+                    1.0 / (1.0 + dz_common(col[0])));
       c.note += buf + why_common + ": the motion does not separate the scale from the bias";
     }
     if (axes_conflict) c.note += "; per axis, " + why_axes;

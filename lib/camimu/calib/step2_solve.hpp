@@ -108,7 +108,7 @@ Information information_of(Step2Solve& s, const std::vector<GlobalBlock>& global
 // blocks (compressed_cost.hpp): the translation intervals (velocities solved out by the
 // elimination) and, for the joint refinement, the rotation intervals s.rot().rotation.
 struct Step2Problem {
-  CostStorage costs;  // outlives the problem; holds the losses the sums apply
+  CostStorage costs;                                // outlives the problem; holds the losses the sums apply
   std::unique_ptr<ReducedTranslation> elimination;  // 19 columns only with the accelerometer scale
   std::unique_ptr<RotationNormalEquations> rotation;
   std::unique_ptr<EvaluationCallbacks> callbacks;

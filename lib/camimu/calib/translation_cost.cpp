@@ -21,8 +21,8 @@ struct Terms {
 };
 
 Terms evaluate_terms(const TranslationInterval& m, const Eigen::Quaterniond& q, const Vector3d& bg, const Vector3d& v_i,
-                     const Vector3d& v_j, const Vector3d& u, double log_scale, const Vector3d& p_bc,
-                     const Vector3d& ba, const Vector3d& ta) {
+                     const Vector3d& v_j, const Vector3d& u, double log_scale, const Vector3d& p_bc, const Vector3d& ba,
+                     const Vector3d& ta) {
   Terms t;
   t.R_imu_cam = q.normalized().toRotationMatrix();
   t.R_i = m.R_world_cam_i * t.R_imu_cam.transpose();

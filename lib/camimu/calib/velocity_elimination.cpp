@@ -16,9 +16,9 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 template <int N>
 VelocityElimination<N>::VelocityElimination(const std::vector<TranslationInterval>& intervals,
-                                         const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
-                                         Step2Blocks blocks, std::vector<Vector3d>* velocities,
-                                         const ceres::LossFunction* loss, int threads)
+                                            const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
+                                            Step2Blocks blocks, std::vector<Vector3d>* velocities,
+                                            const ceres::LossFunction* loss, int threads)
     : intervals_(intervals),
       pose_i_(pose_i),
       pose_j_(pose_j),

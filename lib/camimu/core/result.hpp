@@ -179,13 +179,13 @@ struct CalibrationResult {
   // IMU intrinsics (calibration.yaml imu_intrinsics): measured = M true + bias for each sensor,
   // M = diag(1 / t_a) with t_a the correction step 2 estimates (a_true = diag(t_a) a_meas - b).
   struct ImuIntrinsics {
-    std::string mode = "none";    // none | scale | auto (what was asked)
-    std::string model = "none";   // none | scale (what was estimated)
+    std::string mode = "none";   // none | scale | auto (what was asked)
+    std::string model = "none";  // none | scale (what was estimated)
     std::array<bool, 3> accel_scale_estimated = {false, false, false};
     Eigen::Vector3d accel_scale_correction = Eigen::Vector3d::Ones();  // t_a
     std::optional<Eigen::Vector3d> accel_scale_correction_sigma;       // per estimated axis, else 0
     double accel_bias_prior_sigma_mps2 = 0;  // prior on the accelerometer bias while estimated (0: none)
-    std::string note;  // what auto decided and why
+    std::string note;                        // what auto decided and why
   } imu_intrinsics;
 
   struct Sigma {

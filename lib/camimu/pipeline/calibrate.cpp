@@ -588,7 +588,8 @@ void accel_bias_in_measurement_model(CalibrationResult& r) {
 // overrides it.
 constexpr double kAccelBiasPriorSigmaMps2 = 0.1;
 
-CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& configured) {
+CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory,
+                                 const CalibrateConfig& configured) {
   const auto t_all = Clock::now();
   CalibrateConfig config = configured;
   // --imu-intrinsics: scale estimates every axis; auto lets step 2 decide once after its first
@@ -604,7 +605,8 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   auto finish = [&](CalibrationResult r) {
     r.imu_intrinsics.mode = config.imu_intrinsics;
     const std::string& note = r.imu_intrinsics.note;
-    if (!note.empty() && (note.find("held") != std::string::npos || note.find("one accelerometer") != std::string::npos))
+    if (!note.empty() &&
+        (note.find("held") != std::string::npos || note.find("one accelerometer") != std::string::npos))
       r.warnings.push_back("imu_intrinsics: " + note);
     accel_bias_in_measurement_model(r);
     r.solver.time_s = seconds_since(t_all);

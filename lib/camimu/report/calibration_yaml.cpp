@@ -177,7 +177,8 @@ void emit_imu_intrinsics(YAML::Emitter& e, const CalibrationResult& r) {
   } else {
     e << YAML::Null;
   }
-  e << YAML::Key << "accel_axes_estimated" << YAML::Value << YAML::Comment("per IMU axis: estimated or held at 1") << YAML::Flow << YAML::BeginSeq;
+  e << YAML::Key << "accel_axes_estimated" << YAML::Value << YAML::Comment("per IMU axis: estimated or held at 1")
+    << YAML::Flow << YAML::BeginSeq;
   const char* axes[] = {"x", "y", "z"};
   for (size_t k = 0; k < 3; ++k) e << (in.accel_scale_estimated[k] ? axes[k] : "held");
   e << YAML::EndSeq;
