@@ -117,15 +117,15 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   Step2Result out;
   Step2Solve s(imu, poses, step1, configured);
   init_step2(s, out);
-  const int rounds = std::max(1, s.options.max_relinearisations);
+  // auto intrinsics: at least one round after the decision (below), which solves with it.
+  const int rounds = std::max(s.options.accel_scale_auto ? 2 : 1, s.options.max_relinearisations);
   for (int round = 0; round < rounds; ++round) {
     const bool more = solve_step2_round(s, round, out);
     // --imu-intrinsics auto: decided once, after the least-squares round (step2_intrinsics.hpp);
-    // a decision to estimate always takes at least one more round.
+    // round 0 always asks for more, so the next round solves with the decision.
     if (round == 0 && s.options.accel_scale_auto) {
       apply_accel_scale_choice(choose_accel_scale(s), s, out);
       s.options.accel_scale_auto = false;
-      if (!more && s.options.any_accel_scale() && rounds > 1) continue;
     }
     if (!more) break;
   }

@@ -605,8 +605,10 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   auto finish = [&](CalibrationResult r) {
     r.imu_intrinsics.mode = config.imu_intrinsics;
     const std::string& note = r.imu_intrinsics.note;
-    if (!note.empty() &&
-        (note.find("held") != std::string::npos || note.find("one accelerometer") != std::string::npos))
+    // A warning when auto holds what it could not settle or uses the common factor; a scale
+    // within 1 % of identity (a calibrated IMU) is only in the note and the log.
+    const bool calibrated = note.find("taken as calibrated") != std::string::npos;
+    if (!calibrated && (note.find("held") != std::string::npos || note.find("one accelerometer") != std::string::npos))
       r.warnings.push_back("imu_intrinsics: " + note);
     accel_bias_in_measurement_model(r);
     r.solver.time_s = seconds_since(t_all);
