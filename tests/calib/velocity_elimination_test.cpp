@@ -24,12 +24,12 @@
 namespace {
 
 using camimu::CompressedCost;
-using camimu::GlobalJacobian;
+using GlobalJacobian = camimu::GlobalJacobian<camimu::kGlobalDimAccelScale>;
 using camimu::Step2Blocks;
 using camimu::TranslationCost;
 using camimu::TranslationInterval;
 using camimu::TranslationState;
-using camimu::VelocityElimination;
+using VelocityElimination = camimu::VelocityElimination<camimu::kGlobalDimAccelScale>;
 using Eigen::Matrix3d;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
@@ -40,8 +40,8 @@ using camimu::test::random_vec;
 
 // Globals as plain storage the callback points at.
 struct Globals {
-  double q[4], bg[3], u[3], ls[1], p[3], ba[3];
-  Step2Blocks blocks() { return Step2Blocks{q, bg, u, ls, p, ba}; }
+  double q[4], bg[3], u[3], ls[1], p[3], ba[3], ta[3];
+  Step2Blocks blocks() { return Step2Blocks{q, bg, u, ls, p, ba, ta}; }
   TranslationState state() const {
     TranslationState x;
     x.q_imu_cam = Quaterniond(q[3], q[0], q[1], q[2]);
@@ -50,9 +50,10 @@ struct Globals {
     x.log_scale = ls[0];
     x.p_imu_cam_m = Vector3d(p);
     x.accel_bias_mps2 = Vector3d(ba);
+    x.accel_scale = Vector3d(ta);
     return x;
   }
-  // Moves along the 16-column layout of GlobalJacobian: q <- q Exp(d_phi), the rest additive.
+  // Moves along the 19-column layout of GlobalJacobian: q <- q Exp(d_phi), the rest additive.
   void plus(const Eigen::VectorXd& d) {
     const Quaterniond qn = Quaterniond(q[3], q[0], q[1], q[2]) * lie::exp_q(Vector3d(d.segment<3>(camimu::kColPhi)));
     Eigen::Vector4d::Map(q) = qn.coeffs();
@@ -61,6 +62,7 @@ struct Globals {
       u[i] += d(camimu::kColU + i);
       p[i] += d(camimu::kColP + i);
       ba[i] += d(camimu::kColBa + i);
+      ta[i] += d(camimu::kColTa + i);
     }
     ls[0] += d(camimu::kColSigma);
   }
@@ -85,6 +87,7 @@ Chain make_chain(std::mt19937_64& rng, int n, double noise, bool free_scale) {
   c.truth.ls[0] = free_scale ? 0.3 : 0.0;
   Vector3d::Map(c.truth.p) = random_vec(rng, 0.1);
   Vector3d::Map(c.truth.ba) = random_vec(rng, 0.05);
+  Vector3d::Map(c.truth.ta) = Vector3d::Ones() + random_vec(rng, 0.03);
   std::vector<Matrix3d> R_wc(n + 1);
   std::vector<Vector3d> P(n + 1);
   R_wc[0] = lie::exp(random_vec(rng, 1.0));
@@ -104,6 +107,8 @@ Chain make_chain(std::mt19937_64& rng, int n, double noise, bool free_scale) {
     m.d_dv_d_ba = -m.dt_s * Matrix3d::Identity() + 0.01 * Matrix3d::Random();
     m.d_dp_d_bg = 0.01 * Matrix3d::Random();
     m.d_dp_d_ba = -0.5 * m.dt_s * m.dt_s * Matrix3d::Identity() + 0.001 * Matrix3d::Random();
+    m.d_dv_d_sa = 10.0 * m.dt_s * lie::exp(random_vec(rng, 1.0));  // ~ R diag(a) dt, |a| ~ 10 m/s^2
+    m.d_dp_d_sa = 5.0 * m.dt_s * m.dt_s * lie::exp(random_vec(rng, 1.0));
     m.gyro_bias_lin_radps = Vector3d(c.truth.bg) + random_vec(rng, 0.005);
     m.accel_bias_lin_mps2 = Vector3d(c.truth.ba) + random_vec(rng, 0.02);
     m.R_world_cam_i = R_wc[k];
@@ -146,8 +151,8 @@ TEST(VelocityElimination, VelocitiesAreTheLeastSquaresSolution) {
   for (bool free_scale : {false, true}) {
     Chain c = make_chain(rng, 15, 0.05, free_scale);
     Globals g = c.truth;
-    Eigen::VectorXd d = Eigen::VectorXd::Zero(camimu::kGlobalDim);
-    for (int i = 0; i < camimu::kGlobalDim; ++i) d(i) = 0.02 * std::normal_distribution<double>(0, 1)(rng);
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(camimu::kGlobalDimAccelScale);
+    for (int i = 0; i < camimu::kGlobalDimAccelScale; ++i) d(i) = 0.02 * std::normal_distribution<double>(0, 1)(rng);
     g.plus(d);
     const size_t n = c.iv.size();
     Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6 * n, 3 * (n + 1));
@@ -218,7 +223,7 @@ TEST(VelocityElimination, InterleavedChainsSolveAsSeparateChains) {
   }
 }
 
-// The total Jacobian (velocities re-solved) against central differences over all 16 global
+// The total Jacobian (velocities re-solved) against central differences over all 19 global
 // columns, at large residuals (noise 0.3, globals 0.05 off) and small ones (noise 1e-5, at the
 // truth), with and without free scale (which exercises the Golub-Pereyra term in sigma).
 // Numeric error: h = 1e-6 on residuals O(1-100) gives ~1e-8 absolute, Jacobian entries O(1-1e3):
@@ -233,14 +238,15 @@ TEST(VelocityElimination, TotalJacobianMatchesCentralDifferences) {
         Chain c = make_chain(rng, 12, noise, free_scale);
         Globals g = c.truth;
         if (noise > 0.1) {
-          Eigen::VectorXd d(camimu::kGlobalDim);
-          for (int i = 0; i < camimu::kGlobalDim; ++i) d(i) = 0.05 * std::normal_distribution<double>(0, 1)(rng);
+          Eigen::VectorXd d(camimu::kGlobalDimAccelScale);
+          for (int i = 0; i < camimu::kGlobalDimAccelScale; ++i)
+            d(i) = 0.05 * std::normal_distribution<double>(0, 1)(rng);
           g.plus(d);
         }
         std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
         VelocityElimination e(c.iv, c.pose_i, c.pose_j, g.blocks(), &v, nullptr);
         e.evaluate(true);
-        Eigen::MatrixXd J(6 * c.iv.size(), camimu::kGlobalDim);
+        Eigen::MatrixXd J(6 * c.iv.size(), camimu::kGlobalDimAccelScale);
         for (size_t k = 0; k < c.iv.size(); ++k) J.middleRows<6>(6 * k) = e.jacobian(k);
         auto f = [&](const Globals& x) { return stacked_residuals(c, x, nullptr); };
         auto plus = [](const Globals& x, const Eigen::VectorXd& d) {
@@ -248,7 +254,7 @@ TEST(VelocityElimination, TotalJacobianMatchesCentralDifferences) {
           y.plus(d);
           return y;
         };
-        const Eigen::MatrixXd Jn = camimu::test::numeric_jacobian(f, plus, g, camimu::kGlobalDim);
+        const Eigen::MatrixXd Jn = camimu::test::numeric_jacobian(f, plus, g, camimu::kGlobalDimAccelScale);
         const double err = camimu::test::relative_error(J, Jn);
         EXPECT_LT(err, 1e-6) << "free_scale " << free_scale << " noise " << noise;
         worst = std::max(worst, err);
@@ -274,7 +280,7 @@ TEST(VelocityElimination, RobustVelocitiesAreStationaryAndTheGradientIsExact) {
   size_t outliers = 0;
   std::vector<Vector3d> stationarity(c.iv.size() + 1, Vector3d::Zero());
   double term_scale = 0;
-  Eigen::VectorXd grad = Eigen::VectorXd::Zero(camimu::kGlobalDim);
+  Eigen::VectorXd grad = Eigen::VectorXd::Zero(camimu::kGlobalDimAccelScale);
   for (size_t k = 0; k < c.iv.size(); ++k) {
     TranslationState x = g.state();
     x.v_i = v[k];
@@ -307,7 +313,7 @@ TEST(VelocityElimination, RobustVelocitiesAreStationaryAndTheGradientIsExact) {
     y.plus(d);
     return y;
   };
-  const Eigen::MatrixXd gn = camimu::test::numeric_jacobian(F, plus, g, camimu::kGlobalDim, 1e-4);
+  const Eigen::MatrixXd gn = camimu::test::numeric_jacobian(F, plus, g, camimu::kGlobalDimAccelScale, 1e-4);
   EXPECT_LT(camimu::test::relative_error(Eigen::MatrixXd(grad.transpose()), gn), 1e-3);
 }
 
@@ -320,8 +326,8 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
   for (bool robust : {false, true}) {
     Chain c = make_chain(rng, 60, 0.05, false);
     Globals start = c.truth;
-    Eigen::VectorXd d(camimu::kGlobalDim);
-    for (int i = 0; i < camimu::kGlobalDim; ++i) d(i) = 0.01 * std::normal_distribution<double>(0, 1)(rng);
+    Eigen::VectorXd d(camimu::kGlobalDimAccelScale);
+    for (int i = 0; i < camimu::kGlobalDimAccelScale; ++i) d(i) = 0.01 * std::normal_distribution<double>(0, 1)(rng);
     start.plus(d);
     camimu::RightQuaternionManifold qm;
     ceres::SphereManifold<3> sphere;
@@ -340,7 +346,7 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
       ceres::Problem problem(po);
       for (size_t k = 0; k < c.iv.size(); ++k)
         problem.AddResidualBlock(new TranslationCost(c.iv[k]), make_loss(), full.q, full.bg, v_full[k].data(),
-                                 v_full[k + 1].data(), full.u, full.ls, full.p, full.ba);
+                                 v_full[k + 1].data(), full.u, full.ls, full.p, full.ba, full.ta);
       problem.SetManifold(full.q, &qm);
       problem.SetManifold(full.u, &sphere);
       problem.SetParameterBlockConstant(full.ls);
@@ -359,8 +365,9 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
       po.evaluation_callback = &e;
       ceres::Problem problem(po);
       // All intervals as one compressed block (the loss is applied inside the sums).
-      problem.AddResidualBlock(new CompressedCost<camimu::kGlobalDim>(&e.normal_equations(), {4, 3, 3, 1, 3, 3}),
-                               nullptr, reduced.q, reduced.bg, reduced.u, reduced.ls, reduced.p, reduced.ba);
+      problem.AddResidualBlock(
+          new CompressedCost<camimu::kGlobalDimAccelScale>(&e.normal_equations(), {4, 3, 3, 1, 3, 3, 3}), nullptr,
+          reduced.q, reduced.bg, reduced.u, reduced.ls, reduced.p, reduced.ba, reduced.ta);
       problem.SetManifold(reduced.q, &qm);
       problem.SetManifold(reduced.u, &sphere);
       problem.SetParameterBlockConstant(reduced.ls);
@@ -374,6 +381,7 @@ TEST(VelocityElimination, ReducedSolveMatchesTheFullProblem) {
     EXPECT_LT(qf.angularDistance(qr), 1e-7) << "robust " << robust;
     EXPECT_LT((Vector3d(full.p) - Vector3d(reduced.p)).norm(), 1e-7) << "robust " << robust;
     EXPECT_LT((Vector3d(full.ba) - Vector3d(reduced.ba)).norm(), 1e-7) << "robust " << robust;
+    EXPECT_LT((Vector3d(full.ta) - Vector3d(reduced.ta)).norm(), 1e-7) << "robust " << robust;
     EXPECT_LT((Vector3d(full.bg) - Vector3d(reduced.bg)).norm(), 1e-7) << "robust " << robust;
     EXPECT_LT((Vector3d(full.u) - Vector3d(reduced.u)).norm(), 1e-7) << "robust " << robust;
     for (size_t f = 0; f <= c.iv.size(); ++f) EXPECT_LT((v_full[f] - v_red[f]).norm(), 1e-6) << "robust " << robust;
@@ -405,6 +413,39 @@ TEST(VelocityElimination, TwoThreadsGiveIdenticalResults) {
   EXPECT_EQ(e1.normal_equations().H, e2.normal_equations().H);
   EXPECT_EQ(e1.normal_equations().g, e2.normal_equations().g);
   EXPECT_EQ(e1.normal_equations().F, e2.normal_equations().F);
+}
+
+}  // namespace
+
+namespace {
+
+// Without the accelerometer scale the elimination runs on 16 columns (velocity_elimination.hpp):
+// its residuals, velocities, Jacobians and sums are the first 16 columns of the 19-column one at
+// the same point (the velocity solve and the chain rule do not mix columns), here with t_a != 1
+// held (its residual effect is kept) and a robust loss, so a column shift or a dropped term fails.
+TEST(VelocityElimination, SixteenColumnsAreTheNineteenWithoutTheAccelScale) {
+  std::mt19937_64 rng(29);
+  ceres::HuberLoss loss(1.0);
+  Chain c = make_chain(rng, 40, 0.3, true);
+  Globals g = c.truth;
+  g.ta[0] = 1.02;
+  g.ta[2] = 0.97;
+  std::vector<Vector3d> v19(c.iv.size() + 1, Vector3d::Zero()), v16 = v19;
+  VelocityElimination e19(c.iv, c.pose_i, c.pose_j, g.blocks(), &v19, &loss);
+  camimu::VelocityElimination<camimu::kGlobalDim> e16(c.iv, c.pose_i, c.pose_j, g.blocks(), &v16, &loss);
+  e19.evaluate(true);
+  e16.evaluate(true);
+  EXPECT_EQ(e16.columns(), 16);
+  for (size_t k = 0; k < c.iv.size(); ++k) {
+    EXPECT_LT((e19.residual(k) - e16.residual(k)).norm(), 1e-12 * (1 + e19.residual(k).norm()));
+    EXPECT_LT((e19.jacobian(k).leftCols<16>() - e16.jacobian(k)).norm(), 1e-10 * (1 + e19.jacobian(k).norm()));
+  }
+  for (size_t f = 0; f < v16.size(); ++f) EXPECT_LT((v19[f] - v16[f]).norm(), 1e-10);
+  const auto& n19 = e19.normal_equations();
+  const auto& n16 = e16.normal_equations();
+  EXPECT_LT((n19.H.topLeftCorner<16, 16>() - n16.H).norm(), 1e-9 * n19.H.norm());
+  EXPECT_LT((n19.g.head<16>() - n16.g).norm(), 1e-9 * (1 + n19.g.norm()));
+  EXPECT_NEAR(n19.F, n16.F, 1e-12 * n19.F);
 }
 
 }  // namespace

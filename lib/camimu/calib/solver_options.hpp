@@ -1,5 +1,6 @@
 // Options shared by the step-1 and step-2 solvers, with their defaults.
 #pragma once
+#include <array>
 #include <optional>
 #include <string>
 
@@ -80,6 +81,19 @@ struct SolverOptions {
   std::optional<Eigen::Vector3d> initial_p_imu_cam_m;
   std::optional<Eigen::Vector3d> initial_accel_bias_mps2;
   bool joint_refinement = true;
+  // Per-axis accelerometer scale correction t_a (a_true = diag(t_a) a_meas - b, see
+  // calib/translation_residual.hpp): which axes step 2 estimates; the others stay at 1.
+  std::array<bool, 3> estimate_accel_scale = {false, false, false};
+  // One common factor for the estimated axes (t_a = t (1, 1, 1)): the part a phone's motion
+  // determines through |g| when the per-axis factors are not.
+  bool accel_scale_isotropic = false;
+  // --imu-intrinsics auto: step 2 starts with the scale held and, after its first
+  // (least-squares) round, estimates what the information there determines (calib/step2_intrinsics.hpp).
+  bool accel_scale_auto = false;
+  // > 0: a prior b_a ~ N(0, sigma^2 I) on the accelerometer bias while the accelerometer scale is
+  // estimated (the two are confounded when gravity stays near one axis; step2_intrinsics.hpp).
+  double accel_bias_prior_sigma_mps2 = 0.0;
+  bool any_accel_scale() const { return estimate_accel_scale[0] || estimate_accel_scale[1] || estimate_accel_scale[2]; }
 
   // Unobservable directions held at prior values (set by the pipeline after the observability
   // analysis of a first pass; empty otherwise).

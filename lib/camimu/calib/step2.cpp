@@ -6,6 +6,7 @@
 #include <string>
 
 #include "camimu/calib/frame_triplets.hpp"
+#include "camimu/calib/step2_intrinsics.hpp"
 #include "camimu/calib/step2_solve.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/parallel.hpp"
@@ -34,6 +35,8 @@ std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& s
       m.d_dv_d_ba = pre.d_dv_d_ba;
       m.d_dp_d_bg = pre.d_dp_d_bg;
       m.d_dp_d_ba = pre.d_dp_d_ba;
+      m.d_dv_d_sa = pre.d_dv_d_sa;
+      m.d_dp_d_sa = pre.d_dp_d_sa;
       m.gyro_bias_lin_radps = pre.gyro_bias_lin_radps;
       m.accel_bias_lin_mps2 = pre.accel_bias_lin_mps2;
       const StampedPose& a = poses[set.pose_i[k]];
@@ -114,9 +117,18 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   Step2Result out;
   Step2Solve s(imu, poses, step1, configured);
   init_step2(s, out);
-  const int rounds = std::max(1, s.options.max_relinearisations);
-  for (int round = 0; round < rounds; ++round)
-    if (!solve_step2_round(s, round, out)) break;
+  // auto intrinsics: at least one round after the decision (below), which solves with it.
+  const int rounds = std::max(s.options.accel_scale_auto ? 2 : 1, s.options.max_relinearisations);
+  for (int round = 0; round < rounds; ++round) {
+    const bool more = solve_step2_round(s, round, out);
+    // --imu-intrinsics auto: decided once, after the least-squares round (step2_intrinsics.hpp);
+    // round 0 always asks for more, so the next round solves with the decision.
+    if (round == 0 && s.options.accel_scale_auto) {
+      apply_accel_scale_choice(choose_accel_scale(s), s, out);
+      s.options.accel_scale_auto = false;
+    }
+    if (!more) break;
+  }
   s.clock.lap("solves");
   // The length check runs on a snapshot beside finalise: it only reads s.consecutive's
   // preintegrations and pose indices (finalise swaps its rotation rows in and out), and

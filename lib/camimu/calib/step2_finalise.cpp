@@ -26,6 +26,14 @@ std::vector<GlobalBlock> step2_global_blocks(Step2Solve& s) {
   if (options.free_scale) global.push_back({s.log_scale, {"log_scale"}});
   if (!options.fix_accel_bias)
     global.push_back({s.ba.data(), {"accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"}});
+  if (options.any_accel_scale()) {
+    GlobalBlock b{s.ta.data(), {}};
+    if (options.accel_scale_isotropic) b.names.push_back("accel_scale.all");
+    else
+      for (size_t k = 0; k < 3; ++k)
+        if (options.estimate_accel_scale[k]) b.names.push_back(std::string("accel_scale.") + "xyz"[k]);
+    global.push_back(b);
+  }
   return global;
 }
 
@@ -43,7 +51,7 @@ Information information_of(Step2Solve& s, const std::vector<GlobalBlock>& global
   if (scores)  // the evaluation above left the reduced residuals and Jacobians in the elimination
     for (size_t k = 0; k < intervals.size(); ++k)
       if ((set.pose_i[k] - set.pose_i.front()) % s.stride == 0)
-        scores->add(reduced->elimination->jacobian(k), reduced->elimination->residual(k),
+        scores->add(reduced->elimination->jacobian_dynamic(k), reduced->elimination->residual(k),
                     s.options.loss_scale * std::sqrt(2.0) / std::sqrt(static_cast<double>(s.chains)));
   return info;
 }
@@ -55,11 +63,20 @@ namespace {
 // rows' for rotation, gyro bias and offset (joint refinement only).
 void correlation_times(const Step2Solve& s, const ScoreSeries& translation_scores, Step2Result& out) {
   // Rotation and gyro bias come from the rotation rows below: their translation-row taus are not computed.
-  const std::vector<std::string> own = {
-      "translation_m.x",   "translation_m.y", "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y",
-      "accel_bias_mps2.z", "log_scale",       "gravity.u_x",     "gravity.u_y",       "gravity.u_z"};
+  std::vector<std::string> own = {"translation_m.x",   "translation_m.y",   "translation_m.z", "accel_bias_mps2.x",
+                                  "accel_bias_mps2.y", "accel_bias_mps2.z", "log_scale",       "gravity.u_x",
+                                  "gravity.u_y",       "gravity.u_z"};
+  if (s.options.any_accel_scale()) own.insert(own.end(), {"accel_scale.x", "accel_scale.y", "accel_scale.z"});
   const std::map<std::string, double> t = translation_scores.correlation_times(own);
   for (size_t k = 0; k < 7; ++k) out.correlation_time[own[k]] = t.at(own[k]);
+  // The accelerometer scale per estimated axis; one common factor takes the largest of the three
+  // (its score is their sum, correlated at most as the most correlated one).
+  const double tau_common = s.options.any_accel_scale()
+                                ? std::max({t.at("accel_scale.x"), t.at("accel_scale.y"), t.at("accel_scale.z")})
+                                : 1.0;
+  for (size_t k = 10; k < own.size(); ++k)
+    if (s.options.estimate_accel_scale[k - 10])
+      out.correlation_time[own[k]] = s.options.accel_scale_isotropic ? tau_common : t.at(own[k]);
   out.correlation_time["gravity"] = std::max({t.at("gravity.u_x"), t.at("gravity.u_y"), t.at("gravity.u_z")});
   if (s.options.joint_refinement)
     for (const auto& [name, tau] :
@@ -103,6 +120,10 @@ void finalise_step2(Step2Solve& s, Step2Result& out) {
   out.state.gravity_world_mps2 = s.G * s.u.normalized();
   out.state.accel_bias_mps2 = s.ba;
   out.state.scale = std::exp(s.log_scale[0]);
+  out.state.accel_scale = s.ta;
+  out.accel_scale_estimated = s.options.estimate_accel_scale;
+  out.accel_scale_isotropic = s.options.accel_scale_isotropic;
+  out.accel_bias_prior_sigma_mps2 = s.options.any_accel_scale() ? s.options.accel_bias_prior_sigma_mps2 : 0.0;
 
   const std::vector<GlobalBlock> global = step2_global_blocks(s);
   ScoreSeries translation_scores;
@@ -110,6 +131,8 @@ void finalise_step2(Step2Solve& s, Step2Result& out) {
                               "gyro_bias.y",     "gyro_bias.z",       "gravity.u_x",       "gravity.u_y",
                               "gravity.u_z",     "log_scale",         "translation_m.x",   "translation_m.y",
                               "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"};
+  if (s.options.any_accel_scale())  // the columns exist only then (velocity_elimination.hpp)
+    for (const char* n : {"accel_scale.x", "accel_scale.y", "accel_scale.z"}) translation_scores.names.push_back(n);
   out.information = information_of(s, global, s.iv, s.v, &translation_scores);
   correlation_times(s, translation_scores, out);
   s.clock.lap("information");

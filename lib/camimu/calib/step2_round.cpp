@@ -16,6 +16,49 @@
 
 namespace camimu {
 
+namespace {
+// t_a moved along (1, 1, 1) only: Plus(t, d) = t + d (1, 1, 1), tangent size 1.
+// The accelerometer-bias prior b_a ~ N(0, sigma^2 I) (step2_intrinsics.hpp): r = b_a / sigma,
+// d_r_d_ba = I / sigma.
+class AccelBiasPrior : public ceres::SizedCostFunction<3, 3> {
+ public:
+  explicit AccelBiasPrior(double sigma_mps2) : inv_sigma_(1.0 / sigma_mps2) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    for (int k = 0; k < 3; ++k) residuals[k] = inv_sigma_ * parameters[0][k];
+    if (jacobians && jacobians[0]) {
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(jacobians[0]);
+      J = inv_sigma_ * Eigen::Matrix3d::Identity();
+    }
+    return true;
+  }
+
+ private:
+  double inv_sigma_;
+};
+
+class IsotropicManifold : public ceres::Manifold {
+ public:
+  int AmbientSize() const override { return 3; }
+  int TangentSize() const override { return 1; }
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
+    for (int k = 0; k < 3; ++k) x_plus_delta[k] = x[k] + delta[0];
+    return true;
+  }
+  bool PlusJacobian(const double*, double* jacobian) const override {
+    jacobian[0] = jacobian[1] = jacobian[2] = 1.0;
+    return true;
+  }
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override {
+    y_minus_x[0] = ((y[0] - x[0]) + (y[1] - x[1]) + (y[2] - x[2])) / 3.0;
+    return true;
+  }
+  bool MinusJacobian(const double*, double* jacobian) const override {
+    jacobian[0] = jacobian[1] = jacobian[2] = 1.0 / 3.0;
+    return true;
+  }
+};
+}  // namespace
+
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
@@ -34,6 +77,7 @@ void step2_residual_vectors(const Step2Solve& s, std::vector<Vector3d>& rv, std:
   s0.log_scale = s.log_scale[0];
   s0.p_imu_cam_m = s.p_bc;
   s0.accel_bias_mps2 = s.ba;
+  s0.accel_scale = s.ta;
   parallel_chunks(iv.size(), useful_threads(s.options.num_threads, iv.size()), [&](size_t, size_t begin, size_t end) {
     TranslationState st = s0;
     for (size_t k = begin; k < end; ++k) {
@@ -57,8 +101,21 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   double* off = s.off;
   auto r = std::make_unique<Step2Problem>();
   ceres::LossFunction* loss = r->costs.keep(s.robust ? make_loss(options, 6) : nullptr);
-  r->elimination = std::make_unique<VelocityElimination>(intervals, set.pose_i, set.pose_j, s.blocks(), velocities,
-                                                         loss, options.num_threads);
+  // The accelerometer scale gets columns (and a parameter block) only when it is estimated.
+  const bool with_ta = options.any_accel_scale();
+  const NormalEquations<kGlobalDim>* sums16 = nullptr;
+  const NormalEquations<kGlobalDimAccelScale>* sums19 = nullptr;
+  if (with_ta) {
+    auto e = std::make_unique<VelocityElimination<kGlobalDimAccelScale>>(intervals, set.pose_i, set.pose_j, s.blocks(),
+                                                                         velocities, loss, options.num_threads);
+    sums19 = &e->normal_equations();
+    r->elimination = std::move(e);
+  } else {
+    auto e = std::make_unique<VelocityElimination<kGlobalDim>>(intervals, set.pose_i, set.pose_j, s.blocks(),
+                                                               velocities, loss, options.num_threads);
+    sums16 = &e->normal_equations();
+    r->elimination = std::move(e);
+  }
   std::vector<ceres::EvaluationCallback*> callbacks = {r->elimination.get()};
   if (joint) {
     r->rotation = std::make_unique<RotationNormalEquations>(
@@ -68,9 +125,13 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   r->callbacks = std::make_unique<EvaluationCallbacks>(callbacks);
   r->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(r->callbacks.get()));
   ceres::Problem& problem = *r->problem;
-  problem.AddResidualBlock(r->costs.make<CompressedCost<kGlobalDim>>(&r->elimination->normal_equations(),
-                                                                     std::vector<int>{4, 3, 3, 1, 3, 3}),
-                           nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data());
+  if (with_ta)
+    problem.AddResidualBlock(
+        r->costs.make<CompressedCost<kGlobalDimAccelScale>>(sums19, std::vector<int>{4, 3, 3, 1, 3, 3, 3}), nullptr, q,
+        bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data(), s.ta.data());
+  else
+    problem.AddResidualBlock(r->costs.make<CompressedCost<kGlobalDim>>(sums16, std::vector<int>{4, 3, 3, 1, 3, 3}),
+                             nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data());
   if (joint) add_rotation_block(problem, r->costs, *r->rotation, q, bg, off, &s.q_manifold, options);
   problem.SetManifold(q, &s.q_manifold);
   problem.SetManifold(s.u.data(), &s.sphere);
@@ -80,6 +141,19 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   if (options.fix_translation) problem.SetParameterBlockConstant(s.p_bc.data());
   if (options.fix_accel_bias) problem.SetParameterBlockConstant(s.ba.data());
   if (options.fix_gravity) problem.SetParameterBlockConstant(s.u.data());
+  // Accelerometer scale (a block only when estimated): the held axes of a partly estimated one
+  // stay at 1 through a subset manifold, a common factor moves all three alike.
+  if (with_ta) {
+    std::vector<int> held;
+    for (int k = 0; k < 3; ++k)
+      if (!options.estimate_accel_scale[static_cast<size_t>(k)]) held.push_back(k);
+    if (options.accel_scale_isotropic) problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new IsotropicManifold));
+    else if (!held.empty())
+      problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new ceres::SubsetManifold(3, held)));
+    if (options.accel_bias_prior_sigma_mps2 > 0 && !options.fix_accel_bias)
+      problem.AddResidualBlock(r->costs.make<AccelBiasPrior>(options.accel_bias_prior_sigma_mps2), nullptr,
+                               s.ba.data());
+  }
   HoldBlocks hb;
   hb.p_imu_cam = s.p_bc.data();
   hb.accel_bias = s.ba.data();

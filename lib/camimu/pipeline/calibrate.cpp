@@ -1,6 +1,7 @@
 #include "camimu/pipeline/calibrate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -77,6 +78,7 @@ void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
                        (s.fix_accel_bias ? "accel_bias " : "") + (s.fix_gravity ? "gravity " : "");
   r.options["joint_refinement"] = s.joint_refinement ? "true" : "false";
   r.options["step2_interval_s"] = s.step2_interval_s < 0 ? "auto" : fmt(s.step2_interval_s);
+  r.options["imu_intrinsics"] = c.imu_intrinsics;
 }
 
 // Step 2's residuals (raw, per interval, from calib) as the result's summary: before (after the
@@ -304,6 +306,12 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     r.accel_bias_mps2 = s2->state.accel_bias_mps2;
     r.gravity_world_mps2 = s2->state.gravity_world_mps2;
     r.scale = s2->state.scale;
+    r.imu_intrinsics.accel_scale_estimated = s2->accel_scale_estimated;
+    r.imu_intrinsics.accel_scale_correction = s2->state.accel_scale;
+    const bool any_ta = s2->accel_scale_estimated[0] || s2->accel_scale_estimated[1] || s2->accel_scale_estimated[2];
+    r.imu_intrinsics.model = !any_ta ? "none" : s2->accel_scale_isotropic ? "scale (one factor for all axes)" : "scale";
+    r.imu_intrinsics.note = s2->accel_scale_decision;
+    r.imu_intrinsics.accel_bias_prior_sigma_mps2 = s2->accel_bias_prior_sigma_mps2;
     r.gravity_norm_linear_init_mps2 = s2->gravity_norm_linear_init_mps2;
     log::info("step 2: " + std::to_string(s2->summary.iterations) + " iterations, " + s2->summary.termination);
   }
@@ -384,6 +392,7 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     for (const auto& [name, t] : s2->correlation_time) tau[name] = t;
   const CalibrationResult::Sigma information_sigma = r.sigma;
   apply_correlation_times(tau, r);
+  if (r.sigma.accel_scale) r.imu_intrinsics.accel_scale_correction_sigma = r.sigma.accel_scale;
   if (s2) {
     add_errors_in_variables_bias(s2->interval, r);
     add_length_sensitivity(s2->interval, r);
@@ -601,8 +610,40 @@ void add_scale_advice(const ImuSeries& imu, const Trajectory& trajectory, const 
   if (!advice.empty()) r.observability.advice.insert(r.observability.advice.begin(), advice);
 }
 
-CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
+// The accelerometer bias in the measurement model's convention. Step 2 estimates
+// a_true = diag(t_a) a_meas - c (calib/translation_residual.hpp); with measured = M true + b_a,
+// M = diag(1 / t_a) and b_a = c / t_a (the same numbers when t_a = 1), sigmas alike.
+void accel_bias_in_measurement_model(CalibrationResult& r) {
+  const Eigen::Vector3d& t = r.imu_intrinsics.accel_scale_correction;
+  if (t == Eigen::Vector3d::Ones()) return;
+  if (r.accel_bias_mps2) r.accel_bias_mps2 = r.accel_bias_mps2->cwiseQuotient(t);
+  if (r.sigma.accel_bias_mps2) r.sigma.accel_bias_mps2 = r.sigma.accel_bias_mps2->cwiseQuotient(t.cwiseAbs());
+}
+
+// Accelerometer-bias prior while the accelerometer scale is estimated (calib/step2_intrinsics.hpp),
+// 1-sigma per axis. 0.1 m/s^2 (~10 mg): the residual zero-g offset of a factory-trimmed consumer
+// MEMS accelerometer (datasheets give +-25 to +-40 mg untrimmed at turn-on; the held-direction
+// prior, analysis/held_prior.hpp, keeps the untrimmed 0.2 m/s^2 because it covers any unit).
+// Biases the shared recordings give without intrinsics (d6457bc, tools/any_rig): EuRoC
+// (ADIS16448) up to 0.21 per axis (V2_01; MH_01 0.14), TUM-VI (BMI160) below 0.05, the
+// simulations their truth 0.02-0.03: all within 3 sigma; the phones D1/D5 0.44-0.49 on z, beyond
+// it (docs/math.md 3a: auto then holds their scale). observability.held_prior_sigma.accel_bias_mps2
+// overrides it.
+constexpr double kAccelBiasPriorSigmaMps2 = 0.1;
+
+CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& trajectory,
+                                 const CalibrateConfig& configured) {
   const auto t_all = Clock::now();
+  CalibrateConfig config = configured;
+  // --imu-intrinsics: scale estimates every axis; auto lets step 2 decide once after its first
+  // round what the motion determines (calib/step2_intrinsics.hpp); none holds t_a at 1.
+  const bool intrinsics = config.estimate_full && config.imu_intrinsics != "none";
+  const bool fixed_scale = intrinsics && config.imu_intrinsics == "scale";
+  config.solver.estimate_accel_scale = {fixed_scale, fixed_scale, fixed_scale};
+  config.solver.accel_scale_auto = intrinsics && config.imu_intrinsics == "auto";
+  if (intrinsics)
+    config.solver.accel_bias_prior_sigma_mps2 =
+        config.observability.held_prior_sigma.accel_bias_mps2.value_or(kAccelBiasPriorSigmaMps2);
   Pass p = run_pass(imu, trajectory, config);
   if (p.drift_to_apply) {  // calibrate again on poses re-stamped by the drift (pipeline/clock_drift.hpp)
     const double drift = *p.drift_to_apply, t_ref_s = p.r.time_reference_s;
@@ -621,19 +662,29 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     r.solver.time_s = seconds_since(t_all);
     return r;
   }
+  auto finish = [&](CalibrationResult r) {
+    r.imu_intrinsics.mode = config.imu_intrinsics;
+    const std::string& note = r.imu_intrinsics.note;
+    // A warning when auto holds what it could not settle or uses the common factor; a scale
+    // within 1 % of identity (a calibrated IMU) is only in the note and the log.
+    const bool calibrated = note.find("taken as calibrated") != std::string::npos;
+    if (!calibrated && (note.find("held") != std::string::npos || note.find("one accelerometer") != std::string::npos))
+      r.warnings.push_back("imu_intrinsics: " + note);
+    accel_bias_in_measurement_model(r);
+    r.solver.time_s = seconds_since(t_all);
+    return r;
+  };
   if (!p.hold.empty()) {  // degenerate motion: the held pass decides (held_config above)
     const CalibrateConfig held = held_config(config, p);
     Pass h = run_pass(imu, trajectory, held);
     judge(imu, trajectory, held, h);
     CalibrationResult r = merged_held_result(p, std::move(h.r));
     add_scale_advice(imu, trajectory, config, r);
-    r.solver.time_s = seconds_since(t_all);
-    return r;
+    return finish(std::move(r));
   }
   judge(imu, trajectory, config, p);
   add_scale_advice(imu, trajectory, config, p.r);
-  p.r.solver.time_s = seconds_since(t_all);
-  return std::move(p.r);
+  return finish(std::move(p.r));
 }
 
 std::string imu_sha256(const CalibrateConfig& config) {

@@ -51,6 +51,9 @@ struct CalibrateConfig {
   // Set by the pipeline for the pass on re-stamped poses (not a config key): the drift applied
   // and its reference stamp (seconds, the trajectory file's clock).
   std::optional<std::pair<double, double>> applied_clock_drift;
+  // imu.intrinsics / --imu-intrinsics: none | scale | auto (the default: estimate the per-axis
+  // accelerometer scale where the motion determines it, hold the rest at identity).
+  std::string imu_intrinsics = "auto";
   // On a refusal, rank the other readings of the files (pipeline/readings.hpp) to name the one
   // that fits. Off inside that ranking's own calibrations. Not a config key.
   bool diagnose_readings = true;

@@ -1,0 +1,181 @@
+#include "camimu/calib/step2_intrinsics.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "camimu/core/log.hpp"
+
+namespace camimu {
+
+namespace {
+
+// Resolution of t_a and the observable bounds of analysis/observability.hpp (the defaults there:
+// sigma <= 10 resolutions, normalised score >= 1e-2).
+constexpr double kAccelScaleResolution = 1e-3;
+constexpr double kObservableResolutions = 10.0;
+constexpr double kWeakScore = 1e-2;
+
+struct Marginal {
+  double sigma = 0, score = 0;
+};
+
+// 1-sigma and normalised score of coordinate i of H (pseudo-inverse of the Jacobi-scaled H,
+// eigenvalues below 1e-12 of the largest dropped, as an undetermined direction).
+Marginal marginal(const Eigen::MatrixXd& H, double f, Eigen::Index i) {
+  const Eigen::Index n = H.rows();
+  Eigen::VectorXd d(n);
+  for (Eigen::Index k = 0; k < n; ++k) d(k) = H(k, k) > 0 ? 1.0 / std::sqrt(H(k, k)) : 0.0;
+  const Eigen::MatrixXd S = d.asDiagonal() * H * d.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
+  const Eigen::VectorXd& lambda = eig.eigenvalues();
+  const double lmax = lambda.maxCoeff();
+  double inv_ii = 0;  // (S^+)_ii
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (!(lambda(k) > 1e-12 * lmax)) {
+      if (std::abs(eig.eigenvectors()(i, k)) > 1e-6) return {1e300, 0.0};  // i along a null direction
+      continue;
+    }
+    inv_ii += eig.eigenvectors()(i, k) * eig.eigenvectors()(i, k) / lambda(k);
+  }
+  if (!(H(i, i) > 0)) return {1e300, 0.0};
+  Marginal m;
+  m.sigma = std::sqrt(f * inv_ii) * d(i);
+  m.score = 1.0 / inv_ii;  // 1 / (H_ii (H^-1)_ii) = 1 / (S^-1)_ii
+  return m;
+}
+
+// -H^+ g (Jacobi-scaled pseudo-inverse as marginal()): the Gauss-Newton step.
+Eigen::VectorXd gauss_newton_step(const Eigen::MatrixXd& H, const Eigen::VectorXd& g) {
+  const Eigen::Index n = H.rows();
+  Eigen::VectorXd d(n);
+  for (Eigen::Index k = 0; k < n; ++k) d(k) = H(k, k) > 0 ? 1.0 / std::sqrt(H(k, k)) : 0.0;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(d.asDiagonal() * H * d.asDiagonal());
+  const Eigen::VectorXd& lambda = eig.eigenvalues();
+  const Eigen::VectorXd Vtg = eig.eigenvectors().transpose() * d.cwiseProduct(g);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (lambda(k) > 1e-12 * lambda.maxCoeff()) y(k) = Vtg(k) / lambda(k);
+  return -d.cwiseProduct(eig.eigenvectors() * y);
+}
+
+bool determined(const Marginal& m) {
+  return m.sigma <= kObservableResolutions * kAccelScaleResolution && m.score >= kWeakScore;
+}
+
+std::string percent(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2g %%", 100.0 * x);
+  return b;
+}
+
+}  // namespace
+
+AccelScaleChoice choose_accel_scale(Step2Solve& s) {
+  const SolverOptions saved = s.options;
+  s.options.estimate_accel_scale = {true, true, true};
+  s.options.accel_scale_isotropic = false;
+  const std::vector<GlobalBlock> global = step2_global_blocks(s);
+  const Information info = information_of(s, global, s.iv, s.v, nullptr);
+  s.options = saved;
+
+  const int dof = info.num_residuals - info.num_parameters;
+  const double f = dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;
+  const Eigen::Index n = info.H.rows();
+  std::array<Eigen::Index, 3> col = {-1, -1, -1}, bias = {-1, -1, -1};
+  for (size_t k = 0; k < info.names.size(); ++k)
+    for (size_t a = 0; a < 3; ++a) {
+      if (info.names[k] == std::string("accel_scale.") + "xyz"[a]) col[a] = static_cast<Eigen::Index>(k);
+      if (info.names[k] == std::string("accel_bias_mps2.") + "xyz"[a]) bias[a] = static_cast<Eigen::Index>(k);
+    }
+  // Common factor: the three t_a columns summed into one (J T, T the map t -> t (1, 1, 1)), last.
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, n - 2);
+  Eigen::Index j = 0;
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (k != col[0] && k != col[1] && k != col[2]) T(k, j++) = 1.0;
+  for (size_t a = 0; a < 3; ++a) T(col[a], n - 3) = 1.0;
+  const Eigen::MatrixXd H_common = T.transpose() * info.H * T;
+
+  AccelScaleChoice c;
+  bool every_axis = true;
+  for (size_t a = 0; a < 3; ++a) {
+    const Marginal m = marginal(info.H, f, col[a]);
+    c.sigma_per_axis[a] = m.sigma;
+    every_axis = every_axis && determined(m);
+  }
+  const Marginal common = marginal(H_common, f, n - 3);
+  c.sigma_common = common.sigma;
+
+  // Where each model would go (one Gauss-Newton step from here: the translation rows are linear
+  // in t_a and b_a): a model whose bias lands beyond 3 prior sigmas on some axis fits the
+  // accelerometer with an offset the prior calls implausible, i.e. the motion does not separate
+  // that model's scale from the bias; it is not used.
+  const double sigma_b = s.options.accel_bias_prior_sigma_mps2;
+  auto bias_conflict = [&](const Eigen::VectorXd& dz, std::string& why) {
+    if (!(sigma_b > 0) || bias[0] < 0) return false;
+    Eigen::Vector3d b;
+    for (size_t a = 0; a < 3; ++a) b(static_cast<Eigen::Index>(a)) = s.ba(static_cast<Eigen::Index>(a)) + dz(bias[a]);
+    if (b.cwiseAbs().maxCoeff() <= 3.0 * sigma_b) return false;
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "its accelerometer bias would be [%.3f, %.3f, %.3f] m/s^2, beyond 3 x the %.2g m/s^2 prior", b.x(),
+                  b.y(), b.z(), sigma_b);
+    why = buf;
+    return true;
+  };
+  std::string why_axes, why_common;
+  const Eigen::VectorXd dz_axes = gauss_newton_step(info.H, info.gradient);
+  const bool axes_conflict = every_axis && bias_conflict(dz_axes, why_axes);
+  const Eigen::VectorXd dz_common = T * gauss_newton_step(H_common, T.transpose() * info.gradient);
+  const bool common_conflict = determined(common) && bias_conflict(dz_common, why_common);
+  // Material: the step moves t_a from 1 (its value here) by more than the observable bound and
+  // by more than 3 sigma on some axis; below that the IMU is taken as calibrated (identity), so
+  // the other estimates stay those of the model without intrinsics.
+  auto material = [&](double dt, double sigma) {
+    return std::abs(dt) > std::max(3.0 * sigma, kObservableResolutions * kAccelScaleResolution);
+  };
+  bool axes_material = false;
+  for (size_t a = 0; a < 3; ++a) axes_material = axes_material || material(dz_axes(col[a]), c.sigma_per_axis[a]);
+  const bool common_material = material(dz_common(col[0]), c.sigma_common);
+  char step_text[160];
+  std::snprintf(step_text, sizeof step_text, "accel_matrix diagonal per axis %.4f %.4f %.4f, common %.4f",
+                1.0 / (1.0 + dz_axes(col[0])), 1.0 / (1.0 + dz_axes(col[1])), 1.0 / (1.0 + dz_axes(col[2])),
+                1.0 / (1.0 + dz_common(col[0])));
+
+  const std::string sig = "predicted 1-sigma per axis " + percent(c.sigma_per_axis[0]) + ", " +
+                          percent(c.sigma_per_axis[1]) + ", " + percent(c.sigma_per_axis[2]) + "; common factor " +
+                          percent(c.sigma_common) + "; " + step_text;
+  if (every_axis && !axes_conflict && axes_material) {
+    c.axes = {true, true, true};
+    c.note = "auto: accelerometer scale estimated per axis (" + sig + ", each determined to 1 %)";
+  } else if (determined(common) && !common_conflict && common_material) {
+    c.axes = {true, true, true};
+    c.isotropic = true;
+    c.note = "auto: one accelerometer scale factor for all axes (" + sig +
+             "): the motion determines the common factor to 1 % but not every axis";
+  } else {
+    c.note = "auto: accelerometer scale held at 1 (" + sig + "): ";
+    if (!determined(common)) c.note += "the motion does not determine it to 1 %";
+    else if (!common_conflict && !(every_axis && !axes_conflict && axes_material))
+      c.note += "within 1 % (or 3 sigma) of identity, taken as calibrated";
+    else {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "a common factor (accel_matrix %.4f I) fits, but ",
+                    1.0 / (1.0 + dz_common(col[0])));
+      c.note += buf + why_common + ": the motion does not separate the scale from the bias";
+    }
+    if (axes_conflict) c.note += "; per axis, " + why_axes;
+  }
+  return c;
+}
+
+void apply_accel_scale_choice(const AccelScaleChoice& c, Step2Solve& s, Step2Result& out) {
+  s.options.estimate_accel_scale = c.axes;
+  s.options.accel_scale_isotropic = c.isotropic;
+  if (!s.options.any_accel_scale()) s.options.accel_bias_prior_sigma_mps2 = 0.0;
+  out.accel_scale_decision = c.note;
+  log::info("imu intrinsics " + c.note);  // the pipeline warns when held or common (calibrate.cpp)
+}
+
+}  // namespace camimu
