@@ -41,6 +41,7 @@ std::optional<double> tangent_sigma(const CalibrationResult::Sigma& s, double sc
     case ParameterGroup::scale:
       if (!s.scale || !(scale > 0)) return std::nullopt;
       return *s.scale / scale;
+    case ParameterGroup::accel_scale: return axis(s.accel_scale, 1.0);
     case ParameterGroup::other: break;
   }
   return std::nullopt;
@@ -64,6 +65,7 @@ std::string readable(ParameterGroup g, double v) {
     case ParameterGroup::scale: return two_digits(v * 1e2) + " % of the scale";
     case ParameterGroup::gyro_bias: return two_digits(v) + " rad/s";
     case ParameterGroup::accel_bias: return two_digits(v) + " m/s^2";
+    case ParameterGroup::accel_scale: return two_digits(v * 1e2) + " % of the accelerometer's scale";
     case ParameterGroup::other: break;
   }
   return two_digits(v);
@@ -108,6 +110,9 @@ std::string advice_for(ParameterGroup g) {
     case ParameterGroup::time_offset: return "vary the angular rate (shake about several axes)";
     case ParameterGroup::gyro_bias: return "record rotation about all axes with varying rate";
     case ParameterGroup::accel_bias: return "tilt the sensor (roll and pitch), or fix the accelerometer bias";
+    case ParameterGroup::accel_scale:
+      return "turn the sensor so that gravity falls along each of its axes in turn, or leave the accelerometer "
+             "calibrated (--imu-intrinsics none)";
     case ParameterGroup::gravity: return "tilt the sensor about two horizontal axes";
     case ParameterGroup::other: break;
   }
