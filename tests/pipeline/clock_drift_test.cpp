@@ -48,8 +48,8 @@ sim::SimConfig drifting(double duration_s, double ppm, double imu_hz = 200.0, do
   return s;
 }
 
-// The targets: drift within +-5 ppm, offset within 0.5 ms at both ends (measured: 200.04
-// ppm, -79.98 ppm; ends within 0.01 ms).
+// The targets: drift within +-5 ppm, offset within 0.5 ms at both ends (measured: 199.98
+// ppm, -80.00 ppm; ends within 0.01 ms).
 TEST(ClockDrift, EstimatedAndTheOffsetRightAtBothEnds) {
   for (const auto& [duration, ppm] : {std::pair<double, double>{300.0, 200.0}, {600.0, -80.0}}) {
     const DriftRun d = run(drifting(duration, ppm));

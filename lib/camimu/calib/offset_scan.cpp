@@ -158,7 +158,9 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   const double fm = F(d_fine - fine), f0 = F(d_fine), fp = F(d_fine + fine);
   double d_best = d_fine;
   const double curvature = fm - 2 * f0 + fp;
-  if (std::isfinite(fm) && std::isfinite(fp) && curvature > 0) {
+  // The vertex only of a bracketed minimum (it then lies within half a step); a minimum at the
+  // grid's edge stays there, so a caller can move the grid on (calib/offset_windows.cpp).
+  if (std::isfinite(fm) && std::isfinite(fp) && curvature > 0 && f0 <= fm && f0 <= fp) {
     d_best = d_fine + 0.5 * fine * (fm - fp) / curvature;
     out.curvature_per_s2 = curvature / (fine * fine);
   }

@@ -70,7 +70,19 @@ std::vector<OffsetWindow> fit_offset_windows(const std::vector<ImuSample>& imu, 
     while (e < imu.size() && seconds(imu[e].t_ns) <= to) ++e;
     if (e - s < 3) continue;
     const std::vector<ImuSample> part(imu.begin() + static_cast<long>(s), imu.begin() + static_cast<long>(e));
-    const OffsetScan scan = scan_time_offset(part, poses, wi, wj, q_imu_cam, bg, time_offset_s, options);
+    // A narrow scan (+-4 half IMU periods, 9 + 5 evaluations) around the solution's offset, moved
+    // on while its minimum lies at the edge: between windows the offset moves by far less than
+    // the full scan's width, which cost 53 ms of MH_01's 0.3 s (now 10 ms).
+    OffsetScanOptions narrow = options;
+    narrow.half_width_s = 4.0 * 0.5 * options.imu_period_s;
+    OffsetScan scan;
+    double start = time_offset_s;
+    for (int move = 0; move < 40; ++move) {
+      scan = scan_time_offset(part, poses, wi, wj, q_imu_cam, bg, start, narrow);
+      if (std::abs(scan.time_offset_s - start) < narrow.half_width_s - 0.75 * options.imu_period_s) break;
+      start = scan.time_offset_s;
+      if (std::abs(start - time_offset_s) > options.max_half_width_s) break;  // off the IMU samples kept
+    }
     if (!(scan.curvature_per_s2 > 0) || scan.intervals_inside == 0 || !std::isfinite(scan.cost_at_minimum)) continue;
     OffsetWindow win;
     win.t_s = 0.5 * (seconds(poses[wi.front()].t_ns) + seconds(poses[wj.back()].t_ns));

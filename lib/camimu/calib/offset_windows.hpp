@@ -3,7 +3,8 @@
 //
 // Windows. The camera span is cut into N windows of L = min(25 s, span / 6) (MoCap2GT fits its
 // piecewise offset over 20-30 s; at least 6 windows leave the step test 3 degrees of freedom).
-// In each, the robust step-1 cost is scanned over the offset (calib/offset_scan.hpp) with the
+// In each, the robust step-1 cost is scanned over the offset (calib/offset_scan.hpp; +-4 half IMU
+// periods around the solution, moved on while the minimum is at the edge) with the
 // rotation and gyro bias of the solution held, on the window's intervals only, giving the offset
 // o_k at the window's middle camera stamp t_k. Its sigma comes from the scanned cost's curvature:
 // with F the mean Huber cost of n whitened 3-vector residuals, F ~ F0 + 1/2 F'' (d - d0)^2, the
