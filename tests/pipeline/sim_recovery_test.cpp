@@ -138,6 +138,22 @@ TEST(SimRecovery, SpuriousShiftOfDisjointStreamsIsNotOk) {
   EXPECT_NE(r.status, "ok");
 }
 
+// A pose source at 100 Hz (an INS writing its own pose) lagging its gyro by 55 ms, 100 Hz IMU
+// (issue 27): found with no option (measured 55.007 ms, sigma 0.046 ms), within 1 ms, ok.
+TEST(SimRecovery, HundredHertzPosesLaggingTheGyroBy55Ms) {
+  sim::SimConfig s = full_preset(60.0);
+  s.imu.rate_hz = 100.0;
+  s.camera.rate_hz = 100.0;
+  s.camera.time_offset_s = 0.055;
+  s.camera.rotation_noise_deg = 0.01;
+  s.camera.position_noise_m = 0.002;
+  const sim::SimDataset d = sim::simulate(s);
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
+  report("100 Hz poses lagging 55 ms", r, d.truth);
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_NEAR(r.time_offset_s, 0.055, 1e-3);
+}
+
 // 300 Hz poses over a 100 Hz IMU, 40 s of smooth three-axis rotation (0.13-0.21 Hz), offset
 // +10 ms (issue 27): the offset was called "not determined ... a constant rate" because the
 // excitation was judged between consecutive 3.3 ms intervals. Now ok, offset within 1 ms (the
