@@ -6,6 +6,7 @@
 #include <string>
 
 #include "camimu/calib/frame_triplets.hpp"
+#include "camimu/calib/norm_constrained_least_squares.hpp"
 #include "camimu/calib/step2_intrinsics.hpp"
 #include "camimu/calib/step2_solve.hpp"
 #include "camimu/core/errors.hpp"
@@ -67,7 +68,7 @@ std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& s
 
 LinearInit linear_init_step2(const std::vector<TranslationInterval>& iv, const std::vector<size_t>& pose_i,
                              const std::vector<size_t>& pose_j, const Quaterniond& q_imu_cam, bool free_scale,
-                             double window_s) {
+                             double window_s, double fixed_gravity_norm_mps2, const Vector3d& gravity_hint) {
   // Least squares over the three-frame rows of windows lasting about window_s (frame_triplets.hpp).
   const int n_unknown = free_scale ? 7 : 6;  // [s], p_imu_cam (3), g (3)
   Eigen::MatrixXd AtA = Eigen::MatrixXd::Zero(n_unknown, n_unknown);
@@ -90,7 +91,15 @@ LinearInit linear_init_step2(const std::vector<TranslationInterval>& iv, const s
   if (out.triplets < 4)
     throw CalibrationError("too few usable frame triplets (" + std::to_string(out.triplets) +
                            ") for the translation initialisation");
-  const Eigen::VectorXd x = AtA.ldlt().solve(Atb);
+  Eigen::VectorXd x(n_unknown);
+  if (fixed_gravity_norm_mps2 > 0) {
+    // |g| known: the same rows with the norm constraint (norm_constrained_least_squares.hpp).
+    const NormConstrainedSolution sol = norm_constrained_least_squares(AtA, Atb, fixed_gravity_norm_mps2, gravity_hint);
+    x << sol.y, sol.g;
+    out.gravity_norm_fixed = true;
+  } else {
+    x = AtA.ldlt().solve(Atb);
+  }
   int c = 0;
   out.state.scale = free_scale ? x(c++) : 1.0;
   out.state.p_imu_cam_m = x.segment<3>(c);

@@ -27,15 +27,20 @@ struct Step2State {
 
 struct LinearInit {
   Step2State state;
-  double gravity_norm_mps2 = 0;  // |g| of the unconstrained solution (a data-quality check)
+  double gravity_norm_mps2 = 0;                // |g| of the solution (the unconstrained one: a data-quality check)
+  bool gravity_norm_fixed = false;             // solved with |g| fixed (then gravity_norm_mps2 = G)
+  double unconstrained_gravity_norm_mps2 = 0;  // with gravity_norm_fixed: the free solution's |g|
   size_t triplets = 0;
 };
 
 // Three-frame elimination (docs/math.md §4a) over windows of about `window_s`, b_a = 0:
-//   lambda s + Phi p_imu_cam + beta g = gamma, solved by least squares for [s,] p_imu_cam, g.
+//   lambda s + Phi p_imu_cam + beta g = gamma, solved by least squares for [s,] p_imu_cam, g;
+// with fixed_gravity_norm_mps2 > 0 subject to |g| = fixed_gravity_norm_mps2 (gravity_hint picks
+// the side in the degenerate case: norm_constrained_least_squares.hpp).
 LinearInit linear_init_step2(const std::vector<TranslationInterval>& intervals, const std::vector<size_t>& pose_i,
                              const std::vector<size_t>& pose_j, const Eigen::Quaterniond& q_imu_cam, bool free_scale,
-                             double window_s);
+                             double window_s, double fixed_gravity_norm_mps2 = 0,
+                             const Eigen::Vector3d& gravity_hint = Eigen::Vector3d(0, 0, -1));
 
 // Gravity from the mean specific force: summed over the intervals in IMU-frame-at-start
 // coordinates, sum_k R_world_imu,k dv_k = (v_end - v_start) - g T exactly (b_a = 0, contiguous
@@ -59,11 +64,12 @@ struct Step2Result {
   // (core/residual_stats.hpp). outlier_rows: rows whitened beyond the robust loss's scale.
   std::vector<Eigen::Vector3d> velocity_residuals_before, position_residuals_before;
   size_t outlier_rows = 0;
-  IntervalSet intervals;               // rotation intervals (consecutive poses) of the final solve
-  Step2Interval interval;              // the translation rows' length (step2_interval.hpp)
-  double linear_init_window_s = 0;     // windows of the linear start that was used
-  double pose_rotation_noise_rad = 0;  // white, per axis, behind the interval choice's bias estimate
-  size_t intervals_step2 = 0;          // translation rows
+  IntervalSet intervals;                        // rotation intervals (consecutive poses) of the final solve
+  Step2Interval interval;                       // the translation rows' length (step2_interval.hpp)
+  double linear_init_window_s = 0;              // windows of the linear start that was used
+  bool linear_init_gravity_norm_fixed = false;  // that start solved with |g| fixed (no free one plausible)
+  double pose_rotation_noise_rad = 0;           // white, per axis, behind the interval choice's bias estimate
+  size_t intervals_step2 = 0;                   // translation rows
   std::vector<size_t> interval_pose_i;
   std::vector<Eigen::Vector3d> velocity_residuals_per_interval, position_residuals_per_interval;
   std::vector<std::string> warnings;

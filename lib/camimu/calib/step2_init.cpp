@@ -51,9 +51,14 @@ bool plausible(const LinearInit& li, double G, bool free_scale) {
 // Linear initialisation, retried over longer windows while its |g| or scale is implausible:
 // longer windows average the position noise down (SfM poses need 0.5-1 s). `tried` lists the
 // windows and their |g| (and scale); out.linear_init_window_s is the last window tried.
+// With free scale and no plausible window, the same rows are solved with |g| fixed to G
+// (norm_constrained_least_squares.hpp), longest window first: the known gravity norm is the
+// information the free solution lacked when position noise made its scale negative (noisy SfM
+// poses), and the nonlinear solve fixes the norm anyway.
 LinearInit linear_init_over_windows(const Step2Solve& s, const std::vector<TranslationInterval>& iv1,
                                     std::string& tried, Step2Result& out) {
   LinearInit init;
+  std::vector<double> windows;
   for (const double window_s : {0.3, 1.0, 2.0}) {
     try {
       init = linear_init_step2(iv1, s.consecutive.pose_i, s.consecutive.pose_j, s.lin.q_imu_cam, s.options.free_scale,
@@ -62,11 +67,27 @@ LinearInit linear_init_over_windows(const Step2Solve& s, const std::vector<Trans
       if (window_s == 0.3) throw;  // too few triplets already at the shortest window
       break;
     }
+    windows.push_back(window_s);
     tried += (tried.empty() ? "" : ", ") + std::to_string(window_s).substr(0, 3) + " s (|g| " +
              std::to_string(init.gravity_norm_mps2).substr(0, 5) +
              (s.options.free_scale ? ", scale " + std::to_string(init.state.scale) : "") + ")";
     out.linear_init_window_s = window_s;
-    if (plausible(init, s.G, s.options.free_scale)) break;
+    if (plausible(init, s.G, s.options.free_scale)) return init;
+  }
+  if (!s.options.free_scale) return init;
+  const Vector3d hint = mean_specific_force_gravity(iv1, s.lin.q_imu_cam);
+  for (auto w = windows.rbegin(); w != windows.rend(); ++w) {
+    LinearInit fixed =
+        linear_init_step2(iv1, s.consecutive.pose_i, s.consecutive.pose_j, s.lin.q_imu_cam, true, *w, s.G, hint);
+    tried +=
+        ", " + std::to_string(*w).substr(0, 3) + " s with |g| fixed (scale " + std::to_string(fixed.state.scale) + ")";
+    if (fixed.state.scale > 0) {
+      out.linear_init_window_s = *w;
+      fixed.unconstrained_gravity_norm_mps2 = init.gravity_norm_mps2;
+      log::info("step 2: linear initialisation with |g| fixed to " + std::to_string(s.G) + " m/s^2 over " +
+                std::to_string(*w).substr(0, 3) + " s windows (tried " + tried + ")");
+      return fixed;
+    }
   }
   return init;
 }
@@ -78,13 +99,16 @@ Step2State linear_start(const Step2Solve& s, const std::vector<TranslationInterv
   const double G = s.G;
   std::string tried;
   const LinearInit init = linear_init_over_windows(s, iv1, tried, out);
-  if (out.linear_init_window_s > 0.3 && plausible(init, G, options.free_scale))
+  if (out.linear_init_window_s > 0.3 && !init.gravity_norm_fixed && plausible(init, G, options.free_scale))
     log::info("step 2: linear initialisation plausible only over " + std::to_string(out.linear_init_window_s) +
               " s windows (tried " + tried + ")");
-  out.gravity_norm_linear_init_mps2 = init.gravity_norm_mps2;
+  out.gravity_norm_linear_init_mps2 =
+      init.gravity_norm_fixed ? init.unconstrained_gravity_norm_mps2 : init.gravity_norm_mps2;
+  out.linear_init_gravity_norm_fixed = init.gravity_norm_fixed;
   if (options.free_scale && init.state.scale <= 0)
     throw CalibrationError(
-        "the linear initialisation found no positive trajectory scale over windows of 0.3, 1 and 2 s "
+        "the linear initialisation found no positive trajectory scale over windows of 0.3, 1 and 2 s, free or with "
+        "|g| fixed "
         "(tried " +
         tried +
         "): the trajectory does not accelerate enough against its noise to "

@@ -249,6 +249,7 @@ struct CalibrationResult {
   // Step 2's translation rows (calib/step2_interval.hpp).
   struct Step2Info {
     double interval_s = 0, linear_init_window_s = 0;
+    bool linear_init_gravity_norm_fixed = false;  // the linear start needed |g| fixed (calib/step2_init.cpp)
     double pose_position_noise = 0, pose_rotation_noise_deg = 0;  // white, per axis (bias estimates)
     size_t poses_per_interval = 0, intervals = 0;
     bool configured = false;

@@ -289,6 +289,7 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     r.step2.poses_per_interval = s2->interval.poses_per_interval;
     r.step2.configured = s2->interval.configured;
     r.step2.linear_init_window_s = s2->linear_init_window_s;
+    r.step2.linear_init_gravity_norm_fixed = s2->linear_init_gravity_norm_fixed;
     r.step2.pose_position_noise = s2->interval.pose_position_noise;
     r.step2.pose_rotation_noise_deg = s2->pose_rotation_noise_rad * kRadToDeg;
     r.step2.candidates = s2->interval.candidates;

@@ -403,6 +403,8 @@ void emit_step2(YAML::Emitter& e, const CalibrationResult& r) {
     e << YAML::Key << "poses_per_interval" << YAML::Value << st.poses_per_interval;
     e << YAML::Key << "chosen_by" << YAML::Value << (st.configured ? "solver.step2_interval_s" : "data");
     e << YAML::Key << "linear_init_window_s" << YAML::Value << st.linear_init_window_s;
+    e << YAML::Key << "linear_init_gravity_norm_fixed" << YAML::Value << st.linear_init_gravity_norm_fixed
+      << YAML::Comment("true: no free linear solution was plausible; solved with |g| fixed");
     e << YAML::Key << "pose_position_noise" << YAML::Value << st.pose_position_noise
       << YAML::Comment("white, per axis, trajectory units (fourth differences)");
     e << YAML::Key << "pose_rotation_noise_deg" << YAML::Value << st.pose_rotation_noise_deg
