@@ -92,6 +92,10 @@ TEST(RealData, BundledSample) {
   EXPECT_EQ(r.clock_offset_s, 0.0);
   EXPECT_FALSE(r.imu.sha256.empty());
   expect_all_observable(r);
+  // A calibrated IMU whose accelerometer scale this motion does not determine: held at 1 and
+  // said in the note only (it reads gravity at its size), no warning for a newcomer.
+  EXPECT_NE(r.imu_intrinsics.note.find("held at 1"), std::string::npos) << r.imu_intrinsics.note;
+  for (const std::string& w : r.warnings) EXPECT_EQ(w.find("imu_intrinsics"), std::string::npos) << w;
 }
 
 // --- ../shared EuRoC ----------------------------------------------------------------------------
@@ -283,6 +287,13 @@ TEST(RealDataShared, PhoneFreeScale) {
     EXPECT_LE(std::abs(rel), 0.05);
     ASSERT_TRUE(r.sigma.scale.has_value());
     EXPECT_LE(std::abs(r.scale - scale), 3 * *r.sigma.scale);
+    // The accelerometer reads gravity about 4 % low (calib/step2_intrinsics.cpp; median |a| 9.42
+    // m/s^2): the held scale's warning says so, since that error passes into the free scale.
+    bool warned = false;
+    for (const std::string& w : r.warnings)
+      warned =
+          warned || (w.find("imu_intrinsics") != std::string::npos && w.find("reads gravity") != std::string::npos);
+    EXPECT_TRUE(warned) << r.imu_intrinsics.note;
   }
 }
 

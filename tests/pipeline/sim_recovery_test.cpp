@@ -384,6 +384,7 @@ TEST(SimRecovery, CalibratedImuAutoHoldsTheScaleAndMatchesNone) {
   EXPECT_EQ(a.imu_intrinsics.model, "none");
   EXPECT_NE(a.imu_intrinsics.note.find("held at 1"), std::string::npos) << a.imu_intrinsics.note;
   EXPECT_EQ(a.imu_intrinsics.accel_scale_correction, Eigen::Vector3d::Ones());
+  for (const std::string& w : a.warnings) EXPECT_EQ(w.find("imu_intrinsics"), std::string::npos) << w;
   ASSERT_TRUE(a.p_imu_cam_m && n.p_imu_cam_m && a.accel_bias_mps2 && n.accel_bias_mps2);
   EXPECT_LT((*a.p_imu_cam_m - *n.p_imu_cam_m).norm(), 1e-9);
   EXPECT_LT((*a.accel_bias_mps2 - *n.accel_bias_mps2).norm(), 1e-9);

@@ -16,6 +16,13 @@ namespace {
 constexpr double kAccelScaleResolution = 1e-3;
 constexpr double kObservableResolutions = 10.0;
 constexpr double kWeakScore = 1e-2;
+// The accelerometer's gravity reading (gravity_reading_mps2 below) is taken as off when it differs
+// from G by more than 2 %. Measured (tools/any_rig, every shared recording): EuRoC ADIS16448
+// (MH_01, V1_01, V1_02, V2_01 with ground truth, VIO and keyframe poses) -0.49 to -0.83 %, TUM-VI
+// BMI160 -0.25 / -0.41 %, the simulations +0.37 / +0.38 % (their bias), the phones D1 / D5
+// -4.21 / -4.10 %; the held-back phones' median |a| is 2.3-4.6 % low. 2 % is above twice the
+// largest calibrated deviation and below the smallest phone deficit.
+constexpr double kGravityReadingBound = 0.02;
 
 struct Marginal {
   double sigma = 0, score = 0;
@@ -68,6 +75,23 @@ std::string percent(double x) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2g %%", 100.0 * x);
   return b;
+}
+
+// The accelerometer's reading of gravity over the step-2 rows: the world-frame mean of the raw
+// specific force, |sum_k R_world_imu,k dv_raw,k| / sum_k dt_k, dv_raw = dv - J^a_v b_a,lin (the
+// samples as read: preintegration.hpp integrates a - b_a,lin, and J^a_v = -sum R dt). The motion
+// averages out of it (to the net velocity change over the duration), unlike a median of |a|,
+// which motion lifts; a bias enters along its projection on gravity, the part a motion with
+// little attitude change cannot tell from a scale. Overlapping rows count every sample alike.
+double gravity_reading_mps2(const Step2Solve& s) {
+  const Eigen::Matrix3d R_imu_cam = Eigen::Quaterniond(s.q[3], s.q[0], s.q[1], s.q[2]).normalized().toRotationMatrix();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double T = 0;
+  for (const TranslationInterval& m : s.iv) {
+    sum += m.R_world_cam_i * R_imu_cam.transpose() * (m.dv - m.d_dv_d_ba * m.accel_bias_lin_mps2);
+    T += m.dt_s;
+  }
+  return T > 0 ? sum.norm() / T : 0.0;
 }
 
 }  // namespace
@@ -143,9 +167,13 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
                 1.0 / (1.0 + dz_axes(col[0])), 1.0 / (1.0 + dz_axes(col[1])), 1.0 / (1.0 + dz_axes(col[2])),
                 1.0 / (1.0 + dz_common(col[0])));
 
-  const std::string sig = "predicted 1-sigma per axis " + percent(c.sigma_per_axis[0]) + ", " +
-                          percent(c.sigma_per_axis[1]) + ", " + percent(c.sigma_per_axis[2]) + "; common factor " +
-                          percent(c.sigma_common) + "; " + step_text;
+  const double reading = gravity_reading_mps2(s);
+  char reading_text[64];
+  std::snprintf(reading_text, sizeof reading_text, "; gravity reading %.4g m/s^2", reading);
+  const std::string sig = std::string(reading_text).substr(2) + "; predicted 1-sigma per axis " +
+                          percent(c.sigma_per_axis[0]) + ", " + percent(c.sigma_per_axis[1]) + ", " +
+                          percent(c.sigma_per_axis[2]) + "; common factor " + percent(c.sigma_common) + "; " +
+                          step_text;
   if (every_axis && !axes_conflict && axes_material) {
     c.axes = {true, true, true};
     c.note = "auto: accelerometer scale estimated per axis (" + sig + ", each determined to 1 %)";
@@ -166,6 +194,16 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
       c.note += buf + why_common + ": the motion does not separate the scale from the bias";
     }
     if (axes_conflict) c.note += "; per axis, " + why_axes;
+    // Held while the accelerometer reads gravity off: its scale error (or a bias along gravity:
+    // this motion cannot tell them apart) passes into a free trajectory scale and the lever arm.
+    if (reading > 0 && std::abs(reading / s.G - 1.0) > kGravityReadingBound) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "; the accelerometer reads gravity %.1f %% %s (%.4g m/s^2 against %.4g): a scale error of that "
+                    "size passes into a free trajectory scale",
+                    100.0 * std::abs(reading / s.G - 1.0), reading < s.G ? "low" : "high", reading, s.G);
+      c.note += buf;
+    }
   }
   return c;
 }

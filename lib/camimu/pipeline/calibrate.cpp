@@ -666,9 +666,13 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   auto finish = [&](CalibrationResult r) {
     r.imu_intrinsics.mode = config.imu_intrinsics;
     const std::string& note = r.imu_intrinsics.note;
-    // A warning when auto holds what it could not settle or uses the common factor; a scale
-    // within 1 % of identity (a calibrated IMU) is only in the note and the log.
-    const bool calibrated = note.find("taken as calibrated") != std::string::npos;
+    // A warning when auto holds what the data dispute (a common factor that the bias prior
+    // rejects) or uses the common factor; a scale within 1 % of identity (a calibrated IMU), or
+    // one the motion does not determine while the accelerometer reads gravity at its size
+    // (calib/step2_intrinsics.cpp), is only in the note.
+    const bool calibrated =
+        note.find("taken as calibrated") != std::string::npos ||
+        (note.find("does not determine it") != std::string::npos && note.find("reads gravity") == std::string::npos);
     if (!calibrated && (note.find("held") != std::string::npos || note.find("one accelerometer") != std::string::npos))
       r.warnings.push_back("imu_intrinsics: " + note);
     accel_bias_in_measurement_model(r);
