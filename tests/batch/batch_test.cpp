@@ -395,7 +395,49 @@ TEST(BatchSummary, CsvQuotesMessages) {
   o.message = "a, \"b\"";
   const std::vector<std::string> csv = lines_of(batch_summary_csv({o}));
   ASSERT_EQ(csv.size(), 2u);
-  EXPECT_EQ(csv[1], "x,error,2,,,,,,,,,,,0.00,\"a, \"\"b\"\"\"");
+  EXPECT_EQ(csv[1], "x,error,2,,,,,,,,,,,,0.00,\"a, \"\"b\"\"\"");
   const std::string md = batch_summary_markdown({o});
   EXPECT_NE(md.find("| x | error | 2 |"), std::string::npos);
+}
+
+// The summary's time_offset_error_s: (clock_offset_s + time_offset_s) - expect.time_offset_s, as
+// the gate compares it; empty without that expectation; read back from calibration.yaml alike.
+TEST(BatchSummary, TimeOffsetExpectationErrorColumn) {
+  CalibrationResult r;
+  r.time_offset_s = 0.0125;
+  r.clock_offset_s = 3.0;
+  QualityGates g;
+  BatchJobOutcome none;
+  fill_from_result(none, r, g);
+  EXPECT_FALSE(none.time_offset_error_s);
+  g.expect_time_offset_s = 3.01;
+  BatchJobOutcome o;
+  o.name = "j";
+  o.status = "ok";
+  fill_from_result(o, r, g);
+  ASSERT_TRUE(o.time_offset_error_s);
+  EXPECT_NEAR(*o.time_offset_error_s, 0.0025, 1e-12);
+  const std::vector<std::string> csv = lines_of(batch_summary_csv({o}));
+  ASSERT_EQ(csv.size(), 2u);
+  EXPECT_NE(csv[0].find(",translation_error_m,time_offset_error_s,"), std::string::npos) << csv[0];
+  EXPECT_EQ(csv[1].rfind("j,ok,0,,,0.0025,", 0), 0u) << csv[1];
+  BatchJobOutcome y;
+  fill_from_calibration_yaml(
+      y, YAML::Load("q_imu_cam_xyzw: [0, 0, 0, 1]\ntime_offset_s: 0.0125\nclock_offset_s: 3.0\n"), g);
+  ASSERT_TRUE(y.time_offset_error_s);
+  EXPECT_NEAR(*y.time_offset_error_s, 0.0025, 1e-12);
+}
+
+// The markdown's last line counts each job once: skipped (resume) jobs are not also "exit 0".
+TEST(BatchSummary, SkippedJobsAreCountedOnce) {
+  std::vector<BatchJobOutcome> jobs(5);
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    jobs[k].name = "j" + std::to_string(k);
+    jobs[k].status = "skipped (resume)";
+  }
+  jobs[3].status = "ok";
+  jobs[4].status = "gate-failed";
+  jobs[4].exit_code = 4;
+  const std::string md = batch_summary_markdown(jobs);
+  EXPECT_NE(md.find("5 jobs: 1 exit 0, 1 failed, 3 skipped (resume)."), std::string::npos) << md;
 }

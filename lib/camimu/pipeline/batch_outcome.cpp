@@ -15,6 +15,8 @@ std::optional<double> max_coeff(const std::optional<Eigen::Vector3d>& v) {
 }
 
 void fill_expectation_errors(BatchJobOutcome& o, const QualityGates& g) {
+  // The total offset, as the expect.time_offset_s gate compares it (pipeline/gates.cpp).
+  if (g.expect_time_offset_s) o.time_offset_error_s = o.clock_offset_s + o.time_offset_s - *g.expect_time_offset_s;
   if (!g.expect_T_imu_cam) return;
   const Eigen::Quaterniond q(o.q_imu_cam_xyzw[3], o.q_imu_cam_xyzw[0], o.q_imu_cam_xyzw[1], o.q_imu_cam_xyzw[2]);
   const Eigen::Matrix3d R_exp = g.expect_T_imu_cam->topLeftCorner<3, 3>();
@@ -40,6 +42,7 @@ void fill_from_result(BatchJobOutcome& o, const CalibrationResult& r, const Qual
   o.q_imu_cam_xyzw = Eigen::Vector4d(q.x(), q.y(), q.z(), q.w());
   o.p_imu_cam_m = r.p_imu_cam_m;
   o.time_offset_s = r.time_offset_s;
+  o.clock_offset_s = r.clock_offset_s;
   o.sigma_rotation_max_deg = max_coeff(r.sigma.rotation_deg);
   o.sigma_translation_max_m = max_coeff(r.sigma.translation_m);
   o.sigma_time_offset_s = r.sigma.time_offset_s;
@@ -56,6 +59,7 @@ void fill_from_calibration_yaml(BatchJobOutcome& o, const YAML::Node& cal, const
   o.q_imu_cam_xyzw = Eigen::Vector4d(q[0].as<double>(), q[1].as<double>(), q[2].as<double>(), q[3].as<double>());
   o.p_imu_cam_m = yaml_vec3(cal["p_imu_cam_m"]);
   o.time_offset_s = yaml_num(cal["time_offset_s"]).value_or(0.0);
+  o.clock_offset_s = yaml_num(cal["clock_offset_s"]).value_or(0.0);
   const YAML::Node s = cal["sigma"];
   if (s) {
     o.sigma_rotation_max_deg = max_coeff(yaml_vec3(s["rotation_deg"]));

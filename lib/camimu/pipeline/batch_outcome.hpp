@@ -20,6 +20,9 @@ struct BatchJobOutcome {
   double wall_time_s = 0;
   bool has_result = false;                                        // the fields below are filled
   std::optional<double> rotation_error_deg, translation_error_m;  // vs expect.T_imu_cam
+  // (clock_offset_s + time_offset_s) - expect.time_offset_s, signed, when that is expected
+  std::optional<double> time_offset_error_s;
+  double clock_offset_s = 0;
   Eigen::Vector4d q_imu_cam_xyzw = Eigen::Vector4d(0, 0, 0, 1);
   std::optional<Eigen::Vector3d> p_imu_cam_m;
   double time_offset_s = 0;
@@ -28,7 +31,7 @@ struct BatchJobOutcome {
 };
 
 // The summary fields (has_result and below) from a calibration result; the errors vs
-// gates.expect_T_imu_cam when one is given.
+// gates.expect_T_imu_cam and gates.expect_time_offset_s when given.
 void fill_from_result(BatchJobOutcome& o, const CalibrationResult& r, const QualityGates& g);
 // The same from a previous calibration.yaml. Throws InputError when it holds no q_imu_cam_xyzw.
 void fill_from_calibration_yaml(BatchJobOutcome& o, const YAML::Node& cal, const QualityGates& g);

@@ -24,6 +24,7 @@ const std::vector<std::string>& summary_columns() {
                                                 "exit_code",
                                                 "rotation_error_deg",
                                                 "translation_error_m",
+                                                "time_offset_error_s",
                                                 "q_imu_cam_xyzw",
                                                 "p_imu_cam_m",
                                                 "time_offset_s",
@@ -59,6 +60,7 @@ std::vector<std::string> row_fields(const BatchJobOutcome& o, int precision) {
           std::to_string(o.exit_code),
           r(o.rotation_error_deg),
           r(o.translation_error_m),
+          r(o.time_offset_error_s),
           q,
           p,
           r(o.time_offset_s),
@@ -116,15 +118,18 @@ std::string batch_summary_markdown(const std::vector<BatchJobOutcome>& outcomes)
     for (const auto& f : row_fields(o, 5)) s += " " + md_field(f) + " |";
     s += "\n";
   }
-  size_t ok = 0, skipped = 0;
+  // Each job counted once: run with exit 0, run and failed, or skipped (resume; its previous exit
+  // code still counts in the combined one).
+  size_t ok = 0, failed = 0, skipped = 0;
   for (const auto& o : outcomes) {
-    ok += o.exit_code == kExitOk;
-    skipped += o.status == "skipped (resume)";
+    if (o.status == "skipped (resume)") ++skipped;
+    else if (o.exit_code == kExitOk) ++ok;
+    else ++failed;
   }
-  s += "\n" + std::to_string(outcomes.size()) + " jobs: " + std::to_string(ok) + " exit 0, " +
-       std::to_string(outcomes.size() - ok) + " failed, " + std::to_string(skipped) +
-       " skipped (resume). Combined exit code " + std::to_string(combined_exit_code(outcomes)) +
-       " (the highest job exit code; 0 when all are 0).\n";
+  s += "\n" + std::to_string(outcomes.size()) + " jobs: " + std::to_string(ok) + " exit 0, " + std::to_string(failed) +
+       " failed, " + std::to_string(skipped) + " skipped (resume). Combined exit code " +
+       std::to_string(combined_exit_code(outcomes)) +
+       " (the highest job exit code, skipped jobs' previous ones included; 0 when all are 0).\n";
   return s;
 }
 
