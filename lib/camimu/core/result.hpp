@@ -110,6 +110,9 @@ struct IntervalResidual {
   Eigen::Vector3d rotation_before_deg = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_after_deg = Eigen::Vector3d::Zero();
   bool outlier = false;
+  // The rotation residual norm at which this interval is an outlier: the robust loss's scale
+  // along the residual's direction, |r| loss_scale / |sqrt(information) r| (NaN when unknown).
+  double rotation_threshold_deg = NAN;
   bool has_translation = false;
   Eigen::Vector3d velocity_after_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d position_after_m = Eigen::Vector3d::Zero();
@@ -122,6 +125,23 @@ struct RateSeries {
   std::vector<Eigen::Vector3d> camera_radps;          // camera rate rotated into the IMU frame, after alignment
   std::vector<double> camera_norm_unaligned_radps;    // |camera rate| at the raw stamps (before alignment)
   std::vector<double> gyro_norm_at_raw_stamps_radps;  // |gyro| at the raw camera stamps (before alignment)
+};
+
+// The specific force the trajectory predicts against the accelerometer's, in the IMU frame, for
+// report.html (pipeline/aligned_outputs.hpp): one row per pose used.
+struct SpecificForceSeries {
+  std::vector<double> t_s;                          // IMU clock, seconds since the first IMU sample
+  std::vector<Eigen::Vector3d> trajectory_mps2;     // R_imu_world (a_world_imu - g_world), a from the scaled poses
+  std::vector<Eigen::Vector3d> accelerometer_mps2;  // corrected (intrinsics, bias), same smoothing
+  double smoothing_half_width_s = 0;                // of the second difference's hat window
+};
+
+// One pose of the aligned trajectory export (--export aligned-trajectory): the IMU's pose in the
+// trajectory's world frame, metric, stamped on the IMU clock.
+struct AlignedPose {
+  double t_imu_s = 0;
+  Eigen::Vector3d p_world_imu_m = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_world_imu = Eigen::Quaterniond::Identity();
 };
 
 // One candidate length of step 2's rows (calib/step2_interval.hpp).
@@ -210,6 +230,8 @@ struct CalibrationResult {
   std::optional<ResidualSummary> position_residuals;
   std::vector<IntervalResidual> interval_residuals;
   RateSeries rates;
+  SpecificForceSeries specific_force;           // empty for a rotation-only run
+  std::vector<AlignedPose> aligned_trajectory;  // filled only when that export is requested
 
   ObservabilityReport observability;
 
@@ -233,6 +255,10 @@ struct CalibrationResult {
       double t_s = 0, offset_s = 0, sigma_s = 0;  // t_s: middle camera stamp, the file's clock
     };
     std::vector<Window> windows;
+    // The step the windows' test found (warned), else step_found false: its camera stamp (the
+    // file's clock) and size.
+    bool step_found = false;
+    double step_t_s = 0, step_s = 0;
     std::string drift_mode;                                  // auto | estimate | fixed
     double drift_estimate_ppm = NAN, drift_sigma_ppm = NAN;  // of the line through the windows
     bool drift_applied = false;

@@ -28,6 +28,7 @@
 #include "camimu/io/imu_streams.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/lie/so3.hpp"
+#include "camimu/pipeline/aligned_outputs.hpp"
 #include "camimu/pipeline/clock_drift.hpp"
 #include "camimu/pipeline/readings.hpp"
 #include "camimu/sync/pose_noise.hpp"
@@ -351,7 +352,9 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     IntervalResidual row;
     row.t_s = 1e-9 * static_cast<double>(final_intervals.preintegrated[k].t_i_ns) - t_first;
     row.rotation_after_deg = after[k] * kRadToDeg;
-    row.outlier = (final_intervals.rotation[k].sqrt_information * after[k]).norm() > config.solver.loss_scale;
+    const double whitened = (final_intervals.rotation[k].sqrt_information * after[k]).norm();
+    row.outlier = whitened > config.solver.loss_scale;
+    if (whitened > 0) row.rotation_threshold_deg = after[k].norm() * kRadToDeg * config.solver.loss_scale / whitened;
     if (row.outlier) ++r.rotation_residuals.outliers;
     r.interval_residuals.push_back(row);
   }
@@ -655,6 +658,9 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     r.time_reference_s = t_ref_s;
     auto& a = r.alignment;
     a.windows = p.r.alignment.windows;  // as measured before the correction: they show the line
+    a.step_found = p.r.alignment.step_found;
+    a.step_t_s = p.r.alignment.step_t_s;
+    a.step_s = p.r.alignment.step_s;
     a.drift_estimate_ppm = p.r.alignment.drift_estimate_ppm;
     a.drift_sigma_ppm = p.r.alignment.drift_sigma_ppm;
     a.drift_applied = true;
@@ -727,12 +733,19 @@ CalibrationResult calibrate(const CalibrateConfig& config) {
   CalibrationResult r = calibrate_data(imu, traj, config);
   r.solver.stage_times_s.insert(r.solver.stage_times_s.begin(), {"read", t_read});
   const auto t1 = Clock::now();
+  // The trajectory put on the IMU at the result (pipeline/aligned_outputs.hpp): report.html's
+  // specific-force plot, and the aligned-trajectory export when asked for.
+  fill_specific_force(imu, traj, r);
+  if (std::find(config.exports.begin(), config.exports.end(), "aligned-trajectory") != config.exports.end())
+    r.aligned_trajectory = aligned_trajectory(traj, r);
+  r.solver.stage_times_s.emplace_back("aligned_outputs", seconds_since(t1));
+  const auto t2 = Clock::now();
   std::tie(r.imu.sha256, r.trajectory.sha256) = hashes.get();
   if (!config.gyro_path.empty() && r.imu.streams.size() == 2) {
     r.imu.streams[0].sha256 = sha256_file(config.gyro_path);
     r.imu.streams[1].sha256 = sha256_file(config.accel_path);
   }
-  r.solver.stage_times_s.emplace_back("hash_inputs", seconds_since(t1));
+  r.solver.stage_times_s.emplace_back("hash_inputs", seconds_since(t2));
   r.solver.time_s += t_read + seconds_since(t1);
   return r;
 }

@@ -46,6 +46,9 @@ std::optional<double> fit_clock_drift(const std::vector<ImuSample>& imu, const s
   }
   a.drift_estimate_ppm = 1e6 * line.drift;
   a.drift_sigma_ppm = 1e6 * line.drift_sigma;
+  a.step_found = line.step_found;
+  a.step_t_s = line.step_found ? line.step_at_s - clock_s : 0.0;
+  a.step_s = line.step_found ? line.step_s : 0.0;
   if (line.step_found) {
     r.warnings.push_back(
         "the time offset steps by " + fmt(1e3 * line.step_s) + " ms near t_cam = " + fmt(line.step_at_s - clock_s, 12) +

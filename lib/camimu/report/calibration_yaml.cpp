@@ -34,6 +34,9 @@ constexpr const char* kConventions =
     "#   gyro_matrix); accel_matrix = diag(s), the per-axis scale (0.96 reads 4 % low), identity where\n"
     "#   not estimated. camimu estimates the correction a_true = diag(1/s) (a_measured - accel_bias).\n";
 
+// time_alignment.rejected_pose_t_s lists at most this many stamps (the count is complete).
+constexpr size_t kRejectedPoseStampsListed = 100;
+
 void vec(YAML::Emitter& e, const Eigen::Vector3d& v) {
   e << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
 }
@@ -350,10 +353,17 @@ void emit_time_alignment(YAML::Emitter& e, const CalibrationResult& r) {
     << YAML::Comment("glitch poses left out before the alignment");
   {
     // The first 100 stamps (seconds after the first pose); the count above is complete.
-    const size_t n = std::min<size_t>(a.rejected_pose_t_s.size(), 100);
-    e << YAML::Key << "rejected_pose_t_s" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    const size_t n = std::min<size_t>(a.rejected_pose_t_s.size(), kRejectedPoseStampsListed);
+    e << YAML::Key << "rejected_pose_t_s";
+    if (n < a.rejected_pose_t_s.size())
+      e << YAML::Comment("the first " + std::to_string(n) + " of " + std::to_string(a.rejected_pose_t_s.size()) +
+                         " (rejected_pose_t_s_listed_of)");
+    e << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (size_t k = 0; k < n; ++k) e << a.rejected_pose_t_s[k];
     e << YAML::EndSeq;
+    // [listed, all]: a cut list says so in the keys too (the comment is lost in calibration.json).
+    e << YAML::Key << "rejected_pose_t_s_listed_of" << YAML::Value << YAML::Flow << YAML::BeginSeq << n
+      << a.rejected_pose_t_s.size() << YAML::EndSeq;
   }
   if (a.scan_half_width_s > 0) {
     e << YAML::Key << "scan_time_offset_s" << YAML::Value << a.scan_time_offset_s

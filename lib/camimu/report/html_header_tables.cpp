@@ -161,7 +161,10 @@ void checks_table(std::string& h, const CalibrationResult& r) {
     rejected += " (at";
     for (size_t k = 0; k < a.rejected_pose_t_s.size() && k < 10; ++k)
       rejected += " " + fmt(a.rejected_pose_t_s[k], "%.2f");
-    rejected += a.rejected_pose_t_s.size() > 10 ? " ... s)" : " s)";
+    rejected += a.rejected_pose_t_s.size() > 10
+                    ? " ... s; the first 10 of " + std::to_string(a.rejected_pose_t_s.size()) +
+                          " here, calibration.yaml lists up to 100: rejected_pose_t_s_listed_of)"
+                    : " s)";
   }
   row(h, "glitch poses left out", rejected,
       "jumps away from both neighbours beyond noise and motion, before the alignment");

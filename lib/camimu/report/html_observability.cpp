@@ -23,7 +23,7 @@ std::string verdict_class(Verdict v) {
 
 std::string observability_section(const CalibrationResult& r) {
   const auto& o = r.observability;
-  std::string h = "<section id=\"observability\"><h2>6. Observability and excitation</h2>";
+  std::string h = "<section id=\"observability\"><h2>8. Observability and excitation</h2>";
   if (!o.analysed) return h + "<p class=\"note\">not analysed</p></section>\n";
   h += "<p class=\"note\">score: information along the parameter relative to the best-determined direction "
        "(1 = best); weak below " +

@@ -53,7 +53,7 @@ std::string report_html(const CalibrationResult& r, const HtmlReportOptions& opt
   h += "<noscript><p><b>JavaScript is off: the tables below are complete, the plots need "
        "JavaScript.</b></p></noscript>\n";
   h += html::header_tables(r);
-  h += html::plot_sections(plan);
+  h += html::plot_sections(plan, r);
   h += html::observability_section(r);
 
   h += "<script type=\"application/json\" id=\"camimu-data\">";

@@ -11,6 +11,8 @@ PlotPlan plot_plan(const CalibrationResult& r) {
   p.rot = !r.interval_residuals.empty();
   for (const auto& q : r.interval_residuals) p.step2 = p.step2 || q.has_translation;
   p.excitation = r.observability.analysed;
+  p.windows = !r.alignment.windows.empty();
+  p.specific_force = !r.specific_force.t_s.empty();
   return p;
 }
 

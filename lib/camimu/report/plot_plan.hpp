@@ -7,8 +7,11 @@ namespace camimu {
 
 struct PlotPlan {
   bool rates = false, corr = false, rot = false, step2 = false, excitation = false;
+  bool windows = false;         // the time offset over windows along the recording
+  bool specific_force = false;  // trajectory vs accelerometer specific force, per IMU axis
   int count() const {
-    return (rates ? 5 : 0) + (corr ? 1 : 0) + (rot ? 2 : 0) + (step2 ? 2 : 0) + (excitation ? 1 : 0);
+    return (rates ? 5 : 0) + (corr ? 1 : 0) + (rot ? 2 : 0) + (step2 ? 2 : 0) + (excitation ? 1 : 0) +
+           (windows ? 1 : 0) + (specific_force ? 3 : 0);
   }
 };
 

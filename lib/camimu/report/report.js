@@ -6,7 +6,7 @@
   var D;
   try { D = JSON.parse(document.getElementById("camimu-data").textContent); }
   catch (e) { errors.push("data: " + e); D = {}; }
-  var C = {gyro: "#1f77b4", cam: "#ff7f0e", before: "#9467bd", after: "#2ca02c", out: "#d62728",
+  var C = {gyro: "#1f77b4", cam: "#ff7f0e", before: "#9467bd", beforeWide: "#c5b0d5", after: "#2ca02c", out: "#d62728",
            norm: "#8c564b", x: "#e6194b", y: "#3cb44b", z: "#4363d8", line2: "#17becf"};
   var groups = {time: []};
 
@@ -103,8 +103,10 @@
   if (D.rot) {
     var Q = D.rot;
     var pos = function (a) { return a.map(function (v) { return v != null && v > 0 ? v : null; }); };
-    mk("rot_residual", "p-rot", [Q.t, pos(Q.before), pos(Q.after)],
-       [line("before (initial guess)", C.before), line("after (solution)", C.after)],
+    // "before" first, wide and pale, so "after" is drawn on top and "before" shows around it when close.
+    mk("rot_residual", "p-rot", [Q.t, pos(Q.before), pos(Q.after), pos(Q.threshold || [])],
+       [line("before (initial guess)", C.beforeWide, {width: 4}), line("after (solution)", C.after),
+        line("robust-loss threshold", C.out, {dash: [6, 4], width: 1})],
        {xlabel: T, ylabel: "|rotation residual| [deg]", group: "time", markColors: [C.out],
         scales: {y: {distr: 3}},
         axes: [{label: T}, {label: "|rotation residual| [deg]", size: 64,
@@ -136,6 +138,56 @@
        [line("|r_v|", C.norm, {width: 1.5}), line("x", C.x), line("y", C.y), line("z", C.z)],
        {xlabel: T, ylabel: "velocity residual [m/s]", group: "time"});
   }
+  if (D.sf) {
+    var F = D.sf;
+    ["x", "y", "z"].forEach(function (a) {
+      mk("specific_force_" + a, "p-sf-" + a, [F.t, F["a" + a], F["t" + a]],
+         [line("accelerometer " + a, C.gyro, {width: 3}), line("trajectory " + a + " (predicted specific force)", C.cam)],
+         {xlabel: T, ylabel: "specific force " + a + " [m/s^2]", group: "time", height: 200});
+    });
+  }
+  if (D.windows) {
+    var W = D.windows, lo = [], hi = [];
+    for (var w = 0; w < W.t.length; w++) {
+      lo.push(W.offset_ms[w] == null || W.sigma_ms[w] == null ? null : W.offset_ms[w] - W.sigma_ms[w]);
+      hi.push(W.offset_ms[w] == null || W.sigma_ms[w] == null ? null : W.offset_ms[w] + W.sigma_ms[w]);
+    }
+    var errorBars = function (u) {  // +-1 sigma error bars at each window
+      var ctx = u.ctx, b = u.bbox;
+      ctx.save(); ctx.beginPath(); ctx.rect(b.left, b.top, b.width, b.height); ctx.clip();
+      ctx.strokeStyle = C.gyro; ctx.lineWidth = 1.5 * devicePixelRatio; ctx.setLineDash([]);
+      for (var i = 0; i < W.t.length; i++) {
+        if (lo[i] == null) continue;
+        var px = u.valToPos(W.t[i], "x", true), y0 = u.valToPos(lo[i], "y", true), y1 = u.valToPos(hi[i], "y", true);
+        var cap = 4 * devicePixelRatio;
+        ctx.beginPath(); ctx.moveTo(px, y0); ctx.lineTo(px, y1);
+        ctx.moveTo(px - cap, y0); ctx.lineTo(px + cap, y0); ctx.moveTo(px - cap, y1); ctx.lineTo(px + cap, y1);
+        ctx.stroke();
+      }
+      ctx.restore();
+    };
+    var wseries = [{label: "window offset (+-1 sigma)", stroke: C.gyro, fill: C.gyro, paths: function () { return null; },
+                    points: {show: true, size: 7, stroke: C.gyro, fill: C.gyro}},
+                   line(W.drift_ppm ? "time model (drift " + fmt(W.drift_ppm) + " ppm)" : "time model (constant)", C.after, {width: 2})];
+    var wdata = [W.t, W.offset_ms, W.model_ms];
+    if (W.own_line_ms.some(function (v) { return v != null; })) {
+      wseries.push(line("windows' line (not applied)", C.line2, {dash: [6, 4]}));
+      wdata.push(W.own_line_ms);
+    }
+    var wdraw = [errorBars];
+    if (W.step) wdraw.push(vline(W.step.t, C.out, [4, 3], "step " + fmt(W.step.ms) + " ms"));
+    mk("offset_windows", "p-windows", wdata, wseries,
+       {xlabel: "camera time [s after the first pose]", xshort: "t_cam [s]", ylabel: "time offset [ms]",
+        markColors: W.step ? [C.out] : [], draw: wdraw,
+        scales: {x: {time: false, range: function (u, mn, mx) {  // the end windows off the edges
+          var pad = 0.04 * ((mx - mn) || 1); return [mn - pad, mx + pad]; }},
+                 y: {range: function (u, mn, mx) {
+          var fin = function (v) { return v != null && isFinite(v); };
+          var a = Math.min.apply(null, lo.concat([mn]).filter(fin)),
+              b = Math.max.apply(null, hi.concat([mx]).filter(fin));
+          if (!isFinite(a) || !isFinite(b)) return [-1, 1];
+          var pad = 0.1 * (b - a || 1); return [a - pad, b + pad]; }}}});
+  }
   if (D.excitation) {
     var E = D.excitation;
     mk("excitation", "p-excitation", [[0, 1, 2], E.rotation_deg],
@@ -166,13 +218,13 @@
     return false;
   }
   setTimeout(function () {
-    var ok = 0, blank = [];
+    var ok = 0, blank = [], drawn = [];
     plots.forEach(function (p) {
-      try { if (drew(p)) ok++; else blank.push(p.name); } catch (e) { errors.push(p.name + ": " + e); }
+      try { if (drew(p)) { ok++; drawn.push(p.name); } else blank.push(p.name); } catch (e) { errors.push(p.name + ": " + e); }
     });
     var el = document.getElementById("camimu-check");
     el.textContent = "plots=" + plots.length + " nonempty=" + ok + " errors=" + errors.length +
-      " expected=" + D.expected_plots + (blank.length ? " blank=" + blank.join(",") : "") +
+      " expected=" + D.expected_plots + " drawn=" + drawn.join(",") + (blank.length ? " blank=" + blank.join(",") : "") +
       (errors.length ? " error_text=" + errors.join(" | ") : "");
     el.setAttribute("data-done", "1");
   }, 200);

@@ -202,13 +202,14 @@ void put_correlation(Json& j, const CalibrationResult::TimeAlignmentInfo& a) {
 // (4) rotation residuals over time, the outliers among them, and their histogram.
 void put_rotation_residuals(Json& j, const std::vector<IntervalResidual>& rows, const HtmlReportOptions& o) {
   std::vector<double> t;
-  std::vector<std::vector<double>> cols(2);
+  std::vector<std::vector<double>> cols(3);
   std::vector<double> ot, ov;
   size_t outliers = 0;
   for (const auto& q : rows) {
     t.push_back(q.t_s);
     cols[0].push_back(q.rotation_before_deg.norm());
     cols[1].push_back(q.rotation_after_deg.norm());
+    cols[2].push_back(q.rotation_threshold_deg);
     if (q.outlier) {
       ++outliers;
       if (ot.size() < o.max_outlier_markers) {
@@ -219,7 +220,7 @@ void put_rotation_residuals(Json& j, const std::vector<IntervalResidual>& rows, 
   }
   j.key("rot").begin_object();
   j.key("n").integer(static_cast<long long>(rows.size()));
-  put_decimated(j, decimate_min_max(t, cols, o.max_buckets), {"before", "after"});
+  put_decimated(j, decimate_min_max(t, cols, o.max_buckets), {"before", "after", "threshold"});
   j.key("outliers").begin_object();
   j.key("count").integer(static_cast<long long>(outliers));
   j.key("t").numbers(ot, 8);
@@ -249,7 +250,60 @@ void put_step2_residuals(Json& j, const std::vector<IntervalResidual>& rows, con
   j.end_object();
 }
 
-// (6) excitation bars.
+// (6) specific force, trajectory against accelerometer, per IMU axis.
+void put_specific_force(Json& j, const SpecificForceSeries& f, const HtmlReportOptions& o) {
+  std::vector<std::vector<double>> cols(6);
+  for (size_t i = 0; i < f.t_s.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      cols[a].push_back(f.trajectory_mps2[i][a]);
+      cols[3 + a].push_back(f.accelerometer_mps2[i][a]);
+    }
+  j.key("sf").begin_object();
+  j.key("n").integer(static_cast<long long>(f.t_s.size()));
+  put_decimated(j, decimate_min_max(f.t_s, cols, o.max_buckets), {"tx", "ty", "tz", "ax", "ay", "az"});
+  j.end_object();
+}
+
+// (7) the offset over windows [ms] against seconds after the first pose, the time model's line
+// time_offset_s + clock_drift_ppm 1e-6 (t - time_reference_s) at the windows, and, when the drift
+// is held, the windows' own line: their drift estimate through the weighted mean
+//   o_ref = sum_k w_k (o_k - drift (t_k - t_ref)) / sum_k w_k,  w_k = 1 / sigma_k^2.
+void put_windows(Json& j, const CalibrationResult& r) {
+  const auto& a = r.alignment;
+  const double t0 = 1e-9 * static_cast<double>(r.trajectory.first_ns);
+  const double model_drift = 1e-6 * r.clock_drift_ppm, own_drift = 1e-6 * a.drift_estimate_ppm;
+  double sw = 0, swo = 0;
+  for (const auto& w : a.windows)
+    if (w.sigma_s > 0 && std::isfinite(w.sigma_s)) {
+      sw += 1 / (w.sigma_s * w.sigma_s);
+      swo += (w.offset_s - own_drift * (w.t_s - r.time_reference_s)) / (w.sigma_s * w.sigma_s);
+    }
+  const bool own_line = r.clock_drift_ppm == 0 && std::isfinite(own_drift) && sw > 0;
+  std::vector<double> t, ms, sigma, model, own;
+  for (const auto& w : a.windows) {
+    t.push_back(w.t_s - t0);
+    ms.push_back(1e3 * w.offset_s);
+    sigma.push_back(1e3 * w.sigma_s);
+    model.push_back(1e3 * (r.time_offset_s + model_drift * (w.t_s - r.time_reference_s)));
+    own.push_back(own_line ? 1e3 * (swo / sw + own_drift * (w.t_s - r.time_reference_s)) : kNaN);
+  }
+  j.key("windows").begin_object();
+  j.key("t").numbers(t, 8);
+  j.key("offset_ms").numbers(ms, 6);
+  j.key("sigma_ms").numbers(sigma, 4);
+  j.key("model_ms").numbers(model, 6);
+  j.key("own_line_ms").numbers(own, 6);
+  j.key("drift_ppm").num(r.clock_drift_ppm, 6);
+  if (a.step_found) {
+    j.key("step").begin_object();
+    j.key("t").num(a.step_t_s - t0, 8);
+    j.key("ms").num(1e3 * a.step_s, 4);
+    j.end_object();
+  }
+  j.end_object();
+}
+
+// (8) excitation bars.
 void put_excitation(Json& j, const ObservabilityReport& ob) {
   j.key("excitation").begin_object();
   j.key("rotation_deg").vec3(ob.rotation_excitation_deg, 6);
@@ -274,6 +328,8 @@ std::string report_data_json(const CalibrationResult& r, const HtmlReportOptions
   if (plan.rot) put_rotation_residuals(j, r.interval_residuals, o);
   if (plan.step2) put_step2_residuals(j, r.interval_residuals, o);
   if (plan.excitation) put_excitation(j, r.observability);
+  if (plan.specific_force) put_specific_force(j, r.specific_force, o);
+  if (plan.windows) put_windows(j, r);
   j.end_object();
   return j.text();
 }
