@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "camimu/core/errors.hpp"
+#include "camimu/pipeline/aligned_outputs.hpp"
 #include "camimu/report/calibration_yaml.hpp"
 #include "camimu/report/exports.hpp"
 #include "camimu/report/write_results.hpp"
@@ -358,8 +359,8 @@ void expect_same_layout(const Json& exported, const Json& reference, const std::
 // ---------------------------------------------------------------- tests
 
 TEST(InteropExports, KnownFormatsAndUnknownFormatError) {
-  EXPECT_EQ(export_formats(),
-            (std::vector<std::string>{"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3", "json"}));
+  EXPECT_EQ(export_formats(), (std::vector<std::string>{"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3",
+                                                        "json", "aligned-trajectory"}));
   EXPECT_THROW(export_files(make_result(), "rovio"), UsageError);
   EXPECT_THROW(check_export_formats({"json", "rovio"}), UsageError);
   EXPECT_NO_THROW(check_export_formats(export_formats()));
@@ -528,6 +529,97 @@ TEST(InteropExports, WriteResultsWritesEveryRequestedExportOnce) {
   bad.output_dir = dir + "_bad";
   EXPECT_THROW(write_results(make_result(), bad), UsageError);
   EXPECT_FALSE(std::filesystem::exists(bad.output_dir));
+}
+
+// A drift (issue 28.4): the formats with one constant offset carry the offset at time_reference_s
+// (time_offset_s holds there) and say the drift is not representable; Basalt's JSON has no comments,
+// so a run warning says it; json (every calibration.yaml key) carries clock_drift_ppm itself.
+TEST(InteropExports, DriftIsNotedWhereItIsNotRepresentable) {
+  CalibrationResult r = make_result();
+  r.clock_drift_ppm = -80.0;
+  r.time_reference_s = 1403636880.5;
+  expect_round_trip(read_kalibr(only_file(r, "kalibr", "camchain-imucam.yaml")), r);
+  expect_round_trip(read_openvins(only_file(r, "openvins", "kalibr_imucam_chain.yaml")), r);
+  expect_round_trip(read_vins_fusion(only_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml")), r);
+  expect_round_trip(read_basalt(only_file(r, "basalt", "basalt_calib_imu_cam.json")), r, 0.5e-9);
+  expect_round_trip(read_orbslam3(only_file(r, "orbslam3", "orbslam3_imu_cam.yaml")), r);
+  EXPECT_NE(only_file(r, "kalibr", "camchain-imucam.yaml").find("not representable"), std::string::npos);
+  for (const auto& [format, name] :
+       std::vector<std::pair<std::string, std::string>>{{"openvins", "kalibr_imucam_chain.yaml"},
+                                                        {"vins-fusion", "vins_fusion_imu_cam.yaml"},
+                                                        {"orbslam3", "orbslam3_imu_cam.yaml"}}) {
+    const std::string text = only_file(r, format, name);
+    EXPECT_NE(text.find("clock drift (clock_drift_ppm = -80.0) is not representable"), std::string::npos) << text;
+    EXPECT_NE(text.find("time_reference_s = 1403636880.5 s"), std::string::npos) << text;
+  }
+  const std::vector<std::string> all = {"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3", "json"};
+  const std::vector<std::string> w = export_warnings(r, all);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("basalt_calib_imu_cam.json"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("-80.0 ppm"), std::string::npos) << w[0];
+  EXPECT_NE(only_file(r, "json", "calibration.json").find("\"clock_drift_ppm\": -80"), std::string::npos);
+  // No drift: no note and no warning.
+  const CalibrationResult plain = make_result();
+  EXPECT_TRUE(export_warnings(plain, all).empty());
+  for (const std::string f : {"openvins", "vins-fusion", "orbslam3"})
+    EXPECT_EQ(export_files(plain, f).at(0).second.find("not representable"), std::string::npos) << f;
+}
+
+// --export aligned-trajectory (issue 29): read back, every line is the IMU's pose
+// T_world_imu = T_world_cam(scaled) * T_cam_imu at t_imu = t_cam + offsets + drift, to the file's
+// 9 significant digits (positions of a few metres: 1e-8 m; quaternions 1e-9).
+TEST(InteropExports, AlignedTrajectoryIsTheImuPoseAtScale) {
+  CalibrationResult r = make_result();
+  r.scale = 1.25;
+  r.clock_offset_s = 2.0;
+  r.clock_drift_ppm = 150.0;
+  r.time_reference_s = 10.0;
+  Trajectory traj;
+  for (int k = 0; k < 50; ++k) {
+    StampedPose p;
+    p.t_ns = 5'000'000'000LL + 100'000'000LL * k + 137;
+    p.q_world_cam = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * k, Eigen::Vector3d(0.2, 0.9, -0.4).normalized()));
+    p.p_world_cam = Eigen::Vector3d(std::sin(0.3 * k), 0.5 * std::cos(0.2 * k), 0.01 * k);
+    traj.poses.push_back(p);
+  }
+  r.aligned_trajectory = aligned_trajectory(traj, r);
+  EXPECT_NO_THROW(check_export_formats({"aligned-trajectory"}));
+  const std::string text = only_file(r, "aligned-trajectory", "aligned_trajectory_tum.txt");
+  EXPECT_NE(text.find("T_world_imu = T_world_cam * T_cam_imu"), std::string::npos);
+  Eigen::Matrix4d T_imu_cam = Eigen::Matrix4d::Identity();
+  T_imu_cam.topLeftCorner<3, 3>() = r.q_imu_cam.toRotationMatrix();
+  T_imu_cam.topRightCorner<3, 1>() = *r.p_imu_cam_m;
+  const Eigen::Matrix4d T_cam_imu = T_imu_cam.inverse();
+  std::istringstream in(text);
+  std::string line;
+  size_t k = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    ASSERT_LT(k, traj.poses.size());
+    std::istringstream f(line);
+    double t, x, y, z, qx, qy, qz, qw;
+    ASSERT_TRUE(f >> t >> x >> y >> z >> qx >> qy >> qz >> qw) << line;
+    const StampedPose& p = traj.poses[k];
+    const double t_cam = 1e-9 * static_cast<double>(p.t_ns);
+    EXPECT_NEAR(t, t_cam + 2.0 + 0.0125 + 150e-6 * (t_cam - 10.0), 1e-9) << line;
+    Eigen::Matrix4d T_world_cam = Eigen::Matrix4d::Identity();
+    T_world_cam.topLeftCorner<3, 3>() = p.q_world_cam.toRotationMatrix();
+    T_world_cam.topRightCorner<3, 1>() = r.scale * p.p_world_cam;
+    const Eigen::Matrix4d T_world_imu = T_world_cam * T_cam_imu;
+    EXPECT_LT((Eigen::Vector3d(x, y, z) - T_world_imu.topRightCorner<3, 1>()).norm(), 1e-8) << line;
+    const Eigen::Quaterniond q(qw, qx, qy, qz);
+    EXPECT_NEAR(q.norm(), 1.0, 1e-8);
+    EXPECT_LT(Eigen::AngleAxisd(
+                  Eigen::Matrix3d(q.normalized().toRotationMatrix().transpose() * T_world_imu.topLeftCorner<3, 3>()))
+                  .angle(),
+              1e-8)
+        << line;
+    ++k;
+  }
+  EXPECT_EQ(k, traj.poses.size());
+  // Without the poses (the pipeline fills them only when the export is asked for) it refuses.
+  CalibrationResult empty = make_result();
+  EXPECT_THROW(export_files(empty, "aligned-trajectory"), InternalError);
 }
 
 }  // namespace

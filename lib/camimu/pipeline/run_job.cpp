@@ -5,6 +5,7 @@
 
 #include "camimu/pipeline/calibrate.hpp"
 #include "camimu/pipeline/gates.hpp"
+#include "camimu/report/exports.hpp"
 
 namespace camimu {
 
@@ -26,6 +27,7 @@ JobOutcome run_job(const CalibrateConfig& config, const OutputRequest& request) 
     o.exit_code = kExitUntrustworthy;
     return o;
   }
+  for (const auto& w : export_warnings(o.result, request.exports)) o.result.warnings.push_back(w);
   const auto t0 = std::chrono::steady_clock::now();
   o.files = write_results(o.result, request);
   o.write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -46,6 +46,16 @@ std::string clock_note(const CalibrationResult& r) {
          " s (clock-base shift) plus time_offset_s = " + num(r.time_offset_s) + " s.\n";
 }
 
+// Formats with one constant offset: the drift is not representable, so the offset written is the
+// one at the reference stamp (time_offset_s holds there), and the header says so.
+std::string drift_note(const CalibrationResult& r) {
+  if (r.clock_drift_ppm == 0) return "";
+  return "# The clock drift (clock_drift_ppm = " + num(r.clock_drift_ppm) +
+         ") is not representable here: the offset written is t_imu - t_cam at\n# t_cam = time_reference_s = " +
+         num(r.time_reference_s) + " s (calibration.yaml); it changes by " + num(r.clock_drift_ppm) +
+         " us per second of\n# recording away from that stamp. The aligned-trajectory export applies the drift.\n";
+}
+
 // Rows of a 4x4 matrix as OpenCV `data: [...]`, one row per line.
 std::string opencv_matrix(const std::string& key, const Eigen::Matrix4d& T, const char* dt) {
   std::string s = key + ": !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: " + dt + "\n   data: [";
@@ -74,7 +84,7 @@ std::string openvins_yaml(const CalibrationResult& r) {
   s += "# T_imu_cam maps camera coordinates into the IMU frame (OpenVINS: R_CtoI, p_CinI); it is camimu's\n"
        "# T_imu_cam, the inverse of Kalibr's T_cam_imu.\n"
        "# timeshift_cam_imu [s]: t_imu = t_cam + timeshift_cam_imu (OpenVINS's calib_camimu_dt).\n";
-  s += rotation_only_note(r) + clock_note(r);
+  s += rotation_only_note(r) + clock_note(r) + drift_note(r);
   s += "\ncam0:\n";
   s += "  T_imu_cam: #rotation from camera to IMU R_CtoI, position of camera in IMU p_CinI\n";
   s += kalibr_yaml_rows(T_imu_cam_matrix(r), "    ");
@@ -103,7 +113,7 @@ std::string vins_fusion_yaml(const CalibrationResult& r) {
       "# body_T_cam0 maps cam0 coordinates into the body (IMU) frame: p_imu = body_T_cam0 * p_cam (camimu T_imu_cam).\n"
       "# td [s]: image clock + td = IMU clock, i.e. t_imu = t_cam + td (camimu time_offset_s, same sign).\n"
       "# Set estimate_extrinsic: 0 to keep body_T_cam0 fixed, estimate_td: 0 to keep td fixed.\n";
-  s += rotation_only_note(r) + clock_note(r);
+  s += rotation_only_note(r) + clock_note(r) + drift_note(r);
   s += opencv_matrix("body_T_cam0", T_imu_cam_matrix(r), "d");
   s += "td: " + num(total_offset_s(r)) + "\n";
   return s;
@@ -139,8 +149,34 @@ std::string orbslam3_yaml(const CalibrationResult& r) {
        num(dt_s) + " s (" + std::to_string(total_offset_ns(r)) +
        " ns): add this to every image\n"
        "# timestamp (or subtract it from every IMU timestamp) before feeding the data to ORB-SLAM3.\n";
-  s += rotation_only_note(r) + clock_note(r);
+  s += rotation_only_note(r) + clock_note(r) + drift_note(r);
   s += opencv_matrix("IMU.T_b_c1", T_imu_cam_matrix(r), "f");
+  return s;
+}
+
+// TUM trajectory (evo, rpg_trajectory_evaluation): "timestamp tx ty tz qx qy qz qw" per line, '#'
+// comment lines. The IMU's poses (result.hpp AlignedPose): t_imu in seconds on the IMU clock,
+// p_world_imu in metres, q_world_imu Hamilton x y z w.
+std::string aligned_trajectory_tum(const CalibrationResult& r) {
+  std::string s = header_line("Aligned trajectory (TUM format)");
+  s += "# The IMU's pose in the trajectory's world frame: timestamp tx ty tz qx qy qz qw with\n"
+       "# timestamp = t_imu [s] on the IMU clock, t_imu = t_cam + clock_offset_s + time_offset_s\n"
+       "#   + clock_drift_ppm 1e-6 (t_cam - time_reference_s) = t_cam + " +
+       num(total_offset_s(r)) + " + " + num(r.clock_drift_ppm) + " * 1e-6 * (t_cam - " + num(r.time_reference_s) +
+       "),\n"
+       "# p_world_imu [m] = scale * p_world_cam + R_world_cam * p_cam_imu (scale = " +
+       num(r.scale) +
+       "),\n"
+       "# q_world_imu = q_world_cam * q_imu_cam^-1 (Hamilton, x y z w): T_world_imu = T_world_cam * T_cam_imu.\n";
+  s += rotation_only_note(r);
+  char line[256];
+  for (const AlignedPose& p : r.aligned_trajectory) {
+    const Eigen::Quaterniond q = p.q_world_imu.normalized();
+    const int n =
+        std::snprintf(line, sizeof line, "%.9f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", p.t_imu_s, p.p_world_imu_m.x(),
+                      p.p_world_imu_m.y(), p.p_world_imu_m.z(), q.x(), q.y(), q.z(), q.w());
+    s.append(line, static_cast<size_t>(n));
+  }
   return s;
 }
 
@@ -233,6 +269,17 @@ void json_node(std::string& out, const YAML::Node& n, int indent) {
 
 }  // namespace
 
+std::vector<std::string> export_warnings(const CalibrationResult& r, const std::vector<std::string>& formats) {
+  std::vector<std::string> out;
+  if (r.clock_drift_ppm == 0) return out;
+  for (const auto& f : formats)
+    if (f == "basalt")  // JSON has no comments (the other formats' headers carry drift_note)
+      out.push_back("basalt_calib_imu_cam.json: Basalt has one constant cam_time_offset_ns, so the clock drift (" +
+                    num(r.clock_drift_ppm) + " ppm) is not in it: it is the offset at t_cam = time_reference_s = " +
+                    num(r.time_reference_s) + " s");
+  return out;
+}
+
 std::string yaml_text_to_json(const std::string& yaml_text) {
   YAML::Node root;
   try {
@@ -247,7 +294,8 @@ std::string yaml_text_to_json(const std::string& yaml_text) {
 }
 
 const std::vector<std::string>& known_export_formats() {
-  static const std::vector<std::string> formats = {"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3", "json"};
+  static const std::vector<std::string> formats = {"kalibr",   "openvins", "vins-fusion",       "basalt",
+                                                   "orbslam3", "json",     "aligned-trajectory"};
   return formats;
 }
 
@@ -258,6 +306,12 @@ std::vector<std::pair<std::string, std::string>> export_files(const CalibrationR
   if (format == "basalt") return {{"basalt_calib_imu_cam.json", basalt_json(r)}};
   if (format == "orbslam3") return {{"orbslam3_imu_cam.yaml", orbslam3_yaml(r)}};
   if (format == "json") return {{"calibration.json", yaml_text_to_json(calibration_yaml(r))}};
+  if (format == "aligned-trajectory") {
+    if (r.aligned_trajectory.empty())
+      throw InternalError(
+          "aligned-trajectory export: the result carries no aligned poses (pipeline/aligned_outputs.hpp)");
+    return {{"aligned_trajectory_tum.txt", aligned_trajectory_tum(r)}};
+  }
   std::string list;
   for (const auto& k : known_export_formats()) list += (list.empty() ? "" : ", ") + k;
   throw UsageError("unknown export format '" + format + "' (available: " + list + ")");

@@ -9,9 +9,14 @@
 //   orbslam3     orbslam3_imu_cam.yaml     OpenCV YAML: IMU.T_b_c1 (= T_imu_cam); the time offset only
 //                                          as a comment (ORB-SLAM3 has no such parameter)
 //   json         calibration.json          every key of calibration.yaml, as JSON
+//   aligned-trajectory aligned_trajectory_tum.txt the IMU's poses (TUM: t_imu tx ty tz qx qy qz qw),
+//                                          metric, on the IMU clock (result.hpp AlignedPose)
 //
 // All offsets exported are the total t_imu - t_cam = clock_offset_s + time_offset_s, as in
 // camchain-imucam.yaml. The sign is the same in every tool listed (t_imu = t_cam + offset).
+// With a clock drift (clock_drift_ppm != 0) that is the offset at t_cam = time_reference_s: the
+// files with comments say the drift is not representable; Basalt's JSON cannot, so
+// export_warnings() gives a run warning for it. json and aligned-trajectory carry the drift.
 #pragma once
 #include <string>
 #include <utility>
@@ -27,6 +32,9 @@ const std::vector<std::string>& known_export_formats();
 // (file name relative to the output directory, content) of one export format.
 // Throws UsageError for an unknown format.
 std::vector<std::pair<std::string, std::string>> export_files(const CalibrationResult& r, const std::string& format);
+
+// Run warnings for exporting `formats` from `r`: a drift an export cannot state (see above).
+std::vector<std::string> export_warnings(const CalibrationResult& r, const std::vector<std::string>& formats);
 
 // JSON text of a YAML document (maps, sequences, scalars): quoted YAML scalars become strings,
 // plain ones null / true / false / numbers when they read as such (non-finite numbers -> null),
