@@ -549,14 +549,14 @@ TEST(InteropExports, DriftIsNotedWhereItIsNotRepresentable) {
                                                         {"vins-fusion", "vins_fusion_imu_cam.yaml"},
                                                         {"orbslam3", "orbslam3_imu_cam.yaml"}}) {
     const std::string text = only_file(r, format, name);
-    EXPECT_NE(text.find("clock drift (clock_drift_ppm = -80.0) is not representable"), std::string::npos) << text;
+    EXPECT_NE(text.find("clock drift (clock_drift_ppm = -80) is not representable"), std::string::npos) << text;
     EXPECT_NE(text.find("time_reference_s = 1403636880.5 s"), std::string::npos) << text;
   }
   const std::vector<std::string> all = {"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3", "json"};
   const std::vector<std::string> w = export_warnings(r, all);
   ASSERT_EQ(w.size(), 1u);
   EXPECT_NE(w[0].find("basalt_calib_imu_cam.json"), std::string::npos) << w[0];
-  EXPECT_NE(w[0].find("-80.0 ppm"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("(-80 ppm)"), std::string::npos) << w[0];
   EXPECT_NE(only_file(r, "json", "calibration.json").find("\"clock_drift_ppm\": -80"), std::string::npos);
   // No drift: no note and no warning.
   const CalibrationResult plain = make_result();

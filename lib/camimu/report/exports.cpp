@@ -46,13 +46,20 @@ std::string clock_note(const CalibrationResult& r) {
          " s (clock-base shift) plus time_offset_s = " + num(r.time_offset_s) + " s.\n";
 }
 
+// A figure for a sentence (the drift in ppm): 6 significant digits.
+std::string brief(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 // Formats with one constant offset: the drift is not representable, so the offset written is the
 // one at the reference stamp (time_offset_s holds there), and the header says so.
 std::string drift_note(const CalibrationResult& r) {
   if (r.clock_drift_ppm == 0) return "";
-  return "# The clock drift (clock_drift_ppm = " + num(r.clock_drift_ppm) +
+  return "# The clock drift (clock_drift_ppm = " + brief(r.clock_drift_ppm) +
          ") is not representable here: the offset written is t_imu - t_cam at\n# t_cam = time_reference_s = " +
-         num(r.time_reference_s) + " s (calibration.yaml); it changes by " + num(r.clock_drift_ppm) +
+         num(r.time_reference_s) + " s (calibration.yaml); it changes by " + brief(r.clock_drift_ppm) +
          " us per second of\n# recording away from that stamp. The aligned-trajectory export applies the drift.\n";
 }
 
@@ -275,7 +282,7 @@ std::vector<std::string> export_warnings(const CalibrationResult& r, const std::
   for (const auto& f : formats)
     if (f == "basalt")  // JSON has no comments (the other formats' headers carry drift_note)
       out.push_back("basalt_calib_imu_cam.json: Basalt has one constant cam_time_offset_ns, so the clock drift (" +
-                    num(r.clock_drift_ppm) + " ppm) is not in it: it is the offset at t_cam = time_reference_s = " +
+                    brief(r.clock_drift_ppm) + " ppm) is not in it: it is the offset at t_cam = time_reference_s = " +
                     num(r.time_reference_s) + " s");
   return out;
 }
