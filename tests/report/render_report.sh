@@ -1,6 +1,6 @@
 #!/bin/sh
 # Headless check of a camimu report.html: renders it in Chromium, prints the page's own check
-# marker (<div id="camimu-check">plots=N nonempty=M errors=E expected=K ...</div>) and, when a
+# marker (<div id="camimu-check">plots=N nonempty=M errors=E expected=K drawn=NAMES ...</div>) and, when a
 # second argument is given, saves a screenshot there.
 #
 #   tests/report/render_report.sh REPORT.html [SCREENSHOT.png]

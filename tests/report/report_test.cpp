@@ -406,7 +406,8 @@ struct SpecificForceCheck {
   CalibrationResult truth;
 };
 
-SpecificForceCheck specific_force_check(double position_noise_m, double rotation_noise_deg) {
+SpecificForceCheck specific_force_check(double position_noise_m, double rotation_noise_deg,
+                                        double outlier_fraction = 0) {
   SpecificForceCheck c;
   c.config = sim::preset("full");
   c.config.duration_s = 30;
@@ -415,6 +416,7 @@ SpecificForceCheck specific_force_check(double position_noise_m, double rotation
   c.config.camera.position_noise_m = position_noise_m;
   c.config.camera.rotation_noise_deg = rotation_noise_deg;
   if (position_noise_m == 0) c.config.imu.accel_noise_density_mps2_sqrthz = 0;  // the noise-free check
+  c.config.camera.outlier_fraction = outlier_fraction;
   c.config.trajectory_world.scale = 2.0;
   c.config.trajectory_world.rotation_rad = Eigen::Vector3d(0.3, -0.2, 1.0);
   c.data = sim::simulate(c.config);
@@ -477,6 +479,37 @@ TEST(ReportSeries, SpecificForceAgreesAtTheTruth) {
   EXPECT_GT(off_lever, 3 * clean_truth);
   EXPECT_GT(off_scale, 3 * clean_truth);
   EXPECT_GT(off_time, 3 * clean_truth);
+  // Glitch poses (2 %, each 10 deg and 0.5 m off) are left out as the run left them out
+  // (alignment.rejected_pose_t_s): then the bound above holds; with them in it does not.
+  const SpecificForceCheck glitchy = specific_force_check(0.001, 0.02, 0.02);
+  ASSERT_FALSE(glitchy.data.truth.outlier_indices.empty());
+  const auto& poses = glitchy.data.trajectory.poses;
+  CalibrationResult rejected = glitchy.truth;
+  for (size_t k : glitchy.data.truth.outlier_indices)
+    rejected.alignment.rejected_pose_t_s.push_back(1e-9 * static_cast<double>(poses[k].t_ns - poses.front().t_ns));
+  std::sort(rejected.alignment.rejected_pose_t_s.begin(), rejected.alignment.rejected_pose_t_s.end());
+  const double with_glitches = specific_force_rms_difference(glitchy, glitchy.truth);
+  const double without_glitches = specific_force_rms_difference(glitchy, rejected);
+  std::printf("with %zu glitch poses: %.4f in, %.4f left out\n", glitchy.data.truth.outlier_indices.size(),
+              with_glitches, without_glitches);
+  EXPECT_LT(without_glitches, 2 * std::sqrt(18.0) * noisy.config.camera.position_noise_m / (h * h));
+  EXPECT_GT(with_glitches, 2 * without_glitches);
+  // A second of dropped poses: no row spans it (the orientation across it is unknown), the rest agree.
+  SpecificForceCheck gap = clean;
+  auto& gp = gap.data.trajectory.poses;
+  const int64_t gap_from_ns = gp[200].t_ns, gap_to_ns = gp[220].t_ns;
+  gp.erase(gp.begin() + 200, gp.begin() + 220);
+  const double with_gap = specific_force_rms_difference(gap, gap.truth);
+  std::printf("a second of dropped poses: %.5f\n", with_gap);
+  EXPECT_LT(with_gap, 1.5 * clean_truth);
+  CalibrationResult gap_rows = gap.truth;
+  fill_specific_force(gap.data.imu, gap.data.trajectory, gap_rows);
+  const double t_first_s = 1e-9 * static_cast<double>(gap.data.imu.samples.front().t_ns);
+  for (double t : gap_rows.specific_force.t_s) {
+    const double t_cam_s = t + t_first_s - gap.truth.clock_offset_s - gap.truth.time_offset_s;
+    EXPECT_FALSE(t_cam_s > 1e-9 * static_cast<double>(gap_from_ns) && t_cam_s < 1e-9 * static_cast<double>(gap_to_ns))
+        << t;
+  }
   // A rotation-only result has no such series.
   CalibrationResult rot_only = clean.truth;
   rot_only.p_imu_cam_m.reset();

@@ -56,9 +56,22 @@ void fill_specific_force(const ImuSeries& imu, const Trajectory& trajectory, Cal
   if (!r.p_imu_cam_m || !r.gravity_world_mps2 || !r.accel_bias_mps2 || imu.samples.size() < 3 ||
       trajectory.poses.size() < 3)
     return;
+  // The glitch poses the run left out stay out: alignment.rejected_pose_t_s holds their stamps
+  // after the first pose, on poses re-stamped by an applied drift d when there is one, i.e.
+  // (1 + d) (t - t_first) to the nanosecond rounding (pipeline/clock_drift.hpp): matched within
+  // 1 us, far below any pose period and far above that rounding.
+  const std::vector<double>& rejected = r.alignment.rejected_pose_t_s;
+  const double stretch = 1 + 1e-6 * r.clock_drift_ppm;
   std::vector<ImuPose> poses;
   poses.reserve(trajectory.poses.size());
-  for (const StampedPose& p : trajectory.poses) poses.push_back(imu_pose(p, r));
+  size_t next_rejected = 0;
+  for (const StampedPose& p : trajectory.poses) {
+    const double after_first_s = stretch * 1e-9 * static_cast<double>(p.t_ns - trajectory.poses.front().t_ns);
+    while (next_rejected < rejected.size() && rejected[next_rejected] < after_first_s - 1e-6) ++next_rejected;
+    if (next_rejected < rejected.size() && std::abs(rejected[next_rejected] - after_first_s) <= 1e-6) continue;
+    poses.push_back(imu_pose(p, r));
+  }
+  if (poses.size() < 3) return;
   const double step_s = median_step_s(poses);
   if (!(step_s > 0)) return;
   const size_t m = std::max<size_t>(1, static_cast<size_t>(std::llround(r.step2.interval_s / step_s)));
@@ -87,7 +100,10 @@ void fill_specific_force(const ImuSeries& imu, const Trajectory& trajectory, Cal
   for (size_t k = m; k + m < poses.size(); k += stride) {
     const ImuPose &a = poses[k - m], &o = poses[k], &b = poses[k + m];
     const double hm = o.t_s - a.t_s, hp = b.t_s - o.t_s;
-    if (!(hm > 0 && hp > 0)) continue;
+    // A side twice its nominal m poses long spans a gap in the poses (dropped frames): no row
+    // there, the accelerometer would be rotated by an orientation slerped across the gap.
+    const double nominal_s = static_cast<double>(m) * step_s;
+    if (!(hm > 0 && hp > 0) || hm > 2 * nominal_s || hp > 2 * nominal_s) continue;
     const Eigen::Vector3d acc_world =
         2.0 / (hm + hp) * ((b.p_world_imu_m - o.p_world_imu_m) / hp - (o.p_world_imu_m - a.p_world_imu_m) / hm);
     // The accelerometer under the same hat weight.

@@ -21,7 +21,8 @@ double pose_time_on_imu_clock_s(const CalibrationResult& r, int64_t t_cam_ns);
 std::vector<AlignedPose> aligned_trajectory(const Trajectory& trajectory, const CalibrationResult& r);
 
 // Fills r.specific_force when the result has a lever arm, gravity and an accelerometer bias (a
-// full run), else leaves it empty. At pose k, with neighbours k - m and k + m (m poses making
+// full run), else leaves it empty. The glitch poses the run left out (alignment.rejected_pose_t_s)
+// are left out here too. At pose k, with neighbours k - m and k + m (m poses making
 // about the step-2 interval, at least 1) at IMU times t-, t0, t+ (h- = t0 - t-, h+ = t+ - t0):
 //   a_k = 2 / (h- + h+) ((p+ - p0) / h+ - (p0 - p-) / h-)        (p = p_world_imu, metric)
 // which is exactly the mean of the IMU's acceleration under the hat weight rising over [t-, t0]
@@ -29,7 +30,7 @@ std::vector<AlignedPose> aligned_trajectory(const Trajectory& trajectory, const 
 // R_world_imu(t0)^T (a_k - g_world); the accelerometer's is R_world_imu(t0)^T times the same hat
 // mean of R_world_imu(t) a_true(t) over the IMU samples, a_true = diag(t_a) (a_measured - b_a)
 // (result.hpp ImuIntrinsics), R_world_imu(t) slerped between the poses around t. Rows are
-// taken every max(1, m / 2) poses.
+// taken every max(1, m / 2) poses, none where a side spans more than twice m pose steps (a gap).
 void fill_specific_force(const ImuSeries& imu, const Trajectory& trajectory, CalibrationResult& r);
 
 }  // namespace camimu
