@@ -31,7 +31,7 @@ dom=$(run --dump-dom 2>/dev/null)
 marker=$(printf '%s' "$dom" | grep -o '<div id="camimu-check"[^<]*</div>' | head -n 1 | sed 's/<[^>]*>//g')
 echo "camimu-check: ${marker:-<missing>}"
 if [ -n "$png" ]; then
-  run --screenshot="$png" --window-size=1400,5700 >/dev/null 2>&1
+  run --screenshot="$png" --window-size=1400,7200 >/dev/null 2>&1
   [ -s "$png" ] && echo "screenshot: $png" || echo "screenshot failed" >&2
 fi
 plots=$(printf '%s' "$marker" | sed -n 's/.*plots=\([0-9]*\).*/\1/p')
