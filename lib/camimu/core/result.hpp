@@ -34,7 +34,7 @@ struct InputSummary {
   double rate_hz = 0;
   double duration_s = 0;
   int64_t first_ns = 0, last_ns = 0;
-  std::string sha256;                        // a split IMU: of its streams' hashes (pipeline/input_hash.hpp)
+  std::string sha256;                        // a split IMU: of its streams' hashes (imu_sha256, pipeline/calibrate.cpp)
   std::vector<StreamStats> streams;          // the IMU's file(s): timing per stream
   std::string pose_rotation, pose_position;  // the trajectory file's conventions as read (formats.hpp)
   TopicSource topic;                         // the recording's topic the series came from (empty topic: a text file)
