@@ -65,6 +65,7 @@ struct Step2Result {
   double pose_rotation_noise_rad = 0;  // white, per axis, behind the interval choice's bias estimate
   size_t intervals_step2 = 0;          // translation rows
   std::vector<size_t> interval_pose_i;
+  std::vector<double> interval_dt_s;  // each translation row's length
   std::vector<Eigen::Vector3d> velocity_residuals_per_interval, position_residuals_per_interval;
   std::vector<std::string> warnings;
   // The accelerometer scale as solved (auto: as decided after the first round, step2_intrinsics.hpp).

@@ -105,6 +105,8 @@ void residual_statistics_after(const Step2Solve& s, Step2Result& out) {
   for (size_t k = 0; k < s.iv.size(); ++k)
     if ((s.iv[k].sqrt_information * rc[k]).norm() > s.options.loss_scale * std::sqrt(2.0)) ++out.outlier_rows;
   out.interval_pose_i = s.set().pose_i;
+  out.interval_dt_s.clear();
+  for (const TranslationInterval& m : s.iv) out.interval_dt_s.push_back(m.dt_s);
   out.velocity_residuals_per_interval = rv;
   out.position_residuals_per_interval = rp;
 }

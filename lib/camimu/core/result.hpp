@@ -124,6 +124,23 @@ struct RateSeries {
   std::vector<double> gyro_norm_at_raw_stamps_radps;  // |gyro| at the raw camera stamps (before alignment)
 };
 
+// Step 2's fit against the inputs' own noise (calib/step2_fit.hpp).
+struct Step2Fit {
+  bool computed = false;
+  double expected_velocity_mps = 0, measured_velocity_mps = 0;  // per axis, median row / robust scatter
+  double expected_position_m = 0, measured_position_m = 0;      // per axis, median row / robust scatter
+  double ratio = 0, ratio_sigma = 0, bound = 0;
+  size_t rows = 0;
+  double correlation_time = 1, effective_rows = 0;
+  // The noise sources used.
+  double accel_noise_density_mps2_sqrthz = 0;
+  std::string accel_noise_source;  // "configured" or "estimated from the accelerometer"
+  double position_noise_m = 0;     // per axis, metric
+  std::string position_noise_source = "fourth differences of the trajectory";
+  double rotation_noise_rad = 0;  // per axis: the smaller of fourth differences and step 1's residuals
+  bool within() const { return !computed || ratio <= bound; }
+};
+
 // One candidate length of step 2's rows (calib/step2_interval.hpp).
 struct IntervalCandidate {
   size_t poses_per_interval = 0;
@@ -258,6 +275,7 @@ struct CalibrationResult {
     // already in sigma.translation_m. length_sensitivity_scale likewise for the scale (absolute).
     Eigen::Vector3d length_sensitivity_m = Eigen::Vector3d::Zero();
     double length_sensitivity_scale = 0;
+    Step2Fit fit;  // the rows' residuals against the inputs' own noise (calib/step2_fit.hpp)
   } step2;
 
   // Step 1 alone (gyro and camera rotations), against which the final solve is checked.
