@@ -53,7 +53,10 @@ CalibrateConfig make_config(const CalibrateArgs& a) {
   if (a.rotation_noise_deg) c.solver.rotation_noise_deg = *a.rotation_noise_deg;
   if (a.position_noise_m) c.solver.position_noise_m = *a.position_noise_m;
   if (a.gyro_noise) c.solver.imu_noise.gyro_noise_density_radps_sqrthz = *a.gyro_noise;
-  if (a.accel_noise) c.solver.imu_noise.accel_noise_density_mps2_sqrthz = *a.accel_noise;
+  if (a.accel_noise) {
+    c.solver.imu_noise.accel_noise_density_mps2_sqrthz = *a.accel_noise;
+    c.accel_noise_density_given = true;
+  }
   if (a.gravity_norm) c.solver.gravity_norm_mps2 = *a.gravity_norm;
   if (!a.loss.empty())
     c.solver.loss = robust_loss_from_name(a.loss).value_or(RobustLoss::none);  // CLI11 checked the name

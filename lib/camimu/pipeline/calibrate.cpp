@@ -20,6 +20,7 @@
 #include "camimu/calib/step1.hpp"
 #include "camimu/io/topic_readers.hpp"
 #include "camimu/calib/step2.hpp"
+#include "camimu/calib/step2_fit.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/sha256.hpp"
@@ -294,6 +295,16 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     r.step2.candidates = s2->interval.candidates;
     r.step2.neighbours = s2->interval.neighbours;
     r.step2.intervals = s2->intervals_step2;
+    // The fit against the inputs' own noise (calib/step2_fit.hpp): the configured accelerometer
+    // density when given, else the data's; the trajectory's white position noise, made metric.
+    const bool density_given = config.accel_noise_density_given;
+    const double density = density_given ? config.solver.imu_noise.accel_noise_density_mps2_sqrthz
+                                         : accel_noise_density_from_samples(imu.samples);
+    r.step2.fit = step2_fit(s2->velocity_residuals_per_interval, s2->position_residuals_per_interval, s2->interval_dt_s,
+                            s2->interval_pose_i, density, s2->state.scale * r.alignment.pose_position_noise,
+                            s2->pose_rotation_noise_rad, config.solver.gravity_norm_mps2);
+    r.step2.fit.accel_noise_source =
+        density_given ? "configured" : "estimated from the accelerometer (second differences)";
     r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
     for (const auto& w : s2->warnings) r.warnings.push_back(w);
     final1 = s2->step1;
@@ -497,6 +508,28 @@ CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
   return h;
 }
 
+// The likely cause of a conflict with the gyro-only estimate, from the evidence: an offset that
+// drifts along the recording beyond 3 sigma of the windows' line (pipeline/clock_drift.hpp) and
+// not applied is a drifting clock; otherwise step 2's fit (within its bound here) says the
+// positions fit their noise, and the translation rows' model is biased for this trajectory.
+std::string inconsistency_cause(const CalibrationResult& r) {
+  const auto& a = r.alignment;
+  if (!a.drift_applied && std::isfinite(a.drift_estimate_ppm) && std::isfinite(a.drift_sigma_ppm) &&
+      a.drift_sigma_ppm > 0 && std::abs(a.drift_estimate_ppm) > 3 * a.drift_sigma_ppm)
+    return "the time offset drifts along the recording (" + fmt(a.drift_estimate_ppm) + " +- " +
+           fmt(a.drift_sigma_ppm) +
+           " ppm over the offset windows): a drifting camera clock, which one constant offset cannot fit, and the "
+           "joint solve trades the rotation against it. Calibrate with --clock-drift estimate (time_offset.drift: "
+           "estimate)";
+  const Step2Fit& f = r.step2.fit;
+  const std::string fit = f.computed ? " (step 2's residuals are " + fmt(f.ratio) +
+                                           " times the inputs' noise, within the bound " + fmt(f.bound) + ")"
+                                     : "";
+  return "the translation rows pull the rotation, so the step-2 model is biased for this trajectory" + fit +
+         " (noisy or high-rate positions, a wrong scale). Use --estimate rotation-only, or hold the gyro-only "
+         "rotation (gyro_only in calibration.yaml) with --fix-rotation and a longer solver.step2_interval_s";
+}
+
 // The verdict: gyro and camera agreement, bias plausibility, self-consistency, convergence, and
 // for a column map the rotation-equivalent readings.
 void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config, Pass& p) {
@@ -556,17 +589,30 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                          "Record motion about several axes, or fix the bias (accel_bias: {initial_mps2: [...], "
                          "fixed: true})"
                        : "the accelerometer's units are wrong: " + units));
+  } else if (s2 && !r.step2.fit.within()) {
+    r.status = "failed";
+    // The rotations agree, so the positions (their meaning or unit) or the model are the cause:
+    // the readings diagnosis fits the position meanings and, with fixed scale, the unit.
+    const Step2Fit& f = r.step2.fit;
+    if (config.diagnose_readings) {
+      r.acceptance.diagnosis = reading_advice(rank_readings(imu, trajectory, config, true));
+      if (r.acceptance.diagnosis.empty()) r.acceptance.diagnosis = "no other reading of the files fits better";
+    }
+    r.warnings.push_back(
+        "step 2 does not fit: the translation residuals are " + fmt(f.ratio) +
+        " times what the inputs' own noise predicts (bound " + fmt(f.bound) + "; per axis, velocity " +
+        fmt(f.measured_velocity_mps) + " m/s against " + fmt(f.expected_velocity_mps) + ", position " +
+        fmt(f.measured_position_m) + " m against " + fmt(f.expected_position_m) +
+        "): the positions do not describe the IMU's motion as read (a misread position meaning, a wrong unit or "
+        "scale, or a model that does not fit). " +
+        r.acceptance.diagnosis);
   } else if (inconsistent) {
     r.status = "failed";
     r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +
                          " deg from the gyro-only estimate (chi2 " + fmt(r.gyro_only.rotation_chi2) +
                          " over 3 dof, limit " + fmt(kGyroOnlyMaxRotationChi2) + ") and the time offset from " +
                          fmt(s1.state.time_offset_s) + " to " + fmt(final1.time_offset_s) + " s (" +
-                         fmt(r.gyro_only.time_offset_z) +
-                         " sigma): the translation rows pull the rotation, so the step-2 model is biased for this "
-                         "trajectory (noisy or high-rate positions, a wrong scale). Use --estimate rotation-only, or "
-                         "hold the gyro-only rotation (gyro_only in calibration.yaml) with --fix-rotation and a "
-                         "longer solver.step2_interval_s");
+                         fmt(r.gyro_only.time_offset_z) + " sigma): " + inconsistency_cause(r));
   } else if (!r.solver.converged) {
     r.status = "failed";
     r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");

@@ -129,9 +129,11 @@ void apply_imu(const YAML::Node& n, const std::string& src, const std::string& b
   if (n["gyro_noise_density_radps_sqrthz"])
     c.solver.imu_noise.gyro_noise_density_radps_sqrthz =
         get<double>(n["gyro_noise_density_radps_sqrthz"], src, "imu.gyro_noise_density_radps_sqrthz");
-  if (n["accel_noise_density_mps2_sqrthz"])
+  if (n["accel_noise_density_mps2_sqrthz"]) {
     c.solver.imu_noise.accel_noise_density_mps2_sqrthz =
         get<double>(n["accel_noise_density_mps2_sqrthz"], src, "imu.accel_noise_density_mps2_sqrthz");
+    c.accel_noise_density_given = true;
+  }
   if (n["max_gap_periods"]) {
     f.max_gap_periods = get<double>(n["max_gap_periods"], src, "imu.max_gap_periods");
     c.solver.max_gap_periods = f.max_gap_periods;

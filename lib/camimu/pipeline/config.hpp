@@ -57,6 +57,9 @@ struct CalibrateConfig {
   // On a refusal, rank the other readings of the files (pipeline/readings.hpp) to name the one
   // that fits. Off inside that ranking's own calibrations. Not a config key.
   bool diagnose_readings = true;
+  // imu.accel_noise_density_mps2_sqrthz / --accel-noise-density given: step 2's fit
+  // (calib/step2_fit.hpp) uses it, else the density estimated from the accelerometer.
+  bool accel_noise_density_given = false;
 };
 
 // Applies one YAML map (a config file, or a batch job's overrides) onto `config`. Relative

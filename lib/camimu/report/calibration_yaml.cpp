@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "camimu/core/units.hpp"
 #include "camimu/core/version.hpp"
 
 namespace camimu {
@@ -392,6 +393,35 @@ void emit_length_check(YAML::Emitter& e, const CalibrationResult::Step2Info& st)
 }
 
 // Step 2's interval choice and its candidates.
+// Step 2's fit against the inputs' own noise (calib/step2_fit.hpp).
+void emit_fit(YAML::Emitter& e, const Step2Fit& f) {
+  if (!f.computed) return;
+  e << YAML::Key << "fit" << YAML::Value << YAML::BeginMap;
+  e << YAML::Comment(
+      "translation residuals at the solution against what the inputs' own noise predicts (per axis, median "
+      "row); ratio above bound: the positions do not describe the IMU's motion (status failed)");
+  e << YAML::Key << "expected_velocity_residual_mps" << YAML::Value << f.expected_velocity_mps;
+  e << YAML::Key << "measured_velocity_residual_mps" << YAML::Value << f.measured_velocity_mps;
+  e << YAML::Key << "expected_position_residual_m" << YAML::Value << f.expected_position_m;
+  e << YAML::Key << "measured_position_residual_m" << YAML::Value << f.measured_position_m;
+  e << YAML::Key << "ratio" << YAML::Value << f.ratio;
+  e << YAML::Key << "ratio_sigma" << YAML::Value << f.ratio_sigma
+    << YAML::Comment("over the effective rows (rows / correlation time)");
+  e << YAML::Key << "bound" << YAML::Value << f.bound;
+  e << YAML::Key << "within_bound" << YAML::Value << f.within();
+  e << YAML::Key << "rows" << YAML::Value << f.rows;
+  e << YAML::Key << "correlation_time" << YAML::Value << f.correlation_time;
+  e << YAML::Key << "noise_sources" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "accel_noise_density_mps2_sqrthz" << YAML::Value << f.accel_noise_density_mps2_sqrthz;
+  e << YAML::Key << "accel_noise_source" << YAML::Value << f.accel_noise_source;
+  e << YAML::Key << "position_noise_m" << YAML::Value << f.position_noise_m;
+  e << YAML::Key << "position_noise_source" << YAML::Value << f.position_noise_source;
+  e << YAML::Key << "rotation_noise_deg" << YAML::Value << f.rotation_noise_rad * kRadToDeg
+    << YAML::Comment("per axis: the smaller of fourth differences and step 1's residuals");
+  e << YAML::EndMap;
+  e << YAML::EndMap;
+}
+
 void emit_step2(YAML::Emitter& e, const CalibrationResult& r) {
   if (r.step2.poses_per_interval > 0) {
     const auto& st = r.step2;
@@ -423,6 +453,7 @@ void emit_step2(YAML::Emitter& e, const CalibrationResult& r) {
     }
     e << YAML::Key << "intervals" << YAML::Value << st.intervals;
     emit_length_check(e, st);
+    emit_fit(e, st.fit);
     e << YAML::EndMap;
   }
 }

@@ -192,6 +192,16 @@ void checks_table(std::string& h, const CalibrationResult& r) {
         std::string(r.step2.configured ? "solver.step2_interval_s" : "chosen from the data") + ", " +
             std::to_string(r.step2.intervals) + " rows; linear start over " +
             fmt(r.step2.linear_init_window_s, "%.1f") + " s windows");
+  if (r.step2.fit.computed) {
+    const Step2Fit& f = r.step2.fit;
+    row(h, "step-2 fit",
+        std::string(f.within() ? "" : "<span class=\"badge bad\">misfit</span> ") + "ratio " + fmt(f.ratio, "%.3g") +
+            " +- " + fmt(f.ratio_sigma, "%.2g") + " (bound " + fmt(f.bound, "%.3g") + ")",
+        "translation residuals against the inputs' own noise: velocity " + fmt(f.measured_velocity_mps, "%.3g") +
+            " vs " + fmt(f.expected_velocity_mps, "%.3g") + " m/s, position " + fmt(f.measured_position_m, "%.3g") +
+            " vs " + fmt(f.expected_position_m, "%.3g") + " m per axis; accelerometer " +
+            fmt(f.accel_noise_density_mps2_sqrthz, "%.3g") + " m/s^2/sqrt(Hz) (" + esc(f.accel_noise_source) + ")");
+  }
   if (!r.step2.neighbours.empty()) {
     std::string lengths;
     for (const NeighbourLength& nb : r.step2.neighbours)
