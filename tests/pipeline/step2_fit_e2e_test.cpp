@@ -2,11 +2,16 @@
 // ratio written, and refuses a misread position meaning, naming the reading that fits.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <functional>
 #include <string>
 
 #include "camimu/core/log.hpp"
+#include "camimu/io/imu_csv.hpp"
+#include "camimu/io/trajectory_reader.hpp"
 #include "camimu/pipeline/calibrate.hpp"
 #include "camimu/sim/simulate.hpp"
+#include "support/paths.hpp"
 #include "support/sim_helpers.hpp"
 
 namespace camimu {
@@ -65,6 +70,61 @@ TEST(Step2FitEndToEnd, TranslationOfTcamWorldReadAsCentreIsRefusedAndNamed) {
   EXPECT_NE(r.acceptance.diagnosis.find("translation of T_cam_world"), std::string::npos) << r.acceptance.diagnosis;
   EXPECT_NE(r.acceptance.diagnosis.find("trajectory.position: t_cam_world"), std::string::npos)
       << r.acceptance.diagnosis;
+}
+
+// A shared recording with its positions rewritten by `misread` and read as the camera centre in
+// metres: not ok, and the refusal names `named` (the reading or unit that fits) and the setting.
+void check_misread(const std::string& imu_path, const std::string& traj_path, const TrajectoryFormat& format,
+                   const std::function<void(StampedPose&)>& misread, const std::string& named,
+                   const std::string& setting) {
+  const Quiet quiet;
+  CalibrateConfig c;
+  c.imu_path = imu_path;
+  const ImuSeries imu = read_imu_csv(imu_path, c.imu_format);
+  Trajectory traj = read_trajectory(traj_path, format);
+  c.trajectory_format = format;
+  for (StampedPose& p : traj.poses) misread(p);
+  const CalibrationResult r = calibrate_data(imu, traj, c);
+  EXPECT_EQ(r.status, "failed");
+  ASSERT_TRUE(r.step2.fit.computed);
+  EXPECT_GT(r.step2.fit.ratio, r.step2.fit.bound);
+  EXPECT_NE(r.acceptance.diagnosis.find(named), std::string::npos) << r.acceptance.diagnosis;
+  EXPECT_NE(r.acceptance.diagnosis.find(setting), std::string::npos) << r.acceptance.diagnosis;
+}
+
+void translation_of_T_cam_world(StampedPose& p) { p.p_world_cam = -(p.q_world_cam.conjugate() * p.p_world_cam); }
+void millimetres(StampedPose& p) { p.p_world_cam *= 1000.0; }
+
+// Measured ratios (tools/any_rig/misread_variants.py): MH_01 9.9 and 1943, TUM-VI room1 228 and
+// 94000, against bounds of 5.1-6.6; the correct files give 0.20 and 2.7 (tests above and
+// tools/any_rig/cases.py).
+TEST(Step2FitEndToEnd, SharedMisreadPositionsAreRefusedAndNamed) {
+  if (test::shared_euroc_dir().empty()) GTEST_SKIP() << "../shared data absent";
+  namespace fs = std::filesystem;
+  const fs::path mh = fs::path(test::shared_euroc_dir()) / "MH_01_easy";
+  const fs::path room = fs::path(test::shared_euroc_dir()).parent_path() / "tumvi" / "room1";
+  const std::string mh_imu = (mh / "mav0" / "imu0" / "data.csv").string(),
+                    mh_traj = (mh / "cam0_groundtruth.tum").string();
+  const std::string tv_imu = (room / "imu0.csv").string(), tv_traj = (room / "cam0_gt.tum").string();
+  const TrajectoryFormat tum;
+  {
+    SCOPED_TRACE("MH_01 translation of T_cam_world");
+    check_misread(mh_imu, mh_traj, tum, translation_of_T_cam_world, "translation of T_cam_world",
+                  "trajectory.position: t_cam_world");
+  }
+  {
+    SCOPED_TRACE("MH_01 x1000");
+    check_misread(mh_imu, mh_traj, tum, millimetres, "positions not in metres", "scale: free");
+  }
+  {
+    SCOPED_TRACE("TUM-VI room1 translation of T_cam_world");
+    check_misread(tv_imu, tv_traj, tum, translation_of_T_cam_world, "translation of T_cam_world",
+                  "trajectory.position: t_cam_world");
+  }
+  {
+    SCOPED_TRACE("TUM-VI room1 x1000");
+    check_misread(tv_imu, tv_traj, tum, millimetres, "positions not in metres", "scale: free");
+  }
 }
 
 }  // namespace

@@ -297,14 +297,16 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     r.step2.intervals = s2->intervals_step2;
     // The fit against the inputs' own noise (calib/step2_fit.hpp): the configured accelerometer
     // density when given, else the data's; the trajectory's white position noise, made metric.
+    const auto t_fit = Clock::now();
     const bool density_given = config.accel_noise_density_given;
     const double density = density_given ? config.solver.imu_noise.accel_noise_density_mps2_sqrthz
                                          : accel_noise_density_from_samples(imu.samples);
     r.step2.fit = step2_fit(s2->velocity_residuals_per_interval, s2->position_residuals_per_interval, s2->interval_dt_s,
                             s2->interval_pose_i, density, s2->state.scale * r.alignment.pose_position_noise,
                             s2->pose_rotation_noise_rad, config.solver.gravity_norm_mps2);
-    r.step2.fit.accel_noise_source =
-        density_given ? "configured" : "estimated from the accelerometer (second differences)";
+    r.step2.fit.accel_noise_source = density_given ? "configured" : "estimated from the accelerometer (block means)";
+    log::debug("step 2 fit: ratio " + fmt(r.step2.fit.ratio) + " (bound " + fmt(r.step2.fit.bound) + ") in " +
+               fmt(seconds_since(t_fit)) + " s");
     r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
     for (const auto& w : s2->warnings) r.warnings.push_back(w);
     final1 = s2->step1;
