@@ -129,3 +129,28 @@ TEST(Step2FitEndToEnd, SharedMisreadPositionsAreRefusedAndNamed) {
 
 }  // namespace
 }  // namespace camimu
+
+namespace camimu {
+namespace {
+
+// A clock drifting by 200 ppm over 300 s with the drift held (time_offset.drift: fixed): the
+// constant offset leaves step 2 misfit (measured ratio 13.9, bound 6.4), and the refusal names
+// the drift the offset windows measure (200 +- 0.3 ppm), not a misreading.
+TEST(Step2FitEndToEnd, DriftingClockIsNamedAsTheCause) {
+  const Quiet quiet;
+  sim::SimConfig s = sim::preset("full");
+  s.duration_s = 300.0;
+  s.camera.time_offset_s = 0.012;
+  s.camera.clock_drift_ppm = 200.0;
+  const sim::SimDataset d = sim::simulate(s);
+  CalibrateConfig c = test::config_for_sim(s);
+  c.clock_drift = "fixed";
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  EXPECT_EQ(r.status, "failed");
+  EXPECT_NE(r.acceptance.diagnosis.find("a drifting camera clock"), std::string::npos) << r.acceptance.diagnosis;
+  EXPECT_NE(r.acceptance.diagnosis.find("--clock-drift estimate"), std::string::npos) << r.acceptance.diagnosis;
+  EXPECT_TRUE(any_warning(r, "a drifting camera clock"));
+}
+
+}  // namespace
+}  // namespace camimu

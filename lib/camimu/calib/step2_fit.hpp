@@ -42,6 +42,11 @@ namespace camimu {
 // (the model factor of the bound carries it). 0 for < 64 samples.
 double accel_noise_density_from_samples(const std::vector<ImuSample>& imu);
 
+// The smallest density an estimate from the data is taken at: 1e-4 m/s^2/sqrt(Hz) (~10 ug/sqrt(Hz)),
+// below navigation-grade accelerometers (consumer MEMS: 60-300 ug/sqrt(Hz)). Only noise-free
+// synthetic data come below it, where the rows' residuals are the preintegration's discretisation.
+constexpr double kMinAccelNoiseDensityMps2SqrtHz = 1e-4;
+
 // The statistic over rows with raw residuals rv, rp (metric), their lengths dt_s and start poses
 // pose_i (for the time order). The bound is filled by step2_fit_bound.
 Step2Fit step2_fit(const std::vector<Eigen::Vector3d>& rv, const std::vector<Eigen::Vector3d>& rp,

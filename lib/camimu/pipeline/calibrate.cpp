@@ -299,8 +299,9 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     // density when given, else the data's; the trajectory's white position noise, made metric.
     const auto t_fit = Clock::now();
     const bool density_given = config.accel_noise_density_given;
-    const double density = density_given ? config.solver.imu_noise.accel_noise_density_mps2_sqrthz
-                                         : accel_noise_density_from_samples(imu.samples);
+    const double density =
+        density_given ? config.solver.imu_noise.accel_noise_density_mps2_sqrthz
+                      : std::max(accel_noise_density_from_samples(imu.samples), kMinAccelNoiseDensityMps2SqrtHz);
     r.step2.fit = step2_fit(s2->velocity_residuals_per_interval, s2->position_residuals_per_interval, s2->interval_dt_s,
                             s2->interval_pose_i, density, s2->state.scale * r.alignment.pose_position_noise,
                             s2->pose_rotation_noise_rad, config.solver.gravity_norm_mps2);
@@ -510,19 +511,25 @@ CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
   return h;
 }
 
-// The likely cause of a conflict with the gyro-only estimate, from the evidence: an offset that
+// A drifting clock as the likely cause of a misfit or a conflict, from the evidence: an offset that
 // drifts along the recording beyond 3 sigma of the windows' line (pipeline/clock_drift.hpp) and
-// not applied is a drifting clock; otherwise step 2's fit (within its bound here) says the
-// positions fit their noise, and the translation rows' model is biased for this trajectory.
-std::string inconsistency_cause(const CalibrationResult& r) {
+// was not applied. "" otherwise.
+std::string drift_cause(const CalibrationResult& r) {
   const auto& a = r.alignment;
-  if (!a.drift_applied && std::isfinite(a.drift_estimate_ppm) && std::isfinite(a.drift_sigma_ppm) &&
-      a.drift_sigma_ppm > 0 && std::abs(a.drift_estimate_ppm) > 3 * a.drift_sigma_ppm)
-    return "the time offset drifts along the recording (" + fmt(a.drift_estimate_ppm) + " +- " +
-           fmt(a.drift_sigma_ppm) +
-           " ppm over the offset windows): a drifting camera clock, which one constant offset cannot fit, and the "
-           "joint solve trades the rotation against it. Calibrate with --clock-drift estimate (time_offset.drift: "
-           "estimate)";
+  if (a.drift_applied || !std::isfinite(a.drift_estimate_ppm) || !std::isfinite(a.drift_sigma_ppm) ||
+      a.drift_sigma_ppm <= 0 || std::abs(a.drift_estimate_ppm) <= 3 * a.drift_sigma_ppm)
+    return "";
+  return "the time offset drifts along the recording (" + fmt(a.drift_estimate_ppm) + " +- " + fmt(a.drift_sigma_ppm) +
+         " ppm over the offset windows): a drifting camera clock, which one constant offset cannot fit. Calibrate "
+         "with --clock-drift estimate (time_offset.drift: estimate)";
+}
+
+// The likely cause of a conflict with the gyro-only estimate: a drifting clock (above); otherwise
+// step 2's fit (within its bound here) says the positions fit their noise, and the translation
+// rows' model is biased for this trajectory.
+std::string inconsistency_cause(const CalibrationResult& r) {
+  const std::string drift = drift_cause(r);
+  if (!drift.empty()) return drift + "; the joint solve trades the rotation against it";
   const Step2Fit& f = r.step2.fit;
   const std::string fit = f.computed ? " (step 2's residuals are " + fmt(f.ratio) +
                                            " times the inputs' noise, within the bound " + fmt(f.bound) + ")"
@@ -593,10 +600,14 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                        : "the accelerometer's units are wrong: " + units));
   } else if (s2 && !r.step2.fit.within()) {
     r.status = "failed";
-    // The rotations agree, so the positions (their meaning or unit) or the model are the cause:
-    // the readings diagnosis fits the position meanings and, with fixed scale, the unit.
+    // The rotations agree, so the positions (their meaning or unit) or the model are the cause: a
+    // drifting clock when the offset windows show one, else the readings diagnosis fits the
+    // position meanings and, with fixed scale, the unit.
     const Step2Fit& f = r.step2.fit;
-    if (config.diagnose_readings) {
+    const std::string drift = drift_cause(r);
+    if (!drift.empty()) {
+      r.acceptance.diagnosis = drift;
+    } else if (config.diagnose_readings) {
       r.acceptance.diagnosis = reading_advice(rank_readings(imu, trajectory, config, true));
       if (r.acceptance.diagnosis.empty()) r.acceptance.diagnosis = "no other reading of the files fits better";
     }
