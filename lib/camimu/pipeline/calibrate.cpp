@@ -511,13 +511,16 @@ CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
   return h;
 }
 
-// A drifting clock as the likely cause of a misfit or a conflict, from the evidence: an offset that
-// drifts along the recording beyond 3 sigma of the windows' line (pipeline/clock_drift.hpp) and
-// was not applied. "" otherwise.
-std::string drift_cause(const CalibrationResult& r) {
+// A drifting clock as the likely cause of a misfit or a conflict, from the evidence: the drift held
+// at 0 (time_offset.drift: fixed) while the offset windows' line (pipeline/clock_drift.hpp) shows
+// one beyond 3 sigma. Under auto a drift that matters is applied, and one that was not is no
+// cause (a misread trajectory tilts the windows too: phone D1 read w-first gives 383 +- 122 ppm).
+// "" otherwise.
+std::string drift_cause(const CalibrationResult& r, const CalibrateConfig& config) {
   const auto& a = r.alignment;
-  if (a.drift_applied || !std::isfinite(a.drift_estimate_ppm) || !std::isfinite(a.drift_sigma_ppm) ||
-      a.drift_sigma_ppm <= 0 || std::abs(a.drift_estimate_ppm) <= 3 * a.drift_sigma_ppm)
+  if (config.clock_drift != "fixed" || a.drift_applied || !std::isfinite(a.drift_estimate_ppm) ||
+      !std::isfinite(a.drift_sigma_ppm) || a.drift_sigma_ppm <= 0 ||
+      std::abs(a.drift_estimate_ppm) <= 3 * a.drift_sigma_ppm)
     return "";
   return "the time offset drifts along the recording (" + fmt(a.drift_estimate_ppm) + " +- " + fmt(a.drift_sigma_ppm) +
          " ppm over the offset windows): a drifting camera clock, which one constant offset cannot fit. Calibrate "
@@ -527,8 +530,8 @@ std::string drift_cause(const CalibrationResult& r) {
 // The likely cause of a conflict with the gyro-only estimate: a drifting clock (above); otherwise
 // step 2's fit (within its bound here) says the positions fit their noise, and the translation
 // rows' model is biased for this trajectory.
-std::string inconsistency_cause(const CalibrationResult& r) {
-  const std::string drift = drift_cause(r);
+std::string inconsistency_cause(const CalibrationResult& r, const CalibrateConfig& config) {
+  const std::string drift = drift_cause(r, config);
   if (!drift.empty()) return drift + "; the joint solve trades the rotation against it";
   const Step2Fit& f = r.step2.fit;
   const std::string fit = f.computed ? " (step 2's residuals are " + fmt(f.ratio) +
@@ -537,6 +540,16 @@ std::string inconsistency_cause(const CalibrationResult& r) {
   return "the translation rows pull the rotation, so the step-2 model is biased for this trajectory" + fit +
          " (noisy or high-rate positions, a wrong scale). Use --estimate rotation-only, or hold the gyro-only "
          "rotation (gyro_only in calibration.yaml) with --fix-rotation and a longer solver.step2_interval_s";
+}
+
+// The readings diagnosis for a step-2 misfit: the position meanings fitted, and with fixed scale
+// the unit (pipeline/readings.hpp).
+std::string misfit_reading_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
+  const ReadingReport report = rank_readings(imu, trajectory, config, true);
+  std::string advice = reading_advice(report);
+  for (const std::string& note : report.notes)  // the unit, as add_scale_advice words it
+    if (note.rfind("scale: ", 0) == 0) advice += (advice.empty() ? "" : "; ") + note.substr(7);
+  return advice.empty() ? "no other reading of the files fits better" : advice;
 }
 
 // The verdict: gyro and camera agreement, bias plausibility, self-consistency, convergence, and
@@ -561,6 +574,10 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
             fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) +
             " deg of rotation, excess " + fmt(100 * agreement.excess_ratio) + " %");
   const bool implausible = !agreement.agree;
+  // A column map leaves the quaternion order to the user (see the end of this function).
+  const bool column_map =
+      config.trajectory_format.kind == TrajectoryFormat::Kind::generic && config.solver.hold.empty();
+  bool misfit = false;
 
   // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates
   // (analysis/gyro_only_check.hpp).
@@ -600,16 +617,16 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                        : "the accelerometer's units are wrong: " + units));
   } else if (s2 && !r.step2.fit.within()) {
     r.status = "failed";
+    misfit = true;
     // The rotations agree, so the positions (their meaning or unit) or the model are the cause: a
     // drifting clock when the offset windows show one, else the readings diagnosis fits the
     // position meanings and, with fixed scale, the unit.
     const Step2Fit& f = r.step2.fit;
-    const std::string drift = drift_cause(r);
+    const std::string drift = drift_cause(r, config);
     if (!drift.empty()) {
       r.acceptance.diagnosis = drift;
-    } else if (config.diagnose_readings) {
-      r.acceptance.diagnosis = reading_advice(rank_readings(imu, trajectory, config, true));
-      if (r.acceptance.diagnosis.empty()) r.acceptance.diagnosis = "no other reading of the files fits better";
+    } else if (config.diagnose_readings && !column_map) {  // a column map: the check below decides first
+      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, config);
     }
     r.warnings.push_back(
         "step 2 does not fit: the translation residuals are " + fmt(f.ratio) +
@@ -625,7 +642,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                          " deg from the gyro-only estimate (chi2 " + fmt(r.gyro_only.rotation_chi2) +
                          " over 3 dof, limit " + fmt(kGyroOnlyMaxRotationChi2) + ") and the time offset from " +
                          fmt(s1.state.time_offset_s) + " to " + fmt(final1.time_offset_s) + " s (" +
-                         fmt(r.gyro_only.time_offset_z) + " sigma): " + inconsistency_cause(r));
+                         fmt(r.gyro_only.time_offset_z) + " sigma): " + inconsistency_cause(r, config));
   } else if (!r.solver.converged) {
     r.status = "failed";
     r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");
@@ -634,8 +651,8 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   }
   // A column map leaves the quaternion order to the user, and one misreading of it is exactly
   // equivalent for the rotations (pipeline/readings.hpp): the positions decide.
-  if (r.status != "failed" && s2 && config.diagnose_readings && config.solver.hold.empty() &&
-      config.trajectory_format.kind == TrajectoryFormat::Kind::generic) {
+  if ((r.status != "failed" || (misfit && r.acceptance.diagnosis.empty())) && s2 && config.diagnose_readings &&
+      column_map) {
     if (const std::optional<Reading> alt = better_equivalent_reading(imu, trajectory, config)) {
       r.status = "failed";
       std::string lines;
@@ -645,6 +662,9 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                            fmt(alt->scale_significance.value_or(0)) + "; " + alt->position_note +
                            "): the column map misreads the poses. Set " + lines +
                            "; `camimu inspect` ranks every reading");
+    } else if (misfit) {  // no equivalent reading fits better: the whole ranking names what does
+      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, config);
+      r.warnings.push_back("step 2's misfit: " + r.acceptance.diagnosis);
     }
   }
 }
