@@ -21,7 +21,7 @@ namespace {
 // (BMI160, filtered: its density at n = 1 is below the datasheet's), EuRoC ground truth 0.15-0.20,
 // EuRoC VIO 0.49-1.32, MH_01 keyframes 0.94-1.03, simulations 0.78-1.25. Misread positions
 // (tools/any_rig/misread_variants.py): MH_01 ground truth as the translation of T_cam_world 9.9,
-// x1000 1943; TUM-VI room1 the same 228 and 94000. 5 lies 1.5x above the largest correct ratio
+// x1000 1943; TUM-VI room1 the same 228 and 94000, x0.001 1017. 5 lies 1.5x above the largest correct ratio
 // and 2x below the smallest misreading caught.
 constexpr double kModelFactor = 5.0;
 
