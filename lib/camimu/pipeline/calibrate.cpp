@@ -20,6 +20,7 @@
 #include "camimu/calib/step1.hpp"
 #include "camimu/io/topic_readers.hpp"
 #include "camimu/calib/step2.hpp"
+#include "camimu/calib/step2_fit.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/sha256.hpp"
@@ -296,6 +297,19 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     r.step2.candidates = s2->interval.candidates;
     r.step2.neighbours = s2->interval.neighbours;
     r.step2.intervals = s2->intervals_step2;
+    // The fit against the inputs' own noise (calib/step2_fit.hpp): the configured accelerometer
+    // density when given, else the data's; the trajectory's white position noise, made metric.
+    const auto t_fit = Clock::now();
+    const bool density_given = config.accel_noise_density_given;
+    const double density =
+        density_given ? config.solver.imu_noise.accel_noise_density_mps2_sqrthz
+                      : std::max(accel_noise_density_from_samples(imu.samples), kMinAccelNoiseDensityMps2SqrtHz);
+    r.step2.fit = step2_fit(s2->velocity_residuals_per_interval, s2->position_residuals_per_interval, s2->interval_dt_s,
+                            s2->interval_pose_i, density, s2->state.scale * r.alignment.pose_position_noise,
+                            s2->pose_rotation_noise_rad, config.solver.gravity_norm_mps2);
+    r.step2.fit.accel_noise_source = density_given ? "configured" : "estimated from the accelerometer (block means)";
+    log::debug("step 2 fit: ratio " + fmt(r.step2.fit.ratio) + " (bound " + fmt(r.step2.fit.bound) + ") in " +
+               fmt(seconds_since(t_fit)) + " s");
     r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
     for (const auto& w : s2->warnings) r.warnings.push_back(w);
     final1 = s2->step1;
@@ -501,6 +515,47 @@ CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
   return h;
 }
 
+// A drifting clock as the likely cause of a misfit or a conflict, from the evidence: the drift held
+// at 0 (time_offset.drift: fixed) while the offset windows' line (pipeline/clock_drift.hpp) shows
+// one beyond 3 sigma. Under auto a drift that matters is applied, and one that was not is no
+// cause (a misread trajectory tilts the windows too: phone D1 read w-first gives 383 +- 122 ppm).
+// "" otherwise.
+std::string drift_cause(const CalibrationResult& r, const CalibrateConfig& config) {
+  const auto& a = r.alignment;
+  if (config.clock_drift != "fixed" || a.drift_applied || !std::isfinite(a.drift_estimate_ppm) ||
+      !std::isfinite(a.drift_sigma_ppm) || a.drift_sigma_ppm <= 0 ||
+      std::abs(a.drift_estimate_ppm) <= 3 * a.drift_sigma_ppm)
+    return "";
+  return "the time offset drifts along the recording (" + fmt(a.drift_estimate_ppm) + " +- " + fmt(a.drift_sigma_ppm) +
+         " ppm over the offset windows): a drifting camera clock, which one constant offset cannot fit. Calibrate "
+         "with --clock-drift estimate (time_offset.drift: estimate)";
+}
+
+// The likely cause of a conflict with the gyro-only estimate: a drifting clock (above); otherwise
+// step 2's fit (within its bound here) says the positions fit their noise, and the translation
+// rows' model is biased for this trajectory.
+std::string inconsistency_cause(const CalibrationResult& r, const CalibrateConfig& config) {
+  const std::string drift = drift_cause(r, config);
+  if (!drift.empty()) return drift + "; the joint solve trades the rotation against it";
+  const Step2Fit& f = r.step2.fit;
+  const std::string fit = f.computed ? " (step 2's residuals are " + fmt(f.ratio) +
+                                           " times the inputs' noise, within the bound " + fmt(f.bound) + ")"
+                                     : "";
+  return "the translation rows pull the rotation, so the step-2 model is biased for this trajectory" + fit +
+         " (noisy or high-rate positions, a wrong scale). Use --estimate rotation-only, or hold the gyro-only "
+         "rotation (gyro_only in calibration.yaml) with --fix-rotation and a longer solver.step2_interval_s";
+}
+
+// The readings diagnosis for a step-2 misfit: the position meanings fitted, and with fixed scale
+// the unit (pipeline/readings.hpp).
+std::string misfit_reading_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
+  const ReadingReport report = rank_readings(imu, trajectory, config, true);
+  std::string advice = reading_advice(report);
+  for (const std::string& note : report.notes)  // the unit, as add_scale_advice words it
+    if (note.rfind("scale: ", 0) == 0) advice += (advice.empty() ? "" : "; ") + note.substr(7);
+  return advice.empty() ? "no other reading of the files fits better" : advice;
+}
+
 // The verdict: gyro and camera agreement, bias plausibility, self-consistency, convergence, and
 // for a column map the rotation-equivalent readings.
 void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config, Pass& p) {
@@ -523,6 +578,10 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
             fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) +
             " deg of rotation, excess " + fmt(100 * agreement.excess_ratio) + " %");
   const bool implausible = !agreement.agree;
+  // A column map leaves the quaternion order to the user (see the end of this function).
+  const bool column_map =
+      config.trajectory_format.kind == TrajectoryFormat::Kind::generic && config.solver.hold.empty();
+  bool misfit = false;
 
   // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates
   // (analysis/gyro_only_check.hpp).
@@ -560,17 +619,34 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                          "Record motion about several axes, or fix the bias (accel_bias: {initial_mps2: [...], "
                          "fixed: true})"
                        : "the accelerometer's units are wrong: " + units));
+  } else if (s2 && !r.step2.fit.within()) {
+    r.status = "failed";
+    misfit = true;
+    // The rotations agree, so the positions (their meaning or unit) or the model are the cause: a
+    // drifting clock when the offset windows show one, else the readings diagnosis fits the
+    // position meanings and, with fixed scale, the unit.
+    const Step2Fit& f = r.step2.fit;
+    const std::string drift = drift_cause(r, config);
+    if (!drift.empty()) {
+      r.acceptance.diagnosis = drift;
+    } else if (config.diagnose_readings && !column_map) {  // a column map: the check below decides first
+      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, config);
+    }
+    r.warnings.push_back(
+        "step 2 does not fit: the translation residuals are " + fmt(f.ratio) +
+        " times what the inputs' own noise predicts (bound " + fmt(f.bound) + "; per axis, velocity " +
+        fmt(f.measured_velocity_mps) + " m/s against " + fmt(f.expected_velocity_mps) + ", position " +
+        fmt(f.measured_position_m) + " m against " + fmt(f.expected_position_m) +
+        "): the positions do not describe the IMU's motion as read (a misread position meaning, a wrong unit or "
+        "scale, or a model that does not fit). " +
+        r.acceptance.diagnosis);
   } else if (inconsistent) {
     r.status = "failed";
     r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +
                          " deg from the gyro-only estimate (chi2 " + fmt(r.gyro_only.rotation_chi2) +
                          " over 3 dof, limit " + fmt(kGyroOnlyMaxRotationChi2) + ") and the time offset from " +
                          fmt(s1.state.time_offset_s) + " to " + fmt(final1.time_offset_s) + " s (" +
-                         fmt(r.gyro_only.time_offset_z) +
-                         " sigma): the translation rows pull the rotation, so the step-2 model is biased for this "
-                         "trajectory (noisy or high-rate positions, a wrong scale). Use --estimate rotation-only, or "
-                         "hold the gyro-only rotation (gyro_only in calibration.yaml) with --fix-rotation and a "
-                         "longer solver.step2_interval_s");
+                         fmt(r.gyro_only.time_offset_z) + " sigma): " + inconsistency_cause(r, config));
   } else if (!r.solver.converged) {
     r.status = "failed";
     r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");
@@ -579,8 +655,8 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   }
   // A column map leaves the quaternion order to the user, and one misreading of it is exactly
   // equivalent for the rotations (pipeline/readings.hpp): the positions decide.
-  if (r.status != "failed" && s2 && config.diagnose_readings && config.solver.hold.empty() &&
-      config.trajectory_format.kind == TrajectoryFormat::Kind::generic) {
+  if ((r.status != "failed" || (misfit && r.acceptance.diagnosis.empty())) && s2 && config.diagnose_readings &&
+      column_map) {
     if (const std::optional<Reading> alt = better_equivalent_reading(imu, trajectory, config)) {
       r.status = "failed";
       std::string lines;
@@ -590,6 +666,9 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                            fmt(alt->scale_significance.value_or(0)) + "; " + alt->position_note +
                            "): the column map misreads the poses. Set " + lines +
                            "; `camimu inspect` ranks every reading");
+    } else if (misfit) {  // no equivalent reading fits better: the whole ranking names what does
+      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, config);
+      r.warnings.push_back("step 2's misfit: " + r.acceptance.diagnosis);
     }
   }
 }
