@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <set>
 
+#include "camimu/core/errors.hpp"
 #include "camimu/io/imu_csv.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/lie/so3.hpp"
@@ -295,6 +297,47 @@ TEST(RealDataShared, PhoneFreeScale) {
           warned || (w.find("imu_intrinsics") != std::string::npos && w.find("reads gravity") != std::string::npos);
     EXPECT_TRUE(warned) << r.imu_intrinsics.note;
   }
+}
+
+// Phone D1 with its positions rewritten as the translation of T_cam_world (t = -R_cam_world c,
+// what COLMAP's images.txt holds) and read as the camera centre, free scale: step 2's linear start
+// finds the scale negative at every window, free or with |g| fixed (measured -0.0086 to -0.0132),
+// and the refusal names the reading that fits (issue 32); following it, --pose-position
+// p_cam_world, gives the as-given run's scale and lever arm (to the solver's tolerance: measured
+// 2e-8 relative, 2e-8 m).
+TEST(RealDataShared, PhoneTranslationOfTcamWorldIsRefusedAndNamed) {
+  SKIP_WITHOUT_SHARED();
+  CalibrateConfig c = phone("D1");
+  c.solver.free_scale = true;
+  const ImuSeries imu = read_imu_input(c);
+  const Trajectory traj = read_trajectory_input(c);
+  const CalibrationResult as_given = calibrate_data(imu, traj, c);
+  // The same layout (t[ns] x y z qw qx qy qz, the quaternion R_cam_world) with t_cam_world.
+  const fs::path misread = fs::temp_directory_path() / "camimu_phone_D1_t_cam_world.txt";
+  {
+    std::ofstream out(misread);
+    out.precision(17);
+    for (const StampedPose& p : traj.poses) {
+      const Eigen::Quaterniond q_cam_world = p.q_world_cam.conjugate();
+      const Eigen::Vector3d t = -(q_cam_world * p.p_world_cam);
+      out << p.t_ns << " " << t.x() << " " << t.y() << " " << t.z() << " " << q_cam_world.w() << " " << q_cam_world.x()
+          << " " << q_cam_world.y() << " " << q_cam_world.z() << "\n";
+    }
+  }
+  c.trajectory_path = misread.string();
+  try {
+    calibrate_data(imu, read_trajectory_input(c), c);
+    ADD_FAILURE() << "the misread positions were calibrated";
+  } catch (const NegativeScaleError& e) {
+    EXPECT_NE(std::string(e.what()).find("trajectory.position: t_cam_world"), std::string::npos) << e.what();
+  }
+  c.trajectory_format.position = PosePosition::p_cam_world;  // the printed advice
+  const CalibrationResult followed = calibrate_data(imu, read_trajectory_input(c), c);
+  fs::remove(misread);
+  EXPECT_EQ(followed.status, "ok");
+  EXPECT_NEAR(followed.scale, as_given.scale, 1e-6 * as_given.scale);
+  ASSERT_TRUE(followed.p_imu_cam_m && as_given.p_imu_cam_m);
+  EXPECT_LT((*followed.p_imu_cam_m - *as_given.p_imu_cam_m).norm(), 1e-6);
 }
 
 // The phones' pose stamps shifted by +-20 s (two sensor clocks seconds apart, as on 6 of 13

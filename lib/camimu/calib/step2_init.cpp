@@ -106,7 +106,7 @@ Step2State linear_start(const Step2Solve& s, const std::vector<TranslationInterv
       init.gravity_norm_fixed ? init.unconstrained_gravity_norm_mps2 : init.gravity_norm_mps2;
   out.linear_init_gravity_norm_fixed = init.gravity_norm_fixed;
   if (options.free_scale && init.state.scale <= 0)
-    throw CalibrationError(
+    throw NegativeScaleError(
         "the linear initialisation found no positive trajectory scale over windows of 0.3, 1 and 2 s, free or with "
         "|g| fixed "
         "(tried " +

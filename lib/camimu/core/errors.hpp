@@ -36,6 +36,14 @@ class CalibrationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Step 2's linear start found the free trajectory scale negative at every window: the trajectory
+// does not accelerate enough against its noise, or its positions are misread (the pipeline then
+// asks the readings diagnosis which reading fits).
+class NegativeScaleError : public CalibrationError {
+ public:
+  using CalibrationError::CalibrationError;
+};
+
 // Broken invariant inside camimu: exit code 1.
 class InternalError : public std::logic_error {
  public:

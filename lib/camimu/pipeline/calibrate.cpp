@@ -432,6 +432,21 @@ Pass run_pass(const ImuSeries& imu, const Trajectory& trajectory, const Calibrat
   return p;
 }
 
+std::string misfit_reading_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config);
+
+// run_pass, except that a negative free scale at step 2's linear start (NegativeScaleError) asks
+// the readings diagnosis which reading of the positions fits (the translation of T_cam_world read
+// as the camera centre gives a negative scale on the phones), and says so in the error.
+Pass run_pass_or_name_the_reading(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
+  try {
+    return run_pass(imu, trajectory, config);
+  } catch (const NegativeScaleError& e) {
+    if (!config.diagnose_readings) throw;
+    throw NegativeScaleError(std::string(e.what()) +
+                             "; unless the positions are misread: " + misfit_reading_advice(imu, trajectory, config));
+  }
+}
+
 // Degenerate motion: solve again with the unobservable directions held at their priors (the
 // configured initial values, else the closed-form/linear initialisation for rotation and gyro
 // bias, and 0 for the time offset, translation and accelerometer bias). The values, sigmas and
@@ -727,7 +742,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   if (intrinsics)
     config.solver.accel_bias_prior_sigma_mps2 =
         config.observability.held_prior_sigma.accel_bias_mps2.value_or(kAccelBiasPriorSigmaMps2);
-  Pass p = run_pass(imu, trajectory, config);
+  Pass p = run_pass_or_name_the_reading(imu, trajectory, config);
   if (p.drift_to_apply) {  // calibrate again on poses re-stamped by the drift (pipeline/clock_drift.hpp)
     const double drift = *p.drift_to_apply, t_ref_s = p.r.time_reference_s;
     CalibrateConfig restamped = config;
