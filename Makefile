@@ -52,10 +52,13 @@ bench:
 # UBSan only reports by default: halt_on_error makes any `runtime error:` exit non-zero, so the
 # test (or the camimu subprocess it runs) fails. Override e.g. `make asan UBSAN_OPTIONS=...`.
 ASAN_BUILD ?= build-asan
-# Left out under the sanitizers: the readings tests on the shared EuRoC and TUM-VI files run a
-# dozen end-to-end calibrations each (4-7 s natively, ~50x that under ASan: 189 s measured for the
-# bundled-sample variant test, which stays in and covers the same code).
-ASAN_CTEST_EXCLUDE ?= ^Readings\.(EurocGroundTruth|TumviMocap)VariantsNameTheirFix$$
+# Left out under the sanitizers (each runs a dozen or more whole calibrations, ~20-50x slower
+# under ASan; the same code stays covered by the lighter tests of each family, e.g.
+# Readings.PhonePosesRankTheirConventionFirst, Step2FitEndToEnd.*, Cli.CalibrateBundledSample):
+# the readings-variant tests (4-32 s natively), inspect's ranking of every reading (Cli.Inspect*,
+# 3-16 s), the swapped-columns and every-flag CLI sweeps (6-7 s), the 300 s + 600 s drift
+# simulations (7 s), and the Chromium rendering (7 s, mostly Chromium, which is not instrumented).
+ASAN_CTEST_EXCLUDE ?= ^(Readings\.(EurocGroundTruth|TumviMocap|BundledSample)VariantsNameTheirFix|Cli\.Inspect.*|Cli\.SwappedImuColumnsAdviceIsTheSwapAlone|Cli\.EveryLayoutKeyHasAFlag|ClockDrift\.EstimatedAndTheOffsetRightAtBothEnds|ReportHtmlBrowser\..*)$$
 ASAN_CXX_FLAGS ?= -O1 -g1 -DNDEBUG
 ASAN_OPTIONS ?= detect_leaks=1
 UBSAN_OPTIONS ?= halt_on_error=1:print_stacktrace=1
