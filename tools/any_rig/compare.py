@@ -7,8 +7,9 @@ import argparse, json, math, sys
 
 
 def rot_angle_deg(Ra, Rb):
-    tr = sum(Ra[i][k] * Rb[i][k] for i in range(3) for k in range(3))  # trace(Ra^T Rb)
-    return math.degrees(math.acos(max(-1.0, min(1.0, (tr - 1) / 2))))
+    # |Ra - Rb|_F = 2 sqrt(2) sin(angle / 2): well conditioned near 0, unlike acos of the trace.
+    f = math.sqrt(sum((Ra[i][k] - Rb[i][k]) ** 2 for i in range(3) for k in range(3)))
+    return math.degrees(2 * math.asin(min(1.0, f / (2 * math.sqrt(2)))))
 
 
 def main():
