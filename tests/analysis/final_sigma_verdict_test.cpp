@@ -63,6 +63,20 @@ TEST(FinalSigmaVerdict, InsideTheLimitsOnlyWeakens) {
   EXPECT_EQ(find(r, "translation_m.y").verdict, Verdict::observable);
   EXPECT_EQ(find(r, "translation_m.z").verdict, Verdict::weak);
   EXPECT_EQ(find(r, "rotation").verdict, Verdict::fixed);
+  // Only the weak scale is advised (issue 29: the advice said "none" while the scale was weak).
+  ASSERT_EQ(r.observability.advice.size(), 1u);
+  EXPECT_EQ(r.observability.advice[0].rfind("the trajectory scale (log_scale) is weakly determined", 0), 0u)
+      << r.observability.advice[0];
+  EXPECT_NE(r.observability.advice[0].find("9.9 % of the scale"), std::string::npos) << r.observability.advice[0];
+}
+
+// An observable scale gets no advice line.
+TEST(FinalSigmaVerdict, ObservableScaleIsNotAdvised) {
+  CalibrationResult r;
+  r.scale = 2.0;
+  r.sigma.scale = 0.005 * 2.0;
+  r.observability.parameters = {parameter("log_scale", Verdict::observable)};
+  EXPECT_FALSE(judge_final_sigmas(r.sigma, r));
   EXPECT_TRUE(r.observability.advice.empty());
 }
 

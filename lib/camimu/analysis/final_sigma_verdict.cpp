@@ -152,6 +152,20 @@ bool judge_final_sigmas(const CalibrationResult::Sigma& information, Calibration
     r.observability.advice.push_back(what + " is not determined: its " + note + " (limit 100 x that, " +
                                      readable(g, 100 * res) + "): " + advice_for(g) + ".");
   }
+  // A weak free scale is advised too (the scale is the one weak estimate a user of a monocular
+  // trajectory acts on: metric lengths carry its sigma): the final sigma and what to record.
+  for (const ParameterObservability& p : r.observability.parameters) {
+    if (p.verdict != Verdict::weak || parameter_group(p.name) != ParameterGroup::scale ||
+        advised[ParameterGroup::scale])
+      continue;
+    const std::optional<double> final_sigma = tangent_sigma(r.sigma, r.scale, p.name);
+    if (!final_sigma) continue;
+    advised[ParameterGroup::scale] = true;
+    r.observability.advice.push_back("the trajectory scale (" + p.name + ") is weakly determined: its final 1-sigma " +
+                                     readable(ParameterGroup::scale, *final_sigma) + " (above 10 x the " +
+                                     readable(ParameterGroup::scale, parameter_resolution(p.name)) +
+                                     " that matters): " + advice_for(ParameterGroup::scale) + ".");
+  }
   if (became_unobservable) r.status = "degenerate";  // as analysis/observability.hpp does; judged later
   return became_unobservable;
 }
