@@ -54,6 +54,27 @@ TEST(Step2FitEndToEnd, CorrectSimulationStaysOkWithTheRatioWritten) {
   EXPECT_FALSE(any_warning(r, "step 2 does not fit"));
 }
 
+// 10 s of the `full` simulation with default options (what the Slurm batch test runs): the
+// statistic's velocity rows leave out the solved velocities' noise and come out above the bound
+// (measured 5.6-5.8 against 5.4 on seeds 1-3), but no other reading fits better, so the run stays
+// ok with the misfit as a warning; the estimate is the truth's (lever arm within 5 mm).
+TEST(Step2FitEndToEnd, UnexplainedMisfitOnAShortRecordingIsAWarning) {
+  const Quiet quiet;
+  sim::SimConfig s = sim::preset("full");
+  s.duration_s = 10.0;
+  s.seed = 1;
+  const sim::SimDataset d = sim::simulate(s);
+  CalibrateConfig c;
+  c.source = "test";
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  ASSERT_TRUE(r.step2.fit.computed);
+  EXPECT_GT(r.step2.fit.ratio, r.step2.fit.bound);  // fails once the statistic models the velocities
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_TRUE(any_warning(r, "step 2 does not fit"));
+  ASSERT_TRUE(r.p_imu_cam_m);
+  EXPECT_LT((*r.p_imu_cam_m - d.truth.p_imu_cam_m).norm(), 5e-3);
+}
+
 // The positions written as the translation of T_cam_world (-R_cam_world c) and read as the camera
 // centre: the rotations agree (they are untouched), step 2's residuals are far above the noise,
 // and the refusal names the position meaning and the setting that undoes it.

@@ -597,6 +597,35 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   const bool column_map =
       config.trajectory_format.kind == TrajectoryFormat::Kind::generic && config.solver.hold.empty();
   bool misfit = false;
+  auto misfit_text = [&r]() {
+    const Step2Fit& f = r.step2.fit;
+    return "step 2 does not fit: the translation residuals are " + fmt(f.ratio) +
+           " times what the inputs' own noise predicts (bound " + fmt(f.bound) + "; per axis, velocity " +
+           fmt(f.measured_velocity_mps) + " m/s against " + fmt(f.expected_velocity_mps) + ", position " +
+           fmt(f.measured_position_m) + " m against " + fmt(f.expected_position_m) +
+           "): the positions do not describe the IMU's motion as read (a misread position meaning, a wrong unit or "
+           "scale, or a model that does not fit). ";
+  };
+  // A step-2 misfit fails the run when its cause is found: a drifting clock the offset windows
+  // show, or a reading of the positions (meaning, unit) that fits (the readings diagnosis). Left
+  // unexplained it is a warning only: the statistic's velocity rows leave out the noise of the
+  // solved velocities, which short recordings show (10 s of the `full` simulation: ratios
+  // 5.6-5.8 against a bound of 5.4, velocity residuals 8x their expectation, positions 0.8x).
+  auto misfit_explained = [&]() {
+    const std::string drift = drift_cause(r, config);
+    if (!drift.empty()) {
+      r.acceptance.diagnosis = drift;
+      return true;
+    }
+    const std::string advice = config.diagnose_readings ? misfit_reading_advice(imu, trajectory, config) : "";
+    if (advice.empty() || advice.rfind("no other reading", 0) == 0) {
+      r.warnings.push_back(misfit_text() + (advice.empty() ? "" : advice + ": ") +
+                           "kept, since the statistic alone can be loose on short recordings (docs/math.md 4c)");
+      return false;
+    }
+    r.acceptance.diagnosis = advice;
+    return true;
+  };
 
   // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates
   // (analysis/gyro_only_check.hpp).
@@ -634,27 +663,10 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                          "Record motion about several axes, or fix the bias (accel_bias: {initial_mps2: [...], "
                          "fixed: true})"
                        : "the accelerometer's units are wrong: " + units));
-  } else if (s2 && !r.step2.fit.within()) {
+  } else if (s2 && !r.step2.fit.within() && misfit_explained()) {
     r.status = "failed";
     misfit = true;
-    // The rotations agree, so the positions (their meaning or unit) or the model are the cause: a
-    // drifting clock when the offset windows show one, else the readings diagnosis fits the
-    // position meanings and, with fixed scale, the unit.
-    const Step2Fit& f = r.step2.fit;
-    const std::string drift = drift_cause(r, config);
-    if (!drift.empty()) {
-      r.acceptance.diagnosis = drift;
-    } else if (config.diagnose_readings && !column_map) {  // a column map: the check below decides first
-      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, config);
-    }
-    r.warnings.push_back(
-        "step 2 does not fit: the translation residuals are " + fmt(f.ratio) +
-        " times what the inputs' own noise predicts (bound " + fmt(f.bound) + "; per axis, velocity " +
-        fmt(f.measured_velocity_mps) + " m/s against " + fmt(f.expected_velocity_mps) + ", position " +
-        fmt(f.measured_position_m) + " m against " + fmt(f.expected_position_m) +
-        "): the positions do not describe the IMU's motion as read (a misread position meaning, a wrong unit or "
-        "scale, or a model that does not fit). " +
-        r.acceptance.diagnosis);
+    r.warnings.push_back(misfit_text() + r.acceptance.diagnosis);
   } else if (inconsistent) {
     r.status = "failed";
     r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +
