@@ -300,12 +300,14 @@ CalibrationResult make_result() {
   return r;
 }
 
-std::string only_file(const CalibrationResult& r, const std::string& format, const std::string& expected_name) {
+// The file `name` among those `format` writes (every format writes one, openvins two).
+std::string export_file(const CalibrationResult& r, const std::string& format, const std::string& name) {
   const auto files = export_files(r, format);
-  EXPECT_EQ(files.size(), 1u);
-  if (files.empty()) return "";
-  EXPECT_EQ(files[0].first, expected_name);
-  return files[0].second;
+  EXPECT_EQ(files.size(), format == "openvins" ? 2u : 1u) << format;
+  for (const auto& [file, text] : files)
+    if (file == name) return text;
+  ADD_FAILURE() << format << " writes no " << name;
+  return "";
 }
 
 // The tool's reading of the export agrees with the result: frame direction (a point mapped from
@@ -369,7 +371,7 @@ TEST(InteropExports, KnownFormatsAndUnknownFormatError) {
 TEST(InteropExports, Kalibr) {
   expect_fixture_reads_as_euroc(read_kalibr(fixture("kalibr_camchain-imucam.yaml")));
   const CalibrationResult r = make_result();
-  const std::string text = only_file(r, "kalibr", "camchain-imucam.yaml");
+  const std::string text = export_file(r, "kalibr", "camchain-imucam.yaml");
   EXPECT_EQ(text, camchain_imucam_yaml(r));
   expect_same_layout(YAML::Load(text), YAML::Load(fixture("kalibr_camchain-imucam.yaml")));
   expect_round_trip(read_kalibr(text), r);
@@ -379,7 +381,7 @@ TEST(InteropExports, OpenVins) {
   const std::string ref = fixture("openvins_kalibr_imucam_chain.yaml");
   expect_fixture_reads_as_euroc(read_openvins(ref));
   const CalibrationResult r = make_result();
-  const std::string text = only_file(r, "openvins", "kalibr_imucam_chain.yaml");
+  const std::string text = export_file(r, "openvins", "kalibr_imucam_chain.yaml");
   expect_same_layout(load_opencv_yaml(text), load_opencv_yaml(ref));
   expect_round_trip(read_openvins(text), r);
   EXPECT_NE(text.find("fill in from your camera calibration"), std::string::npos);
@@ -388,11 +390,46 @@ TEST(InteropExports, OpenVins) {
             1e-9);
 }
 
+// OpenVINS's IMU intrinsics ("kalibr" model): the loader takes Da = Ta^-1 and corrects
+// a = R_IMUtoACC^T Da (a_m - b_a); read back that way, a measured specific force gives the true one
+// of camimu's model a_true = diag(t_a) a_m - c (c = t_a b), to the file's round-trip digits.
+TEST(InteropExports, OpenVinsImuIntrinsics) {
+  const std::string ref = fixture("openvins_kalibr_imu_chain.yaml");
+  CalibrationResult r = make_result();
+  r.imu.rate_hz = 200.0;
+  r.imu_intrinsics.model = "scale";
+  r.imu_intrinsics.accel_scale_correction = Eigen::Vector3d(1.0417, 1.0, 0.9873);
+  const std::string text = export_file(r, "openvins", "kalibr_imu_chain.yaml");
+  expect_same_layout(load_opencv_yaml(text), load_opencv_yaml(ref));
+  const YAML::Node imu0 = load_opencv_yaml(text)["imu0"];
+  EXPECT_EQ(imu0["model"].as<std::string>(), "kalibr");
+  EXPECT_DOUBLE_EQ(imu0["update_rate"].as<double>(), 200.0);
+  Eigen::Matrix3d Ta, Tw, R_acc, R_gyro, Tg;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      Ta(i, j) = imu0["Ta"][i][j].as<double>();
+      Tw(i, j) = imu0["Tw"][i][j].as<double>();
+      R_acc(i, j) = imu0["R_IMUtoACC"][i][j].as<double>();
+      R_gyro(i, j) = imu0["R_IMUtoGYRO"][i][j].as<double>();
+      Tg(i, j) = imu0["Tg"][i][j].as<double>();
+    }
+  const Eigen::Vector3d b = r.accel_bias_mps2.value(), a_m(0.3, -9.2, 1.7), w_m(0.1, 0.2, -0.3);
+  const Eigen::Vector3d a_openvins = R_acc.transpose() * Ta.inverse() * (a_m - b);
+  const Eigen::Vector3d t = r.imu_intrinsics.accel_scale_correction;
+  const Eigen::Vector3d a_camimu = t.asDiagonal() * a_m - t.asDiagonal() * b;
+  EXPECT_LT((a_openvins - a_camimu).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((R_gyro.transpose() * Tw.inverse() * w_m - w_m).norm(), 1e-15);  // camimu: no gyro intrinsics
+  EXPECT_EQ(Tg, Eigen::Matrix3d::Zero());
+  // The noise model is not camimu's to give: placeholders, never made-up figures.
+  EXPECT_FALSE(imu0["accelerometer_random_walk"]);
+  EXPECT_NE(text.find("# accelerometer_random_walk:"), std::string::npos);
+}
+
 TEST(InteropExports, VinsFusion) {
   const std::string ref = fixture("vins_fusion_euroc_mono_imu_config.yaml");
   expect_fixture_reads_as_euroc(read_vins_fusion(ref));
   const CalibrationResult r = make_result();
-  const std::string text = only_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml");
+  const std::string text = export_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml");
   expect_same_layout(load_opencv_yaml(text), load_opencv_yaml(ref));
   expect_round_trip(read_vins_fusion(text), r);
   EXPECT_DOUBLE_EQ(read_vins_fusion(text).offset_s, 0.0125);  // same sign as time_offset_s
@@ -402,7 +439,7 @@ TEST(InteropExports, Basalt) {
   const std::string ref = fixture("basalt_euroc_calib.json");
   expect_fixture_reads_as_euroc(read_basalt(ref));
   const CalibrationResult r = make_result();
-  const std::string text = only_file(r, "basalt", "basalt_calib_imu_cam.json");
+  const std::string text = export_file(r, "basalt", "basalt_calib_imu_cam.json");
   expect_same_layout(parse_json(text), parse_json(ref));
   expect_round_trip(read_basalt(text), r, 0.5e-9);  // integer ns
   EXPECT_EQ(parse_json(text)["value0"]["cam_time_offset_ns"].num, 12500000.0);
@@ -412,7 +449,7 @@ TEST(InteropExports, Orbslam3) {
   const std::string ref = fixture("orbslam3_EuRoC_settings.yaml");
   expect_fixture_reads_as_euroc(read_orbslam3(ref));
   const CalibrationResult r = make_result();
-  const std::string text = only_file(r, "orbslam3", "orbslam3_imu_cam.yaml");
+  const std::string text = export_file(r, "orbslam3", "orbslam3_imu_cam.yaml");
   expect_same_layout(load_opencv_yaml(text), load_opencv_yaml(ref));
   expect_round_trip(read_orbslam3(text), r);
   EXPECT_NE(text.find("no camera-IMU time-offset parameter"), std::string::npos);
@@ -451,7 +488,7 @@ void expect_json_matches_yaml(const Json& j, const YAML::Node& y, const std::str
 TEST(InteropExports, JsonHasEveryCalibrationYamlKey) {
   CalibrationResult r = make_result();
   r.p_imu_cam_m.reset();  // nulls survive as null
-  const std::string text = only_file(r, "json", "calibration.json");
+  const std::string text = export_file(r, "json", "calibration.json");
   const Json j = parse_json(text);
   expect_json_matches_yaml(j, YAML::Load(calibration_yaml(r)), "");
   EXPECT_EQ(j["status"].str, "ok");
@@ -491,12 +528,12 @@ TEST(InteropExports, YamlToJsonScalars) {
 TEST(InteropExports, ClockOffsetIsIncludedAndNoted) {
   CalibrationResult r = make_result();
   r.clock_offset_s = 3.0;
-  expect_round_trip(read_kalibr(only_file(r, "kalibr", "camchain-imucam.yaml")), r);
-  expect_round_trip(read_openvins(only_file(r, "openvins", "kalibr_imucam_chain.yaml")), r);
-  expect_round_trip(read_vins_fusion(only_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml")), r);
-  expect_round_trip(read_basalt(only_file(r, "basalt", "basalt_calib_imu_cam.json")), r, 0.5e-9);
-  expect_round_trip(read_orbslam3(only_file(r, "orbslam3", "orbslam3_imu_cam.yaml")), r);
-  EXPECT_NE(only_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml").find("clock_offset_s"), std::string::npos);
+  expect_round_trip(read_kalibr(export_file(r, "kalibr", "camchain-imucam.yaml")), r);
+  expect_round_trip(read_openvins(export_file(r, "openvins", "kalibr_imucam_chain.yaml")), r);
+  expect_round_trip(read_vins_fusion(export_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml")), r);
+  expect_round_trip(read_basalt(export_file(r, "basalt", "basalt_calib_imu_cam.json")), r, 0.5e-9);
+  expect_round_trip(read_orbslam3(export_file(r, "orbslam3", "orbslam3_imu_cam.yaml")), r);
+  EXPECT_NE(export_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml").find("clock_offset_s"), std::string::npos);
 }
 
 TEST(InteropExports, RotationOnlyWritesZeroTranslationWithANote) {
@@ -518,7 +555,8 @@ TEST(InteropExports, WriteResultsWritesEveryRequestedExportOnce) {
   req.exports = {"kalibr", "openvins", "vins-fusion", "basalt", "orbslam3", "json", "json"};
   const std::vector<std::string> files = write_results(make_result(), req);
   for (const char* name :
-       {"calibration.yaml", "camchain-imucam.yaml", "kalibr_imucam_chain.yaml", "vins_fusion_imu_cam.yaml",
+       {"calibration.yaml", "camchain-imucam.yaml", "kalibr_imucam_chain.yaml", "kalibr_imu_chain.yaml",
+        "vins_fusion_imu_cam.yaml",
         "basalt_calib_imu_cam.json", "orbslam3_imu_cam.yaml", "calibration.json"}) {
     EXPECT_EQ(std::count(files.begin(), files.end(), name), 1) << name;
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + name)) << name;
@@ -538,17 +576,17 @@ TEST(InteropExports, DriftIsNotedWhereItIsNotRepresentable) {
   CalibrationResult r = make_result();
   r.clock_drift_ppm = -80.0;
   r.time_reference_s = 1403636880.5;
-  expect_round_trip(read_kalibr(only_file(r, "kalibr", "camchain-imucam.yaml")), r);
-  expect_round_trip(read_openvins(only_file(r, "openvins", "kalibr_imucam_chain.yaml")), r);
-  expect_round_trip(read_vins_fusion(only_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml")), r);
-  expect_round_trip(read_basalt(only_file(r, "basalt", "basalt_calib_imu_cam.json")), r, 0.5e-9);
-  expect_round_trip(read_orbslam3(only_file(r, "orbslam3", "orbslam3_imu_cam.yaml")), r);
-  EXPECT_NE(only_file(r, "kalibr", "camchain-imucam.yaml").find("not representable"), std::string::npos);
+  expect_round_trip(read_kalibr(export_file(r, "kalibr", "camchain-imucam.yaml")), r);
+  expect_round_trip(read_openvins(export_file(r, "openvins", "kalibr_imucam_chain.yaml")), r);
+  expect_round_trip(read_vins_fusion(export_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml")), r);
+  expect_round_trip(read_basalt(export_file(r, "basalt", "basalt_calib_imu_cam.json")), r, 0.5e-9);
+  expect_round_trip(read_orbslam3(export_file(r, "orbslam3", "orbslam3_imu_cam.yaml")), r);
+  EXPECT_NE(export_file(r, "kalibr", "camchain-imucam.yaml").find("not representable"), std::string::npos);
   for (const auto& [format, name] :
        std::vector<std::pair<std::string, std::string>>{{"openvins", "kalibr_imucam_chain.yaml"},
                                                         {"vins-fusion", "vins_fusion_imu_cam.yaml"},
                                                         {"orbslam3", "orbslam3_imu_cam.yaml"}}) {
-    const std::string text = only_file(r, format, name);
+    const std::string text = export_file(r, format, name);
     EXPECT_NE(text.find("clock drift (clock_drift_ppm = -80) is not representable"), std::string::npos) << text;
     EXPECT_NE(text.find("time_reference_s = 1403636880.5 s"), std::string::npos) << text;
   }
@@ -557,7 +595,7 @@ TEST(InteropExports, DriftIsNotedWhereItIsNotRepresentable) {
   ASSERT_EQ(w.size(), 1u);
   EXPECT_NE(w[0].find("basalt_calib_imu_cam.json"), std::string::npos) << w[0];
   EXPECT_NE(w[0].find("(-80 ppm)"), std::string::npos) << w[0];
-  EXPECT_NE(only_file(r, "json", "calibration.json").find("\"clock_drift_ppm\": -80"), std::string::npos);
+  EXPECT_NE(export_file(r, "json", "calibration.json").find("\"clock_drift_ppm\": -80"), std::string::npos);
   // No drift: no note and no warning.
   const CalibrationResult plain = make_result();
   EXPECT_TRUE(export_warnings(plain, all).empty());
@@ -584,7 +622,7 @@ TEST(InteropExports, AlignedTrajectoryIsTheImuPoseAtScale) {
   }
   r.aligned_trajectory = aligned_trajectory(traj, r);
   EXPECT_NO_THROW(check_export_formats({"aligned-trajectory"}));
-  const std::string text = only_file(r, "aligned-trajectory", "aligned_trajectory_tum.txt");
+  const std::string text = export_file(r, "aligned-trajectory", "aligned_trajectory_tum.txt");
   EXPECT_NE(text.find("T_world_imu = T_world_cam * T_cam_imu"), std::string::npos);
   Eigen::Matrix4d T_imu_cam = Eigen::Matrix4d::Identity();
   T_imu_cam.topLeftCorner<3, 3>() = r.q_imu_cam.toRotationMatrix();

@@ -108,6 +108,51 @@ std::string openvins_yaml(const CalibrationResult& r) {
   return s;
 }
 
+// OpenVINS config/<dataset>/kalibr_imu_chain.yaml, the IMU intrinsics in its "kalibr" model
+// (ov_core/ov_msckf's loader, Yang et al., RSS 2020):
+//   w_m = Tw R_IMUtoGYRO w + Tg a + b_g,   a_m = Ta R_IMUtoACC a + b_a,
+// measured from true, the loader takes Dw = Tw^-1, Da = Ta^-1. camimu's model is the same direction,
+// a_m = accel_matrix a + bias (calibration.yaml imu_intrinsics), with the IMU frame the sensors'
+// own axes: Ta = accel_matrix, Tw = gyro_matrix = I (camimu estimates no gyro intrinsics), both
+// rotations I, no g-sensitivity (Tg = 0). camimu estimates no random walks, so the noise entries
+// stay placeholders: merge the intrinsics into the file you already have.
+std::string openvins_imu_yaml(const CalibrationResult& r) {
+  const Eigen::Vector3d t = r.imu_intrinsics.accel_scale_correction;  // a_true = diag(t) a_m - c
+  auto rows = [](const Eigen::Matrix3d& A) {
+    std::string s;
+    for (int i = 0; i < 3; ++i)
+      s += "    - [" + num(A(i, 0)) + ", " + num(A(i, 1)) + ", " + num(A(i, 2)) + "]\n";
+    return s;
+  };
+  Eigen::Matrix3d Ta = Eigen::Matrix3d::Identity();
+  for (int k = 0; k < 3; ++k) Ta(k, k) = 1.0 / t(k);
+  std::string s = "%YAML:1.0\n";
+  s += header_line("OpenVINS kalibr_imu_chain.yaml (IMU intrinsics)");
+  s += "# model kalibr: a_m = Ta R_IMUtoACC a + b_a, w_m = Tw R_IMUtoGYRO w + Tg a + b_g (measured from true);\n"
+       "# Ta is camimu's imu_intrinsics.accel_matrix (imu_intrinsics.model: " + r.imu_intrinsics.model +
+       "), Tw its gyro_matrix.\n"
+       "# Set calib_imu_intrinsics: false in estimator_config.yaml to keep them fixed.\n";
+  s += "\nimu0:\n";
+  s += "  T_i_b:\n    - [1.0, 0.0, 0.0, 0.0]\n    - [0.0, 1.0, 0.0, 0.0]\n    - [0.0, 0.0, 1.0, 0.0]\n"
+       "    - [0.0, 0.0, 0.0, 1.0]\n";
+  s += "  # Placeholders: fill in from your IMU's noise model (Allan deviation); camimu does not estimate\n"
+       "  # random walks. OpenVINS needs all four:\n"
+       "  # accelerometer_noise_density: [m/s^2/sqrt(Hz)]\n"
+       "  # accelerometer_random_walk: [m/s^3/sqrt(Hz)]\n"
+       "  # gyroscope_noise_density: [rad/s/sqrt(Hz)]\n"
+       "  # gyroscope_random_walk: [rad/s^2/sqrt(Hz)]\n";
+  s += "  rostopic: /imu0  # adjust to your IMU topic\n";
+  s += "  time_offset: 0.0\n";
+  s += "  update_rate: " + num(r.imu.rate_hz) + "\n";
+  s += "  model: \"kalibr\"\n";
+  s += "  Tw:\n" + rows(Eigen::Matrix3d::Identity());
+  s += "  R_IMUtoGYRO:\n" + rows(Eigen::Matrix3d::Identity());
+  s += "  Ta:\n" + rows(Ta);
+  s += "  R_IMUtoACC:\n" + rows(Eigen::Matrix3d::Identity());
+  s += "  Tg:\n" + rows(Eigen::Matrix3d::Zero());
+  return s;
+}
+
 // VINS-Fusion config: body_T_cam0 is the pose of cam0 in the body (= IMU) frame, p_imu = body_T_cam0 *
 // p_cam, i.e. our T_imu_cam. td: VINS-Fusion adds td to every image stamp before pairing it with IMU
 // samples (Estimator::processMeasurements integrates the IMU up to `feature time + td`; its configs say
@@ -308,7 +353,8 @@ const std::vector<std::string>& known_export_formats() {
 
 std::vector<std::pair<std::string, std::string>> export_files(const CalibrationResult& r, const std::string& format) {
   if (format == "kalibr") return {{"camchain-imucam.yaml", camchain_imucam_yaml(r)}};
-  if (format == "openvins") return {{"kalibr_imucam_chain.yaml", openvins_yaml(r)}};
+  if (format == "openvins")
+    return {{"kalibr_imucam_chain.yaml", openvins_yaml(r)}, {"kalibr_imu_chain.yaml", openvins_imu_yaml(r)}};
   if (format == "vins-fusion") return {{"vins_fusion_imu_cam.yaml", vins_fusion_yaml(r)}};
   if (format == "basalt") return {{"basalt_calib_imu_cam.json", basalt_json(r)}};
   if (format == "orbslam3") return {{"orbslam3_imu_cam.yaml", orbslam3_yaml(r)}};

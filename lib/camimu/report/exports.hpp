@@ -4,6 +4,7 @@
 //
 //   kalibr       camchain-imucam.yaml      cam0.T_cam_imu (= inverse of T_imu_cam), timeshift_cam_imu
 //   openvins     kalibr_imucam_chain.yaml  cam0.T_imu_cam, timeshift_cam_imu (OpenVINS's Kalibr-style file)
+//                kalibr_imu_chain.yaml     imu0 intrinsics, model kalibr: Ta = accel_matrix, Tw = I
 //   vins-fusion  vins_fusion_imu_cam.yaml  OpenCV YAML: body_T_cam0 (= T_imu_cam), td
 //   basalt       basalt_calib_imu_cam.json value0.T_imu_cam[0] {px..qw}, value0.cam_time_offset_ns
 //   orbslam3     orbslam3_imu_cam.yaml     OpenCV YAML: IMU.T_b_c1 (= T_imu_cam); the time offset only

@@ -56,6 +56,13 @@ void result_table(std::string& h, const CalibrationResult& r) {
     row(h, "gravity_norm_linear_init_mps2", code(fmt(*r.gravity_norm_linear_init_mps2)),
         "data check from the linear init");
   row(h, "scale", code(fmt(r.scale, "%.9g")), "metric = scale * trajectory units (" + r.scale_mode + ")");
+  // calibration.yaml imu_intrinsics: accel_measured = accel_matrix * accel_true + bias, accel_matrix =
+  // diag(1 / t_a) with t_a step 2's correction; no gyro intrinsics (gyro_matrix = I).
+  const auto& in = r.imu_intrinsics;
+  const Eigen::Vector3d accel_diag = in.accel_scale_correction.cwiseInverse();
+  row(h, "imu_intrinsics", code("accel_matrix = diag(" + fmt3(accel_diag, "%.5f") + ")"),
+      "model " + esc(in.model) + " (asked: " + esc(in.mode) + "); accel_measured = accel_matrix * accel_true + bias" +
+          (in.note.empty() ? std::string() : "; " + esc(in.note)));
   h += "</table></section>\n";
 }
 
@@ -68,6 +75,11 @@ void sigma_table(std::string& h, const CalibrationResult& r) {
   row(h, "gyro_bias_radps", code(opt3(s.gyro_bias_radps)));
   row(h, "accel_bias_mps2", code(opt3(s.accel_bias_mps2)));
   row(h, "scale", code(opt1(s.scale)));
+  if (s.accel_scale) {  // sigma(1 / t) = sigma(t) / t^2 per axis; 0 on the axes held at identity
+    const Eigen::Vector3d t = r.imu_intrinsics.accel_scale_correction;
+    const Eigen::Vector3d diag_sigma = s.accel_scale->cwiseQuotient(t.cwiseProduct(t));
+    row(h, "accel_matrix_diag", code(fmt3(diag_sigma, "%.3g")), "0 where held at identity");
+  }
   row(h, "gravity_direction_deg", code(opt1(s.gravity_direction_deg)));
   row(h, "variance_factor", code(fmt(s.variance_factor)), "chi2/dof inflation applied to the sigmas (>= 1)");
   h += "</table></section>\n";
