@@ -58,6 +58,8 @@ Data make_data(std::mt19937_64& rng, int n, double noise_rad) {
     m.w_j_radps = random_vec(rng, 1.5);
     m.R_cam_i_cam_j = lie::exp(random_vec(rng, 1.5) * T);
     m.time_offset_lin_s = 0.0;
+    m.tau_i_s = uniform(rng, -100.0, 100.0);  // camera stamps up to 100 s from the drift's reference
+    m.tau_j_s = m.tau_i_s + T;
     const Matrix3d R = d.q.toRotationMatrix();
     m.dR = R * m.R_cam_i_cam_j * R.transpose() * lie::exp(random_vec(rng, noise_rad));
     Matrix3d L = Matrix3d::Zero();
@@ -89,7 +91,7 @@ Evaluated evaluate(ceres::Problem& problem, bool jacobians) {
   return out;
 }
 
-// Separate RotationCost blocks (each with the loss) vs one CompressedCost<7> fed by
+// Separate RotationCost blocks (each with the loss) vs one CompressedCost<8> fed by
 // RotationNormalEquations (loss inside the sums), at a perturbed state: same cost, gradient and
 // J^T J to rounding (1e-10 relative; the compression is algebraically exact), for no loss,
 // Huber and Cauchy, and the cost-only evaluation gives the same cost.
@@ -102,7 +104,7 @@ TEST(CompressedCost, CeresSeesTheSameCostGradientAndHessianAsSeparateBlocks) {
       if (kind == 2) return new ceres::CauchyLoss(1.0);
       return nullptr;
     };
-    double q[4], bg[3], off[1] = {d.off + 0.003};
+    double q[4], bg[3], off[1] = {d.off + 0.003}, drift[1] = {20.0};  // ppm
     Eigen::Vector4d::Map(q) = (d.q * lie::exp_q(Vector3d(0.01, -0.02, 0.015))).coeffs();
     Vector3d::Map(bg) = d.bg + Vector3d(0.002, -0.001, 0.003);
     camimu::RightQuaternionManifold manifold;
@@ -111,21 +113,21 @@ TEST(CompressedCost, CeresSeesTheSameCostGradientAndHessianAsSeparateBlocks) {
     ceres::Problem separate(camimu::CostStorage::problem_options());
     ceres::LossFunction* loss = separate_costs.keep(make_loss());
     for (const RotationInterval& m : d.iv)
-      separate.AddResidualBlock(separate_costs.make<camimu::RotationCost>(m), loss, q, bg, off);
+      separate.AddResidualBlock(separate_costs.make<camimu::RotationCost>(m), loss, q, bg, off, drift);
     separate.SetManifold(q, &manifold);
 
     camimu::CostStorage compressed_costs;
-    camimu::RotationNormalEquations sums(d.iv, q, bg, off, compressed_costs.keep(make_loss()), 2);
+    camimu::RotationNormalEquations sums(d.iv, q, bg, off, drift, compressed_costs.keep(make_loss()), 2);
     ceres::Problem compressed(camimu::CostStorage::problem_options(&sums));
-    compressed.AddResidualBlock(compressed_costs.make<CompressedCost<camimu::kRotationDim>>(&sums.normal_equations(),
-                                                                                            std::vector<int>{4, 3, 1}),
-                                nullptr, q, bg, off);
+    compressed.AddResidualBlock(compressed_costs.make<CompressedCost<camimu::kRotationDim>>(
+                                    &sums.normal_equations(), std::vector<int>{4, 3, 1, 1}),
+                                nullptr, q, bg, off, drift);
     compressed.SetManifold(q, &manifold);
 
     const Evaluated a = evaluate(separate, true), b = evaluate(compressed, true);
     EXPECT_NEAR(a.cost, b.cost, 1e-12 * a.cost) << "loss kind " << kind;
     ASSERT_EQ(a.gradient.size(), b.gradient.size());
-    const VectorXd ga = VectorXd::Map(a.gradient.data(), 7), gb = VectorXd::Map(b.gradient.data(), 7);
+    const VectorXd ga = VectorXd::Map(a.gradient.data(), 8), gb = VectorXd::Map(b.gradient.data(), 8);
     EXPECT_LT((ga - gb).norm(), 1e-10 * ga.norm()) << "loss kind " << kind;
     EXPECT_LT(relative_error(b.JtJ, a.JtJ), 1e-10) << "loss kind " << kind;
     EXPECT_NEAR(evaluate(compressed, false).cost, a.cost, 1e-12 * a.cost) << "loss kind " << kind;
@@ -149,24 +151,26 @@ TEST(CompressedCost, SolveMatchesSeparateBlocks) {
   so.function_tolerance = 1e-12;
   so.gradient_tolerance = 1e-14;
   so.parameter_tolerance = 1e-14;
-  auto start = [&](double* q, double* bg, double* off) {
+  auto start = [&](double* q, double* bg, double* off, double* drift) {
     Eigen::Vector4d::Map(q) = (d.q * lie::exp_q(Vector3d(0.05, -0.03, 0.04))).coeffs();
     Vector3d::Map(bg) = d.bg + Vector3d(0.01, -0.01, 0.005);
     off[0] = d.off + 0.01;
+    drift[0] = 100.0;  // ppm
   };
-  double q1[4], bg1[3], off1[1], q2[4], bg2[3], off2[1];
-  start(q1, bg1, off1);
-  start(q2, bg2, off2);
+  double q1[4], bg1[3], off1[1], drift1[1], q2[4], bg2[3], off2[1], drift2[1];
+  start(q1, bg1, off1, drift1);
+  start(q2, bg2, off2, drift2);
   camimu::CostStorage c1, c2;
   ceres::Problem p1(camimu::CostStorage::problem_options());
   ceres::LossFunction* loss1 = c1.keep(new ceres::HuberLoss(1.0));
-  for (const RotationInterval& m : d.iv) p1.AddResidualBlock(c1.make<camimu::RotationCost>(m), loss1, q1, bg1, off1);
+  for (const RotationInterval& m : d.iv)
+    p1.AddResidualBlock(c1.make<camimu::RotationCost>(m), loss1, q1, bg1, off1, drift1);
   p1.SetManifold(q1, &manifold);
-  camimu::RotationNormalEquations sums(d.iv, q2, bg2, off2, c2.keep(new ceres::HuberLoss(1.0)));
+  camimu::RotationNormalEquations sums(d.iv, q2, bg2, off2, drift2, c2.keep(new ceres::HuberLoss(1.0)));
   ceres::Problem p2(camimu::CostStorage::problem_options(&sums));
   p2.AddResidualBlock(
-      c2.make<CompressedCost<camimu::kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1}), nullptr, q2,
-      bg2, off2);
+      c2.make<CompressedCost<camimu::kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1, 1}), nullptr,
+      q2, bg2, off2, drift2);
   p2.SetManifold(q2, &manifold);
   ceres::Solver::Summary s1, s2;
   ceres::Solve(so, &p1, &s1);
@@ -179,6 +183,7 @@ TEST(CompressedCost, SolveMatchesSeparateBlocks) {
   EXPECT_LT(a.angularDistance(b), 1e-10);
   EXPECT_LT((Vector3d(bg1) - Vector3d(bg2)).norm(), 1e-10);
   EXPECT_NEAR(off1[0], off2[0], 1e-10);
+  EXPECT_NEAR(drift1[0], drift2[0], 1e-6);  // ppm, as 1e-12 of the dimensionless drift
 }
 
 // The compression itself on a rank-deficient H (one exactly null direction, as a sphere's

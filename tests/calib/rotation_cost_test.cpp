@@ -37,13 +37,23 @@ struct Case {
   Quaterniond q;
   Vector3d bg;
   double offset_s;
+  double drift;  // ppm
   Vector3d e_target;
 };
 
 // A random interval and state whose residual is exactly e_target (|e_target| = e_deg):
 // pick the camera side (R_cam_i_cam_j, w, offset, R_imu_cam), then set dR = M Exp(-e) Exp(-J db) so that
 // A^T M = Exp(e). Ranges follow docs/math.md §1.2: |w| <= 3 rad/s, frame gap 33-200 ms,
-// |delta| <= 50 ms, |db| <= 0.05 rad/s.
+// |delta| <= 50 ms, |db| <= 0.05 rad/s; a drift up to 500 ppm off its linearisation point, with
+// the interval up to 300 s from the reference stamp (so delta_i, delta_j differ by up to 0.3 ms
+// more than the offset's step alone).
+// C = Exp(w_i delta_i) R_cam_i_cam_j Exp(-w_j delta_j), delta_k = (offset - d0) + (drift - kappa0) tau_k.
+Matrix3d camera_side(const Case& c) {
+  const double d_off = c.offset_s - c.m.time_offset_lin_s, d_drift = 1e-6 * (c.drift - c.m.clock_drift_lin_ppm);
+  const double delta_i = d_off + d_drift * c.m.tau_i_s, delta_j = d_off + d_drift * c.m.tau_j_s;
+  return lie::exp(c.m.w_i_radps * delta_i) * c.m.R_cam_i_cam_j * lie::exp(-c.m.w_j_radps * delta_j);
+}
+
 Case make_case(std::mt19937_64& rng, double e_deg, bool weighted = true) {
   Case c;
   std::normal_distribution<double> n(0.0, 1.0);
@@ -57,6 +67,10 @@ Case make_case(std::mt19937_64& rng, double e_deg, bool weighted = true) {
   c.m.R_cam_i_cam_j = lie::exp(random_vec(rng, 1.5) * T);
   c.m.time_offset_lin_s = uniform(rng, -0.02, 0.02);
   c.offset_s = c.m.time_offset_lin_s + uniform(rng, -0.05, 0.05);
+  c.m.clock_drift_lin_ppm = uniform(rng, -200.0, 200.0);
+  c.drift = c.m.clock_drift_lin_ppm + uniform(rng, -500.0, 500.0);
+  c.m.tau_i_s = uniform(rng, -300.0, 300.0);
+  c.m.tau_j_s = c.m.tau_i_s + T;
   if (weighted) {
     // A non-trivial upper-triangular L (sigma ~ 0.01 rad) so the weighting path is exercised.
     Matrix3d L = Matrix3d::Zero();
@@ -65,9 +79,8 @@ Case make_case(std::mt19937_64& rng, double e_deg, bool weighted = true) {
     c.m.sqrt_information = L;
   }
   c.e_target = e_deg * kDeg * random_vec(rng, 1.0).normalized();
-  const double delta = c.offset_s - c.m.time_offset_lin_s;
   const Matrix3d R_imu_cam = c.q.toRotationMatrix();
-  const Matrix3d C = lie::exp(c.m.w_i_radps * delta) * c.m.R_cam_i_cam_j * lie::exp(-c.m.w_j_radps * delta);
+  const Matrix3d C = camera_side(c);
   const Matrix3d M = R_imu_cam * C * R_imu_cam.transpose();
   const Vector3d Jdb = c.m.d_dR_d_bg * (c.bg - c.m.gyro_bias_lin_radps);
   c.m.dR = M * lie::exp(-c.e_target) * lie::exp(-Jdb);
@@ -75,22 +88,30 @@ Case make_case(std::mt19937_64& rng, double e_deg, bool weighted = true) {
 }
 
 struct Numeric {
-  Eigen::MatrixXd phi, bg, offset;
+  Eigen::MatrixXd phi, bg, offset, drift;
 };
 // Tangent central differences (h = 1e-6, error ~1e-10 absolute; numeric_jacobian.hpp).
 Numeric numeric(const Case& c) {
   Numeric out;
-  auto fq = [&](const Quaterniond& q) -> Eigen::VectorXd { return rotation_residual(c.m, q, c.bg, c.offset_s); };
+  auto fq = [&](const Quaterniond& q) -> Eigen::VectorXd {
+    return rotation_residual(c.m, q, c.bg, c.offset_s, c.drift);
+  };
   auto plus_q = [](const Quaterniond& q, const Eigen::VectorXd& d) -> Quaterniond {
     return q * lie::exp_q(Vector3d(d));
   };
   out.phi = numeric_jacobian(fq, plus_q, c.q, 3);
-  auto fb = [&](const Vector3d& b) -> Eigen::VectorXd { return rotation_residual(c.m, c.q, b, c.offset_s); };
+  auto fb = [&](const Vector3d& b) -> Eigen::VectorXd { return rotation_residual(c.m, c.q, b, c.offset_s, c.drift); };
   out.bg = numeric_jacobian(fb, camimu::test::AdditivePlus(), c.bg, 3);
   auto fo = [&](const Eigen::Matrix<double, 1, 1>& o) -> Eigen::VectorXd {
-    return rotation_residual(c.m, c.q, c.bg, o(0));
+    return rotation_residual(c.m, c.q, c.bg, o(0), c.drift);
   };
   out.offset = numeric_jacobian(fo, camimu::test::AdditivePlus(), Eigen::Matrix<double, 1, 1>(c.offset_s), 1);
+  // The drift differenced in units of 1000 ppm: h = 1e-6 of them moves the ends by 0.3 us at
+  // tau = 300 s, as h moves the offset above (h = 1e-6 ppm would be lost in rounding).
+  auto fd = [&](const Eigen::Matrix<double, 1, 1>& kppm) -> Eigen::VectorXd {
+    return rotation_residual(c.m, c.q, c.bg, c.offset_s, 1e3 * kppm(0));
+  };
+  out.drift = 1e-3 * numeric_jacobian(fd, camimu::test::AdditivePlus(), Eigen::Matrix<double, 1, 1>(1e-3 * c.drift), 1);
   return out;
 }
 
@@ -98,7 +119,7 @@ TEST(RotationCost, ResidualHasTheConstructedSize) {
   std::mt19937_64 rng(31);
   for (double e_deg : {0.1, 20.0}) {
     const Case c = make_case(rng, e_deg);
-    EXPECT_LE((rotation_residual(c.m, c.q, c.bg, c.offset_s) - c.e_target).norm(), 1e-12);
+    EXPECT_LE((rotation_residual(c.m, c.q, c.bg, c.offset_s, c.drift) - c.e_target).norm(), 1e-12);
   }
 }
 
@@ -109,7 +130,7 @@ TEST(RotationCost, ResidualHasTheConstructedSize) {
 TEST(RotationCost, GradientCheckerPassesThroughRightQuaternionManifold) {
   std::mt19937_64 rng(32);
   camimu::RightQuaternionManifold qm;
-  const std::vector<const ceres::Manifold*> manifolds = {&qm, nullptr, nullptr};
+  const std::vector<const ceres::Manifold*> manifolds = {&qm, nullptr, nullptr, nullptr};
   ceres::NumericDiffOptions options;
   for (double e_deg : {0.1, 10.0, 20.0, 30.0}) {
     double worst = 0.0;
@@ -119,8 +140,8 @@ TEST(RotationCost, GradientCheckerPassesThroughRightQuaternionManifold) {
       ceres::GradientChecker checker(&cost, &manifolds, options);
       double q[4] = {c.q.x(), c.q.y(), c.q.z(), c.q.w()};
       double bg[3] = {c.bg.x(), c.bg.y(), c.bg.z()};
-      double off[1] = {c.offset_s};
-      const double* params[3] = {q, bg, off};
+      double off[1] = {c.offset_s}, drift[1] = {c.drift};
+      const double* params[4] = {q, bg, off, drift};
       ceres::GradientChecker::ProbeResults results;
       EXPECT_TRUE(checker.Probe(params, 1e-7, &results)) << "|e| " << e_deg << " deg\n" << results.error_log;
       worst = std::max(worst, results.maximum_relative_error);
@@ -142,15 +163,16 @@ TEST(RotationCost, AnalyticTangentJacobiansMatchCentralDifferences) {
     for (int trial = 0; trial < 50; ++trial) {
       const Case c = make_case(rng, e_deg);
       Matrix3d J_phi, J_bg;
-      Vector3d J_off;
-      rotation_residual(c.m, c.q, c.bg, c.offset_s, &J_phi, &J_bg, &J_off);
+      Vector3d J_off, J_drift;
+      rotation_residual(c.m, c.q, c.bg, c.offset_s, c.drift, &J_phi, &J_bg, &J_off, &J_drift);
       const Numeric nj = numeric(c);
       const double ephi = relative_error(J_phi, nj.phi), ebg = relative_error(J_bg, nj.bg),
-                   eoff = relative_error(J_off, nj.offset);
+                   eoff = relative_error(J_off, nj.offset), edrift = relative_error(J_drift, nj.drift);
       EXPECT_LT(ephi, 1e-6) << e_deg;
       EXPECT_LT(ebg, 1e-6) << e_deg;
       EXPECT_LT(eoff, 1e-6) << e_deg;
-      worst = std::max({worst, ephi, ebg, eoff});
+      EXPECT_LT(edrift, 1e-6) << e_deg;
+      worst = std::max({worst, ephi, ebg, eoff, edrift});
     }
     std::printf("[ info ] rotation_residual tangent Jacobians |e| = %4.1f deg: max relative error %.2e\n", e_deg,
                 worst);
@@ -167,9 +189,8 @@ TEST(RotationCost, SeedTransposeFormIsOnlyFirstOrder) {
     for (int trial = 0; trial < 30; ++trial) {
       const Case c = make_case(rng, e_deg);
       Matrix3d J_phi;
-      const Vector3d e = rotation_residual(c.m, c.q, c.bg, c.offset_s, &J_phi);
-      const double delta = c.offset_s - c.m.time_offset_lin_s;
-      const Matrix3d C = lie::exp(c.m.w_i_radps * delta) * c.m.R_cam_i_cam_j * lie::exp(-c.m.w_j_radps * delta);
+      const Vector3d e = rotation_residual(c.m, c.q, c.bg, c.offset_s, c.drift, &J_phi);
+      const Matrix3d C = camera_side(c);
       const Matrix3d R_imu_cam = c.q.toRotationMatrix();
       const Matrix3d J_seed = lie::right_jacobian(e).transpose() * R_imu_cam * (C.transpose() - Matrix3d::Identity());
       const Numeric nj = numeric(c);
@@ -216,7 +237,7 @@ TEST(RotationCost, TimeOffsetSignConvention) {
   double best_offset = 0.0, best = 1e300;
   for (int k = -20; k <= 20; ++k) {  // d0 + (-20 .. 20) ms, 1 ms steps
     const double off = d0 + 1e-3 * k;
-    const double r = rotation_residual(m, q, Vector3d::Zero(), off).norm();
+    const double r = rotation_residual(m, q, Vector3d::Zero(), off, 0.0).norm();
     if (r < best) best = r, best_offset = off;
   }
   // |de/d offset| ~ |w_j - C^T w_i| ~ 0.3 rad/s, so 1 ms moves |e| by ~3e-4 rad, while the
@@ -224,12 +245,46 @@ TEST(RotationCost, TimeOffsetSignConvention) {
   // within 1 ms of the truth.
   EXPECT_NEAR(best_offset, d_true, 1.01e-3) << "best residual " << best;
   EXPECT_LT(best, 2e-4);
-  const double r_wrong = rotation_residual(m, q, Vector3d::Zero(), d0 - delta_true).norm();
-  const double r_lin = rotation_residual(m, q, Vector3d::Zero(), d0).norm();
+  const double r_wrong = rotation_residual(m, q, Vector3d::Zero(), d0 - delta_true, 0.0).norm();
+  const double r_lin = rotation_residual(m, q, Vector3d::Zero(), d0, 0.0).norm();
   EXPECT_GT(r_wrong, 10.0 * best);
   EXPECT_GT(r_wrong, r_lin);
   std::printf("[ info ] offset scan: best %.4f s (truth %.4f), |e| best %.2e, at d0 %.2e, at d0 - delta %.2e\n",
               best_offset, d_true, best, r_lin, r_wrong);
+}
+
+// Sign of the drift (docs/math.md §3b: t_imu = t_cam + d0 + kappa (t_cam - t_ref)). The same
+// analytic rotation; an interval far from the reference (tau ~ 100 s) whose poses describe IMU
+// instants s_k + d0 + 1e-6 ppm_true tau_k. The IMU window is at kappa = 0 (the offset d0 at both
+// ends), so the residual must be smallest at ppm_true and not at -ppm_true.
+TEST(RotationCost, ClockDriftSignConvention) {
+  const Vector3d a(0.8, -1.1, 0.6), b(1.5, 0.9, -1.2);
+  auto Rc = [&](double tau) -> Matrix3d { return lie::exp(a * tau) * lie::exp(b * tau * tau); };
+  auto wc = [&](double tau) -> Vector3d { return lie::exp(-b * tau * tau) * a + 2.0 * tau * b; };
+  const Matrix3d R_imu_cam = lie::exp(Vector3d(0.3, -1.2, 2.0));
+  // The analytic motion is evaluated near 0.3-0.4 s; tau (the distance to the reference stamp)
+  // is a separate number, as if t_ref were 100 s earlier.
+  const double d0 = 0.004, s_i = 0.30, s_j = 0.40, tau_i = 100.0, tau_j = 100.1, ppm_true = 70.0;
+  RotationInterval m;
+  m.dR = (Rc(s_i + d0) * R_imu_cam.transpose()).transpose() * (Rc(s_j + d0) * R_imu_cam.transpose());
+  const double di = d0 + 1e-6 * ppm_true * tau_i, dj = d0 + 1e-6 * ppm_true * tau_j;  // 11 ms at both ends
+  m.R_cam_i_cam_j = Rc(s_i + di).transpose() * Rc(s_j + dj);
+  m.w_i_radps = wc(s_i + di);
+  m.w_j_radps = wc(s_j + dj);
+  m.time_offset_lin_s = d0;
+  m.tau_i_s = tau_i;
+  m.tau_j_s = tau_j;
+  const Quaterniond q(R_imu_cam);
+  double best_ppm = 0.0, best = 1e300;
+  for (int k = -20; k <= 20; ++k) {  // -200 .. 200 ppm in 10 ppm steps (1 ms at tau = 100 s)
+    const double ppm = 10.0 * k;
+    const double r = rotation_residual(m, q, Vector3d::Zero(), d0, ppm).norm();
+    if (r < best) best = r, best_ppm = ppm;
+  }
+  // As the offset test: 1 ms of offset (10 ppm here) moves |e| by ~3e-4 rad against a model error
+  // of ~1e-4 rad, so the minimum lands within one step of the truth.
+  EXPECT_NEAR(best_ppm, ppm_true, 10.1) << "best residual " << best;
+  EXPECT_GT(rotation_residual(m, q, Vector3d::Zero(), d0, -ppm_true).norm(), 10.0 * best);
 }
 
 }  // namespace

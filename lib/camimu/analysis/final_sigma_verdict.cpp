@@ -42,6 +42,9 @@ std::optional<double> tangent_sigma(const CalibrationResult::Sigma& s, double sc
       if (!s.scale || !(scale > 0)) return std::nullopt;
       return *s.scale / scale;
     case ParameterGroup::accel_scale: return axis(s.accel_scale, 1.0);
+    case ParameterGroup::clock_drift:
+      if (!s.clock_drift_ppm) return std::nullopt;
+      return *s.clock_drift_ppm;
     case ParameterGroup::other: break;
   }
   return std::nullopt;
@@ -66,6 +69,7 @@ std::string readable(ParameterGroup g, double v) {
     case ParameterGroup::gyro_bias: return two_digits(v) + " rad/s";
     case ParameterGroup::accel_bias: return two_digits(v) + " m/s^2";
     case ParameterGroup::accel_scale: return two_digits(v * 1e2) + " % of the accelerometer's scale";
+    case ParameterGroup::clock_drift: return two_digits(v) + " ppm";
     case ParameterGroup::other: break;
   }
   return two_digits(v);
@@ -114,6 +118,8 @@ std::string advice_for(ParameterGroup g) {
       return "turn the sensor so that gravity falls along each of its axes in turn, or leave the accelerometer "
              "calibrated (--imu-intrinsics none)";
     case ParameterGroup::gravity: return "tilt the sensor about two horizontal axes";
+    case ParameterGroup::clock_drift:
+      return "record longer with a varying angular rate throughout, or hold the drift (--clock-drift fixed)";
     case ParameterGroup::other: break;
   }
   return "record more varied motion";

@@ -25,6 +25,7 @@ DisplayUnit display_unit(ParameterGroup group) {
     case ParameterGroup::time_offset: return {"s", 1.0};
     case ParameterGroup::gyro_bias: return {"rad/s", 1.0};
     case ParameterGroup::accel_bias: return {"m/s^2", 1.0};
+    case ParameterGroup::clock_drift: return {"ppm", 1.0};
     case ParameterGroup::scale:
     case ParameterGroup::accel_scale:
     case ParameterGroup::other: break;

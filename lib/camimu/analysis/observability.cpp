@@ -26,6 +26,9 @@ double parameter_resolution(const std::string& name) {
     // Accelerometer scale correction (1): 0.1 %, as the trajectory scale, which it moves one to
     // one when isotropic (free scale).
     case ParameterGroup::accel_scale: return 1e-3;
+    // Clock drift (dimensionless): 1 ppm, below the best oscillators' tolerance (TCXO 0.5-2.5
+    // ppm; quartz 20-100 ppm), so a drift of any oscillator class is resolved when determined.
+    case ParameterGroup::clock_drift: return 1.0;  // ppm
     case ParameterGroup::other: break;
   }
   return 1.0;
@@ -273,6 +276,7 @@ void fill_sigmas(const ParameterVerdicts& pv, CalibrationResult& r) {
   r.sigma.rotation_deg = sig3(ParameterGroup::rotation, kRadToDeg);
   r.sigma.gyro_bias_radps = sig3(ParameterGroup::gyro_bias, 1.0);
   r.sigma.time_offset_s = sig1(ParameterGroup::time_offset, 1.0);
+  r.sigma.clock_drift_ppm = sig1(ParameterGroup::clock_drift, 1.0);
   r.sigma.translation_m = sig3(ParameterGroup::translation, 1.0);
   r.sigma.accel_bias_mps2 = sig3(ParameterGroup::accel_bias, 1.0);
   r.sigma.gravity_direction_deg = sig1(ParameterGroup::gravity, kRadToDeg);

@@ -233,6 +233,10 @@ bool advise_unobservable(const ParameterVerdicts& pv, const SingleAxisCheck& axi
       o.advice.push_back("gravity is not determined: tilt the sensor about two horizontal axes.");
     else if (g == ParameterGroup::scale)
       o.advice.push_back("the trajectory scale is not determined: accelerate the camera (change speed/direction).");
+    else if (g == ParameterGroup::clock_drift)
+      o.advice.push_back(
+          "the clock drift is not determined: record longer with a varying angular rate throughout, or hold it "
+          "(--clock-drift fixed or auto).");
     else if (g == ParameterGroup::accel_scale)
       o.advice.push_back("the accelerometer scale (" + p.name +
                          ") is not determined: tilt the sensor so gravity is seen along every IMU axis, or use "

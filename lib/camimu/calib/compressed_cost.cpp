@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/calib/rotation_normal_equations.hpp"
 
 namespace camimu {
 
@@ -59,12 +60,12 @@ bool CompressedCost<N>::Evaluate(double const* const* parameters, double* residu
   return true;
 }
 
-template class CompressedCost<7>;
+template class CompressedCost<kRotationDim>;
 template class CompressedCost<16>;
 template class CompressedCost<19>;
 
 int represented_residuals(const ceres::CostFunction& cost) {
-  if (const auto* c = dynamic_cast<const CompressedCost<7>*>(&cost)) return c->represented_residuals();
+  if (const auto* c = dynamic_cast<const CompressedCost<kRotationDim>*>(&cost)) return c->represented_residuals();
   if (const auto* c = dynamic_cast<const CompressedCost<16>*>(&cost)) return c->represented_residuals();
   if (const auto* c = dynamic_cast<const CompressedCost<19>*>(&cost)) return c->represented_residuals();
   return cost.num_residuals();

@@ -23,6 +23,7 @@ std::vector<RotationInterval> predicted_rotation_intervals(const IntervalSet& se
     m.w_i_radps = R_imu_cam.transpose() * (pre.omega_i_radps - db);
     m.w_j_radps = R_imu_cam.transpose() * (pre.omega_j_radps - db);
     m.time_offset_lin_s = x.time_offset_s;
+    m.clock_drift_lin_ppm = x.clock_drift_ppm;
   }
   return out;
 }

@@ -7,8 +7,9 @@
 
 namespace camimu {
 
-// Parameter blocks: q_imu_cam [x,y,z,w] (RightQuaternionManifold), gyro_bias_radps[3], time_offset_s[1].
-class RotationCost : public ceres::SizedCostFunction<3, 4, 3, 1> {
+// Parameter blocks: q_imu_cam [x,y,z,w] (RightQuaternionManifold), gyro_bias_radps[3], time_offset_s[1],
+// clock_drift[1] (dimensionless).
+class RotationCost : public ceres::SizedCostFunction<3, 4, 3, 1, 1> {
  public:
   // Refers to `m` (no copy: one block per camera interval); `m` must outlive the cost.
   explicit RotationCost(const RotationInterval& m) : m_(m) {}

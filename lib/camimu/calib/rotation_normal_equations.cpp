@@ -8,15 +8,15 @@ void RotationNormalEquations::evaluate(bool with_jacobians) {
   if (have_cost_ && (!with_jacobians || have_jacobians_)) return;
   const Eigen::Quaterniond q(q_[3], q_[0], q_[1], q_[2]);
   const Eigen::Vector3d bg(bg_);
-  const double off = off_[0];
+  const double off = off_[0], drift = drift_[0];
   sums_ =
       sum_normal_equations<kRotationDim>(intervals_.size(), threads_, [&](NormalEquations<kRotationDim>& ne, size_t k) {
         const RotationInterval& m = intervals_[k];
         if (!with_jacobians) {
-          ne.add_cost<3>(m.sqrt_information * rotation_residual(m, q, bg, off), loss_);
+          ne.add_cost<3>(m.sqrt_information * rotation_residual(m, q, bg, off, drift), loss_);
           return;
         }
-        const RotationLinearisation t = linearise_rotation(m, q, bg, off);
+        const RotationLinearisation t = linearise_rotation(m, q, bg, off, drift);
         ne.add<3>(t.residual, t.jacobian, loss_);
       });
   have_cost_ = true;

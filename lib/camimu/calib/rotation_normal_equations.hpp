@@ -1,5 +1,5 @@
-// The step-1 rotation residuals of all camera intervals as one Ceres block: a CompressedCost<7>
-// (columns: R_imu_cam tangent 3, gyro bias 3, time offset 1) fed by this EvaluationCallback,
+// The step-1 rotation residuals of all camera intervals as one Ceres block: a CompressedCost<8>
+// (columns: R_imu_cam tangent 3, gyro bias 3, time offset 1, clock drift 1) fed by this EvaluationCallback,
 // which sums the intervals' robust normal equations at every new evaluation point
 // (compressed_cost.hpp). Per interval: r = L e, d_r_d_x = L d_e_d_x (rotation_cost.hpp).
 #pragma once
@@ -13,14 +13,21 @@
 
 namespace camimu {
 
-constexpr int kRotationDim = 7;  // RotationLinearisation's columns
+constexpr int kRotationDim = 8;  // RotationLinearisation's columns
 
 class RotationNormalEquations : public ceres::EvaluationCallback {
  public:
   // All pointers must outlive the callback; `loss` (may be null) applies per interval.
   RotationNormalEquations(const std::vector<RotationInterval>& intervals, const double* q_xyzw, const double* gyro_bias,
-                          const double* time_offset, const ceres::LossFunction* loss, int threads = 1)
-      : intervals_(intervals), q_(q_xyzw), bg_(gyro_bias), off_(time_offset), loss_(loss), threads_(threads) {}
+                          const double* time_offset, const double* clock_drift, const ceres::LossFunction* loss,
+                          int threads = 1)
+      : intervals_(intervals),
+        q_(q_xyzw),
+        bg_(gyro_bias),
+        off_(time_offset),
+        drift_(clock_drift),
+        loss_(loss),
+        threads_(threads) {}
 
   void PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) override;
   // Sums at the current parameter values.
@@ -29,7 +36,7 @@ class RotationNormalEquations : public ceres::EvaluationCallback {
 
  private:
   const std::vector<RotationInterval>& intervals_;
-  const double *q_, *bg_, *off_;
+  const double *q_, *bg_, *off_, *drift_;
   const ceres::LossFunction* loss_;
   int threads_;
   NormalEquations<kRotationDim> sums_;

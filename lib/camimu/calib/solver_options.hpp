@@ -67,6 +67,12 @@ struct SolverOptions {
   bool fix_rotation = false;
   bool fix_gyro_bias = false;
   bool fix_time_offset = false;
+  // The clock drift (Step1State::clock_drift_ppm): estimated in step 1 and the joint step 2 when set,
+  // else held at initial_clock_drift_ppm. time_reference_ns: the camera stamp (on the poses' clock as
+  // given to the solvers) where time_offset_s holds.
+  bool estimate_clock_drift = false;
+  double initial_clock_drift_ppm = 0.0;
+  int64_t time_reference_ns = 0;
   std::optional<Eigen::Quaterniond> initial_q_imu_cam;
   std::optional<Eigen::Vector3d> initial_gyro_bias_radps;
   std::optional<double> initial_time_offset_s;

@@ -75,7 +75,11 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
     for (size_t i = begin; i < end; ++i) {
       if (!phase[i % stride]) continue;
       const size_t j = i + stride;
-      const int64_t t_i = poses[i].t_ns + off_ns, t_j = poses[j].t_ns + off_ns;
+      // The offset at each end: time_offset_s + clock_drift (s - t_ref) (calib/rotation_residual.hpp).
+      const double tau_i_s = 1e-9 * static_cast<double>(poses[i].t_ns - options.time_reference_ns);
+      const double tau_j_s = 1e-9 * static_cast<double>(poses[j].t_ns - options.time_reference_ns);
+      const int64_t t_i = poses[i].t_ns + off_ns + to_ns(1e-6 * lin.clock_drift_ppm * tau_i_s);
+      const int64_t t_j = poses[j].t_ns + off_ns + to_ns(1e-6 * lin.clock_drift_ppm * tau_j_s);
       if (t_i < imu.front().t_ns || t_j > imu.back().t_ns) {
         ++dropped_span[c];
         continue;
@@ -92,7 +96,12 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
       m.d_dR_d_bg = pre.d_dR_d_bg;
       m.gyro_bias_lin_radps = lin.gyro_bias_radps;
       m.R_cam_i_cam_j = (poses[i].q_world_cam.conjugate() * poses[j].q_world_cam).toRotationMatrix();
+      // The linearisation offsets are whole nanoseconds of stamps; the residual measures delta from
+      // the continuous ones, and the sub-nanosecond rounding is far inside its first-order range.
       m.time_offset_lin_s = lin.time_offset_s;
+      m.clock_drift_lin_ppm = lin.clock_drift_ppm;
+      m.tau_i_s = tau_i_s;
+      m.tau_j_s = tau_j_s;
       // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (docs/math.md §1.3); L = chol(Sigma^-1)^T.
       const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
       m.sqrt_information = Matrix3d(Eigen::LLT<Matrix3d>(Sigma.inverse()).matrixU()) / options.rotation_sigma_scale;
@@ -180,7 +189,7 @@ std::vector<Vector3d> rotation_residuals(const IntervalSet& intervals, const Ste
   std::vector<Vector3d> out;
   out.reserve(intervals.rotation.size());
   for (const RotationInterval& m : intervals.rotation)
-    out.push_back(rotation_residual(m, s.q_imu_cam, s.gyro_bias_radps, s.time_offset_s));
+    out.push_back(rotation_residual(m, s.q_imu_cam, s.gyro_bias_radps, s.time_offset_s, s.clock_drift_ppm));
   return out;
 }
 
@@ -205,14 +214,16 @@ ceres::LossFunction* make_loss(const SolverOptions& o, int dof) {
 }
 
 void add_rotation_block(ceres::Problem& problem, CostStorage& storage, const RotationNormalEquations& sums, double* q,
-                        double* bg, double* off, ceres::Manifold* manifold, const SolverOptions& options) {
+                        double* bg, double* off, double* drift, ceres::Manifold* manifold,
+                        const SolverOptions& options) {
   problem.AddResidualBlock(
-      storage.make<CompressedCost<kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1}), nullptr, q, bg,
-      off);
+      storage.make<CompressedCost<kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1, 1}), nullptr, q,
+      bg, off, drift);
   problem.SetManifold(q, manifold);
   if (options.fix_rotation) problem.SetParameterBlockConstant(q);
   if (options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);
   if (options.fix_time_offset) problem.SetParameterBlockConstant(off);
+  if (!options.estimate_clock_drift) problem.SetParameterBlockConstant(drift);
   HoldBlocks hb;
   hb.q_imu_cam = q;
   hb.gyro_bias = bg;
@@ -221,34 +232,40 @@ void add_rotation_block(ceres::Problem& problem, CostStorage& storage, const Rot
 }
 
 std::unique_ptr<RotationProblem> make_rotation_problem(const std::vector<RotationInterval>& intervals, double* q,
-                                                       double* bg, double* off, ceres::Manifold* manifold,
-                                                       const SolverOptions& options) {
+                                                       double* bg, double* off, double* drift,
+                                                       ceres::Manifold* manifold, const SolverOptions& options) {
   auto p = std::make_unique<RotationProblem>();
-  p->sums = std::make_unique<RotationNormalEquations>(intervals, q, bg, off, p->costs.keep(make_loss(options, 3)),
-                                                      options.num_threads);
+  p->sums = std::make_unique<RotationNormalEquations>(intervals, q, bg, off, drift,
+                                                      p->costs.keep(make_loss(options, 3)), options.num_threads);
   p->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(p->sums.get()));
-  add_rotation_block(*p->problem, p->costs, *p->sums, q, bg, off, manifold, options);
+  add_rotation_block(*p->problem, p->costs, *p->sums, q, bg, off, drift, manifold, options);
   return p;
 }
 
 std::map<std::string, double> rotation_score_correlation_times(const std::vector<RotationInterval>& intervals,
-                                                               const Step1State& x, double loss_scale) {
+                                                               const Step1State& x, double loss_scale,
+                                                               bool with_drift) {
   ScoreSeries series;
-  series.names = {"rotation.x",  "rotation.y",  "rotation.z",   "gyro_bias.x",
-                  "gyro_bias.y", "gyro_bias.z", "time_offset_s"};
+  series.names = {"rotation.x",  "rotation.y",  "rotation.z",    "gyro_bias.x",
+                  "gyro_bias.y", "gyro_bias.z", "time_offset_s", "clock_drift_ppm"};
   series.scores.reserve(intervals.size());
   for (const RotationInterval& m : intervals) {
-    const RotationLinearisation l = linearise_rotation(m, x.q_imu_cam, x.gyro_bias_radps, x.time_offset_s);
+    const RotationLinearisation l =
+        linearise_rotation(m, x.q_imu_cam, x.gyro_bias_radps, x.time_offset_s, x.clock_drift_ppm);
     series.add(l.jacobian, l.residual, loss_scale);
   }
-  return series.correlation_times();
+  std::map<std::string, double> tau = series.correlation_times();
+  if (!with_drift) tau.erase("clock_drift_ppm");
+  return tau;
 }
 
-std::vector<GlobalBlock> step1_global_blocks(double* q, double* bg, double* off, const SolverOptions& options) {
+std::vector<GlobalBlock> step1_global_blocks(double* q, double* bg, double* off, double* drift,
+                                             const SolverOptions& options) {
   std::vector<GlobalBlock> g;
   if (!options.fix_rotation) g.push_back({q, {"rotation.x", "rotation.y", "rotation.z"}});
   if (!options.fix_gyro_bias) g.push_back({bg, {"gyro_bias.x", "gyro_bias.y", "gyro_bias.z"}});
   if (!options.fix_time_offset) g.push_back({off, {"time_offset_s"}});
+  if (options.estimate_clock_drift) g.push_back({drift, {"clock_drift_ppm"}});
   return g;
 }
 

@@ -1,6 +1,8 @@
-// Step 1: R_imu_cam, gyro bias and time offset from the gyro and the camera orientations.
-// Stages: closed-form rotation (SVD), linear gyro bias, then a Ceres solve over the
-// RotationCost residuals, re-preintegrating whenever bias or offset leave the linear range.
+// Step 1: R_imu_cam, gyro bias, time offset and (when estimated) clock drift from the gyro and the
+// camera orientations. Stages: closed-form rotation (SVD), linear gyro bias, the offset scan, then
+// Ceres solves over all intervals' rotation residuals as one compressed block
+// (rotation_normal_equations.hpp; RotationCost is the same residual per interval, for the tests),
+// re-preintegrating whenever bias, offset or drift leave the linear range.
 // No Ceres in this interface: the problem-building parts are in calib/step1_problem.hpp.
 #pragma once
 #include <map>
@@ -98,8 +100,8 @@ Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<Sta
                         double initial_time_offset_s, const SolverOptions& options, bool initialises_step2 = false);
 
 // Score correlation times (residual_correlation.hpp) of the rotation rows at `x`, per parameter:
-// rotation.x/y/z, gyro_bias.x/y/z, time_offset_s.
+// rotation.x/y/z, gyro_bias.x/y/z, time_offset_s and, with_drift, clock_drift.
 std::map<std::string, double> rotation_score_correlation_times(const std::vector<RotationInterval>& intervals,
-                                                               const Step1State& x, double loss_scale);
+                                                               const Step1State& x, double loss_scale, bool with_drift);
 
 }  // namespace camimu

@@ -22,8 +22,8 @@ ceres::LossFunction* make_loss(const SolverOptions& options, int dof);
 // Adds the rotation residuals summed by `sums` (part of the problem's evaluation callback) as one
 // compressed block, the hold prior (cost functions in `storage`), the manifold and fixed blocks.
 void add_rotation_block(ceres::Problem& problem, CostStorage& storage, const RotationNormalEquations& sums,
-                        double* q_xyzw, double* gyro_bias, double* time_offset, ceres::Manifold* quaternion_manifold,
-                        const SolverOptions& options);
+                        double* q_xyzw, double* gyro_bias, double* time_offset, double* clock_drift,
+                        ceres::Manifold* quaternion_manifold, const SolverOptions& options);
 
 // A rotation-only problem over `intervals` (robust loss per interval from `options`); the
 // intervals, blocks and manifold must outlive it.
@@ -33,12 +33,12 @@ struct RotationProblem {
   std::unique_ptr<ceres::Problem> problem;
 };
 std::unique_ptr<RotationProblem> make_rotation_problem(const std::vector<RotationInterval>& intervals, double* q_xyzw,
-                                                       double* gyro_bias, double* time_offset,
+                                                       double* gyro_bias, double* time_offset, double* clock_drift,
                                                        ceres::Manifold* quaternion_manifold,
                                                        const SolverOptions& options);
 
 // The step-1 global blocks that are not fixed, with their tangent names.
 std::vector<GlobalBlock> step1_global_blocks(double* q_xyzw, double* gyro_bias, double* time_offset,
-                                             const SolverOptions& options);
+                                             double* clock_drift, const SolverOptions& options);
 
 }  // namespace camimu

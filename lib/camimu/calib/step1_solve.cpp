@@ -43,9 +43,16 @@ struct Step1Solve {
   Step1State lin;  // the intervals' linearisation point
   Step1State x;    // the current estimate
   // Parameter blocks: q as x, y, z, w.
-  double q[4] = {0, 0, 0, 1}, bg[3] = {0, 0, 0}, off[1] = {0};
+  double q[4] = {0, 0, 0, 1}, bg[3] = {0, 0, 0}, off[1] = {0}, drift[1] = {0};
   RightQuaternionManifold manifold;
 };
+
+// The largest |s - t_ref| over the intervals' ends (how far a drift step moves the offset).
+double max_abs_tau_s(const IntervalSet& set) {
+  double m = 0;
+  for (const RotationInterval& r : set.rotation) m = std::max({m, std::abs(r.tau_i_s), std::abs(r.tau_j_s)});
+  return m;
+}
 
 // Rotation-mode intervals at s.lin; `where` completes the error message when too few overlap.
 IntervalSet build_enough_intervals(const Step1Solve& s, const std::string& where) {
@@ -101,6 +108,7 @@ void start_offset_from_scan(Step1Solve& s, Step1Result& out) {
 // (unless the offset is given or fixed); out.initial and the parameter blocks hold the result.
 void start_step1(Step1Solve& s, double initial_time_offset_s, Step1Result& out) {
   s.lin.time_offset_s = s.options.initial_time_offset_s.value_or(initial_time_offset_s);
+  s.lin.clock_drift_ppm = s.options.initial_clock_drift_ppm;
   s.lin.gyro_bias_radps = s.options.initial_gyro_bias_radps.value_or(Vector3d::Zero());
   // The rotation-mode intervals do not depend on R_imu_cam: built once, they serve the
   // closed-form rotation, the linear gyro bias and the first solve.
@@ -119,6 +127,7 @@ void start_step1(Step1Solve& s, double initial_time_offset_s, Step1Result& out) 
   s.q[0] = x.q_imu_cam.x(), s.q[1] = x.q_imu_cam.y(), s.q[2] = x.q_imu_cam.z(), s.q[3] = x.q_imu_cam.w();
   s.bg[0] = x.gyro_bias_radps.x(), s.bg[1] = x.gyro_bias_radps.y(), s.bg[2] = x.gyro_bias_radps.z();
   s.off[0] = x.time_offset_s;
+  s.drift[0] = x.clock_drift_ppm;
 }
 
 ceres::Solver::Options step1_ceres_options(const SolverOptions& options, bool initialises_step2) {
@@ -145,7 +154,8 @@ bool rescale_rotation_weights(Step1Solve& s, const IntervalSet& intervals) {
   sq.reserve(intervals.rotation.size());
   for (const RotationInterval& m : intervals.rotation)
     sq.push_back(
-        (m.sqrt_information * rotation_residual(m, x.q_imu_cam, x.gyro_bias_radps, x.time_offset_s)).squaredNorm());
+        (m.sqrt_information * rotation_residual(m, x.q_imu_cam, x.gyro_bias_radps, x.time_offset_s, x.clock_drift_ppm))
+            .squaredNorm());
   const double f = std::sqrt(robust_variance_factor(sq, 3));
   s.options.rotation_sigma_scale = std::clamp(s.options.rotation_sigma_scale * f, 1e-3, 1e3);
   return std::abs(f - 1.0) > 0.05;
@@ -156,7 +166,7 @@ bool rescale_rotation_weights(Step1Solve& s, const IntervalSet& intervals) {
 bool solve_step1_round(Step1Solve& s, int round, Step1Result& out) {
   const SolverOptions& options = s.options;
   const std::unique_ptr<RotationProblem> problem =
-      make_rotation_problem(out.intervals.rotation, s.q, s.bg, s.off, &s.manifold, options);
+      make_rotation_problem(out.intervals.rotation, s.q, s.bg, s.off, s.drift, &s.manifold, options);
   const ceres::Solver::Options so = step1_ceres_options(options, s.initialises_step2);
   ceres::Solver::Summary summary;
   ceres::Solve(so, problem->problem.get(), &summary);
@@ -169,7 +179,10 @@ bool solve_step1_round(Step1Solve& s, int round, Step1Result& out) {
   x.q_imu_cam = Quaterniond(s.q[3], s.q[0], s.q[1], s.q[2]).normalized();
   x.gyro_bias_radps = Vector3d(s.bg[0], s.bg[1], s.bg[2]);
   x.time_offset_s = s.off[0];
-  const double d_off = std::abs(x.time_offset_s - s.lin.time_offset_s);
+  x.clock_drift_ppm = s.drift[0];
+  // A drift step moves the offset most at the ends of the span: judged there like the offset.
+  const double d_off = std::abs(x.time_offset_s - s.lin.time_offset_s) +
+                       1e-6 * std::abs(x.clock_drift_ppm - s.lin.clock_drift_ppm) * max_abs_tau_s(out.intervals);
   const double d_bg = (x.gyro_bias_radps - s.lin.gyro_bias_radps).norm();
   // Re-preintegrate at the new point; stop once the increments are inside the linear range:
   // the first-order offset model errs by ~1/2 |dw/dt| d^2 (5e-9 rad for 20 us at 20 rad/s^2),
@@ -190,8 +203,8 @@ bool solve_step1_round(Step1Solve& s, int round, Step1Result& out) {
 // The information of the rotation problem over `intervals` at the parameter blocks.
 Information step1_information(Step1Solve& s, const IntervalSet& intervals) {
   const std::unique_ptr<RotationProblem> problem =
-      make_rotation_problem(intervals.rotation, s.q, s.bg, s.off, &s.manifold, s.options);
-  return information_at_solution(*problem->problem, step1_global_blocks(s.q, s.bg, s.off, s.options));
+      make_rotation_problem(intervals.rotation, s.q, s.bg, s.off, s.drift, &s.manifold, s.options);
+  return information_at_solution(*problem->problem, step1_global_blocks(s.q, s.bg, s.off, s.drift, s.options));
 }
 
 // finalise: state, variance component, correlation times and information (measured and
@@ -200,7 +213,8 @@ void finalise_step1(Step1Solve& s, Step1Result& out) {
   out.state = s.x;
   out.rotation_sigma_scale = s.options.rotation_sigma_scale;
   // How the residuals' correlation in time inflates each sigma (residual_correlation.hpp).
-  out.correlation_time = rotation_score_correlation_times(out.intervals.rotation, s.x, s.options.loss_scale);
+  out.correlation_time = rotation_score_correlation_times(out.intervals.rotation, s.x, s.options.loss_scale,
+                                                          s.options.estimate_clock_drift);
   out.information = step1_information(s, out.intervals);
   // The predicted rotations stand in for the measured ones (swapped back after: no copy of the
   // whole interval set).

@@ -19,7 +19,7 @@ using Eigen::Vector3d;
 std::vector<GlobalBlock> step2_global_blocks(Step2Solve& s) {
   const SolverOptions& options = s.options;
   std::vector<GlobalBlock> global;
-  if (options.joint_refinement) global = step1_global_blocks(s.q, s.bg, s.off, options);
+  if (options.joint_refinement) global = step1_global_blocks(s.q, s.bg, s.off, s.drift, options);
   if (!options.fix_translation)
     global.push_back({s.p_bc.data(), {"translation_m.x", "translation_m.y", "translation_m.z"}});
   if (!options.fix_gravity) global.push_back({s.u.data(), {"gravity.tangent_a", "gravity.tangent_b"}});
@@ -79,8 +79,8 @@ void correlation_times(const Step2Solve& s, const ScoreSeries& translation_score
       out.correlation_time[own[k]] = s.options.accel_scale_isotropic ? tau_common : t.at(own[k]);
   out.correlation_time["gravity"] = std::max({t.at("gravity.u_x"), t.at("gravity.u_y"), t.at("gravity.u_z")});
   if (s.options.joint_refinement)
-    for (const auto& [name, tau] :
-         rotation_score_correlation_times(s.consecutive.rotation, s.lin, s.options.loss_scale))
+    for (const auto& [name, tau] : rotation_score_correlation_times(s.consecutive.rotation, s.lin, s.options.loss_scale,
+                                                                    s.options.estimate_clock_drift))
       out.correlation_time[name] = tau;
 }
 

@@ -174,6 +174,7 @@ void init_parameters(Step2Solve& s, const Step2State& x0) {
   s.bg[1] = lin.gyro_bias_radps.y();
   s.bg[2] = lin.gyro_bias_radps.z();
   s.off[0] = lin.time_offset_s;
+  s.drift[0] = lin.clock_drift_ppm;
   s.u = x0.gravity_world_mps2 / s.G;
   s.log_scale[0] = std::log(x0.scale);
   s.p_bc = x0.p_imu_cam_m;

@@ -36,6 +36,7 @@ void snapshot_solution(const Step2Solve& s, Step2Solve& t) {
   std::copy(s.q, s.q + 4, t.q);
   std::copy(s.bg, s.bg + 3, t.bg);
   t.off[0] = s.off[0];
+  t.drift[0] = s.drift[0];
   t.log_scale[0] = s.log_scale[0];
   t.u = s.u;
   t.p_bc = s.p_bc;

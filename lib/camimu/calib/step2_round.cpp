@@ -118,8 +118,9 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   }
   std::vector<ceres::EvaluationCallback*> callbacks = {r->elimination.get()};
   if (joint) {
-    r->rotation = std::make_unique<RotationNormalEquations>(
-        s.rot().rotation, q, bg, off, r->costs.keep(s.robust ? make_loss(options, 3) : nullptr), options.num_threads);
+    r->rotation = std::make_unique<RotationNormalEquations>(s.rot().rotation, q, bg, off, s.drift,
+                                                            r->costs.keep(s.robust ? make_loss(options, 3) : nullptr),
+                                                            options.num_threads);
     callbacks.push_back(r->rotation.get());
   }
   r->callbacks = std::make_unique<EvaluationCallbacks>(callbacks);
@@ -132,7 +133,7 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   else
     problem.AddResidualBlock(r->costs.make<CompressedCost<kGlobalDim>>(sums16, std::vector<int>{4, 3, 3, 1, 3, 3}),
                              nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data());
-  if (joint) add_rotation_block(problem, r->costs, *r->rotation, q, bg, off, &s.q_manifold, options);
+  if (joint) add_rotation_block(problem, r->costs, *r->rotation, q, bg, off, s.drift, &s.q_manifold, options);
   problem.SetManifold(q, &s.q_manifold);
   problem.SetManifold(s.u.data(), &s.sphere);
   if (!joint || options.fix_rotation) problem.SetParameterBlockConstant(q);
@@ -218,7 +219,13 @@ bool solve_step2_round(Step2Solve& s, int round, Step2Result& out) {
   x.q_imu_cam = Quaterniond(s.q[3], s.q[0], s.q[1], s.q[2]).normalized();
   x.gyro_bias_radps = Vector3d(s.bg[0], s.bg[1], s.bg[2]);
   x.time_offset_s = s.off[0];
-  const bool moved = std::abs(x.time_offset_s - s.lin.time_offset_s) > 2e-5 ||
+  x.clock_drift_ppm = s.drift[0];
+  double max_tau_s = 0;  // a drift step moves the offset most at the span's ends
+  for (const RotationInterval& m : s.rot().rotation)
+    max_tau_s = std::max({max_tau_s, std::abs(m.tau_i_s), std::abs(m.tau_j_s)});
+  const bool moved = std::abs(x.time_offset_s - s.lin.time_offset_s) +
+                             1e-6 * std::abs(x.clock_drift_ppm - s.lin.clock_drift_ppm) * max_tau_s >
+                         2e-5 ||
                      (x.gyro_bias_radps - s.lin.gyro_bias_radps).norm() > 1e-4;
   const bool rescaled = options.estimate_noise_scale && round < 2 && rescale_translation_noise(s);
   const Vector3d& p_bc = s.p_bc;

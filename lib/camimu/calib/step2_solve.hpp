@@ -57,7 +57,7 @@ struct Step2Solve {
   std::vector<TranslationInterval> iv;  // the translation rows, over set()
 
   // Parameter blocks (q as x, y, z, w; u = g / |g|) and the velocity per pose.
-  double q[4] = {0, 0, 0, 1}, bg[3] = {0, 0, 0}, off[1] = {0}, log_scale[1] = {0};
+  double q[4] = {0, 0, 0, 1}, bg[3] = {0, 0, 0}, off[1] = {0}, drift[1] = {0}, log_scale[1] = {0};
   Eigen::Vector3d u = Eigen::Vector3d::Zero(), p_bc = Eigen::Vector3d::Zero(), ba = Eigen::Vector3d::Zero();
   Eigen::Vector3d ta = Eigen::Vector3d::Ones();  // accelerometer scale correction t_a (1 = none)
   std::vector<Eigen::Vector3d> v;

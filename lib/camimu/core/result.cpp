@@ -23,6 +23,7 @@ ParameterGroup parameter_group(const std::string& name) {
   if (g == "gravity") return ParameterGroup::gravity;
   if (g == "log_scale" || g == "scale") return ParameterGroup::scale;
   if (g == "accel_scale") return ParameterGroup::accel_scale;
+  if (g == "clock_drift_ppm") return ParameterGroup::clock_drift;
   return ParameterGroup::other;
 }
 

@@ -57,6 +57,7 @@ enum class ParameterGroup {
   gravity,
   scale,
   accel_scale,
+  clock_drift,
   other
 };
 ParameterGroup parameter_group(const std::string& name);
@@ -278,8 +279,8 @@ struct CalibrationResult {
     double step_t_s = 0, step_s = 0;
     std::string drift_mode;                                  // auto | estimate | fixed
     double drift_estimate_ppm = NAN, drift_sigma_ppm = NAN;  // of the line through the windows
-    bool drift_applied = false;
-    std::string drift_note;
+    bool drift_applied = false;  // the drift was estimated in the solve (pipeline/clock_drift.hpp)
+    std::string drift_note;      // the solver's decision, then the windows' line
     std::vector<double> curve_offsets_s, curve_correlation;
     size_t rejected_poses = 0;              // glitch poses left out (sync/pose_noise.hpp)
     std::vector<double> rejected_pose_t_s;  // their stamps, seconds after the first pose

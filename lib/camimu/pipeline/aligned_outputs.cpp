@@ -57,16 +57,14 @@ void fill_specific_force(const ImuSeries& imu, const Trajectory& trajectory, Cal
       trajectory.poses.size() < 3)
     return;
   // The glitch poses the run left out stay out: alignment.rejected_pose_t_s holds their stamps
-  // after the first pose, on poses re-stamped by an applied drift d when there is one, i.e.
-  // (1 + d) (t - t_first) to the nanosecond rounding (pipeline/clock_drift.hpp): matched within
-  // 1 us, far below any pose period and far above that rounding.
+  // after the first pose (the file's stamps; the drift is a parameter, the poses are never
+  // re-stamped), matched within 1 us, far below any pose period.
   const std::vector<double>& rejected = r.alignment.rejected_pose_t_s;
-  const double stretch = 1 + 1e-6 * r.clock_drift_ppm;
   std::vector<ImuPose> poses;
   poses.reserve(trajectory.poses.size());
   size_t next_rejected = 0;
   for (const StampedPose& p : trajectory.poses) {
-    const double after_first_s = stretch * 1e-9 * static_cast<double>(p.t_ns - trajectory.poses.front().t_ns);
+    const double after_first_s = 1e-9 * static_cast<double>(p.t_ns - trajectory.poses.front().t_ns);
     while (next_rejected < rejected.size() && rejected[next_rejected] < after_first_s - 1e-6) ++next_rejected;
     if (next_rejected < rejected.size() && std::abs(rejected[next_rejected] - after_first_s) <= 1e-6) continue;
     poses.push_back(imu_pose(p, r));

@@ -30,6 +30,7 @@
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/lie/so3.hpp"
 #include "camimu/pipeline/aligned_outputs.hpp"
+#include "camimu/calib/clock_drift_hold.hpp"
 #include "camimu/pipeline/clock_drift.hpp"
 #include "camimu/pipeline/readings.hpp"
 #include "camimu/sync/pose_noise.hpp"
@@ -174,8 +175,7 @@ struct Pass {
   Step1Result s1;
   std::optional<Step2Result> s2;
   Step1State final1;
-  HoldSpec hold;                         // the unobservable directions found (only when the config holds none yet)
-  std::optional<double> drift_to_apply;  // pipeline/clock_drift.hpp
+  HoldSpec hold;  // the unobservable directions found (only when the config holds none yet)
   const IntervalSet& final_intervals() const { return s2 ? s2->intervals : s1.intervals; }
 };
 
@@ -262,6 +262,8 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   // Step 1.
   auto t0 = Clock::now();
   SolverOptions step1_options = config.solver;
+  set_clock_drift_options(imu.samples, poses, p.coarse_offset_s, config, step1_options);
+  r.time_reference_s = 1e-9 * static_cast<double>(step1_options.time_reference_ns) - r.clock_offset_s;
   step1_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
   step1_options.time_offset_scan_max_half_width_s = r.alignment.search_window_s;
   step1_options.time_offset_scan_min_half_width_s = r.alignment.peak_half_width_s;
@@ -273,6 +275,11 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   r.alignment.scan_half_width_s = s1.offset_scan.half_width_s;
   r.alignment.scan_step_s = s1.offset_scan.step_s;
   r.solver.stage_times_s.emplace_back("step1", seconds_since(t0));
+  // The offset over windows, then whether the drift stays estimated (pipeline/clock_drift.hpp).
+  t0 = Clock::now();
+  fit_clock_drift(imu.samples, poses, s1.intervals, s1.state, step1_sigma(s1, "time_offset_s"), config, r);
+  const bool drift_estimated = decide_clock_drift(config, s1, r);
+  r.solver.stage_times_s.emplace_back("drift", seconds_since(t0));
   for (const auto& w : s1.warnings) r.warnings.push_back(w);
   r.solver.iterations = s1.summary.iterations;
   r.solver.relinearisations = s1.summary.relinearisations;
@@ -284,6 +291,8 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   if (config.estimate_full) {
     t0 = Clock::now();
     SolverOptions step2_options = config.solver;
+    step2_options.time_reference_ns = step1_options.time_reference_ns;
+    step2_options.estimate_clock_drift = drift_estimated;
     step2_options.pose_position_noise_estimate = r.alignment.pose_position_noise;
     step2_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
     s2 = solve_step2(imu.samples, poses, s1, step2_options);
@@ -334,6 +343,7 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   r.q_imu_cam = final1.q_imu_cam;
   r.gyro_bias_radps = final1.gyro_bias_radps;
   r.time_offset_s = final1.time_offset_s;
+  r.clock_drift_ppm = final1.clock_drift_ppm;
 }
 
 // Residual statistics, rate series, uncertainty and observability; finds the directions to hold.
@@ -426,9 +436,6 @@ Pass run_pass(const ImuSeries& imu, const Trajectory& trajectory, const Calibrat
   align_inputs(imu, trajectory, config, p);
   solve_steps(imu, config, p);
   analyse(imu, config, p);
-  const auto t0 = Clock::now();
-  p.drift_to_apply = fit_clock_drift(imu.samples, p.poses, p.final_intervals(), p.final1, config, p.r);
-  p.r.solver.stage_times_s.emplace_back("drift", seconds_since(t0));
   return p;
 }
 
@@ -467,6 +474,9 @@ CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
     offset_held = offset_held || (p.name == "time_offset_s" && p.verdict == Verdict::unobservable);
   hold.time_offset_s = config.solver.initial_time_offset_s.value_or(offset_held ? 0.0 : s1.initial.time_offset_s);
   if (offset_held) held.solver.initial_time_offset_s = hold.time_offset_s;
+  // A drift this pass could not determine (time_offset.drift: estimate) is held at 0 there.
+  for (const auto& p : r.observability.parameters)
+    if (p.name == "clock_drift_ppm" && p.verdict == Verdict::unobservable) held.clock_drift = "fixed";
   hold.p_imu_cam_m = config.solver.initial_p_imu_cam_m.value_or(Eigen::Vector3d::Zero());
   hold.accel_bias_mps2 = config.solver.initial_accel_bias_mps2.value_or(Eigen::Vector3d::Zero());
   // A held rotation direction (single-axis symmetry) starts where it is held: step 1's own
@@ -755,26 +765,6 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     config.solver.accel_bias_prior_sigma_mps2 =
         config.observability.held_prior_sigma.accel_bias_mps2.value_or(kAccelBiasPriorSigmaMps2);
   Pass p = run_pass_or_name_the_reading(imu, trajectory, config);
-  if (p.drift_to_apply) {  // calibrate again on poses re-stamped by the drift (pipeline/clock_drift.hpp)
-    const double drift = *p.drift_to_apply, t_ref_s = p.r.time_reference_s;
-    CalibrateConfig restamped = config;
-    restamped.applied_clock_drift = std::make_pair(drift, t_ref_s);
-    CalibrationResult r = calibrate_data(imu, restamp_for_drift(trajectory, drift, t_ref_s), restamped);
-    r.clock_drift_ppm = 1e6 * drift;
-    r.sigma.clock_drift_ppm = p.r.alignment.drift_sigma_ppm;
-    r.time_reference_s = t_ref_s;
-    auto& a = r.alignment;
-    a.windows = p.r.alignment.windows;  // as measured before the correction: they show the line
-    a.step_found = p.r.alignment.step_found;
-    a.step_t_s = p.r.alignment.step_t_s;
-    a.step_s = p.r.alignment.step_s;
-    a.drift_estimate_ppm = p.r.alignment.drift_estimate_ppm;
-    a.drift_sigma_ppm = p.r.alignment.drift_sigma_ppm;
-    a.drift_applied = true;
-    a.drift_note = p.r.alignment.drift_note + "; applied: the poses were re-stamped about time_reference_s";
-    r.solver.time_s = seconds_since(t_all);
-    return r;
-  }
   auto finish = [&](CalibrationResult r) {
     r.imu_intrinsics.mode = config.imu_intrinsics;
     const std::string& note = r.imu_intrinsics.note;

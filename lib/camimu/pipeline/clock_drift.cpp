@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "camimu/analysis/observability.hpp"
+#include "camimu/calib/clock_drift_hold.hpp"
 #include "camimu/calib/offset_windows.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/robust_stats.hpp"
@@ -18,32 +20,90 @@ std::string fmt(double v, int precision = 3) {
   return s.str();
 }
 
+// Half the span of the intervals' camera stamps.
+double half_span_s(const IntervalSet& set) {
+  double m = 0;
+  for (const RotationInterval& r : set.rotation) m = std::max({m, std::abs(r.tau_i_s), std::abs(r.tau_j_s)});
+  return m;
+}
+
 }  // namespace
 
-std::optional<double> fit_clock_drift(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                                      const IntervalSet& intervals, const Step1State& state,
-                                      const CalibrateConfig& config, CalibrationResult& r) {
+void set_clock_drift_options(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                             double coarse_offset_s, const CalibrateConfig& config, SolverOptions& options) {
+  options.estimate_clock_drift = config.clock_drift != "fixed";
+  options.initial_clock_drift_ppm = 0.0;
+  if (poses.empty() || imu.empty()) return;
+  const int64_t off_ns = static_cast<int64_t>(std::llround(coarse_offset_s * 1e9));
+  const int64_t first = std::max(poses.front().t_ns, imu.front().t_ns - off_ns);
+  const int64_t last = std::min(poses.back().t_ns, imu.back().t_ns - off_ns);
+  options.time_reference_ns =
+      first < last ? first + (last - first) / 2 : poses.front().t_ns + (poses.back().t_ns - poses.front().t_ns) / 2;
+}
+
+bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, CalibrationResult& r) {
   auto& a = r.alignment;
   a.drift_mode = config.clock_drift;
-  if (intervals.pose_i.empty() || imu.size() < 3) return std::nullopt;
+  a.drift_applied = false;
+  const std::string windows =
+      std::isfinite(a.drift_estimate_ppm)
+          ? "; the windows give " + fmt(a.drift_estimate_ppm) + " +- " + fmt(a.drift_sigma_ppm) + " ppm"
+          : "; too few windows along the recording to fit a line";
+  if (config.clock_drift == "fixed") {
+    a.drift_note = "held at 0 (time_offset.drift: fixed)" + windows;
+    return false;
+  }
+  const double drift = s1.state.clock_drift_ppm, sigma = step1_sigma(s1, "clock_drift_ppm");
+  const double offset_sigma_s = step1_sigma(s1, "time_offset_s");
+  const double effect_s = 1e-6 * std::abs(drift) * half_span_s(s1.intervals);
+  const std::string estimate =
+      "step 1 gives " + fmt(drift) + " +- " + (sigma > 0 ? fmt(sigma) : std::string("(not determined)")) + " ppm";
+  if (config.clock_drift == "estimate") {
+    a.drift_applied = true;
+    a.drift_note = estimate + "; estimated (time_offset.drift: estimate)" + windows;
+    return true;
+  }
+  // auto: the observability rule (1-sigma within 10 resolutions), 3 sigma, and an effect at the
+  // span's ends beyond the offset's own sigma.
+  std::string why;
+  if (a.step_found) why = "held at 0: the windows along the recording show a step, which no drift describes";
+  else if (!(sigma > 0) || sigma > 10 * parameter_resolution("clock_drift_ppm"))
+    why = "held at 0: not determined by this recording (1-sigma above " +
+          fmt(10 * parameter_resolution("clock_drift_ppm")) + " ppm)";
+  else if (std::abs(drift) <= 3 * sigma) why = "held at 0: within 3 sigma of 0";
+  else if (effect_s <= offset_sigma_s)
+    why = "held at 0: it moves the offset by " + fmt(1e3 * effect_s) + " ms at the span's ends, less than its sigma " +
+          fmt(1e3 * offset_sigma_s) + " ms";
+  if (why.empty()) {
+    a.drift_applied = true;
+    a.drift_note = estimate + "; estimated" + windows;
+    log::info("clock drift: " + a.drift_note);
+    return true;
+  }
+  hold_clock_drift_at_zero(s1);
+  a.drift_note = estimate + "; " + why + windows;
+  log::info("clock drift: " + a.drift_note);
+  return false;
+}
+
+void fit_clock_drift(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                     const IntervalSet& intervals, const Step1State& state, double offset_sigma_s,
+                     const CalibrateConfig& config, CalibrationResult& r) {
+  auto& a = r.alignment;
+  if (intervals.pose_i.empty() || imu.size() < 3) return;
   const double clock_s = r.clock_offset_s;
-  // The reference: the middle of the calibrated span, or the one the applied drift used.
   const double first_s = 1e-9 * static_cast<double>(poses[intervals.pose_i.front()].t_ns);
   const double last_s = 1e-9 * static_cast<double>(poses[intervals.pose_j.back()].t_ns);
-  const double t_ref_s =
-      config.applied_clock_drift ? config.applied_clock_drift->second + clock_s : 0.5 * (first_s + last_s);
-  r.time_reference_s = t_ref_s - clock_s;
+  const double t_ref_s = r.time_reference_s + clock_s;
   const OffsetScanOptions so =
       offset_scan_options(config.solver, 1e-9 * static_cast<double>(median_imu_period_ns(imu)));
+  // The windows measure the offset itself (a constant per window), drift or not.
   const std::vector<OffsetWindow> windows = fit_offset_windows(
       imu, poses, intervals.pose_i, intervals.pose_j, state.q_imu_cam, state.gyro_bias_radps, state.time_offset_s, so);
   a.windows.clear();
   for (const OffsetWindow& w : windows) a.windows.push_back({w.t_s - clock_s, w.offset_s, w.sigma_s});
   const OffsetLine line = fit_offset_line(windows, t_ref_s);
-  if (!line.valid) {
-    a.drift_note = "too few windows along the recording to fit a drift (" + std::to_string(windows.size()) + ")";
-    return std::nullopt;
-  }
+  if (!line.valid) return;
   a.drift_estimate_ppm = 1e6 * line.drift;
   a.drift_sigma_ppm = 1e6 * line.drift_sigma;
   a.step_found = line.step_found;
@@ -56,44 +116,12 @@ std::optional<double> fit_clock_drift(const std::vector<ImuSample>& imu, const s
         " s after the first pose; windows along the recording, F = " + fmt(line.step_f) + " against " +
         fmt(line.step_f_critical) + "): dropped frames or a clock reset? time_alignment.windows lists the offsets");
   }
-  if (config.applied_clock_drift) return std::nullopt;  // this pass is on re-stamped poses
-  const double half_span_s = 0.5 * (last_s - first_s);
-  const double effect_s = std::abs(line.drift) * half_span_s;
-  const double offset_sigma_s = r.sigma.time_offset_s.value_or(0.0);
-  const bool significant = line.significant;
-  const bool matters = effect_s > offset_sigma_s;
-  std::string why;
-  if (config.clock_drift == "fixed") {
-    why = "held at 0 (time_offset.drift: fixed)";
-  } else if (config.clock_drift == "auto" && line.step_found) {
-    why = "held at 0: a step breaks the line";
-  } else if (config.clock_drift == "auto" && !significant) {
-    why = std::abs(line.drift) > line.significance_limit * line.drift_sigma
-              ? "held at 0: not significant without one of the windows"
-              : "held at 0: within " + fmt(line.significance_limit) + " sigma of 0" +
-                    (line.widened ? " (Student's t, the sigma widened by the windows' scatter)" : "");
-  } else if (config.clock_drift == "auto" && !matters) {
-    why = "held at 0: it moves the offset by " + fmt(1e3 * effect_s) + " ms at the span's ends, less than its sigma " +
-          fmt(1e3 * offset_sigma_s) + " ms";
-  }
-  a.drift_note = "windows give " + fmt(a.drift_estimate_ppm) + " +- " + fmt(a.drift_sigma_ppm) + " ppm; " +
-                 (why.empty() ? std::string("estimated") : why);
-  log::info("clock drift: " + a.drift_note);
-  if (config.clock_drift == "fixed" && significant && matters)
+  const double effect_s = std::abs(line.drift) * 0.5 * (last_s - first_s);
+  if (config.clock_drift == "fixed" && line.significant && effect_s > offset_sigma_s)
     r.warnings.push_back("the windows along the recording give a clock drift of " + fmt(a.drift_estimate_ppm) + " +- " +
                          fmt(a.drift_sigma_ppm) +
-                         " ppm, held at 0 (time_offset.drift: fixed): time_offset_s is off by " + "about " +
+                         " ppm, held at 0 (time_offset.drift: fixed): time_offset_s is off by about " +
                          fmt(1e3 * effect_s) + " ms at the ends of the recording; --clock-drift auto estimates it");
-  if (!why.empty() || !config.diagnose_readings) return std::nullopt;
-  return line.drift;
-}
-
-Trajectory restamp_for_drift(const Trajectory& trajectory, double drift, double time_reference_s) {
-  Trajectory out = trajectory;
-  const int64_t t_ref_ns = static_cast<int64_t>(std::llround(time_reference_s * 1e9));
-  for (auto& p : out.poses)
-    p.t_ns += static_cast<int64_t>(std::llround(drift * static_cast<double>(p.t_ns - t_ref_ns)));
-  return out;
 }
 
 }  // namespace camimu

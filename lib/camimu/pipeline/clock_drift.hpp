@@ -1,15 +1,15 @@
-// The clock drift stage (issue 28): the offset over windows along the recording at the solution,
-// the line through them, and whether to apply that drift by re-stamping the poses and calibrating
-// again (docs/time_alignment.md, "Clocks that drift").
+// The clock drift (issue 28; docs/time_alignment.md, "Clocks that drift").
 //
 // Time model: t_imu = t_cam + clock_offset_s + time_offset_s + clock_drift_ppm 1e-6
-// (t_cam - time_reference_s), time_reference_s the middle of the calibrated span (a camera stamp
-// on the trajectory file's clock). A drift is applied as re-stamped poses
-//   t_cam' = t_cam + drift (t_cam - time_reference_s),
-// on which the usual constant-offset calibration then estimates time_offset_s at the reference.
-// Modes: fixed holds it at 0 (windows still reported); estimate applies the line's drift; auto
-// applies it when the windows determine it (|drift| > 3 sigma) and it matters (its shift at the
-// span's ends exceeds the time offset's sigma), and no step breaks the line.
+// (t_cam - time_reference_s), time_reference_s the middle of the poses' overlap with the IMU (a
+// camera stamp on the trajectory file's clock). The drift is a parameter of step 1 and of the
+// joint step 2 (calib/rotation_residual.hpp). Modes: fixed holds it at 0; estimate estimates it;
+// auto estimates it in step 1 and keeps it where it is determined (1-sigma at most 10
+// resolutions, analysis/observability), significant (beyond 3 sigma) and matters (its shift at
+// the span's ends exceeds the time offset's sigma); otherwise step 1's solution is taken with
+// the drift held at 0 (calib/clock_drift_hold.hpp) and step 2 holds it.
+// After the solve the offset is also fitted over windows along the recording, for the report,
+// for a step in the offset (a warning) and for the warning when a held drift shows in them.
 #pragma once
 #include <optional>
 #include <string>
@@ -21,14 +21,20 @@
 
 namespace camimu {
 
-// Fits the windows and the line at `state` on `poses` (on the IMU's clock base, shifted by
-// r.clock_offset_s) and fills r.alignment's windows and drift fields, r.time_reference_s and, for
-// a step, a warning. Returns the drift (dimensionless) to apply, or nullopt.
-std::optional<double> fit_clock_drift(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                                      const IntervalSet& intervals, const Step1State& state,
-                                      const CalibrateConfig& config, CalibrationResult& r);
+// The solver options for the drift: time_reference_ns (the middle of the overlap of `poses`, on
+// the IMU's clock base, with the IMU at the coarse offset) and whether step 1 estimates it.
+void set_clock_drift_options(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                             double coarse_offset_s, const CalibrateConfig& config, SolverOptions& options);
 
-// The trajectory re-stamped by a drift about the reference stamp (the file's clock).
-Trajectory restamp_for_drift(const Trajectory& trajectory, double drift, double time_reference_s);
+// After step 1 and fit_clock_drift: keeps the drift (true: step 2 estimates it too) or holds it at
+// 0 in s1 (auto, header; also when the windows show a step); notes the decision in r.alignment.
+bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, CalibrationResult& r);
+
+// Fits the windows and the line at step 1's `state` on `poses` (on the IMU's clock base, shifted
+// by r.clock_offset_s) about r.time_reference_s and fills r.alignment's windows and line fields;
+// warns of a step, and under `fixed` of a drift the windows show beyond the offset's sigma.
+void fit_clock_drift(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                     const IntervalSet& intervals, const Step1State& state, double offset_sigma_s,
+                     const CalibrateConfig& config, CalibrationResult& r);
 
 }  // namespace camimu

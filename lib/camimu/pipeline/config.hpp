@@ -48,9 +48,6 @@ struct CalibrateConfig {
   // time_offset.drift (--clock-drift): auto estimates the drift when the windows determine it and
   // it matters, estimate always, fixed never (held at 0).
   std::string clock_drift = "auto";
-  // Set by the pipeline for the pass on re-stamped poses (not a config key): the drift applied
-  // and its reference stamp (seconds, the trajectory file's clock).
-  std::optional<std::pair<double, double>> applied_clock_drift;
   // imu.intrinsics / --imu-intrinsics: none | scale | auto (the default: estimate the per-axis
   // accelerometer scale where the motion determines it, hold the rest at identity).
   std::string imu_intrinsics = "auto";

@@ -336,8 +336,9 @@ void emit_time_alignment(YAML::Emitter& e, const CalibrationResult& r) {
   if (std::isfinite(a.drift_estimate_ppm))
     e << a.drift_estimate_ppm << YAML::Key << "sigma_ppm" << YAML::Value << a.drift_sigma_ppm;
   else e << YAML::Null << YAML::Key << "sigma_ppm" << YAML::Value << YAML::Null;
-  e << YAML::Key << "applied" << YAML::Value << a.drift_applied << YAML::Key << "note" << YAML::Value << a.drift_note
-    << YAML::EndMap;
+  e << YAML::Key << "applied" << YAML::Value << a.drift_applied
+    << YAML::Comment("true: clock_drift_ppm was estimated in step 1 and the joint solve; false: held at 0") << YAML::Key
+    << "note" << YAML::Value << a.drift_note << YAML::EndMap;
   e << YAML::Key << "windows"
     << YAML::Comment(
            "time offset over windows along the recording (t_s: middle camera stamp; before any drift correction)")

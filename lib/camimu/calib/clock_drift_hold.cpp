@@ -1,0 +1,96 @@
+#include "camimu/calib/clock_drift_hold.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "camimu/lie/so3.hpp"
+
+namespace camimu {
+namespace {
+
+constexpr const char* kDrift = "clock_drift_ppm";
+
+Eigen::Index index_of(const Information& info, const std::string& name) {
+  const auto it = std::find(info.names.begin(), info.names.end(), name);
+  return it == info.names.end() ? -1 : static_cast<Eigen::Index>(it - info.names.begin());
+}
+
+// `info` without the row and column k.
+void drop(Information& info, Eigen::Index k) {
+  if (k < 0) return;
+  const Eigen::Index n = static_cast<Eigen::Index>(info.names.size());
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (i != k) keep.push_back(i);
+  Eigen::MatrixXd H(keep.size(), keep.size());
+  Eigen::VectorXd g(keep.size());
+  std::vector<std::string> names;
+  for (size_t a = 0; a < keep.size(); ++a) {
+    names.push_back(info.names[static_cast<size_t>(keep[a])]);
+    if (info.gradient.size() == n) g(static_cast<Eigen::Index>(a)) = info.gradient(keep[a]);
+    for (size_t b = 0; b < keep.size(); ++b)
+      H(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = info.H(keep[a], keep[b]);
+  }
+  info.H = H;
+  if (info.gradient.size() == n) info.gradient = g;
+  info.names = names;
+  info.num_parameters = std::max(0, info.num_parameters - 1);
+}
+
+}  // namespace
+
+double step1_sigma(const Step1Result& s1, const std::string& name) {
+  const Information& info = s1.information;
+  const Eigen::Index k = index_of(info, name);
+  if (k < 0) return 0;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(info.H);
+  const double lam_max = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+  double var = 0;
+  for (Eigen::Index i = 0; i < info.H.rows(); ++i) {
+    const double lam = eig.eigenvalues()(i), v = eig.eigenvectors()(k, i);
+    if (lam <= 1e-12 * lam_max) {
+      if (std::abs(v) > 1e-6) return 0;  // the drift lies along a singular direction
+      continue;
+    }
+    var += v * v / lam;
+  }
+  const auto tau = s1.correlation_time.find(name);
+  const double inflate = tau == s1.correlation_time.end() ? 1.0 : std::max(1.0, tau->second);
+  return std::sqrt(var * inflate);
+}
+
+void hold_clock_drift_at_zero(Step1Result& s1) {
+  Information& info = s1.information;
+  const Eigen::Index k = index_of(info, kDrift);
+  if (k < 0) return;
+  const Eigen::Index n = info.H.rows();
+  std::vector<Eigen::Index> o;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (i != k) o.push_back(i);
+  Eigen::MatrixXd H_oo(o.size(), o.size());
+  Eigen::VectorXd H_ok(o.size());
+  for (size_t a = 0; a < o.size(); ++a) {
+    H_ok(static_cast<Eigen::Index>(a)) = info.H(o[a], k);
+    for (size_t b = 0; b < o.size(); ++b)
+      H_oo(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = info.H(o[a], o[b]);
+  }
+  // Delta_o = H_oo^-1 H_o,kappa kappa^ (header); a pseudo-inverse where H_oo is singular.
+  const Eigen::VectorXd d = H_oo.completeOrthogonalDecomposition().solve(H_ok * s1.state.clock_drift_ppm);
+  Eigen::Vector3d dphi = Eigen::Vector3d::Zero();
+  for (size_t a = 0; a < o.size(); ++a) {
+    const std::string& name = info.names[static_cast<size_t>(o[a])];
+    const double v = d(static_cast<Eigen::Index>(a));
+    const int axis = name.back() - 'x';
+    if (name.rfind("rotation.", 0) == 0) dphi(axis) = v;
+    else if (name.rfind("gyro_bias.", 0) == 0) s1.state.gyro_bias_radps(axis) += v;
+    else if (name == "time_offset_s") s1.state.time_offset_s += v;
+  }
+  s1.state.q_imu_cam = (s1.state.q_imu_cam * Eigen::Quaterniond(lie::exp(dphi))).normalized();
+  s1.state.clock_drift_ppm = 0;
+  drop(info, k);
+  drop(s1.predicted_information, index_of(s1.predicted_information, kDrift));
+  s1.correlation_time.erase(kDrift);
+}
+
+}  // namespace camimu
