@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "camimu/core/log.hpp"
 #include "camimu/pipeline/batch.hpp"
 #include "camimu/sim/simulate.hpp"
@@ -24,10 +26,10 @@ std::string read_bytes(const fs::path& p) {
   return ss.str();
 }
 
-void simulate_to(const std::string& preset, uint64_t seed, const fs::path& dir) {
+void simulate_to(const std::string& preset, uint64_t seed, const fs::path& dir, double duration_s = 30.0) {
   sim::SimConfig c = sim::preset(preset);
   c.seed = seed;
-  c.duration_s = 30.0;
+  c.duration_s = duration_s;
   sim::write_dataset(sim::simulate(c), c, dir.string());
 }
 
@@ -80,6 +82,44 @@ TEST(BatchSim, StatusesExitCodesAndByteIdenticalReruns) {
       EXPECT_EQ(fa, read_bytes(root / "out_b" / job / file)) << job << "/" << file << " differs between runs";
     }
   EXPECT_EQ(b.exit_code, 3);
+}
+
+// Two workers, three jobs that each warn: every job's warnings reach stderr. 10 s of the `full`
+// simulation, seeds 1-3, give step 2's misfit warning (ratios 5.5-5.9 against a bound of 5.4,
+// pipeline/calibrate.cpp), whose readings diagnosis runs quieted trial solves
+// (pipeline/readings.cpp). With a process-wide log level those trials silenced the other job's
+// warnings, and two interleaved save/restores left the level at error: `batch --jobs 2` printed
+// none of the three (`--jobs 1` all three). Each warning is looked up in the job's
+// calibration.yaml, so the test does not depend on which warnings these simulations give.
+TEST(BatchSim, EveryJobsWarningsReachStderrWithTwoWorkers) {
+  const log::Scoped level(log::Level::warn);
+  const fs::path root = test::make_temp_dir("batch_sim_warnings");
+  std::string manifest =
+      "defaults:\n"
+      "  imu: {gyro_noise_density_radps_sqrthz: 1.6968e-4, accel_noise_density_mps2_sqrthz: 2.0e-3}\n"
+      "jobs:\n";
+  const std::vector<std::string> jobs = {"w1", "w2", "w3"};
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    simulate_to("full", k + 1, root / jobs[k], 10.0);
+    manifest +=
+        "  - {name: " + jobs[k] + ", imu: " + jobs[k] + "/imu.csv, trajectory: " + jobs[k] + "/trajectory.tum}\n";
+  }
+  std::ofstream(root / "manifest.yaml") << manifest;
+  BatchOptions o;
+  o.output_dir = (root / "out").string();
+  o.threads = 2;
+  testing::internal::CaptureStderr();
+  const BatchResult result = run_batch(load_batch_manifest((root / "manifest.yaml").string()), o);
+  const std::string err = testing::internal::GetCapturedStderr();
+  ASSERT_EQ(result.outcomes.size(), jobs.size());
+  for (const std::string& job : jobs) {
+    const YAML::Node warnings = YAML::LoadFile((root / "out" / job / "calibration.yaml").string())["warnings"];
+    ASSERT_TRUE(warnings && warnings.size() > 0) << job << " gave no warning: the test needs one per job";
+    for (const YAML::Node& w : warnings) {
+      const std::string line = "camimu: warning: [" + job + "] " + w.as<std::string>();
+      EXPECT_NE(err.find(line), std::string::npos) << "missing on stderr: " << line << "\nstderr:\n" << err;
+    }
+  }
 }
 
 }  // namespace

@@ -8,9 +8,11 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
 #include "camimu/core/parallel.hpp"
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/core/sha256.hpp"
@@ -66,6 +68,29 @@ TEST(Parallel, FirstChunksExceptionIsRethrownAfterAllJoin) {
     EXPECT_STREQ(e.what(), "chunk 1");  // the first chunk's error, in chunk order
   }
   EXPECT_EQ(finished.load(), 2);  // chunks 0 and 2 ran to the end
+}
+
+// The log level is the thread's: a quiet scope on one thread leaves another thread's warnings on
+// stderr, and the chunks parallel_chunks runs for the quiet thread stay quiet. (The threads run
+// one after the other, joined before the next: no timing.)
+TEST(Log, LevelIsPerThreadAndWorkHandedOnKeepsIt) {
+  const log::Scoped warn(log::Level::warn);
+  testing::internal::CaptureStderr();
+  {
+    const log::Scoped quiet(log::Level::quiet);
+    std::thread other([] { log::warn("other thread"); });
+    other.join();
+    parallel_chunks(4, 4, [](size_t c, size_t, size_t) { log::warn("chunk " + std::to_string(c)); });
+    log::warn("quiet thread");
+  }
+  parallel_chunks(2, 2, [](size_t c, size_t, size_t) { log::warn("loud chunk " + std::to_string(c)); });
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("camimu: warning: other thread"), std::string::npos) << err;
+  EXPECT_EQ(err.find("warning: chunk "), std::string::npos) << err;
+  EXPECT_EQ(err.find("quiet thread"), std::string::npos) << err;
+  EXPECT_NE(err.find("loud chunk 0"), std::string::npos) << err;
+  EXPECT_NE(err.find("loud chunk 1"), std::string::npos) << err;
+  EXPECT_EQ(log::level(), log::Level::warn);
 }
 
 TEST(Errors, InputErrorFormat) {

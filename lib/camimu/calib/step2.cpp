@@ -10,6 +10,7 @@
 #include "camimu/calib/step2_intrinsics.hpp"
 #include "camimu/calib/step2_solve.hpp"
 #include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
 #include "camimu/core/parallel.hpp"
 
 namespace camimu {
@@ -144,8 +145,8 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   // s.consecutive moves into the result only after the join.
   Step2Solve x0(imu, poses, step1, s.options);
   snapshot_solution(s, x0);
-  std::future<std::vector<NeighbourLength>> neighbours =
-      std::async(std::launch::async, [&] { return check_neighbour_lengths(x0, s.consecutive, out.interval); });
+  std::future<std::vector<NeighbourLength>> neighbours = std::async(
+      std::launch::async, log::carry([&] { return check_neighbour_lengths(x0, s.consecutive, out.interval); }));
   finalise_step2(s, out);
   out.interval.neighbours = neighbours.get();
   out.intervals = std::move(s.consecutive);

@@ -1,13 +1,12 @@
 #include "camimu/core/log.hpp"
 
-#include <atomic>
 #include <cstdio>
 #include <mutex>
 
 namespace camimu::log {
 namespace {
-std::atomic<int> g_level{static_cast<int>(Level::warn)};
-std::mutex g_mutex;
+thread_local Level t_level = Level::warn;
+std::mutex g_mutex;  // one message at a time on stderr
 const char* prefix(Level l) {
   switch (l) {
     case Level::debug: return "debug: ";
@@ -19,11 +18,11 @@ const char* prefix(Level l) {
 }
 }  // namespace
 
-void set_level(Level l) { g_level = static_cast<int>(l); }
-Level level() { return static_cast<Level>(g_level.load()); }
+void set_level(Level l) { t_level = l; }
+Level level() { return t_level; }
 
 void write(Level l, const std::string& message) {
-  if (static_cast<int>(l) < g_level.load()) return;
+  if (static_cast<int>(l) < static_cast<int>(t_level)) return;
   std::lock_guard<std::mutex> lock(g_mutex);
   std::fprintf(stderr, "camimu: %s%s\n", prefix(l), message.c_str());
 }

@@ -203,7 +203,7 @@ void parse_lines_two_threads(std::string_view text, size_t cut, const ParseConte
   };
   std::thread worker;
   try {
-    worker = std::thread(parse_second);
+    worker = std::thread(log::carry(parse_second));
   } catch (const std::system_error&) {
     LineState state;
     samples.reserve(LineCursor(text).count_lines());

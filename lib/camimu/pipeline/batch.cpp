@@ -126,7 +126,7 @@ BatchResult run_batch(const BatchManifest& manifest, const BatchOptions& options
     worker();
   } else {
     std::vector<std::thread> pool;
-    for (size_t t = 0; t < n_threads; ++t) pool.emplace_back(worker);
+    for (size_t t = 0; t < n_threads; ++t) pool.emplace_back(log::carry(worker));  // at the caller's level
     for (auto& t : pool) t.join();
   }
 

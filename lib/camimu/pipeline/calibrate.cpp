@@ -837,7 +837,7 @@ CalibrationResult calibrate(const CalibrateConfig& config) {
     return std::make_pair(imu, same_file ? imu : sha256_file(config.trajectory_path));
   };
   std::future<std::pair<std::string, std::string>> hashes =
-      std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, hash_inputs);
+      std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, log::carry(hash_inputs));
   const ImuSeries imu = read_imu_input(config);
   const Trajectory traj = read_trajectory_input(config);
   const double t_read = seconds_since(t0);

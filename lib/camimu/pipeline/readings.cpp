@@ -375,11 +375,9 @@ void position_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPo
   const int64_t end_ns = poses.front().t_ns + static_cast<int64_t>(kPositionFitSpan_s * 1e9);
   for (const StampedPose& p : poses)
     if (p.t_ns <= end_ns) traj.poses.push_back(p);
-  struct QuietLog {  // the trial calibrations' warnings are not the user's
-    log::Level saved = log::level();
-    QuietLog() { log::set_level(log::Level::error); }
-    ~QuietLog() { log::set_level(saved); }
-  } quiet;
+  // The trial calibration's warnings are not the user's: this thread (and the threads it hands
+  // work to, log::carry) log errors only while it runs; other threads keep their level.
+  const log::Scoped quiet(log::Level::error);
   try {
     const CalibrationResult r = calibrate_data(series, traj, c);
     if (r.position_residuals && std::isfinite(r.position_residuals->after.rms))
