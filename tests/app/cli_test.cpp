@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include <yaml-cpp/yaml.h>
+
 #include "support/paths.hpp"
 #include "support/sim_helpers.hpp"
 
@@ -101,6 +103,31 @@ TEST(Cli, VerbosePrintsStageTimes) {
   const CliRun quiet = camimu("calibrate --config data/calibrate.yaml -o " + sh_quote(dir + "/q"));
   ASSERT_EQ(quiet.code, 0) << quiet.err;
   EXPECT_FALSE(contains(quiet.err, "stage times")) << quiet.err;
+}
+
+// Input files named 2024 and 1e3 (the bundled sample copied): their paths are strings in
+// calibration.yaml (quoted, so yaml.safe_load and yaml-cpp read "2024") and in calibration.json.
+TEST(Cli, NumericLookingInputPathsStayStrings) {
+  const std::string dir = test::make_temp_dir("cli_numeric_paths");
+  fs::copy_file(test::data_dir() + "/imu0.csv", dir + "/2024");
+  fs::copy_file(test::data_dir() + "/cam0_vio_openvins.tum", dir + "/1e3");
+  const int code = test::run_command("cd " + sh_quote(dir) + " && " + sh_quote(test::camimu_binary()) +
+                                         " calibrate --imu 2024 --trajectory 1e3 --gyro-noise-density 1.6968e-4"
+                                         " --accel-noise-density 2.0e-3 --export json -o out",
+                                     dir + "/stdout.txt", dir + "/stderr.txt");
+  ASSERT_EQ(code, 0) << test::read_text(dir + "/stderr.txt");
+  const YAML::Node inputs = YAML::LoadFile(dir + "/out/calibration.yaml")["inputs"];
+  const auto expect_string = [](const YAML::Node& node, const std::string& value) {
+    EXPECT_EQ(node.Tag(), "!") << value << " is not quoted";
+    EXPECT_EQ(node.as<std::string>(), value);
+  };
+  expect_string(inputs["imu"]["path"], "2024");
+  expect_string(inputs["trajectory"]["path"], "1e3");
+  const std::string json = test::read_text(dir + "/out/calibration.json");
+  EXPECT_TRUE(contains(json, "\"path\": \"2024\"")) << json;
+  EXPECT_TRUE(contains(json, "\"path\": \"1e3\"")) << json;
+  EXPECT_FALSE(contains(json, "\"path\": 2024")) << json;
+  EXPECT_FALSE(contains(json, "\"path\": 1e3")) << json;
 }
 
 // A still dataset cannot determine anything: exit 3.

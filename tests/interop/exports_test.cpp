@@ -25,6 +25,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/pipeline/aligned_outputs.hpp"
 #include "camimu/report/calibration_yaml.hpp"
+#include "camimu/report/document.hpp"
 #include "camimu/report/exports.hpp"
 #include "camimu/report/write_results.hpp"
 #include "support/paths.hpp"
@@ -420,7 +421,20 @@ TEST(InteropExports, Orbslam3) {
   EXPECT_NE(text.find("add this to every image"), std::string::npos);
 }
 
-// calibration.json holds exactly calibration.yaml's keys and values.
+// The type a YAML 1.2 reader gives a scalar: quoted, a string; plain, null, a flag or a number by
+// the core schema, else a string.
+Json::Type yaml_scalar_type(const YAML::Node& y) {
+  if (y.Tag() == "!") return Json::Type::string;
+  static const std::regex flag("true|True|TRUE|false|False|FALSE");
+  static const std::regex number(
+      R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?|0o[0-7]+|0x[0-9a-fA-F]+|[-+]?\.(inf|Inf|INF)|\.(nan|NaN|NAN))");
+  if (std::regex_match(y.Scalar(), flag)) return Json::Type::boolean;
+  if (std::regex_match(y.Scalar(), number)) return Json::Type::number;
+  return Json::Type::string;
+}
+
+// calibration.json holds exactly calibration.yaml's keys and values, each of the type the YAML
+// gives it.
 void expect_json_matches_yaml(const Json& j, const YAML::Node& y, const std::string& where) {
   switch (y.Type()) {
     case YAML::NodeType::Null:
@@ -439,12 +453,19 @@ void expect_json_matches_yaml(const Json& j, const YAML::Node& y, const std::str
       ASSERT_EQ(j.arr.size(), y.size()) << where;
       for (size_t i = 0; i < y.size(); ++i) expect_json_matches_yaml(j.arr[i], y[i], where + std::to_string(i) + ".");
       return;
-    case YAML::NodeType::Scalar:
-      if (j.type == Json::Type::number) EXPECT_DOUBLE_EQ(j.num, y.as<double>()) << where;
-      else if (j.type == Json::Type::boolean) EXPECT_EQ(j.b, y.as<bool>()) << where;
-      else if (j.type == Json::Type::string) EXPECT_EQ(j.str, y.as<std::string>()) << where;
-      else ADD_FAILURE() << where << " is null in JSON but '" << y.Scalar() << "' in YAML";
+    case YAML::NodeType::Scalar: {
+      const Json::Type t = yaml_scalar_type(y);
+      const bool non_finite = t == Json::Type::number && !std::isfinite(y.as<double>());
+      ASSERT_EQ(j.type, non_finite ? Json::Type::null : t) << where << " '" << y.Scalar() << "'";
+      if (t == Json::Type::number && !non_finite) {
+        EXPECT_DOUBLE_EQ(j.num, y.as<double>()) << where;
+      } else if (t == Json::Type::boolean) {
+        EXPECT_EQ(j.b, y.as<bool>()) << where;
+      } else if (t == Json::Type::string) {
+        EXPECT_EQ(j.str, y.Scalar()) << where;
+      }
       return;
+    }
   }
 }
 
@@ -473,19 +494,79 @@ TEST(InteropExports, JsonHasEveryCalibrationYamlKey) {
             1e-9);
 }
 
-TEST(InteropExports, YamlToJsonScalars) {
-  const Json j = parse_json(
-      yaml_text_to_json("a: 1\nb: -2.5e-3\nc: .inf\nd: ~\ne: true\nf: '12'\ng: text\nh: [1, x]\ni: {}\nj: []\n"));
+// Strings a YAML reader would take for numbers, flags or null (paths `2024` and `1e3`, a ROS
+// frame_id `1`) are strings in calibration.yaml (quoted) and in calibration.json; numbers and
+// flags stay numbers and flags, echoed options included.
+TEST(InteropExports, NumericLookingStringsAreStringsInBothFiles) {
+  CalibrationResult r = make_result();
+  r.imu.path = "2024";
+  r.trajectory.path = "1e3";
+  r.trajectory.topic.topic = "/pose";
+  r.trajectory.topic.frame_id = "1";
+  r.trajectory.topic.child_frame_id = "true";
+  r.imu.format = "null";
+  r.options["loss"] = "yes";
+  r.options["loss_scale"] = 3.0;
+  r.options["joint_refinement"] = true;
+  const YAML::Node y = YAML::Load(calibration_yaml(r));
+  const Json j = parse_json(only_file(r, "json", "calibration.json"));
+  expect_json_matches_yaml(j, y, "");
+  const auto expect_string = [&](const YAML::Node& yn, const Json& jn, const std::string& value) {
+    EXPECT_EQ(yn.Tag(), "!") << value << " is not quoted in calibration.yaml";
+    EXPECT_EQ(yn.as<std::string>(), value);
+    EXPECT_EQ(jn.type, Json::Type::string) << value;
+    EXPECT_EQ(jn.str, value);
+  };
+  expect_string(y["inputs"]["imu"]["path"], j["inputs"]["imu"]["path"], "2024");
+  expect_string(y["inputs"]["imu"]["format"], j["inputs"]["imu"]["format"], "null");
+  expect_string(y["inputs"]["trajectory"]["path"], j["inputs"]["trajectory"]["path"], "1e3");
+  expect_string(y["inputs"]["trajectory"]["topic"]["frame_id"], j["inputs"]["trajectory"]["topic"]["frame_id"], "1");
+  expect_string(y["inputs"]["trajectory"]["topic"]["child_frame_id"],
+                j["inputs"]["trajectory"]["topic"]["child_frame_id"], "true");
+  expect_string(y["options"]["loss"], j["options"]["loss"], "yes");
+  EXPECT_EQ(j["options"]["loss_scale"].type, Json::Type::number);
+  EXPECT_EQ(j["options"]["loss_scale"].num, 3.0);
+  EXPECT_EQ(y["options"]["loss_scale"].Scalar(), "3");
+  EXPECT_EQ(j["options"]["joint_refinement"].type, Json::Type::boolean);
+  EXPECT_EQ(y["options"]["joint_refinement"].Scalar(), "true");
+  EXPECT_NE(y["options"]["joint_refinement"].Tag(), "!");
+}
+
+// The document tree's scalars: what is quoted in YAML, how numbers, null and non-finite values
+// read in JSON.
+TEST(InteropExports, DocumentScalarsKeepTheirTypes) {
+  for (const char* s :
+       {"2024", "1e3",   "-1.5", ".5",  "0x1F", "1_000", "1:30", ".inf", "-.Inf",      ".nan",
+        "true", "False", "yes",  "off", "y",    "~",     "null", "",     "2024-01-01", "2024-1-1 10:00:00"})
+    EXPECT_TRUE(doc::plain_scalar_is_not_a_string(s)) << s;
+  for (const char* s : {"imu.csv", "huber", "auto", "2024.csv", "1e3x", "v1", "/imu0", "inf", "nan", "1 2", "-x"})
+    EXPECT_FALSE(doc::plain_scalar_is_not_a_string(s)) << s;
+  doc::Builder b;
+  b << YAML::BeginMap << YAML::Key << "a" << YAML::Value << 1 << YAML::Key << "b" << YAML::Value << -2.5e-3;
+  b << YAML::Key << "c" << YAML::Value << HUGE_VAL << YAML::Key << "d" << YAML::Value << YAML::Null;
+  b << YAML::Key << "e" << YAML::Value << true << YAML::Key << "f" << YAML::Value << "12";
+  b << YAML::Key << "g" << YAML::Value << YAML::Flow << YAML::BeginSeq << 1 << "x" << YAML::EndSeq;
+  b << YAML::Key << "h" << YAML::Value << YAML::BeginMap << YAML::EndMap;
+  b << YAML::Key << "i" << YAML::Comment("why") << YAML::Value << doc::Real{1.0 / 3, 3} << YAML::EndMap;
+  const Json j = parse_json(doc::to_json(b.root(), 12));
   EXPECT_EQ(j["a"].num, 1.0);
   EXPECT_EQ(j["b"].num, -2.5e-3);
   EXPECT_EQ(j["c"].type, Json::Type::null);
   EXPECT_EQ(j["d"].type, Json::Type::null);
   EXPECT_TRUE(j["e"].b);
   EXPECT_EQ(j["f"].str, "12");
-  EXPECT_EQ(j["g"].str, "text");
-  EXPECT_EQ(j["h"].arr.at(1).str, "x");
-  EXPECT_EQ(j["i"].type, Json::Type::object);
-  EXPECT_EQ(j["j"].type, Json::Type::array);
+  EXPECT_EQ(j["g"].arr.at(1).str, "x");
+  EXPECT_EQ(j["h"].type, Json::Type::object);
+  EXPECT_EQ(j["i"].num, 0.333);
+  const std::string yaml_text = doc::to_yaml(b.root(), 12);
+  const YAML::Node y = YAML::Load(yaml_text);
+  EXPECT_EQ(y["f"].Tag(), "!") << yaml_text;  // quoted: "12"
+  EXPECT_EQ(y["a"].Tag(), "?") << yaml_text;  // plain: 1
+  EXPECT_EQ(y["c"].Scalar(), ".inf");
+  EXPECT_TRUE(y["d"].IsNull());
+  EXPECT_EQ(y["i"].Scalar(), "0.333");
+  EXPECT_NE(yaml_text.find("# why"), std::string::npos) << yaml_text;
+  EXPECT_THROW(doc::Builder() << YAML::BeginMap << YAML::Value, InternalError);
 }
 
 TEST(InteropExports, ClockOffsetIsIncludedAndNoted) {

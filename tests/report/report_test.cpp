@@ -302,7 +302,7 @@ CalibrationResult result_with_windows_and_specific_force() {
   }
   r.specific_force.smoothing_half_width_s = 0.2;
   for (auto& q : r.interval_residuals) q.rotation_threshold_deg = 0.03;
-  r.options["loss_scale"] = "3";
+  r.options["loss_scale"] = 3.0;
   r.options["loss"] = "huber";
   return r;
 }

@@ -1,6 +1,17 @@
 #include "camimu/core/result.hpp"
 
+#include <sstream>
+
 namespace camimu {
+
+std::string OptionValue::to_string() const {
+  if (kind == Kind::flag) return flag ? "true" : "false";
+  if (kind == Kind::text) return text;
+  std::ostringstream o;
+  o.precision(kDigits);
+  o << number;
+  return o.str();
+}
 
 const char* verdict_name(Verdict v) {
   switch (v) {

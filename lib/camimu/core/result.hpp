@@ -27,6 +27,23 @@ struct ResidualSummary {
   size_t outliers = 0;  // whitened norm beyond the robust-loss scale at the solution
 };
 
+// One echoed option (CalibrationResult::options) with its type: a number, a flag or a word, so
+// calibration.yaml and calibration.json write it as such.
+struct OptionValue {
+  enum class Kind { number, flag, text };
+  static constexpr int kDigits = 6;  // significant digits a number is written with
+  Kind kind = Kind::text;
+  double number = 0;
+  bool flag = false;
+  std::string text;
+  OptionValue() = default;
+  OptionValue(double v) : kind(Kind::number), number(v) {}  // NOLINT: implicit on purpose
+  OptionValue(bool v) : kind(Kind::flag), flag(v) {}        // NOLINT
+  OptionValue(std::string v) : text(std::move(v)) {}        // NOLINT
+  OptionValue(const char* v) : text(v) {}                   // NOLINT
+  std::string to_string() const;                            // the value as written (numbers with kDigits digits)
+};
+
 struct InputSummary {
   std::string path;
   std::string format;
@@ -328,7 +345,7 @@ struct CalibrationResult {
   } solver;
 
   InputSummary imu, trajectory;
-  std::map<std::string, std::string> options;  // echo of the effective options
+  std::map<std::string, OptionValue> options;  // echo of the effective options
   std::vector<std::string> warnings;
 };
 

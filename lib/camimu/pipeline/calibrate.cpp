@@ -65,21 +65,21 @@ std::string fmt(double v) {
 
 void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
   const SolverOptions& s = c.solver;
-  r.options["gyro_noise_density_radps_sqrthz"] = fmt(s.imu_noise.gyro_noise_density_radps_sqrthz);
-  r.options["accel_noise_density_mps2_sqrthz"] = fmt(s.imu_noise.accel_noise_density_mps2_sqrthz);
-  r.options["accel_weight_noise_density_mps2_sqrthz"] = fmt(s.accel_weight_noise_density_mps2_sqrthz);
-  r.options["rotation_noise_deg"] = fmt(s.rotation_noise_deg);
-  r.options["position_noise_m"] = fmt(s.position_noise_m);
+  r.options["gyro_noise_density_radps_sqrthz"] = s.imu_noise.gyro_noise_density_radps_sqrthz;
+  r.options["accel_noise_density_mps2_sqrthz"] = s.imu_noise.accel_noise_density_mps2_sqrthz;
+  r.options["accel_weight_noise_density_mps2_sqrthz"] = s.accel_weight_noise_density_mps2_sqrthz;
+  r.options["rotation_noise_deg"] = s.rotation_noise_deg;
+  r.options["position_noise_m"] = s.position_noise_m;
   r.options["loss"] = robust_loss_name(s.loss);
-  r.options["loss_scale"] = fmt(s.loss_scale);
-  r.options["time_offset_search_window_s"] = fmt(c.alignment.search_window_s);
+  r.options["loss_scale"] = s.loss_scale;
+  r.options["time_offset_search_window_s"] = c.alignment.search_window_s;
   r.options["clock_drift"] = c.clock_drift;
-  r.options["gravity_norm_mps2"] = fmt(s.gravity_norm_mps2);
+  r.options["gravity_norm_mps2"] = s.gravity_norm_mps2;
   r.options["fixed"] = std::string(s.fix_rotation ? "rotation " : "") + (s.fix_gyro_bias ? "gyro_bias " : "") +
                        (s.fix_time_offset ? "time_offset " : "") + (s.fix_translation ? "translation " : "") +
                        (s.fix_accel_bias ? "accel_bias " : "") + (s.fix_gravity ? "gravity " : "");
-  r.options["joint_refinement"] = s.joint_refinement ? "true" : "false";
-  r.options["step2_interval_s"] = s.step2_interval_s < 0 ? "auto" : fmt(s.step2_interval_s);
+  r.options["joint_refinement"] = s.joint_refinement;
+  r.options["step2_interval_s"] = s.step2_interval_s < 0 ? OptionValue("auto") : OptionValue(s.step2_interval_s);
   r.options["imu_intrinsics"] = c.imu_intrinsics;
 }
 
@@ -346,8 +346,8 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   HoldSpec& hold = p.hold;
   // Analyse: residual statistics, uncertainty, observability.
   const auto t0 = Clock::now();
-  r.options["rotation_sigma_scale_estimated"] = fmt(s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale);
-  if (s2) r.options["translation_sigma_scale_estimated"] = fmt(s2->translation_sigma_scale);
+  r.options["rotation_sigma_scale_estimated"] = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
+  if (s2) r.options["translation_sigma_scale_estimated"] = s2->translation_sigma_scale;
   // The final solve's intervals (its linearisation point is within the first-order range of the
   // solution, which the residuals account for through their bias and offset Jacobians).
   const IntervalSet& final_intervals = p.final_intervals();

@@ -38,18 +38,18 @@ constexpr const char* kConventions =
 // time_alignment.rejected_pose_t_s lists at most this many stamps (the count is complete).
 constexpr size_t kRejectedPoseStampsListed = 100;
 
-void vec(YAML::Emitter& e, const Eigen::Vector3d& v) {
+void vec(doc::Builder& e, const Eigen::Vector3d& v) {
   e << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
 }
-void opt_vec(YAML::Emitter& e, const std::optional<Eigen::Vector3d>& v) {
+void opt_vec(doc::Builder& e, const std::optional<Eigen::Vector3d>& v) {
   if (v) vec(e, *v);
   else e << YAML::Null;
 }
-void opt_num(YAML::Emitter& e, const std::optional<double>& v) {
+void opt_num(doc::Builder& e, const std::optional<double>& v) {
   if (v) e << *v;
   else e << YAML::Null;
 }
-void mat4(YAML::Emitter& e, const Eigen::Matrix4d& T) {
+void mat4(doc::Builder& e, const Eigen::Matrix4d& T) {
   e << YAML::BeginSeq;
   for (int r = 0; r < 4; ++r) {
     e << YAML::Flow << YAML::BeginSeq;
@@ -58,13 +58,13 @@ void mat4(YAML::Emitter& e, const Eigen::Matrix4d& T) {
   }
   e << YAML::EndSeq;
 }
-void stats(YAML::Emitter& e, const ResidualStats& s) {
+void stats(doc::Builder& e, const ResidualStats& s) {
   e << YAML::Flow << YAML::BeginMap << YAML::Key << "count" << YAML::Value << s.count << YAML::Key << "rms"
     << YAML::Value << s.rms << YAML::Key << "mean" << YAML::Value << s.mean << YAML::Key << "median" << YAML::Value
     << s.median << YAML::Key << "p95" << YAML::Value << s.p95 << YAML::Key << "max" << YAML::Value << s.max
     << YAML::EndMap;
 }
-void summary(YAML::Emitter& e, const ResidualSummary& s) {
+void summary(doc::Builder& e, const ResidualSummary& s) {
   e << YAML::BeginMap;
   e << YAML::Key << "before" << YAML::Value;
   stats(e, s.before);
@@ -77,7 +77,7 @@ void summary(YAML::Emitter& e, const ResidualSummary& s) {
   e << YAML::Key << "outliers" << YAML::Value << s.outliers;
   e << YAML::EndMap;
 }
-void input(YAML::Emitter& e, const InputSummary& in, const char* count_key) {
+void input(doc::Builder& e, const InputSummary& in, const char* count_key) {
   e << YAML::BeginMap << YAML::Key << "path" << YAML::Value << in.path << YAML::Key << "format" << YAML::Value
     << in.format << YAML::Key << count_key << YAML::Value << in.count << YAML::Key << "rate_hz" << YAML::Value
     << in.rate_hz << YAML::Key << "duration_s" << YAML::Value << in.duration_s << YAML::Key << "first_ns" << YAML::Value
@@ -127,7 +127,7 @@ Eigen::Matrix4d T_imu_cam_matrix(const CalibrationResult& r) {
 namespace {
 
 // The estimate and its conventions: T_imu_cam both ways, the offsets, biases, gravity, scale.
-void emit_estimate(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_estimate(doc::Builder& e, const CalibrationResult& r) {
   const Eigen::Matrix4d T = T_imu_cam_matrix(r);
   Eigen::Matrix4d T_inv = Eigen::Matrix4d::Identity();
   T_inv.topLeftCorner<3, 3>() = T.topLeftCorner<3, 3>().transpose();
@@ -160,7 +160,7 @@ void emit_estimate(YAML::Emitter& e, const CalibrationResult& r) {
 }
 
 // IMU intrinsics (result.hpp ImuIntrinsics): the matrices of measured = M true + bias, with sigmas.
-void emit_imu_intrinsics(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_imu_intrinsics(doc::Builder& e, const CalibrationResult& r) {
   const CalibrationResult::ImuIntrinsics& in = r.imu_intrinsics;
   const Eigen::Vector3d t = in.accel_scale_correction;
   Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
@@ -204,7 +204,7 @@ void emit_imu_intrinsics(YAML::Emitter& e, const CalibrationResult& r) {
 }
 
 // 1-sigma of every estimate (null where not determined) and the correlation times behind them.
-void emit_sigma(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_sigma(doc::Builder& e, const CalibrationResult& r) {
   e << YAML::Key << "sigma" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "rotation_deg" << YAML::Value;
   opt_vec(e, r.sigma.rotation_deg);
@@ -234,7 +234,7 @@ void emit_sigma(YAML::Emitter& e, const CalibrationResult& r) {
 }
 
 // Residual statistics before and after the solve.
-void emit_residuals(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_residuals(doc::Builder& e, const CalibrationResult& r) {
   e << YAML::Key << "residuals" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "rotation_deg" << YAML::Value;
   summary(e, r.rotation_residuals);
@@ -252,7 +252,7 @@ void emit_residuals(YAML::Emitter& e, const CalibrationResult& r) {
 }
 
 // Per-parameter verdicts, weakest directions, excitation, advice, held-prior dependence.
-void emit_observability(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_observability(doc::Builder& e, const CalibrationResult& r) {
   const ObservabilityReport& o = r.observability;
   e << YAML::Key << "observability" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "analysed" << YAML::Value << o.analysed;
@@ -303,7 +303,7 @@ void emit_observability(YAML::Emitter& e, const CalibrationResult& r) {
 }
 
 // Coarse alignment, pose noise and glitches, the offset scan.
-void emit_time_alignment(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_time_alignment(doc::Builder& e, const CalibrationResult& r) {
   const auto& a = r.alignment;
   e << YAML::Key << "time_alignment" << YAML::Value << YAML::BeginMap << YAML::Key << "coarse_time_offset_s"
     << YAML::Value << a.coarse_time_offset_s << YAML::Key << "peak_correlation" << YAML::Value << a.peak_correlation
@@ -376,7 +376,7 @@ void emit_time_alignment(YAML::Emitter& e, const CalibrationResult& r) {
 }
 
 // Step 2 re-solved at the neighbouring lengths, and the spread it adds to the sigmas.
-void emit_length_check(YAML::Emitter& e, const CalibrationResult::Step2Info& st) {
+void emit_length_check(doc::Builder& e, const CalibrationResult::Step2Info& st) {
   if (st.neighbours.empty()) return;
   e << YAML::Key << "length_check" << YAML::Value
     << YAML::Comment(
@@ -404,7 +404,7 @@ void emit_length_check(YAML::Emitter& e, const CalibrationResult::Step2Info& st)
 
 // Step 2's interval choice and its candidates.
 // Step 2's fit against the inputs' own noise (calib/step2_fit.hpp).
-void emit_fit(YAML::Emitter& e, const Step2Fit& f) {
+void emit_fit(doc::Builder& e, const Step2Fit& f) {
   if (!f.computed) return;
   e << YAML::Key << "fit" << YAML::Value << YAML::BeginMap;
   e << YAML::Comment(
@@ -432,7 +432,7 @@ void emit_fit(YAML::Emitter& e, const Step2Fit& f) {
   e << YAML::EndMap;
 }
 
-void emit_step2(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_step2(doc::Builder& e, const CalibrationResult& r) {
   if (r.step2.poses_per_interval > 0) {
     const auto& st = r.step2;
     e << YAML::Key << "step2" << YAML::Value << YAML::BeginMap;
@@ -471,7 +471,7 @@ void emit_step2(YAML::Emitter& e, const CalibrationResult& r) {
 }
 
 // Step 1 alone and the final solve's agreement with it.
-void emit_gyro_only(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_gyro_only(doc::Builder& e, const CalibrationResult& r) {
   if (r.gyro_only.q_imu_cam) {
     const auto& go = r.gyro_only;
     const Eigen::Quaterniond& q = *go.q_imu_cam;
@@ -495,7 +495,7 @@ void emit_gyro_only(YAML::Emitter& e, const CalibrationResult& r) {
 }
 
 // The acceptance test (docs/acceptance.md).
-void emit_rotation_agreement(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_rotation_agreement(doc::Builder& e, const CalibrationResult& r) {
   const auto& ac = r.acceptance;
   e << YAML::Key << "rotation_agreement" << YAML::Value << YAML::BeginMap;
   e << YAML::Comment("gyro vs camera rotation over windows where motion dominates the pose noise (docs/acceptance.md)");
@@ -516,7 +516,7 @@ void emit_rotation_agreement(YAML::Emitter& e, const CalibrationResult& r) {
 }
 
 // Iterations, convergence, timings, interval counts.
-void emit_solver(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_solver(doc::Builder& e, const CalibrationResult& r) {
   const auto& s = r.solver;
   e << YAML::Key << "solver" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "iterations" << YAML::Value << s.iterations;
@@ -539,7 +539,7 @@ void emit_solver(YAML::Emitter& e, const CalibrationResult& r) {
 }
 
 // What was read: paths, formats, counts, rates, streams, conventions, sha256.
-void emit_inputs(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_inputs(doc::Builder& e, const CalibrationResult& r) {
   e << YAML::Key << "inputs" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "imu" << YAML::Value;
   input(e, r.imu, "samples");
@@ -549,9 +549,14 @@ void emit_inputs(YAML::Emitter& e, const CalibrationResult& r) {
 }
 
 // The effective options and every warning.
-void emit_options_and_warnings(YAML::Emitter& e, const CalibrationResult& r) {
+void emit_options_and_warnings(doc::Builder& e, const CalibrationResult& r) {
   e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
-  for (const auto& kv : r.options) e << YAML::Key << kv.first << YAML::Value << kv.second;
+  for (const auto& [name, v] : r.options) {
+    e << YAML::Key << name << YAML::Value;
+    if (v.kind == OptionValue::Kind::number) e << doc::Real{v.number, OptionValue::kDigits};
+    else if (v.kind == OptionValue::Kind::flag) e << v.flag;
+    else e << v.text;
+  }
   e << YAML::EndMap;
   e << YAML::Key << "warnings" << YAML::Value << YAML::BeginSeq;
   for (const auto& w : r.warnings) e << w;
@@ -561,8 +566,11 @@ void emit_options_and_warnings(YAML::Emitter& e, const CalibrationResult& r) {
 }  // namespace
 
 std::string calibration_yaml(const CalibrationResult& r) {
-  YAML::Emitter e;
-  e.SetDoublePrecision(12);
+  return std::string(kConventions) + doc::to_yaml(calibration_document(r), kCalibrationDigits) + "\n";
+}
+
+doc::Node calibration_document(const CalibrationResult& r) {
+  doc::Builder e;
   e << YAML::BeginMap;
   e << YAML::Key << "camimu_version" << YAML::Value << kVersion;
   e << YAML::Key << "status" << YAML::Value << r.status;
@@ -580,7 +588,7 @@ std::string calibration_yaml(const CalibrationResult& r) {
   emit_inputs(e, r);
   emit_options_and_warnings(e, r);
   e << YAML::EndMap;
-  return std::string(kConventions) + e.c_str() + "\n";
+  return e.root();
 }
 
 std::string camchain_imucam_yaml(const CalibrationResult& r) {
@@ -590,8 +598,7 @@ std::string camchain_imucam_yaml(const CalibrationResult& r) {
   Eigen::Matrix4d T_cam_imu = Eigen::Matrix4d::Identity();
   T_cam_imu.topLeftCorner<3, 3>() = T.topLeftCorner<3, 3>().transpose();
   T_cam_imu.topRightCorner<3, 1>() = -T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>();
-  YAML::Emitter e;
-  e.SetDoublePrecision(12);
+  doc::Builder e;
   e << YAML::BeginMap << YAML::Key << "cam0" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "T_cam_imu" << YAML::Value;
   mat4(e, T_cam_imu);
@@ -607,7 +614,7 @@ std::string camchain_imucam_yaml(const CalibrationResult& r) {
               " ppm) is not representable here: timeshift_cam_imu is the offset at t_cam = " +
               std::to_string(r.time_reference_s) + " s (calibration.yaml time_reference_s).\n";
   if (!r.p_imu_cam_m) header += "# Translation was not estimated (rotation-only run): it is written as zero.\n";
-  return header + e.c_str() + "\n";
+  return header + doc::to_yaml(e.root(), kCalibrationDigits) + "\n";
 }
 
 std::string residuals_csv(const CalibrationResult& r) {

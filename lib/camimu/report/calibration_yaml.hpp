@@ -5,10 +5,17 @@
 #include <string>
 
 #include "camimu/core/result.hpp"
+#include "camimu/report/document.hpp"
 
 namespace camimu {
 
 Eigen::Matrix4d T_imu_cam_matrix(const CalibrationResult& r);  // translation 0 when not estimated
+
+// calibration.yaml's document, every key typed: written as calibration.yaml (below) and as
+// calibration.json (exports.hpp), so both files give each value the same type.
+doc::Node calibration_document(const CalibrationResult& r);
+// Significant digits of the numbers in calibration.yaml, calibration.json and camchain-imucam.yaml.
+inline constexpr int kCalibrationDigits = 12;
 
 std::string calibration_yaml(const CalibrationResult& r);
 std::string camchain_imucam_yaml(const CalibrationResult& r);

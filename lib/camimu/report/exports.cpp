@@ -1,8 +1,6 @@
 // Exports of a calibration result in other tools' layouts (exports.hpp, docs/conventions.md).
 #include "camimu/report/exports.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -11,7 +9,6 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/version.hpp"
 #include "camimu/report/calibration_yaml.hpp"
-#include "camimu/report/json_string.hpp"
 
 namespace camimu {
 namespace {
@@ -187,93 +184,6 @@ std::string aligned_trajectory_tum(const CalibrationResult& r) {
   return s;
 }
 
-// ---- minimal JSON emitter over a yaml-cpp node tree ----
-
-void json_string(std::string& out, const std::string& s) { append_json_string(out, s); }
-
-// True when s is a JSON number (RFC 8259 grammar).
-bool is_json_number(const std::string& s) {
-  size_t i = 0;
-  const size_t n = s.size();
-  auto digits = [&] {
-    const size_t start = i;
-    while (i < n && s[i] >= '0' && s[i] <= '9') ++i;
-    return i > start;
-  };
-  if (i < n && s[i] == '-') ++i;
-  if (i < n && s[i] == '0') ++i;
-  else if (!digits()) return false;
-  if (i < n && s[i] == '.') {
-    ++i;
-    if (!digits()) return false;
-  }
-  if (i < n && (s[i] == 'e' || s[i] == 'E')) {
-    ++i;
-    if (i < n && (s[i] == '+' || s[i] == '-')) ++i;
-    if (!digits()) return false;
-  }
-  return i == n;
-}
-
-void json_scalar(std::string& out, const YAML::Node& n) {
-  const std::string& v = n.Scalar();
-  if (n.Tag() == "!") return json_string(out, v);  // quoted in the YAML: a string
-  if (v == "null" || v == "~" || v == "Null" || v == "NULL") return void(out += "null");
-  if (v == "true" || v == "false") return void(out += v);
-  if (is_json_number(v)) return void(out += v);
-  // YAML numbers JSON spells differently ("+1", "1.", ".5", "1e5"): normalise; inf/nan -> null.
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  const bool yaml_special =
-      v == ".inf" || v == "-.inf" || v == "+.inf" || v == ".nan" || v == ".NaN" || v == ".Inf" || v == "-.Inf";
-  if (yaml_special) return void(out += "null");
-  if (!v.empty() && end == v.c_str() + v.size() && v.find_first_of("0123456789") != std::string::npos) {
-    if (!std::isfinite(d)) return void(out += "null");
-    return void(out += num(d));
-  }
-  json_string(out, v);
-}
-
-void json_node(std::string& out, const YAML::Node& n, int indent) {
-  const std::string pad(static_cast<size_t>(indent + 2), ' ');
-  const std::string close_pad(static_cast<size_t>(indent), ' ');
-  switch (n.Type()) {
-    case YAML::NodeType::Undefined:
-    case YAML::NodeType::Null: out += "null"; return;
-    case YAML::NodeType::Scalar: json_scalar(out, n); return;
-    case YAML::NodeType::Sequence: {
-      if (n.size() == 0) return void(out += "[]");
-      bool flat = true;  // numbers and strings: one line
-      for (const auto& item : n) flat = flat && (item.IsScalar() || item.IsNull());
-      out += flat ? "[" : "[\n";
-      bool first = true;
-      for (const auto& item : n) {
-        if (!first) out += flat ? ", " : ",\n";
-        first = false;
-        if (!flat) out += pad;
-        json_node(out, item, indent + 2);
-      }
-      out += flat ? "]" : "\n" + close_pad + "]";
-      return;
-    }
-    case YAML::NodeType::Map: {
-      if (n.size() == 0) return void(out += "{}");
-      out += "{\n";
-      bool first = true;
-      for (const auto& kv : n) {
-        if (!first) out += ",\n";
-        first = false;
-        out += pad;
-        json_string(out, kv.first.Scalar());
-        out += ": ";
-        json_node(out, kv.second, indent + 2);
-      }
-      out += "\n" + close_pad + "}";
-      return;
-    }
-  }
-}
-
 }  // namespace
 
 std::vector<std::string> export_warnings(const CalibrationResult& r, const std::vector<std::string>& formats) {
@@ -284,19 +194,6 @@ std::vector<std::string> export_warnings(const CalibrationResult& r, const std::
       out.push_back("basalt_calib_imu_cam.json: Basalt has one constant cam_time_offset_ns, so the clock drift (" +
                     brief(r.clock_drift_ppm) + " ppm) is not in it: it is the offset at t_cam = time_reference_s = " +
                     num(r.time_reference_s) + " s");
-  return out;
-}
-
-std::string yaml_text_to_json(const std::string& yaml_text) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InternalError(std::string("yaml_text_to_json: not valid YAML: ") + e.what());
-  }
-  std::string out;
-  json_node(out, root, 0);
-  out += "\n";
   return out;
 }
 
@@ -312,7 +209,7 @@ std::vector<std::pair<std::string, std::string>> export_files(const CalibrationR
   if (format == "vins-fusion") return {{"vins_fusion_imu_cam.yaml", vins_fusion_yaml(r)}};
   if (format == "basalt") return {{"basalt_calib_imu_cam.json", basalt_json(r)}};
   if (format == "orbslam3") return {{"orbslam3_imu_cam.yaml", orbslam3_yaml(r)}};
-  if (format == "json") return {{"calibration.json", yaml_text_to_json(calibration_yaml(r))}};
+  if (format == "json") return {{"calibration.json", doc::to_json(calibration_document(r), kCalibrationDigits)}};
   if (format == "aligned-trajectory") {
     if (r.aligned_trajectory.empty())
       throw InternalError(

@@ -8,7 +8,8 @@
 //   basalt       basalt_calib_imu_cam.json value0.T_imu_cam[0] {px..qw}, value0.cam_time_offset_ns
 //   orbslam3     orbslam3_imu_cam.yaml     OpenCV YAML: IMU.T_b_c1 (= T_imu_cam); the time offset only
 //                                          as a comment (ORB-SLAM3 has no such parameter)
-//   json         calibration.json          every key of calibration.yaml, as JSON
+//   json         calibration.json          every key of calibration.yaml, as JSON, from the same typed
+//                                          document (calibration_yaml.hpp calibration_document)
 //   aligned-trajectory aligned_trajectory_tum.txt the IMU's poses (TUM: t_imu tx ty tz qx qy qz qw),
 //                                          metric, on the IMU clock (result.hpp AlignedPose)
 //
@@ -35,10 +36,5 @@ std::vector<std::pair<std::string, std::string>> export_files(const CalibrationR
 
 // Run warnings for exporting `formats` from `r`: a drift an export cannot state (see above).
 std::vector<std::string> export_warnings(const CalibrationResult& r, const std::vector<std::string>& formats);
-
-// JSON text of a YAML document (maps, sequences, scalars): quoted YAML scalars become strings,
-// plain ones null / true / false / numbers when they read as such (non-finite numbers -> null),
-// strings otherwise. Map order is kept. Throws InternalError when the text is not valid YAML.
-std::string yaml_text_to_json(const std::string& yaml_text);
 
 }  // namespace camimu

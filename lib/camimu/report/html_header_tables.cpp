@@ -126,7 +126,7 @@ void inputs_table(std::string& h, const CalibrationResult& r) {
          code(r.trajectory.pose_position) + ", converted to T_world_cam.</p>";
   if (!r.options.empty()) {
     h += "<details><summary>effective options</summary><table class=\"kv\">\n";
-    for (const auto& [k, v] : r.options) row(h, k, code(v));
+    for (const auto& [k, v] : r.options) row(h, k, code(v.to_string()));
     h += "</table></details>";
   }
   h += "</section>\n";

@@ -18,7 +18,7 @@ std::string plot_div(const char* id, const std::string& caption) {
 std::string plot_sections(const PlotPlan& plan, const CalibrationResult& r) {
   const auto opt = [&](const char* key) {
     const auto it = r.options.find(key);
-    return it == r.options.end() ? std::string("?") : esc(it->second);
+    return it == r.options.end() ? std::string("?") : esc(it->second.to_string());
   };
   std::string h;
   h += "<section><h2>1. Angular-rate norm before and after time alignment</h2>";
