@@ -140,8 +140,9 @@ Command add_calibrate_command(CLI::App& app) {
     }
     for (const auto& a : r.observability.advice) log::warn(a);
     if (o.exit_code == kExitUntrustworthy) {
-      log::error("calibration not trustworthy: status " + r.status + "; nothing written to " + config.output_dir +
-                 (r.status == "degenerate" ? " (use --allow-degenerate to accept and write it)" : ""));
+      log::error(std::string("calibration not trustworthy: status ") + status_name(r.status) + "; nothing written to " +
+                 config.output_dir +
+                 (r.status == Status::degenerate ? " (use --allow-degenerate to accept and write it)" : ""));
       return o.exit_code;
     }
     for (const auto& g : o.gate_failures) log::error(g);

@@ -10,7 +10,7 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
                    const std::vector<std::string>& files) {
   const Eigen::Matrix4d T = T_imu_cam_matrix(r);
   const Eigen::Quaterniond q = r.q_imu_cam.normalized();
-  std::fprintf(out, "camimu calibrate: status %s (%s)\n", r.status.c_str(), r.estimate.c_str());
+  std::fprintf(out, "camimu calibrate: status %s (%s)\n", status_name(r.status), r.estimate.c_str());
   std::fprintf(out, "  T_imu_cam (p_imu = T_imu_cam * p_cam):\n");
   for (int i = 0; i < 4; ++i) std::fprintf(out, "    [% .6f % .6f % .6f % .6f]\n", T(i, 0), T(i, 1), T(i, 2), T(i, 3));
   std::fprintf(out, "  q_imu_cam_xyzw: [% .6f % .6f % .6f % .6f]\n", q.x(), q.y(), q.z(), q.w());

@@ -42,7 +42,7 @@ void run_stages(benchmark::State& state, Run run) {
     const camimu::CalibrationResult r = run();
     totals.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     for (const auto& [name, t] : r.solver.stage_times_s) stages[name].push_back(t);
-    status = r.status;
+    status = camimu::status_name(r.status);
     state.counters["iterations_solver"] = static_cast<double>(r.solver.iterations);
     state.counters["relinearisations"] = static_cast<double>(r.solver.relinearisations);
     state.counters["intervals"] = static_cast<double>(r.solver.intervals_used);

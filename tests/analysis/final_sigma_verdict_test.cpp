@@ -27,7 +27,7 @@ const ParameterObservability& find(const CalibrationResult& r, const std::string
 // to 46 %: unobservable, the run degenerate, an advice line naming log_scale and the length check.
 TEST(FinalSigmaVerdict, WidenedScaleIsUnobservableAndNamed) {
   CalibrationResult r;
-  r.status = "failed";  // what the pipeline's analysis starts from (judge() sets ok)
+  r.status = Status::failed;  // what the pipeline's analysis starts from (judge() sets ok)
   r.scale = 0.6;
   r.sigma.scale = 0.023 * 0.6;
   r.observability.parameters = {parameter("log_scale", Verdict::weak)};
@@ -35,7 +35,7 @@ TEST(FinalSigmaVerdict, WidenedScaleIsUnobservableAndNamed) {
   r.sigma.scale = 0.46 * 0.6;
   r.step2.length_sensitivity_scale = 0.45 * 0.6;
   EXPECT_TRUE(judge_final_sigmas(information, r));
-  EXPECT_EQ(r.status, "degenerate");
+  EXPECT_EQ(r.status, Status::degenerate);
   EXPECT_EQ(find(r, "log_scale").verdict, Verdict::unobservable);
   EXPECT_NE(find(r, "log_scale").note.find("46 % of the scale"), std::string::npos) << find(r, "log_scale").note;
   ASSERT_EQ(r.observability.advice.size(), 1u);
@@ -48,7 +48,7 @@ TEST(FinalSigmaVerdict, WidenedScaleIsUnobservableAndNamed) {
 // most weak; 1.5 mm (below 10 x 2 mm) stays observable; fixed parameters are left alone.
 TEST(FinalSigmaVerdict, InsideTheLimitsOnlyWeakens) {
   CalibrationResult r;
-  r.status = "failed";
+  r.status = Status::failed;
   r.scale = 2.0;
   r.sigma.scale = 0.099 * 2.0;
   r.sigma.translation_m = Eigen::Vector3d(0.199, 0.0015, 0.03);
@@ -57,7 +57,7 @@ TEST(FinalSigmaVerdict, InsideTheLimitsOnlyWeakens) {
                                 parameter("translation_m.y", Verdict::observable),
                                 parameter("translation_m.z", Verdict::weak), parameter("rotation", Verdict::fixed)};
   EXPECT_FALSE(judge_final_sigmas(r.sigma, r));
-  EXPECT_EQ(r.status, "failed");  // untouched
+  EXPECT_EQ(r.status, Status::failed);  // untouched
   EXPECT_EQ(find(r, "log_scale").verdict, Verdict::weak);
   EXPECT_EQ(find(r, "translation_m.x").verdict, Verdict::weak);
   EXPECT_EQ(find(r, "translation_m.y").verdict, Verdict::observable);
@@ -93,7 +93,7 @@ TEST(FinalSigmaVerdict, NeverBetterAndRotationInRadians) {
   EXPECT_EQ(find(r, "rotation.x").verdict, Verdict::unobservable);
   EXPECT_EQ(find(r, "rotation.z").verdict, Verdict::unobservable);
   EXPECT_EQ(find(r, "time_offset_s").verdict, Verdict::weak);
-  EXPECT_EQ(r.status, "degenerate");
+  EXPECT_EQ(r.status, Status::degenerate);
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ CalibrationResult run_preset(const std::string& name, sim::SimDataset* out = nul
 TEST(Observability, FullPresetEverythingObservable) {
   sim::SimDataset d;
   const CalibrationResult r = run_preset("full", &d);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   for (const auto& p : r.observability.parameters)
     if (p.verdict != Verdict::fixed) {
       EXPECT_EQ(p.verdict, Verdict::observable) << p.name << ": " << p.note;
@@ -46,7 +46,7 @@ TEST(Observability, YawOnlyLeavesTranslationAlongTheAxisFree) {
   sim::SimDataset d;
   const CalibrationResult r = run_preset("yaw-only", &d);
   const auto v = verdicts(r);
-  EXPECT_EQ(r.status, "degenerate");
+  EXPECT_EQ(r.status, Status::degenerate);
   EXPECT_EQ(v.at("translation_m.z"), "unobservable");  // IMU z is parallel to the yaw axis here
   EXPECT_EQ(v.at("translation_m.x"), "observable");
   EXPECT_EQ(v.at("translation_m.y"), "observable");
@@ -101,8 +101,8 @@ TEST(Observability, YawOnlyHeldYawIndependentOfStartAndLeverArmPrior) {
       Eigen::Quaterniond(Eigen::AngleAxisd(2.0 / test::kRadToDeg, Eigen::Vector3d::UnitZ())) * d.truth.q_imu_cam;
   moved.solver.initial_p_imu_cam_m = d.truth.p_imu_cam_m;
   const CalibrationResult b = calibrate_data(d.imu, d.trajectory, moved);
-  ASSERT_EQ(a.status, "degenerate");
-  ASSERT_EQ(b.status, "degenerate");
+  ASSERT_EQ(a.status, Status::degenerate);
+  ASSERT_EQ(b.status, Status::degenerate);
   ASSERT_TRUE(b.p_imu_cam_m.has_value());
   EXPECT_NEAR(b.p_imu_cam_m->z(), d.truth.p_imu_cam_m.z(), 1e-4);  // held at the new prior
   const Eigen::Vector3d diff = test::rotation_error_axes_deg(a.q_imu_cam, b.q_imu_cam);
@@ -129,7 +129,7 @@ TEST(Observability, ConstantRateRotationAboutTheAxisIsNotReported) {
   s.duration_s = 40.0;
   const sim::SimDataset d = sim::simulate(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
-  ASSERT_EQ(r.status, "degenerate");
+  ASSERT_EQ(r.status, Status::degenerate);
   const ObservabilityReport& o = r.observability;
   ASSERT_TRUE(o.single_axis_analysed);
   EXPECT_LT(o.off_axis_rate_snr, 3.0);
@@ -172,7 +172,7 @@ TEST(Observability, ConstantRateRotationAboutTheAxisIsNotReported) {
   cad.solver.initial_q_imu_cam = d.truth.q_imu_cam;
   cad.solver.initial_p_imu_cam_m = d.truth.p_imu_cam_m;
   const CalibrationResult r_cad = calibrate_data(d.imu, d.trajectory, cad);
-  EXPECT_EQ(r_cad.status, "degenerate");
+  EXPECT_EQ(r_cad.status, Status::degenerate);
   EXPECT_LT(test::rotation_error_axes_deg(d.truth.q_imu_cam, r_cad.q_imu_cam).cwiseAbs().maxCoeff(), 0.1);
   EXPECT_FALSE(r_cad.sigma.rotation_deg.has_value());  // still not determined by the data
 
@@ -208,7 +208,7 @@ TEST(Observability, PlanarAsYawOnly) {
   sim::SimDataset d;
   const CalibrationResult r = run_preset("planar", &d);
   const auto v = verdicts(r);
-  EXPECT_EQ(r.status, "degenerate");
+  EXPECT_EQ(r.status, Status::degenerate);
   EXPECT_EQ(v.at("translation_m.z"), "unobservable");
   EXPECT_EQ(v.at("translation_m.x"), "observable");
   EXPECT_EQ(v.at("accel_bias_mps2.z"), "observable");  // |g| fixed: b_a along g is determined
@@ -229,7 +229,7 @@ TEST(Observability, SingleAxisLeavesTranslationAlongTheAxisFree) {
   sim::SimDataset d;
   const CalibrationResult r = run_preset("single-axis", &d);
   const auto v = verdicts(r);
-  EXPECT_EQ(r.status, "degenerate");
+  EXPECT_EQ(r.status, Status::degenerate);
   // Default axis (1, 0, 1)/sqrt(2): the x and z components share the null direction, y is free.
   EXPECT_EQ(v.at("translation_m.x"), "unobservable");
   EXPECT_EQ(v.at("translation_m.z"), "unobservable");
@@ -245,7 +245,7 @@ TEST(Observability, SingleAxisLeavesTranslationAlongTheAxisFree) {
 TEST(Observability, ConstantRateLeavesTimeOffsetFree) {
   const CalibrationResult r = run_preset("constant-rate");
   const auto v = verdicts(r);
-  EXPECT_EQ(r.status, "degenerate");
+  EXPECT_EQ(r.status, Status::degenerate);
   EXPECT_EQ(v.at("time_offset_s"), "unobservable");
   EXPECT_LT(r.observability.time_offset_excitation_snr, 3.0);
   EXPECT_FALSE(r.sigma.time_offset_s.has_value());
@@ -262,11 +262,11 @@ TEST(Observability, StillRefusesStepOne) {
 TEST(Observability, UntrustworthyUnlessAllowed) {
   CalibrateConfig c;
   CalibrationResult r;
-  r.status = "degenerate";
+  r.status = Status::degenerate;
   EXPECT_TRUE(untrustworthy(r, c));
   c.allow_degenerate = true;
   EXPECT_FALSE(untrustworthy(r, c));
-  r.status = "failed";
+  r.status = Status::failed;
   EXPECT_TRUE(untrustworthy(r, c));
 }
 

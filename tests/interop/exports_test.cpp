@@ -281,7 +281,7 @@ Eigen::Matrix4d euroc_T_BS_cam0() {
 
 CalibrationResult make_result() {
   CalibrationResult r;
-  r.status = "ok";
+  r.status = Status::ok;
   r.q_imu_cam = Eigen::Quaterniond(Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()));
   r.p_imu_cam_m = Eigen::Vector3d(0.051, -0.023, 0.114);
   r.time_offset_s = 0.0125;

@@ -40,10 +40,10 @@ void expect_offset_and_rotation(const std::string& name, const CalibrationResult
                                 double max_offset_err_s, double max_rot_deg) {
   const double rot = test::rotation_error_deg(t.q_imu_cam, r.q_imu_cam);
   const double off = r.time_offset_s - t.time_offset_s;
-  std::cout << "[" << name << "] status " << r.status << ", rot err " << rot << " deg, offset err " << off * 1e3
-            << " ms (sigma " << (r.sigma.time_offset_s ? *r.sigma.time_offset_s * 1e3 : NAN) << "), rejected poses "
-            << r.alignment.rejected_poses << std::endl;
-  EXPECT_EQ(r.status, "ok");
+  std::cout << "[" << name << "] status " << status_name(r.status) << ", rot err " << rot << " deg, offset err "
+            << off * 1e3 << " ms (sigma " << (r.sigma.time_offset_s ? *r.sigma.time_offset_s * 1e3 : NAN)
+            << "), rejected poses " << r.alignment.rejected_poses << std::endl;
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_LE(std::abs(off), max_offset_err_s);
   EXPECT_LE(rot, max_rot_deg);
   ASSERT_TRUE(r.sigma.time_offset_s.has_value());
@@ -100,7 +100,7 @@ TEST(AnyRig, MocapAt120HzLeverArm) {
   const Eigen::Vector3d err = *r.p_imu_cam_m - d.truth.p_imu_cam_m;
   std::cout << "[120 Hz mocap] lever arm error " << err.norm() * 1e3 << " mm, sigma "
             << r.sigma.translation_m->transpose() * 1e3 << " mm, rows over " << r.step2.interval_s << " s" << std::endl;
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_LE(err.norm(), 0.003);
   EXPECT_TRUE(test::within_sigma(err, *r.sigma.translation_m, 3.0));
   EXPECT_GT(r.step2.poses_per_interval, 1u);
@@ -116,7 +116,7 @@ TEST(AnyRig, NoisySfmFreeScale) {
   const double rel = r.scale / d.truth.scale - 1;
   std::cout << "[30 Hz SfM, free scale] scale error " << 100 * rel << " %, rows over " << r.step2.interval_s << " s"
             << std::endl;
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_LE(std::abs(rel), 0.02);
   ASSERT_TRUE(r.sigma.scale.has_value());
   EXPECT_LE(std::abs(r.scale - d.truth.scale), 3 * *r.sigma.scale);
@@ -134,7 +134,7 @@ TEST(AnyRig, GyroOnlyEstimatesAgreeOnCleanData) {
   EXPECT_LT(std::abs(r.gyro_only.time_offset_z), 3.0);
   EXPECT_TRUE(r.acceptance.agree);
   EXPECT_LT(r.acceptance.excess_ratio, 0.05);  // noise <= 5 % at the chosen window
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
 }
 
 }  // namespace

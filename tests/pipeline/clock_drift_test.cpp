@@ -32,9 +32,9 @@ DriftRun run(const sim::SimConfig& s, const std::string& mode = "auto") {
     const double truth = d.truth.time_offset_s + 1e-6 * d.truth.clock_drift_ppm * (t - t_ref_true);
     out.end_error_s = std::max(out.end_error_s, std::abs(est - truth));
   }
-  std::cout << "[drift " << s.camera.clock_drift_ppm << " ppm, " << s.duration_s << " s] status " << out.r.status
-            << ", drift " << out.r.clock_drift_ppm << " ppm (" << out.r.alignment.drift_note << "), end error "
-            << 1e3 * out.end_error_s << " ms" << std::endl;
+  std::cout << "[drift " << s.camera.clock_drift_ppm << " ppm, " << s.duration_s << " s] status "
+            << status_name(out.r.status) << ", drift " << out.r.clock_drift_ppm << " ppm ("
+            << out.r.alignment.drift_note << "), end error " << 1e3 * out.end_error_s << " ms" << std::endl;
   return out;
 }
 
@@ -53,7 +53,7 @@ sim::SimConfig drifting(double duration_s, double ppm, double imu_hz = 200.0, do
 TEST(ClockDrift, EstimatedAndTheOffsetRightAtBothEnds) {
   for (const auto& [duration, ppm] : {std::pair<double, double>{300.0, 200.0}, {600.0, -80.0}}) {
     const DriftRun d = run(drifting(duration, ppm));
-    EXPECT_EQ(d.r.status, "ok");
+    EXPECT_EQ(d.r.status, Status::ok);
     EXPECT_TRUE(d.r.alignment.drift_applied);
     EXPECT_NEAR(d.r.clock_drift_ppm, ppm, 5.0);
     EXPECT_LT(d.end_error_s, 0.5e-3);
@@ -65,7 +65,7 @@ TEST(ClockDrift, EstimatedAndTheOffsetRightAtBothEnds) {
 // No drift: held (or within 3 ppm), the result that of a constant offset; `fixed` holds it too.
 TEST(ClockDrift, NoneInTheDataIsHeld) {
   const DriftRun d = run(drifting(300.0, 0.0));
-  EXPECT_EQ(d.r.status, "ok");
+  EXPECT_EQ(d.r.status, Status::ok);
   EXPECT_LE(std::abs(d.r.clock_drift_ppm), 3.0);
   EXPECT_LE(std::abs(d.r.alignment.drift_estimate_ppm), 3.0);
   EXPECT_LT(d.end_error_s, 0.5e-3);

@@ -32,8 +32,8 @@ Measured measure(const std::string& name, const CalibrationResult& r) {
   m.rot_deg = test::rotation_error_deg(test::euroc_R_imu_cam0(), r.q_imu_cam);
   m.offset_ms = r.time_offset_s * 1e3;
   if (r.p_imu_cam_m) m.trans_mm = (*r.p_imu_cam_m - test::euroc_p_imu_cam0_m()).norm() * 1e3;
-  std::cout << "[" << name << "] status " << r.status << ", rot err " << m.rot_deg << " deg, offset " << m.offset_ms
-            << " ms, trans err " << m.trans_mm << " mm, scale " << r.scale << std::endl;
+  std::cout << "[" << name << "] status " << status_name(r.status) << ", rot err " << m.rot_deg << " deg, offset "
+            << m.offset_ms << " ms, trans err " << m.trans_mm << " mm, scale " << r.scale << std::endl;
   ::testing::Test::RecordProperty("rot_err_deg", std::to_string(m.rot_deg));
   ::testing::Test::RecordProperty("offset_ms", std::to_string(m.offset_ms));
   ::testing::Test::RecordProperty("trans_err_mm", std::to_string(m.trans_mm));
@@ -86,7 +86,7 @@ CalibrateConfig shared_config(const std::string& seq, const std::string& file) {
 TEST(RealData, BundledSample) {
   const CalibrationResult r = calibrate(load_calibrate_config("data/calibrate.yaml"));
   const Measured m = measure("bundled V1_01 sample (OpenVINS, 50 s)", r);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_LE(m.rot_deg, 0.1);
   EXPECT_LE(std::abs(m.offset_ms), 2.0);
   ASSERT_TRUE(r.p_imu_cam_m.has_value());
@@ -106,7 +106,7 @@ TEST(RealDataShared, MH01GroundTruth) {
   SKIP_WITHOUT_SHARED();
   const CalibrationResult r = calibrate(shared_config("MH_01_easy", "cam0_groundtruth.tum"));
   const Measured m = measure("MH_01_easy cam0_groundtruth", r);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_LE(m.rot_deg, 0.01);
   EXPECT_LE(std::abs(m.offset_ms), 0.2);
   ASSERT_TRUE(r.p_imu_cam_m.has_value());
@@ -118,7 +118,7 @@ TEST(RealDataShared, MH01VioStereo) {
   SKIP_WITHOUT_SHARED();
   const CalibrationResult r = calibrate(shared_config("MH_01_easy", "cam0_vio_stereo.tum"));
   const Measured m = measure("MH_01_easy cam0_vio_stereo", r);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_LE(m.rot_deg, 0.2);
   EXPECT_LE(std::abs(m.offset_ms), 2.0);
   // The VIO's lever arm moves with the row length (-12.6 mm in x at 0.05 s, -39 mm at 0.1 s), which
@@ -135,7 +135,7 @@ TEST(RealDataShared, V101VioOpenvins) {
   SKIP_WITHOUT_SHARED();
   const CalibrationResult r = calibrate(shared_config("V1_01_easy", "cam0_vio_openvins.tum"));
   const Measured m = measure("V1_01_easy cam0_vio_openvins", r);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_LE(m.rot_deg, 0.1);
   EXPECT_LE(std::abs(m.offset_ms), 2.0);
   ASSERT_TRUE(r.p_imu_cam_m.has_value());
@@ -149,7 +149,7 @@ TEST(RealDataShared, V102VioEvo) {
   // exact duplicate with a warning (commit e3d5837), so this row is enabled.
   const CalibrationResult r = calibrate(shared_config("V1_02_medium", "cam0_vio_evo.tum"));
   const Measured m = measure("V1_02_medium cam0_vio_evo", r);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_LE(m.rot_deg, 0.3);
   EXPECT_LE(std::abs(m.offset_ms), 3.0);
 }
@@ -171,7 +171,7 @@ TEST(RealDataShared, MH01GroundTruthScaledRotatedWorldFreeScale) {
   }
   const CalibrationResult r = calibrate_data(imu, traj, c);
   const Measured m = measure("MH_01_easy GT / 2.7, rotated world, free scale", r);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_NEAR(r.scale, scale, 0.004 * scale);
   ASSERT_TRUE(r.p_imu_cam_m.has_value());
   EXPECT_LE(m.trans_mm, 3.0);
@@ -219,10 +219,10 @@ TEST(RealDataShared, TumviMocapRotationOnlyAccepted) {
   for (int room : {1, 2}) {
     const CalibrationResult r = tumvi(room, false);
     const double rot = test::rotation_error_deg(Eigen::Matrix3d::Identity(), r.q_imu_cam);
-    std::cout << "[TUM-VI room" << room << " rotation-only] status " << r.status << ", rot err " << rot
+    std::cout << "[TUM-VI room" << room << " rotation-only] status " << status_name(r.status) << ", rot err " << rot
               << " deg, offset " << r.time_offset_s * 1e3 << " ms, acceptance window " << r.acceptance.window_s
               << " s, excess " << r.acceptance.excess_ratio << std::endl;
-    EXPECT_EQ(r.status, "ok");
+    EXPECT_EQ(r.status, Status::ok);
     EXPECT_TRUE(r.acceptance.agree);
     EXPECT_LE(rot, room == 1 ? 0.2 : 0.6);
     EXPECT_LE(std::abs(r.time_offset_s), 1e-3);
@@ -239,10 +239,10 @@ TEST(RealDataShared, TumviMocapFull) {
     const CalibrationResult r = tumvi(room, true);
     ASSERT_TRUE(r.p_imu_cam_m.has_value());
     const double rot = test::rotation_error_deg(Eigen::Matrix3d::Identity(), r.q_imu_cam);
-    std::cout << "[TUM-VI room" << room << " full] status " << r.status << ", |p| " << r.p_imu_cam_m->norm() * 1e3
-              << " mm, rot err " << rot << " deg, offset " << r.time_offset_s * 1e3 << " ms, step 2 interval "
-              << r.step2.interval_s << " s" << std::endl;
-    EXPECT_EQ(r.status, "ok");
+    std::cout << "[TUM-VI room" << room << " full] status " << status_name(r.status) << ", |p| "
+              << r.p_imu_cam_m->norm() * 1e3 << " mm, rot err " << rot << " deg, offset " << r.time_offset_s * 1e3
+              << " ms, step 2 interval " << r.step2.interval_s << " s" << std::endl;
+    EXPECT_EQ(r.status, Status::ok);
     EXPECT_TRUE(r.gyro_only.consistent);
     EXPECT_LE(r.p_imu_cam_m->norm(), 0.004);
     EXPECT_LE(rot, 0.2);
@@ -263,9 +263,9 @@ TEST(RealDataShared, PhoneRotationOnlyAccepted) {
     c.estimate_full = false;
     const CalibrationResult r = calibrate(c);
     const double rot = test::rotation_error_deg(R_expected, r.q_imu_cam);
-    std::cout << "[phone " << name << " rotation-only] status " << r.status << ", rot err " << rot << " deg, offset "
-              << r.time_offset_s * 1e3 << " ms" << std::endl;
-    EXPECT_EQ(r.status, "ok");
+    std::cout << "[phone " << name << " rotation-only] status " << status_name(r.status) << ", rot err " << rot
+              << " deg, offset " << r.time_offset_s * 1e3 << " ms" << std::endl;
+    EXPECT_EQ(r.status, Status::ok);
     EXPECT_LE(rot, 3.0);
     EXPECT_NEAR(r.time_offset_s, offset_s, 5e-3);
   }
@@ -282,10 +282,10 @@ TEST(RealDataShared, PhoneFreeScale) {
     c.solver.free_scale = true;
     const CalibrationResult r = calibrate(c);
     const double rel = r.scale / scale - 1;
-    std::cout << "[phone " << name << " free scale] status " << r.status << ", scale error " << 100 * rel
+    std::cout << "[phone " << name << " free scale] status " << status_name(r.status) << ", scale error " << 100 * rel
               << " %, sigma " << (r.sigma.scale ? 100 * *r.sigma.scale / scale : NAN) << " %, step 2 interval "
               << r.step2.interval_s << " s" << std::endl;
-    EXPECT_EQ(r.status, "ok");
+    EXPECT_EQ(r.status, Status::ok);
     EXPECT_LE(std::abs(rel), 0.05);
     ASSERT_TRUE(r.sigma.scale.has_value());
     EXPECT_LE(std::abs(r.scale - scale), 3 * *r.sigma.scale);
@@ -334,7 +334,7 @@ TEST(RealDataShared, PhoneTranslationOfTcamWorldIsRefusedAndNamed) {
   c.trajectory_format.position = PosePosition::p_cam_world;  // the printed advice
   const CalibrationResult followed = calibrate_data(imu, read_trajectory_input(c), c);
   fs::remove(misread);
-  EXPECT_EQ(followed.status, "ok");
+  EXPECT_EQ(followed.status, Status::ok);
   EXPECT_NEAR(followed.scale, as_given.scale, 1e-6 * as_given.scale);
   ASSERT_TRUE(followed.p_imu_cam_m && as_given.p_imu_cam_m);
   EXPECT_LT((*followed.p_imu_cam_m - *as_given.p_imu_cam_m).norm(), 1e-6);
@@ -351,16 +351,16 @@ TEST(RealDataShared, PhoneClockShiftedBySecondsIsFound) {
     const ImuSeries imu = read_imu_input(c);
     const Trajectory trajectory = read_trajectory_input(c);
     const CalibrationResult base = calibrate_data(imu, trajectory, c);
-    ASSERT_EQ(base.status, "ok");
+    ASSERT_EQ(base.status, Status::ok);
     for (double shift_s : {20.0, -20.0}) {
       Trajectory shifted = trajectory;
       // t_imu = t_cam + offset: camera stamps moved by -shift need +shift more offset.
       for (auto& p : shifted.poses) p.t_ns -= static_cast<int64_t>(shift_s * 1e9);
       const CalibrationResult r = calibrate_data(imu, shifted, c);
       const double total = r.clock_offset_s + r.time_offset_s, expected = base.time_offset_s + shift_s;
-      std::cout << "[phone " << name << " shifted " << shift_s << " s] status " << r.status << ", offset " << total
-                << " s (expected " << expected << ")" << std::endl;
-      EXPECT_EQ(r.status, "ok");
+      std::cout << "[phone " << name << " shifted " << shift_s << " s] status " << status_name(r.status) << ", offset "
+                << total << " s (expected " << expected << ")" << std::endl;
+      EXPECT_EQ(r.status, Status::ok);
       EXPECT_NEAR(total, expected, 1e-3);
       EXPECT_EQ(r.clock_offset_s, shift_s);
     }
@@ -380,7 +380,7 @@ TEST(RealDataShared, PhoneColumnMapMisreadingIsRefused) {
   c.trajectory_format.col_q[3] = 7;  // qw qx qy qz read as x y z w
   c.trajectory_format.rotation = PoseRotation::R_world_cam;
   const CalibrationResult r = calibrate(c);
-  EXPECT_EQ(r.status, "failed");
+  EXPECT_EQ(r.status, Status::failed);
   bool named = false;
   for (const std::string& w : r.warnings)
     named |= w.find("w-first, R_cam_world, position = camera centre") != std::string::npos;
@@ -401,8 +401,9 @@ CalibrateConfig v201_rpg(const std::string& file) {
 TEST(RealDataShared, V201VislamOffset) {
   SKIP_WITHOUT_SHARED();
   const CalibrationResult r = calibrate(v201_rpg("laptop_vislam_rp_V2_01.txt"));
-  std::cout << "[V2_01 vislam_rp] status " << r.status << ", offset " << r.time_offset_s * 1e3 << " ms" << std::endl;
-  EXPECT_EQ(r.status, "ok");
+  std::cout << "[V2_01 vislam_rp] status " << status_name(r.status) << ", offset " << r.time_offset_s * 1e3 << " ms"
+            << std::endl;
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_NEAR(r.time_offset_s, -0.050, 1e-3);
   // The poses are the IMU's (p = 0 up to the estimator's own errors, 1-3 cm): the lever arm
   // error within 3 sigma once the sigmas count the residuals' correlation (measured 84 mm, 2.6).
@@ -417,7 +418,7 @@ TEST(RealDataShared, V201VislamOffset) {
 TEST(RealDataShared, V201VioStereoLeverArmWithinItsSigma) {
   SKIP_WITHOUT_SHARED();
   const CalibrationResult r = calibrate(v201_rpg("laptop_vio_stereo_V2_01.txt"));
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   ASSERT_TRUE(r.p_imu_cam_m && r.sigma.translation_m);
   std::cout << "[V2_01 vio_stereo] lever arm " << r.p_imu_cam_m->transpose() * 1e3 << " mm, sigma "
             << r.sigma.translation_m->transpose() * 1e3 << " mm, length sensitivity "

@@ -46,9 +46,9 @@ TEST(ScaleVerdict, UndeterminedScaleIsDegenerateAndNamed) {
   const sim::SimDataset d = sim::simulate(s);
   const CalibrateConfig c = free_scale_config(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
-  std::cout << "[low translation 2 %] status " << r.status << ", scale " << r.scale << " (truth 0.03), sigma "
-            << (r.sigma.scale ? *r.sigma.scale : -1) << std::endl;
-  EXPECT_EQ(r.status, "degenerate");
+  std::cout << "[low translation 2 %] status " << status_name(r.status) << ", scale " << r.scale
+            << " (truth 0.03), sigma " << (r.sigma.scale ? *r.sigma.scale : -1) << std::endl;
+  EXPECT_EQ(r.status, Status::degenerate);
   EXPECT_TRUE(untrustworthy(r, c));  // exit 3 without --allow-degenerate
   const ParameterObservability* p = find(r, "log_scale");
   ASSERT_NE(p, nullptr);
@@ -68,9 +68,9 @@ TEST(ScaleVerdict, DeterminedScaleStaysOk) {
   const sim::SimConfig s = low_translation(0.1);
   const sim::SimDataset d = sim::simulate(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, free_scale_config(s));
-  std::cout << "[low translation 10 %] status " << r.status << ", scale " << r.scale << " (truth 0.03), sigma "
-            << (r.sigma.scale ? *r.sigma.scale : -1) << std::endl;
-  EXPECT_EQ(r.status, "ok");
+  std::cout << "[low translation 10 %] status " << status_name(r.status) << ", scale " << r.scale
+            << " (truth 0.03), sigma " << (r.sigma.scale ? *r.sigma.scale : -1) << std::endl;
+  EXPECT_EQ(r.status, Status::ok);
   ASSERT_TRUE(r.sigma.scale.has_value());
   EXPECT_LT(std::abs(r.scale - 0.03), 3 * *r.sigma.scale);
   EXPECT_LT(*r.sigma.scale / r.scale, 0.1);

@@ -25,7 +25,7 @@ Errors report(const std::string& name, const CalibrationResult& r, const sim::Tr
   e.rot_deg = rotation_error_deg(t.q_imu_cam, r.q_imu_cam);
   e.offset_s = r.time_offset_s - t.time_offset_s;
   e.trans_m = r.p_imu_cam_m ? (*r.p_imu_cam_m - t.p_imu_cam_m).norm() : NAN;
-  std::cout << "[" << name << "] status " << r.status << ", rot err " << e.rot_deg << " deg, offset err "
+  std::cout << "[" << name << "] status " << status_name(r.status) << ", rot err " << e.rot_deg << " deg, offset err "
             << e.offset_s * 1e3 << " ms, trans err " << e.trans_m * 1e3 << " mm, scale " << r.scale << " (truth "
             << t.scale << "), clock_offset_s " << r.clock_offset_s << std::endl;
   return e;
@@ -46,7 +46,7 @@ void check_offset(double offset_s) {
   const sim::SimDataset d = sim::simulate(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
   const Errors e = report("offset " + std::to_string(offset_s), r, d.truth);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_NEAR(r.time_offset_s, offset_s, 0.5e-3);
   EXPECT_EQ(r.clock_offset_s, 0.0);
   EXPECT_LT(e.rot_deg, 0.05);
@@ -69,7 +69,7 @@ TEST(SimRecovery, ClockBaseSeparatedFromFineOffset) {
   ASSERT_NEAR(d.truth.clock_offset_s, 1000.0, 1e-9);  // truth is whole ns * 1e-9 = 1000.0000000000001
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
   report("clock base 1000 s", r, d.truth);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_EQ(r.clock_offset_s, 1000.0);
   EXPECT_NEAR(r.time_offset_s, 0.02, 0.5e-3);  // same reasoning as check_offset
 }
@@ -90,7 +90,7 @@ TEST(SimRecovery, ClockShiftOfSecondsWithPartialOverlap) {
     d.imu.samples = test::stamped_between(d.imu.samples, d.imu.samples.front().t_ns, c.imu_from_s, c.imu_to_s);
     const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
     const Errors e = report("clock shift " + std::to_string(c.clock_s) + " s, partial overlap", r, d.truth);
-    EXPECT_EQ(r.status, "ok");
+    EXPECT_EQ(r.status, Status::ok);
     EXPECT_EQ(r.clock_offset_s, c.clock_s);
     EXPECT_NEAR(r.time_offset_s, c.fine_s, 1e-3);
     EXPECT_LT(e.rot_deg, 0.05);
@@ -109,7 +109,7 @@ TEST(SimRecovery, RestrictedWindowRefusalNamesTheOffset) {
   CalibrateConfig c = test::config_for_sim(s);
   c.alignment.search_window_s = 1.0;
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
-  EXPECT_EQ(r.status, "failed");
+  EXPECT_EQ(r.status, Status::failed);
   bool named = false;
   for (const auto& w : r.warnings)
     named = named || (w.find("The time offset is the cause") != std::string::npos &&
@@ -135,7 +135,7 @@ TEST(SimRecovery, SpuriousShiftOfDisjointStreamsIsNotOk) {
     return;
   }
   report("disjoint streams", r, d.truth);
-  EXPECT_NE(r.status, "ok");
+  EXPECT_NE(r.status, Status::ok);
 }
 
 // A pose source at 100 Hz (an INS writing its own pose) lagging its gyro by 55 ms, 100 Hz IMU
@@ -150,7 +150,7 @@ TEST(SimRecovery, HundredHertzPosesLaggingTheGyroBy55Ms) {
   const sim::SimDataset d = sim::simulate(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
   report("100 Hz poses lagging 55 ms", r, d.truth);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_NEAR(r.time_offset_s, 0.055, 1e-3);
 }
 
@@ -177,7 +177,7 @@ TEST(SimRecovery, HighRatePosesOverASlowImuDetermineTheOffset) {
   const sim::SimDataset d = sim::simulate(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
   report("300 Hz poses, 100 Hz IMU, smooth", r, d.truth);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_NEAR(r.time_offset_s, 0.010, 1e-3);
   ASSERT_TRUE(r.sigma.time_offset_s.has_value());
   EXPECT_LE(std::abs(r.time_offset_s - 0.010), 3 * *r.sigma.time_offset_s);
@@ -192,7 +192,7 @@ TEST(SimRecovery, FullPresetEurocNoise) {
   const sim::SimDataset d = sim::simulate(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
   const Errors e = report("full preset, EuRoC noise", r, d.truth);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
 
   EXPECT_LE(e.rot_deg, 0.05);
   ASSERT_TRUE(r.sigma.rotation_deg.has_value());
@@ -244,7 +244,7 @@ TEST(SimRecovery, YawOnlyHeldLeverArmLeavesYawAccurate) {
   const sim::SimDataset d = sim::simulate(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
   report("yaw-only, lever arm z held", r, d.truth);
-  EXPECT_EQ(r.status, "degenerate");
+  EXPECT_EQ(r.status, Status::degenerate);
   ASSERT_TRUE(r.sigma.rotation_deg.has_value());
   const Eigen::Vector3d rot_axes = rotation_error_axes_deg(d.truth.q_imu_cam, r.q_imu_cam);
   std::cout << "  rot err axes [deg] " << rot_axes.transpose() << " sigma " << r.sigma.rotation_deg->transpose()
@@ -275,7 +275,7 @@ TEST(SimRecovery, NoiseFreeFullPresetExact) {
   const sim::SimDataset d = sim::simulate(s);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
   const Errors e = report("noise-free 2 kHz", r, d.truth);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_LE(e.rot_deg, 1e-6 * test::kRadToDeg);
   EXPECT_LE(std::abs(e.offset_s), 1e-6);
   ASSERT_TRUE(r.p_imu_cam_m.has_value());
@@ -307,7 +307,7 @@ void check_free_scale(double position_noise_m) {
   const Errors e =
       report("free scale 2.7, rotated world, pose noise " + std::to_string(position_noise_m * 1e3) + " mm", r, d.truth);
   if (r.sigma.scale) std::cout << "  scale sigma " << *r.sigma.scale << std::endl;
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_EQ(r.scale_mode, "free");
   EXPECT_NEAR(r.scale, 2.7, 0.004 * 2.7);
   ASSERT_TRUE(r.p_imu_cam_m.has_value());
@@ -355,7 +355,7 @@ TEST(SimRecovery, AccelerometerReadingLowFreeScale) {
   const Eigen::Vector3d t = r.imu_intrinsics.accel_scale_correction;
   std::cout << "  accel_matrix diagonal " << 1 / t.x() << " " << 1 / t.y() << " " << 1 / t.z() << ", "
             << r.imu_intrinsics.note << std::endl;
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_NEAR(r.scale, 2.7, 0.005 * 2.7);
   EXPECT_LE(e.trans_m, 5e-3);
   EXPECT_EQ(r.imu_intrinsics.model, "scale");
@@ -380,7 +380,7 @@ TEST(SimRecovery, CalibratedImuAutoHoldsTheScaleAndMatchesNone) {
   const CalibrationResult a = calibrate_data(d.imu, d.trajectory, c);
   c.imu_intrinsics = "none";
   const CalibrationResult n = calibrate_data(d.imu, d.trajectory, c);
-  EXPECT_EQ(a.status, "ok");
+  EXPECT_EQ(a.status, Status::ok);
   EXPECT_EQ(a.imu_intrinsics.model, "none");
   EXPECT_NE(a.imu_intrinsics.note.find("held at 1"), std::string::npos) << a.imu_intrinsics.note;
   EXPECT_EQ(a.imu_intrinsics.accel_scale_correction, Eigen::Vector3d::Ones());
@@ -399,7 +399,7 @@ TEST(SimRecovery, RotationOnlyLeavesTranslationAbsent) {
   c.estimate_full = false;
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
   const Errors e = report("rotation-only", r, d.truth);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_EQ(r.estimate, "rotation-only");
   EXPECT_FALSE(r.p_imu_cam_m.has_value());
   EXPECT_FALSE(r.accel_bias_mps2.has_value());
@@ -422,7 +422,7 @@ TEST(SimRecovery, ImplausibleAccelBiasIsFailed) {
     EXPECT_NEAR(r.accel_bias_mps2->y(), bias, 0.05) << bias;
     bool warned = false;
     for (const auto& w : r.warnings) warned = warned || w.find("no working IMU has") != std::string::npos;
-    EXPECT_EQ(r.status, bias > 2.0 ? "failed" : "ok") << bias;
+    EXPECT_EQ(r.status, bias > 2.0 ? Status::failed : Status::ok) << bias;
     EXPECT_EQ(warned, bias > 2.0) << bias;
     EXPECT_TRUE(untrustworthy(r, test::config_for_sim(s)) == (bias > 2.0)) << bias;
   }

@@ -46,7 +46,7 @@ TEST(Step2FitEndToEnd, CorrectSimulationStaysOkWithTheRatioWritten) {
   const Quiet quiet;
   const sim::SimDataset d = full_sim();
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, sim_config());
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   ASSERT_TRUE(r.step2.fit.computed);
   EXPECT_GT(r.step2.fit.ratio, 0.0);
   EXPECT_LE(r.step2.fit.ratio, r.step2.fit.bound);
@@ -69,7 +69,7 @@ TEST(Step2FitEndToEnd, UnexplainedMisfitOnAShortRecordingIsAWarning) {
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
   ASSERT_TRUE(r.step2.fit.computed);
   EXPECT_GT(r.step2.fit.ratio, r.step2.fit.bound);  // fails once the statistic models the velocities
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, Status::ok);
   EXPECT_TRUE(any_warning(r, "step 2 does not fit"));
   ASSERT_TRUE(r.p_imu_cam_m);
   EXPECT_LT((*r.p_imu_cam_m - d.truth.p_imu_cam_m).norm(), 5e-3);
@@ -83,7 +83,7 @@ TEST(Step2FitEndToEnd, TranslationOfTcamWorldReadAsCentreIsRefusedAndNamed) {
   sim::SimDataset d = full_sim();
   for (StampedPose& p : d.trajectory.poses) p.p_world_cam = -(p.q_world_cam.conjugate() * p.p_world_cam);
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, sim_config());
-  EXPECT_EQ(r.status, "failed");
+  EXPECT_EQ(r.status, Status::failed);
   EXPECT_TRUE(untrustworthy(r, sim_config()));
   ASSERT_TRUE(r.step2.fit.computed);
   EXPECT_GT(r.step2.fit.ratio, r.step2.fit.bound);
@@ -106,7 +106,7 @@ void check_misread(const std::string& imu_path, const std::string& traj_path, co
   c.trajectory_format = format;
   for (StampedPose& p : traj.poses) misread(p);
   const CalibrationResult r = calibrate_data(imu, traj, c);
-  EXPECT_EQ(r.status, "failed");
+  EXPECT_EQ(r.status, Status::failed);
   ASSERT_TRUE(r.step2.fit.computed);
   EXPECT_GT(r.step2.fit.ratio, r.step2.fit.bound);
   EXPECT_NE(r.acceptance.diagnosis.find(named), std::string::npos) << r.acceptance.diagnosis;
@@ -167,7 +167,7 @@ TEST(Step2FitEndToEnd, DriftingClockIsNamedAsTheCause) {
   CalibrateConfig c = test::config_for_sim(s);
   c.clock_drift = "fixed";
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
-  EXPECT_EQ(r.status, "failed");
+  EXPECT_EQ(r.status, Status::failed);
   EXPECT_NE(r.acceptance.diagnosis.find("a drifting camera clock"), std::string::npos) << r.acceptance.diagnosis;
   EXPECT_NE(r.acceptance.diagnosis.find("--clock-drift estimate"), std::string::npos) << r.acceptance.diagnosis;
   EXPECT_TRUE(any_warning(r, "a drifting camera clock"));

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 
 CalibrationResult sample_result() {
   CalibrationResult r;
-  r.status = "ok";
+  r.status = Status::ok;
   r.estimate = "full";
   r.q_imu_cam = lie::exp_q(Eigen::Vector3d(0.3, -1.2, 2.0));
   r.p_imu_cam_m = Eigen::Vector3d(-0.0216, -0.0647, 0.0098);

@@ -34,7 +34,7 @@ namespace fs = std::filesystem;
 // A result with every section filled; n intervals of smooth motion at 20 Hz.
 CalibrationResult synthetic_result(size_t n) {
   CalibrationResult r;
-  r.status = "ok";
+  r.status = Status::ok;
   r.p_imu_cam_m = Eigen::Vector3d(0.01, -0.02, 0.03);
   r.time_offset_s = 0.0123;
   r.accel_bias_mps2 = Eigen::Vector3d(0.01, 0.02, 0.03);

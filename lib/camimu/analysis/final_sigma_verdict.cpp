@@ -166,7 +166,7 @@ bool judge_final_sigmas(const CalibrationResult::Sigma& information, Calibration
                                      readable(ParameterGroup::scale, parameter_resolution(p.name)) +
                                      " that matters): " + advice_for(ParameterGroup::scale) + ".");
   }
-  if (became_unobservable) r.status = "degenerate";  // as analysis/observability.hpp does; judged later
+  if (became_unobservable) r.status = Status::degenerate;  // as analysis/observability.hpp does; judged later
   return became_unobservable;
 }
 

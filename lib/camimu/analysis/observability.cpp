@@ -377,7 +377,7 @@ void apply_uncertainty_and_observability(const Information& measured, const Info
   o.parameters = pv.per_dimension;
   add_fixed_parameters(solver, estimate_full, o);
   const bool degenerate = advise_unobservable(pv, axis, o);
-  if (degenerate) r.status = "degenerate";
+  if (degenerate) r.status = Status::degenerate;
   if (hold && degenerate) fill_hold_directions(predicted.H.rows() == info.H.rows() ? predicted : info, pv, axis, *hold);
 }
 

@@ -4,6 +4,15 @@
 
 namespace camimu {
 
+const char* status_name(Status s) {
+  switch (s) {
+    case Status::ok: return "ok";
+    case Status::degenerate: return "degenerate";
+    case Status::failed: return "failed";
+  }
+  return "unknown";
+}
+
 std::string OptionValue::to_string() const {
   if (kind == Kind::flag) return flag ? "true" : "false";
   if (kind == Kind::text) return text;

@@ -216,8 +216,13 @@ struct RotationAgreement {
   std::string diagnosis;  // when they disagree: the reading the data looks like
 };
 
+// A run's verdict (docs/design.md §3): ok; degenerate (a requested parameter unobservable from the
+// motion, solved with it held); failed (not converged, or the inputs disagree).
+enum class Status { ok, degenerate, failed };
+const char* status_name(Status s);  // as written out: "ok" | "degenerate" | "failed"
+
 struct CalibrationResult {
-  std::string status = "failed";  // ok | degenerate | failed
+  Status status = Status::failed;
   std::string estimate = "full";  // full | rotation-only
   std::string scale_mode = "fixed";
 

@@ -51,7 +51,7 @@ BatchJobOutcome run_batch_job(const BatchJob& job, const std::string& output_dir
     o.status = job_outcome.status;
     o.exit_code = job_outcome.exit_code;
     if (job_outcome.exit_code == kExitUntrustworthy) {
-      o.message = "calibration not trustworthy: status " + r.status;
+      o.message = std::string("calibration not trustworthy: status ") + status_name(r.status);
       if (!r.observability.advice.empty()) o.message += "; " + join(r.observability.advice, "; ");
     } else {
       o.message = join(job_outcome.gate_failures, "; ");

@@ -500,7 +500,7 @@ CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
 CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
   const CalibrationResult& r = first.r;
   const HoldSpec& hold = first.hold;
-  if (h.status != "failed") h.status = "degenerate";  // a failed held solve stays failed
+  if (h.status != Status::failed) h.status = Status::degenerate;  // a failed held solve stays failed
   keep_unobservable(r.observability, h);
   std::vector<std::string> warnings = r.warnings;
   for (const auto& w : h.warnings)
@@ -631,7 +631,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   // (analysis/gyro_only_check.hpp).
   const bool inconsistent = s2 && !check_against_gyro_only(s1, final1, config.observability, r.gyro_only);
   if (implausible) {
-    r.status = "failed";
+    r.status = Status::failed;
     // With positions, the readings the rotations cannot separate are told apart by step-2 fits
     // (a second or so, spent only on a refusal).
     // A restricted time-offset window that misses the shift where the rotations agree is the cause
@@ -652,7 +652,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                          r.acceptance.diagnosis);
   } else if (r.accel_bias_mps2 && !config.solver.fix_accel_bias &&
              r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
-    r.status = "failed";
+    r.status = Status::failed;
     // Accelerometer values in the wrong unit (g read as m/s^2) make the same symptom; the unit,
     // not the motion, is then the cause.
     const std::string units = accelerometer_unit_advice(imu.samples, config);
@@ -664,28 +664,28 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                          "fixed: true})"
                        : "the accelerometer's units are wrong: " + units));
   } else if (s2 && !r.step2.fit.within() && misfit_explained()) {
-    r.status = "failed";
+    r.status = Status::failed;
     misfit = true;
     r.warnings.push_back(misfit_text() + r.acceptance.diagnosis);
   } else if (inconsistent) {
-    r.status = "failed";
+    r.status = Status::failed;
     r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +
                          " deg from the gyro-only estimate (chi2 " + fmt(r.gyro_only.rotation_chi2) +
                          " over 3 dof, limit " + fmt(kGyroOnlyMaxRotationChi2) + ") and the time offset from " +
                          fmt(s1.state.time_offset_s) + " to " + fmt(final1.time_offset_s) + " s (" +
                          fmt(r.gyro_only.time_offset_z) + " sigma): " + inconsistency_cause(r, config));
   } else if (!r.solver.converged) {
-    r.status = "failed";
+    r.status = Status::failed;
     r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");
-  } else if (r.status != "degenerate" && config.solver.hold.empty()) {
-    r.status = "ok";
+  } else if (r.status != Status::degenerate && config.solver.hold.empty()) {
+    r.status = Status::ok;
   }
   // A column map leaves the quaternion order to the user, and one misreading of it is exactly
   // equivalent for the rotations (pipeline/readings.hpp): the positions decide.
-  if ((r.status != "failed" || (misfit && r.acceptance.diagnosis.empty())) && s2 && config.diagnose_readings &&
+  if ((r.status != Status::failed || (misfit && r.acceptance.diagnosis.empty())) && s2 && config.diagnose_readings &&
       column_map) {
     if (const std::optional<Reading> alt = better_equivalent_reading(imu, trajectory, config)) {
-      r.status = "failed";
+      r.status = Status::failed;
       std::string lines;
       for (const std::string& l : alt->config_lines) lines += (lines.empty() ? "" : "; ") + l;
       r.acceptance.diagnosis = "your files look like: " + alt->what;
@@ -703,8 +703,8 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
 }  // namespace
 
 bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
-  if (r.status == "failed") return true;
-  if (r.status == "degenerate" && !config.allow_degenerate) return true;
+  if (r.status == Status::failed) return true;
+  if (r.status == Status::degenerate && !config.allow_degenerate) return true;
   return false;
 }
 
@@ -713,8 +713,8 @@ bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
 // names the unit (pipeline/readings.hpp).
 void add_scale_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
                       CalibrationResult& r) {
-  if (!config.diagnose_readings || config.solver.free_scale || !config.estimate_full || r.status != "degenerate" ||
-      !untrustworthy(r, config))
+  if (!config.diagnose_readings || config.solver.free_scale || !config.estimate_full ||
+      r.status != Status::degenerate || !untrustworthy(r, config))
     return;
   const std::string advice = scale_unit_advice(imu, trajectory, config);
   if (!advice.empty()) r.observability.advice.insert(r.observability.advice.begin(), advice);

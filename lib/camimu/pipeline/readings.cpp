@@ -385,7 +385,8 @@ void position_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPo
     if (r.sigma.scale && *r.sigma.scale > 0 && std::isfinite(r.scale / *r.sigma.scale))
       out.scale_significance = r.scale / *r.sigma.scale;
     if (out.scale_significance) out.scale = r.scale;
-    if (!out.scale_significance) out.position_note = "the scale was not determined (status " + r.status + ")";
+    if (!out.scale_significance)
+      out.position_note = "the scale was not determined (status " + std::string(status_name(r.status)) + ")";
   } catch (const std::exception& e) {
     out.position_note = std::string("step 2 failed: ") + e.what();
   }

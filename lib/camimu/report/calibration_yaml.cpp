@@ -573,7 +573,7 @@ doc::Node calibration_document(const CalibrationResult& r) {
   doc::Builder e;
   e << YAML::BeginMap;
   e << YAML::Key << "camimu_version" << YAML::Value << kVersion;
-  e << YAML::Key << "status" << YAML::Value << r.status;
+  e << YAML::Key << "status" << YAML::Value << status_name(r.status);
   e << YAML::Key << "estimate" << YAML::Value << r.estimate;
   emit_estimate(e, r);
   emit_imu_intrinsics(e, r);

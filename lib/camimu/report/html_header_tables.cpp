@@ -33,9 +33,9 @@ void stats_rows(std::string& h, const std::string& name, const ResidualSummary& 
 
 void result_table(std::string& h, const CalibrationResult& r) {
   const Eigen::Quaterniond q = r.q_imu_cam.normalized();
-  const std::string cls = r.status == "ok" ? "ok" : r.status == "degenerate" ? "weak" : "bad";
+  const std::string cls = r.status == Status::ok ? "ok" : r.status == Status::degenerate ? "weak" : "bad";
   h += "<section><h2>Result</h2><table class=\"kv\">\n";
-  row(h, "status", "<span class=\"badge " + cls + "\">" + esc(r.status) + "</span>",
+  row(h, "status", "<span class=\"badge " + cls + "\">" + esc(status_name(r.status)) + "</span>",
       "estimate " + r.estimate + ", scale " + r.scale_mode);
   row(h, "T_imu_cam", matrix_html(T_imu_cam_matrix(r)),
       "p_imu = T_imu_cam * p_cam (camera pose in the IMU frame; Kalibr's T_cam_imu is its inverse)" +

@@ -38,7 +38,7 @@ std::string report_html(const CalibrationResult& r, const HtmlReportOptions& opt
   h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   h += "<meta name=\"generator\" content=\"camimu " + esc(kVersion) + ", uPlot " + report_assets::kUplotVersion +
        "\">\n";
-  h += "<title>camimu report: " + esc(r.status) + "</title>\n";
+  h += "<title>camimu report: " + esc(status_name(r.status)) + "</title>\n";
   h += "<script>window.__camimuErrors=[];window.onerror=function(m,s,l){window.__camimuErrors.push(String(m)+' (line "
        "'+l+')');};</script>\n";
   h += "<style>\n";

@@ -318,7 +318,7 @@ std::string report_data_json(const CalibrationResult& r, const HtmlReportOptions
   Json j;
   j.begin_object();
   j.key("camimu_version").str(kVersion);
-  j.key("status").str(r.status);
+  j.key("status").str(status_name(r.status));
   j.key("expected_plots").integer(plan.count());
   j.key("time_offset_s").num(r.time_offset_s, 12);
   j.key("coarse_time_offset_s").num(r.alignment.coarse_time_offset_s, 12);
