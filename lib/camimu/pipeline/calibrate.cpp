@@ -141,22 +141,26 @@ void for_matching_poses(const std::vector<size_t>& from, const std::vector<size_
 // The held solve's verdicts, except that what the first pass found unobservable (and held) stays
 // unobservable, with the first pass's note, and its group's sigma null; advice is the union.
 void keep_unobservable(const ObservabilityReport& first, CalibrationResult& h) {
-  std::vector<std::string> groups;
+  std::vector<ParameterGroup> groups;
   for (auto& p : h.observability.parameters) {
     auto it = std::find_if(first.parameters.begin(), first.parameters.end(),
                            [&](const ParameterObservability& q) { return q.name == p.name; });
     if (it != first.parameters.end() && it->verdict == Verdict::unobservable) p = *it;
-    if (p.verdict == Verdict::unobservable) groups.push_back(p.name.substr(0, p.name.find('.')));
+    if (p.verdict == Verdict::unobservable) groups.push_back(parameter_group(p.name));
   }
   CalibrationResult::Sigma& s = h.sigma;
-  for (const std::string& g : groups) {
-    if (g == "rotation") s.rotation_deg.reset();
-    if (g == "gyro_bias") s.gyro_bias_radps.reset();
-    if (g == "time_offset_s") s.time_offset_s.reset();
-    if (g == "translation_m") s.translation_m.reset();
-    if (g == "accel_bias_mps2") s.accel_bias_mps2.reset();
-    if (g == "gravity") s.gravity_direction_deg.reset();
-    if (g == "log_scale") s.scale.reset();
+  for (const ParameterGroup g : groups) {
+    switch (g) {
+      case ParameterGroup::rotation: s.rotation_deg.reset(); break;
+      case ParameterGroup::gyro_bias: s.gyro_bias_radps.reset(); break;
+      case ParameterGroup::time_offset: s.time_offset_s.reset(); break;
+      case ParameterGroup::translation: s.translation_m.reset(); break;
+      case ParameterGroup::accel_bias: s.accel_bias_mps2.reset(); break;
+      case ParameterGroup::gravity: s.gravity_direction_deg.reset(); break;
+      case ParameterGroup::scale: s.scale.reset(); break;
+      case ParameterGroup::accel_scale:
+      case ParameterGroup::other: break;
+    }
   }
   std::vector<std::string> advice = first.advice;
   for (const auto& a : h.observability.advice)
