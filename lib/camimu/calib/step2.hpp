@@ -50,6 +50,16 @@ LinearInit linear_init_step2(const std::vector<TranslationInterval>& intervals, 
 Eigen::Vector3d mean_specific_force_gravity(const std::vector<TranslationInterval>& intervals,
                                             const Eigen::Quaterniond& q_imu_cam);
 
+// Why --imu-intrinsics auto chose as it did (calib/step2_intrinsics.hpp).
+enum class AccelScaleReason {
+  not_decided,        // imu_intrinsics not auto
+  per_axis,           // estimated per axis: the motion determines every axis
+  common_factor,      // one factor for all axes: the motion determines only their common factor
+  held_undetermined,  // held at 1: the motion does not determine it
+  held_calibrated,    // held at 1: within 1 % (or 3 sigma) of identity, a calibrated IMU
+  held_inseparable,   // held at 1: a common factor fits, but the motion does not separate it from the bias
+};
+
 struct Step2Result {
   Step2State initial, state;
   Step1State step1;  // rotation, gyro bias and offset after the joint refinement
@@ -79,6 +89,8 @@ struct Step2Result {
   bool accel_scale_isotropic = false;
   double accel_bias_prior_sigma_mps2 = 0.0;  // the prior used (0: none)
   std::string accel_scale_decision;          // what auto decided and why (empty otherwise)
+  AccelScaleReason accel_scale_reason = AccelScaleReason::not_decided;
+  bool accel_gravity_reading_off = false;  // auto: |accelerometer| reads gravity beyond kGravityReadingBound
 };
 
 Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,

@@ -176,18 +176,24 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
                           step_text;
   if (every_axis && !axes_conflict && axes_material) {
     c.axes = {true, true, true};
+    c.reason = AccelScaleReason::per_axis;
     c.note = "auto: accelerometer scale estimated per axis (" + sig + ", each determined to 1 %)";
   } else if (determined(common) && !common_conflict && common_material) {
     c.axes = {true, true, true};
     c.isotropic = true;
+    c.reason = AccelScaleReason::common_factor;
     c.note = "auto: one accelerometer scale factor for all axes (" + sig +
              "): the motion determines the common factor to 1 % but not every axis";
   } else {
     c.note = "auto: accelerometer scale held at 1 (" + sig + "): ";
-    if (!determined(common)) c.note += "the motion does not determine it to 1 %";
-    else if (!common_conflict && !(every_axis && !axes_conflict && axes_material))
+    if (!determined(common)) {
+      c.reason = AccelScaleReason::held_undetermined;
+      c.note += "the motion does not determine it to 1 %";
+    } else if (!common_conflict && !(every_axis && !axes_conflict && axes_material)) {
+      c.reason = AccelScaleReason::held_calibrated;
       c.note += "within 1 % (or 3 sigma) of identity, taken as calibrated";
-    else {
+    } else {
+      c.reason = AccelScaleReason::held_inseparable;
       char buf[64];
       std::snprintf(buf, sizeof buf, "a common factor (accel_matrix %.4f I) fits, but ",
                     1.0 / (1.0 + dz_common(col[0])));
@@ -197,6 +203,7 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
     // Held while the accelerometer reads gravity off: its scale error (or a bias along gravity:
     // this motion cannot tell them apart) passes into a free trajectory scale and the lever arm.
     if (reading > 0 && std::abs(reading / s.G - 1.0) > kGravityReadingBound) {
+      c.gravity_reading_off = true;
       char buf[200];
       std::snprintf(buf, sizeof buf,
                     "; the accelerometer reads gravity %.1f %% %s (%.4g m/s^2 against %.4g): a scale error of that "
@@ -213,6 +220,8 @@ void apply_accel_scale_choice(const AccelScaleChoice& c, Step2Solve& s, Step2Res
   s.options.accel_scale_isotropic = c.isotropic;
   if (!s.options.any_accel_scale()) s.options.accel_bias_prior_sigma_mps2 = 0.0;
   out.accel_scale_decision = c.note;
+  out.accel_scale_reason = c.reason;
+  out.accel_gravity_reading_off = c.gravity_reading_off;
   log::info("imu intrinsics " + c.note);  // the pipeline warns when held or common (calibrate.cpp)
 }
 

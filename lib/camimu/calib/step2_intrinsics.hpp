@@ -39,7 +39,9 @@ struct AccelScaleChoice {
   bool isotropic = false;
   std::array<double, 3> sigma_per_axis = {0, 0, 0};  // predicted 1-sigma of t_a per axis (all free)
   double sigma_common = 0;                           // of the common factor
-  std::string note;                                  // what was decided and why
+  AccelScaleReason reason = AccelScaleReason::not_decided;
+  bool gravity_reading_off = false;  // the accelerometer reads gravity off its size (held only)
+  std::string note;                  // what was decided and why, for people
 };
 
 // The decision above at the current state of `s` (s.options is left unchanged).

@@ -251,6 +251,7 @@ struct CalibrationResult {
     std::optional<Eigen::Vector3d> accel_scale_correction_sigma;       // per estimated axis, else 0
     double accel_bias_prior_sigma_mps2 = 0;  // prior on the accelerometer bias while estimated (0: none)
     std::string note;                        // what auto decided and why
+    bool note_warns = false;                 // the note is also a run warning (pipeline/calibrate.cpp)
   } imu_intrinsics;
 
   struct Sigma {

@@ -63,6 +63,23 @@ std::string fmt(double v) {
   return o.str();
 }
 
+// Whether auto's accelerometer-scale decision is also a run warning: when it uses the common
+// factor, or holds a scale the data dispute (a common factor the bias prior rejects; or one the
+// motion does not determine while the accelerometer reads gravity off its size). A scale within
+// 1 % of identity (a calibrated IMU), or an undetermined one while the accelerometer reads gravity
+// at its size, is only in the note (calib/step2_intrinsics.cpp).
+bool accel_scale_warns(AccelScaleReason why, bool gravity_reading_off) {
+  switch (why) {
+    case AccelScaleReason::common_factor:
+    case AccelScaleReason::held_inseparable: return true;
+    case AccelScaleReason::held_undetermined: return gravity_reading_off;
+    case AccelScaleReason::not_decided:
+    case AccelScaleReason::per_axis:
+    case AccelScaleReason::held_calibrated: return false;
+  }
+  return false;
+}
+
 void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
   const SolverOptions& s = c.solver;
   r.options["gyro_noise_density_radps_sqrthz"] = s.imu_noise.gyro_noise_density_radps_sqrthz;
@@ -331,6 +348,7 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     const bool any_ta = s2->accel_scale_estimated[0] || s2->accel_scale_estimated[1] || s2->accel_scale_estimated[2];
     r.imu_intrinsics.model = !any_ta ? "none" : s2->accel_scale_isotropic ? "scale (one factor for all axes)" : "scale";
     r.imu_intrinsics.note = s2->accel_scale_decision;
+    r.imu_intrinsics.note_warns = accel_scale_warns(s2->accel_scale_reason, s2->accel_gravity_reading_off);
     r.imu_intrinsics.accel_bias_prior_sigma_mps2 = s2->accel_bias_prior_sigma_mps2;
     r.gravity_norm_linear_init_mps2 = s2->gravity_norm_linear_init_mps2;
     log::info("step 2: " + std::to_string(s2->summary.iterations) + " iterations, " + s2->summary.termination);
@@ -781,16 +799,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   }
   auto finish = [&](CalibrationResult r) {
     r.imu_intrinsics.mode = config.imu_intrinsics;
-    const std::string& note = r.imu_intrinsics.note;
-    // A warning when auto holds what the data dispute (a common factor that the bias prior
-    // rejects) or uses the common factor; a scale within 1 % of identity (a calibrated IMU), or
-    // one the motion does not determine while the accelerometer reads gravity at its size
-    // (calib/step2_intrinsics.cpp), is only in the note.
-    const bool calibrated =
-        note.find("taken as calibrated") != std::string::npos ||
-        (note.find("does not determine it") != std::string::npos && note.find("reads gravity") == std::string::npos);
-    if (!calibrated && (note.find("held") != std::string::npos || note.find("one accelerometer") != std::string::npos))
-      r.warnings.push_back("imu_intrinsics: " + note);
+    if (r.imu_intrinsics.note_warns) r.warnings.push_back("imu_intrinsics: " + r.imu_intrinsics.note);
     accel_bias_in_measurement_model(r);
     r.solver.time_s = seconds_since(t_all);
     return r;
