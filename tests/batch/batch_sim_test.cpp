@@ -60,15 +60,15 @@ TEST(BatchSim, StatusesExitCodesAndByteIdenticalReruns) {
   };
   const BatchResult a = run("out_a");
   ASSERT_EQ(a.outcomes.size(), 4u);
-  EXPECT_EQ(a.outcomes[0].status, "ok");
+  EXPECT_EQ(a.outcomes[0].status, JobStatus::ok);
   EXPECT_EQ(a.outcomes[0].exit_code, 0);
   EXPECT_EQ(a.outcomes[1].exit_code, 0);
   // yaw-only: translation along the yaw axis unobservable -> not trustworthy (3), nothing written.
-  EXPECT_EQ(a.outcomes[2].status, "untrustworthy") << a.outcomes[2].message;
+  EXPECT_EQ(a.outcomes[2].status, JobStatus::untrustworthy) << a.outcomes[2].message;
   EXPECT_EQ(a.outcomes[2].exit_code, 3);
   EXPECT_FALSE(fs::exists(root / "out_a" / "yaw" / "calibration.yaml"));
   // Bad input: line 2 has 6 fields -> input error (2) naming file:line; the others are unaffected.
-  EXPECT_EQ(a.outcomes[3].status, "error");
+  EXPECT_EQ(a.outcomes[3].status, JobStatus::error);
   EXPECT_EQ(a.outcomes[3].exit_code, 2);
   EXPECT_NE(a.outcomes[3].message.find("imu.csv:2"), std::string::npos) << a.outcomes[3].message;
   EXPECT_EQ(a.exit_code, 3);  // the highest job code

@@ -235,7 +235,7 @@ TEST(BatchRun, FailingJobDoesNotStopTheOthers) {
 
   for (const char* name : {"full", "rotation-only"}) {
     const BatchJobOutcome& o = row(r, name);
-    EXPECT_EQ(o.status, "ok") << name << ": " << o.message;
+    EXPECT_EQ(o.status, JobStatus::ok) << name << ": " << o.message;
     EXPECT_EQ(o.exit_code, 0) << name;
     EXPECT_TRUE(fs::exists(d / "out" / name / "calibration.yaml")) << name;
     EXPECT_TRUE(fs::exists(d / "out" / name / "camchain-imucam.yaml")) << name;
@@ -245,7 +245,7 @@ TEST(BatchRun, FailingJobDoesNotStopTheOthers) {
   EXPECT_TRUE(row(r, "full").p_imu_cam_m.has_value());
   EXPECT_FALSE(row(r, "rotation-only").p_imu_cam_m.has_value());
   const BatchJobOutcome& bad = row(r, "missing-input");
-  EXPECT_EQ(bad.status, "error");
+  EXPECT_EQ(bad.status, JobStatus::error);
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.message.find("no_such_imu.csv"), std::string::npos) << bad.message;
   EXPECT_FALSE(fs::exists(d / "out" / "missing-input" / "calibration.yaml"));
@@ -292,7 +292,7 @@ TEST(BatchRun, GateFailureAndExpectationAndShardSummaryName) {
   const BatchResult r = run_batch(m, opt);
   ASSERT_EQ(r.outcomes.size(), 1u);
   const BatchJobOutcome& o = r.outcomes[0];
-  EXPECT_EQ(o.status, "gate-failed") << o.message;
+  EXPECT_EQ(o.status, JobStatus::gate_failed) << o.message;
   EXPECT_EQ(o.exit_code, 4);
   EXPECT_NE(o.message.find("max_sigma_rotation_deg"), std::string::npos) << o.message;
   ASSERT_TRUE(o.rotation_error_deg);
@@ -326,7 +326,7 @@ TEST(BatchRun, ResumeSkipsUnchangedJobsAndRerunsChangedOnes) {
   opt.resume = true;  // nothing to resume yet: runs everything
   const BatchResult r1 = run_batch(load_batch_manifest((d / "manifest.yaml").string()), opt);
   ASSERT_EQ(r1.exit_code, 0) << r1.outcomes[0].message << r1.outcomes[1].message;
-  EXPECT_EQ(row(r1, "same").status, "ok");
+  EXPECT_EQ(row(r1, "same").status, JobStatus::ok);
   const fs::path cal_same = d / "out" / "same" / "calibration.yaml",
                  cal_changed = d / "out" / "changed" / "calibration.yaml";
   const auto t_same = fs::last_write_time(cal_same), t_changed = fs::last_write_time(cal_changed);
@@ -338,13 +338,13 @@ TEST(BatchRun, ResumeSkipsUnchangedJobsAndRerunsChangedOnes) {
   const BatchResult r2 = run_batch(load_batch_manifest((d / "manifest.yaml").string()), opt);
   EXPECT_EQ(r2.exit_code, 0);
   const BatchJobOutcome& same = row(r2, "same");
-  EXPECT_EQ(same.status, "skipped (resume)");
+  EXPECT_EQ(same.status, JobStatus::skipped_resume);
   EXPECT_EQ(same.exit_code, 0);
   EXPECT_TRUE(same.has_result);  // read back from the previous calibration.yaml
   EXPECT_NEAR(same.q_imu_cam_xyzw[3], row(r1, "same").q_imu_cam_xyzw[3], 1e-9);
   ASSERT_TRUE(same.rotation_residual_rms_after_deg);
   EXPECT_EQ(fs::last_write_time(cal_same), t_same);
-  EXPECT_EQ(row(r2, "changed").status, "ok");
+  EXPECT_EQ(row(r2, "changed").status, JobStatus::ok);
   EXPECT_NE(fs::last_write_time(cal_changed), t_changed);
   const std::vector<std::string> csv = lines_of(read_text(d / "out" / "summary.csv"));
   ASSERT_EQ(csv.size(), 3u);
@@ -356,7 +356,7 @@ TEST(BatchRun, ResumeSkipsUnchangedJobsAndRerunsChangedOnes) {
   once.shard = parse_shard("1/2");  // only 'same'
   const BatchResult r3 = run_batch(load_batch_manifest((d / "manifest.yaml").string()), once);
   ASSERT_EQ(r3.outcomes.size(), 1u);
-  EXPECT_EQ(r3.outcomes[0].status, "ok") << r3.outcomes[0].message;
+  EXPECT_EQ(r3.outcomes[0].status, JobStatus::ok) << r3.outcomes[0].message;
   EXPECT_NE(fs::last_write_time(cal_same), t_same);
 }
 
@@ -377,20 +377,20 @@ TEST(BatchRun, ResumeKeepsThePreviousExitCode) {
   EXPECT_EQ(r1.exit_code, 4);
   opt.resume = true;
   const BatchResult r2 = run_batch(load_batch_manifest((d / "manifest.yaml").string(), gates), opt);
-  EXPECT_EQ(r2.outcomes[0].status, "skipped (resume)");
+  EXPECT_EQ(r2.outcomes[0].status, JobStatus::skipped_resume);
   EXPECT_EQ(r2.outcomes[0].exit_code, 4);  // a failed gate stays failed
   EXPECT_NE(r2.outcomes[0].message.find("gate-failed"), std::string::npos) << r2.outcomes[0].message;
   EXPECT_EQ(r2.exit_code, 4);
   // Other command-line gates: a different fingerprint, the job runs again.
   const BatchResult r3 = run_batch(load_batch_manifest((d / "manifest.yaml").string()), opt);
-  EXPECT_EQ(r3.outcomes[0].status, "ok");
+  EXPECT_EQ(r3.outcomes[0].status, JobStatus::ok);
   EXPECT_EQ(r3.exit_code, 0);
 }
 
 TEST(BatchSummary, CsvQuotesMessages) {
   BatchJobOutcome o;
   o.name = "x";
-  o.status = "error";
+  o.status = JobStatus::error;
   o.exit_code = 2;
   o.message = "a, \"b\"";
   const std::vector<std::string> csv = lines_of(batch_summary_csv({o}));
@@ -413,7 +413,7 @@ TEST(BatchSummary, TimeOffsetExpectationErrorColumn) {
   g.expect_time_offset_s = 3.01;
   BatchJobOutcome o;
   o.name = "j";
-  o.status = "ok";
+  o.status = JobStatus::ok;
   fill_from_result(o, r, g);
   ASSERT_TRUE(o.time_offset_error_s);
   EXPECT_NEAR(*o.time_offset_error_s, 0.0025, 1e-12);
@@ -433,10 +433,10 @@ TEST(BatchSummary, SkippedJobsAreCountedOnce) {
   std::vector<BatchJobOutcome> jobs(5);
   for (size_t k = 0; k < jobs.size(); ++k) {
     jobs[k].name = "j" + std::to_string(k);
-    jobs[k].status = "skipped (resume)";
+    jobs[k].status = JobStatus::skipped_resume;
   }
-  jobs[3].status = "ok";
-  jobs[4].status = "gate-failed";
+  jobs[3].status = JobStatus::ok;
+  jobs[4].status = JobStatus::gate_failed;
   jobs[4].exit_code = 4;
   const std::string md = batch_summary_markdown(jobs);
   EXPECT_NE(md.find("5 jobs: 1 exit 0, 1 failed, 3 skipped (resume)."), std::string::npos) << md;

@@ -60,20 +60,21 @@ BatchJobOutcome run_batch_job(const BatchJob& job, const std::string& output_dir
     fs::create_directories(dir, ec);  // an untrustworthy job wrote no results, but keeps its record
     write_file_atomic((fs::path(dir) / "job.yaml").string(), batch_job_record_yaml(job, o));
   } catch (const InputError& e) {
-    o.status = "error", o.exit_code = kExitInput, o.message = e.what();
+    o.status = JobStatus::error, o.exit_code = kExitInput, o.message = e.what();
   } catch (const UsageError& e) {
-    o.status = "error", o.exit_code = kExitInput, o.message = e.what();
+    o.status = JobStatus::error, o.exit_code = kExitInput, o.message = e.what();
   } catch (const CalibrationError& e) {
-    o.status = "error", o.exit_code = kExitUntrustworthy,
+    o.status = JobStatus::error, o.exit_code = kExitUntrustworthy,
     o.message = std::string("calibration not trustworthy: ") + e.what();
   } catch (const std::exception& e) {
-    o.status = "error", o.exit_code = kExitInternal, o.message = std::string("internal error: ") + e.what();
+    o.status = JobStatus::error, o.exit_code = kExitInternal, o.message = std::string("internal error: ") + e.what();
   } catch (...) {
-    o.status = "error", o.exit_code = kExitInternal, o.message = "internal error: unknown exception";
+    o.status = JobStatus::error, o.exit_code = kExitInternal, o.message = "internal error: unknown exception";
   }
   o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (o.exit_code != 0)
-    log::error("[" + job.name + "] " + o.status + " (exit " + std::to_string(o.exit_code) + "): " + o.message);
+    log::error("[" + job.name + "] " + job_status_name(o.status) + " (exit " + std::to_string(o.exit_code) +
+               "): " + o.message);
   return o;
 }
 
@@ -108,7 +109,7 @@ BatchResult run_batch(const BatchManifest& manifest, const BatchOptions& options
           o = run_batch_job(job, options.output_dir);
         }
       } catch (const std::exception& e) {  // never lose a worker (run_batch_job does not throw)
-        o.name = job.name, o.status = "error", o.exit_code = kExitInternal,
+        o.name = job.name, o.status = JobStatus::error, o.exit_code = kExitInternal,
         o.message = std::string("internal error: ") + e.what();
       }
       std::lock_guard<std::mutex> lock(done_mutex);

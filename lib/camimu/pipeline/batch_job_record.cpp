@@ -31,9 +31,9 @@ std::string batch_job_record_yaml(const BatchJob& job, const BatchJobOutcome& o)
                                            fs::absolute(job.config.accel_path).lexically_normal().string())
     << YAML::Key << "trajectory" << YAML::Value << fs::absolute(job.config.trajectory_path).lexically_normal().string()
     << YAML::EndMap;
-  e << YAML::Key << "result" << YAML::Value << YAML::BeginMap << YAML::Key << "status" << YAML::Value << o.status
-    << YAML::Key << "exit_code" << YAML::Value << o.exit_code << YAML::Key << "message" << YAML::Value << o.message
-    << YAML::Key << "wall_time_s" << YAML::Value << o.wall_time_s << YAML::EndMap;
+  e << YAML::Key << "result" << YAML::Value << YAML::BeginMap << YAML::Key << "status" << YAML::Value
+    << job_status_name(o.status) << YAML::Key << "exit_code" << YAML::Value << o.exit_code << YAML::Key << "message"
+    << YAML::Value << o.message << YAML::Key << "wall_time_s" << YAML::Value << o.wall_time_s << YAML::EndMap;
   e << YAML::Key << "options" << YAML::Value;
   emit_canonical_yaml(e, job.options);
   e << YAML::EndMap;
@@ -63,7 +63,7 @@ std::optional<BatchJobOutcome> resume_outcome(const BatchJob& job, const std::st
     fill_from_calibration_yaml(o, cal, job.config.gates);
     const YAML::Node res = rec["result"];
     o.exit_code = res && res["exit_code"] ? res["exit_code"].as<int>() : 0;
-    o.status = "skipped (resume)";
+    o.status = JobStatus::skipped_resume;
     const std::string prev_status = res && res["status"] ? res["status"].as<std::string>() : "?";
     const std::string prev_msg = res && res["message"] ? res["message"].as<std::string>("") : "";
     o.message = "previous run: " + prev_status + (prev_msg.empty() ? "" : ": " + prev_msg);

@@ -7,6 +7,18 @@
 #include "camimu/core/units.hpp"
 
 namespace camimu {
+
+const char* job_status_name(JobStatus s) {
+  switch (s) {
+    case JobStatus::ok: return "ok";
+    case JobStatus::untrustworthy: return "untrustworthy";
+    case JobStatus::gate_failed: return "gate-failed";
+    case JobStatus::error: return "error";
+    case JobStatus::skipped_resume: return "skipped (resume)";
+  }
+  return "unknown";
+}
+
 namespace {
 
 std::optional<double> max_coeff(const std::optional<Eigen::Vector3d>& v) {

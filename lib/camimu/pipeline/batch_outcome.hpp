@@ -11,10 +11,16 @@
 
 namespace camimu {
 
+// A job's outcome: ok; untrustworthy (exit 3, nothing written); gate-failed (exit 4); error
+// (input, usage or internal); skipped (--resume: results of the same inputs and options exist).
+enum class JobStatus { ok, untrustworthy, gate_failed, error, skipped_resume };
+// As written in the summaries and job.yaml: ok | untrustworthy | gate-failed | error | skipped (resume)
+const char* job_status_name(JobStatus s);
+
 // What one job produced, for the summary table.
 struct BatchJobOutcome {
   std::string name;
-  std::string status;   // ok | untrustworthy | gate-failed | error | skipped (resume)
+  JobStatus status = JobStatus::ok;
   int exit_code = 0;    // the exit code `camimu calibrate` would have returned for this job
   std::string message;  // gate failures, error text, ...
   double wall_time_s = 0;

@@ -56,7 +56,7 @@ std::vector<std::string> row_fields(const BatchJobOutcome& o, int precision) {
   char wall[32];
   std::snprintf(wall, sizeof wall, "%.2f", o.wall_time_s);
   return {o.name,
-          o.status,
+          job_status_name(o.status),
           std::to_string(o.exit_code),
           r(o.rotation_error_deg),
           r(o.translation_error_m),
@@ -122,7 +122,7 @@ std::string batch_summary_markdown(const std::vector<BatchJobOutcome>& outcomes)
   // code still counts in the combined one).
   size_t ok = 0, failed = 0, skipped = 0;
   for (const auto& o : outcomes) {
-    if (o.status == "skipped (resume)") ++skipped;
+    if (o.status == JobStatus::skipped_resume) ++skipped;
     else if (o.exit_code == kExitOk) ++ok;
     else ++failed;
   }

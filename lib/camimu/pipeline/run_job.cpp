@@ -23,7 +23,7 @@ JobOutcome run_job(const CalibrateConfig& config, const OutputRequest& request) 
   JobOutcome o;
   o.result = calibrate(config);
   if (untrustworthy(o.result, config)) {
-    o.status = "untrustworthy";
+    o.status = JobStatus::untrustworthy;
     o.exit_code = kExitUntrustworthy;
     return o;
   }
@@ -32,7 +32,7 @@ JobOutcome run_job(const CalibrateConfig& config, const OutputRequest& request) 
   o.files = write_results(o.result, request);
   o.write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   o.gate_failures = check_gates(o.result, config.gates);
-  o.status = o.gate_failures.empty() ? "ok" : "gate-failed";
+  o.status = o.gate_failures.empty() ? JobStatus::ok : JobStatus::gate_failed;
   o.exit_code = o.gate_failures.empty() ? kExitOk : kExitGateFailed;
   return o;
 }

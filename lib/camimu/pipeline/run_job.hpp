@@ -7,6 +7,7 @@
 
 #include "camimu/core/exit_code.hpp"
 #include "camimu/core/result.hpp"
+#include "camimu/pipeline/batch_outcome.hpp"
 #include "camimu/pipeline/config.hpp"
 #include "camimu/report/write_results.hpp"
 
@@ -16,7 +17,7 @@ struct JobOutcome {
   CalibrationResult result;
   std::vector<std::string> files;          // written; empty when untrustworthy
   std::vector<std::string> gate_failures;  // one line per failed gate
-  std::string status;                      // ok | untrustworthy | gate-failed
+  JobStatus status = JobStatus::ok;        // ok | untrustworthy | gate_failed
   ExitCode exit_code = kExitOk;
   double write_s = 0;  // wall time of writing the files
 };
