@@ -1,6 +1,26 @@
 #include "camimu/core/result.hpp"
 
+#include <sstream>
+
 namespace camimu {
+
+const char* status_name(Status s) {
+  switch (s) {
+    case Status::ok: return "ok";
+    case Status::degenerate: return "degenerate";
+    case Status::failed: return "failed";
+  }
+  return "unknown";
+}
+
+std::string OptionValue::to_string() const {
+  if (kind == Kind::flag) return flag ? "true" : "false";
+  if (kind == Kind::text) return text;
+  std::ostringstream o;
+  o.precision(kDigits);
+  o << number;
+  return o.str();
+}
 
 const char* verdict_name(Verdict v) {
   switch (v) {

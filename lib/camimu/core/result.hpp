@@ -27,6 +27,23 @@ struct ResidualSummary {
   size_t outliers = 0;  // whitened norm beyond the robust-loss scale at the solution
 };
 
+// One echoed option (CalibrationResult::options) with its type: a number, a flag or a word, so
+// calibration.yaml and calibration.json write it as such.
+struct OptionValue {
+  enum class Kind { number, flag, text };
+  static constexpr int kDigits = 6;  // significant digits a number is written with
+  Kind kind = Kind::text;
+  double number = 0;
+  bool flag = false;
+  std::string text;
+  OptionValue() = default;
+  OptionValue(double v) : kind(Kind::number), number(v) {}  // NOLINT: implicit on purpose
+  OptionValue(bool v) : kind(Kind::flag), flag(v) {}        // NOLINT
+  OptionValue(std::string v) : text(std::move(v)) {}        // NOLINT
+  OptionValue(const char* v) : text(v) {}                   // NOLINT
+  std::string to_string() const;                            // the value as written (numbers with kDigits digits)
+};
+
 struct InputSummary {
   std::string path;
   std::string format;
@@ -200,8 +217,13 @@ struct RotationAgreement {
   std::string diagnosis;  // when they disagree: the reading the data looks like
 };
 
+// A run's verdict (docs/design.md §3): ok; degenerate (a requested parameter unobservable from the
+// motion, solved with it held); failed (not converged, or the inputs disagree).
+enum class Status { ok, degenerate, failed };
+const char* status_name(Status s);  // as written out: "ok" | "degenerate" | "failed"
+
 struct CalibrationResult {
-  std::string status = "failed";  // ok | degenerate | failed
+  Status status = Status::failed;
   std::string estimate = "full";  // full | rotation-only
   std::string scale_mode = "fixed";
 
@@ -230,6 +252,7 @@ struct CalibrationResult {
     std::optional<Eigen::Vector3d> accel_scale_correction_sigma;       // per estimated axis, else 0
     double accel_bias_prior_sigma_mps2 = 0;  // prior on the accelerometer bias while estimated (0: none)
     std::string note;                        // what auto decided and why
+    bool note_warns = false;                 // the note is also a run warning (pipeline/calibrate.cpp)
   } imu_intrinsics;
 
   struct Sigma {
@@ -329,7 +352,7 @@ struct CalibrationResult {
   } solver;
 
   InputSummary imu, trajectory;
-  std::map<std::string, std::string> options;  // echo of the effective options
+  std::map<std::string, OptionValue> options;  // echo of the effective options
   std::vector<std::string> warnings;
 };
 

@@ -51,7 +51,7 @@ BatchJobOutcome run_batch_job(const BatchJob& job, const std::string& output_dir
     o.status = job_outcome.status;
     o.exit_code = job_outcome.exit_code;
     if (job_outcome.exit_code == kExitUntrustworthy) {
-      o.message = "calibration not trustworthy: status " + r.status;
+      o.message = std::string("calibration not trustworthy: status ") + status_name(r.status);
       if (!r.observability.advice.empty()) o.message += "; " + join(r.observability.advice, "; ");
     } else {
       o.message = join(job_outcome.gate_failures, "; ");
@@ -60,20 +60,21 @@ BatchJobOutcome run_batch_job(const BatchJob& job, const std::string& output_dir
     fs::create_directories(dir, ec);  // an untrustworthy job wrote no results, but keeps its record
     write_file_atomic((fs::path(dir) / "job.yaml").string(), batch_job_record_yaml(job, o));
   } catch (const InputError& e) {
-    o.status = "error", o.exit_code = kExitInput, o.message = e.what();
+    o.status = JobStatus::error, o.exit_code = kExitInput, o.message = e.what();
   } catch (const UsageError& e) {
-    o.status = "error", o.exit_code = kExitInput, o.message = e.what();
+    o.status = JobStatus::error, o.exit_code = kExitInput, o.message = e.what();
   } catch (const CalibrationError& e) {
-    o.status = "error", o.exit_code = kExitUntrustworthy,
+    o.status = JobStatus::error, o.exit_code = kExitUntrustworthy,
     o.message = std::string("calibration not trustworthy: ") + e.what();
   } catch (const std::exception& e) {
-    o.status = "error", o.exit_code = kExitInternal, o.message = std::string("internal error: ") + e.what();
+    o.status = JobStatus::error, o.exit_code = kExitInternal, o.message = std::string("internal error: ") + e.what();
   } catch (...) {
-    o.status = "error", o.exit_code = kExitInternal, o.message = "internal error: unknown exception";
+    o.status = JobStatus::error, o.exit_code = kExitInternal, o.message = "internal error: unknown exception";
   }
   o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (o.exit_code != 0)
-    log::error("[" + job.name + "] " + o.status + " (exit " + std::to_string(o.exit_code) + "): " + o.message);
+    log::error("[" + job.name + "] " + job_status_name(o.status) + " (exit " + std::to_string(o.exit_code) +
+               "): " + o.message);
   return o;
 }
 
@@ -108,7 +109,7 @@ BatchResult run_batch(const BatchManifest& manifest, const BatchOptions& options
           o = run_batch_job(job, options.output_dir);
         }
       } catch (const std::exception& e) {  // never lose a worker (run_batch_job does not throw)
-        o.name = job.name, o.status = "error", o.exit_code = kExitInternal,
+        o.name = job.name, o.status = JobStatus::error, o.exit_code = kExitInternal,
         o.message = std::string("internal error: ") + e.what();
       }
       std::lock_guard<std::mutex> lock(done_mutex);
@@ -126,7 +127,7 @@ BatchResult run_batch(const BatchManifest& manifest, const BatchOptions& options
     worker();
   } else {
     std::vector<std::thread> pool;
-    for (size_t t = 0; t < n_threads; ++t) pool.emplace_back(worker);
+    for (size_t t = 0; t < n_threads; ++t) pool.emplace_back(log::carry(worker));  // at the caller's level
     for (auto& t : pool) t.join();
   }
 

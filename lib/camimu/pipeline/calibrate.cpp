@@ -64,23 +64,40 @@ std::string fmt(double v) {
   return o.str();
 }
 
+// Whether auto's accelerometer-scale decision is also a run warning: when it uses the common
+// factor, or holds a scale the data dispute (a common factor the bias prior rejects; or one the
+// motion does not determine while the accelerometer reads gravity off its size). A scale within
+// 1 % of identity (a calibrated IMU), or an undetermined one while the accelerometer reads gravity
+// at its size, is only in the note (calib/step2_intrinsics.cpp).
+bool accel_scale_warns(AccelScaleReason why, bool gravity_reading_off) {
+  switch (why) {
+    case AccelScaleReason::common_factor:
+    case AccelScaleReason::held_inseparable: return true;
+    case AccelScaleReason::held_undetermined: return gravity_reading_off;
+    case AccelScaleReason::not_decided:
+    case AccelScaleReason::per_axis:
+    case AccelScaleReason::held_calibrated: return false;
+  }
+  return false;
+}
+
 void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
   const SolverOptions& s = c.solver;
-  r.options["gyro_noise_density_radps_sqrthz"] = fmt(s.imu_noise.gyro_noise_density_radps_sqrthz);
-  r.options["accel_noise_density_mps2_sqrthz"] = fmt(s.imu_noise.accel_noise_density_mps2_sqrthz);
-  r.options["accel_weight_noise_density_mps2_sqrthz"] = fmt(s.accel_weight_noise_density_mps2_sqrthz);
-  r.options["rotation_noise_deg"] = fmt(s.rotation_noise_deg);
-  r.options["position_noise_m"] = fmt(s.position_noise_m);
+  r.options["gyro_noise_density_radps_sqrthz"] = s.imu_noise.gyro_noise_density_radps_sqrthz;
+  r.options["accel_noise_density_mps2_sqrthz"] = s.imu_noise.accel_noise_density_mps2_sqrthz;
+  r.options["accel_weight_noise_density_mps2_sqrthz"] = s.accel_weight_noise_density_mps2_sqrthz;
+  r.options["rotation_noise_deg"] = s.rotation_noise_deg;
+  r.options["position_noise_m"] = s.position_noise_m;
   r.options["loss"] = robust_loss_name(s.loss);
-  r.options["loss_scale"] = fmt(s.loss_scale);
-  r.options["time_offset_search_window_s"] = fmt(c.alignment.search_window_s);
+  r.options["loss_scale"] = s.loss_scale;
+  r.options["time_offset_search_window_s"] = c.alignment.search_window_s;
   r.options["clock_drift"] = c.clock_drift;
-  r.options["gravity_norm_mps2"] = fmt(s.gravity_norm_mps2);
+  r.options["gravity_norm_mps2"] = s.gravity_norm_mps2;
   r.options["fixed"] = std::string(s.fix_rotation ? "rotation " : "") + (s.fix_gyro_bias ? "gyro_bias " : "") +
                        (s.fix_time_offset ? "time_offset " : "") + (s.fix_translation ? "translation " : "") +
                        (s.fix_accel_bias ? "accel_bias " : "") + (s.fix_gravity ? "gravity " : "");
-  r.options["joint_refinement"] = s.joint_refinement ? "true" : "false";
-  r.options["step2_interval_s"] = s.step2_interval_s < 0 ? "auto" : fmt(s.step2_interval_s);
+  r.options["joint_refinement"] = s.joint_refinement;
+  r.options["step2_interval_s"] = s.step2_interval_s < 0 ? OptionValue("auto") : OptionValue(s.step2_interval_s);
   r.options["imu_intrinsics"] = c.imu_intrinsics;
 }
 
@@ -142,22 +159,26 @@ void for_matching_poses(const std::vector<size_t>& from, const std::vector<size_
 // The held solve's verdicts, except that what the first pass found unobservable (and held) stays
 // unobservable, with the first pass's note, and its group's sigma null; advice is the union.
 void keep_unobservable(const ObservabilityReport& first, CalibrationResult& h) {
-  std::vector<std::string> groups;
+  std::vector<ParameterGroup> groups;
   for (auto& p : h.observability.parameters) {
     auto it = std::find_if(first.parameters.begin(), first.parameters.end(),
                            [&](const ParameterObservability& q) { return q.name == p.name; });
     if (it != first.parameters.end() && it->verdict == Verdict::unobservable) p = *it;
-    if (p.verdict == Verdict::unobservable) groups.push_back(p.name.substr(0, p.name.find('.')));
+    if (p.verdict == Verdict::unobservable) groups.push_back(parameter_group(p.name));
   }
   CalibrationResult::Sigma& s = h.sigma;
-  for (const std::string& g : groups) {
-    if (g == "rotation") s.rotation_deg.reset();
-    if (g == "gyro_bias") s.gyro_bias_radps.reset();
-    if (g == "time_offset_s") s.time_offset_s.reset();
-    if (g == "translation_m") s.translation_m.reset();
-    if (g == "accel_bias_mps2") s.accel_bias_mps2.reset();
-    if (g == "gravity") s.gravity_direction_deg.reset();
-    if (g == "log_scale") s.scale.reset();
+  for (const ParameterGroup g : groups) {
+    switch (g) {
+      case ParameterGroup::rotation: s.rotation_deg.reset(); break;
+      case ParameterGroup::gyro_bias: s.gyro_bias_radps.reset(); break;
+      case ParameterGroup::time_offset: s.time_offset_s.reset(); break;
+      case ParameterGroup::translation: s.translation_m.reset(); break;
+      case ParameterGroup::accel_bias: s.accel_bias_mps2.reset(); break;
+      case ParameterGroup::gravity: s.gravity_direction_deg.reset(); break;
+      case ParameterGroup::scale: s.scale.reset(); break;
+      case ParameterGroup::accel_scale:
+      case ParameterGroup::other: break;
+    }
   }
   std::vector<std::string> advice = first.advice;
   for (const auto& a : h.observability.advice)
@@ -336,6 +357,7 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     const bool any_ta = s2->accel_scale_estimated[0] || s2->accel_scale_estimated[1] || s2->accel_scale_estimated[2];
     r.imu_intrinsics.model = !any_ta ? "none" : s2->accel_scale_isotropic ? "scale (one factor for all axes)" : "scale";
     r.imu_intrinsics.note = s2->accel_scale_decision;
+    r.imu_intrinsics.note_warns = accel_scale_warns(s2->accel_scale_reason, s2->accel_gravity_reading_off);
     r.imu_intrinsics.accel_bias_prior_sigma_mps2 = s2->accel_bias_prior_sigma_mps2;
     r.gravity_norm_linear_init_mps2 = s2->gravity_norm_linear_init_mps2;
     log::info("step 2: " + std::to_string(s2->summary.iterations) + " iterations, " + s2->summary.termination);
@@ -356,8 +378,8 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   HoldSpec& hold = p.hold;
   // Analyse: residual statistics, uncertainty, observability.
   const auto t0 = Clock::now();
-  r.options["rotation_sigma_scale_estimated"] = fmt(s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale);
-  if (s2) r.options["translation_sigma_scale_estimated"] = fmt(s2->translation_sigma_scale);
+  r.options["rotation_sigma_scale_estimated"] = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
+  if (s2) r.options["translation_sigma_scale_estimated"] = s2->translation_sigma_scale;
   // The final solve's intervals (its linearisation point is within the first-order range of the
   // solution, which the residuals account for through their bias and offset Jacobians).
   const IntervalSet& final_intervals = p.final_intervals();
@@ -510,7 +532,7 @@ CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
 CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
   const CalibrationResult& r = first.r;
   const HoldSpec& hold = first.hold;
-  if (h.status != "failed") h.status = "degenerate";  // a failed held solve stays failed
+  if (h.status != Status::failed) h.status = Status::degenerate;  // a failed held solve stays failed
   keep_unobservable(r.observability, h);
   std::vector<std::string> warnings = r.warnings;
   for (const auto& w : h.warnings)
@@ -641,7 +663,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   // (analysis/gyro_only_check.hpp).
   const bool inconsistent = s2 && !check_against_gyro_only(s1, final1, config.observability, r.gyro_only);
   if (implausible) {
-    r.status = "failed";
+    r.status = Status::failed;
     // With positions, the readings the rotations cannot separate are told apart by step-2 fits
     // (a second or so, spent only on a refusal).
     // A restricted time-offset window that misses the shift where the rotations agree is the cause
@@ -662,7 +684,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                          r.acceptance.diagnosis);
   } else if (r.accel_bias_mps2 && !config.solver.fix_accel_bias &&
              r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
-    r.status = "failed";
+    r.status = Status::failed;
     // Accelerometer values in the wrong unit (g read as m/s^2) make the same symptom; the unit,
     // not the motion, is then the cause.
     const std::string units = accelerometer_unit_advice(imu.samples, config);
@@ -674,28 +696,28 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                          "fixed: true})"
                        : "the accelerometer's units are wrong: " + units));
   } else if (s2 && !r.step2.fit.within() && misfit_explained()) {
-    r.status = "failed";
+    r.status = Status::failed;
     misfit = true;
     r.warnings.push_back(misfit_text() + r.acceptance.diagnosis);
   } else if (inconsistent) {
-    r.status = "failed";
+    r.status = Status::failed;
     r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +
                          " deg from the gyro-only estimate (chi2 " + fmt(r.gyro_only.rotation_chi2) +
                          " over 3 dof, limit " + fmt(kGyroOnlyMaxRotationChi2) + ") and the time offset from " +
                          fmt(s1.state.time_offset_s) + " to " + fmt(final1.time_offset_s) + " s (" +
                          fmt(r.gyro_only.time_offset_z) + " sigma): " + inconsistency_cause(r, config));
   } else if (!r.solver.converged) {
-    r.status = "failed";
+    r.status = Status::failed;
     r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");
-  } else if (r.status != "degenerate" && config.solver.hold.empty()) {
-    r.status = "ok";
+  } else if (r.status != Status::degenerate && config.solver.hold.empty()) {
+    r.status = Status::ok;
   }
   // A column map leaves the quaternion order to the user, and one misreading of it is exactly
   // equivalent for the rotations (pipeline/readings.hpp): the positions decide.
-  if ((r.status != "failed" || (misfit && r.acceptance.diagnosis.empty())) && s2 && config.diagnose_readings &&
+  if ((r.status != Status::failed || (misfit && r.acceptance.diagnosis.empty())) && s2 && config.diagnose_readings &&
       column_map) {
     if (const std::optional<Reading> alt = better_equivalent_reading(imu, trajectory, config)) {
-      r.status = "failed";
+      r.status = Status::failed;
       std::string lines;
       for (const std::string& l : alt->config_lines) lines += (lines.empty() ? "" : "; ") + l;
       r.acceptance.diagnosis = "your files look like: " + alt->what;
@@ -713,8 +735,8 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
 }  // namespace
 
 bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
-  if (r.status == "failed") return true;
-  if (r.status == "degenerate" && !config.allow_degenerate) return true;
+  if (r.status == Status::failed) return true;
+  if (r.status == Status::degenerate && !config.allow_degenerate) return true;
   return false;
 }
 
@@ -723,8 +745,8 @@ bool untrustworthy(const CalibrationResult& r, const CalibrateConfig& config) {
 // names the unit (pipeline/readings.hpp).
 void add_scale_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
                       CalibrationResult& r) {
-  if (!config.diagnose_readings || config.solver.free_scale || !config.estimate_full || r.status != "degenerate" ||
-      !untrustworthy(r, config))
+  if (!config.diagnose_readings || config.solver.free_scale || !config.estimate_full ||
+      r.status != Status::degenerate || !untrustworthy(r, config))
     return;
   const std::string advice = scale_unit_advice(imu, trajectory, config);
   if (!advice.empty()) r.observability.advice.insert(r.observability.advice.begin(), advice);
@@ -767,16 +789,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   Pass p = run_pass_or_name_the_reading(imu, trajectory, config);
   auto finish = [&](CalibrationResult r) {
     r.imu_intrinsics.mode = config.imu_intrinsics;
-    const std::string& note = r.imu_intrinsics.note;
-    // A warning when auto holds what the data dispute (a common factor that the bias prior
-    // rejects) or uses the common factor; a scale within 1 % of identity (a calibrated IMU), or
-    // one the motion does not determine while the accelerometer reads gravity at its size
-    // (calib/step2_intrinsics.cpp), is only in the note.
-    const bool calibrated =
-        note.find("taken as calibrated") != std::string::npos ||
-        (note.find("does not determine it") != std::string::npos && note.find("reads gravity") == std::string::npos);
-    if (!calibrated && (note.find("held") != std::string::npos || note.find("one accelerometer") != std::string::npos))
-      r.warnings.push_back("imu_intrinsics: " + note);
+    if (r.imu_intrinsics.note_warns) r.warnings.push_back("imu_intrinsics: " + r.imu_intrinsics.note);
     accel_bias_in_measurement_model(r);
     r.solver.time_s = seconds_since(t_all);
     return r;
@@ -827,7 +840,7 @@ CalibrationResult calibrate(const CalibrateConfig& config) {
     return std::make_pair(imu, same_file ? imu : sha256_file(config.trajectory_path));
   };
   std::future<std::pair<std::string, std::string>> hashes =
-      std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, hash_inputs);
+      std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, log::carry(hash_inputs));
   const ImuSeries imu = read_imu_input(config);
   const Trajectory traj = read_trajectory_input(config);
   const double t_read = seconds_since(t0);
