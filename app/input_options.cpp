@@ -88,6 +88,10 @@ void add_input_options(CLI::App* sub, InputArgs& a) {
                   "The file's position: p_world_cam (default; the camera centre) or p_cam_world (T_cam_world's "
                   "translation)")
       ->check(CLI::IsMember({"p_world_cam", "camera_centre", "p_cam_world", "t_cam_world"}));
+  sub->add_option("--trajectory-frame", a.trajectory_frame,
+                  "What the poses are of (trajectory.frame): camera (default) | body (the IMU's body: mocap, INS) | "
+                  "marker; names the result T_imu_cam, T_imu_body or T_imu_marker")
+      ->check(CLI::IsMember({"camera", "body", "marker"}));
   sub->add_option("--scale", a.scale, "fixed (default; metric trajectory) | free (monocular SLAM)")
       ->check(CLI::IsMember({"fixed", "free"}));
 }
@@ -157,6 +161,7 @@ CalibrateConfig config_from(const InputArgs& a) {
   if (!a.poses.empty()) set_pose_convention(a.poses, c.trajectory_format);
   if (!a.pose_rotation.empty()) set_pose_rotation(a.pose_rotation, c.trajectory_format);
   if (!a.pose_position.empty()) set_pose_position(a.pose_position, c.trajectory_format);
+  if (!a.trajectory_frame.empty()) set_pose_frame(a.trajectory_frame, c.trajectory_format);
   if (!a.scale.empty()) c.solver.free_scale = a.scale == "free";
   return c;
 }
@@ -217,6 +222,7 @@ FlagList given_input_flags(const InputArgs& a) {
       {"--poses", &a.poses},
       {"--pose-rotation", &a.pose_rotation},
       {"--pose-position", &a.pose_position},
+      {"--trajectory-frame", &a.trajectory_frame},
       {"--scale", &a.scale},
   };
   for (const auto& [flag, value] : all)

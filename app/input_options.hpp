@@ -15,7 +15,7 @@ struct InputArgs {
   std::string config, imu, gyro, accel, trajectory, imu_format, trajectory_format, poses, pose_rotation, pose_position,
       scale, stamp, tf_frames;
   std::string imu_time_unit, trajectory_time_unit, gyro_unit, accel_unit, imu_delimiter, trajectory_delimiter,
-      imu_columns, trajectory_columns;
+      imu_columns, trajectory_columns, trajectory_frame;
 };
 
 void add_input_options(CLI::App* sub, InputArgs& args);

@@ -11,9 +11,12 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
   const Eigen::Matrix4d T = T_imu_cam_matrix(r);
   const Eigen::Quaterniond q = r.q_imu_cam.normalized();
   std::fprintf(out, "camimu calibrate: status %s (%s)\n", r.status.c_str(), r.estimate.c_str());
-  std::fprintf(out, "  T_imu_cam (p_imu = T_imu_cam * p_cam):\n");
+  // The result is named for what the poses are of (trajectory.frame): T_imu_cam, T_imu_body, ...
+  const std::string f = result_frame(r);
+  const char* fr = f.c_str();
+  std::fprintf(out, "  T_imu_%s (p_imu = T_imu_%s * p_%s):\n", fr, fr, fr);
   for (int i = 0; i < 4; ++i) std::fprintf(out, "    [% .6f % .6f % .6f % .6f]\n", T(i, 0), T(i, 1), T(i, 2), T(i, 3));
-  std::fprintf(out, "  q_imu_cam_xyzw: [% .6f % .6f % .6f % .6f]\n", q.x(), q.y(), q.z(), q.w());
+  std::fprintf(out, "  q_imu_%s_xyzw: [% .6f % .6f % .6f % .6f]\n", fr, q.x(), q.y(), q.z(), q.w());
   auto sig3 = [](const std::optional<Eigen::Vector3d>& s, double f) {
     char buf[96];
     if (!s) return std::string("not determined");
@@ -23,9 +26,9 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
   auto sig1 = [](const std::optional<double>& s) { return s ? std::to_string(*s) : std::string("not determined"); };
   std::fprintf(out, "  rotation sigma [deg]: %s\n", sig3(r.sigma.rotation_deg, 1).c_str());
   if (r.p_imu_cam_m)
-    std::fprintf(out, "  p_imu_cam [mm]: [%.2f %.2f %.2f]  sigma [mm]: %s\n", 1e3 * r.p_imu_cam_m->x(),
+    std::fprintf(out, "  p_imu_%s [mm]: [%.2f %.2f %.2f]  sigma [mm]: %s\n", fr, 1e3 * r.p_imu_cam_m->x(),
                  1e3 * r.p_imu_cam_m->y(), 1e3 * r.p_imu_cam_m->z(), sig3(r.sigma.translation_m, 1e3).c_str());
-  std::fprintf(out, "  time_offset_s: %+.6f (t_imu = t_cam + time_offset_s)  sigma: %s\n", r.time_offset_s,
+  std::fprintf(out, "  time_offset_s: %+.6f (t_imu = t_%s + time_offset_s)  sigma: %s\n", r.time_offset_s, fr,
                sig1(r.sigma.time_offset_s).c_str());
   if (r.clock_offset_s != 0) std::fprintf(out, "  clock_offset_s: %.0f (clock-base shift)\n", r.clock_offset_s);
   std::fprintf(out, "  gyro_bias_radps: [%.5f %.5f %.5f]  sigma: %s\n", r.gyro_bias_radps.x(), r.gyro_bias_radps.y(),

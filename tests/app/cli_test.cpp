@@ -483,5 +483,43 @@ TEST(Cli, InspectRecordingMarksStaticTfPairs) {
   EXPECT_FALSE(contains(r.out, "IMU-to-body")) << r.out;
 }
 
+// Poses of the IMU's body (mocap of it, an INS; trajectory.frame body, --trajectory-frame): the
+// summary, report and exports name the result T_imu_body; calibration.yaml and the exports keep
+// their keys and say what "cam" means there. A wrong value is an input error naming the key.
+TEST(Cli, TrajectoryFrameNamesTheResult) {
+  const std::string dir = test::make_temp_dir("cli_frame");
+  const CliRun r = camimu("calibrate --config data/calibrate.yaml --trajectory-frame body --export openvins -o " +
+                          sh_quote(dir + "/out"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "T_imu_body (p_imu = T_imu_body * p_body):")) << r.out;
+  EXPECT_TRUE(contains(r.out, "q_imu_body_xyzw:")) << r.out;
+  EXPECT_TRUE(contains(r.out, "p_imu_body [mm]:")) << r.out;
+  EXPECT_FALSE(contains(r.out, "T_imu_cam")) << r.out;
+  const std::string yaml = test::read_text(dir + "/out/calibration.yaml");
+  EXPECT_TRUE(contains(yaml, "\nT_imu_cam:")) << yaml;  // the key stays
+  EXPECT_TRUE(contains(yaml, "T_imu_cam is T_imu_body")) << yaml;
+  EXPECT_TRUE(contains(yaml, "frame: body")) << yaml;
+  for (const char* f : {"camchain-imucam.yaml", "kalibr_imucam_chain.yaml"})
+    EXPECT_TRUE(contains(test::read_text(dir + "/out/" + f), "T_imu_cam is T_imu_body")) << f;
+  const std::string html = test::read_text(dir + "/out/report.html");
+  EXPECT_TRUE(contains(html, "<th>T_imu_body</th>")) << "report.html";
+  EXPECT_TRUE(contains(html, "<th>p_imu_body_m</th>")) << "report.html";
+  // The default (a camera) keeps every name as before.
+  const CliRun cam = camimu("calibrate --config data/calibrate.yaml --no-report -o " + sh_quote(dir + "/cam"));
+  ASSERT_EQ(cam.code, 0) << cam.err;
+  EXPECT_TRUE(contains(cam.out, "T_imu_cam (p_imu = T_imu_cam * p_cam):")) << cam.out;
+  EXPECT_FALSE(contains(test::read_text(dir + "/cam/calibration.yaml"), "trajectory.frame")) << "calibration.yaml";
+  const CliRun bad = camimu("calibrate --config data/calibrate.yaml --trajectory-frame imu -o " + sh_quote(dir + "/b"));
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "--trajectory-frame")) << bad.err;
+  std::ofstream(dir + "/frame.yaml") << "trajectory:\n  path: " << test::source_dir()
+                                     << "/data/cam0_vio_openvins.tum\n  frame: wand\nimu:\n  path: "
+                                     << test::source_dir() << "/data/imu0.csv\n";
+  const CliRun key = camimu("calibrate --config " + sh_quote(dir + "/frame.yaml") + " -o " + sh_quote(dir + "/k"));
+  EXPECT_EQ(key.code, 2) << key.err;
+  EXPECT_TRUE(contains(key.err, "trajectory.frame")) << key.err;
+  EXPECT_TRUE(contains(key.err, "frame.yaml:3")) << key.err;
+}
+
 }  // namespace
 }  // namespace camimu

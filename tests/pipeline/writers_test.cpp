@@ -46,7 +46,7 @@ CalibrationResult sample_result() {
   r.solver.converged = true;
   r.solver.termination = "CONVERGENCE";
   r.solver.time_s = 1.25;
-  r.imu = {"/data/imu0.csv", "euroc", 10000, 200.0, 50.0, 1, 2, std::string(64, 'a'), {}, "", "", {}};
+  r.imu = {"/data/imu0.csv", "euroc", 10000, 200.0, 50.0, 1, 2, std::string(64, 'a'), {}, "", "", "", {}};
   r.trajectory = {"/data/traj.tum",
                   "tum",
                   982,
@@ -58,6 +58,7 @@ CalibrationResult sample_result() {
                   {},
                   "R_world_cam",
                   "p_world_cam (camera centre)",
+                  "camera",
                   {}};
   return r;
 }

@@ -26,4 +26,9 @@ ParameterGroup parameter_group(const std::string& name) {
   return ParameterGroup::other;
 }
 
+std::string result_frame(const CalibrationResult& r) {
+  const std::string& f = r.trajectory.pose_frame;
+  return f.empty() || f == "camera" ? "cam" : f;
+}
+
 }  // namespace camimu

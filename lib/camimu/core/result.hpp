@@ -37,6 +37,7 @@ struct InputSummary {
   std::string sha256;                        // a split IMU: of its streams' hashes (imu_sha256, pipeline/calibrate.cpp)
   std::vector<StreamStats> streams;          // the IMU's file(s): timing per stream
   std::string pose_rotation, pose_position;  // the trajectory file's conventions as read (formats.hpp)
+  std::string pose_frame;                    // trajectory.frame: camera | body | marker (empty: camera)
   TopicSource topic;                         // the recording's topic the series came from (empty topic: a text file)
 };
 
@@ -331,5 +332,9 @@ struct CalibrationResult {
   std::map<std::string, std::string> options;  // echo of the effective options
   std::vector<std::string> warnings;
 };
+
+// The frame the result is of, as T_imu_<frame> names it: "cam" for a camera's poses (the default),
+// "body" or "marker" for trajectory.frame body | marker. The output keys keep "cam" (docs/config.md).
+std::string result_frame(const CalibrationResult& r);
 
 }  // namespace camimu

@@ -64,6 +64,10 @@ struct ImuFormat {
 // `poses: T_cam_world` sets both to the _cam_world meaning.
 enum class PoseRotation { R_world_cam, R_cam_world };
 enum class PosePosition { p_world_cam, p_cam_world };
+// What the poses are of (trajectory.frame): a camera (the default; visual SLAM, SfM), the body
+// the IMU is on (mocap of the IMU body, an INS), or a mocap marker body. The math is the same;
+// the result is named for it: T_imu_cam, T_imu_body or T_imu_marker.
+enum class PoseFrame { camera, body, marker };
 
 // Trajectory file. `tum`: t[s] tx ty tz qx qy qz qw, whitespace separated, '#' comments.
 // `euroc_csv`: t[ns], px, py, pz, qw, qx, qy, qz[, anything more] (EuRoC ground truth).
@@ -98,6 +102,7 @@ struct TrajectoryFormat {
   TimeUnit time_unit = TimeUnit::s;
   PoseRotation rotation = PoseRotation::R_world_cam;
   PosePosition position = PosePosition::p_world_cam;
+  PoseFrame frame = PoseFrame::camera;
   // Pose messages of a recording instead of a text file (ros_pose_types() in io/ros_messages.hpp).
   TopicSelection topic;
 };

@@ -197,6 +197,8 @@ void describe_inputs(const ImuSeries& imu, const Trajectory& trajectory, const C
   r.trajectory.pose_position = config.trajectory_format.position == PosePosition::p_world_cam
                                    ? "p_world_cam (camera centre)"
                                    : "p_cam_world (translation of T_cam_world)";
+  const PoseFrame frame = config.trajectory_format.frame;
+  r.trajectory.pose_frame = frame == PoseFrame::camera ? "camera" : frame == PoseFrame::body ? "body" : "marker";
   for (const auto& w : imu.warnings) r.warnings.push_back(imu.path + ": " + w);
   for (const auto& w : trajectory.warnings) r.warnings.push_back(trajectory.path + ": " + w);
   echo_options(config, r);

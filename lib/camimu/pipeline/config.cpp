@@ -142,7 +142,7 @@ void apply_imu(const YAML::Node& n, const std::string& src, const std::string& b
 
 void apply_trajectory(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
   check_keys(n, src, "trajectory.",
-             {"path", "format", "delimiter", "columns", "time_unit", "poses", "rotation", "position",
+             {"path", "format", "delimiter", "columns", "time_unit", "poses", "rotation", "position", "frame",
               "rotation_noise_deg", "position_noise_m", "topic", "stamp", "parent_frame", "child_frame"});
   apply_topic(n, src, "trajectory.", c.trajectory_format.topic);
   if (n["format"])
@@ -180,6 +180,7 @@ void apply_trajectory(const YAML::Node& n, const std::string& src, const std::st
     set_pose_rotation(get<std::string>(n["rotation"], src, "trajectory.rotation"), f, src, line_of(n["rotation"]));
   if (n["position"])
     set_pose_position(get<std::string>(n["position"], src, "trajectory.position"), f, src, line_of(n["position"]));
+  if (n["frame"]) set_pose_frame(get<std::string>(n["frame"], src, "trajectory.frame"), f, src, line_of(n["frame"]));
   if (n["rotation_noise_deg"])
     c.solver.rotation_noise_deg = get<double>(n["rotation_noise_deg"], src, "trajectory.rotation_noise_deg");
   if (n["position_noise_m"])
@@ -395,6 +396,17 @@ void set_pose_position(const std::string& v, TrajectoryFormat& f, const std::str
     throw InputError(source.empty() ? "--pose-position" : source, line, "trajectory.position",
                      "expected p_world_cam (alias camera_centre: the camera centre in the world) or p_cam_world "
                      "(alias t_cam_world: the translation of T_cam_world); got '" +
+                         v + "'");
+}
+
+void set_pose_frame(const std::string& v, TrajectoryFormat& f, const std::string& source, size_t line) {
+  if (v == "camera") f.frame = PoseFrame::camera;
+  else if (v == "body") f.frame = PoseFrame::body;
+  else if (v == "marker") f.frame = PoseFrame::marker;
+  else
+    throw InputError(source.empty() ? "--trajectory-frame" : source, line, "trajectory.frame",
+                     "expected camera (the default), body (the IMU's body: mocap of it, an INS) or marker (a "
+                     "mocap marker body); got '" +
                          v + "'");
 }
 

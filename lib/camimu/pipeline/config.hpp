@@ -87,6 +87,9 @@ void set_pose_rotation(const std::string& value, TrajectoryFormat& format, const
                        size_t line = 0);
 void set_pose_position(const std::string& value, TrajectoryFormat& format, const std::string& source = "",
                        size_t line = 0);
+// What the poses are of (formats.hpp PoseFrame): camera | body | marker.
+void set_pose_frame(const std::string& value, TrajectoryFormat& format, const std::string& source = "",
+                    size_t line = 0);
 
 // Values of the input keys as a config file or a flag writes them (time_unit s|ms|us|ns;
 // delimiter: one character, tab or space; gyro unit radps|degps; accelerometer unit mps2|g).

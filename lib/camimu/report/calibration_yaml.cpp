@@ -86,6 +86,8 @@ void input(YAML::Emitter& e, const InputSummary& in, const char* count_key) {
   if (!in.pose_rotation.empty())
     e << YAML::Key << "rotation" << YAML::Value << in.pose_rotation << YAML::Key << "position" << YAML::Value
       << in.pose_position << YAML::Comment("what the file's columns meant; converted to T_world_cam");
+  if (!in.pose_frame.empty() && in.pose_frame != "camera")  // absent: a camera's poses
+    e << YAML::Key << "frame" << YAML::Value << in.pose_frame << YAML::Comment("what the poses are of");
   if (!in.topic.topic.empty()) {
     const TopicSource& t = in.topic;
     e << YAML::Key << "topic" << YAML::Value << YAML::BeginMap << YAML::Key << "name" << YAML::Value << t.topic
@@ -116,6 +118,16 @@ void input(YAML::Emitter& e, const InputSummary& in, const char* count_key) {
 }
 
 }  // namespace
+
+std::string frame_note(const CalibrationResult& r) {
+  const std::string f = result_frame(r);
+  if (f == "cam") return "";
+  const std::string what = f == "body" ? "the IMU's body (mocap of it, an INS)" : "a mocap marker body";
+  return "# trajectory.frame: " + f + ": the poses are of " + what + ", not of a camera.\n" +
+         "# The keys keep the name cam for the frame the poses are of: T_imu_cam is T_imu_" + f +
+         "\n# (p_imu = T_imu_" + f + " * p_" + f + "), p_imu_cam_m the " + f +
+         " origin in the IMU frame, t_cam the poses'\n# stamps, cam0 the " + f + ".\n";
+}
 
 Eigen::Matrix4d T_imu_cam_matrix(const CalibrationResult& r) {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
@@ -580,7 +592,7 @@ std::string calibration_yaml(const CalibrationResult& r) {
   emit_inputs(e, r);
   emit_options_and_warnings(e, r);
   e << YAML::EndMap;
-  return std::string(kConventions) + e.c_str() + "\n";
+  return std::string(kConventions) + frame_note(r) + e.c_str() + "\n";
 }
 
 std::string camchain_imucam_yaml(const CalibrationResult& r) {
@@ -607,7 +619,7 @@ std::string camchain_imucam_yaml(const CalibrationResult& r) {
               " ppm) is not representable here: timeshift_cam_imu is the offset at t_cam = " +
               std::to_string(r.time_reference_s) + " s (calibration.yaml time_reference_s).\n";
   if (!r.p_imu_cam_m) header += "# Translation was not estimated (rotation-only run): it is written as zero.\n";
-  return header + e.c_str() + "\n";
+  return header + frame_note(r) + e.c_str() + "\n";
 }
 
 std::string residuals_csv(const CalibrationResult& r) {

@@ -10,6 +10,10 @@ namespace camimu {
 
 Eigen::Matrix4d T_imu_cam_matrix(const CalibrationResult& r);  // translation 0 when not estimated
 
+// For poses of a body or a marker (trajectory.frame; result_frame() not "cam"): "# " comment lines
+// saying that the keys' "cam" names that frame (T_imu_cam is T_imu_body ...). Empty for a camera.
+std::string frame_note(const CalibrationResult& r);
+
 std::string calibration_yaml(const CalibrationResult& r);
 std::string camchain_imucam_yaml(const CalibrationResult& r);
 std::string residuals_csv(const CalibrationResult& r);

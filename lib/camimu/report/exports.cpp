@@ -87,7 +87,7 @@ std::string kalibr_yaml_rows(const Eigen::Matrix4d& T, const std::string& indent
 // its calib_camimu_dt with t_imu = t_cam + dt (Kalibr's definition, ours).
 std::string openvins_yaml(const CalibrationResult& r) {
   std::string s = "%YAML:1.0\n";
-  s += header_line("OpenVINS kalibr_imucam_chain.yaml");
+  s += header_line("OpenVINS kalibr_imucam_chain.yaml") + frame_note(r);
   s += "# T_imu_cam maps camera coordinates into the IMU frame (OpenVINS: R_CtoI, p_CinI); it is camimu's\n"
        "# T_imu_cam, the inverse of Kalibr's T_cam_imu.\n"
        "# timeshift_cam_imu [s]: t_imu = t_cam + timeshift_cam_imu (OpenVINS's calib_camimu_dt).\n";
@@ -115,7 +115,7 @@ std::string openvins_yaml(const CalibrationResult& r) {
 // with the same sign.
 std::string vins_fusion_yaml(const CalibrationResult& r) {
   std::string s = "%YAML:1.0\n";
-  s += header_line("VINS-Fusion camera-IMU extrinsic and time offset (merge into your VINS config)");
+  s += header_line("VINS-Fusion camera-IMU extrinsic and time offset (merge into your VINS config)") + frame_note(r);
   s +=
       "# body_T_cam0 maps cam0 coordinates into the body (IMU) frame: p_imu = body_T_cam0 * p_cam (camimu T_imu_cam).\n"
       "# td [s]: image clock + td = IMU clock, i.e. t_imu = t_cam + td (camimu time_offset_s, same sign).\n"
@@ -149,7 +149,7 @@ std::string basalt_json(const CalibrationResult& r) {
 std::string orbslam3_yaml(const CalibrationResult& r) {
   const double dt_s = total_offset_s(r);
   std::string s = "%YAML:1.0\n";
-  s += header_line("ORB-SLAM3 settings fragment (File.version \"1.0\"; merge into your settings file)");
+  s += header_line("ORB-SLAM3 settings fragment (File.version \"1.0\"; merge into your settings file)") + frame_note(r);
   s += "# IMU.T_b_c1 maps camera-1 coordinates into the body (IMU) frame: p_imu = T_b_c1 * p_cam (camimu T_imu_cam).\n";
   s += "# ORB-SLAM3 has no camera-IMU time-offset parameter: apply the offset to the timestamps yourself.\n"
        "# camimu estimated t_imu = t_cam + " +

@@ -37,13 +37,19 @@ void result_table(std::string& h, const CalibrationResult& r) {
   h += "<section><h2>Result</h2><table class=\"kv\">\n";
   row(h, "status", "<span class=\"badge " + cls + "\">" + esc(r.status) + "</span>",
       "estimate " + r.estimate + ", scale " + r.scale_mode);
-  row(h, "T_imu_cam", matrix_html(T_imu_cam_matrix(r)),
-      "p_imu = T_imu_cam * p_cam (camera pose in the IMU frame; Kalibr's T_cam_imu is its inverse)" +
-          std::string(r.p_imu_cam_m ? "" : "; translation not estimated (0)"));
-  row(h, "q_imu_cam_xyzw",
+  // Named for what the poses are of (trajectory.frame): T_imu_cam, T_imu_body or T_imu_marker; the
+  // output files keep the key T_imu_cam (calibration_yaml.hpp frame_note).
+  const std::string f = result_frame(r);
+  const bool cam = f == "cam";
+  const std::string what = cam ? "camera" : f;
+  const std::string key_note = cam ? "" : "; the output files' key is T_imu_cam";
+  row(h, "T_imu_" + f, matrix_html(T_imu_cam_matrix(r)),
+      "p_imu = T_imu_" + f + " * p_" + f + " (" + what + " pose in the IMU frame; Kalibr's T_cam_imu is its inverse" +
+          key_note + ")" + std::string(r.p_imu_cam_m ? "" : "; translation not estimated (0)"));
+  row(h, "q_imu_" + f + "_xyzw",
       code(fmt(q.x(), "%.9f") + ", " + fmt(q.y(), "%.9f") + ", " + fmt(q.z(), "%.9f") + ", " + fmt(q.w(), "%.9f")),
       "Hamilton, order x, y, z, w");
-  row(h, "p_imu_cam_m", code(opt3(r.p_imu_cam_m, "%.6f")), "camera origin in the IMU frame, metres");
+  row(h, "p_imu_" + f + "_m", code(opt3(r.p_imu_cam_m, "%.6f")), what + " origin in the IMU frame, metres");
   row(h, "time_offset_s", code(fmt(r.time_offset_s, "%.9f")) + " (" + fmt(r.time_offset_s * 1e3, "%.4f") + " ms)",
       "t_imu = t_cam + time_offset_s (with clock_offset_s: t_imu = t_cam + clock_offset_s + time_offset_s); "
       "same sign as Kalibr timeshift_cam_imu");
@@ -121,9 +127,12 @@ void inputs_table(std::string& h, const CalibrationResult& r) {
          std::to_string(t.messages) + " messages), " + esc(t.stamp) + " stamps, frame " + code(t.frame_id) +
          (t.child_frame_id.empty() ? std::string() : " &rarr; " + code(t.child_frame_id)) + ".</p>";
   }
+  const bool cam_frame = result_frame(r) == "cam";
   if (!r.trajectory.pose_rotation.empty())
     h += "<p>trajectory read as rotation " + code(r.trajectory.pose_rotation) + ", position " +
-         code(r.trajectory.pose_position) + ", converted to T_world_cam.</p>";
+         code(r.trajectory.pose_position) + ", converted to T_world_cam" +
+         (cam_frame ? std::string() : " (poses of the " + esc(r.trajectory.pose_frame) + ", trajectory.frame)") +
+         ".</p>";
   if (!r.options.empty()) {
     h += "<details><summary>effective options</summary><table class=\"kv\">\n";
     for (const auto& [k, v] : r.options) row(h, k, code(v));
