@@ -1,5 +1,7 @@
 // camimu entry point: parses the command line, runs one subcommand, maps errors to exit codes.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <iostream>
 #include <vector>
 
@@ -48,9 +50,14 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitInput;
   }
   using camimu::log::Level;
+  // The stage names of a long run (log::progress) show on a terminal, or with -v. Not when stderr
+  // is a file or a pipe (tests, scripts), nor for batch, whose jobs run in parallel and which
+  // prints a line per finished job instead.
+  const bool progress = isatty(STDERR_FILENO) != 0 && !app.got_subcommand("batch");
   camimu::log::set_level(quiet            ? Level::error
                          : verbosity >= 2 ? Level::debug
                          : verbosity == 1 ? Level::info
+                         : progress       ? Level::progress
                                           : Level::warn);
   try {
     for (auto& c : commands) {

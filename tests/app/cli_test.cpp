@@ -103,6 +103,39 @@ TEST(Cli, VerbosePrintsStageTimes) {
   EXPECT_FALSE(contains(quiet.err, "stage times")) << quiet.err;
 }
 
+// Progress: the stage names of a run go to stderr on a terminal (script(1) gives the run one) and
+// with -v; not when stderr is a file (tests, scripts), and not with -q.
+TEST(Cli, ProgressOnATerminalOrWithVerbose) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) absent";
+  const std::string dir = test::make_temp_dir("cli_progress");
+  auto on_terminal = [&](const std::string& flags, const std::string& name) {
+    const std::string command = "cd " + sh_quote(test::source_dir()) + " && " + sh_quote(test::camimu_binary()) +
+                                " calibrate " + flags + " --config data/calibrate.yaml --no-report -o " +
+                                sh_quote(dir + "/" + name);
+    CliRun r;
+    r.code = test::run_command("script -qec " + sh_quote(command) + " /dev/null", dir + "/" + name + ".out",
+                               dir + "/" + name + ".err");
+    r.out = test::read_text(dir + "/" + name + ".out");  // the terminal's text: stdout and stderr
+    return r;
+  };
+  const CliRun tty = on_terminal("", "tty");
+  ASSERT_EQ(tty.code, 0) << tty.out;
+  for (const char* stage : {"camimu: read: ", "camimu: align: ", "camimu: step 1: ", "camimu: step 2: ",
+                            "camimu: analyse: ", "camimu: write: "})
+    EXPECT_TRUE(contains(tty.out, stage)) << stage << " missing in:\n" << tty.out;
+  EXPECT_FALSE(contains(tty.out, "stage times")) << tty.out;  // progress is not -v's info
+  const CliRun quiet = on_terminal("-q", "quiet");
+  ASSERT_EQ(quiet.code, 0) << quiet.out;
+  EXPECT_FALSE(contains(quiet.out, "step 1: ")) << quiet.out;
+  const CliRun file = camimu("calibrate --config data/calibrate.yaml --no-report -o " + sh_quote(dir + "/file"));
+  ASSERT_EQ(file.code, 0) << file.err;
+  EXPECT_FALSE(contains(file.err, "step 1: ")) << file.err;
+  const CliRun verbose =
+      camimu("calibrate -v --config data/calibrate.yaml --no-report -o " + sh_quote(dir + "/verbose"));
+  ASSERT_EQ(verbose.code, 0) << verbose.err;
+  EXPECT_TRUE(contains(verbose.err, "camimu: step 1: ")) << verbose.err;
+}
+
 // A still dataset cannot determine anything: exit 3.
 TEST(Cli, StillDatasetIsUntrustworthy) {
   const std::string tmp = test::make_temp_dir("cli_still");

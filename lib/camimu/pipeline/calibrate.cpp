@@ -207,6 +207,7 @@ void describe_inputs(const ImuSeries& imu, const Trajectory& trajectory, const C
 // Glitch poses out, pose noise, coarse time alignment and the clock-base shift.
 void align_inputs(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config, Pass& p) {
   CalibrationResult& r = p.r;
+  log::progress("align: pose glitches, pose noise and the coarse time offset");
   // Glitch poses (relocalisation, tracking loss) out first: the coarse alignment and the offset
   // scan must not see them (sync/pose_noise.hpp).
   const auto t0 = Clock::now();
@@ -262,6 +263,7 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   std::optional<Step2Result>& s2 = p.s2;
   Step1State& final1 = p.final1;
   // Step 1.
+  log::progress("step 1: rotation, gyro bias and time offset");
   auto t0 = Clock::now();
   SolverOptions step1_options = config.solver;
   step1_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
@@ -284,6 +286,8 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
 
   final1 = s1.state;
   if (config.estimate_full) {
+    log::progress(std::string("step 2: translation, velocity, gravity, accelerometer bias") +
+                  (config.solver.free_scale ? ", scale" : ""));
     t0 = Clock::now();
     SolverOptions step2_options = config.solver;
     step2_options.pose_position_noise_estimate = r.alignment.pose_position_noise;
@@ -347,6 +351,7 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   const Step1State& final1 = p.final1;
   HoldSpec& hold = p.hold;
   // Analyse: residual statistics, uncertainty, observability.
+  log::progress("analyse: residuals, uncertainty and observability");
   const auto t0 = Clock::now();
   r.options["rotation_sigma_scale_estimated"] = fmt(s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale);
   if (s2) r.options["translation_sigma_scale_estimated"] = fmt(s2->translation_sigma_scale);
@@ -761,6 +766,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     const double drift = *p.drift_to_apply, t_ref_s = p.r.time_reference_s;
     CalibrateConfig restamped = config;
     restamped.applied_clock_drift = std::make_pair(drift, t_ref_s);
+    log::progress("clock drift of " + fmt(1e6 * drift) + " ppm: calibrating again on the re-stamped poses");
     CalibrationResult r = calibrate_data(imu, restamp_for_drift(trajectory, drift, t_ref_s), restamped);
     r.clock_drift_ppm = 1e6 * drift;
     r.sigma.clock_drift_ppm = p.r.alignment.drift_sigma_ppm;
@@ -795,6 +801,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   };
   if (!p.hold.empty()) {  // degenerate motion: the held pass decides (held_config above)
     const CalibrateConfig held = held_config(config, p);
+    log::progress("degenerate motion: solving again with the undetermined directions held at their priors");
     Pass h = run_pass(imu, trajectory, held);
     judge(imu, trajectory, held, h);
     CalibrationResult r = merged_held_result(p, std::move(h.r));
@@ -840,6 +847,7 @@ CalibrationResult calibrate(const CalibrateConfig& config) {
   };
   std::future<std::pair<std::string, std::string>> hashes =
       std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, hash_inputs);
+  log::progress("read: " + imu_path_label(config) + ", " + config.trajectory_path);
   const ImuSeries imu = read_imu_input(config);
   const Trajectory traj = read_trajectory_input(config);
   const double t_read = seconds_since(t0);

@@ -576,6 +576,9 @@ void scale_units(ReadingReport& report) {
 
 ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
                             bool fit_positions) {
+  log::progress(
+      "readings: ranking the quaternion's order and direction, the gyro/accel columns and the units by "
+      "the rotation fit");
   const std::vector<RawPose> raw = raw_fields(trajectory.poses, config.trajectory_format);
   std::vector<Candidate> candidates;
   add_pose_candidates(imu, raw, config, candidates);
@@ -586,8 +589,10 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
                        candidates.front().imu == ImuReading::swapped;
   const AccelUnits accel =
       accelerometer_units(swapped ? imu_for(imu.samples, ImuReading::swapped) : imu.samples, config, report);
-  if (fit_positions && !candidates.empty() && candidates.front().reading.rotation_agrees)
+  if (fit_positions && !candidates.empty() && candidates.front().reading.rotation_agrees) {
+    log::progress("readings: step-2 fits of the position's meanings under the best rotation reading");
     fit_positions_of_tied(imu, raw, config, accel.scale, candidates);
+  }
   for (Candidate& c : candidates) report.ranked.push_back(std::move(c.reading));
   report.configured_is_best = report.ranked.empty() || report.ranked.front().as_configured;
   if (!config.solver.free_scale && !report.ranked.empty()) scale_units(report);
@@ -615,6 +620,7 @@ std::optional<Reading> better_equivalent_reading(const ImuSeries& imu, const Tra
   const QuaternionOrder other_order =
       reads_x_first(f) ? QuaternionOrder::w_first_read_x_first : QuaternionOrder::x_first_read_w_first;
   const PoseReading given{QuaternionOrder::as_read, f.rotation, f.position};
+  log::progress("readings: step-2 fits of the column map's equivalent readings of the poses");
   Reading as_given;
   describe(given, config, true, as_given);
   position_fit(imu.samples, poses_for(raw, given), config, as_given);

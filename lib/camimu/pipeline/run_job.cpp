@@ -3,6 +3,7 @@
 
 #include <chrono>
 
+#include "camimu/core/log.hpp"
 #include "camimu/pipeline/calibrate.hpp"
 #include "camimu/pipeline/gates.hpp"
 #include "camimu/report/exports.hpp"
@@ -29,6 +30,7 @@ JobOutcome run_job(const CalibrateConfig& config, const OutputRequest& request) 
   }
   for (const auto& w : export_warnings(o.result, request.exports)) o.result.warnings.push_back(w);
   const auto t0 = std::chrono::steady_clock::now();
+  log::progress("write: " + request.output_dir);
   o.files = write_results(o.result, request);
   o.write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   o.gate_failures = check_gates(o.result, config.gates);
