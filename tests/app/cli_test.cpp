@@ -504,6 +504,13 @@ TEST(Cli, InspectNamesPositionsInMillimetres) {
   EXPECT_EQ(c.code, 3) << c.err;
   EXPECT_TRUE(contains(c.err, "the positions fit the accelerometer with scale 0.00")) << c.err;
   EXPECT_TRUE(contains(c.err, "(millimetres?); give scale: free (--scale free)")) << c.err;
+  // With the scale free the run is metric (exit 0), and a warning names the unit the scale points
+  // at (before: exactly 0.00100 and no hint).
+  const CliRun f = camimu("calibrate --imu data/imu0.csv --scale free --no-report --trajectory " +
+                          sh_quote(dir + "/mm.tum") + " -o " + sh_quote(dir + "/free"));
+  EXPECT_EQ(f.code, 0) << f.err;
+  EXPECT_TRUE(contains(f.err, "the free scale is 0.00")) << f.err;
+  EXPECT_TRUE(contains(f.err, "positions not in metres (millimetres?)")) << f.err;
 }
 
 // A recording's /tf: a frame pair whose transform never changes is marked static (it is no

@@ -795,6 +795,10 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
         (note.find("does not determine it") != std::string::npos && note.find("reads gravity") == std::string::npos);
     if (!calibrated && (note.find("held") != std::string::npos || note.find("one accelerometer") != std::string::npos))
       r.warnings.push_back("imu_intrinsics: " + note);
+    if (config.solver.free_scale && config.diagnose_readings) {  // a free scale a unit explains
+      const std::string unit = free_scale_unit_note(r.scale, r.sigma.scale);
+      if (!unit.empty()) r.warnings.push_back(unit);
+    }
     accel_bias_in_measurement_model(r);
     r.solver.time_s = seconds_since(t_all);
     return r;

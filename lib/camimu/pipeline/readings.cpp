@@ -559,9 +559,7 @@ void scale_units(ReadingReport& report) {
   if (!best.scale || !best.scale_significance || *best.scale_significance < 10) return;
   const double s = *best.scale;
   if (s > 1 / 1.2 && s < 1.2) return;
-  std::string what = "positions not in metres";
-  if (std::abs(s / 1e-3 - 1) < 0.05) what += " (millimetres?)";
-  else if (std::abs(s / 1e-2 - 1) < 0.05) what += " (centimetres?)";
+  const std::string what = "positions not in metres" + position_unit_guess(s);
   report.notes.push_back("scale: the positions fit the accelerometer with scale " + fmt("%.4g", s) +
                          " (metric = scale x trajectory units): " + what +
                          "; give scale: free (--scale free), or convert the positions to metres");
@@ -573,6 +571,22 @@ void scale_units(ReadingReport& report) {
 }
 
 }  // namespace
+
+std::string position_unit_guess(double s) {
+  if (std::abs(s / 1e-3 - 1) < 0.05) return " (millimetres?)";
+  if (std::abs(s / 1e-2 - 1) < 0.05) return " (centimetres?)";
+  return "";
+}
+
+std::string free_scale_unit_note(double s, std::optional<double> sigma) {
+  if (!sigma || !(*sigma > 0) || s / *sigma < 10) return "";
+  const std::string unit = position_unit_guess(s);
+  if (unit.empty()) return "";
+  return "the free scale is " + fmt("%.4g", s) + " (metric = scale x trajectory units): positions not in metres" +
+         unit +
+         "; the result is metric as it is, or convert the positions to metres and keep scale: fixed "
+         "(the default), which determines the rest better";
+}
 
 ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
                             bool fit_positions) {

@@ -74,6 +74,16 @@ std::string accelerometer_unit_advice(const std::vector<ImuSample>& imu, const C
 // otherwise show only as unobservable parameters.
 std::string scale_unit_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config);
 
+// The unit a trajectory's positions look like from the scale that makes them metric (metric =
+// scale x units): " (millimetres?)" within 5 % of 0.001, " (centimetres?)" within 5 % of 0.01,
+// else "". The band and its reasons: scale_units in readings.cpp.
+std::string position_unit_guess(double scale);
+
+// With the scale free: a run warning when the estimated scale (scale / sigma at least 10, as for
+// scale_unit_advice) is one a unit explains, e.g. "positions not in metres (millimetres?) ...";
+// "" otherwise.
+std::string free_scale_unit_note(double scale, std::optional<double> sigma_scale);
+
 // One sentence for calibrate's refusal: the best reading and the settings for it, or that none
 // fits (the files may not belong together).
 std::string reading_advice(const ReadingReport& report);
