@@ -44,8 +44,35 @@ void check_imu_gaps(ImuSeries& s, const SampleLine& line_of, double max_gap_peri
                          "; intervals overlapping a gap are not used");
 }
 
+namespace {
+// Median of |v| over an evenly strided subsample (at most ~100000 values) of the samples.
+template <typename Norm>
+double strided_median_norm(const std::vector<ImuSample>& samples, const Norm& norm) {
+  const size_t stride = std::max<size_t>(1, samples.size() / 100000);
+  std::vector<double> norms;
+  norms.reserve(samples.size() / stride + 1);
+  for (size_t i = 0; i < samples.size(); i += stride) norms.push_back(norm(samples[i]));
+  std::nth_element(norms.begin(), norms.begin() + static_cast<std::ptrdiff_t>(norms.size() / 2), norms.end());
+  return norms[norms.size() / 2];
+}
+}  // namespace
+
 void check_imu_units(ImuSeries& s, const SampleLine& line_of, const ImuFormat& format) {
   if (s.samples.empty()) return;
+  const double median_mps2 = strided_median_norm(s.samples, [](const ImuSample& x) { return x.accel_mps2.norm(); });
+  const double median_gyro = strided_median_norm(s.samples, [](const ImuSample& x) { return x.gyro_radps.norm(); });
+  // Gyro and accelerometer swapped: the gyro reads gravity (median |gyro| in the band 7.8 .. 11.8
+  // that the g check below uses for m/s^2) while the accelerometer reads less than any
+  // accelerometer can under gravity (median |accel| below 0.8 m/s^2, the g band's floor). Then
+  // the unit checks would mislead (an impact's 40 m/s^2 read as deg/s), so the swap is named
+  // instead; `inspect` and calibrate's diagnosis rank that reading and give its column map.
+  if (median_gyro >= 7.8 && median_gyro <= 11.8 && median_mps2 < 0.8) {
+    add_imu_warning(s,
+                    "median |gyro| is " + fmt("%.4g", median_gyro) + " and median |accel| " + fmt("%.4g", median_mps2) +
+                        ": the gyro reads gravity and the accelerometer does not: gyro and accelerometer "
+                        "swapped? (columns, or the --gyro and --accel files; `camimu inspect` gives the column map)");
+    return;
+  }
   if (format.gyro_unit == GyroUnit::radps) {
     double max_radps = 0;
     size_t max_i = 0;
@@ -57,13 +84,6 @@ void check_imu_units(ImuSeries& s, const SampleLine& line_of, const ImuFormat& f
       add_imu_warning(s, "max |gyro| is " + fmt("%.4g", max_radps) + " rad/s (line " + std::to_string(line_of(max_i)) +
                              "): looks like deg/s; set gyro_unit: degps (--gyro-unit degps)");
   }
-  // Median accel norm from an evenly strided subsample.
-  const size_t stride = std::max<size_t>(1, s.samples.size() / 100000);
-  std::vector<double> norms;
-  norms.reserve(s.samples.size() / stride + 1);
-  for (size_t i = 0; i < s.samples.size(); i += stride) norms.push_back(s.samples[i].accel_mps2.norm());
-  std::nth_element(norms.begin(), norms.begin() + norms.size() / 2, norms.end());
-  const double median_mps2 = norms[norms.size() / 2];
   if (format.accel_unit == AccelUnit::mps2 && median_mps2 >= 0.8 && median_mps2 <= 1.2)
     add_imu_warning(s, "median |accel| is " + fmt("%.4g", median_mps2) +
                            " m/s^2: looks like g; set accel_unit: g (--accel-unit g)");

@@ -41,6 +41,10 @@ cases:
   - {name: imu_zero_gyro, kind: imu, format: euroc, file: imu_zero_gyro.csv, expect: {accepted: {count: 10}}}
   - {name: imu_degps_as_radps, kind: imu, format: euroc, file: imu_degps_as_radps.csv,
      expect: {accepted: {count: 12, warning: "looks like deg/s; set gyro_unit: degps"}}}
+  # Gyro and accelerometer columns swapped, with an impact of 40 m/s^2 in the "gyro" (issue 29):
+  # named as the swap, not as a gyro in deg/s (which the 40 rad/s suggested before).
+  - {name: imu_gyro_accel_swapped, kind: imu, format: euroc, file: imu_gyro_accel_swapped.csv,
+     expect: {accepted: {count: 11, warning: "the gyro reads gravity and the accelerometer does not: gyro and accelerometer swapped?"}}}
   - {name: imu_binary, kind: imu, format: euroc, file: imu_binary.bin,
      expect: {error: {message: "binary data: this does not look like a text file", line: 1, field: ""}}}
   # 5 MB in one line without a newline ("1,1,1,..."): must fail, not hang (ctest's timeout).
