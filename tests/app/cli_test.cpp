@@ -130,6 +130,39 @@ TEST(Cli, NumericLookingInputPathsStayStrings) {
   EXPECT_FALSE(contains(json, "\"path\": 1e3")) << json;
 }
 
+// Progress: the stage names of a run go to stderr on a terminal (script(1) gives the run one) and
+// with -v; not when stderr is a file (tests, scripts), and not with -q.
+TEST(Cli, ProgressOnATerminalOrWithVerbose) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) absent";
+  const std::string dir = test::make_temp_dir("cli_progress");
+  auto on_terminal = [&](const std::string& flags, const std::string& name) {
+    const std::string command = "cd " + sh_quote(test::source_dir()) + " && " + sh_quote(test::camimu_binary()) +
+                                " calibrate " + flags + " --config data/calibrate.yaml --no-report -o " +
+                                sh_quote(dir + "/" + name);
+    CliRun r;
+    r.code = test::run_command("script -qec " + sh_quote(command) + " /dev/null", dir + "/" + name + ".out",
+                               dir + "/" + name + ".err");
+    r.out = test::read_text(dir + "/" + name + ".out");  // the terminal's text: stdout and stderr
+    return r;
+  };
+  const CliRun tty = on_terminal("", "tty");
+  ASSERT_EQ(tty.code, 0) << tty.out;
+  for (const char* stage : {"camimu: read: ", "camimu: align: ", "camimu: step 1: ", "camimu: step 2: ",
+                            "camimu: analyse: ", "camimu: write: "})
+    EXPECT_TRUE(contains(tty.out, stage)) << stage << " missing in:\n" << tty.out;
+  EXPECT_FALSE(contains(tty.out, "stage times")) << tty.out;  // progress is not -v's info
+  const CliRun quiet = on_terminal("-q", "quiet");
+  ASSERT_EQ(quiet.code, 0) << quiet.out;
+  EXPECT_FALSE(contains(quiet.out, "step 1: ")) << quiet.out;
+  const CliRun file = camimu("calibrate --config data/calibrate.yaml --no-report -o " + sh_quote(dir + "/file"));
+  ASSERT_EQ(file.code, 0) << file.err;
+  EXPECT_FALSE(contains(file.err, "step 1: ")) << file.err;
+  const CliRun verbose =
+      camimu("calibrate -v --config data/calibrate.yaml --no-report -o " + sh_quote(dir + "/verbose"));
+  ASSERT_EQ(verbose.code, 0) << verbose.err;
+  EXPECT_TRUE(contains(verbose.err, "camimu: step 1: ")) << verbose.err;
+}
+
 // A still dataset cannot determine anything: exit 3.
 TEST(Cli, StillDatasetIsUntrustworthy) {
   const std::string tmp = test::make_temp_dir("cli_still");
@@ -498,6 +531,13 @@ TEST(Cli, InspectNamesPositionsInMillimetres) {
   EXPECT_EQ(c.code, 3) << c.err;
   EXPECT_TRUE(contains(c.err, "the positions fit the accelerometer with scale 0.00")) << c.err;
   EXPECT_TRUE(contains(c.err, "(millimetres?); give scale: free (--scale free)")) << c.err;
+  // With the scale free the run is metric (exit 0), and a warning names the unit the scale points
+  // at (before: exactly 0.00100 and no hint).
+  const CliRun f = camimu("calibrate --imu data/imu0.csv --scale free --no-report --trajectory " +
+                          sh_quote(dir + "/mm.tum") + " -o " + sh_quote(dir + "/free"));
+  EXPECT_EQ(f.code, 0) << f.err;
+  EXPECT_TRUE(contains(f.err, "the free scale is 0.00")) << f.err;
+  EXPECT_TRUE(contains(f.err, "positions not in metres (millimetres?)")) << f.err;
 }
 
 // A recording's /tf: a frame pair whose transform never changes is marked static (it is no
@@ -508,6 +548,44 @@ TEST(Cli, InspectRecordingMarksStaticTfPairs) {
   EXPECT_TRUE(contains(r.out, "world -> base: 3 transforms, static")) << r.out;
   EXPECT_TRUE(contains(r.out, "world -> cam0: 3 transforms  (--tf-frames world,cam0)")) << r.out;
   EXPECT_FALSE(contains(r.out, "IMU-to-body")) << r.out;
+}
+
+// Poses of the IMU's body (mocap of it, an INS; trajectory.frame body, --trajectory-frame): the
+// summary, report and exports name the result T_imu_body; calibration.yaml and the exports keep
+// their keys and say what "cam" means there. A wrong value is an input error naming the key.
+TEST(Cli, TrajectoryFrameNamesTheResult) {
+  const std::string dir = test::make_temp_dir("cli_frame");
+  const CliRun r = camimu("calibrate --config data/calibrate.yaml --trajectory-frame body --export openvins -o " +
+                          sh_quote(dir + "/out"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "T_imu_body (p_imu = T_imu_body * p_body):")) << r.out;
+  EXPECT_TRUE(contains(r.out, "q_imu_body_xyzw:")) << r.out;
+  EXPECT_TRUE(contains(r.out, "p_imu_body [mm]:")) << r.out;
+  EXPECT_FALSE(contains(r.out, "T_imu_cam")) << r.out;
+  const std::string yaml = test::read_text(dir + "/out/calibration.yaml");
+  EXPECT_TRUE(contains(yaml, "\nT_imu_cam:")) << yaml;  // the key stays
+  EXPECT_TRUE(contains(yaml, "T_imu_cam is T_imu_body")) << yaml;
+  EXPECT_TRUE(contains(yaml, "frame: body")) << yaml;
+  for (const char* f : {"camchain-imucam.yaml", "kalibr_imucam_chain.yaml"})
+    EXPECT_TRUE(contains(test::read_text(dir + "/out/" + f), "T_imu_cam is T_imu_body")) << f;
+  const std::string html = test::read_text(dir + "/out/report.html");
+  EXPECT_TRUE(contains(html, "<th>T_imu_body</th>")) << "report.html";
+  EXPECT_TRUE(contains(html, "<th>p_imu_body_m</th>")) << "report.html";
+  // The default (a camera) keeps every name as before.
+  const CliRun cam = camimu("calibrate --config data/calibrate.yaml --no-report -o " + sh_quote(dir + "/cam"));
+  ASSERT_EQ(cam.code, 0) << cam.err;
+  EXPECT_TRUE(contains(cam.out, "T_imu_cam (p_imu = T_imu_cam * p_cam):")) << cam.out;
+  EXPECT_FALSE(contains(test::read_text(dir + "/cam/calibration.yaml"), "trajectory.frame")) << "calibration.yaml";
+  const CliRun bad = camimu("calibrate --config data/calibrate.yaml --trajectory-frame imu -o " + sh_quote(dir + "/b"));
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "--trajectory-frame")) << bad.err;
+  std::ofstream(dir + "/frame.yaml") << "trajectory:\n  path: " << test::source_dir()
+                                     << "/data/cam0_vio_openvins.tum\n  frame: wand\nimu:\n  path: "
+                                     << test::source_dir() << "/data/imu0.csv\n";
+  const CliRun key = camimu("calibrate --config " + sh_quote(dir + "/frame.yaml") + " -o " + sh_quote(dir + "/k"));
+  EXPECT_EQ(key.code, 2) << key.err;
+  EXPECT_TRUE(contains(key.err, "trajectory.frame")) << key.err;
+  EXPECT_TRUE(contains(key.err, "frame.yaml:3")) << key.err;
 }
 
 }  // namespace

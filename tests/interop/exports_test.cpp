@@ -546,7 +546,7 @@ TEST(InteropExports, NumericLookingStringsAreStringsInBothFiles) {
   r.options["loss_scale"] = 3.0;
   r.options["joint_refinement"] = true;
   const YAML::Node y = YAML::Load(calibration_yaml(r));
-  const Json j = parse_json(only_file(r, "json", "calibration.json"));
+  const Json j = parse_json(export_file(r, "json", "calibration.json"));
   expect_json_matches_yaml(j, y, "");
   const auto expect_string = [&](const YAML::Node& yn, const Json& jn, const std::string& value) {
     EXPECT_EQ(yn.Tag(), "!") << value << " is not quoted in calibration.yaml";

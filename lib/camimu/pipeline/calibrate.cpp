@@ -176,6 +176,7 @@ void keep_unobservable(const ObservabilityReport& first, CalibrationResult& h) {
       case ParameterGroup::accel_bias: s.accel_bias_mps2.reset(); break;
       case ParameterGroup::gravity: s.gravity_direction_deg.reset(); break;
       case ParameterGroup::scale: s.scale.reset(); break;
+      case ParameterGroup::clock_drift: s.clock_drift_ppm.reset(); break;
       case ParameterGroup::accel_scale:
       case ParameterGroup::other: break;
     }
@@ -218,6 +219,8 @@ void describe_inputs(const ImuSeries& imu, const Trajectory& trajectory, const C
   r.trajectory.pose_position = config.trajectory_format.position == PosePosition::p_world_cam
                                    ? "p_world_cam (camera centre)"
                                    : "p_cam_world (translation of T_cam_world)";
+  const PoseFrame frame = config.trajectory_format.frame;
+  r.trajectory.pose_frame = frame == PoseFrame::camera ? "camera" : frame == PoseFrame::body ? "body" : "marker";
   for (const auto& w : imu.warnings) r.warnings.push_back(imu.path + ": " + w);
   for (const auto& w : trajectory.warnings) r.warnings.push_back(trajectory.path + ": " + w);
   echo_options(config, r);
@@ -226,6 +229,7 @@ void describe_inputs(const ImuSeries& imu, const Trajectory& trajectory, const C
 // Glitch poses out, pose noise, coarse time alignment and the clock-base shift.
 void align_inputs(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config, Pass& p) {
   CalibrationResult& r = p.r;
+  log::progress("align: pose glitches, pose noise and the coarse time offset");
   // Glitch poses (relocalisation, tracking loss) out first: the coarse alignment and the offset
   // scan must not see them (sync/pose_noise.hpp).
   const auto t0 = Clock::now();
@@ -281,6 +285,7 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   std::optional<Step2Result>& s2 = p.s2;
   Step1State& final1 = p.final1;
   // Step 1.
+  log::progress("step 1: rotation, gyro bias and time offset");
   auto t0 = Clock::now();
   SolverOptions step1_options = config.solver;
   set_clock_drift_options(imu.samples, poses, p.coarse_offset_s, config, step1_options);
@@ -310,6 +315,8 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
 
   final1 = s1.state;
   if (config.estimate_full) {
+    log::progress(std::string("step 2: translation, velocity, gravity, accelerometer bias") +
+                  (config.solver.free_scale ? ", scale" : ""));
     t0 = Clock::now();
     SolverOptions step2_options = config.solver;
     step2_options.time_reference_ns = step1_options.time_reference_ns;
@@ -377,6 +384,7 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   const Step1State& final1 = p.final1;
   HoldSpec& hold = p.hold;
   // Analyse: residual statistics, uncertainty, observability.
+  log::progress("analyse: residuals, uncertainty and observability");
   const auto t0 = Clock::now();
   r.options["rotation_sigma_scale_estimated"] = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
   if (s2) r.options["translation_sigma_scale_estimated"] = s2->translation_sigma_scale;
@@ -790,12 +798,17 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
   auto finish = [&](CalibrationResult r) {
     r.imu_intrinsics.mode = config.imu_intrinsics;
     if (r.imu_intrinsics.note_warns) r.warnings.push_back("imu_intrinsics: " + r.imu_intrinsics.note);
+    if (config.solver.free_scale && config.diagnose_readings) {  // a free scale a unit explains
+      const std::string unit = free_scale_unit_note(r.scale, r.sigma.scale);
+      if (!unit.empty()) r.warnings.push_back(unit);
+    }
     accel_bias_in_measurement_model(r);
     r.solver.time_s = seconds_since(t_all);
     return r;
   };
   if (!p.hold.empty()) {  // degenerate motion: the held pass decides (held_config above)
     const CalibrateConfig held = held_config(config, p);
+    log::progress("degenerate motion: solving again with the undetermined directions held at their priors");
     Pass h = run_pass(imu, trajectory, held);
     judge(imu, trajectory, held, h);
     CalibrationResult r = merged_held_result(p, std::move(h.r));
@@ -841,6 +854,7 @@ CalibrationResult calibrate(const CalibrateConfig& config) {
   };
   std::future<std::pair<std::string, std::string>> hashes =
       std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, log::carry(hash_inputs));
+  log::progress("read: " + imu_path_label(config) + ", " + config.trajectory_path);
   const ImuSeries imu = read_imu_input(config);
   const Trajectory traj = read_trajectory_input(config);
   const double t_read = seconds_since(t0);

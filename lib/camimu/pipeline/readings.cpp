@@ -558,9 +558,7 @@ void scale_units(ReadingReport& report) {
   if (!best.scale || !best.scale_significance || *best.scale_significance < 10) return;
   const double s = *best.scale;
   if (s > 1 / 1.2 && s < 1.2) return;
-  std::string what = "positions not in metres";
-  if (std::abs(s / 1e-3 - 1) < 0.05) what += " (millimetres?)";
-  else if (std::abs(s / 1e-2 - 1) < 0.05) what += " (centimetres?)";
+  const std::string what = "positions not in metres" + position_unit_guess(s);
   report.notes.push_back("scale: the positions fit the accelerometer with scale " + fmt("%.4g", s) +
                          " (metric = scale x trajectory units): " + what +
                          "; give scale: free (--scale free), or convert the positions to metres");
@@ -573,8 +571,27 @@ void scale_units(ReadingReport& report) {
 
 }  // namespace
 
+std::string position_unit_guess(double s) {
+  if (std::abs(s / 1e-3 - 1) < 0.05) return " (millimetres?)";
+  if (std::abs(s / 1e-2 - 1) < 0.05) return " (centimetres?)";
+  return "";
+}
+
+std::string free_scale_unit_note(double s, std::optional<double> sigma) {
+  if (!sigma || !(*sigma > 0) || s / *sigma < 10) return "";
+  const std::string unit = position_unit_guess(s);
+  if (unit.empty()) return "";
+  return "the free scale is " + fmt("%.4g", s) + " (metric = scale x trajectory units): positions not in metres" +
+         unit +
+         "; the result is metric as it is, or convert the positions to metres and keep scale: fixed "
+         "(the default), which determines the rest better";
+}
+
 ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
                             bool fit_positions) {
+  log::progress(
+      "readings: ranking the quaternion's order and direction, the gyro/accel columns and the units by "
+      "the rotation fit");
   const std::vector<RawPose> raw = raw_fields(trajectory.poses, config.trajectory_format);
   std::vector<Candidate> candidates;
   add_pose_candidates(imu, raw, config, candidates);
@@ -585,8 +602,10 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
                        candidates.front().imu == ImuReading::swapped;
   const AccelUnits accel =
       accelerometer_units(swapped ? imu_for(imu.samples, ImuReading::swapped) : imu.samples, config, report);
-  if (fit_positions && !candidates.empty() && candidates.front().reading.rotation_agrees)
+  if (fit_positions && !candidates.empty() && candidates.front().reading.rotation_agrees) {
+    log::progress("readings: step-2 fits of the position's meanings under the best rotation reading");
     fit_positions_of_tied(imu, raw, config, accel.scale, candidates);
+  }
   for (Candidate& c : candidates) report.ranked.push_back(std::move(c.reading));
   report.configured_is_best = report.ranked.empty() || report.ranked.front().as_configured;
   if (!config.solver.free_scale && !report.ranked.empty()) scale_units(report);
@@ -614,6 +633,7 @@ std::optional<Reading> better_equivalent_reading(const ImuSeries& imu, const Tra
   const QuaternionOrder other_order =
       reads_x_first(f) ? QuaternionOrder::w_first_read_x_first : QuaternionOrder::x_first_read_w_first;
   const PoseReading given{QuaternionOrder::as_read, f.rotation, f.position};
+  log::progress("readings: step-2 fits of the column map's equivalent readings of the poses");
   Reading as_given;
   describe(given, config, true, as_given);
   position_fit(imu.samples, poses_for(raw, given), config, as_given);
