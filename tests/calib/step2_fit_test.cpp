@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <random>
+
+#include <Eigen/Geometry>
 #include <vector>
 
 #include "camimu/calib/step2_fit.hpp"
@@ -14,81 +16,112 @@ namespace {
 constexpr double kDensity = 2e-3;        // m/s^2/sqrt(Hz)
 constexpr double kPositionNoise = 1e-3;  // m per axis
 
+// A chain of n rows (pose k -> k + 1) of lengths cycling through 0.1, 0.2, 0.4 s, seen through
+// the inputs' white noise times `level`: the accelerometer's (density kDensity, drawn at 40
+// substeps per row and integrated once and twice with the midpoint rule) and each pose's
+// (kPositionNoise per axis). The motion is p(t) = motion_m sin(pi t + axis) per axis (the IMU
+// integrals hold it exactly), the positions are written in units of 1 / `unit` metres (x1000:
+// millimetres) and read as metres, the rows' start rotations are random, and `solved_v_mps`
+// scales random velocity errors standing in for a solve's (the statistic must not see them).
 struct Rows {
   std::vector<Eigen::Vector3d> rv, rp;
+  std::vector<Eigen::Matrix3d> R;
   std::vector<double> dt_s;
-  std::vector<size_t> pose_i;
+  std::vector<size_t> pose_i, pose_j;
+  std::vector<Eigen::Vector3d> displacement;
+  Step2FitRows view() const { return {rv, rp, R, dt_s, pose_i, pose_j, displacement, 1.0}; }
 };
 
-// n independent rows of lengths cycling through 0.1, 0.2, 0.4 s (all 0.2 s unless `mixed`), each
-// [r_v, r_p] per axis drawn from Sigma_T (the header's model) times `level`.
-Rows white_rows(size_t n, double level, uint64_t seed, bool mixed = true) {
+Rows chain(size_t n, double level, uint64_t seed, double solved_v_mps = 0, double motion_m = 0, double unit = 1) {
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n01(0.0, 1.0);
-  Rows r;
   const double lengths[3] = {0.1, 0.2, 0.4};
+  auto p_true = [&](double t) -> Eigen::Vector3d {
+    return Eigen::Vector3d(std::sin(M_PI * t), std::sin(M_PI * t + 1), std::sin(M_PI * t + 2)) * motion_m;
+  };
+  auto v_true = [&](double t) -> Eigen::Vector3d {
+    return Eigen::Vector3d(std::cos(M_PI * t), std::cos(M_PI * t + 1), std::cos(M_PI * t + 2)) * motion_m * M_PI;
+  };
+  std::vector<double> t(n + 1, 0.0);
+  for (size_t k = 0; k < n; ++k) t[k + 1] = t[k] + lengths[k % 3];
+  std::vector<Eigen::Vector3d> p(n + 1), v(n + 1);
+  for (size_t k = 0; k <= n; ++k) {
+    p[k] = unit * p_true(t[k]) + test::random_vec(rng, level * unit * kPositionNoise);
+    v[k] = v_true(t[k]) + test::random_vec(rng, solved_v_mps);
+  }
+  Rows r;
   for (size_t k = 0; k < n; ++k) {
-    const double T = mixed ? lengths[k % 3] : 0.2, sa2 = kDensity * kDensity;
-    const double a = sa2 * T, b = sa2 * T * T / 2, c = sa2 * T * T * T / 3 + 2 * kPositionNoise * kPositionNoise;
-    const double l11 = std::sqrt(a), l21 = b / l11, l22 = std::sqrt(c - l21 * l21);
-    Eigen::Vector3d v, p;
-    for (int ax = 0; ax < 3; ++ax) {
-      const double z1 = n01(rng), z2 = n01(rng);
-      v(ax) = level * l11 * z1;
-      p(ax) = level * (l21 * z1 + l22 * z2);
+    const double T = lengths[k % 3], h = T / 40;
+    // World-frame IMU velocity and position increments over the row: the motion's, plus noise.
+    Eigen::Vector3d dv = v_true(t[k + 1]) - v_true(t[k]), dp = p_true(t[k + 1]) - p_true(t[k]) - v_true(t[k]) * T;
+    for (int m = 0; m < 40; ++m) {
+      const Eigen::Vector3d a = test::random_vec(rng, level * kDensity / std::sqrt(h));
+      dv += a * h;
+      dp += a * h * (T - (m + 0.5) * h);
     }
-    r.rv.push_back(v);
-    r.rp.push_back(p);
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond(Eigen::Vector4d(test::random_vec(rng, 1.0).homogeneous()).normalized()).toRotationMatrix();
+    // R_i r_v = v_j - v_i - dv, R_i r_p = p_j - p_i - v_i T - dp (gravity left out).
+    r.rv.push_back(R.transpose() * (v[k + 1] - v[k] - dv));
+    r.rp.push_back(R.transpose() * (p[k + 1] - p[k] - v[k] * T - dp));
+    r.R.push_back(R);
     r.dt_s.push_back(T);
     r.pose_i.push_back(k);
+    r.pose_j.push_back(k + 1);
+    r.displacement.push_back(p[k + 1] - p[k]);
   }
   return r;
 }
 
-// With the noise the model names, the ratio is 1 within its own sigma: 0.379 / sqrt(3000) =
-// 0.0069 for 3000 independent rows; 4 sigma (0.028) fails with probability < 1e-4.
+// With the noise the model names, the ratio is 1 within its own sigma (0.562 / sqrt(3000 / tau),
+// tau ~ 1-2 as consecutive values share a row); 4 sigma fails with probability < 1e-4. Joining 8
+// rows it is 1 as well, its values overlapping (tau ~ 8: within 4 of its own, wider sigma).
 TEST(Step2Fit, RatioNearOneAtTheModelledNoise) {
-  const Rows r = white_rows(3000, 1.0, 1);
-  const Step2Fit f = step2_fit(r.rv, r.rp, r.dt_s, r.pose_i, kDensity, kPositionNoise, 0.0, 9.81);
+  const Rows r = chain(3000, 1.0, 1);
+  const Step2Fit f = step2_fit(r.view(), kDensity, kPositionNoise, 0.0, 9.81);
   ASSERT_TRUE(f.computed);
-  EXPECT_NEAR(f.ratio_sigma, 0.379 / std::sqrt(3000.0), 0.2 * 0.379 / std::sqrt(3000.0));  // tau ~ 1
+  EXPECT_EQ(f.rows, 2999u);
+  EXPECT_LT(f.correlation_time, 3.0);
+  EXPECT_NEAR(f.ratio_sigma, 0.562 / std::sqrt(2999.0 / f.correlation_time), 1e-12);
   EXPECT_NEAR(f.ratio, 1.0, 4 * f.ratio_sigma);
   EXPECT_LE(f.ratio, f.bound);
-  EXPECT_EQ(f.rows, 3000u);
-  // The expected levels are those of the median row length (0.2 s).
-  EXPECT_NEAR(f.expected_velocity_mps, kDensity * std::sqrt(0.2), 1e-12);
+  const Step2Fit f8 = step2_fit(r.view(), kDensity, kPositionNoise, 0.0, 9.81, 8);
+  ASSERT_TRUE(f8.computed);
+  EXPECT_EQ(f8.rows, 2985u);  // two composites of 8 rows start at rows 0 .. 3000 - 16
+  EXPECT_GT(f8.correlation_time, 3.0);
+  EXPECT_NEAR(f8.ratio, 1.0, 4 * f8.ratio_sigma);
+}
+
+// The velocities a solve puts into the rows cancel in every value: rows with random velocities of
+// 1 m/s (500x the rows' noise) give the same ratio to rounding.
+TEST(Step2Fit, SolvedVelocitiesDoNotEnter) {
+  const Rows a = chain(600, 1.0, 5), b = chain(600, 1.0, 5, 1.0);
+  for (size_t span : {1, 4}) {
+    const Step2Fit fa = step2_fit(a.view(), kDensity, kPositionNoise, 0.0, 9.81, span);
+    const Step2Fit fb = step2_fit(b.view(), kDensity, kPositionNoise, 0.0, 9.81, span);
+    EXPECT_NEAR(fa.ratio, fb.ratio, 1e-9 * fa.ratio) << span;
+  }
 }
 
 // The ratio follows the residuals' level: 3x the noise reads 3 (same 4-sigma tolerance, x3).
 TEST(Step2Fit, RatioScalesWithTheResiduals) {
-  const Rows r = white_rows(3000, 3.0, 2);
-  const Step2Fit f = step2_fit(r.rv, r.rp, r.dt_s, r.pose_i, kDensity, kPositionNoise, 0.0, 9.81);
+  const Rows r = chain(3000, 3.0, 2);
+  const Step2Fit f = step2_fit(r.view(), kDensity, kPositionNoise, 0.0, 9.81);
   EXPECT_NEAR(f.ratio, 3.0, 3 * 4 * f.ratio_sigma);
 }
 
-// Rows that share their noise (a moving sum over 8 rows, as overlapping rows do) count as fewer:
-// tau ~ 8 (within 40 %, Sokal's window on 4000 values), so the sigma is ~ sqrt(8) times larger,
-// and the ratio stays 1 (the moving sum of 8 unit normals divided by sqrt(8) is unit normal).
-TEST(Step2Fit, CorrelatedRowsWidenTheRatioSigma) {
-  const Rows w = white_rows(4007, 1.0, 3, false);
-  Rows r;
-  for (size_t k = 0; k + 8 <= w.rv.size(); ++k) {
-    Eigen::Vector3d v = Eigen::Vector3d::Zero(), p = Eigen::Vector3d::Zero();
-    for (size_t j = k; j < k + 8; ++j) {
-      v += w.rv[j];
-      p += w.rp[j];
-    }
-    r.rv.push_back(v / std::sqrt(8.0));
-    r.rp.push_back(p / std::sqrt(8.0));
-    r.dt_s.push_back(0.2);
-    r.pose_i.push_back(k);
-  }
-  const Step2Fit f = step2_fit(r.rv, r.rp, r.dt_s, r.pose_i, kDensity, kPositionNoise, 0.0, 9.81);
-  EXPECT_GT(f.correlation_time, 8 * 0.6);
-  EXPECT_LT(f.correlation_time, 8 * 1.4);
-  EXPECT_GT(f.ratio_sigma, 2.0 * 0.379 / std::sqrt(static_cast<double>(r.rv.size())));
-  // 4 of its own (wider) sigma.
+// The scale the values ask for, with no solve: 1 for positions in metres, 1000 for positions in
+// kilometres read as metres (x0.001), each within 4 of its sigma; the motion (1 m at 0.5 Hz) is
+// seen by the IMU either way.
+TEST(Step2Fit, ScaleAskedFollowsThePositionsUnit) {
+  const Rows metres = chain(3000, 1.0, 6, 0.0, 1.0), km = chain(3000, 1.0, 6, 0.0, 1.0, 1e-3);
+  const Step2Fit f = step2_fit(metres.view(), kDensity, kPositionNoise, 0.0, 9.81);
+  ASSERT_GT(f.scale_fit_sigma, 0.0);
+  EXPECT_NEAR(f.scale_fit, 1.0, 4 * f.scale_fit_sigma);
   EXPECT_NEAR(f.ratio, 1.0, 4 * f.ratio_sigma);
+  const Step2Fit g = step2_fit(km.view(), kDensity, 1e-3 * kPositionNoise, 0.0, 9.81);
+  ASSERT_GT(g.scale_fit_sigma, 0.0);
+  EXPECT_NEAR(g.scale_fit, 1000.0, 4 * g.scale_fit_sigma);
+  EXPECT_LT(g.scale_fit_sigma, 100.0);
 }
 
 // The density from the accelerometer's block means: white noise of 2e-3 m/s^2/sqrt(Hz) at 200 Hz

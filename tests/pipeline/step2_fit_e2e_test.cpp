@@ -55,24 +55,28 @@ TEST(Step2FitEndToEnd, CorrectSimulationStaysOkWithTheRatioWritten) {
 }
 
 // 10 s of the `full` simulation with default options (what the Slurm batch test runs): the
-// statistic's velocity rows leave out the solved velocities' noise and come out above the bound
-// (measured 5.6-5.8 against 5.4 on seeds 1-3), but no other reading fits better, so the run stays
-// ok with the misfit as a warning; the estimate is the truth's (lever arm within 5 mm).
-TEST(Step2FitEndToEnd, UnexplainedMisfitOnAShortRecordingIsAWarning) {
+// velocity-free values leave no solved velocity's noise in the residuals, so a correct short run
+// is near 1 (measured 0.9-1.1 on seeds 1-5; before, the velocity rows gave 5.6-5.8 against 5.4)
+// and ok; the estimate is the truth's (lever arm within 5 mm, about 3 of its sigmas).
+TEST(Step2FitEndToEnd, ShortSimulationsWithDefaultsFitAndStayOk) {
   const Quiet quiet;
-  sim::SimConfig s = sim::preset("full");
-  s.duration_s = 10.0;
-  s.seed = 1;
-  const sim::SimDataset d = sim::simulate(s);
-  CalibrateConfig c;
-  c.source = "test";
-  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
-  ASSERT_TRUE(r.step2.fit.computed);
-  EXPECT_GT(r.step2.fit.ratio, r.step2.fit.bound);  // fails once the statistic models the velocities
-  EXPECT_EQ(r.status, "ok");
-  EXPECT_TRUE(any_warning(r, "step 2 does not fit"));
-  ASSERT_TRUE(r.p_imu_cam_m);
-  EXPECT_LT((*r.p_imu_cam_m - d.truth.p_imu_cam_m).norm(), 5e-3);
+  for (uint64_t seed : {1, 2, 3}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    sim::SimConfig s = sim::preset("full");
+    s.duration_s = 10.0;
+    s.seed = seed;
+    const sim::SimDataset d = sim::simulate(s);
+    CalibrateConfig c;
+    c.source = "test";
+    const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+    ASSERT_TRUE(r.step2.fit.computed);
+    EXPECT_LE(r.step2.fit.ratio, r.step2.fit.bound);
+    EXPECT_LT(r.step2.fit.ratio, 2.0);
+    EXPECT_EQ(r.status, "ok");
+    EXPECT_FALSE(any_warning(r, "step 2 does not fit"));
+    ASSERT_TRUE(r.p_imu_cam_m);
+    EXPECT_LT((*r.p_imu_cam_m - d.truth.p_imu_cam_m).norm(), 5e-3);
+  }
 }
 
 // The positions written as the translation of T_cam_world (-R_cam_world c) and read as the camera
@@ -108,17 +112,19 @@ void check_misread(const std::string& imu_path, const std::string& traj_path, co
   const CalibrationResult r = calibrate_data(imu, traj, c);
   EXPECT_EQ(r.status, "failed");
   ASSERT_TRUE(r.step2.fit.computed);
-  EXPECT_GT(r.step2.fit.ratio, r.step2.fit.bound);
+  EXPECT_FALSE(r.step2.fit.within());
   EXPECT_NE(r.acceptance.diagnosis.find(named), std::string::npos) << r.acceptance.diagnosis;
   EXPECT_NE(r.acceptance.diagnosis.find(setting), std::string::npos) << r.acceptance.diagnosis;
 }
 
 void translation_of_T_cam_world(StampedPose& p) { p.p_world_cam = -(p.q_world_cam.conjugate() * p.p_world_cam); }
 void millimetres(StampedPose& p) { p.p_world_cam *= 1000.0; }
+void kilometres(StampedPose& p) { p.p_world_cam *= 1e-3; }
 
-// Measured ratios (tools/any_rig/misread_variants.py): MH_01 9.9 and 1943, TUM-VI room1 228 and
-// 94000, against bounds of 5.1-6.6; the correct files give 0.20 and 2.7 (tests above and
-// tools/any_rig/cases.py).
+// Measured (tools/any_rig/misread_variants.py): MH_01 ratios 22 and 3094, TUM-VI room1 378 and
+// 9315, against bounds of 5.2-7.1 (over composites of the balanced length); MH_01 x0.001 4.2
+// against 5.4 over its rows, but the scale it asks for is about 1000 (scale_misfit). The correct
+// files give 0.21 and 5.8 against 5.1 and 6.2 (tools/any_rig/cases.py).
 TEST(Step2FitEndToEnd, SharedMisreadPositionsAreRefusedAndNamed) {
   if (test::shared_euroc_dir().empty()) GTEST_SKIP() << "../shared data absent";
   namespace fs = std::filesystem;
@@ -136,6 +142,10 @@ TEST(Step2FitEndToEnd, SharedMisreadPositionsAreRefusedAndNamed) {
   {
     SCOPED_TRACE("MH_01 x1000");
     check_misread(mh_imu, mh_traj, tum, millimetres, "positions not in metres", "scale: free");
+  }
+  {
+    SCOPED_TRACE("MH_01 x0.001");
+    check_misread(mh_imu, mh_traj, tum, kilometres, "positions not in metres", "scale: free");
   }
   {
     SCOPED_TRACE("TUM-VI room1 translation of T_cam_world");

@@ -72,6 +72,11 @@ struct Step2Result {
   size_t intervals_step2 = 0;                   // translation rows
   std::vector<size_t> interval_pose_i;
   std::vector<double> interval_dt_s;  // each translation row's length
+  // Each row's end pose, start rotation R_i (world <- IMU; the residuals are in frame i) and camera
+  // displacement P_j - P_i (world, trajectory units): what calib/step2_fit.hpp combines.
+  std::vector<size_t> interval_pose_j;
+  std::vector<Eigen::Matrix3d> interval_R_world_imu_i;
+  std::vector<Eigen::Vector3d> interval_displacement;
   std::vector<Eigen::Vector3d> velocity_residuals_per_interval, position_residuals_per_interval;
   std::vector<std::string> warnings;
   // The accelerometer scale as solved (auto: as decided after the first round, step2_intrinsics.hpp).

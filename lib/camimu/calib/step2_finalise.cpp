@@ -105,8 +105,16 @@ void residual_statistics_after(const Step2Solve& s, Step2Result& out) {
   for (size_t k = 0; k < s.iv.size(); ++k)
     if ((s.iv[k].sqrt_information * rc[k]).norm() > s.options.loss_scale * std::sqrt(2.0)) ++out.outlier_rows;
   out.interval_pose_i = s.set().pose_i;
+  out.interval_pose_j = s.set().pose_j;
   out.interval_dt_s.clear();
-  for (const TranslationInterval& m : s.iv) out.interval_dt_s.push_back(m.dt_s);
+  out.interval_R_world_imu_i.clear();
+  out.interval_displacement.clear();
+  const Eigen::Matrix3d R_imu_cam = Eigen::Quaterniond(s.q[3], s.q[0], s.q[1], s.q[2]).normalized().toRotationMatrix();
+  for (const TranslationInterval& m : s.iv) {
+    out.interval_dt_s.push_back(m.dt_s);
+    out.interval_R_world_imu_i.push_back(m.R_world_cam_i * R_imu_cam.transpose());
+    out.interval_displacement.push_back(m.p_world_cam_j - m.p_world_cam_i);
+  }
   out.velocity_residuals_per_interval = rv;
   out.position_residuals_per_interval = rp;
 }

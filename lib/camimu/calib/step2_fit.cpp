@@ -16,13 +16,16 @@ namespace {
 
 // How far above the inputs' white noise a correct solve's residuals may lie: the noise the
 // expected level leaves out (gyro noise, bias drift, pose errors that fourth differences do not
-// see, an IMU low-passed inside the chip). Measured ratios of correct runs (tools/any_rig/cases.py,
-// all 20 full-estimate cases): phone D1/D5 SfM 3.26/3.18, TUM-VI room1/room2 mocap 2.67-2.89
-// (BMI160, filtered: its density at n = 1 is below the datasheet's), EuRoC ground truth 0.15-0.20,
-// EuRoC VIO 0.49-1.32, MH_01 keyframes 0.94-1.03, simulations 0.78-1.25. Misread positions
-// (tools/any_rig/misread_variants.py): MH_01 ground truth as the translation of T_cam_world 9.9,
-// x1000 1943; TUM-VI room1 the same 228 and 94000, x0.001 1017. 5 lies 1.5x above the largest correct ratio
-// and 2x below the smallest misreading caught.
+// see, an IMU low-passed inside the chip, whose density the data then underestimate). Measured
+// ratios of correct runs with the velocity-free values (tools/any_rig/cases.py, all 20
+// full-estimate cases, the kept time scale): TUM-VI room1/room2 mocap 4.7-5.8 over composites of
+// 2-5 rows (BMI160, filtered: its data density 0.0011 is below the calibrated 0.0028, with which
+// room1 gives 3.4), phone D1/D5 SfM 4.2/4.4, EuRoC ground truth 0.21-0.24, EuRoC VIO 0.61-2.1,
+// MH_01 keyframes 1.3-1.4, simulations 0.90-1.01 (10 s `full` with defaults, seeds 1-7:
+// 0.91-1.03). Misread positions (tools/any_rig/misread_variants.py): MH_01 ground truth as the
+// translation of T_cam_world 22, x1000 3094; TUM-VI room1 the same 378 and 9315. K = 5 with the
+// 3-sigma term lies 1.07x above the largest correct ratio (TUM-VI room1, 5.76 against 6.21) and
+// 3.5x below the smallest misreading caught by the ratio.
 constexpr double kModelFactor = 5.0;
 
 }  // namespace
@@ -52,57 +55,135 @@ double accel_noise_density_from_samples(const std::vector<ImuSample>& imu) {
   return std::isfinite(best) ? best : 0.0;
 }
 
-Step2Fit step2_fit(const std::vector<Vector3d>& rv, const std::vector<Vector3d>& rp, const std::vector<double>& dt_s,
-                   const std::vector<size_t>& pose_i, double accel_noise_density, double position_noise_m,
-                   double rotation_noise_rad, double gravity_mps2) {
+Step2Fit step2_fit(const Step2FitRows& rows, double accel_noise_density, double position_noise_m,
+                   double rotation_noise_rad, double gravity_mps2, size_t span) {
   Step2Fit fit;
   fit.accel_noise_density_mps2_sqrthz = accel_noise_density;
   fit.position_noise_m = position_noise_m;
   fit.rotation_noise_rad = rotation_noise_rad;
-  const size_t n = std::min({rv.size(), rp.size(), dt_s.size(), pose_i.size()});
-  if (n < 8 || accel_noise_density <= 0) return fit;
+  const size_t n = std::min({rows.rv.size(), rows.rp.size(), rows.R_world_imu_i.size(), rows.dt_s.size(),
+                             rows.pose_i.size(), rows.pose_j.size()});
+  if (n < 8 || accel_noise_density <= 0 || span < 1) return fit;
+  // The row starting at each pose (the chains: a row's successor starts at its end pose).
+  const size_t poses = 1 + std::max(*std::max_element(rows.pose_i.begin(), rows.pose_i.begin() + static_cast<long>(n)),
+                                    *std::max_element(rows.pose_j.begin(), rows.pose_j.begin() + static_cast<long>(n)));
+  std::vector<long> starting(poses, -1);
+  for (size_t k = 0; k < n; ++k) starting[rows.pose_i[k]] = static_cast<long>(k);
   // Time order (the chains of overlapping rows are interleaved by start pose).
   std::vector<size_t> order(n);
   std::iota(order.begin(), order.end(), size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return pose_i[a] < pose_i[b]; });
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rows.pose_i[a] < rows.pose_i[b]; });
   const double sa2 = accel_noise_density * accel_noise_density, sp2 = position_noise_m * position_noise_m;
-  // The start pose's rotation error turns the rows' specific-force integrals (|y_v| ~ G T,
-  // |y_p| ~ G T^2 / 2): per axis 2/3 sigma_c^2 of their squared length (header).
   const double sr2 = 2.0 / 3.0 * rotation_noise_rad * rotation_noise_rad * gravity_mps2 * gravity_mps2;
-  std::vector<double> q(n), var_v(n), var_p(n);
-  std::vector<std::vector<double>> z(6, std::vector<double>(n));
+  // A composite of `span` rows along the chain from row a (header): V = sum_j R_j r_v,j,
+  // P = sum_j (R_j r_p,j + T_j sum_{i<j} R_i r_v,i), L = sum_j T_j, and the rotation terms
+  // sum_j (T_j kbar_j)^2 with kbar_j the mean over row j of the accelerometer kernel in d (t / L
+  // over the first composite, (L - t) / L over the second). false when the chain ends first.
+  struct Composite {
+    Vector3d V = Vector3d::Zero(), P = Vector3d::Zero(), D = Vector3d::Zero();  // D: sum of P_j - P_i
+    double L = 0, rot_first = 0, rot_second = 0;
+    size_t next = 0;  // the row after the composite (valid when has_next)
+    bool has_next = false;
+  };
+  const bool with_scale = rows.displacement.size() >= n;
+  auto compose = [&](size_t a, Composite& out) {
+    Composite c;
+    std::vector<double> T;
+    size_t k = a;
+    for (size_t j = 0; j < span; ++j) {
+      const Vector3d wv = rows.R_world_imu_i[k] * rows.rv[k], wp = rows.R_world_imu_i[k] * rows.rp[k];
+      c.P += wp + rows.dt_s[k] * c.V;
+      c.V += wv;
+      c.L += rows.dt_s[k];
+      if (with_scale) c.D += rows.displacement[k];
+      T.push_back(rows.dt_s[k]);
+      const long next = starting[rows.pose_j[k]];
+      c.has_next = next >= 0;
+      if (next < 0 && j + 1 < span) return false;
+      if (next >= 0) k = static_cast<size_t>(next);
+    }
+    c.next = k;
+    if (c.L <= 0) return false;
+    double s0 = 0;
+    for (const double Tj : T) {
+      const double mid = s0 + Tj / 2;
+      c.rot_first += std::pow(Tj * mid / c.L, 2);
+      c.rot_second += std::pow(Tj * (c.L - mid) / c.L, 2);
+      s0 += Tj;
+    }
+    out = c;
+    return true;
+  };
+  std::vector<Vector3d> d;
+  std::vector<double> q, var_d;
+  double d_sD = 0, sD_sD = 0;  // sums over the values of d.sD / var and |sD|^2 / var (scale_fit)
+  std::vector<Vector3d> sDs;
+  std::vector<std::vector<double>> z(3);
+  d.reserve(n);
+  q.reserve(n);
+  var_d.reserve(n);
   for (size_t i = 0; i < n; ++i) {
-    const size_t k = order[i];
-    const double T = dt_s[k];
-    // Sigma_T per axis (header) and its Cholesky factor L L^T = Sigma_T; z = L^-1 [r_v, r_p].
-    const double a = sa2 * T + sr2 * T * T, b = sa2 * T * T / 2 + sr2 * T * T * T / 2,
-                 c = sa2 * T * T * T / 3 + sr2 * T * T * T * T / 4 + 2 * sp2;
-    const double l11 = std::sqrt(a), l21 = b / l11, l22 = std::sqrt(std::max(c - l21 * l21, 1e-300));
-    var_v[i] = a;
-    var_p[i] = c;
+    Composite first, second;
+    if (!compose(order[i], first) || !first.has_next || !compose(first.next, second)) continue;
+    // d = P_c / L_c - P_a / L_a + V_a and its variance per axis (header).
+    const double La = first.L, Lc = second.L;
+    const Vector3d value = second.P / Lc - first.P / La + first.V;
+    const double var = sa2 * (La + Lc) / 3 + sp2 * (1 / (La * La) + std::pow(1 / La + 1 / Lc, 2) + 1 / (Lc * Lc)) +
+                       sr2 * (first.rot_first + second.rot_second);
+    d.push_back(value);
+    var_d.push_back(var);
+    if (with_scale) {
+      const Vector3d sD = rows.scale * (second.D / Lc - first.D / La);
+      sDs.push_back(sD);
+      d_sD += value.dot(sD) / var;
+      sD_sD += sD.squaredNorm() / var;
+    }
     double sq = 0;
     for (int ax = 0; ax < 3; ++ax) {
-      const double z1 = rv[k](ax) / l11, z2 = (rp[k](ax) - l21 * z1) / l22;
-      z[static_cast<size_t>(ax)][i] = z1;
-      z[static_cast<size_t>(3 + ax)][i] = z2;
-      sq += z1 * z1 + z2 * z2;
+      const double zi = value(ax) / std::sqrt(var);
+      z[static_cast<size_t>(ax)].push_back(zi);
+      sq += zi * zi;
     }
-    q[i] = sq;
+    q.push_back(sq);
   }
+  if (q.size() < 8) return fit;
   fit.computed = true;
-  fit.rows = n;
-  fit.expected_velocity_mps = std::sqrt(median(var_v));
+  fit.rows = q.size();
+  fit.span = span;
+  fit.expected_velocity_mps = std::sqrt(median(var_d));
+  fit.measured_velocity_mps = std::sqrt(robust_axis_variance(d));
+  // The rows' own position residuals, for the reader (not judged: the solved velocities move them).
+  std::vector<double> var_p(n);
+  for (size_t k = 0; k < n; ++k) var_p[k] = sa2 * std::pow(rows.dt_s[k], 3) / 3 + 2 * sp2;
   fit.expected_position_m = std::sqrt(median(var_p));
-  fit.measured_velocity_mps = std::sqrt(robust_axis_variance(rv));
-  fit.measured_position_m = std::sqrt(robust_axis_variance(rp));
-  fit.ratio = std::sqrt(robust_variance_factor(q, 6));
+  fit.measured_position_m =
+      std::sqrt(robust_axis_variance(std::vector<Vector3d>(rows.rp.begin(), rows.rp.begin() + static_cast<long>(n))));
+  fit.ratio = std::sqrt(robust_variance_factor(q, 3));
   double tau = 1;
   for (const std::vector<double>& series : z) tau = std::max(tau, integrated_autocorrelation_time(series));
   fit.correlation_time = tau;
-  fit.effective_rows = static_cast<double>(n) / tau;
-  fit.ratio_sigma = 0.379 / std::sqrt(fit.effective_rows);
+  fit.effective_rows = static_cast<double>(q.size()) / tau;
+  fit.ratio_sigma = 0.562 / std::sqrt(fit.effective_rows);
   fit.bound = step2_fit_bound(fit);
+  if (with_scale && sD_sD > 0) {
+    // The values' level once the scale is fitted scales the sigma (the fixed scale's misfit, if
+    // a scale explains it, is not noise).
+    const double e = -d_sD / sD_sD;
+    std::vector<double> q_free(d.size());
+    for (size_t i = 0; i < d.size(); ++i) q_free[i] = (d[i] + e * sDs[i]).squaredNorm() / var_d[i];
+    fit.scale_fit = rows.scale * (1 + e);
+    fit.scale_fit_sigma = rows.scale * std::sqrt(robust_variance_factor(q_free, 3) * tau / sD_sD);
+  }
   return fit;
+}
+
+size_t balanced_span(const std::vector<double>& dt_s, double accel_noise_density, double position_noise_m) {
+  if (dt_s.size() < 32 || accel_noise_density <= 0) return 1;
+  const double T = median(dt_s);
+  if (T <= 0) return 1;
+  const double L = std::cbrt(9 * position_noise_m * position_noise_m / (accel_noise_density * accel_noise_density));
+  const double m = std::ceil(L / T);
+  return static_cast<size_t>(std::clamp(m, 1.0, static_cast<double>(dt_s.size() / 16)));
 }
 
 double step2_fit_bound(const Step2Fit& fit) { return kModelFactor * (1.0 + 3.0 * fit.ratio_sigma); }

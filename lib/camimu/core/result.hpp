@@ -150,7 +150,8 @@ struct Step2Fit {
   double expected_velocity_mps = 0, measured_velocity_mps = 0;  // per axis, median row / robust scatter
   double expected_position_m = 0, measured_position_m = 0;      // per axis, median row / robust scatter
   double ratio = 0, ratio_sigma = 0, bound = 0;
-  size_t rows = 0;
+  size_t rows = 0;  // velocity-free values judged
+  size_t span = 1;  // step 2's rows per composite judged (calib/step2_fit.hpp)
   double correlation_time = 1, effective_rows = 0;
   // The noise sources used.
   double accel_noise_density_mps2_sqrthz = 0;
@@ -158,7 +159,13 @@ struct Step2Fit {
   double position_noise_m = 0;     // per axis, metric
   std::string position_noise_source = "fourth differences of the trajectory";
   double rotation_noise_rad = 0;  // per axis: the smaller of fourth differences and step 1's residuals
-  bool within() const { return !computed || ratio <= bound; }
+  // The scale the velocity-free values ask for with no solve (calib/step2_fit.hpp) and its sigma;
+  // scale_misfit: the scale was fixed and scale_fit lies beyond 3 sigma and beyond a factor 2 of
+  // it (a metric trajectory's scale error is a few % at most, VIO drift; the smallest unit mix-up,
+  // feet for metres, is 3.28).
+  double scale_fit = 1, scale_fit_sigma = 0;
+  bool scale_misfit = false;
+  bool within() const { return !computed || (ratio <= bound && !scale_misfit); }
 };
 
 // One candidate length of step 2's rows (calib/step2_interval.hpp).

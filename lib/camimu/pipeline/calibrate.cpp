@@ -304,11 +304,40 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     const double density =
         density_given ? config.solver.imu_noise.accel_noise_density_mps2_sqrthz
                       : std::max(accel_noise_density_from_samples(imu.samples), kMinAccelNoiseDensityMps2SqrtHz);
-    r.step2.fit = step2_fit(s2->velocity_residuals_per_interval, s2->position_residuals_per_interval, s2->interval_dt_s,
-                            s2->interval_pose_i, density, s2->state.scale * r.alignment.pose_position_noise,
-                            s2->pose_rotation_noise_rad, config.solver.gravity_norm_mps2);
+    const Step2FitRows rows{s2->velocity_residuals_per_interval,
+                            s2->position_residuals_per_interval,
+                            s2->interval_R_world_imu_i,
+                            s2->interval_dt_s,
+                            s2->interval_pose_i,
+                            s2->interval_pose_j,
+                            s2->interval_displacement,
+                            s2->state.scale};
+    // Two time scales: the rows' own length, and composites of the balanced length (below it a
+    // misfit hides in the positions' noise); the one further beyond (or nearer) its bound is kept.
+    const double position_noise_m = s2->state.scale * r.alignment.pose_position_noise;
+    r.step2.fit =
+        step2_fit(rows, density, position_noise_m, s2->pose_rotation_noise_rad, config.solver.gravity_norm_mps2);
+    if (const size_t span = balanced_span(s2->interval_dt_s, density, position_noise_m); span > 1) {
+      const Step2Fit balanced = step2_fit(rows, density, position_noise_m, s2->pose_rotation_noise_rad,
+                                          config.solver.gravity_norm_mps2, span);
+      log::debug("step 2 fit over the rows: ratio " + fmt(r.step2.fit.ratio) + " (bound " + fmt(r.step2.fit.bound) +
+                 "); over composites of " + std::to_string(span) + " rows: " + fmt(balanced.ratio) + " (bound " +
+                 fmt(balanced.bound) + ")");
+      if (balanced.computed && balanced.ratio / balanced.bound > r.step2.fit.ratio / r.step2.fit.bound)
+        r.step2.fit = balanced;
+    }
+    // With the scale fixed, a scale the values ask for beyond 3 sigma and a factor 2 is a unit the
+    // positions are not in (Step2Fit::scale_misfit; MH_01 x0.001: its motion hides in the drone's
+    // vibration over every row, but the scale it asks for is 1000).
+    if (!config.solver.free_scale && r.step2.fit.computed && r.step2.fit.scale_fit_sigma > 0) {
+      const Step2Fit& f = r.step2.fit;
+      const double s = s2->state.scale;
+      r.step2.fit.scale_misfit =
+          std::abs(f.scale_fit - s) > 3 * f.scale_fit_sigma && (f.scale_fit > 2 * s || f.scale_fit < 0.5 * s);
+    }
     r.step2.fit.accel_noise_source = density_given ? "configured" : "estimated from the accelerometer (block means)";
-    log::debug("step 2 fit: ratio " + fmt(r.step2.fit.ratio) + " (bound " + fmt(r.step2.fit.bound) + ") in " +
+    log::debug("step 2 fit: ratio " + fmt(r.step2.fit.ratio) + " (bound " + fmt(r.step2.fit.bound) + "), scale asked " +
+               fmt(r.step2.fit.scale_fit) + " +- " + fmt(r.step2.fit.scale_fit_sigma) + " in " +
                fmt(seconds_since(t_fit)) + " s");
     r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
     for (const auto& w : s2->warnings) r.warnings.push_back(w);
@@ -600,33 +629,31 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   auto misfit_text = [&r]() {
     const Step2Fit& f = r.step2.fit;
     return "step 2 does not fit: the translation residuals are " + fmt(f.ratio) +
-           " times what the inputs' own noise predicts (bound " + fmt(f.bound) + "; per axis, velocity " +
-           fmt(f.measured_velocity_mps) + " m/s against " + fmt(f.expected_velocity_mps) + ", position " +
-           fmt(f.measured_position_m) + " m against " + fmt(f.expected_position_m) +
+           " times what the inputs' own noise predicts (bound " + fmt(f.bound) +
+           "; per axis, the positions' mean-velocity changes differ from the accelerometer's by " +
+           fmt(f.measured_velocity_mps) + " m/s against " + fmt(f.expected_velocity_mps) + " expected" +
+           (f.scale_misfit ? "; with the scale fixed at " + fmt(r.scale) + " they ask for the scale " +
+                                 fmt(f.scale_fit) + " +- " + fmt(f.scale_fit_sigma)
+                           : std::string()) +
            "): the positions do not describe the IMU's motion as read (a misread position meaning, a wrong unit or "
            "scale, or a model that does not fit). ";
   };
-  // A step-2 misfit fails the run when its cause is found: a drifting clock the offset windows
-  // show, or a reading of the positions (meaning, unit) that fits (the readings diagnosis). Left
-  // unexplained it is a warning only: the statistic's velocity rows leave out the noise of the
-  // solved velocities, which short recordings show (10 s of the `full` simulation: ratios
-  // 5.6-5.8 against a bound of 5.4, velocity residuals 8x their expectation, positions 0.8x).
-  auto misfit_explained = [&]() {
+  // A step-2 misfit fails the run, with its cause as far as the evidence goes: a drifting clock
+  // the offset windows show, else a reading of the positions (meaning, unit) that fits (the
+  // readings diagnosis), else what the statistic itself measured.
+  auto misfit_cause = [&]() {
     const std::string drift = drift_cause(r, config);
-    if (!drift.empty()) {
-      r.acceptance.diagnosis = drift;
-      return true;
-    }
+    if (!drift.empty()) return drift;
+    if (column_map && config.diagnose_readings) return std::string();  // the check below decides first
     const std::string advice = config.diagnose_readings ? misfit_reading_advice(imu, trajectory, config) : "";
-    if (advice.empty() || advice.rfind("no other reading", 0) == 0) {
-      r.warnings.push_back(misfit_text() + (advice.empty() ? "" : advice + ": ") +
-                           "kept, since the statistic alone can be loose on short recordings (docs/math.md 4c)");
-      return false;
-    }
-    r.acceptance.diagnosis = advice;
-    return true;
+    if (!advice.empty() && advice.rfind("no other reading", 0) != 0) return advice;
+    return (advice.empty() ? std::string() : advice + ", and no drift is measured: ") +
+           "the positions' velocity changes are not the accelerometer's. If the positions are right, give the "
+           "accelerometer's noise density (imu.accel_noise_density_mps2_sqrthz, --accel-noise-density; this one "
+           "was " +
+           r.step2.fit.accel_noise_source + ", " + fmt(r.step2.fit.accel_noise_density_mps2_sqrthz) +
+           " m/s^2/sqrt(Hz)); otherwise check their unit and meaning (`camimu inspect`)";
   };
-
   // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates
   // (analysis/gyro_only_check.hpp).
   const bool inconsistent = s2 && !check_against_gyro_only(s1, final1, config.observability, r.gyro_only);
@@ -663,9 +690,10 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                          "Record motion about several axes, or fix the bias (accel_bias: {initial_mps2: [...], "
                          "fixed: true})"
                        : "the accelerometer's units are wrong: " + units));
-  } else if (s2 && !r.step2.fit.within() && misfit_explained()) {
+  } else if (s2 && !r.step2.fit.within()) {
     r.status = "failed";
     misfit = true;
+    r.acceptance.diagnosis = misfit_cause();
     r.warnings.push_back(misfit_text() + r.acceptance.diagnosis);
   } else if (inconsistent) {
     r.status = "failed";

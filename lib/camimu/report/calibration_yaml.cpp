@@ -408,8 +408,9 @@ void emit_fit(YAML::Emitter& e, const Step2Fit& f) {
   if (!f.computed) return;
   e << YAML::Key << "fit" << YAML::Value << YAML::BeginMap;
   e << YAML::Comment(
-      "translation residuals at the solution against what the inputs' own noise predicts (per axis, median "
-      "row); ratio above bound: the positions do not describe the IMU's motion (status failed)");
+      "translation residuals at the solution against what the inputs' own noise predicts: velocity-free "
+      "combinations of consecutive rows (calib/step2_fit.hpp), per axis; ratio above bound: the positions do not "
+      "describe the IMU's motion (status failed)");
   e << YAML::Key << "expected_velocity_residual_mps" << YAML::Value << f.expected_velocity_mps;
   e << YAML::Key << "measured_velocity_residual_mps" << YAML::Value << f.measured_velocity_mps;
   e << YAML::Key << "expected_position_residual_m" << YAML::Value << f.expected_position_m;
@@ -420,7 +421,16 @@ void emit_fit(YAML::Emitter& e, const Step2Fit& f) {
   e << YAML::Key << "bound" << YAML::Value << f.bound;
   e << YAML::Key << "within_bound" << YAML::Value << f.within();
   e << YAML::Key << "rows" << YAML::Value << f.rows;
+  e << YAML::Key << "rows_per_composite" << YAML::Value << f.span
+    << YAML::Comment("the time scale judged: 1 = step 2's rows, else composites of the balanced length");
   e << YAML::Key << "correlation_time" << YAML::Value << f.correlation_time;
+  if (f.scale_fit_sigma > 0) {
+    e << YAML::Key << "scale_asked" << YAML::Value << f.scale_fit
+      << YAML::Comment("the scale the velocity-free values ask for, with no solve");
+    e << YAML::Key << "scale_asked_sigma" << YAML::Value << f.scale_fit_sigma;
+    e << YAML::Key << "scale_misfit" << YAML::Value << f.scale_misfit
+      << YAML::Comment("fixed scale beyond 3 sigma and a factor 2 of it: positions not in the unit read");
+  }
   e << YAML::Key << "noise_sources" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "accel_noise_density_mps2_sqrthz" << YAML::Value << f.accel_noise_density_mps2_sqrthz;
   e << YAML::Key << "accel_noise_source" << YAML::Value << f.accel_noise_source;

@@ -200,10 +200,14 @@ void checks_table(std::string& h, const CalibrationResult& r) {
     row(h, "step-2 fit",
         std::string(f.within() ? "" : "<span class=\"badge bad\">misfit</span> ") + "ratio " + fmt(f.ratio, "%.3g") +
             " +- " + fmt(f.ratio_sigma, "%.2g") + " (bound " + fmt(f.bound, "%.3g") + ")",
-        "translation residuals against the inputs' own noise: velocity " + fmt(f.measured_velocity_mps, "%.3g") +
-            " vs " + fmt(f.expected_velocity_mps, "%.3g") + " m/s, position " + fmt(f.measured_position_m, "%.3g") +
-            " vs " + fmt(f.expected_position_m, "%.3g") + " m per axis; accelerometer " +
-            fmt(f.accel_noise_density_mps2_sqrthz, "%.3g") + " m/s^2/sqrt(Hz) (" + esc(f.accel_noise_source) + ")");
+        "translation residuals against the inputs' own noise: velocity-free values over " +
+            (f.span == 1 ? std::string("the rows") : "composites of " + std::to_string(f.span) + " rows") + " " +
+            fmt(f.measured_velocity_mps, "%.3g") + " vs " + fmt(f.expected_velocity_mps, "%.3g") + " m/s per axis" +
+            (f.scale_misfit
+                 ? "; they ask for the scale " + fmt(f.scale_fit, "%.4g") + " +- " + fmt(f.scale_fit_sigma, "%.2g")
+                 : std::string()) +
+            "; accelerometer " + fmt(f.accel_noise_density_mps2_sqrthz, "%.3g") + " m/s^2/sqrt(Hz) (" +
+            esc(f.accel_noise_source) + ")");
   }
   if (!r.step2.neighbours.empty()) {
     std::string lengths;
