@@ -40,8 +40,8 @@ bool any_warning(const CalibrationResult& r, const std::string& text) {
 }
 
 // The simulation's noise is what the statistic models (white accelerometer and pose noise), so
-// the ratio is near or below 1 (the velocities' fit takes some of the residual); it must be
-// within the bound, and written.
+// the ratio is near 1 (the velocity-free values hold no fitted velocity); it must be within the
+// bound, and written.
 TEST(Step2FitEndToEnd, CorrectSimulationStaysOkWithTheRatioWritten) {
   const Quiet quiet;
   const sim::SimDataset d = full_sim();
@@ -56,7 +56,7 @@ TEST(Step2FitEndToEnd, CorrectSimulationStaysOkWithTheRatioWritten) {
 
 // 10 s of the `full` simulation with default options (what the Slurm batch test runs): the
 // velocity-free values leave no solved velocity's noise in the residuals, so a correct short run
-// is near 1 (measured 0.9-1.1 on seeds 1-5; before, the velocity rows gave 5.6-5.8 against 5.4)
+// is near 1 (measured 0.91-1.03 on seeds 1-7; before, the velocity rows gave 5.6-5.8 against 5.4)
 // and ok; the estimate is the truth's (lever arm within 5 mm, about 3 of its sigmas).
 TEST(Step2FitEndToEnd, ShortSimulationsWithDefaultsFitAndStayOk) {
   const Quiet quiet;

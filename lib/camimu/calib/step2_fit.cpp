@@ -116,7 +116,7 @@ Step2Fit step2_fit(const Step2FitRows& rows, double accel_noise_density, double 
   };
   std::vector<Vector3d> d;
   std::vector<double> q, var_d;
-  double d_sD = 0, sD_sD = 0;  // sums over the values of d.sD / var and |sD|^2 / var (scale_fit)
+  double i_sD = 0, sD_sD = 0;  // sums over the values of (sD - d).sD / var, (|sD|^2 - its noise) / var
   std::vector<Vector3d> sDs;
   std::vector<std::vector<double>> z(3);
   d.reserve(n);
@@ -128,15 +128,15 @@ Step2Fit step2_fit(const Step2FitRows& rows, double accel_noise_density, double 
     // d = P_c / L_c - P_a / L_a + V_a and its variance per axis (header).
     const double La = first.L, Lc = second.L;
     const Vector3d value = second.P / Lc - first.P / La + first.V;
-    const double var = sa2 * (La + Lc) / 3 + sp2 * (1 / (La * La) + std::pow(1 / La + 1 / Lc, 2) + 1 / (Lc * Lc)) +
-                       sr2 * (first.rot_first + second.rot_second);
+    const double var_pos = sp2 * (1 / (La * La) + std::pow(1 / La + 1 / Lc, 2) + 1 / (Lc * Lc));
+    const double var = sa2 * (La + Lc) / 3 + var_pos + sr2 * (first.rot_first + second.rot_second);
     d.push_back(value);
     var_d.push_back(var);
     if (with_scale) {
       const Vector3d sD = rows.scale * (second.D / Lc - first.D / La);
       sDs.push_back(sD);
-      d_sD += value.dot(sD) / var;
-      sD_sD += sD.squaredNorm() / var;
+      i_sD += (sD - value).dot(sD) / var;
+      sD_sD += (sD.squaredNorm() - 3 * var_pos) / var;
     }
     double sq = 0;
     for (int ax = 0; ax < 3; ++ax) {
@@ -168,7 +168,7 @@ Step2Fit step2_fit(const Step2FitRows& rows, double accel_noise_density, double 
   if (with_scale && sD_sD > 0) {
     // The values' level once the scale is fitted scales the sigma (the fixed scale's misfit, if
     // a scale explains it, is not noise).
-    const double e = -d_sD / sD_sD;
+    const double e = i_sD / sD_sD - 1;
     std::vector<double> q_free(d.size());
     for (size_t i = 0; i < d.size(); ++i) q_free[i] = (d[i] + e * sDs[i]).squaredNorm() / var_d[i];
     fit.scale_fit = rows.scale * (1 + e);

@@ -75,13 +75,17 @@ struct Step2FitRows {
   double scale = 1;                                  // the solved scale s (p_b = s P - R p_bc)
 };
 
-// The scale the values d themselves ask for, with no solve: d is linear in s through the
-// positions, d(s (1 + e)) = d + e s D with D = (sum_c (P_j - P_i)) / L_c - (sum_a (P_j - P_i)) / L_a,
-// so the weighted least-squares e = -sum d.sD / var / sum |sD|^2 / var, its sigma
-// ratio_e sqrt(tau / sum |sD|^2 / var) (ratio_e the values' measured level with e applied, tau
-// their correlation time), and
-// scale_fit = s (1 + e). A fixed scale far from it says the positions are not in the unit read
-// (Step2Fit::scale_misfit).
+// The scale the values ask for, with no solve: d is linear in s through the positions,
+// d(s (1 + e)) = d + e s D with D = (sum_c (P_j - P_i)) / L_c - (sum_a (P_j - P_i)) / L_a, so
+// 1 + e is the slope of the IMU's part I = sD - d on sD. sD carries the positions' noise (var_pos
+// per axis, the position term of var d), which would pull a plain least-squares slope towards 0
+// (regression dilution), so its expected white part is taken out (errors in variables):
+//   1 + e = sum I.sD / var / sum (|sD|^2 - 3 var_pos) / var,
+// its sigma ratio_e sqrt(tau / sum (|sD|^2 - 3 var_pos) / var) (ratio_e the values' measured level
+// with e applied, tau their correlation time), and scale_fit = s (1 + e); none when the
+// denominator is not positive (the positions' noise is all of D). A fixed scale far from it says
+// the positions are not in the unit read (Step2Fit::scale_misfit).
+//
 // The statistic over the velocity-free values d of composites of `span` rows, one per row the
 // chain lets start two composites (header). The bound is filled by step2_fit_bound.
 Step2Fit step2_fit(const Step2FitRows& rows, double accel_noise_density, double position_noise_m,

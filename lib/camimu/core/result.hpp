@@ -160,9 +160,9 @@ struct Step2Fit {
   std::string position_noise_source = "fourth differences of the trajectory";
   double rotation_noise_rad = 0;  // per axis: the smaller of fourth differences and step 1's residuals
   // The scale the velocity-free values ask for with no solve (calib/step2_fit.hpp) and its sigma;
-  // scale_misfit: the scale was fixed and scale_fit lies beyond 3 sigma and beyond a factor 2 of
-  // it (a metric trajectory's scale error is a few % at most, VIO drift; the smallest unit mix-up,
-  // feet for metres, is 3.28).
+  // scale_misfit: the scale was fixed and scale_fit lies above twice it and beyond 3 sigma (a
+  // metric trajectory's scale error is a few % at most, VIO drift; the smallest unit mix-up, feet
+  // for metres, is 3.28; position noise only pulls scale_fit down).
   double scale_fit = 1, scale_fit_sigma = 0;
   bool scale_misfit = false;
   bool within() const { return !computed || (ratio <= bound && !scale_misfit); }

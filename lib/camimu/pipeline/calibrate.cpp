@@ -297,13 +297,18 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     r.step2.candidates = s2->interval.candidates;
     r.step2.neighbours = s2->interval.neighbours;
     r.step2.intervals = s2->intervals_step2;
-    // The fit against the inputs' own noise (calib/step2_fit.hpp): the configured accelerometer
-    // density when given, else the data's; the trajectory's white position noise, made metric.
+    // The fit against the inputs' own noise (calib/step2_fit.hpp): the accelerometer's density
+    // from the data, or the configured one when that is larger (an IMU low-passed inside the chip
+    // shows less than its density); a configured value below the data's is a datasheet's, and a
+    // vibrating platform carries more (the bundled V1_01 sample with 0.002 configured: 9.3 against
+    // 6.2 over composites of 6 rows, the data's 0.030 giving 0.57; MH_01's ground truth 5.8 against
+    // 5.7). The trajectory's white position noise, made metric.
     const auto t_fit = Clock::now();
     const bool density_given = config.accel_noise_density_given;
-    const double density =
-        density_given ? config.solver.imu_noise.accel_noise_density_mps2_sqrthz
-                      : std::max(accel_noise_density_from_samples(imu.samples), kMinAccelNoiseDensityMps2SqrtHz);
+    const double estimated = std::max(accel_noise_density_from_samples(imu.samples), kMinAccelNoiseDensityMps2SqrtHz);
+    const double configured = config.solver.imu_noise.accel_noise_density_mps2_sqrthz;
+    const bool use_configured = density_given && configured >= estimated;
+    const double density = use_configured ? configured : estimated;
     const Step2FitRows rows{s2->velocity_residuals_per_interval,
                             s2->position_residuals_per_interval,
                             s2->interval_R_world_imu_i,
@@ -326,16 +331,20 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
       if (balanced.computed && balanced.ratio / balanced.bound > r.step2.fit.ratio / r.step2.fit.bound)
         r.step2.fit = balanced;
     }
-    // With the scale fixed, a scale the values ask for beyond 3 sigma and a factor 2 is a unit the
+    // With the scale fixed, a scale the values ask for above 2 and beyond 3 sigma is a unit the
     // positions are not in (Step2Fit::scale_misfit; MH_01 x0.001: its motion hides in the drone's
-    // vibration over every row, but the scale it asks for is 1000).
+    // vibration over every row, but the scale it asks for is ~840). One-sided: position noise the
+    // white model leaves out (VIO's drift) dilutes the slope towards 0 (EuRoC VIO asks 0.34-0.77),
+    // never above 1; a unit too large shows as the ratio itself (MH_01 x1000: 3094).
     if (!config.solver.free_scale && r.step2.fit.computed && r.step2.fit.scale_fit_sigma > 0) {
       const Step2Fit& f = r.step2.fit;
       const double s = s2->state.scale;
-      r.step2.fit.scale_misfit =
-          std::abs(f.scale_fit - s) > 3 * f.scale_fit_sigma && (f.scale_fit > 2 * s || f.scale_fit < 0.5 * s);
+      r.step2.fit.scale_misfit = f.scale_fit - s > 3 * f.scale_fit_sigma && f.scale_fit > 2 * s;
     }
-    r.step2.fit.accel_noise_source = density_given ? "configured" : "estimated from the accelerometer (block means)";
+    r.step2.fit.accel_noise_source =
+        use_configured  ? "configured"
+        : density_given ? "estimated from the accelerometer (block means), above the configured " + fmt(configured)
+                        : "estimated from the accelerometer (block means)";
     log::debug("step 2 fit: ratio " + fmt(r.step2.fit.ratio) + " (bound " + fmt(r.step2.fit.bound) + "), scale asked " +
                fmt(r.step2.fit.scale_fit) + " +- " + fmt(r.step2.fit.scale_fit_sigma) + " in " +
                fmt(seconds_since(t_fit)) + " s");
