@@ -58,7 +58,7 @@ struct CalibrateConfig {
   // that fits. Off inside that ranking's own calibrations. Not a config key.
   bool diagnose_readings = true;
   // imu.accel_noise_density_mps2_sqrthz / --accel-noise-density given: step 2's fit
-  // (calib/step2_fit.hpp) uses it, else the density estimated from the accelerometer.
+  // (calib/step2_fit.hpp) uses it where it is above the density estimated from the accelerometer.
   bool accel_noise_density_given = false;
 };
 
