@@ -21,9 +21,9 @@ namespace {
 // full-estimate cases, the kept time scale): TUM-VI room1/room2 mocap 4.7-5.8 over composites of
 // 2-5 rows (BMI160, filtered: its data density 0.0011 is below the calibrated 0.0028, with which
 // room1 gives 3.4), phone D1/D5 SfM 4.2/4.4, EuRoC ground truth 0.21-0.24, EuRoC VIO 0.61-2.1,
-// MH_01 keyframes 1.3-1.4, simulations 0.90-1.01 (10 s `full` with defaults, seeds 1-7:
+// MH_01 keyframes 1.35-1.45, simulations 0.90-1.01 (10 s `full` with defaults, seeds 1-7:
 // 0.91-1.03). Misread positions (tools/any_rig/misread_variants.py): MH_01 ground truth as the
-// translation of T_cam_world 22, x1000 3094; TUM-VI room1 the same 378 and 9315. K = 5 with the
+// translation of T_cam_world 22, x1000 3094; TUM-VI room1 the same 378 and 9315, x0.001 427. K = 5 with the
 // 3-sigma term lies 1.07x above the largest correct ratio (TUM-VI room1, 5.76 against 6.21) and
 // 3.5x below the smallest misreading caught by the ratio.
 constexpr double kModelFactor = 5.0;
