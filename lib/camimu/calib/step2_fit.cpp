@@ -25,7 +25,7 @@ namespace {
 // 0.91-1.03). Misread positions (tools/any_rig/misread_variants.py): MH_01 ground truth as the
 // translation of T_cam_world 22, x1000 3094; TUM-VI room1 the same 378 and 9315, x0.001 427. K = 5 with the
 // 3-sigma term lies 1.07x above the largest correct ratio (TUM-VI room1, 5.76 against 6.21) and
-// 3.5x below the smallest misreading caught by the ratio.
+// 4x below the smallest misreading caught by the ratio (MH_01 translation, 22 against 5.2).
 constexpr double kModelFactor = 5.0;
 
 }  // namespace
