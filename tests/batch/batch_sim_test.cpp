@@ -85,11 +85,11 @@ TEST(BatchSim, StatusesExitCodesAndByteIdenticalReruns) {
 }
 
 // Two workers, three jobs that each warn: every job's warnings reach stderr. 10 s of the `full`
-// simulation, seeds 1-3, give step 2's misfit warning (ratios 5.5-5.9 against a bound of 5.4,
-// pipeline/calibrate.cpp), whose readings diagnosis runs quieted trial solves
-// (pipeline/readings.cpp). With a process-wide log level those trials silenced the other job's
-// warnings, and two interleaved save/restores left the level at error: `batch --jobs 2` printed
-// none of the three (`--jobs 1` all three). Each warning is looked up in the job's
+// simulation, seeds 1-3, with 1 % of the poses made glitches (each job warns that it left them
+// out), read through a generic column map, so each job's readings diagnosis runs its quieted
+// trial solves (pipeline/readings.cpp). With a process-wide log level those trials silenced the
+// other job's warnings, and two interleaved save/restores left the level at error: `batch --jobs
+// 2` printed none of the three (`--jobs 1` all three). Each warning is looked up in the job's
 // calibration.yaml, so the test does not depend on which warnings these simulations give.
 TEST(BatchSim, EveryJobsWarningsReachStderrWithTwoWorkers) {
   const log::Scoped level(log::Level::warn);
@@ -100,9 +100,14 @@ TEST(BatchSim, EveryJobsWarningsReachStderrWithTwoWorkers) {
       "jobs:\n";
   const std::vector<std::string> jobs = {"w1", "w2", "w3"};
   for (size_t k = 0; k < jobs.size(); ++k) {
-    simulate_to("full", k + 1, root / jobs[k], 10.0);
-    manifest +=
-        "  - {name: " + jobs[k] + ", imu: " + jobs[k] + "/imu.csv, trajectory: " + jobs[k] + "/trajectory.tum}\n";
+    sim::SimConfig c = sim::preset("full");
+    c.seed = k + 1;
+    c.duration_s = 10.0;
+    c.camera.outlier_fraction = 0.01;
+    sim::write_dataset(sim::simulate(c), c, (root / jobs[k]).string());
+    manifest += "  - {name: " + jobs[k] + ", imu: " + jobs[k] + "/imu.csv, trajectory: {path: " + jobs[k] +
+                "/trajectory.tum, format: generic, delimiter: space, time_unit: s, columns: {t: 0, position: [1, 2, "
+                "3], quaternion_xyzw: [4, 5, 6, 7]}}}\n";
   }
   std::ofstream(root / "manifest.yaml") << manifest;
   BatchOptions o;
