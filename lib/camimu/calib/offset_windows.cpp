@@ -42,7 +42,8 @@ double t_quantile(double z, double nu) {
 std::vector<OffsetWindow> fit_offset_windows(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                                              const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
                                              const Eigen::Quaterniond& q_imu_cam, const Eigen::Vector3d& bg,
-                                             double time_offset_s, const OffsetScanOptions& options) {
+                                             double time_offset_s, const OffsetScanOptions& options,
+                                             double start_drift_ppm, double t_ref_s) {
   std::vector<OffsetWindow> out;
   if (pose_i.empty() || imu.size() < 3) return out;
   const double t0 = seconds(poses[pose_i.front()].t_ns), t1 = seconds(poses[pose_j.back()].t_ns);
@@ -61,10 +62,13 @@ std::vector<OffsetWindow> fit_offset_windows(const std::vector<ImuSample>& imu, 
     }
     // Minimal rows for a curvature: the scan needs half of them inside the IMU span anyway.
     if (wi.size() < 20) continue;
+    // Where the window's scan starts: the offset the start drift predicts at its middle.
+    const double t_mid_s = 0.5 * (seconds(poses[wi.front()].t_ns) + seconds(poses[wj.back()].t_ns));
+    const double window_start_s = time_offset_s + 1e-6 * start_drift_ppm * (t_mid_s - t_ref_s);
     // The IMU samples the window's scan can reach (its offsets +- the scan's maximum width).
     const double margin = options.max_half_width_s + 1.0;
-    const double from = seconds(poses[wi.front()].t_ns) + time_offset_s - margin;
-    const double to = seconds(poses[wj.back()].t_ns) + time_offset_s + margin;
+    const double from = seconds(poses[wi.front()].t_ns) + window_start_s - margin;
+    const double to = seconds(poses[wj.back()].t_ns) + window_start_s + margin;
     while (s < imu.size() && seconds(imu[s].t_ns) < from) ++s;
     size_t e = s;
     while (e < imu.size() && seconds(imu[e].t_ns) <= to) ++e;
@@ -76,16 +80,16 @@ std::vector<OffsetWindow> fit_offset_windows(const std::vector<ImuSample>& imu, 
     OffsetScanOptions narrow = options;
     narrow.half_width_s = 4.0 * 0.5 * options.imu_period_s;
     OffsetScan scan;
-    double start = time_offset_s;
+    double start = window_start_s;
     for (int move = 0; move < 40; ++move) {
       scan = scan_time_offset(part, poses, wi, wj, q_imu_cam, bg, start, narrow);
       if (std::abs(scan.time_offset_s - start) < narrow.half_width_s - 0.75 * options.imu_period_s) break;
       start = scan.time_offset_s;
-      if (std::abs(start - time_offset_s) > options.max_half_width_s) break;  // off the IMU samples kept
+      if (std::abs(start - window_start_s) > options.max_half_width_s) break;  // off the IMU samples kept
     }
     if (!(scan.curvature_per_s2 > 0) || scan.intervals_inside == 0 || !std::isfinite(scan.cost_at_minimum)) continue;
     OffsetWindow win;
-    win.t_s = 0.5 * (seconds(poses[wi.front()].t_ns) + seconds(poses[wj.back()].t_ns));
+    win.t_s = t_mid_s;
     win.offset_s = scan.time_offset_s;
     const double v = std::max(scan.cost_at_minimum / 3.0, 1e-12);
     win.sigma_s = std::sqrt(2.0 * v / (static_cast<double>(scan.intervals_inside) * scan.curvature_per_s2));

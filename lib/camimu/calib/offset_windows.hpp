@@ -61,11 +61,13 @@ struct OffsetLine {
 };
 
 // Windows over the intervals (pose_i[k] -> pose_j[k]) at rotation q_imu_cam, gyro bias bg and
-// the offset time_offset_s (t_imu = t_cam + time_offset_s on these poses' clock).
+// the offset time_offset_s (t_imu = t_cam + time_offset_s on these poses' clock); each window's
+// scan starts at time_offset_s + 1e-6 start_drift_ppm (t_middle - t_ref_s).
 std::vector<OffsetWindow> fit_offset_windows(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                                              const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
                                              const Eigen::Quaterniond& q_imu_cam, const Eigen::Vector3d& bg,
-                                             double time_offset_s, const OffsetScanOptions& options);
+                                             double time_offset_s, const OffsetScanOptions& options,
+                                             double start_drift_ppm = 0.0, double t_ref_s = 0.0);
 
 // Quantiles for the tests: two-sided standard normal (erfc(z / sqrt 2) = alpha), and Student's t
 // from it to 1 / nu^2 (Cornish-Fisher; within 2 % for nu >= 3, 10 % at nu = 4 and 3 sigma).

@@ -97,9 +97,12 @@ void fit_clock_drift(const std::vector<ImuSample>& imu, const std::vector<Stampe
   const double t_ref_s = r.time_reference_s + clock_s;
   const OffsetScanOptions so =
       offset_scan_options(config.solver, 1e-9 * static_cast<double>(median_imu_period_ns(imu)));
-  // The windows measure the offset itself (a constant per window), drift or not.
-  const std::vector<OffsetWindow> windows = fit_offset_windows(
-      imu, poses, intervals.pose_i, intervals.pose_j, state.q_imu_cam, state.gyro_bias_radps, state.time_offset_s, so);
+  // The windows measure the offset itself (a constant per window), drift or not; each scan starts
+  // where step 1's drift puts the offset (a 50 ppm drift is 90 ms at the ends of an hour, which a
+  // narrow scan walking from the middle's offset would take 70 steps to reach).
+  const std::vector<OffsetWindow> windows =
+      fit_offset_windows(imu, poses, intervals.pose_i, intervals.pose_j, state.q_imu_cam, state.gyro_bias_radps,
+                         state.time_offset_s, so, state.clock_drift_ppm, t_ref_s);
   a.windows.clear();
   for (const OffsetWindow& w : windows) a.windows.push_back({w.t_s - clock_s, w.offset_s, w.sigma_s});
   const OffsetLine line = fit_offset_line(windows, t_ref_s);
