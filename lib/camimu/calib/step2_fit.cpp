@@ -37,18 +37,21 @@ double accel_noise_density_from_samples(const std::vector<ImuSample>& imu) {
   const double rate_hz = static_cast<double>(imu.size() - 1) / span_s;
   double best = HUGE_VAL;
   for (const size_t n : {1, 2, 4, 8}) {
-    // Means of n consecutive samples (tau = n / f) and their third differences.
-    std::vector<Vector3d> mean;
-    for (size_t k = 0; k + n <= imu.size(); k += n) {
+    // Third differences of means of n consecutive samples (tau = n / f): up to ~65 k of them,
+    // spread evenly over the recording (every one on the shared recordings, 28-37 k samples; the
+    // hour at 1 kHz took 1.1 s for all 3.6 M, a robust variance needs far fewer).
+    const size_t blocks = imu.size() / n;
+    if (blocks < 16) continue;
+    const size_t stride = std::max<size_t>(1, blocks / 65536);
+    auto mean = [&](size_t b) {
       Vector3d m = Vector3d::Zero();
-      for (size_t i = k; i < k + n; ++i) m += imu[i].accel_mps2;
-      mean.push_back(m / static_cast<double>(n));
-    }
-    if (mean.size() < 16) continue;
+      for (size_t i = b * n; i < (b + 1) * n; ++i) m += imu[i].accel_mps2;
+      return Vector3d(m / static_cast<double>(n));
+    };
     std::vector<Vector3d> d;
-    d.reserve(mean.size() - 3);
-    for (size_t k = 0; k + 3 < mean.size(); ++k)
-      d.push_back(mean[k + 3] - 3.0 * mean[k + 2] + 3.0 * mean[k + 1] - mean[k]);
+    d.reserve(blocks / stride + 1);
+    for (size_t b = 0; b + 3 < blocks; b += stride)
+      d.push_back(mean(b + 3) - 3.0 * mean(b + 2) + 3.0 * mean(b + 1) - mean(b));
     const double tau_s = static_cast<double>(n) / rate_hz;
     best = std::min(best, std::sqrt(robust_axis_variance(d) * tau_s / 20.0));
   }
