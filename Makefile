@@ -5,7 +5,7 @@ DEB_PACKAGES = cmake g++ make libeigen3-dev libceres-dev libyaml-cpp-dev libcli1
   pkg-config libbz2-dev liblz4-dev libzstd-dev libsqlite3-dev
 SUDO = $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build demo test bench asan fuzz clean
+.PHONY: all deps configure build demo test bench asan tsan fuzz clean
 
 all: build
 
@@ -72,6 +72,19 @@ asan: deps
 	cd $(ASAN_BUILD) && ASAN_OPTIONS="$(ASAN_OPTIONS)" UBSAN_OPTIONS="$(UBSAN_OPTIONS)" \
 	  ctest --output-on-failure -j $(JOBS) -E '$(ASAN_CTEST_EXCLUDE)'
 
+# ThreadSanitizer (docs/hardening.md "Threads") over the tests that run work on threads: batch
+# workers, the parallel loops, the per-thread log level, the two-thread IMU reader and a full
+# calibration (its std::async input hash and length check). Not in .ci/run (a third
+# instrumented build would take CI past its time budget); run before changing threaded code.
+TSAN_BUILD ?= build-tsan
+TSAN_CTEST_REGEX ?= ^(BatchSim\..*|BatchRun\..*|Parallel.*|Log\..*|ImuCsvParallelTest\..*|RealData\.BundledSample|ClockDrift\.NoneInTheDataIsHeld)$$
+TSAN_OPTIONS ?= halt_on_error=1:second_deadlock_stack=1
+tsan: deps
+	cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCAMIMU_SANITIZERS=thread" $(CMAKE_ARGS)
+	cmake --build $(TSAN_BUILD) -j $(JOBS)
+	cd $(TSAN_BUILD) && TSAN_OPTIONS="$(TSAN_OPTIONS)" ctest --output-on-failure -j $(JOBS) -R '$(TSAN_CTEST_REGEX)'
+
 # libFuzzer targets (fuzz/, docs/hardening.md), built with clang in build-fuzz, each run for
 # FUZZ_SECONDS on a copy of its seed corpus fuzz/corpus/{imu,trajectory,config} (never written to).
 # Installs clang and the fuzzer runtime itself when missing. CI: `make fuzz FUZZ_SECONDS=20`.
@@ -95,4 +108,4 @@ fuzz:
 	[ -z "$$failed" ] || { echo "camimu: fuzz findings in:$$failed (inputs in build-fuzz/artifacts/)"; exit 1; }
 
 clean:
-	rm -rf $(BUILD) build-asan build-fuzz
+	rm -rf $(BUILD) build-asan build-fuzz build-tsan

@@ -156,6 +156,10 @@ TEST(Step2FitEndToEnd, SharedMisreadPositionsAreRefusedAndNamed) {
     SCOPED_TRACE("TUM-VI room1 x1000");
     check_misread(tv_imu, tv_traj, tum, millimetres, "positions not in metres", "scale: free");
   }
+  {
+    SCOPED_TRACE("TUM-VI room1 x0.001");
+    check_misread(tv_imu, tv_traj, tum, kilometres, "positions not in metres", "scale: free");
+  }
 }
 
 }  // namespace
