@@ -359,6 +359,15 @@ void expect_same_layout(const Json& exported, const Json& reference, const std::
   }
 }
 
+// Every tool's export of `r`, read back in that tool's convention, gives r's extrinsic and offset.
+void expect_every_tool_reads_it_back(const CalibrationResult& r) {
+  expect_round_trip(read_kalibr(export_file(r, "kalibr", "camchain-imucam.yaml")), r);
+  expect_round_trip(read_openvins(export_file(r, "openvins", "kalibr_imucam_chain.yaml")), r);
+  expect_round_trip(read_vins_fusion(export_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml")), r);
+  expect_round_trip(read_basalt(export_file(r, "basalt", "basalt_calib_imu_cam.json")), r, 0.5e-9);
+  expect_round_trip(read_orbslam3(export_file(r, "orbslam3", "orbslam3_imu_cam.yaml")), r);
+}
+
 // ---------------------------------------------------------------- tests
 
 TEST(InteropExports, KnownFormatsAndUnknownFormatError) {
@@ -609,11 +618,7 @@ TEST(InteropExports, DocumentScalarsKeepTheirTypes) {
 TEST(InteropExports, ClockOffsetIsIncludedAndNoted) {
   CalibrationResult r = make_result();
   r.clock_offset_s = 3.0;
-  expect_round_trip(read_kalibr(export_file(r, "kalibr", "camchain-imucam.yaml")), r);
-  expect_round_trip(read_openvins(export_file(r, "openvins", "kalibr_imucam_chain.yaml")), r);
-  expect_round_trip(read_vins_fusion(export_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml")), r);
-  expect_round_trip(read_basalt(export_file(r, "basalt", "basalt_calib_imu_cam.json")), r, 0.5e-9);
-  expect_round_trip(read_orbslam3(export_file(r, "orbslam3", "orbslam3_imu_cam.yaml")), r);
+  expect_every_tool_reads_it_back(r);
   EXPECT_NE(export_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml").find("clock_offset_s"), std::string::npos);
 }
 
@@ -637,8 +642,7 @@ TEST(InteropExports, WriteResultsWritesEveryRequestedExportOnce) {
   const std::vector<std::string> files = write_results(make_result(), req);
   for (const char* name :
        {"calibration.yaml", "camchain-imucam.yaml", "kalibr_imucam_chain.yaml", "kalibr_imu_chain.yaml",
-        "vins_fusion_imu_cam.yaml",
-        "basalt_calib_imu_cam.json", "orbslam3_imu_cam.yaml", "calibration.json"}) {
+        "vins_fusion_imu_cam.yaml", "basalt_calib_imu_cam.json", "orbslam3_imu_cam.yaml", "calibration.json"}) {
     EXPECT_EQ(std::count(files.begin(), files.end(), name), 1) << name;
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + name)) << name;
   }
@@ -657,11 +661,7 @@ TEST(InteropExports, DriftIsNotedWhereItIsNotRepresentable) {
   CalibrationResult r = make_result();
   r.clock_drift_ppm = -80.0;
   r.time_reference_s = 1403636880.5;
-  expect_round_trip(read_kalibr(export_file(r, "kalibr", "camchain-imucam.yaml")), r);
-  expect_round_trip(read_openvins(export_file(r, "openvins", "kalibr_imucam_chain.yaml")), r);
-  expect_round_trip(read_vins_fusion(export_file(r, "vins-fusion", "vins_fusion_imu_cam.yaml")), r);
-  expect_round_trip(read_basalt(export_file(r, "basalt", "basalt_calib_imu_cam.json")), r, 0.5e-9);
-  expect_round_trip(read_orbslam3(export_file(r, "orbslam3", "orbslam3_imu_cam.yaml")), r);
+  expect_every_tool_reads_it_back(r);
   EXPECT_NE(export_file(r, "kalibr", "camchain-imucam.yaml").find("not representable"), std::string::npos);
   for (const auto& [format, name] :
        std::vector<std::pair<std::string, std::string>>{{"openvins", "kalibr_imucam_chain.yaml"},

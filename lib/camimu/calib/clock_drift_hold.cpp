@@ -16,25 +16,22 @@ Eigen::Index index_of(const Information& info, const std::string& name) {
   return it == info.names.end() ? -1 : static_cast<Eigen::Index>(it - info.names.begin());
 }
 
+// The indices 0..n-1 without k.
+std::vector<Eigen::Index> all_but(Eigen::Index n, Eigen::Index k) {
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (i != k) keep.push_back(i);
+  return keep;
+}
+
 // `info` without the row and column k.
 void drop(Information& info, Eigen::Index k) {
   if (k < 0) return;
   const Eigen::Index n = static_cast<Eigen::Index>(info.names.size());
-  std::vector<Eigen::Index> keep;
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (i != k) keep.push_back(i);
-  Eigen::MatrixXd H(keep.size(), keep.size());
-  Eigen::VectorXd g(keep.size());
-  std::vector<std::string> names;
-  for (size_t a = 0; a < keep.size(); ++a) {
-    names.push_back(info.names[static_cast<size_t>(keep[a])]);
-    if (info.gradient.size() == n) g(static_cast<Eigen::Index>(a)) = info.gradient(keep[a]);
-    for (size_t b = 0; b < keep.size(); ++b)
-      H(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = info.H(keep[a], keep[b]);
-  }
-  info.H = H;
-  if (info.gradient.size() == n) info.gradient = g;
-  info.names = names;
+  const std::vector<Eigen::Index> keep = all_but(n, k);
+  info.H = Eigen::MatrixXd(info.H(keep, keep));
+  if (info.gradient.size() == n) info.gradient = Eigen::VectorXd(info.gradient(keep));
+  info.names.erase(info.names.begin() + k);
   info.num_parameters = std::max(0, info.num_parameters - 1);
 }
 
@@ -64,17 +61,9 @@ void hold_clock_drift_at_zero(Step1Result& s1) {
   Information& info = s1.information;
   const Eigen::Index k = index_of(info, kDrift);
   if (k < 0) return;
-  const Eigen::Index n = info.H.rows();
-  std::vector<Eigen::Index> o;
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (i != k) o.push_back(i);
-  Eigen::MatrixXd H_oo(o.size(), o.size());
-  Eigen::VectorXd H_ok(o.size());
-  for (size_t a = 0; a < o.size(); ++a) {
-    H_ok(static_cast<Eigen::Index>(a)) = info.H(o[a], k);
-    for (size_t b = 0; b < o.size(); ++b)
-      H_oo(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = info.H(o[a], o[b]);
-  }
+  const std::vector<Eigen::Index> o = all_but(info.H.rows(), k);
+  const Eigen::MatrixXd H_oo = info.H(o, o);
+  const Eigen::VectorXd H_ok = info.H(o, k);
   // Delta_o = H_oo^-1 H_o,kappa kappa^ (header); a pseudo-inverse where H_oo is singular.
   const Eigen::VectorXd d = H_oo.completeOrthogonalDecomposition().solve(H_ok * s1.state.clock_drift_ppm);
   Eigen::Vector3d dphi = Eigen::Vector3d::Zero();

@@ -42,6 +42,12 @@ void set_gyro_rates(IntervalSet& set, const Quaterniond& q_imu_cam) {
   }
 }
 
+double max_abs_tau_s(const IntervalSet& set) {
+  double m = 0;
+  for (const RotationInterval& r : set.rotation) m = std::max({m, std::abs(r.tau_i_s), std::abs(r.tau_j_s)});
+  return m;
+}
+
 std::vector<char> chain_phases(size_t stride, size_t chains) {
   std::vector<char> phase(stride, chains == 0 || chains >= stride ? 1 : 0);
   if (chains > 0 && chains < stride)

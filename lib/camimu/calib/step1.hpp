@@ -54,6 +54,10 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
                             const Step1State& lin, const SolverOptions& options, bool with_accel_terms,
                             size_t stride = 1, size_t chains = 0);
 
+// The largest |s - t_ref| over the intervals' ends (RotationInterval::tau_i_s, tau_j_s): how far
+// from the reference stamp a drift moves the offset most.
+double max_abs_tau_s(const IntervalSet& set);
+
 // Which start phases (i mod stride) begin a row: all when chains is 0 or >= stride, else `chains`
 // spread evenly (build_intervals, calib/composed_intervals.hpp).
 std::vector<char> chain_phases(size_t stride, size_t chains);

@@ -47,13 +47,6 @@ struct Step1Solve {
   RightQuaternionManifold manifold;
 };
 
-// The largest |s - t_ref| over the intervals' ends (how far a drift step moves the offset).
-double max_abs_tau_s(const IntervalSet& set) {
-  double m = 0;
-  for (const RotationInterval& r : set.rotation) m = std::max({m, std::abs(r.tau_i_s), std::abs(r.tau_j_s)});
-  return m;
-}
-
 // Rotation-mode intervals at s.lin; `where` completes the error message when too few overlap.
 IntervalSet build_enough_intervals(const Step1Solve& s, const std::string& where) {
   IntervalSet set = build_intervals(s.imu, s.poses, s.lin, s.options, false);

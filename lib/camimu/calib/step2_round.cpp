@@ -220,11 +220,9 @@ bool solve_step2_round(Step2Solve& s, int round, Step2Result& out) {
   x.gyro_bias_radps = Vector3d(s.bg[0], s.bg[1], s.bg[2]);
   x.time_offset_s = s.off[0];
   x.clock_drift_ppm = s.drift[0];
-  double max_tau_s = 0;  // a drift step moves the offset most at the span's ends
-  for (const RotationInterval& m : s.rot().rotation)
-    max_tau_s = std::max({max_tau_s, std::abs(m.tau_i_s), std::abs(m.tau_j_s)});
+  // A drift step moves the offset most at the span's ends: judged there like the offset.
   const bool moved = std::abs(x.time_offset_s - s.lin.time_offset_s) +
-                             1e-6 * std::abs(x.clock_drift_ppm - s.lin.clock_drift_ppm) * max_tau_s >
+                             1e-6 * std::abs(x.clock_drift_ppm - s.lin.clock_drift_ppm) * max_abs_tau_s(s.rot()) >
                          2e-5 ||
                      (x.gyro_bias_radps - s.lin.gyro_bias_radps).norm() > 1e-4;
   const bool rescaled = options.estimate_noise_scale && round < 2 && rescale_translation_noise(s);

@@ -20,13 +20,6 @@ std::string fmt(double v, int precision = 3) {
   return s.str();
 }
 
-// Half the span of the intervals' camera stamps.
-double half_span_s(const IntervalSet& set) {
-  double m = 0;
-  for (const RotationInterval& r : set.rotation) m = std::max({m, std::abs(r.tau_i_s), std::abs(r.tau_j_s)});
-  return m;
-}
-
 }  // namespace
 
 void set_clock_drift_options(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
@@ -55,7 +48,7 @@ bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, Calibrat
   }
   const double drift = s1.state.clock_drift_ppm, sigma = step1_sigma(s1, "clock_drift_ppm");
   const double offset_sigma_s = step1_sigma(s1, "time_offset_s");
-  const double effect_s = 1e-6 * std::abs(drift) * half_span_s(s1.intervals);
+  const double effect_s = 1e-6 * std::abs(drift) * max_abs_tau_s(s1.intervals);
   const std::string estimate =
       "step 1 gives " + fmt(drift) + " +- " + (sigma > 0 ? fmt(sigma) : std::string("(not determined)")) + " ppm";
   if (config.clock_drift == "estimate") {
