@@ -104,8 +104,10 @@ Command add_calibrate_command(CLI::App& app) {
   sub->add_flag("--fix-translation", args->fix_translation, "Hold p_imu_cam at its initial value");
   sub->add_flag("--fix-accel-bias", args->fix_accel_bias, "Hold the accelerometer bias at its initial value");
   sub->add_option("--imu-intrinsics", args->imu_intrinsics,
-                  "auto (default: the per-axis accelerometer scale where the motion determines it) | scale | none")
-      ->check(CLI::IsMember({"none", "scale", "auto"}));
+                  "auto (default: the per-axis accelerometer scale where the motion determines it) | scale (per-axis "
+                  "scale of both sensors) | scale-misalignment (also the accelerometer's axis misalignment and the "
+                  "whole gyro matrix) | none")
+      ->check(CLI::IsMember({"none", "scale", "scale-misalignment", "auto"}));
   sub->add_option("--rotation-noise-deg", args->rotation_noise_deg, "Camera orientation noise per pose [deg]");
   sub->add_option("--position-noise-m", args->position_noise_m, "Camera position noise per pose [m]");
   sub->add_option("--gyro-noise-density", args->gyro_noise, "Gyro white noise [rad/s/sqrt(Hz)]");

@@ -7,10 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
 #include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/imu/preintegration.hpp"
 #include "camimu/lie/so3.hpp"
 #include "support/numeric_jacobian.hpp"
 #include "support/random.hpp"
@@ -176,6 +178,85 @@ TEST(RotationCost, AnalyticTangentJacobiansMatchCentralDifferences) {
     }
     std::printf("[ info ] rotation_residual tangent Jacobians |e| = %4.1f deg: max relative error %.2e\n", e_deg,
                 worst);
+  }
+}
+
+// The gyro correction T_g's columns (rotation_residual.hpp, IMU intrinsics): a cost over q, b_g,
+// offset, drift and T_g (9, column-major) built on linearise_rotation_tg, checked by
+// GradientChecker through the quaternion manifold and T_g's columns by central differences, at
+// residuals of 0.1-30 deg, T_g,lin up to 3 % from identity and T_g 1 % from it. Bounds as the
+// tests above (exact formulas; numeric error ~1e-10). The first 8 columns equal
+// linearise_rotation's when the interval has no intrinsics, and T_g's are then zero.
+class RotationCostTg : public ceres::SizedCostFunction<3, 4, 3, 1, 1, 9> {
+ public:
+  explicit RotationCostTg(const RotationInterval& m) : m_(m) {}
+  bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
+    const Quaterniond q(p[0][3], p[0][0], p[0][1], p[0][2]);
+    const camimu::RotationLinearisationTg t =
+        camimu::linearise_rotation_tg(m_, q, Vector3d(p[1]), p[2][0], p[3][0], Eigen::Map<const Matrix3d>(p[4]));
+    Vector3d::Map(residuals) = t.residual;
+    if (!jacobians) return true;
+    if (jacobians[0])
+      Eigen::Matrix<double, 3, 4, Eigen::RowMajor>::Map(jacobians[0]) =
+          camimu::lift_quaternion_jacobian<3>(Matrix3d(t.jacobian.leftCols<3>()), p[0]);
+    if (jacobians[1]) Eigen::Matrix<double, 3, 3, Eigen::RowMajor>::Map(jacobians[1]) = t.jacobian.middleCols<3>(3);
+    if (jacobians[2]) Vector3d::Map(jacobians[2]) = t.jacobian.col(6);
+    if (jacobians[3]) Vector3d::Map(jacobians[3]) = t.jacobian.col(7);
+    if (jacobians[4]) Eigen::Matrix<double, 3, 9, Eigen::RowMajor>::Map(jacobians[4]) = t.jacobian.rightCols<9>();
+    return true;
+  }
+
+ private:
+  RotationInterval m_;
+};
+
+TEST(RotationCost, GyroMatrixJacobiansPassGradientCheckerAndCentralDifferences) {
+  std::mt19937_64 rng(35);
+  camimu::RightQuaternionManifold qm;
+  const std::vector<const ceres::Manifold*> manifolds = {&qm, nullptr, nullptr, nullptr, nullptr};
+  ceres::NumericDiffOptions options;
+  for (double e_deg : {0.1, 10.0, 30.0}) {
+    double worst_checker = 0.0, worst_tg = 0.0;
+    for (int trial = 0; trial < 20; ++trial) {
+      Case c = make_case(rng, e_deg);
+      const double T = c.m.tau_j_s - c.m.tau_i_s;
+      auto ij = std::make_shared<camimu::IntrinsicsJacobians>();
+      ij->gyro_correction_lin = Matrix3d::Identity() + 0.03 * Matrix3d::Random();
+      ij->d_dR_d_tg = T * 1.5 * Eigen::Matrix<double, 3, 9>::Random();
+      // Without intrinsics: the first 8 columns are linearise_rotation's, T_g's zero.
+      const Matrix3d Tg = ij->gyro_correction_lin + 0.01 * Matrix3d::Random();
+      {
+        const camimu::RotationLinearisation a = camimu::linearise_rotation(c.m, c.q, c.bg, c.offset_s, c.drift);
+        const camimu::RotationLinearisationTg b =
+            camimu::linearise_rotation_tg(c.m, c.q, c.bg, c.offset_s, c.drift, Tg);
+        EXPECT_EQ(a.residual, b.residual);
+        EXPECT_EQ(a.jacobian, b.jacobian.leftCols<8>());
+        EXPECT_EQ(b.jacobian.rightCols<9>().norm(), 0.0);
+      }
+      c.m.intrinsics = ij;
+      RotationCostTg cost(c.m);
+      ceres::GradientChecker checker(&cost, &manifolds, options);
+      double q[4] = {c.q.x(), c.q.y(), c.q.z(), c.q.w()};
+      double bg[3] = {c.bg.x(), c.bg.y(), c.bg.z()};
+      double off[1] = {c.offset_s}, drift[1] = {c.drift};
+      Matrix3d tg = Tg;
+      const double* params[5] = {q, bg, off, drift, tg.data()};
+      ceres::GradientChecker::ProbeResults results;
+      EXPECT_TRUE(checker.Probe(params, 1e-7, &results)) << "|e| " << e_deg << " deg\n" << results.error_log;
+      worst_checker = std::max(worst_checker, results.maximum_relative_error);
+      auto f = [&](const Eigen::VectorXd& t) -> Eigen::VectorXd {
+        return camimu::rotation_residual_tg(c.m, c.q, c.bg, c.offset_s, c.drift, Eigen::Map<const Matrix3d>(t.data()));
+      };
+      const Eigen::VectorXd t0 = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(Tg.data());
+      const Eigen::MatrixXd J = numeric_jacobian(f, camimu::test::AdditivePlus(), t0, 9);
+      const camimu::RotationLinearisationTg l = camimu::linearise_rotation_tg(c.m, c.q, c.bg, c.offset_s, c.drift, Tg);
+      const Eigen::MatrixXd analytic = c.m.sqrt_information.inverse() * l.jacobian.rightCols<9>();
+      const double e = relative_error(analytic, J);
+      EXPECT_LT(e, 1e-6) << e_deg;
+      worst_tg = std::max(worst_tg, e);
+    }
+    std::printf("[ info ] rotation T_g columns |e| = %4.1f deg: GradientChecker %.2e, central differences %.2e\n",
+                e_deg, worst_checker, worst_tg);
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <random>
 #include <vector>
@@ -150,6 +151,55 @@ TEST(TranslationCost, QuaternionTangentJacobianMatchesCentralDifferences) {
     worst = std::max(worst, err);
   }
   std::printf("[ info ] translation_residual q tangent Jacobian: max relative error %.2e\n", worst);
+}
+
+// The IMU intrinsics' columns (translation_residual.hpp): d_r_d_ma and d_r_d_tg against central
+// differences of the whitened cost residual (both forms: fixed and free scale). The residual is
+// linear in m and T_g, so only rounding remains: relative 1e-7 as above. Without intrinsics on
+// the interval the columns are zero and the residual ignores m and T_g.
+TEST(TranslationCost, IntrinsicsJacobiansMatchCentralDifferences) {
+  std::mt19937_64 rng(43);
+  double worst = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    TranslationInterval m;
+    TranslationState x;
+    make_case(rng, m, x);
+    x.accel_misalignment = 0.01 * Vector3d::Random();
+    x.gyro_correction = Eigen::Matrix3d::Identity() + 0.02 * Eigen::Matrix3d::Random();
+    const camimu::TranslationLinearisation plain = linearise_translation(m, x, camimu::TranslationJacobians::all);
+    EXPECT_EQ(plain.d_r_d_ma.norm() + plain.d_r_d_tg.norm(), 0.0);
+    TranslationState y0 = x;
+    y0.accel_misalignment.setZero();
+    y0.gyro_correction.setIdentity();
+    EXPECT_EQ(translation_residual(m, x), translation_residual(m, y0));
+    auto ij = std::make_shared<camimu::IntrinsicsJacobians>();
+    ij->gyro_correction_lin = Eigen::Matrix3d::Identity() + 0.02 * Eigen::Matrix3d::Random();
+    ij->d_dv_d_tg = 10.0 * m.dt_s * Eigen::Matrix<double, 3, 9>::Random();
+    ij->d_dp_d_tg = 5.0 * m.dt_s * m.dt_s * Eigen::Matrix<double, 3, 9>::Random();
+    ij->d_dv_d_ma = 10.0 * m.dt_s * Eigen::Matrix3d::Random();
+    ij->d_dp_d_ma = 5.0 * m.dt_s * m.dt_s * Eigen::Matrix3d::Random();
+    m.intrinsics = ij;
+    const camimu::TranslationLinearisation t = linearise_translation(m, x, camimu::TranslationJacobians::all);
+    auto f_ma = [&](const Vector3d& ma) -> Eigen::VectorXd {
+      TranslationState y = x;
+      y.accel_misalignment = ma;
+      return m.sqrt_information * camimu::translation_cost_residual(m, y);
+    };
+    auto f_tg = [&](const Eigen::VectorXd& tg) -> Eigen::VectorXd {
+      TranslationState y = x;
+      y.gyro_correction = Eigen::Map<const Eigen::Matrix3d>(tg.data());
+      return m.sqrt_information * camimu::translation_cost_residual(m, y);
+    };
+    const Eigen::VectorXd tg0 = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(x.gyro_correction.data());
+    const Eigen::MatrixXd Jm =
+        camimu::test::numeric_jacobian(f_ma, camimu::test::AdditivePlus(), x.accel_misalignment, 3);
+    const Eigen::MatrixXd Jt = camimu::test::numeric_jacobian(f_tg, camimu::test::AdditivePlus(), tg0, 9);
+    const double em = camimu::test::relative_error(t.d_r_d_ma, Jm), et = camimu::test::relative_error(t.d_r_d_tg, Jt);
+    EXPECT_LT(em, 1e-7);
+    EXPECT_LT(et, 1e-7);
+    worst = std::max({worst, em, et});
+  }
+  std::printf("[ info ] translation_residual intrinsics Jacobians: max relative error %.2e\n", worst);
 }
 
 // At the true state the residual vanishes up to the preintegration's integration error.

@@ -17,6 +17,7 @@
 
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/calib/step1_problem.hpp"
+#include "camimu/imu/preintegration.hpp"
 #include "camimu/lie/so3.hpp"
 #include "support/numeric_jacobian.hpp"
 #include "support/random.hpp"
@@ -446,6 +447,79 @@ TEST(VelocityElimination, SixteenColumnsAreTheNineteenWithoutTheAccelScale) {
   EXPECT_LT((n19.H.topLeftCorner<16, 16>() - n16.H).norm(), 1e-9 * n19.H.norm());
   EXPECT_LT((n19.g.head<16>() - n16.g).norm(), 1e-9 * (1 + n19.g.norm()));
   EXPECT_NEAR(n19.F, n16.F, 1e-12 * n19.F);
+}
+
+// The IMU intrinsics' columns (19-30: the accelerometer's off-diagonal m, then T_g column-major):
+// a chain whose intervals carry intrinsics Jacobians (sizes as the preintegration's: R [a]x G dt
+// ~ 10 dt per entry), with m and T_g away from their linearisation; the 31-column total Jacobian
+// against central differences (bound as TotalJacobianMatchesCentralDifferences), and without
+// intrinsics on the intervals the first 19 columns are the 19-column elimination's, the rest zero.
+struct Globals31 : Globals {
+  double ma[3] = {0, 0, 0};
+  double tg[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  Step2Blocks blocks() { return Step2Blocks{q, bg, u, ls, p, ba, ta, ma, tg}; }
+  void plus(const Eigen::VectorXd& d) {
+    Globals::plus(d.head<camimu::kGlobalDimAccelScale>());
+    for (int i = 0; i < 3; ++i) ma[i] += d(camimu::kColMa + i);
+    for (int i = 0; i < 9; ++i) tg[i] += d(camimu::kColTg + i);
+  }
+};
+
+TEST(VelocityElimination, IntrinsicsColumnsMatchCentralDifferences) {
+  std::mt19937_64 rng(31);
+  constexpr int N = camimu::kGlobalDimIntrinsics;
+  for (bool free_scale : {false, true}) {
+    Chain c = make_chain(rng, 12, 0.3, free_scale);
+    Globals31 g;
+    static_cast<Globals&>(g) = c.truth;
+    // Without intrinsics on the intervals: the 19 columns, and zeros after them.
+    {
+      std::vector<Vector3d> v19(c.iv.size() + 1, Vector3d::Zero()), v31 = v19;
+      VelocityElimination e19(c.iv, c.pose_i, c.pose_j, g.blocks(), &v19, nullptr);
+      camimu::VelocityElimination<N> e31(c.iv, c.pose_i, c.pose_j, g.blocks(), &v31, nullptr);
+      e19.evaluate(true);
+      e31.evaluate(true);
+      for (size_t k = 0; k < c.iv.size(); ++k) {
+        EXPECT_LT((e19.jacobian(k) - e31.jacobian(k).leftCols<19>()).norm(), 1e-10 * (1 + e19.jacobian(k).norm()));
+        EXPECT_EQ(e31.jacobian(k).rightCols<12>().norm(), 0.0);
+      }
+    }
+    for (TranslationInterval& m : c.iv) {
+      auto ij = std::make_shared<camimu::IntrinsicsJacobians>();
+      ij->gyro_correction_lin = Matrix3d::Identity() + 0.02 * Matrix3d::Random();
+      ij->d_dv_d_tg = 10.0 * m.dt_s * Eigen::Matrix<double, 3, 9>::Random();
+      ij->d_dp_d_tg = 5.0 * m.dt_s * m.dt_s * Eigen::Matrix<double, 3, 9>::Random();
+      ij->d_dv_d_ma = 10.0 * m.dt_s * Matrix3d::Random();
+      ij->d_dp_d_ma = 5.0 * m.dt_s * m.dt_s * Matrix3d::Random();
+      m.intrinsics = ij;
+    }
+    Eigen::VectorXd d(N);
+    for (int i = 0; i < N; ++i) d(i) = 0.02 * std::normal_distribution<double>(0, 1)(rng);
+    g.plus(d);
+    auto stacked = [&](Globals31 x) {
+      std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
+      camimu::VelocityElimination<N> e(c.iv, c.pose_i, c.pose_j, x.blocks(), &v, nullptr);
+      e.evaluate(false);
+      Eigen::VectorXd r(6 * c.iv.size());
+      for (size_t k = 0; k < c.iv.size(); ++k) r.segment<6>(6 * k) = e.residual(k);
+      return r;
+    };
+    std::vector<Vector3d> v(c.iv.size() + 1, Vector3d::Zero());
+    camimu::VelocityElimination<N> e(c.iv, c.pose_i, c.pose_j, g.blocks(), &v, nullptr);
+    e.evaluate(true);
+    Eigen::MatrixXd J(6 * c.iv.size(), N);
+    for (size_t k = 0; k < c.iv.size(); ++k) J.middleRows<6>(6 * k) = e.jacobian(k);
+    auto plus = [](const Globals31& x, const Eigen::VectorXd& dd) {
+      Globals31 y = x;
+      y.plus(dd);
+      return y;
+    };
+    const Eigen::MatrixXd Jn = camimu::test::numeric_jacobian(stacked, plus, g, N);
+    const double err = camimu::test::relative_error(J, Jn);
+    EXPECT_LT(err, 1e-6) << "free_scale " << free_scale;
+    EXPECT_GT(J.rightCols<12>().norm(), 1.0);  // the columns are exercised
+    std::printf("[ info ] reduced step-2 Jacobian with intrinsics (31 columns): relative error %.2e\n", err);
+  }
 }
 
 }  // namespace

@@ -195,6 +195,86 @@ TEST(Preintegration, AccelScaleJacobiansMatchReintegration) {
   }
 }
 
+// (b'') IMU intrinsics Jacobians (preintegration.hpp header): the gyro correction T_g (9 entries,
+// column-major) at a linearisation T_g,lin away from identity, against re-integration at
+// T_g,lin + h E_rc; the bias Jacobians at that T_g,lin; the accelerometer's lower off-diagonal
+// entries against re-integration of samples multiplied by I + h E_rc (b_a,lin = 0). Central
+// differences with h = 1e-6: as in (b), relative 1e-6 is orders above rounding and truncation.
+// Composition of two pieces reproduces one integration over the union, as for the bias ones.
+TEST(Preintegration, IntrinsicsJacobiansMatchReintegration) {
+  const sim::SimConfig cfg = sim::preset("full");
+  const std::vector<ImuSample> s =
+      analytic_samples(cfg, 200.0, 2.9, 3.6, Vector3d(0.01, -0.02, 0.015), Vector3d::Zero());
+  const Vector3d bg0(0.005, -0.01, 0.02);
+  Matrix3d T0;
+  T0 << 1.02, 0.004, -0.003, -0.005, 0.985, 0.006, 0.002, -0.004, 1.03;
+  ImuNoise noise;
+  auto pre = [&](const std::vector<ImuSample>& x, double a, double b, const Matrix3d& T, const Vector3d& bg, bool jac) {
+    return preintegrate(x, ns(a), ns(b), bg, Vector3d::Zero(), noise, 20'000'000, nullptr,
+                        jac ? camimu::CovarianceMode::full : camimu::CovarianceMode::none, false,
+                        camimu::kDefaultCovarianceStepS, T, jac);
+  };
+  using camimu::test::relative_error;
+  for (const auto& w : {std::pair<double, double>{3.0, 3.5}, std::pair<double, double>{3.0021, 3.3377}}) {
+    const Preintegrated p0 = pre(s, w.first, w.second, T0, bg0, true);
+    ASSERT_TRUE(p0.valid);
+    ASSERT_TRUE(p0.intrinsics);
+    auto delta = [&](const Preintegrated& p) {
+      Vec9 out;
+      out << lie::log(p0.dR.transpose() * p.dR), p.dv, p.dp;
+      return out;
+    };
+    auto f_tg = [&](const Eigen::VectorXd& t) -> Eigen::VectorXd {
+      return delta(pre(s, w.first, w.second, Eigen::Map<const Matrix3d>(t.data()), bg0, false));
+    };
+    auto f_bg = [&](const Vector3d& bg) -> Eigen::VectorXd { return delta(pre(s, w.first, w.second, T0, bg, false)); };
+    auto f_ma = [&](const Vector3d& m) -> Eigen::VectorXd {
+      std::vector<ImuSample> x = s;
+      for (ImuSample& k : x) {
+        const Vector3d a = k.accel_mps2;
+        k.accel_mps2.y() += m(0) * a.x();
+        k.accel_mps2.z() += m(1) * a.x() + m(2) * a.y();
+      }
+      return delta(pre(x, w.first, w.second, T0, bg0, false));
+    };
+    const Eigen::VectorXd t0 = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(T0.data());
+    const Eigen::MatrixXd Jt = camimu::test::numeric_jacobian(f_tg, camimu::test::AdditivePlus(), t0, 9);
+    const Eigen::MatrixXd Jg = camimu::test::numeric_jacobian(f_bg, camimu::test::AdditivePlus(), bg0, 3);
+    const Eigen::MatrixXd Jm =
+        camimu::test::numeric_jacobian(f_ma, camimu::test::AdditivePlus(), Vector3d(Vector3d::Zero()), 3);
+    const camimu::IntrinsicsJacobians& ij = *p0.intrinsics;
+    const double e[8] = {
+        relative_error(ij.d_dR_d_tg, Jt.topRows(3)),       relative_error(ij.d_dv_d_tg, Jt.middleRows(3, 3)),
+        relative_error(ij.d_dp_d_tg, Jt.bottomRows(3)),    relative_error(p0.d_dR_d_bg, Jg.topRows(3)),
+        relative_error(p0.d_dv_d_bg, Jg.middleRows(3, 3)), relative_error(p0.d_dp_d_bg, Jg.bottomRows(3)),
+        relative_error(ij.d_dv_d_ma, Jm.middleRows(3, 3)), relative_error(ij.d_dp_d_ma, Jm.bottomRows(3))};
+    std::printf(
+        "[ info ] intrinsics Jacobians [%.4f, %.4f]: rel err dR/Tg %.1e dv/Tg %.1e dp/Tg %.1e dR/bg %.1e "
+        "dv/bg %.1e dp/bg %.1e dv/m %.1e dp/m %.1e\n",
+        w.first, w.second, e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7]);
+    for (double x : e) EXPECT_LT(x, 1e-6);
+    EXPECT_GT(ij.d_dR_d_tg.norm(), 0.1);  // rates ~1-3 rad/s over 0.3-0.5 s: not vacuous
+    EXPECT_GT(ij.d_dv_d_ma.norm(), 0.1);
+    EXPECT_LT(Jm.topRows(3).norm(), 1e-12);
+  }
+  const Preintegrated whole = pre(s, 3.0, 3.35, T0, bg0, true);
+  const Preintegrated c = camimu::compose(pre(s, 3.0, 3.1, T0, bg0, true), pre(s, 3.1, 3.35, T0, bg0, true));
+  ASSERT_TRUE(c.intrinsics);
+  auto rel = [](const auto& x, const auto& y) { return (x - y).norm() / std::max(1e-12, y.norm()); };
+  EXPECT_LT(rel(c.intrinsics->d_dR_d_tg, whole.intrinsics->d_dR_d_tg), 1e-9);
+  EXPECT_LT(rel(c.intrinsics->d_dv_d_tg, whole.intrinsics->d_dv_d_tg), 1e-9);
+  EXPECT_LT(rel(c.intrinsics->d_dp_d_tg, whole.intrinsics->d_dp_d_tg), 1e-9);
+  EXPECT_LT(rel(c.intrinsics->d_dv_d_ma, whole.intrinsics->d_dv_d_ma), 1e-9);
+  EXPECT_LT(rel(c.intrinsics->d_dp_d_ma, whole.intrinsics->d_dp_d_ma), 1e-9);
+  EXPECT_LT(rel(c.d_dv_d_bg, whole.d_dv_d_bg), 1e-9);
+  // The identity correction is the path without intrinsics, bit for bit.
+  const Preintegrated id = pre(s, 3.0, 3.35, Matrix3d::Identity(), bg0, true);
+  const Preintegrated plain = preintegrate(s, ns(3.0), ns(3.35), bg0, Vector3d::Zero(), noise, 20'000'000);
+  EXPECT_EQ(id.dR, plain.dR);
+  EXPECT_EQ(id.dv, plain.dv);
+  EXPECT_EQ(id.d_dp_d_bg, plain.d_dp_d_bg);
+}
+
 // (c) Covariance against Monte Carlo. White noise at a large density so that noise, not
 // integration error, dominates: sigma_g = 0.05 rad/s/sqrt(Hz), sigma_a = 0.5 m/s^2/sqrt(Hz),
 // per-sample sigma = density * sqrt(rate) (docs/math.md §3: Q = sigma^2 / dt). 0.2 s at 200 Hz.

@@ -368,6 +368,41 @@ TEST(SimRecovery, AccelerometerReadingLowFreeScale) {
   EXPECT_LT(n.scale, 2.7 * 0.98);
 }
 
+// Both sensors with scale errors of 1.5-3 % and misalignment of 0.2-0.4 deg (the accelerometer
+// lower triangular, camimu's frame convention; the gyro matrix general, so its axes are also
+// rotated against the accelerometer's), 60 s of the full preset, fixed scale, --imu-intrinsics
+// scale-misalignment: the targets, every matrix entry within 0.003 and R_imu_cam within
+// 0.05 deg, status ok (measured: entries within 0.0011, R 0.041 deg with sigmas 0.03-0.08 deg,
+// lever arm 0.2 mm). Without intrinsics the same data are refused (the rotation residuals are
+// 2.6x the noise and the gyro-only rotation disagrees), which the test asserts so that it fails if
+// the simulator stops applying the matrices.
+TEST(SimRecovery, ScaleMisalignmentOfBothSensorsIsRecovered) {
+  sim::SimConfig s = full_preset(60.0);
+  s.imu.accel_matrix << 1.02, 0, 0, 0.004, 0.985, 0, -0.006, 0.005, 1.03;
+  s.imu.gyro_matrix << 0.99, 0.004, -0.003, -0.005, 1.015, 0.006, 0.007, -0.004, 1.02;
+  const sim::SimDataset d = sim::simulate(s);
+  CalibrateConfig c = test::config_for_sim(s);
+  c.imu_intrinsics = "scale-misalignment";
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  const Errors e = report("scale-misalignment on both sensors", r, d.truth);
+  EXPECT_EQ(r.status, Status::ok);
+  EXPECT_EQ(r.imu_intrinsics.model, "scale-misalignment");
+  const Eigen::Matrix3d Ma = r.imu_intrinsics.accel_matrix(), Mg = r.imu_intrinsics.gyro_matrix();
+  std::cout << "  accel_matrix error max " << (Ma - s.imu.accel_matrix).cwiseAbs().maxCoeff()
+            << ", gyro_matrix error max " << (Mg - s.imu.gyro_matrix).cwiseAbs().maxCoeff() << std::endl;
+  EXPECT_LT((Ma - s.imu.accel_matrix).cwiseAbs().maxCoeff(), 0.003);
+  EXPECT_LT((Mg - s.imu.gyro_matrix).cwiseAbs().maxCoeff(), 0.003);
+  EXPECT_LT(e.rot_deg, 0.05);
+  EXPECT_LT(e.trans_m, 2e-3);
+  EXPECT_NEAR(r.time_offset_s, s.camera.time_offset_s, 0.5e-3);
+  ASSERT_TRUE(r.sigma.gyro_correction && r.sigma.accel_misalignment);
+  EXPECT_GT(r.sigma.gyro_correction->minCoeff(), 0.0);  // every entry estimated, none held
+
+  c.imu_intrinsics = "none";
+  const CalibrationResult n = calibrate_data(d.imu, d.trajectory, c);
+  EXPECT_NE(n.status, Status::ok);
+}
+
 // A calibrated IMU (identity matrices) with the default auto intrinsics: step 2's decision
 // (calib/step2_intrinsics.hpp) finds the accelerometer scale within 1 % of identity and holds it,
 // so every estimate is the one of --imu-intrinsics none (same solve, to rounding), the note says

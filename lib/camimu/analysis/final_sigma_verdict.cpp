@@ -45,6 +45,15 @@ std::optional<double> tangent_sigma(const CalibrationResult::Sigma& s, double sc
     case ParameterGroup::clock_drift:
       if (!s.clock_drift_ppm) return std::nullopt;
       return *s.clock_drift_ppm;
+    case ParameterGroup::imu_matrix: {
+      const std::string entry = name.substr(name.find('.') + 1);
+      if (name.rfind("gyro_matrix.", 0) == 0) {
+        if (!s.gyro_correction || entry.size() != 2) return std::nullopt;
+        return (*s.gyro_correction)(entry[0] - 'x', entry[1] - 'x');
+      }
+      if (!s.accel_misalignment) return std::nullopt;
+      return (*s.accel_misalignment)(entry == "yx" ? 0 : entry == "zx" ? 1 : 2);
+    }
     case ParameterGroup::other: break;
   }
   return std::nullopt;
@@ -69,6 +78,7 @@ std::string readable(ParameterGroup g, double v) {
     case ParameterGroup::gyro_bias: return two_digits(v) + " rad/s";
     case ParameterGroup::accel_bias: return two_digits(v) + " m/s^2";
     case ParameterGroup::accel_scale: return two_digits(v * 1e2) + " % of the accelerometer's scale";
+    case ParameterGroup::imu_matrix: return two_digits(v * 1e2) + " % (an IMU matrix entry)";
     case ParameterGroup::clock_drift: return two_digits(v) + " ppm";
     case ParameterGroup::other: break;
   }
@@ -118,6 +128,9 @@ std::string advice_for(ParameterGroup g) {
       return "turn the sensor so that gravity falls along each of its axes in turn, or leave the accelerometer "
              "calibrated (--imu-intrinsics none)";
     case ParameterGroup::gravity: return "tilt the sensor about two horizontal axes";
+    case ParameterGroup::imu_matrix:
+      return "rotate fast about every axis and turn the sensor so that gravity falls along each of its axes, or "
+             "estimate fewer intrinsics (--imu-intrinsics auto or none)";
     case ParameterGroup::clock_drift:
       return "record longer with a varying angular rate throughout, or hold the drift (--clock-drift fixed)";
     case ParameterGroup::other: break;

@@ -28,6 +28,7 @@ DisplayUnit display_unit(ParameterGroup group) {
     case ParameterGroup::clock_drift: return {"ppm", 1.0};
     case ParameterGroup::scale:
     case ParameterGroup::accel_scale:
+    case ParameterGroup::imu_matrix:
     case ParameterGroup::other: break;
   }
   return {"1", 1.0};

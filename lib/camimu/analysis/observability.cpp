@@ -26,6 +26,8 @@ double parameter_resolution(const std::string& name) {
     // Accelerometer scale correction (1): 0.1 %, as the trajectory scale, which it moves one to
     // one when isotropic (free scale).
     case ParameterGroup::accel_scale: return 1e-3;
+    // The other intrinsics' entries (dimensionless): 0.1 %, as the scale (0.06 deg of misalignment).
+    case ParameterGroup::imu_matrix: return 1e-3;
     // Clock drift (dimensionless): 1 ppm, below the best oscillators' tolerance (TCXO 0.5-2.5
     // ppm; quartz 20-100 ppm), so a drift of any oscillator class is resolved when determined.
     case ParameterGroup::clock_drift: return 1.0;  // ppm
@@ -296,6 +298,30 @@ void fill_sigmas(const ParameterVerdicts& pv, CalibrationResult& r) {
       else if (axis >= 0 && axis <= 2) sa(axis) = sigma;
     }
     if (determined) r.sigma.accel_scale = sa;
+  }
+  // The other intrinsics per estimated entry (accel_misalignment.yx|zx|zy, gyro_matrix.<row><col>),
+  // 0 where held; none when any estimated entry is unobservable.
+  r.sigma.accel_misalignment.reset();
+  r.sigma.gyro_correction.reset();
+  if (auto it = groups.find(ParameterGroup::imu_matrix); it != groups.end()) {
+    Eigen::Vector3d sm = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d st = Eigen::Matrix3d::Zero();
+    bool determined = true, any_m = false, any_t = false;
+    for (size_t i : it->second) {
+      const std::string& name = pv.per_dimension[i].name;
+      const double sigma = std::sqrt(pv.covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+      if (pv.per_dimension[i].verdict == Verdict::unobservable) determined = false;
+      const std::string entry = name.substr(name.find('.') + 1);
+      if (name.rfind("gyro_matrix.", 0) == 0 && entry.size() == 2) {
+        st(entry[0] - 'x', entry[1] - 'x') = sigma;
+        any_t = true;
+      } else {
+        sm(entry == "yx" ? 0 : entry == "zx" ? 1 : 2) = sigma;
+        any_m = true;
+      }
+    }
+    if (determined && any_m) r.sigma.accel_misalignment = sm;
+    if (determined && any_t) r.sigma.gyro_correction = st;
   }
 }
 

@@ -241,6 +241,10 @@ bool advise_unobservable(const ParameterVerdicts& pv, const SingleAxisCheck& axi
       o.advice.push_back("the accelerometer scale (" + p.name +
                          ") is not determined: tilt the sensor so gravity is seen along every IMU axis, or use "
                          "--imu-intrinsics auto (estimates only what the motion determines) or none.");
+    else if (g == ParameterGroup::imu_matrix)
+      o.advice.push_back("the IMU intrinsics entry " + p.name +
+                         " is not determined: rotate fast about every axis and turn the sensor so that gravity "
+                         "falls along each of its axes, or use --imu-intrinsics auto or none.");
   }
   return degenerate;
 }

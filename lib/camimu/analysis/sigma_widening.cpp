@@ -23,6 +23,14 @@ void apply_correlation_times(const std::map<std::string, double>& tau, Calibrati
   scale3(s.translation_m, "translation_m");
   scale3(s.accel_bias_mps2, "accel_bias_mps2");
   scale3(s.accel_scale, "accel_scale");
+  if (s.accel_misalignment) {
+    const char* entries[] = {"yx", "zx", "zy"};
+    for (int k = 0; k < 3; ++k) (*s.accel_misalignment)(k) *= factor(std::string("accel_misalignment.") + entries[k]);
+  }
+  if (s.gyro_correction)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        (*s.gyro_correction)(i, j) *= factor(std::string("gyro_matrix.") + "xyz"[i] + "xyz"[j]);
   if (s.time_offset_s) *s.time_offset_s *= factor("time_offset_s");
   if (s.gravity_direction_deg) *s.gravity_direction_deg *= factor("gravity");
   if (s.scale) *s.scale *= factor("log_scale");

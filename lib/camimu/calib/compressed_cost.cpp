@@ -63,6 +63,8 @@ bool CompressedCost<N>::Evaluate(double const* const* parameters, double* residu
 template class CompressedCost<kRotationDim>;
 template class CompressedCost<16>;
 template class CompressedCost<19>;
+template class CompressedCost<kRotationDimGyroMatrix>;
+template class CompressedCost<31>;
 
 int represented_residuals(const ceres::CostFunction& cost) {
   if (const auto* c = dynamic_cast<const CompressedCost<kRotationDim>*>(&cost)) return c->represented_residuals();

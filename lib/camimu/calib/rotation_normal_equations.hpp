@@ -33,13 +33,20 @@ class RotationNormalEquations : public ceres::EvaluationCallback {
   // Sums at the current parameter values.
   void evaluate(bool with_jacobians);
   const NormalEquations<kRotationDim>& normal_equations() const { return sums_; }
+  // With the gyro correction T_g (9 doubles, column-major) free too: the sums then have its
+  // columns after the 8 (rotation_residual.hpp) and normal_equations() is not filled.
+  void set_gyro_correction(const double* T_g) { tg_ = T_g; }
+  const double* gyro_correction() const { return tg_; }
+  const NormalEquations<kRotationDimGyroMatrix>& normal_equations_tg() const { return sums_tg_; }
 
  private:
   const std::vector<RotationInterval>& intervals_;
   const double *q_, *bg_, *off_, *drift_;
   const ceres::LossFunction* loss_;
   int threads_;
+  const double* tg_ = nullptr;
   NormalEquations<kRotationDim> sums_;
+  NormalEquations<kRotationDimGyroMatrix> sums_tg_;
   bool have_cost_ = false, have_jacobians_ = false;
 };
 

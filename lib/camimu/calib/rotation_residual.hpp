@@ -18,13 +18,19 @@
 //   d_e_d_offset  = d_e_d_delta_i + d_e_d_delta_j = -J_r^-1(e) R_imu_cam (w_j - C^T w_i)   (c*)
 //   d_e_d_drift   = 1e-6 (tau_i d_e_d_delta_i + tau_j d_e_d_delta_j)   (per ppm: the parameter is in ppm,
 //                   so numeric differentiation steps, e.g. Ridders' 1e-2, stay inside the linear range)
+// IMU intrinsics (when the interval carries them, imu/preintegration.hpp): the gyro correction T_g
+// free too, A = dR Exp(J db + J_T vec(T_g - T_g,lin)), J_T = d_dR_d_tg, and like (b*)
+//   d_e_d_tg      = -J_l^-1(e) J_r(J db + J_T vec(T_g - T_g,lin)) J_T
 // The cost returns r = L e with L^T L = Sigma_e^-1; ambient quaternion Jacobian via
 // lift_quaternion_jacobian (pattern A).
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <memory>
 
 namespace camimu {
+
+struct IntrinsicsJacobians;  // imu/preintegration.hpp
 
 struct RotationInterval {
   Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();  // IMU preintegrated rotation at b_lin
@@ -37,6 +43,7 @@ struct RotationInterval {
   double clock_drift_lin_ppm = 0.0;                                // 1e6 kappa0
   double tau_i_s = 0.0, tau_j_s = 0.0;                             // s_i - t_ref, s_j - t_ref (camera stamps)
   Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity();  // L
+  std::shared_ptr<const IntrinsicsJacobians> intrinsics;           // null: T_g held at T_g,lin
 };
 
 // Unweighted residual e and (optionally) its tangent Jacobians.
@@ -55,5 +62,19 @@ struct RotationLinearisation {
 RotationLinearisation linearise_rotation(const RotationInterval& m, const Eigen::Quaterniond& q_imu_cam,
                                          const Eigen::Vector3d& gyro_bias_radps, double time_offset_s,
                                          double clock_drift_ppm);
+
+// With the gyro correction T_g (column-major 3 x 3) as well: the 8 columns above, then T_g's 9.
+// Without intrinsics on the interval its columns are zero and T_g is not read.
+constexpr int kRotationDimGyroMatrix = 17;
+struct RotationLinearisationTg {
+  Eigen::Vector3d residual;
+  Eigen::Matrix<double, 3, kRotationDimGyroMatrix> jacobian;
+};
+Eigen::Vector3d rotation_residual_tg(const RotationInterval& m, const Eigen::Quaterniond& q_imu_cam,
+                                     const Eigen::Vector3d& gyro_bias_radps, double time_offset_s,
+                                     double clock_drift_ppm, const Eigen::Matrix3d& gyro_correction);
+RotationLinearisationTg linearise_rotation_tg(const RotationInterval& m, const Eigen::Quaterniond& q_imu_cam,
+                                              const Eigen::Vector3d& gyro_bias_radps, double time_offset_s,
+                                              double clock_drift_ppm, const Eigen::Matrix3d& gyro_correction);
 
 }  // namespace camimu

@@ -100,6 +100,18 @@ struct SolverOptions {
   // estimated (the two are confounded when gravity stays near one axis; step2_intrinsics.hpp).
   double accel_bias_prior_sigma_mps2 = 0.0;
   bool any_accel_scale() const { return estimate_accel_scale[0] || estimate_accel_scale[1] || estimate_accel_scale[2]; }
+  // --imu-intrinsics scale / scale-misalignment: the accelerometer correction's lower
+  // off-diagonal entries (T_yx, T_zx, T_zy: the Kalibr scale-misalignment frame, the accelerometer's
+  // x axis and xy plane define the IMU frame) and the gyro correction T_g (true rate = T_g (w -
+  // b_g); entries column-major, 9), each entry estimated or held at identity. A T_g entry or an
+  // off-diagonal entry estimated makes step 2 carry both blocks (velocity_elimination.hpp).
+  std::array<bool, 3> estimate_accel_misalignment = {false, false, false};
+  std::array<bool, 9> estimate_gyro_matrix = {false, false, false, false, false, false, false, false, false};
+  bool any_gyro_intrinsics() const {
+    for (bool b : estimate_gyro_matrix)
+      if (b) return true;
+    return estimate_accel_misalignment[0] || estimate_accel_misalignment[1] || estimate_accel_misalignment[2];
+  }
 
   // Unobservable directions held at prior values (set by the pipeline after the observability
   // analysis of a first pass; empty otherwise).

@@ -62,6 +62,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   const int64_t max_step = static_cast<int64_t>(options.max_gap_periods * static_cast<double>(period));
   const int64_t off_ns = to_ns(lin.time_offset_s);
   const double sc2 = std::pow(options.rotation_noise_deg * kDegToRad, 2);
+  const bool intrinsics = with_accel_terms && options.any_gyro_intrinsics();
   ImuNoise noise = options.imu_noise;
   if (with_accel_terms) noise.accel_noise_density_mps2_sqrthz = options.accel_weight_noise_density_mps2_sqrthz;
   // Intervals are independent: chunks of camera intervals preintegrate in parallel into their
@@ -92,7 +93,8 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
       }
       Preintegrated& pre = out.preintegrated[i];
       pre = preintegrate(imu, t_i, t_j, lin.gyro_bias_radps, Vector3d::Zero(), noise, max_step, &hint,
-                         with_accel_terms ? CovarianceMode::full : CovarianceMode::rotation, !with_accel_terms);
+                         with_accel_terms ? CovarianceMode::full : CovarianceMode::rotation, !with_accel_terms,
+                         kDefaultCovarianceStepS, lin.gyro_correction, intrinsics);
       if (!pre.valid) {
         ++dropped_gap[c];
         continue;
@@ -100,6 +102,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
       RotationInterval& m = out.rotation[i];
       m.dR = pre.dR;
       m.d_dR_d_bg = pre.d_dR_d_bg;
+      m.intrinsics = pre.intrinsics;
       m.gyro_bias_lin_radps = lin.gyro_bias_radps;
       m.R_cam_i_cam_j = (poses[i].q_world_cam.conjugate() * poses[j].q_world_cam).toRotationMatrix();
       // The linearisation offsets are whole nanoseconds of stamps; the residual measures delta from
@@ -222,9 +225,14 @@ ceres::LossFunction* make_loss(const SolverOptions& o, int dof) {
 void add_rotation_block(ceres::Problem& problem, CostStorage& storage, const RotationNormalEquations& sums, double* q,
                         double* bg, double* off, double* drift, ceres::Manifold* manifold,
                         const SolverOptions& options) {
-  problem.AddResidualBlock(
-      storage.make<CompressedCost<kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1, 1}), nullptr, q,
-      bg, off, drift);
+  if (sums.gyro_correction())  // T_g's block: the caller sets which entries move
+    problem.AddResidualBlock(storage.make<CompressedCost<kRotationDimGyroMatrix>>(&sums.normal_equations_tg(),
+                                                                                  std::vector<int>{4, 3, 1, 1, 9}),
+                             nullptr, q, bg, off, drift, const_cast<double*>(sums.gyro_correction()));
+  else
+    problem.AddResidualBlock(
+        storage.make<CompressedCost<kRotationDim>>(&sums.normal_equations(), std::vector<int>{4, 3, 1, 1}), nullptr, q,
+        bg, off, drift);
   problem.SetManifold(q, manifold);
   if (options.fix_rotation) problem.SetParameterBlockConstant(q);
   if (options.fix_gyro_bias) problem.SetParameterBlockConstant(bg);

@@ -39,6 +39,7 @@ std::vector<TranslationInterval> make_translation_intervals(const IntervalSet& s
       m.d_dp_d_ba = pre.d_dp_d_ba;
       m.d_dv_d_sa = pre.d_dv_d_sa;
       m.d_dp_d_sa = pre.d_dp_d_sa;
+      m.intrinsics = pre.intrinsics;
       m.gyro_bias_lin_radps = pre.gyro_bias_lin_radps;
       m.accel_bias_lin_mps2 = pre.accel_bias_lin_mps2;
       const StampedPose& a = poses[set.pose_i[k]];

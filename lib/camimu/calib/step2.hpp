@@ -22,7 +22,9 @@ struct Step2State {
   Eigen::Vector3d gravity_world_mps2 = Eigen::Vector3d(0, 0, -9.81);
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
   double scale = 1.0;
-  Eigen::Vector3d accel_scale = Eigen::Vector3d::Ones();  // t_a, the per-axis correction (1 = none)
+  Eigen::Vector3d accel_scale = Eigen::Vector3d::Ones();          // t_a, the per-axis correction (1 = none)
+  Eigen::Vector3d accel_misalignment = Eigen::Vector3d::Zero();   // (T_yx, T_zx, T_zy) of the correction
+  Eigen::Matrix3d gyro_correction = Eigen::Matrix3d::Identity();  // T_g
 };
 
 struct LinearInit {
@@ -96,6 +98,9 @@ struct Step2Result {
   std::string accel_scale_decision;          // what auto decided and why (empty otherwise)
   AccelScaleReason accel_scale_reason = AccelScaleReason::not_decided;
   bool accel_gravity_reading_off = false;  // auto: |accelerometer| reads gravity beyond kGravityReadingBound
+  // The other intrinsics' entries as solved (solver_options.hpp).
+  std::array<bool, 3> accel_misalignment_estimated = {false, false, false};
+  std::array<bool, 9> gyro_matrix_estimated = {false, false, false, false, false, false, false, false, false};
 };
 
 Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,

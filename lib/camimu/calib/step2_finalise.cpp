@@ -34,7 +34,25 @@ std::vector<GlobalBlock> step2_global_blocks(Step2Solve& s) {
         if (options.estimate_accel_scale[k]) b.names.push_back(std::string("accel_scale.") + "xyz"[k]);
     global.push_back(b);
   }
+  if (options.any_gyro_intrinsics()) {
+    GlobalBlock m{s.ma.data(), {}}, t{s.tg.data(), {}};
+    for (size_t k = 0; k < 3; ++k)
+      if (options.estimate_accel_misalignment[k]) m.names.push_back(accel_misalignment_name(k));
+    for (size_t k = 0; k < 9; ++k)
+      if (options.estimate_gyro_matrix[k]) t.names.push_back(gyro_matrix_name(k));
+    if (!m.names.empty()) global.push_back(m);
+    if (!t.names.empty()) global.push_back(t);
+  }
   return global;
+}
+
+std::string accel_misalignment_name(size_t k) {
+  static const char* const names[3] = {"yx", "zx", "zy"};
+  return std::string("accel_misalignment.") + names[k];
+}
+
+std::string gyro_matrix_name(size_t k) {  // column-major entry k: row k % 3, column k / 3
+  return std::string("gyro_matrix.") + "xyz"[k % 3] + "xyz"[k / 3];
 }
 
 // Information at the solution over `global` (the velocities are eliminated exactly, so the
@@ -66,16 +84,25 @@ void correlation_times(const Step2Solve& s, const ScoreSeries& translation_score
   std::vector<std::string> own = {"translation_m.x",   "translation_m.y",   "translation_m.z", "accel_bias_mps2.x",
                                   "accel_bias_mps2.y", "accel_bias_mps2.z", "log_scale",       "gravity.u_x",
                                   "gravity.u_y",       "gravity.u_z"};
-  if (s.options.any_accel_scale()) own.insert(own.end(), {"accel_scale.x", "accel_scale.y", "accel_scale.z"});
-  const std::map<std::string, double> t = translation_scores.correlation_times(own);
+  const bool with_tg = s.options.any_gyro_intrinsics();
+  if (with_tg || s.options.any_accel_scale())
+    own.insert(own.end(), {"accel_scale.x", "accel_scale.y", "accel_scale.z"});
+  std::vector<std::string> intrinsics;  // the other intrinsics' estimated entries (after own's 13)
+  for (size_t k = 0; with_tg && k < 3; ++k)
+    if (s.options.estimate_accel_misalignment[k]) intrinsics.push_back(accel_misalignment_name(k));
+  for (size_t k = 0; with_tg && k < 9; ++k)
+    if (s.options.estimate_gyro_matrix[k]) intrinsics.push_back(gyro_matrix_name(k));
+  std::vector<std::string> asked = own;
+  asked.insert(asked.end(), intrinsics.begin(), intrinsics.end());
+  const std::map<std::string, double> t = translation_scores.correlation_times(asked);
+  for (const std::string& n : intrinsics) out.correlation_time[n] = t.at(n);
   for (size_t k = 0; k < 7; ++k) out.correlation_time[own[k]] = t.at(own[k]);
   // The accelerometer scale per estimated axis; one common factor takes the largest of the three
   // (its score is their sum, correlated at most as the most correlated one).
-  const double tau_common = s.options.any_accel_scale()
-                                ? std::max({t.at("accel_scale.x"), t.at("accel_scale.y"), t.at("accel_scale.z")})
-                                : 1.0;
+  const double tau_common =
+      own.size() > 10 ? std::max({t.at("accel_scale.x"), t.at("accel_scale.y"), t.at("accel_scale.z")}) : 1.0;
   for (size_t k = 10; k < own.size(); ++k)
-    if (s.options.estimate_accel_scale[k - 10])
+    if (s.options.estimate_accel_scale[k - 10] && s.options.any_accel_scale())
       out.correlation_time[own[k]] = s.options.accel_scale_isotropic ? tau_common : t.at(own[k]);
   out.correlation_time["gravity"] = std::max({t.at("gravity.u_x"), t.at("gravity.u_y"), t.at("gravity.u_z")});
   if (s.options.joint_refinement)
@@ -131,6 +158,10 @@ void finalise_step2(Step2Solve& s, Step2Result& out) {
   out.state.accel_bias_mps2 = s.ba;
   out.state.scale = std::exp(s.log_scale[0]);
   out.state.accel_scale = s.ta;
+  out.state.accel_misalignment = s.ma;
+  out.state.gyro_correction = s.tg;
+  out.accel_misalignment_estimated = s.options.estimate_accel_misalignment;
+  out.gyro_matrix_estimated = s.options.estimate_gyro_matrix;
   out.accel_scale_estimated = s.options.estimate_accel_scale;
   out.accel_scale_isotropic = s.options.accel_scale_isotropic;
   out.accel_bias_prior_sigma_mps2 = s.options.any_accel_scale() ? s.options.accel_bias_prior_sigma_mps2 : 0.0;
@@ -141,8 +172,13 @@ void finalise_step2(Step2Solve& s, Step2Result& out) {
                               "gyro_bias.y",     "gyro_bias.z",       "gravity.u_x",       "gravity.u_y",
                               "gravity.u_z",     "log_scale",         "translation_m.x",   "translation_m.y",
                               "translation_m.z", "accel_bias_mps2.x", "accel_bias_mps2.y", "accel_bias_mps2.z"};
-  if (s.options.any_accel_scale())  // the columns exist only then (velocity_elimination.hpp)
+  const bool with_tg = s.options.any_gyro_intrinsics();
+  if (with_tg || s.options.any_accel_scale())  // the columns exist only then (velocity_elimination.hpp)
     for (const char* n : {"accel_scale.x", "accel_scale.y", "accel_scale.z"}) translation_scores.names.push_back(n);
+  if (with_tg) {
+    for (size_t k = 0; k < 3; ++k) translation_scores.names.push_back(accel_misalignment_name(k));
+    for (size_t k = 0; k < 9; ++k) translation_scores.names.push_back(gyro_matrix_name(k));
+  }
   out.information = information_of(s, global, s.iv, s.v, &translation_scores);
   correlation_times(s, translation_scores, out);
   s.clock.lap("information");

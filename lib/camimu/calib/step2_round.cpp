@@ -78,6 +78,8 @@ void step2_residual_vectors(const Step2Solve& s, std::vector<Vector3d>& rv, std:
   s0.p_imu_cam_m = s.p_bc;
   s0.accel_bias_mps2 = s.ba;
   s0.accel_scale = s.ta;
+  s0.accel_misalignment = s.ma;
+  s0.gyro_correction = s.tg;
   parallel_chunks(iv.size(), useful_threads(s.options.num_threads, iv.size()), [&](size_t, size_t begin, size_t end) {
     TranslationState st = s0;
     for (size_t k = begin; k < end; ++k) {
@@ -101,11 +103,20 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   double* off = s.off;
   auto r = std::make_unique<Step2Problem>();
   ceres::LossFunction* loss = r->costs.keep(s.robust ? make_loss(options, 6) : nullptr);
-  // The accelerometer scale gets columns (and a parameter block) only when it is estimated.
-  const bool with_ta = options.any_accel_scale();
+  // The accelerometer scale gets columns (and a parameter block) only when it is estimated, the
+  // other intrinsics (accelerometer off-diagonal, gyro matrix) only when one of them is; t_a's
+  // block comes with them.
+  const bool with_tg = options.any_gyro_intrinsics();
+  const bool with_ta = with_tg || options.any_accel_scale();
   const NormalEquations<kGlobalDim>* sums16 = nullptr;
   const NormalEquations<kGlobalDimAccelScale>* sums19 = nullptr;
-  if (with_ta) {
+  const NormalEquations<kGlobalDimIntrinsics>* sums31 = nullptr;
+  if (with_tg) {
+    auto e = std::make_unique<VelocityElimination<kGlobalDimIntrinsics>>(intervals, set.pose_i, set.pose_j, s.blocks(),
+                                                                         velocities, loss, options.num_threads);
+    sums31 = &e->normal_equations();
+    r->elimination = std::move(e);
+  } else if (with_ta) {
     auto e = std::make_unique<VelocityElimination<kGlobalDimAccelScale>>(intervals, set.pose_i, set.pose_j, s.blocks(),
                                                                          velocities, loss, options.num_threads);
     sums19 = &e->normal_equations();
@@ -121,12 +132,17 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
     r->rotation = std::make_unique<RotationNormalEquations>(s.rot().rotation, q, bg, off, s.drift,
                                                             r->costs.keep(s.robust ? make_loss(options, 3) : nullptr),
                                                             options.num_threads);
+    if (with_tg) r->rotation->set_gyro_correction(s.tg.data());
     callbacks.push_back(r->rotation.get());
   }
   r->callbacks = std::make_unique<EvaluationCallbacks>(callbacks);
   r->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(r->callbacks.get()));
   ceres::Problem& problem = *r->problem;
-  if (with_ta)
+  if (with_tg)
+    problem.AddResidualBlock(
+        r->costs.make<CompressedCost<kGlobalDimIntrinsics>>(sums31, std::vector<int>{4, 3, 3, 1, 3, 3, 3, 3, 9}),
+        nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data(), s.ta.data(), s.ma.data(), s.tg.data());
+  else if (with_ta)
     problem.AddResidualBlock(
         r->costs.make<CompressedCost<kGlobalDimAccelScale>>(sums19, std::vector<int>{4, 3, 3, 1, 3, 3, 3}), nullptr, q,
         bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data(), s.ta.data());
@@ -151,9 +167,24 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
     if (options.accel_scale_isotropic) problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new IsotropicManifold));
     else if (!held.empty())
       problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new ceres::SubsetManifold(3, held)));
+    if (!options.any_accel_scale()) problem.SetParameterBlockConstant(s.ta.data());
     if (options.accel_bias_prior_sigma_mps2 > 0 && !options.fix_accel_bias)
       problem.AddResidualBlock(r->costs.make<AccelBiasPrior>(options.accel_bias_prior_sigma_mps2), nullptr,
                                s.ba.data());
+  }
+  // The other intrinsics: the entries not estimated stay where they are (identity).
+  if (with_tg) {
+    auto hold_entries = [&](double* block, const auto& estimate) {
+      std::vector<int> held;
+      for (size_t k = 0; k < estimate.size(); ++k)
+        if (!estimate[k]) held.push_back(static_cast<int>(k));
+      if (held.size() == estimate.size()) problem.SetParameterBlockConstant(block);
+      else if (!held.empty())
+        problem.SetManifold(block,
+                            r->costs.keep_manifold(new ceres::SubsetManifold(static_cast<int>(estimate.size()), held)));
+    };
+    hold_entries(s.ma.data(), options.estimate_accel_misalignment);
+    hold_entries(s.tg.data(), options.estimate_gyro_matrix);
   }
   HoldBlocks hb;
   hb.p_imu_cam = s.p_bc.data();
@@ -220,11 +251,14 @@ bool solve_step2_round(Step2Solve& s, int round, Step2Result& out) {
   x.gyro_bias_radps = Vector3d(s.bg[0], s.bg[1], s.bg[2]);
   x.time_offset_s = s.off[0];
   x.clock_drift_ppm = s.drift[0];
+  // T_g as the bias: a change of 1e-4 moves a rate of 1 rad/s by the bias threshold's 1e-4 rad/s.
+  x.gyro_correction = s.tg;
   // A drift step moves the offset most at the span's ends: judged there like the offset.
   const bool moved = std::abs(x.time_offset_s - s.lin.time_offset_s) +
                              1e-6 * std::abs(x.clock_drift_ppm - s.lin.clock_drift_ppm) * max_abs_tau_s(s.rot()) >
                          2e-5 ||
-                     (x.gyro_bias_radps - s.lin.gyro_bias_radps).norm() > 1e-4;
+                     (x.gyro_bias_radps - s.lin.gyro_bias_radps).norm() > 1e-4 ||
+                     (s.tg - s.lin.gyro_correction).cwiseAbs().maxCoeff() > 1e-4;
   const bool rescaled = options.estimate_noise_scale && round < 2 && rescale_translation_noise(s);
   const Vector3d& p_bc = s.p_bc;
   log::debug(

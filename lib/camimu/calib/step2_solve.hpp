@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "camimu/calib/compressed_cost.hpp"
@@ -59,7 +60,9 @@ struct Step2Solve {
   // Parameter blocks (q as x, y, z, w; u = g / |g|) and the velocity per pose.
   double q[4] = {0, 0, 0, 1}, bg[3] = {0, 0, 0}, off[1] = {0}, drift[1] = {0}, log_scale[1] = {0};
   Eigen::Vector3d u = Eigen::Vector3d::Zero(), p_bc = Eigen::Vector3d::Zero(), ba = Eigen::Vector3d::Zero();
-  Eigen::Vector3d ta = Eigen::Vector3d::Ones();  // accelerometer scale correction t_a (1 = none)
+  Eigen::Vector3d ta = Eigen::Vector3d::Ones();      // accelerometer scale correction t_a (1 = none)
+  Eigen::Vector3d ma = Eigen::Vector3d::Zero();      // its lower off-diagonal entries (T_yx, T_zx, T_zy)
+  Eigen::Matrix3d tg = Eigen::Matrix3d::Identity();  // gyro correction T_g (true rate = T_g (w - b_g))
   std::vector<Eigen::Vector3d> v;
   bool robust = false;  // the robust loss in problems built from here on
   RightQuaternionManifold q_manifold;
@@ -68,7 +71,9 @@ struct Step2Solve {
   IntervalSet& set() { return stride > 1 ? strided : consecutive; }
   const IntervalSet& set() const { return stride > 1 ? strided : consecutive; }
   IntervalSet& rot() { return consecutive; }
-  Step2Blocks blocks() { return Step2Blocks{q, bg, u.data(), log_scale, p_bc.data(), ba.data(), ta.data()}; }
+  Step2Blocks blocks() {
+    return Step2Blocks{q, bg, u.data(), log_scale, p_bc.data(), ba.data(), ta.data(), ma.data(), tg.data()};
+  }
 };
 
 // init: everything up to the first solve, including the "before" residual statistics in `out`.
@@ -99,6 +104,10 @@ std::vector<NeighbourLength> check_neighbour_lengths(const Step2Solve& x0, const
 ceres::Solver::Options round_solver_options(const SolverOptions& options, bool robust);
 bool rescale_translation_noise(Step2Solve& s);
 std::vector<GlobalBlock> step2_global_blocks(Step2Solve& s);
+// Tangent names of the other intrinsics' entries: accel_misalignment.yx|zx|zy (k = 0..2) and
+// gyro_matrix.<row><column> for T_g's column-major entry k = 0..8.
+std::string accel_misalignment_name(size_t k);
+std::string gyro_matrix_name(size_t k);
 struct ScoreSeries;
 Information information_of(Step2Solve& s, const std::vector<GlobalBlock>& global,
                            const std::vector<TranslationInterval>& intervals, std::vector<Eigen::Vector3d> velocities,

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "camimu/calib/right_quaternion_manifold.hpp"
+#include "camimu/imu/preintegration.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -22,7 +23,7 @@ struct Terms {
 
 Terms evaluate_terms(const TranslationInterval& m, const Eigen::Quaterniond& q, const Vector3d& bg, const Vector3d& v_i,
                      const Vector3d& v_j, const Vector3d& u, double log_scale, const Vector3d& p_bc, const Vector3d& ba,
-                     const Vector3d& ta) {
+                     const Vector3d& ta, const Vector3d& ma, const Matrix3d& tg) {
   Terms t;
   t.R_imu_cam = q.normalized().toRotationMatrix();
   t.R_i = m.R_world_cam_i * t.R_imu_cam.transpose();
@@ -38,13 +39,20 @@ Terms evaluate_terms(const TranslationInterval& m, const Eigen::Quaterniond& q, 
   const Vector3d dta = ta - Vector3d::Ones();
   t.r.head<3>() = t.R_i.transpose() * t.y_v - (m.dv + m.d_dv_d_bg * dbg + m.d_dv_d_ba * dba + m.d_dv_d_sa * dta);
   t.r.tail<3>() = t.R_i.transpose() * t.y_p - (m.dp + m.d_dp_d_bg * dbg + m.d_dp_d_ba * dba + m.d_dp_d_sa * dta);
+  if (m.intrinsics) {
+    const IntrinsicsJacobians& ij = *m.intrinsics;
+    const Matrix3d dT = tg - ij.gyro_correction_lin;
+    const Eigen::Map<const Eigen::Matrix<double, 9, 1>> dtg(dT.data());
+    t.r.head<3>() -= ij.d_dv_d_ma * ma + ij.d_dv_d_tg * dtg;
+    t.r.tail<3>() -= ij.d_dp_d_ma * ma + ij.d_dp_d_tg * dtg;
+  }
   return t;
 }
 }  // namespace
 
 Vec6 translation_residual(const TranslationInterval& m, const TranslationState& x) {
   return evaluate_terms(m, x.q_imu_cam, x.gyro_bias_radps, x.v_i, x.v_j, x.gravity_unit, x.log_scale, x.p_imu_cam_m,
-                        x.accel_bias_mps2, x.accel_scale)
+                        x.accel_bias_mps2, x.accel_scale, x.accel_misalignment, x.gyro_correction)
       .r;
 }
 
@@ -56,8 +64,9 @@ Vec6 translation_cost_residual(const TranslationInterval& m, const TranslationSt
 
 TranslationLinearisation linearise_translation(const TranslationInterval& m_, const TranslationState& x,
                                                TranslationJacobians which) {
-  const Terms t = evaluate_terms(m_, x.q_imu_cam, x.gyro_bias_radps, x.v_i, x.v_j, x.gravity_unit, x.log_scale,
-                                 x.p_imu_cam_m, x.accel_bias_mps2, x.accel_scale);
+  const Terms t =
+      evaluate_terms(m_, x.q_imu_cam, x.gyro_bias_radps, x.v_i, x.v_j, x.gravity_unit, x.log_scale, x.p_imu_cam_m,
+                     x.accel_bias_mps2, x.accel_scale, x.accel_misalignment, x.gyro_correction);
   TranslationLinearisation out;
   // Row scaling for the free-scale form: position rows divided by s.
   const double inv_s = m_.position_per_scale ? 1.0 / t.s : 1.0;
@@ -121,6 +130,20 @@ TranslationLinearisation linearise_translation(const TranslationInterval& m_, co
     d.topRows<3>() = -m_.d_dv_d_sa;
     d.bottomRows<3>() = -m_.d_dp_d_sa;
     out.d_r_d_ta = L * d;
+  }
+  if (m_.intrinsics) {
+    const IntrinsicsJacobians& ij = *m_.intrinsics;
+    Mat63 d;
+    d.topRows<3>() = -ij.d_dv_d_ma;
+    d.bottomRows<3>() = -ij.d_dp_d_ma;
+    out.d_r_d_ma = L * d;
+    Eigen::Matrix<double, 6, 9> dt9;
+    dt9.topRows<3>() = -ij.d_dv_d_tg;
+    dt9.bottomRows<3>() = -ij.d_dp_d_tg;
+    out.d_r_d_tg = L * dt9;
+  } else {
+    out.d_r_d_ma.setZero();
+    out.d_r_d_tg.setZero();
   }
   return out;
 }

@@ -15,6 +15,10 @@
 //   d_rv_d_ta = -J^s_v            d_rp_d_ta = -J^s_p
 //   d_rv_d_phi = -[R_i^T y_v]x R_imu_cam
 //   d_rp_d_phi = -[R_i^T y_p]x R_imu_cam - R_i^T R_j [p_imu_cam]x R_imu_cam + [p_imu_cam]x R_imu_cam
+// IMU intrinsics (when the interval carries them, imu/preintegration.hpp): the accelerometer's
+// lower off-diagonal entries m and the gyro correction T_g enter like the biases,
+//   r_v -= J^m_v m + J^T_v vec(T_g - T_g,lin),   r_p -= J^m_p m + J^T_p vec(T_g - T_g,lin)
+//   d_r_d_m = -J^m,   d_r_d_tg = -J^T  (v and p rows alike)
 // The time offset is held at its linearisation value here: the rotation residual constrains it.
 //
 // Free scale (position_per_scale): the position rows are r_p / s instead of r_p. In r_p the noisy
@@ -26,8 +30,11 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <memory>
 
 namespace camimu {
+
+struct IntrinsicsJacobians;  // imu/preintegration.hpp
 
 struct TranslationInterval {
   double dt_s = 0;
@@ -42,13 +49,16 @@ struct TranslationInterval {
   double gravity_norm_mps2 = 9.81;
   bool position_per_scale = false;
   Eigen::Matrix<double, 6, 6> sqrt_information = Eigen::Matrix<double, 6, 6>::Identity();
+  std::shared_ptr<const IntrinsicsJacobians> intrinsics;  // null: m and T_g held at their linearisation
 };
 
 struct TranslationState {
   Eigen::Quaterniond q_imu_cam;
   Eigen::Vector3d gyro_bias_radps, v_i, v_j, gravity_unit, p_imu_cam_m, accel_bias_mps2;
   double log_scale = 0;
-  Eigen::Vector3d accel_scale = Eigen::Vector3d::Ones();  // t_a, the per-axis correction (1 = none)
+  Eigen::Vector3d accel_scale = Eigen::Vector3d::Ones();          // t_a, the per-axis correction (1 = none)
+  Eigen::Vector3d accel_misalignment = Eigen::Vector3d::Zero();   // m = (T_yx, T_zx, T_zy)
+  Eigen::Matrix3d gyro_correction = Eigen::Matrix3d::Identity();  // T_g
 };
 
 // Unweighted [r_v; r_p] (metric).
@@ -63,6 +73,8 @@ struct TranslationLinearisation {
   Eigen::Matrix<double, 6, 1> residual;
   Eigen::Matrix<double, 6, 3> d_r_d_phi, d_r_d_bg, d_r_d_vi, d_r_d_vj, d_r_d_u, d_r_d_p, d_r_d_ba, d_r_d_ta;
   Eigen::Matrix<double, 6, 1> d_r_d_sigma;
+  Eigen::Matrix<double, 6, 3> d_r_d_ma;  // zero without intrinsics on the interval
+  Eigen::Matrix<double, 6, 9> d_r_d_tg;  // T_g column-major; zero without intrinsics
 };
 TranslationLinearisation linearise_translation(const TranslationInterval& m, const TranslationState& x,
                                                TranslationJacobians which);

@@ -65,6 +65,10 @@ TranslationState VelocityElimination<N>::state(size_t k) const {
   x.p_imu_cam_m = Vector3d(blocks_.p_imu_cam);
   x.accel_bias_mps2 = Vector3d(blocks_.accel_bias);
   x.accel_scale = Vector3d(blocks_.accel_scale);
+  if constexpr (N == kGlobalDimIntrinsics) {
+    x.accel_misalignment = Vector3d(blocks_.accel_misalignment);
+    x.gyro_correction = Eigen::Map<const Matrix3d>(blocks_.gyro_correction);
+  }
   x.v_i = (*v_)[pose_i_[k]];
   x.v_j = (*v_)[pose_j_[k]];
   return x;
@@ -244,7 +248,11 @@ void VelocityElimination<N>::evaluate(bool with_jacobians) {
       J.col(kColSigma) = t.d_r_d_sigma;
       J.template middleCols<3>(kColP) = t.d_r_d_p;
       J.template middleCols<3>(kColBa) = t.d_r_d_ba;
-      if constexpr (N == kGlobalDimAccelScale) J.template middleCols<3>(kColTa) = t.d_r_d_ta;
+      if constexpr (N >= kGlobalDimAccelScale) J.template middleCols<3>(kColTa) = t.d_r_d_ta;
+      if constexpr (N == kGlobalDimIntrinsics) {
+        J.template middleCols<3>(kColMa) = t.d_r_d_ma;
+        J.template middleCols<9>(kColTg) = t.d_r_d_tg;
+      }
     }
   });
   // Right-hand side per frame, gathered from its two intervals (in parallel over frames):
@@ -297,5 +305,6 @@ void VelocityElimination<N>::PrepareForEvaluation(bool evaluate_jacobians, bool 
 
 template class VelocityElimination<kGlobalDim>;
 template class VelocityElimination<kGlobalDimAccelScale>;
+template class VelocityElimination<kGlobalDimIntrinsics>;
 
 }  // namespace camimu

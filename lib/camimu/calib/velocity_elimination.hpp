@@ -49,17 +49,23 @@ struct Step2Blocks {
   double* log_scale = nullptr;
   double* p_imu_cam = nullptr;
   double* accel_bias = nullptr;
-  double* accel_scale = nullptr;  // t_a (translation_residual.hpp); the reduced rows do not
-                                  // depend on it through A_k, B_k, so no Golub-Pereyra term
+  double* accel_scale = nullptr;         // t_a (translation_residual.hpp); the reduced rows do not
+                                         // depend on it through A_k, B_k, so no Golub-Pereyra term
+  double* accel_misalignment = nullptr;  // m (3) and T_g (9, column-major), read with
+  double* gyro_correction = nullptr;     // kGlobalDimIntrinsics only; no Golub-Pereyra term either
 };
 
 // Column layout of the reduced Jacobian (quaternion in the tangent, gravity ambient). The
 // accelerometer scale t_a takes columns 16-18 only when it is estimated: kGlobalDimAccelScale
 // columns then, kGlobalDim otherwise, so a solve without intrinsics pays nothing for them (the
 // per-interval products and the 3 x N chain solves grow with N^2 and N).
+// The IMU intrinsics' other entries (the accelerometer's off-diagonal m, then T_g) take columns
+// 19-30 when any of them is estimated (kGlobalDimIntrinsics).
 constexpr int kGlobalDim = 16;
 constexpr int kGlobalDimAccelScale = 19;
-constexpr int kColPhi = 0, kColBg = 3, kColU = 6, kColSigma = 9, kColP = 10, kColBa = 13, kColTa = 16;
+constexpr int kGlobalDimIntrinsics = 31;
+constexpr int kColPhi = 0, kColBg = 3, kColU = 6, kColSigma = 9, kColP = 10, kColBa = 13, kColTa = 16, kColMa = 19,
+              kColTg = 22;
 template <int N>
 using GlobalJacobian = Eigen::Matrix<double, 6, N>;
 
@@ -75,7 +81,7 @@ class ReducedTranslation : public ceres::EvaluationCallback {
 
 template <int N>
 class VelocityElimination : public ReducedTranslation {
-  static_assert(N == kGlobalDim || N == kGlobalDimAccelScale, "16 or 19 global columns");
+  static_assert(N == kGlobalDim || N == kGlobalDimAccelScale || N == kGlobalDimIntrinsics, "16, 19 or 31 columns");
 
  public:
   // intervals[k] joins poses pose_i[k] and pose_j[k] (every pose starts and ends at most one
@@ -135,5 +141,6 @@ class VelocityElimination : public ReducedTranslation {
 
 extern template class VelocityElimination<kGlobalDim>;
 extern template class VelocityElimination<kGlobalDimAccelScale>;
+extern template class VelocityElimination<kGlobalDimIntrinsics>;
 
 }  // namespace camimu

@@ -44,6 +44,7 @@ ParameterGroup parameter_group(const std::string& name) {
   if (g == "log_scale" || g == "scale") return ParameterGroup::scale;
   if (g == "accel_scale") return ParameterGroup::accel_scale;
   if (g == "clock_drift_ppm") return ParameterGroup::clock_drift;
+  if (g == "accel_misalignment" || g == "gyro_matrix") return ParameterGroup::imu_matrix;
   return ParameterGroup::other;
 }
 

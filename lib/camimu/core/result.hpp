@@ -76,6 +76,7 @@ enum class ParameterGroup {
   scale,
   accel_scale,
   clock_drift,
+  imu_matrix,  // accel_misalignment.* (the accelerometer correction's off-diagonal) and gyro_matrix.* (T_g)
   other
 };
 ParameterGroup parameter_group(const std::string& name);
@@ -261,11 +262,38 @@ struct CalibrationResult {
     double accel_bias_prior_sigma_mps2 = 0;  // prior on the accelerometer bias while estimated (0: none)
     std::string note;                        // what auto decided and why
     bool note_warns = false;                 // the note is also a run warning (pipeline/calibrate.cpp)
+    // scale / scale-misalignment: the accelerometer correction's lower off-diagonal entries m =
+    // (T_yx, T_zx, T_zy) and the gyro correction T_g (true rate = T_g (w_meas - b_g)), with sigmas
+    // per entry (0 where held).
+    std::array<bool, 3> accel_misalignment_estimated = {false, false, false};
+    Eigen::Vector3d accel_misalignment = Eigen::Vector3d::Zero();
+    std::optional<Eigen::Vector3d> accel_misalignment_sigma;
+    std::array<bool, 9> gyro_matrix_estimated = {false, false, false, false, false, false, false, false, false};
+    Eigen::Matrix3d gyro_correction = Eigen::Matrix3d::Identity();
+    std::optional<Eigen::Matrix3d> gyro_correction_sigma;
+    // The corrections (true from measured) and the matrices written out (measured from true).
+    Eigen::Matrix3d accel_correction() const {
+      Eigen::Matrix3d T = accel_scale_correction.asDiagonal();
+      T(1, 0) = accel_misalignment(0);
+      T(2, 0) = accel_misalignment(1);
+      T(2, 1) = accel_misalignment(2);
+      return T;
+    }
+    // (+ 0: the inverse's structural zeros come out as -0, which the outputs would print.)
+    Eigen::Matrix3d accel_matrix() const { return accel_correction().inverse().array() + 0.0; }
+    Eigen::Matrix3d gyro_matrix() const { return gyro_correction.inverse().array() + 0.0; }
+    bool any_gyro() const {
+      for (bool b : gyro_matrix_estimated)
+        if (b) return true;
+      return false;
+    }
   } imu_intrinsics;
 
   struct Sigma {
     std::optional<Eigen::Vector3d> rotation_deg, translation_m, gyro_bias_radps, accel_bias_mps2;
-    std::optional<Eigen::Vector3d> accel_scale;  // of t_a; 0 on the held axes
+    std::optional<Eigen::Vector3d> accel_scale;         // of t_a; 0 on the held axes
+    std::optional<Eigen::Vector3d> accel_misalignment;  // of m; 0 on the held entries
+    std::optional<Eigen::Matrix3d> gyro_correction;     // of T_g's entries; 0 where held
     std::optional<double> time_offset_s, scale, gravity_direction_deg;
     std::optional<double> clock_drift_ppm;  // when the drift was estimated
     double variance_factor = 1.0;           // chi2 / dof inflation applied (>= 1)

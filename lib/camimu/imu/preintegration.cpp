@@ -76,14 +76,25 @@ void propagate_full_covariance(Eigen::Matrix<double, 9, 9>& P, const Matrix3d& E
 
 // Linear interpolation inside the sample step [s[idx], s[idx+1]] that contains t, bias-corrected:
 // w = w(t) - b_g, a = a(t) - b_a.
+// With a gyro correction T_g (null: identity) the rate is T_g (w(t) - b_g), and `u` (optional)
+// receives w(t) - b_g.
 void measure(const std::vector<ImuSample>& s, size_t idx, int64_t t, const Vector3d& bg, const Vector3d& ba,
-             Vector3d& w, Vector3d& a) {
+             Vector3d& w, Vector3d& a, const Matrix3d* Tg = nullptr, Vector3d* u_out = nullptr) {
   const ImuSample& s0 = s[idx];
   const ImuSample& s1 = s[std::min(idx + 1, s.size() - 1)];
   const double span = static_cast<double>(s1.t_ns - s0.t_ns);
   const double u = span > 0 ? static_cast<double>(t - s0.t_ns) / span : 0.0;
   w = (1.0 - u) * s0.gyro_radps + u * s1.gyro_radps - bg;
   a = (1.0 - u) * s0.accel_mps2 + u * s1.accel_mps2 - ba;
+  if (u_out) *u_out = w;
+  if (Tg) w = *Tg * w;
+}
+
+// W = [u_x I, u_y I, u_z I]: D u = W vec(D) for a 3 x 3 D stored column-major.
+Eigen::Matrix<double, 3, 9> rate_matrix_jacobian(const Vector3d& u) {
+  Eigen::Matrix<double, 3, 9> W = Eigen::Matrix<double, 3, 9>::Zero();
+  for (int c = 0; c < 3; ++c) W.block<3, 3>(0, 3 * c).diagonal().setConstant(u(c));
+  return W;
 }
 
 // What every step of one preintegrate call reads.
@@ -95,6 +106,8 @@ struct StepInputs {
   CovarianceMode covariance;
   bool rotation_only;
   double covariance_step_s;
+  const Matrix3d* Tg;       // null: identity
+  IntrinsicsJacobians* ij;  // null: not computed
 };
 
 // The coarse covariance step being merged: dR at its start, its length so far, and the integral
@@ -155,6 +168,22 @@ void integrate_translation(Preintegrated& out, const MidpointStep& m) {
   out.dv += m.R_m_a * dt;
 }
 
+// The intrinsics' translation Jacobians over one step (header comment), before dR_dTg moves on.
+void integrate_intrinsics_translation(IntrinsicsJacobians& ij, const MidpointStep& m,
+                                      const Eigen::Matrix<double, 3, 9>& W) {
+  const double dt = m.dt;
+  const Eigen::Matrix<double, 3, 9> G_T = m.H.transpose() * ij.d_dR_d_tg + (0.5 * dt) * m.Jr_half * W;
+  ij.d_dp_d_tg += ij.d_dv_d_tg * dt - (0.5 * dt * dt) * m.R_m_ahat * G_T;
+  ij.d_dv_d_tg -= (m.R_m_ahat * G_T) * dt;
+  Matrix3d S = Matrix3d::Zero();  // columns d(T_a a)/dT_yx, /dT_zx, /dT_zy
+  S(1, 0) = m.a.x();
+  S(2, 1) = m.a.x();
+  S(2, 2) = m.a.y();
+  const Matrix3d R_m_S = m.R_m * S;
+  ij.d_dp_d_ma += ij.d_dv_d_ma * dt + 0.5 * R_m_S * dt * dt;
+  ij.d_dv_d_ma += R_m_S * dt;
+}
+
 // One step [t, t_next] inside the sample step k: the midpoint measurement, then the updates of
 // the header comment (translation terms and covariance, then the rotation and its Jacobian).
 void integrate_step(const StepInputs& in, CoarseCovarianceStep& coarse, size_t k, int64_t t, int64_t t_next,
@@ -165,8 +194,8 @@ void integrate_step(const StepInputs& in, CoarseCovarianceStep& coarse, size_t k
   MidpointStep m;
   m.dt = 1e-9 * static_cast<double>(t_next - t);
   const double dt = m.dt;
-  Vector3d w;
-  measure(s, k, t + (t_next - t) / 2, in.bg, in.ba, w, m.a);
+  Vector3d w, u;
+  measure(s, k, t + (t_next - t) / 2, in.bg, in.ba, w, m.a, in.Tg, &u);
 
   const Vector3d wdt = w * dt;
   m.Jr = lie::right_jacobian(wdt);
@@ -188,6 +217,7 @@ void integrate_step(const StepInputs& in, CoarseCovarianceStep& coarse, size_t k
       const double period_s = k + 1 < s.size() ? 1e-9 * static_cast<double>(s[k + 1].t_ns - s[k].t_ns) : dt;
       merge_full_covariance_step(in, coarse, P, dR, m, period_s, t_next >= t_j_ns);
     }
+    if (in.ij) integrate_intrinsics_translation(*in.ij, m, rate_matrix_jacobian(u));
     integrate_translation(out, m);
   }
   const Matrix3d& E = m.E;
@@ -197,6 +227,7 @@ void integrate_step(const StepInputs& in, CoarseCovarianceStep& coarse, size_t k
     const Matrix3d P00 = P.block<3, 3>(0, 0);
     P.block<3, 3>(0, 0) = E.transpose() * P00 * E + (in.sg2 * dt) * Jr * Jr.transpose();
   }
+  if (in.ij) in.ij->d_dR_d_tg = E.transpose() * in.ij->d_dR_d_tg + (Jr * dt) * rate_matrix_jacobian(u);
   out.d_dR_d_bg = E.transpose() * out.d_dR_d_bg - Jr * dt;
   dR = dR * E;
 }
@@ -205,7 +236,8 @@ void integrate_step(const StepInputs& in, CoarseCovarianceStep& coarse, size_t k
 
 Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int64_t t_j_ns, const Vector3d& bg,
                            const Vector3d& ba, const ImuNoise& noise, int64_t max_step_ns, size_t* hint,
-                           CovarianceMode covariance, bool rotation_only, double covariance_step_s) {
+                           CovarianceMode covariance, bool rotation_only, double covariance_step_s,
+                           const Matrix3d& gyro_correction, bool intrinsics_jacobians) {
   Preintegrated out;
   out.t_i_ns = t_i_ns;
   out.t_j_ns = t_j_ns;
@@ -218,10 +250,17 @@ Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int6
   if (hint) *hint = k;
   const double sg2 = noise.gyro_noise_density_radps_sqrthz * noise.gyro_noise_density_radps_sqrthz;
   const double sa2 = noise.accel_noise_density_mps2_sqrthz * noise.accel_noise_density_mps2_sqrthz;
-  const StepInputs in{s, bg, ba, sg2, sa2, covariance, rotation_only, covariance_step_s};
+  // The identity correction takes the path without it (bit-identical to no intrinsics).
+  const Matrix3d* Tg = gyro_correction.isIdentity(0.0) ? nullptr : &gyro_correction;
+  std::shared_ptr<IntrinsicsJacobians> ij;
+  if (intrinsics_jacobians) {
+    ij = std::make_shared<IntrinsicsJacobians>();
+    ij->gyro_correction_lin = gyro_correction;
+  }
+  const StepInputs in{s, bg, ba, sg2, sa2, covariance, rotation_only, covariance_step_s, Tg, ij.get()};
   {
     Vector3d a;
-    measure(s, k, t_i_ns, bg, ba, out.omega_i_radps, a);
+    measure(s, k, t_i_ns, bg, ba, out.omega_i_radps, a, Tg);
   }
 
   CoarseCovarianceStep coarse;
@@ -242,8 +281,14 @@ Preintegrated preintegrate(const std::vector<ImuSample>& s, int64_t t_i_ns, int6
   {
     Vector3d a;
     const size_t kj = find_sample(s, t_j_ns, k > 0 ? k - 1 : 0);
-    measure(s, kj, t_j_ns, bg, ba, out.omega_j_radps, a);
+    measure(s, kj, t_j_ns, bg, ba, out.omega_j_radps, a, Tg);
   }
+  if (Tg) {  // the recursions' sums are per unit rate change; a bias change d moves the rate by -T_g d
+    out.d_dR_d_bg = out.d_dR_d_bg * *Tg;
+    out.d_dv_d_bg = out.d_dv_d_bg * *Tg;
+    out.d_dp_d_bg = out.d_dp_d_bg * *Tg;
+  }
+  out.intrinsics = std::move(ij);
   out.valid = true;
   return out;
 }
@@ -271,6 +316,17 @@ Preintegrated compose(const Preintegrated& a, const Preintegrated& b) {
   c.d_dp_d_ba = a.d_dp_d_ba + a.d_dv_d_ba * b.dt_s + Ra * b.d_dp_d_ba;
   c.d_dv_d_sa = a.d_dv_d_sa + Ra * b.d_dv_d_sa;
   c.d_dp_d_sa = a.d_dp_d_sa + a.d_dv_d_sa * b.dt_s + Ra * b.d_dp_d_sa;
+  if (a.intrinsics && b.intrinsics) {
+    const IntrinsicsJacobians &ia = *a.intrinsics, &ib = *b.intrinsics;
+    auto ic = std::make_shared<IntrinsicsJacobians>();
+    ic->gyro_correction_lin = ia.gyro_correction_lin;
+    ic->d_dR_d_tg = b.dR.transpose() * ia.d_dR_d_tg + ib.d_dR_d_tg;
+    ic->d_dv_d_tg = ia.d_dv_d_tg - Ra * dv_b_x * ia.d_dR_d_tg + Ra * ib.d_dv_d_tg;
+    ic->d_dp_d_tg = ia.d_dp_d_tg + ia.d_dv_d_tg * b.dt_s - Ra * dp_b_x * ia.d_dR_d_tg + Ra * ib.d_dp_d_tg;
+    ic->d_dv_d_ma = ia.d_dv_d_ma + Ra * ib.d_dv_d_ma;
+    ic->d_dp_d_ma = ia.d_dp_d_ma + ia.d_dv_d_ma * b.dt_s + Ra * ib.d_dp_d_ma;
+    c.intrinsics = std::move(ic);
+  }
   // F and G are sparse; by 3x3 blocks (a 9x9 product each would be ~10x the work: rows over many
   // poses compose hundreds of thousands of pieces on a 1 h recording).
   const Matrix3d M1 = -Ra * dv_b_x, M2 = -Ra * dp_b_x, RbT = b.dR.transpose();

@@ -16,6 +16,18 @@
 // linear in T, so with b_a_lin = 0 the model dv(T, b) = dv + dv_dsa (t - 1) + dv_dba b is exact
 // for the held rotation):
 //   dp_dsa += dv_dsa dt + 1/2 R_m diag(a) dt^2     dv_dsa += R_m diag(a) dt
+// IMU intrinsics (optional, `intrinsics_jacobians`): the rates are corrected by the gyro matrix
+// T_g (true = T_g (measured - b_g), linearised at T_g,lin, which the steps apply), and the
+// accelerometer correction T_a is lower triangular (its diagonal is t above; the off-diagonal
+// entries m = (T_yx, T_zx, T_zy) enter linearly, like the scale). With u = w_mid_measured - b_g,
+// a perturbation T_g = T_g,lin + D changes the step's rate by D u = W vec(D), W = [u_x I, u_y I,
+// u_z I] (vec column-major), where a bias change d changes it by -T_g,lin d. So the T_g Jacobians
+// follow the bias recursions with W in place of -I, and the bias Jacobians are the recursions'
+// sums times T_g,lin:
+//   G_T = H^T dR_dTg + 1/2 J_r(w dt/2) dt W
+//   dp_dTg += dv_dTg dt - 1/2 R_m [a]x G_T dt^2     dv_dTg -= R_m [a]x G_T dt
+//   dR_dTg <- E^T dR_dTg + J_r(w dt) dt W
+//   dp_dm += dv_dm dt + 1/2 R_m S dt^2   dv_dm += R_m S dt,   S = [e_y a_x, e_z a_x, e_z a_y]
 // Noise (docs/math.md §3, error state eta = [dphi, dv, dp]):  Sigma <- A Sigma A^T + B Qg B^T + C Qa C^T,
 //   A = [E^T 0 0; -R_m[a]x H^T dt  I  0; -1/2 R_m[a]x H^T dt^2  I dt  I],
 //   B = [J_r(w dt) dt; -1/2 R_m[a]x J_r(w dt/2) dt^2; -1/4 R_m[a]x J_r(w dt/2) dt^3],
@@ -23,6 +35,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "camimu/core/types.hpp"
@@ -32,6 +45,16 @@ namespace camimu {
 struct ImuNoise {
   double gyro_noise_density_radps_sqrthz = 1.6968e-4;  // EuRoC datasheet
   double accel_noise_density_mps2_sqrthz = 2.0e-3;
+};
+
+// The intrinsics Jacobians of one window (header comment); shared between copies, read-only.
+struct IntrinsicsJacobians {
+  Eigen::Matrix3d gyro_correction_lin = Eigen::Matrix3d::Identity();  // T_g,lin
+  Eigen::Matrix<double, 3, 9> d_dR_d_tg = Eigen::Matrix<double, 3, 9>::Zero();
+  Eigen::Matrix<double, 3, 9> d_dv_d_tg = Eigen::Matrix<double, 3, 9>::Zero();
+  Eigen::Matrix<double, 3, 9> d_dp_d_tg = Eigen::Matrix<double, 3, 9>::Zero();
+  Eigen::Matrix3d d_dv_d_ma = Eigen::Matrix3d::Zero();  // columns T_yx, T_zx, T_zy
+  Eigen::Matrix3d d_dp_d_ma = Eigen::Matrix3d::Zero();
 };
 
 struct Preintegrated {
@@ -52,6 +75,9 @@ struct Preintegrated {
   Eigen::Matrix3d d_dv_d_sa = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d d_dp_d_sa = Eigen::Matrix3d::Zero();
   Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();  // [dphi, dv, dp]
+  // Only when asked for (a pointer: most solves do not estimate them, and a 1 h recording keeps
+  // hundreds of thousands of windows).
+  std::shared_ptr<const IntrinsicsJacobians> intrinsics;
   // Body angular rate (bias-corrected) interpolated at the window ends, IMU frame.
   Eigen::Vector3d omega_i_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_j_radps = Eigen::Vector3d::Zero();
@@ -68,6 +94,8 @@ enum class CovarianceMode { none, rotation, full };
 
 // Preintegrates [t_i_ns, t_j_ns]. `max_step_ns` marks gaps: a sample step longer than it inside
 // the window makes the result invalid. `hint` speeds up sequential calls (may be null).
+// `gyro_correction` is T_g,lin (the rates are T_g,lin (w - b_g)); `intrinsics_jacobians` fills
+// `intrinsics` (not with rotation_only's translation terms: their Jacobians stay zero).
 // `rotation_only` computes dR, d_dR_d_bg and the rotation covariance block only (dv, dp and their
 // Jacobians stay zero; the covariance mode must then be none or rotation).
 // The full covariance is propagated on steps of up to `covariance_step_s`, merging shorter
@@ -80,7 +108,9 @@ Preintegrated preintegrate(const std::vector<ImuSample>& samples, int64_t t_i_ns
                            const Eigen::Vector3d& gyro_bias_radps, const Eigen::Vector3d& accel_bias_mps2,
                            const ImuNoise& noise, int64_t max_step_ns, size_t* hint = nullptr,
                            CovarianceMode covariance = CovarianceMode::full, bool rotation_only = false,
-                           double covariance_step_s = kDefaultCovarianceStepS);
+                           double covariance_step_s = kDefaultCovarianceStepS,
+                           const Eigen::Matrix3d& gyro_correction = Eigen::Matrix3d::Identity(),
+                           bool intrinsics_jacobians = false);
 
 // The preintegration over [t_i, t_j] from a = [t_i, t_k] and b = [t_k, t_j], both linearised at
 // the same biases (Forster et al. 2017, the chain rule of their eqs. 33-35, with this file's right
@@ -90,6 +120,7 @@ Preintegrated preintegrate(const std::vector<ImuSample>& samples, int64_t t_i_ns
 //   d_dv_d_bg = d_dv_d_bg_a - dR_a [dv_b]x d_dR_d_bg_a + dR_a d_dv_d_bg_b,   d_dv_d_ba = d_dv_d_ba_a + dR_a d_dv_d_ba_b,
 //   d_dp_d_bg = d_dp_d_bg_a + d_dv_d_bg_a dt_b - dR_a [dp_b]x d_dR_d_bg_a + dR_a d_dp_d_bg_b (ba alike, no [.]x term);
 //   d_dv_d_sa, d_dp_d_sa as d_dv_d_ba, d_dp_d_ba (the accelerometer scale enters like its bias);
+//   the intrinsics' d_dX_d_tg as d_dX_d_bg and d_dX_d_ma as d_dX_d_ba (when both parts have them);
 //   eta = F eta_a + G eta_b with independent noise, so Sigma = F Sigma_a F^T + G Sigma_b G^T,
 //   F = [dR_b^T 0 0; -dR_a [dv_b]x I 0; -dR_a [dp_b]x I dt_b I],  G = diag(I, dR_a, dR_a).
 // Invalid when either part is. Matches preintegrate() over [t_i, t_j] exactly when t_k is a sample

@@ -1,5 +1,6 @@
 #include "camimu/pipeline/calibrate.hpp"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -178,6 +179,7 @@ void keep_unobservable(const ObservabilityReport& first, CalibrationResult& h) {
       case ParameterGroup::scale: s.scale.reset(); break;
       case ParameterGroup::clock_drift: s.clock_drift_ppm.reset(); break;
       case ParameterGroup::accel_scale:
+      case ParameterGroup::imu_matrix:
       case ParameterGroup::other: break;
     }
   }
@@ -404,6 +406,14 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     r.imu_intrinsics.note = s2->accel_scale_decision;
     r.imu_intrinsics.note_warns = accel_scale_warns(s2->accel_scale_reason, s2->accel_gravity_reading_off);
     r.imu_intrinsics.accel_bias_prior_sigma_mps2 = s2->accel_bias_prior_sigma_mps2;
+    r.imu_intrinsics.accel_misalignment_estimated = s2->accel_misalignment_estimated;
+    r.imu_intrinsics.accel_misalignment = s2->state.accel_misalignment;
+    r.imu_intrinsics.gyro_matrix_estimated = s2->gyro_matrix_estimated;
+    r.imu_intrinsics.gyro_correction = s2->state.gyro_correction;
+    const bool any_m = s2->accel_misalignment_estimated[0] || s2->accel_misalignment_estimated[1] ||
+                       s2->accel_misalignment_estimated[2];
+    if (any_m) r.imu_intrinsics.model = "scale-misalignment";
+    else if (r.imu_intrinsics.any_gyro()) r.imu_intrinsics.model = "scale";
     r.gravity_norm_linear_init_mps2 = s2->gravity_norm_linear_init_mps2;
     log::info("step 2: " + std::to_string(s2->summary.iterations) + " iterations, " + s2->summary.termination);
   }
@@ -489,6 +499,8 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   const CalibrationResult::Sigma information_sigma = r.sigma;
   apply_correlation_times(tau, r);
   if (r.sigma.accel_scale) r.imu_intrinsics.accel_scale_correction_sigma = r.sigma.accel_scale;
+  r.imu_intrinsics.accel_misalignment_sigma = r.sigma.accel_misalignment;
+  r.imu_intrinsics.gyro_correction_sigma = r.sigma.gyro_correction;
   if (s2) {
     add_errors_in_variables_bias(s2->interval, r);
     add_length_sensitivity(s2->interval, r);
@@ -705,7 +717,18 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   };
   // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates
   // (analysis/gyro_only_check.hpp).
-  const bool inconsistent = s2 && !check_against_gyro_only(s1, final1, config.observability, r.gyro_only);
+  // With the gyro matrix estimated, step 1 (which reads the rates as measured) sees the camera in
+  // the gyro's own axes: for gyro_matrix = Q P (polar: Q a rotation, P symmetric) its rotation
+  // converges to Q R_imu_cam (P's scale errors leave the best-fitting rotation unbiased), so the
+  // final rotation is compared in that frame.
+  Step1State final_in_gyro_axes = final1;
+  if (r.imu_intrinsics.any_gyro()) {
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r.imu_intrinsics.gyro_matrix(),
+                                                Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::Matrix3d Q = svd.matrixU() * svd.matrixV().transpose();
+    final_in_gyro_axes.q_imu_cam = Eigen::Quaterniond(Q * final1.q_imu_cam.toRotationMatrix());
+  }
+  const bool inconsistent = s2 && !check_against_gyro_only(s1, final_in_gyro_axes, config.observability, r.gyro_only);
   if (implausible) {
     r.status = Status::failed;
     // With positions, the readings the rotations cannot separate are told apart by step-2 fits
@@ -822,11 +845,16 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
                                  const CalibrateConfig& configured) {
   const auto t_all = Clock::now();
   CalibrateConfig config = configured;
-  // --imu-intrinsics: scale estimates every axis; auto lets step 2 decide once after its first
-  // round what the motion determines (calib/step2_intrinsics.hpp); none holds t_a at 1.
+  // --imu-intrinsics: scale estimates every axis's scale of both sensors, scale-misalignment also
+  // the accelerometer's three off-diagonal entries and the whole gyro matrix; auto lets step 2
+  // decide once after its first round what the motion determines of the accelerometer's scale
+  // (calib/step2_intrinsics.hpp); none holds both sensors at identity.
   const bool intrinsics = config.estimate_full && config.imu_intrinsics != "none";
-  const bool fixed_scale = intrinsics && config.imu_intrinsics == "scale";
+  const bool misalignment = intrinsics && config.imu_intrinsics == "scale-misalignment";
+  const bool fixed_scale = intrinsics && (config.imu_intrinsics == "scale" || misalignment);
   config.solver.estimate_accel_scale = {fixed_scale, fixed_scale, fixed_scale};
+  config.solver.estimate_accel_misalignment = {misalignment, misalignment, misalignment};
+  for (size_t k = 0; k < 9; ++k) config.solver.estimate_gyro_matrix[k] = misalignment || (fixed_scale && k % 4 == 0);
   config.solver.accel_scale_auto = intrinsics && config.imu_intrinsics == "auto";
   if (intrinsics)
     config.solver.accel_bias_prior_sigma_mps2 =

@@ -92,10 +92,8 @@ void apply_topic(const YAML::Node& n, const std::string& src, const std::string&
 
 // Empty when `v` is a valid imu.intrinsics value, else what is wrong with it.
 std::string imu_intrinsics_error(const std::string& v) {
-  if (v == "none" || v == "scale" || v == "auto") return "";
-  if (v == "scale-misalignment")
-    return "scale-misalignment is not implemented yet; use none, scale or auto (per-axis accelerometer scale)";
-  return "expected none, scale or auto; got '" + v + "'";
+  if (v == "none" || v == "scale" || v == "scale-misalignment" || v == "auto") return "";
+  return "expected none, scale, scale-misalignment or auto; got '" + v + "'";
 }
 
 void apply_imu(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {

@@ -171,12 +171,24 @@ void emit_estimate(doc::Builder& e, const CalibrationResult& r) {
   e << YAML::Key << "scale_mode" << YAML::Value << r.scale_mode;
 }
 
+// The sigma of M = T^-1 per entry from independent sigmas S_T of T's entries, to first order:
+// dM = -M dT M, so sigma(M_ij)^2 = sum_kl (M_ik M_lj S_T,kl)^2 (diagonal T: sigma(t) / t^2).
+Eigen::Matrix3d inverse_matrix_sigma(const Eigen::Matrix3d& M, const Eigen::Matrix3d& S_T) {
+  Eigen::Matrix3d out = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double v = 0;
+      for (int k = 0; k < 3; ++k)
+        for (int l = 0; l < 3; ++l) v += std::pow(M(i, k) * M(l, j) * S_T(k, l), 2);
+      out(i, j) = std::sqrt(v);
+    }
+  return out;
+}
+
 // IMU intrinsics (result.hpp ImuIntrinsics): the matrices of measured = M true + bias, with sigmas.
 void emit_imu_intrinsics(doc::Builder& e, const CalibrationResult& r) {
   const CalibrationResult::ImuIntrinsics& in = r.imu_intrinsics;
-  const Eigen::Vector3d t = in.accel_scale_correction;
-  Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
-  for (int k = 0; k < 3; ++k) M(k, k) = 1.0 / t(k);
+  const Eigen::Matrix3d M = in.accel_matrix(), M_g = in.gyro_matrix();
   auto mat3 = [&](const Eigen::Matrix3d& A) {
     e << YAML::Flow << YAML::BeginSeq;
     for (int i = 0; i < 3; ++i) {
@@ -192,11 +204,18 @@ void emit_imu_intrinsics(doc::Builder& e, const CalibrationResult& r) {
   e << YAML::Key << "accel_matrix" << YAML::Value << YAML::Comment("accel_measured = accel_matrix * accel_true + bias");
   mat3(M);
   e << YAML::Key << "accel_matrix_sigma" << YAML::Value;
-  if (in.accel_scale_correction_sigma) {
-    // sigma(1 / t) = sigma(t) / t^2; 0 on the axes held at identity.
-    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-    for (int k = 0; k < 3; ++k) S(k, k) = (*in.accel_scale_correction_sigma)(k) / (t(k) * t(k));
-    mat3(S);
+  const bool any_m =
+      in.accel_misalignment_estimated[0] || in.accel_misalignment_estimated[1] || in.accel_misalignment_estimated[2];
+  if (in.accel_scale_correction_sigma && (!any_m || in.accel_misalignment_sigma)) {
+    // 0 on the entries held at identity.
+    Eigen::Matrix3d S_T = Eigen::Matrix3d::Zero();
+    S_T.diagonal() = *in.accel_scale_correction_sigma;
+    if (in.accel_misalignment_sigma) {
+      S_T(1, 0) = (*in.accel_misalignment_sigma)(0);
+      S_T(2, 0) = (*in.accel_misalignment_sigma)(1);
+      S_T(2, 1) = (*in.accel_misalignment_sigma)(2);
+    }
+    mat3(inverse_matrix_sigma(M, S_T));
   } else {
     e << YAML::Null;
   }
@@ -205,9 +224,24 @@ void emit_imu_intrinsics(doc::Builder& e, const CalibrationResult& r) {
   const char* axes[] = {"x", "y", "z"};
   for (size_t k = 0; k < 3; ++k) e << (in.accel_scale_estimated[k] ? axes[k] : "held");
   e << YAML::EndSeq;
-  e << YAML::Key << "gyro_matrix" << YAML::Value << YAML::Comment("not estimated: identity");
-  mat3(Eigen::Matrix3d::Identity());
-  e << YAML::Key << "gyro_matrix_sigma" << YAML::Value << YAML::Null;
+  if (in.any_gyro()) {
+    e << YAML::Key << "gyro_matrix" << YAML::Value << YAML::Comment("gyro_measured = gyro_matrix * gyro_true + bias");
+    mat3(M_g);
+    e << YAML::Key << "gyro_matrix_sigma" << YAML::Value;
+    if (in.gyro_correction_sigma) mat3(inverse_matrix_sigma(M_g, *in.gyro_correction_sigma));
+    else e << YAML::Null;
+    e << YAML::Key << "gyro_entries_estimated" << YAML::Value
+      << YAML::Comment("row-major: the entry's name (row, column axes) or held") << YAML::Flow << YAML::BeginSeq;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        e << (in.gyro_matrix_estimated[static_cast<size_t>(3 * j + i)] ? std::string() + "xyz"[i] + "xyz"[j]
+                                                                       : std::string("held"));
+    e << YAML::EndSeq;
+  } else {
+    e << YAML::Key << "gyro_matrix" << YAML::Value << YAML::Comment("not estimated: identity");
+    mat3(Eigen::Matrix3d::Identity());
+    e << YAML::Key << "gyro_matrix_sigma" << YAML::Value << YAML::Null;
+  }
   if (in.accel_bias_prior_sigma_mps2 > 0)
     e << YAML::Key << "accel_bias_prior_sigma_mps2" << YAML::Value << in.accel_bias_prior_sigma_mps2
       << YAML::Comment("b_a ~ N(0, sigma^2) per axis while the scale is estimated");

@@ -1,6 +1,7 @@
 // Exports of a calibration result in other tools' layouts (exports.hpp, docs/conventions.md).
 #include "camimu/report/exports.hpp"
 
+#include <Eigen/QR>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -110,24 +111,33 @@ std::string openvins_yaml(const CalibrationResult& r) {
 //   w_m = Tw R_IMUtoGYRO w + Tg a + b_g,   a_m = Ta R_IMUtoACC a + b_a,
 // measured from true, the loader takes Dw = Tw^-1, Da = Ta^-1. camimu's model is the same direction,
 // a_m = accel_matrix a + bias (calibration.yaml imu_intrinsics), with the IMU frame the sensors'
-// own axes: Ta = accel_matrix, Tw = gyro_matrix = I (camimu estimates no gyro intrinsics), both
-// rotations I, no g-sensitivity (Tg = 0). camimu estimates no random walks, so the noise entries
-// stay placeholders: merge the intrinsics into the file you already have.
+// own axes: Ta = accel_matrix (lower triangular, as OpenVINS's kalibr Ta), R_IMUtoACC = I, and the
+// gyro_matrix split as gyro_matrix = Tw R_IMUtoGYRO with Tw lower triangular (positive diagonal)
+// and R_IMUtoGYRO a rotation: the LQ decomposition, from the QR decomposition gyro_matrix^T = Q R
+// (Tw = R^T, R_IMUtoGYRO = Q^T, signs flipped so diag(R) > 0). No g-sensitivity (Tg = 0). camimu
+// estimates no random walks, so the noise entries stay placeholders: merge the intrinsics into the
+// file you already have.
 std::string openvins_imu_yaml(const CalibrationResult& r) {
-  const Eigen::Vector3d t = r.imu_intrinsics.accel_scale_correction;  // a_true = diag(t) a_m - c
   auto rows = [](const Eigen::Matrix3d& A) {
     std::string s;
-    for (int i = 0; i < 3; ++i)
-      s += "    - [" + num(A(i, 0)) + ", " + num(A(i, 1)) + ", " + num(A(i, 2)) + "]\n";
+    for (int i = 0; i < 3; ++i) s += "    - [" + num(A(i, 0)) + ", " + num(A(i, 1)) + ", " + num(A(i, 2)) + "]\n";
     return s;
   };
-  Eigen::Matrix3d Ta = Eigen::Matrix3d::Identity();
-  for (int k = 0; k < 3; ++k) Ta(k, k) = 1.0 / t(k);
+  const Eigen::Matrix3d Ta = r.imu_intrinsics.accel_matrix();
+  const Eigen::HouseholderQR<Eigen::Matrix3d> qr(r.imu_intrinsics.gyro_matrix().transpose());
+  Eigen::Matrix3d Q = qr.householderQ(), R = qr.matrixQR().triangularView<Eigen::Upper>();
+  for (int k = 0; k < 3; ++k)
+    if (R(k, k) < 0) {  // Q R = (Q S)(S R) with S = diag(+-1)
+      Q.col(k) *= -1;
+      R.row(k) *= -1;
+    }
+  const Eigen::Matrix3d Tw = R.transpose(), R_imu_to_gyro = Q.transpose();
   std::string s = "%YAML:1.0\n";
   s += header_line("OpenVINS kalibr_imu_chain.yaml (IMU intrinsics)");
   s += "# model kalibr: a_m = Ta R_IMUtoACC a + b_a, w_m = Tw R_IMUtoGYRO w + Tg a + b_g (measured from true);\n"
-       "# Ta is camimu's imu_intrinsics.accel_matrix (imu_intrinsics.model: " + r.imu_intrinsics.model +
-       "), Tw its gyro_matrix.\n"
+       "# Ta is camimu's imu_intrinsics.accel_matrix (imu_intrinsics.model: " +
+       r.imu_intrinsics.model +
+       "), Tw R_IMUtoGYRO its gyro_matrix.\n"
        "# Set calib_imu_intrinsics: false in estimator_config.yaml to keep them fixed.\n";
   s += "\nimu0:\n";
   s += "  T_i_b:\n    - [1.0, 0.0, 0.0, 0.0]\n    - [0.0, 1.0, 0.0, 0.0]\n    - [0.0, 0.0, 1.0, 0.0]\n"
@@ -142,8 +152,8 @@ std::string openvins_imu_yaml(const CalibrationResult& r) {
   s += "  time_offset: 0.0\n";
   s += "  update_rate: " + num(r.imu.rate_hz) + "\n";
   s += "  model: \"kalibr\"\n";
-  s += "  Tw:\n" + rows(Eigen::Matrix3d::Identity());
-  s += "  R_IMUtoGYRO:\n" + rows(Eigen::Matrix3d::Identity());
+  s += "  Tw:\n" + rows(Tw);
+  s += "  R_IMUtoGYRO:\n" + rows(R_imu_to_gyro);
   s += "  Ta:\n" + rows(Ta);
   s += "  R_IMUtoACC:\n" + rows(Eigen::Matrix3d::Identity());
   s += "  Tg:\n" + rows(Eigen::Matrix3d::Zero());

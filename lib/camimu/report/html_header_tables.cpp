@@ -66,7 +66,15 @@ void result_table(std::string& h, const CalibrationResult& r) {
   // diag(1 / t_a) with t_a step 2's correction; no gyro intrinsics (gyro_matrix = I).
   const auto& in = r.imu_intrinsics;
   const Eigen::Vector3d accel_diag = in.accel_scale_correction.cwiseInverse();
-  row(h, "imu_intrinsics", code("accel_matrix = diag(" + fmt3(accel_diag, "%.5f") + ")"),
+  const Eigen::Matrix3d Mg = in.gyro_matrix(), Ma = in.accel_matrix();
+  const Eigen::Vector3d accel_off(Ma(1, 0), Ma(2, 0), Ma(2, 1));
+  const std::string matrices =
+      "accel_matrix = diag(" + fmt3(accel_diag, "%.5f") + ")" +
+      (accel_off.isZero(0.0) ? std::string() : ", off-diagonal (yx, zx, zy) " + fmt3(accel_off, "%.5f")) +
+      (in.any_gyro() ? "; gyro_matrix rows " + fmt3(Mg.row(0).transpose(), "%.5f") + " " +
+                           fmt3(Mg.row(1).transpose(), "%.5f") + " " + fmt3(Mg.row(2).transpose(), "%.5f")
+                     : std::string());
+  row(h, "imu_intrinsics", code(matrices),
       "model " + esc(in.model) + " (asked: " + esc(in.mode) + "); accel_measured = accel_matrix * accel_true + bias" +
           (in.note.empty() ? std::string() : "; " + esc(in.note)));
   h += "</table></section>\n";
