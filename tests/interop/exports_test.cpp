@@ -435,6 +435,40 @@ TEST(InteropExports, OpenVinsImuIntrinsics) {
   EXPECT_NE(text.find("# accelerometer_random_walk:"), std::string::npos);
 }
 
+// Scale-misalignment (docs/math.md 3a): the lower-triangular accel_matrix is OpenVINS's Ta as it
+// is; the full gyro_matrix is split as Tw R_IMUtoGYRO with Tw lower triangular (positive
+// diagonal) and R_IMUtoGYRO a rotation. Read back through OpenVINS's w = R_IMUtoGYRO^T Tw^-1
+// (w_m - b_g) (Dw = Tw^-1) it gives camimu's T_g (w_m - b_g), and a = Ta^-1 (a_m - b_a) its
+// T_a a_m - c (c = T_a b_a), to rounding.
+TEST(InteropExports, OpenVinsScaleMisalignment) {
+  CalibrationResult r = make_result();
+  r.imu_intrinsics.model = "scale-misalignment";
+  r.imu_intrinsics.accel_scale_correction = Eigen::Vector3d(1.02, 0.985, 1.03);
+  r.imu_intrinsics.accel_misalignment = Eigen::Vector3d(0.004, -0.006, 0.005);
+  r.imu_intrinsics.gyro_matrix_estimated.fill(true);
+  r.imu_intrinsics.gyro_correction << 0.99, 0.004, -0.003, -0.005, 1.015, 0.006, 0.007, -0.004, 1.02;
+  const YAML::Node imu0 = load_opencv_yaml(export_file(r, "openvins", "kalibr_imu_chain.yaml"))["imu0"];
+  Eigen::Matrix3d Ta, Tw, R_acc, R_gyro;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      Ta(i, j) = imu0["Ta"][i][j].as<double>();
+      Tw(i, j) = imu0["Tw"][i][j].as<double>();
+      R_acc(i, j) = imu0["R_IMUtoACC"][i][j].as<double>();
+      R_gyro(i, j) = imu0["R_IMUtoGYRO"][i][j].as<double>();
+    }
+  for (const Eigen::Matrix3d* L : {&Ta, &Tw}) {
+    EXPECT_EQ(L->triangularView<Eigen::StrictlyUpper>().toDenseMatrix().norm(), 0.0);
+    EXPECT_GT(L->diagonal().minCoeff(), 0.0);
+  }
+  EXPECT_LT((R_gyro * R_gyro.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_GT(R_gyro.determinant(), 0.0);
+  EXPECT_EQ(R_acc, Eigen::Matrix3d::Identity());
+  const Eigen::Vector3d b(0.01, -0.02, 0.03), a_m(0.3, -9.2, 1.7), w_m(0.1, 0.2, -0.3), bg(0.002, -0.001, 0.003);
+  const Eigen::Matrix3d T_a = r.imu_intrinsics.accel_correction(), T_g = r.imu_intrinsics.gyro_correction;
+  EXPECT_LT((R_gyro.transpose() * Tw.inverse() * (w_m - bg) - T_g * (w_m - bg)).norm(), 1e-9);
+  EXPECT_LT((Ta.inverse() * (a_m - b) - T_a * (a_m - b)).norm(), 1e-9);
+}
+
 TEST(InteropExports, VinsFusion) {
   const std::string ref = fixture("vins_fusion_euroc_mono_imu_config.yaml");
   expect_fixture_reads_as_euroc(read_vins_fusion(ref));

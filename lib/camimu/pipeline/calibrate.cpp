@@ -719,16 +719,23 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   // (analysis/gyro_only_check.hpp).
   // With the gyro matrix estimated, step 1 (which reads the rates as measured) sees the camera in
   // the gyro's own axes: for gyro_matrix = Q P (polar: Q a rotation, P symmetric) its rotation
-  // converges to Q R_imu_cam (P's scale errors leave the best-fitting rotation unbiased), so the
-  // final rotation is compared in that frame.
+  // is near Q R_imu_cam, so the statistics are computed in that frame and written out. They do not
+  // judge the run: step 1's rotation is then no independent estimate of the same quantity (the
+  // gyro's scale errors P also move its fit, by more than its sigma on precise ground truth:
+  // EuRoC V2_01 0.06 deg, chi2 82), and step 2's own fit (calib/step2_fit.hpp) still judges the rows.
   Step1State final_in_gyro_axes = final1;
-  if (r.imu_intrinsics.any_gyro()) {
+  const bool gyro_matrix_estimated = r.imu_intrinsics.any_gyro();
+  if (gyro_matrix_estimated) {
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r.imu_intrinsics.gyro_matrix(),
                                                 Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Eigen::Matrix3d Q = svd.matrixU() * svd.matrixV().transpose();
     final_in_gyro_axes.q_imu_cam = Eigen::Quaterniond(Q * final1.q_imu_cam.toRotationMatrix());
   }
-  const bool inconsistent = s2 && !check_against_gyro_only(s1, final_in_gyro_axes, config.observability, r.gyro_only);
+  const bool inconsistent = s2 && !check_against_gyro_only(s1, final_in_gyro_axes, config.observability, r.gyro_only) &&
+                            !gyro_matrix_estimated;
+  if (gyro_matrix_estimated && !r.gyro_only.consistent)
+    log::info("gyro-only check not judged: the gyro matrix is estimated (chi2 " + fmt(r.gyro_only.rotation_chi2) +
+              " in the gyro's axes)");
   if (implausible) {
     r.status = Status::failed;
     // With positions, the readings the rotations cannot separate are told apart by step-2 fits
@@ -821,13 +828,18 @@ void add_scale_advice(const ImuSeries& imu, const Trajectory& trajectory, const 
 }
 
 // The accelerometer bias in the measurement model's convention. Step 2 estimates
-// a_true = diag(t_a) a_meas - c (calib/translation_residual.hpp); with measured = M true + b_a,
-// M = diag(1 / t_a) and b_a = c / t_a (the same numbers when t_a = 1), sigmas alike.
+// a_true = T_a a_meas - c (calib/translation_residual.hpp, T_a = diag(t_a) plus the lower
+// off-diagonal entries); with measured = M true + b_a, M = T_a^-1 and b_a = T_a^-1 c (the same
+// numbers when T_a = I), sigmas per axis from T_a^-1 diag(sigma_c^2) T_a^-T.
 void accel_bias_in_measurement_model(CalibrationResult& r) {
-  const Eigen::Vector3d& t = r.imu_intrinsics.accel_scale_correction;
-  if (t == Eigen::Vector3d::Ones()) return;
-  if (r.accel_bias_mps2) r.accel_bias_mps2 = r.accel_bias_mps2->cwiseQuotient(t);
-  if (r.sigma.accel_bias_mps2) r.sigma.accel_bias_mps2 = r.sigma.accel_bias_mps2->cwiseQuotient(t.cwiseAbs());
+  const Eigen::Matrix3d T = r.imu_intrinsics.accel_correction();
+  if (T == Eigen::Matrix3d::Identity()) return;
+  const Eigen::Matrix3d M = T.inverse();
+  if (r.accel_bias_mps2) r.accel_bias_mps2 = Eigen::Vector3d(M * *r.accel_bias_mps2);
+  if (r.sigma.accel_bias_mps2) {
+    const Eigen::Vector3d s = *r.sigma.accel_bias_mps2;
+    r.sigma.accel_bias_mps2 = Eigen::Vector3d((M * s.cwiseAbs2().asDiagonal() * M.transpose()).diagonal().cwiseSqrt());
+  }
 }
 
 // Accelerometer-bias prior while the accelerometer scale is estimated (calib/step2_intrinsics.hpp),

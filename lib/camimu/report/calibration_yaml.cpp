@@ -26,14 +26,17 @@ constexpr const char* kConventions =
     "#   A clock drift adds clock_drift_ppm * 1e-6 * (t_cam - time_reference_s): time_offset_s holds at\n"
     "#   the camera stamp time_reference_s (the trajectory file's clock); clock_drift_ppm is 0 when held.\n"
     "#   scale: metric = scale * trajectory units. gravity_world_mps2: gravity in the trajectory's\n"
-    "#   world frame. Biases are in the IMU frame: gyro_true = gyro_measured - gyro_bias_radps.\n"
+    "#   world frame. Biases: gyro_true = gyro_measured - gyro_bias_radps with an identity gyro_matrix (below).\n"
     "#   sigma: 1-sigma from the solver's information matrix (rotation about the IMU-frame axes of\n"
     "#   the right perturbation R_imu_cam * Exp(d)), inflated by sqrt(variance_factor) when the\n"
     "#   residuals are larger than their assumed noise; null = not determined or not estimated.\n"
     "#   Residual statistics are norms per camera interval: before = at the initial guess.\n"
-    "#   imu_intrinsics: accel_measured = accel_matrix * accel_true + accel_bias_mps2 (gyro alike with\n"
-    "#   gyro_matrix); accel_matrix = diag(s), the per-axis scale (0.96 reads 4 % low), identity where\n"
-    "#   not estimated. camimu estimates the correction a_true = diag(1/s) (a_measured - accel_bias).\n";
+    "#   imu_intrinsics: accel_measured = accel_matrix * accel_true + accel_bias_mps2, gyro_measured =\n"
+    "#   gyro_matrix * gyro_true + gyro_bias_radps; identity where not estimated. accel_matrix is lower\n"
+    "#   triangular (its diagonal the per-axis scale, 0.96 reads 4 % low; the IMU frame is the\n"
+    "#   accelerometer's: x along its x axis, y in its x-y plane); gyro_matrix is full (scale, axis\n"
+    "#   misalignment and the gyro's rotation against that frame). camimu estimates the corrections\n"
+    "#   a_true = accel_matrix^-1 (a_measured - accel_bias), w_true = gyro_matrix^-1 (w_measured - gyro_bias).\n";
 
 // time_alignment.rejected_pose_t_s lists at most this many stamps (the count is complete).
 constexpr size_t kRejectedPoseStampsListed = 100;
