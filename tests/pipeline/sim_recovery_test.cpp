@@ -373,9 +373,9 @@ TEST(SimRecovery, AccelerometerReadingLowFreeScale) {
 // rotated against the accelerometer's), 60 s of the full preset, fixed scale, --imu-intrinsics
 // scale-misalignment: the targets, every matrix entry within 0.003 and R_imu_cam within
 // 0.05 deg, status ok (measured: entries within 0.0011, R 0.041 deg with sigmas 0.03-0.08 deg,
-// lever arm 0.2 mm). Without intrinsics the same data are refused (the rotation residuals are
-// 2.6x the noise and the gyro-only rotation disagrees), which the test asserts so that it fails if
-// the simulator stops applying the matrices.
+// lever arm 0.2 mm). With the default auto the same data are refused (the rotation residuals are
+// 2.6x the noise and step 2 misfits) with a diagnosis that names the intrinsics, which the test
+// asserts so that it also fails if the simulator stops applying the matrices.
 TEST(SimRecovery, ScaleMisalignmentOfBothSensorsIsRecovered) {
   sim::SimConfig s = full_preset(60.0);
   s.imu.accel_matrix << 1.02, 0, 0, 0.004, 0.985, 0, -0.006, 0.005, 1.03;
@@ -398,9 +398,15 @@ TEST(SimRecovery, ScaleMisalignmentOfBothSensorsIsRecovered) {
   ASSERT_TRUE(r.sigma.gyro_correction && r.sigma.accel_misalignment);
   EXPECT_GT(r.sigma.gyro_correction->minCoeff(), 0.0);  // every entry estimated, none held
 
-  c.imu_intrinsics = "none";
+  // The default (auto) refuses the same data and names the cause and the option that fits
+  // (pipeline/intrinsics_diagnosis.hpp).
+  c.imu_intrinsics = "auto";
   const CalibrationResult n = calibrate_data(d.imu, d.trajectory, c);
   EXPECT_NE(n.status, Status::ok);
+  bool named = n.acceptance.diagnosis.find("--imu-intrinsics scale-misalignment") != std::string::npos;
+  for (const std::string& w : n.warnings)
+    named = named || w.find("--imu-intrinsics scale-misalignment") != std::string::npos;
+  EXPECT_TRUE(named) << n.acceptance.diagnosis;
 }
 
 // A calibrated IMU (identity matrices) with the default auto intrinsics: step 2's decision

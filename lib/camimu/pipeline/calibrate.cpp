@@ -13,6 +13,7 @@
 
 #include "camimu/analysis/final_sigma_verdict.hpp"
 #include "camimu/analysis/gyro_only_check.hpp"
+#include "camimu/pipeline/intrinsics_diagnosis.hpp"
 #include "camimu/analysis/held_prior.hpp"
 #include "camimu/analysis/observability.hpp"
 #include "camimu/core/residual_stats.hpp"
@@ -708,6 +709,9 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
     if (column_map && config.diagnose_readings) return std::string();  // the check below decides first
     const std::string advice = config.diagnose_readings ? misfit_reading_advice(imu, trajectory, config) : "";
     if (!advice.empty() && advice.rfind("no other reading", 0) != 0) return advice;
+    // The IMU's intrinsics next (pipeline/intrinsics_diagnosis.hpp): a second solve, on a refusal only.
+    const std::string intrinsics = intrinsics_cause(imu, trajectory, config, r);
+    if (!intrinsics.empty()) return (advice.empty() ? std::string() : advice + "; ") + intrinsics;
     return (advice.empty() ? std::string() : advice + ", and no drift is measured: ") +
            "the positions' velocity changes are not the accelerometer's. If the positions are right, give the "
            "accelerometer's noise density (imu.accel_noise_density_mps2_sqrthz, --accel-noise-density; this one "
@@ -776,11 +780,15 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
     r.warnings.push_back(misfit_text() + r.acceptance.diagnosis);
   } else if (inconsistent) {
     r.status = Status::failed;
+    // The IMU's intrinsics first (pipeline/intrinsics_diagnosis.hpp): a second solve, on a refusal only.
+    const std::string intrinsics = intrinsics_cause(imu, trajectory, config, r);
+    if (!intrinsics.empty()) r.acceptance.diagnosis = intrinsics;
     r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +
                          " deg from the gyro-only estimate (chi2 " + fmt(r.gyro_only.rotation_chi2) +
                          " over 3 dof, limit " + fmt(kGyroOnlyMaxRotationChi2) + ") and the time offset from " +
                          fmt(s1.state.time_offset_s) + " to " + fmt(final1.time_offset_s) + " s (" +
-                         fmt(r.gyro_only.time_offset_z) + " sigma): " + inconsistency_cause(r, config));
+                         fmt(r.gyro_only.time_offset_z) +
+                         " sigma): " + (intrinsics.empty() ? inconsistency_cause(r, config) : intrinsics));
   } else if (!r.solver.converged) {
     r.status = Status::failed;
     r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");
