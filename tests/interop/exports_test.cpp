@@ -400,6 +400,14 @@ TEST(InteropExports, OpenVins) {
             1e-9);
 }
 
+// A 3 x 3 matrix written as three rows of three numbers.
+Eigen::Matrix3d matrix3(const YAML::Node& rows) {
+  Eigen::Matrix3d A;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) A(i, j) = rows[i][j].as<double>();
+  return A;
+}
+
 // OpenVINS's IMU intrinsics ("kalibr" model): the loader takes Da = Ta^-1 and corrects
 // a = R_IMUtoACC^T Da (a_m - b_a); read back that way, a measured specific force gives the true one
 // of camimu's model a_true = diag(t_a) a_m - c (c = t_a b), to the file's round-trip digits.
@@ -414,15 +422,8 @@ TEST(InteropExports, OpenVinsImuIntrinsics) {
   const YAML::Node imu0 = load_opencv_yaml(text)["imu0"];
   EXPECT_EQ(imu0["model"].as<std::string>(), "kalibr");
   EXPECT_DOUBLE_EQ(imu0["update_rate"].as<double>(), 200.0);
-  Eigen::Matrix3d Ta, Tw, R_acc, R_gyro, Tg;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      Ta(i, j) = imu0["Ta"][i][j].as<double>();
-      Tw(i, j) = imu0["Tw"][i][j].as<double>();
-      R_acc(i, j) = imu0["R_IMUtoACC"][i][j].as<double>();
-      R_gyro(i, j) = imu0["R_IMUtoGYRO"][i][j].as<double>();
-      Tg(i, j) = imu0["Tg"][i][j].as<double>();
-    }
+  const Eigen::Matrix3d Ta = matrix3(imu0["Ta"]), Tw = matrix3(imu0["Tw"]), R_acc = matrix3(imu0["R_IMUtoACC"]),
+                        R_gyro = matrix3(imu0["R_IMUtoGYRO"]), Tg = matrix3(imu0["Tg"]);
   const Eigen::Vector3d b = r.accel_bias_mps2.value(), a_m(0.3, -9.2, 1.7), w_m(0.1, 0.2, -0.3);
   const Eigen::Vector3d a_openvins = R_acc.transpose() * Ta.inverse() * (a_m - b);
   const Eigen::Vector3d t = r.imu_intrinsics.accel_scale_correction;
@@ -448,14 +449,8 @@ TEST(InteropExports, OpenVinsScaleMisalignment) {
   r.imu_intrinsics.gyro_matrix_estimated.fill(true);
   r.imu_intrinsics.gyro_correction << 0.99, 0.004, -0.003, -0.005, 1.015, 0.006, 0.007, -0.004, 1.02;
   const YAML::Node imu0 = load_opencv_yaml(export_file(r, "openvins", "kalibr_imu_chain.yaml"))["imu0"];
-  Eigen::Matrix3d Ta, Tw, R_acc, R_gyro;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      Ta(i, j) = imu0["Ta"][i][j].as<double>();
-      Tw(i, j) = imu0["Tw"][i][j].as<double>();
-      R_acc(i, j) = imu0["R_IMUtoACC"][i][j].as<double>();
-      R_gyro(i, j) = imu0["R_IMUtoGYRO"][i][j].as<double>();
-    }
+  const Eigen::Matrix3d Ta = matrix3(imu0["Ta"]), Tw = matrix3(imu0["Tw"]), R_acc = matrix3(imu0["R_IMUtoACC"]),
+                        R_gyro = matrix3(imu0["R_IMUtoGYRO"]);
   for (const Eigen::Matrix3d* L : {&Ta, &Tw}) {
     EXPECT_EQ(L->triangularView<Eigen::StrictlyUpper>().toDenseMatrix().norm(), 0.0);
     EXPECT_GT(L->diagonal().minCoeff(), 0.0);
