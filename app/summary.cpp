@@ -10,7 +10,7 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
                    const std::vector<std::string>& files) {
   const Eigen::Matrix4d T = T_imu_cam_matrix(r);
   const Eigen::Quaterniond q = r.q_imu_cam.normalized();
-  std::fprintf(out, "camimu calibrate: status %s (%s)\n", status_name(r.status), r.estimate.c_str());
+  std::fprintf(out, "camimu calibrate: status %s (%s)\n", status_name(r.status), estimate_name(r.estimate));
   // The result is named for what the poses are of (trajectory.frame): T_imu_cam, T_imu_body, ...
   const std::string f = result_frame(r);
   const char* fr = f.c_str();
@@ -36,7 +36,8 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
   if (r.accel_bias_mps2)
     std::fprintf(out, "  accel_bias_mps2: [%.4f %.4f %.4f]  sigma: %s\n", r.accel_bias_mps2->x(),
                  r.accel_bias_mps2->y(), r.accel_bias_mps2->z(), sig3(r.sigma.accel_bias_mps2, 1).c_str());
-  if (r.scale_mode == "free") std::fprintf(out, "  scale: %.5f  sigma: %s\n", r.scale, sig1(r.sigma.scale).c_str());
+  if (r.scale_mode == ScaleMode::free)
+    std::fprintf(out, "  scale: %.5f  sigma: %s\n", r.scale, sig1(r.sigma.scale).c_str());
   std::fprintf(out, "  rotation residual rms [deg]: %.4f before -> %.4f after (%zu intervals, %zu outliers)\n",
                r.rotation_residuals.before.rms, r.rotation_residuals.after.rms, r.rotation_residuals.after.count,
                r.rotation_residuals.outliers);

@@ -625,7 +625,7 @@ TEST(InteropExports, ClockOffsetIsIncludedAndNoted) {
 TEST(InteropExports, RotationOnlyWritesZeroTranslationWithANote) {
   CalibrationResult r = make_result();
   r.p_imu_cam_m.reset();
-  r.estimate = "rotation-only";
+  r.estimate = Estimate::rotation_only;
   for (const std::string f : {"openvins", "vins-fusion", "orbslam3"}) {
     const std::string text = export_files(r, f).at(0).second;
     EXPECT_NE(text.find("Translation was not estimated"), std::string::npos) << f;

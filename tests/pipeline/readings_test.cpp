@@ -6,8 +6,9 @@
 // TUM-VI and phone recordings when ../shared is present.
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -248,6 +249,33 @@ void check_imu_variants(const CalibrateConfig& base, const ImuSeries& imu, const
     }
     check_table_order(rep);
   }
+}
+
+// The bundled sample's positions written in millimetres and read as metres (scale fixed): the
+// unit finding is a field of the report, so calibrate's refusal does not depend on how the note
+// is worded (the note says the same after "scale: ").
+TEST(Readings, MillimetrePositionsGiveTheScaleAdvice) {
+  const Quiet quiet;
+  const CalibrateConfig base = load_calibrate_config(test::source_dir() + "/data/calibrate.yaml");
+  const ImuSeries imu = read_imu_csv(base.imu_path, base.imu_format);
+  const Trajectory given = read_trajectory(base.trajectory_path, base.trajectory_format);
+  const std::string path = test::make_temp_dir("readings_mm") + "/mm.tum";
+  std::ofstream(path) << tum_variant(given.poses, 1e9, [](const StampedPose& p) {
+    std::array<double, 7> v = as_tum(p);
+    for (int i = 0; i < 3; ++i) v[i] *= 1000.0;
+    return v;
+  });
+  CalibrateConfig c = base;
+  c.trajectory_path = path;
+  set_trajectory_format("tum", c);
+  c.trajectory_format = TrajectoryFormat{};
+  const Trajectory traj = read_trajectory(path, c.trajectory_format);
+  const ReadingReport rep = rank_readings(imu, traj, c, true);
+  EXPECT_NE(rep.scale_advice.find("positions not in metres (millimetres?)"), std::string::npos) << describe(rep);
+  EXPECT_NE(rep.scale_advice.find("--scale free"), std::string::npos) << rep.scale_advice;
+  EXPECT_NE(std::find(rep.notes.begin(), rep.notes.end(), "scale: " + rep.scale_advice), rep.notes.end());
+  EXPECT_EQ(scale_unit_advice(imu, traj, c), rep.scale_advice);
+  EXPECT_FALSE(rep.configured_is_best);
 }
 
 // On the bundled sample (EuRoC V1_01's IMU with OpenVINS poses).

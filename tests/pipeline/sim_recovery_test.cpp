@@ -308,7 +308,7 @@ void check_free_scale(double position_noise_m) {
       report("free scale 2.7, rotated world, pose noise " + std::to_string(position_noise_m * 1e3) + " mm", r, d.truth);
   if (r.sigma.scale) std::cout << "  scale sigma " << *r.sigma.scale << std::endl;
   EXPECT_EQ(r.status, Status::ok);
-  EXPECT_EQ(r.scale_mode, "free");
+  EXPECT_EQ(r.scale_mode, ScaleMode::free);
   EXPECT_NEAR(r.scale, 2.7, 0.004 * 2.7);
   ASSERT_TRUE(r.p_imu_cam_m.has_value());
   EXPECT_LE(e.trans_m, 3e-3);
@@ -400,7 +400,7 @@ TEST(SimRecovery, RotationOnlyLeavesTranslationAbsent) {
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
   const Errors e = report("rotation-only", r, d.truth);
   EXPECT_EQ(r.status, Status::ok);
-  EXPECT_EQ(r.estimate, "rotation-only");
+  EXPECT_EQ(r.estimate, Estimate::rotation_only);
   EXPECT_FALSE(r.p_imu_cam_m.has_value());
   EXPECT_FALSE(r.accel_bias_mps2.has_value());
   EXPECT_FALSE(r.gravity_world_mps2.has_value());

@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 CalibrationResult sample_result() {
   CalibrationResult r;
   r.status = Status::ok;
-  r.estimate = "full";
+  r.estimate = Estimate::full;
   r.q_imu_cam = lie::exp_q(Eigen::Vector3d(0.3, -1.2, 2.0));
   r.p_imu_cam_m = Eigen::Vector3d(-0.0216, -0.0647, 0.0098);
   r.time_offset_s = -0.00123456789;
@@ -176,7 +176,7 @@ TEST(Writers, CalibrationYamlStartsWithConventionComments) {
 
 TEST(Writers, RotationOnlyWritesNulls) {
   CalibrationResult r = sample_result();
-  r.estimate = "rotation-only";
+  r.estimate = Estimate::rotation_only;
   r.p_imu_cam_m.reset();
   r.accel_bias_mps2.reset();
   r.gravity_world_mps2.reset();

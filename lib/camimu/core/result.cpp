@@ -13,6 +13,10 @@ const char* status_name(Status s) {
   return "unknown";
 }
 
+const char* estimate_name(Estimate e) { return e == Estimate::full ? "full" : "rotation-only"; }
+
+const char* scale_mode_name(ScaleMode m) { return m == ScaleMode::free ? "free" : "fixed"; }
+
 std::string OptionValue::to_string() const {
   if (kind == Kind::flag) return flag ? "true" : "false";
   if (kind == Kind::text) return text;

@@ -230,10 +230,17 @@ struct RotationAgreement {
 enum class Status { ok, degenerate, failed };
 const char* status_name(Status s);  // as written out: "ok" | "degenerate" | "failed"
 
+// What was solved (estimate:, --estimate) and whether the trajectory's scale was (scale:,
+// --scale); the config holds them as CalibrateConfig::estimate_full and SolverOptions::free_scale.
+enum class Estimate { full, rotation_only };
+const char* estimate_name(Estimate e);  // as written out: "full" | "rotation-only"
+enum class ScaleMode { fixed, free };
+const char* scale_mode_name(ScaleMode m);  // as written out: "fixed" | "free"
+
 struct CalibrationResult {
   Status status = Status::failed;
-  std::string estimate = "full";  // full | rotation-only
-  std::string scale_mode = "fixed";
+  Estimate estimate = Estimate::full;
+  ScaleMode scale_mode = ScaleMode::fixed;
 
   Eigen::Quaterniond q_imu_cam = Eigen::Quaterniond::Identity();
   std::optional<Eigen::Vector3d> p_imu_cam_m;

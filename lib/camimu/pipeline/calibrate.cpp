@@ -204,8 +204,8 @@ struct Pass {
 // Input summaries, their readers' warnings and the echo of the options.
 void describe_inputs(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
                      CalibrationResult& r) {
-  r.estimate = config.estimate_full ? "full" : "rotation-only";
-  r.scale_mode = config.solver.free_scale ? "free" : "fixed";
+  r.estimate = config.estimate_full ? Estimate::full : Estimate::rotation_only;
+  r.scale_mode = config.solver.free_scale ? ScaleMode::free : ScaleMode::fixed;
   r.imu = summarise(imu.samples, imu.path, config.gyro_path.empty() ? config.imu_format_name : "split");
   r.imu.streams = imu.streams;
   r.imu.topic = imu.source;
@@ -507,7 +507,15 @@ Pass run_pass(const ImuSeries& imu, const Trajectory& trajectory, const Calibrat
   return p;
 }
 
-std::string misfit_reading_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config);
+// The readings diagnosis for a step-2 misfit: the position meanings fitted, and with fixed scale
+// the unit (pipeline/readings.hpp). found: a reading other than the configured one fits (or the
+// unit is wrong), so the text is the cause; otherwise the text says none does.
+struct MisfitReadingAdvice {
+  std::string text;
+  bool found = false;
+};
+MisfitReadingAdvice misfit_reading_advice(const ImuSeries& imu, const Trajectory& trajectory,
+                                          const CalibrateConfig& config);
 
 // run_pass, except that a negative free scale at step 2's linear start (NegativeScaleError) asks
 // the readings diagnosis which reading of the positions fits (the translation of T_cam_world read
@@ -517,8 +525,8 @@ Pass run_pass_or_name_the_reading(const ImuSeries& imu, const Trajectory& trajec
     return run_pass(imu, trajectory, config);
   } catch (const NegativeScaleError& e) {
     if (!config.diagnose_readings) throw;
-    throw NegativeScaleError(std::string(e.what()) +
-                             "; unless the positions are misread: " + misfit_reading_advice(imu, trajectory, config));
+    throw NegativeScaleError(std::string(e.what()) + "; unless the positions are misread: " +
+                             misfit_reading_advice(imu, trajectory, config).text);
   }
 }
 
@@ -639,14 +647,15 @@ std::string inconsistency_cause(const CalibrationResult& r, const CalibrateConfi
          "rotation (gyro_only in calibration.yaml) with --fix-rotation and a longer solver.step2_interval_s";
 }
 
-// The readings diagnosis for a step-2 misfit: the position meanings fitted, and with fixed scale
-// the unit (pipeline/readings.hpp).
-std::string misfit_reading_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
+MisfitReadingAdvice misfit_reading_advice(const ImuSeries& imu, const Trajectory& trajectory,
+                                          const CalibrateConfig& config) {
   const ReadingReport report = rank_readings(imu, trajectory, config, true);
   std::string advice = reading_advice(report);
-  for (const std::string& note : report.notes)  // the unit, as add_scale_advice words it
-    if (note.rfind("scale: ", 0) == 0) advice += (advice.empty() ? "" : "; ") + note.substr(7);
-  return advice.empty() ? "no other reading of the files fits better" : advice;
+  if (!report.scale_advice.empty()) advice += (advice.empty() ? "" : "; ") + report.scale_advice;
+  // reading_advice's own "none fits" sentence when no reading's rotations agree
+  const bool none_agrees = report.ranked.empty() || !report.ranked.front().rotation_agrees;
+  if (advice.empty()) return {"no other reading of the files fits better", false};
+  return {advice, !none_agrees};
 }
 
 // The verdict: gyro and camera agreement, bias plausibility, self-consistency, convergence, and
@@ -694,9 +703,10 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
     const std::string drift = drift_cause(r, config);
     if (!drift.empty()) return drift;
     if (column_map && config.diagnose_readings) return std::string();  // the check below decides first
-    const std::string advice = config.diagnose_readings ? misfit_reading_advice(imu, trajectory, config) : "";
-    if (!advice.empty() && advice.rfind("no other reading", 0) != 0) return advice;
-    return (advice.empty() ? std::string() : advice + ", and no drift is measured: ") +
+    const MisfitReadingAdvice advice =
+        config.diagnose_readings ? misfit_reading_advice(imu, trajectory, config) : MisfitReadingAdvice{};
+    if (advice.found) return advice.text;
+    return (advice.text.empty() ? std::string() : advice.text + ", and no drift is measured: ") +
            "the positions' velocity changes are not the accelerometer's. If the positions are right, give the "
            "accelerometer's noise density (imu.accel_noise_density_mps2_sqrthz, --accel-noise-density; this one "
            "was " +
@@ -771,7 +781,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                            "): the column map misreads the poses. Set " + lines +
                            "; `camimu inspect` ranks every reading");
     } else if (misfit) {  // no equivalent reading fits better: the whole ranking names what does
-      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, config);
+      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, config).text;
       r.warnings.push_back("step 2's misfit: " + r.acceptance.diagnosis);
     }
   }

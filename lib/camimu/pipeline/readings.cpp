@@ -559,9 +559,10 @@ void scale_units(ReadingReport& report) {
   const double s = *best.scale;
   if (s > 1 / 1.2 && s < 1.2) return;
   const std::string what = "positions not in metres" + position_unit_guess(s);
-  report.notes.push_back("scale: the positions fit the accelerometer with scale " + fmt("%.4g", s) +
-                         " (metric = scale x trajectory units): " + what +
-                         "; give scale: free (--scale free), or convert the positions to metres");
+  report.scale_advice = "the positions fit the accelerometer with scale " + fmt("%.4g", s) +
+                        " (metric = scale x trajectory units): " + what +
+                        "; give scale: free (--scale free), or convert the positions to metres";
+  report.notes.push_back("scale: " + report.scale_advice);
   best.what += (best.what.empty() ? "" : "; ") + what + ", scale " + fmt("%.4g", s);
   best.config_lines.push_back("scale: free");
   best.flags.push_back("--scale free");
@@ -670,8 +671,7 @@ std::string scale_unit_advice(const ImuSeries& imu, const Trajectory& trajectory
   rep.ranked.emplace_back();
   position_fit(imu.samples, trajectory.poses, config, rep.ranked.front());
   scale_units(rep);
-  if (rep.notes.empty()) return "";
-  return rep.notes.front().substr(std::string("scale: ").size());
+  return rep.scale_advice;
 }
 
 std::string reading_advice(const ReadingReport& report) {

@@ -47,6 +47,9 @@ struct Reading {
 struct ReadingReport {
   std::vector<Reading> ranked;     // best first
   std::vector<std::string> notes;  // evidence outside the ranking (accelerometer units)
+  // With the scale fixed, when the positions fit only at a scale far from 1: the finding and the fix
+  // (notes holds it too, as "scale: " + scale_advice); "" otherwise.
+  std::string scale_advice;
   bool configured_is_best = true;  // false: another reading fits clearly better
 };
 

@@ -168,7 +168,7 @@ void emit_estimate(doc::Builder& e, const CalibrationResult& r) {
   e << YAML::Key << "gravity_world_mps2" << YAML::Value;
   opt_vec(e, r.gravity_world_mps2);
   e << YAML::Key << "scale" << YAML::Value << r.scale;
-  e << YAML::Key << "scale_mode" << YAML::Value << r.scale_mode;
+  e << YAML::Key << "scale_mode" << YAML::Value << scale_mode_name(r.scale_mode);
 }
 
 // IMU intrinsics (result.hpp ImuIntrinsics): the matrices of measured = M true + bias, with sigmas.
@@ -597,7 +597,7 @@ doc::Node calibration_document(const CalibrationResult& r) {
   e << YAML::BeginMap;
   e << YAML::Key << "camimu_version" << YAML::Value << kVersion;
   e << YAML::Key << "status" << YAML::Value << status_name(r.status);
-  e << YAML::Key << "estimate" << YAML::Value << r.estimate;
+  e << YAML::Key << "estimate" << YAML::Value << estimate_name(r.estimate);
   emit_estimate(e, r);
   emit_imu_intrinsics(e, r);
   emit_sigma(e, r);

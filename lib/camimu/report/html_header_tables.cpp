@@ -36,7 +36,7 @@ void result_table(std::string& h, const CalibrationResult& r) {
   const std::string cls = r.status == Status::ok ? "ok" : r.status == Status::degenerate ? "weak" : "bad";
   h += "<section><h2>Result</h2><table class=\"kv\">\n";
   row(h, "status", "<span class=\"badge " + cls + "\">" + esc(status_name(r.status)) + "</span>",
-      "estimate " + r.estimate + ", scale " + r.scale_mode);
+      "estimate " + std::string(estimate_name(r.estimate)) + ", scale " + scale_mode_name(r.scale_mode));
   // Named for what the poses are of (trajectory.frame): T_imu_cam, T_imu_body or T_imu_marker; the
   // output files keep the key T_imu_cam (calibration_yaml.hpp frame_note).
   const std::string f = result_frame(r);
@@ -61,7 +61,8 @@ void result_table(std::string& h, const CalibrationResult& r) {
   if (r.gravity_norm_linear_init_mps2)
     row(h, "gravity_norm_linear_init_mps2", code(fmt(*r.gravity_norm_linear_init_mps2)),
         "data check from the linear init");
-  row(h, "scale", code(fmt(r.scale, "%.9g")), "metric = scale * trajectory units (" + r.scale_mode + ")");
+  row(h, "scale", code(fmt(r.scale, "%.9g")),
+      "metric = scale * trajectory units (" + std::string(scale_mode_name(r.scale_mode)) + ")");
   // calibration.yaml imu_intrinsics: accel_measured = accel_matrix * accel_true + bias, accel_matrix =
   // diag(1 / t_a) with t_a step 2's correction; no gyro intrinsics (gyro_matrix = I).
   const auto& in = r.imu_intrinsics;
