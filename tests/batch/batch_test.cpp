@@ -10,6 +10,7 @@
 
 #include "camimu/core/errors.hpp"
 #include "camimu/pipeline/batch.hpp"
+#include "camimu/pipeline/batch_job_record.hpp"
 #include "support/paths.hpp"
 
 namespace fs = std::filesystem;
@@ -125,6 +126,24 @@ TEST(BatchManifest, FingerprintIsCanonicalAndIncludesCommandLineGates) {
   EXPECT_NE(f1, gm.jobs[0].fingerprint);
   ASSERT_TRUE(gm.jobs[0].config.gates.max_sigma_rotation_deg);
   EXPECT_DOUBLE_EQ(*gm.jobs[0].config.gates.max_sigma_rotation_deg, 0.5);
+}
+
+// job.yaml through the one document writer: a job named 2024 and a message "null" are strings
+// (quoted, as yaml.safe_load would read them otherwise), the options stay as written (5, huber).
+TEST(BatchJobRecord, NumericLookingTextIsQuotedAndOptionsStayAsWritten) {
+  const std::string m =
+      "jobs:\n  - {name: '2024', imu: i.csv, trajectory: t.tum, solver: {loss: huber, max_iterations: 5}}\n";
+  const BatchJob job = parse_batch_manifest(m, "m", "/x").jobs.at(0);
+  BatchJobOutcome o;
+  o.name = job.name;
+  o.message = "null";
+  const std::string text = batch_job_record_yaml(job, o);
+  EXPECT_NE(text.find("\nname: \"2024\"\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("  message: \"null\"\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("    max_iterations: 5\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("    loss: huber\n"), std::string::npos) << text;
+  EXPECT_EQ(text.rfind("# camimu batch job record", 0), 0u) << text;
+  EXPECT_EQ(YAML::Load(text)["fingerprint"].as<std::string>(), job.fingerprint);
 }
 
 TEST(BatchManifest, CommandLineGatesOverrideManifestGates) {

@@ -16,8 +16,7 @@ std::string batch_job_dir(const std::string& output_dir, const std::string& name
 }
 
 std::string batch_job_record_yaml(const BatchJob& job, const BatchJobOutcome& o) {
-  YAML::Emitter e;
-  e.SetDoublePrecision(6);
+  doc::Builder e;
   e << YAML::Comment(
       "camimu batch job record, written after this job's results. --resume skips the job while this\n"
       "fingerprint (sha256 of the canonical options below) and the input sha256 in calibration.yaml match.");
@@ -37,7 +36,7 @@ std::string batch_job_record_yaml(const BatchJob& job, const BatchJobOutcome& o)
   e << YAML::Key << "options" << YAML::Value;
   emit_canonical_yaml(e, job.options);
   e << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
+  return doc::to_yaml(e.root(), 6) + "\n";
 }
 
 std::optional<BatchJobOutcome> resume_outcome(const BatchJob& job, const std::string& output_dir) {

@@ -67,11 +67,11 @@ YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
 
 }  // namespace
 
-void emit_canonical_yaml(YAML::Emitter& e, const YAML::Node& n) {
+void emit_canonical_yaml(doc::Builder& e, const YAML::Node& n) {
   if (!n || n.IsNull()) {
     e << YAML::Null;
   } else if (n.IsScalar()) {
-    e << n.Scalar();
+    e << doc::Plain{n.Scalar()};
   } else if (n.IsSequence()) {
     bool flat = true;
     for (const auto& c : n) flat = flat && (c.IsScalar() || c.IsNull());
@@ -92,9 +92,9 @@ void emit_canonical_yaml(YAML::Emitter& e, const YAML::Node& n) {
 }
 
 std::string canonical_yaml(const YAML::Node& node) {
-  YAML::Emitter e;
-  emit_canonical_yaml(e, node);
-  return std::string(e.c_str()) + "\n";
+  doc::Builder b;
+  emit_canonical_yaml(b, node);
+  return doc::to_yaml(b.root(), 6) + "\n";  // scalars are as written: the precision is unused
 }
 
 BatchManifest parse_batch_manifest(const std::string& text, const std::string& src, const std::string& base_dir,

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "camimu/pipeline/config.hpp"
+#include "camimu/report/document.hpp"
 
 namespace camimu {
 
@@ -49,9 +50,10 @@ BatchManifest load_batch_manifest(const std::string& path, const BatchGateOverri
 BatchManifest parse_batch_manifest(const std::string& text, const std::string& source, const std::string& base_dir,
                                    const BatchGateOverrides& gates = {});
 
-// Canonical text of a YAML node: maps with sorted keys, one fixed layout. Equal options -> equal text.
+// Canonical text of a YAML node: maps with sorted keys, one fixed layout, scalars as written
+// (doc::Plain). Equal options -> equal text.
 std::string canonical_yaml(const YAML::Node& node);
-// The same into an emitter (the job record embeds the options in this layout).
-void emit_canonical_yaml(YAML::Emitter& e, const YAML::Node& node);
+// The same into a document tree (the job record embeds the options in this layout).
+void emit_canonical_yaml(doc::Builder& e, const YAML::Node& node);
 
 }  // namespace camimu

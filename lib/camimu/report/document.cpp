@@ -1,9 +1,9 @@
 // The document tree and its YAML and JSON writers (document.hpp).
 #include "camimu/report/document.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <regex>
-#include <sstream>
 
 #include "camimu/core/errors.hpp"
 #include "camimu/report/json_string.hpp"
@@ -69,7 +69,8 @@ Builder& Builder::operator<<(YAML::EMITTER_MANIP m) {
 // A comment belongs where it stands: after a key, before a value, after the last node, or at
 // the opening of an empty map or sequence.
 Builder& Builder::operator<<(const YAML::_Comment& c) {
-  if (open_.empty()) throw InternalError("doc::Builder: a comment outside the document");
+  if (open_.empty() && !has_root_) return comment_next_ += c.content, *this;  // the header
+  if (open_.empty()) throw InternalError("doc::Builder: a comment after the document");
   Node& n = *open_.back();
   const bool in_map = n.kind == Node::Kind::map;
   if (in_map && phase_.back() == Phase::value_marker) n.key_comments.back() += c.content;
@@ -107,6 +108,13 @@ Builder& Builder::operator<<(const std::string& v) {
   return *this;
 }
 
+Builder& Builder::operator<<(const Plain& v) {
+  Node n;
+  n.kind = Node::Kind::text, n.text = v.text, n.plain = true;
+  add(std::move(n));
+  return *this;
+}
+
 const Node& Builder::root() const {
   if (!has_root_ || !open_.empty()) throw InternalError("doc::Builder: the document is not closed");
   return root_;
@@ -125,8 +133,8 @@ bool plain_scalar_is_not_a_string(const std::string& s) {
 
 namespace {
 
-void emit_string(YAML::Emitter& e, const std::string& s) {
-  if (plain_scalar_is_not_a_string(s)) e << YAML::DoubleQuoted;
+void emit_string(YAML::Emitter& e, const std::string& s, bool plain = false) {
+  if (!plain && plain_scalar_is_not_a_string(s)) e << YAML::DoubleQuoted;
   e << s;
 }
 
@@ -141,7 +149,7 @@ void emit(YAML::Emitter& e, const Node& n) {
       if (n.precision > 0) e << YAML::DoublePrecision(n.precision);
       e << n.real;
       break;
-    case Node::Kind::text: emit_string(e, n.text); break;
+    case Node::Kind::text: emit_string(e, n.text, n.plain); break;
     case Node::Kind::sequence:
       if (n.flow) e << YAML::Flow;
       e << YAML::BeginSeq;
@@ -166,52 +174,56 @@ void emit(YAML::Emitter& e, const Node& n) {
   if (!n.comment_after.empty()) e << YAML::Comment(n.comment_after);
 }
 
-// The emitter's spelling of a finite double (std::ostream at `precision` digits).
-std::string real_text(double v, int precision) {
-  std::ostringstream o;
-  o.precision(precision);
-  o << v;
-  return o.str();
+// The emitter's spelling of a finite double: std::ostream at `precision` digits, which is
+// "%.*g"; std::to_chars prints the same without the stream's cost (report.html's data hold
+// ~10^5 numbers).
+void append_real(std::string& out, double v, int precision) {
+  char buf[40];
+  const std::to_chars_result res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision);
+  out.append(buf, res.ptr);
 }
 
 bool is_scalar(const Node& n) { return n.kind != Node::Kind::sequence && n.kind != Node::Kind::map; }
 
-void json(std::string& out, const Node& n, int indent, int precision) {
-  const std::string pad(static_cast<size_t>(indent + 2), ' ');
-  const std::string close_pad(static_cast<size_t>(indent), ' ');
+// Layout lines pads with spaces and breaks lines; layout script writes neither.
+void json(std::string& out, const Node& n, int indent, int precision, JsonLayout layout) {
+  const bool lines = layout == JsonLayout::lines;
   switch (n.kind) {
     case Node::Kind::null: out += "null"; return;
     case Node::Kind::flag: out += n.flag ? "true" : "false"; return;
     case Node::Kind::integer: out += std::to_string(n.integer); return;
     case Node::Kind::unsigned_integer: out += std::to_string(n.unsigned_integer); return;
     case Node::Kind::real:
-      out += std::isfinite(n.real) ? real_text(n.real, n.precision > 0 ? n.precision : precision) : "null";
-      return;
-    case Node::Kind::text: append_json_string(out, n.text); return;
+      if (!std::isfinite(n.real)) return void(out += "null");
+      return append_real(out, n.real, n.precision > 0 ? n.precision : precision);
+    case Node::Kind::text: append_json_string(out, n.text, !lines); return;
     case Node::Kind::sequence: {
       if (n.items.empty()) return void(out += "[]");
       bool flat = true;  // numbers and strings: one line
       for (const Node& item : n.items) flat = flat && is_scalar(item);
+      flat = flat || !lines;
+      const std::string pad(flat ? 0 : static_cast<size_t>(indent + 2), ' ');
       out += flat ? "[" : "[\n";
       for (size_t k = 0; k < n.items.size(); ++k) {
-        if (k > 0) out += flat ? ", " : ",\n";
-        if (!flat) out += pad;
-        json(out, n.items[k], indent + 2, precision);
+        if (k > 0) out += !lines ? "," : flat ? ", " : ",\n";
+        out += pad;
+        json(out, n.items[k], indent + 2, precision, layout);
       }
-      out += flat ? "]" : "\n" + close_pad + "]";
+      out += flat ? "]" : "\n" + std::string(static_cast<size_t>(indent), ' ') + "]";
       return;
     }
     case Node::Kind::map: {
       if (n.items.empty()) return void(out += "{}");
-      out += "{\n";
+      const std::string pad(lines ? static_cast<size_t>(indent + 2) : 0, ' ');
+      out += lines ? "{\n" : "{";
       for (size_t k = 0; k < n.items.size(); ++k) {
-        if (k > 0) out += ",\n";
+        if (k > 0) out += lines ? ",\n" : ",";
         out += pad;
-        append_json_string(out, n.keys[k]);
-        out += ": ";
-        json(out, n.items[k], indent + 2, precision);
+        append_json_string(out, n.keys[k], !lines);
+        out += lines ? ": " : ":";
+        json(out, n.items[k], indent + 2, precision, layout);
       }
-      out += "\n" + close_pad + "}";
+      out += lines ? "\n" + std::string(static_cast<size_t>(indent), ' ') + "}" : "}";
       return;
     }
   }
@@ -226,10 +238,10 @@ std::string to_yaml(const Node& root, int double_precision) {
   return e.c_str();
 }
 
-std::string to_json(const Node& root, int double_precision) {
+std::string to_json(const Node& root, int double_precision, JsonLayout layout) {
   std::string out;
-  json(out, root, 0, double_precision);
-  return out + "\n";
+  json(out, root, 0, double_precision, layout);
+  return layout == JsonLayout::lines ? out + "\n" : out;
 }
 
 }  // namespace camimu::doc

@@ -23,6 +23,7 @@ struct Node {
   double real = 0;
   int precision = 0;  // significant digits of `real`; 0: the document's
   std::string text;
+  bool plain = false;  // text written as given, unquoted: the reader types it (Plain below)
   bool flow = false;
   std::vector<Node> items;        // a sequence's items, a map's values
   std::vector<std::string> keys;  // a map's keys, one per item
@@ -38,7 +39,14 @@ struct Real {
   int digits;
 };
 
-// Builds one Node from emitter-style calls; throws InternalError on calls out of order.
+// A scalar as a user wrote it in YAML (a manifest's options): written back as given, so `0.5`
+// stays a number and `full` a string to the next reader; a JSON string.
+struct Plain {
+  std::string text;
+};
+
+// Builds one Node from emitter-style calls; a comment before the first node is the document's
+// header; throws InternalError on calls out of order.
 class Builder {
  public:
   Builder& operator<<(YAML::EMITTER_MANIP m);  // BeginMap/EndMap, BeginSeq/EndSeq, Key, Value, Flow
@@ -48,6 +56,7 @@ class Builder {
   Builder& operator<<(double v);
   Builder& operator<<(Real v);
   Builder& operator<<(const std::string& v);
+  Builder& operator<<(const Plain& v);
   Builder& operator<<(const char* v) { return *this << std::string(v); }
   template <typename T, std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool>, int> = 0>
   Builder& operator<<(T v) {
@@ -81,8 +90,11 @@ bool plain_scalar_is_not_a_string(const std::string& s);
 // YAML text of `root` (block layout, flow where built so; doubles at `double_precision` digits).
 std::string to_yaml(const Node& root, int double_precision);
 
-// JSON text of `root` (no comments; non-finite numbers as null), one value per line, sequences of
-// scalars on one line; numbers spelled as in to_yaml at the same precision.
-std::string to_json(const Node& root, int double_precision);
+// JSON text of `root` (no comments; non-finite numbers as null; numbers spelled as in to_yaml at
+// the same precision, i.e. "%.*g"). Layout lines: one value per line, sequences of scalars on one
+// line (calibration.json). Layout script: no whitespace, and '<' '>' '&' escaped in strings so the
+// text can sit inside an HTML <script> element (report.html's data).
+enum class JsonLayout { lines, script };
+std::string to_json(const Node& root, int double_precision, JsonLayout layout = JsonLayout::lines);
 
 }  // namespace camimu::doc
