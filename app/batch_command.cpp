@@ -10,6 +10,7 @@
 
 #include "camimu/core/log.hpp"
 #include "camimu/pipeline/batch.hpp"
+#include "camimu/pipeline/gates.hpp"
 #include "commands.hpp"
 
 namespace camimu::app {
@@ -19,8 +20,7 @@ struct BatchArgs {
   std::string manifest, output_dir, shard;
   size_t jobs = 0;  // 0: std::thread::hardware_concurrency()
   bool resume = false;
-  std::optional<double> max_rotation_residual_deg, max_sigma_rotation_deg, max_sigma_time_offset_s,
-      max_sigma_translation_m;
+  BatchGateOverrides gates;  // the numeric gates (kGateOptions)
 };
 
 }  // namespace
@@ -51,10 +51,7 @@ Command add_batch_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--shard", args->shard, "Run only slice K of N (1-based), e.g. 2/4");
   sub->add_flag("--resume", args->resume, "Skip jobs whose results match the current inputs and options");
-  sub->add_option("--max-rotation-residual-deg", args->max_rotation_residual_deg, "Gate: rms rotation residual");
-  sub->add_option("--max-sigma-rotation-deg", args->max_sigma_rotation_deg, "Gate: largest rotation sigma");
-  sub->add_option("--max-sigma-time-offset-s", args->max_sigma_time_offset_s, "Gate: time-offset sigma");
-  sub->add_option("--max-sigma-translation-m", args->max_sigma_translation_m, "Gate: largest translation sigma");
+  for (const GateOption& o : kGateOptions) sub->add_option(gate_flag(o), args->gates.*o.limit, o.help);
 
   auto run = [args]() -> int {
     BatchOptions opt;
@@ -63,12 +60,7 @@ Command add_batch_command(CLI::App& app) {
     opt.resume = args->resume;
     opt.threads = args->jobs > 0 ? args->jobs : std::max(1u, std::thread::hardware_concurrency());
 
-    BatchGateOverrides gates;
-    gates.max_rotation_residual_deg = args->max_rotation_residual_deg;
-    gates.max_sigma_rotation_deg = args->max_sigma_rotation_deg;
-    gates.max_sigma_time_offset_s = args->max_sigma_time_offset_s;
-    gates.max_sigma_translation_m = args->max_sigma_translation_m;
-    const BatchManifest manifest = load_batch_manifest(args->manifest, gates);
+    const BatchManifest manifest = load_batch_manifest(args->manifest, args->gates);
 
     const bool progress = isatty(2) && log::level() < log::Level::error;
     const auto t0 = std::chrono::steady_clock::now();

@@ -8,6 +8,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/pipeline/calibrate.hpp"
+#include "camimu/pipeline/gates.hpp"
 #include "camimu/pipeline/run_job.hpp"
 #include "camimu/report/calibration_yaml.hpp"
 #include "camimu/report/write_results.hpp"
@@ -28,8 +29,7 @@ struct CalibrateArgs {
   std::optional<std::string> clock_drift;
   std::optional<double> time_offset_window_s, initial_time_offset_s, rotation_noise_deg, position_noise_m, gyro_noise,
       accel_noise, gravity_norm;
-  std::optional<double> max_rotation_residual_deg, max_sigma_rotation_deg, max_sigma_time_offset_s,
-      max_sigma_translation_m;
+  QualityGates gates;  // the numeric gates (kGateOptions)
   std::string loss, imu_intrinsics;
 };
 
@@ -61,10 +61,8 @@ CalibrateConfig make_config(const CalibrateArgs& a) {
   if (!a.loss.empty())
     c.solver.loss = robust_loss_from_name(a.loss).value_or(RobustLoss::none);  // CLI11 checked the name
   if (!a.imu_intrinsics.empty()) c.imu_intrinsics = a.imu_intrinsics;          // CLI11 checked the name
-  if (a.max_rotation_residual_deg) c.gates.max_rotation_residual_deg = a.max_rotation_residual_deg;
-  if (a.max_sigma_rotation_deg) c.gates.max_sigma_rotation_deg = a.max_sigma_rotation_deg;
-  if (a.max_sigma_time_offset_s) c.gates.max_sigma_time_offset_s = a.max_sigma_time_offset_s;
-  if (a.max_sigma_translation_m) c.gates.max_sigma_translation_m = a.max_sigma_translation_m;
+  for (const GateOption& o : kGateOptions)
+    if (a.gates.*o.limit) c.gates.*o.limit = a.gates.*o.limit;
   return c;
 }
 
@@ -113,10 +111,7 @@ Command add_calibrate_command(CLI::App& app) {
   sub->add_option("--gravity-norm", args->gravity_norm, "Gravity magnitude [m/s^2] (default 9.81)");
   sub->add_option("--loss", args->loss, "huber (default) | cauchy | none")
       ->check(CLI::IsMember({"huber", "cauchy", "none"}));
-  sub->add_option("--max-rotation-residual-deg", args->max_rotation_residual_deg, "Gate: rms rotation residual");
-  sub->add_option("--max-sigma-rotation-deg", args->max_sigma_rotation_deg, "Gate: largest rotation sigma");
-  sub->add_option("--max-sigma-time-offset-s", args->max_sigma_time_offset_s, "Gate: time-offset sigma");
-  sub->add_option("--max-sigma-translation-m", args->max_sigma_translation_m, "Gate: largest translation sigma");
+  for (const GateOption& o : kGateOptions) sub->add_option(gate_flag(o), args->gates.*o.limit, o.help);
 
   auto run = [args]() -> int {
     CalibrateConfig config = make_config(*args);

@@ -7,6 +7,7 @@
 
 #include "camimu/core/errors.hpp"
 #include "camimu/pipeline/config.hpp"
+#include "camimu/pipeline/gates.hpp"
 #include "support/paths.hpp"
 #include "support/sim_helpers.hpp"
 
@@ -397,6 +398,31 @@ TEST(Config, CliOverrideOfConfigPath) {
   EXPECT_NE(text.find(missing), std::string::npos) << text;
   EXPECT_EQ(text.find("imu0.csv"), std::string::npos) << text;  // not the config's own imu path
   EXPECT_FALSE(fs::exists(out));
+}
+
+// One row per numeric gate (pipeline/gates.hpp): its YAML key sets exactly its limit, and
+// check_gates names it when the value is above the limit or not determined.
+TEST(GateOptions, EachRowParsesAndChecksItsOwnGate) {
+  CalibrationResult over;  // every bounded value 1 (deg, s, m), above a limit of 0.5
+  over.rotation_residuals.after.rms = 1;
+  over.sigma.rotation_deg = over.sigma.translation_m = Eigen::Vector3d(0.1, 1, 0.2);
+  over.sigma.time_offset_s = 1;
+  const CalibrationResult undetermined;
+  EXPECT_EQ(gate_flag(kGateOptions[1]), "--max-sigma-rotation-deg");
+  for (const GateOption& o : kGateOptions) {
+    SCOPED_TRACE(o.key);
+    const CalibrateConfig c =
+        load_calibrate_config(write_config("gate_option", std::string("gates: {") + o.key + ": 0.5}\n"));
+    for (const GateOption& other : kGateOptions) EXPECT_EQ((c.gates.*other.limit).has_value(), &other == &o);
+    const std::vector<std::string> failed = check_gates(over, c.gates);
+    ASSERT_EQ(failed.size(), 1u);
+    EXPECT_EQ(failed[0].rfind(std::string("gate ") + o.label + " failed: 1 " + o.unit + " > 0.5 " + o.unit, 0), 0u)
+        << failed[0];
+    const std::vector<std::string> none = check_gates(undetermined, c.gates);
+    if (*o.undetermined) {
+      EXPECT_EQ(none, std::vector<std::string>{std::string("gate ") + o.key + " failed: " + o.undetermined});
+    }
+  }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/sha256.hpp"
 #include "camimu/core/yaml_read.hpp"
+#include "camimu/pipeline/gates.hpp"
 #include "camimu/report/write_results.hpp"
 
 namespace fs = std::filesystem;
@@ -123,10 +124,8 @@ BatchManifest parse_batch_manifest(const std::string& text, const std::string& s
   if (!jobs || !jobs.IsSequence()) throw InputError(src, jobs ? line_of(jobs) : 0, "jobs", "expected a list of jobs");
 
   YAML::Node cli_gates(YAML::NodeType::Map);
-  if (cli.max_rotation_residual_deg) cli_gates["gates"]["max_rotation_residual_deg"] = *cli.max_rotation_residual_deg;
-  if (cli.max_sigma_rotation_deg) cli_gates["gates"]["max_sigma_rotation_deg"] = *cli.max_sigma_rotation_deg;
-  if (cli.max_sigma_time_offset_s) cli_gates["gates"]["max_sigma_time_offset_s"] = *cli.max_sigma_time_offset_s;
-  if (cli.max_sigma_translation_m) cli_gates["gates"]["max_sigma_translation_m"] = *cli.max_sigma_translation_m;
+  for (const GateOption& o : kGateOptions)
+    if (cli.*o.limit) cli_gates["gates"][o.key] = *(cli.*o.limit);
 
   BatchManifest m;
   m.path = src;

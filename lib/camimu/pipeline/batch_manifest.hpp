@@ -22,11 +22,9 @@
 
 namespace camimu {
 
-// Gate options given on the batch command line; they apply to (and override the gates of) every job.
-struct BatchGateOverrides {
-  std::optional<double> max_rotation_residual_deg, max_sigma_rotation_deg, max_sigma_time_offset_s,
-      max_sigma_translation_m;
-};
+// Gate options given on the batch command line; they apply to (and override the gates of) every
+// job. Only the numeric gates (pipeline/gates.hpp kGateOptions) are read.
+using BatchGateOverrides = QualityGates;
 
 struct BatchJob {
   std::string name;

@@ -7,6 +7,7 @@
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/yaml_read.hpp"
+#include "camimu/pipeline/gates.hpp"
 
 namespace fs = std::filesystem;
 
@@ -309,18 +310,11 @@ void apply_observability(const YAML::Node& n, const std::string& src, CalibrateC
 }
 
 void apply_gates(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(
-      n, src, "gates.",
-      {"max_rotation_residual_deg", "max_sigma_rotation_deg", "max_sigma_time_offset_s", "max_sigma_translation_m"});
-  if (n["max_rotation_residual_deg"])
-    c.gates.max_rotation_residual_deg =
-        get<double>(n["max_rotation_residual_deg"], src, "gates.max_rotation_residual_deg");
-  if (n["max_sigma_rotation_deg"])
-    c.gates.max_sigma_rotation_deg = get<double>(n["max_sigma_rotation_deg"], src, "gates.max_sigma_rotation_deg");
-  if (n["max_sigma_time_offset_s"])
-    c.gates.max_sigma_time_offset_s = get<double>(n["max_sigma_time_offset_s"], src, "gates.max_sigma_time_offset_s");
-  if (n["max_sigma_translation_m"])
-    c.gates.max_sigma_translation_m = get<double>(n["max_sigma_translation_m"], src, "gates.max_sigma_translation_m");
+  std::set<std::string> keys;
+  for (const GateOption& o : kGateOptions) keys.insert(o.key);
+  check_keys(n, src, "gates.", keys);
+  for (const GateOption& o : kGateOptions)
+    if (n[o.key]) c.gates.*o.limit = get<double>(n[o.key], src, std::string("gates.") + o.key);
 }
 
 void apply_expect(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {

@@ -15,31 +15,42 @@ std::string fail(const std::string& gate, double value, double limit, const std:
     << value - limit << " " << unit << ")";
   return s.str();
 }
+// The largest axis of a per-axis sigma, when determined.
+std::optional<double> largest(const std::optional<Eigen::Vector3d>& v) {
+  return v ? std::optional<double>(v->maxCoeff()) : std::nullopt;
+}
 }  // namespace
+
+const std::array<GateOption, 4> kGateOptions = {{
+    {"max_rotation_residual_deg", &QualityGates::max_rotation_residual_deg, "Gate: rms rotation residual", "deg",
+     "max_rotation_residual_deg (rms after)",
+     [](const CalibrationResult& r) -> std::optional<double> { return r.rotation_residuals.after.rms; }, ""},
+    {"max_sigma_rotation_deg", &QualityGates::max_sigma_rotation_deg, "Gate: largest rotation sigma", "deg",
+     "max_sigma_rotation_deg", [](const CalibrationResult& r) { return largest(r.sigma.rotation_deg); },
+     "the rotation sigma is not determined"},
+    {"max_sigma_time_offset_s", &QualityGates::max_sigma_time_offset_s, "Gate: time-offset sigma", "s",
+     "max_sigma_time_offset_s", [](const CalibrationResult& r) { return r.sigma.time_offset_s; },
+     "the time-offset sigma is not determined"},
+    {"max_sigma_translation_m", &QualityGates::max_sigma_translation_m, "Gate: largest translation sigma", "m",
+     "max_sigma_translation_m", [](const CalibrationResult& r) { return largest(r.sigma.translation_m); },
+     "the translation sigma is not determined"},
+}};
+
+std::string gate_flag(const GateOption& g) {
+  std::string flag = std::string("--") + g.key;
+  for (char& ch : flag)
+    if (ch == '_') ch = '-';
+  return flag;
+}
 
 std::vector<std::string> check_gates(const CalibrationResult& r, const QualityGates& g) {
   std::vector<std::string> out;
-  if (g.max_rotation_residual_deg && r.rotation_residuals.after.rms > *g.max_rotation_residual_deg)
-    out.push_back(fail("max_rotation_residual_deg (rms after)", r.rotation_residuals.after.rms,
-                       *g.max_rotation_residual_deg, "deg"));
-  if (g.max_sigma_rotation_deg) {
-    if (!r.sigma.rotation_deg)
-      out.push_back("gate max_sigma_rotation_deg failed: the rotation sigma is not determined");
-    else if (r.sigma.rotation_deg->maxCoeff() > *g.max_sigma_rotation_deg)
-      out.push_back(fail("max_sigma_rotation_deg", r.sigma.rotation_deg->maxCoeff(), *g.max_sigma_rotation_deg, "deg"));
-  }
-  if (g.max_sigma_time_offset_s) {
-    if (!r.sigma.time_offset_s)
-      out.push_back("gate max_sigma_time_offset_s failed: the time-offset sigma is not determined");
-    else if (*r.sigma.time_offset_s > *g.max_sigma_time_offset_s)
-      out.push_back(fail("max_sigma_time_offset_s", *r.sigma.time_offset_s, *g.max_sigma_time_offset_s, "s"));
-  }
-  if (g.max_sigma_translation_m) {
-    if (!r.sigma.translation_m)
-      out.push_back("gate max_sigma_translation_m failed: the translation sigma is not determined");
-    else if (r.sigma.translation_m->maxCoeff() > *g.max_sigma_translation_m)
-      out.push_back(
-          fail("max_sigma_translation_m", r.sigma.translation_m->maxCoeff(), *g.max_sigma_translation_m, "m"));
+  for (const GateOption& o : kGateOptions) {
+    const std::optional<double>& limit = g.*o.limit;
+    if (!limit) continue;
+    const std::optional<double> value = o.value(r);
+    if (!value) out.push_back(std::string("gate ") + o.key + " failed: " + o.undetermined);
+    else if (*value > *limit) out.push_back(fail(o.label, *value, *limit, o.unit));
   }
   if (g.expect_T_imu_cam) {
     const Eigen::Matrix3d R_exp = g.expect_T_imu_cam->topLeftCorner<3, 3>();
