@@ -6,7 +6,9 @@
 #include <cmath>
 #include <random>
 
+#include "camimu/calib/information.hpp"
 #include "camimu/calib/norm_constrained_least_squares.hpp"
+#include "camimu/core/errors.hpp"
 
 namespace camimu {
 namespace {
@@ -105,6 +107,24 @@ TEST(NormConstrainedLeastSquares, HardCaseFollowsTheHint) {
     EXPECT_NEAR(s.g[2], 0.3 / (3 - 1), 1e-12);
     EXPECT_GT(side * s.g[0], 0);
   }
+}
+
+// Sizes that do not fit are a caller's bug (CAMIMU_CHECK, InternalError), not a wrong answer.
+TEST(NormConstrainedLeastSquares, MismatchedSizesAreInternalErrors) {
+  EXPECT_THROW(norm_constrained_least_squares(Eigen::MatrixXd::Identity(5, 4), Eigen::VectorXd::Zero(5), 9.81,
+                                              Eigen::Vector3d::UnitZ()),
+               InternalError);
+  EXPECT_THROW(norm_constrained_least_squares(Eigen::MatrixXd::Identity(5, 5), Eigen::VectorXd::Zero(4), 9.81,
+                                              Eigen::Vector3d::UnitZ()),
+               InternalError);
+  Information a, b;
+  a.H = Eigen::MatrixXd::Identity(2, 2);
+  a.names = {"x"};  // one name for two columns
+  b.H = Eigen::MatrixXd::Identity(1, 1);
+  b.names = {"y"};
+  EXPECT_THROW(stack_information(a, b), InternalError);
+  a.names.push_back("z");
+  EXPECT_EQ(stack_information(a, b).names.size(), 3u);
 }
 
 }  // namespace

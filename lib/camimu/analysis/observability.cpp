@@ -8,6 +8,7 @@
 
 #include "camimu/analysis/held_prior.hpp"
 #include "camimu/analysis/observability_policy.hpp"
+#include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/units.hpp"
 
@@ -99,6 +100,8 @@ ParameterVerdicts analyse_information(const Information& info, const Information
                                       const ObservabilityThresholds& th) {
   ParameterVerdicts out;
   const Eigen::Index n = info.H.rows();
+  CAMIMU_CHECK(info.H.cols() == n && static_cast<Eigen::Index>(info.names.size()) == n,
+               "H is not square over its names");
   if (n == 0) return out;
   const int dof = info.num_residuals - info.num_parameters;
   out.variance_factor = dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;

@@ -8,16 +8,19 @@
 #include <map>
 #include <stdexcept>
 
+#include "camimu/core/errors.hpp"
+
 namespace camimu {
 
 // H = sum over residual blocks of J^T J (tangent, robustified, as Problem::Evaluate would give),
 // accumulated block by block without forming the tall Jacobian.
 Information information_at_solution(ceres::Problem& problem, const std::vector<GlobalBlock>& global) {
   Information out;
-  std::map<const double*, int> column;
+  std::map<const double*, int> column, width;  // a block's first column and its names
   int n = 0;
   for (const GlobalBlock& g : global) {
     column[g.block] = n;
+    width[g.block] = static_cast<int>(g.names.size());
     for (const auto& name : g.names) out.names.push_back(name);
     n += static_cast<int>(g.names.size());
   }
@@ -38,7 +41,10 @@ Information information_at_solution(ceres::Problem& problem, const std::vector<G
     J_ptr.assign(blocks.size(), nullptr);
     for (size_t b = 0; b < blocks.size(); ++b) {
       if (problem.IsParameterBlockConstant(blocks[b])) continue;
-      if (!column.count(blocks[b])) throw std::logic_error("information_at_solution: a free block is not listed");
+      CAMIMU_CHECK(column.count(blocks[b]), "a free parameter block is not listed");
+      // The block's Jacobian fills exactly the columns its names label.
+      CAMIMU_CHECK(problem.ParameterBlockTangentSize(blocks[b]) == width[blocks[b]],
+                   "a block's tangent size differs from its names (" + std::to_string(width[blocks[b]]) + ")");
       J_block[b].resize(m, problem.ParameterBlockTangentSize(blocks[b]));
       J_ptr[b] = J_block[b].data();
     }
@@ -62,6 +68,9 @@ Information information_at_solution(ceres::Problem& problem, const std::vector<G
 }
 
 Information stack_information(const Information& a, const Information& b) {
+  for (const Information* x : {&a, &b})
+    CAMIMU_CHECK(x->H.rows() == x->H.cols() && x->H.rows() == static_cast<Eigen::Index>(x->names.size()),
+                 "an information block's H and names differ in size");
   Information out;
   out.H = Eigen::MatrixXd::Zero(a.H.rows() + b.H.rows(), a.H.cols() + b.H.cols());
   out.H.topLeftCorner(a.H.rows(), a.H.cols()) = a.H;

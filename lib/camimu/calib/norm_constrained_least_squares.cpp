@@ -4,10 +4,14 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "camimu/core/errors.hpp"
+
 namespace camimu {
 
 NormConstrainedSolution norm_constrained_least_squares(const Eigen::MatrixXd& N, const Eigen::VectorXd& r, double norm,
                                                        const Eigen::Vector3d& hint) {
+  CAMIMU_CHECK(N.rows() == N.cols() && N.rows() >= 3 && r.size() == N.rows(),
+               "N must be square over (y, g) with g the last 3 rows, r of the same size");
   const Eigen::Index ny = N.rows() - 3;
   const Eigen::MatrixXd Nyy = N.topLeftCorner(ny, ny);
   const Eigen::MatrixXd Nyg = N.topRightCorner(ny, 3);

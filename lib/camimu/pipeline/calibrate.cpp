@@ -876,16 +876,31 @@ std::string imu_path_label(const CalibrateConfig& config) {
   return config.gyro_path.empty() ? config.imu_path : config.gyro_path + " + " + config.accel_path;
 }
 
+namespace {
+// Every reader returns strictly increasing stamps (a stamp going back is the file's InputError,
+// a repeated one is dropped with a warning); the stages after it rely on that.
+template <class T>
+void check_strictly_increasing(const std::vector<T>& v, const std::string& path) {
+  CAMIMU_CHECK(
+      std::adjacent_find(v.begin(), v.end(), [](const T& a, const T& b) { return a.t_ns >= b.t_ns; }) == v.end(),
+      "the reader of " + path + " returned stamps that do not increase");
+}
+}  // namespace
+
 ImuSeries read_imu_input(const CalibrateConfig& config) {
-  if (!config.gyro_path.empty()) return read_imu_streams(config.gyro_path, config.accel_path, config.imu_format);
-  if (!config.imu_format.topic.name.empty()) return read_imu_topic(config.imu_path, config.imu_format);
-  return read_imu_csv(config.imu_path, config.imu_format);
+  ImuSeries imu = !config.gyro_path.empty() ? read_imu_streams(config.gyro_path, config.accel_path, config.imu_format)
+                  : !config.imu_format.topic.name.empty() ? read_imu_topic(config.imu_path, config.imu_format)
+                                                          : read_imu_csv(config.imu_path, config.imu_format);
+  check_strictly_increasing(imu.samples, imu.path);
+  return imu;
 }
 
 Trajectory read_trajectory_input(const CalibrateConfig& config) {
-  if (!config.trajectory_format.topic.name.empty())
-    return read_trajectory_topic(config.trajectory_path, config.trajectory_format);
-  return read_trajectory(config.trajectory_path, config.trajectory_format);
+  Trajectory traj = !config.trajectory_format.topic.name.empty()
+                        ? read_trajectory_topic(config.trajectory_path, config.trajectory_format)
+                        : read_trajectory(config.trajectory_path, config.trajectory_format);
+  check_strictly_increasing(traj.poses, traj.path);
+  return traj;
 }
 
 CalibrationResult calibrate(const CalibrateConfig& config) {
