@@ -191,6 +191,7 @@ TEST(HeldPrior, HeldSolveAnalysisPropagatesTheLeverArmPriorIntoYaw) {
       << yaw->note;
   ASSERT_EQ(r.observability.held_prior_dependence.size(), 1u);
   EXPECT_NEAR(r.observability.held_prior_dependence[0].per_held_unit, -0.87 * 180.0 / M_PI, 1e-6);
+  EXPECT_TRUE(r.observability.held_prior_dependence[0].held_lever_arm);  // the warning below reads it
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_NE(r.warnings[0].find("R_imu_cam about the single rotation axis is determined only given the held lever-arm "
                                "prior (translation_m.z)"),

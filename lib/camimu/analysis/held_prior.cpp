@@ -149,6 +149,11 @@ std::vector<HeldDependence> held_dependences(const HeldPropagation& prop, const 
     for (Eigen::Index i = 0; i < spec.directions.cols() && hg; ++i)
       if (parameter_group(spec.names[static_cast<size_t>(i)]) == *hg) held_res = spec.resolution(i);
     const DisplayUnit hu = display_unit(hg.value_or(ParameterGroup::other));
+    bool has_translation = false;  // a component held_direction_description names
+    for (Eigen::Index i = 0; i < spec.directions.cols(); ++i)
+      has_translation =
+          has_translation || (std::abs(spec.directions(k, i)) > 0.01 &&
+                              parameter_group(spec.names[static_cast<size_t>(i)]) == ParameterGroup::translation);
     for (Eigen::Index i = 0; i < prop.sensitivity.rows(); ++i) {
       if (skip[static_cast<size_t>(i)]) continue;
       const double shift_tangent = std::abs(prop.sensitivity(i, k)) * prop.held_sigma(k);
@@ -156,6 +161,7 @@ std::vector<HeldDependence> held_dependences(const HeldPropagation& prop, const 
       HeldDependence d;
       d.parameter = spec.names[static_cast<size_t>(i)];
       d.held = held_direction_description(spec, k);
+      d.held_lever_arm = has_translation;
       const DisplayUnit pu = display_unit(parameter_group(d.parameter));
       d.parameter_unit = pu.unit;
       d.shift_per_prior_sigma = shift_tangent * pu.per_tangent;

@@ -161,7 +161,7 @@ void apply_held_prior(const Information& data, const HoldSpec& spec, const HeldP
       rotation = rotation || parameter_group(d->parameter) == ParameterGroup::rotation;
       list += (list.empty() ? "" : ", ") + d->parameter + " (" + rate_text(*d) + ")";
     }
-    const bool lever_arm = held.find("translation_m") != std::string::npos;
+    const bool lever_arm = deps.front()->held_lever_arm;  // one held direction per entry
     std::string w;
     if (rotation && lever_arm)
       w = "R_imu_cam about the single rotation axis is determined only given the held lever-arm prior (" + held +

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "camimu/core/result.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -71,9 +72,10 @@ void hold_clock_drift_at_zero(Step1Result& s1) {
     const std::string& name = info.names[static_cast<size_t>(o[a])];
     const double v = d(static_cast<Eigen::Index>(a));
     const int axis = name.back() - 'x';
-    if (name.rfind("rotation.", 0) == 0) dphi(axis) = v;
-    else if (name.rfind("gyro_bias.", 0) == 0) s1.state.gyro_bias_radps(axis) += v;
-    else if (name == "time_offset_s") s1.state.time_offset_s += v;
+    const ParameterGroup g = parameter_group(name);
+    if (g == ParameterGroup::rotation) dphi(axis) = v;
+    else if (g == ParameterGroup::gyro_bias) s1.state.gyro_bias_radps(axis) += v;
+    else if (g == ParameterGroup::time_offset) s1.state.time_offset_s += v;
   }
   s1.state.q_imu_cam = (s1.state.q_imu_cam * Eigen::Quaterniond(lie::exp(dphi))).normalized();
   s1.state.clock_drift_ppm = 0;

@@ -97,6 +97,7 @@ struct WeakDirection {
 struct HeldDependence {
   std::string parameter;             // e.g. "rotation.z"
   std::string held;                  // the held direction in parameter names, e.g. "translation_m.z"
+  bool held_lever_arm = false;       // `held` has a lever-arm (translation_m) component
   std::string parameter_unit;        // deg, m, s, rad/s, m/s^2, rad (gravity direction), 1 (log scale)
   std::string held_unit;             // m, s, ...; "prior_sigma" when the direction mixes units
   double held_prior_sigma = 0;       // in held_unit (1 for "prior_sigma")
