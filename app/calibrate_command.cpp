@@ -42,8 +42,8 @@ CalibrateConfig make_config(const CalibrateArgs& a) {
   if (a.no_residuals_csv) c.residuals_csv = false;
   if (a.allow_degenerate) c.allow_degenerate = true;
   c.solver.fix_time_offset |= a.fix_time_offset;
-  if (a.clock_drift) c.clock_drift = *a.clock_drift;
-  if (a.fix_clock_drift) c.clock_drift = "fixed";
+  if (a.clock_drift) c.clock_drift = *parse_drift_mode(*a.clock_drift);  // CLI::IsMember checked it
+  if (a.fix_clock_drift) c.clock_drift = DriftMode::fixed;
   c.solver.fix_rotation |= a.fix_rotation;
   c.solver.fix_gyro_bias |= a.fix_gyro_bias;
   c.solver.fix_translation |= a.fix_translation;

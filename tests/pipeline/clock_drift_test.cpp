@@ -19,7 +19,7 @@ struct DriftRun {
 };
 
 // The offset at camera stamp t (the file's clock): estimated vs simulated.
-DriftRun run(const sim::SimConfig& s, const std::string& mode = "auto") {
+DriftRun run(const sim::SimConfig& s, DriftMode mode = DriftMode::automatic) {
   const sim::SimDataset d = sim::simulate(s);
   CalibrateConfig c = test::config_for_sim(s);
   c.clock_drift = mode;
@@ -69,7 +69,7 @@ TEST(ClockDrift, NoneInTheDataIsHeld) {
   EXPECT_LE(std::abs(d.r.clock_drift_ppm), 3.0);
   EXPECT_LE(std::abs(d.r.alignment.drift_estimate_ppm), 3.0);
   EXPECT_LT(d.end_error_s, 0.5e-3);
-  const DriftRun f = run(drifting(300.0, 200.0), "fixed");
+  const DriftRun f = run(drifting(300.0, 200.0), DriftMode::fixed);
   EXPECT_EQ(f.r.clock_drift_ppm, 0.0);
   EXPECT_FALSE(f.r.alignment.drift_applied);
   EXPECT_NEAR(f.r.alignment.drift_estimate_ppm, 200.0, 5.0);  // still measured and reported

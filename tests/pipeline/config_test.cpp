@@ -400,6 +400,21 @@ TEST(Config, CliOverrideOfConfigPath) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// time_offset.drift is parsed once into DriftMode; a bad value names its line.
+TEST(Config, ClockDriftModeIsParsedOnceAndNamesItsLine) {
+  const std::string ok =
+      write_config("drift_mode", "imu: {path: i.csv}\ntrajectory: {path: t.tum}\ntime_offset:\n  drift: estimate\n");
+  EXPECT_EQ(load_calibrate_config(ok).clock_drift, DriftMode::estimate);
+  EXPECT_EQ(CalibrateConfig{}.clock_drift, DriftMode::automatic);
+  const std::string path = write_config(
+      "drift_mode_bad", "imu: {path: i.csv}\ntrajectory: {path: t.tum}\ntime_offset:\n  drift: sometimes\n");
+  const std::string what = load_error(path);
+  EXPECT_NE(what.find(path + ":4"), std::string::npos) << what;
+  EXPECT_NE(what.find("must be auto, estimate or fixed (got 'sometimes')"), std::string::npos) << what;
+  for (const DriftMode m : {DriftMode::automatic, DriftMode::estimate, DriftMode::fixed})
+    EXPECT_EQ(parse_drift_mode(drift_mode_name(m)), m);
+}
+
 // One row per numeric gate (pipeline/gates.hpp): its YAML key sets exactly its limit, and
 // check_gates names it when the value is above the limit or not determined.
 TEST(GateOptions, EachRowParsesAndChecksItsOwnGate) {

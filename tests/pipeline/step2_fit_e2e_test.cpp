@@ -179,7 +179,7 @@ TEST(Step2FitEndToEnd, DriftingClockIsNamedAsTheCause) {
   s.camera.clock_drift_ppm = 200.0;
   const sim::SimDataset d = sim::simulate(s);
   CalibrateConfig c = test::config_for_sim(s);
-  c.clock_drift = "fixed";
+  c.clock_drift = DriftMode::fixed;
   const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
   EXPECT_EQ(r.status, Status::failed);
   EXPECT_NE(r.acceptance.diagnosis.find("a drifting camera clock"), std::string::npos) << r.acceptance.diagnosis;

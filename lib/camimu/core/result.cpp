@@ -17,6 +17,21 @@ const char* estimate_name(Estimate e) { return e == Estimate::full ? "full" : "r
 
 const char* scale_mode_name(ScaleMode m) { return m == ScaleMode::free ? "free" : "fixed"; }
 
+const char* drift_mode_name(DriftMode m) {
+  switch (m) {
+    case DriftMode::automatic: return "auto";
+    case DriftMode::estimate: return "estimate";
+    case DriftMode::fixed: return "fixed";
+  }
+  return "unknown";
+}
+
+std::optional<DriftMode> parse_drift_mode(const std::string& name) {
+  for (const DriftMode m : {DriftMode::automatic, DriftMode::estimate, DriftMode::fixed})
+    if (name == drift_mode_name(m)) return m;
+  return std::nullopt;
+}
+
 std::string OptionValue::to_string() const {
   if (kind == Kind::flag) return flag ? "true" : "false";
   if (kind == Kind::text) return text;

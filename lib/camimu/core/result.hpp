@@ -237,6 +237,11 @@ enum class Estimate { full, rotation_only };
 const char* estimate_name(Estimate e);  // as written out: "full" | "rotation-only"
 enum class ScaleMode { fixed, free };
 const char* scale_mode_name(ScaleMode m);  // as written out: "fixed" | "free"
+// The clock drift (time_offset.drift, --clock-drift): estimated where the recording determines it
+// (auto), always, or held at 0.
+enum class DriftMode { automatic, estimate, fixed };
+const char* drift_mode_name(DriftMode m);  // as written out and read: "auto" | "estimate" | "fixed"
+std::optional<DriftMode> parse_drift_mode(const std::string& name);
 
 struct CalibrationResult {
   Status status = Status::failed;
@@ -316,7 +321,7 @@ struct CalibrationResult {
     // file's clock) and size.
     bool step_found = false;
     double step_t_s = 0, step_s = 0;
-    std::string drift_mode;                                  // auto | estimate | fixed
+    DriftMode drift_mode = DriftMode::automatic;
     double drift_estimate_ppm = NAN, drift_sigma_ppm = NAN;  // of the line through the windows
     bool drift_applied = false;  // the drift was estimated in the solve (pipeline/clock_drift.hpp)
     std::string drift_note;      // the solver's decision, then the windows' line

@@ -91,7 +91,7 @@ void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
   r.options["loss"] = robust_loss_name(s.loss);
   r.options["loss_scale"] = s.loss_scale;
   r.options["time_offset_search_window_s"] = c.alignment.search_window_s;
-  r.options["clock_drift"] = c.clock_drift;
+  r.options["clock_drift"] = drift_mode_name(c.clock_drift);
   r.options["gravity_norm_mps2"] = s.gravity_norm_mps2;
   r.options["fixed"] = std::string(s.fix_rotation ? "rotation " : "") + (s.fix_gyro_bias ? "gyro_bias " : "") +
                        (s.fix_time_offset ? "time_offset " : "") + (s.fix_translation ? "translation " : "") +
@@ -552,7 +552,7 @@ CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
   if (offset_held) held.solver.initial_time_offset_s = hold.time_offset_s;
   // A drift this pass could not determine (time_offset.drift: estimate) is held at 0 there.
   for (const auto& p : r.observability.parameters)
-    if (p.name == "clock_drift_ppm" && p.verdict == Verdict::unobservable) held.clock_drift = "fixed";
+    if (p.name == "clock_drift_ppm" && p.verdict == Verdict::unobservable) held.clock_drift = DriftMode::fixed;
   hold.p_imu_cam_m = config.solver.initial_p_imu_cam_m.value_or(Eigen::Vector3d::Zero());
   hold.accel_bias_mps2 = config.solver.initial_accel_bias_mps2.value_or(Eigen::Vector3d::Zero());
   // A held rotation direction (single-axis symmetry) starts where it is held: step 1's own
@@ -623,7 +623,7 @@ CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
 // "" otherwise.
 std::string drift_cause(const CalibrationResult& r, const CalibrateConfig& config) {
   const auto& a = r.alignment;
-  if (config.clock_drift != "fixed" || a.drift_applied || !std::isfinite(a.drift_estimate_ppm) ||
+  if (config.clock_drift != DriftMode::fixed || a.drift_applied || !std::isfinite(a.drift_estimate_ppm) ||
       !std::isfinite(a.drift_sigma_ppm) || a.drift_sigma_ppm <= 0 ||
       std::abs(a.drift_estimate_ppm) <= 3 * a.drift_sigma_ppm)
     return "";

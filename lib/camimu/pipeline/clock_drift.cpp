@@ -24,7 +24,7 @@ std::string fmt(double v, int precision = 3) {
 
 void set_clock_drift_options(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                              double coarse_offset_s, const CalibrateConfig& config, SolverOptions& options) {
-  options.estimate_clock_drift = config.clock_drift != "fixed";
+  options.estimate_clock_drift = config.clock_drift != DriftMode::fixed;
   options.initial_clock_drift_ppm = 0.0;
   if (poses.empty() || imu.empty()) return;
   const int64_t off_ns = static_cast<int64_t>(std::llround(coarse_offset_s * 1e9));
@@ -42,7 +42,7 @@ bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, Calibrat
       std::isfinite(a.drift_estimate_ppm)
           ? "; the windows give " + fmt(a.drift_estimate_ppm) + " +- " + fmt(a.drift_sigma_ppm) + " ppm"
           : "; too few windows along the recording to fit a line";
-  if (config.clock_drift == "fixed") {
+  if (config.clock_drift == DriftMode::fixed) {
     a.drift_note = "held at 0 (time_offset.drift: fixed)" + windows;
     return false;
   }
@@ -51,7 +51,7 @@ bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, Calibrat
   const double effect_s = 1e-6 * std::abs(drift) * max_abs_tau_s(s1.intervals);
   const std::string estimate =
       "step 1 gives " + fmt(drift) + " +- " + (sigma > 0 ? fmt(sigma) : std::string("(not determined)")) + " ppm";
-  if (config.clock_drift == "estimate") {
+  if (config.clock_drift == DriftMode::estimate) {
     a.drift_applied = true;
     a.drift_note = estimate + "; estimated (time_offset.drift: estimate)" + windows;
     return true;
@@ -113,7 +113,7 @@ void fit_clock_drift(const std::vector<ImuSample>& imu, const std::vector<Stampe
         fmt(line.step_f_critical) + "): dropped frames or a clock reset? time_alignment.windows lists the offsets");
   }
   const double effect_s = std::abs(line.drift) * 0.5 * (last_s - first_s);
-  if (config.clock_drift == "fixed" && line.significant && effect_s > offset_sigma_s)
+  if (config.clock_drift == DriftMode::fixed && line.significant && effect_s > offset_sigma_s)
     r.warnings.push_back("the windows along the recording give a clock drift of " + fmt(a.drift_estimate_ppm) + " +- " +
                          fmt(a.drift_sigma_ppm) +
                          " ppm, held at 0 (time_offset.drift: fixed): time_offset_s is off by about " +

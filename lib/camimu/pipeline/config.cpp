@@ -198,9 +198,11 @@ void apply_time_offset(const YAML::Node& n, const std::string& src, CalibrateCon
   check_keys(n, src, "time_offset.", {"search_window_s", "initial_s", "fixed", "detect_clock_offset", "drift"});
   if (n["drift"]) {
     const std::string v = get<std::string>(n["drift"], src, "time_offset.drift");
-    if (v != "auto" && v != "estimate" && v != "fixed")
-      throw InputError(src, 0, "time_offset.drift", "must be auto, estimate or fixed (got '" + v + "')");
-    c.clock_drift = v;
+    const std::optional<DriftMode> mode = parse_drift_mode(v);
+    if (!mode)
+      throw InputError(src, line_of(n["drift"]), "time_offset.drift",
+                       "must be auto, estimate or fixed (got '" + v + "')");
+    c.clock_drift = *mode;
   }
   if (n["search_window_s"]) {
     c.alignment.search_window_s = get<double>(n["search_window_s"], src, "time_offset.search_window_s");

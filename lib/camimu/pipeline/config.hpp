@@ -10,6 +10,7 @@
 
 #include "camimu/analysis/observability_options.hpp"
 #include "camimu/calib/solver_options.hpp"
+#include "camimu/core/result.hpp"
 #include "camimu/io/formats.hpp"
 #include "camimu/sync/time_alignment.hpp"
 
@@ -47,7 +48,7 @@ struct CalibrateConfig {
   bool allow_degenerate = false;
   // time_offset.drift (--clock-drift): auto estimates the drift when the windows determine it and
   // it matters, estimate always, fixed never (held at 0).
-  std::string clock_drift = "auto";
+  DriftMode clock_drift = DriftMode::automatic;
   // imu.intrinsics / --imu-intrinsics: none | scale | auto (the default: estimate the per-axis
   // accelerometer scale where the motion determines it, hold the rest at identity).
   std::string imu_intrinsics = "auto";

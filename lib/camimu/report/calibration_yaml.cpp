@@ -343,8 +343,8 @@ void emit_time_alignment(doc::Builder& e, const CalibrationResult& r) {
   }
   e << YAML::Key << "peak_half_width_s" << YAML::Value << a.peak_half_width_s
     << YAML::Comment("of the coarse correlation peak; the offset scan covers at least this");
-  e << YAML::Key << "drift" << YAML::Value << YAML::BeginMap << YAML::Key << "mode" << YAML::Value << a.drift_mode
-    << YAML::Key << "estimate_ppm" << YAML::Value;
+  e << YAML::Key << "drift" << YAML::Value << YAML::BeginMap << YAML::Key << "mode" << YAML::Value
+    << drift_mode_name(a.drift_mode) << YAML::Key << "estimate_ppm" << YAML::Value;
   if (std::isfinite(a.drift_estimate_ppm))
     e << a.drift_estimate_ppm << YAML::Key << "sigma_ppm" << YAML::Value << a.drift_sigma_ppm;
   else e << YAML::Null << YAML::Key << "sigma_ppm" << YAML::Value << YAML::Null;
