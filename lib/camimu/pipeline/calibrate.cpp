@@ -547,12 +547,14 @@ CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
   hold.gyro_bias_radps = config.solver.initial_gyro_bias_radps.value_or(s1.initial.gyro_bias_radps);
   bool offset_held = false;
   for (const auto& p : r.observability.parameters)
-    offset_held = offset_held || (p.name == "time_offset_s" && p.verdict == Verdict::unobservable);
+    offset_held =
+        offset_held || (parameter_group(p.name) == ParameterGroup::time_offset && p.verdict == Verdict::unobservable);
   hold.time_offset_s = config.solver.initial_time_offset_s.value_or(offset_held ? 0.0 : s1.initial.time_offset_s);
   if (offset_held) held.solver.initial_time_offset_s = hold.time_offset_s;
   // A drift this pass could not determine (time_offset.drift: estimate) is held at 0 there.
   for (const auto& p : r.observability.parameters)
-    if (p.name == "clock_drift_ppm" && p.verdict == Verdict::unobservable) held.clock_drift = DriftMode::fixed;
+    if (parameter_group(p.name) == ParameterGroup::clock_drift && p.verdict == Verdict::unobservable)
+      held.clock_drift = DriftMode::fixed;
   hold.p_imu_cam_m = config.solver.initial_p_imu_cam_m.value_or(Eigen::Vector3d::Zero());
   hold.accel_bias_mps2 = config.solver.initial_accel_bias_mps2.value_or(Eigen::Vector3d::Zero());
   // A held rotation direction (single-axis symmetry) starts where it is held: step 1's own
