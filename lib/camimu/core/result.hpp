@@ -98,6 +98,7 @@ struct WeakDirection {
 struct HeldDependence {
   std::string parameter;             // e.g. "rotation.z"
   std::string held;                  // the held direction in parameter names, e.g. "translation_m.z"
+  bool held_lever_arm = false;       // `held` has a lever-arm (translation_m) component
   std::string parameter_unit;        // deg, m, s, rad/s, m/s^2, rad (gravity direction), 1 (log scale)
   std::string held_unit;             // m, s, ...; "prior_sigma" when the direction mixes units
   double held_prior_sigma = 0;       // in held_unit (1 for "prior_sigma")
@@ -231,10 +232,22 @@ struct RotationAgreement {
 enum class Status { ok, degenerate, failed };
 const char* status_name(Status s);  // as written out: "ok" | "degenerate" | "failed"
 
+// What was solved (estimate:, --estimate) and whether the trajectory's scale was (scale:,
+// --scale); the config holds them as CalibrateConfig::estimate_full and SolverOptions::free_scale.
+enum class Estimate { full, rotation_only };
+const char* estimate_name(Estimate e);  // as written out: "full" | "rotation-only"
+enum class ScaleMode { fixed, free };
+const char* scale_mode_name(ScaleMode m);  // as written out: "fixed" | "free"
+// The clock drift (time_offset.drift, --clock-drift): estimated where the recording determines it
+// (auto), always, or held at 0.
+enum class DriftMode { automatic, estimate, fixed };
+const char* drift_mode_name(DriftMode m);  // as written out and read: "auto" | "estimate" | "fixed"
+std::optional<DriftMode> parse_drift_mode(const std::string& name);
+
 struct CalibrationResult {
   Status status = Status::failed;
-  std::string estimate = "full";  // full | rotation-only
-  std::string scale_mode = "fixed";
+  Estimate estimate = Estimate::full;
+  ScaleMode scale_mode = ScaleMode::fixed;
 
   Eigen::Quaterniond q_imu_cam = Eigen::Quaterniond::Identity();
   std::optional<Eigen::Vector3d> p_imu_cam_m;
@@ -336,7 +349,7 @@ struct CalibrationResult {
     // file's clock) and size.
     bool step_found = false;
     double step_t_s = 0, step_s = 0;
-    std::string drift_mode;                                  // auto | estimate | fixed
+    DriftMode drift_mode = DriftMode::automatic;
     double drift_estimate_ppm = NAN, drift_sigma_ppm = NAN;  // of the line through the windows
     bool drift_applied = false;  // the drift was estimated in the solve (pipeline/clock_drift.hpp)
     std::string drift_note;      // the solver's decision, then the windows' line

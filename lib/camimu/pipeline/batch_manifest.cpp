@@ -10,6 +10,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/sha256.hpp"
 #include "camimu/core/yaml_read.hpp"
+#include "camimu/pipeline/gates.hpp"
 #include "camimu/report/write_results.hpp"
 
 namespace fs = std::filesystem;
@@ -67,11 +68,11 @@ YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
 
 }  // namespace
 
-void emit_canonical_yaml(YAML::Emitter& e, const YAML::Node& n) {
+void emit_canonical_yaml(doc::Builder& e, const YAML::Node& n) {
   if (!n || n.IsNull()) {
     e << YAML::Null;
   } else if (n.IsScalar()) {
-    e << n.Scalar();
+    e << doc::Plain{n.Scalar()};
   } else if (n.IsSequence()) {
     bool flat = true;
     for (const auto& c : n) flat = flat && (c.IsScalar() || c.IsNull());
@@ -92,9 +93,9 @@ void emit_canonical_yaml(YAML::Emitter& e, const YAML::Node& n) {
 }
 
 std::string canonical_yaml(const YAML::Node& node) {
-  YAML::Emitter e;
-  emit_canonical_yaml(e, node);
-  return std::string(e.c_str()) + "\n";
+  doc::Builder b;
+  emit_canonical_yaml(b, node);
+  return doc::to_yaml(b.root(), 6) + "\n";  // scalars are as written: the precision is unused
 }
 
 BatchManifest parse_batch_manifest(const std::string& text, const std::string& src, const std::string& base_dir,
@@ -123,10 +124,8 @@ BatchManifest parse_batch_manifest(const std::string& text, const std::string& s
   if (!jobs || !jobs.IsSequence()) throw InputError(src, jobs ? line_of(jobs) : 0, "jobs", "expected a list of jobs");
 
   YAML::Node cli_gates(YAML::NodeType::Map);
-  if (cli.max_rotation_residual_deg) cli_gates["gates"]["max_rotation_residual_deg"] = *cli.max_rotation_residual_deg;
-  if (cli.max_sigma_rotation_deg) cli_gates["gates"]["max_sigma_rotation_deg"] = *cli.max_sigma_rotation_deg;
-  if (cli.max_sigma_time_offset_s) cli_gates["gates"]["max_sigma_time_offset_s"] = *cli.max_sigma_time_offset_s;
-  if (cli.max_sigma_translation_m) cli_gates["gates"]["max_sigma_translation_m"] = *cli.max_sigma_translation_m;
+  for (const GateOption& o : kGateOptions)
+    if (cli.*o.limit) cli_gates["gates"][o.key] = *(cli.*o.limit);
 
   BatchManifest m;
   m.path = src;

@@ -18,14 +18,13 @@
 #include <vector>
 
 #include "camimu/pipeline/config.hpp"
+#include "camimu/report/document.hpp"
 
 namespace camimu {
 
-// Gate options given on the batch command line; they apply to (and override the gates of) every job.
-struct BatchGateOverrides {
-  std::optional<double> max_rotation_residual_deg, max_sigma_rotation_deg, max_sigma_time_offset_s,
-      max_sigma_translation_m;
-};
+// Gate options given on the batch command line; they apply to (and override the gates of) every
+// job. Only the numeric gates (pipeline/gates.hpp kGateOptions) are read.
+using BatchGateOverrides = QualityGates;
 
 struct BatchJob {
   std::string name;
@@ -49,9 +48,10 @@ BatchManifest load_batch_manifest(const std::string& path, const BatchGateOverri
 BatchManifest parse_batch_manifest(const std::string& text, const std::string& source, const std::string& base_dir,
                                    const BatchGateOverrides& gates = {});
 
-// Canonical text of a YAML node: maps with sorted keys, one fixed layout. Equal options -> equal text.
+// Canonical text of a YAML node: maps with sorted keys, one fixed layout, scalars as written
+// (doc::Plain). Equal options -> equal text.
 std::string canonical_yaml(const YAML::Node& node);
-// The same into an emitter (the job record embeds the options in this layout).
-void emit_canonical_yaml(YAML::Emitter& e, const YAML::Node& node);
+// The same into a document tree (the job record embeds the options in this layout).
+void emit_canonical_yaml(doc::Builder& e, const YAML::Node& node);
 
 }  // namespace camimu

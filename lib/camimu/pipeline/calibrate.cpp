@@ -93,7 +93,7 @@ void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
   r.options["loss"] = robust_loss_name(s.loss);
   r.options["loss_scale"] = s.loss_scale;
   r.options["time_offset_search_window_s"] = c.alignment.search_window_s;
-  r.options["clock_drift"] = c.clock_drift;
+  r.options["clock_drift"] = drift_mode_name(c.clock_drift);
   r.options["gravity_norm_mps2"] = s.gravity_norm_mps2;
   r.options["fixed"] = std::string(s.fix_rotation ? "rotation " : "") + (s.fix_gyro_bias ? "gyro_bias " : "") +
                        (s.fix_time_offset ? "time_offset " : "") + (s.fix_translation ? "translation " : "") +
@@ -207,8 +207,8 @@ struct Pass {
 // Input summaries, their readers' warnings and the echo of the options.
 void describe_inputs(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
                      CalibrationResult& r) {
-  r.estimate = config.estimate_full ? "full" : "rotation-only";
-  r.scale_mode = config.solver.free_scale ? "free" : "fixed";
+  r.estimate = config.estimate_full ? Estimate::full : Estimate::rotation_only;
+  r.scale_mode = config.solver.free_scale ? ScaleMode::free : ScaleMode::fixed;
   r.imu = summarise(imu.samples, imu.path, config.gyro_path.empty() ? config.imu_format_name : "split");
   r.imu.streams = imu.streams;
   r.imu.topic = imu.source;
@@ -520,7 +520,15 @@ Pass run_pass(const ImuSeries& imu, const Trajectory& trajectory, const Calibrat
   return p;
 }
 
-std::string misfit_reading_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config);
+// The readings diagnosis for a step-2 misfit: the position meanings fitted, and with fixed scale
+// the unit (pipeline/readings.hpp). found: a reading other than the configured one fits (or the
+// unit is wrong), so the text is the cause; otherwise the text says none does.
+struct MisfitReadingAdvice {
+  std::string text;
+  bool found = false;
+};
+MisfitReadingAdvice misfit_reading_advice(const ImuSeries& imu, const Trajectory& trajectory,
+                                          const CalibrateConfig& config);
 
 // run_pass, except that a negative free scale at step 2's linear start (NegativeScaleError) asks
 // the readings diagnosis which reading of the positions fits (the translation of T_cam_world read
@@ -530,8 +538,8 @@ Pass run_pass_or_name_the_reading(const ImuSeries& imu, const Trajectory& trajec
     return run_pass(imu, trajectory, config);
   } catch (const NegativeScaleError& e) {
     if (!config.diagnose_readings) throw;
-    throw NegativeScaleError(std::string(e.what()) +
-                             "; unless the positions are misread: " + misfit_reading_advice(imu, trajectory, config));
+    throw NegativeScaleError(std::string(e.what()) + "; unless the positions are misread: " +
+                             misfit_reading_advice(imu, trajectory, config).text);
   }
 }
 
@@ -552,12 +560,14 @@ CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
   hold.gyro_bias_radps = config.solver.initial_gyro_bias_radps.value_or(s1.initial.gyro_bias_radps);
   bool offset_held = false;
   for (const auto& p : r.observability.parameters)
-    offset_held = offset_held || (p.name == "time_offset_s" && p.verdict == Verdict::unobservable);
+    offset_held =
+        offset_held || (parameter_group(p.name) == ParameterGroup::time_offset && p.verdict == Verdict::unobservable);
   hold.time_offset_s = config.solver.initial_time_offset_s.value_or(offset_held ? 0.0 : s1.initial.time_offset_s);
   if (offset_held) held.solver.initial_time_offset_s = hold.time_offset_s;
   // A drift this pass could not determine (time_offset.drift: estimate) is held at 0 there.
   for (const auto& p : r.observability.parameters)
-    if (p.name == "clock_drift_ppm" && p.verdict == Verdict::unobservable) held.clock_drift = "fixed";
+    if (parameter_group(p.name) == ParameterGroup::clock_drift && p.verdict == Verdict::unobservable)
+      held.clock_drift = DriftMode::fixed;
   hold.p_imu_cam_m = config.solver.initial_p_imu_cam_m.value_or(Eigen::Vector3d::Zero());
   hold.accel_bias_mps2 = config.solver.initial_accel_bias_mps2.value_or(Eigen::Vector3d::Zero());
   // A held rotation direction (single-axis symmetry) starts where it is held: step 1's own
@@ -628,7 +638,7 @@ CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
 // "" otherwise.
 std::string drift_cause(const CalibrationResult& r, const CalibrateConfig& config) {
   const auto& a = r.alignment;
-  if (config.clock_drift != "fixed" || a.drift_applied || !std::isfinite(a.drift_estimate_ppm) ||
+  if (config.clock_drift != DriftMode::fixed || a.drift_applied || !std::isfinite(a.drift_estimate_ppm) ||
       !std::isfinite(a.drift_sigma_ppm) || a.drift_sigma_ppm <= 0 ||
       std::abs(a.drift_estimate_ppm) <= 3 * a.drift_sigma_ppm)
     return "";
@@ -652,14 +662,15 @@ std::string inconsistency_cause(const CalibrationResult& r, const CalibrateConfi
          "rotation (gyro_only in calibration.yaml) with --fix-rotation and a longer solver.step2_interval_s";
 }
 
-// The readings diagnosis for a step-2 misfit: the position meanings fitted, and with fixed scale
-// the unit (pipeline/readings.hpp).
-std::string misfit_reading_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
+MisfitReadingAdvice misfit_reading_advice(const ImuSeries& imu, const Trajectory& trajectory,
+                                          const CalibrateConfig& config) {
   const ReadingReport report = rank_readings(imu, trajectory, config, true);
   std::string advice = reading_advice(report);
-  for (const std::string& note : report.notes)  // the unit, as add_scale_advice words it
-    if (note.rfind("scale: ", 0) == 0) advice += (advice.empty() ? "" : "; ") + note.substr(7);
-  return advice.empty() ? "no other reading of the files fits better" : advice;
+  if (!report.scale_advice.empty()) advice += (advice.empty() ? "" : "; ") + report.scale_advice;
+  // reading_advice's own "none fits" sentence when no reading's rotations agree
+  const bool none_agrees = report.ranked.empty() || !report.ranked.front().rotation_agrees;
+  if (advice.empty()) return {"no other reading of the files fits better", false};
+  return {advice, !none_agrees};
 }
 
 // The verdict: gyro and camera agreement, bias plausibility, self-consistency, convergence, and
@@ -707,12 +718,13 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
     const std::string drift = drift_cause(r, config);
     if (!drift.empty()) return drift;
     if (column_map && config.diagnose_readings) return std::string();  // the check below decides first
-    const std::string advice = config.diagnose_readings ? misfit_reading_advice(imu, trajectory, config) : "";
-    if (!advice.empty() && advice.rfind("no other reading", 0) != 0) return advice;
+    const MisfitReadingAdvice advice =
+        config.diagnose_readings ? misfit_reading_advice(imu, trajectory, config) : MisfitReadingAdvice{};
+    if (advice.found) return advice.text;
     // The IMU's intrinsics next (pipeline/intrinsics_diagnosis.hpp): a second solve, on a refusal only.
     const std::string intrinsics = intrinsics_cause(imu, trajectory, config, r);
-    if (!intrinsics.empty()) return (advice.empty() ? std::string() : advice + "; ") + intrinsics;
-    return (advice.empty() ? std::string() : advice + ", and no drift is measured: ") +
+    if (!intrinsics.empty()) return (advice.text.empty() ? std::string() : advice.text + "; ") + intrinsics;
+    return (advice.text.empty() ? std::string() : advice.text + ", and no drift is measured: ") +
            "the positions' velocity changes are not the accelerometer's. If the positions are right, give the "
            "accelerometer's noise density (imu.accel_noise_density_mps2_sqrthz, --accel-noise-density; this one "
            "was " +
@@ -809,7 +821,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                            "): the column map misreads the poses. Set " + lines +
                            "; `camimu inspect` ranks every reading");
     } else if (misfit) {  // no equivalent reading fits better: the whole ranking names what does
-      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, config);
+      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, config).text;
       r.warnings.push_back("step 2's misfit: " + r.acceptance.diagnosis);
     }
   }
@@ -914,16 +926,31 @@ std::string imu_path_label(const CalibrateConfig& config) {
   return config.gyro_path.empty() ? config.imu_path : config.gyro_path + " + " + config.accel_path;
 }
 
+namespace {
+// Every reader returns strictly increasing stamps (a stamp going back is the file's InputError,
+// a repeated one is dropped with a warning); the stages after it rely on that.
+template <class T>
+void check_strictly_increasing(const std::vector<T>& v, const std::string& path) {
+  CAMIMU_CHECK(
+      std::adjacent_find(v.begin(), v.end(), [](const T& a, const T& b) { return a.t_ns >= b.t_ns; }) == v.end(),
+      "the reader of " + path + " returned stamps that do not increase");
+}
+}  // namespace
+
 ImuSeries read_imu_input(const CalibrateConfig& config) {
-  if (!config.gyro_path.empty()) return read_imu_streams(config.gyro_path, config.accel_path, config.imu_format);
-  if (!config.imu_format.topic.name.empty()) return read_imu_topic(config.imu_path, config.imu_format);
-  return read_imu_csv(config.imu_path, config.imu_format);
+  ImuSeries imu = !config.gyro_path.empty() ? read_imu_streams(config.gyro_path, config.accel_path, config.imu_format)
+                  : !config.imu_format.topic.name.empty() ? read_imu_topic(config.imu_path, config.imu_format)
+                                                          : read_imu_csv(config.imu_path, config.imu_format);
+  check_strictly_increasing(imu.samples, imu.path);
+  return imu;
 }
 
 Trajectory read_trajectory_input(const CalibrateConfig& config) {
-  if (!config.trajectory_format.topic.name.empty())
-    return read_trajectory_topic(config.trajectory_path, config.trajectory_format);
-  return read_trajectory(config.trajectory_path, config.trajectory_format);
+  Trajectory traj = !config.trajectory_format.topic.name.empty()
+                        ? read_trajectory_topic(config.trajectory_path, config.trajectory_format)
+                        : read_trajectory(config.trajectory_path, config.trajectory_format);
+  check_strictly_increasing(traj.poses, traj.path);
+  return traj;
 }
 
 CalibrationResult calibrate(const CalibrateConfig& config) {

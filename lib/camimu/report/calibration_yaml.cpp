@@ -171,7 +171,7 @@ void emit_estimate(doc::Builder& e, const CalibrationResult& r) {
   e << YAML::Key << "gravity_world_mps2" << YAML::Value;
   opt_vec(e, r.gravity_world_mps2);
   e << YAML::Key << "scale" << YAML::Value << r.scale;
-  e << YAML::Key << "scale_mode" << YAML::Value << r.scale_mode;
+  e << YAML::Key << "scale_mode" << YAML::Value << scale_mode_name(r.scale_mode);
 }
 
 // The sigma of M = T^-1 per entry from independent sigmas S_T of T's entries, to first order:
@@ -380,8 +380,8 @@ void emit_time_alignment(doc::Builder& e, const CalibrationResult& r) {
   }
   e << YAML::Key << "peak_half_width_s" << YAML::Value << a.peak_half_width_s
     << YAML::Comment("of the coarse correlation peak; the offset scan covers at least this");
-  e << YAML::Key << "drift" << YAML::Value << YAML::BeginMap << YAML::Key << "mode" << YAML::Value << a.drift_mode
-    << YAML::Key << "estimate_ppm" << YAML::Value;
+  e << YAML::Key << "drift" << YAML::Value << YAML::BeginMap << YAML::Key << "mode" << YAML::Value
+    << drift_mode_name(a.drift_mode) << YAML::Key << "estimate_ppm" << YAML::Value;
   if (std::isfinite(a.drift_estimate_ppm))
     e << a.drift_estimate_ppm << YAML::Key << "sigma_ppm" << YAML::Value << a.drift_sigma_ppm;
   else e << YAML::Null << YAML::Key << "sigma_ppm" << YAML::Value << YAML::Null;
@@ -634,7 +634,7 @@ doc::Node calibration_document(const CalibrationResult& r) {
   e << YAML::BeginMap;
   e << YAML::Key << "camimu_version" << YAML::Value << kVersion;
   e << YAML::Key << "status" << YAML::Value << status_name(r.status);
-  e << YAML::Key << "estimate" << YAML::Value << r.estimate;
+  e << YAML::Key << "estimate" << YAML::Value << estimate_name(r.estimate);
   emit_estimate(e, r);
   emit_imu_intrinsics(e, r);
   emit_sigma(e, r);
