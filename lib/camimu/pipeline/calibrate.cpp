@@ -314,7 +314,22 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   log::info("step 1: " + std::to_string(s1.summary.iterations) + " iterations, " + s1.summary.termination);
 
   final1 = s1.state;
-  if (config.estimate_full) {
+  // Rotations that already disagree far beyond the acceptance limit at step 1's solution (the
+  // gyro-only optimum) refuse the run whatever step 2 does: the verdict is then judged at step 1's
+  // solution, and step 2 (2-6 s on a misread TUM-VI room, several times the good run) is skipped.
+  // Twice the limit: correct inputs give 0-6 %, the misreadings 44-4500 % (docs/acceptance.md;
+  // at step 1's solution on TUM-VI room1: w-first 41 %, inverted poses 41 %, swapped gyro and
+  // accelerometer 193 %, deg/s 4194 %); between the two the joint solve decides as before.
+  const RotationAgreement at_step1 =
+      config.estimate_full
+          ? rotation_agreement(s1.intervals, poses, s1.state, r.alignment.pose_rotation_noise_deg / kRadToDeg,
+                               config.solver.imu_noise.gyro_noise_density_radps_sqrthz)
+          : RotationAgreement{};
+  const bool rotations_disagree = at_step1.windows > 0 && at_step1.excess_ratio > 2 * kMaxRotationExcessRatio;
+  if (rotations_disagree)
+    log::info("step 2 skipped: at step 1's solution the rotations disagree by " + fmt(100 * at_step1.excess_ratio) +
+              " % beyond noise (limit " + fmt(100 * kMaxRotationExcessRatio) + " %)");
+  if (config.estimate_full && !rotations_disagree) {
     log::progress(std::string("step 2: translation, velocity, gravity, accelerometer bias") +
                   (config.solver.free_scale ? ", scale" : ""));
     t0 = Clock::now();
@@ -480,8 +495,12 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   // configured one: the single-axis check compares against it.
   SolverOptions analysed = config.solver;
   analysed.rotation_sigma_scale = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
+  // Without step 2 (skipped when the rotations disagree: the run is refused) the analysis is step
+  // 1's, and no held pass follows.
+  const bool step2_skipped = config.estimate_full && !s2;
   apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, analysed, config.observability,
-                                      config.estimate_full, r, config.solver.hold.empty() ? &hold : nullptr);
+                                      config.estimate_full && !step2_skipped, r,
+                                      config.solver.hold.empty() && !step2_skipped ? &hold : nullptr);
   // Step 2's correlation times win where it has them (all of them after a joint refinement).
   std::map<std::string, double> tau = s1.correlation_time;
   if (s2)

@@ -10,6 +10,7 @@
 #include "camimu/calib/step1.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
+#include "camimu/core/parallel.hpp"
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/core/units.hpp"
 #include "camimu/io/parse_util.hpp"
@@ -25,6 +26,13 @@ namespace {
 // w-first read x-first 1.8 % against R_cam_world 1.8 %; distinct readings differ by 5-40x).
 constexpr double kTieRatio = 1.5;
 constexpr double kPositionFitSpan_s = 60.0;
+// The screen of the position readings (fit_positions_of_tied): free-scale solves over the first
+// seconds only. A misread position meaning makes step 2 iterate (60-70 iterations, 4-5 s per
+// 60 s solve on TUM-VI room1, against 0.7 s for the right reading); over 5 s the four readings
+// cost 0.05-0.2 s each and the right one alone determines a scale (TUM-VI room1: 33.5 against
+// none). A screen that does not single out one reading decides nothing: then every reading gets
+// its full solve, as without a screen.
+constexpr double kPositionScreenSpan_s = 5.0;
 // A reading whose scale significance is this many times the one as given fits clearly better.
 // Measured ratios of correct to rotation-equivalent misreadings: 6.2 (phone D1), 72 (EuRoC
 // MH_01), 50 (TUM-VI room1); between correct readings of one file they are 1.
@@ -359,7 +367,7 @@ void rank_by_fit(std::vector<T>& items, const std::function<const Reading&(const
 // The position fit of one reading: the rms of the step-2 position residual after a full
 // calibration, or a note saying why it could not run.
 void position_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                  const CalibrateConfig& config, Reading& out) {
+                  const CalibrateConfig& config, Reading& out, double span_s = kPositionFitSpan_s) {
   CalibrateConfig c = config;
   c.estimate_full = true;
   // Free scale: a reading's positions must fit the accelerometer up to a scale whether or not the
@@ -371,8 +379,8 @@ void position_fit(const std::vector<ImuSample>& imu, const std::vector<StampedPo
   Trajectory traj;
   // The first kPositionFitSpan_s of poses: enough motion for step 2 on every shared recording
   // (the phones' 60 s are used whole), and it keeps the up to six solves near a second on
-  // EuRoC's 180 s files.
-  const int64_t end_ns = poses.front().t_ns + static_cast<int64_t>(kPositionFitSpan_s * 1e9);
+  // EuRoC's 180 s files. The screen (fit_positions_of_tied) uses kPositionScreenSpan_s.
+  const int64_t end_ns = poses.front().t_ns + static_cast<int64_t>(span_s * 1e9);
   for (const StampedPose& p : poses)
     if (p.t_ns <= end_ns) traj.poses.push_back(p);
   // The trial calibration's warnings are not the user's: this thread (and the threads it hands
@@ -400,6 +408,7 @@ struct Candidate {
   Reading reading;
   PoseReading pose;
   ImuReading imu = ImuReading::as_read;
+  std::function<void(Candidate&)> judge;  // the rotation fit, run by judge_all
 };
 
 // The rotation fit of one reading: its residual against the gyro, agreement and time offset.
@@ -425,7 +434,7 @@ void add_pose_candidates(const ImuSeries& imu, const std::vector<RawPose>& raw, 
       c.pose = {o, rot, f.position};
       c.reading.as_configured = o == QuaternionOrder::as_read && rot == f.rotation;
       describe(c.pose, config, false, c.reading);
-      judge(c, imu.samples, poses_for(raw, c.pose), config);
+      c.judge = [&imu, &raw, &config](Candidate& x) { judge(x, imu.samples, poses_for(raw, x.pose), config); };
       candidates.push_back(c);
     }
   }
@@ -457,12 +466,23 @@ void add_imu_candidates(const ImuSeries& imu, const Trajectory& trajectory, cons
     c.pose = {QuaternionOrder::as_read, f.rotation, f.position};
     c.imu = k;
     describe(k, config, c.reading);
-    std::vector<StampedPose> poses = trajectory.poses;
-    if (pose_time)
-      for (StampedPose& p : poses) p.t_ns = k == ImuReading::pose_time_up ? p.t_ns * 1000 : p.t_ns / 1000;
-    judge(c, pose_time ? imu.samples : imu_for(imu.samples, k), poses, config);
+    c.judge = [&imu, &trajectory, &config, pose_time](Candidate& x) {
+      std::vector<StampedPose> poses = trajectory.poses;
+      if (pose_time)
+        for (StampedPose& p : poses) p.t_ns = x.imu == ImuReading::pose_time_up ? p.t_ns * 1000 : p.t_ns / 1000;
+      judge(x, pose_time ? imu.samples : imu_for(imu.samples, x.imu), poses, config);
+    };
     candidates.push_back(c);
   }
+}
+
+// The rotation fits of every candidate: independent, so side by side on the configured threads
+// (each builds its own copy of the inputs, so at most one copy per thread lives at a time).
+void judge_all(std::vector<Candidate>& candidates, const CalibrateConfig& config) {
+  parallel_chunks(candidates.size(), useful_threads(config.solver.num_threads, candidates.size(), 1),
+                  [&](size_t, size_t begin, size_t end) {
+                    for (size_t k = begin; k < end; ++k) candidates[k].judge(candidates[k]);
+                  });
 }
 
 // Accelerometer units from the median |a| against gravity (a rotation fit cannot tell), judged
@@ -499,6 +519,10 @@ AccelUnits accelerometer_units(const std::vector<ImuSample>& imu, const Calibrat
 // the best (residual within kTieRatio of it; at most three of them: the pose readings come in
 // exactly equivalent pairs, and an IMU reading may tie as well). The fitted readings replace the
 // tied ones at the front, best step-2 fit first.
+// Ranked cheaply first: every one is screened over kPositionScreenSpan_s (independent solves, on
+// the configured threads). When one screens kClearlyBetter times above every other and its full
+// solve determines a scale at least kClearlyBetter times their screens', only it is solved in
+// full (the others keep their screen, named in position_note); otherwise every one is.
 void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw, const CalibrateConfig& config,
                            double accel_scale, std::vector<Candidate>& candidates) {
   const TrajectoryFormat& f = config.trajectory_format;
@@ -507,14 +531,16 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
   while (n_tied < candidates.size() && n_tied < 3 && candidates[n_tied].reading.rotation_agrees &&
          candidates[n_tied].reading.rotation_residual_ratio <= kTieRatio * best_ratio)
     ++n_tied;
+  std::vector<std::vector<ImuSample>> imus;  // per tied reading
   std::vector<Candidate> fitted;
+  std::vector<std::vector<StampedPose>> poses;
+  std::vector<size_t> imu_of;
   for (size_t t = 0; t < n_tied; ++t) {
     const Candidate& best = candidates[t];
     const bool pose_time = best.imu == ImuReading::pose_time_up || best.imu == ImuReading::pose_time_down;
-    std::vector<ImuSample> m =
-        best.imu == ImuReading::as_read || pose_time ? imu.samples : imu_for(imu.samples, best.imu);
+    imus.push_back(best.imu == ImuReading::as_read || pose_time ? imu.samples : imu_for(imu.samples, best.imu));
     if (accel_scale != 1)  // the accelerometer in the units it fits (accelerometer_units)
-      for (ImuSample& x : m) x.accel_mps2 *= accel_scale;
+      for (ImuSample& x : imus.back()) x.accel_mps2 *= accel_scale;
     for (const PosePosition pos : {PosePosition::p_world_cam, PosePosition::p_cam_world}) {
       Candidate c = best;
       c.pose.position = pos;
@@ -532,14 +558,64 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
       c.reading.rotation_excess_ratio = best.reading.rotation_excess_ratio;
       c.reading.rotation_agrees = true;
       c.reading.time_offset_s = best.reading.time_offset_s;
-      std::vector<StampedPose> poses = poses_for(raw, c.pose);
+      poses.push_back(poses_for(raw, c.pose));
       if (pose_time)
-        for (StampedPose& p : poses) p.t_ns = best.imu == ImuReading::pose_time_up ? p.t_ns * 1000 : p.t_ns / 1000;
-      position_fit(m, poses, config, c.reading);
+        for (StampedPose& p : poses.back())
+          p.t_ns = best.imu == ImuReading::pose_time_up ? p.t_ns * 1000 : p.t_ns / 1000;
+      imu_of.push_back(t);
       fitted.push_back(c);
     }
   }
-  std::stable_sort(fitted.begin(), fitted.end(), [](const Candidate& a, const Candidate& b) {
+  // Solves of the readings `which`, side by side: each on one thread when two run at once.
+  auto fit = [&](const std::vector<size_t>& which, double span_s, std::vector<Reading>& out) {
+    const int threads = useful_threads(config.solver.num_threads, which.size(), 1);
+    CalibrateConfig c = config;
+    if (threads > 1) c.solver.num_threads = 1;
+    parallel_chunks(which.size(), threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t k = begin; k < end; ++k)
+        position_fit(imus[imu_of[which[k]]], poses[which[k]], c, out[which[k]], span_s);
+    });
+  };
+  std::vector<size_t> all(fitted.size());
+  for (size_t k = 0; k < all.size(); ++k) all[k] = k;
+  std::vector<Reading> screened(fitted.size(), Reading{});
+  fit(all, kPositionScreenSpan_s, screened);
+  auto significance = [](const Reading& r) { return r.scale_significance.value_or(0); };
+  size_t winner = 0;
+  for (size_t k = 1; k < fitted.size(); ++k)
+    if (significance(screened[k]) > significance(screened[winner])) winner = k;
+  double others = 0;
+  for (size_t k = 0; k < fitted.size(); ++k)
+    if (k != winner) others = std::max(others, significance(screened[k]));
+  bool decided = !fitted.empty() && significance(screened[winner]) > kClearlyBetter * others;
+  std::vector<Reading> full(fitted.size(), Reading{});
+  if (decided) {
+    fit({winner}, kPositionFitSpan_s, full);
+    decided = significance(full[winner]) > kClearlyBetter * others;
+  }
+  auto keep = [](const Reading& from, Reading& to) {
+    to.scale_significance = from.scale_significance;
+    to.position_rms_m = from.position_rms_m;
+    to.scale = from.scale;
+    to.position_note = from.position_note;
+  };
+  if (decided) {
+    for (size_t k = 0; k < fitted.size(); ++k) {
+      if (k == winner) {
+        keep(full[k], fitted[k].reading);
+        continue;
+      }
+      keep(screened[k], fitted[k].reading);
+      fitted[k].reading.position_note = "screened over the first " + fmt("%g", kPositionScreenSpan_s) + " s" +
+                                        (screened[k].position_note.empty() ? "" : ": " + screened[k].position_note);
+    }
+    std::rotate(fitted.begin(), fitted.begin() + static_cast<std::ptrdiff_t>(winner),
+                fitted.begin() + static_cast<std::ptrdiff_t>(winner) + 1);
+  } else {
+    fit(all, kPositionFitSpan_s, full);
+    for (size_t k = 0; k < fitted.size(); ++k) keep(full[k], fitted[k].reading);
+  }
+  std::stable_sort(fitted.begin() + (decided ? 1 : 0), fitted.end(), [](const Candidate& a, const Candidate& b) {
     return a.reading.scale_significance.value_or(-HUGE_VAL) > b.reading.scale_significance.value_or(-HUGE_VAL);
   });
   candidates.erase(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(n_tied));
@@ -596,6 +672,7 @@ ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, 
   std::vector<Candidate> candidates;
   add_pose_candidates(imu, raw, config, candidates);
   add_imu_candidates(imu, trajectory, raw, config, candidates);
+  judge_all(candidates, config);
   ReadingReport report;
   rank_by_fit<Candidate>(candidates, [](const Candidate& c) -> const Reading& { return c.reading; });
   const bool swapped = !candidates.empty() && candidates.front().reading.rotation_agrees &&
