@@ -254,6 +254,9 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
 std::pair<ImuSeries, Trajectory> read_and_describe(const CalibrateConfig& config) {
   const ImuSeries imu = read_imu_input(config);
   const Trajectory traj = read_trajectory_input(config);
+  // The readers' warnings, once (the readers do not log them).
+  for (const std::string& w : imu.warnings) log::warn(imu.path + ": " + w);
+  for (const std::string& w : traj.warnings) log::warn(traj.path + ": " + w);
   for (const StreamStats& s : imu.streams)
     std::printf("%s: %s: %s\n", s.name.c_str(), s.path.c_str(), stats_line(s).c_str());
   {

@@ -588,5 +588,51 @@ TEST(Cli, TrajectoryFrameNamesTheResult) {
   EXPECT_TRUE(contains(key.err, "frame.yaml:3")) << key.err;
 }
 
+// A reader's warning reaches stderr once (issue 29: calibrate printed each twice, once as the
+// reader logged it and once from the result's warnings). The bundled sample with 0.3 s of IMU
+// lines left out (a gap of 60 periods: "gap(s) longer than") and every 50th quaternion scaled by
+// 1.01 (normalised, with one warning); calibrate and inspect each print both exactly once.
+TEST(Cli, ReaderWarningsAppearOnce) {
+  const std::string dir = test::make_temp_dir("cli_reader_warnings");
+  {
+    std::ifstream in(test::source_dir() + "/data/imu0.csv");
+    std::ofstream out(dir + "/imu.csv");
+    std::string line;
+    for (int n = 0; std::getline(in, line); ++n)
+      if (n < 5000 || n >= 5060) out << line << "\n";
+  }
+  {
+    std::ifstream in(test::source_dir() + "/data/cam0_vio_openvins.tum");
+    std::ofstream out(dir + "/poses.tum");
+    std::string line;
+    char buf[256];
+    for (int n = 0; std::getline(in, line); ++n) {
+      if (line.empty() || line[0] == '#' || n % 50 != 0) {
+        out << line << "\n";
+        continue;
+      }
+      std::istringstream s(line);
+      std::string t;
+      double v[7];
+      s >> t >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5] >> v[6];
+      std::snprintf(buf, sizeof buf, " %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", v[0], v[1], v[2], 1.01 * v[3],
+                    1.01 * v[4], 1.01 * v[5], 1.01 * v[6]);
+      out << t << buf;
+    }
+  }
+  auto count = [](const std::string& text, const std::string& what) {
+    size_t n = 0;
+    for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  const std::string inputs = "--imu " + sh_quote(dir + "/imu.csv") + " --trajectory " + sh_quote(dir + "/poses.tum");
+  const CliRun c = camimu("calibrate " + inputs + " --no-report -o " + sh_quote(dir + "/out"));
+  EXPECT_EQ(count(c.err, "gap(s) longer than"), 1u) << c.err;
+  EXPECT_EQ(count(c.err, "quaternion(s) had a norm off"), 1u) << c.err;
+  const CliRun i = camimu("inspect " + inputs + " --no-position-fit");
+  EXPECT_EQ(count(i.err, "gap(s) longer than"), 1u) << i.err;
+  EXPECT_EQ(count(i.err, "quaternion(s) had a norm off"), 1u) << i.err;
+}
+
 }  // namespace
 }  // namespace camimu

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "camimu/core/log.hpp"
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/io/parse_util.hpp"
 
@@ -20,10 +19,9 @@ std::string fmt(const char* f, double v) {
 }
 }  // namespace
 
-void add_imu_warning(ImuSeries& series, const std::string& message) {
-  series.warnings.push_back(message);
-  log::warn(series.path + ": " + message);
-}
+// Not logged here: the series carries its warnings to whoever prints them once (calibrate's
+// result, inspect's summary); logging them too printed each twice (issue 29).
+void add_imu_warning(ImuSeries& series, const std::string& message) { series.warnings.push_back(message); }
 
 void check_imu_gaps(ImuSeries& s, const SampleLine& line_of, double max_gap_periods, int64_t median_step_ns) {
   if (median_step_ns <= 0) return;

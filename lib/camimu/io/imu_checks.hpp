@@ -1,6 +1,6 @@
 // Checks every IMU reader runs on the series it built: units that look wrong, gaps, and the
 // timing statistics of each stream (ImuSeries::streams). Warnings are appended to the series
-// and logged.
+// (not logged: the caller prints them, once).
 #pragma once
 #include <cstddef>
 #include <cstdint>

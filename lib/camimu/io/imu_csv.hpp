@@ -13,7 +13,7 @@
 // bytes, no data lines, non-increasing or duplicate timestamps, timestamps outside the int64 ns
 // range, and fractional nanoseconds when time_unit is ns (the stamps are then seconds: rounding
 // them to ns would collapse them into duplicates, so the reader stops with that diagnosis).
-// Warnings (ImuSeries::warnings, also logged): gyro that looks like deg/s, accel that looks like g
+// Warnings (ImuSeries::warnings, not logged: the caller prints them): gyro that looks like deg/s, accel that looks like g
 // (or like m/s^2 when g was declared), ns stamps that look like seconds, and gaps longer than
 // format.max_gap_periods median steps (each recorded in ImuSeries::gaps).
 #pragma once

@@ -6,7 +6,6 @@
 #include <set>
 
 #include "camimu/core/errors.hpp"
-#include "camimu/core/log.hpp"
 #include "camimu/io/imu_checks.hpp"
 #include "camimu/io/parse_util.hpp"
 #include "camimu/io/pose_parts.hpp"
@@ -236,10 +235,7 @@ Trajectory read_trajectory_topic(const std::string& path, const TrajectoryFormat
     traj.source.frame_id = frames_given ? sel.parent_frame : in.pairs.begin()->first.first;
     traj.source.child_frame_id = frames_given ? sel.child_frame : in.pairs.begin()->first.second;
   }
-  const auto warn = [&traj](const std::string& w) {
-    traj.warnings.push_back(w);
-    log::warn(traj.path + ": " + w);
-  };
+  const auto warn = [&traj](const std::string& w) { traj.warnings.push_back(w); };  // not logged (imu_checks.cpp)
   if (repeated > 0)
     warn(std::to_string(repeated) + " pose(s) repeated an earlier " + stamp_name(sel.stamp) +
          " stamp; the later pose of each was kept");

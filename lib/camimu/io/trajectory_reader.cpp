@@ -6,7 +6,6 @@
 #include <cstdio>
 
 #include "camimu/core/errors.hpp"
-#include "camimu/core/log.hpp"
 #include "camimu/io/parse_util.hpp"
 #include "camimu/io/pose_parts.hpp"
 #include "camimu/io/ros_csv.hpp"
@@ -109,10 +108,8 @@ Layout layout_for(const TrajectoryFormat& format, const std::string& path, std::
   return l;
 }
 
-void add_warning(Trajectory& traj, const std::string& message) {
-  traj.warnings.push_back(message);
-  log::warn(traj.path + ": " + message);
-}
+// Not logged here, as for the IMU readers (io/imu_checks.cpp).
+void add_warning(Trajectory& traj, const std::string& message) { traj.warnings.push_back(message); }
 
 }  // namespace
 

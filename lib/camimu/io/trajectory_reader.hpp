@@ -16,7 +16,7 @@
 // quaternion or |norm - 1| > 0.1, stamps outside the int64 ns range (seconds values > ~9.2e9 cannot
 // be represented: that is how ns stamps declared as seconds fail, with a "look like ns" hint),
 // fractional nanoseconds with a ns time unit (the stamps are seconds).
-// Warnings (Trajectory::warnings, also logged): one summary when some quaternion norms deviate from
+// Warnings (Trajectory::warnings, not logged: the caller prints them): one summary when some quaternion norms deviate from
 // 1 by more than 1e-3 (up to 0.1), ns stamps that look like seconds.
 #pragma once
 #include <string>
