@@ -5,6 +5,7 @@
 // re-preintegrating whenever bias, offset or drift leave the linear range.
 // No Ceres in this interface: the problem-building parts are in calib/step1_problem.hpp.
 #pragma once
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -92,6 +93,7 @@ struct Step1Result {
   // (residual_correlation.hpp): sigma_i <- sigma_i sqrt(tau_i).
   std::map<std::string, double> correlation_time;
   std::vector<std::string> warnings;
+  bool gave_up = false;  // solve_step1's give_up ended the solve after its first round
 };
 
 // Robust variance factor of whitened residuals with `dof` components each:
@@ -100,8 +102,13 @@ double robust_variance_factor(const std::vector<double>& squared_norms, int dof)
 
 // initialises_step2: a joint step 2 follows (at most 25 iterations per round, no rebuild of the
 // intervals at the solution: step 2 preintegrates its own).
+// give_up, when set, is asked once, at the first round's solution and intervals: true ends the
+// solve there (Step1Result::gave_up; the caller refuses inputs that disagree that far, and the
+// further rounds would cost several times a good run's step 1 on misread inputs).
+using Step1GiveUp = std::function<bool(const Step1State& x, const IntervalSet& intervals)>;
 Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                        double initial_time_offset_s, const SolverOptions& options, bool initialises_step2 = false);
+                        double initial_time_offset_s, const SolverOptions& options, bool initialises_step2 = false,
+                        const Step1GiveUp& give_up = nullptr);
 
 // Score correlation times (residual_correlation.hpp) of the rotation rows at `x`, per parameter:
 // rotation.x/y/z, gyro_bias.x/y/z, time_offset_s and, with_drift, clock_drift.

@@ -220,13 +220,20 @@ void finalise_step1(Step1Solve& s, Step1Result& out) {
 }  // namespace
 
 Step1Result solve_step1(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                        double initial_time_offset_s, const SolverOptions& configured, bool initialises_step2) {
+                        double initial_time_offset_s, const SolverOptions& configured, bool initialises_step2,
+                        const Step1GiveUp& give_up) {
   const auto t_start = std::chrono::steady_clock::now();
   Step1Result out;
   Step1Solve s(imu, poses, configured, initialises_step2);
   start_step1(s, initial_time_offset_s, out);
-  for (int round = 0; round <= s.options.max_relinearisations; ++round)
-    if (solve_step1_round(s, round, out)) break;
+  for (int round = 0; round <= s.options.max_relinearisations; ++round) {
+    const bool done = solve_step1_round(s, round, out);
+    if (round == 0 && give_up && give_up(s.x, out.intervals)) {
+      out.gave_up = true;
+      break;
+    }
+    if (done) break;
+  }
   finalise_step1(s, out);
   out.summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;

@@ -293,19 +293,41 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   step1_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
   step1_options.time_offset_scan_max_half_width_s = r.alignment.search_window_s;
   step1_options.time_offset_scan_min_half_width_s = r.alignment.peak_half_width_s;
+  // Rotations that already disagree far beyond the acceptance limit at step 1's first round
+  // refuse the run whatever the further rounds and step 2 do: the verdict is then judged there,
+  // and the rest of step 1, the drift windows and step 2 (together 2-7 s on a misread TUM-VI
+  // room, several times the good run) are skipped. Twice the limit: correct inputs give 0-6 %
+  // (the 26 shared cases at most 4.1 % at the end), the misreadings 44-4500 %
+  // (docs/acceptance.md; after the first round on TUM-VI room1: w-first 41 %, inverted poses 41 %,
+  // swapped gyro and accelerometer 193 %, deg/s 4194 %). Between the two the joint solve decides as
+  // before. One evaluation of the test (milliseconds) on every run with step 2.
+  bool rotations_disagree = false;
+  const Step1GiveUp give_up = [&](const Step1State& x, const IntervalSet& set) {
+    const RotationAgreement a = rotation_agreement(set, poses, x, r.alignment.pose_rotation_noise_deg / kRadToDeg,
+                                                   config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
+    rotations_disagree = a.windows > 0 && a.excess_ratio > 2 * kMaxRotationExcessRatio;
+    if (rotations_disagree)
+      log::info("step 1 stopped after its first round, step 2 skipped: the rotations disagree by " +
+                fmt(100 * a.excess_ratio) + " % beyond noise (limit " + fmt(100 * kMaxRotationExcessRatio) + " %)");
+    return rotations_disagree;
+  };
   // Step 1 keeps its own information even under a joint step 2: the gyro-only rotation and
   // offset, with their sigmas, are what the final solve is checked against (self-consistency).
   s1 = solve_step1(imu.samples, poses, p.coarse_offset_s, step1_options,
-                   config.estimate_full && config.solver.joint_refinement);
+                   config.estimate_full && config.solver.joint_refinement,
+                   config.estimate_full ? give_up : Step1GiveUp());
   r.alignment.scan_time_offset_s = s1.offset_scan.time_offset_s;
   r.alignment.scan_half_width_s = s1.offset_scan.half_width_s;
   r.alignment.scan_step_s = s1.offset_scan.step_s;
   r.solver.stage_times_s.emplace_back("step1", seconds_since(t0));
   // The offset over windows, then whether the drift stays estimated (pipeline/clock_drift.hpp).
   t0 = Clock::now();
-  fit_clock_drift(imu.samples, poses, s1.intervals, s1.state, step1_sigma(s1, "time_offset_s"), config, r);
-  const bool drift_estimated = decide_clock_drift(config, s1, r);
-  r.solver.stage_times_s.emplace_back("drift", seconds_since(t0));
+  bool drift_estimated = false;
+  if (!rotations_disagree) {
+    fit_clock_drift(imu.samples, poses, s1.intervals, s1.state, step1_sigma(s1, "time_offset_s"), config, r);
+    drift_estimated = decide_clock_drift(config, s1, r);
+    r.solver.stage_times_s.emplace_back("drift", seconds_since(t0));
+  }
   for (const auto& w : s1.warnings) r.warnings.push_back(w);
   r.solver.iterations = s1.summary.iterations;
   r.solver.relinearisations = s1.summary.relinearisations;
@@ -314,21 +336,6 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   log::info("step 1: " + std::to_string(s1.summary.iterations) + " iterations, " + s1.summary.termination);
 
   final1 = s1.state;
-  // Rotations that already disagree far beyond the acceptance limit at step 1's solution (the
-  // gyro-only optimum) refuse the run whatever step 2 does: the verdict is then judged at step 1's
-  // solution, and step 2 (2-6 s on a misread TUM-VI room, several times the good run) is skipped.
-  // Twice the limit: correct inputs give 0-6 %, the misreadings 44-4500 % (docs/acceptance.md;
-  // at step 1's solution on TUM-VI room1: w-first 41 %, inverted poses 41 %, swapped gyro and
-  // accelerometer 193 %, deg/s 4194 %); between the two the joint solve decides as before.
-  const RotationAgreement at_step1 =
-      config.estimate_full
-          ? rotation_agreement(s1.intervals, poses, s1.state, r.alignment.pose_rotation_noise_deg / kRadToDeg,
-                               config.solver.imu_noise.gyro_noise_density_radps_sqrthz)
-          : RotationAgreement{};
-  const bool rotations_disagree = at_step1.windows > 0 && at_step1.excess_ratio > 2 * kMaxRotationExcessRatio;
-  if (rotations_disagree)
-    log::info("step 2 skipped: at step 1's solution the rotations disagree by " + fmt(100 * at_step1.excess_ratio) +
-              " % beyond noise (limit " + fmt(100 * kMaxRotationExcessRatio) + " %)");
   if (config.estimate_full && !rotations_disagree) {
     log::progress(std::string("step 2: translation, velocity, gravity, accelerometer bias") +
                   (config.solver.free_scale ? ", scale" : ""));
@@ -862,7 +869,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     r.solver.time_s = seconds_since(t_all);
     return r;
   };
-  if (!p.hold.empty()) {  // degenerate motion: the held pass decides (held_config above)
+  if (!p.hold.empty() && config.held_pass) {  // degenerate motion: the held pass decides (held_config above)
     const CalibrateConfig held = held_config(config, p);
     log::progress("degenerate motion: solving again with the undetermined directions held at their priors");
     Pass h = run_pass(imu, trajectory, held);

@@ -27,11 +27,12 @@ namespace {
 constexpr double kTieRatio = 1.5;
 constexpr double kPositionFitSpan_s = 60.0;
 // The screen of the position readings (fit_positions_of_tied): free-scale solves over the first
-// seconds only. A misread position meaning makes step 2 iterate (60-70 iterations, 4-5 s per
-// 60 s solve on TUM-VI room1, against 0.7 s for the right reading); over 5 s the four readings
-// cost 0.05-0.2 s each and the right one alone determines a scale (TUM-VI room1: 33.5 against
-// none). A screen that does not single out one reading decides nothing: then every reading gets
-// its full solve, as without a screen.
+// seconds only, without the held pass, the joint refinement, the accelerometer intrinsics or the
+// drift. A misread position meaning makes step 2 iterate (60-70 iterations, 4-5 s per 60 s solve
+// on TUM-VI room1, against 0.7 s for the right reading); screened over 5 s the four readings cost
+// 0.15-0.6 s each and the right one alone determines a scale (TUM-VI room1: scale / sigma 35,
+// the others none). A screen that does not single out one reading decides nothing: then every
+// reading gets its full solve, as without a screen; the winner always gets its full solve.
 constexpr double kPositionScreenSpan_s = 5.0;
 // A reading whose scale significance is this many times the one as given fits clearly better.
 // Measured ratios of correct to rotation-equivalent misreadings: 6.2 (phone D1), 72 (EuRoC
@@ -566,20 +567,25 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
       fitted.push_back(c);
     }
   }
-  // Solves of the readings `which`, side by side: each on one thread when two run at once.
-  auto fit = [&](const std::vector<size_t>& which, double span_s, std::vector<Reading>& out) {
-    const int threads = useful_threads(config.solver.num_threads, which.size(), 1);
+  // Solves of the readings `which`, side by side: each on one thread when two run at once, the
+  // readings dealt out in turn (a misread one costs several times the right one). The screen
+  // needs only a ranking: no held pass, no accelerometer intrinsics, no drift.
+  auto fit = [&](const std::vector<size_t>& which, bool screen, std::vector<Reading>& out) {
+    const size_t threads = static_cast<size_t>(useful_threads(config.solver.num_threads, which.size(), 1));
     CalibrateConfig c = config;
     if (threads > 1) c.solver.num_threads = 1;
-    parallel_chunks(which.size(), threads, [&](size_t, size_t begin, size_t end) {
-      for (size_t k = begin; k < end; ++k)
+    if (screen)
+      c.held_pass = false, c.imu_intrinsics = "none", c.clock_drift = "fixed", c.solver.joint_refinement = false;
+    const double span_s = screen ? kPositionScreenSpan_s : kPositionFitSpan_s;
+    parallel_chunks(threads, static_cast<int>(threads), [&](size_t chunk, size_t, size_t) {
+      for (size_t k = chunk; k < which.size(); k += threads)
         position_fit(imus[imu_of[which[k]]], poses[which[k]], c, out[which[k]], span_s);
     });
   };
   std::vector<size_t> all(fitted.size());
   for (size_t k = 0; k < all.size(); ++k) all[k] = k;
   std::vector<Reading> screened(fitted.size(), Reading{});
-  fit(all, kPositionScreenSpan_s, screened);
+  fit(all, true, screened);
   auto significance = [](const Reading& r) { return r.scale_significance.value_or(0); };
   size_t winner = 0;
   for (size_t k = 1; k < fitted.size(); ++k)
@@ -590,7 +596,7 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
   bool decided = !fitted.empty() && significance(screened[winner]) > kClearlyBetter * others;
   std::vector<Reading> full(fitted.size(), Reading{});
   if (decided) {
-    fit({winner}, kPositionFitSpan_s, full);
+    fit({winner}, false, full);
     decided = significance(full[winner]) > kClearlyBetter * others;
   }
   auto keep = [](const Reading& from, Reading& to) {
@@ -612,7 +618,7 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
     std::rotate(fitted.begin(), fitted.begin() + static_cast<std::ptrdiff_t>(winner),
                 fitted.begin() + static_cast<std::ptrdiff_t>(winner) + 1);
   } else {
-    fit(all, kPositionFitSpan_s, full);
+    fit(all, false, full);
     for (size_t k = 0; k < fitted.size(); ++k) keep(full[k], fitted[k].reading);
   }
   std::stable_sort(fitted.begin() + (decided ? 1 : 0), fitted.end(), [](const Candidate& a, const Candidate& b) {
