@@ -869,7 +869,7 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     r.solver.time_s = seconds_since(t_all);
     return r;
   };
-  if (!p.hold.empty() && config.held_pass) {  // degenerate motion: the held pass decides (held_config above)
+  if (!p.hold.empty()) {  // degenerate motion: the held pass decides (held_config above)
     const CalibrateConfig held = held_config(config, p);
     log::progress("degenerate motion: solving again with the undetermined directions held at their priors");
     Pass h = run_pass(imu, trajectory, held);

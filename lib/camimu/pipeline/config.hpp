@@ -54,9 +54,6 @@ struct CalibrateConfig {
   // On a refusal, rank the other readings of the files (pipeline/readings.hpp) to name the one
   // that fits. Off inside that ranking's own calibrations. Not a config key.
   bool diagnose_readings = true;
-  // Degenerate motion: solve again with the undetermined directions held (calibrate_data). Off in
-  // the readings' screen, which needs only the first pass's scale / sigma. Not a config key.
-  bool held_pass = true;
   // imu.accel_noise_density_mps2_sqrthz / --accel-noise-density given: step 2's fit
   // (calib/step2_fit.hpp) uses it where it is above the density estimated from the accelerometer.
   bool accel_noise_density_given = false;

@@ -27,8 +27,7 @@ namespace {
 constexpr double kTieRatio = 1.5;
 constexpr double kPositionFitSpan_s = 60.0;
 // The screen of the position readings (fit_positions_of_tied): free-scale solves over the first
-// seconds only, without the held pass, the joint refinement, the accelerometer intrinsics or the
-// drift. A misread position meaning makes step 2 iterate (60-70 iterations, 4-5 s per 60 s solve
+// seconds only, without the joint refinement, the accelerometer intrinsics or the drift. A misread position meaning makes step 2 iterate (60-70 iterations, 4-5 s per 60 s solve
 // on TUM-VI room1, against 0.7 s for the right reading); screened over 5 s the four readings cost
 // 0.15-0.6 s each and the right one alone determines a scale (TUM-VI room1: scale / sigma 35,
 // the others none). A screen that does not single out one reading decides nothing: then every
@@ -38,6 +37,10 @@ constexpr double kPositionScreenSpan_s = 5.0;
 // Measured ratios of correct to rotation-equivalent misreadings: 6.2 (phone D1), 72 (EuRoC
 // MH_01), 50 (TUM-VI room1); between correct readings of one file they are 1.
 constexpr double kClearlyBetter = 3.0;
+// A scale with scale / sigma below this is not determined well enough to judge a unit by, nor to
+// let a screen pick a reading (correct readings of the shared recordings: 22-748 over 60 s; over
+// the 5 s screen TUM-VI room1 35, EuRoC MH_01 86, phone D1 2.2, which then gets every full solve).
+constexpr double kDeterminedScaleSignificance = 10.0;
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -521,9 +524,10 @@ AccelUnits accelerometer_units(const std::vector<ImuSample>& imu, const Calibrat
 // exactly equivalent pairs, and an IMU reading may tie as well). The fitted readings replace the
 // tied ones at the front, best step-2 fit first.
 // Ranked cheaply first: every one is screened over kPositionScreenSpan_s (independent solves, on
-// the configured threads). When one screens kClearlyBetter times above every other and its full
-// solve determines a scale at least kClearlyBetter times their screens', only it is solved in
-// full (the others keep their screen, named in position_note); otherwise every one is.
+// the configured threads). When one screens a determined scale (kDeterminedScaleSignificance)
+// kClearlyBetter times above every other, and its full solve stays kClearlyBetter times above
+// their screens, only it is solved in full (the others keep their screen, named in
+// position_note); otherwise every one is, as without the screen.
 void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw, const CalibrateConfig& config,
                            double accel_scale, std::vector<Candidate>& candidates) {
   const TrajectoryFormat& f = config.trajectory_format;
@@ -569,13 +573,14 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
   }
   // Solves of the readings `which`, side by side: each on one thread when two run at once, the
   // readings dealt out in turn (a misread one costs several times the right one). The screen
-  // needs only a ranking: no held pass, no accelerometer intrinsics, no drift.
+  // needs only a ranking: no joint refinement, accelerometer intrinsics or drift (the held pass
+  // stays: unheld, a degenerate first pass gives a misread reading half the right one's scale /
+  // sigma, TUM-VI room1: 16 against 33).
   auto fit = [&](const std::vector<size_t>& which, bool screen, std::vector<Reading>& out) {
     const size_t threads = static_cast<size_t>(useful_threads(config.solver.num_threads, which.size(), 1));
     CalibrateConfig c = config;
     if (threads > 1) c.solver.num_threads = 1;
-    if (screen)
-      c.held_pass = false, c.imu_intrinsics = "none", c.clock_drift = "fixed", c.solver.joint_refinement = false;
+    if (screen) c.imu_intrinsics = "none", c.clock_drift = "fixed", c.solver.joint_refinement = false;
     const double span_s = screen ? kPositionScreenSpan_s : kPositionFitSpan_s;
     parallel_chunks(threads, static_cast<int>(threads), [&](size_t chunk, size_t, size_t) {
       for (size_t k = chunk; k < which.size(); k += threads)
@@ -593,7 +598,12 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
   double others = 0;
   for (size_t k = 0; k < fitted.size(); ++k)
     if (k != winner) others = std::max(others, significance(screened[k]));
-  bool decided = !fitted.empty() && significance(screened[winner]) > kClearlyBetter * others;
+  bool decided = !fitted.empty() && significance(screened[winner]) >= kDeterminedScaleSignificance &&
+                 significance(screened[winner]) > kClearlyBetter * others;
+  std::string screen_line;
+  for (size_t k = 0; k < fitted.size(); ++k) screen_line += (k ? ", " : "") + fmt("%.3g", significance(screened[k]));
+  log::info("readings: screened over " + fmt("%g", kPositionScreenSpan_s) + " s, scale / sigma " + screen_line +
+            (decided ? ": one stands out, solved in full" : ": none stands out, every one solved in full"));
   std::vector<Reading> full(fitted.size(), Reading{});
   if (decided) {
     fit({winner}, false, full);
@@ -637,7 +647,7 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
 // unscaled trajectory can land there too. The fix is --scale free (or metres in the file).
 void scale_units(ReadingReport& report) {
   Reading& best = report.ranked.front();
-  if (!best.scale || !best.scale_significance || *best.scale_significance < 10) return;
+  if (!best.scale || !best.scale_significance || *best.scale_significance < kDeterminedScaleSignificance) return;
   const double s = *best.scale;
   if (s > 1 / 1.2 && s < 1.2) return;
   const std::string what = "positions not in metres" + position_unit_guess(s);
@@ -660,7 +670,7 @@ std::string position_unit_guess(double s) {
 }
 
 std::string free_scale_unit_note(double s, std::optional<double> sigma) {
-  if (!sigma || !(*sigma > 0) || s / *sigma < 10) return "";
+  if (!sigma || !(*sigma > 0) || s / *sigma < kDeterminedScaleSignificance) return "";
   const std::string unit = position_unit_guess(s);
   if (unit.empty()) return "";
   return "the free scale is " + fmt("%.4g", s) + " (metric = scale x trajectory units): positions not in metres" +
