@@ -186,6 +186,9 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
     set_imu_format(s.name, config);
     config.imu_format.delimiter = s.format.delimiter;
     config.imu_format.time_unit = s.format.time_unit;
+    config.imu_format.col_t = s.format.col_t;  // the header's column names, when it gives them
+    std::copy(s.format.col_gyro, s.format.col_gyro + 3, config.imu_format.col_gyro);
+    std::copy(s.format.col_accel, s.format.col_accel + 3, config.imu_format.col_accel);
     std::printf("IMU layout (guessed): %s\n", s.description.c_str());
     layout_lines.push_back("imu.format: " + s.name);
     flags.set("--imu-format", s.name);
@@ -196,6 +199,18 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
     if (s.name == "generic" || (s.name == "euroc" && s.format.time_unit != TimeUnit::ns)) {
       layout_lines.push_back("imu.time_unit: " + time_unit(s.format.time_unit));
       flags.set("--imu-time-unit", time_unit(s.format.time_unit));
+    }
+    const ImuFormat& f = s.format;
+    const ImuFormat plain;
+    if (s.name == "generic" && (f.col_t != plain.col_t || !std::equal(f.col_gyro, f.col_gyro + 3, plain.col_gyro) ||
+                                !std::equal(f.col_accel, f.col_accel + 3, plain.col_accel))) {
+      char cols[128];
+      std::snprintf(cols, sizeof cols, "imu.columns: {t: %d, gyro: [%d, %d, %d], accel: [%d, %d, %d]}", f.col_t,
+                    f.col_gyro[0], f.col_gyro[1], f.col_gyro[2], f.col_accel[0], f.col_accel[1], f.col_accel[2]);
+      layout_lines.push_back(cols);
+      std::snprintf(cols, sizeof cols, "%d,%d,%d,%d,%d,%d,%d", f.col_t, f.col_gyro[0], f.col_gyro[1], f.col_gyro[2],
+                    f.col_accel[0], f.col_accel[1], f.col_accel[2]);
+      flags.set("--imu-columns", cols);
     }
   }
   if (!from_config && !config.gyro_path.empty()) {
@@ -224,6 +239,8 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
     TrajectoryFormat& f = config.trajectory_format;
     f.delimiter = s.format.delimiter;
     f.time_unit = s.format.time_unit;
+    f.col_t = s.format.col_t;
+    std::copy(s.format.col_p, s.format.col_p + 3, f.col_p);
     std::copy(s.format.col_q, s.format.col_q + 4, f.col_q);
     f.rotation = rotation, f.position = position;
     std::printf("trajectory layout (guessed): %s\n", s.description.c_str());
@@ -238,12 +255,13 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
       flags.set("--trajectory-time-unit", time_unit(f.time_unit));
     }
     if (s.name == "generic") {
-      char cols[96];
+      char cols[128];
       std::snprintf(cols, sizeof cols,
-                    "trajectory.columns: {t: 0, position: [1, 2, 3], quaternion_xyzw: [%d, %d, %d, %d]}", f.col_q[0],
-                    f.col_q[1], f.col_q[2], f.col_q[3]);
+                    "trajectory.columns: {t: %d, position: [%d, %d, %d], quaternion_xyzw: [%d, %d, %d, %d]}", f.col_t,
+                    f.col_p[0], f.col_p[1], f.col_p[2], f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]);
       layout_lines.push_back(cols);
-      std::snprintf(cols, sizeof cols, "0,1,2,3,%d,%d,%d,%d", f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]);
+      std::snprintf(cols, sizeof cols, "%d,%d,%d,%d,%d,%d,%d,%d", f.col_t, f.col_p[0], f.col_p[1], f.col_p[2],
+                    f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]);
       flags.set("--trajectory-columns", cols);
     }
   }

@@ -634,5 +634,32 @@ TEST(Cli, ReaderWarningsAppearOnce) {
   EXPECT_EQ(count(i.err, "quaternion(s) had a norm off"), 1u) << i.err;
 }
 
+// inspect reads the IMU's columns from a header that names them (issue 29): the bundled sample
+// written accelerometer first under ",ax,ay,az,gx,gy,gz" (pandas' unnamed index holding the
+// stamps) reads as given, and the printed command carries the column map.
+TEST(Cli, InspectUsesTheHeadersColumnNames) {
+  const std::string dir = test::make_temp_dir("cli_header_names");
+  {
+    std::ifstream in(test::source_dir() + "/data/imu0.csv");
+    std::ofstream out(dir + "/imu.csv");
+    out << ",ax,ay,az,gx,gy,gz\n";
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::vector<std::string> f;
+      std::istringstream ls(line);
+      std::string tok;
+      while (std::getline(ls, tok, ',')) f.push_back(tok);
+      out << f[0] << "," << f[4] << "," << f[5] << "," << f[6] << "," << f[1] << "," << f[2] << "," << f[3] << "\n";
+    }
+  }
+  const CliRun r = camimu("inspect --imu " + sh_quote(dir + "/imu.csv") +
+                          " --trajectory data/cam0_vio_openvins.tum --no-position-fit");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "columns from the header")) << r.out;
+  EXPECT_TRUE(contains(r.out, "--imu-columns 0,4,5,6,1,2,3")) << r.out;
+  EXPECT_TRUE(contains(r.out, "the files read as given fit best")) << r.out;
+}
+
 }  // namespace
 }  // namespace camimu

@@ -70,5 +70,55 @@ TEST(Sniff, OneStreamOfASplitImuSaysSo) {
   }
 }
 
+// A header that names its columns gives the column map, in any order (issue 29: the guess took
+// t, gyro, accel whatever the header said): accelerometer first with gyro after it, pandas' unnamed
+// index as the time, EuRoC's own names (the default order, so no map); names missing or repeated
+// leave the default order.
+TEST(Sniff, HeaderNamesGiveTheImuColumns) {
+  const std::string data = "1000000,0.1,0.2,9.8,0.01,0.02,0.03\n6000000,0.1,0.2,9.8,0.01,0.02,0.03\n";
+  for (const char* header : {"timestamp,ax,ay,az,gx,gy,gz", ",ax,ay,az,gx,gy,gz",
+                             "# time [ns], acc_x [m/s^2], acc_y, acc_z, gyro_x [rad/s], gyro_y, gyro_z"}) {
+    SCOPED_TRACE(header);
+    const SniffedImu s = sniff_imu(write("reordered.csv", std::string(header) + "\n" + data));
+    EXPECT_EQ(s.format.col_t, 0);
+    EXPECT_EQ(s.format.col_gyro[0], 4);
+    EXPECT_EQ(s.format.col_gyro[2], 6);
+    EXPECT_EQ(s.format.col_accel[0], 1);
+    EXPECT_EQ(s.format.col_accel[2], 3);
+    EXPECT_EQ(s.format.time_unit, TimeUnit::ns);  // 5 ms steps
+    EXPECT_NE(s.description.find("columns from the header"), std::string::npos) << s.description;
+  }
+  const SniffedImu time_last = sniff_imu(write("time_last.csv",
+                                               "gz,gy,gx,az,ay,ax,t\n0.03,0.02,0.01,9.8,0.2,0.1,1000000\n"
+                                               "0.03,0.02,0.01,9.8,0.2,0.1,6000000\n"));
+  EXPECT_EQ(time_last.format.col_t, 6);
+  EXPECT_EQ(time_last.format.col_gyro[0], 2);
+  EXPECT_EQ(time_last.format.col_accel[2], 3);
+  EXPECT_EQ(time_last.format.time_unit, TimeUnit::ns);  // from column 6's steps
+  for (const char* header :
+       {"#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y,w_RS_S_z,a_RS_S_x [m s^-2],a_RS_S_y,a_RS_S_z",
+        "t,ax,ay,az,ax,ay,az", "t,a,b,c,d,e,f"}) {
+    SCOPED_TRACE(header);
+    const SniffedImu s = sniff_imu(write("plain.csv", std::string(header) + "\n" + data));
+    EXPECT_EQ(s.format.col_gyro[0], 1);
+    EXPECT_EQ(s.format.col_accel[0], 4);
+    EXPECT_EQ(s.description.find("columns from the header"), std::string::npos) << s.description;
+  }
+}
+
+TEST(Sniff, HeaderNamesGiveThePoseColumns) {
+  const SniffedTrajectory s = sniff_trajectory(write("poses.csv",
+                                                     "qw,qx,qy,qz,x,y,z,time\n"
+                                                     "1,0,0,0,0.5,0.6,0.7,1.00\n"
+                                                     "1,0,0,0,0.5,0.6,0.7,1.05\n"));
+  EXPECT_EQ(s.format.col_t, 7);
+  EXPECT_EQ(s.format.col_p[0], 4);
+  EXPECT_EQ(s.format.col_p[2], 6);
+  EXPECT_EQ(s.format.col_q[0], 1);  // x
+  EXPECT_EQ(s.format.col_q[3], 0);  // w
+  EXPECT_EQ(s.format.time_unit, TimeUnit::s);
+  EXPECT_NE(s.description.find("columns from the header"), std::string::npos) << s.description;
+}
+
 }  // namespace
 }  // namespace camimu

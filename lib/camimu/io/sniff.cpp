@@ -2,6 +2,8 @@
 #include "camimu/io/sniff.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
 #include <vector>
 
@@ -70,6 +72,83 @@ TimeUnit unit_from_steps(const Head& h, char delimiter, size_t col, double lo_s,
 
 std::string delimiter_words(char d) { return delimiter_name(d); }
 
+// ---- a header that names its columns ----
+
+// The header's column names, split like the data (the '#' and spaces around each name dropped,
+// a unit in brackets after it too: "#timestamp [ns]" is "timestamp"), lower case.
+std::vector<std::string> header_names(const Head& h, char delimiter) {
+  std::string line = h.header;
+  if (!line.empty() && line[0] == '#') line.erase(0, 1);
+  const size_t first = line.find_first_not_of(" \t"), last = line.find_last_not_of(" \t\r");
+  line = first == std::string::npos ? std::string() : line.substr(first, last - first + 1);
+  Fields f;
+  const size_t n = split_fields(line, delimiter, f);
+  std::vector<std::string> names;
+  for (size_t i = 0; i < n; ++i) {
+    std::string name(f[i]);
+    const size_t unit = name.find_first_of("[(");
+    if (unit != std::string::npos) name.erase(unit);
+    std::string out;
+    for (const char c : name)
+      if (!std::isspace(static_cast<unsigned char>(c)))
+        out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    names.push_back(out);
+  }
+  return names;
+}
+
+// The axis a name ends with after one of `prefixes` and an optional separator ('_', '.', '-'):
+// "gyro_x", "gx", "w_rs_s_x", "angular_velocity.x" -> 0 for x; -1 otherwise.
+int named_axis(const std::string& name, std::initializer_list<const char*> prefixes) {
+  for (const char* prefix : prefixes) {
+    const std::string p(prefix);
+    if (name.size() < p.size() + 1 || name.compare(0, p.size(), p) != 0) continue;
+    std::string rest = name.substr(p.size());
+    if (rest.size() == 2 && (rest[0] == '_' || rest[0] == '.' || rest[0] == '-')) rest.erase(0, 1);
+    if (rest.size() == 1 && rest[0] >= 'x' && rest[0] <= 'z') return rest[0] - 'x';
+    if (rest.size() == 1 && rest[0] == 'w') return 3;
+  }
+  return -1;
+}
+
+bool is_time_name(const std::string& name) {
+  return name == "t" || name.find("time") != std::string::npos || name.find("stamp") != std::string::npos;
+}
+
+// Columns `kinds[k]` x, y, z (and w for a quaternion) found by name: -1 where a name is missing
+// or repeated. The time is the column named so, else an unnamed first column (a pandas index).
+struct NamedColumns {
+  int t = -1;
+  std::vector<std::array<int, 4>> axes;
+};
+NamedColumns named_columns(const std::vector<std::string>& names,
+                           const std::vector<std::initializer_list<const char*>>& kinds) {
+  NamedColumns c;
+  c.axes.assign(kinds.size(), {-1, -1, -1, -1});
+  for (size_t i = 0; i < names.size(); ++i) {
+    const int col = static_cast<int>(i);
+    if (is_time_name(names[i]) && c.t < 0) c.t = col;
+    for (size_t k = 0; k < kinds.size(); ++k) {
+      const int a = named_axis(names[i], kinds[k]);
+      if (a >= 0) c.axes[k][static_cast<size_t>(a)] = c.axes[k][static_cast<size_t>(a)] < 0 ? col : -2;
+    }
+  }
+  if (c.t < 0 && !names.empty() && names[0].empty()) c.t = 0;
+  return c;
+}
+
+bool all_found(const std::array<int, 4>& a, size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    if (a[i] < 0) return false;
+  return true;
+}
+
+std::string column_list(const int* c, size_t n) {
+  std::string s = "[";
+  for (size_t i = 0; i < n; ++i) s += (i ? ", " : "") + std::to_string(c[i]);
+  return s + "]";
+}
+
 // What the first lines show: a ROS export (by its header, or a ros2 line of one of
 // `ros2_counts` fields with a frame_id string third), else the delimiter and field count.
 struct Shape {
@@ -126,10 +205,28 @@ SniffedImu sniff_imu(const std::string& path) {
                          " fields; an IMU line needs 7 (t, gyro x y z, accel x y z): give imu.format and imu.columns");
   s.format.kind = ImuFormat::Kind::generic;
   s.format.delimiter = d;
-  s.format.time_unit = unit_from_steps(h, d, 0, 2e-5, 0.1);
+  // A header naming the time, gyro and accelerometer axes ("timestamp,gx,gy,gz,ax,ay,az",
+  // EuRoC's "w_RS_S_x ... a_RS_S_x", ",ax,ay,az,gx,gy,gz" with the time as pandas' unnamed index)
+  // gives the columns; without one (or with names missing or repeated) the order is t, gyro, accel.
+  const NamedColumns named =
+      named_columns(header_names(h, d), {{"gyro", "gyr", "g", "w_rs_s", "w", "omega", "angular_velocity", "wm"},
+                                         {"accel", "acc", "a_rs_s", "a", "linear_acceleration", "am"}});
+  const bool by_name = named.t >= 0 && all_found(named.axes[0], 3) && all_found(named.axes[1], 3);
+  if (by_name) {
+    s.format.col_t = named.t;
+    for (size_t i = 0; i < 3; ++i) s.format.col_gyro[i] = named.axes[0][i], s.format.col_accel[i] = named.axes[1][i];
+  }
+  s.format.time_unit = unit_from_steps(h, d, static_cast<size_t>(s.format.col_t), 2e-5, 0.1);
   s.name = "generic";
-  s.description =
-      std::string("t[") + time_unit_name(s.format.time_unit) + "] gyro x y z, accel x y z, " + delimiter_words(d);
+  const ImuFormat plain;
+  const bool reordered = s.format.col_t != plain.col_t ||
+                         !std::equal(s.format.col_gyro, s.format.col_gyro + 3, plain.col_gyro) ||
+                         !std::equal(s.format.col_accel, s.format.col_accel + 3, plain.col_accel);
+  s.description = std::string("t[") + time_unit_name(s.format.time_unit) + "] gyro x y z, accel x y z, " +
+                  delimiter_words(d) +
+                  (reordered ? "; columns from the header: t " + std::to_string(s.format.col_t) + ", gyro " +
+                                   column_list(s.format.col_gyro, 3) + ", accel " + column_list(s.format.col_accel, 3)
+                             : "");
   return s;
 }
 
@@ -157,16 +254,28 @@ SniffedTrajectory sniff_trajectory(const std::string& path) {
                          " fields; a pose line needs 8 (t, position x y z, quaternion): give trajectory.format");
   s.format.kind = TrajectoryFormat::Kind::generic;
   s.format.delimiter = d;
-  s.format.time_unit = unit_from_steps(h, d, 0, 2e-4, 5.0);
-  // A header naming w before x (EuRoC: q_RS_w, q_RS_x; or qw, qx) puts w first.
-  const size_t w = std::min(h.header.find("q_RS_w"), h.header.find("qw"));
-  const size_t x = std::min(h.header.find("q_RS_x"), h.header.find("qx"));
-  const bool w_first = w != std::string::npos && x != std::string::npos && w < x;
-  if (w_first) s.format.col_q[0] = 5, s.format.col_q[1] = 6, s.format.col_q[2] = 7, s.format.col_q[3] = 4;
+  // A header naming the time, position and quaternion columns ("t,x,y,z,qw,qx,qy,qz", EuRoC's
+  // "p_RS_R_x ... q_RS_w ...", in any order) gives the columns; without one (or with names
+  // missing or repeated) the order is t, x y z, qx qy qz qw.
+  const NamedColumns named = named_columns(
+      header_names(h, d), {{"p_rs_r", "position", "pos", "p", "t", ""}, {"q_rs", "orientation", "quaternion", "q"}});
+  const bool by_name = named.t >= 0 && all_found(named.axes[0], 3) && all_found(named.axes[1], 4);
+  if (by_name) {
+    s.format.col_t = named.t;
+    for (size_t i = 0; i < 3; ++i) s.format.col_p[i] = named.axes[0][i];
+    for (size_t i = 0; i < 4; ++i) s.format.col_q[i] = named.axes[1][i];
+  }
+  s.format.time_unit = unit_from_steps(h, d, static_cast<size_t>(s.format.col_t), 2e-4, 5.0);
+  const bool w_first = s.format.col_q[3] < s.format.col_q[0];
   s.name = "generic";
   s.description = std::string("t[") + time_unit_name(s.format.time_unit) + "] x y z " +
                   (w_first ? "qw qx qy qz (w first: the header says so)" : "qx qy qz qw (x first, as TUM)") + ", " +
-                  delimiter_words(d);
+                  delimiter_words(d) +
+                  (by_name && !(s.format.col_t == 0 && s.format.col_p[0] == 1 && s.format.col_p[1] == 2 &&
+                                s.format.col_p[2] == 3 && (s.format.col_q[0] == 4 || s.format.col_q[0] == 5))
+                       ? "; columns from the header: t " + std::to_string(s.format.col_t) + ", position " +
+                             column_list(s.format.col_p, 3) + ", quaternion xyzw " + column_list(s.format.col_q, 4)
+                       : "");
   return s;
 }
 
