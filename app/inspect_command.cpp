@@ -296,6 +296,7 @@ int print_readings(const ReadingReport& report, const std::vector<std::string>& 
       "explains, and the rms position residual):\n",
       "15 % beyond noise");
   std::printf("  %-4s %-22s %-18s %s\n", "rank", "rotation fit", "step-2 fit", "reading");
+  bool any_screened = false;
   for (size_t k = 0; k < report.ranked.size(); ++k) {
     const Reading& r = report.ranked[k];
     char rot[64], pos[64];
@@ -303,13 +304,19 @@ int print_readings(const ReadingReport& report, const std::vector<std::string>& 
       std::snprintf(rot, sizeof rot, "%6.2f %% %s", 100 * r.rotation_residual_ratio,
                     r.rotation_agrees ? "agrees" : "disagrees");
     else std::snprintf(rot, sizeof rot, "no fit");
+    // A reading the short screen ruled out (pipeline/readings.hpp) is marked with its screen.
+    const bool screened = r.position_note.rfind("screened", 0) == 0;
+    any_screened = any_screened || screened;
     if (r.scale_significance)
-      std::snprintf(pos, sizeof pos, "%6.1f (%.3g mm)", *r.scale_significance, 1e3 * r.position_rms_m.value_or(NAN));
-    else if (!r.position_note.empty()) std::snprintf(pos, sizeof pos, "failed");
+      std::snprintf(pos, sizeof pos, "%6.1f (%.3g mm)%s", *r.scale_significance, 1e3 * r.position_rms_m.value_or(NAN),
+                    screened ? "*" : "");
+    else if (!r.position_note.empty()) std::snprintf(pos, sizeof pos, screened ? "no scale*" : "failed");
     else std::snprintf(pos, sizeof pos, "-");
     std::printf("  %-4zu %-22s %-18s %s%s\n", k + 1, rot, pos, r.what.empty() ? "as given" : r.what.c_str(),
                 r.as_configured ? "  [as given]" : "");
   }
+  if (any_screened)
+    std::printf("  * over the first seconds only (the screen): the first reading fits at least 3 times better\n");
   for (const std::string& n : report.notes) std::printf("%s\n", n.c_str());
 
   if (report.ranked.empty() || !report.ranked.front().rotation_agrees) {
