@@ -5,8 +5,10 @@ inverted to T_cam_world, gyro and accelerometer columns swapped), timed against 
 `camimu inspect` on the good files. Whole-process wall time, median of --repeat runs, interleaved
 run by run; each line: case, exit code, median s, the runs, peak RSS MiB (/usr/bin/time -v).
 
-Usage: python3 tools/any_rig/refusal_times.py --work /tmp/refusal [--camimu BIN] [--repeat 3]
-       [--only w_first,degps,inverted,swapped,good,inspect]
+Usage: python3 tools/any_rig/refusal_times.py --work /tmp/refusal [--camimu BIN] [--base BIN] [--repeat 3]
+       [--only good,w_first,degps,inverted,swapped,inspect,inspect_guess]
+--base: a second binary (e.g. the last release), run interleaved with --camimu run by run; each
+line then shows both medians and their ratio.
 """
 import argparse
 import math
@@ -80,12 +82,13 @@ def main():
     ap.add_argument("--camimu", default=cases.DEFAULT_CAMIMU)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--only", default="")
+    ap.add_argument("--base", default="")
     a = ap.parse_args()
     room = os.path.join(cases.DEFAULT_DATA, "tumvi", "room1")
     imu, traj = os.path.join(room, "imu0.csv"), os.path.join(room, "cam0_gt.tum")
     os.makedirs(a.work, exist_ok=True)
     runs = []
-    for kind in ("good", "w_first", "degps", "inverted", "swapped", "inspect"):
+    for kind in ("good", "w_first", "degps", "inverted", "swapped", "inspect", "inspect_guess"):
         if a.only and kind not in a.only.split(","):
             continue
         i, t = imu, traj
@@ -96,25 +99,32 @@ def main():
             i = os.path.join(a.work, kind + ".csv")
             write_imu(imu, i, kind)
         if kind == "inspect":
-            cmd = [a.camimu, "inspect", "--imu", i, "--trajectory", t, "--trajectory-format", "tum"]
+            cmd = ["BIN", "inspect", "--imu", i, "--trajectory", t, "--trajectory-format", "tum"]
+        elif kind == "inspect_guess":  # the layouts guessed
+            cmd = ["BIN", "inspect", "--imu", i, "--trajectory", t]
         else:
-            cmd = [a.camimu, "calibrate", "-q", "--no-report", "--imu", i, "--trajectory", t, "--trajectory-format",
+            cmd = ["BIN", "calibrate", "-q", "--no-report", "--imu", i, "--trajectory", t, "--trajectory-format",
                    "tum", "--output-dir", os.path.join(a.work, "out", kind)]
         runs.append((kind, cmd))
-    results = {k: [] for k, _ in runs}
-    for _ in range(a.repeat):  # interleaved
+    bins = [a.camimu] + ([a.base] if a.base else [])
+    results = {(k, b): [] for k, _ in runs for b in bins}
+    for _ in range(a.repeat):  # interleaved, run by run and binary by binary
         for kind, cmd in runs:
-            results[kind].append(timed(cmd))
+            for b in bins:
+                results[(kind, b)].append(timed([b if x == "BIN" else x for x in cmd]))
     for kind, _ in runs:
-        r = results[kind]
-        walls = [x[1] for x in r]
-        print("%-9s rc %s  median %6.2f s  runs %s  peak %4.0f MiB" %
-              (kind, ",".join(sorted({str(x[0]) for x in r})), statistics.median(walls),
-               " ".join("%.2f" % w for w in walls), max(x[2] for x in r)), flush=True)
-        if kind != "good" and kind != "inspect":
-            diag = [l for l in r[-1][4].splitlines() if "look like" in l or "error" in l.lower()]
-            for l in diag[:2]:
-                print("    " + l[:600])
+        line = "%-9s" % kind
+        medians = []
+        for b in bins:
+            r = results[(kind, b)]
+            walls = [x[1] for x in r]
+            medians.append(statistics.median(walls))
+            line += "  rc %s median %6.2f s (runs %s, peak %4.0f MiB)" % (",".join(sorted({str(x[0]) for x in r})),
+                                                                        medians[-1], " ".join("%.2f" % w for w in walls),
+                                                                        max(x[2] for x in r))
+        if len(medians) == 2:
+            line += "  camimu/base %.2f" % (medians[0] / medians[1])
+        print(line, flush=True)
 
 
 if __name__ == "__main__":
