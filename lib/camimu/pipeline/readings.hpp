@@ -9,7 +9,9 @@
 // (closed-form rotation and gyro bias at the offset found by re-aligning that reading:
 // analysis/rotation_agreement.hpp, the same test calibrate accepts by). Position readings are
 // judged by a full calibration (free scale) for the readings the rotation test cannot separate:
-// by the significance of the scale, i.e. how much of the accelerometer the motion explains.
+// by the significance of the scale, i.e. how much of the accelerometer the motion explains;
+// screened first over 5 s, so that only a reading that clearly stands out gets the full solve.
+// The rotation fits and the solves run on the configured threads (solver.num_threads).
 // Nothing here changes what calibrate does: it reports the best reading and exits 3.
 #pragma once
 #include <cmath>
@@ -51,7 +53,8 @@ struct ReadingReport {
 };
 
 // `imu` and `trajectory` as read with `config`'s formats. fit_positions: also compare the
-// position meanings by full calibrations (the slow part: two solves).
+// position meanings by free-scale calibrations (the slow part: a 5 s screen of each tied
+// reading, then 60 s solves of the one that stands out, or of all when none does).
 ReadingReport rank_readings(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
                             bool fit_positions);
 
