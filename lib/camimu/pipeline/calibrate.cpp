@@ -296,19 +296,41 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   step1_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
   step1_options.time_offset_scan_max_half_width_s = r.alignment.search_window_s;
   step1_options.time_offset_scan_min_half_width_s = r.alignment.peak_half_width_s;
+  // Rotations that already disagree far beyond the acceptance limit at step 1's first round
+  // refuse the run whatever the further rounds and step 2 do: the verdict is then judged there,
+  // and the rest of step 1, the drift windows and step 2 (together 2-7 s on a misread TUM-VI
+  // room, several times the good run) are skipped. Twice the limit: correct inputs give 0-6 %
+  // (the 26 shared cases at most 4.1 % at the end), the misreadings 44-4500 %
+  // (docs/acceptance.md; after the first round on TUM-VI room1: w-first 41 %, inverted poses 41 %,
+  // swapped gyro and accelerometer 193 %, deg/s 4194 %). Between the two the joint solve decides as
+  // before. One evaluation of the test (milliseconds) on every run with step 2.
+  bool rotations_disagree = false;
+  const Step1GiveUp give_up = [&](const Step1State& x, const IntervalSet& set) {
+    const RotationAgreement a = rotation_agreement(set, poses, x, r.alignment.pose_rotation_noise_deg / kRadToDeg,
+                                                   config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
+    rotations_disagree = a.windows > 0 && a.excess_ratio > 2 * kMaxRotationExcessRatio;
+    if (rotations_disagree)
+      log::info("step 1 stopped after its first round, step 2 skipped: the rotations disagree by " +
+                fmt(100 * a.excess_ratio) + " % beyond noise (limit " + fmt(100 * kMaxRotationExcessRatio) + " %)");
+    return rotations_disagree;
+  };
   // Step 1 keeps its own information even under a joint step 2: the gyro-only rotation and
   // offset, with their sigmas, are what the final solve is checked against (self-consistency).
   s1 = solve_step1(imu.samples, poses, p.coarse_offset_s, step1_options,
-                   config.estimate_full && config.solver.joint_refinement);
+                   config.estimate_full && config.solver.joint_refinement,
+                   config.estimate_full ? give_up : Step1GiveUp());
   r.alignment.scan_time_offset_s = s1.offset_scan.time_offset_s;
   r.alignment.scan_half_width_s = s1.offset_scan.half_width_s;
   r.alignment.scan_step_s = s1.offset_scan.step_s;
   r.solver.stage_times_s.emplace_back("step1", seconds_since(t0));
   // The offset over windows, then whether the drift stays estimated (pipeline/clock_drift.hpp).
   t0 = Clock::now();
-  fit_clock_drift(imu.samples, poses, s1.intervals, s1.state, step1_sigma(s1, "time_offset_s"), config, r);
-  const bool drift_estimated = decide_clock_drift(config, s1, r);
-  r.solver.stage_times_s.emplace_back("drift", seconds_since(t0));
+  bool drift_estimated = false;
+  if (!rotations_disagree) {
+    fit_clock_drift(imu.samples, poses, s1.intervals, s1.state, step1_sigma(s1, "time_offset_s"), config, r);
+    drift_estimated = decide_clock_drift(config, s1, r);
+    r.solver.stage_times_s.emplace_back("drift", seconds_since(t0));
+  }
   for (const auto& w : s1.warnings) r.warnings.push_back(w);
   r.solver.iterations = s1.summary.iterations;
   r.solver.relinearisations = s1.summary.relinearisations;
@@ -317,7 +339,7 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   log::info("step 1: " + std::to_string(s1.summary.iterations) + " iterations, " + s1.summary.termination);
 
   final1 = s1.state;
-  if (config.estimate_full) {
+  if (config.estimate_full && !rotations_disagree) {
     log::progress(std::string("step 2: translation, velocity, gravity, accelerometer bias") +
                   (config.solver.free_scale ? ", scale" : ""));
     t0 = Clock::now();
@@ -491,8 +513,12 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   // configured one: the single-axis check compares against it.
   SolverOptions analysed = config.solver;
   analysed.rotation_sigma_scale = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
+  // Without step 2 (skipped when the rotations disagree: the run is refused) the analysis is step
+  // 1's, and no held pass follows.
+  const bool step2_skipped = config.estimate_full && !s2;
   apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, analysed, config.observability,
-                                      config.estimate_full, r, config.solver.hold.empty() ? &hold : nullptr);
+                                      config.estimate_full && !step2_skipped, r,
+                                      config.solver.hold.empty() && !step2_skipped ? &hold : nullptr);
   // Step 2's correlation times win where it has them (all of them after a joint refinement).
   std::map<std::string, double> tau = s1.correlation_time;
   if (s2)
