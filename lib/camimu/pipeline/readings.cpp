@@ -580,7 +580,7 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
     const size_t threads = static_cast<size_t>(useful_threads(config.solver.num_threads, which.size(), 1));
     CalibrateConfig c = config;
     if (threads > 1) c.solver.num_threads = 1;
-    if (screen) c.imu_intrinsics = "none", c.clock_drift = "fixed", c.solver.joint_refinement = false;
+    if (screen) c.imu_intrinsics = "none", c.clock_drift = DriftMode::fixed, c.solver.joint_refinement = false;
     const double span_s = screen ? kPositionScreenSpan_s : kPositionFitSpan_s;
     parallel_chunks(threads, static_cast<int>(threads), [&](size_t chunk, size_t, size_t) {
       for (size_t k = chunk; k < which.size(); k += threads)
