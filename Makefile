@@ -59,8 +59,10 @@ ASAN_BUILD ?= build-asan
 # 3-16 s), the swapped-columns and every-flag CLI sweeps (6-7 s), the 300 s + 600 s drift
 # simulations (7 s), the Chromium rendering (7 s, mostly Chromium, which is not instrumented), and
 # the four shared misread recordings with their readings diagnosis (30 s; the simulated misread,
-# Step2FitEndToEnd.TranslationOfTcamWorldReadAsCentreIsRefusedAndNamed, stays in).
-ASAN_CTEST_EXCLUDE ?= ^(Readings\.(EurocGroundTruth|TumviMocap|BundledSample)VariantsNameTheirFix|Cli\.Inspect.*|Cli\.SwappedImuColumnsAdviceIsTheSwapAlone|Cli\.EveryLayoutKeyHasAFlag|ClockDrift\.EstimatedAndTheOffsetRightAtBothEnds|ReportHtmlBrowser\..*|Step2FitEndToEnd\.SharedMisreadPositionsAreRefusedAndNamed)$$
+# Step2FitEndToEnd.TranslationOfTcamWorldReadAsCentreIsRefusedAndNamed, stays in), and the
+# scale-misalignment simulation (three 60 s calibrations, 4 s natively; its Jacobians stay in
+# through Preintegration.Intrinsics*, RotationCost.GyroMatrix*, VelocityElimination.Intrinsics*).
+ASAN_CTEST_EXCLUDE ?= ^(Readings\.(EurocGroundTruth|TumviMocap|BundledSample)VariantsNameTheirFix|Cli\.Inspect.*|Cli\.SwappedImuColumnsAdviceIsTheSwapAlone|Cli\.EveryLayoutKeyHasAFlag|ClockDrift\.EstimatedAndTheOffsetRightAtBothEnds|ReportHtmlBrowser\..*|Step2FitEndToEnd\.SharedMisreadPositionsAreRefusedAndNamed|SimRecovery\.ScaleMisalignmentOfBothSensorsIsRecovered)$$
 ASAN_CXX_FLAGS ?= -O1 -g1 -DNDEBUG
 ASAN_OPTIONS ?= detect_leaks=1
 UBSAN_OPTIONS ?= halt_on_error=1:print_stacktrace=1
