@@ -271,10 +271,12 @@ TEST(RealDataShared, PhoneRotationOnlyAccepted) {
   }
 }
 
-// Free scale on the phones' SfM poses (issue 18): the scale within 5 % of groundtruth.txt and
-// within 3 sigma (measured -2.95 % at 0.67 sigma, -2.24 % at 1.13 sigma; the sigma includes the
-// residuals' correlation, the errors-in-variables bias of the chosen 0.3 s rows and the length
-// check's spread: D1's scale is 6 % higher with 0.2 s rows than with the chosen 0.3 s; 2.9 sigma before it).
+// Free scale on the phones' SfM poses (issues 18, 27): the scale within 2 % of groundtruth.txt and
+// within 3 sigma. Their position noise is correlated over frames: the scale's attenuation over
+// the row lengths shows 0.055 and 0.034 units per axis against 0.022 and 0.017 from fourth
+// differences (calib/step2_interval.cpp), so the rows are 0.43 s instead of 0.3 s. Measured
+// -1.24 % at 1.0 sigma (D1) and -0.25 % at 0.26 sigma (D5); with the white estimate's 0.3 s rows
+// they were -2.95 % and -2.24 %.
 TEST(RealDataShared, PhoneFreeScale) {
   SKIP_WITHOUT_SHARED();
   for (const auto& [name, scale] : {std::pair<std::string, double>{"D1", 0.025718505971}, {"D5", 0.033319427983}}) {
@@ -286,7 +288,8 @@ TEST(RealDataShared, PhoneFreeScale) {
               << " %, sigma " << (r.sigma.scale ? 100 * *r.sigma.scale / scale : NAN) << " %, step 2 interval "
               << r.step2.interval_s << " s" << std::endl;
     EXPECT_EQ(r.status, Status::ok);
-    EXPECT_LE(std::abs(rel), 0.05);
+    EXPECT_LE(std::abs(rel), 0.02);
+    EXPECT_GT(r.step2.pose_position_noise_attenuation, r.step2.pose_position_noise);
     ASSERT_TRUE(r.sigma.scale.has_value());
     EXPECT_LE(std::abs(r.scale - scale), 3 * *r.sigma.scale);
     // The accelerometer reads gravity about 4 % low (calib/step2_intrinsics.cpp; median |a| 9.42

@@ -333,6 +333,35 @@ TEST(SimRecovery, FreeScaleRotatedWorldEurocPoseNoise) {
   check_free_scale(0.001);
 }
 
+// The free scale's attenuation over the row lengths (calib/step2_interval.cpp) measures the pose
+// noise: on white noise it is the simulated sigma (measured 0.1018 units against 0.1 for 3 mm at
+// scale 0.03, 30 Hz, 60 s; 0.329 against 0.333 for 10 mm; 0.0662 against 0.0667 for 2 mm), so
+// within 10 %. On correlated noise of the same sigma (a Gauss-Markov process of 0.1 s, about
+// three frames) the fourth differences see only its white part, below half the sigma, and the
+// scale stays within the free-scale target of 0.4 % either way (measured +0.06 % both).
+TEST(SimRecovery, FreeScaleAttenuationMeasuresThePoseNoise) {
+  for (const double correlation_s : {0.0, 0.1}) {
+    sim::SimConfig s = full_preset(60.0);
+    s.camera.rate_hz = 30;
+    s.camera.rotation_noise_deg = 0.2;
+    s.camera.position_noise_m = 0.003;
+    s.camera.position_noise_correlation_s = correlation_s;
+    s.trajectory_world.scale = 0.03;
+    const sim::SimDataset d = sim::simulate(s);
+    CalibrateConfig c = test::config_for_sim(s);
+    c.solver.free_scale = true;
+    const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+    const double sigma_units = s.camera.position_noise_m / s.trajectory_world.scale;
+    std::cout << "[correlation " << correlation_s << " s] attenuation noise " << r.step2.pose_position_noise_attenuation
+              << " units, fourth differences " << r.step2.pose_position_noise << ", simulated " << sigma_units
+              << "; scale " << r.scale << std::endl;
+    EXPECT_EQ(r.status, Status::ok);
+    EXPECT_NEAR(r.scale, 0.03, 0.004 * 0.03);
+    if (correlation_s == 0.0) EXPECT_NEAR(r.step2.pose_position_noise_attenuation, sigma_units, 0.1 * sigma_units);
+    else EXPECT_LT(r.step2.pose_position_noise, 0.5 * sigma_units);
+  }
+}
+
 // An accelerometer reading 4 % low on every axis (measured = 0.96 true + bias), free scale, the
 // rotated world of check_free_scale and 1 mm pose noise, default options (imu.intrinsics auto):
 // the targets, scale within 0.5 % and lever arm within 5 mm, status ok; the estimated

@@ -17,6 +17,7 @@ struct LengthFit {
   IntervalCandidate c;
   double V = 0, p_fit_norm = 0;
   double noise_lambda_per_var = 0, total_lambda = 0, noise_phi_per_var = 0, total_phi = 0;
+  double s_fit = 0, sigma_s = 0;  // the fitted scale and its sigma (free scale)
 };
 
 // The rows' linear model J x = b over x = [s,] p, g (n = 7 with free scale, else 6; p starts at
@@ -50,7 +51,7 @@ RowModel row_model(const std::vector<FrameTriplet>& rows, double s0, bool free_s
 // Least squares N x = J^T b over the used rows, twice: the second pass without the rows whose
 // |r|^2 exceeds 30.66 V (the chi^2_3 1e-6 quantile of the first fit's robust per-axis variance V).
 // False when N is not positive definite. V, p_fit_norm = |p| and N are the last pass's.
-bool fit_rows_twice(const RowModel& model, double& V, double& p_fit_norm, Eigen::MatrixXd& N) {
+bool fit_rows_twice(const RowModel& model, double& V, double& p_fit_norm, Eigen::MatrixXd& N, double& s_fit) {
   const int n = model.n, cp = model.cp;
   const std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>>& J = model.J;
   const std::vector<Eigen::Vector3d>& b = model.b;
@@ -72,6 +73,7 @@ bool fit_rows_twice(const RowModel& model, double& V, double& p_fit_norm, Eigen:
     }
     const Eigen::VectorXd x = ldlt.solve(rhs);
     p_fit_norm = x.segment<3>(cp).norm();
+    s_fit = cp > 0 ? x(0) : 0.0;
     std::vector<Eigen::Vector3d> used_residuals;
     std::vector<double> sq(rows);
     for (size_t k = 0; k < rows; ++k) {
@@ -110,9 +112,9 @@ bool fit_length(const std::vector<FrameTriplet>& rows, size_t m, double step_s, 
                 LengthFit& f) {
   const RowModel model = row_model(rows, s0, free_scale);
   const int n = model.n, cp = model.cp;
-  double V = 0, p_fit_norm = 0;
+  double V = 0, p_fit_norm = 0, s_fit = 0;
   Eigen::MatrixXd N;
-  const bool ok = fit_rows_twice(model, V, p_fit_norm, N);
+  const bool ok = fit_rows_twice(model, V, p_fit_norm, N, s_fit);
   if (!ok || !(V > 0)) return false;
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(N);
   if (ldlt.info() != Eigen::Success) return false;
@@ -127,7 +129,50 @@ bool fit_length(const std::vector<FrameTriplet>& rows, size_t m, double step_s, 
   c.row_sigma = std::sqrt(V);
   c.sigma_p_m = std::sqrt(std::max(0.0, C.block<3, 3>(cp, cp).trace()));
   c.sigma_scale_rel = free_scale && s0 > 0 ? std::sqrt(std::max(0.0, C(0, 0))) / s0 : 0.0;
+  f.s_fit = s_fit;
+  f.sigma_s = free_scale ? std::sqrt(std::max(0.0, C(0, 0))) : 0.0;
   return true;
+}
+
+// The position noise that the scale's own dependence on the row length shows (free scale).
+// Errors in variables attenuate each length's fitted scale: E[s(m)] = s (1 - g(m) sigma^2), with
+// g(m) = noise_lambda_per_var / total_lambda the white-noise geometry of that length's rows
+// (add_regressor_noise) and sigma^2 the pose noise's variance per axis. The fourth differences
+// see only the white part of that noise; SfM's errors are correlated over frames, so at the
+// lengths that matter they are larger (phones D1/D5: sigma^2 2-4e-3 and about 1e-3 units^2 from
+// every length of 0.07-0.3 s alike, against 4.8e-4 and 2.7e-4 from fourth differences; the
+// scale at the 0.3 s rows then came out 2-3 % low, its bias predicted 0.3-0.4 %). So
+// s(m) = a - c g(m) is fitted over the lengths, weighted by their sigmas, and sigma^2 = c / a.
+// Lengths attenuated by more than half are left out (refitted once): there the first-order
+// model is poor, and correlated noise is smaller at short lags than at long ones. 0 when the
+// slope is not positive beyond 3 of its sigmas (white noise: the fourth differences' value
+// stands) or fewer than three lengths remain.
+double attenuation_noise_variance(const std::vector<LengthFit>& fits) {
+  std::vector<char> use(fits.size(), 1);
+  double sigma2 = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    Eigen::Matrix2d N = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (size_t k = 0; k < fits.size(); ++k) {
+      const LengthFit& f = fits[k];
+      if (!use[k] || !(f.sigma_s > 0) || !(f.total_lambda > 0)) continue;
+      const Eigen::Vector2d j(1.0, -f.noise_lambda_per_var / f.total_lambda);
+      const double w = 1.0 / (f.sigma_s * f.sigma_s);
+      N += w * j * j.transpose();
+      rhs += w * j * f.s_fit;
+      ++n;
+    }
+    const Eigen::LDLT<Eigen::Matrix2d> ldlt(N);
+    if (n < 3 || ldlt.info() != Eigen::Success) return 0.0;
+    const Eigen::Vector2d x = ldlt.solve(rhs);  // [a, c]
+    const double sigma_c = std::sqrt(std::max(0.0, ldlt.solve(Eigen::Vector2d(0, 1))(1)));
+    if (!(x(0) > 0) || !(x(1) > 3 * sigma_c)) return 0.0;
+    sigma2 = x(1) / x(0);
+    for (size_t k = 0; k < fits.size(); ++k)
+      use[k] = fits[k].total_lambda > 0 && fits[k].noise_lambda_per_var / fits[k].total_lambda * sigma2 <= 0.5;
+  }
+  return sigma2;
 }
 
 // Each fit's errors-in-variables bias (noise variance / total variance, at most 1, times the
@@ -179,12 +224,14 @@ Step2Interval choose_step2_interval(const std::vector<TranslationInterval>& iv, 
     LengthFit f;
     if (fit_length(rows, m, step_s, s0, free_scale, f)) fits.push_back(f);
   }
-  // The position noise stays the fourth-difference one. (Bounding it by the shortest rows'
-  // scatter, like the rotation noise by step 1's residuals, made the phones' SfM choose 67-133 ms
-  // rows and their scale 4-5 % off: their noise is correlated, larger at longer lags than the
-  // white part the shortest rows show.)
-  const double sigma_P = pose_position_noise;
-  out.pose_position_noise = sigma_P;
+  // The position noise is the fourth-difference one, or with free scale the larger one that the
+  // scale's attenuation over the lengths shows (correlated noise). (Bounding it by the shortest
+  // rows' scatter, like the rotation noise by step 1's residuals, made the phones' SfM choose
+  // 67-133 ms rows and their scale 4-5 % off: their noise is correlated, larger at longer lags
+  // than the white part the shortest rows show.)
+  out.pose_position_noise = pose_position_noise;
+  out.pose_position_noise_attenuation = free_scale ? std::sqrt(attenuation_noise_variance(fits)) : 0.0;
+  const double sigma_P = std::max(pose_position_noise, out.pose_position_noise_attenuation);
   score_candidates(fits, free_scale, sigma_P, pose_rotation_noise_rad, out);
   if (out.candidates.empty()) {
     out.poses_per_interval = 1;

@@ -16,7 +16,8 @@
 //  - the predicted covariance of [s,] p, g is V(m) (sum J^T J)^-1, J = [lambda,] Phi, beta;
 //  - the noisy poses inside the regressors lambda and Phi bias the fit towards zero (errors in
 //    variables) by about their noise variance over their total variance, from the white pose
-//    noise: the fourth-difference estimate (sync/pose_noise.hpp) for positions, and for rotations
+//    noise: the fourth-difference estimate (sync/pose_noise.hpp) for positions (with free scale,
+//    or the larger noise that the fitted scale's attenuation over the lengths shows), and for rotations
 //    the smaller of it and the step-1 rotation residuals' scatter with the gyro noise removed (at
 //    20 Hz and below real motion leaks into fourth differences); that bias times the fitted value
 //    adds in quadrature;
@@ -42,6 +43,9 @@ struct Step2Interval {
   bool configured = false;                    // solver.step2_interval_s >= 0
   std::vector<IntervalCandidate> candidates;  // the data-driven choice's table (empty when configured)
   double pose_position_noise = 0;             // white, per axis, units: behind the bias estimates
+  // Free scale: per axis, units, what the fitted scale's attenuation over the lengths shows (0:
+  // not beyond the white value's); the larger of the two is behind the bias estimates.
+  double pose_position_noise_attenuation = 0;
   std::vector<NeighbourLength> neighbours;    // the length check (step2_length_check.cpp), data-driven choice only
 };
 

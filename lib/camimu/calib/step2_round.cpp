@@ -265,7 +265,8 @@ bool solve_step2_round(Step2Solve& s, int round, Step2Result& out) {
       "step 2 round " + std::to_string(round) + (robust ? " (robust)" : " (least squares)") + ": cost " +
       std::to_string(summary.final_cost) + ", p_imu_cam_mm [" + std::to_string(1e3 * p_bc.x()) + " " +
       std::to_string(1e3 * p_bc.y()) + " " + std::to_string(1e3 * p_bc.z()) + "], time_offset_us " +
-      std::to_string(1e6 * x.time_offset_s) + ", rotation change from step 1 deg " +
+      std::to_string(1e6 * x.time_offset_s) + ", scale " + std::to_string(std::exp(s.log_scale[0])) +
+      ", rotation change from step 1 deg " +
       std::to_string(
           lie::log(s.step1.state.q_imu_cam.toRotationMatrix().transpose() * x.q_imu_cam.toRotationMatrix()).norm() *
           180.0 / kPi));

@@ -367,6 +367,7 @@ struct CalibrationResult {
     double interval_s = 0, linear_init_window_s = 0;
     bool linear_init_gravity_norm_fixed = false;  // the linear start needed |g| fixed (calib/step2_init.cpp)
     double pose_position_noise = 0, pose_rotation_noise_deg = 0;  // white, per axis (bias estimates)
+    double pose_position_noise_attenuation = 0;  // free scale: from the scale's attenuation (0: not larger)
     size_t poses_per_interval = 0, intervals = 0;
     bool configured = false;
     std::vector<IntervalCandidate> candidates;  // the data-driven choice's table

@@ -355,6 +355,7 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     r.step2.linear_init_window_s = s2->linear_init_window_s;
     r.step2.linear_init_gravity_norm_fixed = s2->linear_init_gravity_norm_fixed;
     r.step2.pose_position_noise = s2->interval.pose_position_noise;
+    r.step2.pose_position_noise_attenuation = s2->interval.pose_position_noise_attenuation;
     r.step2.pose_rotation_noise_deg = s2->pose_rotation_noise_rad * kRadToDeg;
     r.step2.candidates = s2->interval.candidates;
     r.step2.neighbours = s2->interval.neighbours;
@@ -700,8 +701,12 @@ MisfitReadingAdvice misfit_reading_advice(const ImuSeries& imu, const Trajectory
 }
 
 // The verdict: gyro and camera agreement, bias plausibility, self-consistency, convergence, and
-// for a column map the rotation-equivalent readings.
-void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config, Pass& p) {
+// for a column map the rotation-equivalent readings. `asked` is the configuration as the user gave
+// it: a held pass (config then holds the first pass's undetermined directions) still tries the
+// other readings as the user's configuration reads them (a misread column map can leave the free
+// scale undetermined: phone D1 read x-first).
+void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config, Pass& p,
+           const CalibrateConfig& asked) {
   CalibrationResult& r = p.r;
   const std::vector<StampedPose>& poses = p.poses;
   const Step1Result& s1 = p.s1;
@@ -723,7 +728,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   const bool implausible = !agreement.agree;
   // A column map leaves the quaternion order to the user (see the end of this function).
   const bool column_map =
-      config.trajectory_format.kind == TrajectoryFormat::Kind::generic && config.solver.hold.empty();
+      asked.trajectory_format.kind == TrajectoryFormat::Kind::generic && asked.solver.hold.empty();
   bool misfit = false;
   auto misfit_text = [&r]() {
     const Step2Fit& f = r.step2.fit;
@@ -745,7 +750,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
     if (!drift.empty()) return drift;
     if (column_map && config.diagnose_readings) return std::string();  // the check below decides first
     const MisfitReadingAdvice advice =
-        config.diagnose_readings ? misfit_reading_advice(imu, trajectory, config) : MisfitReadingAdvice{};
+        config.diagnose_readings ? misfit_reading_advice(imu, trajectory, asked) : MisfitReadingAdvice{};
     if (advice.found) return advice.text;
     // The IMU's intrinsics next (pipeline/intrinsics_diagnosis.hpp): a second solve, on a refusal only.
     const std::string intrinsics = intrinsics_cause(imu, trajectory, config, r);
@@ -837,7 +842,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   // equivalent for the rotations (pipeline/readings.hpp): the positions decide.
   if ((r.status != Status::failed || (misfit && r.acceptance.diagnosis.empty())) && s2 && config.diagnose_readings &&
       column_map) {
-    if (const std::optional<Reading> alt = better_equivalent_reading(imu, trajectory, config)) {
+    if (const std::optional<Reading> alt = better_equivalent_reading(imu, trajectory, asked)) {
       r.status = Status::failed;
       std::string lines;
       for (const std::string& l : alt->config_lines) lines += (lines.empty() ? "" : "; ") + l;
@@ -847,7 +852,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                            "): the column map misreads the poses. Set " + lines +
                            "; `camimu inspect` ranks every reading");
     } else if (misfit) {  // no equivalent reading fits better: the whole ranking names what does
-      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, config).text;
+      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, asked).text;
       r.warnings.push_back("step 2's misfit: " + r.acceptance.diagnosis);
     }
   }
@@ -933,12 +938,12 @@ CalibrationResult calibrate_data(const ImuSeries& imu, const Trajectory& traject
     const CalibrateConfig held = held_config(config, p);
     log::progress("degenerate motion: solving again with the undetermined directions held at their priors");
     Pass h = run_pass(imu, trajectory, held);
-    judge(imu, trajectory, held, h);
+    judge(imu, trajectory, held, h, config);
     CalibrationResult r = merged_held_result(p, std::move(h.r));
     add_scale_advice(imu, trajectory, config, r);
     return finish(std::move(r));
   }
-  judge(imu, trajectory, config, p);
+  judge(imu, trajectory, config, p, config);
   add_scale_advice(imu, trajectory, config, p.r);
   return finish(std::move(p.r));
 }

@@ -507,6 +507,11 @@ void emit_step2(doc::Builder& e, const CalibrationResult& r) {
       << YAML::Comment("true: no free linear solution was plausible; solved with |g| fixed");
     e << YAML::Key << "pose_position_noise" << YAML::Value << st.pose_position_noise
       << YAML::Comment("white, per axis, trajectory units (fourth differences)");
+    if (st.pose_position_noise_attenuation > 0)
+      e << YAML::Key << "pose_position_noise_attenuation" << YAML::Value << st.pose_position_noise_attenuation
+        << YAML::Comment(
+               "per axis, trajectory units: what the free scale's attenuation over the row lengths shows (correlated "
+               "noise); behind the scale's bias estimates where larger than the white value");
     e << YAML::Key << "pose_rotation_noise_deg" << YAML::Value << st.pose_rotation_noise_deg
       << YAML::Comment("white, per axis: the smaller of fourth differences and step 1's residuals");
     if (!st.candidates.empty()) {

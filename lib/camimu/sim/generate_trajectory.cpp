@@ -89,6 +89,11 @@ Trajectory generate_trajectory(const SimConfig& c, Truth& truth) {
   std::normal_distribution<double> n01(0.0, 1.0), o01(0.0, 1.0);
   std::uniform_real_distribution<double> u01(0.0, 1.0), ou01(0.0, 1.0);
 
+  // The position noise: white, or first-order Gauss-Markov of the same sigma (the same draws).
+  const double rho = cc.position_noise_correlation_s > 0 ? std::exp(-1.0 / (cc.rate_hz * cc.position_noise_correlation_s)) : 0.0;
+  Eigen::Vector3d position_noise = Eigen::Vector3d::Zero();
+  bool first_noise = true;
+
   Trajectory out;
   out.path = "simulated";
   out.poses.reserve(static_cast<size_t>(frames));
@@ -101,8 +106,10 @@ Trajectory generate_trajectory(const SimConfig& c, Truth& truth) {
     const Eigen::Vector3d p_world_cam_m = s.R_world_imu * cc.p_imu_cam_m + s.p_world_imu_m;
 
     Eigen::Matrix3d R_traj_cam = R_traj_world * R_world_cam * lie::exp(sigma_r_rad * normal3(noise_rng, n01));
-    Eigen::Vector3d p_traj_cam_m =
-        R_traj_world * p_world_cam_m + p_traj_world_m + cc.position_noise_m * normal3(noise_rng, n01);
+    const Eigen::Vector3d w = cc.position_noise_m * normal3(noise_rng, n01);
+    position_noise = first_noise ? w : Eigen::Vector3d(rho * position_noise + std::sqrt(1.0 - rho * rho) * w);
+    first_noise = false;
+    Eigen::Vector3d p_traj_cam_m = R_traj_world * p_world_cam_m + p_traj_world_m + position_noise;
 
     const bool outlier = u01(outlier_rng) < cc.outlier_fraction;
     const Eigen::Vector3d jump_axis = random_unit(outlier_rng, o01);

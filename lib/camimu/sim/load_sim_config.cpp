@@ -159,6 +159,7 @@ void read_camera(const Reader& r, const YAML::Node& n, CameraSimConfig& c) {
                 num(c.clock_drift_ppm, "clock_drift_ppm"),
                 num(c.rotation_noise_deg, "rotation_noise_deg"),
                 num(c.position_noise_m, "position_noise_m"),
+                num(c.position_noise_correlation_s, "position_noise_correlation_s"),
                 num(c.outlier_fraction, "outlier_fraction"),
                 num(c.outlier_rotation_deg, "outlier_rotation_deg"),
                 num(c.outlier_position_m, "outlier_position_m"),

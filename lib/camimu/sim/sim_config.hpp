@@ -85,6 +85,10 @@ struct CameraSimConfig {
   std::vector<OffsetStepSpec> offset_steps;
   double rotation_noise_deg = 0.02;  // per-axis sigma of the right-multiplied Exp(noise)
   double position_noise_m = 0.001;   // per-axis sigma, metric, added before the scale division
+  // Correlation time of the position noise: 0 white; > 0 a first-order Gauss-Markov process
+  // n_k = rho n_(k-1) + sqrt(1 - rho^2) sigma w_k, rho = exp(-dt / tau), of the same sigma
+  // (structure from motion: errors that follow the frames for a while).
+  double position_noise_correlation_s = 0.0;
   double outlier_fraction = 0.0;     // fraction of poses with a jump
   double outlier_rotation_deg = 10.0;
   double outlier_position_m = 0.5;

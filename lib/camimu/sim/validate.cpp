@@ -51,6 +51,7 @@ void validate(const SimConfig& c, const std::string& src) {
   require(c.camera.margin_s >= 0.0, src, "camera.margin_s", "must be >= 0");
   require(c.camera.rotation_noise_deg >= 0.0, src, "camera.rotation_noise_deg", "must be >= 0");
   require(c.camera.position_noise_m >= 0.0, src, "camera.position_noise_m", "must be >= 0");
+  require(c.camera.position_noise_correlation_s >= 0.0, src, "camera.position_noise_correlation_s", "must be >= 0");
   require(c.camera.outlier_fraction >= 0.0 && c.camera.outlier_fraction < 1.0, src, "camera.outlier_fraction",
           "must be in [0, 1)");
   require(c.camera.drop_fraction >= 0.0 && c.camera.drop_fraction < 1.0, src, "camera.drop_fraction",
