@@ -101,6 +101,14 @@ Builder& Builder::operator<<(Real v) {
   return *this;
 }
 
+Builder& Builder::operator<<(const Reals& v) {
+  Node n;
+  n.kind = Node::Kind::reals, n.reals = v.values, n.precision = v.digits;
+  n.flow = flow_next_, flow_next_ = false;
+  add(std::move(n));
+  return *this;
+}
+
 Builder& Builder::operator<<(const std::string& v) {
   Node n;
   n.kind = Node::Kind::text, n.text = v;
@@ -150,6 +158,15 @@ void emit(YAML::Emitter& e, const Node& n) {
       e << n.real;
       break;
     case Node::Kind::text: emit_string(e, n.text, n.plain); break;
+    case Node::Kind::reals:
+      if (n.flow) e << YAML::Flow;
+      e << YAML::BeginSeq;
+      for (const double v : n.reals) {
+        if (n.precision > 0) e << YAML::DoublePrecision(n.precision);
+        e << v;
+      }
+      e << YAML::EndSeq;
+      break;
     case Node::Kind::sequence:
       if (n.flow) e << YAML::Flow;
       e << YAML::BeginSeq;
@@ -183,7 +200,9 @@ void append_real(std::string& out, double v, int precision) {
   out.append(buf, res.ptr);
 }
 
-bool is_scalar(const Node& n) { return n.kind != Node::Kind::sequence && n.kind != Node::Kind::map; }
+bool is_scalar(const Node& n) {
+  return n.kind != Node::Kind::sequence && n.kind != Node::Kind::map && n.kind != Node::Kind::reals;
+}
 
 // Layout lines pads with spaces and breaks lines; layout script writes neither.
 void json(std::string& out, const Node& n, int indent, int precision, JsonLayout layout) {
@@ -197,6 +216,16 @@ void json(std::string& out, const Node& n, int indent, int precision, JsonLayout
       if (!std::isfinite(n.real)) return void(out += "null");
       return append_real(out, n.real, n.precision > 0 ? n.precision : precision);
     case Node::Kind::text: append_json_string(out, n.text, !lines); return;
+    case Node::Kind::reals: {  // as a sequence of reals: one line
+      out += "[";
+      for (size_t k = 0; k < n.reals.size(); ++k) {
+        if (k > 0) out += lines ? ", " : ",";
+        if (std::isfinite(n.reals[k])) append_real(out, n.reals[k], n.precision > 0 ? n.precision : precision);
+        else out += "null";
+      }
+      out += "]";
+      return;
+    }
     case Node::Kind::sequence: {
       if (n.items.empty()) return void(out += "[]");
       bool flat = true;  // numbers and strings: one line

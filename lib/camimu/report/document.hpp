@@ -15,7 +15,9 @@
 namespace camimu::doc {
 
 struct Node {
-  enum class Kind { null, flag, integer, unsigned_integer, real, text, sequence, map };
+  // reals: a sequence of real numbers held compactly in `reals` at one `precision` (report.html's
+  // plot data, ~10^5 numbers: one Node each cost a third of the write), written as a sequence.
+  enum class Kind { null, flag, integer, unsigned_integer, real, text, sequence, map, reals };
   Kind kind = Kind::null;
   bool flag = false;
   int64_t integer = 0;
@@ -25,6 +27,7 @@ struct Node {
   std::string text;
   bool plain = false;  // text written as given, unquoted: the reader types it (Plain below)
   bool flow = false;
+  std::vector<double> reals;      // Kind::reals
   std::vector<Node> items;        // a sequence's items, a map's values
   std::vector<std::string> keys;  // a map's keys, one per item
   std::vector<std::string> key_comments;
@@ -36,6 +39,13 @@ struct Node {
 // A real number written with `digits` significant digits instead of the document's.
 struct Real {
   double value;
+  int digits;
+};
+
+// A sequence of real numbers, each with `digits` significant digits (0: the document's); the same
+// text as BeginSeq, one Real per value, EndSeq.
+struct Reals {
+  const std::vector<double>& values;
   int digits;
 };
 
@@ -55,6 +65,7 @@ class Builder {
   Builder& operator<<(bool v);
   Builder& operator<<(double v);
   Builder& operator<<(Real v);
+  Builder& operator<<(const Reals& v);
   Builder& operator<<(const std::string& v);
   Builder& operator<<(const Plain& v);
   Builder& operator<<(const char* v) { return *this << std::string(v); }

@@ -20,9 +20,7 @@ using doc::Builder;
 
 // key: [v...], each at `digits` significant digits.
 void numbers(Builder& b, const std::string& key, const std::vector<double>& v, int digits) {
-  b << YAML::Key << key << YAML::Value << YAML::BeginSeq;
-  for (double d : v) b << doc::Real{d, digits};
-  b << YAML::EndSeq;
+  b << YAML::Key << key << YAML::Value << doc::Reals{v, digits};
 }
 
 // Plot data.
