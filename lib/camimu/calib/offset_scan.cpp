@@ -46,10 +46,25 @@ GyroOrientation integrate_gyro(const std::vector<ImuSample>& imu, const Vector3d
   return g;
 }
 
-// Gamma(t) (constant rate within the sample step), or false outside the IMU span.
-bool orientation_at(const GyroOrientation& g, int64_t t, Quaterniond& q, size_t& index) {
+// The sample step holding t (g.t_ns[i] <= t < g.t_ns[i + 1]; t inside the span), found from a
+// guess by a short walk (the scan's guesses are the step at zero shift plus the shift in median
+// IMU periods: right or one off on a regular stream), else by a binary search.
+size_t step_holding(const GyroOrientation& g, int64_t t, long guess) {
+  const long last = static_cast<long>(g.t_ns.size()) - 1;
+  long i = std::clamp(guess, 0L, last);
+  for (int walk = 0; walk < 4; ++walk) {
+    if (g.t_ns[static_cast<size_t>(i)] > t) --i;
+    else if (i < last && g.t_ns[static_cast<size_t>(i) + 1] <= t) ++i;
+    else return static_cast<size_t>(i);
+  }
+  return static_cast<size_t>(std::upper_bound(g.t_ns.begin(), g.t_ns.end(), t) - g.t_ns.begin()) - 1;
+}
+
+// Gamma(t) (constant rate within the sample step), or false outside the IMU span; `guess` as in
+// step_holding.
+bool orientation_at(const GyroOrientation& g, int64_t t, Quaterniond& q, size_t& index, long guess) {
   if (t < g.t_ns.front() || t > g.t_ns.back()) return false;
-  const size_t i = static_cast<size_t>(std::upper_bound(g.t_ns.begin(), g.t_ns.end(), t) - g.t_ns.begin()) - 1;
+  const size_t i = step_holding(g, t, guess);
   index = i;
   if (i + 1 >= g.t_ns.size()) {
     q = g.gamma.back();
@@ -103,12 +118,15 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   const Matrix3d R = q_imu_cam.normalized().toRotationMatrix();
   const size_t stride = std::max<size_t>(1, pose_i.size() / kMaxScanIntervals);
   std::vector<size_t> used;
+  std::vector<long> step_i, step_j;  // the sample steps holding each used interval's ends at zero shift
   std::vector<Quaterniond> cam;
   std::vector<double> inv_s2;
   for (size_t k = 0; k < pose_i.size(); k += stride) {
     const StampedPose& a = poses[pose_i[k]];
     const StampedPose& b = poses[pose_j[k]];
     used.push_back(k);
+    for (const auto& [t, steps] : {std::pair<int64_t, std::vector<long>*>{a.t_ns, &step_i}, {b.t_ns, &step_j}})
+      steps->push_back(static_cast<long>(std::upper_bound(g.t_ns.begin(), g.t_ns.end(), t) - g.t_ns.begin()) - 1);
     cam.push_back(Quaterniond(R * (a.q_world_cam.conjugate() * b.q_world_cam).toRotationMatrix() * R.transpose()));
     const double dt = 1e-9 * static_cast<double>(b.t_ns - a.t_ns);
     inv_s2.push_back(1.0 / (2 * o.camera_rotation_noise_rad * o.camera_rotation_noise_rad +
@@ -122,13 +140,14 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   auto F = [&](double d) {
     if (auto it = evaluated.find(d); it != evaluated.end()) return it->second;
     const int64_t d_ns = static_cast<int64_t>(std::llround(d * 1e9));
+    const long shift = std::lround(d / imu_period_s);
     double sum = 0;
     size_t n = 0;
     for (size_t m = 0; m < used.size(); ++m) {
       Quaterniond qa, qb;
       size_t ia = 0, ib = 0;
-      if (!orientation_at(g, poses[pose_i[used[m]]].t_ns + d_ns, qa, ia) ||
-          !orientation_at(g, poses[pose_j[used[m]]].t_ns + d_ns, qb, ib))
+      if (!orientation_at(g, poses[pose_i[used[m]]].t_ns + d_ns, qa, ia, step_i[m] + shift) ||
+          !orientation_at(g, poses[pose_j[used[m]]].t_ns + d_ns, qb, ib, step_j[m] + shift))
         continue;
       if (g.gaps_before[ib] != g.gaps_before[ia]) continue;
       const double s = lie::log_q((qa.conjugate() * qb).conjugate() * cam[m]).squaredNorm() * inv_s2[m];

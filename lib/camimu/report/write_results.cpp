@@ -1,6 +1,10 @@
 #include "camimu/report/write_results.hpp"
 
+#include <future>
+#include <string>
+
 #include "camimu/core/errors.hpp"
+#include "camimu/core/log.hpp"
 #include "camimu/report/calibration_yaml.hpp"
 #include "camimu/report/exports.hpp"
 #include "camimu/report/html_report.hpp"
@@ -40,10 +44,14 @@ std::vector<std::string> write_results(const CalibrationResult& result, const Ou
     out.write(name, text);
     files.push_back(name);
   };
+  // report.html is the largest text (MH_01: 1.1 MB, half of the write): it is built on a thread
+  // of its own while the YAML and CSV are written; both only read r.
+  std::future<std::string> report;
+  if (req.report) report = std::async(std::launch::async, log::carry([&r] { return report_html(r); }));
   put("calibration.yaml", calibration_yaml(r));
   put("camchain-imucam.yaml", camchain_imucam_yaml(r));
   if (req.residuals_csv) put("residuals.csv", residuals_csv(r));
-  if (req.report) put("report.html", report_html(r));
+  if (req.report) put("report.html", report.get());
   for (const auto& format : req.exports)
     for (const auto& [name, text] : export_files(r, format)) {
       bool written = false;  // camchain-imucam.yaml (kalibr) is always written; a repeated --export too
