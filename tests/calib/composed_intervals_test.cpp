@@ -78,5 +78,39 @@ TEST(ComposedIntervals, RowsAcrossAnImuGapAreLeftOut) {
     EXPECT_EQ(std::count(composed.pose_i.begin(), composed.pose_i.end(), i), 0) << i;
 }
 
+
+// Step 2's composed rows (compose_rows) carry the rotation rows build_intervals gives the same
+// rows: the rotation, its bias Jacobian, the camera rotation, the weight, the offset-coupling
+// rates (at a rotated R_imu_cam) and the drift's lever tau, to rounding.
+TEST(ComposedIntervals, RowsCarryTheRotationRowsOfIntegratingAgain) {
+  const Recording rec = record(sim::preset("full"));
+  SolverOptions options;
+  options.time_reference_ns = rec.poses[rec.poses.size() / 2].t_ns;
+  Step1State lin;
+  lin.q_imu_cam = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  lin.gyro_bias_radps = Eigen::Vector3d(0.01, -0.02, 0.005);
+  const IntervalSet consecutive = build_intervals(rec.imu, rec.poses, lin, options, true);
+  auto rel = [](const auto& x, const auto& y) { return (x - y).norm() / std::max(1e-12, y.norm()); };
+  for (const size_t stride : {size_t{3}, size_t{6}}) {
+    SCOPED_TRACE(::testing::Message() << "stride " << stride);
+    const IntervalSet composed = compose_rows(consecutive, rec.poses, lin, options, stride, 4);
+    const IntervalSet direct = build_intervals(rec.imu, rec.poses, lin, options, true, stride, 4);
+    expect_same_rows(composed, direct);
+    ASSERT_EQ(composed.rotation.size(), direct.rotation.size());
+    for (size_t k = 0; k < direct.rotation.size(); ++k) {
+      const RotationInterval &c = composed.rotation[k], &d = direct.rotation[k];
+      EXPECT_LT(rel(c.dR, d.dR), 1e-9) << k;
+      EXPECT_LT(rel(c.d_dR_d_bg, d.d_dR_d_bg), 1e-9) << k;
+      EXPECT_LT(rel(c.R_cam_i_cam_j, d.R_cam_i_cam_j), 1e-12) << k;
+      EXPECT_LT(rel(c.sqrt_information, d.sqrt_information), 1e-9) << k;
+      EXPECT_LT(rel(c.w_i_radps, d.w_i_radps), 1e-12) << k;
+      EXPECT_LT(rel(c.w_j_radps, d.w_j_radps), 1e-12) << k;
+      EXPECT_EQ(c.gyro_bias_lin_radps, d.gyro_bias_lin_radps) << k;
+      EXPECT_DOUBLE_EQ(c.tau_i_s, d.tau_i_s) << k;
+      EXPECT_DOUBLE_EQ(c.tau_j_s, d.tau_j_s) << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace camimu

@@ -46,4 +46,14 @@ IntervalSet compose_intervals(const IntervalSet& consecutive, size_t stride, siz
   return out;
 }
 
+IntervalSet compose_rows(const IntervalSet& consecutive, const std::vector<StampedPose>& poses, const Step1State& lin,
+                         const SolverOptions& options, size_t stride, size_t chains) {
+  IntervalSet out = compose_intervals(consecutive, stride, chains, options.num_threads);
+  out.rotation.resize(out.preintegrated.size());
+  for (size_t k = 0; k < out.preintegrated.size(); ++k)
+    out.rotation[k] = rotation_row(out.preintegrated[k], poses[out.pose_i[k]], poses[out.pose_j[k]], lin, options);
+  set_gyro_rates(out, lin.q_imu_cam);
+  return out;
+}
+
 }  // namespace camimu

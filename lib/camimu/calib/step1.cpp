@@ -55,13 +55,33 @@ std::vector<char> chain_phases(size_t stride, size_t chains) {
   return phase;
 }
 
+RotationInterval rotation_row(const Preintegrated& pre, const StampedPose& a, const StampedPose& b,
+                              const Step1State& lin, const SolverOptions& options) {
+  RotationInterval m;
+  m.dR = pre.dR;
+  m.d_dR_d_bg = pre.d_dR_d_bg;
+  m.intrinsics = pre.intrinsics;
+  m.gyro_bias_lin_radps = lin.gyro_bias_radps;
+  m.R_cam_i_cam_j = (a.q_world_cam.conjugate() * b.q_world_cam).toRotationMatrix();
+  // The linearisation offsets are whole nanoseconds of stamps; the residual measures delta from
+  // the continuous ones, and the sub-nanosecond rounding is far inside its first-order range.
+  m.time_offset_lin_s = lin.time_offset_s;
+  m.clock_drift_lin_ppm = lin.clock_drift_ppm;
+  m.tau_i_s = 1e-9 * static_cast<double>(a.t_ns - options.time_reference_ns);
+  m.tau_j_s = 1e-9 * static_cast<double>(b.t_ns - options.time_reference_ns);
+  // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (docs/math.md §1.3); L = chol(Sigma^-1)^T.
+  const double sc2 = std::pow(options.rotation_noise_deg * kDegToRad, 2);
+  const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
+  m.sqrt_information = Matrix3d(Eigen::LLT<Matrix3d>(Sigma.inverse()).matrixU()) / options.rotation_sigma_scale;
+  return m;
+}
+
 IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                             const Step1State& lin, const SolverOptions& options, bool with_accel_terms, size_t stride,
                             size_t chains) {
   const int64_t period = median_imu_period_ns(imu);
   const int64_t max_step = static_cast<int64_t>(options.max_gap_periods * static_cast<double>(period));
   const int64_t off_ns = to_ns(lin.time_offset_s);
-  const double sc2 = std::pow(options.rotation_noise_deg * kDegToRad, 2);
   const bool intrinsics = with_accel_terms && options.any_gyro_intrinsics();
   ImuNoise noise = options.imu_noise;
   if (with_accel_terms) noise.accel_noise_density_mps2_sqrthz = options.accel_weight_noise_density_mps2_sqrthz;
@@ -99,21 +119,7 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
         ++dropped_gap[c];
         continue;
       }
-      RotationInterval& m = out.rotation[i];
-      m.dR = pre.dR;
-      m.d_dR_d_bg = pre.d_dR_d_bg;
-      m.intrinsics = pre.intrinsics;
-      m.gyro_bias_lin_radps = lin.gyro_bias_radps;
-      m.R_cam_i_cam_j = (poses[i].q_world_cam.conjugate() * poses[j].q_world_cam).toRotationMatrix();
-      // The linearisation offsets are whole nanoseconds of stamps; the residual measures delta from
-      // the continuous ones, and the sub-nanosecond rounding is far inside its first-order range.
-      m.time_offset_lin_s = lin.time_offset_s;
-      m.clock_drift_lin_ppm = lin.clock_drift_ppm;
-      m.tau_i_s = tau_i_s;
-      m.tau_j_s = tau_j_s;
-      // Sigma_e ~ Sigma_phiphi + 2 sigma_c^2 I (docs/math.md §1.3); L = chol(Sigma^-1)^T.
-      const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
-      m.sqrt_information = Matrix3d(Eigen::LLT<Matrix3d>(Sigma.inverse()).matrixU()) / options.rotation_sigma_scale;
+      out.rotation[i] = rotation_row(pre, poses[i], poses[j], lin, options);
       kept[i] = 1;
     }
   });

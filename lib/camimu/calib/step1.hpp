@@ -55,6 +55,11 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
                             const Step1State& lin, const SolverOptions& options, bool with_accel_terms,
                             size_t stride = 1, size_t chains = 0);
 
+// The rotation row of one preintegrated camera interval a -> b at the linearisation point (its
+// offset coupling rates are set by set_gyro_rates).
+RotationInterval rotation_row(const Preintegrated& pre, const StampedPose& a, const StampedPose& b,
+                              const Step1State& lin, const SolverOptions& options);
+
 // The largest |s - t_ref| over the intervals' ends (RotationInterval::tau_i_s, tau_j_s): how far
 // from the reference stamp a drift moves the offset most.
 double max_abs_tau_s(const IntervalSet& set);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "camimu/calib/composed_intervals.hpp"
 #include "camimu/calib/step2_solve.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
@@ -158,10 +159,28 @@ void choose_rows(Step2Solve& s, std::vector<TranslationInterval>& iv1, double x0
   options.step2_overlap = static_cast<int>(s.chains);
   log::info("step 2: rows over " + std::to_string(stride) + " pose step(s) (" + std::to_string(out.interval.length_s) +
             " s, " + (out.interval.configured ? "configured" : "chosen from the data") + ")");
-  s.strided = stride > 1 ? build_intervals(s.imu, s.poses, s.lin, options, true, stride, s.chains) : IntervalSet{};
+  // Composed rows split the IMU's sample steps at every pose stamp inside the row, a finer
+  // midpoint discretisation than one pass over the row's samples. Where the pose steps hold at
+  // least 4 IMU samples, at most one step in four is split, and the rows are composed: they cost
+  // one composition per pose step instead of one step per sample (1 h at 1 kHz / 30 Hz, 33
+  // samples per pose step: step 2 5.5 -> 2.8 s, estimates within 2e-5 sigma). Below that they are
+  // integrated again: on 300 Hz poses over a 100 Hz IMU (a third of a sample per pose step) the
+  // composed rows moved the lever arm by 0.17 sigma and a sigma by 11 %, at no gain in time;
+  // TUM-VI's 120 Hz mocap over a 200 Hz IMU (1.7 samples) moved by 0.01 sigma.
+  s.compose = pose_step_s >= 4.0 * 1e-9 * static_cast<double>(median_imu_period_ns(s.imu));
+  s.strided = stride > 1 ? s.strided_rows() : IntervalSet{};
   // Consecutive rows are iv1 itself (no longer needed on its own past the choice).
   s.iv = stride > 1 ? make_translation_intervals(s.set(), s.poses, options) : std::move(iv1);
 }
+
+}  // namespace
+
+IntervalSet Step2Solve::strided_rows() const {
+  return compose ? compose_rows(consecutive, poses, lin, options, stride, chains)
+                 : build_intervals(imu, poses, lin, options, true, stride, chains);
+}
+
+namespace {
 
 // Parameter storage from the linearisation point and x0; velocities zero.
 void init_parameters(Step2Solve& s, const Step2State& x0) {

@@ -276,7 +276,7 @@ bool solve_step2_round(Step2Solve& s, int round, Step2Result& out) {
   // variance component and scale. Velocities, gravity and translation carry over.
   if (moved) {
     s.consecutive = build_intervals(s.imu, s.poses, s.lin, options, true);
-    if (s.stride > 1) s.strided = build_intervals(s.imu, s.poses, s.lin, options, true, s.stride, s.chains);
+    if (s.stride > 1) s.strided = s.strided_rows();
   }
   s.iv = make_translation_intervals(s.set(), s.poses, options, std::exp(s.log_scale[0]));
   return true;

@@ -55,6 +55,7 @@ struct Step2Solve {
   IntervalSet consecutive;
   IntervalSet strided;                  // the translation rows over `stride` poses when stride > 1
   size_t stride = 1, chains = 1;        // the rows' pose steps and interleaved chains
+  bool compose = false;                 // rows over stride > 1 poses composed, not integrated (strided_rows)
   std::vector<TranslationInterval> iv;  // the translation rows, over set()
 
   // Parameter blocks (q as x, y, z, w; u = g / |g|) and the velocity per pose.
@@ -69,6 +70,8 @@ struct Step2Solve {
   ceres::SphereManifold<3> sphere;
 
   IntervalSet& set() { return stride > 1 ? strided : consecutive; }
+  // The rows over `stride` poses at lin, composed from `consecutive` or integrated again (compose).
+  IntervalSet strided_rows() const;
   const IntervalSet& set() const { return stride > 1 ? strided : consecutive; }
   IntervalSet& rot() { return consecutive; }
   Step2Blocks blocks() {
