@@ -326,10 +326,28 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   // The offset over windows, then whether the drift stays estimated (pipeline/clock_drift.hpp).
   t0 = Clock::now();
   bool drift_estimated = false;
-  if (!rotations_disagree) {
+  // Where the decision does not depend on them, the windows are fitted beside step 2, at step 1's
+  // state before any hold, into a result of their own (MH_01: 5 ms off the critical path).
+  CalibrationResult windows;  // declared before the task that writes it, so it outlives it
+  Step1Drift drift_before_hold;
+  size_t windows_warnings_at = 0;
+  std::future<void> windows_beside;
+  const bool windows_first = !rotations_disagree && (drift_decision_needs_windows(config, s1) || !config.estimate_full);
+  if (windows_first) {
     fit_clock_drift(imu.samples, poses, s1.intervals, s1.state, step1_sigma(s1, "time_offset_s"), config, r);
     drift_estimated = decide_clock_drift(config, s1, r);
     r.solver.stage_times_s.emplace_back("drift", seconds_since(t0));
+  } else if (!rotations_disagree) {
+    drift_before_hold = step1_drift(s1);
+    windows_warnings_at = r.warnings.size();
+    windows.clock_offset_s = r.clock_offset_s;
+    windows.time_reference_s = r.time_reference_s;
+    windows_beside = std::async(std::launch::async, log::carry([&imu, &poses, &s1, &config, &windows,
+                                                                 state = s1.state,
+                                                                 sigma = drift_before_hold.offset_sigma_s] {
+                                  fit_clock_drift(imu.samples, poses, s1.intervals, state, sigma, config, windows);
+                                }));
+    drift_estimated = decide_clock_drift_before_windows(config, drift_before_hold, s1, r);
   }
   for (const auto& w : s1.warnings) r.warnings.push_back(w);
   r.solver.iterations = s1.summary.iterations;
@@ -348,7 +366,17 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     step2_options.estimate_clock_drift = drift_estimated;
     step2_options.pose_position_noise_estimate = r.alignment.pose_position_noise;
     step2_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
+    // The accelerometer's noise density from its samples (for the fit below) needs nothing of the
+    // solve: it runs beside it (MH_01: 2 ms).
+    std::future<double> density_from_samples = std::async(
+        std::launch::async, log::carry([&imu] { return accel_noise_density_from_samples(imu.samples); }));
     s2 = solve_step2(imu.samples, poses, s1, step2_options);
+    if (windows_beside.valid()) {
+      const auto t_wait = Clock::now();
+      windows_beside.get();
+      note_clock_drift_windows(config, drift_before_hold, windows, windows_warnings_at, r);
+      r.solver.stage_times_s.emplace_back("drift", seconds_since(t_wait));
+    }
     r.step2.interval_s = s2->interval.length_s;
     r.step2.poses_per_interval = s2->interval.poses_per_interval;
     r.step2.configured = s2->interval.configured;
@@ -368,7 +396,7 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     // 5.7). The trajectory's white position noise, made metric.
     const auto t_fit = Clock::now();
     const bool density_given = config.accel_noise_density_given;
-    const double estimated = std::max(accel_noise_density_from_samples(imu.samples), kMinAccelNoiseDensityMps2SqrtHz);
+    const double estimated = std::max(density_from_samples.get(), kMinAccelNoiseDensityMps2SqrtHz);
     const double configured = config.solver.imu_noise.accel_noise_density_mps2_sqrthz;
     const bool use_configured = density_given && configured >= estimated;
     const double density = use_configured ? configured : estimated;

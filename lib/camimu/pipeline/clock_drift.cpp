@@ -34,7 +34,32 @@ void set_clock_drift_options(const std::vector<ImuSample>& imu, const std::vecto
       first < last ? first + (last - first) / 2 : poses.front().t_ns + (poses.back().t_ns - poses.front().t_ns) / 2;
 }
 
-bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, CalibrationResult& r) {
+Step1Drift step1_drift(const Step1Result& s1) {
+  Step1Drift d;
+  d.drift_ppm = s1.state.clock_drift_ppm;
+  d.sigma_ppm = step1_sigma(s1, "clock_drift_ppm");
+  d.offset_sigma_s = step1_sigma(s1, "time_offset_s");
+  d.effect_s = 1e-6 * std::abs(d.drift_ppm) * max_abs_tau_s(s1.intervals);
+  return d;
+}
+
+namespace {
+
+// Under auto, why the drift is held at 0 ("" = kept); `step_found` from the windows.
+std::string auto_hold_reason(const Step1Drift& d, bool step_found) {
+  if (step_found) return "held at 0: the windows along the recording show a step, which no drift describes";
+  if (!(d.sigma_ppm > 0) || d.sigma_ppm > 10 * parameter_resolution("clock_drift_ppm"))
+    return "held at 0: not determined by this recording (1-sigma above " +
+           fmt(10 * parameter_resolution("clock_drift_ppm")) + " ppm)";
+  if (std::abs(d.drift_ppm) <= 3 * d.sigma_ppm) return "held at 0: within 3 sigma of 0";
+  if (d.effect_s <= d.offset_sigma_s)
+    return "held at 0: it moves the offset by " + fmt(1e3 * d.effect_s) + " ms at the span's ends, less than its sigma " +
+           fmt(1e3 * d.offset_sigma_s) + " ms";
+  return "";
+}
+
+// The decision (true: estimated) and its note in r.alignment, from r.alignment's windows fields.
+bool drift_decision(const CalibrateConfig& config, const Step1Drift& d, CalibrationResult& r, bool log_it) {
   auto& a = r.alignment;
   a.drift_mode = config.clock_drift;
   a.drift_applied = false;
@@ -46,11 +71,8 @@ bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, Calibrat
     a.drift_note = "held at 0 (time_offset.drift: fixed)" + windows;
     return false;
   }
-  const double drift = s1.state.clock_drift_ppm, sigma = step1_sigma(s1, "clock_drift_ppm");
-  const double offset_sigma_s = step1_sigma(s1, "time_offset_s");
-  const double effect_s = 1e-6 * std::abs(drift) * max_abs_tau_s(s1.intervals);
-  const std::string estimate =
-      "step 1 gives " + fmt(drift) + " +- " + (sigma > 0 ? fmt(sigma) : std::string("(not determined)")) + " ppm";
+  const std::string estimate = "step 1 gives " + fmt(d.drift_ppm) + " +- " +
+                               (d.sigma_ppm > 0 ? fmt(d.sigma_ppm) : std::string("(not determined)")) + " ppm";
   if (config.clock_drift == DriftMode::estimate) {
     a.drift_applied = true;
     a.drift_note = estimate + "; estimated (time_offset.drift: estimate)" + windows;
@@ -58,25 +80,46 @@ bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, Calibrat
   }
   // auto: the observability rule (1-sigma within 10 resolutions), 3 sigma, and an effect at the
   // span's ends beyond the offset's own sigma.
-  std::string why;
-  if (a.step_found) why = "held at 0: the windows along the recording show a step, which no drift describes";
-  else if (!(sigma > 0) || sigma > 10 * parameter_resolution("clock_drift_ppm"))
-    why = "held at 0: not determined by this recording (1-sigma above " +
-          fmt(10 * parameter_resolution("clock_drift_ppm")) + " ppm)";
-  else if (std::abs(drift) <= 3 * sigma) why = "held at 0: within 3 sigma of 0";
-  else if (effect_s <= offset_sigma_s)
-    why = "held at 0: it moves the offset by " + fmt(1e3 * effect_s) + " ms at the span's ends, less than its sigma " +
-          fmt(1e3 * offset_sigma_s) + " ms";
-  if (why.empty()) {
-    a.drift_applied = true;
-    a.drift_note = estimate + "; estimated" + windows;
-    log::info("clock drift: " + a.drift_note);
-    return true;
-  }
-  hold_clock_drift_at_zero(s1);
-  a.drift_note = estimate + "; " + why + windows;
-  log::info("clock drift: " + a.drift_note);
-  return false;
+  const std::string why = auto_hold_reason(d, a.step_found);
+  a.drift_applied = why.empty();
+  a.drift_note = estimate + "; " + (why.empty() ? "estimated" : why) + windows;
+  if (log_it) log::info("clock drift: " + a.drift_note);
+  return why.empty();
+}
+
+}  // namespace
+
+bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, CalibrationResult& r) {
+  const Step1Drift d = step1_drift(s1);
+  const bool estimated = drift_decision(config, d, r, true);
+  if (!estimated && config.clock_drift == DriftMode::automatic) hold_clock_drift_at_zero(s1);
+  return estimated;
+}
+
+bool drift_decision_needs_windows(const CalibrateConfig& config, const Step1Result& s1) {
+  return config.clock_drift == DriftMode::automatic && auto_hold_reason(step1_drift(s1), false).empty();
+}
+
+bool decide_clock_drift_before_windows(const CalibrateConfig& config, const Step1Drift& d, Step1Result& s1,
+                                       CalibrationResult& r) {
+  const bool estimated = drift_decision(config, d, r, false);
+  if (!estimated && config.clock_drift == DriftMode::automatic) hold_clock_drift_at_zero(s1);
+  return estimated;
+}
+
+void note_clock_drift_windows(const CalibrateConfig& config, const Step1Drift& d, const CalibrationResult& windows,
+                              size_t warnings_at, CalibrationResult& r) {
+  auto& a = r.alignment;
+  const auto& w = windows.alignment;
+  a.windows = w.windows;
+  a.drift_estimate_ppm = w.drift_estimate_ppm;
+  a.drift_sigma_ppm = w.drift_sigma_ppm;
+  a.step_found = w.step_found;
+  a.step_t_s = w.step_t_s;
+  a.step_s = w.step_s;
+  r.warnings.insert(r.warnings.begin() + static_cast<long>(std::min(warnings_at, r.warnings.size())),
+                    windows.warnings.begin(), windows.warnings.end());
+  drift_decision(config, d, r, true);
 }
 
 void fit_clock_drift(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,

@@ -30,6 +30,26 @@ void set_clock_drift_options(const std::vector<ImuSample>& imu, const std::vecto
 // 0 in s1 (auto, header; also when the windows show a step); notes the decision in r.alignment.
 bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, CalibrationResult& r);
 
+// Whether decide_clock_drift depends on the windows: only under auto, for a drift step 1
+// determines, beyond 3 sigma and mattering, where a step in the windows holds it. Otherwise the
+// decision is the same whatever they show (they change its note only), and they can be fitted
+// beside step 2: decide_clock_drift_before_windows now, then fit_clock_drift into a result of
+// their own and note_clock_drift_windows.
+bool drift_decision_needs_windows(const CalibrateConfig& config, const Step1Result& s1);
+
+// What step 1 said of the drift, taken before a hold changes s1.
+struct Step1Drift {
+  double drift_ppm = 0, sigma_ppm = 0, offset_sigma_s = 0, effect_s = 0;
+};
+Step1Drift step1_drift(const Step1Result& s1);
+bool decide_clock_drift_before_windows(const CalibrateConfig& config, const Step1Drift& d, Step1Result& s1,
+                                       CalibrationResult& r);
+// The windows' fields from `windows` (a result fit_clock_drift filled) into r, their warnings at
+// r.warnings[warnings_at] (where fitting them first would have put them), and the decision's note
+// as decide_clock_drift writes it.
+void note_clock_drift_windows(const CalibrateConfig& config, const Step1Drift& d, const CalibrationResult& windows,
+                              size_t warnings_at, CalibrationResult& r);
+
 // Fits the windows and the line at step 1's `state` on `poses` (on the IMU's clock base, shifted
 // by r.clock_offset_s) about r.time_reference_s and fills r.alignment's windows and line fields;
 // warns of a step, and under `fixed` of a drift the windows show beyond the offset's sigma.
