@@ -2,9 +2,11 @@
 // identities of docs/math.md §0.
 #include "camimu/lie/so3.hpp"
 
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -238,6 +240,65 @@ TEST(So3, AdjointIdentities) {
     const Vec3 phi = 1.3 * random_unit(rng);
     EXPECT_LE((R * lie::exp(phi) * R.transpose() - lie::exp(R * phi)).norm(), 1e-14);
     EXPECT_LE((lie::right_jacobian(R * phi) - R * lie::right_jacobian(phi) * R.transpose()).norm(), 1e-14);
+  }
+}
+
+// The templated functions (for ceres::Jet) against the double functions the library runs: the
+// double instantiation returns the same bits, in the series branches (|phi| < 0.01, log_q's
+// |vec| < 1e-8) and the closed forms, at random axes.
+template <typename A, typename B>
+bool same_bits(const A& a, const B& b) {
+  return sizeof(a) == sizeof(b) && std::memcmp(&a, &b, sizeof(a)) == 0;
+}
+
+TEST(So3, DoubleInstantiationOfTheTemplatesGivesTheSameBits) {
+  std::mt19937_64 rng(19);
+  int checked = 0;
+  for (double theta : {0.0, 1e-12, 3e-9, 1e-6, 5e-3, 0.0099999, 0.01, 0.3, 2.0, kPi - 1e-7}) {
+    for (int trial = 0; trial < 8; ++trial) {
+      const Vec3 phi = theta * random_unit(rng);
+      const Mat3 R = lie::exp(phi);
+      EXPECT_TRUE(same_bits(lie::hat<double>(phi), lie::hat(phi)));
+      EXPECT_TRUE(same_bits(lie::vee<double>(R), lie::vee(R)));
+      EXPECT_TRUE(same_bits(lie::exp_q<double>(phi).coeffs(), lie::exp_q(phi).coeffs())) << theta;
+      EXPECT_TRUE(same_bits(lie::exp<double>(phi), R)) << theta;
+      EXPECT_TRUE(same_bits(lie::log<double>(R), lie::log(R))) << theta;
+      EXPECT_TRUE(same_bits(lie::log_q<double>(lie::exp_q(phi)), lie::log_q(lie::exp_q(phi)))) << theta;
+      EXPECT_TRUE(same_bits(lie::right_jacobian<double>(phi), lie::right_jacobian(phi))) << theta;
+      EXPECT_TRUE(same_bits(lie::right_jacobian_inverse<double>(phi), lie::right_jacobian_inverse(phi))) << theta;
+      EXPECT_TRUE(same_bits(lie::left_jacobian<double>(phi), lie::left_jacobian(phi))) << theta;
+      EXPECT_TRUE(same_bits(lie::left_jacobian_inverse<double>(phi), lie::left_jacobian_inverse(phi))) << theta;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 80);
+}
+
+// Jets through the templates, in both branches and at exactly zero angle (no sqrt there, so the
+// derivatives stay finite): with R(phi) = Exp(phi), R^T dR/dphi_k = (J_r(phi) e_k)^ (docs/math.md
+// §0), and Log(Exp(phi)) = phi has the identity as its derivative (|phi| < pi).
+TEST(So3, JetsDifferentiateExpAndLogInBothBranches) {
+  using J = ceres::Jet<double, 3>;
+  std::mt19937_64 rng(20);
+  for (double theta : {0.0, 1e-9, 1e-4, 5e-3, 0.02, 0.7, 2.5}) {
+    const Vec3 phi = theta * random_unit(rng);
+    lie::Vec3T<J> phi_j;
+    for (int k = 0; k < 3; ++k) phi_j(k) = J(phi(k), k);
+    const lie::Mat3T<J> R_j = lie::exp<J>(phi_j);
+    const lie::Vec3T<J> log_j = lie::log<J>(R_j);
+    Mat3 R, d_log_d_phi, d_exp_d_phi;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) R(r, c) = R_j(r, c).a;
+    for (int k = 0; k < 3; ++k) {
+      Mat3 dR;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) dR(r, c) = R_j(r, c).v(k);
+      d_exp_d_phi.col(k) = lie::vee(Mat3(R.transpose() * dR));
+      for (int r = 0; r < 3; ++r) d_log_d_phi(r, k) = log_j(r).v(k);
+    }
+    EXPECT_TRUE(same_bits(R, lie::exp(phi))) << theta;
+    EXPECT_LE((d_exp_d_phi - lie::right_jacobian(phi)).cwiseAbs().maxCoeff(), 1e-13) << theta;
+    EXPECT_LE((d_log_d_phi - Mat3::Identity()).cwiseAbs().maxCoeff(), 1e-9) << theta;
   }
 }
 

@@ -7,6 +7,16 @@
 // Small angles (theta < 0.01 rad: every 1 kHz IMU step) use the series through theta^6, which
 // are exact to double precision there (next terms < 1e-21 relative) and avoid the cancellation
 // of 1 - cos t and t - sin t; they also skip sqrt, sin and cos.
+//
+// Every function also exists templated on the scalar T (as in Sophus), so that ceres::Jet runs the
+// same formulas and series branches: the AutoDiff twins of the analytic costs
+// (tests/calib/autodiff_twins.hpp) differentiate them. The scalar functions are found by
+// argument-dependent lookup (ceres::sin etc. for a Jet), and the series branches take no sqrt, so
+// a Jet's derivative stays finite at exactly zero angle. The library runs the non-template double
+// functions below them, unchanged: with the double functions forwarding to the templates GCC 12
+// inlines differently (preintegration.cpp's and rotation_cost.cpp's objects, among others,
+// compile to other code), so the two are kept side by side; tests/lie/so3_test.cpp checks that
+// the double instantiation returns the same bits as the double function in both branches.
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -18,6 +28,134 @@ using Mat3 = Eigen::Matrix3d;
 using Vec3 = Eigen::Vector3d;
 
 constexpr double kSeriesThetaSq = 1e-4;  // theta < 0.01 rad
+
+template <typename T>
+using Mat3T = Eigen::Matrix<T, 3, 3>;
+template <typename T>
+using Vec3T = Eigen::Matrix<T, 3, 1>;
+
+// ---- Any scalar T (double, ceres::Jet) ----------------------------------------------------------
+
+template <typename T>
+inline Mat3T<T> hat(const Vec3T<T>& v) {
+  Mat3T<T> m;
+  m << T(0), -v.z(), v.y(), v.z(), T(0), -v.x(), -v.y(), v.x(), T(0);
+  return m;
+}
+
+template <typename T>
+inline Vec3T<T> vee(const Mat3T<T>& m) {
+  return Vec3T<T>(m(2, 1), m(0, 2), m(1, 0));
+}
+
+// Unit quaternion of Exp(phi).
+template <typename T>
+inline Eigen::Quaternion<T> exp_q(const Vec3T<T>& phi) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T theta_sq = phi.squaredNorm();
+  const T theta = sqrt(theta_sq);
+  T w, k;  // q = [w, k*phi]
+  if (theta_sq < kSeriesThetaSq) {
+    const T t2 = theta_sq;  // cos(t/2), sin(t/2)/t
+    w = 1.0 - t2 / 8.0 * (1.0 - t2 / 48.0 * (1.0 - t2 / 120.0));
+    k = 0.5 * (1.0 - t2 / 24.0 * (1.0 - t2 / 80.0 * (1.0 - t2 / 168.0)));
+  } else {
+    w = cos(0.5 * theta);
+    k = sin(0.5 * theta) / theta;
+  }
+  return Eigen::Quaternion<T>(w, k * phi.x(), k * phi.y(), k * phi.z());
+}
+
+template <typename T>
+inline Mat3T<T> exp(const Vec3T<T>& phi) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T theta_sq = phi.squaredNorm();
+  const Mat3T<T> K = hat<T>(phi);
+  if (theta_sq < kSeriesThetaSq) {
+    const T t2 = theta_sq;  // sin t / t, (1 - cos t) / t^2
+    const T a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0));
+    const T b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
+    return Mat3T<T>::Identity() + a * K + b * K * K;
+  }
+  const T theta = sqrt(theta_sq);
+  return Mat3T<T>::Identity() + sin(theta) / theta * K + (1.0 - cos(theta)) / theta_sq * K * K;
+}
+
+// Log of a unit quaternion, angle in [0, pi]; robust near 0 and near pi. The series branch
+// (s = |vec| < 1e-8) takes s^2 as vec's squared norm, not s * s: a Jet's s = sqrt(s^2) has no
+// derivative at s = 0. In double the two differ in the last bit of s^2 only, and there the whole
+// s^2 term is below half an ulp of 2/w (|q| = 1: s^2 < 1e-16, w ~ 1), so the result is the same.
+template <typename T>
+inline Vec3T<T> log_q(const Eigen::Quaternion<T>& q_in) {
+  using std::atan2;
+  using std::sqrt;
+  Eigen::Quaternion<T> q = q_in;
+  if (q.w() < T(0)) q.coeffs() = -q.coeffs();  // shortest rotation
+  const Vec3T<T> v = q.vec();
+  const T s_sq = v.squaredNorm();
+  const T s = sqrt(s_sq);  // = v.norm()
+  if (s < 1e-8) {
+    // 2 atan(s/w)/s ~ 2/w (1 - s^2/(3 w^2))
+    const T w = q.w();
+    return (2.0 / w - 2.0 * s_sq / (3.0 * w * w * w)) * v;
+  }
+  const T theta = 2.0 * atan2(s, q.w());
+  return theta / s * v;
+}
+
+template <typename T>
+inline Vec3T<T> log(const Mat3T<T>& R) {
+  return log_q<T>(Eigen::Quaternion<T>(R));
+}
+
+template <typename T>
+inline Mat3T<T> right_jacobian(const Vec3T<T>& phi) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T theta_sq = phi.squaredNorm();
+  const Mat3T<T> K = hat<T>(phi);
+  if (theta_sq < kSeriesThetaSq) {
+    const T t2 = theta_sq;  // (1 - cos t) / t^2, (t - sin t) / t^3
+    const T b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
+    const T c = (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0))) / 6.0;
+    return Mat3T<T>::Identity() - b * K + c * K * K;
+  }
+  const T theta = sqrt(theta_sq);
+  return Mat3T<T>::Identity() - (1.0 - cos(theta)) / theta_sq * K + (theta - sin(theta)) / (theta_sq * theta) * K * K;
+}
+
+template <typename T>
+inline Mat3T<T> right_jacobian_inverse(const Vec3T<T>& phi) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T theta_sq = phi.squaredNorm();
+  const Mat3T<T> K = hat<T>(phi);
+  if (theta_sq < kSeriesThetaSq) {  // 1/12 + t^2/720 + t^4/30240 + t^6/1209600
+    const T t2 = theta_sq;
+    return Mat3T<T>::Identity() + 0.5 * K +
+           (1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 / 1209600.0))) * K * K;
+  }
+  const T theta = sqrt(theta_sq);
+  const T c = 1.0 / theta_sq - (1.0 + cos(theta)) / (2.0 * theta * sin(theta));
+  return Mat3T<T>::Identity() + 0.5 * K + c * K * K;
+}
+
+template <typename T>
+inline Mat3T<T> left_jacobian(const Vec3T<T>& phi) {
+  return right_jacobian<T>(-phi);
+}
+template <typename T>
+inline Mat3T<T> left_jacobian_inverse(const Vec3T<T>& phi) {
+  return right_jacobian_inverse<T>(-phi);
+}
+
+// ---- double: the library's path ---------------------------------------------------------------
 
 inline Mat3 hat(const Vec3& v) {
   Mat3 m;
