@@ -1,9 +1,10 @@
-// Analytic step-1/step-2 cost functions vs AutoDiff twins of the same residuals.
+// Analytic step-1/step-2 cost functions vs their AutoDiff twins (tests/calib/autodiff_twins.hpp,
+// templated on lie/so3.hpp; tests/calib/autodiff_twins_test.cpp checks them against each other).
 //
-// RotationCost (SizedCostFunction<3,4,3,1>, exact analytic Jacobians) is compared with
-// ceres::AutoDiffCostFunction<RotationResidualAD,3,4,3,1>, a templated re-implementation of
-//   e = Log(A^T M),  A = dR Exp(J db),  C = Exp(w_i delta) R_cam_i_cam_j Exp(-w_j delta),  M = R_imu_cam C R_imu_cam^T
-// (rotation_cost.hpp). TranslationCost likewise against a templated translation_residual.
+// RotationCost (SizedCostFunction<3,4,3,1,1>, exact analytic Jacobians) is timed against
+// ceres::AutoDiffCostFunction<RotationTwin,3,4,3,1,1>, the residual
+//   e = Log(A^T M),  A = dR Exp(J db),  C = Exp(w_i delta_i) R_cam_i_cam_j Exp(-w_j delta_j),  M = R_imu_cam C R_imu_cam^T
+// (rotation_residual.hpp), TranslationCost (9 blocks) against TranslationTwin.
 // Before timing, the setup checks that both give the same residual (1e-10) and Jacobians (1e-8;
 // the quaternion block after multiplying by the RightQuaternionManifold PlusJacobian, since the
 // analytic ambient Jacobian is J_tan 4 P^T, not the derivative of q/|q|) and aborts otherwise.
@@ -11,9 +12,6 @@
 // ratio = autodiff time / analytic time.
 // Run: ./build-bench/bench/camimu_bench --benchmark_filter=Cost
 #include <benchmark/benchmark.h>
-#include <ceres/autodiff_cost_function.h>
-#include <ceres/jet.h>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -24,9 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "calib/autodiff_twins.hpp"
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/calib/rotation_cost.hpp"
-#include "camimu/calib/step1_problem.hpp"
 #include "camimu/calib/translation_cost.hpp"
 #include "camimu/lie/so3.hpp"
 
@@ -39,155 +37,8 @@ using camimu::TranslationInterval;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-// ---------------------------------------------------------------------------------------------
-// Templated SO(3) helpers (T = double or ceres::Jet). Small angles use series expansions so the
-// derivatives stay finite at exactly zero angle.
-template <typename T>
-using M3 = Eigen::Matrix<T, 3, 3>;
-template <typename T>
-using V3 = Eigen::Matrix<T, 3, 1>;
-
-template <typename T>
-M3<T> hat_t(const V3<T>& v) {
-  M3<T> m;
-  m << T(0), -v.z(), v.y(), v.z(), T(0), -v.x(), -v.y(), v.x(), T(0);
-  return m;
-}
-
-template <typename T>
-M3<T> exp_t(const V3<T>& phi) {
-  using std::cos;
-  using std::sin;
-  using std::sqrt;
-  const T theta_sq = phi.squaredNorm();
-  const M3<T> K = hat_t<T>(phi);
-  const M3<T> K2 = K * K;
-  T a, b;  // R = I + a K + b K^2
-  if (theta_sq < T(1e-10)) {
-    a = T(1) - theta_sq / T(6);
-    b = T(0.5) - theta_sq / T(24);
-  } else {
-    const T theta = sqrt(theta_sq);
-    a = sin(theta) / theta;
-    b = (T(1) - cos(theta)) / theta_sq;
-  }
-  return M3<T>::Identity() + a * K + b * K2;
-}
-
-// Rotation matrix -> unit quaternion [w, x, y, z] (Shepperd: branch on the largest of w, x, y, z).
-template <typename T>
-void rotation_to_quaternion_t(const M3<T>& R, T* w, V3<T>* v) {
-  using std::sqrt;
-  const T tr = R(0, 0) + R(1, 1) + R(2, 2);
-  if (tr > R(0, 0) && tr > R(1, 1) && tr > R(2, 2)) {
-    const T s = sqrt(T(1) + tr) * T(2);  // 4 w
-    *w = T(0.25) * s;
-    *v = V3<T>((R(2, 1) - R(1, 2)) / s, (R(0, 2) - R(2, 0)) / s, (R(1, 0) - R(0, 1)) / s);
-  } else if (R(0, 0) > R(1, 1) && R(0, 0) > R(2, 2)) {
-    const T s = sqrt(T(1) + R(0, 0) - R(1, 1) - R(2, 2)) * T(2);  // 4 x
-    *w = (R(2, 1) - R(1, 2)) / s;
-    *v = V3<T>(T(0.25) * s, (R(0, 1) + R(1, 0)) / s, (R(0, 2) + R(2, 0)) / s);
-  } else if (R(1, 1) > R(2, 2)) {
-    const T s = sqrt(T(1) + R(1, 1) - R(0, 0) - R(2, 2)) * T(2);  // 4 y
-    *w = (R(0, 2) - R(2, 0)) / s;
-    *v = V3<T>((R(0, 1) + R(1, 0)) / s, T(0.25) * s, (R(1, 2) + R(2, 1)) / s);
-  } else {
-    const T s = sqrt(T(1) + R(2, 2) - R(0, 0) - R(1, 1)) * T(2);  // 4 z
-    *w = (R(1, 0) - R(0, 1)) / s;
-    *v = V3<T>((R(0, 2) + R(2, 0)) / s, (R(1, 2) + R(2, 1)) / s, T(0.25) * s);
-  }
-}
-
-// Log of a rotation matrix, angle in [0, pi] (same route as lie::log: via the quaternion).
-template <typename T>
-V3<T> log_t(const M3<T>& R) {
-  using std::atan2;
-  using std::sqrt;
-  T w;
-  V3<T> v;
-  rotation_to_quaternion_t<T>(R, &w, &v);
-  if (w < T(0)) {
-    w = -w;
-    v = -v;
-  }
-  const T s_sq = v.squaredNorm();
-  if (s_sq < T(1e-16)) {
-    // 2 atan(s/w)/s ~ 2/w (1 - s^2/(3 w^2))
-    return (T(2) / w - T(2) * s_sq / (T(3) * w * w * w)) * v;
-  }
-  const T s = sqrt(s_sq);
-  return (T(2) * atan2(s, w) / s) * v;
-}
-
-// Quaternion parameter [x, y, z, w] (Eigen order), normalised, to a rotation matrix.
-template <typename T>
-M3<T> quaternion_xyzw_to_rotation_t(const T* q) {
-  using std::sqrt;
-  const T n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  const T x = q[0] / n, y = q[1] / n, z = q[2] / n, w = q[3] / n;
-  M3<T> R;
-  R << T(1) - T(2) * (y * y + z * z), T(2) * (x * y - w * z), T(2) * (x * z + w * y),  //
-      T(2) * (x * y + w * z), T(1) - T(2) * (x * x + z * z), T(2) * (y * z - w * x),   //
-      T(2) * (x * z - w * y), T(2) * (y * z + w * x), T(1) - T(2) * (x * x + y * y);
-  return R;
-}
-
-// ---------------------------------------------------------------------------------------------
-// AutoDiff twin of RotationCost: r = L Log(A^T M).
-struct RotationResidualAD {
-  RotationInterval m;
-  template <typename T>
-  bool operator()(const T* q, const T* bg, const T* offset, T* residual) const {
-    const M3<T> R_imu_cam = quaternion_xyzw_to_rotation_t<T>(q);
-    const V3<T> db(bg[0] - m.gyro_bias_lin_radps.x(), bg[1] - m.gyro_bias_lin_radps.y(),
-                   bg[2] - m.gyro_bias_lin_radps.z());
-    const T delta = offset[0] - T(m.time_offset_lin_s);
-    const V3<T> dphi_bg = m.d_dR_d_bg.cast<T>() * db;
-    const M3<T> A = m.dR.cast<T>() * exp_t<T>(dphi_bg);
-    const V3<T> wi_d = m.w_i_radps.cast<T>() * delta;
-    const V3<T> wj_d = -(m.w_j_radps.cast<T>() * delta);
-    const M3<T> C = exp_t<T>(wi_d) * m.R_cam_i_cam_j.cast<T>() * exp_t<T>(wj_d);
-    const M3<T> M = R_imu_cam * C * R_imu_cam.transpose();
-    const V3<T> e = log_t<T>(M3<T>(A.transpose() * M));
-    Eigen::Map<V3<T>> r(residual);
-    r = m.sqrt_information.cast<T>() * e;
-    return true;
-  }
-};
-
-// AutoDiff twin of TranslationCost (translation_cost.cpp's evaluate_terms), r = L [r_v; r_p].
-struct TranslationResidualAD {
-  TranslationInterval m;
-  template <typename T>
-  bool operator()(const T* q, const T* bg_p, const T* vi_p, const T* vj_p, const T* u_p, const T* log_scale,
-                  const T* pbc_p, const T* ba_p, T* residual) const {
-    using std::exp;
-    const Eigen::Map<const V3<T>> bg(bg_p), v_i(vi_p), v_j(vj_p), u(u_p), p_bc(pbc_p), ba(ba_p);
-    const M3<T> R_imu_cam = quaternion_xyzw_to_rotation_t<T>(q);
-    const M3<T> R_i = m.R_world_cam_i.cast<T>() * R_imu_cam.transpose();
-    const M3<T> R_j = m.R_world_cam_j.cast<T>() * R_imu_cam.transpose();
-    const T s = exp(log_scale[0]);
-    const V3<T> g = T(m.gravity_norm_mps2) * u;
-    const T dt(m.dt_s);
-    const V3<T> p_bi = s * m.p_world_cam_i.cast<T>() - R_i * p_bc;
-    const V3<T> p_bj = s * m.p_world_cam_j.cast<T>() - R_j * p_bc;
-    const V3<T> y_v = v_j - v_i - g * dt;
-    const V3<T> y_p = p_bj - p_bi - v_i * dt - T(0.5) * g * dt * dt;
-    const V3<T> dbg = bg - m.gyro_bias_lin_radps.cast<T>();
-    const V3<T> dba = ba - m.accel_bias_lin_mps2.cast<T>();
-    Eigen::Matrix<T, 6, 1> r;
-    r.template head<3>() =
-        R_i.transpose() * y_v - (m.dv.cast<T>() + m.d_dv_d_bg.cast<T>() * dbg + m.d_dv_d_ba.cast<T>() * dba);
-    r.template tail<3>() =
-        R_i.transpose() * y_p - (m.dp.cast<T>() + m.d_dp_d_bg.cast<T>() * dbg + m.d_dp_d_ba.cast<T>() * dba);
-    Eigen::Map<Eigen::Matrix<T, 6, 1>> out(residual);
-    out = m.sqrt_information.cast<T>() * r;
-    return true;
-  }
-};
-
-using RotationAD = ceres::AutoDiffCostFunction<RotationResidualAD, 3, 4, 3, 1>;
-using TranslationAD = ceres::AutoDiffCostFunction<TranslationResidualAD, 6, 4, 3, 3, 3, 3, 1, 3, 3>;
+using RotationAD = camimu::test::RotationTwinCost;
+using TranslationAD = camimu::test::TranslationTwinCost;
 
 // ---------------------------------------------------------------------------------------------
 // Realistic random problems: 30 Hz intervals (dt ~ 33 ms), rates ~1 rad/s, residuals small.
@@ -209,7 +60,7 @@ struct RotationProblem {
   RotationInterval m;
   Eigen::Vector4d q;  // x y z w
   Vector3d bg;
-  double offset = 0;
+  double offset = 0, drift = 0;  // drift in ppm
 };
 
 std::vector<RotationProblem> make_rotation_problems() {
@@ -225,6 +76,9 @@ std::vector<RotationProblem> make_rotation_problems() {
     p.m.d_dR_d_bg = -dt * Matrix3d::Identity() + 1e-3 * random_rotation(rng, 1.0);
     p.m.gyro_bias_lin_radps = 1e-3 * Vector3d(n(rng), n(rng), n(rng));
     p.m.time_offset_lin_s = 0.01 + 0.002 * n(rng);
+    p.m.clock_drift_lin_ppm = 20.0 * n(rng);
+    p.m.tau_i_s = 100.0 * n(rng);
+    p.m.tau_j_s = p.m.tau_i_s + dt;
     p.m.sqrt_information = random_sqrt_information(rng, 1e-3);
     const Eigen::Quaterniond q(random_rotation(rng, 1.5));
     // Unit norm, as the manifold keeps it: the analytic ambient Jacobian J_tan 4 P(q)^T equals the
@@ -232,18 +86,21 @@ std::vector<RotationProblem> make_rotation_problems() {
     p.q = q.normalized().coeffs();
     p.bg = p.m.gyro_bias_lin_radps + 2e-4 * Vector3d(n(rng), n(rng), n(rng));
     p.offset = p.m.time_offset_lin_s + 1e-3 * n(rng);
+    p.drift = p.m.clock_drift_lin_ppm + 5.0 * n(rng);
     // dR consistent with the parameters up to a small residual.
     const Matrix3d R_imu_cam = q.normalized().toRotationMatrix();
-    const double delta = p.offset - p.m.time_offset_lin_s;
-    const Matrix3d C =
-        camimu::lie::exp(p.m.w_i_radps * delta) * p.m.R_cam_i_cam_j * camimu::lie::exp(-p.m.w_j_radps * delta);
+    const double d_drift = 1e-6 * (p.drift - p.m.clock_drift_lin_ppm), d_off = p.offset - p.m.time_offset_lin_s;
+    const Matrix3d C = camimu::lie::exp(p.m.w_i_radps * (d_off + d_drift * p.m.tau_i_s)) * p.m.R_cam_i_cam_j *
+                       camimu::lie::exp(-p.m.w_j_radps * (d_off + d_drift * p.m.tau_j_s));
     const Matrix3d M = R_imu_cam * C * R_imu_cam.transpose();
     const Vector3d dphi_bg = p.m.d_dR_d_bg * (p.bg - p.m.gyro_bias_lin_radps);
     p.m.dR = M * random_rotation(rng, 1e-3) * camimu::lie::exp(-dphi_bg);
     out.push_back(p);
   }
-  // One problem at exactly zero time-offset increment and zero bias increment (series branches).
+  // One problem at exactly zero time-offset, drift and bias increments (series branches at zero).
+  // Its dR was made for the random increments: the residual is larger, which the check allows.
   out[0].offset = out[0].m.time_offset_lin_s;
+  out[0].drift = out[0].m.clock_drift_lin_ppm;
   out[0].bg = out[0].m.gyro_bias_lin_radps;
   return out;
 }
@@ -251,7 +108,7 @@ std::vector<RotationProblem> make_rotation_problems() {
 struct TranslationProblem {
   TranslationInterval m;
   Eigen::Vector4d q;
-  Vector3d bg, v_i, v_j, u, p_bc, ba;
+  Vector3d bg, v_i, v_j, u, p_bc, ba, ta;
   double log_scale = 0;
 };
 
@@ -267,6 +124,8 @@ std::vector<TranslationProblem> make_translation_problems() {
     p.m.d_dv_d_bg = 1e-3 * random_rotation(rng, 1.0), p.m.d_dv_d_ba = -p.m.dt_s * Matrix3d::Identity();
     p.m.d_dp_d_bg = 1e-5 * random_rotation(rng, 1.0);
     p.m.d_dp_d_ba = -0.5 * p.m.dt_s * p.m.dt_s * Matrix3d::Identity();
+    p.m.d_dv_d_sa = 10.0 * p.m.dt_s * random_rotation(rng, 1.0);
+    p.m.d_dp_d_sa = 5.0 * p.m.dt_s * p.m.dt_s * random_rotation(rng, 1.0);
     p.m.gyro_bias_lin_radps = rv(1e-3), p.m.accel_bias_lin_mps2 = rv(0.01);
     p.m.R_world_cam_i = random_rotation(rng, 1.5);
     p.m.R_world_cam_j = p.m.R_world_cam_i * random_rotation(rng, 0.03);
@@ -283,6 +142,7 @@ std::vector<TranslationProblem> make_translation_problems() {
     p.log_scale = 0.01 * n(rng);
     p.p_bc = rv(0.05);
     p.ba = p.m.accel_bias_lin_mps2 + rv(0.01);
+    p.ta = Vector3d::Ones() + rv(1e-3);
     out.push_back(p);
   }
   return out;
@@ -346,12 +206,12 @@ const RotationSet& rotation_set() {
     s.problems = make_rotation_problems();
     for (const auto& p : s.problems) {
       s.analytic.push_back(std::make_unique<RotationCost>(p.m));
-      s.autodiff.push_back(std::make_unique<RotationAD>(new RotationResidualAD{p.m}));
+      s.autodiff.push_back(std::make_unique<RotationAD>(new camimu::test::RotationTwin{p.m}));
     }
     for (size_t k = 0; k < s.problems.size() && s.error.empty(); ++k) {
       const auto& p = s.problems[k];
-      const double* params[] = {p.q.data(), p.bg.data(), &p.offset};
-      s.error = compare_costs<3, 4, 3, 1>(*s.analytic[k], *s.autodiff[k], params,
+      const double* params[] = {p.q.data(), p.bg.data(), &p.offset, &p.drift};
+      s.error = compare_costs<3, 4, 3, 1, 1>(*s.analytic[k], *s.autodiff[k], params,
                                           "RotationCost problem " + std::to_string(k));
     }
     return s;
@@ -372,14 +232,14 @@ const TranslationSet& translation_set() {
     s.problems = make_translation_problems();
     for (const auto& p : s.problems) {
       s.analytic.push_back(std::make_unique<TranslationCost>(p.m));
-      s.autodiff.push_back(std::make_unique<TranslationAD>(new TranslationResidualAD{p.m}));
+      s.autodiff.push_back(std::make_unique<TranslationAD>(new camimu::test::TranslationTwin{p.m}));
     }
     for (size_t k = 0; k < s.problems.size() && s.error.empty(); ++k) {
       const auto& p = s.problems[k];
-      const double* params[] = {p.q.data(), p.bg.data(),  p.v_i.data(),  p.v_j.data(),
-                                p.u.data(), &p.log_scale, p.p_bc.data(), p.ba.data()};
-      s.error = compare_costs<6, 4, 3, 3, 3, 3, 1, 3, 3>(*s.analytic[k], *s.autodiff[k], params,
-                                                         "TranslationCost problem " + std::to_string(k));
+      const double* params[] = {p.q.data(), p.bg.data(),  p.v_i.data(),  p.v_j.data(), p.u.data(),
+                                &p.log_scale, p.p_bc.data(), p.ba.data(),   p.ta.data()};
+      s.error = compare_costs<6, 4, 3, 3, 3, 3, 1, 3, 3, 3>(*s.analytic[k], *s.autodiff[k], params,
+                                                            "TranslationCost problem " + std::to_string(k));
     }
     return s;
   }();
@@ -388,30 +248,30 @@ const TranslationSet& translation_set() {
 
 // Evaluates every problem once (residual + all Jacobians); returns a checksum.
 double eval_rotation(const RotationSet& s, bool autodiff) {
-  double r[3], j0[12], j1[9], j2[3];
-  double* jac[] = {j0, j1, j2};
+  double r[3], j0[12], j1[9], j2[3], j3[3];
+  double* jac[] = {j0, j1, j2, j3};
   double sum = 0;
   for (size_t k = 0; k < s.problems.size(); ++k) {
     const auto& p = s.problems[k];
-    const double* params[] = {p.q.data(), p.bg.data(), &p.offset};
+    const double* params[] = {p.q.data(), p.bg.data(), &p.offset, &p.drift};
     if (autodiff) s.autodiff[k]->Evaluate(params, r, jac);
     else s.analytic[k]->Evaluate(params, r, jac);
-    sum += r[0] + j0[0] + j1[0] + j2[0];
+    sum += r[0] + j0[0] + j1[0] + j2[0] + j3[0];
   }
   return sum;
 }
 
 double eval_translation(const TranslationSet& s, bool autodiff) {
-  double r[6], j0[24], j1[18], j2[18], j3[18], j4[18], j5[6], j6[18], j7[18];
-  double* jac[] = {j0, j1, j2, j3, j4, j5, j6, j7};
+  double r[6], j0[24], j1[18], j2[18], j3[18], j4[18], j5[6], j6[18], j7[18], j8[18];
+  double* jac[] = {j0, j1, j2, j3, j4, j5, j6, j7, j8};
   double sum = 0;
   for (size_t k = 0; k < s.problems.size(); ++k) {
     const auto& p = s.problems[k];
-    const double* params[] = {p.q.data(), p.bg.data(),  p.v_i.data(),  p.v_j.data(),
-                              p.u.data(), &p.log_scale, p.p_bc.data(), p.ba.data()};
+    const double* params[] = {p.q.data(), p.bg.data(),  p.v_i.data(),  p.v_j.data(), p.u.data(),
+                              &p.log_scale, p.p_bc.data(), p.ba.data(),   p.ta.data()};
     if (autodiff) s.autodiff[k]->Evaluate(params, r, jac);
     else s.analytic[k]->Evaluate(params, r, jac);
-    sum += r[0] + j0[0] + j1[0] + j4[0] + j6[0];
+    sum += r[0] + j0[0] + j1[0] + j4[0] + j6[0] + j8[0];
   }
   return sum;
 }
