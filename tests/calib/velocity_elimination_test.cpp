@@ -17,6 +17,7 @@
 
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/calib/step1_problem.hpp"
+#include "camimu/calib/translation_cost.hpp"
 #include "camimu/imu/preintegration.hpp"
 #include "camimu/lie/so3.hpp"
 #include "support/numeric_jacobian.hpp"

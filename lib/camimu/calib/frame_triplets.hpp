@@ -14,7 +14,7 @@
 
 #include <Eigen/Geometry>
 
-#include "camimu/calib/translation_cost.hpp"
+#include "camimu/calib/translation_residual.hpp"
 
 namespace camimu {
 

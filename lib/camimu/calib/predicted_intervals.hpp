@@ -10,9 +10,9 @@
 #pragma once
 #include <vector>
 
-#include "camimu/calib/rotation_cost.hpp"
+#include "camimu/calib/rotation_residual.hpp"
 #include "camimu/calib/step1.hpp"
-#include "camimu/calib/translation_cost.hpp"
+#include "camimu/calib/translation_residual.hpp"
 
 namespace camimu {
 

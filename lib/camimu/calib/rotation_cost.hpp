@@ -1,5 +1,11 @@
-// The step-1 rotation residual as a Ceres cost (the residual and its Jacobians:
-// calib/rotation_residual.hpp, docs/math.md §1).
+// The step-1 rotation residual of one camera interval as a Ceres cost (the residual and its
+// Jacobians: calib/rotation_residual.hpp, docs/math.md §1).
+//
+// A test oracle: the solve does not run it. It sums the same per-interval rows
+// (linearise_rotation, rotation_residual.cpp) into one compressed block
+// (rotation_normal_equations.hpp); the tests check that block against one RotationCost per
+// interval (compressed_cost_test), RotationCost against numeric differences and its AutoDiff
+// twin (rotation_cost_test, autodiff_twins_test), and the bench times it against the twin.
 #pragma once
 #include <ceres/sized_cost_function.h>
 

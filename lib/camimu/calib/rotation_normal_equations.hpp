@@ -1,7 +1,7 @@
 // The step-1 rotation residuals of all camera intervals as one Ceres block: a CompressedCost<8>
 // (columns: R_imu_cam tangent 3, gyro bias 3, time offset 1, clock drift 1) fed by this EvaluationCallback,
 // which sums the intervals' robust normal equations at every new evaluation point
-// (compressed_cost.hpp). Per interval: r = L e, d_r_d_x = L d_e_d_x (rotation_cost.hpp).
+// (compressed_cost.hpp). Per interval: r = L e, d_r_d_x = L d_e_d_x (rotation_residual.hpp).
 #pragma once
 #include <ceres/evaluation_callback.h>
 #include <ceres/loss_function.h>
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "camimu/calib/compressed_cost.hpp"
-#include "camimu/calib/rotation_cost.hpp"
+#include "camimu/calib/rotation_residual.hpp"
 
 namespace camimu {
 

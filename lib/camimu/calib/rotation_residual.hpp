@@ -1,4 +1,6 @@
 // Step-1 rotation residual for one camera interval i -> j (docs/math.md §1, §3b; exact Jacobians).
+// What the solve runs (rotation_residual.cpp): rotation_normal_equations.cpp sums
+// linearise_rotation(_tg) over the intervals; RotationCost (rotation_cost.hpp) is the tests' form.
 //
 // Time model: the camera pose stamped s describes IMU instant s + d(s) with
 //   d(s) = time_offset_s + kappa (s - t_ref),  kappa = 1e-6 clock_drift_ppm,  t_ref a camera stamp

@@ -9,8 +9,8 @@
 #include "camimu/calib/cost_storage.hpp"
 #include "camimu/calib/hold_prior.hpp"
 #include "camimu/calib/information.hpp"
-#include "camimu/calib/rotation_cost.hpp"
 #include "camimu/calib/rotation_normal_equations.hpp"
+#include "camimu/calib/rotation_residual.hpp"
 #include "camimu/calib/solver_options.hpp"
 #include "camimu/calib/step1.hpp"
 

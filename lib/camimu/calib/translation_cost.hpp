@@ -1,5 +1,12 @@
-// The step-2 translation residual as a Ceres cost (the residual and its Jacobians:
-// calib/translation_residual.hpp, docs/math.md §4).
+// The step-2 translation residual of one camera interval as a Ceres cost (the residual and its
+// Jacobians: calib/translation_residual.hpp, docs/math.md §4).
+//
+// A test oracle: the solve does not run it. It solves the velocities out and sums the reduced
+// rows of linearise_translation (translation_residual.cpp) into one compressed block
+// (velocity_elimination.hpp); the tests check that against a problem of one TranslationCost per
+// interval with the velocities as parameters (velocity_elimination_test), TranslationCost against
+// Ceres's GradientChecker and its AutoDiff twin (translation_cost_test, autodiff_twins_test), and
+// the bench times it against the twin.
 #pragma once
 #include <ceres/sized_cost_function.h>
 

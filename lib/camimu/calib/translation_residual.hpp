@@ -1,5 +1,7 @@
 // Step-2 velocity/position residual for one camera interval i -> j (docs/math.md §4), with the
 // extrinsic rotation and gyro bias free too, so the same cost serves the joint refinement.
+// What the solve runs (translation_residual.cpp): velocity_elimination.cpp sums
+// linearise_translation over the intervals; TranslationCost (translation_cost.hpp) is the tests' form.
 //
 // With R_k = R_ck R_imu_cam^T (IMU orientation in the trajectory world), g = G u (|u| = 1),
 // s = exp(sigma), p_bk = s P_k - R_k p_imu_cam (IMU position, metric), dbg = b_g - b_g_lin,

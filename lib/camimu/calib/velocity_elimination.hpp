@@ -37,7 +37,7 @@
 #include <vector>
 
 #include "camimu/calib/compressed_cost.hpp"
-#include "camimu/calib/translation_cost.hpp"
+#include "camimu/calib/translation_residual.hpp"
 
 namespace camimu {
 

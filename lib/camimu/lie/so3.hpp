@@ -14,9 +14,10 @@
 // argument-dependent lookup (ceres::sin etc. for a Jet), and the series branches take no sqrt, so
 // a Jet's derivative stays finite at exactly zero angle. The library runs the non-template double
 // functions below them, unchanged: with the double functions forwarding to the templates GCC 12
-// inlines differently (preintegration.cpp's and rotation_cost.cpp's objects, among others,
-// compile to other code), so the two are kept side by side; tests/lie/so3_test.cpp checks that
-// the double instantiation returns the same bits as the double function in both branches.
+// inlines differently (preintegration.cpp's object and more than a dozen others, the residuals'
+// among them, compile to other code), so the two are kept side by side;
+// tests/lie/so3_test.cpp checks that the double instantiation returns the same bits as the
+// double function in both branches.
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
