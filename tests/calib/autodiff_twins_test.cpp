@@ -194,9 +194,9 @@ TEST(AutoDiffTwins, RotationLinearisationWithGyroCorrectionMatchesItsTwin) {
           const camimu::test::RotationTwinTgCost twin(new camimu::test::RotationTwinTg{c.m});
           const std::vector<const double*> params = {c.q.data(), c.bg.data(), &c.offset, &c.drift, c.T_g.data()};
           const Evaluation d = evaluate(twin, params);
-          const MatrixXd d_phi = d.J[0] * camimu::right_quaternion_plus_jacobian(c.q.data());
+          const MatrixXd d_r_d_phi = d.J[0] * camimu::right_quaternion_plus_jacobian(c.q.data());
           worst.residual_close(t.residual, d.r, "linearise_rotation_tg");
-          worst.jacobian_close(t.jacobian.leftCols<3>(), d_phi, "linearise_rotation_tg", 0);
+          worst.jacobian_close(t.jacobian.leftCols<3>(), d_r_d_phi, "linearise_rotation_tg", 0);
           worst.jacobian_close(t.jacobian.middleCols<3>(3), d.J[1], "linearise_rotation_tg", 1);
           worst.jacobian_close(t.jacobian.col(6), d.J[2], "linearise_rotation_tg", 2);
           worst.jacobian_close(t.jacobian.col(7), d.J[3], "linearise_rotation_tg", 3);
