@@ -59,7 +59,7 @@ std::string auto_hold_reason(const Step1Drift& d, bool step_found) {
 }
 
 // The decision (true: estimated) and its note in r.alignment, from r.alignment's windows fields.
-bool drift_decision(const CalibrateConfig& config, const Step1Drift& d, CalibrationResult& r, bool log_it) {
+bool drift_decision(const CalibrateConfig& config, const Step1Drift& d, CalibrationResult& r) {
   auto& a = r.alignment;
   a.drift_mode = config.clock_drift;
   a.drift_applied = false;
@@ -83,16 +83,19 @@ bool drift_decision(const CalibrateConfig& config, const Step1Drift& d, Calibrat
   const std::string why = auto_hold_reason(d, a.step_found);
   a.drift_applied = why.empty();
   a.drift_note = estimate + "; " + (why.empty() ? "estimated" : why) + windows;
-  if (log_it) log::info("clock drift: " + a.drift_note);
   return why.empty();
+}
+
+// auto's decision is logged once its note is complete.
+void log_drift_note(const CalibrateConfig& config, const CalibrationResult& r) {
+  if (config.clock_drift == DriftMode::automatic) log::info("clock drift: " + r.alignment.drift_note);
 }
 
 }  // namespace
 
 bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, CalibrationResult& r) {
-  const Step1Drift d = step1_drift(s1);
-  const bool estimated = drift_decision(config, d, r, true);
-  if (!estimated && config.clock_drift == DriftMode::automatic) hold_clock_drift_at_zero(s1);
+  const bool estimated = decide_clock_drift_before_windows(config, step1_drift(s1), s1, r);
+  log_drift_note(config, r);
   return estimated;
 }
 
@@ -102,7 +105,7 @@ bool drift_decision_needs_windows(const CalibrateConfig& config, const Step1Resu
 
 bool decide_clock_drift_before_windows(const CalibrateConfig& config, const Step1Drift& d, Step1Result& s1,
                                        CalibrationResult& r) {
-  const bool estimated = drift_decision(config, d, r, false);
+  const bool estimated = drift_decision(config, d, r);
   if (!estimated && config.clock_drift == DriftMode::automatic) hold_clock_drift_at_zero(s1);
   return estimated;
 }
@@ -119,7 +122,8 @@ void note_clock_drift_windows(const CalibrateConfig& config, const Step1Drift& d
   a.step_s = w.step_s;
   r.warnings.insert(r.warnings.begin() + static_cast<long>(std::min(warnings_at, r.warnings.size())),
                     windows.warnings.begin(), windows.warnings.end());
-  drift_decision(config, d, r, true);
+  drift_decision(config, d, r);
+  log_drift_note(config, r);
 }
 
 void fit_clock_drift(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
