@@ -46,9 +46,14 @@ GyroOrientation integrate_gyro(const std::vector<ImuSample>& imu, const Vector3d
   return g;
 }
 
-// The sample step holding t (g.t_ns[i] <= t < g.t_ns[i + 1]; t inside the span), found from a
-// guess by a short walk (the scan's guesses are the step at zero shift plus the shift in median
-// IMU periods: right or one off on a regular stream), else by a binary search.
+// The sample step holding t (g.t_ns[i] <= t < g.t_ns[i + 1]; -1 before the span), by binary search.
+long step_by_search(const GyroOrientation& g, int64_t t) {
+  return static_cast<long>(std::upper_bound(g.t_ns.begin(), g.t_ns.end(), t) - g.t_ns.begin()) - 1;
+}
+
+// The same for t inside the span, found from a guess by a short walk (the scan's guesses are the
+// step at zero shift plus the shift in median IMU periods: right or one off on a regular stream),
+// else by the binary search.
 size_t step_holding(const GyroOrientation& g, int64_t t, long guess) {
   const long last = static_cast<long>(g.t_ns.size()) - 1;
   long i = std::clamp(guess, 0L, last);
@@ -57,7 +62,7 @@ size_t step_holding(const GyroOrientation& g, int64_t t, long guess) {
     else if (i < last && g.t_ns[static_cast<size_t>(i) + 1] <= t) ++i;
     else return static_cast<size_t>(i);
   }
-  return static_cast<size_t>(std::upper_bound(g.t_ns.begin(), g.t_ns.end(), t) - g.t_ns.begin()) - 1;
+  return static_cast<size_t>(step_by_search(g, t));
 }
 
 // Gamma(t) (constant rate within the sample step), or false outside the IMU span; `guess` as in
@@ -125,8 +130,8 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
     const StampedPose& a = poses[pose_i[k]];
     const StampedPose& b = poses[pose_j[k]];
     used.push_back(k);
-    for (const auto& [t, steps] : {std::pair<int64_t, std::vector<long>*>{a.t_ns, &step_i}, {b.t_ns, &step_j}})
-      steps->push_back(static_cast<long>(std::upper_bound(g.t_ns.begin(), g.t_ns.end(), t) - g.t_ns.begin()) - 1);
+    step_i.push_back(step_by_search(g, a.t_ns));
+    step_j.push_back(step_by_search(g, b.t_ns));
     cam.push_back(Quaterniond(R * (a.q_world_cam.conjugate() * b.q_world_cam).toRotationMatrix() * R.transpose()));
     const double dt = 1e-9 * static_cast<double>(b.t_ns - a.t_ns);
     inv_s2.push_back(1.0 / (2 * o.camera_rotation_noise_rad * o.camera_rotation_noise_rad +
