@@ -148,6 +148,7 @@ bool fit_length(const std::vector<FrameTriplet>& rows, size_t m, double step_s, 
 // slope is not positive beyond 3 of its sigmas (white noise: the fourth differences' value
 // stands) or fewer than three lengths remain.
 double attenuation_noise_variance(const std::vector<LengthFit>& fits) {
+  auto g = [](const LengthFit& f) { return f.noise_lambda_per_var / f.total_lambda; };
   std::vector<char> use(fits.size(), 1);
   double sigma2 = 0;
   for (int pass = 0; pass < 2; ++pass) {
@@ -157,7 +158,7 @@ double attenuation_noise_variance(const std::vector<LengthFit>& fits) {
     for (size_t k = 0; k < fits.size(); ++k) {
       const LengthFit& f = fits[k];
       if (!use[k] || !(f.sigma_s > 0) || !(f.total_lambda > 0)) continue;
-      const Eigen::Vector2d j(1.0, -f.noise_lambda_per_var / f.total_lambda);
+      const Eigen::Vector2d j(1.0, -g(f));
       const double w = 1.0 / (f.sigma_s * f.sigma_s);
       N += w * j * j.transpose();
       rhs += w * j * f.s_fit;
@@ -170,7 +171,7 @@ double attenuation_noise_variance(const std::vector<LengthFit>& fits) {
     if (!(x(0) > 0) || !(x(1) > 3 * sigma_c)) return 0.0;
     sigma2 = x(1) / x(0);
     for (size_t k = 0; k < fits.size(); ++k)
-      use[k] = fits[k].total_lambda > 0 && fits[k].noise_lambda_per_var / fits[k].total_lambda * sigma2 <= 0.5;
+      use[k] = fits[k].total_lambda > 0 && g(fits[k]) * sigma2 <= 0.5;
   }
   return sigma2;
 }
