@@ -8,8 +8,9 @@
 // resolutions, analysis/observability), significant (beyond 3 sigma) and matters (its shift at
 // the span's ends exceeds the time offset's sigma); otherwise step 1's solution is taken with
 // the drift held at 0 (calib/clock_drift_hold.hpp) and step 2 holds it.
-// After the solve the offset is also fitted over windows along the recording, for the report,
-// for a step in the offset (a warning) and for the warning when a held drift shows in them.
+// After step 1 the offset is also fitted over windows along the recording, for the report, for a
+// step in the offset (a warning; under auto it holds the drift) and for the warning when a held
+// drift shows in them; beside step 2 where the decision does not depend on them.
 #pragma once
 #include <optional>
 #include <string>
