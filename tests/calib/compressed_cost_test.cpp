@@ -208,3 +208,50 @@ TEST(CompressedCost, CompressionReproducesHessianGradientAndCost) {
 }
 
 }  // namespace
+
+namespace {
+// rho(s) = s + s^2 / 4: rho'' > 0, the one case where NormalEquations adds the 2 rho'' J^T e e^T J
+// term (Cauchy and Huber have rho'' <= 0).
+class ConvexLoss : public ceres::LossFunction {
+ public:
+  void Evaluate(double s, double rho[3]) const override {
+    rho[0] = s + 0.25 * s * s;
+    rho[1] = 1.0 + 0.5 * s;
+    rho[2] = 0.5;
+  }
+};
+}  // namespace
+
+// sum_normal_equations adds H's rho' J^T J through a buffer of weighted rows and one rank update
+// per buffer (NormalEquationsBatch): it must give what NormalEquations::add gives block by block
+// (to rounding: 1e-12 relative), whole and symmetric, for any loss, block count (not a multiple of
+// the 64-block buffer or the 512-block group) and thread count (bit for bit).
+TEST(CompressedCost, BatchedNormalEquationsEqualBlockByBlockSums) {
+  constexpr int N = 16;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const size_t n = 1337;
+  std::vector<Eigen::Matrix<double, 6, 1>> e(n);
+  std::vector<Eigen::Matrix<double, 6, N>> J(n);
+  for (size_t k = 0; k < n; ++k) {
+    for (int i = 0; i < 6; ++i) e[k](i) = 2.0 * normal(rng);
+    for (int i = 0; i < 6 * N; ++i) J[k](i) = normal(rng);
+  }
+  const ceres::CauchyLoss cauchy(1.0);
+  const ConvexLoss convex;
+  for (const ceres::LossFunction* loss : {static_cast<const ceres::LossFunction*>(nullptr),
+                                          static_cast<const ceres::LossFunction*>(&cauchy),
+                                          static_cast<const ceres::LossFunction*>(&convex)}) {
+    camimu::NormalEquations<N> reference;
+    for (size_t k = 0; k < n; ++k) reference.add<6>(e[k], J[k], loss);
+    auto add = [&](auto& ne, size_t k) { ne.template add<6>(e[k], J[k], loss); };
+    const camimu::NormalEquations<N> one = camimu::sum_normal_equations<N>(n, 1, add);
+    const camimu::NormalEquations<N> two = camimu::sum_normal_equations<N>(n, 2, add);
+    EXPECT_LT((one.H - reference.H).norm(), 1e-12 * reference.H.norm());
+    EXPECT_LT((one.g - reference.g).norm(), 1e-12 * reference.g.norm());
+    EXPECT_NEAR(one.F, reference.F, 1e-12 * reference.F);
+    EXPECT_EQ(one.residuals, reference.residuals);
+    EXPECT_EQ((one.H - one.H.transpose()).norm(), 0.0);
+    EXPECT_TRUE(one.H == two.H && one.g == two.g && one.F == two.F) << "depends on the thread count";
+  }
+}

@@ -28,6 +28,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -77,19 +78,76 @@ struct NormalEquations {
   }
 };
 
-// sum over k < n of add(ne, k), in fixed groups of 512 blocks spread over `threads` and summed
-// in group order (the grouping never depends on the thread count).
+// Accumulates add<M>() into a NormalEquations<N> as NormalEquations::add does, but H's
+// rho'_k J_k^T J_k terms go through a buffer of weighted rows sqrt(rho'_k) J_k, added to H's
+// lower triangle as one rank update (B^T B, Eigen's SYRK) per full buffer: a 16-column J_k^T J_k
+// alone is a GEMM call with its packing for 6 rows (MH_01: 2400 instructions per interval).
+// finish() flushes; H is then complete in its lower triangle only (sum_normal_equations
+// mirrors it once, after adding the groups).
+template <int N>
+class NormalEquationsBatch {
+ public:
+  explicit NormalEquationsBatch(NormalEquations<N>& target) : ne_(target), rows_(kRows, N) {}
+  ~NormalEquationsBatch() { finish(); }
+  NormalEquationsBatch(const NormalEquationsBatch&) = delete;
+  NormalEquationsBatch& operator=(const NormalEquationsBatch&) = delete;
+
+  template <int M>
+  void add_cost(const Eigen::Matrix<double, M, 1>& e, const ceres::LossFunction* loss) {
+    ne_.template add_cost<M>(e, loss);
+  }
+
+  template <int M>
+  void add(const Eigen::Matrix<double, M, 1>& e, const Eigen::Matrix<double, M, N>& J,
+           const ceres::LossFunction* loss) {
+    static_assert(M <= kRows, "a block taller than the buffer");
+    const double s = e.squaredNorm();
+    const Eigen::Vector3d rho = NormalEquations<N>::robust(s, loss);
+    ne_.F += rho[0];
+    ne_.residuals += M;
+    const Eigen::Matrix<double, N, 1> Jte = J.transpose() * e;
+    ne_.g += rho[1] * Jte;
+    if (rho[1] > 0) {
+      if (used_ + M > kRows) flush();
+      rows_.template middleRows<M>(used_) = std::sqrt(rho[1]) * J;
+      used_ += M;
+    } else if (rho[1] < 0) {
+      ne_.H.noalias() += rho[1] * (J.transpose() * J);
+    }
+    if (rho[2] > 0 && s > 0) ne_.H.noalias() += 2.0 * rho[2] * Jte * Jte.transpose();
+  }
+
+  void finish() { flush(); }
+
+ private:
+  static constexpr Eigen::Index kRows = 384;  // 64 intervals of 6 rows: 49 KB at N = 16
+  void flush() {
+    if (used_ == 0) return;
+    ne_.H.template selfadjointView<Eigen::Lower>().rankUpdate(rows_.topRows(used_).transpose());
+    used_ = 0;
+  }
+  NormalEquations<N>& ne_;
+  Eigen::Matrix<double, Eigen::Dynamic, N> rows_;
+  Eigen::Index used_ = 0;
+};
+
+// sum over k < n of add(batch, k) (batch: a NormalEquationsBatch<N>, with add<M> and add_cost<M>
+// as NormalEquations), in fixed groups of 512 blocks spread over `threads` and summed in group
+// order (the grouping never depends on the thread count). H is returned whole (symmetric).
 template <int N, typename AddFn>
 NormalEquations<N> sum_normal_equations(size_t n, int threads, const AddFn& add) {
   constexpr size_t kGroup = 512;
   const size_t groups = (n + kGroup - 1) / kGroup;
   std::vector<NormalEquations<N>> part(groups);
   parallel_chunks(groups, useful_threads(threads, n), [&](size_t, size_t begin, size_t end) {
-    for (size_t b = begin; b < end; ++b)
-      for (size_t k = b * kGroup; k < std::min(n, (b + 1) * kGroup); ++k) add(part[b], k);
+    for (size_t b = begin; b < end; ++b) {
+      NormalEquationsBatch<N> batch(part[b]);
+      for (size_t k = b * kGroup; k < std::min(n, (b + 1) * kGroup); ++k) add(batch, k);
+    }
   });
   NormalEquations<N> total;
   for (const NormalEquations<N>& p : part) total += p;
+  total.H = total.H.template selfadjointView<Eigen::Lower>();
   return total;
 }
 

@@ -12,28 +12,28 @@ void RotationNormalEquations::evaluate(bool with_jacobians) {
   if (tg_) {
     const Eigen::Matrix3d T_g = Eigen::Map<const Eigen::Matrix3d>(tg_);
     constexpr int N = kRotationDimGyroMatrix;
-    sums_tg_ = sum_normal_equations<N>(intervals_.size(), threads_, [&](NormalEquations<N>& ne, size_t k) {
+    sums_tg_ = sum_normal_equations<N>(intervals_.size(), threads_, [&](auto& ne, size_t k) {
       const RotationInterval& m = intervals_[k];
       if (!with_jacobians) {
-        ne.add_cost<3>(m.sqrt_information * rotation_residual_tg(m, q, bg, off, drift, T_g), loss_);
+        ne.template add_cost<3>(m.sqrt_information * rotation_residual_tg(m, q, bg, off, drift, T_g), loss_);
         return;
       }
       const RotationLinearisationTg t = linearise_rotation_tg(m, q, bg, off, drift, T_g);
-      ne.add<3>(t.residual, t.jacobian, loss_);
+      ne.template add<3>(t.residual, t.jacobian, loss_);
     });
     have_cost_ = true;
     have_jacobians_ = with_jacobians;
     return;
   }
   sums_ =
-      sum_normal_equations<kRotationDim>(intervals_.size(), threads_, [&](NormalEquations<kRotationDim>& ne, size_t k) {
+      sum_normal_equations<kRotationDim>(intervals_.size(), threads_, [&](auto& ne, size_t k) {
         const RotationInterval& m = intervals_[k];
         if (!with_jacobians) {
-          ne.add_cost<3>(m.sqrt_information * rotation_residual(m, q, bg, off, drift), loss_);
+          ne.template add_cost<3>(m.sqrt_information * rotation_residual(m, q, bg, off, drift), loss_);
           return;
         }
         const RotationLinearisation t = linearise_rotation(m, q, bg, off, drift);
-        ne.add<3>(t.residual, t.jacobian, loss_);
+        ne.template add<3>(t.residual, t.jacobian, loss_);
       });
   have_cost_ = true;
   have_jacobians_ = with_jacobians;

@@ -77,15 +77,9 @@ TranslationLinearisation linearise_translation(const TranslationInterval& m_, co
   if (which == TranslationJacobians::none) return out;
   const double dt = m_.dt_s;
   const Matrix3d RiT = t.R_i.transpose();
-  {
-    Mat63 d;
-    d.topRows<3>() = -RiT;
-    d.bottomRows<3>() = -RiT * dt;
-    out.d_r_d_vi = L * d;
-    d.topRows<3>() = RiT;
-    d.bottomRows<3>().setZero();
-    out.d_r_d_vj = L * d;
-  }
+  // L [-RiT; -dt RiT] and L [RiT; 0], as 6x3 by 3x3 products (half the work of L times 6x3).
+  out.d_r_d_vj = L.leftCols<3>() * RiT;
+  out.d_r_d_vi = -(L.leftCols<3>() + dt * L.rightCols<3>()) * RiT;
   if (which == TranslationJacobians::velocities) return out;
   const Vector3d& p_bc = x.p_imu_cam_m;
   {

@@ -34,6 +34,9 @@ VelocityElimination<N>::VelocityElimination(const std::vector<TranslationInterva
   residual_.resize(n);
   A_.resize(n);
   B_.resize(n);
+  AtA_.resize(n);
+  BtB_.resize(n);
+  AtB_.resize(n);
   jacobian_.resize(n);
   const size_t poses = n == 0 ? 0 : *std::max_element(pose_j.begin(), pose_j.end()) + 1;
   if (v_->size() < poses) throw CalibrationError("velocity elimination: fewer velocities than poses");
@@ -121,16 +124,25 @@ void VelocityElimination<N>::update_weights(bool newton) {
 template <int N>
 void VelocityElimination<N>::factor() {
   // N = sum_k [A_k B_k]^T W_k [A_k B_k]: D_f from A^T W A (f = i) and B^T W B (f = j), C_k = A^T W B.
+  // A^T A, B^T B and A^T B do not depend on the velocities: formed once per evaluation point
+  // (evaluate), not once per velocity iteration.
   for (size_t f : used_poses_) {
     Matrix3d D = Matrix3d::Zero();
     if (const long k = next_interval_[f]; k >= 0) {
-      const Vector3d Ate = A_[k].transpose() * residual_[k];
-      D += weights_[k] * A_[k].transpose() * A_[k] + curvature_[k] * Ate * Ate.transpose();
+      D += weights_[k] * AtA_[k];
+      if (curvature_[k] != 0) {
+        const Vector3d Ate = A_[k].transpose() * residual_[k];
+        D += curvature_[k] * Ate * Ate.transpose();
+      }
     }
     if (const long k = prev_interval_[f]; k >= 0) {
-      const Vector3d Ate = A_[k].transpose() * residual_[k], Bte = B_[k].transpose() * residual_[k];
-      const Matrix3d C = weights_[k] * A_[k].transpose() * B_[k] + curvature_[k] * Ate * Bte.transpose();
-      D += weights_[k] * B_[k].transpose() * B_[k] + curvature_[k] * Bte * Bte.transpose();
+      Matrix3d C = weights_[k] * AtB_[k];
+      D += weights_[k] * BtB_[k];
+      if (curvature_[k] != 0) {
+        const Vector3d Ate = A_[k].transpose() * residual_[k], Bte = B_[k].transpose() * residual_[k];
+        C += curvature_[k] * Ate * Bte.transpose();
+        D += curvature_[k] * Bte * Bte.transpose();
+      }
       M_[f] = S_inv_[pose_i_[static_cast<size_t>(k)]] * C;
       D -= C.transpose() * M_[f];
     }
@@ -226,11 +238,14 @@ void VelocityElimination<N>::evaluate(bool with_jacobians) {
         residual_[k] = t.residual;
         A_[k] = t.d_r_d_vi;
         B_[k] = t.d_r_d_vj;
+        AtA_[k].noalias() = A_[k].transpose() * A_[k];
+        BtB_[k].noalias() = B_[k].transpose() * B_[k];
+        AtB_[k].noalias() = A_[k].transpose() * B_[k];
       }
     });
     solve_velocities();
     sums_ = sum_normal_equations<N>(
-        n, threads_, [&](NormalEquations<N>& ne, size_t k) { ne.template add_cost<6>(residual_[k], loss_); });
+        n, threads_, [&](auto& ne, size_t k) { ne.template add_cost<6>(residual_[k], loss_); });
     have_residuals_ = true;
   }
   if (!with_jacobians || have_jacobians_) return;
@@ -262,8 +277,8 @@ void VelocityElimination<N>::evaluate(bool with_jacobians) {
     const TranslationInterval& m = intervals_[k];
     const GlobalJacobian<N>& J = jacobian_[k];
     const double w = weights_[k];
-    const Eigen::Matrix<double, 6, N> WJ =
-        w * J + curvature_[k] * residual_[k] * (residual_[k].transpose() * J);  // W_k J
+    Eigen::Matrix<double, 6, N> WJ = w * J;  // W_k J
+    if (curvature_[k] != 0) WJ.noalias() += curvature_[k] * residual_[k] * (residual_[k].transpose() * J);
     const Vec6 Lte = m.sqrt_information.transpose() * residual_[k];
     const double inv_s = m.position_per_scale ? std::exp(-blocks_.log_scale[0]) : 1.0;
     const Vector3d z_v = Lte.head<3>(), z_p = inv_s * Lte.tail<3>();
@@ -293,7 +308,7 @@ void VelocityElimination<N>::evaluate(bool with_jacobians) {
     for (size_t k = begin; k < end; ++k) jacobian_[k] += A_[k] * rhs[pose_i_[k]] + B_[k] * rhs[pose_j_[k]];
   });
   sums_ = sum_normal_equations<N>(
-      n, threads_, [&](NormalEquations<N>& ne, size_t k) { ne.template add<6>(residual_[k], jacobian_[k], loss_); });
+      n, threads_, [&](auto& ne, size_t k) { ne.template add<6>(residual_[k], jacobian_[k], loss_); });
   have_jacobians_ = true;
 }
 

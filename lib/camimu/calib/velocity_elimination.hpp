@@ -128,6 +128,7 @@ class VelocityElimination : public ReducedTranslation {
   // Per interval: whitened residual, velocity Jacobians, total global Jacobian.
   std::vector<Eigen::Matrix<double, 6, 1>> residual_;
   std::vector<Eigen::Matrix<double, 6, 3>> A_, B_;
+  std::vector<Eigen::Matrix3d> AtA_, BtB_, AtB_;  // their products (factor())
   std::vector<GlobalJacobian<N>> jacobian_;
   // Per pose: block LDL^T of N along the chain (S^-1 and M = S_prev^-1 C), the intervals ending
   // and starting there (index or -1), and the poses some interval touches, in order.
