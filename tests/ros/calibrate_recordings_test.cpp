@@ -41,8 +41,8 @@ std::string calibrate(const std::string& tag, const std::string& inputs) {
   const std::string cmd = test::sh_quote(test::camimu_binary()) + " calibrate --config " +
                           test::sh_quote(test::data_dir() + "/calibrate.yaml") + " " + inputs + " --output-dir " +
                           test::sh_quote(out) + " -q";
-  EXPECT_EQ(test::run_command(cmd, out + ".stdout", out + ".stderr"), 0) << cmd << "\n"
-                                                                         << test::read_text(out + ".stderr");
+  EXPECT_EQ(test::run_command(cmd, out + "/run.stdout", out + "/run.stderr"), 0) << cmd << "\n"
+                                                                         << test::read_text(out + "/run.stderr");
   return out;
 }
 

@@ -1,8 +1,12 @@
 #include "support/paths.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <random>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -28,10 +32,31 @@ std::string generated_ros_recordings_dir() {
   return "";
 }
 
+namespace {
+// The temp dirs this test process made, removed when it exits: kept when a test failed (to look
+// at) or when CAMIMU_KEEP_TEST_DIRS is set. (Before, every ctest run left ~6 000 in /tmp.)
+struct TempDirs {
+  std::mutex mutex;
+  std::vector<fs::path> dirs;
+  ~TempDirs() {
+    if (std::getenv("CAMIMU_KEEP_TEST_DIRS") || ::testing::UnitTest::GetInstance()->Failed()) return;
+    std::error_code ec;
+    for (const fs::path& d : dirs) fs::remove_all(d, ec);
+  }
+};
+TempDirs& temp_dirs() {
+  static TempDirs t;
+  return t;
+}
+}  // namespace
+
 std::string make_temp_dir(const std::string& tag) {
   std::random_device rd;
   fs::path p = fs::temp_directory_path() / ("camimu_test_" + tag + "_" + std::to_string(rd()));
   fs::create_directories(p);
+  TempDirs& t = temp_dirs();
+  const std::lock_guard<std::mutex> lock(t.mutex);
+  t.dirs.push_back(p);
   return p.string();
 }
 }  // namespace camimu::test

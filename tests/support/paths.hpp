@@ -13,6 +13,7 @@ std::string shared_euroc_dir();
 // RosRecordings.Make, into BUILD/ros_recordings): CAMIMU_ROS_RECORDINGS, else a ros_recordings
 // folder in a parent of the built camimu binary; empty if absent.
 std::string generated_ros_recordings_dir();
-// A fresh empty temp directory, removed by the OS eventually.
+// A fresh empty temp directory, removed when the test process exits unless a test failed
+// (or CAMIMU_KEEP_TEST_DIRS is set).
 std::string make_temp_dir(const std::string& tag);
 }  // namespace camimu::test
