@@ -31,5 +31,5 @@ camimu_fuzzer(trajectory_fuzz)
 camimu_fuzzer(config_fuzz ${PROJECT_SOURCE_DIR}/lib/camimu/pipeline/config.cpp
               ${PROJECT_SOURCE_DIR}/lib/camimu/pipeline/gates.cpp)
 target_include_directories(config_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(config_fuzz PRIVATE yaml-cpp)
+target_link_libraries(config_fuzz PRIVATE yaml-cpp fmt::fmt)
 camimu_fuzzer(recording_fuzz)

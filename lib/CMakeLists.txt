@@ -18,21 +18,21 @@ endfunction()
 # Each module links exactly the modules it includes, all of lower layers (tools/check_layers.cmake,
 # run by `make test`): 0 core | 1 lie | 2 io, sync, imu, sim | 3 calib | 4 analysis | 5 report |
 # 6 pipeline.
-camimu_module(core Eigen3::Eigen Threads::Threads OpenSSL::Crypto yaml-cpp)
+camimu_module(core Eigen3::Eigen Threads::Threads OpenSSL::Crypto yaml-cpp fmt::fmt)
 camimu_module(lie Eigen3::Eigen)
-camimu_module(io camimu::core BZip2::BZip2 SQLite::SQLite3 PkgConfig::LZ4 PkgConfig::ZSTD)
+camimu_module(io camimu::core BZip2::BZip2 SQLite::SQLite3 PkgConfig::LZ4 PkgConfig::ZSTD fmt::fmt)
 # The vendored MCAP library (third_party/mcap/README.md), as system headers: no warnings from it.
 target_include_directories(camimu_io SYSTEM PRIVATE ${PROJECT_SOURCE_DIR}/third_party/mcap/include)
-camimu_module(sync camimu::core camimu::lie)
+camimu_module(sync camimu::core camimu::lie fmt::fmt)
 camimu_module(imu camimu::core camimu::lie)
 camimu_module(sim camimu::core camimu::lie yaml-cpp)
-camimu_module(calib camimu::core camimu::imu camimu::lie Ceres::ceres)
-camimu_module(analysis camimu::calib camimu::core camimu::imu camimu::lie)
-camimu_module(report camimu::analysis camimu::core yaml-cpp)
+camimu_module(calib camimu::core camimu::imu camimu::lie Ceres::ceres fmt::fmt)
+camimu_module(analysis camimu::calib camimu::core camimu::imu camimu::lie fmt::fmt)
+camimu_module(report camimu::analysis camimu::core yaml-cpp fmt::fmt)
 include(camimu/report/html_assets.cmake)
 add_dependencies(camimu_report camimu_report_assets)
 camimu_module(pipeline camimu::analysis camimu::calib camimu::core camimu::io camimu::lie camimu::report camimu::sync
-  yaml-cpp)
+  yaml-cpp fmt::fmt)
 
 add_library(camimu_all INTERFACE)
 target_link_libraries(camimu_all INTERFACE camimu::pipeline camimu::sim camimu::report
