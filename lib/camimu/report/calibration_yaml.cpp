@@ -2,10 +2,11 @@
 
 #include <algorithm>
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <cstdio>
+#include <iterator>
 
 #include "camimu/core/units.hpp"
 #include "camimu/core/version.hpp"
@@ -689,18 +690,15 @@ std::string residuals_csv(const CalibrationResult& r) {
       "# velocity [m/s] and position [m] residuals of step 2 in the IMU frame at the interval start\n"
       "t_s,rot_before_x_deg,rot_before_y_deg,rot_before_z_deg,rot_after_x_deg,rot_after_y_deg,rot_after_z_deg,"
       "outlier,vel_x_mps,vel_y_mps,vel_z_mps,pos_x_m,pos_y_m,pos_z_m\n";
-  char line[512];
+  auto to = std::back_inserter(out);
   for (const auto& row : r.interval_residuals) {
-    int n =
-        std::snprintf(line, sizeof line, "%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d", row.t_s, row.rotation_before_deg.x(),
-                      row.rotation_before_deg.y(), row.rotation_before_deg.z(), row.rotation_after_deg.x(),
-                      row.rotation_after_deg.y(), row.rotation_after_deg.z(), row.outlier ? 1 : 0);
-    out.append(line, n);
+    fmt::format_to(to, "{:.6f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}", row.t_s, row.rotation_before_deg.x(),
+                   row.rotation_before_deg.y(), row.rotation_before_deg.z(), row.rotation_after_deg.x(),
+                   row.rotation_after_deg.y(), row.rotation_after_deg.z(), row.outlier ? 1 : 0);
     if (row.has_translation) {
-      n = std::snprintf(line, sizeof line, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", row.velocity_after_mps.x(),
-                        row.velocity_after_mps.y(), row.velocity_after_mps.z(), row.position_after_m.x(),
-                        row.position_after_m.y(), row.position_after_m.z());
-      out.append(line, n);
+      fmt::format_to(to, ",{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", row.velocity_after_mps.x(),
+                     row.velocity_after_mps.y(), row.velocity_after_mps.z(), row.position_after_m.x(),
+                     row.position_after_m.y(), row.position_after_m.z());
     } else {
       out += ",,,,,,\n";
     }

@@ -4,8 +4,10 @@
 #include <Eigen/QR>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
+#include <iterator>
+
+#include <fmt/format.h>
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/version.hpp"
@@ -17,12 +19,11 @@ namespace {
 // Shortest round-tripping decimal (%.17g would print 0.1 as 0.10000000000000001); always has a
 // '.' or an exponent, so YAML and OpenCV FileStorage read it as a real number.
 std::string num(double v) {
-  char buf[40];
+  std::string s;
   for (int precision = 15; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
+    s = fmt::format("{:.{}g}", v, precision);
+    if (std::strtod(s.c_str(), nullptr) == v) break;
   }
-  std::string s = buf;
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // 'n': nan/inf stay as they are
   return s;
 }
@@ -44,20 +45,13 @@ std::string clock_note(const CalibrationResult& r) {
          " s (clock-base shift) plus time_offset_s = " + num(r.time_offset_s) + " s.\n";
 }
 
-// A figure for a sentence (the drift in ppm): 6 significant digits.
-std::string brief(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 // Formats with one constant offset: the drift is not representable, so the offset written is the
 // one at the reference stamp (time_offset_s holds there), and the header says so.
 std::string drift_note(const CalibrationResult& r) {
   if (r.clock_drift_ppm == 0) return "";
-  return "# The clock drift (clock_drift_ppm = " + brief(r.clock_drift_ppm) +
+  return "# The clock drift (clock_drift_ppm = " + fmt::format("{:.6g}", r.clock_drift_ppm) +
          ") is not representable here: the offset written is t_imu - t_cam at\n# t_cam = time_reference_s = " +
-         num(r.time_reference_s) + " s (calibration.yaml); it changes by " + brief(r.clock_drift_ppm) +
+         num(r.time_reference_s) + " s (calibration.yaml); it changes by " + fmt::format("{:.6g}", r.clock_drift_ppm) +
          " us per second of\n# recording away from that stamp. The aligned-trajectory export applies the drift.\n";
 }
 
@@ -228,13 +222,10 @@ std::string aligned_trajectory_tum(const CalibrationResult& r) {
        "),\n"
        "# q_world_imu = q_world_cam * q_imu_cam^-1 (Hamilton, x y z w): T_world_imu = T_world_cam * T_cam_imu.\n";
   s += rotation_only_note(r);
-  char line[256];
   for (const AlignedPose& p : r.aligned_trajectory) {
     const Eigen::Quaterniond q = p.q_world_imu.normalized();
-    const int n =
-        std::snprintf(line, sizeof line, "%.9f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", p.t_imu_s, p.p_world_imu_m.x(),
-                      p.p_world_imu_m.y(), p.p_world_imu_m.z(), q.x(), q.y(), q.z(), q.w());
-    s.append(line, static_cast<size_t>(n));
+    fmt::format_to(std::back_inserter(s), "{:.9f} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g}\n", p.t_imu_s,
+                   p.p_world_imu_m.x(), p.p_world_imu_m.y(), p.p_world_imu_m.z(), q.x(), q.y(), q.z(), q.w());
   }
   return s;
 }
@@ -247,8 +238,9 @@ std::vector<std::string> export_warnings(const CalibrationResult& r, const std::
   for (const auto& f : formats)
     if (f == "basalt")  // JSON has no comments (the other formats' headers carry drift_note)
       out.push_back("basalt_calib_imu_cam.json: Basalt has one constant cam_time_offset_ns, so the clock drift (" +
-                    brief(r.clock_drift_ppm) + " ppm) is not in it: it is the offset at t_cam = time_reference_s = " +
-                    num(r.time_reference_s) + " s");
+                    fmt::format("{:.6g}", r.clock_drift_ppm) +
+                    " ppm) is not in it: it is the offset at t_cam = time_reference_s = " + num(r.time_reference_s) +
+                    " s");
   return out;
 }
 

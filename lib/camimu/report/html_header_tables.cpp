@@ -14,7 +14,7 @@ std::string matrix_html(const Eigen::Matrix4d& T) {
   std::string h = "<table class=\"mat\">";
   for (int r = 0; r < 4; ++r) {
     h += "<tr>";
-    for (int c = 0; c < 4; ++c) h += "<td>" + fmt(T(r, c), "%.6f") + "</td>";
+    for (int c = 0; c < 4; ++c) h += "<td>" + fmt(T(r, c), "{:.6f}") + "</td>";
     h += "</tr>";
   }
   return h + "</table>";
@@ -24,7 +24,7 @@ void stats_rows(std::string& h, const std::string& name, const ResidualSummary& 
   auto one = [&](const char* when, const ResidualStats& st, const Eigen::Vector3d& axis, bool after) {
     h += "<tr><th>" + esc(name) + "</th><td>" + when + "</td><td>" + std::to_string(st.count) + "</td><td>" +
          fmt(st.rms) + "</td><td>" + fmt(st.mean) + "</td><td>" + fmt(st.median) + "</td><td>" + fmt(st.p95) +
-         "</td><td>" + fmt(st.max) + "</td><td>" + fmt3(axis, "%.4g") + "</td><td>" +
+         "</td><td>" + fmt(st.max) + "</td><td>" + fmt3(axis, "{:.4g}") + "</td><td>" +
          (after ? std::to_string(s.outliers) : std::string()) + "</td></tr>\n";
   };
   one("before", s.before, s.rms_axis_before, false);
@@ -47,13 +47,14 @@ void result_table(std::string& h, const CalibrationResult& r) {
       "p_imu = T_imu_" + f + " * p_" + f + " (" + what + " pose in the IMU frame; Kalibr's T_cam_imu is its inverse" +
           key_note + ")" + std::string(r.p_imu_cam_m ? "" : "; translation not estimated (0)"));
   row(h, "q_imu_" + f + "_xyzw",
-      code(fmt(q.x(), "%.9f") + ", " + fmt(q.y(), "%.9f") + ", " + fmt(q.z(), "%.9f") + ", " + fmt(q.w(), "%.9f")),
+      code(fmt(q.x(), "{:.9f}") + ", " + fmt(q.y(), "{:.9f}") + ", " + fmt(q.z(), "{:.9f}") + ", " +
+           fmt(q.w(), "{:.9f}")),
       "Hamilton, order x, y, z, w");
-  row(h, "p_imu_" + f + "_m", code(opt3(r.p_imu_cam_m, "%.6f")), what + " origin in the IMU frame, metres");
-  row(h, "time_offset_s", code(fmt(r.time_offset_s, "%.9f")) + " (" + fmt(r.time_offset_s * 1e3, "%.4f") + " ms)",
+  row(h, "p_imu_" + f + "_m", code(opt3(r.p_imu_cam_m, "{:.6f}")), what + " origin in the IMU frame, metres");
+  row(h, "time_offset_s", code(fmt(r.time_offset_s, "{:.9f}")) + " (" + fmt(r.time_offset_s * 1e3, "{:.4f}") + " ms)",
       "t_imu = t_cam + time_offset_s (with clock_offset_s: t_imu = t_cam + clock_offset_s + time_offset_s); "
       "same sign as Kalibr timeshift_cam_imu");
-  row(h, "clock_offset_s", code(fmt(r.clock_offset_s, "%.9g")), "whole-seconds clock-base shift, 0 = same clock");
+  row(h, "clock_offset_s", code(fmt(r.clock_offset_s, "{:.9g}")), "whole-seconds clock-base shift, 0 = same clock");
   row(h, "gyro_bias_radps", code(fmt3(r.gyro_bias_radps)), "IMU frame; gyro_true = gyro_measured - bias");
   row(h, "accel_bias_mps2", code(opt3(r.accel_bias_mps2)), "IMU frame");
   row(h, "gravity_world_mps2", code(opt3(r.gravity_world_mps2)),
@@ -61,7 +62,7 @@ void result_table(std::string& h, const CalibrationResult& r) {
   if (r.gravity_norm_linear_init_mps2)
     row(h, "gravity_norm_linear_init_mps2", code(fmt(*r.gravity_norm_linear_init_mps2)),
         "data check from the linear init");
-  row(h, "scale", code(fmt(r.scale, "%.9g")),
+  row(h, "scale", code(fmt(r.scale, "{:.9g}")),
       "metric = scale * trajectory units (" + std::string(scale_mode_name(r.scale_mode)) + ")");
   // calibration.yaml imu_intrinsics: accel_measured = accel_matrix * accel_true + bias, accel_matrix =
   // diag(1 / t_a) with t_a step 2's correction; no gyro intrinsics (gyro_matrix = I).
@@ -70,10 +71,10 @@ void result_table(std::string& h, const CalibrationResult& r) {
   const Eigen::Matrix3d Mg = in.gyro_matrix(), Ma = in.accel_matrix();
   const Eigen::Vector3d accel_off(Ma(1, 0), Ma(2, 0), Ma(2, 1));
   const std::string matrices =
-      "accel_matrix = diag(" + fmt3(accel_diag, "%.5f") + ")" +
-      (accel_off.isZero(0.0) ? std::string() : ", off-diagonal (yx, zx, zy) " + fmt3(accel_off, "%.5f")) +
-      (in.any_gyro() ? "; gyro_matrix rows " + fmt3(Mg.row(0).transpose(), "%.5f") + " " +
-                           fmt3(Mg.row(1).transpose(), "%.5f") + " " + fmt3(Mg.row(2).transpose(), "%.5f")
+      "accel_matrix = diag(" + fmt3(accel_diag, "{:.5f}") + ")" +
+      (accel_off.isZero(0.0) ? std::string() : ", off-diagonal (yx, zx, zy) " + fmt3(accel_off, "{:.5f}")) +
+      (in.any_gyro() ? "; gyro_matrix rows " + fmt3(Mg.row(0).transpose(), "{:.5f}") + " " +
+                           fmt3(Mg.row(1).transpose(), "{:.5f}") + " " + fmt3(Mg.row(2).transpose(), "{:.5f}")
                      : std::string());
   row(h, "imu_intrinsics", code(matrices),
       "model " + esc(in.model) + " (asked: " + esc(in.mode) + "); accel_measured = accel_matrix * accel_true + bias" +
@@ -93,7 +94,7 @@ void sigma_table(std::string& h, const CalibrationResult& r) {
   if (s.accel_scale) {  // sigma(1 / t) = sigma(t) / t^2 per axis; 0 on the axes held at identity
     const Eigen::Vector3d t = r.imu_intrinsics.accel_scale_correction;
     const Eigen::Vector3d diag_sigma = s.accel_scale->cwiseQuotient(t.cwiseProduct(t));
-    row(h, "accel_matrix_diag", code(fmt3(diag_sigma, "%.3g")), "0 where held at identity");
+    row(h, "accel_matrix_diag", code(fmt3(diag_sigma, "{:.3g}")), "0 where held at identity");
   }
   row(h, "gravity_direction_deg", code(opt1(s.gravity_direction_deg)));
   row(h, "variance_factor", code(fmt(s.variance_factor)), "chi2/dof inflation applied to the sigmas (>= 1)");
@@ -124,9 +125,9 @@ void inputs_table(std::string& h, const CalibrationResult& r) {
        "<th>rate [Hz]</th><th>duration [s]</th><th>first / last [ns]</th><th>sha256</th></tr>\n";
   auto input = [&](const char* name, const InputSummary& in) {
     h += "<tr><th>" + std::string(name) + "</th><td>" + code(in.path) + "</td><td>" + esc(in.format) + "</td><td>" +
-         std::to_string(in.count) + "</td><td>" + fmt(in.rate_hz, "%.2f") + "</td><td>" + fmt(in.duration_s, "%.3f") +
-         "</td><td>" + std::to_string(in.first_ns) + "<br>" + std::to_string(in.last_ns) + "</td><td class=\"hash\">" +
-         esc(in.sha256) + "</td></tr>\n";
+         std::to_string(in.count) + "</td><td>" + fmt(in.rate_hz, "{:.2f}") + "</td><td>" +
+         fmt(in.duration_s, "{:.3f}") + "</td><td>" + std::to_string(in.first_ns) + "<br>" +
+         std::to_string(in.last_ns) + "</td><td class=\"hash\">" + esc(in.sha256) + "</td></tr>\n";
   };
   input("imu", r.imu);
   input("trajectory", r.trajectory);
@@ -136,8 +137,8 @@ void inputs_table(std::string& h, const CalibrationResult& r) {
          "<th>jitter [ms]</th><th>longest step [s]</th><th>gaps</th><th>gyro samples without accel</th></tr>\n";
     for (const StreamStats& st : r.imu.streams)
       h += "<tr><th>" + esc(st.name) + "</th><td>" + code(st.path) + "</td><td>" + std::to_string(st.count) +
-           "</td><td>" + fmt(st.rate_hz, "%.2f") + "</td><td>" + fmt(1e3 * st.jitter_s, "%.3g") + "</td><td>" +
-           fmt(st.longest_step_s, "%.4g") + "</td><td>" + std::to_string(st.gaps) + "</td><td>" +
+           "</td><td>" + fmt(st.rate_hz, "{:.2f}") + "</td><td>" + fmt(1e3 * st.jitter_s, "{:.3g}") + "</td><td>" +
+           fmt(st.longest_step_s, "{:.4g}") + "</td><td>" + std::to_string(st.gaps) + "</td><td>" +
            (st.name == "gyro" ? std::to_string(st.dropped) : std::string("-")) + "</td></tr>\n";
     h += "</table>";
   }
@@ -168,16 +169,16 @@ void solver_table(std::string& h, const CalibrationResult& r) {
   row(h, "converged", sv.converged ? "yes" : "<span class=\"badge bad\">no</span>", sv.termination);
   row(h, "iterations", std::to_string(sv.iterations), std::to_string(sv.relinearisations) + " relinearisations");
   std::string stages;
-  for (const auto& [name, t] : sv.stage_times_s) stages += (stages.empty() ? "" : ", ") + name + " " + fmt(t, "%.3f");
-  if (sv.timings_recorded) row(h, "time_s", fmt(sv.time_s, "%.3f"), stages);
+  for (const auto& [name, t] : sv.stage_times_s) stages += (stages.empty() ? "" : ", ") + name + " " + fmt(t, "{:.3f}");
+  if (sv.timings_recorded) row(h, "time_s", fmt(sv.time_s, "{:.3f}"), stages);
   else row(h, "time_s", "not recorded", "outputs.timings: false");
   row(h, "intervals", std::to_string(sv.intervals_used) + " used",
       std::to_string(sv.intervals_dropped_gap) + " dropped (IMU gap), " + std::to_string(sv.intervals_dropped_span) +
           " dropped (outside the IMU span)");
   const auto& a = r.alignment;
   row(h, "time alignment",
-      "coarse " + code(fmt(a.coarse_time_offset_s, "%.6f")) + " s, peak correlation " +
-          fmt(a.peak_correlation, "%.4f") + ", second peak " + fmt(a.second_peak_correlation, "%.4f"),
+      "coarse " + code(fmt(a.coarse_time_offset_s, "{:.6f}")) + " s, peak correlation " +
+          fmt(a.peak_correlation, "{:.4f}") + ", second peak " + fmt(a.second_peak_correlation, "{:.4f}"),
       std::string(a.weak_peak ? "WEAK / ambiguous peak; " : "") + "search window +-" + fmt(a.search_window_s) + " s");
   h += "</table></section>\n";
 }
@@ -190,7 +191,7 @@ void checks_table(std::string& h, const CalibrationResult& r) {
   if (!a.rejected_pose_t_s.empty()) {
     rejected += " (at";
     for (size_t k = 0; k < a.rejected_pose_t_s.size() && k < 10; ++k)
-      rejected += " " + fmt(a.rejected_pose_t_s[k], "%.2f");
+      rejected += " " + fmt(a.rejected_pose_t_s[k], "{:.2f}");
     rejected += a.rejected_pose_t_s.size() > 10
                     ? " ... s; the first 10 of " + std::to_string(a.rejected_pose_t_s.size()) +
                           " here, calibration.yaml lists up to 100: rejected_pose_t_s_listed_of)"
@@ -199,61 +200,62 @@ void checks_table(std::string& h, const CalibrationResult& r) {
   row(h, "glitch poses left out", rejected,
       "jumps away from both neighbours beyond noise and motion, before the alignment");
   row(h, "pose noise",
-      fmt(a.pose_rotation_noise_deg, "%.4f") + " deg, " + fmt(a.pose_position_noise, "%.3g") + " units",
+      fmt(a.pose_rotation_noise_deg, "{:.4f}") + " deg, " + fmt(a.pose_position_noise, "{:.3g}") + " units",
       "per axis, from the trajectory's fourth differences");
   if (a.scan_half_width_s > 0)
-    row(h, "offset scan", code(fmt(a.scan_time_offset_s, "%.6f")) + " s",
-        "minimum of the robust step-1 cost over +-" + fmt(a.scan_half_width_s, "%.3f") + " s at " +
-            fmt(a.scan_step_s * 1e3, "%.2f") + " ms; the local solve starts there");
+    row(h, "offset scan", code(fmt(a.scan_time_offset_s, "{:.6f}")) + " s",
+        "minimum of the robust step-1 cost over +-" + fmt(a.scan_half_width_s, "{:.3f}") + " s at " +
+            fmt(a.scan_step_s * 1e3, "{:.2f}") + " ms; the local solve starts there");
   const auto& ac = r.acceptance;
   row(h, "rotation agreement",
-      std::string(ac.agree ? "" : "<span class=\"badge bad\">fails</span> ") + fmt(100 * ac.excess_ratio, "%.2f") +
-          " % beyond noise (limit " + fmt(100 * ac.limit, "%.0f") + " %)",
-      "windows of " + fmt(ac.window_s, "%.3f") + " s: residual " + fmt(ac.median_residual_deg, "%.4f") +
-          " deg, noise " + fmt(ac.noise_floor_deg, "%.4f") + " deg, camera rotation " +
-          fmt(ac.median_rotation_deg, "%.3f") + " deg; gyro/camera norm ratio " + fmt(ac.norm_ratio, "%.3f") +
+      std::string(ac.agree ? "" : "<span class=\"badge bad\">fails</span> ") + fmt(100 * ac.excess_ratio, "{:.2f}") +
+          " % beyond noise (limit " + fmt(100 * ac.limit, "{:.0f}") + " %)",
+      "windows of " + fmt(ac.window_s, "{:.3f}") + " s: residual " + fmt(ac.median_residual_deg, "{:.4f}") +
+          " deg, noise " + fmt(ac.noise_floor_deg, "{:.4f}") + " deg, camera rotation " +
+          fmt(ac.median_rotation_deg, "{:.3f}") + " deg; gyro/camera norm ratio " + fmt(ac.norm_ratio, "{:.3f}") +
           (ac.diagnosis.empty() ? "" : "; " + esc(ac.diagnosis)));
   if (r.gyro_only.q_imu_cam)
     row(h, "gyro-only agreement",
         std::string(r.gyro_only.consistent ? "" : "<span class=\"badge bad\">conflict</span> ") + "rotation chi2 " +
-            fmt(r.gyro_only.rotation_chi2, "%.2f") + " (limit " + fmt(kGyroOnlyMaxRotationChi2, "%.2f") + "), offset " +
-            fmt(r.gyro_only.time_offset_z, "%.2f") + " sigma (limit " + fmt(kGyroOnlyMaxOffsetZ, "%.0f") + ")",
-        "final solve vs step 1 alone: R moved " + fmt(r.gyro_only.rotation_change_deg, "%.4f") + " deg");
+            fmt(r.gyro_only.rotation_chi2, "{:.2f}") + " (limit " + fmt(kGyroOnlyMaxRotationChi2, "{:.2f}") +
+            "), offset " + fmt(r.gyro_only.time_offset_z, "{:.2f}") + " sigma (limit " +
+            fmt(kGyroOnlyMaxOffsetZ, "{:.0f}") + ")",
+        "final solve vs step 1 alone: R moved " + fmt(r.gyro_only.rotation_change_deg, "{:.4f}") + " deg");
   if (r.step2.poses_per_interval > 0)
     row(h, "step-2 rows",
-        fmt(r.step2.interval_s, "%.3f") + " s (" + std::to_string(r.step2.poses_per_interval) + " pose steps)",
+        fmt(r.step2.interval_s, "{:.3f}") + " s (" + std::to_string(r.step2.poses_per_interval) + " pose steps)",
         std::string(r.step2.configured ? "solver.step2_interval_s" : "chosen from the data") + ", " +
             std::to_string(r.step2.intervals) + " rows; linear start over " +
-            fmt(r.step2.linear_init_window_s, "%.1f") + " s windows");
+            fmt(r.step2.linear_init_window_s, "{:.1f}") + " s windows");
   if (r.step2.fit.computed) {
     const Step2Fit& f = r.step2.fit;
     row(h, "step-2 fit",
-        std::string(f.within() ? "" : "<span class=\"badge bad\">misfit</span> ") + "ratio " + fmt(f.ratio, "%.3g") +
-            " +- " + fmt(f.ratio_sigma, "%.2g") + " (bound " + fmt(f.bound, "%.3g") + ")",
+        std::string(f.within() ? "" : "<span class=\"badge bad\">misfit</span> ") + "ratio " + fmt(f.ratio, "{:.3g}") +
+            " +- " + fmt(f.ratio_sigma, "{:.2g}") + " (bound " + fmt(f.bound, "{:.3g}") + ")",
         "translation residuals against the inputs' own noise: velocity-free values over " +
             (f.span == 1 ? std::string("the rows") : "composites of " + std::to_string(f.span) + " rows") + " " +
-            fmt(f.measured_velocity_mps, "%.3g") + " vs " + fmt(f.expected_velocity_mps, "%.3g") + " m/s per axis" +
+            fmt(f.measured_velocity_mps, "{:.3g}") + " vs " + fmt(f.expected_velocity_mps, "{:.3g}") + " m/s per axis" +
             (f.scale_misfit
-                 ? "; they ask for the scale " + fmt(f.scale_fit, "%.4g") + " +- " + fmt(f.scale_fit_sigma, "%.2g")
+                 ? "; they ask for the scale " + fmt(f.scale_fit, "{:.4g}") + " +- " + fmt(f.scale_fit_sigma, "{:.2g}")
                  : std::string()) +
-            "; accelerometer " + fmt(f.accel_noise_density_mps2_sqrthz, "%.3g") + " m/s^2/sqrt(Hz) (" +
+            "; accelerometer " + fmt(f.accel_noise_density_mps2_sqrthz, "{:.3g}") + " m/s^2/sqrt(Hz) (" +
             esc(f.accel_noise_source) + ")");
   }
   if (!r.step2.neighbours.empty()) {
     std::string lengths;
     for (const NeighbourLength& nb : r.step2.neighbours)
-      lengths += (lengths.empty() ? "" : ", ") + fmt(nb.length_s, "%.3f") + " s";
+      lengths += (lengths.empty() ? "" : ", ") + fmt(nb.length_s, "{:.3f}") + " s";
     const Eigen::Vector3d& s = r.step2.length_sensitivity_m;
     row(h, "step-2 length check",
-        "lever arm spread beyond the sigmas [" + fmt(1e3 * s.x(), "%.1f") + ", " + fmt(1e3 * s.y(), "%.1f") + ", " +
-            fmt(1e3 * s.z(), "%.1f") + "] mm" +
-            (r.step2.length_sensitivity_scale > 0 ? ", scale " + fmt(r.step2.length_sensitivity_scale, "%.3g") : ""),
+        "lever arm spread beyond the sigmas [" + fmt(1e3 * s.x(), "{:.1f}") + ", " + fmt(1e3 * s.y(), "{:.1f}") + ", " +
+            fmt(1e3 * s.z(), "{:.1f}") + "] mm" +
+            (r.step2.length_sensitivity_scale > 0 ? ", scale " + fmt(r.step2.length_sensitivity_scale, "{:.3g}") : ""),
         "step 2 again over " + lengths + " rows; the spread joins the sigmas");
   }
   if (!r.sigma.correlation_time.empty()) {
     std::string taus;
     for (const auto& [name, tau] : r.sigma.correlation_time)
-      if (tau > 1.0) taus += (taus.empty() ? "" : ", ") + name + " " + fmt(tau, "%.2f");
+      if (tau > 1.0) taus += (taus.empty() ? "" : ", ") + name + " " + fmt(tau, "{:.2f}");
     row(h, "correlation times", taus.empty() ? "none above 1" : esc(taus),
         "each sigma is multiplied by sqrt(tau) for residuals correlated in time");
   }

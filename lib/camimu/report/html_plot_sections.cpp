@@ -66,7 +66,7 @@ std::string plot_sections(const PlotPlan& plan, const CalibrationResult& r) {
     h += plot_div("p-sf-x",
                   "x axis: the specific force the trajectory predicts, R_imu_world (a_world_imu - g_world) with "
                   "a the second difference of the scaled IMU positions (lever arm applied) over +-" +
-                      fmt(r.specific_force.smoothing_half_width_s, "%.3g") +
+                      fmt(r.specific_force.smoothing_half_width_s, "{:.3g}") +
                       " s, against the accelerometer (intrinsics and bias corrected) averaged under the same "
                       "weight. A wrong lever arm shows where the rotation is fast, a wrong scale as a "
                       "gain between the curves, a time offset as a shift.") +
@@ -78,13 +78,14 @@ std::string plot_sections(const PlotPlan& plan, const CalibrationResult& r) {
     std::string cap =
         "time_offset_s fitted over windows along the recording (dots, +-1 sigma bars; before any drift "
         "correction) and the time model: ";
-    cap += r.clock_drift_ppm != 0 ? "the drift line, clock_drift_ppm = " + fmt(r.clock_drift_ppm, "%.4g") +
+    cap += r.clock_drift_ppm != 0 ? "the drift line, clock_drift_ppm = " + fmt(r.clock_drift_ppm, "{:.4g}") +
                                         " about time_reference_s (green)"
                                   : "the constant offset, the drift held at 0 (green)";
     if (std::isfinite(a.drift_estimate_ppm) && r.clock_drift_ppm == 0)
-      cap += "; dashed: the windows' own line, " + fmt(a.drift_estimate_ppm, "%.3g") + " +- " +
-             fmt(a.drift_sigma_ppm, "%.2g") + " ppm, not applied";
-    if (a.step_found) cap += ". Red: the step the windows' test found, " + fmt(1e3 * a.step_s, "%.3g") + " ms (warned)";
+      cap += "; dashed: the windows' own line, " + fmt(a.drift_estimate_ppm, "{:.3g}") + " +- " +
+             fmt(a.drift_sigma_ppm, "{:.2g}") + " ppm, not applied";
+    if (a.step_found)
+      cap += ". Red: the step the windows' test found, " + fmt(1e3 * a.step_s, "{:.3g}") + " ms (warned)";
     cap += ". Note: " + esc(a.drift_note) + ".";
     h += plot_div("p-windows", cap);
   } else {

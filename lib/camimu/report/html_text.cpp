@@ -2,7 +2,8 @@
 #include "camimu/report/html_text.hpp"
 
 #include <cmath>
-#include <cstdio>
+
+#include <fmt/format.h>
 
 namespace camimu::html {
 
@@ -22,19 +23,19 @@ std::string esc(const std::string& s) {
   return o;
 }
 
-std::string fmt(double v, const char* f) {
+std::string fmt(double v, fmt::format_string<double> f) {
   if (!std::isfinite(v)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
+  return fmt::vformat(f, fmt::make_format_args(v));
 }
-std::string fmt3(const Eigen::Vector3d& v, const char* f) {
+std::string fmt3(const Eigen::Vector3d& v, fmt::format_string<double> f) {
   return "[" + fmt(v.x(), f) + ", " + fmt(v.y(), f) + ", " + fmt(v.z(), f) + "]";
 }
-std::string opt3(const std::optional<Eigen::Vector3d>& v, const char* f) {
+std::string opt3(const std::optional<Eigen::Vector3d>& v, fmt::format_string<double> f) {
   return v ? fmt3(*v, f) : std::string("not estimated");
 }
-std::string opt1(const std::optional<double>& v, const char* f) { return v ? fmt(*v, f) : std::string("n/a"); }
+std::string opt1(const std::optional<double>& v, fmt::format_string<double> f) {
+  return v ? fmt(*v, f) : std::string("n/a");
+}
 
 void row(std::string& h, const std::string& name, const std::string& value_html, const std::string& note) {
   h += "<tr><th>" + esc(name) + "</th><td>" + value_html + "</td><td class=\"note\">" + esc(note) + "</td></tr>\n";

@@ -1,7 +1,9 @@
 // JSON string escaping (json_string.hpp).
 #include "camimu/report/json_string.hpp"
 
-#include <cstdio>
+#include <iterator>
+
+#include <fmt/format.h>
 
 namespace camimu {
 
@@ -22,9 +24,7 @@ void append_json_string(std::string& out, std::string_view s, bool html_safe) {
     if (html_safe && (c == '<' || c == '>' || c == '&')) {
       out += c == '<' ? "\\u003c" : c == '>' ? "\\u003e" : "\\u0026";
     } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
+      fmt::format_to(std::back_inserter(out), "\\u{:04x}", static_cast<unsigned>(c));
     } else {
       out += ch;
     }
