@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "camimu/analysis/observability.hpp"
 #include "camimu/core/units.hpp"
@@ -60,12 +60,7 @@ std::optional<double> tangent_sigma(const CalibrationResult::Sigma& s, double sc
 }
 
 // Two significant digits, whole numbers from 10 up (no exponents in a message).
-std::string two_digits(double v) {
-  std::ostringstream o;
-  if (std::abs(v) >= 10) o << std::fixed << std::setprecision(0) << v;
-  else o << std::setprecision(2) << v;
-  return o.str();
-}
+std::string two_digits(double v) { return std::abs(v) >= 10 ? fmt::format("{:.0f}", v) : fmt::format("{:.2g}", v); }
 
 // A tangent-unit value in the unit a user reads: deg, mm, ms, % of the scale, ...
 std::string readable(ParameterGroup g, double v) {

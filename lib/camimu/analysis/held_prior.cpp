@@ -5,7 +5,8 @@
 #include <cmath>
 #include <map>
 #include <optional>
-#include <sstream>
+
+#include <fmt/format.h>
 
 #include "camimu/core/units.hpp"
 
@@ -130,13 +131,11 @@ std::string held_direction_description(const HoldSpec& spec, Eigen::Index k) {
   std::sort(parts.begin(), parts.end(),
             [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
   if (parts.size() == 1) return parts.front().second;
-  std::ostringstream o;
-  o.precision(2);
-  o << std::fixed;
+  std::string o;
   for (size_t m = 0; m < parts.size(); ++m)
-    o << (m ? (parts[m].first * parts[0].first < 0 ? " - " : " + ") : "") << std::abs(parts[m].first) << " "
-      << parts[m].second;
-  return o.str();
+    o += fmt::format("{}{:.2f} {}", m ? (parts[m].first * parts[0].first < 0 ? " - " : " + ") : "",
+                     std::abs(parts[m].first), parts[m].second);
+  return o;
 }
 
 std::vector<HeldDependence> held_dependences(const HeldPropagation& prop, const HoldSpec& spec,

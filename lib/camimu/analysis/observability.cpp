@@ -4,7 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <sstream>
+
+#include <fmt/format.h>
 
 #include "camimu/analysis/held_prior.hpp"
 #include "camimu/analysis/observability_policy.hpp"
@@ -134,20 +135,18 @@ ParameterVerdicts analyse_information(const Information& info, const Information
     const double sigma = std::sqrt(std::max(0.0, cov_pred(i, i)));
     const double res = parameter_resolution(p.name);
     p.score = score;
-    std::ostringstream note;
     if (score < th.unobservable || sigma > 100 * res) {
       p.verdict = Verdict::unobservable;
-      if (d(i) == 0) note << "the data carry no information on it";
-      else if (score < th.unobservable) note << "confounded with other parameters";
-      else note << "1-sigma " << sigma << " is far above the " << res << " that matters";
+      if (d(i) == 0) p.note = "the data carry no information on it";
+      else if (score < th.unobservable) p.note = "confounded with other parameters";
+      else p.note = fmt::format("1-sigma {:.6g} is far above the {:.6g} that matters", sigma, res);
     } else if (score < th.weak || sigma > 10 * res) {
       p.verdict = Verdict::weak;
-      if (score < th.weak) note << "strongly correlated with other parameters";
-      else note << "1-sigma " << sigma << " is large against the " << res << " that matters";
+      if (score < th.weak) p.note = "strongly correlated with other parameters";
+      else p.note = fmt::format("1-sigma {:.6g} is large against the {:.6g} that matters", sigma, res);
     } else {
       p.verdict = Verdict::observable;
     }
-    p.note = note.str();
     out.per_dimension.push_back(p);
   }
 
@@ -159,14 +158,11 @@ ParameterVerdicts analyse_information(const Information& info, const Information
     for (Eigen::Index i = 0; i < n; ++i) parts.emplace_back(V(i, k), info.names[static_cast<size_t>(i)]);
     std::sort(parts.begin(), parts.end(),
               [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
-    std::ostringstream s;
-    s.precision(2);
     for (size_t m = 0; m < parts.size() && m < 3; ++m) {
       if (m > 0 && std::abs(parts[m].first) < 0.2) break;
-      s << (m ? (parts[m].first * parts[0].first < 0 ? " - " : " + ") : "") << std::fixed << std::abs(parts[m].first)
-        << " " << parts[m].second;
+      w.description += fmt::format("{}{:.2f} {}", m ? (parts[m].first * parts[0].first < 0 ? " - " : " + ") : "",
+                                   std::abs(parts[m].first), parts[m].second);
     }
-    w.description = s.str();
     out.weakest.push_back(w);
   }
   return out;

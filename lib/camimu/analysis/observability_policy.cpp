@@ -5,6 +5,8 @@
 #include <map>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "camimu/analysis/held_prior.hpp"
 #include "camimu/calib/sphere_tangent.hpp"
 #include "camimu/core/log.hpp"
@@ -12,12 +14,7 @@
 
 namespace camimu {
 
-std::string short_number(double v) {
-  std::ostringstream o;
-  o.precision(2);
-  o << v;
-  return o.str();
-}
+std::string short_number(double v) { return fmt::format("{:.2g}", v); }
 
 double rotation_axis_component(const std::string& name, const Eigen::Vector3d& axis_cam) {
   if (name == "rotation.x") return axis_cam.x();
@@ -49,11 +46,11 @@ std::string prior_text(const HeldDependence& d) {
 // their direction are left.
 void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& gravity_world,
                         const std::optional<Eigen::Vector3d>& p_imu_cam_m, ParameterVerdicts& pv) {
-  std::ostringstream why;
-  why.precision(2);
-  why << "all rotation is about one axis and the IMU does not accelerate across it (off-axis rate "
-      << axis.off_axis_rate_snr << "x, cross-axis acceleration " << axis.cross_axis_accel_snr.value_or(0)
-      << "x the noise): R_imu_cam, gravity and the lever arm about the axis are an exact symmetry of the cost";
+  const std::string why = fmt::format(
+      "all rotation is about one axis and the IMU does not accelerate across it (off-axis rate {:.2g}x, cross-axis "
+      "acceleration {:.2g}x the noise): R_imu_cam, gravity and the lever arm about the axis are an exact symmetry of "
+      "the cost",
+      axis.off_axis_rate_snr, axis.cross_axis_accel_snr.value_or(0));
   // Gravity tangent coordinates of the ambient change -n x u (u = g / |g|).
   Eigen::Vector2d g_tangent = Eigen::Vector2d::Zero();
   const Eigen::Vector3d u = gravity_world.normalized();
@@ -77,7 +74,7 @@ void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& grav
     if (p.name == "gravity.tangent_b") c = g_tangent.y();
     if (std::abs(c) < 0.1 || p.verdict == Verdict::unobservable) continue;  // an unobservable one keeps its reason
     p.verdict = Verdict::unobservable;
-    p.note = why.str();
+    p.note = why;
   }
 }
 
@@ -86,16 +83,12 @@ void mark_axis_symmetry(const SingleAxisCheck& axis, const Eigen::Vector3d& grav
 void mark_time_offset_excitation(double snr, ParameterVerdicts& pv) {
   for (auto& p : pv.per_dimension) {
     if (p.name != "time_offset_s") continue;
-    std::ostringstream note;
-    note.precision(3);
     if (snr < 3.0) {
       p.verdict = Verdict::unobservable;
-      note << "the angular rate barely changes (excitation " << snr << "x the gyro noise; needs > 10)";
-      p.note = note.str();
+      p.note = fmt::format("the angular rate barely changes (excitation {:.3g}x the gyro noise; needs > 10)", snr);
     } else if (snr < 10.0 && p.verdict == Verdict::observable) {
       p.verdict = Verdict::weak;
-      note << "little angular acceleration (excitation " << snr << "x the gyro noise)";
-      p.note = note.str();
+      p.note = fmt::format("little angular acceleration (excitation {:.3g}x the gyro noise)", snr);
     }
   }
 }

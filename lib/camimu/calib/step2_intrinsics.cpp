@@ -3,7 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+
+#include <fmt/format.h>
 
 #include "camimu/core/log.hpp"
 
@@ -71,12 +72,6 @@ bool determined(const Marginal& m) {
   return m.sigma <= kObservableResolutions * kAccelScaleResolution && m.score >= kWeakScore;
 }
 
-std::string percent(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.2g %%", 100.0 * x);
-  return b;
-}
-
 // The accelerometer's reading of gravity over the step-2 rows: the world-frame mean of the raw
 // specific force, |sum_k R_world_imu,k dv_raw,k| / sum_k dt_k, dv_raw = dv - J^a_v b_a,lin (the
 // samples as read: preintegration.hpp integrates a - b_a,lin, and J^a_v = -sum R dt). The motion
@@ -141,11 +136,9 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
     Eigen::Vector3d b;
     for (size_t a = 0; a < 3; ++a) b(static_cast<Eigen::Index>(a)) = s.ba(static_cast<Eigen::Index>(a)) + dz(bias[a]);
     if (b.cwiseAbs().maxCoeff() <= 3.0 * sigma_b) return false;
-    char buf[160];
-    std::snprintf(buf, sizeof buf,
-                  "its accelerometer bias would be [%.3f, %.3f, %.3f] m/s^2, beyond 3 x the %.2g m/s^2 prior", b.x(),
-                  b.y(), b.z(), sigma_b);
-    why = buf;
+    why =
+        fmt::format("its accelerometer bias would be [{:.3f}, {:.3f}, {:.3f}] m/s^2, beyond 3 x the {:.2g} m/s^2 prior",
+                    b.x(), b.y(), b.z(), sigma_b);
     return true;
   };
   std::string why_axes, why_common;
@@ -162,18 +155,13 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
   bool axes_material = false;
   for (size_t a = 0; a < 3; ++a) axes_material = axes_material || material(dz_axes(col[a]), c.sigma_per_axis[a]);
   const bool common_material = material(dz_common(col[0]), c.sigma_common);
-  char step_text[160];
-  std::snprintf(step_text, sizeof step_text, "accel_matrix diagonal per axis %.4f %.4f %.4f, common %.4f",
-                1.0 / (1.0 + dz_axes(col[0])), 1.0 / (1.0 + dz_axes(col[1])), 1.0 / (1.0 + dz_axes(col[2])),
-                1.0 / (1.0 + dz_common(col[0])));
-
   const double reading = gravity_reading_mps2(s);
-  char reading_text[64];
-  std::snprintf(reading_text, sizeof reading_text, "; gravity reading %.4g m/s^2", reading);
-  const std::string sig = std::string(reading_text).substr(2) + "; predicted 1-sigma per axis " +
-                          percent(c.sigma_per_axis[0]) + ", " + percent(c.sigma_per_axis[1]) + ", " +
-                          percent(c.sigma_per_axis[2]) + "; common factor " + percent(c.sigma_common) + "; " +
-                          step_text;
+  const std::string sig = fmt::format(
+      "gravity reading {:.4g} m/s^2; predicted 1-sigma per axis {:.2g} %, {:.2g} %, {:.2g} %; common factor {:.2g} %; "
+      "accel_matrix diagonal per axis {:.4f} {:.4f} {:.4f}, common {:.4f}",
+      reading, 100.0 * c.sigma_per_axis[0], 100.0 * c.sigma_per_axis[1], 100.0 * c.sigma_per_axis[2],
+      100.0 * c.sigma_common, 1.0 / (1.0 + dz_axes(col[0])), 1.0 / (1.0 + dz_axes(col[1])),
+      1.0 / (1.0 + dz_axes(col[2])), 1.0 / (1.0 + dz_common(col[0])));
   if (every_axis && !axes_conflict && axes_material) {
     c.axes = {true, true, true};
     c.reason = AccelScaleReason::per_axis;
@@ -194,22 +182,18 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
       c.note += "within 1 % (or 3 sigma) of identity, taken as calibrated";
     } else {
       c.reason = AccelScaleReason::held_inseparable;
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "a common factor (accel_matrix %.4f I) fits, but ",
-                    1.0 / (1.0 + dz_common(col[0])));
-      c.note += buf + why_common + ": the motion does not separate the scale from the bias";
+      c.note += fmt::format("a common factor (accel_matrix {:.4f} I) fits, but ", 1.0 / (1.0 + dz_common(col[0]))) +
+                why_common + ": the motion does not separate the scale from the bias";
     }
     if (axes_conflict) c.note += "; per axis, " + why_axes;
     // Held while the accelerometer reads gravity off: its scale error (or a bias along gravity:
     // this motion cannot tell them apart) passes into a free trajectory scale and the lever arm.
     if (reading > 0 && std::abs(reading / s.G - 1.0) > kGravityReadingBound) {
       c.gravity_reading_off = true;
-      char buf[200];
-      std::snprintf(buf, sizeof buf,
-                    "; the accelerometer reads gravity %.1f %% %s (%.4g m/s^2 against %.4g): a scale error of that "
-                    "size passes into a free trajectory scale",
-                    100.0 * std::abs(reading / s.G - 1.0), reading < s.G ? "low" : "high", reading, s.G);
-      c.note += buf;
+      c.note += fmt::format(
+          "; the accelerometer reads gravity {:.1f} % {} ({:.4g} m/s^2 against {:.4g}): a scale error of that "
+          "size passes into a free trajectory scale",
+          100.0 * std::abs(reading / s.G - 1.0), reading < s.G ? "low" : "high", reading, s.G);
     }
   }
   return c;

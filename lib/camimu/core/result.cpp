@@ -1,6 +1,6 @@
 #include "camimu/core/result.hpp"
 
-#include <sstream>
+#include <fmt/format.h>
 
 namespace camimu {
 
@@ -35,10 +35,7 @@ std::optional<DriftMode> parse_drift_mode(const std::string& name) {
 std::string OptionValue::to_string() const {
   if (kind == Kind::flag) return flag ? "true" : "false";
   if (kind == Kind::text) return text;
-  std::ostringstream o;
-  o.precision(kDigits);
-  o << number;
-  return o.str();
+  return fmt::format("{:.{}g}", number, kDigits);
 }
 
 const char* verdict_name(Verdict v) {

@@ -3,7 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+
+#include <fmt/format.h>
 
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/io/parse_util.hpp"
@@ -12,11 +13,6 @@ namespace camimu::io_detail {
 namespace {
 constexpr double kMaxPlausibleGyroRadps = 35.0;
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 }  // namespace
 
 // Not logged here: the series carries its warnings to whoever prints them once (calibrate's
@@ -36,10 +32,10 @@ void check_imu_gaps(ImuSeries& s, const SampleLine& line_of, double max_gap_peri
     if (step > longest_ns) longest_ns = step, longest_line = line;
   }
   if (s.gaps.empty()) return;
-  add_imu_warning(s, std::to_string(s.gaps.size()) + " gap(s) longer than " + fmt("%g", max_gap_periods) +
-                         " x the median step of " + fmt("%.6g", median_step_ns * 1e-6) + " ms; the longest is " +
-                         fmt("%.6g", longest_ns * 1e-9) + " s, before line " + std::to_string(longest_line) +
-                         "; intervals overlapping a gap are not used");
+  add_imu_warning(s, std::to_string(s.gaps.size()) + " gap(s) longer than " + fmt::format("{:g}", max_gap_periods) +
+                         " x the median step of " + fmt::format("{:.6g}", median_step_ns * 1e-6) +
+                         " ms; the longest is " + fmt::format("{:.6g}", longest_ns * 1e-9) + " s, before line " +
+                         std::to_string(longest_line) + "; intervals overlapping a gap are not used");
 }
 
 namespace {
@@ -66,7 +62,8 @@ void check_imu_units(ImuSeries& s, const SampleLine& line_of, const ImuFormat& f
   // instead; `inspect` and calibrate's diagnosis rank that reading and give its column map.
   if (median_gyro >= 7.8 && median_gyro <= 11.8 && median_mps2 < 0.8) {
     add_imu_warning(s,
-                    "median |gyro| is " + fmt("%.4g", median_gyro) + " and median |accel| " + fmt("%.4g", median_mps2) +
+                    "median |gyro| is " + fmt::format("{:.4g}", median_gyro) + " and median |accel| " +
+                        fmt::format("{:.4g}", median_mps2) +
                         ": the gyro reads gravity and the accelerometer does not: gyro and accelerometer "
                         "swapped? (columns, or the --gyro and --accel files; `camimu inspect` gives the column map)");
     return;
@@ -79,15 +76,16 @@ void check_imu_units(ImuSeries& s, const SampleLine& line_of, const ImuFormat& f
       if (w > max_radps) max_radps = w, max_i = i;
     }
     if (max_radps > kMaxPlausibleGyroRadps)
-      add_imu_warning(s, "max |gyro| is " + fmt("%.4g", max_radps) + " rad/s (line " + std::to_string(line_of(max_i)) +
+      add_imu_warning(s, "max |gyro| is " + fmt::format("{:.4g}", max_radps) + " rad/s (line " +
+                             std::to_string(line_of(max_i)) +
                              "): looks like deg/s; set gyro_unit: degps (--gyro-unit degps)");
   }
   if (format.accel_unit == AccelUnit::mps2 && median_mps2 >= 0.8 && median_mps2 <= 1.2)
-    add_imu_warning(s, "median |accel| is " + fmt("%.4g", median_mps2) +
+    add_imu_warning(s, "median |accel| is " + fmt::format("{:.4g}", median_mps2) +
                            " m/s^2: looks like g; set accel_unit: g (--accel-unit g)");
   const double median_raw_g = median_mps2 / format.standard_gravity_mps2;
   if (format.accel_unit == AccelUnit::g && median_raw_g >= 7.8 && median_raw_g <= 11.8)
-    add_imu_warning(s, "median |accel| is " + fmt("%.4g", median_raw_g) +
+    add_imu_warning(s, "median |accel| is " + fmt::format("{:.4g}", median_raw_g) +
                            " g: looks like m/s^2; set accel_unit: mps2 (--accel-unit mps2)");
 }
 
@@ -97,8 +95,9 @@ void check_imu_rate(ImuSeries& s, int64_t median_step_ns) {
   if (s.samples.size() < 3) return;
   const double step_s = 1e-9 * static_cast<double>(median_step_ns);
   if (step_s > 0 && (step_s < 2e-5 || step_s > 0.1))
-    add_imu_warning(s, "the median step between IMU samples is " + fmt("%.4g", step_s) + " s (" +
-                           fmt("%.4g", 1 / step_s) + " Hz), outside any IMU's 10 Hz .. 50 kHz: the time unit looks " +
+    add_imu_warning(s, "the median step between IMU samples is " + fmt::format("{:.4g}", step_s) + " s (" +
+                           fmt::format("{:.4g}", 1 / step_s) +
+                           " Hz), outside any IMU's 10 Hz .. 50 kHz: the time unit looks " +
                            (step_s < 2e-5 ? "10^3 too small (us read as ns, or ms as us)" : "10^3 too large") +
                            "; check time_unit");
 }

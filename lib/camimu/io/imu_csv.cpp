@@ -4,11 +4,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <system_error>
 #include <thread>
+
+#include <fmt/format.h>
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
@@ -22,12 +23,6 @@ namespace {
 using namespace io_detail;
 
 constexpr const char* kFieldNames[7] = {"timestamp", "w_x", "w_y", "w_z", "a_x", "a_y", "a_z"};
-
-std::string fmt_g(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 
 struct Layout {
   char delimiter = ',';
@@ -243,7 +238,7 @@ ImuSeries parse_imu_csv_text(std::string_view text, const std::string& path, con
                              size_t parallel_min_bytes) {
   const Layout layout = layout_for(format, path, text);
   if (!(format.max_gap_periods > 1.0))
-    throw InputError(path, 0, "max_gap_periods", "must be > 1, got " + fmt_g(format.max_gap_periods));
+    throw InputError(path, 0, "max_gap_periods", "must be > 1, got " + fmt::format("{:g}", format.max_gap_periods));
   const double gyro_scale = format.gyro_unit == GyroUnit::degps ? kDegToRad : 1.0;
   const double accel_scale = format.accel_unit == AccelUnit::g ? format.standard_gravity_mps2 : 1.0;
   const ParseContext ctx{layout, format, path, gyro_scale, accel_scale};

@@ -3,7 +3,8 @@
 #include "camimu/io/imu_streams.hpp"
 
 #include <algorithm>
-#include <cstdio>
+
+#include <fmt/format.h>
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/units.hpp"
@@ -14,15 +15,9 @@ namespace camimu {
 namespace {
 using namespace io_detail;
 
-std::string fmt_s(double t_s) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6f", t_s);
-  return buf;
-}
-
 std::string span(const VectorStream& s) {
-  return "[" + fmt_s(1e-9 * static_cast<double>(s.t_ns.front())) + ", " +
-         fmt_s(1e-9 * static_cast<double>(s.t_ns.back())) + "] s";
+  return fmt::format("[{:.6f}, {:.6f}] s", 1e-9 * static_cast<double>(s.t_ns.front()),
+                     1e-9 * static_cast<double>(s.t_ns.back()));
 }
 
 }  // namespace

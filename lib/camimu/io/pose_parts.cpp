@@ -1,7 +1,8 @@
 #include "camimu/io/pose_parts.hpp"
 
 #include <cmath>
-#include <cstdio>
+
+#include <fmt/format.h>
 
 #include "camimu/core/errors.hpp"
 
@@ -10,12 +11,6 @@ namespace {
 
 constexpr double kSilentNormTolerance = 1e-3;  // |norm-1| up to this: normalise silently
 constexpr double kMaxNormDeviation = 0.1;      // up to this: normalise and warn; beyond: error
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 }  // namespace
 
@@ -30,8 +25,8 @@ StampedPose pose_from_parts(int64_t t_ns, Eigen::Quaterniond q, const Eigen::Vec
   const double deviation = std::abs(norm - 1.0);
   if (deviation > kMaxNormDeviation)
     throw InputError(path, line, "quaternion",
-                     "quaternion norm " + fmt("%.6g", norm) + " is too far from 1 (|norm - 1| > " +
-                         fmt("%g", kMaxNormDeviation) + "): check the column order");
+                     "quaternion norm " + fmt::format("{:.6g}", norm) + " is too far from 1 (|norm - 1| > " +
+                         fmt::format("{:g}", kMaxNormDeviation) + "): check the column order");
   if (deviation > kSilentNormTolerance) {
     ++norms.count;
     if (deviation > norms.worst_deviation) norms.worst_deviation = deviation, norms.worst_line = line;
@@ -51,8 +46,9 @@ void make_sign_continuous(const StampedPose* previous, StampedPose& pose) {
 
 std::string norm_warning(const NormStats& norms, const char* where) {
   if (norms.count == 0) return "";
-  return std::to_string(norms.count) + " quaternion(s) had a norm off by more than " + fmt("%g", kSilentNormTolerance) +
-         " (worst |norm - 1| = " + fmt("%.3g", norms.worst_deviation) + " on " + where + " " +
+  return std::to_string(norms.count) + " quaternion(s) had a norm off by more than " +
+         fmt::format("{:g}", kSilentNormTolerance) +
+         " (worst |norm - 1| = " + fmt::format("{:.3g}", norms.worst_deviation) + " on " + where + " " +
          std::to_string(norms.worst_line) + "); they were normalised";
 }
 

@@ -3,8 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <optional>
+
+#include <fmt/format.h>
 
 #include "camimu/core/exit_code.hpp"
 
@@ -40,9 +41,7 @@ const std::vector<std::string>& summary_columns() {
 
 std::string num(std::optional<double> v, int precision) {
   if (!v || !std::isfinite(*v)) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", precision, *v);
-  return buf;
+  return fmt::format("{:.{}g}", *v, precision);
 }
 
 std::vector<std::string> row_fields(const BatchJobOutcome& o, int precision) {
@@ -53,8 +52,6 @@ std::vector<std::string> row_fields(const BatchJobOutcome& o, int precision) {
       for (int k = 0; k < 3; ++k) p += (k ? " " : "") + num((*o.p_imu_cam_m)[k], precision);
   }
   auto r = [&](std::optional<double> v) { return o.has_result ? num(v, precision) : std::string(); };
-  char wall[32];
-  std::snprintf(wall, sizeof wall, "%.2f", o.wall_time_s);
   return {o.name,
           job_status_name(o.status),
           std::to_string(o.exit_code),
@@ -69,7 +66,7 @@ std::vector<std::string> row_fields(const BatchJobOutcome& o, int precision) {
           r(o.sigma_time_offset_s),
           r(o.rotation_residual_rms_after_deg),
           r(o.position_residual_rms_after_m),
-          wall,
+          fmt::format("{:.2f}", o.wall_time_s),
           o.message};
 }
 

@@ -7,9 +7,10 @@
 #include <cmath>
 #include <future>
 #include <map>
-#include <sstream>
 #include <tuple>
 #include <utility>
+
+#include <fmt/format.h>
 
 #include "camimu/analysis/final_sigma_verdict.hpp"
 #include "camimu/analysis/gyro_only_check.hpp"
@@ -57,13 +58,6 @@ InputSummary summarise(const std::vector<Stamped>& v, const std::string& path, c
     s.rate_hz = s.duration_s > 0 ? static_cast<double>(v.size() - 1) / s.duration_s : 0;
   }
   return s;
-}
-
-std::string fmt(double v) {
-  std::ostringstream o;
-  o.precision(6);
-  o << v;
-  return o.str();
 }
 
 // Whether auto's accelerometer-scale decision is also a run warning: when it uses the common
@@ -241,17 +235,18 @@ void align_inputs(const ImuSeries& imu, const Trajectory& trajectory, const Cali
   r.alignment.rejected_pose_t_s = glitches.removed_t_s;
   if (!glitches.removed.empty()) {
     r.warnings.push_back(trajectory.path + ": " + std::to_string(glitches.removed.size()) +
-                         " pose(s) jump away from their neighbours (first at " + fmt(glitches.removed_t_s.front()) +
+                         " pose(s) jump away from their neighbours (first at " +
+                         fmt::format("{:.6g}", glitches.removed_t_s.front()) +
                          " s after the first pose) and were left out as glitches");
     log::info("pose glitches: " + std::to_string(glitches.removed.size()) + " removed (rotation limit " +
-              fmt(glitches.rotation_threshold_rad * kRadToDeg) + " deg, position limit " +
-              fmt(glitches.position_threshold) + " trajectory units)");
+              fmt::format("{:.6g}", glitches.rotation_threshold_rad * kRadToDeg) + " deg, position limit " +
+              fmt::format("{:.6g}", glitches.position_threshold) + " trajectory units)");
   }
   const PoseNoise pose_noise = estimate_pose_noise(glitches.kept);
   r.alignment.pose_rotation_noise_deg = pose_noise.rotation_noise_rad * kRadToDeg;
   r.alignment.pose_position_noise = pose_noise.position_noise;
-  log::info("pose noise from the trajectory: rotation " + fmt(r.alignment.pose_rotation_noise_deg) + " deg, position " +
-            fmt(pose_noise.position_noise) + " units per axis");
+  log::info("pose noise from the trajectory: rotation " + fmt::format("{:.6g}", r.alignment.pose_rotation_noise_deg) +
+            " deg, position " + fmt::format("{:.6g}", pose_noise.position_noise) + " units per axis");
 
   // Align in time (coarse), then shift the camera stamps by any whole-second clock base.
   const TimeAlignment ta = align_time(imu.samples, glitches.kept, config.alignment);
@@ -274,8 +269,9 @@ void align_inputs(const ImuSeries& imu, const Trajectory& trajectory, const Cali
   const int64_t clock_ns = static_cast<int64_t>(std::llround(ta.clock_offset_s * 1e9));
   for (auto& pose : p.poses) pose.t_ns += clock_ns;
   r.solver.stage_times_s.emplace_back("align", seconds_since(t0));
-  log::info("time alignment: coarse offset " + fmt(ta.time_offset_s) + " s (correlation " + fmt(ta.peak_correlation) +
-            ")" + (ta.clock_offset_s != 0 ? ", clock base shift " + fmt(ta.clock_offset_s) + " s" : ""));
+  log::info("time alignment: coarse offset " + fmt::format("{:.6g}", ta.time_offset_s) + " s (correlation " +
+            fmt::format("{:.6g}", ta.peak_correlation) + ")" +
+            (ta.clock_offset_s != 0 ? ", clock base shift " + fmt::format("{:.6g}", ta.clock_offset_s) + " s" : ""));
 
   p.coarse_offset_s = ta.time_offset_s;
 }
@@ -311,7 +307,8 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     rotations_disagree = a.windows > 0 && a.excess_ratio > 2 * kMaxRotationExcessRatio;
     if (rotations_disagree)
       log::info("step 1 stopped after its first round, step 2 skipped: the rotations disagree by " +
-                fmt(100 * a.excess_ratio) + " % beyond noise (limit " + fmt(100 * kMaxRotationExcessRatio) + " %)");
+                fmt::format("{:.6g}", 100 * a.excess_ratio) + " % beyond noise (limit " +
+                fmt::format("{:.6g}", 100 * kMaxRotationExcessRatio) + " %)");
     return rotations_disagree;
   };
   // Step 1 keeps its own information even under a joint step 2: the gyro-only rotation and
@@ -416,9 +413,10 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     if (const size_t span = balanced_span(s2->interval_dt_s, density, position_noise_m); span > 1) {
       const Step2Fit balanced = step2_fit(rows, density, position_noise_m, s2->pose_rotation_noise_rad,
                                           config.solver.gravity_norm_mps2, span);
-      log::debug("step 2 fit over the rows: ratio " + fmt(r.step2.fit.ratio) + " (bound " + fmt(r.step2.fit.bound) +
-                 "); over composites of " + std::to_string(span) + " rows: " + fmt(balanced.ratio) + " (bound " +
-                 fmt(balanced.bound) + ")");
+      log::debug("step 2 fit over the rows: ratio " + fmt::format("{:.6g}", r.step2.fit.ratio) + " (bound " +
+                 fmt::format("{:.6g}", r.step2.fit.bound) + "); over composites of " + std::to_string(span) +
+                 " rows: " + fmt::format("{:.6g}", balanced.ratio) + " (bound " +
+                 fmt::format("{:.6g}", balanced.bound) + ")");
       if (balanced.computed && balanced.ratio / balanced.bound > r.step2.fit.ratio / r.step2.fit.bound)
         r.step2.fit = balanced;
     }
@@ -432,13 +430,16 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
       const double s = s2->state.scale;
       r.step2.fit.scale_misfit = f.scale_fit - s > 3 * f.scale_fit_sigma && f.scale_fit > 2 * s;
     }
-    r.step2.fit.accel_noise_source =
-        use_configured  ? "configured"
-        : density_given ? "estimated from the accelerometer (block means), above the configured " + fmt(configured)
-                        : "estimated from the accelerometer (block means)";
-    log::debug("step 2 fit: ratio " + fmt(r.step2.fit.ratio) + " (bound " + fmt(r.step2.fit.bound) + "), scale asked " +
-               fmt(r.step2.fit.scale_fit) + " +- " + fmt(r.step2.fit.scale_fit_sigma) + " in " +
-               fmt(seconds_since(t_fit)) + " s");
+    r.step2.fit.accel_noise_source = use_configured ? "configured"
+                                     : density_given
+                                         ? "estimated from the accelerometer (block means), above the configured " +
+                                               fmt::format("{:.6g}", configured)
+                                         : "estimated from the accelerometer (block means)";
+    log::debug("step 2 fit: ratio " + fmt::format("{:.6g}", r.step2.fit.ratio) + " (bound " +
+               fmt::format("{:.6g}", r.step2.fit.bound) + "), scale asked " +
+               fmt::format("{:.6g}", r.step2.fit.scale_fit) + " +- " +
+               fmt::format("{:.6g}", r.step2.fit.scale_fit_sigma) + " in " +
+               fmt::format("{:.6g}", seconds_since(t_fit)) + " s");
     r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
     for (const auto& w : s2->warnings) r.warnings.push_back(w);
     final1 = s2->step1;
@@ -645,7 +646,7 @@ CalibrateConfig held_config(const CalibrateConfig& config, Pass& first) {
     std::string d;
     for (Eigen::Index i = 0; i < hold.directions.cols(); ++i)
       if (std::abs(hold.directions(k, i)) > 0.01)
-        d += " " + fmt(hold.directions(k, i)) + " " + hold.names[static_cast<size_t>(i)];
+        d += " " + fmt::format("{:.6g}", hold.directions(k, i)) + " " + hold.names[static_cast<size_t>(i)];
     log::debug("held direction " + std::to_string(k) + ":" + d);
   }
   return held;
@@ -669,13 +670,15 @@ CalibrationResult merged_held_result(const Pass& first, CalibrationResult h) {
   for (auto& p : h.observability.parameters) {
     if (p.verdict != Verdict::unobservable) continue;
     const ParameterGroup g = parameter_group(p.name);
-    std::string value = g == ParameterGroup::time_offset ? fmt(hold.time_offset_s) + " s"
+    std::string value = g == ParameterGroup::time_offset ? fmt::format("{:.6g}", hold.time_offset_s) + " s"
                         : g == ParameterGroup::translation
-                            ? "the prior p_imu_cam_m = [" + fmt(hold.p_imu_cam_m.x()) + ", " +
-                                  fmt(hold.p_imu_cam_m.y()) + ", " + fmt(hold.p_imu_cam_m.z()) + "]"
+                            ? "the prior p_imu_cam_m = [" + fmt::format("{:.6g}", hold.p_imu_cam_m.x()) + ", " +
+                                  fmt::format("{:.6g}", hold.p_imu_cam_m.y()) + ", " +
+                                  fmt::format("{:.6g}", hold.p_imu_cam_m.z()) + "]"
                         : g == ParameterGroup::accel_bias
-                            ? "the prior accel_bias_mps2 = [" + fmt(hold.accel_bias_mps2.x()) + ", " +
-                                  fmt(hold.accel_bias_mps2.y()) + ", " + fmt(hold.accel_bias_mps2.z()) + "]"
+                            ? "the prior accel_bias_mps2 = [" + fmt::format("{:.6g}", hold.accel_bias_mps2.x()) + ", " +
+                                  fmt::format("{:.6g}", hold.accel_bias_mps2.y()) + ", " +
+                                  fmt::format("{:.6g}", hold.accel_bias_mps2.z()) + "]"
                             : "its initial value";
     // Gravity has no hold of its own: it follows the held directions (the rotation about a
     // single axis).
@@ -697,7 +700,8 @@ std::string drift_cause(const CalibrationResult& r, const CalibrateConfig& confi
       !std::isfinite(a.drift_sigma_ppm) || a.drift_sigma_ppm <= 0 ||
       std::abs(a.drift_estimate_ppm) <= 3 * a.drift_sigma_ppm)
     return "";
-  return "the time offset drifts along the recording (" + fmt(a.drift_estimate_ppm) + " +- " + fmt(a.drift_sigma_ppm) +
+  return "the time offset drifts along the recording (" + fmt::format("{:.6g}", a.drift_estimate_ppm) + " +- " +
+         fmt::format("{:.6g}", a.drift_sigma_ppm) +
          " ppm over the offset windows): a drifting camera clock, which one constant offset cannot fit. Calibrate "
          "with --clock-drift estimate (time_offset.drift: estimate)";
 }
@@ -709,9 +713,10 @@ std::string inconsistency_cause(const CalibrationResult& r, const CalibrateConfi
   const std::string drift = drift_cause(r, config);
   if (!drift.empty()) return drift + "; the joint solve trades the rotation against it";
   const Step2Fit& f = r.step2.fit;
-  const std::string fit = f.computed ? " (step 2's residuals are " + fmt(f.ratio) +
-                                           " times the inputs' noise, within the bound " + fmt(f.bound) + ")"
-                                     : "";
+  const std::string fit = f.computed
+                              ? " (step 2's residuals are " + fmt::format("{:.6g}", f.ratio) +
+                                    " times the inputs' noise, within the bound " + fmt::format("{:.6g}", f.bound) + ")"
+                              : "";
   return "the translation rows pull the rotation, so the step-2 model is biased for this trajectory" + fit +
          " (noisy or high-rate positions, a wrong scale). Use --estimate rotation-only, or hold the gyro-only "
          "rotation (gyro_only in calibration.yaml) with --fix-rotation and a longer solver.step2_interval_s";
@@ -750,9 +755,11 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
                                     config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
   const RotationAgreement& agreement = r.acceptance;
   log::info("rotation agreement over windows of " + std::to_string(agreement.window_intervals) + " interval(s) (" +
-            fmt(agreement.window_s) + " s): residual " + fmt(agreement.median_residual_deg) + " deg (noise floor " +
-            fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) +
-            " deg of rotation, excess " + fmt(100 * agreement.excess_ratio) + " %");
+            fmt::format("{:.6g}", agreement.window_s) + " s): residual " +
+            fmt::format("{:.6g}", agreement.median_residual_deg) + " deg (noise floor " +
+            fmt::format("{:.6g}", agreement.noise_floor_deg) + ") against " +
+            fmt::format("{:.6g}", agreement.median_rotation_deg) + " deg of rotation, excess " +
+            fmt::format("{:.6g}", 100 * agreement.excess_ratio) + " %");
   const bool implausible = !agreement.agree;
   // A column map leaves the quaternion order to the user (see the end of this function).
   const bool column_map =
@@ -760,13 +767,15 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   bool misfit = false;
   auto misfit_text = [&r]() {
     const Step2Fit& f = r.step2.fit;
-    return "step 2 does not fit: the translation residuals are " + fmt(f.ratio) +
-           " times what the inputs' own noise predicts (bound " + fmt(f.bound) +
+    return "step 2 does not fit: the translation residuals are " + fmt::format("{:.6g}", f.ratio) +
+           " times what the inputs' own noise predicts (bound " + fmt::format("{:.6g}", f.bound) +
            "; per axis, the positions' mean-velocity changes differ from the accelerometer's by " +
-           fmt(f.measured_velocity_mps) + " m/s against " + fmt(f.expected_velocity_mps) + " expected" +
-           (f.scale_misfit ? "; with the scale fixed at " + fmt(r.scale) + " they ask for the scale " +
-                                 fmt(f.scale_fit) + " +- " + fmt(f.scale_fit_sigma)
-                           : std::string()) +
+           fmt::format("{:.6g}", f.measured_velocity_mps) + " m/s against " +
+           fmt::format("{:.6g}", f.expected_velocity_mps) + " expected" +
+           (f.scale_misfit
+                ? "; with the scale fixed at " + fmt::format("{:.6g}", r.scale) + " they ask for the scale " +
+                      fmt::format("{:.6g}", f.scale_fit) + " +- " + fmt::format("{:.6g}", f.scale_fit_sigma)
+                : std::string()) +
            "): the positions do not describe the IMU's motion as read (a misread position meaning, a wrong unit or "
            "scale, or a model that does not fit). ";
   };
@@ -787,7 +796,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
            "the positions' velocity changes are not the accelerometer's. If the positions are right, give the "
            "accelerometer's noise density (imu.accel_noise_density_mps2_sqrthz, --accel-noise-density; this one "
            "was " +
-           r.step2.fit.accel_noise_source + ", " + fmt(r.step2.fit.accel_noise_density_mps2_sqrthz) +
+           r.step2.fit.accel_noise_source + ", " + fmt::format("{:.6g}", r.step2.fit.accel_noise_density_mps2_sqrthz) +
            " m/s^2/sqrt(Hz)); otherwise check their unit and meaning (`camimu inspect`)";
   };
   // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates
@@ -809,8 +818,8 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
   const bool inconsistent = s2 && !check_against_gyro_only(s1, final_in_gyro_axes, config.observability, r.gyro_only) &&
                             !gyro_matrix_estimated;
   if (gyro_matrix_estimated && !r.gyro_only.consistent)
-    log::info("gyro-only check not judged: the gyro matrix is estimated (chi2 " + fmt(r.gyro_only.rotation_chi2) +
-              " in the gyro's axes)");
+    log::info("gyro-only check not judged: the gyro matrix is estimated (chi2 " +
+              fmt::format("{:.6g}", r.gyro_only.rotation_chi2) + " in the gyro's axes)");
   if (implausible) {
     r.status = Status::failed;
     // With positions, the readings the rotations cannot separate are told apart by step-2 fits
@@ -820,17 +829,19 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
     const double outside_s = r.alignment.agreeing_shift_outside_window_s;
     if (std::isfinite(outside_s))
       r.acceptance.diagnosis =
-          "The time offset is the cause: the rotations agree at t_imu = t_cam + " + fmt(outside_s) +
-          " s, outside the time-offset search window (+-" + fmt(r.alignment.search_window_s) +
+          "The time offset is the cause: the rotations agree at t_imu = t_cam + " + fmt::format("{:.6g}", outside_s) +
+          " s, outside the time-offset search window (+-" + fmt::format("{:.6g}", r.alignment.search_window_s) +
           " s); remove time_offset.search_window_s (--time-offset-window) to search the whole overlap";
     else if (config.diagnose_readings)
       r.acceptance.diagnosis = reading_advice(rank_readings(imu, trajectory, config, config.estimate_full));
-    r.warnings.push_back("camera and IMU rotations disagree: over windows of " + fmt(agreement.window_s) +
-                         " s the residual is " + fmt(agreement.median_residual_deg) + " deg (median; noise explains " +
-                         fmt(agreement.noise_floor_deg) + ") against " + fmt(agreement.median_rotation_deg) +
-                         " deg of camera rotation, " + fmt(100 * agreement.excess_ratio) + " % beyond noise (limit " +
-                         fmt(100 * kMaxRotationExcessRatio) + " %): the inputs do not describe the same motion. " +
-                         r.acceptance.diagnosis);
+    r.warnings.push_back("camera and IMU rotations disagree: over windows of " +
+                         fmt::format("{:.6g}", agreement.window_s) + " s the residual is " +
+                         fmt::format("{:.6g}", agreement.median_residual_deg) + " deg (median; noise explains " +
+                         fmt::format("{:.6g}", agreement.noise_floor_deg) + ") against " +
+                         fmt::format("{:.6g}", agreement.median_rotation_deg) + " deg of camera rotation, " +
+                         fmt::format("{:.6g}", 100 * agreement.excess_ratio) + " % beyond noise (limit " +
+                         fmt::format("{:.6g}", 100 * kMaxRotationExcessRatio) +
+                         " %): the inputs do not describe the same motion. " + r.acceptance.diagnosis);
   } else if (r.accel_bias_mps2 && !config.solver.fix_accel_bias &&
              r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
     r.status = Status::failed;
@@ -838,7 +849,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
     // not the motion, is then the cause.
     const std::string units = accelerometer_unit_advice(imu.samples, config);
     r.warnings.push_back(
-        "the accelerometer bias came out at |b_a| = " + fmt(r.accel_bias_mps2->norm()) +
+        "the accelerometer bias came out at |b_a| = " + fmt::format("{:.6g}", r.accel_bias_mps2->norm()) +
         " m/s^2, which no working IMU has (MEMS biases are below ~0.5 m/s^2): " +
         (units.empty() ? "the solve found a wrong minimum, usually gravity mirrored about a single rotation axis. "
                          "Record motion about several axes, or fix the bias (accel_bias: {initial_mps2: [...], "
@@ -854,11 +865,12 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
     // The IMU's intrinsics first (pipeline/intrinsics_diagnosis.hpp): a second solve, on a refusal only.
     const std::string intrinsics = intrinsics_cause(imu, trajectory, config, r);
     if (!intrinsics.empty()) r.acceptance.diagnosis = intrinsics;
-    r.warnings.push_back("the joint solve moved R_imu_cam " + fmt(r.gyro_only.rotation_change_deg) +
-                         " deg from the gyro-only estimate (chi2 " + fmt(r.gyro_only.rotation_chi2) +
-                         " over 3 dof, limit " + fmt(kGyroOnlyMaxRotationChi2) + ") and the time offset from " +
-                         fmt(s1.state.time_offset_s) + " to " + fmt(final1.time_offset_s) + " s (" +
-                         fmt(r.gyro_only.time_offset_z) +
+    r.warnings.push_back("the joint solve moved R_imu_cam " + fmt::format("{:.6g}", r.gyro_only.rotation_change_deg) +
+                         " deg from the gyro-only estimate (chi2 " + fmt::format("{:.6g}", r.gyro_only.rotation_chi2) +
+                         " over 3 dof, limit " + fmt::format("{:.6g}", kGyroOnlyMaxRotationChi2) +
+                         ") and the time offset from " + fmt::format("{:.6g}", s1.state.time_offset_s) + " to " +
+                         fmt::format("{:.6g}", final1.time_offset_s) + " s (" +
+                         fmt::format("{:.6g}", r.gyro_only.time_offset_z) +
                          " sigma): " + (intrinsics.empty() ? inconsistency_cause(r, config) : intrinsics));
   } else if (!r.solver.converged) {
     r.status = Status::failed;
@@ -876,7 +888,7 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
       for (const std::string& l : alt->config_lines) lines += (lines.empty() ? "" : "; ") + l;
       r.acceptance.diagnosis = "your files look like: " + alt->what;
       r.warnings.push_back("the positions fit the accelerometer far better read as " + alt->what + " (scale / sigma " +
-                           fmt(alt->scale_significance.value_or(0)) + "; " + alt->position_note +
+                           fmt::format("{:.6g}", alt->scale_significance.value_or(0)) + "; " + alt->position_note +
                            "): the column map misreads the poses. Set " + lines +
                            "; `camimu inspect` ranks every reading");
     } else if (misfit) {  // no equivalent reading fits better: the whole ranking names what does

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+
+#include <fmt/format.h>
 
 #include "camimu/analysis/observability.hpp"
 #include "camimu/calib/clock_drift_hold.hpp"
@@ -11,16 +12,6 @@
 #include "camimu/core/robust_stats.hpp"
 
 namespace camimu {
-namespace {
-
-std::string fmt(double v, int precision = 3) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
-
-}  // namespace
 
 void set_clock_drift_options(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                              double coarse_offset_s, const CalibrateConfig& config, SolverOptions& options) {
@@ -50,11 +41,11 @@ std::string auto_hold_reason(const Step1Drift& d, bool step_found) {
   if (step_found) return "held at 0: the windows along the recording show a step, which no drift describes";
   if (!(d.sigma_ppm > 0) || d.sigma_ppm > 10 * parameter_resolution("clock_drift_ppm"))
     return "held at 0: not determined by this recording (1-sigma above " +
-           fmt(10 * parameter_resolution("clock_drift_ppm")) + " ppm)";
+           fmt::format("{:.3g}", 10 * parameter_resolution("clock_drift_ppm")) + " ppm)";
   if (std::abs(d.drift_ppm) <= 3 * d.sigma_ppm) return "held at 0: within 3 sigma of 0";
   if (d.effect_s <= d.offset_sigma_s)
-    return "held at 0: it moves the offset by " + fmt(1e3 * d.effect_s) + " ms at the span's ends, less than its sigma " +
-           fmt(1e3 * d.offset_sigma_s) + " ms";
+    return "held at 0: it moves the offset by " + fmt::format("{:.3g}", 1e3 * d.effect_s) +
+           " ms at the span's ends, less than its sigma " + fmt::format("{:.3g}", 1e3 * d.offset_sigma_s) + " ms";
   return "";
 }
 
@@ -63,16 +54,17 @@ bool drift_decision(const CalibrateConfig& config, const Step1Drift& d, Calibrat
   auto& a = r.alignment;
   a.drift_mode = config.clock_drift;
   a.drift_applied = false;
-  const std::string windows =
-      std::isfinite(a.drift_estimate_ppm)
-          ? "; the windows give " + fmt(a.drift_estimate_ppm) + " +- " + fmt(a.drift_sigma_ppm) + " ppm"
-          : "; too few windows along the recording to fit a line";
+  const std::string windows = std::isfinite(a.drift_estimate_ppm)
+                                  ? "; the windows give " + fmt::format("{:.3g}", a.drift_estimate_ppm) + " +- " +
+                                        fmt::format("{:.3g}", a.drift_sigma_ppm) + " ppm"
+                                  : "; too few windows along the recording to fit a line";
   if (config.clock_drift == DriftMode::fixed) {
     a.drift_note = "held at 0 (time_offset.drift: fixed)" + windows;
     return false;
   }
-  const std::string estimate = "step 1 gives " + fmt(d.drift_ppm) + " +- " +
-                               (d.sigma_ppm > 0 ? fmt(d.sigma_ppm) : std::string("(not determined)")) + " ppm";
+  const std::string estimate =
+      "step 1 gives " + fmt::format("{:.3g}", d.drift_ppm) + " +- " +
+      (d.sigma_ppm > 0 ? fmt::format("{:.3g}", d.sigma_ppm) : std::string("(not determined)")) + " ppm";
   if (config.clock_drift == DriftMode::estimate) {
     a.drift_applied = true;
     a.drift_note = estimate + "; estimated (time_offset.drift: estimate)" + windows;
@@ -154,17 +146,19 @@ void fit_clock_drift(const std::vector<ImuSample>& imu, const std::vector<Stampe
   a.step_s = line.step_found ? line.step_s : 0.0;
   if (line.step_found) {
     r.warnings.push_back(
-        "the time offset steps by " + fmt(1e3 * line.step_s) + " ms near t_cam = " + fmt(line.step_at_s - clock_s, 12) +
-        " s (" + fmt(line.step_at_s - first_s) +
-        " s after the first pose; windows along the recording, F = " + fmt(line.step_f) + " against " +
-        fmt(line.step_f_critical) + "): dropped frames or a clock reset? time_alignment.windows lists the offsets");
+        "the time offset steps by " + fmt::format("{:.3g}", 1e3 * line.step_s) + " ms near t_cam = " +
+        fmt::format("{:.12g}", line.step_at_s - clock_s) + " s (" + fmt::format("{:.3g}", line.step_at_s - first_s) +
+        " s after the first pose; windows along the recording, F = " + fmt::format("{:.3g}", line.step_f) +
+        " against " + fmt::format("{:.3g}", line.step_f_critical) +
+        "): dropped frames or a clock reset? time_alignment.windows lists the offsets");
   }
   const double effect_s = std::abs(line.drift) * 0.5 * (last_s - first_s);
   if (config.clock_drift == DriftMode::fixed && line.significant && effect_s > offset_sigma_s)
-    r.warnings.push_back("the windows along the recording give a clock drift of " + fmt(a.drift_estimate_ppm) + " +- " +
-                         fmt(a.drift_sigma_ppm) +
-                         " ppm, held at 0 (time_offset.drift: fixed): time_offset_s is off by about " +
-                         fmt(1e3 * effect_s) + " ms at the ends of the recording; --clock-drift auto estimates it");
+    r.warnings.push_back(
+        "the windows along the recording give a clock drift of " + fmt::format("{:.3g}", a.drift_estimate_ppm) +
+        " +- " + fmt::format("{:.3g}", a.drift_sigma_ppm) +
+        " ppm, held at 0 (time_offset.drift: fixed): time_offset_s is off by about " +
+        fmt::format("{:.3g}", 1e3 * effect_s) + " ms at the ends of the recording; --clock-drift auto estimates it");
 }
 
 }  // namespace camimu

@@ -1,7 +1,8 @@
 #include "camimu/pipeline/gates.hpp"
 
 #include <cmath>
-#include <sstream>
+
+#include <fmt/format.h>
 
 #include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"
@@ -9,11 +10,8 @@
 namespace camimu {
 namespace {
 std::string fail(const std::string& gate, double value, double limit, const std::string& unit) {
-  std::ostringstream s;
-  s.precision(4);
-  s << "gate " << gate << " failed: " << value << " " << unit << " > " << limit << " " << unit << " (by "
-    << value - limit << " " << unit << ")";
-  return s.str();
+  return fmt::format("gate {0} failed: {1:.4g} {3} > {2:.4g} {3} (by {4:.4g} {3})", gate, value, limit, unit,
+                     value - limit);
 }
 // The largest axis of a per-axis sigma, when determined.
 std::optional<double> largest(const std::optional<Eigen::Vector3d>& v) {

@@ -1,6 +1,6 @@
 #include "camimu/pipeline/intrinsics_diagnosis.hpp"
 
-#include <cstdio>
+#include <fmt/format.h>
 
 #include "camimu/core/log.hpp"
 #include "camimu/pipeline/calibrate.hpp"
@@ -34,14 +34,12 @@ std::string intrinsics_cause(const ImuSeries& imu, const Trajectory& trajectory,
             std::to_string(F));
   if (t.status != Status::ok || !(F > kIntrinsicsChi2_12 / 12.0)) return "";
   const Eigen::Matrix3d Mg = t.imu_intrinsics.gyro_matrix(), Ma = t.imu_intrinsics.accel_matrix();
-  char buf[400];
-  std::snprintf(buf, sizeof buf,
-                "the IMU's intrinsics are the cause: with --imu-intrinsics scale-misalignment the rotation "
-                "residuals fall from %.3g to %.3g deg rms (F = %.3g over 12 entries, above %.3g) and the run is ok, "
-                "with gyro_matrix diagonal [%.4f %.4f %.4f] and accel_matrix diagonal [%.4f %.4f %.4f]",
-                refused.rotation_residuals.after.rms, t.rotation_residuals.after.rms, F, kIntrinsicsChi2_12 / 12.0,
-                Mg(0, 0), Mg(1, 1), Mg(2, 2), Ma(0, 0), Ma(1, 1), Ma(2, 2));
-  return buf;
+  return fmt::format(
+      "the IMU's intrinsics are the cause: with --imu-intrinsics scale-misalignment the rotation "
+      "residuals fall from {:.3g} to {:.3g} deg rms (F = {:.3g} over 12 entries, above {:.3g}) and the run is ok, "
+      "with gyro_matrix diagonal [{:.4f} {:.4f} {:.4f}] and accel_matrix diagonal [{:.4f} {:.4f} {:.4f}]",
+      refused.rotation_residuals.after.rms, t.rotation_residuals.after.rms, F, kIntrinsicsChi2_12 / 12.0, Mg(0, 0),
+      Mg(1, 1), Mg(2, 2), Ma(0, 0), Ma(1, 1), Ma(2, 2));
 }
 
 }  // namespace camimu

@@ -3,8 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <functional>
+
+#include <fmt/format.h>
 
 #include "camimu/analysis/rotation_agreement.hpp"
 #include "camimu/calib/step1.hpp"
@@ -41,12 +42,6 @@ constexpr double kClearlyBetter = 3.0;
 // let a screen pick a reading (correct readings of the shared recordings: 22-748 over 60 s; over
 // the 5 s screen TUM-VI room1 35, EuRoC MH_01 86, phone D1 2.2, which then gets every full solve).
 constexpr double kDeterminedScaleSignificance = 10.0;
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 // ---- what a reading is ----
 
@@ -131,18 +126,16 @@ QuaternionColumns quaternion_columns(const TrajectoryFormat& f, QuaternionOrder 
   else if (f.kind == TrajectoryFormat::Kind::euroc_csv) c[0] = 5, c[1] = 6, c[2] = 7, c[3] = 4;
   else if (f.kind != TrajectoryFormat::Kind::generic) return {};
   QuaternionColumns q;
-  char buf[96];
   if (o == QuaternionOrder::w_first_read_x_first) {  // w in the column read as x, ...
-    std::snprintf(buf, sizeof buf, "quaternion_wxyz: [%d, %d, %d, %d]", c[0], c[1], c[2], c[3]);
+    q.yaml = fmt::format("quaternion_wxyz: [{}, {}, {}, {}]", c[0], c[1], c[2], c[3]);
     q.xyzw[0] = c[1], q.xyzw[1] = c[2], q.xyzw[2] = c[3], q.xyzw[3] = c[0];
   } else if (o == QuaternionOrder::x_first_read_w_first) {  // x in the column read as w, ...
-    std::snprintf(buf, sizeof buf, "quaternion_xyzw: [%d, %d, %d, %d]", c[3], c[0], c[1], c[2]);
+    q.yaml = fmt::format("quaternion_xyzw: [{}, {}, {}, {}]", c[3], c[0], c[1], c[2]);
     q.xyzw[0] = c[3], q.xyzw[1] = c[0], q.xyzw[2] = c[1], q.xyzw[3] = c[2];
   } else {
-    std::snprintf(buf, sizeof buf, "quaternion_xyzw: [%d, %d, %d, %d]", c[0], c[1], c[2], c[3]);
+    q.yaml = fmt::format("quaternion_xyzw: [{}, {}, {}, {}]", c[0], c[1], c[2], c[3]);
     std::copy(c, c + 4, q.xyzw);
   }
-  q.yaml = buf;
   return q;
 }
 
@@ -191,13 +184,10 @@ void describe(const PoseReading& r, const CalibrateConfig& config, bool with_pos
       // A generic layout keeps its own time and position columns; the named ones use 0 and 1-3.
       const int t = generic ? f.col_t : 0;
       const int p[3] = {generic ? f.col_p[0] : 1, generic ? f.col_p[1] : 2, generic ? f.col_p[2] : 3};
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "trajectory.columns: {t: %d, position: [%d, %d, %d], %s}", t, p[0], p[1], p[2],
-                    q.yaml.c_str());
-      out.config_lines.push_back(buf);
-      std::snprintf(buf, sizeof buf, "--trajectory-columns %d,%d,%d,%d,%d,%d,%d,%d", t, p[0], p[1], p[2], q.xyzw[0],
-                    q.xyzw[1], q.xyzw[2], q.xyzw[3]);
-      out.flags.push_back(buf);
+      out.config_lines.push_back(
+          fmt::format("trajectory.columns: {{t: {}, position: [{}, {}, {}], {}}}", t, p[0], p[1], p[2], q.yaml));
+      out.flags.push_back(fmt::format("--trajectory-columns {},{},{},{},{},{},{},{}", t, p[0], p[1], p[2], q.xyzw[0],
+                                      q.xyzw[1], q.xyzw[2], q.xyzw[3]));
     }
   }
   if (r.rotation != f.rotation) {
@@ -237,14 +227,11 @@ void describe(ImuReading k, const CalibrateConfig& config, Reading& out) {
       const int t = generic ? f.col_t : 0;
       const int g[3] = {generic ? f.col_accel[0] : 4, generic ? f.col_accel[1] : 5, generic ? f.col_accel[2] : 6};
       const int a[3] = {generic ? f.col_gyro[0] : 1, generic ? f.col_gyro[1] : 2, generic ? f.col_gyro[2] : 3};
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    "imu.format: generic\nimu.columns: {t: %d, gyro: [%d, %d, %d], accel: [%d, %d, %d]}", t, g[0], g[1],
-                    g[2], a[0], a[1], a[2]);
-      out.config_lines.push_back(buf);
+      out.config_lines.push_back(
+          fmt::format("imu.format: generic\nimu.columns: {{t: {}, gyro: [{}, {}, {}], accel: [{}, {}, {}]}}", t, g[0],
+                      g[1], g[2], a[0], a[1], a[2]));
       out.flags.push_back("--imu-format generic");
-      std::snprintf(buf, sizeof buf, "--imu-columns %d,%d,%d,%d,%d,%d,%d", t, g[0], g[1], g[2], a[0], a[1], a[2]);
-      out.flags.push_back(buf);
+      out.flags.push_back(fmt::format("--imu-columns {},{},{},{},{},{},{}", t, g[0], g[1], g[2], a[0], a[1], a[2]));
       return;
     }
     case ImuReading::gyro_degps:
@@ -505,17 +492,18 @@ AccelUnits accelerometer_units(const std::vector<ImuSample>& imu, const Calibrat
   const double m = median(norms), g = config.solver.gravity_norm_mps2, g0 = config.imu_format.standard_gravity_mps2;
   const std::string key = config.gyro_path.empty() ? "imu.accel_unit" : "imu.accel.unit";
   if (std::abs(m * g0 - g) < 0.2 * g) {
-    report.notes.push_back("accelerometer: median |accel| is " + fmt("%.3g", m) +
+    report.notes.push_back("accelerometer: median |accel| is " + fmt::format("{:.3g}", m) +
                            " m/s^2 as read: the accelerometer looks like g (" + key + ": g)");
     return {key + ": g", "--accel-unit g", g0};
   }
   if (std::abs(m / g0 - g) < 0.2 * g) {
-    report.notes.push_back("accelerometer: median |accel| is " + fmt("%.4g", m) +
+    report.notes.push_back("accelerometer: median |accel| is " + fmt::format("{:.4g}", m) +
                            " m/s^2 as read: the accelerometer looks like m/s^2 read as g (" + key + ": mps2)");
     return {key + ": mps2", "--accel-unit mps2", 1 / g0};
   }
-  report.notes.push_back("accelerometer: median |accel| is " + fmt("%.4g", m) + " m/s^2 (gravity " + fmt("%.4g", g) +
-                         ")" + (std::abs(m - g) < 0.2 * g ? ": the accelerometer units fit" : ""));
+  report.notes.push_back("accelerometer: median |accel| is " + fmt::format("{:.4g}", m) + " m/s^2 (gravity " +
+                         fmt::format("{:.4g}", g) + ")" +
+                         (std::abs(m - g) < 0.2 * g ? ": the accelerometer units fit" : ""));
   return {};
 }
 
@@ -601,8 +589,10 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
   bool decided = !fitted.empty() && significance(screened[winner]) >= kDeterminedScaleSignificance &&
                  significance(screened[winner]) > kClearlyBetter * others;
   std::string screen_line;
-  for (size_t k = 0; k < fitted.size(); ++k) screen_line += (k ? ", " : "") + fmt("%.3g", significance(screened[k]));
-  log::info("readings: screened over " + fmt("%g", kPositionScreenSpan_s) + " s, scale / sigma " + screen_line +
+  for (size_t k = 0; k < fitted.size(); ++k)
+    screen_line += (k ? ", " : "") + fmt::format("{:.3g}", significance(screened[k]));
+  log::info("readings: screened over " + fmt::format("{:g}", kPositionScreenSpan_s) + " s, scale / sigma " +
+            screen_line +
             (decided ? ": one stands out, solved in full" : ": none stands out, every one solved in full"));
   std::vector<Reading> full(fitted.size(), Reading{});
   if (decided) {
@@ -622,7 +612,7 @@ void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw
         continue;
       }
       keep(screened[k], fitted[k].reading);
-      fitted[k].reading.position_note = "screened over the first " + fmt("%g", kPositionScreenSpan_s) + " s" +
+      fitted[k].reading.position_note = "screened over the first " + fmt::format("{:g}", kPositionScreenSpan_s) + " s" +
                                         (screened[k].position_note.empty() ? "" : ": " + screened[k].position_note);
     }
     std::rotate(fitted.begin(), fitted.begin() + static_cast<std::ptrdiff_t>(winner),
@@ -651,11 +641,11 @@ void scale_units(ReadingReport& report) {
   const double s = *best.scale;
   if (s > 1 / 1.2 && s < 1.2) return;
   const std::string what = "positions not in metres" + position_unit_guess(s);
-  report.scale_advice = "the positions fit the accelerometer with scale " + fmt("%.4g", s) +
+  report.scale_advice = "the positions fit the accelerometer with scale " + fmt::format("{:.4g}", s) +
                         " (metric = scale x trajectory units): " + what +
                         "; give scale: free (--scale free), or convert the positions to metres";
   report.notes.push_back("scale: " + report.scale_advice);
-  best.what += (best.what.empty() ? "" : "; ") + what + ", scale " + fmt("%.4g", s);
+  best.what += (best.what.empty() ? "" : "; ") + what + ", scale " + fmt::format("{:.4g}", s);
   best.config_lines.push_back("scale: free");
   best.flags.push_back("--scale free");
   best.as_configured = false;
@@ -674,8 +664,8 @@ std::string free_scale_unit_note(double s, std::optional<double> sigma) {
   if (!sigma || !(*sigma > 0) || s / *sigma < kDeterminedScaleSignificance) return "";
   const std::string unit = position_unit_guess(s);
   if (unit.empty()) return "";
-  return "the free scale is " + fmt("%.4g", s) + " (metric = scale x trajectory units): positions not in metres" +
-         unit +
+  return "the free scale is " + fmt::format("{:.4g}", s) +
+         " (metric = scale x trajectory units): positions not in metres" + unit +
          "; the result is metric as it is, or convert the positions to metres and keep scale: fixed "
          "(the default), which determines the rest better";
 }
@@ -743,7 +733,7 @@ std::optional<Reading> better_equivalent_reading(const ImuSeries& imu, const Tra
   }
   if (best) {
     best->rotation_agrees = true;
-    best->position_note = "as given: scale / sigma " + fmt("%.3g", as_given.scale_significance.value_or(0));
+    best->position_note = "as given: scale / sigma " + fmt::format("{:.3g}", as_given.scale_significance.value_or(0));
   }
   return best;
 }
@@ -754,8 +744,8 @@ std::string accelerometer_unit_advice(const std::vector<ImuSample>& imu, const C
   if (u.line.empty()) return "";
   std::vector<double> norms;
   for (const ImuSample& s : imu) norms.push_back(s.accel_mps2.norm());
-  return "the median |accel| is " + fmt("%.4g", median(norms)) + " m/s^2 as read (gravity " +
-         fmt("%.4g", config.solver.gravity_norm_mps2) + "): set " + u.line + " (" + u.flag + ")";
+  return "the median |accel| is " + fmt::format("{:.4g}", median(norms)) + " m/s^2 as read (gravity " +
+         fmt::format("{:.4g}", config.solver.gravity_norm_mps2) + "): set " + u.line + " (" + u.flag + ")";
 }
 
 std::string scale_unit_advice(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config) {
@@ -776,7 +766,7 @@ std::string reading_advice(const ReadingReport& report) {
   if (best.as_configured) return "";
   auto one = [](const Reading& r) {
     std::string s = r.what + " (read so, the gyro and camera rotations differ by " +
-                    fmt("%.2g", 100 * r.rotation_residual_ratio) + " % of the rotation): set ";
+                    fmt::format("{:.2g}", 100 * r.rotation_residual_ratio) + " % of the rotation): set ";
     for (size_t i = 0; i < r.config_lines.size(); ++i) {
       std::string line = r.config_lines[i];  // a line may hold two keys, one a line
       for (size_t nl; (nl = line.find('\n')) != std::string::npos;) line.replace(nl, 1, "; ");

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/fft.hpp"
@@ -467,13 +468,10 @@ StreamOverlap stream_overlap(const std::vector<ImuSample>& imu, const std::vecto
 // "camera stamps [..] s and IMU stamps [..] s overlap by .. s", for messages.
 std::string describe_ranges(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                             const StreamOverlap& o) {
-  std::ostringstream m;
-  m.setf(std::ios::fixed);
-  m.precision(3);
-  m << "camera stamps [" << 1e-9 * static_cast<double>(o.t0_cam) << ", "
-    << 1e-9 * static_cast<double>(poses.back().t_ns) << "] s and IMU stamps [" << 1e-9 * static_cast<double>(o.t0_imu)
-    << ", " << 1e-9 * static_cast<double>(imu.back().t_ns) << "] s overlap by " << std::max(0.0, o.overlap_s) << " s";
-  return m.str();
+  return fmt::format("camera stamps [{:.3f}, {:.3f}] s and IMU stamps [{:.3f}, {:.3f}] s overlap by {:.3f} s",
+                     1e-9 * static_cast<double>(o.t0_cam), 1e-9 * static_cast<double>(poses.back().t_ns),
+                     1e-9 * static_cast<double>(o.t0_imu), 1e-9 * static_cast<double>(imu.back().t_ns),
+                     std::max(0.0, o.overlap_s));
 }
 
 // The whole-span search (the math above) over every shift that leaves at least a third of the
@@ -626,11 +624,10 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
       out.warnings.push_back("no shift over the whole overlap makes the angular rates agree (best correlation " +
                              std::to_string(best_r) + "); the stamps' own alignment is searched");
     } else if (restricted && agrees && std::abs(total_s) > options.search_window_s + fine_half_width_s) {
-      std::ostringstream m;
-      m << "the camera and IMU rotations agree best at t_imu = t_cam + " << total_s
-        << " s, outside the time-offset search window (+-" << options.search_window_s
-        << " s); remove time_offset.search_window_s (--time-offset-window) to search the whole overlap";
-      outside_window = m.str();
+      outside_window = fmt::format(
+          "the camera and IMU rotations agree best at t_imu = t_cam + {:.6g} s, outside the time-offset search window "
+          "(+-{:.6g} s); remove time_offset.search_window_s (--time-offset-window) to search the whole overlap",
+          total_s, options.search_window_s);
       out.agreeing_shift_outside_window_s = total_s;
     }
   }
@@ -659,10 +656,9 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
   out.peak_half_width_s = lobe.half_width_s;
   out.weak_peak = out.peak_correlation < 0.5 || second > 0.9 * out.peak_correlation;
   if (out.weak_peak) {
-    std::ostringstream m;
-    m << "weak or ambiguous time-offset correlation peak (" << out.peak_correlation << ", second " << second
-      << "); the time offset may be wrong";
-    out.warnings.push_back(m.str());
+    out.warnings.push_back(fmt::format(
+        "weak or ambiguous time-offset correlation peak ({:.6g}, second {:.6g}); the time offset may be wrong",
+        out.peak_correlation, second));
   }
   if (!outside_window.empty()) out.warnings.push_back(outside_window);
   merge_curve(coarse, fine, base_s, 1e-3 * step, out.curve_offsets_s, out.curve_correlation);
