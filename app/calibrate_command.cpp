@@ -5,6 +5,8 @@
 #include <memory>
 #include <optional>
 
+#include <fmt/format.h>
+
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/pipeline/calibrate.hpp"
@@ -126,14 +128,9 @@ Command add_calibrate_command(CLI::App& app) {
     for (const auto& w : r.warnings) log::warn(w);
     print_summary(stdout, r, config.output_dir, o.files);
     {  // per-stage times at -v (calibration.yaml has them too, without the write)
-      char buf[64];
       std::string line = "stage times [s]:";
-      for (const auto& [stage, seconds] : r.solver.stage_times_s) {
-        std::snprintf(buf, sizeof buf, " %s %.3f,", stage.c_str(), seconds);
-        line += buf;
-      }
-      std::snprintf(buf, sizeof buf, " write %.3f; total %.3f", o.write_s, r.solver.time_s + o.write_s);
-      log::info(line + buf);
+      for (const auto& [stage, seconds] : r.solver.stage_times_s) line += fmt::format(" {} {:.3f},", stage, seconds);
+      log::info(line + fmt::format(" write {:.3f}; total {:.3f}", o.write_s, r.solver.time_s + o.write_s));
     }
     for (const auto& a : r.observability.advice) log::warn(a);
     if (o.exit_code == kExitUntrustworthy) {

@@ -9,6 +9,8 @@
 #include <memory>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "camimu/core/log.hpp"
 #include "camimu/io/imu_csv.hpp"
 #include "camimu/io/imu_streams.hpp"
@@ -81,10 +83,8 @@ std::string nested_yaml(const std::vector<std::string>& lines) {
 }
 
 std::string stats_line(const StreamStats& s) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "%zu samples, %.1f Hz, jitter %.3g ms, longest step %.3g s, %zu gap(s)", s.count,
-                s.rate_hz, 1e3 * s.jitter_s, s.longest_step_s, s.gaps);
-  return buf;
+  return fmt::format("{} samples, {:.1f} Hz, jitter {:.3g} ms, longest step {:.3g} s, {} gap(s)", s.count, s.rate_hz,
+                     1e3 * s.jitter_s, s.longest_step_s, s.gaps);
 }
 
 // `camimu inspect run.mcap`: the topics with type, count and rate, which of them can be an IMU
@@ -204,13 +204,11 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
     const ImuFormat plain;
     if (s.name == "generic" && (f.col_t != plain.col_t || !std::equal(f.col_gyro, f.col_gyro + 3, plain.col_gyro) ||
                                 !std::equal(f.col_accel, f.col_accel + 3, plain.col_accel))) {
-      char cols[128];
-      std::snprintf(cols, sizeof cols, "imu.columns: {t: %d, gyro: [%d, %d, %d], accel: [%d, %d, %d]}", f.col_t,
-                    f.col_gyro[0], f.col_gyro[1], f.col_gyro[2], f.col_accel[0], f.col_accel[1], f.col_accel[2]);
-      layout_lines.push_back(cols);
-      std::snprintf(cols, sizeof cols, "%d,%d,%d,%d,%d,%d,%d", f.col_t, f.col_gyro[0], f.col_gyro[1], f.col_gyro[2],
-                    f.col_accel[0], f.col_accel[1], f.col_accel[2]);
-      flags.set("--imu-columns", cols);
+      layout_lines.push_back(fmt::format("imu.columns: {{t: {}, gyro: [{}, {}, {}], accel: [{}, {}, {}]}}", f.col_t,
+                                         f.col_gyro[0], f.col_gyro[1], f.col_gyro[2], f.col_accel[0], f.col_accel[1],
+                                         f.col_accel[2]));
+      flags.set("--imu-columns", fmt::format("{},{},{},{},{},{},{}", f.col_t, f.col_gyro[0], f.col_gyro[1],
+                                             f.col_gyro[2], f.col_accel[0], f.col_accel[1], f.col_accel[2]));
     }
   }
   if (!from_config && !config.gyro_path.empty()) {
@@ -255,14 +253,11 @@ std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& 
       flags.set("--trajectory-time-unit", time_unit(f.time_unit));
     }
     if (s.name == "generic") {
-      char cols[128];
-      std::snprintf(cols, sizeof cols,
-                    "trajectory.columns: {t: %d, position: [%d, %d, %d], quaternion_xyzw: [%d, %d, %d, %d]}", f.col_t,
-                    f.col_p[0], f.col_p[1], f.col_p[2], f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]);
-      layout_lines.push_back(cols);
-      std::snprintf(cols, sizeof cols, "%d,%d,%d,%d,%d,%d,%d,%d", f.col_t, f.col_p[0], f.col_p[1], f.col_p[2],
-                    f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]);
-      flags.set("--trajectory-columns", cols);
+      layout_lines.push_back(
+          fmt::format("trajectory.columns: {{t: {}, position: [{}, {}, {}], quaternion_xyzw: [{}, {}, {}, {}]}}",
+                      f.col_t, f.col_p[0], f.col_p[1], f.col_p[2], f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]));
+      flags.set("--trajectory-columns", fmt::format("{},{},{},{},{},{},{},{}", f.col_t, f.col_p[0], f.col_p[1],
+                                                    f.col_p[2], f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]));
     }
   }
   return layout_lines;
@@ -299,21 +294,20 @@ int print_readings(const ReadingReport& report, const std::vector<std::string>& 
   bool any_screened = false;
   for (size_t k = 0; k < report.ranked.size(); ++k) {
     const Reading& r = report.ranked[k];
-    char rot[64], pos[64];
-    if (std::isfinite(r.rotation_residual_ratio))
-      std::snprintf(rot, sizeof rot, "%6.2f %% %s", 100 * r.rotation_residual_ratio,
-                    r.rotation_agrees ? "agrees" : "disagrees");
-    else std::snprintf(rot, sizeof rot, "no fit");
+    const std::string rot =
+        std::isfinite(r.rotation_residual_ratio)
+            ? fmt::format("{:>6.2f} % {}", 100 * r.rotation_residual_ratio, r.rotation_agrees ? "agrees" : "disagrees")
+            : std::string("no fit");
     // A reading the short screen ruled out (pipeline/readings.hpp) is marked with its screen.
     const bool screened = r.position_note.rfind("screened", 0) == 0;
     any_screened = any_screened || screened;
-    if (r.scale_significance)
-      std::snprintf(pos, sizeof pos, "%6.1f (%.3g mm)%s", *r.scale_significance, 1e3 * r.position_rms_m.value_or(NAN),
-                    screened ? "*" : "");
-    else if (!r.position_note.empty()) std::snprintf(pos, sizeof pos, screened ? "no scale*" : "failed");
-    else std::snprintf(pos, sizeof pos, "-");
-    std::printf("  %-4zu %-22s %-18s %s%s\n", k + 1, rot, pos, r.what.empty() ? "as given" : r.what.c_str(),
-                r.as_configured ? "  [as given]" : "");
+    const std::string pos = r.scale_significance
+                                ? fmt::format("{:>6.1f} ({:.3g} mm){}", *r.scale_significance,
+                                              1e3 * r.position_rms_m.value_or(NAN), screened ? "*" : "")
+                            : !r.position_note.empty() ? std::string(screened ? "no scale*" : "failed")
+                                                       : std::string("-");
+    std::printf("  %-4zu %-22s %-18s %s%s\n", k + 1, rot.c_str(), pos.c_str(),
+                r.what.empty() ? "as given" : r.what.c_str(), r.as_configured ? "  [as given]" : "");
   }
   if (any_screened)
     std::printf("  * over the first seconds only (the screen): the first reading fits at least 3 times better\n");
@@ -370,9 +364,7 @@ Command add_inspect_command(CLI::App& app) {
     validate_calibrate_config(config, false);
     FlagList flags = given_input_flags(args->input);
     if (args->time_offset_window_s) {
-      char w[32];
-      std::snprintf(w, sizeof w, "%g", *args->time_offset_window_s);
-      flags.set("--time-offset-window", w);
+      flags.set("--time-offset-window", fmt::format("{:g}", *args->time_offset_window_s));
     }
     const std::vector<std::string> layout_lines = guess_layouts(args->input, config, flags);
     const auto [imu, traj] = read_and_describe(config);

@@ -5,6 +5,8 @@
 #include <memory>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "camimu/core/errors.hpp"
 #include "camimu/sim/simulate.hpp"
 #include "camimu/sim/write_dataset.hpp"
@@ -21,11 +23,7 @@ struct SimulateOptions {
   bool seed_given = false;
 };
 
-std::string vec_text(const Eigen::Vector3d& v) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "[%.9g, %.9g, %.9g]", v.x(), v.y(), v.z());
-  return buf;
-}
+std::string vec_text(const Eigen::Vector3d& v) { return fmt::format("[{:.9g}, {:.9g}, {:.9g}]", v.x(), v.y(), v.z()); }
 
 void print_summary(const sim::SimDataset& d, const sim::SimConfig& c, const std::string& dir) {
   const sim::Truth& t = d.truth;

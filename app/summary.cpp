@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "camimu/report/calibration_yaml.hpp"
 
 namespace camimu::app {
@@ -18,10 +20,8 @@ void print_summary(std::FILE* out, const CalibrationResult& r, const std::string
   for (int i = 0; i < 4; ++i) std::fprintf(out, "    [% .6f % .6f % .6f % .6f]\n", T(i, 0), T(i, 1), T(i, 2), T(i, 3));
   std::fprintf(out, "  q_imu_%s_xyzw: [% .6f % .6f % .6f % .6f]\n", fr, q.x(), q.y(), q.z(), q.w());
   auto sig3 = [](const std::optional<Eigen::Vector3d>& s, double f) {
-    char buf[96];
     if (!s) return std::string("not determined");
-    std::snprintf(buf, sizeof buf, "[%.3g %.3g %.3g]", (*s)(0) * f, (*s)(1) * f, (*s)(2) * f);
-    return std::string(buf);
+    return fmt::format("[{:.3g} {:.3g} {:.3g}]", (*s)(0) * f, (*s)(1) * f, (*s)(2) * f);
   };
   auto sig1 = [](const std::optional<double>& s) { return s ? std::to_string(*s) : std::string("not determined"); };
   std::fprintf(out, "  rotation sigma [deg]: %s\n", sig3(r.sigma.rotation_deg, 1).c_str());
