@@ -1,12 +1,11 @@
 #include "camimu/report/calibration_yaml.hpp"
 
-#include <algorithm>
-
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <iterator>
 
 #include "camimu/core/units.hpp"
 #include "camimu/core/version.hpp"
@@ -690,15 +689,22 @@ std::string residuals_csv(const CalibrationResult& r) {
       "# velocity [m/s] and position [m] residuals of step 2 in the IMU frame at the interval start\n"
       "t_s,rot_before_x_deg,rot_before_y_deg,rot_before_z_deg,rot_after_x_deg,rot_after_y_deg,rot_after_z_deg,"
       "outlier,vel_x_mps,vel_y_mps,vel_z_mps,pos_x_m,pos_y_m,pos_z_m\n";
-  auto to = std::back_inserter(out);
+  // std::to_chars with a precision spells a number exactly as printf's %.6f / %.6g does, at a
+  // fraction of printf's or fmt's cost (MH_01: 3 630 rows, 47 000 numbers).
+  char buf[64];
+  auto put = [&](double x, std::chars_format f) {
+    out.push_back(',');
+    out.append(buf, std::to_chars(buf, buf + sizeof buf, x, f, 6).ptr);
+  };
   for (const auto& row : r.interval_residuals) {
-    fmt::format_to(to, "{:.6f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}", row.t_s, row.rotation_before_deg.x(),
-                   row.rotation_before_deg.y(), row.rotation_before_deg.z(), row.rotation_after_deg.x(),
-                   row.rotation_after_deg.y(), row.rotation_after_deg.z(), row.outlier ? 1 : 0);
+    out.append(buf, std::to_chars(buf, buf + sizeof buf, row.t_s, std::chars_format::fixed, 6).ptr);
+    for (const Eigen::Vector3d* v : {&row.rotation_before_deg, &row.rotation_after_deg})
+      for (int i = 0; i < 3; ++i) put((*v)(i), std::chars_format::general);
+    out += row.outlier ? ",1" : ",0";
     if (row.has_translation) {
-      fmt::format_to(to, ",{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", row.velocity_after_mps.x(),
-                     row.velocity_after_mps.y(), row.velocity_after_mps.z(), row.position_after_m.x(),
-                     row.position_after_m.y(), row.position_after_m.z());
+      for (const Eigen::Vector3d* v : {&row.velocity_after_mps, &row.position_after_m})
+        for (int i = 0; i < 3; ++i) put((*v)(i), std::chars_format::general);
+      out.push_back('\n');
     } else {
       out += ",,,,,,\n";
     }
