@@ -45,33 +45,41 @@ void propagate_full_covariance(Eigen::Matrix<double, 9, 9>& P, const Matrix3d& E
                                const Matrix3d& Jr_half, const Matrix3d& R_m, const Vector3d& a, double dt, double sg2,
                                double sa2) {
   const Matrix3d R_m_ahat = R_m * lie::hat(a);
-  // A P A^T by 3x3 blocks (A is block lower triangular), then the noise terms. Since R_m is
-  // orthonormal, C Qa C^T = sa^2/dt [0 0 0; 0 dt^2 I dt^3/2 I; 0 dt^3/2 I dt^4/4 I].
+  // A P A^T by 3x3 blocks: A = [E^T 0 0; Av I 0; Ap dt I I] is block lower triangular with
+  // Ap = dt/2 Av, and B = [B0; B1; B2] with B2 = dt/2 B1, so M = A P takes 2 products per block
+  // column and (M A^T)_rc = [M_r0 E, Y_r + M_r1, dt/2 Y_r + dt M_r1 + M_r2] (Y_r = M_r0 Av^T) one
+  // more per block row. The result is symmetric: its upper blocks are formed, the lower ones
+  // mirrored. Since R_m is orthonormal, C Qa C^T = sa^2/dt [0 0 0; 0 dt^2 I dt^3/2 I; 0 dt^3/2 I dt^4/4 I].
+  const double h = 0.5 * dt;
   const Matrix3d Et = E.transpose();
   const Matrix3d Av = -R_m_ahat * H.transpose() * dt;
-  const Matrix3d Ap = 0.5 * dt * Av;
   Matrix3d M[3][3];
   for (int c = 0; c < 3; ++c) {
     const Matrix3d P0 = P.block<3, 3>(0, 3 * c), P1 = P.block<3, 3>(3, 3 * c), P2 = P.block<3, 3>(6, 3 * c);
+    const Matrix3d X = Av * P0;
     M[0][c] = Et * P0;
-    M[1][c] = Av * P0 + P1;
-    M[2][c] = Ap * P0 + dt * P1 + P2;
+    M[1][c] = X + P1;
+    M[2][c] = h * X + dt * P1 + P2;
   }
   const Matrix3d B0 = Jr * dt;
   const Matrix3d B1 = -0.5 * R_m_ahat * Jr_half * dt * dt;
-  const Matrix3d B2 = 0.5 * dt * B1;
-  const Matrix3d Bs[3] = {B0, B1, B2};
+  const Matrix3d B00 = B0 * B0.transpose(), B01 = B0 * B1.transpose(), B11 = B1 * B1.transpose();
+  const Matrix3d* BB[3][3] = {{&B00, &B01, &B01}, {nullptr, &B11, &B11}, {nullptr, nullptr, &B11}};
+  const double bb[3][3] = {{1, 1, h}, {0, 1, h}, {0, 0, h * h}};  // B_r B_c^T = bb BB
   const double qg = sg2 / dt, qa = sa2 / dt;
   const double ca[3][3] = {
       {0, 0, 0}, {0, dt * dt, 0.5 * dt * dt * dt}, {0, 0.5 * dt * dt * dt, 0.25 * dt * dt * dt * dt}};
   for (int r = 0; r < 3; ++r) {
-    const Matrix3d N0 = M[r][0] * E;
-    const Matrix3d N1 = M[r][0] * Av.transpose() + M[r][1];
-    const Matrix3d N2 = M[r][0] * Ap.transpose() + dt * M[r][1] + M[r][2];
-    const Matrix3d Ns[3] = {N0, N1, N2};
-    for (int c = 0; c < 3; ++c)
-      P.block<3, 3>(3 * r, 3 * c) = Ns[c] + qg * Bs[r] * Bs[c].transpose() + (qa * ca[r][c]) * Matrix3d::Identity();
+    const Matrix3d Y = M[r][0] * Av.transpose();
+    for (int c = r; c < 3; ++c) {
+      const Matrix3d N = c == 0   ? Matrix3d(M[r][0] * E)
+                         : c == 1 ? Matrix3d(Y + M[r][1])
+                                  : Matrix3d(h * Y + dt * M[r][1] + M[r][2]);
+      P.block<3, 3>(3 * r, 3 * c) = N + (qg * bb[r][c]) * *BB[r][c] + (qa * ca[r][c]) * Matrix3d::Identity();
+    }
   }
+  for (int r = 1; r < 3; ++r)
+    for (int c = 0; c < r; ++c) P.block<3, 3>(3 * r, 3 * c) = P.block<3, 3>(3 * c, 3 * r).transpose();
 }
 
 // Linear interpolation inside the sample step [s[idx], s[idx+1]] that contains t, bias-corrected:
