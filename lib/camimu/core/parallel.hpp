@@ -15,7 +15,12 @@
 namespace camimu {
 
 // Threads worth using for `n` items with at least `min_per_thread` each (1 when not worth it).
-inline int useful_threads(int requested, size_t n, size_t min_per_thread = 2048) {
+// 512: a thread's start and join cost 25-30 us here, 512 items of the step-2 loops (the
+// lightest that use the default) take 150 us or more. Against 2048 (which left MH_01's 3 630
+// intervals on one thread), over the 26 shared cases (tools/any_rig/cases.py: EuRoC ground truth,
+// VIO and keyframes, TUM-VI, the phones, the simulations) the total wall time was 0.94x with no
+// case slower beyond run-to-run noise (+-3 %), MH_01 0.915x; 256 gained nothing more.
+inline int useful_threads(int requested, size_t n, size_t min_per_thread = 512) {
   const size_t by_size = std::max<size_t>(1, n / std::max<size_t>(1, min_per_thread));
   return static_cast<int>(std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(std::max(1, requested)), by_size)));
 }
