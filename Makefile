@@ -76,16 +76,17 @@ asan: deps
 
 # ThreadSanitizer (docs/hardening.md "Threads") over the tests that run work on threads: batch
 # workers, the parallel loops, the per-thread log level, the two-thread IMU reader and a full
-# calibration (its std::async input hash and length check). Not in .ci/run (a third
-# instrumented build would take CI past its time budget); run before changing threaded code.
+# calibration (its std::async input hash and length check). In .ci/run after asan; only the
+# executables holding those tests are built (TSAN_TARGETS), which keeps CI inside its budget.
 TSAN_BUILD ?= build-tsan
+TSAN_TARGETS ?= camimu test_batch test_core test_io test_pipeline
 TSAN_CTEST_REGEX ?= ^(BatchSim\..*|BatchRun\..*|Parallel.*|Log\..*|ImuCsvParallelTest\..*|RealData\.BundledSample|ClockDrift\.NoneInTheDataIsHeld)$$
 TSAN_OPTIONS ?= halt_on_error=1:second_deadlock_stack=1
 tsan: deps
 	cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCAMIMU_SANITIZERS=thread" $(CMAKE_ARGS)
-	cmake --build $(TSAN_BUILD) -j $(JOBS)
-	cd $(TSAN_BUILD) && TSAN_OPTIONS="$(TSAN_OPTIONS)" ctest --output-on-failure -j $(JOBS) -R '$(TSAN_CTEST_REGEX)'
+	cmake --build $(TSAN_BUILD) -j $(JOBS) --target $(TSAN_TARGETS)
+	cd $(TSAN_BUILD) && TSAN_OPTIONS="$(TSAN_OPTIONS)" ctest --output-on-failure --no-tests=error -j $(JOBS) -R '$(TSAN_CTEST_REGEX)'
 
 # libFuzzer targets (fuzz/, docs/hardening.md), built with clang in build-fuzz, each run for
 # FUZZ_SECONDS on a copy of its seed corpus fuzz/corpus/{imu,trajectory,config} (never written to).
