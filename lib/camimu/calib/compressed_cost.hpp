@@ -82,13 +82,12 @@ struct NormalEquations {
 // rho'_k J_k^T J_k terms go through a buffer of weighted rows sqrt(rho'_k) J_k, added to H's
 // lower triangle as one rank update (B^T B, Eigen's SYRK) per full buffer: a 16-column J_k^T J_k
 // alone is a GEMM call with its packing for 6 rows (MH_01: 2400 instructions per interval).
-// finish() flushes; H is then complete in its lower triangle only (sum_normal_equations
-// mirrors it once, after adding the groups).
+// finish() flushes (the destructor does not: an add that throws discards the sums); H is then
+// complete in its lower triangle only (sum_normal_equations mirrors it once, after the groups).
 template <int N>
 class NormalEquationsBatch {
  public:
   explicit NormalEquationsBatch(NormalEquations<N>& target) : ne_(target), rows_(kRows, N) {}
-  ~NormalEquationsBatch() { finish(); }
   NormalEquationsBatch(const NormalEquationsBatch&) = delete;
   NormalEquationsBatch& operator=(const NormalEquationsBatch&) = delete;
 
@@ -143,6 +142,7 @@ NormalEquations<N> sum_normal_equations(size_t n, int threads, const AddFn& add)
     for (size_t b = begin; b < end; ++b) {
       NormalEquationsBatch<N> batch(part[b]);
       for (size_t k = b * kGroup; k < std::min(n, (b + 1) * kGroup); ++k) add(batch, k);
+      batch.finish();
     }
   });
   NormalEquations<N> total;
