@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "camimu/core/parallel.hpp"
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/core/units.hpp"
 #include "camimu/lie/so3.hpp"
@@ -94,6 +95,7 @@ OffsetScanOptions offset_scan_options(const SolverOptions& options, double imu_p
   so.gyro_noise_density_radps_sqrthz = options.imu_noise.gyro_noise_density_radps_sqrthz;
   so.loss_scale = options.loss_scale;
   so.max_gap_periods = options.max_gap_periods;
+  so.num_threads = options.num_threads;
   return so;
 }
 
@@ -142,8 +144,9 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   // span are not favoured), +inf when fewer than half of them are inside.
   std::map<double, double> evaluated;
   std::map<double, size_t> inside;
-  auto F = [&](double d) {
-    if (auto it = evaluated.find(d); it != evaluated.end()) return it->second;
+  // F(d) and the intervals inside, from the read-only data above (so grid points can be scored
+  // on several threads; the memo maps are written by the caller's thread only).
+  auto cost = [&](double d) {
     const int64_t d_ns = static_cast<int64_t>(std::llround(d * 1e9));
     const long shift = std::lround(d / imu_period_s);
     double sum = 0;
@@ -160,13 +163,31 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
       ++n;
     }
     const double value = 2 * n >= used.size() && n > 0 ? sum / static_cast<double>(n) : HUGE_VAL;
+    return std::make_pair(value, n);
+  };
+  auto F = [&](double d) {
+    if (auto it = evaluated.find(d); it != evaluated.end()) return it->second;
+    const auto [value, n] = cost(d);
     evaluated[d] = value;
     inside[d] = n;
     return value;
   };
+  // The grid's points not yet scored are scored in parallel chunks (values identical for any
+  // thread count), then the best is taken in grid order.
   auto best_on = [&](double from, double to, double step) {
-    double best = start_offset_s, best_value = HUGE_VAL;
     const long count = static_cast<long>(std::floor((to - from) / step + 1e-9));
+    std::vector<double> todo;
+    for (long j = 0; j <= count; ++j)
+      if (const double d = from + static_cast<double>(j) * step; !evaluated.count(d)) todo.push_back(d);
+    std::vector<std::pair<double, size_t>> scored(todo.size());
+    parallel_chunks(todo.size(), useful_threads(o.num_threads, todo.size(), 8), [&](size_t, size_t b, size_t e) {
+      for (size_t i = b; i < e; ++i) scored[i] = cost(todo[i]);
+    });
+    for (size_t i = 0; i < todo.size(); ++i) {
+      evaluated[todo[i]] = scored[i].first;
+      inside[todo[i]] = scored[i].second;
+    }
+    double best = start_offset_s, best_value = HUGE_VAL;
     for (long j = 0; j <= count; ++j) {
       const double d = from + static_cast<double>(j) * step;
       const double v = F(d);

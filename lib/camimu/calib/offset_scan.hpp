@@ -37,6 +37,7 @@ struct OffsetScanOptions {
   double gyro_noise_density_radps_sqrthz = 1.6968e-4;
   double loss_scale = 3.0;  // Huber threshold in sigma units
   double max_gap_periods = 5.0;
+  int num_threads = 1;  // the grid points of a pass are scored on up to this many threads
 };
 
 struct OffsetScan {
