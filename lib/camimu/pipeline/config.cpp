@@ -1,6 +1,7 @@
 #include "camimu/pipeline/config.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -8,6 +9,7 @@
 #include "camimu/core/errors.hpp"
 #include "camimu/core/yaml_read.hpp"
 #include "camimu/pipeline/gates.hpp"
+#include "camimu/pipeline/number_options.hpp"
 
 namespace fs = std::filesystem;
 
@@ -18,6 +20,23 @@ using yaml_read::check_keys;
 using yaml_read::get;
 using yaml_read::line_of;
 constexpr auto get_vec3 = yaml_read::vec3;
+
+// `keys` and the kNumberOptions keys of `map`: what check_keys allows there.
+std::set<std::string> with_numbers(const char* map, std::set<std::string> keys) {
+  for (const NumberOption& o : kNumberOptions)
+    if (std::strcmp(o.yaml_map, map) == 0) keys.insert(o.key);
+  return keys;
+}
+
+// The kNumberOptions keys of `map` that `n` has: each a number, > 0 where the row says so.
+void apply_numbers(const YAML::Node& n, const std::string& src, const char* map, CalibrateConfig& c) {
+  for (const NumberOption& o : kNumberOptions) {
+    if (std::strcmp(o.yaml_map, map) != 0 || !n[o.key]) continue;
+    const double v = get<double>(n[o.key], src, number_key(o));
+    if (o.not_positive && !(v > 0)) throw InputError(src, 0, number_key(o), o.not_positive);
+    o.set(c, v);
+  }
+}
 
 // A column index: a whole number >= 0 (a float like -.inf or 1.5 is rejected, not cast).
 int get_column(const YAML::Node& n, const std::string& source, const std::string& field) {
@@ -99,9 +118,8 @@ std::string imu_intrinsics_error(const std::string& v) {
 
 void apply_imu(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
   check_keys(n, src, "imu.",
-             {"path", "format", "delimiter", "columns", "time_unit", "gyro_unit", "accel_unit",
-              "gyro_noise_density_radps_sqrthz", "accel_noise_density_mps2_sqrthz", "max_gap_periods", "gyro", "accel",
-              "topic", "stamp", "intrinsics"});
+             with_numbers("imu", {"path", "format", "delimiter", "columns", "time_unit", "gyro_unit", "accel_unit",
+                                  "max_gap_periods", "gyro", "accel", "topic", "stamp", "intrinsics"}));
   apply_topic(n, src, "imu.", c.imu_format.topic);
   if (n["intrinsics"]) {
     const std::string v = get<std::string>(n["intrinsics"], src, "imu.intrinsics");
@@ -125,14 +143,7 @@ void apply_imu(const YAML::Node& n, const std::string& src, const std::string& b
   if (n["time_unit"]) f.time_unit = parse_time_unit(n["time_unit"], src, "imu.time_unit");
   if (n["gyro_unit"]) f.gyro_unit = parse_gyro_unit(n["gyro_unit"], src, "imu.gyro_unit");
   if (n["accel_unit"]) f.accel_unit = parse_accel_unit(n["accel_unit"], src, "imu.accel_unit");
-  if (n["gyro_noise_density_radps_sqrthz"])
-    c.solver.imu_noise.gyro_noise_density_radps_sqrthz =
-        get<double>(n["gyro_noise_density_radps_sqrthz"], src, "imu.gyro_noise_density_radps_sqrthz");
-  if (n["accel_noise_density_mps2_sqrthz"]) {
-    c.solver.imu_noise.accel_noise_density_mps2_sqrthz =
-        get<double>(n["accel_noise_density_mps2_sqrthz"], src, "imu.accel_noise_density_mps2_sqrthz");
-    c.accel_noise_density_given = true;
-  }
+  apply_numbers(n, src, "imu", c);
   if (n["max_gap_periods"]) {
     f.max_gap_periods = get<double>(n["max_gap_periods"], src, "imu.max_gap_periods");
     c.solver.max_gap_periods = f.max_gap_periods;
@@ -141,8 +152,8 @@ void apply_imu(const YAML::Node& n, const std::string& src, const std::string& b
 
 void apply_trajectory(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
   check_keys(n, src, "trajectory.",
-             {"path", "format", "delimiter", "columns", "time_unit", "poses", "rotation", "position", "frame",
-              "rotation_noise_deg", "position_noise_m", "topic", "stamp", "parent_frame", "child_frame"});
+             with_numbers("trajectory", {"path", "format", "delimiter", "columns", "time_unit", "poses", "rotation",
+                                         "position", "frame", "topic", "stamp", "parent_frame", "child_frame"}));
   apply_topic(n, src, "trajectory.", c.trajectory_format.topic);
   if (n["format"])
     set_trajectory_format(get<std::string>(n["format"], src, "trajectory.format"), c, src, line_of(n["format"]));
@@ -180,10 +191,7 @@ void apply_trajectory(const YAML::Node& n, const std::string& src, const std::st
   if (n["position"])
     set_pose_position(get<std::string>(n["position"], src, "trajectory.position"), f, src, line_of(n["position"]));
   if (n["frame"]) set_pose_frame(get<std::string>(n["frame"], src, "trajectory.frame"), f, src, line_of(n["frame"]));
-  if (n["rotation_noise_deg"])
-    c.solver.rotation_noise_deg = get<double>(n["rotation_noise_deg"], src, "trajectory.rotation_noise_deg");
-  if (n["position_noise_m"])
-    c.solver.position_noise_m = get<double>(n["position_noise_m"], src, "trajectory.position_noise_m");
+  apply_numbers(n, src, "trajectory", c);
 }
 
 bool get_fixed(const YAML::Node& n, const std::string& src, const std::string& field) {
@@ -193,7 +201,7 @@ bool get_fixed(const YAML::Node& n, const std::string& src, const std::string& f
 // ---- one function per top-level section of the config ----
 
 void apply_time_offset(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(n, src, "time_offset.", {"search_window_s", "initial_s", "fixed", "detect_clock_offset", "drift"});
+  check_keys(n, src, "time_offset.", with_numbers("time_offset", {"fixed", "detect_clock_offset", "drift"}));
   if (n["drift"]) {
     const std::string v = get<std::string>(n["drift"], src, "time_offset.drift");
     const std::optional<DriftMode> mode = parse_drift_mode(v);
@@ -202,12 +210,7 @@ void apply_time_offset(const YAML::Node& n, const std::string& src, CalibrateCon
                        "must be auto, estimate or fixed (got '" + v + "')");
     c.clock_drift = *mode;
   }
-  if (n["search_window_s"]) {
-    c.alignment.search_window_s = get<double>(n["search_window_s"], src, "time_offset.search_window_s");
-    if (!(c.alignment.search_window_s > 0))
-      throw InputError(src, 0, "time_offset.search_window_s", "must be > 0 (leave it out to search the whole overlap)");
-  }
-  if (n["initial_s"]) c.solver.initial_time_offset_s = get<double>(n["initial_s"], src, "time_offset.initial_s");
+  apply_numbers(n, src, "time_offset", c);
   c.solver.fix_time_offset = get_fixed(n["fixed"], src, "time_offset.fixed") || c.solver.fix_time_offset;
   if (n["detect_clock_offset"])
     c.alignment.detect_clock_offset = get<bool>(n["detect_clock_offset"], src, "time_offset.detect_clock_offset");
@@ -239,8 +242,8 @@ void apply_accel_bias(const YAML::Node& n, const std::string& src, CalibrateConf
 }
 
 void apply_gravity(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(n, src, "gravity.", {"norm_mps2", "fixed"});
-  if (n["norm_mps2"]) c.solver.gravity_norm_mps2 = get<double>(n["norm_mps2"], src, "gravity.norm_mps2");
+  check_keys(n, src, "gravity.", with_numbers("gravity", {"fixed"}));
+  apply_numbers(n, src, "gravity", c);
   c.solver.fix_gravity = get_fixed(n["fixed"], src, "gravity.fixed") || c.solver.fix_gravity;
 }
 
