@@ -1,9 +1,12 @@
 // camimu calibrate: options -> CalibrateConfig -> pipeline -> result files + a short summary.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <string_view>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -11,6 +14,7 @@
 #include "camimu/core/log.hpp"
 #include "camimu/pipeline/calibrate.hpp"
 #include "camimu/pipeline/gates.hpp"
+#include "camimu/pipeline/number_options.hpp"
 #include "camimu/pipeline/run_job.hpp"
 #include "camimu/report/calibration_yaml.hpp"
 #include "camimu/report/write_results.hpp"
@@ -29,8 +33,7 @@ struct CalibrateArgs {
   bool fix_time_offset = false, fix_rotation = false, fix_gyro_bias = false, fix_translation = false,
        fix_accel_bias = false, fix_clock_drift = false;
   std::optional<std::string> clock_drift;
-  std::optional<double> time_offset_window_s, initial_time_offset_s, rotation_noise_deg, position_noise_m, gyro_noise,
-      accel_noise, gravity_norm;
+  std::array<std::optional<double>, std::tuple_size_v<decltype(kNumberOptions)>> numbers;  // kNumberOptions' flags
   QualityGates gates;  // the numeric gates (kGateOptions)
   std::string loss, imu_intrinsics;
 };
@@ -50,16 +53,8 @@ CalibrateConfig make_config(const CalibrateArgs& a) {
   c.solver.fix_gyro_bias |= a.fix_gyro_bias;
   c.solver.fix_translation |= a.fix_translation;
   c.solver.fix_accel_bias |= a.fix_accel_bias;
-  if (a.time_offset_window_s) c.alignment.search_window_s = *a.time_offset_window_s;
-  if (a.initial_time_offset_s) c.solver.initial_time_offset_s = *a.initial_time_offset_s;
-  if (a.rotation_noise_deg) c.solver.rotation_noise_deg = *a.rotation_noise_deg;
-  if (a.position_noise_m) c.solver.position_noise_m = *a.position_noise_m;
-  if (a.gyro_noise) c.solver.imu_noise.gyro_noise_density_radps_sqrthz = *a.gyro_noise;
-  if (a.accel_noise) {
-    c.solver.imu_noise.accel_noise_density_mps2_sqrthz = *a.accel_noise;
-    c.accel_noise_density_given = true;
-  }
-  if (a.gravity_norm) c.solver.gravity_norm_mps2 = *a.gravity_norm;
+  for (size_t i = 0; i < kNumberOptions.size(); ++i)
+    if (a.numbers[i]) kNumberOptions[i].set(c, *a.numbers[i]);
   if (!a.loss.empty())
     c.solver.loss = robust_loss_from_name(a.loss).value_or(RobustLoss::none);  // CLI11 checked the name
   if (!a.imu_intrinsics.empty()) c.imu_intrinsics = a.imu_intrinsics;          // CLI11 checked the name
@@ -81,6 +76,15 @@ Command add_calibrate_command(CLI::App& app) {
       "Exit codes: 0 ok, 1 internal error, 2 usage/config/input error, 3 not trustworthy\n"
       "(not converged, or a parameter unobservable), 4 a quality gate failed.");
   add_input_options(sub, args->input);
+  // kNumberOptions' flags, in its order: time_offset's here, beside --fix-time-offset, the rest after --imu-intrinsics.
+  auto add_numbers = [&](bool time_offset) {
+    for (size_t i = 0; i < kNumberOptions.size(); ++i) {
+      const NumberOption& o = kNumberOptions[i];
+      if ((std::string_view(o.yaml_map) == "time_offset") != time_offset) continue;
+      CLI::Option* opt = sub->add_option(o.flag, args->numbers[i], o.help);
+      if (o.not_positive) opt->check(CLI::PositiveNumber);
+    }
+  };
   sub->add_option("--output-dir,-o", args->output_dir, "Directory for the results");
   sub->add_option("--estimate", args->estimate, "full (default) | rotation-only")
       ->check(CLI::IsMember({"full", "rotation-only"}));
@@ -89,11 +93,7 @@ Command add_calibrate_command(CLI::App& app) {
   sub->add_flag("--no-residuals-csv", args->no_residuals_csv, "Do not write residuals.csv");
   sub->add_flag("--allow-degenerate", args->allow_degenerate,
                 "Exit 0 even when a parameter is unobservable (status stays 'degenerate')");
-  sub->add_option("--time-offset-window", args->time_offset_window_s,
-                  "Search only +- seconds around the stamps' alignment (default: every shift that leaves a third of "
-                  "the shorter stream in common)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--initial-time-offset", args->initial_time_offset_s, "Start the solve from this offset [s]");
+  add_numbers(true);
   sub->add_flag("--fix-time-offset", args->fix_time_offset, "Hold time_offset_s at its initial value");
   sub->add_option("--clock-drift", args->clock_drift,
                   "auto (default): estimate the clock drift where the recording determines it; estimate; fixed (0)")
@@ -108,11 +108,7 @@ Command add_calibrate_command(CLI::App& app) {
                   "scale of both sensors) | scale-misalignment (also the accelerometer's axis misalignment and the "
                   "whole gyro matrix) | none")
       ->check(CLI::IsMember({"none", "scale", "scale-misalignment", "auto"}));
-  sub->add_option("--rotation-noise-deg", args->rotation_noise_deg, "Camera orientation noise per pose [deg]");
-  sub->add_option("--position-noise-m", args->position_noise_m, "Camera position noise per pose [m]");
-  sub->add_option("--gyro-noise-density", args->gyro_noise, "Gyro white noise [rad/s/sqrt(Hz)]");
-  sub->add_option("--accel-noise-density", args->accel_noise, "Accelerometer white noise [m/s^2/sqrt(Hz)]");
-  sub->add_option("--gravity-norm", args->gravity_norm, "Gravity magnitude [m/s^2] (default 9.81)");
+  add_numbers(false);
   sub->add_option("--loss", args->loss, "huber (default) | cauchy | none")
       ->check(CLI::IsMember({"huber", "cauchy", "none"}));
   for (const GateOption& o : kGateOptions) sub->add_option(gate_flag(o), args->gates.*o.limit, o.help);
