@@ -20,6 +20,7 @@
 #include "camimu/io/sniff.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/pipeline/calibrate.hpp"
+#include "camimu/pipeline/number_options.hpp"
 #include "camimu/pipeline/readings.hpp"
 #include "commands.hpp"
 #include "input_options.hpp"
@@ -350,21 +351,22 @@ Command add_inspect_command(CLI::App& app) {
   sub->add_option("recording", args->recording,
                   "A ROS 1 .bag, .mcap or ROS 2 .db3 (or bag folder): list its topics and the ones to calibrate from");
   add_input_options(sub, args->input);
-  sub->add_option("--time-offset-window", args->time_offset_window_s,
-                  "Search only +- seconds around the stamps' alignment (default: every shift that leaves a third of "
-                  "the shorter stream in common)")
-      ->check(CLI::PositiveNumber);
+  // calibrate's --time-offset-window (pipeline/number_options.hpp), the one number inspect takes.
+  const NumberOption* window = &*std::find_if(kNumberOptions.begin(), kNumberOptions.end(), [](const NumberOption& o) {
+    return std::string_view(o.yaml_map) == "time_offset" && std::string_view(o.key) == "search_window_s";
+  });
+  sub->add_option(window->flag, args->time_offset_window_s, window->help)->check(CLI::PositiveNumber);
   sub->add_flag("--no-position-fit", args->no_position_fit,
                 "Judge by the rotations only (skips the two step-2 solves per tied reading)");
 
-  auto run = [args]() -> int {
+  auto run = [args, window]() -> int {
     if (!args->recording.empty()) return inspect_recording(args->recording);
     CalibrateConfig config = config_from(args->input);
-    if (args->time_offset_window_s) config.alignment.search_window_s = *args->time_offset_window_s;
+    if (args->time_offset_window_s) window->set(config, *args->time_offset_window_s);
     validate_calibrate_config(config, false);
     FlagList flags = given_input_flags(args->input);
     if (args->time_offset_window_s) {
-      flags.set("--time-offset-window", fmt::format("{:g}", *args->time_offset_window_s));
+      flags.set(window->flag, fmt::format("{:g}", *args->time_offset_window_s));
     }
     const std::vector<std::string> layout_lines = guess_layouts(args->input, config, flags);
     const auto [imu, traj] = read_and_describe(config);
