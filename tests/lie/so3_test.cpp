@@ -243,9 +243,10 @@ TEST(So3, AdjointIdentities) {
   }
 }
 
-// The templated functions (for ceres::Jet) against the double functions the library runs: the
+// The templated functions (for ceres::Jet) against the double overloads the library runs: the
 // double instantiation returns the same bits, in the series branches (|phi| < 0.01, log_q's
-// |vec| < 1e-8) and the closed forms, at random axes.
+// |vec| < 1e-8) and the closed forms, at random axes. The overloads forward to the templates
+// now; this keeps a double path written apart from them (as before 2026-12-24) from drifting.
 template <typename A, typename B>
 bool same_bits(const A& a, const B& b) {
   return sizeof(a) == sizeof(b) && std::memcmp(&a, &b, sizeof(a)) == 0;

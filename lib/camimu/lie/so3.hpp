@@ -8,16 +8,13 @@
 // are exact to double precision there (next terms < 1e-21 relative) and avoid the cancellation
 // of 1 - cos t and t - sin t; they also skip sqrt, sin and cos.
 //
-// Every function also exists templated on the scalar T (as in Sophus), so that ceres::Jet runs the
-// same formulas and series branches: the AutoDiff twins of the analytic costs
+// Every function is templated on the scalar T (as in Sophus), so that ceres::Jet runs the same
+// formulas and series branches: the AutoDiff twins of the analytic costs
 // (tests/calib/autodiff_twins.hpp) differentiate them. The scalar functions are found by
 // argument-dependent lookup (ceres::sin etc. for a Jet), and the series branches take no sqrt, so
-// a Jet's derivative stays finite at exactly zero angle. The library runs the non-template double
-// functions below them, unchanged: with the double functions forwarding to the templates GCC 12
-// inlines differently (preintegration.cpp's object and more than a dozen others, the residuals'
-// among them, compile to other code), so the two are kept side by side;
-// tests/lie/so3_test.cpp checks that the double instantiation returns the same bits as the
-// double function in both branches.
+// a Jet's derivative stays finite at exactly zero angle. The library calls the double overloads
+// at the end, which are the templates at T = double (one implementation; the outputs of every
+// shared case were the same bits as with the earlier separate double copies).
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -156,91 +153,18 @@ inline Mat3T<T> left_jacobian_inverse(const Vec3T<T>& phi) {
   return right_jacobian_inverse<T>(-phi);
 }
 
-// ---- double: the library's path ---------------------------------------------------------------
+// ---- double: the library's path (the templates at T = double) ----------------------------------
 
-inline Mat3 hat(const Vec3& v) {
-  Mat3 m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
-inline Vec3 vee(const Mat3& m) { return Vec3(m(2, 1), m(0, 2), m(1, 0)); }
-
-// Unit quaternion of Exp(phi).
-inline Eigen::Quaterniond exp_q(const Vec3& phi) {
-  const double theta_sq = phi.squaredNorm();
-  const double theta = std::sqrt(theta_sq);
-  double w, k;  // q = [w, k*phi]
-  if (theta_sq < kSeriesThetaSq) {
-    const double t2 = theta_sq;  // cos(t/2), sin(t/2)/t
-    w = 1.0 - t2 / 8.0 * (1.0 - t2 / 48.0 * (1.0 - t2 / 120.0));
-    k = 0.5 * (1.0 - t2 / 24.0 * (1.0 - t2 / 80.0 * (1.0 - t2 / 168.0)));
-  } else {
-    w = std::cos(0.5 * theta);
-    k = std::sin(0.5 * theta) / theta;
-  }
-  return Eigen::Quaterniond(w, k * phi.x(), k * phi.y(), k * phi.z());
-}
-
-inline Mat3 exp(const Vec3& phi) {
-  const double theta_sq = phi.squaredNorm();
-  const Mat3 K = hat(phi);
-  if (theta_sq < kSeriesThetaSq) {
-    const double t2 = theta_sq;  // sin t / t, (1 - cos t) / t^2
-    const double a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0));
-    const double b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
-    return Mat3::Identity() + a * K + b * K * K;
-  }
-  const double theta = std::sqrt(theta_sq);
-  return Mat3::Identity() + std::sin(theta) / theta * K + (1.0 - std::cos(theta)) / theta_sq * K * K;
-}
-
-// Log of a unit quaternion, angle in [0, pi]; robust near 0 and near pi.
-inline Vec3 log_q(const Eigen::Quaterniond& q_in) {
-  Eigen::Quaterniond q = q_in;
-  if (q.w() < 0) q.coeffs() = -q.coeffs();  // shortest rotation
-  const Vec3 v = q.vec();
-  const double s = v.norm();
-  if (s < 1e-8) {
-    // 2 atan(s/w)/s ~ 2/w (1 - s^2/(3 w^2))
-    const double w = q.w();
-    return (2.0 / w - 2.0 * s * s / (3.0 * w * w * w)) * v;
-  }
-  const double theta = 2.0 * std::atan2(s, q.w());
-  return theta / s * v;
-}
-
-inline Vec3 log(const Mat3& R) { return log_q(Eigen::Quaterniond(R)); }
-
-inline Mat3 right_jacobian(const Vec3& phi) {
-  const double theta_sq = phi.squaredNorm();
-  const Mat3 K = hat(phi);
-  if (theta_sq < kSeriesThetaSq) {
-    const double t2 = theta_sq;  // (1 - cos t) / t^2, (t - sin t) / t^3
-    const double b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
-    const double c = (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0))) / 6.0;
-    return Mat3::Identity() - b * K + c * K * K;
-  }
-  const double theta = std::sqrt(theta_sq);
-  return Mat3::Identity() - (1.0 - std::cos(theta)) / theta_sq * K +
-         (theta - std::sin(theta)) / (theta_sq * theta) * K * K;
-}
-
-inline Mat3 right_jacobian_inverse(const Vec3& phi) {
-  const double theta_sq = phi.squaredNorm();
-  const Mat3 K = hat(phi);
-  if (theta_sq < kSeriesThetaSq) {  // 1/12 + t^2/720 + t^4/30240 + t^6/1209600
-    const double t2 = theta_sq;
-    return Mat3::Identity() + 0.5 * K +
-           (1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 / 1209600.0))) * K * K;
-  }
-  const double theta = std::sqrt(theta_sq);
-  const double c = 1.0 / theta_sq - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));
-  return Mat3::Identity() + 0.5 * K + c * K * K;
-}
-
-inline Mat3 left_jacobian(const Vec3& phi) { return right_jacobian(-phi); }
-inline Mat3 left_jacobian_inverse(const Vec3& phi) { return right_jacobian_inverse(-phi); }
+inline Mat3 hat(const Vec3& v) { return hat<double>(v); }
+inline Vec3 vee(const Mat3& m) { return vee<double>(m); }
+inline Eigen::Quaterniond exp_q(const Vec3& phi) { return exp_q<double>(phi); }  // unit quaternion of Exp(phi)
+inline Mat3 exp(const Vec3& phi) { return exp<double>(phi); }
+inline Vec3 log_q(const Eigen::Quaterniond& q) { return log_q<double>(q); }  // angle in [0, pi]
+inline Vec3 log(const Mat3& R) { return log<double>(R); }
+inline Mat3 right_jacobian(const Vec3& phi) { return right_jacobian<double>(phi); }
+inline Mat3 right_jacobian_inverse(const Vec3& phi) { return right_jacobian_inverse<double>(phi); }
+inline Mat3 left_jacobian(const Vec3& phi) { return left_jacobian<double>(phi); }
+inline Mat3 left_jacobian_inverse(const Vec3& phi) { return left_jacobian_inverse<double>(phi); }
 
 // Angle of a rotation in radians.
 inline double angle(const Eigen::Quaterniond& q) { return log_q(q).norm(); }
