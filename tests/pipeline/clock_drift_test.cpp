@@ -100,5 +100,22 @@ TEST(ClockDrift, StepIsWarnedWithItsTime) {
   EXPECT_FALSE(d.r.alignment.drift_applied);
 }
 
+// A drift step 1 determines, and a 5 ms step the windows find (fitted beside step 2): auto holds
+// the drift, and step 2 runs again with it held, so the result is that of deciding before step 2:
+// no drift, no drift sigma, the step warned.
+TEST(ClockDrift, StepHoldsADriftStepOneKept) {
+  sim::SimConfig s = drifting(300.0, 100.0);
+  s.camera.offset_steps = {{150.0, 0.005}};
+  const DriftRun d = run(s);
+  bool warned = false;
+  for (const auto& w : d.r.warnings) warned = warned || w.find("the time offset steps by") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_TRUE(d.r.alignment.step_found);
+  EXPECT_FALSE(d.r.alignment.drift_applied);
+  EXPECT_EQ(d.r.clock_drift_ppm, 0.0);
+  EXPECT_FALSE(d.r.sigma.clock_drift_ppm.has_value());
+  EXPECT_NE(d.r.alignment.drift_note.find("show a step"), std::string::npos) << d.r.alignment.drift_note;
+}
+
 }  // namespace
 }  // namespace camimu

@@ -17,6 +17,9 @@ using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
 constexpr size_t kMaxScanIntervals = 1000;
+// Runs of the drift seed: a line through 8 points leaves 6 degrees of freedom for its scatter;
+// each run keeps over 100 of the scan's intervals on a recording of 1000 or more.
+constexpr size_t kDriftSeedSegments = 8;
 
 // Gamma at every IMU sample, the per-step rotation vectors, and a running count of gap steps.
 struct GyroOrientation {
@@ -81,6 +84,44 @@ bool orientation_at(const GyroOrientation& g, int64_t t, Quaterniond& q, size_t&
   return true;
 }
 
+// The drift seed (header) from the runs' F over the coarse grid (row j: the grid point from + j
+// step): each run's bracketed minimum, refined by a parabola, then the least-squares line
+// d = d0 + kappa tau through them, with sigma(kappa)^2 = s^2 / sum (tau - mean tau)^2 and s^2 the
+// residuals' sum of squares over n - 2.
+void seed_drift_from_runs(const std::vector<double>& run_costs, size_t runs, const std::vector<double>& run_tau_s,
+                          double from, double step, OffsetScan& out) {
+  const size_t points = run_costs.size() / runs;
+  std::vector<double> tau, offset;
+  for (size_t run = 0; run < runs; ++run) {
+    auto f = [&](size_t j) { return run_costs[j * runs + run]; };
+    size_t best = 0;
+    for (size_t j = 1; j < points; ++j)
+      if (f(j) < f(best)) best = j;
+    if (best == 0 || best + 1 >= points || !std::isfinite(f(best - 1)) || !std::isfinite(f(best + 1))) continue;
+    const double fm = f(best - 1), f0 = f(best), fp = f(best + 1), curvature = fm - 2 * f0 + fp;
+    if (!(curvature > 0)) continue;
+    tau.push_back(run_tau_s[run]);
+    offset.push_back(from + step * (static_cast<double>(best) + 0.5 * (fm - fp) / curvature));
+  }
+  const size_t n = tau.size();
+  if (n < 4) return;
+  double tau_mean = 0, offset_mean = 0;
+  for (size_t k = 0; k < n; ++k) tau_mean += tau[k] / static_cast<double>(n), offset_mean += offset[k] / static_cast<double>(n);
+  double stt = 0, sto = 0;
+  for (size_t k = 0; k < n; ++k) stt += (tau[k] - tau_mean) * (tau[k] - tau_mean), sto += (tau[k] - tau_mean) * (offset[k] - offset_mean);
+  if (!(stt > 0)) return;
+  const double kappa = sto / stt, d0 = offset_mean - kappa * tau_mean;
+  double ss = 0;
+  for (size_t k = 0; k < n; ++k) ss += std::pow(offset[k] - d0 - kappa * tau[k], 2);
+  const double sigma = std::sqrt(ss / static_cast<double>(n - 2) / stt);
+  const auto [lo, hi] = std::minmax_element(tau.begin(), tau.end());
+  if (std::abs(kappa) <= 3 * sigma || std::abs(kappa) * (*hi - *lo) <= step) return;
+  out.drift_seeded = true;
+  out.drift_seed_ppm = 1e6 * kappa;
+  out.drift_seed_sigma_ppm = 1e6 * sigma;
+  out.seeded_time_offset_s = d0;
+}
+
 }  // namespace
 
 OffsetScanOptions offset_scan_options(const SolverOptions& options, double imu_period_s) {
@@ -96,6 +137,8 @@ OffsetScanOptions offset_scan_options(const SolverOptions& options, double imu_p
   so.loss_scale = options.loss_scale;
   so.max_gap_periods = options.max_gap_periods;
   so.num_threads = options.num_threads;
+  so.seed_drift = options.estimate_clock_drift;
+  so.time_reference_ns = options.time_reference_ns;
   return so;
 }
 
@@ -139,6 +182,19 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
     inv_s2.push_back(1.0 / (2 * o.camera_rotation_noise_rad * o.camera_rotation_noise_rad +
                             o.gyro_noise_density_radps_sqrthz * o.gyro_noise_density_radps_sqrthz * dt));
   }
+  // The drift seed's runs: consecutive used intervals, and their mean stamps from the reference.
+  const size_t runs = o.seed_drift && used.size() >= 4 * kDriftSeedSegments ? kDriftSeedSegments : 0;
+  std::vector<size_t> run_of(used.size(), 0);
+  std::vector<double> run_tau_s(runs, 0.0);
+  std::vector<size_t> run_size(runs, 0);
+  for (size_t m = 0; m < used.size() && runs > 0; ++m) {
+    const size_t run = m * runs / used.size();
+    run_of[m] = run;
+    run_tau_s[run] += 0.5e-9 * static_cast<double>(poses[pose_i[used[m]]].t_ns + poses[pose_j[used[m]]].t_ns -
+                                                   2 * o.time_reference_ns);
+    ++run_size[run];
+  }
+  for (size_t run = 0; run < runs; ++run) run_tau_s[run] /= static_cast<double>(run_size[run]);
   const double c2 = o.loss_scale * o.loss_scale;
   // F(d) / number of intervals inside the IMU span (so offsets that push intervals out of the
   // span are not favoured), +inf when fewer than half of them are inside.
@@ -146,11 +202,15 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   std::map<double, size_t> inside;
   // F(d) and the intervals inside, from the read-only data above (so grid points can be scored
   // on several threads; the memo maps are written by the caller's thread only).
-  auto cost = [&](double d) {
+  // The runs' own F (as F, over each run; +inf when fewer than half its intervals are inside) into
+  // run_cost when given.
+  auto cost = [&](double d, double* run_cost = nullptr) {
     const int64_t d_ns = static_cast<int64_t>(std::llround(d * 1e9));
     const long shift = std::lround(d / imu_period_s);
     double sum = 0;
     size_t n = 0;
+    std::vector<double> run_sum(run_cost ? runs : 0, 0.0);
+    std::vector<size_t> run_n(run_cost ? runs : 0, 0);
     for (size_t m = 0; m < used.size(); ++m) {
       Quaterniond qa, qb;
       size_t ia = 0, ib = 0;
@@ -159,9 +219,15 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
         continue;
       if (g.gaps_before[ib] != g.gaps_before[ia]) continue;
       const double s = lie::log_q((qa.conjugate() * qb).conjugate() * cam[m]).squaredNorm() * inv_s2[m];
-      sum += s <= c2 ? s : 2 * o.loss_scale * std::sqrt(s) - c2;  // Huber: rho(s) for |r| = sqrt(s)
+      const double rho = s <= c2 ? s : 2 * o.loss_scale * std::sqrt(s) - c2;  // Huber: rho(s) for |r| = sqrt(s)
+      sum += rho;
       ++n;
+      if (run_cost) run_sum[run_of[m]] += rho, ++run_n[run_of[m]];
     }
+    for (size_t run = 0; run_cost && run < runs; ++run)
+      run_cost[run] = 2 * run_n[run] >= run_size[run] && run_n[run] > 0
+                          ? run_sum[run] / static_cast<double>(run_n[run])
+                          : HUGE_VAL;
     const double value = 2 * n >= used.size() && n > 0 ? sum / static_cast<double>(n) : HUGE_VAL;
     return std::make_pair(value, n);
   };
@@ -174,14 +240,17 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   };
   // The grid's points not yet scored are scored in parallel chunks (values identical for any
   // thread count), then the best is taken in grid order.
-  auto best_on = [&](double from, double to, double step) {
+  // With `run_costs`, the runs' F at every grid point (row j of runs values; the grid's points are
+  // all new then: the first pass).
+  auto best_on = [&](double from, double to, double step, std::vector<double>* run_costs = nullptr) {
     const long count = static_cast<long>(std::floor((to - from) / step + 1e-9));
     std::vector<double> todo;
     for (long j = 0; j <= count; ++j)
       if (const double d = from + static_cast<double>(j) * step; !evaluated.count(d)) todo.push_back(d);
     std::vector<std::pair<double, size_t>> scored(todo.size());
+    if (run_costs) run_costs->assign(todo.size() * runs, HUGE_VAL);
     parallel_chunks(todo.size(), useful_threads(o.num_threads, todo.size(), 8), [&](size_t, size_t b, size_t e) {
-      for (size_t i = b; i < e; ++i) scored[i] = cost(todo[i]);
+      for (size_t i = b; i < e; ++i) scored[i] = cost(todo[i], run_costs ? run_costs->data() + i * runs : nullptr);
     });
     for (size_t i = 0; i < todo.size(); ++i) {
       evaluated[todo[i]] = scored[i].first;
@@ -198,7 +267,9 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
     }
     return best;
   };
-  const double d_coarse = best_on(start_offset_s - half, start_offset_s + half, coarse);
+  std::vector<double> run_costs;
+  const double d_coarse = best_on(start_offset_s - half, start_offset_s + half, coarse, runs > 0 ? &run_costs : nullptr);
+  if (runs > 0) seed_drift_from_runs(run_costs, runs, run_tau_s, start_offset_s - half, coarse, out);
   const double d_fine = best_on(d_coarse - 2 * coarse, d_coarse + 2 * coarse, fine);
   const double fm = F(d_fine - fine), f0 = F(d_fine), fp = F(d_fine + fine);
   double d_best = d_fine;

@@ -18,6 +18,14 @@
 // most the alignment's search window; a coarse pass at
 // max(IMU period / 2, half_width / 30), then the IMU half period over +-2 coarse steps around the
 // coarse minimum, then a parabola through the fine minimum and its neighbours.
+// A drift seed (options.seed_drift): the coarse pass also scores kDriftSeedSegments consecutive
+// runs of the intervals on their own. Each run's minimum (bracketed, refined by a parabola) is
+// the offset at its mean stamp tau (from options.time_reference_ns), and a line through them,
+// d(tau) = d0 + kappa tau, gives the drift kappa when it is beyond 3 sigma of the line's scatter
+// and moves the offset by more than a coarse step across the runs (below that the runs'
+// minima cannot resolve it). Only the solve's start: step 1 converges to the same minimum from
+// it, in fewer rounds (the simulated hour with 50 ppm: 8 iterations over 3 rounds from 0, 3 over
+// 2 from the seed, as without a drift).
 #pragma once
 #include <vector>
 
@@ -38,6 +46,8 @@ struct OffsetScanOptions {
   double loss_scale = 3.0;  // Huber threshold in sigma units
   double max_gap_periods = 5.0;
   int num_threads = 1;  // the grid points of a pass are scored on up to this many threads
+  bool seed_drift = false;         // fit the drift seed (header)
+  int64_t time_reference_ns = 0;   // the stamp tau is measured from (the poses' clock base)
 };
 
 struct OffsetScan {
@@ -48,6 +58,10 @@ struct OffsetScan {
   // concave or at the grid's edge) and the intervals inside the IMU span there.
   double cost_at_minimum = 0.0, curvature_per_s2 = 0.0;
   size_t intervals_inside = 0;
+  // The drift seed (header; 0 unless determined) and the offset its line gives at tau = 0, which
+  // then replaces the minimum above as the start (a drifting offset smears the whole cost).
+  bool drift_seeded = false;
+  double drift_seed_ppm = 0.0, drift_seed_sigma_ppm = 0.0, seeded_time_offset_s = 0.0;
 };
 
 // The scan's weights and limits from the solver's options (noise, loss, gaps; the camera noise

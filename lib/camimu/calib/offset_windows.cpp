@@ -78,6 +78,7 @@ std::vector<OffsetWindow> fit_offset_windows(const std::vector<ImuSample>& imu, 
     // on while its minimum lies at the edge: between windows the offset moves by far less than
     // the full scan's width, which cost 53 ms of MH_01's 0.3 s (now 10 ms).
     OffsetScanOptions narrow = options;
+    narrow.seed_drift = false;  // each window measures one constant offset
     narrow.half_width_s = 4.0 * 0.5 * options.imu_period_s;
     OffsetScan scan;
     double start = window_start_s;

@@ -3,6 +3,7 @@
 //   round     one solve, the variance component, re-preintegration at the solution
 //   finalise  correlation times and information (measured and IMU-predicted) at the solution
 #include <ceres/ceres.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
@@ -74,26 +75,33 @@ void choose_initial_rotation(Step1Solve& s, Step1Result& out) {
 }
 
 // The offset's start: the minimum of the robust step-1 cost over a scan around the coarse
-// offset (offset_scan.hpp). Moved by more than an IMU period, the intervals are rebuilt there and
-// the linear bias recomputed.
+// offset (offset_scan.hpp), or with an estimated drift that the scan's runs determine, their
+// line's offset and drift. Moved by more than an IMU period (or seeded), the intervals are rebuilt
+// there and the linear bias recomputed.
 void start_offset_from_scan(Step1Solve& s, Step1Result& out) {
   const SolverOptions& options = s.options;
   const int64_t imu_period_ns = median_imu_period_ns(s.imu);
   const OffsetScanOptions so = offset_scan_options(options, 1e-9 * static_cast<double>(imu_period_ns));
   out.offset_scan = scan_time_offset(s.imu, s.poses, out.intervals.pose_i, out.intervals.pose_j, s.x.q_imu_cam,
                                      s.x.gyro_bias_radps, s.lin.time_offset_s, so);
-  const double moved_s = out.offset_scan.time_offset_s - s.lin.time_offset_s;
-  log::info("step 1: offset scan over +-" + std::to_string(out.offset_scan.half_width_s) + " s: start " +
-            std::to_string(out.offset_scan.time_offset_s) + " s (coarse " + std::to_string(s.lin.time_offset_s) +
-            " s)");
-  if (std::abs(moved_s) * 1e9 > static_cast<double>(imu_period_ns)) {
-    s.lin.time_offset_s = out.offset_scan.time_offset_s;
+  const OffsetScan& scan = out.offset_scan;
+  const bool seeded = scan.drift_seeded && options.estimate_clock_drift;
+  const double start_s = seeded ? scan.seeded_time_offset_s : scan.time_offset_s;
+  const double moved_s = start_s - s.lin.time_offset_s;
+  log::info("step 1: offset scan over +-" + std::to_string(scan.half_width_s) + " s: start " + std::to_string(start_s) +
+            " s (coarse " + std::to_string(s.lin.time_offset_s) + " s)" +
+            (seeded ? ", drift " + fmt::format("{:.6g}", scan.drift_seed_ppm) + " +- " +
+                          fmt::format("{:.3g}", scan.drift_seed_sigma_ppm) + " ppm over the scan's runs"
+                    : std::string()));
+  if (seeded) s.lin.clock_drift_ppm = scan.drift_seed_ppm;
+  if (seeded || std::abs(moved_s) * 1e9 > static_cast<double>(imu_period_ns)) {
+    s.lin.time_offset_s = start_s;
     out.intervals = build_enough_intervals(s, " at the scanned offset");
     s.x = s.lin;
     if (!options.initial_gyro_bias_radps && !options.fix_gyro_bias)
       s.x.gyro_bias_radps = initial_gyro_bias(out.intervals, s.lin.q_imu_cam);
   } else {
-    s.x.time_offset_s = out.offset_scan.time_offset_s;
+    s.x.time_offset_s = start_s;
   }
 }
 

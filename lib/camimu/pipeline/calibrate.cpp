@@ -323,13 +323,16 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   // The offset over windows, then whether the drift stays estimated (pipeline/clock_drift.hpp).
   t0 = Clock::now();
   bool drift_estimated = false;
-  // Where the decision does not depend on them, the windows are fitted beside step 2, at step 1's
-  // state before any hold, into a result of their own (MH_01: 5 ms off the critical path).
+  // Under a joint step 2 the windows are fitted beside it, at step 1's state before any hold, into
+  // a result of their own (MH_01: 5 ms off the critical path; the hour with a 50 ppm drift:
+  // 0.2 s). Where the decision depends on them (auto, a drift step 1 determines, pipeline/
+  // clock_drift.hpp), step 2 estimates the drift meanwhile, and a step the windows find holds it
+  // and runs step 2 again: the outcome of deciding first, at a second solve only then.
   CalibrationResult windows;  // declared before the task that writes it, so it outlives it
   Step1Drift drift_before_hold;
   size_t windows_warnings_at = 0;
   std::future<void> windows_beside;
-  const bool windows_first = !rotations_disagree && (drift_decision_needs_windows(config, s1) || !config.estimate_full);
+  const bool windows_first = !rotations_disagree && !config.estimate_full;
   if (windows_first) {
     fit_clock_drift(imu.samples, poses, s1.intervals, s1.state, step1_sigma(s1, "time_offset_s"), config, r);
     drift_estimated = decide_clock_drift(config, s1, r);
@@ -371,7 +374,13 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
     if (windows_beside.valid()) {
       const auto t_wait = Clock::now();
       windows_beside.get();
-      note_clock_drift_windows(config, drift_before_hold, windows, windows_warnings_at, r);
+      const bool keep = note_clock_drift_windows(config, drift_before_hold, windows, windows_warnings_at, r);
+      if (drift_estimated && !keep) {
+        hold_clock_drift_at_zero(s1);
+        drift_estimated = false;
+        step2_options.estimate_clock_drift = false;
+        s2 = solve_step2(imu.samples, poses, s1, step2_options);
+      }
       r.solver.stage_times_s.emplace_back("drift", seconds_since(t_wait));
     }
     r.step2.interval_s = s2->interval.length_s;

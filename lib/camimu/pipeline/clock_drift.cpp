@@ -91,10 +91,6 @@ bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, Calibrat
   return estimated;
 }
 
-bool drift_decision_needs_windows(const CalibrateConfig& config, const Step1Result& s1) {
-  return config.clock_drift == DriftMode::automatic && auto_hold_reason(step1_drift(s1), false).empty();
-}
-
 bool decide_clock_drift_before_windows(const CalibrateConfig& config, const Step1Drift& d, Step1Result& s1,
                                        CalibrationResult& r) {
   const bool estimated = drift_decision(config, d, r);
@@ -102,7 +98,7 @@ bool decide_clock_drift_before_windows(const CalibrateConfig& config, const Step
   return estimated;
 }
 
-void note_clock_drift_windows(const CalibrateConfig& config, const Step1Drift& d, const CalibrationResult& windows,
+bool note_clock_drift_windows(const CalibrateConfig& config, const Step1Drift& d, const CalibrationResult& windows,
                               size_t warnings_at, CalibrationResult& r) {
   auto& a = r.alignment;
   const auto& w = windows.alignment;
@@ -114,8 +110,9 @@ void note_clock_drift_windows(const CalibrateConfig& config, const Step1Drift& d
   a.step_s = w.step_s;
   r.warnings.insert(r.warnings.begin() + static_cast<long>(std::min(warnings_at, r.warnings.size())),
                     windows.warnings.begin(), windows.warnings.end());
-  drift_decision(config, d, r);
+  const bool estimated = drift_decision(config, d, r);
   log_drift_note(config, r);
+  return estimated;
 }
 
 void fit_clock_drift(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,

@@ -10,7 +10,7 @@
 // the drift held at 0 (calib/clock_drift_hold.hpp) and step 2 holds it.
 // After step 1 the offset is also fitted over windows along the recording, for the report, for a
 // step in the offset (a warning; under auto it holds the drift) and for the warning when a held
-// drift shows in them; beside step 2 where the decision does not depend on them.
+// drift shows in them; beside a joint step 2, which runs again when a step holds a kept drift.
 #pragma once
 #include <optional>
 #include <string>
@@ -31,12 +31,8 @@ void set_clock_drift_options(const std::vector<ImuSample>& imu, const std::vecto
 // 0 in s1 (auto, header; also when the windows show a step); notes the decision in r.alignment.
 bool decide_clock_drift(const CalibrateConfig& config, Step1Result& s1, CalibrationResult& r);
 
-// Whether decide_clock_drift depends on the windows: only under auto, for a drift step 1
-// determines, beyond 3 sigma and mattering, where a step in the windows holds it. Otherwise the
-// decision is the same whatever they show (they change its note only), and they can be fitted
-// beside step 2: decide_clock_drift_before_windows now, then fit_clock_drift into a result of
-// their own and note_clock_drift_windows.
-bool drift_decision_needs_windows(const CalibrateConfig& config, const Step1Result& s1);
+// Beside a joint step 2 the windows are fitted into a result of their own: the decision is taken
+// before them (decide_clock_drift_before_windows), then completed by note_clock_drift_windows.
 
 // What step 1 said of the drift, taken before a hold changes s1.
 struct Step1Drift {
@@ -47,8 +43,10 @@ bool decide_clock_drift_before_windows(const CalibrateConfig& config, const Step
                                        CalibrationResult& r);
 // The windows' fields from `windows` (a result fit_clock_drift filled) into r, their warnings at
 // r.warnings[warnings_at] (where fitting them first would have put them), and the decision's note
-// as decide_clock_drift writes it.
-void note_clock_drift_windows(const CalibrateConfig& config, const Step1Drift& d, const CalibrationResult& windows,
+// as decide_clock_drift writes it; false when the windows hold a drift the decision before them
+// kept (auto, a step in the offset): step 2 then runs again with s1's drift held
+// (hold_clock_drift_at_zero).
+bool note_clock_drift_windows(const CalibrateConfig& config, const Step1Drift& d, const CalibrationResult& windows,
                               size_t warnings_at, CalibrationResult& r);
 
 // Fits the windows and the line at step 1's `state` on `poses` (on the IMU's clock base, shifted
