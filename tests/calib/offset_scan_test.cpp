@@ -42,13 +42,13 @@ Seeded scan(double ppm) {
 }
 
 // 200 ppm is 60 ms across the recording, 12 coarse steps of 5 ms (the scan's +-0.15 s over 30): the
-X
-// +- 0.8, the offset 0.07 ms off). Bounds: 5 % of the drift (10 ppm, what step 1 then converges from
+// runs' minima, each refined by a parabola, place the line within a percent (measured 201.3 ppm
+// +- 0.37, the offset 0.003 ms off). Bounds: 5 % of the drift (10 ppm, what step 1 then converges from
 // in its usual two rounds) and one IMU period on the offset.
 TEST(OffsetScan, DriftingClockIsSeeded) {
   const Seeded s = scan(200.0);
-  std::cout << "seed " << s.scan.drift_seed_ppm << " +- " << s.scan.drift_seed_sigma_ppm << " ppm, offset error "
-            << 1e3 * (s.scan.seeded_time_offset_s - s.truth.time_offset_s) << " ms" << std::endl;
+  std::cout << "[drift seed] " << s.scan.drift_seed_ppm << " +- " << s.scan.drift_seed_sigma_ppm
+            << " ppm, offset error " << 1e3 * (s.scan.seeded_time_offset_s - s.truth.time_offset_s) << " ms" << std::endl;
   ASSERT_TRUE(s.scan.drift_seeded);
   EXPECT_NEAR(s.scan.drift_seed_ppm, 200.0, 10.0);
   EXPECT_GT(s.scan.drift_seed_sigma_ppm, 0.0);
