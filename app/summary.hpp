@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 
 namespace camimu::app {
 void print_summary(std::FILE* out, const CalibrationResult& r, const std::string& output_dir,

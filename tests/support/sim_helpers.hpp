@@ -14,7 +14,7 @@
 #include <sstream>
 #include <string>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/lie/so3.hpp"
 #include "camimu/pipeline/config.hpp"
 #include "camimu/sim/sim_config.hpp"

@@ -15,7 +15,7 @@
 // one gets an advice line and makes the run `degenerate` (exit 3 unless --allow-degenerate; the
 // pipeline's later checks can still make it `failed`).
 #pragma once
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 
 namespace camimu {
 

@@ -10,7 +10,7 @@ namespace camimu {
 namespace {}  // namespace
 
 bool check_against_gyro_only(const Step1Result& s1, const Step1State& final_state,
-                             const ObservabilityThresholds& thresholds, CalibrationResult::GyroOnly& out) {
+                             const ObservabilityThresholds& thresholds, GyroOnly& out) {
   bool inconsistent = false;
   if (s1.information.H.rows() > 0) {
     const ParameterVerdicts v1 = analyse_information(s1.information, s1.information, thresholds);

@@ -9,7 +9,7 @@
 
 #include "camimu/analysis/observability.hpp"
 #include "camimu/calib/step1.hpp"
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/analysis_report.hpp"
 
 namespace camimu {
 
@@ -19,6 +19,6 @@ constexpr double kGyroOnlyMaxOffsetZ = 3.0;
 // Fills `out` (the gyro-only values, their sigmas and the two statistics) and returns whether
 // the final state agrees with step 1 (true when step 1 has no information to judge with).
 bool check_against_gyro_only(const Step1Result& s1, const Step1State& final_state,
-                             const ObservabilityThresholds& thresholds, CalibrationResult::GyroOnly& out);
+                             const ObservabilityThresholds& thresholds, GyroOnly& out);
 
 }  // namespace camimu

@@ -18,7 +18,7 @@
 
 #include "camimu/calib/information.hpp"
 #include "camimu/calib/step1_state.hpp"
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/analysis/observability_options.hpp"
 #include "camimu/calib/solver_options.hpp"
 

@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "camimu/calib/step1.hpp"
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/analysis_report.hpp"
 #include "camimu/core/types.hpp"
 
 namespace camimu {

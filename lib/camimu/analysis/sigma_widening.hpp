@@ -6,7 +6,7 @@
 #include <string>
 
 #include "camimu/calib/step2_interval.hpp"
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 
 namespace camimu {
 

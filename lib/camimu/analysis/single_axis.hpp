@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "camimu/calib/step1_state.hpp"
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/core/types.hpp"
 
 namespace camimu {

@@ -13,7 +13,7 @@
 #include "camimu/calib/step1.hpp"
 #include "camimu/calib/step2_interval.hpp"
 #include "camimu/calib/translation_residual.hpp"
-#include "camimu/core/result.hpp"
+#include "camimu/calib/step2_outputs.hpp"
 
 namespace camimu {
 
@@ -105,6 +105,13 @@ struct Step2Result {
 
 Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
                         const Step1Result& step1, const SolverOptions& options);
+
+// What a solve hands to the result (calib/step2_outputs.hpp, calib/step2_outputs.cpp): the rows'
+// length, noise, candidates and neighbours (the fit and the length sensitivities are judged after),
+// and the IMU intrinsics as estimated (their sigmas come from the analysis, the mode asked from the
+// config).
+Step2Info step2_info(const Step2Result& s2);
+ImuIntrinsics step2_intrinsics(const Step2Result& s2);
 
 // Builds the step-2 interval data from preintegrated intervals (accel terms included).
 // `scale_ref` is the current scale estimate; with free scale the position rows are weighted per

@@ -43,7 +43,7 @@
 
 #include <Eigen/Core>
 
-#include "camimu/core/result.hpp"
+#include "camimu/calib/step2_outputs.hpp"
 #include "camimu/core/types.hpp"
 
 namespace camimu {

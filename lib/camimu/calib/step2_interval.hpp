@@ -33,7 +33,7 @@
 #include <Eigen/Geometry>
 
 #include "camimu/calib/translation_residual.hpp"
-#include "camimu/core/result.hpp"
+#include "camimu/calib/step2_outputs.hpp"
 
 namespace camimu {
 

@@ -38,17 +38,6 @@ std::string OptionValue::to_string() const {
   return fmt::format("{:.{}g}", number, kDigits);
 }
 
-const char* verdict_name(Verdict v) {
-  switch (v) {
-    case Verdict::observable: return "observable";
-    case Verdict::weak: return "weak";
-    case Verdict::unobservable: return "unobservable";
-    case Verdict::fixed: return "fixed";
-    case Verdict::not_estimated: return "not_estimated";
-  }
-  return "unknown";
-}
-
 ParameterGroup parameter_group(const std::string& name) {
   const std::string g = name.substr(0, name.find('.'));
   if (g == "rotation") return ParameterGroup::rotation;
@@ -62,11 +51,6 @@ ParameterGroup parameter_group(const std::string& name) {
   if (g == "clock_drift_ppm") return ParameterGroup::clock_drift;
   if (g == "accel_misalignment" || g == "gyro_matrix") return ParameterGroup::imu_matrix;
   return ParameterGroup::other;
-}
-
-std::string result_frame(const CalibrationResult& r) {
-  const std::string& f = r.trajectory.pose_frame;
-  return f.empty() || f == "camera" ? "cam" : f;
 }
 
 }  // namespace camimu

@@ -9,7 +9,7 @@
 #pragma once
 #include <vector>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/core/types.hpp"
 
 namespace camimu {

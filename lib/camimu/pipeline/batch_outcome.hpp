@@ -6,7 +6,7 @@
 #include <string>
 #include <yaml-cpp/yaml.h>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/pipeline/gates.hpp"
 
 namespace camimu {

@@ -60,23 +60,6 @@ InputSummary summarise(const std::vector<Stamped>& v, const std::string& path, c
   return s;
 }
 
-// Whether auto's accelerometer-scale decision is also a run warning: when it uses the common
-// factor, or holds a scale the data dispute (a common factor the bias prior rejects; or one the
-// motion does not determine while the accelerometer reads gravity off its size). A scale within
-// 1 % of identity (a calibrated IMU), or an undetermined one while the accelerometer reads gravity
-// at its size, is only in the note (calib/step2_intrinsics.cpp).
-bool accel_scale_warns(AccelScaleReason why, bool gravity_reading_off) {
-  switch (why) {
-    case AccelScaleReason::common_factor:
-    case AccelScaleReason::held_inseparable: return true;
-    case AccelScaleReason::held_undetermined: return gravity_reading_off;
-    case AccelScaleReason::not_decided:
-    case AccelScaleReason::per_axis:
-    case AccelScaleReason::held_calibrated: return false;
-  }
-  return false;
-}
-
 void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
   const SolverOptions& s = c.solver;
   r.options["gyro_noise_density_radps_sqrthz"] = s.imu_noise.gyro_noise_density_radps_sqrthz;
@@ -276,17 +259,14 @@ void align_inputs(const ImuSeries& imu, const Trajectory& trajectory, const Cali
   p.coarse_offset_s = ta.time_offset_s;
 }
 
-// Step 1, and step 2 when estimating everything.
-void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
+// Step 1, with its give-up after the first round; true when the rotations already disagree
+// there (step 2 and the rest of the pass are then skipped).
+bool run_step1(const ImuSeries& imu, const CalibrateConfig& config, SolverOptions& step1_options, Pass& p) {
   CalibrationResult& r = p.r;
   const std::vector<StampedPose>& poses = p.poses;
-  Step1Result& s1 = p.s1;
-  std::optional<Step2Result>& s2 = p.s2;
-  Step1State& final1 = p.final1;
-  // Step 1.
   log::progress("step 1: rotation, gyro bias and time offset");
-  auto t0 = Clock::now();
-  SolverOptions step1_options = config.solver;
+  const auto t0 = Clock::now();
+  step1_options = config.solver;
   set_clock_drift_options(imu.samples, poses, p.coarse_offset_s, config, step1_options);
   r.time_reference_s = 1e-9 * static_cast<double>(step1_options.time_reference_ns) - r.clock_offset_s;
   step1_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
@@ -313,176 +293,171 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   };
   // Step 1 keeps its own information even under a joint step 2: the gyro-only rotation and
   // offset, with their sigmas, are what the final solve is checked against (self-consistency).
-  s1 = solve_step1(imu.samples, poses, p.coarse_offset_s, step1_options,
-                   config.estimate_full && config.solver.joint_refinement,
-                   config.estimate_full ? give_up : Step1GiveUp());
-  r.alignment.scan_time_offset_s = s1.offset_scan.time_offset_s;
-  r.alignment.scan_half_width_s = s1.offset_scan.half_width_s;
-  r.alignment.scan_step_s = s1.offset_scan.step_s;
+  p.s1 = solve_step1(imu.samples, poses, p.coarse_offset_s, step1_options,
+                     config.estimate_full && config.solver.joint_refinement,
+                     config.estimate_full ? give_up : Step1GiveUp());
+  r.alignment.scan_time_offset_s = p.s1.offset_scan.time_offset_s;
+  r.alignment.scan_half_width_s = p.s1.offset_scan.half_width_s;
+  r.alignment.scan_step_s = p.s1.offset_scan.step_s;
   r.solver.stage_times_s.emplace_back("step1", seconds_since(t0));
-  // The offset over windows, then whether the drift stays estimated (pipeline/clock_drift.hpp).
-  t0 = Clock::now();
-  bool drift_estimated = false;
+  return rotations_disagree;
+}
+
+// The offset over windows along the recording (pipeline/clock_drift.hpp), fitted beside step 2.
+struct DriftWindows {
+  CalibrationResult windows;  // what fit_clock_drift fills (its windows, line and warnings)
+  Step1Drift before_hold;     // step 1's drift before any hold
+  size_t warnings_at = 0;     // where their warnings go in the run's
+  std::future<void> beside;
+};
+
+// The offset over windows, then whether the drift stays estimated (true: step 2 estimates it).
   // Under a joint step 2 the windows are fitted beside it, at step 1's state before any hold, into
   // a result of their own (MH_01: 5 ms off the critical path; the hour with a 50 ppm drift:
   // 0.2 s). Where the decision depends on them (auto, a drift step 1 determines, pipeline/
   // clock_drift.hpp), step 2 estimates the drift meanwhile, and a step the windows find holds it
   // and runs step 2 again: the outcome of deciding first, at a second solve only then.
-  CalibrationResult windows;  // declared before the task that writes it, so it outlives it
-  Step1Drift drift_before_hold;
-  size_t windows_warnings_at = 0;
-  std::future<void> windows_beside;
-  const bool windows_first = !rotations_disagree && !config.estimate_full;
-  if (windows_first) {
+bool start_drift_windows(const ImuSeries& imu, const CalibrateConfig& config, Pass& p, DriftWindows& w) {
+  CalibrationResult& r = p.r;
+  Step1Result& s1 = p.s1;
+  const std::vector<StampedPose>& poses = p.poses;
+  if (!config.estimate_full) {
+    const auto t0 = Clock::now();
     fit_clock_drift(imu.samples, poses, s1.intervals, s1.state, step1_sigma(s1, "time_offset_s"), config, r);
-    drift_estimated = decide_clock_drift(config, s1, r);
+    const bool estimated = decide_clock_drift(config, s1, r);
     r.solver.stage_times_s.emplace_back("drift", seconds_since(t0));
-  } else if (!rotations_disagree) {
-    drift_before_hold = step1_drift(s1);
-    windows_warnings_at = r.warnings.size();
-    windows.clock_offset_s = r.clock_offset_s;
-    windows.time_reference_s = r.time_reference_s;
-    windows_beside = std::async(std::launch::async, log::carry([&imu, &poses, &s1, &config, &windows,
-                                                                 state = s1.state,
-                                                                 sigma = drift_before_hold.offset_sigma_s] {
-                                  fit_clock_drift(imu.samples, poses, s1.intervals, state, sigma, config, windows);
-                                }));
-    drift_estimated = decide_clock_drift_before_windows(config, drift_before_hold, s1, r);
+    return estimated;
   }
+  w.before_hold = step1_drift(s1);
+  w.warnings_at = r.warnings.size();
+  w.windows.clock_offset_s = r.clock_offset_s;
+  w.windows.time_reference_s = r.time_reference_s;
+  w.beside = std::async(std::launch::async, log::carry([&imu, &poses, &s1, &config, &w, state = s1.state,
+                                                         sigma = w.before_hold.offset_sigma_s] {
+                          fit_clock_drift(imu.samples, poses, s1.intervals, state, sigma, config, w.windows);
+                        }));
+  return decide_clock_drift_before_windows(config, w.before_hold, s1, r);
+}
+
+  // Step 2's fit against the inputs' own noise (calib/step2_fit.hpp): the accelerometer's density
+  // from the data, or the configured one when that is larger (an IMU low-passed inside the chip
+  // shows less than its density); a configured value below the data's is a datasheet's, and a
+  // vibrating platform carries more (the bundled V1_01 sample with 0.002 configured: 9.3 against
+  // 6.2 over composites of 6 rows, the data's 0.030 giving 0.57; MH_01's ground truth 5.8 against
+  // 5.7). The trajectory's white position noise, made metric.
+Step2Fit fit_step2(const Step2Result& s2, double density_from_samples, const CalibrateConfig& config,
+                   const CalibrationResult& r) {
+  const auto t_fit = Clock::now();
+  const bool density_given = config.accel_noise_density_given;
+  const double estimated = std::max(density_from_samples, kMinAccelNoiseDensityMps2SqrtHz);
+  const double configured = config.solver.imu_noise.accel_noise_density_mps2_sqrthz;
+  const bool use_configured = density_given && configured >= estimated;
+  const double density = use_configured ? configured : estimated;
+  const Step2FitRows rows{s2.velocity_residuals_per_interval,
+                          s2.position_residuals_per_interval,
+                          s2.interval_R_world_imu_i,
+                          s2.interval_dt_s,
+                          s2.interval_pose_i,
+                          s2.interval_pose_j,
+                          s2.interval_displacement,
+                          s2.state.scale};
+  // Two time scales: the rows' own length, and composites of the balanced length (below it a
+  // misfit hides in the positions' noise); the one further beyond (or nearer) its bound is kept.
+  const double position_noise_m = s2.state.scale * r.alignment.pose_position_noise;
+  Step2Fit fit = step2_fit(rows, density, position_noise_m, s2.pose_rotation_noise_rad, config.solver.gravity_norm_mps2);
+  if (const size_t span = balanced_span(s2.interval_dt_s, density, position_noise_m); span > 1) {
+    const Step2Fit balanced = step2_fit(rows, density, position_noise_m, s2.pose_rotation_noise_rad,
+                                        config.solver.gravity_norm_mps2, span);
+    log::debug("step 2 fit over the rows: ratio " + fmt::format("{:.6g}", fit.ratio) + " (bound " +
+               fmt::format("{:.6g}", fit.bound) + "); over composites of " + std::to_string(span) +
+               " rows: " + fmt::format("{:.6g}", balanced.ratio) + " (bound " + fmt::format("{:.6g}", balanced.bound) +
+               ")");
+    if (balanced.computed && balanced.ratio / balanced.bound > fit.ratio / fit.bound) fit = balanced;
+  }
+  // With the scale fixed, a scale the values ask for above 2 and beyond 3 sigma is a unit the
+  // positions are not in (Step2Fit::scale_misfit; MH_01 x0.001: its motion hides in the drone's
+  // vibration over every row, but the scale it asks for is ~840). One-sided: position noise the
+  // white model leaves out (VIO's drift) dilutes the slope towards 0 (EuRoC VIO asks 0.34-0.77),
+  // never above 1; a unit too large shows as the ratio itself (MH_01 x1000: 3094).
+  if (!config.solver.free_scale && fit.computed && fit.scale_fit_sigma > 0)
+    fit.scale_misfit = fit.scale_fit - s2.state.scale > 3 * fit.scale_fit_sigma && fit.scale_fit > 2 * s2.state.scale;
+  fit.accel_noise_source = use_configured ? "configured"
+                           : density_given
+                               ? "estimated from the accelerometer (block means), above the configured " +
+                                     fmt::format("{:.6g}", configured)
+                               : "estimated from the accelerometer (block means)";
+  log::debug("step 2 fit: ratio " + fmt::format("{:.6g}", fit.ratio) + " (bound " + fmt::format("{:.6g}", fit.bound) +
+             "), scale asked " + fmt::format("{:.6g}", fit.scale_fit) + " +- " +
+             fmt::format("{:.6g}", fit.scale_fit_sigma) + " in " + fmt::format("{:.6g}", seconds_since(t_fit)) + " s");
+  return fit;
+}
+
+// Step 2 (the joint solve) beside the drift windows, which may hold the drift and run it again;
+// its fit, and its outputs into the result.
+void run_step2(const ImuSeries& imu, const CalibrateConfig& config, const SolverOptions& step1_options,
+               bool drift_estimated, DriftWindows& w, Pass& p) {
+  CalibrationResult& r = p.r;
+  std::optional<Step2Result>& s2 = p.s2;
+  log::progress(std::string("step 2: translation, velocity, gravity, accelerometer bias") +
+                (config.solver.free_scale ? ", scale" : ""));
+  const auto t0 = Clock::now();
+  SolverOptions step2_options = config.solver;
+  step2_options.time_reference_ns = step1_options.time_reference_ns;
+  step2_options.estimate_clock_drift = drift_estimated;
+  step2_options.pose_position_noise_estimate = r.alignment.pose_position_noise;
+  step2_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
+  // The accelerometer's noise density from its samples (for the fit below) needs nothing of the
+  // solve: it runs beside it (MH_01: 2 ms).
+  std::future<double> density_from_samples = std::async(
+      std::launch::async, log::carry([&imu] { return accel_noise_density_from_samples(imu.samples); }));
+  s2 = solve_step2(imu.samples, p.poses, p.s1, step2_options);
+  const auto t_wait = Clock::now();
+  w.beside.get();
+  if (!note_clock_drift_windows(config, w.before_hold, w.windows, w.warnings_at, r) && drift_estimated) {
+    hold_clock_drift_at_zero(p.s1);
+    step2_options.estimate_clock_drift = false;
+    s2 = solve_step2(imu.samples, p.poses, p.s1, step2_options);
+  }
+  r.solver.stage_times_s.emplace_back("drift", seconds_since(t_wait));
+  r.step2 = step2_info(*s2);
+  r.step2.fit = fit_step2(*s2, density_from_samples.get(), config, r);
+  r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
+  for (const auto& warning : s2->warnings) r.warnings.push_back(warning);
+  p.final1 = s2->step1;
+  r.solver.iterations += s2->summary.iterations;
+  // Step 2's joint solve is the final one: step 1 alone may not converge along directions only
+  // the accelerometer determines (e.g. R_imu_cam about a yaw-only rotation axis).
+  r.solver.converged = s2->summary.converged;
+  r.solver.termination = s2->summary.termination;
+  r.p_imu_cam_m = s2->state.p_imu_cam_m;
+  r.accel_bias_mps2 = s2->state.accel_bias_mps2;
+  r.gravity_world_mps2 = s2->state.gravity_world_mps2;
+  r.scale = s2->state.scale;
+  r.imu_intrinsics = step2_intrinsics(*s2);
+  r.gravity_norm_linear_init_mps2 = s2->gravity_norm_linear_init_mps2;
+  log::info("step 2: " + std::to_string(s2->summary.iterations) + " iterations, " + s2->summary.termination);
+}
+
+// Step 1, and step 2 when estimating everything.
+void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
+  CalibrationResult& r = p.r;
+  const Step1Result& s1 = p.s1;
+  SolverOptions step1_options;
+  const bool rotations_disagree = run_step1(imu, config, step1_options, p);
+  DriftWindows windows;  // declared before the task that writes it, so it outlives it
+  const bool drift_estimated = !rotations_disagree && start_drift_windows(imu, config, p, windows);
   for (const auto& w : s1.warnings) r.warnings.push_back(w);
   r.solver.iterations = s1.summary.iterations;
   r.solver.relinearisations = s1.summary.relinearisations;
   r.solver.converged = s1.summary.converged;
   r.solver.termination = s1.summary.termination;
   log::info("step 1: " + std::to_string(s1.summary.iterations) + " iterations, " + s1.summary.termination);
-
-  final1 = s1.state;
-  if (config.estimate_full && !rotations_disagree) {
-    log::progress(std::string("step 2: translation, velocity, gravity, accelerometer bias") +
-                  (config.solver.free_scale ? ", scale" : ""));
-    t0 = Clock::now();
-    SolverOptions step2_options = config.solver;
-    step2_options.time_reference_ns = step1_options.time_reference_ns;
-    step2_options.estimate_clock_drift = drift_estimated;
-    step2_options.pose_position_noise_estimate = r.alignment.pose_position_noise;
-    step2_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
-    // The accelerometer's noise density from its samples (for the fit below) needs nothing of the
-    // solve: it runs beside it (MH_01: 2 ms).
-    std::future<double> density_from_samples = std::async(
-        std::launch::async, log::carry([&imu] { return accel_noise_density_from_samples(imu.samples); }));
-    s2 = solve_step2(imu.samples, poses, s1, step2_options);
-    if (windows_beside.valid()) {
-      const auto t_wait = Clock::now();
-      windows_beside.get();
-      const bool keep = note_clock_drift_windows(config, drift_before_hold, windows, windows_warnings_at, r);
-      if (drift_estimated && !keep) {
-        hold_clock_drift_at_zero(s1);
-        drift_estimated = false;
-        step2_options.estimate_clock_drift = false;
-        s2 = solve_step2(imu.samples, poses, s1, step2_options);
-      }
-      r.solver.stage_times_s.emplace_back("drift", seconds_since(t_wait));
-    }
-    r.step2.interval_s = s2->interval.length_s;
-    r.step2.poses_per_interval = s2->interval.poses_per_interval;
-    r.step2.configured = s2->interval.configured;
-    r.step2.linear_init_window_s = s2->linear_init_window_s;
-    r.step2.linear_init_gravity_norm_fixed = s2->linear_init_gravity_norm_fixed;
-    r.step2.pose_position_noise = s2->interval.pose_position_noise;
-    r.step2.pose_position_noise_attenuation = s2->interval.pose_position_noise_attenuation;
-    r.step2.pose_rotation_noise_deg = s2->pose_rotation_noise_rad * kRadToDeg;
-    r.step2.candidates = s2->interval.candidates;
-    r.step2.neighbours = s2->interval.neighbours;
-    r.step2.intervals = s2->intervals_step2;
-    // The fit against the inputs' own noise (calib/step2_fit.hpp): the accelerometer's density
-    // from the data, or the configured one when that is larger (an IMU low-passed inside the chip
-    // shows less than its density); a configured value below the data's is a datasheet's, and a
-    // vibrating platform carries more (the bundled V1_01 sample with 0.002 configured: 9.3 against
-    // 6.2 over composites of 6 rows, the data's 0.030 giving 0.57; MH_01's ground truth 5.8 against
-    // 5.7). The trajectory's white position noise, made metric.
-    const auto t_fit = Clock::now();
-    const bool density_given = config.accel_noise_density_given;
-    const double estimated = std::max(density_from_samples.get(), kMinAccelNoiseDensityMps2SqrtHz);
-    const double configured = config.solver.imu_noise.accel_noise_density_mps2_sqrthz;
-    const bool use_configured = density_given && configured >= estimated;
-    const double density = use_configured ? configured : estimated;
-    const Step2FitRows rows{s2->velocity_residuals_per_interval,
-                            s2->position_residuals_per_interval,
-                            s2->interval_R_world_imu_i,
-                            s2->interval_dt_s,
-                            s2->interval_pose_i,
-                            s2->interval_pose_j,
-                            s2->interval_displacement,
-                            s2->state.scale};
-    // Two time scales: the rows' own length, and composites of the balanced length (below it a
-    // misfit hides in the positions' noise); the one further beyond (or nearer) its bound is kept.
-    const double position_noise_m = s2->state.scale * r.alignment.pose_position_noise;
-    r.step2.fit =
-        step2_fit(rows, density, position_noise_m, s2->pose_rotation_noise_rad, config.solver.gravity_norm_mps2);
-    if (const size_t span = balanced_span(s2->interval_dt_s, density, position_noise_m); span > 1) {
-      const Step2Fit balanced = step2_fit(rows, density, position_noise_m, s2->pose_rotation_noise_rad,
-                                          config.solver.gravity_norm_mps2, span);
-      log::debug("step 2 fit over the rows: ratio " + fmt::format("{:.6g}", r.step2.fit.ratio) + " (bound " +
-                 fmt::format("{:.6g}", r.step2.fit.bound) + "); over composites of " + std::to_string(span) +
-                 " rows: " + fmt::format("{:.6g}", balanced.ratio) + " (bound " +
-                 fmt::format("{:.6g}", balanced.bound) + ")");
-      if (balanced.computed && balanced.ratio / balanced.bound > r.step2.fit.ratio / r.step2.fit.bound)
-        r.step2.fit = balanced;
-    }
-    // With the scale fixed, a scale the values ask for above 2 and beyond 3 sigma is a unit the
-    // positions are not in (Step2Fit::scale_misfit; MH_01 x0.001: its motion hides in the drone's
-    // vibration over every row, but the scale it asks for is ~840). One-sided: position noise the
-    // white model leaves out (VIO's drift) dilutes the slope towards 0 (EuRoC VIO asks 0.34-0.77),
-    // never above 1; a unit too large shows as the ratio itself (MH_01 x1000: 3094).
-    if (!config.solver.free_scale && r.step2.fit.computed && r.step2.fit.scale_fit_sigma > 0) {
-      const Step2Fit& f = r.step2.fit;
-      const double s = s2->state.scale;
-      r.step2.fit.scale_misfit = f.scale_fit - s > 3 * f.scale_fit_sigma && f.scale_fit > 2 * s;
-    }
-    r.step2.fit.accel_noise_source = use_configured ? "configured"
-                                     : density_given
-                                         ? "estimated from the accelerometer (block means), above the configured " +
-                                               fmt::format("{:.6g}", configured)
-                                         : "estimated from the accelerometer (block means)";
-    log::debug("step 2 fit: ratio " + fmt::format("{:.6g}", r.step2.fit.ratio) + " (bound " +
-               fmt::format("{:.6g}", r.step2.fit.bound) + "), scale asked " +
-               fmt::format("{:.6g}", r.step2.fit.scale_fit) + " +- " +
-               fmt::format("{:.6g}", r.step2.fit.scale_fit_sigma) + " in " +
-               fmt::format("{:.6g}", seconds_since(t_fit)) + " s");
-    r.solver.stage_times_s.emplace_back("step2", seconds_since(t0));
-    for (const auto& w : s2->warnings) r.warnings.push_back(w);
-    final1 = s2->step1;
-    r.solver.iterations += s2->summary.iterations;
-    // Step 2's joint solve is the final one: step 1 alone may not converge along directions only
-    // the accelerometer determines (e.g. R_imu_cam about a yaw-only rotation axis).
-    r.solver.converged = s2->summary.converged;
-    r.solver.termination = s2->summary.termination;
-    r.p_imu_cam_m = s2->state.p_imu_cam_m;
-    r.accel_bias_mps2 = s2->state.accel_bias_mps2;
-    r.gravity_world_mps2 = s2->state.gravity_world_mps2;
-    r.scale = s2->state.scale;
-    r.imu_intrinsics.accel_scale_estimated = s2->accel_scale_estimated;
-    r.imu_intrinsics.accel_scale_correction = s2->state.accel_scale;
-    const bool any_ta = s2->accel_scale_estimated[0] || s2->accel_scale_estimated[1] || s2->accel_scale_estimated[2];
-    r.imu_intrinsics.model = !any_ta ? "none" : s2->accel_scale_isotropic ? "scale (one factor for all axes)" : "scale";
-    r.imu_intrinsics.note = s2->accel_scale_decision;
-    r.imu_intrinsics.note_warns = accel_scale_warns(s2->accel_scale_reason, s2->accel_gravity_reading_off);
-    r.imu_intrinsics.accel_bias_prior_sigma_mps2 = s2->accel_bias_prior_sigma_mps2;
-    r.imu_intrinsics.accel_misalignment_estimated = s2->accel_misalignment_estimated;
-    r.imu_intrinsics.accel_misalignment = s2->state.accel_misalignment;
-    r.imu_intrinsics.gyro_matrix_estimated = s2->gyro_matrix_estimated;
-    r.imu_intrinsics.gyro_correction = s2->state.gyro_correction;
-    const bool any_m = s2->accel_misalignment_estimated[0] || s2->accel_misalignment_estimated[1] ||
-                       s2->accel_misalignment_estimated[2];
-    if (any_m) r.imu_intrinsics.model = "scale-misalignment";
-    else if (r.imu_intrinsics.any_gyro()) r.imu_intrinsics.model = "scale";
-    r.gravity_norm_linear_init_mps2 = s2->gravity_norm_linear_init_mps2;
-    log::info("step 2: " + std::to_string(s2->summary.iterations) + " iterations, " + s2->summary.termination);
-  }
-  r.q_imu_cam = final1.q_imu_cam;
-  r.gyro_bias_radps = final1.gyro_bias_radps;
-  r.time_offset_s = final1.time_offset_s;
-  r.clock_drift_ppm = final1.clock_drift_ppm;
+  p.final1 = s1.state;
+  if (config.estimate_full && !rotations_disagree) run_step2(imu, config, step1_options, drift_estimated, windows, p);
+  r.q_imu_cam = p.final1.q_imu_cam;
+  r.gyro_bias_radps = p.final1.gyro_bias_radps;
+  r.time_offset_s = p.final1.time_offset_s;
+  r.clock_drift_ppm = p.final1.clock_drift_ppm;
 }
 
 // Residual statistics, rate series, uncertainty and observability; finds the directions to hold.

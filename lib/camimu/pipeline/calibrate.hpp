@@ -2,7 +2,7 @@
 // read -> validate -> align in time -> step 1 (preintegrate, init, solve) -> step 2 -> analyse.
 // `camimu calibrate` and `camimu batch` both call only this (and write_results), so they agree.
 #pragma once
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/core/types.hpp"
 #include "camimu/pipeline/config.hpp"
 

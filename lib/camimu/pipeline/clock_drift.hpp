@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "camimu/calib/step1.hpp"
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/pipeline/config.hpp"
 
 namespace camimu {

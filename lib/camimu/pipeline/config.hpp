@@ -10,7 +10,7 @@
 
 #include "camimu/analysis/observability_options.hpp"
 #include "camimu/calib/solver_options.hpp"
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/io/formats.hpp"
 #include "camimu/sync/time_alignment.hpp"
 

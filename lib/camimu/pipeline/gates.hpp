@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/pipeline/config.hpp"
 
 namespace camimu {

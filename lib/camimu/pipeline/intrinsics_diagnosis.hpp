@@ -10,7 +10,7 @@
 #pragma once
 #include <string>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/core/types.hpp"
 #include "camimu/pipeline/config.hpp"
 

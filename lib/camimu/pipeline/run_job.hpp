@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "camimu/core/exit_code.hpp"
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/pipeline/batch_outcome.hpp"
 #include "camimu/pipeline/config.hpp"
 #include "camimu/report/write_results.hpp"

@@ -190,7 +190,7 @@ Eigen::Matrix3d inverse_matrix_sigma(const Eigen::Matrix3d& M, const Eigen::Matr
 
 // IMU intrinsics (result.hpp ImuIntrinsics): the matrices of measured = M true + bias, with sigmas.
 void emit_imu_intrinsics(doc::Builder& e, const CalibrationResult& r) {
-  const CalibrationResult::ImuIntrinsics& in = r.imu_intrinsics;
+  const ImuIntrinsics& in = r.imu_intrinsics;
   const Eigen::Matrix3d M = in.accel_matrix(), M_g = in.gyro_matrix();
   auto mat3 = [&](const Eigen::Matrix3d& A) {
     e << YAML::Flow << YAML::BeginSeq;
@@ -426,7 +426,7 @@ void emit_time_alignment(doc::Builder& e, const CalibrationResult& r) {
 }
 
 // Step 2 re-solved at the neighbouring lengths, and the spread it adds to the sigmas.
-void emit_length_check(doc::Builder& e, const CalibrationResult::Step2Info& st) {
+void emit_length_check(doc::Builder& e, const Step2Info& st) {
   if (st.neighbours.empty()) return;
   e << YAML::Key << "length_check" << YAML::Value
     << YAML::Comment(

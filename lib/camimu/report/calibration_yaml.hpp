@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/report/document.hpp"
 
 namespace camimu {

@@ -24,7 +24,7 @@
 #include <utility>
 #include <vector>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 
 namespace camimu {
 

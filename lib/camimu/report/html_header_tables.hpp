@@ -4,7 +4,7 @@
 #pragma once
 #include <string>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 
 namespace camimu::html {
 

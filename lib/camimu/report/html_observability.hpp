@@ -3,7 +3,7 @@
 #pragma once
 #include <string>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 
 namespace camimu::html {
 

@@ -5,7 +5,7 @@
 #pragma once
 #include <string>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 #include "camimu/report/plot_plan.hpp"
 
 namespace camimu::html {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 
 namespace camimu {
 

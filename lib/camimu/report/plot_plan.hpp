@@ -1,7 +1,7 @@
 // Which plots report.html draws for a result: the page's sections show a plot or a "no data"
 // note by it, the data JSON carries only those series, and the check marker expects count() plots.
 #pragma once
-#include "camimu/core/result.hpp"
+#include "camimu/analysis/calibration_result.hpp"
 
 namespace camimu {
 
