@@ -20,7 +20,7 @@
 #include "camimu/io/sniff.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/pipeline/calibrate.hpp"
-#include "camimu/pipeline/number_options.hpp"
+#include "camimu/pipeline/calibrate_options.hpp"
 #include "camimu/pipeline/readings.hpp"
 #include "commands.hpp"
 #include "input_options.hpp"
@@ -351,7 +351,7 @@ Command add_inspect_command(CLI::App& app) {
   sub->add_option("recording", args->recording,
                   "A ROS 1 .bag, .mcap or ROS 2 .db3 (or bag folder): list its topics and the ones to calibrate from");
   add_input_options(sub, args->input);
-  // calibrate's --time-offset-window (pipeline/number_options.hpp), the one number inspect takes.
+  // calibrate's --time-offset-window (pipeline/calibrate_options.hpp), the one number inspect takes.
   const NumberOption* window = &*std::find_if(kNumberOptions.begin(), kNumberOptions.end(), [](const NumberOption& o) {
     return std::string_view(o.yaml_map) == "time_offset" && std::string_view(o.key) == "search_window_s";
   });

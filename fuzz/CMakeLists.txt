@@ -27,11 +27,11 @@ camimu_fuzzer(imu_csv_fuzz)
 camimu_fuzzer(trajectory_fuzz)
 # apply_config_yaml lives in camimu_pipeline, whose other parts pull in Ceres and every other
 # module; config.cpp itself needs only core, yaml-cpp, the gate table (gates.cpp kGateOptions) and the
-# number options' table (number_options.cpp kNumberOptions), so the fuzzer compiles those three files
+# number options' table (calibrate_options.cpp: kNumberOptions, kSwitchOptions, kChoiceOptions), so the fuzzer compiles those three files
 # (instrumented) instead of linking the whole pipeline library.
 camimu_fuzzer(config_fuzz ${PROJECT_SOURCE_DIR}/lib/camimu/pipeline/config.cpp
               ${PROJECT_SOURCE_DIR}/lib/camimu/pipeline/gates.cpp
-              ${PROJECT_SOURCE_DIR}/lib/camimu/pipeline/number_options.cpp)
+              ${PROJECT_SOURCE_DIR}/lib/camimu/pipeline/calibrate_options.cpp)
 target_include_directories(config_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(config_fuzz PRIVATE yaml-cpp fmt::fmt)
 camimu_fuzzer(recording_fuzz)

@@ -410,7 +410,7 @@ TEST(Config, ClockDriftModeIsParsedOnceAndNamesItsLine) {
       "drift_mode_bad", "imu: {path: i.csv}\ntrajectory: {path: t.tum}\ntime_offset:\n  drift: sometimes\n");
   const std::string what = load_error(path);
   EXPECT_NE(what.find(path + ":4"), std::string::npos) << what;
-  EXPECT_NE(what.find("must be auto, estimate or fixed (got 'sometimes')"), std::string::npos) << what;
+  EXPECT_NE(what.find("expected auto, estimate or fixed; got 'sometimes'"), std::string::npos) << what;
   for (const DriftMode m : {DriftMode::automatic, DriftMode::estimate, DriftMode::fixed})
     EXPECT_EQ(parse_drift_mode(drift_mode_name(m)), m);
 }

@@ -34,6 +34,7 @@
 #include "camimu/lie/so3.hpp"
 #include "camimu/pipeline/aligned_outputs.hpp"
 #include "camimu/calib/clock_drift_hold.hpp"
+#include "camimu/pipeline/calibrate_options.hpp"
 #include "camimu/pipeline/clock_drift.hpp"
 #include "camimu/pipeline/readings.hpp"
 #include "camimu/sync/pose_noise.hpp"
@@ -60,24 +61,21 @@ InputSummary summarise(const std::vector<Stamped>& v, const std::string& path, c
   return s;
 }
 
+// The echo of the effective options (calibration.yaml `options`): the option tables' rows that
+// name an echo (pipeline/calibrate_options.hpp), and the settings only the config has.
 void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
+  for (const NumberOption& o : kNumberOptions)
+    if (o.echo) r.options[o.echo] = o.value(c).value_or(NAN);
+  for (const ChoiceOption& o : kChoiceOptions)
+    if (o.echo) r.options[o.echo] = o.value(c);
   const SolverOptions& s = c.solver;
-  r.options["gyro_noise_density_radps_sqrthz"] = s.imu_noise.gyro_noise_density_radps_sqrthz;
-  r.options["accel_noise_density_mps2_sqrthz"] = s.imu_noise.accel_noise_density_mps2_sqrthz;
   r.options["accel_weight_noise_density_mps2_sqrthz"] = s.accel_weight_noise_density_mps2_sqrthz;
-  r.options["rotation_noise_deg"] = s.rotation_noise_deg;
-  r.options["position_noise_m"] = s.position_noise_m;
-  r.options["loss"] = robust_loss_name(s.loss);
   r.options["loss_scale"] = s.loss_scale;
-  r.options["time_offset_search_window_s"] = c.alignment.search_window_s;
-  r.options["clock_drift"] = drift_mode_name(c.clock_drift);
-  r.options["gravity_norm_mps2"] = s.gravity_norm_mps2;
   r.options["fixed"] = std::string(s.fix_rotation ? "rotation " : "") + (s.fix_gyro_bias ? "gyro_bias " : "") +
                        (s.fix_time_offset ? "time_offset " : "") + (s.fix_translation ? "translation " : "") +
                        (s.fix_accel_bias ? "accel_bias " : "") + (s.fix_gravity ? "gravity " : "");
   r.options["joint_refinement"] = s.joint_refinement;
   r.options["step2_interval_s"] = s.step2_interval_s < 0 ? OptionValue("auto") : OptionValue(s.step2_interval_s);
-  r.options["imu_intrinsics"] = c.imu_intrinsics;
 }
 
 // Step 2's residuals (raw, per interval, from calib) as the result's summary: before (after the

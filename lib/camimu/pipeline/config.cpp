@@ -1,5 +1,6 @@
 #include "camimu/pipeline/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -8,8 +9,8 @@
 
 #include "camimu/core/errors.hpp"
 #include "camimu/core/yaml_read.hpp"
+#include "camimu/pipeline/calibrate_options.hpp"
 #include "camimu/pipeline/gates.hpp"
-#include "camimu/pipeline/number_options.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,19 +22,36 @@ using yaml_read::get;
 using yaml_read::line_of;
 constexpr auto get_vec3 = yaml_read::vec3;
 
-// `keys` and the kNumberOptions keys of `map`: what check_keys allows there.
-std::set<std::string> with_numbers(const char* map, std::set<std::string> keys) {
-  for (const NumberOption& o : kNumberOptions)
-    if (std::strcmp(o.yaml_map, map) == 0) keys.insert(o.key);
+// `keys` and the option tables' keys of `map` (pipeline/calibrate_options.hpp): what check_keys
+// allows there.
+std::set<std::string> with_options(const char* map, std::set<std::string> keys) {
+  auto add = [&](const auto& table) {
+    for (const auto& o : table)
+      if (std::strcmp(o.yaml_map, map) == 0) keys.insert(o.key);
+  };
+  add(kNumberOptions);
+  add(kSwitchOptions);
+  add(kChoiceOptions);
   return keys;
 }
 
-// The kNumberOptions keys of `map` that `n` has: each a number, > 0 where the row says so.
-void apply_numbers(const YAML::Node& n, const std::string& src, const char* map, CalibrateConfig& c) {
+// The option tables' keys of `map` that `n` has: a number (> 0 where the row says so), a
+// true/false, or one of the row's words.
+void apply_options(const YAML::Node& n, const std::string& src, const char* map, CalibrateConfig& c) {
   for (const NumberOption& o : kNumberOptions) {
     if (std::strcmp(o.yaml_map, map) != 0 || !n[o.key]) continue;
-    const double v = get<double>(n[o.key], src, number_key(o));
-    if (o.not_positive && !(v > 0)) throw InputError(src, 0, number_key(o), o.not_positive);
+    const double v = get<double>(n[o.key], src, option_key(o));
+    if (o.not_positive && !(v > 0)) throw InputError(src, 0, option_key(o), o.not_positive);
+    o.set(c, v);
+  }
+  for (const SwitchOption& o : kSwitchOptions)
+    if (std::strcmp(o.yaml_map, map) == 0 && n[o.key]) o.set(c, get<bool>(n[o.key], src, option_key(o)));
+  for (const ChoiceOption& o : kChoiceOptions) {
+    if (std::strcmp(o.yaml_map, map) != 0 || !n[o.key]) continue;
+    const std::string v = get<std::string>(n[o.key], src, option_key(o));
+    const std::vector<std::string> words = choice_words(o);
+    if (std::find(words.begin(), words.end(), v) == words.end())
+      throw InputError(src, line_of(n[o.key]), option_key(o), "expected " + choice_list(o) + "; got '" + v + "'");
     o.set(c, v);
   }
 }
@@ -110,23 +128,11 @@ void apply_topic(const YAML::Node& n, const std::string& src, const std::string&
   if (n["child_frame"]) t.child_frame = get<std::string>(n["child_frame"], src, pre + "child_frame");
 }
 
-// Empty when `v` is a valid imu.intrinsics value, else what is wrong with it.
-std::string imu_intrinsics_error(const std::string& v) {
-  if (v == "none" || v == "scale" || v == "scale-misalignment" || v == "auto") return "";
-  return "expected none, scale, scale-misalignment or auto; got '" + v + "'";
-}
-
 void apply_imu(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
   check_keys(n, src, "imu.",
-             with_numbers("imu", {"path", "format", "delimiter", "columns", "time_unit", "gyro_unit", "accel_unit",
-                                  "max_gap_periods", "gyro", "accel", "topic", "stamp", "intrinsics"}));
+             with_options("imu", {"path", "format", "delimiter", "columns", "time_unit", "gyro_unit", "accel_unit",
+                                  "max_gap_periods", "gyro", "accel", "topic", "stamp"}));
   apply_topic(n, src, "imu.", c.imu_format.topic);
-  if (n["intrinsics"]) {
-    const std::string v = get<std::string>(n["intrinsics"], src, "imu.intrinsics");
-    if (const std::string e = imu_intrinsics_error(v); !e.empty())
-      throw InputError(src, line_of(n["intrinsics"]), "imu.intrinsics", e);
-    c.imu_intrinsics = v;
-  }
   if (n["gyro"]) apply_imu_stream(n["gyro"], src, base, true, c);
   if (n["accel"]) apply_imu_stream(n["accel"], src, base, false, c);
   if (n["format"]) set_imu_format(get<std::string>(n["format"], src, "imu.format"), c, src, line_of(n["format"]));
@@ -143,7 +149,7 @@ void apply_imu(const YAML::Node& n, const std::string& src, const std::string& b
   if (n["time_unit"]) f.time_unit = parse_time_unit(n["time_unit"], src, "imu.time_unit");
   if (n["gyro_unit"]) f.gyro_unit = parse_gyro_unit(n["gyro_unit"], src, "imu.gyro_unit");
   if (n["accel_unit"]) f.accel_unit = parse_accel_unit(n["accel_unit"], src, "imu.accel_unit");
-  apply_numbers(n, src, "imu", c);
+  apply_options(n, src, "imu", c);
   if (n["max_gap_periods"]) {
     f.max_gap_periods = get<double>(n["max_gap_periods"], src, "imu.max_gap_periods");
     c.solver.max_gap_periods = f.max_gap_periods;
@@ -152,7 +158,7 @@ void apply_imu(const YAML::Node& n, const std::string& src, const std::string& b
 
 void apply_trajectory(const YAML::Node& n, const std::string& src, const std::string& base, CalibrateConfig& c) {
   check_keys(n, src, "trajectory.",
-             with_numbers("trajectory", {"path", "format", "delimiter", "columns", "time_unit", "poses", "rotation",
+             with_options("trajectory", {"path", "format", "delimiter", "columns", "time_unit", "poses", "rotation",
                                          "position", "frame", "topic", "stamp", "parent_frame", "child_frame"}));
   apply_topic(n, src, "trajectory.", c.trajectory_format.topic);
   if (n["format"])
@@ -191,7 +197,7 @@ void apply_trajectory(const YAML::Node& n, const std::string& src, const std::st
   if (n["position"])
     set_pose_position(get<std::string>(n["position"], src, "trajectory.position"), f, src, line_of(n["position"]));
   if (n["frame"]) set_pose_frame(get<std::string>(n["frame"], src, "trajectory.frame"), f, src, line_of(n["frame"]));
-  apply_numbers(n, src, "trajectory", c);
+  apply_options(n, src, "trajectory", c);
 }
 
 bool get_fixed(const YAML::Node& n, const std::string& src, const std::string& field) {
@@ -201,63 +207,46 @@ bool get_fixed(const YAML::Node& n, const std::string& src, const std::string& f
 // ---- one function per top-level section of the config ----
 
 void apply_time_offset(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(n, src, "time_offset.", with_numbers("time_offset", {"fixed", "detect_clock_offset", "drift"}));
-  if (n["drift"]) {
-    const std::string v = get<std::string>(n["drift"], src, "time_offset.drift");
-    const std::optional<DriftMode> mode = parse_drift_mode(v);
-    if (!mode)
-      throw InputError(src, line_of(n["drift"]), "time_offset.drift",
-                       "must be auto, estimate or fixed (got '" + v + "')");
-    c.clock_drift = *mode;
-  }
-  apply_numbers(n, src, "time_offset", c);
-  c.solver.fix_time_offset = get_fixed(n["fixed"], src, "time_offset.fixed") || c.solver.fix_time_offset;
+  check_keys(n, src, "time_offset.", with_options("time_offset", {"detect_clock_offset"}));
+  apply_options(n, src, "time_offset", c);
   if (n["detect_clock_offset"])
     c.alignment.detect_clock_offset = get<bool>(n["detect_clock_offset"], src, "time_offset.detect_clock_offset");
 }
 
 void apply_extrinsic(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(n, src, "extrinsic.", {"initial_T_imu_cam", "fix_rotation", "fix_translation"});
+  check_keys(n, src, "extrinsic.", with_options("extrinsic", {"initial_T_imu_cam"}));
   if (n["initial_T_imu_cam"]) {
     const Eigen::Matrix4d T = get_mat4(n["initial_T_imu_cam"], src, "extrinsic.initial_T_imu_cam");
     c.solver.initial_q_imu_cam = Eigen::Quaterniond(Eigen::Matrix3d(T.topLeftCorner<3, 3>())).normalized();
     c.solver.initial_p_imu_cam_m = T.topRightCorner<3, 1>();
   }
-  c.solver.fix_rotation = get_fixed(n["fix_rotation"], src, "extrinsic.fix_rotation") || c.solver.fix_rotation;
-  c.solver.fix_translation =
-      get_fixed(n["fix_translation"], src, "extrinsic.fix_translation") || c.solver.fix_translation;
+  apply_options(n, src, "extrinsic", c);
 }
 
 void apply_gyro_bias(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(n, src, "gyro_bias.", {"initial_radps", "fixed"});
+  check_keys(n, src, "gyro_bias.", with_options("gyro_bias", {"initial_radps"}));
   if (n["initial_radps"])
     c.solver.initial_gyro_bias_radps = get_vec3(n["initial_radps"], src, "gyro_bias.initial_radps");
-  c.solver.fix_gyro_bias = get_fixed(n["fixed"], src, "gyro_bias.fixed") || c.solver.fix_gyro_bias;
+  apply_options(n, src, "gyro_bias", c);
 }
 
 void apply_accel_bias(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(n, src, "accel_bias.", {"initial_mps2", "fixed"});
+  check_keys(n, src, "accel_bias.", with_options("accel_bias", {"initial_mps2"}));
   if (n["initial_mps2"]) c.solver.initial_accel_bias_mps2 = get_vec3(n["initial_mps2"], src, "accel_bias.initial_mps2");
-  c.solver.fix_accel_bias = get_fixed(n["fixed"], src, "accel_bias.fixed") || c.solver.fix_accel_bias;
+  apply_options(n, src, "accel_bias", c);
 }
 
 void apply_gravity(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(n, src, "gravity.", with_numbers("gravity", {"fixed"}));
-  apply_numbers(n, src, "gravity", c);
+  check_keys(n, src, "gravity.", with_options("gravity", {"fixed"}));
+  apply_options(n, src, "gravity", c);
   c.solver.fix_gravity = get_fixed(n["fixed"], src, "gravity.fixed") || c.solver.fix_gravity;
 }
 
 void apply_solver(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
   check_keys(n, src, "solver.",
-             {"loss", "loss_scale", "max_iterations", "max_relinearisations", "threads",
-              "accel_weight_noise_density_mps2_sqrthz", "joint_refinement", "init_window_s", "step2_interval_s"});
-  if (n["loss"]) {
-    const std::string v = get<std::string>(n["loss"], src, "solver.loss");
-    const std::optional<RobustLoss> loss = robust_loss_from_name(v);
-    if (!loss)
-      throw InputError(src, line_of(n["loss"]), "solver.loss", "expected huber, cauchy or none; got '" + v + "'");
-    c.solver.loss = *loss;
-  }
+             with_options("solver", {"loss_scale", "max_iterations", "max_relinearisations", "threads",
+              "accel_weight_noise_density_mps2_sqrthz", "joint_refinement", "init_window_s", "step2_interval_s"}));
+  apply_options(n, src, "solver", c);
   if (n["loss_scale"]) c.solver.loss_scale = get<double>(n["loss_scale"], src, "solver.loss_scale");
   if (n["max_iterations"]) c.solver.max_iterations = get<int>(n["max_iterations"], src, "solver.max_iterations");
   if (n["max_relinearisations"])
@@ -330,15 +319,14 @@ void apply_expect(const YAML::Node& n, const std::string& src, CalibrateConfig& 
 }
 
 void apply_outputs(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
-  check_keys(n, src, "outputs.", {"export", "report", "residuals_csv", "timings"});
+  check_keys(n, src, "outputs.", with_options("outputs", {"export", "timings"}));
   if (n["timings"]) c.timings = get<bool>(n["timings"], src, "outputs.timings");
   if (n["export"]) {
     if (!n["export"].IsSequence())
       throw InputError(src, line_of(n["export"]), "outputs.export", "expected a list of formats");
     for (const auto& e : n["export"]) c.exports.push_back(get<std::string>(e, src, "outputs.export"));
   }
-  if (n["report"]) c.report = get<bool>(n["report"], src, "outputs.report");
-  if (n["residuals_csv"]) c.residuals_csv = get<bool>(n["residuals_csv"], src, "outputs.residuals_csv");
+  apply_options(n, src, "outputs", c);
 }
 
 }  // namespace
@@ -465,17 +453,11 @@ void set_trajectory_format(const std::string& name, CalibrateConfig& c, const st
 void apply_config_yaml(const YAML::Node& root, const std::string& src, const std::string& base, CalibrateConfig& c) {
   if (!root || root.IsNull()) return;
   check_keys(root, src, "",
-             {"imu", "trajectory", "estimate", "scale", "time_offset", "extrinsic", "gyro_bias", "accel_bias",
-              "gravity", "solver", "observability", "gates", "expect", "outputs", "allow_degenerate", "name"});
+             with_options("", {"imu", "trajectory", "scale", "time_offset", "extrinsic", "gyro_bias", "accel_bias",
+                               "gravity", "solver", "observability", "gates", "expect", "outputs", "name"}));
   if (root["imu"]) apply_imu(root["imu"], src, base, c);
   if (root["trajectory"]) apply_trajectory(root["trajectory"], src, base, c);
-  if (root["estimate"]) {
-    const std::string v = get<std::string>(root["estimate"], src, "estimate");
-    if (v == "full") c.estimate_full = true;
-    else if (v == "rotation-only") c.estimate_full = false;
-    else
-      throw InputError(src, line_of(root["estimate"]), "estimate", "expected full or rotation-only; got '" + v + "'");
-  }
+  apply_options(root, src, "", c);
   if (root["scale"]) {
     const std::string v = get<std::string>(root["scale"], src, "scale");
     if (v == "fixed") c.solver.free_scale = false;
@@ -492,7 +474,6 @@ void apply_config_yaml(const YAML::Node& root, const std::string& src, const std
   if (const YAML::Node n = root["gates"]) apply_gates(n, src, c);
   if (const YAML::Node n = root["expect"]) apply_expect(n, src, c);
   if (const YAML::Node n = root["outputs"]) apply_outputs(n, src, c);
-  if (root["allow_degenerate"]) c.allow_degenerate = get<bool>(root["allow_degenerate"], src, "allow_degenerate");
 }
 
 CalibrateConfig load_calibrate_config(const std::string& path) {
