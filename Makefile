@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEB_PACKAGES = cmake g++ make libeigen3-dev libceres-dev libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libssl-dev \
-  libfmt-dev pkg-config libbz2-dev liblz4-dev libzstd-dev libsqlite3-dev
+  libfmt-dev pkg-config libbz2-dev liblz4-dev libzstd-dev libsqlite3-dev nlohmann-json3-dev
 SUDO = $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps configure build demo test bench asan tsan fuzz clean

@@ -19,7 +19,7 @@ foreach(dir ${_dirs})
       target_link_libraries(test_${dir} PRIVATE camimu::all Ceres::ceres)
       # Tests may run the built executable (end-to-end and CLI tests).
       add_dependencies(test_${dir} camimu)
-      target_link_libraries(test_${dir} PRIVATE camimu_test_support GTest::gtest_main)
+      target_link_libraries(test_${dir} PRIVATE camimu_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
       # Ceres's manifold_test_utils.h needs gmock (Debian libgmock-dev).
       if(TARGET GTest::gmock)
         target_link_libraries(test_${dir} PRIVATE GTest::gmock)

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -33,8 +35,9 @@
 namespace camimu {
 namespace {
 
-// ---------------------------------------------------------------- a tiny JSON reader
+// ---------------------------------------------------------------- JSON, read by nlohmann-json
 
+// A parsed JSON value in the terms the checks use: one number type, objects in file order.
 struct Json {
   enum class Type { null, boolean, number, string, array, object } type = Type::null;
   bool b = false;
@@ -54,106 +57,23 @@ struct Json {
   }
 };
 
-class JsonParser {
- public:
-  explicit JsonParser(const std::string& s) : s_(s) {}
-  Json parse() {
-    Json v = value();
-    ws();
-    if (i_ != s_.size()) fail("trailing text");
-    return v;
+Json from_nlohmann(const nlohmann::ordered_json& n) {
+  Json v;
+  if (n.is_boolean()) v.type = Json::Type::boolean, v.b = n.get<bool>();
+  else if (n.is_number()) v.type = Json::Type::number, v.num = n.get<double>();
+  else if (n.is_string()) v.type = Json::Type::string, v.str = n.get<std::string>();
+  else if (n.is_array()) {
+    v.type = Json::Type::array;
+    for (const auto& item : n) v.arr.push_back(from_nlohmann(item));
+  } else if (n.is_object()) {
+    v.type = Json::Type::object;
+    for (const auto& [key, item] : n.items()) v.obj.emplace_back(key, from_nlohmann(item));
   }
+  return v;
+}
 
- private:
-  [[noreturn]] void fail(const std::string& what) {
-    throw std::runtime_error("json: " + what + " at " + std::to_string(i_));
-  }
-  void ws() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  bool eat(char c) {
-    ws();
-    if (i_ < s_.size() && s_[i_] == c) return ++i_, true;
-    return false;
-  }
-  void expect(char c) {
-    if (!eat(c)) fail(std::string("expected '") + c + "'");
-  }
-  std::string string_lit() {
-    expect('"');
-    std::string out;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      char c = s_[i_++];
-      if (static_cast<unsigned char>(c) < 0x20) fail("control char in string");
-      if (c == '\\') {
-        if (i_ >= s_.size()) fail("bad escape");
-        const char e = s_[i_++];
-        switch (e) {
-          case 'n': c = '\n'; break;
-          case 't': c = '\t'; break;
-          case 'r': c = '\r'; break;
-          case 'b': c = '\b'; break;
-          case 'f': c = '\f'; break;
-          case 'u':
-            c = static_cast<char>(std::stoi(s_.substr(i_, 4), nullptr, 16));
-            i_ += 4;
-            break;
-          default: c = e;
-        }
-      }
-      out += c;
-    }
-    expect('"');
-    return out;
-  }
-  Json value() {
-    ws();
-    Json v;
-    if (i_ >= s_.size()) fail("unexpected end");
-    const char c = s_[i_];
-    if (c == '{') {
-      ++i_;
-      v.type = Json::Type::object;
-      if (eat('}')) return v;
-      do {
-        ws();
-        std::string k = string_lit();
-        expect(':');
-        v.obj.emplace_back(k, value());
-      } while (eat(','));
-      expect('}');
-    } else if (c == '[') {
-      ++i_;
-      v.type = Json::Type::array;
-      if (eat(']')) return v;
-      do v.arr.push_back(value());
-      while (eat(','));
-      expect(']');
-    } else if (c == '"') {
-      v.type = Json::Type::string;
-      v.str = string_lit();
-    } else if (s_.compare(i_, 4, "null") == 0) {
-      i_ += 4;
-    } else if (s_.compare(i_, 4, "true") == 0) {
-      i_ += 4, v.type = Json::Type::boolean, v.b = true;
-    } else if (s_.compare(i_, 5, "false") == 0) {
-      i_ += 5, v.type = Json::Type::boolean;
-    } else {
-      static const std::regex number(R"(-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?)");
-      size_t j = i_;
-      while (j < s_.size() && std::strchr("+-0123456789.eE", s_[j])) ++j;
-      const std::string text = s_.substr(i_, j - i_);
-      if (!std::regex_match(text, number)) fail("not a JSON number: " + text);
-      v.type = Json::Type::number;
-      v.num = std::stod(text);
-      i_ = j;
-    }
-    return v;
-  }
-  const std::string& s_;
-  size_t i_ = 0;
-};
-Json parse_json(const std::string& s) { return JsonParser(s).parse(); }
+// Throws nlohmann::json::parse_error on text that is not JSON.
+Json parse_json(const std::string& s) { return from_nlohmann(nlohmann::ordered_json::parse(s)); }
 
 // ---------------------------------------------------------------- helpers
 

@@ -3,6 +3,8 @@
 // sample's report in which every plot must draw without a JavaScript error (skipped when Chromium
 // is not installed).
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -89,109 +91,6 @@ std::string json_blob(const std::string& html) {
   return html.substr(a + open.size(), b - a - open.size());
 }
 
-// A strict little JSON validator (RFC 8259 grammar, no extensions).
-class JsonCheck {
- public:
-  explicit JsonCheck(const std::string& s) : s_(s) {}
-  bool valid() {
-    ws();
-    if (!value()) return false;
-    ws();
-    return i_ == s_.size();
-  }
-
- private:
-  void ws() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r')) ++i_;
-  }
-  bool lit(const char* w) {
-    const std::string t(w);
-    if (s_.compare(i_, t.size(), t) != 0) return false;
-    i_ += t.size();
-    return true;
-  }
-  bool value() {
-    if (++depth_ > 64 || i_ >= s_.size()) return false;
-    bool ok = false;
-    const char c = s_[i_];
-    if (c == '{') ok = object();
-    else if (c == '[') ok = array();
-    else if (c == '"') ok = string();
-    else if (c == 't') ok = lit("true");
-    else if (c == 'f') ok = lit("false");
-    else if (c == 'n') ok = lit("null");
-    else ok = number();
-    --depth_;
-    return ok;
-  }
-  bool object() {
-    ++i_;
-    ws();
-    if (i_ < s_.size() && s_[i_] == '}') return ++i_, true;
-    while (true) {
-      ws();
-      if (i_ >= s_.size() || s_[i_] != '"' || !string()) return false;
-      ws();
-      if (i_ >= s_.size() || s_[i_++] != ':') return false;
-      ws();
-      if (!value()) return false;
-      ws();
-      if (i_ >= s_.size()) return false;
-      if (s_[i_] == ',') {
-        ++i_;
-        continue;
-      }
-      return s_[i_++] == '}';
-    }
-  }
-  bool array() {
-    ++i_;
-    ws();
-    if (i_ < s_.size() && s_[i_] == ']') return ++i_, true;
-    while (true) {
-      ws();
-      if (!value()) return false;
-      ws();
-      if (i_ >= s_.size()) return false;
-      if (s_[i_] == ',') {
-        ++i_;
-        continue;
-      }
-      return s_[i_++] == ']';
-    }
-  }
-  bool string() {
-    ++i_;
-    while (i_ < s_.size()) {
-      const unsigned char c = static_cast<unsigned char>(s_[i_++]);
-      if (c == '"') return true;
-      if (c < 0x20) return false;
-      if (c == '\\') {
-        if (i_ >= s_.size()) return false;
-        const char e = s_[i_++];
-        if (e == 'u') {
-          for (int k = 0; k < 4; ++k)
-            if (i_ >= s_.size() || !std::isxdigit(static_cast<unsigned char>(s_[i_++]))) return false;
-        } else if (std::string("\"\\/bfnrt").find(e) == std::string::npos) {
-          return false;
-        }
-      }
-    }
-    return false;
-  }
-  bool number() {
-    static const std::regex re(R"(-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?)");
-    size_t e = i_;
-    while (e < s_.size() && std::string("+-.eE0123456789").find(s_[e]) != std::string::npos) ++e;
-    if (e == i_ || !std::regex_match(s_.substr(i_, e - i_), re)) return false;
-    i_ = e;
-    return true;
-  }
-  const std::string& s_;
-  size_t i_ = 0;
-  int depth_ = 0;
-};
-
 TEST(ReportHtml, EmbedsUplotAndMakesNoNetworkReferences) {
   const std::string html = report_html(synthetic_result(300));
   ASSERT_NE(report_assets::kUplotJsChunks[0], nullptr);
@@ -233,7 +132,7 @@ TEST(ReportHtml, HeaderShowsResultAndConventions) {
 TEST(ReportHtml, EmbeddedJsonIsValid) {
   const std::string json = json_blob(report_html(synthetic_result(500)));
   ASSERT_FALSE(json.empty());
-  EXPECT_TRUE(JsonCheck(json).valid()) << json.substr(0, 400);
+  EXPECT_TRUE(nlohmann::json::accept(json)) << json.substr(0, 400);
   EXPECT_EQ(json.find("nan"), std::string::npos);
   EXPECT_EQ(json.find("inf"), std::string::npos);
   EXPECT_NE(json.find("null"), std::string::npos);  // the NaN rate samples
@@ -243,7 +142,7 @@ TEST(ReportHtml, EmbeddedJsonIsValid) {
 
   CalibrationResult empty;  // a failed run: no data, still a valid page
   const std::string html = report_html(empty);
-  EXPECT_TRUE(JsonCheck(json_blob(html)).valid());
+  EXPECT_TRUE(nlohmann::json::accept(json_blob(html)));
   EXPECT_NE(html.find("data-expected=\"0\""), std::string::npos);
   EXPECT_NE(html.find("not estimated"), std::string::npos);
 }
@@ -324,7 +223,7 @@ TEST(ReportHtml, OffsetWindowsPlotShowsWindowsLineAndStep) {
   const CalibrationResult r = result_with_windows_and_specific_force();
   const std::string html = report_html(r);
   const std::string json = json_blob(html);
-  ASSERT_TRUE(JsonCheck(json).valid());
+  ASSERT_TRUE(nlohmann::json::accept(json));
   EXPECT_NE(html.find("id=\"p-windows\""), std::string::npos);
   EXPECT_NE(html.find("data-expected=\"15\""), std::string::npos);  // 11 + windows + 3 specific force
   const std::vector<double> t = json_numbers(json, "t", "windows"), ms = json_numbers(json, "offset_ms", "windows");
