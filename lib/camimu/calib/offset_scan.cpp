@@ -84,6 +84,125 @@ bool orientation_at(const GyroOrientation& g, int64_t t, Quaterniond& q, size_t&
   return true;
 }
 
+// The grid (header): the half width, the coarse pass's step and the fine one.
+struct ScanGrid {
+  double half = 0, coarse = 0, fine = 0;
+};
+
+ScanGrid scan_grid(const std::vector<StampedPose>& poses, const std::vector<size_t>& pose_i,
+                   const std::vector<size_t>& pose_j, const OffsetScanOptions& o) {
+  const double imu_period_s = o.imu_period_s;
+  std::vector<double> pose_steps;
+  for (size_t k = 0; k < pose_i.size(); ++k)
+    pose_steps.push_back(1e-9 * static_cast<double>(poses[pose_j[k]].t_ns - poses[pose_i[k]].t_ns));
+  const double pose_step_s = median(pose_steps);
+  ScanGrid grid;
+  grid.half = o.half_width_s > 0
+                  ? o.half_width_s
+                  : std::min(o.max_half_width_s, std::max({3 * pose_step_s, 3 * imu_period_s, o.min_half_width_s}));
+  grid.fine = 0.5 * imu_period_s;
+  grid.coarse = std::max(grid.fine, grid.half / 30.0);
+  return grid;
+}
+
+// The intervals that enter F (at most kMaxScanIntervals, evenly spread), built once and read only
+// while grid points are scored on several threads.
+struct ScanIntervals {
+  std::vector<int64_t> t_i_ns, t_j_ns;  // the used intervals' end stamps
+  std::vector<long> step_i, step_j;     // the sample steps holding each used interval's ends at zero shift
+  std::vector<Quaterniond> cam;         // R C_k R^T
+  std::vector<double> inv_s2;           // 1 / s_k^2
+  // The drift seed's runs (0 without a seed): consecutive used intervals, each interval's run,
+  // the runs' sizes and their mean stamps from the reference.
+  size_t runs = 0;
+  std::vector<size_t> run_of, run_size;
+  std::vector<double> run_tau_s;
+};
+
+ScanIntervals scan_intervals(const GyroOrientation& g, const std::vector<StampedPose>& poses,
+                             const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
+                             const Quaterniond& q_imu_cam, const OffsetScanOptions& o) {
+  ScanIntervals iv;
+  // The camera side of each (subsampled) interval, in the IMU frame: R C_k R^T, and its weight.
+  const Matrix3d R = q_imu_cam.normalized().toRotationMatrix();
+  const size_t stride = std::max<size_t>(1, pose_i.size() / kMaxScanIntervals);
+  for (size_t k = 0; k < pose_i.size(); k += stride) {
+    const StampedPose& a = poses[pose_i[k]];
+    const StampedPose& b = poses[pose_j[k]];
+    iv.t_i_ns.push_back(a.t_ns);
+    iv.t_j_ns.push_back(b.t_ns);
+    iv.step_i.push_back(step_by_search(g, a.t_ns));
+    iv.step_j.push_back(step_by_search(g, b.t_ns));
+    iv.cam.push_back(Quaterniond(R * (a.q_world_cam.conjugate() * b.q_world_cam).toRotationMatrix() * R.transpose()));
+    const double dt = 1e-9 * static_cast<double>(b.t_ns - a.t_ns);
+    iv.inv_s2.push_back(1.0 / (2 * o.camera_rotation_noise_rad * o.camera_rotation_noise_rad +
+                               o.gyro_noise_density_radps_sqrthz * o.gyro_noise_density_radps_sqrthz * dt));
+  }
+  // The drift seed's runs: consecutive used intervals, and their mean stamps from the reference.
+  const size_t used = iv.t_i_ns.size();
+  iv.runs = o.seed_drift && used >= 4 * kDriftSeedSegments ? kDriftSeedSegments : 0;
+  iv.run_of.assign(used, 0);
+  iv.run_tau_s.assign(iv.runs, 0.0);
+  iv.run_size.assign(iv.runs, 0);
+  for (size_t m = 0; m < used && iv.runs > 0; ++m) {
+    const size_t run = m * iv.runs / used;
+    iv.run_of[m] = run;
+    iv.run_tau_s[run] += 0.5e-9 * static_cast<double>(iv.t_i_ns[m] + iv.t_j_ns[m] - 2 * o.time_reference_ns);
+    ++iv.run_size[run];
+  }
+  for (size_t run = 0; run < iv.runs; ++run) iv.run_tau_s[run] /= static_cast<double>(iv.run_size[run]);
+  return iv;
+}
+
+// F(d) and the intervals inside, from the read-only data above (so grid points can be scored
+// on several threads; the memo maps are written by the caller's thread only).
+// The runs' own F (as F, over each run; +inf when fewer than half its intervals are inside) into
+// run_cost when given.
+std::pair<double, size_t> scan_cost(const GyroOrientation& g, const ScanIntervals& iv, const OffsetScanOptions& o,
+                                    double d, double* run_cost) {
+  const double c2 = o.loss_scale * o.loss_scale;
+  const int64_t d_ns = static_cast<int64_t>(std::llround(d * 1e9));
+  const long shift = std::lround(d / o.imu_period_s);
+  const size_t runs = iv.runs, used = iv.t_i_ns.size();
+  double sum = 0;
+  size_t n = 0;
+  std::vector<double> run_sum(run_cost ? runs : 0, 0.0);
+  std::vector<size_t> run_n(run_cost ? runs : 0, 0);
+  for (size_t m = 0; m < used; ++m) {
+    Quaterniond qa, qb;
+    size_t ia = 0, ib = 0;
+    if (!orientation_at(g, iv.t_i_ns[m] + d_ns, qa, ia, iv.step_i[m] + shift) ||
+        !orientation_at(g, iv.t_j_ns[m] + d_ns, qb, ib, iv.step_j[m] + shift))
+      continue;
+    if (g.gaps_before[ib] != g.gaps_before[ia]) continue;
+    const double s = lie::log_q((qa.conjugate() * qb).conjugate() * iv.cam[m]).squaredNorm() * iv.inv_s2[m];
+    const double rho = s <= c2 ? s : 2 * o.loss_scale * std::sqrt(s) - c2;  // Huber: rho(s) for |r| = sqrt(s)
+    sum += rho;
+    ++n;
+    if (run_cost) run_sum[iv.run_of[m]] += rho, ++run_n[iv.run_of[m]];
+  }
+  for (size_t run = 0; run_cost && run < runs; ++run)
+    run_cost[run] = 2 * run_n[run] >= iv.run_size[run] && run_n[run] > 0
+                        ? run_sum[run] / static_cast<double>(run_n[run])
+                        : HUGE_VAL;
+  const double value = 2 * n >= used && n > 0 ? sum / static_cast<double>(n) : HUGE_VAL;
+  return std::make_pair(value, n);
+}
+
+// The grid points `todo` scored in parallel chunks (values identical for any thread count); with
+// `run_costs`, each point's runs' F as row i of iv.runs values.
+std::vector<std::pair<double, size_t>> score_points(const GyroOrientation& g, const ScanIntervals& iv,
+                                                    const OffsetScanOptions& o, const std::vector<double>& todo,
+                                                    std::vector<double>* run_costs) {
+  std::vector<std::pair<double, size_t>> scored(todo.size());
+  if (run_costs) run_costs->assign(todo.size() * iv.runs, HUGE_VAL);
+  parallel_chunks(todo.size(), useful_threads(o.num_threads, todo.size(), 8), [&](size_t, size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i)
+      scored[i] = scan_cost(g, iv, o, todo[i], run_costs ? run_costs->data() + i * iv.runs : nullptr);
+  });
+  return scored;
+}
+
 // The drift seed (header) from the runs' F over the coarse grid (row j: the grid point from + j
 // step): each run's bracketed minimum, refined by a parabola, then the least-squares line
 // d = d0 + kappa tau through them, with sigma(kappa)^2 = s^2 / sum (tau - mean tau)^2 and s^2 the
@@ -151,95 +270,26 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   if (imu.size() < 3 || pose_i.empty()) return out;
   const double imu_period_s = o.imu_period_s;
   if (!(imu_period_s > 0)) return out;
-  std::vector<double> pose_steps;
-  for (size_t k = 0; k < pose_i.size(); ++k)
-    pose_steps.push_back(1e-9 * static_cast<double>(poses[pose_j[k]].t_ns - poses[pose_i[k]].t_ns));
-  const double pose_step_s = median(pose_steps);
-  const double half = o.half_width_s > 0 ? o.half_width_s
-                                         : std::min(o.max_half_width_s,
-                                                    std::max({3 * pose_step_s, 3 * imu_period_s, o.min_half_width_s}));
-  const double fine = 0.5 * imu_period_s;
-  const double coarse = std::max(fine, half / 30.0);
+  const ScanGrid grid = scan_grid(poses, pose_i, pose_j, o);
+  const double half = grid.half, coarse = grid.coarse, fine = grid.fine;
   out.half_width_s = half;
   out.step_s = fine;
 
   const GyroOrientation g = integrate_gyro(imu, bg, static_cast<int64_t>(o.max_gap_periods * 1e9 * imu_period_s));
-  // The camera side of each (subsampled) interval, in the IMU frame: R C_k R^T, and its weight.
-  const Matrix3d R = q_imu_cam.normalized().toRotationMatrix();
-  const size_t stride = std::max<size_t>(1, pose_i.size() / kMaxScanIntervals);
-  std::vector<size_t> used;
-  std::vector<long> step_i, step_j;  // the sample steps holding each used interval's ends at zero shift
-  std::vector<Quaterniond> cam;
-  std::vector<double> inv_s2;
-  for (size_t k = 0; k < pose_i.size(); k += stride) {
-    const StampedPose& a = poses[pose_i[k]];
-    const StampedPose& b = poses[pose_j[k]];
-    used.push_back(k);
-    step_i.push_back(step_by_search(g, a.t_ns));
-    step_j.push_back(step_by_search(g, b.t_ns));
-    cam.push_back(Quaterniond(R * (a.q_world_cam.conjugate() * b.q_world_cam).toRotationMatrix() * R.transpose()));
-    const double dt = 1e-9 * static_cast<double>(b.t_ns - a.t_ns);
-    inv_s2.push_back(1.0 / (2 * o.camera_rotation_noise_rad * o.camera_rotation_noise_rad +
-                            o.gyro_noise_density_radps_sqrthz * o.gyro_noise_density_radps_sqrthz * dt));
-  }
-  // The drift seed's runs: consecutive used intervals, and their mean stamps from the reference.
-  const size_t runs = o.seed_drift && used.size() >= 4 * kDriftSeedSegments ? kDriftSeedSegments : 0;
-  std::vector<size_t> run_of(used.size(), 0);
-  std::vector<double> run_tau_s(runs, 0.0);
-  std::vector<size_t> run_size(runs, 0);
-  for (size_t m = 0; m < used.size() && runs > 0; ++m) {
-    const size_t run = m * runs / used.size();
-    run_of[m] = run;
-    run_tau_s[run] += 0.5e-9 * static_cast<double>(poses[pose_i[used[m]]].t_ns + poses[pose_j[used[m]]].t_ns -
-                                                   2 * o.time_reference_ns);
-    ++run_size[run];
-  }
-  for (size_t run = 0; run < runs; ++run) run_tau_s[run] /= static_cast<double>(run_size[run]);
-  const double c2 = o.loss_scale * o.loss_scale;
+  const ScanIntervals iv = scan_intervals(g, poses, pose_i, pose_j, q_imu_cam, o);
   // F(d) / number of intervals inside the IMU span (so offsets that push intervals out of the
   // span are not favoured), +inf when fewer than half of them are inside.
   std::map<double, double> evaluated;
   std::map<double, size_t> inside;
-  // F(d) and the intervals inside, from the read-only data above (so grid points can be scored
-  // on several threads; the memo maps are written by the caller's thread only).
-  // The runs' own F (as F, over each run; +inf when fewer than half its intervals are inside) into
-  // run_cost when given.
-  auto cost = [&](double d, double* run_cost = nullptr) {
-    const int64_t d_ns = static_cast<int64_t>(std::llround(d * 1e9));
-    const long shift = std::lround(d / imu_period_s);
-    double sum = 0;
-    size_t n = 0;
-    std::vector<double> run_sum(run_cost ? runs : 0, 0.0);
-    std::vector<size_t> run_n(run_cost ? runs : 0, 0);
-    for (size_t m = 0; m < used.size(); ++m) {
-      Quaterniond qa, qb;
-      size_t ia = 0, ib = 0;
-      if (!orientation_at(g, poses[pose_i[used[m]]].t_ns + d_ns, qa, ia, step_i[m] + shift) ||
-          !orientation_at(g, poses[pose_j[used[m]]].t_ns + d_ns, qb, ib, step_j[m] + shift))
-        continue;
-      if (g.gaps_before[ib] != g.gaps_before[ia]) continue;
-      const double s = lie::log_q((qa.conjugate() * qb).conjugate() * cam[m]).squaredNorm() * inv_s2[m];
-      const double rho = s <= c2 ? s : 2 * o.loss_scale * std::sqrt(s) - c2;  // Huber: rho(s) for |r| = sqrt(s)
-      sum += rho;
-      ++n;
-      if (run_cost) run_sum[run_of[m]] += rho, ++run_n[run_of[m]];
-    }
-    for (size_t run = 0; run_cost && run < runs; ++run)
-      run_cost[run] = 2 * run_n[run] >= run_size[run] && run_n[run] > 0
-                          ? run_sum[run] / static_cast<double>(run_n[run])
-                          : HUGE_VAL;
-    const double value = 2 * n >= used.size() && n > 0 ? sum / static_cast<double>(n) : HUGE_VAL;
-    return std::make_pair(value, n);
-  };
   auto F = [&](double d) {
     if (auto it = evaluated.find(d); it != evaluated.end()) return it->second;
-    const auto [value, n] = cost(d);
+    const auto [value, n] = scan_cost(g, iv, o, d, nullptr);
     evaluated[d] = value;
     inside[d] = n;
     return value;
   };
-  // The grid's points not yet scored are scored in parallel chunks (values identical for any
-  // thread count), then the best is taken in grid order.
+  // The grid's points not yet scored are scored in parallel chunks (score_points), then the best
+  // is taken in grid order.
   // With `run_costs`, the runs' F at every grid point (row j of runs values; the grid's points are
   // all new then: the first pass).
   auto best_on = [&](double from, double to, double step, std::vector<double>* run_costs = nullptr) {
@@ -247,11 +297,7 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
     std::vector<double> todo;
     for (long j = 0; j <= count; ++j)
       if (const double d = from + static_cast<double>(j) * step; !evaluated.count(d)) todo.push_back(d);
-    std::vector<std::pair<double, size_t>> scored(todo.size());
-    if (run_costs) run_costs->assign(todo.size() * runs, HUGE_VAL);
-    parallel_chunks(todo.size(), useful_threads(o.num_threads, todo.size(), 8), [&](size_t, size_t b, size_t e) {
-      for (size_t i = b; i < e; ++i) scored[i] = cost(todo[i], run_costs ? run_costs->data() + i * runs : nullptr);
-    });
+    const std::vector<std::pair<double, size_t>> scored = score_points(g, iv, o, todo, run_costs);
     for (size_t i = 0; i < todo.size(); ++i) {
       evaluated[todo[i]] = scored[i].first;
       inside[todo[i]] = scored[i].second;
@@ -268,8 +314,9 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
     return best;
   };
   std::vector<double> run_costs;
-  const double d_coarse = best_on(start_offset_s - half, start_offset_s + half, coarse, runs > 0 ? &run_costs : nullptr);
-  if (runs > 0) seed_drift_from_runs(run_costs, runs, run_tau_s, start_offset_s - half, coarse, out);
+  const double d_coarse =
+      best_on(start_offset_s - half, start_offset_s + half, coarse, iv.runs > 0 ? &run_costs : nullptr);
+  if (iv.runs > 0) seed_drift_from_runs(run_costs, iv.runs, iv.run_tau_s, start_offset_s - half, coarse, out);
   const double d_fine = best_on(d_coarse - 2 * coarse, d_coarse + 2 * coarse, fine);
   const double fm = F(d_fine - fine), f0 = F(d_fine), fp = F(d_fine + fine);
   double d_best = d_fine;
@@ -283,7 +330,7 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   out.cost_at_minimum = f0;
   out.intervals_inside = inside[d_fine];
   out.time_offset_s = std::isfinite(f0) ? d_best : start_offset_s;
-  out.intervals = used.size();
+  out.intervals = iv.t_i_ns.size();
   return out;
 }
 
