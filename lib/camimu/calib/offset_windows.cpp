@@ -20,6 +20,104 @@ double weighted_fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Ei
   return r.dot(w.asDiagonal() * r);
 }
 
+// The windows as rows of the line: X = (1, t_k - t_ref), y = o_k, weights w = 1 / sigma_k^2.
+struct WindowRows {
+  Eigen::MatrixXd X;
+  Eigen::VectorXd y, w;
+};
+
+WindowRows window_rows(const std::vector<OffsetWindow>& windows, double t_ref_s) {
+  const Eigen::Index N = static_cast<Eigen::Index>(windows.size());
+  WindowRows rows{Eigen::MatrixXd(N, 2), Eigen::VectorXd(N), Eigen::VectorXd(N)};
+  for (Eigen::Index k = 0; k < N; ++k) {
+    const OffsetWindow& win = windows[static_cast<size_t>(k)];
+    rows.X(k, 0) = 1.0;
+    rows.X(k, 1) = win.t_s - t_ref_s;
+    rows.y(k) = win.offset_s;
+    rows.w(k) = 1.0 / (win.sigma_s * win.sigma_s);
+  }
+  return rows;
+}
+
+// The drift's sigma from its variance var (cov(1, 1) of the fit), widened by sqrt(chi^2 / dof)
+// when the windows scatter beyond their sigmas, and its significance limit: 3 sigma, or its
+// Student's t equivalent (two-sided 0.27 %) when the sigma comes from the scatter.
+struct DriftTest {
+  bool widened = false;
+  double sigma = 0.0, limit = 3.0;
+};
+
+DriftTest drift_test(double chi2, double dof, double var) {
+  DriftTest test;
+  test.widened = chi2 > dof;
+  test.sigma = std::sqrt(var * std::max(1.0, chi2 / dof));
+  test.limit = test.widened ? t_quantile(3.0, dof) : 3.0;
+  return test;
+}
+
+// Leave-one-out: the drift counts as significant only when every fit without one window still
+// finds it so (one window off the line, e.g. a VIO's initialisation, cannot make a drift). true
+// with fewer than 4 windows (no such fit then).
+bool significant_without_each(const WindowRows& rows) {
+  const Eigen::Index N = rows.X.rows();
+  bool significant = true;
+  for (Eigen::Index skip = 0; skip < N && significant && N >= 4; ++skip) {
+    Eigen::MatrixXd Xo(N - 1, 2);
+    Eigen::VectorXd yo(N - 1), wo(N - 1);
+    for (Eigen::Index k = 0, m = 0; k < N; ++k)
+      if (k != skip) {
+        Xo.row(m) = rows.X.row(k);
+        yo(m) = rows.y(k);
+        wo(m) = rows.w(k);
+        ++m;
+      }
+    Eigen::VectorXd b;
+    Eigen::MatrixXd c;
+    const double chi2 = weighted_fit(Xo, yo, wo, b, &c);
+    const DriftTest test = drift_test(chi2, static_cast<double>(N - 3), c(1, 1));
+    significant = std::abs(b(1)) > test.limit * test.sigma;
+  }
+  return significant;
+}
+
+// The step test (header): steps between windows j - 1 and j, and steps inside window j (that
+// window, a blend of the two levels, left out of both the line and the step model it is compared
+// with); the best one into line.
+void fit_step(const WindowRows& rows, const std::vector<OffsetWindow>& windows, OffsetLine& line) {
+  const Eigen::Index N = rows.X.rows();
+  double best_ratio = 0.0;
+  for (int inside = 0; inside < 2; ++inside)
+    for (Eigen::Index j = 2; j + inside + 2 <= N; ++j) {  // two windows or more on each side
+      const Eigen::Index M = N - inside;
+      Eigen::MatrixXd Xs(M, 3);
+      Eigen::VectorXd ys(M), ws(M);
+      for (Eigen::Index k = 0, m = 0; k < N; ++k) {
+        if (inside && k == j) continue;
+        Xs.row(m) << rows.X(k, 0), rows.X(k, 1), k >= j ? 1.0 : 0.0;
+        ys(m) = rows.y(k);
+        ws(m) = rows.w(k);
+        ++m;
+      }
+      Eigen::VectorXd b_line, b_step;
+      const double c_line = weighted_fit(Xs.leftCols(2), ys, ws, b_line);
+      const double c_step = weighted_fit(Xs, ys, ws, b_step);
+      const double nu = static_cast<double>(M - 3);
+      if (nu < 3) continue;
+      const double f = (c_line - c_step) / std::max(c_step / nu, 1e-300);
+      // Bonferroni over the 2N - 3 candidate steps.
+      const double t = t_quantile(normal_quantile_two_sided(1e-3 / static_cast<double>(2 * N - 3)), nu);
+      if (f / (t * t) > best_ratio) {
+        best_ratio = f / (t * t);
+        line.step_f = f;
+        line.step_f_critical = t * t;
+        line.step_s = b_step(2);
+        line.step_at_s = inside ? windows[static_cast<size_t>(j)].t_s
+                                : 0.5 * (windows[static_cast<size_t>(j - 1)].t_s + windows[static_cast<size_t>(j)].t_s);
+      }
+    }
+  line.step_found = best_ratio > 1.0;
+}
+
 }  // namespace
 
 // Two-sided standard normal quantile: z with erfc(z / sqrt 2) = alpha (bisection).
@@ -103,84 +201,24 @@ std::vector<OffsetWindow> fit_offset_windows(const std::vector<ImuSample>& imu, 
 OffsetLine fit_offset_line(const std::vector<OffsetWindow>& windows, double t_ref_s) {
   OffsetLine line;
   line.t_ref_s = t_ref_s;
-  const Eigen::Index N = static_cast<Eigen::Index>(windows.size());
-  if (N < 3) return line;
-  Eigen::MatrixXd X(N, 2);
-  Eigen::VectorXd y(N), w(N);
-  for (Eigen::Index k = 0; k < N; ++k) {
-    const OffsetWindow& win = windows[static_cast<size_t>(k)];
-    X(k, 0) = 1.0;
-    X(k, 1) = win.t_s - t_ref_s;
-    y(k) = win.offset_s;
-    w(k) = 1.0 / (win.sigma_s * win.sigma_s);
-  }
+  if (windows.size() < 3) return line;
+  const WindowRows rows = window_rows(windows, t_ref_s);
   Eigen::VectorXd beta;
   Eigen::MatrixXd cov;
-  line.chi2 = weighted_fit(X, y, w, beta, &cov);
-  line.dof = static_cast<size_t>(N - 2);
+  line.chi2 = weighted_fit(rows.X, rows.y, rows.w, beta, &cov);
+  line.dof = windows.size() - 2;
   line.offset_at_ref_s = beta(0);
   line.drift = beta(1);
-  line.widened = line.chi2 > static_cast<double>(line.dof);
-  line.drift_sigma = std::sqrt(cov(1, 1) * std::max(1.0, line.chi2 / static_cast<double>(line.dof)));
-  // 3 sigma, or its Student's t equivalent (two-sided 0.27 %) when the sigma comes from the scatter.
-  line.significance_limit = line.widened ? t_quantile(3.0, static_cast<double>(line.dof)) : 3.0;
+  const DriftTest test = drift_test(line.chi2, static_cast<double>(line.dof), cov(1, 1));
+  line.widened = test.widened;
+  line.drift_sigma = test.sigma;
+  line.significance_limit = test.limit;
   line.valid = true;
-  // Leave-one-out: the drift counts as significant only when every fit without one window still
-  // finds it so (one window off the line, e.g. a VIO's initialisation, cannot make a drift).
-  line.significant = std::abs(line.drift) > line.significance_limit * line.drift_sigma;
-  for (Eigen::Index skip = 0; skip < N && line.significant && N >= 4; ++skip) {
-    Eigen::MatrixXd Xo(N - 1, 2);
-    Eigen::VectorXd yo(N - 1), wo(N - 1);
-    for (Eigen::Index k = 0, m = 0; k < N; ++k)
-      if (k != skip) {
-        Xo.row(m) = X.row(k);
-        yo(m) = y(k);
-        wo(m) = w(k);
-        ++m;
-      }
-    Eigen::VectorXd b;
-    Eigen::MatrixXd c;
-    const double chi2 = weighted_fit(Xo, yo, wo, b, &c);
-    const double dof = static_cast<double>(N - 3);
-    const bool widened = chi2 > dof;
-    const double sigma = std::sqrt(c(1, 1) * std::max(1.0, chi2 / dof));
-    const double limit = widened ? t_quantile(3.0, dof) : 3.0;
-    line.significant = std::abs(b(1)) > limit * sigma;
-  }
-  if (N < 6) return line;  // the step test needs N - 3 >= 3 degrees of freedom
-  // Steps between windows j - 1 and j, and steps inside window j (that window, a blend of the
-  // two levels, left out of both the line and the step model it is compared with).
-  double best_ratio = 0.0;
-  for (int inside = 0; inside < 2; ++inside)
-    for (Eigen::Index j = 2; j + inside + 2 <= N; ++j) {  // two windows or more on each side
-      const Eigen::Index M = N - inside;
-      Eigen::MatrixXd Xs(M, 3);
-      Eigen::VectorXd ys(M), ws(M);
-      for (Eigen::Index k = 0, m = 0; k < N; ++k) {
-        if (inside && k == j) continue;
-        Xs.row(m) << X(k, 0), X(k, 1), k >= j ? 1.0 : 0.0;
-        ys(m) = y(k);
-        ws(m) = w(k);
-        ++m;
-      }
-      Eigen::VectorXd b_line, b_step;
-      const double c_line = weighted_fit(Xs.leftCols(2), ys, ws, b_line);
-      const double c_step = weighted_fit(Xs, ys, ws, b_step);
-      const double nu = static_cast<double>(M - 3);
-      if (nu < 3) continue;
-      const double f = (c_line - c_step) / std::max(c_step / nu, 1e-300);
-      // Bonferroni over the 2N - 3 candidate steps.
-      const double t = t_quantile(normal_quantile_two_sided(1e-3 / static_cast<double>(2 * N - 3)), nu);
-      if (f / (t * t) > best_ratio) {
-        best_ratio = f / (t * t);
-        line.step_f = f;
-        line.step_f_critical = t * t;
-        line.step_s = b_step(2);
-        line.step_at_s = inside ? windows[static_cast<size_t>(j)].t_s
-                                : 0.5 * (windows[static_cast<size_t>(j - 1)].t_s + windows[static_cast<size_t>(j)].t_s);
-      }
-    }
-  line.step_found = best_ratio > 1.0;
+  // Beyond the limit, and so in every fit without one window (leave-one-out).
+  line.significant =
+      std::abs(line.drift) > line.significance_limit * line.drift_sigma && significant_without_each(rows);
+  if (windows.size() < 6) return line;  // the step test needs N - 3 >= 3 degrees of freedom
+  fit_step(rows, windows, line);  // the step test (header)
   return line;
 }
 
