@@ -28,6 +28,106 @@ namespace {
 // 4x below the smallest misreading caught by the ratio (MH_01 translation, 22 against 5.2).
 constexpr double kModelFactor = 5.0;
 
+// A composite of `span` rows along the chain from row a (header): V = sum_j R_j r_v,j,
+// P = sum_j (R_j r_p,j + T_j sum_{i<j} R_i r_v,i), L = sum_j T_j, and the rotation terms
+// sum_j (T_j kbar_j)^2 with kbar_j the mean over row j of the accelerometer kernel in d (t / L
+// over the first composite, (L - t) / L over the second).
+struct Composite {
+  Vector3d V = Vector3d::Zero(), P = Vector3d::Zero(), D = Vector3d::Zero();  // D: sum of P_j - P_i
+  double L = 0, rot_first = 0, rot_second = 0;
+  size_t next = 0;  // the row after the composite (valid when has_next)
+  bool has_next = false;
+};
+
+// The composite from row a into out; false when the chain ends first. starting: the row starting
+// at each pose (-1: none); D only with_scale.
+bool compose(const Step2FitRows& rows, const std::vector<long>& starting, size_t span, bool with_scale, size_t a,
+             Composite& out) {
+  Composite c;
+  std::vector<double> T;
+  size_t k = a;
+  for (size_t j = 0; j < span; ++j) {
+    const Vector3d wv = rows.R_world_imu_i[k] * rows.rv[k], wp = rows.R_world_imu_i[k] * rows.rp[k];
+    c.P += wp + rows.dt_s[k] * c.V;
+    c.V += wv;
+    c.L += rows.dt_s[k];
+    if (with_scale) c.D += rows.displacement[k];
+    T.push_back(rows.dt_s[k]);
+    const long next = starting[rows.pose_j[k]];
+    c.has_next = next >= 0;
+    if (next < 0 && j + 1 < span) return false;
+    if (next >= 0) k = static_cast<size_t>(next);
+  }
+  c.next = k;
+  if (c.L <= 0) return false;
+  double s0 = 0;
+  for (const double Tj : T) {
+    const double mid = s0 + Tj / 2;
+    c.rot_first += std::pow(Tj * mid / c.L, 2);
+    c.rot_second += std::pow(Tj * (c.L - mid) / c.L, 2);
+    s0 += Tj;
+  }
+  out = c;
+  return true;
+}
+
+// The velocity-free values d in time order, their variances per axis, whitened components z and
+// q = |z|^2, and with the scale's column (with_scale) the sums of the scale's slope (header).
+struct FitValues {
+  std::vector<Vector3d> d;
+  std::vector<double> q, var_d;
+  bool with_scale = false;
+  double i_sD = 0, sD_sD = 0;  // sums over the values of (sD - d).sD / var, (|sD|^2 - its noise) / var
+  std::vector<Vector3d> sDs;
+  std::vector<std::vector<double>> z = std::vector<std::vector<double>>(3);
+};
+
+// Over the first n rows, with the noise terms sa2 = sigma_a^2, sp2 = sigma_p^2 and
+// sr2 = 2/3 sigma_c^2 G^2.
+FitValues velocity_free_values(const Step2FitRows& rows, size_t n, size_t span, double sa2, double sp2, double sr2) {
+  // The row starting at each pose (the chains: a row's successor starts at its end pose).
+  const size_t poses = 1 + std::max(*std::max_element(rows.pose_i.begin(), rows.pose_i.begin() + static_cast<long>(n)),
+                                    *std::max_element(rows.pose_j.begin(), rows.pose_j.begin() + static_cast<long>(n)));
+  std::vector<long> starting(poses, -1);
+  for (size_t k = 0; k < n; ++k) starting[rows.pose_i[k]] = static_cast<long>(k);
+  // Time order (the chains of overlapping rows are interleaved by start pose).
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rows.pose_i[a] < rows.pose_i[b]; });
+  FitValues v;
+  v.with_scale = rows.displacement.size() >= n;
+  v.d.reserve(n);
+  v.q.reserve(n);
+  v.var_d.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    Composite first, second;
+    if (!compose(rows, starting, span, v.with_scale, order[i], first) || !first.has_next ||
+        !compose(rows, starting, span, v.with_scale, first.next, second))
+      continue;
+    // d = P_c / L_c - P_a / L_a + V_a and its variance per axis (header).
+    const double La = first.L, Lc = second.L;
+    const Vector3d value = second.P / Lc - first.P / La + first.V;
+    const double var_pos = sp2 * (1 / (La * La) + std::pow(1 / La + 1 / Lc, 2) + 1 / (Lc * Lc));
+    const double var = sa2 * (La + Lc) / 3 + var_pos + sr2 * (first.rot_first + second.rot_second);
+    v.d.push_back(value);
+    v.var_d.push_back(var);
+    if (v.with_scale) {
+      const Vector3d sD = rows.scale * (second.D / Lc - first.D / La);
+      v.sDs.push_back(sD);
+      v.i_sD += (sD - value).dot(sD) / var;
+      v.sD_sD += (sD.squaredNorm() - 3 * var_pos) / var;
+    }
+    double sq = 0;
+    for (int ax = 0; ax < 3; ++ax) {
+      const double zi = value(ax) / std::sqrt(var);
+      v.z[static_cast<size_t>(ax)].push_back(zi);
+      sq += zi * zi;
+    }
+    v.q.push_back(sq);
+  }
+  return v;
+}
+
 }  // namespace
 
 double accel_noise_density_from_samples(const std::vector<ImuSample>& imu) {
@@ -67,115 +167,37 @@ Step2Fit step2_fit(const Step2FitRows& rows, double accel_noise_density, double 
   const size_t n = std::min({rows.rv.size(), rows.rp.size(), rows.R_world_imu_i.size(), rows.dt_s.size(),
                              rows.pose_i.size(), rows.pose_j.size()});
   if (n < 8 || accel_noise_density <= 0 || span < 1) return fit;
-  // The row starting at each pose (the chains: a row's successor starts at its end pose).
-  const size_t poses = 1 + std::max(*std::max_element(rows.pose_i.begin(), rows.pose_i.begin() + static_cast<long>(n)),
-                                    *std::max_element(rows.pose_j.begin(), rows.pose_j.begin() + static_cast<long>(n)));
-  std::vector<long> starting(poses, -1);
-  for (size_t k = 0; k < n; ++k) starting[rows.pose_i[k]] = static_cast<long>(k);
-  // Time order (the chains of overlapping rows are interleaved by start pose).
-  std::vector<size_t> order(n);
-  std::iota(order.begin(), order.end(), size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rows.pose_i[a] < rows.pose_i[b]; });
   const double sa2 = accel_noise_density * accel_noise_density, sp2 = position_noise_m * position_noise_m;
   const double sr2 = 2.0 / 3.0 * rotation_noise_rad * rotation_noise_rad * gravity_mps2 * gravity_mps2;
-  // A composite of `span` rows along the chain from row a (header): V = sum_j R_j r_v,j,
-  // P = sum_j (R_j r_p,j + T_j sum_{i<j} R_i r_v,i), L = sum_j T_j, and the rotation terms
-  // sum_j (T_j kbar_j)^2 with kbar_j the mean over row j of the accelerometer kernel in d (t / L
-  // over the first composite, (L - t) / L over the second). false when the chain ends first.
-  struct Composite {
-    Vector3d V = Vector3d::Zero(), P = Vector3d::Zero(), D = Vector3d::Zero();  // D: sum of P_j - P_i
-    double L = 0, rot_first = 0, rot_second = 0;
-    size_t next = 0;  // the row after the composite (valid when has_next)
-    bool has_next = false;
-  };
-  const bool with_scale = rows.displacement.size() >= n;
-  auto compose = [&](size_t a, Composite& out) {
-    Composite c;
-    std::vector<double> T;
-    size_t k = a;
-    for (size_t j = 0; j < span; ++j) {
-      const Vector3d wv = rows.R_world_imu_i[k] * rows.rv[k], wp = rows.R_world_imu_i[k] * rows.rp[k];
-      c.P += wp + rows.dt_s[k] * c.V;
-      c.V += wv;
-      c.L += rows.dt_s[k];
-      if (with_scale) c.D += rows.displacement[k];
-      T.push_back(rows.dt_s[k]);
-      const long next = starting[rows.pose_j[k]];
-      c.has_next = next >= 0;
-      if (next < 0 && j + 1 < span) return false;
-      if (next >= 0) k = static_cast<size_t>(next);
-    }
-    c.next = k;
-    if (c.L <= 0) return false;
-    double s0 = 0;
-    for (const double Tj : T) {
-      const double mid = s0 + Tj / 2;
-      c.rot_first += std::pow(Tj * mid / c.L, 2);
-      c.rot_second += std::pow(Tj * (c.L - mid) / c.L, 2);
-      s0 += Tj;
-    }
-    out = c;
-    return true;
-  };
-  std::vector<Vector3d> d;
-  std::vector<double> q, var_d;
-  double i_sD = 0, sD_sD = 0;  // sums over the values of (sD - d).sD / var, (|sD|^2 - its noise) / var
-  std::vector<Vector3d> sDs;
-  std::vector<std::vector<double>> z(3);
-  d.reserve(n);
-  q.reserve(n);
-  var_d.reserve(n);
-  for (size_t i = 0; i < n; ++i) {
-    Composite first, second;
-    if (!compose(order[i], first) || !first.has_next || !compose(first.next, second)) continue;
-    // d = P_c / L_c - P_a / L_a + V_a and its variance per axis (header).
-    const double La = first.L, Lc = second.L;
-    const Vector3d value = second.P / Lc - first.P / La + first.V;
-    const double var_pos = sp2 * (1 / (La * La) + std::pow(1 / La + 1 / Lc, 2) + 1 / (Lc * Lc));
-    const double var = sa2 * (La + Lc) / 3 + var_pos + sr2 * (first.rot_first + second.rot_second);
-    d.push_back(value);
-    var_d.push_back(var);
-    if (with_scale) {
-      const Vector3d sD = rows.scale * (second.D / Lc - first.D / La);
-      sDs.push_back(sD);
-      i_sD += (sD - value).dot(sD) / var;
-      sD_sD += (sD.squaredNorm() - 3 * var_pos) / var;
-    }
-    double sq = 0;
-    for (int ax = 0; ax < 3; ++ax) {
-      const double zi = value(ax) / std::sqrt(var);
-      z[static_cast<size_t>(ax)].push_back(zi);
-      sq += zi * zi;
-    }
-    q.push_back(sq);
-  }
-  if (q.size() < 8) return fit;
+  const FitValues values = velocity_free_values(rows, n, span, sa2, sp2, sr2);
+  if (values.q.size() < 8) return fit;
   fit.computed = true;
-  fit.rows = q.size();
+  fit.rows = values.q.size();
   fit.span = span;
-  fit.expected_velocity_mps = std::sqrt(median(var_d));
-  fit.measured_velocity_mps = std::sqrt(robust_axis_variance(d));
+  fit.expected_velocity_mps = std::sqrt(median(values.var_d));
+  fit.measured_velocity_mps = std::sqrt(robust_axis_variance(values.d));
   // The rows' own position residuals, for the reader (not judged: the solved velocities move them).
   std::vector<double> var_p(n);
   for (size_t k = 0; k < n; ++k) var_p[k] = sa2 * std::pow(rows.dt_s[k], 3) / 3 + 2 * sp2;
   fit.expected_position_m = std::sqrt(median(var_p));
   fit.measured_position_m =
       std::sqrt(robust_axis_variance(std::vector<Vector3d>(rows.rp.begin(), rows.rp.begin() + static_cast<long>(n))));
-  fit.ratio = std::sqrt(robust_variance_factor(q, 3));
+  fit.ratio = std::sqrt(robust_variance_factor(values.q, 3));
   double tau = 1;
-  for (const std::vector<double>& series : z) tau = std::max(tau, integrated_autocorrelation_time(series));
+  for (const std::vector<double>& series : values.z) tau = std::max(tau, integrated_autocorrelation_time(series));
   fit.correlation_time = tau;
-  fit.effective_rows = static_cast<double>(q.size()) / tau;
+  fit.effective_rows = static_cast<double>(values.q.size()) / tau;
   fit.ratio_sigma = 0.562 / std::sqrt(fit.effective_rows);
   fit.bound = step2_fit_bound(fit);
-  if (with_scale && sD_sD > 0) {
+  if (values.with_scale && values.sD_sD > 0) {
     // The values' level once the scale is fitted scales the sigma (the fixed scale's misfit, if
     // a scale explains it, is not noise).
-    const double e = i_sD / sD_sD - 1;
-    std::vector<double> q_free(d.size());
-    for (size_t i = 0; i < d.size(); ++i) q_free[i] = (d[i] + e * sDs[i]).squaredNorm() / var_d[i];
+    const double e = values.i_sD / values.sD_sD - 1;
+    std::vector<double> q_free(values.d.size());
+    for (size_t i = 0; i < values.d.size(); ++i)
+      q_free[i] = (values.d[i] + e * values.sDs[i]).squaredNorm() / values.var_d[i];
     fit.scale_fit = rows.scale * (1 + e);
-    fit.scale_fit_sigma = rows.scale * std::sqrt(robust_variance_factor(q_free, 3) * tau / sD_sD);
+    fit.scale_fit_sigma = rows.scale * std::sqrt(robust_variance_factor(q_free, 3) * tau / values.sD_sD);
   }
   return fit;
 }
