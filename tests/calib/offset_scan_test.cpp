@@ -48,7 +48,8 @@ Seeded scan(double ppm) {
 TEST(OffsetScan, DriftingClockIsSeeded) {
   const Seeded s = scan(200.0);
   std::cout << "[drift seed] " << s.scan.drift_seed_ppm << " +- " << s.scan.drift_seed_sigma_ppm
-            << " ppm, offset error " << 1e3 * (s.scan.seeded_time_offset_s - s.truth.time_offset_s) << " ms" << std::endl;
+            << " ppm, offset error " << 1e3 * (s.scan.seeded_time_offset_s - s.truth.time_offset_s) << " ms"
+            << std::endl;
   ASSERT_TRUE(s.scan.drift_seeded);
   EXPECT_NEAR(s.scan.drift_seed_ppm, 200.0, 10.0);
   EXPECT_GT(s.scan.drift_seed_sigma_ppm, 0.0);

@@ -32,8 +32,8 @@ std::string write_config(const std::string& tag, const std::string& text) {
 template <class Option>
 std::string config_with(const Option& o, const std::string& value) {
   const std::string map = o.yaml_map;
-  return write_config("calibrate_option",
-                      map.empty() ? std::string(o.key) + ": " + value + "\n" : map + ":\n  " + o.key + ": " + value + "\n");
+  return write_config("calibrate_option", map.empty() ? std::string(o.key) + ": " + value + "\n"
+                                                      : map + ":\n  " + o.key + ": " + value + "\n");
 }
 
 // Each row's flag and key, over the three tables.
@@ -56,7 +56,8 @@ TEST(CalibrateOptions, EveryRowIsDocumented) {
   ASSERT_FALSE(tables.empty());
   ASSERT_FALSE(config_doc.empty());
   for (const auto& [flag, key] : flags_and_keys()) {
-    EXPECT_TRUE(tables.find("`" + flag + "`") != std::string::npos || tables.find("`" + flag + " ") != std::string::npos)
+    EXPECT_TRUE(tables.find("`" + flag + "`") != std::string::npos ||
+                tables.find("`" + flag + " ") != std::string::npos)
         << flag << " is not in README.md's option tables";
     EXPECT_NE(config_doc.find("`" + key + "`"), std::string::npos) << key << " is not in docs/config.md";
   }
@@ -132,7 +133,8 @@ TEST(NumberOptions, ConfigKeySetsItsSettingAndTheFlagOverridesIt) {
     EXPECT_TRUE(o.value(c) == std::optional<double>(0.25)) << text(o.value(c));
     for (const NumberOption& other : kNumberOptions) {
       if (&other == &o) continue;
-      EXPECT_TRUE(other.value(c) == other.value(defaults)) << option_key(other) << " changed to " << text(other.value(c));
+      EXPECT_TRUE(other.value(c) == other.value(defaults))
+          << option_key(other) << " changed to " << text(other.value(c));
     }
     // Only the accelerometer's noise records that it was given (the default is then not replaced).
     const bool records = std::string(o.key) == "accel_noise_density_mps2_sqrthz";

@@ -39,7 +39,6 @@ struct CalibrationResult {
 
   ImuIntrinsics imu_intrinsics;  // calib/step2_outputs.hpp
 
-
   struct Sigma {
     std::optional<Eigen::Vector3d> rotation_deg, translation_m, gyro_bias_radps, accel_bias_mps2;
     std::optional<Eigen::Vector3d> accel_scale;         // of t_a; 0 on the held axes
@@ -100,10 +99,8 @@ struct CalibrationResult {
     double scan_time_offset_s = 0, scan_half_width_s = 0, scan_step_s = 0;
   } alignment;
 
-  Step2Info step2;    // step 2's rows, their fit and the length check (calib/step2_outputs.hpp)
+  Step2Info step2;     // step 2's rows, their fit and the length check (calib/step2_outputs.hpp)
   GyroOnly gyro_only;  // step 1 alone against the final solve (analysis/gyro_only_check.hpp)
-
-
 
   RotationAgreement acceptance;  // the acceptance test (analysis/rotation_agreement.hpp)
 

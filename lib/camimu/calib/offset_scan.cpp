@@ -225,9 +225,11 @@ void seed_drift_from_runs(const std::vector<double>& run_costs, size_t runs, con
   const size_t n = tau.size();
   if (n < 4) return;
   double tau_mean = 0, offset_mean = 0;
-  for (size_t k = 0; k < n; ++k) tau_mean += tau[k] / static_cast<double>(n), offset_mean += offset[k] / static_cast<double>(n);
+  for (size_t k = 0; k < n; ++k)
+    tau_mean += tau[k] / static_cast<double>(n), offset_mean += offset[k] / static_cast<double>(n);
   double stt = 0, sto = 0;
-  for (size_t k = 0; k < n; ++k) stt += (tau[k] - tau_mean) * (tau[k] - tau_mean), sto += (tau[k] - tau_mean) * (offset[k] - offset_mean);
+  for (size_t k = 0; k < n; ++k)
+    stt += (tau[k] - tau_mean) * (tau[k] - tau_mean), sto += (tau[k] - tau_mean) * (offset[k] - offset_mean);
   if (!(stt > 0)) return;
   const double kappa = sto / stt, d0 = offset_mean - kappa * tau_mean;
   double ss = 0;

@@ -64,29 +64,44 @@ const std::array<SwitchOption, 8> kSwitchOptions = {{
     {"outputs", "report", "--no-report", "Do not write report.html", false,
      [](CalibrateConfig& c, bool v) { c.report = v; }, [](const CalibrateConfig& c) { return c.report; }},
     {"outputs", "residuals_csv", "--no-residuals-csv", "Do not write residuals.csv", false,
-     [](CalibrateConfig& c, bool v) { c.residuals_csv = v; },
-     [](const CalibrateConfig& c) { return c.residuals_csv; }},
+     [](CalibrateConfig& c, bool v) { c.residuals_csv = v; }, [](const CalibrateConfig& c) { return c.residuals_csv; }},
 }};
 
 const std::array<ChoiceOption, 4> kChoiceOptions = {{
-    {"", "estimate", "--estimate", "full (default) | rotation-only", {"full", "rotation-only", nullptr, nullptr},
+    {"",
+     "estimate",
+     "--estimate",
+     "full (default) | rotation-only",
+     {"full", "rotation-only", nullptr, nullptr},
      [](CalibrateConfig& c, const std::string& w) { c.estimate_full = w == "full"; },
-     [](const CalibrateConfig& c) { return std::string(c.estimate_full ? "full" : "rotation-only"); }, nullptr},
-    {"time_offset", "drift", "--clock-drift",
+     [](const CalibrateConfig& c) { return std::string(c.estimate_full ? "full" : "rotation-only"); },
+     nullptr},
+    {"time_offset",
+     "drift",
+     "--clock-drift",
      "auto (default): estimate the clock drift where the recording determines it; estimate; fixed (0)",
      {"auto", "estimate", "fixed", nullptr},
      [](CalibrateConfig& c, const std::string& w) { c.clock_drift = parse_drift_mode(w).value_or(c.clock_drift); },
-     [](const CalibrateConfig& c) { return std::string(drift_mode_name(c.clock_drift)); }, "clock_drift"},
-    {"imu", "intrinsics", "--imu-intrinsics",
+     [](const CalibrateConfig& c) { return std::string(drift_mode_name(c.clock_drift)); },
+     "clock_drift"},
+    {"imu",
+     "intrinsics",
+     "--imu-intrinsics",
      "auto (default: the per-axis accelerometer scale where the motion determines it) | scale (per-axis scale of "
      "both sensors) | scale-misalignment (also the accelerometer's axis misalignment and the whole gyro matrix) | "
      "none",
      {"none", "scale", "scale-misalignment", "auto"},
      [](CalibrateConfig& c, const std::string& w) { c.imu_intrinsics = w; },
-     [](const CalibrateConfig& c) { return c.imu_intrinsics; }, "imu_intrinsics"},
-    {"solver", "loss", "--loss", "huber (default) | cauchy | none", {"huber", "cauchy", "none", nullptr},
+     [](const CalibrateConfig& c) { return c.imu_intrinsics; },
+     "imu_intrinsics"},
+    {"solver",
+     "loss",
+     "--loss",
+     "huber (default) | cauchy | none",
+     {"huber", "cauchy", "none", nullptr},
      [](CalibrateConfig& c, const std::string& w) { c.solver.loss = robust_loss_from_name(w).value_or(c.solver.loss); },
-     [](const CalibrateConfig& c) { return std::string(robust_loss_name(c.solver.loss)); }, "loss"},
+     [](const CalibrateConfig& c) { return std::string(robust_loss_name(c.solver.loss)); },
+     "loss"},
 }};
 
 std::vector<std::string> choice_words(const ChoiceOption& o) {
@@ -99,8 +114,7 @@ std::vector<std::string> choice_words(const ChoiceOption& o) {
 std::string choice_list(const ChoiceOption& o) {
   const std::vector<std::string> words = choice_words(o);
   std::string list;
-  for (size_t i = 0; i < words.size(); ++i)
-    list += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + words[i];
+  for (size_t i = 0; i < words.size(); ++i) list += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + words[i];
   return list;
 }
 

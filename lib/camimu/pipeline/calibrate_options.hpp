@@ -23,7 +23,7 @@ struct NumberOption {
   const char* key;       // "search_window_s"
   const char* flag;      // "--time-offset-window"
   const char* help;
-  void (*set)(CalibrateConfig& c, double v);  // the setting (and what records that it was given)
+  void (*set)(CalibrateConfig& c, double v);                 // the setting (and what records that it was given)
   std::optional<double> (*value)(const CalibrateConfig& c);  // the setting now (nullopt: unset)
   // Non-null: the value must be > 0 (CLI::PositiveNumber on the flag) and this is the config's
   // error when it is not.

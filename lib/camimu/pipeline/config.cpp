@@ -245,7 +245,8 @@ void apply_gravity(const YAML::Node& n, const std::string& src, CalibrateConfig&
 void apply_solver(const YAML::Node& n, const std::string& src, CalibrateConfig& c) {
   check_keys(n, src, "solver.",
              with_options("solver", {"loss_scale", "max_iterations", "max_relinearisations", "threads",
-              "accel_weight_noise_density_mps2_sqrthz", "joint_refinement", "init_window_s", "step2_interval_s"}));
+                                     "accel_weight_noise_density_mps2_sqrthz", "joint_refinement", "init_window_s",
+                                     "step2_interval_s"}));
   apply_options(n, src, "solver", c);
   if (n["loss_scale"]) c.solver.loss_scale = get<double>(n["loss_scale"], src, "solver.loss_scale");
   if (n["max_iterations"]) c.solver.max_iterations = get<int>(n["max_iterations"], src, "solver.max_iterations");
