@@ -103,6 +103,45 @@ void chain_solve(const std::vector<size_t>& used, const std::vector<long>& prev,
   }
 }
 
+// The partial Jacobian of an interval in the reduced layout (the kCol* columns of the header).
+template <int N>
+inline void set_partial_jacobian(const TranslationLinearisation& t, GlobalJacobian<N>& J) {
+  J.template middleCols<3>(kColPhi) = t.d_r_d_phi;
+  J.template middleCols<3>(kColBg) = t.d_r_d_bg;
+  J.template middleCols<3>(kColU) = t.d_r_d_u;
+  J.col(kColSigma) = t.d_r_d_sigma;
+  J.template middleCols<3>(kColP) = t.d_r_d_p;
+  J.template middleCols<3>(kColBa) = t.d_r_d_ba;
+  if constexpr (N >= kGlobalDimAccelScale) J.template middleCols<3>(kColTa) = t.d_r_d_ta;
+  if constexpr (N == kGlobalDimIntrinsics) {
+    J.template middleCols<3>(kColMa) = t.d_r_d_ma;
+    J.template middleCols<9>(kColTg) = t.d_r_d_tg;
+  }
+}
+
+// Interval m's part of a frame's right-hand side: J_kf^T W_k d_e_d_theta plus the Golub-Pereyra
+// term (header comment), seen from its first frame (A side, J_v = A_k) or its second (B side,
+// J_v = B_k); J its partial Jacobian, e its residual, W_k = w I + curvature e e^T.
+template <int N>
+inline Eigen::Matrix<double, 3, N> rhs_contribution(const TranslationInterval& m, const GlobalJacobian<N>& J,
+                                                    const Vec6& e, double w, double curvature,
+                                                    const Eigen::Matrix<double, 6, 3>& J_v, bool a_side,
+                                                    double log_scale, const Matrix3d& R_imu_cam) {
+  Eigen::Matrix<double, 6, N> WJ = w * J;  // W_k J
+  if (curvature != 0) WJ.noalias() += curvature * e * (e.transpose() * J);
+  const Vec6 Lte = m.sqrt_information.transpose() * e;
+  const double inv_s = m.position_per_scale ? std::exp(-log_scale) : 1.0;
+  const Vector3d z_v = Lte.head<3>(), z_p = inv_s * Lte.tail<3>();
+  Eigen::Matrix<double, 3, N> c = J_v.transpose() * WJ;
+  if (a_side) {
+    c.template middleCols<3>(kColPhi) -= w * m.R_world_cam_i * lie::hat(R_imu_cam.transpose() * (z_v + m.dt_s * z_p));
+    if (m.position_per_scale) c.col(kColSigma) += w * m.R_world_cam_i * R_imu_cam.transpose() * (m.dt_s * z_p);
+  } else {
+    c.template middleCols<3>(kColPhi) += w * m.R_world_cam_i * lie::hat(R_imu_cam.transpose() * z_v);
+  }
+  return c;
+}
+
 }  // namespace
 
 template <int N>
@@ -256,42 +295,13 @@ void VelocityElimination<N>::evaluate(bool with_jacobians) {
     for (size_t k = begin; k < end; ++k) {
       const TranslationLinearisation t = linearise_translation(intervals_[k], state(k), TranslationJacobians::all);
       residual_[k] = t.residual;  // same value as after the velocity step, recomputed at v*
-      GlobalJacobian<N>& J = jacobian_[k];
-      J.template middleCols<3>(kColPhi) = t.d_r_d_phi;
-      J.template middleCols<3>(kColBg) = t.d_r_d_bg;
-      J.template middleCols<3>(kColU) = t.d_r_d_u;
-      J.col(kColSigma) = t.d_r_d_sigma;
-      J.template middleCols<3>(kColP) = t.d_r_d_p;
-      J.template middleCols<3>(kColBa) = t.d_r_d_ba;
-      if constexpr (N >= kGlobalDimAccelScale) J.template middleCols<3>(kColTa) = t.d_r_d_ta;
-      if constexpr (N == kGlobalDimIntrinsics) {
-        J.template middleCols<3>(kColMa) = t.d_r_d_ma;
-        J.template middleCols<9>(kColTg) = t.d_r_d_tg;
-      }
+      set_partial_jacobian<N>(t, jacobian_[k]);
     }
   });
-  // Right-hand side per frame, gathered from its two intervals (in parallel over frames):
-  // J_kf^T W_k d_e_d_theta plus the Golub-Pereyra term (header comment), interval k seen from
-  // its first frame (A side) or its second (B side).
+  // Right-hand side per frame, gathered from its two intervals (in parallel over frames).
   auto contribution = [&](size_t k, bool a_side) {
-    const TranslationInterval& m = intervals_[k];
-    const GlobalJacobian<N>& J = jacobian_[k];
-    const double w = weights_[k];
-    Eigen::Matrix<double, 6, N> WJ = w * J;  // W_k J
-    if (curvature_[k] != 0) WJ.noalias() += curvature_[k] * residual_[k] * (residual_[k].transpose() * J);
-    const Vec6 Lte = m.sqrt_information.transpose() * residual_[k];
-    const double inv_s = m.position_per_scale ? std::exp(-blocks_.log_scale[0]) : 1.0;
-    const Vector3d z_v = Lte.head<3>(), z_p = inv_s * Lte.tail<3>();
-    Eigen::Matrix<double, 3, N> c;
-    if (a_side) {
-      c = A_[k].transpose() * WJ;
-      c.template middleCols<3>(kColPhi) -= w * m.R_world_cam_i * lie::hat(R_imu_cam.transpose() * (z_v + m.dt_s * z_p));
-      if (m.position_per_scale) c.col(kColSigma) += w * m.R_world_cam_i * R_imu_cam.transpose() * (m.dt_s * z_p);
-    } else {
-      c = B_[k].transpose() * WJ;
-      c.template middleCols<3>(kColPhi) += w * m.R_world_cam_i * lie::hat(R_imu_cam.transpose() * z_v);
-    }
-    return c;
+    return rhs_contribution<N>(intervals_[k], jacobian_[k], residual_[k], weights_[k], curvature_[k],
+                               a_side ? A_[k] : B_[k], a_side, blocks_.log_scale[0], R_imu_cam);
   };
   std::vector<Eigen::Matrix<double, 3, N>>& rhs = rhs_;  // kept: 40 MB on 1 h, page-faulted anew if freed
   rhs.resize(S_inv_.size());
