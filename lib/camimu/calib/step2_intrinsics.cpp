@@ -89,31 +89,73 @@ double gravity_reading_mps2(const Step2Solve& s) {
   return T > 0 ? sum.norm() / T : 0.0;
 }
 
-}  // namespace
+// The step-2 information with t_a free on every axis (s.options is left unchanged), its variance
+// factor f and the columns of t_a and b_a in it (-1 where absent).
+struct FreeScaleInformation {
+  Information info;
+  double f = 1.0;
+  std::array<Eigen::Index, 3> col = {-1, -1, -1}, bias = {-1, -1, -1};
+};
 
-AccelScaleChoice choose_accel_scale(Step2Solve& s) {
+FreeScaleInformation free_scale_information(Step2Solve& s) {
   const SolverOptions saved = s.options;
   s.options.estimate_accel_scale = {true, true, true};
   s.options.accel_scale_isotropic = false;
   const std::vector<GlobalBlock> global = step2_global_blocks(s);
-  const Information info = information_of(s, global, s.iv, s.v, nullptr);
+  FreeScaleInformation r;
+  r.info = information_of(s, global, s.iv, s.v, nullptr);
   s.options = saved;
 
+  const Information& info = r.info;
   const int dof = info.num_residuals - info.num_parameters;
-  const double f = dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;
-  const Eigen::Index n = info.H.rows();
-  std::array<Eigen::Index, 3> col = {-1, -1, -1}, bias = {-1, -1, -1};
+  r.f = dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;
   for (size_t k = 0; k < info.names.size(); ++k)
     for (size_t a = 0; a < 3; ++a) {
-      if (info.names[k] == std::string("accel_scale.") + "xyz"[a]) col[a] = static_cast<Eigen::Index>(k);
-      if (info.names[k] == std::string("accel_bias_mps2.") + "xyz"[a]) bias[a] = static_cast<Eigen::Index>(k);
+      if (info.names[k] == std::string("accel_scale.") + "xyz"[a]) r.col[a] = static_cast<Eigen::Index>(k);
+      if (info.names[k] == std::string("accel_bias_mps2.") + "xyz"[a]) r.bias[a] = static_cast<Eigen::Index>(k);
     }
-  // Common factor: the three t_a columns summed into one (J T, T the map t -> t (1, 1, 1)), last.
+  return r;
+}
+
+// Common factor: the three t_a columns summed into one (J T, T the map t -> t (1, 1, 1)), last.
+Eigen::MatrixXd common_factor_map(Eigen::Index n, const std::array<Eigen::Index, 3>& col) {
   Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, n - 2);
   Eigen::Index j = 0;
   for (Eigen::Index k = 0; k < n; ++k)
     if (k != col[0] && k != col[1] && k != col[2]) T(k, j++) = 1.0;
   for (size_t a = 0; a < 3; ++a) T(col[a], n - 3) = 1.0;
+  return T;
+}
+
+// Whether the step dz takes the accelerometer bias (now ba, at columns `bias` of dz) beyond 3
+// prior sigmas on some axis; `why` then says where it would go.
+bool bias_conflict(const Eigen::VectorXd& dz, const Eigen::Vector3d& ba, const std::array<Eigen::Index, 3>& bias,
+                   double sigma_b, std::string& why) {
+  if (!(sigma_b > 0) || bias[0] < 0) return false;
+  Eigen::Vector3d b;
+  for (size_t a = 0; a < 3; ++a) b(static_cast<Eigen::Index>(a)) = ba(static_cast<Eigen::Index>(a)) + dz(bias[a]);
+  if (b.cwiseAbs().maxCoeff() <= 3.0 * sigma_b) return false;
+  why = fmt::format("its accelerometer bias would be [{:.3f}, {:.3f}, {:.3f}] m/s^2, beyond 3 x the {:.2g} m/s^2 prior",
+                    b.x(), b.y(), b.z(), sigma_b);
+  return true;
+}
+
+// Material: the step moves t_a from 1 (its value here) by more than the observable bound and
+// by more than 3 sigma on some axis; below that the IMU is taken as calibrated (identity), so
+// the other estimates stay those of the model without intrinsics.
+bool material(double dt, double sigma) {
+  return std::abs(dt) > std::max(3.0 * sigma, kObservableResolutions * kAccelScaleResolution);
+}
+
+}  // namespace
+
+AccelScaleChoice choose_accel_scale(Step2Solve& s) {
+  const FreeScaleInformation fs = free_scale_information(s);
+  const Information& info = fs.info;
+  const double f = fs.f;
+  const Eigen::Index n = info.H.rows();
+  const std::array<Eigen::Index, 3>& col = fs.col;
+  const Eigen::MatrixXd T = common_factor_map(n, col);
   const Eigen::MatrixXd H_common = T.transpose() * info.H * T;
 
   AccelScaleChoice c;
@@ -131,27 +173,11 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
   // accelerometer with an offset the prior calls implausible, i.e. the motion does not separate
   // that model's scale from the bias; it is not used.
   const double sigma_b = s.options.accel_bias_prior_sigma_mps2;
-  auto bias_conflict = [&](const Eigen::VectorXd& dz, std::string& why) {
-    if (!(sigma_b > 0) || bias[0] < 0) return false;
-    Eigen::Vector3d b;
-    for (size_t a = 0; a < 3; ++a) b(static_cast<Eigen::Index>(a)) = s.ba(static_cast<Eigen::Index>(a)) + dz(bias[a]);
-    if (b.cwiseAbs().maxCoeff() <= 3.0 * sigma_b) return false;
-    why =
-        fmt::format("its accelerometer bias would be [{:.3f}, {:.3f}, {:.3f}] m/s^2, beyond 3 x the {:.2g} m/s^2 prior",
-                    b.x(), b.y(), b.z(), sigma_b);
-    return true;
-  };
   std::string why_axes, why_common;
   const Eigen::VectorXd dz_axes = gauss_newton_step(info.H, info.gradient);
-  const bool axes_conflict = every_axis && bias_conflict(dz_axes, why_axes);
+  const bool axes_conflict = every_axis && bias_conflict(dz_axes, s.ba, fs.bias, sigma_b, why_axes);
   const Eigen::VectorXd dz_common = T * gauss_newton_step(H_common, T.transpose() * info.gradient);
-  const bool common_conflict = determined(common) && bias_conflict(dz_common, why_common);
-  // Material: the step moves t_a from 1 (its value here) by more than the observable bound and
-  // by more than 3 sigma on some axis; below that the IMU is taken as calibrated (identity), so
-  // the other estimates stay those of the model without intrinsics.
-  auto material = [&](double dt, double sigma) {
-    return std::abs(dt) > std::max(3.0 * sigma, kObservableResolutions * kAccelScaleResolution);
-  };
+  const bool common_conflict = determined(common) && bias_conflict(dz_common, s.ba, fs.bias, sigma_b, why_common);
   bool axes_material = false;
   for (size_t a = 0; a < 3; ++a) axes_material = axes_material || material(dz_axes(col[a]), c.sigma_per_axis[a]);
   const bool common_material = material(dz_common(col[0]), c.sigma_common);
