@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -57,6 +58,64 @@ class IsotropicManifold : public ceres::Manifold {
     return true;
   }
 };
+
+// The velocity elimination of N columns over `intervals` (r.elimination), and its sums.
+template <int N>
+const NormalEquations<N>* add_elimination(Step2Problem& r, Step2Solve& s,
+                                          const std::vector<TranslationInterval>& intervals,
+                                          std::vector<Eigen::Vector3d>* velocities, ceres::LossFunction* loss) {
+  const IntervalSet& set = s.set();
+  auto e = std::make_unique<VelocityElimination<N>>(intervals, set.pose_i, set.pose_j, s.blocks(), velocities, loss,
+                                                    s.options.num_threads);
+  const NormalEquations<N>* sums = &e->normal_equations();
+  r.elimination = std::move(e);
+  return sums;
+}
+
+// The reduced translation rows as one block over q, b_g, u, sigma, p, b_a, then t_a (19 and 31
+// columns) and m, T_g (31).
+template <int N>
+void add_compressed_cost(ceres::Problem& problem, CostStorage& costs, const NormalEquations<N>* sums, Step2Solve& s) {
+  std::vector<int> sizes = {4, 3, 3, 1, 3, 3};
+  std::vector<double*> blocks = {s.q, s.bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data()};
+  if constexpr (N >= kGlobalDimAccelScale) {
+    sizes.push_back(3);
+    blocks.push_back(s.ta.data());
+  }
+  if constexpr (N == kGlobalDimIntrinsics) {
+    sizes.insert(sizes.end(), {3, 9});
+    blocks.insert(blocks.end(), {s.ma.data(), s.tg.data()});
+  }
+  problem.AddResidualBlock(costs.make<CompressedCost<N>>(sums, sizes), nullptr, blocks);
+}
+
+// Accelerometer scale (a block only when estimated): the held axes of a partly estimated one
+// stay at 1 through a subset manifold, a common factor moves all three alike; the accelerometer-
+// bias prior comes with it.
+void add_accel_scale_terms(ceres::Problem& problem, CostStorage& costs, Step2Solve& s) {
+  const SolverOptions& options = s.options;
+  std::vector<int> held;
+  for (int k = 0; k < 3; ++k)
+    if (!options.estimate_accel_scale[static_cast<size_t>(k)]) held.push_back(k);
+  if (options.accel_scale_isotropic) problem.SetManifold(s.ta.data(), costs.keep_manifold(new IsotropicManifold));
+  else if (!held.empty()) problem.SetManifold(s.ta.data(), costs.keep_manifold(new ceres::SubsetManifold(3, held)));
+  if (!options.any_accel_scale()) problem.SetParameterBlockConstant(s.ta.data());
+  if (options.accel_bias_prior_sigma_mps2 > 0 && !options.fix_accel_bias)
+    problem.AddResidualBlock(costs.make<AccelBiasPrior>(options.accel_bias_prior_sigma_mps2), nullptr, s.ba.data());
+}
+
+// The entries of `block` not estimated stay where they are: the whole block constant, or a
+// subset manifold.
+template <size_t K>
+void hold_entries(ceres::Problem& problem, CostStorage& costs, double* block, const std::array<bool, K>& estimate) {
+  std::vector<int> held;
+  for (size_t k = 0; k < K; ++k)
+    if (!estimate[k]) held.push_back(static_cast<int>(k));
+  if (held.size() == K) problem.SetParameterBlockConstant(block);
+  else if (!held.empty())
+    problem.SetManifold(block, costs.keep_manifold(new ceres::SubsetManifold(static_cast<int>(K), held)));
+}
+
 }  // namespace
 
 using Eigen::Quaterniond;
@@ -97,7 +156,6 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
                                                   std::vector<Vector3d>* velocities) {
   const SolverOptions& options = s.options;
   const bool joint = options.joint_refinement;
-  const IntervalSet& set = s.set();
   double* q = s.q;
   double* bg = s.bg;
   double* off = s.off;
@@ -111,22 +169,9 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   const NormalEquations<kGlobalDim>* sums16 = nullptr;
   const NormalEquations<kGlobalDimAccelScale>* sums19 = nullptr;
   const NormalEquations<kGlobalDimIntrinsics>* sums31 = nullptr;
-  if (with_tg) {
-    auto e = std::make_unique<VelocityElimination<kGlobalDimIntrinsics>>(intervals, set.pose_i, set.pose_j, s.blocks(),
-                                                                         velocities, loss, options.num_threads);
-    sums31 = &e->normal_equations();
-    r->elimination = std::move(e);
-  } else if (with_ta) {
-    auto e = std::make_unique<VelocityElimination<kGlobalDimAccelScale>>(intervals, set.pose_i, set.pose_j, s.blocks(),
-                                                                         velocities, loss, options.num_threads);
-    sums19 = &e->normal_equations();
-    r->elimination = std::move(e);
-  } else {
-    auto e = std::make_unique<VelocityElimination<kGlobalDim>>(intervals, set.pose_i, set.pose_j, s.blocks(),
-                                                               velocities, loss, options.num_threads);
-    sums16 = &e->normal_equations();
-    r->elimination = std::move(e);
-  }
+  if (with_tg) sums31 = add_elimination<kGlobalDimIntrinsics>(*r, s, intervals, velocities, loss);
+  else if (with_ta) sums19 = add_elimination<kGlobalDimAccelScale>(*r, s, intervals, velocities, loss);
+  else sums16 = add_elimination<kGlobalDim>(*r, s, intervals, velocities, loss);
   std::vector<ceres::EvaluationCallback*> callbacks = {r->elimination.get()};
   if (joint) {
     r->rotation = std::make_unique<RotationNormalEquations>(s.rot().rotation, q, bg, off, s.drift,
@@ -138,17 +183,9 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   r->callbacks = std::make_unique<EvaluationCallbacks>(callbacks);
   r->problem = std::make_unique<ceres::Problem>(CostStorage::problem_options(r->callbacks.get()));
   ceres::Problem& problem = *r->problem;
-  if (with_tg)
-    problem.AddResidualBlock(
-        r->costs.make<CompressedCost<kGlobalDimIntrinsics>>(sums31, std::vector<int>{4, 3, 3, 1, 3, 3, 3, 3, 9}),
-        nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data(), s.ta.data(), s.ma.data(), s.tg.data());
-  else if (with_ta)
-    problem.AddResidualBlock(
-        r->costs.make<CompressedCost<kGlobalDimAccelScale>>(sums19, std::vector<int>{4, 3, 3, 1, 3, 3, 3}), nullptr, q,
-        bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data(), s.ta.data());
-  else
-    problem.AddResidualBlock(r->costs.make<CompressedCost<kGlobalDim>>(sums16, std::vector<int>{4, 3, 3, 1, 3, 3}),
-                             nullptr, q, bg, s.u.data(), s.log_scale, s.p_bc.data(), s.ba.data());
+  if (with_tg) add_compressed_cost(problem, r->costs, sums31, s);
+  else if (with_ta) add_compressed_cost(problem, r->costs, sums19, s);
+  else add_compressed_cost(problem, r->costs, sums16, s);
   if (joint) add_rotation_block(problem, r->costs, *r->rotation, q, bg, off, s.drift, &s.q_manifold, options);
   problem.SetManifold(q, &s.q_manifold);
   problem.SetManifold(s.u.data(), &s.sphere);
@@ -158,33 +195,11 @@ std::unique_ptr<Step2Problem> build_step2_problem(Step2Solve& s, const std::vect
   if (options.fix_translation) problem.SetParameterBlockConstant(s.p_bc.data());
   if (options.fix_accel_bias) problem.SetParameterBlockConstant(s.ba.data());
   if (options.fix_gravity) problem.SetParameterBlockConstant(s.u.data());
-  // Accelerometer scale (a block only when estimated): the held axes of a partly estimated one
-  // stay at 1 through a subset manifold, a common factor moves all three alike.
-  if (with_ta) {
-    std::vector<int> held;
-    for (int k = 0; k < 3; ++k)
-      if (!options.estimate_accel_scale[static_cast<size_t>(k)]) held.push_back(k);
-    if (options.accel_scale_isotropic) problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new IsotropicManifold));
-    else if (!held.empty())
-      problem.SetManifold(s.ta.data(), r->costs.keep_manifold(new ceres::SubsetManifold(3, held)));
-    if (!options.any_accel_scale()) problem.SetParameterBlockConstant(s.ta.data());
-    if (options.accel_bias_prior_sigma_mps2 > 0 && !options.fix_accel_bias)
-      problem.AddResidualBlock(r->costs.make<AccelBiasPrior>(options.accel_bias_prior_sigma_mps2), nullptr,
-                               s.ba.data());
-  }
+  if (with_ta) add_accel_scale_terms(problem, r->costs, s);
   // The other intrinsics: the entries not estimated stay where they are (identity).
   if (with_tg) {
-    auto hold_entries = [&](double* block, const auto& estimate) {
-      std::vector<int> held;
-      for (size_t k = 0; k < estimate.size(); ++k)
-        if (!estimate[k]) held.push_back(static_cast<int>(k));
-      if (held.size() == estimate.size()) problem.SetParameterBlockConstant(block);
-      else if (!held.empty())
-        problem.SetManifold(block,
-                            r->costs.keep_manifold(new ceres::SubsetManifold(static_cast<int>(estimate.size()), held)));
-    };
-    hold_entries(s.ma.data(), options.estimate_accel_misalignment);
-    hold_entries(s.tg.data(), options.estimate_gyro_matrix);
+    hold_entries(problem, r->costs, s.ma.data(), options.estimate_accel_misalignment);
+    hold_entries(problem, r->costs, s.tg.data(), options.estimate_gyro_matrix);
   }
   HoldBlocks hb;
   hb.p_imu_cam = s.p_bc.data();
