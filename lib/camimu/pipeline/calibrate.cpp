@@ -80,16 +80,17 @@ void echo_options(const CalibrateConfig& c, CalibrationResult& r) {
   r.options["imu_intrinsics"] = c.imu_intrinsics;
 }
 
-// Step 2's residuals (raw, per interval, from calib) as the result's summary: before (after the
-// linear initialisation) and after (at the solution), with the rows beyond the loss's scale.
+// Residuals (raw, per interval, from calib) as the result's summary: before (after the linear
+// initialisation) and after (at the solution), with the rows beyond the loss's scale; unit_factor
+// takes them to `unit`.
 ResidualSummary residual_summary(const std::vector<Eigen::Vector3d>& before, const std::vector<Eigen::Vector3d>& after,
-                                 size_t outliers, const char* unit) {
+                                 size_t outliers, const char* unit, double unit_factor = 1.0) {
   ResidualSummary s;
   s.unit = unit;
-  s.before = norm_statistics(before);
-  s.after = norm_statistics(after);
-  s.rms_axis_before = axis_rms(before);
-  s.rms_axis_after = axis_rms(after);
+  s.before = norm_statistics(before, unit_factor);
+  s.after = norm_statistics(after, unit_factor);
+  s.rms_axis_before = axis_rms(before, unit_factor);
+  s.rms_axis_after = axis_rms(after, unit_factor);
   s.outliers = outliers;
   return s;
 }
@@ -460,33 +461,15 @@ void solve_steps(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   r.clock_drift_ppm = p.final1.clock_drift_ppm;
 }
 
-// Residual statistics, rate series, uncertainty and observability; finds the directions to hold.
-void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
+// Rotation residuals before (step 1 from its linear initialisation) and after (the final solve), and
+// a row per final interval with its outlier flag and the loss's threshold in degrees.
+void rotation_residual_rows(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   CalibrationResult& r = p.r;
-  const std::vector<StampedPose>& poses = p.poses;
   const Step1Result& s1 = p.s1;
-  const std::optional<Step2Result>& s2 = p.s2;
-  const Step1State& final1 = p.final1;
-  HoldSpec& hold = p.hold;
-  // Analyse: residual statistics, uncertainty, observability.
-  log::progress("analyse: residuals, uncertainty and observability");
-  const auto t0 = Clock::now();
-  r.options["rotation_sigma_scale_estimated"] = s2 ? s2->rotation_sigma_scale : s1.rotation_sigma_scale;
-  if (s2) r.options["translation_sigma_scale_estimated"] = s2->translation_sigma_scale;
-  // The final solve's intervals (its linearisation point is within the first-order range of the
-  // solution, which the residuals account for through their bias and offset Jacobians).
   const IntervalSet& final_intervals = p.final_intervals();
-  // The counts of the final solve (the time offset it ends at decides which intervals the IMU covers).
-  r.solver.intervals_used = final_intervals.rotation.size();
-  r.solver.intervals_dropped_gap = final_intervals.dropped_gap;
-  r.solver.intervals_dropped_span = final_intervals.dropped_span;
   const std::vector<Eigen::Vector3d> before = rotation_residuals(s1.intervals, s1.initial);
-  const std::vector<Eigen::Vector3d> after = rotation_residuals(final_intervals, final1);
-  r.rotation_residuals.unit = "deg";
-  r.rotation_residuals.before = norm_statistics(before, kRadToDeg);
-  r.rotation_residuals.after = norm_statistics(after, kRadToDeg);
-  r.rotation_residuals.rms_axis_before = axis_rms(before, kRadToDeg);
-  r.rotation_residuals.rms_axis_after = axis_rms(after, kRadToDeg);
+  const std::vector<Eigen::Vector3d> after = rotation_residuals(final_intervals, p.final1);
+  r.rotation_residuals = residual_summary(before, after, 0, "deg", kRadToDeg);
   const double t_first = 1e-9 * static_cast<double>(imu.samples.front().t_ns);
   for (size_t k = 0; k < final_intervals.rotation.size(); ++k) {
     IntervalResidual row;
@@ -502,18 +485,27 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   // ends of the IMU span against the final ones).
   for_matching_poses(s1.intervals.pose_i, final_intervals.pose_i,
                      [&](size_t k, size_t m) { r.interval_residuals[m].rotation_before_deg = before[k] * kRadToDeg; });
-  if (s2) {
-    r.velocity_residuals =
-        residual_summary(s2->velocity_residuals_before, s2->velocity_residuals_per_interval, s2->outlier_rows, "mps");
-    r.position_residuals =
-        residual_summary(s2->position_residuals_before, s2->position_residuals_per_interval, s2->outlier_rows, "m");
-    for_matching_poses(s2->interval_pose_i, final_intervals.pose_i, [&](size_t k, size_t m) {
-      r.interval_residuals[m].has_translation = true;
-      r.interval_residuals[m].velocity_after_mps = s2->velocity_residuals_per_interval[k];
-      r.interval_residuals[m].position_after_m = s2->position_residuals_per_interval[k];
-    });
-  }
-  fill_rate_series(imu.samples, poses, final_intervals, final1, r);
+}
+
+// Step 2's velocity and position residuals: their summaries, and the rows of the final intervals
+// they start at.
+void translation_residual_rows(const Step2Result& s2, const IntervalSet& final_intervals, CalibrationResult& r) {
+  r.velocity_residuals =
+      residual_summary(s2.velocity_residuals_before, s2.velocity_residuals_per_interval, s2.outlier_rows, "mps");
+  r.position_residuals =
+      residual_summary(s2.position_residuals_before, s2.position_residuals_per_interval, s2.outlier_rows, "m");
+  for_matching_poses(s2.interval_pose_i, final_intervals.pose_i, [&](size_t k, size_t m) {
+    r.interval_residuals[m].has_translation = true;
+    r.interval_residuals[m].velocity_after_mps = s2.velocity_residuals_per_interval[k];
+    r.interval_residuals[m].position_after_m = s2.position_residuals_per_interval[k];
+  });
+}
+
+// Uncertainty and observability from the information at the final state; finds the directions to
+// hold.
+void uncertainty_and_observability(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
+  const Step1Result& s1 = p.s1;
+  const std::optional<Step2Result>& s2 = p.s2;
   // Without the joint refinement, step 1 and step 2 are separate problems: their information
   // matrices stack block-diagonally (the step-2 one then conditions on the step-1 values).
   const bool separate = s2 && !config.solver.joint_refinement;
@@ -530,11 +522,18 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   // Without step 2 (skipped when the rotations disagree: the run is refused) the analysis is step
   // 1's, and no held pass follows.
   const bool step2_skipped = config.estimate_full && !s2;
-  apply_uncertainty_and_observability(info, predicted, imu.samples, poses, final1, analysed, config.observability,
-                                      config.estimate_full && !step2_skipped, r,
-                                      config.solver.hold.empty() && !step2_skipped ? &hold : nullptr);
+  apply_uncertainty_and_observability(info, predicted, imu.samples, p.poses, p.final1, analysed, config.observability,
+                                      config.estimate_full && !step2_skipped, p.r,
+                                      config.solver.hold.empty() && !step2_skipped ? &p.hold : nullptr);
+}
+
+// The information's sigmas widened by the residuals' correlation times and step 2's model
+// sensitivities, and the verdicts that follow them.
+void widen_sigmas(Pass& p) {
+  CalibrationResult& r = p.r;
+  const std::optional<Step2Result>& s2 = p.s2;
   // Step 2's correlation times win where it has them (all of them after a joint refinement).
-  std::map<std::string, double> tau = s1.correlation_time;
+  std::map<std::string, double> tau = p.s1.correlation_time;
   if (s2)
     for (const auto& [name, t] : s2->correlation_time) tau[name] = t;
   const CalibrationResult::Sigma information_sigma = r.sigma;
@@ -548,6 +547,29 @@ void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
   }
   // The verdicts follow the widened sigmas (analysis/final_sigma_verdict.hpp).
   judge_final_sigmas(information_sigma, r);
+}
+
+// Residual statistics, rate series, uncertainty and observability; finds the directions to hold.
+void analyse(const ImuSeries& imu, const CalibrateConfig& config, Pass& p) {
+  CalibrationResult& r = p.r;
+  const std::optional<Step2Result>& s2 = p.s2;
+  // Analyse: residual statistics, uncertainty, observability.
+  log::progress("analyse: residuals, uncertainty and observability");
+  const auto t0 = Clock::now();
+  r.options["rotation_sigma_scale_estimated"] = s2 ? s2->rotation_sigma_scale : p.s1.rotation_sigma_scale;
+  if (s2) r.options["translation_sigma_scale_estimated"] = s2->translation_sigma_scale;
+  // The final solve's intervals (its linearisation point is within the first-order range of the
+  // solution, which the residuals account for through their bias and offset Jacobians).
+  const IntervalSet& final_intervals = p.final_intervals();
+  // The counts of the final solve (the time offset it ends at decides which intervals the IMU covers).
+  r.solver.intervals_used = final_intervals.rotation.size();
+  r.solver.intervals_dropped_gap = final_intervals.dropped_gap;
+  r.solver.intervals_dropped_span = final_intervals.dropped_span;
+  rotation_residual_rows(imu, config, p);
+  if (s2) translation_residual_rows(*s2, final_intervals, r);
+  fill_rate_series(imu.samples, p.poses, final_intervals, p.final1, r);
+  uncertainty_and_observability(imu, config, p);
+  widen_sigmas(p);
   r.solver.stage_times_s.emplace_back("analyse", seconds_since(t0));
 }
 
