@@ -739,26 +739,13 @@ MisfitReadingAdvice misfit_reading_advice(const ImuSeries& imu, const Trajectory
   return {advice, !none_agrees};
 }
 
-// The verdict: gyro and camera agreement, bias plausibility, self-consistency, convergence, and
-// for a column map the rotation-equivalent readings. `asked` is the configuration as the user gave
-// it: a held pass (config then holds the first pass's undetermined directions) still tries the
-// other readings as the user's configuration reads them (a misread column map can leave the free
-// scale undetermined: phone D1 read x-first).
-void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config, Pass& p,
-           const CalibrateConfig& asked) {
+// Do gyro and camera describe the same rotation? Judged at a window where the motion dominates
+// the trajectory's own noise (analysis/rotation_agreement.hpp).
+bool rotations_agree(const CalibrateConfig& config, Pass& p) {
   CalibrationResult& r = p.r;
-  const std::vector<StampedPose>& poses = p.poses;
-  const Step1Result& s1 = p.s1;
-  const std::optional<Step2Result>& s2 = p.s2;
-  const Step1State& final1 = p.final1;
-  const IntervalSet& final_intervals = p.final_intervals();
-  // Do gyro and camera describe the same rotation? Judged at a window where the motion dominates
-  // the trajectory's own noise (analysis/rotation_agreement.hpp).
-  // An accelerometer bias above this is not a bias but a wrong solution (gravity absorbed):
-  // MEMS datasheets give below ~0.5 m/s^2 (EuRoC's ADIS16448: ~0.1 m/s^2 estimated).
-  constexpr double kMaxPlausibleAccelBiasMps2 = 2.0;
-  r.acceptance = rotation_agreement(final_intervals, poses, final1, r.alignment.pose_rotation_noise_deg / kRadToDeg,
-                                    config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
+  r.acceptance =
+      rotation_agreement(p.final_intervals(), p.poses, p.final1, r.alignment.pose_rotation_noise_deg / kRadToDeg,
+                         config.solver.imu_noise.gyro_noise_density_radps_sqrthz);
   const RotationAgreement& agreement = r.acceptance;
   log::info("rotation agreement over windows of " + std::to_string(agreement.window_intervals) + " interval(s) (" +
             fmt::format("{:.6g}", agreement.window_s) + " s): residual " +
@@ -766,53 +753,20 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
             fmt::format("{:.6g}", agreement.noise_floor_deg) + ") against " +
             fmt::format("{:.6g}", agreement.median_rotation_deg) + " deg of rotation, excess " +
             fmt::format("{:.6g}", 100 * agreement.excess_ratio) + " %");
-  const bool implausible = !agreement.agree;
-  // A column map leaves the quaternion order to the user (see the end of this function).
-  const bool column_map =
-      asked.trajectory_format.kind == TrajectoryFormat::Kind::generic && asked.solver.hold.empty();
-  bool misfit = false;
-  auto misfit_text = [&r]() {
-    const Step2Fit& f = r.step2.fit;
-    return "step 2 does not fit: the translation residuals are " + fmt::format("{:.6g}", f.ratio) +
-           " times what the inputs' own noise predicts (bound " + fmt::format("{:.6g}", f.bound) +
-           "; per axis, the positions' mean-velocity changes differ from the accelerometer's by " +
-           fmt::format("{:.6g}", f.measured_velocity_mps) + " m/s against " +
-           fmt::format("{:.6g}", f.expected_velocity_mps) + " expected" +
-           (f.scale_misfit
-                ? "; with the scale fixed at " + fmt::format("{:.6g}", r.scale) + " they ask for the scale " +
-                      fmt::format("{:.6g}", f.scale_fit) + " +- " + fmt::format("{:.6g}", f.scale_fit_sigma)
-                : std::string()) +
-           "): the positions do not describe the IMU's motion as read (a misread position meaning, a wrong unit or "
-           "scale, or a model that does not fit). ";
-  };
-  // A step-2 misfit fails the run, with its cause as far as the evidence goes: a drifting clock
-  // the offset windows show, else a reading of the positions (meaning, unit) that fits (the
-  // readings diagnosis), else what the statistic itself measured.
-  auto misfit_cause = [&]() {
-    const std::string drift = drift_cause(r, config);
-    if (!drift.empty()) return drift;
-    if (column_map && config.diagnose_readings) return std::string();  // the check below decides first
-    const MisfitReadingAdvice advice =
-        config.diagnose_readings ? misfit_reading_advice(imu, trajectory, asked) : MisfitReadingAdvice{};
-    if (advice.found) return advice.text;
-    // The IMU's intrinsics next (pipeline/intrinsics_diagnosis.hpp): a second solve, on a refusal only.
-    const std::string intrinsics = intrinsics_cause(imu, trajectory, config, r);
-    if (!intrinsics.empty()) return (advice.text.empty() ? std::string() : advice.text + "; ") + intrinsics;
-    return (advice.text.empty() ? std::string() : advice.text + ", and no drift is measured: ") +
-           "the positions' velocity changes are not the accelerometer's. If the positions are right, give the "
-           "accelerometer's noise density (imu.accel_noise_density_mps2_sqrthz, --accel-noise-density; this one "
-           "was " +
-           r.step2.fit.accel_noise_source + ", " + fmt::format("{:.6g}", r.step2.fit.accel_noise_density_mps2_sqrthz) +
-           " m/s^2/sqrt(Hz)); otherwise check their unit and meaning (`camimu inspect`)";
-  };
-  // Self-consistency: the final rotation and offset against the gyro-only step-1 estimates
-  // (analysis/gyro_only_check.hpp).
-  // With the gyro matrix estimated, step 1 (which reads the rates as measured) sees the camera in
-  // the gyro's own axes: for gyro_matrix = Q P (polar: Q a rotation, P symmetric) its rotation
-  // is near Q R_imu_cam, so the statistics are computed in that frame and written out. They do not
-  // judge the run: step 1's rotation is then no independent estimate of the same quantity (the
-  // gyro's scale errors P also move its fit, by more than its sigma on precise ground truth:
-  // EuRoC V2_01 0.06 deg, chi2 82), and step 2's own fit (calib/step2_fit.hpp) still judges the rows.
+  return agreement.agree;
+}
+
+// Self-consistency: the final rotation and offset against the gyro-only step-1 estimates
+// (analysis/gyro_only_check.hpp); true when they conflict. Fills r.gyro_only.
+// With the gyro matrix estimated, step 1 (which reads the rates as measured) sees the camera in
+// the gyro's own axes: for gyro_matrix = Q P (polar: Q a rotation, P symmetric) its rotation
+// is near Q R_imu_cam, so the statistics are computed in that frame and written out. They do not
+// judge the run: step 1's rotation is then no independent estimate of the same quantity (the
+// gyro's scale errors P also move its fit, by more than its sigma on precise ground truth:
+// EuRoC V2_01 0.06 deg, chi2 82), and step 2's own fit (calib/step2_fit.hpp) still judges the rows.
+bool inconsistent_with_gyro_only(const CalibrateConfig& config, Pass& p) {
+  CalibrationResult& r = p.r;
+  const Step1State& final1 = p.final1;
   Step1State final_in_gyro_axes = final1;
   const bool gyro_matrix_estimated = r.imu_intrinsics.any_gyro();
   if (gyro_matrix_estimated) {
@@ -821,87 +775,169 @@ void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateCo
     const Eigen::Matrix3d Q = svd.matrixU() * svd.matrixV().transpose();
     final_in_gyro_axes.q_imu_cam = Eigen::Quaterniond(Q * final1.q_imu_cam.toRotationMatrix());
   }
-  const bool inconsistent = s2 && !check_against_gyro_only(s1, final_in_gyro_axes, config.observability, r.gyro_only) &&
+  const bool inconsistent = p.s2 &&
+                            !check_against_gyro_only(p.s1, final_in_gyro_axes, config.observability, r.gyro_only) &&
                             !gyro_matrix_estimated;
   if (gyro_matrix_estimated && !r.gyro_only.consistent)
     log::info("gyro-only check not judged: the gyro matrix is estimated (chi2 " +
               fmt::format("{:.6g}", r.gyro_only.rotation_chi2) + " in the gyro's axes)");
-  if (implausible) {
+  return inconsistent;
+}
+
+// The rotations disagree: the run fails, with the cause as far as it is known.
+void refuse_disagreeing_rotations(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
+                                  CalibrationResult& r) {
+  const RotationAgreement& agreement = r.acceptance;
+  r.status = Status::failed;
+  // With positions, the readings the rotations cannot separate are told apart by step-2 fits
+  // (a second or so, spent only on a refusal).
+  // A restricted time-offset window that misses the shift where the rotations agree is the cause
+  // itself; otherwise the alternative readings are tried.
+  const double outside_s = r.alignment.agreeing_shift_outside_window_s;
+  if (std::isfinite(outside_s))
+    r.acceptance.diagnosis =
+        "The time offset is the cause: the rotations agree at t_imu = t_cam + " + fmt::format("{:.6g}", outside_s) +
+        " s, outside the time-offset search window (+-" + fmt::format("{:.6g}", r.alignment.search_window_s) +
+        " s); remove time_offset.search_window_s (--time-offset-window) to search the whole overlap";
+  else if (config.diagnose_readings)
+    r.acceptance.diagnosis = reading_advice(rank_readings(imu, trajectory, config, config.estimate_full));
+  r.warnings.push_back("camera and IMU rotations disagree: over windows of " +
+                       fmt::format("{:.6g}", agreement.window_s) + " s the residual is " +
+                       fmt::format("{:.6g}", agreement.median_residual_deg) + " deg (median; noise explains " +
+                       fmt::format("{:.6g}", agreement.noise_floor_deg) + ") against " +
+                       fmt::format("{:.6g}", agreement.median_rotation_deg) + " deg of camera rotation, " +
+                       fmt::format("{:.6g}", 100 * agreement.excess_ratio) + " % beyond noise (limit " +
+                       fmt::format("{:.6g}", 100 * kMaxRotationExcessRatio) +
+                       " %): the inputs do not describe the same motion. " + r.acceptance.diagnosis);
+}
+
+// An accelerometer bias above this is not a bias but a wrong solution (gravity absorbed):
+// MEMS datasheets give below ~0.5 m/s^2 (EuRoC's ADIS16448: ~0.1 m/s^2 estimated).
+constexpr double kMaxPlausibleAccelBiasMps2 = 2.0;
+
+// An estimated accelerometer bias beyond kMaxPlausibleAccelBiasMps2: the run fails.
+void refuse_implausible_accel_bias(const ImuSeries& imu, const CalibrateConfig& config, CalibrationResult& r) {
+  r.status = Status::failed;
+  // Accelerometer values in the wrong unit (g read as m/s^2) make the same symptom; the unit,
+  // not the motion, is then the cause.
+  const std::string units = accelerometer_unit_advice(imu.samples, config);
+  r.warnings.push_back(
+      "the accelerometer bias came out at |b_a| = " + fmt::format("{:.6g}", r.accel_bias_mps2->norm()) +
+      " m/s^2, which no working IMU has (MEMS biases are below ~0.5 m/s^2): " +
+      (units.empty() ? "the solve found a wrong minimum, usually gravity mirrored about a single rotation axis. "
+                       "Record motion about several axes, or fix the bias (accel_bias: {initial_mps2: [...], "
+                       "fixed: true})"
+                     : "the accelerometer's units are wrong: " + units));
+}
+
+// What step 2's misfit statistic measured, as the start of its warning.
+std::string misfit_text(const CalibrationResult& r) {
+  const Step2Fit& f = r.step2.fit;
+  return "step 2 does not fit: the translation residuals are " + fmt::format("{:.6g}", f.ratio) +
+         " times what the inputs' own noise predicts (bound " + fmt::format("{:.6g}", f.bound) +
+         "; per axis, the positions' mean-velocity changes differ from the accelerometer's by " +
+         fmt::format("{:.6g}", f.measured_velocity_mps) + " m/s against " +
+         fmt::format("{:.6g}", f.expected_velocity_mps) + " expected" +
+         (f.scale_misfit ? "; with the scale fixed at " + fmt::format("{:.6g}", r.scale) + " they ask for the scale " +
+                               fmt::format("{:.6g}", f.scale_fit) + " +- " + fmt::format("{:.6g}", f.scale_fit_sigma)
+                         : std::string()) +
+         "): the positions do not describe the IMU's motion as read (a misread position meaning, a wrong unit or "
+         "scale, or a model that does not fit). ";
+}
+
+// A step-2 misfit fails the run, with its cause as far as the evidence goes: a drifting clock
+// the offset windows show, else a reading of the positions (meaning, unit) that fits (the
+// readings diagnosis), else what the statistic itself measured.
+std::string misfit_cause(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config,
+                         const CalibrateConfig& asked, bool column_map, const CalibrationResult& r) {
+  const std::string drift = drift_cause(r, config);
+  if (!drift.empty()) return drift;
+  if (column_map && config.diagnose_readings) return std::string();  // check_equivalent_reading decides first
+  const MisfitReadingAdvice advice =
+      config.diagnose_readings ? misfit_reading_advice(imu, trajectory, asked) : MisfitReadingAdvice{};
+  if (advice.found) return advice.text;
+  // The IMU's intrinsics next (pipeline/intrinsics_diagnosis.hpp): a second solve, on a refusal only.
+  const std::string intrinsics = intrinsics_cause(imu, trajectory, config, r);
+  if (!intrinsics.empty()) return (advice.text.empty() ? std::string() : advice.text + "; ") + intrinsics;
+  return (advice.text.empty() ? std::string() : advice.text + ", and no drift is measured: ") +
+         "the positions' velocity changes are not the accelerometer's. If the positions are right, give the "
+         "accelerometer's noise density (imu.accel_noise_density_mps2_sqrthz, --accel-noise-density; this one "
+         "was " +
+         r.step2.fit.accel_noise_source + ", " + fmt::format("{:.6g}", r.step2.fit.accel_noise_density_mps2_sqrthz) +
+         " m/s^2/sqrt(Hz)); otherwise check their unit and meaning (`camimu inspect`)";
+}
+
+// The joint solve conflicts with the gyro-only estimate: the run fails, with the cause.
+void refuse_inconsistent(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config, Pass& p) {
+  CalibrationResult& r = p.r;
+  r.status = Status::failed;
+  // The IMU's intrinsics first (pipeline/intrinsics_diagnosis.hpp): a second solve, on a refusal only.
+  const std::string intrinsics = intrinsics_cause(imu, trajectory, config, r);
+  if (!intrinsics.empty()) r.acceptance.diagnosis = intrinsics;
+  r.warnings.push_back("the joint solve moved R_imu_cam " + fmt::format("{:.6g}", r.gyro_only.rotation_change_deg) +
+                       " deg from the gyro-only estimate (chi2 " + fmt::format("{:.6g}", r.gyro_only.rotation_chi2) +
+                       " over 3 dof, limit " + fmt::format("{:.6g}", kGyroOnlyMaxRotationChi2) +
+                       ") and the time offset from " + fmt::format("{:.6g}", p.s1.state.time_offset_s) + " to " +
+                       fmt::format("{:.6g}", p.final1.time_offset_s) + " s (" +
+                       fmt::format("{:.6g}", r.gyro_only.time_offset_z) +
+                       " sigma): " + (intrinsics.empty() ? inconsistency_cause(r, config) : intrinsics));
+}
+
+// A column map leaves the quaternion order to the user, and one misreading of it is exactly
+// equivalent for the rotations (pipeline/readings.hpp): the positions decide. A step-2 misfit that
+// no equivalent reading explains gets the whole ranking's advice.
+void check_equivalent_reading(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& asked,
+                              bool misfit, CalibrationResult& r) {
+  if (const std::optional<Reading> alt = better_equivalent_reading(imu, trajectory, asked)) {
     r.status = Status::failed;
-    // With positions, the readings the rotations cannot separate are told apart by step-2 fits
-    // (a second or so, spent only on a refusal).
-    // A restricted time-offset window that misses the shift where the rotations agree is the cause
-    // itself; otherwise the alternative readings are tried.
-    const double outside_s = r.alignment.agreeing_shift_outside_window_s;
-    if (std::isfinite(outside_s))
-      r.acceptance.diagnosis =
-          "The time offset is the cause: the rotations agree at t_imu = t_cam + " + fmt::format("{:.6g}", outside_s) +
-          " s, outside the time-offset search window (+-" + fmt::format("{:.6g}", r.alignment.search_window_s) +
-          " s); remove time_offset.search_window_s (--time-offset-window) to search the whole overlap";
-    else if (config.diagnose_readings)
-      r.acceptance.diagnosis = reading_advice(rank_readings(imu, trajectory, config, config.estimate_full));
-    r.warnings.push_back("camera and IMU rotations disagree: over windows of " +
-                         fmt::format("{:.6g}", agreement.window_s) + " s the residual is " +
-                         fmt::format("{:.6g}", agreement.median_residual_deg) + " deg (median; noise explains " +
-                         fmt::format("{:.6g}", agreement.noise_floor_deg) + ") against " +
-                         fmt::format("{:.6g}", agreement.median_rotation_deg) + " deg of camera rotation, " +
-                         fmt::format("{:.6g}", 100 * agreement.excess_ratio) + " % beyond noise (limit " +
-                         fmt::format("{:.6g}", 100 * kMaxRotationExcessRatio) +
-                         " %): the inputs do not describe the same motion. " + r.acceptance.diagnosis);
+    std::string lines;
+    for (const std::string& l : alt->config_lines) lines += (lines.empty() ? "" : "; ") + l;
+    r.acceptance.diagnosis = "your files look like: " + alt->what;
+    r.warnings.push_back("the positions fit the accelerometer far better read as " + alt->what + " (scale / sigma " +
+                         fmt::format("{:.6g}", alt->scale_significance.value_or(0)) + "; " + alt->position_note +
+                         "): the column map misreads the poses. Set " + lines +
+                         "; `camimu inspect` ranks every reading");
+  } else if (misfit) {  // no equivalent reading fits better: the whole ranking names what does
+    r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, asked).text;
+    r.warnings.push_back("step 2's misfit: " + r.acceptance.diagnosis);
+  }
+}
+
+// The verdict: gyro and camera agreement, bias plausibility, self-consistency, convergence, and
+// for a column map the rotation-equivalent readings. `asked` is the configuration as the user gave
+// it: a held pass (config then holds the first pass's undetermined directions) still tries the
+// other readings as the user's configuration reads them (a misread column map can leave the free
+// scale undetermined: phone D1 read x-first).
+void judge(const ImuSeries& imu, const Trajectory& trajectory, const CalibrateConfig& config, Pass& p,
+           const CalibrateConfig& asked) {
+  CalibrationResult& r = p.r;
+  const std::optional<Step2Result>& s2 = p.s2;
+  const bool implausible = !rotations_agree(config, p);
+  // A column map leaves the quaternion order to the user (see check_equivalent_reading).
+  const bool column_map = asked.trajectory_format.kind == TrajectoryFormat::Kind::generic && asked.solver.hold.empty();
+  bool misfit = false;
+  const bool inconsistent = inconsistent_with_gyro_only(config, p);
+  if (implausible) {
+    refuse_disagreeing_rotations(imu, trajectory, config, r);
   } else if (r.accel_bias_mps2 && !config.solver.fix_accel_bias &&
              r.accel_bias_mps2->norm() > kMaxPlausibleAccelBiasMps2) {
-    r.status = Status::failed;
-    // Accelerometer values in the wrong unit (g read as m/s^2) make the same symptom; the unit,
-    // not the motion, is then the cause.
-    const std::string units = accelerometer_unit_advice(imu.samples, config);
-    r.warnings.push_back(
-        "the accelerometer bias came out at |b_a| = " + fmt::format("{:.6g}", r.accel_bias_mps2->norm()) +
-        " m/s^2, which no working IMU has (MEMS biases are below ~0.5 m/s^2): " +
-        (units.empty() ? "the solve found a wrong minimum, usually gravity mirrored about a single rotation axis. "
-                         "Record motion about several axes, or fix the bias (accel_bias: {initial_mps2: [...], "
-                         "fixed: true})"
-                       : "the accelerometer's units are wrong: " + units));
+    refuse_implausible_accel_bias(imu, config, r);
   } else if (s2 && !r.step2.fit.within()) {
     r.status = Status::failed;
     misfit = true;
-    r.acceptance.diagnosis = misfit_cause();
-    r.warnings.push_back(misfit_text() + r.acceptance.diagnosis);
+    r.acceptance.diagnosis = misfit_cause(imu, trajectory, config, asked, column_map, r);
+    r.warnings.push_back(misfit_text(r) + r.acceptance.diagnosis);
   } else if (inconsistent) {
-    r.status = Status::failed;
-    // The IMU's intrinsics first (pipeline/intrinsics_diagnosis.hpp): a second solve, on a refusal only.
-    const std::string intrinsics = intrinsics_cause(imu, trajectory, config, r);
-    if (!intrinsics.empty()) r.acceptance.diagnosis = intrinsics;
-    r.warnings.push_back("the joint solve moved R_imu_cam " + fmt::format("{:.6g}", r.gyro_only.rotation_change_deg) +
-                         " deg from the gyro-only estimate (chi2 " + fmt::format("{:.6g}", r.gyro_only.rotation_chi2) +
-                         " over 3 dof, limit " + fmt::format("{:.6g}", kGyroOnlyMaxRotationChi2) +
-                         ") and the time offset from " + fmt::format("{:.6g}", s1.state.time_offset_s) + " to " +
-                         fmt::format("{:.6g}", final1.time_offset_s) + " s (" +
-                         fmt::format("{:.6g}", r.gyro_only.time_offset_z) +
-                         " sigma): " + (intrinsics.empty() ? inconsistency_cause(r, config) : intrinsics));
+    refuse_inconsistent(imu, trajectory, config, p);
   } else if (!r.solver.converged) {
     r.status = Status::failed;
     r.warnings.push_back("the solver did not converge (" + r.solver.termination + ")");
   } else if (r.status != Status::degenerate && config.solver.hold.empty()) {
     r.status = Status::ok;
   }
-  // A column map leaves the quaternion order to the user, and one misreading of it is exactly
-  // equivalent for the rotations (pipeline/readings.hpp): the positions decide.
   if ((r.status != Status::failed || (misfit && r.acceptance.diagnosis.empty())) && s2 && config.diagnose_readings &&
-      column_map) {
-    if (const std::optional<Reading> alt = better_equivalent_reading(imu, trajectory, asked)) {
-      r.status = Status::failed;
-      std::string lines;
-      for (const std::string& l : alt->config_lines) lines += (lines.empty() ? "" : "; ") + l;
-      r.acceptance.diagnosis = "your files look like: " + alt->what;
-      r.warnings.push_back("the positions fit the accelerometer far better read as " + alt->what + " (scale / sigma " +
-                           fmt::format("{:.6g}", alt->scale_significance.value_or(0)) + "; " + alt->position_note +
-                           "): the column map misreads the poses. Set " + lines +
-                           "; `camimu inspect` ranks every reading");
-    } else if (misfit) {  // no equivalent reading fits better: the whole ranking names what does
-      r.acceptance.diagnosis = misfit_reading_advice(imu, trajectory, asked).text;
-      r.warnings.push_back("step 2's misfit: " + r.acceptance.diagnosis);
-    }
-  }
+      column_map)
+    check_equivalent_reading(imu, trajectory, asked, misfit, r);
 }
 
 }  // namespace
