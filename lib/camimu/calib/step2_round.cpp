@@ -18,7 +18,6 @@
 namespace camimu {
 
 namespace {
-// t_a moved along (1, 1, 1) only: Plus(t, d) = t + d (1, 1, 1), tangent size 1.
 // The accelerometer-bias prior b_a ~ N(0, sigma^2 I) (step2_intrinsics.hpp): r = b_a / sigma,
 // d_r_d_ba = I / sigma.
 class AccelBiasPrior : public ceres::SizedCostFunction<3, 3> {
@@ -37,6 +36,7 @@ class AccelBiasPrior : public ceres::SizedCostFunction<3, 3> {
   double inv_sigma_;
 };
 
+// t_a moved along (1, 1, 1) only: Plus(t, d) = t + d (1, 1, 1), tangent size 1.
 class IsotropicManifold : public ceres::Manifold {
  public:
   int AmbientSize() const override { return 3; }

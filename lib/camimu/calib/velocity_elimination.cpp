@@ -283,8 +283,8 @@ void VelocityElimination<N>::evaluate(bool with_jacobians) {
       }
     });
     solve_velocities();
-    sums_ = sum_normal_equations<N>(
-        n, threads_, [&](auto& ne, size_t k) { ne.template add_cost<6>(residual_[k], loss_); });
+    sums_ =
+        sum_normal_equations<N>(n, threads_, [&](auto& ne, size_t k) { ne.template add_cost<6>(residual_[k], loss_); });
     have_residuals_ = true;
   }
   if (!with_jacobians || have_jacobians_) return;
@@ -317,8 +317,8 @@ void VelocityElimination<N>::evaluate(bool with_jacobians) {
   parallel_chunks(n, threads, [&](size_t, size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) jacobian_[k] += A_[k] * rhs[pose_i_[k]] + B_[k] * rhs[pose_j_[k]];
   });
-  sums_ = sum_normal_equations<N>(
-      n, threads_, [&](auto& ne, size_t k) { ne.template add<6>(residual_[k], jacobian_[k], loss_); });
+  sums_ = sum_normal_equations<N>(n, threads_,
+                                  [&](auto& ne, size_t k) { ne.template add<6>(residual_[k], jacobian_[k], loss_); });
   have_jacobians_ = true;
 }
 

@@ -311,11 +311,11 @@ struct DriftWindows {
 };
 
 // The offset over windows, then whether the drift stays estimated (true: step 2 estimates it).
-  // Under a joint step 2 the windows are fitted beside it, at step 1's state before any hold, into
-  // a result of their own (MH_01: 5 ms off the critical path; the hour with a 50 ppm drift:
-  // 0.2 s). Where the decision depends on them (auto, a drift step 1 determines, pipeline/
-  // clock_drift.hpp), step 2 estimates the drift meanwhile, and a step the windows find holds it
-  // and runs step 2 again: the outcome of deciding first, at a second solve only then.
+// Under a joint step 2 the windows are fitted beside it, at step 1's state before any hold, into
+// a result of their own (MH_01: 5 ms off the critical path; the hour with a 50 ppm drift: 0.2 s).
+// Where the decision depends on them (auto, a drift step 1 determines, pipeline/clock_drift.hpp),
+// step 2 estimates the drift meanwhile, and a step the windows find holds it and runs step 2
+// again: the outcome of deciding first, at a second solve only then.
 bool start_drift_windows(const ImuSeries& imu, const CalibrateConfig& config, Pass& p, DriftWindows& w) {
   CalibrationResult& r = p.r;
   Step1Result& s1 = p.s1;
@@ -331,19 +331,20 @@ bool start_drift_windows(const ImuSeries& imu, const CalibrateConfig& config, Pa
   w.warnings_at = r.warnings.size();
   w.windows.clock_offset_s = r.clock_offset_s;
   w.windows.time_reference_s = r.time_reference_s;
-  w.beside = std::async(std::launch::async, log::carry([&imu, &poses, &s1, &config, &w, state = s1.state,
-                                                         sigma = w.before_hold.offset_sigma_s] {
-                          fit_clock_drift(imu.samples, poses, s1.intervals, state, sigma, config, w.windows);
-                        }));
+  w.beside =
+      std::async(std::launch::async,
+                 log::carry([&imu, &poses, &s1, &config, &w, state = s1.state, sigma = w.before_hold.offset_sigma_s] {
+                   fit_clock_drift(imu.samples, poses, s1.intervals, state, sigma, config, w.windows);
+                 }));
   return decide_clock_drift_before_windows(config, w.before_hold, s1, r);
 }
 
-  // Step 2's fit against the inputs' own noise (calib/step2_fit.hpp): the accelerometer's density
-  // from the data, or the configured one when that is larger (an IMU low-passed inside the chip
-  // shows less than its density); a configured value below the data's is a datasheet's, and a
-  // vibrating platform carries more (the bundled V1_01 sample with 0.002 configured: 9.3 against
-  // 6.2 over composites of 6 rows, the data's 0.030 giving 0.57; MH_01's ground truth 5.8 against
-  // 5.7). The trajectory's white position noise, made metric.
+// Step 2's fit against the inputs' own noise (calib/step2_fit.hpp): the accelerometer's density
+// from the data, or the configured one when that is larger (an IMU low-passed inside the chip
+// shows less than its density); a configured value below the data's is a datasheet's, and a
+// vibrating platform carries more (the bundled V1_01 sample with 0.002 configured: 9.3 against
+// 6.2 over composites of 6 rows, the data's 0.030 giving 0.57; MH_01's ground truth 5.8 against
+// 5.7). The trajectory's white position noise, made metric.
 Step2Fit fit_step2(const Step2Result& s2, double density_from_samples, const CalibrateConfig& config,
                    const CalibrationResult& r) {
   const auto t_fit = Clock::now();
@@ -363,14 +364,14 @@ Step2Fit fit_step2(const Step2Result& s2, double density_from_samples, const Cal
   // Two time scales: the rows' own length, and composites of the balanced length (below it a
   // misfit hides in the positions' noise); the one further beyond (or nearer) its bound is kept.
   const double position_noise_m = s2.state.scale * r.alignment.pose_position_noise;
-  Step2Fit fit = step2_fit(rows, density, position_noise_m, s2.pose_rotation_noise_rad, config.solver.gravity_norm_mps2);
+  Step2Fit fit =
+      step2_fit(rows, density, position_noise_m, s2.pose_rotation_noise_rad, config.solver.gravity_norm_mps2);
   if (const size_t span = balanced_span(s2.interval_dt_s, density, position_noise_m); span > 1) {
-    const Step2Fit balanced = step2_fit(rows, density, position_noise_m, s2.pose_rotation_noise_rad,
-                                        config.solver.gravity_norm_mps2, span);
+    const Step2Fit balanced =
+        step2_fit(rows, density, position_noise_m, s2.pose_rotation_noise_rad, config.solver.gravity_norm_mps2, span);
     log::debug("step 2 fit over the rows: ratio " + fmt::format("{:.6g}", fit.ratio) + " (bound " +
-               fmt::format("{:.6g}", fit.bound) + "); over composites of " + std::to_string(span) +
-               " rows: " + fmt::format("{:.6g}", balanced.ratio) + " (bound " + fmt::format("{:.6g}", balanced.bound) +
-               ")");
+               fmt::format("{:.6g}", fit.bound) + "); over composites of " + std::to_string(span) + " rows: " +
+               fmt::format("{:.6g}", balanced.ratio) + " (bound " + fmt::format("{:.6g}", balanced.bound) + ")");
     if (balanced.computed && balanced.ratio / balanced.bound > fit.ratio / fit.bound) fit = balanced;
   }
   // With the scale fixed, a scale the values ask for above 2 and beyond 3 sigma is a unit the
@@ -380,11 +381,10 @@ Step2Fit fit_step2(const Step2Result& s2, double density_from_samples, const Cal
   // never above 1; a unit too large shows as the ratio itself (MH_01 x1000: 3094).
   if (!config.solver.free_scale && fit.computed && fit.scale_fit_sigma > 0)
     fit.scale_misfit = fit.scale_fit - s2.state.scale > 3 * fit.scale_fit_sigma && fit.scale_fit > 2 * s2.state.scale;
-  fit.accel_noise_source = use_configured ? "configured"
-                           : density_given
-                               ? "estimated from the accelerometer (block means), above the configured " +
-                                     fmt::format("{:.6g}", configured)
-                               : "estimated from the accelerometer (block means)";
+  fit.accel_noise_source = use_configured  ? "configured"
+                           : density_given ? "estimated from the accelerometer (block means), above the configured " +
+                                                 fmt::format("{:.6g}", configured)
+                                           : "estimated from the accelerometer (block means)";
   log::debug("step 2 fit: ratio " + fmt::format("{:.6g}", fit.ratio) + " (bound " + fmt::format("{:.6g}", fit.bound) +
              "), scale asked " + fmt::format("{:.6g}", fit.scale_fit) + " +- " +
              fmt::format("{:.6g}", fit.scale_fit_sigma) + " in " + fmt::format("{:.6g}", seconds_since(t_fit)) + " s");
@@ -407,8 +407,8 @@ void run_step2(const ImuSeries& imu, const CalibrateConfig& config, const Solver
   step2_options.pose_rotation_noise_estimate_deg = r.alignment.pose_rotation_noise_deg;
   // The accelerometer's noise density from its samples (for the fit below) needs nothing of the
   // solve: it runs beside it (MH_01: 2 ms).
-  std::future<double> density_from_samples = std::async(
-      std::launch::async, log::carry([&imu] { return accel_noise_density_from_samples(imu.samples); }));
+  std::future<double> density_from_samples =
+      std::async(std::launch::async, log::carry([&imu] { return accel_noise_density_from_samples(imu.samples); }));
   s2 = solve_step2(imu.samples, p.poses, p.s1, step2_options);
   const auto t_wait = Clock::now();
   w.beside.get();
