@@ -544,105 +544,132 @@ Lobe main_lobe(const Search& coarse) {
   return lobe;
 }
 
-}  // namespace
+// What the passes share: the camera rates (every pair, and the coarse passes' subsample), the
+// resampled gyro integral, where the streams lie, and the grid steps.
+struct AlignmentInputs {
+  CameraRates cam, coarse_cam;
+  GyroGrid grid;
+  StreamOverlap o;
+  double step = 0.0;  // the fine search step
+  long r = 1;         // nodes of the gyro grid per fine step
+  long coarse_m = 1;  // nodes per coarse step
+  double fine_half_width_s = 0.0;
+  double min_pair_fraction = 0.25;
+  bool thin_overlap = false;  // overlapping, by less than kMinOverlapS and half the shorter stream
+};
 
-TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
-                         const TimeAlignmentOptions& options) {
+// Streams that overlap, but by too little to calibrate, are an input problem unless the
+// whole-span search finds a shift that makes them agree (stamps on clocks seconds apart).
+constexpr double kMinOverlapS = 3.0;
+
+[[noreturn]] void throw_thin_overlap(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                                     const StreamOverlap& o) {
+  throw InputError(describe_ranges(imu, poses, o) + "; at least " + std::to_string(static_cast<int>(kMinOverlapS)) +
+                   " s of common time are needed");
+}
+
+AlignmentInputs alignment_inputs(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                                 const TimeAlignmentOptions& options) {
   if (imu.size() < 10) throw CalibrationError("time alignment needs at least 10 IMU samples");
   if (poses.size() < 10) throw CalibrationError("time alignment needs at least 10 camera poses");
-  TimeAlignment out;
+  AlignmentInputs in;
   // Work in seconds relative to the first IMU sample (doubles are exact enough over hours).
-  const CameraRates cam = camera_rates(poses);
+  in.cam = camera_rates(poses);
   const double imu_period_s = median_imu_period_s(imu);
   const double step = options.grid_step_s > 0 ? options.grid_step_s : imu_period_s;
+  in.step = step;
   // Nodes of the resampled gyro integral: step / r, the nearest to the IMU period that divides the
   // search step (never coarser than the search step).
-  const long r = std::max(1L, static_cast<long>(std::lround(step / imu_period_s)));
-  const GyroGrid grid = resample_gyro_integral(imu, step / static_cast<double>(r));
+  in.r = std::max(1L, static_cast<long>(std::lround(step / imu_period_s)));
+  in.grid = resample_gyro_integral(imu, step / static_cast<double>(in.r));
 
-  StreamOverlap o = stream_overlap(imu, poses, cam, grid);
+  const StreamOverlap& o = in.o = stream_overlap(imu, poses, in.cam, in.grid);
   const bool restricted = options.search_window_s > 0;
-  // Streams that overlap, but by too little to calibrate, are an input problem unless the
-  // whole-span search finds a shift that makes them agree (stamps on clocks seconds apart).
-  constexpr double kMinOverlapS = 3.0;
-  const bool thin_overlap =
+  in.thin_overlap =
       o.overlap_s > 0 && o.overlap_s < kMinOverlapS && o.overlap_s < 0.5 * std::min(o.cam_span_s, o.imu_span_s);
-  auto throw_thin = [&] {
-    throw InputError(describe_ranges(imu, poses, o) + "; at least " + std::to_string(static_cast<int>(kMinOverlapS)) +
-                     " s of common time are needed");
-  };
-  if (thin_overlap && (restricted || !options.detect_clock_offset)) throw_thin();
+  if (in.thin_overlap && (restricted || !options.detect_clock_offset)) throw_thin_overlap(imu, poses, o);
   // Coarse passes step k grid steps, k = max(4, floor(w / (2 step))) with w the median camera half
   // interval: both rates are averages over the camera interval 2w, so the correlation lobe is
   // about as wide as a box's autocorrelation or wider (above half height over +-w), and the coarse
   // grid puts at least 4 points in it. The fine grid covers +-2 coarse steps around the coarse peak.
-  const long coarse_k = std::max(4L, static_cast<long>(std::floor(cam.median_half_interval_s / (2.0 * step))));
-  const long coarse_m = coarse_k * r;
-  const double fine_half_width_s = 2.0 * static_cast<double>(coarse_k) * step;
+  const long coarse_k = std::max(4L, static_cast<long>(std::floor(in.cam.median_half_interval_s / (2.0 * step))));
+  in.coarse_m = coarse_k * in.r;
+  in.fine_half_width_s = 2.0 * static_cast<double>(coarse_k) * step;
   // Long recordings: the coarse passes score a uniform subsample of 2^15 to 2^16 pairs, whose
   // correlation differs from all pairs' by about (1 - r^2) / sqrt(2^15) < 0.006; the fine pass, and
   // so time_offset_s and peak_correlation, always use every pair.
-  const CameraRates coarse_cam = coarse_subsample(cam, size_t{1} << 15);
+  in.coarse_cam = coarse_subsample(in.cam, size_t{1} << 15);
   // An offset is scored only where at least a third of the shorter stream is in common; when the
   // camera is the shorter stream that is the earlier rule, a quarter of the camera pairs.
-  const double min_pair_fraction = std::min(0.25, std::min(o.cam_span_s, o.imu_span_s) / (3.0 * o.cam_span_s));
+  in.min_pair_fraction = std::min(0.25, std::min(o.cam_span_s, o.imu_span_s) / (3.0 * o.cam_span_s));
+  return in;
+}
 
-  // Where to centre the local passes: the stamps' own alignment, or the whole-span search's shift.
+// Where to centre the local passes: the stamps' own alignment, or the whole-span search's shift
+// (in.o.base_s moves by out.clock_offset_s). Returns the warning that the rotations agree outside
+// a restricted window (warned after the local passes' own warnings), or "".
+std::string place_local_window(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                               const TimeAlignmentOptions& options, AlignmentInputs& in, TimeAlignment& out) {
+  StreamOverlap& o = in.o;
+  const bool restricted = options.search_window_s > 0;
   const std::string ranges = describe_ranges(imu, poses, o);
   if (o.overlap_s <= 0 && !options.detect_clock_offset) throw InputError(ranges + "; the streams do not share a clock");
   const bool whole_span = options.detect_clock_offset && (!restricted || o.overlap_s <= 0);
   out.search = whole_span ? "whole_overlap" : "window";
-  std::string outside_window;  // warned after the local passes' own warnings
-  if (options.detect_clock_offset) {
-    // Also run beside a restricted window, to say when the rotations agree outside it.
-    if (o.overlap_s <= 0) log::info(ranges + ": searching the whole span for a clock-base shift");
-    const double total_s = settle_whole_span(integrate_gyro_orientation(imu), poses, coarse_cam, grid, coarse_m, o,
-                                             min_pair_fraction, out);
-    const double best_r = out.candidates.empty() ? -2.0 : out.candidates.front().correlation;
-    if (o.overlap_s <= 0 && !(best_r >= 0.3))
-      throw CalibrationError(ranges + ", and no clock-base shift makes the angular rates agree");
-    // Streams that overlap move off the stamps' own alignment only to a shift whose rotations
-    // agree: a misfit below 1/2, halfway between agreement (0, noise aside) and unrelated
-    // rotations (about 1). Measured at the true shifts of the 26 shared cases
-    // (tools/any_rig/cases.py): EuRoC ground truth 0.008-0.03, EuRoC keyframes 0.05-0.08, VIO
-    // 0.01-0.19, TUM-VI 0.09-0.10, phones 0.10-0.13, simulations 0.04-0.13; at the other peaks
-    // TUM-VI 0.65-1.14 and the simulations' quasi-periodic motion 0.45-0.80. A spurious match
-    // below 1/2 (a simulation's disjoint streams: 0.31) is refused later by step 1's rotation
-    // agreement, which is judged against the noise (tests/pipeline/sim_recovery_test.cpp).
-    const bool agrees = std::isfinite(total_s) && best_r >= 0.3 && chosen_misfit(out) < kMaxAgreeingMisfit;
-    if (whole_span && thin_overlap && !agrees) throw_thin();
-    if (whole_span && std::isfinite(total_s) && (o.overlap_s <= 0 || agrees)) {
-      // Whole seconds go to clock_offset_s unless the shift is inside the local window around the
-      // stamps' own alignment (then the search is the earlier one exactly).
-      const bool near_stamps = o.overlap_s > 0 && std::abs(total_s) + 0.2 <= kLocalWindowS;
-      out.clock_offset_s = near_stamps ? 0.0 : std::round(total_s);
-      o.base_s += out.clock_offset_s;
-      if (out.clock_offset_s != 0 && o.overlap_s > 0)
-        log::info(ranges + "; the rotations agree best at t_imu = t_cam + " + std::to_string(total_s) +
-                  " s (whole-overlap search)");
-    } else if (whole_span && o.overlap_s > 0) {
-      out.warnings.push_back("no shift over the whole overlap makes the angular rates agree (best correlation " +
-                             std::to_string(best_r) + "); the stamps' own alignment is searched");
-    } else if (restricted && agrees && std::abs(total_s) > options.search_window_s + fine_half_width_s) {
-      outside_window = fmt::format(
-          "the camera and IMU rotations agree best at t_imu = t_cam + {:.6g} s, outside the time-offset search window "
-          "(+-{:.6g} s); remove time_offset.search_window_s (--time-offset-window) to search the whole overlap",
-          total_s, options.search_window_s);
-      out.agreeing_shift_outside_window_s = total_s;
-    }
+  std::string outside_window;
+  if (!options.detect_clock_offset) return outside_window;
+  // Also run beside a restricted window, to say when the rotations agree outside it.
+  if (o.overlap_s <= 0) log::info(ranges + ": searching the whole span for a clock-base shift");
+  const double total_s = settle_whole_span(integrate_gyro_orientation(imu), poses, in.coarse_cam, in.grid, in.coarse_m,
+                                           o, in.min_pair_fraction, out);
+  const double best_r = out.candidates.empty() ? -2.0 : out.candidates.front().correlation;
+  if (o.overlap_s <= 0 && !(best_r >= 0.3))
+    throw CalibrationError(ranges + ", and no clock-base shift makes the angular rates agree");
+  // Streams that overlap move off the stamps' own alignment only to a shift whose rotations
+  // agree: a misfit below 1/2, halfway between agreement (0, noise aside) and unrelated
+  // rotations (about 1). Measured at the true shifts of the 26 shared cases
+  // (tools/any_rig/cases.py): EuRoC ground truth 0.008-0.03, EuRoC keyframes 0.05-0.08, VIO
+  // 0.01-0.19, TUM-VI 0.09-0.10, phones 0.10-0.13, simulations 0.04-0.13; at the other peaks
+  // TUM-VI 0.65-1.14 and the simulations' quasi-periodic motion 0.45-0.80. A spurious match
+  // below 1/2 (a simulation's disjoint streams: 0.31) is refused later by step 1's rotation
+  // agreement, which is judged against the noise (tests/pipeline/sim_recovery_test.cpp).
+  const bool agrees = std::isfinite(total_s) && best_r >= 0.3 && chosen_misfit(out) < kMaxAgreeingMisfit;
+  if (whole_span && in.thin_overlap && !agrees) throw_thin_overlap(imu, poses, o);
+  if (whole_span && std::isfinite(total_s) && (o.overlap_s <= 0 || agrees)) {
+    // Whole seconds go to clock_offset_s unless the shift is inside the local window around the
+    // stamps' own alignment (then the search is the earlier one exactly).
+    const bool near_stamps = o.overlap_s > 0 && std::abs(total_s) + 0.2 <= kLocalWindowS;
+    out.clock_offset_s = near_stamps ? 0.0 : std::round(total_s);
+    o.base_s += out.clock_offset_s;
+    if (out.clock_offset_s != 0 && o.overlap_s > 0)
+      log::info(ranges + "; the rotations agree best at t_imu = t_cam + " + std::to_string(total_s) +
+                " s (whole-overlap search)");
+  } else if (whole_span && o.overlap_s > 0) {
+    out.warnings.push_back("no shift over the whole overlap makes the angular rates agree (best correlation " +
+                           std::to_string(best_r) + "); the stamps' own alignment is searched");
+  } else if (restricted && agrees && std::abs(total_s) > options.search_window_s + in.fine_half_width_s) {
+    outside_window = fmt::format(
+        "the camera and IMU rotations agree best at t_imu = t_cam + {:.6g} s, outside the time-offset search window "
+        "(+-{:.6g} s); remove time_offset.search_window_s (--time-offset-window) to search the whole overlap",
+        total_s, options.search_window_s);
+    out.agreeing_shift_outside_window_s = total_s;
   }
-  const double base_s = o.base_s;
+  return outside_window;
+}
 
-  // Coarse pass over the local window, then the fine grid around the coarse peak, then parabola
-  // refinement.
+// Coarse pass over the local window around in.o.base_s, then the fine grid around the coarse
+// peak, then parabola refinement; fills the offset, the peak, its lobe and the curve.
+void search_local_window(const AlignmentInputs& in, const TimeAlignmentOptions& options, TimeAlignment& out) {
+  const bool restricted = options.search_window_s > 0;
+  const double base_s = in.o.base_s, step = in.step;
   const double w = restricted ? options.search_window_s : kLocalWindowS;
   out.search_window_s = w;
-  const Search coarse = grid_search(coarse_cam, grid, base_s - w, base_s + w, coarse_m, min_pair_fraction);
+  const Search coarse = grid_search(in.coarse_cam, in.grid, base_s - w, base_s + w, in.coarse_m, in.min_pair_fraction);
   if (coarse.values.empty() || coarse.values[coarse.best] <= -2.0)
     throw CalibrationError("camera and IMU stamps do not overlap enough to align them");
   const double centre = coarse.offsets[coarse.best];
-  const Search fine = grid_search(cam, grid, std::max(base_s - w, centre - fine_half_width_s),
-                                  std::min(base_s + w, centre + fine_half_width_s), r, min_pair_fraction);
+  const Search fine = grid_search(in.cam, in.grid, std::max(base_s - w, centre - in.fine_half_width_s),
+                                  std::min(base_s + w, centre + in.fine_half_width_s), in.r, in.min_pair_fraction);
   const size_t b = fine.best;
   const double delta = parabola_vertex_steps(fine);
   if (restricted && (coarse.best == 0 || coarse.best + 1 == coarse.values.size()))
@@ -660,8 +687,18 @@ TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<St
         "weak or ambiguous time-offset correlation peak ({:.6g}, second {:.6g}); the time offset may be wrong",
         out.peak_correlation, second));
   }
-  if (!outside_window.empty()) out.warnings.push_back(outside_window);
   merge_curve(coarse, fine, base_s, 1e-3 * step, out.curve_offsets_s, out.curve_correlation);
+}
+
+}  // namespace
+
+TimeAlignment align_time(const std::vector<ImuSample>& imu, const std::vector<StampedPose>& poses,
+                         const TimeAlignmentOptions& options) {
+  AlignmentInputs in = alignment_inputs(imu, poses, options);
+  TimeAlignment out;
+  const std::string outside_window = place_local_window(imu, poses, options, in, out);
+  search_local_window(in, options, out);
+  if (!outside_window.empty()) out.warnings.push_back(outside_window);
   return out;
 }
 
