@@ -507,10 +507,127 @@ AccelUnits accelerometer_units(const std::vector<ImuSample>& imu, const Calibrat
   return {};
 }
 
+// The readings the rotation test cannot tell from the best: residual within kTieRatio of it, at
+// most three of them (the pose readings come in exactly equivalent pairs, and an IMU reading may
+// tie as well).
+size_t count_tied(const std::vector<Candidate>& candidates) {
+  const double best_ratio = candidates.front().reading.rotation_residual_ratio;
+  size_t n_tied = 0;
+  while (n_tied < candidates.size() && n_tied < 3 && candidates[n_tied].reading.rotation_agrees &&
+         candidates[n_tied].reading.rotation_residual_ratio <= kTieRatio * best_ratio)
+    ++n_tied;
+  return n_tied;
+}
+
+// The tied reading `tied` with the position meaning `pos`, described for the step-2 fit (its IMU
+// reading first) and keeping its rotation fit.
+Candidate position_candidate(const Candidate& tied, PosePosition pos, const CalibrateConfig& config) {
+  Candidate c = tied;
+  c.pose.position = pos;
+  c.reading = Reading{};
+  c.reading.as_configured = tied.reading.as_configured && pos == config.trajectory_format.position;
+  describe(c.pose, config, true, c.reading);
+  if (tied.imu != ImuReading::as_read) {
+    Reading i;
+    describe(tied.imu, config, i);
+    c.reading.what = i.what + "; " + c.reading.what;
+    c.reading.config_lines.insert(c.reading.config_lines.begin(), i.config_lines.begin(), i.config_lines.end());
+    c.reading.flags.insert(c.reading.flags.begin(), i.flags.begin(), i.flags.end());
+  }
+  c.reading.rotation_residual_ratio = tied.reading.rotation_residual_ratio;
+  c.reading.rotation_excess_ratio = tied.reading.rotation_excess_ratio;
+  c.reading.rotation_agrees = true;
+  c.reading.time_offset_s = tied.reading.time_offset_s;
+  return c;
+}
+
+// The step-2 fits' readings (each tied one under both position meanings), with the IMU and poses
+// each reads.
+struct PositionFits {
+  std::vector<Candidate> fitted;
+  std::vector<std::vector<ImuSample>> imus;     // per tied reading
+  std::vector<std::vector<StampedPose>> poses;  // per fitted reading
+  std::vector<size_t> imu_of;                   // fitted reading -> its tied reading's IMU
+};
+
+PositionFits position_fits(const ImuSeries& imu, const std::vector<RawPose>& raw, const CalibrateConfig& config,
+                           double accel_scale, const std::vector<Candidate>& candidates, size_t n_tied) {
+  PositionFits p;
+  for (size_t t = 0; t < n_tied; ++t) {
+    const Candidate& best = candidates[t];
+    const bool pose_time = best.imu == ImuReading::pose_time_up || best.imu == ImuReading::pose_time_down;
+    p.imus.push_back(best.imu == ImuReading::as_read || pose_time ? imu.samples : imu_for(imu.samples, best.imu));
+    if (accel_scale != 1)  // the accelerometer in the units it fits (accelerometer_units)
+      for (ImuSample& x : p.imus.back()) x.accel_mps2 *= accel_scale;
+    for (const PosePosition pos : {PosePosition::p_world_cam, PosePosition::p_cam_world}) {
+      const Candidate c = position_candidate(best, pos, config);
+      p.poses.push_back(poses_for(raw, c.pose));
+      if (pose_time)
+        for (StampedPose& x : p.poses.back())
+          x.t_ns = best.imu == ImuReading::pose_time_up ? x.t_ns * 1000 : x.t_ns / 1000;
+      p.imu_of.push_back(t);
+      p.fitted.push_back(c);
+    }
+  }
+  return p;
+}
+
+// Solves of the readings `which`, side by side: each on one thread when two run at once, the
+// readings dealt out in turn (a misread one costs several times the right one). The screen
+// needs only a ranking: no joint refinement, accelerometer intrinsics or drift (the held pass
+// stays: unheld, a degenerate first pass gives a misread reading half the right one's scale /
+// sigma, TUM-VI room1: 16 against 33).
+void solve_positions(const PositionFits& p, const CalibrateConfig& config, const std::vector<size_t>& which,
+                     bool screen, std::vector<Reading>& out) {
+  const size_t threads = static_cast<size_t>(useful_threads(config.solver.num_threads, which.size(), 1));
+  CalibrateConfig c = config;
+  if (threads > 1) c.solver.num_threads = 1;
+  if (screen) c.imu_intrinsics = "none", c.clock_drift = DriftMode::fixed, c.solver.joint_refinement = false;
+  const double span_s = screen ? kPositionScreenSpan_s : kPositionFitSpan_s;
+  parallel_chunks(threads, static_cast<int>(threads), [&](size_t chunk, size_t, size_t) {
+    for (size_t k = chunk; k < which.size(); k += threads)
+      position_fit(p.imus[p.imu_of[which[k]]], p.poses[which[k]], c, out[which[k]], span_s);
+  });
+}
+
+double significance(const Reading& r) { return r.scale_significance.value_or(0); }
+
+// What the screen says: the reading with the best scale / sigma, the best of the others, and
+// whether the winner stands out (logged with every screened value).
+struct ScreenVerdict {
+  size_t winner = 0;
+  double others = 0;
+  bool decided = false;
+};
+
+ScreenVerdict screen_verdict(const std::vector<Reading>& screened) {
+  ScreenVerdict v;
+  for (size_t k = 1; k < screened.size(); ++k)
+    if (significance(screened[k]) > significance(screened[v.winner])) v.winner = k;
+  for (size_t k = 0; k < screened.size(); ++k)
+    if (k != v.winner) v.others = std::max(v.others, significance(screened[k]));
+  v.decided = !screened.empty() && significance(screened[v.winner]) >= kDeterminedScaleSignificance &&
+              significance(screened[v.winner]) > kClearlyBetter * v.others;
+  std::string screen_line;
+  for (size_t k = 0; k < screened.size(); ++k)
+    screen_line += (k ? ", " : "") + fmt::format("{:.3g}", significance(screened[k]));
+  log::info("readings: screened over " + fmt::format("{:g}", kPositionScreenSpan_s) + " s, scale / sigma " +
+            screen_line +
+            (v.decided ? ": one stands out, solved in full" : ": none stands out, every one solved in full"));
+  return v;
+}
+
+// The step-2 fit's results of `from` into `to`.
+void keep_position_fit(const Reading& from, Reading& to) {
+  to.scale_significance = from.scale_significance;
+  to.position_rms_m = from.position_rms_m;
+  to.scale = from.scale;
+  to.position_note = from.position_note;
+}
+
 // Position meanings, by full calibrations, for the readings the rotation test cannot tell from
-// the best (residual within kTieRatio of it; at most three of them: the pose readings come in
-// exactly equivalent pairs, and an IMU reading may tie as well). The fitted readings replace the
-// tied ones at the front, best step-2 fit first.
+// the best (count_tied). The fitted readings replace the tied ones at the front, best step-2 fit
+// first.
 // Ranked cheaply first: every one is screened over kPositionScreenSpan_s (independent solves, on
 // the configured threads). When one screens a determined scale (kDeterminedScaleSignificance)
 // kClearlyBetter times above every other, and its full solve stays kClearlyBetter times above
@@ -518,108 +635,36 @@ AccelUnits accelerometer_units(const std::vector<ImuSample>& imu, const Calibrat
 // position_note); otherwise every one is, as without the screen.
 void fit_positions_of_tied(const ImuSeries& imu, const std::vector<RawPose>& raw, const CalibrateConfig& config,
                            double accel_scale, std::vector<Candidate>& candidates) {
-  const TrajectoryFormat& f = config.trajectory_format;
-  const double best_ratio = candidates.front().reading.rotation_residual_ratio;
-  size_t n_tied = 0;
-  while (n_tied < candidates.size() && n_tied < 3 && candidates[n_tied].reading.rotation_agrees &&
-         candidates[n_tied].reading.rotation_residual_ratio <= kTieRatio * best_ratio)
-    ++n_tied;
-  std::vector<std::vector<ImuSample>> imus;  // per tied reading
-  std::vector<Candidate> fitted;
-  std::vector<std::vector<StampedPose>> poses;
-  std::vector<size_t> imu_of;
-  for (size_t t = 0; t < n_tied; ++t) {
-    const Candidate& best = candidates[t];
-    const bool pose_time = best.imu == ImuReading::pose_time_up || best.imu == ImuReading::pose_time_down;
-    imus.push_back(best.imu == ImuReading::as_read || pose_time ? imu.samples : imu_for(imu.samples, best.imu));
-    if (accel_scale != 1)  // the accelerometer in the units it fits (accelerometer_units)
-      for (ImuSample& x : imus.back()) x.accel_mps2 *= accel_scale;
-    for (const PosePosition pos : {PosePosition::p_world_cam, PosePosition::p_cam_world}) {
-      Candidate c = best;
-      c.pose.position = pos;
-      c.reading = Reading{};
-      c.reading.as_configured = best.reading.as_configured && pos == f.position;
-      describe(c.pose, config, true, c.reading);
-      if (best.imu != ImuReading::as_read) {
-        Reading i;
-        describe(best.imu, config, i);
-        c.reading.what = i.what + "; " + c.reading.what;
-        c.reading.config_lines.insert(c.reading.config_lines.begin(), i.config_lines.begin(), i.config_lines.end());
-        c.reading.flags.insert(c.reading.flags.begin(), i.flags.begin(), i.flags.end());
-      }
-      c.reading.rotation_residual_ratio = best.reading.rotation_residual_ratio;
-      c.reading.rotation_excess_ratio = best.reading.rotation_excess_ratio;
-      c.reading.rotation_agrees = true;
-      c.reading.time_offset_s = best.reading.time_offset_s;
-      poses.push_back(poses_for(raw, c.pose));
-      if (pose_time)
-        for (StampedPose& p : poses.back())
-          p.t_ns = best.imu == ImuReading::pose_time_up ? p.t_ns * 1000 : p.t_ns / 1000;
-      imu_of.push_back(t);
-      fitted.push_back(c);
-    }
-  }
-  // Solves of the readings `which`, side by side: each on one thread when two run at once, the
-  // readings dealt out in turn (a misread one costs several times the right one). The screen
-  // needs only a ranking: no joint refinement, accelerometer intrinsics or drift (the held pass
-  // stays: unheld, a degenerate first pass gives a misread reading half the right one's scale /
-  // sigma, TUM-VI room1: 16 against 33).
-  auto fit = [&](const std::vector<size_t>& which, bool screen, std::vector<Reading>& out) {
-    const size_t threads = static_cast<size_t>(useful_threads(config.solver.num_threads, which.size(), 1));
-    CalibrateConfig c = config;
-    if (threads > 1) c.solver.num_threads = 1;
-    if (screen) c.imu_intrinsics = "none", c.clock_drift = DriftMode::fixed, c.solver.joint_refinement = false;
-    const double span_s = screen ? kPositionScreenSpan_s : kPositionFitSpan_s;
-    parallel_chunks(threads, static_cast<int>(threads), [&](size_t chunk, size_t, size_t) {
-      for (size_t k = chunk; k < which.size(); k += threads)
-        position_fit(imus[imu_of[which[k]]], poses[which[k]], c, out[which[k]], span_s);
-    });
-  };
+  const size_t n_tied = count_tied(candidates);
+  PositionFits p = position_fits(imu, raw, config, accel_scale, candidates, n_tied);
+  std::vector<Candidate>& fitted = p.fitted;
   std::vector<size_t> all(fitted.size());
   for (size_t k = 0; k < all.size(); ++k) all[k] = k;
   std::vector<Reading> screened(fitted.size(), Reading{});
-  fit(all, true, screened);
-  auto significance = [](const Reading& r) { return r.scale_significance.value_or(0); };
-  size_t winner = 0;
-  for (size_t k = 1; k < fitted.size(); ++k)
-    if (significance(screened[k]) > significance(screened[winner])) winner = k;
-  double others = 0;
-  for (size_t k = 0; k < fitted.size(); ++k)
-    if (k != winner) others = std::max(others, significance(screened[k]));
-  bool decided = !fitted.empty() && significance(screened[winner]) >= kDeterminedScaleSignificance &&
-                 significance(screened[winner]) > kClearlyBetter * others;
-  std::string screen_line;
-  for (size_t k = 0; k < fitted.size(); ++k)
-    screen_line += (k ? ", " : "") + fmt::format("{:.3g}", significance(screened[k]));
-  log::info("readings: screened over " + fmt::format("{:g}", kPositionScreenSpan_s) + " s, scale / sigma " +
-            screen_line +
-            (decided ? ": one stands out, solved in full" : ": none stands out, every one solved in full"));
+  solve_positions(p, config, all, true, screened);
+  const ScreenVerdict v = screen_verdict(screened);
+  const size_t winner = v.winner;
+  bool decided = v.decided;
   std::vector<Reading> full(fitted.size(), Reading{});
   if (decided) {
-    fit({winner}, false, full);
-    decided = significance(full[winner]) > kClearlyBetter * others;
+    solve_positions(p, config, {winner}, false, full);
+    decided = significance(full[winner]) > kClearlyBetter * v.others;
   }
-  auto keep = [](const Reading& from, Reading& to) {
-    to.scale_significance = from.scale_significance;
-    to.position_rms_m = from.position_rms_m;
-    to.scale = from.scale;
-    to.position_note = from.position_note;
-  };
   if (decided) {
     for (size_t k = 0; k < fitted.size(); ++k) {
       if (k == winner) {
-        keep(full[k], fitted[k].reading);
+        keep_position_fit(full[k], fitted[k].reading);
         continue;
       }
-      keep(screened[k], fitted[k].reading);
+      keep_position_fit(screened[k], fitted[k].reading);
       fitted[k].reading.position_note = "screened over the first " + fmt::format("{:g}", kPositionScreenSpan_s) + " s" +
                                         (screened[k].position_note.empty() ? "" : ": " + screened[k].position_note);
     }
     std::rotate(fitted.begin(), fitted.begin() + static_cast<std::ptrdiff_t>(winner),
                 fitted.begin() + static_cast<std::ptrdiff_t>(winner) + 1);
   } else {
-    fit(all, false, full);
-    for (size_t k = 0; k < fitted.size(); ++k) keep(full[k], fitted[k].reading);
+    solve_positions(p, config, all, false, full);
+    for (size_t k = 0; k < fitted.size(); ++k) keep_position_fit(full[k], fitted[k].reading);
   }
   std::stable_sort(fitted.begin() + (decided ? 1 : 0), fitted.end(), [](const Candidate& a, const Candidate& b) {
     return a.reading.scale_significance.value_or(-HUGE_VAL) > b.reading.scale_significance.value_or(-HUGE_VAL);
