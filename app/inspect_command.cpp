@@ -172,95 +172,111 @@ struct InspectArgs {
 // A delimiter as a flag's value (--imu-delimiter).
 std::string delimiter_flag(char d) { return d == ' ' ? "space" : d == '\t' ? "tab" : std::string(1, d); }
 
+std::string time_unit_text(TimeUnit u) { return std::string(io_detail::time_unit_name(u)); }
+
+// The one-file IMU layout guessed from its first lines: printed, applied to `config`, appended
+// to `layout_lines` as config lines and to `flags` as flags.
+void guess_imu_layout(const InputArgs& input, CalibrateConfig& config, FlagList& flags,
+                      std::vector<std::string>& layout_lines) {
+  SniffedImu s = sniff_imu(config.imu_path);
+  if (!input.imu_time_unit.empty()) s.format.time_unit = config.imu_format.time_unit;
+  set_imu_format(s.name, config);
+  config.imu_format.delimiter = s.format.delimiter;
+  config.imu_format.time_unit = s.format.time_unit;
+  config.imu_format.col_t = s.format.col_t;  // the header's column names, when it gives them
+  std::copy(s.format.col_gyro, s.format.col_gyro + 3, config.imu_format.col_gyro);
+  std::copy(s.format.col_accel, s.format.col_accel + 3, config.imu_format.col_accel);
+  std::printf("IMU layout (guessed): %s\n", s.description.c_str());
+  layout_lines.push_back("imu.format: " + s.name);
+  flags.set("--imu-format", s.name);
+  if (s.name == "generic") {
+    layout_lines.push_back("imu.delimiter: " + delimiter_value(s.format.delimiter));
+    flags.set("--imu-delimiter", delimiter_flag(s.format.delimiter));
+  }
+  if (s.name == "generic" || (s.name == "euroc" && s.format.time_unit != TimeUnit::ns)) {
+    layout_lines.push_back("imu.time_unit: " + time_unit_text(s.format.time_unit));
+    flags.set("--imu-time-unit", time_unit_text(s.format.time_unit));
+  }
+  const ImuFormat& f = s.format;
+  const ImuFormat plain;
+  if (s.name == "generic" && (f.col_t != plain.col_t || !std::equal(f.col_gyro, f.col_gyro + 3, plain.col_gyro) ||
+                              !std::equal(f.col_accel, f.col_accel + 3, plain.col_accel))) {
+    layout_lines.push_back(fmt::format("imu.columns: {{t: {}, gyro: [{}, {}, {}], accel: [{}, {}, {}]}}", f.col_t,
+                                       f.col_gyro[0], f.col_gyro[1], f.col_gyro[2], f.col_accel[0], f.col_accel[1],
+                                       f.col_accel[2]));
+    flags.set("--imu-columns", fmt::format("{},{},{},{},{},{},{}", f.col_t, f.col_gyro[0], f.col_gyro[1], f.col_gyro[2],
+                                           f.col_accel[0], f.col_accel[1], f.col_accel[2]));
+  }
+}
+
+// The time units of the two IMU files (gyro, accel), the same way.
+void guess_imu_streams(const InputArgs& input, CalibrateConfig& config, FlagList& flags,
+                       std::vector<std::string>& layout_lines) {
+  ImuFormat& f = config.imu_format;
+  if (input.imu_time_unit.empty()) {
+    f.gyro_stream.time_unit = sniff_stream_time_unit(config.gyro_path);
+    f.accel_stream.time_unit = sniff_stream_time_unit(config.accel_path);
+  }
+  std::printf("IMU layout (guessed): two files t x y z, time in %s / %s\n",
+              time_unit_text(f.gyro_stream.time_unit).c_str(), time_unit_text(f.accel_stream.time_unit).c_str());
+  layout_lines.push_back("imu.gyro.path: " + config.gyro_path);
+  layout_lines.push_back("imu.gyro.time_unit: " + time_unit_text(f.gyro_stream.time_unit));
+  layout_lines.push_back("imu.accel.path: " + config.accel_path);
+  layout_lines.push_back("imu.accel.time_unit: " + time_unit_text(f.accel_stream.time_unit));
+  if (f.gyro_stream.time_unit == f.accel_stream.time_unit)
+    flags.set("--imu-time-unit", time_unit_text(f.gyro_stream.time_unit));
+  else std::printf("(the two files' stamps are in different units: --imu-time-unit sets both; use the config)\n");
+}
+
+// The trajectory layout, the same way; the configured rotation and position meanings stay.
+void guess_trajectory_layout(const InputArgs& input, CalibrateConfig& config, FlagList& flags,
+                             std::vector<std::string>& layout_lines) {
+  SniffedTrajectory s = sniff_trajectory(config.trajectory_path);
+  if (!input.trajectory_time_unit.empty()) s.format.time_unit = config.trajectory_format.time_unit;
+  const PoseRotation rotation = config.trajectory_format.rotation;
+  const PosePosition position = config.trajectory_format.position;
+  set_trajectory_format(s.name, config);
+  TrajectoryFormat& f = config.trajectory_format;
+  f.delimiter = s.format.delimiter;
+  f.time_unit = s.format.time_unit;
+  f.col_t = s.format.col_t;
+  std::copy(s.format.col_p, s.format.col_p + 3, f.col_p);
+  std::copy(s.format.col_q, s.format.col_q + 4, f.col_q);
+  f.rotation = rotation, f.position = position;
+  std::printf("trajectory layout (guessed): %s\n", s.description.c_str());
+  layout_lines.push_back("trajectory.format: " + s.name);
+  flags.set("--trajectory-format", s.name);
+  if (s.name == "generic") {
+    layout_lines.push_back("trajectory.delimiter: " + delimiter_value(f.delimiter));
+    flags.set("--trajectory-delimiter", delimiter_flag(f.delimiter));
+  }
+  if (s.name == "generic" || (s.name == "tum" && f.time_unit != TimeUnit::s)) {
+    layout_lines.push_back("trajectory.time_unit: " + time_unit_text(f.time_unit));
+    flags.set("--trajectory-time-unit", time_unit_text(f.time_unit));
+  }
+  if (s.name == "generic") {
+    layout_lines.push_back(
+        fmt::format("trajectory.columns: {{t: {}, position: [{}, {}, {}], quaternion_xyzw: [{}, {}, {}, {}]}}", f.col_t,
+                    f.col_p[0], f.col_p[1], f.col_p[2], f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]));
+    flags.set("--trajectory-columns", fmt::format("{},{},{},{},{},{},{},{}", f.col_t, f.col_p[0], f.col_p[1],
+                                                  f.col_p[2], f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]));
+  }
+}
+
 // Without a config or a format, the layouts are guessed from the files' first lines: printed,
 // applied to `config`, and returned as config lines for the advice; `flags` gets the same as
 // command-line flags.
 std::vector<std::string> guess_layouts(const InputArgs& input, CalibrateConfig& config, FlagList& flags) {
   std::vector<std::string> layout_lines;  // the guessed layout, as config lines
-  const bool from_config = !input.config.empty();
-  const auto time_unit = [](TimeUnit u) { return std::string(io_detail::time_unit_name(u)); };
+  if (!input.config.empty()) return layout_lines;
   // A flag the user gave wins over the guess (a column map or delimiter flag: no guess at all).
-  if (!from_config && input.imu_format.empty() && input.imu_columns.empty() && input.imu_delimiter.empty() &&
-      !config.imu_path.empty() && config.imu_format.topic.name.empty()) {
-    SniffedImu s = sniff_imu(config.imu_path);
-    if (!input.imu_time_unit.empty()) s.format.time_unit = config.imu_format.time_unit;
-    set_imu_format(s.name, config);
-    config.imu_format.delimiter = s.format.delimiter;
-    config.imu_format.time_unit = s.format.time_unit;
-    config.imu_format.col_t = s.format.col_t;  // the header's column names, when it gives them
-    std::copy(s.format.col_gyro, s.format.col_gyro + 3, config.imu_format.col_gyro);
-    std::copy(s.format.col_accel, s.format.col_accel + 3, config.imu_format.col_accel);
-    std::printf("IMU layout (guessed): %s\n", s.description.c_str());
-    layout_lines.push_back("imu.format: " + s.name);
-    flags.set("--imu-format", s.name);
-    if (s.name == "generic") {
-      layout_lines.push_back("imu.delimiter: " + delimiter_value(s.format.delimiter));
-      flags.set("--imu-delimiter", delimiter_flag(s.format.delimiter));
-    }
-    if (s.name == "generic" || (s.name == "euroc" && s.format.time_unit != TimeUnit::ns)) {
-      layout_lines.push_back("imu.time_unit: " + time_unit(s.format.time_unit));
-      flags.set("--imu-time-unit", time_unit(s.format.time_unit));
-    }
-    const ImuFormat& f = s.format;
-    const ImuFormat plain;
-    if (s.name == "generic" && (f.col_t != plain.col_t || !std::equal(f.col_gyro, f.col_gyro + 3, plain.col_gyro) ||
-                                !std::equal(f.col_accel, f.col_accel + 3, plain.col_accel))) {
-      layout_lines.push_back(fmt::format("imu.columns: {{t: {}, gyro: [{}, {}, {}], accel: [{}, {}, {}]}}", f.col_t,
-                                         f.col_gyro[0], f.col_gyro[1], f.col_gyro[2], f.col_accel[0], f.col_accel[1],
-                                         f.col_accel[2]));
-      flags.set("--imu-columns", fmt::format("{},{},{},{},{},{},{}", f.col_t, f.col_gyro[0], f.col_gyro[1],
-                                             f.col_gyro[2], f.col_accel[0], f.col_accel[1], f.col_accel[2]));
-    }
-  }
-  if (!from_config && !config.gyro_path.empty()) {
-    ImuFormat& f = config.imu_format;
-    if (input.imu_time_unit.empty()) {
-      f.gyro_stream.time_unit = sniff_stream_time_unit(config.gyro_path);
-      f.accel_stream.time_unit = sniff_stream_time_unit(config.accel_path);
-    }
-    std::printf("IMU layout (guessed): two files t x y z, time in %s / %s\n",
-                time_unit(f.gyro_stream.time_unit).c_str(), time_unit(f.accel_stream.time_unit).c_str());
-    layout_lines.push_back("imu.gyro.path: " + config.gyro_path);
-    layout_lines.push_back("imu.gyro.time_unit: " + time_unit(f.gyro_stream.time_unit));
-    layout_lines.push_back("imu.accel.path: " + config.accel_path);
-    layout_lines.push_back("imu.accel.time_unit: " + time_unit(f.accel_stream.time_unit));
-    if (f.gyro_stream.time_unit == f.accel_stream.time_unit)
-      flags.set("--imu-time-unit", time_unit(f.gyro_stream.time_unit));
-    else std::printf("(the two files' stamps are in different units: --imu-time-unit sets both; use the config)\n");
-  }
-  if (!from_config && input.trajectory_format.empty() && input.trajectory_columns.empty() &&
-      input.trajectory_delimiter.empty() && config.trajectory_format.topic.name.empty()) {
-    SniffedTrajectory s = sniff_trajectory(config.trajectory_path);
-    if (!input.trajectory_time_unit.empty()) s.format.time_unit = config.trajectory_format.time_unit;
-    const PoseRotation rotation = config.trajectory_format.rotation;
-    const PosePosition position = config.trajectory_format.position;
-    set_trajectory_format(s.name, config);
-    TrajectoryFormat& f = config.trajectory_format;
-    f.delimiter = s.format.delimiter;
-    f.time_unit = s.format.time_unit;
-    f.col_t = s.format.col_t;
-    std::copy(s.format.col_p, s.format.col_p + 3, f.col_p);
-    std::copy(s.format.col_q, s.format.col_q + 4, f.col_q);
-    f.rotation = rotation, f.position = position;
-    std::printf("trajectory layout (guessed): %s\n", s.description.c_str());
-    layout_lines.push_back("trajectory.format: " + s.name);
-    flags.set("--trajectory-format", s.name);
-    if (s.name == "generic") {
-      layout_lines.push_back("trajectory.delimiter: " + delimiter_value(f.delimiter));
-      flags.set("--trajectory-delimiter", delimiter_flag(f.delimiter));
-    }
-    if (s.name == "generic" || (s.name == "tum" && f.time_unit != TimeUnit::s)) {
-      layout_lines.push_back("trajectory.time_unit: " + time_unit(f.time_unit));
-      flags.set("--trajectory-time-unit", time_unit(f.time_unit));
-    }
-    if (s.name == "generic") {
-      layout_lines.push_back(
-          fmt::format("trajectory.columns: {{t: {}, position: [{}, {}, {}], quaternion_xyzw: [{}, {}, {}, {}]}}",
-                      f.col_t, f.col_p[0], f.col_p[1], f.col_p[2], f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]));
-      flags.set("--trajectory-columns", fmt::format("{},{},{},{},{},{},{},{}", f.col_t, f.col_p[0], f.col_p[1],
-                                                    f.col_p[2], f.col_q[0], f.col_q[1], f.col_q[2], f.col_q[3]));
-    }
-  }
+  if (input.imu_format.empty() && input.imu_columns.empty() && input.imu_delimiter.empty() &&
+      !config.imu_path.empty() && config.imu_format.topic.name.empty())
+    guess_imu_layout(input, config, flags, layout_lines);
+  if (!config.gyro_path.empty()) guess_imu_streams(input, config, flags, layout_lines);
+  if (input.trajectory_format.empty() && input.trajectory_columns.empty() && input.trajectory_delimiter.empty() &&
+      config.trajectory_format.topic.name.empty())
+    guess_trajectory_layout(input, config, flags, layout_lines);
   return layout_lines;
 }
 
