@@ -1,6 +1,7 @@
 #include "camimu/calib/offset_scan.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -166,8 +167,8 @@ std::pair<double, size_t> scan_cost(const GyroOrientation& g, const ScanInterval
   const size_t runs = iv.runs, used = iv.t_i_ns.size();
   double sum = 0;
   size_t n = 0;
-  std::vector<double> run_sum(run_cost ? runs : 0, 0.0);
-  std::vector<size_t> run_n(run_cost ? runs : 0, 0);
+  std::array<double, kDriftSeedSegments> run_sum{};  // runs <= kDriftSeedSegments: no allocation per point
+  std::array<size_t, kDriftSeedSegments> run_n{};
   for (size_t m = 0; m < used; ++m) {
     Quaterniond qa, qb;
     size_t ia = 0, ib = 0;

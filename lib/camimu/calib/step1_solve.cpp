@@ -85,7 +85,7 @@ void start_offset_from_scan(Step1Solve& s, Step1Result& out) {
   out.offset_scan = scan_time_offset(s.imu, s.poses, out.intervals.pose_i, out.intervals.pose_j, s.x.q_imu_cam,
                                      s.x.gyro_bias_radps, s.lin.time_offset_s, so);
   const OffsetScan& scan = out.offset_scan;
-  const bool seeded = scan.drift_seeded && options.estimate_clock_drift;
+  const bool seeded = scan.drift_seeded;  // only when the drift is estimated (offset_scan_options)
   const double start_s = seeded ? scan.seeded_time_offset_s : scan.time_offset_s;
   const double moved_s = start_s - s.lin.time_offset_s;
   log::info("step 1: offset scan over +-" + std::to_string(scan.half_width_s) + " s: start " + std::to_string(start_s) +
