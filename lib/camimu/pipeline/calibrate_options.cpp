@@ -104,13 +104,6 @@ const std::array<ChoiceOption, 4> kChoiceOptions = {{
      "loss"},
 }};
 
-std::vector<std::string> choice_words(const ChoiceOption& o) {
-  std::vector<std::string> words;
-  for (const char* w : o.choices)
-    if (w) words.emplace_back(w);
-  return words;
-}
-
 std::string choice_list(const ChoiceOption& o) {
   const std::vector<std::string> words = choice_words(o);
   std::string list;

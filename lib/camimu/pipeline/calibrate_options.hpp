@@ -58,8 +58,17 @@ struct ChoiceOption {
 };
 extern const std::array<ChoiceOption, 4> kChoiceOptions;
 
+// The words of a nullptr-padded list, in order (a choice's, an input flag's).
+template <size_t N>
+std::vector<std::string> word_list(const std::array<const char*, N>& words) {
+  std::vector<std::string> out;
+  for (const char* w : words)
+    if (w) out.emplace_back(w);
+  return out;
+}
+
 // The row's choices as a vector, and as the config's error names them: "a, b or c".
-std::vector<std::string> choice_words(const ChoiceOption& o);
+inline std::vector<std::string> choice_words(const ChoiceOption& o) { return word_list(o.choices); }
 std::string choice_list(const ChoiceOption& o);
 
 // "time_offset.search_window_s"; "allow_degenerate" for a top-level key.
