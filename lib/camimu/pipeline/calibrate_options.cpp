@@ -73,8 +73,10 @@ const std::array<ChoiceOption, 4> kChoiceOptions = {{
      "--estimate",
      "full (default) | rotation-only",
      {"full", "rotation-only", nullptr, nullptr},
-     [](CalibrateConfig& c, const std::string& w) { c.estimate_full = w == "full"; },
-     [](const CalibrateConfig& c) { return std::string(c.estimate_full ? "full" : "rotation-only"); },
+     [](CalibrateConfig& c, const std::string& w) { c.estimate_full = w == estimate_name(Estimate::full); },
+     [](const CalibrateConfig& c) {
+       return std::string(estimate_name(c.estimate_full ? Estimate::full : Estimate::rotation_only));
+     },
      nullptr},
     {"time_offset",
      "drift",
