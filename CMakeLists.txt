@@ -13,6 +13,24 @@ option(CAMIMU_WERROR "Treat warnings as errors" OFF)
 option(CAMIMU_BUILD_TESTS "Build the test suite" ON)
 option(CAMIMU_BUILD_BENCH "Build the benchmarks (needs libbenchmark-dev)" OFF)
 set(CAMIMU_SANITIZERS "" CACHE STRING "Sanitizers, e.g. address;undefined")
+option(CAMIMU_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+# The fuzz build compiles core and io with other flags than the rest, which one shared
+# precompiled header cannot serve: it builds without.
+if(CAMIMU_BUILD_FUZZ)
+  set(_pch_default OFF)
+else()
+  set(_pch_default ON)
+endif()
+option(CAMIMU_PCH "Precompile the third-party headers once for every target (lib/CMakeLists.txt)" ${_pch_default})
+# Unity build: each target's sources compile in batches of 8, so the headers and the Eigen and
+# Ceres templates they share are parsed and instantiated once per batch, not once per file. A clean
+# build of `camimu` on 2 cores: 210 s per file, 172 s with the precompiled header, 136 s with both
+# (docs/performance.md, "Build"). File-local names must then differ between the files of a target.
+option(CAMIMU_UNITY "Compile each target's sources in batches of 8" ON)
+if(CAMIMU_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.0 REQUIRED)
@@ -40,8 +58,15 @@ if(CAMIMU_SANITIZERS)
   add_link_options(-fsanitize=${_san})
 endif()
 
-# One function applies warnings to every target of ours.
+# One function applies warnings (and the shared precompiled header) to every target of ours.
 function(camimu_warnings target)
+  # CAMIMU_PCH_FROM: the precompiled header a directory's targets reuse (tests/ has its own).
+  if(NOT CAMIMU_PCH_FROM)
+    set(CAMIMU_PCH_FROM camimu_pch)
+  endif()
+  if(CAMIMU_PCH AND TARGET ${CAMIMU_PCH_FROM} AND NOT target STREQUAL CAMIMU_PCH_FROM)
+    target_precompile_headers(${target} REUSE_FROM ${CAMIMU_PCH_FROM})
+  endif()
   # GCC 12 reports false maybe-uninitialized positives inside Eigen fixed-size decompositions.
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized)
   if(CAMIMU_WERROR)
@@ -65,7 +90,6 @@ if(CAMIMU_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 # libFuzzer targets (fuzz/, docs/hardening.md): clang only, in their own build dir (`make fuzz`).
-option(CAMIMU_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 if(CAMIMU_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -42,7 +42,7 @@ CliRun camimu(const std::string& args) {
   return r;
 }
 
-bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+using test::contains;
 
 TEST(Cli, Version) {
   const CliRun r = camimu("--version");

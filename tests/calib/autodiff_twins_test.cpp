@@ -11,6 +11,7 @@
 // quaternion. Measured: Jacobians within 8e-15, residuals within 2e-10 (the 1e-4 deg rotation
 // residuals, from rounding in A^T M); a factor 1.00001 on one Jacobian block (drift, T_g, m,
 // the free scale's extra term) fails its test at 1e-5.
+#include "camimu/core/units.hpp"
 #include "calib/autodiff_twins.hpp"
 
 #include <gtest/gtest.h>
@@ -33,6 +34,7 @@
 
 namespace {
 
+using camimu::kDegToRad;
 using camimu::RotationInterval;
 using camimu::TranslationInterval;
 using camimu::TranslationState;
@@ -46,7 +48,6 @@ using Eigen::Vector3d;
 using Eigen::VectorXd;
 namespace lie = camimu::lie;
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kTol = 1e-9;
 
 // Residual and ambient Jacobian blocks of a cost. The blocks start as NaN, so one the cost does
@@ -149,7 +150,7 @@ RotationCase make_rotation_case(std::mt19937_64& rng, double e_deg, bool intrins
                      lie::exp(-m.w_j_radps * (d_off + d_drift * m.tau_j_s));
   const Matrix3d R_imu_cam = q.toRotationMatrix();
   const Matrix3d M = R_imu_cam * C * R_imu_cam.transpose();
-  const Vector3d e = e_deg * kDeg * random_vec(rng, 1.0).normalized();
+  const Vector3d e = e_deg * kDegToRad * random_vec(rng, 1.0).normalized();
   m.dR = M * lie::exp(-e) * lie::exp(-dphi);
   return c;
 }
@@ -169,7 +170,7 @@ TEST(AutoDiffTwins, RotationCostMatchesItsTwin) {
         worst.residual_close(a.r, d.r, "RotationCost");
         for (int b = 0; b < 4; ++b) worst.jacobian_close(a.J[b], d.J[b], "RotationCost", b);
         // The residual is the constructed one: the cases do reach 30 deg and 1e-4 deg.
-        EXPECT_NEAR((c.m.sqrt_information.inverse() * d.r).norm(), e_deg * kDeg, 1e-9 * e_deg * kDeg);
+        EXPECT_NEAR((c.m.sqrt_information.inverse() * d.r).norm(), e_deg * kDegToRad, 1e-9 * e_deg * kDegToRad);
         ++compared;
       }
   EXPECT_EQ(compared, 24);

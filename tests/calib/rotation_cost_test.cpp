@@ -1,4 +1,5 @@
 // RotationCost / rotation_residual (docs/math.md §1, exact Jacobians (a*)-(c*); §2 pattern A).
+#include "camimu/core/units.hpp"
 #include "camimu/calib/rotation_cost.hpp"
 
 #include <ceres/gradient_checker.h>
@@ -19,6 +20,7 @@
 
 namespace {
 
+using camimu::kDegToRad;
 using camimu::rotation_residual;
 using camimu::RotationCost;
 using camimu::RotationInterval;
@@ -29,7 +31,6 @@ namespace lie = camimu::lie;
 using camimu::test::numeric_jacobian;
 using camimu::test::relative_error;
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 using camimu::test::random_vec;
 using camimu::test::uniform;
@@ -80,7 +81,7 @@ Case make_case(std::mt19937_64& rng, double e_deg, bool weighted = true) {
       for (int k = r; k < 3; ++k) L(r, k) = (r == k ? uniform(rng, 50.0, 150.0) : uniform(rng, -20.0, 20.0));
     c.m.sqrt_information = L;
   }
-  c.e_target = e_deg * kDeg * random_vec(rng, 1.0).normalized();
+  c.e_target = e_deg * kDegToRad * random_vec(rng, 1.0).normalized();
   const Matrix3d R_imu_cam = c.q.toRotationMatrix();
   const Matrix3d C = camera_side(c);
   const Matrix3d M = R_imu_cam * C * R_imu_cam.transpose();

@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include "support/paths.hpp"
+#include "support/sim_helpers.hpp"
 
 extern char** environ;
 
@@ -30,12 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 pid_t spawn(const std::vector<std::string>& args) {
   std::vector<char*> argv;
@@ -100,7 +95,7 @@ TEST(AtomicOutput, FailedRunKeepsPreviousResult) {
   const std::string parent = test::make_temp_dir("hardening_atomic");
   const std::string dir = parent + "/result";
   ASSERT_EQ(wait_code(spawn(calibrate_args(good_imu(), dir))), 0);
-  const std::string before = read_file(dir + "/calibration.yaml");
+  const std::string before = test::read_text(dir + "/calibration.yaml");
   ASSERT_FALSE(before.empty());
   std::vector<std::string> files_before;
   for (const auto& e : fs::directory_iterator(dir)) files_before.push_back(e.path().filename().string());
@@ -108,11 +103,11 @@ TEST(AtomicOutput, FailedRunKeepsPreviousResult) {
   // Input error (exit 2) on a line far into the file, after the trajectory was read.
   const std::string bad = test::source_dir() + "/tests/data/bad/imu_time_backwards.csv";
   EXPECT_EQ(wait_code(spawn(calibrate_args(bad, dir))), 2);
-  EXPECT_EQ(read_file(dir + "/calibration.yaml"), before);
+  EXPECT_EQ(test::read_text(dir + "/calibration.yaml"), before);
   // Untrustworthy input (exit 3): the IMU without rotation.
   const std::string zero = parent + "/zero_gyro.csv";
   {
-    std::istringstream in(read_file(good_imu()));
+    std::istringstream in(test::read_text(good_imu()));
     std::ofstream out(zero);
     std::string line;
     while (std::getline(in, line)) {
@@ -127,7 +122,7 @@ TEST(AtomicOutput, FailedRunKeepsPreviousResult) {
   const int code = wait_code(spawn(calibrate_args(zero, dir)));
   EXPECT_NE(code, 0);
   EXPECT_LT(code, 128);
-  const bool replaced_by_untrustworthy = read_file(dir + "/calibration.yaml") != before;
+  const bool replaced_by_untrustworthy = test::read_text(dir + "/calibration.yaml") != before;
   if (replaced_by_untrustworthy) {
     std::string why;
     EXPECT_TRUE(complete_result(dir + "/calibration.yaml", why)) << why;
@@ -156,7 +151,7 @@ TEST(AtomicOutput, SigkillNeverLeavesATruncatedOrMissingResult) {
   const auto t0 = Clock::now();
   ASSERT_EQ(wait_code(spawn(calibrate_args(good_imu(), dir))), 0);
   const double run_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::string current = read_file(dir + "/calibration.yaml");
+  std::string current = test::read_text(dir + "/calibration.yaml");
   ASSERT_FALSE(current.empty());
 
   // Kill delays: 50 ms steps over the run, denser (every step) over the last 40 %, where the
@@ -179,7 +174,7 @@ TEST(AtomicOutput, SigkillNeverLeavesATruncatedOrMissingResult) {
     const std::string path = dir + "/calibration.yaml";
     ASSERT_TRUE(fs::exists(path)) << "calibration.yaml missing after SIGKILL at " << delay
                                   << " s; siblings: " << entries_with(parent, "camimu").size();
-    const std::string now = read_file(path);
+    const std::string now = test::read_text(path);
     if (now != current) {
       std::string why;
       EXPECT_TRUE(complete_result(path, why)) << "incomplete calibration.yaml (" << now.size() << " bytes): " << why;

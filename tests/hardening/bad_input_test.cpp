@@ -27,6 +27,7 @@
 #include "camimu/io/imu_csv.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "support/paths.hpp"
+#include "support/sim_helpers.hpp"
 
 extern char** environ;
 
@@ -36,12 +37,6 @@ namespace fs = std::filesystem;
 
 std::string bad_dir() { return test::source_dir() + "/tests/data/bad"; }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -77,7 +72,7 @@ RunResult run(const std::vector<std::string>& args, const std::string& err_path)
   r.signaled = WIFSIGNALED(status);
   r.signal = r.signaled ? WTERMSIG(status) : 0;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = read_file(err_path);
+  r.err = test::read_text(err_path);
   return r;
 }
 
@@ -207,7 +202,7 @@ using Rows = std::vector<std::vector<std::string>>;
 // Data lines of a text file split at `delim` (' ' = blanks); comment and blank lines dropped.
 Rows data_rows(const std::string& path, char delim) {
   Rows rows;
-  std::istringstream in(read_file(path));
+  std::istringstream in(test::read_text(path));
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;

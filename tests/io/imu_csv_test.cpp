@@ -11,6 +11,7 @@
 #include "camimu/core/log.hpp"
 #include "camimu/io/imu_csv.hpp"
 #include "support/paths.hpp"
+#include "support/sim_helpers.hpp"
 
 namespace camimu {
 namespace {
@@ -43,7 +44,7 @@ class ImuCsvTest : public ::testing::Test {
   std::string dir_;
 };
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using test::contains;
 
 // A valid EuRoC body of n lines at 200 Hz with gyro ~0.1 rad/s and accel ~9.8 m/s^2.
 std::string euroc_lines(int n, int64_t t0_ns = 1403636579758560000, int64_t step_ns = 5000000) {

@@ -20,7 +20,6 @@
 namespace camimu {
 namespace {
 
-std::string fixture(const std::string& name) { return test::source_dir() + "/tests/data/ros/recordings/" + name; }
 
 #define REQUIRE_GENERATED(dir)                                                                        \
   const std::string dir = test::generated_ros_recordings_dir();                                       \
@@ -107,12 +106,12 @@ void expect_small_topics(const std::vector<RecordingTopic>& topics, MessageEncod
 TEST(RecordingContainersBag, TopicsOfTheSmallBag) {
   for (const char* name : {"small.bag", "small_bz2.bag", "small_lz4.bag"}) {
     SCOPED_TRACE(name);
-    expect_small_topics(bag_topics(fixture(name)), MessageEncoding::ros1, true);
+    expect_small_topics(bag_topics(test::recording_fixture(name)), MessageEncoding::ros1, true);
   }
 }
 
 TEST(RecordingContainersBag, FirstImuMessageBytesDecodeByHand) {
-  const auto msgs = messages(read_bag_messages, fixture("small.bag"), "/imu0");
+  const auto msgs = messages(read_bag_messages, test::recording_fixture("small.bag"), "/imu0");
   ASSERT_EQ(msgs.size(), 3u);
   const std::vector<uint8_t>& b = msgs[0].bytes;
   // ROS 1 Imu: u32 seq, u32 sec, u32 nsec, u32 len + "imu0", 4 f64 orientation, 9 f64 covariance,
@@ -137,7 +136,7 @@ TEST(RecordingContainersBag, FirstImuMessageBytesDecodeByHand) {
 }
 
 TEST(RecordingContainersBag, TfMessagesInReceiveOrderWithFileOrderOnTies) {
-  const auto tf = messages(read_bag_messages, fixture("small.bag"), "/tf");
+  const auto tf = messages(read_bag_messages, test::recording_fixture("small.bag"), "/tf");
   ASSERT_EQ(tf.size(), 4u);
   const std::vector<int64_t> t = {kS + 109000000, kS + 109000000, kS + 159000000, kS + 209000000};
   const std::vector<uint32_t> transforms = {2, 1, 2, 2};  // the base->other_frame one comes second
@@ -150,9 +149,9 @@ TEST(RecordingContainersBag, TfMessagesInReceiveOrderWithFileOrderOnTies) {
 TEST(RecordingContainersBag, CompressedBagsHoldTheSameMessages) {
   for (const std::string& topic : kTopics) {
     SCOPED_TRACE(topic);
-    const auto plain = messages(read_bag_messages, fixture("small.bag"), topic);
-    EXPECT_EQ(messages(read_bag_messages, fixture("small_bz2.bag"), topic), plain);
-    EXPECT_EQ(messages(read_bag_messages, fixture("small_lz4.bag"), topic), plain);
+    const auto plain = messages(read_bag_messages, test::recording_fixture("small.bag"), topic);
+    EXPECT_EQ(messages(read_bag_messages, test::recording_fixture("small_bz2.bag"), topic), plain);
+    EXPECT_EQ(messages(read_bag_messages, test::recording_fixture("small_lz4.bag"), topic), plain);
   }
 }
 
@@ -160,7 +159,7 @@ TEST(RecordingContainersBag, MissingTopicIsFalse) {
   RecordingTopic d;
   int visits = 0;
   EXPECT_FALSE(read_bag_messages(
-      fixture("small.bag"), "/imu1", [&](const RecordedMessage&) { ++visits; }, d));
+      test::recording_fixture("small.bag"), "/imu1", [&](const RecordedMessage&) { ++visits; }, d));
   EXPECT_EQ(visits, 0);
 }
 
@@ -176,7 +175,7 @@ void expect_offset_error(const std::function<void()>& f, const std::string& name
 }
 
 TEST(RecordingContainersBag, TruncatedBagIsAnInputErrorWithTheOffset) {
-  const std::string path = fixture("truncated.bag");
+  const std::string path = test::recording_fixture("truncated.bag");
   expect_offset_error([&] { bag_topics(path); }, "truncated.bag");
   RecordingTopic d;
   expect_offset_error(
@@ -208,7 +207,7 @@ TEST(RecordingContainersBag, GarbageAndEmptyFilesAreInputErrors) {
 TEST(RecordingContainersBag, DamagedBagsNeverCrash) {
   const std::string dir = test::make_temp_dir("bag_damage");
   for (const char* name : {"small.bag", "small_lz4.bag", "small_bz2.bag"}) {
-    const std::vector<uint8_t> good = read_bytes(fixture(name));
+    const std::vector<uint8_t> good = read_bytes(test::recording_fixture(name));
     ASSERT_FALSE(good.empty());
     const std::string path = dir + "/" + name;
     const size_t step = std::string(name) == "small_bz2.bag" ? 97 : 13;
@@ -254,11 +253,11 @@ TEST(RecordingContainersBag, GeneratedSampleBagsAgree) {
 }
 
 TEST(RecordingContainersDb3, TopicsOfTheSmallDb3) {
-  expect_small_topics(db3_topics(fixture("small.db3")), MessageEncoding::cdr, false);
+  expect_small_topics(db3_topics(test::recording_fixture("small.db3")), MessageEncoding::cdr, false);
 }
 
 TEST(RecordingContainersDb3, FirstImuMessageBytesDecodeByHand) {
-  const auto msgs = messages(read_db3_messages, fixture("small.db3"), "/imu0");
+  const auto msgs = messages(read_db3_messages, test::recording_fixture("small.db3"), "/imu0");
   ASSERT_EQ(msgs.size(), 3u);
   const std::vector<uint8_t>& b = msgs[0].bytes;
   // CDR: 4-byte encapsulation (little endian), i32 sec, u32 nanosec, u32 len 5 + "imu0\0", pad to 8
@@ -279,7 +278,7 @@ TEST(RecordingContainersDb3, FirstImuMessageBytesDecodeByHand) {
 }
 
 TEST(RecordingContainersDb3, TfMessagesInReceiveOrderWithRowOrderOnTies) {
-  const auto tf = messages(read_db3_messages, fixture("small.db3"), "/tf");
+  const auto tf = messages(read_db3_messages, test::recording_fixture("small.db3"), "/tf");
   ASSERT_EQ(tf.size(), 4u);
   const std::vector<uint32_t> transforms = {2, 1, 2, 2};
   for (size_t i = 0; i < 4; ++i) EXPECT_EQ(u32_at(tf[i].bytes, 4), transforms[i]);  // CDR sequence length
@@ -290,7 +289,7 @@ TEST(RecordingContainersDb3, TfMessagesInReceiveOrderWithRowOrderOnTies) {
 TEST(RecordingContainersDb3, MissingTopicIsFalse) {
   RecordingTopic d;
   EXPECT_FALSE(read_db3_messages(
-      fixture("small.db3"), "/imu1", [](const RecordedMessage&) {}, d));
+      test::recording_fixture("small.db3"), "/imu1", [](const RecordedMessage&) {}, d));
 }
 
 TEST(RecordingContainersDb3, NotARosbag2DatabaseIsAClearInputError) {
@@ -316,7 +315,7 @@ TEST(RecordingContainersDb3, NotARosbag2DatabaseIsAClearInputError) {
   EXPECT_THROW(db3_topics(dir + "/empty.db3"), InputError);
   EXPECT_THROW(db3_topics(dir + "/no_such.db3"), InputError);
   // Cut in the middle of its pages: SQLite reports the damage; we pass it on as an InputError.
-  const std::vector<uint8_t> good = read_bytes(fixture("small.db3"));
+  const std::vector<uint8_t> good = read_bytes(test::recording_fixture("small.db3"));
   write_bytes(dir + "/cut.db3",
               std::vector<uint8_t>(good.begin(), good.begin() + std::ptrdiff_t(good.size() * 6 / 10)));
   try {

@@ -17,7 +17,7 @@
 namespace camimu {
 namespace {
 
-std::string fixture(const std::string& name) { return test::source_dir() + "/tests/data/ros/" + name; }
+std::string ros_csv_fixture(const std::string& name) { return test::source_dir() + "/tests/data/ros/" + name; }
 
 ImuFormat imu_format(ImuFormat::Kind kind) {
   ImuFormat f;
@@ -44,7 +44,7 @@ class RosCsvTest : public ::testing::Test {
 };
 
 TEST_F(RosCsvTest, RostopicImuReadsHeaderStampAndFields) {
-  const ImuSeries s = read_imu_csv(fixture("rostopic_imu.csv"), imu_format(ImuFormat::Kind::rostopic_csv));
+  const ImuSeries s = read_imu_csv(ros_csv_fixture("rostopic_imu.csv"), imu_format(ImuFormat::Kind::rostopic_csv));
   ASSERT_EQ(s.samples.size(), 8u);
   // Row 1: %time 1403636579758968064 (record), field.header.stamp 1403636579758555392.
   EXPECT_EQ(s.samples[0].t_ns, 1403636579758555392LL);
@@ -58,8 +58,8 @@ TEST_F(RosCsvTest, RostopicImuReadsHeaderStampAndFields) {
 }
 
 TEST_F(RosCsvTest, Ros2ImuReadsTheSameMessages) {
-  const ImuSeries a = read_imu_csv(fixture("rostopic_imu.csv"), imu_format(ImuFormat::Kind::rostopic_csv));
-  const ImuSeries b = read_imu_csv(fixture("ros2_imu.csv"), imu_format(ImuFormat::Kind::ros2_csv));
+  const ImuSeries a = read_imu_csv(ros_csv_fixture("rostopic_imu.csv"), imu_format(ImuFormat::Kind::rostopic_csv));
+  const ImuSeries b = read_imu_csv(ros_csv_fixture("ros2_imu.csv"), imu_format(ImuFormat::Kind::ros2_csv));
   ASSERT_EQ(a.samples.size(), b.samples.size());
   for (size_t i = 0; i < a.samples.size(); ++i) {
     EXPECT_EQ(a.samples[i].t_ns, b.samples[i].t_ns) << i;  // sec + nanosec, exactly
@@ -70,7 +70,7 @@ TEST_F(RosCsvTest, Ros2ImuReadsTheSameMessages) {
 
 TEST_F(RosCsvTest, EveryPoseMessageKindReadsTheSamePoses) {
   const Trajectory ref =
-      read_trajectory(fixture("rostopic_pose.csv"), pose_format(TrajectoryFormat::Kind::rostopic_csv));
+      read_trajectory(ros_csv_fixture("rostopic_pose.csv"), pose_format(TrajectoryFormat::Kind::rostopic_csv));
   ASSERT_EQ(ref.poses.size(), 8u);
   EXPECT_EQ(ref.poses[0].t_ns, 1403636579758555392LL);
   EXPECT_DOUBLE_EQ(ref.poses[0].p_world_cam.x(), 4.688319);
@@ -85,7 +85,7 @@ TEST_F(RosCsvTest, EveryPoseMessageKindReadsTheSamePoses) {
       {"ros2_odometry.csv", TrajectoryFormat::Kind::ros2_csv},
   };
   for (const auto& [name, kind] : others) {
-    const Trajectory t = read_trajectory(fixture(name), pose_format(kind));
+    const Trajectory t = read_trajectory(ros_csv_fixture(name), pose_format(kind));
     ASSERT_EQ(t.poses.size(), ref.poses.size()) << name;
     for (size_t i = 0; i < t.poses.size(); ++i) {
       EXPECT_EQ(t.poses[i].t_ns, ref.poses[i].t_ns) << name << " " << i;
@@ -97,7 +97,7 @@ TEST_F(RosCsvTest, EveryPoseMessageKindReadsTheSamePoses) {
 
 TEST_F(RosCsvTest, AnImuExportReadAsPosesNamesWhatIsMissing) {
   try {
-    read_trajectory(fixture("rostopic_imu.csv"), pose_format(TrajectoryFormat::Kind::rostopic_csv));
+    read_trajectory(ros_csv_fixture("rostopic_imu.csv"), pose_format(TrajectoryFormat::Kind::rostopic_csv));
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 1u);
@@ -105,7 +105,7 @@ TEST_F(RosCsvTest, AnImuExportReadAsPosesNamesWhatIsMissing) {
     EXPECT_NE(e.message().find("no pose columns"), std::string::npos) << e.message();
   }
   try {
-    read_imu_csv(fixture("rostopic_pose.csv"), imu_format(ImuFormat::Kind::rostopic_csv));
+    read_imu_csv(ros_csv_fixture("rostopic_pose.csv"), imu_format(ImuFormat::Kind::rostopic_csv));
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "header");
@@ -117,14 +117,14 @@ TEST_F(RosCsvTest, AnImuExportReadAsPosesNamesWhatIsMissing) {
 
 TEST_F(RosCsvTest, Ros2FieldCountsNameTheKnownMessages) {
   try {
-    read_imu_csv(fixture("ros2_pose.csv"), imu_format(ImuFormat::Kind::ros2_csv));
+    read_imu_csv(ros_csv_fixture("ros2_pose.csv"), imu_format(ImuFormat::Kind::ros2_csv));
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 1u);
     EXPECT_NE(e.message().find("has 40 fields; this one has 10"), std::string::npos) << e.message();
   }
   try {
-    read_trajectory(fixture("ros2_imu.csv"), pose_format(TrajectoryFormat::Kind::ros2_csv));
+    read_trajectory(ros_csv_fixture("ros2_imu.csv"), pose_format(TrajectoryFormat::Kind::ros2_csv));
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(e.message().find("89 (Odometry); this one has 40"), std::string::npos) << e.message();
@@ -145,7 +145,7 @@ TEST_F(RosCsvTest, Ros2NanosecOutOfRangeIsAnError) {
 
 TEST_F(RosCsvTest, DefaultFormatsOnARostopicExportSayWhichFormatToSet) {
   try {
-    read_imu_csv(fixture("rostopic_imu.csv"), ImuFormat{});
+    read_imu_csv(ros_csv_fixture("rostopic_imu.csv"), ImuFormat{});
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 2u);
@@ -153,7 +153,7 @@ TEST_F(RosCsvTest, DefaultFormatsOnARostopicExportSayWhichFormatToSet) {
         << e.message();
   }
   try {
-    read_trajectory(fixture("rostopic_odometry.csv"), TrajectoryFormat{});
+    read_trajectory(ros_csv_fixture("rostopic_odometry.csv"), TrajectoryFormat{});
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(e.message().find("set trajectory.format: rostopic-csv"), std::string::npos) << e.message();
@@ -179,7 +179,7 @@ TEST_F(RosCsvTest, PoseColumnBeyondTheSplitLimitIsAnError) {
 
 TEST_F(RosCsvTest, PlotJugglerExportIsNamed) {
   try {
-    read_imu_csv(fixture("plotjuggler_imu.csv"), imu_format(ImuFormat::Kind::rostopic_csv));
+    read_imu_csv(ros_csv_fixture("plotjuggler_imu.csv"), imu_format(ImuFormat::Kind::rostopic_csv));
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(e.message().find("PlotJuggler"), std::string::npos) << e.message();

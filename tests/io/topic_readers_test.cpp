@@ -22,7 +22,6 @@ namespace camimu {
 namespace {
 using test::source_dir;
 
-std::string fixture(const std::string& name) { return source_dir() + "/tests/data/ros/recordings/" + name; }
 
 const char* kRecordings[] = {"small.bag", "small_bz2.bag", "small_lz4.bag", "small_lz4.mcap", "small.db3"};
 
@@ -39,7 +38,7 @@ TEST(TopicReaders, ImuFromEveryContainer) {
   for (const char* name : kRecordings) {
     ImuFormat format;
     format.topic.name = "/imu0";
-    const ImuSeries s = read_imu_topic(fixture(name), format);
+    const ImuSeries s = read_imu_topic(test::recording_fixture(name), format);
     ASSERT_EQ(s.samples.size(), 3u) << name;
     EXPECT_EQ(s.samples[0].t_ns, 1700000000100000000LL) << name;
     EXPECT_EQ(s.samples[2].t_ns, 1700000000110000000LL) << name;
@@ -53,7 +52,7 @@ TEST(TopicReaders, ImuFromEveryContainer) {
     EXPECT_EQ(s.streams[0].count, 3u);
     // Receive stamps: the recorder's time, 3 ms after the header's in these files.
     format.topic.stamp = StampSource::receive;
-    EXPECT_EQ(read_imu_topic(fixture(name), format).samples[0].t_ns, 1700000000103000000LL) << name;
+    EXPECT_EQ(read_imu_topic(test::recording_fixture(name), format).samples[0].t_ns, 1700000000103000000LL) << name;
   }
 }
 
@@ -63,7 +62,7 @@ TEST(TopicReaders, EveryPoseTypeFromEveryContainer) {
       TrajectoryFormat format;
       format.topic.name = topic;
       if (std::string(topic) == "/tf") format.topic.parent_frame = "world", format.topic.child_frame = "cam0";
-      const Trajectory t = read_trajectory_topic(fixture(name), format);
+      const Trajectory t = read_trajectory_topic(test::recording_fixture(name), format);
       ASSERT_EQ(t.poses.size(), 3u) << name << " " << topic;
       EXPECT_EQ(t.poses[0].t_ns, 1700000000102000000LL) << name << " " << topic;
       EXPECT_EQ(t.poses[1].p_world_cam, Eigen::Vector3d(1.25, 2.25, 3.25)) << name << " " << topic;
@@ -71,7 +70,7 @@ TEST(TopicReaders, EveryPoseTypeFromEveryContainer) {
       EXPECT_EQ(t.poses[2].q_world_cam.coeffs(), Eigen::Vector4d(0.6, 0.0, 0.0, 0.8)) << name << " " << topic;
       EXPECT_EQ(t.source.frame_id, "world") << name << " " << topic;
       format.topic.stamp = StampSource::receive;
-      EXPECT_EQ(read_trajectory_topic(fixture(name), format).poses[0].t_ns, 1700000000109000000LL) << name;
+      EXPECT_EQ(read_trajectory_topic(test::recording_fixture(name), format).poses[0].t_ns, 1700000000109000000LL) << name;
     }
   }
 }
@@ -81,7 +80,7 @@ TEST(TopicReaders, TfPicksTheNamedTransformAndConventionsApply) {
   format.topic.name = "/tf";
   format.topic.parent_frame = "world";
   format.topic.child_frame = "base";
-  const Trajectory base = read_trajectory_topic(fixture("small_lz4.mcap"), format);
+  const Trajectory base = read_trajectory_topic(test::recording_fixture("small_lz4.mcap"), format);
   ASSERT_EQ(base.poses.size(), 3u);
   EXPECT_EQ(base.poses[0].p_world_cam, Eigen::Vector3d(0.125, -0.25, 0.5));
   EXPECT_EQ(base.source.child_frame_id, "base");
@@ -89,7 +88,7 @@ TEST(TopicReaders, TfPicksTheNamedTransformAndConventionsApply) {
   format.topic.child_frame = "cam0";
   format.rotation = PoseRotation::R_cam_world;
   format.position = PosePosition::p_cam_world;
-  const Trajectory inv = read_trajectory_topic(fixture("small.bag"), format);
+  const Trajectory inv = read_trajectory_topic(test::recording_fixture("small.bag"), format);
   const Eigen::Quaterniond q(0.8, 0.0, 0.0, 0.6);  // second pose's q_xyzw = (0, 0, 0.6, 0.8)
   EXPECT_TRUE(inv.poses[1].q_world_cam.isApprox(q.conjugate(), 1e-15));
   EXPECT_TRUE(inv.poses[1].p_world_cam.isApprox(-(q.conjugate() * Eigen::Vector3d(1.25, 2.25, 3.25)), 1e-15));
@@ -98,12 +97,12 @@ TEST(TopicReaders, TfPicksTheNamedTransformAndConventionsApply) {
 TEST(TopicReaders, ErrorsNameWhatIsThere) {
   ImuFormat imu;
   imu.topic.name = "/imu1";
-  const std::string missing = error_of([&] { read_imu_topic(fixture("small_lz4.mcap"), imu); });
+  const std::string missing = error_of([&] { read_imu_topic(test::recording_fixture("small_lz4.mcap"), imu); });
   EXPECT_NE(missing.find("no messages on topic '/imu1'"), std::string::npos) << missing;
   EXPECT_NE(missing.find("/imu0  (sensor_msgs/msg/Imu, 3 messages)"), std::string::npos) << missing;
 
   imu.topic.name = "/cam0/pose";
-  const std::string wrong = error_of([&] { read_imu_topic(fixture("small.bag"), imu); });
+  const std::string wrong = error_of([&] { read_imu_topic(test::recording_fixture("small.bag"), imu); });
   EXPECT_NE(wrong.find("holds geometry_msgs/PoseStamped messages; an IMU topic must be sensor_msgs/Imu"),
             std::string::npos)
       << wrong;
@@ -111,24 +110,24 @@ TEST(TopicReaders, ErrorsNameWhatIsThere) {
   TrajectoryFormat traj;
   traj.topic.name = "/imu0";
   EXPECT_NE(
-      error_of([&] { read_trajectory_topic(fixture("small.db3"), traj); }).find("a trajectory topic must be one of"),
+      error_of([&] { read_trajectory_topic(test::recording_fixture("small.db3"), traj); }).find("a trajectory topic must be one of"),
       std::string::npos);
   traj.topic.name = "/tf";
   // Without frames the error lists the pairs the topic carries, as docs/recordings.md says (issue 29).
-  const std::string no_frames = error_of([&] { read_trajectory_topic(fixture("small.db3"), traj); });
+  const std::string no_frames = error_of([&] { read_trajectory_topic(test::recording_fixture("small.db3"), traj); });
   EXPECT_NE(no_frames.find("--tf-frames"), std::string::npos) << no_frames;
   EXPECT_NE(no_frames.find("its frame pairs are:"), std::string::npos) << no_frames;
   EXPECT_NE(no_frames.find("world -> cam0  (3)"), std::string::npos) << no_frames;
   EXPECT_NE(no_frames.find("world -> base  (3)"), std::string::npos) << no_frames;
   traj.topic.parent_frame = "map";
   traj.topic.child_frame = "cam0";
-  const std::string frames = error_of([&] { read_trajectory_topic(fixture("small.bag"), traj); });
+  const std::string frames = error_of([&] { read_trajectory_topic(test::recording_fixture("small.bag"), traj); });
   EXPECT_NE(frames.find("world -> cam0  (3)"), std::string::npos) << frames;
   EXPECT_NE(frames.find("base -> other_frame"), std::string::npos) << frames;
 
   imu.topic.name = "/imu0";
   for (const char* name : {"truncated.bag", "truncated.mcap"}) {
-    const std::string cut = error_of([&] { read_imu_topic(fixture(name), imu); });
+    const std::string cut = error_of([&] { read_imu_topic(test::recording_fixture(name), imu); });
     EXPECT_NE(cut.find(name), std::string::npos) << cut;
     EXPECT_NE(cut.find("offset"), std::string::npos) << cut;
   }
@@ -142,7 +141,7 @@ TEST(TopicReaders, ErrorsNameWhatIsThere) {
 TEST(TopicReaders, DamagedRecordingsAreInputErrorsNeverCrashes) {
   const std::string dir = test::make_temp_dir("damaged_recordings");
   for (const char* name : {"small_lz4.mcap", "small.db3", "small.bag"}) {
-    std::ifstream in(fixture(name), std::ios::binary);
+    std::ifstream in(test::recording_fixture(name), std::ios::binary);
     const std::vector<char> good((std::istreambuf_iterator<char>(in)), {});
     ASSERT_FALSE(good.empty()) << name;
     const std::string path = dir + "/" + name;
@@ -173,7 +172,7 @@ TEST(TopicReaders, DamagedRecordingsAreInputErrorsNeverCrashes) {
 // A damaged chunk header claiming 2^50 uncompressed bytes is refused before the MCAP library
 // allocates them (under ASan such an allocation aborts the process).
 TEST(TopicReaders, HugeMcapChunkIsRefusedBeforeAllocating) {
-  std::ifstream in(fixture("small_lz4.mcap"), std::ios::binary);
+  std::ifstream in(test::recording_fixture("small_lz4.mcap"), std::ios::binary);
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
   size_t offset = 8;  // records: opcode u8, length u64; a Chunk (0x06) starts with two u64 times
   while (offset + 9 <= bytes.size() && bytes[offset] != 0x06) {
@@ -193,16 +192,16 @@ TEST(TopicReaders, HugeMcapChunkIsRefusedBeforeAllocating) {
 }
 
 TEST(TopicReaders, TopicSpecSplitsOnlyAtAnExistingFile) {
-  const std::string bag = fixture("small.bag");
+  const std::string bag = test::recording_fixture("small.bag");
   EXPECT_EQ(split_topic_spec(bag + ":/imu0"), std::make_pair(bag, std::string("/imu0")));
   EXPECT_EQ(split_topic_spec(bag), std::make_pair(bag, std::string()));
   EXPECT_EQ(split_topic_spec("/no/such.bag:/imu0"), std::make_pair(std::string("/no/such.bag:/imu0"), std::string()));
 }
 
 TEST(TopicReaders, RecordingKindFromTheFirstBytes) {
-  EXPECT_EQ(recording_kind(fixture("small.bag")), RecordingKind::ros1_bag);
-  EXPECT_EQ(recording_kind(fixture("small_lz4.mcap")), RecordingKind::mcap);
-  EXPECT_EQ(recording_kind(fixture("small.db3")), RecordingKind::ros2_db3);
+  EXPECT_EQ(recording_kind(test::recording_fixture("small.bag")), RecordingKind::ros1_bag);
+  EXPECT_EQ(recording_kind(test::recording_fixture("small_lz4.mcap")), RecordingKind::mcap);
+  EXPECT_EQ(recording_kind(test::recording_fixture("small.db3")), RecordingKind::ros2_db3);
   EXPECT_EQ(recording_kind(source_dir() + "/data/imu0.csv"), RecordingKind::none);
 }
 

@@ -11,6 +11,7 @@
 #include "camimu/core/log.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "support/paths.hpp"
+#include "support/sim_helpers.hpp"
 
 namespace camimu {
 namespace {
@@ -37,7 +38,7 @@ class TrajectoryReaderTest : public ::testing::Test {
   std::string dir_;
 };
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using test::contains;
 
 TrajectoryFormat euroc_csv() {
   TrajectoryFormat f;

@@ -21,11 +21,7 @@
 namespace camimu {
 namespace {
 
-std::string write_config(const std::string& tag, const std::string& text) {
-  const std::string path = test::make_temp_dir(tag) + "/calibrate.yaml";
-  test::write_text(path, text);
-  return path;
-}
+using test::write_config;
 
 // A config setting only the row's key, to `value` (YAML text); the key on line 2, or on line 1 for
 // a top-level key.

@@ -16,12 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string write_config(const std::string& tag, const std::string& text) {
-  const std::string dir = test::make_temp_dir(tag);
-  const std::string path = dir + "/calibrate.yaml";
-  test::write_text(path, text);
-  return path;
-}
+using test::write_config;
 
 // Loads and expects an InputError; returns its what().
 std::string load_error(const std::string& path) {

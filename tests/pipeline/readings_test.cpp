@@ -28,10 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Quiet {
-  Quiet() { log::set_level(log::Level::error); }
-  ~Quiet() { log::set_level(log::Level::warn); }
-};
+using test::Quiet;
 
 bool has_line(const Reading& r, const std::string& text) {
   for (const std::string& l : r.config_lines)

@@ -17,10 +17,7 @@
 namespace camimu {
 namespace {
 
-struct Quiet {
-  Quiet() { log::set_level(log::Level::error); }
-  ~Quiet() { log::set_level(log::Level::warn); }
-};
+using test::Quiet;
 
 sim::SimDataset full_sim() {
   sim::SimConfig s = sim::preset("full");

@@ -50,6 +50,8 @@ TempDirs& temp_dirs() {
 }
 }  // namespace
 
+std::string recording_fixture(const std::string& name) { return source_dir() + "/tests/data/ros/recordings/" + name; }
+
 std::string make_temp_dir(const std::string& tag) {
   std::random_device rd;
   fs::path p = fs::temp_directory_path() / ("camimu_test_" + tag + "_" + std::to_string(rd()));

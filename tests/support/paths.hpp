@@ -16,4 +16,6 @@ std::string generated_ros_recordings_dir();
 // A fresh empty temp directory, removed when the test process exits unless a test failed
 // (or CAMIMU_KEEP_TEST_DIRS is set).
 std::string make_temp_dir(const std::string& tag);
+// A recording in tests/data/ros/recordings/.
+std::string recording_fixture(const std::string& name);
 }  // namespace camimu::test

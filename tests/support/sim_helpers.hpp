@@ -15,9 +15,11 @@
 #include <string>
 
 #include "camimu/analysis/calibration_result.hpp"
+#include "camimu/core/log.hpp"
 #include "camimu/lie/so3.hpp"
 #include "camimu/pipeline/config.hpp"
 #include "camimu/sim/sim_config.hpp"
+#include "support/paths.hpp"
 
 namespace camimu::test {
 
@@ -88,6 +90,21 @@ inline void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
 }
+
+inline bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// Writes `text` as calibrate.yaml in a new temporary directory; returns its path.
+inline std::string write_config(const std::string& tag, const std::string& text) {
+  const std::string path = make_temp_dir(tag) + "/calibrate.yaml";
+  write_text(path, text);
+  return path;
+}
+
+// Quiets the log to errors for a scope.
+struct Quiet {
+  Quiet() { log::set_level(log::Level::error); }
+  ~Quiet() { log::set_level(log::Level::warn); }
+};
 
 // Quotes a path for /bin/sh.
 inline std::string sh_quote(const std::string& s) {
