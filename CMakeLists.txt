@@ -24,8 +24,9 @@ endif()
 option(CAMIMU_PCH "Precompile the third-party headers once for every target (lib/CMakeLists.txt)" ${_pch_default})
 # Unity build: each target's sources compile in batches of 8, so the headers and the Eigen and
 # Ceres templates they share are parsed and instantiated once per batch, not once per file. A clean
-# build of `camimu` on 2 cores: 210 s per file, 172 s with the precompiled header, 136 s with both
-# (docs/performance.md, "Build"). File-local names must then differ between the files of a target.
+# build of `camimu` on 2 cores with Ninja (the Makefile's generator): 210 s one file at a time
+# without the precompiled header (with Make), 93 s now (docs/performance.md, "Build"). File-local
+# names must then differ between the files of a target.
 option(CAMIMU_UNITY "Compile each target's sources in batches of 8" ON)
 if(CAMIMU_UNITY)
   set(CMAKE_UNITY_BUILD ON)
