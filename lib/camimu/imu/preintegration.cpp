@@ -22,22 +22,6 @@ size_t find_sample(const std::vector<ImuSample>& s, int64_t t_ns, size_t hint) {
   return static_cast<size_t>(it - s.begin()) - 1;
 }
 
-ImuSample interpolate_imu(const std::vector<ImuSample>& s, int64_t t_ns, size_t* hint) {
-  const size_t k = find_sample(s, t_ns, hint ? *hint : 0);
-  if (hint) *hint = k;
-  ImuSample out;
-  out.t_ns = t_ns;
-  if (k + 1 >= s.size() || t_ns <= s[k].t_ns) {
-    out.gyro_radps = s[k].gyro_radps;
-    out.accel_mps2 = s[k].accel_mps2;
-    return out;
-  }
-  const double u = static_cast<double>(t_ns - s[k].t_ns) / static_cast<double>(s[k + 1].t_ns - s[k].t_ns);
-  out.gyro_radps = (1.0 - u) * s[k].gyro_radps + u * s[k + 1].gyro_radps;
-  out.accel_mps2 = (1.0 - u) * s[k].accel_mps2 + u * s[k + 1].accel_mps2;
-  return out;
-}
-
 namespace {
 
 // Sigma <- A Sigma A^T + B Qg B^T + C Qa C^T for one step (header comment above preintegrate).

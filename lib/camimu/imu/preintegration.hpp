@@ -86,9 +86,6 @@ struct Preintegrated {
 // Index of the last sample with t_ns <= t (or 0), searching from `hint` forwards or by bisection.
 size_t find_sample(const std::vector<ImuSample>& samples, int64_t t_ns, size_t hint = 0);
 
-// Linearly interpolated gyro / accel at t_ns (clamped to the span).
-ImuSample interpolate_imu(const std::vector<ImuSample>& samples, int64_t t_ns, size_t* hint = nullptr);
-
 // Which part of the covariance to propagate: none, the rotation block only (step 1), or all 9x9.
 enum class CovarianceMode { none, rotation, full };
 
