@@ -50,6 +50,7 @@ bench:
 	cmake -S . -B $(BUILD) -DCAMIMU_BUILD_BENCH=ON
 	cmake --build $(BUILD) -j $(JOBS)
 	./$(BUILD)/bench/camimu_bench
+	python3 tools/any_rig/refusal_times.py --work $(BUILD)/bench-refusal --camimu $(BUILD)/app/camimu --repeat 3
 
 # Unit tests under ASan+UBSan (docs/hardening.md) in build-asan. -O1 -g1 (line tables only)
 # compiles about 3x faster than RelWithDebInfo's -O2 -g and keeps file:line in reports; NDEBUG

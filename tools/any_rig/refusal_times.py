@@ -3,7 +3,8 @@
 variants of the mocap camera poses and IMU (quaternion w-first, gyro in deg/s, the poses
 inverted to T_cam_world, gyro and accelerometer columns swapped), timed against the good run and
 `camimu inspect` on the good files. Whole-process wall time, median of --repeat runs, interleaved
-run by run; each line: case, exit code, median s, the runs, peak RSS MiB (/usr/bin/time -v).
+run by run; each line: case, exit code, median s, the runs, peak RSS MiB (/usr/bin/time -v), and
+the median over the good run's. `make bench` runs it after camimu_bench.
 
 Usage: python3 tools/any_rig/refusal_times.py --work /tmp/refusal [--camimu BIN] [--base BIN] [--repeat 3]
        [--only good,w_first,degps,inverted,swapped,inspect,inspect_guess]
@@ -83,9 +84,13 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--only", default="")
     ap.add_argument("--base", default="")
+    ap.add_argument("--data", default=cases.DEFAULT_DATA, help="the shared data dir (default %(default)s)")
     a = ap.parse_args()
-    room = os.path.join(cases.DEFAULT_DATA, "tumvi", "room1")
+    room = os.path.join(a.data, "tumvi", "room1")
     imu, traj = os.path.join(room, "imu0.csv"), os.path.join(room, "cam0_gt.tum")
+    if not (os.path.exists(imu) and os.path.exists(traj)):
+        print("refusal_times: skipped, no TUM-VI room1 under %s" % a.data)
+        return
     os.makedirs(a.work, exist_ok=True)
     runs = []
     for kind in ("good", "w_first", "degps", "inverted", "swapped", "inspect", "inspect_guess"):
@@ -124,6 +129,8 @@ def main():
                                                                         max(x[2] for x in r))
         if len(medians) == 2:
             line += "  camimu/base %.2f" % (medians[0] / medians[1])
+        if kind != "good" and ("good", a.camimu) in results:  # issue 30: a refusal <= 2x the good run
+            line += "  /good %.2fx" % (medians[0] / statistics.median(x[1] for x in results[("good", a.camimu)]))
         print(line, flush=True)
 
 
