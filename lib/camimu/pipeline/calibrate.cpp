@@ -1085,8 +1085,9 @@ CalibrationResult calibrate(const CalibrateConfig& config) {
   r.solver.stage_times_s.insert(r.solver.stage_times_s.begin(), {"read", t_read});
   const auto t1 = Clock::now();
   // The trajectory put on the IMU at the result (pipeline/aligned_outputs.hpp): report.html's
-  // specific-force plot, and the aligned-trajectory export when asked for.
-  fill_specific_force(imu, traj, r);
+  // specific-force plot (only report.html reads it: 0.33 s of the 1 h, 1 kHz run's 4.4 s), and
+  // the aligned-trajectory export when asked for.
+  if (config.report) fill_specific_force(imu, traj, r);
   if (std::find(config.exports.begin(), config.exports.end(), "aligned-trajectory") != config.exports.end())
     r.aligned_trajectory = aligned_trajectory(traj, r);
   r.solver.stage_times_s.emplace_back("aligned_outputs", seconds_since(t1));
