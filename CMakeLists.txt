@@ -22,10 +22,13 @@ else()
   set(_pch_default ON)
 endif()
 option(CAMIMU_PCH "Precompile the third-party headers once for every target (lib/CMakeLists.txt)" ${_pch_default})
+# The headers nearly every unit includes (lib/CMakeLists.txt camimu_pch; the tests' adds theirs).
+set(CAMIMU_PCH_HEADERS <algorithm> <cmath> <map> <memory> <optional> <string> <vector> <Eigen/Core> <Eigen/Geometry>
+  <Eigen/Eigenvalues> <ceres/ceres.h> <fmt/format.h> <yaml-cpp/yaml.h>)
 # Unity build: each target's sources compile in batches of 8, so the headers and the Eigen and
 # Ceres templates they share are parsed and instantiated once per batch, not once per file. A clean
 # build of `camimu` on 2 cores with Ninja (the Makefile's generator): 210 s one file at a time
-# without the precompiled header (with Make), 93 s now (docs/performance.md, "Build"). File-local
+# without the precompiled header (with Make), 93 s now (docs/performance.md, "Ninth round"). File-local
 # names must then differ between the files of a target.
 option(CAMIMU_UNITY "Compile each target's sources in batches of 8" ON)
 if(CAMIMU_UNITY)
@@ -65,8 +68,10 @@ function(camimu_warnings target)
   if(NOT CAMIMU_PCH_FROM)
     set(CAMIMU_PCH_FROM camimu_pch)
   endif()
+  # A unit can use the header only when compiled with the definitions it was built with (Ceres's).
   if(CAMIMU_PCH AND TARGET ${CAMIMU_PCH_FROM} AND NOT target STREQUAL CAMIMU_PCH_FROM)
     target_precompile_headers(${target} REUSE_FROM ${CAMIMU_PCH_FROM})
+    target_link_libraries(${target} PRIVATE camimu_pch_flags)
   endif()
   # GCC 12 reports false maybe-uninitialized positives inside Eigen fixed-size decompositions.
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized)

@@ -5,7 +5,7 @@ DEB_PACKAGES = cmake g++ make libeigen3-dev libceres-dev libyaml-cpp-dev libcli1
   libfmt-dev pkg-config libbz2-dev liblz4-dev libzstd-dev libsqlite3-dev nlohmann-json3-dev ninja-build
 # Ninja compiles a target's sources while the libraries it links are still building; with Make a
 # module waited for the ones below it, which left one of two cores idle in the unity build: a clean
-# build of everything took 356 s with Make and 186 s with Ninja (docs/performance.md, "Build").
+# build of everything took 356 s with Make and 186 s with Ninja (docs/performance.md, "Ninth round").
 # A build dir keeps the generator it was made with.
 export CMAKE_GENERATOR ?= Ninja
 SUDO = $(shell [ "$$(id -u)" = 0 ] || echo sudo)

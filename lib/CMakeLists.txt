@@ -1,14 +1,13 @@
 # The third-party headers nearly every unit includes, precompiled once (CAMIMU_PCH): parsing
 # Eigen, Ceres, fmt and yaml-cpp took about 1-2 s of each unit's 3-4 s in a clean build
-# (docs/performance.md, "Build"). Every target of ours reuses this one (camimu_warnings), so its
-# usage requirements (Ceres's definitions) reach all of them through camimu_pch_flags.
+# (docs/performance.md, "Ninth round"). Every target of ours reuses this one and links its usage
+# requirements (Ceres's definitions), camimu_pch_flags, in camimu_warnings.
 if(CAMIMU_PCH)
   add_library(camimu_pch_flags INTERFACE)
   target_link_libraries(camimu_pch_flags INTERFACE Eigen3::Eigen Ceres::ceres fmt::fmt yaml-cpp)
   add_library(camimu_pch STATIC ${CMAKE_CURRENT_SOURCE_DIR}/precompiled.cpp)
   target_link_libraries(camimu_pch PUBLIC camimu_pch_flags)
-  target_precompile_headers(camimu_pch PRIVATE <algorithm> <cmath> <map> <memory> <optional> <string> <vector>
-    <Eigen/Core> <Eigen/Geometry> <Eigen/Eigenvalues> <ceres/ceres.h> <fmt/format.h> <yaml-cpp/yaml.h>)
+  target_precompile_headers(camimu_pch PRIVATE ${CAMIMU_PCH_HEADERS})
   camimu_warnings(camimu_pch)
 endif()
 
@@ -20,9 +19,6 @@ function(camimu_module name)
     add_library(camimu_${name} STATIC ${_src})
     target_include_directories(camimu_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
     target_link_libraries(camimu_${name} PUBLIC ${ARGN})
-    if(CAMIMU_PCH)
-      target_link_libraries(camimu_${name} PRIVATE camimu_pch_flags)
-    endif()
     camimu_warnings(camimu_${name})
   else()
     add_library(camimu_${name} INTERFACE)

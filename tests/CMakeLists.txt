@@ -3,9 +3,8 @@ include(GoogleTest)
 if(CAMIMU_PCH)
   add_library(camimu_test_pch STATIC ${PROJECT_SOURCE_DIR}/lib/precompiled.cpp)
   target_link_libraries(camimu_test_pch PUBLIC camimu_pch_flags GTest::gtest)
-  target_precompile_headers(camimu_test_pch PRIVATE <algorithm> <cmath> <filesystem> <fstream> <map> <memory>
-    <optional> <random> <sstream> <string> <vector> <Eigen/Core> <Eigen/Geometry> <Eigen/Eigenvalues>
-    <ceres/ceres.h> <fmt/format.h> <yaml-cpp/yaml.h> <gtest/gtest.h>)
+  target_precompile_headers(camimu_test_pch PRIVATE ${CAMIMU_PCH_HEADERS} <filesystem> <fstream> <random> <sstream>
+    <gtest/gtest.h>)
   set(CAMIMU_PCH_FROM camimu_test_pch)
   camimu_warnings(camimu_test_pch)
 endif()
@@ -15,9 +14,6 @@ file(GLOB _support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(camimu_test_support STATIC ${_support} ${CMAKE_CURRENT_SOURCE_DIR}/support/paths.cpp)
 target_include_directories(camimu_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(camimu_test_support PUBLIC camimu::core GTest::gtest)
-if(CAMIMU_PCH)
-  target_link_libraries(camimu_test_support PRIVATE camimu_pch_flags)
-endif()
 target_compile_definitions(camimu_test_support PRIVATE
   CAMIMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CAMIMU_BINARY="$<TARGET_FILE:camimu>")

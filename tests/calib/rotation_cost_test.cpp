@@ -31,7 +31,6 @@ namespace lie = camimu::lie;
 using camimu::test::numeric_jacobian;
 using camimu::test::relative_error;
 
-
 using camimu::test::random_vec;
 using camimu::test::uniform;
 

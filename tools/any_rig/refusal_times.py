@@ -117,6 +117,8 @@ def main():
         for kind, cmd in runs:
             for b in bins:
                 results[(kind, b)].append(timed([b if x == "BIN" else x for x in cmd]))
+    good = results.get(("good", a.camimu))
+    good_s = statistics.median(x[1] for x in good) if good else None
     for kind, _ in runs:
         line = "%-9s" % kind
         medians = []
@@ -129,8 +131,8 @@ def main():
                                                                         max(x[2] for x in r))
         if len(medians) == 2:
             line += "  camimu/base %.2f" % (medians[0] / medians[1])
-        if kind != "good" and ("good", a.camimu) in results:  # issue 30: a refusal <= 2x the good run
-            line += "  /good %.2fx" % (medians[0] / statistics.median(x[1] for x in results[("good", a.camimu)]))
+        if kind != "good" and good_s:  # issue 30: a refusal <= 2x the good run
+            line += "  /good %.2fx" % (medians[0] / good_s)
         print(line, flush=True)
 
 
