@@ -29,15 +29,15 @@ function(camimu_module name)
 endfunction()
 
 # Each module links exactly the modules it includes, all of lower layers (tools/check_layers.cmake,
-# run by `make test`): 0 core | 1 lie | 2 io, sync, imu, sim | 3 calib | 4 analysis | 5 report |
+# run by `make test`): 0 core | 1 lie | 2 io, imu, sim | 3 sync, calib | 4 analysis | 5 report |
 # 6 pipeline.
 camimu_module(core Eigen3::Eigen Threads::Threads OpenSSL::Crypto yaml-cpp fmt::fmt)
 camimu_module(lie Eigen3::Eigen)
 camimu_module(io camimu::core BZip2::BZip2 SQLite::SQLite3 PkgConfig::LZ4 PkgConfig::ZSTD fmt::fmt)
 # The vendored MCAP library (third_party/mcap/README.md), as system headers: no warnings from it.
 target_include_directories(camimu_io SYSTEM PRIVATE ${PROJECT_SOURCE_DIR}/third_party/mcap/include)
-camimu_module(sync camimu::core camimu::lie fmt::fmt)
 camimu_module(imu camimu::core camimu::lie)
+camimu_module(sync camimu::core camimu::imu camimu::lie fmt::fmt)
 camimu_module(sim camimu::core camimu::lie yaml-cpp)
 camimu_module(calib camimu::core camimu::imu camimu::lie Ceres::ceres fmt::fmt)
 camimu_module(analysis camimu::calib camimu::core camimu::imu camimu::lie fmt::fmt)

@@ -2,7 +2,7 @@
 # the modules each module includes, and that Ceres stays in calib (issue 20). Run by `make test` (ctest: Layers.IncludesPointDown):
 #   cmake -DSOURCE_DIR=<project root> -P tools/check_layers.cmake
 # Layers, lowest first; a module may include only modules of lower layers:
-#   0 core | 1 lie | 2 io, sync, imu, sim | 3 calib | 4 analysis | 5 report | 6 pipeline
+#   0 core | 1 lie | 2 io, imu, sim | 3 sync, calib | 4 analysis | 5 report | 6 pipeline
 # (app/ sits on top and may include anything.)
 cmake_minimum_required(VERSION 3.16)
 if(NOT SOURCE_DIR)
@@ -11,7 +11,7 @@ endif()
 set(_layer_core 0)
 set(_layer_lie 1)
 set(_layer_io 2)
-set(_layer_sync 2)
+set(_layer_sync 3)
 set(_layer_imu 2)
 set(_layer_sim 2)
 set(_layer_calib 3)

@@ -8,6 +8,7 @@
 #include "camimu/core/parallel.hpp"
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/core/units.hpp"
+#include "camimu/imu/gyro_orientation.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -22,49 +23,24 @@ constexpr size_t kMaxScanIntervals = 1000;
 // each run keeps over 100 of the scan's intervals on a recording of 1000 or more.
 constexpr size_t kDriftSeedSegments = 8;
 
-// Gamma at every IMU sample, the per-step rotation vectors, and a running count of gap steps.
-struct GyroOrientation {
-  std::vector<int64_t> t_ns;
-  std::vector<Quaterniond> gamma;
-  std::vector<Vector3d> step_phi;  // Log(Gamma_i^T Gamma_{i+1})
-  std::vector<int> gaps_before;    // gap steps among the first i steps
-};
-
-GyroOrientation integrate_gyro(const std::vector<ImuSample>& imu, const Vector3d& bg, int64_t max_step_ns) {
-  GyroOrientation g;
-  const size_t n = imu.size();
-  g.t_ns.resize(n);
-  g.gamma.resize(n);
-  g.step_phi.assign(n, Vector3d::Zero());
-  g.gaps_before.assign(n, 0);
-  Quaterniond q = Quaterniond::Identity();
-  for (size_t i = 0; i < n; ++i) {
-    g.t_ns[i] = imu[i].t_ns;
-    g.gamma[i] = q;
-    if (i + 1 == n) break;
-    const int64_t step = imu[i + 1].t_ns - imu[i].t_ns;
-    const double dt = 1e-9 * static_cast<double>(step);
-    g.step_phi[i] = (0.5 * (imu[i].gyro_radps + imu[i + 1].gyro_radps) - bg) * dt;
-    q = (q * lie::exp_q(g.step_phi[i])).normalized();
-    g.gaps_before[i + 1] = g.gaps_before[i] + (step > max_step_ns ? 1 : 0);
-  }
-  return g;
-}
-
-// The sample step holding t (g.t_ns[i] <= t < g.t_ns[i + 1]; -1 before the span), by binary search.
+// The sample step holding t (t_ns(i) <= t < t_ns(i + 1); -1 before the span), by binary search.
 long step_by_search(const GyroOrientation& g, int64_t t) {
-  return static_cast<long>(std::upper_bound(g.t_ns.begin(), g.t_ns.end(), t) - g.t_ns.begin()) - 1;
+  const std::vector<ImuSample>& s = *g.imu;
+  return static_cast<long>(std::upper_bound(s.begin(), s.end(), t,
+                                            [](int64_t v, const ImuSample& x) { return v < x.t_ns; }) -
+                           s.begin()) -
+         1;
 }
 
 // The same for t inside the span, found from a guess by a short walk (the scan's guesses are the
 // step at zero shift plus the shift in median IMU periods: right or one off on a regular stream),
 // else by the binary search.
 size_t step_holding(const GyroOrientation& g, int64_t t, long guess) {
-  const long last = static_cast<long>(g.t_ns.size()) - 1;
+  const long last = static_cast<long>(g.size()) - 1;
   long i = std::clamp(guess, 0L, last);
   for (int walk = 0; walk < 4; ++walk) {
-    if (g.t_ns[static_cast<size_t>(i)] > t) --i;
-    else if (i < last && g.t_ns[static_cast<size_t>(i) + 1] <= t) ++i;
+    if (g.t_ns(static_cast<size_t>(i)) > t) --i;
+    else if (i < last && g.t_ns(static_cast<size_t>(i) + 1) <= t) ++i;
     else return static_cast<size_t>(i);
   }
   return static_cast<size_t>(step_by_search(g, t));
@@ -73,15 +49,15 @@ size_t step_holding(const GyroOrientation& g, int64_t t, long guess) {
 // Gamma(t) (constant rate within the sample step), or false outside the IMU span; `guess` as in
 // step_holding.
 bool orientation_at(const GyroOrientation& g, int64_t t, Quaterniond& q, size_t& index, long guess) {
-  if (t < g.t_ns.front() || t > g.t_ns.back()) return false;
+  if (t < g.t_ns(0) || t > g.t_ns(g.size() - 1)) return false;
   const size_t i = step_holding(g, t, guess);
   index = i;
-  if (i + 1 >= g.t_ns.size()) {
+  if (i + 1 >= g.size()) {
     q = g.gamma.back();
     return true;
   }
-  const double u = static_cast<double>(t - g.t_ns[i]) / static_cast<double>(g.t_ns[i + 1] - g.t_ns[i]);
-  q = g.gamma[i] * lie::exp_q(u * g.step_phi[i]);
+  const double u = static_cast<double>(t - g.t_ns(i)) / static_cast<double>(g.t_ns(i + 1) - g.t_ns(i));
+  q = g.gamma[i] * lie::exp_q(u * g.step_phi(i));
   return true;
 }
 
@@ -175,7 +151,7 @@ std::pair<double, size_t> scan_cost(const GyroOrientation& g, const ScanInterval
     if (!orientation_at(g, iv.t_i_ns[m] + d_ns, qa, ia, iv.step_i[m] + shift) ||
         !orientation_at(g, iv.t_j_ns[m] + d_ns, qb, ib, iv.step_j[m] + shift))
       continue;
-    if (g.gaps_before[ib] != g.gaps_before[ia]) continue;
+    if (g.gaps_before(ib) != g.gaps_before(ia)) continue;
     const double s = lie::log_q((qa.conjugate() * qb).conjugate() * iv.cam[m]).squaredNorm() * iv.inv_s2[m];
     const double rho = s <= c2 ? s : 2 * o.loss_scale * std::sqrt(s) - c2;  // Huber: rho(s) for |r| = sqrt(s)
     sum += rho;
@@ -278,7 +254,8 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   out.half_width_s = half;
   out.step_s = fine;
 
-  const GyroOrientation g = integrate_gyro(imu, bg, static_cast<int64_t>(o.max_gap_periods * 1e9 * imu_period_s));
+  const GyroOrientation g = integrate_gyro_orientation(
+      imu, bg, static_cast<int64_t>(o.max_gap_periods * 1e9 * imu_period_s), o.num_threads);
   const ScanIntervals iv = scan_intervals(g, poses, pose_i, pose_j, q_imu_cam, o);
   // F(d) / number of intervals inside the IMU span (so offsets that push intervals out of the
   // span are not favoured), +inf when fewer than half of them are inside.

@@ -231,7 +231,9 @@ void align_inputs(const ImuSeries& imu, const Trajectory& trajectory, const Cali
             " deg, position " + fmt::format("{:.6g}", pose_noise.position_noise) + " units per axis");
 
   // Align in time (coarse), then shift the camera stamps by any whole-second clock base.
-  const TimeAlignment ta = align_time(imu.samples, glitches.kept, config.alignment);
+  TimeAlignmentOptions alignment = config.alignment;
+  alignment.num_threads = config.solver.num_threads;
+  const TimeAlignment ta = align_time(imu.samples, glitches.kept, alignment);
   r.clock_offset_s = ta.clock_offset_s;
   r.alignment.coarse_time_offset_s = ta.time_offset_s;
   r.alignment.peak_correlation = ta.peak_correlation;

@@ -12,15 +12,21 @@ namespace {
 
 // Gamma at t seconds since the first IMU sample (constant rate within the step); false outside.
 bool orientation_at(const GyroOrientation& g, double t, Eigen::Quaterniond& out) {
-  if (!(t >= g.t_s.front()) || !(t <= g.t_s.back())) return false;
-  const size_t i = static_cast<size_t>(std::upper_bound(g.t_s.begin(), g.t_s.end(), t) - g.t_s.begin());
-  if (i >= g.t_s.size()) {
+  const int64_t t0_ns = g.t_ns(0);
+  auto seconds = [&](size_t k) { return 1e-9 * static_cast<double>(g.t_ns(k) - t0_ns); };
+  if (!(t >= 0.0) || !(t <= seconds(g.size() - 1))) return false;
+  const std::vector<ImuSample>& s = *g.imu;
+  const size_t i = static_cast<size_t>(
+      std::upper_bound(s.begin(), s.end(), t,
+                       [&](double v, const ImuSample& x) { return v < 1e-9 * static_cast<double>(x.t_ns - t0_ns); }) -
+      s.begin());
+  if (i >= g.size()) {
     out = g.gamma.back();
     return true;
   }
-  const double span = g.t_s[i] - g.t_s[i - 1];
-  const double u = span > 0 ? (t - g.t_s[i - 1]) / span : 0.0;
-  out = g.gamma[i - 1] * lie::exp_q(u * g.step_phi[i - 1]);
+  const double span = seconds(i) - seconds(i - 1);
+  const double u = span > 0 ? (t - seconds(i - 1)) / span : 0.0;
+  out = g.gamma[i - 1] * lie::exp_q(u * g.step_phi(i - 1));
   return true;
 }
 
@@ -36,26 +42,6 @@ void for_each_window(const std::vector<StampedPose>& poses, double window_s, F&&
 }
 
 }  // namespace
-
-GyroOrientation integrate_gyro_orientation(const std::vector<ImuSample>& imu) {
-  GyroOrientation g;
-  if (imu.empty()) return g;
-  g.t0_s = 1e-9 * static_cast<double>(imu.front().t_ns);
-  const size_t n = imu.size();
-  g.t_s.resize(n);
-  g.gamma.resize(n);
-  g.step_phi.assign(n, Eigen::Vector3d::Zero());
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-  for (size_t k = 0; k < n; ++k) {
-    g.t_s[k] = 1e-9 * static_cast<double>(imu[k].t_ns - imu.front().t_ns);
-    g.gamma[k] = q;
-    if (k + 1 == n) break;
-    const double dt = 1e-9 * static_cast<double>(imu[k + 1].t_ns - imu[k].t_ns);
-    g.step_phi[k] = 0.5 * (imu[k].gyro_radps + imu[k + 1].gyro_radps) * dt;
-    q = (q * lie::exp_q(g.step_phi[k])).normalized();
-  }
-  return g;
-}
 
 double misfit_window_s(const std::vector<StampedPose>& poses, double min_window_s, double rotation_noise_rad) {
   double window_s = min_window_s;
@@ -73,10 +59,10 @@ double misfit_window_s(const std::vector<StampedPose>& poses, double min_window_
 
 double rotation_misfit(const GyroOrientation& g, const std::vector<StampedPose>& poses, double total_shift_s,
                        double window_s) {
-  if (g.t_s.size() < 2 || poses.size() < 2) return NAN;
+  if (g.size() < 2 || poses.size() < 2) return NAN;
   // Camera stamp -> seconds since the first IMU sample, shifted: t_imu = t_cam + total_shift_s.
   const int64_t t0_cam_ns = poses.front().t_ns;
-  const double cam_to_imu_s = 1e-9 * static_cast<double>(t0_cam_ns) - g.t0_s + total_shift_s;
+  const double cam_to_imu_s = 1e-9 * static_cast<double>(t0_cam_ns) - 1e-9 * static_cast<double>(g.t_ns(0)) + total_shift_s;
   auto imu_time = [&](const StampedPose& p) { return 1e-9 * static_cast<double>(p.t_ns - t0_cam_ns) + cam_to_imu_s; };
   std::vector<Eigen::Vector3d> cam, gyro;
   std::vector<double> length_s;

@@ -5,8 +5,8 @@
 // Windows of consecutive poses k -> m, each spanning at least window_s (and one pose step), give
 //   phi_cam = Log(R_world_cam_k^T R_world_cam_m)               (camera frame)
 //   phi_imu = Log(Gamma(t_k + d)^T Gamma(t_m + d))               (IMU frame)
-// with Gamma the raw gyro integrated to an orientation (midpoint rate per sample step, constant
-// rate within it) and t + d the IMU instant of camera stamp t. At the true shift
+// with Gamma the raw gyro integrated to an orientation (imu/gyro_orientation.hpp: midpoint rate
+// per sample step, constant rate within it) and t + d the IMU instant of camera stamp t. At the true shift
 // phi_imu = R_imu_cam phi_cam + bias * length + noise, for any window length (the bias term to
 // first order). The best R (Kabsch / Wahba) and b, fitted in turn, leave
 //   misfit = sqrt( sum |phi_imu - b l - R phi_cam|^2 / (1/2 sum (|phi_imu|^2 + |phi_cam|^2)) ),
@@ -23,18 +23,9 @@
 #include <vector>
 
 #include "camimu/core/types.hpp"
+#include "camimu/imu/gyro_orientation.hpp"
 
 namespace camimu {
-
-// Gamma at every IMU sample and the rotation vector of each sample step.
-struct GyroOrientation {
-  std::vector<double> t_s;  // seconds since the first IMU sample
-  double t0_s = 0.0;        // the first IMU stamp, seconds
-  std::vector<Eigen::Quaterniond> gamma;
-  std::vector<Eigen::Vector3d> step_phi;  // Log(Gamma_i^T Gamma_{i+1})
-};
-
-GyroOrientation integrate_gyro_orientation(const std::vector<ImuSample>& imu);
 
 // The window length for rotation_misfit (see above).
 double misfit_window_s(const std::vector<StampedPose>& poses, double min_window_s, double rotation_noise_rad);

@@ -35,6 +35,7 @@ struct TimeAlignmentOptions {
   double search_window_s = 0.0;
   double grid_step_s = 0.0;  // fine search step; 0: the median IMU period
   bool detect_clock_offset = true;
+  int num_threads = 1;  // for the gyro orientation; the pipeline sets solver.num_threads (not an option of its own)
 };
 
 // A distinct peak of the whole-span search (time_alignment.cpp, settle_whole_span).
