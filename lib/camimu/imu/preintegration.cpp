@@ -153,9 +153,10 @@ void integrate_translation(Preintegrated& out, const MidpointStep& m) {
   out.d_dp_d_sa += out.d_dv_d_sa * dt + 0.5 * R_m_diag_a * dt * dt;
   out.d_dv_d_sa += R_m_diag_a * dt;
   out.d_dp_d_ba += out.d_dv_d_ba * dt - 0.5 * m.R_m * dt * dt;
-  out.d_dp_d_bg += out.d_dv_d_bg * dt - 0.5 * m.R_m_ahat * m.G * dt * dt;
+  const Matrix3d AG = m.R_m_ahat * m.G;
+  out.d_dp_d_bg += out.d_dv_d_bg * dt - (0.5 * dt * dt) * AG;
   out.d_dv_d_ba -= m.R_m * dt;
-  out.d_dv_d_bg -= m.R_m_ahat * m.G * dt;
+  out.d_dv_d_bg -= AG * dt;
   out.dp += out.dv * dt + 0.5 * m.R_m_a * dt * dt;
   out.dv += m.R_m_a * dt;
 }
@@ -190,16 +191,26 @@ void integrate_step(const StepInputs& in, CoarseCovarianceStep& coarse, size_t k
   measure(s, k, t + (t_next - t) / 2, in.bg, in.ba, w, m.a, in.Tg, &u);
 
   const Vector3d wdt = w * dt;
-  m.Jr = lie::right_jacobian(wdt);
-  // rotation_only (step 1): dR, d_dR_d_bg and the rotation covariance, one Exp and one J_r per
-  // step. Otherwise E = Exp(w dt) = Exp(w dt / 2)^2 from the half-step rotation the translation
-  // terms need anyway.
+  // Exp and J_r as polynomials in one hat matrix each step (lie::so3_coefficients; c at |w dt|,
+  // h at |w dt / 2|). rotation_only (step 1) needs dR, d_dR_d_bg and the rotation covariance:
+  //   K = (w dt)^:       E = I + c.a K + c.b K^2,   J_r(w dt) = I - c.b K + c.c K^2.
+  // Otherwise the translation terms also need the half step, and (w dt)^ = 2 K:
+  //   K = (w dt / 2)^:   H = I + h.a K + h.b K^2,   J_r(w dt / 2) = I - h.b K + h.c K^2,
+  //                      J_r(w dt) = I - 2 c.b K + 4 c.c K^2,   E = H^2.
   if (in.rotation_only) {
-    m.E = lie::exp(wdt);
+    const Matrix3d K = lie::hat(wdt), KK = K * K;
+    const lie::So3Coefficients<double> c = lie::so3_coefficients(wdt.squaredNorm());
+    m.E = Matrix3d::Identity() + c.a * K + c.b * KK;
+    m.Jr = Matrix3d::Identity() - c.b * K + c.c * KK;
   } else {
-    m.H = lie::exp(0.5 * wdt);
+    const Vector3d half = 0.5 * wdt;
+    const Matrix3d K = lie::hat(half), KK = K * K;
+    const lie::So3Coefficients<double> h = lie::so3_coefficients(half.squaredNorm());
+    const lie::So3Coefficients<double> c = lie::so3_coefficients(wdt.squaredNorm());
+    m.H = Matrix3d::Identity() + h.a * K + h.b * KK;
+    m.Jr_half = Matrix3d::Identity() - h.b * K + h.c * KK;
+    m.Jr = Matrix3d::Identity() - (2.0 * c.b) * K + (4.0 * c.c) * KK;
     m.E = m.H * m.H;
-    m.Jr_half = lie::right_jacobian(0.5 * wdt);
     m.R_m = dR * m.H;
     m.R_m_a = m.R_m * m.a;
     m.R_m_ahat = m.R_m * lie::hat(m.a);

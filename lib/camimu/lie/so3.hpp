@@ -66,21 +66,36 @@ inline Eigen::Quaternion<T> exp_q(const Vec3T<T>& phi) {
   return Eigen::Quaternion<T>(w, k * phi.x(), k * phi.y(), k * phi.z());
 }
 
+// The coefficients of Exp and J_r as polynomials in phi^ (t = theta = |phi|):
+//   a = sin t / t,   b = (1 - cos t) / t^2,   c = (t - sin t) / t^3,
+//   Exp(phi) = I + a phi^ + b phi^^,   J_r(phi) = I - b phi^ + c phi^^,
+// by their series below kSeriesThetaSq (header comment). A caller that needs both at related
+// angles (imu/preintegration.cpp: Exp and J_r at phi / 2, J_r at phi) forms phi^ and phi^^ once.
 template <typename T>
-inline Mat3T<T> exp(const Vec3T<T>& phi) {
+struct So3Coefficients {
+  T a, b, c;
+};
+
+template <typename T>
+inline So3Coefficients<T> so3_coefficients(const T& theta_sq) {
   using std::cos;
   using std::sin;
   using std::sqrt;
-  const T theta_sq = phi.squaredNorm();
-  const Mat3T<T> K = hat<T>(phi);
   if (theta_sq < kSeriesThetaSq) {
-    const T t2 = theta_sq;  // sin t / t, (1 - cos t) / t^2
-    const T a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0));
-    const T b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
-    return Mat3T<T>::Identity() + a * K + b * K * K;
+    const T t2 = theta_sq;
+    return {1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0)),
+            0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0))),
+            (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0))) / 6.0};
   }
   const T theta = sqrt(theta_sq);
-  return Mat3T<T>::Identity() + sin(theta) / theta * K + (1.0 - cos(theta)) / theta_sq * K * K;
+  return {sin(theta) / theta, (1.0 - cos(theta)) / theta_sq, (theta - sin(theta)) / (theta_sq * theta)};
+}
+
+template <typename T>
+inline Mat3T<T> exp(const Vec3T<T>& phi) {
+  const So3Coefficients<T> k = so3_coefficients<T>(phi.squaredNorm());
+  const Mat3T<T> K = hat<T>(phi);
+  return Mat3T<T>::Identity() + k.a * K + k.b * K * K;
 }
 
 // Log of a unit quaternion, angle in [0, pi]; robust near 0 and near pi. The series branch
@@ -112,19 +127,9 @@ inline Vec3T<T> log(const Mat3T<T>& R) {
 
 template <typename T>
 inline Mat3T<T> right_jacobian(const Vec3T<T>& phi) {
-  using std::cos;
-  using std::sin;
-  using std::sqrt;
-  const T theta_sq = phi.squaredNorm();
+  const So3Coefficients<T> k = so3_coefficients<T>(phi.squaredNorm());
   const Mat3T<T> K = hat<T>(phi);
-  if (theta_sq < kSeriesThetaSq) {
-    const T t2 = theta_sq;  // (1 - cos t) / t^2, (t - sin t) / t^3
-    const T b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
-    const T c = (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0))) / 6.0;
-    return Mat3T<T>::Identity() - b * K + c * K * K;
-  }
-  const T theta = sqrt(theta_sq);
-  return Mat3T<T>::Identity() - (1.0 - cos(theta)) / theta_sq * K + (theta - sin(theta)) / (theta_sq * theta) * K * K;
+  return Mat3T<T>::Identity() - k.b * K + k.c * K * K;
 }
 
 template <typename T>
