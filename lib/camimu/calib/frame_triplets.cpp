@@ -16,11 +16,32 @@ struct Window {
 
 }  // namespace
 
+CameraImuRotations camera_imu_rotations(const std::vector<TranslationInterval>& iv,
+                                        const Eigen::Quaterniond& q_imu_cam) {
+  const Matrix3d R_imu_cam = q_imu_cam.toRotationMatrix();
+  CameraImuRotations r;
+  r.R_i.reserve(iv.size());
+  r.R_j.reserve(iv.size());
+  r.R_ij.reserve(iv.size());
+  for (const TranslationInterval& m : iv) {
+    r.R_i.push_back(m.R_world_cam_i * R_imu_cam.transpose());
+    r.R_j.push_back(m.R_world_cam_j * R_imu_cam.transpose());
+    r.R_ij.push_back(r.R_i.back().transpose() * r.R_j.back());
+  }
+  return r;
+}
+
 std::vector<FrameTriplet> frame_triplets(const std::vector<TranslationInterval>& iv, const std::vector<size_t>& pose_i,
                                          const std::vector<size_t>& pose_j, const Eigen::Quaterniond& q_imu_cam,
                                          double window_s, size_t per_window) {
-  const Matrix3d R_imu_cam = q_imu_cam.toRotationMatrix();
+  return frame_triplets(iv, pose_i, pose_j, camera_imu_rotations(iv, q_imu_cam), window_s, per_window);
+}
+
+std::vector<FrameTriplet> frame_triplets(const std::vector<TranslationInterval>& iv, const std::vector<size_t>& pose_i,
+                                         const std::vector<size_t>& pose_j, const CameraImuRotations& rot,
+                                         double window_s, size_t per_window) {
   std::vector<Window> windows;
+  if (per_window > 0) windows.reserve(iv.size() / per_window + 1);
   Window w;
   bool open = false;
   for (size_t k = 0; k < iv.size(); ++k) {
@@ -30,11 +51,9 @@ std::vector<FrameTriplet> frame_triplets(const std::vector<TranslationInterval>&
       w.first = k;
       open = true;
     }
-    const Matrix3d R_i = iv[k].R_world_cam_i * R_imu_cam.transpose();
-    const Matrix3d R_j = iv[k].R_world_cam_j * R_imu_cam.transpose();
     w.dp += w.dv * iv[k].dt_s + w.dR * iv[k].dp;
     w.dv += w.dR * iv[k].dv;
-    w.dR = w.dR * (R_i.transpose() * R_j);
+    w.dR = w.dR * rot.R_ij[k];
     w.dt += iv[k].dt_s;
     w.last = k;
     ++w.count;
@@ -44,6 +63,7 @@ std::vector<FrameTriplet> frame_triplets(const std::vector<TranslationInterval>&
     }
   }
   std::vector<FrameTriplet> out;
+  out.reserve(windows.size());
   for (size_t k = 0; k + 1 < windows.size(); ++k) {
     const Window& A = windows[k];
     const Window& B = windows[k + 1];
@@ -51,9 +71,9 @@ std::vector<FrameTriplet> frame_triplets(const std::vector<TranslationInterval>&
     const TranslationInterval& a0 = iv[A.first];
     const TranslationInterval& b0 = iv[B.first];
     const TranslationInterval& b1 = iv[B.last];
-    const Matrix3d R1 = a0.R_world_cam_i * R_imu_cam.transpose();
-    const Matrix3d R2 = b0.R_world_cam_i * R_imu_cam.transpose();
-    const Matrix3d R3 = b1.R_world_cam_j * R_imu_cam.transpose();
+    const Matrix3d& R1 = rot.R_i[A.first];
+    const Matrix3d& R2 = rot.R_i[B.first];
+    const Matrix3d& R3 = rot.R_j[B.last];
     const Vector3d P1 = a0.p_world_cam_i, P2 = b0.p_world_cam_i, P3 = b1.p_world_cam_j;
     FrameTriplet t;
     t.t12 = A.dt;

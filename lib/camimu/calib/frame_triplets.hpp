@@ -24,8 +24,20 @@ struct FrameTriplet {
   double t12 = 0, t23 = 0;
 };
 
+// Each interval's IMU rotations from the camera at its ends, R_i and R_j, and R_i^T R_j: formed
+// once for several window lengths (the interval choice tries about ten).
+struct CameraImuRotations {
+  std::vector<Eigen::Matrix3d> R_i, R_j, R_ij;
+};
+CameraImuRotations camera_imu_rotations(const std::vector<TranslationInterval>& intervals,
+                                        const Eigen::Quaterniond& q_imu_cam);
+
 // Windows close once they last window_s (by time) or, when intervals_per_window > 0, once they
 // hold that many intervals; triplets come from consecutive chained windows.
+std::vector<FrameTriplet> frame_triplets(const std::vector<TranslationInterval>& intervals,
+                                         const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
+                                         const CameraImuRotations& rotations, double window_s,
+                                         size_t intervals_per_window = 0);
 std::vector<FrameTriplet> frame_triplets(const std::vector<TranslationInterval>& intervals,
                                          const std::vector<size_t>& pose_i, const std::vector<size_t>& pose_j,
                                          const Eigen::Quaterniond& q_imu_cam, double window_s,

@@ -17,11 +17,10 @@ std::vector<RotationInterval> predicted_rotation_intervals(const IntervalSet& se
   std::vector<RotationInterval> out = set.rotation;
   for (size_t k = 0; k < out.size(); ++k) {
     RotationInterval& m = out[k];
-    const Preintegrated& pre = set.preintegrated[k];
     const Eigen::Vector3d db = x.gyro_bias_radps - m.gyro_bias_lin_radps;
     m.R_cam_i_cam_j = predicted_C0(m, x);
-    m.w_i_radps = R_imu_cam.transpose() * (pre.omega_i_radps - db);
-    m.w_j_radps = R_imu_cam.transpose() * (pre.omega_j_radps - db);
+    m.w_i_radps = R_imu_cam.transpose() * (m.omega_i_radps - db);
+    m.w_j_radps = R_imu_cam.transpose() * (m.omega_j_radps - db);
     m.time_offset_lin_s = x.time_offset_s;
     m.clock_drift_lin_ppm = x.clock_drift_ppm;
   }

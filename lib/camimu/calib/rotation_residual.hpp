@@ -28,6 +28,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <memory>
 
 namespace camimu {
@@ -46,6 +47,11 @@ struct RotationInterval {
   double tau_i_s = 0.0, tau_j_s = 0.0;                             // s_i - t_ref, s_j - t_ref (camera stamps)
   Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity();  // L
   std::shared_ptr<const IntrinsicsJacobians> intrinsics;           // null: T_g held at T_g,lin
+  // The IMU window as preintegrated (imu/preintegration.hpp): its ends on the IMU clock, its
+  // length, and the bias-corrected IMU-frame rate at its ends (w_i, w_j come from these).
+  int64_t t_i_ns = 0, t_j_ns = 0;
+  double dt_s = 0.0;
+  Eigen::Vector3d omega_i_radps = Eigen::Vector3d::Zero(), omega_j_radps = Eigen::Vector3d::Zero();
 };
 
 // Unweighted residual e and (optionally) its tangent Jacobians.

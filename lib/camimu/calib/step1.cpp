@@ -37,8 +37,8 @@ int64_t median_imu_period_ns(const std::vector<ImuSample>& imu) {
 void set_gyro_rates(IntervalSet& set, const Quaterniond& q_imu_cam) {
   const Matrix3d R_t = q_imu_cam.normalized().toRotationMatrix().transpose();
   for (size_t k = 0; k < set.rotation.size(); ++k) {
-    set.rotation[k].w_i_radps = R_t * set.preintegrated[k].omega_i_radps;
-    set.rotation[k].w_j_radps = R_t * set.preintegrated[k].omega_j_radps;
+    set.rotation[k].w_i_radps = R_t * set.rotation[k].omega_i_radps;
+    set.rotation[k].w_j_radps = R_t * set.rotation[k].omega_j_radps;
   }
 }
 
@@ -73,6 +73,11 @@ RotationInterval rotation_row(const Preintegrated& pre, const StampedPose& a, co
   const double sc2 = std::pow(options.rotation_noise_deg * kDegToRad, 2);
   const Matrix3d Sigma = pre.covariance.block<3, 3>(0, 0) + 2.0 * sc2 * Matrix3d::Identity();
   m.sqrt_information = Matrix3d(Eigen::LLT<Matrix3d>(Sigma.inverse()).matrixU()) / options.rotation_sigma_scale;
+  m.t_i_ns = pre.t_i_ns;
+  m.t_j_ns = pre.t_j_ns;
+  m.dt_s = pre.dt_s;
+  m.omega_i_radps = pre.omega_i_radps;
+  m.omega_j_radps = pre.omega_j_radps;
   return m;
 }
 
@@ -87,14 +92,15 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
   if (with_accel_terms) noise.accel_noise_density_mps2_sqrthz = options.accel_weight_noise_density_mps2_sqrthz;
   // Intervals are independent: chunks of camera intervals preintegrate in parallel into their
   // slots of one pre-sized set, which is then compacted in order (identical for any thread count,
-  // and no second copy of the ~1.3 KB-per-interval data).
+  // and no second copy of the ~1.3 KB-per-interval data). Rotation-only sets keep no
+  // preintegrations: their rows carry what they need (1 h at 30 Hz: 157 MB less per set).
   stride = std::max<size_t>(1, stride);
   const size_t n = poses.size() < stride + 1 ? 0 : poses.size() - stride;
   const std::vector<char> phase = chain_phases(stride, chains);
   const int threads = useful_threads(options.num_threads, n);
   IntervalSet out;
   out.rotation.resize(n);
-  out.preintegrated.resize(n);
+  if (with_accel_terms) out.preintegrated.resize(n);
   std::vector<char> kept(n, 0);
   std::vector<size_t> dropped_gap(static_cast<size_t>(threads), 0), dropped_span(static_cast<size_t>(threads), 0);
   parallel_chunks(n, threads, [&](size_t c, size_t begin, size_t end) {
@@ -111,7 +117,8 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
         ++dropped_span[c];
         continue;
       }
-      Preintegrated& pre = out.preintegrated[i];
+      Preintegrated rotation_only;
+      Preintegrated& pre = with_accel_terms ? out.preintegrated[i] : rotation_only;
       pre = preintegrate(imu, t_i, t_j, lin.gyro_bias_radps, Vector3d::Zero(), noise, max_step, &hint,
                          with_accel_terms ? CovarianceMode::full : CovarianceMode::rotation, !with_accel_terms,
                          kDefaultCovarianceStepS, lin.gyro_correction, intrinsics);
@@ -130,14 +137,14 @@ IntervalSet build_intervals(const std::vector<ImuSample>& imu, const std::vector
     if (!kept[i]) continue;
     if (w != i) {
       out.rotation[w] = out.rotation[i];
-      out.preintegrated[w] = out.preintegrated[i];
+      if (with_accel_terms) out.preintegrated[w] = out.preintegrated[i];
     }
     out.pose_i.push_back(i);
     out.pose_j.push_back(i + stride);
     ++w;
   }
   out.rotation.resize(w);
-  out.preintegrated.resize(w);
+  if (with_accel_terms) out.preintegrated.resize(w);
   for (int c = 0; c < threads; ++c) {
     out.dropped_gap += dropped_gap[static_cast<size_t>(c)];
     out.dropped_span += dropped_span[static_cast<size_t>(c)];

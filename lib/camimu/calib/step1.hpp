@@ -39,7 +39,7 @@ struct SolveSummary {
 // Camera-interval data that every later stage reuses.
 struct IntervalSet {
   std::vector<RotationInterval> rotation;
-  std::vector<Preintegrated> preintegrated;
+  std::vector<Preintegrated> preintegrated;  // parallel to rotation; empty in rotation-only sets (step 1)
   std::vector<size_t> pose_i, pose_j;  // indices into the pose vector
   size_t dropped_gap = 0;              // intervals crossing an IMU gap
   size_t dropped_span = 0;             // intervals outside the IMU span

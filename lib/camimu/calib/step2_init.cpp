@@ -135,7 +135,7 @@ double pose_rotation_noise_rad(const Step1Result& step1, const SolverOptions& op
   double sigma_c = options.pose_rotation_noise_estimate_deg * kPi / 180.0;
   if (!step1.intervals.rotation.empty()) {
     std::vector<double> dts;
-    for (const Preintegrated& pre : step1.intervals.preintegrated) dts.push_back(pre.dt_s);
+    for (const RotationInterval& m : step1.intervals.rotation) dts.push_back(m.dt_s);
     const double var = robust_axis_variance(rotation_residuals(step1.intervals, step1.state));
     const double sg = options.imu_noise.gyro_noise_density_radps_sqrthz;
     sigma_c = std::min(sigma_c, std::sqrt(std::max(0.0, var - sg * sg * median(dts)) / 2.0));
@@ -153,6 +153,7 @@ void choose_rows(Step2Solve& s, std::vector<TranslationInterval>& iv1, double x0
   out.interval = choose_step2_interval(iv1, s.consecutive.pose_i, s.consecutive.pose_j, s.lin.q_imu_cam, x0_scale,
                                        options.free_scale, options.pose_position_noise_estimate, sigma_c, pose_step_s,
                                        options.step2_interval_s);
+  s.clock.lap("translation intervals and the rows' length");
   s.stride = out.interval.poses_per_interval;
   const size_t stride = s.stride;
   s.chains = std::min(stride, kMaxStep2Chains);
@@ -169,6 +170,7 @@ void choose_rows(Step2Solve& s, std::vector<TranslationInterval>& iv1, double x0
   // TUM-VI's 120 Hz mocap over a 200 Hz IMU (1.7 samples) moved by 0.01 sigma.
   s.compose = pose_step_s >= 4.0 * 1e-9 * static_cast<double>(median_imu_period_ns(s.imu));
   s.strided = stride > 1 ? s.strided_rows() : IntervalSet{};
+  s.clock.lap("strided rows");
   // Consecutive rows are iv1 itself (no longer needed on its own past the choice).
   s.iv = stride > 1 ? make_translation_intervals(s.set(), s.poses, options) : std::move(iv1);
 }
@@ -231,7 +233,7 @@ void init_step2(Step2Solve& s, Step2Result& out) {
   Vector3d g_start;
   Step2State x0 = linear_start(s, iv1, g_start, out);
   choose_rows(s, iv1, x0.scale, pose_step_s, out);
-  s.clock.lap("translation intervals");
+  s.clock.lap("the rows' translation intervals");
   if (s.iv.size() < 20) throw CalibrationError("too few camera intervals for step 2");
   out.intervals_step2 = s.iv.size();
   x0.gravity_world_mps2 = s.G * g_start.normalized();

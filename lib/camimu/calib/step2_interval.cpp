@@ -20,11 +20,17 @@ struct LengthFit {
   double s_fit = 0, sigma_s = 0;  // the fitted scale and its sigma (free scale)
 };
 
+// Sizes up to the 7 unknowns below, on the stack (no allocation per row: about 280 k rows over
+// the lengths of 1 h at 30 Hz).
+using RowJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 7>;
+using Normal = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 7, 7>;
+using Unknowns = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>;
+
 // The rows' linear model J x = b over x = [s,] p, g (n = 7 with free scale, else 6; p starts at
 // column cp): J = [lambda,] Phi, beta and b = gamma [- lambda s0].
 struct RowModel {
   int n = 6, cp = 0;
-  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> J;
+  std::vector<RowJacobian> J;
   std::vector<Eigen::Vector3d> b;
 };
 
@@ -33,9 +39,9 @@ RowModel row_model(const std::vector<FrameTriplet>& rows, double s0, bool free_s
   model.n = free_scale ? 7 : 6;  // [s], p (3), g (3)
   model.cp = free_scale ? 1 : 0;
   const int n = model.n, cp = model.cp;
-  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>>& J = model.J;
+  std::vector<RowJacobian>& J = model.J;
   std::vector<Eigen::Vector3d>& b = model.b;
-  J.assign(rows.size(), Eigen::Matrix<double, 3, Eigen::Dynamic>(3, n));
+  J.assign(rows.size(), RowJacobian(3, n));
   b.resize(rows.size());
   for (size_t k = 0; k < rows.size(); ++k) {
     const FrameTriplet& t = rows[k];
@@ -51,27 +57,27 @@ RowModel row_model(const std::vector<FrameTriplet>& rows, double s0, bool free_s
 // Least squares N x = J^T b over the used rows, twice: the second pass without the rows whose
 // |r|^2 exceeds 30.66 V (the chi^2_3 1e-6 quantile of the first fit's robust per-axis variance V).
 // False when N is not positive definite. V, p_fit_norm = |p| and N are the last pass's.
-bool fit_rows_twice(const RowModel& model, double& V, double& p_fit_norm, Eigen::MatrixXd& N, double& s_fit) {
+bool fit_rows_twice(const RowModel& model, double& V, double& p_fit_norm, Normal& N, double& s_fit) {
   const int n = model.n, cp = model.cp;
-  const std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>>& J = model.J;
+  const std::vector<RowJacobian>& J = model.J;
   const std::vector<Eigen::Vector3d>& b = model.b;
   const size_t rows = J.size();
   std::vector<char> use(rows, 1);
   bool ok = true;
   for (int pass = 0; pass < 2 && ok; ++pass) {
-    N = Eigen::MatrixXd::Zero(n, n);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+    N = Normal::Zero(n, n);
+    Unknowns rhs = Unknowns::Zero(n);
     for (size_t k = 0; k < rows; ++k)
       if (use[k]) {
         N += J[k].transpose() * J[k];
         rhs += J[k].transpose() * b[k];
       }
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(N);
+    const Eigen::LDLT<Normal> ldlt(N);
     if (ldlt.info() != Eigen::Success) {
       ok = false;
       break;
     }
-    const Eigen::VectorXd x = ldlt.solve(rhs);
+    const Unknowns x = ldlt.solve(rhs);
     p_fit_norm = x.segment<3>(cp).norm();
     s_fit = cp > 0 ? x(0) : 0.0;
     std::vector<Eigen::Vector3d> used_residuals;
@@ -113,12 +119,12 @@ bool fit_length(const std::vector<FrameTriplet>& rows, size_t m, double step_s, 
   const RowModel model = row_model(rows, s0, free_scale);
   const int n = model.n, cp = model.cp;
   double V = 0, p_fit_norm = 0, s_fit = 0;
-  Eigen::MatrixXd N;
+  Normal N;
   const bool ok = fit_rows_twice(model, V, p_fit_norm, N, s_fit);
   if (!ok || !(V > 0)) return false;
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(N);
+  const Eigen::LDLT<Normal> ldlt(N);
   if (ldlt.info() != Eigen::Success) return false;
-  const Eigen::MatrixXd C = V * ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+  const Normal C = V * ldlt.solve(Normal::Identity(n, n));
   add_regressor_noise(rows, f);
   f.p_fit_norm = p_fit_norm;
   f.V = V;
@@ -219,8 +225,9 @@ Step2Interval choose_step2_interval(const std::vector<TranslationInterval>& iv, 
     return out;
   }
   std::vector<LengthFit> fits;
+  const CameraImuRotations rotations = camera_imu_rotations(iv, q_imu_cam);
   for (size_t m = 1; static_cast<double>(m) * step_s <= kMaxWindowS; m = m < 4 ? m + 1 : m + m / 2) {
-    const std::vector<FrameTriplet> rows = frame_triplets(iv, pose_i, pose_j, q_imu_cam, 0.0, m);
+    const std::vector<FrameTriplet> rows = frame_triplets(iv, pose_i, pose_j, rotations, 0.0, m);
     if (rows.size() < kMinTriplets) break;
     LengthFit f;
     if (fit_length(rows, m, step_s, s0, free_scale, f)) fits.push_back(f);

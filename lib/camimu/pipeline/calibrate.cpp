@@ -103,10 +103,9 @@ void fill_rate_series(const std::vector<ImuSample>& imu, const std::vector<Stamp
   size_t hint = 0;
   for (size_t k = 0; k < intervals.rotation.size(); ++k) {
     const RotationInterval& m = intervals.rotation[k];
-    const Preintegrated& pre = intervals.preintegrated[k];
-    const double dt = pre.dt_s;
+    const double dt = m.dt_s;
     if (dt <= 0) continue;
-    r.rates.t_s.push_back(1e-9 * static_cast<double>((pre.t_i_ns + pre.t_j_ns) / 2 - t0));
+    r.rates.t_s.push_back(1e-9 * static_cast<double>((m.t_i_ns + m.t_j_ns) / 2 - t0));
     const Eigen::Vector3d gyro =
         lie::log(m.dR * lie::exp(m.d_dR_d_bg * (x.gyro_bias_radps - m.gyro_bias_lin_radps))) / dt;
     r.rates.gyro_radps.push_back(gyro);
@@ -473,7 +472,7 @@ void rotation_residual_rows(const ImuSeries& imu, const CalibrateConfig& config,
   const double t_first = 1e-9 * static_cast<double>(imu.samples.front().t_ns);
   for (size_t k = 0; k < final_intervals.rotation.size(); ++k) {
     IntervalResidual row;
-    row.t_s = 1e-9 * static_cast<double>(final_intervals.preintegrated[k].t_i_ns) - t_first;
+    row.t_s = 1e-9 * static_cast<double>(final_intervals.rotation[k].t_i_ns) - t_first;
     row.rotation_after_deg = after[k] * kRadToDeg;
     const double whitened = (final_intervals.rotation[k].sqrt_information * after[k]).norm();
     row.outlier = whitened > config.solver.loss_scale;
