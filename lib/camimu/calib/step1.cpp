@@ -207,11 +207,13 @@ Vector3d initial_gyro_bias(const IntervalSet& intervals, const Quaterniond& q_im
                                     : Vector3d(intervals.rotation.front().gyro_bias_lin_radps + H.ldlt().solve(g));
 }
 
-std::vector<Vector3d> rotation_residuals(const IntervalSet& intervals, const Step1State& s) {
-  std::vector<Vector3d> out;
-  out.reserve(intervals.rotation.size());
-  for (const RotationInterval& m : intervals.rotation)
-    out.push_back(rotation_residual(m, s.q_imu_cam, s.gyro_bias_radps, s.time_offset_s, s.clock_drift_ppm));
+std::vector<Vector3d> rotation_residuals(const IntervalSet& intervals, const Step1State& s, int num_threads) {
+  const std::vector<RotationInterval>& rot = intervals.rotation;
+  std::vector<Vector3d> out(rot.size());
+  parallel_chunks(rot.size(), useful_threads(num_threads, rot.size()), [&](size_t, size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k)
+      out[k] = rotation_residual(rot[k], s.q_imu_cam, s.gyro_bias_radps, s.time_offset_s, s.clock_drift_ppm);
+  });
   return out;
 }
 

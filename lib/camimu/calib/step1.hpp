@@ -81,8 +81,9 @@ RotationInit initial_rotation(const IntervalSet& intervals, const std::vector<St
 
 Eigen::Vector3d initial_gyro_bias(const IntervalSet& intervals, const Eigen::Quaterniond& q_imu_cam);
 
-// Whitened and raw residual per interval at a state.
-std::vector<Eigen::Vector3d> rotation_residuals(const IntervalSet& intervals, const Step1State& state);
+// The raw residual per interval at a state, in chunks on num_threads threads (the same for any count).
+std::vector<Eigen::Vector3d> rotation_residuals(const IntervalSet& intervals, const Step1State& state,
+                                               int num_threads = 1);
 
 struct Step1Result {
   Step1State initial;  // after the closed-form init and linear bias

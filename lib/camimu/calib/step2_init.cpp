@@ -136,7 +136,7 @@ double pose_rotation_noise_rad(const Step1Result& step1, const SolverOptions& op
   if (!step1.intervals.rotation.empty()) {
     std::vector<double> dts;
     for (const RotationInterval& m : step1.intervals.rotation) dts.push_back(m.dt_s);
-    const double var = robust_axis_variance(rotation_residuals(step1.intervals, step1.state));
+    const double var = robust_axis_variance(rotation_residuals(step1.intervals, step1.state, options.num_threads));
     const double sg = options.imu_noise.gyro_noise_density_radps_sqrthz;
     sigma_c = std::min(sigma_c, std::sqrt(std::max(0.0, var - sg * sg * median(dts)) / 2.0));
   }

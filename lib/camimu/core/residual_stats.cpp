@@ -18,12 +18,19 @@ ResidualStats norm_statistics(const std::vector<Eigen::Vector3d>& residuals, dou
     sum += v;
     sum_sq += v * v;
   }
-  std::sort(n.begin(), n.end());
   s.mean = sum / n.size();
   s.rms = std::sqrt(sum_sq / n.size());
-  s.median = n.size() % 2 ? n[n.size() / 2] : 0.5 * (n[n.size() / 2 - 1] + n[n.size() / 2]);
-  s.p95 = n[std::min(n.size() - 1, static_cast<size_t>(std::ceil(0.95 * n.size())) - 1)];
-  s.max = n.back();
+  // Order statistics by selection, not a full sort (the same values; 1 h at 30 Hz: 108 k norms).
+  // k-th smallest: nth_element at k; the largest of the elements before it is the (k-1)-th.
+  auto kth = [&n](size_t k) {
+    std::nth_element(n.begin(), n.begin() + static_cast<long>(k), n.end());
+    return n[k];
+  };
+  const size_t mid = n.size() / 2;
+  const double upper = kth(mid);
+  s.median = n.size() % 2 ? upper : 0.5 * (*std::max_element(n.begin(), n.begin() + static_cast<long>(mid)) + upper);
+  s.p95 = kth(std::min(n.size() - 1, static_cast<size_t>(std::ceil(0.95 * n.size())) - 1));
+  s.max = *std::max_element(n.begin(), n.end());
   return s;
 }
 

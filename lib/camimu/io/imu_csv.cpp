@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <future>
 #include <system_error>
 #include <thread>
 
@@ -186,9 +187,14 @@ void parse_lines_two_threads(std::string_view text, size_t cut, const ParseConte
   std::vector<size_t> skips2;
   std::exception_ptr error2;
   std::atomic<bool> cancel{false};
+  // The second half's line count, counted once by the worker and used by both threads to reserve.
+  std::promise<size_t> lines2_promise;
+  std::future<size_t> lines2 = lines2_promise.get_future();
   auto parse_second = [&] {
     try {
-      samples2.reserve(LineCursor(second).count_lines());
+      const size_t n2 = LineCursor(second).count_lines();
+      lines2_promise.set_value(n2);
+      samples2.reserve(n2);
       LineState speculative;
       speculative.header_possible = false;
       parse_lines(second, 0, c, speculative, samples2, skips2, &cancel);
@@ -208,7 +214,8 @@ void parse_lines_two_threads(std::string_view text, size_t cut, const ParseConte
   LineState state;
   size_t n_lines1 = 0;
   try {
-    samples.reserve(LineCursor(first).count_lines() + LineCursor(second).count_lines());
+    const size_t n1 = LineCursor(first).count_lines();
+    samples.reserve(n1 + lines2.get());
     n_lines1 = parse_lines(first, 0, c, state, samples, skips);
   } catch (...) {
     // The first half holds the earlier lines: its error is the one the sequential parse reports.

@@ -466,8 +466,9 @@ void rotation_residual_rows(const ImuSeries& imu, const CalibrateConfig& config,
   CalibrationResult& r = p.r;
   const Step1Result& s1 = p.s1;
   const IntervalSet& final_intervals = p.final_intervals();
-  const std::vector<Eigen::Vector3d> before = rotation_residuals(s1.intervals, s1.initial);
-  const std::vector<Eigen::Vector3d> after = rotation_residuals(final_intervals, p.final1);
+  const int threads = config.solver.num_threads;
+  const std::vector<Eigen::Vector3d> before = rotation_residuals(s1.intervals, s1.initial, threads);
+  const std::vector<Eigen::Vector3d> after = rotation_residuals(final_intervals, p.final1, threads);
   r.rotation_residuals = residual_summary(before, after, 0, "deg", kRadToDeg);
   const double t_first = 1e-9 * static_cast<double>(imu.samples.front().t_ns);
   for (size_t k = 0; k < final_intervals.rotation.size(); ++k) {
