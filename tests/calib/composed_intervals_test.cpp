@@ -112,5 +112,28 @@ TEST(ComposedIntervals, RowsCarryTheRotationRowsOfIntegratingAgain) {
   }
 }
 
+// Rotation-only sets (step 1) keep no preintegrations: each rotation row carries its IMU window
+// (ends, length, end rates), the same values as the preintegration of a full build.
+TEST(RotationRows, CarryTheirImuWindowWithoutPreintegrations) {
+  const Recording rec = record(sim::preset("full"));
+  const SolverOptions options;
+  const Step1State lin;
+  const IntervalSet rotation_only = build_intervals(rec.imu, rec.poses, lin, options, false);
+  const IntervalSet full = build_intervals(rec.imu, rec.poses, lin, options, true);
+  EXPECT_TRUE(rotation_only.preintegrated.empty());
+  ASSERT_EQ(rotation_only.rotation.size(), full.preintegrated.size());
+  ASSERT_GT(full.preintegrated.size(), 50u);
+  for (size_t k = 0; k < full.preintegrated.size(); ++k) {
+    const RotationInterval& m = rotation_only.rotation[k];
+    const Preintegrated& p = full.preintegrated[k];
+    EXPECT_EQ(m.t_i_ns, p.t_i_ns);
+    EXPECT_EQ(m.t_j_ns, p.t_j_ns);
+    EXPECT_EQ(m.dt_s, p.dt_s);
+    EXPECT_EQ(m.omega_i_radps, p.omega_i_radps);
+    EXPECT_EQ(m.omega_j_radps, p.omega_j_radps);
+    EXPECT_EQ(full.rotation[k].dt_s, p.dt_s);
+  }
+}
+
 }  // namespace
 }  // namespace camimu
