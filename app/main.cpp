@@ -31,14 +31,13 @@ Exit codes:
 
 int main(int argc, char** argv) {
   // Keep freed memory in the process: a run makes and frees buffers of 0.1-0.5 GB several times
-  // on long recordings (the IMU file's text, each interval set, the gyro orientation of the
-  // alignment). glibc maps each such buffer from the kernel and unmaps it when freed, so every
+  // on long recordings (the IMU samples' vector as it grows, each interval set, the alignment's
+  // gyro orientation). glibc maps each such buffer from the kernel and unmaps it when freed, so every
   // 4 KiB page faults again when the next buffer touches it. Without mmap for the main arena and
   // without trimming, the next buffer reuses the freed pages. Measured (docs/performance.md, tenth
   // round): 1 h at 1 kHz 3.83 -> 3.30 s (system time 1.20 -> 0.54 s), peak 1 019 476 ->
-  // 1 041 364 KB; MH_01 and the other shared recordings unchanged within their noise. Threads'
-  // arenas (batch) still map their largest buffers. Results cannot change: only where memory
-  // comes from does.
+  // 1 041 364 KB; MH_01 0.14-0.15 s either way (three runs each). Threads' arenas (batch) still
+  // map their largest buffers. Results cannot change: only where memory comes from does.
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, INT_MAX);
   using namespace camimu::app;
