@@ -58,13 +58,12 @@ IntervalSet compose_intervals(const IntervalSet& consecutive, size_t stride, siz
   // 1 h at 30 Hz is 5.7k rows, not 108k).
   std::vector<size_t> starts;
   for (size_t i = 0; i < n; ++i)
-    if (phase[i % stride] && slot[i] != kNone) starts.push_back(i);
+    if (phase[i % stride] && piece[i]) starts.push_back(i);
   std::vector<Preintegrated> rows(starts.size());
   std::vector<char> kept(starts.size(), 0);
   parallel_chunks(starts.size(), useful_threads(num_threads, starts.size()), [&](size_t, size_t begin, size_t end) {
     for (size_t r = begin; r < end; ++r) {
       const size_t i = starts[r];
-      if (!piece[i]) continue;
       Preintegrated& row = rows[r];
       row = *piece[i];
       size_t b = i + gap[i % stride];

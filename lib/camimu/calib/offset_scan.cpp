@@ -9,6 +9,7 @@
 #include "camimu/core/robust_stats.hpp"
 #include "camimu/core/units.hpp"
 #include "camimu/imu/gyro_orientation.hpp"
+#include "camimu/imu/preintegration.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -23,18 +24,9 @@ constexpr size_t kMaxScanIntervals = 1000;
 // each run keeps over 100 of the scan's intervals on a recording of 1000 or more.
 constexpr size_t kDriftSeedSegments = 8;
 
-// The sample step holding t (t_ns(i) <= t < t_ns(i + 1); -1 before the span), by binary search.
-long step_by_search(const GyroOrientation& g, int64_t t) {
-  const std::vector<ImuSample>& s = *g.imu;
-  return static_cast<long>(std::upper_bound(s.begin(), s.end(), t,
-                                            [](int64_t v, const ImuSample& x) { return v < x.t_ns; }) -
-                           s.begin()) -
-         1;
-}
-
-// The same for t inside the span, found from a guess by a short walk (the scan's guesses are the
-// step at zero shift plus the shift in median IMU periods: right or one off on a regular stream),
-// else by the binary search.
+// The sample step holding t inside the span (t_ns(i) <= t < t_ns(i + 1)), found from a guess by a
+// short walk (the scan's guesses are the step at zero shift plus the shift in median IMU periods:
+// right or one off on a regular stream), else by find_sample's bisection.
 size_t step_holding(const GyroOrientation& g, int64_t t, long guess) {
   const long last = static_cast<long>(g.size()) - 1;
   long i = std::clamp(guess, 0L, last);
@@ -43,7 +35,7 @@ size_t step_holding(const GyroOrientation& g, int64_t t, long guess) {
     else if (i < last && g.t_ns(static_cast<size_t>(i) + 1) <= t) ++i;
     else return static_cast<size_t>(i);
   }
-  return static_cast<size_t>(step_by_search(g, t));
+  return find_sample(*g.imu, t);
 }
 
 // Gamma(t) (constant rate within the sample step), or false outside the IMU span; `guess` as in
@@ -108,8 +100,8 @@ ScanIntervals scan_intervals(const GyroOrientation& g, const std::vector<Stamped
     const StampedPose& b = poses[pose_j[k]];
     iv.t_i_ns.push_back(a.t_ns);
     iv.t_j_ns.push_back(b.t_ns);
-    iv.step_i.push_back(step_by_search(g, a.t_ns));
-    iv.step_j.push_back(step_by_search(g, b.t_ns));
+    iv.step_i.push_back(static_cast<long>(find_sample(*g.imu, a.t_ns)));
+    iv.step_j.push_back(static_cast<long>(find_sample(*g.imu, b.t_ns)));
     iv.cam.push_back(Quaterniond(R * (a.q_world_cam.conjugate() * b.q_world_cam).toRotationMatrix() * R.transpose()));
     const double dt = 1e-9 * static_cast<double>(b.t_ns - a.t_ns);
     iv.inv_s2.push_back(1.0 / (2 * o.camera_rotation_noise_rad * o.camera_rotation_noise_rad +
@@ -254,8 +246,8 @@ OffsetScan scan_time_offset(const std::vector<ImuSample>& imu, const std::vector
   out.half_width_s = half;
   out.step_s = fine;
 
-  const GyroOrientation g = integrate_gyro_orientation(
-      imu, bg, static_cast<int64_t>(o.max_gap_periods * 1e9 * imu_period_s), o.num_threads);
+  const GyroOrientation g =
+      integrate_gyro_orientation(imu, bg, static_cast<int64_t>(o.max_gap_periods * 1e9 * imu_period_s), o.num_threads);
   const ScanIntervals iv = scan_intervals(g, poses, pose_i, pose_j, q_imu_cam, o);
   // F(d) / number of intervals inside the IMU span (so offsets that push intervals out of the
   // span are not favoured), +inf when fewer than half of them are inside.

@@ -62,7 +62,8 @@ double rotation_misfit(const GyroOrientation& g, const std::vector<StampedPose>&
   if (g.size() < 2 || poses.size() < 2) return NAN;
   // Camera stamp -> seconds since the first IMU sample, shifted: t_imu = t_cam + total_shift_s.
   const int64_t t0_cam_ns = poses.front().t_ns;
-  const double cam_to_imu_s = 1e-9 * static_cast<double>(t0_cam_ns) - 1e-9 * static_cast<double>(g.t_ns(0)) + total_shift_s;
+  const double cam_to_imu_s =
+      1e-9 * static_cast<double>(t0_cam_ns) - 1e-9 * static_cast<double>(g.t_ns(0)) + total_shift_s;
   auto imu_time = [&](const StampedPose& p) { return 1e-9 * static_cast<double>(p.t_ns - t0_cam_ns) + cam_to_imu_s; };
   std::vector<Eigen::Vector3d> cam, gyro;
   std::vector<double> length_s;

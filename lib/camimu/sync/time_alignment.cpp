@@ -620,8 +620,9 @@ std::string place_local_window(const std::vector<ImuSample>& imu, const std::vec
   if (!options.detect_clock_offset) return outside_window;
   // Also run beside a restricted window, to say when the rotations agree outside it.
   if (o.overlap_s <= 0) log::info(ranges + ": searching the whole span for a clock-base shift");
-  const double total_s = settle_whole_span(integrate_gyro_orientation(imu, Eigen::Vector3d::Zero(), INT64_MAX, options.num_threads), poses, in.coarse_cam, in.grid, in.coarse_m,
-                                           o, in.min_pair_fraction, out);
+  const double total_s =
+      settle_whole_span(integrate_gyro_orientation(imu, Eigen::Vector3d::Zero(), INT64_MAX, options.num_threads), poses,
+                        in.coarse_cam, in.grid, in.coarse_m, o, in.min_pair_fraction, out);
   const double best_r = out.candidates.empty() ? -2.0 : out.candidates.front().correlation;
   if (o.overlap_s <= 0 && !(best_r >= 0.3))
     throw CalibrationError(ranges + ", and no clock-base shift makes the angular rates agree");
