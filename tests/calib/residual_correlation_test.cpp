@@ -53,6 +53,19 @@ TEST(ResidualCorrelation, FftLagsEqualDirectSums) {
   EXPECT_NEAR(tau, direct_tau(x), 1e-9 * tau);
 }
 
+// The direct lags summed four at a time keep each lag's own order of additions: the same bits as
+// one lag at a time, for lengths whose last block of lags is short (n / 4 = 10, 11, 12, 13 lags)
+// and for a series of MH_01's length whose window runs to ~200 lags (phi 0.95, tau ~ 39).
+TEST(ResidualCorrelation, DirectLagsInFoursEqualOneAtATime) {
+  for (const size_t n : {40u, 45u, 50u, 53u, 3637u})
+    for (const double phi : {0.0, 0.5, 0.9}) {
+      const std::vector<double> x = ar1(phi, n, static_cast<uint32_t>(n));
+      EXPECT_EQ(integrated_autocorrelation_time(x), direct_tau(x)) << "n " << n << ", phi " << phi;
+    }
+  const std::vector<double> x = ar1(0.95, 3637, 7);
+  EXPECT_EQ(integrated_autocorrelation_time(x), direct_tau(x));
+}
+
 TEST(ResidualCorrelation, ScoreSeriesClipsAndNamesColumns) {
   ScoreSeries s;
   s.names = {"a", "b"};
