@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <fstream>
+#include <future>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -68,6 +69,51 @@ TEST(Parallel, FirstChunksExceptionIsRethrownAfterAllJoin) {
     EXPECT_STREQ(e.what(), "chunk 1");  // the first chunk's error, in chunk order
   }
   EXPECT_EQ(finished.load(), 2);  // chunks 0 and 2 ran to the end
+}
+
+// With a worker pool installed, the same contract: every item once for any chunk count (more
+// chunks than workers too), the first chunk's exception after all have run.
+TEST(Parallel, PoolRunsEveryChunkOnceAndRethrows) {
+  for (const int workers : {1, 3}) {
+    WorkerPool pool(workers);
+    const WorkerPool::Use use(&pool);
+    for (const int threads : {2, 3, 7}) {
+      std::vector<std::atomic<int>> hits(1000);
+      parallel_chunks(hits.size(), threads, [&](size_t, size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) ++hits[i];
+      });
+      for (size_t i = 0; i < hits.size(); ++i) ASSERT_EQ(hits[i].load(), 1) << workers << " workers, " << threads;
+    }
+    std::atomic<int> finished{0};
+    EXPECT_THROW(parallel_chunks(100, 4,
+                                 [&](size_t c, size_t, size_t) {
+                                   if (c == 1) throw std::runtime_error("chunk 1");
+                                   ++finished;
+                                 }),
+                 std::runtime_error);
+    EXPECT_EQ(finished.load(), 3);
+  }
+}
+
+// A chunk that runs parallel_chunks itself, and two threads that share the pool's one worker at
+// once (the length check beside finalise), finish: the callers take the chunks no worker took.
+TEST(Parallel, PoolNestedAndConcurrentCallsFinish) {
+  WorkerPool pool(1);
+  const WorkerPool::Use use(&pool);
+  std::atomic<long> sum{0};
+  auto nested = [&] {
+    parallel_chunks(8, 2, [&](size_t, size_t begin, size_t end) {
+      parallel_chunks(end - begin, 2, [&](size_t, size_t b, size_t e) { sum += static_cast<long>(e - b); });
+    });
+  };
+  auto beside = std::async(std::launch::async, carry([&] {
+                             EXPECT_EQ(WorkerPool::current(), &pool);  // carried to the new thread
+                             for (int k = 0; k < 50; ++k) nested();
+                           }));
+  for (int k = 0; k < 50; ++k) nested();
+  beside.get();
+  EXPECT_EQ(sum.load(), 100 * 8);
+  EXPECT_EQ(WorkerPool::current(), &pool);
 }
 
 // The log level is the thread's: a quiet scope on one thread leaves another thread's warnings on

@@ -147,7 +147,7 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   Step2Solve x0(imu, poses, step1, s.options);
   snapshot_solution(s, x0);
   std::future<std::vector<NeighbourLength>> neighbours = std::async(
-      std::launch::async, log::carry([&] { return check_neighbour_lengths(x0, s.consecutive, out.interval); }));
+      std::launch::async, carry([&] { return check_neighbour_lengths(x0, s.consecutive, out.interval); }));
   finalise_step2(s, out);
   out.interval.neighbours = neighbours.get();
   out.intervals = std::move(s.consecutive);

@@ -26,6 +26,7 @@
 #include "camimu/calib/step2_fit.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
+#include "camimu/core/parallel.hpp"
 #include "camimu/core/sha256.hpp"
 #include "camimu/core/units.hpp"
 #include "camimu/io/imu_csv.hpp"
@@ -334,7 +335,7 @@ bool start_drift_windows(const ImuSeries& imu, const CalibrateConfig& config, Pa
   w.windows.time_reference_s = r.time_reference_s;
   w.beside =
       std::async(std::launch::async,
-                 log::carry([&imu, &poses, &s1, &config, &w, state = s1.state, sigma = w.before_hold.offset_sigma_s] {
+                 carry([&imu, &poses, &s1, &config, &w, state = s1.state, sigma = w.before_hold.offset_sigma_s] {
                    fit_clock_drift(imu.samples, poses, s1.intervals, state, sigma, config, w.windows);
                  }));
   return decide_clock_drift_before_windows(config, w.before_hold, s1, r);
@@ -409,7 +410,7 @@ void run_step2(const ImuSeries& imu, const CalibrateConfig& config, const Solver
   // The accelerometer's noise density from its samples (for the fit below) needs nothing of the
   // solve: it runs beside it (MH_01: 2 ms).
   std::future<double> density_from_samples =
-      std::async(std::launch::async, log::carry([&imu] { return accel_noise_density_from_samples(imu.samples); }));
+      std::async(std::launch::async, carry([&imu] { return accel_noise_density_from_samples(imu.samples); }));
   s2 = solve_step2(imu.samples, p.poses, p.s1, step2_options);
   const auto t_wait = Clock::now();
   w.beside.get();
@@ -1078,7 +1079,7 @@ CalibrationResult calibrate(const CalibrateConfig& config) {
     return std::make_pair(imu, same_file ? imu : sha256_file(config.trajectory_path));
   };
   std::future<std::pair<std::string, std::string>> hashes =
-      std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, log::carry(hash_inputs));
+      std::async(config.solver.num_threads > 1 ? std::launch::async : std::launch::deferred, carry(hash_inputs));
   log::progress("read: " + imu_path_label(config) + ", " + config.trajectory_path);
   const ImuSeries imu = read_imu_input(config);
   const Trajectory traj = read_trajectory_input(config);

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "camimu/core/log.hpp"
+#include "camimu/core/parallel.hpp"
 #include "camimu/pipeline/calibrate.hpp"
 #include "camimu/pipeline/gates.hpp"
 #include "camimu/report/exports.hpp"
@@ -21,6 +22,10 @@ OutputRequest output_request(const CalibrateConfig& config, const std::string& o
 }
 
 JobOutcome run_job(const CalibrateConfig& config, const OutputRequest& request) {
+  // The job's worker threads (core/parallel.hpp), started once: parallel_chunks hands its chunks
+  // to them instead of starting threads (142 on MH_01, 25-45 us each here).
+  WorkerPool workers(config.solver.num_threads - 1);
+  const WorkerPool::Use use(&workers);
   JobOutcome o;
   o.result = calibrate(config);
   if (untrustworthy(o.result, config)) {
