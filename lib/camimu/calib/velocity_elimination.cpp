@@ -148,42 +148,58 @@ template <int N>
 void VelocityElimination<N>::update_weights(bool newton) {
   // W_k = rho' I + c_k e e^T: the Hessian of rho(|e|^2) / 2 in e (c_k = 2 rho''), its negative
   // curvature clipped to keep W_k positive definite (Huber's outlier branch is flat along e).
-  for (size_t k = 0; k < intervals_.size(); ++k) {
-    weights_[k] = 1.0;
-    curvature_[k] = 0.0;
-    if (!loss_) continue;
-    const double s = residual_[k].squaredNorm();
-    double rho[3];
-    loss_->Evaluate(s, rho);
-    weights_[k] = rho[1];
-    if (newton && s > 0) curvature_[k] = std::max(2.0 * rho[2], -0.9 * rho[1] / s);
-  }
+  parallel_chunks(intervals_.size(), useful_threads(threads_, intervals_.size()), [&](size_t, size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) {
+      weights_[k] = 1.0;
+      curvature_[k] = 0.0;
+      if (!loss_) continue;
+      const double s = residual_[k].squaredNorm();
+      double rho[3];
+      loss_->Evaluate(s, rho);
+      weights_[k] = rho[1];
+      if (newton && s > 0) curvature_[k] = std::max(2.0 * rho[2], -0.9 * rho[1] / s);
+    }
+  });
 }
 
 template <int N>
 void VelocityElimination<N>::factor() {
   // N = sum_k [A_k B_k]^T W_k [A_k B_k]: D_f from A^T W A (f = i) and B^T W B (f = j), C_k = A^T W B.
   // A^T A, B^T B and A^T B do not depend on the velocities: formed once per evaluation point
-  // (evaluate), not once per velocity iteration.
-  for (size_t f : used_poses_) {
-    Matrix3d D = Matrix3d::Zero();
-    if (const long k = next_interval_[f]; k >= 0) {
-      D += weights_[k] * AtA_[k];
-      if (curvature_[k] != 0) {
-        const Vector3d Ate = A_[k].transpose() * residual_[k];
-        D += curvature_[k] * Ate * Ate.transpose();
+  // (evaluate), not once per velocity iteration. D_f and C (before the elimination) per pose in
+  // parallel, then the elimination along the chains, which runs pose after pose.
+  const size_t used = used_poses_.size();
+  D_.resize(S_inv_.size());
+  C_.resize(S_inv_.size());
+  parallel_chunks(used, useful_threads(threads_, used), [&](size_t, size_t begin, size_t end) {
+    for (size_t u = begin; u < end; ++u) {
+      const size_t f = used_poses_[u];
+      Matrix3d& D = D_[f];
+      D.setZero();
+      if (const long k = next_interval_[f]; k >= 0) {
+        D += weights_[k] * AtA_[k];
+        if (curvature_[k] != 0) {
+          const Vector3d Ate = A_[k].transpose() * residual_[k];
+          D += curvature_[k] * Ate * Ate.transpose();
+        }
+      }
+      if (const long k = prev_interval_[f]; k >= 0) {
+        Matrix3d& C = C_[f];
+        C = weights_[k] * AtB_[k];
+        D += weights_[k] * BtB_[k];
+        if (curvature_[k] != 0) {
+          const Vector3d Ate = A_[k].transpose() * residual_[k], Bte = B_[k].transpose() * residual_[k];
+          C += curvature_[k] * Ate * Bte.transpose();
+          D += curvature_[k] * Bte * Bte.transpose();
+        }
       }
     }
+  });
+  for (size_t f : used_poses_) {
+    Matrix3d& D = D_[f];
     if (const long k = prev_interval_[f]; k >= 0) {
-      Matrix3d C = weights_[k] * AtB_[k];
-      D += weights_[k] * BtB_[k];
-      if (curvature_[k] != 0) {
-        const Vector3d Ate = A_[k].transpose() * residual_[k], Bte = B_[k].transpose() * residual_[k];
-        C += curvature_[k] * Ate * Bte.transpose();
-        D += curvature_[k] * Bte * Bte.transpose();
-      }
-      M_[f] = S_inv_[pose_i_[static_cast<size_t>(k)]] * C;
-      D -= C.transpose() * M_[f];
+      M_[f] = S_inv_[pose_i_[static_cast<size_t>(k)]] * C_[f];
+      D -= C_[f].transpose() * M_[f];
     }
     S_inv_[f] = D.inverse();
   }
@@ -209,14 +225,22 @@ template <int N>
 void VelocityElimination<N>::velocity_step(std::vector<Vector3d>& dv, std::vector<Vec6>& de) const {
   // Newton step  N dv = -sum_k rho'_k J_kf^T e_k  on sum_k rho(|e_k + A_k dv_i + B_k dv_j|^2);
   // without a loss (W = I) it is the exact least-squares solution because e is linear in v.
+  // A pose's right-hand side takes the interval ending there before the one starting there
+  // (intervals ascend in their first pose), per pose in parallel.
   dv.assign(S_inv_.size(), Vector3d::Zero());
-  for (size_t k = 0; k < intervals_.size(); ++k) {
-    dv[pose_i_[k]] -= weights_[k] * A_[k].transpose() * residual_[k];
-    dv[pose_j_[k]] -= weights_[k] * B_[k].transpose() * residual_[k];
-  }
+  const size_t used = used_poses_.size(), n = intervals_.size();
+  parallel_chunks(used, useful_threads(threads_, used), [&](size_t, size_t begin, size_t end) {
+    for (size_t u = begin; u < end; ++u) {
+      const size_t f = used_poses_[u];
+      if (const long k = prev_interval_[f]; k >= 0) dv[f] -= weights_[k] * B_[k].transpose() * residual_[k];
+      if (const long k = next_interval_[f]; k >= 0) dv[f] -= weights_[k] * A_[k].transpose() * residual_[k];
+    }
+  });
   chain_solve<1>(used_poses_, prev_interval_, next_interval_, pose_i_, pose_j_, S_inv_, M_, dv);
-  de.resize(intervals_.size());
-  for (size_t k = 0; k < intervals_.size(); ++k) de[k] = A_[k] * dv[pose_i_[k]] + B_[k] * dv[pose_j_[k]];
+  de.resize(n);
+  parallel_chunks(n, useful_threads(threads_, n), [&](size_t, size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) de[k] = A_[k] * dv[pose_i_[k]] + B_[k] * dv[pose_j_[k]];
+  });
 }
 
 template <int N>
