@@ -167,14 +167,13 @@ void VelocityElimination<N>::factor() {
   // N = sum_k [A_k B_k]^T W_k [A_k B_k]: D_f from A^T W A (f = i) and B^T W B (f = j), C_k = A^T W B.
   // A^T A, B^T B and A^T B do not depend on the velocities: formed once per evaluation point
   // (evaluate), not once per velocity iteration. D_f and C (before the elimination) per pose in
-  // parallel, then the elimination along the chains, which runs pose after pose.
+  // parallel, held in S_inv_[f] and M_[f] until the elimination along the chains (pose after
+  // pose) replaces them.
   const size_t used = used_poses_.size();
-  D_.resize(S_inv_.size());
-  C_.resize(S_inv_.size());
   parallel_chunks(used, useful_threads(threads_, used), [&](size_t, size_t begin, size_t end) {
     for (size_t u = begin; u < end; ++u) {
       const size_t f = used_poses_[u];
-      Matrix3d& D = D_[f];
+      Matrix3d& D = S_inv_[f];
       D.setZero();
       if (const long k = next_interval_[f]; k >= 0) {
         D += weights_[k] * AtA_[k];
@@ -184,7 +183,7 @@ void VelocityElimination<N>::factor() {
         }
       }
       if (const long k = prev_interval_[f]; k >= 0) {
-        Matrix3d& C = C_[f];
+        Matrix3d& C = M_[f];
         C = weights_[k] * AtB_[k];
         D += weights_[k] * BtB_[k];
         if (curvature_[k] != 0) {
@@ -196,10 +195,11 @@ void VelocityElimination<N>::factor() {
     }
   });
   for (size_t f : used_poses_) {
-    Matrix3d& D = D_[f];
+    Matrix3d D = S_inv_[f];
     if (const long k = prev_interval_[f]; k >= 0) {
-      M_[f] = S_inv_[pose_i_[static_cast<size_t>(k)]] * C_[f];
-      D -= C_[f].transpose() * M_[f];
+      const Matrix3d C = M_[f];
+      M_[f] = S_inv_[pose_i_[static_cast<size_t>(k)]] * C;
+      D -= C.transpose() * M_[f];
     }
     S_inv_[f] = D.inverse();
   }

@@ -133,7 +133,6 @@ class VelocityElimination : public ReducedTranslation {
   // Per pose: block LDL^T of N along the chain (S^-1 and M = S_prev^-1 C), the intervals ending
   // and starting there (index or -1), and the poses some interval touches, in order.
   std::vector<Eigen::Matrix3d> S_inv_, M_;
-  std::vector<Eigen::Matrix3d> D_, C_;  // factor()'s D_f and C before the elimination (kept: no page faults anew)
   std::vector<long> prev_interval_, next_interval_;
   std::vector<size_t> used_poses_;
   NormalEquations<N> sums_;
