@@ -71,16 +71,20 @@ IntervalSet compose_intervals(const IntervalSet& consecutive, size_t stride, siz
       kept[r] = b == i + stride && row.valid;
     }
   });
-  const size_t n_kept = static_cast<size_t>(std::count(kept.begin(), kept.end(), 1));
-  out.preintegrated.reserve(n_kept);
-  out.pose_i.reserve(n_kept);
-  out.pose_j.reserve(n_kept);
+  // The kept rows closed up in place (a row is 1.45 KB of fixed-size matrices, which a move
+  // copies: none is copied when all are kept).
+  out.preintegrated = std::move(rows);
+  out.pose_i.reserve(starts.size());
+  out.pose_j.reserve(starts.size());
+  size_t w = 0;
   for (size_t r = 0; r < starts.size(); ++r) {
     if (!kept[r]) continue;
-    out.preintegrated.push_back(std::move(rows[r]));
+    if (w != r) out.preintegrated[w] = std::move(out.preintegrated[r]);
     out.pose_i.push_back(starts[r]);
     out.pose_j.push_back(starts[r] + stride);
+    ++w;
   }
+  out.preintegrated.resize(w);
   return out;
 }
 
