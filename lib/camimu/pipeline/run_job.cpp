@@ -23,7 +23,7 @@ OutputRequest output_request(const CalibrateConfig& config, const std::string& o
 
 JobOutcome run_job(const CalibrateConfig& config, const OutputRequest& request) {
   // The job's worker threads (core/parallel.hpp), started once: parallel_chunks hands its chunks
-  // to them instead of starting threads (142 on MH_01, 25-45 us each here).
+  // to them instead of starting threads (142 on MH_01, 23-43 us each here).
   WorkerPool workers(config.solver.num_threads - 1);
   const WorkerPool::Use use(&workers);
   JobOutcome o;
