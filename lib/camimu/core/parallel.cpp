@@ -1,7 +1,9 @@
 #include "camimu/core/parallel.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <memory>
+#include <system_error>
 
 namespace camimu {
 
@@ -10,7 +12,16 @@ thread_local WorkerPool* t_pool = nullptr;
 }  // namespace
 
 WorkerPool::WorkerPool(int workers) {
-  for (int w = 0; w < workers; ++w) threads_.emplace_back([this] { work(); });
+  // Fewer workers when the system refuses a thread: the callers then run the chunks left. (The
+  // reserve first: no allocation can throw once a thread runs.)
+  threads_.reserve(static_cast<size_t>(std::max(0, workers)));
+  for (int w = 0; w < workers; ++w) {
+    try {
+      threads_.emplace_back([this] { work(); });
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
 }
 
 WorkerPool::~WorkerPool() {
