@@ -11,6 +11,7 @@
 #include <set>
 
 #include "camimu/core/errors.hpp"
+#include "camimu/core/parallel.hpp"
 #include "camimu/io/imu_csv.hpp"
 #include "camimu/io/trajectory_reader.hpp"
 #include "camimu/lie/so3.hpp"
@@ -84,6 +85,10 @@ CalibrateConfig shared_config(const std::string& seq, const std::string& file) {
 // --- bundled sample ---------------------------------------------------------------------------
 
 TEST(RealData, BundledSample) {
+  // On a job's worker pool, as `camimu calibrate` runs it (pipeline/run_job.cpp): under make tsan
+  // this is the whole calibration on the pool (the length check and finalise share its worker).
+  WorkerPool workers(1);
+  const WorkerPool::Use use(&workers);
   const CalibrationResult r = calibrate(load_calibrate_config("data/calibrate.yaml"));
   const Measured m = measure("bundled V1_01 sample (OpenVINS, 50 s)", r);
   EXPECT_EQ(r.status, Status::ok);
