@@ -147,6 +147,28 @@ bool material(double dt, double sigma) {
   return std::abs(dt) > std::max(3.0 * sigma, kObservableResolutions * kAccelScaleResolution);
 }
 
+// With a free trajectory scale the common factor's error passes one to one into the scale, and
+// through it into the lever arm. Held at 1 while it was 2-4 % off (weak score, or a step below 3
+// sigma), it left the scale or the lever arm beyond 4 sigma (up to 20) with status ok in 28 of 48
+// phone-like simulations (tools/any_rig/promise_audit.py --seed 2: accelerometers 2-5 % low,
+// motion weaker than configs/sim_full.yaml's). So with a free scale the common factor is judged
+// by its marginal sigma alone (a weak score says that other parameters share its direction; the
+// marginal already carries what they share), and its step is material beyond 1 % whatever its
+// significance: estimated, a factor that is not off costs sigma, not truth. Measured with
+// promise_audit.py (48 recordings each): seed 2 every scale and lever arm within 1.9 sigma;
+// seed 1 within 3.8 (its per-axis accelerometers differ by up to 3 %, which one factor cannot
+// follow). Per axis the rules above stand: MH_01's ground truth with a free scale would step x by
+// 1.6 % at 11 sigma (model errors of a calibrated IMU) and move the scale by -0.67 % (3.3 sigma).
+// The shared phones D1 / D5 stay held (their bias would leave the prior), and with a metric
+// trajectory the rules above stand (the bundled VIO sample's common step is 1.6 % at 2.5 sigma,
+// from the estimator's errors, not the IMU's).
+bool common_determined(const Marginal& m, bool free_scale) {
+  return free_scale ? m.sigma <= kObservableResolutions * kAccelScaleResolution : determined(m);
+}
+bool common_material(double dt, double sigma, bool free_scale) {
+  return free_scale ? std::abs(dt) > kObservableResolutions * kAccelScaleResolution : material(dt, sigma);
+}
+
 }  // namespace
 
 AccelScaleChoice choose_accel_scale(Step2Solve& s) {
@@ -177,10 +199,11 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
   const Eigen::VectorXd dz_axes = gauss_newton_step(info.H, info.gradient);
   const bool axes_conflict = every_axis && bias_conflict(dz_axes, s.ba, fs.bias, sigma_b, why_axes);
   const Eigen::VectorXd dz_common = T * gauss_newton_step(H_common, T.transpose() * info.gradient);
-  const bool common_conflict = determined(common) && bias_conflict(dz_common, s.ba, fs.bias, sigma_b, why_common);
+  const bool free_scale = s.options.free_scale;  // the common factor's rules (above)
+  const bool common_known = common_determined(common, free_scale);
+  const bool common_conflict = common_known && bias_conflict(dz_common, s.ba, fs.bias, sigma_b, why_common);
   bool axes_material = false;
   for (size_t a = 0; a < 3; ++a) axes_material = axes_material || material(dz_axes(col[a]), c.sigma_per_axis[a]);
-  const bool common_material = material(dz_common(col[0]), c.sigma_common);
   const double reading = gravity_reading_mps2(s);
   const std::string sig = fmt::format(
       "gravity reading {:.4g} m/s^2; predicted 1-sigma per axis {:.2g} %, {:.2g} %, {:.2g} %; common factor {:.2g} %; "
@@ -192,7 +215,7 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
     c.axes = {true, true, true};
     c.reason = AccelScaleReason::per_axis;
     c.note = "auto: accelerometer scale estimated per axis (" + sig + ", each determined to 1 %)";
-  } else if (determined(common) && !common_conflict && common_material) {
+  } else if (common_known && !common_conflict && common_material(dz_common(col[0]), c.sigma_common, free_scale)) {
     c.axes = {true, true, true};
     c.isotropic = true;
     c.reason = AccelScaleReason::common_factor;
@@ -200,7 +223,7 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
              "): the motion determines the common factor to 1 % but not every axis";
   } else {
     c.note = "auto: accelerometer scale held at 1 (" + sig + "): ";
-    if (!determined(common)) {
+    if (!common_known) {
       c.reason = AccelScaleReason::held_undetermined;
       c.note += "the motion does not determine it to 1 %";
     } else if (!common_conflict && !(every_axis && !axes_conflict && axes_material)) {
