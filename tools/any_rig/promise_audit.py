@@ -5,7 +5,7 @@ correlated SfM position noise, weak motion, clock drift), calibrates each with d
 and counts every `ok` whose estimate is further than --bound sigmas from the truth.
 
 Usage:
-  python3 tools/any_rig/promise_audit.py [--camimu build/app/camimu] [-n 40] [--seed 1] [--jobs 2] [--metric]
+  python3 tools/any_rig/promise_audit.py [--camimu build/app/camimu] [-n 40] [--seed 1] [--jobs 2] [--metric] [--hard]
 
 Prints one row per recording (the columns of tools/any_rig/cases.py) and a last line
 `audit: N ok, M refused (exit 3/4), K wrong ok`; exits 1 when K > 0. Pure Python 3 (cases.py's
@@ -32,22 +32,23 @@ ROT_TERMS = [([0.6, 0, 0], 0.282842712, 0.3), ([0, 0.5, 0], 0.346410162, 1.1), (
 POS_TERMS = [([0.8, 0, 0], 0.173205081, 0.0), ([0, 0.6, 0], 0.223606798, 1.3), ([0, 0, 0.3], 0.264575131, 2.1)]
 
 
-def phone_config(k, rng, metric):
+def phone_config(k, rng, metric, hard):
     """A random phone-like simulation config (text) and a short description."""
-    gain = rng.uniform(0.25, 1.0)  # how much the phone is moved, against sim_full's motion
+    gain = rng.uniform(0.1, 0.4) if hard else rng.uniform(0.25, 1.0)  # against sim_full's motion
     a_low = [rng.uniform(0.95, 0.98)] * 3 if rng.random() < 0.5 else [rng.uniform(0.95, 0.98) for _ in range(3)]
+    g_m = [rng.uniform(0.98, 1.02) for _ in range(3)] if hard else [1.0, 1.0, 1.0]
     scale = 10 ** rng.uniform(-1.5, 1.0)
     scale = 1.0 if metric else scale  # metric: calibrate.yaml says scale: fixed
     clock = rng.choice([0.0, rng.uniform(-5, 5)])
     drift = rng.choice([0.0, 0.0, rng.uniform(-60, 60)])
     corr = rng.choice([0.0, rng.uniform(0.1, 1.0)])
     c = {
-        "duration_s": rng.choice([45, 60, 90, 120]),
+        "duration_s": rng.choice([20, 30, 45, 60] if hard else [45, 60, 90, 120]),
         "imu_rate": rng.choice([100, 200, 400]),
         "cam_rate": rng.choice([10, 15, 30]),
         "dt": rng.uniform(-0.05, 0.05),
-        "rot_noise": rng.uniform(0.05, 0.4),
-        "pos_noise": rng.uniform(0.001, 0.01),
+        "rot_noise": rng.uniform(0.05, 1.0 if hard else 0.4),
+        "pos_noise": rng.uniform(0.001, 0.02 if hard else 0.01),
     }
     rot = "\n".join("    - {amplitude_rad: [%g, %g, %g], frequency_hz: %s, phase_rad: %s}"
                     % (gain * a[0], gain * a[1], gain * a[2], f, ph) for a, f, ph in ROT_TERMS)
@@ -64,6 +65,7 @@ imu:
   gyro_bias_radps: [{rng.uniform(-0.01, 0.01):.6g}, {rng.uniform(-0.01, 0.01):.6g}, {rng.uniform(-0.01, 0.01):.6g}]
   accel_bias_mps2: [{rng.uniform(-0.1, 0.1):.6g}, {rng.uniform(-0.1, 0.1):.6g}, {rng.uniform(-0.1, 0.1):.6g}]
   accel_matrix: [{a_low[0]:.6g}, {a_low[1]:.6g}, {a_low[2]:.6g}]
+  gyro_matrix: [{g_m[0]:.6g}, {g_m[1]:.6g}, {g_m[2]:.6g}]
 camera:
   rate_hz: {c['cam_rate']}
   T_imu_cam: {EUROC_T}
@@ -119,12 +121,14 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--metric", action="store_true", help="metric trajectories (scale fixed) instead of free scale")
+    ap.add_argument("--hard", action="store_true",
+                    help="weaker motion (0.1-0.4), 20-60 s, noisier poses, gyro scale errors of up to 2 %%")
     # 4 sigma: over ~4 checks on 40 recordings a correct sigma exceeds it by chance with
     # probability ~1 % (Gaussian two-sided 6.3e-5 per check).
     ap.add_argument("--bound", type=float, default=4.0)
     a = ap.parse_args()
     rng = random.Random(a.seed)
-    specs = [(k,) + phone_config(k, rng, a.metric) for k in range(a.n)]
+    specs = [(k,) + phone_config(k, rng, a.metric, a.hard) for k in range(a.n)]
     os.makedirs(a.work, exist_ok=True)
     print(cases.header() + "  conditions")
     n_ok = n_refused = n_wrong = 0
