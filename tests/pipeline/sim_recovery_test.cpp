@@ -398,38 +398,46 @@ TEST(SimRecovery, AccelerometerReadingLowFreeScale) {
 }
 
 // A phone-like recording: an accelerometer reading 2.5-4 % low per axis, motion at 0.35 of the
-// full preset's amplitudes, free scale, SfM-like pose noise (0.15 deg, 8 mm, correlated over
-// 0.5 s), 10 Hz poses over a 400 Hz IMU, 120 s. The scores are weak here, so the earlier rule
-// held t_a at 1: scale 0.4077 (2.9 % low), lever arm 97 mm off, status ok, as in 28 of the 48
-// recordings of tools/any_rig/promise_audit.py --seed 2. With a free scale t_a is now estimated
-// when its marginal sigma is within 1 % (calib/step2_intrinsics.cpp): measured as one common
-// factor, scale 0.4240 (+0.95 %, 1.9 sigma), lever arm 17 mm. Bounds: 3 sigma on the scale and on
-// each lever-arm axis (the audit's 96 free-scale recordings: 3.8 sigma at most, 2 beyond 3), and
-// 50 mm on the lever arm (the old rule: 97).
-TEST(SimRecovery, AccelerometerReadingLowWeakMotionFreeScale) {
-  sim::SimConfig s = full_preset(120.0);
-  for (sim::Sinusoid& t : s.motion.rotation_terms_rad) t.amplitude *= 0.35;
-  for (sim::Sinusoid& t : s.motion.position_terms_m) t.amplitude *= 0.35;
-  s.imu.rate_hz = 400;
-  s.imu.accel_matrix = Eigen::Vector3d(0.975, 0.96, 0.97).asDiagonal();
-  s.camera.rate_hz = 10;
-  s.camera.rotation_noise_deg = 0.15;
-  s.camera.position_noise_m = 0.008;
-  s.camera.position_noise_correlation_s = 0.5;
-  s.trajectory_world.scale = 0.42;
-  const sim::SimDataset d = sim::simulate(s);
-  CalibrateConfig c = test::config_for_sim(s);
-  c.solver.free_scale = true;
-  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
-  const Errors e = report("phone-like: accelerometer 2.5-4 % low, weak motion, free scale", r, d.truth);
-  std::cout << "  " << r.imu_intrinsics.note << std::endl;
-  ASSERT_EQ(r.status, Status::ok);
-  ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
-  EXPECT_NE(r.imu_intrinsics.model, "none");
-  EXPECT_LE(std::abs(r.scale - 0.42), 3.0 * *r.sigma.scale) << "sigma " << *r.sigma.scale;
-  for (int k = 0; k < 3; ++k)
-    EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
-  EXPECT_LE(e.trans_m, 0.05);
+// full preset's amplitudes, SfM-like pose noise (0.15 deg, 8 mm, correlated over 0.5 s), 10 Hz
+// poses over a 400 Hz IMU, 120 s; with a free scale (0.42) and metric. The common factor's score
+// is weak here, so the earlier rule held t_a at 1 with status ok: free scale 0.4077 (2.9 % low)
+// and the lever arm 97 mm off, metric the lever arm 46 mm off, as in 28 of 48 and 8 of 48 of
+// tools/any_rig/promise_audit.py's recordings (docs/acceptance.md). Now the common factor is
+// judged by its marginal sigma (calib/step2_intrinsics.cpp): measured free scale 0.4240 (+0.95 %,
+// 1.9 sigma) with the lever arm 17 mm off, metric 4 mm. Bounds: 3 sigma on the scale and on each
+// lever-arm axis (the audit's 96 free-scale recordings: 3.8 sigma at most, 2 beyond 3), and 50 mm
+// on the lever arm.
+TEST(SimRecovery, AccelerometerReadingLowWeakMotion) {
+  for (const bool free_scale : {true, false}) {
+    sim::SimConfig s = full_preset(120.0);
+    for (sim::Sinusoid& t : s.motion.rotation_terms_rad) t.amplitude *= 0.35;
+    for (sim::Sinusoid& t : s.motion.position_terms_m) t.amplitude *= 0.35;
+    s.imu.rate_hz = 400;
+    s.imu.accel_matrix = Eigen::Vector3d(0.975, 0.96, 0.97).asDiagonal();
+    s.camera.rate_hz = 10;
+    s.camera.rotation_noise_deg = 0.15;
+    s.camera.position_noise_m = 0.008;
+    s.camera.position_noise_correlation_s = 0.5;
+    s.trajectory_world.scale = free_scale ? 0.42 : 1.0;
+    const sim::SimDataset d = sim::simulate(s);
+    CalibrateConfig c = test::config_for_sim(s);
+    c.solver.free_scale = free_scale;
+    const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+    const Errors e = report(std::string("phone-like: accelerometer 2.5-4 % low, weak motion, ") +
+                                (free_scale ? "free scale" : "metric"),
+                            r, d.truth);
+    std::cout << "  " << r.imu_intrinsics.note << std::endl;
+    ASSERT_EQ(r.status, Status::ok);
+    ASSERT_TRUE(r.p_imu_cam_m && r.sigma.translation_m);
+    EXPECT_NE(r.imu_intrinsics.model, "none");
+    if (free_scale) {
+      ASSERT_TRUE(r.sigma.scale);
+      EXPECT_LE(std::abs(r.scale - s.trajectory_world.scale), 3.0 * *r.sigma.scale) << "sigma " << *r.sigma.scale;
+    }
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
+    EXPECT_LE(e.trans_m, 0.05);
+  }
 }
 
 // Both sensors with scale errors of 1.5-3 % and misalignment of 0.2-0.4 deg (the accelerometer

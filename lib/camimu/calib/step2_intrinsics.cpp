@@ -147,24 +147,22 @@ bool material(double dt, double sigma) {
   return std::abs(dt) > std::max(3.0 * sigma, kObservableResolutions * kAccelScaleResolution);
 }
 
-// With a free trajectory scale the common factor's error passes one to one into the scale, and
-// through it into the lever arm. Held at 1 while it was 2-4 % off (weak score, or a step below 3
-// sigma), it left the scale or the lever arm beyond 4 sigma (up to 20) with status ok in 28 of 48
-// phone-like simulations (tools/any_rig/promise_audit.py --seed 2: accelerometers 2-5 % low,
-// motion weaker than configs/sim_full.yaml's). So with a free scale the common factor is judged
-// by its marginal sigma alone (a weak score says that other parameters share its direction; the
-// marginal already carries what they share), and its step is material beyond 1 % whatever its
-// significance: estimated, a factor that is not off costs sigma, not truth. Measured with
-// promise_audit.py (48 recordings each): seed 2 every scale and lever arm within 1.9 sigma;
-// seed 1 within 3.8 (its per-axis accelerometers differ by up to 3 %, which one factor cannot
-// follow). Per axis the rules above stand: MH_01's ground truth with a free scale would step x by
-// 1.6 % at 11 sigma (model errors of a calibrated IMU) and move the scale by -0.67 % (3.3 sigma).
-// The shared phones D1 / D5 stay held (their bias would leave the prior), and with a metric
-// trajectory the rules above stand (the bundled VIO sample's common step is 1.6 % at 2.5 sigma,
-// from the estimator's errors, not the IMU's).
-bool common_determined(const Marginal& m, bool free_scale) {
-  return free_scale ? m.sigma <= kObservableResolutions * kAccelScaleResolution : determined(m);
-}
+// The common factor's error passes one to one into a free trajectory scale, and through it into
+// the lever arm; with a metric trajectory it goes into the lever arm and the bias. Held at 1 while
+// it was 2-5 % off (a weak score, or a step below 3 sigma), it left the scale or the lever arm
+// beyond 4 sigma with status ok in 28 of 48 phone-like simulations with a free scale
+// (tools/any_rig/promise_audit.py --seed 2: accelerometers 2-5 % low, motion weaker than
+// configs/sim_full.yaml's; lever arm up to 20 sigma) and in 8 of 48 metric ones (--seed 5 --hard
+// --metric: up to 30 sigma). So the common factor is judged by its marginal sigma alone (a weak
+// score says that other parameters share its direction; the marginal already carries what they
+// share), and with a free scale its step is material beyond 1 % whatever its significance:
+// estimated, a factor that is not off costs sigma, not truth. With a metric trajectory a step must
+// still pass 3 sigma: the bundled VIO sample's common step is 1.6 % at 2.5 sigma, from the
+// estimator's errors, not the IMU's. Per axis the rules above stand: MH_01's ground truth with a
+// free scale would step x by 1.6 % at 11 sigma (model errors of a calibrated IMU) and move the
+// scale by -0.67 % (3.3 sigma). The shared phones D1 / D5 stay held (their bias would leave the
+// prior). Measured after the rule: docs/acceptance.md, "The promise audit".
+bool common_determined(const Marginal& m) { return m.sigma <= kObservableResolutions * kAccelScaleResolution; }
 bool common_material(double dt, double sigma, bool free_scale) {
   return free_scale ? std::abs(dt) > kObservableResolutions * kAccelScaleResolution : material(dt, sigma);
 }
@@ -200,7 +198,7 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
   const bool axes_conflict = every_axis && bias_conflict(dz_axes, s.ba, fs.bias, sigma_b, why_axes);
   const Eigen::VectorXd dz_common = T * gauss_newton_step(H_common, T.transpose() * info.gradient);
   const bool free_scale = s.options.free_scale;  // the common factor's rules (above)
-  const bool common_known = common_determined(common, free_scale);
+  const bool common_known = common_determined(common);
   const bool common_conflict = common_known && bias_conflict(dz_common, s.ba, fs.bias, sigma_b, why_common);
   bool axes_material = false;
   for (size_t a = 0; a < 3; ++a) axes_material = axes_material || material(dz_axes(col[a]), c.sigma_per_axis[a]);
@@ -241,8 +239,9 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
       c.gravity_reading_off = true;
       c.note += fmt::format(
           "; the accelerometer reads gravity {:.1f} % {} ({:.4g} m/s^2 against {:.4g}): a scale error of that "
-          "size passes into a free trajectory scale",
-          100.0 * std::abs(reading / s.G - 1.0), reading < s.G ? "low" : "high", reading, s.G);
+          "size passes into {}",
+          100.0 * std::abs(reading / s.G - 1.0), reading < s.G ? "low" : "high", reading, s.G,
+          free_scale ? "a free trajectory scale" : "the lever arm and the accelerometer bias");
     }
   }
   return c;
