@@ -62,3 +62,14 @@ add_test(NAME Layers.IncludesPointDown
 add_test(NAME Slurm.ArrayRunsEveryJobOnce
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/batch/slurm_array_test.sh $<TARGET_FILE:camimu> ${PROJECT_SOURCE_DIR})
 set_tests_properties(Slurm.ArrayRunsEveryJobOnce PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+
+# The promise audit (tools/any_rig/promise_audit.py, docs/acceptance.md): 12 phone-like simulated
+# recordings with random conditions (seed 2, the seed on which the earlier accelerometer rule gave
+# 7 of these 12 a wrong `ok`); fails when any `ok` is more than 4 sigma from the truth.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME PromiseAudit.NoWrongOkOnPhoneLikeSimulations
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/any_rig/promise_audit.py --camimu $<TARGET_FILE:camimu>
+      -n 12 --seed 2 --jobs 1 --work ${CMAKE_BINARY_DIR}/promise_audit)
+  set_tests_properties(PromiseAudit.NoWrongOkOnPhoneLikeSimulations PROPERTIES TIMEOUT 600)
+endif()
