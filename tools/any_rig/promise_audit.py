@@ -5,7 +5,7 @@ correlated SfM position noise, weak motion, clock drift), calibrates each with d
 and counts every `ok` whose estimate is further than --bound sigmas from the truth.
 
 Usage:
-  python3 tools/any_rig/promise_audit.py [--camimu build/app/camimu] [-n 40] [--seed 1] [--jobs 2] [--metric] [--hard] [--gyro]
+  python3 tools/any_rig/promise_audit.py [--camimu build/app/camimu] [-n 40] [--seed 1] [--jobs 2] [--metric] [--hard] [--gyro] [--glitches]
 
 Prints one row per recording (the columns of tools/any_rig/cases.py) and a last line
 `audit: N ok, M refused (exit 3/4), K wrong ok`; exits 1 when K > 0. Pure Python 3 (cases.py's
@@ -32,7 +32,7 @@ ROT_TERMS = [([0.6, 0, 0], 0.282842712, 0.3), ([0, 0.5, 0], 0.346410162, 1.1), (
 POS_TERMS = [([0.8, 0, 0], 0.173205081, 0.0), ([0, 0.6, 0], 0.223606798, 1.3), ([0, 0, 0.3], 0.264575131, 2.1)]
 
 
-def phone_config(k, rng, metric, hard, gyro):
+def phone_config(k, rng, metric, hard, gyro, glitches):
     """A random phone-like simulation config (text) and a short description."""
     gain = rng.uniform(0.1, 0.4) if hard else rng.uniform(0.25, 1.0)  # against sim_full's motion
     a_low = [rng.uniform(0.95, 0.98)] * 3 if rng.random() < 0.5 else [rng.uniform(0.95, 0.98) for _ in range(3)]
@@ -75,6 +75,10 @@ camera:
   rotation_noise_deg: {c['rot_noise']:.6g}
   position_noise_m: {c['pos_noise']:.6g}
   position_noise_correlation_s: {corr:.6g}
+  outlier_fraction: {0.015 if glitches else 0}
+  outlier_rotation_deg: 5
+  outlier_position_m: 0.2
+  drop_fraction: {0.05 if glitches else 0}
 trajectory_world:
   rotation_rad: [{rng.uniform(-3, 3):.6g}, {rng.uniform(-3, 3):.6g}, {rng.uniform(-3, 3):.6g}]
   p_traj_world_m: [{rng.uniform(-5, 5):.6g}, {rng.uniform(-5, 5):.6g}, 0]
@@ -124,12 +128,13 @@ def main():
     ap.add_argument("--hard", action="store_true",
                     help="weaker motion (0.1-0.4), 20-60 s, noisier poses, gyro scale errors of up to 2 %%")
     ap.add_argument("--gyro", action="store_true", help="gyro scale errors of up to 2 %% per axis (implied by --hard)")
+    ap.add_argument("--glitches", action="store_true", help="1.5 %% glitch poses (5 deg, 0.2 m) and 5 %% dropped frames")
     # 4 sigma: over ~4 checks on 40 recordings a correct sigma exceeds it by chance with
     # probability ~1 % (Gaussian two-sided 6.3e-5 per check).
     ap.add_argument("--bound", type=float, default=4.0)
     a = ap.parse_args()
     rng = random.Random(a.seed)
-    specs = [(k,) + phone_config(k, rng, a.metric, a.hard, a.gyro) for k in range(a.n)]
+    specs = [(k,) + phone_config(k, rng, a.metric, a.hard, a.gyro, a.glitches) for k in range(a.n)]
     os.makedirs(a.work, exist_ok=True)
     print(cases.header() + "  conditions")
     n_ok = n_refused = n_wrong = 0
