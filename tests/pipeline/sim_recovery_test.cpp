@@ -6,7 +6,9 @@
 #include <iostream>
 
 #include "camimu/pipeline/calibrate.hpp"
+#include "camimu/sim/sim_config.hpp"
 #include "camimu/sim/simulate.hpp"
+#include "support/paths.hpp"
 #include "support/sim_helpers.hpp"
 #include "support/stamped_between.hpp"
 
@@ -438,6 +440,33 @@ TEST(SimRecovery, AccelerometerReadingLowWeakMotion) {
       EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
     EXPECT_LE(e.trans_m, 0.05);
   }
+}
+
+// An accelerometer 2.9-4.6 % low per axis on weak motion with a free scale
+// (tests/data/sim/phone_accel_held_inseparable.yaml, from promise_audit.py): the common factor's
+// step (2.2 %) would take the bias beyond 3 x its prior, so auto holds the scale as inseparable,
+// the path that keeps the phones D1 / D5 right. Held, the free scale comes out 2.9 % low and the
+// lever arm's z 95 mm off; before the held scale's cost joined the sigmas
+// (calib/step2_intrinsics.hpp) they said 0.56 % and 21 mm (5.4 and 4.5 sigma off), status ok.
+// Now they carry it (measured: 2.2 % and 60 mm, 1.3 and 1.6 sigma). Bounds: 3 sigma on the scale
+// and on each lever-arm axis.
+TEST(SimRecovery, HeldAccelerometerScaleCarriesItsCost) {
+  const sim::SimConfig s = sim::load_sim_config(test::source_dir() + "/tests/data/sim/phone_accel_held_inseparable.yaml");
+  const sim::SimDataset d = sim::simulate(s);
+  CalibrateConfig c = test::config_for_sim(s);
+  c.solver.free_scale = true;
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  report("accelerometer 2.9-4.6 % low, held as inseparable", r, d.truth);
+  std::cout << "  " << r.imu_intrinsics.note << std::endl;
+  ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
+  std::cout << "  scale sigma " << *r.sigma.scale << ", lever arm error [mm] "
+            << 1e3 * (*r.p_imu_cam_m - d.truth.p_imu_cam_m).transpose() << ", sigma " << 1e3 * r.sigma.translation_m->transpose()
+            << std::endl;
+  EXPECT_NE(r.imu_intrinsics.note.find("does not separate"), std::string::npos);  // the held path
+  EXPECT_FALSE(r.imu_intrinsics.held_scale_sensitivity.empty());
+  EXPECT_LE(std::abs(r.scale - d.truth.scale), 3.0 * *r.sigma.scale) << "sigma " << *r.sigma.scale;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
 }
 
 // Both sensors with scale errors of 1.5-3 % and misalignment of 0.2-0.4 deg (the accelerometer

@@ -1,4 +1,5 @@
 #include "camimu/analysis/sigma_widening.hpp"
+#include "camimu/core/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -81,6 +82,26 @@ void add_length_sensitivity(const Step2Interval& chosen, CalibrationResult& r) {
     r.step2.length_sensitivity_scale = std::sqrt(sum / n);
     *r.sigma.scale = std::hypot(*r.sigma.scale, r.step2.length_sensitivity_scale);
   }
+}
+
+void add_held_accel_scale(CalibrationResult& r) {
+  const std::map<std::string, double>& w = r.imu_intrinsics.held_scale_sensitivity;
+  if (w.empty()) return;
+  auto of = [&](const std::string& name) {
+    const auto it = w.find(name);
+    return it == w.end() ? 0.0 : it->second;
+  };
+  auto join3 = [&](std::optional<Eigen::Vector3d>& v, const std::string& group, double unit) {
+    if (!v) return;
+    const char* axes[] = {".x", ".y", ".z"};
+    for (int k = 0; k < 3; ++k) (*v)(k) = std::hypot((*v)(k), unit * of(group + axes[k]));
+  };
+  CalibrationResult::Sigma& s = r.sigma;
+  join3(s.rotation_deg, "rotation", kRadToDeg);  // the information's rotation tangent is in rad
+  join3(s.translation_m, "translation_m", 1.0);
+  join3(s.accel_bias_mps2, "accel_bias_mps2", 1.0);
+  if (s.time_offset_s) *s.time_offset_s = std::hypot(*s.time_offset_s, of("time_offset_s"));
+  if (s.scale) *s.scale = std::hypot(*s.scale, r.scale * of("log_scale"));
 }
 
 }  // namespace camimu

@@ -30,4 +30,9 @@ void add_errors_in_variables_bias(const Step2Interval& chosen, CalibrationResult
 // Call after apply_correlation_times and add_errors_in_variables_bias.
 void add_length_sensitivity(const Step2Interval& chosen, CalibrationResult& r);
 
+// A held accelerometer scale's cost (r.imu_intrinsics.held_scale_sensitivity, by parameter name)
+// joined in quadrature to the rotation, translation, accelerometer bias, time offset and scale
+// sigmas: sigma_i <- hypot(sigma_i, |S_i| delta) (calib/step2_intrinsics.hpp).
+void add_held_accel_scale(CalibrationResult& r);
+
 }  // namespace camimu

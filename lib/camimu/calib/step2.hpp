@@ -98,6 +98,9 @@ struct Step2Result {
   std::string accel_scale_decision;          // what auto decided and why (empty otherwise)
   AccelScaleReason accel_scale_reason = AccelScaleReason::not_decided;
   bool accel_gravity_reading_off = false;  // auto: |accelerometer| reads gravity beyond kGravityReadingBound
+  // auto, held as a guess (inseparable or undetermined): per parameter name, how far the held
+  // common factor's plausible error moves it (step2_intrinsics.hpp); joined to its sigma.
+  std::map<std::string, double> accel_scale_held_sensitivity;
   // The other intrinsics' entries as solved (solver_options.hpp).
   std::array<bool, 3> accel_misalignment_estimated = {false, false, false};
   std::array<bool, 9> gyro_matrix_estimated = {false, false, false, false, false, false, false, false, false};

@@ -167,6 +167,28 @@ bool common_material(double dt, double sigma, bool free_scale) {
   return free_scale ? std::abs(dt) > kObservableResolutions * kAccelScaleResolution : material(dt, sigma);
 }
 
+// The consider-parameter widening of a held common factor (step2_intrinsics.hpp): over the
+// columns other than t_a's, S = -H_xx^+ H_x,t (1, 1, 1) (the Gauss-Newton step of the others for a
+// unit gradient along the common factor), each |S_i| delta by name.
+std::map<std::string, double> held_sensitivity(const Information& info, const std::array<Eigen::Index, 3>& col,
+                                               double delta) {
+  const Eigen::Index n = info.H.rows();
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (k != col[0] && k != col[1] && k != col[2]) keep.push_back(k);
+  const Eigen::Index m = static_cast<Eigen::Index>(keep.size());
+  Eigen::MatrixXd H_xx(m, m);
+  Eigen::VectorXd h_xt = Eigen::VectorXd::Zero(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    for (Eigen::Index j = 0; j < m; ++j) H_xx(i, j) = info.H(keep[i], keep[j]);
+    for (size_t a = 0; a < 3; ++a) h_xt(i) += info.H(keep[i], col[a]);
+  }
+  const Eigen::VectorXd S = gauss_newton_step(H_xx, h_xt);
+  std::map<std::string, double> out;
+  for (Eigen::Index i = 0; i < m; ++i) out[info.names[static_cast<size_t>(keep[i])]] = std::abs(S(i)) * delta;
+  return out;
+}
+
 }  // namespace
 
 AccelScaleChoice choose_accel_scale(Step2Solve& s) {
@@ -235,8 +257,14 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
     if (axes_conflict) c.note += "; per axis, " + why_axes;
     // Held while the accelerometer reads gravity off: its scale error (or a bias along gravity:
     // this motion cannot tell them apart) passes into a free trajectory scale and the lever arm.
+    // Held as a guess there (not within 1 % or 3 sigma of identity), what that may cost joins the
+    // sigmas. Only there: on the calibrated IMUs' VIO and keyframe poses (reading within 0.83 %)
+    // the common step follows the estimator's errors, and widening by it made three of the shared
+    // cases degenerate (tools/any_rig/cases.py).
     if (reading > 0 && std::abs(reading / s.G - 1.0) > kGravityReadingBound) {
       c.gravity_reading_off = true;
+      if (c.reason == AccelScaleReason::held_inseparable || c.reason == AccelScaleReason::held_undetermined)
+        c.held_sensitivity = held_sensitivity(info, col, std::max(std::abs(dz_common(col[0])), c.sigma_common));
       c.note += fmt::format(
           "; the accelerometer reads gravity {:.1f} % {} ({:.4g} m/s^2 against {:.4g}): a scale error of that "
           "size passes into {}",
@@ -254,6 +282,7 @@ void apply_accel_scale_choice(const AccelScaleChoice& c, Step2Solve& s, Step2Res
   out.accel_scale_decision = c.note;
   out.accel_scale_reason = c.reason;
   out.accel_gravity_reading_off = c.gravity_reading_off;
+  out.accel_scale_held_sensitivity = c.held_sensitivity;
   log::info("imu intrinsics " + c.note);  // the pipeline warns when held or common (calibrate.cpp)
 }
 

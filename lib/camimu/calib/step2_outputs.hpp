@@ -4,6 +4,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,6 +85,9 @@ struct ImuIntrinsics {
   double accel_bias_prior_sigma_mps2 = 0;  // prior on the accelerometer bias while estimated (0: none)
   std::string note;                        // what auto decided and why
   bool note_warns = false;                 // the note is also a run warning (pipeline/calibrate.cpp)
+  // auto, the scale held as a guess: per parameter, what holding it may cost (step2_intrinsics.hpp),
+  // joined to the sigmas in quadrature (analysis/sigma_widening.hpp).
+  std::map<std::string, double> held_scale_sensitivity;
   // scale / scale-misalignment: the accelerometer correction's lower off-diagonal entries m =
   // (T_yx, T_zx, T_zy) and the gyro correction T_g (true rate = T_g (w_meas - b_g)), with sigmas
   // per entry (0 where held).

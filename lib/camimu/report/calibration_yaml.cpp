@@ -245,6 +245,13 @@ void emit_imu_intrinsics(doc::Builder& e, const CalibrationResult& r) {
     mat3(Eigen::Matrix3d::Identity());
     e << YAML::Key << "gyro_matrix_sigma" << YAML::Value << YAML::Null;
   }
+  if (!in.held_scale_sensitivity.empty()) {
+    e << YAML::Key << "held_scale_sensitivity" << YAML::Value
+      << YAML::Comment("held as a guess: what it may cost each estimate (tangent units), joined to sigma")
+      << YAML::Flow << YAML::BeginMap;
+    for (const auto& [name, v] : in.held_scale_sensitivity) e << YAML::Key << name << YAML::Value << v;
+    e << YAML::EndMap;
+  }
   if (in.accel_bias_prior_sigma_mps2 > 0)
     e << YAML::Key << "accel_bias_prior_sigma_mps2" << YAML::Value << in.accel_bias_prior_sigma_mps2
       << YAML::Comment("b_a ~ N(0, sigma^2) per axis while the scale is estimated");
