@@ -189,6 +189,25 @@ std::map<std::string, double> held_sensitivity(const Information& info, const st
   return out;
 }
 
+// Held while the accelerometer reads gravity off: its scale error (or a bias along gravity: this
+// motion cannot tell them apart) passes into a free trajectory scale and the lever arm. Held as a
+// guess there (inseparable or undetermined, not within 1 % or 3 sigma of identity), what that may
+// cost joins the sigmas. Only there: on the calibrated IMUs' VIO and keyframe poses (reading
+// within 0.83 %) the common step follows the estimator's errors, and widening by it made three
+// of the shared cases degenerate (tools/any_rig/cases.py).
+void note_gravity_reading(AccelScaleChoice& c, const Information& info, const std::array<Eigen::Index, 3>& col,
+                          double common_step, double reading, double G, bool free_scale) {
+  if (!(reading > 0 && std::abs(reading / G - 1.0) > kGravityReadingBound)) return;
+  c.gravity_reading_off = true;
+  if (c.reason == AccelScaleReason::held_inseparable || c.reason == AccelScaleReason::held_undetermined)
+    c.held_sensitivity = held_sensitivity(info, col, std::max(std::abs(common_step), c.sigma_common));
+  c.note += fmt::format(
+      "; the accelerometer reads gravity {:.1f} % {} ({:.4g} m/s^2 against {:.4g}): a scale error of that size "
+      "passes into {}",
+      100.0 * std::abs(reading / G - 1.0), reading < G ? "low" : "high", reading, G,
+      free_scale ? "a free trajectory scale" : "the lever arm and the accelerometer bias");
+}
+
 }  // namespace
 
 AccelScaleChoice choose_accel_scale(Step2Solve& s) {
@@ -255,22 +274,7 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
                 why_common + ": the motion does not separate the scale from the bias";
     }
     if (axes_conflict) c.note += "; per axis, " + why_axes;
-    // Held while the accelerometer reads gravity off: its scale error (or a bias along gravity:
-    // this motion cannot tell them apart) passes into a free trajectory scale and the lever arm.
-    // Held as a guess there (not within 1 % or 3 sigma of identity), what that may cost joins the
-    // sigmas. Only there: on the calibrated IMUs' VIO and keyframe poses (reading within 0.83 %)
-    // the common step follows the estimator's errors, and widening by it made three of the shared
-    // cases degenerate (tools/any_rig/cases.py).
-    if (reading > 0 && std::abs(reading / s.G - 1.0) > kGravityReadingBound) {
-      c.gravity_reading_off = true;
-      if (c.reason == AccelScaleReason::held_inseparable || c.reason == AccelScaleReason::held_undetermined)
-        c.held_sensitivity = held_sensitivity(info, col, std::max(std::abs(dz_common(col[0])), c.sigma_common));
-      c.note += fmt::format(
-          "; the accelerometer reads gravity {:.1f} % {} ({:.4g} m/s^2 against {:.4g}): a scale error of that "
-          "size passes into {}",
-          100.0 * std::abs(reading / s.G - 1.0), reading < s.G ? "low" : "high", reading, s.G,
-          free_scale ? "a free trajectory scale" : "the lever arm and the accelerometer bias");
-    }
+    note_gravity_reading(c, info, col, dz_common(col[0]), reading, s.G, free_scale);
   }
   return c;
 }
