@@ -102,6 +102,10 @@ std::string widening_text(const CalibrationResult& r, const std::string& name, d
                                                           : 0.0;
     if (eiv > 0.1 * final_sigma) parts.push_back("the errors-in-variables bias (" + readable(g, eiv) + ")");
   }
+  // add_held_accel_scale: the held accelerometer scale's cost, in the same tangent units.
+  const auto held = r.imu_intrinsics.held_scale_sensitivity.find(name);
+  if (held != r.imu_intrinsics.held_scale_sensitivity.end() && held->second > 0.1 * final_sigma)
+    parts.push_back("the accelerometer scale held at 1 (it may move this by " + readable(g, held->second) + ")");
   std::string out;
   for (size_t i = 0; i < parts.size(); ++i) out += (i ? (i + 1 == parts.size() ? " and " : ", ") : "") + parts[i];
   return out;

@@ -15,9 +15,10 @@
 // keeps the accelerometer bias within 3 prior sigmas (below). The choice, in order: every axis;
 // else the common factor (a phone held upright sees gravity along one axis, which fixes the
 // overall factor through |g| but not the other axes); else t_a held at 1.
-// With a free trajectory scale a held common factor's error passes into the scale and the lever
-// arm, so there the common factor is determined by its marginal sigma alone (no score) and its
-// step is material beyond 1 % alone (no 3 sigma); measured in step2_intrinsics.cpp.
+// The common factor is determined by its marginal sigma alone (no score), and with a free
+// trajectory scale, where its error passes into the scale and the lever arm, its step is material
+// beyond 1 % alone (no 3 sigma); measured in step2_intrinsics.cpp. Held as a guess while the
+// accelerometer reads gravity off, its cost joins the sigmas (held_sensitivity below).
 // Materiality, measured on the shared recordings (tools/any_rig): the calibrated IMUs step to
 // 0.2-0.5 % (EuRoC MH_01, common factor) and 0.5-0.8 % (TUM-VI room1/2, per axis), moving the
 // accelerometer bias by 6-21 sigma for a deviation that rotation and misalignment errors of
