@@ -167,25 +167,18 @@ bool common_material(double dt, double sigma, bool free_scale) {
   return free_scale ? std::abs(dt) > kObservableResolutions * kAccelScaleResolution : material(dt, sigma);
 }
 
-// The consider-parameter widening of a held common factor (step2_intrinsics.hpp): over the
-// columns other than t_a's, S = -H_xx^+ H_x,t (1, 1, 1) (the Gauss-Newton step of the others for a
-// unit gradient along the common factor), each |S_i| delta by name.
-std::map<std::string, double> held_sensitivity(const Information& info, const std::array<Eigen::Index, 3>& col,
-                                               double delta) {
-  const Eigen::Index n = info.H.rows();
-  std::vector<Eigen::Index> keep;
-  for (Eigen::Index k = 0; k < n; ++k)
-    if (k != col[0] && k != col[1] && k != col[2]) keep.push_back(k);
-  const Eigen::Index m = static_cast<Eigen::Index>(keep.size());
-  Eigen::MatrixXd H_xx(m, m);
-  Eigen::VectorXd h_xt = Eigen::VectorXd::Zero(m);
-  for (Eigen::Index i = 0; i < m; ++i) {
-    for (Eigen::Index j = 0; j < m; ++j) H_xx(i, j) = info.H(keep[i], keep[j]);
-    for (size_t a = 0; a < 3; ++a) h_xt(i) += info.H(keep[i], col[a]);
-  }
-  const Eigen::VectorXd S = gauss_newton_step(H_xx, h_xt);
+// The consider-parameter widening of a held common factor (step2_intrinsics.hpp). H_common is
+// T^T H T (common_factor_map: the other columns first, in order, the common factor last), so
+// S = -H_xx^+ h_xt is the Gauss-Newton step of the others for a unit gradient along the factor;
+// each |S_i| delta by name.
+std::map<std::string, double> held_sensitivity(const Eigen::MatrixXd& H_common, const Information& info,
+                                               const std::array<Eigen::Index, 3>& col, double delta) {
+  const Eigen::Index m = H_common.rows() - 1;
+  const Eigen::VectorXd S = gauss_newton_step(H_common.topLeftCorner(m, m), H_common.col(m).head(m));
   std::map<std::string, double> out;
-  for (Eigen::Index i = 0; i < m; ++i) out[info.names[static_cast<size_t>(keep[i])]] = std::abs(S(i)) * delta;
+  Eigen::Index i = 0;
+  for (Eigen::Index k = 0; k < info.H.rows(); ++k)
+    if (k != col[0] && k != col[1] && k != col[2]) out[info.names[static_cast<size_t>(k)]] = std::abs(S(i++)) * delta;
   return out;
 }
 
@@ -195,12 +188,13 @@ std::map<std::string, double> held_sensitivity(const Information& info, const st
 // cost joins the sigmas. Only there: on the calibrated IMUs' VIO and keyframe poses (reading
 // within 0.83 %) the common step follows the estimator's errors, and widening by it made three
 // of the shared cases degenerate (tools/any_rig/cases.py).
-void note_gravity_reading(AccelScaleChoice& c, const Information& info, const std::array<Eigen::Index, 3>& col,
-                          double common_step, double reading, double G, bool free_scale) {
+void note_gravity_reading(AccelScaleChoice& c, const Eigen::MatrixXd& H_common, const Information& info,
+                          const std::array<Eigen::Index, 3>& col, double common_step, double reading, double G,
+                          bool free_scale) {
   if (!(reading > 0 && std::abs(reading / G - 1.0) > kGravityReadingBound)) return;
   c.gravity_reading_off = true;
   if (c.reason == AccelScaleReason::held_inseparable || c.reason == AccelScaleReason::held_undetermined)
-    c.held_sensitivity = held_sensitivity(info, col, std::max(std::abs(common_step), c.sigma_common));
+    c.held_sensitivity = held_sensitivity(H_common, info, col, std::max(std::abs(common_step), c.sigma_common));
   c.note += fmt::format(
       "; the accelerometer reads gravity {:.1f} % {} ({:.4g} m/s^2 against {:.4g}): a scale error of that size "
       "passes into {}",
@@ -274,7 +268,7 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
                 why_common + ": the motion does not separate the scale from the bias";
     }
     if (axes_conflict) c.note += "; per axis, " + why_axes;
-    note_gravity_reading(c, info, col, dz_common(col[0]), reading, s.G, free_scale);
+    note_gravity_reading(c, H_common, info, col, dz_common(col[0]), reading, s.G, free_scale);
   }
   return c;
 }
