@@ -191,6 +191,37 @@ TEST(TopicReaders, HugeMcapChunkIsRefusedBeforeAllocating) {
   EXPECT_NE(e.find("offset " + std::to_string(offset) + ": a chunk claims"), std::string::npos) << e;
 }
 
+// The same chunk placed in the summary section, right after Data End, where the footer's
+// summary_start now points: the summary is never read for it, and the walk that checks chunk sizes
+// goes on past Data End to the Footer, as the reader does. (The fuzzer found this one: the walk
+// used to stop at Data End while the library read the summary's chunk.)
+TEST(TopicReaders, HugeMcapChunkInTheSummaryIsRefusedBeforeAllocating) {
+  std::ifstream in(test::recording_fixture("small_lz4.mcap"), std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+  size_t offset = 8, chunk = 0, data_end = 0;
+  while (offset + 9 <= bytes.size() && data_end == 0) {
+    uint64_t length;
+    std::memcpy(&length, &bytes[offset + 1], 8);
+    if (bytes[offset] == 0x06 && chunk == 0) chunk = offset;
+    if (bytes[offset] == 0x0F) data_end = offset + 9 + length;
+    offset += 9 + length;
+  }
+  ASSERT_GT(chunk, 0u);
+  ASSERT_GT(data_end, chunk);
+  uint64_t chunk_length;
+  std::memcpy(&chunk_length, &bytes[chunk + 1], 8);
+  std::vector<char> copy(bytes.begin() + std::ptrdiff_t(chunk), bytes.begin() + std::ptrdiff_t(chunk + 9 + chunk_length));
+  const uint64_t huge = uint64_t{1} << 50;
+  std::memcpy(&copy[9 + 16], &huge, 8);
+  bytes.insert(bytes.begin() + std::ptrdiff_t(data_end), copy.begin(), copy.end());
+  const std::string path = test::make_temp_dir("huge_summary_chunk") + "/huge.mcap";
+  std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+  ImuFormat imu;
+  imu.topic.name = "/imu0";
+  const std::string e = error_of([&] { read_imu_topic(path, imu); });
+  EXPECT_NE(e.find("offset " + std::to_string(data_end) + ": a chunk claims"), std::string::npos) << e;
+}
+
 TEST(TopicReaders, TopicSpecSplitsOnlyAtAnExistingFile) {
   const std::string bag = test::recording_fixture("small.bag");
   EXPECT_EQ(split_topic_spec(bag + ":/imu0"), std::make_pair(bag, std::string("/imu0")));

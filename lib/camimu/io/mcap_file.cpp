@@ -30,8 +30,10 @@ MessageEncoding encoding_of(const std::string& message_encoding) {
 // damaged size field could ask for any amount of memory. Chunks claiming more than 1 GiB are
 // refused before reading. Writers use chunks of 768 KiB (MCAP C++, rosbag2) to 1 MiB (the MCAP
 // Python writer), so this is some 1000x the defaults. The walk reads each top-level record's
-// opcode and length (spec: opcode u8, length u64) up to the Data End record, which is a seek per
-// record: chunked files have few. Damage it cannot walk past is left for the reader to report.
+// opcode and length (spec: opcode u8, length u64) up to the Footer, which is a seek per record:
+// chunked files have few. It covers exactly the records scan() below reads: the reader goes
+// linearly from the Header to the Footer too, through the summary section (it stops only at a
+// Footer), and it stops at a record whose length overruns the file, where the walk gives up.
 void check_chunk_sizes(const std::string& path) {
   constexpr uint64_t kMaxChunkBytes = uint64_t{1} << 30;
   std::ifstream in(path, std::ios::binary | std::ios::ate);
@@ -44,7 +46,7 @@ void check_chunk_sizes(const std::string& path) {
     uint64_t length;
     std::memcpy(&length, head + 1, 8);  // little-endian, like the x86/ARM hosts camimu builds for
     const uint8_t opcode = head[0];
-    if (opcode == 0x0F || opcode == 0x02) return;  // Data End, Footer: no chunks follow
+    if (opcode == 0x02) return;  // Footer: the reader stops here too
     if (opcode == 0x06 && length >= 24 && in.read(reinterpret_cast<char*>(head + 9), 24)) {
       uint64_t uncompressed;
       std::memcpy(&uncompressed, head + 9 + 16, 8);  // after message_start_time, message_end_time
@@ -69,9 +71,10 @@ void scan(const std::string& path, const std::string& topic, Visit visit) {
   const auto on_problem = [&problem](const mcap::Status& s) {
     if (!problem) problem = s;
   };
-  // A missing or damaged summary falls back to a scan; a damaged file then fails below, where the
-  // offset is known.
-  (void)reader.readSummary(mcap::ReadSummaryMethod::AllowFallbackScan, [](const mcap::Status&) {});
+  // The summary section is not read: a file-order read needs none (Channel and Schema records
+  // precede their messages in the data section), a recording cut short has none, and the
+  // summary's offsets would let a damaged footer or chunk index send the library to records the
+  // walk above never checked.
   mcap::ReadMessageOptions options;
   options.readOrder = mcap::ReadMessageOptions::ReadOrder::FileOrder;
   if (!topic.empty()) options.topicFilter = [&topic](std::string_view t) { return t == topic; };
