@@ -469,6 +469,36 @@ TEST(SimRecovery, HeldAccelerometerScaleCarriesItsCost) {
     EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
 }
 
+// The same recording with its 1.5 % glitch poses (5 deg, 0.2 m) and 5 % dropped frames, as
+// promise_audit.py --glitches --seed 8 made it: one glitch in ten sits next to a dropped frame.
+// Such poses used to go unjudged (sync/pose_noise.hpp): 8 of the 56 glitches stayed in and step 2
+// took R_imu_cam 0.85 deg off (12 sigma about y), status ok. Now every glitch is found (the
+// bound: all of them, and at most 2 % more poses than there are glitches), and the estimates are
+// within 3 sigma of the truth (measured: rotation within 0.07 deg, 0.7 sigma; lever arm 14.6 mm,
+// 1.7 sigma; scale 2.0 sigma).
+TEST(SimRecovery, GlitchesNextToDroppedFramesAreLeftOut) {
+  sim::SimConfig s = sim::load_sim_config(test::source_dir() + "/tests/data/sim/phone_accel_held_inseparable.yaml");
+  s.camera.outlier_fraction = 0.015;
+  const sim::SimDataset d = sim::simulate(s);
+  CalibrateConfig c = test::config_for_sim(s);
+  c.solver.free_scale = true;
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  report("accelerometer 2.9-4.6 % low, 1.5 % glitch poses, 5 % dropped frames", r, d.truth);
+  ASSERT_EQ(r.status, Status::ok);
+  ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m && r.sigma.rotation_deg);
+  const size_t glitches = d.truth.outlier_indices.size();
+  std::cout << "  rejected " << r.alignment.rejected_poses << " of " << glitches << " glitches" << std::endl;
+  EXPECT_GE(r.alignment.rejected_poses, glitches);
+  EXPECT_LE(static_cast<double>(r.alignment.rejected_poses), static_cast<double>(glitches) + 0.02 * d.trajectory.poses.size());
+  const Eigen::Vector3d rot_axes = rotation_error_axes_deg(d.truth.q_imu_cam, r.q_imu_cam);
+  std::cout << "  rot err axes [deg] " << rot_axes.transpose() << " sigma " << r.sigma.rotation_deg->transpose()
+            << std::endl;
+  EXPECT_TRUE(test::within_sigma(rot_axes, *r.sigma.rotation_deg, 3.0));
+  EXPECT_LE(std::abs(r.scale - d.truth.scale), 3.0 * *r.sigma.scale) << "sigma " << *r.sigma.scale;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
+}
+
 // Both sensors with scale errors of 1.5-3 % and misalignment of 0.2-0.4 deg (the accelerometer
 // lower triangular, camimu's frame convention; the gyro matrix general, so its axes are also
 // rotated against the accelerometer's), 60 s of the full preset, fixed scale, --imu-intrinsics

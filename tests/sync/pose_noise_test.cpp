@@ -52,6 +52,31 @@ TEST(PoseNoise, FindsExactlyTheGlitches) {
   EXPECT_EQ(g.kept.size(), poses.size() - glitches.size());
 }
 
+// Glitches next to one or two dropped frames are judged too (a glitch in ten sits next to a drop
+// when 5 % of the frames are dropped): the same glitches, the frame after each (or the two after
+// it) missing.
+TEST(PoseNoise, FindsGlitchesNextToDroppedFrames) {
+  for (size_t missing : {1u, 2u}) {
+    std::vector<StampedPose> poses = noisy_trajectory(30, 0.1 * M_PI / 180, 0.001, 2);
+    const std::vector<size_t> at = {100, 500, 900, 1300, 1700};
+    for (size_t k : at) {
+      poses[k].q_world_cam = poses[k].q_world_cam * lie::exp_q(Eigen::Vector3d(0.1, -0.12, 0.05));
+      poses[k].p_world_cam += Eigen::Vector3d(0.2, 0.1, -0.2);
+    }
+    std::vector<StampedPose> dropped;
+    std::vector<size_t> glitches;
+    for (size_t k = 0; k < poses.size(); ++k) {
+      bool skip = false;
+      for (size_t g : at) skip = skip || (k > g && k <= g + missing);
+      if (skip) continue;
+      for (size_t g : at)
+        if (k == g) glitches.push_back(dropped.size());
+      dropped.push_back(poses[k]);
+    }
+    EXPECT_EQ(remove_pose_glitches(dropped).removed, glitches) << missing << " frame(s) missing";
+  }
+}
+
 TEST(PoseNoise, CleanTrajectoryKeepsEveryPose) {
   for (double rate : {20.0, 120.0}) {
     const PoseGlitches g = remove_pose_glitches(noisy_trajectory(rate, 0.02 * M_PI / 180, 0.0005, 3));

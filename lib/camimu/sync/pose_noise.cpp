@@ -32,12 +32,16 @@ struct Predictions {
   std::vector<double> rotation_span, position_span;  // |Log(R_{k-1}^T R_{k+1})|, |p_{k+1} - p_{k-1}|
 };
 
-// Prediction errors of every pose whose two neighbour steps are regular (<= 2x the median).
+// Up to two missing frames, with room for the stamps' jitter (pose_noise.hpp).
+constexpr double kMaxJudgedStepMedians = 3.5;
+
+// Prediction errors of every pose whose two neighbour steps are at most kMaxJudgedStepMedians.
 Predictions predict_from_neighbours(const std::vector<StampedPose>& p, double median_dt) {
   Predictions out;
+  const double max_step = kMaxJudgedStepMedians * median_dt;
   for (size_t k = 1; k + 1 < p.size(); ++k) {
     const double a = step_s(p, k - 1), b = step_s(p, k);
-    if (!(a > 0 && b > 0) || a > 2 * median_dt || b > 2 * median_dt) continue;
+    if (!(a > 0 && b > 0) || a > max_step || b > max_step) continue;
     const double u = a / (a + b);
     const Eigen::Quaterniond q_pred = lie::slerp(p[k - 1].q_world_cam, p[k + 1].q_world_cam, u);
     out.index.push_back(k);

@@ -25,7 +25,12 @@
 // A glitch pushes its
 // neighbours' errors to about half its own, so only the largest error of each run of flagged
 // poses is removed per pass, and the test is repeated (up to 4 passes). Poses next to a gap
-// (a step > 2x the median) are never judged: interpolation across a gap says nothing.
+// (a step > 3.5x the median: more than two missing frames) are never judged: interpolation
+// across a gap says nothing. Across one or two missing frames it does (the span test above still
+// holds), and it must: with 5 % of the frames dropped, one glitch in ten sits next to a drop, and
+// when such poses were not judged (the bound was 2x, which a one-frame drop exceeds by the
+// stamps' rounding), 8 of 56 glitches of 5 deg and 0.2 m stayed in and step 2 took R_imu_cam
+// 0.8 deg off at 13 sigma, status ok (tools/any_rig/promise_audit.py --glitches --seed 8).
 #pragma once
 #include <cstddef>
 #include <string>
