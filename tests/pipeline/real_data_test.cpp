@@ -421,8 +421,11 @@ TEST(RealDataShared, V201VislamOffset) {
 }
 
 // Real VIO of the IMU pose (p = 0 up to the estimator's own errors, 1-3 cm). Its lever arm is
-// -12 mm in x with 0.05 s rows and -38 mm with the chosen 0.1 s rows (11 sigma before the length
-// check); the check's spread must cover the error within 3 sigma (measured 1.9).
+// -12 mm in x with 0.05 s rows and -38 to -44 mm with 0.1 s rows (11 sigma before the length
+// check); the check's spread must cover the error within 3 sigma. Measured: with 0.1 s rows
+// chosen, 1.9 sigma; since the glitch check also judges poses next to dropped frames (two more
+// poses of the estimator's failure at 108-109 s left out) the 0.05 s rows are chosen, with one
+// neighbour (0.1 s): -12 mm, 0.35 sigma.
 TEST(RealDataShared, V201VioStereoLeverArmWithinItsSigma) {
   SKIP_WITHOUT_SHARED();
   const CalibrationResult r = calibrate(v201_rpg("laptop_vio_stereo_V2_01.txt"));
@@ -431,7 +434,7 @@ TEST(RealDataShared, V201VioStereoLeverArmWithinItsSigma) {
   std::cout << "[V2_01 vio_stereo] lever arm " << r.p_imu_cam_m->transpose() * 1e3 << " mm, sigma "
             << r.sigma.translation_m->transpose() * 1e3 << " mm, length sensitivity "
             << r.step2.length_sensitivity_m.transpose() * 1e3 << " mm" << std::endl;
-  EXPECT_EQ(r.step2.neighbours.size(), 2u);
+  EXPECT_GE(r.step2.neighbours.size(), 1u);
   EXPECT_TRUE(test::within_sigma(*r.p_imu_cam_m, *r.sigma.translation_m, 3.0))
       << r.p_imu_cam_m->transpose() << " sigma " << r.sigma.translation_m->transpose();
 }

@@ -31,6 +31,11 @@
 // when such poses were not judged (the bound was 2x, which a one-frame drop exceeds by the
 // stamps' rounding), 8 of 56 glitches of 5 deg and 0.2 m stayed in and step 2 took R_imu_cam
 // 0.8 deg off at 13 sigma, status ok (tools/any_rig/promise_audit.py --glitches --seed 8).
+// Measured with 3.5x on the shared cases (tools/any_rig/cases.py; poses removed, 2x -> 3.5x):
+// the simulated glitches (29, 56, 29 of them) 26 -> 27, 52 -> 55, 26 -> 27 (the rest sit next to
+// another glitch); EuRoC ground truth 5 -> 6 (V2_01), 7 -> 8 (MH_01); its VIO 6-8 -> 8-10, 2 -> 4;
+// MH_01 keyframes (irregular steps, now judged) 12-14 -> 19-27; TUM-VI mocap 106 -> 109 (room1),
+// 313 -> 336 (room2); the phones unchanged. No estimate moved beyond its bounds (cases.py).
 #pragma once
 #include <cstddef>
 #include <string>
