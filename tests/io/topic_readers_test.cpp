@@ -169,26 +169,46 @@ TEST(TopicReaders, DamagedRecordingsAreInputErrorsNeverCrashes) {
   }
 }
 
-// A damaged chunk header claiming 2^50 uncompressed bytes is refused before the MCAP library
-// allocates them (under ASan such an allocation aborts the process).
-TEST(TopicReaders, HugeMcapChunkIsRefusedBeforeAllocating) {
+// The bytes of tests/data/ros/recordings/small_lz4.mcap; the offset of its first Chunk (0x06) and
+// the end of its Data End record (0x0F). Records: opcode u8, length u64; a Chunk's body starts
+// with two u64 times, then uncompressed_size u64.
+struct McapBytes {
+  std::vector<char> bytes;
+  size_t chunk = 0, data_end = 0;
+};
+McapBytes small_lz4_mcap() {
   std::ifstream in(test::recording_fixture("small_lz4.mcap"), std::ios::binary);
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
-  size_t offset = 8;  // records: opcode u8, length u64; a Chunk (0x06) starts with two u64 times
-  while (offset + 9 <= bytes.size() && bytes[offset] != 0x06) {
+  McapBytes m;
+  m.bytes.assign(std::istreambuf_iterator<char>(in), {});
+  for (size_t offset = 8; offset + 9 <= m.bytes.size() && m.data_end == 0;) {
     uint64_t length;
-    std::memcpy(&length, &bytes[offset + 1], 8);
+    std::memcpy(&length, &m.bytes[offset + 1], 8);
+    if (m.bytes[offset] == 0x06 && m.chunk == 0) m.chunk = offset;
+    if (m.bytes[offset] == 0x0F) m.data_end = offset + 9 + length;
     offset += 9 + length;
   }
-  ASSERT_LT(offset + 9 + 24, bytes.size());
-  const uint64_t huge = uint64_t{1} << 50;
-  std::memcpy(&bytes[offset + 9 + 16], &huge, 8);
-  const std::string path = test::make_temp_dir("huge_chunk") + "/huge.mcap";
+  return m;
+}
+
+// Writes `bytes` and reads /imu0 from them: the error message.
+std::string imu_read_error(const std::vector<char>& bytes, const std::string& dir) {
+  const std::string path = test::make_temp_dir(dir) + "/huge.mcap";
   std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
   ImuFormat imu;
   imu.topic.name = "/imu0";
-  const std::string e = error_of([&] { read_imu_topic(path, imu); });
-  EXPECT_NE(e.find("offset " + std::to_string(offset) + ": a chunk claims"), std::string::npos) << e;
+  return error_of([&] { read_imu_topic(path, imu); });
+}
+
+constexpr uint64_t kHugeChunkBytes = uint64_t{1} << 50;
+
+// A damaged chunk header claiming 2^50 uncompressed bytes is refused before the MCAP library
+// allocates them (under ASan such an allocation aborts the process).
+TEST(TopicReaders, HugeMcapChunkIsRefusedBeforeAllocating) {
+  McapBytes m = small_lz4_mcap();
+  ASSERT_GT(m.chunk, 0u);
+  std::memcpy(&m.bytes[m.chunk + 9 + 16], &kHugeChunkBytes, 8);
+  const std::string e = imu_read_error(m.bytes, "huge_chunk");
+  EXPECT_NE(e.find("offset " + std::to_string(m.chunk) + ": a chunk claims"), std::string::npos) << e;
 }
 
 // The same chunk placed in the summary section, right after Data End, where the footer's
@@ -196,30 +216,17 @@ TEST(TopicReaders, HugeMcapChunkIsRefusedBeforeAllocating) {
 // goes on past Data End to the Footer, as the reader does. (The fuzzer found this one: the walk
 // used to stop at Data End while the library read the summary's chunk.)
 TEST(TopicReaders, HugeMcapChunkInTheSummaryIsRefusedBeforeAllocating) {
-  std::ifstream in(test::recording_fixture("small_lz4.mcap"), std::ios::binary);
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
-  size_t offset = 8, chunk = 0, data_end = 0;
-  while (offset + 9 <= bytes.size() && data_end == 0) {
-    uint64_t length;
-    std::memcpy(&length, &bytes[offset + 1], 8);
-    if (bytes[offset] == 0x06 && chunk == 0) chunk = offset;
-    if (bytes[offset] == 0x0F) data_end = offset + 9 + length;
-    offset += 9 + length;
-  }
-  ASSERT_GT(chunk, 0u);
-  ASSERT_GT(data_end, chunk);
+  McapBytes m = small_lz4_mcap();
+  ASSERT_GT(m.chunk, 0u);
+  ASSERT_GT(m.data_end, m.chunk);
   uint64_t chunk_length;
-  std::memcpy(&chunk_length, &bytes[chunk + 1], 8);
-  std::vector<char> copy(bytes.begin() + std::ptrdiff_t(chunk), bytes.begin() + std::ptrdiff_t(chunk + 9 + chunk_length));
-  const uint64_t huge = uint64_t{1} << 50;
-  std::memcpy(&copy[9 + 16], &huge, 8);
-  bytes.insert(bytes.begin() + std::ptrdiff_t(data_end), copy.begin(), copy.end());
-  const std::string path = test::make_temp_dir("huge_summary_chunk") + "/huge.mcap";
-  std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-  ImuFormat imu;
-  imu.topic.name = "/imu0";
-  const std::string e = error_of([&] { read_imu_topic(path, imu); });
-  EXPECT_NE(e.find("offset " + std::to_string(data_end) + ": a chunk claims"), std::string::npos) << e;
+  std::memcpy(&chunk_length, &m.bytes[m.chunk + 1], 8);
+  std::vector<char> copy(m.bytes.begin() + std::ptrdiff_t(m.chunk),
+                         m.bytes.begin() + std::ptrdiff_t(m.chunk + 9 + chunk_length));
+  std::memcpy(&copy[9 + 16], &kHugeChunkBytes, 8);
+  m.bytes.insert(m.bytes.begin() + std::ptrdiff_t(m.data_end), copy.begin(), copy.end());
+  const std::string e = imu_read_error(m.bytes, "huge_summary_chunk");
+  EXPECT_NE(e.find("offset " + std::to_string(m.data_end) + ": a chunk claims"), std::string::npos) << e;
 }
 
 TEST(TopicReaders, TopicSpecSplitsOnlyAtAnExistingFile) {
