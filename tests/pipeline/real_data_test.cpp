@@ -434,7 +434,15 @@ TEST(RealDataShared, V201VioStereoLeverArmWithinItsSigma) {
   std::cout << "[V2_01 vio_stereo] lever arm " << r.p_imu_cam_m->transpose() * 1e3 << " mm, sigma "
             << r.sigma.translation_m->transpose() * 1e3 << " mm, length sensitivity "
             << r.step2.length_sensitivity_m.transpose() * 1e3 << " mm" << std::endl;
-  EXPECT_GE(r.step2.neighbours.size(), 1u);
+  // The length check re-solves at every candidate length next to the chosen one.
+  const std::vector<IntervalCandidate>& lengths = r.step2.candidates;
+  size_t at = lengths.size();
+  for (size_t k = 0; k < lengths.size(); ++k)
+    if (lengths[k].poses_per_interval == r.step2.poses_per_interval) at = k;
+  ASSERT_LT(at, lengths.size());
+  const size_t adjacent = (at > 0 ? 1u : 0u) + (at + 1 < lengths.size() ? 1u : 0u);
+  ASSERT_GE(adjacent, 1u);
+  EXPECT_EQ(r.step2.neighbours.size(), adjacent);
   EXPECT_TRUE(test::within_sigma(*r.p_imu_cam_m, *r.sigma.translation_m, 3.0))
       << r.p_imu_cam_m->transpose() << " sigma " << r.sigma.translation_m->transpose();
 }

@@ -450,12 +450,33 @@ TEST(SimRecovery, AccelerometerReadingLowWeakMotion) {
 // (calib/step2_intrinsics.hpp) they said 0.56 % and 21 mm (5.4 and 4.5 sigma off), status ok.
 // Now they carry it (measured: 2.2 % and 60 mm, 1.3 and 1.6 sigma). Bounds: 3 sigma on the scale
 // and on each lever-arm axis.
-TEST(SimRecovery, HeldAccelerometerScaleCarriesItsCost) {
-  const sim::SimConfig s = sim::load_sim_config(test::source_dir() + "/tests/data/sim/phone_accel_held_inseparable.yaml");
-  const sim::SimDataset d = sim::simulate(s);
+// tests/data/sim/phone_accel_held_inseparable.yaml with `glitch_fraction` of glitch poses,
+// simulated and calibrated with a free scale.
+struct HeldAccelRun {
+  sim::SimDataset d;
+  CalibrationResult r;
+};
+HeldAccelRun calibrate_held_accel_sim(double glitch_fraction) {
+  sim::SimConfig s = sim::load_sim_config(test::source_dir() + "/tests/data/sim/phone_accel_held_inseparable.yaml");
+  s.camera.outlier_fraction = glitch_fraction;
+  HeldAccelRun run{sim::simulate(s), {}};
   CalibrateConfig c = test::config_for_sim(s);
   c.solver.free_scale = true;
-  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  run.r = calibrate_data(run.d.imu, run.d.trajectory, c);
+  return run;
+}
+
+// The scale and every lever-arm axis within 3 sigma of the truth.
+void expect_scale_and_lever_within_3_sigma(const CalibrationResult& r, const sim::Truth& truth) {
+  EXPECT_LE(std::abs(r.scale - truth.scale), 3.0 * *r.sigma.scale) << "sigma " << *r.sigma.scale;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LE(std::abs((*r.p_imu_cam_m - truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
+}
+
+TEST(SimRecovery, HeldAccelerometerScaleCarriesItsCost) {
+  const HeldAccelRun run = calibrate_held_accel_sim(0.0);
+  const sim::SimDataset& d = run.d;
+  const CalibrationResult& r = run.r;
   report("accelerometer 2.9-4.6 % low, held as inseparable", r, d.truth);
   std::cout << "  " << r.imu_intrinsics.note << std::endl;
   ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
@@ -464,9 +485,7 @@ TEST(SimRecovery, HeldAccelerometerScaleCarriesItsCost) {
             << std::endl;
   EXPECT_NE(r.imu_intrinsics.note.find("does not separate"), std::string::npos);  // the held path
   EXPECT_FALSE(r.imu_intrinsics.held_scale_sensitivity.empty());
-  EXPECT_LE(std::abs(r.scale - d.truth.scale), 3.0 * *r.sigma.scale) << "sigma " << *r.sigma.scale;
-  for (int k = 0; k < 3; ++k)
-    EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
+  expect_scale_and_lever_within_3_sigma(r, d.truth);
 }
 
 // The same recording with its 1.5 % glitch poses (5 deg, 0.2 m) and 5 % dropped frames, as
@@ -477,12 +496,9 @@ TEST(SimRecovery, HeldAccelerometerScaleCarriesItsCost) {
 // within 3 sigma of the truth (measured: rotation within 0.07 deg, 0.7 sigma; lever arm 14.6 mm,
 // 1.7 sigma; scale 2.0 sigma).
 TEST(SimRecovery, GlitchesNextToDroppedFramesAreLeftOut) {
-  sim::SimConfig s = sim::load_sim_config(test::source_dir() + "/tests/data/sim/phone_accel_held_inseparable.yaml");
-  s.camera.outlier_fraction = 0.015;
-  const sim::SimDataset d = sim::simulate(s);
-  CalibrateConfig c = test::config_for_sim(s);
-  c.solver.free_scale = true;
-  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  const HeldAccelRun run = calibrate_held_accel_sim(0.015);
+  const sim::SimDataset& d = run.d;
+  const CalibrationResult& r = run.r;
   report("accelerometer 2.9-4.6 % low, 1.5 % glitch poses, 5 % dropped frames", r, d.truth);
   ASSERT_EQ(r.status, Status::ok);
   ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m && r.sigma.rotation_deg);
@@ -494,9 +510,7 @@ TEST(SimRecovery, GlitchesNextToDroppedFramesAreLeftOut) {
   std::cout << "  rot err axes [deg] " << rot_axes.transpose() << " sigma " << r.sigma.rotation_deg->transpose()
             << std::endl;
   EXPECT_TRUE(test::within_sigma(rot_axes, *r.sigma.rotation_deg, 3.0));
-  EXPECT_LE(std::abs(r.scale - d.truth.scale), 3.0 * *r.sigma.scale) << "sigma " << *r.sigma.scale;
-  for (int k = 0; k < 3; ++k)
-    EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
+  expect_scale_and_lever_within_3_sigma(r, d.truth);
 }
 
 // Both sensors with scale errors of 1.5-3 % and misalignment of 0.2-0.4 deg (the accelerometer

@@ -38,15 +38,22 @@ TEST(PoseNoise, RecoversWhiteNoiseAtMocapRates) {
   EXPECT_GT(n.runs_used, 7000u);
 }
 
-TEST(PoseNoise, FindsExactlyTheGlitches) {
+// A 30 Hz trajectory with single-pose glitches (7 deg, 0.3 m) at kGlitchPoses. (Two consecutive
+// poses with the same jump look like a two-frame plateau to the neighbour test and stay; the
+// robust loss handles them.)
+const std::vector<size_t> kGlitchPoses = {100, 500, 900, 1300, 1700};
+std::vector<StampedPose> glitched_trajectory() {
   std::vector<StampedPose> poses = noisy_trajectory(30, 0.1 * M_PI / 180, 0.001, 2);
-  // Single-pose glitches. (Two consecutive poses with the same jump look like a two-frame plateau
-  // to the neighbour test and stay; the robust loss handles them.)
-  const std::vector<size_t> glitches = {100, 500, 900, 1300, 1700};
-  for (size_t k : glitches) {
+  for (size_t k : kGlitchPoses) {
     poses[k].q_world_cam = poses[k].q_world_cam * lie::exp_q(Eigen::Vector3d(0.1, -0.12, 0.05));
     poses[k].p_world_cam += Eigen::Vector3d(0.2, 0.1, -0.2);
   }
+  return poses;
+}
+
+TEST(PoseNoise, FindsExactlyTheGlitches) {
+  const std::vector<StampedPose> poses = glitched_trajectory();
+  const std::vector<size_t>& glitches = kGlitchPoses;
   const PoseGlitches g = remove_pose_glitches(poses);
   EXPECT_EQ(g.removed, glitches);
   EXPECT_EQ(g.kept.size(), poses.size() - glitches.size());
@@ -57,12 +64,8 @@ TEST(PoseNoise, FindsExactlyTheGlitches) {
 // it) missing.
 TEST(PoseNoise, FindsGlitchesNextToDroppedFrames) {
   for (size_t missing : {1u, 2u}) {
-    std::vector<StampedPose> poses = noisy_trajectory(30, 0.1 * M_PI / 180, 0.001, 2);
-    const std::vector<size_t> at = {100, 500, 900, 1300, 1700};
-    for (size_t k : at) {
-      poses[k].q_world_cam = poses[k].q_world_cam * lie::exp_q(Eigen::Vector3d(0.1, -0.12, 0.05));
-      poses[k].p_world_cam += Eigen::Vector3d(0.2, 0.1, -0.2);
-    }
+    const std::vector<StampedPose> poses = glitched_trajectory();
+    const std::vector<size_t>& at = kGlitchPoses;
     std::vector<StampedPose> dropped;
     std::vector<size_t> glitches;
     for (size_t k = 0; k < poses.size(); ++k) {
