@@ -513,6 +513,34 @@ TEST(SimRecovery, GlitchesNextToDroppedFramesAreLeftOut) {
   expect_scale_and_lever_within_3_sigma(r, d.truth);
 }
 
+// 0.61 deg of orientation noise per pose at 30 Hz on slow motion, metric positions
+// (tests/data/sim/slow_motion_noisy_orientations.yaml, from promise_audit.py --hard --metric
+// --seed 5): over one pose step the lever arm's regressor (R_j - R_i) is mostly that noise, so a
+// fit over such rows attenuates the lever arm to nearly zero. The row-length choice took the
+// attenuated fit for the value (bias a x_fit instead of a / (1 - a) x_fit,
+// calib/step2_interval.cpp), chose 1-pose rows, and step 2 put the lever arm at 3 mm against
+// 69 mm and R_imu_cam 1.27 deg off about y at 11 sigma, status ok. Now the choice gives those rows
+// an unbounded bias and takes 0.63 s rows (measured: rotation 0.44 / 0.27 / 0.01 deg off at
+// 1.1 / 0.7 / 0.0 sigma, lever arm 3 / 6 / 11 mm at 0.3 / 0.6 / 0.3 sigma). Bounds: 3 sigma on
+// every rotation and lever-arm axis, and rows longer than one pose step.
+TEST(SimRecovery, SlowMotionNoisyOrientationsChooseLongRows) {
+  const sim::SimConfig s =
+      sim::load_sim_config(test::source_dir() + "/tests/data/sim/slow_motion_noisy_orientations.yaml");
+  const sim::SimDataset d = sim::simulate(s);
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
+  report("0.61 deg orientation noise, slow motion, metric", r, d.truth);
+  ASSERT_EQ(r.status, Status::ok);
+  ASSERT_TRUE(r.sigma.rotation_deg && r.p_imu_cam_m && r.sigma.translation_m);
+  std::cout << "  rows over " << r.step2.poses_per_interval << " pose steps" << std::endl;
+  EXPECT_GT(r.step2.poses_per_interval, 1u);
+  const Eigen::Vector3d rot_axes = rotation_error_axes_deg(d.truth.q_imu_cam, r.q_imu_cam);
+  std::cout << "  rot err axes [deg] " << rot_axes.transpose() << " sigma " << r.sigma.rotation_deg->transpose()
+            << std::endl;
+  EXPECT_TRUE(test::within_sigma(rot_axes, *r.sigma.rotation_deg, 3.0));
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
+}
+
 // Both sensors with scale errors of 1.5-3 % and misalignment of 0.2-0.4 deg (the accelerometer
 // lower triangular, camimu's frame convention; the gyro matrix general, so its axes are also
 // rotated against the accelerometer's), 60 s of the full preset, fixed scale, --imu-intrinsics

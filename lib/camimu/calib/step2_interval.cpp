@@ -182,21 +182,30 @@ double attenuation_noise_variance(const std::vector<LengthFit>& fits) {
   return sigma2;
 }
 
-// Each fit's errors-in-variables bias (noise variance / total variance, at most 1, times the
-// fitted value) joins its sigma in quadrature: score = hypot(sigma_scale_rel, bias_scale_rel)
-// with free scale, else hypot(sigma_p, bias_p). The lowest finite score wins.
+// Errors in variables attenuate a fit: E[x_fit] = (1 - a) x, a = noise variance / total variance
+// of its regressor (add_regressor_noise). The bias is a x = a / (1 - a) x_fit: the fitted value is
+// the attenuated one, so a x_fit alone would shrink with the fit itself (1 pose step at 30 Hz with
+// 0.6 deg of orientation noise per pose and slow motion: a ~ 1, the lever arm fitted at 1.2 mm
+// against 69 mm, and a x_fit = 1.2 mm let that length win; step 2 then put the lever arm at 3 mm
+// and R_imu_cam 1.3 deg off at 11 sigma, status ok: tools/any_rig/promise_audit.py --hard --metric
+// --seed 5, recordings 7 and 9). Infinite at a >= 1: the rows cannot determine it.
+double attenuation_bias(double a) { return a < 1 ? a / (1 - a) : HUGE_VAL; }
+
+// Each fit's errors-in-variables bias joins its sigma in quadrature: score =
+// hypot(sigma_scale_rel, bias_scale_rel) with free scale, else hypot(sigma_p, bias_p). The lowest
+// finite score wins.
 void score_candidates(std::vector<LengthFit>& fits, bool free_scale, double sigma_P, double pose_rotation_noise_rad,
                       Step2Interval& out) {
   double best = HUGE_VAL;
   for (LengthFit& f : fits) {
     IntervalCandidate& c = f.c;
     const double bias_scale_rel =
-        f.total_lambda > 0 ? std::min(1.0, f.noise_lambda_per_var * sigma_P * sigma_P / f.total_lambda) : 1.0;
+        f.total_lambda > 0 ? attenuation_bias(f.noise_lambda_per_var * sigma_P * sigma_P / f.total_lambda) : HUGE_VAL;
     const double bias_phi_rel =
         f.total_phi > 0
-            ? std::min(1.0, f.noise_phi_per_var * pose_rotation_noise_rad * pose_rotation_noise_rad / f.total_phi)
-            : 1.0;
-    c.bias_p_m = bias_phi_rel * f.p_fit_norm;
+            ? attenuation_bias(f.noise_phi_per_var * pose_rotation_noise_rad * pose_rotation_noise_rad / f.total_phi)
+            : HUGE_VAL;
+    c.bias_p_m = std::isfinite(bias_phi_rel) ? bias_phi_rel * f.p_fit_norm : HUGE_VAL;
     c.bias_scale_rel = free_scale ? bias_scale_rel : 0.0;
     out.candidates.push_back(c);
     const double score =
@@ -206,6 +215,11 @@ void score_candidates(std::vector<LengthFit>& fits, bool free_scale, double sigm
       out.poses_per_interval = c.poses_per_interval;
       out.length_s = c.length_s;
     }
+  }
+  // No length determines it: the longest, whose motion is largest against the noise.
+  if (!std::isfinite(best) && !out.candidates.empty()) {
+    out.poses_per_interval = out.candidates.back().poses_per_interval;
+    out.length_s = out.candidates.back().length_s;
   }
 }
 

@@ -19,8 +19,9 @@
 //    noise: the fourth-difference estimate (sync/pose_noise.hpp) for positions (with free scale,
 //    or the larger noise that the fitted scale's attenuation over the lengths shows), and for rotations
 //    the smaller of it and the step-1 rotation residuals' scatter with the gyro noise removed (at
-//    20 Hz and below real motion leaks into fourth differences); that bias times the fitted value
-//    adds in quadrature;
+//    20 Hz and below real motion leaks into fourth differences); that bias, a / (1 - a) times the
+//    fitted value for a relative attenuation a (the fitted value is the attenuated one), adds in
+//    quadrature, and a length with a >= 1 cannot win;
 //  - m minimises that total for the lever arm, sqrt(trace C_pp + bias_p^2) (metric
 //    trajectories), or for the relative scale (free scale).
 // The rows of the solve then span m poses, one starting at every pose (m interleaved chains, so
