@@ -541,6 +541,27 @@ TEST(SimRecovery, SlowMotionNoisyOrientationsChooseLongRows) {
     EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
 }
 
+// A gyro 1-2 % off per axis, which auto does not estimate, with an accelerometer 2.6-4 % low and
+// a free scale (tests/data/sim/gyro_scale_off_*.yaml, from promise_audit.py --gyro --seed 14,
+// recordings 9 and 45). Before the held gyro scale's cost joined the sigmas
+// (calib/step2_intrinsics.hpp held_gyro_scale_sensitivity) the weak-motion one had its lever arm
+// 57 mm off at 4.8 sigma and the full-motion one its scale 1.7 % off at 4.5 sigma, status ok.
+// Measured with it: 2.3 and 1.4 sigma. Bounds: 3 sigma on the scale and each lever-arm axis.
+TEST(SimRecovery, HeldGyroScaleCarriesItsCost) {
+  for (const char* name : {"gyro_scale_off_weak_motion", "gyro_scale_off_full_motion"}) {
+    const sim::SimConfig s = sim::load_sim_config(test::source_dir() + "/tests/data/sim/" + name + ".yaml");
+    const sim::SimDataset d = sim::simulate(s);
+    CalibrateConfig c = test::config_for_sim(s);
+    c.solver.free_scale = true;
+    const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+    report(name, r, d.truth);
+    ASSERT_EQ(r.status, Status::ok) << name;
+    ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m) << name;
+    EXPECT_FALSE(r.imu_intrinsics.gyro_scale_held_sensitivity.empty()) << name;
+    expect_scale_and_lever_within_3_sigma(r, d.truth);
+  }
+}
+
 // Both sensors with scale errors of 1.5-3 % and misalignment of 0.2-0.4 deg (the accelerometer
 // lower triangular, camimu's frame convention; the gyro matrix general, so its axes are also
 // rotated against the accelerometer's), 60 s of the full preset, fixed scale, --imu-intrinsics

@@ -106,6 +106,10 @@ std::string widening_text(const CalibrationResult& r, const std::string& name, d
   const auto held = r.imu_intrinsics.held_scale_sensitivity.find(name);
   if (held != r.imu_intrinsics.held_scale_sensitivity.end() && held->second > 0.1 * final_sigma)
     parts.push_back("the accelerometer scale held at 1 (it may move this by " + readable(g, held->second) + ")");
+  // add_held_gyro_scale: the held gyro scale's cost, alike.
+  const auto gyro = r.imu_intrinsics.gyro_scale_held_sensitivity.find(name);
+  if (gyro != r.imu_intrinsics.gyro_scale_held_sensitivity.end() && gyro->second > 0.1 * final_sigma)
+    parts.push_back("the gyro scale held at 1 (it may move this by " + readable(g, gyro->second) + ")");
   std::string out;
   for (size_t i = 0; i < parts.size(); ++i) out += (i ? (i + 1 == parts.size() ? " and " : ", ") : "") + parts[i];
   return out;

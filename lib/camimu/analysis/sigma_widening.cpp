@@ -84,8 +84,11 @@ void add_length_sensitivity(const Step2Interval& chosen, CalibrationResult& r) {
   }
 }
 
-void add_held_accel_scale(CalibrationResult& r) {
-  const std::map<std::string, double>& w = r.imu_intrinsics.held_scale_sensitivity;
+namespace {
+
+// sigma_i <- hypot(sigma_i, w_i) for the parameters named in w (tangent units: rotation in rad,
+// the scale as log scale).
+void join_in_quadrature(const std::map<std::string, double>& w, CalibrationResult& r) {
   if (w.empty()) return;
   auto of = [&](const std::string& name) {
     const auto it = w.find(name);
@@ -103,5 +106,11 @@ void add_held_accel_scale(CalibrationResult& r) {
   if (s.time_offset_s) *s.time_offset_s = std::hypot(*s.time_offset_s, of("time_offset_s"));
   if (s.scale) *s.scale = std::hypot(*s.scale, r.scale * of("log_scale"));
 }
+
+}  // namespace
+
+void add_held_accel_scale(CalibrationResult& r) { join_in_quadrature(r.imu_intrinsics.held_scale_sensitivity, r); }
+
+void add_held_gyro_scale(CalibrationResult& r) { join_in_quadrature(r.imu_intrinsics.gyro_scale_held_sensitivity, r); }
 
 }  // namespace camimu

@@ -35,4 +35,8 @@ void add_length_sensitivity(const Step2Interval& chosen, CalibrationResult& r);
 // sigmas: sigma_i <- hypot(sigma_i, |S_i| delta) (calib/step2_intrinsics.hpp).
 void add_held_accel_scale(CalibrationResult& r);
 
+// The gyro's scale held at 1 (r.imu_intrinsics.gyro_scale_held_sensitivity,
+// calib/step2_intrinsics.hpp held_gyro_scale_sensitivity) alike.
+void add_held_gyro_scale(CalibrationResult& r);
+
 }  // namespace camimu

@@ -150,6 +150,8 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
       std::launch::async, carry([&] { return check_neighbour_lengths(x0, s.consecutive, out.interval); }));
   finalise_step2(s, out);
   out.interval.neighbours = neighbours.get();
+  // After the join: it lends s.consecutive's windows gyro-matrix Jacobians for a while.
+  out.gyro_scale_held_sensitivity = held_gyro_scale_sensitivity(s);
   out.intervals = std::move(s.consecutive);
   out.summary.time_s = s.clock.total_s();
   return out;

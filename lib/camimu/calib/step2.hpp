@@ -101,6 +101,9 @@ struct Step2Result {
   // auto, held as a guess (inseparable or undetermined): per parameter name, how far the held
   // common factor's plausible error moves it (step2_intrinsics.hpp); joined to its sigma.
   std::map<std::string, double> accel_scale_held_sensitivity;
+  // The gyro's scale, held at 1 (not estimated): per parameter name, what it may cost
+  // (step2_intrinsics.hpp held_gyro_scale_sensitivity); joined to its sigma.
+  std::map<std::string, double> gyro_scale_held_sensitivity;
   // The other intrinsics' entries as solved (solver_options.hpp).
   std::array<bool, 3> accel_misalignment_estimated = {false, false, false};
   std::array<bool, 9> gyro_matrix_estimated = {false, false, false, false, false, false, false, false, false};

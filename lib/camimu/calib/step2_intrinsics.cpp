@@ -6,7 +6,11 @@
 
 #include <fmt/format.h>
 
+#include "camimu/calib/composed_intervals.hpp"
 #include "camimu/core/log.hpp"
+#include "camimu/core/parallel.hpp"
+#include "camimu/lie/so3.hpp"
+#include "camimu/imu/preintegration.hpp"
 
 namespace camimu {
 
@@ -271,6 +275,112 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
     note_gravity_reading(c, H_common, info, col, dz_common(col[0]), reading, s.G, free_scale);
   }
   return c;
+}
+
+namespace {
+
+// A window's gyro-matrix Jacobians from its bias Jacobians (imu/preintegration.hpp): a change D
+// of T_g moves each step's rate by D u (u = w - b_g), a bias change d by -T_g,lin d, and the
+// recursions are linear in what they inject, so with u at its window mean u_bar,
+//   d_dX_d_tg = -d_dX_d_bg T_g,lin^-1 W(u_bar),  W(u) = [u_x I, u_y I, u_z I],
+//   u_bar = T_g,lin^-1 Log(dR) / dt.
+// First order in the rate's change over the window: for the held scale's cost, not for a solve.
+std::shared_ptr<const IntrinsicsJacobians> gyro_jacobians_from_bias(const Eigen::Matrix3d& dR, double dt_s,
+                                                                    const Eigen::Matrix3d& tg_lin,
+                                                                    const Eigen::Matrix3d& d_dR_d_bg,
+                                                                    const Eigen::Matrix3d& d_dv_d_bg,
+                                                                    const Eigen::Matrix3d& d_dp_d_bg) {
+  auto out = std::make_shared<IntrinsicsJacobians>();
+  out->gyro_correction_lin = tg_lin;
+  const Eigen::Matrix3d tg_inv = tg_lin.inverse();
+  const Eigen::Vector3d u = dt_s > 0 ? Eigen::Vector3d(tg_inv * lie::log(dR) / dt_s) : Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 3, 9> W;
+  W << u.x() * Eigen::Matrix3d::Identity(), u.y() * Eigen::Matrix3d::Identity(), u.z() * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix<double, 3, 9> M = -tg_inv * W;
+  out->d_dR_d_tg = d_dR_d_bg * M;
+  out->d_dv_d_tg = d_dv_d_bg * M;
+  out->d_dp_d_tg = d_dp_d_bg * M;
+  return out;
+}
+
+}  // namespace
+
+// The held gyro scale's cost (step2_intrinsics.hpp), as the held accelerometer factor's above:
+// the information at the solution with the gyro matrix's diagonal free, H, g = J^T r; per axis k
+// S_k = -H_xx^+ H_xk and delta_k = max(|(-H^+ g)_k|, sigma_k); w_i = sqrt(sum_k (S_ik delta_k)^2).
+std::map<std::string, double> held_gyro_scale_sensitivity(Step2Solve& s) {
+  std::map<std::string, double> out;
+  if (!s.options.joint_refinement || s.options.any_gyro_intrinsics()) return out;
+  SolverOptions options = s.options;
+  options.estimate_gyro_matrix = {true, false, false, false, true, false, false, false, true};
+  Step2Solve t(s.imu, s.poses, s.step1, options);
+  snapshot_solution(s, t);
+  t.options = options;
+  t.ma = s.ma;
+  t.tg = s.tg;
+  t.stride = s.stride;
+  t.chains = s.chains;
+  t.robust = true;
+  // The consecutive windows get gyro-matrix Jacobians for the time being (no second
+  // preintegration), rows over several poses compose them exactly (imu/preintegration.hpp
+  // compose()), and the solve's own rows s.iv carry them (same rows, chains and weights). The
+  // last use of s's rows: s.strided is freed first (1 h at 1 kHz / 30 Hz: the peak stays below
+  // 1 GiB), s.iv and s.consecutive are given back without the Jacobians.
+  std::vector<Preintegrated>& pre = s.consecutive.preintegrated;
+  const Eigen::Matrix3d tg_lin = s.lin.gyro_correction;
+  parallel_chunks(pre.size(), useful_threads(options.num_threads, pre.size()), [&](size_t, size_t b, size_t e) {
+    for (size_t k = b; k < e; ++k)
+      pre[k].intrinsics =
+          gyro_jacobians_from_bias(pre[k].dR, pre[k].dt_s, tg_lin, pre[k].d_dR_d_bg, pre[k].d_dv_d_bg, pre[k].d_dp_d_bg);
+  });
+  std::swap(t.consecutive.rotation, s.consecutive.rotation);  // lent, given back below
+  for (size_t k = 0; k < pre.size() && k < t.consecutive.rotation.size(); ++k)
+    t.consecutive.rotation[k].intrinsics = pre[k].intrinsics;
+  t.set().pose_i = s.set().pose_i;
+  t.set().pose_j = s.set().pose_j;
+  bool same_rows = true;
+  if (s.stride > 1) {
+    s.strided = IntervalSet{};
+    const IntervalSet rows = compose_intervals(s.consecutive, s.stride, s.chains, options.num_threads);
+    same_rows = rows.pose_i == t.set().pose_i && rows.pose_j == t.set().pose_j && rows.preintegrated.size() == s.iv.size();
+    for (size_t k = 0; same_rows && k < s.iv.size(); ++k) s.iv[k].intrinsics = rows.preintegrated[k].intrinsics;
+  } else {
+    same_rows = pre.size() == s.iv.size();
+    for (size_t k = 0; same_rows && k < s.iv.size(); ++k) s.iv[k].intrinsics = pre[k].intrinsics;
+  }
+  for (Preintegrated& p : pre) p.intrinsics.reset();
+  Information info;
+  if (same_rows) info = information_of(t, step2_global_blocks(t), s.iv, t.v, nullptr);
+  else log::debug("held gyro scale: the composed rows differ from step 2's; no cost computed");
+  for (TranslationInterval& m : s.iv) m.intrinsics.reset();
+  for (RotationInterval& m : t.consecutive.rotation) m.intrinsics.reset();
+  std::swap(t.consecutive.rotation, s.consecutive.rotation);
+  const Eigen::Index n = info.H.rows();
+  const int dof = info.num_residuals - info.num_parameters;
+  const double f = dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;
+  std::vector<Eigen::Index> col, rest;
+  for (Eigen::Index k = 0; k < n; ++k)
+    (info.names[static_cast<size_t>(k)].rfind("gyro_matrix.", 0) == 0 ? col : rest).push_back(k);
+  if (col.size() != 3) return out;
+  const Eigen::VectorXd dz = gauss_newton_step(info.H, info.gradient);
+  const Eigen::Index m = static_cast<Eigen::Index>(rest.size());
+  Eigen::MatrixXd Hxx(m, m), Hxk(m, 3);
+  for (Eigen::Index a = 0; a < m; ++a) {
+    for (Eigen::Index b = 0; b < m; ++b) Hxx(a, b) = info.H(rest[a], rest[b]);
+    for (Eigen::Index k = 0; k < 3; ++k) Hxk(a, k) = info.H(rest[a], col[k]);
+  }
+  Eigen::VectorXd sum_sq = Eigen::VectorXd::Zero(m);
+  for (Eigen::Index k = 0; k < 3; ++k) {
+    const double delta = std::max(std::abs(dz(col[k])), marginal(info.H, f, col[k]).sigma);
+    // An axis the motion leaves undetermined (delta infinite) costs nothing where nothing couples to it.
+    const Eigen::VectorXd S = gauss_newton_step(Hxx, Hxk.col(k));
+    for (Eigen::Index a = 0; a < m; ++a)
+      if (S(a) != 0) sum_sq(a) += S(a) * S(a) * delta * delta;
+    log::debug(fmt::format("held gyro scale {}: step {:.4g}, delta {:.4g}", info.names[static_cast<size_t>(col[k])],
+                           dz(col[k]), delta));
+  }
+  for (Eigen::Index a = 0; a < m; ++a) out[info.names[static_cast<size_t>(rest[a])]] = std::sqrt(sum_sq(a));
+  return out;
 }
 
 void apply_accel_scale_choice(const AccelScaleChoice& c, Step2Solve& s, Step2Result& out) {

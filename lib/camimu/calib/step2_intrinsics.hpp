@@ -57,6 +57,22 @@ struct AccelScaleChoice {
 // The decision above at the current state of `s` (s.options is left unchanged).
 AccelScaleChoice choose_accel_scale(Step2Solve& s);
 
+// The gyro's scale, held at 1 whenever the gyro matrix is not estimated (auto never estimates it:
+// docs/acceptance.md), as a consider parameter: per parameter name, how far each axis' scale
+// error may move it, |S_ik| delta_k with S_k = -H_xx^+ H_xk the others' change per unit of axis
+// k's scale and delta_k = max(|step_k|, sigma_k) of that axis (its Gauss-Newton step from 1 and its
+// marginal sigma, on the information with the gyro matrix's diagonal free), the three axes in
+// quadrature. A gyro 1-2 % off per axis passes into R_imu_cam, the lever arm and the scale:
+// promise_audit.py --gyro --seed 14 gave 3 wrong ok of 47 (lever arm 4.4 and 4.8 sigma, scale
+// 4.5 sigma), none with this cost in the sigmas; the phones D1 / D5, whose gyros read 2.8-3.6 %
+// low on one axis (--imu-intrinsics scale), get rotation sigmas of 0.31 deg instead of 0.23,
+// against errors of 1.1-1.2 deg from their approximate truth. On the calibrated IMUs' shared cases
+// the sigmas widen by at most 1.26x (tools/any_rig/cases.py). Empty without the joint refinement
+// (no rotation rows to see the scale) or with the gyro matrix estimated.
+// Step 2's last stage (after the length check): it frees s.strided and lends s's rows the
+// gyro-matrix Jacobians for a while.
+std::map<std::string, double> held_gyro_scale_sensitivity(Step2Solve& s);
+
 // Applies `c` to s.options and records it in `out`.
 void apply_accel_scale_choice(const AccelScaleChoice& c, Step2Solve& s, Step2Result& out);
 

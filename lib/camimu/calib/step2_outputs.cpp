@@ -51,6 +51,7 @@ ImuIntrinsics step2_intrinsics(const Step2Result& s2) {
   in.note = s2.accel_scale_decision;
   in.note_warns = accel_scale_warns(s2.accel_scale_reason, s2.accel_gravity_reading_off);
   in.held_scale_sensitivity = s2.accel_scale_held_sensitivity;
+  in.gyro_scale_held_sensitivity = s2.gyro_scale_held_sensitivity;
   in.accel_bias_prior_sigma_mps2 = s2.accel_bias_prior_sigma_mps2;
   in.accel_misalignment_estimated = s2.accel_misalignment_estimated;
   in.accel_misalignment = s2.state.accel_misalignment;

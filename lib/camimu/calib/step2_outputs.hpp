@@ -88,6 +88,9 @@ struct ImuIntrinsics {
   // auto, the scale held as a guess: per parameter, what holding it may cost (step2_intrinsics.hpp),
   // joined to the sigmas in quadrature (analysis/sigma_widening.hpp).
   std::map<std::string, double> held_scale_sensitivity;
+  // The gyro's scale held at 1 (not estimated): per parameter, what it may cost
+  // (calib/step2_intrinsics.hpp), joined to the sigmas in quadrature.
+  std::map<std::string, double> gyro_scale_held_sensitivity;
   // scale / scale-misalignment: the accelerometer correction's lower off-diagonal entries m =
   // (T_yx, T_zx, T_zy) and the gyro correction T_g (true rate = T_g (w_meas - b_g)), with sigmas
   // per entry (0 where held).

@@ -546,6 +546,7 @@ void widen_sigmas(Pass& p) {
     add_errors_in_variables_bias(s2->interval, r);
     add_length_sensitivity(s2->interval, r);
     add_held_accel_scale(r);
+    add_held_gyro_scale(r);
   }
   // The verdicts follow the widened sigmas (analysis/final_sigma_verdict.hpp).
   judge_final_sigmas(information_sigma, r);

@@ -252,6 +252,13 @@ void emit_imu_intrinsics(doc::Builder& e, const CalibrationResult& r) {
     for (const auto& [name, v] : in.held_scale_sensitivity) e << YAML::Key << name << YAML::Value << v;
     e << YAML::EndMap;
   }
+  if (!in.gyro_scale_held_sensitivity.empty()) {
+    e << YAML::Key << "gyro_scale_held_sensitivity" << YAML::Value
+      << YAML::Comment("the gyro's scale held at 1: what its error may cost each estimate (tangent units), joined to sigma")
+      << YAML::Flow << YAML::BeginMap;
+    for (const auto& [name, v] : in.gyro_scale_held_sensitivity) e << YAML::Key << name << YAML::Value << v;
+    e << YAML::EndMap;
+  }
   if (in.accel_bias_prior_sigma_mps2 > 0)
     e << YAML::Key << "accel_bias_prior_sigma_mps2" << YAML::Value << in.accel_bias_prior_sigma_mps2
       << YAML::Comment("b_a ~ N(0, sigma^2) per axis while the scale is estimated");
