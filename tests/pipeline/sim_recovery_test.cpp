@@ -448,7 +448,8 @@ TEST(SimRecovery, AccelerometerReadingLowWeakMotion) {
 // the path that keeps the phones D1 / D5 right. Held, the free scale comes out 2.9 % low and the
 // lever arm's z 95 mm off; before the held scale's cost joined the sigmas
 // (calib/step2_intrinsics.hpp) they said 0.56 % and 21 mm (5.4 and 4.5 sigma off), status ok.
-// Now they carry it (measured: 2.2 % and 60 mm, 1.3 and 1.6 sigma). Bounds: 3 sigma on the scale
+// Now they carry it, with the reading's 5.2 % deficit as the plausible error (measured: 2.9 % and
+// 95 mm, 0.6 and 0.7 sigma). Bounds: 3 sigma on the scale
 // and on each lever-arm axis.
 // tests/data/sim/phone_accel_held_inseparable.yaml with `glitch_fraction` of glitch poses,
 // simulated and calibrated with a free scale.

@@ -191,14 +191,22 @@ std::map<std::string, double> held_sensitivity(const Eigen::MatrixXd& H_common, 
 // guess there (inseparable or undetermined, not within 1 % or 3 sigma of identity), what that may
 // cost joins the sigmas. Only there: on the calibrated IMUs' VIO and keyframe poses (reading
 // within 0.83 %) the common step follows the estimator's errors, and widening by it made three
-// of the shared cases degenerate (tools/any_rig/cases.py).
+// of the shared cases degenerate (tools/any_rig/cases.py). The plausible error is at least the
+// reading's own deficit: the common factor's step cannot be trusted where the motion does not
+// separate it from the bias (held as inseparable: promise_audit.py --gyro --glitches --seed 23,
+// recording 35, stepped the common factor to 1.0044 against a true 0.966 and a reading 3.4 %
+// low; with max(|step|, sigma) alone its free scale came out 3.6 % low at 4.5 sigma, status ok;
+// with the deficit, 1.1 sigma). On the phones D1 / D5 (readings about 5 % low) that takes the
+// scale's sigma from 1.3 % to 5.5 % and 1.2 % to 5.0 %: the data cannot tell their deficit from a
+// bias.
 void note_gravity_reading(AccelScaleChoice& c, const Eigen::MatrixXd& H_common, const Information& info,
                           const std::array<Eigen::Index, 3>& col, double common_step, double reading, double G,
                           bool free_scale) {
   if (!(reading > 0 && std::abs(reading / G - 1.0) > kGravityReadingBound)) return;
   c.gravity_reading_off = true;
   if (c.reason == AccelScaleReason::held_inseparable || c.reason == AccelScaleReason::held_undetermined)
-    c.held_sensitivity = held_sensitivity(H_common, info, col, std::max(std::abs(common_step), c.sigma_common));
+    c.held_sensitivity =
+        held_sensitivity(H_common, info, col, std::max({std::abs(common_step), c.sigma_common, std::abs(reading / G - 1.0)}));
   c.note += fmt::format(
       "; the accelerometer reads gravity {:.1f} % {} ({:.4g} m/s^2 against {:.4g}): a scale error of that size "
       "passes into {}",

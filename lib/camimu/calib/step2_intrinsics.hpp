@@ -48,8 +48,8 @@ struct AccelScaleChoice {
   bool gravity_reading_off = false;  // the accelerometer reads gravity off its size (held only)
   // Held as a guess (held_inseparable, held_undetermined): per parameter, |S_i| delta, with
   // S = -H_xx^+ H_x,t (1, 1, 1) the parameters' change per unit of the common factor (the
-  // consider-parameter sensitivity, from the same information) and delta = max(|step|, sigma) of
-  // the common factor: what holding it at 1 may cost each estimate.
+  // consider-parameter sensitivity, from the same information) and delta = max(|step|, sigma,
+  // |gravity reading / |g| - 1|) of the common factor: what holding it at 1 may cost each estimate.
   std::map<std::string, double> held_sensitivity;
   std::string note;                  // what was decided and why, for people
 };
