@@ -542,6 +542,27 @@ TEST(SimRecovery, SlowMotionNoisyOrientationsChooseLongRows) {
     EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
 }
 
+// An accelerometer 3.6 % low that auto holds as inseparable from the bias while it reads gravity
+// only 1.7 % low, free scale (tests/data/sim/accel_held_inseparable_reading_near_g.yaml, from
+// promise_audit.py --seed 34): the held factor's cost used to be carried only beyond a 2 %
+// reading, and the scale came out 3.5 % low at 5.7 sigma, status ok. With a free scale a factor
+// held as a guess now carries it whatever the reading (calib/step2_intrinsics.cpp; measured:
+// 0.7 sigma). Bounds: 3 sigma on the scale and each lever-arm axis.
+TEST(SimRecovery, HeldInseparableScaleCarriesItsCostWhateverTheReading) {
+  const sim::SimConfig s =
+      sim::load_sim_config(test::source_dir() + "/tests/data/sim/accel_held_inseparable_reading_near_g.yaml");
+  const sim::SimDataset d = sim::simulate(s);
+  CalibrateConfig c = test::config_for_sim(s);
+  c.solver.free_scale = true;
+  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  report("accelerometer 3.6 % low, reading gravity 1.7 % low, held as inseparable", r, d.truth);
+  ASSERT_EQ(r.status, Status::ok);
+  ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
+  EXPECT_NE(r.imu_intrinsics.note.find("does not separate"), std::string::npos);  // the held path
+  EXPECT_FALSE(r.imu_intrinsics.held_scale_sensitivity.empty());
+  expect_scale_and_lever_within_3_sigma(r, d.truth);
+}
+
 // A gyro 1-2 % off per axis, which auto does not estimate, with an accelerometer 2.6-4 % low and
 // a free scale (tests/data/sim/gyro_scale_off_*.yaml, from promise_audit.py --gyro --seed 14,
 // recordings 9 and 45). Before the held gyro scale's cost joined the sigmas

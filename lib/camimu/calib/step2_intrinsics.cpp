@@ -198,15 +198,25 @@ std::map<std::string, double> held_sensitivity(const Eigen::MatrixXd& H_common, 
 // low; with max(|step|, sigma) alone its free scale came out 3.6 % low at 4.5 sigma, status ok;
 // with the deficit, 1.1 sigma). On the phones D1 / D5 (readings about 5 % low) that takes the
 // scale's sigma from 1.3 % to 5.5 % and 1.2 % to 5.0 %: the data cannot tell their deficit from a
-// bias.
+// bias. With a free scale a factor held as a guess carries its cost whatever the reading: a bias
+// can hide part of the deficit from it (promise_audit.py --seed 34, recording 18: an accelerometer
+// 3.6 % low read gravity 1.7 % low, the common factor stepped to 0.949 but was held as inseparable,
+// and the free scale came out 3.5 % low at 5.7 sigma, status ok; now 0.7 sigma; 5 such wrong ok in
+// 576 free-scale recordings of seeds 31-40, none after). Not with a metric trajectory: there the
+// common step of the calibrated IMUs' VIO and keyframe poses follows the estimator's errors, and
+// carrying it made three shared cases degenerate (tools/any_rig/cases.py). A factor taken as
+// calibrated (within 1 % or 3 sigma) while the reading is off carries it too.
 void note_gravity_reading(AccelScaleChoice& c, const Eigen::MatrixXd& H_common, const Information& info,
                           const std::array<Eigen::Index, 3>& col, double common_step, double reading, double G,
                           bool free_scale) {
-  if (!(reading > 0 && std::abs(reading / G - 1.0) > kGravityReadingBound)) return;
-  c.gravity_reading_off = true;
-  if (c.reason == AccelScaleReason::held_inseparable || c.reason == AccelScaleReason::held_undetermined)
+  const double deficit = reading > 0 ? std::abs(reading / G - 1.0) : 0.0;
+  const bool off = deficit > kGravityReadingBound;
+  const bool guess = c.reason == AccelScaleReason::held_inseparable || c.reason == AccelScaleReason::held_undetermined;
+  if ((guess && (off || free_scale)) || (off && c.reason == AccelScaleReason::held_calibrated))
     c.held_sensitivity =
-        held_sensitivity(H_common, info, col, std::max({std::abs(common_step), c.sigma_common, std::abs(reading / G - 1.0)}));
+        held_sensitivity(H_common, info, col, std::max({std::abs(common_step), c.sigma_common, deficit}));
+  if (!off) return;
+  c.gravity_reading_off = true;
   c.note += fmt::format(
       "; the accelerometer reads gravity {:.1f} % {} ({:.4g} m/s^2 against {:.4g}): a scale error of that size "
       "passes into {}",
