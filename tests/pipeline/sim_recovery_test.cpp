@@ -451,18 +451,18 @@ TEST(SimRecovery, AccelerometerReadingLowWeakMotion) {
 // Now they carry it, with the reading's 5.2 % deficit as the plausible error (measured: 2.9 % and
 // 95 mm, 0.6 and 0.7 sigma). Bounds: 3 sigma on the scale
 // and on each lever-arm axis.
-// tests/data/sim/phone_accel_held_inseparable.yaml with `glitch_fraction` of glitch poses,
-// simulated and calibrated with a free scale.
-struct HeldAccelRun {
+// tests/data/sim/<name>.yaml simulated (with `glitch_fraction` of glitch poses when given) and
+// calibrated, with a free scale or metric.
+struct SimRun {
   sim::SimDataset d;
   CalibrationResult r;
 };
-HeldAccelRun calibrate_held_accel_sim(double glitch_fraction) {
-  sim::SimConfig s = sim::load_sim_config(test::source_dir() + "/tests/data/sim/phone_accel_held_inseparable.yaml");
-  s.camera.outlier_fraction = glitch_fraction;
-  HeldAccelRun run{sim::simulate(s), {}};
+SimRun calibrate_sim_file(const std::string& name, bool free_scale, double glitch_fraction = -1.0) {
+  sim::SimConfig s = sim::load_sim_config(test::source_dir() + "/tests/data/sim/" + name + ".yaml");
+  if (glitch_fraction >= 0) s.camera.outlier_fraction = glitch_fraction;
+  SimRun run{sim::simulate(s), {}};
   CalibrateConfig c = test::config_for_sim(s);
-  c.solver.free_scale = true;
+  c.solver.free_scale = free_scale;
   run.r = calibrate_data(run.d.imu, run.d.trajectory, c);
   return run;
 }
@@ -475,7 +475,7 @@ void expect_scale_and_lever_within_3_sigma(const CalibrationResult& r, const sim
 }
 
 TEST(SimRecovery, HeldAccelerometerScaleCarriesItsCost) {
-  const HeldAccelRun run = calibrate_held_accel_sim(0.0);
+  const SimRun run = calibrate_sim_file("phone_accel_held_inseparable", true, 0.0);
   const sim::SimDataset& d = run.d;
   const CalibrationResult& r = run.r;
   report("accelerometer 2.9-4.6 % low, held as inseparable", r, d.truth);
@@ -497,7 +497,7 @@ TEST(SimRecovery, HeldAccelerometerScaleCarriesItsCost) {
 // within 3 sigma of the truth (measured: rotation within 0.07 deg, 0.7 sigma; lever arm 14.6 mm,
 // 1.7 sigma; scale 2.0 sigma).
 TEST(SimRecovery, GlitchesNextToDroppedFramesAreLeftOut) {
-  const HeldAccelRun run = calibrate_held_accel_sim(0.015);
+  const SimRun run = calibrate_sim_file("phone_accel_held_inseparable", true, 0.015);
   const sim::SimDataset& d = run.d;
   const CalibrationResult& r = run.r;
   report("accelerometer 2.9-4.6 % low, 1.5 % glitch poses, 5 % dropped frames", r, d.truth);
@@ -525,10 +525,9 @@ TEST(SimRecovery, GlitchesNextToDroppedFramesAreLeftOut) {
 // 1.1 / 0.7 / 0.0 sigma, lever arm 3 / 6 / 11 mm at 0.3 / 0.6 / 0.3 sigma). Bounds: 3 sigma on
 // every rotation and lever-arm axis, and rows longer than one pose step.
 TEST(SimRecovery, SlowMotionNoisyOrientationsChooseLongRows) {
-  const sim::SimConfig s =
-      sim::load_sim_config(test::source_dir() + "/tests/data/sim/slow_motion_noisy_orientations.yaml");
-  const sim::SimDataset d = sim::simulate(s);
-  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, test::config_for_sim(s));
+  const SimRun run = calibrate_sim_file("slow_motion_noisy_orientations", false);
+  const sim::SimDataset& d = run.d;
+  const CalibrationResult& r = run.r;
   report("0.61 deg orientation noise, slow motion, metric", r, d.truth);
   ASSERT_EQ(r.status, Status::ok);
   ASSERT_TRUE(r.sigma.rotation_deg && r.p_imu_cam_m && r.sigma.translation_m);
@@ -549,12 +548,9 @@ TEST(SimRecovery, SlowMotionNoisyOrientationsChooseLongRows) {
 // held as a guess now carries it whatever the reading (calib/step2_intrinsics.cpp; measured:
 // 0.7 sigma). Bounds: 3 sigma on the scale and each lever-arm axis.
 TEST(SimRecovery, HeldInseparableScaleCarriesItsCostWhateverTheReading) {
-  const sim::SimConfig s =
-      sim::load_sim_config(test::source_dir() + "/tests/data/sim/accel_held_inseparable_reading_near_g.yaml");
-  const sim::SimDataset d = sim::simulate(s);
-  CalibrateConfig c = test::config_for_sim(s);
-  c.solver.free_scale = true;
-  const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+  const SimRun run = calibrate_sim_file("accel_held_inseparable_reading_near_g", true);
+  const sim::SimDataset& d = run.d;
+  const CalibrationResult& r = run.r;
   report("accelerometer 3.6 % low, reading gravity 1.7 % low, held as inseparable", r, d.truth);
   ASSERT_EQ(r.status, Status::ok);
   ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
@@ -571,11 +567,9 @@ TEST(SimRecovery, HeldInseparableScaleCarriesItsCostWhateverTheReading) {
 // Measured with it: 2.3 and 1.4 sigma. Bounds: 3 sigma on the scale and each lever-arm axis.
 TEST(SimRecovery, HeldGyroScaleCarriesItsCost) {
   for (const char* name : {"gyro_scale_off_weak_motion", "gyro_scale_off_full_motion"}) {
-    const sim::SimConfig s = sim::load_sim_config(test::source_dir() + "/tests/data/sim/" + name + ".yaml");
-    const sim::SimDataset d = sim::simulate(s);
-    CalibrateConfig c = test::config_for_sim(s);
-    c.solver.free_scale = true;
-    const CalibrationResult r = calibrate_data(d.imu, d.trajectory, c);
+    const SimRun run = calibrate_sim_file(name, true);
+    const sim::SimDataset& d = run.d;
+    const CalibrationResult& r = run.r;
     report(name, r, d.truth);
     ASSERT_EQ(r.status, Status::ok) << name;
     ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m) << name;

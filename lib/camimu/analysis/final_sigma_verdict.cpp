@@ -102,14 +102,14 @@ std::string widening_text(const CalibrationResult& r, const std::string& name, d
                                                           : 0.0;
     if (eiv > 0.1 * final_sigma) parts.push_back("the errors-in-variables bias (" + readable(g, eiv) + ")");
   }
-  // add_held_accel_scale: the held accelerometer scale's cost, in the same tangent units.
-  const auto held = r.imu_intrinsics.held_scale_sensitivity.find(name);
-  if (held != r.imu_intrinsics.held_scale_sensitivity.end() && held->second > 0.1 * final_sigma)
-    parts.push_back("the accelerometer scale held at 1 (it may move this by " + readable(g, held->second) + ")");
-  // add_held_gyro_scale: the held gyro scale's cost, alike.
-  const auto gyro = r.imu_intrinsics.gyro_scale_held_sensitivity.find(name);
-  if (gyro != r.imu_intrinsics.gyro_scale_held_sensitivity.end() && gyro->second > 0.1 * final_sigma)
-    parts.push_back("the gyro scale held at 1 (it may move this by " + readable(g, gyro->second) + ")");
+  // add_held_accel_scale, add_held_gyro_scale: a held scale's cost, in the same tangent units.
+  auto held = [&](const std::map<std::string, double>& w, const char* what) {
+    const auto it = w.find(name);
+    if (it != w.end() && it->second > 0.1 * final_sigma)
+      parts.push_back(std::string(what) + " held at 1 (it may move this by " + readable(g, it->second) + ")");
+  };
+  held(r.imu_intrinsics.held_scale_sensitivity, "the accelerometer scale");
+  held(r.imu_intrinsics.gyro_scale_held_sensitivity, "the gyro scale");
   std::string out;
   for (size_t i = 0; i < parts.size(); ++i) out += (i ? (i + 1 == parts.size() ? " and " : ", ") : "") + parts[i];
   return out;

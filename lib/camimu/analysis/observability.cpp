@@ -106,8 +106,7 @@ ParameterVerdicts analyse_information(const Information& info, const Information
   CAMIMU_CHECK(info.H.cols() == n && static_cast<Eigen::Index>(info.names.size()) == n,
                "H is not square over its names");
   if (n == 0) return out;
-  const int dof = info.num_residuals - info.num_parameters;
-  out.variance_factor = dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;
+  out.variance_factor = variance_factor(info);
   const bool use_predicted = predicted.H.rows() == n;
   const Normalised measured_z = normalise(info.H);
   out.covariance = out.variance_factor * measured_z.d.asDiagonal() * measured_z.pinv * measured_z.d.asDiagonal();

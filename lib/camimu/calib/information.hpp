@@ -5,6 +5,7 @@
 // Its inverse is the covariance; its eigen-decomposition drives the observability analysis.
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,13 @@ struct GlobalBlock {
 
 // Every free parameter block of `problem` must be listed; constant ones must not be.
 Information information_at_solution(ceres::Problem& problem, const std::vector<GlobalBlock>& global);
+
+// The variance factor f = max(1, chi^2 / dof): the whitened residuals' level over the expected
+// one (1 without redundancy); sigmas are sqrt(f (H^+)_ii).
+inline double variance_factor(const Information& info) {
+  const int dof = info.num_residuals - info.num_parameters;
+  return dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;
+}
 
 // Information of two independent problems over disjoint parameters: H = diag(a.H, b.H), names
 // and counts concatenated.

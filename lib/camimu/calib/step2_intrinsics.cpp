@@ -111,8 +111,7 @@ FreeScaleInformation free_scale_information(Step2Solve& s) {
   s.options = saved;
 
   const Information& info = r.info;
-  const int dof = info.num_residuals - info.num_parameters;
-  r.f = dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;
+  r.f = variance_factor(info);
   for (size_t k = 0; k < info.names.size(); ++k)
     for (size_t a = 0; a < 3; ++a) {
       if (info.names[k] == std::string("accel_scale.") + "xyz"[a]) r.col[a] = static_cast<Eigen::Index>(k);
@@ -303,21 +302,17 @@ namespace {
 //   d_dX_d_tg = -d_dX_d_bg T_g,lin^-1 W(u_bar),  W(u) = [u_x I, u_y I, u_z I],
 //   u_bar = T_g,lin^-1 Log(dR) / dt.
 // First order in the rate's change over the window: for the held scale's cost, not for a solve.
-std::shared_ptr<const IntrinsicsJacobians> gyro_jacobians_from_bias(const Eigen::Matrix3d& dR, double dt_s,
-                                                                    const Eigen::Matrix3d& tg_lin,
-                                                                    const Eigen::Matrix3d& d_dR_d_bg,
-                                                                    const Eigen::Matrix3d& d_dv_d_bg,
-                                                                    const Eigen::Matrix3d& d_dp_d_bg) {
+std::shared_ptr<const IntrinsicsJacobians> gyro_jacobians_from_bias(const Preintegrated& p, const Eigen::Matrix3d& tg_lin,
+                                                                    const Eigen::Matrix3d& tg_inv) {
   auto out = std::make_shared<IntrinsicsJacobians>();
   out->gyro_correction_lin = tg_lin;
-  const Eigen::Matrix3d tg_inv = tg_lin.inverse();
-  const Eigen::Vector3d u = dt_s > 0 ? Eigen::Vector3d(tg_inv * lie::log(dR) / dt_s) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d u = p.dt_s > 0 ? Eigen::Vector3d(tg_inv * lie::log(p.dR) / p.dt_s) : Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 3, 9> W;
   W << u.x() * Eigen::Matrix3d::Identity(), u.y() * Eigen::Matrix3d::Identity(), u.z() * Eigen::Matrix3d::Identity();
   const Eigen::Matrix<double, 3, 9> M = -tg_inv * W;
-  out->d_dR_d_tg = d_dR_d_bg * M;
-  out->d_dv_d_tg = d_dv_d_bg * M;
-  out->d_dp_d_tg = d_dp_d_bg * M;
+  out->d_dR_d_tg = p.d_dR_d_bg * M;
+  out->d_dv_d_tg = p.d_dv_d_bg * M;
+  out->d_dp_d_tg = p.d_dp_d_bg * M;
   return out;
 }
 
@@ -345,11 +340,9 @@ std::map<std::string, double> held_gyro_scale_sensitivity(Step2Solve& s) {
   // last use of s's rows: s.strided is freed first (1 h at 1 kHz / 30 Hz: the peak stays below
   // 1 GiB), s.iv and s.consecutive are given back without the Jacobians.
   std::vector<Preintegrated>& pre = s.consecutive.preintegrated;
-  const Eigen::Matrix3d tg_lin = s.lin.gyro_correction;
+  const Eigen::Matrix3d tg_lin = s.lin.gyro_correction, tg_inv = tg_lin.inverse();
   parallel_chunks(pre.size(), useful_threads(options.num_threads, pre.size()), [&](size_t, size_t b, size_t e) {
-    for (size_t k = b; k < e; ++k)
-      pre[k].intrinsics =
-          gyro_jacobians_from_bias(pre[k].dR, pre[k].dt_s, tg_lin, pre[k].d_dR_d_bg, pre[k].d_dv_d_bg, pre[k].d_dp_d_bg);
+    for (size_t k = b; k < e; ++k) pre[k].intrinsics = gyro_jacobians_from_bias(pre[k], tg_lin, tg_inv);
   });
   std::swap(t.consecutive.rotation, s.consecutive.rotation);  // lent, given back below
   for (size_t k = 0; k < pre.size() && k < t.consecutive.rotation.size(); ++k)
@@ -374,19 +367,14 @@ std::map<std::string, double> held_gyro_scale_sensitivity(Step2Solve& s) {
   for (RotationInterval& m : t.consecutive.rotation) m.intrinsics.reset();
   std::swap(t.consecutive.rotation, s.consecutive.rotation);
   const Eigen::Index n = info.H.rows();
-  const int dof = info.num_residuals - info.num_parameters;
-  const double f = dof > 0 ? std::max(1.0, info.weighted_sum_sq / dof) : 1.0;
+  const double f = variance_factor(info);
   std::vector<Eigen::Index> col, rest;
   for (Eigen::Index k = 0; k < n; ++k)
     (info.names[static_cast<size_t>(k)].rfind("gyro_matrix.", 0) == 0 ? col : rest).push_back(k);
   if (col.size() != 3) return out;
   const Eigen::VectorXd dz = gauss_newton_step(info.H, info.gradient);
   const Eigen::Index m = static_cast<Eigen::Index>(rest.size());
-  Eigen::MatrixXd Hxx(m, m), Hxk(m, 3);
-  for (Eigen::Index a = 0; a < m; ++a) {
-    for (Eigen::Index b = 0; b < m; ++b) Hxx(a, b) = info.H(rest[a], rest[b]);
-    for (Eigen::Index k = 0; k < 3; ++k) Hxk(a, k) = info.H(rest[a], col[k]);
-  }
+  const Eigen::MatrixXd Hxx = info.H(rest, rest), Hxk = info.H(rest, col);
   Eigen::VectorXd sum_sq = Eigen::VectorXd::Zero(m);
   for (Eigen::Index k = 0; k < 3; ++k) {
     const double delta = std::max(std::abs(dz(col[k])), marginal(info.H, f, col[k]).sigma);

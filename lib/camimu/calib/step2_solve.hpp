@@ -3,6 +3,8 @@
 //   round     one solve over the reduced problem, then re-preintegration / re-weighting (step2_round.cpp)
 //   length check  step 2 again at the neighbouring row lengths, beside finalise (step2_length_check.cpp)
 //   finalise  information, correlation times, residual statistics at the solution (step2_finalise.cpp)
+//   held gyro scale  what the gyro's scale, held at 1, may cost each estimate, after the length
+//             check (step2_intrinsics.hpp held_gyro_scale_sensitivity)
 // Internal to calib: solve_step2 is the only caller.
 #pragma once
 #include <ceres/solver.h>

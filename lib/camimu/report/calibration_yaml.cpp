@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <map>
 #include <charconv>
 #include <cmath>
 
@@ -245,20 +246,19 @@ void emit_imu_intrinsics(doc::Builder& e, const CalibrationResult& r) {
     mat3(Eigen::Matrix3d::Identity());
     e << YAML::Key << "gyro_matrix_sigma" << YAML::Value << YAML::Null;
   }
-  if (!in.held_scale_sensitivity.empty()) {
-    e << YAML::Key << "held_scale_sensitivity" << YAML::Value
-      << YAML::Comment("held as a guess: what it may cost each estimate (tangent units), joined to sigma")
-      << YAML::Flow << YAML::BeginMap;
-    for (const auto& [name, v] : in.held_scale_sensitivity) e << YAML::Key << name << YAML::Value << v;
+  // A held scale's cost per estimate (analysis/sigma_widening.hpp), when there is one.
+  auto sensitivity = [&](const char* key, const char* comment, const std::map<std::string, double>& w) {
+    if (w.empty()) return;
+    e << YAML::Key << key << YAML::Value << YAML::Comment(comment) << YAML::Flow << YAML::BeginMap;
+    for (const auto& [name, v] : w) e << YAML::Key << name << YAML::Value << v;
     e << YAML::EndMap;
-  }
-  if (!in.gyro_scale_held_sensitivity.empty()) {
-    e << YAML::Key << "gyro_scale_held_sensitivity" << YAML::Value
-      << YAML::Comment("the gyro's scale held at 1: what its error may cost each estimate (tangent units), joined to sigma")
-      << YAML::Flow << YAML::BeginMap;
-    for (const auto& [name, v] : in.gyro_scale_held_sensitivity) e << YAML::Key << name << YAML::Value << v;
-    e << YAML::EndMap;
-  }
+  };
+  sensitivity("held_scale_sensitivity",
+              "held as a guess: what it may cost each estimate (tangent units), joined to sigma",
+              in.held_scale_sensitivity);
+  sensitivity("gyro_scale_held_sensitivity",
+              "the gyro's scale held at 1: what its error may cost each estimate (tangent units), joined to sigma",
+              in.gyro_scale_held_sensitivity);
   if (in.accel_bias_prior_sigma_mps2 > 0)
     e << YAML::Key << "accel_bias_prior_sigma_mps2" << YAML::Value << in.accel_bias_prior_sigma_mps2
       << YAML::Comment("b_a ~ N(0, sigma^2) per axis while the scale is estimated");
