@@ -329,8 +329,6 @@ std::map<std::string, double> held_gyro_scale_sensitivity(Step2Solve& s) {
   Step2Solve t(s.imu, s.poses, s.step1, options);
   snapshot_solution(s, t);
   t.options = options;
-  t.ma = s.ma;
-  t.tg = s.tg;
   t.stride = s.stride;
   t.chains = s.chains;
   t.robust = true;

@@ -42,6 +42,8 @@ void snapshot_solution(const Step2Solve& s, Step2Solve& t) {
   t.p_bc = s.p_bc;
   t.ba = s.ba;
   t.ta = s.ta;
+  t.ma = s.ma;
+  t.tg = s.tg;
   t.v = s.v;
 }
 
