@@ -18,6 +18,10 @@
 //   r = L [r_v; r_p], or L [r_v; r_p / s] with position_per_scale.
 #pragma once
 #include <ceres/autodiff_cost_function.h>
+#include <ceres/dynamic_autodiff_cost_function.h>
+
+#include <memory>
+#include <utility>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -151,5 +155,31 @@ struct TranslationTwinIntrinsics {
 };
 using TranslationTwinIntrinsicsCost =
     ceres::AutoDiffCostFunction<TranslationTwinIntrinsics, 6, 4, 3, 3, 3, 3, 1, 3, 3, 3, 3, 9>;
+
+// A twin under ceres::DynamicAutoDiffCostFunction, blocks of the given sizes: what the tests
+// differentiate. Every twin then runs on one Jet size (kTwinStride); one fixed-size Jet per block
+// layout (9, 18, 26 and 38 derivatives) took autodiff_twins_test.cpp 50 s to compile, alone.
+// The fixed-size aliases above are the bench's (it times them).
+constexpr int kTwinStride = 8;
+template <typename Twin, int... Sizes>
+struct DynamicTwin {
+  Twin twin;
+  template <typename T>
+  bool operator()(T const* const* blocks, T* residual) const {
+    return call(blocks, residual, std::make_index_sequence<sizeof...(Sizes)>());
+  }
+  template <typename T, size_t... I>
+  bool call(T const* const* blocks, T* residual, std::index_sequence<I...>) const {
+    return twin(blocks[I]..., residual);
+  }
+};
+template <int kResiduals, int... Sizes, typename Twin>
+std::unique_ptr<ceres::CostFunction> dynamic_twin(Twin twin) {
+  using Functor = DynamicTwin<Twin, Sizes...>;
+  auto f = std::make_unique<ceres::DynamicAutoDiffCostFunction<Functor, kTwinStride>>(new Functor{std::move(twin)});
+  (f->AddParameterBlock(Sizes), ...);
+  f->SetNumResiduals(kResiduals);
+  return f;
+}
 
 }  // namespace camimu::test

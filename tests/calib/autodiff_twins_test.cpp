@@ -164,9 +164,9 @@ TEST(AutoDiffTwins, RotationCostMatchesItsTwin) {
       for (int trial = 0; trial < 6; ++trial) {
         const RotationCase c = make_rotation_case(rng, e_deg, false, at_lin);
         const camimu::RotationCost analytic(c.m);
-        const camimu::test::RotationTwinCost twin(new camimu::test::RotationTwin{c.m});
+        const auto twin = camimu::test::dynamic_twin<3, 4, 3, 1, 1>(camimu::test::RotationTwin{c.m});
         const std::vector<const double*> params = {c.q.data(), c.bg.data(), &c.offset, &c.drift};
-        const Evaluation a = evaluate(analytic, params), d = evaluate(twin, params);
+        const Evaluation a = evaluate(analytic, params), d = evaluate(*twin, params);
         worst.residual_close(a.r, d.r, "RotationCost");
         for (int b = 0; b < 4; ++b) worst.jacobian_close(a.J[b], d.J[b], "RotationCost", b);
         // The residual is the constructed one: the cases do reach 30 deg and 1e-4 deg.
@@ -192,9 +192,9 @@ TEST(AutoDiffTwins, RotationLinearisationWithGyroCorrectionMatchesItsTwin) {
           const Quaterniond q(c.q(3), c.q(0), c.q(1), c.q(2));
           const camimu::RotationLinearisationTg t =
               camimu::linearise_rotation_tg(c.m, q, c.bg, c.offset, c.drift, c.T_g);
-          const camimu::test::RotationTwinTgCost twin(new camimu::test::RotationTwinTg{c.m});
+          const auto twin = camimu::test::dynamic_twin<3, 4, 3, 1, 1, 9>(camimu::test::RotationTwinTg{c.m});
           const std::vector<const double*> params = {c.q.data(), c.bg.data(), &c.offset, &c.drift, c.T_g.data()};
-          const Evaluation d = evaluate(twin, params);
+          const Evaluation d = evaluate(*twin, params);
           const MatrixXd d_r_d_phi = d.J[0] * camimu::right_quaternion_plus_jacobian(c.q.data());
           worst.residual_close(t.residual, d.r, "linearise_rotation_tg");
           worst.jacobian_close(t.jacobian.leftCols<3>(), d_r_d_phi, "linearise_rotation_tg", 0);
@@ -303,9 +303,9 @@ TEST(AutoDiffTwins, TranslationCostMatchesItsTwin) {
           TranslationState x;
           make_translation_case(rng, small, per_scale, intrinsics, false, m, x);
           const camimu::TranslationCost analytic(m);
-          const camimu::test::TranslationTwinCost twin(new camimu::test::TranslationTwin{m});
+          const auto twin = camimu::test::dynamic_twin<6, 4, 3, 3, 3, 3, 1, 3, 3, 3>(camimu::test::TranslationTwin{m});
           const TranslationBlocks blocks(x);
-          const Evaluation a = evaluate(analytic, blocks.cost_params()), d = evaluate(twin, blocks.cost_params());
+          const Evaluation a = evaluate(analytic, blocks.cost_params()), d = evaluate(*twin, blocks.cost_params());
           worst.residual_close(a.r, d.r, "TranslationCost", term_scale(m));
           for (int b = 0; b < 9; ++b) worst.jacobian_close(a.J[b], d.J[b], "TranslationCost", b);
           const double r_norm = (m.sqrt_information.inverse() * d.r).norm();
@@ -329,9 +329,10 @@ TEST(AutoDiffTwins, TranslationLinearisationWithIntrinsicsMatchesItsTwin) {
         TranslationState x;
         make_translation_case(rng, small, per_scale, true, true, m, x);
         const camimu::TranslationLinearisation t = linearise_translation(m, x, camimu::TranslationJacobians::all);
-        const camimu::test::TranslationTwinIntrinsicsCost twin(new camimu::test::TranslationTwinIntrinsics{m});
+        const auto twin =
+            camimu::test::dynamic_twin<6, 4, 3, 3, 3, 3, 1, 3, 3, 3, 3, 9>(camimu::test::TranslationTwinIntrinsics{m});
         const TranslationBlocks blocks(x);
-        const Evaluation d = evaluate(twin, blocks.all_params());
+        const Evaluation d = evaluate(*twin, blocks.all_params());
         const char* what = "linearise_translation";
         worst.residual_close(t.residual, d.r, what, term_scale(m));
         worst.jacobian_close(t.d_r_d_phi, d.J[0] * camimu::right_quaternion_plus_jacobian(blocks.q), what, 0);
