@@ -559,6 +559,24 @@ TEST(SimRecovery, HeldInseparableScaleCarriesItsCostWhateverTheReading) {
   expect_scale_and_lever_within_3_sigma(r, d.truth);
 }
 
+// An accelerometer 3.7 % low on average, 0.963 / 0.953 / 0.974 per axis, strong motion, free scale
+// (tests/data/sim/accel_axes_held_to_one_factor.yaml, from promise_audit.py --seed 60): auto
+// estimates one factor for all axes (z is weakly scored), which holds the axes' departures from
+// it at 0. They passed into the factor (0.954) and the free scale, 0.93 % off at 4.4 sigma, status
+// ok. Their cost now joins the sigmas (calib/step2_intrinsics.cpp held_departures_sensitivity;
+// measured: the scale 1.4 sigma off). Bounds: 3 sigma on the scale and each lever-arm axis.
+TEST(SimRecovery, AccelerometerAxesHeldToOneFactorCarryTheirCost) {
+  const SimRun run = calibrate_sim_file("accel_axes_held_to_one_factor", true);
+  const sim::SimDataset& d = run.d;
+  const CalibrationResult& r = run.r;
+  report("accelerometer axes 2 % apart, one factor estimated", r, d.truth);
+  ASSERT_EQ(r.status, Status::ok);
+  ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
+  EXPECT_NE(r.imu_intrinsics.note.find("one accelerometer scale factor for all axes"), std::string::npos);
+  EXPECT_FALSE(r.imu_intrinsics.held_scale_sensitivity.empty());
+  expect_scale_and_lever_within_3_sigma(r, d.truth);
+}
+
 // A gyro 1-2 % off per axis, which auto does not estimate, with an accelerometer 2.6-4 % low and
 // a free scale (tests/data/sim/gyro_scale_off_*.yaml, from promise_audit.py --gyro --seed 14,
 // recordings 9 and 45). Before the held gyro scale's cost joined the sigmas

@@ -1,6 +1,7 @@
 #include "camimu/analysis/final_sigma_verdict.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -106,10 +107,13 @@ std::string widening_text(const CalibrationResult& r, const std::string& name, d
   auto held = [&](const std::map<std::string, double>& w, const char* what) {
     const auto it = w.find(name);
     if (it != w.end() && it->second > 0.1 * final_sigma)
-      parts.push_back(std::string(what) + " held at 1 (it may move this by " + readable(g, it->second) + ")");
+      parts.push_back(std::string(what) + " (it may move this by " + readable(g, it->second) + ")");
   };
-  held(r.imu_intrinsics.held_scale_sensitivity, "the accelerometer scale");
-  held(r.imu_intrinsics.gyro_scale_held_sensitivity, "the gyro scale");
+  const std::array<bool, 3>& axes = r.imu_intrinsics.accel_scale_estimated;
+  held(r.imu_intrinsics.held_scale_sensitivity, axes[0] || axes[1] || axes[2]
+                                                    ? "the accelerometer's axes held to one scale factor"
+                                                    : "the accelerometer scale held at 1");
+  held(r.imu_intrinsics.gyro_scale_held_sensitivity, "the gyro scale held at 1");
   std::string out;
   for (size_t i = 0; i < parts.size(); ++i) out += (i ? (i + 1 == parts.size() ? " and " : ", ") : "") + parts[i];
   return out;

@@ -185,6 +185,42 @@ std::map<std::string, double> held_sensitivity(const Eigen::MatrixXd& H_common, 
   return out;
 }
 
+// One factor for all axes, estimated, holds the axes' departures from it at 0; what that may cost
+// joins the sigmas as a held factor's does. In the coordinates t_a = t (1, 1, 1) + a_1 (1, -1, 0)
+// + a_2 (1, 1, -2) (T maps them to the information's columns: the others first, in order, then t,
+// a_1, a_2), H' = T^T H T; per departure S_j = -H'_ee^+ H'_e,j over the estimated columns e (the
+// others and t), delta_j = max(|a_j of the per-axis step|, sigma_j), sigma_j its marginal (f H'^+);
+// w_i = sqrt(sum_j (S_ij delta_j)^2). The common factor is chosen where one axis is weak; the
+// departures then pass into it and through it into a free scale: promise_audit.py --seed 60,
+// recording 14 (axes 0.963, 0.953, 0.974, per-axis step right to 0.2 %, z weakly scored) put the
+// factor at 0.954 and the free scale 0.93 % off at 4.4 sigma, status ok.
+std::map<std::string, double> held_departures_sensitivity(const Information& info, double f,
+                                                          const std::array<Eigen::Index, 3>& col,
+                                                          const Eigen::VectorXd& dz_axes) {
+  const Eigen::Index n = info.H.rows(), m = n - 2;
+  const Eigen::Vector3d basis[3] = {{1, 1, 1}, {1, -1, 0}, {1, 1, -2}};
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, n);
+  std::vector<std::string> names;
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (k != col[0] && k != col[1] && k != col[2]) {
+      T(k, static_cast<Eigen::Index>(names.size())) = 1.0;
+      names.push_back(info.names[static_cast<size_t>(k)]);
+    }
+  names.push_back("accel_scale.all");
+  for (Eigen::Index b = 0; b < 3; ++b)
+    for (size_t a = 0; a < 3; ++a) T(col[a], n - 3 + b) = basis[b](static_cast<Eigen::Index>(a));
+  const Eigen::MatrixXd H = T.transpose() * info.H * T;
+  const Eigen::Vector3d d(dz_axes(col[0]), dz_axes(col[1]), dz_axes(col[2]));
+  Eigen::VectorXd sum_sq = Eigen::VectorXd::Zero(m);
+  for (Eigen::Index b = 1; b < 3; ++b) {
+    const double delta = std::max(std::abs(d.dot(basis[b]) / basis[b].squaredNorm()), marginal(H, f, n - 3 + b).sigma);
+    sum_sq += (gauss_newton_step(H.topLeftCorner(m, m), H.col(n - 3 + b).head(m)) * delta).cwiseAbs2();
+  }
+  std::map<std::string, double> out;
+  for (Eigen::Index i = 0; i < m; ++i) out[names[static_cast<size_t>(i)]] = std::sqrt(sum_sq(i));
+  return out;
+}
+
 // Held while the accelerometer reads gravity off: its scale error (or a bias along gravity: this
 // motion cannot tell them apart) passes into a free trajectory scale and the lever arm. Held as a
 // guess there (inseparable or undetermined, not within 1 % or 3 sigma of identity), what that may
@@ -275,6 +311,7 @@ AccelScaleChoice choose_accel_scale(Step2Solve& s) {
     c.reason = AccelScaleReason::common_factor;
     c.note = "auto: one accelerometer scale factor for all axes (" + sig +
              "): the motion determines the common factor to 1 % but not every axis";
+    c.held_sensitivity = held_departures_sensitivity(info, f, col, dz_axes);
   } else {
     c.note = "auto: accelerometer scale held at 1 (" + sig + "): ";
     if (!common_known) {
