@@ -18,7 +18,8 @@
 // The common factor is determined by its marginal sigma alone (no score), and with a free
 // trajectory scale, where its error passes into the scale and the lever arm, its step is material
 // beyond 1 % alone (no 3 sigma); measured in step2_intrinsics.cpp. Held as a guess while the
-// accelerometer reads gravity off, its cost joins the sigmas (held_sensitivity below).
+// accelerometer reads gravity off, its cost joins the sigmas (held_sensitivity below); estimated,
+// what holding the axes' departures from it may cost joins them likewise.
 // Materiality, measured on the shared recordings (tools/any_rig): the calibrated IMUs step to
 // 0.2-0.5 % (EuRoC MH_01, common factor) and 0.5-0.8 % (TUM-VI room1/2, per axis), moving the
 // accelerometer bias by 6-21 sigma for a deviation that rotation and misalignment errors of
@@ -50,6 +51,8 @@ struct AccelScaleChoice {
   // S = -H_xx^+ H_x,t (1, 1, 1) the parameters' change per unit of the common factor (the
   // consider-parameter sensitivity, from the same information) and delta = max(|step|, sigma,
   // |gravity reading / |g| - 1|) of the common factor: what holding it at 1 may cost each estimate.
+  // The common factor estimated: the same over the axes' two departures from it (held at 0),
+  // delta_j = max(|step_j|, sigma_j), in quadrature (step2_intrinsics.cpp held_departures_sensitivity).
   std::map<std::string, double> held_sensitivity;
   std::string note;                  // what was decided and why, for people
 };
