@@ -544,8 +544,8 @@ TEST(SimRecovery, SlowMotionNoisyOrientationsChooseLongRows) {
 // An accelerometer 3.6 % low that auto holds as inseparable from the bias while it reads gravity
 // only 1.7 % low, free scale (tests/data/sim/accel_held_inseparable_reading_near_g.yaml, from
 // promise_audit.py --seed 34): the held factor's cost used to be carried only beyond a 2 %
-// reading, and the scale came out 3.5 % low at 5.7 sigma, status ok. With a free scale a factor
-// held as a guess now carries it whatever the reading (calib/step2_intrinsics.cpp; measured:
+// reading, and the scale came out 3.5 % low at 5.7 sigma, status ok. With a free scale a held
+// factor now carries it whatever the reading (calib/step2_intrinsics.cpp; measured:
 // 0.7 sigma). Bounds: 3 sigma on the scale and each lever-arm axis.
 TEST(SimRecovery, HeldInseparableScaleCarriesItsCostWhateverTheReading) {
   const SimRun run = calibrate_sim_file("accel_held_inseparable_reading_near_g", true);
@@ -573,6 +573,24 @@ TEST(SimRecovery, AccelerometerAxesHeldToOneFactorCarryTheirCost) {
   ASSERT_EQ(r.status, Status::ok);
   ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
   EXPECT_NE(r.imu_intrinsics.note.find("one accelerometer scale factor for all axes"), std::string::npos);
+  EXPECT_FALSE(r.imu_intrinsics.held_scale_sensitivity.empty());
+  expect_scale_and_lever_within_3_sigma(r, d.truth);
+}
+
+// An accelerometer 2.7 % low that reads gravity only 1.7 % low, a gyro 1-1.6 % off per axis, free
+// scale (tests/data/sim/accel_taken_as_calibrated_free_scale.yaml, from promise_audit.py --gyro
+// --seed 70): auto takes the accelerometer as calibrated (its common step 0.7 %), and the held
+// factor used to carry its cost only beyond a 2 % reading: the lever arm came out 64 mm off along
+// z at 4.3 sigma, status ok. With a free scale a held factor now carries it whatever the reason it
+// was held (measured: 1.4 sigma). Bounds: 3 sigma on the scale and each lever-arm axis.
+TEST(SimRecovery, AccelerometerTakenAsCalibratedWithAFreeScaleCarriesItsCost) {
+  const SimRun run = calibrate_sim_file("accel_taken_as_calibrated_free_scale", true);
+  const sim::SimDataset& d = run.d;
+  const CalibrationResult& r = run.r;
+  report("accelerometer 2.7 % low taken as calibrated, free scale", r, d.truth);
+  ASSERT_EQ(r.status, Status::ok);
+  ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
+  EXPECT_NE(r.imu_intrinsics.note.find("taken as calibrated"), std::string::npos);
   EXPECT_FALSE(r.imu_intrinsics.held_scale_sensitivity.empty());
   expect_scale_and_lever_within_3_sigma(r, d.truth);
 }

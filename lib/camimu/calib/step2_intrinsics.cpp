@@ -240,14 +240,16 @@ std::map<std::string, double> held_departures_sensitivity(const Information& inf
 // 576 free-scale recordings of seeds 31-40, none after). Not with a metric trajectory: there the
 // common step of the calibrated IMUs' VIO and keyframe poses follows the estimator's errors, and
 // carrying it made three shared cases degenerate (tools/any_rig/cases.py). A factor taken as
-// calibrated (within 1 % or 3 sigma) while the reading is off carries it too.
+// calibrated (within 1 % or 3 sigma) while the reading is off carries it too, and with a free
+// scale whatever the reading, as a guess does: promise_audit.py --gyro --seed 70, recording 17
+// (accelerometer 2.7 % low, gyro 1-1.6 % off per axis) read gravity 1.7 % low, stepped the common
+// factor to 0.993 only and left the lever arm 64 mm off at 4.3 sigma, status ok.
 void note_gravity_reading(AccelScaleChoice& c, const Eigen::MatrixXd& H_common, const Information& info,
                           const std::array<Eigen::Index, 3>& col, double common_step, double reading, double G,
                           bool free_scale) {
   const double deficit = reading > 0 ? std::abs(reading / G - 1.0) : 0.0;
   const bool off = deficit > kGravityReadingBound;
-  const bool guess = c.reason == AccelScaleReason::held_inseparable || c.reason == AccelScaleReason::held_undetermined;
-  if ((guess && (off || free_scale)) || (off && c.reason == AccelScaleReason::held_calibrated))
+  if (free_scale || off)
     c.held_sensitivity =
         held_sensitivity(H_common, info, col, std::max({std::abs(common_step), c.sigma_common, deficit}));
   if (!off) return;

@@ -85,7 +85,7 @@ struct ImuIntrinsics {
   double accel_bias_prior_sigma_mps2 = 0;  // prior on the accelerometer bias while estimated (0: none)
   std::string note;                        // what auto decided and why
   bool note_warns = false;                 // the note is also a run warning (pipeline/calibrate.cpp)
-  // auto, the scale held as a guess: per parameter, what holding it may cost (step2_intrinsics.hpp),
+  // auto, the scale held at 1 (or its axes to one factor): per parameter, what that may cost (step2_intrinsics.hpp),
   // joined to the sigmas in quadrature (analysis/sigma_widening.hpp).
   std::map<std::string, double> held_scale_sensitivity;
   // The gyro's scale held at 1 (not estimated): per parameter, what it may cost

@@ -254,7 +254,7 @@ void emit_imu_intrinsics(doc::Builder& e, const CalibrationResult& r) {
     e << YAML::EndMap;
   };
   sensitivity("held_scale_sensitivity",
-              "held as a guess, or its axes held to one factor: what that may cost each estimate (tangent units), joined to sigma",
+              "the accelerometer scale held at 1, or its axes held to one factor: what that may cost each estimate (tangent units), joined to sigma",
               in.held_scale_sensitivity);
   sensitivity("gyro_scale_held_sensitivity",
               "the gyro's scale held at 1: what its error may cost each estimate (tangent units), joined to sigma",
