@@ -541,6 +541,20 @@ TEST(SimRecovery, SlowMotionNoisyOrientationsChooseLongRows) {
     EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
 }
 
+// A free-scale simulation whose held accelerometer factor (or axes) carries its cost: status ok,
+// auto took the path whose note says `path`, the held cost is in the sigmas, and the scale and
+// every lever-arm axis are within 3 sigma of the truth.
+void expect_held_accel_cost_carried(const char* name, const char* what, const char* path) {
+  const SimRun run = calibrate_sim_file(name, true);
+  const CalibrationResult& r = run.r;
+  report(what, r, run.d.truth);
+  ASSERT_EQ(r.status, Status::ok);
+  ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
+  EXPECT_NE(r.imu_intrinsics.note.find(path), std::string::npos) << r.imu_intrinsics.note;
+  EXPECT_FALSE(r.imu_intrinsics.held_scale_sensitivity.empty());
+  expect_scale_and_lever_within_3_sigma(r, run.d.truth);
+}
+
 // An accelerometer 3.6 % low that auto holds as inseparable from the bias while it reads gravity
 // only 1.7 % low, free scale (tests/data/sim/accel_held_inseparable_reading_near_g.yaml, from
 // promise_audit.py --seed 34): the held factor's cost used to be carried only beyond a 2 %
@@ -548,15 +562,9 @@ TEST(SimRecovery, SlowMotionNoisyOrientationsChooseLongRows) {
 // factor now carries it whatever the reading (calib/step2_intrinsics.cpp; measured:
 // 0.7 sigma). Bounds: 3 sigma on the scale and each lever-arm axis.
 TEST(SimRecovery, HeldInseparableScaleCarriesItsCostWhateverTheReading) {
-  const SimRun run = calibrate_sim_file("accel_held_inseparable_reading_near_g", true);
-  const sim::SimDataset& d = run.d;
-  const CalibrationResult& r = run.r;
-  report("accelerometer 3.6 % low, reading gravity 1.7 % low, held as inseparable", r, d.truth);
-  ASSERT_EQ(r.status, Status::ok);
-  ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
-  EXPECT_NE(r.imu_intrinsics.note.find("does not separate"), std::string::npos);  // the held path
-  EXPECT_FALSE(r.imu_intrinsics.held_scale_sensitivity.empty());
-  expect_scale_and_lever_within_3_sigma(r, d.truth);
+  expect_held_accel_cost_carried("accel_held_inseparable_reading_near_g",
+                                 "accelerometer 3.6 % low, reading gravity 1.7 % low, held as inseparable",
+                                 "does not separate");
 }
 
 // An accelerometer 3.7 % low on average, 0.963 / 0.953 / 0.974 per axis, strong motion, free scale
@@ -566,15 +574,8 @@ TEST(SimRecovery, HeldInseparableScaleCarriesItsCostWhateverTheReading) {
 // ok. Their cost now joins the sigmas (calib/step2_intrinsics.cpp held_departures_sensitivity;
 // measured: the scale 1.4 sigma off). Bounds: 3 sigma on the scale and each lever-arm axis.
 TEST(SimRecovery, AccelerometerAxesHeldToOneFactorCarryTheirCost) {
-  const SimRun run = calibrate_sim_file("accel_axes_held_to_one_factor", true);
-  const sim::SimDataset& d = run.d;
-  const CalibrationResult& r = run.r;
-  report("accelerometer axes 2 % apart, one factor estimated", r, d.truth);
-  ASSERT_EQ(r.status, Status::ok);
-  ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
-  EXPECT_NE(r.imu_intrinsics.note.find("one accelerometer scale factor for all axes"), std::string::npos);
-  EXPECT_FALSE(r.imu_intrinsics.held_scale_sensitivity.empty());
-  expect_scale_and_lever_within_3_sigma(r, d.truth);
+  expect_held_accel_cost_carried("accel_axes_held_to_one_factor", "accelerometer axes 2 % apart, one factor estimated",
+                                 "one accelerometer scale factor for all axes");
 }
 
 // An accelerometer 2.7 % low that reads gravity only 1.7 % low, a gyro 1-1.6 % off per axis, free
@@ -584,15 +585,8 @@ TEST(SimRecovery, AccelerometerAxesHeldToOneFactorCarryTheirCost) {
 // z at 4.3 sigma, status ok. With a free scale a held factor now carries it whatever the reason it
 // was held (measured: 1.4 sigma). Bounds: 3 sigma on the scale and each lever-arm axis.
 TEST(SimRecovery, AccelerometerTakenAsCalibratedWithAFreeScaleCarriesItsCost) {
-  const SimRun run = calibrate_sim_file("accel_taken_as_calibrated_free_scale", true);
-  const sim::SimDataset& d = run.d;
-  const CalibrationResult& r = run.r;
-  report("accelerometer 2.7 % low taken as calibrated, free scale", r, d.truth);
-  ASSERT_EQ(r.status, Status::ok);
-  ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
-  EXPECT_NE(r.imu_intrinsics.note.find("taken as calibrated"), std::string::npos);
-  EXPECT_FALSE(r.imu_intrinsics.held_scale_sensitivity.empty());
-  expect_scale_and_lever_within_3_sigma(r, d.truth);
+  expect_held_accel_cost_carried("accel_taken_as_calibrated_free_scale",
+                                 "accelerometer 2.7 % low taken as calibrated, free scale", "taken as calibrated");
 }
 
 // A gyro 1-2 % off per axis, which auto does not estimate, with an accelerometer 2.6-4 % low and
