@@ -1,6 +1,5 @@
 #include "camimu/analysis/held_prior.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -8,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "camimu/core/symmetric_eigen.hpp"
 #include "camimu/core/units.hpp"
 
 namespace camimu {
@@ -33,22 +33,6 @@ DisplayUnit display_unit(ParameterGroup group) {
     case ParameterGroup::other: break;
   }
   return {"1", 1.0};
-}
-
-// Pseudo-inverse of a symmetric positive semi-definite matrix, Jacobi-scaled (D A D, D =
-// diag(A)^-1/2) so that the relative eigenvalue cutoff is independent of the units.
-Eigen::MatrixXd scaled_pseudo_inverse(const Eigen::MatrixXd& A) {
-  const Eigen::Index n = A.rows();
-  if (n == 0) return A;
-  Eigen::VectorXd d(n);
-  const double max_diag = std::max(A.diagonal().maxCoeff(), 1e-300);
-  for (Eigen::Index i = 0; i < n; ++i) d(i) = A(i, i) > 1e-14 * max_diag ? 1.0 / std::sqrt(A(i, i)) : 0.0;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(d.asDiagonal() * A * d.asDiagonal());
-  const double lam_max = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
-  Eigen::VectorXd inv(n);
-  for (Eigen::Index k = 0; k < n; ++k)
-    inv(k) = eig.eigenvalues()(k) > 1e-12 * lam_max ? 1.0 / eig.eigenvalues()(k) : 0.0;
-  return d.asDiagonal() * eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * d.asDiagonal();
 }
 
 // The group a held direction lies in (none when it mixes groups): components above 1 %.
@@ -108,8 +92,8 @@ HeldPropagation propagate_held_prior(const Eigen::MatrixXd& H, double f, const H
   const Eigen::MatrixXd& V = spec.directions;
   // U: orthonormal complement of V's rows, the unit eigenvectors of I - V^T V (eigenvalues:
   // k zeros, then n - k ones, ascending).
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> proj(Eigen::MatrixXd::Identity(n, n) - V.transpose() * V);
-  const Eigen::MatrixXd U = proj.eigenvectors().rightCols(n - k).transpose();
+  const SymmetricEigen proj = symmetric_eigen(Eigen::MatrixXd::Identity(n, n) - V.transpose() * V);
+  const Eigen::MatrixXd U = proj.vectors.rightCols(n - k).transpose();
   const Eigen::MatrixXd Hz = s.asDiagonal() * H * s.asDiagonal();
   const Eigen::MatrixXd Hoo_inv = scaled_pseudo_inverse(U * Hz * U.transpose());
   const Eigen::MatrixXd Hoh = U * Hz * V.transpose();

@@ -1,6 +1,5 @@
 #include "camimu/analysis/observability.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -11,6 +10,7 @@
 #include "camimu/analysis/observability_policy.hpp"
 #include "camimu/core/errors.hpp"
 #include "camimu/core/log.hpp"
+#include "camimu/core/symmetric_eigen.hpp"
 #include "camimu/core/units.hpp"
 
 namespace camimu {
@@ -58,9 +58,9 @@ Normalised normalise(const Eigen::MatrixXd& H) {
     z.d(i) = (h > 1e-14 * std::max(1.0, max_diag)) ? 1.0 / std::sqrt(h) : 0.0;
   }
   const Eigen::MatrixXd Hn = z.d.asDiagonal() * H * z.d.asDiagonal();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hn);
-  z.lam = eig.eigenvalues();
-  z.V = eig.eigenvectors();
+  const SymmetricEigen eig = symmetric_eigen(Hn);
+  z.lam = eig.values;
+  z.V = eig.vectors;
   z.lam_max = std::max(z.lam.maxCoeff(), 1e-300);
   z.inv_lam.resize(n);
   for (Eigen::Index k = 0; k < n; ++k) z.inv_lam(k) = z.lam(k) > 1e-12 * z.lam_max ? 1.0 / z.lam(k) : 0.0;
@@ -333,14 +333,14 @@ void fill_hold_directions(const Information& P, const ParameterVerdicts& pv, con
   Eigen::VectorXd res(n);
   for (Eigen::Index i = 0; i < n; ++i) res(i) = parameter_resolution(P.names[static_cast<size_t>(i)]);
   const Eigen::MatrixXd Hs = res.asDiagonal() * P.H * res.asDiagonal();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hs);
-  const double lam_max = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+  const SymmetricEigen eig = symmetric_eigen(Hs);
+  const double lam_max = std::max(eig.values.maxCoeff(), 1e-300);
   std::vector<Eigen::VectorXd> dirs;
   for (Eigen::Index k = 0; k < n; ++k) {
-    const double lam = eig.eigenvalues()(k);
+    const double lam = eig.values(k);
     // sigma along the direction, in resolution units: sqrt(f / lambda) > 100.
     if (lam < 1e-12 * lam_max || pv.variance_factor / std::max(lam, 1e-300) > 1e4)
-      dirs.push_back(eig.eigenvectors().col(k));
+      dirs.push_back(eig.vectors.col(k));
   }
   for (size_t i = 0; i < pv.per_dimension.size(); ++i)
     if (pv.per_dimension[i].name == "time_offset_s" && pv.per_dimension[i].verdict == Verdict::unobservable) {

@@ -1,10 +1,11 @@
 #include "camimu/calib/clock_drift_hold.hpp"
 
-#include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
 #include "camimu/core/result.hpp"
+#include "camimu/core/symmetric_eigen.hpp"
 #include "camimu/lie/so3.hpp"
 
 namespace camimu {
@@ -42,11 +43,11 @@ double step1_sigma(const Step1Result& s1, const std::string& name) {
   const Information& info = s1.information;
   const Eigen::Index k = index_of(info, name);
   if (k < 0) return 0;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(info.H);
-  const double lam_max = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+  const SymmetricEigen eig = symmetric_eigen(info.H);
+  const double lam_max = std::max(eig.values.maxCoeff(), 1e-300);
   double var = 0;
   for (Eigen::Index i = 0; i < info.H.rows(); ++i) {
-    const double lam = eig.eigenvalues()(i), v = eig.eigenvectors()(k, i);
+    const double lam = eig.values(i), v = eig.vectors(k, i);
     if (lam <= 1e-12 * lam_max) {
       if (std::abs(v) > 1e-6) return 0;  // the drift lies along a singular direction
       continue;
@@ -66,7 +67,7 @@ void hold_clock_drift_at_zero(Step1Result& s1) {
   const Eigen::MatrixXd H_oo = info.H(o, o);
   const Eigen::VectorXd H_ok = info.H(o, k);
   // Delta_o = H_oo^-1 H_o,kappa kappa^ (header); a pseudo-inverse where H_oo is singular.
-  const Eigen::VectorXd d = H_oo.completeOrthogonalDecomposition().solve(H_ok * s1.state.clock_drift_ppm);
+  const Eigen::VectorXd d = scaled_pseudo_inverse(H_oo) * (H_ok * s1.state.clock_drift_ppm);
   Eigen::Vector3d dphi = Eigen::Vector3d::Zero();
   for (size_t a = 0; a < o.size(); ++a) {
     const std::string& name = info.names[static_cast<size_t>(o[a])];

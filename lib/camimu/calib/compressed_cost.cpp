@@ -1,11 +1,11 @@
 #include "camimu/calib/compressed_cost.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
 #include "camimu/calib/right_quaternion_manifold.hpp"
 #include "camimu/calib/rotation_normal_equations.hpp"
+#include "camimu/core/symmetric_eigen.hpp"
 
 namespace camimu {
 
@@ -16,9 +16,9 @@ void compress_normal_equations(const Eigen::MatrixXd& H, const Eigen::VectorXd& 
   Eigen::VectorXd d(n);
   for (Eigen::Index i = 0; i < n; ++i) d(i) = H(i, i) > 0 ? 1.0 / std::sqrt(H(i, i)) : 1.0;
   const Eigen::MatrixXd S = d.asDiagonal() * H * d.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
-  const Eigen::VectorXd& lambda = eig.eigenvalues();
-  const Eigen::MatrixXd& V = eig.eigenvectors();
+  const SymmetricEigen eig = symmetric_eigen(S);
+  const Eigen::VectorXd& lambda = eig.values;
+  const Eigen::MatrixXd& V = eig.vectors;
   const double lambda_max = n > 0 ? lambda.maxCoeff() : 0.0;
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobian_row_major, n + 1, n);
   Eigen::Map<Eigen::VectorXd> r(residuals, n + 1);

@@ -1,6 +1,5 @@
 #include "camimu/calib/step2_intrinsics.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -9,8 +8,9 @@
 #include "camimu/calib/composed_intervals.hpp"
 #include "camimu/core/log.hpp"
 #include "camimu/core/parallel.hpp"
-#include "camimu/lie/so3.hpp"
+#include "camimu/core/symmetric_eigen.hpp"
 #include "camimu/imu/preintegration.hpp"
+#include "camimu/lie/so3.hpp"
 
 namespace camimu {
 
@@ -40,16 +40,16 @@ Marginal marginal(const Eigen::MatrixXd& H, double f, Eigen::Index i) {
   Eigen::VectorXd d(n);
   for (Eigen::Index k = 0; k < n; ++k) d(k) = H(k, k) > 0 ? 1.0 / std::sqrt(H(k, k)) : 0.0;
   const Eigen::MatrixXd S = d.asDiagonal() * H * d.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
-  const Eigen::VectorXd& lambda = eig.eigenvalues();
+  const SymmetricEigen eig = symmetric_eigen(S);
+  const Eigen::VectorXd& lambda = eig.values;
   const double lmax = lambda.maxCoeff();
   double inv_ii = 0;  // (S^+)_ii
   for (Eigen::Index k = 0; k < n; ++k) {
     if (!(lambda(k) > 1e-12 * lmax)) {
-      if (std::abs(eig.eigenvectors()(i, k)) > 1e-6) return {1e300, 0.0};  // i along a null direction
+      if (std::abs(eig.vectors(i, k)) > 1e-6) return {1e300, 0.0};  // i along a null direction
       continue;
     }
-    inv_ii += eig.eigenvectors()(i, k) * eig.eigenvectors()(i, k) / lambda(k);
+    inv_ii += eig.vectors(i, k) * eig.vectors(i, k) / lambda(k);
   }
   if (!(H(i, i) > 0)) return {1e300, 0.0};
   Marginal m;
@@ -63,13 +63,13 @@ Eigen::VectorXd gauss_newton_step(const Eigen::MatrixXd& H, const Eigen::VectorX
   const Eigen::Index n = H.rows();
   Eigen::VectorXd d(n);
   for (Eigen::Index k = 0; k < n; ++k) d(k) = H(k, k) > 0 ? 1.0 / std::sqrt(H(k, k)) : 0.0;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(d.asDiagonal() * H * d.asDiagonal());
-  const Eigen::VectorXd& lambda = eig.eigenvalues();
-  const Eigen::VectorXd Vtg = eig.eigenvectors().transpose() * d.cwiseProduct(g);
+  const SymmetricEigen eig = symmetric_eigen(d.asDiagonal() * H * d.asDiagonal());
+  const Eigen::VectorXd& lambda = eig.values;
+  const Eigen::VectorXd Vtg = eig.vectors.transpose() * d.cwiseProduct(g);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
   for (Eigen::Index k = 0; k < n; ++k)
     if (lambda(k) > 1e-12 * lambda.maxCoeff()) y(k) = Vtg(k) / lambda(k);
-  return -d.cwiseProduct(eig.eigenvectors() * y);
+  return -d.cwiseProduct(eig.vectors * y);
 }
 
 bool determined(const Marginal& m) {
