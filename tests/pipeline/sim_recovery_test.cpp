@@ -541,18 +541,22 @@ TEST(SimRecovery, SlowMotionNoisyOrientationsChooseLongRows) {
     EXPECT_LE(std::abs((*r.p_imu_cam_m - d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
 }
 
-// A free-scale simulation whose held accelerometer factor (or axes) carries its cost: status ok,
-// auto took the path whose note says `path`, the held cost is in the sigmas, and the scale and
-// every lever-arm axis are within 3 sigma of the truth.
-void expect_held_accel_cost_carried(const char* name, const char* what, const char* path) {
-  const SimRun run = calibrate_sim_file(name, true);
+// A simulation whose held accelerometer factor (or axes) carries its cost: status ok, auto took
+// the path whose note says `path`, the held cost is in the sigmas, and every lever-arm axis (and
+// with a free scale the scale) is within 3 sigma of the truth.
+void expect_held_accel_cost_carried(const char* name, const char* what, const char* path, bool free_scale = true) {
+  const SimRun run = calibrate_sim_file(name, free_scale);
   const CalibrationResult& r = run.r;
   report(what, r, run.d.truth);
   ASSERT_EQ(r.status, Status::ok);
-  ASSERT_TRUE(r.sigma.scale && r.p_imu_cam_m && r.sigma.translation_m);
+  ASSERT_TRUE(r.p_imu_cam_m && r.sigma.translation_m && (r.sigma.scale || !free_scale));
   EXPECT_NE(r.imu_intrinsics.note.find(path), std::string::npos) << r.imu_intrinsics.note;
   EXPECT_FALSE(r.imu_intrinsics.held_scale_sensitivity.empty());
-  expect_scale_and_lever_within_3_sigma(r, run.d.truth);
+  if (free_scale) {
+    EXPECT_LE(std::abs(r.scale - run.d.truth.scale), 3.0 * *r.sigma.scale);
+  }
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LE(std::abs((*r.p_imu_cam_m - run.d.truth.p_imu_cam_m)(k)), 3.0 * (*r.sigma.translation_m)(k)) << "axis " << k;
 }
 
 // An accelerometer 3.6 % low that auto holds as inseparable from the bias while it reads gravity
@@ -587,6 +591,17 @@ TEST(SimRecovery, AccelerometerAxesHeldToOneFactorCarryTheirCost) {
 TEST(SimRecovery, AccelerometerTakenAsCalibratedWithAFreeScaleCarriesItsCost) {
   expect_held_accel_cost_carried("accel_taken_as_calibrated_free_scale",
                                  "accelerometer 2.7 % low taken as calibrated, free scale", "taken as calibrated");
+}
+
+// An accelerometer 4.7 / 4.3 / 2.0 % low that reads gravity 1.5 % low, metric poses
+// (tests/data/sim/accel_held_material_step_metric.yaml, from promise_audit.py --metric --seed 4):
+// auto steps the common factor to 0.958 at 30 sigma but holds it, since that step would take the
+// bias beyond its prior, and with a metric trajectory a held factor carried its cost only beyond a
+// 2 % reading: the lever arm came out 42 mm off at 19 sigma, status ok. A held factor whose step is
+// material now carries it (measured: 1.1 sigma). Bounds: 3 sigma on each lever-arm axis.
+TEST(SimRecovery, AccelerometerHeldWithAMaterialStepCarriesItsCost) {
+  expect_held_accel_cost_carried("accel_held_material_step_metric", "accelerometer 2-4.7 % low held, metric",
+                                 "does not separate", false);
 }
 
 // A gyro 1-2 % off per axis, which auto does not estimate, with an accelerometer 2.6-4 % low and

@@ -243,13 +243,17 @@ std::map<std::string, double> held_departures_sensitivity(const Information& inf
 // calibrated (within 1 % or 3 sigma) while the reading is off carries it too, and with a free
 // scale whatever the reading, as a guess does: promise_audit.py --gyro --seed 70, recording 17
 // (accelerometer 2.7 % low, gyro 1-1.6 % off per axis) read gravity 1.7 % low, stepped the common
-// factor to 0.993 only and left the lever arm 64 mm off at 4.3 sigma, status ok.
+// factor to 0.993 only and left the lever arm 64 mm off at 4.3 sigma, status ok. With a metric
+// trajectory a factor whose step is material (beyond 1 % and 3 sigma) but held, the bias it would
+// take beyond its prior, carries it too: promise_audit.py --metric --seed 4, recording 19
+// (accelerometer 4.7 / 4.3 / 2.0 % low, reading 1.5 % low) stepped the common factor to 0.958 at
+// 30 sigma and left the lever arm 42 mm off at 19 sigma, status ok.
 void note_gravity_reading(AccelScaleChoice& c, const Eigen::MatrixXd& H_common, const Information& info,
                           const std::array<Eigen::Index, 3>& col, double common_step, double reading, double G,
                           bool free_scale) {
   const double deficit = reading > 0 ? std::abs(reading / G - 1.0) : 0.0;
   const bool off = deficit > kGravityReadingBound;
-  if (free_scale || off)
+  if (free_scale || off || material(common_step, c.sigma_common))
     c.held_sensitivity =
         held_sensitivity(H_common, info, col, std::max({std::abs(common_step), c.sigma_common, deficit}));
   if (!off) return;

@@ -18,7 +18,8 @@
 // The common factor is determined by its marginal sigma alone (no score), and with a free
 // trajectory scale, where its error passes into the scale and the lever arm, its step is material
 // beyond 1 % alone (no 3 sigma); measured in step2_intrinsics.cpp. Held at 1 while the
-// accelerometer reads gravity off, or with a free scale, its cost joins the sigmas (held_sensitivity below); estimated,
+// accelerometer reads gravity off, while its step is material, or with a free scale, its cost
+// joins the sigmas (held_sensitivity below); estimated,
 // what holding the axes' departures from it may cost joins them likewise.
 // Materiality, measured on the shared recordings (tools/any_rig): the calibrated IMUs step to
 // 0.2-0.5 % (EuRoC MH_01, common factor) and 0.5-0.8 % (TUM-VI room1/2, per axis), moving the
@@ -47,7 +48,7 @@ struct AccelScaleChoice {
   double sigma_common = 0;                           // of the common factor
   AccelScaleReason reason = AccelScaleReason::not_decided;
   bool gravity_reading_off = false;  // the accelerometer reads gravity off its size (held only)
-  // Held at 1 while the reading is off, or with a free scale: per parameter, |S_i| delta, with
+  // Held at 1 while the reading is off or the step material, or with a free scale: |S_i| delta, with
   // S = -H_xx^+ H_x,t (1, 1, 1) the parameters' change per unit of the common factor (the
   // consider-parameter sensitivity, from the same information) and delta = max(|step|, sigma,
   // |gravity reading / |g| - 1|) of the common factor: what holding it at 1 may cost each estimate.
