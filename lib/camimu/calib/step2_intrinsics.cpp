@@ -221,33 +221,24 @@ std::map<std::string, double> held_departures_sensitivity(const Information& inf
   return out;
 }
 
-// Held while the accelerometer reads gravity off: its scale error (or a bias along gravity: this
-// motion cannot tell them apart) passes into a free trajectory scale and the lever arm. Held as a
-// guess there (inseparable or undetermined, not within 1 % or 3 sigma of identity), what that may
-// cost joins the sigmas. Only there: on the calibrated IMUs' VIO and keyframe poses (reading
-// within 0.83 %) the common step follows the estimator's errors, and widening by it made three
-// of the shared cases degenerate (tools/any_rig/cases.py). The plausible error is at least the
-// reading's own deficit: the common factor's step cannot be trusted where the motion does not
-// separate it from the bias (held as inseparable: promise_audit.py --gyro --glitches --seed 23,
-// recording 35, stepped the common factor to 1.0044 against a true 0.966 and a reading 3.4 %
-// low; with max(|step|, sigma) alone its free scale came out 3.6 % low at 4.5 sigma, status ok;
-// with the deficit, 1.1 sigma). On the phones D1 / D5 (readings about 5 % low) that takes the
-// scale's sigma from 1.3 % to 5.5 % and 1.2 % to 5.0 %: the data cannot tell their deficit from a
-// bias. With a free scale a factor held as a guess carries its cost whatever the reading: a bias
-// can hide part of the deficit from it (promise_audit.py --seed 34, recording 18: an accelerometer
-// 3.6 % low read gravity 1.7 % low, the common factor stepped to 0.949 but was held as inseparable,
-// and the free scale came out 3.5 % low at 5.7 sigma, status ok; now 0.7 sigma; 5 such wrong ok in
-// 576 free-scale recordings of seeds 31-40, none after). Not with a metric trajectory: there the
-// common step of the calibrated IMUs' VIO and keyframe poses follows the estimator's errors, and
-// carrying it made three shared cases degenerate (tools/any_rig/cases.py). A factor taken as
-// calibrated (within 1 % or 3 sigma) while the reading is off carries it too, and with a free
-// scale whatever the reading, as a guess does: promise_audit.py --gyro --seed 70, recording 17
-// (accelerometer 2.7 % low, gyro 1-1.6 % off per axis) read gravity 1.7 % low, stepped the common
-// factor to 0.993 only and left the lever arm 64 mm off at 4.3 sigma, status ok. With a metric
-// trajectory a factor whose step is material (beyond 1 % and 3 sigma) but held, the bias it would
-// take beyond its prior, carries it too: promise_audit.py --metric --seed 4, recording 19
-// (accelerometer 4.7 / 4.3 / 2.0 % low, reading 1.5 % low) stepped the common factor to 0.958 at
-// 30 sigma and left the lever arm 42 mm off at 19 sigma, status ok.
+// A factor held at 1 carries what holding it may cost (held_sensitivity above, delta =
+// max(|step|, sigma, |reading / |g| - 1|)) when
+//  - the accelerometer reads gravity more than 2 % off: its scale error, or a bias along gravity
+//    that this motion cannot tell from it, passes into a free scale or the lever arm;
+//  - the trajectory scale is free, whatever the reading and whatever the reason it was held: a
+//    bias can hide part of the deficit (promise_audit.py --seed 34, recording 18: 3.6 % low, read
+//    1.7 % low, the scale 3.5 % low at 5.7 sigma, status ok; --gyro --seed 70, recording 17, taken
+//    as calibrated with a reading 1.7 % low and a truth 2.7 % low: lever arm 64 mm off at 4.3 sigma);
+//  - its step is material (beyond 1 % and 3 sigma) but it was held because the bias would leave its
+//    prior (--metric --seed 4, recording 19: step 4.2 % at 30 sigma, reading 1.5 % low, lever arm
+//    42 mm off at 19 sigma).
+// Not otherwise with a metric trajectory: the calibrated IMUs' VIO and keyframe poses, held as
+// undetermined, step the factor by their estimator's errors, and carrying that made three shared
+// cases degenerate (tools/any_rig/cases.py). The deficit is in delta because the step cannot be
+// trusted where the motion does not separate the factor from the bias (--gyro --glitches --seed 23,
+// recording 35: step to 1.0044 against a true 0.966; without it the free scale came out 3.6 % low
+// at 4.5 sigma). On the phones D1 / D5 (readings about 5 % low) it takes the scale's sigma from
+// 1.3 % to 5.5 % and 1.2 % to 5.0 %: the data cannot tell their deficit from a bias.
 void note_gravity_reading(AccelScaleChoice& c, const Eigen::MatrixXd& H_common, const Information& info,
                           const std::array<Eigen::Index, 3>& col, double common_step, double reading, double G,
                           bool free_scale) {
