@@ -170,18 +170,30 @@ bool common_material(double dt, double sigma, bool free_scale) {
   return free_scale ? std::abs(dt) > kObservableResolutions * kAccelScaleResolution : material(dt, sigma);
 }
 
+// Consider parameters, over an information H whose first m columns are estimated and whose
+// others are held: S_j = -H_ee^+ H_e,j is the estimates' Gauss-Newton step for a unit gradient
+// along held column j, and w_i = sqrt(sum_j (S_ij delta_j)^2) what holding them, each at its
+// plausible error delta_j, may cost estimate i. A held column nothing couples to (S_j = 0) costs
+// nothing, even where the motion leaves it undetermined (delta_j 1e300).
+Eigen::VectorXd consider_widths(const Eigen::MatrixXd& H, Eigen::Index m, const Eigen::VectorXd& delta) {
+  Eigen::VectorXd sum_sq = Eigen::VectorXd::Zero(m);
+  for (Eigen::Index j = 0; j < delta.size(); ++j) {
+    const Eigen::VectorXd S = gauss_newton_step(H.topLeftCorner(m, m), H.col(m + j).head(m));
+    for (Eigen::Index a = 0; a < m; ++a)
+      if (S(a) != 0) sum_sq(a) += S(a) * S(a) * delta(j) * delta(j);
+  }
+  return sum_sq.cwiseSqrt();
+}
+
 // The consider-parameter widening of a held common factor (step2_intrinsics.hpp). H_common is
-// T^T H T (common_factor_map: the other columns first, in order, the common factor last), so
-// S = -H_xx^+ h_xt is the Gauss-Newton step of the others for a unit gradient along the factor;
-// each |S_i| delta by name.
+// T^T H T (common_factor_map: the other columns first, in order, the common factor last); by name.
 std::map<std::string, double> held_sensitivity(const Eigen::MatrixXd& H_common, const Information& info,
                                                const std::array<Eigen::Index, 3>& col, double delta) {
-  const Eigen::Index m = H_common.rows() - 1;
-  const Eigen::VectorXd S = gauss_newton_step(H_common.topLeftCorner(m, m), H_common.col(m).head(m));
+  const Eigen::VectorXd w = consider_widths(H_common, H_common.rows() - 1, Eigen::VectorXd::Constant(1, delta));
   std::map<std::string, double> out;
   Eigen::Index i = 0;
   for (Eigen::Index k = 0; k < info.H.rows(); ++k)
-    if (k != col[0] && k != col[1] && k != col[2]) out[info.names[static_cast<size_t>(k)]] = std::abs(S(i++)) * delta;
+    if (k != col[0] && k != col[1] && k != col[2]) out[info.names[static_cast<size_t>(k)]] = w(i++);
   return out;
 }
 
@@ -211,13 +223,12 @@ std::map<std::string, double> held_departures_sensitivity(const Information& inf
     for (size_t a = 0; a < 3; ++a) T(col[a], n - 3 + b) = basis[b](static_cast<Eigen::Index>(a));
   const Eigen::MatrixXd H = T.transpose() * info.H * T;
   const Eigen::Vector3d d(dz_axes(col[0]), dz_axes(col[1]), dz_axes(col[2]));
-  Eigen::VectorXd sum_sq = Eigen::VectorXd::Zero(m);
-  for (Eigen::Index b = 1; b < 3; ++b) {
-    const double delta = std::max(std::abs(d.dot(basis[b]) / basis[b].squaredNorm()), marginal(H, f, n - 3 + b).sigma);
-    sum_sq += (gauss_newton_step(H.topLeftCorner(m, m), H.col(n - 3 + b).head(m)) * delta).cwiseAbs2();
-  }
+  Eigen::VectorXd delta(2);
+  for (Eigen::Index b = 1; b < 3; ++b)
+    delta(b - 1) = std::max(std::abs(d.dot(basis[b]) / basis[b].squaredNorm()), marginal(H, f, m + b - 1).sigma);
+  const Eigen::VectorXd w = consider_widths(H, m, delta);
   std::map<std::string, double> out;
-  for (Eigen::Index i = 0; i < m; ++i) out[names[static_cast<size_t>(i)]] = std::sqrt(sum_sq(i));
+  for (Eigen::Index i = 0; i < m; ++i) out[names[static_cast<size_t>(i)]] = w(i);
   return out;
 }
 
@@ -406,18 +417,16 @@ std::map<std::string, double> held_gyro_scale_sensitivity(Step2Solve& s) {
   if (col.size() != 3) return out;
   const Eigen::VectorXd dz = gauss_newton_step(info.H, info.gradient);
   const Eigen::Index m = static_cast<Eigen::Index>(rest.size());
-  const Eigen::MatrixXd Hxx = info.H(rest, rest), Hxk = info.H(rest, col);
-  Eigen::VectorXd sum_sq = Eigen::VectorXd::Zero(m);
+  Eigen::VectorXd delta(3);
   for (Eigen::Index k = 0; k < 3; ++k) {
-    const double delta = std::max(std::abs(dz(col[k])), marginal(info.H, f, col[k]).sigma);
-    // An axis the motion leaves undetermined (delta infinite) costs nothing where nothing couples to it.
-    const Eigen::VectorXd S = gauss_newton_step(Hxx, Hxk.col(k));
-    for (Eigen::Index a = 0; a < m; ++a)
-      if (S(a) != 0) sum_sq(a) += S(a) * S(a) * delta * delta;
+    delta(k) = std::max(std::abs(dz(col[k])), marginal(info.H, f, col[k]).sigma);
     log::debug(fmt::format("held gyro scale {}: step {:.4g}, delta {:.4g}", info.names[static_cast<size_t>(col[k])],
-                           dz(col[k]), delta));
+                           dz(col[k]), delta(k)));
   }
-  for (Eigen::Index a = 0; a < m; ++a) out[info.names[static_cast<size_t>(rest[a])]] = std::sqrt(sum_sq(a));
+  std::vector<Eigen::Index> order = rest;  // the estimates first, the three held columns last
+  order.insert(order.end(), col.begin(), col.end());
+  const Eigen::VectorXd w = consider_widths(info.H(order, order), m, delta);
+  for (Eigen::Index a = 0; a < m; ++a) out[info.names[static_cast<size_t>(rest[a])]] = w(a);
   return out;
 }
 
