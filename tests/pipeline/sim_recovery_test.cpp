@@ -604,6 +604,24 @@ TEST(SimRecovery, AccelerometerHeldWithAMaterialStepCarriesItsCost) {
                                  "does not separate", false);
 }
 
+// Weak motion (about 0.11 m/s^2) against 0.63 deg of orientation noise per pose, free scale
+// (tests/data/sim/orientation_noise_weak_motion.yaml, from promise_audit.py --hard --seed 65): with
+// the position rows solved as r_p / s, 1 / s multiplies gravity rotated by the noisy orientations,
+// an errors-in-variables regressor, and the scale came out 21 % high at 4.4 sigma, status ok. The
+// rotation-noise check (calib/step2_solve.hpp check_rotation_noise) re-solves with the orientations
+// turned by +d and -d and joins the shift to the sigmas (measured: a 4.6 % shift, the scale 2.9
+// sigma off). Bounds: the check sees a shift beyond 1 %; 3 sigma on the scale and each lever-arm axis.
+TEST(SimRecovery, OrientationNoiseAgainstWeakMotionCarriesTheScaleBias) {
+  const SimRun run = calibrate_sim_file("orientation_noise_weak_motion", true);
+  const CalibrationResult& r = run.r;
+  report("0.63 deg orientation noise, weak motion, free scale", r, run.d.truth);
+  ASSERT_EQ(r.status, Status::ok);
+  ASSERT_TRUE(r.p_imu_cam_m && r.sigma.translation_m && r.sigma.scale);
+  ASSERT_TRUE(r.step2.rotation_noise.done);
+  EXPECT_GT(r.step2.rotation_noise.scale_bias_rel, 0.01);
+  expect_scale_and_lever_within_3_sigma(r, run.d.truth);
+}
+
 // A gyro 1-2 % off per axis, which auto does not estimate, with an accelerometer 2.6-4 % low and
 // a free scale (tests/data/sim/gyro_scale_off_*.yaml, from promise_audit.py --gyro --seed 14,
 // recordings 9 and 45). Before the held gyro scale's cost joined the sigmas

@@ -39,6 +39,12 @@ void apply_correlation_times(const std::map<std::string, double>& tau, Calibrati
 }
 
 void add_errors_in_variables_bias(const Step2Interval& chosen, CalibrationResult& r) {
+  const RotationNoiseCheck& rn = chosen.rotation_noise;
+  if (rn.done) {
+    if (r.sigma.translation_m)
+      for (int k = 0; k < 3; ++k) (*r.sigma.translation_m)(k) = std::hypot((*r.sigma.translation_m)(k), rn.p_bias_m(k));
+    if (r.sigma.scale) *r.sigma.scale = std::hypot(*r.sigma.scale, rn.scale_bias_rel * r.scale);
+  }
   for (const IntervalCandidate& c : chosen.candidates) {
     if (c.poses_per_interval != chosen.poses_per_interval) continue;
     if (r.sigma.translation_m)

@@ -146,10 +146,17 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   // s.consecutive moves into the result only after the join.
   Step2Solve x0(imu, poses, step1, s.options);
   snapshot_solution(s, x0);
-  std::future<std::vector<NeighbourLength>> neighbours = std::async(
-      std::launch::async, carry([&] { return check_neighbour_lengths(x0, s.consecutive, out.interval); }));
+  const Step2Interval& chosen = out.interval;
+  const double sigma_rotation_rad = out.pose_rotation_noise_rad;
+  RotationNoiseCheck rotation_noise;
+  std::future<std::vector<NeighbourLength>> neighbours = std::async(std::launch::async, carry([&] {
+    std::vector<NeighbourLength> nbs = check_neighbour_lengths(x0, s.consecutive, chosen);
+    rotation_noise = check_rotation_noise(x0, s.consecutive, chosen, sigma_rotation_rad);
+    return nbs;
+  }));
   finalise_step2(s, out);
   out.interval.neighbours = neighbours.get();
+  out.interval.rotation_noise = rotation_noise;
   // After the join: it lends s.consecutive's windows gyro-matrix Jacobians for a while.
   out.gyro_scale_held_sensitivity = held_gyro_scale_sensitivity(s);
   out.intervals = std::move(s.consecutive);

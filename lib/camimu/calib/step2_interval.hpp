@@ -48,6 +48,7 @@ struct Step2Interval {
   // not beyond the white value's); the larger of the two is behind the bias estimates.
   double pose_position_noise_attenuation = 0;
   std::vector<NeighbourLength> neighbours;    // the length check (step2_length_check.cpp), data-driven choice only
+  RotationNoiseCheck rotation_noise;          // free scale (step2_length_check.cpp check_rotation_noise)
 };
 
 // consecutive: step-2 intervals i -> i + 1 (pose_i, pose_j); s0 the linear start's scale (1 when metric);

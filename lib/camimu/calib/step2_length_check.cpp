@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "camimu/calib/composed_intervals.hpp"
@@ -110,6 +111,39 @@ std::vector<NeighbourLength> check_neighbour_lengths(const Step2Solve& x0, const
     else log::debug("step 2 length check: no solve at " + std::to_string(nb.length_s) + " s");
   }
   t.clock.lap("length check");
+  return out;
+}
+
+// Why (free scale): the position rows are solved as r_p / s (translation_residual.hpp), where 1 / s
+// multiplies IMU terms rotated by the noisy camera orientation R_i; gravity's share of them,
+// R_i^T g dt^2 / 2, carries that noise as sigma_R |g| dt^2 / 2, against the motion's a dt^2 / 2.
+// With 0.63 deg per pose and 0.11 m/s^2 of motion (tools/any_rig/promise_audit.py --hard --seed 65,
+// recording 36, and 5 seeds of it) 1 / s is attenuated and the scale comes out 12 % high on average
+// (up to 21 %, at 4.4 sigma, status ok); at 0.2 deg 0.4 %, at 0.9 deg 25 %. A prediction from the
+// three-frame rows (no velocity rows) put it 5 times higher, so the solve itself is asked.
+RotationNoiseCheck check_rotation_noise(const Step2Solve& x0, const IntervalSet& consecutive,
+                                        const Step2Interval& chosen, double sigma_rad) {
+  RotationNoiseCheck out;
+  if (!x0.options.free_scale || x0.options.fix_translation || !(sigma_rad > 0)) return out;
+  std::mt19937_64 rng(0x5eed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::vector<Vector3d> d(x0.poses.size());
+  for (Vector3d& e : d) e = sigma_rad * Vector3d(n01(rng), n01(rng), n01(rng));
+  NeighbourLength at[3];
+  for (int k = 0; k < 3; ++k) {
+    std::vector<StampedPose> poses = x0.poses;
+    if (k > 0)
+      for (size_t i = 0; i < poses.size(); ++i) {
+        const Vector3d phi = (k == 1 ? 1.0 : -1.0) * d[i];
+        const double angle = phi.norm();
+        if (angle > 0) poses[i].q_world_cam = poses[i].q_world_cam * Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle));
+      }
+    Step2Solve t(x0.imu, poses, x0.step1, x0.options);
+    if (!solve_at_length(t, x0, consecutive, chosen.poses_per_interval, at[k])) return out;
+  }
+  out.done = true;
+  out.scale_bias_rel = 0.5 * (at[1].scale + at[2].scale) / at[0].scale - 1.0;
+  out.p_bias_m = 0.5 * (at[1].p_imu_cam_m + at[2].p_imu_cam_m) - at[0].p_imu_cam_m;
   return out;
 }
 

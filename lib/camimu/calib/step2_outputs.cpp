@@ -38,6 +38,7 @@ Step2Info step2_info(const Step2Result& s2) {
   info.pose_rotation_noise_deg = s2.pose_rotation_noise_rad * kRadToDeg;
   info.candidates = s2.interval.candidates;
   info.neighbours = s2.interval.neighbours;
+  info.rotation_noise = s2.interval.rotation_noise;
   info.intervals = s2.intervals_step2;
   return info;
 }

@@ -56,6 +56,14 @@ struct NeighbourLength {
   double scale = 1, sigma_scale = 0;                    // sigma_scale 0 when the scale is fixed
 };
 
+// Step 2 re-solved with the camera orientations perturbed by +d and -d (calib/step2_length_check.cpp
+// check_rotation_noise): what the orientation noise's errors in variables move the estimates by.
+struct RotationNoiseCheck {
+  bool done = false;
+  double scale_bias_rel = 0;                            // relative (free scale)
+  Eigen::Vector3d p_bias_m = Eigen::Vector3d::Zero();  // lever arm
+};
+
 // Step 2's translation rows (calib/step2_interval.hpp).
 struct Step2Info {
   double interval_s = 0, linear_init_window_s = 0;
@@ -70,6 +78,7 @@ struct Step2Info {
   // already in sigma.translation_m. length_sensitivity_scale likewise for the scale (absolute).
   Eigen::Vector3d length_sensitivity_m = Eigen::Vector3d::Zero();
   double length_sensitivity_scale = 0;
+  RotationNoiseCheck rotation_noise;  // free scale: joined to sigma.scale and sigma.translation_m
   Step2Fit fit;  // the rows' residuals against the inputs' own noise (calib/step2_fit.hpp)
 };
 

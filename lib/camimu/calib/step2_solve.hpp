@@ -101,6 +101,14 @@ void finalise_step2(Step2Solve& s, Step2Result& out);
 void snapshot_solution(const Step2Solve& s, Step2Solve& t);
 std::vector<NeighbourLength> check_neighbour_lengths(const Step2Solve& x0, const IntervalSet& consecutive,
                                                      const Step2Interval& chosen);
+// rotation-noise check (free scale): step 2 at the chosen length, as the length check solves it, three
+// times: on the poses as given and with each camera orientation turned by +d_k and -d_k,
+// d_k ~ N(0, sigma_rad^2 I) (a fixed seed). Errors in variables move an estimate by about
+// E[x(+d) + x(-d)] / 2 - x(0) when the orientation noise's variance doubles, to first order in
+// that variance the bias the noise already in the poses gave (antithetic pairs: the terms linear
+// in d cancel, so one pair suffices). Not done (done = false) with metric trajectories.
+RotationNoiseCheck check_rotation_noise(const Step2Solve& x0, const IntervalSet& consecutive,
+                                        const Step2Interval& chosen, double sigma_rad);
 
 // Shared by the stages: Ceres options of a round (robust or least squares); the translation rows'
 // variance component re-estimated from their robust scatter (true when it changed by > 5 %); the
