@@ -125,6 +125,7 @@ RotationNoiseCheck check_rotation_noise(const Step2Solve& x0, const IntervalSet&
                                         const Step2Interval& chosen, double sigma_rad) {
   RotationNoiseCheck out;
   if (!x0.options.free_scale || x0.options.fix_translation || !(sigma_rad > 0)) return out;
+  Step2Clock clock;
   std::mt19937_64 rng(0x5eed);
   std::normal_distribution<double> n01(0.0, 1.0);
   std::vector<Vector3d> d(x0.poses.size());
@@ -141,6 +142,7 @@ RotationNoiseCheck check_rotation_noise(const Step2Solve& x0, const IntervalSet&
     Step2Solve t(x0.imu, poses, x0.step1, x0.options);
     if (!solve_at_length(t, x0, consecutive, chosen.poses_per_interval, at[k])) return out;
   }
+  clock.lap("rotation-noise check");
   out.done = true;
   out.scale_bias_rel = 0.5 * (at[1].scale + at[2].scale) / at[0].scale - 1.0;
   out.p_bias_m = 0.5 * (at[1].p_imu_cam_m + at[2].p_imu_cam_m) - at[0].p_imu_cam_m;
