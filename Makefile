@@ -86,7 +86,7 @@ asan: deps
 # executables holding those tests are built (TSAN_TARGETS), which keeps CI inside its budget.
 TSAN_BUILD ?= build-tsan
 TSAN_TARGETS ?= camimu test_batch test_core test_imu test_io test_pipeline
-TSAN_CTEST_REGEX ?= ^(BatchSim\..*|BatchRun\..*|Parallel.*|Log\..*|ImuCsvParallelTest\..*|GyroOrientation\..*|RealData\.BundledSample|ClockDrift\.NoneInTheDataIsHeld)$$
+TSAN_CTEST_REGEX ?= ^(BatchSim\..*|BatchRun\..*|Parallel.*|Log\..*|ImuCsvParallelTest\..*|GyroOrientation\..*|RealData\.BundledSample|ClockDrift\.NoneInTheDataIsHeld|SimRecovery\.OrientationNoiseAgainstWeakMotionCarriesTheScaleBias)$$
 TSAN_OPTIONS ?= halt_on_error=1:second_deadlock_stack=1
 tsan: deps
 	cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
