@@ -150,11 +150,14 @@ Step2Result solve_step2(const std::vector<ImuSample>& imu, const std::vector<Sta
   const double sigma_rotation_rad = out.pose_rotation_noise_rad;
   std::future<std::vector<NeighbourLength>> neighbours = std::async(
       std::launch::async, carry([&] { return check_neighbour_lengths(x0, s.consecutive, chosen); }));
-  std::future<RotationNoiseCheck> rotation_noise = std::async(
-      std::launch::async, carry([&] { return check_rotation_noise(x0, s.consecutive, chosen, sigma_rotation_rad); }));
+  std::future<RotationNoiseCheck> rotation_noise;  // free scale only (step2_solve.hpp)
+  if (s.options.free_scale)
+    rotation_noise = std::async(std::launch::async, carry([&] {
+                                  return check_rotation_noise(x0, s.consecutive, chosen, sigma_rotation_rad);
+                                }));
   finalise_step2(s, out);
   out.interval.neighbours = neighbours.get();
-  out.interval.rotation_noise = rotation_noise.get();
+  if (rotation_noise.valid()) out.interval.rotation_noise = rotation_noise.get();
   // After the join: it lends s.consecutive's windows gyro-matrix Jacobians for a while.
   out.gyro_scale_held_sensitivity = held_gyro_scale_sensitivity(s);
   out.intervals = std::move(s.consecutive);
