@@ -16,6 +16,9 @@
 // stage, see solve_step2). Then, as the rounds do, least squares and a robust solve from the
 // solution, the variance component re-estimated after each (a robust solve alone stops near its start: Huber's reweighting crawls, and on V2_01's
 // stereo VIO it ended 9 mm short of where least squares first takes it).
+//
+// The rotation-noise check (check_rotation_noise, below) solves at the chosen length the same way,
+// on poses whose orientations it turns (step2_solve.hpp; docs/step2_intervals.md).
 #include <ceres/ceres.h>
 
 #include <algorithm>
@@ -137,7 +140,8 @@ RotationNoiseCheck check_rotation_noise(const Step2Solve& x0, const IntervalSet&
       for (size_t i = 0; i < poses.size(); ++i) {
         const Vector3d phi = (k == 1 ? 1.0 : -1.0) * d[i];
         const double angle = phi.norm();
-        if (angle > 0) poses[i].q_world_cam = poses[i].q_world_cam * Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle));
+        if (angle > 0)
+          poses[i].q_world_cam = poses[i].q_world_cam * Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle));
       }
     Step2Solve t(x0.imu, poses, x0.step1, x0.options);
     if (!solve_at_length(t, x0, consecutive, chosen.poses_per_interval, at[k])) return out;

@@ -470,7 +470,8 @@ void emit_length_check(doc::Builder& e, const Step2Info& st) {
              "step 2 again with the camera orientations turned by +d and -d (d ~ the pose rotation noise): what the "
              "orientation noise's errors in variables move the scale (relative) and lever arm by; joined to their "
              "sigmas in quadrature")
-      << YAML::Flow << YAML::BeginMap << YAML::Key << "scale_bias_rel" << YAML::Value << st.rotation_noise.scale_bias_rel
+      << YAML::Flow << YAML::BeginMap << YAML::Key << "scale_bias_rel" << YAML::Value
+      << st.rotation_noise.scale_bias_rel
       << YAML::Key << "p_bias_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << st.rotation_noise.p_bias_m.x()
       << st.rotation_noise.p_bias_m.y() << st.rotation_noise.p_bias_m.z() << YAML::EndSeq << YAML::EndMap;
 }
