@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -82,6 +83,21 @@ CalibrateConfig shared_config(const std::string& seq, const std::string& file) {
   do {                                                                                   \
     if (test::shared_euroc_dir().empty()) GTEST_SKIP() << "../shared EuRoC data absent"; \
   } while (0)
+
+// Every test on ../shared skips itself when the data is absent, and a skipped test passes in ctest:
+// a clone placed where ../shared does not resolve passed `make test` while skipping 50 of them
+// (session 22). Under CI (.ci/run sets CI=true) their absence is a failure, named here once.
+TEST(RealData, SharedDataPresentUnderCi) {
+  const char* ci = std::getenv("CI");
+  const bool under_ci = ci && std::string(ci) == "true";
+  const std::string euroc = test::shared_euroc_dir();
+  if (!under_ci && euroc.empty()) GTEST_SKIP() << "../shared data absent (not under CI)";
+  ASSERT_FALSE(euroc.empty()) << "CI=true but ../shared/data/euroc is absent next to " << test::source_dir()
+                              << " (or set CAMIMU_SHARED_DATA): every shared-data test would skip";
+  const fs::path root = fs::path(euroc).parent_path();
+  for (const char* sub : {"euroc/MH_01_easy", "tumvi/room1", "tumvi/room2", "phone", "cases.json"})
+    EXPECT_TRUE(fs::exists(root / sub)) << (root / sub).string() << " is missing";
+}
 
 // --- bundled sample ---------------------------------------------------------------------------
 

@@ -8,12 +8,14 @@ Usage:
   python3 tools/any_rig/promise_audit.py [--camimu build/app/camimu] [-n 40] [--seed 1] [--jobs 2] [--metric] [--hard] [--gyro] [--glitches]
 
 Prints one row per recording (the columns of tools/any_rig/cases.py) and a last line
-`audit: N ok, M refused (exit 3/4), K wrong ok`; exits 1 when K > 0. Pure Python 3 (cases.py's
-helpers). Deterministic for a given --seed.
+`audit: N ok, M refused (exit 3/4), K wrong ok`, then how many misses beyond the bound chance
+alone would give if every sigma were right and Gaussian (see `chance_misses`); exits 1 when K > 0.
+Pure Python 3 (cases.py's helpers). Deterministic for a given --seed.
 """
 
 import argparse
 import concurrent.futures
+import math
 import os
 import random
 import shutil
@@ -117,6 +119,23 @@ def run_one(k, text, desc, drift, camimu, work, bound):
     return row, wrong
 
 
+def chance_checks(m):
+    """Gaussian tails an `ok` row is judged on: one each for the offset and the scale, three for the
+    lever arm (its p/s is the largest of three axes) and one for the rotation. r/s divides the angle
+    by the norm of the three sigmas, so its tail beyond a bound is at most one Gaussian tail's (all
+    the error on one axis) and far less when the axes share it: the sum is an upper bound."""
+    return sum({"r/s": 1, "d/s": 1, "p/s": 3, "sc/s": 1}[key] for key in ("r/s", "d/s", "p/s", "sc/s") if key in m)
+
+
+def chance_misses(n_checks, bound, k):
+    """Expected misses beyond `bound` over n_checks Gaussian tails (two-sided), and the Poisson
+    probability of k or more. Session 22: with right sigmas, 4-sigma misses come about once in
+    3 000 `ok`s, so over thousands of recordings a count of 0 is not what honest sigmas give."""
+    expected = n_checks * math.erfc(bound / math.sqrt(2.0))
+    p_below = sum(math.exp(-expected) * expected ** i / math.factorial(i) for i in range(k))
+    return expected, max(0.0, 1.0 - p_below)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--camimu", default=cases.DEFAULT_CAMIMU)
@@ -137,7 +156,7 @@ def main():
     specs = [(k,) + phone_config(k, rng, a.metric, a.hard, a.gyro, a.glitches) for k in range(a.n)]
     os.makedirs(a.work, exist_ok=True)
     print(cases.header() + "  conditions")
-    n_ok = n_refused = n_wrong = 0
+    n_ok = n_refused = n_wrong = n_checks = 0
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
         futs = [ex.submit(run_one, k, text, desc, drift, a.camimu, a.work, a.bound) for k, text, desc, drift in specs]
         for fut in futs:
@@ -146,10 +165,15 @@ def main():
             n_ok += status == "ok"
             n_refused += row["rc"] in (3, 4)
             n_wrong += bool(wrong)
+            if row["rc"] == 0 and status == "ok":
+                n_checks += chance_checks(cases.metrics(row))
             print(cases.fmt_row(row) + "  " + row["note"] + ("  WRONG OK: " + ",".join(wrong) if wrong else ""),
                   flush=True)
     print("audit: %d ok, %d refused (exit 3/4), %d wrong ok (bound %.1f sigma), %d recordings"
           % (n_ok, n_refused, n_wrong, a.bound, a.n))
+    expected, p_tail = chance_misses(n_checks, a.bound, n_wrong)
+    print("chance: with right Gaussian sigmas, at most %.3f misses beyond %.1f sigma expected over %d checks"
+          "; P(>= %d) <= %.3f" % (expected, a.bound, n_checks, n_wrong, p_tail))
     return 1 if n_wrong else 0
 
 
