@@ -10,6 +10,7 @@ Usage:
 Prints one row per recording (the columns of tools/any_rig/cases.py) and a last line
 `audit: N ok, M refused (exit 3/4), K wrong ok`, then how many misses beyond the bound chance
 alone would give if every sigma were right and Gaussian (see `chance_misses`); exits 1 when K > 0.
+`--sum OUTPUT...` totals the printed outputs of several runs (seeds, mixes) the same way.
 Pure Python 3 (cases.py's helpers). Deterministic for a given --seed.
 """
 
@@ -18,6 +19,7 @@ import concurrent.futures
 import math
 import os
 import random
+import re
 import shutil
 import subprocess
 import sys
@@ -136,6 +138,26 @@ def chance_misses(n_checks, bound, k):
     return expected, max(0.0, 1.0 - p_below)
 
 
+def sum_outputs(paths, bound):
+    """Totals of earlier runs' printed `audit:` and `chance:` lines (e.g. one file per seed)."""
+    n_ok = n_refused = n_wrong = n_checks = n_rec = 0
+    for path in paths:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+        a = re.search(r"^audit: (\d+) ok, (\d+) refused .*?, (\d+) wrong ok .*?, (\d+) recordings$", text, re.M)
+        c = re.search(r"^chance: .* over (\d+) checks", text, re.M)
+        if not a or not c:
+            print("%s: no audit and chance lines (an unfinished run, or one before the chance line)" % path)
+            return 2
+        n_ok, n_refused, n_wrong, n_rec = (x + int(y) for x, y in zip((n_ok, n_refused, n_wrong, n_rec), a.groups()))
+        n_checks += int(c.group(1))
+    expected, p_tail = chance_misses(n_checks, bound, n_wrong)
+    print("sum of %d runs: %d ok, %d refused, %d wrong ok, %d recordings; by chance at most %.3f expected over %d"
+          " checks beyond %.1f sigma; P(>= %d) <= %.3f"
+          % (len(paths), n_ok, n_refused, n_wrong, n_rec, expected, n_checks, bound, n_wrong, p_tail))
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--camimu", default=cases.DEFAULT_CAMIMU)
@@ -151,7 +173,10 @@ def main():
     # 4 sigma: over ~4 checks on 40 recordings a correct sigma exceeds it by chance with
     # probability ~1 % (Gaussian two-sided 6.3e-5 per check).
     ap.add_argument("--bound", type=float, default=4.0)
+    ap.add_argument("--sum", nargs="+", metavar="OUTPUT", help="only total the printed outputs of earlier runs")
     a = ap.parse_args()
+    if a.sum:
+        return sum_outputs(a.sum, a.bound)
     rng = random.Random(a.seed)
     specs = [(k,) + phone_config(k, rng, a.metric, a.hard, a.gyro, a.glitches) for k in range(a.n)]
     os.makedirs(a.work, exist_ok=True)
