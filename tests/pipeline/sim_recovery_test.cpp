@@ -604,6 +604,17 @@ TEST(SimRecovery, AccelerometerHeldWithAMaterialStepCarriesItsCost) {
                                  "does not separate", false);
 }
 
+// An accelerometer 4.6 / 2.6 / 2.6 % low that reads gravity 1.7 % low, metric poses, weak motion
+// (tests/data/sim/accel_taken_as_calibrated_metric.yaml, from promise_audit.py --hard --metric
+// --seed 95): auto takes the factor as calibrated (its step, 1.6 %, is under 3 sigma) and with a
+// metric trajectory such a factor carried no cost under a 2 % reading. The lever arm's z, which
+// a common factor moves by some 20 mm a percent here, came out 50 mm off at 4.5 sigma, status ok.
+// It now carries the reading's deficit (measured: 1.4 sigma). Bounds: 3 sigma on each lever-arm axis.
+TEST(SimRecovery, AccelerometerTakenAsCalibratedWithMetricPosesCarriesTheReading) {
+  expect_held_accel_cost_carried("accel_taken_as_calibrated_metric", "accelerometer 2.6-4.6 % low taken as calibrated, metric",
+                                 "taken as calibrated", false);
+}
+
 // Weak motion (about 0.11 m/s^2) against 0.63 deg of orientation noise per pose, free scale
 // (tests/data/sim/orientation_noise_weak_motion.yaml, from promise_audit.py --hard --seed 65): with
 // the position rows solved as r_p / s, 1 / s multiplies gravity rotated by the noisy orientations,

@@ -243,10 +243,19 @@ std::map<std::string, double> held_departures_sensitivity(const Information& inf
 //  - its step is material (beyond 1 % and 3 sigma) but it was held because the bias would leave its
 //    prior (--metric --seed 4, recording 19: step 4.2 % at 30 sigma, reading 1.5 % low, lever arm
 //    42 mm off at 19 sigma).
-// Not otherwise with a metric trajectory: the calibrated IMUs' VIO and keyframe poses, held as
-// undetermined, step the factor by their estimator's errors, and carrying that made three shared
-// cases degenerate (tools/any_rig/cases.py). The deficit is in delta because the step cannot be
-// trusted where the motion does not separate the factor from the bias (--gyro --glitches --seed 23,
+// Otherwise (a metric trajectory, a reading within 2 %, no material step) delta is the reading's
+// deficit alone: the calibrated IMUs' VIO and keyframe poses, held as undetermined, step the
+// factor by their estimator's errors, and carrying the step made three shared cases degenerate
+// (tools/any_rig/cases.py), but the reading measures how far the factor (or a bias along gravity,
+// which it cannot tell from it) is off. With weak motion a common factor and the lever arm's
+// component along gravity fit alike (both turn with the rotation): --hard --metric --seed 95,
+// recording 37, 2.6-4.6 % low, read 1.7 % low, taken as calibrated: lever arm 50 mm off at
+// 4.5 sigma, status ok; 1.4 sigma with it. Seeds 91-120 of that mix: lever-arm misses beyond 3 sigma
+// 8 -> 2 of about 1 200 `ok`s, none beyond 4 (2 before), no refusal more. On the 26 shared cases it
+// widens lever-arm sigmas by at most 2.4x on the real ones (TUM-VI room1, read 0.25 % low) and to
+// about 2 mm along gravity on the simulations (read 0.37 % high from their bias; 0.2 mm before).
+// The deficit is in the first delta too because the step cannot be trusted where the motion does
+// not separate the factor from the bias (--gyro --glitches --seed 23,
 // recording 35: step to 1.0044 against a true 0.966; without it the free scale came out 3.6 % low
 // at 4.5 sigma). On the phones D1 / D5 (readings about 5 % low) it takes the scale's sigma from
 // 1.3 % to 5.5 % and 1.2 % to 5.0 %: the data cannot tell their deficit from a bias.
@@ -258,6 +267,8 @@ void note_gravity_reading(AccelScaleChoice& c, const Eigen::MatrixXd& H_common, 
   if (free_scale || off || material(common_step, c.sigma_common))
     c.held_sensitivity =
         held_sensitivity(H_common, info, col, std::max({std::abs(common_step), c.sigma_common, deficit}));
+  else if (deficit > 0)
+    c.held_sensitivity = held_sensitivity(H_common, info, col, deficit);  // metric, within 2 %: the reading
   if (!off) return;
   c.gravity_reading_off = true;
   c.note += fmt::format(
