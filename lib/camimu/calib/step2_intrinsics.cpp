@@ -253,7 +253,8 @@ std::map<std::string, double> held_departures_sensitivity(const Information& inf
 // 4.5 sigma, status ok; 1.4 sigma with it. Seeds 91-120 of that mix: lever-arm misses beyond 3 sigma
 // 8 -> 2 of about 1 200 `ok`s, none beyond 4 (2 before), no refusal more. On the 26 shared cases it
 // widens lever-arm sigmas by at most 2.4x on the real ones (TUM-VI room1, read 0.25 % low) and to
-// about 2 mm along gravity on the simulations (read 0.37 % high from their bias; 0.2 mm before).
+// about 2 mm along gravity on the simulations (read 0.37 % high from their bias; 0.2 mm before);
+// the bias along gravity, which the factor moves alike, most: MH_01's ground truth 0.003 -> 0.057 m/s^2.
 // The deficit is in the first delta too because the step cannot be trusted where the motion does
 // not separate the factor from the bias (--gyro --glitches --seed 23,
 // recording 35: step to 1.0044 against a true 0.966; without it the free scale came out 3.6 % low
