@@ -39,19 +39,16 @@ void apply_correlation_times(const std::map<std::string, double>& tau, Calibrati
 }
 
 void add_errors_in_variables_bias(const Step2Interval& chosen, CalibrationResult& r) {
-  const RotationNoiseCheck& rn = chosen.rotation_noise;
-  if (rn.done) {
+  // Each bias joins the lever arm's sigma per axis and the scale's (relative) in quadrature.
+  auto join = [&](const Eigen::Vector3d& p_bias_m, double scale_bias_rel) {
     if (r.sigma.translation_m)
-      for (int k = 0; k < 3; ++k) (*r.sigma.translation_m)(k) = std::hypot((*r.sigma.translation_m)(k), rn.p_bias_m(k));
-    if (r.sigma.scale) *r.sigma.scale = std::hypot(*r.sigma.scale, rn.scale_bias_rel * r.scale);
-  }
-  for (const IntervalCandidate& c : chosen.candidates) {
-    if (c.poses_per_interval != chosen.poses_per_interval) continue;
-    if (r.sigma.translation_m)
-      for (int k = 0; k < 3; ++k)
-        (*r.sigma.translation_m)(k) = std::hypot((*r.sigma.translation_m)(k), c.bias_p_m / std::sqrt(3.0));
-    if (r.sigma.scale) *r.sigma.scale = std::hypot(*r.sigma.scale, c.bias_scale_rel * r.scale);
-  }
+      for (int k = 0; k < 3; ++k) (*r.sigma.translation_m)(k) = std::hypot((*r.sigma.translation_m)(k), p_bias_m(k));
+    if (r.sigma.scale) *r.sigma.scale = std::hypot(*r.sigma.scale, scale_bias_rel * r.scale);
+  };
+  if (chosen.rotation_noise.done) join(chosen.rotation_noise.p_bias_m, chosen.rotation_noise.scale_bias_rel);
+  for (const IntervalCandidate& c : chosen.candidates)
+    if (c.poses_per_interval == chosen.poses_per_interval)
+      join(Eigen::Vector3d::Constant(c.bias_p_m / std::sqrt(3.0)), c.bias_scale_rel);
 }
 
 namespace {

@@ -265,11 +265,10 @@ void note_gravity_reading(AccelScaleChoice& c, const Eigen::MatrixXd& H_common, 
                           bool free_scale) {
   const double deficit = reading > 0 ? std::abs(reading / G - 1.0) : 0.0;
   const bool off = deficit > kGravityReadingBound;
-  if (free_scale || off || material(common_step, c.sigma_common))
-    c.held_sensitivity =
-        held_sensitivity(H_common, info, col, std::max({std::abs(common_step), c.sigma_common, deficit}));
-  else if (deficit > 0)
-    c.held_sensitivity = held_sensitivity(H_common, info, col, deficit);  // metric, within 2 %: the reading
+  const bool step_counts = free_scale || off || material(common_step, c.sigma_common);
+  if (step_counts || deficit > 0)  // else (metric, within 2 %) the reading alone
+    c.held_sensitivity = held_sensitivity(
+        H_common, info, col, step_counts ? std::max({std::abs(common_step), c.sigma_common, deficit}) : deficit);
   if (!off) return;
   c.gravity_reading_off = true;
   c.note += fmt::format(

@@ -29,6 +29,7 @@
 #include "camimu/calib/composed_intervals.hpp"
 #include "camimu/calib/step2_solve.hpp"
 #include "camimu/core/log.hpp"
+#include "camimu/lie/so3.hpp"
 
 namespace camimu {
 
@@ -137,12 +138,8 @@ RotationNoiseCheck check_rotation_noise(const Step2Solve& x0, const IntervalSet&
   for (int k = 0; k < 3; ++k) {
     std::vector<StampedPose> poses = x0.poses;
     if (k > 0)
-      for (size_t i = 0; i < poses.size(); ++i) {
-        const Vector3d phi = (k == 1 ? 1.0 : -1.0) * d[i];
-        const double angle = phi.norm();
-        if (angle > 0)
-          poses[i].q_world_cam = poses[i].q_world_cam * Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle));
-      }
+      for (size_t i = 0; i < poses.size(); ++i)
+        poses[i].q_world_cam = poses[i].q_world_cam * lie::exp_q((k == 1 ? 1.0 : -1.0) * d[i]);
     Step2Solve t(x0.imu, poses, x0.step1, x0.options);
     if (!solve_at_length(t, x0, consecutive, chosen.poses_per_interval, at[k])) return out;
   }
